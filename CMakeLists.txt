@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(lucent VERSION 0.1.0 LANGUAGES CXX)
+
+set(LUCENT_MASTER_PROJECT OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(LUCENT_MASTER_PROJECT ON)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(lucent_options)
+include(lucent_warnings)
+include(lucent_sanitizers)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+if(LUCENT_WITH_GDCM)
+  find_package(GDCM REQUIRED)
+endif()
+
+# lucent_add_module(NAME DEPS...): a static library from src/NAME/*.cpp with public headers
+# under include/lucent/NAME. Dependencies follow core <- volume <- {io, transfer} <- {render,
+# surface, mpr}; a module may only link what comes before it.
+function(lucent_add_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
+  if(NOT sources)
+    # A module whose sources have not landed yet: headers only.
+    add_library(lucent_${name} INTERFACE)
+    add_library(lucent::${name} ALIAS lucent_${name})
+    target_include_directories(lucent_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(lucent_${name} INTERFACE ${ARG_DEPS})
+    return()
+  endif()
+  add_library(lucent_${name} STATIC ${sources})
+  add_library(lucent::${name} ALIAS lucent_${name})
+  target_include_directories(lucent_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_features(lucent_${name} PUBLIC cxx_std_20)
+  target_link_libraries(lucent_${name} PUBLIC ${ARG_DEPS} PRIVATE lucent_warnings lucent_simd ${ARG_PRIVATE_DEPS})
+endfunction()
+
+lucent_add_module(core DEPS Threads::Threads)
+lucent_add_module(volume DEPS lucent::core)
+set(LUCENT_IO_PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG TIFF::TIFF nlohmann_json::nlohmann_json)
+if(LUCENT_WITH_GDCM)
+  list(APPEND LUCENT_IO_PRIVATE gdcmMSFF gdcmDSED gdcmCommon)
+endif()
+lucent_add_module(io DEPS lucent::volume PRIVATE_DEPS ${LUCENT_IO_PRIVATE})
+if(LUCENT_WITH_GDCM)
+  target_compile_definitions(lucent_io PRIVATE LUCENT_WITH_GDCM=1)
+endif()
+lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json)
+lucent_add_module(render DEPS lucent::transfer lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+add_library(lucent_lucent INTERFACE)
+add_library(lucent::lucent ALIAS lucent_lucent)
+target_link_libraries(lucent_lucent INTERFACE lucent::core lucent::volume lucent::io lucent::transfer lucent::render)
+
+if(LUCENT_BUILD_APPS)
+  add_subdirectory(apps/cli)
+endif()
+
+if(LUCENT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(LUCENT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

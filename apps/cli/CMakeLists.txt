@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(lucent ${cli_sources})
+target_link_libraries(lucent PRIVATE lucent::lucent CLI11::CLI11 nlohmann_json::nlohmann_json lucent_warnings)
+set_target_properties(lucent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

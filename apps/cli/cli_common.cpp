@@ -1,0 +1,138 @@
+#include "cli_common.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <lucent/io/open.h>
+#include <sstream>
+
+namespace lucent::cli {
+
+int& exitCode() {
+    static int code = 0;
+    return code;
+}
+
+void addInputOptions(CLI::App& command, InputOptions& o) {
+    command.add_option("INPUT", o.input,
+                       "DICOM folder, image-stack folder or glob, or a .dcm/.nii/.nii.gz/.mha/.mhd/.nrrd/.nhdr/.raw file")
+        ->required();
+    command.add_option("--spacing", o.spacing, "Voxel spacing X,Y,Z in mm (image stacks and raw; overrides)");
+    command.add_option("--series", o.series, "SeriesInstanceUID to read from a DICOM folder (default: most images)");
+    command.add_flag("--flip-slices", o.flipSlices, "Image stacks: files run superior to inferior");
+    command.add_option("--stack-orientation", o.stackOrientation,
+                       "Image stacks: three letters naming where the column, row and file axes point "
+                       "(LPS = axial, the default; PIL = sagittal; LIP = coronal)")
+        ->default_val("LPS");
+    command.add_option("--raw-dims", o.rawDims, "Raw files: dimensions X,Y,Z");
+    command.add_option("--raw-type", o.rawType, "Raw files: uint8|int16|uint16|float32");
+    command.add_option("--endian", o.endian, "Raw files: little|big")->default_val("little");
+    command.add_option("--raw-header", o.rawHeaderBytes, "Raw files: bytes to skip before the voxels");
+    command.add_flag("--refuse-uneven", o.refuseUneven,
+                     "DICOM: refuse series with uneven or missing slices instead of resampling them");
+    command.add_option("--max-memory", o.maxMemoryMb, "Refuse volumes larger than this many MiB")
+        ->default_val(double(kDefaultMaxVolumeBytes >> 20));
+    command.add_option("--threads", o.threads, "Worker threads (0 = all cores)")->default_val(0);
+}
+
+Result<Vec3d> parseTriple(const std::string& text, const std::string& optionName) {
+    Vec3d v;
+    std::istringstream in(text);
+    char comma1 = 0, comma2 = 0;
+    std::string rest;
+    if (!(in >> v.x >> comma1 >> v.y >> comma2 >> v.z) || comma1 != ',' || comma2 != ',' || (in >> rest)) {
+        return makeError(ErrorCode::InvalidArgument, optionName + " expects three comma-separated numbers, got '" +
+                                                         text + "'");
+    }
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+        return makeError(ErrorCode::InvalidArgument, optionName + " values must be finite, got '" + text + "'");
+    }
+    return v;
+}
+
+Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
+    io::ReadOptions r;
+    if (!o.spacing.empty()) {
+        auto s = parseTriple(o.spacing, "--spacing");
+        if (!s) return std::move(s).error();
+        if (s->x <= 0 || s->y <= 0 || s->z <= 0) {
+            return makeError(ErrorCode::InvalidArgument, "--spacing values must be positive, got '" + o.spacing + "'");
+        }
+        r.spacingMm = *s;
+    }
+    if (!o.series.empty()) r.seriesUid = o.series;
+    r.flipSlices = o.flipSlices;
+    r.stackOrientation = o.stackOrientation;
+    if (!o.rawDims.empty()) {
+        auto d = parseTriple(o.rawDims, "--raw-dims");
+        if (!d) return std::move(d).error();
+        if (d->x < 1 || d->y < 1 || d->z < 1 || d->x != std::floor(d->x) || d->y != std::floor(d->y) ||
+            d->z != std::floor(d->z)) {
+            return makeError(ErrorCode::InvalidArgument, "--raw-dims must be three positive integers");
+        }
+        r.rawDims = Vec3i{std::int64_t(d->x), std::int64_t(d->y), std::int64_t(d->z)};
+        if (o.rawType.empty()) return makeError(ErrorCode::InvalidArgument, "--raw-dims needs --raw-type");
+    }
+    if (!o.rawType.empty()) {
+        r.rawType = voxelTypeFromString(o.rawType);
+        if (!r.rawType) {
+            return makeError(ErrorCode::InvalidArgument,
+                             "--raw-type must be uint8, int16, uint16 or float32, got '" + o.rawType + "'");
+        }
+    }
+    if (o.endian == "little") {
+        r.rawEndian = io::Endian::Little;
+    } else if (o.endian == "big") {
+        r.rawEndian = io::Endian::Big;
+    } else {
+        return makeError(ErrorCode::InvalidArgument, "--endian must be little or big, got '" + o.endian + "'");
+    }
+    r.rawHeaderBytes = o.rawHeaderBytes;
+    r.unevenSlices = o.refuseUneven ? io::UnevenSlicePolicy::Refuse : io::UnevenSlicePolicy::Resample;
+    if (!(o.maxMemoryMb > 0)) return makeError(ErrorCode::InvalidArgument, "--max-memory must be positive");
+    r.maxBytes = static_cast<std::uint64_t>(o.maxMemoryMb * 1024.0 * 1024.0);
+    r.threads = o.threads;
+    r.warn = [](const std::string& message) { std::fprintf(stderr, "lucent: warning: %s\n", message.c_str()); };
+    return r;
+}
+
+Result<Volume> loadInput(const InputOptions& options) {
+    auto readOptions = toReadOptions(options);
+    if (!readOptions) return std::move(readOptions).error();
+    ProgressBar bar("loading");
+    readOptions->progress = bar.callback();
+    return io::open(options.input, *readOptions);
+}
+
+int reportError(const Error& error) {
+    std::fprintf(stderr, "lucent: %s\n", error.describe().c_str());
+    return exitCodeFor(error.code);
+}
+
+ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(::isatty(2) == 1) {}
+
+ProgressBar::~ProgressBar() {
+    if (enabled_ && lastPercent_ >= 0) std::fprintf(stderr, "\r\033[K");
+}
+
+void ProgressBar::update(double fraction) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 100.0);
+    if (percent == lastPercent_) return;
+    lastPercent_ = percent;
+    constexpr int kWidth = 30;
+    const int filled = percent * kWidth / 100;
+    std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled, "##############################",
+                 kWidth - filled, "", percent);
+    std::fflush(stderr);
+}
+
+ProgressFn ProgressBar::callback() {
+    return [this](double f) {
+        update(f);
+        return true;
+    };
+}
+
+}  // namespace lucent::cli

@@ -1,0 +1,72 @@
+// Pieces every `lucent` subcommand shares: the input options of DESIGN.md's CLI contract,
+// loading with a progress bar and warnings, error reporting with the contract's exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <lucent/core/parallel.h>
+#include <lucent/core/result.h>
+#include <lucent/io/read_options.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent::cli {
+
+struct InputOptions {
+    std::string input;
+    std::string spacing;           // "X,Y,Z" mm
+    std::string series;            // SeriesInstanceUID
+    bool flipSlices = false;
+    std::string stackOrientation = "LPS";
+    std::string rawDims;           // "X,Y,Z"
+    std::string rawType;           // uint8|int16|uint16|float32
+    std::string endian = "little";
+    std::uint64_t rawHeaderBytes = 0;
+    bool refuseUneven = false;
+    double maxMemoryMb = double(kDefaultMaxVolumeBytes >> 20);
+    int threads = 0;
+};
+
+// Adds INPUT (positional, required) and every reader option to a subcommand.
+void addInputOptions(CLI::App& command, InputOptions& options);
+
+// Parses "a,b,c" into three numbers; the error names the option.
+Result<Vec3d> parseTriple(const std::string& text, const std::string& optionName);
+
+Result<io::ReadOptions> toReadOptions(const InputOptions& options);
+
+// io::open with a progress bar on a terminal and warnings printed to stderr.
+Result<Volume> loadInput(const InputOptions& options);
+
+// Prints "lucent: <file>: <problem>" on stderr and returns the contract's exit code.
+int reportError(const Error& error);
+
+// A one-line progress bar on stderr, shown only when stderr is a terminal.
+class ProgressBar {
+public:
+    explicit ProgressBar(std::string label);
+    ~ProgressBar();
+    ProgressBar(const ProgressBar&) = delete;
+    ProgressBar& operator=(const ProgressBar&) = delete;
+    void update(double fraction);
+    ProgressFn callback();
+
+private:
+    std::string label_;
+    bool enabled_ = false;
+    int lastPercent_ = -1;
+};
+
+// Each subcommand file defines one of these; main() calls them all. The callback a
+// subcommand installs stores its exit code here.
+int& exitCode();
+void registerInfo(CLI::App& app);
+void registerConvert(CLI::App& app);
+void registerPhantom(CLI::App& app);
+void registerRender(CLI::App& app);
+void registerPresets(CLI::App& app);
+void registerBench(CLI::App& app);
+
+}  // namespace lucent::cli

@@ -1,0 +1,40 @@
+// DICOM series and multi-frame reading (GDCM), and a series writer used by tests and
+// `lucent convert`. Series are sorted by ImagePositionPatient projected on the slice normal.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <lucent/core/result.h>
+#include <lucent/io/read_options.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent::io {
+
+// One series found in a directory. Holds no patient-identifying fields.
+struct DicomSeriesSummary {
+    std::string seriesInstanceUid;
+    std::string description;
+    std::string modality;
+    int imageCount = 0;  // image files (a multi-frame file counts its frames)
+    int rows = 0;
+    int columns = 0;
+};
+
+// True if the file has the DICM preamble or otherwise parses as DICOM.
+bool isDicomFile(const std::filesystem::path& path);
+
+// Every image series under a directory (recursively), most images first.
+Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::filesystem::path& directory,
+                                                        const ReadOptions& options = {});
+
+// A directory (series chosen by options.seriesUid or most images) or a single file
+// (multi-frame or one slice).
+Result<Volume> readDicom(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// Writes the volume as one CT/MR image file per k slice (int16 or uint16 with rescale as
+// needed), with ImagePositionPatient/ImageOrientationPatient from the volume geometry.
+Result<void> writeDicomSeries(const Volume& volume, const std::filesystem::path& directory);
+
+}  // namespace lucent::io

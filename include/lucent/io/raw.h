@@ -1,0 +1,14 @@
+// Headerless raw voxel files: dims, type, byte order and spacing come from ReadOptions.
+#pragma once
+
+#include <filesystem>
+
+#include <lucent/core/result.h>
+#include <lucent/io/read_options.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent::io {
+
+Result<Volume> readRaw(const std::filesystem::path& path, const ReadOptions& options);
+
+}  // namespace lucent::io

@@ -1,0 +1,55 @@
+// Options shared by every reader behind io::open().
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <lucent/core/math.h>
+#include <lucent/core/parallel.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent::io {
+
+enum class Endian { Little, Big };
+
+// What to do with a DICOM series whose slices are not evenly spaced (or have gaps).
+enum class UnevenSlicePolicy {
+    Resample,  // resample onto a uniform grid and warn (the default)
+    Refuse,    // fail with ErrorCode::Unsupported and say why
+};
+
+struct ReadOptions {
+    // Image stacks and raw files: voxel spacing in mm (stacks default to 1,1,1 with a warning).
+    std::optional<Vec3d> spacingMm;
+    // DICOM directories: the SeriesInstanceUID to read (default: the series with most images).
+    std::optional<std::string> seriesUid;
+    UnevenSlicePolicy unevenSlices = UnevenSlicePolicy::Resample;
+
+    // Image stacks: the patient directions of the column, row and file axes, as three letters
+    // naming where each axis points. The default "LPS" is the DICOM axial layout: column 0 at
+    // the patient's right, row 0 anterior, files from inferior to superior.
+    std::string stackOrientation = "LPS";
+    // Image stacks: reverse the file order (files from superior to inferior).
+    bool flipSlices = false;
+
+    // Raw files: dimensions, voxel type, byte order and bytes to skip before the data.
+    std::optional<Vec3i> rawDims;
+    std::optional<VoxelType> rawType;
+    Endian rawEndian = Endian::Little;
+    std::uint64_t rawHeaderBytes = 0;
+
+    // Refuse any volume whose voxel buffer would exceed this, before allocating.
+    std::uint64_t maxBytes = kDefaultMaxVolumeBytes;
+    int threads = 0;  // 0 = all cores
+    ProgressFn progress;
+    // Receives warnings (one line each, naming the file); the library never prints.
+    std::function<void(const std::string&)> warn;
+
+    void warning(const std::string& message) const {
+        if (warn) warn(message);
+    }
+};
+
+}  // namespace lucent::io

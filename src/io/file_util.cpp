@@ -1,0 +1,174 @@
+#include <lucent/io/file_util.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cstring>
+#include <system_error>
+
+namespace lucent::io {
+
+namespace fs = std::filesystem;
+
+Result<std::vector<std::byte>> readFile(const fs::path& path, std::uint64_t maxBytes) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "file does not exist", path);
+    if (fs::is_directory(path, ec)) return makeError(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
+    const auto size = fs::file_size(path, ec);
+    if (ec) return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
+    if (size > maxBytes) {
+        return makeError(ErrorCode::TooLarge,
+                         "file of " + std::to_string(size >> 20) + " MiB exceeds the memory limit of " +
+                             std::to_string(maxBytes >> 20) + " MiB (raise it with --max-memory)",
+                         path);
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorCode::Io, "cannot open for reading", path);
+    std::vector<std::byte> data(static_cast<std::size_t>(size));
+    in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(size));
+    if (static_cast<std::uint64_t>(in.gcount()) != size) {
+        return makeError(ErrorCode::Io, "read fewer bytes than the file size", path);
+    }
+    return data;
+}
+
+bool isGzip(std::span<const std::byte> data) {
+    return data.size() >= 2 && data[0] == std::byte{0x1f} && data[1] == std::byte{0x8b};
+}
+
+Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
+                                       std::uint64_t maxBytes,
+                                       const fs::path& path) {
+    z_stream zs{};
+    // 15 + 32: maximum window, detect gzip or zlib headers automatically.
+    if (inflateInit2(&zs, 15 + 32) != Z_OK) {
+        return makeError(ErrorCode::Internal, "zlib inflateInit2 failed", path);
+    }
+    std::vector<std::byte> out;
+    out.resize(std::min<std::uint64_t>(maxBytes, std::max<std::size_t>(data.size() * 4, 1 << 16)));
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
+    std::size_t remainingIn = data.size();
+    std::size_t produced = 0;
+    int rc = Z_OK;
+    while (true) {
+        if (produced == out.size()) {
+            if (out.size() >= maxBytes) {
+                inflateEnd(&zs);
+                return makeError(ErrorCode::TooLarge,
+                                 "compressed data expands beyond the memory limit of " +
+                                     std::to_string(maxBytes >> 20) + " MiB",
+                                 path);
+            }
+            out.resize(std::min<std::uint64_t>(maxBytes, out.size() * 2));
+        }
+        const auto inChunk = static_cast<uInt>(std::min<std::size_t>(remainingIn, 1u << 30));
+        const auto outChunk = static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
+        zs.avail_in = inChunk;
+        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
+        zs.avail_out = outChunk;
+        rc = ::inflate(&zs, Z_NO_FLUSH);
+        remainingIn -= inChunk - zs.avail_in;
+        produced += outChunk - zs.avail_out;
+        if (rc == Z_STREAM_END) {
+            // A gzip file may hold several members (concatenated streams); keep going.
+            if (remainingIn > 0 && isGzip({reinterpret_cast<const std::byte*>(zs.next_in), remainingIn})) {
+                inflateReset(&zs);
+                continue;
+            }
+            break;
+        }
+        if (rc == Z_BUF_ERROR && remainingIn == 0) {
+            inflateEnd(&zs);
+            return makeError(ErrorCode::Truncated, "compressed data ends early", path);
+        }
+        if (rc != Z_OK && rc != Z_BUF_ERROR) {
+            inflateEnd(&zs);
+            return makeError(ErrorCode::InvalidFormat,
+                             std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")",
+                             path);
+        }
+    }
+    inflateEnd(&zs);
+    out.resize(produced);
+    return out;
+}
+
+std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat format) {
+    z_stream zs{};
+    const int windowBits = format == CompressFormat::Gzip ? 15 + 16 : 15;
+    LUCENT_CHECK(deflateInit2(&zs, 6, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) == Z_OK);
+    std::vector<std::byte> out(deflateBound(&zs, static_cast<uLong>(data.size())) + 64);
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
+    zs.avail_in = static_cast<uInt>(data.size());
+    zs.next_out = reinterpret_cast<Bytef*>(out.data());
+    zs.avail_out = static_cast<uInt>(out.size());
+    const int rc = ::deflate(&zs, Z_FINISH);
+    LUCENT_CHECK(rc == Z_STREAM_END);
+    out.resize(zs.total_out);
+    deflateEnd(&zs);
+    return out;
+}
+
+Result<AtomicFile> AtomicFile::create(const fs::path& path) {
+    AtomicFile f;
+    f.path_ = path;
+    f.tempPath_ = path;
+    f.tempPath_ += ".tmp-" + std::to_string(::getpid());
+    f.stream_.open(f.tempPath_, std::ios::binary | std::ios::trunc);
+    if (!f.stream_) {
+        return makeError(ErrorCode::Io, "cannot create output file (does the folder exist and is it writable?)",
+                         path);
+    }
+    return f;
+}
+
+AtomicFile::AtomicFile(AtomicFile&& other) noexcept
+    : path_(std::move(other.path_)),
+      tempPath_(std::move(other.tempPath_)),
+      stream_(std::move(other.stream_)),
+      committed_(other.committed_) {
+    other.committed_ = true;  // the moved-from object must not delete the temp file
+}
+
+AtomicFile::~AtomicFile() {
+    if (!committed_) {
+        stream_.close();
+        std::error_code ec;
+        fs::remove(tempPath_, ec);
+    }
+}
+
+void AtomicFile::write(std::span<const std::byte> data) {
+    stream_.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+}
+
+void AtomicFile::write(const std::string& text) { stream_.write(text.data(), static_cast<std::streamsize>(text.size())); }
+
+Result<void> AtomicFile::commit() {
+    stream_.flush();
+    const bool ok = static_cast<bool>(stream_);
+    stream_.close();
+    if (!ok) return makeError(ErrorCode::Io, "write failed (disk full?)", path_);
+    std::error_code ec;
+    fs::rename(tempPath_, path_, ec);
+    if (ec) return makeError(ErrorCode::Io, "cannot rename temporary file into place: " + ec.message(), path_);
+    committed_ = true;
+    return {};
+}
+
+Result<void> writeFileAtomically(const fs::path& path, std::span<const std::byte> data) {
+    auto file = AtomicFile::create(path);
+    if (!file) return std::move(file).error();
+    file->write(data);
+    return file->commit();
+}
+
+void swapBytesInPlace(std::span<std::byte> data, std::size_t elementSize) {
+    if (elementSize <= 1) return;
+    for (std::size_t i = 0; i + elementSize <= data.size(); i += elementSize) {
+        std::reverse(data.begin() + static_cast<std::ptrdiff_t>(i),
+                     data.begin() + static_cast<std::ptrdiff_t>(i + elementSize));
+    }
+}
+
+}  // namespace lucent::io

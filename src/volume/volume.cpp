@@ -1,0 +1,188 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <lucent/volume/volume.h>
+
+namespace lucent {
+
+const char* toString(VoxelType type) {
+    switch (type) {
+        case VoxelType::UInt8: return "uint8";
+        case VoxelType::Int16: return "int16";
+        case VoxelType::UInt16: return "uint16";
+        case VoxelType::Float32: return "float32";
+    }
+    return "unknown";
+}
+
+std::optional<VoxelType> voxelTypeFromString(std::string_view name) {
+    for (VoxelType t : {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32}) {
+        if (name == toString(t)) return t;
+    }
+    return std::nullopt;
+}
+
+std::size_t bytesPerVoxel(VoxelType type) {
+    switch (type) {
+        case VoxelType::UInt8: return 1;
+        case VoxelType::Int16:
+        case VoxelType::UInt16: return 2;
+        case VoxelType::Float32: return 4;
+    }
+    return 1;
+}
+
+Affine3 VolumeGeometry::worldFromIndex() const {
+    return {direction * Mat3::diagonal(spacingMm), originMm};
+}
+
+Affine3 VolumeGeometry::indexFromWorld() const { return worldFromIndex().inverse(); }
+
+Box3 VolumeGeometry::worldBounds() const {
+    const Affine3 w = worldFromIndex();
+    Box3 box{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+    for (int c = 0; c < 8; ++c) {
+        const Vec3d corner{(c & 1) ? double(dims.x) - 0.5 : -0.5, (c & 2) ? double(dims.y) - 0.5 : -0.5,
+                           (c & 4) ? double(dims.z) - 0.5 : -0.5};
+        const Vec3d p = w.apply(corner);
+        for (int a = 0; a < 3; ++a) {
+            box.lower[a] = std::min(box.lower[a], p[a]);
+            box.upper[a] = std::max(box.upper[a], p[a]);
+        }
+    }
+    return box;
+}
+
+std::string VolumeGeometry::orientationCode() const {
+    // Each letter names the patient direction the axis points towards (DICOM/nibabel usage).
+    static constexpr char kPositive[3] = {'L', 'P', 'S'};
+    static constexpr char kNegative[3] = {'R', 'A', 'I'};
+    std::string code;
+    for (int axis = 0; axis < 3; ++axis) {
+        const Vec3d d = direction.col(axis);
+        int best = 0;
+        for (int w = 1; w < 3; ++w) {
+            if (std::abs(d[w]) > std::abs(d[best])) best = w;
+        }
+        code += d[best] >= 0 ? kPositive[best] : kNegative[best];
+    }
+    return code;
+}
+
+namespace {
+bool finite(const Vec3d& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+std::string vecText(const Vec3d& v) {
+    return std::to_string(v.x) + "," + std::to_string(v.y) + "," + std::to_string(v.z);
+}
+}  // namespace
+
+Result<void> VolumeGeometry::validate() const {
+    if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                             std::to_string(dims.z) + " must all be positive");
+    }
+    if (!finite(spacingMm) || spacingMm.x <= 0 || spacingMm.y <= 0 || spacingMm.z <= 0) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "voxel spacing " + vecText(spacingMm) + " mm must be positive and finite");
+    }
+    if (!finite(originMm)) {
+        return makeError(ErrorCode::InvalidFormat, "origin " + vecText(originMm) + " is not finite");
+    }
+    for (int c = 0; c < 3; ++c) {
+        if (!finite(direction.col(c))) {
+            return makeError(ErrorCode::InvalidFormat, "direction matrix is not finite");
+        }
+    }
+    const double det = direction.determinant();
+    if (!(std::abs(det) > 1e-6)) {
+        return makeError(ErrorCode::InvalidFormat, "direction matrix is singular (axes are parallel)");
+    }
+    return {};
+}
+
+Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t maxBytes) {
+    if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                             std::to_string(dims.z) + " must all be positive");
+    }
+    // Multiply in long double-free integer steps, checking for overflow against maxBytes.
+    std::uint64_t bytes = bytesPerVoxel(type);
+    for (std::int64_t d : {dims.x, dims.y, dims.z}) {
+        const auto ud = static_cast<std::uint64_t>(d);
+        if (bytes > maxBytes / ud) {
+            return makeError(ErrorCode::TooLarge,
+                             "volume of " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                                 std::to_string(dims.z) + " " + toString(type) + " voxels exceeds the " +
+                                 std::to_string(maxBytes >> 20) +
+                                 " MiB memory limit (raise it with --max-memory)");
+        }
+        bytes *= ud;
+    }
+    return {};
+}
+
+Result<Volume> Volume::create(const VolumeGeometry& geometry, VoxelType type, std::uint64_t maxBytes) {
+    LUCENT_TRY(geometry.validate());
+    LUCENT_TRY(checkVolumeSize(geometry.dims, type, maxBytes));
+    Volume v;
+    v.geometry_ = geometry;
+    v.type_ = type;
+    v.bytes_.resize(static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type));
+    return v;
+}
+
+void Volume::setGeometry(const VolumeGeometry& geometry) {
+    LUCENT_CHECK(geometry.voxelCount() == geometry_.voxelCount());
+    geometry_ = geometry;
+}
+
+double Volume::value(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    const auto idx = static_cast<std::size_t>(linearIndex(i, j, k));
+    return visitVoxels(*this, [idx](auto span) { return static_cast<double>(span[idx]); });
+}
+
+void Volume::setValue(std::int64_t i, std::int64_t j, std::int64_t k, double v) {
+    const auto idx = static_cast<std::size_t>(linearIndex(i, j, k));
+    visitVoxels(*this, [idx, v](auto span) {
+        using T = typename decltype(span)::element_type;
+        span[idx] = static_cast<T>(v);
+    });
+}
+
+ValueRange Volume::range() const {
+    return visitVoxels(*this, [](auto span) {
+        double lo = std::numeric_limits<double>::infinity();
+        double hi = -lo;
+        for (auto v : span) {
+            const double d = static_cast<double>(v);
+            if (d < lo) lo = d;  // NaN compares false and is skipped
+            if (d > hi) hi = d;
+        }
+        if (lo > hi) return ValueRange{0, 0};
+        return ValueRange{lo, hi};
+    });
+}
+
+Histogram Volume::histogram(int nBins) const {
+    LUCENT_CHECK(nBins > 0);
+    const ValueRange r = range();
+    Histogram h;
+    h.min = r.min;
+    h.max = r.max > r.min ? r.max : r.min + 1;
+    h.counts.assign(static_cast<std::size_t>(nBins), 0);
+    const double scale = nBins / (h.max - h.min);
+    visitVoxels(*this, [&](auto span) {
+        for (auto v : span) {
+            const double d = static_cast<double>(v);
+            if (!(d == d)) continue;  // NaN
+            auto bin = static_cast<std::int64_t>((d - h.min) * scale);
+            bin = std::clamp<std::int64_t>(bin, 0, nBins - 1);
+            ++h.counts[static_cast<std::size_t>(bin)];
+        }
+    });
+    return h;
+}
+
+}  // namespace lucent

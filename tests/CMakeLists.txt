@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Helpers every test may use: the shared data folder, temporary directories, phantoms.
+file(GLOB support_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+add_library(lucent_test_support STATIC ${support_sources})
+target_include_directories(lucent_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lucent_test_support PUBLIC lucent::lucent GTest::gtest)
+# ../shared/data beside the checkout; LUCENT_DATA_DIR in the environment overrides it.
+target_compile_definitions(lucent_test_support PRIVATE
+  LUCENT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  LUCENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One test binary per module: tests/unit/<module>/*_test.cpp -> lucent_<module>_tests.
+file(GLOB module_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/unit/*")
+foreach(dir ${module_dirs})
+  get_filename_component(module ${dir} NAME)
+  file(GLOB test_sources CONFIGURE_DEPENDS "${dir}/*_test.cpp")
+  if(NOT test_sources)
+    continue()
+  endif()
+  add_executable(lucent_${module}_tests ${test_sources})
+  target_link_libraries(lucent_${module}_tests PRIVATE lucent_test_support GTest::gtest_main lucent_warnings
+    nlohmann_json::nlohmann_json)
+  gtest_discover_tests(lucent_${module}_tests
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS unit
+    DISCOVERY_TIMEOUT 60)
+endforeach()
+
+add_subdirectory(fuzz)

@@ -1,0 +1,18 @@
+# Each tests/fuzz/fuzz_<reader>.cpp defines LLVMFuzzerTestOneInput. With LUCENT_FUZZ (clang)
+# it links libFuzzer; otherwise it links replay_main.cpp and replays corpus/<reader>/ as a test.
+file(GLOB fuzz_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp")
+foreach(src ${fuzz_sources})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" reader ${name})
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE lucent::lucent)
+  if(LUCENT_FUZZ)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  else()
+    target_sources(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
+    add_test(NAME fuzz_replay_${reader}
+      COMMAND ${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${reader})
+    set_tests_properties(fuzz_replay_${reader} PROPERTIES LABELS fuzz TIMEOUT 300)
+  endif()
+endforeach()
