@@ -40,6 +40,10 @@ struct ReadOptions {
     Endian rawEndian = Endian::Little;
     std::uint64_t rawHeaderBytes = 0;
 
+    // DICOM: copy patient-identifying fields (name, ID, birth date, ...) into
+    // VolumeInfo::patientFields. Off by default: no PHI leaves the program unless asked.
+    bool readPatientFields = false;
+
     // Refuse any volume whose voxel buffer would exceed this, before allocating.
     std::uint64_t maxBytes = kDefaultMaxVolumeBytes;
     int threads = 0;  // 0 = all cores

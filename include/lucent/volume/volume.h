@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <lucent/core/check.h>
@@ -83,6 +84,9 @@ struct VolumeInfo {
     // Facts a user should know about how the volume was built (e.g. "gantry tilt 18.5 deg
     // corrected by resampling"); `lucent info` prints them.
     std::vector<std::string> notes;
+    // Patient-identifying fields as (keyword, value) pairs; empty unless the reader was asked
+    // for them (io::ReadOptions::readPatientFields, `lucent info --show-phi`).
+    std::vector<std::pair<std::string, std::string>> patientFields;
 };
 
 class Volume {
