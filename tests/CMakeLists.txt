@@ -22,6 +22,14 @@ foreach(dir ${module_dirs})
   add_executable(lucent_${module}_tests ${test_sources})
   target_link_libraries(lucent_${module}_tests PRIVATE lucent_test_support GTest::gtest_main lucent_warnings
     nlohmann_json::nlohmann_json)
+  if(module STREQUAL "cli")
+    # CLI tests run the real `lucent` binary and check exit codes and messages.
+    if(NOT TARGET lucent)
+      continue()
+    endif()
+    add_dependencies(lucent_cli_tests lucent)
+    target_compile_definitions(lucent_cli_tests PRIVATE LUCENT_CLI_PATH="$<TARGET_FILE:lucent>")
+  endif()
   gtest_discover_tests(lucent_${module}_tests
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES LABELS unit

@@ -1,0 +1,126 @@
+// Runs the `lucent` binary as a user would and checks exit codes, messages and --json output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <support/test_support.h>
+
+namespace lucent {
+
+namespace {
+
+struct RunResult {
+    int exitCode = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) {
+        if (c == '\'') {
+            q += "'\\''";
+        } else {
+            q += c;
+        }
+    }
+    return q + "'";
+}
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+RunResult runLucent(const std::string& args) {
+    static test::TempDir scratch;
+    const auto errPath = scratch / "stderr.txt";
+    const std::string cmd = quote(LUCENT_CLI_PATH) + " " + args + " 2>" + quote(errPath.string());
+    RunResult r;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    std::size_t n = 0;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.err = slurp(errPath);
+    return r;
+}
+
+int lineCount(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n + (!s.empty() && s.back() != '\n');
+}
+
+}  // namespace
+
+TEST(Cli, MissingInputIsAUsageError) {
+    RunResult r = runLucent("info");
+    EXPECT_EQ(r.exitCode, 1);
+}
+
+TEST(Cli, NonexistentInputExitsTwoWithOneLineNamingIt) {
+    RunResult r = runLucent("info /nonexistent/scan.nii");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("/nonexistent/scan.nii"), std::string::npos) << r.err;
+}
+
+TEST(Cli, PhantomInfoJsonHasTheContractKeys) {
+    test::TempDir dir;
+    const auto nii = dir / "head.nii.gz";
+    RunResult made = runLucent("phantom " + quote(nii.string()) + " --dims 40,48,36 --spacing 2,2,2.5");
+    ASSERT_EQ(made.exitCode, 0) << made.err;
+    RunResult r = runLucent("info --json " + quote(nii.string()));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["dims"], nlohmann::json({40, 48, 36}));
+    EXPECT_NEAR(j["spacing"][2].get<double>(), 2.5, 1e-9);
+    EXPECT_EQ(j["orientation"], "LPS");
+    EXPECT_EQ(j["scalar_type"], "int16");
+    EXPECT_EQ(j["range"][0].get<double>(), -1000);
+    EXPECT_EQ(j["range"][1].get<double>(), 2000);
+    ASSERT_EQ(j["direction"].size(), 3u);
+    EXPECT_EQ(j["direction"][0], nlohmann::json({1.0, 0.0, 0.0}));
+    for (const char* key : {"origin", "modality", "series"}) EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST(Cli, ConvertNeverOverwritesItsInput) {
+    test::TempDir dir;
+    const auto nii = dir / "head.nii";
+    ASSERT_EQ(runLucent("phantom " + quote(nii.string()) + " --dims 16,16,16").exitCode, 0);
+    const std::string before = slurp(nii);
+    RunResult r = runLucent("convert " + quote(nii.string()) + " " + quote(nii.string()));
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_EQ(slurp(nii), before);
+}
+
+TEST(Cli, EveryRobustnessFileLoadsOrIsRefusedWithOneLine) {
+    LUCENT_REQUIRE_DATA(dir, "dicom_robustness");
+    int loaded = 0, refused = 0;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+        if (!entry.is_regular_file()) continue;
+        const std::string path = entry.path().string();
+        RunResult r = runLucent("info " + quote(path));
+        if (r.exitCode == 0) {
+            ++loaded;
+            continue;
+        }
+        ++refused;
+        EXPECT_TRUE(r.exitCode == 2 || r.exitCode == 3) << path << " exit " << r.exitCode << ": " << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << path << ": " << r.err;
+        EXPECT_NE(r.err.find(entry.path().filename().string()), std::string::npos) << path << ": " << r.err;
+    }
+    std::printf("dicom_robustness: %d loaded, %d refused\n", loaded, refused);
+    EXPECT_GT(loaded, 0);
+}
+
+}  // namespace lucent
