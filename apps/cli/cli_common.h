@@ -68,5 +68,7 @@ void registerPhantom(CLI::App& app);
 void registerRender(CLI::App& app);
 void registerPresets(CLI::App& app);
 void registerBench(CLI::App& app);
+void registerSlice(CLI::App& app);
+void registerSurface(CLI::App& app);
 
 }  // namespace lucent::cli

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
     registerConvert(app);
     registerPhantom(app);
     registerRender(app);
+    registerSlice(app);
+    registerSurface(app);
     registerPresets(app);
     registerBench(app);
     try {
