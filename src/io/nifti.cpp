@@ -1,15 +1,672 @@
-// STUB: replaced by the real Nifti reader/writer.
+// NIfTI-1 / NIfTI-2 reader (.nii, .nii.gz, .hdr/.img pairs), written from the public standards
+// (nifti1.h and nifti2.h of the NIfTI Data Format Working Group).
+//
+// - Byte order is detected from sizeof_hdr (348 or 540, possibly byte-swapped); gzip by magic.
+// - Only the first 3D volume is read; further volumes (dim[4..7]) give a warning.
+// - Orientation: sform when sform_code > 0, else qform when qform_code > 0, else "method 1"
+//   (pixdim scaling only, axes taken as RAS). The RAS affine is converted to LPS.
+// - Values: scl_slope/scl_inter applied (slope 0 or non-finite means no scaling); integer
+//   results that fit uint8/int16/uint16 keep an integer type, everything else becomes float32.
+#include <lucent/io/file_util.h>
 #include <lucent/io/nifti.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "nifti_format.h"
 
 namespace lucent::io {
-bool looksLikeNifti(std::span<const std::byte>) { return false; }
-Result<Volume> readNifti(const std::filesystem::path& path, const ReadOptions&) {
-    return makeError(ErrorCode::Unsupported, "Nifti reading is not implemented yet", path);
+
+namespace fs = std::filesystem;
+using namespace nifti;
+
+namespace nifti {
+
+Result<VolumeGeometry> geometryFromRasAffine(const RasAffine& ras, const Vec3i& dims) {
+    for (const auto& row : ras) {
+        for (double v : row) {
+            if (!std::isfinite(v)) {
+                return makeError(ErrorCode::InvalidFormat, "sform (srow_x/y/z) holds a non-finite value");
+            }
+        }
+    }
+    VolumeGeometry g;
+    g.dims = dims;
+    // LPS = diag(-1, -1, 1) * RAS.
+    const double sign[3] = {-1, -1, 1};
+    for (int c = 0; c < 3; ++c) {
+        const Vec3d column{sign[0] * ras[0][c], sign[1] * ras[1][c], sign[2] * ras[2][c]};
+        const double norm = length(column);
+        if (!(norm > 0) || !std::isfinite(norm)) {
+            return makeError(ErrorCode::InvalidFormat,
+                             "sform column " + std::to_string(c) + " is zero (voxel axis has no size)");
+        }
+        g.spacingMm[c] = norm;
+        g.direction.setCol(c, column / norm);
+    }
+    g.originMm = {sign[0] * ras[0][3], sign[1] * ras[1][3], sign[2] * ras[2][3]};
+    return g;
 }
-Result<Volume> readNiftiBytes(std::span<const std::byte>, const ReadOptions&, const std::filesystem::path& path) {
-    return makeError(ErrorCode::Unsupported, "Nifti reading is not implemented yet", path);
+
+RasAffine rasAffineFromGeometry(const VolumeGeometry& g) {
+    RasAffine ras{};
+    const double sign[3] = {-1, -1, 1};
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) ras[r][c] = sign[r] * g.direction.m[r][c] * g.spacingMm[c];
+        ras[r][3] = sign[r] * g.originMm[r];
+    }
+    return ras;
 }
-Result<void> writeNifti(const Volume&, const std::filesystem::path& path) {
-    return makeError(ErrorCode::Unsupported, "Nifti writing is not implemented yet", path);
+
+}  // namespace nifti
+
+namespace {
+
+// Everything the reader uses from either header version, widened to 64 bits / double.
+struct Header {
+    int version = 1;
+    bool swapped = false;
+    bool pair = false;  // "ni1"/"ni2": voxels live in a separate .img file
+    std::array<std::int64_t, 8> dim{};
+    int datatype = 0;
+    std::array<double, 8> pixdim{};
+    double voxOffset = 0;
+    double sclSlope = 0;
+    double sclInter = 0;
+    int qformCode = 0;
+    int sformCode = 0;
+    double quaternB = 0, quaternC = 0, quaternD = 0;
+    Vec3d qoffset;
+    RasAffine srow{};
+};
+
+// Reads fixed-width fields at byte offsets, swapping when the file's byte order differs.
+class FieldReader {
+public:
+    FieldReader(std::span<const std::byte> data, bool swapped) : data_(data), swapped_(swapped) {}
+    template <class T>
+    T get(std::size_t offset) const {
+        unsigned char raw[sizeof(T)];
+        std::memcpy(raw, data_.data() + offset, sizeof(T));
+        if (swapped_) std::reverse(raw, raw + sizeof(T));
+        T v;
+        std::memcpy(&v, raw, sizeof(T));
+        return v;
+    }
+
+private:
+    std::span<const std::byte> data_;
+    bool swapped_;
+};
+
+std::int32_t rawInt32(std::span<const std::byte> data, bool swapped) {
+    return FieldReader(data, swapped).get<std::int32_t>(0);
 }
+
+Error fail(ErrorCode code, std::string message, const fs::path& path) {
+    return makeError(code, std::move(message), path);
+}
+
+template <class Float, class Int, class Code>
+void readCommon(const FieldReader& f, Header& h, std::size_t dimOff, std::size_t pixOff,
+                std::size_t slopeOff, std::size_t qcodeOff, std::size_t quatOff, std::size_t srowOff) {
+    for (int i = 0; i < 8; ++i) {
+        h.dim[i] = static_cast<std::int64_t>(f.get<Int>(dimOff + i * sizeof(Int)));
+        h.pixdim[i] = static_cast<double>(f.get<Float>(pixOff + i * sizeof(Float)));
+    }
+    h.sclSlope = static_cast<double>(f.get<Float>(slopeOff));
+    h.sclInter = static_cast<double>(f.get<Float>(slopeOff + sizeof(Float)));
+    h.qformCode = static_cast<int>(f.get<Code>(qcodeOff));
+    h.sformCode = static_cast<int>(f.get<Code>(qcodeOff + sizeof(Code)));
+    double q[6];
+    for (int i = 0; i < 6; ++i) q[i] = static_cast<double>(f.get<Float>(quatOff + i * sizeof(Float)));
+    h.quaternB = q[0];
+    h.quaternC = q[1];
+    h.quaternD = q[2];
+    h.qoffset = {q[3], q[4], q[5]};
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            h.srow[r][c] = static_cast<double>(f.get<Float>(srowOff + (r * 4 + c) * sizeof(Float)));
+        }
+    }
+}
+
+Result<Header> parseHeader(std::span<const std::byte> data, const fs::path& path) {
+    if (data.size() < 4) return fail(ErrorCode::Truncated, "file too short for a NIfTI header", path);
+    Header h;
+    const std::int32_t little = rawInt32(data, !hostIsLittleEndian());
+    const std::int32_t big = rawInt32(data, hostIsLittleEndian());
+    std::int32_t sizeofHdr = 0;
+    if (little == kNifti1HeaderBytes || little == kNifti2HeaderBytes) {
+        sizeofHdr = little;
+        h.swapped = !hostIsLittleEndian();
+    } else if (big == kNifti1HeaderBytes || big == kNifti2HeaderBytes) {
+        sizeofHdr = big;
+        h.swapped = hostIsLittleEndian();
+    } else {
+        return fail(ErrorCode::InvalidFormat,
+                    "sizeof_hdr=" + std::to_string(little) + ", expected 348 (NIfTI-1) or 540 (NIfTI-2)",
+                    path);
+    }
+    h.version = sizeofHdr == kNifti1HeaderBytes ? 1 : 2;
+    if (data.size() < static_cast<std::size_t>(sizeofHdr)) {
+        return fail(ErrorCode::Truncated,
+                    "file of " + std::to_string(data.size()) + " bytes is shorter than its " +
+                        std::to_string(sizeofHdr) + "-byte NIfTI-" + std::to_string(h.version) + " header",
+                    path);
+    }
+    const FieldReader f(data, h.swapped);
+    const char* magic = reinterpret_cast<const char*>(data.data()) + (h.version == 1 ? n1::kMagic : n2::kMagic);
+    const char v = h.version == 1 ? '1' : '2';
+    if (magic[0] == 'n' && (magic[1] == '+' || magic[1] == 'i') && magic[2] == v && magic[3] == '\0') {
+        h.pair = magic[1] == 'i';
+    } else if (h.version == 1) {
+        return fail(ErrorCode::Unsupported,
+                    "no NIfTI magic \"n+1\"/\"ni1\" at byte 344 (an ANALYZE 7.5 header?)", path);
+    } else {
+        return fail(ErrorCode::InvalidFormat, "no NIfTI-2 magic \"n+2\"/\"ni2\" at byte 4", path);
+    }
+    if (h.version == 1) {
+        readCommon<float, std::int16_t, std::int16_t>(f, h, n1::kDim, n1::kPixdim, n1::kSclSlope,
+                                                      n1::kQformCode, n1::kQuaternB, n1::kSrowX);
+        h.datatype = f.get<std::int16_t>(n1::kDatatype);
+        h.voxOffset = f.get<float>(n1::kVoxOffset);
+    } else {
+        readCommon<double, std::int64_t, std::int32_t>(f, h, n2::kDim, n2::kPixdim, n2::kSclSlope,
+                                                       n2::kQformCode, n2::kQuaternB, n2::kSrowX);
+        h.datatype = f.get<std::int16_t>(n2::kDatatype);
+        h.voxOffset = static_cast<double>(f.get<std::int64_t>(n2::kVoxOffset));
+    }
+    return h;
+}
+
+// Source sample types (what the file stores) and their sizes.
+struct SourceType {
+    int bytes = 0;
+    const char* name = "";
+};
+
+Result<SourceType> sourceType(int datatype, const fs::path& path) {
+    switch (datatype) {
+        case kUInt8: return SourceType{1, "uint8"};
+        case kInt8: return SourceType{1, "int8"};
+        case kInt16: return SourceType{2, "int16"};
+        case kUInt16: return SourceType{2, "uint16"};
+        case kInt32: return SourceType{4, "int32"};
+        case kUInt32: return SourceType{4, "uint32"};
+        case kFloat32: return SourceType{4, "float32"};
+        case kFloat64: return SourceType{8, "float64"};
+        case kComplex64:
+        case kComplex128:
+        case kComplex256:
+            return fail(ErrorCode::Unsupported, "complex voxels (datatype " + std::to_string(datatype) +
+                                                    ") are not supported", path);
+        case kRgb24:
+        case kRgba32:
+            return fail(ErrorCode::Unsupported, "RGB voxels (datatype " + std::to_string(datatype) +
+                                                    ") are not supported", path);
+        case kInt64:
+        case kUInt64:
+        case kFloat128:
+            return fail(ErrorCode::Unsupported, "datatype " + std::to_string(datatype) +
+                                                    " (64-bit integer or float128) is not supported", path);
+        default: break;
+    }
+    return fail(ErrorCode::InvalidFormat, "datatype=" + std::to_string(datatype) + " is not a NIfTI datatype",
+                path);
+}
+
+std::string dimsText(const Vec3i& d) {
+    return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+}
+
+// dims of the first volume, and the number of volumes (saturating) in dim[4..dim[0]].
+struct Extent {
+    Vec3i dims{1, 1, 1};
+    std::uint64_t volumes = 1;
+};
+
+Result<Extent> extentOf(const Header& h, const fs::path& path) {
+    const std::int64_t nd = h.dim[0];
+    if (nd < 1 || nd > 7) {
+        return fail(ErrorCode::InvalidFormat, "dim[0]=" + std::to_string(nd) + ", expected 1..7", path);
+    }
+    Extent e;
+    for (std::int64_t i = 1; i <= nd; ++i) {
+        if (h.dim[i] <= 0) {
+            return fail(ErrorCode::InvalidFormat,
+                        "dim[" + std::to_string(i) + "]=" + std::to_string(h.dim[i]) + ", expected > 0", path);
+        }
+        if (i <= 3) {
+            e.dims[static_cast<int>(i - 1)] = h.dim[i];
+        } else {
+            const auto d = static_cast<std::uint64_t>(h.dim[i]);
+            e.volumes = e.volumes > std::numeric_limits<std::uint64_t>::max() / d
+                            ? std::numeric_limits<std::uint64_t>::max()
+                            : e.volumes * d;
+        }
+    }
+    return e;
+}
+
+Result<double> spacingFromPixdim(const Header& h, int axis, const fs::path& path) {
+    const double p = h.pixdim[axis + 1];
+    if (!(p > 0) || !std::isfinite(p)) {
+        return fail(ErrorCode::InvalidFormat,
+                    "pixdim[" + std::to_string(axis + 1) + "]=" + std::to_string(p) + ", expected a positive voxel size",
+                    path);
+    }
+    return p;
+}
+
+// The quaternion rotation of the qform (nifti1.h "METHOD 2"), qfac from pixdim[0].
+Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, const fs::path& path) {
+    double b = h.quaternB, c = h.quaternC, d = h.quaternD;
+    const Vec3d off = h.qoffset;
+    if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d) || !std::isfinite(off.x) ||
+        !std::isfinite(off.y) || !std::isfinite(off.z)) {
+        return fail(ErrorCode::InvalidFormat, "qform quaternion or offset holds a non-finite value", path);
+    }
+    double aa = 1.0 - (b * b + c * c + d * d);
+    double a = 0;
+    if (aa < 1e-7) {
+        // |(b,c,d)| is 1 (or a little more): a 180-degree rotation; renormalise (as nifti1_io).
+        const double n = std::sqrt(b * b + c * c + d * d);
+        if (!(n > 0)) return fail(ErrorCode::InvalidFormat, "qform quaternion is degenerate", path);
+        b /= n;
+        c /= n;
+        d /= n;
+    } else {
+        a = std::sqrt(aa);
+    }
+    const double qfac = h.pixdim[0] < 0 ? -1.0 : 1.0;
+    Mat3 r;
+    r.m[0] = {a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)};
+    r.m[1] = {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)};
+    r.m[2] = {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b};
+    RasAffine ras{};
+    for (int axis = 0; axis < 3; ++axis) {
+        auto s = spacingFromPixdim(h, axis, path);
+        if (!s) return std::move(s).error();
+        const double scale = *s * (axis == 2 ? qfac : 1.0);
+        for (int row = 0; row < 3; ++row) ras[row][axis] = r.m[row][axis] * scale;
+    }
+    ras[0][3] = off.x;
+    ras[1][3] = off.y;
+    ras[2][3] = off.z;
+    auto g = geometryFromRasAffine(ras, dims);
+    if (!g) return fail(g.error().code, "qform: " + g.error().message, path);
+    return g;
+}
+
+Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::path& path) {
+    if (h.sformCode > 0) {
+        auto g = geometryFromRasAffine(h.srow, dims);
+        if (!g) return fail(g.error().code, g.error().message, path);
+        return g;
+    }
+    if (h.qformCode > 0) return geometryFromQform(h, dims, path);
+    // Method 1 (ANALYZE compatibility): x = pixdim[1] * i, ... with the axes taken as RAS.
+    RasAffine ras{};
+    for (int axis = 0; axis < 3; ++axis) {
+        auto s = spacingFromPixdim(h, axis, path);
+        if (!s) return std::move(s).error();
+        ras[axis][axis] = *s;
+    }
+    auto g = geometryFromRasAffine(ras, dims);
+    if (!g) return fail(g.error().code, g.error().message, path);
+    return g;
+}
+
+// Inflates at most `want` bytes of gzip/zlib data (a prefix is all a 4D file needs); growing
+// the buffer as output arrives so a small stream that claims a huge size allocates little.
+Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> data, std::uint64_t want,
+                                             const fs::path& path) {
+    z_stream zs{};
+    if (inflateInit2(&zs, 15 + 32) != Z_OK) return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
+    std::vector<std::byte> out(static_cast<std::size_t>(std::min<std::uint64_t>(want, 1 << 16)));
+    std::size_t produced = 0;
+    std::size_t consumed = 0;
+    while (produced < want) {
+        if (produced == out.size()) {
+            out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(want, out.size() * 2)));
+        }
+        const auto inChunk = static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
+        const auto outChunk = static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
+        zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
+        zs.avail_in = inChunk;
+        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
+        zs.avail_out = outChunk;
+        const int rc = ::inflate(&zs, Z_NO_FLUSH);
+        consumed += inChunk - zs.avail_in;
+        produced += outChunk - zs.avail_out;
+        if (rc == Z_STREAM_END) {
+            // Concatenated gzip members continue the stream.
+            if (isGzip(data.subspan(consumed))) {
+                inflateReset(&zs);
+                continue;
+            }
+            break;
+        }
+        if (rc == Z_BUF_ERROR && consumed == data.size()) break;  // ends early: caller reports it
+        if (rc != Z_OK && rc != Z_BUF_ERROR) {
+            const std::string why = zs.msg ? zs.msg : "zlib error";
+            inflateEnd(&zs);
+            return fail(ErrorCode::InvalidFormat, "corrupt gzip data (" + why + ")", path);
+        }
+    }
+    inflateEnd(&zs);
+    out.resize(produced);
+    return out;
+}
+
+// Physical values of the stored samples: raw * slope + inter, when scaling applies.
+struct Scaling {
+    bool active = false;
+    double slope = 1;
+    double inter = 0;
+};
+
+template <class Src, class F>
+void forEachSample(const std::byte* src, std::size_t n, bool swapped, F&& f) {
+    for (std::size_t i = 0; i < n; ++i) {
+        unsigned char raw[sizeof(Src)];
+        std::memcpy(raw, src + i * sizeof(Src), sizeof(Src));
+        if (swapped) std::reverse(raw, raw + sizeof(Src));
+        Src v;
+        std::memcpy(&v, raw, sizeof(Src));
+        f(i, static_cast<double>(v));
+    }
+}
+
+template <class F>
+void dispatchSamples(int datatype, const std::byte* src, std::size_t n, bool swapped, F&& f) {
+    switch (datatype) {
+        case kUInt8: return forEachSample<std::uint8_t>(src, n, swapped, f);
+        case kInt8: return forEachSample<std::int8_t>(src, n, swapped, f);
+        case kInt16: return forEachSample<std::int16_t>(src, n, swapped, f);
+        case kUInt16: return forEachSample<std::uint16_t>(src, n, swapped, f);
+        case kInt32: return forEachSample<std::int32_t>(src, n, swapped, f);
+        case kUInt32: return forEachSample<std::uint32_t>(src, n, swapped, f);
+        case kFloat32: return forEachSample<float>(src, n, swapped, f);
+        case kFloat64: return forEachSample<double>(src, n, swapped, f);
+        default: break;
+    }
+}
+
+std::optional<VoxelType> nativeLucentType(int datatype) {
+    switch (datatype) {
+        case kUInt8: return VoxelType::UInt8;
+        case kInt16: return VoxelType::Int16;
+        case kUInt16: return VoxelType::UInt16;
+        case kFloat32: return VoxelType::Float32;
+        default: return std::nullopt;
+    }
+}
+
+bool fits(VoxelType type, double lo, double hi) {
+    switch (type) {
+        case VoxelType::UInt8: return lo >= 0 && hi <= 255;
+        case VoxelType::Int16: return lo >= -32768 && hi <= 32767;
+        case VoxelType::UInt16: return lo >= 0 && hi <= 65535;
+        case VoxelType::Float32: return true;
+    }
+    return true;
+}
+
+// Storage type for the physical values: an integer type when every value is an integer
+// that fits (the file's own type first), else float32.
+VoxelType chooseType(int datatype, int sourceBytes, const std::byte* src, std::size_t n, bool swapped,
+                     const Scaling& scaling) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    bool integral = true;
+    dispatchSamples(datatype, src, n, swapped, [&](std::size_t, double v) {
+        if (scaling.active) v = v * scaling.slope + scaling.inter;
+        if (v != std::floor(v)) integral = false;  // also false for NaN and infinities
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    });
+    if (!integral) return VoxelType::Float32;
+    if (n == 0) return VoxelType::Float32;
+    const auto native = nativeLucentType(datatype);
+    if (native && *native != VoxelType::Float32 && fits(*native, lo, hi)) return *native;
+    if (sourceBytes == 1 && fits(VoxelType::UInt8, lo, hi)) return VoxelType::UInt8;
+    for (VoxelType t : {VoxelType::Int16, VoxelType::UInt16, VoxelType::UInt8}) {
+        if (fits(t, lo, hi)) return t;
+    }
+    return VoxelType::Float32;
+}
+
+template <class T>
+void convertInto(std::span<T> out, int datatype, const std::byte* src, bool swapped, const Scaling& s) {
+    dispatchSamples(datatype, src, out.size(), swapped, [&](std::size_t i, double v) {
+        if (s.active) v = v * s.slope + s.inter;
+        out[i] = static_cast<T>(v);
+    });
+}
+
+// Path of the data file of a .hdr/.img pair (the .img next to the header, optionally .gz).
+fs::path pairedImagePath(const fs::path& headerPath) {
+    std::string s = headerPath.string();
+    auto endsWith = [&](const std::string& suffix) {
+        return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (endsWith(".hdr.gz")) return s.substr(0, s.size() - 7) + ".img.gz";
+    if (endsWith(".hdr")) return s.substr(0, s.size() - 4) + ".img";
+    fs::path p = headerPath;
+    return p.replace_extension(".img");
+}
+
+struct Plan {
+    Header header;
+    Extent extent;
+    SourceType source;
+    VolumeGeometry geometry;
+    Scaling scaling;
+    std::uint64_t voxOffset = 0;
+    std::uint64_t volumeBytes = 0;  // bytes of the first volume in the file's type
+};
+
+// Everything that can be decided from the header alone, with every size checked.
+Result<Plan> planRead(std::span<const std::byte> head, const ReadOptions& options, const fs::path& path) {
+    auto header = parseHeader(head, path);
+    if (!header) return std::move(header).error();
+    Plan p;
+    p.header = *header;
+    const Header& h = p.header;
+    auto extent = extentOf(h, path);
+    if (!extent) return std::move(extent).error();
+    p.extent = *extent;
+    auto source = sourceType(h.datatype, path);
+    if (!source) return std::move(source).error();
+    p.source = *source;
+
+    const double headerBytes = h.version == 1 ? kNifti1HeaderBytes : kNifti2HeaderBytes;
+    if (!std::isfinite(h.voxOffset) || h.voxOffset < 0 || h.voxOffset != std::floor(h.voxOffset) ||
+        (!h.pair && h.voxOffset < headerBytes) || h.voxOffset > 0x1p52) {
+        return fail(ErrorCode::InvalidFormat,
+                    "vox_offset=" + std::to_string(h.voxOffset) + " is not a byte offset past the " +
+                        std::to_string(static_cast<int>(headerBytes)) + "-byte header",
+                    path);
+    }
+    p.voxOffset = static_cast<std::uint64_t>(h.voxOffset);
+
+    // Refuse absurd sizes before anything is allocated: the file's samples and the output
+    // (at most float32, or the file's own width when that is larger).
+    auto sizeError = [&](Result<void> r) {
+        return fail(r.error().code, r.error().message, path);
+    };
+    if (auto r = checkVolumeSize(p.extent.dims, VoxelType::Float32, options.maxBytes); !r) return sizeError(r);
+    const auto voxels = static_cast<std::uint64_t>(p.extent.dims.x * p.extent.dims.y * p.extent.dims.z);
+    p.volumeBytes = voxels * static_cast<std::uint64_t>(p.source.bytes);
+    if (p.volumeBytes > options.maxBytes) {
+        return fail(ErrorCode::TooLarge,
+                    "volume of " + dimsText(p.extent.dims) + " " + p.source.name + " voxels exceeds the " +
+                        std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
+                    path);
+    }
+
+    auto geometry = geometryOf(h, p.extent.dims, path);
+    if (!geometry) return std::move(geometry).error();
+    p.geometry = *geometry;
+    if (auto valid = p.geometry.validate(); !valid) return fail(valid.error().code, valid.error().message, path);
+
+    // scl_slope = 0 means "no scaling" (nifti1.h); a non-finite slope is treated the same.
+    if (h.sclSlope != 0 && std::isfinite(h.sclSlope)) {
+        const double inter = std::isfinite(h.sclInter) ? h.sclInter : 0.0;
+        p.scaling = {!(h.sclSlope == 1 && inter == 0), h.sclSlope, inter};
+    }
+    return p;
+}
+
+Result<Volume> decode(const Plan& p, std::span<const std::byte> data, std::uint64_t dataOffset,
+                      const ReadOptions& options, const fs::path& path) {
+    const std::uint64_t need = dataOffset + p.volumeBytes;
+    if (dataOffset > data.size()) {
+        return fail(ErrorCode::InvalidFormat,
+                    "vox_offset=" + std::to_string(dataOffset) + " lies beyond the end of the file (" +
+                        std::to_string(data.size()) + " bytes)",
+                    path);
+    }
+    if (data.size() < need) {
+        return fail(ErrorCode::Truncated,
+                    "voxel data ends at byte " + std::to_string(data.size()) + ", but " +
+                        dimsText(p.extent.dims) + " " + p.source.name + " voxels from vox_offset " +
+                        std::to_string(dataOffset) + " need " + std::to_string(need) + " bytes",
+                    path);
+    }
+    const std::byte* src = data.data() + dataOffset;
+    const auto n = static_cast<std::size_t>(p.geometry.voxelCount());
+    const auto native = nativeLucentType(p.header.datatype);
+
+    VoxelType type = VoxelType::Float32;
+    if (native && !p.scaling.active) {
+        type = *native;
+    } else {
+        type = chooseType(p.header.datatype, p.source.bytes, src, n, p.header.swapped, p.scaling);
+    }
+    auto volume = Volume::create(p.geometry, type, options.maxBytes);
+    if (!volume) return fail(volume.error().code, volume.error().message, path);
+    if (native && *native == type && !p.scaling.active) {
+        // Same type, no scaling: the bytes are the values (after a byte swap if needed).
+        auto out = volume->bytes();
+        std::memcpy(out.data(), src, out.size());
+        if (p.header.swapped) swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
+    } else {
+        visitVoxels(*volume, [&](auto span) {
+            using T = typename decltype(span)::element_type;
+            std::span<T> out(const_cast<T*>(span.data()), span.size());
+            convertInto(out, p.header.datatype, src, p.header.swapped, p.scaling);
+        });
+    }
+    if (p.extent.volumes > 1) {
+        options.warning(path.string() + ": holds " + std::to_string(p.extent.volumes) +
+                        " volumes; only the first is read");
+        volume->info().notes.push_back("first of " + std::to_string(p.extent.volumes) + " volumes");
+    }
+    volume->info().sourceFormat = "nifti";
+    volume->info().modality = "";
+    return volume;
+}
+
+Result<std::vector<std::byte>> gunzipIfNeeded(std::vector<std::byte> bytes, std::uint64_t want,
+                                              const fs::path& path) {
+    if (!isGzip(bytes)) return bytes;
+    return inflatePrefix(bytes, want, path);
+}
+
+// A .hdr/.img pair: the voxels are at vox_offset in the image file.
+Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs::path& headerPath) {
+    const fs::path imagePath = pairedImagePath(headerPath);
+    std::error_code ec;
+    if (!fs::exists(imagePath, ec)) {
+        return fail(ErrorCode::NotFound,
+                    "header has magic \"ni" + std::to_string(p.header.version) + "\" but its image file " +
+                        imagePath.filename().string() + " does not exist",
+                    headerPath);
+    }
+    const std::uint64_t want = p.voxOffset + p.volumeBytes;
+    auto bytes = readFile(imagePath, std::max<std::uint64_t>(options.maxBytes, want));
+    if (!bytes) return std::move(bytes).error();
+    auto data = gunzipIfNeeded(std::move(bytes).value(), want, imagePath);
+    if (!data) return std::move(data).error();
+    return decode(p, *data, p.voxOffset, options, imagePath);
+}
+
+}  // namespace
+
+bool looksLikeNifti(std::span<const std::byte> head) {
+    if (head.size() < static_cast<std::size_t>(kNifti1HeaderBytes)) return false;
+    const char* c = reinterpret_cast<const char*>(head.data());
+    for (bool swapped : {false, true}) {
+        const std::int32_t size = rawInt32(head, swapped);
+        if (size == kNifti1HeaderBytes) {
+            const char* m = c + n1::kMagic;
+            if (m[0] == 'n' && (m[1] == '+' || m[1] == 'i') && m[2] == '1' && m[3] == '\0') return true;
+        }
+        if (size == kNifti2HeaderBytes) {
+            const char* m = c + n2::kMagic;
+            if (m[0] == 'n' && (m[1] == '+' || m[1] == 'i') && m[2] == '2' && m[3] == '\0') return true;
+        }
+    }
+    return false;
+}
+
+Result<Volume> readNiftiBytes(std::span<const std::byte> data, const ReadOptions& options, const fs::path& path) {
+    std::vector<std::byte> inflated;
+    std::span<const std::byte> bytes = data;
+    if (isGzip(data)) {
+        // Header first, then only as much of the stream as the first volume needs.
+        auto head = inflatePrefix(data, kNifti2HeaderBytes, path);
+        if (!head) return std::move(head).error();
+        auto plan = planRead(*head, options, path);
+        if (!plan) return std::move(plan).error();
+        auto all = inflatePrefix(data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes, path);
+        if (!all) return std::move(all).error();
+        inflated = std::move(all).value();
+        bytes = inflated;
+    }
+    auto plan = planRead(bytes, options, path);
+    if (!plan) return std::move(plan).error();
+    if (plan->header.pair) return readPairData(*plan, options, path);
+    return decode(*plan, bytes, plan->voxOffset, options, path);
+}
+
+Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return fail(ErrorCode::NotFound, "file does not exist", path);
+    if (fs::is_directory(path, ec)) return fail(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
+    const std::uint64_t fileSize = fs::file_size(path, ec);
+    if (ec) return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return fail(ErrorCode::Io, "cannot open for reading", path);
+
+    std::vector<std::byte> head(static_cast<std::size_t>(std::min<std::uint64_t>(fileSize, kNifti2HeaderBytes)));
+    in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+    if (static_cast<std::size_t>(in.gcount()) != head.size()) return fail(ErrorCode::Io, "read failed", path);
+    if (isGzip(head)) {
+        in.close();
+        auto whole = readFile(path, options.maxBytes);
+        if (!whole) return std::move(whole).error();
+        return readNiftiBytes(*whole, options, path);
+    }
+    // Uncompressed: read the header and the first volume only (a 4D file may be far larger).
+    auto plan = planRead(head, options, path);
+    if (!plan) return std::move(plan).error();
+    if (plan->header.pair) return readPairData(*plan, options, path);
+    const std::uint64_t want = std::min<std::uint64_t>(fileSize, plan->voxOffset + plan->volumeBytes);
+    std::vector<std::byte> bytes(static_cast<std::size_t>(want));
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (static_cast<std::size_t>(in.gcount()) != bytes.size()) return fail(ErrorCode::Io, "read failed", path);
+    return decode(*plan, bytes, plan->voxOffset, options, path);
+}
+
 }  // namespace lucent::io
