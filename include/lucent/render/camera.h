@@ -1,0 +1,75 @@
+// Camera in LPS world millimetres: perspective (30 degree vertical view angle by default) or
+// parallel projection, with the standard patient views and vtkCamera-like moves.
+//
+// Standard views show the patient upright: superior is up on screen for anterior, posterior,
+// left and right; superior and inferior views put anterior up. "anterior" puts the camera in
+// front of the face (at -y) looking towards +y, so the patient's left (+x) is on the image
+// right, as when facing a person.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include <lucent/core/math.h>
+
+namespace lucent::render {
+
+enum class StandardView { Anterior, Posterior, Left, Right, Superior, Inferior };
+const char* toString(StandardView view);
+std::optional<StandardView> standardViewFromString(std::string_view name);
+
+struct Ray {
+    Vec3d origin;
+    Vec3d direction;  // unit length, world mm
+};
+
+struct Camera {
+    Vec3d position{0, -500, 0};
+    Vec3d focalPoint{0, 0, 0};
+    Vec3d viewUp{0, 0, 1};
+    double viewAngleDeg = 30;   // vertical, perspective only
+    bool parallel = false;
+    double parallelScale = 100;  // half the view height in mm, parallel only
+
+    Vec3d forward() const;  // unit, from the position towards the focal point
+    Vec3d up() const;       // unit, view-up made orthogonal to forward()
+    Vec3d right() const;    // unit, forward x up: screen right
+
+    // Rotations about the focal point (degrees). azimuth turns the camera about the view-up
+    // axis (positive: from anterior towards the patient's left); elevation about the screen
+    // right axis (positive: the camera rises, looking down); roll about the view direction
+    // (positive: the image turns counter-clockwise).
+    void azimuth(double deg);
+    void elevation(double deg);
+    void roll(double deg);
+    // zoom > 1 magnifies (narrower view angle or smaller parallel scale); dolly > 1 moves the
+    // camera towards the focal point by that factor of the distance.
+    void zoom(double factor);
+    void dolly(double factor);
+
+    // The ray through image position (u, v) in [-1, 1]^2 (u right, v up) for the given
+    // width/height aspect ratio.
+    Ray generateRay(double u, double v, double aspect) const;
+};
+
+// How to place the camera relative to a volume: the inputs of makeCamera.
+struct CameraSpec {
+    StandardView view = StandardView::Anterior;
+    double azimuthDeg = 0;
+    double elevationDeg = 0;
+    double rollDeg = 0;
+    double zoom = 1;
+    double dolly = 1;
+    bool parallel = false;
+    double viewAngleDeg = 30;
+    // Fit the box for every azimuth of a turntable (constant framing across frames) instead
+    // of only the requested view.
+    bool fitForTurntable = false;
+};
+
+// A camera aimed at the centre of the box from the spec's direction, at the distance (or
+// parallel scale) where the whole box just fits the view with a small margin, then zoomed
+// and dollied.
+Camera makeCamera(const Box3& worldBounds, const CameraSpec& spec, double aspect);
+
+}  // namespace lucent::render

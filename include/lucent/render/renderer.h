@@ -1,0 +1,43 @@
+// The ray caster. One entry point for every front end (CLI, viewer, bench, tests):
+//
+//   auto scene = render::buildScene(volume, options);     // render_options.h, or fill a Scene
+//   auto result = render::renderImage(scene->scene, scene->params, progress);
+//   io::writePng(path, result->image.width, result->image.height, 4, result->image.rgba);
+//
+// Rendering is deterministic: the same Scene and RenderParams give the same bytes for any
+// thread count (tiles own disjoint pixels; the jitter is a hash of pixel and frame index).
+// Speed comes from empty-space skipping (a min/max brick grid intersected with the
+// transfer function's visible value ranges, or the running maximum for MIP), early ray
+// termination, and image tiles spread over all cores.
+#pragma once
+
+#include <memory>
+
+#include <lucent/core/parallel.h>
+#include <lucent/core/result.h>
+#include <lucent/render/scene.h>
+#include <lucent/volume/min_max_grid.h>
+
+namespace lucent::render {
+
+// Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
+// returning false cancels: the call then returns soon with result.cancelled set and a
+// partly rendered image. Fails with InvalidArgument for an invalid scene or params.
+Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params, const ProgressFn& progress = {});
+
+// The sample distance a render uses: quality.sampleDistanceMm (or half the smallest spacing)
+// times params.stepScale, divided by 8 in reference mode.
+double effectiveSampleDistanceMm(const Scene& scene, const RenderParams& params);
+
+// A renderer that keeps the min/max brick grid of the last volume across frames (the
+// viewer and turntables render many frames of one volume).
+class Renderer {
+public:
+    Result<RenderResult> render(const Scene& scene, const RenderParams& params, const ProgressFn& progress = {});
+
+private:
+    std::shared_ptr<const Volume> gridVolume_;
+    std::shared_ptr<const MinMaxGrid> grid_;
+};
+
+}  // namespace lucent::render

@@ -1,0 +1,44 @@
+// A coarse grid of voxel-value bounds over bricks of the volume, for empty-space skipping:
+// a brick whose [min, max] meets no visible value range of the transfer function contributes
+// nothing and rays jump over it (OSPRay/VKL value-range culling).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <lucent/core/math.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent {
+
+class MinMaxGrid {
+public:
+    static constexpr int kDefaultBrickSize = 8;
+
+    MinMaxGrid() = default;
+    // Brick b along an axis covers voxel indices [b*size, b*size + size] inclusive: one voxel
+    // of overlap, so every trilinear sample at an index position in [b*size, (b+1)*size) only
+    // reads voxels inside its brick. nThreads as in parallelFor.
+    static MinMaxGrid build(const Volume& volume, int brickSize = kDefaultBrickSize, int nThreads = 0);
+
+    int brickSize() const { return brickSize_; }
+    const Vec3i& brickDims() const { return brickDims_; }
+    std::int64_t brickCount() const { return brickDims_.x * brickDims_.y * brickDims_.z; }
+    std::int64_t brickIndex(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
+        return bx + brickDims_.x * (by + brickDims_.y * bz);
+    }
+    float minValue(std::int64_t brick) const { return min_[static_cast<std::size_t>(brick)]; }
+    float maxValue(std::int64_t brick) const { return max_[static_cast<std::size_t>(brick)]; }
+    // The volume this grid was built from (identity check for caches) and its dims.
+    const void* source() const { return source_; }
+    const Vec3i& volumeDims() const { return volumeDims_; }
+
+private:
+    int brickSize_ = kDefaultBrickSize;
+    Vec3i brickDims_{0, 0, 0};
+    Vec3i volumeDims_{0, 0, 0};
+    const void* source_ = nullptr;
+    std::vector<float> min_, max_;
+};
+
+}  // namespace lucent

@@ -1,0 +1,391 @@
+// Private to the render module: the per-ray kernels, written once as templates over the
+// arithmetic type (float for renders, double for the reference), the voxel type and the
+// classifier (baked lookup table or exact transfer functions).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <lucent/render/scene.h>
+#include <lucent/transfer/lookup_table.h>
+#include <lucent/volume/min_max_grid.h>
+#include <lucent/volume/sampling.h>
+#include <vector>
+
+namespace lucent::render {
+
+// Everything a ray needs, prepared once per frame.
+struct Prepared {
+    const transfer::Appearance* appearance = nullptr;
+    RenderMode mode = RenderMode::Composite;
+    Vec3i dims;
+    Affine3 indexFromWorld;
+    Mat3 gradientWorldFromIndex;  // A^{-T}, A = linear part of worldFromIndex
+    double stepMm = 0.5;
+    bool parallel = false;
+    Interpolation interpolation = Interpolation::Trilinear;
+    double termination = 0.99;
+    bool reference = false;
+    int bisectIterations = 8;
+    Vec3d boxLower, boxUpper;  // index space, crop applied
+    std::vector<ClipPlane> planes;  // unit normals
+
+    bool shading = true;
+    double ambient = 0.15, diffuse = 0.75, specular = 0.25, specularPower = 20;
+    double fullShadingGradient = 1;  // |grad| (value/mm) at which shading is at full strength
+    bool gradientOpacity = false;
+    double opacityExponent = 1;  // step / referenceStep
+    transfer::ValueInterval window{0, 1};
+    std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value
+    std::vector<std::array<double, 3>> isoLinear;
+
+    const MinMaxGrid* grid = nullptr;  // null: no skipping
+    std::vector<std::uint8_t> brickEmpty;
+};
+
+// One buffer pixel: premultiplied linear RGB + alpha (composite, isosurface) or the projected
+// value (MIP, MinIP, average).
+struct PixelOut {
+    double r = 0, g = 0, b = 0, a = 0;
+    double value = 0;
+    bool hit = false;
+};
+
+struct LutClassifier {
+    const transfer::BakedLookupTable* lut;
+    std::array<float, 4> operator()(float v) const { return lut->lookup(v); }
+};
+
+// The reference classifier: the transfer functions evaluated exactly in double.
+struct ExactClassifier {
+    const transfer::Appearance* appearance;
+    double exponent;  // opacity correction exponent (1 = return the uncorrected opacity)
+    std::array<double, 4> operator()(double v) const {
+        const auto c = appearance->color.evaluate(v);
+        const double alpha = appearance->scalarOpacity.evaluate(v);
+        return {transfer::srgbToLinear(c[0]), transfer::srgbToLinear(c[1]), transfer::srgbToLinear(c[2]),
+                exponent == 1.0 ? alpha : transfer::correctOpacity(alpha, exponent, 1.0)};
+    }
+};
+
+template <class Real, class T, class Cls>
+class RayCaster {
+public:
+    using V3 = Vec3<Real>;
+
+    RayCaster(const Prepared& prep, const T* data, const Cls& cls)
+        : p_(prep), s_(data, prep.dims), cls_(cls) {
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) g_[r][c] = Real(prep.gradientWorldFromIndex.m[r][c]);
+        }
+        if (prep.grid) {
+            bs_ = Real(prep.grid->brickSize());
+            invBs_ = Real(1) / bs_;
+            nb_ = prep.grid->brickDims();
+        }
+    }
+
+    PixelOut trace(const Ray& ray, double offset, std::int64_t& samples) const {
+        PixelOut out;
+        double t0 = p_.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
+        double t1 = std::numeric_limits<double>::infinity();
+        const Vec3d oI = p_.indexFromWorld.apply(ray.origin);
+        const Vec3d dI = p_.indexFromWorld.applyToVector(ray.direction);
+        // Slabs of the (cropped) box in index space; t stays in world mm along the ray.
+        for (int a = 0; a < 3; ++a) {
+            if (std::abs(dI[a]) < 1e-12) {
+                if (oI[a] < p_.boxLower[a] || oI[a] > p_.boxUpper[a]) return out;
+                continue;
+            }
+            double ta = (p_.boxLower[a] - oI[a]) / dI[a], tb = (p_.boxUpper[a] - oI[a]) / dI[a];
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        for (const ClipPlane& plane : p_.planes) {
+            const double side = dot(ray.origin - plane.pointMm, plane.normal);
+            const double dn = dot(ray.direction, plane.normal);
+            if (std::abs(dn) < 1e-12) {
+                if (side < 0) return out;
+                continue;
+            }
+            const double t = -side / dn;
+            if (dn > 0) {
+                t0 = std::max(t0, t);
+            } else {
+                t1 = std::min(t1, t);
+            }
+        }
+        if (!(t1 > t0)) return out;
+        out.hit = true;
+        Ctx c;
+        const Vec3d entry = oI + dI * t0;
+        c.o = V3(Real(entry.x), Real(entry.y), Real(entry.z));
+        c.d = V3(Real(dI.x), Real(dI.y), Real(dI.z));
+        c.len = Real(t1 - t0);
+        c.dt = Real(p_.stepMm);
+        c.offset = Real(offset);
+        c.light = V3(Real(-ray.direction.x), Real(-ray.direction.y), Real(-ray.direction.z));
+        switch (p_.mode) {
+            case RenderMode::Composite: composite(c, out, samples); break;
+            case RenderMode::Mip:
+            case RenderMode::MinIp:
+            case RenderMode::Average: projection(c, out, samples); break;
+            case RenderMode::Isosurface: isosurface(c, out, samples); break;
+        }
+        return out;
+    }
+
+private:
+    struct Ctx {
+        V3 o, d;  // entry point and direction per mm, index space
+        Real len = 0, dt = 0, offset = 0;
+        V3 light;  // unit, towards the light (headlight), world space
+    };
+
+    V3 at(const Ctx& c, Real s) const { return c.o + c.d * s; }
+    Real value(const V3& p) const { return s_.sample(p.x, p.y, p.z, p_.interpolation); }
+    Real sLattice(const Ctx& c, std::int64_t i) const { return (Real(i) + c.offset) * c.dt; }
+
+    V3 gradientWorld(const V3& p) const {
+        const V3 gi = s_.gradientIndex(p.x, p.y, p.z);
+        return {g_[0][0] * gi.x + g_[0][1] * gi.y + g_[0][2] * gi.z, g_[1][0] * gi.x + g_[1][1] * gi.y + g_[1][2] * gi.z,
+                g_[2][0] * gi.x + g_[2][1] * gi.y + g_[2][2] * gi.z};
+    }
+
+    std::int64_t brickOf(const V3& p, std::int64_t& bx, std::int64_t& by, std::int64_t& bz) const {
+        bx = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.x * invBs_), 0, nb_.x - 1);
+        by = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.y * invBs_), 0, nb_.y - 1);
+        bz = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.z * invBs_), 0, nb_.z - 1);
+        return bx + nb_.x * (by + nb_.y * bz);
+    }
+
+    // The lattice index of the first sample past the brick containing sample i.
+    std::int64_t nextAfterBrick(const Ctx& c, std::int64_t i, std::int64_t bx, std::int64_t by,
+                                std::int64_t bz) const {
+        const Real s = sLattice(c, i);
+        const V3 p = at(c, s);
+        Real exit = std::numeric_limits<Real>::infinity();
+        const std::int64_t b[3] = {bx, by, bz};
+        const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
+        for (int a = 0; a < 3; ++a) {
+            const Real d = c.d[a];
+            if (d > Real(0) && b[a] + 1 < n[a]) exit = std::min(exit, (Real(b[a] + 1) * bs_ - p[a]) / d);
+            if (d < Real(0) && b[a] > 0) exit = std::min(exit, (Real(b[a]) * bs_ - p[a]) / d);
+        }
+        if (!(exit < c.len)) return std::numeric_limits<std::int64_t>::max();
+        const auto next = static_cast<std::int64_t>(std::ceil((s + exit) / c.dt - c.offset));
+        return std::max(i + 1, next);
+    }
+
+    // Blinn-Phong with a headlight (h = l), two-sided, faded in with the gradient magnitude
+    // (weightScale = 1 / the magnitude of full shading).
+    V3 shadeWith(const V3& rgb, const V3& gw, const V3& light, Real weightScale) const {
+        const Real gm = length(gw);
+        const Real w = std::min(Real(1), gm * weightScale);
+        const Real ndl = gm > Real(0) ? std::abs(dot(gw, light)) / gm : Real(0);
+        const Real diffuse = Real(p_.ambient) + Real(p_.diffuse) * (w * ndl + (Real(1) - w));
+        const Real spec = ndl > Real(0) ? Real(p_.specular) * w * std::pow(ndl, Real(p_.specularPower)) : Real(0);
+        return {rgb.x * diffuse + spec, rgb.y * diffuse + spec, rgb.z * diffuse + spec};
+    }
+
+    void composite(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
+        Real r = 0, g = 0, b = 0, alpha = 0;
+        const Real term = Real(p_.termination);
+        const Real weightScale = Real(1) / Real(p_.fullShadingGradient);
+        const bool needGradient = p_.shading || p_.gradientOpacity;
+        std::int64_t n = 0;
+        for (std::int64_t i = 0;; ++i) {
+            const Real s = sLattice(c, i);
+            if (!(s < c.len)) break;
+            const V3 p = at(c, s);
+            if (p_.grid) {
+                std::int64_t bx, by, bz;
+                if (p_.brickEmpty[static_cast<std::size_t>(brickOf(p, bx, by, bz))]) {
+                    const std::int64_t next = nextAfterBrick(c, i, bx, by, bz);
+                    if (next == std::numeric_limits<std::int64_t>::max()) break;
+                    i = next - 1;
+                    continue;
+                }
+            }
+            const Real v = value(p);
+            ++n;
+            const auto rgba = cls_(v);
+            Real a = Real(rgba[3]);
+            if (!(a > Real(0))) continue;
+            V3 col{Real(rgba[0]), Real(rgba[1]), Real(rgba[2])};
+            if (needGradient) {
+                const V3 gw = gradientWorld(p);
+                if (p_.gradientOpacity) {
+                    const Real f = Real(p_.appearance->gradientOpacity.evaluate(double(length(gw))));
+                    a = Real(transfer::correctOpacity(double(a * f), p_.opacityExponent, 1.0));
+                    if (!(a > Real(0))) continue;
+                }
+                if (p_.shading) col = shadeWith(col, gw, c.light, weightScale);
+            }
+            const Real w = (Real(1) - alpha) * a;
+            r += w * col.x;
+            g += w * col.y;
+            b += w * col.z;
+            alpha += w;
+            if (alpha >= term) break;  // early ray termination
+        }
+        samples += n;
+        out.r = r;
+        out.g = g;
+        out.b = b;
+        out.a = alpha;
+    }
+
+    void projection(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
+        const bool isMax = p_.mode == RenderMode::Mip;
+        const bool isMin = p_.mode == RenderMode::MinIp;
+        Real best = isMax ? -std::numeric_limits<Real>::infinity() : std::numeric_limits<Real>::infinity();
+        Real sum = 0;
+        std::int64_t n = 0;
+        for (std::int64_t i = 0;; ++i) {
+            const Real s = sLattice(c, i);
+            if (!(s < c.len)) break;
+            const V3 p = at(c, s);
+            if (p_.grid && n > 0 && (isMax || isMin)) {
+                // A brick that cannot beat the running extreme is skipped.
+                std::int64_t bx, by, bz;
+                const std::int64_t brick = brickOf(p, bx, by, bz);
+                if ((isMax && Real(p_.grid->maxValue(brick)) <= best) ||
+                    (isMin && Real(p_.grid->minValue(brick)) >= best)) {
+                    const std::int64_t next = nextAfterBrick(c, i, bx, by, bz);
+                    if (next == std::numeric_limits<std::int64_t>::max()) break;
+                    i = next - 1;
+                    continue;
+                }
+            }
+            const Real v = value(p);
+            ++n;
+            if (isMax) best = std::max(best, v);
+            if (isMin) best = std::min(best, v);
+            sum += v;
+        }
+        if (n == 0) {
+            // A chord shorter than the step: one sample at its middle.
+            const Real v = value(at(c, c.len * Real(0.5)));
+            n = 1;
+            best = v;
+            sum = v;
+        }
+        samples += n;
+        out.value = double((isMax || isMin) ? best : sum / Real(n));
+    }
+
+    struct Hit {
+        Real s;
+        std::size_t iso;
+    };
+
+    // Bisection for f(s) = value(s) - iso on [lo, hi] where the sign changes; returns s.
+    bool refine(const Ctx& c, Real lo, Real hi, Real iso, Real& sHit, std::int64_t& samples) const {
+        Real flo = value(at(c, lo)) - iso, fhi = value(at(c, hi)) - iso;
+        samples += 2;
+        if ((flo < Real(0)) == (fhi < Real(0))) return false;
+        for (int k = 0; k < p_.bisectIterations; ++k) {
+            const Real mid = Real(0.5) * (lo + hi);
+            const Real fm = value(at(c, mid)) - iso;
+            ++samples;
+            if ((fm < Real(0)) == (flo < Real(0))) {
+                lo = mid;
+                flo = fm;
+            } else {
+                hi = mid;
+                fhi = fm;
+            }
+        }
+        sHit = flo != fhi ? lo + (hi - lo) * flo / (flo - fhi) : Real(0.5) * (lo + hi);
+        return true;
+    }
+
+    void isosurface(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
+        Real r = 0, g = 0, b = 0, alpha = 0;
+        const Real term = Real(p_.termination);
+        Real prevS = 0;
+        Real prevV = value(c.o);
+        std::int64_t n = 1;
+        Hit hits[8];
+        for (std::int64_t i = 0;; ++i) {
+            Real s = sLattice(c, i);
+            bool last = false;
+            if (!(s < c.len)) {
+                s = c.len;  // close the last segment at the exit point
+                last = true;
+            }
+            const V3 p = at(c, s);
+            Real v;
+            std::int64_t skipTo = -1;
+            if (p_.grid && !last) {
+                std::int64_t bx, by, bz;
+                const std::int64_t brick = brickOf(p, bx, by, bz);
+                if (p_.brickEmpty[static_cast<std::size_t>(brick)]) {
+                    // Any value in [min, max] has the brick's side of every iso value.
+                    v = Real(0.5) * (Real(p_.grid->minValue(brick)) + Real(p_.grid->maxValue(brick)));
+                    skipTo = nextAfterBrick(c, i, bx, by, bz);
+                } else {
+                    v = value(p);
+                    ++n;
+                }
+            } else {
+                v = value(p);
+                ++n;
+            }
+            // Surfaces crossed between prevS and s, front to back.
+            int nHits = 0;
+            for (std::size_t k = 0; k < p_.isos.size() && nHits < 8; ++k) {
+                const Real iso = Real(p_.isos[k].value);
+                if ((prevV < iso) != (v < iso)) {
+                    Real sHit;
+                    if (refine(c, prevS, s, iso, sHit, n)) hits[nHits++] = {sHit, k};
+                }
+            }
+            for (int h = 1; h < nHits; ++h) {  // insertion sort by depth
+                for (int k = h; k > 0 && hits[k].s < hits[k - 1].s; --k) std::swap(hits[k], hits[k - 1]);
+            }
+            for (int h = 0; h < nHits && alpha < term; ++h) {
+                const auto& lin = p_.isoLinear[hits[h].iso];
+                V3 col{Real(lin[0]), Real(lin[1]), Real(lin[2])};
+                if (p_.shading) col = shadeWith(col, gradientWorld(at(c, hits[h].s)), c.light, Real(1e30));
+                const Real w = (Real(1) - alpha) * Real(p_.isos[hits[h].iso].opacity);
+                r += w * col.x;
+                g += w * col.y;
+                b += w * col.z;
+                alpha += w;
+            }
+            if (alpha >= term || last) break;
+            prevV = v;
+            prevS = s;
+            if (skipTo >= 0) {
+                if (skipTo == std::numeric_limits<std::int64_t>::max()) {
+                    // The rest of the ray is in empty bricks of the same sides: no crossing
+                    // unless the exit sample differs, which the last segment checks.
+                    i = std::numeric_limits<std::int64_t>::max() / 4;
+                } else {
+                    // Continue from the last lattice point inside the brick (same sides).
+                    i = skipTo - 1;  // the loop's ++i lands on skipTo
+                    prevS = std::min(c.len, sLattice(c, skipTo - 1));
+                }
+            }
+        }
+        samples += n;
+        out.r = r;
+        out.g = g;
+        out.b = b;
+        out.a = alpha;
+    }
+
+    const Prepared& p_;
+    GridSampler<T, Real> s_;
+    const Cls& cls_;
+    Real g_[3][3];
+    Real bs_ = 8, invBs_ = Real(1) / 8;
+    Vec3i nb_{1, 1, 1};
+};
+
+}  // namespace lucent::render

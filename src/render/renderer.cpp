@@ -1,0 +1,355 @@
+// The ray caster: per-render preparation (lookup table, brick mask, transforms), the per-ray
+// kernels for each mode, and the tile loop.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <lucent/render/renderer.h>
+#include <lucent/transfer/lookup_table.h>
+#include <mutex>
+
+#include "render/ray_caster.h"
+
+namespace lucent::render {
+
+const char* toString(RenderMode mode) {
+    switch (mode) {
+        case RenderMode::Composite: return "composite";
+        case RenderMode::Mip: return "mip";
+        case RenderMode::MinIp: return "minip";
+        case RenderMode::Average: return "average";
+        case RenderMode::Isosurface: return "isosurface";
+    }
+    return "composite";
+}
+
+std::optional<RenderMode> renderModeFromString(std::string_view name) {
+    for (auto m : {RenderMode::Composite, RenderMode::Mip, RenderMode::MinIp, RenderMode::Average,
+                   RenderMode::Isosurface}) {
+        if (name == toString(m)) return m;
+    }
+    return std::nullopt;
+}
+
+double effectiveSampleDistanceMm(const Scene& scene, const RenderParams& params) {
+    double step = scene.quality.sampleDistanceMm;
+    if (!(step > 0) && scene.volume) {
+        const Vec3d s = scene.volume->spacingMm();
+        step = 0.5 * std::min({s.x, s.y, s.z});
+    }
+    if (!(step > 0)) step = 0.5;
+    step *= params.stepScale > 0 ? params.stepScale : 1.0;
+    if (params.reference) step /= 8.0;
+    return step;
+}
+
+namespace {
+
+Result<void> validate(const Scene& scene, const RenderParams& params) {
+    auto bad = [](const std::string& m) { return makeError(ErrorCode::InvalidArgument, m); };
+    if (!scene.volume) return bad("the scene has no volume");
+    if (params.width < 1 || params.height < 1 || params.width > 16384 || params.height > 16384) {
+        return bad("image size " + std::to_string(params.width) + "x" + std::to_string(params.height) +
+                   " must be 1..16384 on each side");
+    }
+    if (params.downscale < 1 || params.downscale > 64) return bad("downscale must be 1..64");
+    if (!(params.stepScale > 0) || !std::isfinite(params.stepScale)) return bad("step scale must be positive");
+    if (params.tileSize < 1) return bad("tile size must be positive");
+    if (scene.quality.sampleDistanceMm < 0 || !std::isfinite(scene.quality.sampleDistanceMm)) {
+        return bad("sample distance must be positive (or 0 for the default)");
+    }
+    const double t = scene.quality.earlyTerminationOpacity;
+    if (!(t > 0 && t <= 1)) return bad("early termination opacity must be in (0, 1]");
+    if (scene.clipPlanes.size() > 6) return bad("at most six clipping planes, got " + std::to_string(scene.clipPlanes.size()));
+    for (const auto& p : scene.clipPlanes) {
+        if (!(length(p.normal) > 0)) return bad("a clipping plane has a zero normal");
+    }
+    if (scene.crop) {
+        const Vec3i d = scene.volume->dims();
+        for (int a = 0; a < 3; ++a) {
+            if (scene.crop->lower[a] > scene.crop->upper[a] || scene.crop->upper[a] < 0 ||
+                scene.crop->lower[a] >= d[a]) {
+                return bad("crop box is empty or outside the volume's " + std::to_string(d.x) + "x" +
+                           std::to_string(d.y) + "x" + std::to_string(d.z) + " voxels");
+            }
+        }
+    }
+    if (scene.mode == RenderMode::Isosurface && scene.isosurfaces.empty() && scene.appearance.isosurfaces.empty()) {
+        return bad("isosurface mode needs at least one iso value");
+    }
+    if (scene.appearance.relativeToRange) {
+        return bad("the appearance is in fractions of the value range: call resolvedFor(volume range) first");
+    }
+    return {};
+}
+
+// Which bricks hold no visible sample for this mode (composite and isosurface; the
+// projection modes skip by their running extreme instead).
+std::vector<std::uint8_t> emptyBricks(const Prepared& prep, const MinMaxGrid& grid, double pad) {
+    std::vector<std::uint8_t> empty(static_cast<std::size_t>(grid.brickCount()), 0);
+    const auto ranges = prep.appearance->visibleValueRanges();
+    for (std::int64_t b = 0; b < grid.brickCount(); ++b) {
+        const double lo = grid.minValue(b), hi = grid.maxValue(b);
+        bool visible = false;
+        if (prep.mode == RenderMode::Isosurface) {
+            for (const auto& iso : prep.isos) visible = visible || (iso.value >= lo && iso.value <= hi);
+        } else {
+            for (const auto& r : ranges) visible = visible || (r.lower - pad <= hi && r.upper + pad >= lo);
+        }
+        empty[static_cast<std::size_t>(b)] = visible ? 0 : 1;
+    }
+    return empty;
+}
+
+inline std::uint8_t toByte(double c) {
+    return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+}
+
+// Deterministic per-pixel ray offset in [0, 1) (a 32-bit integer hash, murmur3 finaliser).
+inline double jitterOffset(std::int64_t x, std::int64_t y, std::uint32_t frame) {
+    std::uint32_t h = static_cast<std::uint32_t>(x) * 0x9E3779B1u ^ static_cast<std::uint32_t>(y) * 0x85EBCA77u ^
+                      (frame + 1u) * 0xC2B2AE3Du;
+    h ^= h >> 16;
+    h *= 0x85EBCA6Bu;
+    h ^= h >> 13;
+    h *= 0xC2B2AE35u;
+    h ^= h >> 16;
+    return double(h >> 8) * (1.0 / 16777216.0);
+}
+
+struct Frame {
+    int width = 0, height = 0;  // buffer size (after downscale)
+    std::vector<PixelOut> pixels;
+};
+
+template <class Real, class T, class Cls>
+void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& params, const T* data,
+                 const Cls& cls, Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
+                 std::atomic<bool>& cancelled) {
+    const RayCaster<Real, T, Cls> caster(prep, data, cls);
+    const int ts = params.tileSize;
+    const int tilesX = (frame.width + ts - 1) / ts, tilesY = (frame.height + ts - 1) / ts;
+    const std::int64_t nTiles = std::int64_t(tilesX) * tilesY;
+    tileSamples.assign(static_cast<std::size_t>(nTiles), 0);
+    const double aspect = double(params.width) / double(params.height);
+    const bool jitter = scene.quality.jitter && !params.reference;
+    std::mutex progressMutex;
+    std::int64_t tilesDone = 0;
+    parallelFor(
+        nTiles,
+        [&](std::int64_t tile) {
+            if (cancelled.load(std::memory_order_relaxed)) return;
+            const int tx = int(tile % tilesX), ty = int(tile / tilesX);
+            std::int64_t samples = 0;
+            for (int y = ty * ts; y < std::min(frame.height, (ty + 1) * ts); ++y) {
+                for (int x = tx * ts; x < std::min(frame.width, (tx + 1) * ts); ++x) {
+                    const double u = 2.0 * (x + 0.5) / frame.width - 1.0;
+                    const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
+                    const Ray ray = scene.camera.generateRay(u, v, aspect);
+                    const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
+                    frame.pixels[std::size_t(y) * std::size_t(frame.width) + std::size_t(x)] =
+                        caster.trace(ray, offset, samples);
+                }
+            }
+            tileSamples[static_cast<std::size_t>(tile)] = samples;
+            if (progress) {
+                std::lock_guard<std::mutex> lock(progressMutex);
+                ++tilesDone;
+                if (!progress(double(tilesDone) / double(nTiles))) cancelled = true;
+            }
+        },
+        params.threads);
+}
+
+template <class Real, class Cls>
+void dispatchVoxels(const Prepared& prep, const Scene& scene, const RenderParams& params, const Cls& cls,
+                    Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
+                    std::atomic<bool>& cancelled) {
+    visitVoxels(*scene.volume, [&](auto span) {
+        using T = std::remove_const_t<typename decltype(span)::element_type>;
+        renderTiles<Real, T, Cls>(prep, scene, params, span.data(), cls, frame, tileSamples, progress, cancelled);
+    });
+}
+
+// Converts the buffer to the output image (sRGB, straight alpha), upscaling a coarse pass.
+void resolve(const Prepared& prep, const Scene& scene, const RenderParams& params, const Frame& frame,
+             RenderResult& out) {
+    out.image.width = params.width;
+    out.image.height = params.height;
+    out.image.rgba.assign(std::size_t(params.width) * std::size_t(params.height) * 4, 0);
+    out.values.assign(std::size_t(params.width) * std::size_t(params.height),
+                      std::numeric_limits<float>::quiet_NaN());
+    const std::array<double, 3> bg{transfer::srgbToLinear(scene.background[0]),
+                                   transfer::srgbToLinear(scene.background[1]),
+                                   transfer::srgbToLinear(scene.background[2])};
+    const bool projection = prep.mode == RenderMode::Mip || prep.mode == RenderMode::MinIp ||
+                            prep.mode == RenderMode::Average;
+    const double winLo = prep.window.lower, winSpan = prep.window.upper - prep.window.lower;
+    const int d = params.downscale;
+    for (int y = 0; y < params.height; ++y) {
+        for (int x = 0; x < params.width; ++x) {
+            const int bx = std::min(frame.width - 1, x / d), by = std::min(frame.height - 1, y / d);
+            const PixelOut& p = frame.pixels[std::size_t(by) * std::size_t(frame.width) + std::size_t(bx)];
+            const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
+            std::uint8_t* px = &out.image.rgba[4 * o];
+            double r = 0, g = 0, b = 0, a = 0;  // straight, display-encoded
+            if (p.hit && projection) {
+                // The grey window maps values to display intensity directly (as window/level).
+                const double grey = std::clamp((p.value - winLo) / winSpan, 0.0, 1.0);
+                r = g = b = grey;
+                a = 1;
+                out.values[o] = float(p.value);
+            } else {
+                if (p.hit) out.values[o] = float(p.a);
+                if (scene.transparentBackground) {
+                    a = p.a;
+                    if (a > 0) {
+                        r = transfer::linearToSrgb(p.r / a);
+                        g = transfer::linearToSrgb(p.g / a);
+                        b = transfer::linearToSrgb(p.b / a);
+                    }
+                } else {
+                    r = transfer::linearToSrgb(p.r + (1 - p.a) * bg[0]);
+                    g = transfer::linearToSrgb(p.g + (1 - p.a) * bg[1]);
+                    b = transfer::linearToSrgb(p.b + (1 - p.a) * bg[2]);
+                    a = 1;
+                }
+            }
+            if (!p.hit && !scene.transparentBackground) {
+                r = scene.background[0];
+                g = scene.background[1];
+                b = scene.background[2];
+                a = 1;
+            }
+            px[0] = toByte(r);
+            px[1] = toByte(g);
+            px[2] = toByte(b);
+            px[3] = toByte(a);
+        }
+    }
+}
+
+Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& params, const ProgressFn& progress,
+                                    const MinMaxGrid* grid) {
+    LUCENT_TRY(validate(scene, params));
+    const auto start = std::chrono::steady_clock::now();
+    const Volume& volume = *scene.volume;
+
+    Prepared prep;
+    prep.appearance = &scene.appearance;
+    prep.mode = scene.mode;
+    prep.dims = volume.dims();
+    prep.indexFromWorld = volume.indexFromWorld();
+    prep.gradientWorldFromIndex = volume.worldFromIndex().linear.inverse().transposed();
+    prep.stepMm = effectiveSampleDistanceMm(scene, params);
+    prep.parallel = scene.camera.parallel;
+    prep.interpolation = scene.quality.interpolation;
+    prep.termination = scene.quality.earlyTerminationOpacity;
+    prep.reference = params.reference;
+    prep.bisectIterations = params.reference ? 24 : 8;
+    prep.boxLower = {-0.5, -0.5, -0.5};
+    prep.boxUpper = toDouble(prep.dims) - Vec3d{0.5, 0.5, 0.5};
+    if (scene.crop) {
+        for (int a = 0; a < 3; ++a) {
+            prep.boxLower[a] = std::max(prep.boxLower[a], double(scene.crop->lower[a]) - 0.5);
+            prep.boxUpper[a] = std::min(prep.boxUpper[a], double(scene.crop->upper[a]) + 0.5);
+        }
+    }
+    for (const auto& p : scene.clipPlanes) prep.planes.push_back({p.pointMm, normalize(p.normal)});
+
+    const auto& app = scene.appearance;
+    prep.shading = app.shading.enabled;
+    prep.ambient = app.shading.ambient;
+    prep.diffuse = app.shading.diffuse;
+    prep.specular = app.shading.specular;
+    prep.specularPower = app.shading.specularPower;
+    prep.gradientOpacity = !app.gradientOpacity.empty();
+    prep.opacityExponent = prep.stepMm / app.referenceStepMm;
+    prep.window = app.projectionWindow();
+    prep.isos = scene.isosurfaces.empty() ? app.isosurfaces : scene.isosurfaces;
+    std::sort(prep.isos.begin(), prep.isos.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
+    for (const auto& iso : prep.isos) {
+        prep.isoLinear.push_back({transfer::srgbToLinear(iso.rgb[0]), transfer::srgbToLinear(iso.rgb[1]),
+                                  transfer::srgbToLinear(iso.rgb[2])});
+    }
+
+    // Empty-space skipping: the brick grid and this frame's mask.
+    MinMaxGrid localGrid;
+    const bool skipping = scene.quality.emptySpaceSkipping && prep.mode != RenderMode::Average;
+    if (skipping && !grid) {
+        localGrid = MinMaxGrid::build(volume, MinMaxGrid::kDefaultBrickSize, params.threads);
+        grid = &localGrid;
+    }
+    double rangeLo = 0, rangeHi = 1;
+    if (grid) {
+        rangeLo = std::numeric_limits<double>::infinity();
+        rangeHi = -rangeLo;
+        for (std::int64_t b = 0; b < grid->brickCount(); ++b) {
+            rangeLo = std::min(rangeLo, double(grid->minValue(b)));
+            rangeHi = std::max(rangeHi, double(grid->maxValue(b)));
+        }
+    } else {
+        const ValueRange r = volume.range();
+        rangeLo = r.min;
+        rangeHi = r.max;
+    }
+    // Shading fades in with the gradient magnitude: full at 2% of the value range per voxel
+    // (smallest spacing), so noise in homogeneous regions does not speckle the image.
+    const Vec3d sp = volume.spacingMm();
+    const double span = std::isfinite(rangeHi - rangeLo) && rangeHi > rangeLo ? rangeHi - rangeLo : 1.0;
+    prep.fullShadingGradient = 0.02 * span / std::min({sp.x, sp.y, sp.z});
+
+    transfer::BakedLookupTable lut;
+    if (!params.reference) {
+        // With gradient opacity the correction needs the product alpha * g(|grad|): bake the
+        // uncorrected opacity and correct per sample.
+        lut = transfer::BakedLookupTable::bake(app, prep.gradientOpacity ? app.referenceStepMm : prep.stepMm);
+    }
+    if (skipping) {
+        prep.grid = grid;
+        const double pad = params.reference ? 1e-9 : lut.binWidth();
+        prep.brickEmpty = emptyBricks(prep, *grid, pad);
+    }
+
+    Frame frame;
+    frame.width = (params.width + params.downscale - 1) / params.downscale;
+    frame.height = (params.height + params.downscale - 1) / params.downscale;
+    frame.pixels.assign(std::size_t(frame.width) * std::size_t(frame.height), PixelOut{});
+    std::vector<std::int64_t> tileSamples;
+    std::atomic<bool> cancelled{false};
+    if (params.reference) {
+        const ExactClassifier cls{&app, prep.gradientOpacity ? 1.0 : prep.opacityExponent};
+        dispatchVoxels<double>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
+    } else {
+        const LutClassifier cls{&lut};
+        dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
+    }
+
+    RenderResult out;
+    resolve(prep, scene, params, frame, out);
+    out.cancelled = cancelled.load();
+    for (auto s : tileSamples) out.stats.samples += s;
+    out.stats.rays = std::int64_t(frame.width) * frame.height;
+    out.stats.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+}  // namespace
+
+Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
+    return renderWithGrid(scene, params, progress, nullptr);
+}
+
+Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
+    if (scene.volume && scene.quality.emptySpaceSkipping &&
+        (scene.volume != gridVolume_ || !grid_ || grid_->source() != scene.volume->bytes().data())) {
+        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, MinMaxGrid::kDefaultBrickSize,
+                                                               params.threads));
+        gridVolume_ = scene.volume;
+    }
+    return renderWithGrid(scene, params, progress, scene.quality.emptySpaceSkipping ? grid_.get() : nullptr);
+}
+
+}  // namespace lucent::render

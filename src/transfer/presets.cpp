@@ -1,0 +1,38 @@
+#include <algorithm>
+#include <cctype>
+#include <lucent/transfer/presets.h>
+
+namespace lucent::transfer {
+
+std::vector<std::string> presetNames() {
+    std::vector<std::string> names;
+    for (const auto& s : presetSources()) names.emplace_back(s.name);
+    return names;
+}
+
+Result<Appearance> loadPreset(std::string_view name) {
+    for (const auto& s : presetSources()) {
+        if (s.name == name) {
+            auto a = appearanceFromJson(s.json, std::string("preset ") + std::string(name));
+            // The embedded presets are tested to parse; a failure here is a bug.
+            if (!a) return makeError(ErrorCode::Internal, a.error().describe());
+            return a;
+        }
+    }
+    std::string list;
+    for (const auto& n : presetNames()) list += (list.empty() ? "" : ", ") + n;
+    return makeError(ErrorCode::InvalidArgument,
+                     "unknown preset '" + std::string(name) + "'; the presets are: " + list);
+}
+
+std::string autoPresetName(const VolumeInfo& info, const ValueRange& range) {
+    std::string modality = info.modality;
+    std::transform(modality.begin(), modality.end(), modality.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+    if (modality == "CT" || range.min <= -900) return "ct-skin-bone";
+    if (modality == "MR" || modality == "MRI") return "mr-default";
+    if (modality == "US") return "us-fetal";
+    return "generic";
+}
+
+}  // namespace lucent::transfer
