@@ -1,4 +1,4 @@
-// MetaImage reading and writing.
+// MetaImage (ITK MetaIO) reading and writing: .mha (attached data) and .mhd (detached data).
 #pragma once
 
 #include <cstddef>
@@ -22,6 +22,17 @@ Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
                              const ReadOptions& options,
                              const std::filesystem::path& path);
 
+// As above; with confineDataFiles, detached data files must be plain names inside
+// path.parent_path() (no absolute paths, no ".."), so untrusted headers (the fuzzer's) cannot
+// make the reader open arbitrary files.
+Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
+                                  const ReadOptions& options,
+                                  const std::filesystem::path& path,
+                                  bool confineDataFiles);
+
+// ".mha": one file, LOCAL data compressed with zlib (CompressedData = True). ".mhd": the header
+// plus an uncompressed "<stem>.raw" beside it. Full geometry with 17 significant digits; both
+// files are written atomically.
 Result<void> writeMetaImage(const Volume& volume, const std::filesystem::path& path);
 
 }  // namespace lucent::io

@@ -1,4 +1,4 @@
-// Nrrd reading and writing.
+// NRRD reading (.nrrd attached, .nhdr detached; raw or gzip) and writing.
 #pragma once
 
 #include <cstddef>
@@ -22,6 +22,16 @@ Result<Volume> readNrrdBytes(std::span<const std::byte> data,
                              const ReadOptions& options,
                              const std::filesystem::path& path);
 
+// As above; with confineDataFiles, detached data files must be plain names inside
+// path.parent_path() (no absolute paths, no ".."), so untrusted headers (the fuzzer's) cannot
+// make the reader open arbitrary files.
+Result<Volume> readNrrdBytes(std::span<const std::byte> data,
+                             const ReadOptions& options,
+                             const std::filesystem::path& path,
+                             bool confineDataFiles);
+
+// Attached .nrrd, gzip encoding, "space: left-posterior-superior" with space directions and
+// space origin printed with 17 significant digits (exact round trip); written atomically.
 Result<void> writeNrrd(const Volume& volume, const std::filesystem::path& path);
 
 }  // namespace lucent::io
