@@ -1,13 +1,457 @@
-// STUB: replaced by the real image stack reader.
+// Image stacks: a directory (or glob) of PNG/JPEG/BMP/TIFF slices, in natural file-name
+// order, stacked into one uint8 or uint16 volume. The files carry no geometry, so spacing and
+// orientation come from ReadOptions; the origin is (0,0,0) at voxel (0,0,0) because nothing in
+// the files says where the patient was.
+#include <lucent/core/parallel.h>
+#include <lucent/io/file_util.h>
 #include <lucent/io/image_stack.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+
+#include "io/image_decode.h"
+
 namespace lucent::io {
-bool isSliceImageFile(const std::filesystem::path&) { return false; }
-bool naturalLess(const std::string& a, const std::string& b) { return a < b; }
-Result<std::vector<std::filesystem::path>> listStackFiles(const std::filesystem::path& p) {
-    return makeError(ErrorCode::Unsupported, "image stacks are not implemented yet", p);
+
+namespace fs = std::filesystem;
+
+namespace detail {
+
+SliceFormat sliceFormatOf(std::span<const std::byte> head) {
+    auto at = [&](std::size_t i) {
+        return i < head.size() ? std::to_integer<unsigned>(head[i]) : 0x100u;
+    };
+    if (at(0) == 0x89 && at(1) == 'P' && at(2) == 'N' && at(3) == 'G')
+        return SliceFormat::Png;
+    if (at(0) == 0xFF && at(1) == 0xD8 && at(2) == 0xFF)
+        return SliceFormat::Jpeg;
+    if ((at(0) == 'I' && at(1) == 'I' && (at(2) == 42 || at(2) == 43) && at(3) == 0) ||
+        (at(0) == 'M' && at(1) == 'M' && at(2) == 0 && (at(3) == 42 || at(3) == 43))) {
+        return SliceFormat::Tiff;  // classic TIFF (42) or BigTIFF (43)
+    }
+    if (at(0) == 'B' && at(1) == 'M') {
+        // "BM" alone is a weak signature (a text file may start with it): also require a
+        // known info-header size at byte 14 (BITMAPCOREHEADER ... BITMAPV5HEADER).
+        const unsigned infoBytes = at(14) | at(15) << 8 | at(16) << 16 | at(17) << 24;
+        for (unsigned known : {12u, 40u, 52u, 56u, 64u, 108u, 124u}) {
+            if (infoBytes == known)
+                return SliceFormat::Bmp;
+        }
+    }
+    return SliceFormat::Unknown;
 }
-Result<Volume> readImageStack(const std::filesystem::path& p, const ReadOptions&) {
-    return makeError(ErrorCode::Unsupported, "image stacks are not implemented yet", p);
+
+const char* toString(SliceFormat format) {
+    switch (format) {
+        case SliceFormat::Png:
+            return "PNG";
+        case SliceFormat::Jpeg:
+            return "JPEG";
+        case SliceFormat::Bmp:
+            return "BMP";
+        case SliceFormat::Tiff:
+            return "TIFF";
+        case SliceFormat::Unknown:
+            break;
+    }
+    return "unknown";
 }
+
+Result<void> checkImageSize(std::int64_t width,
+                            std::int64_t height,
+                            int channels,
+                            int bytesPerSample,
+                            std::uint64_t maxBytes,
+                            const Name& name,
+                            const char* format) {
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    if (width <= 0 || height <= 0) {
+        return makeError(ErrorCode::InvalidFormat,
+                         std::string(format) + " image size " + size + " is invalid", name);
+    }
+    // Each factor is below 2^32 (width, height) or tiny, so do the product in long double to
+    // see overflow without wrapping.
+    const long double bytes = static_cast<long double>(width) * static_cast<long double>(height) *
+                              static_cast<long double>(channels) *
+                              static_cast<long double>(bytesPerSample);
+    if (bytes > static_cast<long double>(maxBytes)) {
+        return makeError(ErrorCode::TooLarge,
+                         std::string(format) + " image of " + size + " pixels needs " +
+                             std::to_string(static_cast<unsigned long long>(bytes / (1 << 20))) +
+                             " MiB, above the memory limit of " + std::to_string(maxBytes >> 20) +
+                             " MiB (raise it with --max-memory)",
+                         name);
+    }
+    return {};
+}
+
+Result<SliceHeader> decodeSlice(std::span<const std::byte> data,
+                                const Name& name,
+                                std::uint64_t maxBytes,
+                                const SliceDestination& destination) {
+    switch (sliceFormatOf(data)) {
+        case SliceFormat::Png:
+            return decodePng(data, name, maxBytes, destination);
+        case SliceFormat::Jpeg:
+            return decodeJpeg(data, name, maxBytes, destination);
+        case SliceFormat::Bmp:
+            return decodeBmp(data, name, maxBytes, destination);
+        case SliceFormat::Tiff:
+            return decodeTiff(data, name, maxBytes, destination);
+        case SliceFormat::Unknown:
+            break;
+    }
+    if (data.empty())
+        return makeError(ErrorCode::Truncated, "empty file, expected a PNG/JPEG/BMP/TIFF image",
+                         name);
+    return makeError(ErrorCode::InvalidFormat,
+                     "not a PNG, JPEG, BMP or TIFF image (unknown magic number)", name);
+}
+
+}  // namespace detail
+
+Result<SliceImage> decodeSliceImage(std::span<const std::byte> data,
+                                    const fs::path& nameForMessages,
+                                    std::uint64_t maxBytes) {
+    SliceImage image;
+    auto header =
+        detail::decodeSlice(data, nameForMessages, maxBytes,
+                            [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
+                                image.width = h.width;
+                                image.height = h.height;
+                                image.bitsPerSample = h.bitsPerSample;
+                                image.pixels.assign(h.outputBytes(), std::byte{0});
+                                return std::span<std::byte>(image.pixels);
+                            });
+    if (!header)
+        return std::move(header).error();
+    return image;
+}
+
+bool isSliceImageFile(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        return false;
+    std::ifstream in(path, std::ios::binary);
+    std::byte head[18] = {};
+    in.read(reinterpret_cast<char*>(head), sizeof head);
+    const auto got = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
+    return detail::sliceFormatOf({head, got}) != detail::SliceFormat::Unknown;
+}
+
+// Splits names into digit runs and other runs. Digit runs compare by numeric value (without
+// converting, so any length works); equal values tie-break by run length ("1" < "01"), and
+// names equal under all that fall back to plain text order, which keeps the order strict.
+bool naturalLess(const std::string& a, const std::string& b) {
+    auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+    std::size_t i = 0, j = 0;
+    int lengthTie = 0;  // first digit-run length difference seen, as a tie-breaker
+    while (i < a.size() && j < b.size()) {
+        if (isDigit(a[i]) && isDigit(b[j])) {
+            std::size_t iEnd = i, jEnd = j;
+            while (iEnd < a.size() && isDigit(a[iEnd])) ++iEnd;
+            while (jEnd < b.size() && isDigit(b[jEnd])) ++jEnd;
+            std::size_t iSig = i, jSig = j;  // skip leading zeros
+            while (iSig + 1 < iEnd && a[iSig] == '0') ++iSig;
+            while (jSig + 1 < jEnd && b[jSig] == '0') ++jSig;
+            const std::size_t iLen = iEnd - iSig, jLen = jEnd - jSig;
+            if (iLen != jLen)
+                return iLen < jLen;
+            const int cmp = a.compare(iSig, iLen, b, jSig, jLen);
+            if (cmp != 0)
+                return cmp < 0;
+            if (lengthTie == 0 && iEnd - i != jEnd - j)
+                lengthTie = (iEnd - i) < (jEnd - j) ? -1 : 1;
+            i = iEnd;
+            j = jEnd;
+        } else {
+            if (a[i] != b[j])
+                return static_cast<unsigned char>(a[i]) < static_cast<unsigned char>(b[j]);
+            ++i;
+            ++j;
+        }
+    }
+    const bool aDone = i == a.size(), bDone = j == b.size();
+    if (aDone != bDone)
+        return aDone;  // a prefix sorts first
+    if (lengthTie != 0)
+        return lengthTie < 0;
+    return a < b;
+}
+
+namespace {
+
+// '*' matches any run of characters, '?' one character (iterative, with backtracking to the
+// last star only, so it is linear-ish and never recursive).
+bool globMatch(const std::string& pattern, const std::string& text) {
+    std::size_t p = 0, t = 0, starP = std::string::npos, starT = 0;
+    while (t < text.size()) {
+        if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == text[t])) {
+            ++p;
+            ++t;
+        } else if (p < pattern.size() && pattern[p] == '*') {
+            starP = p++;
+            starT = t;
+        } else if (starP != std::string::npos) {
+            p = starP + 1;
+            t = ++starT;
+        } else {
+            return false;
+        }
+    }
+    while (p < pattern.size() && pattern[p] == '*') ++p;
+    return p == pattern.size();
+}
+
+bool hasWildcard(const std::string& s) {
+    return s.find_first_of("*?") != std::string::npos;
+}
+
+void sortNatural(std::vector<fs::path>& files) {
+    std::sort(files.begin(), files.end(), [](const fs::path& x, const fs::path& y) {
+        return naturalLess(x.filename().string(), y.filename().string());
+    });
+}
+
+}  // namespace
+
+Result<std::vector<fs::path>> listStackFiles(const fs::path& dirOrGlob) {
+    std::error_code ec;
+    const std::string pattern = dirOrGlob.filename().string();
+    const bool glob = hasWildcard(pattern);
+    if (!glob && fs::is_regular_file(dirOrGlob, ec)) {
+        if (!isSliceImageFile(dirOrGlob)) {
+            return makeError(ErrorCode::InvalidFormat, "not a PNG, JPEG, BMP or TIFF image",
+                             dirOrGlob);
+        }
+        return std::vector<fs::path>{dirOrGlob};  // a single image is a one-slice stack
+    }
+    fs::path dir = glob ? dirOrGlob.parent_path() : dirOrGlob;
+    if (dir.empty())
+        dir = ".";
+    if (hasWildcard(dir.string())) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "wildcards are only supported in the file-name part of a pattern",
+                         dirOrGlob);
+    }
+    if (!fs::is_directory(dir, ec)) {
+        return makeError(
+            ErrorCode::NotFound,
+            glob ? "the folder of this pattern does not exist" : "no such file or directory",
+            dirOrGlob);
+    }
+    std::vector<fs::path> files;
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator();
+         it.increment(ec)) {
+        const fs::path& path = it->path();
+        if (glob && !globMatch(pattern, path.filename().string()))
+            continue;
+        if (isSliceImageFile(path))
+            files.push_back(path);  // other files are ignored
+    }
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
+    if (files.empty()) {
+        return makeError(ErrorCode::NotFound,
+                         glob ? "no PNG/JPEG/BMP/TIFF image matches this pattern"
+                              : "the folder holds no PNG/JPEG/BMP/TIFF images",
+                         dirOrGlob);
+    }
+    sortNatural(files);
+    return files;
+}
+
+Result<Mat3> stackDirectionFromCode(const std::string& code) {
+    auto invalid = [&](const std::string& why) {
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "stack orientation \"" + code + "\": " + why +
+                "; expected three letters from L/R, P/A, S/I, one per patient axis (e.g. LPS)");
+    };
+    if (code.size() != 3)
+        return invalid("not three letters");
+    Mat3 direction;
+    bool used[3] = {false, false, false};
+    for (int axis = 0; axis < 3; ++axis) {
+        const char c =
+            static_cast<char>(std::toupper(static_cast<unsigned char>(code[std::size_t(axis)])));
+        int world = -1;
+        double sign = 1;
+        switch (c) {
+            case 'L':
+                world = 0;
+                break;
+            case 'R':
+                world = 0;
+                sign = -1;
+                break;
+            case 'P':
+                world = 1;
+                break;
+            case 'A':
+                world = 1;
+                sign = -1;
+                break;
+            case 'S':
+                world = 2;
+                break;
+            case 'I':
+                world = 2;
+                sign = -1;
+                break;
+            default:
+                return invalid(std::string("unknown letter '") + code[std::size_t(axis)] + "'");
+        }
+        if (used[world])
+            return invalid("a patient axis is used twice");
+        used[world] = true;
+        Vec3d column{0, 0, 0};
+        column[world] = sign;
+        direction.setCol(axis, column);
+    }
+    return direction;
+}
+
+namespace {
+
+std::string describeSlice(const detail::SliceHeader& h) {
+    return std::to_string(h.width) + "x" + std::to_string(h.height) + " " +
+           std::to_string(h.bitsPerSample) + "-bit";
+}
+
+Result<detail::SliceHeader> readSliceInto(const fs::path& file,
+                                          std::uint64_t maxBytes,
+                                          const detail::SliceDestination& destination) {
+    auto data = readFile(file, maxBytes);
+    if (!data)
+        return std::move(data).error();
+    return detail::decodeSlice(*data, file, maxBytes, destination);
+}
+
+}  // namespace
+
+Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& options) {
+    auto direction =
+        stackDirectionFromCode(options.stackOrientation.empty() ? "LPS" : options.stackOrientation);
+    if (!direction) {
+        Error e = std::move(direction).error();
+        e.path = dirOrGlob;
+        return e;
+    }
+    Vec3d spacing{1, 1, 1};
+    if (options.spacingMm) {
+        spacing = *options.spacingMm;
+        for (int a = 0; a < 3; ++a) {
+            if (!std::isfinite(spacing[a]) || spacing[a] <= 0) {
+                return makeError(ErrorCode::InvalidArgument,
+                                 "spacing must be three positive numbers (mm)", dirOrGlob);
+            }
+        }
+    }
+    auto listed = listStackFiles(dirOrGlob);
+    if (!listed)
+        return std::move(listed).error();
+    std::vector<fs::path> files = std::move(listed).value();
+    if (options.flipSlices)
+        std::reverse(files.begin(), files.end());
+    if (!options.spacingMm) {
+        options.warning(dirOrGlob.string() +
+                        ": no spacing given; assuming 1,1,1 mm (use --spacing X,Y,Z)");
+    }
+
+    // Slice 0 fixes the size and depth: decode it alone, then allocate the volume and copy it in.
+    SliceImage first;
+    {
+        auto data = readFile(files[0], options.maxBytes);
+        if (!data)
+            return std::move(data).error();
+        auto image = decodeSliceImage(*data, files[0], options.maxBytes);
+        if (!image)
+            return std::move(image).error();
+        first = std::move(image).value();
+    }
+    const detail::SliceHeader firstHeader{first.width, first.height, first.bitsPerSample};
+    const auto nFiles = static_cast<std::int64_t>(files.size());
+    VolumeGeometry geometry;
+    geometry.dims = {first.width, first.height, nFiles};
+    geometry.spacingMm = spacing;
+    geometry.originMm = {0, 0, 0};
+    geometry.direction = *direction;
+    const VoxelType type = first.bitsPerSample == 16 ? VoxelType::UInt16 : VoxelType::UInt8;
+    if (auto ok = checkVolumeSize(geometry.dims, type, options.maxBytes); !ok) {
+        Error e = ok.error();
+        e.path = dirOrGlob;
+        return e;
+    }
+    auto created = Volume::create(geometry, type, options.maxBytes);
+    if (!created)
+        return std::move(created).error();
+    Volume volume = std::move(created).value();
+    const std::size_t sliceBytes = firstHeader.outputBytes();
+    std::span<std::byte> voxels = volume.bytes();
+    std::memcpy(voxels.data(), first.pixels.data(), sliceBytes);
+    first = {};
+
+    // The other slices decode in parallel straight into their k-slice. The reported error is
+    // the one of the lowest file index, so it does not depend on thread timing.
+    std::vector<std::optional<Error>> errors(files.size());
+    std::atomic<std::int64_t> firstFailure{nFiles};
+    std::atomic<bool> cancelled{false};
+    std::mutex progressMutex;
+    std::int64_t done = 1;
+    auto decodeOne = [&](std::int64_t k) {
+        if (k == 0 || k > firstFailure.load() || cancelled.load())
+            return;
+        const fs::path& file = files[std::size_t(k)];
+        auto destination = [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
+            if (h.width != firstHeader.width || h.height != firstHeader.height ||
+                h.bitsPerSample != firstHeader.bitsPerSample) {
+                return makeError(ErrorCode::InvalidFormat,
+                                 "slice is " + describeSlice(h) + " but the first slice " +
+                                     files[0].filename().string() + " is " +
+                                     describeSlice(firstHeader) +
+                                     "; all slices must have the same size and bit depth",
+                                 file);
+            }
+            return voxels.subspan(std::size_t(k) * sliceBytes, sliceBytes);
+        };
+        auto result = readSliceInto(file, options.maxBytes, destination);
+        if (!result) {
+            errors[std::size_t(k)] = std::move(result).error();
+            std::int64_t current = firstFailure.load();
+            while (k < current && !firstFailure.compare_exchange_weak(current, k)) {
+            }
+            return;
+        }
+        if (options.progress) {
+            std::lock_guard<std::mutex> lock(progressMutex);
+            ++done;
+            if (!options.progress(double(done) / double(nFiles)))
+                cancelled = true;
+        }
+    };
+    parallelFor(nFiles, decodeOne, options.threads);
+
+    for (auto& e : errors) {
+        if (e)
+            return std::move(*e);
+    }
+    if (cancelled)
+        return makeError(ErrorCode::InvalidArgument, "reading was cancelled", dirOrGlob);
+
+    volume.info().sourceFormat = "image-stack";
+    volume.info().modality = "";
+    volume.info().notes.push_back(
+        std::to_string(nFiles) + " slice image(s) in natural file-name order" +
+        (options.flipSlices ? ", reversed" : "") + "; orientation " +
+        (options.stackOrientation.empty() ? "LPS" : options.stackOrientation) +
+        "; origin not stored in the files, set to 0,0,0");
+    return volume;
+}
+
 }  // namespace lucent::io
