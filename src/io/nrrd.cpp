@@ -291,14 +291,12 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
         directions = std::move(parsed).value();
     }
     std::vector<double> spacings(n, 1.0);
-    bool haveSpacings = false;
     if (const std::string* s = field(header, "spacings"); s && !dirText) {
         auto parsed = parseDoubles(*s);
         if (!parsed || parsed->size() != n) {
             return bad(path, "spacings " + showValue(*s) + ", expected " + std::to_string(n) + " numbers");
         }
         spacings = std::move(parsed).value();
-        haveSpacings = true;
     }
     std::vector<std::string> kinds;
     if (const std::string* s = field(header, "kinds")) {
@@ -312,10 +310,12 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
     for (std::size_t a = 0; a < n; ++a) {
         if (dirText) spatial[a] = !directions[a].none;
         if (!kinds.empty() && isComponentKind(kinds[a])) spatial[a] = false;
-        if (!dirText && kinds.empty() && haveSpacings && std::isnan(spacings[a])) spatial[a] = false;
     }
-    // Without any hint, a 4D image with a leading size-1 axis is a 3D image.
-    if (n == 4 && !dirText && kinds.empty() && (*sizes)[0] == 1) spatial[0] = false;
+    // Without kinds or directions, the leading axis of a 4D image is a component axis when it
+    // has size 1 or no spacing ("nan").
+    if (n == 4 && !dirText && kinds.empty() && ((*sizes)[0] == 1 || std::isnan(spacings[0]))) {
+        spatial[0] = false;
+    }
 
     std::vector<std::size_t> spaceAxes;
     for (std::size_t a = 0; a < n; ++a) {
