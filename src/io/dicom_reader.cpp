@@ -1,15 +1,596 @@
-// STUB: replaced by the real GDCM-based reader.
+// DICOM series and single-file reading: directory scan (headers only), grouping by
+// SeriesInstanceUID, slice ordering by ImagePositionPatient along the slice normal, geometry,
+// parallel decoding into the volume buffer, and resampling of sheared (gantry tilt) or
+// unevenly spaced stacks onto an orthogonal uniform grid.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+
+#include "io/dicom_internal.h"
+#include <lucent/core/parallel.h>
 #include <lucent/io/dicom.h>
 
 namespace lucent::io {
-bool isDicomFile(const std::filesystem::path&) { return false; }
-Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::filesystem::path& d, const ReadOptions&) {
-    return makeError(ErrorCode::Unsupported, "DICOM is not implemented yet", d);
+
+namespace fs = std::filesystem;
+using dicom::FileHeader;
+
+namespace {
+
+std::string fmt(double v, int decimals = 3) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+    return buf;
 }
-Result<Volume> readDicom(const std::filesystem::path& p, const ReadOptions&) {
-    return makeError(ErrorCode::Unsupported, "DICOM is not implemented yet", p);
+
+struct ScanResult {
+    std::vector<FileHeader> images;
+    int unreadable = 0;
+    std::string firstProblem;
+};
+
+// Headers of every image file under a directory (recursively), in file-name order. Non-DICOM
+// files, directory files (DICOMDIR, Philips DIRFILE) and files without pixel data are skipped.
+Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options) {
+    std::vector<fs::path> paths;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+         it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        if (ec) break;
+        if (it->is_regular_file(ec)) paths.push_back(it->path());
+    }
+    if (ec) return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
+    std::sort(paths.begin(), paths.end());
+
+    std::vector<std::optional<Result<FileHeader>>> headers(paths.size());
+    parallelFor(
+        std::int64_t(paths.size()),
+        [&](std::int64_t i) {
+            const fs::path& p = paths[std::size_t(i)];
+            if (!isDicomFile(p)) return;
+            headers[std::size_t(i)] = dicom::readHeader({p, nullptr});
+        },
+        options.threads);
+
+    ScanResult scan;
+    for (auto& h : headers) {
+        if (!h) continue;
+        if (!*h) {
+            if (scan.unreadable++ == 0) scan.firstProblem = h->error().describe();
+            continue;
+        }
+        FileHeader& f = h->value();
+        if (f.isDirectoryFile() || !f.hasPixelData) continue;
+        scan.images.push_back(std::move(f));
+    }
+    return scan;
 }
-Result<void> writeDicomSeries(const Volume&, const std::filesystem::path& d) {
-    return makeError(ErrorCode::Unsupported, "DICOM writing is not implemented yet", d);
+
+struct Series {
+    std::string uid;
+    std::vector<const FileHeader*> files;
+    std::int64_t images = 0;
+};
+
+std::vector<Series> groupSeries(const std::vector<FileHeader>& images) {
+    std::map<std::string, Series> byUid;
+    for (const FileHeader& f : images) {
+        Series& s = byUid[f.seriesUid];
+        s.uid = f.seriesUid;
+        s.files.push_back(&f);
+        s.images += f.frames;
+    }
+    std::vector<Series> out;
+    for (auto& [uid, s] : byUid) out.push_back(std::move(s));
+    std::stable_sort(out.begin(), out.end(),
+                     [](const Series& a, const Series& b) { return a.images > b.images; });
+    return out;
 }
+
+// One 2D image of the stack: a frame of a file and where it is.
+struct Slice {
+    const FileHeader* file = nullptr;
+    std::int64_t frame = 0;
+    Vec3d position;
+    double along = 0;  // position projected on the slice normal
+};
+
+bool finite(const Vec3d& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+struct Frame3 {
+    Vec3d row{1, 0, 0};
+    Vec3d col{0, 1, 0};
+    Vec3d normal{0, 0, 1};
+};
+
+// DICOM PS3.3 C.7.6.2.1.1: ImageOrientationPatient is two unit vectors, row then column.
+Result<Frame3> orientationOf(const FileHeader& f, const ReadOptions& options) {
+    Frame3 fr;
+    if (!f.orientation) {
+        options.warning(f.name() + ": no ImageOrientationPatient; assuming axial (1,0,0,0,1,0)");
+        return fr;
+    }
+    const auto& o = *f.orientation;
+    Vec3d row{o[0], o[1], o[2]}, col{o[3], o[4], o[5]};
+    if (!finite(row) || !finite(col)) {
+        return makeError(ErrorCode::InvalidFormat, "ImageOrientationPatient is not finite", f.source.path);
+    }
+    if (length(row) < 1e-6 || length(col) < 1e-6) {
+        return makeError(ErrorCode::InvalidFormat, "ImageOrientationPatient has a zero vector",
+                         f.source.path);
+    }
+    row = normalize(row);
+    col = normalize(col);
+    if (std::abs(dot(row, col)) > 1e-2) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "ImageOrientationPatient row and column are not perpendicular (dot " +
+                             fmt(dot(row, col), 4) + ")",
+                         f.source.path);
+    }
+    col = normalize(col - row * dot(row, col));
+    fr.row = row;
+    fr.col = col;
+    fr.normal = cross(row, col);
+    return fr;
+}
+
+Result<std::array<double, 2>> pixelSpacingOf(const FileHeader& f, const ReadOptions& options) {
+    if (!f.pixelSpacing) {
+        options.warning(f.name() + ": no PixelSpacing; assuming 1 mm");
+        return std::array<double, 2>{1, 1};
+    }
+    const auto& ps = *f.pixelSpacing;
+    for (double v : ps) {
+        if (!std::isfinite(v) || v <= 0 || v > 1e4) {
+            return makeError(ErrorCode::InvalidFormat, "PixelSpacing " + fmt(v, 6) + " is not positive",
+                             f.source.path);
+        }
+    }
+    return ps;
+}
+
+// Spacing between frames of a multi-frame file without per-frame positions.
+double frameStep(const FileHeader& f) {
+    if (f.spacingBetweenSlices > 0 && std::isfinite(f.spacingBetweenSlices)) return f.spacingBetweenSlices;
+    if (f.sliceThickness > 0 && std::isfinite(f.sliceThickness)) return f.sliceThickness;
+    return 1.0;
+}
+
+Result<std::vector<Slice>> collectSlices(const std::vector<const FileHeader*>& files,
+                                         const Frame3& fr,
+                                         const std::string& name,
+                                         const ReadOptions& options) {
+    std::vector<Slice> slices;
+    std::int64_t total = 0;
+    for (const FileHeader* f : files) total += f->frames;
+    bool warnedSpacing = false;
+    for (const FileHeader* f : files) {
+        for (std::int64_t k = 0; k < f->frames; ++k) {
+            Slice s;
+            s.file = f;
+            s.frame = k;
+            if (std::size_t(k) < f->framePositions.size() && f->framePositions[std::size_t(k)]) {
+                s.position = *f->framePositions[std::size_t(k)];
+            } else if (f->position) {
+                if (k > 0 && f->spacingBetweenSlices <= 0 && f->sliceThickness <= 0 && !warnedSpacing) {
+                    options.warning(f->name() + ": frames have no positions or spacing; assuming 1 mm");
+                    warnedSpacing = true;
+                }
+                s.position = *f->position + fr.normal * (double(k) * frameStep(*f));
+            } else if (total == 1 || files.size() == 1) {
+                if (k == 0) options.warning(f->name() + ": no ImagePositionPatient; origin set to 0");
+                s.position = fr.normal * (double(k) * frameStep(*f));
+            } else {
+                return makeError(ErrorCode::InvalidFormat,
+                                 "no ImagePositionPatient: cannot order the slices of the series",
+                                 f->source.path);
+            }
+            if (!finite(s.position)) {
+                return makeError(ErrorCode::InvalidFormat, "ImagePositionPatient is not finite",
+                                 f->source.path);
+            }
+            s.along = dot(s.position, fr.normal);
+            slices.push_back(s);
+        }
+    }
+    std::stable_sort(slices.begin(), slices.end(),
+                     [](const Slice& a, const Slice& b) { return a.along < b.along; });
+    for (std::size_t i = 1; i < slices.size(); ++i) {
+        if (slices[i].along - slices[i - 1].along < 1e-3) {
+            return makeError(ErrorCode::Unsupported,
+                             "two images at the same position " + fmt(slices[i].along) +
+                                 " mm along the slice normal (" + slices[i - 1].file->name() +
+                                 ", " + slices[i].file->name() +
+                                 "): several acquisitions in one series?",
+                             name);
+        }
+    }
+    return slices;
+}
+
+Result<void> checkConsistent(const std::vector<const FileHeader*>& files, const std::string& name) {
+    const FileHeader& a = *files.front();
+    if (a.rows <= 0 || a.columns <= 0) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "Rows " + std::to_string(a.rows) + " x Columns " + std::to_string(a.columns),
+                         a.source.path);
+    }
+    for (const FileHeader* f : files) {
+        if (f->rows != a.rows || f->columns != a.columns || f->samplesPerPixel != a.samplesPerPixel ||
+            f->bitsAllocated != a.bitsAllocated || f->pixelRepresentation != a.pixelRepresentation) {
+            return makeError(ErrorCode::Unsupported,
+                             "images of different size or pixel format in one series (" + a.name() +
+                                 " vs " + f->name() + ")",
+                             name);
+        }
+        if (f->orientation && a.orientation) {
+            for (int i = 0; i < 6; ++i) {
+                if (std::abs((*f->orientation)[std::size_t(i)] - (*a.orientation)[std::size_t(i)]) > 1e-3) {
+                    return makeError(ErrorCode::Unsupported,
+                                     "images with different orientations in one series (" + a.name() +
+                                         " vs " + f->name() + ")",
+                                     name);
+                }
+            }
+        }
+    }
+    return {};
+}
+
+// Decodes every slice's frame into dst(k) on options.threads threads, reporting progress.
+Result<void> decodeSlices(const std::vector<Slice>& slices,
+                          const dicom::PixelPlan& plan,
+                          const std::function<void*(std::int64_t)>& dst,
+                          const ReadOptions& options) {
+    // Group the targets by file so each file is read once.
+    std::map<const FileHeader*, std::vector<dicom::FrameTarget>> byFile;
+    std::vector<const FileHeader*> order;
+    for (std::size_t k = 0; k < slices.size(); ++k) {
+        auto& v = byFile[slices[k].file];
+        if (v.empty()) order.push_back(slices[k].file);
+        v.push_back({slices[k].frame, dst(std::int64_t(k))});
+    }
+    std::vector<std::optional<Error>> errors(order.size());
+    std::atomic<std::int64_t> done{0};
+    std::atomic<bool> cancelled{false};
+    std::mutex progressMutex;
+    parallelFor(
+        std::int64_t(order.size()),
+        [&](std::int64_t i) {
+            if (cancelled) return;
+            const FileHeader* f = order[std::size_t(i)];
+            auto r = dicom::decodeFrames(*f, plan, byFile[f], options.maxBytes);
+            if (!r) errors[std::size_t(i)] = r.error();
+            const std::int64_t n = ++done;
+            if (options.progress) {
+                std::lock_guard lock(progressMutex);
+                if (!options.progress(double(n) / double(order.size()))) cancelled = true;
+            }
+        },
+        options.threads);
+    for (auto& e : errors) {
+        if (e) return *e;
+    }
+    if (cancelled) return makeError(ErrorCode::InvalidArgument, "reading cancelled");
+    return {};
+}
+
+struct StackShape {
+    bool sheared = false;
+    bool uneven = false;
+    double tiltDeg = 0;
+    double minStep = 0, maxStep = 0, medianStep = 0;
+    std::vector<double> u, v;  // in-plane offsets of each slice from slice 0 (mm, row/col)
+};
+
+StackShape analyseStack(const std::vector<Slice>& slices, const Frame3& fr, const std::array<double, 2>& ps) {
+    StackShape s;
+    const std::size_t n = slices.size();
+    s.u.resize(n);
+    s.v.resize(n);
+    double maxOffsetPx = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Vec3d d = slices[k].position - slices[0].position;
+        s.u[k] = dot(d, fr.row);
+        s.v[k] = dot(d, fr.col);
+        maxOffsetPx = std::max({maxOffsetPx, std::abs(s.u[k]) / ps[1], std::abs(s.v[k]) / ps[0]});
+    }
+    if (n < 2) return s;
+    s.sheared = maxOffsetPx > 0.05;
+    const double height = slices[n - 1].along - slices[0].along;
+    s.tiltDeg = std::atan2(std::hypot(s.u[n - 1], s.v[n - 1]), height) * 180.0 / M_PI;
+    std::vector<double> steps;
+    for (std::size_t k = 1; k < n; ++k) steps.push_back(slices[k].along - slices[k - 1].along);
+    std::vector<double> sorted = steps;
+    std::sort(sorted.begin(), sorted.end());
+    s.minStep = sorted.front();
+    s.maxStep = sorted.back();
+    s.medianStep = sorted[sorted.size() / 2];
+    // Relative tolerance of 1% of the median step (scanners round positions to ~1e-4 mm).
+    const double tol = std::max(0.01 * s.medianStep, 1e-4);
+    s.uneven = s.maxStep - s.medianStep > tol || s.medianStep - s.minStep > tol;
+    return s;
+}
+
+// Resamples the stack (float, one frame per slice) onto an orthogonal uniform grid: for each
+// output voxel, bilinear in each neighbouring input slice at the same world point projected
+// along the normal, then linear along the stack.
+template <class T>
+void resampleInto(Volume& out,
+                  const std::vector<float>& stack,
+                  const std::vector<Slice>& slices,
+                  const StackShape& shape,
+                  const std::array<double, 2>& ps,
+                  double stepMm,
+                  int threads) {
+    const std::int64_t nx = out.dims().x, ny = out.dims().y, nz = out.dims().z;
+    const std::int64_t plane = nx * ny;
+    float pad = std::numeric_limits<float>::infinity();
+    for (float v : stack) pad = std::min(pad, v);
+    auto data = out.voxels<T>();
+    const double base = slices[0].along;
+    auto sampleSlice = [&](std::size_t s, double fi, double fj) -> double {
+        if (fi < -1e-6 || fj < -1e-6 || fi > double(nx - 1) + 1e-6 || fj > double(ny - 1) + 1e-6) {
+            return pad;
+        }
+        fi = std::clamp(fi, 0.0, double(nx - 1));
+        fj = std::clamp(fj, 0.0, double(ny - 1));
+        const std::int64_t i0 = std::min<std::int64_t>(std::int64_t(fi), nx - 2 < 0 ? 0 : nx - 2);
+        const std::int64_t j0 = std::min<std::int64_t>(std::int64_t(fj), ny - 2 < 0 ? 0 : ny - 2);
+        const std::int64_t i1 = std::min(i0 + 1, nx - 1), j1 = std::min(j0 + 1, ny - 1);
+        const double ti = fi - double(i0), tj = fj - double(j0);
+        const float* p = stack.data() + std::int64_t(s) * plane;
+        const double a = p[j0 * nx + i0] * (1 - ti) + p[j0 * nx + i1] * ti;
+        const double b = p[j1 * nx + i0] * (1 - ti) + p[j1 * nx + i1] * ti;
+        return a * (1 - tj) + b * tj;
+    };
+    parallelFor(
+        nz,
+        [&](std::int64_t k) {
+            const double t = base + double(k) * stepMm;
+            // The input slices a, b = a+1 around t along the normal.
+            std::size_t b = std::size_t(std::lower_bound(slices.begin(), slices.end(), t,
+                                                         [](const Slice& s, double x) { return s.along < x; }) -
+                                        slices.begin());
+            b = std::clamp<std::size_t>(b, 1, slices.size() - 1);
+            const std::size_t a = b - 1;
+            double w = (t - slices[a].along) / (slices[b].along - slices[a].along);
+            w = std::clamp(w, 0.0, 1.0);
+            T* dst = data.data() + k * plane;
+            for (std::int64_t j = 0; j < ny; ++j) {
+                for (std::int64_t i = 0; i < nx; ++i) {
+                    const double va = w < 1 ? sampleSlice(a, double(i) - shape.u[a] / ps[1],
+                                                          double(j) - shape.v[a] / ps[0])
+                                            : 0.0;
+                    const double vb = w > 0 ? sampleSlice(b, double(i) - shape.u[b] / ps[1],
+                                                          double(j) - shape.v[b] / ps[0])
+                                            : 0.0;
+                    const double v = va * (1 - w) + vb * w;
+                    if constexpr (std::is_same_v<T, float>) {
+                        dst[j * nx + i] = float(v);
+                    } else {
+                        dst[j * nx + i] = T(std::clamp(std::nearbyint(v), double(std::numeric_limits<T>::min()),
+                                                       double(std::numeric_limits<T>::max())));
+                    }
+                }
+            }
+        },
+        threads);
+}
+
+// A float volume whose values all turn out to be integers in int16 range is stored as int16
+// (the header's BitsStored range was too wide to decide before decoding).
+Volume narrowToInt16(Volume vol, std::uint64_t maxBytes) {
+    auto src = vol.voxels<float>();
+    for (float v : src) {
+        if (!(v >= -32768.0f && v <= 32767.0f) || v != std::floor(v)) return vol;
+    }
+    auto narrowR = Volume::create(vol.geometry(), VoxelType::Int16, maxBytes);
+    if (!narrowR) return vol;
+    Volume narrow = std::move(narrowR).value();
+    auto dst = narrow.voxels<std::int16_t>();
+    for (std::size_t i = 0; i < src.size(); ++i) dst[i] = std::int16_t(src[i]);
+    return narrow;
+}
+
+void fillInfo(Volume& vol, const FileHeader& first) {
+    vol.info().modality = first.modality;
+    vol.info().seriesDescription = first.description;
+    vol.info().seriesInstanceUid = first.seriesUid;
+    vol.info().sourceFormat = "dicom";
+}
+
+// Builds the volume from the image files of one series (or one file).
+Result<Volume> assemble(const std::vector<const FileHeader*>& files,
+                        const std::string& name,
+                        const ReadOptions& options) {
+    LUCENT_TRY(checkConsistent(files, name));
+    const FileHeader& first = *files.front();
+    auto frR = orientationOf(first, options);
+    if (!frR) return std::move(frR).error();
+    const Frame3 fr = *frR;
+    auto psR = pixelSpacingOf(first, options);
+    if (!psR) return std::move(psR).error();
+    const std::array<double, 2> ps = *psR;
+    auto planR = dicom::planPixels(files, name);
+    if (!planR) return std::move(planR).error();
+    const dicom::PixelPlan plan = *planR;
+    auto slicesR = collectSlices(files, fr, name, options);
+    if (!slicesR) return std::move(slicesR).error();
+    const std::vector<Slice> slices = std::move(slicesR).value();
+    const std::int64_t nSlices = std::int64_t(slices.size());
+    const StackShape shape = analyseStack(slices, fr, ps);
+
+    VolumeGeometry g;
+    g.dims = {first.columns, first.rows, nSlices};
+    g.spacingMm = {ps[1], ps[0], 1.0};
+    g.originMm = slices[0].position;
+    g.direction = Mat3::fromColumns(fr.row, fr.col, fr.normal);
+    if (nSlices == 1) {
+        g.spacingMm.z = frameStep(first);
+    } else {
+        g.spacingMm.z = (slices.back().along - slices.front().along) / double(nSlices - 1);
+    }
+    const std::int64_t plane = g.dims.x * g.dims.y;
+
+    if (!shape.sheared && !shape.uneven) {
+        auto volR = Volume::create(g, plan.type, options.maxBytes);
+        if (!volR) {
+            Error e = std::move(volR).error();
+            if (e.path.empty()) e.path = name;
+            return e;
+        }
+        Volume vol = std::move(volR).value();
+        std::byte* base = vol.bytes().data();
+        const std::size_t bpv = bytesPerVoxel(plan.type);
+        LUCENT_TRY(decodeSlices(
+            slices, plan, [&](std::int64_t k) -> void* { return base + std::size_t(k * plane) * bpv; },
+            options));
+        if (plan.mayNarrowToInt16) vol = narrowToInt16(std::move(vol), options.maxBytes);
+        fillInfo(vol, first);
+        if (plan.luminance) vol.info().notes.push_back("colour images converted to luminance");
+        return vol;
+    }
+
+    // Sheared and/or uneven: decode the stack as float, then resample.
+    std::string why;
+    if (shape.uneven) {
+        why = "uneven slice spacing: steps along the normal from " + fmt(shape.minStep) + " to " +
+              fmt(shape.maxStep) + " mm (median " + fmt(shape.medianStep) + " mm)";
+        if (options.unevenSlices == UnevenSlicePolicy::Refuse) {
+            return makeError(ErrorCode::Unsupported,
+                             why + "; refusing to stack them (uneven-slice policy is Refuse)", name);
+        }
+    }
+    const double stepMm = shape.uneven ? shape.medianStep : g.spacingMm.z;
+    const double height = slices.back().along - slices.front().along;
+    VolumeGeometry og = g;
+    og.spacingMm.z = stepMm;
+    og.dims.z = std::int64_t(std::floor(height / stepMm + 0.5)) + 1;
+    LUCENT_TRY(checkVolumeSize(g.dims, VoxelType::Float32, options.maxBytes));
+    auto outR = Volume::create(og, plan.type, options.maxBytes);
+    if (!outR) {
+        Error e = std::move(outR).error();
+        if (e.path.empty()) e.path = name;
+        return e;
+    }
+    Volume out = std::move(outR).value();
+    std::vector<float> stack(std::size_t(plane * nSlices));
+    dicom::PixelPlan floatPlan = plan;
+    floatPlan.type = VoxelType::Float32;
+    LUCENT_TRY(decodeSlices(
+        slices, floatPlan, [&](std::int64_t k) -> void* { return stack.data() + k * plane; }, options));
+    switch (plan.type) {
+        case VoxelType::UInt8: resampleInto<std::uint8_t>(out, stack, slices, shape, ps, stepMm, options.threads); break;
+        case VoxelType::Int16: resampleInto<std::int16_t>(out, stack, slices, shape, ps, stepMm, options.threads); break;
+        case VoxelType::UInt16: resampleInto<std::uint16_t>(out, stack, slices, shape, ps, stepMm, options.threads); break;
+        case VoxelType::Float32: resampleInto<float>(out, stack, slices, shape, ps, stepMm, options.threads); break;
+    }
+    fillInfo(out, first);
+    if (shape.sheared) {
+        out.info().notes.push_back("gantry tilt " + fmt(shape.tiltDeg, 1) +
+                                   " deg: resampled onto an orthogonal grid");
+    }
+    if (shape.uneven) {
+        const std::string what = why + ": resampled onto a uniform " + fmt(stepMm) +
+                                 " mm grid (the median step), " + std::to_string(og.dims.z) +
+                                 " slices from " + std::to_string(nSlices);
+        out.info().notes.push_back(what);
+        options.warning(name + ": " + what);
+    }
+    if (plan.luminance) out.info().notes.push_back("colour images converted to luminance");
+    return out;
+}
+
+Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& options) {
+    auto hR = dicom::readHeader(source);
+    if (!hR) return std::move(hR).error();
+    const FileHeader& h = *hR;
+    if (h.isDirectoryFile()) {
+        return makeError(ErrorCode::Unsupported,
+                         "a DICOM directory file (DICOMDIR) holds no image; open its folder instead",
+                         source.path);
+    }
+    if (!h.hasPixelData) {
+        if (h.rows <= 0 || h.columns <= 0) {
+            return makeError(ErrorCode::InvalidFormat, "not an image: no Rows/Columns or PixelData",
+                             source.path);
+        }
+        return makeError(ErrorCode::InvalidFormat, "no PixelData", source.path);
+    }
+    return assemble({&h}, source.path.string(), options);
+}
+
+}  // namespace
+
+Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& directory,
+                                                        const ReadOptions& options) {
+    std::error_code ec;
+    if (!fs::is_directory(directory, ec)) {
+        return makeError(ErrorCode::NotFound, "not a directory", directory);
+    }
+    auto scan = scanDirectory(directory, options);
+    if (!scan) return std::move(scan).error();
+    std::vector<DicomSeriesSummary> out;
+    for (const Series& s : groupSeries(scan->images)) {
+        DicomSeriesSummary d;
+        d.seriesInstanceUid = s.uid;
+        d.description = s.files.front()->description;
+        d.modality = s.files.front()->modality;
+        d.imageCount = int(s.images);
+        d.rows = s.files.front()->rows;
+        d.columns = s.files.front()->columns;
+        out.push_back(std::move(d));
+    }
+    return out;
+}
+
+Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "no such file or directory", path);
+    if (!fs::is_directory(path, ec)) return readSingle({path, nullptr}, options);
+
+    auto scanR = scanDirectory(path, options);
+    if (!scanR) return std::move(scanR).error();
+    const ScanResult& scan = *scanR;
+    if (scan.unreadable > 0) {
+        options.warning(path.string() + ": skipped " + std::to_string(scan.unreadable) +
+                        " unreadable DICOM file(s), first: " + scan.firstProblem);
+    }
+    const std::vector<Series> series = groupSeries(scan.images);
+    if (series.empty()) {
+        return makeError(ErrorCode::InvalidFormat, "no DICOM image files in the directory", path);
+    }
+    const Series* chosen = &series.front();
+    if (options.seriesUid) {
+        chosen = nullptr;
+        std::string known;
+        for (const Series& s : series) {
+            if (s.uid == *options.seriesUid) chosen = &s;
+            if (!known.empty()) known.append(", ");
+            known.append(s.uid).append(" (").append(std::to_string(s.images)).append(" images)");
+        }
+        if (!chosen) {
+            return makeError(ErrorCode::InvalidArgument,
+                             "no series " + *options.seriesUid + "; available: " + known, path);
+        }
+    } else if (series.size() > 1) {
+        options.warning(path.string() + ": " + std::to_string(series.size()) +
+                        " series found; reading " + chosen->uid + " (" +
+                        std::to_string(chosen->images) + " images, the most)");
+    }
+    return assemble(chosen->files, path.string(), options);
+}
+
+Result<Volume> readDicomBuffer(std::span<const std::byte> data,
+                               const ReadOptions& options,
+                               const fs::path& name) {
+    auto bytes = std::make_shared<const std::string>(reinterpret_cast<const char*>(data.data()),
+                                                     data.size());
+    return readSingle({name, bytes}, options);
+}
+
 }  // namespace lucent::io

@@ -2,7 +2,9 @@
 // `lucent convert`. Series are sorted by ImagePositionPatient projected on the slice normal.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,11 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::filesystem::p
 // A directory (series chosen by options.seriesUid or most images) or a single file
 // (multi-frame or one slice).
 Result<Volume> readDicom(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// One DICOM file held in memory (the fuzz entry point); `name` is used in messages.
+Result<Volume> readDicomBuffer(std::span<const std::byte> data,
+                               const ReadOptions& options = {},
+                               const std::filesystem::path& name = "<memory>");
 
 // Writes the volume as one CT/MR image file per k slice (int16 or uint16 with rescale as
 // needed), with ImagePositionPatient/ImageOrientationPatient from the volume geometry.

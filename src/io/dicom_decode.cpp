@@ -1,0 +1,325 @@
+// DICOM pixel decoding through GDCM (every transfer syntax it decodes) and the mapping of
+// stored values to physical ones: BitsStored masking and sign extension, MONOCHROME1
+// inversion, RescaleSlope/Intercept, colour to luminance.
+#include <gdcmImage.h>
+#include <gdcmImageReader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "io/dicom_internal.h"
+
+namespace lucent::io::dicom {
+
+namespace {
+
+struct StoredRange {
+    double lo = 0;
+    double hi = 0;
+};
+
+StoredRange storedRange(int bitsStored, bool isSigned) {
+    const double span = std::ldexp(1.0, bitsStored);
+    if (isSigned) return {-span / 2, span / 2 - 1};
+    return {0, span - 1};
+}
+
+bool isColour(const std::string& pi) {
+    return pi == "RGB" || pi.rfind("YBR", 0) == 0;
+}
+
+bool isIntegral(double v) { return std::isfinite(v) && v == std::floor(v); }
+
+}  // namespace
+
+Result<PixelPlan> planPixels(const std::vector<const FileHeader*>& files, const std::string& name) {
+    PixelPlan plan;
+    if (files.empty()) return makeError(ErrorCode::InvalidFormat, "no image files", name);
+    const FileHeader& first = *files.front();
+    if (first.bitsAllocated != 8 && first.bitsAllocated != 16 && first.bitsAllocated != 32) {
+        return makeError(ErrorCode::Unsupported,
+                         "BitsAllocated " + std::to_string(first.bitsAllocated) +
+                             " (only 8, 16 and 32 are supported)",
+                         name);
+    }
+    if (first.photometric == "PALETTE COLOR") {
+        return makeError(ErrorCode::Unsupported, "PALETTE COLOR images are not supported", name);
+    }
+    if (first.samplesPerPixel == 3 && isColour(first.photometric)) {
+        plan.luminance = true;
+        plan.type = first.bitsAllocated == 8 ? VoxelType::UInt8 : VoxelType::Float32;
+        return plan;
+    }
+    if (first.samplesPerPixel != 1) {
+        return makeError(ErrorCode::Unsupported,
+                         "SamplesPerPixel " + std::to_string(first.samplesPerPixel) + " with " +
+                             first.photometric + " is not supported",
+                         name);
+    }
+    bool noRescale = true;
+    bool integral = true;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const FileHeader* f : files) {
+        if (!std::isfinite(f->slope) || !std::isfinite(f->intercept) || f->slope == 0) {
+            return makeError(ErrorCode::InvalidFormat,
+                             "RescaleSlope/Intercept must be finite with slope != 0", f->name());
+        }
+        if (f->bitsStored < 1 || f->bitsStored > f->bitsAllocated) {
+            return makeError(ErrorCode::InvalidFormat,
+                             "BitsStored " + std::to_string(f->bitsStored) + " with BitsAllocated " +
+                                 std::to_string(f->bitsAllocated),
+                             f->name());
+        }
+        noRescale = noRescale && f->slope == 1 && f->intercept == 0;
+        integral = integral && isIntegral(f->slope) && isIntegral(f->intercept);
+        const StoredRange r = storedRange(f->bitsStored, f->pixelRepresentation == 1);
+        const double a = r.lo * f->slope + f->intercept;
+        const double b = r.hi * f->slope + f->intercept;
+        lo = std::min({lo, a, b});
+        hi = std::max({hi, a, b});
+    }
+    if (noRescale && first.pixelRepresentation == 0 && first.bitsAllocated == 8) {
+        plan.type = VoxelType::UInt8;
+    } else if (noRescale && first.pixelRepresentation == 0 && hi <= 65535) {
+        plan.type = VoxelType::UInt16;
+    } else if (integral && lo >= -32768 && hi <= 32767) {
+        plan.type = VoxelType::Int16;
+    } else if (integral && lo >= 0 && hi <= 65535) {
+        plan.type = VoxelType::UInt16;
+    } else {
+        plan.type = VoxelType::Float32;
+        plan.mayNarrowToInt16 = integral;
+    }
+    return plan;
+}
+
+namespace {
+
+// How to turn one decoded frame's samples into physical values.
+struct FrameLayout {
+    std::int64_t pixels = 0;
+    int samples = 1;
+    int bytesPerSample = 2;
+    bool isSigned = false;
+    int bitsStored = 16;
+    int highBit = 15;
+    bool planar = false;
+    bool monochrome1 = false;
+    std::string photometric;
+    double slope = 1;
+    double intercept = 0;
+};
+
+template <class S>
+std::int64_t loadSample(const char* p) {
+    S v;
+    std::memcpy(&v, p, sizeof(S));
+    return std::int64_t(v);
+}
+
+// Stored value -> masked, sign-extended integer (PS3.5 8.1.1: bits above HighBit are not
+// pixel data).
+inline std::int64_t maskStored(std::uint64_t raw, const FrameLayout& l) {
+    const int shift = std::max(0, l.highBit + 1 - l.bitsStored);
+    const std::uint64_t mask = l.bitsStored >= 64 ? ~0ull : ((1ull << l.bitsStored) - 1);
+    const std::uint64_t u = (raw >> shift) & mask;
+    if (l.isSigned && (u >> (l.bitsStored - 1)) & 1u) return std::int64_t(u) - (std::int64_t(1) << l.bitsStored);
+    return std::int64_t(u);
+}
+
+template <class T>
+inline T toStorage(double v) {
+    if constexpr (std::is_same_v<T, float>) {
+        return float(v);
+    } else {
+        const double lo = double(std::numeric_limits<T>::min());
+        const double hi = double(std::numeric_limits<T>::max());
+        return T(std::clamp(std::nearbyint(v), lo, hi));
+    }
+}
+
+template <class T, class S>
+void convertMono(const char* src, T* dst, const FrameLayout& l) {
+    const StoredRange r = storedRange(l.bitsStored, l.isSigned);
+    const std::int64_t flip = std::int64_t(r.lo + r.hi);
+    for (std::int64_t p = 0; p < l.pixels; ++p) {
+        const std::uint64_t raw =
+            std::uint64_t(loadSample<S>(src + p * std::int64_t(sizeof(S)))) &
+            (sizeof(S) >= 8 ? ~0ull : ((1ull << (8 * sizeof(S))) - 1));
+        std::int64_t v = maskStored(raw, l);
+        if (l.monochrome1) v = flip - v;
+        dst[p] = toStorage<T>(double(v) * l.slope + l.intercept);
+    }
+}
+
+template <class T, class S>
+void convertColour(const char* src, T* dst, const FrameLayout& l, std::int64_t frameBytes) {
+    const std::int64_t n = l.pixels;
+    const bool ybr = l.photometric.rfind("YBR", 0) == 0;
+    const bool subsampled = frameBytes < n * 3 * std::int64_t(sizeof(S));  // YBR_FULL_422 raw
+    for (std::int64_t p = 0; p < n; ++p) {
+        double y = 0;
+        if (subsampled) {
+            // YBR_FULL_422: Y0 Y1 Cb Cr for each pair of pixels (PS3.3 C.7.6.3.1.2).
+            y = double(loadSample<S>(src + ((p / 2) * 4 + p % 2) * std::int64_t(sizeof(S))));
+        } else {
+            auto sample = [&](int c) {
+                const std::int64_t idx = l.planar ? c * n + p : p * 3 + c;
+                return double(loadSample<S>(src + idx * std::int64_t(sizeof(S))));
+            };
+            // ITU-R BT.601 luma; a YBR image already carries it in its first sample.
+            y = ybr ? sample(0) : 0.299 * sample(0) + 0.587 * sample(1) + 0.114 * sample(2);
+        }
+        dst[p] = toStorage<T>(y);
+    }
+}
+
+template <class T>
+void convertFrame(const char* src, void* dstVoid, const FrameLayout& l, std::int64_t frameBytes) {
+    T* dst = static_cast<T*>(dstVoid);
+    if (l.samples == 3) {
+        if (l.bytesPerSample == 1) convertColour<T, std::uint8_t>(src, dst, l, frameBytes);
+        else if (l.bytesPerSample == 2) convertColour<T, std::uint16_t>(src, dst, l, frameBytes);
+        else convertColour<T, std::uint32_t>(src, dst, l, frameBytes);
+        return;
+    }
+    switch (l.bytesPerSample) {
+        case 1: convertMono<T, std::uint8_t>(src, dst, l); break;
+        case 2: convertMono<T, std::uint16_t>(src, dst, l); break;
+        default: convertMono<T, std::uint32_t>(src, dst, l); break;
+    }
+}
+
+bool isNativeSyntax(const std::string& ts) {
+    return ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2";
+}
+
+Result<void> decodeImpl(const FileHeader& h,
+                        const PixelPlan& plan,
+                        const std::vector<FrameTarget>& targets,
+                        std::uint64_t maxBytes) {
+    const std::string& name = h.name();
+    // Refuse absurd declared sizes before GDCM allocates anything for them.
+    const double declared = double(h.rows) * double(h.columns) * double(h.frames) *
+                            double(std::max(1, h.samplesPerPixel)) * double(h.bitsAllocated / 8);
+    if (declared > double(maxBytes)) {
+        return makeError(ErrorCode::TooLarge,
+                         "pixel data of " + std::to_string(h.columns) + "x" + std::to_string(h.rows) +
+                             "x" + std::to_string(h.frames) + " frames exceeds the memory limit",
+                         name);
+    }
+    gdcm::ImageReader reader;
+    std::unique_ptr<std::istringstream> stream;
+    if (h.source.memory) {
+        stream = std::make_unique<std::istringstream>(*h.source.memory);
+        reader.SetStream(*stream);
+    } else {
+        reader.SetFileName(h.source.path.string().c_str());
+    }
+    if (!reader.Read()) {
+        return makeError(ErrorCode::InvalidFormat, "GDCM cannot read the image (transfer syntax " +
+                                                       h.transferSyntax + ")",
+                         name);
+    }
+    const gdcm::Image& image = reader.GetImage();
+    const unsigned nDims = image.GetNumberOfDimensions();
+    const std::int64_t columns = image.GetDimension(0);
+    const std::int64_t rows = image.GetDimension(1);
+    const std::int64_t frames = nDims >= 3 ? image.GetDimension(2) : 1;
+    if (columns != h.columns || rows != h.rows || frames < h.frames) {
+        return makeError(ErrorCode::InvalidFormat, "image dimensions disagree with the header", name);
+    }
+    const gdcm::PixelFormat& pf = image.GetPixelFormat();
+    FrameLayout l;
+    l.pixels = rows * columns;
+    l.samples = pf.GetSamplesPerPixel();
+    l.bytesPerSample = pf.GetBitsAllocated() / 8;
+    l.isSigned = pf.GetPixelRepresentation() == 1;
+    l.bitsStored = pf.GetBitsStored();
+    l.highBit = pf.GetHighBit();
+    l.planar = image.GetPlanarConfiguration() == 1;
+    l.slope = h.slope;
+    l.intercept = h.intercept;
+    if (l.bytesPerSample != 1 && l.bytesPerSample != 2 && l.bytesPerSample != 4) {
+        return makeError(ErrorCode::Unsupported,
+                         "decoded BitsAllocated " + std::to_string(pf.GetBitsAllocated()), name);
+    }
+    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample) l.bitsStored = 8 * l.bytesPerSample;
+    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample) l.highBit = l.bitsStored - 1;
+    if ((l.samples == 3) != plan.luminance || (l.samples != 1 && l.samples != 3)) {
+        return makeError(ErrorCode::Unsupported, "unexpected SamplesPerPixel " +
+                                                     std::to_string(l.samples), name);
+    }
+    const std::uint64_t length = image.GetBufferLength();
+    if (length > maxBytes) {
+        return makeError(ErrorCode::TooLarge, "decoded pixel data exceeds the memory limit", name);
+    }
+    const std::int64_t fullFrameBytes = l.pixels * l.samples * l.bytesPerSample;
+    const std::int64_t frameBytes = plan.luminance ? std::int64_t(length) / frames : fullFrameBytes;
+    if (frameBytes <= 0 || std::int64_t(length) < frameBytes * frames) {
+        return makeError(ErrorCode::InvalidFormat, "decoded pixel buffer is shorter than the image",
+                         name);
+    }
+    // A native (uncompressed) PixelData shorter than declared is a truncated file.
+    if (isNativeSyntax(h.transferSyntax) && h.pixelDataOffset > 0) {
+        const std::int64_t perFrame = h.photometric == "YBR_FULL_422"
+                                          ? l.pixels * 2 * l.bytesPerSample
+                                          : fullFrameBytes;
+        const std::uint64_t need = std::uint64_t(perFrame * h.frames);
+        if (h.pixelDataOffset + need > h.fileSize) {
+            return makeError(ErrorCode::Truncated,
+                             "PixelData holds " + std::to_string(h.fileSize - h.pixelDataOffset) +
+                                 " bytes, the header promises " + std::to_string(need),
+                             name, std::int64_t(h.pixelDataOffset));
+        }
+    }
+    std::vector<char> buffer(length);
+    if (!image.GetBuffer(buffer.data())) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "cannot decode the pixel data (transfer syntax " + h.transferSyntax +
+                             "; truncated or corrupt)",
+                         name);
+    }
+    // Codecs may report the colour space they decoded to (e.g. YBR_FULL_422 JPEG -> RGB).
+    const char* pi = gdcm::PhotometricInterpretation::GetPIString(image.GetPhotometricInterpretation());
+    l.photometric = pi ? pi : h.photometric;
+    l.monochrome1 = l.photometric == "MONOCHROME1";
+    for (const FrameTarget& t : targets) {
+        if (t.frame < 0 || t.frame >= frames) {
+            return makeError(ErrorCode::Internal, "frame index out of range", name);
+        }
+        const char* src = buffer.data() + t.frame * frameBytes;
+        switch (plan.type) {
+            case VoxelType::UInt8: convertFrame<std::uint8_t>(src, t.dst, l, frameBytes); break;
+            case VoxelType::Int16: convertFrame<std::int16_t>(src, t.dst, l, frameBytes); break;
+            case VoxelType::UInt16: convertFrame<std::uint16_t>(src, t.dst, l, frameBytes); break;
+            case VoxelType::Float32: convertFrame<float>(src, t.dst, l, frameBytes); break;
+        }
+    }
+    return {};
+}
+
+}  // namespace
+
+Result<void> decodeFrames(const FileHeader& header,
+                          const PixelPlan& plan,
+                          const std::vector<FrameTarget>& targets,
+                          std::uint64_t maxBytes) {
+    quietGdcm();
+    try {
+        return decodeImpl(header, plan, targets, maxBytes);
+    } catch (const std::bad_alloc&) {
+        throw;
+    } catch (const std::exception& e) {
+        return makeError(ErrorCode::InvalidFormat, std::string("cannot decode: ") + e.what(),
+                         header.name());
+    } catch (...) {
+        return makeError(ErrorCode::InvalidFormat, "cannot decode the pixel data", header.name());
+    }
+}
+
+}  // namespace lucent::io::dicom

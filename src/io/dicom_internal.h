@@ -1,0 +1,93 @@
+// Private to the DICOM reader: what one file's header says (no patient-identifying fields),
+// and the pixel decoding step. GDCM types stay inside the .cpp files.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <lucent/core/math.h>
+#include <lucent/core/result.h>
+#include <lucent/io/read_options.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent::io::dicom {
+
+// A file on disk, or bytes in memory (the fuzz entry point).
+struct Source {
+    std::filesystem::path path;                   // also the name used in messages
+    std::shared_ptr<const std::string> memory;    // set: read these bytes instead of path
+};
+
+// The header facts of one DICOM file that the volume assembly needs.
+struct FileHeader {
+    Source source;
+    std::string sopClassUid;
+    std::string transferSyntax;
+    std::string seriesUid;
+    std::string modality;
+    std::string description;
+    std::string photometric;  // e.g. "MONOCHROME2"
+    int rows = 0;
+    int columns = 0;
+    std::int64_t frames = 1;
+    int samplesPerPixel = 1;
+    int bitsAllocated = 0;
+    int bitsStored = 0;
+    int highBit = -1;
+    int pixelRepresentation = 0;  // 0 unsigned, 1 two's complement
+    bool hasPixelData = false;
+    std::uint64_t pixelDataOffset = 0;  // where the PixelData value starts (not deflated)
+    std::uint64_t fileSize = 0;
+    // DICOM PS3.3 C.7.6.2.1.1: row direction then column direction.
+    std::optional<std::array<double, 6>> orientation;
+    // DICOM PixelSpacing: [spacing between rows (along j), spacing between columns (along i)].
+    std::optional<std::array<double, 2>> pixelSpacing;
+    std::optional<Vec3d> position;               // ImagePositionPatient of frame 0
+    std::vector<std::optional<Vec3d>> framePositions;  // enhanced objects: one per frame
+    double sliceThickness = 0;
+    double spacingBetweenSlices = 0;
+    double slope = 1;
+    double intercept = 0;
+    int instanceNumber = 0;
+
+    std::string name() const { return source.path.string(); }
+    bool isDirectoryFile() const;
+};
+
+// Reads the header only (stops before PixelData).
+Result<FileHeader> readHeader(const Source& source);
+
+// The storage type and value mapping of one series.
+struct PixelPlan {
+    VoxelType type = VoxelType::Float32;
+    bool luminance = false;  // colour input converted to luminance
+    // Float32 chosen only because the header's value range does not fit int16 although the
+    // rescale is integral: the caller may narrow to int16 after looking at the values.
+    bool mayNarrowToInt16 = false;
+};
+
+// Chooses the smallest storage type that holds every physical value exactly.
+Result<PixelPlan> planPixels(const std::vector<const FileHeader*>& files, const std::string& name);
+
+// One decoded frame destination: frame `frame` of the file goes to dst (rows*columns values).
+struct FrameTarget {
+    std::int64_t frame = 0;
+    void* dst = nullptr;
+};
+
+// Decodes a file's pixel data (any transfer syntax GDCM decodes) and writes physical values
+// (rescaled, MONOCHROME1 inverted) of type plan.type into each target.
+Result<void> decodeFrames(const FileHeader& header,
+                          const PixelPlan& plan,
+                          const std::vector<FrameTarget>& targets,
+                          std::uint64_t maxBytes);
+
+// Silences GDCM's own printing (library code never prints).
+void quietGdcm();
+
+}  // namespace lucent::io::dicom
