@@ -358,6 +358,15 @@ Result<Volume> readImpl(std::span<const std::byte> data,
 
     auto fill = [&](std::span<std::byte> out) -> Result<void> {
         if (local) return readStream(data.subspan(header->dataOffset), *layout, true, out, path, info);
+        if (filesDims) {
+            const auto& d = layout->geometry.dims;
+            std::uint64_t slice = elementSize(layout->type);
+            for (std::int64_t a = 0; a < *filesDims; ++a) slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
+            if (slice * names.size() != out.size()) {
+                return bad(path, std::to_string(names.size()) + " files of " + std::to_string(*filesDims) +
+                                     "D slices do not match DimSize");
+            }
+        }
         if (out.size() % names.size() != 0) {
             return bad(path, std::to_string(names.size()) + " data files cannot hold " + std::to_string(out.size()) +
                                  " bytes evenly");
@@ -365,15 +374,6 @@ Result<Volume> readImpl(std::span<const std::byte> data,
         const std::size_t perFile = out.size() / names.size();
         Layout perFileLayout = *layout;
         if (names.size() > 1) perFileLayout.compressedSize.reset();  // sizes one stream only
-        if (filesDims && names.size() > 1) {
-            const auto& d = layout->geometry.dims;
-            std::uint64_t expected = elementSize(layout->type);
-            for (std::int64_t a = 0; a < *filesDims; ++a) expected *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
-            if (expected != perFile) {
-                return bad(path, std::to_string(names.size()) + " files of " + std::to_string(*filesDims) +
-                                     "D slices do not match DimSize");
-            }
-        }
         for (std::size_t f = 0; f < names.size(); ++f) {
             auto file = resolveDataFile(names[f], rules);
             if (!file) return std::move(file).error();
