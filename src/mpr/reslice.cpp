@@ -196,12 +196,21 @@ Result<SliceImage> reslice(const Volume& volume, const Plane& plane, const Resli
         const Interval span = volumeSpanAlong(geometry, plane.originMm, plane.normal);
         const double a = std::max(-0.5 * options.slabThicknessMm, span.lower);
         const double b = std::min(0.5 * options.slabThicknessMm, span.upper);
+        // Steps of at most half the smallest spacing that divide the voxel spacing along the
+        // normal, anchored on the plane: for a plane through voxel centres of an axis-aligned
+        // grid every sample along the normal lands on a voxel centre or between two.
+        const Vec3d dn1 = indexFromWorld.applyToVector(plane.normal);
+        const double alongMm = 1.0 / std::max({std::abs(dn1.x), std::abs(dn1.y), std::abs(dn1.z)});
         const double maxStep = 0.5 * minSpacing(geometry);
-        if (b > a) {
-            const double steps = std::ceil((b - a) / maxStep - 1e-9);
-            g.nSlab = int(steps) + 1;
-            g.dn = indexFromWorld.applyToVector(plane.normal * ((b - a) / steps));
-            startWorld += plane.normal * a;
+        const double step = alongMm / std::ceil(alongMm / maxStep - 1e-9);
+        const double s0 = std::ceil(a / step - 1e-9), s1 = std::floor(b / step + 1e-9);
+        if (s1 > s0) {
+            if (s1 - s0 + 1 > 1e6) {
+                return makeError(ErrorCode::InvalidArgument, "the slab needs too many samples");
+            }
+            g.nSlab = int(s1 - s0) + 1;
+            g.dn = dn1 * step;
+            startWorld += plane.normal * (s0 * step);
         }
     }
     g.start = indexFromWorld.apply(startWorld);

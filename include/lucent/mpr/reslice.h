@@ -71,8 +71,10 @@ struct ResliceOptions {
     int width = 0;
     int height = 0;
     // Thick slab: total thickness in mm centred on the plane (0 = a thin slice). Samples along
-    // the normal are at most half the smallest voxel spacing apart; the slab is clipped to the
-    // volume, so a slab thicker than the volume covers all of it.
+    // the normal are at most half the smallest voxel spacing apart, at offsets that are whole
+    // multiples of the step from the plane, the step dividing the voxel spacing along the
+    // normal (so an axis-aligned slab samples every voxel centre it spans). The slab is
+    // clipped to the volume, so a slab thicker than the volume covers all of it.
     double slabThicknessMm = 0;
     SlabMode slabMode = SlabMode::Mip;
     // Value of pixels outside the volume; nullopt = the volume's minimum.
