@@ -356,17 +356,34 @@ Result<Volume> readImpl(std::span<const std::byte> data,
         names.push_back(header->dataFile);
     }
 
+    // Refuse sizes, missing files and data too short to hold the samples before allocating.
+    auto needed = sampleBytes(layout->geometry.dims, 1, layout->type, options.maxBytes, path);
+    if (!needed) return std::move(needed).error();
+    if (filesDims && !local) {
+        const auto& d = layout->geometry.dims;
+        std::uint64_t slice = elementSize(layout->type);
+        for (std::int64_t a = 0; a < *filesDims; ++a) slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
+        if (slice * names.size() != *needed) {
+            return bad(path, std::to_string(names.size()) + " files of " + std::to_string(*filesDims) +
+                                 "D slices do not match DimSize");
+        }
+    }
+    std::uint64_t available = 0;
+    if (local) {
+        available = data.size() - header->dataOffset;
+    } else {
+        for (const std::string& name : names) {
+            auto file = resolveDataFile(name, rules);
+            if (!file) return std::move(file).error();
+            auto size = dataFileSize(*file, rules);
+            if (!size) return std::move(size).error();
+            available += *size;
+        }
+    }
+    LUCENT_TRY(checkAvailable(*needed, available, layout->compressed, path));
+
     auto fill = [&](std::span<std::byte> out) -> Result<void> {
         if (local) return readStream(data.subspan(header->dataOffset), *layout, true, out, path, info);
-        if (filesDims) {
-            const auto& d = layout->geometry.dims;
-            std::uint64_t slice = elementSize(layout->type);
-            for (std::int64_t a = 0; a < *filesDims; ++a) slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
-            if (slice * names.size() != out.size()) {
-                return bad(path, std::to_string(names.size()) + " files of " + std::to_string(*filesDims) +
-                                     "D slices do not match DimSize");
-            }
-        }
         if (out.size() % names.size() != 0) {
             return bad(path, std::to_string(names.size()) + " data files cannot hold " + std::to_string(out.size()) +
                                  " bytes evenly");

@@ -480,6 +480,23 @@ Result<Volume> readImpl(std::span<const std::byte> data,
 
     const ElementType type = layout->type;
     const std::size_t components = layout->components;
+
+    // Refuse sizes, missing files and data too short to hold the samples before allocating.
+    auto needed = sampleBytes(layout->geometry.dims, components, type, options.maxBytes, path);
+    if (!needed) return std::move(needed).error();
+    std::uint64_t available = 0;
+    if (!dataFile) {
+        available = data.size() - *header->dataOffset;
+    } else {
+        for (const std::string& name : names) {
+            auto file = resolveDataFile(name, rules);
+            if (!file) return std::move(file).error();
+            auto size = dataFileSize(*file, rules);
+            if (!size) return std::move(size).error();
+            available += *size;
+        }
+    }
+    LUCENT_TRY(checkAvailable(*needed, available, layout->gzip, path));
     auto fill = [&](std::span<std::byte> out) -> Result<void> {
         if (!dataFile) {
             return readStream(data.subspan(*header->dataOffset), *layout, out, options.maxBytes, path, info);

@@ -485,7 +485,7 @@ Result<fs::path> resolveDataFile(std::string_view name, const DataFileRules& rul
     return rules.baseDir / p;
 }
 
-Result<std::vector<std::byte>> readDataFile(const fs::path& file, std::uint64_t maxBytes, const DataFileRules& rules) {
+Result<std::uint64_t> dataFileSize(const fs::path& file, const DataFileRules& rules) {
     std::error_code ec;
     const auto status = fs::status(file, ec);
     const std::string header = rules.headerPath.filename().string();
@@ -493,9 +493,33 @@ Result<std::vector<std::byte>> readDataFile(const fs::path& file, std::uint64_t 
         return makeError(ErrorCode::NotFound, "data file named in " + header + " does not exist", file);
     }
     if (!fs::is_regular_file(status)) {
-        return makeError(ErrorCode::InvalidFormat,
-                         "data file named in " + header + " is not a regular file", file);
+        return makeError(ErrorCode::InvalidFormat, "data file named in " + header + " is not a regular file", file);
     }
+    const auto size = fs::file_size(file, ec);
+    if (ec) return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), file);
+    return static_cast<std::uint64_t>(size);
+}
+
+Result<void> checkAvailable(std::uint64_t needed, std::uint64_t available, bool compressed, const fs::path& path) {
+    // deflate's best case is 1032:1; allow a little for headers of several streams.
+    constexpr std::uint64_t kMaxRatio = 1032;
+    if (compressed) {
+        if (available < (needed - std::min<std::uint64_t>(needed, 1 << 16)) / kMaxRatio) {
+            return makeError(ErrorCode::Truncated,
+                             std::to_string(available) + " bytes of compressed data cannot hold the " +
+                                 std::to_string(needed) + " bytes the header promises",
+                             path);
+        }
+    } else if (available < needed) {
+        return makeError(ErrorCode::Truncated,
+                         "holds " + std::to_string(available) + " data bytes, expected " + std::to_string(needed), path);
+    }
+    return {};
+}
+
+Result<std::vector<std::byte>> readDataFile(const fs::path& file, std::uint64_t maxBytes, const DataFileRules& rules) {
+    auto size = dataFileSize(file, rules);
+    if (!size) return std::move(size).error();
     return readFile(file, maxBytes);
 }
 

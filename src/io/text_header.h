@@ -100,6 +100,17 @@ struct DataFileRules {
 // The path of a detached data file named in a header.
 Result<std::filesystem::path> resolveDataFile(std::string_view name, const DataFileRules& rules);
 
+// The size of a detached data file; NotFound / InvalidFormat as readDataFile says.
+Result<std::uint64_t> dataFileSize(const std::filesystem::path& file, const DataFileRules& rules);
+
+// Refuses (Truncated) before anything is allocated when `available` stored bytes cannot hold
+// `needed` sample bytes: raw data must be at least as long, and deflate expands at most
+// ~1032:1.
+Result<void> checkAvailable(std::uint64_t needed,
+                            std::uint64_t available,
+                            bool compressed,
+                            const std::filesystem::path& path);
+
 // Reads a regular file (not a device or pipe) of at most maxBytes; NotFound names the file
 // and the header that refers to it.
 Result<std::vector<std::byte>> readDataFile(const std::filesystem::path& file,
