@@ -178,56 +178,6 @@ void readGeometry(const gdcm::DataSet& ds, FileHeader& h) {
     }
 }
 
-// The first bytes of the source (the file meta and usually the whole header).
-std::string headBytes(const Source& source, std::size_t n) {
-    if (source.memory) return source.memory->substr(0, n);
-    std::ifstream in(source.path, std::ios::binary);
-    std::string head(n, '\0');
-    in.read(head.data(), std::streamsize(n));
-    head.resize(std::size_t(std::max<std::streamsize>(in.gcount(), 0)));
-    return head;
-}
-
-struct FileMeta {
-    bool present = false;
-    std::string mediaStorageSopClass;
-};
-
-// Checks the file meta group (PS3.10 7.1, always Explicit VR Little Endian) before GDCM sees
-// it: every element must fit in the file. GDCM 3.0 aborts on some malformed meta groups and
-// on some directory files, so DICOMDIRs are recognised here and never handed to it.
-Result<FileMeta> checkFileMeta(const std::string& head, std::uint64_t fileSize, const fs::path& path) {
-    FileMeta meta;
-    if (head.size() < 132 || head.compare(128, 4, "DICM") != 0) return meta;
-    meta.present = true;
-    std::size_t p = 132;
-    auto u16 = [&](std::size_t at) { return unsigned(std::uint8_t(head[at])) | (unsigned(std::uint8_t(head[at + 1])) << 8); };
-    while (p + 8 <= head.size()) {
-        const unsigned group = u16(p), element = u16(p + 2);
-        if (group != 0x0002) break;
-        const std::string vr = head.substr(p + 4, 2);
-        std::uint64_t length = 0;
-        std::size_t headerLength = 8;
-        if (vr == "OB" || vr == "OW" || vr == "SQ" || vr == "UN" || vr == "UT" || vr == "UC" ||
-            vr == "UR" || vr == "OF" || vr == "OD" || vr == "OL" || vr == "OV") {
-            if (p + 12 > head.size()) break;
-            length = u16(p + 8) | (std::uint64_t(u16(p + 10)) << 16);
-            headerLength = 12;
-        } else {
-            length = u16(p + 6);
-        }
-        if (length == 0xffffffffu || p + headerLength + length > fileSize) {
-            return makeError(ErrorCode::InvalidFormat, "malformed file meta information", path,
-                             std::int64_t(p));
-        }
-        if (element == 0x0002 && p + headerLength + length <= head.size()) {
-            meta.mediaStorageSopClass = trimmed(head.data() + p + headerLength, std::size_t(length));
-        }
-        p += headerLength + std::size_t(length);
-    }
-    return meta;
-}
-
 Result<FileHeader> readHeaderImpl(const Source& source) {
     std::uint64_t size = 0;
     if (source.memory) {
@@ -237,13 +187,12 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
         size = fs::file_size(source.path, ec);
         if (ec) return makeError(ErrorCode::Io, "cannot read: " + ec.message(), source.path);
     }
-    const std::string head = headBytes(source, 1 << 16);
-    auto meta = checkFileMeta(head, size, source.path);
-    if (!meta) return std::move(meta).error();
-    if (meta->mediaStorageSopClass == "1.2.840.10008.1.3.10") {
+    auto structure = validateStructure(source, size);
+    if (!structure) return std::move(structure).error();
+    if (structure->mediaStorageSopClass == "1.2.840.10008.1.3.10") {
         FileHeader dir;
         dir.source = source;
-        dir.sopClassUid = meta->mediaStorageSopClass;
+        dir.sopClassUid = structure->mediaStorageSopClass;
         return dir;
     }
 

@@ -59,6 +59,17 @@ struct FileHeader {
     bool isDirectoryFile() const;
 };
 
+// What the structural check learned: the file meta (if any) and the data set encoding.
+struct Structure {
+    bool hasMeta = false;
+    std::string mediaStorageSopClass;
+    std::string transferSyntax;
+};
+
+// Walks every element, item and pixel-data fragment and checks each lies inside the file
+// (size bytes), so that GDCM never reads past the end (its asserts would abort).
+Result<Structure> validateStructure(const Source& source, std::uint64_t size);
+
 // Reads the header only (stops before PixelData).
 Result<FileHeader> readHeader(const Source& source);
 

@@ -506,6 +506,10 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
 }
 
 Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& options) {
+    if (!source.memory && !isDicomFile(source.path)) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "not a DICOM file (no DICM preamble and no data set at the start)", source.path);
+    }
     auto hR = dicom::readHeader(source);
     if (!hR) return std::move(hR).error();
     const FileHeader& h = *hR;

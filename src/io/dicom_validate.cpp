@@ -1,0 +1,251 @@
+// A structural check of a DICOM file before GDCM reads it (PS3.5 7.1-7.5): every element,
+// sequence item and pixel-data fragment must lie inside the file. The Debian GDCM 3.0 build
+// keeps its assert()s, and those abort the process on truncated or inconsistent streams, so
+// such files are refused here with a clear error instead.
+#include <cstring>
+#include <fstream>
+
+#include "io/dicom_internal.h"
+
+namespace lucent::io::dicom {
+
+namespace {
+
+constexpr int kMaxDepth = 12;
+constexpr std::int64_t kMaxElements = 2'000'000;
+
+class ByteSource {
+public:
+    explicit ByteSource(const Source& s) : mem_(s.memory.get()) {
+        if (!mem_) file_.open(s.path, std::ios::binary);
+    }
+    bool read(std::uint64_t offset, void* dst, std::size_t n) {
+        if (mem_) {
+            if (offset + n > mem_->size()) return false;
+            std::memcpy(dst, mem_->data() + offset, n);
+            return true;
+        }
+        file_.clear();
+        file_.seekg(std::streamoff(offset));
+        file_.read(static_cast<char*>(dst), std::streamsize(n));
+        return file_.gcount() == std::streamsize(n);
+    }
+    std::string readString(std::uint64_t offset, std::size_t n) {
+        std::string s(n, '\0');
+        if (!read(offset, s.data(), n)) return {};
+        while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
+        return s;
+    }
+
+private:
+    const std::string* mem_ = nullptr;
+    std::ifstream file_;
+};
+
+bool isKnownVr(const char* vr) {
+    static const char* const kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS",
+                                       "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH",
+                                       "SL", "SQ", "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN",
+                                       "UR", "US", "UT", "UV"};
+    for (const char* v : kVrs) {
+        if (vr[0] == v[0] && vr[1] == v[1]) return true;
+    }
+    return false;
+}
+
+bool hasLongLength(const char* vr) {
+    static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
+    for (const char* v : kLong) {
+        if (vr[0] == v[0] && vr[1] == v[1]) return true;
+    }
+    return false;
+}
+
+struct Walker {
+    ByteSource& src;
+    std::uint64_t size;
+    bool explicitVr = true;
+    bool bigEndian = false;
+    std::int64_t elements = 0;
+    std::string problem;
+    std::uint64_t problemAt = 0;
+
+    std::uint32_t u16(const unsigned char* p) const {
+        return bigEndian ? (std::uint32_t(p[0]) << 8) | p[1] : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8);
+    }
+    std::uint32_t u32(const unsigned char* p) const {
+        return bigEndian ? (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3]
+                         : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
+                               (std::uint32_t(p[3]) << 24);
+    }
+    bool fail(const std::string& what, std::uint64_t at) {
+        problem = what;
+        problemAt = at;
+        return false;
+    }
+
+    // Items of a sequence (or fragments of encapsulated pixel data) from pos until the
+    // sequence delimiter (undefined length) or end.
+    bool walkItems(std::uint64_t& pos, std::uint64_t end, bool undefined, int depth, bool fragments) {
+        while (undefined || pos < end) {
+            unsigned char h[8];
+            if (pos + 8 > size || !src.read(pos, h, 8)) return fail("sequence runs past the end of the file", pos);
+            const std::uint32_t g = u16(h), e = u16(h + 2), len = u32(h + 4);
+            pos += 8;
+            if (g != 0xfffe) return fail("expected a sequence item", pos - 8);
+            if (e == 0xe0dd) return true;  // sequence delimiter
+            if (e != 0xe000) return fail("unexpected delimiter in a sequence", pos - 8);
+            if (++elements > kMaxElements) return fail("too many elements", pos);
+            if (len == 0xffffffffu) {
+                if (fragments) return fail("pixel data fragment of undefined length", pos - 8);
+                if (!walkDataSet(pos, size, true, depth + 1)) return false;
+            } else {
+                if (pos + len > size || (!undefined && pos + len > end)) {
+                    return fail("sequence item runs past the end of the file", pos - 8);
+                }
+                if (!fragments) {
+                    std::uint64_t inner = pos;
+                    if (!walkDataSet(inner, pos + len, false, depth + 1)) return false;
+                }
+                pos += len;
+            }
+        }
+        return true;
+    }
+
+    // Elements from pos to end (or to an item delimiter when undefined).
+    bool walkDataSet(std::uint64_t& pos, std::uint64_t end, bool untilDelimiter, int depth) {
+        if (depth > kMaxDepth) return fail("sequences nested too deeply", pos);
+        while (pos < end) {
+            if (++elements > kMaxElements) return fail("too many elements", pos);
+            unsigned char h[12];
+            if (pos + 8 > end || !src.read(pos, h, 8)) return fail("element header cut off", pos);
+            const std::uint64_t start = pos;
+            const std::uint32_t g = u16(h), e = u16(h + 2);
+            if (g == 0xfffe) {
+                if (e == 0xe00d && untilDelimiter) {
+                    pos += 8;
+                    return true;
+                }
+                return fail("unexpected item tag in a data set", pos);
+            }
+            std::uint64_t len = 0;
+            bool sequence = false;
+            const bool explicitHere = explicitVr && g != 0xfffe;
+            char vr[2] = {char(h[4]), char(h[5])};
+            if (explicitHere) {
+                if (!isKnownVr(vr)) return fail("invalid VR", pos + 4);
+                if (hasLongLength(vr)) {
+                    if (pos + 12 > end || !src.read(pos + 8, h + 8, 4)) return fail("element header cut off", pos);
+                    len = u32(h + 8);
+                    pos += 12;
+                } else {
+                    len = u16(h + 6);
+                    pos += 8;
+                }
+                sequence = vr[0] == 'S' && vr[1] == 'Q';
+            } else {
+                len = u32(h + 4);
+                pos += 8;
+            }
+            // Encapsulated pixel data, also inside an icon image sequence.
+            const bool pixelData = (g == 0x7fe0 && e == 0x0010) ||
+                                   (explicitHere && (vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W')));
+            if (len == 0xffffffffu) {
+                if (pixelData) {
+                    if (!walkItems(pos, size, true, depth, true)) return false;
+                } else if (sequence || !explicitHere || (vr[0] == 'U' && vr[1] == 'N')) {
+                    if (!walkItems(pos, size, true, depth, false)) return false;
+                } else {
+                    return fail("undefined length on a non-sequence element", start);
+                }
+                continue;
+            }
+            if (pos + len > end) {
+                return fail(pixelData ? "PixelData runs past the end of the file" : "element value runs past the end of the file",
+                            start);
+            }
+            if (sequence) {
+                std::uint64_t inner = pos;
+                if (!walkItems(inner, pos + len, false, depth, false)) return false;
+            }
+            pos += len;
+        }
+        if (untilDelimiter) return fail("item without a delimiter", pos);
+        return true;
+    }
+};
+
+}  // namespace
+
+Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
+    ByteSource src(source);
+    Structure st;
+    Walker w{src, size};
+    std::uint64_t pos = 0;
+    unsigned char head[132] = {};
+    const bool preamble = size >= 132 && src.read(0, head, 132) && std::memcmp(head + 128, "DICM", 4) == 0;
+    if (preamble) {
+        st.hasMeta = true;
+        pos = 132;
+        // File meta group: always explicit VR little endian.
+        while (pos + 8 <= size) {
+            unsigned char h[8];
+            if (!src.read(pos, h, 8)) break;
+            const std::uint32_t g = w.u16(h), e = w.u16(h + 2);
+            if (g != 0x0002) break;
+            std::uint64_t start = pos;
+            std::uint64_t length = 0;
+            const char vr[2] = {char(h[4]), char(h[5])};
+            if (!isKnownVr(vr)) {
+                return makeError(ErrorCode::InvalidFormat, "invalid VR in the file meta information",
+                                 source.path, std::int64_t(pos));
+            }
+            if (hasLongLength(vr)) {
+                unsigned char l[4];
+                if (!src.read(pos + 8, l, 4)) break;
+                length = w.u32(l);
+                pos += 12;
+            } else {
+                length = w.u16(h + 6);
+                pos += 8;
+            }
+            if (length == 0xffffffffu || pos + length > size) {
+                return makeError(ErrorCode::Truncated, "file meta information is cut off", source.path,
+                                 std::int64_t(start));
+            }
+            if (e == 0x0002) st.mediaStorageSopClass = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
+            if (e == 0x0010) st.transferSyntax = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
+            pos += length;
+        }
+        if (pos >= size) {
+            return makeError(ErrorCode::Truncated, "no data set after the file meta information", source.path);
+        }
+    } else {
+        // No preamble: guess the encoding from the first element (as GDCM does).
+        unsigned char h[8];
+        if (size < 8 || !src.read(0, h, 8)) {
+            return makeError(ErrorCode::InvalidFormat, "too short for DICOM", source.path);
+        }
+        const char vr[2] = {char(h[4]), char(h[5])};
+        const bool be = h[0] == 0x00 && h[1] != 0x00;
+        st.transferSyntax = isKnownVr(vr) ? (be ? "1.2.840.10008.1.2.2" : "1.2.840.10008.1.2.1")
+                                          : "1.2.840.10008.1.2";
+    }
+    if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10") return st;  // directory: not read
+    if (st.transferSyntax == "1.2.840.10008.1.2.1.99" || st.transferSyntax == "1.2.840.10008.1.2.8.1") {
+        return st;  // deflated: the structure is only visible after inflating (GDCM does it)
+    }
+    w.explicitVr = st.transferSyntax != "1.2.840.10008.1.2";
+    w.bigEndian = st.transferSyntax == "1.2.840.10008.1.2.2";
+    if (!w.walkDataSet(pos, size, false, 0)) {
+        const bool cut = w.problem.find("past the end") != std::string::npos ||
+                         w.problem.find("cut off") != std::string::npos ||
+                         w.problem.find("without a delimiter") != std::string::npos;
+        return makeError(cut ? ErrorCode::Truncated : ErrorCode::InvalidFormat, w.problem, source.path,
+                         std::int64_t(w.problemAt));
+    }
+    return st;
+}
+
+}  // namespace lucent::io::dicom
