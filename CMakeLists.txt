@@ -22,6 +22,11 @@ find_package(JPEG REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(xsimd REQUIRED)
+# Debian's xsimd 8 exports INTERFACE_LINK_LIBRARIES "xtl" (a header-only library); without
+# libxtl-dev that becomes -lxtl and the link fails. xsimd does not need it: stand in for it.
+if(NOT TARGET xtl)
+  add_library(xtl INTERFACE IMPORTED)
+endif()
 find_package(meshoptimizer REQUIRED)
 if(LUCENT_WITH_GDCM)
   find_package(GDCM REQUIRED)
