@@ -59,13 +59,13 @@ int mapProc(thandle_t, tdata_t*, toff_t*) {
 void unmapProc(thandle_t, tdata_t, toff_t) {}
 
 int onTiffError(TIFF*, void* user, const char* module, const char* fmt, va_list ap) {
+    // Keep the latest error: libtiff reports some recoverable problems as errors before the
+    // one that makes the call fail. Callers clear the message before each libtiff call.
     auto* m = static_cast<TiffMemory*>(user);
-    if (m->message[0] == '\0') {  // keep the first error: later ones are consequences
-        char text[160];
-        std::vsnprintf(text, sizeof text, fmt, ap);
-        std::snprintf(m->message, sizeof m->message, "%s%s%s", module ? module : "",
-                      module ? ": " : "", text);
-    }
+    char text[160];
+    std::vsnprintf(text, sizeof text, fmt, ap);
+    std::snprintf(m->message, sizeof m->message, "%s%s%s", module ? module : "", module ? ": " : "",
+                  text);
     return 1;  // handled: do not call the global (printing) handler
 }
 int onTiffWarning(TIFF*, void*, const char*, const char*, va_list) {
