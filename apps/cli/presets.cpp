@@ -1,12 +1,23 @@
-// STUB: replaced by the real `lucent presets`.
+// `lucent presets`: lists the appearance presets with their one-line descriptions.
+#include <cstdio>
+#include <lucent/transfer/presets.h>
+
 #include "cli_common.h"
 
 namespace lucent::cli {
 void registerPresets(CLI::App& app) {
-    auto* cmd = app.add_subcommand("presets", "(not implemented yet)");
+    auto* cmd = app.add_subcommand("presets", "List the appearance presets (for render --preset)");
     cmd->callback([] {
-        std::fprintf(stderr, "lucent: presets is not implemented yet\n");
-        exitCode() = 3;
+        for (const auto& name : transfer::presetNames()) {
+            auto preset = transfer::loadPreset(name);
+            if (!preset) {
+                exitCode() = reportError(preset.error());
+                return;
+            }
+            std::printf("%-16s %s%s\n", name.c_str(), preset->description.c_str(),
+                        preset->defaultMode.empty() ? "" : (" [mode " + preset->defaultMode + "]").c_str());
+        }
+        exitCode() = 0;
     });
 }
 }  // namespace lucent::cli

@@ -22,7 +22,7 @@ const std::vector<PresetSource>& presetSources() {
   "description": "CT: skin half transparent over opaque bone (the classic head demo look)",
   "units": "value",
   "referenceStepMm": 1.0,
-  "scalarOpacity": [[-1000, 0], [-600, 0], [-400, 0.45], [-150, 0.45], [-30, 0], [180, 0], [350, 0.6], [900, 0.9], [3000, 0.95]],
+  "scalarOpacity": [[-1000, 0], [-600, 0], [-400, 0.3], [-150, 0.3], [-30, 0], [180, 0], [350, 0.6], [900, 0.9], [3000, 0.95]],
   "color": [[-600, 0.93, 0.68, 0.55], [-30, 0.95, 0.76, 0.64], [180, 0.90, 0.80, 0.66], [400, 1.0, 0.95, 0.86], [3000, 1.0, 1.0, 1.0]],
   "shading": {"enabled": true, "ambient": 0.15, "diffuse": 0.75, "specular": 0.25, "specularPower": 20},
   "window": [-200, 1500],
