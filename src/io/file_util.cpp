@@ -98,13 +98,26 @@ std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat f
     const int windowBits = format == CompressFormat::Gzip ? 15 + 16 : 15;
     LUCENT_CHECK(deflateInit2(&zs, 6, Z_DEFLATED, windowBits, 8, Z_DEFAULT_STRATEGY) == Z_OK);
     std::vector<std::byte> out(deflateBound(&zs, static_cast<uLong>(data.size())) + 64);
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
-    zs.avail_in = static_cast<uInt>(data.size());
-    zs.next_out = reinterpret_cast<Bytef*>(out.data());
-    zs.avail_out = static_cast<uInt>(out.size());
-    const int rc = ::deflate(&zs, Z_FINISH);
-    LUCENT_CHECK(rc == Z_STREAM_END);
-    out.resize(zs.total_out);
+    // zlib counts in uInt (32 bits): feed and drain in chunks so buffers over 4 GiB work.
+    constexpr std::size_t kChunk = std::size_t{1} << 30;
+    std::size_t consumed = 0;
+    std::size_t produced = 0;
+    int rc = Z_OK;
+    while (rc != Z_STREAM_END) {
+        if (produced == out.size()) out.resize(out.size() + kChunk);
+        const auto inChunk = static_cast<uInt>(std::min(data.size() - consumed, kChunk));
+        const auto outChunk = static_cast<uInt>(std::min(out.size() - produced, kChunk));
+        zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
+        zs.avail_in = inChunk;
+        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
+        zs.avail_out = outChunk;
+        const bool last = consumed + inChunk == data.size();
+        rc = ::deflate(&zs, last ? Z_FINISH : Z_NO_FLUSH);
+        LUCENT_CHECK(rc == Z_OK || rc == Z_STREAM_END || rc == Z_BUF_ERROR);
+        consumed += inChunk - zs.avail_in;
+        produced += outChunk - zs.avail_out;
+    }
+    out.resize(produced);
     deflateEnd(&zs);
     return out;
 }
