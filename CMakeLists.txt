@@ -22,6 +22,9 @@ find_package(JPEG REQUIRED)
 find_package(TIFF REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(xsimd REQUIRED)
+# Debian's xsimd 8.1 config names "xtl" as a link library although xsimd is header-only and
+# needs no xtl for what Lucent uses; drop it so linking does not look for a missing libxtl.
+set_target_properties(xsimd PROPERTIES INTERFACE_LINK_LIBRARIES "")
 # Debian's xsimd 8 exports INTERFACE_LINK_LIBRARIES "xtl" (a header-only library); without
 # libxtl-dev that becomes -lxtl and the link fails. xsimd does not need it: stand in for it.
 if(NOT TARGET xtl)
