@@ -17,6 +17,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "nifti_format.h"
@@ -448,6 +449,11 @@ template <class T>
 void convertInto(std::span<T> out, int datatype, const std::byte* src, bool swapped, const Scaling& s) {
     dispatchSamples(datatype, src, out.size(), swapped, [&](std::size_t i, double v) {
         if (s.active) v = v * s.slope + s.inter;
+        if constexpr (std::is_same_v<T, float>) {
+            // Out-of-range doubles become infinities explicitly (the cast itself would be UB).
+            constexpr double kMax = std::numeric_limits<float>::max();
+            if (v > kMax || v < -kMax) v = v > 0 ? HUGE_VAL : -HUGE_VAL;
+        }
         out[i] = static_cast<T>(v);
     });
 }
@@ -498,12 +504,20 @@ Result<Plan> planRead(std::span<const std::byte> head, const ReadOptions& option
     }
     p.voxOffset = static_cast<std::uint64_t>(h.voxOffset);
 
-    // Refuse absurd sizes before anything is allocated: the file's samples and the output
-    // (at most float32, or the file's own width when that is larger).
+    // scl_slope = 0 means "no scaling" (nifti1.h); a non-finite slope is treated the same.
+    if (h.sclSlope != 0 && std::isfinite(h.sclSlope)) {
+        const double inter = std::isfinite(h.sclInter) ? h.sclInter : 0.0;
+        p.scaling = {!(h.sclSlope == 1 && inter == 0), h.sclSlope, inter};
+    }
+
+    // Refuse absurd sizes before anything is allocated: the file's samples, and the output in
+    // the widest type it can get (the file's own type when unscaled, else float32).
     auto sizeError = [&](Result<void> r) {
         return fail(r.error().code, r.error().message, path);
     };
-    if (auto r = checkVolumeSize(p.extent.dims, VoxelType::Float32, options.maxBytes); !r) return sizeError(r);
+    const auto native = nativeLucentType(h.datatype);
+    const VoxelType widest = native && !p.scaling.active ? *native : VoxelType::Float32;
+    if (auto r = checkVolumeSize(p.extent.dims, widest, options.maxBytes); !r) return sizeError(r);
     const auto voxels = static_cast<std::uint64_t>(p.extent.dims.x * p.extent.dims.y * p.extent.dims.z);
     p.volumeBytes = voxels * static_cast<std::uint64_t>(p.source.bytes);
     if (p.volumeBytes > options.maxBytes) {
@@ -517,12 +531,6 @@ Result<Plan> planRead(std::span<const std::byte> head, const ReadOptions& option
     if (!geometry) return std::move(geometry).error();
     p.geometry = *geometry;
     if (auto valid = p.geometry.validate(); !valid) return fail(valid.error().code, valid.error().message, path);
-
-    // scl_slope = 0 means "no scaling" (nifti1.h); a non-finite slope is treated the same.
-    if (h.sclSlope != 0 && std::isfinite(h.sclSlope)) {
-        const double inter = std::isfinite(h.sclInter) ? h.sclInter : 0.0;
-        p.scaling = {!(h.sclSlope == 1 && inter == 0), h.sclSlope, inter};
-    }
     return p;
 }
 
@@ -567,9 +575,11 @@ Result<Volume> decode(const Plan& p, std::span<const std::byte> data, std::uint6
         });
     }
     if (p.extent.volumes > 1) {
-        options.warning(path.string() + ": holds " + std::to_string(p.extent.volumes) +
-                        " volumes; only the first is read");
-        volume->info().notes.push_back("first of " + std::to_string(p.extent.volumes) + " volumes");
+        const std::string count = p.extent.volumes == std::numeric_limits<std::uint64_t>::max()
+                                      ? std::string("more than 10^19")
+                                      : std::to_string(p.extent.volumes);
+        options.warning(path.string() + ": holds " + count + " volumes; only the first is read");
+        volume->info().notes.push_back("first of " + count + " volumes in the file");
     }
     volume->info().sourceFormat = "nifti";
     volume->info().modality = "";

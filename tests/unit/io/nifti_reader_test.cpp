@@ -500,6 +500,21 @@ TEST(NiftiReader, AbsurdDimsAreTooLargeBeforeAllocating) {
     EXPECT_EQ(r3.error().code, ErrorCode::TooLarge);
 }
 
+TEST(NiftiReader, MemoryLimitCountsTheStorageType) {
+    // 500 uint8 voxels fit a 1000-byte limit; scaled to float32 (2000 bytes) they do not.
+    NiftiBuilder b(1, false);
+    b.dims({3, 10, 10, 5}).datatype(2, 8).data(std::vector<std::uint8_t>(500, 3));
+    ReadOptions limit;
+    limit.maxBytes = 1000;
+    auto plain = readBytes(b, limit);
+    ASSERT_TRUE(plain) << plain.error().describe();
+    EXPECT_EQ(plain->type(), VoxelType::UInt8);
+    b.scaling(0.5, 0);
+    auto scaled = readBytes(b, limit);
+    ASSERT_FALSE(scaled);
+    EXPECT_EQ(scaled.error().code, ErrorCode::TooLarge);
+}
+
 TEST(NiftiReader, VoxOffsetBeyondTheFileIsRefused) {
     auto b = smallInt16(1, false);
     b.voxOffset(1e6);
