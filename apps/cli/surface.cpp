@@ -1,13 +1,102 @@
-// STUB: replaced by the real `lucent surface`.
-#include "cli_common.h"
+// `lucent surface INPUT -o OUT.(stl|ply|obj) --iso HU [--smooth N] [--decimate F] [--largest]
+// [--ras]`: isosurface mesh with its vertex and triangle counts, area, enclosed volume, time.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "bench_common.h"
+#include "surface_common.h"
+#include <lucent/surface/isosurface.h>
+#include <lucent/surface/mesh_processing.h>
+#include <lucent/surface/mesh_writers.h>
 
 namespace lucent::cli {
-void registerSurface(CLI::App& app) {
-    auto* cmd = app.add_subcommand("surface", "(not implemented yet)");
-    cmd->allow_extras();
-    cmd->callback([] {
-        std::fprintf(stderr, "lucent: surface is not implemented yet\n");
-        exitCode() = 3;
-    });
+
+void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
+    addInputOptions(cmd, o.input);
+    cmd.add_option("--iso", o.iso, "Iso value in physical units (HU for CT); voxels >= iso are inside")
+        ->required();
+    cmd.add_option("--smooth", o.smooth, "Taubin smoothing iterations (lambda 0.5, mu -0.53)")->default_val(0);
+    cmd.add_option("--decimate", o.decimate, "Keep about this fraction (0, 1] of the triangles")->default_val(1.0);
+    cmd.add_flag("--largest", o.largest, "Keep only the largest connected component");
+    cmd.add_flag("--ras", o.ras, "Write RAS coordinates (x and y negated) for tools that expect RAS");
 }
+
+Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
+    if (!std::isfinite(o.iso)) return makeError(ErrorCode::InvalidArgument, "--iso must be a finite number");
+    if (!(o.decimate > 0 && o.decimate <= 1)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--decimate must be a fraction in (0, 1], got " + std::to_string(o.decimate));
+    }
+    if (o.smooth < 0 || o.smooth > 10000) {
+        return makeError(ErrorCode::InvalidArgument, "--smooth must be between 0 and 10000 iterations");
+    }
+    if (!o.output.empty() && !surface::meshFormatFromPath(o.output)) {
+        return makeError(ErrorCode::InvalidArgument, "unknown mesh extension (expected .stl, .ply or .obj)", o.output);
+    }
+    return {};
+}
+
+Result<surface::Mesh> buildSurface(const Volume& volume, const SurfaceOptions& o, const ProgressFn& progress) {
+    surface::IsosurfaceOptions iso;
+    iso.iso = o.iso;
+    iso.threads = o.input.threads;
+    iso.progress = progress;
+    auto mesh = surface::extractIsosurface(volume, iso);
+    if (!mesh) return mesh;
+    if (o.largest) surface::keepLargestComponent(*mesh);
+    if (o.smooth > 0) {
+        surface::SmoothOptions s;
+        s.iterations = o.smooth;
+        LUCENT_TRY(surface::smoothTaubin(*mesh, s));
+    }
+    if (o.decimate < 1) LUCENT_TRY(surface::decimate(*mesh, o.decimate));
+    if (o.ras) surface::toRas(*mesh);
+    return mesh;
+}
+
+namespace {
+
+int runSurface(const SurfaceOptions& o) {
+    if (auto ok = validateSurfaceOptions(o); !ok) return reportError(ok.error());
+    auto volume = loadInput(o.input);
+    if (!volume) return reportError(volume.error());
+    Stopwatch watch;
+    Result<surface::Mesh> mesh = [&] {
+        ProgressBar bar("surface");
+        return buildSurface(*volume, o, bar.callback());
+    }();
+    if (!mesh) {
+        Error e = std::move(mesh).error();
+        if (e.path.empty()) e.path = o.input.input;
+        return reportError(e);
+    }
+    const double buildMs = watch.elapsedMs();
+    if (auto written = surface::writeMesh(*mesh, o.output); !written) return reportError(written.error());
+    const double totalMs = watch.elapsedMs();
+    const surface::MeshMetrics m = surface::measureMesh(*mesh);
+    std::printf("vertices: %zu\n", mesh->vertexCount());
+    std::printf("triangles: %zu\n", mesh->triangleCount());
+    std::printf("surface area: %.1f mm^2\n", m.areaMm2);
+    if (m.closed) {
+        std::printf("enclosed volume: %.3f mL\n", std::fabs(m.volumeMm3) / 1000.0);
+    } else {
+        std::printf("enclosed volume: n/a (open mesh: %lld boundary, %lld non-manifold edges)\n",
+                    static_cast<long long>(m.boundaryEdges), static_cast<long long>(m.nonManifoldEdges));
+    }
+    std::printf("time: %.0f ms (surface %.0f ms, write %.0f ms)\n", totalMs, buildMs, totalMs - buildMs);
+    std::printf("wrote %s\n", o.output.c_str());
+    return 0;
+}
+
+}  // namespace
+
+void registerSurface(CLI::App& app) {
+    auto o = std::make_shared<SurfaceOptions>();
+    auto* cmd = app.add_subcommand("surface", "Isosurface mesh (STL, PLY or OBJ) in LPS millimetres");
+    cmd->add_option("-o,--output", o->output, "Output mesh: .stl (binary), .ply (binary) or .obj")->required();
+    addSurfaceOptions(*cmd, *o);
+    cmd->callback([o] { exitCode() = runSurface(*o); });
+}
+
 }  // namespace lucent::cli
