@@ -1,0 +1,403 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
+#include <lucent/volume/phantom.h>
+#include <numbers>
+
+#include "render_test_util.h"
+
+namespace lucent::render {
+namespace {
+
+using testutil::axisCamera;
+using testutil::makeVolume;
+using testutil::psnr;
+
+transfer::Appearance constantAppearance(double alpha) {
+    transfer::Appearance a;
+    a.scalarOpacity = transfer::PiecewiseFunction({{0, alpha}, {1000, alpha}});
+    a.color.addPoint(0, 1, 1, 1);
+    a.shading.enabled = false;
+    a.referenceStepMm = 1.0;
+    return a;
+}
+
+// A deterministic pseudo-random volume (LCG), unit spacing.
+std::shared_ptr<const Volume> randomVolume(Vec3i dims, std::uint32_t seed) {
+    VolumeGeometry g;
+    g.dims = dims;
+    auto v = Volume::create(g, VoxelType::Int16).value();
+    std::uint32_t s = seed;
+    for (auto& x : v.voxels<std::int16_t>()) {
+        s = s * 1664525u + 1013904223u;
+        x = static_cast<std::int16_t>(int(s >> 20) - 2048);
+    }
+    return std::make_shared<const Volume>(std::move(v));
+}
+
+std::shared_ptr<const Volume> smallHead() {
+    HeadPhantomOptions o;
+    o.dims = {64, 76, 64};
+    o.spacingMm = {3.0, 3.0, 3.0};
+    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
+}
+
+SceneSetup headSetup(const std::string& preset, int size, const std::string& mode = "") {
+    RenderOptions o;
+    o.preset = preset;
+    o.mode = mode;
+    o.width = o.height = size;
+    return buildScene(smallHead(), o).value();
+}
+
+TEST(Composite, ConstantSlabGivesOneMinusOneMinusAlphaToTheN) {
+    VolumeGeometry g;
+    g.dims = {6, 6, 20};
+    g.spacingMm = {1, 1, 0.5};  // 10 mm thick along z
+    Scene s;
+    s.volume = makeVolume(g, [](const Vec3d&) { return 100.0; });
+    const double a = 0.3;
+    s.appearance = constantAppearance(a);
+    s.camera = axisCamera(*s.volume);
+    s.quality.jitter = false;
+    s.quality.earlyTerminationOpacity = 1.0;
+    for (double step : {0.25, 0.5, 1.0, 2.5}) {
+        s.quality.sampleDistanceMm = step;
+        RenderParams p;
+        p.width = p.height = 6;
+        auto r = renderImage(s, p);
+        ASSERT_TRUE(r) << r.error().describe();
+        const double expected = 1 - std::pow(1 - a, 10.0 / 1.0);  // n = 10 reference steps
+        EXPECT_NEAR(r->values[3 * 6 + 3], expected, 2e-4) << "step " << step;
+        // The per-step form: n = 10/step samples of alpha' = 1-(1-a)^step.
+        const double perStep = 1 - std::pow(1 - a, step);
+        EXPECT_NEAR(r->values[3 * 6 + 3], 1 - std::pow(1 - perStep, 10.0 / step), 2e-4);
+    }
+}
+
+TEST(Projection, ParallelMipMinIpAverageEqualBruteForceAlongAnAxis) {
+    const Vec3i d{24, 20, 16};
+    Scene s;
+    s.volume = randomVolume(d, 7);
+    s.appearance = constantAppearance(0.5);
+    s.camera = axisCamera(*s.volume);
+    s.quality.jitter = false;
+    s.quality.sampleDistanceMm = 1.0;  // samples land on voxel centres
+    RenderParams p;
+    p.width = int(d.x);
+    p.height = int(d.y);
+    for (RenderMode mode : {RenderMode::Mip, RenderMode::MinIp, RenderMode::Average}) {
+        s.mode = mode;
+        auto r = renderImage(s, p);
+        ASSERT_TRUE(r) << r.error().describe();
+        for (std::int64_t j = 0; j < d.y; ++j) {
+            for (std::int64_t i = 0; i < d.x; ++i) {
+                double mx = -1e9, mn = 1e9, sum = 0;
+                for (std::int64_t k = 0; k < d.z; ++k) {
+                    const double v = s.volume->value(i, j, k);
+                    mx = std::max(mx, v);
+                    mn = std::min(mn, v);
+                    sum += v;
+                }
+                const double expected = mode == RenderMode::Mip ? mx : mode == RenderMode::MinIp ? mn : sum / double(d.z);
+                ASSERT_NEAR(r->values[std::size_t(j * d.x + i)], expected, 1e-3)
+                    << toString(mode) << " at " << i << "," << j;
+            }
+        }
+    }
+    // Nearest interpolation at the default (half-voxel) step gives the same maximum.
+    s.mode = RenderMode::Mip;
+    s.quality.sampleDistanceMm = 0;
+    s.quality.interpolation = Interpolation::Nearest;
+    auto r = renderImage(s, p);
+    ASSERT_TRUE(r);
+    for (std::int64_t i = 0; i < d.x; ++i) {
+        double mx = -1e9;
+        for (std::int64_t k = 0; k < d.z; ++k) mx = std::max(mx, s.volume->value(i, 5, k));
+        EXPECT_EQ(r->values[std::size_t(5 * d.x + i)], float(mx));
+    }
+}
+
+TEST(Isosurface, SphereSilhouetteRadiusWithinHalfAPixel) {
+    VolumeGeometry g;
+    g.dims = {64, 64, 64};
+    g.originMm = {-31.5, -31.5, -31.5};
+    const double radiusMm = 20.3;
+    Scene s;
+    s.volume = makeVolume(g, [&](const Vec3d& p) { return 100.0 * (radiusMm - length(p)); });
+    s.appearance = constantAppearance(0.5);
+    s.mode = RenderMode::Isosurface;
+    s.isosurfaces = {{0.0, {1, 1, 1}, 1.0}};
+    s.camera = axisCamera(*s.volume);
+    s.camera.parallelScale = 32;  // 128 px over 64 mm: 0.5 mm per pixel
+    RenderParams p;
+    p.width = p.height = 128;
+    auto r = renderImage(s, p);
+    ASSERT_TRUE(r) << r.error().describe();
+    double covered = 0;
+    for (float a : r->values) covered += (a == a && a > 0.5f) ? 1 : 0;
+    const double radiusPx = std::sqrt(covered / std::numbers::pi);
+    EXPECT_NEAR(radiusPx, radiusMm / 0.5, 0.5);
+}
+
+TEST(Isosurface, TranslucentOuterSurfaceShowsTheInnerOne) {
+    VolumeGeometry g;
+    g.dims = {48, 48, 48};
+    g.originMm = {-23.5, -23.5, -23.5};
+    Scene s;
+    s.volume = makeVolume(g, [&](const Vec3d& p) { return 100.0 * (20 - length(p)); });
+    s.appearance = constantAppearance(0.5);
+    s.appearance.shading.enabled = false;
+    s.mode = RenderMode::Isosurface;
+    // Outer shell (value 0, r = 20) red at 0.5; inner (value 1000, r = 10) green, opaque.
+    s.isosurfaces = {{0.0, {1, 0, 0}, 0.5}, {1000.0, {0, 1, 0}, 1.0}};
+    s.camera = axisCamera(*s.volume);
+    RenderParams p;
+    p.width = p.height = 48;
+    auto r = renderImage(s, p);
+    ASSERT_TRUE(r);
+    const auto centre = r->image.pixel(24, 24);  // through both surfaces
+    const auto rim = r->image.pixel(24, 24 + 15);  // outer only
+    EXPECT_GT(centre[1], 150);  // green shows through the red shell
+    EXPECT_GT(centre[0], 150);
+    EXPECT_NEAR(r->values[24 * 48 + 24], 1.0, 1e-6);
+    EXPECT_LT(rim[1], 10);
+    // The rim ray enters and leaves the outer shell: two crossings at 0.5 each.
+    EXPECT_NEAR(r->values[(24 + 15) * 48 + 24], 0.75, 1e-6);
+}
+
+TEST(Geometry, PermutedFlippedDirectionRendersLikeTheAxisAlignedVolume) {
+    HeadPhantomOptions o;
+    o.dims = {40, 48, 36};
+    o.spacingMm = {4.0, 3.5, 4.5};
+    const Volume a = makeHeadPhantom(o).value();
+    const Vec3i da = a.dims();
+    // B: i' = k, j' = (nx-1-i), k' = j, with the direction matrix saying so.
+    VolumeGeometry gb;
+    gb.dims = {da.z, da.x, da.y};
+    gb.spacingMm = {a.spacingMm().z, a.spacingMm().x, a.spacingMm().y};
+    gb.direction = Mat3::fromColumns({0, 0, 1}, {-1, 0, 0}, {0, 1, 0});
+    gb.originMm = a.worldFromIndex().apply({double(da.x - 1), 0, 0});
+    Volume b = Volume::create(gb, VoxelType::Int16).value();
+    for (std::int64_t k = 0; k < gb.dims.z; ++k) {
+        for (std::int64_t j = 0; j < gb.dims.y; ++j) {
+            for (std::int64_t i = 0; i < gb.dims.x; ++i) b.setValue(i, j, k, a.value(da.x - 1 - j, k, i));
+        }
+    }
+    b.info() = a.info();
+    RenderOptions opt;
+    opt.preset = "ct-skin-bone";
+    opt.width = opt.height = 96;
+    opt.azimuthDeg = 30;
+    opt.elevationDeg = 20;
+    auto sa = buildScene(std::make_shared<const Volume>(a), opt).value();
+    auto sb = buildScene(std::make_shared<const Volume>(std::move(b)), opt).value();
+    auto ra = renderImage(sa.scene, sa.params).value();
+    auto rb = renderImage(sb.scene, sb.params).value();
+    const double db = psnr(ra.image, rb.image);
+    std::printf("axis-aligned vs permuted/flipped direction: PSNR %.1f dB\n", db);
+    EXPECT_GT(db, 45.0);
+}
+
+TEST(Quality, HalfTheSampleDistanceAgreesToFortyDecibels) {
+    auto setup = headSetup("ct-skin-bone", 128);
+    auto coarse = renderImage(setup.scene, setup.params).value();
+    setup.scene.quality.sampleDistanceMm = 0.5 * effectiveSampleDistanceMm(setup.scene, setup.params);
+    auto fine = renderImage(setup.scene, setup.params).value();
+    const double db = psnr(coarse.image, fine.image);
+    std::printf("default vs half sample distance: PSNR %.1f dB\n", db);
+    EXPECT_GE(db, 40.0);
+}
+
+TEST(Quality, DefaultAgainstReferenceOnTheHeadPhantom) {
+    auto setup = headSetup("ct-skin-bone", 128);
+    auto normal = renderImage(setup.scene, setup.params).value();
+    setup.params.reference = true;
+    auto reference = renderImage(setup.scene, setup.params).value();
+    const double db = psnr(normal.image, reference.image);
+    std::printf("default vs reference: PSNR %.1f dB\n", db);
+    EXPECT_GE(db, 38.0);
+}
+
+TEST(Determinism, OneThreadAndManyThreadsAreByteIdentical) {
+    for (const char* mode : {"composite", "mip", "isosurface"}) {
+        auto setup = headSetup("ct-skin-bone", 96, mode);
+        setup.params.threads = 1;
+        auto one = renderImage(setup.scene, setup.params).value();
+        setup.params.threads = 4;
+        setup.params.tileSize = 8;
+        auto many = renderImage(setup.scene, setup.params).value();
+        EXPECT_EQ(one.image.rgba, many.image.rgba) << mode;
+    }
+}
+
+TEST(EmptySpaceSkipping, DoesNotChangeTheImage) {
+    for (const char* mode : {"composite", "mip", "minip", "isosurface"}) {
+        auto setup = headSetup("ct-bone", 96, mode);
+        auto skipped = renderImage(setup.scene, setup.params).value();
+        setup.scene.quality.emptySpaceSkipping = false;
+        auto full = renderImage(setup.scene, setup.params).value();
+        EXPECT_EQ(skipped.image.rgba, full.image.rgba) << mode;
+        if (std::string(mode) == "composite") EXPECT_LT(skipped.stats.samples, full.stats.samples / 2);
+    }
+}
+
+// Mean image position of the pixels whose MIP value is near `hu`.
+std::optional<std::pair<double, double>> findValue(const RenderResult& r, double hu) {
+    double sx = 0, sy = 0, n = 0;
+    for (int y = 0; y < r.image.height; ++y) {
+        for (int x = 0; x < r.image.width; ++x) {
+            const float v = r.values[std::size_t(y * r.image.width + x)];
+            if (std::abs(v - hu) < 50) {
+                sx += x;
+                sy += y;
+                ++n;
+            }
+        }
+    }
+    if (n == 0) return std::nullopt;
+    return std::pair{sx / n, sy / n};
+}
+
+TEST(Orientation, StandardViewsPutThePhantomMarkersWhereAPersonWouldSeeThem) {
+    RenderOptions o;
+    o.preset = "ct-mip";
+    o.width = o.height = 128;
+    o.parallel = true;
+    auto volume = smallHead();
+    auto render = [&](const char* view) {
+        o.view = view;
+        auto s = buildScene(volume, o).value();
+        return renderImage(s.scene, s.params).value();
+    };
+    const double half = 64;
+    auto anterior = render("anterior");
+    auto left = findValue(anterior, kPhantomLeftMarkerHu);
+    ASSERT_TRUE(left);
+    EXPECT_GT(left->first, half + 20) << "anterior view: patient left must be on the image right";
+    auto top = findValue(anterior, kPhantomSuperiorMarkerHu);
+    ASSERT_TRUE(top);
+    EXPECT_LT(top->second, half - 20) << "superior must be up";
+    auto posterior = render("posterior");
+    EXPECT_LT(findValue(posterior, kPhantomLeftMarkerHu)->first, half - 20);
+    auto superior = render("superior");
+    EXPECT_LT(findValue(superior, kPhantomAnteriorMarkerHu)->second, half - 20) << "anterior up in superior view";
+    EXPECT_LT(findValue(superior, kPhantomLeftMarkerHu)->first, half - 20) << "from above, left is on the left";
+    auto leftView = render("left");
+    EXPECT_LT(findValue(leftView, kPhantomAnteriorMarkerHu)->first, half - 20) << "left view: nose to the left";
+    // Azimuth 90 from anterior is the left view.
+    o.azimuthDeg = 90;
+    auto turned = render("anterior");
+    EXPECT_EQ(turned.image.rgba, leftView.image.rgba);
+}
+
+TEST(Crop, RemovesTheCroppedSide) {
+    RenderOptions o;
+    o.preset = "ct-mip";
+    o.width = o.height = 64;
+    auto volume = smallHead();
+    auto s = buildScene(volume, o).value();
+    ASSERT_TRUE(findValue(renderImage(s.scene, s.params).value(), kPhantomLeftMarkerHu));
+    // Keep only the right half (low i = patient right): the left marker disappears.
+    s.scene.crop = CropBox{{0, 0, 0}, {volume->dims().x / 2, volume->dims().y - 1, volume->dims().z - 1}};
+    EXPECT_FALSE(findValue(renderImage(s.scene, s.params).value(), kPhantomLeftMarkerHu));
+    // The same with a clipping plane at x = 0 keeping -x.
+    s.scene.crop.reset();
+    s.scene.clipPlanes = {{{0, 0, 0}, {-1, 0, 0}}};
+    EXPECT_FALSE(findValue(renderImage(s.scene, s.params).value(), kPhantomLeftMarkerHu));
+}
+
+TEST(Output, TransparentBackgroundHasStraightAlpha) {
+    VolumeGeometry g;
+    g.dims = {6, 6, 10};
+    Scene s;
+    s.volume = makeVolume(g, [](const Vec3d&) { return 100.0; });
+    s.appearance = constantAppearance(0.1);
+    s.appearance.color = {};
+    s.appearance.color.addPoint(0, 1, 0.5, 0);
+    s.camera = axisCamera(*s.volume);
+    s.quality.jitter = false;
+    s.transparentBackground = true;
+    RenderParams p;
+    p.width = p.height = 6;
+    auto r = renderImage(s, p).value();
+    const auto px = r.image.pixel(3, 3);
+    // Straight alpha: the colour is the TF colour itself, whatever the opacity.
+    EXPECT_EQ(px[0], 255);
+    EXPECT_NEAR(px[1], 128, 1);
+    EXPECT_EQ(px[2], 0);
+    EXPECT_NEAR(px[3], std::lround(255 * (1 - std::pow(0.9, 10))), 1);
+    // Outside the volume: fully transparent.
+    s.camera.parallelScale *= 4;
+    auto wide = renderImage(s, p).value();
+    EXPECT_EQ(wide.image.pixel(0, 0)[3], 0);
+}
+
+TEST(Progressive, CoarsePassAndCancellation) {
+    auto setup = headSetup("ct-skin-bone", 128);
+    setup.params.downscale = 4;
+    setup.params.stepScale = 2;
+    auto coarse = renderImage(setup.scene, setup.params).value();
+    EXPECT_EQ(coarse.image.width, 128);
+    EXPECT_EQ(coarse.stats.rays, 32 * 32);
+    int calls = 0;
+    setup.params.downscale = 1;
+    auto cancelled = renderImage(setup.scene, setup.params, [&](double) { return ++calls < 3; }).value();
+    EXPECT_TRUE(cancelled.cancelled);
+    EXPECT_LT(calls, 64);
+}
+
+TEST(Options, ErrorsAreUsageErrors) {
+    auto volume = smallHead();
+    RenderOptions o;
+    o.preset = "nope";
+    auto r = buildScene(volume, o);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::InvalidArgument);
+    EXPECT_NE(r.error().message.find("ct-bone"), std::string::npos);
+    o = {};
+    o.mode = "xray";
+    EXPECT_EQ(buildScene(volume, o).error().code, ErrorCode::InvalidArgument);
+    EXPECT_FALSE(parseSize("512"));
+    EXPECT_FALSE(parseSize("0x5"));
+    EXPECT_EQ(parseSize("640x480").value(), (std::pair<int, int>{640, 480}));
+    EXPECT_FALSE(parseBackground("1,2"));
+    EXPECT_EQ(parseBackground("255,0,51").value()[2], 0.2);
+    EXPECT_EQ(parseBackground("0.5,0,1").value()[0], 0.5);
+    EXPECT_FALSE(parseCrop("0,10,0,10,5"));
+    EXPECT_FALSE(parseCrop("0,10,0,10,5,2"));
+    EXPECT_FALSE(parseNumberList("1,,2", "--iso"));
+    EXPECT_EQ(parseNumberList("-400, 350", "--iso").value().size(), 2u);
+}
+
+TEST(Options, SceneFileReproducesTheImage) {
+    auto volume = smallHead();
+    RenderOptions o;
+    o.preset = "ct-bone";
+    o.width = 80;
+    o.height = 64;
+    o.azimuthDeg = 40;
+    o.shiftHu = 50;
+    o.noShade = true;
+    o.crop = CropBox{{2, 0, 0}, {60, 70, 60}};
+    o.background = {0.1, 0.2, 0.3};
+    o.inputPath = "/data/head";
+    o.readerOptions["spacing"] = "1,1,2";
+    auto setup = buildScene(volume, o).value();
+    const std::string json = sceneToJson(o, setup);
+    auto back = sceneFromJson(json).value();
+    EXPECT_EQ(back.inputPath, "/data/head");
+    EXPECT_EQ(back.readerOptions.at("spacing"), "1,1,2");
+    auto again = buildScene(volume, back).value();
+    EXPECT_EQ(again.scene.appearance, setup.scene.appearance);
+    auto a = renderImage(setup.scene, setup.params).value();
+    auto b = renderImage(again.scene, again.params).value();
+    EXPECT_EQ(a.image.rgba, b.image.rgba);
+    EXPECT_FALSE(sceneFromJson("{\"x\": 1}"));
+}
+
+}  // namespace
+}  // namespace lucent::render

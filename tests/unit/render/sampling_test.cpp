@@ -1,0 +1,79 @@
+#include <gtest/gtest.h>
+
+#include <lucent/volume/min_max_grid.h>
+#include <lucent/volume/sampling.h>
+
+#include "render_test_util.h"
+
+namespace lucent {
+namespace {
+
+using render::testutil::makeVolume;
+
+double linearField(const Vec3d& p) { return 1.0 * p.x + 2.0 * p.y + 3.0 * p.z + 5.0; }
+
+TEST(Sampling, TrilinearOfALinearFieldIsExact) {
+    VolumeGeometry g;
+    g.dims = {7, 8, 9};
+    g.spacingMm = {0.5, 1.0, 2.0};
+    g.originMm = {-3, 4, 10};
+    auto v = makeVolume(g, linearField);
+    const Affine3 w = g.worldFromIndex();
+    for (Vec3d p : {Vec3d{1.25, 2.5, 3.75}, Vec3d{0.1, 6.9, 7.99}, Vec3d{5.5, 0.5, 0.0}}) {
+        EXPECT_NEAR(sampleVolume(*v, p, Interpolation::Trilinear), linearField(w.apply(p)), 1e-4);
+    }
+    // Nearest picks the closest voxel centre.
+    EXPECT_NEAR(sampleVolume(*v, {1.4, 2.6, 3.2}, Interpolation::Nearest), linearField(w.apply({1, 3, 3})), 1e-4);
+}
+
+TEST(Sampling, GradientOfALinearFieldIsExactWithAnisotropicSpacing) {
+    VolumeGeometry g;
+    g.dims = {10, 12, 14};
+    g.spacingMm = {0.5, 1.0, 2.0};
+    auto v = makeVolume(g, linearField);
+    for (Vec3d p : {Vec3d{4.3, 5.5, 6.1}, Vec3d{2, 3, 4}, Vec3d{7.9, 9.2, 11.5}}) {
+        const Vec3d grad = gradientWorld(*v, p);
+        EXPECT_NEAR(grad.x, 1.0, 1e-4);
+        EXPECT_NEAR(grad.y, 2.0, 1e-4);
+        EXPECT_NEAR(grad.z, 3.0, 1e-4);
+    }
+}
+
+TEST(Sampling, GradientIsInWorldSpaceForPermutedFlippedAxes) {
+    VolumeGeometry g;
+    g.dims = {10, 12, 14};
+    g.spacingMm = {0.7, 1.3, 2.0};
+    // i -> -y, j -> +z, k -> +x.
+    g.direction = Mat3::fromColumns({0, -1, 0}, {0, 0, 1}, {1, 0, 0});
+    g.originMm = {5, 20, -7};
+    auto v = makeVolume(g, linearField);
+    const Vec3d grad = gradientWorld(*v, {5.2, 6.3, 7.4});
+    EXPECT_NEAR(grad.x, 1.0, 1e-4);
+    EXPECT_NEAR(grad.y, 2.0, 1e-4);
+    EXPECT_NEAR(grad.z, 3.0, 1e-4);
+}
+
+TEST(MinMaxGrid, BricksBoundEveryVoxelTheyCover) {
+    VolumeGeometry g;
+    g.dims = {19, 9, 17};
+    auto v = makeVolume(g, [](const Vec3d& p) { return std::sin(p.x * 0.7) * 100 + p.y * p.z; });
+    const MinMaxGrid grid = MinMaxGrid::build(*v, 8, 2);
+    EXPECT_EQ(grid.brickDims(), (Vec3i{3, 2, 3}));
+    for (std::int64_t k = 0; k < g.dims.z; ++k) {
+        for (std::int64_t j = 0; j < g.dims.y; ++j) {
+            for (std::int64_t i = 0; i < g.dims.x; ++i) {
+                const double val = v->value(i, j, k);
+                // Voxel i belongs to brick i/8 and, on a brick border, also to the one before.
+                for (std::int64_t bx : {i / 8, (i % 8 == 0 && i > 0) ? i / 8 - 1 : i / 8}) {
+                    const auto b = grid.brickIndex(std::min<std::int64_t>(bx, 2), std::min<std::int64_t>(j / 8, 1),
+                                                   std::min<std::int64_t>(k / 8, 2));
+                    EXPECT_LE(grid.minValue(b), float(val));
+                    EXPECT_GE(grid.maxValue(b), float(val));
+                }
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace lucent
