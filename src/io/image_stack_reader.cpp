@@ -404,6 +404,9 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
     std::atomic<bool> cancelled{false};
     std::mutex progressMutex;
     std::int64_t done = 1;
+    if (options.progress && !options.progress(1.0 / double(nFiles))) {
+        return makeError(ErrorCode::InvalidArgument, "reading was cancelled", dirOrGlob);
+    }
     auto decodeOne = [&](std::int64_t k) {
         if (k == 0 || k > firstFailure.load() || cancelled.load())
             return;

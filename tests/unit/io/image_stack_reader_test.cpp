@@ -556,8 +556,16 @@ TEST(ImageStack, Png16BitSlicesInNaturalOrder) {
         EXPECT_EQ(volume->value(3, 2, k), 1000 * expectedK[k] + 11);
         EXPECT_EQ(volume->value(1, 2, k), 1000 * expectedK[k] + 9);
     }
-    ASSERT_FALSE(progress.empty());
+    ASSERT_EQ(progress.size(), 5u);  // once per slice, increasing, ending at 1
+    EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
     EXPECT_DOUBLE_EQ(progress.back(), 1.0);
+
+    // Returning false from progress cancels the read.
+    ReadOptions cancelling = options;
+    cancelling.progress = [](double) { return false; };
+    auto cancelled = readImageStack(dir.path(), cancelling);
+    ASSERT_FALSE(cancelled);
+    EXPECT_NE(cancelled.error().message.find("cancelled"), std::string::npos);
 
     options.flipSlices = true;
     auto flipped = readImageStack(dir.path(), options);
