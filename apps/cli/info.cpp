@@ -17,7 +17,12 @@ struct InfoOptions {
     bool showPhi = false;
 };
 
-nlohmann::json vec(const Vec3d& v) { return {v.x, v.y, v.z}; }
+// Adding 0.0 turns -0.0 (from negating RAS zeros) into 0.0 so output does not show "-0".
+Vec3d clean(const Vec3d& v) { return {v.x + 0.0, v.y + 0.0, v.z + 0.0}; }
+nlohmann::json vec(const Vec3d& v) {
+    const Vec3d c = clean(v);
+    return {c.x, c.y, c.z};
+}
 
 nlohmann::json seriesJson(const std::vector<io::DicomSeriesSummary>& series) {
     nlohmann::json list = nlohmann::json::array();
@@ -73,7 +78,7 @@ void printText(const std::string& input, const Volume& v, const std::vector<io::
                 g.originMm.z);
     const char* axes[3] = {"i", "j", "k"};
     for (int a = 0; a < 3; ++a) {
-        const Vec3d d = g.direction.col(a);
+        const Vec3d d = clean(g.direction.col(a));
         std::printf("%s %s axis       %+.6f, %+.6f, %+.6f (LPS)\n", a == 0 ? "direction" : "         ", axes[a], d.x,
                     d.y, d.z);
     }

@@ -93,6 +93,20 @@ Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
     return out;
 }
 
+std::vector<std::byte> inflatePrefix(std::span<const std::byte> data, std::size_t maxOut) {
+    z_stream zs{};
+    std::vector<std::byte> out(maxOut);
+    if (inflateInit2(&zs, 15 + 32) != Z_OK) return {};
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
+    zs.avail_in = static_cast<uInt>(std::min<std::size_t>(data.size(), 1u << 30));
+    zs.next_out = reinterpret_cast<Bytef*>(out.data());
+    zs.avail_out = static_cast<uInt>(out.size());
+    ::inflate(&zs, Z_SYNC_FLUSH);
+    out.resize(out.size() - zs.avail_out);
+    inflateEnd(&zs);
+    return out;
+}
+
 std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat format) {
     z_stream zs{};
     const int windowBits = format == CompressFormat::Gzip ? 15 + 16 : 15;

@@ -38,18 +38,12 @@ std::vector<std::byte> readHead(const fs::path& path) {
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
     if (!isGzip(head)) return head;
-    // Inflate only a prefix: a truncated stream is fine for sniffing.
+    // Inflate only a prefix: the header is all sniffing needs.
     std::ifstream whole(path, std::ios::binary);
     std::vector<std::byte> prefix(1 << 16);
     whole.read(reinterpret_cast<char*>(prefix.data()), static_cast<std::streamsize>(prefix.size()));
     prefix.resize(static_cast<std::size_t>(std::max<std::streamsize>(whole.gcount(), 0)));
-    auto inflated = inflate(prefix, 1 << 20);
-    if (inflated) {
-        auto bytes = std::move(inflated).value();
-        bytes.resize(std::min(bytes.size(), kSniffBytes));
-        return bytes;
-    }
-    return {};
+    return inflatePrefix(prefix, kSniffBytes);
 }
 
 bool isGlob(const fs::path& path) {

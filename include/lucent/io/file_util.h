@@ -28,6 +28,10 @@ Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
                                        std::uint64_t maxBytes,
                                        const std::filesystem::path& path = {});
 
+// Inflates at most maxOut bytes from the start of gzip/zlib data, tolerating a stream that is
+// cut short: for sniffing a compressed file's header. Returns what could be decoded.
+std::vector<std::byte> inflatePrefix(std::span<const std::byte> data, std::size_t maxOut);
+
 enum class CompressFormat { Gzip, Zlib };
 std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat format);
 
