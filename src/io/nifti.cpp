@@ -33,7 +33,8 @@ Result<VolumeGeometry> geometryFromRasAffine(const RasAffine& ras, const Vec3i& 
     for (const auto& row : ras) {
         for (double v : row) {
             if (!std::isfinite(v)) {
-                return makeError(ErrorCode::InvalidFormat, "sform (srow_x/y/z) holds a non-finite value");
+                return makeError(ErrorCode::InvalidFormat,
+                                 "sform (srow_x/y/z) holds a non-finite value");
             }
         }
     }
@@ -45,8 +46,8 @@ Result<VolumeGeometry> geometryFromRasAffine(const RasAffine& ras, const Vec3i& 
         const Vec3d column{sign[0] * ras[0][c], sign[1] * ras[1][c], sign[2] * ras[2][c]};
         const double norm = length(column);
         if (!(norm > 0) || !std::isfinite(norm)) {
-            return makeError(ErrorCode::InvalidFormat,
-                             "sform column " + std::to_string(c) + " is zero (voxel axis has no size)");
+            return makeError(ErrorCode::InvalidFormat, "sform column " + std::to_string(c) +
+                                                           " is zero (voxel axis has no size)");
         }
         g.spacingMm[c] = norm;
         g.direction.setCol(c, column / norm);
@@ -95,7 +96,8 @@ public:
     T get(std::size_t offset) const {
         unsigned char raw[sizeof(T)];
         std::memcpy(raw, data_.data() + offset, sizeof(T));
-        if (swapped_) std::reverse(raw, raw + sizeof(T));
+        if (swapped_)
+            std::reverse(raw, raw + sizeof(T));
         T v;
         std::memcpy(&v, raw, sizeof(T));
         return v;
@@ -115,8 +117,14 @@ Error fail(ErrorCode code, std::string message, const fs::path& path) {
 }
 
 template <class Float, class Int, class Code>
-void readCommon(const FieldReader& f, Header& h, std::size_t dimOff, std::size_t pixOff,
-                std::size_t slopeOff, std::size_t qcodeOff, std::size_t quatOff, std::size_t srowOff) {
+void readCommon(const FieldReader& f,
+                Header& h,
+                std::size_t dimOff,
+                std::size_t pixOff,
+                std::size_t slopeOff,
+                std::size_t qcodeOff,
+                std::size_t quatOff,
+                std::size_t srowOff) {
     for (int i = 0; i < 8; ++i) {
         h.dim[i] = static_cast<std::int64_t>(f.get<Int>(dimOff + i * sizeof(Int)));
         h.pixdim[i] = static_cast<double>(f.get<Float>(pixOff + i * sizeof(Float)));
@@ -126,7 +134,8 @@ void readCommon(const FieldReader& f, Header& h, std::size_t dimOff, std::size_t
     h.qformCode = static_cast<int>(f.get<Code>(qcodeOff));
     h.sformCode = static_cast<int>(f.get<Code>(qcodeOff + sizeof(Code)));
     double q[6];
-    for (int i = 0; i < 6; ++i) q[i] = static_cast<double>(f.get<Float>(quatOff + i * sizeof(Float)));
+    for (int i = 0; i < 6; ++i)
+        q[i] = static_cast<double>(f.get<Float>(quatOff + i * sizeof(Float)));
     h.quaternB = q[0];
     h.quaternC = q[1];
     h.quaternD = q[2];
@@ -139,7 +148,8 @@ void readCommon(const FieldReader& f, Header& h, std::size_t dimOff, std::size_t
 }
 
 Result<Header> parseHeader(std::span<const std::byte> data, const fs::path& path) {
-    if (data.size() < 4) return fail(ErrorCode::Truncated, "file too short for a NIfTI header", path);
+    if (data.size() < 4)
+        return fail(ErrorCode::Truncated, "file too short for a NIfTI header", path);
     Header h;
     const std::int32_t little = rawInt32(data, !hostIsLittleEndian());
     const std::int32_t big = rawInt32(data, hostIsLittleEndian());
@@ -151,21 +161,25 @@ Result<Header> parseHeader(std::span<const std::byte> data, const fs::path& path
         sizeofHdr = big;
         h.swapped = hostIsLittleEndian();
     } else {
-        return fail(ErrorCode::InvalidFormat,
-                    "sizeof_hdr=" + std::to_string(little) + ", expected 348 (NIfTI-1) or 540 (NIfTI-2)",
-                    path);
+        return fail(
+            ErrorCode::InvalidFormat,
+            "sizeof_hdr=" + std::to_string(little) + ", expected 348 (NIfTI-1) or 540 (NIfTI-2)",
+            path);
     }
     h.version = sizeofHdr == kNifti1HeaderBytes ? 1 : 2;
     if (data.size() < static_cast<std::size_t>(sizeofHdr)) {
         return fail(ErrorCode::Truncated,
                     "file of " + std::to_string(data.size()) + " bytes is shorter than its " +
-                        std::to_string(sizeofHdr) + "-byte NIfTI-" + std::to_string(h.version) + " header",
+                        std::to_string(sizeofHdr) + "-byte NIfTI-" + std::to_string(h.version) +
+                        " header",
                     path);
     }
     const FieldReader f(data, h.swapped);
-    const char* magic = reinterpret_cast<const char*>(data.data()) + (h.version == 1 ? n1::kMagic : n2::kMagic);
+    const char* magic =
+        reinterpret_cast<const char*>(data.data()) + (h.version == 1 ? n1::kMagic : n2::kMagic);
     const char v = h.version == 1 ? '1' : '2';
-    if (magic[0] == 'n' && (magic[1] == '+' || magic[1] == 'i') && magic[2] == v && magic[3] == '\0') {
+    if (magic[0] == 'n' && (magic[1] == '+' || magic[1] == 'i') && magic[2] == v &&
+        magic[3] == '\0') {
         h.pair = magic[1] == 'i';
     } else if (h.version == 1) {
         return fail(ErrorCode::Unsupported,
@@ -195,32 +209,46 @@ struct SourceType {
 
 Result<SourceType> sourceType(int datatype, const fs::path& path) {
     switch (datatype) {
-        case kUInt8: return SourceType{1, "uint8"};
-        case kInt8: return SourceType{1, "int8"};
-        case kInt16: return SourceType{2, "int16"};
-        case kUInt16: return SourceType{2, "uint16"};
-        case kInt32: return SourceType{4, "int32"};
-        case kUInt32: return SourceType{4, "uint32"};
-        case kFloat32: return SourceType{4, "float32"};
-        case kFloat64: return SourceType{8, "float64"};
+        case kUInt8:
+            return SourceType{1, "uint8"};
+        case kInt8:
+            return SourceType{1, "int8"};
+        case kInt16:
+            return SourceType{2, "int16"};
+        case kUInt16:
+            return SourceType{2, "uint16"};
+        case kInt32:
+            return SourceType{4, "int32"};
+        case kUInt32:
+            return SourceType{4, "uint32"};
+        case kFloat32:
+            return SourceType{4, "float32"};
+        case kFloat64:
+            return SourceType{8, "float64"};
         case kComplex64:
         case kComplex128:
         case kComplex256:
-            return fail(ErrorCode::Unsupported, "complex voxels (datatype " + std::to_string(datatype) +
-                                                    ") are not supported", path);
+            return fail(
+                ErrorCode::Unsupported,
+                "complex voxels (datatype " + std::to_string(datatype) + ") are not supported",
+                path);
         case kRgb24:
         case kRgba32:
-            return fail(ErrorCode::Unsupported, "RGB voxels (datatype " + std::to_string(datatype) +
-                                                    ") are not supported", path);
+            return fail(ErrorCode::Unsupported,
+                        "RGB voxels (datatype " + std::to_string(datatype) + ") are not supported",
+                        path);
         case kInt64:
         case kUInt64:
         case kFloat128:
-            return fail(ErrorCode::Unsupported, "datatype " + std::to_string(datatype) +
-                                                    " (64-bit integer or float128) is not supported", path);
-        default: break;
+            return fail(ErrorCode::Unsupported,
+                        "datatype " + std::to_string(datatype) +
+                            " (64-bit integer or float128) is not supported",
+                        path);
+        default:
+            break;
     }
-    return fail(ErrorCode::InvalidFormat, "datatype=" + std::to_string(datatype) + " is not a NIfTI datatype",
-                path);
+    return fail(ErrorCode::InvalidFormat,
+                "datatype=" + std::to_string(datatype) + " is not a NIfTI datatype", path);
 }
 
 std::string dimsText(const Vec3i& d) {
@@ -236,13 +264,16 @@ struct Extent {
 Result<Extent> extentOf(const Header& h, const fs::path& path) {
     const std::int64_t nd = h.dim[0];
     if (nd < 1 || nd > 7) {
-        return fail(ErrorCode::InvalidFormat, "dim[0]=" + std::to_string(nd) + ", expected 1..7", path);
+        return fail(ErrorCode::InvalidFormat, "dim[0]=" + std::to_string(nd) + ", expected 1..7",
+                    path);
     }
     Extent e;
     for (std::int64_t i = 1; i <= nd; ++i) {
         if (h.dim[i] <= 0) {
-            return fail(ErrorCode::InvalidFormat,
-                        "dim[" + std::to_string(i) + "]=" + std::to_string(h.dim[i]) + ", expected > 0", path);
+            return fail(
+                ErrorCode::InvalidFormat,
+                "dim[" + std::to_string(i) + "]=" + std::to_string(h.dim[i]) + ", expected > 0",
+                path);
         }
         if (i <= 3) {
             e.dims[static_cast<int>(i - 1)] = h.dim[i];
@@ -260,7 +291,8 @@ Result<double> spacingFromPixdim(const Header& h, int axis, const fs::path& path
     const double p = h.pixdim[axis + 1];
     if (!(p > 0) || !std::isfinite(p)) {
         return fail(ErrorCode::InvalidFormat,
-                    "pixdim[" + std::to_string(axis + 1) + "]=" + std::to_string(p) + ", expected a positive voxel size",
+                    "pixdim[" + std::to_string(axis + 1) + "]=" + std::to_string(p) +
+                        ", expected a positive voxel size",
                     path);
     }
     return p;
@@ -272,14 +304,16 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
     const Vec3d off = h.qoffset;
     if (!std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d) || !std::isfinite(off.x) ||
         !std::isfinite(off.y) || !std::isfinite(off.z)) {
-        return fail(ErrorCode::InvalidFormat, "qform quaternion or offset holds a non-finite value", path);
+        return fail(ErrorCode::InvalidFormat, "qform quaternion or offset holds a non-finite value",
+                    path);
     }
     double aa = 1.0 - (b * b + c * c + d * d);
     double a = 0;
     if (aa < 1e-7) {
         // |(b,c,d)| is 1 (or a little more): a 180-degree rotation; renormalise (as nifti1_io).
         const double n = std::sqrt(b * b + c * c + d * d);
-        if (!(n > 0)) return fail(ErrorCode::InvalidFormat, "qform quaternion is degenerate", path);
+        if (!(n > 0))
+            return fail(ErrorCode::InvalidFormat, "qform quaternion is degenerate", path);
         b /= n;
         c /= n;
         d /= n;
@@ -294,7 +328,8 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
     RasAffine ras{};
     for (int axis = 0; axis < 3; ++axis) {
         auto s = spacingFromPixdim(h, axis, path);
-        if (!s) return std::move(s).error();
+        if (!s)
+            return std::move(s).error();
         const double scale = *s * (axis == 2 ? qfac : 1.0);
         for (int row = 0; row < 3; ++row) ras[row][axis] = r.m[row][axis] * scale;
     }
@@ -302,35 +337,42 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
     ras[1][3] = off.y;
     ras[2][3] = off.z;
     auto g = geometryFromRasAffine(ras, dims);
-    if (!g) return fail(g.error().code, "qform: " + g.error().message, path);
+    if (!g)
+        return fail(g.error().code, "qform: " + g.error().message, path);
     return g;
 }
 
 Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::path& path) {
     if (h.sformCode > 0) {
         auto g = geometryFromRasAffine(h.srow, dims);
-        if (!g) return fail(g.error().code, g.error().message, path);
+        if (!g)
+            return fail(g.error().code, g.error().message, path);
         return g;
     }
-    if (h.qformCode > 0) return geometryFromQform(h, dims, path);
+    if (h.qformCode > 0)
+        return geometryFromQform(h, dims, path);
     // Method 1 (ANALYZE compatibility): x = pixdim[1] * i, ... with the axes taken as RAS.
     RasAffine ras{};
     for (int axis = 0; axis < 3; ++axis) {
         auto s = spacingFromPixdim(h, axis, path);
-        if (!s) return std::move(s).error();
+        if (!s)
+            return std::move(s).error();
         ras[axis][axis] = *s;
     }
     auto g = geometryFromRasAffine(ras, dims);
-    if (!g) return fail(g.error().code, g.error().message, path);
+    if (!g)
+        return fail(g.error().code, g.error().message, path);
     return g;
 }
 
 // Inflates at most `want` bytes of gzip/zlib data (a prefix is all a 4D file needs); growing
 // the buffer as output arrives so a small stream that claims a huge size allocates little.
-Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> data, std::uint64_t want,
+Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
+                                             std::uint64_t want,
                                              const fs::path& path) {
     z_stream zs{};
-    if (inflateInit2(&zs, 15 + 32) != Z_OK) return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
+    if (inflateInit2(&zs, 15 + 32) != Z_OK)
+        return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
     std::vector<std::byte> out(static_cast<std::size_t>(std::min<std::uint64_t>(want, 1 << 16)));
     std::size_t produced = 0;
     std::size_t consumed = 0;
@@ -338,8 +380,10 @@ Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> data, st
         if (produced == out.size()) {
             out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(want, out.size() * 2)));
         }
-        const auto inChunk = static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
-        const auto outChunk = static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
+        const auto inChunk =
+            static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
+        const auto outChunk =
+            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
         zs.avail_in = inChunk;
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
@@ -355,7 +399,8 @@ Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> data, st
             }
             break;
         }
-        if (rc == Z_BUF_ERROR && consumed == data.size()) break;  // ends early: caller reports it
+        if (rc == Z_BUF_ERROR && consumed == data.size())
+            break;  // ends early: caller reports it
         if (rc != Z_OK && rc != Z_BUF_ERROR) {
             const std::string why = zs.msg ? zs.msg : "zlib error";
             inflateEnd(&zs);
@@ -379,7 +424,8 @@ void forEachSample(const std::byte* src, std::size_t n, bool swapped, F&& f) {
     for (std::size_t i = 0; i < n; ++i) {
         unsigned char raw[sizeof(Src)];
         std::memcpy(raw, src + i * sizeof(Src), sizeof(Src));
-        if (swapped) std::reverse(raw, raw + sizeof(Src));
+        if (swapped)
+            std::reverse(raw, raw + sizeof(Src));
         Src v;
         std::memcpy(&v, raw, sizeof(Src));
         f(i, static_cast<double>(v));
@@ -389,70 +435,102 @@ void forEachSample(const std::byte* src, std::size_t n, bool swapped, F&& f) {
 template <class F>
 void dispatchSamples(int datatype, const std::byte* src, std::size_t n, bool swapped, F&& f) {
     switch (datatype) {
-        case kUInt8: return forEachSample<std::uint8_t>(src, n, swapped, f);
-        case kInt8: return forEachSample<std::int8_t>(src, n, swapped, f);
-        case kInt16: return forEachSample<std::int16_t>(src, n, swapped, f);
-        case kUInt16: return forEachSample<std::uint16_t>(src, n, swapped, f);
-        case kInt32: return forEachSample<std::int32_t>(src, n, swapped, f);
-        case kUInt32: return forEachSample<std::uint32_t>(src, n, swapped, f);
-        case kFloat32: return forEachSample<float>(src, n, swapped, f);
-        case kFloat64: return forEachSample<double>(src, n, swapped, f);
-        default: break;
+        case kUInt8:
+            return forEachSample<std::uint8_t>(src, n, swapped, f);
+        case kInt8:
+            return forEachSample<std::int8_t>(src, n, swapped, f);
+        case kInt16:
+            return forEachSample<std::int16_t>(src, n, swapped, f);
+        case kUInt16:
+            return forEachSample<std::uint16_t>(src, n, swapped, f);
+        case kInt32:
+            return forEachSample<std::int32_t>(src, n, swapped, f);
+        case kUInt32:
+            return forEachSample<std::uint32_t>(src, n, swapped, f);
+        case kFloat32:
+            return forEachSample<float>(src, n, swapped, f);
+        case kFloat64:
+            return forEachSample<double>(src, n, swapped, f);
+        default:
+            break;
     }
 }
 
 std::optional<VoxelType> nativeLucentType(int datatype) {
     switch (datatype) {
-        case kUInt8: return VoxelType::UInt8;
-        case kInt16: return VoxelType::Int16;
-        case kUInt16: return VoxelType::UInt16;
-        case kFloat32: return VoxelType::Float32;
-        default: return std::nullopt;
+        case kUInt8:
+            return VoxelType::UInt8;
+        case kInt16:
+            return VoxelType::Int16;
+        case kUInt16:
+            return VoxelType::UInt16;
+        case kFloat32:
+            return VoxelType::Float32;
+        default:
+            return std::nullopt;
     }
 }
 
 bool fits(VoxelType type, double lo, double hi) {
     switch (type) {
-        case VoxelType::UInt8: return lo >= 0 && hi <= 255;
-        case VoxelType::Int16: return lo >= -32768 && hi <= 32767;
-        case VoxelType::UInt16: return lo >= 0 && hi <= 65535;
-        case VoxelType::Float32: return true;
+        case VoxelType::UInt8:
+            return lo >= 0 && hi <= 255;
+        case VoxelType::Int16:
+            return lo >= -32768 && hi <= 32767;
+        case VoxelType::UInt16:
+            return lo >= 0 && hi <= 65535;
+        case VoxelType::Float32:
+            return true;
     }
     return true;
 }
 
 // Storage type for the physical values: an integer type when every value is an integer
 // that fits (the file's own type first), else float32.
-VoxelType chooseType(int datatype, int sourceBytes, const std::byte* src, std::size_t n, bool swapped,
+VoxelType chooseType(int datatype,
+                     int sourceBytes,
+                     const std::byte* src,
+                     std::size_t n,
+                     bool swapped,
                      const Scaling& scaling) {
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
     bool integral = true;
     dispatchSamples(datatype, src, n, swapped, [&](std::size_t, double v) {
-        if (scaling.active) v = v * scaling.slope + scaling.inter;
-        if (v != std::floor(v)) integral = false;  // also false for NaN and infinities
+        if (scaling.active)
+            v = v * scaling.slope + scaling.inter;
+        if (v != std::floor(v))
+            integral = false;  // also false for NaN and infinities
         lo = std::min(lo, v);
         hi = std::max(hi, v);
     });
-    if (!integral) return VoxelType::Float32;
-    if (n == 0) return VoxelType::Float32;
+    if (!integral)
+        return VoxelType::Float32;
+    if (n == 0)
+        return VoxelType::Float32;
     const auto native = nativeLucentType(datatype);
-    if (native && *native != VoxelType::Float32 && fits(*native, lo, hi)) return *native;
-    if (sourceBytes == 1 && fits(VoxelType::UInt8, lo, hi)) return VoxelType::UInt8;
+    if (native && *native != VoxelType::Float32 && fits(*native, lo, hi))
+        return *native;
+    if (sourceBytes == 1 && fits(VoxelType::UInt8, lo, hi))
+        return VoxelType::UInt8;
     for (VoxelType t : {VoxelType::Int16, VoxelType::UInt16, VoxelType::UInt8}) {
-        if (fits(t, lo, hi)) return t;
+        if (fits(t, lo, hi))
+            return t;
     }
     return VoxelType::Float32;
 }
 
 template <class T>
-void convertInto(std::span<T> out, int datatype, const std::byte* src, bool swapped, const Scaling& s) {
+void convertInto(
+    std::span<T> out, int datatype, const std::byte* src, bool swapped, const Scaling& s) {
     dispatchSamples(datatype, src, out.size(), swapped, [&](std::size_t i, double v) {
-        if (s.active) v = v * s.slope + s.inter;
+        if (s.active)
+            v = v * s.slope + s.inter;
         if constexpr (std::is_same_v<T, float>) {
             // Out-of-range doubles become infinities explicitly (the cast itself would be UB).
             constexpr double kMax = std::numeric_limits<float>::max();
-            if (v > kMax || v < -kMax) v = v > 0 ? HUGE_VAL : -HUGE_VAL;
+            if (v > kMax || v < -kMax)
+                v = v > 0 ? HUGE_VAL : -HUGE_VAL;
         }
         out[i] = static_cast<T>(v);
     });
@@ -462,10 +540,13 @@ void convertInto(std::span<T> out, int datatype, const std::byte* src, bool swap
 fs::path pairedImagePath(const fs::path& headerPath) {
     std::string s = headerPath.string();
     auto endsWith = [&](const std::string& suffix) {
-        return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+        return s.size() >= suffix.size() &&
+               s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
     };
-    if (endsWith(".hdr.gz")) return s.substr(0, s.size() - 7) + ".img.gz";
-    if (endsWith(".hdr")) return s.substr(0, s.size() - 4) + ".img";
+    if (endsWith(".hdr.gz"))
+        return s.substr(0, s.size() - 7) + ".img.gz";
+    if (endsWith(".hdr"))
+        return s.substr(0, s.size() - 4) + ".img";
     fs::path p = headerPath;
     return p.replace_extension(".img");
 }
@@ -481,24 +562,30 @@ struct Plan {
 };
 
 // Everything that can be decided from the header alone, with every size checked.
-Result<Plan> planRead(std::span<const std::byte> head, const ReadOptions& options, const fs::path& path) {
+Result<Plan> planRead(std::span<const std::byte> head,
+                      const ReadOptions& options,
+                      const fs::path& path) {
     auto header = parseHeader(head, path);
-    if (!header) return std::move(header).error();
+    if (!header)
+        return std::move(header).error();
     Plan p;
     p.header = *header;
     const Header& h = p.header;
     auto extent = extentOf(h, path);
-    if (!extent) return std::move(extent).error();
+    if (!extent)
+        return std::move(extent).error();
     p.extent = *extent;
     auto source = sourceType(h.datatype, path);
-    if (!source) return std::move(source).error();
+    if (!source)
+        return std::move(source).error();
     p.source = *source;
 
     const double headerBytes = h.version == 1 ? kNifti1HeaderBytes : kNifti2HeaderBytes;
     if (!std::isfinite(h.voxOffset) || h.voxOffset < 0 || h.voxOffset != std::floor(h.voxOffset) ||
         (!h.pair && h.voxOffset < headerBytes) || h.voxOffset > 0x1p52) {
         return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + std::to_string(h.voxOffset) + " is not a byte offset past the " +
+                    "vox_offset=" + std::to_string(h.voxOffset) +
+                        " is not a byte offset past the " +
                         std::to_string(static_cast<int>(headerBytes)) + "-byte header",
                     path);
     }
@@ -512,35 +599,42 @@ Result<Plan> planRead(std::span<const std::byte> head, const ReadOptions& option
 
     // Refuse absurd sizes before anything is allocated: the file's samples, and the output in
     // the widest type it can get (the file's own type when unscaled, else float32).
-    auto sizeError = [&](Result<void> r) {
-        return fail(r.error().code, r.error().message, path);
-    };
+    auto sizeError = [&](Result<void> r) { return fail(r.error().code, r.error().message, path); };
     const auto native = nativeLucentType(h.datatype);
     const VoxelType widest = native && !p.scaling.active ? *native : VoxelType::Float32;
-    if (auto r = checkVolumeSize(p.extent.dims, widest, options.maxBytes); !r) return sizeError(r);
-    const auto voxels = static_cast<std::uint64_t>(p.extent.dims.x * p.extent.dims.y * p.extent.dims.z);
+    if (auto r = checkVolumeSize(p.extent.dims, widest, options.maxBytes); !r)
+        return sizeError(r);
+    const auto voxels =
+        static_cast<std::uint64_t>(p.extent.dims.x * p.extent.dims.y * p.extent.dims.z);
     p.volumeBytes = voxels * static_cast<std::uint64_t>(p.source.bytes);
     if (p.volumeBytes > options.maxBytes) {
         return fail(ErrorCode::TooLarge,
-                    "volume of " + dimsText(p.extent.dims) + " " + p.source.name + " voxels exceeds the " +
-                        std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
+                    "volume of " + dimsText(p.extent.dims) + " " + p.source.name +
+                        " voxels exceeds the " + std::to_string(options.maxBytes >> 20) +
+                        " MiB memory limit (raise it with --max-memory)",
                     path);
     }
 
     auto geometry = geometryOf(h, p.extent.dims, path);
-    if (!geometry) return std::move(geometry).error();
+    if (!geometry)
+        return std::move(geometry).error();
     p.geometry = *geometry;
-    if (auto valid = p.geometry.validate(); !valid) return fail(valid.error().code, valid.error().message, path);
+    if (auto valid = p.geometry.validate(); !valid)
+        return fail(valid.error().code, valid.error().message, path);
     return p;
 }
 
-Result<Volume> decode(const Plan& p, std::span<const std::byte> data, std::uint64_t dataOffset,
-                      const ReadOptions& options, const fs::path& path) {
+Result<Volume> decode(const Plan& p,
+                      std::span<const std::byte> data,
+                      std::uint64_t dataOffset,
+                      const ReadOptions& options,
+                      const fs::path& path) {
     const std::uint64_t need = dataOffset + p.volumeBytes;
     if (dataOffset > data.size()) {
         return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + std::to_string(dataOffset) + " lies beyond the end of the file (" +
-                        std::to_string(data.size()) + " bytes)",
+                    "vox_offset=" + std::to_string(dataOffset) +
+                        " lies beyond the end of the file (" + std::to_string(data.size()) +
+                        " bytes)",
                     path);
     }
     if (data.size() < need) {
@@ -561,12 +655,14 @@ Result<Volume> decode(const Plan& p, std::span<const std::byte> data, std::uint6
         type = chooseType(p.header.datatype, p.source.bytes, src, n, p.header.swapped, p.scaling);
     }
     auto volume = Volume::create(p.geometry, type, options.maxBytes);
-    if (!volume) return fail(volume.error().code, volume.error().message, path);
+    if (!volume)
+        return fail(volume.error().code, volume.error().message, path);
     if (native && *native == type && !p.scaling.active) {
         // Same type, no scaling: the bytes are the values (after a byte swap if needed).
         auto out = volume->bytes();
         std::memcpy(out.data(), src, out.size());
-        if (p.header.swapped) swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
+        if (p.header.swapped)
+            swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
     } else {
         visitVoxels(*volume, [&](auto span) {
             using T = typename decltype(span)::element_type;
@@ -586,10 +682,12 @@ Result<Volume> decode(const Plan& p, std::span<const std::byte> data, std::uint6
     return volume;
 }
 
-Result<std::vector<std::byte>> gunzipIfNeeded(std::vector<std::byte> bytes, std::uint64_t want,
+Result<std::vector<std::byte>> gunzipIfNeeded(std::vector<std::byte> bytes,
+                                              std::uint64_t want,
                                               const fs::path& path) {
-    if (!isGzip(bytes)) return bytes;
-    return inflatePrefix(bytes, want, path);
+    if (!isGzip(bytes))
+        return bytes;
+    return inflateUpTo(bytes, want, path);
 }
 
 // A .hdr/.img pair: the voxels are at vox_offset in the image file.
@@ -598,84 +696,110 @@ Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs:
     std::error_code ec;
     if (!fs::exists(imagePath, ec)) {
         return fail(ErrorCode::NotFound,
-                    "header has magic \"ni" + std::to_string(p.header.version) + "\" but its image file " +
-                        imagePath.filename().string() + " does not exist",
+                    "header has magic \"ni" + std::to_string(p.header.version) +
+                        "\" but its image file " + imagePath.filename().string() +
+                        " does not exist",
                     headerPath);
     }
     const std::uint64_t want = p.voxOffset + p.volumeBytes;
     auto bytes = readFile(imagePath, std::max<std::uint64_t>(options.maxBytes, want));
-    if (!bytes) return std::move(bytes).error();
+    if (!bytes)
+        return std::move(bytes).error();
     auto data = gunzipIfNeeded(std::move(bytes).value(), want, imagePath);
-    if (!data) return std::move(data).error();
+    if (!data)
+        return std::move(data).error();
     return decode(p, *data, p.voxOffset, options, imagePath);
 }
 
 }  // namespace
 
 bool looksLikeNifti(std::span<const std::byte> head) {
-    if (head.size() < static_cast<std::size_t>(kNifti1HeaderBytes)) return false;
+    if (head.size() < static_cast<std::size_t>(kNifti1HeaderBytes))
+        return false;
     const char* c = reinterpret_cast<const char*>(head.data());
     for (bool swapped : {false, true}) {
         const std::int32_t size = rawInt32(head, swapped);
         if (size == kNifti1HeaderBytes) {
             const char* m = c + n1::kMagic;
-            if (m[0] == 'n' && (m[1] == '+' || m[1] == 'i') && m[2] == '1' && m[3] == '\0') return true;
+            if (m[0] == 'n' && (m[1] == '+' || m[1] == 'i') && m[2] == '1' && m[3] == '\0')
+                return true;
         }
         if (size == kNifti2HeaderBytes) {
             const char* m = c + n2::kMagic;
-            if (m[0] == 'n' && (m[1] == '+' || m[1] == 'i') && m[2] == '2' && m[3] == '\0') return true;
+            if (m[0] == 'n' && (m[1] == '+' || m[1] == 'i') && m[2] == '2' && m[3] == '\0')
+                return true;
         }
     }
     return false;
 }
 
-Result<Volume> readNiftiBytes(std::span<const std::byte> data, const ReadOptions& options, const fs::path& path) {
+Result<Volume> readNiftiBytes(std::span<const std::byte> data,
+                              const ReadOptions& options,
+                              const fs::path& path) {
     std::vector<std::byte> inflated;
     std::span<const std::byte> bytes = data;
     if (isGzip(data)) {
         // Header first, then only as much of the stream as the first volume needs.
-        auto head = inflatePrefix(data, kNifti2HeaderBytes, path);
-        if (!head) return std::move(head).error();
+        auto head = inflateUpTo(data, kNifti2HeaderBytes, path);
+        if (!head)
+            return std::move(head).error();
         auto plan = planRead(*head, options, path);
-        if (!plan) return std::move(plan).error();
-        auto all = inflatePrefix(data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes, path);
-        if (!all) return std::move(all).error();
+        if (!plan)
+            return std::move(plan).error();
+        auto all = inflateUpTo(
+            data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes,
+            path);
+        if (!all)
+            return std::move(all).error();
         inflated = std::move(all).value();
         bytes = inflated;
     }
     auto plan = planRead(bytes, options, path);
-    if (!plan) return std::move(plan).error();
-    if (plan->header.pair) return readPairData(*plan, options, path);
+    if (!plan)
+        return std::move(plan).error();
+    if (plan->header.pair)
+        return readPairData(*plan, options, path);
     return decode(*plan, bytes, plan->voxOffset, options, path);
 }
 
 Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) return fail(ErrorCode::NotFound, "file does not exist", path);
-    if (fs::is_directory(path, ec)) return fail(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
+    if (!fs::exists(path, ec))
+        return fail(ErrorCode::NotFound, "file does not exist", path);
+    if (fs::is_directory(path, ec))
+        return fail(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
     const std::uint64_t fileSize = fs::file_size(path, ec);
-    if (ec) return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
+    if (ec)
+        return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     std::ifstream in(path, std::ios::binary);
-    if (!in) return fail(ErrorCode::Io, "cannot open for reading", path);
+    if (!in)
+        return fail(ErrorCode::Io, "cannot open for reading", path);
 
-    std::vector<std::byte> head(static_cast<std::size_t>(std::min<std::uint64_t>(fileSize, kNifti2HeaderBytes)));
+    std::vector<std::byte> head(
+        static_cast<std::size_t>(std::min<std::uint64_t>(fileSize, kNifti2HeaderBytes)));
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-    if (static_cast<std::size_t>(in.gcount()) != head.size()) return fail(ErrorCode::Io, "read failed", path);
+    if (static_cast<std::size_t>(in.gcount()) != head.size())
+        return fail(ErrorCode::Io, "read failed", path);
     if (isGzip(head)) {
         in.close();
         auto whole = readFile(path, options.maxBytes);
-        if (!whole) return std::move(whole).error();
+        if (!whole)
+            return std::move(whole).error();
         return readNiftiBytes(*whole, options, path);
     }
     // Uncompressed: read the header and the first volume only (a 4D file may be far larger).
     auto plan = planRead(head, options, path);
-    if (!plan) return std::move(plan).error();
-    if (plan->header.pair) return readPairData(*plan, options, path);
-    const std::uint64_t want = std::min<std::uint64_t>(fileSize, plan->voxOffset + plan->volumeBytes);
+    if (!plan)
+        return std::move(plan).error();
+    if (plan->header.pair)
+        return readPairData(*plan, options, path);
+    const std::uint64_t want =
+        std::min<std::uint64_t>(fileSize, plan->voxOffset + plan->volumeBytes);
     std::vector<std::byte> bytes(static_cast<std::size_t>(want));
     in.seekg(0);
     in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (static_cast<std::size_t>(in.gcount()) != bytes.size()) return fail(ErrorCode::Io, "read failed", path);
+    if (static_cast<std::size_t>(in.gcount()) != bytes.size())
+        return fail(ErrorCode::Io, "read failed", path);
     return decode(*plan, bytes, plan->voxOffset, options, path);
 }
 

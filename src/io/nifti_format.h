@@ -3,12 +3,12 @@
 // both sides share.
 #pragma once
 
+#include <lucent/core/result.h>
+#include <lucent/volume/volume.h>
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
-
-#include <lucent/core/result.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::io::nifti {
 
@@ -17,40 +17,40 @@ inline constexpr std::int32_t kNifti2HeaderBytes = 540;
 
 // NIfTI-1 byte offsets (nifti1.h, struct nifti_1_header).
 namespace n1 {
-inline constexpr std::size_t kSizeofHdr = 0;     // int32
-inline constexpr std::size_t kDim = 40;          // int16[8]
-inline constexpr std::size_t kDatatype = 70;     // int16
-inline constexpr std::size_t kBitpix = 72;       // int16
-inline constexpr std::size_t kPixdim = 76;       // float32[8]
-inline constexpr std::size_t kVoxOffset = 108;   // float32
-inline constexpr std::size_t kSclSlope = 112;    // float32
-inline constexpr std::size_t kSclInter = 116;    // float32
-inline constexpr std::size_t kXyztUnits = 123;   // char
-inline constexpr std::size_t kDescrip = 148;     // char[80]
-inline constexpr std::size_t kQformCode = 252;   // int16
-inline constexpr std::size_t kSformCode = 254;   // int16
-inline constexpr std::size_t kQuaternB = 256;    // float32 b, c, d, qoffset x, y, z
-inline constexpr std::size_t kSrowX = 280;       // float32[4] x, y, z rows follow
-inline constexpr std::size_t kMagic = 344;       // char[4] "n+1\0" or "ni1\0"
+inline constexpr std::size_t kSizeofHdr = 0;    // int32
+inline constexpr std::size_t kDim = 40;         // int16[8]
+inline constexpr std::size_t kDatatype = 70;    // int16
+inline constexpr std::size_t kBitpix = 72;      // int16
+inline constexpr std::size_t kPixdim = 76;      // float32[8]
+inline constexpr std::size_t kVoxOffset = 108;  // float32
+inline constexpr std::size_t kSclSlope = 112;   // float32
+inline constexpr std::size_t kSclInter = 116;   // float32
+inline constexpr std::size_t kXyztUnits = 123;  // char
+inline constexpr std::size_t kDescrip = 148;    // char[80]
+inline constexpr std::size_t kQformCode = 252;  // int16
+inline constexpr std::size_t kSformCode = 254;  // int16
+inline constexpr std::size_t kQuaternB = 256;   // float32 b, c, d, qoffset x, y, z
+inline constexpr std::size_t kSrowX = 280;      // float32[4] x, y, z rows follow
+inline constexpr std::size_t kMagic = 344;      // char[4] "n+1\0" or "ni1\0"
 }  // namespace n1
 
 // NIfTI-2 byte offsets (nifti2.h, struct nifti_2_header).
 namespace n2 {
-inline constexpr std::size_t kSizeofHdr = 0;     // int32
-inline constexpr std::size_t kMagic = 4;         // char[8] "n+2\0\r\n\032\n"
-inline constexpr std::size_t kDatatype = 12;     // int16
-inline constexpr std::size_t kBitpix = 14;       // int16
-inline constexpr std::size_t kDim = 16;          // int64[8]
-inline constexpr std::size_t kPixdim = 104;      // float64[8]
-inline constexpr std::size_t kVoxOffset = 168;   // int64
-inline constexpr std::size_t kSclSlope = 176;    // float64
-inline constexpr std::size_t kSclInter = 184;    // float64
-inline constexpr std::size_t kDescrip = 240;     // char[80]
-inline constexpr std::size_t kQformCode = 344;   // int32
-inline constexpr std::size_t kSformCode = 348;   // int32
-inline constexpr std::size_t kQuaternB = 352;    // float64 b, c, d, qoffset x, y, z
-inline constexpr std::size_t kSrowX = 400;       // float64[4] x, y, z rows follow
-inline constexpr std::size_t kXyztUnits = 500;   // int32
+inline constexpr std::size_t kSizeofHdr = 0;    // int32
+inline constexpr std::size_t kMagic = 4;        // char[8] "n+2\0\r\n\032\n"
+inline constexpr std::size_t kDatatype = 12;    // int16
+inline constexpr std::size_t kBitpix = 14;      // int16
+inline constexpr std::size_t kDim = 16;         // int64[8]
+inline constexpr std::size_t kPixdim = 104;     // float64[8]
+inline constexpr std::size_t kVoxOffset = 168;  // int64
+inline constexpr std::size_t kSclSlope = 176;   // float64
+inline constexpr std::size_t kSclInter = 184;   // float64
+inline constexpr std::size_t kDescrip = 240;    // char[80]
+inline constexpr std::size_t kQformCode = 344;  // int32
+inline constexpr std::size_t kSformCode = 348;  // int32
+inline constexpr std::size_t kQuaternB = 352;   // float64 b, c, d, qoffset x, y, z
+inline constexpr std::size_t kSrowX = 400;      // float64[4] x, y, z rows follow
+inline constexpr std::size_t kXyztUnits = 500;  // int32
 }  // namespace n2
 
 // Datatype codes (nifti1.h NIFTI_TYPE_*).

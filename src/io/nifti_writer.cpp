@@ -32,7 +32,9 @@ public:
     void put(std::size_t offset, T v) {
         std::memcpy(bytes_.data() + offset, &v, sizeof(T));
     }
-    void putText(std::size_t offset, const char* text, std::size_t n) { std::memcpy(bytes_.data() + offset, text, n); }
+    void putText(std::size_t offset, const char* text, std::size_t n) {
+        std::memcpy(bytes_.data() + offset, text, n);
+    }
     std::vector<std::byte>& bytes() { return bytes_; }
 
 private:
@@ -41,10 +43,14 @@ private:
 
 int datatypeOf(VoxelType type) {
     switch (type) {
-        case VoxelType::UInt8: return kUInt8;
-        case VoxelType::Int16: return kInt16;
-        case VoxelType::UInt16: return kUInt16;
-        case VoxelType::Float32: return kFloat32;
+        case VoxelType::UInt8:
+            return kUInt8;
+        case VoxelType::Int16:
+            return kInt16;
+        case VoxelType::UInt16:
+            return kUInt16;
+        case VoxelType::Float32:
+            return kFloat32;
     }
     return kFloat32;
 }
@@ -61,10 +67,13 @@ bool float32HoldsGeometry(const VolumeGeometry& g) {
         for (double& v : row) v = static_cast<double>(static_cast<float>(v));
     }
     auto back = geometryFromRasAffine(ras, g.dims);
-    if (!back) return false;
-    if (!close(back->originMm, g.originMm) || !close(back->spacingMm, g.spacingMm)) return false;
+    if (!back)
+        return false;
+    if (!close(back->originMm, g.originMm) || !close(back->spacingMm, g.spacingMm))
+        return false;
     for (int c = 0; c < 3; ++c) {
-        if (!close(back->direction.col(c), g.direction.col(c))) return false;
+        if (!close(back->direction.col(c), g.direction.col(c)))
+            return false;
     }
     return true;
 }
@@ -127,8 +136,14 @@ Qform qformOf(const Mat3& rasDirection) {
 
 // Both versions share the field list; Float/Dim/Code are the version's field types.
 template <class Float, class Dim, class Code>
-void putGeometry(FieldWriter& w, const Volume& volume, std::size_t dimOff, std::size_t pixOff,
-                 std::size_t slopeOff, std::size_t qcodeOff, std::size_t quatOff, std::size_t srowOff) {
+void putGeometry(FieldWriter& w,
+                 const Volume& volume,
+                 std::size_t dimOff,
+                 std::size_t pixOff,
+                 std::size_t slopeOff,
+                 std::size_t qcodeOff,
+                 std::size_t quatOff,
+                 std::size_t srowOff) {
     const VolumeGeometry& g = volume.geometry();
     const RasAffine ras = rasAffineFromGeometry(g);
     Mat3 rasDirection = g.direction;
@@ -138,8 +153,14 @@ void putGeometry(FieldWriter& w, const Volume& volume, std::size_t dimOff, std::
     }
     const Qform q = qformOf(rasDirection);
 
-    const Dim dim[8] = {3, static_cast<Dim>(g.dims.x), static_cast<Dim>(g.dims.y), static_cast<Dim>(g.dims.z),
-                        1, 1, 1, 1};
+    const Dim dim[8] = {3,
+                        static_cast<Dim>(g.dims.x),
+                        static_cast<Dim>(g.dims.y),
+                        static_cast<Dim>(g.dims.z),
+                        1,
+                        1,
+                        1,
+                        1};
     const double pixdim[8] = {q.qfac, g.spacingMm.x, g.spacingMm.y, g.spacingMm.z, 0, 0, 0, 0};
     for (int i = 0; i < 8; ++i) {
         w.put<Dim>(dimOff + i * sizeof(Dim), dim[i]);
@@ -150,7 +171,8 @@ void putGeometry(FieldWriter& w, const Volume& volume, std::size_t dimOff, std::
     w.put<Code>(qcodeOff, Code(1));
     w.put<Code>(qcodeOff + sizeof(Code), Code(1));
     const double quat[6] = {q.b, q.c, q.d, ras[0][3], ras[1][3], ras[2][3]};
-    for (int i = 0; i < 6; ++i) w.put<Float>(quatOff + i * sizeof(Float), static_cast<Float>(quat[i]));
+    for (int i = 0; i < 6; ++i)
+        w.put<Float>(quatOff + i * sizeof(Float), static_cast<Float>(quat[i]));
     for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 4; ++c) {
             w.put<Float>(srowOff + (r * 4 + c) * sizeof(Float), static_cast<Float>(ras[r][c]));
@@ -167,8 +189,9 @@ std::vector<std::byte> headerFor(const Volume& volume, int version) {
     static constexpr char kDescrip[] = "Lucent";
     if (version == 1) {
         w.put<std::int32_t>(n1::kSizeofHdr, kNifti1HeaderBytes);
-        putGeometry<float, std::int16_t, std::int16_t>(w, volume, n1::kDim, n1::kPixdim, n1::kSclSlope,
-                                                       n1::kQformCode, n1::kQuaternB, n1::kSrowX);
+        putGeometry<float, std::int16_t, std::int16_t>(w, volume, n1::kDim, n1::kPixdim,
+                                                       n1::kSclSlope, n1::kQformCode, n1::kQuaternB,
+                                                       n1::kSrowX);
         w.put<std::int16_t>(n1::kDatatype, datatype);
         w.put<std::int16_t>(n1::kBitpix, bitpix);
         w.put<float>(n1::kVoxOffset, static_cast<float>(headerBytes + 4));
@@ -178,8 +201,9 @@ std::vector<std::byte> headerFor(const Volume& volume, int version) {
     } else {
         w.put<std::int32_t>(n2::kSizeofHdr, kNifti2HeaderBytes);
         w.putText(n2::kMagic, "n+2\0\r\n\032\n", 8);
-        putGeometry<double, std::int64_t, std::int32_t>(w, volume, n2::kDim, n2::kPixdim, n2::kSclSlope,
-                                                        n2::kQformCode, n2::kQuaternB, n2::kSrowX);
+        putGeometry<double, std::int64_t, std::int32_t>(w, volume, n2::kDim, n2::kPixdim,
+                                                        n2::kSclSlope, n2::kQformCode,
+                                                        n2::kQuaternB, n2::kSrowX);
         w.put<std::int16_t>(n2::kDatatype, datatype);
         w.put<std::int16_t>(n2::kBitpix, bitpix);
         w.put<std::int64_t>(n2::kVoxOffset, static_cast<std::int64_t>(headerBytes + 4));
@@ -190,7 +214,8 @@ std::vector<std::byte> headerFor(const Volume& volume, int version) {
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -199,18 +224,21 @@ Result<void> writeNifti(const Volume& volume, const fs::path& path) {
     const std::string name = path.filename().string();
     const bool gzip = endsWith(name, ".nii.gz");
     if (!gzip && !endsWith(name, ".nii")) {
-        return makeError(ErrorCode::InvalidArgument, "NIfTI output must end in .nii or .nii.gz", path);
+        return makeError(ErrorCode::InvalidArgument, "NIfTI output must end in .nii or .nii.gz",
+                         path);
     }
     if (auto valid = volume.geometry().validate(); !valid) {
         return makeError(valid.error().code, "cannot write: " + valid.error().message, path);
     }
     // NIfTI-1 dims are int16: larger volumes need NIfTI-2 whatever the geometry.
-    const bool dimsFitInt16 = volume.dims().x <= 32767 && volume.dims().y <= 32767 && volume.dims().z <= 32767;
+    const bool dimsFitInt16 =
+        volume.dims().x <= 32767 && volume.dims().y <= 32767 && volume.dims().z <= 32767;
     const int version = dimsFitInt16 && float32HoldsGeometry(volume.geometry()) ? 1 : 2;
     const std::vector<std::byte> header = headerFor(volume, version);
 
     auto file = AtomicFile::create(path);
-    if (!file) return std::move(file).error();
+    if (!file)
+        return std::move(file).error();
     if (gzip) {
         std::vector<std::byte> whole;
         whole.reserve(header.size() + volume.bytes().size());

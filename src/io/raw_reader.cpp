@@ -12,48 +12,60 @@ namespace fs = std::filesystem;
 
 Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
     if (!options.rawDims || !options.rawType) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "raw file needs its dimensions and voxel type (--raw-dims X,Y,Z --raw-type TYPE)", path);
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "raw file needs its dimensions and voxel type (--raw-dims X,Y,Z --raw-type TYPE)",
+            path);
     }
     std::error_code ec;
-    if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "file does not exist", path);
-    if (fs::is_directory(path, ec)) return makeError(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
+    if (!fs::exists(path, ec))
+        return makeError(ErrorCode::NotFound, "file does not exist", path);
+    if (fs::is_directory(path, ec))
+        return makeError(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
 
     VolumeGeometry geometry;
     geometry.dims = *options.rawDims;
     if (options.spacingMm) {
         geometry.spacingMm = *options.spacingMm;
     } else {
-        options.warning(path.string() + ": no voxel spacing given; assuming 1,1,1 mm (use --spacing X,Y,Z)");
+        options.warning(path.string() +
+                        ": no voxel spacing given; assuming 1,1,1 mm (use --spacing X,Y,Z)");
     }
-    if (auto valid = geometry.validate(); !valid) return makeError(valid.error().code, valid.error().message, path);
+    if (auto valid = geometry.validate(); !valid)
+        return makeError(valid.error().code, valid.error().message, path);
     const VoxelType type = *options.rawType;
     if (auto size = checkVolumeSize(geometry.dims, type, options.maxBytes); !size) {
         return makeError(size.error().code, size.error().message, path);
     }
 
     const std::uint64_t fileSize = fs::file_size(path, ec);
-    if (ec) return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     const auto dataBytes = static_cast<std::uint64_t>(geometry.voxelCount()) * bytesPerVoxel(type);
     const std::uint64_t need = options.rawHeaderBytes + dataBytes;
-    const std::string layout = std::to_string(geometry.dims.x) + "x" + std::to_string(geometry.dims.y) + "x" +
+    const std::string layout = std::to_string(geometry.dims.x) + "x" +
+                               std::to_string(geometry.dims.y) + "x" +
                                std::to_string(geometry.dims.z) + " " + toString(type);
     if (need < options.rawHeaderBytes || fileSize < need) {
         return makeError(ErrorCode::Truncated,
-                         "file has " + std::to_string(fileSize) + " bytes, but " + std::to_string(options.rawHeaderBytes) +
-                             " header bytes + " + layout + " voxels need " + std::to_string(need),
+                         "file has " + std::to_string(fileSize) + " bytes, but " +
+                             std::to_string(options.rawHeaderBytes) + " header bytes + " + layout +
+                             " voxels need " + std::to_string(need),
                          path);
     }
     if (fileSize > need) {
         options.warning(path.string() + ": file has " + std::to_string(fileSize) + " bytes, " +
-                        std::to_string(fileSize - need) + " more than " + std::to_string(options.rawHeaderBytes) +
-                        " header bytes + " + layout + " voxels; the rest is ignored");
+                        std::to_string(fileSize - need) + " more than " +
+                        std::to_string(options.rawHeaderBytes) + " header bytes + " + layout +
+                        " voxels; the rest is ignored");
     }
 
     auto volume = Volume::create(geometry, type, options.maxBytes);
-    if (!volume) return makeError(volume.error().code, volume.error().message, path);
+    if (!volume)
+        return makeError(volume.error().code, volume.error().message, path);
     std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::Io, "cannot open for reading", path);
+    if (!in)
+        return makeError(ErrorCode::Io, "cannot open for reading", path);
     in.seekg(static_cast<std::streamoff>(options.rawHeaderBytes));
     auto out = volume->bytes();
     in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size()));
@@ -61,7 +73,8 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
         return makeError(ErrorCode::Io, "read fewer bytes than the file size promised", path);
     }
     const bool fileLittle = options.rawEndian == Endian::Little;
-    if (fileLittle != hostIsLittleEndian()) swapBytesInPlace(out, bytesPerVoxel(type));
+    if (fileLittle != hostIsLittleEndian())
+        swapBytesInPlace(out, bytesPerVoxel(type));
     volume->info().sourceFormat = "raw";
     return volume;
 }

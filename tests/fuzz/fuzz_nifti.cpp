@@ -1,9 +1,10 @@
 // Fuzz target: the in-memory NIfTI reader under a 64 MiB limit. Any input must give a volume
 // or an Error, never a crash, hang or giant allocation.
+#include <lucent/io/nifti.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <lucent/io/nifti.h>
 #include <span>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -12,6 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(data), size);
     (void)lucent::io::looksLikeNifti(bytes.first(std::min<std::size_t>(size, 4096)));
     auto volume = lucent::io::readNiftiBytes(bytes, options, "fuzz.nii");
-    if (volume) (void)volume->range();
+    if (volume)
+        (void)volume->range();
     return 0;
 }

@@ -1,13 +1,13 @@
 // NIfTI reader tests. Synthetic files are built byte by byte here from the offsets in the
 // public nifti1.h / nifti2.h (independently of src/io), so a wrong offset in the reader fails.
 #include <gtest/gtest.h>
+#include <lucent/io/file_util.h>
+#include <lucent/io/nifti.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <lucent/io/file_util.h>
-#include <lucent/io/nifti.h>
 #include <string>
 #include <vector>
 
@@ -39,7 +39,8 @@ public:
         unsigned char raw[sizeof(T)];
         std::memcpy(raw, &v, sizeof(T));
         const bool hostLittle = std::endian::native == std::endian::little;
-        if (big_ == hostLittle) std::reverse(raw, raw + sizeof(T));
+        if (big_ == hostLittle)
+            std::reverse(raw, raw + sizeof(T));
         std::memcpy(bytes_.data() + off, raw, sizeof(T));
     }
     void putFloat(std::size_t off, double v) {
@@ -68,7 +69,8 @@ public:
         return *this;
     }
     NiftiBuilder& pixdim(std::vector<double> p) {
-        for (std::size_t i = 0; i < 8; ++i) putFloat((version_ == 1 ? 76 : 104) + floatSize() * i, p[i]);
+        for (std::size_t i = 0; i < 8; ++i)
+            putFloat((version_ == 1 ? 76 : 104) + floatSize() * i, p[i]);
         return *this;
     }
     NiftiBuilder& voxOffset(double off) {
@@ -101,7 +103,8 @@ public:
             put<std::int32_t>(348, code);
         }
         for (int r = 0; r < 3; ++r) {
-            for (int c = 0; c < 4; ++c) putFloat((version_ == 1 ? 280 : 400) + floatSize() * (r * 4 + c), rows[r][c]);
+            for (int c = 0; c < 4; ++c)
+                putFloat((version_ == 1 ? 280 : 400) + floatSize() * (r * 4 + c), rows[r][c]);
         }
         return *this;
     }
@@ -121,7 +124,8 @@ public:
     }
     fs::path write(const fs::path& path) const {
         std::ofstream out(path, std::ios::binary);
-        out.write(reinterpret_cast<const char*>(bytes_.data()), static_cast<std::streamsize>(bytes_.size()));
+        out.write(reinterpret_cast<const char*>(bytes_.data()),
+                  static_cast<std::streamsize>(bytes_.size()));
         return path;
     }
     std::vector<unsigned char>& raw() { return bytes_; }
@@ -177,7 +181,10 @@ TEST(NiftiReader, LittleAndBigEndianGiveTheSameVolume) {
 TEST(NiftiReader, SlopeAndInterceptGiveHounsfieldUnits) {
     // CT stored as raw int16 with HU = raw * 2 - 1024.
     NiftiBuilder b(1, false);
-    b.dims({3, 3, 2, 1}).datatype(4, 16).scaling(2, -1024).data(std::vector<std::int16_t>{0, 1, 512, 1000, -5, 2000});
+    b.dims({3, 3, 2, 1})
+        .datatype(4, 16)
+        .scaling(2, -1024)
+        .data(std::vector<std::int16_t>{0, 1, 512, 1000, -5, 2000});
     auto r = readBytes(b);
     ASSERT_TRUE(r) << r.error().describe();
     EXPECT_EQ(r->type(), VoxelType::Int16);
@@ -208,7 +215,10 @@ TEST(NiftiReader, ScalingChoosesTheStorageType) {
     for (const Case& c : cases) {
         SCOPED_TRACE(c.what);
         NiftiBuilder b(1, false);
-        b.dims({3, 2, 1, 1}).datatype(2, 8).scaling(c.slope, c.inter).data(std::vector<std::uint8_t>{0, 200});
+        b.dims({3, 2, 1, 1})
+            .datatype(2, 8)
+            .scaling(c.slope, c.inter)
+            .data(std::vector<std::uint8_t>{0, 200});
         auto r = readBytes(b);
         ASSERT_TRUE(r) << r.error().describe();
         EXPECT_EQ(r->type(), c.expected);
@@ -336,7 +346,10 @@ TEST(NiftiReader, QformUsedWhenSformCodeIsZero) {
 
 TEST(NiftiReader, NoTransformCodesUsePixdimOnly) {
     NiftiBuilder b(1, false);
-    b.dims({3, 2, 2, 2}).datatype(2, 8).pixdim({0, 1.5, 2, 2.5, 0, 0, 0, 0}).data(std::vector<std::uint8_t>(8, 0));
+    b.dims({3, 2, 2, 2})
+        .datatype(2, 8)
+        .pixdim({0, 1.5, 2, 2.5, 0, 0, 0, 0})
+        .data(std::vector<std::uint8_t>(8, 0));
     auto r = readBytes(b);
     ASSERT_TRUE(r) << r.error().describe();
     expectNear(r->spacingMm(), {1.5, 2, 2.5}, 1e-7);
@@ -363,7 +376,9 @@ TEST(NiftiReader, FourDimensionalReadsTheFirstVolumeAndWarns) {
 TEST(NiftiReader, Nifti2KeepsDoublePrecisionGeometry) {
     for (bool big : {false, true}) {
         NiftiBuilder b(2, big);
-        const Rows sform{{{-0.9, 0, 0, 83.123456789012}, {0, 0.9, 0, -118.987654321098}, {0, 0, 1.25, -77.5000000001}}};
+        const Rows sform{{{-0.9, 0, 0, 83.123456789012},
+                          {0, 0.9, 0, -118.987654321098},
+                          {0, 0, 1.25, -77.5000000001}}};
         b.dims({3, 2, 2, 2}).datatype(4, 16).sform(4, sform).data(std::vector<std::int16_t>(8, -7));
         auto r = readBytes(b);
         ASSERT_TRUE(r) << r.error().describe();
@@ -379,8 +394,9 @@ TEST(NiftiReader, GzipIsDetectedByContentNotExtension) {
     const auto plain = smallInt16(1, true).bytes();
     const auto packed = deflate(plain, CompressFormat::Gzip);
     const fs::path path = dir / "compressed_but_named.nii";
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(packed.data()),
-                                                 static_cast<std::streamsize>(packed.size()));
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(packed.data()),
+               static_cast<std::streamsize>(packed.size()));
     auto r = readNifti(path);
     ASSERT_TRUE(r) << r.error().describe();
     EXPECT_EQ(r->value(2, 1, 1), 800);
@@ -451,7 +467,10 @@ TEST(NiftiReader, RejectsNonPositiveDims) {
 TEST(NiftiReader, RejectsNegativeOrZeroPixdimInTheUsedTransform) {
     for (double bad : {-1.0, 0.0, std::nan("")}) {
         NiftiBuilder b(1, false);
-        b.dims({3, 2, 1, 1}).datatype(2, 8).pixdim({1, 1, bad, 1, 0, 0, 0, 0}).qform(1, 0, 0, 0, 0, 0, 0);
+        b.dims({3, 2, 1, 1})
+            .datatype(2, 8)
+            .pixdim({1, 1, bad, 1, 0, 0, 0, 0})
+            .qform(1, 0, 0, 0, 0, 0, 0);
         b.data(std::vector<std::uint8_t>{1, 2});
         auto r = readBytes(b);
         ASSERT_FALSE(r) << bad;
@@ -465,7 +484,9 @@ TEST(NiftiReader, RejectsNegativeOrZeroPixdimInTheUsedTransform) {
 
 TEST(NiftiReader, RejectsNanInSform) {
     NiftiBuilder b(1, false);
-    b.dims({3, 2, 1, 1}).datatype(2, 8).sform(1, Rows{{{1, 0, 0, 0}, {0, std::nan(""), 0, 0}, {0, 0, 1, 0}}});
+    b.dims({3, 2, 1, 1})
+        .datatype(2, 8)
+        .sform(1, Rows{{{1, 0, 0, 0}, {0, std::nan(""), 0, 0}, {0, 0, 1, 0}}});
     b.data(std::vector<std::uint8_t>{1, 2});
     auto r = readBytes(b);
     ASSERT_FALSE(r);
@@ -529,7 +550,8 @@ TEST(NiftiReader, VoxOffsetBeyondTheFileIsRefused) {
 
 TEST(NiftiReader, LooksLikeNifti) {
     for (int version : {1, 2}) {
-        for (bool big : {false, true}) EXPECT_TRUE(looksLikeNifti(smallInt16(version, big).bytes()));
+        for (bool big : {false, true})
+            EXPECT_TRUE(looksLikeNifti(smallInt16(version, big).bytes()));
     }
     auto analyze = smallInt16(1, false);
     std::memset(analyze.raw().data() + 344, 0, 4);

@@ -1,11 +1,11 @@
 // NIfTI writer round trips: dims, geometry (1e-6 mm), voxels, atomic output, version choice.
 #include <gtest/gtest.h>
+#include <lucent/io/file_util.h>
+#include <lucent/io/nifti.h>
 
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <lucent/io/file_util.h>
-#include <lucent/io/nifti.h>
 #include <string>
 #include <vector>
 
@@ -17,9 +17,12 @@ namespace {
 namespace fs = std::filesystem;
 
 Mat3 rotation(double ax, double ay, double az) {
-    const Mat3 rx = Mat3::fromColumns({1, 0, 0}, {0, std::cos(ax), std::sin(ax)}, {0, -std::sin(ax), std::cos(ax)});
-    const Mat3 ry = Mat3::fromColumns({std::cos(ay), 0, -std::sin(ay)}, {0, 1, 0}, {std::sin(ay), 0, std::cos(ay)});
-    const Mat3 rz = Mat3::fromColumns({std::cos(az), std::sin(az), 0}, {-std::sin(az), std::cos(az), 0}, {0, 0, 1});
+    const Mat3 rx = Mat3::fromColumns({1, 0, 0}, {0, std::cos(ax), std::sin(ax)},
+                                      {0, -std::sin(ax), std::cos(ax)});
+    const Mat3 ry = Mat3::fromColumns({std::cos(ay), 0, -std::sin(ay)}, {0, 1, 0},
+                                      {std::sin(ay), 0, std::cos(ay)});
+    const Mat3 rz = Mat3::fromColumns({std::cos(az), std::sin(az), 0},
+                                      {-std::sin(az), std::cos(az), 0}, {0, 0, 1});
     return rz * ry * rx;
 }
 
@@ -41,10 +44,18 @@ Volume filledVolume(const VolumeGeometry& g, VoxelType type) {
                 const double n = static_cast<double>(i + 7 * j + 35 * k);
                 double value = n;
                 switch (type) {
-                    case VoxelType::UInt8: value = std::fmod(n * 37, 256); break;
-                    case VoxelType::Int16: value = n * 211 - 30000; break;
-                    case VoxelType::UInt16: value = n * 463; break;
-                    case VoxelType::Float32: value = n * 0.37 - 12.125; break;
+                    case VoxelType::UInt8:
+                        value = std::fmod(n * 37, 256);
+                        break;
+                    case VoxelType::Int16:
+                        value = n * 211 - 30000;
+                        break;
+                    case VoxelType::UInt16:
+                        value = n * 463;
+                        break;
+                    case VoxelType::Float32:
+                        value = n * 0.37 - 12.125;
+                        break;
                 }
                 v->setValue(i, j, k, value);
             }
@@ -58,14 +69,16 @@ void expectSameGeometry(const VolumeGeometry& a, const VolumeGeometry& b, double
     for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(a.originMm[c], b.originMm[c], tol) << "origin " << c;
         EXPECT_NEAR(a.spacingMm[c], b.spacingMm[c], tol) << "spacing " << c;
-        for (int r = 0; r < 3; ++r) EXPECT_NEAR(a.direction.m[r][c], b.direction.m[r][c], tol) << r << "," << c;
+        for (int r = 0; r < 3; ++r)
+            EXPECT_NEAR(a.direction.m[r][c], b.direction.m[r][c], tol) << r << "," << c;
     }
 }
 
 std::vector<std::byte> fileBytes(const fs::path& path) {
     auto bytes = readFile(path, 1 << 30);
     LUCENT_CHECK(bytes.has_value());
-    if (!isGzip(*bytes)) return std::move(bytes).value();
+    if (!isGzip(*bytes))
+        return std::move(bytes).value();
     auto plain = inflate(*bytes, 1 << 30);
     LUCENT_CHECK(plain.has_value());
     return std::move(plain).value();
@@ -84,7 +97,8 @@ std::size_t countFiles(const fs::path& dir) {
 }
 
 TEST(NiftiWriter, RoundTripsEveryVoxelTypeWithObliqueGeometry) {
-    for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32}) {
+    for (VoxelType type :
+         {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32}) {
         for (const char* name : {"out.nii", "out.nii.gz"}) {
             SCOPED_TRACE(std::string(toString(type)) + " " + name);
             test::TempDir dir;
@@ -105,7 +119,9 @@ TEST(NiftiWriter, RoundTripsEveryVoxelTypeWithObliqueGeometry) {
             EXPECT_EQ(back->type(), type);
             expectSameGeometry(back->geometry(), original.geometry(), 1e-6);
             ASSERT_EQ(back->bytes().size(), original.bytes().size());
-            EXPECT_EQ(std::memcmp(back->bytes().data(), original.bytes().data(), original.bytes().size()), 0);
+            EXPECT_EQ(
+                std::memcmp(back->bytes().data(), original.bytes().data(), original.bytes().size()),
+                0);
         }
     }
 }
@@ -136,7 +152,8 @@ TEST(NiftiWriter, QformMatchesSformForOrthogonalDirections) {
         SCOPED_TRACE(leftHanded ? "left-handed" : "right-handed");
         test::TempDir dir;
         VolumeGeometry g = obliqueGeometry();
-        if (leftHanded) g.direction.setCol(2, -g.direction.col(2));
+        if (leftHanded)
+            g.direction.setCol(2, -g.direction.col(2));
         const Volume original = filledVolume(g, VoxelType::UInt8);
         const fs::path path = dir / "q.nii";
         ASSERT_TRUE(writeNifti(original, path));

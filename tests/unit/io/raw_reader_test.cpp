@@ -1,9 +1,9 @@
 // Raw reader: dims/type/byte order/header/spacing from the options.
 #include <gtest/gtest.h>
+#include <lucent/io/raw.h>
 
 #include <cstring>
 #include <fstream>
-#include <lucent/io/raw.h>
 #include <string>
 #include <vector>
 
@@ -16,7 +16,8 @@ namespace fs = std::filesystem;
 
 fs::path writeBytes(const fs::path& path, const std::vector<unsigned char>& bytes) {
     std::ofstream(path, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
     return path;
 }
 
@@ -77,8 +78,10 @@ TEST(RawReader, HeaderBytesByteOrderAndTypes) {
     float f = -2.5f;
     std::vector<unsigned char> fb(4);
     std::memcpy(fb.data(), &f, 4);
-    if (std::endian::native == std::endian::big) std::reverse(fb.begin(), fb.end());
-    auto fr = readRaw(writeBytes(dir / "f.raw", fb), rawOptions({1, 1, 1}, VoxelType::Float32, Endian::Little));
+    if (std::endian::native == std::endian::big)
+        std::reverse(fb.begin(), fb.end());
+    auto fr = readRaw(writeBytes(dir / "f.raw", fb),
+                      rawOptions({1, 1, 1}, VoxelType::Float32, Endian::Little));
     ASSERT_TRUE(fr) << fr.error().describe();
     EXPECT_EQ(fr->value(0, 0, 0), -2.5);
 }
@@ -124,7 +127,8 @@ TEST(RawReader, BadOptionsAreRefused) {
     auto big = readRaw(path, huge);
     ASSERT_FALSE(big);
     EXPECT_EQ(big.error().code, ErrorCode::TooLarge);
-    auto missing = readRaw(dir / "nope.raw", rawOptions({2, 2, 2}, VoxelType::UInt8, Endian::Little));
+    auto missing =
+        readRaw(dir / "nope.raw", rawOptions({2, 2, 2}, VoxelType::UInt8, Endian::Little));
     ASSERT_FALSE(missing);
     EXPECT_EQ(missing.error().code, ErrorCode::NotFound);
 }
