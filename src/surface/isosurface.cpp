@@ -10,6 +10,7 @@
 #include <cstring>
 #include <type_traits>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,20 @@ Span spanOf(const std::array<const RowInfo*, N>& rows, std::int64_t nx) {
     return {lo, hi};
 }
 
+std::uint64_t load8(const std::uint8_t* p) {
+    std::uint64_t w;
+    std::memcpy(&w, p, sizeof w);
+    return w;
+}
+
+// True if voxels [0, 8] of the four rows all have the same mask (0 or 1).
+bool uniform8(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, const std::uint8_t* d) {
+    const std::uint64_t w = load8(a);
+    if (w != 0 && w != 0x0101010101010101ull) return false;
+    return a[8] == a[0] && load8(b) == w && b[8] == a[0] && load8(c) == w && c[8] == a[0] && load8(d) == w &&
+           d[8] == a[0];
+}
+
 std::uint32_t countDiff(const std::uint8_t* a, const std::uint8_t* b, Span s) {
     std::uint32_t n = 0;
     for (std::int64_t i = s.lo; i <= s.hi; ++i) n += a[i] != b[i] ? 1u : 0u;
@@ -85,7 +100,7 @@ public:
 
     Result<Mesh> run() {
         const int threads = options_.threads;
-        mask_.resize(std::size_t(nx_ * ny_ * nz_));
+        mask_.reset(new std::uint8_t[std::size_t(nx_ * ny_ * nz_)]);  // every byte is written
         rows_.resize(std::size_t(ny_ * nz_));
         counts_.resize(rows_.size());
         std::atomic<bool> anyInside{false}, anyOutside{false};
@@ -106,8 +121,14 @@ public:
             }
         }
         Mesh mesh;
+        // Slack for tunnel centre vertices (rare) so appending them does not reallocate;
+        // reserved pages are not touched.
+        mesh.positions.reserve(total + total / 32 + 64);
         mesh.positions.resize(total);
-        if (options_.normals) mesh.normals.resize(total);
+        if (options_.normals) {
+            mesh.normals.reserve(total + total / 32 + 64);
+            mesh.normals.resize(total);
+        }
         mesh_ = &mesh;
 
         // Vertices and triangles per k layer, in chunks so progress is reported in between.
@@ -134,20 +155,35 @@ public:
         if (total + centreCount >= kCentreFlag) {
             return makeError(ErrorCode::TooLarge, "isosurface would have more than 2^31 vertices");
         }
-        mesh.indices.resize(indexCount);
-        mesh.positions.reserve(total + centreCount);
-        std::size_t at = 0;
-        for (auto& layer : layers) {
-            const auto centreBase = static_cast<std::uint32_t>(mesh.positions.size());
-            for (std::uint32_t id : layer.indices) {
-                mesh.indices[at++] = (id & kCentreFlag) ? centreBase + (id & ~kCentreFlag) : id;
-            }
-            mesh.positions.insert(mesh.positions.end(), layer.centrePositions.begin(), layer.centrePositions.end());
-            if (options_.normals) {
-                mesh.normals.insert(mesh.normals.end(), layer.centreNormals.begin(), layer.centreNormals.end());
-            }
-            layer = LayerOutput{};
+        std::vector<std::size_t> indexStart(layers.size()), centreStart(layers.size());
+        std::size_t at = 0, centreAt = total;
+        for (std::size_t l = 0; l < layers.size(); ++l) {
+            indexStart[l] = at;
+            centreStart[l] = centreAt;
+            at += layers[l].indices.size();
+            centreAt += layers[l].centrePositions.size();
         }
+        mesh.indices.resize(indexCount);
+        mesh.positions.resize(total + centreCount);
+        if (options_.normals) mesh.normals.resize(total + centreCount);
+        parallelFor(
+            std::int64_t(layers.size()),
+            [&](std::int64_t l) {
+                LayerOutput& layer = layers[std::size_t(l)];
+                const auto centreBase = static_cast<std::uint32_t>(centreStart[std::size_t(l)]);
+                std::uint32_t* dst = mesh.indices.data() + indexStart[std::size_t(l)];
+                for (std::uint32_t id : layer.indices) {
+                    *dst++ = (id & kCentreFlag) ? centreBase + (id & ~kCentreFlag) : id;
+                }
+                std::copy(layer.centrePositions.begin(), layer.centrePositions.end(),
+                          mesh.positions.begin() + std::ptrdiff_t(centreBase));
+                if (options_.normals) {
+                    std::copy(layer.centreNormals.begin(), layer.centreNormals.end(),
+                              mesh.normals.begin() + std::ptrdiff_t(centreBase));
+                }
+                layer = LayerOutput{};
+            },
+            threads);
         report(1.0);
         return mesh;
     }
@@ -158,7 +194,7 @@ private:
 
     std::int64_t rowIndex(std::int64_t j, std::int64_t k) const { return j + ny_ * k; }
     const std::uint8_t* maskRow(std::int64_t j, std::int64_t k) const {
-        return mask_.data() + nx_ * rowIndex(j, k);
+        return mask_.get() + nx_ * rowIndex(j, k);
     }
     double value(std::int64_t i, std::int64_t j, std::int64_t k) const {
         return double(data_[i + nx_ * (j + ny_ * k)]);
@@ -172,25 +208,46 @@ private:
         }
     }
 
+    // Mask of one row; returns how many voxels are inside. Locals only, so the compiler can
+    // vectorise it (stores through uint8_t* would otherwise alias the members).
+    std::uint32_t classifyRow(const T* src, std::uint8_t* m, std::int64_t nx) const {
+        std::uint32_t count = 0;
+        if constexpr (std::is_floating_point_v<T>) {
+            const double iso = iso_;
+            for (std::int64_t i = 0; i < nx; ++i) {
+                const std::uint8_t in = double(src[i]) >= iso ? 1 : 0;
+                m[i] = in;
+                count += in;
+            }
+        } else {
+            const T threshold = threshold_;
+            for (std::int64_t i = 0; i < nx; ++i) {
+                const std::uint8_t in = src[i] >= threshold ? 1 : 0;
+                m[i] = in;
+                count += in;
+            }
+        }
+        return count;
+    }
+
     void classifySlice(std::int64_t k, std::atomic<bool>& anyInside, std::atomic<bool>& anyOutside) {
         bool sliceInside = false, sliceOutside = false;
         for (std::int64_t j = 0; j < ny_; ++j) {
             const T* src = data_ + nx_ * rowIndex(j, k);
-            std::uint8_t* m = mask_.data() + nx_ * rowIndex(j, k);
-            std::uint32_t insideCount = 0;
-            for (std::int64_t i = 0; i < nx_; ++i) {
-                m[i] = inside(src[i]) ? 1 : 0;
-                insideCount += m[i];
-            }
+            std::uint8_t* m = mask_.get() + nx_ * rowIndex(j, k);
+            const std::uint32_t insideCount = classifyRow(src, m, nx_);
             sliceInside = sliceInside || insideCount > 0;
             sliceOutside = sliceOutside || insideCount < std::uint32_t(nx_);
             RowInfo& row = rows_[std::size_t(rowIndex(j, k))];
             row.left = m[0];
             row.right = m[nx_ - 1];
-            std::int64_t first = 0;
-            while (first < nx_ && m[first] == row.left) ++first;
-            std::int64_t last = nx_ - 1;
-            while (last >= 0 && m[last] == row.right) --last;
+            std::int64_t first = nx_, last = -1;
+            if (insideCount != 0 && insideCount != std::uint32_t(nx_)) {
+                first = 0;
+                while (first < nx_ && m[first] == row.left) ++first;
+                last = nx_ - 1;
+                while (last >= 0 && m[last] == row.right) --last;
+            }
             row.first = std::int32_t(first);
             row.last = std::int32_t(last);
         }
@@ -223,14 +280,14 @@ private:
 
     // Central differences in index space (one-sided on the border).
     Vec3d gradientIndex(std::int64_t i, std::int64_t j, std::int64_t k) const {
-        const auto diff = [](std::int64_t a, std::int64_t n, auto at) {
-            const std::int64_t lo = a > 0 ? a - 1 : a;
-            const std::int64_t hi = a + 1 < n ? a + 1 : a;
-            return (at(hi) - at(lo)) / double(hi - lo);
+        const std::int64_t sy = nx_, sz = nx_ * ny_;
+        const T* p = data_ + i + sy * j + sz * k;
+        const auto diff = [p](std::int64_t a, std::int64_t n, std::int64_t stride) {
+            if (a > 0 && a + 1 < n) return 0.5 * (double(p[stride]) - double(p[-stride]));
+            if (a > 0) return double(p[0]) - double(p[-stride]);
+            return double(p[stride]) - double(p[0]);
         };
-        return {diff(i, nx_, [&](std::int64_t x) { return value(x, j, k); }),
-                diff(j, ny_, [&](std::int64_t y) { return value(i, y, k); }),
-                diff(k, nz_, [&](std::int64_t z) { return value(i, j, z); })};
+        return {diff(i, nx_, 1), diff(j, ny_, sy), diff(k, nz_, sz)};
     }
 
     // The crossing on the edge from voxel (i, j, k) along `axis`: index position and
@@ -289,6 +346,7 @@ private:
                 const std::int64_t lo = std::max<std::int64_t>(row.first - 1, 0);
                 const std::int64_t hi = std::min<std::int64_t>(row.last, nx_ - 2);
                 for (std::int64_t i = lo; i <= hi; ++i) {
+                    while (i + 8 <= hi && load8(m + i) == load8(m + i + 1)) i += 8;
                     if (m[i] != m[i + 1]) emitVertex(id++, i, j, k, 0);
                 }
             }
@@ -297,6 +355,7 @@ private:
                 const std::array<const RowInfo*, 2> pair{&row, &rows_[std::size_t(rowIndex(j + 1, k))]};
                 const Span s = spanOf(pair, nx_);
                 for (std::int64_t i = s.lo; i <= s.hi; ++i) {
+                    while (i + 8 <= s.hi && load8(m + i) == load8(m1 + i)) i += 8;
                     if (m[i] != m1[i]) emitVertex(id++, i, j, k, 1);
                 }
             }
@@ -305,6 +364,7 @@ private:
                 const std::array<const RowInfo*, 2> pair{&row, &rows_[std::size_t(rowIndex(j, k + 1))]};
                 const Span s = spanOf(pair, nx_);
                 for (std::int64_t i = s.lo; i <= s.hi; ++i) {
+                    while (i + 8 <= s.hi && load8(m + i) == load8(m1 + i)) i += 8;
                     if (m[i] != m1[i]) emitVertex(id++, i, j, k, 2);
                 }
             }
@@ -336,6 +396,9 @@ private:
             std::uint32_t z1 = rowBase_[std::size_t(r[1])] + counts_[std::size_t(r[1])].x +
                                counts_[std::size_t(r[1])].y;
             for (std::int64_t i = i0; i <= i1; ++i) {
+                // Skip eight cells at once where all their corners agree (no crossing, so
+                // no counter moves).
+                while (i + 8 <= i1 && uniform8(m0 + i, m1 + i, m2 + i, m3 + i)) i += 8;
                 const unsigned a0 = m0[i], a1 = m0[i + 1], b0 = m1[i], b1 = m1[i + 1];
                 const unsigned c0 = m2[i], c1 = m2[i + 1], d0 = m3[i], d1 = m3[i + 1];
                 const unsigned cellCase =
@@ -398,7 +461,7 @@ private:
     const IsosurfaceOptions& options_;
     Affine3 worldFromIndex_;
     GradientTransform gradientTransform_;
-    std::vector<std::uint8_t> mask_;
+    std::unique_ptr<std::uint8_t[]> mask_;
     std::vector<RowInfo> rows_;
     std::vector<RowCounts> counts_;
     std::vector<std::uint32_t> rowBase_;
