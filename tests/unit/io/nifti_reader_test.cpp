@@ -405,6 +405,36 @@ TEST(NiftiReader, GzipIsDetectedByContentNotExtension) {
     EXPECT_EQ(m->value(2, 1, 1), 800);
 }
 
+TEST(NiftiReader, CutOrCorruptGzipIsRefused) {
+    // Incompressible voxel data, so a cut stream really lacks voxels.
+    NiftiBuilder b(1, false);
+    std::vector<std::uint8_t> noise(4096);
+    std::uint32_t x = 12345;
+    for (auto& v : noise) {
+        x = x * 1664525u + 1013904223u;
+        v = static_cast<std::uint8_t>(x >> 24);
+    }
+    b.dims({3, 16, 16, 16}).datatype(2, 8).data(noise);
+    auto packed = deflate(b.bytes(), CompressFormat::Gzip);
+    auto whole = readNiftiBytes(packed, {}, "whole.nii.gz");
+    ASSERT_TRUE(whole) << whole.error().describe();
+    EXPECT_EQ(whole->value(15, 15, 15), noise.back());
+
+    std::vector<std::byte> cut(packed.begin(),
+                               packed.begin() + static_cast<std::ptrdiff_t>(packed.size() / 2));
+    auto r = readNiftiBytes(cut, {}, "cut.nii.gz");
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.error().code, ErrorCode::Truncated);
+
+    std::vector<std::byte> corrupt = packed;
+    for (std::size_t i = 20; i < 60; ++i) corrupt[i] = std::byte{0xff};
+    auto c = readNiftiBytes(corrupt, {}, "corrupt.nii.gz");
+    ASSERT_FALSE(c);
+    EXPECT_TRUE(c.error().code == ErrorCode::InvalidFormat ||
+                c.error().code == ErrorCode::Truncated)
+        << c.error().describe();
+}
+
 TEST(NiftiReader, ReadsHdrImgPairs) {
     test::TempDir dir;
     NiftiBuilder b(1, false);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/nifti.h>
+#include <lucent/io/open.h>
 
 #include <cmath>
 #include <cstring>
@@ -192,6 +193,21 @@ TEST(NiftiWriter, RefusesOtherExtensionsAndLeavesNothingBehind) {
     ASSERT_FALSE(missingDir);
     EXPECT_EQ(missingDir.error().code, ErrorCode::Io);
     EXPECT_EQ(countFiles(dir.path()), 0u);
+}
+
+TEST(NiftiWriter, IoOpenFindsTheWrittenFiles) {
+    test::TempDir dir;
+    const Volume original = filledVolume(obliqueGeometry(), VoxelType::Int16);
+    for (const char* name : {"viaopen.nii", "viaopen.nii.gz"}) {
+        ASSERT_TRUE(writeVolume(original, dir / name));
+        auto format = detectFormat(dir / name);
+        ASSERT_TRUE(format) << format.error().describe();
+        EXPECT_EQ(*format, Format::Nifti) << name;
+        auto back = open(dir / name);
+        ASSERT_TRUE(back) << back.error().describe();
+        EXPECT_EQ(back->info().sourceFormat, "nifti");
+        expectSameGeometry(back->geometry(), original.geometry(), 1e-6);
+    }
 }
 
 TEST(NiftiWriter, RealFileRoundTripStaysNifti1) {
