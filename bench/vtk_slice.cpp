@@ -19,6 +19,8 @@
 #include <vtkPointData.h>
 #include <vtkDataArray.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -43,6 +45,18 @@ V3 crossp(const V3& a, const V3& b) {
 V3 unit(const V3& a) { return scale(a, 1.0 / std::sqrt(dotp(a, a))); }
 
 bool parse3(const char* text, V3& out) { return std::sscanf(text, "%lf,%lf,%lf", &out[0], &out[1], &out[2]) == 3; }
+
+double processCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
+double medianOf(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t k = v.size();
+    return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+}
 
 double peakRssMb() {
     FILE* f = std::fopen("/proc/self/status", "r");
@@ -185,26 +199,30 @@ int main(int argc, char** argv) {
     if (threads > 0) reslice->SetNumberOfThreads(threads);
     reslice->Update();  // warm-up
 
-    std::vector<double> ms;
+    std::vector<double> ms, cpuMs;
     for (int r = 0; r < repeat; ++r) {
         reslice->Modified();
+        const double cpu0 = processCpuMs();
         const auto t0 = std::chrono::steady_clock::now();
         reslice->Update();
         const auto t1 = std::chrono::steady_clock::now();
+        cpuMs.push_back(processCpuMs() - cpu0);
         ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     }
     std::sort(ms.begin(), ms.end());
-    const std::size_t k = ms.size();
-    const double median = k % 2 ? ms[k / 2] : 0.5 * (ms[k / 2 - 1] + ms[k / 2]);
+    const double median = medianOf(ms);
+    const double cpuMedian = medianOf(cpuMs);
+    const double cpuMin = *std::min_element(cpuMs.begin(), cpuMs.end());
     // Mean over the output, to check both programs sample the same plane.
     double sum = 0;
     auto* out = static_cast<float*>(reslice->GetOutput()->GetScalarPointer());
     for (int i = 0; i < size * size; ++i) sum += out[i];
     std::printf("{\"benchmark\": \"vtkImageReslice\", \"input\": \"%s\", \"width\": %d, \"height\": %d, "
                 "\"pixel_spacing_mm\": %.6g, \"threads\": %d, \"repeat\": %d, \"median_ms\": %.4f, "
-                "\"min_ms\": %.4f, \"max_ms\": %.4f, \"output_mean\": %.4f, \"peak_rss_mb\": %.1f}\n",
+                "\"min_ms\": %.4f, \"max_ms\": %.4f, \"cpu_median_ms\": %.4f, \"cpu_min_ms\": %.4f, "
+                "\"output_mean\": %.4f, \"peak_rss_mb\": %.1f}\n",
                 input.empty() ? "synthetic" : input.c_str(), size, size, pixelSpacing,
-                reslice->GetNumberOfThreads(), repeat, median, ms.front(), ms.back(), sum / (double(size) * size),
+                reslice->GetNumberOfThreads(), repeat, median, ms.front(), ms.back(), cpuMedian, cpuMin, sum / (double(size) * size),
                 peakRssMb());
     return 0;
 }

@@ -1,6 +1,8 @@
 // `lucent bench slice INPUT [slice options] [--repeat N] [--json]`: times mpr::reslice (or the
 // curved reformat) with the same options as `lucent slice`, after one untimed warm-up run.
 // Window/level and file output are not timed.
+#include <time.h>
+
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -10,6 +12,13 @@
 namespace lucent::cli {
 
 namespace {
+
+// CPU time of the whole process (all threads) in ms: robust against other load on the machine.
+double processCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 struct BenchSliceOptions {
     SliceCliOptions slice;
@@ -26,15 +35,20 @@ int runBenchSlice(const BenchSliceOptions& o) {
     auto warm = runSlice(*request, *volume);
     if (!warm) return reportError(warm.error());
     resetPeakRss();
-    std::vector<double> times;
+    std::vector<double> times, cpuTimes;
     for (int r = 0; r < o.repeat; ++r) {
+        const double cpu0 = processCpuMs();
         Stopwatch watch;
         auto image = runSlice(*request, *volume);
         times.push_back(watch.elapsedMs());
+        cpuTimes.push_back(processCpuMs() - cpu0);
         if (!image) return reportError(image.error());
     }
     const TimingStats s = summarize(times);
+    const TimingStats cpu = summarize(cpuTimes);
     const double pixels = double(warm->width) * double(warm->height);
+    double sum = 0;  // mean over the image (background included), to check a peer samples the same plane
+    for (float value : warm->values) sum += double(value);
     nlohmann::json j = {{"benchmark", "slice"},
                         {"input", o.slice.input.input},
                         {"plane", request->description},
@@ -49,7 +63,10 @@ int runBenchSlice(const BenchSliceOptions& o) {
                         {"min_ms", s.minMs},
                         {"max_ms", s.maxMs},
                         {"mean_ms", s.meanMs},
+                        {"cpu_median_ms", cpu.medianMs},
+                        {"cpu_min_ms", cpu.minMs},
                         {"samples_per_second", s.medianMs > 0 ? pixels / (s.medianMs / 1000.0) : 0.0},
+                        {"output_mean", sum / pixels},
                         {"peak_rss_mb", peakRssMb()}};
     if (o.json) {
         std::printf("%s\n", j.dump(2).c_str());

@@ -24,6 +24,9 @@ struct Grid {
     std::int64_t stride[3] = {1, 0, 0};
     double lo = -0.5 - kSnapVoxels;
     double hi[3] = {0, 0, 0};  // n - 0.5 + snap
+    double maxCoord[3] = {0, 0, 0};        // n - 1
+    std::int64_t maxBase[3] = {0, 0, 0};   // max(n - 2, 0)
+    std::int64_t next[3] = {0, 0, 0};      // stride to the +1 neighbour, 0 on a 1-voxel axis
 
     Grid(const T* d, const Vec3i& dims) : data(d) {
         n[0] = dims.x;
@@ -32,7 +35,12 @@ struct Grid {
         stride[0] = 1;
         stride[1] = dims.x;
         stride[2] = dims.x * dims.y;
-        for (int a = 0; a < 3; ++a) hi[a] = double(n[a]) - 0.5 + kSnapVoxels;
+        for (int a = 0; a < 3; ++a) {
+            hi[a] = double(n[a]) - 0.5 + kSnapVoxels;
+            maxCoord[a] = double(n[a] - 1);
+            maxBase[a] = std::max<std::int64_t>(n[a] - 2, 0);
+            next[a] = n[a] > 1 ? stride[a] : 0;
+        }
     }
 
     bool inside(double x, double y, double z) const {
@@ -49,34 +57,27 @@ struct Grid {
         return float(data[nearestIndex(x, 0) + stride[1] * nearestIndex(y, 1) + stride[2] * nearestIndex(z, 2)]);
     }
 
-    // Base index, fraction and neighbour offset for linear interpolation along axis a.
-    void linearAxis(double x, int a, std::int64_t& base, float& frac, std::int64_t& next) const {
-        const double c = std::clamp(x, 0.0, double(n[a] - 1));
-        std::int64_t i = std::int64_t(c);
+    // Base offset and fraction for linear interpolation along axis a. The base stays at most
+    // n-2 so its neighbour (offset next[a]) exists; the fraction is snapped to 0 or 1 near the
+    // ends, and (1-f) a + f b is exact at both. Branch-free (selects) for the inner loop.
+    void linearAxis(double x, int a, std::int64_t& offset, float& frac) const {
+        const double c = std::min(std::max(x, 0.0), maxCoord[a]);
+        const std::int64_t i = std::min(std::int64_t(c), maxBase[a]);
         double f = c - double(i);
-        if (f < kSnapVoxels) {
-            f = 0;
-        } else if (f > 1 - kSnapVoxels) {
-            f = 0;
-            ++i;
-        }
-        if (i >= n[a] - 1) {
-            i = n[a] - 1;
-            f = 0;
-        }
-        base = i * stride[a];
+        f = f < kSnapVoxels ? 0.0 : f;
+        f = f > 1 - kSnapVoxels ? 1.0 : f;
+        offset = i * stride[a];
         frac = float(f);
-        next = i + 1 < n[a] ? stride[a] : 0;
     }
 
     float linear(double x, double y, double z) const {
-        std::int64_t bx, by, bz, dx, dy, dz;
+        std::int64_t bx, by, bz;
         float fx, fy, fz;
-        linearAxis(x, 0, bx, fx, dx);
-        linearAxis(y, 1, by, fy, dy);
-        linearAxis(z, 2, bz, fz, dz);
+        linearAxis(x, 0, bx, fx);
+        linearAxis(y, 1, by, fy);
+        linearAxis(z, 2, bz, fz);
+        const std::int64_t dx = next[0], dy = next[1], dz = next[2];
         const T* p = data + bx + by + bz;
-        // (1-f) a + f b is exact at f = 0 and f = 1.
         auto lerp = [](float a, float b, float f) { return (1 - f) * a + f * b; };
         const float c00 = lerp(float(p[0]), float(p[dx]), fx);
         const float c10 = lerp(float(p[dy]), float(p[dy + dx]), fx);

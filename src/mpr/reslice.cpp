@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include "grid_sampler.h"
 
@@ -18,6 +19,36 @@ struct SamplingGrid {
     int nSlab = 1;
 };
 
+// The pixels [begin, end) of a row (start + x * step) whose positions pass grid.inside():
+// clipped analytically against the box, then nudged so the ends agree with the inside test.
+template <class T>
+std::pair<int, int> insideSpan(const detail::Grid<T>& grid, const Vec3d& start, const Vec3d& step, int width) {
+    double t0 = 0, t1 = double(width - 1);
+    for (int a = 0; a < 3; ++a) {
+        const double lo = grid.lo, hi = grid.hi[a];
+        if (std::abs(step[a]) < 1e-300) {
+            if (start[a] < lo || start[a] > hi) return {0, 0};
+            continue;
+        }
+        double ta = (lo - start[a]) / step[a], tb = (hi - start[a]) / step[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+    }
+    if (!(t0 <= t1 + 1)) return {0, 0};
+    int begin = int(std::clamp(std::ceil(t0), 0.0, double(width)));
+    int end = int(std::clamp(std::floor(t1) + 1, 0.0, double(width)));
+    auto in = [&](int x) {
+        const Vec3d p = start + step * double(x);
+        return grid.inside(p.x, p.y, p.z);
+    };
+    while (begin > 0 && in(begin - 1)) --begin;
+    while (begin < end && !in(begin)) ++begin;
+    while (end < width && end >= begin && in(end)) ++end;
+    while (end > begin && !in(end - 1)) --end;
+    return {begin, std::max(begin, end)};
+}
+
 template <class T, SliceInterpolation I>
 void resliceRow(const detail::Grid<T>& grid,
                 const SamplingGrid& g,
@@ -28,14 +59,22 @@ void resliceRow(const detail::Grid<T>& grid,
                 float* out,
                 std::uint8_t* mask) {
     const Vec3d rowStart = g.start + g.dv * double(y);
+    if (g.nSlab == 1) {
+        // Thin slice: the pixels inside the voxel box form one interval of the row.
+        const auto [xBegin, xEnd] = insideSpan(grid, rowStart, g.du, width);
+        std::fill(out, out + xBegin, background);
+        std::fill(mask, mask + xBegin, std::uint8_t(0));
+        for (int x = xBegin; x < xEnd; ++x) {
+            const Vec3d p = rowStart + g.du * double(x);
+            out[x] = grid.template sample<I>(p.x, p.y, p.z);
+            mask[x] = 1;
+        }
+        std::fill(out + xEnd, out + width, background);
+        std::fill(mask + xEnd, mask + width, std::uint8_t(0));
+        return;
+    }
     for (int x = 0; x < width; ++x) {
         const Vec3d p = rowStart + g.du * double(x);
-        if (g.nSlab == 1) {
-            const bool in = grid.inside(p.x, p.y, p.z);
-            out[x] = in ? grid.template sample<I>(p.x, p.y, p.z) : background;
-            mask[x] = in ? 1 : 0;
-            continue;
-        }
         float best = mode == SlabMode::Mip ? -std::numeric_limits<float>::infinity()
                                            : std::numeric_limits<float>::infinity();
         double sum = 0;
