@@ -43,6 +43,12 @@ Result<SliceHeader> decodeBmp(std::span<const std::byte> data,
     }
     if (size < kFileHeaderBytes + 40)
         return makeError(ErrorCode::Truncated, "BMP header ends early", name);
+    if (pixelOffset < kFileHeaderBytes + 40) {
+        return makeError(
+            ErrorCode::InvalidFormat,
+            "BMP pixel data offset " + std::to_string(pixelOffset) + " points into the header",
+            name);
+    }
     const auto width = static_cast<std::int32_t>(u32At(p + 18));
     const auto rawHeight = static_cast<std::int32_t>(u32At(p + 22));
     const std::uint32_t bitCount = u16At(p + 28);

@@ -124,6 +124,12 @@ Result<SliceHeader> decodeJpeg(std::span<const std::byte> data,
     std::memset(&h.cinfo, 0, sizeof h.cinfo);
     h.cinfo.err = &state.mgr;
     auto fail = [&](const char* stage) {
+        // 12-bit and lossless JPEG are valid files this libjpeg build cannot decode.
+        if (std::strstr(state.message, "data precision") ||
+            std::strstr(state.message, "JPEG process")) {
+            return makeError(ErrorCode::Unsupported,
+                             std::string("JPEG not supported: ") + state.message, name);
+        }
         return makeError(state.truncated ? ErrorCode::Truncated : ErrorCode::InvalidFormat,
                          std::string("corrupt JPEG ") + stage + ": " + state.message, name);
     };
