@@ -222,7 +222,7 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     // Geometry.
     VolumeGeometry& g = layout.geometry;
     for (std::size_t a = 0; a < 3; ++a) g.dims[static_cast<int>(a)] = a < spatial ? (*dims)[a] : 1;
-    auto spacing = numbers(header, {"elementspacing", "elementsize"}, spatial, path);
+    auto spacing = numbers(header, {"elementspacing", "elementsize"}, n, path);
     if (!spacing) return std::move(spacing).error();
     Vec3d spacingMm{1, 1, 1};
     if (*spacing) {
@@ -235,7 +235,7 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
             spacingMm[static_cast<int>(a)] = s;
         }
     }
-    auto origin = numbers(header, {"offset", "position", "origin"}, spatial, path);
+    auto origin = numbers(header, {"offset", "position", "origin"}, n, path);
     if (!origin) return std::move(origin).error();
     if (*origin) {
         for (std::size_t a = 0; a < spatial; ++a) {
@@ -244,13 +244,14 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
             g.originMm[static_cast<int>(a)] = o;
         }
     }
-    auto matrix = numbers(header, {"transformmatrix", "rotation", "orientation"}, spatial * spatial, path);
+    // NDims x NDims numbers; the spatial block is the leading one.
+    auto matrix = numbers(header, {"transformmatrix", "rotation", "orientation"}, n * n, path);
     if (!matrix) return std::move(matrix).error();
     Vec3d axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     if (*matrix) {
         for (std::size_t a = 0; a < spatial; ++a) {
             Vec3d axis{0, 0, 0};
-            for (std::size_t c = 0; c < spatial; ++c) axis[static_cast<int>(c)] = (**matrix)[a * spatial + c];
+            for (std::size_t c = 0; c < spatial; ++c) axis[static_cast<int>(c)] = (**matrix)[a * n + c];
             axes[a] = axis;
         }
         if (spatial == 2) axes[2] = normalize(cross(axes[0], axes[1]));
@@ -333,8 +334,7 @@ Result<Volume> readImpl(std::span<const std::byte> data,
         }
         return {};
     };
-    const auto voxels = static_cast<std::size_t>(layout->geometry.voxelCount());
-    const std::size_t maxFiles = std::min<std::size_t>(voxels, 1u << 16);
+    const std::size_t maxFiles = maxDataFiles(layout->geometry.dims);
     if (words.empty()) {
         return bad(path, "ElementDataFile is empty");
     } else if (local) {

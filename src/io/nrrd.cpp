@@ -451,8 +451,7 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     std::optional<std::int64_t> subdim;
     if (dataFile) {
         const auto words = splitWords(*dataFile);
-        const auto voxels = static_cast<std::size_t>(layout->geometry.voxelCount());
-        const std::size_t maxFiles = std::min<std::size_t>(voxels, 1u << 16);
+        const std::size_t maxFiles = maxDataFiles(layout->geometry.dims);
         if (!words.empty() && words[0] == "LIST") {
             if (words.size() > 2) return bad(path, "data file " + showValue(*dataFile) + ", expected LIST [subdim]");
             if (words.size() == 2) subdim = parseInt(words[1]);

@@ -523,6 +523,16 @@ Result<std::vector<std::byte>> readDataFile(const fs::path& file, std::uint64_t 
     return readFile(file, maxBytes);
 }
 
+std::size_t maxDataFiles(const Vec3i& dims) {
+    constexpr std::uint64_t kMax = 1u << 16;
+    std::uint64_t count = 1;
+    for (std::int64_t d : {dims.x, dims.y, dims.z}) {
+        if (d <= 0) return 0;
+        count = std::min<std::uint64_t>(kMax, count * std::min<std::uint64_t>(kMax, static_cast<std::uint64_t>(d)));
+    }
+    return static_cast<std::size_t>(count);
+}
+
 Result<std::vector<std::string>> expandFilePattern(std::string_view pattern,
                                                    std::int64_t first,
                                                    std::int64_t last,
@@ -549,7 +559,7 @@ Result<std::vector<std::string>> expandFilePattern(std::string_view pattern,
         if (seen) return bad("more than one % conversion");
         std::size_t j = i + 1;
         std::string flags;
-        while (j < pattern.size() && std::string_view("-+ 0#").find(pattern[j]) != std::string_view::npos) {
+        while (j < pattern.size() && std::string_view("-+ 0").find(pattern[j]) != std::string_view::npos) {
             flags += pattern[j++];
         }
         std::string width;

@@ -117,6 +117,9 @@ Result<std::vector<std::byte>> readDataFile(const std::filesystem::path& file,
                                             std::uint64_t maxBytes,
                                             const DataFileRules& rules);
 
+// How many detached files a header may name: one per voxel at most, and never more than 65536.
+std::size_t maxDataFiles(const Vec3i& dims);
+
 // The file names of a printf-style pattern ("slice%03d.raw") for min..max by step (step may
 // be negative, never zero). At most maxCount names. Only one %d-like conversion is allowed.
 Result<std::vector<std::string>> expandFilePattern(std::string_view pattern,
