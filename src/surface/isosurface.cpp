@@ -302,13 +302,18 @@ private:
         if (options_.normals) gIndex = gradientIndex(i, j, k) * (1 - t) + gradientIndex(i1, j1, k1) * t;
     }
 
+    static Vec3d mul(const Mat3& m, const Vec3d& v) {
+        return {m.m[0][0] * v.x + m.m[0][1] * v.y + m.m[0][2] * v.z,
+                m.m[1][0] * v.x + m.m[1][1] * v.y + m.m[1][2] * v.z,
+                m.m[2][0] * v.x + m.m[2][1] * v.y + m.m[2][2] * v.z};
+    }
     Vec3f worldPosition(const Vec3d& pIndex) const {
-        const Vec3d p = worldFromIndex_.apply(pIndex);
+        const Vec3d p = mul(worldFromIndex_.linear, pIndex) + worldFromIndex_.translation;
         return {float(p.x), float(p.y), float(p.z)};
     }
     // Outward = towards lower values = against the gradient.
     Vec3f worldNormal(const Vec3d& gIndex) const {
-        const Vec3d n = normalize(-gradientTransform_.apply(gIndex));
+        const Vec3d n = normalize(-mul(gradientTransform_.worldFromIndexGradient, gIndex));
         return {float(n.x), float(n.y), float(n.z)};
     }
 
@@ -373,6 +378,13 @@ private:
 
     void writeTriangles(std::int64_t k, LayerOutput& layer) const {
         std::vector<std::uint32_t>& out = layer.indices;
+        // About two triangles per vertex on a smooth surface: reserve once instead of growing.
+        std::size_t layerVertices = 0;
+        for (std::int64_t j = 0; j < ny_; ++j) {
+            const RowCounts& c = counts_[std::size_t(rowIndex(j, k))];
+            layerVertices += std::size_t(c.x) + c.y + c.z;
+        }
+        out.reserve(layerVertices * 6 + 64);
         const auto& table = caseTable();
         for (std::int64_t j = 0; j + 1 < ny_; ++j) {
             const std::array<std::int64_t, 4> r{rowIndex(j, k), rowIndex(j + 1, k), rowIndex(j, k + 1),
