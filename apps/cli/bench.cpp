@@ -1,4 +1,4 @@
-// `lucent bench load|render INPUT [...] [--json]`: benchmarks that print one JSON object with
+// `lucent bench load|render|surface|slice INPUT [...] [--json]`: benchmarks that print one JSON object with
 // median/min/max milliseconds and peak memory. Timing lives here, never in unit tests.
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -63,6 +63,8 @@ int runBenchLoad(const BenchLoadOptions& o) {
 }  // namespace
 
 void registerBenchRender(CLI::App& bench);
+void registerBenchSurface(CLI::App& bench);
+void registerBenchSlice(CLI::App& bench);
 
 void registerBench(CLI::App& app) {
     auto* bench = app.add_subcommand("bench", "Benchmarks: median/min/max ms and peak memory as JSON");
@@ -76,6 +78,8 @@ void registerBench(CLI::App& app) {
     cmd->callback([load] { exitCode() = runBenchLoad(*load); });
 
     registerBenchRender(*bench);
+    registerBenchSurface(*bench);
+    registerBenchSlice(*bench);
 }
 
 }  // namespace lucent::cli
