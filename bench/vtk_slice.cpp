@@ -11,15 +11,14 @@
 // centre). Pixel spacing defaults to the smallest in-plane voxel spacing, as in lucent.
 // Output scalars are float (as lucent's), background = the input's minimum. Only for volumes
 // with identity direction (vtkImageReslice in 9.1 works in the image's origin/spacing frame).
+#include <time.h>
+#include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkImageReslice.h>
 #include <vtkMatrix4x4.h>
 #include <vtkMetaImageReader.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkDataArray.h>
-
-#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -36,15 +35,25 @@ namespace {
 
 using V3 = std::array<double, 3>;
 
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 scale(const V3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-double dotp(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 sub(const V3& a, const V3& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+V3 scale(const V3& a, double s) {
+    return {a[0] * s, a[1] * s, a[2] * s};
+}
+double dotp(const V3& a, const V3& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 V3 crossp(const V3& a, const V3& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-V3 unit(const V3& a) { return scale(a, 1.0 / std::sqrt(dotp(a, a))); }
+V3 unit(const V3& a) {
+    return scale(a, 1.0 / std::sqrt(dotp(a, a)));
+}
 
-bool parse3(const char* text, V3& out) { return std::sscanf(text, "%lf,%lf,%lf", &out[0], &out[1], &out[2]) == 3; }
+bool parse3(const char* text, V3& out) {
+    return std::sscanf(text, "%lf,%lf,%lf", &out[0], &out[1], &out[2]) == 3;
+}
 
 double processCpuMs() {
     timespec ts{};
@@ -60,11 +69,13 @@ double medianOf(std::vector<double> v) {
 
 double peakRssMb() {
     FILE* f = std::fopen("/proc/self/status", "r");
-    if (!f) return 0;
+    if (!f)
+        return 0;
     char line[256];
     double kb = 0;
     while (std::fgets(line, sizeof line, f)) {
-        if (std::strncmp(line, "VmHWM:", 6) == 0) kb = std::atof(line + 6);
+        if (std::strncmp(line, "VmHWM:", 6) == 0)
+            kb = std::atof(line + 6);
     }
     std::fclose(f);
     return kb / 1024.0;
@@ -91,12 +102,15 @@ int main(int argc, char** argv) {
             return argv[++a];
         };
         if (arg == "--normal") {
-            if (!parse3(next(), normal)) return 1;
+            if (!parse3(next(), normal))
+                return 1;
         } else if (arg == "--point") {
-            if (!parse3(next(), point)) return 1;
+            if (!parse3(next(), point))
+                return 1;
             havePoint = true;
         } else if (arg == "--synthetic") {
-            if (!parse3(next(), synthetic)) return 1;
+            if (!parse3(next(), synthetic))
+                return 1;
         } else if (arg == "--size") {
             size = std::atoi(next());
         } else if (arg == "--repeat") {
@@ -116,7 +130,8 @@ int main(int argc, char** argv) {
             return 1;
         }
     }
-    if (size < 1 || repeat < 1) return 1;
+    if (size < 1 || repeat < 1)
+        return 1;
 
     vtkNew<vtkMetaImageReader> reader;
     vtkSmartPointer<vtkImageData> image;
@@ -164,18 +179,21 @@ int main(int argc, char** argv) {
     } else if (std::abs(n[1]) > std::abs(n[2])) {
         stdNormal = {0, 1, 0};
     }
-    if (dotp(n, stdNormal) < 0) n = scale(n, -1);
+    if (dotp(n, stdNormal) < 0)
+        n = scale(n, -1);
     const V3 u = unit(sub(stdU, scale(n, dotp(stdU, n))));
     const V3 v = crossp(n, u);
     if (pixelSpacing <= 0) {
         // The smallest spacing of the two axes least aligned with the normal.
         int along = 0;
         for (int c = 1; c < 3; ++c) {
-            if (std::abs(n[c]) > std::abs(n[along])) along = c;
+            if (std::abs(n[c]) > std::abs(n[along]))
+                along = c;
         }
         pixelSpacing = 1e300;
         for (int c = 0; c < 3; ++c) {
-            if (c != along) pixelSpacing = std::min(pixelSpacing, spacing[c]);
+            if (c != along)
+                pixelSpacing = std::min(pixelSpacing, spacing[c]);
         }
     }
 
@@ -196,7 +214,8 @@ int main(int argc, char** argv) {
     reslice->SetInterpolationMode(interp);
     reslice->SetOutputScalarType(VTK_FLOAT);
     reslice->SetBackgroundLevel(range[0]);
-    if (threads > 0) reslice->SetNumberOfThreads(threads);
+    if (threads > 0)
+        reslice->SetNumberOfThreads(threads);
     reslice->Update();  // warm-up
 
     std::vector<double> ms, cpuMs;
@@ -217,12 +236,13 @@ int main(int argc, char** argv) {
     double sum = 0;
     auto* out = static_cast<float*>(reslice->GetOutput()->GetScalarPointer());
     for (int i = 0; i < size * size; ++i) sum += out[i];
-    std::printf("{\"benchmark\": \"vtkImageReslice\", \"input\": \"%s\", \"width\": %d, \"height\": %d, "
-                "\"pixel_spacing_mm\": %.6g, \"threads\": %d, \"repeat\": %d, \"median_ms\": %.4f, "
-                "\"min_ms\": %.4f, \"max_ms\": %.4f, \"cpu_median_ms\": %.4f, \"cpu_min_ms\": %.4f, "
-                "\"output_mean\": %.4f, \"peak_rss_mb\": %.1f}\n",
-                input.empty() ? "synthetic" : input.c_str(), size, size, pixelSpacing,
-                reslice->GetNumberOfThreads(), repeat, median, ms.front(), ms.back(), cpuMedian, cpuMin, sum / (double(size) * size),
-                peakRssMb());
+    std::printf(
+        "{\"benchmark\": \"vtkImageReslice\", \"input\": \"%s\", \"width\": %d, \"height\": %d, "
+        "\"pixel_spacing_mm\": %.6g, \"threads\": %d, \"repeat\": %d, \"median_ms\": %.4f, "
+        "\"min_ms\": %.4f, \"max_ms\": %.4f, \"cpu_median_ms\": %.4f, \"cpu_min_ms\": %.4f, "
+        "\"output_mean\": %.4f, \"peak_rss_mb\": %.1f}\n",
+        input.empty() ? "synthetic" : input.c_str(), size, size, pixelSpacing,
+        reslice->GetNumberOfThreads(), repeat, median, ms.front(), ms.back(), cpuMedian, cpuMin,
+        sum / (double(size) * size), peakRssMb());
     return 0;
 }

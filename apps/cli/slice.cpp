@@ -1,16 +1,16 @@
 // `lucent slice INPUT -o OUT.(png|mha|nrrd)`: multiplanar reformatting (axial, coronal,
 // sagittal, oblique), thick slabs, straightened curved reformation, window/level and
 // orientation labels. Everything is checked before anything is written.
+#include <lucent/io/open.h>
+#include <lucent/io/png_writer.h>
+#include <lucent/mpr/labels.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-
-#include <lucent/io/open.h>
-#include <lucent/io/png_writer.h>
-#include <lucent/mpr/labels.h>
 
 #include "slice_options.h"
 
@@ -24,41 +24,50 @@ struct SliceCommand {
 };
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return s;
 }
 
 Error withPath(Error e, const std::string& path) {
-    if (e.path.empty()) e.path = path;
+    if (e.path.empty())
+        e.path = path;
     return e;
 }
 
 // {"points": [[x, y, z], ...]} or a bare [[x, y, z], ...], LPS millimetres.
 Result<std::vector<Vec3d>> readCurve(const std::string& path) {
     std::ifstream in(path);
-    if (!in) return makeError(ErrorCode::NotFound, "cannot open the curve file", path);
+    if (!in)
+        return makeError(ErrorCode::NotFound, "cannot open the curve file", path);
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_discarded()) return makeError(ErrorCode::InvalidFormat, "the curve file is not valid JSON", path);
+    if (j.is_discarded())
+        return makeError(ErrorCode::InvalidFormat, "the curve file is not valid JSON", path);
     const nlohmann::json* points = &j;
     if (j.is_object()) {
         if (!j.contains("points")) {
-            return makeError(ErrorCode::InvalidFormat, "the curve file has no \"points\" array", path);
+            return makeError(ErrorCode::InvalidFormat, "the curve file has no \"points\" array",
+                             path);
         }
         points = &j["points"];
     }
     if (!points->is_array()) {
-        return makeError(ErrorCode::InvalidFormat, "\"points\" must be an array of [x, y, z] in LPS mm", path);
+        return makeError(ErrorCode::InvalidFormat,
+                         "\"points\" must be an array of [x, y, z] in LPS mm", path);
     }
     std::vector<Vec3d> out;
     for (std::size_t i = 0; i < points->size(); ++i) {
         const nlohmann::json& p = (*points)[i];
-        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number()) {
-            return makeError(ErrorCode::InvalidFormat,
-                             "curve point " + std::to_string(i) + " is not an [x, y, z] array of numbers", path);
+        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+            !p[2].is_number()) {
+            return makeError(
+                ErrorCode::InvalidFormat,
+                "curve point " + std::to_string(i) + " is not an [x, y, z] array of numbers", path);
         }
         out.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
     }
@@ -68,11 +77,11 @@ Result<std::vector<Vec3d>> readCurve(const std::string& path) {
 Result<void> parseSize(const std::string& text, int& width, int& height) {
     int w = 0, h = 0;
     char x = 0, extra = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 1 ||
-        h < 1 || w > mpr::kMaxSliceSide || h > mpr::kMaxSliceSide) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "--size expects WxH with 1 <= W, H <= " + std::to_string(mpr::kMaxSliceSide) + ", got '" +
-                             text + "'");
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+        w < 1 || h < 1 || w > mpr::kMaxSliceSide || h > mpr::kMaxSliceSide) {
+        return makeError(ErrorCode::InvalidArgument, "--size expects WxH with 1 <= W, H <= " +
+                                                         std::to_string(mpr::kMaxSliceSide) +
+                                                         ", got '" + text + "'");
     }
     width = w;
     height = h;
@@ -88,7 +97,8 @@ Result<Volume> sliceAsVolume(const mpr::SliceImage& image, double thicknessMm) {
     g.originMm = image.geometry.originMm;
     g.direction = Mat3::fromColumns(image.geometry.u, image.geometry.v, image.geometry.normal);
     auto volume = Volume::create(g, VoxelType::Float32);
-    if (!volume) return std::move(volume).error();
+    if (!volume)
+        return std::move(volume).error();
     std::copy(image.values.begin(), image.values.end(), volume->voxels<float>().begin());
     volume->info().sourceFormat = "mpr";
     return volume;
@@ -97,51 +107,65 @@ Result<Volume> sliceAsVolume(const mpr::SliceImage& image, double thicknessMm) {
 int runSliceCommand(const SliceCommand& c) {
     const std::string out = lower(c.output);
     const bool png = endsWith(out, ".png");
-    const bool volumeOut = endsWith(out, ".mha") || endsWith(out, ".mhd") || endsWith(out, ".nrrd") ||
-                           endsWith(out, ".nhdr") || endsWith(out, ".nii") || endsWith(out, ".nii.gz");
+    const bool volumeOut = endsWith(out, ".mha") || endsWith(out, ".mhd") ||
+                           endsWith(out, ".nrrd") || endsWith(out, ".nhdr") ||
+                           endsWith(out, ".nii") || endsWith(out, ".nii.gz");
     if (!png && !volumeOut) {
-        return reportError(makeError(ErrorCode::InvalidArgument,
-                                     "output must end in .png, .mha, .mhd, .nrrd, .nhdr, .nii or .nii.gz", c.output));
+        return reportError(makeError(
+            ErrorCode::InvalidArgument,
+            "output must end in .png, .mha, .mhd, .nrrd, .nhdr, .nii or .nii.gz", c.output));
     }
     if (!png && c.slice.labels) {
-        return reportError(makeError(ErrorCode::InvalidArgument, "--labels needs a .png output", c.output));
+        return reportError(
+            makeError(ErrorCode::InvalidArgument, "--labels needs a .png output", c.output));
     }
     auto volume = loadInput(c.slice.input);
-    if (!volume) return reportError(volume.error());
+    if (!volume)
+        return reportError(volume.error());
     const ValueRange range = volume->range();
     std::optional<mpr::WindowLevel> window;
     if (png) {
         auto wl = resolveWindow(c.slice, range);
-        if (!wl) return reportError(wl.error());
+        if (!wl)
+            return reportError(wl.error());
         window = *wl;
     }
     auto request = resolveSlice(c.slice, *volume, range);
-    if (!request) return reportError(request.error());
+    if (!request)
+        return reportError(request.error());
     auto image = runSlice(*request, *volume);
     if (!image) {
-        return reportError(withPath(std::move(image).error(), request->curved ? c.slice.curve : c.slice.input.input));
+        return reportError(withPath(std::move(image).error(),
+                                    request->curved ? c.slice.curve : c.slice.input.input));
     }
 
     if (png) {
         std::vector<std::uint8_t> gray = mpr::windowImage(*image, *window);
         if (c.slice.labels) {
             mpr::EdgeLabels labels = mpr::edgeLabels(image->geometry.u, image->geometry.v);
-            if (request->curved) labels.top = labels.bottom = ' ';  // rows follow the curve
+            if (request->curved)
+                labels.top = labels.bottom = ' ';  // rows follow the curve
             mpr::drawEdgeLabels(gray, image->width, image->height, labels);
         }
         auto written = io::writePng(c.output, image->width, image->height, 1, gray);
-        if (!written) return reportError(withPath(written.error(), c.output));
+        if (!written)
+            return reportError(withPath(written.error(), c.output));
         std::printf("wrote %s: %s %dx%d at %.3g mm, window W%g L%g\n", c.output.c_str(),
-                    request->description.c_str(), image->width, image->height, image->geometry.pixelSpacingMm,
-                    window->window, window->level);
+                    request->description.c_str(), image->width, image->height,
+                    image->geometry.pixelSpacingMm, window->window, window->level);
     } else {
         auto slab = sliceAsVolume(*image, request->curved ? 0 : request->reslice.slabThicknessMm);
-        if (!slab) return reportError(withPath(slab.error(), c.output));
+        if (!slab)
+            return reportError(withPath(slab.error(), c.output));
         auto written = io::writeVolume(*slab, c.output);
-        if (!written) return reportError(withPath(written.error(), c.output));
+        if (!written)
+            return reportError(withPath(written.error(), c.output));
         std::printf("wrote %s: %s %dx%d at %.3g mm (float32 values)%s\n", c.output.c_str(),
-                    request->description.c_str(), image->width, image->height, image->geometry.pixelSpacingMm,
-                    image->geometry.planar ? "" : "; geometry is the first row's frame (the image is curved)");
+                    request->description.c_str(), image->width, image->height,
+                    image->geometry.pixelSpacingMm,
+                    image->geometry.planar
+                        ? ""
+                        : "; geometry is the first row's frame (the image is curved)");
     }
     return 0;
 }
@@ -152,35 +176,47 @@ void addSliceOptions(CLI::App& cmd, SliceCliOptions& o) {
     cmd.add_option("--plane", o.plane, "axial|coronal|sagittal|oblique")->default_val("axial");
     o.indexOpt = cmd.add_option("--index", o.index,
                                 "Voxel index along the volume axis closest to the plane's axis");
-    o.positionOpt = cmd.add_option("--position", o.positionMm,
-                                   "World coordinate in mm along the plane's axis (z axial, y coronal, x sagittal)");
-    o.fractionOpt = cmd.add_option("--fraction", o.fraction, "0..1 along that volume axis (default 0.5)");
+    o.positionOpt = cmd.add_option(
+        "--position", o.positionMm,
+        "World coordinate in mm along the plane's axis (z axial, y coronal, x sagittal)");
+    o.fractionOpt =
+        cmd.add_option("--fraction", o.fraction, "0..1 along that volume axis (default 0.5)");
     cmd.add_option("--normal", o.normal, "Oblique plane normal X,Y,Z (LPS)");
-    cmd.add_option("--point", o.point, "Oblique plane point X,Y,Z in LPS mm (default: volume centre)");
+    cmd.add_option("--point", o.point,
+                   "Oblique plane point X,Y,Z in LPS mm (default: volume centre)");
     o.windowOpt = cmd.add_option("--window", o.window, "Window width (physical units, HU for CT)");
     o.levelOpt = cmd.add_option("--level", o.level, "Window level (centre)");
     std::string presets;
-    for (const mpr::WindowPreset& p : mpr::windowPresets()) presets += (presets.empty() ? "" : "|") + std::string(p.name);
+    for (const mpr::WindowPreset& p : mpr::windowPresets())
+        presets += (presets.empty() ? "" : "|") + std::string(p.name);
     cmd.add_option("--wl-preset", o.wlPreset, "Named CT window: " + presets);
     cmd.add_option("--slab", o.slabMm, "Thick-slab thickness in mm (0 = thin slice)");
     cmd.add_option("--slab-mode", o.slabMode, "mip|minip|mean")->default_val("mip");
-    cmd.add_option("--pixel-spacing", o.pixelSpacingMm, "Output pixel spacing in mm (default: in-plane voxel spacing)");
-    cmd.add_option("--size", o.size, "Output size WxH, centred on the plane point (default: cover the volume)");
-    cmd.add_option("--interp", o.interp, "nearest|linear|cubic (cubic = Catmull-Rom)")->default_val("linear");
-    cmd.add_option("--curve", o.curve, "Curved reformation along the polyline in this JSON file "
-                                       "({\"points\": [[x,y,z], ...]}, LPS mm)");
-    cmd.add_option("--width", o.curveWidthMm, "Curved reformation: width across the curve in mm (default 60)");
+    cmd.add_option("--pixel-spacing", o.pixelSpacingMm,
+                   "Output pixel spacing in mm (default: in-plane voxel spacing)");
+    cmd.add_option("--size", o.size,
+                   "Output size WxH, centred on the plane point (default: cover the volume)");
+    cmd.add_option("--interp", o.interp, "nearest|linear|cubic (cubic = Catmull-Rom)")
+        ->default_val("linear");
+    cmd.add_option("--curve", o.curve,
+                   "Curved reformation along the polyline in this JSON file "
+                   "({\"points\": [[x,y,z], ...]}, LPS mm)");
+    cmd.add_option("--width", o.curveWidthMm,
+                   "Curved reformation: width across the curve in mm (default 60)");
     cmd.add_flag("--labels", o.labels, "Draw orientation labels (A/P, L/R, S/I) on a PNG");
 }
 
 Result<mpr::WindowLevel> resolveWindow(const SliceCliOptions& o, const ValueRange& range) {
     const bool explicitWl = o.windowOpt->count() > 0 || o.levelOpt->count() > 0;
     if (!o.wlPreset.empty() && explicitWl) {
-        return makeError(ErrorCode::InvalidArgument, "give either --wl-preset or --window/--level, not both");
+        return makeError(ErrorCode::InvalidArgument,
+                         "give either --wl-preset or --window/--level, not both");
     }
     if (!o.wlPreset.empty()) {
         auto p = mpr::windowPreset(o.wlPreset);
-        if (!p) return makeError(ErrorCode::InvalidArgument, "unknown --wl-preset '" + o.wlPreset + "'");
+        if (!p)
+            return makeError(ErrorCode::InvalidArgument,
+                             "unknown --wl-preset '" + o.wlPreset + "'");
         return *p;
     }
     if (explicitWl) {
@@ -194,25 +230,37 @@ Result<mpr::WindowLevel> resolveWindow(const SliceCliOptions& o, const ValueRang
     return mpr::fullRangeWindow(range);
 }
 
-Result<SliceRequest> resolveSlice(const SliceCliOptions& o, const Volume& volume, const ValueRange& range) {
+Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
+                                  const Volume& volume,
+                                  const ValueRange& range) {
     const std::string& input = o.input.input;
-    auto usage = [](std::string message) { return makeError(ErrorCode::InvalidArgument, std::move(message)); };
+    auto usage = [](std::string message) {
+        return makeError(ErrorCode::InvalidArgument, std::move(message));
+    };
     SliceRequest r;
     auto interp = mpr::sliceInterpolationFromString(o.interp);
-    if (!interp) return usage("--interp must be nearest, linear or cubic, got '" + o.interp + "'");
+    if (!interp)
+        return usage("--interp must be nearest, linear or cubic, got '" + o.interp + "'");
     auto slabMode = mpr::slabModeFromString(o.slabMode);
-    if (!slabMode) return usage("--slab-mode must be mip, minip or mean, got '" + o.slabMode + "'");
-    if (!std::isfinite(o.slabMm) || o.slabMm < 0) return usage("--slab must be a thickness >= 0 mm");
-    if (!std::isfinite(o.pixelSpacingMm) || o.pixelSpacingMm < 0) return usage("--pixel-spacing must be > 0 mm");
+    if (!slabMode)
+        return usage("--slab-mode must be mip, minip or mean, got '" + o.slabMode + "'");
+    if (!std::isfinite(o.slabMm) || o.slabMm < 0)
+        return usage("--slab must be a thickness >= 0 mm");
+    if (!std::isfinite(o.pixelSpacingMm) || o.pixelSpacingMm < 0)
+        return usage("--pixel-spacing must be > 0 mm");
     int width = 0, height = 0;
-    if (!o.size.empty()) LUCENT_TRY(parseSize(o.size, width, height));
+    if (!o.size.empty())
+        LUCENT_TRY(parseSize(o.size, width, height));
     const double background = range.min;
 
     if (!o.curve.empty()) {
-        if (o.slabMm > 0) return usage("--slab does not apply to --curve");
-        if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0) return usage("--width must be > 0 mm");
+        if (o.slabMm > 0)
+            return usage("--slab does not apply to --curve");
+        if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0)
+            return usage("--width must be > 0 mm");
         auto points = readCurve(o.curve);
-        if (!points) return std::move(points).error();
+        if (!points)
+            return std::move(points).error();
         r.curved = true;
         r.pathMm = std::move(*points);
         r.curvedOptions.interpolation = *interp;
@@ -225,34 +273,46 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o, const Volume& volume
         // written on failure; the sampling itself happens in runSlice.
         if (r.pathMm.size() < 2) {
             return makeError(ErrorCode::InvalidArgument,
-                             "the curve has " + std::to_string(r.pathMm.size()) + " point(s); it needs at least 2",
+                             "the curve has " + std::to_string(r.pathMm.size()) +
+                                 " point(s); it needs at least 2",
                              o.curve);
         }
         return r;
     }
 
     auto orientation = mpr::orientationFromString(o.plane);
-    if (!orientation) return usage("--plane must be axial, coronal, sagittal or oblique, got '" + o.plane + "'");
-    const int chosen = int(o.indexOpt->count() > 0) + int(o.positionOpt->count() > 0) + int(o.fractionOpt->count() > 0);
-    if (chosen > 1) return usage("give at most one of --index, --position and --fraction");
+    if (!orientation)
+        return usage("--plane must be axial, coronal, sagittal or oblique, got '" + o.plane + "'");
+    const int chosen = int(o.indexOpt->count() > 0) + int(o.positionOpt->count() > 0) +
+                       int(o.fractionOpt->count() > 0);
+    if (chosen > 1)
+        return usage("give at most one of --index, --position and --fraction");
     Result<mpr::Plane> plane = mpr::Plane{};
     if (*orientation == mpr::Orientation::Oblique) {
-        if (chosen > 0) return usage("an oblique plane takes --normal and --point, not --index/--position/--fraction");
-        if (o.normal.empty()) return usage("--plane oblique needs --normal X,Y,Z");
+        if (chosen > 0)
+            return usage(
+                "an oblique plane takes --normal and --point, not --index/--position/--fraction");
+        if (o.normal.empty())
+            return usage("--plane oblique needs --normal X,Y,Z");
         auto normal = parseTriple(o.normal, "--normal");
-        if (!normal) return std::move(normal).error();
-        Vec3d point = volume.worldFromIndex().apply({0.5 * double(volume.dims().x - 1), 0.5 * double(volume.dims().y - 1),
+        if (!normal)
+            return std::move(normal).error();
+        Vec3d point = volume.worldFromIndex().apply({0.5 * double(volume.dims().x - 1),
+                                                     0.5 * double(volume.dims().y - 1),
                                                      0.5 * double(volume.dims().z - 1)});
         if (!o.point.empty()) {
             auto p = parseTriple(o.point, "--point");
-            if (!p) return std::move(p).error();
+            if (!p)
+                return std::move(p).error();
             point = *p;
         }
         plane = mpr::Plane::oblique(*normal, point);
     } else {
-        if (!o.normal.empty() || !o.point.empty()) return usage("--normal and --point need --plane oblique");
+        if (!o.normal.empty() || !o.point.empty())
+            return usage("--normal and --point need --plane oblique");
         if (o.indexOpt->count() > 0) {
-            if (o.index != std::floor(o.index)) return usage("--index must be a whole number");
+            if (o.index != std::floor(o.index))
+                return usage("--index must be a whole number");
             plane = mpr::planeAtIndex(*orientation, volume.geometry(), o.index);
         } else if (o.positionOpt->count() > 0) {
             plane = mpr::planeAtPosition(*orientation, volume.geometry(), o.positionMm);
@@ -260,13 +320,16 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o, const Volume& volume
             plane = mpr::planeAtFraction(*orientation, volume.geometry(), o.fraction);
         }
     }
-    if (!plane) return withPath(std::move(plane).error(), input);
+    if (!plane)
+        return withPath(std::move(plane).error(), input);
     r.plane = *plane;
     if (!mpr::planeExtent(r.plane, volume.geometry())) {
-        const mpr::Interval span = mpr::volumeSpanAlong(volume.geometry(), r.plane.originMm, r.plane.normal);
+        const mpr::Interval span =
+            mpr::volumeSpanAlong(volume.geometry(), r.plane.originMm, r.plane.normal);
         char msg[200];
         std::snprintf(msg, sizeof msg,
-                      "the plane misses the volume (the volume lies %.2f .. %.2f mm from it along the normal)",
+                      "the plane misses the volume (the volume lies %.2f .. %.2f mm from it along "
+                      "the normal)",
                       span.lower, span.upper);
         return makeError(ErrorCode::InvalidArgument, msg, input);
     }
@@ -279,21 +342,26 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o, const Volume& volume
     r.reslice.background = background;
     r.reslice.threads = o.input.threads;
     r.description = mpr::toString(*orientation);
-    if (o.slabMm > 0) r.description += std::string(" ") + mpr::toString(*slabMode) + " slab";
+    if (o.slabMm > 0)
+        r.description += std::string(" ") + mpr::toString(*slabMode) + " slab";
     return r;
 }
 
 Result<mpr::SliceImage> runSlice(const SliceRequest& request, const Volume& volume) {
-    if (request.curved) return mpr::curvedReformat(volume, request.pathMm, request.curvedOptions);
+    if (request.curved)
+        return mpr::curvedReformat(volume, request.pathMm, request.curvedOptions);
     return mpr::reslice(volume, request.plane, request.reslice);
 }
 
 void registerSlice(CLI::App& app) {
     auto c = std::make_shared<SliceCommand>();
-    auto* cmd = app.add_subcommand("slice", "Multiplanar reformatting: a plane, thick slab or curved reformat "
-                                            "of INPUT as a windowed PNG or a float32 .mha/.nrrd");
+    auto* cmd =
+        app.add_subcommand("slice",
+                           "Multiplanar reformatting: a plane, thick slab or curved reformat "
+                           "of INPUT as a windowed PNG or a float32 .mha/.nrrd");
     addInputOptions(*cmd, c->slice.input);
-    cmd->add_option("-o,--output", c->output, "Output .png (windowed), .mha or .nrrd (values with geometry)")
+    cmd->add_option("-o,--output", c->output,
+                    "Output .png (windowed), .mha or .nrrd (values with geometry)")
         ->required();
     addSliceOptions(*cmd, c->slice);
     cmd->callback([c] { exitCode() = runSliceCommand(*c); });

@@ -2,16 +2,16 @@
 // sample it, and how to map it to gray.
 #pragma once
 
-#include <CLI/CLI.hpp>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <lucent/core/result.h>
 #include <lucent/mpr/plane.h>
 #include <lucent/mpr/reslice.h>
 #include <lucent/mpr/window_level.h>
 #include <lucent/volume/volume.h>
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "cli_common.h"
 
@@ -59,7 +59,9 @@ struct SliceRequest {
 
 // Validates the options against the volume (plane inside, index in range, curve file readable)
 // without sampling anything. Errors carry the input or curve path.
-Result<SliceRequest> resolveSlice(const SliceCliOptions& options, const Volume& volume, const ValueRange& range);
+Result<SliceRequest> resolveSlice(const SliceCliOptions& options,
+                                  const Volume& volume,
+                                  const ValueRange& range);
 
 // Runs the request.
 Result<mpr::SliceImage> runSlice(const SliceRequest& request, const Volume& volume);

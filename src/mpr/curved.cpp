@@ -1,10 +1,10 @@
 // Straightened curved planar reformation along a polyline.
+#include <lucent/mpr/reslice.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <lucent/mpr/reslice.h>
 
 #include "grid_sampler.h"
 
@@ -57,7 +57,8 @@ void propagateFrames(std::vector<PathSample>& samples) {
         }
         const Vec3d v2 = samples[i + 1].tangent - t;
         const double c2 = dot(v2, v2);
-        if (c2 > 1e-18) r = r - v2 * (2.0 / c2 * dot(v2, r));
+        if (c2 > 1e-18)
+            r = r - v2 * (2.0 / c2 * dot(v2, r));
         // Re-orthogonalise against rounding drift.
         const Vec3d tn = samples[i + 1].tangent;
         samples[i + 1].cross = normalize(r - tn * dot(r, tn));
@@ -72,13 +73,16 @@ std::string pointText(const Vec3d& p) {
 
 }  // namespace
 
-Result<SliceImage> curvedReformat(const Volume& volume, std::span<const Vec3d> pathMm, const CurvedOptions& options) {
+Result<SliceImage> curvedReformat(const Volume& volume,
+                                  std::span<const Vec3d> pathMm,
+                                  const CurvedOptions& options) {
     const VolumeGeometry& geometry = volume.geometry();
     if (volume.voxelCount() <= 0 || volume.bytes().empty()) {
         return makeError(ErrorCode::InvalidArgument, "cannot reslice an empty volume");
     }
     if (!std::isfinite(options.pixelSpacingMm) || options.pixelSpacingMm < 0) {
-        return makeError(ErrorCode::InvalidArgument, "pixel spacing must be a positive number of mm");
+        return makeError(ErrorCode::InvalidArgument,
+                         "pixel spacing must be a positive number of mm");
     }
     if (!std::isfinite(options.widthMm) || options.widthMm < 0) {
         return makeError(ErrorCode::InvalidArgument, "curve width must be a positive number of mm");
@@ -87,8 +91,9 @@ Result<SliceImage> curvedReformat(const Volume& volume, std::span<const Vec3d> p
         return makeError(ErrorCode::InvalidArgument, "background value must be finite");
     }
     if (pathMm.size() < 2) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "the curve has " + std::to_string(pathMm.size()) + " point(s); it needs at least 2");
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "the curve has " + std::to_string(pathMm.size()) + " point(s); it needs at least 2");
     }
     const Affine3 indexFromWorld = volume.indexFromWorld();
     const detail::Grid<std::uint8_t> bounds(nullptr, geometry.dims);
@@ -96,28 +101,34 @@ Result<SliceImage> curvedReformat(const Volume& volume, std::span<const Vec3d> p
     for (std::size_t i = 0; i < pathMm.size(); ++i) {
         const Vec3d& p = pathMm[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-            return makeError(ErrorCode::InvalidArgument, "curve point " + std::to_string(i) + " is not finite");
+            return makeError(ErrorCode::InvalidArgument,
+                             "curve point " + std::to_string(i) + " is not finite");
         }
         const Vec3d q = indexFromWorld.apply(p);
         if (!bounds.inside(q.x, q.y, q.z)) {
-            return makeError(ErrorCode::InvalidArgument, "curve point " + std::to_string(i) + " " + pointText(p) +
+            return makeError(ErrorCode::InvalidArgument, "curve point " + std::to_string(i) + " " +
+                                                             pointText(p) +
                                                              " mm is outside the volume");
         }
-        if (points.empty() || length(p - points.back()) > 1e-9) points.push_back(p);
+        if (points.empty() || length(p - points.back()) > 1e-9)
+            points.push_back(p);
     }
     if (points.size() < 2) {
-        return makeError(ErrorCode::InvalidArgument, "the curve has fewer than 2 distinct points (zero length)");
+        return makeError(ErrorCode::InvalidArgument,
+                         "the curve has fewer than 2 distinct points (zero length)");
     }
 
-    const double ps = options.pixelSpacingMm > 0
-                          ? options.pixelSpacingMm
-                          : std::min({geometry.spacingMm.x, geometry.spacingMm.y, geometry.spacingMm.z});
+    const double ps =
+        options.pixelSpacingMm > 0
+            ? options.pixelSpacingMm
+            : std::min({geometry.spacingMm.x, geometry.spacingMm.y, geometry.spacingMm.z});
     const double widthMm = options.widthMm > 0 ? options.widthMm : 60.0;
     double totalMm = 0;
     for (std::size_t i = 1; i < points.size(); ++i) totalMm += length(points[i] - points[i - 1]);
     const double width = std::max(1.0, std::round(widthMm / ps));
     const double height = std::floor(totalMm / ps + 1e-9) + 1;
-    if (!(width <= kMaxSliceSide && height <= kMaxSliceSide && width * height <= double(kMaxSlicePixels))) {
+    if (!(width <= kMaxSliceSide && height <= kMaxSliceSide &&
+          width * height <= double(kMaxSlicePixels))) {
         char msg[200];
         std::snprintf(msg, sizeof msg,
                       "the curved reformat would be %.0fx%.0f pixels; the limit is %d per side "
@@ -140,7 +151,8 @@ Result<SliceImage> curvedReformat(const Volume& volume, std::span<const Vec3d> p
     image.geometry.normal = cross(samples[0].cross, samples[0].tangent);
     image.geometry.pixelSpacingMm = ps;
     image.geometry.planar = std::all_of(samples.begin(), samples.end(), [&](const PathSample& s) {
-        return length(s.tangent - samples[0].tangent) < 1e-9 && length(s.cross - samples[0].cross) < 1e-9;
+        return length(s.tangent - samples[0].tangent) < 1e-9 &&
+               length(s.cross - samples[0].cross) < 1e-9;
     });
 
     const std::size_t nPixels = std::size_t(image.width) * std::size_t(image.height);
@@ -156,7 +168,8 @@ Result<SliceImage> curvedReformat(const Volume& volume, std::span<const Vec3d> p
                 const std::size_t offset = std::size_t(y) * std::size_t(image.width);
                 for (int x = 0; x < image.width; ++x) {
                     const Vec3d p = start + step * double(x);
-                    if (!grid.inside(p.x, p.y, p.z)) continue;
+                    if (!grid.inside(p.x, p.y, p.z))
+                        continue;
                     image.values[offset + std::size_t(x)] = grid.template sample<I>(p.x, p.y, p.z);
                     image.mask[offset + std::size_t(x)] = 1;
                 }

@@ -2,13 +2,13 @@
 // inside test against the voxel box and nearest / trilinear / Catmull-Rom interpolation.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
-
 #include <lucent/core/math.h>
 #include <lucent/mpr/reslice.h>
 #include <lucent/volume/volume.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 
 namespace lucent::mpr::detail {
 
@@ -23,10 +23,10 @@ struct Grid {
     std::int64_t n[3] = {0, 0, 0};
     std::int64_t stride[3] = {1, 0, 0};
     double lo = -0.5 - kSnapVoxels;
-    double hi[3] = {0, 0, 0};  // n - 0.5 + snap
-    double maxCoord[3] = {0, 0, 0};        // n - 1
-    std::int64_t maxBase[3] = {0, 0, 0};   // max(n - 2, 0)
-    std::int64_t next[3] = {0, 0, 0};      // stride to the +1 neighbour, 0 on a 1-voxel axis
+    double hi[3] = {0, 0, 0};             // n - 0.5 + snap
+    double maxCoord[3] = {0, 0, 0};       // n - 1
+    std::int64_t maxBase[3] = {0, 0, 0};  // max(n - 2, 0)
+    std::int64_t next[3] = {0, 0, 0};     // stride to the +1 neighbour, 0 on a 1-voxel axis
 
     Grid(const T* d, const Vec3i& dims) : data(d) {
         n[0] = dims.x;
@@ -54,7 +54,8 @@ struct Grid {
     }
 
     float nearest(double x, double y, double z) const {
-        return float(data[nearestIndex(x, 0) + stride[1] * nearestIndex(y, 1) + stride[2] * nearestIndex(z, 2)]);
+        return float(data[nearestIndex(x, 0) + stride[1] * nearestIndex(y, 1) +
+                          stride[2] * nearestIndex(z, 2)]);
     }
 
     // Base offset and fraction for linear interpolation along axis a. The base stays at most
@@ -116,13 +117,15 @@ struct Grid {
         cubicAxis(z, 2, oz, wz);
         float sum = 0;
         for (int c = 0; c < 4; ++c) {
-            if (wz[c] == 0) continue;
+            if (wz[c] == 0)
+                continue;
             float sz = 0;
             for (int b = 0; b < 4; ++b) {
-                if (wy[b] == 0) continue;
+                if (wy[b] == 0)
+                    continue;
                 const T* row = data + oz[c] + oy[b];
-                const float sx = wx[0] * float(row[ox[0]]) + wx[1] * float(row[ox[1]]) + wx[2] * float(row[ox[2]]) +
-                                 wx[3] * float(row[ox[3]]);
+                const float sx = wx[0] * float(row[ox[0]]) + wx[1] * float(row[ox[1]]) +
+                                 wx[2] * float(row[ox[2]]) + wx[3] * float(row[ox[3]]);
                 sz += wy[b] * sx;
             }
             sum += wz[c] * sz;
@@ -149,9 +152,12 @@ decltype(auto) withGrid(const Volume& volume, SliceInterpolation interpolation, 
         using T = typename decltype(voxels)::value_type;
         const Grid<std::remove_const_t<T>> grid(voxels.data(), volume.dims());
         switch (interpolation) {
-            case SliceInterpolation::Nearest: return f.template operator()<SliceInterpolation::Nearest>(grid);
-            case SliceInterpolation::Cubic: return f.template operator()<SliceInterpolation::Cubic>(grid);
-            case SliceInterpolation::Linear: break;
+            case SliceInterpolation::Nearest:
+                return f.template operator()<SliceInterpolation::Nearest>(grid);
+            case SliceInterpolation::Cubic:
+                return f.template operator()<SliceInterpolation::Cubic>(grid);
+            case SliceInterpolation::Linear:
+                break;
         }
         return f.template operator()<SliceInterpolation::Linear>(grid);
     });

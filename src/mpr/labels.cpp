@@ -1,5 +1,4 @@
 #include <lucent/mpr/labels.h>
-
 #include <lucent/mpr/plane.h>
 
 namespace lucent::mpr {
@@ -10,15 +9,22 @@ constexpr int kGlyphW = 5;
 constexpr int kGlyphH = 7;
 
 // Rows top to bottom, bit 4 = leftmost column.
-constexpr std::uint8_t kA[kGlyphH] = {0b01110, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b10001};
-constexpr std::uint8_t kP[kGlyphH] = {0b11110, 0b10001, 0b10001, 0b11110, 0b10000, 0b10000, 0b10000};
-constexpr std::uint8_t kL[kGlyphH] = {0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b11111};
-constexpr std::uint8_t kR[kGlyphH] = {0b11110, 0b10001, 0b10001, 0b11110, 0b10100, 0b10010, 0b10001};
-constexpr std::uint8_t kS[kGlyphH] = {0b01111, 0b10000, 0b10000, 0b01110, 0b00001, 0b00001, 0b11110};
-constexpr std::uint8_t kI[kGlyphH] = {0b01110, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110};
+constexpr std::uint8_t kA[kGlyphH] = {0b01110, 0b10001, 0b10001, 0b11111,
+                                      0b10001, 0b10001, 0b10001};
+constexpr std::uint8_t kP[kGlyphH] = {0b11110, 0b10001, 0b10001, 0b11110,
+                                      0b10000, 0b10000, 0b10000};
+constexpr std::uint8_t kL[kGlyphH] = {0b10000, 0b10000, 0b10000, 0b10000,
+                                      0b10000, 0b10000, 0b11111};
+constexpr std::uint8_t kR[kGlyphH] = {0b11110, 0b10001, 0b10001, 0b11110,
+                                      0b10100, 0b10010, 0b10001};
+constexpr std::uint8_t kS[kGlyphH] = {0b01111, 0b10000, 0b10000, 0b01110,
+                                      0b00001, 0b00001, 0b11110};
+constexpr std::uint8_t kI[kGlyphH] = {0b01110, 0b00100, 0b00100, 0b00100,
+                                      0b00100, 0b00100, 0b01110};
 
 bool fontPixel(const std::uint8_t* g, int col, int row) {
-    if (col < 0 || row < 0 || col >= kGlyphW || row >= kGlyphH) return false;
+    if (col < 0 || row < 0 || col >= kGlyphW || row >= kGlyphH)
+        return false;
     return (g[row] >> (kGlyphW - 1 - col)) & 1;
 }
 
@@ -30,21 +36,31 @@ EdgeLabels edgeLabels(const Vec3d& u, const Vec3d& v) {
 
 const std::uint8_t* glyph5x7(char letter) {
     switch (letter) {
-        case 'A': return kA;
-        case 'P': return kP;
-        case 'L': return kL;
-        case 'R': return kR;
-        case 'S': return kS;
-        case 'I': return kI;
-        default: return nullptr;
+        case 'A':
+            return kA;
+        case 'P':
+            return kP;
+        case 'L':
+            return kL;
+        case 'R':
+            return kR;
+        case 'S':
+            return kS;
+        case 'I':
+            return kI;
+        default:
+            return nullptr;
     }
 }
 
-void drawLetter(std::span<std::uint8_t> gray, int width, int height, int x, int y, char letter, int scale) {
+void drawLetter(
+    std::span<std::uint8_t> gray, int width, int height, int x, int y, char letter, int scale) {
     const std::uint8_t* g = glyph5x7(letter);
-    if (!g || scale < 1) return;
+    if (!g || scale < 1)
+        return;
     auto put = [&](int px, int py, std::uint8_t value) {
-        if (px < 0 || py < 0 || px >= width || py >= height) return;
+        if (px < 0 || py < 0 || px >= width || py >= height)
+            return;
         gray[std::size_t(py) * std::size_t(width) + std::size_t(px)] = value;
     };
     // Pass 0: the black outline (every image pixel within one pixel of a font pixel);
@@ -63,7 +79,8 @@ void drawLetter(std::span<std::uint8_t> gray, int width, int height, int x, int 
                         }
                     }
                 }
-                if (on) put(x + px, y + py, pass == 1 ? 255 : 0);
+                if (on)
+                    put(x + px, y + py, pass == 1 ? 255 : 0);
             }
         }
     }

@@ -12,15 +12,21 @@ namespace {
 // The anatomical axis (0 = x, 1 = y, 2 = z) a standard view is stacked along.
 int anatomicalAxis(Orientation orientation) {
     switch (orientation) {
-        case Orientation::Axial: return 2;
-        case Orientation::Coronal: return 1;
-        case Orientation::Sagittal: return 0;
-        case Orientation::Oblique: break;
+        case Orientation::Axial:
+            return 2;
+        case Orientation::Coronal:
+            return 1;
+        case Orientation::Sagittal:
+            return 0;
+        case Orientation::Oblique:
+            break;
     }
     return 2;
 }
 
-bool finite(const Vec3d& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool finite(const Vec3d& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 // The world corners of the voxel box (index -0.5 .. n-0.5); corner c has bit 0 = i, 1 = j, 2 = k.
 std::array<Vec3d, 8> voxelBoxCorners(const VolumeGeometry& geometry) {
@@ -36,13 +42,15 @@ std::array<Vec3d, 8> voxelBoxCorners(const VolumeGeometry& geometry) {
 }
 
 Vec3d centreIndex(const VolumeGeometry& geometry) {
-    return {0.5 * double(geometry.dims.x - 1), 0.5 * double(geometry.dims.y - 1), 0.5 * double(geometry.dims.z - 1)};
+    return {0.5 * double(geometry.dims.x - 1), 0.5 * double(geometry.dims.y - 1),
+            0.5 * double(geometry.dims.z - 1)};
 }
 
 Result<void> requireStandard(Orientation orientation) {
     if (orientation == Orientation::Oblique) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "an oblique plane needs a normal and a point, not an index, position or fraction");
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "an oblique plane needs a normal and a point, not an index, position or fraction");
     }
     return {};
 }
@@ -51,19 +59,27 @@ Result<void> requireStandard(Orientation orientation) {
 
 const char* toString(Orientation orientation) {
     switch (orientation) {
-        case Orientation::Axial: return "axial";
-        case Orientation::Coronal: return "coronal";
-        case Orientation::Sagittal: return "sagittal";
-        case Orientation::Oblique: return "oblique";
+        case Orientation::Axial:
+            return "axial";
+        case Orientation::Coronal:
+            return "coronal";
+        case Orientation::Sagittal:
+            return "sagittal";
+        case Orientation::Oblique:
+            return "oblique";
     }
     return "oblique";
 }
 
 std::optional<Orientation> orientationFromString(std::string_view name) {
-    if (name == "axial") return Orientation::Axial;
-    if (name == "coronal") return Orientation::Coronal;
-    if (name == "sagittal") return Orientation::Sagittal;
-    if (name == "oblique") return Orientation::Oblique;
+    if (name == "axial")
+        return Orientation::Axial;
+    if (name == "coronal")
+        return Orientation::Coronal;
+    if (name == "sagittal")
+        return Orientation::Sagittal;
+    if (name == "oblique")
+        return Orientation::Oblique;
     return std::nullopt;
 }
 
@@ -91,11 +107,13 @@ Plane Plane::standard(Orientation orientation, const Vec3d& pointMm) {
 
 Result<Plane> Plane::oblique(const Vec3d& normal, const Vec3d& pointMm) {
     if (!finite(normal) || !finite(pointMm)) {
-        return makeError(ErrorCode::InvalidArgument, "the plane's normal and point must be finite numbers");
+        return makeError(ErrorCode::InvalidArgument,
+                         "the plane's normal and point must be finite numbers");
     }
     const double len = length(normal);
     if (!(len > 1e-9)) {
-        return makeError(ErrorCode::InvalidArgument, "the plane's normal is degenerate (zero length)");
+        return makeError(ErrorCode::InvalidArgument,
+                         "the plane's normal is degenerate (zero length)");
     }
     Vec3d n = normal / len;
     // The closest standard view: the dominant component of the normal.
@@ -106,7 +124,8 @@ Result<Plane> Plane::oblique(const Vec3d& normal, const Vec3d& pointMm) {
         closest = Orientation::Coronal;
     }
     const Plane reference = standard(closest, pointMm);
-    if (dot(n, reference.normal) < 0) n = -n;
+    if (dot(n, reference.normal) < 0)
+        n = -n;
     Plane p;
     p.originMm = pointMm;
     p.normal = n;
@@ -135,7 +154,8 @@ Result<Plane> planeAtIndex(Orientation orientation, const VolumeGeometry& geomet
     const double n = double(geometry.dims[axis]);
     if (!std::isfinite(index) || index < 0 || index > n - 1) {
         char msg[160];
-        std::snprintf(msg, sizeof msg, "%s index %g is out of range: the volume has %lld slices along %c (0..%lld)",
+        std::snprintf(msg, sizeof msg,
+                      "%s index %g is out of range: the volume has %lld slices along %c (0..%lld)",
                       toString(orientation), index, (long long)n, "ijk"[axis], (long long)n - 1);
         return makeError(ErrorCode::InvalidArgument, msg);
     }
@@ -144,7 +164,9 @@ Result<Plane> planeAtIndex(Orientation orientation, const VolumeGeometry& geomet
     return Plane::standard(orientation, geometry.worldFromIndex().apply(pIndex));
 }
 
-Result<Plane> planeAtPosition(Orientation orientation, const VolumeGeometry& geometry, double positionMm) {
+Result<Plane> planeAtPosition(Orientation orientation,
+                              const VolumeGeometry& geometry,
+                              double positionMm) {
     LUCENT_TRY(requireStandard(orientation));
     const int a = anatomicalAxis(orientation);
     Vec3d axisDir{0, 0, 0};
@@ -152,7 +174,8 @@ Result<Plane> planeAtPosition(Orientation orientation, const VolumeGeometry& geo
     const Interval span = volumeSpanAlong(geometry, Vec3d{0, 0, 0}, axisDir);
     if (!std::isfinite(positionMm) || positionMm < span.lower || positionMm > span.upper) {
         char msg[200];
-        std::snprintf(msg, sizeof msg, "%s position %g mm misses the volume, which spans %c = %.2f .. %.2f mm",
+        std::snprintf(msg, sizeof msg,
+                      "%s position %g mm misses the volume, which spans %c = %.2f .. %.2f mm",
                       toString(orientation), positionMm, "xyz"[a], span.lower, span.upper);
         return makeError(ErrorCode::InvalidArgument, msg);
     }
@@ -161,7 +184,9 @@ Result<Plane> planeAtPosition(Orientation orientation, const VolumeGeometry& geo
     return Plane::standard(orientation, point);
 }
 
-Result<Plane> planeAtFraction(Orientation orientation, const VolumeGeometry& geometry, double fraction) {
+Result<Plane> planeAtFraction(Orientation orientation,
+                              const VolumeGeometry& geometry,
+                              double fraction) {
     LUCENT_TRY(requireStandard(orientation));
     if (!std::isfinite(fraction) || fraction < 0 || fraction > 1) {
         char msg[120];
@@ -190,20 +215,23 @@ std::optional<PlaneExtent> planeExtent(const Plane& plane, const VolumeGeometry&
         any = true;
     };
     for (std::size_t c = 0; c < 8; ++c) {
-        if (std::abs(d[c]) <= eps) add(corners[c]);
+        if (std::abs(d[c]) <= eps)
+            add(corners[c]);
     }
     // Edges join corners that differ in one index bit.
     for (std::size_t a = 0; a < 8; ++a) {
         for (std::size_t bit = 1; bit < 8; bit <<= 1) {
             const std::size_t b = a | bit;
-            if (b == a) continue;
+            if (b == a)
+                continue;
             if ((d[a] < -eps && d[b] > eps) || (d[a] > eps && d[b] < -eps)) {
                 const double t = d[a] / (d[a] - d[b]);
                 add(corners[a] + (corners[b] - corners[a]) * t);
             }
         }
     }
-    if (!any) return std::nullopt;
+    if (!any)
+        return std::nullopt;
     return e;
 }
 
@@ -219,8 +247,10 @@ Interval volumeSpanAlong(const VolumeGeometry& geometry, const Vec3d& pointMm, c
 
 char patientLetter(const Vec3d& dir) {
     const double ax = std::abs(dir.x), ay = std::abs(dir.y), az = std::abs(dir.z);
-    if (ax >= ay && ax >= az) return dir.x >= 0 ? 'L' : 'R';
-    if (ay >= az) return dir.y >= 0 ? 'P' : 'A';
+    if (ax >= ay && ax >= az)
+        return dir.x >= 0 ? 'L' : 'R';
+    if (ay >= az)
+        return dir.y >= 0 ? 'P' : 'A';
     return dir.z >= 0 ? 'S' : 'I';
 }
 

@@ -22,20 +22,26 @@ struct SamplingGrid {
 // The pixels [begin, end) of a row (start + x * step) whose positions pass grid.inside():
 // clipped analytically against the box, then nudged so the ends agree with the inside test.
 template <class T>
-std::pair<int, int> insideSpan(const detail::Grid<T>& grid, const Vec3d& start, const Vec3d& step, int width) {
+std::pair<int, int> insideSpan(const detail::Grid<T>& grid,
+                               const Vec3d& start,
+                               const Vec3d& step,
+                               int width) {
     double t0 = 0, t1 = double(width - 1);
     for (int a = 0; a < 3; ++a) {
         const double lo = grid.lo, hi = grid.hi[a];
         if (std::abs(step[a]) < 1e-300) {
-            if (start[a] < lo || start[a] > hi) return {0, 0};
+            if (start[a] < lo || start[a] > hi)
+                return {0, 0};
             continue;
         }
         double ta = (lo - start[a]) / step[a], tb = (hi - start[a]) / step[a];
-        if (ta > tb) std::swap(ta, tb);
+        if (ta > tb)
+            std::swap(ta, tb);
         t0 = std::max(t0, ta);
         t1 = std::min(t1, tb);
     }
-    if (!(t0 <= t1 + 1)) return {0, 0};
+    if (!(t0 <= t1 + 1))
+        return {0, 0};
     int begin = int(std::clamp(std::ceil(t0), 0.0, double(width)));
     int end = int(std::clamp(std::floor(t1) + 1, 0.0, double(width)));
     auto in = [&](int x) {
@@ -81,7 +87,8 @@ void resliceRow(const detail::Grid<T>& grid,
         int count = 0;
         for (int s = 0; s < g.nSlab; ++s) {
             const Vec3d q = p + g.dn * double(s);
-            if (!grid.inside(q.x, q.y, q.z)) continue;
+            if (!grid.inside(q.x, q.y, q.z))
+                continue;
             const float value = grid.template sample<I>(q.x, q.y, q.z);
             ++count;
             if (mode == SlabMode::Mip) {
@@ -106,10 +113,11 @@ Result<void> checkImageSize(double width, double height) {
     if (!(width >= 1 && height >= 1 && width <= kMaxSliceSide && height <= kMaxSliceSide &&
           width * height <= double(kMaxSlicePixels))) {
         char msg[200];
-        std::snprintf(msg, sizeof msg,
-                      "the slice would be %.0fx%.0f pixels; the limit is %d per side and %lld in all "
-                      "(use a larger pixel spacing)",
-                      width, height, kMaxSliceSide, (long long)kMaxSlicePixels);
+        std::snprintf(
+            msg, sizeof msg,
+            "the slice would be %.0fx%.0f pixels; the limit is %d per side and %lld in all "
+            "(use a larger pixel spacing)",
+            width, height, kMaxSliceSide, (long long)kMaxSlicePixels);
         return makeError(ErrorCode::InvalidArgument, msg);
     }
     return {};
@@ -123,33 +131,45 @@ double minSpacing(const VolumeGeometry& geometry) {
 
 const char* toString(SliceInterpolation interpolation) {
     switch (interpolation) {
-        case SliceInterpolation::Nearest: return "nearest";
-        case SliceInterpolation::Linear: return "linear";
-        case SliceInterpolation::Cubic: return "cubic";
+        case SliceInterpolation::Nearest:
+            return "nearest";
+        case SliceInterpolation::Linear:
+            return "linear";
+        case SliceInterpolation::Cubic:
+            return "cubic";
     }
     return "linear";
 }
 
 std::optional<SliceInterpolation> sliceInterpolationFromString(std::string_view name) {
-    if (name == "nearest") return SliceInterpolation::Nearest;
-    if (name == "linear" || name == "trilinear") return SliceInterpolation::Linear;
-    if (name == "cubic") return SliceInterpolation::Cubic;
+    if (name == "nearest")
+        return SliceInterpolation::Nearest;
+    if (name == "linear" || name == "trilinear")
+        return SliceInterpolation::Linear;
+    if (name == "cubic")
+        return SliceInterpolation::Cubic;
     return std::nullopt;
 }
 
 const char* toString(SlabMode mode) {
     switch (mode) {
-        case SlabMode::Mip: return "mip";
-        case SlabMode::MinIp: return "minip";
-        case SlabMode::Mean: return "mean";
+        case SlabMode::Mip:
+            return "mip";
+        case SlabMode::MinIp:
+            return "minip";
+        case SlabMode::Mean:
+            return "mean";
     }
     return "mip";
 }
 
 std::optional<SlabMode> slabModeFromString(std::string_view name) {
-    if (name == "mip") return SlabMode::Mip;
-    if (name == "minip") return SlabMode::MinIp;
-    if (name == "mean" || name == "average") return SlabMode::Mean;
+    if (name == "mip")
+        return SlabMode::Mip;
+    if (name == "minip")
+        return SlabMode::MinIp;
+    if (name == "mean" || name == "average")
+        return SlabMode::Mean;
     return std::nullopt;
 }
 
@@ -165,24 +185,30 @@ double inPlaneSpacingMm(const VolumeGeometry& geometry, const Vec3d& normal) {
     }
     double s = std::numeric_limits<double>::max();
     for (int c = 0; c < 3; ++c) {
-        if (c != along) s = std::min(s, geometry.spacingMm[c]);
+        if (c != along)
+            s = std::min(s, geometry.spacingMm[c]);
     }
     return s;
 }
 
-Result<SliceImage> reslice(const Volume& volume, const Plane& plane, const ResliceOptions& options) {
+Result<SliceImage> reslice(const Volume& volume,
+                           const Plane& plane,
+                           const ResliceOptions& options) {
     const VolumeGeometry& geometry = volume.geometry();
     if (volume.voxelCount() <= 0 || volume.bytes().empty()) {
         return makeError(ErrorCode::InvalidArgument, "cannot reslice an empty volume");
     }
     if (!std::isfinite(options.pixelSpacingMm) || options.pixelSpacingMm < 0) {
-        return makeError(ErrorCode::InvalidArgument, "pixel spacing must be a positive number of mm");
+        return makeError(ErrorCode::InvalidArgument,
+                         "pixel spacing must be a positive number of mm");
     }
     if (options.width < 0 || options.height < 0 || (options.width == 0) != (options.height == 0)) {
-        return makeError(ErrorCode::InvalidArgument, "image size must give both width and height, positive");
+        return makeError(ErrorCode::InvalidArgument,
+                         "image size must give both width and height, positive");
     }
     if (!std::isfinite(options.slabThicknessMm) || options.slabThicknessMm < 0) {
-        return makeError(ErrorCode::InvalidArgument, "slab thickness must be a non-negative number of mm");
+        return makeError(ErrorCode::InvalidArgument,
+                         "slab thickness must be a non-negative number of mm");
     }
     if (options.background && !std::isfinite(*options.background)) {
         return makeError(ErrorCode::InvalidArgument, "background value must be finite");
@@ -192,12 +218,14 @@ Result<SliceImage> reslice(const Volume& volume, const Plane& plane, const Resli
         const Interval span = volumeSpanAlong(geometry, plane.originMm, plane.normal);
         char msg[200];
         std::snprintf(msg, sizeof msg,
-                      "the plane misses the volume (the volume lies %.2f .. %.2f mm from it along the normal)",
+                      "the plane misses the volume (the volume lies %.2f .. %.2f mm from it along "
+                      "the normal)",
                       span.lower, span.upper);
         return makeError(ErrorCode::InvalidArgument, msg);
     }
 
-    const double ps = options.pixelSpacingMm > 0 ? options.pixelSpacingMm : inPlaneSpacingMm(geometry, plane.normal);
+    const double ps = options.pixelSpacingMm > 0 ? options.pixelSpacingMm
+                                                 : inPlaneSpacingMm(geometry, plane.normal);
     double width = options.width, height = options.height;
     double u0 = 0, v0 = 0;  // plane coordinates of pixel (0, 0)'s centre
     if (options.width > 0) {

@@ -1,10 +1,9 @@
+#include <lucent/core/parallel.h>
 #include <lucent/mpr/window_level.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-
-#include <lucent/core/parallel.h>
 
 namespace lucent::mpr {
 
@@ -25,11 +24,14 @@ constexpr std::array<WindowPreset, 8> kPresets{{
 
 }  // namespace
 
-std::span<const WindowPreset> windowPresets() { return kPresets; }
+std::span<const WindowPreset> windowPresets() {
+    return kPresets;
+}
 
 std::optional<WindowLevel> windowPreset(std::string_view name) {
     for (const WindowPreset& p : kPresets) {
-        if (name == p.name) return p.windowLevel;
+        if (name == p.name)
+            return p.windowLevel;
     }
     return std::nullopt;
 }
@@ -73,7 +75,8 @@ std::uint8_t applyWindow(double x, const WindowLevel& wl) {
             y = ((x - c) / w + 0.5) * 255.0;
         }
     }
-    if (!(y >= 0)) y = 0;  // also NaN
+    if (!(y >= 0))
+        y = 0;  // also NaN
     return std::uint8_t(std::min(255.0, std::floor(y + 0.5)));
 }
 
@@ -82,7 +85,8 @@ std::vector<std::uint8_t> windowImage(const SliceImage& image, const WindowLevel
     parallelFor(image.height, [&](std::int64_t y) {
         const std::size_t row = std::size_t(y) * std::size_t(image.width);
         for (std::size_t x = 0; x < std::size_t(image.width); ++x) {
-            if (image.mask[row + x]) gray[row + x] = applyWindow(double(image.values[row + x]), wl);
+            if (image.mask[row + x])
+                gray[row + x] = applyWindow(double(image.values[row + x]), wl);
         }
     });
     return gray;

@@ -3,10 +3,10 @@
 // left edge -u, right edge +u, top -v, bottom +v (the dominant axis of that direction).
 #pragma once
 
+#include <lucent/core/math.h>
+
 #include <cstdint>
 #include <span>
-
-#include <lucent/core/math.h>
 
 namespace lucent::mpr {
 
@@ -22,7 +22,8 @@ const std::uint8_t* glyph5x7(char letter);
 
 // Draws one letter with its top-left corner at (x, y), white (255) with a black 1-pixel
 // outline, each font pixel `scale` x `scale` image pixels; clipped to the image.
-void drawLetter(std::span<std::uint8_t> gray, int width, int height, int x, int y, char letter, int scale);
+void drawLetter(
+    std::span<std::uint8_t> gray, int width, int height, int x, int y, char letter, int scale);
 
 // Draws the four labels at the middle of each edge, with a margin; the scale grows with the
 // image (1 below 128 pixels, then 2, 3 from 512).

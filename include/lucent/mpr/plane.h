@@ -21,13 +21,13 @@
 //     1 = centre of the last (a continuous index fraction * (n - 1)).
 #pragma once
 
-#include <optional>
-#include <string>
-#include <string_view>
-
 #include <lucent/core/math.h>
 #include <lucent/core/result.h>
 #include <lucent/volume/volume.h>
+
+#include <optional>
+#include <string>
+#include <string_view>
 
 namespace lucent::mpr {
 
@@ -63,8 +63,12 @@ int volumeAxisFor(Orientation orientation, const VolumeGeometry& geometry);
 // InvalidArgument when the index is outside [0, n-1], the fraction outside [0, 1], the
 // position outside the volume, or the orientation is Oblique.
 Result<Plane> planeAtIndex(Orientation orientation, const VolumeGeometry& geometry, double index);
-Result<Plane> planeAtPosition(Orientation orientation, const VolumeGeometry& geometry, double positionMm);
-Result<Plane> planeAtFraction(Orientation orientation, const VolumeGeometry& geometry, double fraction);
+Result<Plane> planeAtPosition(Orientation orientation,
+                              const VolumeGeometry& geometry,
+                              double positionMm);
+Result<Plane> planeAtFraction(Orientation orientation,
+                              const VolumeGeometry& geometry,
+                              double fraction);
 
 // The rectangle [uMin, uMax] x [vMin, vMax] (mm, relative to plane.originMm along u and v)
 // that bounds the plane's intersection with the volume's voxel box (the index box

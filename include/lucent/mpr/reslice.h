@@ -10,17 +10,17 @@
 // do not depend on the thread count.
 #pragma once
 
-#include <cstdint>
-#include <optional>
-#include <span>
-#include <string_view>
-#include <vector>
-
 #include <lucent/core/math.h>
 #include <lucent/core/parallel.h>
 #include <lucent/core/result.h>
 #include <lucent/mpr/plane.h>
 #include <lucent/volume/volume.h>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
 
 namespace lucent::mpr {
 
@@ -57,8 +57,12 @@ struct SliceImage {
     SliceGeometry geometry;
     float background = 0;  // the value of pixels with mask 0
 
-    float at(int x, int y) const { return values[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
-    bool inside(int x, int y) const { return mask[std::size_t(y) * std::size_t(width) + std::size_t(x)] != 0; }
+    float at(int x, int y) const {
+        return values[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+    }
+    bool inside(int x, int y) const {
+        return mask[std::size_t(y) * std::size_t(width) + std::size_t(x)] != 0;
+    }
 };
 
 struct ResliceOptions {
@@ -85,7 +89,9 @@ struct ResliceOptions {
 // Samples the volume on the plane. Fails with InvalidArgument when the plane misses the
 // volume, the options are out of range, or the image would exceed kMaxSliceSide /
 // kMaxSlicePixels.
-Result<SliceImage> reslice(const Volume& volume, const Plane& plane, const ResliceOptions& options = {});
+Result<SliceImage> reslice(const Volume& volume,
+                           const Plane& plane,
+                           const ResliceOptions& options = {});
 
 // Straightened curved planar reformation along a polyline of world points (LPS mm). Row y is
 // the point at arc length y * pixelSpacing from the first point (top) along the path; column x

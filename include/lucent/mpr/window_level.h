@@ -9,15 +9,15 @@
 // "LINEAR_EXACT" function of C.11.2.1.3.2 is used instead: y = ((x - c) / w + 0.5) * 255.
 #pragma once
 
+#include <lucent/core/result.h>
+#include <lucent/mpr/reslice.h>
+#include <lucent/volume/volume.h>
+
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
-
-#include <lucent/core/result.h>
-#include <lucent/mpr/reslice.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::mpr {
 

@@ -1,14 +1,13 @@
 // Curved reformation against planar slices, DICOM window/level at hand-computed points, and
 // orientation labels.
 #include <gtest/gtest.h>
-
-#include <cstdint>
-#include <vector>
-
 #include <lucent/mpr/labels.h>
 #include <lucent/mpr/plane.h>
 #include <lucent/mpr/reslice.h>
 #include <lucent/mpr/window_level.h>
+
+#include <cstdint>
+#include <vector>
 
 namespace lucent::mpr {
 
@@ -22,7 +21,8 @@ Volume codedVolume(const Vec3i& dims) {
     LUCENT_CHECK(v.has_value());
     for (std::int64_t k = 0; k < dims.z; ++k)
         for (std::int64_t j = 0; j < dims.y; ++j)
-            for (std::int64_t i = 0; i < dims.x; ++i) v->setValue(i, j, k, double(i + 30 * j + 500 * k));
+            for (std::int64_t i = 0; i < dims.x; ++i)
+                v->setValue(i, j, k, double(i + 30 * j + 500 * k));
     return std::move(v).value();
 }
 
@@ -34,7 +34,8 @@ TEST(CurvedReformat, StraightLineEqualsCoronalSlice) {
     const Volume vol = codedVolume({20, 10, 15});
     const Affine3 w = vol.worldFromIndex();
     const std::vector<Vec3d> path{w.apply({10, 4, 14}), w.apply({10, 4, 7}), w.apply({10, 4, 0})};
-    for (auto interp : {SliceInterpolation::Nearest, SliceInterpolation::Linear, SliceInterpolation::Cubic}) {
+    for (auto interp :
+         {SliceInterpolation::Nearest, SliceInterpolation::Linear, SliceInterpolation::Cubic}) {
         CurvedOptions co;
         co.interpolation = interp;
         co.widthMm = 21;
@@ -75,7 +76,8 @@ TEST(CurvedReformat, BentPathKeepsTheCrossDirection) {
     for (int r = 0; r < 14; ++r) {
         const int j = r <= 6 ? 2 : 2 + (r - 6);
         const int k = r <= 6 ? 10 - r : 4;
-        for (int x = 0; x < 11; ++x) ASSERT_EQ(cpr->at(x, r), float(x + 30 * j + 500 * k)) << x << "," << r;
+        for (int x = 0; x < 11; ++x)
+            ASSERT_EQ(cpr->at(x, r), float(x + 30 * j + 500 * k)) << x << "," << r;
     }
 }
 
@@ -129,7 +131,8 @@ TEST(WindowLevel, PresetsAndValidation) {
     EXPECT_EQ(windowPreset("brain")->level, 40);
     EXPECT_EQ(windowPreset("lung")->level, -600);
     EXPECT_EQ(windowPreset("mediastinum")->window, 350);
-    for (const char* name : {"subdural", "stroke", "bone", "abdomen", "liver"}) EXPECT_TRUE(windowPreset(name)) << name;
+    for (const char* name : {"subdural", "stroke", "bone", "abdomen", "liver"})
+        EXPECT_TRUE(windowPreset(name)) << name;
     EXPECT_FALSE(windowPreset("nonsense"));
     EXPECT_EQ(windowPresets().size(), 8u);
     EXPECT_FALSE(validate(WindowLevel{0, 40}));
@@ -176,11 +179,11 @@ TEST(Labels, GlyphsAndDrawing) {
             for (int x = x0; x < x1; ++x) n += img[std::size_t(y * w + x)] == 255;
         return n;
     };
-    EXPECT_GT(whiteIn(0, 10, 18, 30), 5);        // left edge
-    EXPECT_GT(whiteIn(w - 10, w, 18, 30), 5);    // right edge
-    EXPECT_GT(whiteIn(26, 38, 0, 10), 5);        // top
-    EXPECT_GT(whiteIn(26, 38, h - 10, h), 5);    // bottom
-    EXPECT_EQ(whiteIn(15, 49, 12, 36), 0);       // centre untouched
+    EXPECT_GT(whiteIn(0, 10, 18, 30), 5);      // left edge
+    EXPECT_GT(whiteIn(w - 10, w, 18, 30), 5);  // right edge
+    EXPECT_GT(whiteIn(26, 38, 0, 10), 5);      // top
+    EXPECT_GT(whiteIn(26, 38, h - 10, h), 5);  // bottom
+    EXPECT_EQ(whiteIn(15, 49, 12, 36), 0);     // centre untouched
     // The letter L at scale 1 drawn at (0,0): column 0 rows 0..6 white, row 6 columns 0..4 white.
     std::vector<std::uint8_t> small(std::size_t(10 * 10), 128);
     drawLetter(small, 10, 10, 1, 1, 'L', 1);

@@ -1,21 +1,23 @@
 // Reslicing oracles: voxel planes at voxel centres (radiological layout, several directions),
 // an analytic linear ramp, brute-force slab MIP/MinIP, the phantom's anatomical markers.
 #include <gtest/gtest.h>
+#include <lucent/mpr/plane.h>
+#include <lucent/mpr/reslice.h>
+#include <lucent/volume/phantom.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-
-#include <lucent/mpr/plane.h>
-#include <lucent/mpr/reslice.h>
-#include <lucent/volume/phantom.h>
 
 namespace lucent::mpr {
 
 namespace {
 
 // A volume whose voxel (i, j, k) holds i + 10 j + 100 k: every voxel distinct.
-Volume indexCodedVolume(const Vec3i& dims, const Vec3d& spacing, const Vec3d& origin, const Mat3& direction) {
+Volume indexCodedVolume(const Vec3i& dims,
+                        const Vec3d& spacing,
+                        const Vec3d& origin,
+                        const Mat3& direction) {
     VolumeGeometry g;
     g.dims = dims;
     g.spacingMm = spacing;
@@ -25,7 +27,8 @@ Volume indexCodedVolume(const Vec3i& dims, const Vec3d& spacing, const Vec3d& or
     LUCENT_CHECK(v.has_value());
     for (std::int64_t k = 0; k < dims.z; ++k)
         for (std::int64_t j = 0; j < dims.y; ++j)
-            for (std::int64_t i = 0; i < dims.x; ++i) v->setValue(i, j, k, double(i + 10 * j + 100 * k));
+            for (std::int64_t i = 0; i < dims.x; ++i)
+                v->setValue(i, j, k, double(i + 10 * j + 100 * k));
     return std::move(v).value();
 }
 
@@ -55,8 +58,10 @@ Vec3d worldOfPixel(const SliceImage& s, int x, int y) {
 // In LPS with identity direction, i runs to patient left and j to posterior; the axial image
 // (left on the image's right, anterior at the top) is then the voxel plane as stored.
 TEST(Reslice, AxialAtIndexIsVoxelPlaneIdentityDirection) {
-    const Volume vol = indexCodedVolume({7, 5, 4}, {0.8, 0.8, 2.0}, {10, -20, 30}, Mat3::identity());
-    for (auto interp : {SliceInterpolation::Nearest, SliceInterpolation::Linear, SliceInterpolation::Cubic}) {
+    const Volume vol =
+        indexCodedVolume({7, 5, 4}, {0.8, 0.8, 2.0}, {10, -20, 30}, Mat3::identity());
+    for (auto interp :
+         {SliceInterpolation::Nearest, SliceInterpolation::Linear, SliceInterpolation::Cubic}) {
         auto plane = planeAtIndex(Orientation::Axial, vol.geometry(), 2);
         ASSERT_TRUE(plane);
         ResliceOptions o;
@@ -68,7 +73,8 @@ TEST(Reslice, AxialAtIndexIsVoxelPlaneIdentityDirection) {
         for (int y = 0; y < 5; ++y)
             for (int x = 0; x < 7; ++x) {
                 ASSERT_TRUE(s->inside(x, y));
-                ASSERT_EQ(s->at(x, y), float(x + 10 * y + 200)) << toString(interp) << " x=" << x << " y=" << y;
+                ASSERT_EQ(s->at(x, y), float(x + 10 * y + 200))
+                    << toString(interp) << " x=" << x << " y=" << y;
             }
         const Vec3d o0 = vol.worldFromIndex().apply({0, 0, 2});
         EXPECT_NEAR(length(s->geometry.originMm - o0), 0, 1e-9);
@@ -179,8 +185,10 @@ TEST(Reslice, ObliqueSliceOfLinearRampIsAnalytic) {
                 const Vec3d q = toIndex.apply(p);
                 const bool interior = q.x >= margin && q.y >= margin && q.z >= margin &&
                                       q.x <= double(g.dims.x - 1) - margin &&
-                                      q.y <= double(g.dims.y - 1) - margin && q.z <= double(g.dims.z - 1) - margin;
-                if (!interior) continue;
+                                      q.y <= double(g.dims.y - 1) - margin &&
+                                      q.z <= double(g.dims.z - 1) - margin;
+                if (!interior)
+                    continue;
                 ASSERT_TRUE(img->inside(x, y));
                 const double expected = dot(a, p) + b;
                 ASSERT_NEAR(img->at(x, y), expected, 2e-4 * (1 + std::abs(expected)))
@@ -255,7 +263,8 @@ TEST(Reslice, OneThreadAndManyThreadsGiveIdenticalBytes) {
     const Vec3d centre = vol.worldFromIndex().apply({20, 15, 10});
     auto plane = Plane::oblique({0.4, 0.3, 1}, centre);
     ASSERT_TRUE(plane);
-    for (auto interp : {SliceInterpolation::Nearest, SliceInterpolation::Linear, SliceInterpolation::Cubic}) {
+    for (auto interp :
+         {SliceInterpolation::Nearest, SliceInterpolation::Linear, SliceInterpolation::Cubic}) {
         ResliceOptions o;
         o.interpolation = interp;
         o.slabThicknessMm = interp == SliceInterpolation::Linear ? 5 : 0;
@@ -307,37 +316,43 @@ TEST(Reslice, PhantomMarkersAppearOnTheConventionalSides) {
     ResliceOptions o;
     o.interpolation = SliceInterpolation::Nearest;
 
-    auto axLeft = reslice(*vol, *planeAtPosition(Orientation::Axial, vol->geometry(), m.leftMm.z), o);
+    auto axLeft =
+        reslice(*vol, *planeAtPosition(Orientation::Axial, vol->geometry(), m.leftMm.z), o);
     ASSERT_TRUE(axLeft);
     const MarkerStats left = findValue(*axLeft, kPhantomLeftMarkerHu);
     ASSERT_GT(left.count, 0);
     EXPECT_GT(left.meanX, axLeft->width / 2.0);
 
-    auto axNose = reslice(*vol, *planeAtPosition(Orientation::Axial, vol->geometry(), m.anteriorMm.z), o);
+    auto axNose =
+        reslice(*vol, *planeAtPosition(Orientation::Axial, vol->geometry(), m.anteriorMm.z), o);
     ASSERT_TRUE(axNose);
     const MarkerStats nose = findValue(*axNose, kPhantomAnteriorMarkerHu);
     ASSERT_GT(nose.count, 0);
     EXPECT_LT(nose.meanY, axNose->height / 2.0);
 
-    auto corTop = reslice(*vol, *planeAtPosition(Orientation::Coronal, vol->geometry(), m.superiorMm.y), o);
+    auto corTop =
+        reslice(*vol, *planeAtPosition(Orientation::Coronal, vol->geometry(), m.superiorMm.y), o);
     ASSERT_TRUE(corTop);
     const MarkerStats top = findValue(*corTop, kPhantomSuperiorMarkerHu);
     ASSERT_GT(top.count, 0);
     EXPECT_LT(top.meanY, corTop->height / 2.0);
 
-    auto corLeft = reslice(*vol, *planeAtPosition(Orientation::Coronal, vol->geometry(), m.leftMm.y), o);
+    auto corLeft =
+        reslice(*vol, *planeAtPosition(Orientation::Coronal, vol->geometry(), m.leftMm.y), o);
     ASSERT_TRUE(corLeft);
     const MarkerStats cl = findValue(*corLeft, kPhantomLeftMarkerHu);
     ASSERT_GT(cl.count, 0);
     EXPECT_GT(cl.meanX, corLeft->width / 2.0);
 
-    auto sagNose = reslice(*vol, *planeAtPosition(Orientation::Sagittal, vol->geometry(), m.anteriorMm.x), o);
+    auto sagNose =
+        reslice(*vol, *planeAtPosition(Orientation::Sagittal, vol->geometry(), m.anteriorMm.x), o);
     ASSERT_TRUE(sagNose);
     const MarkerStats sn = findValue(*sagNose, kPhantomAnteriorMarkerHu);
     ASSERT_GT(sn.count, 0);
     EXPECT_LT(sn.meanX, sagNose->width / 2.0);
 
-    auto sagTop = reslice(*vol, *planeAtPosition(Orientation::Sagittal, vol->geometry(), m.superiorMm.x), o);
+    auto sagTop =
+        reslice(*vol, *planeAtPosition(Orientation::Sagittal, vol->geometry(), m.superiorMm.x), o);
     ASSERT_TRUE(sagTop);
     const MarkerStats st = findValue(*sagTop, kPhantomSuperiorMarkerHu);
     ASSERT_GT(st.count, 0);
