@@ -2,6 +2,8 @@
 // sequence item and pixel-data fragment must lie inside the file. The Debian GDCM 3.0 build
 // keeps its assert()s, and those abort the process on truncated or inconsistent streams, so
 // such files are refused here with a clear error instead.
+#include <zlib.h>
+
 #include <cstring>
 #include <fstream>
 
@@ -176,6 +178,30 @@ struct Walker {
     }
 };
 
+// Raw deflate (PS3.5 A.5: Deflated Explicit VR Little Endian) of bytes [from, size), capped.
+std::optional<std::string> inflateRaw(ByteSource& src, std::uint64_t from, std::uint64_t size,
+                                      std::uint64_t maxOut) {
+    std::string in(std::size_t(size - from), '\0');
+    if (!src.read(from, in.data(), in.size())) return std::nullopt;
+    z_stream zs{};
+    if (inflateInit2(&zs, -15) != Z_OK) return std::nullopt;
+    std::string out;
+    char buf[1 << 15];
+    zs.next_in = reinterpret_cast<Bytef*>(in.data());
+    zs.avail_in = uInt(in.size());
+    int rc = Z_OK;
+    while (rc == Z_OK) {
+        zs.next_out = reinterpret_cast<Bytef*>(buf);
+        zs.avail_out = sizeof(buf);
+        rc = inflate(&zs, Z_NO_FLUSH);
+        out.append(buf, sizeof(buf) - zs.avail_out);
+        if (out.size() > maxOut || (rc == Z_BUF_ERROR && zs.avail_in == 0)) break;
+    }
+    inflateEnd(&zs);
+    if (rc != Z_STREAM_END) return std::nullopt;
+    return out;
+}
+
 }  // namespace
 
 Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
@@ -233,8 +259,21 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
                                           : "1.2.840.10008.1.2";
     }
     if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10") return st;  // directory: not read
-    if (st.transferSyntax == "1.2.840.10008.1.2.1.99" || st.transferSyntax == "1.2.840.10008.1.2.8.1") {
-        return st;  // deflated: the structure is only visible after inflating (GDCM does it)
+    if (st.transferSyntax == "1.2.840.10008.1.2.1.99") {
+        // Deflated: check the inflated data set the same way.
+        auto inflated = inflateRaw(src, pos, size, 1ull << 30);
+        if (!inflated) {
+            return makeError(ErrorCode::InvalidFormat, "deflated data set does not inflate", source.path,
+                             std::int64_t(pos));
+        }
+        Source inner{source.path, std::make_shared<const std::string>(std::move(*inflated))};
+        ByteSource innerSrc(inner);
+        Walker iw{innerSrc, inner.memory->size()};
+        std::uint64_t ipos = 0;
+        if (!iw.walkDataSet(ipos, inner.memory->size(), false, 0)) {
+            return makeError(ErrorCode::InvalidFormat, "deflated data set: " + iw.problem, source.path);
+        }
+        return st;
     }
     w.explicitVr = st.transferSyntax != "1.2.840.10008.1.2";
     w.bigEndian = st.transferSyntax == "1.2.840.10008.1.2.2";
