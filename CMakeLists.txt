@@ -25,11 +25,6 @@ find_package(xsimd REQUIRED)
 # Debian's xsimd 8.1 config names "xtl" as a link library although xsimd is header-only and
 # needs no xtl for what Lucent uses; drop it so linking does not look for a missing libxtl.
 set_target_properties(xsimd PROPERTIES INTERFACE_LINK_LIBRARIES "")
-# Debian's xsimd 8 exports INTERFACE_LINK_LIBRARIES "xtl" (a header-only library); without
-# libxtl-dev that becomes -lxtl and the link fails. xsimd does not need it: stand in for it.
-if(NOT TARGET xtl)
-  add_library(xtl INTERFACE IMPORTED)
-endif()
 find_package(meshoptimizer REQUIRED)
 if(LUCENT_WITH_GDCM)
   find_package(GDCM REQUIRED)

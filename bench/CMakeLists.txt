@@ -7,7 +7,7 @@ if(EXISTS /usr/lib/x86_64-linux-gnu/cmake/vtk-9.1 OR VTK_DIR)
 endif()
 find_package(VTK 9 QUIET COMPONENTS
   CommonCore CommonDataModel IOImage IOLegacy ImagingCore FiltersCore
-  RenderingCore RenderingVolume RenderingVolumeOpenGL2 RenderingOpenGL2 InteractionStyle)
+  IOGeometry IOPLY RenderingCore RenderingVolume RenderingVolumeOpenGL2 RenderingOpenGL2 InteractionStyle)
 if(NOT VTK_FOUND)
   message(STATUS "bench: VTK 9 not found; the VTK comparison programs are skipped")
   return()

@@ -1,0 +1,33 @@
+// The `lucent render` flags, shared with `lucent bench render` so both take the same
+// appearance and camera options. Flags map to render::RenderOptions; the library does the rest.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <lucent/render/render_options.h>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+
+namespace lucent::cli {
+
+struct RenderCli {
+    InputOptions input;
+    std::string output, preset, tf, mode, iso, size = "512x512", view = "anterior", crop, background, scene,
+        saveScene, interpolation = "trilinear";
+    std::vector<std::string> clip;
+    double azimuth = 0, elevation = 0, roll = 0, zoom = 1, dolly = 1, viewAngle = 30, sampleDistance = 0,
+           shift = 0, ambient = 0, diffuse = 0, specular = 0, specularPower = 0, earlyTermination = 0.99;
+    bool parallel = false, noShade = false, transparent = false, reference = false, noJitter = false;
+    int turntable = 0;
+};
+
+// Adds INPUT, the reader options and every render flag (appearance, camera, quality) to cmd.
+// withOutput: also -o/--output, --save-scene and --turntable (render, not bench).
+void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput);
+
+// Maps the parsed flags (and a --scene file) to RenderOptions; fills c.input.input from the
+// scene when INPUT was not given.
+Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c);
+
+}  // namespace lucent::cli
