@@ -258,6 +258,37 @@ TEST(Reslice, OutsidePixelsGetBackgroundAndMask) {
     EXPECT_EQ(t->at(0, 0), 0.0f);
 }
 
+// The mask says "inside" exactly where the pixel's world point lies in the voxel box (index
+// -0.5 .. n-0.5), checked independently per pixel away from the boundary itself.
+TEST(Reslice, MaskMatchesTheVoxelBox) {
+    const Volume vol = noiseVolume({30, 20, 12});
+    const Affine3 toIndex = vol.indexFromWorld();
+    auto plane = Plane::oblique({0.5, -0.4, 1}, vol.worldFromIndex().apply({14, 9, 6}));
+    ASSERT_TRUE(plane);
+    ResliceOptions o;
+    o.width = 90;
+    o.height = 80;
+    o.pixelSpacingMm = 0.37;
+    auto s = reslice(vol, *plane, o);
+    ASSERT_TRUE(s);
+    int in = 0, out = 0;
+    for (int y = 0; y < s->height; ++y)
+        for (int x = 0; x < s->width; ++x) {
+            const Vec3d q = toIndex.apply(worldOfPixel(*s, x, y));
+            double margin = 1e9;  // distance in voxels to the nearest box face (negative outside)
+            for (int a = 0; a < 3; ++a) {
+                const double n = double(vol.dims()[a]);
+                margin = std::min({margin, q[a] + 0.5, n - 0.5 - q[a]});
+            }
+            if (std::abs(margin) < 1e-4)
+                continue;
+            ASSERT_EQ(s->inside(x, y), margin > 0) << x << "," << y;
+            (margin > 0 ? in : out)++;
+        }
+    EXPECT_GT(in, 100);
+    EXPECT_GT(out, 100);
+}
+
 TEST(Reslice, OneThreadAndManyThreadsGiveIdenticalBytes) {
     const Volume vol = noiseVolume({40, 30, 20});
     const Vec3d centre = vol.worldFromIndex().apply({20, 15, 10});
