@@ -27,10 +27,30 @@ namespace {
 
 // Keys that may start a MetaImage header (used for format detection).
 constexpr std::string_view kLeadingKeys[] = {
-    "ObjectType", "ObjectSubType", "NDims", "DimSize", "Comment", "Name", "ID", "ParentID",
-    "ElementType", "ElementSpacing", "ElementSize", "BinaryData", "BinaryDataByteOrderMSB",
-    "ElementByteOrderMSB", "CompressedData", "TransformMatrix", "Offset", "Position", "Origin",
-    "CenterOfRotation", "AnatomicalOrientation", "HeaderSize", "Modality", "ElementDataFile",
+    "ObjectType",
+    "ObjectSubType",
+    "NDims",
+    "DimSize",
+    "Comment",
+    "Name",
+    "ID",
+    "ParentID",
+    "ElementType",
+    "ElementSpacing",
+    "ElementSize",
+    "BinaryData",
+    "BinaryDataByteOrderMSB",
+    "ElementByteOrderMSB",
+    "CompressedData",
+    "TransformMatrix",
+    "Offset",
+    "Position",
+    "Origin",
+    "CenterOfRotation",
+    "AnatomicalOrientation",
+    "HeaderSize",
+    "Modality",
+    "ElementDataFile",
 };
 
 struct MetaHeader {
@@ -53,16 +73,19 @@ Result<MetaHeader> parseHeader(std::span<const std::byte> data, const fs::path& 
     while (pos < text.size()) {
         std::size_t end = text.find('\n', pos);
         const std::size_t next = end == std::string_view::npos ? text.size() : end + 1;
-        if (end == std::string_view::npos) end = text.size();
+        if (end == std::string_view::npos)
+            end = text.size();
         std::string_view line = trim(text.substr(pos, end - pos));
         pos = next;
         ++lineNumber;
         if (haveDataFile) {
             // Only reached for LIST: the remaining lines are file names.
-            if (!line.empty()) header.listedFiles.emplace_back(line);
+            if (!line.empty())
+                header.listedFiles.emplace_back(line);
             continue;
         }
-        if (line.empty()) continue;
+        if (line.empty())
+            continue;
         const std::size_t eq = line.find('=');
         if (eq == std::string_view::npos) {
             return bad(path, "header line " + std::to_string(lineNumber) + " " + showValue(line) +
@@ -70,18 +93,21 @@ Result<MetaHeader> parseHeader(std::span<const std::byte> data, const fs::path& 
         }
         const std::string key = toLower(trim(line.substr(0, eq)));
         const std::string_view value = trim(line.substr(eq + 1));
-        if (key.empty()) return bad(path, "header line " + std::to_string(lineNumber) + " has no key");
+        if (key.empty())
+            return bad(path, "header line " + std::to_string(lineNumber) + " has no key");
         if (key == "elementdatafile") {
             header.dataFile = std::string(value);
             header.dataOffset = pos;
             haveDataFile = true;
             const auto words = splitWords(value);
-            if (words.empty() || !equalsIgnoreCase(words[0], "LIST")) break;
+            if (words.empty() || !equalsIgnoreCase(words[0], "LIST"))
+                break;
             continue;
         }
         header.keys[key] = std::string(value);
     }
-    if (!haveDataFile) return bad(path, "MetaImage header has no ElementDataFile line");
+    if (!haveDataFile)
+        return bad(path, "MetaImage header has no ElementDataFile line");
     return header;
 }
 
@@ -91,8 +117,10 @@ const std::string* key(const MetaHeader& header, const char* lowerName) {
 }
 
 Result<bool> parseBool(const std::string& value, const char* name, const fs::path& path) {
-    if (equalsIgnoreCase(value, "true") || value == "1") return true;
-    if (equalsIgnoreCase(value, "false") || value == "0") return false;
+    if (equalsIgnoreCase(value, "true") || value == "1")
+        return true;
+    if (equalsIgnoreCase(value, "false") || value == "0")
+        return false;
     return bad(path, std::string(name) + " = " + showValue(value) + ", expected True or False");
 }
 
@@ -103,19 +131,21 @@ Result<ElementType> parseElementType(const std::string& value, const fs::path& p
     };
     // MetaIO's MET_ValueTypeSize: MET_LONG and MET_ULONG are 4 bytes.
     static const Name kNames[] = {
-        {"MET_CHAR", ElementType::Int8},        {"MET_UCHAR", ElementType::UInt8},
-        {"MET_SHORT", ElementType::Int16},      {"MET_USHORT", ElementType::UInt16},
-        {"MET_INT", ElementType::Int32},        {"MET_UINT", ElementType::UInt32},
-        {"MET_LONG", ElementType::Int32},       {"MET_ULONG", ElementType::UInt32},
-        {"MET_LONG_LONG", ElementType::Int64},  {"MET_ULONG_LONG", ElementType::UInt64},
-        {"MET_FLOAT", ElementType::Float32},    {"MET_DOUBLE", ElementType::Float64},
+        {"MET_CHAR", ElementType::Int8},       {"MET_UCHAR", ElementType::UInt8},
+        {"MET_SHORT", ElementType::Int16},     {"MET_USHORT", ElementType::UInt16},
+        {"MET_INT", ElementType::Int32},       {"MET_UINT", ElementType::UInt32},
+        {"MET_LONG", ElementType::Int32},      {"MET_ULONG", ElementType::UInt32},
+        {"MET_LONG_LONG", ElementType::Int64}, {"MET_ULONG_LONG", ElementType::UInt64},
+        {"MET_FLOAT", ElementType::Float32},   {"MET_DOUBLE", ElementType::Float64},
     };
     for (const auto& n : kNames) {
-        if (equalsIgnoreCase(value, n.name)) return n.type;
+        if (equalsIgnoreCase(value, n.name))
+            return n.type;
     }
     if (value.find("_ARRAY") != std::string::npos || equalsIgnoreCase(value, "MET_STRING") ||
         equalsIgnoreCase(value, "MET_ASCII_CHAR")) {
-        return makeError(ErrorCode::Unsupported, "ElementType " + showValue(value) + " is not supported", path);
+        return makeError(ErrorCode::Unsupported,
+                         "ElementType " + showValue(value) + " is not supported", path);
     }
     return bad(path, "unknown ElementType " + showValue(value));
 }
@@ -127,11 +157,12 @@ Result<std::optional<std::vector<double>>> numbers(const MetaHeader& header,
                                                    const fs::path& path) {
     for (const char* name : names) {
         const std::string* v = key(header, name);
-        if (!v) continue;
+        if (!v)
+            continue;
         auto parsed = parseDoubles(*v);
         if (!parsed || parsed->size() < count) {
-            return bad(path, std::string(name) + " = " + showValue(*v) + ", expected " + std::to_string(count) +
-                                 " numbers");
+            return bad(path, std::string(name) + " = " + showValue(*v) + ", expected " +
+                                 std::to_string(count) + " numbers");
         }
         parsed->resize(count);
         return std::optional<std::vector<double>>(std::move(parsed).value());
@@ -151,71 +182,93 @@ struct Layout {
 Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs::path& path) {
     Layout layout;
     if (const std::string* v = key(header, "objecttype"); v && !equalsIgnoreCase(*v, "Image")) {
-        return makeError(ErrorCode::Unsupported, "ObjectType " + showValue(*v) + " (only Image is supported)", path);
+        return makeError(ErrorCode::Unsupported,
+                         "ObjectType " + showValue(*v) + " (only Image is supported)", path);
     }
     const std::string* ndimsText = key(header, "ndims");
-    if (!ndimsText) return bad(path, "MetaImage header has no NDims");
+    if (!ndimsText)
+        return bad(path, "MetaImage header has no NDims");
     const auto ndims = parseInt(*ndimsText);
-    if (!ndims || *ndims < 1 || *ndims > 16) return bad(path, "NDims = " + showValue(*ndimsText) + ", expected 2 or 3");
+    if (!ndims || *ndims < 1 || *ndims > 16)
+        return bad(path, "NDims = " + showValue(*ndimsText) + ", expected 2 or 3");
     const auto n = static_cast<std::size_t>(*ndims);
 
     const std::string* dimText = key(header, "dimsize");
-    if (!dimText) return bad(path, "MetaImage header has no DimSize");
+    if (!dimText)
+        return bad(path, "MetaImage header has no DimSize");
     const auto dims = parseInts(*dimText);
     if (!dims || dims->size() < n) {
-        return bad(path, "DimSize = " + showValue(*dimText) + ", expected " + std::to_string(n) + " integers");
+        return bad(path, "DimSize = " + showValue(*dimText) + ", expected " + std::to_string(n) +
+                             " integers");
     }
     for (std::size_t a = 0; a < n; ++a) {
-        if ((*dims)[a] <= 0) return bad(path, "DimSize = " + showValue(*dimText) + " must all be positive");
+        if ((*dims)[a] <= 0)
+            return bad(path, "DimSize = " + showValue(*dimText) + " must all be positive");
     }
     std::size_t spatial = n;
     while (spatial > 3 && (*dims)[spatial - 1] == 1) --spatial;  // trailing size-1 axes
     if (spatial > 3) {
-        return makeError(ErrorCode::Unsupported,
-                         std::to_string(n) + "D MetaImage (DimSize " + *dimText + "); only 3D is supported", path);
+        return makeError(
+            ErrorCode::Unsupported,
+            std::to_string(n) + "D MetaImage (DimSize " + *dimText + "); only 3D is supported",
+            path);
     }
-    if (spatial < 2) return makeError(ErrorCode::Unsupported, "1D MetaImage is not supported", path);
+    if (spatial < 2)
+        return makeError(ErrorCode::Unsupported, "1D MetaImage is not supported", path);
 
     const std::string* typeText = key(header, "elementtype");
-    if (!typeText) return bad(path, "MetaImage header has no ElementType");
+    if (!typeText)
+        return bad(path, "MetaImage header has no ElementType");
     auto type = parseElementType(*typeText, path);
-    if (!type) return std::move(type).error();
+    if (!type)
+        return std::move(type).error();
     layout.type = *type;
 
     if (const std::string* v = key(header, "elementnumberofchannels")) {
         const auto channels = parseInt(*v);
-        if (!channels || *channels < 1) return bad(path, "ElementNumberOfChannels = " + showValue(*v));
+        if (!channels || *channels < 1)
+            return bad(path, "ElementNumberOfChannels = " + showValue(*v));
         if (*channels > 1) {
-            return makeError(ErrorCode::Unsupported,
-                             "ElementNumberOfChannels = " + *v + " (only single-channel images are supported)", path);
+            return makeError(
+                ErrorCode::Unsupported,
+                "ElementNumberOfChannels = " + *v + " (only single-channel images are supported)",
+                path);
         }
     }
     if (const std::string* v = key(header, "binarydata")) {
         auto binary = parseBool(*v, "BinaryData", path);
-        if (!binary) return std::move(binary).error();
-        if (!*binary) return makeError(ErrorCode::Unsupported, "BinaryData = False (ASCII voxel data) is not supported", path);
+        if (!binary)
+            return std::move(binary).error();
+        if (!*binary)
+            return makeError(ErrorCode::Unsupported,
+                             "BinaryData = False (ASCII voxel data) is not supported", path);
     }
     // ElementByteOrderMSB wins over its older synonym BinaryDataByteOrderMSB.
     for (const char* name : {"binarydatabyteordermsb", "elementbyteordermsb"}) {
         if (const std::string* v = key(header, name)) {
-            auto msb = parseBool(*v, name[0] == 'b' ? "BinaryDataByteOrderMSB" : "ElementByteOrderMSB", path);
-            if (!msb) return std::move(msb).error();
+            auto msb = parseBool(
+                *v, name[0] == 'b' ? "BinaryDataByteOrderMSB" : "ElementByteOrderMSB", path);
+            if (!msb)
+                return std::move(msb).error();
             layout.bigEndian = *msb;
         }
     }
     if (const std::string* v = key(header, "compresseddata")) {
         auto c = parseBool(*v, "CompressedData", path);
-        if (!c) return std::move(c).error();
+        if (!c)
+            return std::move(c).error();
         layout.compressed = *c;
     }
     if (const std::string* v = key(header, "compresseddatasize"); v && layout.compressed) {
         const auto size = parseInt(*v);
-        if (!size || *size < 0) return bad(path, "CompressedDataSize = " + showValue(*v));
+        if (!size || *size < 0)
+            return bad(path, "CompressedDataSize = " + showValue(*v));
         layout.compressedSize = *size;
     }
     if (const std::string* v = key(header, "headersize")) {
         const auto size = parseInt(*v);
-        if (!size || *size < -1) return bad(path, "HeaderSize = " + showValue(*v) + ", expected -1 or a count >= 0");
+        if (!size || *size < -1)
+            return bad(path, "HeaderSize = " + showValue(*v) + ", expected -1 or a count >= 0");
         layout.headerSize = *size;
     }
 
@@ -223,38 +276,44 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     VolumeGeometry& g = layout.geometry;
     for (std::size_t a = 0; a < 3; ++a) g.dims[static_cast<int>(a)] = a < spatial ? (*dims)[a] : 1;
     auto spacing = numbers(header, {"elementspacing", "elementsize"}, n, path);
-    if (!spacing) return std::move(spacing).error();
+    if (!spacing)
+        return std::move(spacing).error();
     Vec3d spacingMm{1, 1, 1};
     if (*spacing) {
         for (std::size_t a = 0; a < spatial; ++a) {
             const double s = (**spacing)[a];
             if (!std::isfinite(s) || s <= 0) {
-                return bad(path, "ElementSpacing " + formatDouble(s) + " of axis " + std::to_string(a) +
-                                     " must be positive and finite");
+                return bad(path, "ElementSpacing " + formatDouble(s) + " of axis " +
+                                     std::to_string(a) + " must be positive and finite");
             }
             spacingMm[static_cast<int>(a)] = s;
         }
     }
     auto origin = numbers(header, {"offset", "position", "origin"}, n, path);
-    if (!origin) return std::move(origin).error();
+    if (!origin)
+        return std::move(origin).error();
     if (*origin) {
         for (std::size_t a = 0; a < spatial; ++a) {
             const double o = (**origin)[a];
-            if (!std::isfinite(o)) return bad(path, "Offset is not finite");
+            if (!std::isfinite(o))
+                return bad(path, "Offset is not finite");
             g.originMm[static_cast<int>(a)] = o;
         }
     }
     // NDims x NDims numbers; the spatial block is the leading one.
     auto matrix = numbers(header, {"transformmatrix", "rotation", "orientation"}, n * n, path);
-    if (!matrix) return std::move(matrix).error();
+    if (!matrix)
+        return std::move(matrix).error();
     Vec3d axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     if (*matrix) {
         for (std::size_t a = 0; a < spatial; ++a) {
             Vec3d axis{0, 0, 0};
-            for (std::size_t c = 0; c < spatial; ++c) axis[static_cast<int>(c)] = (**matrix)[a * n + c];
+            for (std::size_t c = 0; c < spatial; ++c)
+                axis[static_cast<int>(c)] = (**matrix)[a * n + c];
             axes[a] = axis;
         }
-        if (spatial == 2) axes[2] = normalize(cross(axes[0], axes[1]));
+        if (spatial == 2)
+            axes[2] = normalize(cross(axes[0], axes[1]));
     }
     for (int a = 0; a < 3; ++a) axes[a] = normalize(axes[a]) * spacingMm[a];
     LUCENT_TRY(geometryFromAxes(axes, g, path));
@@ -263,11 +322,14 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
         static const std::pair<const char*, const char*> kModalities[] = {
             {"MET_MOD_CT", "CT"}, {"MET_MOD_MR", "MR"}, {"MET_MOD_US", "US"}, {"MET_MOD_NM", "NM"}};
         for (const auto& [name, code] : kModalities) {
-            if (equalsIgnoreCase(*v, name)) info.modality = code;
+            if (equalsIgnoreCase(*v, name))
+                info.modality = code;
         }
     }
-    if (const std::string* v = key(header, "anatomicalorientation"); v && !v->empty() && *v != "???") {
-        info.notes.push_back("AnatomicalOrientation " + *v + " (informational; geometry from TransformMatrix)");
+    if (const std::string* v = key(header, "anatomicalorientation");
+        v && !v->empty() && *v != "???") {
+        info.notes.push_back("AnatomicalOrientation " + *v +
+                             " (informational; geometry from TransformMatrix)");
     }
     return layout;
 }
@@ -283,30 +345,37 @@ Result<void> readStream(std::span<const std::byte> content,
         // HeaderSize skips a foreign header in detached files; -1: the data are the last bytes.
         const std::int64_t skip = local ? (layout.headerSize == -1 ? -1 : 0) : layout.headerSize;
         auto slice = dataSlice(content, skip, out.size(), file);
-        if (!slice) return std::move(slice).error();
+        if (!slice)
+            return std::move(slice).error();
         std::memcpy(out.data(), slice->data(), out.size());
         return {};
     }
     if (!local && layout.headerSize > 0) {
         auto rest = dataSlice(content, layout.headerSize, 0, file);
-        if (!rest) return std::move(rest).error();
+        if (!rest)
+            return std::move(rest).error();
         content = content.subspan(static_cast<std::size_t>(layout.headerSize));
     } else if (layout.headerSize == -1) {
-        return makeError(ErrorCode::Unsupported, "HeaderSize = -1 with CompressedData = True", file);
+        return makeError(ErrorCode::Unsupported, "HeaderSize = -1 with CompressedData = True",
+                         file);
     }
     if (layout.compressedSize) {
         const auto size = static_cast<std::uint64_t>(*layout.compressedSize);
         if (size > content.size()) {
             return makeError(ErrorCode::Truncated,
-                             "holds " + std::to_string(content.size()) + " compressed bytes, CompressedDataSize says " +
+                             "holds " + std::to_string(content.size()) +
+                                 " compressed bytes, CompressedDataSize says " +
                                  std::to_string(size),
                              file);
         }
         content = content.first(static_cast<std::size_t>(size));
     }
     auto trailing = inflateInto(content, out, file);
-    if (!trailing) return std::move(trailing).error();
-    if (*trailing) info.notes.push_back(file.filename().string() + ": compressed data continues past the samples (ignored)");
+    if (!trailing)
+        return std::move(trailing).error();
+    if (*trailing)
+        info.notes.push_back(file.filename().string() +
+                             ": compressed data continues past the samples (ignored)");
     return {};
 }
 
@@ -315,11 +384,13 @@ Result<Volume> readImpl(std::span<const std::byte> data,
                         const fs::path& path,
                         bool confineDataFiles) {
     auto header = parseHeader(data, path);
-    if (!header) return std::move(header).error();
+    if (!header)
+        return std::move(header).error();
     VolumeInfo info;
     info.sourceFormat = "metaimage";
     auto layout = parseLayout(*header, info, path);
-    if (!layout) return std::move(layout).error();
+    if (!layout)
+        return std::move(layout).error();
 
     const DataFileRules rules{path.parent_path(), confineDataFiles, path};
     const auto words = splitWords(header->dataFile);
@@ -327,10 +398,12 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     std::vector<std::string> names;
     std::optional<std::int64_t> filesDims;  // "LIST 2D": each file holds a 2D slice
     auto parseDims = [&](std::string_view w) -> Result<void> {
-        if (w.size() >= 2 && (w.back() == 'D' || w.back() == 'd')) w.remove_suffix(1);
+        if (w.size() >= 2 && (w.back() == 'D' || w.back() == 'd'))
+            w.remove_suffix(1);
         filesDims = parseInt(w);
         if (!filesDims || *filesDims < 1 || *filesDims > 3) {
-            return bad(path, "ElementDataFile = " + showValue(header->dataFile) + ": bad slice dimension");
+            return bad(
+                path, "ElementDataFile = " + showValue(header->dataFile) + ": bad slice dimension");
         }
         return {};
     };
@@ -340,17 +413,25 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     } else if (local) {
         // data follows the header
     } else if (equalsIgnoreCase(words[0], "LIST")) {
-        if (words.size() > 2) return bad(path, "ElementDataFile = " + showValue(header->dataFile) + ", expected LIST [ND]");
-        if (words.size() == 2) LUCENT_TRY(parseDims(words[1]));
+        if (words.size() > 2)
+            return bad(path,
+                       "ElementDataFile = " + showValue(header->dataFile) + ", expected LIST [ND]");
+        if (words.size() == 2)
+            LUCENT_TRY(parseDims(words[1]));
         names = header->listedFiles;
-        if (names.empty()) return bad(path, "ElementDataFile = LIST names no files");
-        if (names.size() > maxFiles) return bad(path, "ElementDataFile = LIST names too many files");
-    } else if ((words.size() == 4 || words.size() == 5) && words[0].find('%') != std::string_view::npos &&
-               parseInt(words[1]) && parseInt(words[2]) && parseInt(words[3])) {
-        if (words.size() == 5) LUCENT_TRY(parseDims(words[4]));
-        auto expanded = expandFilePattern(words[0], *parseInt(words[1]), *parseInt(words[2]), *parseInt(words[3]),
-                                          maxFiles, path);
-        if (!expanded) return std::move(expanded).error();
+        if (names.empty())
+            return bad(path, "ElementDataFile = LIST names no files");
+        if (names.size() > maxFiles)
+            return bad(path, "ElementDataFile = LIST names too many files");
+    } else if ((words.size() == 4 || words.size() == 5) &&
+               words[0].find('%') != std::string_view::npos && parseInt(words[1]) &&
+               parseInt(words[2]) && parseInt(words[3])) {
+        if (words.size() == 5)
+            LUCENT_TRY(parseDims(words[4]));
+        auto expanded = expandFilePattern(words[0], *parseInt(words[1]), *parseInt(words[2]),
+                                          *parseInt(words[3]), maxFiles, path);
+        if (!expanded)
+            return std::move(expanded).error();
         names = std::move(expanded).value();
     } else {
         names.push_back(header->dataFile);
@@ -358,14 +439,16 @@ Result<Volume> readImpl(std::span<const std::byte> data,
 
     // Refuse sizes, missing files and data too short to hold the samples before allocating.
     auto needed = sampleBytes(layout->geometry.dims, 1, layout->type, options.maxBytes, path);
-    if (!needed) return std::move(needed).error();
+    if (!needed)
+        return std::move(needed).error();
     if (filesDims && !local) {
         const auto& d = layout->geometry.dims;
         std::uint64_t slice = elementSize(layout->type);
-        for (std::int64_t a = 0; a < *filesDims; ++a) slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
+        for (std::int64_t a = 0; a < *filesDims; ++a)
+            slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
         if (slice * names.size() != *needed) {
-            return bad(path, std::to_string(names.size()) + " files of " + std::to_string(*filesDims) +
-                                 "D slices do not match DimSize");
+            return bad(path, std::to_string(names.size()) + " files of " +
+                                 std::to_string(*filesDims) + "D slices do not match DimSize");
         }
     }
     std::uint64_t available = 0;
@@ -374,34 +457,43 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     } else {
         for (const std::string& name : names) {
             auto file = resolveDataFile(name, rules);
-            if (!file) return std::move(file).error();
+            if (!file)
+                return std::move(file).error();
             auto size = dataFileSize(*file, rules);
-            if (!size) return std::move(size).error();
+            if (!size)
+                return std::move(size).error();
             available += *size;
         }
     }
     LUCENT_TRY(checkAvailable(*needed, available, layout->compressed, path));
 
     auto fill = [&](std::span<std::byte> out) -> Result<void> {
-        if (local) return readStream(data.subspan(header->dataOffset), *layout, true, out, path, info);
+        if (local)
+            return readStream(data.subspan(header->dataOffset), *layout, true, out, path, info);
         if (out.size() % names.size() != 0) {
-            return bad(path, std::to_string(names.size()) + " data files cannot hold " + std::to_string(out.size()) +
-                                 " bytes evenly");
+            return bad(path, std::to_string(names.size()) + " data files cannot hold " +
+                                 std::to_string(out.size()) + " bytes evenly");
         }
         const std::size_t perFile = out.size() / names.size();
         Layout perFileLayout = *layout;
-        if (names.size() > 1) perFileLayout.compressedSize.reset();  // sizes one stream only
+        if (names.size() > 1)
+            perFileLayout.compressedSize.reset();  // sizes one stream only
         for (std::size_t f = 0; f < names.size(); ++f) {
             auto file = resolveDataFile(names[f], rules);
-            if (!file) return std::move(file).error();
+            if (!file)
+                return std::move(file).error();
             auto content = readDataFile(*file, options.maxBytes + (1u << 20), rules);
-            if (!content) return std::move(content).error();
-            LUCENT_TRY(readStream(*content, perFileLayout, false, out.subspan(f * perFile, perFile), *file, info));
+            if (!content)
+                return std::move(content).error();
+            LUCENT_TRY(readStream(*content, perFileLayout, false, out.subspan(f * perFile, perFile),
+                                  *file, info));
         }
         return {};
     };
-    auto volume = buildVolume(layout->geometry, layout->type, 1, layout->bigEndian, options.maxBytes, path, fill);
-    if (!volume) return std::move(volume).error();
+    auto volume = buildVolume(layout->geometry, layout->type, 1, layout->bigEndian,
+                              options.maxBytes, path, fill);
+    if (!volume)
+        return std::move(volume).error();
     for (auto& note : volume->info().notes) info.notes.push_back(note);
     volume->info() = std::move(info);
     return volume;
@@ -414,12 +506,15 @@ bool looksLikeMetaImage(std::span<const std::byte> head) {
     std::size_t pos = 0;
     while (pos < text.size()) {
         std::size_t end = text.find('\n', pos);
-        if (end == std::string_view::npos) end = text.size();
+        if (end == std::string_view::npos)
+            end = text.size();
         const std::string_view line = trim(text.substr(pos, end - pos));
         pos = end + 1;
-        if (line.empty()) continue;
+        if (line.empty())
+            continue;
         const std::size_t eq = line.find('=');
-        if (eq == std::string_view::npos) return false;
+        if (eq == std::string_view::npos)
+            return false;
         const std::string_view k = trim(line.substr(0, eq));
         return std::any_of(std::begin(kLeadingKeys), std::end(kLeadingKeys),
                            [&](std::string_view known) { return equalsIgnoreCase(k, known); });
@@ -434,13 +529,16 @@ Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
     return readImpl(data, options, path, confineDataFiles);
 }
 
-Result<Volume> readMetaImageBytes(std::span<const std::byte> data, const ReadOptions& options, const fs::path& path) {
+Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
+                                  const ReadOptions& options,
+                                  const fs::path& path) {
     return readImpl(data, options, path, false);
 }
 
 Result<Volume> readMetaImage(const fs::path& path, const ReadOptions& options) {
     auto data = readFile(path, options.maxBytes + (1u << 20));
-    if (!data) return std::move(data).error();
+    if (!data)
+        return std::move(data).error();
     return readImpl(*data, options, path, false);
 }
 

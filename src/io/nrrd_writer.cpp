@@ -17,10 +17,14 @@ namespace {
 
 const char* nrrdTypeName(VoxelType type) {
     switch (type) {
-        case VoxelType::UInt8: return "uint8";
-        case VoxelType::Int16: return "int16";
-        case VoxelType::UInt16: return "uint16";
-        case VoxelType::Float32: return "float";
+        case VoxelType::UInt8:
+            return "uint8";
+        case VoxelType::Int16:
+            return "int16";
+        case VoxelType::UInt16:
+            return "uint16";
+        case VoxelType::Float32:
+            return "float";
     }
     return "uint8";
 }
@@ -33,7 +37,8 @@ std::string vectorText(const Vec3d& v) {
 
 Result<void> writeNrrd(const Volume& volume, const fs::path& path) {
     const VolumeGeometry& g = volume.geometry();
-    if (auto ok = g.validate(); !ok) return withPath(ok.error(), path);
+    if (auto ok = g.validate(); !ok)
+        return withPath(ok.error(), path);
     std::string header = "NRRD0004\n# Written by Lucent\n";
     header += std::string("type: ") + nrrdTypeName(volume.type()) + "\n";
     header += "dimension: 3\n";
@@ -45,15 +50,18 @@ Result<void> writeNrrd(const Volume& volume, const fs::path& path) {
     header += "\n";
     header += "kinds: domain domain domain\n";
     if (bytesPerVoxel(volume.type()) > 1) {
-        header += std::string("endian: ") + (std::endian::native == std::endian::big ? "big" : "little") + "\n";
+        header += std::string("endian: ") +
+                  (std::endian::native == std::endian::big ? "big" : "little") + "\n";
     }
     header += "encoding: gzip\n";
     header += "space origin: " + vectorText(g.originMm) + "\n";
-    if (!volume.info().modality.empty()) header += "modality:=" + volume.info().modality + "\n";
+    if (!volume.info().modality.empty())
+        header += "modality:=" + volume.info().modality + "\n";
     header += "\n";
 
     auto file = AtomicFile::create(path);
-    if (!file) return std::move(file).error();
+    if (!file)
+        return std::move(file).error();
     file->write(header);
     file->write(compress(volume.bytes(), /*gzip=*/true));
     return file->commit();

@@ -1,5 +1,6 @@
 #include "text_header.h"
 
+#include <lucent/io/file_util.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -13,8 +14,6 @@
 #include <system_error>
 #include <type_traits>
 
-#include <lucent/io/file_util.h>
-
 namespace lucent::io::detail {
 
 namespace fs = std::filesystem;
@@ -22,7 +21,9 @@ namespace fs = std::filesystem;
 // --- text ---------------------------------------------------------------------------------
 
 namespace {
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+bool isSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+}
 }  // namespace
 
 std::string_view trim(std::string_view s) {
@@ -38,7 +39,8 @@ std::vector<std::string_view> splitWords(std::string_view s) {
         while (i < s.size() && isSpace(s[i])) ++i;
         const std::size_t start = i;
         while (i < s.size() && !isSpace(s[i])) ++i;
-        if (i > start) words.push_back(s.substr(start, i - start));
+        if (i > start)
+            words.push_back(s.substr(start, i - start));
     }
     return words;
 }
@@ -46,7 +48,8 @@ std::vector<std::string_view> splitWords(std::string_view s) {
 std::string toLower(std::string_view s) {
     std::string out(s);
     for (char& c : out) {
-        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+        if (c >= 'A' && c <= 'Z')
+            c = static_cast<char>(c - 'A' + 'a');
     }
     return out;
 }
@@ -57,29 +60,36 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b) {
 
 std::optional<double> parseDouble(std::string_view token) {
     token = trim(token);
-    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-    if (token.empty()) return std::nullopt;
+    if (!token.empty() && token.front() == '+')
+        token.remove_prefix(1);
+    if (token.empty())
+        return std::nullopt;
     double v = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec == std::errc::result_out_of_range) {
         // Overflow or underflow: infinite (rejected later by the callers) or zero.
         const bool negative = token.front() == '-';
         const std::size_t e = token.find_first_of("eE");
-        const bool tiny = e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
+        const bool tiny =
+            e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
         const double magnitude = tiny ? 0.0 : std::numeric_limits<double>::infinity();
         return negative ? -magnitude : magnitude;
     }
-    if (ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
+    if (ec != std::errc() || ptr != token.data() + token.size())
+        return std::nullopt;
     return v;
 }
 
 std::optional<std::int64_t> parseInt(std::string_view token) {
     token = trim(token);
-    if (!token.empty() && token.front() == '+') token.remove_prefix(1);
-    if (token.empty()) return std::nullopt;
+    if (!token.empty() && token.front() == '+')
+        token.remove_prefix(1);
+    if (token.empty())
+        return std::nullopt;
     std::int64_t v = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
-    if (ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
+    if (ec != std::errc() || ptr != token.data() + token.size())
+        return std::nullopt;
     return v;
 }
 
@@ -87,7 +97,8 @@ std::optional<std::vector<double>> parseDoubles(std::string_view s) {
     std::vector<double> values;
     for (std::string_view w : splitWords(s)) {
         auto v = parseDouble(w);
-        if (!v) return std::nullopt;
+        if (!v)
+            return std::nullopt;
         values.push_back(*v);
     }
     return values;
@@ -97,14 +108,16 @@ std::optional<std::vector<std::int64_t>> parseInts(std::string_view s) {
     std::vector<std::int64_t> values;
     for (std::string_view w : splitWords(s)) {
         auto v = parseInt(w);
-        if (!v) return std::nullopt;
+        if (!v)
+            return std::nullopt;
         values.push_back(*v);
     }
     return values;
 }
 
 std::string formatDouble(double v) {
-    if (v == 0) return "0";  // also turns -0 into 0
+    if (v == 0)
+        return "0";  // also turns -0 into 0
     std::array<char, 40> buf{};
     std::snprintf(buf.data(), buf.size(), "%.17g", v);
     return buf.data();
@@ -114,13 +127,15 @@ std::string showValue(std::string_view s) {
     constexpr std::size_t kMax = 60;
     std::string out = "\"";
     for (char c : s.substr(0, kMax)) out += (c >= 32 && c < 127) ? c : '?';
-    if (s.size() > kMax) out += "...";
+    if (s.size() > kMax)
+        out += "...";
     out += "\"";
     return out;
 }
 
 Error withPath(Error e, const fs::path& path) {
-    if (e.path.empty()) e.path = path;
+    if (e.path.empty())
+        e.path = path;
     return e;
 }
 
@@ -129,31 +144,45 @@ Error withPath(Error e, const fs::path& path) {
 std::size_t elementSize(ElementType type) {
     switch (type) {
         case ElementType::Int8:
-        case ElementType::UInt8: return 1;
+        case ElementType::UInt8:
+            return 1;
         case ElementType::Int16:
-        case ElementType::UInt16: return 2;
+        case ElementType::UInt16:
+            return 2;
         case ElementType::Int32:
         case ElementType::UInt32:
-        case ElementType::Float32: return 4;
+        case ElementType::Float32:
+            return 4;
         case ElementType::Int64:
         case ElementType::UInt64:
-        case ElementType::Float64: return 8;
+        case ElementType::Float64:
+            return 8;
     }
     return 1;
 }
 
 const char* toString(ElementType type) {
     switch (type) {
-        case ElementType::Int8: return "int8";
-        case ElementType::UInt8: return "uint8";
-        case ElementType::Int16: return "int16";
-        case ElementType::UInt16: return "uint16";
-        case ElementType::Int32: return "int32";
-        case ElementType::UInt32: return "uint32";
-        case ElementType::Int64: return "int64";
-        case ElementType::UInt64: return "uint64";
-        case ElementType::Float32: return "float32";
-        case ElementType::Float64: return "float64";
+        case ElementType::Int8:
+            return "int8";
+        case ElementType::UInt8:
+            return "uint8";
+        case ElementType::Int16:
+            return "int16";
+        case ElementType::UInt16:
+            return "uint16";
+        case ElementType::Int32:
+            return "int32";
+        case ElementType::UInt32:
+            return "uint32";
+        case ElementType::Int64:
+            return "int64";
+        case ElementType::UInt64:
+            return "uint64";
+        case ElementType::Float32:
+            return "float32";
+        case ElementType::Float64:
+            return "float64";
     }
     return "unknown";
 }
@@ -163,21 +192,30 @@ namespace {
 // The largest Lucent type a sample type can turn into (for the size check before reading).
 VoxelType worstCaseVoxelType(ElementType type) {
     switch (type) {
-        case ElementType::UInt8: return VoxelType::UInt8;
+        case ElementType::UInt8:
+            return VoxelType::UInt8;
         case ElementType::Int8:
-        case ElementType::Int16: return VoxelType::Int16;
-        case ElementType::UInt16: return VoxelType::UInt16;
-        default: return VoxelType::Float32;
+        case ElementType::Int16:
+            return VoxelType::Int16;
+        case ElementType::UInt16:
+            return VoxelType::UInt16;
+        default:
+            return VoxelType::Float32;
     }
 }
 
 std::optional<VoxelType> nativeVoxelType(ElementType type) {
     switch (type) {
-        case ElementType::UInt8: return VoxelType::UInt8;
-        case ElementType::Int16: return VoxelType::Int16;
-        case ElementType::UInt16: return VoxelType::UInt16;
-        case ElementType::Float32: return VoxelType::Float32;
-        default: return std::nullopt;
+        case ElementType::UInt8:
+            return VoxelType::UInt8;
+        case ElementType::Int16:
+            return VoxelType::Int16;
+        case ElementType::UInt16:
+            return VoxelType::UInt16;
+        case ElementType::Float32:
+            return VoxelType::Float32;
+        default:
+            return std::nullopt;
     }
 }
 
@@ -185,7 +223,8 @@ template <class Src>
 Src loadSample(const std::byte* p, bool swap) {
     std::array<std::byte, sizeof(Src)> raw;
     std::memcpy(raw.data(), p, sizeof(Src));
-    if (swap) std::reverse(raw.begin(), raw.end());
+    if (swap)
+        std::reverse(raw.begin(), raw.end());
     Src v;
     std::memcpy(&v, raw.data(), sizeof(Src));
     return v;
@@ -194,13 +233,18 @@ Src loadSample(const std::byte* p, bool swap) {
 // Double to float without the undefined behaviour of an out-of-range conversion.
 float toFloat(double v) {
     constexpr double kMax = std::numeric_limits<float>::max();
-    if (v > kMax) return std::numeric_limits<float>::infinity();
-    if (v < -kMax) return -std::numeric_limits<float>::infinity();
+    if (v > kMax)
+        return std::numeric_limits<float>::infinity();
+    if (v < -kMax)
+        return -std::numeric_limits<float>::infinity();
     return static_cast<float>(v);
 }
 
 template <class Src, class Dst>
-void convertSamples(std::span<const std::byte> samples, std::size_t components, bool swap, std::span<Dst> out) {
+void convertSamples(std::span<const std::byte> samples,
+                    std::size_t components,
+                    bool swap,
+                    std::span<Dst> out) {
     const std::size_t stride = components * sizeof(Src);
     for (std::size_t i = 0; i < out.size(); ++i) {
         const Src v = loadSample<Src>(samples.data() + i * stride, swap);
@@ -218,8 +262,12 @@ struct SampleRange {
 };
 
 template <class Src>
-SampleRange scanRange(std::span<const std::byte> samples, std::size_t count, std::size_t components, bool swap) {
-    SampleRange r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+SampleRange scanRange(std::span<const std::byte> samples,
+                      std::size_t count,
+                      std::size_t components,
+                      bool swap) {
+    SampleRange r{std::numeric_limits<double>::infinity(),
+                  -std::numeric_limits<double>::infinity()};
     const std::size_t stride = components * sizeof(Src);
     for (std::size_t i = 0; i < count; ++i) {
         const auto v = static_cast<double>(loadSample<Src>(samples.data() + i * stride, swap));
@@ -260,12 +308,15 @@ Result<Volume> convertTyped(const VolumeGeometry& geometry,
             note = std::string(toString(type)) + " samples stored exactly as " + toString(target);
         }
     } else {
-        if (sizeof(Src) == 8) note = "float64 samples stored as float32";
+        if (sizeof(Src) == 8)
+            note = "float64 samples stored as float32";
     }
     auto volume = Volume::create(geometry, target, maxBytes);
-    if (!volume) return std::move(volume).error();
+    if (!volume)
+        return std::move(volume).error();
     visitVoxels(*volume, [&](auto span) { convertSamples<Src>(samples, components, swap, span); });
-    if (!note.empty()) volume->info().notes.push_back(note);
+    if (!note.empty())
+        volume->info().notes.push_back(note);
     return volume;
 }
 
@@ -279,15 +330,17 @@ Result<std::uint64_t> sampleBytes(const Vec3i& dims,
     if (auto ok = checkVolumeSize(dims, worstCaseVoxelType(type), maxBytes); !ok) {
         return withPath(ok.error(), path);
     }
-    if (components == 0) return makeError(ErrorCode::InvalidFormat, "zero samples per voxel", path);
+    if (components == 0)
+        return makeError(ErrorCode::InvalidFormat, "zero samples per voxel", path);
     std::uint64_t bytes = elementSize(type);
     for (std::uint64_t f : {static_cast<std::uint64_t>(dims.x), static_cast<std::uint64_t>(dims.y),
                             static_cast<std::uint64_t>(dims.z), components}) {
         if (bytes > maxBytes / f) {
             return makeError(ErrorCode::TooLarge,
-                             "sample data of " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                                 std::to_string(dims.z) + "x" + std::to_string(components) + " " +
-                                 toString(type) + " values exceeds the " + std::to_string(maxBytes >> 20) +
+                             "sample data of " + std::to_string(dims.x) + "x" +
+                                 std::to_string(dims.y) + "x" + std::to_string(dims.z) + "x" +
+                                 std::to_string(components) + " " + toString(type) +
+                                 " values exceeds the " + std::to_string(maxBytes >> 20) +
                                  " MiB memory limit (raise it with --max-memory)",
                              path);
         }
@@ -303,9 +356,11 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  std::size_t components,
                                  std::uint64_t maxBytes,
                                  const fs::path& path) {
-    if (auto ok = geometry.validate(); !ok) return withPath(ok.error(), path);
+    if (auto ok = geometry.validate(); !ok)
+        return withPath(ok.error(), path);
     auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
-    if (!bytes) return std::move(bytes).error();
+    if (!bytes)
+        return std::move(bytes).error();
     LUCENT_CHECK(samples.size() == *bytes);
     const bool swap = bigEndian != (std::endian::native == std::endian::big);
 
@@ -315,23 +370,53 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
         volume = Volume::create(geometry, *native, maxBytes);
         if (volume) {
             std::memcpy(volume->bytes().data(), samples.data(), samples.size());
-            if (swap) swapBytesInPlace(volume->bytes(), elementSize(type));
+            if (swap)
+                swapBytesInPlace(volume->bytes(), elementSize(type));
         }
     } else {
         switch (type) {
-            case ElementType::Int8: volume = convertTyped<std::int8_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::UInt8: volume = convertTyped<std::uint8_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::Int16: volume = convertTyped<std::int16_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::UInt16: volume = convertTyped<std::uint16_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::Int32: volume = convertTyped<std::int32_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::UInt32: volume = convertTyped<std::uint32_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::Int64: volume = convertTyped<std::int64_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::UInt64: volume = convertTyped<std::uint64_t>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::Float32: volume = convertTyped<float>(geometry, type, swap, samples, components, maxBytes); break;
-            case ElementType::Float64: volume = convertTyped<double>(geometry, type, swap, samples, components, maxBytes); break;
+            case ElementType::Int8:
+                volume =
+                    convertTyped<std::int8_t>(geometry, type, swap, samples, components, maxBytes);
+                break;
+            case ElementType::UInt8:
+                volume =
+                    convertTyped<std::uint8_t>(geometry, type, swap, samples, components, maxBytes);
+                break;
+            case ElementType::Int16:
+                volume =
+                    convertTyped<std::int16_t>(geometry, type, swap, samples, components, maxBytes);
+                break;
+            case ElementType::UInt16:
+                volume = convertTyped<std::uint16_t>(geometry, type, swap, samples, components,
+                                                     maxBytes);
+                break;
+            case ElementType::Int32:
+                volume =
+                    convertTyped<std::int32_t>(geometry, type, swap, samples, components, maxBytes);
+                break;
+            case ElementType::UInt32:
+                volume = convertTyped<std::uint32_t>(geometry, type, swap, samples, components,
+                                                     maxBytes);
+                break;
+            case ElementType::Int64:
+                volume =
+                    convertTyped<std::int64_t>(geometry, type, swap, samples, components, maxBytes);
+                break;
+            case ElementType::UInt64:
+                volume = convertTyped<std::uint64_t>(geometry, type, swap, samples, components,
+                                                     maxBytes);
+                break;
+            case ElementType::Float32:
+                volume = convertTyped<float>(geometry, type, swap, samples, components, maxBytes);
+                break;
+            case ElementType::Float64:
+                volume = convertTyped<double>(geometry, type, swap, samples, components, maxBytes);
+                break;
         }
     }
-    if (!volume) return withPath(std::move(volume).error(), path);
+    if (!volume)
+        return withPath(std::move(volume).error(), path);
     if (components > 1) {
         volume->info().notes.push_back("kept the first of " + std::to_string(components) +
                                        " components per voxel");
@@ -346,13 +431,16 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                            std::uint64_t maxBytes,
                            const fs::path& path,
                            const std::function<Result<void>(std::span<std::byte>)>& fill) {
-    if (auto ok = geometry.validate(); !ok) return withPath(ok.error(), path);
+    if (auto ok = geometry.validate(); !ok)
+        return withPath(ok.error(), path);
     auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
-    if (!bytes) return std::move(bytes).error();
+    if (!bytes)
+        return std::move(bytes).error();
     const auto native = nativeVoxelType(type);
     if (native && components == 1) {
         auto volume = Volume::create(geometry, *native, maxBytes);
-        if (!volume) return withPath(std::move(volume).error(), path);
+        if (!volume)
+            return withPath(std::move(volume).error(), path);
         LUCENT_CHECK(volume->bytes().size() == *bytes);
         LUCENT_TRY(fill(volume->bytes()));
         if (bigEndian != (std::endian::native == std::endian::big)) {
@@ -367,7 +455,8 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
 
 std::vector<std::byte> compress(std::span<const std::byte> data, bool gzip) {
     z_stream zs{};
-    LUCENT_CHECK(deflateInit2(&zs, 6, Z_DEFLATED, gzip ? 15 + 16 : 15, 8, Z_DEFAULT_STRATEGY) == Z_OK);
+    LUCENT_CHECK(deflateInit2(&zs, 6, Z_DEFLATED, gzip ? 15 + 16 : 15, 8, Z_DEFAULT_STRATEGY) ==
+                 Z_OK);
     constexpr std::size_t kChunk = 1u << 26;
     std::vector<std::byte> out;
     out.reserve(data.size() / 2 + 1024);
@@ -385,14 +474,17 @@ std::vector<std::byte> compress(std::span<const std::byte> data, bool gzip) {
             zs.avail_out = static_cast<uInt>(buf.size());
             rc = ::deflate(&zs, flush);
             LUCENT_CHECK(rc != Z_STREAM_ERROR);
-            out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(buf.size() - zs.avail_out));
+            out.insert(out.end(), buf.begin(),
+                       buf.begin() + static_cast<std::ptrdiff_t>(buf.size() - zs.avail_out));
         } while (zs.avail_out == 0);
     } while (rc != Z_STREAM_END);
     deflateEnd(&zs);
     return out;
 }
 
-Result<bool> inflateInto(std::span<const std::byte> compressed, std::span<std::byte> out, const fs::path& path) {
+Result<bool> inflateInto(std::span<const std::byte> compressed,
+                         std::span<std::byte> out,
+                         const fs::path& path) {
     z_stream zs{};
     // 15 + 32: maximum window, gzip or zlib header detected automatically.
     if (inflateInit2(&zs, 15 + 32) != Z_OK) {
@@ -432,18 +524,20 @@ Result<bool> inflateInto(std::span<const std::byte> compressed, std::span<std::b
                 continue;
             }
             if (produced < out.size()) {
-                return fail(ErrorCode::Truncated, "compressed data holds " + std::to_string(produced) +
+                return fail(ErrorCode::Truncated, "compressed data holds " +
+                                                      std::to_string(produced) +
                                                       " bytes, expected " + expected);
             }
             break;
         }
         if (rc == Z_BUF_ERROR || (rc == Z_OK && wrote == 0 && remainingIn == 0)) {
-            return fail(ErrorCode::Truncated, "compressed data ends after " + std::to_string(produced) +
-                                                  " of " + expected + " bytes");
+            return fail(ErrorCode::Truncated, "compressed data ends after " +
+                                                  std::to_string(produced) + " of " + expected +
+                                                  " bytes");
         }
         if (rc != Z_OK) {
-            return fail(ErrorCode::InvalidFormat,
-                        std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")");
+            return fail(ErrorCode::InvalidFormat, std::string("corrupt compressed data (") +
+                                                      (zs.msg ? zs.msg : "zlib error") + ")");
         }
     }
     bool trailing = false;
@@ -451,10 +545,11 @@ Result<bool> inflateInto(std::span<const std::byte> compressed, std::span<std::b
         // All wanted bytes are out; see whether the stream ends here (checksum included).
         std::array<std::byte, 64> scratch{};
         std::size_t wrote = 0;
-        rc = remainingIn > 0 || zs.avail_in > 0 ? step(scratch.data(), scratch.size(), wrote) : Z_BUF_ERROR;
+        rc = remainingIn > 0 || zs.avail_in > 0 ? step(scratch.data(), scratch.size(), wrote)
+                                                : Z_BUF_ERROR;
         if (rc == Z_DATA_ERROR) {
-            return fail(ErrorCode::InvalidFormat,
-                        std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")");
+            return fail(ErrorCode::InvalidFormat, std::string("corrupt compressed data (") +
+                                                      (zs.msg ? zs.msg : "zlib error") + ")");
         }
         trailing = wrote > 0;
     } else {
@@ -468,20 +563,24 @@ Result<bool> inflateInto(std::span<const std::byte> compressed, std::span<std::b
 
 Result<fs::path> resolveDataFile(std::string_view name, const DataFileRules& rules) {
     name = trim(name);
-    if (name.empty()) return makeError(ErrorCode::InvalidFormat, "empty data file name", rules.headerPath);
+    if (name.empty())
+        return makeError(ErrorCode::InvalidFormat, "empty data file name", rules.headerPath);
     if (name.find('\0') != std::string_view::npos) {
-        return makeError(ErrorCode::InvalidFormat, "data file name holds a NUL byte", rules.headerPath);
+        return makeError(ErrorCode::InvalidFormat, "data file name holds a NUL byte",
+                         rules.headerPath);
     }
     if (rules.confined) {
         if (name.find_first_of("/\\") != std::string_view::npos || name == "." || name == "..") {
             return makeError(ErrorCode::InvalidArgument,
-                             "data file " + showValue(name) + " is outside the header's folder (not allowed here)",
+                             "data file " + showValue(name) +
+                                 " is outside the header's folder (not allowed here)",
                              rules.headerPath);
         }
         return rules.baseDir / fs::path(std::string(name));
     }
     fs::path p{std::string(name)};
-    if (p.is_absolute()) return p;
+    if (p.is_absolute())
+        return p;
     return rules.baseDir / p;
 }
 
@@ -490,36 +589,48 @@ Result<std::uint64_t> dataFileSize(const fs::path& file, const DataFileRules& ru
     const auto status = fs::status(file, ec);
     const std::string header = rules.headerPath.filename().string();
     if (ec || !fs::exists(status)) {
-        return makeError(ErrorCode::NotFound, "data file named in " + header + " does not exist", file);
+        return makeError(ErrorCode::NotFound, "data file named in " + header + " does not exist",
+                         file);
     }
     if (!fs::is_regular_file(status)) {
-        return makeError(ErrorCode::InvalidFormat, "data file named in " + header + " is not a regular file", file);
+        return makeError(ErrorCode::InvalidFormat,
+                         "data file named in " + header + " is not a regular file", file);
     }
     const auto size = fs::file_size(file, ec);
-    if (ec) return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), file);
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), file);
     return static_cast<std::uint64_t>(size);
 }
 
-Result<void> checkAvailable(std::uint64_t needed, std::uint64_t available, bool compressed, const fs::path& path) {
+Result<void> checkAvailable(std::uint64_t needed,
+                            std::uint64_t available,
+                            bool compressed,
+                            const fs::path& path) {
     // deflate's best case is 1032:1; allow a little for headers of several streams.
     constexpr std::uint64_t kMaxRatio = 1032;
     if (compressed) {
         if (available < (needed - std::min<std::uint64_t>(needed, 1 << 16)) / kMaxRatio) {
             return makeError(ErrorCode::Truncated,
-                             std::to_string(available) + " bytes of compressed data cannot hold the " +
+                             std::to_string(available) +
+                                 " bytes of compressed data cannot hold the " +
                                  std::to_string(needed) + " bytes the header promises",
                              path);
         }
     } else if (available < needed) {
         return makeError(ErrorCode::Truncated,
-                         "holds " + std::to_string(available) + " data bytes, expected " + std::to_string(needed), path);
+                         "holds " + std::to_string(available) + " data bytes, expected " +
+                             std::to_string(needed),
+                         path);
     }
     return {};
 }
 
-Result<std::vector<std::byte>> readDataFile(const fs::path& file, std::uint64_t maxBytes, const DataFileRules& rules) {
+Result<std::vector<std::byte>> readDataFile(const fs::path& file,
+                                            std::uint64_t maxBytes,
+                                            const DataFileRules& rules) {
     auto size = dataFileSize(file, rules);
-    if (!size) return std::move(size).error();
+    if (!size)
+        return std::move(size).error();
     return readFile(file, maxBytes);
 }
 
@@ -527,8 +638,10 @@ std::size_t maxDataFiles(const Vec3i& dims) {
     constexpr std::uint64_t kMax = 1u << 16;
     std::uint64_t count = 1;
     for (std::int64_t d : {dims.x, dims.y, dims.z}) {
-        if (d <= 0) return 0;
-        count = std::min<std::uint64_t>(kMax, count * std::min<std::uint64_t>(kMax, static_cast<std::uint64_t>(d)));
+        if (d <= 0)
+            return 0;
+        count = std::min<std::uint64_t>(
+            kMax, count * std::min<std::uint64_t>(kMax, static_cast<std::uint64_t>(d)));
     }
     return static_cast<std::size_t>(count);
 }
@@ -540,7 +653,8 @@ Result<std::vector<std::string>> expandFilePattern(std::string_view pattern,
                                                    std::size_t maxCount,
                                                    const fs::path& headerPath) {
     auto bad = [&](const std::string& why) {
-        return makeError(ErrorCode::InvalidFormat, "data file pattern " + showValue(pattern) + ": " + why, headerPath);
+        return makeError(ErrorCode::InvalidFormat,
+                         "data file pattern " + showValue(pattern) + ": " + why, headerPath);
     };
     // Split into prefix, one integer conversion (rebuilt by us, so snprintf is safe), suffix.
     std::string prefix, suffix, spec;
@@ -556,34 +670,41 @@ Result<std::vector<std::string>> expandFilePattern(std::string_view pattern,
             ++i;
             continue;
         }
-        if (seen) return bad("more than one % conversion");
+        if (seen)
+            return bad("more than one % conversion");
         std::size_t j = i + 1;
         std::string flags;
-        while (j < pattern.size() && std::string_view("-+ 0").find(pattern[j]) != std::string_view::npos) {
+        while (j < pattern.size() &&
+               std::string_view("-+ 0").find(pattern[j]) != std::string_view::npos) {
             flags += pattern[j++];
         }
         std::string width;
         while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9') width += pattern[j++];
-        if (width.size() > 2) return bad("field width too large");
+        if (width.size() > 2)
+            return bad("field width too large");
         while (j < pattern.size() && (pattern[j] == 'l' || pattern[j] == 'h')) ++j;
-        if (j >= pattern.size() || std::string_view("diu").find(pattern[j]) == std::string_view::npos) {
+        if (j >= pattern.size() ||
+            std::string_view("diu").find(pattern[j]) == std::string_view::npos) {
             return bad("expected an integer conversion such as %d or %03d");
         }
         spec = "%" + flags + width + "lld";
         seen = true;
         i = j;
     }
-    if (!seen) return bad("no %d conversion");
-    if (step == 0) return bad("step is zero");
+    if (!seen)
+        return bad("no %d conversion");
+    if (step == 0)
+        return bad("step is zero");
     std::int64_t span = 0;
     if (__builtin_sub_overflow(last, first, &span) || (span != 0 && (span < 0) != (step < 0))) {
-        return bad("range " + std::to_string(first) + ".." + std::to_string(last) + " does not follow step " +
-                   std::to_string(step));
+        return bad("range " + std::to_string(first) + ".." + std::to_string(last) +
+                   " does not follow step " + std::to_string(step));
     }
     const std::uint64_t count =
         static_cast<std::uint64_t>(span / step) + 1;  // same signs, so the quotient is >= 0
     if (count > maxCount) {
-        return bad("names " + std::to_string(count) + " files, expected at most " + std::to_string(maxCount));
+        return bad("names " + std::to_string(count) + " files, expected at most " +
+                   std::to_string(maxCount));
     }
     std::vector<std::string> names;
     names.reserve(static_cast<std::size_t>(count));
@@ -601,12 +722,14 @@ Result<std::span<const std::byte>> dataSlice(std::span<const std::byte> content,
                                              std::uint64_t wanted,
                                              const fs::path& file) {
     if (skip < -1) {
-        return makeError(ErrorCode::InvalidFormat, "byte skip " + std::to_string(skip) + " must be -1 or more", file);
+        return makeError(ErrorCode::InvalidFormat,
+                         "byte skip " + std::to_string(skip) + " must be -1 or more", file);
     }
     if (skip == -1) {
         if (content.size() < wanted) {
-            return makeError(ErrorCode::Truncated, "holds " + std::to_string(content.size()) +
-                                                       " data bytes, expected " + std::to_string(wanted),
+            return makeError(ErrorCode::Truncated,
+                             "holds " + std::to_string(content.size()) + " data bytes, expected " +
+                                 std::to_string(wanted),
                              file);
         }
         return content.subspan(content.size() - wanted);
@@ -614,11 +737,12 @@ Result<std::span<const std::byte>> dataSlice(std::span<const std::byte> content,
     const auto skipBytes = static_cast<std::uint64_t>(skip);
     if (skipBytes > content.size() || content.size() - skipBytes < wanted) {
         const std::uint64_t have = skipBytes > content.size() ? 0 : content.size() - skipBytes;
-        return makeError(ErrorCode::Truncated,
-                         "holds " + std::to_string(have) + " data bytes" +
-                             (skip > 0 ? " after skipping " + std::to_string(skip) : std::string()) +
-                             ", expected " + std::to_string(wanted),
-                         file);
+        return makeError(
+            ErrorCode::Truncated,
+            "holds " + std::to_string(have) + " data bytes" +
+                (skip > 0 ? " after skipping " + std::to_string(skip) : std::string()) +
+                ", expected " + std::to_string(wanted),
+            file);
     }
     return content.subspan(static_cast<std::size_t>(skipBytes), static_cast<std::size_t>(wanted));
 }
@@ -631,9 +755,9 @@ Result<void> geometryFromAxes(const Vec3d axes[3], VolumeGeometry& geometry, con
         const double norm = length(axes[a]);
         if (!std::isfinite(norm) || !(norm > 0)) {
             return makeError(ErrorCode::InvalidFormat,
-                             "axis " + std::to_string(a) + " direction (" + formatDouble(axes[a].x) + "," +
-                                 formatDouble(axes[a].y) + "," + formatDouble(axes[a].z) +
-                                 ") must be finite and non-zero",
+                             "axis " + std::to_string(a) + " direction (" +
+                                 formatDouble(axes[a].x) + "," + formatDouble(axes[a].y) + "," +
+                                 formatDouble(axes[a].z) + ") must be finite and non-zero",
                              path);
         }
         geometry.spacingMm[a] = norm;
@@ -641,7 +765,8 @@ Result<void> geometryFromAxes(const Vec3d axes[3], VolumeGeometry& geometry, con
     }
     geometry.direction = Mat3::fromColumns(columns[0], columns[1], columns[2]);
     if (!(std::abs(geometry.direction.determinant()) > 1e-6)) {
-        return makeError(ErrorCode::InvalidFormat, "axis directions are parallel (singular matrix)", path);
+        return makeError(ErrorCode::InvalidFormat, "axis directions are parallel (singular matrix)",
+                         path);
     }
     return {};
 }

@@ -3,6 +3,10 @@
 // data files (resolution, confinement, printf-style file-name patterns).
 #pragma once
 
+#include <lucent/core/math.h>
+#include <lucent/core/result.h>
+#include <lucent/volume/volume.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -12,10 +16,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <lucent/core/math.h>
-#include <lucent/core/result.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::io::detail {
 
@@ -39,7 +39,18 @@ std::string showValue(std::string_view s);
 Error withPath(Error e, const std::filesystem::path& path);
 
 // --- samples ------------------------------------------------------------------------------
-enum class ElementType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
+enum class ElementType {
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    Int64,
+    UInt64,
+    Float32,
+    Float64
+};
 std::size_t elementSize(ElementType type);
 const char* toString(ElementType type);
 
@@ -139,7 +150,8 @@ Result<std::span<const std::byte>> dataSlice(std::span<const std::byte> content,
 // --- geometry -----------------------------------------------------------------------------
 // Spacing and unit direction from three axis vectors (columns of direction * diag(spacing)).
 // InvalidFormat when an axis vector is zero or not finite, or when the axes are parallel.
-Result<void> geometryFromAxes(const Vec3d axes[3], VolumeGeometry& geometry,
+Result<void> geometryFromAxes(const Vec3d axes[3],
+                              VolumeGeometry& geometry,
                               const std::filesystem::path& path);
 
 }  // namespace lucent::io::detail

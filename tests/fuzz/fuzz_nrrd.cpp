@@ -1,6 +1,7 @@
 // libFuzzer target for the NRRD reader's in-memory entry point. Detached data files resolve in
 // an empty temporary folder and are confined to it, so no input can make the reader open an
 // arbitrary file; maxBytes is small so that no input can allocate much.
+#include <lucent/io/nrrd.h>
 #include <unistd.h>
 
 #include <cstddef>
@@ -9,15 +10,14 @@
 #include <span>
 #include <string>
 
-#include <lucent/io/nrrd.h>
-
 namespace {
 
 // An empty folder for the life of the process, removed at exit.
 struct EmptyDir {
     std::filesystem::path path;
     EmptyDir() {
-        path = std::filesystem::temp_directory_path() / ("lucent-fuzz-nrrd-" + std::to_string(::getpid()));
+        path = std::filesystem::temp_directory_path() /
+               ("lucent-fuzz-nrrd-" + std::to_string(::getpid()));
         std::error_code ec;
         std::filesystem::create_directories(path, ec);
     }
@@ -35,7 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.maxBytes = 64ull << 20;
     const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(data), size);
     (void)lucent::io::looksLikeNrrd(bytes);
-    auto volume = lucent::io::readNrrdBytes(bytes, options, dir.path / "fuzz.nhdr", /*confineDataFiles=*/true);
+    auto volume = lucent::io::readNrrdBytes(bytes, options, dir.path / "fuzz.nhdr",
+                                            /*confineDataFiles=*/true);
     if (volume) {
         // Touch every voxel and the geometry so that inconsistent results show up.
         const auto range = volume->range();

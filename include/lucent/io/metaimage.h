@@ -1,13 +1,13 @@
 // MetaImage (ITK MetaIO) reading and writing: .mha (attached data) and .mhd (detached data).
 #pragma once
 
-#include <cstddef>
-#include <filesystem>
-#include <span>
-
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
 
 namespace lucent::io {
 
@@ -19,8 +19,8 @@ Result<Volume> readMetaImage(const std::filesystem::path& path, const ReadOption
 // In-memory entry point (used by the fuzzer). `path` names the data in messages and is the
 // base for any detached data files.
 Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
-                             const ReadOptions& options,
-                             const std::filesystem::path& path);
+                                  const ReadOptions& options,
+                                  const std::filesystem::path& path);
 
 // As above; with confineDataFiles, detached data files must be plain names inside
 // path.parent_path() (no absolute paths, no ".."), so untrusted headers (the fuzzer's) cannot

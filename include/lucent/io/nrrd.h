@@ -1,13 +1,13 @@
 // NRRD reading (.nrrd attached, .nhdr detached; raw or gzip) and writing.
 #pragma once
 
-#include <cstddef>
-#include <filesystem>
-#include <span>
-
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
 
 namespace lucent::io {
 

@@ -1,15 +1,14 @@
 // MetaImage reader on the shared real datasets; expected figures from shared/data/SOURCES.md.
 #include <gtest/gtest.h>
+#include <lucent/io/metaimage.h>
+#include <lucent/io/nrrd.h>
+#include <lucent/io/open.h>
+#include <support/test_support.h>
 
 #include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <vector>
-
-#include <lucent/io/metaimage.h>
-#include <lucent/io/nrrd.h>
-#include <lucent/io/open.h>
-#include <support/test_support.h>
 
 namespace lucent {
 namespace {
@@ -96,7 +95,8 @@ TEST(MetaImageData, UltrasoundCompressedMha) {
 }
 
 TEST(MetaImageData, UltrasoundWithExtraPlusFields) {
-    LUCENT_REQUIRE_DATA(path, "us_3d_spine_phantom_plus/vtkVolumeReconstructorTestNNMEANvolumeRef.mha");
+    LUCENT_REQUIRE_DATA(path,
+                        "us_3d_spine_phantom_plus/vtkVolumeReconstructorTestNNMEANvolumeRef.mha");
     auto volume = io::open(path);
     ASSERT_TRUE(volume) << volume.error().describe();
     EXPECT_EQ(volume->dims(), (Vec3i{147, 106, 105}));

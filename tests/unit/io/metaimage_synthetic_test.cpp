@@ -1,6 +1,9 @@
 // MetaImage reader on tiny files written by the tests: the TransformMatrix convention, byte
 // order, compression, HeaderSize, detached files, modality, and one test per malformation.
 #include <gtest/gtest.h>
+#include <lucent/io/metaimage.h>
+#include <lucent/io/open.h>
+#include <support/test_support.h>
 #include <zlib.h>
 
 #include <cstdint>
@@ -8,10 +11,6 @@
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <lucent/io/metaimage.h>
-#include <lucent/io/open.h>
-#include <support/test_support.h>
 
 namespace lucent {
 namespace {
@@ -27,8 +26,8 @@ std::vector<std::byte> bytesOf(const std::string& s) {
 std::string zlibOf(const std::string& data) {
     uLongf size = compressBound(static_cast<uLong>(data.size()));
     std::string out(size, '\0');
-    compress(reinterpret_cast<Bytef*>(out.data()), &size, reinterpret_cast<const Bytef*>(data.data()),
-             static_cast<uLong>(data.size()));
+    compress(reinterpret_cast<Bytef*>(out.data()), &size,
+             reinterpret_cast<const Bytef*>(data.data()), static_cast<uLong>(data.size()));
     out.resize(size);
     return out;
 }
@@ -37,14 +36,17 @@ void writeText(const fs::path& p, const std::string& s) {
     std::ofstream(p, std::ios::binary).write(s.data(), static_cast<std::streamsize>(s.size()));
 }
 
-Result<Volume> readText(const std::string& file, const fs::path& path = "mem.mha",
+Result<Volume> readText(const std::string& file,
+                        const fs::path& path = "mem.mha",
                         const io::ReadOptions& options = {}) {
     return io::readMetaImageBytes(bytesOf(file), options, path);
 }
 
-std::string header(const std::string& type, const std::string& extra = "", const std::string& dims = "2 2 2") {
-    return "ObjectType = Image\nNDims = 3\nDimSize = " + dims + "\nElementType = " + type + "\n" + extra +
-           "ElementDataFile = LOCAL\n";
+std::string header(const std::string& type,
+                   const std::string& extra = "",
+                   const std::string& dims = "2 2 2") {
+    return "ObjectType = Image\nNDims = 3\nDimSize = " + dims + "\nElementType = " + type + "\n" +
+           extra + "ElementDataFile = LOCAL\n";
 }
 
 TEST(MetaImageSynthetic, LooksLikeMetaImage) {
@@ -59,8 +61,9 @@ TEST(MetaImageSynthetic, LooksLikeMetaImage) {
 TEST(MetaImageSynthetic, TransformMatrixRowsAreAxisDirections) {
     // itk::MetaImageIO reads TransformMatrix[ii * 3 + jj] as component jj of axis ii: the first
     // three numbers are the world direction of the i axis.
-    auto v = readText(header("MET_UCHAR", "TransformMatrix = 0 1 0 -1 0 0 0 0 1\nElementSpacing = 2 3 4\n"
-                                          "Offset = 1 2 3\n") +
+    auto v = readText(header("MET_UCHAR",
+                             "TransformMatrix = 0 1 0 -1 0 0 0 0 1\nElementSpacing = 2 3 4\n"
+                             "Offset = 1 2 3\n") +
                       std::string(8, '\0'));
     ASSERT_TRUE(v) << v.error().describe();
     const Vec3d origin{1, 2, 3};
@@ -76,10 +79,11 @@ TEST(MetaImageSynthetic, TransformMatrixRowsAreAxisDirections) {
 }
 
 TEST(MetaImageSynthetic, OddWhitespaceUnknownKeysAndModality) {
-    auto v = readText("ObjectType = Image\nNDims = 3\nDimSize =  2   2\t 2   \nElementType=MET_UCHAR\n"
-                      "Seq_Frame0000_ImageStatus = OK\nUltrasoundImageOrientation = MFA\nModality = MET_MOD_US\n"
-                      "ElementDataFile = LOCAL\n" +
-                      std::string(8, '\4'));
+    auto v = readText(
+        "ObjectType = Image\nNDims = 3\nDimSize =  2   2\t 2   \nElementType=MET_UCHAR\n"
+        "Seq_Frame0000_ImageStatus = OK\nUltrasoundImageOrientation = MFA\nModality = MET_MOD_US\n"
+        "ElementDataFile = LOCAL\n" +
+        std::string(8, '\4'));
     ASSERT_TRUE(v) << v.error().describe();
     EXPECT_EQ(v->dims(), (Vec3i{2, 2, 2}));
     EXPECT_EQ(v->info().modality, "US");
@@ -124,8 +128,8 @@ TEST(MetaImageSynthetic, TypesAndByteOrder) {
 TEST(MetaImageSynthetic, CompressedLocalIgnoresExtraOutput) {
     const std::string payload = std::string("\1\2\3\4\5\6\7\10") + std::string(1000, '\11');
     const std::string z = zlibOf(payload);
-    auto v = readText(header("MET_UCHAR", "CompressedData = True\nCompressedDataSize = " + std::to_string(z.size()) +
-                                              "\n") +
+    auto v = readText(header("MET_UCHAR", "CompressedData = True\nCompressedDataSize = " +
+                                              std::to_string(z.size()) + "\n") +
                       z);
     ASSERT_TRUE(v) << v.error().describe();
     EXPECT_EQ(v->value(0, 0, 0), 1);
@@ -135,22 +139,25 @@ TEST(MetaImageSynthetic, CompressedLocalIgnoresExtraOutput) {
 TEST(MetaImageSynthetic, DetachedHeaderSizeAndPattern) {
     test::TempDir dir;
     writeText(dir / "d.bin", "HEADERJUNK" + std::string(8, '\5'));
-    writeText(dir / "a.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nHeaderSize = 10\n"
-                             "ElementDataFile = d.bin\n");
+    writeText(dir / "a.mhd",
+              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nHeaderSize = 10\n"
+              "ElementDataFile = d.bin\n");
     auto skip = io::open(dir / "a.mhd");
     ASSERT_TRUE(skip) << skip.error().describe();
     EXPECT_EQ(skip->value(0, 0, 0), 5);
 
-    writeText(dir / "b.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nHeaderSize = -1\n"
-                             "ElementDataFile = d.bin\n");
+    writeText(dir / "b.mhd",
+              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nHeaderSize = -1\n"
+              "ElementDataFile = d.bin\n");
     auto last = io::readMetaImage(dir / "b.mhd");
     ASSERT_TRUE(last) << last.error().describe();
     EXPECT_EQ(last->value(1, 1, 1), 5);
 
     writeText(dir / "img_01.raw", std::string(4, '\1'));
     writeText(dir / "img_02.raw", std::string(4, '\2'));
-    writeText(dir / "c.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
-                             "ElementDataFile = img_%02d.raw 1 2 1 2D\n");
+    writeText(dir / "c.mhd",
+              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+              "ElementDataFile = img_%02d.raw 1 2 1 2D\n");
     auto pattern = io::readMetaImage(dir / "c.mhd");
     ASSERT_TRUE(pattern) << pattern.error().describe();
     EXPECT_EQ(pattern->value(0, 0, 0), 1);
@@ -167,65 +174,80 @@ void expectError(const Result<Volume>& r, ErrorCode code, const std::string& nee
 }
 
 TEST(MetaImageMalformed, TruncatedData) {
-    expectError(readText(header("MET_USHORT") + std::string(15, '\0')), ErrorCode::Truncated, "mem.mha");
+    expectError(readText(header("MET_USHORT") + std::string(15, '\0')), ErrorCode::Truncated,
+                "mem.mha");
     std::string z = zlibOf(std::string(8, '\1'));
-    expectError(readText(header("MET_UCHAR", "CompressedData = True\n") + z.substr(0, z.size() / 2)),
-                ErrorCode::Truncated, "mem.mha");
-    expectError(readText(header("MET_UCHAR", "CompressedData = True\nCompressedDataSize = 500\n") + z),
-                ErrorCode::Truncated, "CompressedDataSize");
+    expectError(
+        readText(header("MET_UCHAR", "CompressedData = True\n") + z.substr(0, z.size() / 2)),
+        ErrorCode::Truncated, "mem.mha");
+    expectError(
+        readText(header("MET_UCHAR", "CompressedData = True\nCompressedDataSize = 500\n") + z),
+        ErrorCode::Truncated, "CompressedDataSize");
 }
 
 TEST(MetaImageMalformed, MissingKeys) {
-    expectError(readText("NDims = 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, '\0')),
+    expectError(readText("NDims = 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                         std::string(8, '\0')),
                 ErrorCode::InvalidFormat, "DimSize");
-    expectError(readText("NDims = 3\nDimSize = 2 2 2\nElementDataFile = LOCAL\n" + std::string(8, '\0')),
-                ErrorCode::InvalidFormat, "ElementType");
-    expectError(readText("NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"), ErrorCode::InvalidFormat,
-                "ElementDataFile");
+    expectError(
+        readText("NDims = 3\nDimSize = 2 2 2\nElementDataFile = LOCAL\n" + std::string(8, '\0')),
+        ErrorCode::InvalidFormat, "ElementType");
+    expectError(readText("NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"),
+                ErrorCode::InvalidFormat, "ElementDataFile");
 }
 
 TEST(MetaImageMalformed, BadDimsAndSpacing) {
     expectError(readText(header("MET_UCHAR", "", "0 5 5")), ErrorCode::InvalidFormat, "positive");
     expectError(readText(header("MET_UCHAR", "", "2 2")), ErrorCode::InvalidFormat, "DimSize");
     for (const char* spacing : {"1 nan 1", "1 0 1", "1 -1 1", "1 inf 1"}) {
-        expectError(readText(header("MET_UCHAR", std::string("ElementSpacing = ") + spacing + "\n") +
-                             std::string(8, '\0')),
-                    ErrorCode::InvalidFormat, "ElementSpacing");
+        expectError(
+            readText(header("MET_UCHAR", std::string("ElementSpacing = ") + spacing + "\n") +
+                     std::string(8, '\0')),
+            ErrorCode::InvalidFormat, "ElementSpacing");
     }
-    expectError(readText(header("MET_UCHAR", "TransformMatrix = 1 0 0 1 0 0 0 0 1\n") + std::string(8, '\0')),
+    expectError(readText(header("MET_UCHAR", "TransformMatrix = 1 0 0 1 0 0 0 0 1\n") +
+                         std::string(8, '\0')),
                 ErrorCode::InvalidFormat, "parallel");
 }
 
 TEST(MetaImageMalformed, HugeDimSizeRefusedBeforeAllocating) {
-    expectError(readText(header("MET_FLOAT", "", "100000 100000 100000")), ErrorCode::TooLarge, "memory limit");
+    expectError(readText(header("MET_FLOAT", "", "100000 100000 100000")), ErrorCode::TooLarge,
+                "memory limit");
     // A small header whose compressed data would expand far beyond the limit.
     io::ReadOptions small;
     small.maxBytes = 1 << 20;
-    expectError(readText(header("MET_UCHAR", "CompressedData = True\n", "1024 1024 2") + zlibOf(std::string(1, 'x')),
+    expectError(readText(header("MET_UCHAR", "CompressedData = True\n", "1024 1024 2") +
+                             zlibOf(std::string(1, 'x')),
                          "mem.mha", small),
                 ErrorCode::TooLarge, "mem.mha");
 }
 
 TEST(MetaImageMalformed, UnsupportedFeatures) {
-    expectError(readText(header("MET_UCHAR", "ElementNumberOfChannels = 3\n") + std::string(24, '\0')),
-                ErrorCode::Unsupported, "ElementNumberOfChannels");
-    expectError(readText(header("MET_UCHAR_ARRAY") + std::string(8, '\0')), ErrorCode::Unsupported, "ElementType");
-    expectError(readText(header("MET_UCHAR", "BinaryData = False\n")), ErrorCode::Unsupported, "ASCII");
-    expectError(readText("ObjectType = Transform\nNDims = 3\nElementDataFile = LOCAL\n"), ErrorCode::Unsupported,
-                "ObjectType");
+    expectError(
+        readText(header("MET_UCHAR", "ElementNumberOfChannels = 3\n") + std::string(24, '\0')),
+        ErrorCode::Unsupported, "ElementNumberOfChannels");
+    expectError(readText(header("MET_UCHAR_ARRAY") + std::string(8, '\0')), ErrorCode::Unsupported,
+                "ElementType");
+    expectError(readText(header("MET_UCHAR", "BinaryData = False\n")), ErrorCode::Unsupported,
+                "ASCII");
+    expectError(readText("ObjectType = Transform\nNDims = 3\nElementDataFile = LOCAL\n"),
+                ErrorCode::Unsupported, "ObjectType");
     expectError(readText(header("MET_BOGUS")), ErrorCode::InvalidFormat, "MET_BOGUS");
 }
 
 TEST(MetaImageMalformed, DetachedFilesMissingNamed) {
     test::TempDir dir;
-    writeText(dir / "x.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = gone.raw\n");
+    writeText(dir / "x.mhd",
+              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = gone.raw\n");
     expectError(io::readMetaImage(dir / "x.mhd"), ErrorCode::NotFound, "gone.raw");
     writeText(dir / "s1", std::string(4, '\0'));
-    writeText(dir / "y.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LIST 2D\n"
-                             "s1\ns2\n");
+    writeText(dir / "y.mhd",
+              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LIST 2D\n"
+              "s1\ns2\n");
     expectError(io::readMetaImage(dir / "y.mhd"), ErrorCode::NotFound, "s2");
-    writeText(dir / "z.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LIST 2D\n"
-                             "s1\n");
+    writeText(dir / "z.mhd",
+              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LIST 2D\n"
+              "s1\n");
     expectError(io::readMetaImage(dir / "z.mhd"), ErrorCode::InvalidFormat, "DimSize");
 }
 
@@ -233,7 +255,8 @@ TEST(MetaImageMalformed, ConfinedReaderRefusesEscapes) {
     test::TempDir dir;
     for (const char* name : {"../x.raw", "/etc/passwd", "a/b.raw"}) {
         const std::string text =
-            std::string("NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = ") + name + "\n";
+            std::string("NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = ") +
+            name + "\n";
         auto r = io::readMetaImageBytes(bytesOf(text), {}, dir / "fuzz.mhd", true);
         ASSERT_FALSE(r) << name;
         EXPECT_EQ(r.error().code, ErrorCode::InvalidArgument) << r.error().describe();

@@ -1,16 +1,15 @@
 // NRRD reader on the shared real datasets; the expected figures come from
 // shared/data/SOURCES.md and from the header text itself.
 #include <gtest/gtest.h>
+#include <lucent/io/nrrd.h>
+#include <lucent/io/open.h>
+#include <support/test_support.h>
 
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <vector>
-
-#include <lucent/io/nrrd.h>
-#include <lucent/io/open.h>
-#include <support/test_support.h>
 
 namespace lucent {
 namespace {
@@ -38,10 +37,12 @@ TEST(NrrdData, FlairAttachedGzipObliqueLps) {
         {-0.11188725988575336, -0.30536684015686016, 0.94563858529983524},
     };
     for (int a = 0; a < 3; ++a) {
-        const double norm = std::sqrt(axes[a][0] * axes[a][0] + axes[a][1] * axes[a][1] + axes[a][2] * axes[a][2]);
+        const double norm =
+            std::sqrt(axes[a][0] * axes[a][0] + axes[a][1] * axes[a][1] + axes[a][2] * axes[a][2]);
         EXPECT_NEAR(volume->spacingMm()[a], norm, 1e-12);
         EXPECT_NEAR(volume->spacingMm()[a], 1.0, 1e-3);  // SOURCES.md: 1 mm
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(volume->direction().m[c][a], axes[a][c] / norm, 1e-12);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(volume->direction().m[c][a], axes[a][c] / norm, 1e-12);
     }
     EXPECT_NEAR(volume->originMm().x, 64.898239135742202, 1e-9);
     EXPECT_NEAR(volume->originMm().y, 110.4311447143555, 1e-9);

@@ -2,15 +2,14 @@
 // with an oblique direction: same dims, geometry within 1e-6 mm, identical voxels, and no
 // temporary files left behind.
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <set>
-#include <string>
-
 #include <lucent/io/metaimage.h>
 #include <lucent/io/nrrd.h>
 #include <lucent/io/open.h>
 #include <support/test_support.h>
+
+#include <cmath>
+#include <set>
+#include <string>
 
 namespace lucent {
 namespace {
@@ -20,9 +19,12 @@ namespace fs = std::filesystem;
 // A rotation by three angles: oblique, orthonormal, determinant +1.
 Mat3 obliqueDirection() {
     const double a = 0.3, b = -0.7, c = 1.1;
-    const Mat3 rx = Mat3::fromColumns({1, 0, 0}, {0, std::cos(a), std::sin(a)}, {0, -std::sin(a), std::cos(a)});
-    const Mat3 ry = Mat3::fromColumns({std::cos(b), 0, -std::sin(b)}, {0, 1, 0}, {std::sin(b), 0, std::cos(b)});
-    const Mat3 rz = Mat3::fromColumns({std::cos(c), std::sin(c), 0}, {-std::sin(c), std::cos(c), 0}, {0, 0, 1});
+    const Mat3 rx =
+        Mat3::fromColumns({1, 0, 0}, {0, std::cos(a), std::sin(a)}, {0, -std::sin(a), std::cos(a)});
+    const Mat3 ry =
+        Mat3::fromColumns({std::cos(b), 0, -std::sin(b)}, {0, 1, 0}, {std::sin(b), 0, std::cos(b)});
+    const Mat3 rz =
+        Mat3::fromColumns({std::cos(c), std::sin(c), 0}, {-std::sin(c), std::cos(c), 0}, {0, 0, 1});
     return rz * ry * rx;
 }
 
@@ -42,10 +44,18 @@ Volume makeVolume(VoxelType type) {
                 const double n = static_cast<double>(volume.linearIndex(i, j, k));
                 double value = 0;
                 switch (type) {
-                    case VoxelType::UInt8: value = std::fmod(n * 37, 256); break;
-                    case VoxelType::Int16: value = std::fmod(n * 2011, 65536) - 32768; break;
-                    case VoxelType::UInt16: value = std::fmod(n * 4099, 65536); break;
-                    case VoxelType::Float32: value = (n - 50) * 0.37 + 1e-3; break;
+                    case VoxelType::UInt8:
+                        value = std::fmod(n * 37, 256);
+                        break;
+                    case VoxelType::Int16:
+                        value = std::fmod(n * 2011, 65536) - 32768;
+                        break;
+                    case VoxelType::UInt16:
+                        value = std::fmod(n * 4099, 65536);
+                        break;
+                    case VoxelType::Float32:
+                        value = (n - 50) * 0.37 + 1e-3;
+                        break;
                 }
                 volume.setValue(i, j, k, value);
             }
@@ -61,7 +71,8 @@ void expectSame(const Volume& a, const Volume& b, const std::string& what) {
     for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(a.spacingMm()[c], b.spacingMm()[c], 1e-9) << what;
         EXPECT_NEAR(a.originMm()[c], b.originMm()[c], 1e-9) << what;
-        for (int r = 0; r < 3; ++r) EXPECT_NEAR(a.direction().m[r][c], b.direction().m[r][c], 1e-9) << what;
+        for (int r = 0; r < 3; ++r)
+            EXPECT_NEAR(a.direction().m[r][c], b.direction().m[r][c], 1e-9) << what;
     }
     // Corners of the grid in world space agree within 1e-6 mm.
     for (const Vec3d& p : {Vec3d{0, 0, 0}, Vec3d{6, 4, 2}, Vec3d{6, 0, 2}}) {
@@ -69,7 +80,8 @@ void expectSame(const Volume& a, const Volume& b, const std::string& what) {
         EXPECT_LT(length(d), 1e-6) << what;
     }
     ASSERT_EQ(a.bytes().size(), b.bytes().size()) << what;
-    EXPECT_TRUE(std::equal(a.bytes().begin(), a.bytes().end(), b.bytes().begin())) << what << ": voxels differ";
+    EXPECT_TRUE(std::equal(a.bytes().begin(), a.bytes().end(), b.bytes().begin()))
+        << what << ": voxels differ";
     EXPECT_EQ(b.info().modality, "CT") << what;
 }
 
@@ -79,9 +91,9 @@ std::set<std::string> listing(const fs::path& dir) {
     return names;
 }
 
-class RoundTrip : public ::testing::TestWithParam<VoxelType> {};
+class NrrdMetaImageRoundTrip : public ::testing::TestWithParam<VoxelType> {};
 
-TEST_P(RoundTrip, NrrdMhaMhd) {
+TEST_P(NrrdMetaImageRoundTrip, NrrdMhaMhd) {
     const Volume original = makeVolume(GetParam());
     test::TempDir dir;
     const std::string type = toString(GetParam());
@@ -110,16 +122,18 @@ TEST_P(RoundTrip, NrrdMhaMhd) {
     expectSame(original, *back, "mhd " + type);
     EXPECT_EQ(fs::file_size(dir / ("v_" + type + ".raw")), original.bytes().size());
 
-    const std::set<std::string> expected = {"v_" + type + ".nrrd", "v_" + type + ".mha", "v_" + type + ".mhd",
-                                            "v_" + type + ".raw"};
+    const std::set<std::string> expected = {"v_" + type + ".nrrd", "v_" + type + ".mha",
+                                            "v_" + type + ".mhd", "v_" + type + ".raw"};
     EXPECT_EQ(listing(dir.path()), expected) << "temporary files left behind";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllTypes, RoundTrip,
-                         ::testing::Values(VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32),
-                         [](const auto& param) { return std::string(toString(param.param)); });
+INSTANTIATE_TEST_SUITE_P(
+    AllTypes,
+    NrrdMetaImageRoundTrip,
+    ::testing::Values(VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32),
+    [](const auto& param) { return std::string(toString(param.param)); });
 
-TEST(RoundTripErrors, UnwritableFolderFailsCleanly) {
+TEST(NrrdMetaImageWriteErrors, UnwritableFolderFailsCleanly) {
     const Volume v = makeVolume(VoxelType::UInt8);
     auto r = io::writeNrrd(v, "/nonexistent-folder/x.nrrd");
     ASSERT_FALSE(r);
