@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Renders the pictures in the README from the datasets in ../shared/data (after scripts/setup.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+L=./build/release/bin/lucent
+D=${LUCENT_DATA_DIR:-../shared/data}
+O=docs/images
+mkdir -p "$O"
+$L render "$D/ct_head_phantom_philips_1mm_dicom" -o "$O/ct-phantom-bone.png" --preset ct-bone --size 384x384
+$L render "$D/ct_head_phantom_philips_1mm_dicom" -o "$O/ct-phantom-mip.png" --preset ct-mip --size 384x384
+$L render "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-skin-bone.png" --preset ct-skin-bone --size 384x384 \
+  --azimuth 30 2>/dev/null
+$L render "$D/mri_t1_head_chris_nifti/chris_t1.nii.gz" -o "$O/mri-t1-head.png" --preset mr-t1-brain --view left \
+  --size 384x384
+$L render "$D/us_3d_spine_phantom_plus/SpinePhantomFreehandReconstructed.mha" -o "$O/us-spine-phantom.png" \
+  --preset us-fetal --view left --zoom 1.5 --size 384x384
+$L slice "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-axial.png" --plane axial --fraction 0.5 \
+  --wl-preset brain --labels 2>/dev/null
+$L phantom out/head-phantom.nii.gz >/dev/null
+$L render out/head-phantom.nii.gz -o "$O/head-phantom.png" --preset ct-skin-bone --size 384x384
+echo "pictures written to $O"
