@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <optional>
+#include <vector>
 #include <limits>
 #include <sstream>
 
@@ -142,17 +145,39 @@ inline T toStorage(double v) {
     }
 }
 
+// The physical value of one stored sample (masked, MONOCHROME1-inverted, rescaled).
+template <class T>
+T physicalValue(std::uint64_t raw, const FrameLayout& l, std::int64_t flip) {
+    std::int64_t v = maskStored(raw, l);
+    if (l.monochrome1) v = flip - v;
+    return toStorage<T>(double(v) * l.slope + l.intercept);
+}
+
+// 8- and 16-bit samples go through a table of every possible stored value: the same
+// function as the per-pixel path, evaluated 2^16 times instead of once per voxel.
+// swapBytes: the samples are big endian (Explicit VR Big Endian read without GDCM).
 template <class T, class S>
-void convertMono(const char* src, T* dst, const FrameLayout& l) {
+void convertMono(const char* src, T* dst, const FrameLayout& l, bool swapBytes = false) {
     const StoredRange r = storedRange(l.bitsStored, l.isSigned);
     const std::int64_t flip = std::int64_t(r.lo + r.hi);
-    for (std::int64_t p = 0; p < l.pixels; ++p) {
-        const std::uint64_t raw =
-            std::uint64_t(loadSample<S>(src + p * std::int64_t(sizeof(S)))) &
-            (sizeof(S) >= 8 ? ~0ull : ((1ull << (8 * sizeof(S))) - 1));
-        std::int64_t v = maskStored(raw, l);
-        if (l.monochrome1) v = flip - v;
-        dst[p] = toStorage<T>(double(v) * l.slope + l.intercept);
+    if constexpr (sizeof(S) <= 2) {
+        constexpr std::size_t kValues = std::size_t(1) << (8 * sizeof(S));
+        std::vector<T> table(kValues);
+        for (std::size_t raw = 0; raw < kValues; ++raw) table[raw] = physicalValue<T>(raw, l, flip);
+        const auto* samples = reinterpret_cast<const unsigned char*>(src);
+        for (std::int64_t p = 0; p < l.pixels; ++p) {
+            S raw;
+            std::memcpy(&raw, samples + p * std::int64_t(sizeof(S)), sizeof(S));
+            if constexpr (sizeof(S) == 2) {
+                if (swapBytes) raw = S((raw >> 8) | (raw << 8));
+            }
+            dst[p] = table[raw];
+        }
+    } else {
+        for (std::int64_t p = 0; p < l.pixels; ++p) {
+            const auto raw = std::uint64_t(loadSample<S>(src + p * std::int64_t(sizeof(S)))) & 0xffffffffull;
+            dst[p] = physicalValue<T>(raw, l, flip);
+        }
     }
 }
 
@@ -198,6 +223,77 @@ bool isNativeSyntax(const std::string& ts) {
     return ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2";
 }
 
+template <class T>
+void convertNativeFrame(const char* src, void* dst, const FrameLayout& l, bool bigEndian) {
+    if (l.bytesPerSample == 1) {
+        convertMono<T, std::uint8_t>(src, static_cast<T*>(dst), l);
+    } else {
+        convertMono<T, std::uint16_t>(src, static_cast<T*>(dst), l, bigEndian);
+    }
+}
+
+// Uncompressed grey images (Implicit/Explicit VR Little Endian, Explicit Big Endian) are read
+// straight from the PixelData bytes into a per-thread buffer and converted through the value
+// table. gdcm::ImageReader would parse the file again and copy the pixels through two fresh
+// buffers, which measured as most of the load time of a 512x512x140 CT series. Returns
+// nullopt when the file needs GDCM (compressed, colour, unusual bit depths).
+std::optional<Result<void>> decodeNative(const FileHeader& h,
+                                         const PixelPlan& plan,
+                                         const std::vector<FrameTarget>& targets) {
+    const bool bigEndian = h.transferSyntax == "1.2.840.10008.1.2.2";
+    const bool gray = h.photometric == "MONOCHROME1" || h.photometric == "MONOCHROME2";
+    if (!isNativeSyntax(h.transferSyntax) || !h.hasPixelData || h.pixelDataOffset == 0 || !gray ||
+        h.samplesPerPixel != 1 || plan.luminance || (h.bitsAllocated != 8 && h.bitsAllocated != 16)) {
+        return std::nullopt;
+    }
+    FrameLayout l;
+    l.pixels = std::int64_t(h.rows) * h.columns;
+    l.bytesPerSample = h.bitsAllocated / 8;
+    l.isSigned = h.pixelRepresentation == 1;
+    l.bitsStored = h.bitsStored;
+    l.highBit = h.highBit;
+    l.slope = h.slope;
+    l.intercept = h.intercept;
+    l.monochrome1 = h.photometric == "MONOCHROME1";
+    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample) l.bitsStored = 8 * l.bytesPerSample;
+    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample) l.highBit = l.bitsStored - 1;
+    const std::uint64_t frameBytes = std::uint64_t(l.pixels) * std::uint64_t(l.bytesPerSample);
+    const std::uint64_t need = frameBytes * std::uint64_t(h.frames);
+    if (h.pixelDataOffset + need > h.fileSize) {
+        return Result<void>(makeError(ErrorCode::Truncated,
+                                      "PixelData holds " + std::to_string(h.fileSize - h.pixelDataOffset) +
+                                          " bytes, the header promises " + std::to_string(need),
+                                      h.name(), std::int64_t(h.pixelDataOffset)));
+    }
+    thread_local std::vector<char> buffer;
+    for (const FrameTarget& t : targets) {
+        if (t.frame < 0 || t.frame >= h.frames) {
+            return Result<void>(makeError(ErrorCode::Internal, "frame index out of range", h.name()));
+        }
+        const std::uint64_t offset = h.pixelDataOffset + std::uint64_t(t.frame) * frameBytes;
+        const char* src = nullptr;
+        if (h.source.memory) {
+            src = h.source.memory->data() + offset;
+        } else {
+            buffer.resize(frameBytes);
+            std::ifstream in(h.source.path, std::ios::binary);
+            in.seekg(std::streamoff(offset));
+            in.read(buffer.data(), std::streamsize(frameBytes));
+            if (std::uint64_t(in.gcount()) != frameBytes) {
+                return Result<void>(makeError(ErrorCode::Io, "cannot read the pixel data", h.name()));
+            }
+            src = buffer.data();
+        }
+        switch (plan.type) {
+            case VoxelType::UInt8: convertNativeFrame<std::uint8_t>(src, t.dst, l, bigEndian); break;
+            case VoxelType::Int16: convertNativeFrame<std::int16_t>(src, t.dst, l, bigEndian); break;
+            case VoxelType::UInt16: convertNativeFrame<std::uint16_t>(src, t.dst, l, bigEndian); break;
+            case VoxelType::Float32: convertNativeFrame<float>(src, t.dst, l, bigEndian); break;
+        }
+    }
+    return Result<void>();
+}
+
 Result<void> decodeImpl(const FileHeader& h,
                         const PixelPlan& plan,
                         const std::vector<FrameTarget>& targets,
@@ -212,6 +308,7 @@ Result<void> decodeImpl(const FileHeader& h,
                              "x" + std::to_string(h.frames) + " frames exceeds the memory limit",
                          name);
     }
+    if (auto native = decodeNative(h, plan, targets)) return std::move(*native);
     gdcm::ImageReader reader;
     std::unique_ptr<std::istringstream> stream;
     if (h.source.memory) {
