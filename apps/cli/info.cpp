@@ -89,7 +89,7 @@ void printText(const std::string& input, const Volume& v, const std::vector<io::
     std::printf("memory       %.1f MiB\n", mib);
     for (const auto& note : v.info().notes) std::printf("note         %s\n", note.c_str());
     if (showPhi) {
-        for (const auto& [key, value] : v.info().patientFields) std::printf("%-12s %s\n", key.c_str(), value.c_str());
+        for (const auto& [key, value] : v.info().patientFields) std::printf("phi          %s = %s\n", key.c_str(), value.c_str());
     }
     if (!series.empty()) {
         std::printf("series       %zu found (the one read: %s)\n", series.size(),

@@ -283,6 +283,35 @@ void quietGdcm() {
     });
 }
 
+std::vector<std::pair<std::string, std::string>> readPatientFields(const Source& source) {
+    static const std::pair<const char*, gdcm::Tag> kFields[] = {
+        {"PatientName", gdcm::Tag(0x0010, 0x0010)},       {"PatientID", gdcm::Tag(0x0010, 0x0020)},
+        {"PatientBirthDate", gdcm::Tag(0x0010, 0x0030)},  {"PatientSex", gdcm::Tag(0x0010, 0x0040)},
+        {"PatientAge", gdcm::Tag(0x0010, 0x1010)},        {"StudyDate", gdcm::Tag(0x0008, 0x0020)},
+        {"AccessionNumber", gdcm::Tag(0x0008, 0x0050)},   {"InstitutionName", gdcm::Tag(0x0008, 0x0080)},
+        {"ReferringPhysicianName", gdcm::Tag(0x0008, 0x0090)},
+    };
+    std::vector<std::pair<std::string, std::string>> out;
+    try {
+        gdcm::Reader reader;
+        std::unique_ptr<std::istringstream> stream;
+        if (source.memory) {
+            stream = std::make_unique<std::istringstream>(*source.memory);
+            reader.SetStream(*stream);
+        } else {
+            reader.SetFileName(source.path.string().c_str());
+        }
+        if (!reader.ReadUpToTag(kPixelData, {kPixelData})) return out;
+        const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+        for (const auto& [keyword, tag] : kFields) {
+            if (auto v = getString(ds, tag)) out.emplace_back(keyword, *v);
+        }
+    } catch (const std::exception&) {
+        // The header was read once already; a failure here only means no fields to show.
+    }
+    return out;
+}
+
 Result<FileHeader> readHeader(const Source& source) {
     quietGdcm();
     try {

@@ -70,6 +70,10 @@ struct Structure {
 // (size bytes), so that GDCM never reads past the end (its asserts would abort).
 Result<Structure> validateStructure(const Source& source, std::uint64_t size);
 
+// PatientName, PatientID, birth date, sex, age, study date, accession number, institution and
+// referring physician, as (keyword, value) pairs; only for `--show-phi`.
+std::vector<std::pair<std::string, std::string>> readPatientFields(const Source& source);
+
 // Reads the header only (stops before PixelData).
 Result<FileHeader> readHeader(const Source& source);
 

@@ -403,6 +403,12 @@ void fillInfo(Volume& vol, const FileHeader& first) {
     vol.info().sourceFormat = "dicom";
 }
 
+// Patient-identifying fields leave the reader only when asked (`lucent info --show-phi`).
+Result<Volume> withPatientFields(Result<Volume> volume, const dicom::Source& source, const ReadOptions& options) {
+    if (volume && options.readPatientFields) volume->info().patientFields = dicom::readPatientFields(source);
+    return volume;
+}
+
 // Builds the volume from the image files of one series (or one file).
 Result<Volume> assemble(const std::vector<const FileHeader*>& files,
                         const std::string& name,
@@ -525,7 +531,7 @@ Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& option
         }
         return makeError(ErrorCode::InvalidFormat, "no PixelData", source.path);
     }
-    return assemble({&h}, source.path.string(), options);
+    return withPatientFields(assemble({&h}, source.path.string(), options), source, options);
 }
 
 }  // namespace
@@ -586,7 +592,8 @@ Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
                         " series found; reading " + chosen->uid + " (" +
                         std::to_string(chosen->images) + " images, the most)");
     }
-    return assemble(chosen->files, path.string(), options);
+    return withPatientFields(assemble(chosen->files, path.string(), options), chosen->files.front()->source,
+                             options);
 }
 
 Result<Volume> readDicomBuffer(std::span<const std::byte> data,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 #include <support/test_support.h>
 
 namespace lucent {
@@ -101,6 +102,73 @@ TEST(Cli, ConvertNeverOverwritesItsInput) {
     RunResult r = runLucent("convert " + quote(nii.string()) + " " + quote(nii.string()));
     EXPECT_EQ(r.exitCode, 1);
     EXPECT_EQ(slurp(nii), before);
+}
+
+// Bad options for slice, surface and render: exit 1 or 2, one line, and no output file.
+TEST(Cli, BadSliceSurfaceAndRenderRequestsWriteNothing) {
+    test::TempDir dir;
+    const auto nii = dir / "head.nii.gz";
+    ASSERT_EQ(runLucent("phantom " + quote(nii.string()) + " --dims 32,36,32 --spacing 4,4,4").exitCode, 0);
+    const std::string in = quote(nii.string());
+    const auto out = [&](const char* name) { return dir / name; };
+    const auto curve = dir / "one-point.json";
+    std::ofstream(curve) << R"({"points": [[0, 0, 0]]})";
+    struct Case {
+        std::string args;
+        std::filesystem::path output;
+    };
+    const std::vector<Case> cases = {
+        {"slice " + in + " -o " + quote(out("a.png").string()) + " --plane oblique --normal 0,0,0 --point 0,0,0",
+         out("a.png")},
+        {"slice " + in + " -o " + quote(out("b.png").string()) + " --plane oblique --normal nan,0,1 --point 0,0,0",
+         out("b.png")},
+        {"slice " + in + " -o " + quote(out("c.png").string()) + " --plane axial --position 5000", out("c.png")},
+        {"slice " + in + " -o " + quote(out("d.png").string()) + " --plane axial --index 999", out("d.png")},
+        {"slice " + in + " -o " + quote(out("e.png").string()) + " --curve " + quote(curve.string()),
+         out("e.png")},
+        {"surface " + in + " -o " + quote(out("f.stl").string()) + " --iso 99999", out("f.stl")},
+        {"render " + in + " -o " + quote(out("g.png").string()) + " --preset no-such-preset", out("g.png")},
+        {"render " + in + " -o " + quote(out("h.png").string()) + " --sample-distance -1", out("h.png")},
+    };
+    for (const Case& c : cases) {
+        RunResult r = runLucent(c.args);
+        EXPECT_TRUE(r.exitCode == 1 || r.exitCode == 2) << c.args << " -> exit " << r.exitCode << ": " << r.err;
+        EXPECT_GE(lineCount(r.err), 1) << c.args;
+        EXPECT_LE(lineCount(r.err), 2) << c.args << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(c.output)) << c.args << " wrote " << c.output;
+    }
+}
+
+TEST(Cli, RenderWritesAPngOfTheRequestedSize) {
+    test::TempDir dir;
+    const auto nii = dir / "head.nii.gz";
+    ASSERT_EQ(runLucent("phantom " + quote(nii.string()) + " --dims 32,36,32 --spacing 4,4,4").exitCode, 0);
+    const auto png = dir / "head.png";
+    RunResult r = runLucent("render " + quote(nii.string()) + " -o " + quote(png.string()) + " --size 96x64");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string bytes = slurp(png);
+    ASSERT_GT(bytes.size(), 24u);
+    EXPECT_EQ(bytes.substr(1, 3), "PNG");
+    auto be32 = [&](std::size_t at) {
+        return (unsigned(std::uint8_t(bytes[at])) << 24) | (unsigned(std::uint8_t(bytes[at + 1])) << 16) |
+               (unsigned(std::uint8_t(bytes[at + 2])) << 8) | unsigned(std::uint8_t(bytes[at + 3]));
+    };
+    EXPECT_EQ(be32(16), 96u);  // IHDR width
+    EXPECT_EQ(be32(20), 64u);  // IHDR height
+}
+
+// The Philips phantom's PatientID is "PLASTIC" (SOURCES.md): it must appear only on request.
+TEST(Cli, PatientFieldsOnlyWithShowPhi) {
+    LUCENT_REQUIRE_DATA(dir, "ct_head_phantom_philips_1mm_dicom");
+    for (const char* flags : {"", "--json"}) {
+        RunResult r = runLucent(std::string("info ") + flags + " " + quote(dir.string()));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_EQ(r.out.find("PLASTIC"), std::string::npos) << flags;
+        EXPECT_EQ(r.err.find("PLASTIC"), std::string::npos) << flags;
+        RunResult phi = runLucent(std::string("info --show-phi ") + flags + " " + quote(dir.string()));
+        ASSERT_EQ(phi.exitCode, 0) << phi.err;
+        EXPECT_NE(phi.out.find("PLASTIC"), std::string::npos) << flags;
+    }
 }
 
 TEST(Cli, EveryRobustnessFileLoadsOrIsRefusedWithOneLine) {
