@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <lucent/render/scene.h>
 #include <lucent/transfer/lookup_table.h>
 #include <lucent/volume/min_max_grid.h>
@@ -41,6 +42,10 @@ struct Prepared {
     std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value
     std::vector<std::array<double, 3>> isoLinear;
 
+    // ndl^specularPower at ndl = i / kSpecularTableSize (float renders; the reference uses pow).
+    static constexpr int kSpecularTableSize = 1024;
+    std::vector<float> specularTable;
+
     const MinMaxGrid* grid = nullptr;  // null: no skipping
     std::vector<std::uint8_t> brickEmpty;
 };
@@ -56,6 +61,7 @@ struct PixelOut {
 struct LutClassifier {
     const transfer::BakedLookupTable* lut;
     std::array<float, 4> operator()(float v) const { return lut->lookup(v); }
+    bool visible(float v, std::array<float, 4>& rgba) const { return lut->lookupVisible(v, rgba); }
 };
 
 // The reference classifier: the transfer functions evaluated exactly in double.
@@ -68,12 +74,17 @@ struct ExactClassifier {
         return {transfer::srgbToLinear(c[0]), transfer::srgbToLinear(c[1]), transfer::srgbToLinear(c[2]),
                 exponent == 1.0 ? alpha : transfer::correctOpacity(alpha, exponent, 1.0)};
     }
+    bool visible(double v, std::array<double, 4>& rgba) const {
+        rgba = (*this)(v);
+        return rgba[3] > 0.0;
+    }
 };
 
 template <class Real, class T, class Cls>
 class RayCaster {
 public:
     using V3 = Vec3<Real>;
+    static constexpr bool kFast = std::is_same_v<Real, float>;
 
     RayCaster(const Prepared& prep, const T* data, const Cls& cls)
         : p_(prep), s_(data, prep.dims), cls_(cls) {
@@ -123,6 +134,8 @@ public:
         Ctx c;
         const Vec3d entry = oI + dI * t0;
         c.o = V3(Real(entry.x), Real(entry.y), Real(entry.z));
+        c.oD = entry;
+        c.dD = dI;
         c.d = V3(Real(dI.x), Real(dI.y), Real(dI.z));
         c.len = Real(t1 - t0);
         c.dt = Real(p_.stepMm);
@@ -142,6 +155,7 @@ private:
     struct Ctx {
         V3 o, d;  // entry point and direction per mm, index space
         Real len = 0, dt = 0, offset = 0;
+        Vec3d oD, dD;  // the same in double (brick traversal)
         V3 light;  // unit, towards the light (headlight), world space
     };
 
@@ -150,7 +164,9 @@ private:
     Real sLattice(const Ctx& c, std::int64_t i) const { return (Real(i) + c.offset) * c.dt; }
 
     V3 gradientWorld(const V3& p) const {
-        const V3 gi = s_.gradientIndex(p.x, p.y, p.z);
+        // Float renders share the interpolation weights between the three differences; the
+        // double reference keeps the six independent trilinear evaluations.
+        const V3 gi = kFast ? s_.gradientIndexShared(p.x, p.y, p.z) : s_.gradientIndex(p.x, p.y, p.z);
         return {g_[0][0] * gi.x + g_[0][1] * gi.y + g_[0][2] * gi.z, g_[1][0] * gi.x + g_[1][1] * gi.y + g_[1][2] * gi.z,
                 g_[2][0] * gi.x + g_[2][1] * gi.y + g_[2][2] * gi.z};
     }
@@ -187,8 +203,97 @@ private:
         const Real w = std::min(Real(1), gm * weightScale);
         const Real ndl = gm > Real(0) ? std::abs(dot(gw, light)) / gm : Real(0);
         const Real diffuse = Real(p_.ambient) + Real(p_.diffuse) * (w * ndl + (Real(1) - w));
-        const Real spec = ndl > Real(0) ? Real(p_.specular) * w * std::pow(ndl, Real(p_.specularPower)) : Real(0);
+        Real spec = 0;
+        if (ndl > Real(0)) {
+            if constexpr (kFast) {
+                spec = Real(p_.specular) * w * specularPow(ndl);
+            } else {
+                spec = Real(p_.specular) * w * std::pow(ndl, Real(p_.specularPower));
+            }
+        }
         return {rgb.x * diffuse + spec, rgb.y * diffuse + spec, rgb.z * diffuse + spec};
+    }
+
+    // ndl^specularPower from the table, linear in between (error < 1e-4 for powers up to 128).
+    Real specularPow(Real ndl) const {
+        const Real t = std::min(ndl, Real(1)) * Real(Prepared::kSpecularTableSize);
+        const auto i = std::min(static_cast<int>(t), Prepared::kSpecularTableSize - 1);
+        const Real f = t - Real(i);
+        const float* e = p_.specularTable.data() + i;
+        return Real(e[0]) + f * (Real(e[1]) - Real(e[0]));
+    }
+
+    // Samples i = 0 .. count-1 lie at s_i = (i + offset) * dt < len (the float lattice).
+    std::int64_t sampleCount(const Ctx& c) const {
+        auto n = static_cast<std::int64_t>(std::ceil(double(c.len) / double(c.dt) - double(c.offset)));
+        n = std::max<std::int64_t>(n, 0);
+        while (n > 0 && !(sLattice(c, n - 1) < c.len)) --n;
+        while (sLattice(c, n) < c.len) ++n;
+        return n;
+    }
+
+    // The exact skipping rule for one sample: the brick that holds its position.
+    std::int64_t brickAt(const Ctx& c, std::int64_t i) const {
+        std::int64_t bx, by, bz;
+        return brickOf(at(c, sLattice(c, i)), bx, by, bz);
+    }
+
+    // A 3D-DDA over the bricks the ray crosses (double precision, per brick, not per sample).
+    // Calls visit(i0, i1, brick, tEnter, tExit) for consecutive ranges of sample indices
+    // [i0, i1) whose lattice positions fall in [tEnter, tExit) of that brick, in ray order,
+    // until visit returns false or the samples run out. Ranges partition [0, count).
+    template <class Visit>
+    void forEachBrick(const Ctx& c, std::int64_t count, Visit&& visit) const {
+        const double bs = double(bs_);
+        const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
+        std::int64_t b[3];
+        double tNext[3], invD[3];
+        for (int a = 0; a < 3; ++a) {
+            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c.oD[a] / bs)), 0, n[a] - 1);
+            invD[a] = c.dD[a] != 0.0 ? 1.0 / c.dD[a] : 0.0;
+        }
+        auto next = [&](int a) {
+            if (c.dD[a] > 0 && b[a] + 1 < n[a]) return (double(b[a] + 1) * bs - c.oD[a]) * invD[a];
+            if (c.dD[a] < 0 && b[a] > 0) return (double(b[a]) * bs - c.oD[a]) * invD[a];
+            return std::numeric_limits<double>::infinity();
+        };
+        for (int a = 0; a < 3; ++a) tNext[a] = next(a);
+        const double dt = double(c.dt), off = double(c.offset);
+        double tEnter = 0;
+        std::int64_t i = 0;
+        while (i < count) {
+            const int a = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
+            const double tExit = tNext[a];
+            std::int64_t iEnd = count;
+            if (tExit < double(c.len)) {
+                iEnd = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(tExit / dt - off)), i, count);
+            }
+            if (iEnd > i && !visit(i, iEnd, b[0] + n[0] * (b[1] + n[1] * b[2]), tEnter, tExit)) return;
+            i = iEnd;
+            if (!(tExit < std::numeric_limits<double>::infinity())) break;
+            b[a] += c.dD[a] > 0 ? 1 : -1;
+            tNext[a] = next(a);
+            tEnter = tExit;
+        }
+    }
+
+    // Runs sample(i) on the samples of [i0, i1) that a skipped brick might not own: those
+    // within a small margin of the brick's entry and exit (float positions vs the double
+    // DDA), each re-checked with the per-sample rule `keep(i)`. Returns false to stop.
+    template <class Keep, class Sample>
+    bool borderSamples(const Ctx& c, std::int64_t i0, std::int64_t i1, double tEnter, double tExit, Keep&& keep,
+                       Sample&& sample) const {
+        const double dt = double(c.dt), off = double(c.offset);
+        const double eps = 1e-3 + 0.01 * dt;
+        std::int64_t i = i0;
+        for (; i < i1 && (double(i) + off) * dt < tEnter + eps; ++i) {
+            if (keep(i) && !sample(i)) return false;
+        }
+        std::int64_t j = std::max(i, static_cast<std::int64_t>(std::ceil((tExit - eps) / dt - off)));
+        for (; j < i1; ++j) {
+            if (keep(j) && !sample(j)) return false;
+        }
+        return true;
     }
 
     void composite(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
@@ -197,31 +302,21 @@ private:
         const Real weightScale = Real(1) / Real(p_.fullShadingGradient);
         const bool needGradient = p_.shading || p_.gradientOpacity;
         std::int64_t n = 0;
-        for (std::int64_t i = 0;; ++i) {
-            const Real s = sLattice(c, i);
-            if (!(s < c.len)) break;
-            const V3 p = at(c, s);
-            if (p_.grid) {
-                std::int64_t bx, by, bz;
-                if (p_.brickEmpty[static_cast<std::size_t>(brickOf(p, bx, by, bz))]) {
-                    const std::int64_t next = nextAfterBrick(c, i, bx, by, bz);
-                    if (next == std::numeric_limits<std::int64_t>::max()) break;
-                    i = next - 1;
-                    continue;
-                }
-            }
+        // One sample; false once the ray is opaque (early ray termination).
+        auto sample = [&](std::int64_t i) {
+            const V3 p = at(c, sLattice(c, i));
             const Real v = value(p);
             ++n;
-            const auto rgba = cls_(v);
+            std::array<Real, 4> rgba;
+            if (!cls_.visible(v, rgba)) return true;
             Real a = Real(rgba[3]);
-            if (!(a > Real(0))) continue;
             V3 col{Real(rgba[0]), Real(rgba[1]), Real(rgba[2])};
             if (needGradient) {
                 const V3 gw = gradientWorld(p);
                 if (p_.gradientOpacity) {
                     const Real f = Real(p_.appearance->gradientOpacity.evaluate(double(length(gw))));
                     a = Real(transfer::correctOpacity(double(a * f), p_.opacityExponent, 1.0));
-                    if (!(a > Real(0))) continue;
+                    if (!(a > Real(0))) return true;
                 }
                 if (p_.shading) col = shadeWith(col, gw, c.light, weightScale);
             }
@@ -230,7 +325,24 @@ private:
             g += w * col.y;
             b += w * col.z;
             alpha += w;
-            if (alpha >= term) break;  // early ray termination
+            return !(alpha >= term);
+        };
+        auto range = [&](std::int64_t i0, std::int64_t i1) {
+            for (std::int64_t i = i0; i < i1; ++i) {
+                if (!sample(i)) return false;
+            }
+            return true;
+        };
+        const std::int64_t count = sampleCount(c);
+        if (!p_.grid) {
+            range(0, count);
+        } else {
+            const std::uint8_t* empty = p_.brickEmpty.data();
+            auto keep = [&](std::int64_t i) { return !empty[brickAt(c, i)]; };
+            forEachBrick(c, count, [&](std::int64_t i0, std::int64_t i1, std::int64_t brick, double tE, double tX) {
+                if (!empty[brick]) return range(i0, i1);
+                return borderSamples(c, i0, i1, tE, tX, keep, sample);
+            });
         }
         samples += n;
         out.r = r;
@@ -245,27 +357,31 @@ private:
         Real best = isMax ? -std::numeric_limits<Real>::infinity() : std::numeric_limits<Real>::infinity();
         Real sum = 0;
         std::int64_t n = 0;
-        for (std::int64_t i = 0;; ++i) {
-            const Real s = sLattice(c, i);
-            if (!(s < c.len)) break;
-            const V3 p = at(c, s);
-            if (p_.grid && n > 0 && (isMax || isMin)) {
-                // A brick that cannot beat the running extreme is skipped.
-                std::int64_t bx, by, bz;
-                const std::int64_t brick = brickOf(p, bx, by, bz);
-                if ((isMax && Real(p_.grid->maxValue(brick)) <= best) ||
-                    (isMin && Real(p_.grid->minValue(brick)) >= best)) {
-                    const std::int64_t next = nextAfterBrick(c, i, bx, by, bz);
-                    if (next == std::numeric_limits<std::int64_t>::max()) break;
-                    i = next - 1;
-                    continue;
-                }
-            }
-            const Real v = value(p);
+        auto sample = [&](std::int64_t i) {
+            const Real v = value(at(c, sLattice(c, i)));
             ++n;
             if (isMax) best = std::max(best, v);
             if (isMin) best = std::min(best, v);
             sum += v;
+            return true;
+        };
+        // A brick that cannot beat the running extreme is skipped (after the first sample).
+        auto beats = [&](std::int64_t brick) {
+            return n == 0 || (isMax && Real(p_.grid->maxValue(brick)) > best) ||
+                   (isMin && Real(p_.grid->minValue(brick)) < best);
+        };
+        const std::int64_t count = sampleCount(c);
+        if (!p_.grid || !(isMax || isMin)) {
+            for (std::int64_t i = 0; i < count; ++i) sample(i);
+        } else {
+            auto keep = [&](std::int64_t i) { return beats(brickAt(c, i)); };
+            forEachBrick(c, count, [&](std::int64_t i0, std::int64_t i1, std::int64_t brick, double tE, double tX) {
+                if (beats(brick)) {
+                    for (std::int64_t i = i0; i < i1; ++i) sample(i);
+                    return true;
+                }
+                return borderSamples(c, i0, i1, tE, tX, keep, sample);
+            });
         }
         if (n == 0) {
             // A chord shorter than the step: one sample at its middle.

@@ -13,6 +13,9 @@
 
 namespace lucent::render {
 
+// The brick edge of the empty-space-skipping grid (voxels).
+constexpr int kRenderBrickSize = 8;
+
 const char* toString(RenderMode mode) {
     switch (mode) {
         case RenderMode::Composite: return "composite";
@@ -106,6 +109,31 @@ inline std::uint8_t toByte(double c) {
     return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
 }
 
+// toByte(linearToSrgb(c)) without a pow per pixel: the byte is the number of thresholds
+// srgbToLinear((k - 0.5) / 255), k = 1..255, at or below c.
+std::uint8_t srgbByte(double c) {
+    static const std::array<double, 255> thresholds = [] {
+        std::array<double, 255> t{};
+        for (int k = 1; k <= 255; ++k) {
+            // The exact midpoint rounds up (lround), so the threshold is where the encoded
+            // value reaches it; refine the inverse by bisection on linearToSrgb itself.
+            double lo = 0, hi = 1;
+            for (int it = 0; it < 60; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                if (std::clamp(transfer::linearToSrgb(mid), 0.0, 1.0) * 255.0 >= k - 0.5) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            t[std::size_t(k - 1)] = hi;
+        }
+        return t;
+    }();
+    if (!(c > 0)) return 0;  // NaN and negatives encode as 0, as toByte(linearToSrgb(c)) does
+    return static_cast<std::uint8_t>(std::upper_bound(thresholds.begin(), thresholds.end(), c) - thresholds.begin());
+}
+
 // Deterministic per-pixel ray offset in [0, 1) (a 32-bit integer hash, murmur3 finaliser).
 inline double jitterOffset(std::int64_t x, std::int64_t y, std::uint32_t frame) {
     std::uint32_t h = static_cast<std::uint32_t>(x) * 0x9E3779B1u ^ static_cast<std::uint32_t>(y) * 0x85EBCA77u ^
@@ -187,47 +215,47 @@ void resolve(const Prepared& prep, const Scene& scene, const RenderParams& param
                             prep.mode == RenderMode::Average;
     const double winLo = prep.window.lower, winSpan = prep.window.upper - prep.window.lower;
     const int d = params.downscale;
-    for (int y = 0; y < params.height; ++y) {
+    parallelFor(params.height, [&](std::int64_t yRow) {
+        const int y = int(yRow);
         for (int x = 0; x < params.width; ++x) {
             const int bx = std::min(frame.width - 1, x / d), by = std::min(frame.height - 1, y / d);
             const PixelOut& p = frame.pixels[std::size_t(by) * std::size_t(frame.width) + std::size_t(bx)];
             const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
             std::uint8_t* px = &out.image.rgba[4 * o];
-            double r = 0, g = 0, b = 0, a = 0;  // straight, display-encoded
-            if (p.hit && projection) {
+            // Straight alpha, display-encoded bytes.
+            std::uint8_t r = 0, g = 0, b = 0, a = 0;
+            if (!p.hit && !scene.transparentBackground) {
+                r = toByte(scene.background[0]);
+                g = toByte(scene.background[1]);
+                b = toByte(scene.background[2]);
+                a = 255;
+            } else if (p.hit && projection) {
                 // The grey window maps values to display intensity directly (as window/level).
-                const double grey = std::clamp((p.value - winLo) / winSpan, 0.0, 1.0);
-                r = g = b = grey;
-                a = 1;
+                r = g = b = toByte(std::clamp((p.value - winLo) / winSpan, 0.0, 1.0));
+                a = 255;
                 out.values[o] = float(p.value);
             } else {
                 if (p.hit) out.values[o] = float(p.a);
                 if (scene.transparentBackground) {
-                    a = p.a;
-                    if (a > 0) {
-                        r = transfer::linearToSrgb(p.r / a);
-                        g = transfer::linearToSrgb(p.g / a);
-                        b = transfer::linearToSrgb(p.b / a);
+                    a = toByte(p.a);
+                    if (p.a > 0) {
+                        r = srgbByte(p.r / p.a);
+                        g = srgbByte(p.g / p.a);
+                        b = srgbByte(p.b / p.a);
                     }
                 } else {
-                    r = transfer::linearToSrgb(p.r + (1 - p.a) * bg[0]);
-                    g = transfer::linearToSrgb(p.g + (1 - p.a) * bg[1]);
-                    b = transfer::linearToSrgb(p.b + (1 - p.a) * bg[2]);
-                    a = 1;
+                    r = srgbByte(p.r + (1 - p.a) * bg[0]);
+                    g = srgbByte(p.g + (1 - p.a) * bg[1]);
+                    b = srgbByte(p.b + (1 - p.a) * bg[2]);
+                    a = 255;
                 }
             }
-            if (!p.hit && !scene.transparentBackground) {
-                r = scene.background[0];
-                g = scene.background[1];
-                b = scene.background[2];
-                a = 1;
-            }
-            px[0] = toByte(r);
-            px[1] = toByte(g);
-            px[2] = toByte(b);
-            px[3] = toByte(a);
+            px[0] = r;
+            px[1] = g;
+            px[2] = b;
+            px[3] = a;
         }
-    }
+    }, params.threads);
 }
 
 Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& params, const ProgressFn& progress,
@@ -264,6 +292,11 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     prep.diffuse = app.shading.diffuse;
     prep.specular = app.shading.specular;
     prep.specularPower = app.shading.specularPower;
+    prep.specularTable.resize(Prepared::kSpecularTableSize + 1);
+    for (int i = 0; i <= Prepared::kSpecularTableSize; ++i) {
+        prep.specularTable[std::size_t(i)] =
+            float(std::pow(double(i) / Prepared::kSpecularTableSize, prep.specularPower));
+    }
     prep.gradientOpacity = !app.gradientOpacity.empty();
     prep.opacityExponent = prep.stepMm / app.referenceStepMm;
     prep.window = app.projectionWindow();
@@ -278,7 +311,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     MinMaxGrid localGrid;
     const bool skipping = scene.quality.emptySpaceSkipping && prep.mode != RenderMode::Average;
     if (skipping && !grid) {
-        localGrid = MinMaxGrid::build(volume, MinMaxGrid::kDefaultBrickSize, params.threads);
+        localGrid = MinMaxGrid::build(volume, kRenderBrickSize, params.threads);
         grid = &localGrid;
     }
     double rangeLo = 0, rangeHi = 1;
@@ -345,7 +378,7 @@ Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params,
 Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
     if (scene.volume && scene.quality.emptySpaceSkipping &&
         (scene.volume != gridVolume_ || !grid_ || grid_->source() != scene.volume->bytes().data())) {
-        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, MinMaxGrid::kDefaultBrickSize,
+        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, kRenderBrickSize,
                                                                params.threads));
         gridVolume_ = scene.volume;
     }

@@ -78,6 +78,40 @@ public:
                 (trilinear(x, y, z + 1) - trilinear(x, y, z - 1)) * Real(0.5)};
     }
 
+    // The same central differences as gradientIndex() (equal up to float rounding), computed
+    // with one set of interpolation weights: the differences at the 8 corners of the cell,
+    // trilinearly interpolated (32 voxel reads instead of 48, no per-evaluation clamping).
+    // Cells next to the border take gradientIndex() (clamping).
+    Vec3<Real> gradientIndexShared(Real x, Real y, Real z) const {
+        if (!(x >= Real(1) && y >= Real(1) && z >= Real(1) && x < maxX_ - Real(1) && y < maxY_ - Real(1) &&
+              z < maxZ_ - Real(1))) {
+            return gradientIndex(x, y, z);
+        }
+        const auto i = static_cast<std::int64_t>(x);
+        const auto j = static_cast<std::int64_t>(y);
+        const auto k = static_cast<std::int64_t>(z);
+        const Real fx = x - Real(i), fy = y - Real(j), fz = z - Real(k);
+        const T* p = data_ + i + strideY_ * j + strideZ_ * k;
+        const std::int64_t sy = strideY_, sz = strideZ_;
+        Real gx[8], gy[8], gz[8];
+        for (int c = 0; c < 8; ++c) {
+            const std::int64_t o = (c & 1) + ((c >> 1) & 1) * sy + (c >> 2) * sz;
+            gx[c] = Real(p[o + 1]) - Real(p[o - 1]);
+            gy[c] = Real(p[o + sy]) - Real(p[o - sy]);
+            gz[c] = Real(p[o + sz]) - Real(p[o - sz]);
+        }
+        auto tri = [&](const Real* g) {
+            const Real c00 = g[0] + fx * (g[1] - g[0]);
+            const Real c10 = g[2] + fx * (g[3] - g[2]);
+            const Real c01 = g[4] + fx * (g[5] - g[4]);
+            const Real c11 = g[6] + fx * (g[7] - g[6]);
+            const Real c0 = c00 + fy * (c10 - c00);
+            const Real c1 = c01 + fy * (c11 - c01);
+            return c0 + fz * (c1 - c0);
+        };
+        return {tri(gx) * Real(0.5), tri(gy) * Real(0.5), tri(gz) * Real(0.5)};
+    }
+
 private:
     const T* data_;
     std::int64_t nx_, ny_, nz_, strideY_, strideZ_;

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <vector>
+
 #include <lucent/volume/min_max_grid.h>
 #include <lucent/volume/sampling.h>
 
@@ -72,6 +75,34 @@ TEST(MinMaxGrid, BricksBoundEveryVoxelTheyCover) {
                 }
             }
         }
+    }
+}
+
+// The renderer's shared-weight gradient against the six-trilinear central differences (the
+// oracle), on int16 noise, interior and border cells, in float: equal within float rounding.
+TEST(Sampling, SharedWeightGradientMatchesSixTrilinearDifferences) {
+    const Vec3i dims{13, 11, 9};
+    std::vector<std::int16_t> data(std::size_t(dims.x * dims.y * dims.z));
+    std::uint32_t s = 12345;
+    for (auto& x : data) {
+        s = s * 1664525u + 1013904223u;
+        x = static_cast<std::int16_t>(int(s >> 20) - 2048);
+    }
+    const GridSampler<std::int16_t, float> fast(data.data(), dims);
+    const GridSampler<std::int16_t, double> exact(data.data(), dims);
+    std::uint32_t r = 777;
+    auto uniform = [&](double hi) {
+        r = r * 1664525u + 1013904223u;
+        return hi * double(r >> 8) / 16777216.0;
+    };
+    for (int n = 0; n < 2000; ++n) {
+        const float x = float(uniform(dims.x - 1)), y = float(uniform(dims.y - 1)), z = float(uniform(dims.z - 1));
+        const Vec3<float> a = fast.gradientIndexShared(x, y, z);
+        const Vec3<double> b = exact.gradientIndex(x, y, z);
+        // Differences reach 4096: allow 1e-6 of that (about 8 float ulps).
+        EXPECT_NEAR(a.x, b.x, 4096 * 1e-6) << x << "," << y << "," << z;
+        EXPECT_NEAR(a.y, b.y, 4096 * 1e-6) << x << "," << y << "," << z;
+        EXPECT_NEAR(a.z, b.z, 4096 * 1e-6) << x << "," << y << "," << z;
     }
 }
 
