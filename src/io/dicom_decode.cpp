@@ -301,7 +301,7 @@ Result<void> decodeImpl(const FileHeader& h,
     const std::string& name = h.name();
     // Refuse absurd declared sizes before GDCM allocates anything for them.
     const double declared = double(h.rows) * double(h.columns) * double(h.frames) *
-                            double(std::max(1, h.samplesPerPixel)) * double(h.bitsAllocated / 8);
+                            double(std::max(1, h.samplesPerPixel)) * double(std::max(1, (h.bitsAllocated + 7) / 8));
     if (declared > double(maxBytes)) {
         return makeError(ErrorCode::TooLarge,
                          "pixel data of " + std::to_string(h.columns) + "x" + std::to_string(h.rows) +
