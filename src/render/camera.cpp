@@ -84,6 +84,15 @@ Ray Camera::generateRay(double u, double v, double aspect) const {
     return {position, normalize(f + r * (u * t * aspect) + w * (v * t))};
 }
 
+RayGenerator::RayGenerator(const Camera& camera, double aspect)
+    : position_(camera.position),
+      f_(camera.forward()),
+      r_(camera.right()),
+      w_(camera.up()),
+      scale_(camera.parallel ? camera.parallelScale : std::tan(0.5 * camera.viewAngleDeg * kDegToRad)),
+      aspect_(aspect),
+      parallel_(camera.parallel) {}
+
 namespace {
 
 // Direction of view (camera -> focal point) and view-up of each standard view, in LPS.

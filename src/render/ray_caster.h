@@ -58,10 +58,43 @@ struct PixelOut {
     bool hit = false;
 };
 
-struct LutClassifier {
-    const transfer::BakedLookupTable* lut;
-    std::array<float, 4> operator()(float v) const { return lut->lookup(v); }
-    bool visible(float v, std::array<float, 4>& rgba) const { return lut->lookupVisible(v, rgba); }
+// The baked table repacked for the per-sample path: the opacities alone (16 KiB, stays in L1)
+// decide first and the colour is read only for visible samples; both tables carry a copy of
+// the last entry so that entry i + 1 always exists. Values equal BakedLookupTable::lookup.
+class LutClassifier {
+public:
+    explicit LutClassifier(const transfer::BakedLookupTable& lut)
+        : lower_(float(lut.lowerValue())), invBin_(lut.inverseBinWidth()), last_(float(lut.size() - 1)) {
+        rgb_.reserve(lut.entries().size() + 1);
+        alpha_.reserve(lut.entries().size() + 1);
+        for (const auto& e : lut.entries()) {
+            rgb_.push_back({e[0], e[1], e[2], 0.0f});
+            alpha_.push_back(e[3]);
+        }
+        rgb_.push_back(rgb_.back());
+        alpha_.push_back(alpha_.back());
+    }
+
+    // false for an invisible value (rgba untouched), else rgba = lookup(v).
+    [[gnu::always_inline]] bool visible(float v, std::array<float, 4>& rgba) const {
+        float t = (v - lower_) * invBin_;
+        if (!(t > 0.0f)) t = 0.0f;  // NaN reads entry 0
+        if (t >= last_) t = last_;
+        const int i = static_cast<int>(t);
+        const float f = t - float(i);
+        const float* al = alpha_.data() + i;
+        const float alpha = al[0] + f * (al[1] - al[0]);
+        if (!(alpha > 0.0f)) return false;
+        const auto& a = rgb_[std::size_t(i)];
+        const auto& b = rgb_[std::size_t(i) + 1];
+        rgba = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), alpha};
+        return true;
+    }
+
+private:
+    float lower_, invBin_, last_;
+    std::vector<std::array<float, 4>> rgb_;
+    std::vector<float> alpha_;
 };
 
 // The reference classifier: the transfer functions evaluated exactly in double.

@@ -161,6 +161,7 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
     const std::int64_t nTiles = std::int64_t(tilesX) * tilesY;
     tileSamples.assign(static_cast<std::size_t>(nTiles), 0);
     const double aspect = double(params.width) / double(params.height);
+    const RayGenerator rays(scene.camera, aspect);
     const bool jitter = scene.quality.jitter && !params.reference;
     std::mutex progressMutex;
     std::int64_t tilesDone = 0;
@@ -174,7 +175,7 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
                 for (int x = tx * ts; x < std::min(frame.width, (tx + 1) * ts); ++x) {
                     const double u = 2.0 * (x + 0.5) / frame.width - 1.0;
                     const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
-                    const Ray ray = scene.camera.generateRay(u, v, aspect);
+                    const Ray ray = rays.generate(u, v);
                     const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
                     frame.pixels[std::size_t(y) * std::size_t(frame.width) + std::size_t(x)] =
                         caster.trace(ray, offset, samples);
@@ -355,7 +356,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         const ExactClassifier cls{&app, prep.gradientOpacity ? 1.0 : prep.opacityExponent};
         dispatchVoxels<double>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
     } else {
-        const LutClassifier cls{&lut};
+        const LutClassifier cls(lut);
         dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
     }
 

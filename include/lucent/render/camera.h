@@ -52,6 +52,22 @@ struct Camera {
     Ray generateRay(double u, double v, double aspect) const;
 };
 
+// Camera::generateRay with the camera basis computed once (the renderer's per-pixel path):
+// generate(u, v) returns exactly camera.generateRay(u, v, aspect).
+class RayGenerator {
+public:
+    RayGenerator(const Camera& camera, double aspect);
+    Ray generate(double u, double v) const {
+        if (parallel_) return {position_ + r_ * (u * scale_ * aspect_) + w_ * (v * scale_), f_};
+        return {position_, normalize(f_ + r_ * (u * scale_ * aspect_) + w_ * (v * scale_))};
+    }
+
+private:
+    Vec3d position_, f_, r_, w_;
+    double scale_ = 1, aspect_ = 1;  // parallelScale, or tan(half view angle)
+    bool parallel_ = false;
+};
+
 // How to place the camera relative to a volume: the inputs of makeCamera.
 struct CameraSpec {
     StandardView view = StandardView::Anterior;

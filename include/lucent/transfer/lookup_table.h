@@ -41,23 +41,10 @@ public:
     }
     float opacity(float v) const { return lookup(v)[3]; }
 
-    // The renderer's fast path: the opacity first, and the colour only when it is > 0. Returns
-    // false (out untouched) for an invisible value; otherwise out equals lookup(v) exactly.
-    bool lookupVisible(float v, std::array<float, 4>& out) const {
-        float t = (v - float(lower_)) * invBin_;
-        if (!(t > 0.0f)) t = 0.0f;
-        const float last = float(rgba_.size() - 1);
-        if (t >= last) t = last;
-        const auto i = static_cast<std::size_t>(t);
-        const std::size_t j = i + 1 < rgba_.size() ? i + 1 : i;
-        const float f = t - float(i);
-        const auto& a = rgba_[i];
-        const auto& b = rgba_[j];
-        const float alpha = a[3] + f * (b[3] - a[3]);
-        if (!(alpha > 0.0f)) return false;
-        out = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), alpha};
-        return true;
-    }
+    // The entries (entry i at lowerValue() + i * binWidth()) and the scale from values to
+    // entry positions, for classifiers that repack the table.
+    const std::vector<std::array<float, 4>>& entries() const { return rgba_; }
+    float inverseBinWidth() const { return invBin_; }
 
 private:
     double lower_ = 0, upper_ = 1;

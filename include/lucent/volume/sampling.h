@@ -44,7 +44,7 @@ public:
         return voxel(i, j, k);
     }
 
-    Real trilinear(Real x, Real y, Real z) const {
+    [[gnu::always_inline]] Real trilinear(Real x, Real y, Real z) const {
         x = std::clamp(x, Real(0), maxX_);
         y = std::clamp(y, Real(0), maxY_);
         z = std::clamp(z, Real(0), maxZ_);
