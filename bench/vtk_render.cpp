@@ -58,6 +58,10 @@ bool parse(int argc, char** argv, Args& a) {
     return !a.tf.empty() || a.mode == "mip";
 }
 
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 vtkSmartPointer<vtkImageData> readVolume(const std::string& path) {
     namespace fs = std::filesystem;
     vtkSmartPointer<vtkImageData> image;
@@ -66,7 +70,7 @@ vtkSmartPointer<vtkImageData> readVolume(const std::string& path) {
         r->SetDirectoryName(path.c_str());
         r->Update();
         image = r->GetOutput();
-    } else if (path.ends_with(".nii") || path.ends_with(".nii.gz")) {
+    } else if (endsWith(path, ".nii") || endsWith(path, ".nii.gz")) {
         vtkNew<vtkNIFTIImageReader> r;
         r->SetFileName(path.c_str());
         r->Update();
