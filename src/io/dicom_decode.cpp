@@ -5,6 +5,7 @@
 #include <gdcmImageReader.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -161,9 +162,17 @@ void convertMono(const char* src, T* dst, const FrameLayout& l, bool swapBytes =
     const StoredRange r = storedRange(l.bitsStored, l.isSigned);
     const std::int64_t flip = std::int64_t(r.lo + r.hi);
     if constexpr (sizeof(S) <= 2) {
+        // Every file of a series shares one layout, so each thread keeps its last table.
         constexpr std::size_t kValues = std::size_t(1) << (8 * sizeof(S));
-        std::vector<T> table(kValues);
-        for (std::size_t raw = 0; raw < kValues; ++raw) table[raw] = physicalValue<T>(raw, l, flip);
+        thread_local std::vector<T> table;
+        thread_local std::array<double, 6> tableKey{};
+        const std::array<double, 6> key{double(l.bitsStored), double(l.highBit), double(l.isSigned),
+                                        double(l.monochrome1), l.slope, l.intercept};
+        if (table.size() != kValues || key != tableKey) {
+            table.resize(kValues);
+            for (std::size_t raw = 0; raw < kValues; ++raw) table[raw] = physicalValue<T>(raw, l, flip);
+            tableKey = key;
+        }
         const auto* samples = reinterpret_cast<const unsigned char*>(src);
         for (std::int64_t p = 0; p < l.pixels; ++p) {
             S raw;
