@@ -264,9 +264,10 @@ Result<void> decodeSlices(const std::vector<Slice>& slices,
             const FileHeader* f = order[std::size_t(i)];
             auto r = dicom::decodeFrames(*f, plan, byFile[f], options.maxBytes);
             if (!r) errors[std::size_t(i)] = r.error();
-            const std::int64_t n = ++done;
             if (options.progress) {
+                // Count under the lock so the reported fractions never go backwards.
                 std::lock_guard lock(progressMutex);
+                const std::int64_t n = ++done;
                 if (!options.progress(double(n) / double(order.size()))) cancelled = true;
             }
         },
