@@ -8,11 +8,14 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <type_traits>
 #include <lucent/render/scene.h>
 #include <lucent/transfer/lookup_table.h>
 #include <lucent/volume/min_max_grid.h>
 #include <lucent/volume/sampling.h>
+
+#include "render/simd_filter.h"
 #include <vector>
 
 namespace lucent::render {
@@ -45,6 +48,10 @@ struct Prepared {
     // ndl^specularPower at ndl = i / kSpecularTableSize (float renders; the reference uses pow).
     static constexpr int kSpecularTableSize = 1024;
     std::vector<float> specularTable;
+
+    // The SIMD visibility filter of the composite kernel (16-bit voxels, float renders).
+    bool simd = true;
+    VisibilityFlags visibility;
 
     const MinMaxGrid* grid = nullptr;  // null: no skipping
     std::vector<std::uint8_t> brickEmpty;
@@ -118,9 +125,15 @@ class RayCaster {
 public:
     using V3 = Vec3<Real>;
     static constexpr bool kFast = std::is_same_v<Real, float>;
+    static constexpr bool kFilter = kFast && kHaveSimdFilter && kSimdFilterVoxel<T>;
 
     RayCaster(const Prepared& prep, const T* data, const Cls& cls)
         : p_(prep), s_(data, prep.dims), cls_(cls) {
+        if constexpr (kFilter) {
+            if (prep.simd && !prep.visibility.flags.empty() && SimdFilter<T>::usable(prep.dims)) {
+                filter_.emplace(data, prep.dims, prep.visibility);
+            }
+        }
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c) g_[r][c] = Real(prep.gradientWorldFromIndex.m[r][c]);
         }
@@ -336,10 +349,9 @@ private:
         const bool needGradient = p_.shading || p_.gradientOpacity;
         std::int64_t n = 0;
         // One sample; false once the ray is opaque (early ray termination).
-        auto sample = [&](std::int64_t i) {
+        auto evaluate = [&](std::int64_t i) {
             const V3 p = at(c, sLattice(c, i));
             const Real v = value(p);
-            ++n;
             std::array<Real, 4> rgba;
             if (!cls_.visible(v, rgba)) return true;
             Real a = Real(rgba[3]);
@@ -360,7 +372,30 @@ private:
             alpha += w;
             return !(alpha >= term);
         };
+        auto sample = [&](std::int64_t i) {
+            ++n;
+            return evaluate(i);
+        };
         auto range = [&](std::int64_t i0, std::int64_t i1) {
+            if constexpr (kFilter) {
+                if (filter_) {
+                    // 8 samples at a time through the filter; the scalar kernel evaluates only
+                    // the ones it keeps (the others have zero opacity there too).
+                    const float o[3] = {c.o.x, c.o.y, c.o.z}, d[3] = {c.d.x, c.d.y, c.d.z};
+                    for (std::int64_t i = i0; i < i1; i += 8) {
+                        int m = filter_->mask(i, o, d, c.offset, c.dt);
+                        const std::int64_t left = i1 - i;
+                        if (left < 8) m &= (1 << left) - 1;
+                        n += std::min<std::int64_t>(left, 8);
+                        while (m) {
+                            const int k = __builtin_ctz(unsigned(m));
+                            m &= m - 1;
+                            if (!evaluate(i + k)) return false;
+                        }
+                    }
+                    return true;
+                }
+            }
             for (std::int64_t i = i0; i < i1; ++i) {
                 if (!sample(i)) return false;
             }
@@ -531,6 +566,8 @@ private:
 
     const Prepared& p_;
     GridSampler<T, Real> s_;
+    struct NoFilter {};
+    std::optional<std::conditional_t<kFilter, SimdFilter<T>, NoFilter>> filter_;
     const Cls& cls_;
     Real g_[3][3];
     Real bs_ = 8, invBs_ = Real(1) / 8;

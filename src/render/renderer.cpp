@@ -340,6 +340,22 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         // uncorrected opacity and correct per sample.
         lut = transfer::BakedLookupTable::bake(app, prep.gradientOpacity ? app.referenceStepMm : prep.stepMm);
     }
+    if (!params.reference && params.simd) {
+        // Flags for the SIMD filter: entry i may be visible when any opacity in i-2 .. i+3 is.
+        const auto& e = lut.entries();
+        const auto count = static_cast<std::int64_t>(e.size());
+        prep.visibility.lower = float(lut.lowerValue());
+        prep.visibility.invBin = lut.inverseBinWidth();
+        prep.visibility.last = float(count - 1);
+        prep.visibility.flags.assign(e.size() + 1, 0);
+        for (std::int64_t i = 0; i < count; ++i) {
+            if (!(e[std::size_t(i)][3] > 0.0f)) continue;
+            for (std::int64_t k = std::max<std::int64_t>(0, i - 3); k <= std::min(count, i + 2); ++k) {
+                prep.visibility.flags[std::size_t(k)] = 1;
+            }
+        }
+    }
+    prep.simd = params.simd;
     if (skipping) {
         prep.grid = grid;
         const double pad = params.reference ? 1e-9 : lut.binWidth();

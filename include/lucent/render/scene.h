@@ -75,6 +75,9 @@ struct RenderParams {
     // 1/8 of the sample distance, no jitter.
     bool reference = false;
     std::uint32_t frameIndex = 0;  // feeds the jitter hash (animations)
+    // SIMD kernels (where the voxel type has them); false runs the scalar kernels only, the
+    // oracle the SIMD ones are tested against (the images are byte-identical).
+    bool simd = true;
     int tileSize = 16;
 };
 

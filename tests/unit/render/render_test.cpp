@@ -401,3 +401,48 @@ TEST(Options, SceneFileReproducesTheImage) {
 
 }  // namespace
 }  // namespace lucent::render
+
+namespace lucent::render {
+namespace {
+
+// The SIMD kernels against the scalar oracle (RenderParams::simd = false) on 16-bit volumes
+// (int16 head phantom, and the same values shifted into uint16): the images must agree. The
+// composite filter only drops samples the scalar kernel finds invisible, so the images are
+// byte-identical; skipping stays exact with the SIMD path too.
+TEST(Simd, KernelsMatchTheScalarOracle) {
+    HeadPhantomOptions o;
+    o.dims = {70, 80, 60};
+    o.spacingMm = {2.7, 2.7, 3.1};
+    auto head = std::make_shared<const Volume>(makeHeadPhantom(o).value());
+    auto u16 = Volume::create(head->geometry(), VoxelType::UInt16).value();
+    {
+        auto src = head->voxels<std::int16_t>();
+        auto dst = u16.voxels<std::uint16_t>();
+        for (std::size_t i = 0; i < src.size(); ++i) dst[i] = static_cast<std::uint16_t>(int(src[i]) + 1024);
+    }
+    auto unsignedHead = std::make_shared<const Volume>(std::move(u16));
+    for (const auto& [volume, shift] : {std::pair{head, 0.0}, std::pair{unsignedHead, 1024.0}}) {
+        for (const char* preset : {"ct-bone", "ct-skin-bone"}) {
+            for (double az : {0.0, 37.0, 90.0}) {
+                RenderOptions ro;
+                ro.preset = preset;
+                ro.shiftHu = shift;
+                ro.width = ro.height = 80;
+                ro.azimuthDeg = az;
+                ro.elevationDeg = 20;
+                auto setup = buildScene(volume, ro).value();
+                auto fast = renderImage(setup.scene, setup.params).value();
+                setup.params.simd = false;
+                auto scalar = renderImage(setup.scene, setup.params).value();
+                EXPECT_EQ(fast.image.rgba, scalar.image.rgba) << preset << " azimuth " << az << " shift " << shift;
+                setup.scene.quality.emptySpaceSkipping = false;
+                setup.params.simd = true;
+                auto unskipped = renderImage(setup.scene, setup.params).value();
+                EXPECT_EQ(fast.image.rgba, unskipped.image.rgba) << preset << " azimuth " << az;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace lucent::render

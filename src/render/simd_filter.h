@@ -1,0 +1,113 @@
+// Private to the render module: a conservative SIMD visibility filter for the composite
+// kernel. For 8 consecutive samples of a ray it computes the trilinear value (AVX2 gathers; one
+// 32-bit gather fetches two x-neighbours of 16-bit voxels) and looks up whether the lookup
+// table could give any of them a non-zero opacity. Samples it rejects are exactly those the
+// scalar kernel would find invisible (the per-entry flags are dilated by two entries either
+// side, which covers the rounding differences between the two value computations many times
+// over), so the scalar kernel still defines every pixel: the image is byte-identical with the
+// filter on or off (RenderParams::simd), and only invisible samples get cheaper.
+#pragma once
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include <lucent/core/math.h>
+
+namespace lucent::render {
+
+// Per frame: which lookup-table entries are (near) visible.
+struct VisibilityFlags {
+    float lower = 0, invBin = 1, last = 0;
+    std::vector<std::int32_t> flags;  // entry i: any opacity > 0 in entries i-2 .. i+3
+};
+
+template <class T>
+constexpr bool kSimdFilterVoxel = std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
+
+#if defined(__AVX2__) && defined(__FMA__)
+constexpr bool kHaveSimdFilter = true;
+
+template <class T>
+class SimdFilter {
+public:
+    // Needs at least 2 voxels per axis and fewer than 2^31 voxels (32-bit gather indices).
+    static bool usable(const Vec3i& dims) {
+        return dims.x >= 2 && dims.y >= 2 && dims.z >= 2 && dims.x * dims.y * dims.z < (std::int64_t(1) << 31) - 1;
+    }
+
+    SimdFilter(const T* data, const Vec3i& dims, const VisibilityFlags& vis)
+        : data_(reinterpret_cast<const int*>(data)), vis_(vis) {
+        maxX_ = _mm256_set1_ps(float(dims.x - 1));
+        maxY_ = _mm256_set1_ps(float(dims.y - 1));
+        maxZ_ = _mm256_set1_ps(float(dims.z - 1));
+        lastX_ = _mm256_set1_epi32(int(dims.x - 2));
+        lastY_ = _mm256_set1_epi32(int(dims.y - 2));
+        lastZ_ = _mm256_set1_epi32(int(dims.z - 2));
+        sy_ = _mm256_set1_epi32(int(dims.x));
+        sz_ = _mm256_set1_epi32(int(dims.x * dims.y));
+        syi_ = int(dims.x);
+        szi_ = int(dims.x * dims.y);
+    }
+
+    // Bit k set: sample i0 + k may be visible. o, d: ray entry and direction per mm (index
+    // space); samples at (i + offset) * dt.
+    int mask(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
+        const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+        const __m256 s = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(float(i0)), lane),
+                                                     _mm256_set1_ps(offset)),
+                                       _mm256_set1_ps(dt));
+        __m256 x = _mm256_fmadd_ps(_mm256_set1_ps(d[0]), s, _mm256_set1_ps(o[0]));
+        __m256 y = _mm256_fmadd_ps(_mm256_set1_ps(d[1]), s, _mm256_set1_ps(o[1]));
+        __m256 z = _mm256_fmadd_ps(_mm256_set1_ps(d[2]), s, _mm256_set1_ps(o[2]));
+        const __m256 zero = _mm256_setzero_ps();
+        x = _mm256_min_ps(_mm256_max_ps(x, zero), maxX_);
+        y = _mm256_min_ps(_mm256_max_ps(y, zero), maxY_);
+        z = _mm256_min_ps(_mm256_max_ps(z, zero), maxZ_);
+        // The cell's lower corner, kept one below the last voxel (the upper corner then exists;
+        // on the last voxel the fraction becomes 1 and gives the same value).
+        const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(x), lastX_);
+        const __m256i j = _mm256_min_epi32(_mm256_cvttps_epi32(y), lastY_);
+        const __m256i k = _mm256_min_epi32(_mm256_cvttps_epi32(z), lastZ_);
+        const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
+        const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
+        const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(k));
+        const __m256i base = _mm256_add_epi32(i, _mm256_add_epi32(_mm256_mullo_epi32(j, sy_), _mm256_mullo_epi32(k, sz_)));
+        auto row = [&](int offset) {
+            const __m256i g = _mm256_i32gather_epi32(data_, _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
+            __m256i lo, hi;
+            if constexpr (std::is_same_v<T, std::int16_t>) {
+                lo = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);
+                hi = _mm256_srai_epi32(g, 16);
+            } else {
+                lo = _mm256_and_si256(g, _mm256_set1_epi32(0xFFFF));
+                hi = _mm256_srli_epi32(g, 16);
+            }
+            const __m256 a = _mm256_cvtepi32_ps(lo), b = _mm256_cvtepi32_ps(hi);
+            return _mm256_fmadd_ps(fx, _mm256_sub_ps(b, a), a);
+        };
+        const __m256 c00 = row(0), c10 = row(syi_), c01 = row(szi_), c11 = row(syi_ + szi_);
+        const __m256 c0 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c10, c00), c00);
+        const __m256 c1 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c11, c01), c01);
+        const __m256 v = _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0);
+        __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)), _mm256_set1_ps(vis_.invBin));
+        t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(vis_.last));
+        const __m256i flag = _mm256_i32gather_epi32(vis_.flags.data(), _mm256_cvttps_epi32(t), 4);
+        return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
+    }
+
+private:
+    const int* data_;
+    const VisibilityFlags& vis_;
+    __m256 maxX_, maxY_, maxZ_;
+    __m256i lastX_, lastY_, lastZ_, sy_, sz_;
+    int syi_ = 0, szi_ = 0;
+};
+#else
+constexpr bool kHaveSimdFilter = false;
+#endif
+
+}  // namespace lucent::render
