@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Lucent needs and builds it (Release, into build/release).
-# Used by both README commands; safe to run again.
+# Used by both README commands; safe to run again. Arguments name build targets (default: all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,4 +22,4 @@ if ((${#missing[@]})); then
 fi
 
 cmake --preset release >/dev/null
-cmake --build --preset release
+cmake --build --preset release ${1:+--target "$@"}
