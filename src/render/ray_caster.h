@@ -278,18 +278,13 @@ private:
         return n;
     }
 
-    // The exact skipping rule for one sample: the brick that holds its position.
-    std::int64_t brickAt(const Ctx& c, std::int64_t i) const {
-        std::int64_t bx, by, bz;
-        return brickOf(at(c, sLattice(c, i)), bx, by, bz);
-    }
-
     // A 3D-DDA over the bricks the ray crosses (double precision, per brick, not per sample).
-    // Calls visit(i0, i1, brick, tEnter, tExit) for consecutive ranges of sample indices
-    // [i0, i1) whose lattice positions fall in [tEnter, tExit) of that brick, in ray order,
-    // until visit returns false or the samples run out. Ranges partition [0, count).
-    template <class Visit>
-    void forEachBrick(const Ctx& c, std::int64_t count, Visit&& visit) const {
+    // Bricks for which skip(brick) holds are stepped over; the samples of the others are run
+    // as range(i0, i1) (return false to stop) in ray order, each sample at most once. A kept
+    // brick's range is widened by a small margin at both ends so that samples whose float
+    // position falls into it (versus the double traversal) are never lost.
+    template <class Skip, class Range>
+    void traverseBricks(const Ctx& c, std::int64_t count, Skip&& skip, Range&& range) const {
         const double bs = double(bs_);
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
         std::int64_t b[3];
@@ -304,42 +299,36 @@ private:
             return std::numeric_limits<double>::infinity();
         };
         for (int a = 0; a < 3; ++a) tNext[a] = next(a);
-        const double dt = double(c.dt), off = double(c.offset);
+        const double invDt = 1.0 / double(c.dt), off = double(c.offset), len = double(c.len);
+        const double eps = 1e-3 + 0.01 * double(c.dt);
+        const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
+        std::int64_t brick = b[0] + n[0] * (b[1] + n[1] * b[2]);
         double tEnter = 0;
-        std::int64_t i = 0;
-        while (i < count) {
+        std::int64_t iNext = 0;
+        for (;;) {
             const int a = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
             const double tExit = tNext[a];
-            std::int64_t iEnd = count;
-            if (tExit < double(c.len)) {
-                iEnd = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(tExit / dt - off)), i, count);
+            if (!skip(brick)) {
+                std::int64_t i0 = static_cast<std::int64_t>(std::ceil((tEnter - eps) * invDt - off));
+                i0 = std::clamp<std::int64_t>(i0, iNext, count);
+                std::int64_t i1 = count;
+                if (tExit + eps < len) {
+                    i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tExit + eps) * invDt - off)),
+                                                  i0, count);
+                }
+                if (i1 > i0) {
+                    if (!range(i0, i1)) return;
+                    iNext = i1;
+                }
+                if (iNext >= count) return;
             }
-            if (iEnd > i && !visit(i, iEnd, b[0] + n[0] * (b[1] + n[1] * b[2]), tEnter, tExit)) return;
-            i = iEnd;
-            if (!(tExit < std::numeric_limits<double>::infinity())) break;
-            b[a] += c.dD[a] > 0 ? 1 : -1;
+            if (!(tExit < len)) return;
+            const std::int64_t step = c.dD[a] > 0 ? 1 : -1;
+            b[a] += step;
+            brick += step * stride[a];
             tNext[a] = next(a);
             tEnter = tExit;
         }
-    }
-
-    // Runs sample(i) on the samples of [i0, i1) that a skipped brick might not own: those
-    // within a small margin of the brick's entry and exit (float positions vs the double
-    // DDA), each re-checked with the per-sample rule `keep(i)`. Returns false to stop.
-    template <class Keep, class Sample>
-    bool borderSamples(const Ctx& c, std::int64_t i0, std::int64_t i1, double tEnter, double tExit, Keep&& keep,
-                       Sample&& sample) const {
-        const double dt = double(c.dt), off = double(c.offset);
-        const double eps = 1e-3 + 0.01 * dt;
-        std::int64_t i = i0;
-        for (; i < i1 && (double(i) + off) * dt < tEnter + eps; ++i) {
-            if (keep(i) && !sample(i)) return false;
-        }
-        std::int64_t j = std::max(i, static_cast<std::int64_t>(std::ceil((tExit - eps) / dt - off)));
-        for (; j < i1; ++j) {
-            if (keep(j) && !sample(j)) return false;
-        }
-        return true;
     }
 
     void composite(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
@@ -406,11 +395,7 @@ private:
             range(0, count);
         } else {
             const std::uint8_t* empty = p_.brickEmpty.data();
-            auto keep = [&](std::int64_t i) { return !empty[brickAt(c, i)]; };
-            forEachBrick(c, count, [&](std::int64_t i0, std::int64_t i1, std::int64_t brick, double tE, double tX) {
-                if (!empty[brick]) return range(i0, i1);
-                return borderSamples(c, i0, i1, tE, tX, keep, sample);
-            });
+            traverseBricks(c, count, [&](std::int64_t brick) { return empty[brick] != 0; }, range);
         }
         samples += n;
         out.r = r;
@@ -442,14 +427,11 @@ private:
         if (!p_.grid || !(isMax || isMin)) {
             for (std::int64_t i = 0; i < count; ++i) sample(i);
         } else {
-            auto keep = [&](std::int64_t i) { return beats(brickAt(c, i)); };
-            forEachBrick(c, count, [&](std::int64_t i0, std::int64_t i1, std::int64_t brick, double tE, double tX) {
-                if (beats(brick)) {
-                    for (std::int64_t i = i0; i < i1; ++i) sample(i);
-                    return true;
-                }
-                return borderSamples(c, i0, i1, tE, tX, keep, sample);
-            });
+            traverseBricks(c, count, [&](std::int64_t brick) { return !beats(brick); },
+                           [&](std::int64_t i0, std::int64_t i1) {
+                               for (std::int64_t i = i0; i < i1; ++i) sample(i);
+                               return true;
+                           });
         }
         if (n == 0) {
             // A chord shorter than the step: one sample at its middle.

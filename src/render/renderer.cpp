@@ -355,6 +355,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
             }
         }
     }
+    prep.visibility.buildIntervals();
     prep.simd = params.simd;
     if (skipping) {
         prep.grid = grid;

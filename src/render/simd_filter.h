@@ -23,6 +23,39 @@ namespace lucent::render {
 struct VisibilityFlags {
     float lower = 0, invBin = 1, last = 0;
     std::vector<std::int32_t> flags;  // entry i: any opacity > 0 in entries i-2 .. i+3
+    // The same as at most kMaxIntervals runs of flagged table positions [lo, hi) (compared
+    // instead of gathered); intervalCount = 0 when there are more runs.
+    static constexpr int kMaxIntervals = 4;
+    int intervalCount = 0;
+    float intervalLo[kMaxIntervals] = {}, intervalHi[kMaxIntervals] = {};
+
+    // Fills the intervals from the flags.
+    void buildIntervals() {
+        intervalCount = 0;
+        const auto count = static_cast<std::int64_t>(flags.size());
+        for (std::int64_t i = 0; i < count;) {
+            if (!flags[std::size_t(i)]) {
+                ++i;
+                continue;
+            }
+            std::int64_t j = i;
+            while (j < count && flags[std::size_t(j)]) ++j;
+            if (intervalCount == kMaxIntervals) {
+                intervalCount = 0;
+                return;
+            }
+            // Positions t in [i, j) read flagged entries; the ends get the whole table beyond.
+            intervalLo[intervalCount] = i == 0 ? -1e30f : float(i);
+            intervalHi[intervalCount] = j >= count - 1 ? 1e30f : float(j);
+            ++intervalCount;
+            i = j;
+        }
+        if (intervalCount == 0) {  // nothing visible: one empty interval
+            intervalLo[0] = 1e30f;
+            intervalHi[0] = -1e30f;
+            intervalCount = 1;
+        }
+    }
 };
 
 template <class T>
@@ -95,6 +128,16 @@ public:
         const __m256 v = _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0);
         __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)), _mm256_set1_ps(vis_.invBin));
         t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(vis_.last));
+        if (vis_.intervalCount > 0) {
+            // Integer table positions (as the scalar lookup truncates) inside a flagged run.
+            const __m256 ti = _mm256_round_ps(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+            __m256 in = _mm256_setzero_ps();
+            for (int r = 0; r < vis_.intervalCount; ++r) {
+                in = _mm256_or_ps(in, _mm256_and_ps(_mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalLo[r]), _CMP_GE_OQ),
+                                                    _mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalHi[r]), _CMP_LT_OQ)));
+            }
+            return _mm256_movemask_ps(in);
+        }
         const __m256i flag = _mm256_i32gather_epi32(vis_.flags.data(), _mm256_cvttps_epi32(t), 4);
         return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
     }
