@@ -130,7 +130,8 @@ public:
     RayCaster(const Prepared& prep, const T* data, const Cls& cls)
         : p_(prep), s_(data, prep.dims), cls_(cls) {
         if constexpr (kFilter) {
-            if (prep.simd && !prep.visibility.flags.empty() && SimdFilter<T>::usable(prep.dims)) {
+            if (prep.simd && prep.interpolation == Interpolation::Trilinear && !prep.visibility.flags.empty() &&
+                SimdFilter<T>::usable(prep.dims)) {
                 filter_.emplace(data, prep.dims, prep.visibility);
             }
         }
@@ -423,15 +424,29 @@ private:
             return n == 0 || (isMax && Real(p_.grid->maxValue(brick)) > best) ||
                    (isMin && Real(p_.grid->minValue(brick)) < best);
         };
+        auto range = [&](std::int64_t i0, std::int64_t i1) {
+            if constexpr (kFilter) {
+                if (filter_ && (isMax || isMin)) {
+                    // 8 values at a time (AVX2); the same per sample whatever the range.
+                    const float o[3] = {c.o.x, c.o.y, c.o.z}, d[3] = {c.d.x, c.d.y, c.d.z};
+                    alignas(32) float v[8];
+                    for (std::int64_t i = i0; i < i1; i += 8) {
+                        filter_->values(i, o, d, c.offset, c.dt, v);
+                        const int left = int(std::min<std::int64_t>(i1 - i, 8));
+                        for (int k = 0; k < left; ++k) best = isMax ? std::max(best, v[k]) : std::min(best, v[k]);
+                        n += left;
+                    }
+                    return true;
+                }
+            }
+            for (std::int64_t i = i0; i < i1; ++i) sample(i);
+            return true;
+        };
         const std::int64_t count = sampleCount(c);
         if (!p_.grid || !(isMax || isMin)) {
-            for (std::int64_t i = 0; i < count; ++i) sample(i);
+            range(0, count);
         } else {
-            traverseBricks(c, count, [&](std::int64_t brick) { return !beats(brick); },
-                           [&](std::int64_t i0, std::int64_t i1) {
-                               for (std::int64_t i = i0; i < i1; ++i) sample(i);
-                               return true;
-                           });
+            traverseBricks(c, count, [&](std::int64_t brick) { return !beats(brick); }, range);
         }
         if (n == 0) {
             // A chord shorter than the step: one sample at its middle.

@@ -89,6 +89,31 @@ public:
     // Bit k set: sample i0 + k may be visible. o, d: ray entry and direction per mm (index
     // space); samples at (i + offset) * dt.
     int mask(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
+        const __m256 zero = _mm256_setzero_ps();
+        const __m256 v = values(i0, o, d, offset, dt);
+        __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)), _mm256_set1_ps(vis_.invBin));
+        t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(vis_.last));
+        if (vis_.intervalCount > 0) {
+            // Integer table positions (as the scalar lookup truncates) inside a flagged run.
+            const __m256 ti = _mm256_round_ps(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+            __m256 in = _mm256_setzero_ps();
+            for (int r = 0; r < vis_.intervalCount; ++r) {
+                in = _mm256_or_ps(in, _mm256_and_ps(_mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalLo[r]), _CMP_GE_OQ),
+                                                    _mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalHi[r]), _CMP_LT_OQ)));
+            }
+            return _mm256_movemask_ps(in);
+        }
+        const __m256i flag = _mm256_i32gather_epi32(vis_.flags.data(), _mm256_cvttps_epi32(t), 4);
+        return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
+    }
+
+    // The trilinear values of samples i0 .. i0 + 7 (the scalar sampler's clamping; equal to it
+    // up to float rounding), stored to out[0..7].
+    void values(std::int64_t i0, const float o[3], const float d[3], float offset, float dt, float* out) const {
+        _mm256_storeu_ps(out, values(i0, o, d, offset, dt));
+    }
+
+    __m256 values(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
         const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
         const __m256 s = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(float(i0)), lane),
                                                      _mm256_set1_ps(offset)),
@@ -125,21 +150,7 @@ public:
         const __m256 c00 = row(0), c10 = row(syi_), c01 = row(szi_), c11 = row(syi_ + szi_);
         const __m256 c0 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c10, c00), c00);
         const __m256 c1 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c11, c01), c01);
-        const __m256 v = _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0);
-        __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)), _mm256_set1_ps(vis_.invBin));
-        t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(vis_.last));
-        if (vis_.intervalCount > 0) {
-            // Integer table positions (as the scalar lookup truncates) inside a flagged run.
-            const __m256 ti = _mm256_round_ps(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
-            __m256 in = _mm256_setzero_ps();
-            for (int r = 0; r < vis_.intervalCount; ++r) {
-                in = _mm256_or_ps(in, _mm256_and_ps(_mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalLo[r]), _CMP_GE_OQ),
-                                                    _mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalHi[r]), _CMP_LT_OQ)));
-            }
-            return _mm256_movemask_ps(in);
-        }
-        const __m256i flag = _mm256_i32gather_epi32(vis_.flags.data(), _mm256_cvttps_epi32(t), 4);
-        return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
+        return _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0);
     }
 
 private:

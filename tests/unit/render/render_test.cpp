@@ -444,5 +444,46 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
     }
 }
 
+// MIP and MinIP take their values from the SIMD trilinear: equal to the scalar values up to
+// float rounding (well under 1e-6 of the value range), so the projected values agree to that
+// and the images to one grey level at most; skipping on and off stay byte-identical.
+TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
+    HeadPhantomOptions o;
+    o.dims = {70, 80, 60};
+    o.spacingMm = {2.7, 2.7, 3.1};
+    auto head = std::make_shared<const Volume>(makeHeadPhantom(o).value());
+    const ValueRange range = head->range();
+    for (const char* mode : {"mip", "minip"}) {
+        for (double az : {0.0, 37.0}) {
+            RenderOptions ro;
+            ro.preset = "ct-bone";
+            ro.mode = mode;
+            ro.width = ro.height = 80;
+            ro.azimuthDeg = az;
+            auto setup = buildScene(head, ro).value();
+            auto fast = renderImage(setup.scene, setup.params).value();
+            setup.params.simd = false;
+            auto scalar = renderImage(setup.scene, setup.params).value();
+            ASSERT_EQ(fast.values.size(), scalar.values.size());
+            double worst = 0;
+            for (std::size_t i = 0; i < fast.values.size(); ++i) {
+                if (std::isnan(scalar.values[i])) {
+                    EXPECT_TRUE(std::isnan(fast.values[i]));
+                    continue;
+                }
+                worst = std::max(worst, std::abs(double(fast.values[i]) - double(scalar.values[i])));
+            }
+            EXPECT_LE(worst, 1e-6 * (range.max - range.min)) << mode;
+            for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
+                ASSERT_LE(std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])), 1) << mode;
+            }
+            setup.params.simd = true;
+            setup.scene.quality.emptySpaceSkipping = false;
+            auto unskipped = renderImage(setup.scene, setup.params).value();
+            EXPECT_EQ(fast.image.rgba, unskipped.image.rgba) << mode;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace lucent::render
