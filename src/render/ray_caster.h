@@ -405,6 +405,59 @@ private:
         out.a = alpha;
     }
 
+    // MIP / MinIP with the most promising brick first: one traversal records the bricks along
+    // the ray with their sample ranges; the range whose brick bound (maximum for MIP, minimum
+    // for MinIP, taken over the brick and its two neighbours along the ray, since a range may
+    // hold samples just across either border) is the most extreme is sampled first, then the
+    // others in ray order unless their bound cannot beat the running extreme. The result is the
+    // same extreme as sampling everything. Returns false (nothing done) when the ray crosses
+    // too many bricks for the fixed buffer.
+    template <class Range>
+    bool extremeFirst(const Ctx& c, std::int64_t count, bool isMax, Real& best, std::int64_t& n,
+                      Range&& range) const {
+        constexpr int kMaxBricks = 512;
+        float key[kMaxBricks];
+        std::int64_t lo[kMaxBricks], hi[kMaxBricks];
+        int nb = 0;
+        bool overflow = false;
+        traverseBricks(
+            c, count,
+            [&](std::int64_t brick) {
+                if (nb == kMaxBricks) {
+                    overflow = true;
+                    return true;
+                }
+                key[nb] = isMax ? p_.grid->maxValue(brick) : p_.grid->minValue(brick);
+                lo[nb] = hi[nb] = 0;
+                ++nb;
+                return false;
+            },
+            [&](std::int64_t i0, std::int64_t i1) {
+                if (overflow) return false;
+                lo[nb - 1] = i0;
+                hi[nb - 1] = i1;
+                return true;
+            });
+        if (overflow) return false;
+        float bound[kMaxBricks];
+        int first = -1;
+        for (int k = 0; k < nb; ++k) {
+            float b = key[k];
+            if (k > 0) b = isMax ? std::max(b, key[k - 1]) : std::min(b, key[k - 1]);
+            if (k + 1 < nb) b = isMax ? std::max(b, key[k + 1]) : std::min(b, key[k + 1]);
+            bound[k] = b;
+            if (hi[k] > lo[k] && (first < 0 || (isMax ? b > bound[first] : b < bound[first]))) first = k;
+        }
+        if (first < 0) return true;
+        range(lo[first], hi[first]);
+        for (int k = 0; k < nb; ++k) {
+            if (k == first || !(hi[k] > lo[k])) continue;
+            if (n > 0 && (isMax ? !(Real(bound[k]) > best) : !(Real(bound[k]) < best))) continue;
+            range(lo[k], hi[k]);
+        }
+        return true;
+    }
+
     void projection(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
         const bool isMax = p_.mode == RenderMode::Mip;
         const bool isMin = p_.mode == RenderMode::MinIp;
@@ -445,7 +498,7 @@ private:
         const std::int64_t count = sampleCount(c);
         if (!p_.grid || !(isMax || isMin)) {
             range(0, count);
-        } else {
+        } else if (!extremeFirst(c, count, isMax, best, n, range)) {
             traverseBricks(c, count, [&](std::int64_t brick) { return !beats(brick); }, range);
         }
         if (n == 0) {
