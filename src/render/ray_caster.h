@@ -284,7 +284,9 @@ private:
     // as range(i0, i1) (return false to stop) in ray order, each sample at most once. A kept
     // brick's range is widened by a small margin at both ends so that samples whose float
     // position falls into it (versus the double traversal) are never lost.
-    template <class Skip, class Range>
+    // With kOverlap every kept brick gets its whole widened range, so ranges of neighbouring
+    // bricks may share their border samples (fine for MIP / MinIP).
+    template <bool kOverlap = false, class Skip, class Range>
     void traverseBricks(const Ctx& c, std::int64_t count, Skip&& skip, Range&& range) const {
         const double bs = double(bs_);
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
@@ -311,7 +313,7 @@ private:
             const double tExit = tNext[a];
             if (!skip(brick)) {
                 std::int64_t i0 = static_cast<std::int64_t>(std::ceil((tEnter - eps) * invDt - off));
-                i0 = std::clamp<std::int64_t>(i0, iNext, count);
+                i0 = std::clamp<std::int64_t>(i0, kOverlap ? 0 : iNext, count);
                 std::int64_t i1 = count;
                 if (tExit + eps < len) {
                     i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tExit + eps) * invDt - off)),
@@ -321,7 +323,7 @@ private:
                     if (!range(i0, i1)) return;
                     iNext = i1;
                 }
-                if (iNext >= count) return;
+                if (!kOverlap && iNext >= count) return;
             }
             if (!(tExit < len)) return;
             const std::int64_t step = c.dD[a] > 0 ? 1 : -1;
@@ -406,10 +408,9 @@ private:
     }
 
     // MIP / MinIP with the most promising brick first: one traversal records the bricks along
-    // the ray with their sample ranges; the range whose brick bound (maximum for MIP, minimum
-    // for MinIP, taken over the brick and its two neighbours along the ray, since a range may
-    // hold samples just across either border) is the most extreme is sampled first, then the
-    // others in ray order unless their bound cannot beat the running extreme. The result is the
+    // the ray with their (overlapping, widened) sample ranges; the range whose brick bound
+    // (maximum for MIP, minimum for MinIP) is the most extreme is sampled first, then the others
+    // in ray order unless their bound cannot beat the running extreme. The result is the
     // same extreme as sampling everything. Returns false (nothing done) when the ray crosses
     // too many bricks for the fixed buffer.
     template <class Range>
@@ -417,43 +418,65 @@ private:
                       Range&& range) const {
         constexpr int kMaxBricks = 512;
         float key[kMaxBricks];
-        std::int64_t lo[kMaxBricks], hi[kMaxBricks];
+        double tIn[kMaxBricks], tOut[kMaxBricks];
         int nb = 0;
-        bool overflow = false;
-        traverseBricks(
-            c, count,
-            [&](std::int64_t brick) {
-                if (nb == kMaxBricks) {
-                    overflow = true;
-                    return true;
-                }
-                key[nb] = isMax ? p_.grid->maxValue(brick) : p_.grid->minValue(brick);
-                lo[nb] = hi[nb] = 0;
-                ++nb;
-                return false;
-            },
-            [&](std::int64_t i0, std::int64_t i1) {
-                if (overflow) return false;
-                lo[nb - 1] = i0;
-                hi[nb - 1] = i1;
-                return true;
-            });
-        if (overflow) return false;
-        float bound[kMaxBricks];
-        int first = -1;
-        for (int k = 0; k < nb; ++k) {
-            float b = key[k];
-            if (k > 0) b = isMax ? std::max(b, key[k - 1]) : std::min(b, key[k - 1]);
-            if (k + 1 < nb) b = isMax ? std::max(b, key[k + 1]) : std::min(b, key[k + 1]);
-            bound[k] = b;
-            if (hi[k] > lo[k] && (first < 0 || (isMax ? b > bound[first] : b < bound[first]))) first = k;
+        // The brick walk of traverseBricks, recording each brick's bound and parameter span.
+        const double bs = double(bs_);
+        const std::int64_t nbr[3] = {nb_.x, nb_.y, nb_.z};
+        std::int64_t b[3];
+        double tNext[3], invD[3];
+        for (int a = 0; a < 3; ++a) {
+            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c.oD[a] / bs)), 0, nbr[a] - 1);
+            invD[a] = c.dD[a] != 0.0 ? 1.0 / c.dD[a] : 0.0;
         }
-        if (first < 0) return true;
-        range(lo[first], hi[first]);
+        auto next = [&](int a) {
+            if (c.dD[a] > 0 && b[a] + 1 < nbr[a]) return (double(b[a] + 1) * bs - c.oD[a]) * invD[a];
+            if (c.dD[a] < 0 && b[a] > 0) return (double(b[a]) * bs - c.oD[a]) * invD[a];
+            return std::numeric_limits<double>::infinity();
+        };
+        for (int a = 0; a < 3; ++a) tNext[a] = next(a);
+        const std::int64_t stride[3] = {1, nbr[0], nbr[0] * nbr[1]};
+        std::int64_t brick = b[0] + nbr[0] * (b[1] + nbr[1] * b[2]);
+        const double len = double(c.len);
+        const float* bounds = isMax ? p_.grid->maxData() : p_.grid->minData();
+        double tEnter = 0;
+        for (;;) {
+            if (nb == kMaxBricks) return false;
+            const int a = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
+            const double tExit = tNext[a];
+            key[nb] = bounds[brick];
+            tIn[nb] = tEnter;
+            tOut[nb] = tExit;
+            ++nb;
+            if (!(tExit < len)) break;
+            const std::int64_t step = c.dD[a] > 0 ? 1 : -1;
+            b[a] += step;
+            brick += step * stride[a];
+            tNext[a] = next(a);
+            tEnter = tExit;
+        }
+        // A brick's samples, widened by the margin of traverseBricks (overlapping neighbours).
+        const double invDt = 1.0 / double(c.dt), off = double(c.offset);
+        const double eps = 1e-3 + 0.01 * double(c.dt);
+        auto sampleBrick = [&](int k) {
+            const std::int64_t i0 = std::clamp<std::int64_t>(
+                static_cast<std::int64_t>(std::ceil((tIn[k] - eps) * invDt - off)), 0, count);
+            std::int64_t i1 = count;
+            if (tOut[k] + eps < len) {
+                i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tOut[k] + eps) * invDt - off)), i0,
+                                              count);
+            }
+            if (i1 > i0) range(i0, i1);
+        };
+        int first = 0;
+        for (int k = 1; k < nb; ++k) {
+            if (isMax ? key[k] > key[first] : key[k] < key[first]) first = k;
+        }
+        sampleBrick(first);
         for (int k = 0; k < nb; ++k) {
-            if (k == first || !(hi[k] > lo[k])) continue;
-            if (n > 0 && (isMax ? !(Real(bound[k]) > best) : !(Real(bound[k]) < best))) continue;
-            range(lo[k], hi[k]);
+            if (k == first) continue;
+            if (n > 0 && (isMax ? !(Real(key[k]) > best) : !(Real(key[k]) < best))) continue;
+            sampleBrick(k);
         }
         return true;
     }

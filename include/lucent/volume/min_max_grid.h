@@ -29,6 +29,8 @@ public:
     }
     float minValue(std::int64_t brick) const { return min_[static_cast<std::size_t>(brick)]; }
     float maxValue(std::int64_t brick) const { return max_[static_cast<std::size_t>(brick)]; }
+    const float* minData() const { return min_.data(); }  // brickCount() entries
+    const float* maxData() const { return max_.data(); }
     // The volume this grid was built from (identity check for caches) and its dims.
     const void* source() const { return source_; }
     const Vec3i& volumeDims() const { return volumeDims_; }
