@@ -9,6 +9,7 @@ packages=(
   libgdcm-dev libpng-dev zlib1g-dev libjpeg-dev libtiff-dev
   libcli11-dev nlohmann-json3-dev libxsimd-dev libmeshoptimizer-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  qt6-base-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -70,5 +70,6 @@ void registerPresets(CLI::App& app);
 void registerBench(CLI::App& app);
 void registerSlice(CLI::App& app);
 void registerSurface(CLI::App& app);
+void registerView(CLI::App& app);
 
 }  // namespace lucent::cli

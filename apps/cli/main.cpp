@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     registerSurface(app);
     registerPresets(app);
     registerBench(app);
+    registerView(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

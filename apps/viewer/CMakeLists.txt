@@ -1,0 +1,32 @@
+# lucent-view: the Qt 6 Widgets viewer. The widgets live in lucent_viewer (a static library the
+# QTest suite links too); main.cpp only parses the command line. No Q_OBJECT anywhere: signals
+# are connected to lambdas, so no moc step is needed.
+add_library(lucent_viewer STATIC
+  render_view.cpp
+  slice_view.cpp
+  viewer_window.cpp
+  viewer_app.cpp)
+target_include_directories(lucent_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lucent_viewer PUBLIC lucent::lucent Qt6::Widgets PRIVATE lucent_warnings)
+target_compile_features(lucent_viewer PUBLIC cxx_std_20)
+
+add_executable(lucent-view main.cpp)
+target_link_libraries(lucent-view PRIVATE lucent_viewer lucent_warnings)
+set_target_properties(lucent-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
+  add_executable(lucent_viewer_tests tests/viewer_test.cpp)
+  target_link_libraries(lucent_viewer_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  # The QTest class needs moc (its test functions are slots); nothing else does.
+  set_target_properties(lucent_viewer_tests PROPERTIES AUTOMOC ON)
+  add_dependencies(lucent_viewer_tests lucent-view)
+  target_compile_definitions(lucent_viewer_tests PRIVATE
+    LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>"
+    LUCENT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  enable_testing()
+  add_test(NAME viewer_tests COMMAND lucent_viewer_tests)
+  set_tests_properties(viewer_tests PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    LABELS unit
+    TIMEOUT 600)
+endif()

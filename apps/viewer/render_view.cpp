@@ -1,0 +1,235 @@
+#include "render_view.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+#include <lucent/render/renderer.h>
+
+namespace lucent::viewer {
+
+namespace {
+constexpr int kCoarseDownscale = 3;
+constexpr double kCoarseStepScale = 2.0;
+constexpr int kRefineDelayMs = 150;
+}  // namespace
+
+RenderView::RenderView(QWidget* parent) : QWidget(parent) {
+    setMinimumSize(64, 64);
+    setFocusPolicy(Qt::StrongFocus);
+    setAttribute(Qt::WA_OpaquePaintEvent);
+    refineTimer_.setSingleShot(true);
+    refineTimer_.setInterval(kRefineDelayMs);
+    QObject::connect(&refineTimer_, &QTimer::timeout, this, [this] { request(true); });
+    worker_ = std::thread([this] { workerLoop(); });
+}
+
+RenderView::~RenderView() {
+    {
+        std::lock_guard lock(mutex_);
+        quit_ = true;
+        generation_.fetch_add(1);  // cancels the frame in flight
+    }
+    wake_.notify_all();
+    worker_.join();
+}
+
+void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
+    volume_ = std::move(volume);
+    image_ = QImage();
+    lastError_.clear();
+    resetView();
+}
+
+void RenderView::setBaseOptions(const render::RenderOptions& options) {
+    base_ = options;
+    request(true);
+}
+
+void RenderView::setPreset(const std::string& preset) {
+    base_.preset = preset;
+    base_.appearance.reset();
+    base_.tfPath.clear();
+    request(true);
+}
+
+void RenderView::setMode(const std::string& mode) {
+    base_.mode = mode;
+    request(true);
+}
+
+void RenderView::resetView() {
+    azimuthDeg_ = 0;
+    elevationDeg_ = 0;
+    zoom_ = 1;
+    request(true);
+}
+
+void RenderView::orbit(double dAzimuthDeg, double dElevationDeg, bool coarse) {
+    azimuthDeg_ = std::remainder(azimuthDeg_ + dAzimuthDeg, 360.0);
+    elevationDeg_ = std::clamp(elevationDeg_ + dElevationDeg, -89.0, 89.0);
+    if (coarse) {
+        request(false);
+        refineTimer_.start();
+    } else {
+        request(true);
+    }
+}
+
+render::RenderOptions RenderView::currentOptions() const {
+    render::RenderOptions o = base_;
+    o.width = std::max(16, width());
+    o.height = std::max(16, height());
+    if (o.camera) {
+        o.camera->azimuth(azimuthDeg_);
+        o.camera->elevation(elevationDeg_);
+        o.camera->zoom(zoom_);
+    } else {
+        o.azimuthDeg = base_.azimuthDeg + azimuthDeg_;
+        o.elevationDeg = std::clamp(base_.elevationDeg + elevationDeg_, -89.0, 89.0);
+        o.zoom = base_.zoom * zoom_;
+    }
+    return o;
+}
+
+bool RenderView::idle() const {
+    return volume_ && shownFull_ && shownGeneration_ == generation_.load() && !refineTimer_.isActive();
+}
+
+void RenderView::request(bool full) {
+    if (!volume_) return;
+    Request r;
+    r.volume = volume_;
+    r.options = currentOptions();
+    r.full = full;
+    {
+        std::lock_guard lock(mutex_);
+        r.generation = generation_.fetch_add(1) + 1;
+        pending_ = std::move(r);
+    }
+    wake_.notify_all();
+}
+
+void RenderView::workerLoop() {
+    render::Renderer renderer;
+    for (;;) {
+        Request r;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [this] { return quit_ || pending_.has_value(); });
+            if (quit_) return;
+            r = std::move(*pending_);
+            pending_.reset();
+        }
+        const std::uint64_t gen = r.generation;
+        auto setup = render::buildScene(r.volume, r.options);
+        if (!setup) {
+            QMetaObject::invokeMethod(this, [this, gen, full = r.full, e = setup.error().describe()] {
+                deliver(gen, full, QImage(), {}, 0, e);
+            }, Qt::QueuedConnection);
+            continue;
+        }
+        render::RenderParams params = setup->params;
+        if (!r.full) {
+            params.downscale = kCoarseDownscale;
+            params.stepScale = kCoarseStepScale;
+        }
+        auto result = renderer.render(setup->scene, params,
+                                      [this, gen](double) { return generation_.load() == gen; });
+        if (!result) {
+            QMetaObject::invokeMethod(this, [this, gen, full = r.full, e = result.error().describe()] {
+                deliver(gen, full, QImage(), {}, 0, e);
+            }, Qt::QueuedConnection);
+            continue;
+        }
+        if (result->cancelled) continue;
+        const auto& img = result->image;
+        QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
+        QImage copy = qimg.copy();
+        const render::Camera camera = setup->scene.camera;
+        const double ms = result->stats.milliseconds;
+        QMetaObject::invokeMethod(this, [this, gen, full = r.full, copy, camera, ms] {
+            deliver(gen, full, copy, camera, ms, {});
+        }, Qt::QueuedConnection);
+    }
+}
+
+void RenderView::deliver(std::uint64_t generation, bool full, QImage image, render::Camera camera,
+                         double ms, std::string error) {
+    if (generation != generation_.load()) return;  // a newer request is on its way
+    shownGeneration_ = generation;
+    shownFull_ = full;
+    lastError_ = std::move(error);
+    if (lastError_.empty()) {
+        image_ = std::move(image);
+        lastCamera_ = camera;
+        lastFrameMs_ = ms;
+    }
+    if (full) ++fullFramesShown_;
+    update();
+    if (onFrame) onFrame(full);
+}
+
+void RenderView::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    p.fillRect(rect(), Qt::black);
+    if (!image_.isNull()) {
+        p.drawImage(rect(), image_);
+    }
+    p.setPen(Qt::white);
+    if (!volume_) {
+        p.drawText(rect(), Qt::AlignCenter, "File > Open to load a volume");
+    } else if (!lastError_.empty()) {
+        p.drawText(rect().adjusted(8, 8, -8, -8), Qt::AlignCenter | Qt::TextWordWrap,
+                   QString::fromStdString(lastError_));
+    }
+    p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, "3D");
+}
+
+void RenderView::resizeEvent(QResizeEvent*) {
+    if (!volume_) return;
+    request(false);
+    refineTimer_.start();
+}
+
+void RenderView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton) {
+        dragging_ = true;
+        lastMouse_ = event->position().toPoint();
+    }
+}
+
+void RenderView::mouseMoveEvent(QMouseEvent* event) {
+    if (!dragging_ || !(event->buttons() & Qt::LeftButton)) return;
+    const QPoint pos = event->position().toPoint();
+    const QPoint d = pos - lastMouse_;
+    lastMouse_ = pos;
+    if (d.isNull()) return;
+    // Half a turn across the view's width; dragging right turns the volume to the right.
+    const double degPerPixel = 180.0 / std::max(1, width());
+    orbit(-d.x() * degPerPixel, d.y() * degPerPixel, true);
+}
+
+void RenderView::mouseReleaseEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton && dragging_) {
+        dragging_ = false;
+        refineTimer_.stop();
+        request(true);
+    }
+}
+
+void RenderView::mouseDoubleClickEvent(QMouseEvent*) { resetView(); }
+
+void RenderView::wheelEvent(QWheelEvent* event) {
+    const double steps = event->angleDelta().y() / 120.0;
+    if (steps == 0 || !volume_) return;
+    zoom_ = std::clamp(zoom_ * std::pow(1.1, steps), 0.1, 20.0);
+    request(false);
+    refineTimer_.start();
+    event->accept();
+}
+
+}  // namespace lucent::viewer

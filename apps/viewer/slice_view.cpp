@@ -1,0 +1,204 @@
+#include "slice_view.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+
+#include <lucent/mpr/labels.h>
+
+namespace lucent::viewer {
+
+namespace {
+const char* titleOf(mpr::Orientation o) {
+    switch (o) {
+        case mpr::Orientation::Axial: return "Axial";
+        case mpr::Orientation::Coronal: return "Coronal";
+        case mpr::Orientation::Sagittal: return "Sagittal";
+        default: return "Oblique";
+    }
+}
+}  // namespace
+
+SliceView::SliceView(mpr::Orientation orientation, QWidget* parent)
+    : QWidget(parent), orientation_(orientation) {
+    setMinimumSize(64, 64);
+    setMouseTracking(true);
+    setFocusPolicy(Qt::StrongFocus);
+    setAttribute(Qt::WA_OpaquePaintEvent);
+}
+
+void SliceView::setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel) {
+    volume_ = std::move(volume);
+    windowLevel_ = windowLevel;
+    slice_.reset();
+    sliceOffset_.reset();
+    gray_ = QImage();
+    if (volume_) {
+        // Start at the centre voxel (a voxel centre, so whole-layer scrolling stays on layers).
+        const auto& d = volume_->dims();
+        crosshair_ = volume_->worldFromIndex().apply({double(d.x / 2), double(d.y / 2), double(d.z / 2)});
+    }
+    reslice();
+}
+
+void SliceView::setWindowLevel(const mpr::WindowLevel& windowLevel) {
+    windowLevel_ = windowLevel;
+    sliceOffset_.reset();
+    reslice();
+}
+
+void SliceView::setCrosshair(const Vec3d& pointMm) {
+    crosshair_ = pointMm;
+    reslice();
+}
+
+int SliceView::sliceIndex() const {
+    if (!volume_) return -1;
+    const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
+    const Vec3d p = volume_->indexFromWorld().apply(crosshair_);
+    return static_cast<int>(std::lround(p[axis]));
+}
+
+int SliceView::sliceCount() const {
+    if (!volume_) return 0;
+    const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
+    return static_cast<int>(volume_->dims()[axis]);
+}
+
+void SliceView::scrollSlices(int steps) {
+    if (!volume_ || steps == 0) return;
+    const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
+    Vec3d p = volume_->indexFromWorld().apply(crosshair_);
+    const double n = double(volume_->dims()[axis]);
+    p[axis] = std::clamp(std::round(p[axis]) + steps, 0.0, n - 1);
+    crosshair_ = volume_->worldFromIndex().apply(p);
+    reslice();
+    if (onCrosshairChanged) onCrosshairChanged(crosshair_);
+}
+
+void SliceView::reslice() {
+    if (!volume_) {
+        update();
+        return;
+    }
+    const mpr::Plane plane = mpr::Plane::standard(orientation_, crosshair_);
+    const double offset = dot(crosshair_, plane.normal);
+    if (!sliceOffset_ || std::abs(*sliceOffset_ - offset) > 1e-6) {
+        auto image = mpr::reslice(*volume_, plane);
+        if (image) {
+            slice_ = std::move(image).value();
+            error_.clear();
+            const auto gray = mpr::windowImage(*slice_, windowLevel_);
+            gray_ = QImage(gray.data(), slice_->width, slice_->height, slice_->width,
+                           QImage::Format_Grayscale8).copy();
+        } else {
+            slice_.reset();
+            gray_ = QImage();
+            error_ = image.error().describe();
+        }
+        sliceOffset_ = offset;
+    }
+    update();
+}
+
+QRectF SliceView::imageRect() const {
+    if (gray_.isNull()) return {};
+    const double s = std::min(double(width()) / gray_.width(), double(height()) / gray_.height());
+    const double w = gray_.width() * s, h = gray_.height() * s;
+    return {(width() - w) / 2, (height() - h) / 2, w, h};
+}
+
+std::optional<Vec3d> SliceView::worldAt(const QPointF& pos) const {
+    if (!slice_ || gray_.isNull()) return std::nullopt;
+    const QRectF r = imageRect();
+    if (!r.contains(pos)) return std::nullopt;
+    const double scale = r.width() / gray_.width();
+    // Pixel centres are at integer pixel coordinates.
+    const double px = (pos.x() - r.left()) / scale - 0.5;
+    const double py = (pos.y() - r.top()) / scale - 0.5;
+    const auto& g = slice_->geometry;
+    return g.originMm + g.u * (px * g.pixelSpacingMm) + g.v * (py * g.pixelSpacingMm);
+}
+
+QPointF SliceView::widgetPosOf(const Vec3d& pointMm) const {
+    if (!slice_ || gray_.isNull()) return {};
+    const QRectF r = imageRect();
+    const double scale = r.width() / gray_.width();
+    const auto& g = slice_->geometry;
+    const double px = dot(pointMm - g.originMm, g.u) / g.pixelSpacingMm;
+    const double py = dot(pointMm - g.originMm, g.v) / g.pixelSpacingMm;
+    return {r.left() + (px + 0.5) * scale, r.top() + (py + 0.5) * scale};
+}
+
+void SliceView::paintEvent(QPaintEvent*) {
+    QPainter p(this);
+    p.fillRect(rect(), Qt::black);
+    p.setPen(Qt::white);
+    const QRectF r = imageRect();
+    if (!gray_.isNull()) {
+        p.drawImage(r, gray_);
+        const QPointF c = crosshairWidgetPos();
+        p.setPen(QPen(QColor(255, 200, 0, 180), 1));
+        p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
+        p.drawLine(QPointF(c.x(), r.top()), QPointF(c.x(), r.bottom()));
+        const auto labels = mpr::edgeLabels(slice_->geometry.u, slice_->geometry.v);
+        p.setPen(QColor(120, 220, 255));
+        QFont f = p.font();
+        f.setBold(true);
+        p.setFont(f);
+        const QRectF inner = rect().adjusted(6, 4, -6, -4);
+        p.drawText(inner, Qt::AlignLeft | Qt::AlignVCenter, QString(QChar(labels.left)));
+        p.drawText(inner, Qt::AlignRight | Qt::AlignVCenter, QString(QChar(labels.right)));
+        p.drawText(inner, Qt::AlignHCenter | Qt::AlignTop, QString(QChar(labels.top)));
+        p.drawText(inner, Qt::AlignHCenter | Qt::AlignBottom, QString(QChar(labels.bottom)));
+    } else if (!error_.empty()) {
+        p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, QString::fromStdString(error_));
+    }
+    p.setPen(Qt::white);
+    QString title = titleOf(orientation_);
+    if (volume_) title += QString("  %1/%2").arg(sliceIndex() + 1).arg(sliceCount());
+    p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, title);
+}
+
+void SliceView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() != Qt::LeftButton) return;
+    if (auto w = worldAt(event->position())) {
+        crosshair_ = *w;
+        update();
+        if (onCrosshairChanged) onCrosshairChanged(crosshair_);
+    }
+}
+
+void SliceView::mouseMoveEvent(QMouseEvent* event) {
+    if ((event->buttons() & Qt::LeftButton)) {
+        mousePressEvent(event);
+    }
+    if (!onHover || !volume_) return;
+    const auto w = worldAt(event->position());
+    if (!w) {
+        onHover({});
+        return;
+    }
+    const Vec3d idx = volume_->indexFromWorld().apply(*w);
+    const auto& d = volume_->dims();
+    const std::int64_t i = std::llround(idx.x), j = std::llround(idx.y), k = std::llround(idx.z);
+    QString text = QString("%1  (%2, %3, %4) mm").arg(titleOf(orientation_))
+                       .arg(w->x, 0, 'f', 1).arg(w->y, 0, 'f', 1).arg(w->z, 0, 'f', 1);
+    if (i >= 0 && j >= 0 && k >= 0 && i < d.x && j < d.y && k < d.z) {
+        const bool ct = volume_->info().modality == "CT";
+        text += QString("  voxel [%1, %2, %3]  value %4%5").arg(i).arg(j).arg(k)
+                    .arg(volume_->value(i, j, k), 0, 'g', 6).arg(ct ? " HU" : "");
+    }
+    onHover(text);
+}
+
+void SliceView::wheelEvent(QWheelEvent* event) {
+    const int steps = event->angleDelta().y() / 120;
+    if (steps != 0) scrollSlices(steps);
+    event->accept();
+}
+
+}  // namespace lucent::viewer

@@ -1,0 +1,74 @@
+// SliceView: one axial, coronal or sagittal reformatted slice through the crosshair point
+// (lucent::mpr::reslice + window/level), radiological convention, with orientation labels on
+// the four sides and the crosshair drawn. Wheel scrolls one voxel layer, a left click moves the
+// crosshair to the clicked point; the owner links the views through the callbacks.
+#pragma once
+
+#include <QImage>
+#include <QRectF>
+#include <QWidget>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <lucent/core/math.h>
+#include <lucent/mpr/plane.h>
+#include <lucent/mpr/reslice.h>
+#include <lucent/mpr/window_level.h>
+#include <lucent/volume/volume.h>
+
+namespace lucent::viewer {
+
+class SliceView : public QWidget {
+public:
+    SliceView(mpr::Orientation orientation, QWidget* parent = nullptr);
+
+    mpr::Orientation orientation() const { return orientation_; }
+    void setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel);
+    void setWindowLevel(const mpr::WindowLevel& windowLevel);
+    const mpr::WindowLevel& windowLevel() const { return windowLevel_; }
+    // Moves the slice (and the crosshair lines) to pass through a world point.
+    void setCrosshair(const Vec3d& pointMm);
+    const Vec3d& crosshair() const { return crosshair_; }
+
+    // The voxel layer the slice shows along its volume axis, and how many there are.
+    int sliceIndex() const;
+    int sliceCount() const;
+    // Scrolls by whole voxel layers (clamped to the volume); calls onCrosshairChanged.
+    void scrollSlices(int steps);
+
+    // The world point under a widget position, if it falls on the slice image.
+    std::optional<Vec3d> worldAt(const QPointF& widgetPos) const;
+    // The widget position of a world point projected onto the slice.
+    QPointF widgetPosOf(const Vec3d& pointMm) const;
+    // Where the crosshair lines are drawn (widget coordinates).
+    QPointF crosshairWidgetPos() const { return widgetPosOf(crosshair_); }
+
+    std::function<void(const Vec3d&)> onCrosshairChanged;
+    std::function<void(const QString&)> onHover;
+
+    QSize sizeHint() const override { return {300, 300}; }
+
+protected:
+    void paintEvent(QPaintEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
+    void mouseMoveEvent(QMouseEvent* event) override;
+    void wheelEvent(QWheelEvent* event) override;
+
+private:
+    void reslice();
+    QRectF imageRect() const;
+
+    mpr::Orientation orientation_;
+    std::shared_ptr<const Volume> volume_;
+    mpr::WindowLevel windowLevel_;
+    Vec3d crosshair_{0, 0, 0};
+    std::optional<mpr::SliceImage> slice_;
+    std::optional<double> sliceOffset_;  // dot(crosshair, normal) of the resliced plane
+    QImage gray_;
+    std::string error_;
+};
+
+}  // namespace lucent::viewer

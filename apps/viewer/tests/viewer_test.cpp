@@ -1,0 +1,252 @@
+// QTest suite for lucent-view, run under QT_QPA_PLATFORM=offscreen. Frames are awaited with
+// QTRY_VERIFY_WITH_TIMEOUT on the 3D view's "full-quality frame of the latest request shown"
+// flag; there are no timing assertions. Oracles: the phantom's geometry (chosen here), the
+// dimensions SOURCES.md gives for the real dataset, and plain pixel comparisons.
+#include <QMouseEvent>
+#include <QStatusBar>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QWheelEvent>
+#include <QtTest>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+
+#include <lucent/io/open.h>
+#include <lucent/volume/phantom.h>
+
+#include "viewer_window.h"
+
+using namespace lucent;
+using namespace lucent::viewer;
+
+namespace {
+
+constexpr int kFrameTimeoutMs = 120000;  // the machine is slow and shared: generous
+
+std::shared_ptr<const Volume> phantom(std::int64_t n, double spacing) {
+    HeadPhantomOptions o;
+    o.dims = {n, n, n};
+    o.spacingMm = {spacing, spacing, spacing};
+    auto v = makeHeadPhantom(o);
+    if (!v) qFatal("phantom: %s", v.error().describe().c_str());
+    return std::make_shared<const Volume>(std::move(v).value());
+}
+
+bool frameReady(const RenderView* view, int minFullFrames) {
+    return view->idle() && view->fullFramesShown() >= minFullFrames && !view->image().isNull() &&
+           view->image().size() == view->size();
+}
+
+// Fraction of pixels whose RGB differs by more than 8 in any channel.
+double differingFraction(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) return 1.0;
+    const QImage x = a.convertToFormat(QImage::Format_RGBA8888);
+    const QImage y = b.convertToFormat(QImage::Format_RGBA8888);
+    qint64 diff = 0;
+    for (int r = 0; r < x.height(); ++r) {
+        const uchar* p = x.constScanLine(r);
+        const uchar* q = y.constScanLine(r);
+        for (int c = 0; c < x.width(); ++c) {
+            for (int k = 0; k < 3; ++k) {
+                if (std::abs(int(p[4 * c + k]) - int(q[4 * c + k])) > 8) {
+                    ++diff;
+                    break;
+                }
+            }
+        }
+    }
+    return double(diff) / double(x.width() * x.height());
+}
+
+void sendMouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
+    QApplication::sendEvent(w, &e);
+}
+
+void sendWheel(QWidget* w, QPointF pos, int delta) {
+    QWheelEvent e(pos, w->mapToGlobal(pos), QPoint(), QPoint(0, delta), Qt::NoButton, Qt::NoModifier,
+                  Qt::NoScrollPhase, false);
+    QApplication::sendEvent(w, &e);
+}
+
+std::string sharedData(const std::string& relative) {
+    const char* env = std::getenv("LUCENT_DATA_DIR");
+    const std::string dir = env && *env ? env : LUCENT_DEFAULT_DATA_DIR;
+    return dir + "/" + relative;
+}
+
+}  // namespace
+
+class ViewerTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void leftDragOrbitsTheCameraAndChangesTheImage() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.setVolume(phantom(64, 3.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+        const render::Camera before = view->lastCamera();
+        const QImage imageBefore = view->image();
+        const int frames = view->fullFramesShown();
+
+        const QPointF c(view->width() / 2.0, view->height() / 2.0);
+        sendMouse(view, QEvent::MouseButtonPress, c, Qt::LeftButton, Qt::LeftButton);
+        for (int i = 1; i <= 6; ++i) {
+            sendMouse(view, QEvent::MouseMove, c + QPointF(10.0 * i, 0), Qt::NoButton, Qt::LeftButton);
+        }
+        sendMouse(view, QEvent::MouseButtonRelease, c + QPointF(60, 0), Qt::LeftButton, Qt::NoButton);
+        QVERIFY(view->azimuthDeg() != 0.0);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+
+        const render::Camera after = view->lastCamera();
+        const double moved = length(after.position - before.position);
+        QVERIFY2(moved > 1.0, qPrintable(QString("camera moved %1 mm").arg(moved)));
+        // The focal point (volume centre) stays: it is an orbit.
+        QVERIFY(length(after.focalPoint - before.focalPoint) < 1e-6);
+        const double changed = differingFraction(imageBefore, view->image());
+        QVERIFY2(changed > 0.01, qPrintable(QString("%1 of the pixels changed").arg(changed)));
+    }
+
+    void wheelInAxialMovesTheSliceAndTheOtherCrosshairs() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        const double spacing = 3.0;
+        w.setVolume(phantom(64, spacing), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        SliceView* axial = w.axialView();
+        SliceView* coronal = w.coronalView();
+        SliceView* sagittal = w.sagittalView();
+        QCOMPARE(axial->sliceCount(), 64);
+        const int index = axial->sliceIndex();
+        const Vec3d coronalBefore = coronal->crosshair();
+        const QPointF coronalPosBefore = coronal->crosshairWidgetPos();
+        const QPointF sagittalPosBefore = sagittal->crosshairWidgetPos();
+
+        const QPointF c(axial->width() / 2.0, axial->height() / 2.0);
+        sendWheel(axial, c, 120);
+        sendWheel(axial, c, 120);
+        QCOMPARE(axial->sliceIndex(), index + 2);
+        // Two axial layers up: +z (superior) by two spacings, in both other views.
+        QVERIFY(std::abs(coronal->crosshair().z - (coronalBefore.z + 2 * spacing)) < 1e-6);
+        QVERIFY(std::abs(sagittal->crosshair().z - (coronalBefore.z + 2 * spacing)) < 1e-6);
+        QVERIFY(std::abs(coronal->crosshair().x - coronalBefore.x) < 1e-6);
+        // Superior is up in coronal and sagittal views: the horizontal line moves up.
+        QVERIFY(coronal->crosshairWidgetPos().y() < coronalPosBefore.y() - 0.5);
+        QVERIFY(sagittal->crosshairWidgetPos().y() < sagittalPosBefore.y() - 0.5);
+        QCOMPARE(coronal->sliceIndex(), 32);  // the coronal slice itself did not move
+
+        // A click in the coronal view sets the point in the other two.
+        const QPointF target = coronal->crosshairWidgetPos() + QPointF(-20, 15);
+        sendMouse(coronal, QEvent::MouseButtonPress, target, Qt::LeftButton, Qt::LeftButton);
+        sendMouse(coronal, QEvent::MouseButtonRelease, target, Qt::LeftButton, Qt::NoButton);
+        QVERIFY(axial->sliceIndex() < index + 2);          // lower on screen = inferior
+        QVERIFY(sagittal->sliceIndex() < 32);              // left on screen = patient right (-x)
+        QVERIFY(std::abs(axial->crosshair().x - coronal->crosshair().x) < 1e-9);
+        QVERIFY(std::abs(sagittal->crosshair().z - coronal->crosshair().z) < 1e-9);
+    }
+
+    void unreadableFolderShowsAnErrorAndTheNextDatasetOpens() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string bad = (tmp.path() + "/unreadable").toStdString();
+        std::filesystem::create_directories(bad);
+        {
+            std::ofstream junk(bad + "/slice001.dcm", std::ios::binary);
+            junk << "this is not a DICOM file at all, just some bytes";
+        }
+        const std::string good = (tmp.path() + "/phantom.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(32, 4.0), good).has_value());
+
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY(!w.openPath(bad));
+        QVERIFY(!w.lastError().empty());
+        QVERIFY(w.lastError().find('\n') == std::string::npos);
+        QVERIFY(w.statusBar()->currentMessage().contains("unreadable"));
+        QVERIFY(!w.volume());
+        QVERIFY(!w.openPath(tmp.path().toStdString() + "/does-not-exist.nii"));
+
+        QVERIFY(w.openPath(good));
+        QVERIFY(w.lastError().empty());
+        QVERIFY(w.volume());
+        QCOMPARE(w.volume()->dims().x, std::int64_t(32));
+        QCOMPARE(w.axialView()->sliceCount(), 32);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+        QVERIFY(w.renderView()->lastError().empty());
+    }
+
+    void opensTheSmallMriHead() {
+        const std::string path = sharedData("mri_head_small_mhd/HeadMRVolume.mhd");
+        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        // SOURCES.md: 48 x 62 x 42, 4 mm isotropic.
+        QCOMPARE(w.volume()->dims().x, std::int64_t(48));
+        QCOMPARE(w.volume()->dims().y, std::int64_t(62));
+        QCOMPARE(w.volume()->dims().z, std::int64_t(42));
+        QCOMPARE(w.axialView()->sliceCount(), 42);
+        QCOMPARE(w.coronalView()->sliceCount(), 62);
+        QCOMPARE(w.sagittalView()->sliceCount(), 48);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+        // Something was rendered: not every pixel is the background.
+        const QImage img = w.renderView()->image().convertToFormat(QImage::Format_RGBA8888);
+        int lit = 0;
+        for (int y = 0; y < img.height(); ++y)
+            for (int x = 0; x < img.width(); ++x) lit += qGray(img.pixel(x, y)) > 20;
+        QVERIFY(lit > img.width() * img.height() / 50);
+    }
+
+    void screenshotWritesAPng() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const QString input = tmp.path() + "/phantom.mha";
+        QVERIFY(io::writeVolume(*phantom(48, 4.0), input.toStdString()).has_value());
+        const QString out = tmp.path() + "/shot.png";
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("QT_QPA_PLATFORM", "offscreen");
+        p.setProcessEnvironment(env);
+        p.start(LUCENT_VIEW_PATH, {input, "--screenshot", out, "--size", "640x480"});
+        QVERIFY(p.waitForStarted(30000));
+        QVERIFY2(p.waitForFinished(300000), "lucent-view --screenshot did not finish");
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0,
+                 p.readAllStandardError().constData());
+        QImage shot(out);
+        QVERIFY(!shot.isNull());
+        QCOMPARE(shot.size(), QSize(640, 480));
+
+        // An unreadable input: exit code 2 and a one-line message.
+        QProcess q;
+        q.setProcessEnvironment(env);
+        q.start(LUCENT_VIEW_PATH, {tmp.path() + "/missing.nii", "--screenshot", tmp.path() + "/no.png"});
+        QVERIFY(q.waitForStarted(30000));
+        QVERIFY(q.waitForFinished(120000));
+        QCOMPARE(q.exitCode(), 2);
+        // Qt may print its own notes first; the viewer's message is the last line.
+        const QStringList lines = QString::fromLocal8Bit(q.readAllStandardError()).trimmed().split('\n');
+        QVERIFY(lines.last().startsWith("lucent view: "));
+        QVERIFY(lines.last().contains("missing.nii"));
+        QVERIFY(!QFile::exists(tmp.path() + "/no.png"));
+    }
+};
+
+QTEST_MAIN(ViewerTest)
+#include "viewer_test.moc"

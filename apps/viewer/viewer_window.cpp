@@ -1,0 +1,191 @@
+#include "viewer_window.h"
+
+#include <QApplication>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QStatusBar>
+
+#include <lucent/io/open.h>
+#include <lucent/transfer/presets.h>
+
+namespace lucent::viewer {
+
+namespace {
+const char* const kModes[] = {"composite", "mip", "minip", "average", "isosurface"};
+
+bool looksLikeCt(const Volume& volume, const ValueRange& range) {
+    return volume.info().modality == "CT" || range.min <= -900;
+}
+}  // namespace
+
+ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
+    setWindowTitle("Lucent");
+
+    auto* central = new QWidget(this);
+    auto* outer = new QHBoxLayout(central);
+    outer->setContentsMargins(2, 2, 2, 2);
+    auto* gridHost = new QWidget(central);
+    auto* grid = new QGridLayout(gridHost);
+    grid->setContentsMargins(0, 0, 0, 0);
+    grid->setSpacing(2);
+    render_ = new RenderView(gridHost);
+    axial_ = new SliceView(mpr::Orientation::Axial, gridHost);
+    coronal_ = new SliceView(mpr::Orientation::Coronal, gridHost);
+    sagittal_ = new SliceView(mpr::Orientation::Sagittal, gridHost);
+    grid->addWidget(render_, 0, 0);
+    grid->addWidget(axial_, 0, 1);
+    grid->addWidget(coronal_, 1, 0);
+    grid->addWidget(sagittal_, 1, 1);
+    grid->setRowStretch(0, 1);
+    grid->setRowStretch(1, 1);
+    grid->setColumnStretch(0, 1);
+    grid->setColumnStretch(1, 1);
+    outer->addWidget(gridHost, 1);
+
+    auto* panel = new QWidget(central);
+    panel->setFixedWidth(240);
+    auto* form = new QFormLayout(panel);
+    presetBox_ = new QComboBox(panel);
+    presetBox_->addItem("automatic", QString());
+    for (const auto& name : transfer::presetNames()) {
+        presetBox_->addItem(QString::fromStdString(name), QString::fromStdString(name));
+    }
+    modeBox_ = new QComboBox(panel);
+    modeBox_->addItem("preset default", QString());
+    for (const char* m : kModes) modeBox_->addItem(m, QString(m));
+    windowBox_ = new QComboBox(panel);
+    windowBox_->addItem("default", QString());
+    for (const auto& p : mpr::windowPresets()) {
+        windowBox_->addItem(QString("%1 (W%2 L%3)").arg(p.name).arg(p.windowLevel.window).arg(p.windowLevel.level),
+                            QString(p.name));
+    }
+    auto* reset = new QPushButton("Reset 3D view", panel);
+    frameLabel_ = new QLabel("-", panel);
+    infoLabel_ = new QLabel("no volume", panel);
+    infoLabel_->setWordWrap(true);
+    form->addRow("Preset", presetBox_);
+    form->addRow("Mode", modeBox_);
+    form->addRow("W/L", windowBox_);
+    form->addRow(reset);
+    form->addRow("Frame", frameLabel_);
+    form->addRow(infoLabel_);
+    outer->addWidget(panel);
+    setCentralWidget(central);
+
+    QObject::connect(presetBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        render_->setPreset(presetBox_->itemData(i).toString().toStdString());
+    });
+    QObject::connect(modeBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        render_->setMode(modeBox_->itemData(i).toString().toStdString());
+    });
+    QObject::connect(windowBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        const auto name = windowBox_->itemData(i).toString().toStdString();
+        const auto wl = name.empty() ? std::optional(defaultWindow_) : mpr::windowPreset(name);
+        if (!wl) return;
+        for (auto* v : {axial_, coronal_, sagittal_}) v->setWindowLevel(*wl);
+    });
+    QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
+
+    for (auto* v : {axial_, coronal_, sagittal_}) {
+        v->onCrosshairChanged = [this](const Vec3d& p) { setCrosshair(p); };
+        v->onHover = [this](const QString& text) {
+            if (text.isEmpty()) statusBar()->clearMessage();
+            else statusBar()->showMessage(text);
+        };
+    }
+    render_->onFrame = [this](bool full) {
+        frameLabel_->setText(QString("%1 ms%2").arg(render_->lastFrameMs(), 0, 'f', 0).arg(full ? "" : " (coarse)"));
+        if (!render_->lastError().empty()) showError(render_->lastError());
+    };
+
+    auto* file = menuBar()->addMenu("&File");
+    file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
+    file->addAction("Open &folder...", this, [this] { openDialog(true); });
+    file->addAction("Save &screenshot...", this, [this] { saveScreenshotDialog(); });
+    file->addSeparator();
+    file->addAction("&Quit", QKeySequence::Quit, this, [this] { close(); });
+
+    statusBar()->showMessage("File > Open to load a volume");
+    resize(1200, 850);
+}
+
+bool ViewerWindow::openPath(const std::filesystem::path& path) {
+    statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
+    QApplication::setOverrideCursor(Qt::WaitCursor);
+    auto loaded = io::open(path);
+    QApplication::restoreOverrideCursor();
+    if (!loaded) {
+        showError(loaded.error().describe());
+        return false;
+    }
+    lastError_.clear();
+    auto volume = std::make_shared<const Volume>(std::move(loaded).value());
+    render::RenderOptions options = render_->baseOptions();
+    options.inputPath = path.string();
+    render_->setBaseOptions(options);
+    setVolume(std::move(volume), QString::fromStdString(path.filename().string()));
+    return true;
+}
+
+void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString& title) {
+    volume_ = std::move(volume);
+    const ValueRange range = volume_->range();
+    defaultWindow_ = looksLikeCt(*volume_, range) ? mpr::WindowLevel{400, 40} : mpr::fullRangeWindow(range);
+    const auto name = windowBox_->itemData(windowBox_->currentIndex()).toString().toStdString();
+    const auto preset = name.empty() ? std::nullopt : mpr::windowPreset(name);
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, preset.value_or(defaultWindow_));
+    render_->setVolume(volume_);
+    const auto& d = volume_->dims();
+    const auto& s = volume_->spacingMm();
+    infoLabel_->setText(QString("%1\n%2 x %3 x %4 voxels\n%5 x %6 x %7 mm\n%8 %9\nrange %10 .. %11")
+                            .arg(title).arg(d.x).arg(d.y).arg(d.z)
+                            .arg(s.x, 0, 'g', 4).arg(s.y, 0, 'g', 4).arg(s.z, 0, 'g', 4)
+                            .arg(QString::fromStdString(volume_->info().modality))
+                            .arg(toString(volume_->type()))
+                            .arg(range.min, 0, 'g', 6).arg(range.max, 0, 'g', 6));
+    setWindowTitle(QString("Lucent - %1").arg(title));
+    statusBar()->showMessage(QString("loaded %1").arg(title), 5000);
+}
+
+void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
+    render_->setBaseOptions(options);
+    const int p = presetBox_->findData(QString::fromStdString(options.preset));
+    const int m = modeBox_->findData(QString::fromStdString(options.mode));
+    const QSignalBlocker b1(presetBox_), b2(modeBox_);
+    presetBox_->setCurrentIndex(p >= 0 ? p : 0);
+    modeBox_->setCurrentIndex(m >= 0 ? m : 0);
+}
+
+void ViewerWindow::setCrosshair(const Vec3d& pointMm) {
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setCrosshair(pointMm);
+}
+
+void ViewerWindow::showError(const std::string& message) {
+    lastError_ = message;
+    statusBar()->showMessage(QString::fromStdString(message));
+    if (errorDialogs_) {
+        auto* box = new QMessageBox(QMessageBox::Warning, "Lucent", QString::fromStdString(message),
+                                    QMessageBox::Ok, this);
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->open();
+    }
+}
+
+void ViewerWindow::openDialog(bool folder) {
+    const QString path = folder ? QFileDialog::getExistingDirectory(this, "Open folder (DICOM series, image stack)")
+                                : QFileDialog::getOpenFileName(this, "Open volume");
+    if (!path.isEmpty()) openPath(path.toStdString());
+}
+
+void ViewerWindow::saveScreenshotDialog() {
+    const QString path = QFileDialog::getSaveFileName(this, "Save screenshot", "lucent.png", "PNG (*.png)");
+    if (path.isEmpty()) return;
+    if (!grab().save(path, "PNG")) showError(path.toStdString() + ": cannot write the screenshot");
+}
+
+}  // namespace lucent::viewer

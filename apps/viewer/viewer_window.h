@@ -1,0 +1,67 @@
+// ViewerWindow: the main window. A 2x2 grid (3D, axial, coronal, sagittal), a side panel with
+// the appearance preset, render mode and slice window, File > Open (file or folder) and a
+// status bar with the position and voxel value under the cursor.
+#pragma once
+
+#include <QComboBox>
+#include <QLabel>
+#include <QMainWindow>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <lucent/render/render_options.h>
+#include <lucent/volume/volume.h>
+
+#include "render_view.h"
+#include "slice_view.h"
+
+namespace lucent::viewer {
+
+class ViewerWindow : public QMainWindow {
+public:
+    explicit ViewerWindow(QWidget* parent = nullptr);
+
+    // Reads any supported input with lucent::io::open. On failure the reader's one-line message
+    // goes to the status bar (and a message box unless error dialogs are off) and the current
+    // volume stays loaded; returns false.
+    bool openPath(const std::filesystem::path& path);
+    void setVolume(std::shared_ptr<const Volume> volume, const QString& title);
+    std::shared_ptr<const Volume> volume() const { return volume_; }
+    // Options for the 3D view (from a scene file); keeps the panel's choices in sync.
+    void setRenderOptions(const render::RenderOptions& options);
+
+    // Message boxes for errors (off in tests and headless use: the status bar still shows them).
+    void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
+    const std::string& lastError() const { return lastError_; }
+
+    RenderView* renderView() const { return render_; }
+    SliceView* axialView() const { return axial_; }
+    SliceView* coronalView() const { return coronal_; }
+    SliceView* sagittalView() const { return sagittal_; }
+    QComboBox* presetBox() const { return presetBox_; }
+    QComboBox* modeBox() const { return modeBox_; }
+
+private:
+    void showError(const std::string& message);
+    void setCrosshair(const Vec3d& pointMm);
+    void openDialog(bool folder);
+    void saveScreenshotDialog();
+
+    RenderView* render_ = nullptr;
+    SliceView* axial_ = nullptr;
+    SliceView* coronal_ = nullptr;
+    SliceView* sagittal_ = nullptr;
+    QComboBox* presetBox_ = nullptr;
+    QComboBox* modeBox_ = nullptr;
+    QComboBox* windowBox_ = nullptr;
+    QLabel* frameLabel_ = nullptr;
+    QLabel* infoLabel_ = nullptr;
+    std::shared_ptr<const Volume> volume_;
+    mpr::WindowLevel defaultWindow_;
+    std::string lastError_;
+    bool errorDialogs_ = true;
+};
+
+}  // namespace lucent::viewer
