@@ -1,6 +1,10 @@
 # lucent-view: the Qt 6 Widgets viewer. The widgets live in lucent_viewer (a static library the
-# QTest suite links too); main.cpp only parses the command line. No Q_OBJECT anywhere: signals
-# are connected to lambdas, so no moc step is needed.
+# QTest suite links too); main.cpp only parses the command line. The viewer has no Q_OBJECT:
+# signals are connected to lambdas, so only the QTest class (its tests are slots) needs moc.
+if(LUCENT_FUZZ)
+  return()  # the fuzz build instruments the readers; the viewer is not part of it
+endif()
+
 add_library(lucent_viewer STATIC
   render_view.cpp
   slice_view.cpp
