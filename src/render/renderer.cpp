@@ -216,13 +216,22 @@ void resolve(const Prepared& prep, const Scene& scene, const RenderParams& param
                             prep.mode == RenderMode::Average;
     const double winLo = prep.window.lower, winSpan = prep.window.upper - prep.window.lower;
     const int d = params.downscale;
-    parallelFor(params.height, [&](std::int64_t yRow) {
+    // Each buffer pixel is encoded once; a coarse pass is then upscaled by copying.
+    const bool direct = d == 1 && frame.width == params.width && frame.height == params.height;
+    std::vector<std::uint8_t> bufRgba;
+    std::vector<float> bufValues;
+    if (!direct) {
+        bufRgba.assign(frame.pixels.size() * 4, 0);
+        bufValues.assign(frame.pixels.size(), std::numeric_limits<float>::quiet_NaN());
+    }
+    std::uint8_t* rgbaOut = direct ? out.image.rgba.data() : bufRgba.data();
+    float* valuesOut = direct ? out.values.data() : bufValues.data();
+    parallelFor(frame.height, [&](std::int64_t yRow) {
         const int y = int(yRow);
-        for (int x = 0; x < params.width; ++x) {
-            const int bx = std::min(frame.width - 1, x / d), by = std::min(frame.height - 1, y / d);
-            const PixelOut& p = frame.pixels[std::size_t(by) * std::size_t(frame.width) + std::size_t(bx)];
-            const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
-            std::uint8_t* px = &out.image.rgba[4 * o];
+        for (int x = 0; x < frame.width; ++x) {
+            const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
+            const PixelOut& p = frame.pixels[o];
+            std::uint8_t* px = rgbaOut + 4 * o;
             // Straight alpha, display-encoded bytes.
             std::uint8_t r = 0, g = 0, b = 0, a = 0;
             if (!p.hit && !scene.transparentBackground) {
@@ -234,9 +243,9 @@ void resolve(const Prepared& prep, const Scene& scene, const RenderParams& param
                 // The grey window maps values to display intensity directly (as window/level).
                 r = g = b = toByte(std::clamp((p.value - winLo) / winSpan, 0.0, 1.0));
                 a = 255;
-                out.values[o] = float(p.value);
+                valuesOut[o] = float(p.value);
             } else {
-                if (p.hit) out.values[o] = float(p.a);
+                if (p.hit) valuesOut[o] = float(p.a);
                 if (scene.transparentBackground) {
                     a = toByte(p.a);
                     if (p.a > 0) {
@@ -255,6 +264,17 @@ void resolve(const Prepared& prep, const Scene& scene, const RenderParams& param
             px[1] = g;
             px[2] = b;
             px[3] = a;
+        }
+    }, params.threads);
+    if (direct) return;
+    parallelFor(params.height, [&](std::int64_t yRow) {
+        const int y = int(yRow);
+        const std::size_t by = std::size_t(std::min(frame.height - 1, y / d));
+        for (int x = 0; x < params.width; ++x) {
+            const std::size_t b = by * std::size_t(frame.width) + std::size_t(std::min(frame.width - 1, x / d));
+            const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
+            std::copy_n(&bufRgba[4 * b], 4, &out.image.rgba[4 * o]);
+            out.values[o] = bufValues[b];
         }
     }, params.threads);
 }
