@@ -1,5 +1,6 @@
 #include "slice_view.h"
 
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -164,6 +165,11 @@ void SliceView::paintEvent(QPaintEvent*) {
 }
 
 void SliceView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::RightButton) {
+        windowDragStart_ = event->position();
+        windowDragBase_ = windowLevel_;
+        return;
+    }
     if (event->button() != Qt::LeftButton) return;
     if (auto w = worldAt(event->position())) {
         crosshair_ = *w;
@@ -174,7 +180,21 @@ void SliceView::mousePressEvent(QMouseEvent* event) {
 
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
     if ((event->buttons() & Qt::LeftButton)) {
-        mousePressEvent(event);
+        if (auto w = worldAt(event->position())) {
+            crosshair_ = *w;
+            update();
+            if (onCrosshairChanged) onCrosshairChanged(crosshair_);
+        }
+    }
+    if ((event->buttons() & Qt::RightButton) && windowDragStart_) {
+        // One view height of drag scales the window by e^2 or moves the level by one window.
+        const QPointF d = event->position() - *windowDragStart_;
+        const double h = std::max(1, height());
+        mpr::WindowLevel wl;
+        wl.window = std::max(1e-3, windowDragBase_.window * std::exp(2.0 * d.x() / h));
+        wl.level = windowDragBase_.level - d.y() / h * windowDragBase_.window;
+        setWindowLevel(wl);
+        if (onWindowLevelChanged) onWindowLevelChanged(wl);
     }
     if (!onHover || !volume_) return;
     const auto w = worldAt(event->position());
@@ -193,6 +213,21 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
                     .arg(volume_->value(i, j, k), 0, 'g', 6).arg(ct ? " HU" : "");
     }
     onHover(text);
+}
+
+void SliceView::mouseReleaseEvent(QMouseEvent* event) {
+    if (event->button() == Qt::RightButton) windowDragStart_.reset();
+}
+
+void SliceView::keyPressEvent(QKeyEvent* event) {
+    switch (event->key()) {
+        case Qt::Key_Up: case Qt::Key_Right: scrollSlices(1); break;
+        case Qt::Key_Down: case Qt::Key_Left: scrollSlices(-1); break;
+        case Qt::Key_PageUp: scrollSlices(10); break;
+        case Qt::Key_PageDown: scrollSlices(-10); break;
+        default: QWidget::keyPressEvent(event); return;
+    }
+    event->accept();
 }
 
 void SliceView::wheelEvent(QWheelEvent* event) {

@@ -1,7 +1,8 @@
 // SliceView: one axial, coronal or sagittal reformatted slice through the crosshair point
 // (lucent::mpr::reslice + window/level), radiological convention, with orientation labels on
-// the four sides and the crosshair drawn. Wheel scrolls one voxel layer, a left click moves the
-// crosshair to the clicked point; the owner links the views through the callbacks.
+// the four sides and the crosshair drawn. Wheel, arrow and page keys scroll voxel layers, a left
+// click moves the crosshair to the clicked point, right-drag changes window/level; the owner links
+// the views through the callbacks.
 #pragma once
 
 #include <QImage>
@@ -48,6 +49,8 @@ public:
 
     std::function<void(const Vec3d&)> onCrosshairChanged;
     std::function<void(const QString&)> onHover;
+    // Right-drag changes window (horizontal) and level (vertical); the owner applies it to all.
+    std::function<void(const mpr::WindowLevel&)> onWindowLevelChanged;
 
     QSize sizeHint() const override { return {300, 300}; }
 
@@ -55,7 +58,9 @@ protected:
     void paintEvent(QPaintEvent* event) override;
     void mousePressEvent(QMouseEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
+    void mouseReleaseEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
+    void keyPressEvent(QKeyEvent* event) override;
 
 private:
     void reslice();
@@ -69,6 +74,8 @@ private:
     std::optional<double> sliceOffset_;  // dot(crosshair, normal) of the resliced plane
     QImage gray_;
     std::string error_;
+    std::optional<QPointF> windowDragStart_;
+    mpr::WindowLevel windowDragBase_;
 };
 
 }  // namespace lucent::viewer

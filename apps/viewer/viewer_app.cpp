@@ -89,13 +89,14 @@ int runViewer(int argc, char** argv) {
 
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
-    if (!input.empty() && !window.openPath(input) && headless) return fail(2, window.lastError());
-    if (sceneOptions) window.setRenderOptions(*sceneOptions);
-
     if (!headless) {
+        if (sceneOptions) window.setRenderOptions(*sceneOptions);
+        if (!input.empty()) window.openPathAsync(input);
         window.show();
         return app.exec();
     }
+    if (!window.openPath(input)) return fail(2, window.lastError());
+    if (sceneOptions) window.setRenderOptions(*sceneOptions);
     auto wh = render::parseSize(parser.value(size).toStdString());
     if (!wh) return fail(1, wh.error().describe());
     bool okTimeout = false;

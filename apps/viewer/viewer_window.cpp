@@ -1,6 +1,9 @@
 #include "viewer_window.h"
 
 #include <QApplication>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
@@ -64,6 +67,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         windowBox_->addItem(QString("%1 (W%2 L%3)").arg(p.name).arg(p.windowLevel.window).arg(p.windowLevel.level),
                             QString(p.name));
     }
+    viewBox_ = new QComboBox(panel);
+    for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"}) viewBox_->addItem(v, QString(v));
     auto* reset = new QPushButton("Reset 3D view", panel);
     frameLabel_ = new QLabel("-", panel);
     infoLabel_ = new QLabel("no volume", panel);
@@ -71,6 +76,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     form->addRow("Preset", presetBox_);
     form->addRow("Mode", modeBox_);
     form->addRow("W/L", windowBox_);
+    form->addRow("View", viewBox_);
     form->addRow(reset);
     form->addRow("Frame", frameLabel_);
     form->addRow(infoLabel_);
@@ -89,10 +95,24 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         if (!wl) return;
         for (auto* v : {axial_, coronal_, sagittal_}) v->setWindowLevel(*wl);
     });
+    QObject::connect(viewBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        render::RenderOptions o = render_->baseOptions();
+        o.view = viewBox_->itemData(i).toString().toStdString();
+        o.camera.reset();  // a standard view replaces a scene file's explicit camera
+        o.azimuthDeg = o.elevationDeg = o.rollDeg = 0;
+        render_->setBaseOptions(o);
+        render_->resetView();
+    });
     QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
 
     for (auto* v : {axial_, coronal_, sagittal_}) {
         v->onCrosshairChanged = [this](const Vec3d& p) { setCrosshair(p); };
+        v->onWindowLevelChanged = [this, v](const mpr::WindowLevel& wl) {
+            for (auto* other : {axial_, coronal_, sagittal_}) {
+                if (other != v) other->setWindowLevel(wl);
+            }
+            statusBar()->showMessage(QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
+        };
         v->onHover = [this](const QString& text) {
             if (text.isEmpty()) statusBar()->clearMessage();
             else statusBar()->showMessage(text);
@@ -110,26 +130,84 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     file->addSeparator();
     file->addAction("&Quit", QKeySequence::Quit, this, [this] { close(); });
 
+    progress_ = new QProgressBar(this);
+    progress_->setRange(0, 100);
+    progress_->setMaximumWidth(200);
+    progress_->hide();
+    statusBar()->addPermanentWidget(progress_);
+    setAcceptDrops(true);
+
     statusBar()->showMessage("File > Open to load a volume");
     resize(1200, 850);
 }
 
+ViewerWindow::~ViewerWindow() {
+    loadGeneration_.fetch_add(1);  // the loader's progress callback then cancels
+    if (loader_.joinable()) loader_.join();
+}
+
+void ViewerWindow::openPathAsync(const std::filesystem::path& path) {
+    const std::uint64_t gen = loadGeneration_.fetch_add(1) + 1;
+    if (loader_.joinable()) loader_.join();  // the previous load returns soon: it is cancelled
+    loading_ = true;
+    progress_->setValue(0);
+    progress_->show();
+    statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
+    loader_ = std::thread([this, gen, path] {
+        io::ReadOptions options;
+        options.progress = [this, gen](double fraction) {
+            QMetaObject::invokeMethod(this, [this, gen, fraction] {
+                if (gen == loadGeneration_.load()) progress_->setValue(int(fraction * 100));
+            }, Qt::QueuedConnection);
+            return gen == loadGeneration_.load();
+        };
+        auto volume = std::make_shared<Result<Volume>>(io::open(path, options));
+        QMetaObject::invokeMethod(this, [this, gen, path, volume] {
+            if (gen != loadGeneration_.load()) return;
+            loading_ = false;
+            progress_->hide();
+            loaded(path, std::move(*volume));
+        }, Qt::QueuedConnection);
+    });
+}
+
+void ViewerWindow::dragEnterEvent(QDragEnterEvent* event) {
+    if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void ViewerWindow::dropEvent(QDropEvent* event) {
+    const auto urls = event->mimeData()->urls();
+    if (!urls.isEmpty() && urls.front().isLocalFile()) {
+        openPathAsync(urls.front().toLocalFile().toStdString());
+        event->acceptProposedAction();
+    }
+}
+
 bool ViewerWindow::openPath(const std::filesystem::path& path) {
+    loadGeneration_.fetch_add(1);  // supersedes a background load
     statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
     QApplication::setOverrideCursor(Qt::WaitCursor);
-    auto loaded = io::open(path);
+    auto volume = io::open(path);
     QApplication::restoreOverrideCursor();
-    if (!loaded) {
-        showError(loaded.error().describe());
-        return false;
+    loading_ = false;
+    progress_->hide();
+    const bool ok = volume.has_value();
+    loaded(path, std::move(volume));
+    return ok;
+}
+
+void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> result) {
+    if (!result) {
+        showError(result.error().describe());
+        return;
     }
     lastError_.clear();
-    auto volume = std::make_shared<const Volume>(std::move(loaded).value());
+    auto volume = std::make_shared<const Volume>(std::move(result).value());
     render::RenderOptions options = render_->baseOptions();
     options.inputPath = path.string();
     render_->setBaseOptions(options);
-    setVolume(std::move(volume), QString::fromStdString(path.filename().string()));
-    return true;
+    const auto name = path.filename().empty() ? path.parent_path().filename() : path.filename();
+    setVolume(std::move(volume), QString::fromStdString(name.string()));
 }
 
 void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString& title) {
@@ -179,7 +257,7 @@ void ViewerWindow::showError(const std::string& message) {
 void ViewerWindow::openDialog(bool folder) {
     const QString path = folder ? QFileDialog::getExistingDirectory(this, "Open folder (DICOM series, image stack)")
                                 : QFileDialog::getOpenFileName(this, "Open volume");
-    if (!path.isEmpty()) openPath(path.toStdString());
+    if (!path.isEmpty()) openPathAsync(path.toStdString());
 }
 
 void ViewerWindow::saveScreenshotDialog() {

@@ -6,10 +6,13 @@
 #include <QComboBox>
 #include <QLabel>
 #include <QMainWindow>
+#include <QProgressBar>
 
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <lucent/render/render_options.h>
 #include <lucent/volume/volume.h>
@@ -22,11 +25,16 @@ namespace lucent::viewer {
 class ViewerWindow : public QMainWindow {
 public:
     explicit ViewerWindow(QWidget* parent = nullptr);
+    ~ViewerWindow() override;
 
     // Reads any supported input with lucent::io::open. On failure the reader's one-line message
     // goes to the status bar (and a message box unless error dialogs are off) and the current
     // volume stays loaded; returns false.
     bool openPath(const std::filesystem::path& path);
+    // The same on a loader thread, with a progress bar in the status bar (File > Open, drag and
+    // drop, the command line). A newer load supersedes one in progress.
+    void openPathAsync(const std::filesystem::path& path);
+    bool loading() const { return loading_; }
     void setVolume(std::shared_ptr<const Volume> volume, const QString& title);
     std::shared_ptr<const Volume> volume() const { return volume_; }
     // Options for the 3D view (from a scene file); keeps the panel's choices in sync.
@@ -42,12 +50,18 @@ public:
     SliceView* sagittalView() const { return sagittal_; }
     QComboBox* presetBox() const { return presetBox_; }
     QComboBox* modeBox() const { return modeBox_; }
+    QComboBox* viewBox() const { return viewBox_; }
+
+protected:
+    void dragEnterEvent(QDragEnterEvent* event) override;
+    void dropEvent(QDropEvent* event) override;
 
 private:
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
     void saveScreenshotDialog();
+    void loaded(const std::filesystem::path& path, Result<Volume> volume);
 
     RenderView* render_ = nullptr;
     SliceView* axial_ = nullptr;
@@ -56,12 +70,17 @@ private:
     QComboBox* presetBox_ = nullptr;
     QComboBox* modeBox_ = nullptr;
     QComboBox* windowBox_ = nullptr;
+    QComboBox* viewBox_ = nullptr;
+    QProgressBar* progress_ = nullptr;
     QLabel* frameLabel_ = nullptr;
     QLabel* infoLabel_ = nullptr;
     std::shared_ptr<const Volume> volume_;
     mpr::WindowLevel defaultWindow_;
     std::string lastError_;
     bool errorDialogs_ = true;
+    bool loading_ = false;
+    std::atomic<std::uint64_t> loadGeneration_{0};
+    std::thread loader_;
 };
 
 }  // namespace lucent::viewer

@@ -15,6 +15,7 @@
 #include <memory>
 
 #include <lucent/io/open.h>
+#include <lucent/render/render_options.h>
 #include <lucent/volume/phantom.h>
 
 #include "viewer_window.h"
@@ -146,6 +147,17 @@ private slots:
         QVERIFY(sagittal->crosshairWidgetPos().y() < sagittalPosBefore.y() - 0.5);
         QCOMPARE(coronal->sliceIndex(), 32);  // the coronal slice itself did not move
 
+        // Arrow keys scroll too.
+        QTest::keyClick(axial, Qt::Key_Up);
+        QCOMPARE(axial->sliceIndex(), index + 3);
+        QTest::keyClick(axial, Qt::Key_Down);
+        QCOMPARE(axial->sliceIndex(), index + 2);
+        // Wheel at the last layer stays there.
+        for (int i = 0; i < 80; ++i) sendWheel(axial, c, 120);
+        QCOMPARE(axial->sliceIndex(), 63);
+        for (int i = 0; i < 61 - index; ++i) sendWheel(axial, c, -120);
+        QCOMPARE(axial->sliceIndex(), index + 2);
+
         // A click in the coronal view sets the point in the other two.
         const QPointF target = coronal->crosshairWidgetPos() + QPointF(-20, 15);
         sendMouse(coronal, QEvent::MouseButtonPress, target, Qt::LeftButton, Qt::LeftButton);
@@ -154,6 +166,25 @@ private slots:
         QVERIFY(sagittal->sliceIndex() < 32);              // left on screen = patient right (-x)
         QVERIFY(std::abs(axial->crosshair().x - coronal->crosshair().x) < 1e-9);
         QVERIFY(std::abs(sagittal->crosshair().z - coronal->crosshair().z) < 1e-9);
+    }
+
+    void rightDragChangesWindowLevelInAllSliceViews() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        SliceView* axial = w.axialView();
+        const mpr::WindowLevel before = axial->windowLevel();
+        const QPointF c(axial->width() / 2.0, axial->height() / 2.0);
+        sendMouse(axial, QEvent::MouseButtonPress, c, Qt::RightButton, Qt::RightButton);
+        sendMouse(axial, QEvent::MouseMove, c + QPointF(40, 20), Qt::NoButton, Qt::RightButton);
+        sendMouse(axial, QEvent::MouseButtonRelease, c + QPointF(40, 20), Qt::RightButton, Qt::NoButton);
+        QVERIFY(axial->windowLevel().window > before.window);  // drag right widens
+        QVERIFY(axial->windowLevel().level < before.level);    // drag down lowers the level
+        QCOMPARE(w.coronalView()->windowLevel().window, axial->windowLevel().window);
+        QCOMPARE(w.sagittalView()->windowLevel().level, axial->windowLevel().level);
     }
 
     void unreadableFolderShowsAnErrorAndTheNextDatasetOpens() {
@@ -187,6 +218,19 @@ private slots:
         QCOMPARE(w.axialView()->sliceCount(), 32);
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
         QVERIFY(w.renderView()->lastError().empty());
+
+        // The same through the background loader (File > Open, drag and drop).
+        w.openPathAsync(bad);
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading(), kFrameTimeoutMs);
+        QVERIFY(!w.lastError().empty());
+        QCOMPARE(w.volume()->dims().x, std::int64_t(32));  // the loaded volume stays
+        const std::string other = (tmp.path() + "/phantom24.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(24, 5.0), other).has_value());
+        w.openPathAsync(other);
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading(), kFrameTimeoutMs);
+        QVERIFY(w.lastError().empty());
+        QCOMPARE(w.volume()->dims().x, std::int64_t(24));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
     }
 
     void opensTheSmallMriHead() {
@@ -232,6 +276,30 @@ private slots:
         QImage shot(out);
         QVERIFY(!shot.isNull());
         QCOMPARE(shot.size(), QSize(640, 480));
+
+        // A scene file naming the input (as `lucent render --save-scene` writes), MIP mode.
+        render::RenderOptions options;
+        options.inputPath = input.toStdString();
+        options.mode = "mip";
+        auto volume = io::open(input.toStdString());
+        QVERIFY(volume.has_value());
+        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), options);
+        QVERIFY(setup.has_value());
+        const QString scenePath = tmp.path() + "/scene.json";
+        {
+            std::ofstream f(scenePath.toStdString());
+            f << render::sceneToJson(options, *setup);
+        }
+        const QString out2 = tmp.path() + "/scene.png";
+        QProcess r;
+        r.setProcessEnvironment(env);
+        r.start(LUCENT_VIEW_PATH, {"--scene", scenePath, "--screenshot", out2, "--size", "640x480"});
+        QVERIFY(r.waitForStarted(30000));
+        QVERIFY(r.waitForFinished(300000));
+        QVERIFY2(r.exitCode() == 0, r.readAllStandardError().constData());
+        QImage sceneShot(out2);
+        QCOMPARE(sceneShot.size(), QSize(640, 480));
+        QVERIFY(sceneShot != shot);  // MIP instead of the automatic composite preset
 
         // An unreadable input: exit code 2 and a one-line message.
         QProcess q;
