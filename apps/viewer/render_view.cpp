@@ -196,25 +196,31 @@ void RenderView::resizeEvent(QResizeEvent*) {
 }
 
 void RenderView::mousePressEvent(QMouseEvent* event) {
-    if (event->button() == Qt::LeftButton) {
+    if (event->button() == Qt::LeftButton || event->button() == Qt::RightButton) {
         dragging_ = true;
         lastMouse_ = event->position().toPoint();
     }
 }
 
 void RenderView::mouseMoveEvent(QMouseEvent* event) {
-    if (!dragging_ || !(event->buttons() & Qt::LeftButton)) return;
+    if (!dragging_ || !(event->buttons() & (Qt::LeftButton | Qt::RightButton))) return;
     const QPoint pos = event->position().toPoint();
     const QPoint d = pos - lastMouse_;
     lastMouse_ = pos;
     if (d.isNull()) return;
+    if (!(event->buttons() & Qt::LeftButton)) {  // right-drag: up zooms in
+        zoom_ = std::clamp(zoom_ * std::exp(-2.0 * d.y() / std::max(1, height())), 0.1, 20.0);
+        request(false);
+        refineTimer_.start();
+        return;
+    }
     // Half a turn across the view's width; dragging right turns the volume to the right.
     const double degPerPixel = 180.0 / std::max(1, width());
     orbit(-d.x() * degPerPixel, d.y() * degPerPixel, true);
 }
 
 void RenderView::mouseReleaseEvent(QMouseEvent* event) {
-    if (event->button() == Qt::LeftButton && dragging_) {
+    if ((event->button() == Qt::LeftButton || event->button() == Qt::RightButton) && dragging_) {
         dragging_ = false;
         refineTimer_.stop();
         request(true);

@@ -1,5 +1,5 @@
 // RenderView: the 3D view. Shows frames of lucent::render::Renderer rendered on a worker
-// thread; left-drag orbits, wheel zooms. While the mouse moves frames are coarse (downscaled,
+// thread; left-drag orbits, wheel and right-drag zoom, double-click resets. While the mouse moves frames are coarse (downscaled,
 // larger step); shortly after it stops a full-quality frame replaces them. Every request bumps
 // a generation counter; the renderer's progress callback cancels frames of older generations.
 #pragma once

@@ -219,6 +219,10 @@ void SliceView::mouseReleaseEvent(QMouseEvent* event) {
     if (event->button() == Qt::RightButton) windowDragStart_.reset();
 }
 
+void SliceView::mouseDoubleClickEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton && onDoubleClick) onDoubleClick();
+}
+
 void SliceView::keyPressEvent(QKeyEvent* event) {
     switch (event->key()) {
         case Qt::Key_Up: case Qt::Key_Right: scrollSlices(1); break;

@@ -49,6 +49,7 @@ public:
 
     std::function<void(const Vec3d&)> onCrosshairChanged;
     std::function<void(const QString&)> onHover;
+    std::function<void()> onDoubleClick;  // the owner maximises / restores the view
     // Right-drag changes window (horizontal) and level (vertical); the owner applies it to all.
     std::function<void(const mpr::WindowLevel&)> onWindowLevelChanged;
 
@@ -61,6 +62,7 @@ protected:
     void mouseReleaseEvent(QMouseEvent* event) override;
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
+    void mouseDoubleClickEvent(QMouseEvent* event) override;
 
 private:
     void reslice();

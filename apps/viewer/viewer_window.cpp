@@ -1,6 +1,8 @@
 #include "viewer_window.h"
 
 #include <QApplication>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QMimeData>
@@ -13,6 +15,7 @@
 #include <QPushButton>
 #include <QStatusBar>
 
+#include <lucent/io/file_util.h>
 #include <lucent/io/open.h>
 #include <lucent/transfer/presets.h>
 
@@ -69,6 +72,19 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     }
     viewBox_ = new QComboBox(panel);
     for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"}) viewBox_->addItem(v, QString(v));
+    auto* shading = new QCheckBox("Shading", panel);
+    shading->setChecked(true);
+    auto* shift = new QDoubleSpinBox(panel);
+    shift->setRange(-2000, 2000);
+    shift->setSingleStep(10);
+    shift->setToolTip("shifts the transfer function along the value axis");
+    auto* iso = new QDoubleSpinBox(panel);
+    iso->setRange(-1e6, 1e6);
+    iso->setDecimals(1);
+    iso->setSpecialValueText("preset");
+    iso->setToolTip("isosurface value (isosurface mode); the lowest value = the preset's surfaces");
+    iso->setMinimum(-1e6);
+    iso->setValue(-1e6);
     auto* reset = new QPushButton("Reset 3D view", panel);
     frameLabel_ = new QLabel("-", panel);
     infoLabel_ = new QLabel("no volume", panel);
@@ -77,6 +93,9 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     form->addRow("Mode", modeBox_);
     form->addRow("W/L", windowBox_);
     form->addRow("View", viewBox_);
+    form->addRow(shading);
+    form->addRow("Shift", shift);
+    form->addRow("Iso value", iso);
     form->addRow(reset);
     form->addRow("Frame", frameLabel_);
     form->addRow(infoLabel_);
@@ -103,6 +122,22 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         render_->setBaseOptions(o);
         render_->resetView();
     });
+    QObject::connect(shading, &QCheckBox::toggled, this, [this](bool on) {
+        render::RenderOptions o = render_->baseOptions();
+        o.noShade = !on;
+        render_->setBaseOptions(o);
+    });
+    QObject::connect(shift, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        render::RenderOptions o = render_->baseOptions();
+        o.shiftHu = v;
+        render_->setBaseOptions(o);
+    });
+    QObject::connect(iso, &QDoubleSpinBox::valueChanged, this, [this, iso](double v) {
+        render::RenderOptions o = render_->baseOptions();
+        o.isoValues.clear();
+        if (v > iso->minimum()) o.isoValues.push_back(v);
+        render_->setBaseOptions(o);
+    });
     QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
 
     for (auto* v : {axial_, coronal_, sagittal_}) {
@@ -113,6 +148,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
             }
             statusBar()->showMessage(QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
         };
+        v->onDoubleClick = [this, v] { toggleMaximised(v); };
         v->onHover = [this](const QString& text) {
             if (text.isEmpty()) statusBar()->clearMessage();
             else statusBar()->showMessage(text);
@@ -127,6 +163,16 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
     file->addAction("Open &folder...", this, [this] { openDialog(true); });
     file->addAction("Save &screenshot...", this, [this] { saveScreenshotDialog(); });
+    file->addAction("Save scen&e...", this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scene (*.json)");
+        if (path.isEmpty()) return;
+        if (auto saved = saveScene(path.toStdString()); !saved) showError(saved.error().describe());
+    });
+    file->addAction("&Load scene...", this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, "Load scene", {}, "Scene (*.json)");
+        if (path.isEmpty()) return;
+        if (auto done = loadScene(path.toStdString()); !done) showError(done.error().describe());
+    });
     file->addSeparator();
     file->addAction("&Quit", QKeySequence::Quit, this, [this] { close(); });
 
@@ -232,11 +278,40 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
     render_->setBaseOptions(options);
+    render_->resetView();  // the scene's camera as saved, without the previous orbit
     const int p = presetBox_->findData(QString::fromStdString(options.preset));
     const int m = modeBox_->findData(QString::fromStdString(options.mode));
     const QSignalBlocker b1(presetBox_), b2(modeBox_);
     presetBox_->setCurrentIndex(p >= 0 ? p : 0);
     modeBox_->setCurrentIndex(m >= 0 ? m : 0);
+}
+
+Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
+    if (!volume_) return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
+    const render::RenderOptions options = render_->currentOptions();
+    auto setup = render::buildScene(volume_, options);
+    if (!setup) return setup.error();
+    const std::string json = render::sceneToJson(options, *setup);
+    return io::writeFileAtomically(path, std::as_bytes(std::span(json.data(), json.size())));
+}
+
+Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
+    auto options = render::loadSceneFile(path);
+    if (!options) return options.error();
+    if (!options->inputPath.empty() && (!volume_ || options->inputPath != render_->baseOptions().inputPath)) {
+        if (!openPath(options->inputPath)) return makeError(ErrorCode::NotFound, lastError_, path);
+    }
+    if (!volume_) return makeError(ErrorCode::InvalidArgument, "the scene names no input and no volume is loaded", path);
+    setRenderOptions(*options);
+    return {};
+}
+
+void ViewerWindow::toggleMaximised(QWidget* view) {
+    const bool restore = maximised_ == view;
+    maximised_ = restore ? nullptr : view;
+    for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
+        w->setVisible(restore || w == view);
+    }
 }
 
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {

@@ -40,6 +40,12 @@ public:
     // Options for the 3D view (from a scene file); keeps the panel's choices in sync.
     void setRenderOptions(const render::RenderOptions& options);
 
+    // Scene files: the same JSON `lucent render --scene` reads (input path, appearance, the
+    // camera as displayed, size = the 3D view's). Loading opens the scene's input when it
+    // differs from the current one, then resets the orbit to the scene's camera.
+    Result<void> saveScene(const std::filesystem::path& path) const;
+    Result<void> loadScene(const std::filesystem::path& path);
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -62,6 +68,7 @@ private:
     void openDialog(bool folder);
     void saveScreenshotDialog();
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
+    void toggleMaximised(QWidget* view);
 
     RenderView* render_ = nullptr;
     SliceView* axial_ = nullptr;
@@ -72,6 +79,7 @@ private:
     QComboBox* windowBox_ = nullptr;
     QComboBox* viewBox_ = nullptr;
     QProgressBar* progress_ = nullptr;
+    QWidget* maximised_ = nullptr;
     QLabel* frameLabel_ = nullptr;
     QLabel* infoLabel_ = nullptr;
     std::shared_ptr<const Volume> volume_;

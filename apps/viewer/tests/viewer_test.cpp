@@ -10,12 +10,14 @@
 #include <QtTest>
 
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 
 #include <lucent/io/open.h>
 #include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
 #include <lucent/volume/phantom.h>
 
 #include "viewer_window.h"
@@ -60,6 +62,24 @@ double differingFraction(const QImage& a, const QImage& b) {
         }
     }
     return double(diff) / double(x.width() * x.height());
+}
+
+// PSNR over RGB in dB (infinity for identical images).
+double psnr(const QImage& a, const QImage& b) {
+    if (a.size() != b.size()) return 0;
+    const QImage x = a.convertToFormat(QImage::Format_RGBA8888);
+    const QImage y = b.convertToFormat(QImage::Format_RGBA8888);
+    double sum = 0;
+    for (int r = 0; r < x.height(); ++r) {
+        const uchar* p = x.constScanLine(r);
+        const uchar* q = y.constScanLine(r);
+        for (int c = 0; c < 3 * x.width(); ++c) {
+            const double d = double(p[c + c / 3]) - double(q[c + c / 3]);
+            sum += d * d;
+        }
+    }
+    const double mse = sum / (3.0 * x.width() * x.height());
+    return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse);
 }
 
 void sendMouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
@@ -231,6 +251,53 @@ private slots:
         QVERIFY(w.lastError().empty());
         QCOMPARE(w.volume()->dims().x, std::int64_t(24));
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+    }
+
+    void savedSceneRerendersLikeTheView() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string input = (tmp.path() + "/phantom.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(48, 4.0), input).has_value());
+        const std::string scenePath = (tmp.path() + "/scene.json").toStdString();
+        QImage viewImage;
+        {
+            ViewerWindow w;
+            w.setErrorDialogsEnabled(false);
+            w.resize(700, 520);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            QVERIFY(w.openPath(input));
+            w.modeBox()->setCurrentIndex(w.modeBox()->findData(QString("composite")));
+            w.renderView()->orbit(35, 20, false);
+            QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+            viewImage = w.renderView()->image();
+            QVERIFY2(w.saveScene(scenePath).has_value(), w.lastError().c_str());
+        }
+        // What `lucent render --scene` does: load the scene, build it, render.
+        auto options = render::loadSceneFile(scenePath);
+        QVERIFY2(options.has_value(), options ? "" : options.error().describe().c_str());
+        QCOMPARE(QString::fromStdString(options->inputPath), QString::fromStdString(input));
+        auto volume = io::open(options->inputPath);
+        QVERIFY(volume.has_value());
+        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
+        QVERIFY(setup.has_value());
+        auto result = render::renderImage(setup->scene, setup->params);
+        QVERIFY(result.has_value());
+        const auto& img = result->image;
+        const QImage cli(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
+        const double db = psnr(cli, viewImage);
+        QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB").arg(db)));
+
+        // Loading the scene into a fresh window shows the same 3D image.
+        ViewerWindow w2;
+        w2.setErrorDialogsEnabled(false);
+        w2.resize(700, 520);
+        w2.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w2));
+        QVERIFY2(w2.loadScene(scenePath).has_value(), w2.lastError().c_str());
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w2.renderView(), 1), kFrameTimeoutMs);
+        const double db2 = psnr(w2.renderView()->image(), viewImage);
+        QVERIFY2(db2 >= 40, qPrintable(QString("PSNR %1 dB").arg(db2)));
     }
 
     void opensTheSmallMriHead() {
