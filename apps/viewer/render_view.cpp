@@ -5,6 +5,7 @@
 #include <QWheelEvent>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <lucent/render/renderer.h>
@@ -12,9 +13,14 @@
 namespace lucent::viewer {
 
 namespace {
-constexpr int kCoarseDownscale = 3;
+constexpr int kCoarseDownscale = 4;
 constexpr double kCoarseStepScale = 2.0;
 constexpr int kRefineDelayMs = 150;
+
+std::int64_t nowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 }  // namespace
 
 RenderView::RenderView(QWidget* parent) : QWidget(parent) {
@@ -38,6 +44,7 @@ RenderView::~RenderView() {
 }
 
 void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
+    ++sceneRevision_;
     volume_ = std::move(volume);
     image_ = QImage();
     lastError_.clear();
@@ -45,11 +52,13 @@ void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
 }
 
 void RenderView::setBaseOptions(const render::RenderOptions& options) {
+    ++sceneRevision_;
     base_ = options;
     request(true);
 }
 
 void RenderView::setPreset(const std::string& preset) {
+    ++sceneRevision_;
     base_.preset = preset;
     base_.appearance.reset();
     base_.tfPath.clear();
@@ -57,6 +66,7 @@ void RenderView::setPreset(const std::string& preset) {
 }
 
 void RenderView::setMode(const std::string& mode) {
+    ++sceneRevision_;
     base_.mode = mode;
     request(true);
 }
@@ -105,6 +115,8 @@ void RenderView::request(bool full) {
     r.volume = volume_;
     r.options = currentOptions();
     r.full = full;
+    r.sceneRevision = sceneRevision_;
+    r.requestedNs = nowNs();
     {
         std::lock_guard lock(mutex_);
         r.generation = generation_.fetch_add(1) + 1;
@@ -115,6 +127,12 @@ void RenderView::request(bool full) {
 
 void RenderView::workerLoop() {
     render::Renderer renderer;
+    // buildScene resolves the appearance (a pass over the volume for its value range); while
+    // only the camera or the size changes the cached setup is reused with a new camera, as
+    // buildScene itself would compute it.
+    std::optional<render::SceneSetup> cached;
+    std::uint64_t cachedRevision = 0;
+    std::shared_ptr<const Volume> cachedVolume;
     for (;;) {
         Request r;
         {
@@ -125,40 +143,51 @@ void RenderView::workerLoop() {
             pending_.reset();
         }
         const std::uint64_t gen = r.generation;
-        auto setup = render::buildScene(r.volume, r.options);
-        if (!setup) {
-            QMetaObject::invokeMethod(this, [this, gen, full = r.full, e = setup.error().describe()] {
-                deliver(gen, full, QImage(), {}, 0, e);
+        const auto fail = [&](std::string e) {
+            QMetaObject::invokeMethod(this, [this, gen, full = r.full, ns = r.requestedNs, e] {
+                deliver(gen, full, QImage(), {}, 0, ns, e);
             }, Qt::QueuedConnection);
-            continue;
+        };
+        if (!cached || cachedRevision != r.sceneRevision || cachedVolume != r.volume) {
+            cached.reset();
+            auto setup = render::buildScene(r.volume, r.options);
+            if (!setup) {
+                fail(setup.error().describe());
+                continue;
+            }
+            cached = std::move(setup).value();
+            cachedRevision = r.sceneRevision;
+            cachedVolume = r.volume;
+        } else {
+            cached->scene.camera = render::cameraFor(*r.volume, r.options);
+            cached->params.width = r.options.width;
+            cached->params.height = r.options.height;
         }
-        render::RenderParams params = setup->params;
+        render::RenderParams params = cached->params;
         if (!r.full) {
             params.downscale = kCoarseDownscale;
             params.stepScale = kCoarseStepScale;
         }
-        auto result = renderer.render(setup->scene, params,
+        auto result = renderer.render(cached->scene, params,
                                       [this, gen](double) { return generation_.load() == gen; });
         if (!result) {
-            QMetaObject::invokeMethod(this, [this, gen, full = r.full, e = result.error().describe()] {
-                deliver(gen, full, QImage(), {}, 0, e);
-            }, Qt::QueuedConnection);
+            fail(result.error().describe());
             continue;
         }
         if (result->cancelled) continue;
         const auto& img = result->image;
         QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
         QImage copy = qimg.copy();
-        const render::Camera camera = setup->scene.camera;
+        const render::Camera camera = cached->scene.camera;
         const double ms = result->stats.milliseconds;
-        QMetaObject::invokeMethod(this, [this, gen, full = r.full, copy, camera, ms] {
-            deliver(gen, full, copy, camera, ms, {});
+        QMetaObject::invokeMethod(this, [this, gen, full = r.full, copy, camera, ms, ns = r.requestedNs] {
+            deliver(gen, full, copy, camera, ms, ns, {});
         }, Qt::QueuedConnection);
     }
 }
 
 void RenderView::deliver(std::uint64_t generation, bool full, QImage image, render::Camera camera,
-                         double ms, std::string error) {
+                         double ms, std::int64_t requestedNs, std::string error) {
     if (generation != generation_.load()) return;  // a newer request is on its way
     shownGeneration_ = generation;
     shownFull_ = full;
@@ -167,8 +196,10 @@ void RenderView::deliver(std::uint64_t generation, bool full, QImage image, rend
         image_ = std::move(image);
         lastCamera_ = camera;
         lastFrameMs_ = ms;
+        lastLatencyMs_ = double(nowNs() - requestedNs) / 1e6;
     }
     if (full) ++fullFramesShown_;
+    ++framesShown_;
     update();
     if (onFrame) onFrame(full);
 }

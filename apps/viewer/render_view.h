@@ -52,7 +52,12 @@ public:
     // True when the displayed frame is full quality and of the latest request.
     bool idle() const;
     int fullFramesShown() const { return fullFramesShown_; }
+    int framesShown() const { return framesShown_; }
+    // The displayed frame (or error) answers the latest request.
+    bool latestShown() const { return shownGeneration_ == generation_.load(); }
     double lastFrameMs() const { return lastFrameMs_; }
+    // From the request (mouse event) to the frame on screen, milliseconds.
+    double lastLatencyMs() const { return lastLatencyMs_; }
     const std::string& lastError() const { return lastError_; }
 
     // Called on the UI thread after each displayed frame (full: whether it was full quality).
@@ -75,11 +80,13 @@ private:
         std::shared_ptr<const Volume> volume;
         render::RenderOptions options;
         bool full = true;
+        std::uint64_t sceneRevision = 0;  // same revision: only the camera and size changed
+        std::int64_t requestedNs = 0;     // steady clock, for the latency figure
     };
     void request(bool full);
     void workerLoop();
     void deliver(std::uint64_t generation, bool full, QImage image, render::Camera camera,
-                 double ms, std::string error);
+                 double ms, std::int64_t requestedNs, std::string error);
 
     render::RenderOptions base_;
     std::shared_ptr<const Volume> volume_;
@@ -93,7 +100,10 @@ private:
     bool shownFull_ = false;
     std::uint64_t shownGeneration_ = 0;
     int fullFramesShown_ = 0;
+    int framesShown_ = 0;
     double lastFrameMs_ = 0;
+    double lastLatencyMs_ = 0;
+    std::uint64_t sceneRevision_ = 0;
     std::string lastError_;
 
     std::atomic<std::uint64_t> generation_{0};

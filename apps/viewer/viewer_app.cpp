@@ -6,7 +6,9 @@
 #include <QEventLoop>
 #include <QTimer>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <cstdlib>
 #include <string>
 
@@ -30,7 +32,9 @@ constexpr const char* kUsage =
     "  --screenshot OUT   lay the window out (QT_QPA_PLATFORM=offscreen works), wait for the\n"
     "                     full-quality 3D frame, save the window as a PNG and exit\n"
     "  --size WxH         window size for --screenshot (default 1200x850)\n"
-    "  --timeout S        seconds --screenshot waits for the frame (default 600)\n";
+    "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
+    "  --bench-rotate N   headless: N coarse orbit steps of 3 degrees, each awaited, then the\n"
+    "                     full frame; prints the latencies (request to frame on screen)\n";
 
 }  // namespace
 
@@ -46,7 +50,7 @@ int runViewer(int argc, char** argv) {
     bool wantsScreenshot = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--screenshot" || a.rfind("--screenshot=", 0) == 0) wantsScreenshot = true;
+        if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-rotate", 0) == 0) wantsScreenshot = true;
     }
     const auto set = [](const char* name) {
         const char* v = std::getenv(name);
@@ -67,15 +71,17 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption screenshot("screenshot", "save the window as a PNG once the 3D view is at full quality, then exit", "OUT.png");
     QCommandLineOption scene("scene", "scene file (as `lucent render --scene` reads) for the 3D view", "FILE");
     QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH", "1200x850");
+    QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
     QCommandLineOption timeout("timeout", "seconds --screenshot waits for the full-quality frame", "S", "600");
     parser.addOption(screenshot);
     parser.addOption(scene);
     parser.addOption(size);
     parser.addOption(timeout);
+    parser.addOption(benchRotate);
     if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() > 1) return fail(1, "expected at most one INPUT");
-    const bool headless = parser.isSet(screenshot);
+    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate);
 
     std::optional<render::RenderOptions> sceneOptions;
     if (parser.isSet(scene)) {
@@ -130,6 +136,33 @@ int runViewer(int argc, char** argv) {
     poll.stop();
     if (code != 0) return fail(code, message);
     QApplication::processEvents();
+    if (parser.isSet(benchRotate)) {
+        const int steps = parser.value(benchRotate).toInt();
+        if (steps < 1 || steps > 100000) return fail(1, "--bench-rotate must be 1..100000");
+        std::vector<double> coarse;
+        const auto waitFor = [&](auto done) {
+            QEventLoop l;
+            QTimer t;
+            QObject::connect(&t, &QTimer::timeout, &l, [&] {
+                if (done() || timer.elapsed() > seconds * 1000) l.quit();
+            });
+            t.start(1);
+            l.exec();
+        };
+        for (int i = 0; i < steps; ++i) {
+            const int before = view->framesShown();
+            view->orbit(3, 0, true);
+            waitFor([&] { return view->framesShown() > before && view->latestShown(); });
+            coarse.push_back(view->lastLatencyMs());
+        }
+        waitFor([&] { return view->idle(); });
+        std::sort(coarse.begin(), coarse.end());
+        std::printf("3D view %dx%d: %d coarse frames (1/4 resolution, 2x step): median %.1f ms, max %.1f ms "
+                    "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
+                    view->width(), view->height(), steps, coarse[coarse.size() / 2], coarse.back(),
+                    view->lastFrameMs(), view->lastLatencyMs());
+        if (!parser.isSet(screenshot)) return 0;
+    }
     const QString out = parser.value(screenshot);
     if (!window.grab().save(out, "PNG")) return fail(4, out.toStdString() + ": cannot write the PNG");
     return 0;

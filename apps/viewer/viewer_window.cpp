@@ -155,7 +155,10 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         };
     }
     render_->onFrame = [this](bool full) {
-        frameLabel_->setText(QString("%1 ms%2").arg(render_->lastFrameMs(), 0, 'f', 0).arg(full ? "" : " (coarse)"));
+        frameLabel_->setText(QString("%1 ms render, %2 ms to screen%3")
+                                 .arg(render_->lastFrameMs(), 0, 'f', 0)
+                                 .arg(render_->lastLatencyMs(), 0, 'f', 0)
+                                 .arg(full ? "" : " (coarse)"));
         if (!render_->lastError().empty()) showError(render_->lastError());
     };
 
