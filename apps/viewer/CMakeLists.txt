@@ -29,8 +29,13 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     LUCENT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   enable_testing()
   add_test(NAME viewer_tests COMMAND lucent_viewer_tests)
+  set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
+  if(LUCENT_SANITIZE)
+    # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
+    list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   set_tests_properties(viewer_tests PROPERTIES
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)
 endif()

@@ -87,6 +87,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     iso->setValue(-1e6);
     auto* reset = new QPushButton("Reset 3D view", panel);
     frameLabel_ = new QLabel("-", panel);
+    frameLabel_->setWordWrap(true);
     infoLabel_ = new QLabel("no volume", panel);
     infoLabel_->setWordWrap(true);
     form->addRow("Preset", presetBox_);
@@ -155,7 +156,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         };
     }
     render_->onFrame = [this](bool full) {
-        frameLabel_->setText(QString("%1 ms render, %2 ms to screen%3")
+        frameLabel_->setText(QString("%1 ms render\n%2 ms to screen%3")
                                  .arg(render_->lastFrameMs(), 0, 'f', 0)
                                  .arg(render_->lastLatencyMs(), 0, 'f', 0)
                                  .arg(full ? "" : " (coarse)"));
