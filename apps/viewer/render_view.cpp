@@ -204,11 +204,41 @@ void RenderView::deliver(std::uint64_t generation, bool full, QImage image, rend
     if (onFrame) onFrame(full);
 }
 
+void RenderView::setMarker(const Vec3d& pointMm) {
+    marker_ = pointMm;
+    update();
+}
+
+std::optional<QPointF> RenderView::markerWidgetPos() const {
+    if (!marker_ || image_.isNull()) return std::nullopt;
+    // The inverse of Camera::generateRay: (u, v) in [-1, 1]^2, u right, v up.
+    const render::Camera& c = lastCamera_;
+    const double aspect = double(image_.width()) / double(image_.height());
+    const Vec3d d = *marker_ - c.position;
+    const double z = dot(d, c.forward());
+    double u = 0, v = 0;
+    if (c.parallel) {
+        u = dot(d, c.right()) / (c.parallelScale * aspect);
+        v = dot(d, c.up()) / c.parallelScale;
+    } else {
+        if (z <= 1e-9) return std::nullopt;
+        const double t = std::tan(c.viewAngleDeg * 3.14159265358979323846 / 360.0);
+        u = dot(d, c.right()) / (z * t * aspect);
+        v = dot(d, c.up()) / (z * t);
+    }
+    return QPointF((u + 1) / 2 * width(), (1 - v) / 2 * height());
+}
+
 void RenderView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
     if (!image_.isNull()) {
         p.drawImage(rect(), image_);
+        if (auto m = markerWidgetPos()) {
+            p.setPen(QPen(QColor(255, 200, 0), 2));
+            p.drawLine(*m - QPointF(6, 0), *m + QPointF(6, 0));
+            p.drawLine(*m - QPointF(0, 6), *m + QPointF(0, 6));
+        }
     }
     p.setPen(Qt::white);
     if (!volume_) {

@@ -37,6 +37,11 @@ public:
     void setPreset(const std::string& preset);
     void setMode(const std::string& mode);
 
+    // The linked crosshair point, drawn as a marker over the 3D image (world mm).
+    void setMarker(const Vec3d& pointMm);
+    // Where the marker is drawn (widget coordinates); nullopt when behind the camera or unset.
+    std::optional<QPointF> markerWidgetPos() const;
+
     // The interactive camera offsets.
     double azimuthDeg() const { return azimuthDeg_; }
     double elevationDeg() const { return elevationDeg_; }
@@ -96,6 +101,7 @@ private:
     QTimer refineTimer_;
 
     QImage image_;
+    std::optional<Vec3d> marker_;
     render::Camera lastCamera_;
     bool shownFull_ = false;
     std::uint64_t shownGeneration_ = 0;

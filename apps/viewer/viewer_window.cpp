@@ -268,6 +268,7 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString
     const auto preset = name.empty() ? std::nullopt : mpr::windowPreset(name);
     for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, preset.value_or(defaultWindow_));
     render_->setVolume(volume_);
+    render_->setMarker(axial_->crosshair());
     const auto& d = volume_->dims();
     const auto& s = volume_->spacingMm();
     infoLabel_->setText(QString("%1\n%2 x %3 x %4 voxels\n%5 x %6 x %7 mm\n%8 %9\nrange %10 .. %11")
@@ -320,6 +321,7 @@ void ViewerWindow::toggleMaximised(QWidget* view) {
 
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setCrosshair(pointMm);
+    render_->setMarker(pointMm);
 }
 
 void ViewerWindow::showError(const std::string& message) {

@@ -186,6 +186,20 @@ private slots:
         QVERIFY(sagittal->sliceIndex() < 32);              // left on screen = patient right (-x)
         QVERIFY(std::abs(axial->crosshair().x - coronal->crosshair().x) < 1e-9);
         QVERIFY(std::abs(sagittal->crosshair().z - coronal->crosshair().z) < 1e-9);
+
+        // The 3D marker follows: anterior view, patient right (-x) is on the image left and
+        // inferior is down, so the click (left of and below the crosshair) moves it left and down.
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+        const auto markerBefore = view->markerWidgetPos();
+        QVERIFY(markerBefore.has_value());
+        const QPointF t2 = coronal->crosshairWidgetPos() + QPointF(-20, 15);
+        sendMouse(coronal, QEvent::MouseButtonPress, t2, Qt::LeftButton, Qt::LeftButton);
+        sendMouse(coronal, QEvent::MouseButtonRelease, t2, Qt::LeftButton, Qt::NoButton);
+        const auto markerAfter = view->markerWidgetPos();
+        QVERIFY(markerAfter.has_value());
+        QVERIFY(markerAfter->x() < markerBefore->x() - 1);
+        QVERIFY(markerAfter->y() > markerBefore->y() + 1);
     }
 
     void rightDragChangesWindowLevelInAllSliceViews() {
@@ -205,6 +219,19 @@ private slots:
         QVERIFY(axial->windowLevel().level < before.level);    // drag down lowers the level
         QCOMPARE(w.coronalView()->windowLevel().window, axial->windowLevel().window);
         QCOMPARE(w.sagittalView()->windowLevel().level, axial->windowLevel().level);
+    }
+
+    void lucentViewRunsTheViewer() {
+#ifdef LUCENT_CLI_PATH
+        QProcess p;
+        p.start(LUCENT_CLI_PATH, {"view", "--help"});
+        QVERIFY(p.waitForStarted(30000));
+        QVERIFY(p.waitForFinished(120000));
+        QCOMPARE(p.exitCode(), 0);
+        QVERIFY(QString::fromLocal8Bit(p.readAllStandardOutput()).contains("--screenshot"));
+#else
+        QSKIP("the lucent CLI is not built");
+#endif
     }
 
     void unreadableFolderShowsAnErrorAndTheNextDatasetOpens() {
