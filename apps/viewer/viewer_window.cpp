@@ -160,7 +160,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
                                  .arg(render_->lastFrameMs(), 0, 'f', 0)
                                  .arg(render_->lastLatencyMs(), 0, 'f', 0)
                                  .arg(full ? "" : " (coarse)"));
-        if (!render_->lastError().empty()) showError(render_->lastError());
+        // The 3D view shows a render error itself; no message box per frame.
+        if (!render_->lastError().empty()) statusBar()->showMessage(QString::fromStdString(render_->lastError()));
     };
 
     auto* file = menuBar()->addMenu("&File");

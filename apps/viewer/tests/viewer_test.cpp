@@ -135,6 +135,21 @@ private slots:
         QVERIFY(length(after.focalPoint - before.focalPoint) < 1e-6);
         const double changed = differingFraction(imageBefore, view->image());
         QVERIFY2(changed > 0.01, qPrintable(QString("%1 of the pixels changed").arg(changed)));
+
+        // The mode box switches to MIP: a different image, same camera.
+        const QImage composite = view->image();
+        const int framesBefore = view->fullFramesShown();
+        w.modeBox()->setCurrentIndex(w.modeBox()->findData(QString("mip")));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, framesBefore + 1), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+        QVERIFY(length(view->lastCamera().position - after.position) < 1e-9);
+        QVERIFY(differingFraction(composite, view->image()) > 0.01);
+        // An unknown preset is an error shown in the view, and the app keeps working.
+        view->setPreset("no-such-preset");
+        QTRY_VERIFY_WITH_TIMEOUT(view->idle() && !view->lastError().empty(), kFrameTimeoutMs);
+        w.presetBox()->setCurrentIndex(0);
+        view->setPreset("");
+        QTRY_VERIFY_WITH_TIMEOUT(view->idle() && view->lastError().empty(), kFrameTimeoutMs);
     }
 
     void wheelInAxialMovesTheSliceAndTheOtherCrosshairs() {
