@@ -97,6 +97,7 @@ int runViewer(int argc, char** argv) {
     window.setErrorDialogsEnabled(!headless);
     if (!headless) {
         if (sceneOptions) window.setRenderOptions(*sceneOptions);
+        window.setSeriesChooser(ViewerWindow::dialogSeriesChooser(&window));
         if (!input.empty()) window.openPathAsync(input);
         window.show();
         return app.exec();

@@ -10,6 +10,7 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
@@ -197,15 +198,40 @@ ViewerWindow::~ViewerWindow() {
     if (loader_.joinable()) loader_.join();
 }
 
+ViewerWindow::SeriesChooser ViewerWindow::dialogSeriesChooser(QWidget* parent) {
+    return [parent](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
+        QStringList items;
+        for (const auto& s : series) {
+            items << QString("%1 - %2, %3 images, %4 x %5")
+                         .arg(s.description.empty() ? QString("(no description)") : QString::fromStdString(s.description))
+                         .arg(QString::fromStdString(s.modality)).arg(s.imageCount).arg(s.columns).arg(s.rows);
+        }
+        bool ok = false;
+        const QString item = QInputDialog::getItem(parent, "Lucent", "This folder holds several series:", items, 0, false, &ok);
+        if (!ok) return std::nullopt;
+        return series[std::size_t(items.indexOf(item))].seriesInstanceUid;
+    };
+}
+
 void ViewerWindow::openPathAsync(const std::filesystem::path& path) {
+    io::ReadOptions readOptions;
+    std::error_code ec;
+    if (chooseSeries_ && std::filesystem::is_directory(path, ec)) {
+        auto series = io::listDicomSeries(path);
+        if (series && series->size() > 1) {
+            auto uid = chooseSeries_(*series);
+            if (!uid) return;  // cancelled
+            readOptions.seriesUid = *uid;
+        }
+    }
     const std::uint64_t gen = loadGeneration_.fetch_add(1) + 1;
     if (loader_.joinable()) loader_.join();  // the previous load returns soon: it is cancelled
     loading_ = true;
     progress_->setValue(0);
     progress_->show();
     statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
-    loader_ = std::thread([this, gen, path] {
-        io::ReadOptions options;
+    loader_ = std::thread([this, gen, path, readOptions] {
+        io::ReadOptions options = readOptions;
         options.progress = [this, gen](double fraction) {
             QMetaObject::invokeMethod(this, [this, gen, fraction] {
                 if (gen == loadGeneration_.load()) progress_->setValue(int(fraction * 100));

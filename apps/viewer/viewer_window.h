@@ -10,10 +10,14 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 #include <thread>
 
+#include <lucent/io/dicom.h>
 #include <lucent/render/render_options.h>
 #include <lucent/volume/volume.h>
 
@@ -33,7 +37,14 @@ public:
     bool openPath(const std::filesystem::path& path);
     // The same on a loader thread, with a progress bar in the status bar (File > Open, drag and
     // drop, the command line). A newer load supersedes one in progress.
+    // A folder holding several DICOM series asks chooseSeries which one to read (nullopt:
+    // cancel); without a chooser the series with most images is read.
     void openPathAsync(const std::filesystem::path& path);
+    using SeriesChooser =
+        std::function<std::optional<std::string>(const std::vector<io::DicomSeriesSummary>&)>;
+    void setSeriesChooser(SeriesChooser chooser) { chooseSeries_ = std::move(chooser); }
+    // The interactive chooser: a list of description, modality, images and size.
+    static SeriesChooser dialogSeriesChooser(QWidget* parent);
     bool loading() const { return loading_; }
     void setVolume(std::shared_ptr<const Volume> volume, const QString& title);
     std::shared_ptr<const Volume> volume() const { return volume_; }
@@ -89,6 +100,7 @@ private:
     bool loading_ = false;
     std::atomic<std::uint64_t> loadGeneration_{0};
     std::thread loader_;
+    SeriesChooser chooseSeries_;
 };
 
 }  // namespace lucent::viewer

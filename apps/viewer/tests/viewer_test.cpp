@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 
+#include <lucent/io/dicom.h>
 #include <lucent/io/open.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
@@ -340,6 +341,43 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w2.renderView(), 1), kFrameTimeoutMs);
         const double db2 = psnr(w2.renderView()->image(), viewImage);
         QVERIFY2(db2 >= 40, qPrintable(QString("PSNR %1 dB").arg(db2)));
+    }
+
+    void folderWithTwoSeriesAsksWhichOne() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string dir = tmp.path().toStdString();
+        auto big = phantom(40, 4.0);
+        auto small = phantom(24, 6.0);
+        if (auto r = io::writeDicomSeries(*big, dir + "/a"); !r) QSKIP(r.error().describe().c_str());
+        QVERIFY(io::writeDicomSeries(*small, dir + "/b").has_value());
+        auto listed = io::listDicomSeries(dir);
+        QVERIFY(listed.has_value());
+        if (listed->size() != 2) QSKIP("the two written series share a SeriesInstanceUID");
+
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        int asked = 0;
+        w.setSeriesChooser([&](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
+            ++asked;
+            for (const auto& s : series) {
+                if (s.imageCount == 24) return s.seriesInstanceUid;  // the smaller one
+            }
+            return std::nullopt;
+        });
+        w.openPathAsync(dir);
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading(), kFrameTimeoutMs);
+        QCOMPARE(asked, 1);
+        QVERIFY2(w.volume(), w.lastError().c_str());
+        QCOMPARE(w.volume()->dims().z, std::int64_t(24));
+        // Cancelling the choice keeps what is loaded.
+        w.setSeriesChooser([](const auto&) { return std::optional<std::string>(); });
+        w.openPathAsync(dir);
+        QVERIFY(!w.loading());
+        QCOMPARE(w.volume()->dims().z, std::int64_t(24));
     }
 
     void opensTheSmallMriHead() {
