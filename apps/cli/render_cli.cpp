@@ -127,6 +127,24 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
         o.background = *b;
     }
     if (use("--transparent")) o.transparent = c.transparent;
+    if (given(cmd, "--planes") || given(cmd, "--planes-only") || given(cmd, "--planes-point") ||
+        given(cmd, "--planes-window")) {
+        o.planes = true;
+        o.planesOnly = c.planesOnly;
+        if (!c.planesPoint.empty()) {
+            auto p = parseTriple(c.planesPoint, "--planes-point");
+            if (!p) return std::move(p).error();
+            o.planesPointMm = *p;
+        }
+        if (!c.planesWindow.empty()) {
+            auto wl = render::parseNumberList(c.planesWindow, "--planes-window");
+            if (!wl) return std::move(wl).error();
+            if (wl->size() != 2 || !((*wl)[0] > 0)) {
+                return makeError(ErrorCode::InvalidArgument, "--planes-window expects WIDTH,LEVEL with WIDTH > 0");
+            }
+            o.planesWindow = transfer::ValueInterval{(*wl)[1] - (*wl)[0] / 2, (*wl)[1] + (*wl)[0] / 2};
+        }
+    }
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
     return o;
@@ -163,6 +181,10 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     cmd.add_option("--clip", c.clip, "Clipping plane px,py,pz,nx,ny,nz in LPS mm keeping the normal's side (up to 6)");
     cmd.add_option("--background", c.background, "Background R,G,B in 0..1, or 0..255 if any value is above 1");
     cmd.add_flag("--transparent", c.transparent, "Transparent background (straight alpha)");
+    cmd.add_flag("--planes", c.planes, "Draw the axial, coronal and sagittal planes through --planes-point in 3D");
+    cmd.add_option("--planes-point", c.planesPoint, "Where the planes cross, X,Y,Z in LPS mm (default: volume centre)");
+    cmd.add_option("--planes-window", c.planesWindow, "Grey window of the planes WIDTH,LEVEL (default: 400,40 for CT)");
+    cmd.add_flag("--planes-only", c.planesOnly, "Draw the planes without the volume rendering");
     cmd.add_option("--scene", c.scene, "Load a scene file; options given here override it");
     cmd.add_flag("--reference", c.reference, "Reference quality: double precision, 1/8 step, no jitter (slow)");
     if (withOutput) {

@@ -35,6 +35,7 @@ struct Prepared {
     int bisectIterations = 8;
     Vec3d boxLower, boxUpper;  // index space, crop applied
     std::vector<ClipPlane> planes;  // unit normals
+    std::optional<OrthogonalPlanes> slicePlanes;
 
     bool shading = true;
     double ambient = 0.15, diffuse = 0.75, specular = 0.25, specularPower = 20;
@@ -176,7 +177,66 @@ public:
                 t1 = std::min(t1, t);
             }
         }
-        if (!(t1 > t0)) return out;
+        // Orthogonal planes: the nearest one ends the volume part of the ray, and its grey is
+        // composited behind whatever the volume contributed in front of it.
+        PlaneHit plane;
+        if (p_.slicePlanes) {
+            plane = nearestPlane(ray, t0);
+            if (!p_.slicePlanes->volume) t1 = t0;
+            t1 = std::min(t1, plane.t);
+        }
+        if (t1 > t0) castVolume(ray, oI, dI, t0, t1, offset, out, samples);
+        if (plane.hit) {
+            const double a = 1 - out.a;
+            out.r += a * plane.linearGrey;
+            out.g += a * plane.linearGrey;
+            out.b += a * plane.linearGrey;
+            out.a = 1;
+            out.hit = true;
+        }
+        return out;
+    }
+
+private:
+    struct PlaneHit {
+        bool hit = false;
+        double t = std::numeric_limits<double>::infinity();
+        double linearGrey = 0;
+    };
+
+    PlaneHit nearestPlane(const Ray& ray, double tMin) const {
+        PlaneHit best;
+        const OrthogonalPlanes& op = *p_.slicePlanes;
+        const double lo = -0.5 - 1e-9;
+        for (int a = 0; a < 3; ++a) {
+            if (std::abs(ray.direction[a]) < 1e-12) continue;
+            const double t = (op.pointMm[a] - ray.origin[a]) / ray.direction[a];
+            if (!(t >= tMin) || !(t < best.t)) continue;
+            const Vec3d pI = p_.indexFromWorld.apply(ray.origin + ray.direction * t);
+            bool inside = true;
+            for (int b = 0; b < 3; ++b) inside = inside && pI[b] >= lo && pI[b] <= double(p_.dims[b]) - 0.5 + 1e-9;
+            if (!inside) continue;
+            best.hit = true;
+            best.t = t;
+            const auto clampTo = [&](double x, int b) { return std::clamp(x, 0.0, double(p_.dims[b] - 1)); };
+            const double v = double(s_.sample(Real(clampTo(pI.x, 0)), Real(clampTo(pI.y, 1)), Real(clampTo(pI.z, 2)),
+                                              Interpolation::Trilinear));
+            const double w = op.window.upper - op.window.lower;
+            const double grey = std::clamp(w > 0 ? (v - op.window.lower) / w : (v >= op.window.upper ? 1.0 : 0.0),
+                                           0.0, 1.0);
+            best.linearGrey = transfer::srgbToLinear(grey);
+        }
+        return best;
+    }
+
+    void castVolume(const Ray& ray,
+                    const Vec3d& oI,
+                    const Vec3d& dI,
+                    double t0,
+                    double t1,
+                    double offset,
+                    PixelOut& out,
+                    std::int64_t& samples) const {
         out.hit = true;
         Ctx c;
         const Vec3d entry = oI + dI * t0;
@@ -195,10 +255,8 @@ public:
             case RenderMode::Average: projection(c, out, samples); break;
             case RenderMode::Isosurface: isosurface(c, out, samples); break;
         }
-        return out;
     }
 
-private:
     struct Ctx {
         V3 o, d;  // entry point and direction per mm, index space
         Real len = 0, dt = 0, offset = 0;

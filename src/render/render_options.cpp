@@ -186,6 +186,22 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
     s.clipPlanes = o.clipPlanes;
     s.background = o.background;
     s.transparentBackground = o.transparent;
+    if (o.planes) {
+        if (s.mode != RenderMode::Composite && s.mode != RenderMode::Isosurface) {
+            return usage("--planes works with the composite and isosurface modes");
+        }
+        OrthogonalPlanes planes;
+        planes.pointMm = o.planesPointMm.value_or(s.volume->geometry().worldBounds().center());
+        if (o.planesWindow) {
+            planes.window = *o.planesWindow;
+        } else {
+            const ValueRange range = s.volume->range();
+            const bool ct = s.volume->info().modality == "CT" || range.min <= -900;
+            planes.window = ct ? transfer::ValueInterval{40 - 200, 40 + 200} : transfer::ValueInterval{range.min, range.max};
+        }
+        planes.volume = !o.planesOnly;
+        s.planes = planes;
+    }
 
     setup.params.width = o.width;
     setup.params.height = o.height;
@@ -274,6 +290,11 @@ std::string sceneToJson(const RenderOptions& o, const SceneSetup& setup) {
     }
     j["background"] = {s.background[0], s.background[1], s.background[2]};
     j["transparent"] = s.transparentBackground;
+    if (s.planes) {
+        j["planes"] = {{"point", vec(s.planes->pointMm)},
+                       {"window", {s.planes->window.lower, s.planes->window.upper}},
+                       {"volume", s.planes->volume}};
+    }
     return j.dump(2) + "\n";
 }
 
@@ -377,6 +398,19 @@ Result<RenderOptions> sceneFromJson(std::string_view text, const std::filesystem
         if (r.vec3(j, "background", bg)) o.background = {bg.x, bg.y, bg.z};
     }
     r.boolean(j, "transparent", o.transparent);
+    if (j.contains("planes")) {
+        const auto& p = j["planes"];
+        Vec3d point;
+        if (!p.is_object() || !r.vec3(p, "point", point) || !p.contains("window") || !p["window"].is_array() ||
+            p["window"].size() != 2 || !p["window"][0].is_number() || !p["window"][1].is_number()) {
+            r.fail("\"planes\" needs \"point\" [x,y,z] and \"window\" [lower, upper]");
+        } else {
+            o.planes = true;
+            o.planesPointMm = point;
+            o.planesWindow = transfer::ValueInterval{p["window"][0].get<double>(), p["window"][1].get<double>()};
+            o.planesOnly = p.contains("volume") && p["volume"].is_boolean() && !p["volume"].get<bool>();
+        }
+    }
     if (r.error) return *r.error;
     return o;
 }

@@ -306,6 +306,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         }
     }
     for (const auto& p : scene.clipPlanes) prep.planes.push_back({p.pointMm, normalize(p.normal)});
+    prep.slicePlanes = scene.planes;
 
     const auto& app = scene.appearance;
     prep.shading = app.shading.enabled;

@@ -63,6 +63,14 @@ struct RenderOptions {
 
     std::optional<CropBox> crop;
     std::vector<ClipPlane> clipPlanes;
+    // `--planes`: the axial, coronal and sagittal planes through planesPointMm (default: the
+    // centre of the volume) drawn inside the 3D view; planesWindow maps values to grey
+    // (default: W400/L40 for CT, else the full value range); planesOnly hides the volume.
+    bool planes = false;
+    std::optional<Vec3d> planesPointMm;
+    std::optional<transfer::ValueInterval> planesWindow;
+    bool planesOnly = false;
+
     std::array<double, 3> background{0, 0, 0};  // sRGB 0..1
     bool transparent = false;
     int threads = 0;

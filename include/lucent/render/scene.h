@@ -40,6 +40,16 @@ struct CropBox {
     Vec3i upper{0, 0, 0};
 };
 
+// The axial, coronal and sagittal planes through a point, drawn as opaque grey planes inside
+// the 3D view (`lucent render --planes`): the view clinicians use to relate slices to anatomy.
+// Each plane is the part of the world plane x, y or z = pointMm inside the volume box; its
+// grey is the trilinear value there mapped through the window (lower black, upper white).
+struct OrthogonalPlanes {
+    Vec3d pointMm;
+    transfer::ValueInterval window{0, 1};
+    bool volume = true;  // also render the volume in front of the planes (composite, isosurface)
+};
+
 struct Quality {
     double sampleDistanceMm = 0;  // 0: half the smallest voxel spacing
     Interpolation interpolation = Interpolation::Trilinear;
@@ -61,6 +71,7 @@ struct Scene {
     std::vector<ClipPlane> clipPlanes;  // at most six
     std::array<double, 3> background{0, 0, 0};  // sRGB 0..1
     bool transparentBackground = false;
+    std::optional<OrthogonalPlanes> planes;
 };
 
 struct RenderParams {
