@@ -16,6 +16,10 @@ $L render "$D/us_3d_spine_phantom_plus/SpinePhantomFreehandReconstructed.mha" -o
   --preset us-fetal --view left --zoom 1.5 --size 384x384
 $L slice "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-axial.png" --plane axial --fraction 0.5 \
   --wl-preset brain --labels 2>/dev/null
+$L render "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-planes.png" --planes-only --planes-window 80,40 \
+  --azimuth 35 --elevation 25 --size 384x384 2>/dev/null
 $L phantom out/head-phantom.nii.gz >/dev/null
 $L render out/head-phantom.nii.gz -o "$O/head-phantom.png" --preset ct-skin-bone --size 384x384
+# The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
+$L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 echo "pictures written to $O"
