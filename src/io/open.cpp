@@ -31,19 +31,16 @@ namespace {
 
 constexpr std::size_t kSniffBytes = 4096;
 
-// The first bytes of a file, decompressed if it is gzip (for .nii.gz).
+// The first bytes of a file, decompressed if it is gzip (for .nii.gz): a 64 KiB prefix
+// inflates to more than the header sniffing needs.
 std::vector<std::byte> readHead(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
-    std::vector<std::byte> head(kSniffBytes);
+    std::vector<std::byte> head(std::size_t(1) << 16);
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
-    if (!isGzip(head)) return head;
-    // Inflate only a prefix: the header is all sniffing needs.
-    std::ifstream whole(path, std::ios::binary);
-    std::vector<std::byte> prefix(1 << 16);
-    whole.read(reinterpret_cast<char*>(prefix.data()), static_cast<std::streamsize>(prefix.size()));
-    prefix.resize(static_cast<std::size_t>(std::max<std::streamsize>(whole.gcount(), 0)));
-    return inflatePrefix(prefix, kSniffBytes);
+    if (isGzip(head)) return inflatePrefix(head, kSniffBytes);
+    head.resize(std::min(head.size(), kSniffBytes));
+    return head;
 }
 
 bool isGlob(const fs::path& path) {

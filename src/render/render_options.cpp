@@ -92,10 +92,13 @@ Result<ClipPlane> parseClipPlane(std::string_view text) {
 
 namespace {
 
-Result<transfer::Appearance> chooseAppearance(const Volume& volume, const RenderOptions& o, std::string& presetName) {
+Result<transfer::Appearance> chooseAppearance(const Volume& volume,
+                                              const ValueRange& range,
+                                              const RenderOptions& o,
+                                              std::string& presetName) {
     if (o.appearance) return *o.appearance;
     if (!o.tfPath.empty()) return transfer::loadAppearanceFile(o.tfPath);
-    presetName = o.preset.empty() ? transfer::autoPresetName(volume.info(), volume.range()) : o.preset;
+    presetName = o.preset.empty() ? transfer::autoPresetName(volume.info(), range) : o.preset;
     return transfer::loadPreset(presetName);
 }
 
@@ -149,9 +152,11 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
     LUCENT_TRY(checkPositive(o.specularPower, "--specular-power"));
 
     SceneSetup setup;
-    auto appearance = chooseAppearance(*volume, o, setup.presetName);
+    // One pass over the voxels serves the preset pick, fractions of the range and the planes.
+    const ValueRange range = volume->range();
+    auto appearance = chooseAppearance(*volume, range, o, setup.presetName);
     if (!appearance) return std::move(appearance).error();
-    transfer::Appearance app = appearance->resolvedFor(volume->range());
+    transfer::Appearance app = appearance->resolvedFor(range);
     app.shift(o.shiftHu);
     if (o.noShade) app.shading.enabled = false;
     if (o.ambient) app.shading.ambient = *o.ambient;
@@ -195,7 +200,6 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
         if (o.planesWindow) {
             planes.window = *o.planesWindow;
         } else {
-            const ValueRange range = s.volume->range();
             const bool ct = s.volume->info().modality == "CT" || range.min <= -900;
             planes.window = ct ? transfer::ValueInterval{40 - 200, 40 + 200} : transfer::ValueInterval{range.min, range.max};
         }
