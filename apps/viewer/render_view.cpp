@@ -75,7 +75,33 @@ void RenderView::resetView() {
     azimuthDeg_ = 0;
     elevationDeg_ = 0;
     zoom_ = 1;
+    panRightMm_ = 0;
+    panUpMm_ = 0;
     request(true);
+}
+
+double RenderView::mmPerPixelAtFocus() const {
+    if (!volume_) return 0;
+    const render::RenderOptions o = currentOptions();
+    const render::Camera c = render::cameraFor(*volume_, o);
+    const double halfHeightMm = c.parallel
+        ? c.parallelScale
+        : length(c.focalPoint - c.position) * std::tan(c.viewAngleDeg * 3.14159265358979323846 / 360.0);
+    return 2 * halfHeightMm / double(o.height);
+}
+
+void RenderView::pan(double dxPixels, double dyPixels, bool coarse) {
+    if (!volume_) return;
+    // Moving the camera right moves the picture left: the camera goes against the mouse.
+    const double mm = mmPerPixelAtFocus();
+    panRightMm_ -= dxPixels * mm;
+    panUpMm_ += dyPixels * mm;
+    if (coarse) {
+        request(false);
+        refineTimer_.start();
+    } else {
+        request(true);
+    }
 }
 
 void RenderView::orbit(double dAzimuthDeg, double dElevationDeg, bool coarse) {
@@ -102,6 +128,14 @@ render::RenderOptions RenderView::currentOptions() const {
         o.elevationDeg = std::clamp(base_.elevationDeg + elevationDeg_, -89.0, 89.0);
         o.zoom = base_.zoom * zoom_;
     }
+    if ((panRightMm_ != 0 || panUpMm_ != 0) && volume_) {
+        // The pan moves the camera in its own view plane: an explicit camera.
+        render::Camera c = render::cameraFor(*volume_, o);
+        const Vec3d shift = c.right() * panRightMm_ + c.up() * panUpMm_;
+        c.position = c.position + shift;
+        c.focalPoint = c.focalPoint + shift;
+        o.camera = c;
+    }
     return o;
 }
 
@@ -120,6 +154,7 @@ void RenderView::request(bool full) {
     {
         std::lock_guard lock(mutex_);
         r.generation = generation_.fetch_add(1) + 1;
+        if (full) cancelBelow_.store(r.generation);
         pending_ = std::move(r);
     }
     wake_.notify_all();
@@ -168,16 +203,24 @@ void RenderView::workerLoop() {
             params.downscale = kCoarseDownscale;
             params.stepScale = kCoarseStepScale;
         }
-        auto result = renderer.render(cached->scene, params,
-                                      [this, gen](double) { return generation_.load() == gen; });
+        // A full frame gives way to any newer request; a coarse one only to a full request or
+        // a scene change (the next coarse request waits for it: the view keeps moving).
+        const bool full = r.full;
+        auto result = renderer.render(cached->scene, params, [this, gen, full](double) {
+            return full ? generation_.load() == gen : gen >= cancelBelow_.load();
+        });
         if (!result) {
             fail(result.error().describe());
             continue;
         }
         if (result->cancelled) continue;
         const auto& img = result->image;
-        QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
-        QImage copy = qimg.copy();
+        const QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
+        // Converted here to the format the painter blits without a per-paint conversion (opaque
+        // frames: RGB32; transparent ones: premultiplied), which is also the deep copy.
+        QImage copy = qimg.convertToFormat(cached->scene.transparentBackground
+                                               ? QImage::Format_ARGB32_Premultiplied
+                                               : QImage::Format_RGB32);
         const render::Camera camera = cached->scene.camera;
         const double ms = result->stats.milliseconds;
         QMetaObject::invokeMethod(this, [this, gen, full = r.full, copy, camera, ms, ns = r.requestedNs] {
@@ -188,8 +231,13 @@ void RenderView::workerLoop() {
 
 void RenderView::deliver(std::uint64_t generation, bool full, QImage image, render::Camera camera,
                          double ms, std::int64_t requestedNs, std::string error) {
-    if (generation != generation_.load()) return;  // a newer request is on its way
+    if (full || !error.empty()) {
+        if (generation != generation_.load()) return;  // a newer request is on its way
+    } else if (generation <= shownGeneration_ || generation < cancelBelow_.load()) {
+        return;  // older than what is shown, or superseded by a full request
+    }
     shownGeneration_ = generation;
+    shownRequestedNs_ = requestedNs;
     shownFull_ = full;
     lastError_ = std::move(error);
     if (lastError_.empty()) {
@@ -233,7 +281,11 @@ void RenderView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
     if (!image_.isNull()) {
-        p.drawImage(rect(), image_);
+        if (image_.size() == size()) {
+            p.drawImage(QPoint(0, 0), image_);
+        } else {
+            p.drawImage(rect(), image_);  // only while a resize waits for its frame
+        }
         if (auto m = markerWidgetPos()) {
             p.setPen(QPen(QColor(255, 200, 0), 2));
             p.drawLine(*m - QPointF(6, 0), *m + QPointF(6, 0));
@@ -248,6 +300,12 @@ void RenderView::paintEvent(QPaintEvent*) {
                    QString::fromStdString(lastError_));
     }
     p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, "3D");
+    if (!image_.isNull() && paintedGeneration_ != shownGeneration_) {
+        paintedGeneration_ = shownGeneration_;
+        if (onPainted) {
+            onPainted({shownGeneration_, shownFull_, shownRequestedNs_, nowNs(), lastFrameMs_});
+        }
+    }
 }
 
 void RenderView::resizeEvent(QResizeEvent*) {
@@ -257,32 +315,50 @@ void RenderView::resizeEvent(QResizeEvent*) {
 }
 
 void RenderView::mousePressEvent(QMouseEvent* event) {
-    if (event->button() == Qt::LeftButton || event->button() == Qt::RightButton) {
-        dragging_ = true;
-        lastMouse_ = event->position().toPoint();
+    if (drag_ != Drag::None) return;  // one drag at a time; its button's release ends it
+    const Qt::MouseButton b = event->button();
+    if (b == Qt::MiddleButton || (b == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier))) {
+        drag_ = Drag::Pan;
+    } else if (b == Qt::LeftButton) {
+        drag_ = Drag::Rotate;
+    } else if (b == Qt::RightButton) {
+        drag_ = Drag::Zoom;
+    } else {
+        return;
     }
+    dragButton_ = b;
+    lastMouse_ = event->position().toPoint();
 }
 
 void RenderView::mouseMoveEvent(QMouseEvent* event) {
-    if (!dragging_ || !(event->buttons() & (Qt::LeftButton | Qt::RightButton))) return;
+    if (drag_ == Drag::None || !(event->buttons() & dragButton_)) return;
     const QPoint pos = event->position().toPoint();
     const QPoint d = pos - lastMouse_;
     lastMouse_ = pos;
     if (d.isNull()) return;
-    if (!(event->buttons() & Qt::LeftButton)) {  // right-drag: up zooms in
+    switch (drag_) {
+    case Drag::Zoom:  // up zooms in
         zoom_ = std::clamp(zoom_ * std::exp(-2.0 * d.y() / std::max(1, height())), 0.1, 20.0);
         request(false);
         refineTimer_.start();
-        return;
+        break;
+    case Drag::Pan:
+        pan(d.x(), d.y(), true);
+        break;
+    case Drag::Rotate: {
+        // Half a turn across the view's width; dragging right turns the volume to the right.
+        const double degPerPixel = 180.0 / std::max(1, width());
+        orbit(-d.x() * degPerPixel, d.y() * degPerPixel, true);
+        break;
     }
-    // Half a turn across the view's width; dragging right turns the volume to the right.
-    const double degPerPixel = 180.0 / std::max(1, width());
-    orbit(-d.x() * degPerPixel, d.y() * degPerPixel, true);
+    case Drag::None:
+        break;
+    }
 }
 
 void RenderView::mouseReleaseEvent(QMouseEvent* event) {
-    if ((event->button() == Qt::LeftButton || event->button() == Qt::RightButton) && dragging_) {
-        dragging_ = false;
+    if (drag_ != Drag::None && event->button() == dragButton_) {
+        drag_ = Drag::None;
         refineTimer_.stop();
         request(true);
     }

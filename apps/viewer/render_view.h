@@ -1,7 +1,11 @@
 // RenderView: the 3D view. Shows frames of lucent::render::Renderer rendered on a worker
-// thread; left-drag orbits, wheel and right-drag zoom, double-click resets. While the mouse moves frames are coarse (downscaled,
-// larger step); shortly after it stops a full-quality frame replaces them. Every request bumps
-// a generation counter; the renderer's progress callback cancels frames of older generations.
+// thread; left-drag orbits, wheel and right-drag zoom, middle-drag or shift+left-drag pans,
+// double-click resets. While the mouse moves frames are coarse (downscaled, larger step);
+// shortly after it stops a full-quality frame replaces them. Every request bumps a generation
+// counter. A full-quality frame in flight is cancelled by any newer request; a coarse frame in
+// flight is only cancelled by a full request or a scene change, so that while the mouse moves
+// faster than coarse frames render, each finished coarse frame is still shown (the newest
+// pending request is rendered next) instead of every frame being cancelled by the next event.
 #pragma once
 
 #include <QImage>
@@ -34,6 +38,7 @@ public:
     void setVolume(std::shared_ptr<const Volume> volume);
     void setBaseOptions(const render::RenderOptions& options);
     const render::RenderOptions& baseOptions() const { return base_; }
+    const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setPreset(const std::string& preset);
     void setMode(const std::string& mode);
 
@@ -46,7 +51,17 @@ public:
     double azimuthDeg() const { return azimuthDeg_; }
     double elevationDeg() const { return elevationDeg_; }
     double zoom() const { return zoom_; }
+    // The pan offset: the camera (position and focal point) moved along the view's right and
+    // up axes, millimetres.
+    double panRightMm() const { return panRightMm_; }
+    double panUpMm() const { return panUpMm_; }
     void orbit(double dAzimuthDeg, double dElevationDeg, bool coarse);
+    // Pans by a mouse movement in widget pixels (x right, y down): the point under the mouse at
+    // the focal depth stays under the mouse.
+    void pan(double dxPixels, double dyPixels, bool coarse);
+    // Millimetres per widget pixel at the focal depth of the current camera.
+    double mmPerPixelAtFocus() const;
+    // Clears orbit, zoom and pan.
     void resetView();
 
     // The options of the next frame (base + orbit + zoom, at the view's size).
@@ -67,6 +82,20 @@ public:
 
     // Called on the UI thread after each displayed frame (full: whether it was full quality).
     std::function<void(bool full)> onFrame;
+
+    // The generation of the latest request (each request bumps it).
+    std::uint64_t requestedGeneration() const { return generation_.load(); }
+    // A frame painted on screen, for benchmarks: the request it answers and when it was made
+    // and painted (steady clock nanoseconds), and its render time.
+    struct PaintedFrame {
+        std::uint64_t generation = 0;
+        bool full = false;
+        std::int64_t requestedNs = 0;
+        std::int64_t paintedNs = 0;
+        double renderMs = 0;
+    };
+    // Called from paintEvent the first time a frame is painted.
+    std::function<void(const PaintedFrame&)> onPainted;
 
     QSize sizeHint() const override { return {400, 400}; }
 
@@ -96,8 +125,11 @@ private:
     render::RenderOptions base_;
     std::shared_ptr<const Volume> volume_;
     double azimuthDeg_ = 0, elevationDeg_ = 0, zoom_ = 1;
+    double panRightMm_ = 0, panUpMm_ = 0;
     QPoint lastMouse_;
-    bool dragging_ = false;
+    enum class Drag { None, Rotate, Zoom, Pan };
+    Drag drag_ = Drag::None;
+    Qt::MouseButton dragButton_ = Qt::NoButton;
     QTimer refineTimer_;
 
     QImage image_;
@@ -105,6 +137,8 @@ private:
     render::Camera lastCamera_;
     bool shownFull_ = false;
     std::uint64_t shownGeneration_ = 0;
+    std::int64_t shownRequestedNs_ = 0;
+    std::uint64_t paintedGeneration_ = 0;
     int fullFramesShown_ = 0;
     int framesShown_ = 0;
     double lastFrameMs_ = 0;
@@ -113,6 +147,9 @@ private:
     std::string lastError_;
 
     std::atomic<std::uint64_t> generation_{0};
+    // Frames of generations below this are cancelled whatever their quality (full requests
+    // and scene changes set it); full frames are also cancelled by any newer generation.
+    std::atomic<std::uint64_t> cancelBelow_{0};
     std::mutex mutex_;
     std::condition_variable wake_;
     std::optional<Request> pending_;

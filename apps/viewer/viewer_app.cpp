@@ -4,15 +4,19 @@
 #include <QCommandLineParser>
 #include <QElapsedTimer>
 #include <QEventLoop>
+#include <QMouseEvent>
 #include <QTimer>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <vector>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
 
 #include "viewer_window.h"
 
@@ -22,6 +26,151 @@ namespace {
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "lucent view: %s\n", message.c_str());
     return code;
+}
+
+std::int64_t nowNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The p-quantile (0..1) of a sorted sample, nearest rank; 0 for an empty one.
+double quantile(const std::vector<double>& sorted, double p) {
+    if (sorted.empty()) return 0;
+    const auto i = static_cast<std::size_t>(std::lround(p * double(sorted.size() - 1)));
+    return sorted[std::min(i, sorted.size() - 1)];
+}
+
+// --bench-interact: a scripted left-drag rotation of `seconds` with mouse-move events at 60 Hz
+// sent to the 3D view from a 1 ms precise timer on the UI thread. The same timer measures how
+// long the UI thread is blocked (the gap between two ticks minus the interval: event handlers,
+// painting, delivering frames). Latency is from the mouse event to the paint of the first frame
+// that reflects it (or a later event), and, per painted coarse frame, from the event it answers.
+// After the release: the full-quality frame's time to screen and render time, then the same
+// camera rendered by the library on this thread (no viewer in between) for comparison.
+int benchInteract(RenderView* view, double seconds, double timeoutSeconds) {
+    struct Event {
+        std::int64_t ns;
+        std::uint64_t generation;
+    };
+    std::vector<Event> events;
+    std::vector<RenderView::PaintedFrame> painted;
+    view->onPainted = [&](const RenderView::PaintedFrame& f) { painted.push_back(f); };
+    std::vector<double> gapsMs;
+    const int moves = std::max(1, int(std::lround(seconds * 60)));
+    const double eventIntervalNs = 1e9 / 60;
+    const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+    // 270 degrees over the drag (half a turn per view width) and a slow vertical wave.
+    const double dxPerMove = 1.5 * view->width() / moves;
+    const auto positionAt = [&](int i) {
+        return centre + QPointF(dxPerMove * i - 0.75 * view->width(),
+                                0.15 * view->height() * std::sin(6.28318530718 * i / moves));
+    };
+    const auto send = [&](QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+        QMouseEvent e(type, pos, view->mapToGlobal(pos), button, buttons, Qt::NoModifier);
+        QApplication::sendEvent(view, &e);
+    };
+    enum class Phase { Dragging, WaitFull, Done } phase = Phase::Dragging;
+    int sent = 0;
+    std::int64_t releaseNs = 0;
+    std::uint64_t releaseGeneration = 0;
+    const std::int64_t startNs = nowNs();
+    std::int64_t lastTickNs = startNs;
+    send(QEvent::MouseButtonPress, positionAt(0), Qt::LeftButton, Qt::LeftButton);
+    QEventLoop loop;
+    QTimer tick;
+    tick.setTimerType(Qt::PreciseTimer);
+    tick.setInterval(1);
+    bool timedOut = false;
+    QObject::connect(&tick, &QTimer::timeout, &loop, [&] {
+        const std::int64_t t = nowNs();
+        gapsMs.push_back(double(t - lastTickNs) / 1e6);
+        lastTickNs = t;
+        if (phase == Phase::Dragging && double(t - startNs) >= eventIntervalNs * sent) {
+            ++sent;
+            if (sent <= moves) {
+                send(QEvent::MouseMove, positionAt(sent), Qt::NoButton, Qt::LeftButton);
+                events.push_back({t, view->requestedGeneration()});
+            } else {
+                send(QEvent::MouseButtonRelease, positionAt(moves), Qt::LeftButton, Qt::NoButton);
+                releaseNs = t;
+                releaseGeneration = view->requestedGeneration();
+                phase = Phase::WaitFull;
+            }
+        } else if (phase == Phase::WaitFull && view->idle() && !painted.empty() && painted.back().full &&
+                   painted.back().generation >= releaseGeneration) {
+            phase = Phase::Done;
+            loop.quit();
+        }
+        if (double(t - startNs) > timeoutSeconds * 1e9) {
+            timedOut = true;
+            loop.quit();
+        }
+    });
+    tick.start();
+    loop.exec();
+    tick.stop();
+    view->onPainted = nullptr;
+    if (timedOut) return fail(4, "--bench-interact timed out");
+    if (!view->lastError().empty()) return fail(2, view->lastError());
+
+    // Latencies.
+    std::vector<double> eventLatency, frameLatency;
+    std::size_t next = 0;
+    int coarseFrames = 0;
+    for (const auto& f : painted) {
+        if (f.full) continue;
+        ++coarseFrames;
+        frameLatency.push_back(double(f.paintedNs - f.requestedNs) / 1e6);
+    }
+    int eventsWithoutCoarse = 0;
+    for (const auto& e : events) {
+        while (next < painted.size() && painted[next].generation < e.generation) ++next;
+        if (next == painted.size() || painted[next].full) {
+            ++eventsWithoutCoarse;  // answered by the full frame after the release
+            continue;
+        }
+        eventLatency.push_back(double(painted[next].paintedNs - e.ns) / 1e6);
+    }
+    std::sort(eventLatency.begin(), eventLatency.end());
+    std::sort(frameLatency.begin(), frameLatency.end());
+    std::vector<double> blocks;
+    for (double g : gapsMs) blocks.push_back(std::max(0.0, g - 1.0));
+    std::sort(blocks.begin(), blocks.end());
+    const auto& full = painted.back();
+    const double fullToScreenMs = double(full.paintedNs - releaseNs) / 1e6;
+    const double dragSeconds = double(releaseNs - startNs) / 1e9;
+
+    // The same camera and size through the library alone, on this thread.
+    std::vector<double> direct;
+    auto setup = render::buildScene(view->volume(), view->currentOptions());
+    if (!setup) return fail(2, setup.error().describe());
+    render::Renderer renderer;
+    for (int i = 0; i < 4; ++i) {
+        auto r = renderer.render(setup->scene, setup->params);
+        if (!r) return fail(4, r.error().describe());
+        if (i > 0) direct.push_back(r->stats.milliseconds);  // the first builds the brick grid
+    }
+    std::sort(direct.begin(), direct.end());
+
+    std::printf("{\"benchmark\": \"view-interact\", \"view_width\": %d, \"view_height\": %d, "
+                "\"drag_seconds\": %.2f, \"mouse_events\": %zu, \"coarse_frames_painted\": %d, "
+                "\"coarse_fps\": %.1f, "
+                "\"event_to_frame_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
+                "\"events_answered_by_full_frame\": %d, "
+                "\"coarse_frame_latency_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
+                "\"ui_block_ms\": {\"max\": %.1f, \"p99\": %.2f, \"median\": %.2f, \"over_16ms\": %zu, "
+                "\"ticks\": %zu}, "
+                "\"full_frame\": {\"to_screen_ms\": %.1f, \"render_ms\": %.1f, "
+                "\"library_same_camera_ms\": %.1f}}\n",
+                view->width(), view->height(), dragSeconds, events.size(), coarseFrames,
+                coarseFrames / std::max(1e-9, dragSeconds), quantile(eventLatency, 0.5),
+                quantile(eventLatency, 0.9), eventLatency.empty() ? 0.0 : eventLatency.back(),
+                eventsWithoutCoarse, quantile(frameLatency, 0.5), quantile(frameLatency, 0.9),
+                frameLatency.empty() ? 0.0 : frameLatency.back(), blocks.empty() ? 0.0 : blocks.back(),
+                quantile(blocks, 0.99), quantile(blocks, 0.5),
+                std::size_t(std::count_if(blocks.begin(), blocks.end(), [](double b) { return b > 16; })),
+                blocks.size(), fullToScreenMs, full.renderMs, quantile(direct, 0.5));
+    return 0;
 }
 
 constexpr const char* kUsage =
@@ -34,7 +183,10 @@ constexpr const char* kUsage =
     "  --size WxH         window size for --screenshot (default 1200x850)\n"
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
     "  --bench-rotate N   headless: N coarse orbit steps of 3 degrees, each awaited, then the\n"
-    "                     full frame; prints the latencies (request to frame on screen)\n";
+    "                     full frame; prints the latencies (request to frame on screen)\n"
+    "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
+    "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
+    "                     thread blocks, the full frame after the release\n";
 
 }  // namespace
 
@@ -50,7 +202,7 @@ int runViewer(int argc, char** argv) {
     bool wantsScreenshot = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-rotate", 0) == 0) wantsScreenshot = true;
+        if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-", 0) == 0) wantsScreenshot = true;
     }
     const auto set = [](const char* name) {
         const char* v = std::getenv(name);
@@ -72,16 +224,18 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption scene("scene", "scene file (as `lucent render --scene` reads) for the 3D view", "FILE");
     QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH", "1200x850");
     QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
+    QCommandLineOption benchInteractOption("bench-interact", "script a rotation of S seconds at 60 Hz", "S");
     QCommandLineOption timeout("timeout", "seconds --screenshot waits for the full-quality frame", "S", "600");
     parser.addOption(screenshot);
     parser.addOption(scene);
     parser.addOption(size);
     parser.addOption(timeout);
     parser.addOption(benchRotate);
+    parser.addOption(benchInteractOption);
     if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() > 1) return fail(1, "expected at most one INPUT");
-    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate);
+    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) || parser.isSet(benchInteractOption);
 
     std::optional<render::RenderOptions> sceneOptions;
     if (parser.isSet(scene)) {
@@ -162,6 +316,13 @@ int runViewer(int argc, char** argv) {
                     "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
                     view->width(), view->height(), steps, coarse[coarse.size() / 2], coarse.back(),
                     view->lastFrameMs(), view->lastLatencyMs());
+        if (!parser.isSet(screenshot)) return 0;
+    }
+    if (parser.isSet(benchInteractOption)) {
+        bool ok = false;
+        const double s = parser.value(benchInteractOption).toDouble(&ok);
+        if (!ok || s <= 0 || s > 3600) return fail(1, "--bench-interact must be 0..3600 seconds");
+        if (const int code = benchInteract(view, s, seconds); code != 0) return code;
         if (!parser.isSet(screenshot)) return 0;
     }
     const QString out = parser.value(screenshot);

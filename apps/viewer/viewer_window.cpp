@@ -11,13 +11,21 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QInputDialog>
+#include <QKeyEvent>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QStatusBar>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <cmath>
 
 #include <lucent/io/file_util.h>
 #include <lucent/io/open.h>
+#include <lucent/surface/isosurface.h>
+#include <lucent/surface/mesh_writers.h>
 #include <lucent/transfer/presets.h>
 
 namespace lucent::viewer {
@@ -27,6 +35,30 @@ const char* const kModes[] = {"composite", "mip", "minip", "average", "isosurfac
 
 bool looksLikeCt(const Volume& volume, const ValueRange& range) {
     return volume.info().modality == "CT" || range.min <= -900;
+}
+
+// The standard views: toolbar letter, name.
+const std::pair<const char*, const char*> kStandardViews[] = {
+    {"A", "anterior"}, {"P", "posterior"}, {"L", "left"},
+    {"R", "right"},    {"S", "superior"},  {"I", "inferior"}};
+
+Result<std::size_t> exportMeshOf(const Volume& volume, const std::filesystem::path& path, double iso,
+                                 const ProgressFn& progress) {
+    if (!surface::meshFormatFromPath(path)) {
+        return makeError(ErrorCode::InvalidArgument, "unknown mesh format (use .stl, .ply or .obj)", path);
+    }
+    if (!std::isfinite(iso)) return makeError(ErrorCode::InvalidArgument, "the iso value must be finite", path);
+    surface::IsosurfaceOptions options;
+    options.iso = iso;
+    options.progress = progress;
+    auto mesh = surface::extractIsosurface(volume, options);
+    if (!mesh) {
+        Error e = mesh.error();
+        if (e.path.empty()) e.path = path;
+        return e;
+    }
+    if (auto written = surface::writeMesh(*mesh, path); !written) return written.error();
+    return mesh->triangleCount();
 }
 }  // namespace
 
@@ -38,13 +70,45 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     outer->setContentsMargins(2, 2, 2, 2);
     auto* gridHost = new QWidget(central);
     auto* grid = new QGridLayout(gridHost);
+    grid_ = grid;
     grid->setContentsMargins(0, 0, 0, 0);
     grid->setSpacing(2);
-    render_ = new RenderView(gridHost);
+    // The 3D cell: a row of small buttons (standard views, reset, maximise) over the view.
+    renderHost_ = new QWidget(gridHost);
+    auto* renderColumn = new QVBoxLayout(renderHost_);
+    renderColumn->setContentsMargins(0, 0, 0, 0);
+    renderColumn->setSpacing(0);
+    auto* viewBar = new QHBoxLayout();
+    viewBar->setContentsMargins(0, 0, 0, 0);
+    viewBar->setSpacing(1);
+    const auto addToolButton = [&](const QString& text, const QString& tip) {
+        auto* b = new QToolButton(renderHost_);
+        b->setText(text);
+        b->setToolTip(tip);
+        b->setFocusPolicy(Qt::NoFocus);
+        b->setAutoRaise(true);
+        viewBar->addWidget(b);
+        return b;
+    };
+    for (const auto& [letter, name] : kStandardViews) {
+        auto* b = addToolButton(letter, QString("%1 view").arg(name));
+        const std::string view = name;
+        QObject::connect(b, &QToolButton::clicked, this, [this, view] { setStandardView(view); });
+        viewButtons_.emplace_back(view, b);
+    }
+    viewBar->addSpacing(6);
+    auto* resetButton = addToolButton("Reset", "reset the 3D view's orbit, zoom and pan (or double-click the view)");
+    viewBar->addStretch(1);
+    auto* maxButton = addToolButton("Maximise", "maximise the 3D view / restore the grid (F11)");
+    render_ = new RenderView(renderHost_);
+    renderColumn->addLayout(viewBar);
+    renderColumn->addWidget(render_, 1);
+    QObject::connect(resetButton, &QToolButton::clicked, this, [this] { render_->resetView(); });
+    QObject::connect(maxButton, &QToolButton::clicked, this, [this] { toggleMaximised(render_); });
     axial_ = new SliceView(mpr::Orientation::Axial, gridHost);
     coronal_ = new SliceView(mpr::Orientation::Coronal, gridHost);
     sagittal_ = new SliceView(mpr::Orientation::Sagittal, gridHost);
-    grid->addWidget(render_, 0, 0);
+    grid->addWidget(renderHost_, 0, 0);
     grid->addWidget(axial_, 0, 1);
     grid->addWidget(coronal_, 1, 0);
     grid->addWidget(sagittal_, 1, 1);
@@ -179,8 +243,27 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         if (path.isEmpty()) return;
         if (auto done = loadScene(path.toStdString()); !done) showError(done.error().describe());
     });
+    file->addAction("Export isosurface &mesh...", this, [this] { exportMeshDialog(); });
     file->addSeparator();
     file->addAction("&Quit", QKeySequence::Quit, this, [this] { close(); });
+
+    auto* viewMenu = menuBar()->addMenu("&View");
+    const std::pair<const char*, QWidget*> maximisable[] = {
+        {"&3D", render_}, {"&Axial", axial_}, {"&Coronal", coronal_}, {"&Sagittal", sagittal_}};
+    for (const auto& [label, w] : maximisable) {
+        viewMenu->addAction(QString("Maximise %1 view").arg(label), this, [this, w = w] { toggleMaximised(w); });
+    }
+    viewMenu->addAction("&Restore the grid", this, [this] { toggleMaximised(nullptr); });
+    viewMenu->addSeparator();
+    auto* standardMenu = viewMenu->addMenu("S&tandard 3D view");
+    for (const auto& [letter, name] : kStandardViews) {
+        const std::string view = name;
+        standardMenu->addAction(QString(name), this, [this, view] { setStandardView(view); });
+    }
+    // F11 maximises / restores the view with the keyboard focus (the views take focus on click).
+    for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
+        w->installEventFilter(this);
+    }
 
     progress_ = new QProgressBar(this);
     progress_->setRange(0, 100);
@@ -196,6 +279,120 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
 ViewerWindow::~ViewerWindow() {
     loadGeneration_.fetch_add(1);  // the loader's progress callback then cancels
     if (loader_.joinable()) loader_.join();
+    exportGeneration_.fetch_add(1);
+    if (exporter_.joinable()) exporter_.join();
+}
+
+bool ViewerWindow::eventFilter(QObject* watched, QEvent* event) {
+    if (event->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(event)->key() == Qt::Key_F11 &&
+        static_cast<QKeyEvent*>(event)->modifiers() == Qt::NoModifier) {
+        for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
+            if (watched == w) {
+                toggleMaximised(w);
+                return true;
+            }
+        }
+    }
+    return QMainWindow::eventFilter(watched, event);
+}
+
+void ViewerWindow::setStandardView(const std::string& view) {
+    if (!render::standardViewFromString(view)) return;
+    render::RenderOptions o = render_->baseOptions();
+    o.view = view;
+    o.camera.reset();  // a standard view replaces a scene file's explicit camera
+    o.azimuthDeg = o.elevationDeg = o.rollDeg = 0;
+    render_->setBaseOptions(o);
+    render_->resetView();
+    if (viewBox_) {  // keep the side panel's picker (if any) showing the same view
+        const int i = viewBox_->findData(QString::fromStdString(view));
+        if (i >= 0) {
+            const QSignalBlocker block(viewBox_);
+            viewBox_->setCurrentIndex(i);
+        }
+    }
+}
+
+QAbstractButton* ViewerWindow::standardViewButton(const std::string& view) const {
+    for (const auto& [name, button] : viewButtons_) {
+        if (name == view) return button;
+    }
+    return nullptr;
+}
+
+Result<std::size_t> ViewerWindow::exportMesh(const std::filesystem::path& path, double iso,
+                                             const ProgressFn& progress) const {
+    if (!volume_) return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
+    return exportMeshOf(*volume_, path, iso, progress);
+}
+
+void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso) {
+    if (!volume_) {
+        showError(makeError(ErrorCode::InvalidArgument, "no volume is loaded", path).describe());
+        return;
+    }
+    const std::uint64_t gen = exportGeneration_.fetch_add(1) + 1;
+    if (exporter_.joinable()) exporter_.join();  // the previous export is cancelled
+    exporting_ = true;
+    progress_->setValue(0);
+    progress_->show();
+    statusBar()->showMessage(QString("extracting the isosurface at %1 ...").arg(iso));
+    exporter_ = std::thread([this, gen, volume = volume_, path, iso] {
+        const ProgressFn progress = [this, gen](double fraction) {
+            QMetaObject::invokeMethod(this, [this, gen, fraction] {
+                if (gen == exportGeneration_.load()) progress_->setValue(int(fraction * 100));
+            }, Qt::QueuedConnection);
+            return gen == exportGeneration_.load();
+        };
+        auto result = std::make_shared<Result<std::size_t>>(exportMeshOf(*volume, path, iso, progress));
+        QMetaObject::invokeMethod(this, [this, gen, path, iso, result] {
+            if (gen != exportGeneration_.load()) return;
+            exporting_ = false;
+            progress_->hide();
+            if (!*result) {
+                showError(result->error().describe());
+                return;
+            }
+            lastError_.clear();
+            statusBar()->showMessage(QString("exported %1 triangles (iso %2) to %3")
+                                         .arg(qulonglong(**result)).arg(iso)
+                                         .arg(QString::fromStdString(path.string())));
+        }, Qt::QueuedConnection);
+    });
+}
+
+double ViewerWindow::defaultIsoValue() const {
+    const render::RenderOptions o = render_->baseOptions();
+    if (!o.isoValues.empty()) return *std::max_element(o.isoValues.begin(), o.isoValues.end());
+    if (!volume_) return 0;
+    if (auto setup = render::buildScene(volume_, render_->currentOptions())) {
+        const auto& surfaces = setup->scene.isosurfaces.empty() ? setup->scene.appearance.isosurfaces
+                                                                : setup->scene.isosurfaces;
+        // The opaque surface (the bone of the CT presets), the highest value among equals.
+        const transfer::IsoSurfaceStyle* best = nullptr;
+        for (const auto& s : surfaces) {
+            if (!best || s.opacity > best->opacity || (s.opacity == best->opacity && s.value > best->value)) best = &s;
+        }
+        if (best) return best->value;
+    }
+    const ValueRange range = volume_->range();
+    return (range.min + range.max) / 2;
+}
+
+void ViewerWindow::exportMeshDialog() {
+    if (!volume_) {
+        showError("no volume is loaded: File > Open first");
+        return;
+    }
+    const QString path = QFileDialog::getSaveFileName(this, "Export isosurface mesh", "surface.stl",
+                                                      "Meshes (*.stl *.ply *.obj)");
+    if (path.isEmpty()) return;
+    bool ok = false;
+    const ValueRange range = volume_->range();
+    const double iso = QInputDialog::getDouble(this, "Export isosurface mesh", "Iso value (voxels >= it are inside):",
+                                               defaultIsoValue(), range.min, range.max, 1, &ok);
+    if (!ok) return;
+    exportMeshAsync(path.toStdString(), iso);
 }
 
 ViewerWindow::SeriesChooser ViewerWindow::dialogSeriesChooser(QWidget* parent) {
@@ -338,12 +535,27 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     return {};
 }
 
+QWidget* ViewerWindow::gridCell(QWidget* view) const {
+    return view == render_ ? renderHost_ : view;
+}
+
 void ViewerWindow::toggleMaximised(QWidget* view) {
-    const bool restore = maximised_ == view;
+    const bool restore = view == nullptr || maximised_ == view;
     maximised_ = restore ? nullptr : view;
+    int row = -1, column = -1;
     for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
-        w->setVisible(restore || w == view);
+        gridCell(w)->setVisible(restore || w == view);
+        if (w == view) {
+            int rowSpan = 0, columnSpan = 0;
+            grid_->getItemPosition(grid_->indexOf(gridCell(w)), &row, &column, &rowSpan, &columnSpan);
+        }
     }
+    // An empty row or column keeps its stretch: only the maximised view's keep theirs.
+    for (int i = 0; i < 2; ++i) {
+        grid_->setRowStretch(i, restore || i == row ? 1 : 0);
+        grid_->setColumnStretch(i, restore || i == column ? 1 : 0);
+    }
+    if (!restore) view->setFocus();  // F11 again restores
 }
 
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {

@@ -3,7 +3,9 @@
 // status bar with the position and voxel value under the cursor.
 #pragma once
 
+#include <QAbstractButton>
 #include <QComboBox>
+#include <QGridLayout>
 #include <QLabel>
 #include <QMainWindow>
 #include <QProgressBar>
@@ -17,6 +19,7 @@
 #include <vector>
 #include <thread>
 
+#include <lucent/core/parallel.h>
 #include <lucent/io/dicom.h>
 #include <lucent/render/render_options.h>
 #include <lucent/volume/volume.h>
@@ -57,6 +60,32 @@ public:
     Result<void> saveScene(const std::filesystem::path& path) const;
     Result<void> loadScene(const std::filesystem::path& path);
 
+    // One of the six standard views ("anterior", "posterior", "left", "right", "superior",
+    // "inferior") for the 3D view; clears the orbit, zoom and pan. Unknown names are ignored.
+    void setStandardView(const std::string& view);
+    // The toolbar button over the 3D view for a standard view (nullptr for an unknown name).
+    QAbstractButton* standardViewButton(const std::string& view) const;
+
+    // Maximises one of the four views (it fills the grid, the others are hidden); the same
+    // view again, or toggleMaximised(nullptr), restores the 2x2 grid. Reachable through the
+    // View menu, F11 (the view under the mouse or with focus), the button over the 3D view and
+    // a double-click on a slice view.
+    void toggleMaximised(QWidget* view);
+    QWidget* maximisedView() const { return maximised_; }
+
+    // The isosurface of the current volume at `iso` (lucent::surface::extractIsosurface),
+    // written atomically as STL, PLY or OBJ by the path's extension (LPS millimetres, as
+    // `lucent surface` writes). Returns the triangle count. Runs on the calling thread.
+    Result<std::size_t> exportMesh(const std::filesystem::path& path, double iso,
+                                   const ProgressFn& progress = {}) const;
+    // The same on a worker thread with the status bar's progress bar (File > Export isosurface
+    // mesh); the outcome goes to the status bar (errors: also a message box when enabled).
+    void exportMeshAsync(const std::filesystem::path& path, double iso);
+    bool exporting() const { return exporting_; }
+    // The iso value File > Export offers: the isosurface mode's value when set, else the
+    // highest (opaque) surface of the appearance, else the middle of the value range.
+    double defaultIsoValue() const;
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -70,6 +99,7 @@ public:
     QComboBox* viewBox() const { return viewBox_; }
 
 protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
     void dragEnterEvent(QDragEnterEvent* event) override;
     void dropEvent(QDropEvent* event) override;
 
@@ -79,9 +109,13 @@ private:
     void openDialog(bool folder);
     void saveScreenshotDialog();
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
-    void toggleMaximised(QWidget* view);
+    void exportMeshDialog();
+    QWidget* gridCell(QWidget* view) const;
 
     RenderView* render_ = nullptr;
+    QWidget* renderHost_ = nullptr;  // the 3D view with its toolbar: the grid cell
+    QGridLayout* grid_ = nullptr;
+    std::vector<std::pair<std::string, QAbstractButton*>> viewButtons_;
     SliceView* axial_ = nullptr;
     SliceView* coronal_ = nullptr;
     SliceView* sagittal_ = nullptr;
@@ -100,6 +134,9 @@ private:
     bool loading_ = false;
     std::atomic<std::uint64_t> loadGeneration_{0};
     std::thread loader_;
+    std::atomic<std::uint64_t> exportGeneration_{0};
+    std::thread exporter_;
+    bool exporting_ = false;
     SeriesChooser chooseSeries_;
 };
 

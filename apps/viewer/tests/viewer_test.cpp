@@ -10,6 +10,8 @@
 #include <QtTest>
 
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <limits>
 #include <cstdlib>
 #include <fstream>
@@ -86,6 +88,43 @@ double psnr(const QImage& a, const QImage& b) {
 void sendMouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
     QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
     QApplication::sendEvent(w, &e);
+}
+
+void sendMouseWith(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons,
+                   Qt::KeyboardModifiers modifiers) {
+    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, modifiers);
+    QApplication::sendEvent(w, &e);
+}
+
+// A drag in `steps` moves of the given button (and modifiers), released at the end.
+void drag(QWidget* w, QPointF from, QPointF by, Qt::MouseButton button, Qt::KeyboardModifiers modifiers, int steps = 4) {
+    sendMouseWith(w, QEvent::MouseButtonPress, from, button, button, modifiers);
+    for (int i = 1; i <= steps; ++i) {
+        sendMouseWith(w, QEvent::MouseMove, from + by * (double(i) / steps), Qt::NoButton, button, modifiers);
+    }
+    sendMouseWith(w, QEvent::MouseButtonRelease, from + by, button, Qt::NoButton, modifiers);
+}
+
+// Triangle count from a binary STL: 80-byte header, uint32 count; the size must match it.
+std::optional<std::uint32_t> stlTriangles(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    char header[84];
+    if (!f.read(header, 84)) return std::nullopt;
+    std::uint32_t n = 0;
+    std::memcpy(&n, header + 80, 4);
+    f.seekg(0, std::ios::end);
+    if (std::int64_t(f.tellg()) != 84 + 50 * std::int64_t(n)) return std::nullopt;
+    return n;
+}
+
+// "element face N" from a PLY header.
+std::optional<long long> plyFaces(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::string line;
+    while (std::getline(f, line) && line != "end_header") {
+        if (line.rfind("element face ", 0) == 0) return std::stoll(line.substr(13));
+    }
+    return std::nullopt;
 }
 
 void sendWheel(QWidget* w, QPointF pos, int delta) {
@@ -460,6 +499,203 @@ private slots:
         QVERIFY(lines.last().startsWith("lucent view: "));
         QVERIFY(lines.last().contains("missing.nii"));
         QVERIFY(!QFile::exists(tmp.path() + "/no.png"));
+    }
+
+    void panMovesThePointUnderTheMouseWithIt() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.setVolume(phantom(48, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+        const render::Camera before = view->lastCamera();
+        // A marker at the focal point (the volume centre): it is at the focal depth, so a pan
+        // must move it on screen by exactly the mouse movement.
+        view->setMarker(before.focalPoint);
+        const auto m0 = view->markerWidgetPos();
+        QVERIFY(m0.has_value());
+        const QImage imageBefore = view->image();
+        const QPointF c(view->width() / 2.0, view->height() / 2.0);
+
+        int frames = view->fullFramesShown();
+        drag(view, c, QPointF(30, -20), Qt::LeftButton, Qt::ShiftModifier);
+        QCOMPARE(view->azimuthDeg(), 0.0);  // shift+left pans, it does not orbit
+        QVERIFY(view->panRightMm() != 0.0);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        const render::Camera panned = view->lastCamera();
+        // Position and focal point moved together in the view plane; the direction stays.
+        QVERIFY(length(panned.forward() - before.forward()) < 1e-9);
+        QVERIFY(length(panned.focalPoint - before.focalPoint) > 1.0);
+        QVERIFY(std::abs(dot(panned.focalPoint - before.focalPoint, before.forward())) < 1e-6);
+        QVERIFY(length((panned.position - before.position) - (panned.focalPoint - before.focalPoint)) < 1e-6);
+        auto m1 = view->markerWidgetPos();
+        QVERIFY(m1.has_value());
+        QVERIFY2(std::abs(m1->x() - (m0->x() + 30)) < 0.5 && std::abs(m1->y() - (m0->y() - 20)) < 0.5,
+                 qPrintable(QString("marker %1,%2 -> %3,%4").arg(m0->x()).arg(m0->y()).arg(m1->x()).arg(m1->y())));
+        QVERIFY(differingFraction(imageBefore, view->image()) > 0.01);
+
+        // Middle-drag pans too: back by the same amount.
+        frames = view->fullFramesShown();
+        drag(view, c, QPointF(-30, 20), Qt::MiddleButton, Qt::NoModifier);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        m1 = view->markerWidgetPos();
+        QVERIFY(std::abs(m1->x() - m0->x()) < 0.5 && std::abs(m1->y() - m0->y()) < 0.5);
+
+        // Reset clears the pan (double-click on the view).
+        drag(view, c, QPointF(25, 25), Qt::MiddleButton, Qt::NoModifier);
+        QVERIFY(view->panRightMm() != 0.0);
+        frames = view->fullFramesShown();
+        QTest::mouseDClick(view, Qt::LeftButton, Qt::NoModifier, c.toPoint());
+        QCOMPARE(view->panRightMm(), 0.0);
+        QCOMPARE(view->panUpMm(), 0.0);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        QVERIFY(length(view->lastCamera().focalPoint - before.focalPoint) < 1e-6);
+    }
+
+    void standardViewButtonsPointTheCamera() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+        view->orbit(40, 15, false);
+        // camera.h: the anterior camera stands in front of the face (-y) looking towards +y;
+        // left: at the patient's left (+x) looking towards -x; superior: above, looking down.
+        const std::pair<const char*, Vec3d> expected[] = {
+            {"anterior", {0, 1, 0}}, {"posterior", {0, -1, 0}}, {"left", {-1, 0, 0}},
+            {"right", {1, 0, 0}},    {"superior", {0, 0, -1}},  {"inferior", {0, 0, 1}}};
+        for (const auto& [name, forward] : expected) {
+            QAbstractButton* b = w.standardViewButton(name);
+            QVERIFY2(b, name);
+            QVERIFY(b->isVisible());
+            const int frames = view->fullFramesShown();
+            QTest::mouseClick(b, Qt::LeftButton);
+            QCOMPARE(view->azimuthDeg(), 0.0);
+            QCOMPARE(view->elevationDeg(), 0.0);
+            QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+            const Vec3d f = view->lastCamera().forward();
+            QVERIFY2(dot(f, forward) > 0.9999, qPrintable(QString("%1: forward %2 %3 %4").arg(name).arg(f.x).arg(f.y).arg(f.z)));
+        }
+        QVERIFY(w.standardViewButton("oblique") == nullptr);
+    }
+
+    void everyViewMaximisesAndRestores() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QWidget* views[] = {w.renderView(), w.axialView(), w.coronalView(), w.sagittalView()};
+        QSize grid[4];
+        for (int i = 0; i < 4; ++i) grid[i] = views[i]->size();
+        for (int i = 0; i < 4; ++i) {
+            QWidget* v = views[i];
+            v->setFocus();
+            QTest::keyClick(v, Qt::Key_F11);
+            QCOMPARE(w.maximisedView(), v);
+            for (QWidget* other : views) QCOMPARE(other->isVisible(), other == v);
+            // It fills the grid: about twice the width and height of its grid cell.
+            QTRY_VERIFY2(v->width() > 1.9 * grid[i].width() && v->height() > 1.9 * grid[i].height(),
+                         qPrintable(QString("view %1: %2x%3 in the grid, %4x%5 maximised").arg(i)
+                                        .arg(grid[i].width()).arg(grid[i].height()).arg(v->width()).arg(v->height())));
+            QTest::keyClick(v, Qt::Key_F11);  // again: back to the grid
+            QVERIFY(w.maximisedView() == nullptr);
+            for (QWidget* other : views) QVERIFY(other->isVisible());
+            QTRY_COMPARE(v->size(), grid[i]);
+        }
+        // A double-click maximises a slice view; the 3D view's button and toggleMaximised too.
+        QTest::mouseDClick(w.sagittalView(), Qt::LeftButton);
+        QCOMPARE(w.maximisedView(), static_cast<QWidget*>(w.sagittalView()));
+        w.toggleMaximised(w.renderView());
+        QCOMPARE(w.maximisedView(), static_cast<QWidget*>(w.renderView()));
+        QVERIFY(!w.sagittalView()->isVisible() && w.renderView()->isVisible());
+        w.toggleMaximised(nullptr);
+        for (QWidget* other : views) QVERIFY(other->isVisible());
+    }
+
+    void exportsTheIsosurfaceAsAMesh() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        const std::string dir = tmp.path().toStdString();
+        QVERIFY(!w.exportMesh(dir + "/none.stl", 300).has_value());  // no volume yet
+        w.setVolume(phantom(48, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+
+        // The default: the automatic CT preset's opaque (bone) surface, inside the HU range.
+        const double iso = w.defaultIsoValue();
+        const ValueRange range = w.volume()->range();
+        QVERIFY2(iso > range.min && iso < range.max, qPrintable(QString("iso %1").arg(iso)));
+        const std::string stl = dir + "/bone.stl";
+        auto n = w.exportMesh(stl, iso);
+        QVERIFY2(n.has_value(), n ? "" : n.error().describe().c_str());
+        QVERIFY(*n > 0);
+        const auto stlCount = stlTriangles(stl);
+        QVERIFY2(stlCount.has_value(), "STL size does not match its triangle count");
+        QCOMPARE(std::size_t(*stlCount), *n);
+
+        // The isosurface mode's value wins over the preset.
+        render::RenderOptions o = w.renderView()->baseOptions();
+        o.isoValues = {-200};
+        w.renderView()->setBaseOptions(o);
+        QCOMPARE(w.defaultIsoValue(), -200.0);
+
+        // Errors: an unknown extension and an iso value above the data, and no file is left.
+        auto bad = w.exportMesh(dir + "/mesh.xyz", iso);
+        QVERIFY(!bad.has_value());
+        QVERIFY(bad.error().describe().find("mesh.xyz") != std::string::npos);
+        QVERIFY(!w.exportMesh(dir + "/high.stl", range.max + 100).has_value());
+        QVERIFY(!std::filesystem::exists(dir + "/high.stl"));
+        QVERIFY(!std::filesystem::exists(dir + "/mesh.xyz"));
+
+        // In the background (File > Export): PLY, with the outcome in the status bar.
+        const std::string ply = dir + "/skin.ply";
+        w.exportMeshAsync(ply, -200);
+        QVERIFY(w.exporting());
+        QTRY_VERIFY_WITH_TIMEOUT(!w.exporting(), kFrameTimeoutMs);
+        QVERIFY2(w.lastError().empty(), w.lastError().c_str());
+        QVERIFY(w.statusBar()->currentMessage().contains("exported"));
+        const auto faces = plyFaces(ply);
+        QVERIFY(faces.has_value());
+        QVERIFY(*faces > 0);
+        // A failing background export leaves an error line and the app usable.
+        w.exportMeshAsync(dir + "/none.obj", range.max + 100);
+        QTRY_VERIFY_WITH_TIMEOUT(!w.exporting(), kFrameTimeoutMs);
+        QVERIFY(!w.lastError().empty());
+        QVERIFY(w.lastError().find('\n') == std::string::npos);
+        QVERIFY(!std::filesystem::exists(dir + "/none.obj"));
+    }
+
+    void exportsAMeshOfTheSmallMriHead() {
+        const std::string path = sharedData("mri_head_small_mhd/HeadMRVolume.mhd");
+        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        // SOURCES.md: uint8 0..255; 100 lies inside, so there is a surface.
+        const std::string obj = (tmp.path() + "/head.obj").toStdString();
+        auto n = w.exportMesh(obj, 100);
+        QVERIFY2(n.has_value(), n ? "" : n.error().describe().c_str());
+        std::ifstream f(obj);
+        std::string line;
+        std::size_t faces = 0;
+        while (std::getline(f, line)) faces += line.rfind("f ", 0) == 0;
+        QVERIFY(faces > 0);
+        QCOMPARE(faces, *n);
     }
 };
 
