@@ -56,6 +56,12 @@ struct Prepared {
 
     const MinMaxGrid* grid = nullptr;  // null: no skipping
     std::vector<std::uint8_t> brickEmpty;
+    // A coarser level over the bricks, so that rays cross air in few steps: cells of
+    // kMacro^3 bricks, empty when all their bricks are, with the bounds of their bricks.
+    static constexpr int kMacro = 4;
+    Vec3i macroDims{1, 1, 1};
+    std::vector<std::uint8_t> macroEmpty;
+    std::vector<float> macroMin, macroMax;
 };
 
 // One buffer pixel: premultiplied linear RGB + alpha (composite, isosurface) or the projected
@@ -337,59 +343,94 @@ private:
         return n;
     }
 
-    // A 3D-DDA over the bricks the ray crosses (double precision, per brick, not per sample).
-    // Bricks for which skip(brick) holds are stepped over; the samples of the others are run
-    // as range(i0, i1) (return false to stop) in ray order, each sample at most once. A kept
-    // brick's range is widened by a small margin at both ends so that samples whose float
-    // position falls into it (versus the double traversal) are never lost.
-    // With kOverlap every kept brick gets its whole widened range, so ranges of neighbouring
-    // bricks may share their border samples (fine for MIP / MinIP).
-    template <bool kOverlap = false, class Skip, class Range>
-    void traverseBricks(const Ctx& c, std::int64_t count, Skip&& skip, Range&& range) const {
-        const double bs = double(bs_);
-        const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
+    // A 3D-DDA (double precision) over the cells of one grid level, cubes of `size` voxels in
+    // a grid of n cells, for ray parameters [tFrom, tTo] and staying inside the cells
+    // lo..hi (inclusive): visit(cell, coords, tIn, tOut) in ray order; false stops the walk
+    // (walkCells then returns false). The boundary parameters depend only on the boundary, so
+    // a walk restricted to a coarse cell meets exactly the bricks a whole-grid walk would.
+    template <class Visit>
+    bool walkCells(const Ctx& c, double size, const std::int64_t n[3], const std::int64_t lo[3],
+                   const std::int64_t hi[3], double tFrom, double tTo, Visit&& visit) const {
         std::int64_t b[3];
         double tNext[3], invD[3];
         for (int a = 0; a < 3; ++a) {
-            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c.oD[a] / bs)), 0, n[a] - 1);
+            const double p = c.oD[a] + c.dD[a] * tFrom;
+            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p / size)), lo[a], hi[a]);
             invD[a] = c.dD[a] != 0.0 ? 1.0 / c.dD[a] : 0.0;
         }
         auto next = [&](int a) {
-            if (c.dD[a] > 0 && b[a] + 1 < n[a]) return (double(b[a] + 1) * bs - c.oD[a]) * invD[a];
-            if (c.dD[a] < 0 && b[a] > 0) return (double(b[a]) * bs - c.oD[a]) * invD[a];
+            if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * size - c.oD[a]) * invD[a];
+            if (c.dD[a] < 0 && b[a] > lo[a]) return (double(b[a]) * size - c.oD[a]) * invD[a];
             return std::numeric_limits<double>::infinity();
         };
         for (int a = 0; a < 3; ++a) tNext[a] = next(a);
-        const double invDt = 1.0 / double(c.dt), off = double(c.offset), len = double(c.len);
-        const double eps = 1e-3 + 0.01 * double(c.dt);
         const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
-        std::int64_t brick = b[0] + n[0] * (b[1] + n[1] * b[2]);
-        double tEnter = 0;
-        std::int64_t iNext = 0;
+        std::int64_t cell = b[0] + n[0] * (b[1] + n[1] * b[2]);
+        double tEnter = tFrom;
         for (;;) {
             const int a = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
-            const double tExit = tNext[a];
-            if (!skip(brick)) {
-                std::int64_t i0 = static_cast<std::int64_t>(std::ceil((tEnter - eps) * invDt - off));
-                i0 = std::clamp<std::int64_t>(i0, kOverlap ? 0 : iNext, count);
-                std::int64_t i1 = count;
-                if (tExit + eps < len) {
-                    i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tExit + eps) * invDt - off)),
-                                                  i0, count);
-                }
-                if (i1 > i0) {
-                    if (!range(i0, i1)) return;
-                    iNext = i1;
-                }
-                if (!kOverlap && iNext >= count) return;
-            }
-            if (!(tExit < len)) return;
+            const double tExit = std::min(tNext[a], tTo);
+            if (!visit(cell, b, tEnter, tExit)) return false;
+            if (!(tNext[a] < tTo)) return true;
             const std::int64_t step = c.dD[a] > 0 ? 1 : -1;
             b[a] += step;
-            brick += step * stride[a];
+            cell += step * stride[a];
             tNext[a] = next(a);
             tEnter = tExit;
         }
+    }
+
+    // The lattice samples of a brick crossed over [tIn, tOut], widened by a small margin at
+    // both ends so that samples whose float position falls into it (versus the double
+    // traversal) are never lost: [i0, i1) within [0, count).
+    std::pair<std::int64_t, std::int64_t> samplesOf(const Ctx& c, double tIn, double tOut, std::int64_t count) const {
+        const double invDt = 1.0 / double(c.dt), off = double(c.offset), len = double(c.len);
+        const double eps = 1e-3 + 0.01 * double(c.dt);
+        const std::int64_t i0 =
+            std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tIn - eps) * invDt - off)), 0, count);
+        std::int64_t i1 = count;
+        if (tOut + eps < len) {
+            i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tOut + eps) * invDt - off)), i0, count);
+        }
+        return {i0, i1};
+    }
+
+    // The bricks of coarse cell `m` (coordinates mc): walk bounds for walkCells.
+    void bricksOfMacro(const std::int64_t mc[3], std::int64_t lo[3], std::int64_t hi[3]) const {
+        const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = mc[a] * Prepared::kMacro;
+            hi[a] = std::min(n[a] - 1, lo[a] + Prepared::kMacro - 1);
+        }
+    }
+
+    // Walks the coarse level, then the bricks of its non-skipped cells: the bricks for which
+    // skip(brick) holds are stepped over, the samples of the others run as range(i0, i1)
+    // (return false to stop) in ray order, each sample at most once.
+    template <class SkipMacro, class Skip, class Range>
+    void traverseBricks(const Ctx& c, std::int64_t count, SkipMacro&& skipMacro, Skip&& skip, Range&& range) const {
+        const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
+        const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
+        const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
+        const double macroSize = double(bs_) * Prepared::kMacro;
+        std::int64_t iNext = 0;
+        auto brick = [&](std::int64_t b, const std::int64_t*, double tIn, double tOut) {
+            if (skip(b)) return true;
+            auto [i0, i1] = samplesOf(c, tIn, tOut, count);
+            i0 = std::max(i0, iNext);
+            if (i1 > i0) {
+                if (!range(i0, i1)) return false;
+                iNext = i1;
+            }
+            return iNext < count;
+        };
+        walkCells(c, macroSize, mn, zero, mhi, 0.0, double(c.len),
+                  [&](std::int64_t m, const std::int64_t* mc, double tIn, double tOut) {
+                      if (skipMacro(m)) return true;
+                      std::int64_t lo[3], hi[3];
+                      bricksOfMacro(mc, lo, hi);
+                      return walkCells(c, double(bs_), n, lo, hi, tIn, tOut, brick);
+                  });
     }
 
     void composite(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
@@ -456,7 +497,10 @@ private:
             range(0, count);
         } else {
             const std::uint8_t* empty = p_.brickEmpty.data();
-            traverseBricks(c, count, [&](std::int64_t brick) { return empty[brick] != 0; }, range);
+            const std::uint8_t* macroEmpty = p_.macroEmpty.data();
+            traverseBricks(
+                c, count, [&](std::int64_t m) { return macroEmpty[m] != 0; },
+                [&](std::int64_t brick) { return empty[brick] != 0; }, range);
         }
         samples += n;
         out.r = r;
@@ -465,12 +509,13 @@ private:
         out.a = alpha;
     }
 
-    // MIP / MinIP with the most promising brick first: one traversal records the bricks along
-    // the ray with their (overlapping, widened) sample ranges; the range whose brick bound
-    // (maximum for MIP, minimum for MinIP) is the most extreme is sampled first, then the others
-    // in ray order unless their bound cannot beat the running extreme. The result is the
-    // same extreme as sampling everything. Returns false (nothing done) when the ray crosses
-    // too many bricks for the fixed buffer.
+    // MIP / MinIP with the most promising brick first: one walk records the bricks along the
+    // ray with their bounds (maximum for MIP, minimum for MinIP); the most extreme brick is
+    // sampled first, then the others in ray order unless their bound cannot beat the running
+    // extreme, each brick's widened sample range whole (neighbours may share border samples:
+    // harmless for an extreme). The result is the extreme of sampling everything. (Walking
+    // the coarse level first measured slower here: its bounds are too loose to prune with.)
+    // Returns false (nothing done) when the ray crosses too many bricks for the buffer.
     template <class Range>
     bool extremeFirst(const Ctx& c, std::int64_t count, bool isMax, Real& best, std::int64_t& n,
                       Range&& range) const {
@@ -478,52 +523,21 @@ private:
         float key[kMaxBricks];
         double tIn[kMaxBricks], tOut[kMaxBricks];
         int nb = 0;
-        // The brick walk of traverseBricks, recording each brick's bound and parameter span.
-        const double bs = double(bs_);
-        const std::int64_t nbr[3] = {nb_.x, nb_.y, nb_.z};
-        std::int64_t b[3];
-        double tNext[3], invD[3];
-        for (int a = 0; a < 3; ++a) {
-            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c.oD[a] / bs)), 0, nbr[a] - 1);
-            invD[a] = c.dD[a] != 0.0 ? 1.0 / c.dD[a] : 0.0;
-        }
-        auto next = [&](int a) {
-            if (c.dD[a] > 0 && b[a] + 1 < nbr[a]) return (double(b[a] + 1) * bs - c.oD[a]) * invD[a];
-            if (c.dD[a] < 0 && b[a] > 0) return (double(b[a]) * bs - c.oD[a]) * invD[a];
-            return std::numeric_limits<double>::infinity();
-        };
-        for (int a = 0; a < 3; ++a) tNext[a] = next(a);
-        const std::int64_t stride[3] = {1, nbr[0], nbr[0] * nbr[1]};
-        std::int64_t brick = b[0] + nbr[0] * (b[1] + nbr[1] * b[2]);
-        const double len = double(c.len);
         const float* bounds = isMax ? p_.grid->maxData() : p_.grid->minData();
-        double tEnter = 0;
-        for (;;) {
-            if (nb == kMaxBricks) return false;
-            const int a = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
-            const double tExit = tNext[a];
-            key[nb] = bounds[brick];
-            tIn[nb] = tEnter;
-            tOut[nb] = tExit;
-            ++nb;
-            if (!(tExit < len)) break;
-            const std::int64_t step = c.dD[a] > 0 ? 1 : -1;
-            b[a] += step;
-            brick += step * stride[a];
-            tNext[a] = next(a);
-            tEnter = tExit;
-        }
-        // A brick's samples, widened by the margin of traverseBricks (overlapping neighbours).
-        const double invDt = 1.0 / double(c.dt), off = double(c.offset);
-        const double eps = 1e-3 + 0.01 * double(c.dt);
+        const std::int64_t dims[3] = {nb_.x, nb_.y, nb_.z};
+        const std::int64_t zero[3] = {0, 0, 0}, hi[3] = {dims[0] - 1, dims[1] - 1, dims[2] - 1};
+        const bool all = walkCells(c, double(bs_), dims, zero, hi, 0.0, double(c.len),
+                                   [&](std::int64_t brick, const std::int64_t*, double t0, double t1) {
+                                       if (nb == kMaxBricks) return false;
+                                       key[nb] = bounds[brick];
+                                       tIn[nb] = t0;
+                                       tOut[nb] = t1;
+                                       ++nb;
+                                       return true;
+                                   });
+        if (!all) return false;
         auto sampleBrick = [&](int k) {
-            const std::int64_t i0 = std::clamp<std::int64_t>(
-                static_cast<std::int64_t>(std::ceil((tIn[k] - eps) * invDt - off)), 0, count);
-            std::int64_t i1 = count;
-            if (tOut[k] + eps < len) {
-                i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tOut[k] + eps) * invDt - off)), i0,
-                                              count);
-            }
+            const auto [i0, i1] = samplesOf(c, tIn[k], tOut[k], count);
             if (i1 > i0) range(i0, i1);
         };
         int first = 0;
@@ -580,7 +594,13 @@ private:
         if (!p_.grid || !(isMax || isMin)) {
             range(0, count);
         } else if (!extremeFirst(c, count, isMax, best, n, range)) {
-            traverseBricks(c, count, [&](std::int64_t brick) { return !beats(brick); }, range);
+            auto beatsMacro = [&](std::int64_t m) {
+                return n == 0 || (isMax && Real(p_.macroMax[std::size_t(m)]) > best) ||
+                       (isMin && Real(p_.macroMin[std::size_t(m)]) < best);
+            };
+            traverseBricks(
+                c, count, [&](std::int64_t m) { return !beatsMacro(m); },
+                [&](std::int64_t brick) { return !beats(brick); }, range);
         }
         if (n == 0) {
             // A chord shorter than the step: one sample at its middle.

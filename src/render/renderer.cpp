@@ -105,6 +105,30 @@ std::vector<std::uint8_t> emptyBricks(const Prepared& prep, const MinMaxGrid& gr
     return empty;
 }
 
+// The coarse level over the bricks (Prepared::kMacro^3 bricks per cell): empty when all its
+// bricks are, with the bounds of its bricks.
+void buildMacroLevel(const MinMaxGrid& grid, Prepared& prep) {
+    constexpr int k = Prepared::kMacro;
+    const Vec3i nb = grid.brickDims();
+    const Vec3i nm{(nb.x + k - 1) / k, (nb.y + k - 1) / k, (nb.z + k - 1) / k};
+    const auto count = static_cast<std::size_t>(nm.x * nm.y * nm.z);
+    prep.macroDims = nm;
+    prep.macroEmpty.assign(count, 1);
+    prep.macroMin.assign(count, std::numeric_limits<float>::infinity());
+    prep.macroMax.assign(count, -std::numeric_limits<float>::infinity());
+    for (std::int64_t z = 0; z < nb.z; ++z) {
+        for (std::int64_t y = 0; y < nb.y; ++y) {
+            for (std::int64_t x = 0; x < nb.x; ++x) {
+                const std::int64_t b = grid.brickIndex(x, y, z);
+                const auto m = static_cast<std::size_t>(x / k + nm.x * (y / k + nm.y * (z / k)));
+                prep.macroEmpty[m] &= prep.brickEmpty[std::size_t(b)];
+                prep.macroMin[m] = std::min(prep.macroMin[m], grid.minValue(b));
+                prep.macroMax[m] = std::max(prep.macroMax[m], grid.maxValue(b));
+            }
+        }
+    }
+}
+
 inline std::uint8_t toByte(double c) {
     return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
 }
@@ -382,6 +406,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         prep.grid = grid;
         const double pad = params.reference ? 1e-9 : lut.binWidth();
         prep.brickEmpty = emptyBricks(prep, *grid, pad);
+        buildMacroLevel(*grid, prep);
     }
 
     Frame frame;
