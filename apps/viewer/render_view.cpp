@@ -57,6 +57,18 @@ void RenderView::setBaseOptions(const render::RenderOptions& options) {
     request(true);
 }
 
+void RenderView::setBaseOptions(const render::RenderOptions& options, bool full) {
+    if (full) {
+        refineTimer_.stop();
+        setBaseOptions(options);
+        return;
+    }
+    ++sceneRevision_;
+    base_ = options;
+    request(false);
+    refineTimer_.start();
+}
+
 void RenderView::setPreset(const std::string& preset) {
     ++sceneRevision_;
     base_.preset = preset;

@@ -9,12 +9,14 @@
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QInputDialog>
 #include <QKeyEvent>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QStatusBar>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -31,7 +33,6 @@
 namespace lucent::viewer {
 
 namespace {
-const char* const kModes[] = {"composite", "mip", "minip", "average", "isosurface"};
 
 bool looksLikeCt(const Volume& volume, const ValueRange& range) {
     return volume.info().modality == "CT" || range.min <= -900;
@@ -118,62 +119,52 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     grid->setColumnStretch(1, 1);
     outer->addWidget(gridHost, 1);
 
-    auto* panel = new QWidget(central);
-    panel->setFixedWidth(240);
-    auto* form = new QFormLayout(panel);
-    presetBox_ = new QComboBox(panel);
-    presetBox_->addItem("automatic", QString());
-    for (const auto& name : transfer::presetNames()) {
-        presetBox_->addItem(QString::fromStdString(name), QString::fromStdString(name));
-    }
-    modeBox_ = new QComboBox(panel);
-    modeBox_->addItem("preset default", QString());
-    for (const char* m : kModes) modeBox_->addItem(m, QString(m));
-    windowBox_ = new QComboBox(panel);
+    // The side column, scrollable: the slice window, the standard view, the frame time and the
+    // volume, then the appearance panel (preset, transfer-function editor, shading, crop, ...).
+    auto* side = new QScrollArea(central);
+    side->setWidgetResizable(true);
+    side->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    side->setFrameShape(QFrame::NoFrame);
+    side->setFixedWidth(310);
+    auto* sideContent = new QWidget(side);
+    auto* sideLayout = new QVBoxLayout(sideContent);
+    sideLayout->setContentsMargins(0, 0, 4, 0);
+    auto* viewGroup = new QGroupBox("View", sideContent);
+    auto* form = new QFormLayout(viewGroup);
+    windowBox_ = new QComboBox(viewGroup);
     windowBox_->addItem("default", QString());
     for (const auto& p : mpr::windowPresets()) {
         windowBox_->addItem(QString("%1 (W%2 L%3)").arg(p.name).arg(p.windowLevel.window).arg(p.windowLevel.level),
                             QString(p.name));
     }
-    viewBox_ = new QComboBox(panel);
+    viewBox_ = new QComboBox(viewGroup);
     for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"}) viewBox_->addItem(v, QString(v));
-    auto* shading = new QCheckBox("Shading", panel);
-    shading->setChecked(true);
-    auto* shift = new QDoubleSpinBox(panel);
-    shift->setRange(-2000, 2000);
-    shift->setSingleStep(10);
-    shift->setToolTip("shifts the transfer function along the value axis");
-    auto* iso = new QDoubleSpinBox(panel);
-    iso->setRange(-1e6, 1e6);
-    iso->setDecimals(1);
-    iso->setSpecialValueText("preset");
-    iso->setToolTip("isosurface value (isosurface mode); the lowest value = the preset's surfaces");
-    iso->setMinimum(-1e6);
-    iso->setValue(-1e6);
-    auto* reset = new QPushButton("Reset 3D view", panel);
-    frameLabel_ = new QLabel("-", panel);
+    auto* reset = new QPushButton("Reset 3D view", viewGroup);
+    frameLabel_ = new QLabel("-", viewGroup);
     frameLabel_->setWordWrap(true);
-    infoLabel_ = new QLabel("no volume", panel);
+    infoLabel_ = new QLabel("no volume", viewGroup);
     infoLabel_->setWordWrap(true);
-    form->addRow("Preset", presetBox_);
-    form->addRow("Mode", modeBox_);
     form->addRow("W/L", windowBox_);
     form->addRow("View", viewBox_);
-    form->addRow(shading);
-    form->addRow("Shift", shift);
-    form->addRow("Iso value", iso);
     form->addRow(reset);
     form->addRow("Frame", frameLabel_);
     form->addRow(infoLabel_);
-    outer->addWidget(panel);
+    panel_ = new AppearancePanel(sideContent);
+    presetBox_ = panel_->presetBox();
+    modeBox_ = panel_->modeBox();
+    sideLayout->addWidget(viewGroup);
+    sideLayout->addWidget(panel_);
+    side->setWidget(sideContent);
+    outer->addWidget(side);
     setCentralWidget(central);
 
-    QObject::connect(presetBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
-        render_->setPreset(presetBox_->itemData(i).toString().toStdString());
-    });
-    QObject::connect(modeBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
-        render_->setMode(modeBox_->itemData(i).toString().toStdString());
-    });
+    // Every change in the appearance panel goes into the 3D view's options (coarse while a
+    // control is dragged).
+    panel_->onChanged = [this](bool full) {
+        render::RenderOptions o = render_->baseOptions();
+        panel_->applyTo(o);
+        render_->setBaseOptions(o, full);
+    };
     QObject::connect(windowBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
         const auto name = windowBox_->itemData(i).toString().toStdString();
         const auto wl = name.empty() ? std::optional(defaultWindow_) : mpr::windowPreset(name);
@@ -187,22 +178,6 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         o.azimuthDeg = o.elevationDeg = o.rollDeg = 0;
         render_->setBaseOptions(o);
         render_->resetView();
-    });
-    QObject::connect(shading, &QCheckBox::toggled, this, [this](bool on) {
-        render::RenderOptions o = render_->baseOptions();
-        o.noShade = !on;
-        render_->setBaseOptions(o);
-    });
-    QObject::connect(shift, &QDoubleSpinBox::valueChanged, this, [this](double v) {
-        render::RenderOptions o = render_->baseOptions();
-        o.shiftHu = v;
-        render_->setBaseOptions(o);
-    });
-    QObject::connect(iso, &QDoubleSpinBox::valueChanged, this, [this, iso](double v) {
-        render::RenderOptions o = render_->baseOptions();
-        o.isoValues.clear();
-        if (v > iso->minimum()) o.isoValues.push_back(v);
-        render_->setBaseOptions(o);
     });
     QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
 
@@ -491,7 +466,14 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString
     const auto name = windowBox_->itemData(windowBox_->currentIndex()).toString().toStdString();
     const auto preset = name.empty() ? std::nullopt : mpr::windowPreset(name);
     for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, preset.value_or(defaultWindow_));
+    // The appearance panel resolves its preset for this volume (its histogram is computed in
+    // the background); the 3D view renders with the panel's choices.
+    panel_->setVolume(volume_);
+    panel_->setPlanesPoint(axial_->crosshair(), false);
     render_->setVolume(volume_);
+    render::RenderOptions options = render_->baseOptions();
+    panel_->applyTo(options);
+    render_->setBaseOptions(options);
     render_->setMarker(axial_->crosshair());
     const auto& d = volume_->dims();
     const auto& s = volume_->spacingMm();
@@ -506,13 +488,9 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString
 }
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
+    panel_->setOptions(options);  // the panel shows the scene's appearance, crop, ...
     render_->setBaseOptions(options);
     render_->resetView();  // the scene's camera as saved, without the previous orbit
-    const int p = presetBox_->findData(QString::fromStdString(options.preset));
-    const int m = modeBox_->findData(QString::fromStdString(options.mode));
-    const QSignalBlocker b1(presetBox_), b2(modeBox_);
-    presetBox_->setCurrentIndex(p >= 0 ? p : 0);
-    modeBox_->setCurrentIndex(m >= 0 ? m : 0);
 }
 
 Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
@@ -561,6 +539,7 @@ void ViewerWindow::toggleMaximised(QWidget* view) {
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setCrosshair(pointMm);
     render_->setMarker(pointMm);
+    panel_->setPlanesPoint(pointMm);  // the planes in 3D follow the crosshair
 }
 
 void ViewerWindow::showError(const std::string& message) {

@@ -1,6 +1,7 @@
 // ViewerWindow: the main window. A 2x2 grid (3D, axial, coronal, sagittal), a side panel with
-// the appearance preset, render mode and slice window, File > Open (file or folder) and a
-// status bar with the position and voxel value under the cursor.
+// the slice window, the standard view and the appearance panel (AppearancePanel: preset, mode,
+// transfer-function editor, shading, quality, crop, planes), File > Open (file or folder) and
+// a status bar with the position and voxel value under the cursor.
 #pragma once
 
 #include <QAbstractButton>
@@ -24,6 +25,7 @@
 #include <lucent/render/render_options.h>
 #include <lucent/volume/volume.h>
 
+#include "appearance_panel.h"
 #include "render_view.h"
 #include "slice_view.h"
 
@@ -97,6 +99,7 @@ public:
     QComboBox* presetBox() const { return presetBox_; }
     QComboBox* modeBox() const { return modeBox_; }
     QComboBox* viewBox() const { return viewBox_; }
+    AppearancePanel* appearancePanel() const { return panel_; }
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
@@ -119,7 +122,8 @@ private:
     SliceView* axial_ = nullptr;
     SliceView* coronal_ = nullptr;
     SliceView* sagittal_ = nullptr;
-    QComboBox* presetBox_ = nullptr;
+    AppearancePanel* panel_ = nullptr;
+    QComboBox* presetBox_ = nullptr;  // the panel's
     QComboBox* modeBox_ = nullptr;
     QComboBox* windowBox_ = nullptr;
     QComboBox* viewBox_ = nullptr;

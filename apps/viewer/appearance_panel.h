@@ -1,0 +1,148 @@
+// AppearancePanel: the viewer's side panel for how the volume looks. Preset, mode and shift;
+// the transfer-function editor over the histogram; the isosurfaces (value, colour, opacity);
+// shading and its four coefficients; quality (the sample distance); a crop box; the three
+// planes in 3D. It holds no rendering logic: applyTo() writes the choices into
+// render::RenderOptions and the window hands those to the 3D view (lucent::render::buildScene
+// does the rest), so a saved scene carries them.
+//
+// The curves the editor shows are the preset resolved for the volume's value range with the
+// shift applied. Until they are edited the options name the preset (and the shift); once they
+// are edited (curves, isosurfaces) the options carry the whole appearance inline. Changing the
+// preset or the shift reloads the curves from the preset.
+#pragma once
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSlider>
+#include <QWidget>
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lucent/render/render_options.h>
+#include <lucent/transfer/appearance.h>
+#include <lucent/volume/volume.h>
+
+#include "tf_editor.h"
+
+namespace lucent::viewer {
+
+class AppearancePanel : public QWidget {
+public:
+    explicit AppearancePanel(QWidget* parent = nullptr);
+    ~AppearancePanel() override;
+
+    // The volume being viewed: its value range (the editor's axis), its histogram (computed on
+    // a worker thread) and its dimensions (the crop sliders). Reloads the curves from the preset
+    // and clears the crop, unless options set by setOptions() are waiting for this volume.
+    void setVolume(std::shared_ptr<const Volume> volume);
+    // Shows options read from a scene file (preset, mode, inline appearance, shading,
+    // quality, crop, planes) without calling onChanged.
+    void setOptions(const render::RenderOptions& options);
+    // Writes the panel's choices into options; the input, camera and size are left alone.
+    void applyTo(render::RenderOptions& options) const;
+    // The point the three planes in 3D pass through (the linked crosshair); calls onChanged
+    // when the planes are shown and notify is true.
+    void setPlanesPoint(const Vec3d& pointMm, bool notify = true);
+
+    // The appearance the panel edits: resolved for the value range, shift applied.
+    const transfer::Appearance& appearance() const { return appearance_; }
+    // True when the options carry the appearance inline (the curves or surfaces were edited).
+    bool appearanceEdited() const { return edited_; }
+    // The render mode the options give ("preset default" resolved through the appearance).
+    std::string effectiveMode() const;
+
+    // Called after every change; full is false while a slider or an editor point is dragged.
+    std::function<void(bool full)> onChanged;
+    // Picks an isosurface colour (default QColorDialog); tests replace it.
+    std::function<std::optional<QColor>(const QColor& initial)> pickColor;
+
+    QComboBox* presetBox() const { return presetBox_; }
+    QComboBox* modeBox() const { return modeBox_; }
+    QDoubleSpinBox* shiftBox() const { return shiftBox_; }
+    TfEditor* tfEditor() const { return editor_; }
+    QCheckBox* shadingBox() const { return shadingBox_; }
+    // 0 ambient, 1 diffuse, 2 specular, 3 specular power.
+    QSlider* lightingSlider(int which) const { return lighting_[std::size_t(which)]; }
+    // Quality 0..8: 4 = the renderer's default sample distance (half the smallest spacing);
+    // each step right divides the distance by sqrt(2) (finer, slower), each step left
+    // multiplies it by sqrt(2).
+    QSlider* qualitySlider() const { return quality_; }
+    // Crop: voxel index sliders, axis 0..2, lower or upper end.
+    QSlider* cropSlider(int axis, bool upper) const { return crop_[std::size_t(2 * axis + (upper ? 1 : 0))]; }
+    QCheckBox* planesBox() const { return planesBox_; }
+    QComboBox* isoSurfaceBox() const { return isoBox_; }
+    QSlider* isoValueSlider() const { return isoValue_; }
+    QSlider* isoOpacitySlider() const { return isoOpacity_; }
+    QPushButton* isoColorButton() const { return isoColor_; }
+
+private:
+    // keepSceneChoices: keep the shading overrides and iso list setOptions() gave.
+    void reloadFromPreset(bool keepSceneChoices = false);
+    void editorChanged(bool final);
+    void syncWidgets();        // every control from the state (no onChanged)
+    void syncIsoWidgets();
+    void updateLabels();
+    void updateCropRanges();
+    void updateEnabled();
+    void changed(bool full);
+    void editIso(const std::function<void(transfer::IsoSurfaceStyle&)>& edit);
+    double isoSliderValue(int position) const;
+    int isoSliderPosition(double value) const;
+    double defaultSampleDistanceMm() const;
+    void startHistogram();
+
+    std::shared_ptr<const Volume> volume_;
+    std::optional<ValueRange> range_;
+    transfer::Appearance appearance_;
+    bool edited_ = false;
+    bool optionsPending_ = false;  // setOptions() before setVolume(): keep them for the volume
+    bool updating_ = false;        // widgets being set from the state: no onChanged
+    std::vector<double> isoValues_;  // a scene's "iso" list without an inline appearance
+    bool noShade_ = false;
+    std::array<std::optional<double>, 4> lightingOverride_;
+    double sampleDistanceMm_ = 0;  // 0: the renderer's default
+    std::optional<render::CropBox> cropBox_;
+    bool planes_ = false;
+    std::optional<Vec3d> planesPoint_;
+    std::optional<transfer::ValueInterval> planesWindow_;
+    bool planesOnly_ = false;
+
+    QComboBox* presetBox_ = nullptr;
+    QComboBox* modeBox_ = nullptr;
+    QDoubleSpinBox* shiftBox_ = nullptr;
+    QLabel* presetInfo_ = nullptr;
+    TfEditor* editor_ = nullptr;
+    QPushButton* resetCurves_ = nullptr;
+    QWidget* isoGroup_ = nullptr;
+    QComboBox* isoBox_ = nullptr;
+    QSlider* isoValue_ = nullptr;
+    QLabel* isoValueLabel_ = nullptr;
+    QPushButton* isoColor_ = nullptr;
+    QSlider* isoOpacity_ = nullptr;
+    QLabel* isoOpacityLabel_ = nullptr;
+    QPushButton* isoAdd_ = nullptr;
+    QPushButton* isoRemove_ = nullptr;
+    QCheckBox* shadingBox_ = nullptr;
+    std::array<QSlider*, 4> lighting_{};
+    std::array<QLabel*, 4> lightingLabel_{};
+    QSlider* quality_ = nullptr;
+    QLabel* qualityLabel_ = nullptr;
+    std::array<QSlider*, 6> crop_{};
+    std::array<QLabel*, 3> cropLabel_{};
+    QCheckBox* planesBox_ = nullptr;
+
+    std::atomic<std::uint64_t> histogramGeneration_{0};
+    std::thread histogramThread_;
+};
+
+}  // namespace lucent::viewer
