@@ -37,6 +37,9 @@ public:
     // own orbit and zoom are applied on top. Requests a full-quality frame.
     void setVolume(std::shared_ptr<const Volume> volume);
     void setBaseOptions(const render::RenderOptions& options);
+    // The same with the quality of the first frame: full = false (a control being dragged)
+    // renders a coarse frame now and the full-quality one once the changes pause.
+    void setBaseOptions(const render::RenderOptions& options, bool full);
     const render::RenderOptions& baseOptions() const { return base_; }
     const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setPreset(const std::string& preset);
