@@ -21,6 +21,7 @@
 #include <lucent/io/open.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+#include <lucent/transfer/presets.h>
 #include <lucent/volume/phantom.h>
 
 #include "viewer_window.h"
@@ -137,6 +138,35 @@ std::string sharedData(const std::string& relative) {
     const char* env = std::getenv("LUCENT_DATA_DIR");
     const std::string dir = env && *env ? env : LUCENT_DEFAULT_DATA_DIR;
     return dir + "/" + relative;
+}
+
+}  // namespace
+
+// ---- appearance panel and transfer-function editor
+namespace {
+
+const char* const kSmallMri = "mri_head_small_mhd/HeadMRVolume.mhd";  // 48 x 62 x 42, 4 mm, uint8 0..255
+
+void dragMouse(QWidget* w, QPointF from, QPointF to, int steps) {
+    sendMouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+    for (int i = 1; i <= steps; ++i) {
+        sendMouse(w, QEvent::MouseMove, from + (to - from) * (double(i) / steps), Qt::NoButton, Qt::LeftButton);
+    }
+    sendMouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+}
+
+void clickMouse(QWidget* w, QPointF pos, Qt::MouseButton button) {
+    sendMouse(w, QEvent::MouseButtonPress, pos, button, button);
+    sendMouse(w, QEvent::MouseButtonRelease, pos, button, Qt::NoButton);
+}
+
+// The index of an opacity point strictly inside the editor's domain and not at either end.
+int innerVisiblePoint(const TfEditor* editor) {
+    const int n = int(editor->opacity().points().size());
+    for (int i = 1; i + 1 < n; ++i) {
+        if (editor->opacityPointVisible(i)) return i;
+    }
+    return -1;
 }
 
 }  // namespace
@@ -696,6 +726,331 @@ private slots:
         while (std::getline(f, line)) faces += line.rfind("f ", 0) == 0;
         QVERIFY(faces > 0);
         QCOMPARE(faces, *n);
+    }
+
+    void draggingATransferFunctionPointChangesTheOpacityAndThe3DImage() {
+        const std::string path = sharedData(kSmallMri);
+        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(1100, 760);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        RenderView* view = w.renderView();
+        TfEditor* editor = w.appearancePanel()->tfEditor();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1) && editor->hasHistogram(), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+        // The axis is the value range SOURCES.md gives; the histogram holds every voxel.
+        QCOMPARE(editor->domainLower(), 0.0);
+        QCOMPARE(editor->domainUpper(), 255.0);
+        QVERIFY(!w.appearancePanel()->appearanceEdited());
+        QVERIFY(!view->baseOptions().appearance.has_value());
+
+        const int i = innerVisiblePoint(editor);
+        QVERIFY(i > 0);
+        const auto before = editor->opacity().points();
+        const QImage imageBefore = view->image();
+        const int frames = view->fullFramesShown();
+        const int framesAll = view->framesShown();
+        // Drag the point up to opacity 0.9 (and a few pixels right): y is opacity, x is value.
+        const QRectF plot = editor->plotRect();
+        const QPointF from = editor->opacityPointPos(i);
+        const QPointF to(from.x() + 3, plot.bottom() - 0.9 * plot.height());
+        dragMouse(editor, from, to, 8);
+        const auto after = editor->opacity().points();
+        QCOMPARE(after.size(), before.size());
+        QVERIFY2(std::abs(after[std::size_t(i)].y - 0.9) < 0.02,
+                 qPrintable(QString("opacity %1").arg(after[std::size_t(i)].y)));
+        QVERIFY(after[std::size_t(i)].x > before[std::size_t(i)].x);
+        QVERIFY(after[std::size_t(i)].x > after[std::size_t(i) - 1].x);  // still between its neighbours
+        QVERIFY(after[std::size_t(i)].x < after[std::size_t(i) + 1].x);
+        // The render options carry the edited curve inline.
+        QVERIFY(w.appearancePanel()->appearanceEdited());
+        QVERIFY(view->baseOptions().appearance.has_value());
+        QVERIFY(view->baseOptions().appearance->scalarOpacity == editor->opacity());
+        QCOMPARE(view->baseOptions().shiftHu, 0.0);
+
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+        QVERIFY(view->framesShown() > framesAll);
+        const double changed = differingFraction(imageBefore, view->image());
+        QVERIFY2(changed > 0.01, qPrintable(QString("%1 of the pixels changed").arg(changed)));
+
+        // A point dragged far past its neighbour stops before it (the order is kept).
+        const QPointF p2 = editor->opacityPointPos(i);
+        dragMouse(editor, p2, QPointF(plot.right() + 50, plot.top() - 50), 4);
+        const auto clamped = editor->opacity().points();
+        QCOMPARE(clamped.size(), before.size());
+        QVERIFY(clamped[std::size_t(i)].x < clamped[std::size_t(i) + 1].x);
+        QCOMPARE(clamped[std::size_t(i)].y, 1.0);
+
+        // Changing the shift reloads the curves from the preset, shifted.
+        w.appearancePanel()->shiftBox()->setValue(20);
+        QVERIFY(!w.appearancePanel()->appearanceEdited());
+        QCOMPARE(editor->opacity().points().size(), before.size());
+        QVERIFY(std::abs(editor->opacity().points()[std::size_t(i)].x - (before[std::size_t(i)].x + 20)) < 1e-9);
+        QCOMPARE(editor->opacity().points()[std::size_t(i)].y, before[std::size_t(i)].y);
+        QCOMPARE(view->baseOptions().shiftHu, 20.0);
+        QVERIFY(!view->baseOptions().appearance.has_value());
+        // And a preset change reloads them from that preset.
+        w.presetBox()->setCurrentIndex(w.presetBox()->findData(QString("mr-default")));
+        auto mr = transfer::loadPreset("mr-default");
+        QVERIFY(mr.has_value());
+        QCOMPARE(editor->opacity().points().size(), mr->scalarOpacity.points().size());
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1) && view->latestShown(), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+    }
+
+    void transferFunctionPointsAndColourStopsAreAddedAndRemovedByMouse() {
+        const std::string path = sharedData(kSmallMri);
+        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(1100, 760);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        TfEditor* editor = w.appearancePanel()->tfEditor();
+        RenderView* view = w.renderView();
+        const std::size_t n = editor->opacity().points().size();
+        QVERIFY(n >= 3);
+        const QRectF plot = editor->plotRect();
+
+        // A click on empty space (10% in from the left, 70% up) adds a point there.
+        const QPointF empty(plot.left() + 0.1 * plot.width(), plot.bottom() - 0.7 * plot.height());
+        clickMouse(editor, empty, Qt::LeftButton);
+        QCOMPARE(editor->opacity().points().size(), n + 1);
+        const double value = 0.1 * 255;  // the domain is 0..255
+        int added = -1;
+        for (int k = 0; k < int(n + 1); ++k) {
+            if (std::abs(editor->opacity().points()[std::size_t(k)].x - value) < 255.0 / plot.width()) added = k;
+        }
+        QVERIFY(added >= 0);
+        QVERIFY(std::abs(editor->opacity().points()[std::size_t(added)].y - 0.7) < 0.02);
+        QCOMPARE(view->baseOptions().appearance->scalarOpacity.points().size(), n + 1);
+        // A right click on it removes it.
+        clickMouse(editor, editor->opacityPointPos(added), Qt::RightButton);
+        QCOMPARE(editor->opacity().points().size(), n);
+        QCOMPARE(view->baseOptions().appearance->scalarOpacity.points().size(), n);
+        // So does a double click.
+        clickMouse(editor, empty, Qt::LeftButton);
+        QCOMPARE(editor->opacity().points().size(), n + 1);
+        sendMouse(editor, QEvent::MouseButtonDblClick, empty, Qt::LeftButton, Qt::LeftButton);
+        sendMouse(editor, QEvent::MouseButtonRelease, empty, Qt::LeftButton, Qt::NoButton);
+        QCOMPARE(editor->opacity().points().size(), n);
+        // Removing stops at two points.
+        for (int round = 0; round < 10; ++round) {
+            for (int k = 0; k < int(editor->opacity().points().size()); ++k) {
+                if (editor->opacityPointVisible(k)) {
+                    clickMouse(editor, editor->opacityPointPos(k), Qt::RightButton);
+                    break;
+                }
+            }
+        }
+        QCOMPARE(editor->opacity().points().size(), std::size_t(2));
+
+        // Colour stops: a click on the strip adds one, a double click picks its colour, a right
+        // click removes it.
+        editor->pickColor = [](const QColor&) { return std::optional<QColor>(QColor(255, 0, 0)); };
+        const std::size_t c = editor->color().points().size();
+        const QRectF strip = editor->stripRect();
+        const QPointF onStrip(strip.left() + 0.93 * strip.width(), strip.center().y());
+        clickMouse(editor, onStrip, Qt::LeftButton);
+        QCOMPARE(editor->color().points().size(), c + 1);
+        int stop = -1;
+        for (int k = 0; k < int(c + 1); ++k) {
+            if (std::abs(editor->colorStopPos(k).x() - onStrip.x()) < 1.0) stop = k;
+        }
+        QVERIFY(stop >= 0);
+        sendMouse(editor, QEvent::MouseButtonDblClick, onStrip, Qt::LeftButton, Qt::LeftButton);
+        sendMouse(editor, QEvent::MouseButtonRelease, onStrip, Qt::LeftButton, Qt::NoButton);
+        const auto red = editor->color().points()[std::size_t(stop)].rgb;
+        QCOMPARE(red[0], 1.0);
+        QCOMPARE(red[1], 0.0);
+        QVERIFY(view->baseOptions().appearance->color == editor->color());
+        // Dragging the stop left moves it to smaller values.
+        const double x0 = editor->color().points()[std::size_t(stop)].x;
+        dragMouse(editor, editor->colorStopPos(stop), editor->colorStopPos(stop) - QPointF(4, 0), 2);
+        QVERIFY(editor->color().points()[std::size_t(stop)].x < x0);
+        clickMouse(editor, editor->colorStopPos(stop), Qt::RightButton);
+        QCOMPARE(editor->color().points().size(), c);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1) && view->latestShown(), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+    }
+
+    void lightingQualityCropAndPlanesChangeTheRenderOptions() {
+        const std::string path = sharedData(kSmallMri);
+        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(1100, 760);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        AppearancePanel* panel = w.appearancePanel();
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+
+        // Crop to the first half of x (48 voxels: 0..23): a visibly different image.
+        const QImage uncropped = view->image();
+        int frames = view->fullFramesShown();
+        QCOMPARE(panel->cropSlider(0, true)->maximum(), 47);
+        QCOMPARE(panel->cropSlider(2, true)->value(), 41);
+        panel->cropSlider(0, true)->setValue(23);
+        QVERIFY(view->baseOptions().crop.has_value());
+        const render::CropBox box = *view->baseOptions().crop;
+        QCOMPARE(box.lower.x, std::int64_t(0));
+        QCOMPARE(box.upper.x, std::int64_t(23));
+        QCOMPARE(box.upper.y, std::int64_t(61));
+        QCOMPARE(box.upper.z, std::int64_t(41));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        QVERIFY(view->lastError().empty());
+        const double changed = differingFraction(uncropped, view->image());
+        QVERIFY2(changed > 0.05, qPrintable(QString("%1 of the pixels changed").arg(changed)));
+        // The lower end cannot pass the upper one.
+        panel->cropSlider(0, false)->setValue(30);
+        QCOMPARE(view->baseOptions().crop->lower.x, std::int64_t(30));
+        QCOMPARE(view->baseOptions().crop->upper.x, std::int64_t(30));
+        panel->cropSlider(0, false)->setValue(0);
+        panel->cropSlider(0, true)->setValue(47);
+        QVERIFY(!view->baseOptions().crop.has_value());  // the whole volume again
+
+        // Lighting: the sliders override the appearance's shading terms.
+        panel->lightingSlider(0)->setValue(50);
+        panel->lightingSlider(1)->setValue(30);
+        panel->lightingSlider(2)->setValue(80);
+        panel->lightingSlider(3)->setValue(40);
+        const render::RenderOptions lit = view->baseOptions();
+        QVERIFY(lit.ambient && std::abs(*lit.ambient - 0.5) < 1e-12);
+        QVERIFY(lit.diffuse && std::abs(*lit.diffuse - 0.3) < 1e-12);
+        QVERIFY(lit.specular && std::abs(*lit.specular - 0.8) < 1e-12);
+        QVERIFY(lit.specularPower && std::abs(*lit.specularPower - 40) < 1e-12);
+        panel->shadingBox()->setChecked(false);
+        QVERIFY(view->baseOptions().noShade);
+        panel->shadingBox()->setChecked(true);
+        QVERIFY(!view->baseOptions().noShade);
+
+        // Quality: the default is the renderer's (half the 4 mm spacing); two steps right halve
+        // the distance, two steps left double it.
+        QCOMPARE(panel->qualitySlider()->value(), 4);
+        QCOMPARE(view->baseOptions().sampleDistanceMm, 0.0);
+        panel->qualitySlider()->setValue(6);
+        QVERIFY(std::abs(view->baseOptions().sampleDistanceMm - 1.0) < 1e-9);
+        panel->qualitySlider()->setValue(2);
+        QVERIFY(std::abs(view->baseOptions().sampleDistanceMm - 4.0) < 1e-9);
+
+        // The planes in 3D, through the crosshair.
+        QVERIFY(panel->planesBox()->isEnabled());
+        panel->planesBox()->setChecked(true);
+        QVERIFY(view->baseOptions().planes);
+        QVERIFY(view->baseOptions().planesPointMm.has_value());
+        QVERIFY(length(*view->baseOptions().planesPointMm - w.axialView()->crosshair()) < 1e-9);
+        frames = view->fullFramesShown();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        QVERIFY2(view->lastError().empty(), view->lastError().c_str());
+        // MIP cannot show them: the box is disabled and the options leave them out.
+        w.modeBox()->setCurrentIndex(w.modeBox()->findData(QString("mip")));
+        QVERIFY(!panel->planesBox()->isEnabled());
+        QVERIFY(!view->baseOptions().planes);
+
+        // Isosurface mode: per-surface value, colour and opacity, carried inline.
+        w.modeBox()->setCurrentIndex(w.modeBox()->findData(QString("isosurface")));
+        QVERIFY(panel->isoSurfaceBox()->count() >= 1);
+        panel->pickColor = [](const QColor&) { return std::optional<QColor>(QColor(0, 0, 255)); };
+        panel->isoColorButton()->click();
+        panel->isoOpacitySlider()->setValue(40);
+        panel->isoValueSlider()->setValue(600);  // 60% along 0..255
+        const render::RenderOptions iso = view->baseOptions();
+        QVERIFY(iso.appearance.has_value());
+        const auto& surface = iso.appearance->isosurfaces.at(std::size_t(panel->isoSurfaceBox()->currentIndex()));
+        QCOMPARE(surface.rgb[2], 1.0);
+        QCOMPARE(surface.rgb[0], 0.0);
+        QVERIFY(std::abs(surface.opacity - 0.4) < 1e-12);
+        QVERIFY(std::abs(surface.value - 153.0) < 1e-9);
+        frames = view->fullFramesShown();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        QVERIFY2(view->lastError().empty(), view->lastError().c_str());
+    }
+
+    void sceneSavedAfterATransferFunctionEditRerendersWithLucentRender() {
+        const std::string path = sharedData(kSmallMri);
+        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string scenePath = (tmp.path() + "/scene.json").toStdString();
+        QImage viewImage;
+        transfer::PiecewiseFunction edited;
+        {
+            ViewerWindow w;
+            w.setErrorDialogsEnabled(false);
+            w.resize(1000, 700);
+            w.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&w));
+            QVERIFY2(w.openPath(path), w.lastError().c_str());
+            TfEditor* editor = w.appearancePanel()->tfEditor();
+            const int i = innerVisiblePoint(editor);
+            QVERIFY(i > 0);
+            const QRectF plot = editor->plotRect();
+            const QPointF from = editor->opacityPointPos(i);
+            dragMouse(editor, from, QPointF(from.x() - 5, plot.bottom() - 0.8 * plot.height()), 5);
+            // A colour stop moved too.
+            const QPointF stop = editor->colorStopPos(int(editor->color().points().size()) - 1);
+            dragMouse(editor, stop, stop - QPointF(30, 0), 3);
+            edited = editor->opacity();
+            w.renderView()->orbit(30, 15, false);
+            QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+            QVERIFY(w.renderView()->lastError().empty());
+            viewImage = w.renderView()->image();
+            QVERIFY2(w.saveScene(scenePath).has_value(), w.lastError().c_str());
+        }
+        // The scene holds the edited curve.
+        auto options = render::loadSceneFile(scenePath);
+        QVERIFY2(options.has_value(), options ? "" : options.error().describe().c_str());
+        QVERIFY(options->appearance.has_value());
+        const auto& saved = options->appearance->scalarOpacity.points();
+        QCOMPARE(saved.size(), edited.points().size());
+        for (std::size_t k = 0; k < saved.size(); ++k) {
+            QVERIFY(std::abs(saved[k].x - edited.points()[k].x) < 1e-9);
+            QVERIFY(std::abs(saved[k].y - edited.points()[k].y) < 1e-9);
+        }
+
+        QImage cli;
+#ifdef LUCENT_CLI_PATH
+        const QString out = tmp.path() + "/cli.png";
+        QProcess p;
+        p.start(LUCENT_CLI_PATH, {"render", "--scene", QString::fromStdString(scenePath), "-o", out});
+        QVERIFY(p.waitForStarted(30000));
+        QVERIFY2(p.waitForFinished(300000), "lucent render --scene did not finish");
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, p.readAllStandardError().constData());
+        cli = QImage(out);
+#else
+        auto volume = io::open(options->inputPath);
+        QVERIFY(volume.has_value());
+        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
+        QVERIFY(setup.has_value());
+        auto result = render::renderImage(setup->scene, setup->params);
+        QVERIFY(result.has_value());
+        const auto& img = result->image;
+        cli = QImage(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888).copy();
+#endif
+        QVERIFY(!cli.isNull());
+        QCOMPARE(cli.size(), viewImage.size());
+        const double db = psnr(cli, viewImage);
+        QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB").arg(db)));
+
+        // Loading the scene shows the edited curve in the editor and the same 3D image.
+        ViewerWindow w2;
+        w2.setErrorDialogsEnabled(false);
+        w2.resize(1000, 700);
+        w2.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w2));
+        QVERIFY2(w2.loadScene(scenePath).has_value(), w2.lastError().c_str());
+        QVERIFY(w2.appearancePanel()->appearanceEdited());
+        QCOMPARE(w2.appearancePanel()->tfEditor()->opacity().points().size(), edited.points().size());
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w2.renderView(), 1), kFrameTimeoutMs);
+        const double db2 = psnr(w2.renderView()->image(), viewImage);
+        QVERIFY2(db2 >= 40, qPrintable(QString("PSNR %1 dB").arg(db2)));
     }
 };
 
