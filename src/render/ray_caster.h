@@ -16,6 +16,7 @@
 #include <lucent/volume/sampling.h>
 
 #include "render/simd_filter.h"
+#include "render/simd_shade.h"
 #include <vector>
 
 namespace lucent::render {
@@ -105,6 +106,13 @@ public:
         return true;
     }
 
+    // The tables for the SIMD shader (each with the guard entry).
+    const float* alphaTable() const { return alpha_.data(); }
+    const float* rgbTable() const { return rgb_.front().data(); }
+    float lower() const { return lower_; }
+    float inverseBinWidth() const { return invBin_; }
+    float lastEntry() const { return last_; }
+
 private:
     float lower_, invBin_, last_;
     std::vector<std::array<float, 4>> rgb_;
@@ -140,6 +148,12 @@ public:
             if (prep.simd && prep.interpolation == Interpolation::Trilinear && !prep.visibility.flags.empty() &&
                 SimdFilter<T>::usable(prep.dims)) {
                 filter_.emplace(data, prep.dims, prep.visibility);
+                if constexpr (std::is_same_v<Cls, LutClassifier>) {
+                    if (!prep.gradientOpacity && prep.dims.x >= 4 && prep.dims.y >= 4 && prep.dims.z >= 4) {
+                        shading_ = simdShading(prep, cls);
+                        shader_.emplace(data, prep.dims, shading_);
+                    }
+                }
             }
         }
         for (int r = 0; r < 3; ++r) {
@@ -473,11 +487,30 @@ private:
                     // 8 samples at a time through the filter; the scalar kernel evaluates only
                     // the ones it keeps (the others have zero opacity there too).
                     const float o[3] = {c.o.x, c.o.y, c.o.z}, d[3] = {c.d.x, c.d.y, c.d.z};
+                    const float light[3] = {c.light.x, c.light.y, c.light.z};
                     for (std::int64_t i = i0; i < i1; i += 8) {
-                        int m = filter_->mask(i, o, d, c.offset, c.dt);
+                        const SimdLanes lanes = filter_->lanes(i, o, d, c.offset, c.dt);
+                        int m = filter_->mask(lanes);
                         const std::int64_t left = i1 - i;
                         if (left < 8) m &= (1 << left) - 1;
                         n += std::min<std::int64_t>(left, 8);
+                        if (!m) continue;
+                        SimdRgba rgba;
+                        if (shader_ && shader_->shade(lanes, m, light, weightScale, rgba)) {
+                            while (m) {
+                                const int k = __builtin_ctz(unsigned(m));
+                                m &= m - 1;
+                                const Real a = rgba[3][k];
+                                if (!(a > Real(0))) continue;
+                                const Real w = (Real(1) - alpha) * a;
+                                r += w * rgba[0][k];
+                                g += w * rgba[1][k];
+                                b += w * rgba[2][k];
+                                alpha += w;
+                                if (alpha >= term) return false;
+                            }
+                            continue;
+                        }
                         while (m) {
                             const int k = __builtin_ctz(unsigned(m));
                             m &= m - 1;
@@ -715,10 +748,32 @@ private:
         out.a = alpha;
     }
 
+    static SimdShading simdShading(const Prepared& prep, const LutClassifier& cls) {
+        SimdShading s;
+        s.alpha = cls.alphaTable();
+        s.rgb = cls.rgbTable();
+        s.lower = cls.lower();
+        s.invBin = cls.inverseBinWidth();
+        s.last = cls.lastEntry();
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) s.gradientWorldFromIndex[r][c] = float(prep.gradientWorldFromIndex.m[r][c]);
+        }
+        s.shading = prep.shading;
+        s.ambient = float(prep.ambient);
+        s.diffuse = float(prep.diffuse);
+        s.specular = float(prep.specular);
+        s.specularTable = prep.specularTable.data();
+        s.specularTableSize = Prepared::kSpecularTableSize;
+        return s;
+    }
+
     const Prepared& p_;
     GridSampler<T, Real> s_;
     struct NoFilter {};
     std::optional<std::conditional_t<kFilter, SimdFilter<T>, NoFilter>> filter_;
+    // Shades the filter's visible lanes (LutClassifier, no gradient opacity).
+    std::conditional_t<kFilter, SimdShading, NoFilter> shading_;
+    std::optional<std::conditional_t<kFilter, SimdShader<T>, NoFilter>> shader_;
     const Cls& cls_;
     Real g_[3][3];
     Real bs_ = 8, invBs_ = Real(1) / 8;

@@ -64,6 +64,15 @@ constexpr bool kSimdFilterVoxel = std::is_same_v<T, std::int16_t> || std::is_sam
 #if defined(__AVX2__) && defined(__FMA__)
 constexpr bool kHaveSimdFilter = true;
 
+// Eight consecutive samples of a ray: clamped index positions, the trilinear cell (linear
+// index of its lower corner, fractions) and the trilinear value.
+struct SimdLanes {
+    __m256 x, y, z;
+    __m256i base;
+    __m256 fx, fy, fz;
+    __m256 value;
+};
+
 template <class T>
 class SimdFilter {
 public:
@@ -89,8 +98,11 @@ public:
     // Bit k set: sample i0 + k may be visible. o, d: ray entry and direction per mm (index
     // space); samples at (i + offset) * dt.
     int mask(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
+        return mask(lanes(i0, o, d, offset, dt));
+    }
+    int mask(const SimdLanes& l) const {
         const __m256 zero = _mm256_setzero_ps();
-        const __m256 v = values(i0, o, d, offset, dt);
+        const __m256 v = l.value;
         __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)), _mm256_set1_ps(vis_.invBin));
         t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(vis_.last));
         if (vis_.intervalCount > 0) {
@@ -110,10 +122,10 @@ public:
     // The trilinear values of samples i0 .. i0 + 7 (the scalar sampler's clamping; equal to it
     // up to float rounding), stored to out[0..7].
     void values(std::int64_t i0, const float o[3], const float d[3], float offset, float dt, float* out) const {
-        _mm256_storeu_ps(out, values(i0, o, d, offset, dt));
+        _mm256_storeu_ps(out, lanes(i0, o, d, offset, dt).value);
     }
 
-    __m256 values(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
+    SimdLanes lanes(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
         const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
         const __m256 s = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(float(i0)), lane),
                                                      _mm256_set1_ps(offset)),
@@ -150,7 +162,7 @@ public:
         const __m256 c00 = row(0), c10 = row(syi_), c01 = row(szi_), c11 = row(syi_ + szi_);
         const __m256 c0 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c10, c00), c00);
         const __m256 c1 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c11, c01), c01);
-        return _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0);
+        return {x, y, z, base, fx, fy, fz, _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0)};
     }
 
 private:

@@ -407,8 +407,9 @@ namespace {
 
 // The SIMD kernels against the scalar oracle (RenderParams::simd = false) on 16-bit volumes
 // (int16 head phantom, and the same values shifted into uint16): the images must agree. The
-// composite filter only drops samples the scalar kernel finds invisible, so the images are
-// byte-identical; skipping stays exact with the SIMD path too.
+// composite filter only drops samples the scalar kernel finds invisible; the SIMD shader
+// classifies and shades the others with float rounding of its own, so images agree to a
+// level or two (PSNR >= 50 dB); skipping stays exact with the SIMD path.
 TEST(Simd, KernelsMatchTheScalarOracle) {
     HeadPhantomOptions o;
     o.dims = {70, 80, 60};
@@ -434,7 +435,13 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
                 auto fast = renderImage(setup.scene, setup.params).value();
                 setup.params.simd = false;
                 auto scalar = renderImage(setup.scene, setup.params).value();
-                EXPECT_EQ(fast.image.rgba, scalar.image.rgba) << preset << " azimuth " << az << " shift " << shift;
+                ASSERT_EQ(fast.image.rgba.size(), scalar.image.rgba.size());
+                int worst = 0;
+                for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
+                    worst = std::max(worst, std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])));
+                }
+                EXPECT_LE(worst, 2) << preset << " azimuth " << az << " shift " << shift;
+                EXPECT_GE(psnr(fast.image, scalar.image), 50.0) << preset << " azimuth " << az << " shift " << shift;
                 setup.scene.quality.emptySpaceSkipping = false;
                 setup.params.simd = true;
                 auto unskipped = renderImage(setup.scene, setup.params).value();
