@@ -103,6 +103,10 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     presetInfo_ = new QLabel(look);
     presetInfo_->setWordWrap(true);
     presetInfo_->setStyleSheet("color: gray;");
+    for (QComboBox* box : {presetBox_, modeBox_}) {  // a narrow column: no growing to the items
+        box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        box->setMinimumContentsLength(8);
+    }
     lookForm->addRow("Preset", presetBox_);
     lookForm->addRow("Mode", modeBox_);
     lookForm->addRow("Shift", shiftBox_);
@@ -115,6 +119,7 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     editor_ = new TfEditor(tf);
     editor_->setMinimumHeight(150);
     resetCurves_ = new QPushButton("Reset curves to the preset", tf);
+    resetCurves_->setToolTip("discard the edits: the preset's curves (shifted)");
     tfLayout->addWidget(editor_);
     tfLayout->addWidget(resetCurves_);
     outer->addWidget(tf);
@@ -132,6 +137,8 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     auto* isoPick = new QWidget(iso);
     auto* isoPickRow = new QHBoxLayout(isoPick);
     isoPickRow->setContentsMargins(0, 0, 0, 0);
+    isoBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    isoBox_->setMinimumContentsLength(6);
     isoPickRow->addWidget(isoBox_, 1);
     isoPickRow->addWidget(isoAdd_);
     isoPickRow->addWidget(isoRemove_);
@@ -184,9 +191,9 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         g->addWidget(cropLabel_[std::size_t(a)], 1, 0, 1, 2);
         viewForm->addRow(QString("Crop %1").arg(kAxisNames[a]), cell);
     }
-    planesBox_ = new QCheckBox("Planes in 3D (through the crosshair)", view);
-    planesBox_->setToolTip("the axial, coronal and sagittal planes drawn in the 3D view "
-                           "(composite and isosurface modes)");
+    planesBox_ = new QCheckBox("Planes in 3D", view);
+    planesBox_->setToolTip("the axial, coronal and sagittal planes through the crosshair, drawn in "
+                           "the 3D view (composite and isosurface modes)");
     viewForm->addRow(planesBox_);
     outer->addWidget(view);
     outer->addStretch(1);
@@ -319,7 +326,6 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         changed(true);
     });
 
-    setMinimumWidth(260);
     syncWidgets();
 }
 
@@ -584,9 +590,9 @@ void AppearancePanel::updateLabels() {
         const int lo = crop_[std::size_t(2 * a)]->value();
         const int hi = crop_[std::size_t(2 * a + 1)]->value();
         const double sp = volume_ ? volume_->spacingMm()[a] : 1.0;
-        cropLabel_[std::size_t(a)]->setText(QString("voxels %1..%2  (%3..%4 mm)")
+        cropLabel_[std::size_t(a)]->setText(QString("%1..%2  (%3..%4 mm)")
                                                 .arg(lo).arg(hi)
-                                                .arg(lo * sp, 0, 'f', 1).arg(hi * sp, 0, 'f', 1));
+                                                .arg(lo * sp, 0, 'f', 0).arg(hi * sp, 0, 'f', 0));
     }
     const int i = isoBox_->currentIndex();
     if (i >= 0 && std::size_t(i) < appearance_.isosurfaces.size()) {

@@ -125,7 +125,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     side->setWidgetResizable(true);
     side->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     side->setFrameShape(QFrame::NoFrame);
-    side->setFixedWidth(310);
+    side->setFixedWidth(250);
     auto* sideContent = new QWidget(side);
     auto* sideLayout = new QVBoxLayout(sideContent);
     sideLayout->setContentsMargins(0, 0, 4, 0);
@@ -144,6 +144,12 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     frameLabel_->setWordWrap(true);
     infoLabel_ = new QLabel("no volume", viewGroup);
     infoLabel_->setWordWrap(true);
+    for (QComboBox* box : {windowBox_, viewBox_}) {  // the column is narrow: no growing to the items
+        box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        box->setMinimumContentsLength(8);
+    }
+    // A long file name must not widen the column (the label clips it).
+    infoLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     form->addRow("W/L", windowBox_);
     form->addRow("View", viewBox_);
     form->addRow(reset);
