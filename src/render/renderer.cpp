@@ -170,16 +170,77 @@ inline double jitterOffset(std::int64_t x, std::int64_t y, std::uint32_t frame) 
     return double(h >> 8) * (1.0 / 16777216.0);
 }
 
+// Encodes a buffer pixel as the output image's bytes (sRGB, straight alpha) and the value
+// image's entry (projected value, or opacity).
+class PixelEncoder {
+public:
+    PixelEncoder(const Prepared& prep, const Scene& scene)
+        : transparent_(scene.transparentBackground),
+          projection_(prep.mode == RenderMode::Mip || prep.mode == RenderMode::MinIp ||
+                      prep.mode == RenderMode::Average),
+          winLo_(prep.window.lower),
+          winSpan_(prep.window.upper - prep.window.lower) {
+        for (int c = 0; c < 3; ++c) {
+            bg_[c] = transfer::srgbToLinear(scene.background[c]);
+            bgByte_[c] = toByte(scene.background[c]);
+        }
+    }
+
+    void operator()(const PixelOut& p, std::uint8_t* px, float* value) const {
+        std::uint8_t r = 0, g = 0, b = 0, a = 0;
+        if (!p.hit && !transparent_) {
+            r = bgByte_[0];
+            g = bgByte_[1];
+            b = bgByte_[2];
+            a = 255;
+        } else if (p.hit && projection_) {
+            // The grey window maps values to display intensity directly (as window/level).
+            r = g = b = toByte(std::clamp((p.value - winLo_) / winSpan_, 0.0, 1.0));
+            a = 255;
+            *value = float(p.value);
+        } else {
+            if (p.hit) *value = float(p.a);
+            if (transparent_) {
+                a = toByte(p.a);
+                if (p.a > 0) {
+                    r = srgbByte(p.r / p.a);
+                    g = srgbByte(p.g / p.a);
+                    b = srgbByte(p.b / p.a);
+                }
+            } else {
+                r = srgbByte(p.r + (1 - p.a) * bg_[0]);
+                g = srgbByte(p.g + (1 - p.a) * bg_[1]);
+                b = srgbByte(p.b + (1 - p.a) * bg_[2]);
+                a = 255;
+            }
+        }
+        px[0] = r;
+        px[1] = g;
+        px[2] = b;
+        px[3] = a;
+    }
+
+private:
+    bool transparent_, projection_;
+    double winLo_, winSpan_;
+    std::array<double, 3> bg_{};
+    std::array<std::uint8_t, 3> bgByte_{};
+};
+
+// The traced pixels, encoded as they are done: at the output size, or at the coarse pass's
+// size (downscale) for upscaling afterwards. NaN values mark pixels without a hit.
 struct Frame {
-    int width = 0, height = 0;  // buffer size (after downscale)
-    std::vector<PixelOut> pixels;
+    int width = 0, height = 0;
+    std::uint8_t* rgba = nullptr;
+    float* values = nullptr;
 };
 
 template <class Real, class T, class Cls>
 void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& params, const T* data,
-                 const Cls& cls, Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
+                 const Cls& cls, const Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
                  std::atomic<bool>& cancelled) {
     const RayCaster<Real, T, Cls> caster(prep, data, cls);
+    const PixelEncoder encode(prep, scene);
     const int ts = params.tileSize;
     const int tilesX = (frame.width + ts - 1) / ts, tilesY = (frame.height + ts - 1) / ts;
     const std::int64_t nTiles = std::int64_t(tilesX) * tilesY;
@@ -201,8 +262,8 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
                     const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
                     const Ray ray = rays.generate(u, v);
                     const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
-                    frame.pixels[std::size_t(y) * std::size_t(frame.width) + std::size_t(x)] =
-                        caster.trace(ray, offset, samples);
+                    const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
+                    encode(caster.trace(ray, offset, samples), frame.rgba + 4 * o, frame.values + o);
                 }
             }
             tileSamples[static_cast<std::size_t>(tile)] = samples;
@@ -217,7 +278,7 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
 
 template <class Real, class Cls>
 void dispatchVoxels(const Prepared& prep, const Scene& scene, const RenderParams& params, const Cls& cls,
-                    Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
+                    const Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
                     std::atomic<bool>& cancelled) {
     visitVoxels(*scene.volume, [&](auto span) {
         using T = std::remove_const_t<typename decltype(span)::element_type>;
@@ -225,80 +286,18 @@ void dispatchVoxels(const Prepared& prep, const Scene& scene, const RenderParams
     });
 }
 
-// Converts the buffer to the output image (sRGB, straight alpha), upscaling a coarse pass.
-void resolve(const Prepared& prep, const Scene& scene, const RenderParams& params, const Frame& frame,
-             RenderResult& out) {
-    out.image.width = params.width;
-    out.image.height = params.height;
-    out.image.rgba.assign(std::size_t(params.width) * std::size_t(params.height) * 4, 0);
-    out.values.assign(std::size_t(params.width) * std::size_t(params.height),
-                      std::numeric_limits<float>::quiet_NaN());
-    const std::array<double, 3> bg{transfer::srgbToLinear(scene.background[0]),
-                                   transfer::srgbToLinear(scene.background[1]),
-                                   transfer::srgbToLinear(scene.background[2])};
-    const bool projection = prep.mode == RenderMode::Mip || prep.mode == RenderMode::MinIp ||
-                            prep.mode == RenderMode::Average;
-    const double winLo = prep.window.lower, winSpan = prep.window.upper - prep.window.lower;
+// A coarse pass's pixels copied up to the output size.
+void upscale(const RenderParams& params, int width, int height, const std::vector<std::uint8_t>& rgba,
+             const std::vector<float>& values, RenderResult& out) {
     const int d = params.downscale;
-    // Each buffer pixel is encoded once; a coarse pass is then upscaled by copying.
-    const bool direct = d == 1 && frame.width == params.width && frame.height == params.height;
-    std::vector<std::uint8_t> bufRgba;
-    std::vector<float> bufValues;
-    if (!direct) {
-        bufRgba.assign(frame.pixels.size() * 4, 0);
-        bufValues.assign(frame.pixels.size(), std::numeric_limits<float>::quiet_NaN());
-    }
-    std::uint8_t* rgbaOut = direct ? out.image.rgba.data() : bufRgba.data();
-    float* valuesOut = direct ? out.values.data() : bufValues.data();
-    parallelFor(frame.height, [&](std::int64_t yRow) {
-        const int y = int(yRow);
-        for (int x = 0; x < frame.width; ++x) {
-            const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
-            const PixelOut& p = frame.pixels[o];
-            std::uint8_t* px = rgbaOut + 4 * o;
-            // Straight alpha, display-encoded bytes.
-            std::uint8_t r = 0, g = 0, b = 0, a = 0;
-            if (!p.hit && !scene.transparentBackground) {
-                r = toByte(scene.background[0]);
-                g = toByte(scene.background[1]);
-                b = toByte(scene.background[2]);
-                a = 255;
-            } else if (p.hit && projection) {
-                // The grey window maps values to display intensity directly (as window/level).
-                r = g = b = toByte(std::clamp((p.value - winLo) / winSpan, 0.0, 1.0));
-                a = 255;
-                valuesOut[o] = float(p.value);
-            } else {
-                if (p.hit) valuesOut[o] = float(p.a);
-                if (scene.transparentBackground) {
-                    a = toByte(p.a);
-                    if (p.a > 0) {
-                        r = srgbByte(p.r / p.a);
-                        g = srgbByte(p.g / p.a);
-                        b = srgbByte(p.b / p.a);
-                    }
-                } else {
-                    r = srgbByte(p.r + (1 - p.a) * bg[0]);
-                    g = srgbByte(p.g + (1 - p.a) * bg[1]);
-                    b = srgbByte(p.b + (1 - p.a) * bg[2]);
-                    a = 255;
-                }
-            }
-            px[0] = r;
-            px[1] = g;
-            px[2] = b;
-            px[3] = a;
-        }
-    }, params.threads);
-    if (direct) return;
     parallelFor(params.height, [&](std::int64_t yRow) {
         const int y = int(yRow);
-        const std::size_t by = std::size_t(std::min(frame.height - 1, y / d));
+        const std::size_t by = std::size_t(std::min(height - 1, y / d));
         for (int x = 0; x < params.width; ++x) {
-            const std::size_t b = by * std::size_t(frame.width) + std::size_t(std::min(frame.width - 1, x / d));
+            const std::size_t b = by * std::size_t(width) + std::size_t(std::min(width - 1, x / d));
             const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
-            std::copy_n(&bufRgba[4 * b], 4, &out.image.rgba[4 * o]);
-            out.values[o] = bufValues[b];
+            std::copy_n(&rgba[4 * b], 4, &out.image.rgba[4 * o]);
+            out.values[o] = values[b];
         }
     }, params.threads);
 }
@@ -409,10 +408,26 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         buildMacroLevel(*grid, prep);
     }
 
+    RenderResult out;
+    out.image.width = params.width;
+    out.image.height = params.height;
+    out.image.rgba.assign(std::size_t(params.width) * std::size_t(params.height) * 4, 0);
+    out.values.assign(std::size_t(params.width) * std::size_t(params.height), std::numeric_limits<float>::quiet_NaN());
     Frame frame;
     frame.width = (params.width + params.downscale - 1) / params.downscale;
     frame.height = (params.height + params.downscale - 1) / params.downscale;
-    frame.pixels.assign(std::size_t(frame.width) * std::size_t(frame.height), PixelOut{});
+    const bool direct = frame.width == params.width && frame.height == params.height;
+    std::vector<std::uint8_t> coarseRgba;
+    std::vector<float> coarseValues;
+    if (direct) {
+        frame.rgba = out.image.rgba.data();
+        frame.values = out.values.data();
+    } else {
+        coarseRgba.assign(std::size_t(frame.width) * std::size_t(frame.height) * 4, 0);
+        coarseValues.assign(std::size_t(frame.width) * std::size_t(frame.height), std::numeric_limits<float>::quiet_NaN());
+        frame.rgba = coarseRgba.data();
+        frame.values = coarseValues.data();
+    }
     std::vector<std::int64_t> tileSamples;
     std::atomic<bool> cancelled{false};
     if (params.reference) {
@@ -422,9 +437,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         const LutClassifier cls(lut);
         dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
     }
+    if (!direct) upscale(params, frame.width, frame.height, coarseRgba, coarseValues, out);
 
-    RenderResult out;
-    resolve(prep, scene, params, frame, out);
     out.cancelled = cancelled.load();
     for (auto s : tileSamples) out.stats.samples += s;
     out.stats.rays = std::int64_t(frame.width) * frame.height;

@@ -69,7 +69,10 @@ struct Mat3 {
         m[2][c] = v.z;
     }
 
-    Vec3d operator*(const Vec3d& v) const;
+    Vec3d operator*(const Vec3d& v) const {  // inline: on the renderer's per-ray path
+        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+                m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+    }
     Mat3 operator*(const Mat3& o) const;
     bool operator==(const Mat3&) const = default;
 
