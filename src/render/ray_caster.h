@@ -63,6 +63,8 @@ struct Prepared {
     Vec3i macroDims{1, 1, 1};
     std::vector<std::uint8_t> macroEmpty;
     std::vector<float> macroMin, macroMax;
+    // MIP / MinIP: how far below (above) the neighbouring pixel's extreme a ray first looks.
+    double guessMargin = 0;
 };
 
 // One buffer pixel: premultiplied linear RGB + alpha (composite, isosurface) or the projected
@@ -166,7 +168,9 @@ public:
         }
     }
 
-    PixelOut trace(const Ray& ray, double offset, std::int64_t& samples) const {
+    // extremeHint (MIP / MinIP, may be null): in, the neighbouring pixel's value as a guess;
+    // out, this pixel's value.
+    PixelOut trace(const Ray& ray, double offset, std::int64_t& samples, float* extremeHint = nullptr) const {
         PixelOut out;
         double t0 = p_.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
         double t1 = std::numeric_limits<double>::infinity();
@@ -205,7 +209,7 @@ public:
             if (!p_.slicePlanes->volume) t1 = t0;
             t1 = std::min(t1, plane.t);
         }
-        if (t1 > t0) castVolume(ray, oI, dI, t0, t1, offset, out, samples);
+        if (t1 > t0) castVolume(ray, oI, dI, t0, t1, offset, out, samples, extremeHint);
         if (plane.hit) {
             const double a = 1 - out.a;
             out.r += a * plane.linearGrey;
@@ -256,7 +260,8 @@ private:
                     double t1,
                     double offset,
                     PixelOut& out,
-                    std::int64_t& samples) const {
+                    std::int64_t& samples,
+                    float* extremeHint) const {
         out.hit = true;
         Ctx c;
         const Vec3d entry = oI + dI * t0;
@@ -272,7 +277,7 @@ private:
             case RenderMode::Composite: composite(c, out, samples); break;
             case RenderMode::Mip:
             case RenderMode::MinIp:
-            case RenderMode::Average: projection(c, out, samples); break;
+            case RenderMode::Average: projection(c, out, samples, extremeHint); break;
             case RenderMode::Isosurface: isosurface(c, out, samples); break;
         }
     }
@@ -586,7 +591,40 @@ private:
         return true;
     }
 
-    void projection(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
+    // MIP / MinIP from a guess g of the extreme (the neighbouring pixel's, less a margin):
+    // only coarse cells and bricks whose bound beats max(g, running extreme) are walked and
+    // sampled. When the extreme found beats g it is exact (every brick left out is bounded by
+    // g or by the extreme found); otherwise returns false and the samples taken so far stay
+    // valid for the full search.
+    template <class Range>
+    bool aboveGuess(const Ctx& c, std::int64_t count, bool isMax, Real guess, Real& best, std::int64_t& n,
+                    Range&& range) const {
+        auto beats = [&](float key) {
+            const Real bar = n == 0 ? guess : (isMax ? std::max(guess, best) : std::min(guess, best));
+            return isMax ? Real(key) > bar : Real(key) < bar;
+        };
+        const std::int64_t nb[3] = {nb_.x, nb_.y, nb_.z};
+        const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
+        const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
+        const float* brickBounds = isMax ? p_.grid->maxData() : p_.grid->minData();
+        const float* macroBounds = isMax ? p_.macroMax.data() : p_.macroMin.data();
+        walkCells(c, double(bs_) * Prepared::kMacro, mn, zero, mhi, 0.0, double(c.len),
+                  [&](std::int64_t m, const std::int64_t* mc, double tIn, double tOut) {
+                      if (!beats(macroBounds[m])) return true;
+                      std::int64_t lo[3], hi[3];
+                      bricksOfMacro(mc, lo, hi);
+                      return walkCells(c, double(bs_), nb, lo, hi, tIn, tOut,
+                                       [&](std::int64_t b, const std::int64_t*, double t0, double t1) {
+                                           if (!beats(brickBounds[b])) return true;
+                                           const auto [i0, i1] = samplesOf(c, t0, t1, count);
+                                           if (i1 > i0) range(i0, i1);
+                                           return true;
+                                       });
+                  });
+        return n > 0 && (isMax ? best >= guess : best <= guess);
+    }
+
+    void projection(const Ctx& c, PixelOut& out, std::int64_t& samples, float* extremeHint) const {
         const bool isMax = p_.mode == RenderMode::Mip;
         const bool isMin = p_.mode == RenderMode::MinIp;
         Real best = isMax ? -std::numeric_limits<Real>::infinity() : std::numeric_limits<Real>::infinity();
@@ -610,13 +648,23 @@ private:
                 if (filter_ && (isMax || isMin)) {
                     // 8 values at a time (AVX2); the same per sample whatever the range.
                     const float o[3] = {c.o.x, c.o.y, c.o.z}, d[3] = {c.d.x, c.d.y, c.d.z};
-                    alignas(32) float v[8];
+                    // Lanes past the range's end hold the neutral value.
+                    const __m256 neutral = _mm256_set1_ps(isMax ? -std::numeric_limits<float>::infinity()
+                                                                : std::numeric_limits<float>::infinity());
+                    const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+                    __m256 extreme = _mm256_set1_ps(best);
                     for (std::int64_t i = i0; i < i1; i += 8) {
-                        filter_->values(i, o, d, c.offset, c.dt, v);
-                        const int left = int(std::min<std::int64_t>(i1 - i, 8));
-                        for (int k = 0; k < left; ++k) best = isMax ? std::max(best, v[k]) : std::min(best, v[k]);
-                        n += left;
+                        __m256 v = filter_->lanes(i, o, d, c.offset, c.dt).value;
+                        const std::int64_t left = i1 - i;
+                        if (left < 8) {
+                            v = _mm256_blendv_ps(neutral, v, _mm256_cmp_ps(lane, _mm256_set1_ps(float(left)), _CMP_LT_OQ));
+                        }
+                        extreme = isMax ? _mm256_max_ps(v, extreme) : _mm256_min_ps(v, extreme);  // NaN keeps extreme
+                        n += std::min<std::int64_t>(left, 8);
                     }
+                    alignas(32) float e[8];
+                    _mm256_store_ps(e, extreme);
+                    for (float x : e) best = isMax ? std::max(best, x) : std::min(best, x);
                     return true;
                 }
             }
@@ -626,6 +674,10 @@ private:
         const std::int64_t count = sampleCount(c);
         if (!p_.grid || !(isMax || isMin)) {
             range(0, count);
+        } else if (extremeHint && std::isfinite(*extremeHint) &&
+                   aboveGuess(c, count, isMax, Real(*extremeHint) - Real(p_.guessMargin) * (isMax ? 1 : -1), best, n,
+                              range)) {
+            // Exact: the guess pass found a value beyond the guess.
         } else if (!extremeFirst(c, count, isMax, best, n, range)) {
             auto beatsMacro = [&](std::int64_t m) {
                 return n == 0 || (isMax && Real(p_.macroMax[std::size_t(m)]) > best) ||
@@ -644,6 +696,7 @@ private:
         }
         samples += n;
         out.value = double((isMax || isMin) ? best : sum / Real(n));
+        if (extremeHint) *extremeHint = float(best);
     }
 
     struct Hit {

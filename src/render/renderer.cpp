@@ -257,13 +257,15 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
             const int tx = int(tile % tilesX), ty = int(tile / tilesX);
             std::int64_t samples = 0;
             for (int y = ty * ts; y < std::min(frame.height, (ty + 1) * ts); ++y) {
+                // MIP / MinIP: each pixel starts from its left neighbour's value as a guess.
+                float hint = std::numeric_limits<float>::quiet_NaN();
                 for (int x = tx * ts; x < std::min(frame.width, (tx + 1) * ts); ++x) {
                     const double u = 2.0 * (x + 0.5) / frame.width - 1.0;
                     const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
                     const Ray ray = rays.generate(u, v);
                     const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
                     const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
-                    encode(caster.trace(ray, offset, samples), frame.rgba + 4 * o, frame.values + o);
+                    encode(caster.trace(ray, offset, samples, &hint), frame.rgba + 4 * o, frame.values + o);
                 }
             }
             tileSamples[static_cast<std::size_t>(tile)] = samples;
@@ -406,6 +408,9 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         const double pad = params.reference ? 1e-9 : lut.binWidth();
         prep.brickEmpty = emptyBricks(prep, *grid, pad);
         buildMacroLevel(*grid, prep);
+        // 3% of the value range: on the CT turntable 1% to 10% all gave 134-137 ms per frame
+        // (13.7-14.6 M samples); 0 falls back to the full search too often (189 ms, 16.5 M).
+        prep.guessMargin = 0.03 * span;
     }
 
     RenderResult out;

@@ -119,12 +119,8 @@ public:
         return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
     }
 
-    // The trilinear values of samples i0 .. i0 + 7 (the scalar sampler's clamping; equal to it
-    // up to float rounding), stored to out[0..7].
-    void values(std::int64_t i0, const float o[3], const float d[3], float offset, float dt, float* out) const {
-        _mm256_storeu_ps(out, lanes(i0, o, d, offset, dt).value);
-    }
-
+    // Samples i0 .. i0 + 7 and their trilinear values (the scalar sampler's clamping; equal to
+    // it up to float rounding).
     SimdLanes lanes(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
         const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
         const __m256 s = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(float(i0)), lane),
