@@ -8,12 +8,22 @@
 #include <chrono>
 #include <cmath>
 
+#ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
+#endif
+
 #include <lucent/render/renderer.h>
 
 namespace lucent::viewer {
 
 namespace {
-constexpr int kCoarseDownscale = 4;
+// Coarse frames: the downscale adapts so that one renders in about kCoarseTargetMs (the view
+// then follows the mouse within two frame times on this 2-core machine), between kMin and kMax.
+constexpr int kCoarseDownscaleStart = 4;
+constexpr int kCoarseDownscaleMin = 2;
+constexpr int kCoarseDownscaleMax = 8;
+constexpr double kCoarseTargetMs = 20;
 constexpr double kCoarseStepScale = 2.0;
 constexpr int kRefineDelayMs = 150;
 
@@ -27,6 +37,7 @@ RenderView::RenderView(QWidget* parent) : QWidget(parent) {
     setMinimumSize(64, 64);
     setFocusPolicy(Qt::StrongFocus);
     setAttribute(Qt::WA_OpaquePaintEvent);
+    coarseDownscale_.store(kCoarseDownscaleStart);
     refineTimer_.setSingleShot(true);
     refineTimer_.setInterval(kRefineDelayMs);
     QObject::connect(&refineTimer_, &QTimer::timeout, this, [this] { request(true); });
@@ -173,6 +184,13 @@ void RenderView::request(bool full) {
 }
 
 void RenderView::workerLoop() {
+#ifdef __linux__
+    // SCHED_BATCH: the same CPU share as before, but the UI thread's wake-ups (mouse events,
+    // painting) preempt the render threads more readily. The renderer's threads are started
+    // from this one and inherit the policy.
+    const sched_param param{};
+    pthread_setschedparam(pthread_self(), SCHED_BATCH, &param);
+#endif
     render::Renderer renderer;
     // buildScene resolves the appearance (a pass over the volume for its value range); while
     // only the camera or the size changes the cached setup is reused with a new camera, as
@@ -212,7 +230,11 @@ void RenderView::workerLoop() {
         }
         render::RenderParams params = cached->params;
         if (!r.full) {
-            params.downscale = kCoarseDownscale;
+            // Rendered at 1/d of the size and scaled up smoothly below (the renderer's own
+            // downscale would repeat each pixel into d x d blocks).
+            const int d = coarseDownscale_.load();
+            params.width = std::max(1, (r.options.width + d - 1) / d);
+            params.height = std::max(1, (r.options.height + d - 1) / d);
             params.stepScale = kCoarseStepScale;
         }
         // A full frame gives way to any newer request; a coarse one only to a full request or
@@ -226,6 +248,14 @@ void RenderView::workerLoop() {
             continue;
         }
         if (result->cancelled) continue;
+        if (!r.full) {
+            // Adapt the next coarse frame's resolution to the time this one took.
+            const double took = result->stats.milliseconds;
+            int d = coarseDownscale_.load();
+            if (took > 1.4 * kCoarseTargetMs && d < kCoarseDownscaleMax) ++d;
+            else if (took < 0.5 * kCoarseTargetMs && d > kCoarseDownscaleMin) --d;
+            coarseDownscale_.store(d);
+        }
         const auto& img = result->image;
         const QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
         // Converted here to the format the painter blits without a per-paint conversion (opaque
@@ -233,6 +263,9 @@ void RenderView::workerLoop() {
         QImage copy = qimg.convertToFormat(cached->scene.transparentBackground
                                                ? QImage::Format_ARGB32_Premultiplied
                                                : QImage::Format_RGB32);
+        if (copy.width() != r.options.width || copy.height() != r.options.height) {
+            copy = copy.scaled(r.options.width, r.options.height, Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+        }
         const render::Camera camera = cached->scene.camera;
         const double ms = result->stats.milliseconds;
         QMetaObject::invokeMethod(this, [this, gen, full = r.full, copy, camera, ms, ns = r.requestedNs] {
@@ -291,7 +324,7 @@ std::optional<QPointF> RenderView::markerWidgetPos() const {
 
 void RenderView::paintEvent(QPaintEvent*) {
     QPainter p(this);
-    p.fillRect(rect(), Qt::black);
+    if (image_.size() != size()) p.fillRect(rect(), Qt::black);  // else the frame covers it
     if (!image_.isNull()) {
         if (image_.size() == size()) {
             p.drawImage(QPoint(0, 0), image_);

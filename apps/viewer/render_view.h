@@ -1,6 +1,7 @@
 // RenderView: the 3D view. Shows frames of lucent::render::Renderer rendered on a worker
 // thread; left-drag orbits, wheel and right-drag zoom, middle-drag or shift+left-drag pans,
-// double-click resets. While the mouse moves frames are coarse (downscaled, larger step);
+// double-click resets. While the mouse moves frames are coarse (downscaled, adapted so that a
+// coarse frame renders in about 20 ms, and a larger step);
 // shortly after it stops a full-quality frame replaces them. Every request bumps a generation
 // counter. A full-quality frame in flight is cancelled by any newer request; a coarse frame in
 // flight is only cancelled by a full request or a scene change, so that while the mouse moves
@@ -79,6 +80,8 @@ public:
     // The displayed frame (or error) answers the latest request.
     bool latestShown() const { return shownGeneration_ == generation_.load(); }
     double lastFrameMs() const { return lastFrameMs_; }
+    // The coarse frames' current downscale (adapted to their render time, 2..8).
+    int coarseDownscale() const { return coarseDownscale_.load(); }
     // From the request (mouse event) to the frame on screen, milliseconds.
     double lastLatencyMs() const { return lastLatencyMs_; }
     const std::string& lastError() const { return lastError_; }
@@ -153,6 +156,7 @@ private:
     // Frames of generations below this are cancelled whatever their quality (full requests
     // and scene changes set it); full frames are also cancelled by any newer generation.
     std::atomic<std::uint64_t> cancelBelow_{0};
+    std::atomic<int> coarseDownscale_{4};
     std::mutex mutex_;
     std::condition_variable wake_;
     std::optional<Request> pending_;

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,12 +35,58 @@ std::int64_t nowNs() {
                std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// CPU time of the calling thread: a dispatch that took long in wall time but little CPU was
+// preempted (the render threads and other work share the cores), not busy.
+std::int64_t threadCpuNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return std::int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
 // The p-quantile (0..1) of a sorted sample, nearest rank; 0 for an empty one.
 double quantile(const std::vector<double>& sorted, double p) {
     if (sorted.empty()) return 0;
     const auto i = static_cast<std::size_t>(std::lround(p * double(sorted.size() - 1)));
     return sorted[std::min(i, sorted.size() - 1)];
 }
+
+// A QApplication that can time every event it dispatches (outermost dispatches only: nested
+// ones are inside them), by event type, for --bench-interact's "what blocks the UI thread".
+class TimingApplication : public QApplication {
+public:
+    using QApplication::QApplication;
+    struct Slowest {
+        double maxMs = 0;
+        double maxCpuMs = 0;  // the UI thread's CPU time in that longest dispatch
+        double totalMs = 0;
+        int count = 0;
+    };
+    bool timing = false;
+    std::map<int, Slowest> byType;
+
+    bool notify(QObject* receiver, QEvent* event) override {
+        if (!timing || depth_ > 0) return QApplication::notify(receiver, event);
+        const int type = int(event->type());
+        ++depth_;
+        const std::int64_t t0 = nowNs();
+        const std::int64_t c0 = threadCpuNs();
+        const bool result = QApplication::notify(receiver, event);
+        const double ms = double(nowNs() - t0) / 1e6;
+        const double cpuMs = double(threadCpuNs() - c0) / 1e6;
+        --depth_;
+        Slowest& s = byType[type];
+        if (ms > s.maxMs) {
+            s.maxMs = ms;
+            s.maxCpuMs = cpuMs;
+        }
+        s.totalMs += ms;
+        ++s.count;
+        return result;
+    }
+
+private:
+    int depth_ = 0;
+};
 
 // --bench-interact: a scripted left-drag rotation of `seconds` with mouse-move events at 60 Hz
 // sent to the 3D view from a 1 ms precise timer on the UI thread. The same timer measures how
@@ -47,7 +95,7 @@ double quantile(const std::vector<double>& sorted, double p) {
 // that reflects it (or a later event), and, per painted coarse frame, from the event it answers.
 // After the release: the full-quality frame's time to screen and render time, then the same
 // camera rendered by the library on this thread (no viewer in between) for comparison.
-int benchInteract(RenderView* view, double seconds, double timeoutSeconds) {
+int benchInteract(TimingApplication& app, RenderView* view, double seconds, double timeoutSeconds) {
     struct Event {
         std::int64_t ns;
         std::uint64_t generation;
@@ -107,20 +155,23 @@ int benchInteract(RenderView* view, double seconds, double timeoutSeconds) {
         }
     });
     tick.start();
+    app.timing = true;
     loop.exec();
+    app.timing = false;
     tick.stop();
     view->onPainted = nullptr;
     if (timedOut) return fail(4, "--bench-interact timed out");
     if (!view->lastError().empty()) return fail(2, view->lastError());
 
     // Latencies.
-    std::vector<double> eventLatency, frameLatency;
+    std::vector<double> eventLatency, frameLatency, coarseRender;
     std::size_t next = 0;
     int coarseFrames = 0;
     for (const auto& f : painted) {
         if (f.full) continue;
         ++coarseFrames;
         frameLatency.push_back(double(f.paintedNs - f.requestedNs) / 1e6);
+        coarseRender.push_back(f.renderMs);
     }
     int eventsWithoutCoarse = 0;
     for (const auto& e : events) {
@@ -133,6 +184,7 @@ int benchInteract(RenderView* view, double seconds, double timeoutSeconds) {
     }
     std::sort(eventLatency.begin(), eventLatency.end());
     std::sort(frameLatency.begin(), frameLatency.end());
+    std::sort(coarseRender.begin(), coarseRender.end());
     std::vector<double> blocks;
     for (double g : gapsMs) blocks.push_back(std::max(0.0, g - 1.0));
     std::sort(blocks.begin(), blocks.end());
@@ -140,36 +192,73 @@ int benchInteract(RenderView* view, double seconds, double timeoutSeconds) {
     const double fullToScreenMs = double(full.paintedNs - releaseNs) / 1e6;
     const double dragSeconds = double(releaseNs - startNs) / 1e9;
 
-    // The same camera and size through the library alone, on this thread.
-    std::vector<double> direct;
+    // The same camera and size through the library alone, on this thread, alternated with
+    // the viewer re-rendering its full frame (same camera) so both see the same machine load.
+    std::vector<double> direct, viewerRender, viewerToScreen;
     auto setup = render::buildScene(view->volume(), view->currentOptions());
     if (!setup) return fail(2, setup.error().describe());
     render::Renderer renderer;
-    for (int i = 0; i < 4; ++i) {
+    if (auto warm = renderer.render(setup->scene, setup->params); !warm) return fail(4, warm.error().describe());
+    for (int i = 0; i < 3; ++i) {
         auto r = renderer.render(setup->scene, setup->params);
         if (!r) return fail(4, r.error().describe());
-        if (i > 0) direct.push_back(r->stats.milliseconds);  // the first builds the brick grid
+        direct.push_back(r->stats.milliseconds);
+        RenderView::PaintedFrame last;
+        view->onPainted = [&](const RenderView::PaintedFrame& f) { last = f; };
+        view->orbit(0, 0, false);  // a full request, same camera
+        const std::uint64_t gen = view->requestedGeneration();
+        QEventLoop l;
+        QTimer poll;
+        poll.setTimerType(Qt::PreciseTimer);
+        const std::int64_t t0 = nowNs();
+        QObject::connect(&poll, &QTimer::timeout, &l, [&] {
+            if ((last.full && last.generation >= gen) || double(nowNs() - t0) > timeoutSeconds * 1e9) l.quit();
+        });
+        poll.start(1);
+        l.exec();
+        view->onPainted = nullptr;
+        if (!(last.full && last.generation >= gen)) return fail(4, "--bench-interact timed out");
+        viewerRender.push_back(last.renderMs);
+        viewerToScreen.push_back(double(last.paintedNs - last.requestedNs) / 1e6);
     }
     std::sort(direct.begin(), direct.end());
+    std::sort(viewerRender.begin(), viewerRender.end());
+    std::sort(viewerToScreen.begin(), viewerToScreen.end());
+    // The three event types whose longest dispatch was longest (the tick timer's own
+    // QEvent::Timer includes the mouse events it sends).
+    std::vector<std::pair<int, TimingApplication::Slowest>> types(app.byType.begin(), app.byType.end());
+    std::sort(types.begin(), types.end(), [](const auto& a, const auto& b) { return a.second.maxMs > b.second.maxMs; });
+    std::string slowest;
+    for (std::size_t i = 0; i < std::min<std::size_t>(4, types.size()); ++i) {
+        char item[200];
+        std::snprintf(item, sizeof item,
+                      "%s{\"qevent_type\": %d, \"max_ms\": %.1f, \"max_cpu_ms\": %.1f, \"total_ms\": %.0f, \"count\": %d}",
+                      i ? ", " : "", types[i].first, types[i].second.maxMs, types[i].second.maxCpuMs,
+                      types[i].second.totalMs, types[i].second.count);
+        slowest += item;
+    }
 
     std::printf("{\"benchmark\": \"view-interact\", \"view_width\": %d, \"view_height\": %d, "
                 "\"drag_seconds\": %.2f, \"mouse_events\": %zu, \"coarse_frames_painted\": %d, "
-                "\"coarse_fps\": %.1f, "
+                "\"coarse_fps\": %.1f, \"coarse_render_ms_median\": %.1f, \"coarse_downscale_final\": %d, "
                 "\"event_to_frame_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
                 "\"events_answered_by_full_frame\": %d, "
                 "\"coarse_frame_latency_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
                 "\"ui_block_ms\": {\"max\": %.1f, \"p99\": %.2f, \"median\": %.2f, \"over_16ms\": %zu, "
                 "\"ticks\": %zu}, "
                 "\"full_frame\": {\"to_screen_ms\": %.1f, \"render_ms\": %.1f, "
-                "\"library_same_camera_ms\": %.1f}}\n",
+                "\"repeat_to_screen_ms\": %.1f, \"repeat_render_ms\": %.1f, "
+                "\"library_same_camera_ms\": %.1f}, \"slowest_events\": [%s]}\n",
                 view->width(), view->height(), dragSeconds, events.size(), coarseFrames,
-                coarseFrames / std::max(1e-9, dragSeconds), quantile(eventLatency, 0.5),
+                coarseFrames / std::max(1e-9, dragSeconds), quantile(coarseRender, 0.5), view->coarseDownscale(),
+                quantile(eventLatency, 0.5),
                 quantile(eventLatency, 0.9), eventLatency.empty() ? 0.0 : eventLatency.back(),
                 eventsWithoutCoarse, quantile(frameLatency, 0.5), quantile(frameLatency, 0.9),
                 frameLatency.empty() ? 0.0 : frameLatency.back(), blocks.empty() ? 0.0 : blocks.back(),
                 quantile(blocks, 0.99), quantile(blocks, 0.5),
                 std::size_t(std::count_if(blocks.begin(), blocks.end(), [](double b) { return b > 16; })),
-                blocks.size(), fullToScreenMs, full.renderMs, quantile(direct, 0.5));
+                blocks.size(), fullToScreenMs, full.renderMs, quantile(viewerToScreen, 0.5),
+                quantile(viewerRender, 0.5), quantile(direct, 0.5), slowest.c_str());
     return 0;
 }
 
@@ -215,7 +304,7 @@ int runViewer(int argc, char** argv) {
             return fail(1, "no display (DISPLAY and WAYLAND_DISPLAY are unset); use --screenshot OUT.png for headless use");
         }
     }
-    QApplication app(argc, argv);
+    TimingApplication app(argc, argv);
     QApplication::setApplicationName("lucent-view");
     QCommandLineParser parser;
     parser.setApplicationDescription("Lucent viewer: 3D rendering and axial, coronal, sagittal slices");
@@ -312,9 +401,9 @@ int runViewer(int argc, char** argv) {
         }
         waitFor([&] { return view->idle(); });
         std::sort(coarse.begin(), coarse.end());
-        std::printf("3D view %dx%d: %d coarse frames (1/4 resolution, 2x step): median %.1f ms, max %.1f ms "
+        std::printf("3D view %dx%d: %d coarse frames (adaptive downscale, now 1/%d; 2x step): median %.1f ms, max %.1f ms "
                     "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
-                    view->width(), view->height(), steps, coarse[coarse.size() / 2], coarse.back(),
+                    view->width(), view->height(), steps, view->coarseDownscale(), coarse[coarse.size() / 2], coarse.back(),
                     view->lastFrameMs(), view->lastLatencyMs());
         if (!parser.isSet(screenshot)) return 0;
     }
@@ -322,7 +411,7 @@ int runViewer(int argc, char** argv) {
         bool ok = false;
         const double s = parser.value(benchInteractOption).toDouble(&ok);
         if (!ok || s <= 0 || s > 3600) return fail(1, "--bench-interact must be 0..3600 seconds");
-        if (const int code = benchInteract(view, s, seconds); code != 0) return code;
+        if (const int rc = benchInteract(app, view, s, seconds); rc != 0) return rc;
         if (!parser.isSet(screenshot)) return 0;
     }
     const QString out = parser.value(screenshot);

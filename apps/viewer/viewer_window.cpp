@@ -5,6 +5,7 @@
 #include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QElapsedTimer>
 #include <QMimeData>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -201,7 +202,12 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
             else statusBar()->showMessage(text);
         };
     }
-    render_->onFrame = [this](bool full) {
+    // The frame label changes at most 4 times a second while coarse frames stream in: each new
+    // text relayouts the side column (up to 17 ms of UI thread in --bench-interact).
+    auto labelTimer = std::make_shared<QElapsedTimer>();
+    render_->onFrame = [this, labelTimer](bool full) {
+        if (!full && labelTimer->isValid() && labelTimer->elapsed() < 250) return;
+        labelTimer->start();
         frameLabel_->setText(QString("%1 ms render\n%2 ms to screen%3")
                                  .arg(render_->lastFrameMs(), 0, 'f', 0)
                                  .arg(render_->lastLatencyMs(), 0, 'f', 0)

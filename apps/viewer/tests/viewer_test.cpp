@@ -10,7 +10,9 @@
 #include <QtTest>
 
 #include <cmath>
+#include <chrono>
 #include <cstring>
+#include <thread>
 #include <optional>
 #include <limits>
 #include <cstdlib>
@@ -582,6 +584,36 @@ private slots:
         QCOMPARE(view->panUpMm(), 0.0);
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
         QVERIFY(length(view->lastCamera().focalPoint - before.focalPoint) < 1e-6);
+    }
+
+    void coarseFramesKeepUpWithAStreamOfMouseMoves() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(1200, 900);
+        w.setVolume(phantom(160, 1.2), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+        const int before = view->framesShown();
+        const int fullBefore = view->fullFramesShown();
+        // A stream of moves 2 ms apart with no event processing in between (a busy UI thread):
+        // a coarse frame in flight is not cancelled by the next move, and a finished one is
+        // shown even though newer moves came in meanwhile. If every request cancelled the
+        // previous one only the frame of the last move would ever be shown.
+        const QPointF c(view->width() / 2.0, view->height() / 2.0);
+        sendMouse(view, QEvent::MouseButtonPress, c, Qt::LeftButton, Qt::LeftButton);
+        for (int i = 1; i <= 100; ++i) {
+            sendMouse(view, QEvent::MouseMove, c + QPointF(i, 0), Qt::NoButton, Qt::LeftButton);
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        QTRY_VERIFY_WITH_TIMEOUT(view->latestShown(), kFrameTimeoutMs);
+        // (The refine timer may have asked for a full frame meanwhile on a slow machine.)
+        const int coarseShown = (view->framesShown() - before) - (view->fullFramesShown() - fullBefore);
+        sendMouse(view, QEvent::MouseButtonRelease, c + QPointF(100, 0), Qt::LeftButton, Qt::NoButton);
+        QVERIFY2(coarseShown >= 2, qPrintable(QString("%1 coarse frames shown").arg(coarseShown)));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, fullBefore + 1), kFrameTimeoutMs);
+        QVERIFY(view->coarseDownscale() >= 2 && view->coarseDownscale() <= 8);
     }
 
     void standardViewButtonsPointTheCamera() {
