@@ -50,9 +50,13 @@ public:
         inside = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(l.z, one, _CMP_GE_OQ),
                                                      _mm256_cmp_ps(l.z, limit_[2], _CMP_LT_OQ)));
         if ((_mm256_movemask_ps(inside) & mask) != mask) return false;
-        // Lanes outside the interior (not in the mask) read around voxel (1, 1, 1) instead.
+        // Lanes not in the mask read the first masked lane's voxels: no reads outside the
+        // volume and no cache lines fetched for samples nobody needs.
+        const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        const __m256i wanted = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(mask), bit), bit);
         SimdLanes safe = l;
-        safe.base = _mm256_blendv_epi8(_mm256_set1_epi32(1 + sy_ + sz_), l.base, _mm256_castps_si256(inside));
+        safe.base = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(l.base, _mm256_set1_epi32(__builtin_ctz(unsigned(mask)))),
+                                       l.base, wanted);
 
         // Classification: the LutClassifier's linear interpolation between entries.
         __m256 t = _mm256_mul_ps(_mm256_sub_ps(l.value, _mm256_set1_ps(s_.lower)), _mm256_set1_ps(s_.invBin));
