@@ -270,6 +270,7 @@ constexpr const char* kUsage =
     "  --screenshot OUT   lay the window out (QT_QPA_PLATFORM=offscreen works), wait for the\n"
     "                     full-quality 3D frame, save the window as a PNG and exit\n"
     "  --size WxH         window size for --screenshot (default 1200x850)\n"
+    "  --view-size WxH    instead: resize the window until the 3D view is WxH\n"
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
     "  --bench-rotate N   headless: N coarse orbit steps of 3 degrees, each awaited, then the\n"
     "                     full frame; prints the latencies (request to frame on screen)\n"
@@ -313,6 +314,7 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption scene("scene", "scene file (as `lucent render --scene` reads) for the 3D view", "FILE");
     QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH", "1200x850");
     QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
+    QCommandLineOption viewSize("view-size", "resize the window so that the 3D view is WxH", "WxH");
     QCommandLineOption benchInteractOption("bench-interact", "script a rotation of S seconds at 60 Hz", "S");
     QCommandLineOption timeout("timeout", "seconds --screenshot waits for the full-quality frame", "S", "600");
     parser.addOption(screenshot);
@@ -321,6 +323,7 @@ int runViewer(int argc, char** argv) {
     parser.addOption(timeout);
     parser.addOption(benchRotate);
     parser.addOption(benchInteractOption);
+    parser.addOption(viewSize);
     if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() > 1) return fail(1, "expected at most one INPUT");
@@ -355,6 +358,21 @@ int runViewer(int argc, char** argv) {
     window.resize(wh->first, wh->second);
     window.show();
     RenderView* view = window.renderView();
+    if (parser.isSet(viewSize)) {
+        // Grow or shrink the window until the 3D view has the asked size (the side column's
+        // width depends on its contents).
+        auto want = render::parseSize(parser.value(viewSize).toStdString());
+        if (!want) return fail(1, want.error().describe());
+        // The view gets half of what the window gains (2 x 2 grid): twice the difference.
+        QApplication::processEvents();
+        for (int i = 0; i < 8 && view->size() != QSize(want->first, want->second); ++i) {
+            window.resize(window.size() + 2 * (QSize(want->first, want->second) - view->size()));
+            QApplication::processEvents();
+        }
+        if (view->size() != QSize(want->first, want->second)) {
+            return fail(4, "--view-size: the 3D view cannot be made that size");
+        }
+    }
     // Poll the view from the event loop (no busy waiting: the worker needs the CPU).
     QElapsedTimer timer;
     timer.start();
