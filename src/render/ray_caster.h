@@ -432,14 +432,26 @@ private:
         const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
         const double macroSize = double(bs_) * Prepared::kMacro;
-        std::int64_t iNext = 0;
+        // Consecutive kept bricks run as one range [pendingLo, iNext): fewer part-filled
+        // 8-sample chunks, the same samples.
+        constexpr std::int64_t kMaxPending = 64;
+        std::int64_t iNext = 0, pendingLo = 0;
+        bool go = true;
+        auto flush = [&] {
+            if (iNext > pendingLo) go = range(pendingLo, iNext);
+            pendingLo = iNext;
+            return go;
+        };
         auto brick = [&](std::int64_t b, const std::int64_t*, double tIn, double tOut) {
             if (skip(b)) return true;
             auto [i0, i1] = samplesOf(c, tIn, tOut, count);
             i0 = std::max(i0, iNext);
             if (i1 > i0) {
-                if (!range(i0, i1)) return false;
+                if (i0 != iNext && !flush()) return false;
+                pendingLo = i0 == iNext ? pendingLo : i0;
                 iNext = i1;
+                // Run long stretches early: the ray may end (opaque) well before the run does.
+                if (iNext - pendingLo >= kMaxPending && !flush()) return false;
             }
             return iNext < count;
         };
@@ -450,6 +462,7 @@ private:
                       bricksOfMacro(mc, lo, hi);
                       return walkCells(c, double(bs_), n, lo, hi, tIn, tOut, brick);
                   });
+        if (go) flush();
     }
 
     void composite(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
