@@ -273,6 +273,9 @@ private:
         c.dt = Real(p_.stepMm);
         c.offset = Real(offset);
         c.light = V3(Real(-ray.direction.x), Real(-ray.direction.y), Real(-ray.direction.z));
+        for (int a = 0; a < 3; ++a) c.invD[a] = dI[a] != 0.0 ? 1.0 / dI[a] : 0.0;
+        c.invDt = 1.0 / double(c.dt);
+        c.eps = 1e-3 + 0.01 * double(c.dt);
         switch (p_.mode) {
             case RenderMode::Composite: composite(c, out, samples); break;
             case RenderMode::Mip:
@@ -286,6 +289,9 @@ private:
         V3 o, d;  // entry point and direction per mm, index space
         Real len = 0, dt = 0, offset = 0;
         Vec3d oD, dD;  // the same in double (brick traversal)
+        double invD[3] = {};  // 1 / dD (0 where dD is 0)
+        double invDt = 1;     // 1 / dt
+        double eps = 0;       // the margin of samplesOf
         V3 light;  // unit, towards the light (headlight), world space
     };
 
@@ -371,11 +377,12 @@ private:
     bool walkCells(const Ctx& c, double size, const std::int64_t n[3], const std::int64_t lo[3],
                    const std::int64_t hi[3], double tFrom, double tTo, Visit&& visit) const {
         std::int64_t b[3];
-        double tNext[3], invD[3];
+        double tNext[3];
+        const double* invD = c.invD;
+        const double invSize = 1.0 / size;  // cell sizes are powers of two: exact
         for (int a = 0; a < 3; ++a) {
             const double p = c.oD[a] + c.dD[a] * tFrom;
-            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p / size)), lo[a], hi[a]);
-            invD[a] = c.dD[a] != 0.0 ? 1.0 / c.dD[a] : 0.0;
+            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * invSize)), lo[a], hi[a]);
         }
         auto next = [&](int a) {
             if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * size - c.oD[a]) * invD[a];
@@ -403,8 +410,7 @@ private:
     // both ends so that samples whose float position falls into it (versus the double
     // traversal) are never lost: [i0, i1) within [0, count).
     std::pair<std::int64_t, std::int64_t> samplesOf(const Ctx& c, double tIn, double tOut, std::int64_t count) const {
-        const double invDt = 1.0 / double(c.dt), off = double(c.offset), len = double(c.len);
-        const double eps = 1e-3 + 0.01 * double(c.dt);
+        const double invDt = c.invDt, off = double(c.offset), len = double(c.len), eps = c.eps;
         const std::int64_t i0 =
             std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tIn - eps) * invDt - off)), 0, count);
         std::int64_t i1 = count;
