@@ -433,7 +433,9 @@ int runViewer(int argc, char** argv) {
         if (!parser.isSet(screenshot)) return 0;
     }
     const QString out = parser.value(screenshot);
-    if (!window.grab().save(out, "PNG")) return fail(4, out.toStdString() + ": cannot write the PNG");
+    if (auto saved = window.saveScreenshot(out.toStdString(), ViewerWindow::Screenshot::Window); !saved) {
+        return fail(4, saved.error().describe());
+    }
     return 0;
 }
 

@@ -17,6 +17,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSaveFile>
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QToolButton>
@@ -219,7 +220,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     auto* file = menuBar()->addMenu("&File");
     file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
     file->addAction("Open &folder...", this, [this] { openDialog(true); });
-    file->addAction("Save &screenshot...", this, [this] { saveScreenshotDialog(); });
+    file->addAction("Save &screenshot of the window...", this, [this] { saveScreenshotDialog(Screenshot::Window); });
+    file->addAction("Save 3D &view image...", this, [this] { saveScreenshotDialog(Screenshot::View3d); });
     file->addAction("Save scen&e...", this, [this] {
         const QString path = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scene (*.json)");
         if (path.isEmpty()) return;
@@ -571,10 +573,21 @@ void ViewerWindow::openDialog(bool folder) {
     if (!path.isEmpty()) openPathAsync(path.toStdString());
 }
 
-void ViewerWindow::saveScreenshotDialog() {
-    const QString path = QFileDialog::getSaveFileName(this, "Save screenshot", "lucent.png", "PNG (*.png)");
+Result<void> ViewerWindow::saveScreenshot(const std::filesystem::path& path, Screenshot what) {
+    const QImage image = what == Screenshot::Window ? grab().toImage() : render_->image();
+    if (image.isNull()) return makeError(ErrorCode::InvalidArgument, "there is no 3D frame to save yet");
+    QSaveFile file(QString::fromStdString(path.string()));
+    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
+        return makeError(ErrorCode::Io, "cannot write the PNG: " + file.errorString().toStdString(), path);
+    }
+    return {};
+}
+
+void ViewerWindow::saveScreenshotDialog(Screenshot what) {
+    const QString path = QFileDialog::getSaveFileName(this, what == Screenshot::Window ? "Save screenshot" : "Save 3D view image",
+                                                      "lucent.png", "PNG (*.png)");
     if (path.isEmpty()) return;
-    if (!grab().save(path, "PNG")) showError(path.toStdString() + ": cannot write the screenshot");
+    if (auto saved = saveScreenshot(path.toStdString(), what); !saved) showError(saved.error().describe());
 }
 
 }  // namespace lucent::viewer

@@ -60,6 +60,11 @@ public:
     // camera as displayed, size = the 3D view's). Loading opens the scene's input when it
     // differs from the current one, then resets the orbit to the scene's camera.
     Result<void> saveScene(const std::filesystem::path& path) const;
+
+    // A PNG of the whole window (as on screen) or of the 3D view's last frame (its rendered
+    // pixels, without the marker), written atomically (temporary file, then rename).
+    enum class Screenshot { Window, View3d };
+    Result<void> saveScreenshot(const std::filesystem::path& path, Screenshot what);
     Result<void> loadScene(const std::filesystem::path& path);
 
     // One of the six standard views ("anterior", "posterior", "left", "right", "superior",
@@ -110,7 +115,7 @@ private:
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
-    void saveScreenshotDialog();
+    void saveScreenshotDialog(Screenshot what);
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
     void exportMeshDialog();
     QWidget* gridCell(QWidget* view) const;

@@ -1084,6 +1084,34 @@ private slots:
         const double db2 = psnr(w2.renderView()->image(), viewImage);
         QVERIFY2(db2 >= 40, qPrintable(QString("PSNR %1 dB").arg(db2)));
     }
+
+    // File > Save screenshot / Save 3D view image: the window as on screen, or the 3D view's
+    // rendered frame; an unwritable path gives an error and no file.
+    void screenshotsOfTheWindowAndTheThreeDView() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(760, 560);
+        w.setVolume(phantom(48, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string windowPng = (tmp.path() + "/window.png").toStdString();
+        const std::string viewPng = (tmp.path() + "/view.png").toStdString();
+        QVERIFY(w.saveScreenshot(windowPng, ViewerWindow::Screenshot::Window).has_value());
+        QVERIFY(w.saveScreenshot(viewPng, ViewerWindow::Screenshot::View3d).has_value());
+        const QImage window(QString::fromStdString(windowPng)), view(QString::fromStdString(viewPng));
+        QCOMPARE(window.size(), w.size());
+        QCOMPARE(view.size(), w.renderView()->image().size());
+        QVERIFY(differingFraction(view, w.renderView()->image()) == 0.0);
+        QVERIFY(view.size() != window.size());
+        const std::string bad = (tmp.path() + "/missing-folder/x.png").toStdString();
+        const auto failed = w.saveScreenshot(bad, ViewerWindow::Screenshot::View3d);
+        QVERIFY(!failed.has_value());
+        QVERIFY(failed.error().describe().find("x.png") != std::string::npos);
+        QVERIFY(!QFile::exists(QString::fromStdString(bad)));
+    }
 };
 
 QTEST_MAIN(ViewerTest)
