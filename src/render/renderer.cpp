@@ -133,31 +133,6 @@ inline std::uint8_t toByte(double c) {
     return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
 }
 
-// toByte(linearToSrgb(c)) without a pow per pixel: the byte is the number of thresholds
-// srgbToLinear((k - 0.5) / 255), k = 1..255, at or below c.
-std::uint8_t srgbByte(double c) {
-    static const std::array<double, 255> thresholds = [] {
-        std::array<double, 255> t{};
-        for (int k = 1; k <= 255; ++k) {
-            // The exact midpoint rounds up (lround), so the threshold is where the encoded
-            // value reaches it; refine the inverse by bisection on linearToSrgb itself.
-            double lo = 0, hi = 1;
-            for (int it = 0; it < 60; ++it) {
-                const double mid = 0.5 * (lo + hi);
-                if (std::clamp(transfer::linearToSrgb(mid), 0.0, 1.0) * 255.0 >= k - 0.5) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            t[std::size_t(k - 1)] = hi;
-        }
-        return t;
-    }();
-    if (!(c > 0)) return 0;  // NaN and negatives encode as 0, as toByte(linearToSrgb(c)) does
-    return static_cast<std::uint8_t>(std::upper_bound(thresholds.begin(), thresholds.end(), c) - thresholds.begin());
-}
-
 // Deterministic per-pixel ray offset in [0, 1) (a 32-bit integer hash, murmur3 finaliser).
 inline double jitterOffset(std::int64_t x, std::int64_t y, std::uint32_t frame) {
     std::uint32_t h = static_cast<std::uint32_t>(x) * 0x9E3779B1u ^ static_cast<std::uint32_t>(y) * 0x85EBCA77u ^
@@ -203,14 +178,14 @@ public:
             if (transparent_) {
                 a = toByte(p.a);
                 if (p.a > 0) {
-                    r = srgbByte(p.r / p.a);
-                    g = srgbByte(p.g / p.a);
-                    b = srgbByte(p.b / p.a);
+                    r = transfer::linearToSrgbByte(p.r / p.a);
+                    g = transfer::linearToSrgbByte(p.g / p.a);
+                    b = transfer::linearToSrgbByte(p.b / p.a);
                 }
             } else {
-                r = srgbByte(p.r + (1 - p.a) * bg_[0]);
-                g = srgbByte(p.g + (1 - p.a) * bg_[1]);
-                b = srgbByte(p.b + (1 - p.a) * bg_[2]);
+                r = transfer::linearToSrgbByte(p.r + (1 - p.a) * bg_[0]);
+                g = transfer::linearToSrgbByte(p.g + (1 - p.a) * bg_[1]);
+                b = transfer::linearToSrgbByte(p.b + (1 - p.a) * bg_[2]);
                 a = 255;
             }
         }

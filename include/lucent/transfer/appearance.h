@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -78,5 +79,8 @@ std::string appearanceToJson(const Appearance& appearance);
 // sRGB transfer curve (IEC 61966-2-1) for colour components in [0, 1].
 double srgbToLinear(double c);
 double linearToSrgb(double c);
+// The 8-bit sRGB code of a linear value: lround(linearToSrgb(c) * 255) (0 for NaN), without a
+// pow (the renderer encodes every pixel with it).
+std::uint8_t linearToSrgbByte(double c);
 
 }  // namespace lucent::transfer

@@ -184,3 +184,39 @@ TEST(Presets, AutomaticChoice) {
 
 }  // namespace
 }  // namespace lucent::transfer
+
+namespace lucent::transfer {
+namespace {
+
+// The table-driven encoder against the formula it replaces, on a dense sweep of [0, 1.2], just
+// below and above each code's threshold, and the edge values.
+TEST(Srgb, ByteEncoderEqualsRoundedCurve) {
+    auto oracle = [](double c) {
+        if (!(c > 0)) return 0;
+        return int(std::lround(std::clamp(linearToSrgb(c), 0.0, 1.0) * 255.0));
+    };
+    int mismatches = 0;
+    auto check = [&](double c) {
+        if (int(linearToSrgbByte(c)) != oracle(c) && ++mismatches <= 5) {
+            ADD_FAILURE() << "c = " << c << ": " << int(linearToSrgbByte(c)) << " vs " << oracle(c);
+        }
+    };
+    for (int i = 0; i <= 1200000; ++i) check(i * 1e-6);
+    for (int k = 1; k <= 255; ++k) {
+        // The linear value whose code first reaches k, found by bisection on the oracle.
+        double lo = 0, hi = 1;
+        while (std::nextafter(lo, hi) < hi) {
+            const double mid = lo + 0.5 * (hi - lo);
+            (oracle(mid) >= k ? hi : lo) = mid;
+        }
+        for (double c : {std::nextafter(hi, 0.0), hi, std::nextafter(hi, 2.0)}) check(c);
+    }
+    for (double c : {-1.0, 0.0, 1.0, 2.0, 1e300, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+        check(c);
+    }
+    EXPECT_EQ(mismatches, 0);
+}
+
+}  // namespace
+}  // namespace lucent::transfer
