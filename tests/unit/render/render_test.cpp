@@ -492,5 +492,47 @@ TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
     }
 }
 
+// Small and thin 16-bit volumes (2..9 voxels per axis, random values) put most samples next
+// to a border, where the SIMD kernels must fall back or clamp like the scalar oracle: every
+// mode agrees with the scalar kernel to two levels, through the one-shot and the cached
+// Renderer paths alike.
+TEST(Simd, TinyVolumesMatchTheScalarOracle) {
+    std::uint32_t seed = 12345;
+    auto next = [&] {
+        seed = seed * 1664525u + 1013904223u;
+        return seed >> 8;
+    };
+    Renderer renderer;
+    for (const Vec3i dims : {Vec3i{2, 2, 2}, Vec3i{3, 2, 5}, Vec3i{4, 4, 4}, Vec3i{9, 5, 4}, Vec3i{5, 9, 7}}) {
+        VolumeGeometry g;
+        g.dims = dims;
+        g.spacingMm = {1.0, 0.8, 1.3};
+        auto v = Volume::create(g, VoxelType::Int16).value();
+        for (auto& x : v.voxels<std::int16_t>()) x = static_cast<std::int16_t>(int(next() % 2400) - 1000);
+        auto volume = std::make_shared<const Volume>(std::move(v));
+        for (const char* mode : {"composite", "mip", "minip"}) {
+            for (double az : {0.0, 33.0}) {
+                RenderOptions ro;
+                ro.preset = "ct-bone";
+                ro.mode = mode;
+                ro.width = ro.height = 48;
+                ro.azimuthDeg = az;
+                ro.elevationDeg = 25;
+                auto setup = buildScene(volume, ro).value();
+                const auto fast = renderImage(setup.scene, setup.params).value();
+                const auto cached = renderer.render(setup.scene, setup.params).value();
+                setup.params.simd = false;
+                const auto scalar = renderImage(setup.scene, setup.params).value();
+                int worst = 0;
+                for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
+                    worst = std::max(worst, std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])));
+                }
+                EXPECT_LE(worst, 2) << mode << " dims " << dims.x << "x" << dims.y << "x" << dims.z;
+                EXPECT_EQ(fast.image.rgba, cached.image.rgba) << mode;
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace lucent::render
