@@ -157,6 +157,14 @@ void dragMouse(QWidget* w, QPointF from, QPointF to, int steps) {
     sendMouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
 }
 
+// Shows the window at 1100x760 (room for the side panel) and opens `path` in it.
+bool showWithFile(ViewerWindow& w, const std::string& path) {
+    w.setErrorDialogsEnabled(false);
+    w.resize(1100, 760);
+    w.show();
+    return QTest::qWaitForWindowExposed(&w) && w.openPath(path);
+}
+
 void clickMouse(QWidget* w, QPointF pos, Qt::MouseButton button) {
     sendMouse(w, QEvent::MouseButtonPress, pos, button, button);
     sendMouse(w, QEvent::MouseButtonRelease, pos, button, Qt::NoButton);
@@ -764,11 +772,7 @@ private slots:
         const std::string path = sharedData(kSmallMri);
         if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
-        w.setErrorDialogsEnabled(false);
-        w.resize(1100, 760);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        QVERIFY2(showWithFile(w, path), w.lastError().c_str());
         RenderView* view = w.renderView();
         TfEditor* editor = w.appearancePanel()->tfEditor();
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1) && editor->hasHistogram(), kFrameTimeoutMs);
@@ -838,11 +842,7 @@ private slots:
         const std::string path = sharedData(kSmallMri);
         if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
-        w.setErrorDialogsEnabled(false);
-        w.resize(1100, 760);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        QVERIFY2(showWithFile(w, path), w.lastError().c_str());
         TfEditor* editor = w.appearancePanel()->tfEditor();
         RenderView* view = w.renderView();
         const std::size_t n = editor->opacity().points().size();
@@ -915,11 +915,7 @@ private slots:
         const std::string path = sharedData(kSmallMri);
         if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
-        w.setErrorDialogsEnabled(false);
-        w.resize(1100, 760);
-        w.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&w));
-        QVERIFY2(w.openPath(path), w.lastError().c_str());
+        QVERIFY2(showWithFile(w, path), w.lastError().c_str());
         AppearancePanel* panel = w.appearancePanel();
         RenderView* view = w.renderView();
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
