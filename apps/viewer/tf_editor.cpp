@@ -6,6 +6,7 @@
 #include <QPainterPath>
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -20,6 +21,19 @@ constexpr double kPointRadius = 4;
 constexpr double kGrabRadius = 7;
 constexpr std::size_t kMinOpacityPoints = 2;
 constexpr std::size_t kMinColorStops = 1;
+
+// Adds a point to a piecewise function (its constructor keeps the points sorted): the new
+// point's index, or -1 when a point already sits at that value.
+template <class Function>
+int insertPoint(Function& function, typename std::decay_t<decltype(function.points())>::value_type point) {
+    auto points = function.points();
+    auto at = [&](const auto& p) { return p.x == point.x; };
+    if (std::any_of(points.begin(), points.end(), at)) return -1;
+    points.push_back(point);
+    function = Function(std::move(points));
+    const auto& sorted = function.points();
+    return int(std::find_if(sorted.begin(), sorted.end(), at) - sorted.begin());
+}
 
 QColor toQColor(const std::array<double, 3>& rgb) {
     return QColor::fromRgbF(float(std::clamp(rgb[0], 0.0, 1.0)), float(std::clamp(rgb[1], 0.0, 1.0)),
@@ -188,14 +202,9 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
         if (inPlot) {
             int i = opacityPointAt(pos);
             if (i < 0) {  // a new point where the click is, grabbed at once
-                auto pts = opacity_.points();
                 const double x = valueOf(pos.x());
-                if (std::any_of(pts.begin(), pts.end(), [x](const auto& p) { return p.x == x; })) return;
-                pts.push_back({x, opacityOf(pos.y())});
-                opacity_ = transfer::PiecewiseFunction(std::move(pts));
-                const auto& sorted = opacity_.points();
-                i = int(std::find_if(sorted.begin(), sorted.end(), [x](const auto& p) { return p.x == x; }) -
-                        sorted.begin());
+                i = insertPoint(opacity_, {x, opacityOf(pos.y())});
+                if (i < 0) return;
                 dragMoved_ = true;
                 changed(false);
             }
@@ -204,14 +213,9 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
         } else if (inStrip) {
             int i = colorStopAt(pos);
             if (i < 0) {
-                auto pts = color_.points();
                 const double x = valueOf(pos.x());
-                if (std::any_of(pts.begin(), pts.end(), [x](const auto& p) { return p.x == x; })) return;
-                pts.push_back({x, color_.evaluate(x)});
-                color_ = transfer::ColorTransferFunction(std::move(pts));
-                const auto& sorted = color_.points();
-                i = int(std::find_if(sorted.begin(), sorted.end(), [x](const auto& p) { return p.x == x; }) -
-                        sorted.begin());
+                i = insertPoint(color_, {x, color_.evaluate(x)});
+                if (i < 0) return;
                 dragMoved_ = true;
                 changed(false);
             }
