@@ -69,7 +69,7 @@ struct Walker {
     bool explicitVr = true;
     bool bigEndian = false;
     std::int64_t elements = 0;
-    std::string problem;
+    std::string problem{};
     std::uint64_t problemAt = 0;
 
     std::uint32_t u16(const unsigned char* p) const {

@@ -142,8 +142,8 @@ public:
         const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
         const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(k));
         const __m256i base = _mm256_add_epi32(i, _mm256_add_epi32(_mm256_mullo_epi32(j, sy_), _mm256_mullo_epi32(k, sz_)));
-        auto row = [&](int offset) {
-            const __m256i g = _mm256_i32gather_epi32(data_, _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
+        auto row = [&](int rowOffset) {
+            const __m256i g = _mm256_i32gather_epi32(data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
             __m256i lo, hi;
             if constexpr (std::is_same_v<T, std::int16_t>) {
                 lo = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);

@@ -28,6 +28,11 @@ struct SimdShading {
 // rgba[c][lane]: linear colour after shading (c = 0..2) and the table opacity (c = 3).
 using SimdRgba = float[4][8];
 
+// A 3-vector per lane (Vec3<__m256> would drop the vector type's alignment attributes).
+struct Lanes3 {
+    __m256 x, y, z;
+};
+
 template <class T>
 class SimdShader {
 public:
@@ -75,7 +80,7 @@ public:
         __m256 b = lerp(s_.rgb, _mm256_add_epi32(ti4, _mm256_set1_epi32(2)), 4);
         _mm256_storeu_ps(rgba[3], alpha);
         if (s_.shading) {
-            Vec3<__m256> gi;
+            Lanes3 gi;
             gradientIndex(safe, gi);
             shadeLanes(gi, light, weightScale, r, g, b);
         }
@@ -123,7 +128,7 @@ private:
     }
 
     // Central differences at the eight corners, weighted as the trilinear value (times 2).
-    void gradientIndex(const SimdLanes& l, Vec3<__m256>& gi) const {
+    void gradientIndex(const SimdLanes& l, Lanes3& gi) const {
         const int sy = sy_, sz = sz_;
         __m256 core[2][2][4];  // [dz][dy][x - i + 1]
         for (int dz = 0; dz < 2; ++dz) {
@@ -163,7 +168,7 @@ private:
     }
 
     // The scalar shadeWith: two-sided Blinn-Phong with a headlight, faded in with |gradient|.
-    void shadeLanes(const Vec3<__m256>& gi, const float light[3], float weightScale, __m256& r, __m256& g,
+    void shadeLanes(const Lanes3& gi, const float light[3], float weightScale, __m256& r, __m256& g,
                     __m256& b) const {
         const auto& m = s_.gradientWorldFromIndex;
         __m256 gw[3];

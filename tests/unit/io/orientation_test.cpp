@@ -67,8 +67,8 @@ TEST_P(OrientationRoundTrip, MarkersKeepTheirWorldPositions) {
 INSTANTIATE_TEST_SUITE_P(EveryWriter,
                          OrientationRoundTrip,
                          ::testing::Values(".nii", ".nii.gz", ".nrrd", ".mha", ".mhd", "dicom"),
-                         [](const auto& info) {
-                             std::string name = info.param;
+                         [](const auto& testInfo) {
+                             std::string name = testInfo.param;
                              for (char& ch : name) {
                                  if (ch == '.') ch = '_';
                              }

@@ -140,7 +140,7 @@ INSTANTIATE_TEST_SUITE_P(Phantoms, Golden,
                                            GoldenCase{"minip", "ct-soft-tissue", "minip", {}, 0, false, true},
                                            GoldenCase{"average", "generic", "average", {}, 90, false},
                                            GoldenCase{"isosurface", "ct-skin-bone", "isosurface", {-400, 350}, 30, true}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& testInfo) { return std::string(testInfo.param.name); });
 
 }  // namespace
 }  // namespace lucent::render

@@ -241,7 +241,9 @@ TEST(EmptySpaceSkipping, DoesNotChangeTheImage) {
         setup.scene.quality.emptySpaceSkipping = false;
         auto full = renderImage(setup.scene, setup.params).value();
         EXPECT_EQ(skipped.image.rgba, full.image.rgba) << mode;
-        if (std::string(mode) == "composite") EXPECT_LT(skipped.stats.samples, full.stats.samples / 2);
+        if (std::string(mode) == "composite") {
+            EXPECT_LT(skipped.stats.samples, full.stats.samples / 2);
+        }
     }
 }
 
