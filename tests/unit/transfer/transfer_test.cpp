@@ -36,7 +36,9 @@ TEST(PiecewiseFunction, PositiveRanges) {
     for (double v = -1200; v < 600; v += 0.5) {
         bool inside = false;
         for (auto iv : r) inside = inside || (v >= iv.lower && v <= iv.upper);
-        if (!inside) EXPECT_EQ(f.evaluate(v), 0.0) << v;
+        if (!inside) {
+            EXPECT_EQ(f.evaluate(v), 0.0) << v;
+        }
     }
 }
 
