@@ -33,9 +33,10 @@ double ellipsoidRadius(const Vec3d& p, const Vec3d& c, const Vec3d& a) {
     return std::sqrt((d.x / a.x) * (d.x / a.x) + (d.y / a.y) * (d.y / a.y) + (d.z / a.z) * (d.z / a.z));
 }
 
-// Smooth blend across a boundary of width ~1 voxel (partial volume), so renders do not alias.
+// Smooth blend across a boundary about two voxels wide (partial volume): with one voxel the
+// shaded surfaces showed the voxel layers as rings.
 double blend(double inside, double outside, double signedDistMm, double widthMm) {
-    const double t = std::clamp(0.5 - signedDistMm / widthMm, 0.0, 1.0);
+    const double t = std::clamp(0.5 - signedDistMm / (2.0 * widthMm), 0.0, 1.0);
     return outside + (inside - outside) * (t * t * (3 - 2 * t));
 }
 
