@@ -622,40 +622,11 @@ private:
             const Real bar = n == 0 ? guess : (isMax ? std::max(guess, best) : std::min(guess, best));
             return isMax ? Real(key) > bar : Real(key) < bar;
         };
-        const std::int64_t nb[3] = {nb_.x, nb_.y, nb_.z};
-        const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
-        const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
         const float* brickBounds = isMax ? p_.grid->maxData() : p_.grid->minData();
         const float* macroBounds = isMax ? p_.macroMax.data() : p_.macroMin.data();
-        // Overlapping or touching brick ranges run as one (up to 64 samples): fewer
-        // part-filled 8-sample chunks.
-        std::int64_t pendingLo = 0, pendingHi = 0;
-        auto flush = [&] {
-            if (pendingHi > pendingLo) range(pendingLo, pendingHi);
-            pendingLo = pendingHi = 0;
-        };
-        walkCells(c, double(bs_) * Prepared::kMacro, mn, zero, mhi, 0.0, double(c.len),
-                  [&](std::int64_t m, const std::int64_t* mc, double tIn, double tOut) {
-                      if (!beats(macroBounds[m])) return true;
-                      std::int64_t lo[3], hi[3];
-                      bricksOfMacro(mc, lo, hi);
-                      return walkCells(c, double(bs_), nb, lo, hi, tIn, tOut,
-                                       [&](std::int64_t b, const std::int64_t*, double t0, double t1) {
-                                           if (!beats(brickBounds[b])) return true;
-                                           const auto [i0, i1] = samplesOf(c, t0, t1, count);
-                                           if (i1 <= i0) return true;
-                                           if (pendingHi > pendingLo && i0 <= pendingHi && i1 - pendingLo <= 64) {
-                                               pendingLo = std::min(pendingLo, i0);  // the union, whatever the order
-                                               pendingHi = std::max(pendingHi, i1);
-                                           } else {
-                                               flush();
-                                               pendingLo = i0;
-                                               pendingHi = i1;
-                                           }
-                                           return true;
-                                       });
-                  });
-        flush();
+        traverseBricks(
+            c, count, [&](std::int64_t m) { return !beats(macroBounds[m]); },
+            [&](std::int64_t b) { return !beats(brickBounds[b]); }, range);
         return n > 0 && (isMax ? best >= guess : best <= guess);
     }
 
