@@ -181,7 +181,7 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     cmd.add_option("--clip", c.clip, "Clipping plane px,py,pz,nx,ny,nz in LPS mm keeping the normal's side (up to 6)");
     cmd.add_option("--background", c.background, "Background R,G,B in 0..1, or 0..255 if any value is above 1");
     cmd.add_flag("--transparent", c.transparent, "Transparent background (straight alpha)");
-    cmd.add_flag("--planes", c.planes, "Draw the axial, coronal and sagittal planes through --planes-point in 3D");
+    cmd.add_flag("--planes")->description("Draw the axial, coronal and sagittal planes through --planes-point in 3D");
     cmd.add_option("--planes-point", c.planesPoint, "Where the planes cross, X,Y,Z in LPS mm (default: volume centre)");
     cmd.add_option("--planes-window", c.planesWindow, "Grey window of the planes WIDTH,LEVEL (default: 400,40 for CT)");
     cmd.add_flag("--planes-only", c.planesOnly, "Draw the planes without the volume rendering");

@@ -4,12 +4,14 @@
 #include <lucent/io/open.h>
 #include <lucent/io/png_writer.h>
 #include <lucent/mpr/labels.h>
+#include <lucent/render/render_options.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "slice_options.h"
@@ -72,20 +74,6 @@ Result<std::vector<Vec3d>> readCurve(const std::string& path) {
         out.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
     }
     return out;
-}
-
-Result<void> parseSize(const std::string& text, int& width, int& height) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-        w < 1 || h < 1 || w > mpr::kMaxSliceSide || h > mpr::kMaxSliceSide) {
-        return makeError(ErrorCode::InvalidArgument, "--size expects WxH with 1 <= W, H <= " +
-                                                         std::to_string(mpr::kMaxSliceSide) +
-                                                         ", got '" + text + "'");
-    }
-    width = w;
-    height = h;
-    return {};
 }
 
 // The slice as a one-voxel-thick float32 volume carrying its world geometry.
@@ -249,8 +237,11 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
     if (!std::isfinite(o.pixelSpacingMm) || o.pixelSpacingMm < 0)
         return usage("--pixel-spacing must be > 0 mm");
     int width = 0, height = 0;
-    if (!o.size.empty())
-        LUCENT_TRY(parseSize(o.size, width, height));
+    if (!o.size.empty()) {
+        auto size = render::parseSize(o.size);  // the same limit as mpr::kMaxSliceSide
+        if (!size) return std::move(size).error();
+        std::tie(width, height) = *size;
+    }
     const double background = range.min;
 
     if (!o.curve.empty()) {

@@ -20,7 +20,7 @@ namespace {
 int runView(const std::vector<std::string>& args) {
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    const std::filesystem::path viewer = ec ? std::filesystem::path("lucent-view") : self.parent_path() / "lucent-view";
+    const std::filesystem::path viewer = self.parent_path() / "lucent-view";
     if (ec || !std::filesystem::exists(viewer)) {
         std::fprintf(stderr,
                      "lucent: the viewer was not built (no lucent-view next to lucent; install qt6-base-dev "
