@@ -241,6 +241,24 @@ void convertNativeFrame(const char* src, void* dst, const FrameLayout& l, bool b
     }
 }
 
+// BitsStored / HighBit that BitsAllocated cannot hold: the whole sample is the value.
+void clampStoredBits(FrameLayout& l) {
+    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample) l.bitsStored = 8 * l.bytesPerSample;
+    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample) l.highBit = l.bitsStored - 1;
+}
+
+// A native (uncompressed) PixelData shorter than the header promises is a truncated file.
+Result<void> checkNativeLength(const FileHeader& h, std::uint64_t frameBytes) {
+    const std::uint64_t need = frameBytes * std::uint64_t(h.frames);
+    if (h.pixelDataOffset + need > h.fileSize) {
+        return makeError(ErrorCode::Truncated,
+                         "PixelData holds " + std::to_string(h.fileSize - h.pixelDataOffset) +
+                             " bytes, the header promises " + std::to_string(need),
+                         h.name(), std::int64_t(h.pixelDataOffset));
+    }
+    return {};
+}
+
 // Uncompressed grey images (Implicit/Explicit VR Little Endian, Explicit Big Endian) are read
 // straight from the PixelData bytes into a per-thread buffer and converted through the value
 // table. gdcm::ImageReader would parse the file again and copy the pixels through two fresh
@@ -264,16 +282,9 @@ std::optional<Result<void>> decodeNative(const FileHeader& h,
     l.slope = h.slope;
     l.intercept = h.intercept;
     l.monochrome1 = h.photometric == "MONOCHROME1";
-    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample) l.bitsStored = 8 * l.bytesPerSample;
-    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample) l.highBit = l.bitsStored - 1;
+    clampStoredBits(l);
     const std::uint64_t frameBytes = std::uint64_t(l.pixels) * std::uint64_t(l.bytesPerSample);
-    const std::uint64_t need = frameBytes * std::uint64_t(h.frames);
-    if (h.pixelDataOffset + need > h.fileSize) {
-        return Result<void>(makeError(ErrorCode::Truncated,
-                                      "PixelData holds " + std::to_string(h.fileSize - h.pixelDataOffset) +
-                                          " bytes, the header promises " + std::to_string(need),
-                                      h.name(), std::int64_t(h.pixelDataOffset)));
-    }
+    if (auto length = checkNativeLength(h, frameBytes); !length) return length;
     thread_local std::vector<char> buffer;
     for (const FrameTarget& t : targets) {
         if (t.frame < 0 || t.frame >= h.frames) {
@@ -319,13 +330,7 @@ Result<void> decodeImpl(const FileHeader& h,
     }
     if (auto native = decodeNative(h, plan, targets)) return std::move(*native);
     gdcm::ImageReader reader;
-    std::unique_ptr<std::istringstream> stream;
-    if (h.source.memory) {
-        stream = std::make_unique<std::istringstream>(*h.source.memory);
-        reader.SetStream(*stream);
-    } else {
-        reader.SetFileName(h.source.path.string().c_str());
-    }
+    const auto stream = attachSource(reader, h.source);
     if (!reader.Read()) {
         return makeError(ErrorCode::InvalidFormat, "GDCM cannot read the image (transfer syntax " +
                                                        h.transferSyntax + ")",
@@ -354,8 +359,7 @@ Result<void> decodeImpl(const FileHeader& h,
         return makeError(ErrorCode::Unsupported,
                          "decoded BitsAllocated " + std::to_string(pf.GetBitsAllocated()), name);
     }
-    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample) l.bitsStored = 8 * l.bytesPerSample;
-    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample) l.highBit = l.bitsStored - 1;
+    clampStoredBits(l);
     if ((l.samples == 3) != plan.luminance || (l.samples != 1 && l.samples != 3)) {
         return makeError(ErrorCode::Unsupported, "unexpected SamplesPerPixel " +
                                                      std::to_string(l.samples), name);
@@ -370,18 +374,11 @@ Result<void> decodeImpl(const FileHeader& h,
         return makeError(ErrorCode::InvalidFormat, "decoded pixel buffer is shorter than the image",
                          name);
     }
-    // A native (uncompressed) PixelData shorter than declared is a truncated file.
     if (isNativeSyntax(h.transferSyntax) && h.pixelDataOffset > 0) {
         const std::int64_t perFrame = h.photometric == "YBR_FULL_422"
                                           ? l.pixels * 2 * l.bytesPerSample
                                           : fullFrameBytes;
-        const std::uint64_t need = std::uint64_t(perFrame * h.frames);
-        if (h.pixelDataOffset + need > h.fileSize) {
-            return makeError(ErrorCode::Truncated,
-                             "PixelData holds " + std::to_string(h.fileSize - h.pixelDataOffset) +
-                                 " bytes, the header promises " + std::to_string(need),
-                             name, std::int64_t(h.pixelDataOffset));
-        }
+        LUCENT_TRY(checkNativeLength(h, std::uint64_t(perFrame)));
     }
     std::vector<char> buffer(length);
     if (!image.GetBuffer(buffer.data())) {

@@ -43,6 +43,16 @@ bool isDicomFile(const fs::path& path) {
 
 namespace lucent::io::dicom {
 
+std::unique_ptr<std::istringstream> attachSource(gdcm::Reader& reader, const Source& source) {
+    if (!source.memory) {
+        reader.SetFileName(source.path.string().c_str());
+        return nullptr;
+    }
+    auto stream = std::make_unique<std::istringstream>(*source.memory);
+    reader.SetStream(*stream);
+    return stream;
+}
+
 namespace {
 
 const gdcm::Tag kPixelData(0x7fe0, 0x0010);
@@ -197,13 +207,7 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     }
 
     gdcm::Reader reader;
-    std::unique_ptr<std::istringstream> stream;
-    if (source.memory) {
-        stream = std::make_unique<std::istringstream>(*source.memory);
-        reader.SetStream(*stream);
-    } else {
-        reader.SetFileName(source.path.string().c_str());
-    }
+    const auto stream = attachSource(reader, source);
     if (!reader.ReadUpToTag(kPixelData, {kPixelData})) {
         return makeError(ErrorCode::InvalidFormat, "not a readable DICOM file", source.path);
     }
@@ -294,13 +298,7 @@ std::vector<std::pair<std::string, std::string>> readPatientFields(const Source&
     std::vector<std::pair<std::string, std::string>> out;
     try {
         gdcm::Reader reader;
-        std::unique_ptr<std::istringstream> stream;
-        if (source.memory) {
-            stream = std::make_unique<std::istringstream>(*source.memory);
-            reader.SetStream(*stream);
-        } else {
-            reader.SetFileName(source.path.string().c_str());
-        }
+        const auto stream = attachSource(reader, source);
         if (!reader.ReadUpToTag(kPixelData, {kPixelData})) return out;
         const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
         for (const auto& [keyword, tag] : kFields) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
 
+namespace gdcm {
+class Reader;
+}
+
 namespace lucent::io::dicom {
 
 // A file on disk, or bytes in memory (the fuzz entry point).
@@ -22,6 +27,10 @@ struct Source {
     std::filesystem::path path;                   // also the name used in messages
     std::shared_ptr<const std::string> memory;    // set: read these bytes instead of path
 };
+
+// Points a GDCM reader (or ImageReader) at the source: the returned stream holds the bytes of
+// an in-memory source and must outlive the read (null for a file).
+std::unique_ptr<std::istringstream> attachSource(gdcm::Reader& reader, const Source& source);
 
 // The header facts of one DICOM file that the volume assembly needs.
 struct FileHeader {
