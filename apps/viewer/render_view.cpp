@@ -88,12 +88,6 @@ void RenderView::setPreset(const std::string& preset) {
     request(true);
 }
 
-void RenderView::setMode(const std::string& mode) {
-    ++sceneRevision_;
-    base_.mode = mode;
-    request(true);
-}
-
 void RenderView::resetView() {
     azimuthDeg_ = 0;
     elevationDeg_ = 0;

@@ -44,7 +44,6 @@ public:
     const render::RenderOptions& baseOptions() const { return base_; }
     const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setPreset(const std::string& preset);
-    void setMode(const std::string& mode);
 
     // The linked crosshair point, drawn as a marker over the 3D image (world mm).
     void setMarker(const Vec3d& pointMm);

@@ -47,8 +47,8 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume, const mpr::Windo
 
 void SliceView::setWindowLevel(const mpr::WindowLevel& windowLevel) {
     windowLevel_ = windowLevel;
-    sliceOffset_.reset();
-    reslice();
+    if (slice_) rewindow();  // the slice itself is unchanged
+    update();
 }
 
 void SliceView::setCrosshair(const Vec3d& pointMm) {
@@ -92,9 +92,7 @@ void SliceView::reslice() {
         if (image) {
             slice_ = std::move(image).value();
             error_.clear();
-            const auto gray = mpr::windowImage(*slice_, windowLevel_);
-            gray_ = QImage(gray.data(), slice_->width, slice_->height, slice_->width,
-                           QImage::Format_Grayscale8).copy();
+            rewindow();
         } else {
             slice_.reset();
             gray_ = QImage();
@@ -103,6 +101,11 @@ void SliceView::reslice() {
         sliceOffset_ = offset;
     }
     update();
+}
+
+void SliceView::rewindow() {
+    const auto gray = mpr::windowImage(*slice_, windowLevel_);
+    gray_ = QImage(gray.data(), slice_->width, slice_->height, slice_->width, QImage::Format_Grayscale8).copy();
 }
 
 QRectF SliceView::imageRect() const {

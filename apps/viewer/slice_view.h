@@ -66,6 +66,7 @@ protected:
 
 private:
     void reslice();
+    void rewindow();  // gray_ from slice_ under the current window/level
     QRectF imageRect() const;
 
     mpr::Orientation orientation_;
