@@ -10,6 +10,7 @@ namespace bench {
 
 using Stats = lucent::cli::TimingStats;
 using lucent::cli::peakRssMb;
+using lucent::cli::processCpuMs;
 using lucent::cli::resetPeakRss;
 using lucent::cli::summarize;
 

@@ -20,6 +20,8 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 
+#include "bench_util.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -53,32 +55,6 @@ V3 unit(const V3& a) {
 
 bool parse3(const char* text, V3& out) {
     return std::sscanf(text, "%lf,%lf,%lf", &out[0], &out[1], &out[2]) == 3;
-}
-
-double processCpuMs() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
-double medianOf(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t k = v.size();
-    return k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
-}
-
-double peakRssMb() {
-    FILE* f = std::fopen("/proc/self/status", "r");
-    if (!f)
-        return 0;
-    char line[256];
-    double kb = 0;
-    while (std::fgets(line, sizeof line, f)) {
-        if (std::strncmp(line, "VmHWM:", 6) == 0)
-            kb = std::atof(line + 6);
-    }
-    std::fclose(f);
-    return kb / 1024.0;
 }
 
 }  // namespace
@@ -221,17 +197,14 @@ int main(int argc, char** argv) {
     std::vector<double> ms, cpuMs;
     for (int r = 0; r < repeat; ++r) {
         reslice->Modified();
-        const double cpu0 = processCpuMs();
+        const double cpu0 = bench::processCpuMs();
         const auto t0 = std::chrono::steady_clock::now();
         reslice->Update();
         const auto t1 = std::chrono::steady_clock::now();
-        cpuMs.push_back(processCpuMs() - cpu0);
+        cpuMs.push_back(bench::processCpuMs() - cpu0);
         ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     }
-    std::sort(ms.begin(), ms.end());
-    const double median = medianOf(ms);
-    const double cpuMedian = medianOf(cpuMs);
-    const double cpuMin = *std::min_element(cpuMs.begin(), cpuMs.end());
+    const bench::Stats wall = bench::summarize(ms), cpu = bench::summarize(cpuMs);
     // Mean over the output, to check both programs sample the same plane.
     double sum = 0;
     auto* out = static_cast<float*>(reslice->GetOutput()->GetScalarPointer());
@@ -242,7 +215,7 @@ int main(int argc, char** argv) {
         "\"min_ms\": %.4f, \"max_ms\": %.4f, \"cpu_median_ms\": %.4f, \"cpu_min_ms\": %.4f, "
         "\"output_mean\": %.4f, \"peak_rss_mb\": %.1f}\n",
         input.empty() ? "synthetic" : input.c_str(), size, size, pixelSpacing,
-        reslice->GetNumberOfThreads(), repeat, median, ms.front(), ms.back(), cpuMedian, cpuMin,
-        sum / (double(size) * size), peakRssMb());
+        reslice->GetNumberOfThreads(), repeat, wall.medianMs, wall.minMs, wall.maxMs, cpu.medianMs, cpu.minMs,
+        sum / (double(size) * size), bench::peakRssMb());
     return 0;
 }

@@ -15,6 +15,8 @@
 #include <vtkSTLReader.h>
 #include <vtkSmartPointer.h>
 
+#include "bench_util.h"
+
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -91,25 +93,20 @@ int main(int argc, char** argv) {
     vtkIdType triangles = 0, points = 0;
     for (int r = 0; r < repeat; ++r) {
         fe->Modified();
-        const auto start = std::chrono::steady_clock::now();
-        const std::clock_t cpuStart = std::clock();
+        const double start = bench::nowMs(), cpuStart = bench::processCpuMs();
         fe->Update();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-        // Process CPU time: less sensitive than wall time to other load on a shared machine.
-        cpuMs.push_back(1000.0 * double(std::clock() - cpuStart) / CLOCKS_PER_SEC);
+        ms.push_back(bench::nowMs() - start);
+        cpuMs.push_back(bench::processCpuMs() - cpuStart);
         triangles = fe->GetOutput()->GetNumberOfPolys();
         points = fe->GetOutput()->GetNumberOfPoints();
     }
-    std::sort(ms.begin(), ms.end());
-    std::sort(cpuMs.begin(), cpuMs.end());
-    const std::size_t n = ms.size();
-    const double median = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-    const double cpuMedian = n % 2 ? cpuMs[n / 2] : 0.5 * (cpuMs[n / 2 - 1] + cpuMs[n / 2]);
+    const bench::Stats wall = bench::summarize(ms);
+    const double cpuMedian = bench::summarize(cpuMs).medianMs;
     std::printf("{\"benchmark\": \"vtkFlyingEdges3D\", \"input\": \"%s\", \"iso\": %g, \"repeat\": %d, "
                 "\"threads\": %d, \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, \"triangles\": %lld, "
                 "\"points\": %lld, \"cpu_median_ms\": %.3f",
-                input.c_str(), iso, repeat, vtkSMPTools::GetEstimatedNumberOfThreads(), median, ms.front(),
-                ms.back(), static_cast<long long>(triangles), static_cast<long long>(points), cpuMedian);
+                input.c_str(), iso, repeat, vtkSMPTools::GetEstimatedNumberOfThreads(), wall.medianMs, wall.minMs,
+                wall.maxMs, static_cast<long long>(triangles), static_cast<long long>(points), cpuMedian);
     if (!mesh.empty()) {
         vtkSmartPointer<vtkPolyData> poly;
         if (endsWith(mesh, ".stl")) {

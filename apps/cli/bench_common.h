@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -26,6 +27,14 @@ inline TimingStats summarize(std::vector<double> ms) {
     for (double v : ms) sum += v;
     s.meanMs = sum / double(n);
     return s;
+}
+
+// CPU time of the whole process (all threads), milliseconds: less sensitive than wall time to
+// other load on a shared machine.
+inline double processCpuMs() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
 // The process's peak resident set (VmHWM) in MiB, from /proc/self/status.

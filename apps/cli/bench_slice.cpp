@@ -14,12 +14,6 @@ namespace lucent::cli {
 namespace {
 
 // CPU time of the whole process (all threads) in ms: robust against other load on the machine.
-double processCpuMs() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-}
-
 struct BenchSliceOptions {
     SliceCliOptions slice;
     int repeat = 20;
