@@ -50,10 +50,12 @@ int run(const CLI::App* cmd, RenderCli& c) {
             scene.camera = render::cameraFor(*volume, *options, 360.0 * f / frames);
             params.frameIndex = static_cast<std::uint32_t>(f);
         }
-        auto result = renderer.render(scene, params, [&](double fraction) {
+        auto progress = [&](double fraction) {
             bar.update((f + fraction) / frames);
             return true;
-        });
+        };
+        // One frame: the one-shot path, which skips the caches only later frames would use.
+        auto result = frames == 1 ? render::renderImage(scene, params, progress) : renderer.render(scene, params, progress);
         if (!result) return reportError(result.error());
         std::filesystem::path path = c.output;
         if (c.turntable > 0) {

@@ -55,6 +55,9 @@ struct Prepared {
     bool simd = true;
     VisibilityFlags visibility;
 
+    // The voxels in bricks for the SIMD kernels (null: they read the volume's own layout).
+    const BrickedVoxels* bricks = nullptr;
+
     const MinMaxGrid* grid = nullptr;  // null: no skipping
     std::vector<std::uint8_t> brickEmpty;
     // A coarser level over the bricks, so that rays cross air in few steps: cells of
@@ -149,11 +152,11 @@ public:
         if constexpr (kFilter) {
             if (prep.simd && prep.interpolation == Interpolation::Trilinear && !prep.visibility.flags.empty() &&
                 SimdFilter<T>::usable(prep.dims)) {
-                filter_.emplace(data, prep.dims, prep.visibility);
+                filter_.emplace(data, prep.dims, prep.visibility, prep.bricks);
                 if constexpr (std::is_same_v<Cls, LutClassifier>) {
                     if (!prep.gradientOpacity && prep.dims.x >= 4 && prep.dims.y >= 4 && prep.dims.z >= 4) {
                         shading_ = simdShading(prep, cls);
-                        shader_.emplace(data, prep.dims, shading_);
+                        shader_.emplace(*filter_, prep.dims, shading_);
                     }
                 }
             }

@@ -280,7 +280,7 @@ void upscale(const RenderParams& params, int width, int height, const std::vecto
 }
 
 Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& params, const ProgressFn& progress,
-                                    const MinMaxGrid* grid) {
+                                    const MinMaxGrid* grid, const BrickedVoxels* bricks) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -378,6 +378,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     }
     prep.visibility.buildIntervals();
     prep.simd = params.simd;
+    if (bricks && bricks->source() == volume.bytes().data() && bricks->dims() == prep.dims) prep.bricks = bricks;
     if (skipping) {
         prep.grid = grid;
         const double pad = params.reference ? 1e-9 : lut.binWidth();
@@ -430,7 +431,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
 }  // namespace
 
 Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
-    return renderWithGrid(scene, params, progress, nullptr);
+    return renderWithGrid(scene, params, progress, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
@@ -440,7 +441,16 @@ Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& pa
                                                                params.threads));
         gridVolume_ = scene.volume;
     }
-    return renderWithGrid(scene, params, progress, scene.quality.emptySpaceSkipping ? grid_.get() : nullptr);
+    const Volume* v = scene.volume.get();
+    const bool sixteenBit = v && (v->type() == VoxelType::Int16 || v->type() == VoxelType::UInt16);
+    if (sixteenBit && !params.reference && params.simd && BrickedVoxels::fits(v->dims()) &&
+        (v != bricksVolume_.get() || !bricks_ || bricks_->source() != v->bytes().data())) {
+        bricks_ = BrickedVoxels::build(reinterpret_cast<const std::uint16_t*>(v->bytes().data()), v->dims(),
+                                       params.threads);
+        bricksVolume_ = scene.volume;
+    }
+    return renderWithGrid(scene, params, progress, scene.quality.emptySpaceSkipping ? grid_.get() : nullptr,
+                          bricks_.get());
 }
 
 }  // namespace lucent::render

@@ -17,6 +17,8 @@
 
 #include <lucent/core/math.h>
 
+#include "render/bricked_voxels.h"
+
 namespace lucent::render {
 
 // Per frame: which lookup-table entries are (near) visible.
@@ -81,19 +83,41 @@ public:
         return dims.x >= 2 && dims.y >= 2 && dims.z >= 2 && dims.x * dims.y * dims.z < (std::int64_t(1) << 31) - 1;
     }
 
-    SimdFilter(const T* data, const Vec3i& dims, const VisibilityFlags& vis)
-        : data_(reinterpret_cast<const int*>(data)), vis_(vis) {
+    // bricks (may be null): the same voxels in bricks, read instead of data.
+    SimdFilter(const T* data, const Vec3i& dims, const VisibilityFlags& vis, const BrickedVoxels* bricks)
+        : data_(reinterpret_cast<const int*>(bricks ? static_cast<const void*>(bricks->data()) : data)), vis_(vis) {
         maxX_ = _mm256_set1_ps(float(dims.x - 1));
         maxY_ = _mm256_set1_ps(float(dims.y - 1));
         maxZ_ = _mm256_set1_ps(float(dims.z - 1));
         lastX_ = _mm256_set1_epi32(int(dims.x - 2));
         lastY_ = _mm256_set1_epi32(int(dims.y - 2));
         lastZ_ = _mm256_set1_epi32(int(dims.z - 2));
-        sy_ = _mm256_set1_epi32(int(dims.x));
-        sz_ = _mm256_set1_epi32(int(dims.x * dims.y));
-        syi_ = int(dims.x);
-        szi_ = int(dims.x * dims.y);
+        bricked_ = bricks != nullptr;
+        if (bricked_) {
+            // base = brick * kBrickVoxels + local, written per axis as index * row stride plus
+            // brick * (brick stride - kCells * row stride).
+            constexpr int n = BrickedVoxels::kStored, c = BrickedVoxels::kCells;
+            const Vec3i nb = bricks->brickDims();
+            syi_ = n;
+            szi_ = n * n;
+            sy_ = _mm256_set1_epi32(syi_);
+            sz_ = _mm256_set1_epi32(szi_);
+            brickStep_[0] = _mm256_set1_epi32(BrickedVoxels::kBrickVoxels - c);
+            brickStep_[1] = _mm256_set1_epi32(int(nb.x) * BrickedVoxels::kBrickVoxels - c * n);
+            brickStep_[2] = _mm256_set1_epi32(int(nb.x * nb.y) * BrickedVoxels::kBrickVoxels - c * n * n);
+            firstStored_ = _mm256_set1_epi32(1 + n + n * n);
+        } else {
+            syi_ = int(dims.x);
+            szi_ = int(dims.x * dims.y);
+            sy_ = _mm256_set1_epi32(syi_);
+            sz_ = _mm256_set1_epi32(szi_);
+        }
     }
+
+    // Where the voxels are read: base (SimdLanes) + x + y * rowStride + z * sliceStride.
+    const T* data() const { return reinterpret_cast<const T*>(data_); }
+    int rowStride() const { return syi_; }
+    int sliceStride() const { return szi_; }
 
     // Bit k set: sample i0 + k may be visible. o, d: ray entry and direction per mm (index
     // space); samples at (i + offset) * dt.
@@ -141,7 +165,15 @@ public:
         const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
         const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
         const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(k));
-        const __m256i base = _mm256_add_epi32(i, _mm256_add_epi32(_mm256_mullo_epi32(j, sy_), _mm256_mullo_epi32(k, sz_)));
+        __m256i base = _mm256_add_epi32(i, _mm256_add_epi32(_mm256_mullo_epi32(j, sy_), _mm256_mullo_epi32(k, sz_)));
+        if (bricked_) {
+            constexpr int shift = BrickedVoxels::kShift;
+            const __m256i bricks = _mm256_add_epi32(
+                _mm256_mullo_epi32(_mm256_srli_epi32(i, shift), brickStep_[0]),
+                _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(j, shift), brickStep_[1]),
+                                 _mm256_mullo_epi32(_mm256_srli_epi32(k, shift), brickStep_[2])));
+            base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
+        }
         auto row = [&](int rowOffset) {
             const __m256i g = _mm256_i32gather_epi32(data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
             __m256i lo, hi;
@@ -167,6 +199,8 @@ private:
     __m256 maxX_, maxY_, maxZ_;
     __m256i lastX_, lastY_, lastZ_, sy_, sz_;
     int syi_ = 0, szi_ = 0;
+    bool bricked_ = false;
+    __m256i brickStep_[3] = {}, firstStored_ = {};
 };
 #else
 constexpr bool kHaveSimdFilter = false;

@@ -36,9 +36,10 @@ struct Lanes3 {
 template <class T>
 class SimdShader {
 public:
-    SimdShader(const T* data, const Vec3i& dims, const SimdShading& s) : data_(data), s_(s) {
-        sy_ = int(dims.x);
-        sz_ = int(dims.x * dims.y);
+    // Reads the voxels where the filter does (its layout and base indices).
+    SimdShader(const SimdFilter<T>& filter, const Vec3i& dims, const SimdShading& s) : data_(filter.data()), s_(s) {
+        sy_ = filter.rowStride();
+        sz_ = filter.sliceStride();
         // gradientIndexShared's interior: one voxel from every face.
         limit_[0] = _mm256_set1_ps(float(dims.x - 2));
         limit_[1] = _mm256_set1_ps(float(dims.y - 2));

@@ -20,6 +20,8 @@
 
 namespace lucent::render {
 
+class BrickedVoxels;
+
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
 // partly rendered image. Fails with InvalidArgument for an invalid scene or params.
@@ -38,6 +40,9 @@ public:
 private:
     std::shared_ptr<const Volume> gridVolume_;
     std::shared_ptr<const MinMaxGrid> grid_;
+    // The volume's voxels in bricks for the SIMD kernels (16-bit volumes).
+    std::shared_ptr<const Volume> bricksVolume_;
+    std::shared_ptr<const BrickedVoxels> bricks_;
 };
 
 }  // namespace lucent::render

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 #include <lucent/volume/phantom.h>
@@ -411,7 +412,8 @@ namespace {
 // (int16 head phantom, and the same values shifted into uint16): the images must agree. The
 // composite filter only drops samples the scalar kernel finds invisible; the SIMD shader
 // classifies and shades the others with float rounding of its own, so images agree to a
-// level or two (PSNR >= 50 dB); skipping stays exact with the SIMD path.
+// level or two (PSNR >= 50 dB); skipping stays exact with the SIMD path, and so does the
+// Renderer's bricked copy of the voxels (the same voxels, read from another place).
 TEST(Simd, KernelsMatchTheScalarOracle) {
     HeadPhantomOptions o;
     o.dims = {70, 80, 60};
@@ -435,6 +437,9 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
                 ro.elevationDeg = 20;
                 auto setup = buildScene(volume, ro).value();
                 auto fast = renderImage(setup.scene, setup.params).value();
+                Renderer renderer;
+                EXPECT_EQ(renderer.render(setup.scene, setup.params).value().image.rgba, fast.image.rgba)
+                    << preset << " azimuth " << az << " shift " << shift << ": bricked voxels";
                 setup.params.simd = false;
                 auto scalar = renderImage(setup.scene, setup.params).value();
                 ASSERT_EQ(fast.image.rgba.size(), scalar.image.rgba.size());
@@ -455,7 +460,8 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
 
 // MIP and MinIP take their values from the SIMD trilinear: equal to the scalar values up to
 // float rounding (well under 1e-6 of the value range), so the projected values agree to that
-// and the images to one grey level at most; skipping on and off stay byte-identical.
+// and the images to one grey level at most; skipping on and off and the Renderer's bricked
+// voxels stay byte-identical.
 TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
     HeadPhantomOptions o;
     o.dims = {70, 80, 60};
@@ -471,6 +477,11 @@ TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
             ro.azimuthDeg = az;
             auto setup = buildScene(head, ro).value();
             auto fast = renderImage(setup.scene, setup.params).value();
+            Renderer renderer;
+            const auto bricked = renderer.render(setup.scene, setup.params).value();
+            EXPECT_EQ(bricked.image.rgba, fast.image.rgba) << mode << ": bricked voxels";
+            EXPECT_EQ(std::memcmp(bricked.values.data(), fast.values.data(), fast.values.size() * sizeof(float)), 0)
+                << mode << ": bricked voxels";
             setup.params.simd = false;
             auto scalar = renderImage(setup.scene, setup.params).value();
             ASSERT_EQ(fast.values.size(), scalar.values.size());

@@ -1,0 +1,40 @@
+// Private to the render module: a copy of a 16-bit volume in bricks, for the SIMD kernels.
+// Rays step through slices hundreds of KiB apart in the volume's own layout, so neighbouring
+// samples of a ray and of neighbouring rays rarely share cache lines; in bricks of 8^3 cells
+// they do. Each brick stores its cells' voxels and those the central-difference gradient at
+// their corners reads: 11 per axis (one before, two after the 8 cells, clamped at the volume's
+// faces), so every voxel a sample needs is in its cell's brick, at fixed offsets.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <lucent/core/math.h>
+
+namespace lucent::render {
+
+class BrickedVoxels {
+public:
+    static constexpr int kCells = 16;   // cells per brick and axis (a power of two)
+    static constexpr int kShift = 4;    // log2(kCells)
+    static constexpr int kStored = 19;  // stored voxels per brick and axis
+    static constexpr int kBrickVoxels = kStored * kStored * kStored;
+
+    // Whether a volume of these dims fits (32-bit gather indices; at least 2 voxels per axis).
+    static bool fits(const Vec3i& dims);
+    // data: dims.x * dims.y * dims.z 16-bit voxels (int16 or uint16, copied as bits).
+    static std::shared_ptr<const BrickedVoxels> build(const std::uint16_t* data, const Vec3i& dims, int threads);
+
+    const std::uint16_t* data() const { return data_.data(); }
+    const void* source() const { return source_; }
+    const Vec3i& dims() const { return dims_; }
+    const Vec3i& brickDims() const { return brickDims_; }
+
+private:
+    const void* source_ = nullptr;
+    Vec3i dims_{0, 0, 0}, brickDims_{0, 0, 0};
+    std::vector<std::uint16_t> data_;
+};
+
+}  // namespace lucent::render
