@@ -210,6 +210,37 @@ struct Frame {
     float* values = nullptr;
 };
 
+// The pixels whose rays may meet the volume's (cropped) box: the bounding rectangle of its
+// projected corners, a pixel wider on every side against rounding. A box is convex, so rays of
+// pixels outside the rectangle miss it; with the camera inside or beside the box (a corner
+// behind it) every pixel is traced.
+struct ImageRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
+    bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+ImageRect boxOnScreen(const Prepared& prep, const Scene& scene, const RayGenerator& rays, const Frame& frame) {
+    const ImageRect all{0, 0, frame.width, frame.height};
+    const Affine3 worldFromIndex = scene.volume->worldFromIndex();
+    double uMin = std::numeric_limits<double>::infinity(), uMax = -uMin, vMin = uMin, vMax = -uMin;
+    for (int corner = 0; corner < 8; ++corner) {
+        const Vec3d pI{(corner & 1) ? prep.boxUpper.x : prep.boxLower.x, (corner & 2) ? prep.boxUpper.y : prep.boxLower.y,
+                       (corner & 4) ? prep.boxUpper.z : prep.boxLower.z};
+        double u = 0, v = 0;
+        if (!rays.project(worldFromIndex.apply(pI), u, v) || !std::isfinite(u) || !std::isfinite(v)) return all;
+        uMin = std::min(uMin, u);
+        uMax = std::max(uMax, u);
+        vMin = std::min(vMin, v);
+        vMax = std::max(vMax, v);
+    }
+    // Pixel x's centre is at u = 2 (x + 0.5) / width - 1; v runs downwards.
+    auto column = [&](double u) { return (u + 1.0) * 0.5 * frame.width - 0.5; };
+    auto row = [&](double v) { return (1.0 - v) * 0.5 * frame.height - 0.5; };
+    auto clampTo = [](double x, int hi) { return int(std::clamp(x, 0.0, double(hi))); };
+    return {clampTo(std::floor(column(uMin)) - 1, frame.width), clampTo(std::floor(row(vMax)) - 1, frame.height),
+            clampTo(std::ceil(column(uMax)) + 2, frame.width), clampTo(std::ceil(row(vMin)) + 2, frame.height)};
+}
+
 template <class Real, class T, class Cls>
 void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& params, const T* data,
                  const Cls& cls, const Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
@@ -222,6 +253,7 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
     tileSamples.assign(static_cast<std::size_t>(nTiles), 0);
     const double aspect = double(params.width) / double(params.height);
     const RayGenerator rays(scene.camera, aspect);
+    const ImageRect onScreen = boxOnScreen(prep, scene, rays, frame);
     const bool jitter = scene.quality.jitter && !params.reference;
     std::mutex progressMutex;
     std::int64_t tilesDone = 0;
@@ -235,11 +267,15 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
                 // MIP / MinIP: each pixel starts from its left neighbour's value as a guess.
                 float hint = std::numeric_limits<float>::quiet_NaN();
                 for (int x = tx * ts; x < std::min(frame.width, (tx + 1) * ts); ++x) {
+                    const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
+                    if (!onScreen.contains(x, y)) {
+                        encode(PixelOut{}, frame.rgba + 4 * o, frame.values + o);
+                        continue;
+                    }
                     const double u = 2.0 * (x + 0.5) / frame.width - 1.0;
                     const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
                     const Ray ray = rays.generate(u, v);
                     const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
-                    const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
                     encode(caster.trace(ray, offset, samples, &hint), frame.rgba + 4 * o, frame.values + o);
                 }
             }

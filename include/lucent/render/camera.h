@@ -62,6 +62,20 @@ public:
         return {position_, normalize(f_ + r_ * (u * scale_ * aspect_) + w_ * (v * scale_))};
     }
 
+    // The image position (u, v) whose ray passes through world point p; false when p is not
+    // in front of a perspective camera.
+    bool project(const Vec3d& p, double& u, double& v) const {
+        const Vec3d q = p - position_;
+        double depth = 1;
+        if (!parallel_) {
+            depth = dot(q, f_);
+            if (!(depth > 0)) return false;
+        }
+        u = dot(q, r_) / (depth * scale_ * aspect_);
+        v = dot(q, w_) / (depth * scale_);
+        return true;
+    }
+
 private:
     Vec3d position_, f_, r_, w_;
     double scale_ = 1, aspect_ = 1;  // parallelScale, or tan(half view angle)

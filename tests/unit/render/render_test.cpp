@@ -297,6 +297,71 @@ TEST(Orientation, StandardViewsPutThePhantomMarkersWhereAPersonWouldSeeThem) {
     EXPECT_EQ(turned.image.rgba, leftView.image.rgba);
 }
 
+// Pixels whose rays cannot meet the volume's box are not traced (the renderer bounds the box's
+// projection): against an analytic slab test of every pixel's ray, every pixel whose ray
+// clearly crosses a tilted box is a hit and every one that clearly misses it is not, with the
+// box small in the image, larger than the image, and around the camera.
+TEST(Culling, EveryPixelWhoseRayMeetsTheBoxIsTraced) {
+    VolumeGeometry g;
+    g.dims = {12, 9, 7};
+    g.spacingMm = {2.0, 3.0, 2.5};
+    const double c = std::cos(0.4), sn = std::sin(0.4);
+    g.direction = Mat3::fromColumns({c, sn, 0}, {-sn, c, 0}, {0, 0, 1});
+    Scene s;
+    s.volume = makeVolume(g, [](const Vec3d&) { return 100.0; });
+    s.appearance = constantAppearance(0.5);
+    const Affine3 indexFromWorld = s.volume->indexFromWorld();
+    const Vec3d lo{-0.5, -0.5, -0.5}, hi = toDouble(g.dims) - Vec3d{0.5, 0.5, 0.5};
+    // The ray's chord through the box grown (grow > 0) or shrunk by `grow` voxels.
+    auto chord = [&](const Ray& ray, double grow) {
+        const Vec3d o = indexFromWorld.apply(ray.origin), d = indexFromWorld.applyToVector(ray.direction);
+        double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 3; ++a) {
+            const double l = lo[a] - grow, h = hi[a] + grow;
+            if (std::abs(d[a]) < 1e-15) {
+                if (o[a] < l || o[a] > h) return -1.0;
+                continue;
+            }
+            double ta = (l - o[a]) / d[a], tb = (h - o[a]) / d[a];
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        return t1 - t0;
+    };
+    struct View {
+        double azimuth, elevation, zoom, dolly;
+    };
+    for (const View view : {View{30, 20, 0.3, 1}, View{-50, -35, 0.5, 1}, View{10, 5, 3.0, 1}, View{0, 0, 1, 12}}) {
+        CameraSpec spec;
+        spec.azimuthDeg = view.azimuth;
+        spec.elevationDeg = view.elevation;
+        spec.zoom = view.zoom;
+        spec.dolly = view.dolly;
+        s.camera = makeCamera(s.volume->geometry().worldBounds(), spec, 1.0);
+        RenderParams p;
+        p.width = p.height = 64;
+        const auto r = renderImage(s, p).value();
+        int hits = 0, checked = 0;
+        for (int y = 0; y < p.height; ++y) {
+            for (int x = 0; x < p.width; ++x) {
+                const Ray ray = s.camera.generateRay(2.0 * (x + 0.5) / p.width - 1.0, 1.0 - 2.0 * (y + 0.5) / p.height, 1.0);
+                const bool traced = !std::isnan(r.values[std::size_t(y * p.width + x)]);
+                if (chord(ray, -1e-3) > 1e-3) {
+                    EXPECT_TRUE(traced) << "pixel " << x << "," << y << " azimuth " << view.azimuth;
+                    ++hits;
+                    ++checked;
+                } else if (chord(ray, 1e-3) < 0) {
+                    EXPECT_FALSE(traced) << "pixel " << x << "," << y << " azimuth " << view.azimuth;
+                    ++checked;
+                }
+            }
+        }
+        EXPECT_GT(hits, 0) << "azimuth " << view.azimuth;
+        EXPECT_GT(checked, p.width * p.height * 9 / 10) << "azimuth " << view.azimuth;
+    }
+}
+
 TEST(Crop, RemovesTheCroppedSide) {
     RenderOptions o;
     o.preset = "ct-mip";
