@@ -165,8 +165,9 @@ public:
             for (int c = 0; c < 3; ++c) g_[r][c] = Real(prep.gradientWorldFromIndex.m[r][c]);
         }
         if (prep.grid) {
-            bs_ = Real(prep.grid->brickSize());
-            invBs_ = Real(1) / bs_;
+            const Vec3i size = prep.grid->brickSize();
+            bs_ = {Real(size.x), Real(size.y), Real(size.z)};
+            invBs_ = {Real(1) / bs_.x, Real(1) / bs_.y, Real(1) / bs_.z};
             nb_ = prep.grid->brickDims();
         }
     }
@@ -311,9 +312,9 @@ private:
     }
 
     std::int64_t brickOf(const V3& p, std::int64_t& bx, std::int64_t& by, std::int64_t& bz) const {
-        bx = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.x * invBs_), 0, nb_.x - 1);
-        by = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.y * invBs_), 0, nb_.y - 1);
-        bz = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.z * invBs_), 0, nb_.z - 1);
+        bx = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.x * invBs_.x), 0, nb_.x - 1);
+        by = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.y * invBs_.y), 0, nb_.y - 1);
+        bz = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.z * invBs_.z), 0, nb_.z - 1);
         return bx + nb_.x * (by + nb_.y * bz);
     }
 
@@ -327,8 +328,8 @@ private:
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
         for (int a = 0; a < 3; ++a) {
             const Real d = c.d[a];
-            if (d > Real(0) && b[a] + 1 < n[a]) exit = std::min(exit, (Real(b[a] + 1) * bs_ - p[a]) / d);
-            if (d < Real(0) && b[a] > 0) exit = std::min(exit, (Real(b[a]) * bs_ - p[a]) / d);
+            if (d > Real(0) && b[a] + 1 < n[a]) exit = std::min(exit, (Real(b[a] + 1) * bs_[a] - p[a]) / d);
+            if (d < Real(0) && b[a] > 0) exit = std::min(exit, (Real(b[a]) * bs_[a] - p[a]) / d);
         }
         if (!(exit < c.len)) return std::numeric_limits<std::int64_t>::max();
         const auto next = static_cast<std::int64_t>(std::ceil((s + exit) / c.dt - c.offset));
@@ -377,19 +378,19 @@ private:
     // (walkCells then returns false). The boundary parameters depend only on the boundary, so
     // a walk restricted to a coarse cell meets exactly the bricks a whole-grid walk would.
     template <class Visit>
-    bool walkCells(const Ctx& c, double size, const std::int64_t n[3], const std::int64_t lo[3],
+    bool walkCells(const Ctx& c, const double size[3], const std::int64_t n[3], const std::int64_t lo[3],
                    const std::int64_t hi[3], double tFrom, double tTo, Visit&& visit) const {
         std::int64_t b[3];
         double tNext[3];
         const double* invD = c.invD;
-        const double invSize = 1.0 / size;  // cell sizes are powers of two: exact
         for (int a = 0; a < 3; ++a) {
             const double p = c.oD[a] + c.dD[a] * tFrom;
+            const double invSize = 1.0 / size[a];  // cell sizes are powers of two: exact
             b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * invSize)), lo[a], hi[a]);
         }
         auto next = [&](int a) {
-            if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * size - c.oD[a]) * invD[a];
-            if (c.dD[a] < 0 && b[a] > lo[a]) return (double(b[a]) * size - c.oD[a]) * invD[a];
+            if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * size[a] - c.oD[a]) * invD[a];
+            if (c.dD[a] < 0 && b[a] > lo[a]) return (double(b[a]) * size[a] - c.oD[a]) * invD[a];
             return std::numeric_limits<double>::infinity();
         };
         for (int a = 0; a < 3; ++a) tNext[a] = next(a);
@@ -440,7 +441,9 @@ private:
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
         const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
-        const double macroSize = double(bs_) * Prepared::kMacro;
+        const double brickSize[3] = {double(bs_.x), double(bs_.y), double(bs_.z)};
+        const double macroSize[3] = {brickSize[0] * Prepared::kMacro, brickSize[1] * Prepared::kMacro,
+                                     brickSize[2] * Prepared::kMacro};
         // Consecutive kept bricks run as one range [pendingLo, iNext): fewer part-filled
         // 8-sample chunks, the same samples.
         constexpr std::int64_t kMaxPending = 64;
@@ -469,7 +472,7 @@ private:
                       if (skipMacro(m)) return true;
                       std::int64_t lo[3], hi[3];
                       bricksOfMacro(mc, lo, hi);
-                      return walkCells(c, double(bs_), n, lo, hi, tIn, tOut, brick);
+                      return walkCells(c, brickSize, n, lo, hi, tIn, tOut, brick);
                   });
         if (go) flush();
     }
@@ -586,7 +589,8 @@ private:
         const float* bounds = isMax ? p_.grid->maxData() : p_.grid->minData();
         const std::int64_t dims[3] = {nb_.x, nb_.y, nb_.z};
         const std::int64_t zero[3] = {0, 0, 0}, hi[3] = {dims[0] - 1, dims[1] - 1, dims[2] - 1};
-        const bool all = walkCells(c, double(bs_), dims, zero, hi, 0.0, double(c.len),
+        const double brickSize[3] = {double(bs_.x), double(bs_.y), double(bs_.z)};
+        const bool all = walkCells(c, brickSize, dims, zero, hi, 0.0, double(c.len),
                                    [&](std::int64_t brick, const std::int64_t*, double t0, double t1) {
                                        if (nb == kMaxBricks) return false;
                                        key[nb] = bounds[brick];
@@ -838,7 +842,7 @@ private:
     std::optional<std::conditional_t<kFilter, SimdShader<T>, NoFilter>> shader_;
     const Cls& cls_;
     Real g_[3][3];
-    Real bs_ = 8, invBs_ = Real(1) / 8;
+    V3 bs_{8, 8, 8}, invBs_{Real(1) / 8, Real(1) / 8, Real(1) / 8};  // brick size per axis (voxels)
     Vec3i nb_{1, 1, 1};
 };
 

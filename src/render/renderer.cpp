@@ -13,8 +13,19 @@
 
 namespace lucent::render {
 
-// The brick edge of the empty-space-skipping grid (voxels).
-constexpr int kRenderBrickSize = 8;
+// The brick edges of the empty-space-skipping grid (voxels): 8 along the axes of the finest
+// spacing, fewer (powers of two, at least 2) along coarser ones, so that bricks are about as
+// long in mm on every axis. Anisotropic CT (0.45 x 0.45 x 1 mm) then gets 8 x 8 x 4 bricks
+// of 3.6 x 3.6 x 4 mm, which hold fewer invisible samples than 8 mm tall ones.
+static Vec3i renderBrickSize(const Volume& volume) {
+    const Vec3d s = volume.spacingMm();
+    const double finest = std::min({s.x, s.y, s.z});
+    auto edge = [&](double spacing) {
+        const double ideal = 8.0 * finest / spacing;
+        return ideal >= 5.66 ? 8 : ideal >= 2.83 ? 4 : 2;  // the nearest power of two in log scale
+    };
+    return {edge(s.x), edge(s.y), edge(s.z)};
+}
 
 const char* toString(RenderMode mode) {
     switch (mode) {
@@ -369,7 +380,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     MinMaxGrid localGrid;
     const bool skipping = scene.quality.emptySpaceSkipping && prep.mode != RenderMode::Average;
     if (skipping && !grid) {
-        localGrid = MinMaxGrid::build(volume, kRenderBrickSize, params.threads);
+        localGrid = MinMaxGrid::build(volume, renderBrickSize(volume), params.threads);
         grid = &localGrid;
     }
     double rangeLo = 0, rangeHi = 1;
@@ -473,7 +484,7 @@ Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params,
 Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
     if (scene.volume && scene.quality.emptySpaceSkipping &&
         (scene.volume != gridVolume_ || !grid_ || grid_->source() != scene.volume->bytes().data())) {
-        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, kRenderBrickSize,
+        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, renderBrickSize(*scene.volume),
                                                                params.threads));
         gridVolume_ = scene.volume;
     }

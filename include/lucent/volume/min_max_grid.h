@@ -16,12 +16,15 @@ public:
     static constexpr int kDefaultBrickSize = 8;
 
     MinMaxGrid() = default;
-    // Brick b along an axis covers voxel indices [b*size, b*size + size] inclusive: one voxel
-    // of overlap, so every trilinear sample at an index position in [b*size, (b+1)*size) only
-    // reads voxels inside its brick. nThreads as in parallelFor.
-    static MinMaxGrid build(const Volume& volume, int brickSize = kDefaultBrickSize, int nThreads = 0);
+    // Brick b along axis a covers voxel indices [b*size[a], b*size[a] + size[a]] inclusive: one
+    // voxel of overlap, so every trilinear sample at an index position in
+    // [b*size, (b+1)*size) only reads voxels inside its brick. nThreads as in parallelFor.
+    static MinMaxGrid build(const Volume& volume, const Vec3i& brickSize, int nThreads = 0);
+    static MinMaxGrid build(const Volume& volume, int brickSize = kDefaultBrickSize, int nThreads = 0) {
+        return build(volume, Vec3i{brickSize, brickSize, brickSize}, nThreads);
+    }
 
-    int brickSize() const { return brickSize_; }
+    const Vec3i& brickSize() const { return brickSize_; }
     const Vec3i& brickDims() const { return brickDims_; }
     std::int64_t brickCount() const { return brickDims_.x * brickDims_.y * brickDims_.z; }
     std::int64_t brickIndex(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
@@ -36,7 +39,7 @@ public:
     const Vec3i& volumeDims() const { return volumeDims_; }
 
 private:
-    int brickSize_ = kDefaultBrickSize;
+    Vec3i brickSize_{kDefaultBrickSize, kDefaultBrickSize, kDefaultBrickSize};
     Vec3i brickDims_{0, 0, 0};
     Vec3i volumeDims_{0, 0, 0};
     const void* source_ = nullptr;

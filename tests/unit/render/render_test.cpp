@@ -235,15 +235,29 @@ TEST(Determinism, OneThreadAndManyThreadsAreByteIdentical) {
     }
 }
 
+// Also on a volume with thick slices, whose bricks are shorter along z (8 x 8 x 2 voxels here)
+// and seen from an oblique direction, where rays cross brick faces of every axis.
 TEST(EmptySpaceSkipping, DoesNotChangeTheImage) {
-    for (const char* mode : {"composite", "mip", "minip", "isosurface"}) {
-        auto setup = headSetup("ct-bone", 96, mode);
-        auto skipped = renderImage(setup.scene, setup.params).value();
-        setup.scene.quality.emptySpaceSkipping = false;
-        auto full = renderImage(setup.scene, setup.params).value();
-        EXPECT_EQ(skipped.image.rgba, full.image.rgba) << mode;
-        if (std::string(mode) == "composite") {
-            EXPECT_LT(skipped.stats.samples, full.stats.samples / 2);
+    HeadPhantomOptions thick;
+    thick.dims = {64, 76, 22};
+    thick.spacingMm = {3.0, 3.0, 9.0};
+    const auto thickHead = std::make_shared<const Volume>(makeHeadPhantom(thick).value());
+    for (const auto& volume : {smallHead(), thickHead}) {
+        for (const char* mode : {"composite", "mip", "minip", "isosurface"}) {
+            RenderOptions o;
+            o.preset = "ct-bone";
+            o.mode = mode;
+            o.width = o.height = 96;
+            o.azimuthDeg = 35;
+            o.elevationDeg = 40;
+            auto setup = buildScene(volume, o).value();
+            auto skipped = renderImage(setup.scene, setup.params).value();
+            setup.scene.quality.emptySpaceSkipping = false;
+            auto full = renderImage(setup.scene, setup.params).value();
+            EXPECT_EQ(skipped.image.rgba, full.image.rgba) << mode << " dims z " << volume->dims().z;
+            if (std::string(mode) == "composite") {
+                EXPECT_LT(skipped.stats.samples, full.stats.samples / 2) << " dims z " << volume->dims().z;
+            }
         }
     }
 }

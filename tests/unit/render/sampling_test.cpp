@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cstdint>
 #include <vector>
 
@@ -60,18 +62,29 @@ TEST(MinMaxGrid, BricksBoundEveryVoxelTheyCover) {
     VolumeGeometry g;
     g.dims = {19, 9, 17};
     auto v = makeVolume(g, [](const Vec3d& p) { return std::sin(p.x * 0.7) * 100 + p.y * p.z; });
-    const MinMaxGrid grid = MinMaxGrid::build(*v, 8, 2);
-    EXPECT_EQ(grid.brickDims(), (Vec3i{3, 2, 3}));
-    for (std::int64_t k = 0; k < g.dims.z; ++k) {
-        for (std::int64_t j = 0; j < g.dims.y; ++j) {
-            for (std::int64_t i = 0; i < g.dims.x; ++i) {
-                const double val = v->value(i, j, k);
-                // Voxel i belongs to brick i/8 and, on a brick border, also to the one before.
-                for (std::int64_t bx : {i / 8, (i % 8 == 0 && i > 0) ? i / 8 - 1 : i / 8}) {
-                    const auto b = grid.brickIndex(std::min<std::int64_t>(bx, 2), std::min<std::int64_t>(j / 8, 1),
-                                                   std::min<std::int64_t>(k / 8, 2));
-                    EXPECT_LE(grid.minValue(b), float(val));
-                    EXPECT_GE(grid.maxValue(b), float(val));
+    // Cubic bricks and bricks of a different edge per axis (as for anisotropic spacing).
+    for (const Vec3i size : {Vec3i{8, 8, 8}, Vec3i{8, 4, 2}}) {
+        const MinMaxGrid grid = MinMaxGrid::build(*v, size, 2);
+        const Vec3i nb = grid.brickDims();
+        EXPECT_EQ(nb, (Vec3i{(19 + size.x - 1) / size.x, (9 + size.y - 1) / size.y, (17 + size.z - 1) / size.z}));
+        // Voxel i belongs to brick i/size and, on a brick border, also to the one before.
+        auto owners = [](std::int64_t i, std::int64_t s, std::int64_t n) {
+            const std::int64_t b = std::min(i / s, n - 1);
+            return std::array<std::int64_t, 2>{b, (i % s == 0 && i > 0) ? std::min(i / s - 1, n - 1) : b};
+        };
+        for (std::int64_t k = 0; k < g.dims.z; ++k) {
+            for (std::int64_t j = 0; j < g.dims.y; ++j) {
+                for (std::int64_t i = 0; i < g.dims.x; ++i) {
+                    const double val = v->value(i, j, k);
+                    for (std::int64_t bx : owners(i, size.x, nb.x)) {
+                        for (std::int64_t by : owners(j, size.y, nb.y)) {
+                            for (std::int64_t bz : owners(k, size.z, nb.z)) {
+                                const auto b = grid.brickIndex(bx, by, bz);
+                                ASSERT_LE(grid.minValue(b), float(val)) << size.x << "x" << size.y << "x" << size.z;
+                                ASSERT_GE(grid.maxValue(b), float(val)) << size.x << "x" << size.y << "x" << size.z;
+                            }
+                        }
+                    }
                 }
             }
         }
