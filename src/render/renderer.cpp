@@ -488,10 +488,14 @@ Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& pa
                                                                params.threads));
         gridVolume_ = scene.volume;
     }
+    // The bricked copy for the SIMD kernels: 16-bit volumes only, dropped with its volume.
     const Volume* v = scene.volume.get();
     const bool sixteenBit = v && (v->type() == VoxelType::Int16 || v->type() == VoxelType::UInt16);
-    if (sixteenBit && !params.reference && params.simd && BrickedVoxels::fits(v->dims()) &&
-        (v != bricksVolume_.get() || !bricks_ || bricks_->source() != v->bytes().data())) {
+    if (!sixteenBit || !BrickedVoxels::fits(v->dims())) {
+        bricks_.reset();
+        bricksVolume_.reset();
+    } else if (!params.reference && params.simd &&
+               (v != bricksVolume_.get() || !bricks_ || bricks_->source() != v->bytes().data())) {
         bricks_ = BrickedVoxels::build(reinterpret_cast<const std::uint16_t*>(v->bytes().data()), v->dims(),
                                        params.threads);
         bricksVolume_ = scene.volume;
