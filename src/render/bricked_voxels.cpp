@@ -1,6 +1,7 @@
 #include "render/bricked_voxels.h"
 
 #include <algorithm>
+#include <new>
 
 #include <lucent/core/parallel.h>
 
@@ -20,7 +21,8 @@ Vec3i brickDimsOf(const Vec3i& dims) {
 bool BrickedVoxels::fits(const Vec3i& dims) {
     if (dims.x < 2 || dims.y < 2 || dims.z < 2) return false;
     const Vec3i nb = brickDimsOf(dims);
-    return nb.x * nb.y * nb.z * kBrickVoxels < (std::int64_t(1) << 31) - 1;
+    const std::int64_t voxels = nb.x * nb.y * nb.z * kBrickVoxels;
+    return voxels < (std::int64_t(1) << 31) - 1 && voxels * 2 <= kMaxBytes;
 }
 
 std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* data, const Vec3i& dims, int threads) {
@@ -29,7 +31,11 @@ std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* d
     out->dims_ = dims;
     out->brickDims_ = brickDimsOf(dims);
     const Vec3i nb = out->brickDims_;
-    out->data_.resize(std::size_t(nb.x * nb.y * nb.z * kBrickVoxels));
+    try {
+        out->data_.resize(std::size_t(nb.x * nb.y * nb.z * kBrickVoxels));
+    } catch (const std::bad_alloc&) {
+        return nullptr;  // the kernels then read the volume itself
+    }
     std::uint16_t* dst = out->data_.data();
     const std::int64_t sy = dims.x, sz = dims.x * dims.y;
     // One task per z-layer of bricks (each writes only its own bricks), reading every source

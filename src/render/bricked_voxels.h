@@ -21,9 +21,12 @@ public:
     static constexpr int kStored = 19;  // stored voxels per brick and axis
     static constexpr int kBrickVoxels = kStored * kStored * kStored;
 
-    // Whether a volume of these dims fits (32-bit gather indices; at least 2 voxels per axis).
+    // Whether a volume of these dims gets a copy: at least 2 voxels per axis, 32-bit gather
+    // indices, and at most kMaxBytes of copy (larger volumes render from their own layout).
+    static constexpr std::int64_t kMaxBytes = std::int64_t(2) << 30;
     static bool fits(const Vec3i& dims);
-    // data: dims.x * dims.y * dims.z 16-bit voxels (int16 or uint16, copied as bits).
+    // data: dims.x * dims.y * dims.z 16-bit voxels (int16 or uint16, copied as bits). Null when
+    // the memory for the copy cannot be had.
     static std::shared_ptr<const BrickedVoxels> build(const std::uint16_t* data, const Vec3i& dims, int threads);
 
     const std::uint16_t* data() const { return data_.data(); }
