@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Rendering against VTK, as in docs/PERFORMANCE.md: for each case VTK then Lucent, twice, in one
+# session (so both see the same machine load), printing the medians, their ratio, Lucent's
+# samples per frame and both programs' peak memory.
+#
+#   bench/render_vs_vtk.sh VOLUME [FRAMES]      e.g. bench/render_vs_vtk.sh /tmp/ct.mha 36
+#
+# Needs build/bench (cmake --preset bench, with libvtk9-dev) and xvfb-run; LUCENT may name
+# another lucent binary (default build/bench/bin/lucent).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+volume=${1:?usage: bench/render_vs_vtk.sh VOLUME [FRAMES]}
+frames=${2:-36}
+lucent=${LUCENT:-build/bench/bin/lucent}
+vtk=build/bench/bin/vtk_render
+presets=src/transfer/presets
+for tool in "$lucent" "$vtk"; do
+    [[ -x $tool ]] || { echo "render_vs_vtk: $tool is missing: build it with cmake --preset bench" >&2; exit 1; }
+done
+command -v xvfb-run > /dev/null || { echo "render_vs_vtk: xvfb-run is missing: apt-get install -y xvfb" >&2; exit 1; }
+
+# One field of the JSON object a benchmark prints (other output around it is ignored).
+field() { python3 -c "import json,sys; t=sys.stdin.read(); print(json.loads(t[t.index('{'):t.rindex('}') + 1]).get('$1', '-'))"; }
+
+echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%-14s %10s %10s %7s %12s %9s %9s\n' case vtk_ms lucent_ms ratio samples vtk_MiB lucent_MiB
+run_case() {
+    local name=$1 tf=$2 mode=$3 preset=$4
+    for round in 1 2; do
+        local v l
+        v=$(xvfb-run -a "$vtk" "$volume" --tf "$presets/$tf.json" ${mode:+--mode "$mode"} --frames "$frames" 2> /dev/null)
+        l=$("$lucent" bench render "$volume" --preset "$preset" ${mode:+--mode "$mode"} --frames "$frames" --json)
+        local vm lm
+        vm=$(field median_ms <<< "$v")
+        lm=$(field median_ms <<< "$l")
+        printf '%-14s %10.1f %10.1f %7.2f %12s %9.0f %9.0f\n' "$name" "$vm" "$lm" \
+            "$(python3 -c "print($vm / $lm)")" "$(field samples_per_frame <<< "$l")" \
+            "$(field peak_rss_mb <<< "$v")" "$(field peak_rss_mb <<< "$l")"
+    done
+}
+run_case ct-bone ct-bone "" ct-bone
+run_case ct-skin-bone ct-skin-bone "" ct-skin-bone
+run_case mip ct-mip mip ct-mip
+echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
