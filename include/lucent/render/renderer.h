@@ -32,7 +32,9 @@ Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params,
 double effectiveSampleDistanceMm(const Scene& scene, const RenderParams& params);
 
 // A renderer that keeps the min/max brick grid of the last volume across frames (the
-// viewer and turntables render many frames of one volume).
+// viewer and turntables render many frames of one volume) and, for 16-bit volumes, a copy of
+// the voxels in bricks that the SIMD kernels read faster (1.67x the voxels' memory, built on
+// the first frame; images are the same as renderImage's).
 class Renderer {
 public:
     Result<RenderResult> render(const Scene& scene, const RenderParams& params, const ProgressFn& progress = {});
