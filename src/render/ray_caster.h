@@ -168,6 +168,10 @@ public:
             const Vec3i size = prep.grid->brickSize();
             bs_ = {Real(size.x), Real(size.y), Real(size.z)};
             invBs_ = {Real(1) / bs_.x, Real(1) / bs_.y, Real(1) / bs_.z};
+            for (int a = 0; a < 3; ++a) {
+                brickEdge_[a] = double(size[a]);
+                macroEdge_[a] = brickEdge_[a] * Prepared::kMacro;
+            }
             nb_ = prep.grid->brickDims();
         }
     }
@@ -441,9 +445,6 @@ private:
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
         const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
-        const double brickSize[3] = {double(bs_.x), double(bs_.y), double(bs_.z)};
-        const double macroSize[3] = {brickSize[0] * Prepared::kMacro, brickSize[1] * Prepared::kMacro,
-                                     brickSize[2] * Prepared::kMacro};
         // Consecutive kept bricks run as one range [pendingLo, iNext): fewer part-filled
         // 8-sample chunks, the same samples.
         constexpr std::int64_t kMaxPending = 64;
@@ -467,12 +468,12 @@ private:
             }
             return iNext < count;
         };
-        walkCells(c, macroSize, mn, zero, mhi, 0.0, double(c.len),
+        walkCells(c, macroEdge_, mn, zero, mhi, 0.0, double(c.len),
                   [&](std::int64_t m, const std::int64_t* mc, double tIn, double tOut) {
                       if (skipMacro(m)) return true;
                       std::int64_t lo[3], hi[3];
                       bricksOfMacro(mc, lo, hi);
-                      return walkCells(c, brickSize, n, lo, hi, tIn, tOut, brick);
+                      return walkCells(c, brickEdge_, n, lo, hi, tIn, tOut, brick);
                   });
         if (go) flush();
     }
@@ -589,8 +590,7 @@ private:
         const float* bounds = isMax ? p_.grid->maxData() : p_.grid->minData();
         const std::int64_t dims[3] = {nb_.x, nb_.y, nb_.z};
         const std::int64_t zero[3] = {0, 0, 0}, hi[3] = {dims[0] - 1, dims[1] - 1, dims[2] - 1};
-        const double brickSize[3] = {double(bs_.x), double(bs_.y), double(bs_.z)};
-        const bool all = walkCells(c, brickSize, dims, zero, hi, 0.0, double(c.len),
+        const bool all = walkCells(c, brickEdge_, dims, zero, hi, 0.0, double(c.len),
                                    [&](std::int64_t brick, const std::int64_t*, double t0, double t1) {
                                        if (nb == kMaxBricks) return false;
                                        key[nb] = bounds[brick];
@@ -843,6 +843,7 @@ private:
     const Cls& cls_;
     Real g_[3][3];
     V3 bs_{8, 8, 8}, invBs_{Real(1) / 8, Real(1) / 8, Real(1) / 8};  // brick size per axis (voxels)
+    double brickEdge_[3] = {8, 8, 8}, macroEdge_[3] = {32, 32, 32};   // the same for the walks
     Vec3i nb_{1, 1, 1};
 };
 
