@@ -46,6 +46,18 @@ std::shared_ptr<const Volume> smallHead() {
     return std::make_shared<const Volume>(makeHeadPhantom(o).value());
 }
 
+// A square render of a preset and mode from an orbit position ("" mode: the preset's).
+RenderOptions viewOptions(const std::string& preset, const std::string& mode, int size, double azimuth,
+                          double elevation) {
+    RenderOptions o;
+    o.preset = preset;
+    o.mode = mode;
+    o.width = o.height = size;
+    o.azimuthDeg = azimuth;
+    o.elevationDeg = elevation;
+    return o;
+}
+
 SceneSetup headSetup(const std::string& preset, int size, const std::string& mode = "") {
     RenderOptions o;
     o.preset = preset;
@@ -244,13 +256,7 @@ TEST(EmptySpaceSkipping, DoesNotChangeTheImage) {
     const auto thickHead = std::make_shared<const Volume>(makeHeadPhantom(thick).value());
     for (const auto& volume : {smallHead(), thickHead}) {
         for (const char* mode : {"composite", "mip", "minip", "isosurface"}) {
-            RenderOptions o;
-            o.preset = "ct-bone";
-            o.mode = mode;
-            o.width = o.height = 96;
-            o.azimuthDeg = 35;
-            o.elevationDeg = 40;
-            auto setup = buildScene(volume, o).value();
+            auto setup = buildScene(volume, viewOptions("ct-bone", mode, 96, 35, 40)).value();
             auto skipped = renderImage(setup.scene, setup.params).value();
             setup.scene.quality.emptySpaceSkipping = false;
             auto full = renderImage(setup.scene, setup.params).value();
@@ -508,12 +514,8 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
     for (const auto& [volume, shift] : {std::pair{head, 0.0}, std::pair{unsignedHead, 1024.0}}) {
         for (const char* preset : {"ct-bone", "ct-skin-bone"}) {
             for (double az : {0.0, 37.0, 90.0}) {
-                RenderOptions ro;
-                ro.preset = preset;
+                RenderOptions ro = viewOptions(preset, "", 80, az, 20);
                 ro.shiftHu = shift;
-                ro.width = ro.height = 80;
-                ro.azimuthDeg = az;
-                ro.elevationDeg = 20;
                 auto setup = buildScene(volume, ro).value();
                 auto fast = renderImage(setup.scene, setup.params).value();
                 Renderer renderer;
@@ -549,12 +551,7 @@ TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
     const ValueRange range = head->range();
     for (const char* mode : {"mip", "minip"}) {
         for (double az : {0.0, 37.0}) {
-            RenderOptions ro;
-            ro.preset = "ct-bone";
-            ro.mode = mode;
-            ro.width = ro.height = 80;
-            ro.azimuthDeg = az;
-            auto setup = buildScene(head, ro).value();
+            auto setup = buildScene(head, viewOptions("ct-bone", mode, 80, az, 0)).value();
             auto fast = renderImage(setup.scene, setup.params).value();
             Renderer renderer;
             const auto bricked = renderer.render(setup.scene, setup.params).value();
@@ -604,13 +601,7 @@ TEST(Simd, TinyVolumesMatchTheScalarOracle) {
         auto volume = std::make_shared<const Volume>(std::move(v));
         for (const char* mode : {"composite", "mip", "minip"}) {
             for (double az : {0.0, 33.0}) {
-                RenderOptions ro;
-                ro.preset = "ct-bone";
-                ro.mode = mode;
-                ro.width = ro.height = 48;
-                ro.azimuthDeg = az;
-                ro.elevationDeg = 25;
-                auto setup = buildScene(volume, ro).value();
+                auto setup = buildScene(volume, viewOptions("ct-bone", mode, 48, az, 25)).value();
                 const auto fast = renderImage(setup.scene, setup.params).value();
                 const auto cached = renderer.render(setup.scene, setup.params).value();
                 setup.params.simd = false;
