@@ -168,10 +168,10 @@ public:
             const Vec3i size = prep.grid->brickSize();
             bs_ = {Real(size.x), Real(size.y), Real(size.z)};
             invBs_ = {Real(1) / bs_.x, Real(1) / bs_.y, Real(1) / bs_.z};
-            for (int a = 0; a < 3; ++a) {
-                brickEdge_[a] = double(size[a]);
-                macroEdge_[a] = brickEdge_[a] * Prepared::kMacro;
-            }
+            const double brick[3] = {double(size.x), double(size.y), double(size.z)};
+            const double macro[3] = {brick[0] * Prepared::kMacro, brick[1] * Prepared::kMacro, brick[2] * Prepared::kMacro};
+            brickLevel_.set(brick);
+            macroLevel_.set(macro);
             nb_ = prep.grid->brickDims();
         }
     }
@@ -376,41 +376,60 @@ private:
         return n;
     }
 
-    // A 3D-DDA (double precision) over the cells of one grid level, cubes of `size` voxels in
-    // a grid of n cells, for ray parameters [tFrom, tTo] and staying inside the cells
-    // lo..hi (inclusive): visit(cell, coords, tIn, tOut) in ray order; false stops the walk
-    // (walkCells then returns false). The boundary parameters depend only on the boundary, so
-    // a walk restricted to a coarse cell meets exactly the bricks a whole-grid walk would.
+    // The cells of one walk level: their edges in voxels per axis (powers of two, so the
+    // inverses are exact).
+    struct Level {
+        double edge[3] = {8, 8, 8}, invEdge[3] = {0.125, 0.125, 0.125};
+        void set(const double e[3]) {
+            for (int a = 0; a < 3; ++a) {
+                edge[a] = e[a];
+                invEdge[a] = 1.0 / e[a];
+            }
+        }
+    };
+
+    // A 3D-DDA (double precision) over the cells of one grid level in a grid of n cells, for
+    // ray parameters [tFrom, tTo] and staying inside the cells lo..hi (inclusive):
+    // visit(cell, coords, tIn, tOut) in ray order; false stops the walk (walkCells then
+    // returns false). The boundary parameters depend only on the boundary, so a walk
+    // restricted to a coarse cell meets exactly the bricks a whole-grid walk would. The next
+    // crossing of each axis is a scalar of its own rather than an array entry indexed by the
+    // axis: 4-5% of a CT frame faster (the array's store-load round trips lay on the chain
+    // from one step to the next).
     template <class Visit>
-    bool walkCells(const Ctx& c, const double size[3], const std::int64_t n[3], const std::int64_t lo[3],
+    bool walkCells(const Ctx& c, const Level& level, const std::int64_t n[3], const std::int64_t lo[3],
                    const std::int64_t hi[3], double tFrom, double tTo, Visit&& visit) const {
         std::int64_t b[3];
-        double tNext[3];
-        const double* invD = c.invD;
         for (int a = 0; a < 3; ++a) {
             const double p = c.oD[a] + c.dD[a] * tFrom;
-            const double invSize = 1.0 / size[a];  // cell sizes are powers of two: exact
-            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * invSize)), lo[a], hi[a]);
+            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
         }
         auto next = [&](int a) {
-            if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * size[a] - c.oD[a]) * invD[a];
-            if (c.dD[a] < 0 && b[a] > lo[a]) return (double(b[a]) * size[a] - c.oD[a]) * invD[a];
+            if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * level.edge[a] - c.oD[a]) * c.invD[a];
+            if (c.dD[a] < 0 && b[a] > lo[a]) return (double(b[a]) * level.edge[a] - c.oD[a]) * c.invD[a];
             return std::numeric_limits<double>::infinity();
         };
-        for (int a = 0; a < 3; ++a) tNext[a] = next(a);
-        const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
+        double t0 = next(0), t1 = next(1), t2 = next(2);
+        const std::int64_t step[3] = {c.dD[0] > 0 ? 1 : -1, c.dD[1] > 0 ? 1 : -1, c.dD[2] > 0 ? 1 : -1};
+        const std::int64_t stride[3] = {step[0], step[1] * n[0], step[2] * n[0] * n[1]};
         std::int64_t cell = b[0] + n[0] * (b[1] + n[1] * b[2]);
         double tEnter = tFrom;
         for (;;) {
-            const int a = tNext[0] <= tNext[1] ? (tNext[0] <= tNext[2] ? 0 : 2) : (tNext[1] <= tNext[2] ? 1 : 2);
-            const double tExit = std::min(tNext[a], tTo);
+            const int a = t0 <= t1 ? (t0 <= t2 ? 0 : 2) : (t1 <= t2 ? 1 : 2);
+            const double tCross = a == 0 ? t0 : a == 1 ? t1 : t2;
+            const double tExit = std::min(tCross, tTo);
             if (!visit(cell, b, tEnter, tExit)) return false;
-            if (!(tNext[a] < tTo)) return true;
-            const std::int64_t step = c.dD[a] > 0 ? 1 : -1;
-            b[a] += step;
-            cell += step * stride[a];
-            tNext[a] = next(a);
+            if (!(tCross < tTo)) return true;
             tEnter = tExit;
+            b[a] += step[a];
+            cell += stride[a];
+            if (a == 0) {
+                t0 = next(0);
+            } else if (a == 1) {
+                t1 = next(1);
+            } else {
+                t2 = next(2);
+            }
         }
     }
 
@@ -468,12 +487,12 @@ private:
             }
             return iNext < count;
         };
-        walkCells(c, macroEdge_, mn, zero, mhi, 0.0, double(c.len),
+        walkCells(c, macroLevel_, mn, zero, mhi, 0.0, double(c.len),
                   [&](std::int64_t m, const std::int64_t* mc, double tIn, double tOut) {
                       if (skipMacro(m)) return true;
                       std::int64_t lo[3], hi[3];
                       bricksOfMacro(mc, lo, hi);
-                      return walkCells(c, brickEdge_, n, lo, hi, tIn, tOut, brick);
+                      return walkCells(c, brickLevel_, n, lo, hi, tIn, tOut, brick);
                   });
         if (go) flush();
     }
@@ -590,7 +609,7 @@ private:
         const float* bounds = isMax ? p_.grid->maxData() : p_.grid->minData();
         const std::int64_t dims[3] = {nb_.x, nb_.y, nb_.z};
         const std::int64_t zero[3] = {0, 0, 0}, hi[3] = {dims[0] - 1, dims[1] - 1, dims[2] - 1};
-        const bool all = walkCells(c, brickEdge_, dims, zero, hi, 0.0, double(c.len),
+        const bool all = walkCells(c, brickLevel_, dims, zero, hi, 0.0, double(c.len),
                                    [&](std::int64_t brick, const std::int64_t*, double t0, double t1) {
                                        if (nb == kMaxBricks) return false;
                                        key[nb] = bounds[brick];
@@ -843,7 +862,7 @@ private:
     const Cls& cls_;
     Real g_[3][3];
     V3 bs_{8, 8, 8}, invBs_{Real(1) / 8, Real(1) / 8, Real(1) / 8};  // brick size per axis (voxels)
-    double brickEdge_[3] = {8, 8, 8}, macroEdge_[3] = {32, 32, 32};   // the same for the walks
+    Level brickLevel_, macroLevel_;  // the same for the walks
     Vec3i nb_{1, 1, 1};
 };
 
