@@ -164,6 +164,7 @@ public:
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c) g_[r][c] = Real(prep.gradientWorldFromIndex.m[r][c]);
         }
+        invDt_ = 1.0 / double(Real(prep.stepMm));
         if (prep.grid) {
             const Vec3i size = prep.grid->brickSize();
             bs_ = {Real(size.x), Real(size.y), Real(size.z)};
@@ -184,13 +185,17 @@ public:
         double t1 = std::numeric_limits<double>::infinity();
         const Vec3d oI = p_.indexFromWorld.apply(ray.origin);
         const Vec3d dI = p_.indexFromWorld.applyToVector(ray.direction);
-        // Slabs of the (cropped) box in index space; t stays in world mm along the ray.
+        // Slabs of the (cropped) box in index space; t stays in world mm along the ray. The
+        // inverse direction serves the brick walks too.
+        double invD[3] = {0, 0, 0};
         for (int a = 0; a < 3; ++a) {
             if (std::abs(dI[a]) < 1e-12) {
                 if (oI[a] < p_.boxLower[a] || oI[a] > p_.boxUpper[a]) return out;
+                if (dI[a] != 0.0) invD[a] = 1.0 / dI[a];
                 continue;
             }
-            double ta = (p_.boxLower[a] - oI[a]) / dI[a], tb = (p_.boxUpper[a] - oI[a]) / dI[a];
+            invD[a] = 1.0 / dI[a];
+            double ta = (p_.boxLower[a] - oI[a]) * invD[a], tb = (p_.boxUpper[a] - oI[a]) * invD[a];
             if (ta > tb) std::swap(ta, tb);
             t0 = std::max(t0, ta);
             t1 = std::min(t1, tb);
@@ -217,7 +222,7 @@ public:
             if (!p_.slicePlanes->volume) t1 = t0;
             t1 = std::min(t1, plane.t);
         }
-        if (t1 > t0) castVolume(ray, oI, dI, t0, t1, offset, out, samples, extremeHint);
+        if (t1 > t0) castVolume(ray, oI, dI, invD, t0, t1, offset, out, samples, extremeHint);
         if (plane.hit) {
             const double a = 1 - out.a;
             out.r += a * plane.linearGrey;
@@ -264,6 +269,7 @@ private:
     void castVolume(const Ray& ray,
                     const Vec3d& oI,
                     const Vec3d& dI,
+                    const double invD[3],
                     double t0,
                     double t1,
                     double offset,
@@ -281,8 +287,8 @@ private:
         c.dt = Real(p_.stepMm);
         c.offset = Real(offset);
         c.light = V3(Real(-ray.direction.x), Real(-ray.direction.y), Real(-ray.direction.z));
-        for (int a = 0; a < 3; ++a) c.invD[a] = dI[a] != 0.0 ? 1.0 / dI[a] : 0.0;
-        c.invDt = 1.0 / double(c.dt);
+        for (int a = 0; a < 3; ++a) c.invD[a] = invD[a];
+        c.invDt = invDt_;
         c.eps = 1e-3 + 0.01 * double(c.dt);
         switch (p_.mode) {
             case RenderMode::Composite: composite(c, out, samples); break;
@@ -369,7 +375,7 @@ private:
 
     // Samples i = 0 .. count-1 lie at s_i = (i + offset) * dt < len (the float lattice).
     std::int64_t sampleCount(const Ctx& c) const {
-        auto n = static_cast<std::int64_t>(std::ceil(double(c.len) / double(c.dt) - double(c.offset)));
+        auto n = static_cast<std::int64_t>(std::ceil(double(c.len) * c.invDt - double(c.offset)));
         n = std::max<std::int64_t>(n, 0);
         while (n > 0 && !(sLattice(c, n - 1) < c.len)) --n;
         while (sLattice(c, n) < c.len) ++n;
@@ -863,6 +869,7 @@ private:
     Real g_[3][3];
     V3 bs_{8, 8, 8}, invBs_{Real(1) / 8, Real(1) / 8, Real(1) / 8};  // brick size per axis (voxels)
     Level brickLevel_, macroLevel_;  // the same for the walks
+    double invDt_ = 1;                // 1 / the sample distance (as the rays' float step)
     Vec3i nb_{1, 1, 1};
 };
 
