@@ -21,6 +21,42 @@
 
 namespace lucent::render {
 
+// What frames derive from the appearance, the sample distance and the volume (its brick
+// grid): the lookup table, the shading and SIMD filter tables, the skipping masks. Renderer
+// keeps them while these inputs stay the same, so a moving camera does not rebuild them.
+struct AppearanceTables {
+    // The inputs they were built from.
+    struct Inputs {
+        const void* voxels = nullptr;      // the volume's data
+        const MinMaxGrid* grid = nullptr;  // null: no skipping
+        transfer::Appearance appearance;
+        RenderMode mode = RenderMode::Composite;
+        std::vector<transfer::IsoSurfaceStyle> isos;
+        double stepMm = 0;
+        bool reference = false, simd = true;
+        bool operator==(const Inputs&) const = default;
+    } inputs;
+
+    transfer::BakedLookupTable lut;  // float renders (the reference classifies exactly)
+
+    // ndl^specularPower at ndl = i / kSpecularTableSize (float renders; the reference uses pow).
+    static constexpr int kSpecularTableSize = 1024;
+    std::vector<float> specularTable;
+
+    // The SIMD visibility filter of the composite kernel (16-bit voxels, float renders).
+    VisibilityFlags visibility;
+
+    double valueSpan = 1;  // the volume's value range (brick bounds, or the voxels without a grid)
+
+    std::vector<std::uint8_t> brickEmpty;  // per brick of inputs.grid: no visible sample
+    // A coarser level over the bricks, so that rays cross air in few steps: cells of
+    // kMacro^3 bricks, empty when all their bricks are, with the bounds of their bricks.
+    static constexpr int kMacro = 4;
+    Vec3i macroDims{1, 1, 1};
+    std::vector<std::uint8_t> macroEmpty;
+    std::vector<float> macroMin, macroMax;
+};
+
 // Everything a ray needs, prepared once per frame.
 struct Prepared {
     const transfer::Appearance* appearance = nullptr;
@@ -47,25 +83,13 @@ struct Prepared {
     std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value
     std::vector<std::array<double, 3>> isoLinear;
 
-    // ndl^specularPower at ndl = i / kSpecularTableSize (float renders; the reference uses pow).
-    static constexpr int kSpecularTableSize = 1024;
-    std::vector<float> specularTable;
-
-    // The SIMD visibility filter of the composite kernel (16-bit voxels, float renders).
-    bool simd = true;
-    VisibilityFlags visibility;
+    const AppearanceTables* tables = nullptr;
+    bool simd = true;  // the SIMD kernels (16-bit voxels, float renders)
 
     // The voxels in bricks for the SIMD kernels (null: they read the volume's own layout).
     const BrickedVoxels* bricks = nullptr;
 
     const MinMaxGrid* grid = nullptr;  // null: no skipping
-    std::vector<std::uint8_t> brickEmpty;
-    // A coarser level over the bricks, so that rays cross air in few steps: cells of
-    // kMacro^3 bricks, empty when all their bricks are, with the bounds of their bricks.
-    static constexpr int kMacro = 4;
-    Vec3i macroDims{1, 1, 1};
-    std::vector<std::uint8_t> macroEmpty;
-    std::vector<float> macroMin, macroMax;
     // MIP / MinIP: how far below (above) the neighbouring pixel's extreme a ray first looks.
     double guessMargin = 0;
 };
@@ -150,9 +174,9 @@ public:
     RayCaster(const Prepared& prep, const T* data, const Cls& cls)
         : p_(prep), s_(data, prep.dims), cls_(cls) {
         if constexpr (kFilter) {
-            if (prep.simd && prep.interpolation == Interpolation::Trilinear && !prep.visibility.flags.empty() &&
+            if (prep.simd && prep.interpolation == Interpolation::Trilinear && !prep.tables->visibility.flags.empty() &&
                 SimdFilter<T>::usable(prep.dims)) {
-                filter_.emplace(data, prep.dims, prep.visibility, prep.bricks);
+                filter_.emplace(data, prep.dims, prep.tables->visibility, prep.bricks);
                 if constexpr (std::is_same_v<Cls, LutClassifier>) {
                     if (!prep.gradientOpacity && prep.dims.x >= 4 && prep.dims.y >= 4 && prep.dims.z >= 4) {
                         shading_ = simdShading(prep, cls);
@@ -170,7 +194,7 @@ public:
             bs_ = {Real(size.x), Real(size.y), Real(size.z)};
             invBs_ = {Real(1) / bs_.x, Real(1) / bs_.y, Real(1) / bs_.z};
             const double brick[3] = {double(size.x), double(size.y), double(size.z)};
-            const double macro[3] = {brick[0] * Prepared::kMacro, brick[1] * Prepared::kMacro, brick[2] * Prepared::kMacro};
+            const double macro[3] = {brick[0] * AppearanceTables::kMacro, brick[1] * AppearanceTables::kMacro, brick[2] * AppearanceTables::kMacro};
             brickLevel_.set(brick);
             macroLevel_.set(macro);
             nb_ = prep.grid->brickDims();
@@ -366,10 +390,10 @@ private:
 
     // ndl^specularPower from the table, linear in between (error < 1e-4 for powers up to 128).
     Real specularPow(Real ndl) const {
-        const Real t = std::min(ndl, Real(1)) * Real(Prepared::kSpecularTableSize);
-        const auto i = std::min(static_cast<int>(t), Prepared::kSpecularTableSize - 1);
+        const Real t = std::min(ndl, Real(1)) * Real(AppearanceTables::kSpecularTableSize);
+        const auto i = std::min(static_cast<int>(t), AppearanceTables::kSpecularTableSize - 1);
         const Real f = t - Real(i);
-        const float* e = p_.specularTable.data() + i;
+        const float* e = p_.tables->specularTable.data() + i;
         return Real(e[0]) + f * (Real(e[1]) - Real(e[0]));
     }
 
@@ -457,8 +481,8 @@ private:
     void bricksOfMacro(const std::int64_t mc[3], std::int64_t lo[3], std::int64_t hi[3]) const {
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
         for (int a = 0; a < 3; ++a) {
-            lo[a] = mc[a] * Prepared::kMacro;
-            hi[a] = std::min(n[a] - 1, lo[a] + Prepared::kMacro - 1);
+            lo[a] = mc[a] * AppearanceTables::kMacro;
+            hi[a] = std::min(n[a] - 1, lo[a] + AppearanceTables::kMacro - 1);
         }
     }
 
@@ -468,7 +492,7 @@ private:
     template <class SkipMacro, class Skip, class Range>
     void traverseBricks(const Ctx& c, std::int64_t count, SkipMacro&& skipMacro, Skip&& skip, Range&& range) const {
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
-        const std::int64_t mn[3] = {p_.macroDims.x, p_.macroDims.y, p_.macroDims.z};
+        const std::int64_t mn[3] = {p_.tables->macroDims.x, p_.tables->macroDims.y, p_.tables->macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
         // Consecutive kept bricks run as one range [pendingLo, iNext): fewer part-filled
         // 8-sample chunks, the same samples.
@@ -585,8 +609,8 @@ private:
         if (!p_.grid) {
             range(0, count);
         } else {
-            const std::uint8_t* empty = p_.brickEmpty.data();
-            const std::uint8_t* macroEmpty = p_.macroEmpty.data();
+            const std::uint8_t* empty = p_.tables->brickEmpty.data();
+            const std::uint8_t* macroEmpty = p_.tables->macroEmpty.data();
             traverseBricks(
                 c, count, [&](std::int64_t m) { return macroEmpty[m] != 0; },
                 [&](std::int64_t brick) { return empty[brick] != 0; }, range);
@@ -655,7 +679,7 @@ private:
             return isMax ? Real(key) > bar : Real(key) < bar;
         };
         const float* brickBounds = isMax ? p_.grid->maxData() : p_.grid->minData();
-        const float* macroBounds = isMax ? p_.macroMax.data() : p_.macroMin.data();
+        const float* macroBounds = isMax ? p_.tables->macroMax.data() : p_.tables->macroMin.data();
         traverseBricks(
             c, count, [&](std::int64_t m) { return !beats(macroBounds[m]); },
             [&](std::int64_t b) { return !beats(brickBounds[b]); }, range);
@@ -718,8 +742,8 @@ private:
             // Exact: the guess pass found a value beyond the guess.
         } else if (!extremeFirst(c, count, isMax, best, n, range)) {
             auto beatsMacro = [&](std::int64_t m) {
-                return n == 0 || (isMax && Real(p_.macroMax[std::size_t(m)]) > best) ||
-                       (isMin && Real(p_.macroMin[std::size_t(m)]) < best);
+                return n == 0 || (isMax && Real(p_.tables->macroMax[std::size_t(m)]) > best) ||
+                       (isMin && Real(p_.tables->macroMin[std::size_t(m)]) < best);
             };
             traverseBricks(
                 c, count, [&](std::int64_t m) { return !beatsMacro(m); },
@@ -783,7 +807,7 @@ private:
             if (p_.grid && !last) {
                 std::int64_t bx, by, bz;
                 const std::int64_t brick = brickOf(p, bx, by, bz);
-                if (p_.brickEmpty[static_cast<std::size_t>(brick)]) {
+                if (p_.tables->brickEmpty[static_cast<std::size_t>(brick)]) {
                     // Any value in [min, max] has the brick's side of every iso value.
                     v = Real(0.5) * (Real(p_.grid->minValue(brick)) + Real(p_.grid->maxValue(brick)));
                     skipTo = nextAfterBrick(c, i, bx, by, bz);
@@ -853,8 +877,8 @@ private:
         s.ambient = float(prep.ambient);
         s.diffuse = float(prep.diffuse);
         s.specular = float(prep.specular);
-        s.specularTable = prep.specularTable.data();
-        s.specularTableSize = Prepared::kSpecularTableSize;
+        s.specularTable = prep.tables->specularTable.data();
+        s.specularTableSize = AppearanceTables::kSpecularTableSize;
         return s;
     }
 

@@ -116,28 +116,88 @@ std::vector<std::uint8_t> emptyBricks(const Prepared& prep, const MinMaxGrid& gr
     return empty;
 }
 
-// The coarse level over the bricks (Prepared::kMacro^3 bricks per cell): empty when all its
-// bricks are, with the bounds of its bricks.
-void buildMacroLevel(const MinMaxGrid& grid, Prepared& prep) {
-    constexpr int k = Prepared::kMacro;
+// The coarse level over the bricks (AppearanceTables::kMacro^3 bricks per cell): empty when
+// all its bricks are, with the bounds of their bricks.
+void buildMacroLevel(const MinMaxGrid& grid, AppearanceTables& t) {
+    constexpr int k = AppearanceTables::kMacro;
     const Vec3i nb = grid.brickDims();
     const Vec3i nm{(nb.x + k - 1) / k, (nb.y + k - 1) / k, (nb.z + k - 1) / k};
     const auto count = static_cast<std::size_t>(nm.x * nm.y * nm.z);
-    prep.macroDims = nm;
-    prep.macroEmpty.assign(count, 1);
-    prep.macroMin.assign(count, std::numeric_limits<float>::infinity());
-    prep.macroMax.assign(count, -std::numeric_limits<float>::infinity());
+    t.macroDims = nm;
+    t.macroEmpty.assign(count, 1);
+    t.macroMin.assign(count, std::numeric_limits<float>::infinity());
+    t.macroMax.assign(count, -std::numeric_limits<float>::infinity());
     for (std::int64_t z = 0; z < nb.z; ++z) {
         for (std::int64_t y = 0; y < nb.y; ++y) {
             for (std::int64_t x = 0; x < nb.x; ++x) {
                 const std::int64_t b = grid.brickIndex(x, y, z);
                 const auto m = static_cast<std::size_t>(x / k + nm.x * (y / k + nm.y * (z / k)));
-                prep.macroEmpty[m] &= prep.brickEmpty[std::size_t(b)];
-                prep.macroMin[m] = std::min(prep.macroMin[m], grid.minValue(b));
-                prep.macroMax[m] = std::max(prep.macroMax[m], grid.maxValue(b));
+                t.macroEmpty[m] &= t.brickEmpty[std::size_t(b)];
+                t.macroMin[m] = std::min(t.macroMin[m], grid.minValue(b));
+                t.macroMax[m] = std::max(t.macroMax[m], grid.maxValue(b));
             }
         }
     }
+}
+
+// The value range the shading fade-in scales with: the brick bounds' (exact, cheap) or the
+// voxels'.
+double valueSpan(const Volume& volume, const MinMaxGrid* grid) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    if (grid) {
+        for (std::int64_t b = 0; b < grid->brickCount(); ++b) {
+            lo = std::min(lo, double(grid->minValue(b)));
+            hi = std::max(hi, double(grid->maxValue(b)));
+        }
+    } else {
+        const ValueRange r = volume.range();
+        lo = r.min;
+        hi = r.max;
+    }
+    return std::isfinite(hi - lo) && hi > lo ? hi - lo : 1.0;
+}
+
+// The tables for prep's appearance, mode and sample distance (prep's fields up to them are
+// set).
+std::shared_ptr<const AppearanceTables> buildTables(const Prepared& prep, const Volume& volume,
+                                                    const AppearanceTables::Inputs& inputs) {
+    auto t = std::make_shared<AppearanceTables>();
+    t->inputs = inputs;
+    const auto& app = *prep.appearance;
+    t->specularTable.resize(AppearanceTables::kSpecularTableSize + 1);
+    for (int i = 0; i <= AppearanceTables::kSpecularTableSize; ++i) {
+        t->specularTable[std::size_t(i)] =
+            float(std::pow(double(i) / AppearanceTables::kSpecularTableSize, prep.specularPower));
+    }
+    t->valueSpan = valueSpan(volume, inputs.grid);
+    if (!inputs.reference) {
+        // With gradient opacity the correction needs the product alpha * g(|grad|): bake the
+        // uncorrected opacity and correct per sample.
+        t->lut = transfer::BakedLookupTable::bake(app, prep.gradientOpacity ? app.referenceStepMm : prep.stepMm);
+    }
+    if (!inputs.reference && inputs.simd) {
+        // Flags for the SIMD filter: entry i may be visible when any opacity in i-2 .. i+3 is.
+        const auto& e = t->lut.entries();
+        const auto count = static_cast<std::int64_t>(e.size());
+        VisibilityFlags& v = t->visibility;
+        v.lower = float(t->lut.lowerValue());
+        v.invBin = t->lut.inverseBinWidth();
+        v.last = float(count - 1);
+        v.flags.assign(e.size() + 1, 0);
+        for (std::int64_t i = 0; i < count; ++i) {
+            if (!(e[std::size_t(i)][3] > 0.0f)) continue;
+            for (std::int64_t k = std::max<std::int64_t>(0, i - 3); k <= std::min(count, i + 2); ++k) {
+                v.flags[std::size_t(k)] = 1;
+            }
+        }
+    }
+    t->visibility.buildIntervals();
+    if (inputs.grid) {
+        const double pad = inputs.reference ? 1e-9 : t->lut.binWidth();
+        t->brickEmpty = emptyBricks(prep, *inputs.grid, pad);
+        buildMacroLevel(*inputs.grid, *t);
+    }
+    return t;
 }
 
 inline std::uint8_t toByte(double c) {
@@ -326,8 +386,11 @@ void upscale(const RenderParams& params, int width, int height, const std::vecto
     }, params.threads);
 }
 
+// cache (may be null): the tables of an earlier frame, used when built from the same inputs
+// and replaced otherwise.
 Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& params, const ProgressFn& progress,
-                                    const MinMaxGrid* grid, const BrickedVoxels* bricks) {
+                                    const MinMaxGrid* grid, const BrickedVoxels* bricks,
+                                    std::shared_ptr<const AppearanceTables>* cache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -361,11 +424,6 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     prep.diffuse = app.shading.diffuse;
     prep.specular = app.shading.specular;
     prep.specularPower = app.shading.specularPower;
-    prep.specularTable.resize(Prepared::kSpecularTableSize + 1);
-    for (int i = 0; i <= Prepared::kSpecularTableSize; ++i) {
-        prep.specularTable[std::size_t(i)] =
-            float(std::pow(double(i) / Prepared::kSpecularTableSize, prep.specularPower));
-    }
     prep.gradientOpacity = !app.gradientOpacity.empty();
     prep.opacityExponent = prep.stepMm / app.referenceStepMm;
     prep.window = app.projectionWindow();
@@ -383,57 +441,27 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         localGrid = MinMaxGrid::build(volume, renderBrickSize(volume), params.threads);
         grid = &localGrid;
     }
-    double rangeLo = 0, rangeHi = 1;
-    if (grid) {
-        rangeLo = std::numeric_limits<double>::infinity();
-        rangeHi = -rangeLo;
-        for (std::int64_t b = 0; b < grid->brickCount(); ++b) {
-            rangeLo = std::min(rangeLo, double(grid->minValue(b)));
-            rangeHi = std::max(rangeHi, double(grid->maxValue(b)));
-        }
-    } else {
-        const ValueRange r = volume.range();
-        rangeLo = r.min;
-        rangeHi = r.max;
+    const AppearanceTables::Inputs inputs{volume.bytes().data(), skipping ? grid : nullptr, app, prep.mode, prep.isos,
+                                          prep.stepMm, params.reference, params.simd};
+    std::shared_ptr<const AppearanceTables> local;
+    const auto* tables = cache && *cache && (*cache)->inputs == inputs ? cache->get() : nullptr;
+    if (!tables) {
+        local = buildTables(prep, volume, inputs);
+        tables = local.get();
+        if (cache) *cache = local;
     }
+    prep.tables = tables;
     // Shading fades in with the gradient magnitude: full at 2% of the value range per voxel
     // (smallest spacing), so noise in homogeneous regions does not speckle the image.
     const Vec3d sp = volume.spacingMm();
-    const double span = std::isfinite(rangeHi - rangeLo) && rangeHi > rangeLo ? rangeHi - rangeLo : 1.0;
-    prep.fullShadingGradient = 0.02 * span / std::min({sp.x, sp.y, sp.z});
-
-    transfer::BakedLookupTable lut;
-    if (!params.reference) {
-        // With gradient opacity the correction needs the product alpha * g(|grad|): bake the
-        // uncorrected opacity and correct per sample.
-        lut = transfer::BakedLookupTable::bake(app, prep.gradientOpacity ? app.referenceStepMm : prep.stepMm);
-    }
-    if (!params.reference && params.simd) {
-        // Flags for the SIMD filter: entry i may be visible when any opacity in i-2 .. i+3 is.
-        const auto& e = lut.entries();
-        const auto count = static_cast<std::int64_t>(e.size());
-        prep.visibility.lower = float(lut.lowerValue());
-        prep.visibility.invBin = lut.inverseBinWidth();
-        prep.visibility.last = float(count - 1);
-        prep.visibility.flags.assign(e.size() + 1, 0);
-        for (std::int64_t i = 0; i < count; ++i) {
-            if (!(e[std::size_t(i)][3] > 0.0f)) continue;
-            for (std::int64_t k = std::max<std::int64_t>(0, i - 3); k <= std::min(count, i + 2); ++k) {
-                prep.visibility.flags[std::size_t(k)] = 1;
-            }
-        }
-    }
-    prep.visibility.buildIntervals();
+    prep.fullShadingGradient = 0.02 * tables->valueSpan / std::min({sp.x, sp.y, sp.z});
     prep.simd = params.simd;
     if (bricks && bricks->source() == volume.bytes().data() && bricks->dims() == prep.dims) prep.bricks = bricks;
     if (skipping) {
         prep.grid = grid;
-        const double pad = params.reference ? 1e-9 : lut.binWidth();
-        prep.brickEmpty = emptyBricks(prep, *grid, pad);
-        buildMacroLevel(*grid, prep);
         // 3% of the value range: on the CT turntable 1% to 10% all gave 134-137 ms per frame
         // (13.7-14.6 M samples); 0 falls back to the full search too often (189 ms, 16.5 M).
-        prep.guessMargin = 0.03 * span;
+        prep.guessMargin = 0.03 * tables->valueSpan;
     }
 
     RenderResult out;
@@ -462,7 +490,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         const ExactClassifier cls{&app, prep.gradientOpacity ? 1.0 : prep.opacityExponent};
         dispatchVoxels<double>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
     } else {
-        const LutClassifier cls(lut);
+        const LutClassifier cls(tables->lut);
         dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
     }
     if (!direct) upscale(params, frame.width, frame.height, coarseRgba, coarseValues, out);
@@ -478,7 +506,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
 }  // namespace
 
 Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
-    return renderWithGrid(scene, params, progress, nullptr, nullptr);
+    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
@@ -487,6 +515,7 @@ Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& pa
         grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, renderBrickSize(*scene.volume),
                                                                params.threads));
         gridVolume_ = scene.volume;
+        tables_.reset();
     }
     // The bricked copy for the SIMD kernels: 16-bit volumes only, dropped with its volume.
     const Volume* v = scene.volume.get();
@@ -500,8 +529,14 @@ Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& pa
                                        params.threads);
         bricksVolume_ = scene.volume;
     }
+    // The appearance tables are rebuilt when their inputs change; holding their volume keeps
+    // its address (part of the inputs) from naming another volume meanwhile.
+    if (scene.volume != tablesVolume_) {
+        tables_.reset();
+        tablesVolume_ = scene.volume;
+    }
     return renderWithGrid(scene, params, progress, scene.quality.emptySpaceSkipping ? grid_.get() : nullptr,
-                          bricks_.get());
+                          bricks_.get(), &tables_);
 }
 
 }  // namespace lucent::render

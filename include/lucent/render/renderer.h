@@ -21,6 +21,7 @@
 namespace lucent::render {
 
 class BrickedVoxels;
+struct AppearanceTables;
 
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
@@ -45,6 +46,10 @@ private:
     // The volume's voxels in bricks for the SIMD kernels (16-bit volumes).
     std::shared_ptr<const Volume> bricksVolume_;
     std::shared_ptr<const BrickedVoxels> bricks_;
+    // What the last frame derived from the appearance (lookup table, skipping masks): reused
+    // while the appearance, mode, sample distance and volume stay the same.
+    std::shared_ptr<const Volume> tablesVolume_;
+    std::shared_ptr<const AppearanceTables> tables_;
 };
 
 }  // namespace lucent::render

@@ -247,6 +247,35 @@ TEST(Determinism, OneThreadAndManyThreadsAreByteIdentical) {
     }
 }
 
+// One Renderer across frames keeps what it derived from the appearance (lookup table,
+// skipping masks) only while that stays the same: after each change of preset, shift, mode,
+// sample distance or volume its image equals a fresh renderImage of the new scene.
+TEST(Renderer, FollowsEveryChangeOfWhatItKeepsAcrossFrames) {
+    auto head = smallHead();
+    auto other = randomVolume({40, 36, 30}, 7);
+    struct Step {
+        std::shared_ptr<const Volume> volume;
+        const char* preset;
+        const char* mode;
+        double shift, sampleDistance, azimuth;
+    };
+    const Step steps[] = {{head, "ct-bone", "", 0, 0, 0},         {head, "ct-bone", "", 0, 0, 40},
+                          {head, "ct-skin-bone", "", 0, 0, 40},   {head, "ct-skin-bone", "", 300, 0, 40},
+                          {head, "ct-skin-bone", "mip", 300, 0, 40}, {head, "ct-skin-bone", "", 300, 1.2, 40},
+                          {other, "ct-bone", "", 0, 0, 40},       {head, "ct-bone", "", 0, 0, 0}};
+    Renderer renderer;
+    for (const Step& step : steps) {
+        RenderOptions ro = viewOptions(step.preset, step.mode, 64, step.azimuth, 15);
+        ro.shiftHu = step.shift;
+        ro.sampleDistanceMm = step.sampleDistance;
+        auto setup = buildScene(step.volume, ro).value();
+        const auto kept = renderer.render(setup.scene, setup.params).value();
+        const auto fresh = renderImage(setup.scene, setup.params).value();
+        EXPECT_EQ(kept.image.rgba, fresh.image.rgba)
+            << step.preset << " " << step.mode << " shift " << step.shift << " step " << step.sampleDistance;
+    }
+}
+
 // Also on a volume with thick slices, whose bricks are shorter along z (8 x 8 x 2 voxels here)
 // and seen from an oblique direction, where rays cross brick faces of every axis.
 TEST(EmptySpaceSkipping, DoesNotChangeTheImage) {
