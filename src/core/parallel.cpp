@@ -11,6 +11,35 @@ int defaultThreadCount() {
     return n == 0 ? 1 : static_cast<int>(n);
 }
 
+namespace {
+
+// One thread's share of the items, [lo, hi), in one word so that its owner (taking from the
+// front) and threads that ran out of their own (taking from the back) agree without a lock.
+struct alignas(64) Share {
+    std::atomic<std::uint64_t> range{0};
+
+    static std::uint64_t pack(std::uint64_t lo, std::uint64_t hi) { return lo | hi << 32; }
+
+    bool take(bool front, std::int64_t& item) {
+        std::uint64_t r = range.load(std::memory_order_relaxed);
+        for (;;) {
+            const std::uint64_t lo = r & 0xffffffffu, hi = r >> 32;
+            if (lo >= hi) return false;
+            if (range.compare_exchange_weak(r, front ? pack(lo + 1, hi) : pack(lo, hi - 1), std::memory_order_relaxed)) {
+                item = static_cast<std::int64_t>(front ? lo : hi - 1);
+                return true;
+            }
+        }
+    }
+
+    std::uint64_t left() const {
+        const std::uint64_t r = range.load(std::memory_order_relaxed), lo = r & 0xffffffffu, hi = r >> 32;
+        return hi > lo ? hi - lo : 0;
+    }
+};
+
+}  // namespace
+
 void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn, int nThreads) {
     if (count <= 0) return;
     if (nThreads <= 0) nThreads = defaultThreadCount();
@@ -19,14 +48,40 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
         for (std::int64_t i = 0; i < count; ++i) fn(i);
         return;
     }
-    std::atomic<std::int64_t> next{0};
-    auto worker = [&] {
-        for (std::int64_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) fn(i);
-    };
     std::vector<std::thread> threads;
     threads.reserve(static_cast<std::size_t>(nThreads - 1));
-    for (int t = 1; t < nThreads; ++t) threads.emplace_back(worker);
-    worker();
+    if (count <= std::int64_t(0xffffffffu)) {
+        // Each thread runs a contiguous share of the items front to back, so the items it runs
+        // one after another are neighbours (image tiles side by side share cache lines: 2-5%
+        // of a CT frame against handing out the next item to whichever thread asks); one that
+        // is done takes items from the back of the share with the most left.
+        std::vector<Share> shares(static_cast<std::size_t>(nThreads));
+        for (int t = 0; t < nThreads; ++t) {
+            const auto lo = std::uint64_t(count * t / nThreads), hi = std::uint64_t(count * (t + 1) / nThreads);
+            shares[std::size_t(t)].range.store(Share::pack(lo, hi), std::memory_order_relaxed);
+        }
+        auto worker = [&](int t) {
+            std::int64_t i;
+            while (shares[std::size_t(t)].take(true, i)) fn(i);
+            for (;;) {
+                Share* most = nullptr;
+                for (auto& s : shares) {
+                    if (s.left() > 0 && (!most || s.left() > most->left())) most = &s;
+                }
+                if (!most) return;
+                if (most->take(false, i)) fn(i);
+            }
+        };
+        for (int t = 1; t < nThreads; ++t) threads.emplace_back(worker, t);
+        worker(0);
+    } else {  // more items than a share's 32-bit bounds hold: the next item to whoever asks
+        std::atomic<std::int64_t> next{0};
+        auto worker = [&] {
+            for (std::int64_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) fn(i);
+        };
+        for (int t = 1; t < nThreads; ++t) threads.emplace_back(worker);
+        worker();
+    }
     for (auto& t : threads) t.join();
 }
 

@@ -1,6 +1,7 @@
-// Parallel loops over independent work items (slices, image tiles). Items are handed out
-// dynamically, but each item's result must depend only on the item, so output is identical
-// for any thread count.
+// Parallel loops over independent work items (slices, image tiles). Each thread starts on a
+// contiguous share of the items and threads that finish early take over the rest of the
+// others' shares, so the order is not fixed: each item's result must depend only on the item,
+// so that output is identical for any thread count.
 #pragma once
 
 #include <cstdint>
