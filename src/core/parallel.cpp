@@ -25,7 +25,8 @@ struct alignas(64) Share {
         for (;;) {
             const std::uint64_t lo = r & 0xffffffffu, hi = r >> 32;
             if (lo >= hi) return false;
-            if (range.compare_exchange_weak(r, front ? pack(lo + 1, hi) : pack(lo, hi - 1), std::memory_order_relaxed)) {
+            const std::uint64_t rest = front ? pack(lo + 1, hi) : pack(lo, hi - 1);
+            if (range.compare_exchange_weak(r, rest, std::memory_order_relaxed)) {
                 item = static_cast<std::int64_t>(front ? lo : hi - 1);
                 return true;
             }

@@ -193,8 +193,9 @@ public:
             const Vec3i size = prep.grid->brickSize();
             bs_ = {Real(size.x), Real(size.y), Real(size.z)};
             invBs_ = {Real(1) / bs_.x, Real(1) / bs_.y, Real(1) / bs_.z};
+            constexpr int k = AppearanceTables::kMacro;
             const double brick[3] = {double(size.x), double(size.y), double(size.z)};
-            const double macro[3] = {brick[0] * AppearanceTables::kMacro, brick[1] * AppearanceTables::kMacro, brick[2] * AppearanceTables::kMacro};
+            const double macro[3] = {brick[0] * k, brick[1] * k, brick[2] * k};
             brickLevel_.set(brick);
             macroLevel_.set(macro);
             nb_ = prep.grid->brickDims();
@@ -424,7 +425,7 @@ private:
     // returns false). The boundary parameters depend only on the boundary, so a walk
     // restricted to a coarse cell meets exactly the bricks a whole-grid walk would. The next
     // crossing of each axis is a scalar of its own rather than an array entry indexed by the
-    // axis: 4-5% of a CT frame faster (the array's store-load round trips lay on the chain
+    // axis: 1-5% of a CT frame faster (the array's store-load round trips lay on the chain
     // from one step to the next).
     template <class Visit>
     bool walkCells(const Ctx& c, const Level& level, const std::int64_t n[3], const std::int64_t lo[3],
