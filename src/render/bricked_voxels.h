@@ -1,9 +1,9 @@
 // Private to the render module: a copy of a 16-bit volume in bricks, for the SIMD kernels.
 // Rays step through slices hundreds of KiB apart in the volume's own layout, so neighbouring
-// samples of a ray and of neighbouring rays rarely share cache lines; in bricks of 8^3 cells
+// samples of a ray and of neighbouring rays rarely share cache lines; in bricks of 16^3 cells
 // they do. Each brick stores its cells' voxels and those the central-difference gradient at
-// their corners reads: 11 per axis (one before, two after the 8 cells, clamped at the volume's
-// faces), so every voxel a sample needs is in its cell's brick, at fixed offsets.
+// their corners reads: 19 per axis (one before, two after the 16 cells, clamped at the
+// volume's faces), so every voxel a sample needs is in its cell's brick, at fixed offsets.
 #pragma once
 
 #include <cstdint>
