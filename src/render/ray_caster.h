@@ -25,9 +25,8 @@ namespace lucent::render {
 // grid): the lookup table, the shading and SIMD filter tables, the skipping masks. Renderer
 // keeps them while these inputs stay the same, so a moving camera does not rebuild them.
 struct AppearanceTables {
-    // The inputs they were built from.
+    // The inputs they were built from (besides the volume, which Renderer keeps them for).
     struct Inputs {
-        const void* voxels = nullptr;      // the volume's data
         const MinMaxGrid* grid = nullptr;  // null: no skipping
         transfer::Appearance appearance;
         RenderMode mode = RenderMode::Composite;
@@ -191,8 +190,6 @@ public:
         invDt_ = 1.0 / double(Real(prep.stepMm));
         if (prep.grid) {
             const Vec3i size = prep.grid->brickSize();
-            bs_ = {Real(size.x), Real(size.y), Real(size.z)};
-            invBs_ = {Real(1) / bs_.x, Real(1) / bs_.y, Real(1) / bs_.z};
             constexpr int k = AppearanceTables::kMacro;
             const double brick[3] = {double(size.x), double(size.y), double(size.z)};
             const double macro[3] = {brick[0] * k, brick[1] * k, brick[2] * k};
@@ -347,9 +344,10 @@ private:
     }
 
     std::int64_t brickOf(const V3& p, std::int64_t& bx, std::int64_t& by, std::int64_t& bz) const {
-        bx = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.x * invBs_.x), 0, nb_.x - 1);
-        by = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.y * invBs_.y), 0, nb_.y - 1);
-        bz = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.z * invBs_.z), 0, nb_.z - 1);
+        const double* inv = brickLevel_.invEdge;
+        bx = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.x * Real(inv[0])), 0, nb_.x - 1);
+        by = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.y * Real(inv[1])), 0, nb_.y - 1);
+        bz = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.z * Real(inv[2])), 0, nb_.z - 1);
         return bx + nb_.x * (by + nb_.y * bz);
     }
 
@@ -363,8 +361,9 @@ private:
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
         for (int a = 0; a < 3; ++a) {
             const Real d = c.d[a];
-            if (d > Real(0) && b[a] + 1 < n[a]) exit = std::min(exit, (Real(b[a] + 1) * bs_[a] - p[a]) / d);
-            if (d < Real(0) && b[a] > 0) exit = std::min(exit, (Real(b[a]) * bs_[a] - p[a]) / d);
+            const Real edge = Real(brickLevel_.edge[a]);
+            if (d > Real(0) && b[a] + 1 < n[a]) exit = std::min(exit, (Real(b[a] + 1) * edge - p[a]) / d);
+            if (d < Real(0) && b[a] > 0) exit = std::min(exit, (Real(b[a]) * edge - p[a]) / d);
         }
         if (!(exit < c.len)) return std::numeric_limits<std::int64_t>::max();
         const auto next = static_cast<std::int64_t>(std::ceil((s + exit) / c.dt - c.offset));
@@ -892,8 +891,7 @@ private:
     std::optional<std::conditional_t<kFilter, SimdShader<T>, NoFilter>> shader_;
     const Cls& cls_;
     Real g_[3][3];
-    V3 bs_{8, 8, 8}, invBs_{Real(1) / 8, Real(1) / 8, Real(1) / 8};  // brick size per axis (voxels)
-    Level brickLevel_, macroLevel_;  // the same for the walks
+    Level brickLevel_, macroLevel_;  // cell edges of the bricks and the coarse cells (voxels)
     double invDt_ = 1;                // 1 / the sample distance (as the rays' float step)
     Vec3i nb_{1, 1, 1};
 };

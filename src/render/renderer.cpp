@@ -386,8 +386,8 @@ void upscale(const RenderParams& params, int width, int height, const std::vecto
     }, params.threads);
 }
 
-// cache (may be null): the tables of an earlier frame, used when built from the same inputs
-// and replaced otherwise.
+// cache (may be null): the tables of an earlier frame of the same volume, used when built from
+// the same inputs and replaced otherwise.
 Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& params, const ProgressFn& progress,
                                     const MinMaxGrid* grid, const BrickedVoxels* bricks,
                                     std::shared_ptr<const AppearanceTables>* cache) {
@@ -441,8 +441,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         localGrid = MinMaxGrid::build(volume, renderBrickSize(volume), params.threads);
         grid = &localGrid;
     }
-    const AppearanceTables::Inputs inputs{volume.bytes().data(), skipping ? grid : nullptr, app, prep.mode, prep.isos,
-                                          prep.stepMm, params.reference, params.simd};
+    const AppearanceTables::Inputs inputs{skipping ? grid : nullptr, app, prep.mode, prep.isos, prep.stepMm,
+                                          params.reference, params.simd};
     std::shared_ptr<const AppearanceTables> local;
     const auto* tables = cache && *cache && (*cache)->inputs == inputs ? cache->get() : nullptr;
     if (!tables) {
@@ -510,30 +510,23 @@ Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params,
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
-    if (scene.volume && scene.quality.emptySpaceSkipping &&
-        (scene.volume != gridVolume_ || !grid_ || grid_->source() != scene.volume->bytes().data())) {
-        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*scene.volume, renderBrickSize(*scene.volume),
-                                                               params.threads));
-        gridVolume_ = scene.volume;
+    // Everything kept belongs to one volume: another volume starts afresh. Holding the volume
+    // also keeps its voxels' address from naming another volume meanwhile.
+    if (scene.volume != volume_) {
+        volume_ = scene.volume;
+        grid_.reset();
+        bricks_.reset();
         tables_.reset();
     }
-    // The bricked copy for the SIMD kernels: 16-bit volumes only, dropped with its volume.
-    const Volume* v = scene.volume.get();
+    const Volume* v = volume_.get();
+    if (v && scene.quality.emptySpaceSkipping && !grid_) {
+        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*v, renderBrickSize(*v), params.threads));
+    }
+    // The bricked copy for the SIMD kernels: 16-bit volumes only.
     const bool sixteenBit = v && (v->type() == VoxelType::Int16 || v->type() == VoxelType::UInt16);
-    if (!sixteenBit || !BrickedVoxels::fits(v->dims())) {
-        bricks_.reset();
-        bricksVolume_.reset();
-    } else if (!params.reference && params.simd &&
-               (v != bricksVolume_.get() || !bricks_ || bricks_->source() != v->bytes().data())) {
+    if (sixteenBit && BrickedVoxels::fits(v->dims()) && !params.reference && params.simd && !bricks_) {
         bricks_ = BrickedVoxels::build(reinterpret_cast<const std::uint16_t*>(v->bytes().data()), v->dims(),
                                        params.threads);
-        bricksVolume_ = scene.volume;
-    }
-    // The appearance tables are rebuilt when their inputs change; holding their volume keeps
-    // its address (part of the inputs) from naming another volume meanwhile.
-    if (scene.volume != tablesVolume_) {
-        tables_.reset();
-        tablesVolume_ = scene.volume;
     }
     return renderWithGrid(scene, params, progress, scene.quality.emptySpaceSkipping ? grid_.get() : nullptr,
                           bricks_.get(), &tables_);

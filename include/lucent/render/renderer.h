@@ -41,14 +41,12 @@ public:
     Result<RenderResult> render(const Scene& scene, const RenderParams& params, const ProgressFn& progress = {});
 
 private:
-    std::shared_ptr<const Volume> gridVolume_;
+    std::shared_ptr<const Volume> volume_;  // what the members below were built for
     std::shared_ptr<const MinMaxGrid> grid_;
     // The volume's voxels in bricks for the SIMD kernels (16-bit volumes).
-    std::shared_ptr<const Volume> bricksVolume_;
     std::shared_ptr<const BrickedVoxels> bricks_;
     // What the last frame derived from the appearance (lookup table, skipping masks): reused
-    // while the appearance, mode, sample distance and volume stay the same.
-    std::shared_ptr<const Volume> tablesVolume_;
+    // while the appearance, mode and sample distance stay the same.
     std::shared_ptr<const AppearanceTables> tables_;
 };
 
