@@ -91,6 +91,23 @@ public:
         return true;
     }
 
+    // Asks for the voxel rows the gradient of l's samples reads in the slices beside their
+    // cells (k - 1 and k + 2; the filter has loaded the cells' own), at lanes 0, 3 and 7 (the
+    // chunk's ends and middle), from x = i - 1 as the quad rows read.
+    void prefetch(const SimdLanes& l) const {
+        alignas(32) int base[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(base), l.base);
+        // Addresses as integers: next to the volume's faces they may lie outside the voxels (a
+        // prefetch never faults).
+        const auto voxels = reinterpret_cast<std::uintptr_t>(data_);
+        for (int lane : {0, 3, 7}) {
+            for (int offset : {-sz_, sy_ - sz_, 2 * sz_, sy_ + 2 * sz_}) {
+                const std::intptr_t at = 2 * (std::intptr_t(base[lane]) - 1 + offset);
+                _mm_prefetch(reinterpret_cast<const char*>(voxels + std::uintptr_t(at)), _MM_HINT_T0);
+            }
+        }
+    }
+
 private:
     static __m256 toFloat(__m256i v) { return _mm256_cvtepi32_ps(v); }
     // The low and high 16-bit halves of 32-bit lanes, widened.
