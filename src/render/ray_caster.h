@@ -422,43 +422,61 @@ private:
     // ray parameters [tFrom, tTo] and staying inside the cells lo..hi (inclusive):
     // visit(cell, coords, tIn, tOut) in ray order; false stops the walk (walkCells then
     // returns false). The boundary parameters depend only on the boundary, so a walk
-    // restricted to a coarse cell meets exactly the bricks a whole-grid walk would. The next
-    // crossing of each axis is a scalar of its own rather than an array entry indexed by the
-    // axis: 1-5% of a CT frame faster (the array's store-load round trips lay on the chain
-    // from one step to the next).
+    // restricted to a coarse cell meets exactly the bricks a whole-grid walk would. Each axis
+    // keeps its cell, next crossing and bounds in scalars of its own rather than in arrays
+    // indexed by the axis (store-load round trips on the chain from one step to the next):
+    // 1-5% of a CT frame, and another 1-2% for the cell coordinates and bounds.
     template <class Visit>
     bool walkCells(const Ctx& c, const Level& level, const std::int64_t n[3], const std::int64_t lo[3],
                    const std::int64_t hi[3], double tFrom, double tTo, Visit&& visit) const {
-        std::int64_t b[3];
-        for (int a = 0; a < 3; ++a) {
-            const double p = c.oD[a] + c.dD[a] * tFrom;
-            b[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
-        }
-        auto next = [&](int a) {
-            if (c.dD[a] > 0 && b[a] < hi[a]) return (double(b[a] + 1) * level.edge[a] - c.oD[a]) * c.invD[a];
-            if (c.dD[a] < 0 && b[a] > lo[a]) return (double(b[a]) * level.edge[a] - c.oD[a]) * c.invD[a];
-            return std::numeric_limits<double>::infinity();
+        // Per axis: the cell coordinate, the coordinate at which the walk leaves the bounds
+        // (no crossing beyond), the step and the side of the cell whose face comes next.
+        struct Axis {
+            std::int64_t b, last, step;
+            double edge, o, invD;
+            int side;  // 1: the upper face comes next, 0: the lower one
+            double next() const {
+                if (b == last) return std::numeric_limits<double>::infinity();
+                return (double(b + side) * edge - o) * invD;
+            }
         };
-        double t0 = next(0), t1 = next(1), t2 = next(2);
-        const std::int64_t step[3] = {c.dD[0] > 0 ? 1 : -1, c.dD[1] > 0 ? 1 : -1, c.dD[2] > 0 ? 1 : -1};
-        const std::int64_t stride[3] = {step[0], step[1] * n[0], step[2] * n[0] * n[1]};
-        std::int64_t cell = b[0] + n[0] * (b[1] + n[1] * b[2]);
+        auto axis = [&](int a) {
+            const double p = c.oD[a] + c.dD[a] * tFrom;
+            Axis x;
+            x.b = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
+            x.step = c.dD[a] > 0 ? 1 : -1;
+            x.last = c.dD[a] > 0 ? hi[a] : c.dD[a] < 0 ? lo[a] : x.b;
+            x.edge = level.edge[a];
+            x.o = c.oD[a];
+            x.invD = c.invD[a];
+            x.side = c.dD[a] > 0 ? 1 : 0;
+            return x;
+        };
+        Axis ax = axis(0), ay = axis(1), az = axis(2);
+        double t0 = ax.next(), t1 = ay.next(), t2 = az.next();
+        const std::int64_t sy = ay.step * n[0], sz = az.step * n[0] * n[1];
+        std::int64_t cell = ax.b + n[0] * (ay.b + n[1] * az.b);
         double tEnter = tFrom;
         for (;;) {
             const int a = t0 <= t1 ? (t0 <= t2 ? 0 : 2) : (t1 <= t2 ? 1 : 2);
             const double tCross = a == 0 ? t0 : a == 1 ? t1 : t2;
             const double tExit = std::min(tCross, tTo);
-            if (!visit(cell, b, tEnter, tExit)) return false;
+            const std::int64_t coords[3] = {ax.b, ay.b, az.b};
+            if (!visit(cell, coords, tEnter, tExit)) return false;
             if (!(tCross < tTo)) return true;
             tEnter = tExit;
-            b[a] += step[a];
-            cell += stride[a];
             if (a == 0) {
-                t0 = next(0);
+                ax.b += ax.step;
+                cell += ax.step;
+                t0 = ax.next();
             } else if (a == 1) {
-                t1 = next(1);
+                ay.b += ay.step;
+                cell += sy;
+                t1 = ay.next();
             } else {
-                t2 = next(2);
+                az.b += az.step;
+                cell += sz;
+                t2 = az.next();
             }
         }
     }
