@@ -22,13 +22,22 @@ command -v xvfb-run > /dev/null || { echo "render_vs_vtk: xvfb-run is missing: a
 # One field of the JSON object a benchmark prints (other output around it is ignored).
 field() { python3 -c "import json,sys; t=sys.stdin.read(); print(json.loads(t[t.index('{'):t.rindex('}') + 1]).get('$1', '-'))"; }
 
+# Both programs render the same views: VTK takes the camera of Lucent's first view (Lucent fits
+# the volume's corners; VTK's own ResetCamera fits its bounding sphere, from farther away).
+camera=$("$lucent" bench render "$volume" --frames 1 --json | python3 -c "
+import json, sys
+t = sys.stdin.read(); c = json.loads(t[t.index('{'):t.rindex('}') + 1])['camera']
+print(','.join(str(x) for x in c['position'] + c['focal_point'] + c['view_up'] + [c['view_angle_deg']]))")
+
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "camera (position, focal point, view up, view angle): $camera"
 printf '%-14s %10s %10s %7s %12s %9s %9s\n' case vtk_ms lucent_ms ratio samples vtk_MiB lucent_MiB
 run_case() {
     local name=$1 tf=$2 mode=$3 preset=$4
     for round in 1 2; do
         local v l
-        v=$(xvfb-run -a "$vtk" "$volume" --tf "$presets/$tf.json" ${mode:+--mode "$mode"} --frames "$frames" 2> /dev/null)
+        v=$(xvfb-run -a "$vtk" "$volume" --tf "$presets/$tf.json" ${mode:+--mode "$mode"} --frames "$frames" \
+            --camera "$camera" 2> /dev/null)
         l=$("$lucent" bench render "$volume" --preset "$preset" ${mode:+--mode "$mode"} --frames "$frames" --json)
         local vm lm
         vm=$(field median_ms <<< "$v")

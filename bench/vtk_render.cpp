@@ -3,6 +3,7 @@
 // turntable of views around the vertical axis. Run under `xvfb-run -a`.
 // Usage: vtk_render VOLUME(.mha|.mhd|.nii|.nii.gz|DICOM dir) --tf TF.json [--size N] [--frames N]
 //        [--sample-distance MM] [--mode composite|mip] [--no-shade] [--save FIRST.png]
+//        [--camera PX,PY,PZ,FX,FY,FZ,UX,UY,UZ,ANGLE]
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDICOMImageReader.h>
@@ -28,6 +29,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "bench_util.h"
 
@@ -38,7 +40,18 @@ struct Args {
     int size = 512, frames = 36;
     double sampleDistance = 0;  // 0 = half the smallest spacing, as Lucent's default
     bool shade = true;
+    // --camera: position, focal point, view up (world mm) and view angle (degrees) of the first
+    // view, e.g. the "camera" of `lucent bench render --json`; without it VTK frames the volume
+    // itself (ResetCamera: its bounding sphere, farther away than Lucent's fit).
+    std::vector<double> camera;
 };
+
+std::vector<double> parseNumbers(const std::string& text) {
+    std::vector<double> v;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');) v.push_back(std::stod(item));
+    return v;
+}
 
 bool parse(int argc, char** argv, Args& a) {
     if (argc < 2) return false;
@@ -53,8 +66,10 @@ bool parse(int argc, char** argv, Args& a) {
         else if (k == "--mode") a.mode = next();
         else if (k == "--no-shade") a.shade = false;
         else if (k == "--save") a.save = next();
+        else if (k == "--camera") a.camera = parseNumbers(next());
         else return false;
     }
+    if (!a.camera.empty() && a.camera.size() != 10) return false;
     return !a.tf.empty() || a.mode == "mip";
 }
 
@@ -90,7 +105,8 @@ int main(int argc, char** argv) {
     Args a;
     if (!parse(argc, argv, a)) {
         std::fprintf(stderr, "usage: vtk_render VOLUME --tf TF.json [--size N] [--frames N] [--sample-distance MM] "
-                             "[--mode composite|mip] [--no-shade] [--save PNG]\n");
+                             "[--mode composite|mip] [--no-shade] [--save PNG]\n"
+                             "       [--camera PX,PY,PZ,FX,FY,FZ,UX,UY,UZ,ANGLE]\n");
         return 1;
     }
     vtkSmartPointer<vtkImageData> image = readVolume(a.input);
@@ -150,11 +166,20 @@ int main(int argc, char** argv) {
     image->GetBounds(bounds);
     const double centre[3] = {(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2};
     vtkCamera* camera = renderer->GetActiveCamera();
-    camera->SetFocalPoint(centre);
-    camera->SetPosition(centre[0], centre[1] - 1000, centre[2]);
-    camera->SetViewUp(0, 0, 1);
-    camera->SetViewAngle(30);
-    renderer->ResetCamera();
+    if (a.camera.empty()) {
+        camera->SetFocalPoint(centre);
+        camera->SetPosition(centre[0], centre[1] - 1000, centre[2]);
+        camera->SetViewUp(0, 0, 1);
+        camera->SetViewAngle(30);
+        renderer->ResetCamera();
+    } else {
+        const auto& c = a.camera;
+        camera->SetPosition(c[0], c[1], c[2]);
+        camera->SetFocalPoint(c[3], c[4], c[5]);
+        camera->SetViewUp(c[6], c[7], c[8]);
+        camera->SetViewAngle(c[9]);
+        renderer->ResetCameraClippingRange();
+    }
 
     window->Render();  // warm-up: builds the mapper's internal tables
     if (!a.save.empty()) {
@@ -170,6 +195,7 @@ int main(int argc, char** argv) {
     std::vector<double> times;
     for (int f = 0; f < a.frames; ++f) {
         camera->Azimuth(360.0 / a.frames);
+        renderer->ResetCameraClippingRange();  // the near and far planes around the volume
         const double t0 = bench::nowMs();
         window->Render();
         times.push_back(bench::nowMs() - t0);

@@ -57,6 +57,14 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     }
     const TimingStats s = summarize(times);
     const Vec3i d = volume->dims();
+    // The first view's camera, so that a comparison (bench/vtk_render --camera) renders the same.
+    const render::Camera first = render::cameraFor(*volume, *options, 0.0);
+    auto triple = [](const Vec3d& v) { return nlohmann::json{v.x, v.y, v.z}; };
+    const nlohmann::json camera = {{"position", triple(first.position)},
+                                   {"focal_point", triple(first.focalPoint)},
+                                   {"view_up", triple(first.viewUp)},
+                                   {"view_angle_deg", first.viewAngleDeg},
+                                   {"parallel", first.parallel}};
     nlohmann::json j = {{"benchmark", "render"},
                         {"input", b.render.input.input},
                         {"dims", {d.x, d.y, d.z}},
@@ -75,7 +83,8 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
                         {"mean_ms", s.meanMs},
                         {"samples_per_frame", b.frames ? samples / b.frames : 0},
                         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
-                        {"peak_rss_mb", peakRssMb()}};
+                        {"peak_rss_mb", peakRssMb()},
+                        {"camera", camera}};
     if (b.json) {
         std::printf("%s\n", j.dump(2).c_str());
     } else {
