@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <lucent/io/file_util.h>
+#include <lucent/io/gif_writer.h>
 #include <lucent/io/png_writer.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
@@ -20,6 +22,9 @@ int run(const CLI::App* cmd, RenderCli& c) {
     if (!options) return reportError(options.error());
     if (c.turntable < 0 || c.turntable > 3600) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--turntable must be 1..3600 frames"));
+    }
+    if (!c.gif.empty() && c.turntable == 0) {
+        return reportError(makeError(ErrorCode::InvalidArgument, "--gif needs --turntable N (the frames to animate)"));
     }
     auto loaded = loadInput(c.input);
     if (!loaded) return reportError(loaded.error());
@@ -42,6 +47,8 @@ int run(const CLI::App* cmd, RenderCli& c) {
             return reportError(makeError(ErrorCode::Io, "cannot create the turntable output folder", c.output));
         }
     }
+    std::optional<io::GifAnimation> gif;
+    if (!c.gif.empty()) gif.emplace(setup->params.width, setup->params.height, 10);
     ProgressBar bar("rendering");
     for (int f = 0; f < frames; ++f) {
         render::Scene scene = setup->scene;
@@ -66,6 +73,12 @@ int run(const CLI::App* cmd, RenderCli& c) {
         const auto& img = result->image;
         auto written = io::writePng(path, img.width, img.height, 4, img.rgba);
         if (!written) return reportError(written.error());
+        if (gif) {
+            if (auto added = gif->addFrame(img.rgba); !added) return reportError(added.error());
+        }
+    }
+    if (gif) {
+        if (auto written = gif->write(c.gif); !written) return reportError(written.error());
     }
     return 0;
 }

@@ -14,7 +14,7 @@ namespace lucent::cli {
 struct RenderCli {
     InputOptions input;
     std::string output, preset, tf, mode, iso, size = "512x512", view = "anterior", crop, background, scene,
-        saveScene, interpolation = "trilinear", planesPoint, planesWindow;
+        saveScene, interpolation = "trilinear", planesPoint, planesWindow, gif;
     std::vector<std::string> clip;
     double azimuth = 0, elevation = 0, roll = 0, zoom = 1, dolly = 1, viewAngle = 30, sampleDistance = 0,
            shift = 0, ambient = 0, diffuse = 0, specular = 0, specularPower = 0, earlyTermination = 0.99;
@@ -24,7 +24,7 @@ struct RenderCli {
 };
 
 // Adds INPUT, the reader options and every render flag (appearance, camera, quality) to cmd.
-// withOutput: also -o/--output, --save-scene and --turntable (render, not bench).
+// withOutput: also -o/--output, --save-scene, --turntable and --gif (render, not bench).
 void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput);
 
 // Maps the parsed flags (and a --scene file) to RenderOptions; fills c.input.input from the

@@ -129,6 +129,8 @@ TEST(Cli, BadSliceSurfaceAndRenderRequestsWriteNothing) {
         {"surface " + in + " -o " + quote(out("f.stl").string()) + " --iso 99999", out("f.stl")},
         {"render " + in + " -o " + quote(out("g.png").string()) + " --preset no-such-preset", out("g.png")},
         {"render " + in + " -o " + quote(out("h.png").string()) + " --sample-distance -1", out("h.png")},
+        {"render " + in + " -o " + quote(out("i.png").string()) + " --gif " + quote(out("i.gif").string()),
+         out("i.gif")},
     };
     for (const Case& c : cases) {
         RunResult r = runLucent(c.args);
@@ -155,6 +157,31 @@ TEST(Cli, RenderWritesAPngOfTheRequestedSize) {
     };
     EXPECT_EQ(be32(16), 96u);  // IHDR width
     EXPECT_EQ(be32(20), 64u);  // IHDR height
+}
+
+// A turntable with --gif: the PNG frames and one GIF89a of the requested size.
+TEST(Cli, TurntableWritesFramesAndAnAnimatedGif) {
+    test::TempDir dir;
+    const auto nii = dir / "head.nii.gz";
+    ASSERT_EQ(runLucent("phantom " + quote(nii.string()) + " --dims 32,36,32 --spacing 4,4,4").exitCode, 0);
+    const auto frames = dir / "frames", gif = dir / "turn.gif";
+    RunResult r = runLucent("render " + quote(nii.string()) + " -o " + quote(frames.string()) +
+                            " --turntable 3 --size 40x30 --gif " + quote(gif.string()));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* name : {"frame_000.png", "frame_001.png", "frame_002.png"}) {
+        EXPECT_TRUE(std::filesystem::exists(frames / name)) << name;
+    }
+    const std::string bytes = slurp(gif);
+    ASSERT_GT(bytes.size(), 13u);
+    EXPECT_EQ(bytes.substr(0, 6), "GIF89a");
+    EXPECT_EQ(unsigned(std::uint8_t(bytes[6])) | unsigned(std::uint8_t(bytes[7])) << 8, 40u);  // width
+    EXPECT_EQ(unsigned(std::uint8_t(bytes[8])) | unsigned(std::uint8_t(bytes[9])) << 8, 30u);  // height
+    // One image descriptor per frame: count the frames' graphic control blocks (21 F9 04).
+    int controls = 0;
+    for (std::size_t i = 0; i + 2 < bytes.size(); ++i) {
+        controls += bytes[i] == '\x21' && bytes[i + 1] == '\xF9' && bytes[i + 2] == '\x04';
+    }
+    EXPECT_EQ(controls, 3);
 }
 
 // The Philips phantom's PatientID is "PLASTIC" (SOURCES.md): it must appear only on request.
