@@ -18,6 +18,8 @@ $L slice "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-axial.png" --plane axi
   --wl-preset brain --labels 2>/dev/null
 $L render "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-planes.png" --planes-only --planes-window 80,40 \
   --azimuth 35 --elevation 25 --size 384x384 2>/dev/null
+$L render "$D/ct_head_phantom_philips_1mm_dicom" -o out/turntable --preset ct-bone --size 192x192 --turntable 24 \
+  --gif "$O/ct-phantom-turntable.gif"
 $L phantom out/head-phantom.nii.gz >/dev/null
 $L render out/head-phantom.nii.gz -o "$O/head-phantom.png" --preset ct-skin-bone --size 384x384
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
