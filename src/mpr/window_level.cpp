@@ -51,6 +51,10 @@ WindowLevel fullRangeWindow(const ValueRange& range) {
     return {w > 0 ? w : 1.0, 0.5 * (range.max + range.min)};
 }
 
+WindowLevel defaultWindowLevel(const ModalityGuess& modality, const ValueRange& range) {
+    return modality.modality == "CT" ? WindowLevel{400, 40} : fullRangeWindow(range);
+}
+
 std::uint8_t applyWindow(double x, const WindowLevel& wl) {
     const double c = wl.level, w = wl.window;
     double y = 0;

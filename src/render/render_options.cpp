@@ -4,6 +4,7 @@
 #include <fstream>
 #include <lucent/render/render_options.h>
 #include <lucent/transfer/presets.h>
+#include <lucent/volume/modality_guess.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -98,7 +99,7 @@ Result<transfer::Appearance> chooseAppearance(const Volume& volume,
                                               std::string& presetName) {
     if (o.appearance) return *o.appearance;
     if (!o.tfPath.empty()) return transfer::loadAppearanceFile(o.tfPath);
-    presetName = o.preset.empty() ? transfer::autoPresetName(volume.info(), range) : o.preset;
+    presetName = o.preset.empty() ? transfer::autoPresetName(volume, range) : o.preset;
     return transfer::loadPreset(presetName);
 }
 
@@ -200,7 +201,7 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
         if (o.planesWindow) {
             planes.window = *o.planesWindow;
         } else {
-            const bool ct = s.volume->info().modality == "CT" || range.min <= -900;
+            const bool ct = guessModality(*s.volume, range).modality == "CT";
             planes.window = ct ? transfer::ValueInterval{40 - 200, 40 + 200} : transfer::ValueInterval{range.min, range.max};
         }
         planes.volume = !o.planesOnly;

@@ -1,6 +1,5 @@
-#include <algorithm>
-#include <cctype>
 #include <lucent/transfer/presets.h>
+#include <lucent/volume/modality_guess.h>
 
 namespace lucent::transfer {
 
@@ -25,14 +24,15 @@ Result<Appearance> loadPreset(std::string_view name) {
                      "unknown preset '" + std::string(name) + "'; the presets are: " + list);
 }
 
-std::string autoPresetName(const VolumeInfo& info, const ValueRange& range) {
-    std::string modality = info.modality;
-    std::transform(modality.begin(), modality.end(), modality.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
-    if (modality == "CT" || range.min <= -900) return "ct-skin-bone";
-    if (modality == "MR" || modality == "MRI") return "mr-default";
+std::string presetForModality(std::string_view modality) {
+    if (modality == "CT") return "ct-skin-bone";
+    if (modality == "MR") return "mr-default";
     if (modality == "US") return "us-fetal";
     return "generic";
+}
+
+std::string autoPresetName(const Volume& volume, const ValueRange& range) {
+    return presetForModality(guessModality(volume, range).modality);
 }
 
 }  // namespace lucent::transfer

@@ -11,6 +11,7 @@
 
 #include <lucent/core/result.h>
 #include <lucent/mpr/reslice.h>
+#include <lucent/volume/modality_guess.h>
 #include <lucent/volume/volume.h>
 
 #include <cstdint>
@@ -43,6 +44,10 @@ Result<void> validate(const WindowLevel& windowLevel);
 // The default when none is given: the full data range (W = max - min, L = its middle; W = 1
 // for a constant volume).
 WindowLevel fullRangeWindow(const ValueRange& range);
+
+// The window a volume opens with: W400 L40 (soft tissue, HU) for CT (tagged or guessed, see
+// guessModality), else the full data range.
+WindowLevel defaultWindowLevel(const ModalityGuess& modality, const ValueRange& range);
 
 // The 8-bit gray value of one physical value.
 std::uint8_t applyWindow(double value, const WindowLevel& windowLevel);

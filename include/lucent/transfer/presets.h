@@ -25,8 +25,11 @@ std::vector<std::string> presetNames();
 // unknown name fails with InvalidArgument and a message listing the names.
 Result<Appearance> loadPreset(std::string_view name);
 
-// The preset used when none is asked for: CT modality (or a value range typical of HU,
-// min <= -900) -> ct-skin-bone, MR -> mr-default, US -> us-fetal, anything else -> generic.
-std::string autoPresetName(const VolumeInfo& info, const ValueRange& range);
+// The preset for a modality: CT -> ct-skin-bone, MR -> mr-default, US -> us-fetal, anything
+// else (or "") -> generic.
+std::string presetForModality(std::string_view modality);
+// The preset used when none is asked for: the one for guessModality(volume, range) (the tag,
+// else the guess from the values and the format).
+std::string autoPresetName(const Volume& volume, const ValueRange& range);
 
 }  // namespace lucent::transfer

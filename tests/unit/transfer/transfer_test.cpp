@@ -172,16 +172,20 @@ TEST(Presets, UnknownNameListsTheNames) {
 }
 
 TEST(Presets, AutomaticChoice) {
-    VolumeInfo info;
-    info.modality = "CT";
-    EXPECT_EQ(autoPresetName(info, {0, 255}), "ct-skin-bone");
-    info.modality = "";
-    EXPECT_EQ(autoPresetName(info, {-1024, 3000}), "ct-skin-bone");  // HU-like range
-    EXPECT_EQ(autoPresetName(info, {0, 255}), "generic");
-    info.modality = "MR";
-    EXPECT_EQ(autoPresetName(info, {0, 800}), "mr-default");
-    info.modality = "US";
-    EXPECT_EQ(autoPresetName(info, {0, 255}), "us-fetal");
+    auto volume = Volume::create({{4, 4, 4}}, VoxelType::Int16);
+    ASSERT_TRUE(volume);
+    volume->info().modality = "CT";
+    EXPECT_EQ(autoPresetName(*volume, {0, 255}), "ct-skin-bone");
+    volume->info().modality = "";
+    EXPECT_EQ(autoPresetName(*volume, {-1024, 3000}), "ct-skin-bone");  // HU-like range
+    EXPECT_EQ(autoPresetName(*volume, {0, 255}), "generic");
+    volume->info().modality = "MR";
+    EXPECT_EQ(autoPresetName(*volume, {0, 800}), "mr-default");
+    volume->info().modality = "US";
+    EXPECT_EQ(autoPresetName(*volume, {0, 255}), "us-fetal");
+    volume->info().modality = "";
+    volume->info().sourceFormat = "nifti";
+    EXPECT_EQ(autoPresetName(*volume, {0, 800}), "mr-default");  // guessed
 }
 
 }  // namespace
