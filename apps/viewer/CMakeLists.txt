@@ -11,7 +11,8 @@ add_library(lucent_viewer STATIC
   viewer_window.cpp
   viewer_app.cpp
   appearance_panel.cpp
-  tf_editor.cpp)
+  tf_editor.cpp
+  wheel_guard.cpp)
 target_include_directories(lucent_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lucent_viewer PUBLIC lucent::lucent Qt6::Widgets PRIVATE lucent_warnings)
 target_compile_features(lucent_viewer PUBLIC cxx_std_20)

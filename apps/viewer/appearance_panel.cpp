@@ -341,6 +341,7 @@ void AppearancePanel::changed(bool full) {
 void AppearancePanel::setVolume(std::shared_ptr<const Volume> volume) {
     volume_ = std::move(volume);
     range_ = volume_ ? std::optional(volume_->range()) : std::nullopt;
+    guess_ = volume_ ? guessModality(*volume_, *range_) : ModalityGuess{};
     editor_->setHistogram(std::nullopt);
     if (volume_) startHistogram();
     updateCropRanges();
@@ -353,8 +354,21 @@ void AppearancePanel::setVolume(std::shared_ptr<const Volume> volume) {
             appearance_ = appearance_.resolvedFor(*range_);
         }
     } else {
+        // A new volume starts fresh: the previous one's preset, mode, shift, crop and scene
+        // extras do not carry over ("automatic" is re-run for it).
+        {
+            const bool was = updating_;
+            updating_ = true;
+            presetBox_->setCurrentIndex(0);
+            modeBox_->setCurrentIndex(0);
+            shiftBox_->setValue(0);
+            updating_ = was;
+        }
         cropBox_.reset();
         sampleDistanceMm_ = 0;
+        planesPoint_.reset();
+        planesWindow_.reset();
+        planesOnly_ = false;
         reloadFromPreset();
     }
     syncWidgets();
@@ -383,24 +397,50 @@ void AppearancePanel::reloadFromPreset(bool keepSceneChoices) {
         return;
     }
     std::string name = presetBox_->currentData().toString().toStdString();
-    if (name.empty()) name = transfer::autoPresetName(volume_->info(), *range_);
+    if (name.empty()) name = transfer::presetForModality(guess_.modality);
     auto preset = transfer::loadPreset(name);
     if (!preset) {
-        presetInfo_->setText(QString::fromStdString(preset.error().message));
+        presetError_ = preset.error().message;
         syncWidgets();
         return;
     }
+    presetError_.clear();
     appearance_ = preset->resolvedFor(*range_);
     appearance_.shift(shiftBox_->value());
-    presetInfo_->setText(QString("%1: %2").arg(QString::fromStdString(name), QString::fromStdString(appearance_.description)));
     syncWidgets();
 }
 
 void AppearancePanel::editorChanged(bool final) {
     appearance_.scalarOpacity = editor_->opacity();
     appearance_.color = editor_->color();
-    edited_ = true;
+    if (!edited_) {
+        edited_ = true;
+        updatePresetInfo();  // once: a new text relayouts the column (not on every drag step)
+    }
     changed(final);
+}
+
+void AppearancePanel::updatePresetInfo() {
+    if (!presetError_.empty()) {
+        presetInfo_->setText(QString::fromStdString(presetError_));
+        return;
+    }
+    if (!volume_) {
+        presetInfo_->clear();
+        return;
+    }
+    // What is shown: the preset (for "automatic": the one picked, and the modality it was
+    // picked for), the description of the appearance in use (a scene's inline one included).
+    // Edited curves (a scene's inline appearance too) name the preset they came from.
+    const std::string picked = transfer::presetForModality(guess_.modality);
+    std::string name = presetBox_->currentData().toString().toStdString();
+    const bool automatic = name.empty();
+    if (automatic) name = picked;
+    if (edited_ && !appearance_.name.empty()) name = appearance_.name;
+    QString text = QString("%1: %2").arg(QString::fromStdString(name), QString::fromStdString(appearance_.description));
+    if (edited_) text += " (edited)";
+    if (automatic && name == picked) text += QString("\nautomatic for %1").arg(QString::fromStdString(guess_.describe()));
+    presetInfo_->setText(text);
 }
 
 void AppearancePanel::editIso(const std::function<void(transfer::IsoSurfaceStyle&)>& edit) {
@@ -427,6 +467,7 @@ void AppearancePanel::setOptions(const render::RenderOptions& o) {
     shiftBox_->setValue(o.appearance ? 0.0 : o.shiftHu);
     updating_ = false;
     edited_ = o.appearance.has_value();
+    if (edited_) presetError_.clear();
     isoValues_ = o.isoValues;
     if (o.appearance) {
         appearance_ = *o.appearance;
@@ -577,6 +618,7 @@ void AppearancePanel::syncWidgets() {
     updating_ = was;
     syncIsoWidgets();
     updateEnabled();
+    updatePresetInfo();
 }
 
 void AppearancePanel::updateLabels() {

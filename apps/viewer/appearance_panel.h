@@ -30,6 +30,7 @@
 
 #include <lucent/render/render_options.h>
 #include <lucent/transfer/appearance.h>
+#include <lucent/volume/modality_guess.h>
 #include <lucent/volume/volume.h>
 
 #include "tf_editor.h"
@@ -60,6 +61,8 @@ public:
     bool appearanceEdited() const { return edited_; }
     // The render mode the options give ("preset default" resolved through the appearance).
     std::string effectiveMode() const;
+    // The volume's modality as "automatic" sees it (tag or guess).
+    const ModalityGuess& modalityGuess() const { return guess_; }
 
     // Called after every change; full is false while a slider or an editor point is dragged.
     std::function<void(bool full)> onChanged;
@@ -69,6 +72,8 @@ public:
     QComboBox* presetBox() const { return presetBox_; }
     QComboBox* modeBox() const { return modeBox_; }
     QDoubleSpinBox* shiftBox() const { return shiftBox_; }
+    // The preset's description under the preset box (and, for "automatic", the modality).
+    QLabel* presetInfo() const { return presetInfo_; }
     TfEditor* tfEditor() const { return editor_; }
     QCheckBox* shadingBox() const { return shadingBox_; }
     // 0 ambient, 1 diffuse, 2 specular, 3 specular power.
@@ -92,6 +97,7 @@ private:
     void syncWidgets();        // every control from the state (no onChanged)
     void syncIsoWidgets();
     void updateLabels();
+    void updatePresetInfo();
     void updateCropRanges();
     void updateEnabled();
     void changed(bool full);
@@ -103,8 +109,10 @@ private:
 
     std::shared_ptr<const Volume> volume_;
     std::optional<ValueRange> range_;
+    ModalityGuess guess_;  // what "automatic" picks the preset for
     transfer::Appearance appearance_;
     bool edited_ = false;
+    std::string presetError_;  // the preset failed to load: shown instead of its description
     bool optionsPending_ = false;  // setOptions() before setVolume(): keep them for the volume
     bool updating_ = false;        // widgets being set from the state: no onChanged
     std::vector<double> isoValues_;  // a scene's "iso" list without an inline appearance

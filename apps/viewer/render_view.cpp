@@ -95,6 +95,7 @@ void RenderView::resetView() {
     panRightMm_ = 0;
     panUpMm_ = 0;
     request(true);
+    if (onViewChanged) onViewChanged();
 }
 
 double RenderView::mmPerPixelAtFocus() const {
@@ -130,6 +131,7 @@ void RenderView::orbit(double dAzimuthDeg, double dElevationDeg, bool coarse) {
     } else {
         request(true);
     }
+    if (onViewChanged) onViewChanged();
 }
 
 render::RenderOptions RenderView::currentOptions() const {

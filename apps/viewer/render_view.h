@@ -87,6 +87,8 @@ public:
 
     // Called on the UI thread after each displayed frame (full: whether it was full quality).
     std::function<void(bool full)> onFrame;
+    // Called when the orbit changes or is reset (the owner shows which view this is).
+    std::function<void()> onViewChanged;
 
     // The generation of the latest request (each request bumps it).
     std::uint64_t requestedGeneration() const { return generation_.load(); }

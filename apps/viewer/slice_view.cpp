@@ -1,6 +1,9 @@
 #include "slice_view.h"
 
+#include <QAbstractSpinBox>
+#include <QApplication>
 #include <QKeyEvent>
+#include <QLineEdit>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -181,7 +184,21 @@ void SliceView::mousePressEvent(QMouseEvent* event) {
     }
 }
 
+void SliceView::takeFocusOnHover() {
+    if (hasFocus()) return;
+    // Not while text is being typed elsewhere (a W/L number, a spin box in the panel).
+    const QWidget* focus = QApplication::focusWidget();
+    if (focus && (qobject_cast<const QLineEdit*>(focus) || qobject_cast<const QAbstractSpinBox*>(focus))) return;
+    setFocus(Qt::MouseFocusReason);
+}
+
+void SliceView::enterEvent(QEnterEvent* event) {
+    takeFocusOnHover();
+    QWidget::enterEvent(event);
+}
+
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
+    if (event->buttons() == Qt::NoButton) takeFocusOnHover();
     if ((event->buttons() & Qt::LeftButton)) {
         if (auto w = worldAt(event->position())) {
             crosshair_ = *w;

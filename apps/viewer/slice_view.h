@@ -2,7 +2,8 @@
 // (lucent::mpr::reslice + window/level), radiological convention, with orientation labels on
 // the four sides and the crosshair drawn. Wheel, arrow and page keys scroll voxel layers, a left
 // click moves the crosshair to the clicked point, right-drag changes window/level; the owner links
-// the views through the callbacks.
+// the views through the callbacks. The view under the mouse takes the keyboard focus (arrow
+// keys scroll it without a click that would move the crosshair).
 #pragma once
 
 #include <QImage>
@@ -63,10 +64,12 @@ protected:
     void wheelEvent(QWheelEvent* event) override;
     void keyPressEvent(QKeyEvent* event) override;
     void mouseDoubleClickEvent(QMouseEvent* event) override;
+    void enterEvent(QEnterEvent* event) override;
 
 private:
     void reslice();
     void rewindow();  // gray_ from slice_ under the current window/level
+    void takeFocusOnHover();
     QRectF imageRect() const;
 
     mpr::Orientation orientation_;

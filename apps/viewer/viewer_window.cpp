@@ -31,14 +31,13 @@
 #include <lucent/surface/isosurface.h>
 #include <lucent/surface/mesh_writers.h>
 #include <lucent/transfer/presets.h>
+#include <lucent/volume/modality_guess.h>
+
+#include "wheel_guard.h"
 
 namespace lucent::viewer {
 
 namespace {
-
-bool looksLikeCt(const Volume& volume, const ValueRange& range) {
-    return volume.info().modality == "CT" || range.min <= -900;
-}
 
 // The standard views: toolbar letter, name.
 const std::pair<const char*, const char*> kStandardViews[] = {
@@ -139,8 +138,26 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         windowBox_->addItem(QString("%1 (W%2 L%3)").arg(p.name).arg(p.windowLevel.window).arg(p.windowLevel.level),
                             QString(p.name));
     }
+    windowBox_->addItem("custom", QString("custom"));  // after a right-drag or typed numbers
+    windowBox_->setToolTip("the slice views' window/level (right-drag in a slice view changes it)");
+    // The numbers of the window/level in use; typing them sets a custom window.
+    auto* windowRow = new QWidget(viewGroup);
+    auto* windowRowLayout = new QHBoxLayout(windowRow);
+    windowRowLayout->setContentsMargins(0, 0, 0, 0);
+    windowSpin_ = new QDoubleSpinBox(windowRow);
+    levelSpin_ = new QDoubleSpinBox(windowRow);
+    windowSpin_->setRange(1e-3, 1e7);
+    levelSpin_->setRange(-1e7, 1e7);
+    for (auto* spin : {windowSpin_, levelSpin_}) {
+        spin->setKeyboardTracking(false);  // applied on Enter or when focus leaves
+        spin->setDecimals(0);
+        windowRowLayout->addWidget(spin, 1);
+    }
+    windowSpin_->setPrefix("W ");
+    levelSpin_->setPrefix("L ");
     viewBox_ = new QComboBox(viewGroup);
     for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"}) viewBox_->addItem(v, QString(v));
+    viewBox_->addItem("custom", QString("custom"));  // after an orbit or a scene's own camera
     auto* reset = new QPushButton("Reset 3D view", viewGroup);
     frameLabel_ = new QLabel("-", viewGroup);
     frameLabel_->setWordWrap(true);
@@ -153,6 +170,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     // A long file name must not widen the column (the label clips it).
     infoLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     form->addRow("W/L", windowBox_);
+    form->addRow(windowRow);
     form->addRow("View", viewBox_);
     form->addRow(reset);
     form->addRow("Frame", frameLabel_);
@@ -163,6 +181,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     sideLayout->addWidget(viewGroup);
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
+    guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
     outer->addWidget(side);
     setCentralWidget(central);
 
@@ -173,13 +192,22 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         panel_->applyTo(o);
         render_->setBaseOptions(o, full);
     };
-    QObject::connect(windowBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+    // Choosing an entry applies it, also when it is the one shown (after a drag it is "custom").
+    const auto applyWindowEntry = [this](int i) {
         const auto name = windowBox_->itemData(i).toString().toStdString();
+        if (name == "custom") return;  // keeps the window in use
         const auto wl = name.empty() ? std::optional(defaultWindow_) : mpr::windowPreset(name);
-        if (!wl) return;
-        for (auto* v : {axial_, coronal_, sagittal_}) v->setWindowLevel(*wl);
-    });
+        if (wl) setWindowLevel(*wl, false);
+    };
+    QObject::connect(windowBox_, &QComboBox::currentIndexChanged, this, applyWindowEntry);
+    QObject::connect(windowBox_, &QComboBox::activated, this, applyWindowEntry);
+    for (auto* spin : {windowSpin_, levelSpin_}) {
+        QObject::connect(spin, &QDoubleSpinBox::valueChanged, this, [this] {
+            setWindowLevel({windowSpin_->value(), levelSpin_->value()}, true);
+        });
+    }
     QObject::connect(viewBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        if (viewBox_->itemData(i).toString() == "custom") return;  // shows the camera, sets nothing
         render::RenderOptions o = render_->baseOptions();
         o.view = viewBox_->itemData(i).toString().toStdString();
         o.camera.reset();  // a standard view replaces a scene file's explicit camera
@@ -191,10 +219,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
 
     for (auto* v : {axial_, coronal_, sagittal_}) {
         v->onCrosshairChanged = [this](const Vec3d& p) { setCrosshair(p); };
-        v->onWindowLevelChanged = [this, v](const mpr::WindowLevel& wl) {
-            for (auto* other : {axial_, coronal_, sagittal_}) {
-                if (other != v) other->setWindowLevel(wl);
-            }
+        v->onWindowLevelChanged = [this](const mpr::WindowLevel& wl) {
+            setWindowLevel(wl, true);
             statusBar()->showMessage(QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
         };
         v->onDoubleClick = [this, v] { toggleMaximised(v); };
@@ -206,6 +232,7 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     // The frame label changes at most 4 times a second while coarse frames stream in: each new
     // text relayouts the side column (up to 17 ms of UI thread in --bench-interact).
     auto labelTimer = std::make_shared<QElapsedTimer>();
+    render_->onViewChanged = [this] { updateViewBox(); };
     render_->onFrame = [this, labelTimer](bool full) {
         if (!full && labelTimer->isValid() && labelTimer->elapsed() < 250) return;
         labelTimer->start();
@@ -461,50 +488,104 @@ bool ViewerWindow::openPath(const std::filesystem::path& path) {
 
 void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> result) {
     if (!result) {
+        pendingOptions_.reset();  // they were for this volume
         showError(result.error().describe());
         return;
     }
     lastError_.clear();
     auto volume = std::make_shared<const Volume>(std::move(result).value());
-    render::RenderOptions options = render_->baseOptions();
-    options.inputPath = path.string();
-    render_->setBaseOptions(options);
     const auto name = path.filename().empty() ? path.parent_path().filename() : path.filename();
-    setVolume(std::move(volume), QString::fromStdString(name.string()));
+    setVolume(std::move(volume), QString::fromStdString(name.string()), path.string());
 }
 
-void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString& title) {
+void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString& title,
+                             const std::string& inputPath) {
     volume_ = std::move(volume);
     const ValueRange range = volume_->range();
-    defaultWindow_ = looksLikeCt(*volume_, range) ? mpr::WindowLevel{400, 40} : mpr::fullRangeWindow(range);
-    const auto name = windowBox_->itemData(windowBox_->currentIndex()).toString().toStdString();
-    const auto preset = name.empty() ? std::nullopt : mpr::windowPreset(name);
-    for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, preset.value_or(defaultWindow_));
-    // The appearance panel resolves its preset for this volume (its histogram is computed in
-    // the background); the 3D view renders with the panel's choices.
+    // Everything that belongs to a volume starts fresh for this one: the appearance panel
+    // re-runs "automatic" (preset, mode, shift, crop), the slices get this volume's default
+    // window, the 3D view its default camera. The user's choices stay: the layout, the
+    // column, the render threads.
     panel_->setVolume(volume_);
+    const ModalityGuess& modality = panel_->modalityGuess();
+    defaultWindow_ = mpr::defaultWindowLevel(modality, range);
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, defaultWindow_);
+    {
+        const QSignalBlocker block(windowBox_);
+        windowBox_->setCurrentIndex(0);  // "default"
+    }
+    // Whole numbers for HU and 8-bit data; decimals for small float ranges.
+    const int decimals = range.max - range.min >= 100 ? 0 : range.max - range.min >= 1 ? 2 : 4;
+    for (auto* spin : {windowSpin_, levelSpin_}) {
+        const QSignalBlocker block(spin);
+        spin->setDecimals(decimals);
+        spin->setSingleStep(std::pow(10.0, -decimals) * (decimals == 0 ? std::max(1.0, std::round((range.max - range.min) / 200)) : 10));
+    }
+    showWindowLevel(defaultWindow_);
     panel_->setPlanesPoint(axial_->crosshair(), false);
     render_->setVolume(volume_);
-    render::RenderOptions options = render_->baseOptions();
+    render::RenderOptions options;
+    options.inputPath = inputPath;
+    options.threads = render_->baseOptions().threads;
     panel_->applyTo(options);
     render_->setBaseOptions(options);
     render_->setMarker(axial_->crosshair());
+    updateViewBox();
     const auto& d = volume_->dims();
     const auto& s = volume_->spacingMm();
-    infoLabel_->setText(QString("%1\n%2 x %3 x %4 voxels\n%5 x %6 x %7 mm\n%8 %9\nrange %10 .. %11")
+    infoLabel_->setText(QString("%1\n%2 x %3 x %4 voxels\n%5 x %6 x %7 mm\n%8\n%9, range %10 .. %11")
                             .arg(title).arg(d.x).arg(d.y).arg(d.z)
                             .arg(s.x, 0, 'g', 4).arg(s.y, 0, 'g', 4).arg(s.z, 0, 'g', 4)
-                            .arg(QString::fromStdString(volume_->info().modality))
+                            .arg(QString::fromStdString(modality.describe()))
                             .arg(toString(volume_->type()))
                             .arg(range.min, 0, 'g', 6).arg(range.max, 0, 'g', 6));
     setWindowTitle(QString("Lucent - %1").arg(title));
     statusBar()->showMessage(QString("loaded %1").arg(title), 5000);
+    if (pendingOptions_) {  // a scene's options given while this volume was loading
+        const render::RenderOptions pending = std::move(*pendingOptions_);
+        pendingOptions_.reset();
+        setRenderOptions(pending);
+    }
 }
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
+    if (!volume_ || loading_) {
+        // For the volume being opened: applied when it arrives (after its fresh start).
+        pendingOptions_ = options;
+        return;
+    }
     panel_->setOptions(options);  // the panel shows the scene's appearance, crop, ...
     render_->setBaseOptions(options);
     render_->resetView();  // the scene's camera as saved, without the previous orbit
+}
+
+void ViewerWindow::showWindowLevel(const mpr::WindowLevel& wl) {
+    const QSignalBlocker bw(windowSpin_), bl(levelSpin_);
+    windowSpin_->setValue(wl.window);
+    levelSpin_->setValue(wl.level);
+}
+
+void ViewerWindow::setWindowLevel(const mpr::WindowLevel& wl, bool custom) {
+    if (!mpr::validate(wl)) return;
+    for (auto* v : {axial_, coronal_, sagittal_}) {
+        if (v->windowLevel().window != wl.window || v->windowLevel().level != wl.level) v->setWindowLevel(wl);
+    }
+    showWindowLevel(wl);
+    if (custom) {
+        const QSignalBlocker block(windowBox_);
+        windowBox_->setCurrentIndex(windowBox_->findData(QString("custom")));
+    }
+}
+
+void ViewerWindow::updateViewBox() {
+    // The standard view's name while the camera is that view (zoom and pan keep it); "custom"
+    // once it is orbited or a scene gave its own camera.
+    const render::RenderOptions& o = render_->baseOptions();
+    const bool standard = !o.camera && o.azimuthDeg == 0 && o.elevationDeg == 0 && o.rollDeg == 0 &&
+                          render_->azimuthDeg() == 0 && render_->elevationDeg() == 0;
+    const int i = viewBox_->findData(standard ? QString::fromStdString(o.view) : QString("custom"));
+    const QSignalBlocker block(viewBox_);
+    viewBox_->setCurrentIndex(i >= 0 ? i : viewBox_->findData(QString("custom")));
 }
 
 Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {

@@ -6,6 +6,7 @@
 
 #include <QAbstractButton>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QGridLayout>
 #include <QLabel>
 #include <QMainWindow>
@@ -51,10 +52,18 @@ public:
     // The interactive chooser: a list of description, modality, images and size.
     static SeriesChooser dialogSeriesChooser(QWidget* parent);
     bool loading() const { return loading_; }
-    void setVolume(std::shared_ptr<const Volume> volume, const QString& title);
+    // Shows a new volume. Everything that belongs to a volume starts fresh (preset and mode
+    // back to automatic, shift, edited curves, crop, window/level "default", the 3D camera);
+    // what belongs to the user stays (layout, the side column). inputPath: what scenes record.
+    void setVolume(std::shared_ptr<const Volume> volume, const QString& title,
+                   const std::string& inputPath = {});
     std::shared_ptr<const Volume> volume() const { return volume_; }
-    // Options for the 3D view (from a scene file); keeps the panel's choices in sync.
+    // Options for the 3D view (from a scene file); keeps the panel's choices in sync. Without a
+    // volume, or while one loads, they wait for the volume being opened and apply to it.
     void setRenderOptions(const render::RenderOptions& options);
+    // The slice views' window/level (all three), shown in the W and L boxes; custom: the W/L
+    // box then says "custom" (a right-drag, typed numbers).
+    void setWindowLevel(const mpr::WindowLevel& windowLevel, bool custom);
 
     // Scene files: the same JSON `lucent render --scene` reads (input path, appearance, the
     // camera as displayed, size = the 3D view's). Loading opens the scene's input when it
@@ -104,6 +113,10 @@ public:
     QComboBox* presetBox() const { return presetBox_; }
     QComboBox* modeBox() const { return modeBox_; }
     QComboBox* viewBox() const { return viewBox_; }
+    QComboBox* windowBox() const { return windowBox_; }
+    QDoubleSpinBox* windowSpin() const { return windowSpin_; }
+    QDoubleSpinBox* levelSpin() const { return levelSpin_; }
+    QLabel* infoLabel() const { return infoLabel_; }
     AppearancePanel* appearancePanel() const { return panel_; }
 
 protected:
@@ -119,6 +132,8 @@ private:
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
     void exportMeshDialog();
     QWidget* gridCell(QWidget* view) const;
+    void showWindowLevel(const mpr::WindowLevel& windowLevel);  // the W and L boxes only
+    void updateViewBox();  // the standard view's name, or "custom" once orbited
 
     RenderView* render_ = nullptr;
     QWidget* renderHost_ = nullptr;  // the 3D view with its toolbar: the grid cell
@@ -132,6 +147,9 @@ private:
     QComboBox* modeBox_ = nullptr;
     QComboBox* windowBox_ = nullptr;
     QComboBox* viewBox_ = nullptr;
+    QDoubleSpinBox* windowSpin_ = nullptr;
+    QDoubleSpinBox* levelSpin_ = nullptr;
+    std::optional<render::RenderOptions> pendingOptions_;  // for the volume being opened
     QProgressBar* progress_ = nullptr;
     QWidget* maximised_ = nullptr;
     QLabel* frameLabel_ = nullptr;

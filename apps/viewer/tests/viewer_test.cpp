@@ -3,6 +3,8 @@
 // flag; there are no timing assertions. Oracles: the phantom's geometry (chosen here), the
 // dimensions SOURCES.md gives for the real dataset, and plain pixel comparisons.
 #include <QMouseEvent>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QStatusBar>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -1107,6 +1109,317 @@ private slots:
         QVERIFY(!failed.has_value());
         QVERIFY(failed.error().describe().find("x.png") != std::string::npos);
         QVERIFY(!QFile::exists(QString::fromStdString(bad)));
+    }
+    // ---- per-volume state (issue 18, defects 1, 2, 3, 5, 9) and the side column's wheel (4)
+
+    // After Load scene, the next volume opens with its own default camera, as in a fresh
+    // window, and Reset / double-click go back to that camera, not to the scene's.
+    void aSceneCameraDoesNotStickToTheNextVolume() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string first = (tmp.path() + "/small.mha").toStdString();
+        const std::string second = (tmp.path() + "/big.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(32, 3.0), first).has_value());
+        QVERIFY(io::writeVolume(*phantom(48, 5.0), second).has_value());
+        const std::string scenePath = (tmp.path() + "/scene.json").toStdString();
+        {
+            ViewerWindow w;
+            QVERIFY(showWithFile(w, first));
+            w.renderView()->orbit(70, 30, false);
+            QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+            QVERIFY(w.saveScene(scenePath).has_value());
+        }
+        ViewerWindow fresh;
+        QVERIFY(showWithFile(fresh, second));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(fresh.renderView(), 1), kFrameTimeoutMs);
+        const render::Camera reference = fresh.renderView()->lastCamera();
+
+        ViewerWindow w;
+        QVERIFY(showWithFile(w, first));
+        QVERIFY(w.loadScene(scenePath).has_value());
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+        QVERIFY(w.renderView()->baseOptions().camera.has_value());  // the scene's camera
+        QVERIFY(w.openPath(second));
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, 1), kFrameTimeoutMs);
+        QVERIFY(!view->baseOptions().camera.has_value());
+        QVERIFY2(length(view->lastCamera().position - reference.position) < 1e-6,
+                 qPrintable(QString("camera %1 mm from the fresh window's")
+                                .arg(length(view->lastCamera().position - reference.position))));
+        const double db = psnr(view->image(), fresh.renderView()->image());
+        QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB against a fresh window").arg(db)));
+        // Orbit, then double-click: back to this volume's default camera.
+        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(60, 20), Qt::LeftButton, Qt::NoModifier);
+        QVERIFY(view->azimuthDeg() != 0);
+        const int frames = view->fullFramesShown();
+        sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton, Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
+        QVERIFY(length(view->lastCamera().position - reference.position) < 1e-6);
+    }
+
+    // A CT in brain window, us-fetal, MIP and orbited, with the axial view maximised; then an
+    // MR (NIfTI, positive values) opens as in a fresh window: default W/L (its full range),
+    // automatic -> mr-default, preset default mode, default camera; the layout stays.
+    void openingAVolumeResetsWhatBelongsToTheVolumeAndKeepsTheLayout() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string ct = (tmp.path() + "/ct.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(40, 4.0), ct).has_value());
+        // The phantom shifted to non-negative values, as NIfTI (no modality tag).
+        auto mr = Volume::create(phantom(40, 4.0)->geometry(), VoxelType::Int16);
+        QVERIFY(mr.has_value());
+        {
+            auto source = phantom(40, 4.0);
+            for (std::int64_t k = 0; k < 40; ++k)
+                for (std::int64_t j = 0; j < 40; ++j)
+                    for (std::int64_t i = 0; i < 40; ++i) mr->setValue(i, j, k, source->value(i, j, k) + 1000);
+        }
+        const std::string mrPath = (tmp.path() + "/mr.nii").toStdString();
+        QVERIFY(io::writeVolume(*mr, mrPath).has_value());
+
+        ViewerWindow w;
+        QVERIFY(showWithFile(w, ct));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+        QCOMPARE(w.axialView()->windowLevel().window, 400.0);  // CT: W400 L40 by default
+        w.windowBox()->setCurrentIndex(w.windowBox()->findData(QString("brain")));
+        QCOMPARE(w.axialView()->windowLevel().window, 80.0);
+        w.presetBox()->setCurrentIndex(w.presetBox()->findData(QString("us-fetal")));
+        w.modeBox()->setCurrentIndex(w.modeBox()->findData(QString("mip")));
+        w.appearancePanel()->shiftBox()->setValue(50);
+        drag(w.renderView(), QPointF(100, 100), QPointF(50, 30), Qt::LeftButton, Qt::NoModifier);
+        QVERIFY(w.renderView()->azimuthDeg() != 0);
+        w.toggleMaximised(w.axialView());
+
+        QVERIFY(w.openPath(mrPath));
+        QCOMPARE(w.maximisedView(), static_cast<QWidget*>(w.axialView()));  // the user's layout
+        QCOMPARE(w.windowBox()->currentData().toString(), QString());     // "default"
+        const mpr::WindowLevel full = mpr::fullRangeWindow(w.volume()->range());
+        QCOMPARE(w.axialView()->windowLevel().window, full.window);
+        QCOMPARE(w.coronalView()->windowLevel().level, full.level);
+        QCOMPARE(w.windowSpin()->value(), full.window);
+        QCOMPARE(w.presetBox()->currentIndex(), 0);  // automatic
+        QCOMPARE(w.modeBox()->currentIndex(), 0);    // preset default
+        QCOMPARE(w.appearancePanel()->shiftBox()->value(), 0.0);
+        QCOMPARE(w.appearancePanel()->modalityGuess().modality, std::string("MR"));
+        QVERIFY2(w.appearancePanel()->presetInfo()->text().contains("mr-default"),
+                 qPrintable(w.appearancePanel()->presetInfo()->text()));
+        QCOMPARE(w.renderView()->azimuthDeg(), 0.0);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("anterior"));
+        w.toggleMaximised(nullptr);
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+
+        ViewerWindow fresh;
+        QVERIFY(showWithFile(fresh, mrPath));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(fresh.renderView(), 1), kFrameTimeoutMs);
+        QCOMPARE(w.renderView()->size(), fresh.renderView()->size());
+        QVERIFY(length(w.renderView()->lastCamera().position - fresh.renderView()->lastCamera().position) < 1e-6);
+        const double db = psnr(w.renderView()->image(), fresh.renderView()->image());
+        QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB against a fresh window").arg(db)));
+    }
+
+    // Volumes without a modality tag: "automatic" uses the guess and the panel says so.
+    void automaticGuessesTheModalityOfUntaggedVolumes() {
+        struct Case {
+            const char* path;
+            const char* modality;
+            const char* preset;
+        };
+        const Case cases[] = {
+            {"mri_t1_head_chris_nifti/chris_t1.nii.gz", "MR", "mr-default"},
+            {"us_3d_spine_phantom_plus/SpinePhantomFreehandReconstructed.mha", "US", "us-fetal"},
+        };
+        int tested = 0;
+        for (const Case& c : cases) {
+            const std::string path = sharedData(c.path);
+            if (!std::filesystem::exists(path)) {
+                qWarning("shared data %s not present: skipped", c.path);
+                continue;
+            }
+            ViewerWindow w;
+            QVERIFY2(showWithFile(w, path), w.lastError().c_str());
+            QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+            QVERIFY(w.renderView()->lastError().empty());
+            const QString info = w.appearancePanel()->presetInfo()->text();
+            QVERIFY2(info.startsWith(QString("%1:").arg(c.preset)), qPrintable(info));
+            QVERIFY2(info.contains(QString("%1 (guessed: ").arg(c.modality)), qPrintable(info));
+            QVERIFY2(w.infoLabel()->text().contains(QString("%1 (guessed: ").arg(c.modality)),
+                     qPrintable(w.infoLabel()->text()));
+            // The info box has no line starting with a space (it read " uint8").
+            for (const QString& line : w.infoLabel()->text().split('\n')) QVERIFY2(!line.startsWith(' '), qPrintable(line));
+            ++tested;
+        }
+        if (tested == 0) QSKIP("shared data mri_t1_head_chris_nifti and us_3d_spine_phantom_plus not present");
+    }
+
+    // The wheel over the side column scrolls it; an unfocused slider or combo box under the
+    // pointer keeps its value. Once a control has the focus (clicked), the wheel changes it.
+    void wheelOverTheSideColumnScrollsItWithoutChangingControls() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(1100, 600);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* area = w.findChild<QScrollArea*>();
+        QVERIFY(area);
+        QScrollBar* bar = area->verticalScrollBar();
+        QVERIFY2(bar->maximum() > 0, "the side column must be scrollable at this height");
+        QSlider* diffuse = w.appearancePanel()->lightingSlider(1);
+        QVERIFY(diffuse->isEnabled());
+        area->ensureWidgetVisible(diffuse);
+        bar->setValue(std::max(0, bar->value() - 20) == 0 ? bar->value() : bar->value() - 20);
+        area->ensureWidgetVisible(diffuse);
+        const int diffuseBefore = diffuse->value();
+        const int scrollBefore = bar->value();
+        const int delta = scrollBefore < bar->maximum() ? -120 : 120;  // down, unless at the end
+        sendWheel(diffuse, QPointF(diffuse->width() / 2.0, diffuse->height() / 2.0), delta);
+        QCOMPARE(diffuse->value(), diffuseBefore);
+        QVERIFY2(bar->value() != scrollBefore, qPrintable(QString("scroll %1 -> %2").arg(scrollBefore).arg(bar->value())));
+
+        QComboBox* mode = w.modeBox();
+        bar->setValue(0);
+        const int modeBefore = mode->currentIndex();
+        sendWheel(mode, QPointF(mode->width() / 2.0, mode->height() / 2.0), -120);
+        QCOMPARE(mode->currentIndex(), modeBefore);
+        QVERIFY(bar->value() > 0);
+
+        // Focused: the wheel is the control's.
+        w.activateWindow();
+        if (!QTest::qWaitForWindowActive(&w)) QSKIP("the window cannot be activated on this platform");
+        diffuse->setFocus(Qt::MouseFocusReason);
+        QVERIFY(diffuse->hasFocus());
+        sendWheel(diffuse, QPointF(diffuse->width() / 2.0, diffuse->height() / 2.0), 120);
+        QVERIFY(diffuse->value() != diffuseBefore);
+    }
+
+    // Window/level: the numbers are shown and editable; a right-drag makes the box say
+    // "custom"; choosing an entry (even the one shown) applies it.
+    void windowLevelHasNumbersCustomAndReselectablePresets() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(900, 700);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        SliceView* axial = w.axialView();
+        QCOMPARE(w.windowSpin()->value(), 400.0);  // the CT default
+        QCOMPARE(w.levelSpin()->value(), 40.0);
+        const QPointF c(axial->width() / 2.0, axial->height() / 2.0);
+        drag(axial, c, QPointF(40, 20), Qt::RightButton, Qt::NoModifier);
+        const mpr::WindowLevel dragged = axial->windowLevel();
+        QVERIFY(dragged.window > 400);
+        QCOMPARE(w.windowBox()->currentData().toString(), QString("custom"));
+        QVERIFY(std::abs(w.windowSpin()->value() - dragged.window) < 0.5);
+        QVERIFY(std::abs(w.levelSpin()->value() - dragged.level) < 0.5);
+        // Choosing "default" with the keyboard (Home: the first entry) goes back to W400 L40.
+        QTest::keyClick(w.windowBox(), Qt::Key_Home);
+        QCOMPARE(axial->windowLevel().window, 400.0);
+        QCOMPARE(w.sagittalView()->windowLevel().level, 40.0);
+        QCOMPARE(w.windowSpin()->value(), 400.0);
+        // Typing a width: all three views, and the box says "custom".
+        QDoubleSpinBox* spin = w.windowSpin();
+        spin->setFocus();
+        spin->selectAll();
+        QTest::keyClicks(spin, "250");
+        QTest::keyClick(spin, Qt::Key_Return);
+        QCOMPARE(axial->windowLevel().window, 250.0);
+        QCOMPARE(w.coronalView()->windowLevel().window, 250.0);
+        QCOMPARE(w.windowBox()->currentData().toString(), QString("custom"));
+        // A preset chosen, dragged away from, chosen again: applied again.
+        const int brain = w.windowBox()->findData(QString("brain"));
+        w.windowBox()->setCurrentIndex(brain);
+        QCOMPARE(axial->windowLevel().window, 80.0);
+        drag(axial, c, QPointF(-30, 10), Qt::RightButton, Qt::NoModifier);
+        QVERIFY(axial->windowLevel().window != 80.0);
+        QCOMPARE(w.windowBox()->currentData().toString(), QString("custom"));
+        QTest::keyClick(w.windowBox(), Qt::Key_Home);
+        for (int i = 0; i < brain; ++i) QTest::keyClick(w.windowBox(), Qt::Key_Down);
+        QCOMPARE(w.windowBox()->currentIndex(), brain);
+        QCOMPARE(axial->windowLevel().window, 80.0);
+    }
+
+    // The slice view under the mouse takes the keyboard focus: arrow keys scroll it without
+    // a click, and the crosshair stays where it was in the slice's plane.
+    void hoverGivesTheSliceViewTheArrowKeys() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        SliceView* axial = w.axialView();
+        w.appearancePanel()->presetBox()->setFocus();
+        QVERIFY(w.focusWidget() != axial);
+        const Vec3d before = axial->crosshair();
+        const int index = axial->sliceIndex();
+        const QPointF p(axial->width() / 3.0, axial->height() / 3.0);
+        QEnterEvent enter(p, axial->mapTo(&w, p), axial->mapToGlobal(p));
+        QApplication::sendEvent(axial, &enter);
+        QCOMPARE(w.focusWidget(), static_cast<QWidget*>(axial));
+        QTest::keyClick(w.focusWidget(), Qt::Key_Up);
+        QCOMPARE(axial->sliceIndex(), index + 1);
+        QCOMPARE(axial->crosshair().x, before.x);  // not moved to the pointer
+        QCOMPARE(axial->crosshair().y, before.y);
+        // Moving the mouse over another view hands the focus to it.
+        SliceView* coronal = w.coronalView();
+        sendMouse(coronal, QEvent::MouseMove, QPointF(30, 30), Qt::NoButton, Qt::NoButton);
+        QCOMPARE(w.focusWidget(), static_cast<QWidget*>(coronal));
+    }
+
+    // The view box follows the camera: "custom" after an orbit, the view's name again after
+    // a standard view button.
+    void theViewBoxFollowsOrbiting() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("anterior"));
+        RenderView* view = w.renderView();
+        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(40, 0), Qt::LeftButton, Qt::NoModifier);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
+        QTest::mouseClick(w.standardViewButton("left"), Qt::LeftButton);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
+        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(0, 30), Qt::LeftButton, Qt::NoModifier);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
+        sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton, Qt::LeftButton);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
+    }
+
+    // Load scene with an edited (inline) appearance: the description under the preset box is
+    // the scene's, not the one of the volume shown before.
+    void thePresetDescriptionFollowsALoadedScene() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string input = (tmp.path() + "/phantom.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(32, 4.0), input).has_value());
+        const std::string scenePath = (tmp.path() + "/scene.json").toStdString();
+        {
+            ViewerWindow w;
+            QVERIFY(showWithFile(w, input));
+            w.presetBox()->setCurrentIndex(w.presetBox()->findData(QString("ct-bone")));
+            TfEditor* editor = w.appearancePanel()->tfEditor();
+            const int i = innerVisiblePoint(editor);
+            QVERIFY(i > 0);
+            const QRectF plot = editor->plotRect();
+            const QPointF from = editor->opacityPointPos(i);
+            dragMouse(editor, from, QPointF(from.x(), plot.bottom() - 0.7 * plot.height()), 4);
+            QVERIFY(w.appearancePanel()->appearanceEdited());
+            QVERIFY(w.appearancePanel()->presetInfo()->text().contains("(edited)"));
+            QVERIFY(w.saveScene(scenePath).has_value());
+        }
+        ViewerWindow w;
+        QVERIFY(showWithFile(w, input));
+        const QString before = w.appearancePanel()->presetInfo()->text();
+        QVERIFY2(before.startsWith("ct-skin-bone:"), qPrintable(before));
+        QVERIFY2(w.loadScene(scenePath).has_value(), w.lastError().c_str());
+        QVERIFY(w.appearancePanel()->appearanceEdited());
+        const QString after = w.appearancePanel()->presetInfo()->text();
+        QVERIFY2(after.startsWith("ct-bone:") && after.contains("(edited)"), qPrintable(after));
+        auto bone = transfer::loadPreset("ct-bone");
+        QVERIFY(bone.has_value());
+        QVERIFY2(after.contains(QString::fromStdString(bone->description)), qPrintable(after));
     }
 };
 
