@@ -207,7 +207,10 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         });
     }
     QObject::connect(viewBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
-        if (viewBox_->itemData(i).toString() == "custom") return;  // shows the camera, sets nothing
+        if (viewBox_->itemData(i).toString() == "custom") {  // shows the camera, sets nothing
+            updateViewBox();
+            return;
+        }
         render::RenderOptions o = render_->baseOptions();
         o.view = viewBox_->itemData(i).toString().toStdString();
         o.camera.reset();  // a standard view replaces a scene file's explicit camera

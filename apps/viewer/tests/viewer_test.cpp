@@ -1385,6 +1385,10 @@ private slots:
         QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
         sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton, Qt::LeftButton);
         QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
+        // Choosing "custom" by hand changes nothing: the box goes back to the view shown.
+        w.viewBox()->setCurrentIndex(w.viewBox()->findData(QString("custom")));
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
+        QCOMPARE(w.renderView()->baseOptions().view, std::string("left"));
     }
 
     // Load scene with an edited (inline) appearance: the description under the preset box is
