@@ -1425,6 +1425,41 @@ private slots:
         QVERIFY(bone.has_value());
         QVERIFY2(after.contains(QString::fromStdString(bone->description)), qPrintable(after));
     }
+    // `lucent view --scene S` (not headless): the scene's options are given before its volume
+    // is loaded in the background; the volume's fresh start must not wipe them.
+    void aSceneGivenBeforeItsVolumeLoadsAppliesToIt() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const std::string input = (tmp.path() + "/phantom.mha").toStdString();
+        QVERIFY(io::writeVolume(*phantom(32, 4.0), input).has_value());
+        const std::string scenePath = (tmp.path() + "/scene.json").toStdString();
+        {
+            ViewerWindow w;
+            QVERIFY(showWithFile(w, input));
+            w.presetBox()->setCurrentIndex(w.presetBox()->findData(QString("ct-bone")));
+            w.modeBox()->setCurrentIndex(w.modeBox()->findData(QString("mip")));
+            w.renderView()->orbit(40, 10, false);
+            QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+            QVERIFY(w.saveScene(scenePath).has_value());
+        }
+        auto scene = render::loadSceneFile(scenePath);
+        QVERIFY(scene.has_value());
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(700, 520);
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        w.setRenderOptions(*scene);
+        w.openPathAsync(input);
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading() && w.volume(), kFrameTimeoutMs);
+        QCOMPARE(w.presetBox()->currentData().toString(), QString("ct-bone"));
+        QCOMPARE(w.modeBox()->currentData().toString(), QString("mip"));
+        QVERIFY(w.renderView()->baseOptions().camera.has_value());
+        QVERIFY(length(w.renderView()->baseOptions().camera->position - scene->camera->position) < 1e-9);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
+        QVERIFY(w.renderView()->lastError().empty());
+    }
 };
 
 QTEST_MAIN(ViewerTest)
