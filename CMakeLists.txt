@@ -33,7 +33,8 @@ endif()
 
 # lucent_add_module(NAME DEPS...): a static library from src/NAME/*.cpp with public headers
 # under include/lucent/NAME. Dependencies follow core <- volume <- {io, transfer} <- {render,
-# surface, mpr}; a module may only link what comes before it.
+# surface, mpr}; a module may only link what comes before it (surface writes meshes through
+# io::AtomicFile).
 function(lucent_add_module name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
@@ -66,7 +67,7 @@ if(LUCENT_WITH_GDCM)
 endif()
 lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json)
 lucent_add_module(render DEPS lucent::transfer lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json xsimd)
-lucent_add_module(surface DEPS lucent::volume PRIVATE_DEPS meshoptimizer::meshoptimizer)
+lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 
 add_library(lucent_lucent INTERFACE)

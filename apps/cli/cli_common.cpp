@@ -105,6 +105,14 @@ Result<Volume> loadInput(const InputOptions& options) {
     return io::open(options.input, *readOptions);
 }
 
+Result<void> checkOutputs(const std::vector<std::string>& inputs, const std::vector<io::OutputPath>& outputs) {
+    std::vector<std::filesystem::path> paths;
+    for (const auto& input : inputs) {
+        if (!input.empty()) paths.emplace_back(input);
+    }
+    return io::checkOutputs(paths, outputs);
+}
+
 int reportError(const Error& error) {
     std::fprintf(stderr, "lucent: %s\n", error.describe().c_str());
     return exitCodeFor(error.code);

@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <lucent/core/parallel.h>
 #include <lucent/core/result.h>
+#include <lucent/io/output_guard.h>
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
 
@@ -39,6 +41,10 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& options);
 
 // io::open with a progress bar on a terminal and warnings printed to stderr.
 Result<Volume> loadInput(const InputOptions& options);
+
+// Refuses (InvalidArgument, exit 1) outputs that are, replace or lie inside one of the inputs;
+// see io::checkOutputs. Every subcommand calls it before loading anything.
+Result<void> checkOutputs(const std::vector<std::string>& inputs, const std::vector<io::OutputPath>& outputs);
 
 // Prints "lucent: <file>: <problem>" on stderr and returns the contract's exit code.
 int reportError(const Error& error);

@@ -15,12 +15,7 @@ struct ConvertOptions {
 };
 
 int runConvert(const ConvertOptions& o) {
-    std::error_code ec;
-    if (std::filesystem::exists(o.output, ec) &&
-        std::filesystem::weakly_canonical(o.output, ec) == std::filesystem::weakly_canonical(o.input.input, ec)) {
-        return reportError(makeError(ErrorCode::InvalidArgument, "output is the input; inputs are never modified",
-                                     o.output));
-    }
+    if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok) return reportError(ok.error());
     auto volume = loadInput(o.input);
     if (!volume) return reportError(volume.error());
     auto written = io::writeVolume(*volume, o.output);

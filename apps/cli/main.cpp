@@ -1,13 +1,36 @@
 // `lucent`: the command-line front end. Every subcommand lives in its own file and calls the
 // library; this file only wires them together.
+#include <csignal>
 #include <cstdio>
 #include <exception>
+#include <lucent/io/temporaries.h>
 #include <new>
 
 #include "cli_common.h"
 
+namespace {
+
+// SIGINT/SIGTERM/SIGHUP: remove the temporaries of writes in progress (async-signal-safe),
+// then die of the signal as the default action would, so the exit status still says so.
+extern "C" void removeTemporariesAndDie(int signal) {
+    lucent::io::removeTemporaries();
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);
+}
+
+void installSignalHandlers() {
+    struct sigaction action {};
+    action.sa_handler = removeTemporariesAndDie;
+    sigemptyset(&action.sa_mask);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&action.sa_mask, s);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &action, nullptr);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace lucent::cli;
+    installSignalHandlers();
     CLI::App app{"Lucent: medical volume rendering (DICOM, NIfTI, NRRD, MetaImage, image stacks, raw)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "lucent 0.1.0");

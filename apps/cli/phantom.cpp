@@ -29,6 +29,8 @@ int runPhantom(const PhantomCliOptions& o) {
     if (spacing->x <= 0 || spacing->y <= 0 || spacing->z <= 0) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--spacing must be positive"));
     }
+    // The phantom reads no input; the guard still refuses a folder path for a file output.
+    if (auto ok = checkOutputs({}, {{o.output, o.dicom}}); !ok) return reportError(ok.error());
     HeadPhantomOptions options;
     options.dims = {std::int64_t(dims->x), std::int64_t(dims->y), std::int64_t(dims->z)};
     options.spacingMm = *spacing;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <lucent/io/atomic_folder.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/gif_writer.h>
 #include <lucent/io/png_writer.h>
@@ -17,14 +18,31 @@ namespace lucent::cli {
 
 namespace {
 
+// "frame_000.png" (three or more digits): the files a turntable writes.
+bool isFrameName(const std::string& name) {
+    return name.size() >= 13 && name.compare(0, 6, "frame_") == 0 && name.compare(name.size() - 4, 4, ".png") == 0 &&
+           name.find_first_not_of("0123456789", 6) == name.size() - 4;
+}
+
 int run(const CLI::App* cmd, RenderCli& c) {
     auto options = toOptions(cmd, c);
     if (!options) return reportError(options.error());
-    if (c.turntable < 0 || c.turntable > 3600) {
+    if (cmd->count("--turntable") > 0 && (c.turntable < 1 || c.turntable > 3600)) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--turntable must be 1..3600 frames"));
     }
     if (!c.gif.empty() && c.turntable == 0) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--gif needs --turntable N (the frames to animate)"));
+    }
+    if (auto ok = checkOutputs({c.input.input, c.tf, c.scene},
+                               {{c.output, c.turntable > 0}, {c.saveScene}, {c.gif}});
+        !ok) {
+        return reportError(ok.error());
+    }
+    if (c.turntable == 0) {
+        if (auto ok = io::checkOutputExtension(c.output, {".png"}, "PNG"); !ok) return reportError(ok.error());
+    }
+    if (!c.gif.empty()) {
+        if (auto ok = io::checkOutputExtension(c.gif, {".gif"}, "GIF"); !ok) return reportError(ok.error());
     }
     auto loaded = loadInput(c.input);
     if (!loaded) return reportError(loaded.error());
@@ -40,12 +58,13 @@ int run(const CLI::App* cmd, RenderCli& c) {
 
     render::Renderer renderer;
     const int frames = c.turntable > 0 ? c.turntable : 1;
+    // The frames go into a temporary folder renamed onto -o at the end: an interrupted or
+    // failed turntable leaves nothing, and only an earlier turntable is ever replaced.
+    std::optional<io::AtomicFolder> folder;
     if (c.turntable > 0) {
-        std::error_code ec;
-        std::filesystem::create_directories(c.output, ec);
-        if (ec || !std::filesystem::is_directory(c.output)) {
-            return reportError(makeError(ErrorCode::Io, "cannot create the turntable output folder", c.output));
-        }
+        auto created = io::AtomicFolder::create(c.output, isFrameName);
+        if (!created) return reportError(created.error());
+        folder.emplace(std::move(created).value());
     }
     std::optional<io::GifAnimation> gif;
     if (!c.gif.empty()) gif.emplace(setup->params.width, setup->params.height, 10);
@@ -65,10 +84,10 @@ int run(const CLI::App* cmd, RenderCli& c) {
         auto result = frames == 1 ? render::renderImage(scene, params, progress) : renderer.render(scene, params, progress);
         if (!result) return reportError(result.error());
         std::filesystem::path path = c.output;
-        if (c.turntable > 0) {
+        if (folder) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%03d.png", f);
-            path /= name;
+            path = folder->path() / name;
         }
         const auto& img = result->image;
         auto written = io::writePng(path, img.width, img.height, 4, img.rgba);
@@ -79,6 +98,9 @@ int run(const CLI::App* cmd, RenderCli& c) {
     }
     if (gif) {
         if (auto written = gif->write(c.gif); !written) return reportError(written.error());
+    }
+    if (folder) {
+        if (auto committed = folder->commit(); !committed) return reportError(committed.error());
     }
     return 0;
 }

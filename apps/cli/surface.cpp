@@ -59,6 +59,7 @@ namespace {
 
 int runSurface(const SurfaceOptions& o) {
     if (auto ok = validateSurfaceOptions(o); !ok) return reportError(ok.error());
+    if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok) return reportError(ok.error());
     auto volume = loadInput(o.input);
     if (!volume) return reportError(volume.error());
     Stopwatch watch;

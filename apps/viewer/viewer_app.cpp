@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <lucent/io/output_guard.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 
@@ -338,6 +339,14 @@ int runViewer(int argc, char** argv) {
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
     if (input.empty() && sceneOptions) input = sceneOptions->inputPath;
     if (headless && input.empty()) return fail(1, "--screenshot needs an INPUT (or a scene file naming one)");
+    if (parser.isSet(screenshot)) {
+        // Before any loading: the screenshot must be a PNG name and must not overwrite an input.
+        const std::string out = parser.value(screenshot).toStdString();
+        if (auto ok = io::checkOutputExtension(out, {".png"}, "PNG"); !ok) return fail(1, ok.error().describe());
+        std::vector<std::filesystem::path> inputs{input};
+        if (parser.isSet(scene)) inputs.emplace_back(parser.value(scene).toStdString());
+        if (auto ok = io::checkOutputs(inputs, {{out}}); !ok) return fail(1, ok.error().describe());
+    }
 
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);

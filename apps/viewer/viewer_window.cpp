@@ -17,7 +17,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
-#include <QSaveFile>
+#include <QBuffer>
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QToolButton>
@@ -28,6 +28,7 @@
 
 #include <lucent/io/file_util.h>
 #include <lucent/io/open.h>
+#include <lucent/io/output_guard.h>
 #include <lucent/surface/isosurface.h>
 #include <lucent/surface/mesh_writers.h>
 #include <lucent/transfer/presets.h>
@@ -512,6 +513,7 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     const render::RenderOptions options = render_->currentOptions();
     auto setup = render::buildScene(volume_, options);
     if (!setup) return setup.error();
+    LUCENT_TRY(io::checkOutputs({options.inputPath}, {{path}}));
     const std::string json = render::sceneToJson(options, *setup);
     return io::writeFileAtomically(path, std::as_bytes(std::span(json.data(), json.size())));
 }
@@ -576,11 +578,16 @@ void ViewerWindow::openDialog(bool folder) {
 Result<void> ViewerWindow::saveScreenshot(const std::filesystem::path& path, Screenshot what) {
     const QImage image = what == Screenshot::Window ? grab().toImage() : render_->image();
     if (image.isNull()) return makeError(ErrorCode::InvalidArgument, "there is no 3D frame to save yet");
-    QSaveFile file(QString::fromStdString(path.string()));
-    if (!file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG") || !file.commit()) {
-        return makeError(ErrorCode::Io, "cannot write the PNG: " + file.errorString().toStdString(), path);
+    LUCENT_TRY(io::checkOutputExtension(path, {".png"}, "PNG"));
+    LUCENT_TRY(io::checkOutputs({render_->baseOptions().inputPath}, {{path}}));
+    // Encoded in memory, written by io::AtomicFile: devices and FIFOs are not replaced and a
+    // full disk is reported.
+    QByteArray png;
+    QBuffer buffer(&png);
+    if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG")) {
+        return makeError(ErrorCode::Internal, "cannot encode the PNG", path);
     }
-    return {};
+    return io::writeFileAtomically(path, std::as_bytes(std::span(png.constData(), std::size_t(png.size()))));
 }
 
 void ViewerWindow::saveScreenshotDialog(Screenshot what) {

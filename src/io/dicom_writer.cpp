@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "io/dicom_internal.h"
+#include <lucent/io/atomic_folder.h>
 #include <lucent/io/dicom.h>
 
 namespace lucent::io {
@@ -117,6 +118,12 @@ std::vector<char> slicePixels(const Volume& volume, std::int64_t k, const Stored
     return out;
 }
 
+// "IM00001.dcm": the names writeDicomSeries gives.
+bool isSeriesFileName(const std::string& name) {
+    return name.size() == 11 && name.compare(0, 2, "IM") == 0 && name.compare(7, 4, ".dcm") == 0 &&
+           name.find_first_not_of("0123456789", 2) == 7;
+}
+
 }  // namespace
 
 Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
@@ -127,9 +134,11 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
         return makeError(ErrorCode::InvalidArgument, "slice size does not fit DICOM Rows/Columns",
                          directory);
     }
+    // A fresh folder swapped in at the end: no partial series, and no stale slice of an
+    // earlier series left to merge into this one. Only an earlier Lucent series is replaced.
+    auto folder = AtomicFolder::create(directory, isSeriesFileName);
+    if (!folder) return std::move(folder).error();
     std::error_code ec;
-    fs::create_directories(directory, ec);
-    if (ec) return makeError(ErrorCode::Io, "cannot create directory: " + ec.message(), directory);
 
     const bool ct = volume.info().modality == "CT";
     const std::string sopClass = ct ? "1.2.840.10008.5.1.4.1.1.2" : "1.2.840.10008.5.1.4.1.1.4";
@@ -182,22 +191,11 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
 
         char name[32];
         std::snprintf(name, sizeof(name), "IM%05lld.dcm", static_cast<long long>(k + 1));
-        const fs::path target = directory / name;
-        char tempName[64];
-        std::snprintf(tempName, sizeof(tempName), ".%s.tmp-%ld", name, static_cast<long>(::getpid()));
-        const fs::path temp = directory / tempName;
-        writer.SetFileName(temp.string().c_str());
-        if (!writer.Write()) {
-            fs::remove(temp, ec);
-            return makeError(ErrorCode::Io, "cannot write DICOM file", temp);
-        }
-        fs::rename(temp, target, ec);
-        if (ec) {
-            fs::remove(temp, ec);
-            return makeError(ErrorCode::Io, "cannot rename into place: " + ec.message(), target);
-        }
+        const fs::path target = folder->path() / name;
+        writer.SetFileName(target.string().c_str());
+        if (!writer.Write()) return makeError(ErrorCode::Io, "cannot write DICOM file", directory / name);
     }
-    return {};
+    return folder->commit();
 }
 
 }  // namespace lucent::io

@@ -136,53 +136,6 @@ std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat f
     return out;
 }
 
-Result<AtomicFile> AtomicFile::create(const fs::path& path) {
-    AtomicFile f;
-    f.path_ = path;
-    f.tempPath_ = path;
-    f.tempPath_ += ".tmp-" + std::to_string(::getpid());
-    f.stream_.open(f.tempPath_, std::ios::binary | std::ios::trunc);
-    if (!f.stream_) {
-        return makeError(ErrorCode::Io, "cannot create output file (does the folder exist and is it writable?)",
-                         path);
-    }
-    return f;
-}
-
-AtomicFile::AtomicFile(AtomicFile&& other) noexcept
-    : path_(std::move(other.path_)),
-      tempPath_(std::move(other.tempPath_)),
-      stream_(std::move(other.stream_)),
-      committed_(other.committed_) {
-    other.committed_ = true;  // the moved-from object must not delete the temp file
-}
-
-AtomicFile::~AtomicFile() {
-    if (!committed_) {
-        stream_.close();
-        std::error_code ec;
-        fs::remove(tempPath_, ec);
-    }
-}
-
-void AtomicFile::write(std::span<const std::byte> data) {
-    stream_.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
-}
-
-void AtomicFile::write(const std::string& text) { stream_.write(text.data(), static_cast<std::streamsize>(text.size())); }
-
-Result<void> AtomicFile::commit() {
-    stream_.flush();
-    const bool ok = static_cast<bool>(stream_);
-    stream_.close();
-    if (!ok) return makeError(ErrorCode::Io, "write failed (disk full?)", path_);
-    std::error_code ec;
-    fs::rename(tempPath_, path_, ec);
-    if (ec) return makeError(ErrorCode::Io, "cannot rename temporary file into place: " + ec.message(), path_);
-    committed_ = true;
-    return {};
-}
-
 Result<void> writeFileAtomically(const fs::path& path, std::span<const std::byte> data) {
     auto file = AtomicFile::create(path);
     if (!file) return std::move(file).error();

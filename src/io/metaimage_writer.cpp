@@ -4,7 +4,18 @@
 #include <lucent/io/file_util.h>
 #include <lucent/io/metaimage.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <bit>
+#include <cerrno>
+#include <cstdio>
+#include <lucent/io/output_guard.h>
+#include <lucent/io/temporaries.h>
+#include <optional>
+#include <random>
 #include <string>
 
 #include "text_header.h"
@@ -57,6 +68,78 @@ bool endsWith(const std::string& s, std::string_view suffix) {
            s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// "<stem>.<16 hex digits>.raw": a data file name unique to one write of "<stem>.mhd".
+fs::path uniqueDataPath(const fs::path& header) {
+    static std::atomic<std::uint64_t> counter{0};
+    std::random_device random;
+    const std::uint64_t id = (std::uint64_t(random()) << 32) ^ random() ^ (std::uint64_t(::getpid()) << 20) ^
+                             counter.fetch_add(1);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(id));
+    fs::path p = header;
+    p.replace_filename(header.stem().string() + "." + hex + ".raw");
+    return p;
+}
+
+// Serialises the renames of concurrent writers of one folder (flock on the folder itself, so
+// no lock file is left behind). Released when destroyed.
+class FolderLock {
+public:
+    explicit FolderLock(const fs::path& folder)
+        : fd_(::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+        if (fd_ >= 0) {
+            while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
+            }
+        }
+    }
+    ~FolderLock() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    FolderLock(const FolderLock&) = delete;
+    FolderLock& operator=(const FolderLock&) = delete;
+
+private:
+    int fd_;
+};
+
+// A .mhd header and its data as a pair that can never mismatch: the data goes to a name unique
+// to this write, the header naming it replaces the old header in one rename, and only then is
+// the old header's data file removed (when it is one of ours). A reader, a concurrent writer or
+// an interruption at any point finds either the old pair or the new one.
+Result<void> writeDetachedPair(const fs::path& path, std::string header, std::span<const std::byte> data) {
+    const fs::path rawPath = uniqueDataPath(path);
+    header += "ElementDataFile = " + rawPath.filename().string() + "\n";
+    auto raw = AtomicFile::create(rawPath);
+    if (!raw)
+        return std::move(raw).error();
+    auto mhd = AtomicFile::create(path);
+    if (!mhd)
+        return std::move(mhd).error();
+    if (mhd->direct())
+        return makeError(ErrorCode::InvalidArgument, "a .mhd header must be a regular file", path);
+    raw->write(data);
+    mhd->write(header);
+    LUCENT_TRY(raw->finish());
+    LUCENT_TRY(mhd->finish());
+
+    const FolderLock lock(path.parent_path());
+    std::optional<fs::path> oldData;
+    if (auto old = detachedDataFiles(path); old && old->size() == 1 && isMetaImageDataFileOf(path, old->front()))
+        oldData = old->front();
+    LUCENT_TRY(raw->commit());
+    // Until the header names it, an interruption must remove the new data file too.
+    const int slot = registerTemporary(rawPath);
+    auto committed = mhd->commit();
+    unregisterTemporary(slot);
+    if (!committed) {
+        ::unlink(rawPath.c_str());
+        return committed;
+    }
+    if (oldData && *oldData != rawPath)
+        ::unlink(oldData->c_str());
+    return {};
+}
+
 }  // namespace
 
 Result<void> writeMetaImage(const Volume& volume, const fs::path& path) {
@@ -105,20 +188,7 @@ Result<void> writeMetaImage(const Volume& volume, const fs::path& path) {
         file->write(compressed);
         return file->commit();
     }
-    fs::path rawPath = path;
-    rawPath.replace_extension(".raw");
-    header += "ElementDataFile = " + rawPath.filename().string() + "\n";
-    auto raw = AtomicFile::create(rawPath);
-    if (!raw)
-        return std::move(raw).error();
-    auto mhd = AtomicFile::create(path);
-    if (!mhd)
-        return std::move(mhd).error();
-    raw->write(volume.bytes());
-    mhd->write(header);
-    // The data first, so a reader never finds a header whose data file is missing or stale.
-    LUCENT_TRY(raw->commit());
-    return mhd->commit();
+    return writeDetachedPair(path, header, volume.bytes());
 }
 
 }  // namespace lucent::io

@@ -257,12 +257,23 @@ struct Reader {
 };
 }  // namespace
 
+// A relative input path is relative to the scene file's folder; a scene of an older version
+// (relative to the working directory it was saved in) still loads when only that path exists.
+static std::string resolveInputPath(const std::string& input, const std::filesystem::path& scene) {
+    if (input.empty() || std::filesystem::path(input).is_absolute() || scene.empty()) return input;
+    const std::filesystem::path besideScene = (scene.parent_path() / input).lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::exists(besideScene, ec) && std::filesystem::exists(input, ec)) return input;
+    return besideScene.string();
+}
+
 std::string sceneToJson(const RenderOptions& o, const SceneSetup& setup) {
     const Scene& s = setup.scene;
     json j;
     j["lucentScene"] = 1;
     json input;
-    input["path"] = o.inputPath;
+    // Absolute, so the scene renders from any working directory.
+    input["path"] = o.inputPath.empty() ? std::string() : std::filesystem::absolute(o.inputPath).lexically_normal().string();
     input["options"] = o.readerOptions;
     j["input"] = input;
     if (!setup.presetName.empty()) j["preset"] = setup.presetName;
@@ -310,6 +321,7 @@ Result<RenderOptions> sceneFromJson(std::string_view text, const std::filesystem
     RenderOptions o;
     if (j.contains("input") && j["input"].is_object()) {
         r.string(j["input"], "path", o.inputPath);
+        o.inputPath = resolveInputPath(o.inputPath, source);
         if (j["input"].contains("options") && j["input"]["options"].is_object()) {
             for (auto it = j["input"]["options"].begin(); it != j["input"]["options"].end(); ++it) {
                 if (it.value().is_string()) o.readerOptions[it.key()] = it.value().get<std::string>();

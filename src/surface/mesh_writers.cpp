@@ -13,7 +13,10 @@
 #include <system_error>
 #include <vector>
 
+#include <lucent/io/file_util.h>
 #include <lucent/surface/mesh_writers.h>
+#include <optional>
+#include <span>
 
 namespace lucent::surface {
 
@@ -21,25 +24,23 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "mesh writers assume a little-endian host");
 
+// Buffers small writes in front of io::AtomicFile (temporary + rename for a regular file,
+// in place for a device or FIFO, every write checked).
 class AtomicWriter {
 public:
     explicit AtomicWriter(std::filesystem::path path) : path_(std::move(path)) {
-        tempPath_ = path_;
-        tempPath_ += ".tmp-" + std::to_string(::getpid());
-        file_ = std::fopen(tempPath_.c_str(), "wb");
-        if (file_) buffer_.reserve(kBufferBytes);
-    }
-    ~AtomicWriter() {
-        if (file_) std::fclose(file_);
-        if (!committed_) {
-            std::error_code ec;
-            std::filesystem::remove(tempPath_, ec);
+        auto file = io::AtomicFile::create(path_);
+        if (file) {
+            file_.emplace(std::move(file).value());
+            buffer_.reserve(kBufferBytes);
+        } else {
+            error_ = std::move(file).error();
         }
     }
     AtomicWriter(const AtomicWriter&) = delete;
     AtomicWriter& operator=(const AtomicWriter&) = delete;
 
-    bool opened() const { return file_ != nullptr; }
+    bool opened() const { return file_.has_value(); }
 
     void write(const void* data, std::size_t bytes) {
         const auto* p = static_cast<const char*>(data);
@@ -54,41 +55,23 @@ public:
 
     Result<void> commit() {
         flush();
-        if (!ok_ || std::fflush(file_) != 0) return ioError("could not write");
-        const int closed = std::fclose(file_);
-        file_ = nullptr;
-        if (closed != 0) return ioError("could not write");
-        std::error_code ec;
-        std::filesystem::rename(tempPath_, path_, ec);
-        if (ec) return makeError(ErrorCode::Io, "could not rename the temporary file: " + ec.message(), path_);
-        committed_ = true;
-        return {};
+        return file_->commit();
     }
 
-    Error openError() const {
-        return makeError(ErrorCode::Io, std::string("cannot create file: ") + std::strerror(errno), path_);
-    }
+    Error openError() const { return *error_; }
 
 private:
     static constexpr std::size_t kBufferBytes = 1 << 20;
 
     void flush() {
-        if (!buffer_.empty() && ok_ && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-            ok_ = false;
-            errno_ = errno;
-        }
+        if (!buffer_.empty()) file_->write(std::as_bytes(std::span(buffer_.data(), buffer_.size())));
         buffer_.clear();
     }
-    Error ioError(const char* what) const {
-        return makeError(ErrorCode::Io, std::string(what) + ": " + std::strerror(errno_ ? errno_ : errno), path_);
-    }
 
-    std::filesystem::path path_, tempPath_;
-    std::FILE* file_ = nullptr;
+    std::filesystem::path path_;
+    std::optional<io::AtomicFile> file_;
+    std::optional<Error> error_;
     std::vector<char> buffer_;
-    bool ok_ = true;
-    bool committed_ = false;
-    int errno_ = 0;
 };
 
 Result<void> checkMesh(const Mesh& mesh, const std::filesystem::path& path) {
