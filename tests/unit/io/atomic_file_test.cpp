@@ -54,8 +54,12 @@ TEST(AtomicFile, CommitReplacesAndAbandonLeavesNothing) {
     EXPECT_EQ(entries(dir.path()), 1u);
 }
 
+// The devices are reached through symlinks in a test folder: a regression replaces the
+// link, never the machine's /dev/full or /dev/null.
 TEST(AtomicFile, DevFullIsADiskFullError) {
-    auto f = io::AtomicFile::create("/dev/full");
+    test::TempDir dir;
+    fs::create_symlink("/dev/full", dir / "full");
+    auto f = io::AtomicFile::create(dir / "full");
     ASSERT_TRUE(f) << f.error().describe();
     EXPECT_TRUE(f->direct());
     f->write(std::string(1 << 16, 'x'));
@@ -63,13 +67,18 @@ TEST(AtomicFile, DevFullIsADiskFullError) {
     ASSERT_FALSE(done);
     EXPECT_EQ(done.error().code, ErrorCode::Io);
     EXPECT_NE(done.error().message.find("No space left on device"), std::string::npos) << done.error().message;
+    EXPECT_TRUE(fs::is_symlink(dir / "full"));
+    EXPECT_EQ(entries(dir.path()), 1u);
 }
 
 TEST(AtomicFile, DevNullIsWrittenInPlace) {
-    auto f = io::AtomicFile::create("/dev/null");
+    test::TempDir dir;
+    fs::create_symlink("/dev/null", dir / "null");
+    auto f = io::AtomicFile::create(dir / "null");
     ASSERT_TRUE(f);
     f->write(std::string("bytes"));
     EXPECT_TRUE(f->commit());
+    EXPECT_TRUE(fs::is_symlink(dir / "null"));
     struct stat st {};
     ASSERT_EQ(::stat("/dev/null", &st), 0);
     EXPECT_TRUE(S_ISCHR(st.st_mode));
