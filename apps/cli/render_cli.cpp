@@ -190,7 +190,9 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     if (withOutput) {
         cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")->required();
         cmd.add_option("--save-scene", c.saveScene, "Save everything needed to reproduce the image as JSON");
-        cmd.add_option("--turntable", c.turntable, "Render N frames around the vertical axis into the folder -o");
+        cmd.add_option("--turntable", c.turntable,
+                       "Render N (1..3600) frames around the vertical axis into the folder -o (new, empty or "
+                       "an earlier turntable, which is replaced)");
         cmd.add_option("--gif", c.gif,
                        "With --turntable: also write the frames as a looping animated GIF (10 frames a second, "
                        "256 colours per frame, flattened over black)");

@@ -1,4 +1,4 @@
-// MetaImage writer: .mha (LOCAL, zlib) or .mhd + .raw (uncompressed), LPS geometry with
+// MetaImage writer: .mha (LOCAL, zlib) or .mhd + <stem>.<id>.raw (uncompressed), LPS geometry with
 // %.17g numbers. TransformMatrix lists the direction matrix column by column (the i axis
 // direction first), which is how itk::MetaImageIO reads it back.
 #include <lucent/io/file_util.h>

@@ -31,7 +31,9 @@ Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
                                   bool confineDataFiles);
 
 // ".mha": one file, LOCAL data compressed with zlib (CompressedData = True). ".mhd": the header
-// plus an uncompressed "<stem>.raw" beside it. Full geometry with 17 significant digits; both
+// plus an uncompressed "<stem>.<16 hex>.raw" beside it, a name unique to each write, so the
+// pair can never mismatch (concurrent writers, interruptions); the data file of the header
+// replaced is removed when it has such a name. Full geometry with 17 significant digits; both
 // files are written atomically.
 Result<void> writeMetaImage(const Volume& volume, const std::filesystem::path& path);
 

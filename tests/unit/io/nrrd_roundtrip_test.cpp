@@ -5,6 +5,7 @@
 #include <lucent/io/metaimage.h>
 #include <lucent/io/nrrd.h>
 #include <lucent/io/open.h>
+#include <lucent/io/output_guard.h>
 #include <support/test_support.h>
 
 #include <cmath>
@@ -120,10 +121,14 @@ TEST_P(NrrdMetaImageRoundTrip, NrrdMhaMhd) {
     back = io::open(mhd);
     ASSERT_TRUE(back) << back.error().describe();
     expectSame(original, *back, "mhd " + type);
-    EXPECT_EQ(fs::file_size(dir / ("v_" + type + ".raw")), original.bytes().size());
+    // The data file has a name unique to the write ("v_int16.<16 hex>.raw"), named in the header.
+    const auto data = io::detachedDataFiles(mhd);
+    ASSERT_TRUE(data && data->size() == 1);
+    EXPECT_TRUE(io::isMetaImageDataFileOf(mhd, data->front())) << data->front();
+    EXPECT_EQ(fs::file_size(data->front()), original.bytes().size());
 
     const std::set<std::string> expected = {"v_" + type + ".nrrd", "v_" + type + ".mha",
-                                            "v_" + type + ".mhd", "v_" + type + ".raw"};
+                                            "v_" + type + ".mhd", data->front().filename().string()};
     EXPECT_EQ(listing(dir.path()), expected) << "temporary files left behind";
 }
 
