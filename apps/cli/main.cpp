@@ -24,6 +24,9 @@ void installSignalHandlers() {
     sigemptyset(&action.sa_mask);
     for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&action.sa_mask, s);
     for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &action, nullptr);
+    // A FIFO output whose reader goes away: write() then fails with EPIPE and the error (with
+    // the temporaries' clean-up) takes its normal path instead of a silent death.
+    std::signal(SIGPIPE, SIG_IGN);
 }
 
 }  // namespace

@@ -80,6 +80,12 @@ bool isInside(const fs::path& path, const fs::path& folder) {
     return false;
 }
 
+// True when the absolute, normalised `path` lies below `folder` (which need not exist yet).
+bool lexicallyInside(const fs::path& path, const fs::path& folder) {
+    const fs::path rel = path.lexically_relative(folder);
+    return !rel.empty() && *rel.begin() != ".." && rel != ".";
+}
+
 bool sameFile(const fs::path& a, const fs::path& b) {
     std::error_code ec;
     return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
@@ -192,11 +198,16 @@ Result<void> checkOutputs(const std::vector<fs::path>& inputs, const std::vector
         if (o.path.empty()) continue;
         for (std::size_t j = 0; j < i; ++j) {
             const fs::path& other = outputs[j].path;
-            if (!other.empty() && (fs::weakly_canonical(fs::absolute(o.path, ec), ec) ==
-                                       fs::weakly_canonical(fs::absolute(other, ec), ec) ||
-                                   sameFile(o.path, other))) {
+            if (other.empty()) continue;
+            const fs::path a = fs::weakly_canonical(fs::absolute(o.path, ec), ec);
+            const fs::path b = fs::weakly_canonical(fs::absolute(other, ec), ec);
+            if (a == b || sameFile(o.path, other)) {
                 return makeError(ErrorCode::InvalidArgument, "is given for two outputs; one would overwrite the other",
                                  o.path);
+            }
+            // A file inside a folder output would be swept away with it (or block its swap).
+            if ((outputs[j].folder && lexicallyInside(a, b)) || (o.folder && lexicallyInside(b, a))) {
+                return makeError(ErrorCode::InvalidArgument, "is inside the folder of another output", o.path);
             }
         }
         if (!o.folder && fs::is_directory(o.path, ec)) {

@@ -253,7 +253,7 @@ TEST(Outputs, ConcurrentWritersOfOneMhdNeverLeaveAMismatchedPair) {
     }
 }
 
-// SIGTERM while a long convert writes, and while a turntable renders: no temporary file or
+// SIGTERM while a long convert writes, and SIGINT while a turntable renders: no temporary file or
 // folder remains, no partial turntable folder, and the exit status is not success.
 TEST(Outputs, SigtermLeavesNothingBehind) {
     test::TempDir dir;
@@ -262,12 +262,23 @@ TEST(Outputs, SigtermLeavesNothingBehind) {
     const fs::path outDir = dir / "out";
     fs::create_directory(outDir);
 
+    // A phantom being written, then a convert of a big volume to .nii.gz (compressing).
+    int status = 0;
     const pid_t phantom = spawnLucent({"phantom", (outDir / "big.nii.gz").string(), "--dims", "448,448,448"});
     const bool writing = waitFor([&] { return anyName(outDir, ".tmp-"); }, 120);
     ::kill(phantom, SIGTERM);
-    int status = 0;
     ::waitpid(phantom, &status, 0);
     EXPECT_TRUE(writing) << "the phantom never started writing";
+    EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    EXPECT_TRUE(listing(outDir).empty()) << *listing(outDir).begin();
+
+    const fs::path big = dir / "big.nii";
+    makePhantom(big, "384,384,384");
+    const pid_t convert = spawnLucent({"convert", big.string(), (outDir / "big.nii.gz").string()});
+    const bool converting = waitFor([&] { return anyName(outDir, ".tmp-"); }, 120);
+    ::kill(convert, SIGTERM);
+    ::waitpid(convert, &status, 0);
+    EXPECT_TRUE(converting) << "the convert never started writing";
     EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     EXPECT_TRUE(listing(outDir).empty()) << *listing(outDir).begin();
 
@@ -281,7 +292,7 @@ TEST(Outputs, SigtermLeavesNothingBehind) {
             return false;
         },
         120);
-    ::kill(turntable, SIGTERM);
+    ::kill(turntable, SIGINT);
     ::waitpid(turntable, &status, 0);
     EXPECT_TRUE(rendering) << "the turntable never wrote a frame";
     EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);

@@ -163,6 +163,7 @@ TEST(OutputGuard, ComparesFilesByIdentity) {
     EXPECT_FALSE(io::checkOutputs({dir / "*.raw"}, {{dir / "new.raw"}}));
     EXPECT_FALSE(io::checkOutputs({}, {{dir / "a.png"}, {dir / "a.png"}}));
     EXPECT_FALSE(io::checkOutputs({}, {{dir.path()}}));  // a folder is not a file name
+    EXPECT_FALSE(io::checkOutputs({}, {{dir / "frames", true}, {dir / "frames" / "a.gif"}}));
     EXPECT_TRUE(io::checkOutputs({in}, {{dir / "out.nii"}}));
     EXPECT_TRUE(io::checkOutputs({in}, {{dir / "new"}}));
     EXPECT_TRUE(io::checkOutputExtension(dir / "A.PNG", {".png"}, "PNG"));
