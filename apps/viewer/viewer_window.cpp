@@ -321,6 +321,10 @@ void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso
         showError(makeError(ErrorCode::InvalidArgument, "no volume is loaded", path).describe());
         return;
     }
+    if (auto ok = io::checkOutputs({render_->baseOptions().inputPath}, {{path}}); !ok) {
+        showError(ok.error().describe());
+        return;
+    }
     const std::uint64_t gen = exportGeneration_.fetch_add(1) + 1;
     if (exporter_.joinable()) exporter_.join();  // the previous export is cancelled
     exporting_ = true;
