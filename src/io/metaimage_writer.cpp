@@ -126,9 +126,12 @@ Result<void> writeDetachedPair(const fs::path& path, std::string header, std::sp
     std::optional<fs::path> oldData;
     if (auto old = detachedDataFiles(path); old && old->size() == 1 && isMetaImageDataFileOf(path, old->front()))
         oldData = old->front();
-    LUCENT_TRY(raw->commit());
     // Until the header names it, an interruption must remove the new data file too.
     const int slot = registerTemporary(rawPath);
+    if (auto renamed = raw->commit(); !renamed) {
+        unregisterTemporary(slot);
+        return renamed;
+    }
     auto committed = mhd->commit();
     unregisterTemporary(slot);
     if (!committed) {

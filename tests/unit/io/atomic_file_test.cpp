@@ -8,6 +8,7 @@
 #include <fstream>
 #include <lucent/io/atomic_folder.h>
 #include <lucent/io/file_util.h>
+#include <lucent/io/metaimage.h>
 #include <lucent/io/output_guard.h>
 #include <lucent/io/temporaries.h>
 #include <sstream>
@@ -169,6 +170,37 @@ TEST(OutputGuard, ComparesFilesByIdentity) {
     EXPECT_TRUE(io::checkOutputExtension(dir / "A.PNG", {".png"}, "PNG"));
     EXPECT_FALSE(io::checkOutputExtension(dir / "a.jpg", {".png"}, "PNG"));
     EXPECT_TRUE(io::checkOutputExtension("/dev/null", {".png"}, "PNG"));
+}
+
+}  // namespace lucent
+
+namespace lucent {
+
+// Each write of a .mhd gets its own data file; the one the replaced header named goes, and a
+// data file Lucent did not name ("out.raw") is never removed.
+TEST(MetaImagePair, EachWriteHasItsOwnDataFileAndTheOldOneGoes) {
+    test::TempDir dir;
+    VolumeGeometry g;
+    g.dims = {4, 3, 2};
+    g.spacingMm = {1, 1, 1};
+    auto volume = Volume::create(g, VoxelType::UInt8);
+    ASSERT_TRUE(volume);
+    const fs::path mhd = dir / "out.mhd";
+    std::ofstream(dir / "out.raw") << "user data";
+    std::vector<fs::path> dataFiles;
+    for (int i = 0; i < 3; ++i) {
+        ASSERT_TRUE(io::writeMetaImage(*volume, mhd));
+        const auto data = io::detachedDataFiles(mhd);
+        ASSERT_TRUE(data && data->size() == 1);
+        EXPECT_TRUE(io::isMetaImageDataFileOf(mhd, data->front())) << data->front();
+        EXPECT_EQ(fs::file_size(data->front()), 24u);
+        dataFiles.push_back(data->front());
+    }
+    EXPECT_NE(dataFiles[0], dataFiles[1]);
+    EXPECT_EQ(entries(dir.path()), 3u);  // out.mhd, its data file, the user's out.raw
+    EXPECT_EQ(read(dir / "out.raw"), "user data");
+    EXPECT_TRUE(fs::exists(dataFiles[2]));
+    EXPECT_FALSE(fs::exists(dataFiles[0]));
 }
 
 }  // namespace lucent
