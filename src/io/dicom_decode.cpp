@@ -332,6 +332,14 @@ Result<void> decodeImpl(const FileHeader& h,
     gdcm::ImageReader reader;
     const auto stream = attachSource(reader, h.source);
     if (!reader.Read()) {
+        // Video (MPEG-2/4, HEVC: 1.2.840.10008.1.2.4.10x) and JPIP (.94, .95) have no decoder here.
+        const std::string& ts = h.transferSyntax;
+        const std::string jpeg = "1.2.840.10008.1.2.4.";
+        if (ts.rfind(jpeg, 0) == 0 && (ts.substr(jpeg.size()).rfind("10", 0) == 0 ||
+                                       ts.substr(jpeg.size()) == "94" || ts.substr(jpeg.size()) == "95")) {
+            return makeError(ErrorCode::Unsupported, "transfer syntax " + ts + " (video or JPIP) is not supported",
+                             name);
+        }
         return makeError(ErrorCode::InvalidFormat, "GDCM cannot read the image (transfer syntax " +
                                                        h.transferSyntax + ")",
                          name);

@@ -3,6 +3,7 @@
 #include <gdcmReader.h>
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
+#include <gdcmTransferSyntax.h>
 
 #include <algorithm>
 #include <cmath>
@@ -205,6 +206,12 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
         dir.sopClassUid = structure->mediaStorageSopClass;
         return dir;
     }
+    // A transfer syntax GDCM does not know: the data set encoding cannot even be guessed.
+    const std::string& ts = structure->transferSyntax;
+    if (structure->hasMeta && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
+        return makeError(ErrorCode::Unsupported,
+                         "transfer syntax \"" + ts + "\" is not one Lucent can read", source.path);
+    }
 
     gdcm::Reader reader;
     const auto stream = attachSource(reader, source);
@@ -247,6 +254,7 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     // The header read stops in front of PixelData, or at the end of the file (position -1).
     const std::size_t pos = reader.GetStreamCurrentPosition();
     h.fileSize = size;
+    h.pixelExtent = structure->pixelData;
     h.hasPixelData = pos != std::size_t(-1) && pos > 0 && std::uint64_t(pos) + 8 <= size &&
                      h.rows > 0 && h.columns > 0;
     if (h.hasPixelData && h.transferSyntax != "1.2.840.10008.1.2.1.99") {

@@ -32,6 +32,16 @@ struct Source {
 // an in-memory source and must outlive the read (null for a file).
 std::unique_ptr<std::istringstream> attachSource(gdcm::Reader& reader, const Source& source);
 
+// The size of the top-level PixelData as stored: how many bytes it holds, or for
+// encapsulated (compressed) data its fragments, so a header cannot promise more frames than
+// the file holds.
+struct PixelDataExtent {
+    bool present = false;
+    bool encapsulated = false;
+    std::uint64_t bytes = 0;     // value length, or the sum of the fragments' lengths
+    std::int64_t fragments = 0;  // encapsulated: items after the Basic Offset Table
+};
+
 // The header facts of one DICOM file that the volume assembly needs.
 struct FileHeader {
     Source source;
@@ -52,6 +62,7 @@ struct FileHeader {
     bool hasPixelData = false;
     std::uint64_t pixelDataOffset = 0;  // where the PixelData value starts (not deflated)
     std::uint64_t fileSize = 0;
+    PixelDataExtent pixelExtent;        // what PixelData holds (from the structural check)
     // DICOM PS3.3 C.7.6.2.1.1: row direction then column direction.
     std::optional<std::array<double, 6>> orientation;
     // DICOM PixelSpacing: [spacing between rows (along j), spacing between columns (along i)].
@@ -73,6 +84,7 @@ struct Structure {
     bool hasMeta = false;
     std::string mediaStorageSopClass;
     std::string transferSyntax;
+    PixelDataExtent pixelData;
 };
 
 // Walks every element, item and pixel-data fragment and checks each lies inside the file

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "io/dicom_internal.h"
+#include "io/reader_limits.h"
 #include <lucent/core/parallel.h>
 #include <lucent/io/dicom.h>
 
@@ -143,19 +144,15 @@ Result<std::array<double, 2>> pixelSpacingOf(const FileHeader& f, const ReadOpti
         return std::array<double, 2>{1, 1};
     }
     const auto& ps = *f.pixelSpacing;
-    for (double v : ps) {
-        if (!std::isfinite(v) || v <= 0 || v > 1e4) {
-            return makeError(ErrorCode::InvalidFormat, "PixelSpacing " + fmt(v, 6) + " is not positive",
-                             f.source.path);
-        }
-    }
+    for (double v : ps) LUCENT_TRY(limits::checkSpacing(v, "PixelSpacing", f.source.path));
     return ps;
 }
 
 // Spacing between frames of a multi-frame file without per-frame positions.
 double frameStep(const FileHeader& f) {
-    if (f.spacingBetweenSlices > 0 && std::isfinite(f.spacingBetweenSlices)) return f.spacingBetweenSlices;
-    if (f.sliceThickness > 0 && std::isfinite(f.sliceThickness)) return f.sliceThickness;
+    auto usable = [](double v) { return v >= limits::kMinSpacingMm && v <= limits::kMaxSpacingMm; };
+    if (usable(f.spacingBetweenSlices)) return f.spacingBetweenSlices;
+    if (usable(f.sliceThickness)) return f.sliceThickness;
     return 1.0;
 }
 
@@ -188,9 +185,8 @@ Result<std::vector<Slice>> collectSlices(const std::vector<const FileHeader*>& f
                                  "no ImagePositionPatient: cannot order the slices of the series",
                                  f->source.path);
             }
-            if (!finite(s.position)) {
-                return makeError(ErrorCode::InvalidFormat, "ImagePositionPatient is not finite",
-                                 f->source.path);
+            for (int c = 0; c < 3; ++c) {
+                LUCENT_TRY(limits::checkPosition(s.position[c], "ImagePositionPatient", f->source.path));
             }
             s.along = dot(s.position, fr.normal);
             slices.push_back(s);
@@ -211,11 +207,52 @@ Result<std::vector<Slice>> collectSlices(const std::vector<const FileHeader*>& f
     return slices;
 }
 
+// Video transfer syntaxes (MPEG-2, MPEG-4, HEVC) keep every frame in one stream of fragments.
+bool isVideoSyntax(const std::string& ts) {
+    const std::string prefix = "1.2.840.10008.1.2.4.1";
+    return ts.size() == prefix.size() + 2 && ts.compare(0, prefix.size(), prefix) == 0;
+}
+
+// The header's Rows x Columns x NumberOfFrames x samples x BitsAllocated must fit in what
+// PixelData holds, checked before anything is allocated for the frames: a 9 KB file claiming
+// a million frames must not allocate gigabytes first. Encapsulated data needs at least one
+// fragment per frame (PS3.5 A.4).
+Result<void> checkPixelDataHolds(const FileHeader& f) {
+    const dicom::PixelDataExtent& px = f.pixelExtent;
+    if (!px.present) return {};
+    const std::string shape = std::to_string(f.columns) + "x" + std::to_string(f.rows) + "x" +
+                              std::to_string(f.frames) + " frames";
+    if (px.encapsulated) {
+        if (!isVideoSyntax(f.transferSyntax) && px.fragments < f.frames) {
+            return makeError(ErrorCode::InvalidFormat,
+                             "NumberOfFrames is " + std::to_string(f.frames) + " but the compressed PixelData holds " +
+                                 std::to_string(px.fragments) + " fragment(s) (" + std::to_string(px.bytes) +
+                                 " bytes); each frame needs at least one",
+                             f.source.path);
+        }
+        return {};
+    }
+    // YBR_*_422 stores two samples per pixel instead of three.
+    const bool ybr422 = f.photometric.rfind("YBR_FULL_422", 0) == 0 || f.photometric.rfind("YBR_PARTIAL_422", 0) == 0;
+    const double samples = ybr422 ? 2.0 : double(std::max(1, f.samplesPerPixel));
+    const double needBits = double(f.rows) * double(f.columns) * double(f.frames) * samples *
+                            double(std::max(1, f.bitsAllocated));
+    const double need = std::ceil(needBits / 8.0);
+    if (double(px.bytes) < need) {
+        return makeError(ErrorCode::Truncated,
+                         "PixelData holds " + std::to_string(px.bytes) + " bytes, but " + shape + " of " +
+                             std::to_string(f.bitsAllocated) + "-bit samples need " + fmt(need, 0),
+                         f.source.path);
+    }
+    return {};
+}
+
 Result<void> checkConsistent(const std::vector<const FileHeader*>& files, const std::string& name) {
     const FileHeader& a = *files.front();
     if (a.rows <= 0 || a.columns <= 0) {
         return makeError(ErrorCode::InvalidFormat,
-                         "Rows " + std::to_string(a.rows) + " x Columns " + std::to_string(a.columns),
+                         "Rows is " + std::to_string(a.rows) + " and Columns " + std::to_string(a.columns) +
+                             ": an image needs at least one row and one column",
                          a.source.path);
     }
     for (const FileHeader* f : files) {
@@ -385,6 +422,8 @@ void resampleInto(Volume& out,
 // A float volume whose values all turn out to be integers in int16 range is stored as int16
 // (the header's BitsStored range was too wide to decide before decoding).
 Volume narrowToInt16(Volume vol, std::uint64_t maxBytes) {
+    // Both volumes are alive while copying: narrow only if the pair fits the memory limit.
+    if (vol.bytes().size() + vol.bytes().size() / 2 > maxBytes) return vol;
     auto src = vol.voxels<float>();
     for (float v : src) {
         if (!(v >= -32768.0f && v <= 32767.0f) || v != std::floor(v)) return vol;
@@ -425,6 +464,19 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     auto planR = dicom::planPixels(files, name);
     if (!planR) return std::move(planR).error();
     const dicom::PixelPlan plan = *planR;
+    // Every file's PixelData must hold its frames, and the series as a whole must fit the
+    // memory limit, before the slice list or the volume is allocated.
+    std::int64_t totalFrames = 0;
+    for (const FileHeader* f : files) {
+        LUCENT_TRY(checkPixelDataHolds(*f));
+        totalFrames += f->frames;
+    }
+    if (auto size = checkVolumeSize({first.columns, first.rows, totalFrames}, plan.type, options.maxBytes);
+        !size) {
+        Error e = std::move(size).error();
+        e.path = name;
+        return e;
+    }
     auto slicesR = collectSlices(files, fr, name, options);
     if (!slicesR) return std::move(slicesR).error();
     const std::vector<Slice> slices = std::move(slicesR).value();
@@ -476,8 +528,28 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     const double height = slices.back().along - slices.front().along;
     VolumeGeometry og = g;
     og.spacingMm.z = stepMm;
-    og.dims.z = std::int64_t(std::floor(height / stepMm + 0.5)) + 1;
-    LUCENT_TRY(checkVolumeSize(g.dims, VoxelType::Float32, options.maxBytes));
+    // Bounded before the conversion to an integer: a slice far from the others would
+    // otherwise imply billions of slices (or overflow).
+    const double outSlices = std::floor(height / stepMm + 0.5) + 1;
+    constexpr double kMaxSlicesPerInput = 64;
+    if (!(outSlices <= kMaxSlicesPerInput * double(nSlices)) || !(stepMm >= limits::kMinSpacingMm)) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "slices span " + limits::number(height) + " mm along the normal: resampling onto a " +
+                             fmt(stepMm) + " mm grid would make " + limits::number(outSlices) + " slices from " +
+                             std::to_string(nSlices) + " (slice positions are corrupt?)",
+                         name);
+    }
+    og.dims.z = std::int64_t(outSlices);
+    // Peak: the float stack and the resampled volume are alive together.
+    const std::uint64_t stackBytes = std::uint64_t(plane) * std::uint64_t(nSlices) * sizeof(float);
+    const std::uint64_t outBytes = std::uint64_t(plane) * std::uint64_t(og.dims.z) * bytesPerVoxel(plan.type);
+    if (stackBytes > options.maxBytes || outBytes > options.maxBytes - stackBytes) {
+        return makeError(ErrorCode::TooLarge,
+                         "resampling needs " + std::to_string((stackBytes + outBytes) >> 20) +
+                             " MiB (the decoded stack and the resampled volume), more than the " +
+                             std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
+                         name);
+    }
     auto outR = Volume::create(og, plan.type, options.maxBytes);
     if (!outR) {
         Error e = std::move(outR).error();
@@ -526,6 +598,12 @@ Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& option
                          source.path);
     }
     if (!h.hasPixelData) {
+        if (h.pixelExtent.present && (h.rows <= 0 || h.columns <= 0)) {
+            return makeError(ErrorCode::InvalidFormat,
+                             "Rows is " + std::to_string(h.rows) + " and Columns " + std::to_string(h.columns) +
+                                 ": an image needs at least one row and one column",
+                             source.path);
+        }
         if (h.rows <= 0 || h.columns <= 0) {
             return makeError(ErrorCode::InvalidFormat, "not an image: no Rows/Columns or PixelData",
                              source.path);

@@ -71,6 +71,9 @@ struct Walker {
     std::int64_t elements = 0;
     std::string problem{};
     std::uint64_t problemAt = 0;
+    PixelDataExtent pixelData{};
+    bool countFragments = false;  // walking the top-level PixelData's fragments
+    std::int64_t pixelItems = 0;
 
     std::uint32_t u16(const unsigned char* p) const {
         return bigEndian ? (std::uint32_t(p[0]) << 8) | p[1] : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8);
@@ -104,6 +107,11 @@ struct Walker {
             } else {
                 if (pos + len > size || (!undefined && pos + len > end)) {
                     return fail("sequence item runs past the end of the file", pos - 8);
+                }
+                // The first item is the Basic Offset Table, not a frame's data.
+                if (fragments && countFragments && pixelItems++ > 0) {
+                    ++pixelData.fragments;
+                    pixelData.bytes += len;
                 }
                 if (!fragments) {
                     std::uint64_t inner = pos;
@@ -153,9 +161,20 @@ struct Walker {
             // Encapsulated pixel data, also inside an icon image sequence.
             const bool pixelData = (g == 0x7fe0 && e == 0x0010) ||
                                    (explicitHere && (vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W')));
+            const bool topPixelData = depth == 0 && g == 0x7fe0 && e == 0x0010;
+            if (topPixelData) {
+                this->pixelData = {};
+                this->pixelData.present = true;
+                if (len != 0xffffffffu) this->pixelData.bytes = len;
+            }
             if (len == 0xffffffffu) {
                 if (pixelData) {
-                    if (!walkItems(pos, size, true, depth, true)) return false;
+                    countFragments = topPixelData;
+                    pixelItems = 0;
+                    const bool ok = walkItems(pos, size, true, depth, true);
+                    countFragments = false;
+                    if (!ok) return false;
+                    if (topPixelData) this->pixelData.encapsulated = true;
                 } else if (sequence || !explicitHere || (vr[0] == 'U' && vr[1] == 'N')) {
                     if (!walkItems(pos, size, true, depth, false)) return false;
                 } else {
@@ -273,6 +292,7 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
         if (!iw.walkDataSet(ipos, inner.memory->size(), false, 0)) {
             return makeError(ErrorCode::InvalidFormat, "deflated data set: " + iw.problem, source.path);
         }
+        st.pixelData = iw.pixelData;
         return st;
     }
     w.explicitVr = st.transferSyntax != "1.2.840.10008.1.2";
@@ -284,6 +304,7 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
         return makeError(cut ? ErrorCode::Truncated : ErrorCode::InvalidFormat, w.problem, source.path,
                          std::int64_t(w.problemAt));
     }
+    st.pixelData = w.pixelData;
     return st;
 }
 
