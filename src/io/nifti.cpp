@@ -12,15 +12,18 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "nifti_format.h"
+#include "reader_limits.h"
 
 namespace lucent::io {
 
@@ -77,6 +80,7 @@ struct Header {
     bool pair = false;  // "ni1"/"ni2": voxels live in a separate .img file
     std::array<std::int64_t, 8> dim{};
     int datatype = 0;
+    int bitpix = 0;
     std::array<double, 8> pixdim{};
     double voxOffset = 0;
     double sclSlope = 0;
@@ -191,11 +195,13 @@ Result<Header> parseHeader(std::span<const std::byte> data, const fs::path& path
         readCommon<float, std::int16_t, std::int16_t>(f, h, n1::kDim, n1::kPixdim, n1::kSclSlope,
                                                       n1::kQformCode, n1::kQuaternB, n1::kSrowX);
         h.datatype = f.get<std::int16_t>(n1::kDatatype);
+        h.bitpix = f.get<std::int16_t>(n1::kBitpix);
         h.voxOffset = f.get<float>(n1::kVoxOffset);
     } else {
         readCommon<double, std::int64_t, std::int32_t>(f, h, n2::kDim, n2::kPixdim, n2::kSclSlope,
                                                        n2::kQformCode, n2::kQuaternB, n2::kSrowX);
         h.datatype = f.get<std::int16_t>(n2::kDatatype);
+        h.bitpix = f.get<std::int16_t>(n2::kBitpix);
         h.voxOffset = static_cast<double>(f.get<std::int64_t>(n2::kVoxOffset));
     }
     return h;
@@ -225,6 +231,9 @@ Result<SourceType> sourceType(int datatype, const fs::path& path) {
             return SourceType{4, "float32"};
         case kFloat64:
             return SourceType{8, "float64"};
+        case 1:  // DT_BINARY: one bit per voxel
+            return fail(ErrorCode::Unsupported,
+                        "datatype 1 (1-bit binary voxels) is not supported", path);
         case kComplex64:
         case kComplex128:
         case kComplex256:
@@ -289,12 +298,7 @@ Result<Extent> extentOf(const Header& h, const fs::path& path) {
 
 Result<double> spacingFromPixdim(const Header& h, int axis, const fs::path& path) {
     const double p = h.pixdim[axis + 1];
-    if (!(p > 0) || !std::isfinite(p)) {
-        return fail(ErrorCode::InvalidFormat,
-                    "pixdim[" + std::to_string(axis + 1) + "]=" + std::to_string(p) +
-                        ", expected a positive voxel size",
-                    path);
-    }
+    LUCENT_TRY(limits::checkSpacing(p, "pixdim[" + std::to_string(axis + 1) + "]", path));
     return p;
 }
 
@@ -307,7 +311,18 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
         return fail(ErrorCode::InvalidFormat, "qform quaternion or offset holds a non-finite value",
                     path);
     }
-    double aa = 1.0 - (b * b + c * c + d * d);
+    // b, c, d are the vector part of a unit quaternion: their squares sum to at most 1. The
+    // stored float32 values may exceed it by rounding only; more is not a rotation (a file
+    // with b = c = d = 1 would otherwise come out as orientation "ARR").
+    const double norm2 = b * b + c * c + d * d;
+    if (norm2 > 1.0 + 1e-5) {
+        return fail(ErrorCode::InvalidFormat,
+                    "qform quatern_b, quatern_c, quatern_d = " + limits::number(b) + ", " + limits::number(c) +
+                        ", " + limits::number(d) + ": their squares sum to " + limits::number(norm2) +
+                        ", more than 1 (not a rotation)",
+                    path);
+    }
+    double aa = 1.0 - norm2;
     double a = 0;
     if (aa < 1e-7) {
         // |(b,c,d)| is 1 (or a little more): a 180-degree rotation; renormalise (as nifti1_io).
@@ -485,28 +500,31 @@ bool fits(VoxelType type, double lo, double hi) {
     return true;
 }
 
+// The range of the physical values, gathered chunk by chunk.
+struct ValueSurvey {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    bool integral = true;
+    std::size_t count = 0;
+
+    void add(int datatype, const std::byte* src, std::size_t n, bool swapped, const Scaling& scaling) {
+        count += n;
+        dispatchSamples(datatype, src, n, swapped, [&](std::size_t, double v) {
+            if (scaling.active)
+                v = v * scaling.slope + scaling.inter;
+            if (v != std::floor(v))
+                integral = false;  // also false for NaN and infinities
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        });
+    }
+};
+
 // Storage type for the physical values: an integer type when every value is an integer
 // that fits (the file's own type first), else float32.
-VoxelType chooseType(int datatype,
-                     int sourceBytes,
-                     const std::byte* src,
-                     std::size_t n,
-                     bool swapped,
-                     const Scaling& scaling) {
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -lo;
-    bool integral = true;
-    dispatchSamples(datatype, src, n, swapped, [&](std::size_t, double v) {
-        if (scaling.active)
-            v = v * scaling.slope + scaling.inter;
-        if (v != std::floor(v))
-            integral = false;  // also false for NaN and infinities
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-    });
-    if (!integral)
-        return VoxelType::Float32;
-    if (n == 0)
+VoxelType chooseType(int datatype, int sourceBytes, const ValueSurvey& survey) {
+    const double lo = survey.lo, hi = survey.hi;
+    if (!survey.integral || survey.count == 0)
         return VoxelType::Float32;
     const auto native = nativeLucentType(datatype);
     if (native && *native != VoxelType::Float32 && fits(*native, lo, hi))
@@ -561,6 +579,20 @@ struct Plan {
     std::uint64_t volumeBytes = 0;  // bytes of the first volume in the file's type
 };
 
+// qform_code and sform_code are NIFTI_XFORM_* codes 0..4 (NIfTI-2 adds 5, TEMPLATE_OTHER).
+// Another code is kept as nifti1_io does (a positive code still selects its transform), with
+// a warning that says which transform the geometry came from.
+Result<void> checkXformCodes(const Header& h, const ReadOptions& options, const fs::path& path) {
+    const char* used = h.sformCode > 0 ? "the sform" : h.qformCode > 0 ? "the qform" : "pixdim only";
+    for (const auto& [name, code] : {std::pair{"sform_code", h.sformCode}, std::pair{"qform_code", h.qformCode}}) {
+        if (code < 0 || code > 5) {
+            options.warning(path.string() + ": " + name + "=" + std::to_string(code) +
+                            " is not a NIfTI transform code (0-5); the geometry comes from " + used);
+        }
+    }
+    return {};
+}
+
 // Everything that can be decided from the header alone, with every size checked.
 Result<Plan> planRead(std::span<const std::byte> head,
                       const ReadOptions& options,
@@ -579,15 +611,30 @@ Result<Plan> planRead(std::span<const std::byte> head,
     if (!source)
         return std::move(source).error();
     p.source = *source;
+    if (h.bitpix != p.source.bytes * 8) {
+        return fail(ErrorCode::InvalidFormat,
+                    "bitpix=" + std::to_string(h.bitpix) + " does not match datatype " +
+                        std::to_string(h.datatype) + " (" + p.source.name + ", " +
+                        std::to_string(p.source.bytes * 8) + " bits)",
+                    path);
+    }
 
     const double headerBytes = h.version == 1 ? kNifti1HeaderBytes : kNifti2HeaderBytes;
-    if (!std::isfinite(h.voxOffset) || h.voxOffset < 0 || h.voxOffset != std::floor(h.voxOffset) ||
-        (!h.pair && h.voxOffset < headerBytes) || h.voxOffset > 0x1p52) {
+    if (!std::isfinite(h.voxOffset) || h.voxOffset < 0 || h.voxOffset != std::floor(h.voxOffset)) {
         return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + std::to_string(h.voxOffset) +
-                        " is not a byte offset past the " +
+                    "vox_offset=" + limits::number(h.voxOffset) + " is not a whole, non-negative byte offset",
+                    path);
+    }
+    if (!h.pair && h.voxOffset < headerBytes) {
+        return fail(ErrorCode::InvalidFormat,
+                    "vox_offset=" + limits::number(h.voxOffset) + " lies inside the " +
                         std::to_string(static_cast<int>(headerBytes)) + "-byte header",
                     path);
+    }
+    if (h.voxOffset > 0x1p52) {
+        // NIfTI-2 stores it as int64: far beyond the end of any file.
+        return fail(ErrorCode::InvalidFormat,
+                    "vox_offset=" + limits::number(h.voxOffset) + " lies beyond the end of the file", path);
     }
     p.voxOffset = static_cast<std::uint64_t>(h.voxOffset);
 
@@ -619,56 +666,178 @@ Result<Plan> planRead(std::span<const std::byte> head,
     if (!geometry)
         return std::move(geometry).error();
     p.geometry = *geometry;
+    LUCENT_TRY(checkXformCodes(h, options, path));
+    const char* from = h.sformCode > 0 ? "sform (srow_x/y/z)" : h.qformCode > 0 ? "qform" : "pixdim";
+    for (int a = 0; a < 3; ++a) {
+        LUCENT_TRY(limits::checkSpacing(p.geometry.spacingMm[a],
+                                        std::string("voxel size of axis ") + std::to_string(a) + " from the " + from,
+                                        path));
+        LUCENT_TRY(limits::checkPosition(p.geometry.originMm[a],
+                                         std::string("origin of axis ") + std::to_string(a) + " from the " + from,
+                                         path));
+    }
     if (auto valid = p.geometry.validate(); !valid)
         return fail(valid.error().code, valid.error().message, path);
     return p;
 }
 
+// A sequential source of a file's bytes: a plain or gzip file read through zlib's gzFile
+// (which passes plain files through unchanged), or bytes already in memory. The voxels are
+// read straight into the volume's buffer, so a load peaks at about the volume's size.
+class ByteStream {
+public:
+    virtual ~ByteStream() = default;
+    // Exactly out.size() bytes, or Truncated / InvalidFormat.
+    virtual Result<void> read(std::span<std::byte> out) = 0;
+    // Back to the first byte.
+    virtual Result<void> rewind() = 0;
+    // Bytes read since the first.
+    std::uint64_t position() const { return position_; }
+
+    Result<void> skip(std::uint64_t n) {
+        std::vector<std::byte> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1 << 16)));
+        while (n > 0) {
+            const auto take = static_cast<std::size_t>(std::min<std::uint64_t>(n, scratch.size()));
+            LUCENT_TRY(read(std::span<std::byte>(scratch).first(take)));
+            n -= take;
+        }
+        return {};
+    }
+
+protected:
+    std::uint64_t position_ = 0;
+};
+
+class MemoryStream final : public ByteStream {
+public:
+    MemoryStream(std::span<const std::byte> data, fs::path path) : data_(data), path_(std::move(path)) {}
+    Result<void> read(std::span<std::byte> out) override {
+        if (data_.size() - position_ < out.size()) {
+            return fail(ErrorCode::Truncated,
+                        "voxel data ends at byte " + std::to_string(data_.size()) + ", but " +
+                            std::to_string(position_ + out.size()) + " bytes are needed",
+                        path_);
+        }
+        std::memcpy(out.data(), data_.data() + position_, out.size());
+        position_ += out.size();
+        return {};
+    }
+    Result<void> rewind() override {
+        position_ = 0;
+        return {};
+    }
+
+private:
+    std::span<const std::byte> data_;
+    fs::path path_;
+};
+
+class GzFileStream final : public ByteStream {
+public:
+    static Result<std::unique_ptr<GzFileStream>> open(const fs::path& path) {
+        gzFile file = gzopen(path.c_str(), "rb");
+        if (!file)
+            return fail(ErrorCode::Io, "cannot open for reading", path);
+        gzbuffer(file, 1u << 17);
+        return std::unique_ptr<GzFileStream>(new GzFileStream(file, path));
+    }
+    ~GzFileStream() override { gzclose(file_); }
+    Result<void> read(std::span<std::byte> out) override {
+        std::size_t done = 0;
+        while (done < out.size()) {
+            const auto want = static_cast<unsigned>(std::min<std::size_t>(out.size() - done, 1u << 30));
+            const int got = gzread(file_, out.data() + done, want);
+            if (got <= 0) {
+                int code = Z_OK;
+                const char* why = gzerror(file_, &code);
+                // Z_BUF_ERROR: the gzip stream ends early, like a plain file that is too short.
+                if (code != Z_BUF_ERROR && (got < 0 || code != Z_OK)) {
+                    return fail(ErrorCode::InvalidFormat,
+                                std::string("corrupt gzip data (") + (why ? why : "zlib error") + ")", path_);
+                }
+                return fail(ErrorCode::Truncated,
+                            "voxel data ends after " + std::to_string(position_ + done) +
+                                " bytes (uncompressed), but " + std::to_string(position_ + out.size()) +
+                                " are needed",
+                            path_);
+            }
+            done += static_cast<std::size_t>(got);
+        }
+        position_ += out.size();
+        return {};
+    }
+    Result<void> rewind() override {
+        if (gzrewind(file_) != 0)
+            return fail(ErrorCode::Io, "cannot seek back to the start", path_);
+        position_ = 0;
+        return {};
+    }
+
+private:
+    GzFileStream(gzFile file, fs::path path) : file_(file), path_(std::move(path)) {}
+    gzFile file_;
+    fs::path path_;
+};
+
+// Conversions run over bounded chunks of the stream, never over a second whole copy.
+constexpr std::size_t kChunkVoxels = std::size_t(1) << 20;
+
+// The samples from vox_offset on, chunk by chunk: f(first voxel index, chunk bytes, count).
+template <class F>
+Result<void> forEachChunk(const Plan& p, ByteStream& in, std::uint64_t dataOffset, std::size_t n, F&& f) {
+    LUCENT_TRY(in.rewind());
+    LUCENT_TRY(in.skip(dataOffset));
+    const auto bytes = static_cast<std::size_t>(p.source.bytes);
+    std::vector<std::byte> chunk(std::min(n, kChunkVoxels) * bytes);
+    for (std::size_t first = 0; first < n; first += kChunkVoxels) {
+        const std::size_t count = std::min(kChunkVoxels, n - first);
+        LUCENT_TRY(in.read(std::span<std::byte>(chunk).first(count * bytes)));
+        f(first, chunk.data(), count);
+    }
+    return {};
+}
+
 Result<Volume> decode(const Plan& p,
-                      std::span<const std::byte> data,
+                      ByteStream& in,
                       std::uint64_t dataOffset,
                       const ReadOptions& options,
                       const fs::path& path) {
-    const std::uint64_t need = dataOffset + p.volumeBytes;
-    if (dataOffset > data.size()) {
-        return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + std::to_string(dataOffset) +
-                        " lies beyond the end of the file (" + std::to_string(data.size()) +
-                        " bytes)",
-                    path);
-    }
-    if (data.size() < need) {
-        return fail(ErrorCode::Truncated,
-                    "voxel data ends at byte " + std::to_string(data.size()) + ", but " +
-                        dimsText(p.extent.dims) + " " + p.source.name + " voxels from vox_offset " +
-                        std::to_string(dataOffset) + " need " + std::to_string(need) + " bytes",
-                    path);
-    }
-    const std::byte* src = data.data() + dataOffset;
     const auto n = static_cast<std::size_t>(p.geometry.voxelCount());
     const auto native = nativeLucentType(p.header.datatype);
+    const bool swapped = p.header.swapped;
 
     VoxelType type = VoxelType::Float32;
     if (native && !p.scaling.active) {
         type = *native;
     } else {
-        type = chooseType(p.header.datatype, p.source.bytes, src, n, p.header.swapped, p.scaling);
+        // The storage type depends on every value: one pass over the stream to find it.
+        ValueSurvey survey;
+        LUCENT_TRY(forEachChunk(p, in, dataOffset, n, [&](std::size_t, const std::byte* src, std::size_t count) {
+            survey.add(p.header.datatype, src, count, swapped, p.scaling);
+        }));
+        type = chooseType(p.header.datatype, p.source.bytes, survey);
     }
     auto volume = Volume::create(p.geometry, type, options.maxBytes);
     if (!volume)
         return fail(volume.error().code, volume.error().message, path);
     if (native && *native == type && !p.scaling.active) {
         // Same type, no scaling: the bytes are the values (after a byte swap if needed).
+        LUCENT_TRY(in.rewind());
+        LUCENT_TRY(in.skip(dataOffset));
         auto out = volume->bytes();
-        std::memcpy(out.data(), src, out.size());
-        if (p.header.swapped)
+        LUCENT_TRY(in.read(out));
+        if (swapped)
             swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
     } else {
+        Result<void> filled;
         visitVoxels(*volume, [&](auto span) {
             using T = typename decltype(span)::element_type;
             std::span<T> out(const_cast<T*>(span.data()), span.size());
-            convertInto(out, p.header.datatype, src, p.header.swapped, p.scaling);
+            filled = forEachChunk(p, in, dataOffset, n, [&](std::size_t first, const std::byte* src, std::size_t count) {
+                convertInto(out.subspan(first, count), p.header.datatype, src, swapped, p.scaling);
+            });
         });
+        LUCENT_TRY(filled);
     }
     if (p.extent.volumes > 1) {
         const std::string count = p.extent.volumes == std::numeric_limits<std::uint64_t>::max()
@@ -682,33 +851,67 @@ Result<Volume> decode(const Plan& p,
     return volume;
 }
 
-Result<std::vector<std::byte>> gunzipIfNeeded(std::vector<std::byte> bytes,
-                                              std::uint64_t want,
-                                              const fs::path& path) {
-    if (!isGzip(bytes))
-        return bytes;
-    return inflateUpTo(bytes, want, path);
+// Refuses, before anything is allocated, a file too small to hold the first volume: plain
+// data must be at least as long, and deflate expands at most 1032:1.
+Result<void> checkFileHolds(const Plan& p, std::uint64_t dataOffset, std::uint64_t fileSize, bool gzip,
+                            const fs::path& path) {
+    const std::uint64_t need = dataOffset + p.volumeBytes;
+    if (gzip) {
+        constexpr std::uint64_t kMaxRatio = 1032;
+        if (fileSize < (need - std::min<std::uint64_t>(need, 1 << 16)) / kMaxRatio) {
+            return fail(ErrorCode::Truncated,
+                        std::to_string(fileSize) + " bytes of gzip data cannot hold the " + std::to_string(need) +
+                            " bytes that " + dimsText(p.extent.dims) + " " + p.source.name +
+                            " voxels from vox_offset " + std::to_string(dataOffset) + " need",
+                        path);
+        }
+        return {};
+    }
+    if (dataOffset > fileSize) {
+        return fail(ErrorCode::InvalidFormat,
+                    "vox_offset=" + std::to_string(dataOffset) + " lies beyond the end of the file (" +
+                        std::to_string(fileSize) + " bytes)",
+                    path);
+    }
+    if (fileSize < need) {
+        return fail(ErrorCode::Truncated,
+                    "voxel data ends at byte " + std::to_string(fileSize) + ", but " + dimsText(p.extent.dims) +
+                        " " + p.source.name + " voxels from vox_offset " + std::to_string(dataOffset) +
+                        " need " + std::to_string(need) + " bytes",
+                    path);
+    }
+    return {};
 }
 
-// A .hdr/.img pair: the voxels are at vox_offset in the image file.
+std::uint64_t fileSizeOf(const fs::path& path) {
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    return ec ? 0 : static_cast<std::uint64_t>(size);
+}
+
+bool fileIsGzip(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<std::byte, 2> magic{};
+    in.read(reinterpret_cast<char*>(magic.data()), 2);
+    return in.gcount() == 2 && isGzip(magic);
+}
+
+// A .hdr/.img pair: the voxels are at vox_offset in the image file (plain or gzip).
 Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs::path& headerPath) {
     const fs::path imagePath = pairedImagePath(headerPath);
     std::error_code ec;
-    if (!fs::exists(imagePath, ec)) {
+    if (!fs::is_regular_file(imagePath, ec)) {
         return fail(ErrorCode::NotFound,
                     "header has magic \"ni" + std::to_string(p.header.version) +
                         "\" but its image file " + imagePath.filename().string() +
                         " does not exist",
                     headerPath);
     }
-    const std::uint64_t want = p.voxOffset + p.volumeBytes;
-    auto bytes = readFile(imagePath, std::max<std::uint64_t>(options.maxBytes, want));
-    if (!bytes)
-        return std::move(bytes).error();
-    auto data = gunzipIfNeeded(std::move(bytes).value(), want, imagePath);
-    if (!data)
-        return std::move(data).error();
-    return decode(p, *data, p.voxOffset, options, imagePath);
+    LUCENT_TRY(checkFileHolds(p, p.voxOffset, fileSizeOf(imagePath), fileIsGzip(imagePath), imagePath));
+    auto stream = GzFileStream::open(imagePath);
+    if (!stream)
+        return std::move(stream).error();
+    return decode(p, **stream, p.voxOffset, options, imagePath);
 }
 
 }  // namespace
@@ -759,7 +962,9 @@ Result<Volume> readNiftiBytes(std::span<const std::byte> data,
         return std::move(plan).error();
     if (plan->header.pair)
         return readPairData(*plan, options, path);
-    return decode(*plan, bytes, plan->voxOffset, options, path);
+    LUCENT_TRY(checkFileHolds(*plan, plan->voxOffset, bytes.size(), false, path));
+    MemoryStream stream(bytes, path);
+    return decode(*plan, stream, plan->voxOffset, options, path);
 }
 
 Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
@@ -771,36 +976,29 @@ Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
     const std::uint64_t fileSize = fs::file_size(path, ec);
     if (ec)
         return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return fail(ErrorCode::Io, "cannot open for reading", path);
-
-    std::vector<std::byte> head(
-        static_cast<std::size_t>(std::min<std::uint64_t>(fileSize, kNifti2HeaderBytes)));
-    in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-    if (static_cast<std::size_t>(in.gcount()) != head.size())
-        return fail(ErrorCode::Io, "read failed", path);
-    if (isGzip(head)) {
-        in.close();
-        auto whole = readFile(path, options.maxBytes);
-        if (!whole)
-            return std::move(whole).error();
-        return readNiftiBytes(*whole, options, path);
+    if (!fs::is_regular_file(path, ec))
+        return fail(ErrorCode::InvalidFormat, "is not a regular file", path);
+    auto stream = GzFileStream::open(path);
+    if (!stream)
+        return std::move(stream).error();
+    // The header (of either version), then the first volume straight into the voxel buffer.
+    std::vector<std::byte> head(kNifti2HeaderBytes);
+    auto headRead = (*stream)->read(head);
+    if (!headRead) {
+        // Shorter than a NIfTI-2 header: parse what there is (a NIfTI-1 header is 348 bytes).
+        LUCENT_TRY((*stream)->rewind());
+        head.clear();
+        std::array<std::byte, 1> b{};
+        while (head.size() < kNifti2HeaderBytes && (*stream)->read(b))
+            head.push_back(b[0]);
     }
-    // Uncompressed: read the header and the first volume only (a 4D file may be far larger).
     auto plan = planRead(head, options, path);
     if (!plan)
         return std::move(plan).error();
     if (plan->header.pair)
         return readPairData(*plan, options, path);
-    const std::uint64_t want =
-        std::min<std::uint64_t>(fileSize, plan->voxOffset + plan->volumeBytes);
-    std::vector<std::byte> bytes(static_cast<std::size_t>(want));
-    in.seekg(0);
-    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (static_cast<std::size_t>(in.gcount()) != bytes.size())
-        return fail(ErrorCode::Io, "read failed", path);
-    return decode(*plan, bytes, plan->voxOffset, options, path);
+    LUCENT_TRY(checkFileHolds(*plan, plan->voxOffset, fileSize, fileIsGzip(path), path));
+    return decode(*plan, **stream, plan->voxOffset, options, path);
 }
 
 }  // namespace lucent::io
