@@ -25,6 +25,9 @@ foreach(dir ${module_dirs})
   if(module STREQUAL "io")
     target_link_libraries(lucent_io_tests PRIVATE GIF::GIF)  # decodes the GIF writer's output
   endif()
+  if(module STREQUAL "io" OR module STREQUAL "cli")
+    target_link_libraries(lucent_${module}_tests PRIVATE ZLIB::ZLIB)  # gzip fixtures
+  endif()
   if(module STREQUAL "cli")
     # CLI tests run the real `lucent` binary and check exit codes and messages.
     if(NOT TARGET lucent)

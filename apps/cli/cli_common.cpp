@@ -18,7 +18,7 @@ void addInputOptions(CLI::App& command, InputOptions& o) {
     command.add_option("INPUT", o.input,
                        "DICOM folder, image-stack folder or glob, or a .dcm/.nii/.nii.gz/.mha/.mhd/.nrrd/.nhdr/.raw file")
         ->required();
-    command.add_option("--spacing", o.spacing, "Voxel spacing X,Y,Z in mm (image stacks and raw; overrides)");
+    command.add_option("--spacing", o.spacing, "Voxel spacing X,Y,Z in mm for image stacks and raw files (other formats keep their own, with a warning)");
     command.add_option("--series", o.series, "SeriesInstanceUID to read from a DICOM folder (default: most images)");
     command.add_flag("--flip-slices", o.flipSlices, "Image stacks: files run superior to inferior");
     command.add_option("--stack-orientation", o.stackOrientation,
@@ -31,6 +31,8 @@ void addInputOptions(CLI::App& command, InputOptions& o) {
     command.add_option("--raw-header", o.rawHeaderBytes, "Raw files: bytes to skip before the voxels");
     command.add_flag("--refuse-uneven", o.refuseUneven,
                      "DICOM: refuse series with uneven or missing slices instead of resampling them");
+    command.add_flag("--allow-external-data", o.allowExternalData,
+                     "MetaImage/NRRD: read data files outside the header's folder");
     command.add_option("--max-memory", o.maxMemoryMb, "Refuse volumes larger than this many MiB")
         ->default_val(double(kDefaultMaxVolumeBytes >> 20));
     command.add_option("--threads", o.threads, "Worker threads (0 = all cores)")->default_val(0);
@@ -92,6 +94,7 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
     r.unevenSlices = o.refuseUneven ? io::UnevenSlicePolicy::Refuse : io::UnevenSlicePolicy::Resample;
     if (!(o.maxMemoryMb > 0)) return makeError(ErrorCode::InvalidArgument, "--max-memory must be positive");
     r.maxBytes = static_cast<std::uint64_t>(o.maxMemoryMb * 1024.0 * 1024.0);
+    r.allowExternalData = o.allowExternalData;
     r.threads = o.threads;
     r.warn = [](const std::string& message) { std::fprintf(stderr, "lucent: warning: %s\n", message.c_str()); };
     return r;

@@ -25,6 +25,7 @@ struct InputOptions {
     std::string endian = "little";
     std::uint64_t rawHeaderBytes = 0;
     bool refuseUneven = false;
+    bool allowExternalData = false;  // detached headers may name files outside their folder
     double maxMemoryMb = double(kDefaultMaxVolumeBytes >> 20);
     int threads = 0;
 };

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "reader_limits.h"
 #include "text_header.h"
 
 namespace lucent::io {
@@ -54,7 +55,7 @@ constexpr std::string_view kLeadingKeys[] = {
 };
 
 struct MetaHeader {
-    std::map<std::string, std::string> keys;  // key (lower case) -> value, last wins
+    std::map<std::string, std::string> keys;  // key (lower case) -> value, each key once
     std::string dataFile;                     // ElementDataFile value
     std::vector<std::string> listedFiles;     // the lines after "ElementDataFile = LIST"
     std::size_t dataOffset = 0;               // LOCAL data start
@@ -104,7 +105,11 @@ Result<MetaHeader> parseHeader(std::span<const std::byte> data, const fs::path& 
                 break;
             continue;
         }
-        header.keys[key] = std::string(value);
+        // A repeated key is ambiguous (MetaIO keeps the last, other readers the first).
+        if (auto [it, inserted] = header.keys.emplace(key, std::string(value)); !inserted) {
+            return bad(path, "header line " + std::to_string(lineNumber) + " repeats the key " +
+                                 std::string(trim(line.substr(0, eq))));
+        }
     }
     if (!haveDataFile)
         return bad(path, "MetaImage header has no ElementDataFile line");
@@ -282,10 +287,7 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     if (*spacing) {
         for (std::size_t a = 0; a < spatial; ++a) {
             const double s = (**spacing)[a];
-            if (!std::isfinite(s) || s <= 0) {
-                return bad(path, "ElementSpacing " + formatDouble(s) + " of axis " +
-                                     std::to_string(a) + " must be positive and finite");
-            }
+            LUCENT_TRY(limits::checkSpacing(s, "ElementSpacing of axis " + std::to_string(a), path));
             spacingMm[static_cast<int>(a)] = s;
         }
     }
@@ -295,8 +297,7 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     if (*origin) {
         for (std::size_t a = 0; a < spatial; ++a) {
             const double o = (**origin)[a];
-            if (!std::isfinite(o))
-                return bad(path, "Offset is not finite");
+            LUCENT_TRY(limits::checkPosition(o, "Offset of axis " + std::to_string(a), path));
             g.originMm[static_cast<int>(a)] = o;
         }
     }
@@ -392,7 +393,8 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     if (!layout)
         return std::move(layout).error();
 
-    const DataFileRules rules{path.parent_path(), confineDataFiles, path};
+    const DataFileRules rules{path.parent_path(), confineDataFiles, path,
+                              options.allowExternalData};
     const auto words = splitWords(header->dataFile);
     const bool local = words.size() == 1 && equalsIgnoreCase(words[0], "LOCAL");
     std::vector<std::string> names;
@@ -452,6 +454,7 @@ Result<Volume> readImpl(std::span<const std::byte> data,
         }
     }
     std::uint64_t available = 0;
+    std::uint64_t largestFile = 0;
     if (local) {
         available = data.size() - header->dataOffset;
     } else {
@@ -463,6 +466,7 @@ Result<Volume> readImpl(std::span<const std::byte> data,
             if (!size)
                 return std::move(size).error();
             available += *size;
+            largestFile = std::max(largestFile, *size);
         }
     }
     LUCENT_TRY(checkAvailable(*needed, available, layout->compressed, path));
@@ -490,8 +494,9 @@ Result<Volume> readImpl(std::span<const std::byte> data,
         }
         return {};
     };
+    // Held meanwhile: the LOCAL data (the whole file), or the largest detached file.
     auto volume = buildVolume(layout->geometry, layout->type, 1, layout->bigEndian,
-                              options.maxBytes, path, fill);
+                              options.maxBytes, local ? data.size() : largestFile, path, fill);
     if (!volume)
         return std::move(volume).error();
     for (auto& note : volume->info().notes) info.notes.push_back(note);

@@ -518,7 +518,8 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     if (!layout)
         return std::move(layout).error();
 
-    const DataFileRules rules{path.parent_path(), confineDataFiles, path};
+    const DataFileRules rules{path.parent_path(), confineDataFiles, path,
+                              options.allowExternalData};
     const std::string* dataFile = field(*header, "data file");
     std::vector<std::string> names;
     std::optional<std::int64_t> subdim;
@@ -567,6 +568,7 @@ Result<Volume> readImpl(std::span<const std::byte> data,
     if (!needed)
         return std::move(needed).error();
     std::uint64_t available = 0;
+    std::uint64_t largestFile = 0;
     if (!dataFile) {
         available = data.size() - *header->dataOffset;
     } else {
@@ -578,6 +580,7 @@ Result<Volume> readImpl(std::span<const std::byte> data,
             if (!size)
                 return std::move(size).error();
             available += *size;
+            largestFile = std::max(largestFile, *size);
         }
     }
     LUCENT_TRY(checkAvailable(*needed, available, layout->gzip, path));
@@ -603,8 +606,9 @@ Result<Volume> readImpl(std::span<const std::byte> data,
         }
         return {};
     };
+    // Held meanwhile: the attached data (the whole file), or the largest detached file.
     auto volume = buildVolume(layout->geometry, type, components, layout->bigEndian,
-                              options.maxBytes, path, fill);
+                              options.maxBytes, dataFile ? largestFile : data.size(), path, fill);
     if (!volume)
         return std::move(volume).error();
     for (auto& note : volume->info().notes) info.notes.push_back(note);

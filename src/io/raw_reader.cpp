@@ -42,17 +42,25 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
     if (ec)
         return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     const auto dataBytes = static_cast<std::uint64_t>(geometry.voxelCount()) * bytesPerVoxel(type);
-    const std::uint64_t need = options.rawHeaderBytes + dataBytes;
     const std::string layout = std::to_string(geometry.dims.x) + "x" +
                                std::to_string(geometry.dims.y) + "x" +
                                std::to_string(geometry.dims.z) + " " + toString(type);
-    if (need < options.rawHeaderBytes || fileSize < need) {
-        return makeError(ErrorCode::Truncated,
-                         "file has " + std::to_string(fileSize) + " bytes, but " +
-                             std::to_string(options.rawHeaderBytes) + " header bytes + " + layout +
-                             " voxels need " + std::to_string(need),
+    // Compared by subtraction: header + data may not fit in 64 bits.
+    if (options.rawHeaderBytes > fileSize) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "the " + std::to_string(options.rawHeaderBytes) +
+                             " header bytes to skip (--raw-header) are more than the file's " +
+                             std::to_string(fileSize) + " bytes",
                          path);
     }
+    if (fileSize - options.rawHeaderBytes < dataBytes) {
+        return makeError(ErrorCode::Truncated,
+                         "file has " + std::to_string(fileSize - options.rawHeaderBytes) +
+                             " bytes after the " + std::to_string(options.rawHeaderBytes) +
+                             " header bytes, but " + layout + " voxels need " + std::to_string(dataBytes),
+                         path);
+    }
+    const std::uint64_t need = options.rawHeaderBytes + dataBytes;
     if (fileSize > need) {
         options.warning(path.string() + ": file has " + std::to_string(fileSize) + " bytes, " +
                         std::to_string(fileSize - need) + " more than " +

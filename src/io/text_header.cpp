@@ -1,6 +1,7 @@
 #include "text_header.h"
 
 #include <lucent/io/file_util.h>
+#include "reader_limits.h"
 #include <zlib.h>
 
 #include <algorithm>
@@ -429,6 +430,7 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                            std::size_t components,
                            bool bigEndian,
                            std::uint64_t maxBytes,
+                           std::uint64_t heldBytes,
                            const fs::path& path,
                            const std::function<Result<void>(std::span<std::byte>)>& fill) {
     if (auto ok = geometry.validate(); !ok)
@@ -437,6 +439,21 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
     if (!bytes)
         return std::move(bytes).error();
     const auto native = nativeVoxelType(type);
+    // The peak: what the caller holds, the voxels, and the samples when they are converted.
+    const std::uint64_t voxelBytes = static_cast<std::uint64_t>(geometry.voxelCount()) *
+                                     bytesPerVoxel(native ? *native : worstCaseVoxelType(type));
+    const std::uint64_t temporary = native && components == 1 ? 0 : *bytes;
+    const std::uint64_t peak = heldBytes + voxelBytes + temporary;
+    if (peak < heldBytes || peak > maxBytes) {
+        return makeError(ErrorCode::TooLarge,
+                         "reading it needs " + std::to_string(peak >> 20) + " MiB at its peak (" +
+                             std::to_string(heldBytes >> 20) + " MiB of file data, " +
+                             std::to_string(temporary >> 20) + " MiB of samples to convert, " +
+                             std::to_string(voxelBytes >> 20) + " MiB of voxels), more than the " +
+                             std::to_string(maxBytes >> 20) +
+                             " MiB memory limit (raise it with --max-memory)",
+                         path);
+    }
     if (native && components == 1) {
         auto volume = Volume::create(geometry, *native, maxBytes);
         if (!volume)
@@ -561,6 +578,37 @@ Result<bool> inflateInto(std::span<const std::byte> compressed,
 
 // --- detached data files ------------------------------------------------------------------
 
+namespace {
+
+// Refuses a data file that is absolute or, once "..", "." and symbolic links are resolved,
+// not inside the header's folder.
+Result<void> checkInsideFolder(std::string_view name,
+                               const fs::path& resolved,
+                               const DataFileRules& rules) {
+    auto refuse = [&] {
+        return makeError(ErrorCode::InvalidFormat,
+                         "data file " + showValue(name) +
+                             " is outside the header's folder; pass --allow-external-data to "
+                             "read it",
+                         rules.headerPath);
+    };
+    if (fs::path(std::string(name)).is_absolute())
+        return refuse();
+    std::error_code ec;
+    const fs::path base = fs::weakly_canonical(rules.baseDir.empty() ? fs::path(".") : rules.baseDir, ec);
+    if (ec)
+        return refuse();
+    const fs::path target = fs::weakly_canonical(resolved, ec);
+    if (ec)
+        return refuse();
+    const fs::path relative = target.lexically_relative(base);
+    if (relative.empty() || *relative.begin() == ".." || relative == ".")
+        return refuse();
+    return {};
+}
+
+}  // namespace
+
 Result<fs::path> resolveDataFile(std::string_view name, const DataFileRules& rules) {
     name = trim(name);
     if (name.empty())
@@ -579,9 +627,10 @@ Result<fs::path> resolveDataFile(std::string_view name, const DataFileRules& rul
         return rules.baseDir / fs::path(std::string(name));
     }
     fs::path p{std::string(name)};
-    if (p.is_absolute())
-        return p;
-    return rules.baseDir / p;
+    const fs::path resolved = p.is_absolute() ? p : rules.baseDir / p;
+    if (!rules.allowExternal)
+        LUCENT_TRY(checkInsideFolder(name, resolved, rules));
+    return resolved;
 }
 
 Result<std::uint64_t> dataFileSize(const fs::path& file, const DataFileRules& rules) {
@@ -760,6 +809,7 @@ Result<void> geometryFromAxes(const Vec3d axes[3], VolumeGeometry& geometry, con
                                  formatDouble(axes[a].z) + ") must be finite and non-zero",
                              path);
         }
+        LUCENT_TRY(limits::checkSpacing(norm, "spacing of axis " + std::to_string(a), path));
         geometry.spacingMm[a] = norm;
         columns[a] = axes[a] / norm;
     }

@@ -81,11 +81,14 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
 // Lucent stores the type natively (one component) `fill` writes straight into the voxel
 // buffer; otherwise into a temporary buffer that volumeFromSamples converts. Sizes are
 // checked against maxBytes before anything is allocated.
+// `heldBytes` are what the caller keeps in memory meanwhile (the file's content): the
+// peak - held bytes, the voxel buffer and any temporary sample buffer - must fit maxBytes.
 Result<Volume> buildVolume(const VolumeGeometry& geometry,
                            ElementType type,
                            std::size_t components,
                            bool bigEndian,
                            std::uint64_t maxBytes,
+                           std::uint64_t heldBytes,
                            const std::filesystem::path& path,
                            const std::function<Result<void>(std::span<std::byte>)>& fill);
 
@@ -106,6 +109,10 @@ struct DataFileRules {
     // fuzzers use this so that no header can make them read an arbitrary file.
     bool confined = false;
     std::filesystem::path headerPath;  // for messages
+    // Otherwise names may hold sub-folders, but the file they name (symbolic links resolved)
+    // must lie inside baseDir unless this is set (ReadOptions::allowExternalData): a header
+    // from elsewhere must not make a batch job copy /etc/shadow into its output.
+    bool allowExternal = false;
 };
 
 // The path of a detached data file named in a header.

@@ -44,6 +44,11 @@ struct ReadOptions {
     // VolumeInfo::patientFields. Off by default: no PHI leaves the program unless asked.
     bool readPatientFields = false;
 
+    // MetaImage / NRRD detached headers: read data files outside the header's folder
+    // (absolute paths, "..", symbolic links leading out). Off by default: a header from an
+    // untrusted source must not read arbitrary files.
+    bool allowExternalData = false;
+
     // Refuse any volume whose voxel buffer would exceed this, before allocating.
     std::uint64_t maxBytes = kDefaultMaxVolumeBytes;
     int threads = 0;  // 0 = all cores
