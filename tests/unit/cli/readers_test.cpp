@@ -134,6 +134,7 @@ TEST(CliReaders, SeriesLargerThanMaxMemoryIsRefusedBeforeAllocating) {
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("memory limit"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(dir.path().string()), std::string::npos) << r.err;
     EXPECT_LT(r.peakKiB, 50 * kMiB) << r.err;
 }
 
