@@ -247,6 +247,39 @@ Result<void> checkPixelDataHolds(const FileHeader& f) {
     return {};
 }
 
+// Bytes the decoders hold besides the volume while files decode in parallel: the uncompressed
+// grey path reads one frame at a time; GDCM holds the file's pixel data and the decoded frames.
+std::uint64_t decodeBufferBytes(const std::vector<const FileHeader*>& files, const ReadOptions& options) {
+    std::uint64_t largest = 0;
+    for (const FileHeader* f : files) {
+        const std::uint64_t frame = std::uint64_t(std::max(0, f->rows)) * std::uint64_t(std::max(0, f->columns)) *
+                                    std::uint64_t(std::max(1, f->samplesPerPixel)) *
+                                    std::uint64_t(std::max(1, (f->bitsAllocated + 7) / 8));
+        const std::string& ts = f->transferSyntax;
+        const bool native = ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2";
+        const bool direct = native && !f->pixelExtent.encapsulated && f->samplesPerPixel == 1 &&
+                            (f->bitsAllocated == 8 || f->bitsAllocated == 16) &&
+                            (f->photometric == "MONOCHROME1" || f->photometric == "MONOCHROME2");
+        largest = std::max(largest, direct ? frame : 2 * frame * std::uint64_t(f->frames));
+    }
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    return largest * std::min<std::uint64_t>(std::uint64_t(threads), files.size());
+}
+
+// --max-memory bounds the peak: the volume(s) plus the decoders' buffers.
+Result<void> checkPeak(std::uint64_t volumeBytes, std::uint64_t decodeBytes, const ReadOptions& options,
+                       const std::string& name) {
+    if (volumeBytes > options.maxBytes || decodeBytes > options.maxBytes - volumeBytes) {
+        return makeError(ErrorCode::TooLarge,
+                         "reading needs " + std::to_string((volumeBytes + decodeBytes) >> 20) + " MiB at its peak (" +
+                             std::to_string(volumeBytes >> 20) + " MiB of voxels, " +
+                             std::to_string(decodeBytes >> 20) + " MiB of decoding buffers), more than the " +
+                             std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
+                         name);
+    }
+    return {};
+}
+
 Result<void> checkConsistent(const std::vector<const FileHeader*>& files, const std::string& name) {
     const FileHeader& a = *files.front();
     if (a.rows <= 0 || a.columns <= 0) {
@@ -495,7 +528,10 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     }
     const std::int64_t plane = g.dims.x * g.dims.y;
 
+    const std::uint64_t decodeBytes = decodeBufferBytes(files, options);
     if (!shape.sheared && !shape.uneven) {
+        LUCENT_TRY(checkPeak(std::uint64_t(plane) * std::uint64_t(nSlices) * bytesPerVoxel(plan.type), decodeBytes,
+                             options, name));
         auto volR = Volume::create(g, plan.type, options.maxBytes);
         if (!volR) {
             Error e = std::move(volR).error();
@@ -550,6 +586,7 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
                              std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
                          name);
     }
+    LUCENT_TRY(checkPeak(stackBytes + outBytes, decodeBytes, options, name));
     auto outR = Volume::create(og, plan.type, options.maxBytes);
     if (!outR) {
         Error e = std::move(outR).error();

@@ -49,9 +49,10 @@ struct DicomImage {
     std::string seriesUid = "1.2.3.4";
     std::string transferSyntax = "1.2.840.10008.1.2.1";
     std::size_t pixelBytes = 64 * 64 * 2;  // bytes of PixelData actually stored
+    int bitsAllocated = 16;
 };
 
-// An uncompressed 16-bit MONOCHROME2 CT image.
+// An uncompressed MONOCHROME2 CT image (16-bit unless bitsAllocated says otherwise).
 inline std::string dicomFile(const DicomImage& im) {
     DicomBytes meta;
     meta.element(0x0002, 0x0001, "OB", std::string("\0\1", 2));
@@ -76,9 +77,9 @@ inline std::string dicomFile(const DicomImage& im) {
     f.us(0x0028, 0x0010, std::uint16_t(im.rows));
     f.us(0x0028, 0x0011, std::uint16_t(im.columns));
     f.element(0x0028, 0x0030, "DS", im.pixelSpacing);
-    f.us(0x0028, 0x0100, 16);
-    f.us(0x0028, 0x0101, 16);
-    f.us(0x0028, 0x0102, 15);
+    f.us(0x0028, 0x0100, std::uint16_t(im.bitsAllocated));
+    f.us(0x0028, 0x0101, std::uint16_t(im.bitsAllocated));
+    f.us(0x0028, 0x0102, std::uint16_t(im.bitsAllocated - 1));
     f.us(0x0028, 0x0103, 1);
     f.element(0x7fe0, 0x0010, "OW", std::string(im.pixelBytes, '\x01'));
     return f.data;

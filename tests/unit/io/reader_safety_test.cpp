@@ -327,5 +327,25 @@ TEST(ReaderSafety, DicomHeaderValuesOutOfRange) {
     expectError(readDicomImage(ts), ErrorCode::Unsupported, "1.2.3.4.5.6.7.8.9");
 }
 
+TEST(ReaderSafety, DicomMemoryLimitCountsTheDecodingBuffers) {
+    // 64x64x100 frames of 32-bit samples go through GDCM, which holds the pixel data and the
+    // decoded frames besides the 1.6 MB volume: 3 MiB is not enough for the peak.
+    test::DicomImage im;
+    im.frames = "100";
+    im.bitsAllocated = 32;
+    im.pixelBytes = 64 * 64 * 4 * 100;
+    const std::string file = test::dicomFile(im);
+    std::vector<std::byte> bytes(file.size());
+    std::memcpy(bytes.data(), file.data(), file.size());
+    ReadOptions o;
+    o.threads = 1;
+    o.maxBytes = 3 << 20;
+    expectError(readDicomBuffer(bytes, o, "wide.dcm"), ErrorCode::TooLarge, "decoding buffers");
+    o.maxBytes = 16 << 20;
+    auto ok = readDicomBuffer(bytes, o, "wide.dcm");
+    ASSERT_TRUE(ok) << ok.error().describe();
+    EXPECT_EQ(ok->dims().z, 100);
+}
+
 }  // namespace
 }  // namespace lucent::io
