@@ -20,6 +20,8 @@ void addInputOptions(CLI::App& command, InputOptions& o) {
         ->required();
     command.add_option("--spacing", o.spacing, "Voxel spacing X,Y,Z in mm (image stacks and raw; overrides)");
     command.add_option("--series", o.series, "SeriesInstanceUID to read from a DICOM folder (default: most images)");
+    command.add_flag("--single-file", o.singleFile,
+                     "DICOM: read only the given file, not the series it belongs to in its folder");
     command.add_flag("--flip-slices", o.flipSlices, "Image stacks: files run superior to inferior");
     command.add_option("--stack-orientation", o.stackOrientation,
                        "Image stacks: three letters naming where the column, row and file axes point "
@@ -62,6 +64,7 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
         r.spacingMm = *s;
     }
     if (!o.series.empty()) r.seriesUid = o.series;
+    r.singleFile = o.singleFile;
     r.flipSlices = o.flipSlices;
     r.stackOrientation = o.stackOrientation;
     if (!o.rawDims.empty()) {

@@ -18,6 +18,7 @@ struct InputOptions {
     std::string input;
     std::string spacing;           // "X,Y,Z" mm
     std::string series;            // SeriesInstanceUID
+    bool singleFile = false;       // one .dcm of a series: read only it
     bool flipSlices = false;
     std::string stackOrientation = "LPS";
     std::string rawDims;           // "X,Y,Z"

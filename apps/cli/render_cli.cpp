@@ -20,6 +20,7 @@ void applyReaderOptions(const std::map<std::string, std::string>& m, InputOption
     get("rawType", in.rawType);
     get("endian", in.endian);
     if (auto it = m.find("flipSlices"); it != m.end()) in.flipSlices = it->second == "true";
+    if (auto it = m.find("singleFile"); it != m.end()) in.singleFile = it->second == "true";
     if (auto it = m.find("rawHeaderBytes"); it != m.end()) in.rawHeaderBytes = std::stoull(it->second);
 }
 
@@ -29,6 +30,7 @@ std::map<std::string, std::string> readerOptionsOf(const InputOptions& in) {
     if (!in.series.empty()) m["series"] = in.series;
     if (in.stackOrientation != "LPS") m["stackOrientation"] = in.stackOrientation;
     if (in.flipSlices) m["flipSlices"] = "true";
+    if (in.singleFile) m["singleFile"] = "true";
     if (!in.rawDims.empty()) m["rawDims"] = in.rawDims;
     if (!in.rawType.empty()) m["rawType"] = in.rawType;
     if (in.endian != "little") m["endian"] = in.endian;

@@ -8,7 +8,9 @@ endif()
 add_library(lucent_viewer STATIC
   render_view.cpp
   slice_view.cpp
+  reslice_worker.cpp
   viewer_window.cpp
+  viewer_loading.cpp
   viewer_app.cpp
   appearance_panel.cpp
   tf_editor.cpp)
@@ -35,12 +37,22 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     target_compile_definitions(lucent_viewer_tests PRIVATE LUCENT_CLI_PATH="$<TARGET_FILE:lucent>")
   endif()
   add_test(NAME viewer_tests COMMAND lucent_viewer_tests)
+  # Loading (series of a file, series listing, scene reader options, geometry, progress) in
+  # its own executable, so the two test files grow independently.
+  add_executable(lucent_viewer_loading_tests tests/loading_test.cpp)
+  target_link_libraries(lucent_viewer_loading_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_loading_tests PROPERTIES AUTOMOC ON)
+  if(TARGET lucent)
+    add_dependencies(lucent_viewer_loading_tests lucent)
+    target_compile_definitions(lucent_viewer_loading_tests PRIVATE LUCENT_CLI_PATH="$<TARGET_FILE:lucent>")
+  endif()
+  add_test(NAME viewer_loading_tests COMMAND lucent_viewer_loading_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  set_tests_properties(viewer_tests PROPERTIES
+  set_tests_properties(viewer_tests viewer_loading_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -31,8 +31,11 @@ SliceView::SliceView(mpr::Orientation orientation, QWidget* parent)
     setAttribute(Qt::WA_OpaquePaintEvent);
 }
 
+SliceView::~SliceView() = default;  // the worker finishes its reslice; its queued result is dropped
+
 void SliceView::setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel) {
     volume_ = std::move(volume);
+    volumeGeneration_ = requestedGeneration_ + 1;  // results for the previous volume are dropped
     windowLevel_ = windowLevel;
     slice_.reset();
     sliceOffset_.reset();
@@ -88,17 +91,38 @@ void SliceView::reslice() {
     const mpr::Plane plane = mpr::Plane::standard(orientation_, crosshair_);
     const double offset = dot(crosshair_, plane.normal);
     if (!sliceOffset_ || std::abs(*sliceOffset_ - offset) > 1e-6) {
-        auto image = mpr::reslice(*volume_, plane);
-        if (image) {
-            slice_ = std::move(image).value();
-            error_.clear();
-            rewindow();
-        } else {
-            slice_.reset();
-            gray_ = QImage();
-            error_ = image.error().describe();
-        }
         sliceOffset_ = offset;
+        const std::uint64_t gen = ++requestedGeneration_;
+        if (volume_->voxelCount() < asyncVoxels_) {
+            shownGeneration_ = gen;
+            showSlice(mpr::reslice(*volume_, plane));
+            return;
+        }
+        if (!worker_) {
+            worker_ = std::make_unique<ResliceWorker>([this](std::uint64_t g, Result<mpr::SliceImage> image) {
+                auto shared = std::make_shared<Result<mpr::SliceImage>>(std::move(image));
+                QMetaObject::invokeMethod(this, [this, g, shared] {
+                    // An older result than the one shown, or one for the previous volume: dropped.
+                    if (g <= shownGeneration_ || g < volumeGeneration_) return;
+                    shownGeneration_ = g;
+                    showSlice(std::move(*shared));
+                }, Qt::QueuedConnection);
+            });
+        }
+        worker_->request(volume_, plane, gen);  // the old image stays until this one arrives
+    }
+    update();
+}
+
+void SliceView::showSlice(Result<mpr::SliceImage> image) {
+    if (image) {
+        slice_ = std::move(image).value();
+        error_.clear();
+        rewindow();
+    } else {
+        slice_.reset();
+        gray_ = QImage();
+        error_ = image.error().describe();
     }
     update();
 }

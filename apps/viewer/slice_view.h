@@ -20,11 +20,24 @@
 #include <lucent/mpr/window_level.h>
 #include <lucent/volume/volume.h>
 
+#include "reslice_worker.h"
+
 namespace lucent::viewer {
 
 class SliceView : public QWidget {
 public:
     SliceView(mpr::Orientation orientation, QWidget* parent = nullptr);
+    ~SliceView() override;
+
+    // Volumes of at least this many voxels reslice on a worker thread, the newest request
+    // winning (a 1 GiB volume's sagittal slice takes far longer than a frame); smaller ones
+    // on the UI thread, where the image follows at once.
+    static constexpr std::int64_t kDefaultAsyncVoxels = std::int64_t(16) << 20;
+    void setAsyncResliceVoxels(std::int64_t voxels) { asyncVoxels_ = voxels; }
+    // No reslice requested and not yet shown (tests, benchmarks).
+    bool sliceReady() const { return shownGeneration_ == requestedGeneration_; }
+    int reslicesDone() const { return worker_ ? worker_->completed() : 0; }
+    const QImage& sliceImage() const { return gray_; }
 
     mpr::Orientation orientation() const { return orientation_; }
     void setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel);
@@ -66,6 +79,7 @@ protected:
 
 private:
     void reslice();
+    void showSlice(Result<mpr::SliceImage> image);
     void rewindow();  // gray_ from slice_ under the current window/level
     QRectF imageRect() const;
 
@@ -79,6 +93,11 @@ private:
     std::string error_;
     std::optional<QPointF> windowDragStart_;
     mpr::WindowLevel windowDragBase_;
+    std::int64_t asyncVoxels_ = kDefaultAsyncVoxels;
+    std::uint64_t requestedGeneration_ = 0;  // the newest reslice asked for
+    std::uint64_t shownGeneration_ = 0;      // the one shown
+    std::uint64_t volumeGeneration_ = 0;     // the first request for the current volume
+    std::unique_ptr<ResliceWorker> worker_;  // created for the first large volume
 };
 
 }  // namespace lucent::viewer

@@ -6,6 +6,7 @@
 #include <QEventLoop>
 #include <QMouseEvent>
 #include <QTimer>
+#include <QWheelEvent>
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -262,6 +264,72 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     return 0;
 }
 
+// --bench-slices: per slice view, `steps` wheel notches one at a time, each awaited: the wheel
+// event's dispatch (the UI thread's block) and the time until its slice is on screen; then a
+// burst of 10 notches at 60 Hz and the time until the newest is shown. Prints one JSON object
+// with the load and first-frame times measured by the caller.
+int benchSlices(ViewerWindow& window, int steps, double timeoutSeconds, double loadMs, double slicesMs,
+                double firstFrameMs) {
+    std::string views;
+    for (SliceView* view : {window.axialView(), window.coronalView(), window.sagittalView()}) {
+        const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+        const auto wheel = [&](int delta) {
+            QWheelEvent e(centre, view->mapToGlobal(centre), {}, {0, delta}, Qt::NoButton, Qt::NoModifier,
+                          Qt::NoScrollPhase, false);
+            QApplication::sendEvent(view, &e);
+        };
+        const auto awaitShown = [&] {
+            QElapsedTimer t;
+            t.start();
+            while (!view->sliceReady() && t.elapsed() < timeoutSeconds * 1000) {
+                QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+            }
+            QApplication::processEvents();  // the paint
+        };
+        // Step away from the middle and back, so every step is a new slice.
+        const int direction = view->sliceIndex() + steps < view->sliceCount() ? 1 : -1;
+        std::vector<double> dispatch, shown;
+        for (int i = 0; i < steps; ++i) {
+            const std::int64_t t0 = nowNs();
+            wheel(120 * direction);
+            const std::int64_t t1 = nowNs();
+            awaitShown();
+            dispatch.push_back(double(t1 - t0) / 1e6);
+            shown.push_back(double(nowNs() - t0) / 1e6);
+        }
+        std::sort(dispatch.begin(), dispatch.end());
+        std::sort(shown.begin(), shown.end());
+        // A burst: 10 notches 16 ms apart (a fast wheel), then until the last one is shown.
+        const std::int64_t b0 = nowNs();
+        double burstDispatchMax = 0;
+        for (int i = 0; i < 10; ++i) {
+            const std::int64_t t0 = nowNs();
+            wheel(-120 * direction);
+            burstDispatchMax = std::max(burstDispatchMax, double(nowNs() - t0) / 1e6);
+            QElapsedTimer gap;
+            gap.start();
+            while (gap.elapsed() < 16) QApplication::processEvents(QEventLoop::WaitForMoreEvents, 2);
+        }
+        awaitShown();
+        const double burstMs = double(nowNs() - b0) / 1e6;
+        char item[400];
+        std::snprintf(item, sizeof item,
+                      "%s\"%s\": {\"step_to_screen_ms\": {\"median\": %.1f, \"max\": %.1f}, "
+                      "\"wheel_dispatch_ms\": {\"median\": %.1f, \"max\": %.1f}, "
+                      "\"burst_of_10_to_newest_ms\": %.0f, \"burst_dispatch_max_ms\": %.1f}",
+                      views.empty() ? "" : ", ",
+                      view == window.axialView() ? "axial" : view == window.coronalView() ? "coronal" : "sagittal",
+                      quantile(shown, 0.5), shown.back(), quantile(dispatch, 0.5), dispatch.back(), burstMs,
+                      burstDispatchMax);
+        views += item;
+    }
+    const auto& d = window.volume()->dims();
+    std::printf("{\"benchmark\": \"view-slices\", \"dims\": [%lld, %lld, %lld], \"load_ms\": %.0f, "
+                "\"slices_shown_ms\": %.0f, \"first_3d_frame_ms\": %.0f, %s}\n",
+                (long long)d.x, (long long)d.y, (long long)d.z, loadMs, slicesMs, firstFrameMs, views.c_str());
+    return 0;
+}
+
 constexpr const char* kUsage =
     "Usage: lucent view [INPUT] [--scene FILE] [--screenshot OUT.png] [--size WxH] [--timeout S]\n"
     "Lucent viewer: 3D rendering and axial, coronal, sagittal slices.\n"
@@ -274,6 +342,9 @@ constexpr const char* kUsage =
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
     "  --bench-rotate N   headless: N coarse orbit steps of 3 degrees, each awaited, then the\n"
     "                     full frame; prints the latencies (request to frame on screen)\n"
+    "  --bench-slices N   headless: N wheel notches per slice view, each awaited, and a burst\n"
+    "                     of 10; prints one JSON object (load, first frame, per-step times)\n"
+    "  --sync-reslice     reslice every volume on the UI thread (to compare with the worker)\n"
     "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
     "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
     "                     thread blocks, the full frame after the release\n";
@@ -314,6 +385,10 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption scene("scene", "scene file (as `lucent render --scene` reads) for the 3D view", "FILE");
     QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH", "1200x850");
     QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
+    QCommandLineOption benchSlicesOption("bench-slices", "measure N slice steps per slice view", "N");
+    QCommandLineOption syncReslice("sync-reslice", "reslice on the UI thread, whatever the volume size");
+    parser.addOption(benchSlicesOption);
+    parser.addOption(syncReslice);
     QCommandLineOption viewSize("view-size", "resize the window so that the 3D view is WxH", "WxH");
     QCommandLineOption benchInteractOption("bench-interact", "script a rotation of S seconds at 60 Hz", "S");
     QCommandLineOption timeout("timeout", "seconds --screenshot waits for the full-quality frame", "S", "600");
@@ -327,7 +402,8 @@ int runViewer(int argc, char** argv) {
     if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() > 1) return fail(1, "expected at most one INPUT");
-    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) || parser.isSet(benchInteractOption);
+    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) || parser.isSet(benchInteractOption) ||
+                          parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
     if (parser.isSet(scene)) {
@@ -336,7 +412,13 @@ int runViewer(int argc, char** argv) {
         sceneOptions = std::move(loaded).value();
     }
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
-    if (input.empty() && sceneOptions) input = sceneOptions->inputPath;
+    io::ReadOptions readOptions;  // the scene's series, spacing, ... when its input is read
+    if (input.empty() && sceneOptions) {
+        input = sceneOptions->inputPath;
+        if (auto ok = io::applyReadOptionsMap(sceneOptions->readerOptions, readOptions); !ok) {
+            return fail(2, parser.value(scene).toStdString() + ": " + ok.error().message);
+        }
+    }
     if (headless && input.empty()) return fail(1, "--screenshot needs an INPUT (or a scene file naming one)");
 
     ViewerWindow window;
@@ -344,11 +426,19 @@ int runViewer(int argc, char** argv) {
     if (!headless) {
         if (sceneOptions) window.setRenderOptions(*sceneOptions);
         window.setSeriesChooser(ViewerWindow::dialogSeriesChooser(&window));
-        if (!input.empty()) window.openPathAsync(input);
+        if (!input.empty()) window.openPathAsync(input, readOptions);
         window.show();
         return app.exec();
     }
-    if (!window.openPath(input)) return fail(2, window.lastError());
+    if (parser.isSet(syncReslice)) {
+        for (SliceView* v : {window.axialView(), window.coronalView(), window.sagittalView()}) {
+            v->setAsyncResliceVoxels(std::numeric_limits<std::int64_t>::max());
+        }
+    }
+    QElapsedTimer sinceStart;
+    sinceStart.start();
+    if (!window.openPath(input, readOptions)) return fail(2, window.lastError());
+    const double loadMs = double(sinceStart.elapsed());
     if (sceneOptions) window.setRenderOptions(*sceneOptions);
     auto wh = render::parseSize(parser.value(size).toStdString());
     if (!wh) return fail(1, wh.error().describe());
@@ -393,10 +483,25 @@ int runViewer(int argc, char** argv) {
             loop.quit();
         }
     });
-    poll.start(50);
+    double slicesMs = -1;
+    const auto slicesReady = [&] {
+        return window.axialView()->sliceReady() && window.coronalView()->sliceReady() &&
+               window.sagittalView()->sliceReady();
+    };
+    QObject::connect(&poll, &QTimer::timeout, &loop, [&] {
+        if (slicesMs < 0 && slicesReady()) {
+            slicesMs = double(sinceStart.elapsed());
+        }
+    });
+    poll.start(parser.isSet(benchSlicesOption) ? 5 : 50);
     loop.exec();
     poll.stop();
     if (code != 0) return fail(code, message);
+    const double firstFrameMs = double(sinceStart.elapsed());
+    while (slicesMs < 0 && sinceStart.elapsed() < seconds * 1000) {
+        if (slicesReady()) slicesMs = double(sinceStart.elapsed());
+        else QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+    }
     QApplication::processEvents();
     if (parser.isSet(benchRotate)) {
         const int steps = parser.value(benchRotate).toInt();
@@ -424,6 +529,11 @@ int runViewer(int argc, char** argv) {
                     view->width(), view->height(), steps, view->coarseDownscale(), coarse[coarse.size() / 2], coarse.back(),
                     view->lastFrameMs(), view->lastLatencyMs());
         if (!parser.isSet(screenshot)) return 0;
+    }
+    if (parser.isSet(benchSlicesOption)) {
+        const int steps = parser.value(benchSlicesOption).toInt();
+        if (steps < 1 || steps > 10000) return fail(1, "--bench-slices must be 1..10000");
+        return benchSlices(window, steps, seconds, loadMs, slicesMs, firstFrameMs);
     }
     if (parser.isSet(benchInteractOption)) {
         bool ok = false;

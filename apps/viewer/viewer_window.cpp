@@ -119,7 +119,14 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     grid->setRowStretch(1, 1);
     grid->setColumnStretch(0, 1);
     grid->setColumnStretch(1, 1);
-    outer->addWidget(gridHost, 1);
+    // The warning bar (reader warnings, "Edit geometry...") over the grid.
+    buildWarningBar();
+    auto* gridColumn = new QVBoxLayout();
+    gridColumn->setContentsMargins(0, 0, 0, 0);
+    gridColumn->setSpacing(2);
+    gridColumn->addWidget(warningBar_);
+    gridColumn->addWidget(gridHost, 1);
+    outer->addLayout(gridColumn, 1);
 
     // The side column, scrollable: the slice window, the standard view, the frame time and the
     // volume, then the appearance panel (preset, transfer-function editor, shading, crop, ...).
@@ -220,6 +227,14 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     auto* file = menuBar()->addMenu("&File");
     file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
     file->addAction("Open &folder...", this, [this] { openDialog(true); });
+    // File > Open reads a DICOM file with the rest of its series; this reads the file alone.
+    file->addAction("Open single &DICOM file (not its series)...", this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, "Open one DICOM file");
+        io::ReadOptions options;
+        options.singleFile = true;
+        if (!path.isEmpty()) openPathAsync(path.toStdString(), options);
+    });
+    file->addAction("Edit image-stack &geometry...", this, [this] { editGeometryDialog(); });
     file->addAction("Save &screenshot of the window...", this, [this] { saveScreenshotDialog(Screenshot::Window); });
     file->addAction("Save 3D &view image...", this, [this] { saveScreenshotDialog(Screenshot::View3d); });
     file->addAction("Save scen&e...", this, [this] {
@@ -384,55 +399,7 @@ void ViewerWindow::exportMeshDialog() {
     exportMeshAsync(path.toStdString(), iso);
 }
 
-ViewerWindow::SeriesChooser ViewerWindow::dialogSeriesChooser(QWidget* parent) {
-    return [parent](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
-        QStringList items;
-        for (const auto& s : series) {
-            items << QString("%1 - %2, %3 images, %4 x %5")
-                         .arg(s.description.empty() ? QString("(no description)") : QString::fromStdString(s.description))
-                         .arg(QString::fromStdString(s.modality)).arg(s.imageCount).arg(s.columns).arg(s.rows);
-        }
-        bool ok = false;
-        const QString item = QInputDialog::getItem(parent, "Lucent", "This folder holds several series:", items, 0, false, &ok);
-        if (!ok) return std::nullopt;
-        return series[std::size_t(items.indexOf(item))].seriesInstanceUid;
-    };
-}
-
-void ViewerWindow::openPathAsync(const std::filesystem::path& path) {
-    io::ReadOptions readOptions;
-    std::error_code ec;
-    if (chooseSeries_ && std::filesystem::is_directory(path, ec)) {
-        auto series = io::listDicomSeries(path);
-        if (series && series->size() > 1) {
-            auto uid = chooseSeries_(*series);
-            if (!uid) return;  // cancelled
-            readOptions.seriesUid = *uid;
-        }
-    }
-    const std::uint64_t gen = loadGeneration_.fetch_add(1) + 1;
-    if (loader_.joinable()) loader_.join();  // the previous load returns soon: it is cancelled
-    loading_ = true;
-    progress_->setValue(0);
-    progress_->show();
-    statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
-    loader_ = std::thread([this, gen, path, readOptions] {
-        io::ReadOptions options = readOptions;
-        options.progress = [this, gen](double fraction) {
-            QMetaObject::invokeMethod(this, [this, gen, fraction] {
-                if (gen == loadGeneration_.load()) progress_->setValue(int(fraction * 100));
-            }, Qt::QueuedConnection);
-            return gen == loadGeneration_.load();
-        };
-        auto volume = std::make_shared<Result<Volume>>(io::open(path, options));
-        QMetaObject::invokeMethod(this, [this, gen, path, volume] {
-            if (gen != loadGeneration_.load()) return;
-            loading_ = false;
-            progress_->hide();
-            loaded(path, std::move(*volume));
-        }, Qt::QueuedConnection);
-    });
-}
+void ViewerWindow::openPathAsync(const std::filesystem::path& path) { openPathAsync(path, io::ReadOptions{}); }
 
 void ViewerWindow::dragEnterEvent(QDragEnterEvent* event) {
     if (event->mimeData()->hasUrls()) event->acceptProposedAction();
@@ -446,11 +413,16 @@ void ViewerWindow::dropEvent(QDropEvent* event) {
     }
 }
 
-bool ViewerWindow::openPath(const std::filesystem::path& path) {
-    loadGeneration_.fetch_add(1);  // supersedes a background load
+bool ViewerWindow::openPath(const std::filesystem::path& path) { return openPath(path, io::ReadOptions{}); }
+
+bool ViewerWindow::openPath(const std::filesystem::path& path, io::ReadOptions options) {
+    const std::uint64_t gen = loadGeneration_.fetch_add(1) + 1;  // supersedes a background load
     statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
     QApplication::setOverrideCursor(Qt::WaitCursor);
-    auto volume = io::open(path);
+    auto warnings = std::make_shared<std::vector<std::string>>();
+    auto volume = io::open(path, loaderOptions(options, gen, warnings));
+    pendingWarnings_ = *warnings;
+    pendingOptions_ = options;
     QApplication::restoreOverrideCursor();
     loading_ = false;
     progress_->hide();
@@ -471,6 +443,9 @@ void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> resu
     render_->setBaseOptions(options);
     const auto name = path.filename().empty() ? path.parent_path().filename() : path.filename();
     setVolume(std::move(volume), QString::fromStdString(name.string()));
+    readOptions_ = pendingOptions_;  // what Save scene records, Edit geometry starts from
+    readPath_ = path;
+    showWarnings(pendingWarnings_);
 }
 
 void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString& title) {
@@ -509,7 +484,8 @@ void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
 
 Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_) return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
-    const render::RenderOptions options = render_->currentOptions();
+    render::RenderOptions options = render_->currentOptions();
+    options.readerOptions = io::readOptionsToMap(readOptions_);  // the series, spacing, ... read
     auto setup = render::buildScene(volume_, options);
     if (!setup) return setup.error();
     const std::string json = render::sceneToJson(options, *setup);
@@ -519,8 +495,17 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
 Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     auto options = render::loadSceneFile(path);
     if (!options) return options.error();
-    if (!options->inputPath.empty() && (!volume_ || options->inputPath != render_->baseOptions().inputPath)) {
-        if (!openPath(options->inputPath)) return makeError(ErrorCode::NotFound, lastError_, path);
+    // The input as the scene read it: its series, spacing, stack orientation, raw settings.
+    io::ReadOptions readOptions;
+    if (auto ok = io::applyReadOptionsMap(options->readerOptions, readOptions); !ok) {
+        Error e = ok.error();
+        e.path = path;
+        return e;
+    }
+    if (!options->inputPath.empty() &&
+        (!volume_ || options->inputPath != render_->baseOptions().inputPath ||
+         io::readOptionsToMap(readOptions) != io::readOptionsToMap(readOptions_))) {
+        if (!openPath(options->inputPath, readOptions)) return makeError(ErrorCode::NotFound, lastError_, path);
     }
     if (!volume_) return makeError(ErrorCode::InvalidArgument, "the scene names no input and no volume is loaded", path);
     setRenderOptions(*options);

@@ -45,11 +45,30 @@ public:
     // A folder holding several DICOM series asks chooseSeries which one to read (nullopt:
     // cancel); without a chooser the series with most images is read.
     void openPathAsync(const std::filesystem::path& path);
+    // The same with reader options (a series, single-file reading, an image stack's spacing
+    // and orientation, raw settings); the callbacks in them are replaced by the viewer's. The
+    // series listing of a folder runs on the loader thread too, cancelled by a newer load.
+    void openPathAsync(const std::filesystem::path& path, io::ReadOptions options);
+    bool openPath(const std::filesystem::path& path, io::ReadOptions options);
+    // The reader options the current volume was read with (scene files record them).
+    const io::ReadOptions& readOptions() const { return readOptions_; }
     using SeriesChooser =
         std::function<std::optional<std::string>(const std::vector<io::DicomSeriesSummary>&)>;
     void setSeriesChooser(SeriesChooser chooser) { chooseSeries_ = std::move(chooser); }
-    // The interactive chooser: a list of description, modality, images and size.
+    // The interactive chooser: a list of description, modality, images and size (each item
+    // keeps its series UID: two series with the same label stay apart).
     static SeriesChooser dialogSeriesChooser(QWidget* parent);
+
+    // The bar over the views with the reader's warnings for the current volume (an image
+    // stack's assumed 1 mm spacing, resampled DICOM slices, ...); for image stacks and raw
+    // files with an "Edit geometry..." button (spacing and stack orientation, then a reload).
+    QWidget* warningBar() const { return warningBar_; }
+    QString warningText() const;
+    QAbstractButton* editGeometryButton() const { return editGeometryButton_; }
+    void editGeometryDialog();
+    // Reloads the current input with this spacing and stack orientation (and file order).
+    void reloadWithGeometry(const Vec3d& spacingMm, const std::string& stackOrientation, bool flipSlices);
+    QProgressBar* progressBar() const { return progress_; }
     bool loading() const { return loading_; }
     void setVolume(std::shared_ptr<const Volume> volume, const QString& title);
     std::shared_ptr<const Volume> volume() const { return volume_; }
@@ -119,6 +138,12 @@ private:
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
     void exportMeshDialog();
     QWidget* gridCell(QWidget* view) const;
+    // viewer_loading.cpp: the loader thread's options, the warning bar.
+    io::ReadOptions loaderOptions(io::ReadOptions options, std::uint64_t generation,
+                                  std::shared_ptr<std::vector<std::string>> warnings);
+    void startLoad(const std::filesystem::path& path, io::ReadOptions options, std::uint64_t generation);
+    void buildWarningBar();
+    void showWarnings(const std::vector<std::string>& warnings);
 
     RenderView* render_ = nullptr;
     QWidget* renderHost_ = nullptr;  // the 3D view with its toolbar: the grid cell
@@ -147,6 +172,13 @@ private:
     std::thread exporter_;
     bool exporting_ = false;
     SeriesChooser chooseSeries_;
+    io::ReadOptions readOptions_;         // the current volume's (no callbacks)
+    std::filesystem::path readPath_;      // and its input
+    io::ReadOptions pendingOptions_;      // the load in progress
+    std::vector<std::string> pendingWarnings_;
+    QWidget* warningBar_ = nullptr;
+    QLabel* warningLabel_ = nullptr;
+    QAbstractButton* editGeometryButton_ = nullptr;
 };
 
 }  // namespace lucent::viewer

@@ -32,28 +32,48 @@ struct ScanResult {
     std::string firstProblem;
 };
 
-// Headers of every image file under a directory (recursively), in file-name order. Non-DICOM
-// files, directory files (DICOMDIR, Philips DIRFILE) and files without pixel data are skipped.
-Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options) {
+// Headers of every image file under a directory (recursively, or only the directory's own
+// files), in file-name order. Non-DICOM files, directory files (DICOMDIR, Philips DIRFILE) and
+// files without pixel data are skipped. `progress` gets the fraction of files looked at and
+// cancels the scan by returning false (a folder of thousands of files takes seconds).
+Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options, const ProgressFn& progress = {},
+                                 bool recursive = true) {
     std::vector<fs::path> paths;
     std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
-         it != fs::recursive_directory_iterator(); it.increment(ec)) {
-        if (ec) break;
-        if (it->is_regular_file(ec)) paths.push_back(it->path());
+    if (recursive) {
+        for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+             it != fs::recursive_directory_iterator(); it.increment(ec)) {
+            if (ec) break;
+            if (it->is_regular_file(ec)) paths.push_back(it->path());
+        }
+    } else {
+        for (auto it = fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+             it != fs::directory_iterator(); it.increment(ec)) {
+            if (ec) break;
+            if (it->is_regular_file(ec)) paths.push_back(it->path());
+        }
     }
     if (ec) return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
     std::sort(paths.begin(), paths.end());
 
     std::vector<std::optional<Result<FileHeader>>> headers(paths.size());
+    std::atomic<bool> cancelled{false};
+    std::atomic<std::int64_t> looked{0};
+    std::mutex progressMutex;
     parallelFor(
         std::int64_t(paths.size()),
         [&](std::int64_t i) {
+            if (cancelled) return;
             const fs::path& p = paths[std::size_t(i)];
-            if (!isDicomFile(p)) return;
-            headers[std::size_t(i)] = dicom::readHeader({p, nullptr});
+            if (isDicomFile(p)) headers[std::size_t(i)] = dicom::readHeader({p, nullptr});
+            const std::int64_t n = ++looked;
+            if (progress) {
+                std::lock_guard lock(progressMutex);
+                if (!progress(double(n) / double(paths.size()))) cancelled = true;
+            }
         },
         options.threads);
+    if (cancelled) return makeError(ErrorCode::InvalidArgument, "reading cancelled", dir);
 
     ScanResult scan;
     for (auto& h : headers) {
@@ -543,7 +563,7 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
     if (!fs::is_directory(directory, ec)) {
         return makeError(ErrorCode::NotFound, "not a directory", directory);
     }
-    auto scan = scanDirectory(directory, options);
+    auto scan = scanDirectory(directory, options, options.progress);
     if (!scan) return std::move(scan).error();
     std::vector<DicomSeriesSummary> out;
     for (const Series& s : groupSeries(scan->images)) {
@@ -559,12 +579,43 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
     return out;
 }
 
+// One file of a series: the series it belongs to, from the files beside it (not below: the
+// folder may be a large tree). A multi-frame file, a file alone in its series or a series that
+// cannot be assembled is read as the file alone.
+Result<Volume> readSeriesOfFile(const fs::path& path, const ReadOptions& options) {
+    if (!isDicomFile(path)) return readSingle({path, nullptr}, options);  // its error message
+    auto hR = dicom::readHeader({path, nullptr});
+    if (!hR || hR->frames > 1 || !hR->hasPixelData || hR->seriesUid.empty()) return readSingle({path, nullptr}, options);
+    const ProgressFn cancelOnly = [&options](double) { return !options.progress || options.progress(0); };
+    auto scan = scanDirectory(path.parent_path().empty() ? fs::path(".") : path.parent_path(), options, cancelOnly,
+                              false);
+    if (!scan) return std::move(scan).error();
+    std::vector<const FileHeader*> files;
+    for (const FileHeader& f : scan->images) {
+        if (f.seriesUid == hR->seriesUid) files.push_back(&f);
+    }
+    if (files.size() < 2) return readSingle({path, nullptr}, options);
+    auto volume = withPatientFields(assemble(files, path.string(), options), files.front()->source, options);
+    if (!volume) {
+        if (options.progress && !options.progress(0)) return volume;  // cancelled
+        options.warning(path.string() + ": its series cannot be read (" + volume.error().message +
+                        "); reading the file alone");
+        return readSingle({path, nullptr}, options);
+    }
+    volume->info().notes.push_back("read the series of " + std::to_string(files.size()) + " files that " +
+                                   path.filename().string() + " belongs to (single-file reading reads only it)");
+    return volume;
+}
+
 Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
     std::error_code ec;
     if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "no such file or directory", path);
-    if (!fs::is_directory(path, ec)) return readSingle({path, nullptr}, options);
+    if (!fs::is_directory(path, ec)) {
+        return options.singleFile ? readSingle({path, nullptr}, options) : readSeriesOfFile(path, options);
+    }
 
-    auto scanR = scanDirectory(path, options);
+    const ProgressFn cancelOnly = [&options](double) { return !options.progress || options.progress(0); };
+    auto scanR = scanDirectory(path, options, cancelOnly);
     if (!scanR) return std::move(scanR).error();
     const ScanResult& scan = *scanR;
     if (scan.unreadable > 0) {

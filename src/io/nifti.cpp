@@ -367,9 +367,12 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
 
 // Inflates at most `want` bytes of gzip/zlib data (a prefix is all a 4D file needs); growing
 // the buffer as output arrives so a small stream that claims a huge size allocates little.
+// With `progress`, output comes in 4 MiB steps, each reported as a fraction of `want` (a
+// 1 GiB .nii.gz inflates for seconds); false from it cancels.
 Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
                                              std::uint64_t want,
-                                             const fs::path& path) {
+                                             const fs::path& path,
+                                             const ProgressFn& progress = {}) {
     z_stream zs{};
     if (inflateInit2(&zs, 15 + 32) != Z_OK)
         return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
@@ -383,7 +386,7 @@ Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
         const auto inChunk =
             static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
         const auto outChunk =
-            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
+            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, progress ? 1u << 22 : 1u << 30));
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
         zs.avail_in = inChunk;
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
@@ -391,6 +394,10 @@ Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
         const int rc = ::inflate(&zs, Z_NO_FLUSH);
         consumed += inChunk - zs.avail_in;
         produced += outChunk - zs.avail_out;
+        if (progress && !progress(double(produced) / double(want))) {
+            inflateEnd(&zs);
+            return fail(ErrorCode::InvalidArgument, "reading cancelled", path);
+        }
         if (rc == Z_STREAM_END) {
             // Concatenated gzip members continue the stream.
             if (isGzip(data.subspan(consumed))) {
@@ -748,7 +755,7 @@ Result<Volume> readNiftiBytes(std::span<const std::byte> data,
             return std::move(plan).error();
         auto all = inflateUpTo(
             data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes,
-            path);
+            path, options.progress);
         if (!all)
             return std::move(all).error();
         inflated = std::move(all).value();
@@ -797,9 +804,16 @@ Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
         std::min<std::uint64_t>(fileSize, plan->voxOffset + plan->volumeBytes);
     std::vector<std::byte> bytes(static_cast<std::size_t>(want));
     in.seekg(0);
-    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (static_cast<std::size_t>(in.gcount()) != bytes.size())
-        return fail(ErrorCode::Io, "read failed", path);
+    // In 64 MiB steps with progress (a large file takes seconds to read from disk).
+    for (std::uint64_t done = 0; done < want;) {
+        const std::uint64_t n = std::min<std::uint64_t>(want - done, std::uint64_t(1) << 26);
+        in.read(reinterpret_cast<char*>(bytes.data() + done), static_cast<std::streamsize>(n));
+        if (static_cast<std::uint64_t>(in.gcount()) != n)
+            return fail(ErrorCode::Io, "read failed", path);
+        done += n;
+        if (options.progress && !options.progress(double(done) / double(want)))
+            return fail(ErrorCode::InvalidArgument, "reading cancelled", path);
+    }
     return decode(*plan, bytes, plan->voxOffset, options, path);
 }
 

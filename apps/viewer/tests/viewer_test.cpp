@@ -455,7 +455,7 @@ private slots:
         // Cancelling the choice keeps what is loaded.
         w.setSeriesChooser([](const auto&) { return std::optional<std::string>(); });
         w.openPathAsync(dir);
-        QVERIFY(!w.loading());
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading(), kFrameTimeoutMs);  // the listing runs on the loader thread
         QCOMPARE(w.volume()->dims().z, std::int64_t(24));
     }
 

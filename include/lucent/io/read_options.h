@@ -3,11 +3,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
 #include <lucent/core/math.h>
 #include <lucent/core/parallel.h>
+#include <lucent/core/result.h>
 #include <lucent/volume/volume.h>
 
 namespace lucent::io {
@@ -25,6 +27,9 @@ struct ReadOptions {
     std::optional<Vec3d> spacingMm;
     // DICOM directories: the SeriesInstanceUID to read (default: the series with most images).
     std::optional<std::string> seriesUid;
+    // DICOM: one file of a series is read with the rest of its series from the same folder
+    // (as Slicer and Horos do; a note says so); true reads only the file itself.
+    bool singleFile = false;
     UnevenSlicePolicy unevenSlices = UnevenSlicePolicy::Resample;
 
     // Image stacks: the patient directions of the column, row and file axes, as three letters
@@ -55,5 +60,13 @@ struct ReadOptions {
         if (warn) warn(message);
     }
 };
+
+// The reader options a scene file records ("input": {"options": {...}}), as strings: "series",
+// "singleFile", "spacing" ("x,y,z"), "stackOrientation", "flipSlices", "rawDims", "rawType",
+// "endian", "rawHeaderBytes". Defaults are left out. The same keys `lucent render` writes.
+std::map<std::string, std::string> readOptionsToMap(const ReadOptions& options);
+// Sets the options named in the map (unknown keys are ignored, for newer files); errors name
+// the key and its value.
+Result<void> applyReadOptionsMap(const std::map<std::string, std::string>& map, ReadOptions& options);
 
 }  // namespace lucent::io

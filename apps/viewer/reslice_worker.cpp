@@ -1,0 +1,49 @@
+#include "reslice_worker.h"
+
+namespace lucent::viewer {
+
+ResliceWorker::ResliceWorker(Done done) : done_(std::move(done)), thread_([this] { run(); }) {}
+
+ResliceWorker::~ResliceWorker() {
+    {
+        const std::lock_guard lock(mutex_);
+        stop_ = true;
+        pending_.reset();
+    }
+    wake_.notify_one();
+    thread_.join();
+}
+
+void ResliceWorker::request(std::shared_ptr<const Volume> volume, const mpr::Plane& plane, std::uint64_t generation) {
+    {
+        const std::lock_guard lock(mutex_);
+        pending_ = Job{std::move(volume), plane, generation};  // an older request not started is dropped
+    }
+    wake_.notify_one();
+}
+
+int ResliceWorker::completed() const {
+    const std::lock_guard lock(mutex_);
+    return completed_;
+}
+
+void ResliceWorker::run() {
+    for (;;) {
+        Job job;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
+            if (stop_) return;
+            job = std::move(*pending_);
+            pending_.reset();
+        }
+        auto slice = mpr::reslice(*job.volume, job.plane);
+        {
+            const std::lock_guard lock(mutex_);
+            ++completed_;
+        }
+        done_(job.generation, std::move(slice));
+    }
+}
+
+}  // namespace lucent::viewer
