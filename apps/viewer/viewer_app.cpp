@@ -268,8 +268,7 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
 // event's dispatch (the UI thread's block) and the time until its slice is on screen; then a
 // burst of 10 notches at 60 Hz and the time until the newest is shown. Prints one JSON object
 // with the load and first-frame times measured by the caller.
-int benchSlices(ViewerWindow& window, int steps, double timeoutSeconds, double loadMs, double slicesMs,
-                double firstFrameMs) {
+std::string benchSliceViews(ViewerWindow& window, int steps, double timeoutSeconds) {
     std::string views;
     for (SliceView* view : {window.axialView(), window.coronalView(), window.sagittalView()}) {
         const QPointF centre(view->width() / 2.0, view->height() / 2.0);
@@ -323,10 +322,27 @@ int benchSlices(ViewerWindow& window, int steps, double timeoutSeconds, double l
                       burstDispatchMax);
         views += item;
     }
+    return "{" + views + "}";
+}
+
+// Then the same steps with every reslice on the UI thread (as before the worker), for the
+// comparison under the same machine load.
+int benchSlices(ViewerWindow& window, int steps, double timeoutSeconds, double loadMs, double slicesMs,
+                double firstFrameMs, bool alsoSync) {
+    const std::string views = benchSliceViews(window, steps, timeoutSeconds);
+    std::string sync = "null";
+    if (alsoSync) {
+        for (SliceView* v : {window.axialView(), window.coronalView(), window.sagittalView()}) {
+            v->setAsyncResliceVoxels(std::numeric_limits<std::int64_t>::max());
+        }
+        sync = benchSliceViews(window, steps, timeoutSeconds);
+    }
     const auto& d = window.volume()->dims();
     std::printf("{\"benchmark\": \"view-slices\", \"dims\": [%lld, %lld, %lld], \"load_ms\": %.0f, "
-                "\"slices_shown_ms\": %.0f, \"first_3d_frame_ms\": %.0f, %s}\n",
-                (long long)d.x, (long long)d.y, (long long)d.z, loadMs, slicesMs, firstFrameMs, views.c_str());
+                "\"slices_shown_ms\": %.0f, \"first_3d_frame_ms\": %.0f, \"views\": %s, "
+                "\"views_ui_thread_reslice\": %s}\n",
+                (long long)d.x, (long long)d.y, (long long)d.z, loadMs, slicesMs, firstFrameMs, views.c_str(),
+                sync.c_str());
     return 0;
 }
 
@@ -343,7 +359,8 @@ constexpr const char* kUsage =
     "  --bench-rotate N   headless: N coarse orbit steps of 3 degrees, each awaited, then the\n"
     "                     full frame; prints the latencies (request to frame on screen)\n"
     "  --bench-slices N   headless: N wheel notches per slice view, each awaited, and a burst\n"
-    "                     of 10; prints one JSON object (load, first frame, per-step times)\n"
+    "                     of 10, with the worker then on the UI thread; prints one JSON object\n"
+    "                     (load, first frame, per-step times)\n"
     "  --sync-reslice     reslice every volume on the UI thread (to compare with the worker)\n"
     "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
     "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
@@ -533,7 +550,7 @@ int runViewer(int argc, char** argv) {
     if (parser.isSet(benchSlicesOption)) {
         const int steps = parser.value(benchSlicesOption).toInt();
         if (steps < 1 || steps > 10000) return fail(1, "--bench-slices must be 1..10000");
-        return benchSlices(window, steps, seconds, loadMs, slicesMs, firstFrameMs);
+        return benchSlices(window, steps, seconds, loadMs, slicesMs, firstFrameMs, !parser.isSet(syncReslice));
     }
     if (parser.isSet(benchInteractOption)) {
         bool ok = false;
