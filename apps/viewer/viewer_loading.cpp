@@ -138,7 +138,7 @@ void ViewerWindow::startLoad(const std::filesystem::path& path, io::ReadOptions 
             if (gen != loadGeneration_.load()) return;
             loading_ = false;
             progress_->hide();
-            pendingOptions_ = options;
+            pendingReadOptions_ = options;
             pendingWarnings_ = *warnings;
             loaded(path, std::move(*volume));
         }, Qt::QueuedConnection);
