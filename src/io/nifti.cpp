@@ -382,9 +382,12 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
 
 // Inflates at most `want` bytes of gzip/zlib data (a prefix is all a 4D file needs); growing
 // the buffer as output arrives so a small stream that claims a huge size allocates little.
+// With `progress`, output comes in 4 MiB steps, each reported as a fraction of `want` (a
+// 1 GiB .nii.gz inflates for seconds); false from it cancels.
 Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
                                              std::uint64_t want,
-                                             const fs::path& path) {
+                                             const fs::path& path,
+                                             const ProgressFn& progress = {}) {
     z_stream zs{};
     if (inflateInit2(&zs, 15 + 32) != Z_OK)
         return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
@@ -398,7 +401,7 @@ Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
         const auto inChunk =
             static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
         const auto outChunk =
-            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
+            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, progress ? 1u << 22 : 1u << 30));
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
         zs.avail_in = inChunk;
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
@@ -406,6 +409,10 @@ Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
         const int rc = ::inflate(&zs, Z_NO_FLUSH);
         consumed += inChunk - zs.avail_in;
         produced += outChunk - zs.avail_out;
+        if (progress && !progress(double(produced) / double(want))) {
+            inflateEnd(&zs);
+            return fail(ErrorCode::InvalidArgument, "reading cancelled", path);
+        }
         if (rc == Z_STREAM_END) {
             // Concatenated gzip members continue the stream.
             if (isGzip(data.subspan(consumed))) {
@@ -694,6 +701,25 @@ public:
     // Bytes read since the first.
     std::uint64_t position() const { return position_; }
 
+    // Reports position / total to `progress` every 4 MiB of the reads that follow (a 1 GiB
+    // .nii.gz inflates for seconds); false from it cancels them.
+    void reportTo(ProgressFn progress, std::uint64_t total) {
+        progress_ = std::move(progress);
+        progressTotal_ = std::max<std::uint64_t>(total, 1);
+    }
+
+    Result<void> readReporting(std::span<std::byte> out, const fs::path& path) {
+        if (!progress_)
+            return read(out);
+        constexpr std::size_t kStep = std::size_t(1) << 22;
+        for (std::size_t done = 0; done < out.size(); done += kStep) {
+            LUCENT_TRY(read(out.subspan(done, std::min(kStep, out.size() - done))));
+            if (!progress_(std::min(1.0, double(position_) / double(progressTotal_))))
+                return fail(ErrorCode::InvalidArgument, "reading cancelled", path);
+        }
+        return {};
+    }
+
     Result<void> skip(std::uint64_t n) {
         std::vector<std::byte> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1 << 16)));
         while (n > 0) {
@@ -706,6 +732,10 @@ public:
 
 protected:
     std::uint64_t position_ = 0;
+
+private:
+    ProgressFn progress_;
+    std::uint64_t progressTotal_ = 1;
 };
 
 class MemoryStream final : public ByteStream {
@@ -784,14 +814,19 @@ constexpr std::size_t kChunkVoxels = std::size_t(1) << 20;
 
 // The samples from vox_offset on, chunk by chunk: f(first voxel index, chunk bytes, count).
 template <class F>
-Result<void> forEachChunk(const Plan& p, ByteStream& in, std::uint64_t dataOffset, std::size_t n, F&& f) {
+Result<void> forEachChunk(const Plan& p,
+                          ByteStream& in,
+                          std::uint64_t dataOffset,
+                          std::size_t n,
+                          const fs::path& path,
+                          F&& f) {
     LUCENT_TRY(in.rewind());
     LUCENT_TRY(in.skip(dataOffset));
     const auto bytes = static_cast<std::size_t>(p.source.bytes);
     std::vector<std::byte> chunk(std::min(n, kChunkVoxels) * bytes);
     for (std::size_t first = 0; first < n; first += kChunkVoxels) {
         const std::size_t count = std::min(kChunkVoxels, n - first);
-        LUCENT_TRY(in.read(std::span<std::byte>(chunk).first(count * bytes)));
+        LUCENT_TRY(in.readReporting(std::span<std::byte>(chunk).first(count * bytes), path));
         f(first, chunk.data(), count);
     }
     return {};
@@ -803,6 +838,7 @@ Result<Volume> decode(const Plan& p,
                       const ReadOptions& options,
                       const fs::path& path) {
     const auto n = static_cast<std::size_t>(p.geometry.voxelCount());
+    in.reportTo(options.progress, dataOffset + p.volumeBytes);
     const auto native = nativeLucentType(p.header.datatype);
     const bool swapped = p.header.swapped;
 
@@ -812,7 +848,7 @@ Result<Volume> decode(const Plan& p,
     } else {
         // The storage type depends on every value: one pass over the stream to find it.
         ValueSurvey survey;
-        LUCENT_TRY(forEachChunk(p, in, dataOffset, n, [&](std::size_t, const std::byte* src, std::size_t count) {
+        LUCENT_TRY(forEachChunk(p, in, dataOffset, n, path, [&](std::size_t, const std::byte* src, std::size_t count) {
             survey.add(p.header.datatype, src, count, swapped, p.scaling);
         }));
         type = chooseType(p.header.datatype, p.source.bytes, survey);
@@ -825,7 +861,7 @@ Result<Volume> decode(const Plan& p,
         LUCENT_TRY(in.rewind());
         LUCENT_TRY(in.skip(dataOffset));
         auto out = volume->bytes();
-        LUCENT_TRY(in.read(out));
+        LUCENT_TRY(in.readReporting(out, path));
         if (swapped)
             swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
     } else {
@@ -833,7 +869,7 @@ Result<Volume> decode(const Plan& p,
         visitVoxels(*volume, [&](auto span) {
             using T = typename decltype(span)::element_type;
             std::span<T> out(const_cast<T*>(span.data()), span.size());
-            filled = forEachChunk(p, in, dataOffset, n, [&](std::size_t first, const std::byte* src, std::size_t count) {
+            filled = forEachChunk(p, in, dataOffset, n, path, [&](std::size_t first, const std::byte* src, std::size_t count) {
                 convertInto(out.subspan(first, count), p.header.datatype, src, swapped, p.scaling);
             });
         });
@@ -951,7 +987,7 @@ Result<Volume> readNiftiBytes(std::span<const std::byte> data,
             return std::move(plan).error();
         auto all = inflateUpTo(
             data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes,
-            path);
+            path, options.progress);
         if (!all)
             return std::move(all).error();
         inflated = std::move(all).value();
