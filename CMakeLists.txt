@@ -54,7 +54,7 @@ function(lucent_add_module name)
   target_link_libraries(lucent_${name} PUBLIC ${ARG_DEPS} PRIVATE lucent_warnings lucent_simd ${ARG_PRIVATE_DEPS})
 endfunction()
 
-lucent_add_module(core DEPS Threads::Threads)
+lucent_add_module(core DEPS Threads::Threads PRIVATE_DEPS nlohmann_json::nlohmann_json)
 lucent_add_module(volume DEPS lucent::core)
 set(LUCENT_IO_PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG TIFF::TIFF GIF::GIF nlohmann_json::nlohmann_json)
 if(LUCENT_WITH_GDCM)

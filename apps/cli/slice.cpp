@@ -1,6 +1,7 @@
 // `lucent slice INPUT -o OUT.(png|mha|nrrd)`: multiplanar reformatting (axial, coronal,
 // sagittal, oblique), thick slabs, straightened curved reformation, window/level and
 // orientation labels. Everything is checked before anything is written.
+#include <lucent/core/text_file.h>
 #include <lucent/io/open.h>
 #include <lucent/io/png_writer.h>
 #include <lucent/mpr/labels.h>
@@ -44,10 +45,10 @@ Error withPath(Error e, const std::string& path) {
 
 // {"points": [[x, y, z], ...]} or a bare [[x, y, z], ...], LPS millimetres.
 Result<std::vector<Vec3d>> readCurve(const std::string& path) {
-    std::ifstream in(path);
-    if (!in)
-        return makeError(ErrorCode::NotFound, "cannot open the curve file", path);
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    auto text = readJsonFile(path, "curve file");
+    if (!text)
+        return std::move(text).error();
+    const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
     if (j.is_discarded())
         return makeError(ErrorCode::InvalidFormat, "the curve file is not valid JSON", path);
     const nlohmann::json* points = &j;

@@ -1,8 +1,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <lucent/core/text_file.h>
 #include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
 #include <lucent/transfer/presets.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -211,6 +214,18 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
     setup.params.height = o.height;
     setup.params.threads = o.threads;
     setup.params.reference = o.reference;
+    // The renderer refuses this too; here the message can name the option.
+    const double stepMm = effectiveSampleDistanceMm(s, setup.params);
+    const double diagonalMm = length(s.volume->geometry().worldBounds().extent());
+    if (!(diagonalMm / stepMm <= double(kMaxSamplesPerRay))) {
+        char msg[300];
+        std::snprintf(msg, sizeof msg,
+                      "--sample-distance %g mm%s would take %.3g samples per ray across the volume's %.4g mm "
+                      "diagonal; the limit is %lld (use at least %.3g mm)",
+                      stepMm, o.reference ? " (1/8 of the step, --reference)" : "", diagonalMm / stepMm, diagonalMm,
+                      (long long)kMaxSamplesPerRay, diagonalMm / double(kMaxSamplesPerRay) * (o.reference ? 8 : 1));
+        return usage(msg);
+    }
     return setup;
 }
 
@@ -303,6 +318,7 @@ std::string sceneToJson(const RenderOptions& o, const SceneSetup& setup) {
 }
 
 Result<RenderOptions> sceneFromJson(std::string_view text, const std::filesystem::path& source) {
+    LUCENT_TRY(checkJsonText(text, source));
     const json j = json::parse(text.begin(), text.end(), nullptr, false);
     if (j.is_discarded() || !j.is_object()) return makeError(ErrorCode::InvalidFormat, "not a JSON object", source);
     if (!j.contains("lucentScene")) return makeError(ErrorCode::InvalidFormat, "not a Lucent scene file (no \"lucentScene\")", source);
@@ -320,8 +336,10 @@ Result<RenderOptions> sceneFromJson(std::string_view text, const std::filesystem
     r.string(j, "mode", o.mode);
     if (j.contains("size")) {
         const json& s = j["size"];
-        if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() || !s[1].is_number_integer()) {
-            r.fail("\"size\" must be [width, height]");
+        if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() || !s[1].is_number_integer() ||
+            s[0].get<std::int64_t>() < 1 || s[0].get<std::int64_t>() > 16384 || s[1].get<std::int64_t>() < 1 ||
+            s[1].get<std::int64_t>() > 16384) {
+            r.fail("\"size\" must be [width, height] with 1..16384 pixels per side");
         } else {
             o.width = s[0].get<int>();
             o.height = s[1].get<int>();
@@ -420,11 +438,9 @@ Result<RenderOptions> sceneFromJson(std::string_view text, const std::filesystem
 }
 
 Result<RenderOptions> loadSceneFile(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::NotFound, "cannot open the scene file", path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return sceneFromJson(text.str(), path);
+    auto text = readTextFile(path, "scene file");
+    if (!text) return std::move(text).error();
+    return sceneFromJson(*text, path);
 }
 
 }  // namespace lucent::render

@@ -1,9 +1,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <lucent/core/text_file.h>
 #include <lucent/transfer/appearance.h>
 #include <lucent/transfer/lookup_table.h>
 #include <nlohmann/json.hpp>
@@ -166,6 +168,15 @@ struct Parser {
         }
         return true;
     }
+    // Points go in increasing order of value: the function would otherwise sort them and drop
+    // repeated values without a word, which is not what the file says.
+    bool increasing(const std::string& what, std::size_t index, double x, double previous) {
+        if (index == 0 || x > previous) return true;
+        char at[160];
+        std::snprintf(at, sizeof at, " point %zu has value %g, not above the previous point's %g", index + 1, x,
+                      previous);
+        return fail(what + at + " (points must be in increasing order of value)");
+    }
     bool piecewise(const json& j, const std::string& what, PiecewiseFunction& out, bool unitY) {
         if (!j.is_array()) return fail(what + " must be a list of [x, y] points");
         std::vector<PiecewiseFunction::Point> pts;
@@ -173,6 +184,7 @@ struct Parser {
             double xy[2];
             if (!numberArray(p, 2, what + " point", xy)) return false;
             if (unitY && (xy[1] < 0 || xy[1] > 1)) return fail(what + " values must be in 0..1");
+            if (!pts.empty() && !increasing(what, pts.size(), xy[0], pts.back().x)) return false;
             pts.push_back({xy[0], xy[1]});
         }
         out = PiecewiseFunction(pts);
@@ -186,6 +198,7 @@ struct Parser {
             if (!numberArray(p, 4, "\"color\" point", v)) return false;
             ColorTransferFunction::Point cp{v[0], {v[1], v[2], v[3]}};
             if (!unitColour(cp.rgb, "\"color\"")) return false;
+            if (!pts.empty() && !increasing("\"color\"", pts.size(), cp.x, pts.back().x)) return false;
             pts.push_back(cp);
         }
         out = ColorTransferFunction(pts);
@@ -198,6 +211,7 @@ const char* const kModes[] = {"", "composite", "mip", "minip", "average", "isosu
 }  // namespace
 
 Result<Appearance> appearanceFromJson(std::string_view text, const std::filesystem::path& source) {
+    LUCENT_TRY(checkJsonText(text, source));
     const json j = json::parse(text.begin(), text.end(), nullptr, false);
     if (j.is_discarded()) return makeError(ErrorCode::InvalidFormat, "not valid JSON", source);
     if (!j.is_object()) return makeError(ErrorCode::InvalidFormat, "a transfer function must be a JSON object", source);
@@ -302,16 +316,9 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
 }
 
 Result<Appearance> loadAppearanceFile(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        std::error_code ec;
-        const bool exists = std::filesystem::exists(path, ec);
-        return makeError(exists ? ErrorCode::Io : ErrorCode::NotFound,
-                         exists ? "cannot read the transfer function file" : "transfer function file not found", path);
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    return appearanceFromJson(text.str(), path);
+    auto text = readTextFile(path, "transfer function file");
+    if (!text) return std::move(text).error();
+    return appearanceFromJson(*text, path);
 }
 
 std::string appearanceToJson(const Appearance& a) {
