@@ -49,10 +49,15 @@ void Camera::azimuth(double deg) {
 }
 
 void Camera::elevation(double deg) {
-    // Rotating about -right moves the camera towards view-up; view-up turns with it.
+    // Rotating about -right moves the camera towards view-up; view-up turns with it. Both come
+    // from the camera before it moves: at 90 degrees the old view-up is parallel to the new
+    // direction of view, so re-orthogonalising it afterwards would leave nothing (a blank image
+    // and a scene with view-up [0, 0, 0]). Turned with the camera it stays perpendicular, as
+    // VTK's Elevation followed by OrthogonalizeViewUp keeps it.
     const Vec3d axis = -right();
+    const Vec3d upBefore = up();
     position = focalPoint + rotate(position - focalPoint, axis, deg);
-    viewUp = rotate(up(), axis, deg);
+    viewUp = rotate(upBefore, axis, deg);
 }
 
 void Camera::roll(double deg) {
