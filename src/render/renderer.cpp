@@ -1,3 +1,4 @@
+#include <cstdio>
 // The ray caster: per-render preparation (lookup table, brick mask, transforms), the per-ray
 // kernels for each mode, and the tile loop.
 #include <algorithm>
@@ -72,6 +73,17 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
     if (params.tileSize < 1) return bad("tile size must be positive");
     if (scene.quality.sampleDistanceMm < 0 || !std::isfinite(scene.quality.sampleDistanceMm)) {
         return bad("sample distance must be positive (or 0 for the default)");
+    }
+    // A step far below the volume's size is hours of work per image (1e-9 mm: 30 hours).
+    const double diagonalMm = length(scene.volume->geometry().worldBounds().extent());
+    const double samples = diagonalMm / effectiveSampleDistanceMm(scene, params);
+    if (!(samples <= double(kMaxSamplesPerRay))) {
+        char msg[240];
+        std::snprintf(msg, sizeof msg,
+                      "a sample distance of %g mm takes %.3g samples per ray across the volume's %.4g mm "
+                      "diagonal; the limit is %lld (use a larger sample distance)",
+                      effectiveSampleDistanceMm(scene, params), samples, diagonalMm, (long long)kMaxSamplesPerRay);
+        return bad(msg);
     }
     const double t = scene.quality.earlyTerminationOpacity;
     if (!(t > 0 && t <= 1)) return bad("early termination opacity must be in (0, 1]");

@@ -32,6 +32,10 @@ Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params,
 // times params.stepScale, divided by 8 in reference mode.
 double effectiveSampleDistanceMm(const Scene& scene, const RenderParams& params);
 
+// The most samples a ray may take across the volume's bounding-box diagonal at that sample
+// distance; a render asking for more is refused (InvalidArgument) before any work is done.
+inline constexpr std::int64_t kMaxSamplesPerRay = 100000;
+
 // A renderer that keeps the min/max brick grid of the last volume across frames (the
 // viewer and turntables render many frames of one volume) and, for 16-bit volumes, a copy of
 // the voxels in bricks that the SIMD kernels read faster (1.67x the voxels' memory, built on
