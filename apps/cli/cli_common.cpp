@@ -31,7 +31,8 @@ void addInputOptions(CLI::App& command, InputOptions& o) {
     command.add_option("--raw-header", o.rawHeaderBytes, "Raw files: bytes to skip before the voxels");
     command.add_flag("--refuse-uneven", o.refuseUneven,
                      "DICOM: refuse series with uneven or missing slices instead of resampling them");
-    command.add_option("--max-memory", o.maxMemoryMb, "Refuse volumes larger than this many MiB")
+    command.add_option("--max-memory", o.maxMemoryMb, "Refuse volumes larger than this many MiB (above 0, at most 1 PiB); `surface` also bounds "
+                       "its mesh by it")
         ->default_val(double(kDefaultMaxVolumeBytes >> 20));
     command.add_option("--threads", o.threads, "Worker threads (0 = all cores)")->default_val(0);
 }
@@ -90,7 +91,12 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
     }
     r.rawHeaderBytes = o.rawHeaderBytes;
     r.unevenSlices = o.refuseUneven ? io::UnevenSlicePolicy::Refuse : io::UnevenSlicePolicy::Resample;
-    if (!(o.maxMemoryMb > 0)) return makeError(ErrorCode::InvalidArgument, "--max-memory must be positive");
+    // Finite and at most 1 PiB, so the byte count fits (inf or 1e300 used to overflow to 0).
+    constexpr double kMaxMemoryMb = double(1ull << 30);
+    if (!(o.maxMemoryMb > 0 && o.maxMemoryMb <= kMaxMemoryMb)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--max-memory must be a number of MiB above 0 and at most 1073741824 (1 PiB)");
+    }
     r.maxBytes = static_cast<std::uint64_t>(o.maxMemoryMb * 1024.0 * 1024.0);
     r.threads = o.threads;
     r.warn = [](const std::string& message) { std::fprintf(stderr, "lucent: warning: %s\n", message.c_str()); };

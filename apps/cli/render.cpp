@@ -20,7 +20,8 @@ namespace {
 int run(const CLI::App* cmd, RenderCli& c) {
     auto options = toOptions(cmd, c);
     if (!options) return reportError(options.error());
-    if (c.turntable < 0 || c.turntable > 3600) {
+    // Given at all, --turntable means a folder of frames: 0 used to write one PNG at its path.
+    if (cmd->count("--turntable") > 0 && (c.turntable < 1 || c.turntable > 3600)) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--turntable must be 1..3600 frames"));
     }
     if (!c.gif.empty() && c.turntable == 0) {
