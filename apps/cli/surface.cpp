@@ -1,6 +1,7 @@
 // `lucent surface INPUT -o OUT.(stl|ply|obj) --iso HU [--smooth N] [--decimate F] [--largest]
 // [--ras]`: isosurface mesh with its vertex and triangle counts, area, enclosed volume, time.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 
@@ -38,12 +39,34 @@ Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
 }
 
 Result<surface::Mesh> buildSurface(const Volume& volume, const SurfaceOptions& o, const ProgressFn& progress) {
+    // --max-memory bounds the whole command: the volume, then the mesh and its processing.
+    const auto budget = std::uint64_t(o.input.maxMemoryMb * 1024.0 * 1024.0);
+    const std::uint64_t volumeBytes = volume.bytes().size();
+    const char* advice = " (raise --max-memory, or choose an --iso that gives a smaller surface)";
+    if (volumeBytes >= budget) {
+        return makeError(ErrorCode::TooLarge, "no memory left for the mesh under --max-memory" + std::string(advice));
+    }
     surface::IsosurfaceOptions iso;
     iso.iso = o.iso;
     iso.threads = o.input.threads;
     iso.progress = progress;
+    iso.maxBytes = budget - volumeBytes;
     auto mesh = surface::extractIsosurface(volume, iso);
-    if (!mesh) return mesh;
+    if (!mesh) {
+        Error e = std::move(mesh).error();
+        if (e.code == ErrorCode::TooLarge) e.message += advice;
+        return e;
+    }
+    const std::uint64_t need =
+        volumeBytes + surface::meshBytes(*mesh) + surface::processingBytes(*mesh, o.largest, o.smooth > 0, o.decimate < 1);
+    if (need > budget) {
+        char msg[300];
+        std::snprintf(msg, sizeof msg,
+                      "--largest/--smooth/--decimate on the mesh of %zu triangles would need about %llu MiB, over "
+                      "--max-memory %llu MiB (raise --max-memory, or leave them out)",
+                      mesh->triangleCount(), (unsigned long long)(need >> 20), (unsigned long long)(budget >> 20));
+        return makeError(ErrorCode::TooLarge, msg);
+    }
     if (o.largest) surface::keepLargestComponent(*mesh);
     if (o.smooth > 0) {
         surface::SmoothOptions s;

@@ -100,6 +100,10 @@ public:
 
     Result<Mesh> run() {
         const int threads = options_.threads;
+        // The mask and the per-row tables come first; refuse before touching them if even
+        // they do not fit.
+        const std::uint64_t fixedBytes = std::uint64_t(nx_ * ny_ * nz_) + std::uint64_t(ny_ * nz_) * kRowBytes;
+        if (options_.maxBytes > 0 && fixedBytes > options_.maxBytes) return tooLarge(0, 0, fixedBytes);
         mask_.reset(new std::uint8_t[std::size_t(nx_ * ny_ * nz_)]);  // every byte is written
         rows_.resize(std::size_t(ny_ * nz_));
         counts_.resize(rows_.size());
@@ -119,6 +123,12 @@ public:
             if (total >= kCentreFlag) {
                 return makeError(ErrorCode::TooLarge, "isosurface would have more than 2^31 vertices");
             }
+        }
+        // Marching cubes makes about two triangles per vertex (Euler's formula for a closed
+        // surface); refuse now, before any of the mesh exists, when that estimate does not fit.
+        const std::uint64_t vertexBytes = total * (options_.normals ? 24 : 12);
+        if (options_.maxBytes > 0 && fixedBytes + peakBytes(vertexBytes, 2 * total) > options_.maxBytes) {
+            return tooLarge(total, 2 * total, fixedBytes + peakBytes(vertexBytes, 2 * total));
         }
         Mesh mesh;
         // Slack for tunnel centre vertices (rare) so appending them does not reallocate;
@@ -145,6 +155,15 @@ public:
                 },
                 threads);
             if (!report(0.25 + 0.7 * double(c + 1) / double(chunks))) return cancelled();
+            if (options_.maxBytes > 0) {
+                // The real count so far, extrapolated over the layers still to come.
+                std::uint64_t triangles = 0;
+                for (std::int64_t k = 0; k < k1; ++k) triangles += layers[std::size_t(k)].indices.size() / 3;
+                const std::uint64_t expected = triangles * std::uint64_t(nz_) / std::uint64_t(k1);
+                if (fixedBytes + peakBytes(vertexBytes, triangles) > options_.maxBytes) {
+                    return tooLarge(total, expected, fixedBytes + peakBytes(vertexBytes, expected));
+                }
+            }
         }
         // Merge the layers in k order; centre vertices go after all edge vertices.
         std::size_t indexCount = 0, centreCount = 0;
@@ -189,6 +208,27 @@ public:
     }
 
 private:
+    // RowInfo, RowCounts and the row's first vertex number.
+    static constexpr std::uint64_t kRowBytes = sizeof(RowInfo) + sizeof(RowCounts) + sizeof(std::uint32_t);
+    // While the layers are merged, their triangles exist twice (in the layers and the mesh).
+    static std::uint64_t peakBytes(std::uint64_t vertexBytes, std::uint64_t triangles) {
+        return vertexBytes + 2 * triangles * 12;
+    }
+    Error tooLarge(std::uint64_t vertices, std::uint64_t triangles, std::uint64_t bytes) const {
+        char msg[300];
+        if (triangles == 0) {
+            std::snprintf(msg, sizeof msg, "isosurface extraction needs %llu MiB for its voxel mask, over the memory "
+                          "limit of %llu MiB", (unsigned long long)(bytes >> 20),
+                          (unsigned long long)(options_.maxBytes >> 20));
+            return makeError(ErrorCode::TooLarge, msg);
+        }
+        std::snprintf(msg, sizeof msg,
+                      "the isosurface would need about %.3g triangles (%.3g vertices) and %llu MiB, over the "
+                      "memory limit of %llu MiB",
+                      double(triangles), double(vertices), (unsigned long long)(bytes >> 20),
+                      (unsigned long long)(options_.maxBytes >> 20));
+        return makeError(ErrorCode::TooLarge, msg);
+    }
     bool report(double fraction) const { return !options_.progress || options_.progress(fraction); }
     static Error cancelled() { return makeError(ErrorCode::InvalidArgument, "isosurface extraction cancelled"); }
 

@@ -173,4 +173,24 @@ void keepLargestComponent(Mesh& mesh) {
     compactVertices(mesh);
 }
 
+std::uint64_t meshBytes(const Mesh& mesh) {
+    return std::uint64_t(mesh.positions.size() + mesh.normals.size()) * sizeof(Vec3f) +
+           std::uint64_t(mesh.indices.size()) * sizeof(std::uint32_t);
+}
+
+std::uint64_t processingBytes(const Mesh& mesh, bool largest, bool smooth, bool decimate) {
+    const std::uint64_t v = mesh.positions.size(), i = mesh.indices.size();
+    // measureMesh's directed-edge lists (every `lucent surface` run measures its mesh).
+    std::uint64_t need = 8 * v + 4 * i;
+    // Parent and per-vertex triangle counts, then compactVertices' remap and new arrays.
+    if (largest) need = std::max(need, 8 * v + 28 * v);
+    // buildAdjacency: two neighbour entries per index, offsets, fill, new offsets; two Vec3d
+    // arrays; then recomputeNormals' accumulators.
+    if (smooth) need = std::max(need, 8 * i + 12 * v + 48 * v);
+    // The output indices, meshoptimizer's per-vertex tables (quadrics, remaps, positions) and
+    // per-edge collapse lists, then compactVertices.
+    if (decimate) need = std::max(need, 4 * i + 96 * v + 40 * i);
+    return need;
+}
+
 }  // namespace lucent::surface

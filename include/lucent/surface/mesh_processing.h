@@ -2,6 +2,7 @@
 // connected component.
 #pragma once
 
+#include <cstdint>
 #include <lucent/core/result.h>
 #include <lucent/surface/mesh.h>
 
@@ -27,5 +28,13 @@ void keepLargestComponent(Mesh& mesh);
 
 // Drops vertices no triangle references and renumbers the rest in first-use order.
 void compactVertices(Mesh& mesh);
+
+// Bytes the mesh itself holds (positions, normals, indices).
+std::uint64_t meshBytes(const Mesh& mesh);
+// An upper estimate of the temporary bytes the steps asked for need on top of the mesh
+// (adjacency and double-precision positions for smoothing, meshoptimizer's tables for
+// decimation, union-find for the largest component; at least what measureMesh needs), for
+// memory budgets.
+std::uint64_t processingBytes(const Mesh& mesh, bool largest, bool smooth, bool decimate);
 
 }  // namespace lucent::surface
