@@ -26,6 +26,14 @@ int runPhantom(const PhantomCliOptions& o) {
     if (dims->x < 8 || dims->y < 8 || dims->z < 8 || dims->x > 2048 || dims->y > 2048 || dims->z > 2048) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--dims must be between 8 and 2048 per axis"));
     }
+    // int16 voxels, at most the default memory limit of a loaded volume.
+    const double bytes = dims->x * dims->y * dims->z * 2;
+    if (bytes > double(kDefaultMaxVolumeBytes)) {
+        return reportError(makeError(ErrorCode::InvalidArgument,
+                                     "--dims " + o.dims + " would be " + std::to_string(std::uint64_t(bytes) >> 20) +
+                                         " MiB of int16 voxels; the limit is " +
+                                         std::to_string(kDefaultMaxVolumeBytes >> 20) + " MiB"));
+    }
     if (spacing->x <= 0 || spacing->y <= 0 || spacing->z <= 0) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--spacing must be positive"));
     }
@@ -53,7 +61,7 @@ void registerPhantom(CLI::App& app) {
                                               "patient's left, anterior and superior sides");
     cmd->add_option("OUTPUT", options->output, "Output .nii, .nii.gz, .mha, .mhd or .nrrd file (or a folder with --dicom)")
         ->required();
-    cmd->add_option("--dims", options->dims, "Voxel counts X,Y,Z")->default_val("160,192,160");
+    cmd->add_option("--dims", options->dims, "Voxel counts X,Y,Z (8..2048 each, at most 8 GiB of int16 voxels)")->default_val("160,192,160");
     cmd->add_option("--spacing", options->spacing, "Voxel spacing X,Y,Z in mm")->default_val("1.2,1.2,1.2");
     cmd->add_flag("--dicom", options->dicom, "Write a DICOM CT series (one file per slice) into the OUTPUT folder");
     cmd->callback([options] { exitCode() = runPhantom(*options); });

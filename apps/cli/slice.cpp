@@ -179,10 +179,13 @@ void addSliceOptions(CLI::App& cmd, SliceCliOptions& o) {
     for (const mpr::WindowPreset& p : mpr::windowPresets())
         presets += (presets.empty() ? "" : "|") + std::string(p.name);
     cmd.add_option("--wl-preset", o.wlPreset, "Named CT window: " + presets);
-    cmd.add_option("--slab", o.slabMm, "Thick-slab thickness in mm (0 = thin slice)");
+    cmd.add_option("--slab", o.slabMm,
+                   "Thick-slab thickness in mm (0 = thin slice); at most 2^32 samples in all");
     cmd.add_option("--slab-mode", o.slabMode, "mip|minip|mean")->default_val("mip");
-    cmd.add_option("--pixel-spacing", o.pixelSpacingMm,
-                   "Output pixel spacing in mm (default: in-plane voxel spacing)");
+    o.pixelSpacingOpt = cmd.add_option(
+        "--pixel-spacing", o.pixelSpacingMm,
+        "Output pixel spacing in mm, > 0 (default: in-plane voxel spacing); the image may have at "
+        "most 16384 pixels per side and 2^26 in all");
     cmd.add_option("--size", o.size,
                    "Output size WxH, centred on the plane point (default: cover the volume)");
     cmd.add_option("--interp", o.interp, "nearest|linear|cubic (cubic = Catmull-Rom)")
@@ -190,8 +193,8 @@ void addSliceOptions(CLI::App& cmd, SliceCliOptions& o) {
     cmd.add_option("--curve", o.curve,
                    "Curved reformation along the polyline in this JSON file "
                    "({\"points\": [[x,y,z], ...]}, LPS mm)");
-    cmd.add_option("--width", o.curveWidthMm,
-                   "Curved reformation: width across the curve in mm (default 60)");
+    o.curveWidthOpt = cmd.add_option(
+        "--width", o.curveWidthMm, "Curved reformation: width across the curve in mm, > 0 (default 60)");
     cmd.add_flag("--labels", o.labels, "Draw orientation labels (A/P, L/R, S/I) on a PNG");
 }
 
@@ -235,7 +238,10 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
         return usage("--slab-mode must be mip, minip or mean, got '" + o.slabMode + "'");
     if (!std::isfinite(o.slabMm) || o.slabMm < 0)
         return usage("--slab must be a thickness >= 0 mm");
-    if (!std::isfinite(o.pixelSpacingMm) || o.pixelSpacingMm < 0)
+    // 0 is the default ("the voxel spacing"), not a value to ask for.
+    const bool spacingGiven = o.pixelSpacingOpt && o.pixelSpacingOpt->count() > 0;
+    if (!std::isfinite(o.pixelSpacingMm) || o.pixelSpacingMm < 0 ||
+        (spacingGiven && !(o.pixelSpacingMm > 0)))
         return usage("--pixel-spacing must be > 0 mm");
     int width = 0, height = 0;
     if (!o.size.empty()) {
@@ -248,7 +254,9 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
     if (!o.curve.empty()) {
         if (o.slabMm > 0)
             return usage("--slab does not apply to --curve");
-        if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0)
+        const bool widthGiven = o.curveWidthOpt && o.curveWidthOpt->count() > 0;
+        if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0 ||
+            (widthGiven && !(o.curveWidthMm > 0)))
             return usage("--width must be > 0 mm");
         auto points = readCurve(o.curve);
         if (!points)

@@ -42,6 +42,8 @@ struct SliceCliOptions {
     CLI::Option* fractionOpt = nullptr;
     CLI::Option* windowOpt = nullptr;
     CLI::Option* levelOpt = nullptr;
+    CLI::Option* pixelSpacingOpt = nullptr;
+    CLI::Option* curveWidthOpt = nullptr;
 };
 
 // Adds every slice option (not INPUT or -o) to a command.

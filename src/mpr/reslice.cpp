@@ -272,8 +272,17 @@ Result<SliceImage> reslice(const Volume& volume,
         const double step = alongMm / std::ceil(alongMm / maxStep - 1e-9);
         const double s0 = std::ceil(a / step - 1e-9), s1 = std::floor(b / step + 1e-9);
         if (s1 > s0) {
-            if (s1 - s0 + 1 > 1e6) {
-                return makeError(ErrorCode::InvalidArgument, "the slab needs too many samples");
+            // The step follows the voxel spacing, so a thick slab through a finely sampled
+            // volume is pixels x steps of work: bound the product, not only the steps.
+            const double samples = (s1 - s0 + 1) * width * height;
+            if (s1 - s0 + 1 > 1e6 || samples > double(kMaxSlabSamples)) {
+                char msg[240];
+                std::snprintf(msg, sizeof msg,
+                              "the slab needs %.0f samples along the normal for each of %.0fx%.0f "
+                              "pixels (%.3g in all); the limit is %lld (use a thinner slab or a "
+                              "larger pixel spacing)",
+                              s1 - s0 + 1, width, height, samples, (long long)kMaxSlabSamples);
+                return makeError(ErrorCode::InvalidArgument, msg);
             }
             g.nSlab = int(s1 - s0) + 1;
             g.dn = dn1 * step;

@@ -35,6 +35,8 @@ std::optional<SlabMode> slabModeFromString(std::string_view name);
 // Largest image side and pixel count a reslice will allocate.
 inline constexpr int kMaxSliceSide = 16384;
 inline constexpr std::int64_t kMaxSlicePixels = std::int64_t(1) << 26;
+// Largest number of samples (pixels x samples along the normal) a thick slab may take.
+inline constexpr std::int64_t kMaxSlabSamples = std::int64_t(1) << 32;
 
 // Where the image lies in world space: pixel (x, y) has its centre at
 // originMm + x * pixelSpacingMm * u + y * pixelSpacingMm * v. For a CPR image u, v, normal
@@ -88,7 +90,7 @@ struct ResliceOptions {
 
 // Samples the volume on the plane. Fails with InvalidArgument when the plane misses the
 // volume, the options are out of range, or the image would exceed kMaxSliceSide /
-// kMaxSlicePixels.
+// kMaxSlicePixels (or a slab kMaxSlabSamples).
 Result<SliceImage> reslice(const Volume& volume,
                            const Plane& plane,
                            const ResliceOptions& options = {});
