@@ -52,6 +52,8 @@ WindowLevel fullRangeWindow(const ValueRange& range) {
 }
 
 std::uint8_t applyWindow(double x, const WindowLevel& wl) {
+    if (std::isnan(x))
+        return 0;  // no value: black, like the background outside the volume
     const double c = wl.level, w = wl.window;
     double y = 0;
     if (w >= 1) {

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <lucent/volume/volume.h>
 
 namespace lucent {
@@ -157,7 +158,12 @@ ValueRange Volume::range() const {
         double hi = -lo;
         for (auto v : span) {
             const double d = static_cast<double>(v);
-            if (d < lo) lo = d;  // NaN compares false and is skipped
+            // NaN and +-inf are skipped: a range, window or background built from them is
+            // not a number (slices of such float volumes used to fail).
+            if constexpr (std::is_floating_point_v<std::remove_cvref_t<decltype(v)>>) {
+                if (!std::isfinite(d)) continue;
+            }
+            if (d < lo) lo = d;
             if (d > hi) hi = d;
         }
         if (lo > hi) return ValueRange{0, 0};
@@ -176,7 +182,7 @@ Histogram Volume::histogram(int nBins) const {
     visitVoxels(*this, [&](auto span) {
         for (auto v : span) {
             const double d = static_cast<double>(v);
-            if (!(d == d)) continue;  // NaN
+            if (!std::isfinite(d)) continue;  // outside range(), and inf has no bin
             auto bin = static_cast<std::int64_t>((d - h.min) * scale);
             bin = std::clamp<std::int64_t>(bin, 0, nBins - 1);
             ++h.counts[static_cast<std::size_t>(bin)];

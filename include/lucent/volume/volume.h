@@ -137,7 +137,8 @@ public:
     double value(std::int64_t i, std::int64_t j, std::int64_t k) const;
     void setValue(std::int64_t i, std::int64_t j, std::int64_t k, double v);
 
-    // Minimum and maximum physical value over all voxels (NaN voxels ignored).
+    // Minimum and maximum physical value over the finite voxels (NaN and +-inf ignored; {0, 0}
+    // when there are none).
     ValueRange range() const;
     // Histogram of physical values over [range().min, range().max] in nBins bins.
     Histogram histogram(int nBins) const;
