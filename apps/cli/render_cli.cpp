@@ -155,19 +155,21 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addInputOptions(cmd, c.input);
     cmd.get_option("INPUT")->required(false);
     cmd.add_option("--preset", c.preset, "Appearance preset (see `lucent presets`; default: picked from the modality)");
-    cmd.add_option("--tf", c.tf, "Appearance JSON file (docs/transfer-functions.md)")->excludes("--preset");
+    cmd.add_option("--tf", c.tf, "Appearance JSON file (docs/transfer-functions.md; a regular file of at most 16 MiB)")->excludes("--preset");
     cmd.add_option("--mode", c.mode, "composite|mip|minip|average|isosurface (default: the preset's, else composite)");
     cmd.add_option("--iso", c.iso, "Isosurface values HU[,HU...]; the highest is opaque, lower ones half transparent");
-    cmd.add_option("--size", c.size, "Image size WxH")->default_val("512x512");
+    cmd.add_option("--size", c.size, "Image size WxH, 1..16384 pixels per side")->default_val("512x512");
     cmd.add_option("--view", c.view, "anterior|posterior|left|right|superior|inferior")->default_val("anterior");
     cmd.add_option("--azimuth", c.azimuth, "Degrees about the vertical axis (+: towards the patient's left)");
-    cmd.add_option("--elevation", c.elevation, "Degrees up (+: camera rises)");
+    cmd.add_option("--elevation", c.elevation, "Degrees up (+: camera rises; view-up turns with the camera, so 90 is the superior view "
+                   "rolled 180 degrees, -90 the inferior view)");
     cmd.add_option("--roll", c.roll, "Degrees about the view direction (+: image turns counter-clockwise)");
     cmd.add_option("--zoom", c.zoom, "Magnification (> 1 enlarges)");
     cmd.add_option("--dolly", c.dolly, "Move the camera closer by this factor");
     cmd.add_option("--view-angle", c.viewAngle, "Perspective vertical view angle in degrees")->default_val(30);
     cmd.add_flag("--parallel", c.parallel, "Parallel (orthographic) projection");
-    cmd.add_option("--sample-distance", c.sampleDistance, "Ray step in mm (default: half the smallest spacing)");
+    cmd.add_option("--sample-distance", c.sampleDistance, "Ray step in mm, > 0 (default: half the smallest spacing); refused when a ray would "
+                   "take more than 100000 samples across the volume diagonal");
     cmd.add_option("--interpolation", c.interpolation, "trilinear|nearest")->default_val("trilinear");
     cmd.add_flag("--no-jitter", c.noJitter, "Do not jitter ray starts");
     cmd.add_option("--early-termination", c.earlyTermination, "Stop a ray at this opacity")->default_val(0.99);
@@ -185,12 +187,12 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     cmd.add_option("--planes-point", c.planesPoint, "Where the planes cross, X,Y,Z in LPS mm (default: volume centre)");
     cmd.add_option("--planes-window", c.planesWindow, "Grey window of the planes WIDTH,LEVEL (default: 400,40 for CT)");
     cmd.add_flag("--planes-only", c.planesOnly, "Draw the planes without the volume rendering");
-    cmd.add_option("--scene", c.scene, "Load a scene file; options given here override it");
+    cmd.add_option("--scene", c.scene, "Load a scene file (a regular JSON file of at most 16 MiB); options given here override it");
     cmd.add_flag("--reference", c.reference, "Reference quality: double precision, 1/8 step, no jitter (slow)");
     if (withOutput) {
         cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")->required();
         cmd.add_option("--save-scene", c.saveScene, "Save everything needed to reproduce the image as JSON");
-        cmd.add_option("--turntable", c.turntable, "Render N frames around the vertical axis into the folder -o");
+        cmd.add_option("--turntable", c.turntable, "Render N frames (1..3600) around the vertical axis into the folder -o");
         cmd.add_option("--gif", c.gif,
                        "With --turntable: also write the frames as a looping animated GIF (10 frames a second, "
                        "256 colours per frame, flattened over black)");

@@ -17,10 +17,13 @@ void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
     addInputOptions(cmd, o.input);
     cmd.add_option("--iso", o.iso, "Iso value in physical units (HU for CT); voxels >= iso are inside")
         ->required();
-    cmd.add_option("--smooth", o.smooth, "Taubin smoothing iterations (lambda 0.5, mu -0.53)")->default_val(0);
+    cmd.add_option("--smooth", o.smooth, "Taubin smoothing iterations, 0..10000 (lambda 0.5, mu -0.53)")->default_val(0);
     cmd.add_option("--decimate", o.decimate, "Keep about this fraction (0, 1] of the triangles")->default_val(1.0);
     cmd.add_flag("--largest", o.largest, "Keep only the largest connected component");
     cmd.add_flag("--ras", o.ras, "Write RAS coordinates (x and y negated) for tools that expect RAS");
+    cmd.footer("--max-memory bounds the whole command: the volume plus the mesh (counted while it is "
+               "extracted) and what --largest/--smooth/--decimate need; over it, surface says how many "
+               "triangles the mesh would need.");
 }
 
 Result<void> validateSurfaceOptions(const SurfaceOptions& o) {

@@ -332,7 +332,7 @@ int runViewer(int argc, char** argv) {
     std::optional<render::RenderOptions> sceneOptions;
     if (parser.isSet(scene)) {
         auto loaded = render::loadSceneFile(parser.value(scene).toStdString());
-        if (!loaded) return fail(2, loaded.error().describe());
+        if (!loaded) return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
         sceneOptions = std::move(loaded).value();
     }
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
@@ -354,7 +354,9 @@ int runViewer(int argc, char** argv) {
     if (!wh) return fail(1, wh.error().describe());
     bool okTimeout = false;
     const double seconds = parser.value(timeout).toDouble(&okTimeout);
-    if (!okTimeout || seconds <= 0) return fail(1, "--timeout must be a positive number of seconds");
+    if (!okTimeout || !(seconds > 0) || !std::isfinite(seconds)) {
+        return fail(1, "--timeout must be a positive, finite number of seconds");
+    }
     window.resize(wh->first, wh->second);
     window.show();
     RenderView* view = window.renderView();
@@ -428,7 +430,7 @@ int runViewer(int argc, char** argv) {
     if (parser.isSet(benchInteractOption)) {
         bool ok = false;
         const double s = parser.value(benchInteractOption).toDouble(&ok);
-        if (!ok || s <= 0 || s > 3600) return fail(1, "--bench-interact must be 0..3600 seconds");
+        if (!ok || !(s > 0 && s <= 3600)) return fail(1, "--bench-interact must be 0..3600 seconds");
         if (const int rc = benchInteract(app, view, s, seconds); rc != 0) return rc;
         if (!parser.isSet(screenshot)) return 0;
     }

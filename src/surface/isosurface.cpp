@@ -210,9 +210,11 @@ public:
 private:
     // RowInfo, RowCounts and the row's first vertex number.
     static constexpr std::uint64_t kRowBytes = sizeof(RowInfo) + sizeof(RowCounts) + sizeof(std::uint32_t);
-    // While the layers are merged, their triangles exist twice (in the layers and the mesh).
+    // While the layers are merged their triangles exist twice, in the mesh and in the layers'
+    // vectors, whose capacity may be twice their size (measured on a noise volume: 131 MB
+    // peak RSS for 1.3 M vertices and 2.9 M triangles, this estimate 137 MB).
     static std::uint64_t peakBytes(std::uint64_t vertexBytes, std::uint64_t triangles) {
-        return vertexBytes + 2 * triangles * 12;
+        return vertexBytes + 3 * triangles * 12;
     }
     Error tooLarge(std::uint64_t vertices, std::uint64_t triangles, std::uint64_t bytes) const {
         char msg[300];

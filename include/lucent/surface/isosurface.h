@@ -17,7 +17,7 @@ struct IsosurfaceOptions {
     bool normals = true;
     ProgressFn progress;  // called from the calling thread only
     // Peak bytes the extraction may allocate (the inside mask, row tables and the mesh, whose
-    // triangles exist twice while they are merged); 0 = no limit. Checked before the mask, when
+    // triangles exist up to three times over while the layers are merged); 0 = no limit. Checked before the mask, when
     // the vertices are counted (estimating two triangles per vertex) and after every sixteenth
     // of the layers; over it, extraction stops with TooLarge saying how many triangles the
     // mesh would need.
