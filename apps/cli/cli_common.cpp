@@ -98,6 +98,9 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
                          "--max-memory must be a number of MiB above 0 and at most 1073741824 (1 PiB)");
     }
     r.maxBytes = static_cast<std::uint64_t>(o.maxMemoryMb * 1024.0 * 1024.0);
+    if (o.threads < 0 || o.threads > 1024) {
+        return makeError(ErrorCode::InvalidArgument, "--threads must be 0 (all cores) to 1024");
+    }
     r.threads = o.threads;
     r.warn = [](const std::string& message) { std::fprintf(stderr, "lucent: warning: %s\n", message.c_str()); };
     return r;

@@ -73,7 +73,8 @@ Result<CropBox> parseCrop(std::string_view text) {
     CropBox box;
     for (int a = 0; a < 3; ++a) {
         const double lo = (*list)[std::size_t(2 * a)], hi = (*list)[std::size_t(2 * a + 1)];
-        if (lo != std::floor(lo) || hi != std::floor(hi) || lo < 0 || hi < lo) {
+        // Below 2^31 so the conversion to an index is defined (1e30 was undefined behaviour).
+        if (lo != std::floor(lo) || hi != std::floor(hi) || lo < 0 || hi < lo || hi > 2147483647.0) {
             return usage("--crop ranges must be whole voxel indices with lower <= upper, got '" + std::string(text) +
                          "'");
         }

@@ -241,6 +241,8 @@ TEST_F(Bounds, SenselessNumbersAreRefusedNamingTheOption) {
         {render("--sample-distance -1"), "--sample-distance"},
         {render("--sample-distance nan"), "--sample-distance"},
         {render("--shift inf"), "--shift"},
+        {render("--crop 0,1e30,0,5,0,5"), "--crop"},
+        {render("--threads -3"), "--threads"},
         {"surface " + quote(phantom.string()) + " --iso nan -o " + quote((dir / "m.stl").string()), "--iso"},
         {"surface " + quote(phantom.string()) + " --iso 300 --decimate 0 -o " + quote((dir / "m.stl").string()),
          "--decimate"},
