@@ -27,6 +27,7 @@ bool isFrameName(const std::string& name) {
 int run(const CLI::App* cmd, RenderCli& c) {
     auto options = toOptions(cmd, c);
     if (!options) return reportError(options.error());
+    // Given at all, --turntable means a folder of frames: 0 used to write one PNG at its path.
     if (cmd->count("--turntable") > 0 && (c.turntable < 1 || c.turntable > 3600)) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--turntable must be 1..3600 frames"));
     }

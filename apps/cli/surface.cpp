@@ -1,6 +1,7 @@
 // `lucent surface INPUT -o OUT.(stl|ply|obj) --iso HU [--smooth N] [--decimate F] [--largest]
 // [--ras]`: isosurface mesh with its vertex and triangle counts, area, enclosed volume, time.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 
@@ -16,10 +17,13 @@ void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
     addInputOptions(cmd, o.input);
     cmd.add_option("--iso", o.iso, "Iso value in physical units (HU for CT); voxels >= iso are inside")
         ->required();
-    cmd.add_option("--smooth", o.smooth, "Taubin smoothing iterations (lambda 0.5, mu -0.53)")->default_val(0);
+    cmd.add_option("--smooth", o.smooth, "Taubin smoothing iterations, 0..10000 (lambda 0.5, mu -0.53)")->default_val(0);
     cmd.add_option("--decimate", o.decimate, "Keep about this fraction (0, 1] of the triangles")->default_val(1.0);
     cmd.add_flag("--largest", o.largest, "Keep only the largest connected component");
     cmd.add_flag("--ras", o.ras, "Write RAS coordinates (x and y negated) for tools that expect RAS");
+    cmd.footer("--max-memory bounds the whole command: the volume plus the mesh (counted while it is "
+               "extracted) and what --largest/--smooth/--decimate need; over it, surface says how many "
+               "triangles the mesh would need.");
 }
 
 Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
@@ -38,12 +42,34 @@ Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
 }
 
 Result<surface::Mesh> buildSurface(const Volume& volume, const SurfaceOptions& o, const ProgressFn& progress) {
+    // --max-memory bounds the whole command: the volume, then the mesh and its processing.
+    const auto budget = std::uint64_t(o.input.maxMemoryMb * 1024.0 * 1024.0);
+    const std::uint64_t volumeBytes = volume.bytes().size();
+    const char* advice = " (raise --max-memory, or choose an --iso that gives a smaller surface)";
+    if (volumeBytes >= budget) {
+        return makeError(ErrorCode::TooLarge, "no memory left for the mesh under --max-memory" + std::string(advice));
+    }
     surface::IsosurfaceOptions iso;
     iso.iso = o.iso;
     iso.threads = o.input.threads;
     iso.progress = progress;
+    iso.maxBytes = budget - volumeBytes;
     auto mesh = surface::extractIsosurface(volume, iso);
-    if (!mesh) return mesh;
+    if (!mesh) {
+        Error e = std::move(mesh).error();
+        if (e.code == ErrorCode::TooLarge) e.message += advice;
+        return e;
+    }
+    const std::uint64_t need =
+        volumeBytes + surface::meshBytes(*mesh) + surface::processingBytes(*mesh, o.largest, o.smooth > 0, o.decimate < 1);
+    if (need > budget) {
+        char msg[300];
+        std::snprintf(msg, sizeof msg,
+                      "--largest/--smooth/--decimate on the mesh of %zu triangles would need about %llu MiB, over "
+                      "--max-memory %llu MiB (raise --max-memory, or leave them out)",
+                      mesh->triangleCount(), (unsigned long long)(need >> 20), (unsigned long long)(budget >> 20));
+        return makeError(ErrorCode::TooLarge, msg);
+    }
     if (o.largest) surface::keepLargestComponent(*mesh);
     if (o.smooth > 0) {
         surface::SmoothOptions s;
