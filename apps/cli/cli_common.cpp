@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -34,6 +35,7 @@ void addInputOptions(CLI::App& command, InputOptions& o) {
     command.add_option("--max-memory", o.maxMemoryMb, "Refuse volumes larger than this many MiB")
         ->default_val(double(kDefaultMaxVolumeBytes >> 20));
     command.add_option("--threads", o.threads, "Worker threads (0 = all cores)")->default_val(0);
+    command.add_flag("--verbose", verbose(), "Also show the libraries' own messages (codecs, GDCM) on stderr");
 }
 
 Result<Vec3d> parseTriple(const std::string& text, const std::string& optionName) {
@@ -51,7 +53,13 @@ Result<Vec3d> parseTriple(const std::string& text, const std::string& optionName
     return v;
 }
 
+std::string& currentInput() {
+    static std::string input;
+    return input;
+}
+
 Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
+    currentInput() = o.input;
     io::ReadOptions r;
     if (!o.spacing.empty()) {
         auto s = parseTriple(o.spacing, "--spacing");
@@ -93,7 +101,7 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
     if (!(o.maxMemoryMb > 0)) return makeError(ErrorCode::InvalidArgument, "--max-memory must be positive");
     r.maxBytes = static_cast<std::uint64_t>(o.maxMemoryMb * 1024.0 * 1024.0);
     r.threads = o.threads;
-    r.warn = [](const std::string& message) { std::fprintf(stderr, "lucent: warning: %s\n", message.c_str()); };
+    r.warn = [](const std::string& message) { ::dprintf(diagnosticFd(), "lucent: warning: %s\n", message.c_str()); };
     return r;
 }
 
@@ -102,7 +110,56 @@ Result<Volume> loadInput(const InputOptions& options) {
     if (!readOptions) return std::move(readOptions).error();
     ProgressBar bar("loading");
     readOptions->progress = bar.callback();
-    return io::open(options.input, *readOptions);
+    return openQuietly(options.input, *readOptions);
+}
+
+int& diagnosticFd() {
+    static int fd = 2;
+    return fd;
+}
+
+bool& verbose() {
+    static bool on = false;
+    return on;
+}
+
+namespace {
+
+// Points fd 2 at /dev/null for its lifetime; diagnosticFd() is the real stderr meanwhile.
+class MutedStderr {
+public:
+    MutedStderr() {
+        if (verbose()) return;
+        std::fflush(stderr);
+        saved_ = ::fcntl(2, F_DUPFD_CLOEXEC, 3);
+        const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+        if (saved_ < 0 || null < 0 || ::dup2(null, 2) < 0) {
+            if (saved_ >= 0) ::close(saved_);
+            saved_ = -1;
+        } else {
+            diagnosticFd() = saved_;
+        }
+        if (null >= 0) ::close(null);
+    }
+    ~MutedStderr() {
+        if (saved_ < 0) return;
+        std::fflush(stderr);
+        ::dup2(saved_, 2);
+        ::close(saved_);
+        diagnosticFd() = 2;
+    }
+    MutedStderr(const MutedStderr&) = delete;
+    MutedStderr& operator=(const MutedStderr&) = delete;
+
+private:
+    int saved_ = -1;
+};
+
+}  // namespace
+
+Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& options) {
+    MutedStderr muted;
+    return io::open(path, options);
 }
 
 int reportError(const Error& error) {
@@ -113,7 +170,7 @@ int reportError(const Error& error) {
 ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(::isatty(2) == 1) {}
 
 ProgressBar::~ProgressBar() {
-    if (enabled_ && lastPercent_ >= 0) std::fprintf(stderr, "\r\033[K");
+    if (enabled_ && lastPercent_ >= 0) ::dprintf(diagnosticFd(), "\r\033[K");
 }
 
 void ProgressBar::update(double fraction) {
@@ -123,9 +180,8 @@ void ProgressBar::update(double fraction) {
     lastPercent_ = percent;
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
-    std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled, "##############################",
-                 kWidth - filled, "", percent);
-    std::fflush(stderr);
+    ::dprintf(diagnosticFd(), "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled, "##############################",
+              kWidth - filled, "", percent);
 }
 
 ProgressFn ProgressBar::callback() {

@@ -40,6 +40,17 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& options);
 // io::open with a progress bar on a terminal and warnings printed to stderr.
 Result<Volume> loadInput(const InputOptions& options);
 
+// io::open with library output muted: codecs inside GDCM (its 12-bit libjpeg, OpenJPEG) print
+// straight to stderr, so fd 2 points at /dev/null while the file is read (unless --verbose)
+// and Lucent's own lines (warnings, progress) go to the real stderr, diagnosticFd().
+Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& options);
+int& diagnosticFd();
+bool& verbose();  // --verbose: let the libraries' own messages through
+
+// The INPUT being read or worked on (set by toReadOptions), for messages that arise far from
+// it, such as main()'s "out of memory".
+std::string& currentInput();
+
 // Prints "lucent: <file>: <problem>" on stderr and returns the contract's exit code.
 int reportError(const Error& error);
 

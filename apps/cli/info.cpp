@@ -52,7 +52,9 @@ nlohmann::json infoJson(const Volume& v, const std::vector<io::DicomSeriesSummar
         {"format", v.info().sourceFormat},
         {"series", seriesJson(series)},
         {"notes", v.info().notes},
+        {"display_inverted", v.info().displayInverted},
     };
+    if (!v.info().photometric.empty()) j["photometric"] = v.info().photometric;
     if (!v.info().seriesInstanceUid.empty()) j["series_uid"] = v.info().seriesInstanceUid;
     if (!v.info().seriesDescription.empty()) j["series_description"] = v.info().seriesDescription;
     if (showPhi) {
@@ -85,6 +87,10 @@ void printText(const std::string& input, const Volume& v, const std::vector<io::
     std::printf("orientation  %s\n", g.orientationCode().c_str());
     std::printf("scalar type  %s\n", toString(v.type()));
     std::printf("range        %g .. %g%s\n", r.min, r.max, hu ? " HU" : "");
+    if (!v.info().photometric.empty()) {
+        std::printf("photometric  %s%s\n", v.info().photometric.c_str(),
+                    v.info().displayInverted ? " (values as rescaled; displayed inverted, lowest white)" : "");
+    }
     const double mib = double(v.bytes().size()) / (1024.0 * 1024.0);
     std::printf("memory       %.1f MiB\n", mib);
     for (const auto& note : v.info().notes) std::printf("note         %s\n", note.c_str());
@@ -107,7 +113,7 @@ int runInfo(const InfoOptions& o) {
     readOptions->readPatientFields = o.showPhi;
     ProgressBar bar("loading");
     readOptions->progress = bar.callback();
-    auto volume = io::open(o.input.input, *readOptions);
+    auto volume = openQuietly(o.input.input, *readOptions);
     if (!volume) return reportError(volume.error());
     std::vector<io::DicomSeriesSummary> series;
     if (volume->info().sourceFormat == "dicom" && std::filesystem::is_directory(o.input.input)) {
@@ -131,7 +137,7 @@ void registerInfo(CLI::App& app) {
     addInputOptions(*cmd, options->input);
     cmd->add_flag("--json", options->json,
                   "Print one JSON object (keys: dims, spacing, origin, direction, orientation, scalar_type, "
-                  "range, modality, series, ...)");
+                  "range, modality, series, photometric, display_inverted, ...)");
     cmd->add_flag("--show-phi", options->showPhi, "Also print patient-identifying DICOM fields (off by default)");
     cmd->callback([options] { exitCode() = runInfo(*options); });
 }

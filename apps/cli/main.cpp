@@ -3,14 +3,40 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "cli_common.h"
+
+namespace {
+
+// The subcommand a parse error belongs to, for "(see lucent <sub> --help)": the one CLI11 had
+// reached, else the first argument that names one.
+std::string subcommandOf(const CLI::App& app, int argc, char** argv) {
+    const auto parsed = app.get_subcommands();
+    if (!parsed.empty()) return parsed.front()->get_name();
+    for (int i = 1; i < argc; ++i) {
+        for (const CLI::App* sub : app.get_subcommands(std::function<bool(const CLI::App*)>{})) {
+            if (sub->get_name() == argv[i]) return sub->get_name();
+        }
+    }
+    return "";
+}
+
+// One line, the same shape as every other error (CLI11's own output takes two).
+int reportParseError(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+    const std::string sub = subcommandOf(app, argc, argv);
+    std::fprintf(stderr, "lucent: %s (see lucent %s%s--help)\n", e.what(), sub.c_str(), sub.empty() ? "" : " ");
+    return 1;  // usage errors exit 1 (DESIGN.md contract)
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace lucent::cli;
     CLI::App app{"Lucent: medical volume rendering (DICOM, NIfTI, NRRD, MetaImage, image stacks, raw)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "lucent 0.1.0");
+    app.add_flag("--verbose", verbose(), "Also show the libraries' own messages (codecs, GDCM) on stderr");
     registerInfo(app);
     registerConvert(app);
     registerPhantom(app);
@@ -22,10 +48,14 @@ int main(int argc, char** argv) {
     registerView(app);
     try {
         app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);  // --help, --version: CLI11 prints them as they are
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 1;  // usage errors exit 1 (DESIGN.md contract)
+        return reportParseError(app, e, argc, argv);
     } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "lucent: out of memory (try --max-memory or a smaller input)\n");
+        const std::string& input = currentInput();
+        std::fprintf(stderr, "lucent: %s%sout of memory (try --max-memory or a smaller input)\n", input.c_str(),
+                     input.empty() ? "" : ": ");
         return 4;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "lucent: internal error: %s\n", e.what());

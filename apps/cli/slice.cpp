@@ -23,7 +23,13 @@ namespace {
 struct SliceCommand {
     SliceCliOptions slice;
     std::string output;
+    std::string invert = "auto";  // auto|on|off: the PNG's grey ramp
 };
+
+// auto follows the volume's display flag (DICOM MONOCHROME1: lowest value white).
+bool resolveInvert(const std::string& invert, const Volume& volume) {
+    return invert == "auto" ? volume.info().displayInverted : invert == "on";
+}
 
 bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() &&
@@ -112,6 +118,7 @@ int runSliceCommand(const SliceCommand& c) {
         return reportError(volume.error());
     const ValueRange range = volume->range();
     std::optional<mpr::WindowLevel> window;
+    const bool invert = png && resolveInvert(c.invert, *volume);
     if (png) {
         auto wl = resolveWindow(c.slice, range);
         if (!wl)
@@ -129,6 +136,10 @@ int runSliceCommand(const SliceCommand& c) {
 
     if (png) {
         std::vector<std::uint8_t> gray = mpr::windowImage(*image, *window);
+        if (invert) {
+            for (std::uint8_t& g : gray)
+                g = std::uint8_t(255 - g);
+        }
         if (c.slice.labels) {
             mpr::EdgeLabels labels = mpr::edgeLabels(image->geometry.u, image->geometry.v);
             if (request->curved)
@@ -138,9 +149,10 @@ int runSliceCommand(const SliceCommand& c) {
         auto written = io::writePng(c.output, image->width, image->height, 1, gray);
         if (!written)
             return reportError(withPath(written.error(), c.output));
-        std::printf("wrote %s: %s %dx%d at %.3g mm, window W%g L%g\n", c.output.c_str(),
+        std::printf("wrote %s: %s %dx%d at %.3g mm, window W%g L%g%s\n", c.output.c_str(),
                     request->description.c_str(), image->width, image->height,
-                    image->geometry.pixelSpacingMm, window->window, window->level);
+                    image->geometry.pixelSpacingMm, window->window, window->level,
+                    invert ? ", inverted grey ramp" : "");
     } else {
         auto slab = sliceAsVolume(*image, request->curved ? 0 : request->reslice.slabThicknessMm);
         if (!slab)
@@ -355,6 +367,11 @@ void registerSlice(CLI::App& app) {
                     "Output .png (windowed), .mha or .nrrd (values with geometry)")
         ->required();
     addSliceOptions(*cmd, c->slice);
+    cmd->add_option("--invert", c->invert,
+                    "PNG grey ramp: auto (lowest value white for DICOM MONOCHROME1), on or off; "
+                    "values are never changed")
+        ->default_val("auto")
+        ->check(CLI::IsMember({"auto", "on", "off"}));
     cmd->callback([c] { exitCode() = runSliceCommand(*c); });
 }
 

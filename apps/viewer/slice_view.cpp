@@ -104,7 +104,11 @@ void SliceView::reslice() {
 }
 
 void SliceView::rewindow() {
-    const auto gray = mpr::windowImage(*slice_, windowLevel_);
+    auto gray = mpr::windowImage(*slice_, windowLevel_);
+    // DICOM MONOCHROME1: the lowest value is shown white; the values themselves are unchanged.
+    if (volume_ && volume_->info().displayInverted) {
+        for (std::uint8_t& g : gray) g = std::uint8_t(255 - g);
+    }
     gray_ = QImage(gray.data(), slice_->width, slice_->height, slice_->width, QImage::Format_Grayscale8).copy();
 }
 

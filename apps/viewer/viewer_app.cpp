@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,6 +29,19 @@ namespace {
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "lucent view: %s\n", message.c_str());
     return code;
+}
+
+// Qt's own lines (platform plugin, fonts, image-format warnings) would come before or instead
+// of the one error line: they are shown only with --verbose. Fatal ones always print.
+bool& qtVerbose() {
+    static bool verbose = false;
+    return verbose;
+}
+
+void onQtMessage(QtMsgType type, const QMessageLogContext&, const QString& message) {
+    if (qtVerbose() || type == QtFatalMsg) {
+        std::fprintf(stderr, "lucent view: qt: %s\n", message.toLocal8Bit().constData());
+    }
 }
 
 std::int64_t nowNs() {
@@ -276,7 +290,8 @@ constexpr const char* kUsage =
     "                     full frame; prints the latencies (request to frame on screen)\n"
     "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
     "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
-    "                     thread blocks, the full frame after the release\n";
+    "                     thread blocks, the full frame after the release\n"
+    "  --verbose          show Qt's own messages on stderr (hidden otherwise)\n";
 
 }  // namespace
 
@@ -293,7 +308,9 @@ int runViewer(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-", 0) == 0) wantsScreenshot = true;
+        if (a == "--verbose") qtVerbose() = true;
     }
+    qInstallMessageHandler(onQtMessage);
     const auto set = [](const char* name) {
         const char* v = std::getenv(name);
         return v && *v;
@@ -324,6 +341,8 @@ int runViewer(int argc, char** argv) {
     parser.addOption(benchRotate);
     parser.addOption(benchInteractOption);
     parser.addOption(viewSize);
+    QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
+    parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() > 1) return fail(1, "expected at most one INPUT");
@@ -338,6 +357,15 @@ int runViewer(int argc, char** argv) {
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
     if (input.empty() && sceneOptions) input = sceneOptions->inputPath;
     if (headless && input.empty()) return fail(1, "--screenshot needs an INPUT (or a scene file naming one)");
+    if (parser.isSet(screenshot)) {
+        // Before loading and rendering: a folder that does not exist is bad input (exit 2).
+        const std::filesystem::path out = parser.value(screenshot).toStdString();
+        const std::filesystem::path folder = out.parent_path().empty() ? "." : out.parent_path();
+        std::error_code ec;
+        if (!std::filesystem::is_directory(folder, ec)) {
+            return fail(2, out.string() + ": the folder " + folder.string() + " does not exist");
+        }
+    }
 
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
@@ -434,7 +462,7 @@ int runViewer(int argc, char** argv) {
     }
     const QString out = parser.value(screenshot);
     if (auto saved = window.saveScreenshot(out.toStdString(), ViewerWindow::Screenshot::Window); !saved) {
-        return fail(4, saved.error().describe());
+        return fail(saved.error().code == ErrorCode::Io ? 2 : 4, saved.error().describe());
     }
     return 0;
 }

@@ -1,6 +1,7 @@
 // DICOM pixel decoding through GDCM (every transfer syntax it decodes) and the mapping of
-// stored values to physical ones: BitsStored masking and sign extension, MONOCHROME1
-// inversion, RescaleSlope/Intercept, colour to luminance.
+// stored values to physical ones: BitsStored masking and sign extension,
+// RescaleSlope/Intercept, colour to luminance. MONOCHROME1 does not change values: it only
+// says how to display them (PS3.3 C.7.6.3.1.2), so the caller records it as a display flag.
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 
@@ -112,7 +113,6 @@ struct FrameLayout {
     int bitsStored = 16;
     int highBit = 15;
     bool planar = false;
-    bool monochrome1 = false;
     std::string photometric;
     double slope = 1;
     double intercept = 0;
@@ -146,12 +146,12 @@ inline T toStorage(double v) {
     }
 }
 
-// The physical value of one stored sample (masked, MONOCHROME1-inverted, rescaled).
+// The physical value of one stored sample (masked, rescaled). The modality rescale applies to
+// the stored value as it is for MONOCHROME1 too (PS3.3 C.11.1): the minimum-is-white meaning
+// belongs to the display after the VOI transform, not to the values.
 template <class T>
-T physicalValue(std::uint64_t raw, const FrameLayout& l, std::int64_t flip) {
-    std::int64_t v = maskStored(raw, l);
-    if (l.monochrome1) v = flip - v;
-    return toStorage<T>(double(v) * l.slope + l.intercept);
+T physicalValue(std::uint64_t raw, const FrameLayout& l) {
+    return toStorage<T>(double(maskStored(raw, l)) * l.slope + l.intercept);
 }
 
 // 8- and 16-bit samples go through a table of every possible stored value: the same
@@ -159,18 +159,16 @@ T physicalValue(std::uint64_t raw, const FrameLayout& l, std::int64_t flip) {
 // swapBytes: the samples are big endian (Explicit VR Big Endian read without GDCM).
 template <class T, class S>
 void convertMono(const char* src, T* dst, const FrameLayout& l, bool swapBytes = false) {
-    const StoredRange r = storedRange(l.bitsStored, l.isSigned);
-    const std::int64_t flip = std::int64_t(r.lo + r.hi);
     if constexpr (sizeof(S) <= 2) {
         // Every file of a series shares one layout, so each thread keeps its last table.
         constexpr std::size_t kValues = std::size_t(1) << (8 * sizeof(S));
         thread_local std::vector<T> table;
-        thread_local std::array<double, 6> tableKey{};
-        const std::array<double, 6> key{double(l.bitsStored), double(l.highBit), double(l.isSigned),
-                                        double(l.monochrome1), l.slope, l.intercept};
+        thread_local std::array<double, 5> tableKey{};
+        const std::array<double, 5> key{double(l.bitsStored), double(l.highBit), double(l.isSigned),
+                                        l.slope, l.intercept};
         if (table.size() != kValues || key != tableKey) {
             table.resize(kValues);
-            for (std::size_t raw = 0; raw < kValues; ++raw) table[raw] = physicalValue<T>(raw, l, flip);
+            for (std::size_t raw = 0; raw < kValues; ++raw) table[raw] = physicalValue<T>(raw, l);
             tableKey = key;
         }
         const auto* samples = reinterpret_cast<const unsigned char*>(src);
@@ -185,7 +183,7 @@ void convertMono(const char* src, T* dst, const FrameLayout& l, bool swapBytes =
     } else {
         for (std::int64_t p = 0; p < l.pixels; ++p) {
             const auto raw = std::uint64_t(loadSample<S>(src + p * std::int64_t(sizeof(S)))) & 0xffffffffull;
-            dst[p] = physicalValue<T>(raw, l, flip);
+            dst[p] = physicalValue<T>(raw, l);
         }
     }
 }
@@ -230,6 +228,21 @@ void convertFrame(const char* src, void* dstVoid, const FrameLayout& l, std::int
 
 bool isNativeSyntax(const std::string& ts) {
     return ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2";
+}
+
+// Compressed transfer syntaxes GDCM 3.0 decodes (PS3.5 A.4): deflate, RLE, JPEG (baseline,
+// extended, progressive, lossless), JPEG-LS, JPEG 2000. Any other UID (MPEG, HTJ2K, JPIP,
+// Deflated Image Frame, private or misspelt ones) is a feature Lucent lacks, not damage.
+bool gdcmDecodes(const std::string& ts) {
+    static const char* const kDecoded[] = {
+        "1.2.840.10008.1.2.1.99", "1.2.840.10008.1.2.5",    "1.2.840.10008.1.2.4.50", "1.2.840.10008.1.2.4.51",
+        "1.2.840.10008.1.2.4.52", "1.2.840.10008.1.2.4.53", "1.2.840.10008.1.2.4.55", "1.2.840.10008.1.2.4.57",
+        "1.2.840.10008.1.2.4.70", "1.2.840.10008.1.2.4.80", "1.2.840.10008.1.2.4.81", "1.2.840.10008.1.2.4.90",
+        "1.2.840.10008.1.2.4.91", "1.2.840.10008.1.2.4.92", "1.2.840.10008.1.2.4.93"};
+    for (const char* known : kDecoded) {
+        if (ts == known) return true;
+    }
+    return false;
 }
 
 template <class T>
@@ -281,7 +294,6 @@ std::optional<Result<void>> decodeNative(const FileHeader& h,
     l.highBit = h.highBit;
     l.slope = h.slope;
     l.intercept = h.intercept;
-    l.monochrome1 = h.photometric == "MONOCHROME1";
     clampStoredBits(l);
     const std::uint64_t frameBytes = std::uint64_t(l.pixels) * std::uint64_t(l.bytesPerSample);
     if (auto length = checkNativeLength(h, frameBytes); !length) return length;
@@ -329,6 +341,12 @@ Result<void> decodeImpl(const FileHeader& h,
                          name);
     }
     if (auto native = decodeNative(h, plan, targets)) return std::move(*native);
+    if (!isNativeSyntax(h.transferSyntax) && !gdcmDecodes(h.transferSyntax)) {
+        return makeError(ErrorCode::Unsupported,
+                         "transfer syntax " + (h.transferSyntax.empty() ? std::string("(unknown)") : h.transferSyntax) +
+                             " is not supported",
+                         name);
+    }
     gdcm::ImageReader reader;
     const auto stream = attachSource(reader, h.source);
     if (!reader.Read()) {
@@ -390,7 +408,6 @@ Result<void> decodeImpl(const FileHeader& h,
     // Codecs may report the colour space they decoded to (e.g. YBR_FULL_422 JPEG -> RGB).
     const char* pi = gdcm::PhotometricInterpretation::GetPIString(image.GetPhotometricInterpretation());
     l.photometric = pi ? pi : h.photometric;
-    l.monochrome1 = l.photometric == "MONOCHROME1";
     for (const FrameTarget& t : targets) {
         if (t.frame < 0 || t.frame >= frames) {
             return makeError(ErrorCode::Internal, "frame index out of range", name);

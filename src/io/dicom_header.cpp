@@ -3,6 +3,7 @@
 #include <gdcmReader.h>
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
+#include <gdcmTransferSyntax.h>
 
 #include <algorithm>
 #include <cmath>
@@ -209,6 +210,11 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     gdcm::Reader reader;
     const auto stream = attachSource(reader, source);
     if (!reader.ReadUpToTag(kPixelData, {kPixelData})) {
+        // A transfer syntax UID GDCM does not know is a feature Lucent lacks (exit 3).
+        const std::string& ts = structure->transferSyntax;
+        if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
+            return makeError(ErrorCode::Unsupported, "transfer syntax " + ts + " is not supported", source.path);
+        }
         return makeError(ErrorCode::InvalidFormat, "not a readable DICOM file", source.path);
     }
     const gdcm::File& file = reader.GetFile();
@@ -218,6 +224,8 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     h.transferSyntax = file.GetHeader().GetDataSetTransferSyntax().GetString()
                            ? file.GetHeader().GetDataSetTransferSyntax().GetString()
                            : "";
+    // A UID GDCM does not know: keep the file's own, for the "not supported" message.
+    if (h.transferSyntax.empty()) h.transferSyntax = structure->transferSyntax;
     h.sopClassUid = getString(ds, gdcm::Tag(0x0008, 0x0016)).value_or("");
     if (h.sopClassUid.empty()) {
         if (auto ms = getString(file.GetHeader(), gdcm::Tag(0x0002, 0x0002))) h.sopClassUid = *ms;

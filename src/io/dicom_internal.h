@@ -105,7 +105,8 @@ struct FrameTarget {
 };
 
 // Decodes a file's pixel data (any transfer syntax GDCM decodes) and writes physical values
-// (rescaled, MONOCHROME1 inverted) of type plan.type into each target.
+// (rescaled; MONOCHROME1 values as stored, see VolumeInfo::displayInverted) of type plan.type
+// into each target.
 Result<void> decodeFrames(const FileHeader& header,
                           const PixelPlan& plan,
                           const std::vector<FrameTarget>& targets,

@@ -30,6 +30,7 @@ struct ScanResult {
     std::vector<FileHeader> images;
     int unreadable = 0;
     std::string firstProblem;
+    std::vector<std::string> withoutPixels;  // image headers (Rows, Columns) with no PixelData
 };
 
 // Headers of every image file under a directory (recursively), in file-name order. Non-DICOM
@@ -63,7 +64,13 @@ Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options
             continue;
         }
         FileHeader& f = h->value();
-        if (f.isDirectoryFile() || !f.hasPixelData) continue;
+        if (f.isDirectoryFile()) continue;
+        if (!f.hasPixelData) {
+            // Non-image objects (reports, presentation states) have no Rows/Columns and are
+            // not slices; an image header without pixels is a slice missing from the stack.
+            if (f.rows > 0 && f.columns > 0) scan.withoutPixels.push_back(f.name());
+            continue;
+        }
         scan.images.push_back(std::move(f));
     }
     return scan;
@@ -226,6 +233,13 @@ Result<void> checkConsistent(const std::vector<const FileHeader*>& files, const 
                                  " vs " + f->name() + ")",
                              name);
         }
+        // MONOCHROME1 and MONOCHROME2 slices would need opposite grey ramps in one volume.
+        if ((f->photometric == "MONOCHROME1") != (a.photometric == "MONOCHROME1")) {
+            return makeError(ErrorCode::Unsupported,
+                             "MONOCHROME1 and MONOCHROME2 images in one series (" + a.name() + " is " +
+                                 a.photometric + ", " + f->name() + " is " + f->photometric + ")",
+                             name);
+        }
         if (f->orientation && a.orientation) {
             for (int i = 0; i < 6; ++i) {
                 if (std::abs((*f->orientation)[std::size_t(i)] - (*a.orientation)[std::size_t(i)]) > 1e-3) {
@@ -316,6 +330,29 @@ StackShape analyseStack(const std::vector<Slice>& slices, const Frame3& fr, cons
     return s;
 }
 
+// Gantry tilts are at most about 30 degrees. The resampled grid keeps the slice size, so a
+// stack shifted in-plane by more than half the image would lose most of its top or bottom
+// slices (content outside the grid), and a tilt above 45 degrees means the positions and
+// ImageOrientationPatient disagree rather than a tilted gantry: both are refused.
+constexpr double kMaxTiltDeg = 45.0;
+constexpr double kMaxShiftFraction = 0.5;
+
+Result<void> checkShear(const StackShape& shape, const VolumeGeometry& g, const std::string& name) {
+    if (!shape.sheared) return {};
+    double fraction = 0;
+    for (std::size_t k = 0; k < shape.u.size(); ++k) {
+        fraction = std::max({fraction, std::abs(shape.u[k]) / (double(g.dims.x) * g.spacingMm.x),
+                             std::abs(shape.v[k]) / (double(g.dims.y) * g.spacingMm.y)});
+    }
+    if (shape.tiltDeg <= kMaxTiltDeg && fraction <= kMaxShiftFraction) return {};
+    return makeError(ErrorCode::Unsupported,
+                     "slices sheared by " + fmt(shape.tiltDeg, 1) + " deg, shifting in-plane by " +
+                         fmt(100 * fraction, 0) + "% of the image over the stack; resampling is limited to " +
+                         fmt(kMaxTiltDeg, 0) + " deg and half the image (ImagePositionPatient and "
+                         "ImageOrientationPatient disagree?)",
+                     name);
+}
+
 // Resamples the stack (float, one frame per slice) onto an orthogonal uniform grid: for each
 // output voxel, bilinear in each neighbouring input slice at the same world point projected
 // along the normal, then linear along the stack.
@@ -402,6 +439,8 @@ void fillInfo(Volume& vol, const FileHeader& first) {
     vol.info().seriesDescription = first.description;
     vol.info().seriesInstanceUid = first.seriesUid;
     vol.info().sourceFormat = "dicom";
+    vol.info().photometric = first.photometric;
+    vol.info().displayInverted = first.photometric == "MONOCHROME1";
 }
 
 // Patient-identifying fields leave the reader only when asked (`lucent info --show-phi`).
@@ -442,6 +481,7 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
         g.spacingMm.z = (slices.back().along - slices.front().along) / double(nSlices - 1);
     }
     const std::int64_t plane = g.dims.x * g.dims.y;
+    LUCENT_TRY(checkShear(shape, g, name));
 
     if (!shape.sheared && !shape.uneven) {
         auto volR = Volume::create(g, plan.type, options.maxBytes);
@@ -498,8 +538,9 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     }
     fillInfo(out, first);
     if (shape.sheared) {
-        out.info().notes.push_back("gantry tilt " + fmt(shape.tiltDeg, 1) +
-                                   " deg: resampled onto an orthogonal grid");
+        const std::string what = "gantry tilt " + fmt(shape.tiltDeg, 1) + " deg: resampled onto an orthogonal grid";
+        out.info().notes.push_back(what);
+        options.warning(name + ": " + what);
     }
     if (shape.uneven) {
         const std::string what = why + ": resampled onto a uniform " + fmt(stepMm) +
@@ -570,6 +611,15 @@ Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
     if (scan.unreadable > 0) {
         options.warning(path.string() + ": skipped " + std::to_string(scan.unreadable) +
                         " unreadable DICOM file(s), first: " + scan.firstProblem);
+    }
+    if (!scan.withoutPixels.empty()) {
+        std::string names;
+        for (std::size_t i = 0; i < scan.withoutPixels.size() && i < 3; ++i) {
+            names += (i ? ", " : "") + scan.withoutPixels[i];
+        }
+        if (scan.withoutPixels.size() > 3) names += ", ...";
+        options.warning(path.string() + ": skipped " + std::to_string(scan.withoutPixels.size()) +
+                        " image file(s) without PixelData (" + names + ")");
     }
     const std::vector<Series> series = groupSeries(scan.images);
     if (series.empty()) {

@@ -18,6 +18,7 @@ struct SliceHeader {
     std::int64_t width = 0;
     std::int64_t height = 0;
     int bitsPerSample = 8;  // of the gray output: 8 or 16
+    int pages = 1;          // images in the file (a multi-page TIFF holds several)
 
     std::uint64_t outputBytes() const {
         return std::uint64_t(width) * std::uint64_t(height) * (bitsPerSample == 16 ? 2u : 1u);
@@ -49,6 +50,13 @@ Result<SliceHeader> decodeTiff(std::span<const std::byte> data,
                                const Name& name,
                                std::uint64_t maxBytes,
                                const SliceDestination& destination);
+
+// Page `page` (0-based) of a multi-page TIFF; decodeTiff reads page 0.
+Result<SliceHeader> decodeTiffPage(std::span<const std::byte> data,
+                                   const Name& name,
+                                   std::uint64_t maxBytes,
+                                   int page,
+                                   const SliceDestination& destination);
 
 // Dispatches on the magic number.
 Result<SliceHeader> decodeSlice(std::span<const std::byte> data,

@@ -39,10 +39,13 @@ struct JpegProgress {
     std::longjmp(state->jump, 1);
 }
 
-// Warnings (level < 0) are mostly recoverable glitches libjpeg repairs, but "premature end
-// of JPEG file" means the data is missing and libjpeg would fill the rest with gray.
+// Warnings (level < 0) never reach stderr. Most are glitches libjpeg repairs (extraneous bytes
+// between markers), but these mean image data is missing and libjpeg would fill the rest with
+// gray: "premature end of JPEG file", "premature end of data segment", a lost restart marker.
 void onJpegMessage(j_common_ptr cinfo, int level) {
-    if (level < 0 && cinfo->err->msg_code == JWRN_JPEG_EOF) {
+    if (level >= 0) return;
+    const int code = cinfo->err->msg_code;
+    if (code == JWRN_JPEG_EOF || code == JWRN_HIT_MARKER || code == JWRN_MUST_RESYNC) {
         auto* state = reinterpret_cast<JpegErrorState*>(cinfo->err);
         state->truncated = true;
         onJpegError(cinfo);

@@ -212,6 +212,18 @@ bool hasWildcard(const std::string& s) {
     return s.find_first_of("*?") != std::string::npos;
 }
 
+// A name that says "slice image": such a file that is not one is an error, not noise.
+bool hasImageExtension(const fs::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    for (const char* known : {".png", ".jpg", ".jpeg", ".jpe", ".bmp", ".tif", ".tiff"}) {
+        if (ext == known)
+            return true;
+    }
+    return false;
+}
+
 void sortNatural(std::vector<fs::path>& files) {
     std::sort(files.begin(), files.end(), [](const fs::path& x, const fs::path& y) {
         return naturalLess(x.filename().string(), y.filename().string());
@@ -251,8 +263,17 @@ Result<std::vector<fs::path>> listStackFiles(const fs::path& dirOrGlob) {
         const fs::path& path = it->path();
         if (glob && !globMatch(pattern, path.filename().string()))
             continue;
-        if (isSliceImageFile(path))
-            files.push_back(path);  // other files are ignored
+        if (isSliceImageFile(path)) {
+            files.push_back(path);
+        } else if (std::error_code e2; hasImageExtension(path) && fs::is_regular_file(path, e2)) {
+            // Skipping it would close the gap and compress the spacing without a word.
+            return makeError(ErrorCode::InvalidFormat,
+                             fs::file_size(path, e2) == 0
+                                 ? "empty file among the slices; remove it or replace it with the slice"
+                                 : "not a PNG, JPEG, BMP or TIFF image (unknown magic number) among the "
+                                   "slices; remove it or replace it with the slice",
+                             path);
+        }  // other files (no image extension) are ignored
     }
     if (ec)
         return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
@@ -324,6 +345,13 @@ std::string describeSlice(const detail::SliceHeader& h) {
            std::to_string(h.bitsPerSample) + "-bit";
 }
 
+Error multiPageInStack(const fs::path& file, int pages) {
+    return makeError(ErrorCode::Unsupported,
+                     "a multi-page TIFF (" + std::to_string(pages) +
+                         " pages) among single-image slices; give it alone to read its pages as the stack",
+                     file);
+}
+
 Result<detail::SliceHeader> readSliceInto(const fs::path& file,
                                           std::uint64_t maxBytes,
                                           const detail::SliceDestination& destination) {
@@ -366,17 +394,32 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
 
     // Slice 0 fixes the size and depth: decode it alone, then allocate the volume and copy it in.
     SliceImage first;
+    detail::SliceHeader firstHeader;
+    auto firstData = readFile(files[0], options.maxBytes);
+    if (!firstData)
+        return std::move(firstData).error();
     {
-        auto data = readFile(files[0], options.maxBytes);
-        if (!data)
-            return std::move(data).error();
-        auto image = decodeSliceImage(*data, files[0], options.maxBytes);
-        if (!image)
-            return std::move(image).error();
-        first = std::move(image).value();
+        auto header = detail::decodeSlice(
+            *firstData, files[0], options.maxBytes,
+            [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
+                first.width = h.width;
+                first.height = h.height;
+                first.bitsPerSample = h.bitsPerSample;
+                first.pixels.assign(h.outputBytes(), std::byte{0});
+                return std::span<std::byte>(first.pixels);
+            });
+        if (!header)
+            return std::move(header).error();
+        firstHeader = *header;
     }
-    const detail::SliceHeader firstHeader{first.width, first.height, first.bitsPerSample};
-    const auto nFiles = static_cast<std::int64_t>(files.size());
+    // A single multi-page TIFF is the whole stack, one page per slice. Among several files a
+    // multi-page TIFF would silently contribute only its first page: refused.
+    const bool pagesAreSlices = files.size() == 1 && firstHeader.pages > 1;
+    if (files.size() > 1 && firstHeader.pages > 1)
+        return multiPageInStack(files[0], firstHeader.pages);
+    if (!pagesAreSlices)
+        firstData = std::vector<std::byte>{};
+    const auto nFiles = static_cast<std::int64_t>(pagesAreSlices ? firstHeader.pages : files.size());
     VolumeGeometry geometry;
     geometry.dims = {first.width, first.height, nFiles};
     geometry.spacingMm = spacing;
@@ -399,7 +442,7 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
 
     // The other slices decode in parallel straight into their k-slice. The reported error is
     // the one of the lowest file index, so it does not depend on thread timing.
-    std::vector<std::optional<Error>> errors(files.size());
+    std::vector<std::optional<Error>> errors(static_cast<std::size_t>(nFiles));
     std::atomic<std::int64_t> firstFailure{nFiles};
     std::atomic<bool> cancelled{false};
     std::mutex progressMutex;
@@ -410,20 +453,25 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
     auto decodeOne = [&](std::int64_t k) {
         if (k == 0 || k > firstFailure.load() || cancelled.load())
             return;
-        const fs::path& file = files[std::size_t(k)];
+        const fs::path& file = files[pagesAreSlices ? 0 : std::size_t(k)];
+        const std::string what = pagesAreSlices ? "page " + std::to_string(k) : "slice";
+        const std::string firstWhat = pagesAreSlices ? "page 0" : "the first slice " + files[0].filename().string();
         auto destination = [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
+            if (!pagesAreSlices && h.pages > 1)
+                return multiPageInStack(file, h.pages);
             if (h.width != firstHeader.width || h.height != firstHeader.height ||
                 h.bitsPerSample != firstHeader.bitsPerSample) {
                 return makeError(ErrorCode::InvalidFormat,
-                                 "slice is " + describeSlice(h) + " but the first slice " +
-                                     files[0].filename().string() + " is " +
+                                 what + " is " + describeSlice(h) + " but " + firstWhat + " is " +
                                      describeSlice(firstHeader) +
                                      "; all slices must have the same size and bit depth",
                                  file);
             }
             return voxels.subspan(std::size_t(k) * sliceBytes, sliceBytes);
         };
-        auto result = readSliceInto(file, options.maxBytes, destination);
+        auto result = pagesAreSlices
+                          ? detail::decodeTiffPage(*firstData, file, options.maxBytes, int(k), destination)
+                          : readSliceInto(file, options.maxBytes, destination);
         if (!result) {
             errors[std::size_t(k)] = std::move(result).error();
             std::int64_t current = firstFailure.load();
@@ -446,11 +494,19 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
     }
     if (cancelled)
         return makeError(ErrorCode::InvalidArgument, "reading was cancelled", dirOrGlob);
+    if (pagesAreSlices && options.flipSlices) {
+        for (std::int64_t k = 0; k < nFiles / 2; ++k) {
+            std::swap_ranges(voxels.begin() + std::ptrdiff_t(std::size_t(k) * sliceBytes),
+                             voxels.begin() + std::ptrdiff_t(std::size_t(k + 1) * sliceBytes),
+                             voxels.begin() + std::ptrdiff_t(std::size_t(nFiles - 1 - k) * sliceBytes));
+        }
+    }
 
     volume.info().sourceFormat = "image-stack";
     volume.info().modality = "";
     volume.info().notes.push_back(
-        std::to_string(nFiles) + " slice image(s) in natural file-name order" +
+        (pagesAreSlices ? std::to_string(nFiles) + " pages of one multi-page TIFF"
+                        : std::to_string(nFiles) + " slice image(s) in natural file-name order") +
         (options.flipSlices ? ", reversed" : "") + "; orientation " +
         (options.stackOrientation.empty() ? "LPS" : options.stackOrientation) +
         "; origin not stored in the files, set to 0,0,0");

@@ -1,6 +1,7 @@
 // TIFF slices through libtiff, opened over memory with TIFFClientOpenExt. Errors and warnings
 // go to per-handle handlers (libtiff >= 4.5) that record the message instead of printing.
-// Only the first image (directory) of a multi-page file is read.
+// One page (directory) is read per call; the header says how many pages the file holds so the
+// stack reader can read every page of a multi-page file, or refuse one among single images.
 #include <tiffio.h>
 
 #include <algorithm>
@@ -219,6 +220,14 @@ Result<SliceHeader> decodeTiff(std::span<const std::byte> data,
                                const Name& name,
                                std::uint64_t maxBytes,
                                const SliceDestination& destination) {
+    return decodeTiffPage(data, name, maxBytes, 0, destination);
+}
+
+Result<SliceHeader> decodeTiffPage(std::span<const std::byte> data,
+                                   const Name& name,
+                                   std::uint64_t maxBytes,
+                                   int page,
+                                   const SliceDestination& destination) {
     TiffMemory mem;
     mem.data = reinterpret_cast<const unsigned char*>(data.data());
     mem.size = data.size();
@@ -244,6 +253,12 @@ Result<SliceHeader> decodeTiff(std::span<const std::byte> data,
     };
     if (!h.tif)
         return fail("header");
+    mem.message[0] = '\0';
+    const tdir_t pages = TIFFNumberOfDirectories(h.tif);
+    if (page < 0 || page >= int(pages))
+        return makeError(ErrorCode::InvalidArgument, "TIFF page " + std::to_string(page) + " does not exist", name);
+    if (page > 0 && !TIFFSetDirectory(h.tif, tdir_t(page)))
+        return fail(("page " + std::to_string(page)).c_str());
 
     auto layoutResult = readLayout(h.tif, name, maxBytes);
     if (!layoutResult)
@@ -252,7 +267,8 @@ Result<SliceHeader> decodeTiff(std::span<const std::byte> data,
     const std::uint64_t pixelBytes = std::uint64_t(l.samples) * std::uint64_t(l.bits / 8);
     const std::size_t outPixelBytes = std::size_t(l.bits / 8);
 
-    const SliceHeader header{l.width, l.height, l.bits};
+    SliceHeader header{l.width, l.height, l.bits};
+    header.pages = std::max(1, int(pages));
     auto out = destination(header);
     if (!out)
         return std::move(out).error();

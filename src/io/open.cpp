@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <limits>
 #include <fstream>
 
 namespace lucent::io {
@@ -48,23 +50,79 @@ bool isGlob(const fs::path& path) {
     return s.find_first_of("*?") != std::string::npos;
 }
 
-Result<Format> detectDirectory(const fs::path& dir) {
-    // Look at a bounded number of regular files; DICOM wins over images.
-    bool sawImage = false;
-    int looked = 0;
+bool hasImageExtension(const fs::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    for (const char* known : {".png", ".jpg", ".jpeg", ".jpe", ".bmp", ".tif", ".tiff"}) {
+        if (ext == known) return true;
+    }
+    return false;
+}
+
+struct DirectoryCensus {
+    int dicom = 0;         // DICOM files (any depth once counted recursively)
+    int images = 0;        // slice images at the top level (the stack reader reads only that)
+    bool imageNamed = false;  // a top-level file named like an image that is not one
+    fs::path firstDicom, firstImage;
+};
+
+Result<void> countDicom(const fs::path& dir, DirectoryCensus& c, bool belowOnly, int limit) {
     std::error_code ec;
+    int looked = 0;
     for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
-         it != fs::recursive_directory_iterator() && looked < 64; it.increment(ec)) {
+         it != fs::recursive_directory_iterator() && looked < limit; it.increment(ec)) {
         if (ec) break;
-        if (!it->is_regular_file(ec)) continue;
+        if ((belowOnly && it.depth() == 0) || !it->is_regular_file(ec)) continue;
         ++looked;
-        if (isDicomFile(it->path())) return Format::Dicom;
-        if (it.depth() == 0 && isSliceImageFile(it->path())) sawImage = true;
+        if (isDicomFile(it->path()) && c.dicom++ == 0) c.firstDicom = it->path();
     }
     if (ec) return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
-    if (sawImage) return Format::ImageStack;
-    return makeError(ErrorCode::InvalidFormat,
-                     "directory holds neither DICOM files nor JPG/PNG/BMP/TIFF slices", dir);
+    return {};
+}
+
+// A folder holding both DICOM files and slice images is read as the kind it holds more of,
+// with a warning naming what is ignored; as many of each is refused (docs/formats.md).
+Result<Format> detectDirectory(const fs::path& dir, const ReadOptions& options) {
+    DirectoryCensus c;
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+        std::error_code fileEc;
+        if (!it->is_regular_file(fileEc)) continue;
+        const fs::path& p = it->path();
+        if (isDicomFile(p)) {
+            if (c.dicom++ == 0) c.firstDicom = p;
+        } else if (isSliceImageFile(p)) {
+            if (c.images++ == 0) c.firstImage = p;
+        } else if (hasImageExtension(p)) {
+            c.imageNamed = true;
+        }
+    }
+    if (ec) return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
+    // DICOM below the top level (a patient/study/series tree): a bounded look when there are
+    // no images to weigh it against, a full count when there are.
+    LUCENT_TRY(countDicom(dir, c, true, c.images > 0 ? std::numeric_limits<int>::max() : 64));
+    if (c.images == 0 && c.dicom > 0) return Format::Dicom;
+    if (c.images > 0 && c.dicom == 0) return Format::ImageStack;
+    if (c.images == 0) {
+        // The stack reader names the file that is called an image but is not one.
+        if (c.imageNamed) return Format::ImageStack;
+        return makeError(ErrorCode::InvalidFormat,
+                         "directory holds neither DICOM files nor JPG/PNG/BMP/TIFF slices", dir);
+    }
+    const std::string counts = std::to_string(c.dicom) + " DICOM file(s) and " + std::to_string(c.images) +
+                               " slice image(s)";
+    if (c.dicom == c.images) {
+        return makeError(ErrorCode::InvalidFormat,
+                         "holds " + counts + "; cannot tell which to read (move one kind out, or give a glob "
+                         "such as 'dir/*.png')",
+                         dir);
+    }
+    const bool dicom = c.dicom > c.images;
+    options.warning(dir.string() + ": " + counts + "; reading the " + (dicom ? "DICOM files" : "slice images") +
+                    ", ignoring the " + (dicom ? "images (first: " + c.firstImage.filename().string()
+                                               : "DICOM files (first: " + c.firstDicom.filename().string()) +
+                    ")");
+    return dicom ? Format::Dicom : Format::ImageStack;
 }
 
 }  // namespace
@@ -73,7 +131,7 @@ Result<Format> detectFormat(const fs::path& path, const ReadOptions& options) {
     if (isGlob(path)) return Format::ImageStack;
     std::error_code ec;
     if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "no such file or directory", path);
-    if (fs::is_directory(path, ec)) return detectDirectory(path);
+    if (fs::is_directory(path, ec)) return detectDirectory(path, options);
     if (options.rawDims) return Format::Raw;
 
     const std::vector<std::byte> head = readHead(path);

@@ -84,6 +84,12 @@ struct VolumeInfo {
     // Facts a user should know about how the volume was built (e.g. "gantry tilt 18.5 deg
     // corrected by resampling"); `lucent info` prints them.
     std::vector<std::string> notes;
+    // DICOM PhotometricInterpretation of the images ("MONOCHROME1", "MONOCHROME2", "RGB", ...);
+    // "" for other formats.
+    std::string photometric;
+    // Display only: the lowest value is shown white (DICOM MONOCHROME1). The voxel values are
+    // the physical ones either way; grey-ramp views (slice PNGs, the viewer's slices) invert.
+    bool displayInverted = false;
     // Patient-identifying fields as (keyword, value) pairs; empty unless the reader was asked
     // for them (io::ReadOptions::readPatientFields, `lucent info --show-phi`).
     std::vector<std::pair<std::string, std::string>> patientFields;

@@ -285,7 +285,7 @@ TEST(ImageStackList, DirectoryUsesMagicNumbersAndNaturalOrder) {
     for (int i : {10, 2, 1, 0}) writeGrayPng8(dir / numbered("head", i, ".png"), 4, 3, 0);
     writeGrayPng8(dir / "head5", 4, 3, 0);  // no extension: still an image by content
     std::ofstream(dir / "README.txt") << "not an image\n";
-    std::ofstream(dir / "fake.png") << "BM but text";  // image extension, no image magic
+    // A file named like an image that is not one is refused (stack_safety_test.cpp).
     auto files = listStackFiles(dir.path());
     ASSERT_TRUE(files) << files.error().describe();
     std::vector<std::string> names;
