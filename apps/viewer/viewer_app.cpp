@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <limits>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +32,19 @@ namespace {
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "lucent view: %s\n", message.c_str());
     return code;
+}
+
+// Qt's own lines (platform plugin, fonts, image-format warnings) would come before or instead
+// of the one error line: they are shown only with --verbose. Fatal ones always print.
+bool& qtVerbose() {
+    static bool verbose = false;
+    return verbose;
+}
+
+void onQtMessage(QtMsgType type, const QMessageLogContext&, const QString& message) {
+    if (qtVerbose() || type == QtFatalMsg) {
+        std::fprintf(stderr, "lucent view: qt: %s\n", message.toLocal8Bit().constData());
+    }
 }
 
 std::int64_t nowNs() {
@@ -365,7 +379,8 @@ constexpr const char* kUsage =
     "  --sync-reslice     reslice every volume on the UI thread (to compare with the worker)\n"
     "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
     "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
-    "                     thread blocks, the full frame after the release\n";
+    "                     thread blocks, the full frame after the release\n"
+    "  --verbose          show Qt's own messages on stderr (hidden otherwise)\n";
 
 }  // namespace
 
@@ -382,7 +397,9 @@ int runViewer(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-", 0) == 0) wantsScreenshot = true;
+        if (a == "--verbose") qtVerbose() = true;
     }
+    qInstallMessageHandler(onQtMessage);
     const auto set = [](const char* name) {
         const char* v = std::getenv(name);
         return v && *v;
@@ -417,6 +434,8 @@ int runViewer(int argc, char** argv) {
     parser.addOption(benchRotate);
     parser.addOption(benchInteractOption);
     parser.addOption(viewSize);
+    QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
+    parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
     if (positional.size() > 1) return fail(1, "expected at most one INPUT");
@@ -445,6 +464,12 @@ int runViewer(int argc, char** argv) {
         std::vector<std::filesystem::path> inputs{input};
         if (parser.isSet(scene)) inputs.emplace_back(parser.value(scene).toStdString());
         if (auto ok = io::checkOutputs(inputs, {{out}}); !ok) return fail(1, ok.error().describe());
+        // A folder that does not exist is bad input (exit 2).
+        const std::filesystem::path folder = std::filesystem::path(out).parent_path().empty() ? "." : std::filesystem::path(out).parent_path();
+        std::error_code ec;
+        if (!std::filesystem::is_directory(folder, ec)) {
+            return fail(2, out + ": the folder " + folder.string() + " does not exist");
+        }
     }
 
     ViewerWindow window;
@@ -572,7 +597,7 @@ int runViewer(int argc, char** argv) {
     }
     const QString out = parser.value(screenshot);
     if (auto saved = window.saveScreenshot(out.toStdString(), ViewerWindow::Screenshot::Window); !saved) {
-        return fail(4, saved.error().describe());
+        return fail(saved.error().code == ErrorCode::Io ? 2 : 4, saved.error().describe());
     }
     return 0;
 }
