@@ -1,4 +1,4 @@
-// Whole DICOM slices as bytes (explicit VR little endian, written here, not by Lucent's writer), from a few fields.
+// Hand-built DICOM slices for tests: Explicit VR Little Endian, element by element, so a test
 // controls every header field (PhotometricInterpretation, rescale, positions, a missing
 // PixelData, the transfer syntax UID) without going through Lucent's own writer.
 #pragma once
