@@ -1,11 +1,18 @@
 # Each tests/fuzz/fuzz_<reader>.cpp defines LLVMFuzzerTestOneInput. With LUCENT_FUZZ (clang)
 # it links libFuzzer; otherwise it links replay_main.cpp and replays corpus/<reader>/ as a test.
+# fuzz_cli_args runs the CLI's subcommands, so it needs lucent_cli_core (LUCENT_BUILD_APPS).
 file(GLOB fuzz_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp")
 foreach(src ${fuzz_sources})
   get_filename_component(name ${src} NAME_WE)
   string(REGEX REPLACE "^fuzz_" "" reader ${name})
+  if(reader STREQUAL "cli_args" AND NOT TARGET lucent_cli_core)
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE lucent::lucent)
+  if(reader STREQUAL "cli_args")
+    target_link_libraries(${name} PRIVATE lucent_cli_core)
+  endif()
   if(LUCENT_FUZZ)
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
