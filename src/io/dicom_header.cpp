@@ -233,7 +233,9 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     h.bitsStored = getUShort(ds, gdcm::Tag(0x0028, 0x0101)).value_or(h.bitsAllocated);
     h.highBit = getUShort(ds, gdcm::Tag(0x0028, 0x0102)).value_or(h.bitsStored - 1);
     h.pixelRepresentation = getUShort(ds, gdcm::Tag(0x0028, 0x0103)).value_or(0);
-    h.instanceNumber = int(getNumber(ds, gdcm::Tag(0x0020, 0x0013)).value_or(0));
+    // IS is an integer string, but "nan" or 1e300 must not reach the int conversion (UB).
+    const double instance = getNumber(ds, gdcm::Tag(0x0020, 0x0013)).value_or(0);
+    h.instanceNumber = std::abs(instance) <= 2147483647.0 ? int(instance) : 0;
     if (auto nf = getNumber(ds, gdcm::Tag(0x0028, 0x0008))) {
         if (!std::isfinite(*nf) || *nf < 1 || *nf > 1e7) {
             return makeError(ErrorCode::InvalidFormat,
