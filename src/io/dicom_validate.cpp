@@ -95,7 +95,10 @@ struct Walker {
             const std::uint32_t g = u16(h), e = u16(h + 2), len = u32(h + 4);
             pos += 8;
             if (g != 0xfffe) return fail("expected a sequence item", pos - 8);
-            if (e == 0xe0dd) return true;  // sequence delimiter
+            if (e == 0xe0dd) {
+                // PS3.5 7.5: its length is 0; GDCM reads any other as a value and allocates it.
+                return len == 0 ? true : fail("sequence delimiter with a non-zero length", pos - 8);
+            }
             if (e != 0xe000) return fail("unexpected delimiter in a sequence", pos - 8);
             if (++elements > kMaxElements) return fail("too many elements", pos);
             if (len == 0xffffffffu) {
@@ -126,6 +129,7 @@ struct Walker {
             const std::uint32_t g = u16(h), e = u16(h + 2);
             if (g == 0xfffe) {
                 if (e == 0xe00d && untilDelimiter) {
+                    if (u32(h + 4) != 0) return fail("item delimiter with a non-zero length", pos);
                     pos += 8;
                     return true;
                 }
