@@ -158,9 +158,14 @@ struct Walker {
             const bool pixelData = (g == 0x7fe0 && e == 0x0010) ||
                                    (explicitHere && (vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W')));
             if (len == 0xffffffffu) {
-                if (pixelData) {
+                // Only PixelData itself may be encapsulated (also in an icon image sequence):
+                // GDCM asserts on an undefined-length OB/OW under any other tag.
+                const bool pixelTag = g == 0x7fe0 && e == 0x0010;
+                const bool un = explicitHere && vr[0] == 'U' && vr[1] == 'N';
+                const bool obOw = explicitHere && vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W');
+                if (pixelTag && (!explicitHere || obOw || un)) {
                     if (!walkItems(pos, size, true, depth, true)) return false;
-                } else if (sequence || !explicitHere || (vr[0] == 'U' && vr[1] == 'N')) {
+                } else if (!pixelTag && (sequence || !explicitHere || un)) {
                     if (!walkItems(pos, size, true, depth, false)) return false;
                 } else {
                     return fail("undefined length on a non-sequence element", start);

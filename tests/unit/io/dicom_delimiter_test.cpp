@@ -43,3 +43,22 @@ TEST(DicomDelimiter, SequenceDelimiterWithALengthIsRefusedBeforeDecoding) {
 
 }  // namespace
 }  // namespace lucent::io
+
+namespace lucent::io {
+namespace {
+
+// Encapsulated (undefined-length) OB is PixelData's alone: GDCM asserts (aborts the process)
+// on it under any other tag, as fuzz_dicom found for 18 tags from (0001,0800) to (FFFD,0010).
+TEST(DicomDelimiter, UndefinedLengthObOutsidePixelDataIsRefused) {
+    std::string bytes = corpusFile("mr_small_rle.dcm");
+    const std::size_t at = bytes.rfind(std::string("\xe0\x7f\x10\x00OB\0\0\xff\xff\xff\xff", 12));
+    ASSERT_NE(at, std::string::npos);
+    bytes[at + 2] = '\x18';  // (7FE0,0018)
+    auto volume = read(bytes);
+    ASSERT_FALSE(volume);
+    EXPECT_EQ(volume.error().code, ErrorCode::InvalidFormat);
+    EXPECT_NE(volume.error().message.find("undefined length"), std::string::npos) << volume.error().describe();
+}
+
+}  // namespace
+}  // namespace lucent::io
