@@ -98,7 +98,10 @@ struct Walker {
             const std::uint32_t g = u16(h), e = u16(h + 2), len = u32(h + 4);
             pos += 8;
             if (g != 0xfffe) return fail("expected a sequence item", pos - 8);
-            if (e == 0xe0dd) return true;  // sequence delimiter
+            if (e == 0xe0dd) {
+                // PS3.5 7.5: its length is 0; GDCM reads any other as a value and allocates it.
+                return len == 0 ? true : fail("sequence delimiter with a non-zero length", pos - 8);
+            }
             if (e != 0xe000) return fail("unexpected delimiter in a sequence", pos - 8);
             if (++elements > kMaxElements) return fail("too many elements", pos);
             if (len == 0xffffffffu) {
@@ -134,6 +137,7 @@ struct Walker {
             const std::uint32_t g = u16(h), e = u16(h + 2);
             if (g == 0xfffe) {
                 if (e == 0xe00d && untilDelimiter) {
+                    if (u32(h + 4) != 0) return fail("item delimiter with a non-zero length", pos);
                     pos += 8;
                     return true;
                 }
@@ -168,14 +172,19 @@ struct Walker {
                 if (len != 0xffffffffu) this->pixelData.bytes = len;
             }
             if (len == 0xffffffffu) {
-                if (pixelData) {
+                // Only PixelData itself may be encapsulated (also in an icon image sequence):
+                // GDCM asserts on an undefined-length OB/OW under any other tag.
+                const bool pixelTag = g == 0x7fe0 && e == 0x0010;
+                const bool un = explicitHere && vr[0] == 'U' && vr[1] == 'N';
+                const bool obOw = explicitHere && vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W');
+                if (pixelTag && (!explicitHere || obOw || un)) {
                     countFragments = topPixelData;
                     pixelItems = 0;
                     const bool ok = walkItems(pos, size, true, depth, true);
                     countFragments = false;
                     if (!ok) return false;
                     if (topPixelData) this->pixelData.encapsulated = true;
-                } else if (sequence || !explicitHere || (vr[0] == 'U' && vr[1] == 'N')) {
+                } else if (!pixelTag && (sequence || !explicitHere || un)) {
                     if (!walkItems(pos, size, true, depth, false)) return false;
                 } else {
                     return fail("undefined length on a non-sequence element", start);
