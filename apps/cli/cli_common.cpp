@@ -177,10 +177,16 @@ Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& optio
     return io::open(path, options);
 }
 
-Result<void> checkOutputs(const std::vector<std::string>& inputs, const std::vector<io::OutputPath>& outputs) {
+Result<void> checkOutputs(const std::vector<std::string>& inputs,
+                          const std::vector<io::OutputPath>& outputs,
+                          const std::vector<std::string>& textFiles) {
     std::vector<std::filesystem::path> paths;
     for (const auto& input : inputs) {
         if (!input.empty()) paths.emplace_back(input);
+    }
+    for (const auto& file : textFiles) {
+        std::error_code ec;
+        if (!file.empty() && std::filesystem::is_regular_file(file, ec)) paths.emplace_back(file);
     }
     return io::checkOutputs(paths, outputs);
 }

@@ -45,8 +45,12 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& options);
 Result<Volume> loadInput(const InputOptions& options);
 
 // Refuses (InvalidArgument, exit 1) outputs that are, replace or lie inside one of the inputs;
-// see io::checkOutputs. Every subcommand calls it before loading anything.
-Result<void> checkOutputs(const std::vector<std::string>& inputs, const std::vector<io::OutputPath>& outputs);
+// see io::checkOutputs. Every subcommand calls it before loading anything. `textFiles` (--tf,
+// --scene, --curve) count only when they are regular files: a folder or device there is
+// refused by the text reader, with the message that says so.
+Result<void> checkOutputs(const std::vector<std::string>& inputs,
+                          const std::vector<io::OutputPath>& outputs,
+                          const std::vector<std::string>& textFiles = {});
 
 // io::open with library output muted: codecs inside GDCM (its 12-bit libjpeg, OpenJPEG) print
 // straight to stderr, so fd 2 points at /dev/null while the file is read (unless --verbose)

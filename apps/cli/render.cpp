@@ -34,8 +34,8 @@ int run(const CLI::App* cmd, RenderCli& c) {
     if (!c.gif.empty() && c.turntable == 0) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--gif needs --turntable N (the frames to animate)"));
     }
-    if (auto ok = checkOutputs({c.input.input, c.tf, c.scene},
-                               {{c.output, c.turntable > 0}, {c.saveScene}, {c.gif}});
+    if (auto ok = checkOutputs({c.input.input}, {{c.output, c.turntable > 0}, {c.saveScene}, {c.gif}},
+                               {c.tf, c.scene});
         !ok) {
         return reportError(ok.error());
     }

@@ -114,7 +114,7 @@ int runSliceCommand(const SliceCommand& c) {
         return reportError(
             makeError(ErrorCode::InvalidArgument, "--labels needs a .png output", c.output));
     }
-    if (auto ok = checkOutputs({c.slice.input.input, c.slice.curve}, {{c.output}}); !ok)
+    if (auto ok = checkOutputs({c.slice.input.input}, {{c.output}}, {c.slice.curve}); !ok)
         return reportError(ok.error());
     auto volume = loadInput(c.slice.input);
     if (!volume)

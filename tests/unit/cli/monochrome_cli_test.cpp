@@ -59,10 +59,10 @@ TEST(Monochrome1Cli, InfoShowsThePhotometricAndTheRescaledRange) {
 }
 
 TEST(Monochrome1Cli, SlicePngIsInvertedByDefault) {
-    test::TempDir tmp;
+    test::TempDir tmp, out;  // outputs never go into an input folder
     writeSeries(tmp.path());
     const std::string in = quote(tmp.path().string());
-    const fs::path autoPng = tmp / "auto.png", offPng = tmp / "off.png", onPng = tmp / "on.png";
+    const fs::path autoPng = out / "auto.png", offPng = out / "off.png", onPng = out / "on.png";
     ASSERT_EQ(runLucent("slice " + in + " --index 1 -o " + quote(autoPng.string())).exitCode, 0);
     ASSERT_EQ(runLucent("slice " + in + " --index 1 --invert off -o " + quote(offPng.string())).exitCode, 0);
     ASSERT_EQ(runLucent("slice " + in + " --index 1 --invert on -o " + quote(onPng.string())).exitCode, 0);

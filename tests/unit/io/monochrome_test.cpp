@@ -77,7 +77,9 @@ TEST(Monochrome1, SameValuesAsMonochrome2OnlyTheDisplayFlagDiffers) {
 TEST(Monochrome1, SingleFileKeepsValuesAndFlag) {
     test::TempDir tmp;
     writeSeries(tmp.path());
-    auto volume = open(tmp / "slice1.dcm");
+    io::ReadOptions onlyThisFile;  // not the series it belongs to
+    onlyThisFile.singleFile = true;
+    auto volume = open(tmp / "slice1.dcm", onlyThisFile);
     ASSERT_TRUE(volume) << volume.error().describe();
     EXPECT_EQ(volume->value(1, 1, 0), 7166);
     EXPECT_TRUE(volume->info().displayInverted);
