@@ -50,7 +50,8 @@ Result<PixelPlan> planPixels(const std::vector<const FileHeader*>& files, const 
                              " (only 8, 16 and 32 are supported)",
                          name);
     }
-    if (first.photometric == "PALETTE COLOR") {
+    // GDCM takes any "PALETTE..." value for PALETTE COLOR and asserts when the LUTs are missing.
+    if (first.photometric.rfind("PALETTE", 0) == 0) {
         return makeError(ErrorCode::Unsupported, "PALETTE COLOR images are not supported", name);
     }
     if (first.samplesPerPixel == 3 && isColour(first.photometric)) {

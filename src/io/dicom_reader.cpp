@@ -547,15 +547,16 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
                         const ReadOptions& options) {
     LUCENT_TRY(checkConsistent(files, name));
     const FileHeader& first = *files.front();
+    // Pixel formats Lucent refuses are refused before any geometry warning is printed.
+    auto planR = dicom::planPixels(files, name);
+    if (!planR) return std::move(planR).error();
+    const dicom::PixelPlan plan = *planR;
     auto frR = orientationOf(first, options);
     if (!frR) return std::move(frR).error();
     const Frame3 fr = *frR;
     auto psR = pixelSpacingOf(first, options);
     if (!psR) return std::move(psR).error();
     const std::array<double, 2> ps = *psR;
-    auto planR = dicom::planPixels(files, name);
-    if (!planR) return std::move(planR).error();
-    const dicom::PixelPlan plan = *planR;
     // Every file's PixelData must hold its frames, and the series as a whole must fit the
     // memory limit, before the slice list or the volume is allocated.
     std::int64_t totalFrames = 0;

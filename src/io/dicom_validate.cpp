@@ -2,8 +2,10 @@
 // sequence item and pixel-data fragment must lie inside the file. The Debian GDCM 3.0 build
 // keeps its assert()s, and those abort the process on truncated or inconsistent streams, so
 // such files are refused here with a clear error instead.
+#include <gdcmTransferSyntax.h>
 #include <zlib.h>
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -55,12 +57,35 @@ bool isKnownVr(const char* vr) {
     return false;
 }
 
+std::string hex4(std::uint32_t v) {
+    char buf[8];
+    std::snprintf(buf, sizeof(buf), "%04x", unsigned(v & 0xffff));
+    return buf;
+}
+
 bool hasLongLength(const char* vr) {
     static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
     for (const char* v : kLong) {
         if (vr[0] == v[0] && vr[1] == v[1]) return true;
     }
     return false;
+}
+
+// The VR of the attributes GDCM reads through gdcm::Attribute while building the image (PixmapReader,
+// ImageHelper): Attribute asserts that an explicit VR is compatible (equal, or UN).
+const char* expectedVr(std::uint32_t g, std::uint32_t e) {
+    struct Entry { std::uint16_t g, e; const char* vr; };
+    static const Entry kTable[] = {
+        {0x0028, 0x0002, "US"}, {0x0028, 0x0006, "US"}, {0x0028, 0x0008, "IS"}, {0x0028, 0x0010, "US"},
+        {0x0028, 0x0011, "US"}, {0x0028, 0x0030, "DS"}, {0x0028, 0x0034, "IS"}, {0x0028, 0x0100, "US"},
+        {0x0028, 0x0101, "US"}, {0x0028, 0x0102, "US"}, {0x0028, 0x0103, "US"}, {0x0028, 0x1052, "DS"},
+        {0x0028, 0x1053, "DS"}, {0x0018, 0x0050, "DS"}, {0x0018, 0x0088, "DS"}, {0x0018, 0x1164, "DS"},
+        {0x0020, 0x0032, "DS"}, {0x0020, 0x0037, "DS"}, {0x3004, 0x000c, "DS"},
+    };
+    for (const Entry& t : kTable) {
+        if (t.g == g && t.e == e) return t.vr;
+    }
+    return nullptr;
 }
 
 struct Walker {
@@ -72,6 +97,7 @@ struct Walker {
     std::string problem{};
     std::uint64_t problemAt = 0;
     PixelDataExtent pixelData{};
+    bool rle = false;             // RLE Lossless: check each frame's RLE header
     bool countFragments = false;  // walking the top-level PixelData's fragments
     std::int64_t pixelItems = 0;
 
@@ -92,6 +118,7 @@ struct Walker {
     // Items of a sequence (or fragments of encapsulated pixel data) from pos until the
     // sequence delimiter (undefined length) or end.
     bool walkItems(std::uint64_t& pos, std::uint64_t end, bool undefined, int depth, bool fragments) {
+        std::int64_t index = 0;
         while (undefined || pos < end) {
             unsigned char h[8];
             if (pos + 8 > size || !src.read(pos, h, 8)) return fail("sequence runs past the end of the file", pos);
@@ -116,6 +143,10 @@ struct Walker {
                     ++pixelData.fragments;
                     pixelData.bytes += len;
                 }
+                // The first item is the Basic Offset Table; each later one an RLE frame.
+                if (fragments && rle && index++ > 0 && !rleHeaderOk(pos, len)) {
+                    return fail("RLE fragment header is invalid (segment count or offsets)", pos - 8);
+                }
                 if (!fragments) {
                     std::uint64_t inner = pos;
                     if (!walkDataSet(inner, pos + len, false, depth + 1)) return false;
@@ -124,6 +155,34 @@ struct Walker {
             }
         }
         return true;
+    }
+
+    // PS3.5 G.5: a 64-byte header of 16 little-endian UL, the segment count (1..15) and the
+    // segment offsets, increasing and inside the fragment. GDCM's RLECodec trusts them all.
+    bool rleHeaderOk(std::uint64_t pos, std::uint64_t len) {
+        unsigned char hd[64];
+        if (len < 64 || !src.read(pos, hd, 64)) return false;
+        auto le32 = [&](int i) {
+            const unsigned char* p = hd + 4 * i;
+            return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
+                   (std::uint32_t(p[3]) << 24);
+        };
+        const std::uint32_t count = le32(0);
+        if (count < 1 || count > 15) return false;
+        std::uint32_t previous = 63;
+        for (std::uint32_t i = 1; i <= count; ++i) {
+            const std::uint32_t offset = le32(int(i));
+            if (offset <= previous || offset >= len) return false;
+            previous = offset;
+        }
+        return true;
+    }
+
+    // The value prefixes GDCM's PixmapReader accepts for (0008,0010).
+    bool recognitionCodeOk(std::uint64_t pos, std::uint64_t len, std::uint64_t end) {
+        if (len == 0xffffffffu || pos + len > end) return false;
+        const std::string v = src.readString(pos, std::size_t(std::min<std::uint64_t>(len, 8)));
+        return v.rfind("ACR-NEMA", 0) == 0 || v.rfind("ACRNEMA", 0) == 0 || v.rfind("MIPS 2.0", 0) == 0;
     }
 
     // Elements from pos to end (or to an item delimiter when undefined).
@@ -149,6 +208,11 @@ struct Walker {
             char vr[2] = {char(h[4]), char(h[5])};
             if (explicitHere) {
                 if (!isKnownVr(vr)) return fail("invalid VR", pos + 4);
+                const char* want = expectedVr(g, e);
+                if (want && !(vr[0] == want[0] && vr[1] == want[1]) && !(vr[0] == 'U' && vr[1] == 'N')) {
+                    return fail("(" + hex4(g) + "," + hex4(e) + ") has VR " + std::string(vr, 2) + ", not " + want,
+                                pos);
+                }
                 if (hasLongLength(vr)) {
                     if (pos + 12 > end || !src.read(pos + 8, h + 8, 4)) return fail("element header cut off", pos);
                     len = u32(h + 8);
@@ -161,6 +225,10 @@ struct Walker {
             } else {
                 len = u32(h + 4);
                 pos += 8;
+            }
+            if (depth == 0 && g == 0x0008 && e == 0x0010 && len != 0 && !recognitionCodeOk(pos, len, end)) {
+                // GDCM's PixmapReader asserts that a RecognitionCode names ACR-NEMA.
+                return fail("RecognitionCode (0008,0010) is not an ACR-NEMA one", start);
             }
             // Encapsulated pixel data, also inside an icon image sequence.
             const bool pixelData = (g == 0x7fe0 && e == 0x0010) ||
@@ -230,6 +298,65 @@ std::optional<std::string> inflateRaw(ByteSource& src, std::uint64_t from, std::
     return out;
 }
 
+// Group 0002 at the start of a file without preamble, explicit or implicit VR (GDCM decides
+// by the first element's VR bytes). Leaves pos at the first data set element and the
+// transfer syntax in st if the group names one GDCM knows.
+Result<void> walkBareMeta(ByteSource& src, std::uint64_t size, const std::string& path, std::uint64_t& pos,
+                    Structure& st) {
+    unsigned char h[12];
+    if (!src.read(0, h, 8)) return makeError(ErrorCode::InvalidFormat, "too short for DICOM", path);
+    const char vr0[2] = {char(h[4]), char(h[5])};
+    const bool explicitVr = isKnownVr(vr0);
+    std::string ts;
+    pos = 0;
+    while (true) {
+        if (pos + 8 > size || !src.read(pos, h, 4)) {
+            return makeError(ErrorCode::Truncated, "no data set after the file meta information", path);
+        }
+        if ((std::uint32_t(h[0]) | (std::uint32_t(h[1]) << 8)) != 0x0002) break;
+        const std::uint32_t e = std::uint32_t(h[2]) | (std::uint32_t(h[3]) << 8);
+        const std::uint64_t start = pos;
+        src.read(pos, h, 8);
+        std::uint64_t length = 0;
+        if (explicitVr) {
+            const char vr[2] = {char(h[4]), char(h[5])};
+            if (!isKnownVr(vr) || (vr[0] == 'S' && vr[1] == 'Q')) {
+                return makeError(ErrorCode::InvalidFormat, "invalid VR in the file meta information", path,
+                                 std::int64_t(pos));
+            }
+            if (hasLongLength(vr)) {
+                if (pos + 12 > size || !src.read(pos, h, 12)) {
+                    return makeError(ErrorCode::Truncated, "file meta information is cut off", path,
+                                     std::int64_t(start));
+                }
+                length = std::uint32_t(h[8]) | (std::uint32_t(h[9]) << 8) | (std::uint32_t(h[10]) << 16) |
+                         (std::uint32_t(h[11]) << 24);
+                pos += 12;
+            } else {
+                length = std::uint32_t(h[6]) | (std::uint32_t(h[7]) << 8);
+                pos += 8;
+            }
+        } else {
+            length = std::uint32_t(h[4]) | (std::uint32_t(h[5]) << 8) | (std::uint32_t(h[6]) << 16) |
+                     (std::uint32_t(h[7]) << 24);
+            pos += 8;
+        }
+        if (length == 0xffffffffu || pos + length > size) {
+            return makeError(ErrorCode::Truncated, "file meta information is cut off", path, std::int64_t(start));
+        }
+        if (e == 0x0010) ts = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
+        pos += length;
+    }
+    // An unknown UID makes GDCM fail (explicit) or guess from the next element (implicit).
+    if (gdcm::TransferSyntax::GetTSType(ts.c_str()) != gdcm::TransferSyntax::TS_END) {
+        st.transferSyntax = ts;
+    } else if (explicitVr) {
+        return makeError(ErrorCode::Unsupported,
+                         "transfer syntax \"" + ts + "\" is not one Lucent can read", path);
+    }
+    return {};
+}
+
 }  // namespace
 
 Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
@@ -242,6 +369,14 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
     if (preamble) {
         st.hasMeta = true;
         pos = 132;
+        unsigned char first[2];
+        if (size < 136 || !src.read(pos, first, 2) || (first[0] | (first[1] << 8)) != 0x0002) {
+            // GDCM then guesses the encoding from the first element (big endian when its group
+            // or element exceeds 0xff), which the walk below cannot know: refuse the guess.
+            return makeError(ErrorCode::Unsupported,
+                             "no file meta information (group 0002) after the DICM prefix; the encoding is ambiguous",
+                             source.path);
+        }
         // File meta group: always explicit VR little endian.
         while (pos + 8 <= size) {
             unsigned char h[8];
@@ -281,11 +416,21 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
         if (size < 8 || !src.read(0, h, 8)) {
             return makeError(ErrorCode::InvalidFormat, "too short for DICOM", source.path);
         }
+        if (w.u16(h) == 0x0002) {
+            // A file meta group without preamble (GDCM's ReadCompat): GDCM asserts unless every
+            // element lies inside the file and a data set element follows the group.
+            LUCENT_TRY(walkBareMeta(src, size, source.path, pos, st));
+            if (!st.transferSyntax.empty()) goto walk;
+            if (!src.read(pos, h, 8)) {
+                return makeError(ErrorCode::Truncated, "no data set after the file meta information", source.path);
+            }
+        }
         const char vr[2] = {char(h[4]), char(h[5])};
         const bool be = h[0] == 0x00 && h[1] != 0x00;
         st.transferSyntax = isKnownVr(vr) ? (be ? "1.2.840.10008.1.2.2" : "1.2.840.10008.1.2.1")
                                           : "1.2.840.10008.1.2";
     }
+walk:
     if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10") return st;  // directory: not read
     if (st.transferSyntax == "1.2.840.10008.1.2.1.99") {
         // Deflated: check the inflated data set the same way.
@@ -306,6 +451,7 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
     }
     w.explicitVr = st.transferSyntax != "1.2.840.10008.1.2";
     w.bigEndian = st.transferSyntax == "1.2.840.10008.1.2.2";
+    w.rle = st.transferSyntax == "1.2.840.10008.1.2.5";
     if (!w.walkDataSet(pos, size, false, 0)) {
         const bool cut = w.problem.find("past the end") != std::string::npos ||
                          w.problem.find("cut off") != std::string::npos ||

@@ -1,0 +1,134 @@
+// DICOM files that made GDCM abort, crash or allocate gigabytes (docs/FUZZING.md): through the
+// CLI each must end with one error line and exit 2 or 3, no signal, and a small peak RSS.
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <fstream>
+
+#include <string>
+#include <vector>
+
+#include "cli_run.h"
+#include "support/dicom_bytes.h"
+
+namespace lucent {
+namespace {
+
+using namespace cli_test;
+namespace fs = std::filesystem;
+
+constexpr long kMiB = 1024;  // ru_maxrss is in KiB
+
+struct PeakRun {
+    int exitCode = -1;
+    bool signaled = false;
+    long peakKiB = 0;
+    std::string err;
+};
+
+// lucent in a child of this process, with that child's own peak RSS from wait4.
+PeakRun runMeasured(const std::vector<std::string>& args) {
+    static test::TempDir scratch;
+    const std::string errPath = (scratch / "stderr.txt").string();
+    PeakRun r;
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const int fd = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int devnull = ::open("/dev/null", O_WRONLY);
+        dup2(fd, 2);
+        dup2(devnull, 1);
+        std::vector<char*> argv;
+        std::string exe = LUCENT_CLI_PATH;
+        argv.push_back(exe.data());
+        std::vector<std::string> copy = args;
+        for (auto& a : copy) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    int status = 0;
+    rusage usage{};
+    wait4(pid, &status, 0, &usage);
+    r.signaled = WIFSIGNALED(status);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.peakKiB = usage.ru_maxrss;
+    r.err = slurp(errPath);
+    return r;
+}
+
+// `lucent info` on a copy of the reproducer alone in a folder (info reads the file's series,
+// so the other reproducers must not be next to it).
+PeakRun infoAlone(const std::string& name, test::TempDir& dir) {
+    const fs::path from = test::sourceDir() / "tests/fuzz/corpus/dicom" / name;
+    EXPECT_TRUE(fs::exists(from)) << from;
+    fs::copy_file(from, dir / name);
+    return runMeasured({"info", (dir / name).string()});
+}
+
+void expectCleanRefusal(const PeakRun& r, const fs::path& file) {
+    EXPECT_FALSE(r.signaled) << r.err;
+    EXPECT_TRUE(r.exitCode == 2 || r.exitCode == 3) << r.exitCode << ": " << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("lucent: " + file.string() + ": ", 0), 0u) << r.err;
+}
+
+class DicomCrashFile : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DicomCrashFile, InfoRefusesWithOneLineAndNoSignal) {
+    test::TempDir dir;
+    const PeakRun r = infoAlone(GetParam(), dir);
+    expectCleanRefusal(r, dir / GetParam());
+    EXPECT_LT(r.peakKiB, 200 * kMiB) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Fuzz, DicomCrashFile,
+                         ::testing::Values("gdcm_assert_acrnema.dcm", "gdcm_assert_attribute_vr.dcm",
+                                           "gdcm_assert_filemeta_467.dcm", "gdcm_assert_pixmapreader_960.dcm",
+                                           "gdcm_assert_spacing_vr.dcm", "gdcm_segv_rle_decode.dcm",
+                                           "gdcm_oom_rle_bytevalue.dcm", "gdcm_oom_swapped_length.dcm"));
+
+// A valid synthetic image whose element `tag` (4 bytes, little endian) is rewritten with `vr`.
+fs::path imageWithVr(test::TempDir& dir, const std::string& tag, const char* vr) {
+    std::string bytes = test::dicomFile(test::DicomImage{});
+    const std::size_t at = bytes.find(tag, 132);
+    EXPECT_NE(at, std::string::npos);
+    bytes[at + 4] = vr[0];
+    bytes[at + 5] = vr[1];
+    const fs::path file = dir / "vr.dcm";
+    std::ofstream(file, std::ios::binary) << bytes;
+    return file;
+}
+
+TEST(DicomCrash, PixelSpacingWithAnotherVrIsRefusedBeforeGdcmAsserts) {
+    test::TempDir dir;
+    const fs::path file = imageWithVr(dir, std::string("\x28\x00\x30\x00", 4), "SH");
+    expectCleanRefusal(runMeasured({"info", file.string()}), file);
+}
+
+TEST(DicomCrash, RowsWithAnotherVrIsRefusedBeforeGdcmAsserts) {
+    test::TempDir dir;
+    const fs::path file = imageWithVr(dir, std::string("\x28\x00\x10\x00", 4), "SS");
+    expectCleanRefusal(runMeasured({"info", file.string()}), file);
+}
+
+TEST(DicomCrash, PaletteWithATruncatedNameIsUnsupported) {
+    test::TempDir dir;
+    const PeakRun r = infoAlone("gdcm_assert_pixmapreader_960.dcm", dir);
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+}
+
+TEST(DicomCrash, EightByteImplicitMetaElementWithoutPreambleIsCutOff) {
+    test::TempDir dir;
+    const fs::path file = dir / "meta.dcm";
+    std::ofstream(file, std::ios::binary) << std::string("\x02\x00\x40\x00\x00\x00\x00\x00", 8);
+    const PeakRun r = runMeasured({"info", file.string()});
+    expectCleanRefusal(r, file);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+}
+
+}  // namespace
+}  // namespace lucent
