@@ -298,6 +298,29 @@ std::optional<std::string> inflateRaw(ByteSource& src, std::uint64_t from, std::
     return out;
 }
 
+// The data set encoding GDCM's FileMetaInformation::ReadCompat guesses from the first element
+// of a file without (usable) meta information; the walk must use the same one, or an element
+// length it sees as small is gigabytes to GDCM.
+Result<std::string> guessEncoding(const unsigned char* h) {
+    const std::uint32_t g = std::uint32_t(h[0]) | (std::uint32_t(h[1]) << 8);
+    const std::uint32_t e = std::uint32_t(h[2]) | (std::uint32_t(h[3]) << 8);
+    const char vr[2] = {char(h[4]), char(h[5])};
+    const bool explicitVr = isKnownVr(vr);
+    const char* const kImplicitLe = "1.2.840.10008.1.2";
+    const char* const kExplicitLe = "1.2.840.10008.1.2.1";
+    const char* const kExplicitBe = "1.2.840.10008.1.2.2";
+    if (g == 0x0008 || (g != 0x0800 && e == 0x0010)) return std::string(explicitVr ? kExplicitLe : kImplicitLe);
+    if (g == 0x0800) {
+        if (explicitVr) return std::string(kExplicitBe);
+        return makeError(ErrorCode::Unsupported, "implicit VR big endian (ACR-NEMA) is not supported", "");
+    }
+    if (explicitVr) return std::string(g > 0xff || e > 0xff ? kExplicitBe : kExplicitLe);
+    const std::uint32_t vl = std::uint32_t(h[4]) | (std::uint32_t(h[5]) << 8) | (std::uint32_t(h[6]) << 16) |
+                             (std::uint32_t(h[7]) << 24);
+    if (g == 0 && e == 0 && vl == 4) return std::string(kImplicitLe);
+    return makeError(ErrorCode::InvalidFormat, "not a DICOM file (no encoding fits its first element)", "");
+}
+
 // Group 0002 at the start of a file without preamble, explicit or implicit VR (GDCM decides
 // by the first element's VR bytes). Leaves pos at the first data set element and the
 // transfer syntax in st if the group names one GDCM knows.
@@ -353,6 +376,11 @@ Result<void> walkBareMeta(ByteSource& src, std::uint64_t size, const std::string
     } else if (explicitVr) {
         return makeError(ErrorCode::Unsupported,
                          "transfer syntax \"" + ts + "\" is not one Lucent can read", path);
+    } else {
+        // The loop above left 8 bytes of the next element readable.
+        src.read(pos, h, 8);
+        const char vr[2] = {char(h[4]), char(h[5])};
+        st.transferSyntax = isKnownVr(vr) ? "1.2.840.10008.1.2.1" : "1.2.840.10008.1.2";
     }
     return {};
 }
@@ -420,17 +448,12 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
             // A file meta group without preamble (GDCM's ReadCompat): GDCM asserts unless every
             // element lies inside the file and a data set element follows the group.
             LUCENT_TRY(walkBareMeta(src, size, source.path, pos, st));
-            if (!st.transferSyntax.empty()) goto walk;
-            if (!src.read(pos, h, 8)) {
-                return makeError(ErrorCode::Truncated, "no data set after the file meta information", source.path);
-            }
+        } else {
+            auto guessed = guessEncoding(h);
+            if (!guessed) return makeError(guessed.error().code, guessed.error().message, source.path);
+            st.transferSyntax = *guessed;
         }
-        const char vr[2] = {char(h[4]), char(h[5])};
-        const bool be = h[0] == 0x00 && h[1] != 0x00;
-        st.transferSyntax = isKnownVr(vr) ? (be ? "1.2.840.10008.1.2.2" : "1.2.840.10008.1.2.1")
-                                          : "1.2.840.10008.1.2";
     }
-walk:
     if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10") return st;  // directory: not read
     if (st.transferSyntax == "1.2.840.10008.1.2.1.99") {
         // Deflated: check the inflated data set the same way.
