@@ -89,9 +89,24 @@ INSTANTIATE_TEST_SUITE_P(Fuzz, DicomCrashFile,
                          ::testing::Values("gdcm_assert_acrnema.dcm", "gdcm_assert_attribute_vr.dcm",
                                            "gdcm_assert_filemeta_467.dcm", "gdcm_assert_pixmapreader_960.dcm",
                                            "gdcm_assert_spacing_vr.dcm", "gdcm_segv_rle_decode.dcm",
-                                           "gdcm_oom_rle_bytevalue.dcm", "gdcm_oom_swapped_length.dcm"));
+                                           "gdcm_oom_rle_bytevalue.dcm", "gdcm_oom_swapped_length.dcm",
+                                           "gdcm_assert_attribute_vr_meta.dcm", "gdcm_assert_spacing_vr_meta.dcm"));
+
+// The two VR reproducers with their group 0002 restored (byte 132 set back to 0x02), so GDCM
+// reads them as the RLE files they declare: without the VR check GDCM asserts (exit 134).
+TEST(DicomCrash, RowsAndPixelSpacingWithAnotherVrAreRefusedNamingTheTag) {
+    test::TempDir dir;
+    const PeakRun rows = infoAlone("gdcm_assert_attribute_vr_meta.dcm", dir);
+    EXPECT_EQ(rows.exitCode, 2) << rows.err;
+    EXPECT_NE(rows.err.find("(0028,0010) has VR DS, not US"), std::string::npos) << rows.err;
+    const PeakRun spacing = infoAlone("gdcm_assert_spacing_vr_meta.dcm", dir);
+    EXPECT_EQ(spacing.exitCode, 2) << spacing.err;
+    EXPECT_NE(spacing.err.find("(0028,0030) has VR CS, not DS"), std::string::npos) << spacing.err;
+}
 
 // A valid synthetic image whose element `tag` (4 bytes, little endian) is rewritten with `vr`.
+// Lucent decodes this native grayscale file itself, so main read it (exit 0); the check refuses
+// it anyway because an RGB, 32-bit or compressed file with the same header goes to GDCM.
 fs::path imageWithVr(test::TempDir& dir, const std::string& tag, const char* vr) {
     std::string bytes = test::dicomFile(test::DicomImage{});
     const std::size_t at = bytes.find(tag, 132);
@@ -103,13 +118,13 @@ fs::path imageWithVr(test::TempDir& dir, const std::string& tag, const char* vr)
     return file;
 }
 
-TEST(DicomCrash, PixelSpacingWithAnotherVrIsRefusedBeforeGdcmAsserts) {
+TEST(DicomCrash, NativePixelSpacingWithAnotherVrIsRefused) {
     test::TempDir dir;
     const fs::path file = imageWithVr(dir, std::string("\x28\x00\x30\x00", 4), "SH");
     expectCleanRefusal(runMeasured({"info", file.string()}), file);
 }
 
-TEST(DicomCrash, RowsWithAnotherVrIsRefusedBeforeGdcmAsserts) {
+TEST(DicomCrash, NativeRowsWithAnotherVrIsRefused) {
     test::TempDir dir;
     const fs::path file = imageWithVr(dir, std::string("\x28\x00\x10\x00", 4), "SS");
     expectCleanRefusal(runMeasured({"info", file.string()}), file);
