@@ -29,49 +29,6 @@ using namespace cli_test;
 
 namespace {
 
-struct BoundedRun {
-    int exitCode = -1;  // 128 + signal when killed
-    std::string out, err;
-    double seconds = 0;
-    double peakRssMb = 0;
-    bool timedOut = false;
-};
-
-// Runs `lucent ARGS` through sh, killed after timeoutSeconds; wait4 gives the peak RSS.
-BoundedRun runBounded(const std::string& args, int timeoutSeconds = 20) {
-    static test::TempDir scratch;
-    const auto outPath = scratch / "stdout.txt", errPath = scratch / "stderr.txt";
-    const std::string cmd = "exec " + quote(LUCENT_CLI_PATH) + " " + args + " >" + quote(outPath.string()) + " 2>" +
-                            quote(errPath.string()) + " </dev/null";
-    BoundedRun r;
-    const auto start = std::chrono::steady_clock::now();
-    const pid_t pid = fork();
-    if (pid == 0) {
-        ::setpgid(0, 0);
-        ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-        ::_exit(127);
-    }
-    int status = 0;
-    rusage usage{};
-    while (true) {
-        const pid_t done = ::wait4(pid, &status, WNOHANG, &usage);
-        if (done == pid) break;
-        if (std::chrono::steady_clock::now() - start > std::chrono::seconds(timeoutSeconds)) {
-            r.timedOut = true;
-            ::kill(-pid, SIGKILL);
-            ::wait4(pid, &status, 0, &usage);
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.peakRssMb = double(usage.ru_maxrss) / 1024.0;
-    r.out = slurp(outPath);
-    r.err = slurp(errPath);
-    return r;
-}
-
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 void writeText(const std::filesystem::path& path, const std::string& text) {

@@ -1,14 +1,7 @@
 // DICOM files that made GDCM abort, crash or allocate gigabytes (docs/FUZZING.md): through the
 // CLI each must end with one error line and exit 2 or 3, no signal, and a small peak RSS.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
-
 #include <fstream>
-
 #include <string>
 #include <vector>
 
@@ -21,56 +14,17 @@ namespace {
 using namespace cli_test;
 namespace fs = std::filesystem;
 
-constexpr long kMiB = 1024;  // ru_maxrss is in KiB
-
-struct PeakRun {
-    int exitCode = -1;
-    bool signaled = false;
-    long peakKiB = 0;
-    std::string err;
-};
-
-// lucent in a child of this process, with that child's own peak RSS from wait4.
-PeakRun runMeasured(const std::vector<std::string>& args) {
-    static test::TempDir scratch;
-    const std::string errPath = (scratch / "stderr.txt").string();
-    PeakRun r;
-    const pid_t pid = fork();
-    if (pid == 0) {
-        const int fd = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int devnull = ::open("/dev/null", O_WRONLY);
-        dup2(fd, 2);
-        dup2(devnull, 1);
-        std::vector<char*> argv;
-        std::string exe = LUCENT_CLI_PATH;
-        argv.push_back(exe.data());
-        std::vector<std::string> copy = args;
-        for (auto& a : copy) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(exe.c_str(), argv.data());
-        _exit(127);
-    }
-    int status = 0;
-    rusage usage{};
-    wait4(pid, &status, 0, &usage);
-    r.signaled = WIFSIGNALED(status);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.peakKiB = usage.ru_maxrss;
-    r.err = slurp(errPath);
-    return r;
-}
-
 // `lucent info` on a copy of the reproducer alone in a folder (info reads the file's series,
 // so the other reproducers must not be next to it).
-PeakRun infoAlone(const std::string& name, test::TempDir& dir) {
+BoundedRun infoAlone(const std::string& name, test::TempDir& dir) {
     const fs::path from = test::sourceDir() / "tests/fuzz/corpus/dicom" / name;
     EXPECT_TRUE(fs::exists(from)) << from;
     fs::copy_file(from, dir / name);
     return runMeasured({"info", (dir / name).string()});
 }
 
-void expectCleanRefusal(const PeakRun& r, const fs::path& file) {
-    EXPECT_FALSE(r.signaled) << r.err;
+void expectCleanRefusal(const BoundedRun& r, const fs::path& file) {
+    EXPECT_LT(r.exitCode, 128) << "killed by a signal: " << r.err;
     EXPECT_TRUE(r.exitCode == 2 || r.exitCode == 3) << r.exitCode << ": " << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_EQ(r.err.rfind("lucent: " + file.string() + ": ", 0), 0u) << r.err;
@@ -80,9 +34,9 @@ class DicomCrashFile : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(DicomCrashFile, InfoRefusesWithOneLineAndNoSignal) {
     test::TempDir dir;
-    const PeakRun r = infoAlone(GetParam(), dir);
+    const BoundedRun r = infoAlone(GetParam(), dir);
     expectCleanRefusal(r, dir / GetParam());
-    EXPECT_LT(r.peakKiB, 200 * kMiB) << r.err;
+    EXPECT_LT(r.peakRssMb, 200) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Fuzz, DicomCrashFile,
@@ -96,10 +50,10 @@ INSTANTIATE_TEST_SUITE_P(Fuzz, DicomCrashFile,
 // reads them as the RLE files they declare: without the VR check GDCM asserts (exit 134).
 TEST(DicomCrash, RowsAndPixelSpacingWithAnotherVrAreRefusedNamingTheTag) {
     test::TempDir dir;
-    const PeakRun rows = infoAlone("gdcm_assert_attribute_vr_meta.dcm", dir);
+    const BoundedRun rows = infoAlone("gdcm_assert_attribute_vr_meta.dcm", dir);
     EXPECT_EQ(rows.exitCode, 2) << rows.err;
     EXPECT_NE(rows.err.find("(0028,0010) has VR DS, not US"), std::string::npos) << rows.err;
-    const PeakRun spacing = infoAlone("gdcm_assert_spacing_vr_meta.dcm", dir);
+    const BoundedRun spacing = infoAlone("gdcm_assert_spacing_vr_meta.dcm", dir);
     EXPECT_EQ(spacing.exitCode, 2) << spacing.err;
     EXPECT_NE(spacing.err.find("(0028,0030) has VR CS, not DS"), std::string::npos) << spacing.err;
 }
@@ -132,7 +86,7 @@ TEST(DicomCrash, NativeRowsWithAnotherVrIsRefused) {
 
 TEST(DicomCrash, PaletteWithATruncatedNameIsUnsupported) {
     test::TempDir dir;
-    const PeakRun r = infoAlone("gdcm_assert_pixmapreader_960.dcm", dir);
+    const BoundedRun r = infoAlone("gdcm_assert_pixmapreader_960.dcm", dir);
     EXPECT_EQ(r.exitCode, 3) << r.err;
 }
 
@@ -140,7 +94,7 @@ TEST(DicomCrash, EightByteImplicitMetaElementWithoutPreambleIsCutOff) {
     test::TempDir dir;
     const fs::path file = dir / "meta.dcm";
     std::ofstream(file, std::ios::binary) << std::string("\x02\x00\x40\x00\x00\x00\x00\x00", 8);
-    const PeakRun r = runMeasured({"info", file.string()});
+    const BoundedRun r = runMeasured({"info", file.string()});
     expectCleanRefusal(r, file);
     EXPECT_EQ(r.exitCode, 2) << r.err;
 }

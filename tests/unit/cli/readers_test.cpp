@@ -23,42 +23,6 @@ namespace {
 using namespace cli_test;
 namespace fs = std::filesystem;
 
-struct PeakRun {
-    int exitCode = -1;
-    long peakKiB = 0;  // the child's maximum resident set size
-    std::string err;
-};
-
-// Runs lucent with `args` in a child of this process and reads that child's own peak RSS
-// from wait4 (getrusage(RUSAGE_CHILDREN) would mix in every earlier child).
-PeakRun runMeasured(const std::vector<std::string>& args) {
-    static test::TempDir scratch;
-    const std::string errPath = (scratch / "stderr.txt").string();
-    PeakRun r;
-    const pid_t pid = fork();
-    if (pid == 0) {
-        const int fd = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int devnull = ::open("/dev/null", O_WRONLY);
-        dup2(fd, 2);
-        dup2(devnull, 1);
-        std::vector<char*> argv;
-        std::string exe = LUCENT_CLI_PATH;
-        argv.push_back(exe.data());
-        std::vector<std::string> copy = args;
-        for (auto& a : copy) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(exe.c_str(), argv.data());
-        _exit(127);
-    }
-    int status = 0;
-    rusage usage{};
-    wait4(pid, &status, 0, &usage);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.peakKiB = usage.ru_maxrss;
-    r.err = slurp(errPath);
-    return r;
-}
-
 void writeText(const fs::path& p, const std::string& text) {
     std::ofstream out(p, std::ios::binary);
     out << text;
@@ -87,8 +51,6 @@ TEST(CliReaders, DetachedDataFileOutsideTheFolderExitsTwoNamingBoth) {
     EXPECT_FALSE(fs::exists(dir / "out.nii"));
 }
 
-constexpr long kMiB = 1024;  // ru_maxrss is in KiB
-
 TEST(CliReaders, MillionFramesInANineKilobyteFileFailBeforeAllocating) {
     test::TempDir dir;
     const fs::path file = dir / "frames.dcm";
@@ -96,12 +58,12 @@ TEST(CliReaders, MillionFramesInANineKilobyteFileFailBeforeAllocating) {
     im.frames = "1000000";
     test::writeDicomFile(file, im);
     ASSERT_LT(fs::file_size(file), 10000u);
-    PeakRun r = runMeasured({"info", file.string()});
+    BoundedRun r = runMeasured({"info", file.string()});
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("frames.dcm"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("PixelData holds 8192 bytes"), std::string::npos) << r.err;
-    EXPECT_LT(r.peakKiB, 200 * kMiB) << r.err;
+    EXPECT_LT(r.peakRssMb, 200) << r.err;
 }
 
 TEST(CliReaders, SeriesOfTwentyMillionFrameFilesFailsBeforeAllocating) {
@@ -112,11 +74,11 @@ TEST(CliReaders, SeriesOfTwentyMillionFrameFilesFailsBeforeAllocating) {
         im.z = i * 2.5;
         test::writeDicomFile(dir / ("f" + std::to_string(i) + ".dcm"), im);
     }
-    PeakRun r = runMeasured({"info", dir.path().string()});
+    BoundedRun r = runMeasured({"info", dir.path().string()});
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("PixelData holds"), std::string::npos) << r.err;
-    EXPECT_LT(r.peakKiB, 200 * kMiB) << r.err;
+    EXPECT_LT(r.peakRssMb, 200) << r.err;
 }
 
 TEST(CliReaders, SeriesLargerThanMaxMemoryIsRefusedBeforeAllocating) {
@@ -130,12 +92,12 @@ TEST(CliReaders, SeriesLargerThanMaxMemoryIsRefusedBeforeAllocating) {
         im.pixelBytes = 512u * 512u * 2u * 10u;
         test::writeDicomFile(dir / ("f" + std::to_string(i) + ".dcm"), im);
     }
-    PeakRun r = runMeasured({"info", "--max-memory", "50", dir.path().string()});
+    BoundedRun r = runMeasured({"info", "--max-memory", "50", dir.path().string()});
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("memory limit"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(dir.path().string()), std::string::npos) << r.err;
-    EXPECT_LT(r.peakKiB, 50 * kMiB) << r.err;
+    EXPECT_LT(r.peakRssMb, 50) << r.err;
 }
 
 TEST(CliReaders, DicomSliceFarAwayIsRefusedWithOneLine) {
@@ -147,11 +109,11 @@ TEST(CliReaders, DicomSliceFarAwayIsRefusedWithOneLine) {
             if (i == 3) im.zText = z;
             test::writeDicomFile(dir / ("s" + std::to_string(i) + ".dcm"), im);
         }
-        PeakRun r = runMeasured({"info", dir.path().string()});
+        BoundedRun r = runMeasured({"info", dir.path().string()});
         EXPECT_EQ(r.exitCode, 2) << z << ": " << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << r.err;
         EXPECT_EQ(r.err.find("-9223372036854775807"), std::string::npos) << r.err;
-        EXPECT_LT(r.peakKiB, 200 * kMiB) << r.err;
+        EXPECT_LT(r.peakRssMb, 200) << r.err;
     }
 }
 
@@ -224,20 +186,20 @@ TEST(CliReaders, NiftiLoadPeaksNearTheVolumeSize) {
     for (bool gz : {false, true}) {
         const fs::path p = dir / (gz ? "v.nii.gz" : "v.nii");
         writeNifti(p, 512, 512, 256, gz);
-        PeakRun r = runMeasured({"info", p.string()});
+        BoundedRun r = runMeasured({"info", p.string()});
         ASSERT_EQ(r.exitCode, 0) << r.err;
-        EXPECT_LT(double(r.peakKiB), 1.3 * double(volumeKiB)) << p << ": peak " << r.peakKiB << " KiB";
+        EXPECT_LT(r.peakRssMb * 1024.0, 1.3 * double(volumeKiB)) << p << ": peak " << r.peakRssMb << " MiB";
         // --max-memory bounds the peak: a limit just above the volume is enough.
-        PeakRun bounded = runMeasured({"info", "--max-memory", "140", p.string()});
+        BoundedRun bounded = runMeasured({"info", "--max-memory", "140", p.string()});
         EXPECT_EQ(bounded.exitCode, 0) << bounded.err;
         fs::remove(p);
     }
     // Scaled values become float32 (256 MiB), converted in chunks: still ~1x the output.
     const fs::path scaled = dir / "scaled.nii.gz";
     writeNifti(scaled, 512, 512, 256, true, 0.5f);
-    PeakRun r = runMeasured({"info", scaled.string()});
+    BoundedRun r = runMeasured({"info", scaled.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_LT(double(r.peakKiB), 1.3 * double(2 * volumeKiB)) << "peak " << r.peakKiB << " KiB";
+    EXPECT_LT(r.peakRssMb * 1024.0, 1.3 * double(2 * volumeKiB)) << "peak " << r.peakRssMb << " MiB";
 }
 
 }  // namespace
