@@ -4,12 +4,13 @@ namespace lucent::cli {
 
 namespace {
 
-
-
 bool given(const CLI::App* cmd, const char* name) { return cmd->count(name) > 0; }
 
-// Scene-file reader options back into the CLI's input options.
-void applyReaderOptions(const std::map<std::string, std::string>& m, InputOptions& in) {
+// Scene-file reader options back into the CLI's input options; the library's parser checks
+// every value first (a hand-edited scene must not reach std::stoull).
+Result<void> applyReaderOptions(const std::map<std::string, std::string>& m, InputOptions& in) {
+    io::ReadOptions checked;
+    LUCENT_TRY(io::applyReadOptionsMap(m, checked));
     auto get = [&](const char* k, std::string& out) {
         if (auto it = m.find(k); it != m.end()) out = it->second;
     };
@@ -21,7 +22,8 @@ void applyReaderOptions(const std::map<std::string, std::string>& m, InputOption
     get("endian", in.endian);
     if (auto it = m.find("flipSlices"); it != m.end()) in.flipSlices = it->second == "true";
     if (auto it = m.find("singleFile"); it != m.end()) in.singleFile = it->second == "true";
-    if (auto it = m.find("rawHeaderBytes"); it != m.end()) in.rawHeaderBytes = std::stoull(it->second);
+    if (m.count("rawHeaderBytes")) in.rawHeaderBytes = checked.rawHeaderBytes;
+    return {};
 }
 
 std::map<std::string, std::string> readerOptionsOf(const InputOptions& in) {
@@ -48,7 +50,9 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
         o = *loaded;
         if (c.input.input.empty()) {
             c.input.input = o.inputPath;
-            applyReaderOptions(o.readerOptions, c.input);
+            if (auto ok = applyReaderOptions(o.readerOptions, c.input); !ok) {
+                return makeError(ErrorCode::InvalidFormat, ok.error().message, c.scene);
+            }
         }
         // A different appearance or camera asked for on the command line replaces the saved one.
         if (given(cmd, "--preset") || given(cmd, "--tf")) o.appearance.reset();
