@@ -217,7 +217,6 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     const auto stream = attachSource(reader, source);
     if (!reader.ReadUpToTag(kPixelData, {kPixelData})) {
         // A transfer syntax UID GDCM does not know is a feature Lucent lacks (exit 3).
-        const std::string& ts = structure->transferSyntax;
         if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
             return makeError(ErrorCode::Unsupported, "transfer syntax " + ts + " is not supported", source.path);
         }

@@ -231,7 +231,7 @@ struct Walker {
                 return fail("RecognitionCode (0008,0010) is not an ACR-NEMA one", start);
             }
             // Encapsulated pixel data, also inside an icon image sequence.
-            const bool pixelData = (g == 0x7fe0 && e == 0x0010) ||
+            const bool pixelLike = (g == 0x7fe0 && e == 0x0010) ||
                                    (explicitHere && (vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W')));
             const bool topPixelData = depth == 0 && g == 0x7fe0 && e == 0x0010;
             if (topPixelData) {
@@ -260,7 +260,7 @@ struct Walker {
                 continue;
             }
             if (pos + len > end) {
-                return fail(pixelData ? "PixelData runs past the end of the file" : "element value runs past the end of the file",
+                return fail(pixelLike ? "PixelData runs past the end of the file" : "element value runs past the end of the file",
                             start);
             }
             if (sequence) {
