@@ -15,6 +15,7 @@ const char* toString(ErrorCode code) {
         case ErrorCode::Unsupported: return "unsupported";
         case ErrorCode::TooLarge: return "too large";
         case ErrorCode::Internal: return "internal error";
+        case ErrorCode::Cancelled: return "cancelled";
     }
     return "unknown error";
 }
@@ -24,6 +25,7 @@ int exitCodeFor(ErrorCode code) {
         case ErrorCode::InvalidArgument: return 1;
         case ErrorCode::Unsupported: return 3;
         case ErrorCode::Internal: return 4;
+        case ErrorCode::Cancelled: return 130;
         default: return 2;
     }
 }

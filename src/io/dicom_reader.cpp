@@ -75,7 +75,7 @@ Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options
             }
         },
         options.threads);
-    if (cancelled) return makeError(ErrorCode::InvalidArgument, "reading cancelled", dir);
+    if (cancelled) return makeError(ErrorCode::Cancelled, "reading cancelled", dir);
 
     ScanResult scan;
     for (auto& h : headers) {
@@ -379,7 +379,7 @@ Result<void> decodeSlices(const std::vector<Slice>& slices,
     for (auto& e : errors) {
         if (e) return *e;
     }
-    if (cancelled) return makeError(ErrorCode::InvalidArgument, "reading cancelled");
+    if (cancelled) return makeError(ErrorCode::Cancelled, "reading cancelled");
     return {};
 }
 

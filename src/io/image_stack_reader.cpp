@@ -448,7 +448,7 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
     std::mutex progressMutex;
     std::int64_t done = 1;
     if (options.progress && !options.progress(1.0 / double(nFiles))) {
-        return makeError(ErrorCode::InvalidArgument, "reading was cancelled", dirOrGlob);
+        return makeError(ErrorCode::Cancelled, "reading was cancelled", dirOrGlob);
     }
     auto decodeOne = [&](std::int64_t k) {
         if (k == 0 || k > firstFailure.load() || cancelled.load())
@@ -493,7 +493,7 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
             return std::move(*e);
     }
     if (cancelled)
-        return makeError(ErrorCode::InvalidArgument, "reading was cancelled", dirOrGlob);
+        return makeError(ErrorCode::Cancelled, "reading was cancelled", dirOrGlob);
     if (pagesAreSlices && options.flipSlices) {
         for (std::int64_t k = 0; k < nFiles / 2; ++k) {
             std::swap_ranges(voxels.begin() + std::ptrdiff_t(std::size_t(k) * sliceBytes),

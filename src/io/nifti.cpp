@@ -411,7 +411,7 @@ Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
         produced += outChunk - zs.avail_out;
         if (progress && !progress(double(produced) / double(want))) {
             inflateEnd(&zs);
-            return fail(ErrorCode::InvalidArgument, "reading cancelled", path);
+            return fail(ErrorCode::Cancelled, "reading cancelled", path);
         }
         if (rc == Z_STREAM_END) {
             // Concatenated gzip members continue the stream.
@@ -715,7 +715,7 @@ public:
         for (std::size_t done = 0; done < out.size(); done += kStep) {
             LUCENT_TRY(read(out.subspan(done, std::min(kStep, out.size() - done))));
             if (!progress_(std::min(1.0, double(position_) / double(progressTotal_))))
-                return fail(ErrorCode::InvalidArgument, "reading cancelled", path);
+                return fail(ErrorCode::Cancelled, "reading cancelled", path);
         }
         return {};
     }

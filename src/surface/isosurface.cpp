@@ -232,7 +232,7 @@ private:
         return makeError(ErrorCode::TooLarge, msg);
     }
     bool report(double fraction) const { return !options_.progress || options_.progress(fraction); }
-    static Error cancelled() { return makeError(ErrorCode::InvalidArgument, "isosurface extraction cancelled"); }
+    static Error cancelled() { return makeError(ErrorCode::Cancelled, "isosurface extraction cancelled"); }
 
     std::int64_t rowIndex(std::int64_t j, std::int64_t k) const { return j + ny_ * k; }
     const std::uint8_t* maskRow(std::int64_t j, std::int64_t k) const {

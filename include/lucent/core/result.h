@@ -21,13 +21,15 @@ enum class ErrorCode {
     InvalidFormat,    // the content is not what the format requires
     Unsupported,      // a valid file that uses a feature Lucent does not implement yet
     TooLarge,         // the data would exceed the configured memory limit
+    Cancelled,        // the caller's progress callback asked to stop (not a failure of the input)
     Internal,         // a bug: an invariant did not hold
 };
 
 const char* toString(ErrorCode code);
 
 // Process exit code for an error, as DESIGN.md's CLI contract says:
-// 1 usage, 2 unreadable or invalid input, 3 unsupported feature, 4 internal error.
+// 1 usage, 2 unreadable or invalid input, 3 unsupported feature, 4 internal error; 130 for a
+// cancelled run, as a shell reports an interrupted command.
 int exitCodeFor(ErrorCode code);
 
 struct Error {

@@ -26,7 +26,7 @@ struct IsosurfaceOptions {
 
 // Fails with InvalidArgument when the iso value is not inside (min, max] of the data (no
 // surface), the volume has fewer than two voxels along an axis, or the mesh would have more
-// than 2^32 - 1 vertices or options.maxBytes (TooLarge). Cancelled through `progress` -> InvalidArgument "cancelled".
+// than 2^32 - 1 vertices or options.maxBytes (TooLarge). Cancelled through `progress` -> ErrorCode::Cancelled.
 Result<Mesh> extractIsosurface(const Volume& volume, const IsosurfaceOptions& options);
 
 }  // namespace lucent::surface

@@ -565,6 +565,7 @@ TEST(ImageStack, Png16BitSlicesInNaturalOrder) {
     cancelling.progress = [](double) { return false; };
     auto cancelled = readImageStack(dir.path(), cancelling);
     ASSERT_FALSE(cancelled);
+    EXPECT_EQ(cancelled.error().code, ErrorCode::Cancelled);
     EXPECT_NE(cancelled.error().message.find("cancelled"), std::string::npos);
 
     options.flipSlices = true;

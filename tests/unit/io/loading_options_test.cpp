@@ -64,11 +64,14 @@ TEST(SeriesListing, ReportsProgressAndIsCancelled) {
     o.progress = [&](double) { return ++calls < 3; };  // cancel at the third file
     auto cancelled = listDicomSeries(tmp.path(), o);
     ASSERT_FALSE(cancelled.has_value());
+    EXPECT_EQ(cancelled.error().code, ErrorCode::Cancelled);
     EXPECT_NE(cancelled.error().message.find("cancelled"), std::string::npos);
     EXPECT_LT(calls.load(), 18);
     // Reading a folder is cancelled during the scan too.
     o.progress = [](double) { return false; };
-    EXPECT_FALSE(readDicom(tmp.path(), o).has_value());
+    auto read = readDicom(tmp.path(), o);
+    ASSERT_FALSE(read.has_value());
+    EXPECT_EQ(read.error().code, ErrorCode::Cancelled);
 }
 
 TEST(NiftiProgress, GzipInflateReportsProgressAndCancels) {
@@ -88,7 +91,9 @@ TEST(NiftiProgress, GzipInflateReportsProgressAndCancels) {
     EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
     EXPECT_DOUBLE_EQ(seen.back(), 1.0);
     o.progress = [](double) { return false; };
-    EXPECT_FALSE(readNifti(path, o).has_value());
+    auto cancelled = readNifti(path, o);
+    ASSERT_FALSE(cancelled.has_value());
+    EXPECT_EQ(cancelled.error().code, ErrorCode::Cancelled);
 }
 
 TEST(NiftiProgress, UncompressedReadReportsProgress) {

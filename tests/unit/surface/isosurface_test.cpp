@@ -196,6 +196,7 @@ TEST(Isosurface, CancelledThroughProgress) {
     o.progress = [&](double) { return ++calls < 2; };
     auto mesh = extractIsosurface(v, o);
     ASSERT_FALSE(mesh);
+    EXPECT_EQ(mesh.error().code, ErrorCode::Cancelled);
     EXPECT_NE(mesh.error().message.find("cancelled"), std::string::npos);
 }
 
