@@ -56,6 +56,9 @@ function(lucent_add_module name)
 endfunction()
 
 lucent_add_module(core DEPS Threads::Threads PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# <lucent/core/version.h>: the project's version, for `lucent --version` and the viewer.
+configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lucent/core/version.h @ONLY)
+target_include_directories(lucent_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 lucent_add_module(volume DEPS lucent::core)
 set(LUCENT_IO_PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG TIFF::TIFF GIF::GIF nlohmann_json::nlohmann_json)
 if(LUCENT_WITH_GDCM)

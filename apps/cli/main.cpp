@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <lucent/core/version.h>
 #include <lucent/io/temporaries.h>
 #include <new>
 #include <string>
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
     installSignalHandlers();
     CLI::App app{"Lucent: medical volume rendering (DICOM, NIfTI, NRRD, MetaImage, image stacks, raw)"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "lucent 0.1.0");
+    app.set_version_flag("--version", std::string("lucent ") + lucent::kVersion);
     app.add_flag("--verbose", verbose(), "Also show the libraries' own messages (codecs, GDCM) on stderr");
     registerInfo(app);
     registerConvert(app);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <lucent/core/version.h>
 #include <lucent/io/output_guard.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
@@ -413,6 +414,7 @@ int runViewer(int argc, char** argv) {
     }
     TimingApplication app(argc, argv);
     QApplication::setApplicationName("lucent-view");
+    QApplication::setApplicationVersion(kVersion);
     QCommandLineParser parser;
     parser.setApplicationDescription("Lucent viewer: 3D rendering and axial, coronal, sagittal slices");
     parser.addPositionalArgument("INPUT", "volume file or folder (DICOM, NIfTI, NRRD, MetaImage, image stack)");
