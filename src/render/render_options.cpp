@@ -228,6 +228,15 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
                       (long long)kMaxSamplesPerRay, diagonalMm / double(kMaxSamplesPerRay) * (o.reference ? 8 : 1));
         return usage(msg);
     }
+    // A step longer than the whole volume samples it at most once per ray: not an image.
+    if (stepMm > diagonalMm) {
+        char msg[200];
+        std::snprintf(msg, sizeof msg,
+                      "--sample-distance %g mm is longer than the volume's %.4g mm diagonal; use a step "
+                      "below it",
+                      stepMm, diagonalMm);
+        return usage(msg);
+    }
     return setup;
 }
 

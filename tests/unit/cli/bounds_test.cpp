@@ -197,6 +197,7 @@ TEST_F(Bounds, SenselessNumbersAreRefusedNamingTheOption) {
         {render("--early-termination 0"), "--early-termination"},
         {render("--sample-distance -1"), "--sample-distance"},
         {render("--sample-distance nan"), "--sample-distance"},
+        {render("--sample-distance 1e300"), "--sample-distance"},
         {render("--shift inf"), "--shift"},
         {render("--crop 0,1e30,0,5,0,5"), "--crop"},
         {render("--threads -3"), "--threads"},
