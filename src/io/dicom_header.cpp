@@ -206,9 +206,9 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
         dir.sopClassUid = structure->mediaStorageSopClass;
         return dir;
     }
-    // A transfer syntax GDCM does not know: the data set encoding cannot even be guessed.
+    // A transfer syntax GDCM does not know (exit 3): the data set encoding cannot even be guessed.
     const std::string& ts = structure->transferSyntax;
-    if (structure->hasMeta && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
+    if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
         return makeError(ErrorCode::Unsupported,
                          "transfer syntax \"" + ts + "\" is not one Lucent can read", source.path);
     }
@@ -216,10 +216,6 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     gdcm::Reader reader;
     const auto stream = attachSource(reader, source);
     if (!reader.ReadUpToTag(kPixelData, {kPixelData})) {
-        // A transfer syntax UID GDCM does not know is a feature Lucent lacks (exit 3).
-        if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
-            return makeError(ErrorCode::Unsupported, "transfer syntax " + ts + " is not supported", source.path);
-        }
         return makeError(ErrorCode::InvalidFormat, "not a readable DICOM file", source.path);
     }
     const gdcm::File& file = reader.GetFile();
