@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
     }
     int repeat = 5;
     for (int a = 2; a + 1 < argc; ++a) {
-        if (std::strcmp(argv[a], "--repeat") == 0) repeat = std::stoi(argv[a + 1]);
+        if (std::strcmp(argv[a], "--repeat") == 0)
+            repeat = std::stoi(argv[a + 1]);
     }
     std::vector<double> times;
     double volumeMb = 0, peakMb = 0, baselineMb = 0;
@@ -37,18 +38,19 @@ int main(int argc, char** argv) {
         peakMb = std::max(peakMb, bench::peakRssMb());
     }
     const bench::Stats s = bench::summarize(times);
-    nlohmann::json j = {{"benchmark", "load"},
-                        {"reader", "vtkDICOMImageReader"},
-                        {"input", argv[1]},
-                        {"dims", {dims[0], dims[1], dims[2]}},
-                        {"repeat", repeat},
-                        {"median_ms", s.medianMs},
-                        {"min_ms", s.minMs},
-                        {"max_ms", s.maxMs},
-                        {"volume_mb", volumeMb},
-                        {"mb_per_second", volumeMb / (s.medianMs / 1000.0)},
-                        {"peak_rss_mb", peakMb},
-                        {"peak_over_volume", volumeMb > 0 ? (peakMb - baselineMb) / volumeMb : 0.0}};
+    nlohmann::json j = {
+        {"benchmark", "load"},
+        {"reader", "vtkDICOMImageReader"},
+        {"input", argv[1]},
+        {"dims", {dims[0], dims[1], dims[2]}},
+        {"repeat", repeat},
+        {"median_ms", s.medianMs},
+        {"min_ms", s.minMs},
+        {"max_ms", s.maxMs},
+        {"volume_mb", volumeMb},
+        {"mb_per_second", volumeMb / (s.medianMs / 1000.0)},
+        {"peak_rss_mb", peakMb},
+        {"peak_over_volume", volumeMb > 0 ? (peakMb - baselineMb) / volumeMb : 0.0}};
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
 }

@@ -54,27 +54,39 @@ std::vector<double> parseNumbers(const std::string& text) {
 }
 
 bool parse(int argc, char** argv, Args& a) {
-    if (argc < 2) return false;
+    if (argc < 2)
+        return false;
     a.input = argv[1];
     for (int i = 2; i < argc; ++i) {
         std::string k = argv[i];
         auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-        if (k == "--tf") a.tf = next();
-        else if (k == "--size") a.size = std::stoi(next());
-        else if (k == "--frames") a.frames = std::stoi(next());
-        else if (k == "--sample-distance") a.sampleDistance = std::stod(next());
-        else if (k == "--mode") a.mode = next();
-        else if (k == "--no-shade") a.shade = false;
-        else if (k == "--save") a.save = next();
-        else if (k == "--camera") a.camera = parseNumbers(next());
-        else return false;
+        if (k == "--tf")
+            a.tf = next();
+        else if (k == "--size")
+            a.size = std::stoi(next());
+        else if (k == "--frames")
+            a.frames = std::stoi(next());
+        else if (k == "--sample-distance")
+            a.sampleDistance = std::stod(next());
+        else if (k == "--mode")
+            a.mode = next();
+        else if (k == "--no-shade")
+            a.shade = false;
+        else if (k == "--save")
+            a.save = next();
+        else if (k == "--camera")
+            a.camera = parseNumbers(next());
+        else
+            return false;
     }
-    if (!a.camera.empty() && a.camera.size() != 10) return false;
+    if (!a.camera.empty() && a.camera.size() != 10)
+        return false;
     return !a.tf.empty() || a.mode == "mip";
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 vtkSmartPointer<vtkImageData> readVolume(const std::string& path) {
@@ -104,9 +116,11 @@ vtkSmartPointer<vtkImageData> readVolume(const std::string& path) {
 int main(int argc, char** argv) {
     Args a;
     if (!parse(argc, argv, a)) {
-        std::fprintf(stderr, "usage: vtk_render VOLUME --tf TF.json [--size N] [--frames N] [--sample-distance MM] "
-                             "[--mode composite|mip] [--no-shade] [--save PNG]\n"
-                             "       [--camera PX,PY,PZ,FX,FY,FZ,UX,UY,UZ,ANGLE]\n");
+        std::fprintf(
+            stderr,
+            "usage: vtk_render VOLUME --tf TF.json [--size N] [--frames N] [--sample-distance MM] "
+            "[--mode composite|mip] [--no-shade] [--save PNG]\n"
+            "       [--camera PX,PY,PZ,FX,FY,FZ,UX,UY,UZ,ANGLE]\n");
         return 1;
     }
     vtkSmartPointer<vtkImageData> image = readVolume(a.input);
@@ -124,9 +138,11 @@ int main(int argc, char** argv) {
         std::stringstream text;
         text << in.rdbuf();
         const auto j = nlohmann::json::parse(text.str());
-        for (const auto& p : j.at("scalarOpacity")) opacity->AddPoint(p[0].get<double>(), p[1].get<double>());
+        for (const auto& p : j.at("scalarOpacity"))
+            opacity->AddPoint(p[0].get<double>(), p[1].get<double>());
         for (const auto& c : j.at("color")) {
-            color->AddRGBPoint(c[0].get<double>(), c[1].get<double>(), c[2].get<double>(), c[3].get<double>());
+            color->AddRGBPoint(c[0].get<double>(), c[1].get<double>(), c[2].get<double>(),
+                               c[3].get<double>());
         }
         referenceStep = j.value("referenceStepMm", 1.0);
         if (j.contains("shading")) {
@@ -148,7 +164,8 @@ int main(int argc, char** argv) {
     mapper->SetAutoAdjustSampleDistances(0);
     mapper->SetSampleDistance(static_cast<float>(step));
     mapper->SetImageSampleDistance(1.0f);
-    if (a.mode == "mip") mapper->SetBlendModeToMaximumIntensity();
+    if (a.mode == "mip")
+        mapper->SetBlendModeToMaximumIntensity();
 
     vtkNew<vtkVolume> volume;
     volume->SetMapper(mapper);
@@ -164,7 +181,8 @@ int main(int argc, char** argv) {
     // Anterior view (camera in front of the face, LPS -y), superior up, 30 degree view angle.
     double bounds[6];
     image->GetBounds(bounds);
-    const double centre[3] = {(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2};
+    const double centre[3] = {(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2,
+                              (bounds[4] + bounds[5]) / 2};
     vtkCamera* camera = renderer->GetActiveCamera();
     if (a.camera.empty()) {
         camera->SetFocalPoint(centre);

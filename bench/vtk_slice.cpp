@@ -20,8 +20,6 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 
-#include "bench_util.h"
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -32,6 +30,8 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include "bench_util.h"
 
 namespace {
 
@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
         "\"min_ms\": %.4f, \"max_ms\": %.4f, \"cpu_median_ms\": %.4f, \"cpu_min_ms\": %.4f, "
         "\"output_mean\": %.4f, \"peak_rss_mb\": %.1f}\n",
         input.empty() ? "synthetic" : input.c_str(), size, size, pixelSpacing,
-        reslice->GetNumberOfThreads(), repeat, wall.medianMs, wall.minMs, wall.maxMs, cpu.medianMs, cpu.minMs,
-        sum / (double(size) * size), bench::peakRssMb());
+        reslice->GetNumberOfThreads(), repeat, wall.medianMs, wall.minMs, wall.maxMs, cpu.medianMs,
+        cpu.minMs, sum / (double(size) * size), bench::peakRssMb());
     return 0;
 }

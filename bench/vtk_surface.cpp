@@ -1,6 +1,7 @@
 // Side-by-side peer for `lucent bench surface`: vtkFlyingEdges3D on the same volume.
 //
-//   vtk_surface INPUT.(mha|mhd|nii|nii.gz) --iso HU [--repeat N] [--threads N] [--mesh OUT.(stl|ply)]
+//   vtk_surface INPUT.(mha|mhd|nii|nii.gz) --iso HU [--repeat N] [--threads N] [--mesh
+//   OUT.(stl|ply)]
 //
 // Prints one JSON object {median_ms, min_ms, max_ms, triangles, points}. With --mesh it also
 // reads a mesh written by `lucent surface` back with VTK's own STL/PLY reader and reports its
@@ -15,39 +16,43 @@
 #include <vtkSTLReader.h>
 #include <vtkSmartPointer.h>
 
-#include "bench_util.h"
-
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
+
+#include "bench_util.h"
 
 namespace {
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 int usage() {
-    std::fprintf(stderr, "usage: vtk_surface INPUT.(mha|mhd|nii|nii.gz) --iso V [--repeat N] [--threads N] "
-                         "[--mesh OUT.(stl|ply)]\n");
+    std::fprintf(stderr,
+                 "usage: vtk_surface INPUT.(mha|mhd|nii|nii.gz) --iso V [--repeat N] [--threads N] "
+                 "[--mesh OUT.(stl|ply)]\n");
     return 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc < 2) return usage();
+    if (argc < 2)
+        return usage();
     std::string input = argv[1], mesh;
     double iso = 0;
     bool haveIso = false;
     int repeat = 5, threads = 0;
     for (int a = 2; a < argc; ++a) {
         const std::string arg = argv[a];
-        if (a + 1 >= argc) return usage();
+        if (a + 1 >= argc)
+            return usage();
         if (arg == "--iso") {
             iso = std::atof(argv[++a]);
             haveIso = true;
@@ -61,8 +66,10 @@ int main(int argc, char** argv) {
             return usage();
         }
     }
-    if (!haveIso) return usage();
-    if (threads > 0) vtkSMPTools::Initialize(threads);
+    if (!haveIso)
+        return usage();
+    if (threads > 0)
+        vtkSMPTools::Initialize(threads);
 
     vtkSmartPointer<vtkImageData> image;
     if (endsWith(input, ".mha") || endsWith(input, ".mhd")) {
@@ -102,11 +109,14 @@ int main(int argc, char** argv) {
     }
     const bench::Stats wall = bench::summarize(ms);
     const double cpuMedian = bench::summarize(cpuMs).medianMs;
-    std::printf("{\"benchmark\": \"vtkFlyingEdges3D\", \"input\": \"%s\", \"iso\": %g, \"repeat\": %d, "
-                "\"threads\": %d, \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, \"triangles\": %lld, "
-                "\"points\": %lld, \"cpu_median_ms\": %.3f",
-                input.c_str(), iso, repeat, vtkSMPTools::GetEstimatedNumberOfThreads(), wall.medianMs, wall.minMs,
-                wall.maxMs, static_cast<long long>(triangles), static_cast<long long>(points), cpuMedian);
+    std::printf(
+        "{\"benchmark\": \"vtkFlyingEdges3D\", \"input\": \"%s\", \"iso\": %g, \"repeat\": %d, "
+        "\"threads\": %d, \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, \"triangles\": "
+        "%lld, "
+        "\"points\": %lld, \"cpu_median_ms\": %.3f",
+        input.c_str(), iso, repeat, vtkSMPTools::GetEstimatedNumberOfThreads(), wall.medianMs,
+        wall.minMs, wall.maxMs, static_cast<long long>(triangles), static_cast<long long>(points),
+        cpuMedian);
     if (!mesh.empty()) {
         vtkSmartPointer<vtkPolyData> poly;
         if (endsWith(mesh, ".stl")) {
@@ -120,8 +130,8 @@ int main(int argc, char** argv) {
             reader->Update();
             poly = reader->GetOutput();
         }
-        std::printf(", \"mesh\": \"%s\", \"mesh_triangles\": %lld, \"mesh_points\": %lld", mesh.c_str(),
-                    static_cast<long long>(poly ? poly->GetNumberOfPolys() : 0),
+        std::printf(", \"mesh\": \"%s\", \"mesh_triangles\": %lld, \"mesh_points\": %lld",
+                    mesh.c_str(), static_cast<long long>(poly ? poly->GetNumberOfPolys() : 0),
                     static_cast<long long>(poly ? poly->GetNumberOfPoints() : 0));
     }
     std::printf("}\n");

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -17,7 +17,8 @@ struct TimingStats {
 
 inline TimingStats summarize(std::vector<double> ms) {
     TimingStats s;
-    if (ms.empty()) return s;
+    if (ms.empty())
+        return s;
     std::sort(ms.begin(), ms.end());
     const std::size_t n = ms.size();
     s.medianMs = n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
@@ -62,7 +63,8 @@ class Stopwatch {
 public:
     Stopwatch() : start_(std::chrono::steady_clock::now()) {}
     double elapsedMs() const {
-        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
+            .count();
     }
 
 private:

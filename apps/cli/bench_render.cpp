@@ -1,10 +1,11 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
 // per frame over a turntable of views (36 at 512x512 by default), samples per second and peak
 // memory. Takes the same appearance, camera and quality flags as `lucent render`.
+#include <lucent/render/renderer.h>
+
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <lucent/render/renderer.h>
 
 #include "bench_common.h"
 #include "render_cli.h"
@@ -23,13 +24,16 @@ struct BenchRenderCli {
 
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     auto options = toOptions(cmd, b.render);
-    if (!options) return reportError(options.error());
+    if (!options)
+        return reportError(options.error());
     options->fitForTurntable = true;  // the same framing for every view of the turntable
     auto loaded = loadInput(b.render.input);
-    if (!loaded) return reportError(loaded.error());
+    if (!loaded)
+        return reportError(loaded.error());
     auto volume = std::make_shared<const Volume>(std::move(loaded).value());
     auto setup = render::buildScene(volume, *options);
-    if (!setup) return reportError(setup.error());
+    if (!setup)
+        return reportError(setup.error());
 
     render::Renderer renderer;
     render::RenderParams params = setup->params;
@@ -37,7 +41,8 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     params.stepScale = b.stepScale;
     // Warm-up frame: builds the brick grid, which is cached across frames (as in the viewer).
     resetPeakRss();
-    if (auto warm = renderer.render(setup->scene, params); !warm) return reportError(warm.error());
+    if (auto warm = renderer.render(setup->scene, params); !warm)
+        return reportError(warm.error());
     std::vector<double> times;
     std::int64_t samples = 0;
     double totalMs = 0;
@@ -49,7 +54,8 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
         Stopwatch watch;
         auto result = renderer.render(scene, params);
         const double ms = watch.elapsedMs();
-        if (!result) return reportError(result.error());
+        if (!result)
+            return reportError(result.error());
         times.push_back(ms);
         totalMs += ms;
         samples += result->stats.samples;
@@ -65,33 +71,36 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
                                    {"view_up", triple(first.viewUp)},
                                    {"view_angle_deg", first.viewAngleDeg},
                                    {"parallel", first.parallel}};
-    nlohmann::json j = {{"benchmark", "render"},
-                        {"input", b.render.input.input},
-                        {"dims", {d.x, d.y, d.z}},
-                        {"preset", setup->presetName},
-                        {"mode", options->mode.empty() ? "default" : options->mode},
-                        {"width", options->width},
-                        {"height", options->height},
-                        {"frames", b.frames},
-                        {"downscale", b.downscale},
-                        {"step_scale", b.stepScale},
-                        {"sample_distance_mm", render::effectiveSampleDistanceMm(setup->scene, params)},
-                        {"threads", options->threads == 0 ? defaultThreadCount() : options->threads},
-                        {"median_ms", s.medianMs},
-                        {"min_ms", s.minMs},
-                        {"max_ms", s.maxMs},
-                        {"mean_ms", s.meanMs},
-                        {"samples_per_frame", b.frames ? samples / b.frames : 0},
-                        {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
-                        {"peak_rss_mb", peakRssMb()},
-                        {"camera", camera}};
+    nlohmann::json j = {
+        {"benchmark", "render"},
+        {"input", b.render.input.input},
+        {"dims", {d.x, d.y, d.z}},
+        {"preset", setup->presetName},
+        {"mode", options->mode.empty() ? "default" : options->mode},
+        {"width", options->width},
+        {"height", options->height},
+        {"frames", b.frames},
+        {"downscale", b.downscale},
+        {"step_scale", b.stepScale},
+        {"sample_distance_mm", render::effectiveSampleDistanceMm(setup->scene, params)},
+        {"threads", options->threads == 0 ? defaultThreadCount() : options->threads},
+        {"median_ms", s.medianMs},
+        {"min_ms", s.minMs},
+        {"max_ms", s.maxMs},
+        {"mean_ms", s.meanMs},
+        {"samples_per_frame", b.frames ? samples / b.frames : 0},
+        {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
+        {"peak_rss_mb", peakRssMb()},
+        {"camera", camera}};
     if (b.json) {
         std::printf("%s\n", j.dump(2).c_str());
     } else {
-        std::printf("render %s: median %.1f ms (min %.1f, max %.1f) over %d views at %dx%d, %.0f M samples/s, "
-                    "peak RSS %.0f MiB\n",
-                    b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options->width,
-                    options->height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
+        std::printf(
+            "render %s: median %.1f ms (min %.1f, max %.1f) over %d views at %dx%d, %.0f M "
+            "samples/s, "
+            "peak RSS %.0f MiB\n",
+            b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options->width,
+            options->height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
     }
     return 0;
 }
@@ -100,13 +109,18 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
 
 void registerBenchRender(CLI::App& bench) {
     auto b = std::make_shared<BenchRenderCli>();
-    auto* cmd = bench.add_subcommand("render", "Time a turntable of renders (same flags as `lucent render`)");
+    auto* cmd = bench.add_subcommand("render",
+                                     "Time a turntable of renders (same flags as `lucent render`)");
     addRenderFlags(*cmd, b->render, false);
-    cmd->add_option("--frames", b->frames, "Views around the vertical axis")->default_val(36)->check(CLI::Range(1, 3600));
-    cmd->add_option("--downscale", b->downscale, "Coarse pass: render at 1/N resolution (the viewer's interactive frames)")
+    cmd->add_option("--frames", b->frames, "Views around the vertical axis")
+        ->default_val(36)
+        ->check(CLI::Range(1, 3600));
+    cmd->add_option("--downscale", b->downscale,
+                    "Coarse pass: render at 1/N resolution (the viewer's interactive frames)")
         ->default_val(1)
         ->check(CLI::Range(1, 16));
-    cmd->add_option("--step-scale", b->stepScale, "Coarse pass: multiply the sample distance by this")
+    cmd->add_option("--step-scale", b->stepScale,
+                    "Coarse pass: multiply the sample distance by this")
         ->default_val(1)
         ->check(CLI::Range(1.0, 16.0));
     cmd->add_flag("--json", b->json, "Print one JSON object");

@@ -2,29 +2,29 @@
 // loading with a progress bar and warnings, error reporting with the contract's exit codes.
 #pragma once
 
-#include <CLI/CLI.hpp>
-#include <cstdint>
-#include <functional>
-#include <string>
-#include <vector>
-
 #include <lucent/core/parallel.h>
 #include <lucent/core/result.h>
 #include <lucent/io/output_guard.h>
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
 
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
 namespace lucent::cli {
 
 struct InputOptions {
     std::string input;
-    std::string spacing;           // "X,Y,Z" mm
-    std::string series;            // SeriesInstanceUID
-    bool singleFile = false;       // one .dcm of a series: read only it
+    std::string spacing;      // "X,Y,Z" mm
+    std::string series;       // SeriesInstanceUID
+    bool singleFile = false;  // one .dcm of a series: read only it
     bool flipSlices = false;
     std::string stackOrientation = "LPS";
-    std::string rawDims;           // "X,Y,Z"
-    std::string rawType;           // uint8|int16|uint16|float32
+    std::string rawDims;  // "X,Y,Z"
+    std::string rawType;  // uint8|int16|uint16|float32
     std::string endian = "little";
     std::uint64_t rawHeaderBytes = 0;
     bool refuseUneven = false;

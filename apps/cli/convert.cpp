@@ -1,7 +1,8 @@
 // `lucent convert INPUT OUT.(nii|nii.gz|mha|mhd|nrrd)`: rewrite a volume with its full geometry.
+#include <lucent/io/open.h>
+
 #include <cstdio>
 #include <filesystem>
-#include <lucent/io/open.h>
 
 #include "cli_common.h"
 
@@ -15,14 +16,17 @@ struct ConvertOptions {
 };
 
 int runConvert(const ConvertOptions& o) {
-    if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok) return reportError(ok.error());
+    if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok)
+        return reportError(ok.error());
     auto volume = loadInput(o.input);
-    if (!volume) return reportError(volume.error());
+    if (!volume)
+        return reportError(volume.error());
     auto written = io::writeVolume(*volume, o.output);
-    if (!written) return reportError(written.error());
+    if (!written)
+        return reportError(written.error());
     const auto& d = volume->dims();
-    std::printf("wrote %s (%lldx%lldx%lld %s)\n", o.output.c_str(), (long long)d.x, (long long)d.y, (long long)d.z,
-                toString(volume->type()));
+    std::printf("wrote %s (%lldx%lldx%lld %s)\n", o.output.c_str(), (long long)d.x, (long long)d.y,
+                (long long)d.z, toString(volume->type()));
     return 0;
 }
 
@@ -30,10 +34,13 @@ int runConvert(const ConvertOptions& o) {
 
 void registerConvert(CLI::App& app) {
     auto options = std::make_shared<ConvertOptions>();
-    auto* cmd = app.add_subcommand("convert", "Write a volume as NIfTI (.nii/.nii.gz), MetaImage (.mha/.mhd) or "
-                                              "NRRD (.nrrd) with its full geometry");
+    auto* cmd =
+        app.add_subcommand("convert",
+                           "Write a volume as NIfTI (.nii/.nii.gz), MetaImage (.mha/.mhd) or "
+                           "NRRD (.nrrd) with its full geometry");
     addInputOptions(*cmd, options->input);
-    cmd->add_option("OUTPUT", options->output, "Output file: .nii, .nii.gz, .mha, .mhd or .nrrd")->required();
+    cmd->add_option("OUTPUT", options->output, "Output file: .nii, .nii.gz, .mha, .mhd or .nrrd")
+        ->required();
     cmd->callback([options] { exitCode() = runConvert(*options); });
 }
 

@@ -1,8 +1,9 @@
 // `lucent info INPUT [--json] [--show-phi]`: geometry, type, value range and series of an input.
-#include <cstdio>
-#include <filesystem>
 #include <lucent/io/dicom.h>
 #include <lucent/io/open.h>
+
+#include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
@@ -18,7 +19,9 @@ struct InfoOptions {
 };
 
 // Adding 0.0 turns -0.0 (from negating RAS zeros) into 0.0 so output does not show "-0".
-Vec3d clean(const Vec3d& v) { return {v.x + 0.0, v.y + 0.0, v.z + 0.0}; }
+Vec3d clean(const Vec3d& v) {
+    return {v.x + 0.0, v.y + 0.0, v.z + 0.0};
+}
 nlohmann::json vec(const Vec3d& v) {
     const Vec3d c = clean(v);
     return {c.x, c.y, c.z};
@@ -37,7 +40,9 @@ nlohmann::json seriesJson(const std::vector<io::DicomSeriesSummary>& series) {
     return list;
 }
 
-nlohmann::json infoJson(const Volume& v, const std::vector<io::DicomSeriesSummary>& series, bool showPhi) {
+nlohmann::json infoJson(const Volume& v,
+                        const std::vector<io::DicomSeriesSummary>& series,
+                        bool showPhi) {
     const ValueRange r = v.range();
     const auto& g = v.geometry();
     nlohmann::json j = {
@@ -54,9 +59,12 @@ nlohmann::json infoJson(const Volume& v, const std::vector<io::DicomSeriesSummar
         {"notes", v.info().notes},
         {"display_inverted", v.info().displayInverted},
     };
-    if (!v.info().photometric.empty()) j["photometric"] = v.info().photometric;
-    if (!v.info().seriesInstanceUid.empty()) j["series_uid"] = v.info().seriesInstanceUid;
-    if (!v.info().seriesDescription.empty()) j["series_description"] = v.info().seriesDescription;
+    if (!v.info().photometric.empty())
+        j["photometric"] = v.info().photometric;
+    if (!v.info().seriesInstanceUid.empty())
+        j["series_uid"] = v.info().seriesInstanceUid;
+    if (!v.info().seriesDescription.empty())
+        j["series_description"] = v.info().seriesDescription;
     if (showPhi) {
         nlohmann::json phi = nlohmann::json::object();
         for (const auto& [key, value] : v.info().patientFields) phi[key] = value;
@@ -65,60 +73,72 @@ nlohmann::json infoJson(const Volume& v, const std::vector<io::DicomSeriesSummar
     return j;
 }
 
-void printText(const std::string& input, const Volume& v, const std::vector<io::DicomSeriesSummary>& series,
+void printText(const std::string& input,
+               const Volume& v,
+               const std::vector<io::DicomSeriesSummary>& series,
                bool showPhi) {
     const auto& g = v.geometry();
     const ValueRange r = v.range();
     const bool hu = v.info().modality == "CT";
     std::printf("input        %s\n", input.c_str());
     std::printf("format       %s\n", v.info().sourceFormat.c_str());
-    std::printf("modality     %s\n", v.info().modality.empty() ? "(unknown)" : v.info().modality.c_str());
-    if (!v.info().seriesDescription.empty()) std::printf("description  %s\n", v.info().seriesDescription.c_str());
-    std::printf("dims         %lld x %lld x %lld\n", (long long)g.dims.x, (long long)g.dims.y, (long long)g.dims.z);
-    std::printf("spacing      %.6g x %.6g x %.6g mm\n", g.spacingMm.x, g.spacingMm.y, g.spacingMm.z);
-    std::printf("origin       %.4f, %.4f, %.4f mm (LPS, centre of voxel 0,0,0)\n", g.originMm.x, g.originMm.y,
-                g.originMm.z);
+    std::printf("modality     %s\n",
+                v.info().modality.empty() ? "(unknown)" : v.info().modality.c_str());
+    if (!v.info().seriesDescription.empty())
+        std::printf("description  %s\n", v.info().seriesDescription.c_str());
+    std::printf("dims         %lld x %lld x %lld\n", (long long)g.dims.x, (long long)g.dims.y,
+                (long long)g.dims.z);
+    std::printf("spacing      %.6g x %.6g x %.6g mm\n", g.spacingMm.x, g.spacingMm.y,
+                g.spacingMm.z);
+    std::printf("origin       %.4f, %.4f, %.4f mm (LPS, centre of voxel 0,0,0)\n", g.originMm.x,
+                g.originMm.y, g.originMm.z);
     const char* axes[3] = {"i", "j", "k"};
     for (int a = 0; a < 3; ++a) {
         const Vec3d d = clean(g.direction.col(a));
-        std::printf("%s %s axis       %+.6f, %+.6f, %+.6f (LPS)\n", a == 0 ? "direction" : "         ", axes[a], d.x,
-                    d.y, d.z);
+        std::printf("%s %s axis       %+.6f, %+.6f, %+.6f (LPS)\n",
+                    a == 0 ? "direction" : "         ", axes[a], d.x, d.y, d.z);
     }
     std::printf("orientation  %s\n", g.orientationCode().c_str());
     std::printf("scalar type  %s\n", toString(v.type()));
     std::printf("range        %g .. %g%s\n", r.min, r.max, hu ? " HU" : "");
     if (!v.info().photometric.empty()) {
         std::printf("photometric  %s%s\n", v.info().photometric.c_str(),
-                    v.info().displayInverted ? " (values as rescaled; displayed inverted, lowest white)" : "");
+                    v.info().displayInverted
+                        ? " (values as rescaled; displayed inverted, lowest white)"
+                        : "");
     }
     const double mib = double(v.bytes().size()) / (1024.0 * 1024.0);
     std::printf("memory       %.1f MiB\n", mib);
     for (const auto& note : v.info().notes) std::printf("note         %s\n", note.c_str());
     if (showPhi) {
-        for (const auto& [key, value] : v.info().patientFields) std::printf("phi          %s = %s\n", key.c_str(), value.c_str());
+        for (const auto& [key, value] : v.info().patientFields)
+            std::printf("phi          %s = %s\n", key.c_str(), value.c_str());
     }
     if (!series.empty()) {
         std::printf("series       %zu found (the one read: %s)\n", series.size(),
                     v.info().seriesInstanceUid.c_str());
         for (const auto& s : series) {
-            std::printf("  %s  %-3s %4d images %dx%d  %s\n", s.seriesInstanceUid.c_str(), s.modality.c_str(),
-                        s.imageCount, s.columns, s.rows, s.description.c_str());
+            std::printf("  %s  %-3s %4d images %dx%d  %s\n", s.seriesInstanceUid.c_str(),
+                        s.modality.c_str(), s.imageCount, s.columns, s.rows, s.description.c_str());
         }
     }
 }
 
 int runInfo(const InfoOptions& o) {
     auto readOptions = toReadOptions(o.input);
-    if (!readOptions) return reportError(readOptions.error());
+    if (!readOptions)
+        return reportError(readOptions.error());
     readOptions->readPatientFields = o.showPhi;
     ProgressBar bar("loading");
     readOptions->progress = bar.callback();
     auto volume = openQuietly(o.input.input, *readOptions);
-    if (!volume) return reportError(volume.error());
+    if (!volume)
+        return reportError(volume.error());
     std::vector<io::DicomSeriesSummary> series;
     if (volume->info().sourceFormat == "dicom" && std::filesystem::is_directory(o.input.input)) {
         auto listed = io::listDicomSeries(o.input.input, *readOptions);
-        if (listed) series = std::move(listed).value();
+        if (listed)
+            series = std::move(listed).value();
     }
     if (o.json) {
         std::printf("%s\n", infoJson(*volume, series, o.showPhi).dump(2).c_str());
@@ -132,13 +152,17 @@ int runInfo(const InfoOptions& o) {
 
 void registerInfo(CLI::App& app) {
     auto options = std::make_shared<InfoOptions>();
-    auto* cmd = app.add_subcommand("info", "Print dims, spacing, origin, direction, orientation, type, value "
-                                           "range, modality and (DICOM) every series found");
+    auto* cmd =
+        app.add_subcommand("info",
+                           "Print dims, spacing, origin, direction, orientation, type, value "
+                           "range, modality and (DICOM) every series found");
     addInputOptions(*cmd, options->input);
-    cmd->add_flag("--json", options->json,
-                  "Print one JSON object (keys: dims, spacing, origin, direction, orientation, scalar_type, "
-                  "range, modality, series, photometric, display_inverted, ...)");
-    cmd->add_flag("--show-phi", options->showPhi, "Also print patient-identifying DICOM fields (off by default)");
+    cmd->add_flag(
+        "--json", options->json,
+        "Print one JSON object (keys: dims, spacing, origin, direction, orientation, scalar_type, "
+        "range, modality, series, photometric, display_inverted, ...)");
+    cmd->add_flag("--show-phi", options->showPhi,
+                  "Also print patient-identifying DICOM fields (off by default)");
     cmd->callback([options] { exitCode() = runInfo(*options); });
 }
 

@@ -1,10 +1,11 @@
 // `lucent`: the command-line front end. Every subcommand lives in its own file and calls the
 // library; this file only wires them together.
+#include <lucent/core/version.h>
+#include <lucent/io/temporaries.h>
+
 #include <csignal>
 #include <cstdio>
 #include <exception>
-#include <lucent/core/version.h>
-#include <lucent/io/temporaries.h>
 #include <new>
 #include <string>
 
@@ -35,10 +36,12 @@ void installSignalHandlers() {
 // reached, else the first argument that names one.
 std::string subcommandOf(const CLI::App& app, int argc, char** argv) {
     const auto parsed = app.get_subcommands();
-    if (!parsed.empty()) return parsed.front()->get_name();
+    if (!parsed.empty())
+        return parsed.front()->get_name();
     for (int i = 1; i < argc; ++i) {
         for (const CLI::App* sub : app.get_subcommands(std::function<bool(const CLI::App*)>{})) {
-            if (sub->get_name() == argv[i]) return sub->get_name();
+            if (sub->get_name() == argv[i])
+                return sub->get_name();
         }
     }
     return "";
@@ -47,7 +50,8 @@ std::string subcommandOf(const CLI::App& app, int argc, char** argv) {
 // One line, the same shape as every other error (CLI11's own output takes two).
 int reportParseError(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
     const std::string sub = subcommandOf(app, argc, argv);
-    std::fprintf(stderr, "lucent: %s (see lucent %s%s--help)\n", e.what(), sub.c_str(), sub.empty() ? "" : " ");
+    std::fprintf(stderr, "lucent: %s (see lucent %s%s--help)\n", e.what(), sub.c_str(),
+                 sub.empty() ? "" : " ");
     return 1;  // usage errors exit 1 (DESIGN.md contract)
 }
 
@@ -56,10 +60,12 @@ int reportParseError(const CLI::App& app, const CLI::ParseError& e, int argc, ch
 int main(int argc, char** argv) {
     using namespace lucent::cli;
     installSignalHandlers();
-    CLI::App app{"Lucent: medical volume rendering (DICOM, NIfTI, NRRD, MetaImage, image stacks, raw)"};
+    CLI::App app{
+        "Lucent: medical volume rendering (DICOM, NIfTI, NRRD, MetaImage, image stacks, raw)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("lucent ") + lucent::kVersion);
-    app.add_flag("--verbose", verbose(), "Also show the libraries' own messages (codecs, GDCM) on stderr");
+    app.add_flag("--verbose", verbose(),
+                 "Also show the libraries' own messages (codecs, GDCM) on stderr");
     registerInfo(app);
     registerConvert(app);
     registerPhantom(app);
@@ -77,8 +83,8 @@ int main(int argc, char** argv) {
         return reportParseError(app, e, argc, argv);
     } catch (const std::bad_alloc&) {
         const std::string& input = currentInput();
-        std::fprintf(stderr, "lucent: %s%sout of memory (try --max-memory or a smaller input)\n", input.c_str(),
-                     input.empty() ? "" : ": ");
+        std::fprintf(stderr, "lucent: %s%sout of memory (try --max-memory or a smaller input)\n",
+                     input.c_str(), input.empty() ? "" : ": ");
         return 4;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "lucent: internal error: %s\n", e.what());

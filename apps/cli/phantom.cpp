@@ -1,9 +1,10 @@
 // `lucent phantom OUT`: write the deterministic CT head phantom (HU, with left/anterior/superior
 // markers) in any volume format, or as a DICOM series into a folder.
-#include <cstdio>
 #include <lucent/io/dicom.h>
 #include <lucent/io/open.h>
 #include <lucent/volume/phantom.h>
+
+#include <cstdio>
 
 #include "cli_common.h"
 
@@ -20,17 +21,22 @@ struct PhantomCliOptions {
 
 int runPhantom(const PhantomCliOptions& o) {
     auto dims = parseTriple(o.dims, "--dims");
-    if (!dims) return reportError(dims.error());
+    if (!dims)
+        return reportError(dims.error());
     auto spacing = parseTriple(o.spacing, "--spacing");
-    if (!spacing) return reportError(spacing.error());
-    if (dims->x < 8 || dims->y < 8 || dims->z < 8 || dims->x > 2048 || dims->y > 2048 || dims->z > 2048) {
-        return reportError(makeError(ErrorCode::InvalidArgument, "--dims must be between 8 and 2048 per axis"));
+    if (!spacing)
+        return reportError(spacing.error());
+    if (dims->x < 8 || dims->y < 8 || dims->z < 8 || dims->x > 2048 || dims->y > 2048 ||
+        dims->z > 2048) {
+        return reportError(
+            makeError(ErrorCode::InvalidArgument, "--dims must be between 8 and 2048 per axis"));
     }
     // int16 voxels, at most the default memory limit of a loaded volume.
     const double bytes = dims->x * dims->y * dims->z * 2;
     if (bytes > double(kDefaultMaxVolumeBytes)) {
         return reportError(makeError(ErrorCode::InvalidArgument,
-                                     "--dims " + o.dims + " would be " + std::to_string(std::uint64_t(bytes) >> 20) +
+                                     "--dims " + o.dims + " would be " +
+                                         std::to_string(std::uint64_t(bytes) >> 20) +
                                          " MiB of int16 voxels; the limit is " +
                                          std::to_string(kDefaultMaxVolumeBytes >> 20) + " MiB"));
     }
@@ -38,20 +44,26 @@ int runPhantom(const PhantomCliOptions& o) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--spacing must be positive"));
     }
     // The phantom reads no input; the guard still refuses a folder path for a file output.
-    if (auto ok = checkOutputs({}, {{o.output, o.dicom}}); !ok) return reportError(ok.error());
+    if (auto ok = checkOutputs({}, {{o.output, o.dicom}}); !ok)
+        return reportError(ok.error());
     HeadPhantomOptions options;
     options.dims = {std::int64_t(dims->x), std::int64_t(dims->y), std::int64_t(dims->z)};
     options.spacingMm = *spacing;
     auto volume = makeHeadPhantom(options);
-    if (!volume) return reportError(volume.error());
-    auto written = o.dicom ? io::writeDicomSeries(*volume, o.output) : io::writeVolume(*volume, o.output);
-    if (!written) return reportError(written.error());
+    if (!volume)
+        return reportError(volume.error());
+    auto written =
+        o.dicom ? io::writeDicomSeries(*volume, o.output) : io::writeVolume(*volume, o.output);
+    if (!written)
+        return reportError(written.error());
     const PhantomMarkers m = headPhantomMarkers(options);
-    std::printf("wrote %s: head phantom %lldx%lldx%lld, %.3g mm; markers (LPS mm) left %.1f,%.1f,%.1f "
-                "anterior %.1f,%.1f,%.1f superior %.1f,%.1f,%.1f\n",
-                o.output.c_str(), (long long)options.dims.x, (long long)options.dims.y, (long long)options.dims.z,
-                options.spacingMm.x, m.leftMm.x, m.leftMm.y, m.leftMm.z, m.anteriorMm.x, m.anteriorMm.y,
-                m.anteriorMm.z, m.superiorMm.x, m.superiorMm.y, m.superiorMm.z);
+    std::printf(
+        "wrote %s: head phantom %lldx%lldx%lld, %.3g mm; markers (LPS mm) left %.1f,%.1f,%.1f "
+        "anterior %.1f,%.1f,%.1f superior %.1f,%.1f,%.1f\n",
+        o.output.c_str(), (long long)options.dims.x, (long long)options.dims.y,
+        (long long)options.dims.z, options.spacingMm.x, m.leftMm.x, m.leftMm.y, m.leftMm.z,
+        m.anteriorMm.x, m.anteriorMm.y, m.anteriorMm.z, m.superiorMm.x, m.superiorMm.y,
+        m.superiorMm.z);
     return 0;
 }
 
@@ -59,13 +71,19 @@ int runPhantom(const PhantomCliOptions& o) {
 
 void registerPhantom(CLI::App& app) {
     auto options = std::make_shared<PhantomCliOptions>();
-    auto* cmd = app.add_subcommand("phantom", "Write the built-in CT head phantom (HU) with markers on the "
-                                              "patient's left, anterior and superior sides");
-    cmd->add_option("OUTPUT", options->output, "Output .nii, .nii.gz, .mha, .mhd or .nrrd file (or a folder with --dicom)")
+    auto* cmd = app.add_subcommand("phantom",
+                                   "Write the built-in CT head phantom (HU) with markers on the "
+                                   "patient's left, anterior and superior sides");
+    cmd->add_option("OUTPUT", options->output,
+                    "Output .nii, .nii.gz, .mha, .mhd or .nrrd file (or a folder with --dicom)")
         ->required();
-    cmd->add_option("--dims", options->dims, "Voxel counts X,Y,Z (8..2048 each, at most 8 GiB of int16 voxels)")->default_val("160,192,160");
-    cmd->add_option("--spacing", options->spacing, "Voxel spacing X,Y,Z in mm")->default_val("1.2,1.2,1.2");
-    cmd->add_flag("--dicom", options->dicom, "Write a DICOM CT series (one file per slice) into the OUTPUT folder");
+    cmd->add_option("--dims", options->dims,
+                    "Voxel counts X,Y,Z (8..2048 each, at most 8 GiB of int16 voxels)")
+        ->default_val("160,192,160");
+    cmd->add_option("--spacing", options->spacing, "Voxel spacing X,Y,Z in mm")
+        ->default_val("1.2,1.2,1.2");
+    cmd->add_flag("--dicom", options->dicom,
+                  "Write a DICOM CT series (one file per slice) into the OUTPUT folder");
     cmd->callback([options] { exitCode() = runPhantom(*options); });
 }
 

@@ -1,6 +1,7 @@
 // `lucent presets`: lists the appearance presets with their one-line descriptions.
-#include <cstdio>
 #include <lucent/transfer/presets.h>
+
+#include <cstdio>
 
 #include "cli_common.h"
 
@@ -14,8 +15,9 @@ void registerPresets(CLI::App& app) {
                 exitCode() = reportError(preset.error());
                 return;
             }
-            std::printf("%-16s %s%s\n", name.c_str(), preset->description.c_str(),
-                        preset->defaultMode.empty() ? "" : (" [mode " + preset->defaultMode + "]").c_str());
+            std::printf(
+                "%-16s %s%s\n", name.c_str(), preset->description.c_str(),
+                preset->defaultMode.empty() ? "" : (" [mode " + preset->defaultMode + "]").c_str());
         }
         exitCode() = 0;
     });

@@ -4,7 +4,9 @@ namespace lucent::cli {
 
 namespace {
 
-bool given(const CLI::App* cmd, const char* name) { return cmd->count(name) > 0; }
+bool given(const CLI::App* cmd, const char* name) {
+    return cmd->count(name) > 0;
+}
 
 // Scene-file reader options back into the CLI's input options; the library's parser checks
 // every value first (a hand-edited scene must not reach std::stoull).
@@ -12,7 +14,8 @@ Result<void> applyReaderOptions(const std::map<std::string, std::string>& m, Inp
     io::ReadOptions checked;
     LUCENT_TRY(io::applyReadOptionsMap(m, checked));
     auto get = [&](const char* k, std::string& out) {
-        if (auto it = m.find(k); it != m.end()) out = it->second;
+        if (auto it = m.find(k); it != m.end())
+            out = it->second;
     };
     get("spacing", in.spacing);
     get("series", in.series);
@@ -20,23 +23,35 @@ Result<void> applyReaderOptions(const std::map<std::string, std::string>& m, Inp
     get("rawDims", in.rawDims);
     get("rawType", in.rawType);
     get("endian", in.endian);
-    if (auto it = m.find("flipSlices"); it != m.end()) in.flipSlices = it->second == "true";
-    if (auto it = m.find("singleFile"); it != m.end()) in.singleFile = it->second == "true";
-    if (m.count("rawHeaderBytes")) in.rawHeaderBytes = checked.rawHeaderBytes;
+    if (auto it = m.find("flipSlices"); it != m.end())
+        in.flipSlices = it->second == "true";
+    if (auto it = m.find("singleFile"); it != m.end())
+        in.singleFile = it->second == "true";
+    if (m.count("rawHeaderBytes"))
+        in.rawHeaderBytes = checked.rawHeaderBytes;
     return {};
 }
 
 std::map<std::string, std::string> readerOptionsOf(const InputOptions& in) {
     std::map<std::string, std::string> m;
-    if (!in.spacing.empty()) m["spacing"] = in.spacing;
-    if (!in.series.empty()) m["series"] = in.series;
-    if (in.stackOrientation != "LPS") m["stackOrientation"] = in.stackOrientation;
-    if (in.flipSlices) m["flipSlices"] = "true";
-    if (in.singleFile) m["singleFile"] = "true";
-    if (!in.rawDims.empty()) m["rawDims"] = in.rawDims;
-    if (!in.rawType.empty()) m["rawType"] = in.rawType;
-    if (in.endian != "little") m["endian"] = in.endian;
-    if (in.rawHeaderBytes) m["rawHeaderBytes"] = std::to_string(in.rawHeaderBytes);
+    if (!in.spacing.empty())
+        m["spacing"] = in.spacing;
+    if (!in.series.empty())
+        m["series"] = in.series;
+    if (in.stackOrientation != "LPS")
+        m["stackOrientation"] = in.stackOrientation;
+    if (in.flipSlices)
+        m["flipSlices"] = "true";
+    if (in.singleFile)
+        m["singleFile"] = "true";
+    if (!in.rawDims.empty())
+        m["rawDims"] = in.rawDims;
+    if (!in.rawType.empty())
+        m["rawType"] = in.rawType;
+    if (in.endian != "little")
+        m["endian"] = in.endian;
+    if (in.rawHeaderBytes)
+        m["rawHeaderBytes"] = std::to_string(in.rawHeaderBytes);
     return m;
 }
 
@@ -46,7 +61,8 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
     render::RenderOptions o;
     if (!c.scene.empty()) {
         auto loaded = render::loadSceneFile(c.scene);
-        if (!loaded) return std::move(loaded).error();
+        if (!loaded)
+            return std::move(loaded).error();
         o = *loaded;
         if (c.input.input.empty()) {
             c.input.input = o.inputPath;
@@ -55,100 +71,135 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
             }
         }
         // A different appearance or camera asked for on the command line replaces the saved one.
-        if (given(cmd, "--preset") || given(cmd, "--tf")) o.appearance.reset();
-        if (given(cmd, "--view") || given(cmd, "--azimuth") || given(cmd, "--elevation") || given(cmd, "--roll") ||
-            given(cmd, "--zoom") || given(cmd, "--dolly") || given(cmd, "--parallel")) {
+        if (given(cmd, "--preset") || given(cmd, "--tf"))
+            o.appearance.reset();
+        if (given(cmd, "--view") || given(cmd, "--azimuth") || given(cmd, "--elevation") ||
+            given(cmd, "--roll") || given(cmd, "--zoom") || given(cmd, "--dolly") ||
+            given(cmd, "--parallel")) {
             o.camera.reset();
         }
     }
-    if (c.input.input.empty()) return makeError(ErrorCode::InvalidArgument, "INPUT is required (or --scene FILE)");
+    if (c.input.input.empty())
+        return makeError(ErrorCode::InvalidArgument, "INPUT is required (or --scene FILE)");
     o.inputPath = c.input.input;
     o.readerOptions = readerOptionsOf(c.input);
     const bool base = c.scene.empty();  // without a scene every option applies (defaults included)
     auto use = [&](const char* name) { return base || given(cmd, name); };
-    if (use("--preset")) o.preset = c.preset;
-    if (use("--tf")) o.tfPath = c.tf;
-    if (use("--mode")) o.mode = c.mode;
+    if (use("--preset"))
+        o.preset = c.preset;
+    if (use("--tf"))
+        o.tfPath = c.tf;
+    if (use("--mode"))
+        o.mode = c.mode;
     if (given(cmd, "--iso")) {
         auto v = render::parseNumberList(c.iso, "--iso");
-        if (!v) return std::move(v).error();
+        if (!v)
+            return std::move(v).error();
         o.isoValues = *v;
     }
     if (use("--size")) {
         auto s = render::parseSize(c.size);
-        if (!s) return std::move(s).error();
+        if (!s)
+            return std::move(s).error();
         o.width = s->first;
         o.height = s->second;
     }
-    if (use("--view")) o.view = c.view;
-    if (use("--azimuth")) o.azimuthDeg = c.azimuth;
-    if (use("--elevation")) o.elevationDeg = c.elevation;
-    if (use("--roll")) o.rollDeg = c.roll;
-    if (use("--zoom")) o.zoom = c.zoom;
-    if (use("--dolly")) o.dolly = c.dolly;
-    if (use("--view-angle")) o.viewAngleDeg = c.viewAngle;
-    if (use("--parallel")) o.parallel = c.parallel;
+    if (use("--view"))
+        o.view = c.view;
+    if (use("--azimuth"))
+        o.azimuthDeg = c.azimuth;
+    if (use("--elevation"))
+        o.elevationDeg = c.elevation;
+    if (use("--roll"))
+        o.rollDeg = c.roll;
+    if (use("--zoom"))
+        o.zoom = c.zoom;
+    if (use("--dolly"))
+        o.dolly = c.dolly;
+    if (use("--view-angle"))
+        o.viewAngleDeg = c.viewAngle;
+    if (use("--parallel"))
+        o.parallel = c.parallel;
     if (use("--sample-distance")) {
         if (given(cmd, "--sample-distance") && !(c.sampleDistance > 0)) {
-            return makeError(ErrorCode::InvalidArgument, "--sample-distance must be a positive number of mm");
+            return makeError(ErrorCode::InvalidArgument,
+                             "--sample-distance must be a positive number of mm");
         }
         o.sampleDistanceMm = c.sampleDistance;
     }
     if (use("--interpolation")) {
         if (c.interpolation != "trilinear" && c.interpolation != "nearest") {
-            return makeError(ErrorCode::InvalidArgument, "--interpolation must be trilinear or nearest");
+            return makeError(ErrorCode::InvalidArgument,
+                             "--interpolation must be trilinear or nearest");
         }
-        o.interpolation = c.interpolation == "nearest" ? Interpolation::Nearest : Interpolation::Trilinear;
+        o.interpolation =
+            c.interpolation == "nearest" ? Interpolation::Nearest : Interpolation::Trilinear;
     }
-    if (use("--no-jitter")) o.jitter = !c.noJitter;
+    if (use("--no-jitter"))
+        o.jitter = !c.noJitter;
     if (use("--early-termination")) {
         if (!(c.earlyTermination > 0 && c.earlyTermination <= 1)) {
             return makeError(ErrorCode::InvalidArgument, "--early-termination must be in (0, 1]");
         }
         o.earlyTerminationOpacity = c.earlyTermination;
     }
-    if (use("--reference")) o.reference = c.reference;
-    if (use("--no-shade")) o.noShade = c.noShade;
-    if (given(cmd, "--ambient")) o.ambient = c.ambient;
-    if (given(cmd, "--diffuse")) o.diffuse = c.diffuse;
-    if (given(cmd, "--specular")) o.specular = c.specular;
-    if (given(cmd, "--specular-power")) o.specularPower = c.specularPower;
-    if (use("--shift")) o.shiftHu = c.shift;
+    if (use("--reference"))
+        o.reference = c.reference;
+    if (use("--no-shade"))
+        o.noShade = c.noShade;
+    if (given(cmd, "--ambient"))
+        o.ambient = c.ambient;
+    if (given(cmd, "--diffuse"))
+        o.diffuse = c.diffuse;
+    if (given(cmd, "--specular"))
+        o.specular = c.specular;
+    if (given(cmd, "--specular-power"))
+        o.specularPower = c.specularPower;
+    if (use("--shift"))
+        o.shiftHu = c.shift;
     if (given(cmd, "--crop")) {
         auto b = render::parseCrop(c.crop);
-        if (!b) return std::move(b).error();
+        if (!b)
+            return std::move(b).error();
         o.crop = *b;
     }
     if (given(cmd, "--clip")) {
         o.clipPlanes.clear();
         for (const auto& text : c.clip) {
             auto p = render::parseClipPlane(text);
-            if (!p) return std::move(p).error();
+            if (!p)
+                return std::move(p).error();
             o.clipPlanes.push_back(*p);
         }
     }
     if (given(cmd, "--background")) {
         auto b = render::parseBackground(c.background);
-        if (!b) return std::move(b).error();
+        if (!b)
+            return std::move(b).error();
         o.background = *b;
     }
-    if (use("--transparent")) o.transparent = c.transparent;
+    if (use("--transparent"))
+        o.transparent = c.transparent;
     if (given(cmd, "--planes") || given(cmd, "--planes-only") || given(cmd, "--planes-point") ||
         given(cmd, "--planes-window")) {
         o.planes = true;
         o.planesOnly = c.planesOnly;
         if (!c.planesPoint.empty()) {
             auto p = parseTriple(c.planesPoint, "--planes-point");
-            if (!p) return std::move(p).error();
+            if (!p)
+                return std::move(p).error();
             o.planesPointMm = *p;
         }
         if (!c.planesWindow.empty()) {
             auto wl = render::parseNumberList(c.planesWindow, "--planes-window");
-            if (!wl) return std::move(wl).error();
+            if (!wl)
+                return std::move(wl).error();
             if (wl->size() != 2 || !((*wl)[0] > 0)) {
-                return makeError(ErrorCode::InvalidArgument, "--planes-window expects WIDTH,LEVEL with WIDTH > 0");
+                return makeError(ErrorCode::InvalidArgument,
+                                 "--planes-window expects WIDTH,LEVEL with WIDTH > 0");
             }
-            o.planesWindow = transfer::ValueInterval{(*wl)[1] - (*wl)[0] / 2, (*wl)[1] + (*wl)[0] / 2};
+            o.planesWindow =
+                transfer::ValueInterval{(*wl)[1] - (*wl)[0] / 2, (*wl)[1] + (*wl)[0] / 2};
         }
     }
     o.threads = c.input.threads;
@@ -156,29 +207,47 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
     return o;
 }
 
-
 void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addInputOptions(cmd, c.input);
     cmd.get_option("INPUT")->required(false);
-    cmd.add_option("--preset", c.preset, "Appearance preset (see `lucent presets`; default: picked from the modality)");
-    cmd.add_option("--tf", c.tf, "Appearance JSON file (docs/transfer-functions.md; a regular file of at most 16 MiB)")->excludes("--preset");
-    cmd.add_option("--mode", c.mode, "composite|mip|minip|average|isosurface (default: the preset's, else composite)");
-    cmd.add_option("--iso", c.iso, "Isosurface values HU[,HU...]; the highest is opaque, lower ones half transparent");
-    cmd.add_option("--size", c.size, "Image size WxH, 1..16384 pixels per side")->default_val("512x512");
-    cmd.add_option("--view", c.view, "anterior|posterior|left|right|superior|inferior")->default_val("anterior");
-    cmd.add_option("--azimuth", c.azimuth, "Degrees about the vertical axis (+: towards the patient's left)");
-    cmd.add_option("--elevation", c.elevation, "Degrees up (+: camera rises; view-up turns with the camera, so 90 is the superior view "
-                   "rolled 180 degrees, -90 the inferior view)");
-    cmd.add_option("--roll", c.roll, "Degrees about the view direction (+: image turns counter-clockwise)");
+    cmd.add_option("--preset", c.preset,
+                   "Appearance preset (see `lucent presets`; default: picked from the modality)");
+    cmd.add_option(
+           "--tf", c.tf,
+           "Appearance JSON file (docs/transfer-functions.md; a regular file of at most 16 MiB)")
+        ->excludes("--preset");
+    cmd.add_option(
+        "--mode", c.mode,
+        "composite|mip|minip|average|isosurface (default: the preset's, else composite)");
+    cmd.add_option(
+        "--iso", c.iso,
+        "Isosurface values HU[,HU...]; the highest is opaque, lower ones half transparent");
+    cmd.add_option("--size", c.size, "Image size WxH, 1..16384 pixels per side")
+        ->default_val("512x512");
+    cmd.add_option("--view", c.view, "anterior|posterior|left|right|superior|inferior")
+        ->default_val("anterior");
+    cmd.add_option("--azimuth", c.azimuth,
+                   "Degrees about the vertical axis (+: towards the patient's left)");
+    cmd.add_option(
+        "--elevation", c.elevation,
+        "Degrees up (+: camera rises; view-up turns with the camera, so 90 is the superior view "
+        "rolled 180 degrees, -90 the inferior view)");
+    cmd.add_option("--roll", c.roll,
+                   "Degrees about the view direction (+: image turns counter-clockwise)");
     cmd.add_option("--zoom", c.zoom, "Magnification (> 1 enlarges)");
     cmd.add_option("--dolly", c.dolly, "Move the camera closer by this factor");
-    cmd.add_option("--view-angle", c.viewAngle, "Perspective vertical view angle in degrees")->default_val(30);
+    cmd.add_option("--view-angle", c.viewAngle, "Perspective vertical view angle in degrees")
+        ->default_val(30);
     cmd.add_flag("--parallel", c.parallel, "Parallel (orthographic) projection");
-    cmd.add_option("--sample-distance", c.sampleDistance, "Ray step in mm, > 0 (default: half the smallest spacing); refused when a ray would "
-                   "take more than 100000 samples across the volume diagonal");
-    cmd.add_option("--interpolation", c.interpolation, "trilinear|nearest")->default_val("trilinear");
+    cmd.add_option(
+        "--sample-distance", c.sampleDistance,
+        "Ray step in mm, > 0 (default: half the smallest spacing); refused when a ray would "
+        "take more than 100000 samples across the volume diagonal");
+    cmd.add_option("--interpolation", c.interpolation, "trilinear|nearest")
+        ->default_val("trilinear");
     cmd.add_flag("--no-jitter", c.noJitter, "Do not jitter ray starts");
-    cmd.add_option("--early-termination", c.earlyTermination, "Stop a ray at this opacity")->default_val(0.99);
+    cmd.add_option("--early-termination", c.earlyTermination, "Stop a ray at this opacity")
+        ->default_val(0.99);
     cmd.add_flag("--no-shade", c.noShade, "Turn shading off");
     cmd.add_option("--ambient", c.ambient, "Ambient coefficient");
     cmd.add_option("--diffuse", c.diffuse, "Diffuse coefficient");
@@ -186,23 +255,36 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     cmd.add_option("--specular-power", c.specularPower, "Specular exponent");
     cmd.add_option("--shift", c.shift, "Slide the transfer function along the value axis (HU)");
     cmd.add_option("--crop", c.crop, "Keep voxel index ranges x0,x1,y0,y1,z0,z1 (inclusive)");
-    cmd.add_option("--clip", c.clip, "Clipping plane px,py,pz,nx,ny,nz in LPS mm keeping the normal's side (up to 6)");
-    cmd.add_option("--background", c.background, "Background R,G,B in 0..1, or 0..255 if any value is above 1");
+    cmd.add_option(
+        "--clip", c.clip,
+        "Clipping plane px,py,pz,nx,ny,nz in LPS mm keeping the normal's side (up to 6)");
+    cmd.add_option("--background", c.background,
+                   "Background R,G,B in 0..1, or 0..255 if any value is above 1");
     cmd.add_flag("--transparent", c.transparent, "Transparent background (straight alpha)");
-    cmd.add_flag("--planes")->description("Draw the axial, coronal and sagittal planes through --planes-point in 3D");
-    cmd.add_option("--planes-point", c.planesPoint, "Where the planes cross, X,Y,Z in LPS mm (default: volume centre)");
-    cmd.add_option("--planes-window", c.planesWindow, "Grey window of the planes WIDTH,LEVEL (default: 400,40 for CT)");
+    cmd.add_flag("--planes")
+        ->description("Draw the axial, coronal and sagittal planes through --planes-point in 3D");
+    cmd.add_option("--planes-point", c.planesPoint,
+                   "Where the planes cross, X,Y,Z in LPS mm (default: volume centre)");
+    cmd.add_option("--planes-window", c.planesWindow,
+                   "Grey window of the planes WIDTH,LEVEL (default: 400,40 for CT)");
     cmd.add_flag("--planes-only", c.planesOnly, "Draw the planes without the volume rendering");
-    cmd.add_option("--scene", c.scene, "Load a scene file (a regular JSON file of at most 16 MiB); options given here override it");
-    cmd.add_flag("--reference", c.reference, "Reference quality: double precision, 1/8 step, no jitter (slow)");
+    cmd.add_option("--scene", c.scene,
+                   "Load a scene file (a regular JSON file of at most 16 MiB); options given here "
+                   "override it");
+    cmd.add_flag("--reference", c.reference,
+                 "Reference quality: double precision, 1/8 step, no jitter (slow)");
     if (withOutput) {
-        cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")->required();
-        cmd.add_option("--save-scene", c.saveScene, "Save everything needed to reproduce the image as JSON");
-        cmd.add_option("--turntable", c.turntable,
-                       "Render N (1..3600) frames around the vertical axis into the folder -o (new, empty or "
-                       "an earlier turntable, which is replaced)");
+        cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")
+            ->required();
+        cmd.add_option("--save-scene", c.saveScene,
+                       "Save everything needed to reproduce the image as JSON");
+        cmd.add_option(
+            "--turntable", c.turntable,
+            "Render N (1..3600) frames around the vertical axis into the folder -o (new, empty or "
+            "an earlier turntable, which is replaced)");
         cmd.add_option("--gif", c.gif,
-                       "With --turntable: also write the frames as a looping animated GIF (10 frames a second, "
+                       "With --turntable: also write the frames as a looping animated GIF (10 "
+                       "frames a second, "
                        "256 colours per frame, flattened over black)");
     }
 }

@@ -2,8 +2,9 @@
 // appearance and camera options. Flags map to render::RenderOptions; the library does the rest.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <lucent/render/render_options.h>
+
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
@@ -13,13 +14,15 @@ namespace lucent::cli {
 
 struct RenderCli {
     InputOptions input;
-    std::string output, preset, tf, mode, iso, size = "512x512", view = "anterior", crop, background, scene,
-        saveScene, interpolation = "trilinear", planesPoint, planesWindow, gif;
+    std::string output, preset, tf, mode, iso,
+        size = "512x512", view = "anterior", crop, background, scene, saveScene,
+        interpolation = "trilinear", planesPoint, planesWindow, gif;
     std::vector<std::string> clip;
-    double azimuth = 0, elevation = 0, roll = 0, zoom = 1, dolly = 1, viewAngle = 30, sampleDistance = 0,
-           shift = 0, ambient = 0, diffuse = 0, specular = 0, specularPower = 0, earlyTermination = 0.99;
-    bool parallel = false, noShade = false, transparent = false, reference = false, noJitter = false,
-         planesOnly = false;
+    double azimuth = 0, elevation = 0, roll = 0, zoom = 1, dolly = 1, viewAngle = 30,
+           sampleDistance = 0, shift = 0, ambient = 0, diffuse = 0, specular = 0, specularPower = 0,
+           earlyTermination = 0.99;
+    bool parallel = false, noShade = false, transparent = false, reference = false,
+         noJitter = false, planesOnly = false;
     int turntable = 0;
 };
 

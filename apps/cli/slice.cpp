@@ -12,8 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <tuple>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "slice_options.h"
 
@@ -140,8 +140,7 @@ int runSliceCommand(const SliceCommand& c) {
     if (png) {
         std::vector<std::uint8_t> gray = mpr::windowImage(*image, *window);
         if (invert) {
-            for (std::uint8_t& g : gray)
-                g = std::uint8_t(255 - g);
+            for (std::uint8_t& g : gray) g = std::uint8_t(255 - g);
         }
         if (c.slice.labels) {
             mpr::EdgeLabels labels = mpr::edgeLabels(image->geometry.u, image->geometry.v);
@@ -207,8 +206,9 @@ void addSliceOptions(CLI::App& cmd, SliceCliOptions& o) {
     cmd.add_option("--curve", o.curve,
                    "Curved reformation along the polyline in this JSON file "
                    "({\"points\": [[x,y,z], ...]}, LPS mm)");
-    o.curveWidthOpt = cmd.add_option(
-        "--width", o.curveWidthMm, "Curved reformation: width across the curve in mm, > 0 (default 60)");
+    o.curveWidthOpt =
+        cmd.add_option("--width", o.curveWidthMm,
+                       "Curved reformation: width across the curve in mm, > 0 (default 60)");
     cmd.add_flag("--labels", o.labels, "Draw orientation labels (A/P, L/R, S/I) on a PNG");
 }
 
@@ -260,7 +260,8 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
     int width = 0, height = 0;
     if (!o.size.empty()) {
         auto size = render::parseSize(o.size);  // the same limit as mpr::kMaxSliceSide
-        if (!size) return std::move(size).error();
+        if (!size)
+            return std::move(size).error();
         std::tie(width, height) = *size;
     }
     const double background = range.min;

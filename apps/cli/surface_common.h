@@ -1,10 +1,11 @@
 // Options and pipeline shared by `lucent surface` and `lucent bench surface`.
 #pragma once
 
+#include <lucent/surface/mesh.h>
+
 #include <string>
 
 #include "cli_common.h"
-#include <lucent/surface/mesh.h>
 
 namespace lucent::cli {
 
@@ -26,6 +27,8 @@ void addSurfaceOptions(CLI::App& command, SurfaceOptions& options);
 Result<void> validateSurfaceOptions(const SurfaceOptions& options);
 
 // Extraction plus the requested post-processing; `progress` covers the extraction.
-Result<surface::Mesh> buildSurface(const Volume& volume, const SurfaceOptions& options, const ProgressFn& progress);
+Result<surface::Mesh> buildSurface(const Volume& volume,
+                                   const SurfaceOptions& options,
+                                   const ProgressFn& progress);
 
 }  // namespace lucent::cli

@@ -22,9 +22,10 @@ int runView(const std::vector<std::string>& args) {
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
     const std::filesystem::path viewer = self.parent_path() / "lucent-view";
     if (ec || !std::filesystem::exists(viewer)) {
-        std::fprintf(stderr,
-                     "lucent: the viewer was not built (no lucent-view next to lucent; install qt6-base-dev "
-                     "and rebuild)\n");
+        std::fprintf(
+            stderr,
+            "lucent: the viewer was not built (no lucent-view next to lucent; install qt6-base-dev "
+            "and rebuild)\n");
         return 3;
     }
     const std::string program = viewer.string();
@@ -42,7 +43,8 @@ int runView(const std::vector<std::string>& args) {
 }  // namespace
 
 void registerView(CLI::App& app) {
-    auto* cmd = app.add_subcommand("view", "Open the Qt viewer (lucent-view); --screenshot OUT.png renders headless");
+    auto* cmd = app.add_subcommand(
+        "view", "Open the Qt viewer (lucent-view); --screenshot OUT.png renders headless");
     // Everything after `view` belongs to lucent-view, which parses it itself.
     cmd->prefix_command();
     cmd->set_help_flag();

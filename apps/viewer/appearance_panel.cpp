@@ -1,5 +1,7 @@
 #include "appearance_panel.h"
 
+#include <lucent/transfer/presets.h>
+
 #include <QColorDialog>
 #include <QFormLayout>
 #include <QGridLayout>
@@ -7,11 +9,8 @@
 #include <QHBoxLayout>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
-
 #include <algorithm>
 #include <cmath>
-
-#include <lucent/transfer/presets.h>
 
 namespace lucent::viewer {
 
@@ -46,34 +45,46 @@ QWidget* sliderRow(QWidget* parent, QSlider* slider, QLabel* label) {
 }
 
 // Ambient, diffuse and specular are 0..1 in hundredths; the specular power is 1..128.
-double lightingValue(int which, int position) { return which == 3 ? double(position) : position / 100.0; }
+double lightingValue(int which, int position) {
+    return which == 3 ? double(position) : position / 100.0;
+}
 int lightingPosition(int which, double value) {
     return int(std::lround(which == 3 ? value : value * 100.0));
 }
 double shadingTerm(const transfer::Shading& s, int which) {
     switch (which) {
-        case 0: return s.ambient;
-        case 1: return s.diffuse;
-        case 2: return s.specular;
-        default: return s.specularPower;
+        case 0:
+            return s.ambient;
+        case 1:
+            return s.diffuse;
+        case 2:
+            return s.specular;
+        default:
+            return s.specularPower;
     }
 }
 
 QColor toQColor(const std::array<double, 3>& rgb) {
-    return QColor::fromRgbF(float(std::clamp(rgb[0], 0.0, 1.0)), float(std::clamp(rgb[1], 0.0, 1.0)),
+    return QColor::fromRgbF(float(std::clamp(rgb[0], 0.0, 1.0)),
+                            float(std::clamp(rgb[1], 0.0, 1.0)),
                             float(std::clamp(rgb[2], 0.0, 1.0)));
 }
 
 void setSwatch(QPushButton* button, const QColor& c) {
-    button->setStyleSheet(QString("QPushButton { background-color: %1; border: 1px solid #444; min-height: 18px; }")
-                              .arg(c.name()));
+    button->setStyleSheet(
+        QString("QPushButton { background-color: %1; border: 1px solid #444; min-height: 18px; }")
+            .arg(c.name()));
 }
 
 // On a slider: the change while it is dragged is coarse, the release and any other change full.
 template <class F>
-void connectSlider(QSlider* slider, QObject* context, F onValue, std::function<void(bool)> changed) {
+void connectSlider(QSlider* slider,
+                   QObject* context,
+                   F onValue,
+                   std::function<void(bool)> changed) {
     QObject::connect(slider, &QSlider::valueChanged, context, [slider, onValue, changed](int v) {
-        if (onValue(v)) changed(!slider->isSliderDown());
+        if (onValue(v))
+            changed(!slider->isSliderDown());
     });
     QObject::connect(slider, &QSlider::sliderReleased, context, [changed] { changed(true); });
 }
@@ -99,7 +110,8 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     shiftBox_->setRange(-5000, 5000);
     shiftBox_->setSingleStep(10);
     shiftBox_->setKeyboardTracking(false);
-    shiftBox_->setToolTip("slides the preset's transfer function along the value axis (reloads the curves)");
+    shiftBox_->setToolTip(
+        "slides the preset's transfer function along the value axis (reloads the curves)");
     presetInfo_ = new QLabel(look);
     presetInfo_->setWordWrap(true);
     presetInfo_->setStyleSheet("color: gray;");
@@ -162,7 +174,8 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     for (int k = 0; k < 4; ++k) {
         lighting_[std::size_t(k)] = k == 3 ? makeSlider(shade, 1, 128) : makeSlider(shade, 0, 100);
         lightingLabel_[std::size_t(k)] = valueLabel(shade);
-        shadeForm->addRow(kLightingNames[k], sliderRow(shade, lighting_[std::size_t(k)], lightingLabel_[std::size_t(k)]));
+        shadeForm->addRow(kLightingNames[k], sliderRow(shade, lighting_[std::size_t(k)],
+                                                       lightingLabel_[std::size_t(k)]));
     }
     outer->addWidget(shade);
 
@@ -192,31 +205,36 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         viewForm->addRow(QString("Crop %1").arg(kAxisNames[a]), cell);
     }
     planesBox_ = new QCheckBox("Planes in 3D", view);
-    planesBox_->setToolTip("the axial, coronal and sagittal planes through the crosshair, drawn in "
-                           "the 3D view (composite and isosurface modes)");
+    planesBox_->setToolTip(
+        "the axial, coronal and sagittal planes through the crosshair, drawn in "
+        "the 3D view (composite and isosurface modes)");
     viewForm->addRow(planesBox_);
     outer->addWidget(view);
     outer->addStretch(1);
 
     pickColor = [this](const QColor& initial) -> std::optional<QColor> {
         const QColor c = QColorDialog::getColor(initial, this, "Isosurface colour");
-        if (!c.isValid()) return std::nullopt;
+        if (!c.isValid())
+            return std::nullopt;
         return c;
     };
 
     // ---- behaviour
     QObject::connect(presetBox_, &QComboBox::currentIndexChanged, this, [this](int) {
-        if (updating_) return;
+        if (updating_)
+            return;
         reloadFromPreset();
         changed(true);
     });
     QObject::connect(shiftBox_, &QDoubleSpinBox::valueChanged, this, [this](double) {
-        if (updating_) return;
+        if (updating_)
+            return;
         reloadFromPreset();
         changed(true);
     });
     QObject::connect(modeBox_, &QComboBox::currentIndexChanged, this, [this](int) {
-        if (updating_) return;
+        if (updating_)
+            return;
         updateEnabled();
         changed(true);
     });
@@ -227,28 +245,41 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     editor_->onChanged = [this](bool final) { editorChanged(final); };
 
     QObject::connect(isoBox_, &QComboBox::currentIndexChanged, this, [this](int) {
-        if (!updating_) syncIsoWidgets();
+        if (!updating_)
+            syncIsoWidgets();
     });
-    connectSlider(isoValue_, this, [this](int v) {
-        if (updating_) return false;
-        editIso([this, v](transfer::IsoSurfaceStyle& s) { s.value = isoSliderValue(v); });
-        return true;
-    }, emitChanged);
-    connectSlider(isoOpacity_, this, [this](int v) {
-        if (updating_) return false;
-        editIso([v](transfer::IsoSurfaceStyle& s) { s.opacity = v / 100.0; });
-        return true;
-    }, emitChanged);
+    connectSlider(
+        isoValue_, this,
+        [this](int v) {
+            if (updating_)
+                return false;
+            editIso([this, v](transfer::IsoSurfaceStyle& s) { s.value = isoSliderValue(v); });
+            return true;
+        },
+        emitChanged);
+    connectSlider(
+        isoOpacity_, this,
+        [this](int v) {
+            if (updating_)
+                return false;
+            editIso([v](transfer::IsoSurfaceStyle& s) { s.opacity = v / 100.0; });
+            return true;
+        },
+        emitChanged);
     QObject::connect(isoColor_, &QPushButton::clicked, this, [this] {
         const int i = isoBox_->currentIndex();
-        if (i < 0 || std::size_t(i) >= appearance_.isosurfaces.size() || !pickColor) return;
+        if (i < 0 || std::size_t(i) >= appearance_.isosurfaces.size() || !pickColor)
+            return;
         if (auto c = pickColor(toQColor(appearance_.isosurfaces[std::size_t(i)].rgb))) {
-            editIso([&](transfer::IsoSurfaceStyle& s) { s.rgb = {c->redF(), c->greenF(), c->blueF()}; });
+            editIso([&](transfer::IsoSurfaceStyle& s) {
+                s.rgb = {c->redF(), c->greenF(), c->blueF()};
+            });
             changed(true);
         }
     });
     QObject::connect(isoAdd_, &QPushButton::clicked, this, [this] {
-        if (!range_) return;
+        if (!range_)
+            return;
         transfer::IsoSurfaceStyle s;
         s.value = (range_->min + range_->max) / 2;
         s.rgb = appearance_.color.evaluate(s.value);
@@ -266,7 +297,8 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     });
     QObject::connect(isoRemove_, &QPushButton::clicked, this, [this] {
         const int i = isoBox_->currentIndex();
-        if (i < 0 || appearance_.isosurfaces.size() <= 1) return;  // the mode needs a surface
+        if (i < 0 || appearance_.isosurfaces.size() <= 1)
+            return;  // the mode needs a surface
         isoValues_.clear();
         appearance_.isosurfaces.erase(appearance_.isosurfaces.begin() + i);
         edited_ = true;
@@ -275,7 +307,8 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     });
 
     QObject::connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
-        if (updating_) return;
+        if (updating_)
+            return;
         noShade_ = !on;
         if (on && !appearance_.shading.enabled) {  // a preset without shading: turn it on inline
             appearance_.shading.enabled = true;
@@ -285,43 +318,58 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         changed(true);
     });
     for (int k = 0; k < 4; ++k) {
-        connectSlider(lighting_[std::size_t(k)], this, [this, k](int v) {
-            if (updating_) return false;
-            lightingOverride_[std::size_t(k)] = lightingValue(k, v);
-            updateLabels();
-            return true;
-        }, emitChanged);
-    }
-    connectSlider(quality_, this, [this](int v) {
-        if (updating_) return false;
-        sampleDistanceMm_ = v == kQualityDefault ? 0.0 : std::pow(2.0, (kQualityDefault - v) / 2.0) * defaultSampleDistanceMm();
-        updateLabels();
-        return true;
-    }, emitChanged);
-    for (int a = 0; a < 3; ++a) {
-        for (int end = 0; end < 2; ++end) {
-            connectSlider(crop_[std::size_t(2 * a + end)], this, [this, a, end](int v) {
-                if (updating_ || !volume_) return false;
-                QSlider* other = crop_[std::size_t(2 * a + 1 - end)];
-                if ((end == 0 && v > other->value()) || (end == 1 && v < other->value())) {
-                    const QSignalBlocker block(other);  // the ends never cross
-                    other->setValue(v);
-                }
-                render::CropBox box;
-                bool full = true;
-                for (int b = 0; b < 3; ++b) {
-                    box.lower[b] = crop_[std::size_t(2 * b)]->value();
-                    box.upper[b] = crop_[std::size_t(2 * b + 1)]->value();
-                    full = full && box.lower[b] == 0 && box.upper[b] == volume_->dims()[b] - 1;
-                }
-                cropBox_ = full ? std::nullopt : std::optional(box);
+        connectSlider(
+            lighting_[std::size_t(k)], this,
+            [this, k](int v) {
+                if (updating_)
+                    return false;
+                lightingOverride_[std::size_t(k)] = lightingValue(k, v);
                 updateLabels();
                 return true;
-            }, emitChanged);
+            },
+            emitChanged);
+    }
+    connectSlider(
+        quality_, this,
+        [this](int v) {
+            if (updating_)
+                return false;
+            sampleDistanceMm_ = v == kQualityDefault ? 0.0
+                                                     : std::pow(2.0, (kQualityDefault - v) / 2.0) *
+                                                           defaultSampleDistanceMm();
+            updateLabels();
+            return true;
+        },
+        emitChanged);
+    for (int a = 0; a < 3; ++a) {
+        for (int end = 0; end < 2; ++end) {
+            connectSlider(
+                crop_[std::size_t(2 * a + end)], this,
+                [this, a, end](int v) {
+                    if (updating_ || !volume_)
+                        return false;
+                    QSlider* other = crop_[std::size_t(2 * a + 1 - end)];
+                    if ((end == 0 && v > other->value()) || (end == 1 && v < other->value())) {
+                        const QSignalBlocker block(other);  // the ends never cross
+                        other->setValue(v);
+                    }
+                    render::CropBox box;
+                    bool full = true;
+                    for (int b = 0; b < 3; ++b) {
+                        box.lower[b] = crop_[std::size_t(2 * b)]->value();
+                        box.upper[b] = crop_[std::size_t(2 * b + 1)]->value();
+                        full = full && box.lower[b] == 0 && box.upper[b] == volume_->dims()[b] - 1;
+                    }
+                    cropBox_ = full ? std::nullopt : std::optional(box);
+                    updateLabels();
+                    return true;
+                },
+                emitChanged);
         }
     }
     QObject::connect(planesBox_, &QCheckBox::toggled, this, [this](bool on) {
-        if (updating_) return;
+        if (updating_)
+            return;
         planes_ = on;
         changed(true);
     });
@@ -331,11 +379,13 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
 
 AppearancePanel::~AppearancePanel() {
     histogramGeneration_.fetch_add(1);
-    if (histogramThread_.joinable()) histogramThread_.join();
+    if (histogramThread_.joinable())
+        histogramThread_.join();
 }
 
 void AppearancePanel::changed(bool full) {
-    if (!updating_ && onChanged) onChanged(full);
+    if (!updating_ && onChanged)
+        onChanged(full);
 }
 
 void AppearancePanel::setVolume(std::shared_ptr<const Volume> volume) {
@@ -343,7 +393,8 @@ void AppearancePanel::setVolume(std::shared_ptr<const Volume> volume) {
     range_ = volume_ ? std::optional(volume_->range()) : std::nullopt;
     guess_ = volume_ ? guessModality(*volume_, *range_) : ModalityGuess{};
     editor_->setHistogram(std::nullopt);
-    if (volume_) startHistogram();
+    if (volume_)
+        startHistogram();
     updateCropRanges();
     if (optionsPending_) {
         // A scene's choices were set before its volume: resolve them for it.
@@ -376,12 +427,17 @@ void AppearancePanel::setVolume(std::shared_ptr<const Volume> volume) {
 
 void AppearancePanel::startHistogram() {
     const std::uint64_t gen = histogramGeneration_.fetch_add(1) + 1;
-    if (histogramThread_.joinable()) histogramThread_.join();
+    if (histogramThread_.joinable())
+        histogramThread_.join();
     histogramThread_ = std::thread([this, gen, volume = volume_] {
         auto histogram = std::make_shared<Histogram>(volume->histogram(256));
-        QMetaObject::invokeMethod(this, [this, gen, histogram] {
-            if (gen == histogramGeneration_.load()) editor_->setHistogram(*histogram);
-        }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, histogram] {
+                if (gen == histogramGeneration_.load())
+                    editor_->setHistogram(*histogram);
+            },
+            Qt::QueuedConnection);
     });
 }
 
@@ -397,7 +453,8 @@ void AppearancePanel::reloadFromPreset(bool keepSceneChoices) {
         return;
     }
     std::string name = presetBox_->currentData().toString().toStdString();
-    if (name.empty()) name = transfer::presetForModality(guess_.modality);
+    if (name.empty())
+        name = transfer::presetForModality(guess_.modality);
     auto preset = transfer::loadPreset(name);
     if (!preset) {
         presetError_ = preset.error().message;
@@ -435,17 +492,23 @@ void AppearancePanel::updatePresetInfo() {
     const std::string picked = transfer::presetForModality(guess_.modality);
     std::string name = presetBox_->currentData().toString().toStdString();
     const bool automatic = name.empty();
-    if (automatic) name = picked;
-    if (edited_ && !appearance_.name.empty()) name = appearance_.name;
-    QString text = QString("%1: %2").arg(QString::fromStdString(name), QString::fromStdString(appearance_.description));
-    if (edited_) text += " (edited)";
-    if (automatic && name == picked) text += QString("\nautomatic for %1").arg(QString::fromStdString(guess_.describe()));
+    if (automatic)
+        name = picked;
+    if (edited_ && !appearance_.name.empty())
+        name = appearance_.name;
+    QString text = QString("%1: %2").arg(QString::fromStdString(name),
+                                         QString::fromStdString(appearance_.description));
+    if (edited_)
+        text += " (edited)";
+    if (automatic && name == picked)
+        text += QString("\nautomatic for %1").arg(QString::fromStdString(guess_.describe()));
     presetInfo_->setText(text);
 }
 
 void AppearancePanel::editIso(const std::function<void(transfer::IsoSurfaceStyle&)>& edit) {
     const int i = isoBox_->currentIndex();
-    if (i < 0 || std::size_t(i) >= appearance_.isosurfaces.size()) return;
+    if (i < 0 || std::size_t(i) >= appearance_.isosurfaces.size())
+        return;
     isoValues_.clear();
     edit(appearance_.isosurfaces[std::size_t(i)]);
     edited_ = true;
@@ -467,11 +530,13 @@ void AppearancePanel::setOptions(const render::RenderOptions& o) {
     shiftBox_->setValue(o.appearance ? 0.0 : o.shiftHu);
     updating_ = false;
     edited_ = o.appearance.has_value();
-    if (edited_) presetError_.clear();
+    if (edited_)
+        presetError_.clear();
     isoValues_ = o.isoValues;
     if (o.appearance) {
         appearance_ = *o.appearance;
-        if (appearance_.relativeToRange && range_) appearance_ = appearance_.resolvedFor(*range_);
+        if (appearance_.relativeToRange && range_)
+            appearance_ = appearance_.resolvedFor(*range_);
         if (!isoValues_.empty()) {
             // The scene's iso list as the appearance's surfaces, styled as buildScene styles it.
             std::vector<double> values = isoValues_;
@@ -500,7 +565,8 @@ void AppearancePanel::setOptions(const render::RenderOptions& o) {
         syncWidgets();
         return;
     }
-    if (!edited_) reloadFromPreset(true);
+    if (!edited_)
+        reloadFromPreset(true);
     syncWidgets();
 }
 
@@ -532,33 +598,40 @@ void AppearancePanel::applyTo(render::RenderOptions& o) const {
 
 void AppearancePanel::setPlanesPoint(const Vec3d& pointMm, bool notify) {
     planesPoint_ = pointMm;
-    if (planes_ && notify) changed(true);
+    if (planes_ && notify)
+        changed(true);
 }
 
 std::string AppearancePanel::effectiveMode() const {
     std::string mode = modeBox_->currentData().toString().toStdString();
-    if (mode.empty()) mode = appearance_.defaultMode;
+    if (mode.empty())
+        mode = appearance_.defaultMode;
     return mode.empty() ? "composite" : mode;
 }
 
 double AppearancePanel::defaultSampleDistanceMm() const {
-    if (!volume_) return 0;
+    if (!volume_)
+        return 0;
     const Vec3d& s = volume_->spacingMm();
     return 0.5 * std::min({s.x, s.y, s.z});
 }
 
 double AppearancePanel::isoSliderValue(int position) const {
-    if (!range_) return 0;
+    if (!range_)
+        return 0;
     return range_->min + (range_->max - range_->min) * position / double(kIsoSteps);
 }
 
 int AppearancePanel::isoSliderPosition(double value) const {
-    if (!range_ || !(range_->max > range_->min)) return 0;
-    return int(std::lround(std::clamp((value - range_->min) / (range_->max - range_->min), 0.0, 1.0) * kIsoSteps));
+    if (!range_ || !(range_->max > range_->min))
+        return 0;
+    return int(std::lround(
+        std::clamp((value - range_->min) / (range_->max - range_->min), 0.0, 1.0) * kIsoSteps));
 }
 
 void AppearancePanel::updateCropRanges() {
-    const QSignalBlocker b0(crop_[0]), b1(crop_[1]), b2(crop_[2]), b3(crop_[3]), b4(crop_[4]), b5(crop_[5]);
+    const QSignalBlocker b0(crop_[0]), b1(crop_[1]), b2(crop_[2]), b3(crop_[3]), b4(crop_[4]),
+        b5(crop_[5]);
     for (int a = 0; a < 3; ++a) {
         const int n = volume_ ? int(volume_->dims()[a]) : 1;
         crop_[std::size_t(2 * a)]->setRange(0, n - 1);
@@ -574,7 +647,9 @@ void AppearancePanel::syncIsoWidgets() {
         const QSignalBlocker block(isoBox_);
         isoBox_->clear();
         for (std::size_t i = 0; i < appearance_.isosurfaces.size(); ++i) {
-            isoBox_->addItem(QString("surface %1 at %2").arg(i + 1).arg(appearance_.isosurfaces[i].value, 0, 'g', 5));
+            isoBox_->addItem(QString("surface %1 at %2")
+                                 .arg(i + 1)
+                                 .arg(appearance_.isosurfaces[i].value, 0, 'g', 5));
         }
         isoBox_->setCurrentIndex(std::min(current, isoBox_->count() - 1));
     }
@@ -586,7 +661,9 @@ void AppearancePanel::syncIsoWidgets() {
         isoOpacity_->setValue(int(std::lround(s.opacity * 100)));
         setSwatch(isoColor_, toQColor(s.rgb));
     }
-    for (QWidget* w : std::initializer_list<QWidget*>{isoValue_, isoOpacity_, isoColor_, isoRemove_}) w->setEnabled(has);
+    for (QWidget* w :
+         std::initializer_list<QWidget*>{isoValue_, isoOpacity_, isoColor_, isoRemove_})
+        w->setEnabled(has);
     updating_ = was;
     updateLabels();
 }
@@ -594,11 +671,13 @@ void AppearancePanel::syncIsoWidgets() {
 void AppearancePanel::syncWidgets() {
     const bool was = updating_;
     updating_ = true;
-    if (range_) editor_->setDomain(range_->min, range_->max);
+    if (range_)
+        editor_->setDomain(range_->min, range_->max);
     editor_->setFunctions(appearance_.scalarOpacity, appearance_.color);
     shadingBox_->setChecked(appearance_.shading.enabled && !noShade_);
     for (int k = 0; k < 4; ++k) {
-        const double v = lightingOverride_[std::size_t(k)].value_or(shadingTerm(appearance_.shading, k));
+        const double v =
+            lightingOverride_[std::size_t(k)].value_or(shadingTerm(appearance_.shading, k));
         lighting_[std::size_t(k)]->setValue(lightingPosition(k, v));
     }
     const double base = defaultSampleDistanceMm();
@@ -610,7 +689,8 @@ void AppearancePanel::syncWidgets() {
     for (int a = 0; a < 3; ++a) {
         const int n = volume_ ? int(volume_->dims()[a]) : 1;
         const int lo = cropBox_ ? int(std::clamp<std::int64_t>(cropBox_->lower[a], 0, n - 1)) : 0;
-        const int hi = cropBox_ ? int(std::clamp<std::int64_t>(cropBox_->upper[a], lo, n - 1)) : n - 1;
+        const int hi =
+            cropBox_ ? int(std::clamp<std::int64_t>(cropBox_->upper[a], lo, n - 1)) : n - 1;
         crop_[std::size_t(2 * a)]->setValue(lo);
         crop_[std::size_t(2 * a + 1)]->setValue(hi);
     }
@@ -624,7 +704,8 @@ void AppearancePanel::syncWidgets() {
 void AppearancePanel::updateLabels() {
     for (int k = 0; k < 4; ++k) {
         const double v = lightingValue(k, lighting_[std::size_t(k)]->value());
-        lightingLabel_[std::size_t(k)]->setText(k == 3 ? QString::number(v, 'f', 0) : QString::number(v, 'f', 2));
+        lightingLabel_[std::size_t(k)]->setText(k == 3 ? QString::number(v, 'f', 0)
+                                                       : QString::number(v, 'f', 2));
     }
     const double step = sampleDistanceMm_ > 0 ? sampleDistanceMm_ : defaultSampleDistanceMm();
     qualityLabel_->setText(volume_ ? QString("%1 mm").arg(step, 0, 'g', 3) : QString("-"));
@@ -633,8 +714,10 @@ void AppearancePanel::updateLabels() {
         const int hi = crop_[std::size_t(2 * a + 1)]->value();
         const double sp = volume_ ? volume_->spacingMm()[a] : 1.0;
         cropLabel_[std::size_t(a)]->setText(QString("%1..%2  (%3..%4 mm)")
-                                                .arg(lo).arg(hi)
-                                                .arg(lo * sp, 0, 'f', 0).arg(hi * sp, 0, 'f', 0));
+                                                .arg(lo)
+                                                .arg(hi)
+                                                .arg(lo * sp, 0, 'f', 0)
+                                                .arg(hi * sp, 0, 'f', 0));
     }
     const int i = isoBox_->currentIndex();
     if (i >= 0 && std::size_t(i) < appearance_.isosurfaces.size()) {

@@ -11,6 +11,11 @@
 // preset or the shift reloads the curves from the preset.
 #pragma once
 
+#include <lucent/render/render_options.h>
+#include <lucent/transfer/appearance.h>
+#include <lucent/volume/modality_guess.h>
+#include <lucent/volume/volume.h>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -18,7 +23,6 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QWidget>
-
 #include <array>
 #include <atomic>
 #include <functional>
@@ -27,11 +31,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <lucent/render/render_options.h>
-#include <lucent/transfer/appearance.h>
-#include <lucent/volume/modality_guess.h>
-#include <lucent/volume/volume.h>
 
 #include "tf_editor.h"
 
@@ -83,7 +82,9 @@ public:
     // multiplies it by sqrt(2).
     QSlider* qualitySlider() const { return quality_; }
     // Crop: voxel index sliders, axis 0..2, lower or upper end.
-    QSlider* cropSlider(int axis, bool upper) const { return crop_[std::size_t(2 * axis + (upper ? 1 : 0))]; }
+    QSlider* cropSlider(int axis, bool upper) const {
+        return crop_[std::size_t(2 * axis + (upper ? 1 : 0))];
+    }
     QCheckBox* planesBox() const { return planesBox_; }
     QComboBox* isoSurfaceBox() const { return isoBox_; }
     QSlider* isoValueSlider() const { return isoValue_; }
@@ -94,7 +95,7 @@ private:
     // keepSceneChoices: keep the shading overrides and iso list setOptions() gave.
     void reloadFromPreset(bool keepSceneChoices = false);
     void editorChanged(bool final);
-    void syncWidgets();        // every control from the state (no onChanged)
+    void syncWidgets();  // every control from the state (no onChanged)
     void syncIsoWidgets();
     void updateLabels();
     void updatePresetInfo();
@@ -112,9 +113,9 @@ private:
     ModalityGuess guess_;  // what "automatic" picks the preset for
     transfer::Appearance appearance_;
     bool edited_ = false;
-    std::string presetError_;  // the preset failed to load: shown instead of its description
-    bool optionsPending_ = false;  // setOptions() before setVolume(): keep them for the volume
-    bool updating_ = false;        // widgets being set from the state: no onChanged
+    std::string presetError_;        // the preset failed to load: shown instead of its description
+    bool optionsPending_ = false;    // setOptions() before setVolume(): keep them for the volume
+    bool updating_ = false;          // widgets being set from the state: no onChanged
     std::vector<double> isoValues_;  // a scene's "iso" list without an inline appearance
     bool noShade_ = false;
     std::array<std::optional<double>, 4> lightingOverride_;

@@ -3,7 +3,6 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,7 +28,8 @@ constexpr int kRefineDelayMs = 150;
 
 std::int64_t nowNs() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch()).count();
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 }  // namespace
 
@@ -95,21 +95,25 @@ void RenderView::resetView() {
     panRightMm_ = 0;
     panUpMm_ = 0;
     request(true);
-    if (onViewChanged) onViewChanged();
+    if (onViewChanged)
+        onViewChanged();
 }
 
 double RenderView::mmPerPixelAtFocus() const {
-    if (!volume_) return 0;
+    if (!volume_)
+        return 0;
     const render::RenderOptions o = currentOptions();
     const render::Camera c = render::cameraFor(*volume_, o);
     const double halfHeightMm = c.parallel
-        ? c.parallelScale
-        : length(c.focalPoint - c.position) * std::tan(c.viewAngleDeg * 3.14159265358979323846 / 360.0);
+                                    ? c.parallelScale
+                                    : length(c.focalPoint - c.position) *
+                                          std::tan(c.viewAngleDeg * 3.14159265358979323846 / 360.0);
     return 2 * halfHeightMm / double(o.height);
 }
 
 void RenderView::pan(double dxPixels, double dyPixels, bool coarse) {
-    if (!volume_) return;
+    if (!volume_)
+        return;
     // Moving the camera right moves the picture left: the camera goes against the mouse.
     const double mm = mmPerPixelAtFocus();
     panRightMm_ -= dxPixels * mm;
@@ -131,7 +135,8 @@ void RenderView::orbit(double dAzimuthDeg, double dElevationDeg, bool coarse) {
     } else {
         request(true);
     }
-    if (onViewChanged) onViewChanged();
+    if (onViewChanged)
+        onViewChanged();
 }
 
 render::RenderOptions RenderView::currentOptions() const {
@@ -159,11 +164,13 @@ render::RenderOptions RenderView::currentOptions() const {
 }
 
 bool RenderView::idle() const {
-    return volume_ && shownFull_ && shownGeneration_ == generation_.load() && !refineTimer_.isActive();
+    return volume_ && shownFull_ && shownGeneration_ == generation_.load() &&
+           !refineTimer_.isActive();
 }
 
 void RenderView::request(bool full) {
-    if (!volume_) return;
+    if (!volume_)
+        return;
     Request r;
     r.volume = volume_;
     r.options = currentOptions();
@@ -173,7 +180,8 @@ void RenderView::request(bool full) {
     {
         std::lock_guard lock(mutex_);
         r.generation = generation_.fetch_add(1) + 1;
-        if (full) cancelBelow_.store(r.generation);
+        if (full)
+            cancelBelow_.store(r.generation);
         pending_ = std::move(r);
     }
     wake_.notify_all();
@@ -199,15 +207,19 @@ void RenderView::workerLoop() {
         {
             std::unique_lock lock(mutex_);
             wake_.wait(lock, [this] { return quit_ || pending_.has_value(); });
-            if (quit_) return;
+            if (quit_)
+                return;
             r = std::move(*pending_);
             pending_.reset();
         }
         const std::uint64_t gen = r.generation;
         const auto fail = [&](std::string e) {
-            QMetaObject::invokeMethod(this, [this, gen, full = r.full, ns = r.requestedNs, e] {
-                deliver(gen, full, QImage(), {}, 0, ns, e);
-            }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this, gen, full = r.full, ns = r.requestedNs, e] {
+                    deliver(gen, full, QImage(), {}, 0, ns, e);
+                },
+                Qt::QueuedConnection);
         };
         if (!cached || cachedRevision != r.sceneRevision || cachedVolume != r.volume) {
             cached.reset();
@@ -243,37 +255,51 @@ void RenderView::workerLoop() {
             fail(result.error().describe());
             continue;
         }
-        if (result->cancelled) continue;
+        if (result->cancelled)
+            continue;
         if (!r.full) {
             // Adapt the next coarse frame's resolution to the time this one took.
             const double took = result->stats.milliseconds;
             int d = coarseDownscale_.load();
-            if (took > 1.4 * kCoarseTargetMs && d < kCoarseDownscaleMax) ++d;
-            else if (took < 0.5 * kCoarseTargetMs && d > kCoarseDownscaleMin) --d;
+            if (took > 1.4 * kCoarseTargetMs && d < kCoarseDownscaleMax)
+                ++d;
+            else if (took < 0.5 * kCoarseTargetMs && d > kCoarseDownscaleMin)
+                --d;
             coarseDownscale_.store(d);
         }
         const auto& img = result->image;
-        const QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
+        const QImage qimg(img.rgba.data(), img.width, img.height, img.width * 4,
+                          QImage::Format_RGBA8888);
         // Converted here to the format the painter blits without a per-paint conversion (opaque
         // frames: RGB32; transparent ones: premultiplied), which is also the deep copy.
         QImage copy = qimg.convertToFormat(cached->scene.transparentBackground
                                                ? QImage::Format_ARGB32_Premultiplied
                                                : QImage::Format_RGB32);
         if (copy.width() != r.options.width || copy.height() != r.options.height) {
-            copy = copy.scaled(r.options.width, r.options.height, Qt::IgnoreAspectRatio, Qt::SmoothTransformation);
+            copy = copy.scaled(r.options.width, r.options.height, Qt::IgnoreAspectRatio,
+                               Qt::SmoothTransformation);
         }
         const render::Camera camera = cached->scene.camera;
         const double ms = result->stats.milliseconds;
-        QMetaObject::invokeMethod(this, [this, gen, full = r.full, copy, camera, ms, ns = r.requestedNs] {
-            deliver(gen, full, copy, camera, ms, ns, {});
-        }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, full = r.full, copy, camera, ms, ns = r.requestedNs] {
+                deliver(gen, full, copy, camera, ms, ns, {});
+            },
+            Qt::QueuedConnection);
     }
 }
 
-void RenderView::deliver(std::uint64_t generation, bool full, QImage image, render::Camera camera,
-                         double ms, std::int64_t requestedNs, std::string error) {
+void RenderView::deliver(std::uint64_t generation,
+                         bool full,
+                         QImage image,
+                         render::Camera camera,
+                         double ms,
+                         std::int64_t requestedNs,
+                         std::string error) {
     if (full || !error.empty()) {
-        if (generation != generation_.load()) return;  // a newer request is on its way
+        if (generation != generation_.load())
+            return;  // a newer request is on its way
     } else if (generation <= shownGeneration_ || generation < cancelBelow_.load()) {
         return;  // older than what is shown, or superseded by a full request
     }
@@ -287,10 +313,12 @@ void RenderView::deliver(std::uint64_t generation, bool full, QImage image, rend
         lastFrameMs_ = ms;
         lastLatencyMs_ = double(nowNs() - requestedNs) / 1e6;
     }
-    if (full) ++fullFramesShown_;
+    if (full)
+        ++fullFramesShown_;
     ++framesShown_;
     update();
-    if (onFrame) onFrame(full);
+    if (onFrame)
+        onFrame(full);
 }
 
 void RenderView::setMarker(const Vec3d& pointMm) {
@@ -299,7 +327,8 @@ void RenderView::setMarker(const Vec3d& pointMm) {
 }
 
 std::optional<QPointF> RenderView::markerWidgetPos() const {
-    if (!marker_ || image_.isNull()) return std::nullopt;
+    if (!marker_ || image_.isNull())
+        return std::nullopt;
     // The inverse of Camera::generateRay: (u, v) in [-1, 1]^2, u right, v up.
     const render::Camera& c = lastCamera_;
     const double aspect = double(image_.width()) / double(image_.height());
@@ -310,7 +339,8 @@ std::optional<QPointF> RenderView::markerWidgetPos() const {
         u = dot(d, c.right()) / (c.parallelScale * aspect);
         v = dot(d, c.up()) / c.parallelScale;
     } else {
-        if (z <= 1e-9) return std::nullopt;
+        if (z <= 1e-9)
+            return std::nullopt;
         const double t = std::tan(c.viewAngleDeg * 3.14159265358979323846 / 360.0);
         u = dot(d, c.right()) / (z * t * aspect);
         v = dot(d, c.up()) / (z * t);
@@ -320,7 +350,8 @@ std::optional<QPointF> RenderView::markerWidgetPos() const {
 
 void RenderView::paintEvent(QPaintEvent*) {
     QPainter p(this);
-    if (image_.size() != size()) p.fillRect(rect(), Qt::black);  // else the frame covers it
+    if (image_.size() != size())
+        p.fillRect(rect(), Qt::black);  // else the frame covers it
     if (!image_.isNull()) {
         if (image_.size() == size()) {
             p.drawImage(QPoint(0, 0), image_);
@@ -350,15 +381,18 @@ void RenderView::paintEvent(QPaintEvent*) {
 }
 
 void RenderView::resizeEvent(QResizeEvent*) {
-    if (!volume_) return;
+    if (!volume_)
+        return;
     request(false);
     refineTimer_.start();
 }
 
 void RenderView::mousePressEvent(QMouseEvent* event) {
-    if (drag_ != Drag::None) return;  // one drag at a time; its button's release ends it
+    if (drag_ != Drag::None)
+        return;  // one drag at a time; its button's release ends it
     const Qt::MouseButton b = event->button();
-    if (b == Qt::MiddleButton || (b == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier))) {
+    if (b == Qt::MiddleButton ||
+        (b == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier))) {
         drag_ = Drag::Pan;
     } else if (b == Qt::LeftButton) {
         drag_ = Drag::Rotate;
@@ -372,28 +406,30 @@ void RenderView::mousePressEvent(QMouseEvent* event) {
 }
 
 void RenderView::mouseMoveEvent(QMouseEvent* event) {
-    if (drag_ == Drag::None || !(event->buttons() & dragButton_)) return;
+    if (drag_ == Drag::None || !(event->buttons() & dragButton_))
+        return;
     const QPoint pos = event->position().toPoint();
     const QPoint d = pos - lastMouse_;
     lastMouse_ = pos;
-    if (d.isNull()) return;
+    if (d.isNull())
+        return;
     switch (drag_) {
-    case Drag::Zoom:  // up zooms in
-        zoom_ = std::clamp(zoom_ * std::exp(-2.0 * d.y() / std::max(1, height())), 0.1, 20.0);
-        request(false);
-        refineTimer_.start();
-        break;
-    case Drag::Pan:
-        pan(d.x(), d.y(), true);
-        break;
-    case Drag::Rotate: {
-        // Half a turn across the view's width; dragging right turns the volume to the right.
-        const double degPerPixel = 180.0 / std::max(1, width());
-        orbit(-d.x() * degPerPixel, d.y() * degPerPixel, true);
-        break;
-    }
-    case Drag::None:
-        break;
+        case Drag::Zoom:  // up zooms in
+            zoom_ = std::clamp(zoom_ * std::exp(-2.0 * d.y() / std::max(1, height())), 0.1, 20.0);
+            request(false);
+            refineTimer_.start();
+            break;
+        case Drag::Pan:
+            pan(d.x(), d.y(), true);
+            break;
+        case Drag::Rotate: {
+            // Half a turn across the view's width; dragging right turns the volume to the right.
+            const double degPerPixel = 180.0 / std::max(1, width());
+            orbit(-d.x() * degPerPixel, d.y() * degPerPixel, true);
+            break;
+        }
+        case Drag::None:
+            break;
     }
 }
 
@@ -405,11 +441,14 @@ void RenderView::mouseReleaseEvent(QMouseEvent* event) {
     }
 }
 
-void RenderView::mouseDoubleClickEvent(QMouseEvent*) { resetView(); }
+void RenderView::mouseDoubleClickEvent(QMouseEvent*) {
+    resetView();
+}
 
 void RenderView::wheelEvent(QWheelEvent* event) {
     const double steps = event->angleDelta().y() / 120.0;
-    if (steps == 0 || !volume_) return;
+    if (steps == 0 || !volume_)
+        return;
     zoom_ = std::clamp(zoom_ * std::pow(1.1, steps), 0.1, 20.0);
     request(false);
     refineTimer_.start();

@@ -9,11 +9,13 @@
 // pending request is rendered next) instead of every frame being cancelled by the next event.
 #pragma once
 
+#include <lucent/render/render_options.h>
+#include <lucent/volume/volume.h>
+
 #include <QImage>
 #include <QPoint>
 #include <QTimer>
 #include <QWidget>
-
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -23,9 +25,6 @@
 #include <optional>
 #include <string>
 #include <thread>
-
-#include <lucent/render/render_options.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::viewer {
 
@@ -126,8 +125,13 @@ private:
     };
     void request(bool full);
     void workerLoop();
-    void deliver(std::uint64_t generation, bool full, QImage image, render::Camera camera,
-                 double ms, std::int64_t requestedNs, std::string error);
+    void deliver(std::uint64_t generation,
+                 bool full,
+                 QImage image,
+                 render::Camera camera,
+                 double ms,
+                 std::int64_t requestedNs,
+                 std::string error);
 
     render::RenderOptions base_;
     std::shared_ptr<const Volume> volume_;

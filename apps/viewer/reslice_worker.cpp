@@ -14,10 +14,13 @@ ResliceWorker::~ResliceWorker() {
     thread_.join();
 }
 
-void ResliceWorker::request(std::shared_ptr<const Volume> volume, const mpr::Plane& plane, std::uint64_t generation) {
+void ResliceWorker::request(std::shared_ptr<const Volume> volume,
+                            const mpr::Plane& plane,
+                            std::uint64_t generation) {
     {
         const std::lock_guard lock(mutex_);
-        pending_ = Job{std::move(volume), plane, generation};  // an older request not started is dropped
+        pending_ =
+            Job{std::move(volume), plane, generation};  // an older request not started is dropped
     }
     wake_.notify_one();
 }
@@ -33,7 +36,8 @@ void ResliceWorker::run() {
         {
             std::unique_lock lock(mutex_);
             wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
-            if (stop_) return;
+            if (stop_)
+                return;
             job = std::move(*pending_);
             pending_.reset();
         }

@@ -3,6 +3,11 @@
 // progress plus the last one, and the UI thread never waits for a reslice of a large volume.
 #pragma once
 
+#include <lucent/core/result.h>
+#include <lucent/mpr/plane.h>
+#include <lucent/mpr/reslice.h>
+#include <lucent/volume/volume.h>
+
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -10,11 +15,6 @@
 #include <mutex>
 #include <optional>
 #include <thread>
-
-#include <lucent/core/result.h>
-#include <lucent/mpr/plane.h>
-#include <lucent/mpr/reslice.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::viewer {
 
@@ -27,7 +27,9 @@ public:
     ResliceWorker(const ResliceWorker&) = delete;
     ResliceWorker& operator=(const ResliceWorker&) = delete;
 
-    void request(std::shared_ptr<const Volume> volume, const mpr::Plane& plane, std::uint64_t generation);
+    void request(std::shared_ptr<const Volume> volume,
+                 const mpr::Plane& plane,
+                 std::uint64_t generation);
     // Reslices done so far (tests: a burst of requests is coalesced).
     int completed() const;
 

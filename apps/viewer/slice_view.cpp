@@ -1,5 +1,7 @@
 #include "slice_view.h"
 
+#include <lucent/mpr/labels.h>
+
 #include <QAbstractSpinBox>
 #include <QApplication>
 #include <QKeyEvent>
@@ -7,21 +9,22 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
-
 #include <algorithm>
 #include <cmath>
-
-#include <lucent/mpr/labels.h>
 
 namespace lucent::viewer {
 
 namespace {
 const char* titleOf(mpr::Orientation o) {
     switch (o) {
-        case mpr::Orientation::Axial: return "Axial";
-        case mpr::Orientation::Coronal: return "Coronal";
-        case mpr::Orientation::Sagittal: return "Sagittal";
-        default: return "Oblique";
+        case mpr::Orientation::Axial:
+            return "Axial";
+        case mpr::Orientation::Coronal:
+            return "Coronal";
+        case mpr::Orientation::Sagittal:
+            return "Sagittal";
+        default:
+            return "Oblique";
     }
 }
 }  // namespace
@@ -36,7 +39,8 @@ SliceView::SliceView(mpr::Orientation orientation, QWidget* parent)
 
 SliceView::~SliceView() = default;  // the worker finishes its reslice; its queued result is dropped
 
-void SliceView::setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel) {
+void SliceView::setVolume(std::shared_ptr<const Volume> volume,
+                          const mpr::WindowLevel& windowLevel) {
     volume_ = std::move(volume);
     volumeGeneration_ = requestedGeneration_ + 1;  // results for the previous volume are dropped
     windowLevel_ = windowLevel;
@@ -46,14 +50,16 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume, const mpr::Windo
     if (volume_) {
         // Start at the centre voxel (a voxel centre, so whole-layer scrolling stays on layers).
         const auto& d = volume_->dims();
-        crosshair_ = volume_->worldFromIndex().apply({double(d.x / 2), double(d.y / 2), double(d.z / 2)});
+        crosshair_ =
+            volume_->worldFromIndex().apply({double(d.x / 2), double(d.y / 2), double(d.z / 2)});
     }
     reslice();
 }
 
 void SliceView::setWindowLevel(const mpr::WindowLevel& windowLevel) {
     windowLevel_ = windowLevel;
-    if (slice_) rewindow();  // the slice itself is unchanged
+    if (slice_)
+        rewindow();  // the slice itself is unchanged
     update();
 }
 
@@ -63,27 +69,31 @@ void SliceView::setCrosshair(const Vec3d& pointMm) {
 }
 
 int SliceView::sliceIndex() const {
-    if (!volume_) return -1;
+    if (!volume_)
+        return -1;
     const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
     const Vec3d p = volume_->indexFromWorld().apply(crosshair_);
     return static_cast<int>(std::lround(p[axis]));
 }
 
 int SliceView::sliceCount() const {
-    if (!volume_) return 0;
+    if (!volume_)
+        return 0;
     const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
     return static_cast<int>(volume_->dims()[axis]);
 }
 
 void SliceView::scrollSlices(int steps) {
-    if (!volume_ || steps == 0) return;
+    if (!volume_ || steps == 0)
+        return;
     const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
     Vec3d p = volume_->indexFromWorld().apply(crosshair_);
     const double n = double(volume_->dims()[axis]);
     p[axis] = std::clamp(std::round(p[axis]) + steps, 0.0, n - 1);
     crosshair_ = volume_->worldFromIndex().apply(p);
     reslice();
-    if (onCrosshairChanged) onCrosshairChanged(crosshair_);
+    if (onCrosshairChanged)
+        onCrosshairChanged(crosshair_);
 }
 
 void SliceView::reslice() {
@@ -102,15 +112,21 @@ void SliceView::reslice() {
             return;
         }
         if (!worker_) {
-            worker_ = std::make_unique<ResliceWorker>([this](std::uint64_t g, Result<mpr::SliceImage> image) {
-                auto shared = std::make_shared<Result<mpr::SliceImage>>(std::move(image));
-                QMetaObject::invokeMethod(this, [this, g, shared] {
-                    // An older result than the one shown, or one for the previous volume: dropped.
-                    if (g <= shownGeneration_ || g < volumeGeneration_) return;
-                    shownGeneration_ = g;
-                    showSlice(std::move(*shared));
-                }, Qt::QueuedConnection);
-            });
+            worker_ = std::make_unique<ResliceWorker>(
+                [this](std::uint64_t g, Result<mpr::SliceImage> image) {
+                    auto shared = std::make_shared<Result<mpr::SliceImage>>(std::move(image));
+                    QMetaObject::invokeMethod(
+                        this,
+                        [this, g, shared] {
+                            // An older result than the one shown, or one for the previous volume:
+                            // dropped.
+                            if (g <= shownGeneration_ || g < volumeGeneration_)
+                                return;
+                            shownGeneration_ = g;
+                            showSlice(std::move(*shared));
+                        },
+                        Qt::QueuedConnection);
+                });
         }
         worker_->request(volume_, plane, gen);  // the old image stays until this one arrives
     }
@@ -136,20 +152,25 @@ void SliceView::rewindow() {
     if (volume_ && volume_->info().displayInverted) {
         for (std::uint8_t& g : gray) g = std::uint8_t(255 - g);
     }
-    gray_ = QImage(gray.data(), slice_->width, slice_->height, slice_->width, QImage::Format_Grayscale8).copy();
+    gray_ =
+        QImage(gray.data(), slice_->width, slice_->height, slice_->width, QImage::Format_Grayscale8)
+            .copy();
 }
 
 QRectF SliceView::imageRect() const {
-    if (gray_.isNull()) return {};
+    if (gray_.isNull())
+        return {};
     const double s = std::min(double(width()) / gray_.width(), double(height()) / gray_.height());
     const double w = gray_.width() * s, h = gray_.height() * s;
     return {(width() - w) / 2, (height() - h) / 2, w, h};
 }
 
 std::optional<Vec3d> SliceView::worldAt(const QPointF& pos) const {
-    if (!slice_ || gray_.isNull()) return std::nullopt;
+    if (!slice_ || gray_.isNull())
+        return std::nullopt;
     const QRectF r = imageRect();
-    if (!r.contains(pos)) return std::nullopt;
+    if (!r.contains(pos))
+        return std::nullopt;
     const double scale = r.width() / gray_.width();
     // Pixel centres are at integer pixel coordinates.
     const double px = (pos.x() - r.left()) / scale - 0.5;
@@ -159,7 +180,8 @@ std::optional<Vec3d> SliceView::worldAt(const QPointF& pos) const {
 }
 
 QPointF SliceView::widgetPosOf(const Vec3d& pointMm) const {
-    if (!slice_ || gray_.isNull()) return {};
+    if (!slice_ || gray_.isNull())
+        return {};
     const QRectF r = imageRect();
     const double scale = r.width() / gray_.width();
     const auto& g = slice_->geometry;
@@ -194,7 +216,8 @@ void SliceView::paintEvent(QPaintEvent*) {
     }
     p.setPen(Qt::white);
     QString title = titleOf(orientation_);
-    if (volume_) title += QString("  %1/%2").arg(sliceIndex() + 1).arg(sliceCount());
+    if (volume_)
+        title += QString("  %1/%2").arg(sliceIndex() + 1).arg(sliceCount());
     p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, title);
 }
 
@@ -204,19 +227,24 @@ void SliceView::mousePressEvent(QMouseEvent* event) {
         windowDragBase_ = windowLevel_;
         return;
     }
-    if (event->button() != Qt::LeftButton) return;
+    if (event->button() != Qt::LeftButton)
+        return;
     if (auto w = worldAt(event->position())) {
         crosshair_ = *w;
         update();
-        if (onCrosshairChanged) onCrosshairChanged(crosshair_);
+        if (onCrosshairChanged)
+            onCrosshairChanged(crosshair_);
     }
 }
 
 void SliceView::takeFocusOnHover() {
-    if (hasFocus()) return;
+    if (hasFocus())
+        return;
     // Not while text is being typed elsewhere (a W/L number, a spin box in the panel).
     const QWidget* focus = QApplication::focusWidget();
-    if (focus && (qobject_cast<const QLineEdit*>(focus) || qobject_cast<const QAbstractSpinBox*>(focus))) return;
+    if (focus &&
+        (qobject_cast<const QLineEdit*>(focus) || qobject_cast<const QAbstractSpinBox*>(focus)))
+        return;
     setFocus(Qt::MouseFocusReason);
 }
 
@@ -226,12 +254,14 @@ void SliceView::enterEvent(QEnterEvent* event) {
 }
 
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
-    if (event->buttons() == Qt::NoButton) takeFocusOnHover();
+    if (event->buttons() == Qt::NoButton)
+        takeFocusOnHover();
     if ((event->buttons() & Qt::LeftButton)) {
         if (auto w = worldAt(event->position())) {
             crosshair_ = *w;
             update();
-            if (onCrosshairChanged) onCrosshairChanged(crosshair_);
+            if (onCrosshairChanged)
+                onCrosshairChanged(crosshair_);
         }
     }
     if ((event->buttons() & Qt::RightButton) && windowDragStart_) {
@@ -242,9 +272,11 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
         wl.window = std::max(1e-3, windowDragBase_.window * std::exp(2.0 * d.x() / h));
         wl.level = windowDragBase_.level - d.y() / h * windowDragBase_.window;
         setWindowLevel(wl);
-        if (onWindowLevelChanged) onWindowLevelChanged(wl);
+        if (onWindowLevelChanged)
+            onWindowLevelChanged(wl);
     }
-    if (!onHover || !volume_) return;
+    if (!onHover || !volume_)
+        return;
     const auto w = worldAt(event->position());
     if (!w) {
         onHover({});
@@ -253,38 +285,60 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
     const Vec3d idx = volume_->indexFromWorld().apply(*w);
     const auto& d = volume_->dims();
     const std::int64_t i = std::llround(idx.x), j = std::llround(idx.y), k = std::llround(idx.z);
-    QString text = QString("%1  (%2, %3, %4) mm").arg(titleOf(orientation_))
-                       .arg(w->x, 0, 'f', 1).arg(w->y, 0, 'f', 1).arg(w->z, 0, 'f', 1);
+    QString text = QString("%1  (%2, %3, %4) mm")
+                       .arg(titleOf(orientation_))
+                       .arg(w->x, 0, 'f', 1)
+                       .arg(w->y, 0, 'f', 1)
+                       .arg(w->z, 0, 'f', 1);
     if (i >= 0 && j >= 0 && k >= 0 && i < d.x && j < d.y && k < d.z) {
         const bool ct = volume_->info().modality == "CT";
-        text += QString("  voxel [%1, %2, %3]  value %4%5").arg(i).arg(j).arg(k)
-                    .arg(volume_->value(i, j, k), 0, 'g', 6).arg(ct ? " HU" : "");
+        text += QString("  voxel [%1, %2, %3]  value %4%5")
+                    .arg(i)
+                    .arg(j)
+                    .arg(k)
+                    .arg(volume_->value(i, j, k), 0, 'g', 6)
+                    .arg(ct ? " HU" : "");
     }
     onHover(text);
 }
 
 void SliceView::mouseReleaseEvent(QMouseEvent* event) {
-    if (event->button() == Qt::RightButton) windowDragStart_.reset();
+    if (event->button() == Qt::RightButton)
+        windowDragStart_.reset();
 }
 
 void SliceView::mouseDoubleClickEvent(QMouseEvent* event) {
-    if (event->button() == Qt::LeftButton && onDoubleClick) onDoubleClick();
+    if (event->button() == Qt::LeftButton && onDoubleClick)
+        onDoubleClick();
 }
 
 void SliceView::keyPressEvent(QKeyEvent* event) {
     switch (event->key()) {
-        case Qt::Key_Up: case Qt::Key_Right: scrollSlices(1); break;
-        case Qt::Key_Down: case Qt::Key_Left: scrollSlices(-1); break;
-        case Qt::Key_PageUp: scrollSlices(10); break;
-        case Qt::Key_PageDown: scrollSlices(-10); break;
-        default: QWidget::keyPressEvent(event); return;
+        case Qt::Key_Up:
+        case Qt::Key_Right:
+            scrollSlices(1);
+            break;
+        case Qt::Key_Down:
+        case Qt::Key_Left:
+            scrollSlices(-1);
+            break;
+        case Qt::Key_PageUp:
+            scrollSlices(10);
+            break;
+        case Qt::Key_PageDown:
+            scrollSlices(-10);
+            break;
+        default:
+            QWidget::keyPressEvent(event);
+            return;
     }
     event->accept();
 }
 
 void SliceView::wheelEvent(QWheelEvent* event) {
     const int steps = event->angleDelta().y() / 120;
-    if (steps != 0) scrollSlices(steps);
+    if (steps != 0)
+        scrollSlices(steps);
     event->accept();
 }
 

@@ -6,20 +6,19 @@
 // keys scroll it without a click that would move the crosshair).
 #pragma once
 
-#include <QImage>
-#include <QRectF>
-#include <QWidget>
-
-#include <functional>
-#include <memory>
-#include <optional>
-#include <string>
-
 #include <lucent/core/math.h>
 #include <lucent/mpr/plane.h>
 #include <lucent/mpr/reslice.h>
 #include <lucent/mpr/window_level.h>
 #include <lucent/volume/volume.h>
+
+#include <QImage>
+#include <QRectF>
+#include <QWidget>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
 
 #include "reslice_worker.h"
 

@@ -4,11 +4,10 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
-
 #include <algorithm>
-#include <type_traits>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace lucent::viewer {
@@ -25,10 +24,12 @@ constexpr std::size_t kMinColorStops = 1;
 // Adds a point to a piecewise function (its constructor keeps the points sorted): the new
 // point's index, or -1 when a point already sits at that value.
 template <class Function>
-int insertPoint(Function& function, typename std::decay_t<decltype(function.points())>::value_type point) {
+int insertPoint(Function& function,
+                typename std::decay_t<decltype(function.points())>::value_type point) {
     auto points = function.points();
     auto at = [&](const auto& p) { return p.x == point.x; };
-    if (std::any_of(points.begin(), points.end(), at)) return -1;
+    if (std::any_of(points.begin(), points.end(), at))
+        return -1;
     points.push_back(point);
     function = Function(std::move(points));
     const auto& sorted = function.points();
@@ -36,22 +37,27 @@ int insertPoint(Function& function, typename std::decay_t<decltype(function.poin
 }
 
 QColor toQColor(const std::array<double, 3>& rgb) {
-    return QColor::fromRgbF(float(std::clamp(rgb[0], 0.0, 1.0)), float(std::clamp(rgb[1], 0.0, 1.0)),
+    return QColor::fromRgbF(float(std::clamp(rgb[0], 0.0, 1.0)),
+                            float(std::clamp(rgb[1], 0.0, 1.0)),
                             float(std::clamp(rgb[2], 0.0, 1.0)));
 }
 
-QString valueText(double v) { return QString::number(v, 'g', 5); }
+QString valueText(double v) {
+    return QString::number(v, 'g', 5);
+}
 }  // namespace
 
 TfEditor::TfEditor(QWidget* parent) : QWidget(parent) {
     setMouseTracking(false);
-    setToolTip("Opacity curve over the histogram; colour strip below.\n"
-               "Click: add a point; drag: move it; right or double click: remove it.\n"
-               "Strip: click adds a colour stop, drag moves it, double click picks its colour, "
-               "right click removes it.");
+    setToolTip(
+        "Opacity curve over the histogram; colour strip below.\n"
+        "Click: add a point; drag: move it; right or double click: remove it.\n"
+        "Strip: click adds a colour stop, drag moves it, double click picks its colour, "
+        "right click removes it.");
     pickColor = [this](const QColor& initial) -> std::optional<QColor> {
         const QColor c = QColorDialog::getColor(initial, this, "Colour stop");
-        if (!c.isValid()) return std::nullopt;
+        if (!c.isValid())
+            return std::nullopt;
         return c;
     };
 }
@@ -67,7 +73,8 @@ void TfEditor::setDomain(double lower, double upper) {
     update();
 }
 
-void TfEditor::setFunctions(const transfer::PiecewiseFunction& opacity, const transfer::ColorTransferFunction& color) {
+void TfEditor::setFunctions(const transfer::PiecewiseFunction& opacity,
+                            const transfer::ColorTransferFunction& color) {
     opacity_ = opacity;
     color_ = color;
     drag_ = Drag::None;
@@ -108,19 +115,22 @@ double TfEditor::opacityOf(double y) const {
 
 QPointF TfEditor::opacityPointPos(int index) const {
     const auto& pts = opacity_.points();
-    if (index < 0 || std::size_t(index) >= pts.size()) return {};
+    if (index < 0 || std::size_t(index) >= pts.size())
+        return {};
     return {xOf(pts[std::size_t(index)].x), yOf(pts[std::size_t(index)].y)};
 }
 
 QPointF TfEditor::colorStopPos(int index) const {
     const auto& pts = color_.points();
-    if (index < 0 || std::size_t(index) >= pts.size()) return {};
+    if (index < 0 || std::size_t(index) >= pts.size())
+        return {};
     return {xOf(pts[std::size_t(index)].x), stripRect().center().y()};
 }
 
 bool TfEditor::opacityPointVisible(int index) const {
     const auto& pts = opacity_.points();
-    if (index < 0 || std::size_t(index) >= pts.size()) return false;
+    if (index < 0 || std::size_t(index) >= pts.size())
+        return false;
     const double x = pts[std::size_t(index)].x;
     return x >= lower_ && x <= upper_;
 }
@@ -129,7 +139,8 @@ int TfEditor::opacityPointAt(QPointF pos) const {
     int best = -1;
     double bestD = kGrabRadius;
     for (int i = 0; i < int(opacity_.points().size()); ++i) {
-        if (!opacityPointVisible(i)) continue;
+        if (!opacityPointVisible(i))
+            continue;
         const QPointF d = opacityPointPos(i) - pos;
         const double dist = std::hypot(d.x(), d.y());
         if (dist <= bestD) {
@@ -142,12 +153,14 @@ int TfEditor::opacityPointAt(QPointF pos) const {
 
 int TfEditor::colorStopAt(QPointF pos) const {
     const QRectF s = stripRect().adjusted(0, -3, 0, 3);
-    if (!s.contains(pos)) return -1;
+    if (!s.contains(pos))
+        return -1;
     int best = -1;
     double bestD = kGrabRadius;
     for (int i = 0; i < int(color_.points().size()); ++i) {
         const double x = color_.points()[std::size_t(i)].x;
-        if (x < lower_ || x > upper_) continue;
+        if (x < lower_ || x > upper_)
+            continue;
         const double dist = std::abs(xOf(x) - pos.x());
         if (dist <= bestD) {
             bestD = dist;
@@ -163,9 +176,12 @@ template <class P>
 double clampBetween(const std::vector<P>& pts, std::size_t i, double x, double eps) {
     double lo = -std::numeric_limits<double>::infinity();
     double hi = std::numeric_limits<double>::infinity();
-    if (i > 0) lo = pts[i - 1].x + eps;
-    if (i + 1 < pts.size()) hi = pts[i + 1].x - eps;
-    if (lo > hi) return pts[i].x;  // no room: stays
+    if (i > 0)
+        lo = pts[i - 1].x + eps;
+    if (i + 1 < pts.size())
+        hi = pts[i + 1].x - eps;
+    if (lo > hi)
+        return pts[i].x;  // no room: stays
     return std::clamp(x, lo, hi);
 }
 }  // namespace
@@ -189,12 +205,14 @@ void TfEditor::moveColorStop(int index, double x) {
 
 void TfEditor::changed(bool final) {
     update();
-    if (onChanged) onChanged(final);
+    if (onChanged)
+        onChanged(final);
 }
 
 void TfEditor::mousePressEvent(QMouseEvent* event) {
     const QPointF pos = event->position();
-    const bool inPlot = plotRect().adjusted(-kGrabRadius, -kGrabRadius, kGrabRadius, 0).contains(pos);
+    const bool inPlot =
+        plotRect().adjusted(-kGrabRadius, -kGrabRadius, kGrabRadius, 0).contains(pos);
     const bool inStrip = stripRect().adjusted(-kGrabRadius, -3, kGrabRadius, 3).contains(pos);
     drag_ = Drag::None;
     dragMoved_ = false;
@@ -204,7 +222,8 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
             if (i < 0) {  // a new point where the click is, grabbed at once
                 const double x = valueOf(pos.x());
                 i = insertPoint(opacity_, {x, opacityOf(pos.y())});
-                if (i < 0) return;
+                if (i < 0)
+                    return;
                 dragMoved_ = true;
                 changed(false);
             }
@@ -215,7 +234,8 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
             if (i < 0) {
                 const double x = valueOf(pos.x());
                 i = insertPoint(color_, {x, color_.evaluate(x)});
-                if (i < 0) return;
+                if (i < 0)
+                    return;
                 dragMoved_ = true;
                 changed(false);
             }
@@ -245,7 +265,8 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
 }
 
 void TfEditor::mouseMoveEvent(QMouseEvent* event) {
-    if (drag_ == Drag::None || !(event->buttons() & Qt::LeftButton)) return;
+    if (drag_ == Drag::None || !(event->buttons() & Qt::LeftButton))
+        return;
     if (drag_ == Drag::OpacityPoint) {
         moveOpacityPoint(dragIndex_, event->position());
     } else {
@@ -256,10 +277,12 @@ void TfEditor::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void TfEditor::mouseReleaseEvent(QMouseEvent* event) {
-    if (event->button() != Qt::LeftButton || drag_ == Drag::None) return;
+    if (event->button() != Qt::LeftButton || drag_ == Drag::None)
+        return;
     drag_ = Drag::None;
     dragIndex_ = -1;
-    if (dragMoved_) changed(true);
+    if (dragMoved_)
+        changed(true);
     dragMoved_ = false;
 }
 
@@ -267,7 +290,8 @@ void TfEditor::mouseDoubleClickEvent(QMouseEvent* event) {
     const QPointF pos = event->position();
     drag_ = Drag::None;
     dragMoved_ = false;
-    if (const int i = opacityPointAt(pos); i >= 0 && plotRect().adjusted(-kGrabRadius, -kGrabRadius, kGrabRadius, 0).contains(pos)) {
+    if (const int i = opacityPointAt(pos);
+        i >= 0 && plotRect().adjusted(-kGrabRadius, -kGrabRadius, kGrabRadius, 0).contains(pos)) {
         if (opacity_.points().size() > kMinOpacityPoints) {
             auto pts = opacity_.points();
             pts.erase(pts.begin() + i);
@@ -302,7 +326,8 @@ void TfEditor::paintEvent(QPaintEvent*) {
             path.moveTo(xOf(histogram_->min), plot.bottom());
             const double bw = histogram_->binWidth();
             for (std::size_t i = 0; i < counts.size(); ++i) {
-                const double y = plot.bottom() - std::log1p(double(counts[i])) / top * plot.height();
+                const double y =
+                    plot.bottom() - std::log1p(double(counts[i])) / top * plot.height();
                 path.lineTo(xOf(histogram_->min + double(i) * bw), y);
                 path.lineTo(xOf(histogram_->min + double(i + 1) * bw), y);
             }
@@ -324,15 +349,18 @@ void TfEditor::paintEvent(QPaintEvent*) {
         QPainterPath curve;
         curve.moveTo(xOf(lower_), yOf(opacity_.evaluate(lower_)));
         for (int i = 0; i < int(pts.size()); ++i) {
-            if (opacityPointVisible(i)) curve.lineTo(opacityPointPos(i));
+            if (opacityPointVisible(i))
+                curve.lineTo(opacityPointPos(i));
         }
         curve.lineTo(xOf(upper_), yOf(opacity_.evaluate(upper_)));
         p.setPen(QPen(QColor(255, 210, 90), 1.5));
         p.drawPath(curve);
         p.setPen(QPen(Qt::black, 1));
         for (int i = 0; i < int(pts.size()); ++i) {
-            if (!opacityPointVisible(i)) continue;
-            p.setBrush(i == dragIndex_ && drag_ == Drag::OpacityPoint ? QColor(255, 120, 60) : QColor(255, 255, 255));
+            if (!opacityPointVisible(i))
+                continue;
+            p.setBrush(i == dragIndex_ && drag_ == Drag::OpacityPoint ? QColor(255, 120, 60)
+                                                                      : QColor(255, 255, 255));
             p.drawEllipse(opacityPointPos(i), kPointRadius, kPointRadius);
         }
     }
@@ -341,12 +369,14 @@ void TfEditor::paintEvent(QPaintEvent*) {
     const QRectF strip = stripRect();
     p.setRenderHint(QPainter::Antialiasing, false);
     for (int x = int(strip.left()); x < int(strip.right()); ++x) {
-        p.fillRect(QRectF(x, strip.top(), 1, strip.height()), toQColor(color_.evaluate(valueOf(x + 0.5))));
+        p.fillRect(QRectF(x, strip.top(), 1, strip.height()),
+                   toQColor(color_.evaluate(valueOf(x + 0.5))));
     }
     p.setRenderHint(QPainter::Antialiasing);
     for (int i = 0; i < int(color_.points().size()); ++i) {
         const auto& c = color_.points()[std::size_t(i)];
-        if (c.x < lower_ || c.x > upper_) continue;
+        if (c.x < lower_ || c.x > upper_)
+            continue;
         const double x = xOf(c.x);
         p.setPen(QPen(Qt::black, 1));
         p.setBrush(toQColor(c.rgb));

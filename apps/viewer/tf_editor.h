@@ -10,14 +10,13 @@
 // stays). onChanged(final) follows every change: final is false while a drag is in progress.
 #pragma once
 
-#include <QColor>
-#include <QWidget>
-
-#include <functional>
-#include <optional>
-
 #include <lucent/transfer/transfer_function.h>
 #include <lucent/volume/volume.h>
+
+#include <QColor>
+#include <QWidget>
+#include <functional>
+#include <optional>
 
 namespace lucent::viewer {
 
@@ -34,7 +33,8 @@ public:
     double domainUpper() const { return upper_; }
 
     // Replaces both functions (no onChanged).
-    void setFunctions(const transfer::PiecewiseFunction& opacity, const transfer::ColorTransferFunction& color);
+    void setFunctions(const transfer::PiecewiseFunction& opacity,
+                      const transfer::ColorTransferFunction& color);
     const transfer::PiecewiseFunction& opacity() const { return opacity_; }
     const transfer::ColorTransferFunction& color() const { return color_; }
 

@@ -1,5 +1,10 @@
 #include "viewer_app.h"
 
+#include <lucent/core/version.h>
+#include <lucent/io/output_guard.h>
+#include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
+
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QElapsedTimer>
@@ -7,23 +12,17 @@
 #include <QMouseEvent>
 #include <QTimer>
 #include <QWheelEvent>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <lucent/core/version.h>
-#include <lucent/io/output_guard.h>
-#include <lucent/render/render_options.h>
-#include <lucent/render/renderer.h>
 
 #include "viewer_window.h"
 
@@ -50,7 +49,8 @@ void onQtMessage(QtMsgType type, const QMessageLogContext&, const QString& messa
 
 std::int64_t nowNs() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::steady_clock::now().time_since_epoch()).count();
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
 }
 
 // CPU time of the calling thread: a dispatch that took long in wall time but little CPU was
@@ -63,7 +63,8 @@ std::int64_t threadCpuNs() {
 
 // The p-quantile (0..1) of a sorted sample, nearest rank; 0 for an empty one.
 double quantile(const std::vector<double>& sorted, double p) {
-    if (sorted.empty()) return 0;
+    if (sorted.empty())
+        return 0;
     const auto i = static_cast<std::size_t>(std::lround(p * double(sorted.size() - 1)));
     return sorted[std::min(i, sorted.size() - 1)];
 }
@@ -83,7 +84,8 @@ public:
     std::map<int, Slowest> byType;
 
     bool notify(QObject* receiver, QEvent* event) override {
-        if (!timing || depth_ > 0) return QApplication::notify(receiver, event);
+        if (!timing || depth_ > 0)
+            return QApplication::notify(receiver, event);
         const int type = int(event->type());
         ++depth_;
         const std::int64_t t0 = nowNs();
@@ -131,7 +133,8 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
         return centre + QPointF(dxPerMove * i - 0.75 * view->width(),
                                 0.15 * view->height() * std::sin(6.28318530718 * i / moves));
     };
-    const auto send = [&](QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+    const auto send = [&](QEvent::Type type, QPointF pos, Qt::MouseButton button,
+                          Qt::MouseButtons buttons) {
         QMouseEvent e(type, pos, view->mapToGlobal(pos), button, buttons, Qt::NoModifier);
         QApplication::sendEvent(view, &e);
     };
@@ -162,8 +165,8 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
                 releaseGeneration = view->requestedGeneration();
                 phase = Phase::WaitFull;
             }
-        } else if (phase == Phase::WaitFull && view->idle() && !painted.empty() && painted.back().full &&
-                   painted.back().generation >= releaseGeneration) {
+        } else if (phase == Phase::WaitFull && view->idle() && !painted.empty() &&
+                   painted.back().full && painted.back().generation >= releaseGeneration) {
             phase = Phase::Done;
             loop.quit();
         }
@@ -178,15 +181,18 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     app.timing = false;
     tick.stop();
     view->onPainted = nullptr;
-    if (timedOut) return fail(4, "--bench-interact timed out");
-    if (!view->lastError().empty()) return fail(2, view->lastError());
+    if (timedOut)
+        return fail(4, "--bench-interact timed out");
+    if (!view->lastError().empty())
+        return fail(2, view->lastError());
 
     // Latencies.
     std::vector<double> eventLatency, frameLatency, coarseRender;
     std::size_t next = 0;
     int coarseFrames = 0;
     for (const auto& f : painted) {
-        if (f.full) continue;
+        if (f.full)
+            continue;
         ++coarseFrames;
         frameLatency.push_back(double(f.paintedNs - f.requestedNs) / 1e6);
         coarseRender.push_back(f.renderMs);
@@ -214,12 +220,15 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     // the viewer re-rendering its full frame (same camera) so both see the same machine load.
     std::vector<double> direct, viewerRender, viewerToScreen;
     auto setup = render::buildScene(view->volume(), view->currentOptions());
-    if (!setup) return fail(2, setup.error().describe());
+    if (!setup)
+        return fail(2, setup.error().describe());
     render::Renderer renderer;
-    if (auto warm = renderer.render(setup->scene, setup->params); !warm) return fail(4, warm.error().describe());
+    if (auto warm = renderer.render(setup->scene, setup->params); !warm)
+        return fail(4, warm.error().describe());
     for (int i = 0; i < 3; ++i) {
         auto r = renderer.render(setup->scene, setup->params);
-        if (!r) return fail(4, r.error().describe());
+        if (!r)
+            return fail(4, r.error().describe());
         direct.push_back(r->stats.milliseconds);
         RenderView::PaintedFrame last;
         view->onPainted = [&](const RenderView::PaintedFrame& f) { last = f; };
@@ -230,12 +239,15 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
         poll.setTimerType(Qt::PreciseTimer);
         const std::int64_t t0 = nowNs();
         QObject::connect(&poll, &QTimer::timeout, &l, [&] {
-            if ((last.full && last.generation >= gen) || double(nowNs() - t0) > timeoutSeconds * 1e9) l.quit();
+            if ((last.full && last.generation >= gen) ||
+                double(nowNs() - t0) > timeoutSeconds * 1e9)
+                l.quit();
         });
         poll.start(1);
         l.exec();
         view->onPainted = nullptr;
-        if (!(last.full && last.generation >= gen)) return fail(4, "--bench-interact timed out");
+        if (!(last.full && last.generation >= gen))
+            return fail(4, "--bench-interact timed out");
         viewerRender.push_back(last.renderMs);
         viewerToScreen.push_back(double(last.paintedNs - last.requestedNs) / 1e6);
     }
@@ -244,39 +256,43 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     std::sort(viewerToScreen.begin(), viewerToScreen.end());
     // The three event types whose longest dispatch was longest (the tick timer's own
     // QEvent::Timer includes the mouse events it sends).
-    std::vector<std::pair<int, TimingApplication::Slowest>> types(app.byType.begin(), app.byType.end());
-    std::sort(types.begin(), types.end(), [](const auto& a, const auto& b) { return a.second.maxMs > b.second.maxMs; });
+    std::vector<std::pair<int, TimingApplication::Slowest>> types(app.byType.begin(),
+                                                                  app.byType.end());
+    std::sort(types.begin(), types.end(),
+              [](const auto& a, const auto& b) { return a.second.maxMs > b.second.maxMs; });
     std::string slowest;
     for (std::size_t i = 0; i < std::min<std::size_t>(4, types.size()); ++i) {
         char item[200];
         std::snprintf(item, sizeof item,
-                      "%s{\"qevent_type\": %d, \"max_ms\": %.1f, \"max_cpu_ms\": %.1f, \"total_ms\": %.0f, \"count\": %d}",
-                      i ? ", " : "", types[i].first, types[i].second.maxMs, types[i].second.maxCpuMs,
-                      types[i].second.totalMs, types[i].second.count);
+                      "%s{\"qevent_type\": %d, \"max_ms\": %.1f, \"max_cpu_ms\": %.1f, "
+                      "\"total_ms\": %.0f, \"count\": %d}",
+                      i ? ", " : "", types[i].first, types[i].second.maxMs,
+                      types[i].second.maxCpuMs, types[i].second.totalMs, types[i].second.count);
         slowest += item;
     }
 
-    std::printf("{\"benchmark\": \"view-interact\", \"view_width\": %d, \"view_height\": %d, "
-                "\"drag_seconds\": %.2f, \"mouse_events\": %zu, \"coarse_frames_painted\": %d, "
-                "\"coarse_fps\": %.1f, \"coarse_render_ms_median\": %.1f, \"coarse_downscale_final\": %d, "
-                "\"event_to_frame_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
-                "\"events_answered_by_full_frame\": %d, "
-                "\"coarse_frame_latency_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
-                "\"ui_block_ms\": {\"max\": %.1f, \"p99\": %.2f, \"median\": %.2f, \"over_16ms\": %zu, "
-                "\"ticks\": %zu}, "
-                "\"full_frame\": {\"to_screen_ms\": %.1f, \"render_ms\": %.1f, "
-                "\"repeat_to_screen_ms\": %.1f, \"repeat_render_ms\": %.1f, "
-                "\"library_same_camera_ms\": %.1f}, \"slowest_events\": [%s]}\n",
-                view->width(), view->height(), dragSeconds, events.size(), coarseFrames,
-                coarseFrames / std::max(1e-9, dragSeconds), quantile(coarseRender, 0.5), view->coarseDownscale(),
-                quantile(eventLatency, 0.5),
-                quantile(eventLatency, 0.9), eventLatency.empty() ? 0.0 : eventLatency.back(),
-                eventsWithoutCoarse, quantile(frameLatency, 0.5), quantile(frameLatency, 0.9),
-                frameLatency.empty() ? 0.0 : frameLatency.back(), blocks.empty() ? 0.0 : blocks.back(),
-                quantile(blocks, 0.99), quantile(blocks, 0.5),
-                std::size_t(std::count_if(blocks.begin(), blocks.end(), [](double b) { return b > 16; })),
-                blocks.size(), fullToScreenMs, full.renderMs, quantile(viewerToScreen, 0.5),
-                quantile(viewerRender, 0.5), quantile(direct, 0.5), slowest.c_str());
+    std::printf(
+        "{\"benchmark\": \"view-interact\", \"view_width\": %d, \"view_height\": %d, "
+        "\"drag_seconds\": %.2f, \"mouse_events\": %zu, \"coarse_frames_painted\": %d, "
+        "\"coarse_fps\": %.1f, \"coarse_render_ms_median\": %.1f, \"coarse_downscale_final\": %d, "
+        "\"event_to_frame_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
+        "\"events_answered_by_full_frame\": %d, "
+        "\"coarse_frame_latency_ms\": {\"median\": %.1f, \"p90\": %.1f, \"max\": %.1f}, "
+        "\"ui_block_ms\": {\"max\": %.1f, \"p99\": %.2f, \"median\": %.2f, \"over_16ms\": %zu, "
+        "\"ticks\": %zu}, "
+        "\"full_frame\": {\"to_screen_ms\": %.1f, \"render_ms\": %.1f, "
+        "\"repeat_to_screen_ms\": %.1f, \"repeat_render_ms\": %.1f, "
+        "\"library_same_camera_ms\": %.1f}, \"slowest_events\": [%s]}\n",
+        view->width(), view->height(), dragSeconds, events.size(), coarseFrames,
+        coarseFrames / std::max(1e-9, dragSeconds), quantile(coarseRender, 0.5),
+        view->coarseDownscale(), quantile(eventLatency, 0.5), quantile(eventLatency, 0.9),
+        eventLatency.empty() ? 0.0 : eventLatency.back(), eventsWithoutCoarse,
+        quantile(frameLatency, 0.5), quantile(frameLatency, 0.9),
+        frameLatency.empty() ? 0.0 : frameLatency.back(), blocks.empty() ? 0.0 : blocks.back(),
+        quantile(blocks, 0.99), quantile(blocks, 0.5),
+        std::size_t(std::count_if(blocks.begin(), blocks.end(), [](double b) { return b > 16; })),
+        blocks.size(), fullToScreenMs, full.renderMs, quantile(viewerToScreen, 0.5),
+        quantile(viewerRender, 0.5), quantile(direct, 0.5), slowest.c_str());
     return 0;
 }
 
@@ -289,8 +305,8 @@ std::string benchSliceViews(ViewerWindow& window, int steps, double timeoutSecon
     for (SliceView* view : {window.axialView(), window.coronalView(), window.sagittalView()}) {
         const QPointF centre(view->width() / 2.0, view->height() / 2.0);
         const auto wheel = [&](int delta) {
-            QWheelEvent e(centre, view->mapToGlobal(centre), {}, {0, delta}, Qt::NoButton, Qt::NoModifier,
-                          Qt::NoScrollPhase, false);
+            QWheelEvent e(centre, view->mapToGlobal(centre), {}, {0, delta}, Qt::NoButton,
+                          Qt::NoModifier, Qt::NoScrollPhase, false);
             QApplication::sendEvent(view, &e);
         };
         const auto awaitShown = [&] {
@@ -323,7 +339,8 @@ std::string benchSliceViews(ViewerWindow& window, int steps, double timeoutSecon
             burstDispatchMax = std::max(burstDispatchMax, double(nowNs() - t0) / 1e6);
             QElapsedTimer gap;
             gap.start();
-            while (gap.elapsed() < 16) QApplication::processEvents(QEventLoop::WaitForMoreEvents, 2);
+            while (gap.elapsed() < 16)
+                QApplication::processEvents(QEventLoop::WaitForMoreEvents, 2);
         }
         awaitShown();
         const double burstMs = double(nowNs() - b0) / 1e6;
@@ -333,9 +350,11 @@ std::string benchSliceViews(ViewerWindow& window, int steps, double timeoutSecon
                       "\"wheel_dispatch_ms\": {\"median\": %.1f, \"max\": %.1f}, "
                       "\"burst_of_10_to_newest_ms\": %.0f, \"burst_dispatch_max_ms\": %.1f}",
                       views.empty() ? "" : ", ",
-                      view == window.axialView() ? "axial" : view == window.coronalView() ? "coronal" : "sagittal",
-                      quantile(shown, 0.5), shown.back(), quantile(dispatch, 0.5), dispatch.back(), burstMs,
-                      burstDispatchMax);
+                      view == window.axialView()     ? "axial"
+                      : view == window.coronalView() ? "coronal"
+                                                     : "sagittal",
+                      quantile(shown, 0.5), shown.back(), quantile(dispatch, 0.5), dispatch.back(),
+                      burstMs, burstDispatchMax);
         views += item;
     }
     return "{" + views + "}";
@@ -343,8 +362,13 @@ std::string benchSliceViews(ViewerWindow& window, int steps, double timeoutSecon
 
 // Then the same steps with every reslice on the UI thread (as before the worker), for the
 // comparison under the same machine load.
-int benchSlices(ViewerWindow& window, int steps, double timeoutSeconds, double loadMs, double slicesMs,
-                double firstFrameMs, bool alsoSync) {
+int benchSlices(ViewerWindow& window,
+                int steps,
+                double timeoutSeconds,
+                double loadMs,
+                double slicesMs,
+                double firstFrameMs,
+                bool alsoSync) {
     const std::string views = benchSliceViews(window, steps, timeoutSeconds);
     std::string sync = "null";
     if (alsoSync) {
@@ -354,11 +378,12 @@ int benchSlices(ViewerWindow& window, int steps, double timeoutSeconds, double l
         sync = benchSliceViews(window, steps, timeoutSeconds);
     }
     const auto& d = window.volume()->dims();
-    std::printf("{\"benchmark\": \"view-slices\", \"dims\": [%lld, %lld, %lld], \"load_ms\": %.0f, "
-                "\"slices_shown_ms\": %.0f, \"first_3d_frame_ms\": %.0f, \"views\": %s, "
-                "\"views_ui_thread_reslice\": %s}\n",
-                (long long)d.x, (long long)d.y, (long long)d.z, loadMs, slicesMs, firstFrameMs, views.c_str(),
-                sync.c_str());
+    std::printf(
+        "{\"benchmark\": \"view-slices\", \"dims\": [%lld, %lld, %lld], \"load_ms\": %.0f, "
+        "\"slices_shown_ms\": %.0f, \"first_3d_frame_ms\": %.0f, \"views\": %s, "
+        "\"views_ui_thread_reslice\": %s}\n",
+        (long long)d.x, (long long)d.y, (long long)d.z, loadMs, slicesMs, firstFrameMs,
+        views.c_str(), sync.c_str());
     return 0;
 }
 
@@ -397,8 +422,10 @@ int runViewer(int argc, char** argv) {
     bool wantsScreenshot = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-", 0) == 0) wantsScreenshot = true;
-        if (a == "--verbose") qtVerbose() = true;
+        if (a.rfind("--screenshot", 0) == 0 || a.rfind("--bench-", 0) == 0)
+            wantsScreenshot = true;
+        if (a == "--verbose")
+            qtVerbose() = true;
     }
     qInstallMessageHandler(onQtMessage);
     const auto set = [](const char* name) {
@@ -409,26 +436,38 @@ int runViewer(int argc, char** argv) {
         if (wantsScreenshot) {
             ::setenv("QT_QPA_PLATFORM", "offscreen", 1);  // headless: no display needed
         } else if (!set("DISPLAY") && !set("WAYLAND_DISPLAY")) {
-            return fail(1, "no display (DISPLAY and WAYLAND_DISPLAY are unset); use --screenshot OUT.png for headless use");
+            return fail(1,
+                        "no display (DISPLAY and WAYLAND_DISPLAY are unset); use --screenshot "
+                        "OUT.png for headless use");
         }
     }
     TimingApplication app(argc, argv);
     QApplication::setApplicationName("lucent-view");
     QApplication::setApplicationVersion(kVersion);
     QCommandLineParser parser;
-    parser.setApplicationDescription("Lucent viewer: 3D rendering and axial, coronal, sagittal slices");
-    parser.addPositionalArgument("INPUT", "volume file or folder (DICOM, NIfTI, NRRD, MetaImage, image stack)");
-    QCommandLineOption screenshot("screenshot", "save the window as a PNG once the 3D view is at full quality, then exit", "OUT.png");
-    QCommandLineOption scene("scene", "scene file (as `lucent render --scene` reads) for the 3D view", "FILE");
-    QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH", "1200x850");
+    parser.setApplicationDescription(
+        "Lucent viewer: 3D rendering and axial, coronal, sagittal slices");
+    parser.addPositionalArgument(
+        "INPUT", "volume file or folder (DICOM, NIfTI, NRRD, MetaImage, image stack)");
+    QCommandLineOption screenshot(
+        "screenshot", "save the window as a PNG once the 3D view is at full quality, then exit",
+        "OUT.png");
+    QCommandLineOption scene(
+        "scene", "scene file (as `lucent render --scene` reads) for the 3D view", "FILE");
+    QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH",
+                            "1200x850");
     QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
-    QCommandLineOption benchSlicesOption("bench-slices", "measure N slice steps per slice view", "N");
-    QCommandLineOption syncReslice("sync-reslice", "reslice on the UI thread, whatever the volume size");
+    QCommandLineOption benchSlicesOption("bench-slices", "measure N slice steps per slice view",
+                                         "N");
+    QCommandLineOption syncReslice("sync-reslice",
+                                   "reslice on the UI thread, whatever the volume size");
     parser.addOption(benchSlicesOption);
     parser.addOption(syncReslice);
     QCommandLineOption viewSize("view-size", "resize the window so that the 3D view is WxH", "WxH");
-    QCommandLineOption benchInteractOption("bench-interact", "script a rotation of S seconds at 60 Hz", "S");
-    QCommandLineOption timeout("timeout", "seconds --screenshot waits for the full-quality frame", "S", "600");
+    QCommandLineOption benchInteractOption("bench-interact",
+                                           "script a rotation of S seconds at 60 Hz", "S");
+    QCommandLineOption timeout("timeout", "seconds --screenshot waits for the full-quality frame",
+                               "S", "600");
     parser.addOption(screenshot);
     parser.addOption(scene);
     parser.addOption(size);
@@ -438,16 +477,19 @@ int runViewer(int argc, char** argv) {
     parser.addOption(viewSize);
     QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
     parser.addOption(verbose);
-    if (!parser.parse(QApplication::arguments())) return fail(1, parser.errorText().toStdString());
+    if (!parser.parse(QApplication::arguments()))
+        return fail(1, parser.errorText().toStdString());
     const QStringList positional = parser.positionalArguments();
-    if (positional.size() > 1) return fail(1, "expected at most one INPUT");
-    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) || parser.isSet(benchInteractOption) ||
-                          parser.isSet(benchSlicesOption);
+    if (positional.size() > 1)
+        return fail(1, "expected at most one INPUT");
+    const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) ||
+                          parser.isSet(benchInteractOption) || parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
     if (parser.isSet(scene)) {
         auto loaded = render::loadSceneFile(parser.value(scene).toStdString());
-        if (!loaded) return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
+        if (!loaded)
+            return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
         sceneOptions = std::move(loaded).value();
     }
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
@@ -458,16 +500,22 @@ int runViewer(int argc, char** argv) {
             return fail(2, parser.value(scene).toStdString() + ": " + ok.error().message);
         }
     }
-    if (headless && input.empty()) return fail(1, "--screenshot needs an INPUT (or a scene file naming one)");
+    if (headless && input.empty())
+        return fail(1, "--screenshot needs an INPUT (or a scene file naming one)");
     if (parser.isSet(screenshot)) {
         // Before any loading: the screenshot must be a PNG name and must not overwrite an input.
         const std::string out = parser.value(screenshot).toStdString();
-        if (auto ok = io::checkOutputExtension(out, {".png"}, "PNG"); !ok) return fail(1, ok.error().describe());
+        if (auto ok = io::checkOutputExtension(out, {".png"}, "PNG"); !ok)
+            return fail(1, ok.error().describe());
         std::vector<std::filesystem::path> inputs{input};
-        if (parser.isSet(scene)) inputs.emplace_back(parser.value(scene).toStdString());
-        if (auto ok = io::checkOutputs(inputs, {{out}}); !ok) return fail(1, ok.error().describe());
+        if (parser.isSet(scene))
+            inputs.emplace_back(parser.value(scene).toStdString());
+        if (auto ok = io::checkOutputs(inputs, {{out}}); !ok)
+            return fail(1, ok.error().describe());
         // A folder that does not exist is bad input (exit 2).
-        const std::filesystem::path folder = std::filesystem::path(out).parent_path().empty() ? "." : std::filesystem::path(out).parent_path();
+        const std::filesystem::path folder = std::filesystem::path(out).parent_path().empty()
+                                                 ? "."
+                                                 : std::filesystem::path(out).parent_path();
         std::error_code ec;
         if (!std::filesystem::is_directory(folder, ec)) {
             return fail(2, out + ": the folder " + folder.string() + " does not exist");
@@ -477,9 +525,11 @@ int runViewer(int argc, char** argv) {
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
     if (!headless) {
-        if (sceneOptions) window.setRenderOptions(*sceneOptions);
+        if (sceneOptions)
+            window.setRenderOptions(*sceneOptions);
         window.setSeriesChooser(ViewerWindow::dialogSeriesChooser(&window));
-        if (!input.empty()) window.openPathAsync(input, readOptions);
+        if (!input.empty())
+            window.openPathAsync(input, readOptions);
         window.show();
         return app.exec();
     }
@@ -490,11 +540,14 @@ int runViewer(int argc, char** argv) {
     }
     QElapsedTimer sinceStart;
     sinceStart.start();
-    if (!window.openPath(input, readOptions)) return fail(2, window.lastError());
+    if (!window.openPath(input, readOptions))
+        return fail(2, window.lastError());
     const double loadMs = double(sinceStart.elapsed());
-    if (sceneOptions) window.setRenderOptions(*sceneOptions);
+    if (sceneOptions)
+        window.setRenderOptions(*sceneOptions);
     auto wh = render::parseSize(parser.value(size).toStdString());
-    if (!wh) return fail(1, wh.error().describe());
+    if (!wh)
+        return fail(1, wh.error().describe());
     bool okTimeout = false;
     const double seconds = parser.value(timeout).toDouble(&okTimeout);
     if (!okTimeout || !(seconds > 0) || !std::isfinite(seconds)) {
@@ -507,7 +560,8 @@ int runViewer(int argc, char** argv) {
         // Grow or shrink the window until the 3D view has the asked size (the side column's
         // width depends on its contents).
         auto want = render::parseSize(parser.value(viewSize).toStdString());
-        if (!want) return fail(1, want.error().describe());
+        if (!want)
+            return fail(1, want.error().describe());
         // The view gets half of what the window gains (2 x 2 grid): twice the difference.
         QApplication::processEvents();
         for (int i = 0; i < 8 && view->size() != QSize(want->first, want->second); ++i) {
@@ -530,7 +584,8 @@ int runViewer(int argc, char** argv) {
             code = 2;
             message = view->lastError();
             loop.quit();
-        } else if (view->idle() && view->fullFramesShown() > 0 && view->image().size() == view->size()) {
+        } else if (view->idle() && view->fullFramesShown() > 0 &&
+                   view->image().size() == view->size()) {
             loop.quit();
         } else if (timer.elapsed() > seconds * 1000) {
             code = 4;
@@ -551,22 +606,27 @@ int runViewer(int argc, char** argv) {
     poll.start(parser.isSet(benchSlicesOption) ? 5 : 50);
     loop.exec();
     poll.stop();
-    if (code != 0) return fail(code, message);
+    if (code != 0)
+        return fail(code, message);
     const double firstFrameMs = double(sinceStart.elapsed());
     while (slicesMs < 0 && sinceStart.elapsed() < seconds * 1000) {
-        if (slicesReady()) slicesMs = double(sinceStart.elapsed());
-        else QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
+        if (slicesReady())
+            slicesMs = double(sinceStart.elapsed());
+        else
+            QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
     }
     QApplication::processEvents();
     if (parser.isSet(benchRotate)) {
         const int steps = parser.value(benchRotate).toInt();
-        if (steps < 1 || steps > 100000) return fail(1, "--bench-rotate must be 1..100000");
+        if (steps < 1 || steps > 100000)
+            return fail(1, "--bench-rotate must be 1..100000");
         std::vector<double> coarse;
         const auto waitFor = [&](auto done) {
             QEventLoop l;
             QTimer t;
             QObject::connect(&t, &QTimer::timeout, &l, [&] {
-                if (done() || timer.elapsed() > seconds * 1000) l.quit();
+                if (done() || timer.elapsed() > seconds * 1000)
+                    l.quit();
             });
             t.start(1);
             l.exec();
@@ -579,26 +639,35 @@ int runViewer(int argc, char** argv) {
         }
         waitFor([&] { return view->idle(); });
         std::sort(coarse.begin(), coarse.end());
-        std::printf("3D view %dx%d: %d coarse frames (adaptive downscale, now 1/%d; 2x step): median %.1f ms, max %.1f ms "
-                    "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
-                    view->width(), view->height(), steps, view->coarseDownscale(), coarse[coarse.size() / 2], coarse.back(),
-                    view->lastFrameMs(), view->lastLatencyMs());
-        if (!parser.isSet(screenshot)) return 0;
+        std::printf(
+            "3D view %dx%d: %d coarse frames (adaptive downscale, now 1/%d; 2x step): median %.1f "
+            "ms, max %.1f ms "
+            "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
+            view->width(), view->height(), steps, view->coarseDownscale(),
+            coarse[coarse.size() / 2], coarse.back(), view->lastFrameMs(), view->lastLatencyMs());
+        if (!parser.isSet(screenshot))
+            return 0;
     }
     if (parser.isSet(benchSlicesOption)) {
         const int steps = parser.value(benchSlicesOption).toInt();
-        if (steps < 1 || steps > 10000) return fail(1, "--bench-slices must be 1..10000");
-        return benchSlices(window, steps, seconds, loadMs, slicesMs, firstFrameMs, !parser.isSet(syncReslice));
+        if (steps < 1 || steps > 10000)
+            return fail(1, "--bench-slices must be 1..10000");
+        return benchSlices(window, steps, seconds, loadMs, slicesMs, firstFrameMs,
+                           !parser.isSet(syncReslice));
     }
     if (parser.isSet(benchInteractOption)) {
         bool ok = false;
         const double s = parser.value(benchInteractOption).toDouble(&ok);
-        if (!ok || !(s > 0 && s <= 3600)) return fail(1, "--bench-interact must be 0..3600 seconds");
-        if (const int rc = benchInteract(app, view, s, seconds); rc != 0) return rc;
-        if (!parser.isSet(screenshot)) return 0;
+        if (!ok || !(s > 0 && s <= 3600))
+            return fail(1, "--bench-interact must be 0..3600 seconds");
+        if (const int rc = benchInteract(app, view, s, seconds); rc != 0)
+            return rc;
+        if (!parser.isSet(screenshot))
+            return 0;
     }
     const QString out = parser.value(screenshot);
-    if (auto saved = window.saveScreenshot(out.toStdString(), ViewerWindow::Screenshot::Window); !saved) {
+    if (auto saved = window.saveScreenshot(out.toStdString(), ViewerWindow::Screenshot::Window);
+        !saved) {
         return fail(saved.error().code == ErrorCode::Io ? 2 : 4, saved.error().describe());
     }
     return 0;

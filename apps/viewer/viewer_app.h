@@ -1,4 +1,5 @@
-// The lucent-view program: `lucent-view [INPUT] [--scene FILE] [--screenshot OUT.png] [--size WxH]`.
+// The lucent-view program: `lucent-view [INPUT] [--scene FILE] [--screenshot OUT.png] [--size
+// WxH]`.
 #pragma once
 
 namespace lucent::viewer {

@@ -1,7 +1,7 @@
 // ViewerWindow's loading: the loader thread (series listing, then reading, both cancelled by a
 // newer load), the series chooser, the reader-warning bar and the geometry dialog of image
 // stacks. The reading itself is lucent::io::open's; this file only carries UI state.
-#include "viewer_window.h"
+#include <lucent/io/open.h>
 
 #include <QCheckBox>
 #include <QDialog>
@@ -16,10 +16,9 @@
 #include <QStatusBar>
 #include <QToolButton>
 #include <QVBoxLayout>
-
 #include <mutex>
 
-#include <lucent/io/open.h>
+#include "viewer_window.h"
 
 namespace lucent::viewer {
 
@@ -34,62 +33,78 @@ io::ReadOptions withoutCallbacks(io::ReadOptions options) {
 
 // Image stacks and raw files have no geometry of their own: the user may have to give it.
 bool geometryEditable(const Volume* volume) {
-    return volume && (volume->info().sourceFormat == "image-stack" || volume->info().sourceFormat == "raw");
+    return volume &&
+           (volume->info().sourceFormat == "image-stack" || volume->info().sourceFormat == "raw");
 }
 
 }  // namespace
 
 ViewerWindow::SeriesChooser ViewerWindow::dialogSeriesChooser(QWidget* parent) {
-    return [parent](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
-        QDialog dialog(parent);
-        dialog.setWindowTitle("Lucent");
-        auto* layout = new QVBoxLayout(&dialog);
-        layout->addWidget(new QLabel("This folder holds several series:", &dialog));
-        auto* list = new QListWidget(&dialog);
-        list->setObjectName("seriesList");
-        for (const auto& s : series) {
-            auto* item = new QListWidgetItem(
-                QString("%1 - %2, %3 images, %4 x %5")
-                    .arg(s.description.empty() ? QString("(no description)") : QString::fromStdString(s.description))
-                    .arg(QString::fromStdString(s.modality)).arg(s.imageCount).arg(s.columns).arg(s.rows),
-                list);
-            // The UID is the item's identity: labels can repeat (two runs of the same protocol).
-            item->setData(Qt::UserRole, QString::fromStdString(s.seriesInstanceUid));
-            item->setToolTip(QString::fromStdString(s.seriesInstanceUid));
-        }
-        list->setCurrentRow(0);
-        layout->addWidget(list);
-        auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
-        QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
-        QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
-        QObject::connect(list, &QListWidget::itemDoubleClicked, &dialog, &QDialog::accept);
-        layout->addWidget(buttons);
-        dialog.resize(480, 300);
-        if (dialog.exec() != QDialog::Accepted || !list->currentItem()) return std::nullopt;
-        return list->currentItem()->data(Qt::UserRole).toString().toStdString();
-    };
+    return
+        [parent](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
+            QDialog dialog(parent);
+            dialog.setWindowTitle("Lucent");
+            auto* layout = new QVBoxLayout(&dialog);
+            layout->addWidget(new QLabel("This folder holds several series:", &dialog));
+            auto* list = new QListWidget(&dialog);
+            list->setObjectName("seriesList");
+            for (const auto& s : series) {
+                auto* item = new QListWidgetItem(
+                    QString("%1 - %2, %3 images, %4 x %5")
+                        .arg(s.description.empty() ? QString("(no description)")
+                                                   : QString::fromStdString(s.description))
+                        .arg(QString::fromStdString(s.modality))
+                        .arg(s.imageCount)
+                        .arg(s.columns)
+                        .arg(s.rows),
+                    list);
+                // The UID is the item's identity: labels can repeat (two runs of the same
+                // protocol).
+                item->setData(Qt::UserRole, QString::fromStdString(s.seriesInstanceUid));
+                item->setToolTip(QString::fromStdString(s.seriesInstanceUid));
+            }
+            list->setCurrentRow(0);
+            layout->addWidget(list);
+            auto* buttons =
+                new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+            QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+            QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+            QObject::connect(list, &QListWidget::itemDoubleClicked, &dialog, &QDialog::accept);
+            layout->addWidget(buttons);
+            dialog.resize(480, 300);
+            if (dialog.exec() != QDialog::Accepted || !list->currentItem())
+                return std::nullopt;
+            return list->currentItem()->data(Qt::UserRole).toString().toStdString();
+        };
 }
 
-io::ReadOptions ViewerWindow::loaderOptions(io::ReadOptions options, std::uint64_t gen,
+io::ReadOptions ViewerWindow::loaderOptions(io::ReadOptions options,
+                                            std::uint64_t gen,
                                             std::shared_ptr<std::vector<std::string>> warnings) {
     // Progress goes to the status bar's bar; a newer load (or closing the window) cancels.
     options.progress = [this, gen](double fraction) {
-        QMetaObject::invokeMethod(this, [this, gen, fraction] {
-            if (gen == loadGeneration_.load()) progress_->setValue(int(fraction * 100));
-        }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, fraction] {
+                if (gen == loadGeneration_.load())
+                    progress_->setValue(int(fraction * 100));
+            },
+            Qt::QueuedConnection);
         return gen == loadGeneration_.load();
     };
     options.warn = [warnings](const std::string& message) {
         static std::mutex m;  // readers may warn from their worker threads
         const std::lock_guard lock(m);
-        if (warnings) warnings->push_back(message);
+        if (warnings)
+            warnings->push_back(message);
     };
     return options;
 }
 
 void ViewerWindow::openPathAsync(const std::filesystem::path& path, io::ReadOptions options) {
     const std::uint64_t gen = loadGeneration_.fetch_add(1) + 1;
-    if (loader_.joinable()) loader_.join();  // the previous load or listing returns soon: it is cancelled
+    if (loader_.joinable())
+        loader_.join();  // the previous load or listing returns soon: it is cancelled
     loading_ = true;
     progress_->setValue(0);
     progress_->show();
@@ -99,7 +114,8 @@ void ViewerWindow::openPathAsync(const std::filesystem::path& path, io::ReadOpti
         return;
     }
     // A folder: list its DICOM series on the loader thread (every header is read), then ask.
-    statusBar()->showMessage(QString("listing the series in %1 ...").arg(QString::fromStdString(path.string())));
+    statusBar()->showMessage(
+        QString("listing the series in %1 ...").arg(QString::fromStdString(path.string())));
     loader_ = std::thread([this, gen, path, options] {
         using SeriesList = Result<std::vector<io::DicomSeriesSummary>>;
         auto series = std::make_shared<SeriesList>(std::vector<io::DicomSeriesSummary>{});
@@ -109,39 +125,52 @@ void ViewerWindow::openPathAsync(const std::filesystem::path& path, io::ReadOpti
             listOptions.threads = options.threads;
             *series = io::listDicomSeries(path, listOptions);
         }
-        QMetaObject::invokeMethod(this, [this, gen, path, options, series]() mutable {
-            if (gen != loadGeneration_.load()) return;  // superseded while listing
-            if (*series && (*series)->size() > 1) {
-                progress_->hide();
-                const auto uid = chooseSeries_(**series);
-                if (gen != loadGeneration_.load()) return;  // another load began while asking
-                if (!uid) {
-                    loading_ = false;
-                    statusBar()->showMessage("loading cancelled", 5000);
-                    return;
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, path, options, series]() mutable {
+                if (gen != loadGeneration_.load())
+                    return;  // superseded while listing
+                if (*series && (*series)->size() > 1) {
+                    progress_->hide();
+                    const auto uid = chooseSeries_(**series);
+                    if (gen != loadGeneration_.load())
+                        return;  // another load began while asking
+                    if (!uid) {
+                        loading_ = false;
+                        statusBar()->showMessage("loading cancelled", 5000);
+                        return;
+                    }
+                    options.seriesUid = *uid;
+                    progress_->show();
                 }
-                options.seriesUid = *uid;
-                progress_->show();
-            }
-            startLoad(path, std::move(options), gen);  // a listing error: the reader reports it
-        }, Qt::QueuedConnection);
+                startLoad(path, std::move(options), gen);  // a listing error: the reader reports it
+            },
+            Qt::QueuedConnection);
     });
 }
 
-void ViewerWindow::startLoad(const std::filesystem::path& path, io::ReadOptions options, std::uint64_t gen) {
-    if (loader_.joinable()) loader_.join();  // the listing thread, done once it has posted
+void ViewerWindow::startLoad(const std::filesystem::path& path,
+                             io::ReadOptions options,
+                             std::uint64_t gen) {
+    if (loader_.joinable())
+        loader_.join();  // the listing thread, done once it has posted
     statusBar()->showMessage(QString("loading %1 ...").arg(QString::fromStdString(path.string())));
     loader_ = std::thread([this, gen, path, options = withoutCallbacks(std::move(options))] {
         auto warnings = std::make_shared<std::vector<std::string>>();
-        auto volume = std::make_shared<Result<Volume>>(io::open(path, loaderOptions(options, gen, warnings)));
-        QMetaObject::invokeMethod(this, [this, gen, path, options, volume, warnings] {
-            if (gen != loadGeneration_.load()) return;
-            loading_ = false;
-            progress_->hide();
-            pendingReadOptions_ = options;
-            pendingWarnings_ = *warnings;
-            loaded(path, std::move(*volume));
-        }, Qt::QueuedConnection);
+        auto volume =
+            std::make_shared<Result<Volume>>(io::open(path, loaderOptions(options, gen, warnings)));
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, path, options, volume, warnings] {
+                if (gen != loadGeneration_.load())
+                    return;
+                loading_ = false;
+                progress_->hide();
+                pendingReadOptions_ = options;
+                pendingWarnings_ = *warnings;
+                loaded(path, std::move(*volume));
+            },
+            Qt::QueuedConnection);
     });
 }
 
@@ -157,7 +186,8 @@ void ViewerWindow::buildWarningBar() {
     warningLabel_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     row->addWidget(warningLabel_, 1);
     auto* edit = new QPushButton("Edit geometry...", bar);
-    edit->setToolTip("set the voxel spacing and the slice orientation of this image stack, then reload it");
+    edit->setToolTip(
+        "set the voxel spacing and the slice orientation of this image stack, then reload it");
     QObject::connect(edit, &QPushButton::clicked, this, [this] { editGeometryDialog(); });
     editGeometryButton_ = edit;
     row->addWidget(edit);
@@ -171,7 +201,9 @@ void ViewerWindow::buildWarningBar() {
     warningBar_ = bar;
 }
 
-QString ViewerWindow::warningText() const { return warningLabel_->text(); }
+QString ViewerWindow::warningText() const {
+    return warningLabel_->text();
+}
 
 void ViewerWindow::showWarnings(const std::vector<std::string>& warnings) {
     QStringList lines;
@@ -193,7 +225,8 @@ void ViewerWindow::editGeometryDialog() {
     const Vec3d current = readOptions_.spacingMm.value_or(volume_->spacingMm());
     QDoubleSpinBox* spacing[3];
     const char* names[3] = {"spacingX", "spacingY", "spacingZ"};
-    const char* labels[3] = {"Spacing X (columns, mm)", "Spacing Y (rows, mm)", "Spacing Z (files, mm)"};
+    const char* labels[3] = {"Spacing X (columns, mm)", "Spacing Y (rows, mm)",
+                             "Spacing Z (files, mm)"};
     for (int c = 0; c < 3; ++c) {
         spacing[c] = new QDoubleSpinBox(&dialog);
         spacing[c]->setObjectName(names[c]);
@@ -206,12 +239,15 @@ void ViewerWindow::editGeometryDialog() {
     auto* orientation = new QComboBox(&dialog);
     orientation->setObjectName("stackOrientation");
     orientation->setEditable(true);  // any three letters the reader takes
-    for (const auto& [letters, name] : {std::pair{"LPS", "axial"}, {"PIL", "sagittal"}, {"LIP", "coronal"}}) {
+    for (const auto& [letters, name] :
+         {std::pair{"LPS", "axial"}, {"PIL", "sagittal"}, {"LIP", "coronal"}}) {
         orientation->addItem(QString("%1 (%2)").arg(letters, name), QString(letters));
     }
     const int known = orientation->findData(QString::fromStdString(readOptions_.stackOrientation));
-    if (known >= 0) orientation->setCurrentIndex(known);
-    else orientation->setEditText(QString::fromStdString(readOptions_.stackOrientation));
+    if (known >= 0)
+        orientation->setCurrentIndex(known);
+    else
+        orientation->setEditText(QString::fromStdString(readOptions_.stackOrientation));
     orientation->setToolTip("where the column, row and file axes point (patient directions)");
     orientation->setEnabled(stack);
     form->addRow("Slice orientation", orientation);
@@ -224,18 +260,22 @@ void ViewerWindow::editGeometryDialog() {
     QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
     QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
     form->addRow(buttons);
-    if (dialog.exec() != QDialog::Accepted) return;
+    if (dialog.exec() != QDialog::Accepted)
+        return;
     // An item's data, or the letters typed (the text before any " (name)").
     QString letters = orientation->currentData().toString();
     if (orientation->currentText() != orientation->itemText(orientation->currentIndex())) {
         letters = orientation->currentText().section(' ', 0, 0).trimmed().toUpper();
     }
-    reloadWithGeometry({spacing[0]->value(), spacing[1]->value(), spacing[2]->value()}, letters.toStdString(),
-                       flip->isChecked());
+    reloadWithGeometry({spacing[0]->value(), spacing[1]->value(), spacing[2]->value()},
+                       letters.toStdString(), flip->isChecked());
 }
 
-void ViewerWindow::reloadWithGeometry(const Vec3d& spacingMm, const std::string& stackOrientation, bool flipSlices) {
-    if (readPath_.empty()) return;
+void ViewerWindow::reloadWithGeometry(const Vec3d& spacingMm,
+                                      const std::string& stackOrientation,
+                                      bool flipSlices) {
+    if (readPath_.empty())
+        return;
     io::ReadOptions options = readOptions_;
     options.spacingMm = spacingMm;
     options.stackOrientation = stackOrientation;

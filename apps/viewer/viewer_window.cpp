@@ -1,12 +1,20 @@
 #include "viewer_window.h"
 
+#include <lucent/io/file_util.h>
+#include <lucent/io/open.h>
+#include <lucent/io/output_guard.h>
+#include <lucent/surface/isosurface.h>
+#include <lucent/surface/mesh_writers.h>
+#include <lucent/transfer/presets.h>
+#include <lucent/volume/modality_guess.h>
+
 #include <QApplication>
+#include <QBuffer>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QElapsedTimer>
-#include <QMimeData>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
@@ -16,23 +24,14 @@
 #include <QKeyEvent>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QPushButton>
-#include <QBuffer>
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QToolButton>
 #include <QVBoxLayout>
-
 #include <algorithm>
 #include <cmath>
-
-#include <lucent/io/file_util.h>
-#include <lucent/io/open.h>
-#include <lucent/io/output_guard.h>
-#include <lucent/surface/isosurface.h>
-#include <lucent/surface/mesh_writers.h>
-#include <lucent/transfer/presets.h>
-#include <lucent/volume/modality_guess.h>
 
 #include "wheel_guard.h"
 
@@ -41,26 +40,32 @@ namespace lucent::viewer {
 namespace {
 
 // The standard views: toolbar letter, name.
-const std::pair<const char*, const char*> kStandardViews[] = {
-    {"A", "anterior"}, {"P", "posterior"}, {"L", "left"},
-    {"R", "right"},    {"S", "superior"},  {"I", "inferior"}};
+const std::pair<const char*, const char*> kStandardViews[] = {{"A", "anterior"}, {"P", "posterior"},
+                                                              {"L", "left"},     {"R", "right"},
+                                                              {"S", "superior"}, {"I", "inferior"}};
 
-Result<std::size_t> exportMeshOf(const Volume& volume, const std::filesystem::path& path, double iso,
+Result<std::size_t> exportMeshOf(const Volume& volume,
+                                 const std::filesystem::path& path,
+                                 double iso,
                                  const ProgressFn& progress) {
     if (!surface::meshFormatFromPath(path)) {
-        return makeError(ErrorCode::InvalidArgument, "unknown mesh format (use .stl, .ply or .obj)", path);
+        return makeError(ErrorCode::InvalidArgument, "unknown mesh format (use .stl, .ply or .obj)",
+                         path);
     }
-    if (!std::isfinite(iso)) return makeError(ErrorCode::InvalidArgument, "the iso value must be finite", path);
+    if (!std::isfinite(iso))
+        return makeError(ErrorCode::InvalidArgument, "the iso value must be finite", path);
     surface::IsosurfaceOptions options;
     options.iso = iso;
     options.progress = progress;
     auto mesh = surface::extractIsosurface(volume, options);
     if (!mesh) {
         Error e = mesh.error();
-        if (e.path.empty()) e.path = path;
+        if (e.path.empty())
+            e.path = path;
         return e;
     }
-    if (auto written = surface::writeMesh(*mesh, path); !written) return written.error();
+    if (auto written = surface::writeMesh(*mesh, path); !written)
+        return written.error();
     return mesh->triangleCount();
 }
 }  // namespace
@@ -100,7 +105,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         viewButtons_.emplace_back(view, b);
     }
     viewBar->addSpacing(6);
-    auto* resetButton = addToolButton("Reset", "reset the 3D view's orbit, zoom and pan (or double-click the view)");
+    auto* resetButton = addToolButton(
+        "Reset", "reset the 3D view's orbit, zoom and pan (or double-click the view)");
     viewBar->addStretch(1);
     auto* maxButton = addToolButton("Maximise", "maximise the 3D view / restore the grid (F11)");
     render_ = new RenderView(renderHost_);
@@ -143,8 +149,9 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     windowBox_ = new QComboBox(viewGroup);
     windowBox_->addItem("default", QString());
     for (const auto& p : mpr::windowPresets()) {
-        windowBox_->addItem(QString("%1 (W%2 L%3)").arg(p.name).arg(p.windowLevel.window).arg(p.windowLevel.level),
-                            QString(p.name));
+        windowBox_->addItem(
+            QString("%1 (W%2 L%3)").arg(p.name).arg(p.windowLevel.window).arg(p.windowLevel.level),
+            QString(p.name));
     }
     windowBox_->addItem("custom", QString("custom"));  // after a right-drag or typed numbers
     windowBox_->setToolTip("the slice views' window/level (right-drag in a slice view changes it)");
@@ -164,14 +171,16 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     windowSpin_->setPrefix("W ");
     levelSpin_->setPrefix("L ");
     viewBox_ = new QComboBox(viewGroup);
-    for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"}) viewBox_->addItem(v, QString(v));
+    for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"})
+        viewBox_->addItem(v, QString(v));
     viewBox_->addItem("custom", QString("custom"));  // after an orbit or a scene's own camera
     auto* reset = new QPushButton("Reset 3D view", viewGroup);
     frameLabel_ = new QLabel("-", viewGroup);
     frameLabel_->setWordWrap(true);
     infoLabel_ = new QLabel("no volume", viewGroup);
     infoLabel_->setWordWrap(true);
-    for (QComboBox* box : {windowBox_, viewBox_}) {  // the column is narrow: no growing to the items
+    for (QComboBox* box :
+         {windowBox_, viewBox_}) {  // the column is narrow: no growing to the items
         box->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
         box->setMinimumContentsLength(8);
     }
@@ -203,9 +212,11 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     // Choosing an entry applies it, also when it is the one shown (after a drag it is "custom").
     const auto applyWindowEntry = [this](int i) {
         const auto name = windowBox_->itemData(i).toString().toStdString();
-        if (name == "custom") return;  // keeps the window in use
+        if (name == "custom")
+            return;  // keeps the window in use
         const auto wl = name.empty() ? std::optional(defaultWindow_) : mpr::windowPreset(name);
-        if (wl) setWindowLevel(*wl, false);
+        if (wl)
+            setWindowLevel(*wl, false);
     };
     QObject::connect(windowBox_, &QComboBox::currentIndexChanged, this, applyWindowEntry);
     QObject::connect(windowBox_, &QComboBox::activated, this, applyWindowEntry);
@@ -232,12 +243,15 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         v->onCrosshairChanged = [this](const Vec3d& p) { setCrosshair(p); };
         v->onWindowLevelChanged = [this](const mpr::WindowLevel& wl) {
             setWindowLevel(wl, true);
-            statusBar()->showMessage(QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
+            statusBar()->showMessage(
+                QString("W %1  L %2").arg(wl.window, 0, 'f', 0).arg(wl.level, 0, 'f', 0));
         };
         v->onDoubleClick = [this, v] { toggleMaximised(v); };
         v->onHover = [this](const QString& text) {
-            if (text.isEmpty()) statusBar()->clearMessage();
-            else statusBar()->showMessage(text);
+            if (text.isEmpty())
+                statusBar()->clearMessage();
+            else
+                statusBar()->showMessage(text);
         };
     }
     // The frame label changes at most 4 times a second while coarse frames stream in: each new
@@ -245,14 +259,16 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     auto labelTimer = std::make_shared<QElapsedTimer>();
     render_->onViewChanged = [this] { updateViewBox(); };
     render_->onFrame = [this, labelTimer](bool full) {
-        if (!full && labelTimer->isValid() && labelTimer->elapsed() < 250) return;
+        if (!full && labelTimer->isValid() && labelTimer->elapsed() < 250)
+            return;
         labelTimer->start();
         frameLabel_->setText(QString("%1 ms render\n%2 ms to screen%3")
                                  .arg(render_->lastFrameMs(), 0, 'f', 0)
                                  .arg(render_->lastLatencyMs(), 0, 'f', 0)
                                  .arg(full ? "" : " (coarse)"));
         // The 3D view shows a render error itself; no message box per frame.
-        if (!render_->lastError().empty()) statusBar()->showMessage(QString::fromStdString(render_->lastError()));
+        if (!render_->lastError().empty())
+            statusBar()->showMessage(QString::fromStdString(render_->lastError()));
     };
 
     auto* file = menuBar()->addMenu("&File");
@@ -263,20 +279,28 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         const QString path = QFileDialog::getOpenFileName(this, "Open one DICOM file");
         io::ReadOptions options;
         options.singleFile = true;
-        if (!path.isEmpty()) openPathAsync(path.toStdString(), options);
+        if (!path.isEmpty())
+            openPathAsync(path.toStdString(), options);
     });
     file->addAction("Edit image-stack &geometry...", this, [this] { editGeometryDialog(); });
-    file->addAction("Save &screenshot of the window...", this, [this] { saveScreenshotDialog(Screenshot::Window); });
-    file->addAction("Save 3D &view image...", this, [this] { saveScreenshotDialog(Screenshot::View3d); });
+    file->addAction("Save &screenshot of the window...", this,
+                    [this] { saveScreenshotDialog(Screenshot::Window); });
+    file->addAction("Save 3D &view image...", this,
+                    [this] { saveScreenshotDialog(Screenshot::View3d); });
     file->addAction("Save scen&e...", this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scene (*.json)");
-        if (path.isEmpty()) return;
-        if (auto saved = saveScene(path.toStdString()); !saved) showError(saved.error().describe());
+        const QString path =
+            QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scene (*.json)");
+        if (path.isEmpty())
+            return;
+        if (auto saved = saveScene(path.toStdString()); !saved)
+            showError(saved.error().describe());
     });
     file->addAction("&Load scene...", this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, "Load scene", {}, "Scene (*.json)");
-        if (path.isEmpty()) return;
-        if (auto done = loadScene(path.toStdString()); !done) showError(done.error().describe());
+        if (path.isEmpty())
+            return;
+        if (auto done = loadScene(path.toStdString()); !done)
+            showError(done.error().describe());
     });
     file->addAction("Export isosurface &mesh...", this, [this] { exportMeshDialog(); });
     file->addSeparator();
@@ -286,7 +310,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     const std::pair<const char*, QWidget*> maximisable[] = {
         {"&3D", render_}, {"&Axial", axial_}, {"&Coronal", coronal_}, {"&Sagittal", sagittal_}};
     for (const auto& [label, w] : maximisable) {
-        viewMenu->addAction(QString("Maximise %1 view").arg(label), this, [this, w = w] { toggleMaximised(w); });
+        viewMenu->addAction(QString("Maximise %1 view").arg(label), this,
+                            [this, w = w] { toggleMaximised(w); });
     }
     viewMenu->addAction("&Restore the grid", this, [this] { toggleMaximised(nullptr); });
     viewMenu->addSeparator();
@@ -313,9 +338,11 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
 
 ViewerWindow::~ViewerWindow() {
     loadGeneration_.fetch_add(1);  // the loader's progress callback then cancels
-    if (loader_.joinable()) loader_.join();
+    if (loader_.joinable())
+        loader_.join();
     exportGeneration_.fetch_add(1);
-    if (exporter_.joinable()) exporter_.join();
+    if (exporter_.joinable())
+        exporter_.join();
 }
 
 bool ViewerWindow::eventFilter(QObject* watched, QEvent* event) {
@@ -332,7 +359,8 @@ bool ViewerWindow::eventFilter(QObject* watched, QEvent* event) {
 }
 
 void ViewerWindow::setStandardView(const std::string& view) {
-    if (!render::standardViewFromString(view)) return;
+    if (!render::standardViewFromString(view))
+        return;
     render::RenderOptions o = render_->baseOptions();
     o.view = view;
     o.camera.reset();  // a standard view replaces a scene file's explicit camera
@@ -350,14 +378,17 @@ void ViewerWindow::setStandardView(const std::string& view) {
 
 QAbstractButton* ViewerWindow::standardViewButton(const std::string& view) const {
     for (const auto& [name, button] : viewButtons_) {
-        if (name == view) return button;
+        if (name == view)
+            return button;
     }
     return nullptr;
 }
 
-Result<std::size_t> ViewerWindow::exportMesh(const std::filesystem::path& path, double iso,
+Result<std::size_t> ViewerWindow::exportMesh(const std::filesystem::path& path,
+                                             double iso,
                                              const ProgressFn& progress) const {
-    if (!volume_) return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
+    if (!volume_)
+        return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     return exportMeshOf(*volume_, path, iso, progress);
 }
 
@@ -371,48 +402,65 @@ void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso
         return;
     }
     const std::uint64_t gen = exportGeneration_.fetch_add(1) + 1;
-    if (exporter_.joinable()) exporter_.join();  // the previous export is cancelled
+    if (exporter_.joinable())
+        exporter_.join();  // the previous export is cancelled
     exporting_ = true;
     progress_->setValue(0);
     progress_->show();
     statusBar()->showMessage(QString("extracting the isosurface at %1 ...").arg(iso));
     exporter_ = std::thread([this, gen, volume = volume_, path, iso] {
         const ProgressFn progress = [this, gen](double fraction) {
-            QMetaObject::invokeMethod(this, [this, gen, fraction] {
-                if (gen == exportGeneration_.load()) progress_->setValue(int(fraction * 100));
-            }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this, gen, fraction] {
+                    if (gen == exportGeneration_.load())
+                        progress_->setValue(int(fraction * 100));
+                },
+                Qt::QueuedConnection);
             return gen == exportGeneration_.load();
         };
-        auto result = std::make_shared<Result<std::size_t>>(exportMeshOf(*volume, path, iso, progress));
-        QMetaObject::invokeMethod(this, [this, gen, path, iso, result] {
-            if (gen != exportGeneration_.load()) return;
-            exporting_ = false;
-            progress_->hide();
-            if (!*result) {
-                showError(result->error().describe());
-                return;
-            }
-            lastError_.clear();
-            statusBar()->showMessage(QString("exported %1 triangles (iso %2) to %3")
-                                         .arg(qulonglong(**result)).arg(iso)
-                                         .arg(QString::fromStdString(path.string())));
-        }, Qt::QueuedConnection);
+        auto result =
+            std::make_shared<Result<std::size_t>>(exportMeshOf(*volume, path, iso, progress));
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, path, iso, result] {
+                if (gen != exportGeneration_.load())
+                    return;
+                exporting_ = false;
+                progress_->hide();
+                if (!*result) {
+                    showError(result->error().describe());
+                    return;
+                }
+                lastError_.clear();
+                statusBar()->showMessage(QString("exported %1 triangles (iso %2) to %3")
+                                             .arg(qulonglong(**result))
+                                             .arg(iso)
+                                             .arg(QString::fromStdString(path.string())));
+            },
+            Qt::QueuedConnection);
     });
 }
 
 double ViewerWindow::defaultIsoValue() const {
     const render::RenderOptions o = render_->baseOptions();
-    if (!o.isoValues.empty()) return *std::max_element(o.isoValues.begin(), o.isoValues.end());
-    if (!volume_) return 0;
+    if (!o.isoValues.empty())
+        return *std::max_element(o.isoValues.begin(), o.isoValues.end());
+    if (!volume_)
+        return 0;
     if (auto setup = render::buildScene(volume_, render_->currentOptions())) {
-        const auto& surfaces = setup->scene.isosurfaces.empty() ? setup->scene.appearance.isosurfaces
-                                                                : setup->scene.isosurfaces;
+        const auto& surfaces = setup->scene.isosurfaces.empty()
+                                   ? setup->scene.appearance.isosurfaces
+                                   : setup->scene.isosurfaces;
         // The opaque surface (the bone of the CT presets), the highest value among equals.
         const transfer::IsoSurfaceStyle* best = nullptr;
         for (const auto& s : surfaces) {
-            if (!best || s.opacity > best->opacity || (s.opacity == best->opacity && s.value > best->value)) best = &s;
+            if (!best || s.opacity > best->opacity ||
+                (s.opacity == best->opacity && s.value > best->value))
+                best = &s;
         }
-        if (best) return best->value;
+        if (best)
+            return best->value;
     }
     const ValueRange range = volume_->range();
     return (range.min + range.max) / 2;
@@ -425,19 +473,25 @@ void ViewerWindow::exportMeshDialog() {
     }
     const QString path = QFileDialog::getSaveFileName(this, "Export isosurface mesh", "surface.stl",
                                                       "Meshes (*.stl *.ply *.obj)");
-    if (path.isEmpty()) return;
+    if (path.isEmpty())
+        return;
     bool ok = false;
     const ValueRange range = volume_->range();
-    const double iso = QInputDialog::getDouble(this, "Export isosurface mesh", "Iso value (voxels >= it are inside):",
-                                               defaultIsoValue(), range.min, range.max, 1, &ok);
-    if (!ok) return;
+    const double iso = QInputDialog::getDouble(
+        this, "Export isosurface mesh", "Iso value (voxels >= it are inside):", defaultIsoValue(),
+        range.min, range.max, 1, &ok);
+    if (!ok)
+        return;
     exportMeshAsync(path.toStdString(), iso);
 }
 
-void ViewerWindow::openPathAsync(const std::filesystem::path& path) { openPathAsync(path, io::ReadOptions{}); }
+void ViewerWindow::openPathAsync(const std::filesystem::path& path) {
+    openPathAsync(path, io::ReadOptions{});
+}
 
 void ViewerWindow::dragEnterEvent(QDragEnterEvent* event) {
-    if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+    if (event->mimeData()->hasUrls())
+        event->acceptProposedAction();
 }
 
 void ViewerWindow::dropEvent(QDropEvent* event) {
@@ -448,7 +502,9 @@ void ViewerWindow::dropEvent(QDropEvent* event) {
     }
 }
 
-bool ViewerWindow::openPath(const std::filesystem::path& path) { return openPath(path, io::ReadOptions{}); }
+bool ViewerWindow::openPath(const std::filesystem::path& path) {
+    return openPath(path, io::ReadOptions{});
+}
 
 bool ViewerWindow::openPath(const std::filesystem::path& path, io::ReadOptions options) {
     const std::uint64_t gen = loadGeneration_.fetch_add(1) + 1;  // supersedes a background load
@@ -481,7 +537,8 @@ void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> resu
     showWarnings(pendingWarnings_);
 }
 
-void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString& title,
+void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
+                             const QString& title,
                              const std::string& inputPath) {
     volume_ = std::move(volume);
     const ValueRange range = volume_->range();
@@ -502,7 +559,9 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString
     for (auto* spin : {windowSpin_, levelSpin_}) {
         const QSignalBlocker block(spin);
         spin->setDecimals(decimals);
-        spin->setSingleStep(std::pow(10.0, -decimals) * (decimals == 0 ? std::max(1.0, std::round((range.max - range.min) / 200)) : 10));
+        spin->setSingleStep(
+            std::pow(10.0, -decimals) *
+            (decimals == 0 ? std::max(1.0, std::round((range.max - range.min) / 200)) : 10));
     }
     showWindowLevel(defaultWindow_);
     panel_->setPlanesPoint(axial_->crosshair(), false);
@@ -516,12 +575,19 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume, const QString
     updateViewBox();
     const auto& d = volume_->dims();
     const auto& s = volume_->spacingMm();
-    infoLabel_->setText(QString("%1\n%2 x %3 x %4 voxels\n%5 x %6 x %7 mm\n%8\n%9, range %10 .. %11")
-                            .arg(title).arg(d.x).arg(d.y).arg(d.z)
-                            .arg(s.x, 0, 'g', 4).arg(s.y, 0, 'g', 4).arg(s.z, 0, 'g', 4)
-                            .arg(QString::fromStdString(modality.describe()))
-                            .arg(toString(volume_->type()))
-                            .arg(range.min, 0, 'g', 6).arg(range.max, 0, 'g', 6));
+    infoLabel_->setText(
+        QString("%1\n%2 x %3 x %4 voxels\n%5 x %6 x %7 mm\n%8\n%9, range %10 .. %11")
+            .arg(title)
+            .arg(d.x)
+            .arg(d.y)
+            .arg(d.z)
+            .arg(s.x, 0, 'g', 4)
+            .arg(s.y, 0, 'g', 4)
+            .arg(s.z, 0, 'g', 4)
+            .arg(QString::fromStdString(modality.describe()))
+            .arg(toString(volume_->type()))
+            .arg(range.min, 0, 'g', 6)
+            .arg(range.max, 0, 'g', 6));
     setWindowTitle(QString("Lucent - %1").arg(title));
     statusBar()->showMessage(QString("loaded %1").arg(title), 5000);
     if (pendingOptions_) {  // a scene's options given while this volume was loading
@@ -549,9 +615,11 @@ void ViewerWindow::showWindowLevel(const mpr::WindowLevel& wl) {
 }
 
 void ViewerWindow::setWindowLevel(const mpr::WindowLevel& wl, bool custom) {
-    if (!mpr::validate(wl)) return;
+    if (!mpr::validate(wl))
+        return;
     for (auto* v : {axial_, coronal_, sagittal_}) {
-        if (v->windowLevel().window != wl.window || v->windowLevel().level != wl.level) v->setWindowLevel(wl);
+        if (v->windowLevel().window != wl.window || v->windowLevel().level != wl.level)
+            v->setWindowLevel(wl);
     }
     showWindowLevel(wl);
     if (custom) {
@@ -572,11 +640,13 @@ void ViewerWindow::updateViewBox() {
 }
 
 Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
-    if (!volume_) return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
+    if (!volume_)
+        return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     render::RenderOptions options = render_->currentOptions();
     options.readerOptions = io::readOptionsToMap(readOptions_);  // the series, spacing, ... read
     auto setup = render::buildScene(volume_, options);
-    if (!setup) return setup.error();
+    if (!setup)
+        return setup.error();
     LUCENT_TRY(io::checkOutputs({options.inputPath}, {{path}}));
     const std::string json = render::sceneToJson(options, *setup);
     return io::writeFileAtomically(path, std::as_bytes(std::span(json.data(), json.size())));
@@ -584,7 +654,8 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
 
 Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     auto options = render::loadSceneFile(path);
-    if (!options) return options.error();
+    if (!options)
+        return options.error();
     // The input as the scene read it: its series, spacing, stack orientation, raw settings.
     io::ReadOptions readOptions;
     if (auto ok = io::applyReadOptionsMap(options->readerOptions, readOptions); !ok) {
@@ -595,9 +666,12 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     if (!options->inputPath.empty() &&
         (!volume_ || options->inputPath != render_->baseOptions().inputPath ||
          io::readOptionsToMap(readOptions) != io::readOptionsToMap(readOptions_))) {
-        if (!openPath(options->inputPath, readOptions)) return makeError(ErrorCode::NotFound, lastError_, path);
+        if (!openPath(options->inputPath, readOptions))
+            return makeError(ErrorCode::NotFound, lastError_, path);
     }
-    if (!volume_) return makeError(ErrorCode::InvalidArgument, "the scene names no input and no volume is loaded", path);
+    if (!volume_)
+        return makeError(ErrorCode::InvalidArgument,
+                         "the scene names no input and no volume is loaded", path);
     setRenderOptions(*options);
     return {};
 }
@@ -614,7 +688,8 @@ void ViewerWindow::toggleMaximised(QWidget* view) {
         gridCell(w)->setVisible(restore || w == view);
         if (w == view) {
             int rowSpan = 0, columnSpan = 0;
-            grid_->getItemPosition(grid_->indexOf(gridCell(w)), &row, &column, &rowSpan, &columnSpan);
+            grid_->getItemPosition(grid_->indexOf(gridCell(w)), &row, &column, &rowSpan,
+                                   &columnSpan);
         }
     }
     // An empty row or column keeps its stretch: only the maximised view's keep theirs.
@@ -622,7 +697,8 @@ void ViewerWindow::toggleMaximised(QWidget* view) {
         grid_->setRowStretch(i, restore || i == row ? 1 : 0);
         grid_->setColumnStretch(i, restore || i == column ? 1 : 0);
     }
-    if (!restore) view->setFocus();  // F11 again restores
+    if (!restore)
+        view->setFocus();  // F11 again restores
 }
 
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {
@@ -643,14 +719,17 @@ void ViewerWindow::showError(const std::string& message) {
 }
 
 void ViewerWindow::openDialog(bool folder) {
-    const QString path = folder ? QFileDialog::getExistingDirectory(this, "Open folder (DICOM series, image stack)")
-                                : QFileDialog::getOpenFileName(this, "Open volume");
-    if (!path.isEmpty()) openPathAsync(path.toStdString());
+    const QString path =
+        folder ? QFileDialog::getExistingDirectory(this, "Open folder (DICOM series, image stack)")
+               : QFileDialog::getOpenFileName(this, "Open volume");
+    if (!path.isEmpty())
+        openPathAsync(path.toStdString());
 }
 
 Result<void> ViewerWindow::saveScreenshot(const std::filesystem::path& path, Screenshot what) {
     const QImage image = what == Screenshot::Window ? grab().toImage() : render_->image();
-    if (image.isNull()) return makeError(ErrorCode::InvalidArgument, "there is no 3D frame to save yet");
+    if (image.isNull())
+        return makeError(ErrorCode::InvalidArgument, "there is no 3D frame to save yet");
     LUCENT_TRY(io::checkOutputExtension(path, {".png"}, "PNG"));
     LUCENT_TRY(io::checkOutputs({render_->baseOptions().inputPath}, {{path}}));
     // Encoded in memory, written by io::AtomicFile: devices and FIFOs are not replaced and a
@@ -660,14 +739,18 @@ Result<void> ViewerWindow::saveScreenshot(const std::filesystem::path& path, Scr
     if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG")) {
         return makeError(ErrorCode::Internal, "cannot encode the PNG", path);
     }
-    return io::writeFileAtomically(path, std::as_bytes(std::span(png.constData(), std::size_t(png.size()))));
+    return io::writeFileAtomically(
+        path, std::as_bytes(std::span(png.constData(), std::size_t(png.size()))));
 }
 
 void ViewerWindow::saveScreenshotDialog(Screenshot what) {
-    const QString path = QFileDialog::getSaveFileName(this, what == Screenshot::Window ? "Save screenshot" : "Save 3D view image",
-                                                      "lucent.png", "PNG (*.png)");
-    if (path.isEmpty()) return;
-    if (auto saved = saveScreenshot(path.toStdString(), what); !saved) showError(saved.error().describe());
+    const QString path = QFileDialog::getSaveFileName(
+        this, what == Screenshot::Window ? "Save screenshot" : "Save 3D view image", "lucent.png",
+        "PNG (*.png)");
+    if (path.isEmpty())
+        return;
+    if (auto saved = saveScreenshot(path.toStdString(), what); !saved)
+        showError(saved.error().describe());
 }
 
 }  // namespace lucent::viewer

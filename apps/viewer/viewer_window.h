@@ -4,6 +4,11 @@
 // a status bar with the position and voxel value under the cursor.
 #pragma once
 
+#include <lucent/core/parallel.h>
+#include <lucent/io/dicom.h>
+#include <lucent/render/render_options.h>
+#include <lucent/volume/volume.h>
+
 #include <QAbstractButton>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -11,20 +16,14 @@
 #include <QLabel>
 #include <QMainWindow>
 #include <QProgressBar>
-
 #include <atomic>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 #include <thread>
-
-#include <lucent/core/parallel.h>
-#include <lucent/io/dicom.h>
-#include <lucent/render/render_options.h>
-#include <lucent/volume/volume.h>
+#include <vector>
 
 #include "appearance_panel.h"
 #include "render_view.h"
@@ -68,13 +67,16 @@ public:
     QAbstractButton* editGeometryButton() const { return editGeometryButton_; }
     void editGeometryDialog();
     // Reloads the current input with this spacing and stack orientation (and file order).
-    void reloadWithGeometry(const Vec3d& spacingMm, const std::string& stackOrientation, bool flipSlices);
+    void reloadWithGeometry(const Vec3d& spacingMm,
+                            const std::string& stackOrientation,
+                            bool flipSlices);
     QProgressBar* progressBar() const { return progress_; }
     bool loading() const { return loading_; }
     // Shows a new volume. Everything that belongs to a volume starts fresh (preset and mode
     // back to automatic, shift, edited curves, crop, window/level "default", the 3D camera);
     // what belongs to the user stays (layout, the side column). inputPath: what scenes record.
-    void setVolume(std::shared_ptr<const Volume> volume, const QString& title,
+    void setVolume(std::shared_ptr<const Volume> volume,
+                   const QString& title,
                    const std::string& inputPath = {});
     std::shared_ptr<const Volume> volume() const { return volume_; }
     // Options for the 3D view (from a scene file); keeps the panel's choices in sync. Without a
@@ -111,7 +113,8 @@ public:
     // The isosurface of the current volume at `iso` (lucent::surface::extractIsosurface),
     // written atomically as STL, PLY or OBJ by the path's extension (LPS millimetres, as
     // `lucent surface` writes). Returns the triangle count. Runs on the calling thread.
-    Result<std::size_t> exportMesh(const std::filesystem::path& path, double iso,
+    Result<std::size_t> exportMesh(const std::filesystem::path& path,
+                                   double iso,
                                    const ProgressFn& progress = {}) const;
     // The same on a worker thread with the status bar's progress bar (File > Export isosurface
     // mesh); the outcome goes to the status bar (errors: also a message box when enabled).
@@ -154,9 +157,12 @@ private:
     void showWindowLevel(const mpr::WindowLevel& windowLevel);  // the W and L boxes only
     void updateViewBox();  // the standard view's name, or "custom" once orbited
     // viewer_loading.cpp: the loader thread's options, the warning bar.
-    io::ReadOptions loaderOptions(io::ReadOptions options, std::uint64_t generation,
+    io::ReadOptions loaderOptions(io::ReadOptions options,
+                                  std::uint64_t generation,
                                   std::shared_ptr<std::vector<std::string>> warnings);
-    void startLoad(const std::filesystem::path& path, io::ReadOptions options, std::uint64_t generation);
+    void startLoad(const std::filesystem::path& path,
+                   io::ReadOptions options,
+                   std::uint64_t generation);
     void buildWarningBar();
     void showWarnings(const std::vector<std::string>& warnings);
 

@@ -2,9 +2,9 @@
 
 #include <QAbstractScrollArea>
 #include <QAbstractSlider>
-#include <QCoreApplication>
 #include <QAbstractSpinBox>
 #include <QComboBox>
+#include <QCoreApplication>
 #include <QEvent>
 #include <QScrollBar>
 
@@ -18,9 +18,11 @@ public:
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override {
-        if (event->type() != QEvent::Wheel) return false;
+        if (event->type() != QEvent::Wheel)
+            return false;
         const auto* w = static_cast<QWidget*>(watched);
-        if (w->hasFocus()) return false;
+        if (w->hasFocus())
+            return false;
         // To the enclosing scroll area's scroll bar, as the area itself forwards wheel events
         // (QApplication would not propagate a wheel event that was not spontaneous).
         for (QWidget* p = w->parentWidget(); p; p = p->parentWidget()) {
@@ -43,7 +45,8 @@ void guardWheel(QWidget* root) {
         w->installEventFilter(filter);
     };
     for (auto* w : root->findChildren<QAbstractSlider*>()) {
-        if (!qobject_cast<QScrollBar*>(w)) guard(w);  // scroll bars (a combo box's list) scroll
+        if (!qobject_cast<QScrollBar*>(w))
+            guard(w);  // scroll bars (a combo box's list) scroll
     }
     for (auto* w : root->findChildren<QComboBox*>()) guard(w);
     for (auto* w : root->findChildren<QAbstractSpinBox*>()) guard(w);

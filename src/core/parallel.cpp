@@ -1,6 +1,7 @@
+#include <lucent/core/parallel.h>
+
 #include <algorithm>
 #include <atomic>
-#include <lucent/core/parallel.h>
 #include <thread>
 #include <vector>
 
@@ -24,7 +25,8 @@ struct alignas(64) Share {
         std::uint64_t r = range.load(std::memory_order_relaxed);
         for (;;) {
             const std::uint64_t lo = r & 0xffffffffu, hi = r >> 32;
-            if (lo >= hi) return false;
+            if (lo >= hi)
+                return false;
             const std::uint64_t rest = front ? pack(lo + 1, hi) : pack(lo, hi - 1);
             if (range.compare_exchange_weak(r, rest, std::memory_order_relaxed)) {
                 item = static_cast<std::int64_t>(front ? lo : hi - 1);
@@ -34,7 +36,8 @@ struct alignas(64) Share {
     }
 
     std::uint64_t left() const {
-        const std::uint64_t r = range.load(std::memory_order_relaxed), lo = r & 0xffffffffu, hi = r >> 32;
+        const std::uint64_t r = range.load(std::memory_order_relaxed), lo = r & 0xffffffffu,
+                            hi = r >> 32;
         return hi > lo ? hi - lo : 0;
     }
 };
@@ -42,8 +45,10 @@ struct alignas(64) Share {
 }  // namespace
 
 void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn, int nThreads) {
-    if (count <= 0) return;
-    if (nThreads <= 0) nThreads = defaultThreadCount();
+    if (count <= 0)
+        return;
+    if (nThreads <= 0)
+        nThreads = defaultThreadCount();
     nThreads = static_cast<int>(std::min<std::int64_t>(nThreads, count));
     if (nThreads == 1) {
         for (std::int64_t i = 0; i < count; ++i) fn(i);
@@ -58,7 +63,8 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
         // is done takes items from the back of the share with the most left.
         std::vector<Share> shares(static_cast<std::size_t>(nThreads));
         for (int t = 0; t < nThreads; ++t) {
-            const auto lo = std::uint64_t(count * t / nThreads), hi = std::uint64_t(count * (t + 1) / nThreads);
+            const auto lo = std::uint64_t(count * t / nThreads),
+                       hi = std::uint64_t(count * (t + 1) / nThreads);
             shares[std::size_t(t)].range.store(Share::pack(lo, hi), std::memory_order_relaxed);
         }
         auto worker = [&](int t) {
@@ -67,10 +73,13 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
             for (;;) {
                 Share* most = nullptr;
                 for (auto& s : shares) {
-                    if (s.left() > 0 && (!most || s.left() > most->left())) most = &s;
+                    if (s.left() > 0 && (!most || s.left() > most->left()))
+                        most = &s;
                 }
-                if (!most) return;
-                if (most->take(false, i)) fn(i);
+                if (!most)
+                    return;
+                if (most->take(false, i))
+                    fn(i);
             }
         };
         for (int t = 1; t < nThreads; ++t) threads.emplace_back(worker, t);

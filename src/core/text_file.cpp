@@ -1,10 +1,10 @@
 #include <fcntl.h>
+#include <lucent/core/text_file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <lucent/core/text_file.h>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
@@ -16,7 +16,8 @@ namespace {
 struct Fd {
     int fd = -1;
     ~Fd() {
-        if (fd >= 0) ::close(fd);
+        if (fd >= 0)
+            ::close(fd);
     }
 };
 
@@ -26,28 +27,36 @@ std::string mib(std::uint64_t bytes) {
 
 }  // namespace
 
-Result<std::string> readTextFile(const std::filesystem::path& path, const std::string& what, std::uint64_t maxBytes) {
+Result<std::string> readTextFile(const std::filesystem::path& path,
+                                 const std::string& what,
+                                 std::uint64_t maxBytes) {
     // O_NONBLOCK: opening a FIFO without a writer would otherwise wait forever.
     Fd file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
     if (file.fd < 0) {
         const int err = errno;
-        if (err == ENOENT || err == ENOTDIR) return makeError(ErrorCode::NotFound, what + " not found", path);
-        return makeError(ErrorCode::Io, "cannot open the " + what + ": " + std::strerror(err), path);
+        if (err == ENOENT || err == ENOTDIR)
+            return makeError(ErrorCode::NotFound, what + " not found", path);
+        return makeError(ErrorCode::Io, "cannot open the " + what + ": " + std::strerror(err),
+                         path);
     }
     struct stat st {};
     if (::fstat(file.fd, &st) != 0) {
-        return makeError(ErrorCode::Io, "cannot read the " + what + ": " + std::strerror(errno), path);
+        return makeError(ErrorCode::Io, "cannot read the " + what + ": " + std::strerror(errno),
+                         path);
     }
     if (S_ISDIR(st.st_mode)) {
         return makeError(ErrorCode::InvalidFormat, "is a folder; expected a " + what, path);
     }
     if (!S_ISREG(st.st_mode)) {
-        return makeError(ErrorCode::InvalidFormat,
-                         "is not a regular file (a device, FIFO or socket); the " + what + " must be a file", path);
+        return makeError(
+            ErrorCode::InvalidFormat,
+            "is not a regular file (a device, FIFO or socket); the " + what + " must be a file",
+            path);
     }
     if (std::uint64_t(st.st_size) > maxBytes) {
         return makeError(ErrorCode::TooLarge,
-                         "the " + what + " is " + mib(std::uint64_t(st.st_size)) + "; the limit is " + mib(maxBytes),
+                         "the " + what + " is " + mib(std::uint64_t(st.st_size)) +
+                             "; the limit is " + mib(maxBytes),
                          path);
     }
     // Read at most maxBytes + 1, in case the file grows while it is read.
@@ -56,13 +65,17 @@ Result<std::string> readTextFile(const std::filesystem::path& path, const std::s
     while (true) {
         const ssize_t n = ::read(file.fd, buffer, sizeof buffer);
         if (n < 0) {
-            if (errno == EINTR) continue;
-            return makeError(ErrorCode::Io, "cannot read the " + what + ": " + std::strerror(errno), path);
+            if (errno == EINTR)
+                continue;
+            return makeError(ErrorCode::Io, "cannot read the " + what + ": " + std::strerror(errno),
+                             path);
         }
-        if (n == 0) break;
+        if (n == 0)
+            break;
         text.append(buffer, std::size_t(n));
         if (text.size() > maxBytes) {
-            return makeError(ErrorCode::TooLarge, "the " + what + " is larger than " + mib(maxBytes), path);
+            return makeError(ErrorCode::TooLarge,
+                             "the " + what + " is larger than " + mib(maxBytes), path);
         }
     }
     return text;
@@ -104,7 +117,9 @@ public:
         --depth_;
         return true;
     }
-    bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& ex) override {
+    bool parse_error(std::size_t,
+                     const std::string&,
+                     const nlohmann::detail::exception& ex) override {
         // "[json.exception.parse_error.101] parse error at line 1, column 9: syntax error ..."
         std::string what = ex.what();
         const std::size_t at = what.find("parse error");
@@ -128,15 +143,21 @@ private:
 
 Result<void> checkJsonText(std::string_view text, const std::filesystem::path& source) {
     StrictChecker checker;
-    const bool ok = nlohmann::json::sax_parse(text.begin(), text.end(), &checker, nlohmann::json::input_format_t::json,
+    const bool ok = nlohmann::json::sax_parse(text.begin(), text.end(), &checker,
+                                              nlohmann::json::input_format_t::json,
                                               /*strict=*/true);
-    if (ok) return {};
-    return makeError(ErrorCode::InvalidFormat, checker.problem.empty() ? "not valid JSON" : checker.problem, source);
+    if (ok)
+        return {};
+    return makeError(ErrorCode::InvalidFormat,
+                     checker.problem.empty() ? "not valid JSON" : checker.problem, source);
 }
 
-Result<std::string> readJsonFile(const std::filesystem::path& path, const std::string& what, std::uint64_t maxBytes) {
+Result<std::string> readJsonFile(const std::filesystem::path& path,
+                                 const std::string& what,
+                                 std::uint64_t maxBytes) {
     auto text = readTextFile(path, what, maxBytes);
-    if (!text) return text;
+    if (!text)
+        return text;
     LUCENT_TRY(checkJsonText(*text, path));
     return text;
 }

@@ -1,12 +1,12 @@
 // AtomicFile with POSIX calls, so that every write, fsync and close result can be checked.
 #include <fcntl.h>
+#include <lucent/io/file_util.h>
+#include <lucent/io/temporaries.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <lucent/io/file_util.h>
-#include <lucent/io/temporaries.h>
 
 namespace lucent::io {
 
@@ -14,7 +14,8 @@ namespace fs = std::filesystem;
 
 Error AtomicFile::ioError(const std::string& what, int error) const {
     std::string message = what + ": " + std::strerror(error);
-    if (error == ENOSPC || error == EDQUOT) message += " (disk full?)";
+    if (error == ENOSPC || error == EDQUOT)
+        message += " (disk full?)";
     return makeError(ErrorCode::Io, message, path_);
 }
 
@@ -27,14 +28,17 @@ Result<AtomicFile> AtomicFile::create(const fs::path& path) {
             return makeError(ErrorCode::InvalidArgument, "is a folder; expected a file name", path);
         }
         if (!S_ISCHR(st.st_mode) && !S_ISFIFO(st.st_mode)) {
-            return makeError(ErrorCode::InvalidArgument,
-                             "is not a regular file, character device or FIFO; refusing to write into it", path);
+            return makeError(
+                ErrorCode::InvalidArgument,
+                "is not a regular file, character device or FIFO; refusing to write into it", path);
         }
         // A device or FIFO is written in place: renaming over it would replace the node.
         // O_NONBLOCK: opening a FIFO nobody reads fails (ENXIO) instead of waiting forever.
         f.fd_ = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
         if (f.fd_ < 0) {
-            if (errno == ENXIO) return makeError(ErrorCode::Io, "is a FIFO that nobody reads; refusing to wait", path);
+            if (errno == ENXIO)
+                return makeError(ErrorCode::Io, "is a FIFO that nobody reads; refusing to wait",
+                                 path);
             return f.ioError("cannot open for writing", errno);
         }
         ::fcntl(f.fd_, F_SETFL, ::fcntl(f.fd_, F_GETFL) & ~O_NONBLOCK);
@@ -69,8 +73,10 @@ AtomicFile::AtomicFile(AtomicFile&& other) noexcept
 }
 
 AtomicFile::~AtomicFile() {
-    if (fd_ >= 0) ::close(fd_);
-    if (!committed_ && !direct_ && !tempPath_.empty()) ::unlink(tempPath_.c_str());
+    if (fd_ >= 0)
+        ::close(fd_);
+    if (!committed_ && !direct_ && !tempPath_.empty())
+        ::unlink(tempPath_.c_str());
     unregisterTemporary(slot_);
 }
 
@@ -80,7 +86,8 @@ void AtomicFile::write(std::span<const std::byte> data) {
     while (left > 0 && errno_ == 0 && fd_ >= 0) {
         const ssize_t n = ::write(fd_, p, std::min<std::size_t>(left, std::size_t{1} << 30));
         if (n < 0) {
-            if (errno == EINTR) continue;
+            if (errno == EINTR)
+                continue;
             errno_ = errno;
         } else if (n == 0) {
             errno_ = ENOSPC;
@@ -91,18 +98,24 @@ void AtomicFile::write(std::span<const std::byte> data) {
     }
 }
 
-void AtomicFile::write(const std::string& text) { write(std::as_bytes(std::span(text.data(), text.size()))); }
+void AtomicFile::write(const std::string& text) {
+    write(std::as_bytes(std::span(text.data(), text.size())));
+}
 
 Result<void> AtomicFile::finish() {
-    if (finished_) return {};
-    if (errno_ != 0) return ioError("write failed", errno_);
+    if (finished_)
+        return {};
+    if (errno_ != 0)
+        return ioError("write failed", errno_);
     // Devices and FIFOs may not support fsync (EINVAL); a regular file must reach the disk.
-    if (::fsync(fd_) != 0 && !(direct_ && (errno == EINVAL || errno == EROFS || errno == ENOTSUP))) {
+    if (::fsync(fd_) != 0 &&
+        !(direct_ && (errno == EINVAL || errno == EROFS || errno == ENOTSUP))) {
         return ioError("write failed", errno);
     }
     const int closed = ::close(fd_);
     fd_ = -1;
-    if (closed != 0 && errno != EINTR) return ioError("write failed", errno);
+    if (closed != 0 && errno != EINTR)
+        return ioError("write failed", errno);
     finished_ = true;
     return {};
 }

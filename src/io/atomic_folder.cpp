@@ -16,20 +16,24 @@ namespace {
 Result<void> checkReplaceable(const fs::path& target, AtomicFolder::NameFilter replaceable) {
     std::error_code ec;
     const fs::file_status status = fs::symlink_status(target, ec);
-    if (!fs::exists(status)) return {};
+    if (!fs::exists(status))
+        return {};
     if (!fs::is_directory(status)) {
-        return makeError(ErrorCode::InvalidArgument, "exists and is not a folder; refusing to replace it", target);
+        return makeError(ErrorCode::InvalidArgument,
+                         "exists and is not a folder; refusing to replace it", target);
     }
-    for (auto it = fs::directory_iterator(target, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    for (auto it = fs::directory_iterator(target, ec); !ec && it != fs::directory_iterator();
+         it.increment(ec)) {
         const std::string name = it->path().filename().string();
         if (!it->is_regular_file(ec) || !replaceable(name)) {
             return makeError(ErrorCode::InvalidArgument,
-                             "folder is not empty and holds files Lucent did not write here (" + name +
-                                 "); choose an empty or new folder",
+                             "folder is not empty and holds files Lucent did not write here (" +
+                                 name + "); choose an empty or new folder",
                              target);
         }
     }
-    if (ec) return makeError(ErrorCode::Io, "cannot list folder: " + ec.message(), target);
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot list folder: " + ec.message(), target);
     return {};
 }
 
@@ -40,7 +44,8 @@ Result<AtomicFolder> AtomicFolder::create(const fs::path& target, NameFilter rep
     std::error_code ec;
     const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
     fs::create_directories(parent, ec);
-    if (ec) return makeError(ErrorCode::Io, "cannot create folder: " + ec.message(), parent);
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot create folder: " + ec.message(), parent);
     AtomicFolder f;
     f.target_ = target;
     f.replaceable_ = replaceable;
@@ -48,7 +53,8 @@ Result<AtomicFolder> AtomicFolder::create(const fs::path& target, NameFilter rep
     f.temp_ += ".tmp-" + std::to_string(::getpid());
     fs::remove_all(f.temp_, ec);  // a leftover of an earlier process with the same id
     if (!fs::create_directory(f.temp_, ec)) {
-        return makeError(ErrorCode::Io, "cannot create folder: " + (ec ? ec.message() : "it exists"), f.temp_);
+        return makeError(ErrorCode::Io,
+                         "cannot create folder: " + (ec ? ec.message() : "it exists"), f.temp_);
     }
     f.slot_ = registerTemporary(f.temp_, /*folder=*/true);
     return f;
@@ -83,22 +89,27 @@ Result<void> AtomicFolder::commit() {
         old += ".old-" + std::to_string(::getpid());
         fs::remove_all(old, ec);
         if (::rename(target_.c_str(), old.c_str()) != 0) {
-            return makeError(ErrorCode::Io, std::string("cannot move the earlier output aside: ") + std::strerror(errno),
-                             target_);
+            return makeError(
+                ErrorCode::Io,
+                std::string("cannot move the earlier output aside: ") + std::strerror(errno),
+                target_);
         }
     }
     const int oldSlot = old.empty() ? -1 : registerTemporary(old, /*folder=*/true);
     if (::rename(temp_.c_str(), target_.c_str()) != 0) {
         const int error = errno;
-        if (!old.empty()) ::rename(old.c_str(), target_.c_str());  // put the earlier output back
+        if (!old.empty())
+            ::rename(old.c_str(), target_.c_str());  // put the earlier output back
         unregisterTemporary(oldSlot);
-        return makeError(ErrorCode::Io, std::string("cannot rename the folder into place: ") + std::strerror(error),
-                         target_);
+        return makeError(
+            ErrorCode::Io,
+            std::string("cannot rename the folder into place: ") + std::strerror(error), target_);
     }
     committed_ = true;
     unregisterTemporary(slot_);
     slot_ = -1;
-    if (!old.empty()) fs::remove_all(old, ec);  // held only replaceable files (checked above)
+    if (!old.empty())
+        fs::remove_all(old, ec);  // held only replaceable files (checked above)
     unregisterTemporary(oldSlot);
     return {};
 }

@@ -10,10 +10,10 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <optional>
-#include <vector>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "io/dicom_internal.h"
 
@@ -28,7 +28,8 @@ struct StoredRange {
 
 StoredRange storedRange(int bitsStored, bool isSigned) {
     const double span = std::ldexp(1.0, bitsStored);
-    if (isSigned) return {-span / 2, span / 2 - 1};
+    if (isSigned)
+        return {-span / 2, span / 2 - 1};
     return {0, span - 1};
 }
 
@@ -36,13 +37,16 @@ bool isColour(const std::string& pi) {
     return pi == "RGB" || pi.rfind("YBR", 0) == 0;
 }
 
-bool isIntegral(double v) { return std::isfinite(v) && v == std::floor(v); }
+bool isIntegral(double v) {
+    return std::isfinite(v) && v == std::floor(v);
+}
 
 }  // namespace
 
 Result<PixelPlan> planPixels(const std::vector<const FileHeader*>& files, const std::string& name) {
     PixelPlan plan;
-    if (files.empty()) return makeError(ErrorCode::InvalidFormat, "no image files", name);
+    if (files.empty())
+        return makeError(ErrorCode::InvalidFormat, "no image files", name);
     const FileHeader& first = *files.front();
     if (first.bitsAllocated != 8 && first.bitsAllocated != 16 && first.bitsAllocated != 32) {
         return makeError(ErrorCode::Unsupported,
@@ -76,8 +80,8 @@ Result<PixelPlan> planPixels(const std::vector<const FileHeader*>& files, const 
         }
         if (f->bitsStored < 1 || f->bitsStored > f->bitsAllocated) {
             return makeError(ErrorCode::InvalidFormat,
-                             "BitsStored " + std::to_string(f->bitsStored) + " with BitsAllocated " +
-                                 std::to_string(f->bitsAllocated),
+                             "BitsStored " + std::to_string(f->bitsStored) +
+                                 " with BitsAllocated " + std::to_string(f->bitsAllocated),
                              f->name());
         }
         noRescale = noRescale && f->slope == 1 && f->intercept == 0;
@@ -132,7 +136,8 @@ inline std::int64_t maskStored(std::uint64_t raw, const FrameLayout& l) {
     const int shift = std::max(0, l.highBit + 1 - l.bitsStored);
     const std::uint64_t mask = l.bitsStored >= 64 ? ~0ull : ((1ull << l.bitsStored) - 1);
     const std::uint64_t u = (raw >> shift) & mask;
-    if (l.isSigned && (u >> (l.bitsStored - 1)) & 1u) return std::int64_t(u) - (std::int64_t(1) << l.bitsStored);
+    if (l.isSigned && (u >> (l.bitsStored - 1)) & 1u)
+        return std::int64_t(u) - (std::int64_t(1) << l.bitsStored);
     return std::int64_t(u);
 }
 
@@ -177,13 +182,15 @@ void convertMono(const char* src, T* dst, const FrameLayout& l, bool swapBytes =
             S raw;
             std::memcpy(&raw, samples + p * std::int64_t(sizeof(S)), sizeof(S));
             if constexpr (sizeof(S) == 2) {
-                if (swapBytes) raw = S((raw >> 8) | (raw << 8));
+                if (swapBytes)
+                    raw = S((raw >> 8) | (raw << 8));
             }
             dst[p] = table[raw];
         }
     } else {
         for (std::int64_t p = 0; p < l.pixels; ++p) {
-            const auto raw = std::uint64_t(loadSample<S>(src + p * std::int64_t(sizeof(S)))) & 0xffffffffull;
+            const auto raw =
+                std::uint64_t(loadSample<S>(src + p * std::int64_t(sizeof(S)))) & 0xffffffffull;
             dst[p] = physicalValue<T>(raw, l);
         }
     }
@@ -215,15 +222,24 @@ template <class T>
 void convertFrame(const char* src, void* dstVoid, const FrameLayout& l, std::int64_t frameBytes) {
     T* dst = static_cast<T*>(dstVoid);
     if (l.samples == 3) {
-        if (l.bytesPerSample == 1) convertColour<T, std::uint8_t>(src, dst, l, frameBytes);
-        else if (l.bytesPerSample == 2) convertColour<T, std::uint16_t>(src, dst, l, frameBytes);
-        else convertColour<T, std::uint32_t>(src, dst, l, frameBytes);
+        if (l.bytesPerSample == 1)
+            convertColour<T, std::uint8_t>(src, dst, l, frameBytes);
+        else if (l.bytesPerSample == 2)
+            convertColour<T, std::uint16_t>(src, dst, l, frameBytes);
+        else
+            convertColour<T, std::uint32_t>(src, dst, l, frameBytes);
         return;
     }
     switch (l.bytesPerSample) {
-        case 1: convertMono<T, std::uint8_t>(src, dst, l); break;
-        case 2: convertMono<T, std::uint16_t>(src, dst, l); break;
-        default: convertMono<T, std::uint32_t>(src, dst, l); break;
+        case 1:
+            convertMono<T, std::uint8_t>(src, dst, l);
+            break;
+        case 2:
+            convertMono<T, std::uint16_t>(src, dst, l);
+            break;
+        default:
+            convertMono<T, std::uint32_t>(src, dst, l);
+            break;
     }
 }
 
@@ -236,12 +252,14 @@ bool isNativeSyntax(const std::string& ts) {
 // Deflated Image Frame, private or misspelt ones) is a feature Lucent lacks, not damage.
 bool gdcmDecodes(const std::string& ts) {
     static const char* const kDecoded[] = {
-        "1.2.840.10008.1.2.1.99", "1.2.840.10008.1.2.5",    "1.2.840.10008.1.2.4.50", "1.2.840.10008.1.2.4.51",
-        "1.2.840.10008.1.2.4.52", "1.2.840.10008.1.2.4.53", "1.2.840.10008.1.2.4.55", "1.2.840.10008.1.2.4.57",
-        "1.2.840.10008.1.2.4.70", "1.2.840.10008.1.2.4.80", "1.2.840.10008.1.2.4.81", "1.2.840.10008.1.2.4.90",
+        "1.2.840.10008.1.2.1.99", "1.2.840.10008.1.2.5",    "1.2.840.10008.1.2.4.50",
+        "1.2.840.10008.1.2.4.51", "1.2.840.10008.1.2.4.52", "1.2.840.10008.1.2.4.53",
+        "1.2.840.10008.1.2.4.55", "1.2.840.10008.1.2.4.57", "1.2.840.10008.1.2.4.70",
+        "1.2.840.10008.1.2.4.80", "1.2.840.10008.1.2.4.81", "1.2.840.10008.1.2.4.90",
         "1.2.840.10008.1.2.4.91", "1.2.840.10008.1.2.4.92", "1.2.840.10008.1.2.4.93"};
     for (const char* known : kDecoded) {
-        if (ts == known) return true;
+        if (ts == known)
+            return true;
     }
     return false;
 }
@@ -257,8 +275,10 @@ void convertNativeFrame(const char* src, void* dst, const FrameLayout& l, bool b
 
 // BitsStored / HighBit that BitsAllocated cannot hold: the whole sample is the value.
 void clampStoredBits(FrameLayout& l) {
-    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample) l.bitsStored = 8 * l.bytesPerSample;
-    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample) l.highBit = l.bitsStored - 1;
+    if (l.bitsStored < 1 || l.bitsStored > 8 * l.bytesPerSample)
+        l.bitsStored = 8 * l.bytesPerSample;
+    if (l.highBit < l.bitsStored - 1 || l.highBit >= 8 * l.bytesPerSample)
+        l.highBit = l.bitsStored - 1;
 }
 
 // A native (uncompressed) PixelData shorter than the header promises is a truncated file.
@@ -284,7 +304,8 @@ std::optional<Result<void>> decodeNative(const FileHeader& h,
     const bool bigEndian = h.transferSyntax == "1.2.840.10008.1.2.2";
     const bool gray = h.photometric == "MONOCHROME1" || h.photometric == "MONOCHROME2";
     if (!isNativeSyntax(h.transferSyntax) || !h.hasPixelData || h.pixelDataOffset == 0 || !gray ||
-        h.samplesPerPixel != 1 || plan.luminance || (h.bitsAllocated != 8 && h.bitsAllocated != 16)) {
+        h.samplesPerPixel != 1 || plan.luminance ||
+        (h.bitsAllocated != 8 && h.bitsAllocated != 16)) {
         return std::nullopt;
     }
     FrameLayout l;
@@ -297,11 +318,13 @@ std::optional<Result<void>> decodeNative(const FileHeader& h,
     l.intercept = h.intercept;
     clampStoredBits(l);
     const std::uint64_t frameBytes = std::uint64_t(l.pixels) * std::uint64_t(l.bytesPerSample);
-    if (auto length = checkNativeLength(h, frameBytes); !length) return length;
+    if (auto length = checkNativeLength(h, frameBytes); !length)
+        return length;
     thread_local std::vector<char> buffer;
     for (const FrameTarget& t : targets) {
         if (t.frame < 0 || t.frame >= h.frames) {
-            return Result<void>(makeError(ErrorCode::Internal, "frame index out of range", h.name()));
+            return Result<void>(
+                makeError(ErrorCode::Internal, "frame index out of range", h.name()));
         }
         const std::uint64_t offset = h.pixelDataOffset + std::uint64_t(t.frame) * frameBytes;
         const char* src = nullptr;
@@ -313,15 +336,24 @@ std::optional<Result<void>> decodeNative(const FileHeader& h,
             in.seekg(std::streamoff(offset));
             in.read(buffer.data(), std::streamsize(frameBytes));
             if (std::uint64_t(in.gcount()) != frameBytes) {
-                return Result<void>(makeError(ErrorCode::Io, "cannot read the pixel data", h.name()));
+                return Result<void>(
+                    makeError(ErrorCode::Io, "cannot read the pixel data", h.name()));
             }
             src = buffer.data();
         }
         switch (plan.type) {
-            case VoxelType::UInt8: convertNativeFrame<std::uint8_t>(src, t.dst, l, bigEndian); break;
-            case VoxelType::Int16: convertNativeFrame<std::int16_t>(src, t.dst, l, bigEndian); break;
-            case VoxelType::UInt16: convertNativeFrame<std::uint16_t>(src, t.dst, l, bigEndian); break;
-            case VoxelType::Float32: convertNativeFrame<float>(src, t.dst, l, bigEndian); break;
+            case VoxelType::UInt8:
+                convertNativeFrame<std::uint8_t>(src, t.dst, l, bigEndian);
+                break;
+            case VoxelType::Int16:
+                convertNativeFrame<std::int16_t>(src, t.dst, l, bigEndian);
+                break;
+            case VoxelType::UInt16:
+                convertNativeFrame<std::uint16_t>(src, t.dst, l, bigEndian);
+                break;
+            case VoxelType::Float32:
+                convertNativeFrame<float>(src, t.dst, l, bigEndian);
+                break;
         }
     }
     return Result<void>();
@@ -334,19 +366,24 @@ Result<void> decodeImpl(const FileHeader& h,
     const std::string& name = h.name();
     // Refuse absurd declared sizes before GDCM allocates anything for them.
     const double declared = double(h.rows) * double(h.columns) * double(h.frames) *
-                            double(std::max(1, h.samplesPerPixel)) * double(std::max(1, (h.bitsAllocated + 7) / 8));
+                            double(std::max(1, h.samplesPerPixel)) *
+                            double(std::max(1, (h.bitsAllocated + 7) / 8));
     if (declared > double(maxBytes)) {
         return makeError(ErrorCode::TooLarge,
-                         "pixel data of " + std::to_string(h.columns) + "x" + std::to_string(h.rows) +
-                             "x" + std::to_string(h.frames) + " frames exceeds the memory limit",
+                         "pixel data of " + std::to_string(h.columns) + "x" +
+                             std::to_string(h.rows) + "x" + std::to_string(h.frames) +
+                             " frames exceeds the memory limit",
                          name);
     }
-    if (auto native = decodeNative(h, plan, targets)) return std::move(*native);
+    if (auto native = decodeNative(h, plan, targets))
+        return std::move(*native);
     if (!isNativeSyntax(h.transferSyntax) && !gdcmDecodes(h.transferSyntax)) {
-        return makeError(ErrorCode::Unsupported,
-                         "transfer syntax " + (h.transferSyntax.empty() ? std::string("(unknown)") : h.transferSyntax) +
-                             " is not supported",
-                         name);
+        return makeError(
+            ErrorCode::Unsupported,
+            "transfer syntax " +
+                (h.transferSyntax.empty() ? std::string("(unknown)") : h.transferSyntax) +
+                " is not supported",
+            name);
     }
     gdcm::ImageReader reader;
     const auto stream = attachSource(reader, h.source);
@@ -354,13 +391,14 @@ Result<void> decodeImpl(const FileHeader& h,
         // Video (MPEG-2/4, HEVC: 1.2.840.10008.1.2.4.10x) and JPIP (.94, .95) have no decoder here.
         const std::string& ts = h.transferSyntax;
         const std::string jpeg = "1.2.840.10008.1.2.4.";
-        if (ts.rfind(jpeg, 0) == 0 && (ts.substr(jpeg.size()).rfind("10", 0) == 0 ||
-                                       ts.substr(jpeg.size()) == "94" || ts.substr(jpeg.size()) == "95")) {
-            return makeError(ErrorCode::Unsupported, "transfer syntax " + ts + " (video or JPIP) is not supported",
-                             name);
+        if (ts.rfind(jpeg, 0) == 0 &&
+            (ts.substr(jpeg.size()).rfind("10", 0) == 0 || ts.substr(jpeg.size()) == "94" ||
+             ts.substr(jpeg.size()) == "95")) {
+            return makeError(ErrorCode::Unsupported,
+                             "transfer syntax " + ts + " (video or JPIP) is not supported", name);
         }
-        return makeError(ErrorCode::InvalidFormat, "GDCM cannot read the image (transfer syntax " +
-                                                       h.transferSyntax + ")",
+        return makeError(ErrorCode::InvalidFormat,
+                         "GDCM cannot read the image (transfer syntax " + h.transferSyntax + ")",
                          name);
     }
     const gdcm::Image& image = reader.GetImage();
@@ -369,7 +407,8 @@ Result<void> decodeImpl(const FileHeader& h,
     const std::int64_t rows = image.GetDimension(1);
     const std::int64_t frames = nDims >= 3 ? image.GetDimension(2) : 1;
     if (columns != h.columns || rows != h.rows || frames < h.frames) {
-        return makeError(ErrorCode::InvalidFormat, "image dimensions disagree with the header", name);
+        return makeError(ErrorCode::InvalidFormat, "image dimensions disagree with the header",
+                         name);
     }
     const gdcm::PixelFormat& pf = image.GetPixelFormat();
     FrameLayout l;
@@ -388,8 +427,8 @@ Result<void> decodeImpl(const FileHeader& h,
     }
     clampStoredBits(l);
     if ((l.samples == 3) != plan.luminance || (l.samples != 1 && l.samples != 3)) {
-        return makeError(ErrorCode::Unsupported, "unexpected SamplesPerPixel " +
-                                                     std::to_string(l.samples), name);
+        return makeError(ErrorCode::Unsupported,
+                         "unexpected SamplesPerPixel " + std::to_string(l.samples), name);
     }
     const std::uint64_t length = image.GetBufferLength();
     if (length > maxBytes) {
@@ -402,9 +441,8 @@ Result<void> decodeImpl(const FileHeader& h,
                          name);
     }
     if (isNativeSyntax(h.transferSyntax) && h.pixelDataOffset > 0) {
-        const std::int64_t perFrame = h.photometric == "YBR_FULL_422"
-                                          ? l.pixels * 2 * l.bytesPerSample
-                                          : fullFrameBytes;
+        const std::int64_t perFrame =
+            h.photometric == "YBR_FULL_422" ? l.pixels * 2 * l.bytesPerSample : fullFrameBytes;
         LUCENT_TRY(checkNativeLength(h, std::uint64_t(perFrame)));
     }
     std::vector<char> buffer(length);
@@ -415,7 +453,8 @@ Result<void> decodeImpl(const FileHeader& h,
                          name);
     }
     // Codecs may report the colour space they decoded to (e.g. YBR_FULL_422 JPEG -> RGB).
-    const char* pi = gdcm::PhotometricInterpretation::GetPIString(image.GetPhotometricInterpretation());
+    const char* pi =
+        gdcm::PhotometricInterpretation::GetPIString(image.GetPhotometricInterpretation());
     l.photometric = pi ? pi : h.photometric;
     for (const FrameTarget& t : targets) {
         if (t.frame < 0 || t.frame >= frames) {
@@ -423,10 +462,18 @@ Result<void> decodeImpl(const FileHeader& h,
         }
         const char* src = buffer.data() + t.frame * frameBytes;
         switch (plan.type) {
-            case VoxelType::UInt8: convertFrame<std::uint8_t>(src, t.dst, l, frameBytes); break;
-            case VoxelType::Int16: convertFrame<std::int16_t>(src, t.dst, l, frameBytes); break;
-            case VoxelType::UInt16: convertFrame<std::uint16_t>(src, t.dst, l, frameBytes); break;
-            case VoxelType::Float32: convertFrame<float>(src, t.dst, l, frameBytes); break;
+            case VoxelType::UInt8:
+                convertFrame<std::uint8_t>(src, t.dst, l, frameBytes);
+                break;
+            case VoxelType::Int16:
+                convertFrame<std::int16_t>(src, t.dst, l, frameBytes);
+                break;
+            case VoxelType::UInt16:
+                convertFrame<std::uint16_t>(src, t.dst, l, frameBytes);
+                break;
+            case VoxelType::Float32:
+                convertFrame<float>(src, t.dst, l, frameBytes);
+                break;
         }
     }
     return {};

@@ -4,6 +4,7 @@
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
 #include <gdcmTransferSyntax.h>
+#include <lucent/io/dicom.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,6 @@
 #include <sstream>
 
 #include "io/dicom_internal.h"
-#include <lucent/io/dicom.h>
 
 namespace lucent::io {
 
@@ -22,13 +22,16 @@ namespace fs = std::filesystem;
 
 bool isDicomFile(const fs::path& path) {
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) return false;
+    if (!fs::is_regular_file(path, ec))
+        return false;
     std::ifstream in(path, std::ios::binary);
     unsigned char head[132] = {};
     in.read(reinterpret_cast<char*>(head), sizeof(head));
     const auto got = in.gcount();
-    if (got >= 132 && std::memcmp(head + 128, "DICM", 4) == 0) return true;
-    if (got < 8) return false;
+    if (got >= 132 && std::memcmp(head + 128, "DICM", 4) == 0)
+        return true;
+    if (got < 8)
+        return false;
     // No preamble: a data set starting with group 0x0002 or 0x0008, either byte order, with
     // an element number that is small (the first elements of those groups).
     const unsigned groupLe = head[0] | (head[1] << 8);
@@ -67,10 +70,12 @@ std::string trimmed(const char* p, std::size_t n) {
 }
 
 std::optional<std::string> getString(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
-    if (!ds.FindDataElement(tag)) return std::nullopt;
+    if (!ds.FindDataElement(tag))
+        return std::nullopt;
     const gdcm::DataElement& de = ds.GetDataElement(tag);
     const gdcm::ByteValue* bv = de.GetByteValue();
-    if (!bv || !bv->GetPointer()) return std::nullopt;
+    if (!bv || !bv->GetPointer())
+        return std::nullopt;
     return trimmed(bv->GetPointer(), bv->GetLength());
 }
 
@@ -79,15 +84,18 @@ std::optional<std::string> getString(const gdcm::DataSet& ds, const gdcm::Tag& t
 std::vector<double> getNumbers(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
     std::vector<double> out;
     auto s = getString(ds, tag);
-    if (!s || s->empty()) return out;
+    if (!s || s->empty())
+        return out;
     std::size_t start = 0;
     while (start <= s->size() && out.size() < 64) {
         std::size_t end = s->find('\\', start);
-        if (end == std::string::npos) end = s->size();
+        if (end == std::string::npos)
+            end = s->size();
         std::string item = trimmed(s->data() + start, end - start);
         char* stop = nullptr;
         double v = std::strtod(item.c_str(), &stop);
-        if (item.empty() || stop != item.c_str() + item.size()) v = std::nan("");
+        if (item.empty() || stop != item.c_str() + item.size())
+            v = std::nan("");
         out.push_back(v);
         start = end + 1;
     }
@@ -96,9 +104,11 @@ std::vector<double> getNumbers(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
 
 // US: two bytes in host order (GDCM swaps big-endian data sets when it reads them).
 std::optional<int> getUShort(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
-    if (!ds.FindDataElement(tag)) return std::nullopt;
+    if (!ds.FindDataElement(tag))
+        return std::nullopt;
     const gdcm::ByteValue* bv = ds.GetDataElement(tag).GetByteValue();
-    if (!bv || !bv->GetPointer() || bv->GetLength() < 2) return std::nullopt;
+    if (!bv || !bv->GetPointer() || bv->GetLength() < 2)
+        return std::nullopt;
     std::uint16_t v = 0;
     std::memcpy(&v, bv->GetPointer(), 2);
     return int(v);
@@ -106,7 +116,8 @@ std::optional<int> getUShort(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
 
 std::optional<double> getNumber(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
     auto v = getNumbers(ds, tag);
-    if (v.empty()) return std::nullopt;
+    if (v.empty())
+        return std::nullopt;
     return v[0];
 }
 
@@ -114,9 +125,11 @@ std::optional<double> getNumber(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
 const gdcm::DataSet* firstItem(const gdcm::DataSet& ds,
                                const gdcm::Tag& tag,
                                gdcm::SmartPointer<gdcm::SequenceOfItems>& keep) {
-    if (!ds.FindDataElement(tag)) return nullptr;
+    if (!ds.FindDataElement(tag))
+        return nullptr;
     keep = ds.GetDataElement(tag).GetValueAsSQ();
-    if (!keep || keep->GetNumberOfItems() < 1) return nullptr;
+    if (!keep || keep->GetNumberOfItems() < 1)
+        return nullptr;
     return &keep->GetItem(1).GetNestedDataSet();
 }
 
@@ -128,47 +141,61 @@ const gdcm::DataSet* functionalGroup(const gdcm::DataSet& ds,
     for (const gdcm::Tag& group : {gdcm::Tag(0x5200, 0x9229), gdcm::Tag(0x5200, 0x9230)}) {
         keep.emplace_back();
         const gdcm::DataSet* g = firstItem(ds, group, keep.back());
-        if (!g) continue;
+        if (!g)
+            continue;
         keep.emplace_back();
         const gdcm::DataSet* m = firstItem(*g, macro, keep.back());
-        if (m) return m;
+        if (m)
+            return m;
     }
     return nullptr;
 }
 
 std::optional<Vec3d> toVec3(const std::vector<double>& v) {
-    if (v.size() < 3) return std::nullopt;
+    if (v.size() < 3)
+        return std::nullopt;
     return Vec3d{v[0], v[1], v[2]};
 }
 
 void readGeometry(const gdcm::DataSet& ds, FileHeader& h) {
     const gdcm::Tag kIop(0x0020, 0x0037), kIpp(0x0020, 0x0032), kSpacing(0x0028, 0x0030);
     auto iop = getNumbers(ds, kIop);
-    if (iop.size() >= 6) h.orientation = std::array<double, 6>{iop[0], iop[1], iop[2], iop[3], iop[4], iop[5]};
+    if (iop.size() >= 6)
+        h.orientation = std::array<double, 6>{iop[0], iop[1], iop[2], iop[3], iop[4], iop[5]};
     h.position = toVec3(getNumbers(ds, kIpp));
     auto ps = getNumbers(ds, kSpacing);
-    if (ps.size() < 2) ps = getNumbers(ds, gdcm::Tag(0x0018, 0x1164));  // ImagerPixelSpacing
-    if (ps.size() >= 2) h.pixelSpacing = std::array<double, 2>{ps[0], ps[1]};
+    if (ps.size() < 2)
+        ps = getNumbers(ds, gdcm::Tag(0x0018, 0x1164));  // ImagerPixelSpacing
+    if (ps.size() >= 2)
+        h.pixelSpacing = std::array<double, 2>{ps[0], ps[1]};
     h.sliceThickness = getNumber(ds, gdcm::Tag(0x0018, 0x0050)).value_or(0);
     h.spacingBetweenSlices = getNumber(ds, gdcm::Tag(0x0018, 0x0088)).value_or(0);
-    if (auto s = getNumber(ds, gdcm::Tag(0x0028, 0x1053))) h.slope = *s;
-    if (auto i = getNumber(ds, gdcm::Tag(0x0028, 0x1052))) h.intercept = *i;
+    if (auto s = getNumber(ds, gdcm::Tag(0x0028, 0x1053)))
+        h.slope = *s;
+    if (auto i = getNumber(ds, gdcm::Tag(0x0028, 0x1052)))
+        h.intercept = *i;
 
     // Enhanced multi-frame objects keep these in functional groups.
     std::vector<gdcm::SmartPointer<gdcm::SequenceOfItems>> keep;
     if (const gdcm::DataSet* po = functionalGroup(ds, gdcm::Tag(0x0020, 0x9116), keep)) {
         auto v = getNumbers(*po, kIop);
-        if (v.size() >= 6) h.orientation = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
+        if (v.size() >= 6)
+            h.orientation = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
     }
     if (const gdcm::DataSet* pm = functionalGroup(ds, gdcm::Tag(0x0028, 0x9110), keep)) {
         auto v = getNumbers(*pm, kSpacing);
-        if (v.size() >= 2) h.pixelSpacing = std::array<double, 2>{v[0], v[1]};
-        if (auto t = getNumber(*pm, gdcm::Tag(0x0018, 0x0050))) h.sliceThickness = *t;
-        if (auto t = getNumber(*pm, gdcm::Tag(0x0018, 0x0088))) h.spacingBetweenSlices = *t;
+        if (v.size() >= 2)
+            h.pixelSpacing = std::array<double, 2>{v[0], v[1]};
+        if (auto t = getNumber(*pm, gdcm::Tag(0x0018, 0x0050)))
+            h.sliceThickness = *t;
+        if (auto t = getNumber(*pm, gdcm::Tag(0x0018, 0x0088)))
+            h.spacingBetweenSlices = *t;
     }
     if (const gdcm::DataSet* pv = functionalGroup(ds, gdcm::Tag(0x0028, 0x9145), keep)) {
-        if (auto s = getNumber(*pv, gdcm::Tag(0x0028, 0x1053))) h.slope = *s;
-        if (auto i = getNumber(*pv, gdcm::Tag(0x0028, 0x1052))) h.intercept = *i;
+        if (auto s = getNumber(*pv, gdcm::Tag(0x0028, 0x1053)))
+            h.slope = *s;
+        if (auto i = getNumber(*pv, gdcm::Tag(0x0028, 0x1052)))
+            h.intercept = *i;
     }
 
     // Per-frame positions (PlanePositionSequence in each per-frame item).
@@ -184,7 +211,8 @@ void readGeometry(const gdcm::DataSet& ds, FileHeader& h) {
                     h.framePositions[std::size_t(f)] = toVec3(getNumbers(*p, kIpp));
                 }
             }
-            if (!h.position) h.position = h.framePositions[0];
+            if (!h.position)
+                h.position = h.framePositions[0];
         }
     }
 }
@@ -196,10 +224,12 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     } else {
         std::error_code ec;
         size = fs::file_size(source.path, ec);
-        if (ec) return makeError(ErrorCode::Io, "cannot read: " + ec.message(), source.path);
+        if (ec)
+            return makeError(ErrorCode::Io, "cannot read: " + ec.message(), source.path);
     }
     auto structure = validateStructure(source, size);
-    if (!structure) return std::move(structure).error();
+    if (!structure)
+        return std::move(structure).error();
     if (structure->mediaStorageSopClass == "1.2.840.10008.1.3.10") {
         FileHeader dir;
         dir.source = source;
@@ -208,7 +238,8 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
     }
     // A transfer syntax GDCM does not know (exit 3): the data set encoding cannot even be guessed.
     const std::string& ts = structure->transferSyntax;
-    if (!ts.empty() && gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
+    if (!ts.empty() &&
+        gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
         return makeError(ErrorCode::Unsupported,
                          "transfer syntax \"" + ts + "\" is not one Lucent can read", source.path);
     }
@@ -226,10 +257,12 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
                            ? file.GetHeader().GetDataSetTransferSyntax().GetString()
                            : "";
     // A UID GDCM does not know: keep the file's own, for the "not supported" message.
-    if (h.transferSyntax.empty()) h.transferSyntax = structure->transferSyntax;
+    if (h.transferSyntax.empty())
+        h.transferSyntax = structure->transferSyntax;
     h.sopClassUid = getString(ds, gdcm::Tag(0x0008, 0x0016)).value_or("");
     if (h.sopClassUid.empty()) {
-        if (auto ms = getString(file.GetHeader(), gdcm::Tag(0x0002, 0x0002))) h.sopClassUid = *ms;
+        if (auto ms = getString(file.GetHeader(), gdcm::Tag(0x0002, 0x0002)))
+            h.sopClassUid = *ms;
     }
     h.seriesUid = getString(ds, gdcm::Tag(0x0020, 0x000e)).value_or("");
     h.modality = getString(ds, gdcm::Tag(0x0008, 0x0060)).value_or("");
@@ -301,20 +334,26 @@ void quietGdcm() {
 
 std::vector<std::pair<std::string, std::string>> readPatientFields(const Source& source) {
     static const std::pair<const char*, gdcm::Tag> kFields[] = {
-        {"PatientName", gdcm::Tag(0x0010, 0x0010)},       {"PatientID", gdcm::Tag(0x0010, 0x0020)},
-        {"PatientBirthDate", gdcm::Tag(0x0010, 0x0030)},  {"PatientSex", gdcm::Tag(0x0010, 0x0040)},
-        {"PatientAge", gdcm::Tag(0x0010, 0x1010)},        {"StudyDate", gdcm::Tag(0x0008, 0x0020)},
-        {"AccessionNumber", gdcm::Tag(0x0008, 0x0050)},   {"InstitutionName", gdcm::Tag(0x0008, 0x0080)},
+        {"PatientName", gdcm::Tag(0x0010, 0x0010)},
+        {"PatientID", gdcm::Tag(0x0010, 0x0020)},
+        {"PatientBirthDate", gdcm::Tag(0x0010, 0x0030)},
+        {"PatientSex", gdcm::Tag(0x0010, 0x0040)},
+        {"PatientAge", gdcm::Tag(0x0010, 0x1010)},
+        {"StudyDate", gdcm::Tag(0x0008, 0x0020)},
+        {"AccessionNumber", gdcm::Tag(0x0008, 0x0050)},
+        {"InstitutionName", gdcm::Tag(0x0008, 0x0080)},
         {"ReferringPhysicianName", gdcm::Tag(0x0008, 0x0090)},
     };
     std::vector<std::pair<std::string, std::string>> out;
     try {
         gdcm::Reader reader;
         const auto stream = attachSource(reader, source);
-        if (!reader.ReadUpToTag(kPixelData, {kPixelData})) return out;
+        if (!reader.ReadUpToTag(kPixelData, {kPixelData}))
+            return out;
         const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
         for (const auto& [keyword, tag] : kFields) {
-            if (auto v = getString(ds, tag)) out.emplace_back(keyword, *v);
+            if (auto v = getString(ds, tag))
+                out.emplace_back(keyword, *v);
         }
     } catch (const std::exception&) {
         // The header was read once already; a failure here only means no fields to show.

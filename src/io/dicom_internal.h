@@ -2,6 +2,11 @@
 // and the pixel decoding step. GDCM types stay inside the .cpp files.
 #pragma once
 
+#include <lucent/core/math.h>
+#include <lucent/core/result.h>
+#include <lucent/io/read_options.h>
+#include <lucent/volume/volume.h>
+
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -11,11 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <lucent/core/math.h>
-#include <lucent/core/result.h>
-#include <lucent/io/read_options.h>
-#include <lucent/volume/volume.h>
-
 namespace gdcm {
 class Reader;
 }
@@ -24,8 +24,8 @@ namespace lucent::io::dicom {
 
 // A file on disk, or bytes in memory (the fuzz entry point).
 struct Source {
-    std::filesystem::path path;                   // also the name used in messages
-    std::shared_ptr<const std::string> memory;    // set: read these bytes instead of path
+    std::filesystem::path path;                 // also the name used in messages
+    std::shared_ptr<const std::string> memory;  // set: read these bytes instead of path
 };
 
 // Points a GDCM reader (or ImageReader) at the source: the returned stream holds the bytes of
@@ -62,12 +62,12 @@ struct FileHeader {
     bool hasPixelData = false;
     std::uint64_t pixelDataOffset = 0;  // where the PixelData value starts (not deflated)
     std::uint64_t fileSize = 0;
-    PixelDataExtent pixelExtent;        // what PixelData holds (from the structural check)
+    PixelDataExtent pixelExtent;  // what PixelData holds (from the structural check)
     // DICOM PS3.3 C.7.6.2.1.1: row direction then column direction.
     std::optional<std::array<double, 6>> orientation;
     // DICOM PixelSpacing: [spacing between rows (along j), spacing between columns (along i)].
     std::optional<std::array<double, 2>> pixelSpacing;
-    std::optional<Vec3d> position;               // ImagePositionPatient of frame 0
+    std::optional<Vec3d> position;                     // ImagePositionPatient of frame 0
     std::vector<std::optional<Vec3d>> framePositions;  // enhanced objects: one per frame
     double sliceThickness = 0;
     double spacingBetweenSlices = 0;

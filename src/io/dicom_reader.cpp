@@ -2,6 +2,9 @@
 // SeriesInstanceUID, slice ordering by ImagePositionPatient along the slice normal, geometry,
 // parallel decoding into the volume buffer, and resampling of sheared (gantry tilt) or
 // unevenly spaced stacks onto an orthogonal uniform grid.
+#include <lucent/core/parallel.h>
+#include <lucent/io/dicom.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -11,8 +14,6 @@
 
 #include "io/dicom_internal.h"
 #include "io/reader_limits.h"
-#include <lucent/core/parallel.h>
-#include <lucent/io/dicom.h>
 
 namespace lucent::io {
 
@@ -38,24 +39,33 @@ struct ScanResult {
 // files), in file-name order. Non-DICOM files, directory files (DICOMDIR, Philips DIRFILE) and
 // files without pixel data are skipped. `progress` gets the fraction of files looked at and
 // cancels the scan by returning false (a folder of thousands of files takes seconds).
-Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options, const ProgressFn& progress = {},
+Result<ScanResult> scanDirectory(const fs::path& dir,
+                                 const ReadOptions& options,
+                                 const ProgressFn& progress = {},
                                  bool recursive = true) {
     std::vector<fs::path> paths;
     std::error_code ec;
     if (recursive) {
-        for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+        for (auto it = fs::recursive_directory_iterator(
+                 dir, fs::directory_options::skip_permission_denied, ec);
              it != fs::recursive_directory_iterator(); it.increment(ec)) {
-            if (ec) break;
-            if (it->is_regular_file(ec)) paths.push_back(it->path());
+            if (ec)
+                break;
+            if (it->is_regular_file(ec))
+                paths.push_back(it->path());
         }
     } else {
-        for (auto it = fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+        for (auto it =
+                 fs::directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
              it != fs::directory_iterator(); it.increment(ec)) {
-            if (ec) break;
-            if (it->is_regular_file(ec)) paths.push_back(it->path());
+            if (ec)
+                break;
+            if (it->is_regular_file(ec))
+                paths.push_back(it->path());
         }
     }
-    if (ec) return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot list directory: " + ec.message(), dir);
     std::sort(paths.begin(), paths.end());
 
     std::vector<std::optional<Result<FileHeader>>> headers(paths.size());
@@ -65,31 +75,39 @@ Result<ScanResult> scanDirectory(const fs::path& dir, const ReadOptions& options
     parallelFor(
         std::int64_t(paths.size()),
         [&](std::int64_t i) {
-            if (cancelled) return;
+            if (cancelled)
+                return;
             const fs::path& p = paths[std::size_t(i)];
-            if (isDicomFile(p)) headers[std::size_t(i)] = dicom::readHeader({p, nullptr});
+            if (isDicomFile(p))
+                headers[std::size_t(i)] = dicom::readHeader({p, nullptr});
             const std::int64_t n = ++looked;
             if (progress) {
                 std::lock_guard lock(progressMutex);
-                if (!progress(double(n) / double(paths.size()))) cancelled = true;
+                if (!progress(double(n) / double(paths.size())))
+                    cancelled = true;
             }
         },
         options.threads);
-    if (cancelled) return makeError(ErrorCode::Cancelled, "reading cancelled", dir);
+    if (cancelled)
+        return makeError(ErrorCode::Cancelled, "reading cancelled", dir);
 
     ScanResult scan;
     for (auto& h : headers) {
-        if (!h) continue;
+        if (!h)
+            continue;
         if (!*h) {
-            if (scan.unreadable++ == 0) scan.firstProblem = h->error().describe();
+            if (scan.unreadable++ == 0)
+                scan.firstProblem = h->error().describe();
             continue;
         }
         FileHeader& f = h->value();
-        if (f.isDirectoryFile()) continue;
+        if (f.isDirectoryFile())
+            continue;
         if (!f.hasPixelData) {
             // Non-image objects (reports, presentation states) have no Rows/Columns and are
             // not slices; an image header without pixels is a slice missing from the stack.
-            if (f.rows > 0 && f.columns > 0) scan.withoutPixels.push_back(f.name());
+            if (f.rows > 0 && f.columns > 0)
+                scan.withoutPixels.push_back(f.name());
             continue;
         }
         scan.images.push_back(std::move(f));
@@ -126,7 +144,9 @@ struct Slice {
     double along = 0;  // position projected on the slice normal
 };
 
-bool finite(const Vec3d& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Vec3d& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 struct Frame3 {
     Vec3d row{1, 0, 0};
@@ -144,7 +164,8 @@ Result<Frame3> orientationOf(const FileHeader& f, const ReadOptions& options) {
     const auto& o = *f.orientation;
     Vec3d row{o[0], o[1], o[2]}, col{o[3], o[4], o[5]};
     if (!finite(row) || !finite(col)) {
-        return makeError(ErrorCode::InvalidFormat, "ImageOrientationPatient is not finite", f.source.path);
+        return makeError(ErrorCode::InvalidFormat, "ImageOrientationPatient is not finite",
+                         f.source.path);
     }
     if (length(row) < 1e-6 || length(col) < 1e-6) {
         return makeError(ErrorCode::InvalidFormat, "ImageOrientationPatient has a zero vector",
@@ -178,8 +199,10 @@ Result<std::array<double, 2>> pixelSpacingOf(const FileHeader& f, const ReadOpti
 // Spacing between frames of a multi-frame file without per-frame positions.
 double frameStep(const FileHeader& f) {
     auto usable = [](double v) { return v >= limits::kMinSpacingMm && v <= limits::kMaxSpacingMm; };
-    if (usable(f.spacingBetweenSlices)) return f.spacingBetweenSlices;
-    if (usable(f.sliceThickness)) return f.sliceThickness;
+    if (usable(f.spacingBetweenSlices))
+        return f.spacingBetweenSlices;
+    if (usable(f.sliceThickness))
+        return f.sliceThickness;
     return 1.0;
 }
 
@@ -199,13 +222,16 @@ Result<std::vector<Slice>> collectSlices(const std::vector<const FileHeader*>& f
             if (std::size_t(k) < f->framePositions.size() && f->framePositions[std::size_t(k)]) {
                 s.position = *f->framePositions[std::size_t(k)];
             } else if (f->position) {
-                if (k > 0 && f->spacingBetweenSlices <= 0 && f->sliceThickness <= 0 && !warnedSpacing) {
-                    options.warning(f->name() + ": frames have no positions or spacing; assuming 1 mm");
+                if (k > 0 && f->spacingBetweenSlices <= 0 && f->sliceThickness <= 0 &&
+                    !warnedSpacing) {
+                    options.warning(f->name() +
+                                    ": frames have no positions or spacing; assuming 1 mm");
                     warnedSpacing = true;
                 }
                 s.position = *f->position + fr.normal * (double(k) * frameStep(*f));
             } else if (total == 1 || files.size() == 1) {
-                if (k == 0) options.warning(f->name() + ": no ImagePositionPatient; origin set to 0");
+                if (k == 0)
+                    options.warning(f->name() + ": no ImagePositionPatient; origin set to 0");
                 s.position = fr.normal * (double(k) * frameStep(*f));
             } else {
                 return makeError(ErrorCode::InvalidFormat,
@@ -213,7 +239,8 @@ Result<std::vector<Slice>> collectSlices(const std::vector<const FileHeader*>& f
                                  f->source.path);
             }
             for (int c = 0; c < 3; ++c) {
-                LUCENT_TRY(limits::checkPosition(s.position[c], "ImagePositionPatient", f->source.path));
+                LUCENT_TRY(
+                    limits::checkPosition(s.position[c], "ImagePositionPatient", f->source.path));
             }
             s.along = dot(s.position, fr.normal);
             slices.push_back(s);
@@ -246,29 +273,34 @@ bool isVideoSyntax(const std::string& ts) {
 // fragment per frame (PS3.5 A.4).
 Result<void> checkPixelDataHolds(const FileHeader& f) {
     const dicom::PixelDataExtent& px = f.pixelExtent;
-    if (!px.present) return {};
+    if (!px.present)
+        return {};
     const std::string shape = std::to_string(f.columns) + "x" + std::to_string(f.rows) + "x" +
                               std::to_string(f.frames) + " frames";
     if (px.encapsulated) {
         if (!isVideoSyntax(f.transferSyntax) && px.fragments < f.frames) {
             return makeError(ErrorCode::InvalidFormat,
-                             "NumberOfFrames is " + std::to_string(f.frames) + " but the compressed PixelData holds " +
-                                 std::to_string(px.fragments) + " fragment(s) (" + std::to_string(px.bytes) +
+                             "NumberOfFrames is " + std::to_string(f.frames) +
+                                 " but the compressed PixelData holds " +
+                                 std::to_string(px.fragments) + " fragment(s) (" +
+                                 std::to_string(px.bytes) +
                                  " bytes); each frame needs at least one",
                              f.source.path);
         }
         return {};
     }
     // YBR_*_422 stores two samples per pixel instead of three.
-    const bool ybr422 = f.photometric.rfind("YBR_FULL_422", 0) == 0 || f.photometric.rfind("YBR_PARTIAL_422", 0) == 0;
+    const bool ybr422 = f.photometric.rfind("YBR_FULL_422", 0) == 0 ||
+                        f.photometric.rfind("YBR_PARTIAL_422", 0) == 0;
     const double samples = ybr422 ? 2.0 : double(std::max(1, f.samplesPerPixel));
     const double needBits = double(f.rows) * double(f.columns) * double(f.frames) * samples *
                             double(std::max(1, f.bitsAllocated));
     const double need = std::ceil(needBits / 8.0);
     if (double(px.bytes) < need) {
         return makeError(ErrorCode::Truncated,
-                         "PixelData holds " + std::to_string(px.bytes) + " bytes, but " + shape + " of " +
-                             std::to_string(f.bitsAllocated) + "-bit samples need " + fmt(need, 0),
+                         "PixelData holds " + std::to_string(px.bytes) + " bytes, but " + shape +
+                             " of " + std::to_string(f.bitsAllocated) + "-bit samples need " +
+                             fmt(need, 0),
                          f.source.path);
     }
     return {};
@@ -276,14 +308,17 @@ Result<void> checkPixelDataHolds(const FileHeader& f) {
 
 // Bytes the decoders hold besides the volume while files decode in parallel: the uncompressed
 // grey path reads one frame at a time; GDCM holds the file's pixel data and the decoded frames.
-std::uint64_t decodeBufferBytes(const std::vector<const FileHeader*>& files, const ReadOptions& options) {
+std::uint64_t decodeBufferBytes(const std::vector<const FileHeader*>& files,
+                                const ReadOptions& options) {
     std::uint64_t largest = 0;
     for (const FileHeader* f : files) {
-        const std::uint64_t frame = std::uint64_t(std::max(0, f->rows)) * std::uint64_t(std::max(0, f->columns)) *
+        const std::uint64_t frame = std::uint64_t(std::max(0, f->rows)) *
+                                    std::uint64_t(std::max(0, f->columns)) *
                                     std::uint64_t(std::max(1, f->samplesPerPixel)) *
                                     std::uint64_t(std::max(1, (f->bitsAllocated + 7) / 8));
         const std::string& ts = f->transferSyntax;
-        const bool native = ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2";
+        const bool native =
+            ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2";
         const bool direct = native && !f->pixelExtent.encapsulated && f->samplesPerPixel == 1 &&
                             (f->bitsAllocated == 8 || f->bitsAllocated == 16) &&
                             (f->photometric == "MONOCHROME1" || f->photometric == "MONOCHROME2");
@@ -294,14 +329,18 @@ std::uint64_t decodeBufferBytes(const std::vector<const FileHeader*>& files, con
 }
 
 // --max-memory bounds the peak: the volume(s) plus the decoders' buffers.
-Result<void> checkPeak(std::uint64_t volumeBytes, std::uint64_t decodeBytes, const ReadOptions& options,
+Result<void> checkPeak(std::uint64_t volumeBytes,
+                       std::uint64_t decodeBytes,
+                       const ReadOptions& options,
                        const std::string& name) {
     if (volumeBytes > options.maxBytes || decodeBytes > options.maxBytes - volumeBytes) {
         return makeError(ErrorCode::TooLarge,
-                         "reading needs " + std::to_string((volumeBytes + decodeBytes) >> 20) + " MiB at its peak (" +
-                             std::to_string(volumeBytes >> 20) + " MiB of voxels, " +
-                             std::to_string(decodeBytes >> 20) + " MiB of decoding buffers), more than the " +
-                             std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
+                         "reading needs " + std::to_string((volumeBytes + decodeBytes) >> 20) +
+                             " MiB at its peak (" + std::to_string(volumeBytes >> 20) +
+                             " MiB of voxels, " + std::to_string(decodeBytes >> 20) +
+                             " MiB of decoding buffers), more than the " +
+                             std::to_string(options.maxBytes >> 20) +
+                             " MiB memory limit (raise it with --max-memory)",
                          name);
     }
     return {};
@@ -311,13 +350,15 @@ Result<void> checkConsistent(const std::vector<const FileHeader*>& files, const 
     const FileHeader& a = *files.front();
     if (a.rows <= 0 || a.columns <= 0) {
         return makeError(ErrorCode::InvalidFormat,
-                         "Rows is " + std::to_string(a.rows) + " and Columns " + std::to_string(a.columns) +
+                         "Rows is " + std::to_string(a.rows) + " and Columns " +
+                             std::to_string(a.columns) +
                              ": an image needs at least one row and one column",
                          a.source.path);
     }
     for (const FileHeader* f : files) {
-        if (f->rows != a.rows || f->columns != a.columns || f->samplesPerPixel != a.samplesPerPixel ||
-            f->bitsAllocated != a.bitsAllocated || f->pixelRepresentation != a.pixelRepresentation) {
+        if (f->rows != a.rows || f->columns != a.columns ||
+            f->samplesPerPixel != a.samplesPerPixel || f->bitsAllocated != a.bitsAllocated ||
+            f->pixelRepresentation != a.pixelRepresentation) {
             return makeError(ErrorCode::Unsupported,
                              "images of different size or pixel format in one series (" + a.name() +
                                  " vs " + f->name() + ")",
@@ -326,16 +367,18 @@ Result<void> checkConsistent(const std::vector<const FileHeader*>& files, const 
         // MONOCHROME1 and MONOCHROME2 slices would need opposite grey ramps in one volume.
         if ((f->photometric == "MONOCHROME1") != (a.photometric == "MONOCHROME1")) {
             return makeError(ErrorCode::Unsupported,
-                             "MONOCHROME1 and MONOCHROME2 images in one series (" + a.name() + " is " +
-                                 a.photometric + ", " + f->name() + " is " + f->photometric + ")",
+                             "MONOCHROME1 and MONOCHROME2 images in one series (" + a.name() +
+                                 " is " + a.photometric + ", " + f->name() + " is " +
+                                 f->photometric + ")",
                              name);
         }
         if (f->orientation && a.orientation) {
             for (int i = 0; i < 6; ++i) {
-                if (std::abs((*f->orientation)[std::size_t(i)] - (*a.orientation)[std::size_t(i)]) > 1e-3) {
+                if (std::abs((*f->orientation)[std::size_t(i)] - (*a.orientation)[std::size_t(i)]) >
+                    1e-3) {
                     return makeError(ErrorCode::Unsupported,
-                                     "images with different orientations in one series (" + a.name() +
-                                         " vs " + f->name() + ")",
+                                     "images with different orientations in one series (" +
+                                         a.name() + " vs " + f->name() + ")",
                                      name);
                 }
             }
@@ -354,7 +397,8 @@ Result<void> decodeSlices(const std::vector<Slice>& slices,
     std::vector<const FileHeader*> order;
     for (std::size_t k = 0; k < slices.size(); ++k) {
         auto& v = byFile[slices[k].file];
-        if (v.empty()) order.push_back(slices[k].file);
+        if (v.empty())
+            order.push_back(slices[k].file);
         v.push_back({slices[k].frame, dst(std::int64_t(k))});
     }
     std::vector<std::optional<Error>> errors(order.size());
@@ -364,22 +408,27 @@ Result<void> decodeSlices(const std::vector<Slice>& slices,
     parallelFor(
         std::int64_t(order.size()),
         [&](std::int64_t i) {
-            if (cancelled) return;
+            if (cancelled)
+                return;
             const FileHeader* f = order[std::size_t(i)];
             auto r = dicom::decodeFrames(*f, plan, byFile[f], options.maxBytes);
-            if (!r) errors[std::size_t(i)] = r.error();
+            if (!r)
+                errors[std::size_t(i)] = r.error();
             if (options.progress) {
                 // Count under the lock so the reported fractions never go backwards.
                 std::lock_guard lock(progressMutex);
                 const std::int64_t n = ++done;
-                if (!options.progress(double(n) / double(order.size()))) cancelled = true;
+                if (!options.progress(double(n) / double(order.size())))
+                    cancelled = true;
             }
         },
         options.threads);
     for (auto& e : errors) {
-        if (e) return *e;
+        if (e)
+            return *e;
     }
-    if (cancelled) return makeError(ErrorCode::Cancelled, "reading cancelled");
+    if (cancelled)
+        return makeError(ErrorCode::Cancelled, "reading cancelled");
     return {};
 }
 
@@ -391,7 +440,9 @@ struct StackShape {
     std::vector<double> u, v;  // in-plane offsets of each slice from slice 0 (mm, row/col)
 };
 
-StackShape analyseStack(const std::vector<Slice>& slices, const Frame3& fr, const std::array<double, 2>& ps) {
+StackShape analyseStack(const std::vector<Slice>& slices,
+                        const Frame3& fr,
+                        const std::array<double, 2>& ps) {
     StackShape s;
     const std::size_t n = slices.size();
     s.u.resize(n);
@@ -403,7 +454,8 @@ StackShape analyseStack(const std::vector<Slice>& slices, const Frame3& fr, cons
         s.v[k] = dot(d, fr.col);
         maxOffsetPx = std::max({maxOffsetPx, std::abs(s.u[k]) / ps[1], std::abs(s.v[k]) / ps[0]});
     }
-    if (n < 2) return s;
+    if (n < 2)
+        return s;
     s.sheared = maxOffsetPx > 0.05;
     const double height = slices[n - 1].along - slices[0].along;
     s.tiltDeg = std::atan2(std::hypot(s.u[n - 1], s.v[n - 1]), height) * 180.0 / M_PI;
@@ -428,17 +480,21 @@ constexpr double kMaxTiltDeg = 45.0;
 constexpr double kMaxShiftFraction = 0.5;
 
 Result<void> checkShear(const StackShape& shape, const VolumeGeometry& g, const std::string& name) {
-    if (!shape.sheared) return {};
+    if (!shape.sheared)
+        return {};
     double fraction = 0;
     for (std::size_t k = 0; k < shape.u.size(); ++k) {
         fraction = std::max({fraction, std::abs(shape.u[k]) / (double(g.dims.x) * g.spacingMm.x),
                              std::abs(shape.v[k]) / (double(g.dims.y) * g.spacingMm.y)});
     }
-    if (shape.tiltDeg <= kMaxTiltDeg && fraction <= kMaxShiftFraction) return {};
+    if (shape.tiltDeg <= kMaxTiltDeg && fraction <= kMaxShiftFraction)
+        return {};
     return makeError(ErrorCode::Unsupported,
                      "slices sheared by " + fmt(shape.tiltDeg, 1) + " deg, shifting in-plane by " +
-                         fmt(100 * fraction, 0) + "% of the image over the stack; resampling is limited to " +
-                         fmt(kMaxTiltDeg, 0) + " deg and half the image (ImagePositionPatient and "
+                         fmt(100 * fraction, 0) +
+                         "% of the image over the stack; resampling is limited to " +
+                         fmt(kMaxTiltDeg, 0) +
+                         " deg and half the image (ImagePositionPatient and "
                          "ImageOrientationPatient disagree?)",
                      name);
 }
@@ -480,9 +536,10 @@ void resampleInto(Volume& out,
         [&](std::int64_t k) {
             const double t = base + double(k) * stepMm;
             // The input slices a, b = a+1 around t along the normal.
-            std::size_t b = std::size_t(std::lower_bound(slices.begin(), slices.end(), t,
-                                                         [](const Slice& s, double x) { return s.along < x; }) -
-                                        slices.begin());
+            std::size_t b =
+                std::size_t(std::lower_bound(slices.begin(), slices.end(), t,
+                                             [](const Slice& s, double x) { return s.along < x; }) -
+                            slices.begin());
             b = std::clamp<std::size_t>(b, 1, slices.size() - 1);
             const std::size_t a = b - 1;
             double w = (t - slices[a].along) / (slices[b].along - slices[a].along);
@@ -500,8 +557,9 @@ void resampleInto(Volume& out,
                     if constexpr (std::is_same_v<T, float>) {
                         dst[j * nx + i] = float(v);
                     } else {
-                        dst[j * nx + i] = T(std::clamp(std::nearbyint(v), double(std::numeric_limits<T>::min()),
-                                                       double(std::numeric_limits<T>::max())));
+                        dst[j * nx + i] =
+                            T(std::clamp(std::nearbyint(v), double(std::numeric_limits<T>::min()),
+                                         double(std::numeric_limits<T>::max())));
                     }
                 }
             }
@@ -513,13 +571,16 @@ void resampleInto(Volume& out,
 // (the header's BitsStored range was too wide to decide before decoding).
 Volume narrowToInt16(Volume vol, std::uint64_t maxBytes) {
     // Both volumes are alive while copying: narrow only if the pair fits the memory limit.
-    if (vol.bytes().size() + vol.bytes().size() / 2 > maxBytes) return vol;
+    if (vol.bytes().size() + vol.bytes().size() / 2 > maxBytes)
+        return vol;
     auto src = vol.voxels<float>();
     for (float v : src) {
-        if (!(v >= -32768.0f && v <= 32767.0f) || v != std::floor(v)) return vol;
+        if (!(v >= -32768.0f && v <= 32767.0f) || v != std::floor(v))
+            return vol;
     }
     auto narrowR = Volume::create(vol.geometry(), VoxelType::Int16, maxBytes);
-    if (!narrowR) return vol;
+    if (!narrowR)
+        return vol;
     Volume narrow = std::move(narrowR).value();
     auto dst = narrow.voxels<std::int16_t>();
     for (std::size_t i = 0; i < src.size(); ++i) dst[i] = std::int16_t(src[i]);
@@ -536,8 +597,11 @@ void fillInfo(Volume& vol, const FileHeader& first) {
 }
 
 // Patient-identifying fields leave the reader only when asked (`lucent info --show-phi`).
-Result<Volume> withPatientFields(Result<Volume> volume, const dicom::Source& source, const ReadOptions& options) {
-    if (volume && options.readPatientFields) volume->info().patientFields = dicom::readPatientFields(source);
+Result<Volume> withPatientFields(Result<Volume> volume,
+                                 const dicom::Source& source,
+                                 const ReadOptions& options) {
+    if (volume && options.readPatientFields)
+        volume->info().patientFields = dicom::readPatientFields(source);
     return volume;
 }
 
@@ -549,13 +613,16 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     const FileHeader& first = *files.front();
     // Pixel formats Lucent refuses are refused before any geometry warning is printed.
     auto planR = dicom::planPixels(files, name);
-    if (!planR) return std::move(planR).error();
+    if (!planR)
+        return std::move(planR).error();
     const dicom::PixelPlan plan = *planR;
     auto frR = orientationOf(first, options);
-    if (!frR) return std::move(frR).error();
+    if (!frR)
+        return std::move(frR).error();
     const Frame3 fr = *frR;
     auto psR = pixelSpacingOf(first, options);
-    if (!psR) return std::move(psR).error();
+    if (!psR)
+        return std::move(psR).error();
     const std::array<double, 2> ps = *psR;
     // Every file's PixelData must hold its frames, and the series as a whole must fit the
     // memory limit, before the slice list or the volume is allocated.
@@ -564,14 +631,16 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
         LUCENT_TRY(checkPixelDataHolds(*f));
         totalFrames += f->frames;
     }
-    if (auto size = checkVolumeSize({first.columns, first.rows, totalFrames}, plan.type, options.maxBytes);
+    if (auto size =
+            checkVolumeSize({first.columns, first.rows, totalFrames}, plan.type, options.maxBytes);
         !size) {
         Error e = std::move(size).error();
         e.path = name;
         return e;
     }
     auto slicesR = collectSlices(files, fr, name, options);
-    if (!slicesR) return std::move(slicesR).error();
+    if (!slicesR)
+        return std::move(slicesR).error();
     const std::vector<Slice> slices = std::move(slicesR).value();
     const std::int64_t nSlices = std::int64_t(slices.size());
     const StackShape shape = analyseStack(slices, fr, ps);
@@ -591,23 +660,27 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
 
     const std::uint64_t decodeBytes = decodeBufferBytes(files, options);
     if (!shape.sheared && !shape.uneven) {
-        LUCENT_TRY(checkPeak(std::uint64_t(plane) * std::uint64_t(nSlices) * bytesPerVoxel(plan.type), decodeBytes,
-                             options, name));
+        LUCENT_TRY(
+            checkPeak(std::uint64_t(plane) * std::uint64_t(nSlices) * bytesPerVoxel(plan.type),
+                      decodeBytes, options, name));
         auto volR = Volume::create(g, plan.type, options.maxBytes);
         if (!volR) {
             Error e = std::move(volR).error();
-            if (e.path.empty()) e.path = name;
+            if (e.path.empty())
+                e.path = name;
             return e;
         }
         Volume vol = std::move(volR).value();
         std::byte* base = vol.bytes().data();
         const std::size_t bpv = bytesPerVoxel(plan.type);
         LUCENT_TRY(decodeSlices(
-            slices, plan, [&](std::int64_t k) -> void* { return base + std::size_t(k * plane) * bpv; },
-            options));
-        if (plan.mayNarrowToInt16) vol = narrowToInt16(std::move(vol), options.maxBytes);
+            slices, plan,
+            [&](std::int64_t k) -> void* { return base + std::size_t(k * plane) * bpv; }, options));
+        if (plan.mayNarrowToInt16)
+            vol = narrowToInt16(std::move(vol), options.maxBytes);
         fillInfo(vol, first);
-        if (plan.luminance) vol.info().notes.push_back("colour images converted to luminance");
+        if (plan.luminance)
+            vol.info().notes.push_back("colour images converted to luminance");
         return vol;
     }
 
@@ -618,7 +691,8 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
               fmt(shape.maxStep) + " mm (median " + fmt(shape.medianStep) + " mm)";
         if (options.unevenSlices == UnevenSlicePolicy::Refuse) {
             return makeError(ErrorCode::Unsupported,
-                             why + "; refusing to stack them (uneven-slice policy is Refuse)", name);
+                             why + "; refusing to stack them (uneven-slice policy is Refuse)",
+                             name);
         }
     }
     const double stepMm = shape.uneven ? shape.medianStep : g.spacingMm.z;
@@ -629,29 +703,34 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     // otherwise imply billions of slices (or overflow).
     const double outSlices = std::floor(height / stepMm + 0.5) + 1;
     constexpr double kMaxSlicesPerInput = 64;
-    if (!(outSlices <= kMaxSlicesPerInput * double(nSlices)) || !(stepMm >= limits::kMinSpacingMm)) {
+    if (!(outSlices <= kMaxSlicesPerInput * double(nSlices)) ||
+        !(stepMm >= limits::kMinSpacingMm)) {
         return makeError(ErrorCode::InvalidFormat,
-                         "slices span " + limits::number(height) + " mm along the normal: resampling onto a " +
-                             fmt(stepMm) + " mm grid would make " + limits::number(outSlices) + " slices from " +
+                         "slices span " + limits::number(height) +
+                             " mm along the normal: resampling onto a " + fmt(stepMm) +
+                             " mm grid would make " + limits::number(outSlices) + " slices from " +
                              std::to_string(nSlices) + " (slice positions are corrupt?)",
                          name);
     }
     og.dims.z = std::int64_t(outSlices);
     // Peak: the float stack and the resampled volume are alive together.
     const std::uint64_t stackBytes = std::uint64_t(plane) * std::uint64_t(nSlices) * sizeof(float);
-    const std::uint64_t outBytes = std::uint64_t(plane) * std::uint64_t(og.dims.z) * bytesPerVoxel(plan.type);
+    const std::uint64_t outBytes =
+        std::uint64_t(plane) * std::uint64_t(og.dims.z) * bytesPerVoxel(plan.type);
     if (stackBytes > options.maxBytes || outBytes > options.maxBytes - stackBytes) {
         return makeError(ErrorCode::TooLarge,
                          "resampling needs " + std::to_string((stackBytes + outBytes) >> 20) +
                              " MiB (the decoded stack and the resampled volume), more than the " +
-                             std::to_string(options.maxBytes >> 20) + " MiB memory limit (raise it with --max-memory)",
+                             std::to_string(options.maxBytes >> 20) +
+                             " MiB memory limit (raise it with --max-memory)",
                          name);
     }
     LUCENT_TRY(checkPeak(stackBytes + outBytes, decodeBytes, options, name));
     auto outR = Volume::create(og, plan.type, options.maxBytes);
     if (!outR) {
         Error e = std::move(outR).error();
-        if (e.path.empty()) e.path = name;
+        if (e.path.empty())
+            e.path = name;
         return e;
     }
     Volume out = std::move(outR).value();
@@ -659,16 +738,26 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     dicom::PixelPlan floatPlan = plan;
     floatPlan.type = VoxelType::Float32;
     LUCENT_TRY(decodeSlices(
-        slices, floatPlan, [&](std::int64_t k) -> void* { return stack.data() + k * plane; }, options));
+        slices, floatPlan, [&](std::int64_t k) -> void* { return stack.data() + k * plane; },
+        options));
     switch (plan.type) {
-        case VoxelType::UInt8: resampleInto<std::uint8_t>(out, stack, slices, shape, ps, stepMm, options.threads); break;
-        case VoxelType::Int16: resampleInto<std::int16_t>(out, stack, slices, shape, ps, stepMm, options.threads); break;
-        case VoxelType::UInt16: resampleInto<std::uint16_t>(out, stack, slices, shape, ps, stepMm, options.threads); break;
-        case VoxelType::Float32: resampleInto<float>(out, stack, slices, shape, ps, stepMm, options.threads); break;
+        case VoxelType::UInt8:
+            resampleInto<std::uint8_t>(out, stack, slices, shape, ps, stepMm, options.threads);
+            break;
+        case VoxelType::Int16:
+            resampleInto<std::int16_t>(out, stack, slices, shape, ps, stepMm, options.threads);
+            break;
+        case VoxelType::UInt16:
+            resampleInto<std::uint16_t>(out, stack, slices, shape, ps, stepMm, options.threads);
+            break;
+        case VoxelType::Float32:
+            resampleInto<float>(out, stack, slices, shape, ps, stepMm, options.threads);
+            break;
     }
     fillInfo(out, first);
     if (shape.sheared) {
-        const std::string what = "gantry tilt " + fmt(shape.tiltDeg, 1) + " deg: resampled onto an orthogonal grid";
+        const std::string what =
+            "gantry tilt " + fmt(shape.tiltDeg, 1) + " deg: resampled onto an orthogonal grid";
         out.info().notes.push_back(what);
         options.warning(name + ": " + what);
     }
@@ -679,27 +768,32 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
         out.info().notes.push_back(what);
         options.warning(name + ": " + what);
     }
-    if (plan.luminance) out.info().notes.push_back("colour images converted to luminance");
+    if (plan.luminance)
+        out.info().notes.push_back("colour images converted to luminance");
     return out;
 }
 
 Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& options) {
     if (!source.memory && !isDicomFile(source.path)) {
         return makeError(ErrorCode::InvalidFormat,
-                         "not a DICOM file (no DICM preamble and no data set at the start)", source.path);
+                         "not a DICOM file (no DICM preamble and no data set at the start)",
+                         source.path);
     }
     auto hR = dicom::readHeader(source);
-    if (!hR) return std::move(hR).error();
+    if (!hR)
+        return std::move(hR).error();
     const FileHeader& h = *hR;
     if (h.isDirectoryFile()) {
-        return makeError(ErrorCode::Unsupported,
-                         "a DICOM directory file (DICOMDIR) holds no image; open its folder instead",
-                         source.path);
+        return makeError(
+            ErrorCode::Unsupported,
+            "a DICOM directory file (DICOMDIR) holds no image; open its folder instead",
+            source.path);
     }
     if (!h.hasPixelData) {
         if (h.pixelExtent.present && (h.rows <= 0 || h.columns <= 0)) {
             return makeError(ErrorCode::InvalidFormat,
-                             "Rows is " + std::to_string(h.rows) + " and Columns " + std::to_string(h.columns) +
+                             "Rows is " + std::to_string(h.rows) + " and Columns " +
+                                 std::to_string(h.columns) +
                                  ": an image needs at least one row and one column",
                              source.path);
         }
@@ -721,7 +815,8 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
         return makeError(ErrorCode::NotFound, "not a directory", directory);
     }
     auto scan = scanDirectory(directory, options, options.progress);
-    if (!scan) return std::move(scan).error();
+    if (!scan)
+        return std::move(scan).error();
     std::vector<DicomSeriesSummary> out;
     for (const Series& s : groupSeries(scan->images)) {
         DicomSeriesSummary d;
@@ -740,40 +835,55 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
 // folder may be a large tree). A multi-frame file, a file alone in its series or a series that
 // cannot be assembled is read as the file alone.
 Result<Volume> readSeriesOfFile(const fs::path& path, const ReadOptions& options) {
-    if (!isDicomFile(path)) return readSingle({path, nullptr}, options);  // its error message
+    if (!isDicomFile(path))
+        return readSingle({path, nullptr}, options);  // its error message
     auto hR = dicom::readHeader({path, nullptr});
-    if (!hR || hR->frames > 1 || !hR->hasPixelData || hR->seriesUid.empty()) return readSingle({path, nullptr}, options);
-    const ProgressFn cancelOnly = [&options](double) { return !options.progress || options.progress(0); };
-    auto scan = scanDirectory(path.parent_path().empty() ? fs::path(".") : path.parent_path(), options, cancelOnly,
-                              false);
-    if (!scan) return std::move(scan).error();
+    if (!hR || hR->frames > 1 || !hR->hasPixelData || hR->seriesUid.empty())
+        return readSingle({path, nullptr}, options);
+    const ProgressFn cancelOnly = [&options](double) {
+        return !options.progress || options.progress(0);
+    };
+    auto scan = scanDirectory(path.parent_path().empty() ? fs::path(".") : path.parent_path(),
+                              options, cancelOnly, false);
+    if (!scan)
+        return std::move(scan).error();
     std::vector<const FileHeader*> files;
     for (const FileHeader& f : scan->images) {
-        if (f.seriesUid == hR->seriesUid) files.push_back(&f);
+        if (f.seriesUid == hR->seriesUid)
+            files.push_back(&f);
     }
-    if (files.size() < 2) return readSingle({path, nullptr}, options);
-    auto volume = withPatientFields(assemble(files, path.string(), options), files.front()->source, options);
+    if (files.size() < 2)
+        return readSingle({path, nullptr}, options);
+    auto volume =
+        withPatientFields(assemble(files, path.string(), options), files.front()->source, options);
     if (!volume) {
-        if (options.progress && !options.progress(0)) return volume;  // cancelled
+        if (options.progress && !options.progress(0))
+            return volume;  // cancelled
         options.warning(path.string() + ": its series cannot be read (" + volume.error().message +
                         "); reading the file alone");
         return readSingle({path, nullptr}, options);
     }
-    volume->info().notes.push_back("read the series of " + std::to_string(files.size()) + " files that " +
-                                   path.filename().string() + " belongs to (single-file reading reads only it)");
+    volume->info().notes.push_back("read the series of " + std::to_string(files.size()) +
+                                   " files that " + path.filename().string() +
+                                   " belongs to (single-file reading reads only it)");
     return volume;
 }
 
 Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "no such file or directory", path);
+    if (!fs::exists(path, ec))
+        return makeError(ErrorCode::NotFound, "no such file or directory", path);
     if (!fs::is_directory(path, ec)) {
-        return options.singleFile ? readSingle({path, nullptr}, options) : readSeriesOfFile(path, options);
+        return options.singleFile ? readSingle({path, nullptr}, options)
+                                  : readSeriesOfFile(path, options);
     }
 
-    const ProgressFn cancelOnly = [&options](double) { return !options.progress || options.progress(0); };
+    const ProgressFn cancelOnly = [&options](double) {
+        return !options.progress || options.progress(0);
+    };
     auto scanR = scanDirectory(path, options, cancelOnly);
-    if (!scanR) return std::move(scanR).error();
+    if (!scanR)
+        return std::move(scanR).error();
     const ScanResult& scan = *scanR;
     if (scan.unreadable > 0) {
         options.warning(path.string() + ": skipped " + std::to_string(scan.unreadable) +
@@ -784,7 +894,8 @@ Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
         for (std::size_t i = 0; i < scan.withoutPixels.size() && i < 3; ++i) {
             names += (i ? ", " : "") + scan.withoutPixels[i];
         }
-        if (scan.withoutPixels.size() > 3) names += ", ...";
+        if (scan.withoutPixels.size() > 3)
+            names += ", ...";
         options.warning(path.string() + ": skipped " + std::to_string(scan.withoutPixels.size()) +
                         " image file(s) without PixelData (" + names + ")");
     }
@@ -797,8 +908,10 @@ Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
         chosen = nullptr;
         std::string known;
         for (const Series& s : series) {
-            if (s.uid == *options.seriesUid) chosen = &s;
-            if (!known.empty()) known.append(", ");
+            if (s.uid == *options.seriesUid)
+                chosen = &s;
+            if (!known.empty())
+                known.append(", ");
             known.append(s.uid).append(" (").append(std::to_string(s.images)).append(" images)");
         }
         if (!chosen) {
@@ -810,8 +923,8 @@ Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
                         " series found; reading " + chosen->uid + " (" +
                         std::to_string(chosen->images) + " images, the most)");
     }
-    return withPatientFields(assemble(chosen->files, path.string(), options), chosen->files.front()->source,
-                             options);
+    return withPatientFields(assemble(chosen->files, path.string(), options),
+                             chosen->files.front()->source, options);
 }
 
 Result<Volume> readDicomBuffer(std::span<const std::byte> data,

@@ -21,11 +21,13 @@ constexpr std::int64_t kMaxElements = 2'000'000;
 class ByteSource {
 public:
     explicit ByteSource(const Source& s) : mem_(s.memory.get()) {
-        if (!mem_) file_.open(s.path, std::ios::binary);
+        if (!mem_)
+            file_.open(s.path, std::ios::binary);
     }
     bool read(std::uint64_t offset, void* dst, std::size_t n) {
         if (mem_) {
-            if (offset + n > mem_->size()) return false;
+            if (offset + n > mem_->size())
+                return false;
             std::memcpy(dst, mem_->data() + offset, n);
             return true;
         }
@@ -36,7 +38,8 @@ public:
     }
     std::string readString(std::uint64_t offset, std::size_t n) {
         std::string s(n, '\0');
-        if (!read(offset, s.data(), n)) return {};
+        if (!read(offset, s.data(), n))
+            return {};
         while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
         return s;
     }
@@ -47,12 +50,13 @@ private:
 };
 
 bool isKnownVr(const char* vr) {
-    static const char* const kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS",
-                                       "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH",
-                                       "SL", "SQ", "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN",
-                                       "UR", "US", "UT", "UV"};
+    static const char* const kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD",
+                                       "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW",
+                                       "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC",
+                                       "UI", "UL", "UN", "UR", "US", "UT", "UV"};
     for (const char* v : kVrs) {
-        if (vr[0] == v[0] && vr[1] == v[1]) return true;
+        if (vr[0] == v[0] && vr[1] == v[1])
+            return true;
     }
     return false;
 }
@@ -64,26 +68,34 @@ std::string hex4(std::uint32_t v) {
 }
 
 bool hasLongLength(const char* vr) {
-    static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
+    static const char* const kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
+                                        "SV", "UC", "UN", "UR", "UT", "UV"};
     for (const char* v : kLong) {
-        if (vr[0] == v[0] && vr[1] == v[1]) return true;
+        if (vr[0] == v[0] && vr[1] == v[1])
+            return true;
     }
     return false;
 }
 
-// The VR of the attributes GDCM reads through gdcm::Attribute while building the image (PixmapReader,
-// ImageHelper): Attribute asserts that an explicit VR is compatible (equal, or UN).
+// The VR of the attributes GDCM reads through gdcm::Attribute while building the image
+// (PixmapReader, ImageHelper): Attribute asserts that an explicit VR is compatible (equal, or UN).
 const char* expectedVr(std::uint32_t g, std::uint32_t e) {
-    struct Entry { std::uint16_t g, e; const char* vr; };
+    struct Entry {
+        std::uint16_t g, e;
+        const char* vr;
+    };
     static const Entry kTable[] = {
-        {0x0028, 0x0002, "US"}, {0x0028, 0x0006, "US"}, {0x0028, 0x0008, "IS"}, {0x0028, 0x0010, "US"},
-        {0x0028, 0x0011, "US"}, {0x0028, 0x0030, "DS"}, {0x0028, 0x0034, "IS"}, {0x0028, 0x0100, "US"},
-        {0x0028, 0x0101, "US"}, {0x0028, 0x0102, "US"}, {0x0028, 0x0103, "US"}, {0x0028, 0x1052, "DS"},
-        {0x0028, 0x1053, "DS"}, {0x0018, 0x0050, "DS"}, {0x0018, 0x0088, "DS"}, {0x0018, 0x1164, "DS"},
-        {0x0020, 0x0032, "DS"}, {0x0020, 0x0037, "DS"}, {0x3004, 0x000c, "DS"},
+        {0x0028, 0x0002, "US"}, {0x0028, 0x0006, "US"}, {0x0028, 0x0008, "IS"},
+        {0x0028, 0x0010, "US"}, {0x0028, 0x0011, "US"}, {0x0028, 0x0030, "DS"},
+        {0x0028, 0x0034, "IS"}, {0x0028, 0x0100, "US"}, {0x0028, 0x0101, "US"},
+        {0x0028, 0x0102, "US"}, {0x0028, 0x0103, "US"}, {0x0028, 0x1052, "DS"},
+        {0x0028, 0x1053, "DS"}, {0x0018, 0x0050, "DS"}, {0x0018, 0x0088, "DS"},
+        {0x0018, 0x1164, "DS"}, {0x0020, 0x0032, "DS"}, {0x0020, 0x0037, "DS"},
+        {0x3004, 0x000c, "DS"},
     };
     for (const Entry& t : kTable) {
-        if (t.g == g && t.e == e) return t.vr;
+        if (t.g == g && t.e == e)
+            return t.vr;
     }
     return nullptr;
 }
@@ -102,12 +114,14 @@ struct Walker {
     std::int64_t pixelItems = 0;
 
     std::uint32_t u16(const unsigned char* p) const {
-        return bigEndian ? (std::uint32_t(p[0]) << 8) | p[1] : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8);
+        return bigEndian ? (std::uint32_t(p[0]) << 8) | p[1]
+                         : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8);
     }
     std::uint32_t u32(const unsigned char* p) const {
-        return bigEndian ? (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) | p[3]
-                         : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
-                               (std::uint32_t(p[3]) << 24);
+        return bigEndian ? (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) |
+                               (std::uint32_t(p[2]) << 8) | p[3]
+                         : std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) |
+                               (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24);
     }
     bool fail(const std::string& what, std::uint64_t at) {
         problem = what;
@@ -117,23 +131,30 @@ struct Walker {
 
     // Items of a sequence (or fragments of encapsulated pixel data) from pos until the
     // sequence delimiter (undefined length) or end.
-    bool walkItems(std::uint64_t& pos, std::uint64_t end, bool undefined, int depth, bool fragments) {
+    bool walkItems(
+        std::uint64_t& pos, std::uint64_t end, bool undefined, int depth, bool fragments) {
         std::int64_t index = 0;
         while (undefined || pos < end) {
             unsigned char h[8];
-            if (pos + 8 > size || !src.read(pos, h, 8)) return fail("sequence runs past the end of the file", pos);
+            if (pos + 8 > size || !src.read(pos, h, 8))
+                return fail("sequence runs past the end of the file", pos);
             const std::uint32_t g = u16(h), e = u16(h + 2), len = u32(h + 4);
             pos += 8;
-            if (g != 0xfffe) return fail("expected a sequence item", pos - 8);
+            if (g != 0xfffe)
+                return fail("expected a sequence item", pos - 8);
             if (e == 0xe0dd) {
                 // PS3.5 7.5: its length is 0; GDCM reads any other as a value and allocates it.
                 return len == 0 ? true : fail("sequence delimiter with a non-zero length", pos - 8);
             }
-            if (e != 0xe000) return fail("unexpected delimiter in a sequence", pos - 8);
-            if (++elements > kMaxElements) return fail("too many elements", pos);
+            if (e != 0xe000)
+                return fail("unexpected delimiter in a sequence", pos - 8);
+            if (++elements > kMaxElements)
+                return fail("too many elements", pos);
             if (len == 0xffffffffu) {
-                if (fragments) return fail("pixel data fragment of undefined length", pos - 8);
-                if (!walkDataSet(pos, size, true, depth + 1)) return false;
+                if (fragments)
+                    return fail("pixel data fragment of undefined length", pos - 8);
+                if (!walkDataSet(pos, size, true, depth + 1))
+                    return false;
             } else {
                 if (pos + len > size || (!undefined && pos + len > end)) {
                     return fail("sequence item runs past the end of the file", pos - 8);
@@ -145,11 +166,13 @@ struct Walker {
                 }
                 // The first item is the Basic Offset Table; each later one an RLE frame.
                 if (fragments && rle && index++ > 0 && !rleHeaderOk(pos, len)) {
-                    return fail("RLE fragment header is invalid (segment count or offsets)", pos - 8);
+                    return fail("RLE fragment header is invalid (segment count or offsets)",
+                                pos - 8);
                 }
                 if (!fragments) {
                     std::uint64_t inner = pos;
-                    if (!walkDataSet(inner, pos + len, false, depth + 1)) return false;
+                    if (!walkDataSet(inner, pos + len, false, depth + 1))
+                        return false;
                 }
                 pos += len;
             }
@@ -161,18 +184,21 @@ struct Walker {
     // segment offsets, increasing and inside the fragment. GDCM's RLECodec trusts them all.
     bool rleHeaderOk(std::uint64_t pos, std::uint64_t len) {
         unsigned char hd[64];
-        if (len < 64 || !src.read(pos, hd, 64)) return false;
+        if (len < 64 || !src.read(pos, hd, 64))
+            return false;
         auto le32 = [&](int i) {
             const unsigned char* p = hd + 4 * i;
             return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
                    (std::uint32_t(p[3]) << 24);
         };
         const std::uint32_t count = le32(0);
-        if (count < 1 || count > 15) return false;
+        if (count < 1 || count > 15)
+            return false;
         std::uint32_t previous = 63;
         for (std::uint32_t i = 1; i <= count; ++i) {
             const std::uint32_t offset = le32(int(i));
-            if (offset <= previous || offset >= len) return false;
+            if (offset <= previous || offset >= len)
+                return false;
             previous = offset;
         }
         return true;
@@ -180,23 +206,29 @@ struct Walker {
 
     // The value prefixes GDCM's PixmapReader accepts for (0008,0010).
     bool recognitionCodeOk(std::uint64_t pos, std::uint64_t len, std::uint64_t end) {
-        if (len == 0xffffffffu || pos + len > end) return false;
+        if (len == 0xffffffffu || pos + len > end)
+            return false;
         const std::string v = src.readString(pos, std::size_t(std::min<std::uint64_t>(len, 8)));
-        return v.rfind("ACR-NEMA", 0) == 0 || v.rfind("ACRNEMA", 0) == 0 || v.rfind("MIPS 2.0", 0) == 0;
+        return v.rfind("ACR-NEMA", 0) == 0 || v.rfind("ACRNEMA", 0) == 0 ||
+               v.rfind("MIPS 2.0", 0) == 0;
     }
 
     // Elements from pos to end (or to an item delimiter when undefined).
     bool walkDataSet(std::uint64_t& pos, std::uint64_t end, bool untilDelimiter, int depth) {
-        if (depth > kMaxDepth) return fail("sequences nested too deeply", pos);
+        if (depth > kMaxDepth)
+            return fail("sequences nested too deeply", pos);
         while (pos < end) {
-            if (++elements > kMaxElements) return fail("too many elements", pos);
+            if (++elements > kMaxElements)
+                return fail("too many elements", pos);
             unsigned char h[12];
-            if (pos + 8 > end || !src.read(pos, h, 8)) return fail("element header cut off", pos);
+            if (pos + 8 > end || !src.read(pos, h, 8))
+                return fail("element header cut off", pos);
             const std::uint64_t start = pos;
             const std::uint32_t g = u16(h), e = u16(h + 2);
             if (g == 0xfffe) {
                 if (e == 0xe00d && untilDelimiter) {
-                    if (u32(h + 4) != 0) return fail("item delimiter with a non-zero length", pos);
+                    if (u32(h + 4) != 0)
+                        return fail("item delimiter with a non-zero length", pos);
                     pos += 8;
                     return true;
                 }
@@ -207,14 +239,18 @@ struct Walker {
             const bool explicitHere = explicitVr && g != 0xfffe;
             char vr[2] = {char(h[4]), char(h[5])};
             if (explicitHere) {
-                if (!isKnownVr(vr)) return fail("invalid VR", pos + 4);
+                if (!isKnownVr(vr))
+                    return fail("invalid VR", pos + 4);
                 const char* want = expectedVr(g, e);
-                if (want && !(vr[0] == want[0] && vr[1] == want[1]) && !(vr[0] == 'U' && vr[1] == 'N')) {
-                    return fail("(" + hex4(g) + "," + hex4(e) + ") has VR " + std::string(vr, 2) + ", not " + want,
+                if (want && !(vr[0] == want[0] && vr[1] == want[1]) &&
+                    !(vr[0] == 'U' && vr[1] == 'N')) {
+                    return fail("(" + hex4(g) + "," + hex4(e) + ") has VR " + std::string(vr, 2) +
+                                    ", not " + want,
                                 pos);
                 }
                 if (hasLongLength(vr)) {
-                    if (pos + 12 > end || !src.read(pos + 8, h + 8, 4)) return fail("element header cut off", pos);
+                    if (pos + 12 > end || !src.read(pos + 8, h + 8, 4))
+                        return fail("element header cut off", pos);
                     len = u32(h + 8);
                     pos += 12;
                 } else {
@@ -226,18 +262,21 @@ struct Walker {
                 len = u32(h + 4);
                 pos += 8;
             }
-            if (depth == 0 && g == 0x0008 && e == 0x0010 && len != 0 && !recognitionCodeOk(pos, len, end)) {
+            if (depth == 0 && g == 0x0008 && e == 0x0010 && len != 0 &&
+                !recognitionCodeOk(pos, len, end)) {
                 // GDCM's PixmapReader asserts that a RecognitionCode names ACR-NEMA.
                 return fail("RecognitionCode (0008,0010) is not an ACR-NEMA one", start);
             }
             // Encapsulated pixel data, also inside an icon image sequence.
-            const bool pixelLike = (g == 0x7fe0 && e == 0x0010) ||
-                                   (explicitHere && (vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W')));
+            const bool pixelLike =
+                (g == 0x7fe0 && e == 0x0010) ||
+                (explicitHere && (vr[0] == 'O' && (vr[1] == 'B' || vr[1] == 'W')));
             const bool topPixelData = depth == 0 && g == 0x7fe0 && e == 0x0010;
             if (topPixelData) {
                 this->pixelData = {};
                 this->pixelData.present = true;
-                if (len != 0xffffffffu) this->pixelData.bytes = len;
+                if (len != 0xffffffffu)
+                    this->pixelData.bytes = len;
             }
             if (len == 0xffffffffu) {
                 // Only PixelData itself may be encapsulated (also in an icon image sequence):
@@ -250,37 +289,47 @@ struct Walker {
                     pixelItems = 0;
                     const bool ok = walkItems(pos, size, true, depth, true);
                     countFragments = false;
-                    if (!ok) return false;
-                    if (topPixelData) this->pixelData.encapsulated = true;
+                    if (!ok)
+                        return false;
+                    if (topPixelData)
+                        this->pixelData.encapsulated = true;
                 } else if (!pixelTag && (sequence || !explicitHere || un)) {
-                    if (!walkItems(pos, size, true, depth, false)) return false;
+                    if (!walkItems(pos, size, true, depth, false))
+                        return false;
                 } else {
                     return fail("undefined length on a non-sequence element", start);
                 }
                 continue;
             }
             if (pos + len > end) {
-                return fail(pixelLike ? "PixelData runs past the end of the file" : "element value runs past the end of the file",
+                return fail(pixelLike ? "PixelData runs past the end of the file"
+                                      : "element value runs past the end of the file",
                             start);
             }
             if (sequence) {
                 std::uint64_t inner = pos;
-                if (!walkItems(inner, pos + len, false, depth, false)) return false;
+                if (!walkItems(inner, pos + len, false, depth, false))
+                    return false;
             }
             pos += len;
         }
-        if (untilDelimiter) return fail("item without a delimiter", pos);
+        if (untilDelimiter)
+            return fail("item without a delimiter", pos);
         return true;
     }
 };
 
 // Raw deflate (PS3.5 A.5: Deflated Explicit VR Little Endian) of bytes [from, size), capped.
-std::optional<std::string> inflateRaw(ByteSource& src, std::uint64_t from, std::uint64_t size,
+std::optional<std::string> inflateRaw(ByteSource& src,
+                                      std::uint64_t from,
+                                      std::uint64_t size,
                                       std::uint64_t maxOut) {
     std::string in(std::size_t(size - from), '\0');
-    if (!src.read(from, in.data(), in.size())) return std::nullopt;
+    if (!src.read(from, in.data(), in.size()))
+        return std::nullopt;
     z_stream zs{};
-    if (inflateInit2(&zs, -15) != Z_OK) return std::nullopt;
+    if (inflateInit2(&zs, -15) != Z_OK)
+        return std::nullopt;
     std::string out;
     char buf[1 << 15];
     zs.next_in = reinterpret_cast<Bytef*>(in.data());
@@ -291,10 +340,12 @@ std::optional<std::string> inflateRaw(ByteSource& src, std::uint64_t from, std::
         zs.avail_out = sizeof(buf);
         rc = inflate(&zs, Z_NO_FLUSH);
         out.append(buf, sizeof(buf) - zs.avail_out);
-        if (out.size() > maxOut || (rc == Z_BUF_ERROR && zs.avail_in == 0)) break;
+        if (out.size() > maxOut || (rc == Z_BUF_ERROR && zs.avail_in == 0))
+            break;
     }
     inflateEnd(&zs);
-    if (rc != Z_STREAM_END) return std::nullopt;
+    if (rc != Z_STREAM_END)
+        return std::nullopt;
     return out;
 }
 
@@ -309,34 +360,46 @@ Result<std::string> guessEncoding(const unsigned char* h) {
     const char* const kImplicitLe = "1.2.840.10008.1.2";
     const char* const kExplicitLe = "1.2.840.10008.1.2.1";
     const char* const kExplicitBe = "1.2.840.10008.1.2.2";
-    if (g == 0x0008 || (g != 0x0800 && e == 0x0010)) return std::string(explicitVr ? kExplicitLe : kImplicitLe);
+    if (g == 0x0008 || (g != 0x0800 && e == 0x0010))
+        return std::string(explicitVr ? kExplicitLe : kImplicitLe);
     if (g == 0x0800) {
-        if (explicitVr) return std::string(kExplicitBe);
-        return makeError(ErrorCode::Unsupported, "implicit VR big endian (ACR-NEMA) is not supported", "");
+        if (explicitVr)
+            return std::string(kExplicitBe);
+        return makeError(ErrorCode::Unsupported,
+                         "implicit VR big endian (ACR-NEMA) is not supported", "");
     }
-    if (explicitVr) return std::string(g > 0xff || e > 0xff ? kExplicitBe : kExplicitLe);
-    const std::uint32_t vl = std::uint32_t(h[4]) | (std::uint32_t(h[5]) << 8) | (std::uint32_t(h[6]) << 16) |
-                             (std::uint32_t(h[7]) << 24);
-    if (g == 0 && e == 0 && vl == 4) return std::string(kImplicitLe);
-    return makeError(ErrorCode::InvalidFormat, "not a DICOM file (no encoding fits its first element)", "");
+    if (explicitVr)
+        return std::string(g > 0xff || e > 0xff ? kExplicitBe : kExplicitLe);
+    const std::uint32_t vl = std::uint32_t(h[4]) | (std::uint32_t(h[5]) << 8) |
+                             (std::uint32_t(h[6]) << 16) | (std::uint32_t(h[7]) << 24);
+    if (g == 0 && e == 0 && vl == 4)
+        return std::string(kImplicitLe);
+    return makeError(ErrorCode::InvalidFormat,
+                     "not a DICOM file (no encoding fits its first element)", "");
 }
 
 // Group 0002 at the start of a file without preamble, explicit or implicit VR (GDCM decides
 // by the first element's VR bytes). Leaves pos at the first data set element and the
 // transfer syntax in st if the group names one GDCM knows.
-Result<void> walkBareMeta(ByteSource& src, std::uint64_t size, const std::string& path, std::uint64_t& pos,
-                    Structure& st) {
+Result<void> walkBareMeta(ByteSource& src,
+                          std::uint64_t size,
+                          const std::string& path,
+                          std::uint64_t& pos,
+                          Structure& st) {
     unsigned char h[12];
-    if (!src.read(0, h, 8)) return makeError(ErrorCode::InvalidFormat, "too short for DICOM", path);
+    if (!src.read(0, h, 8))
+        return makeError(ErrorCode::InvalidFormat, "too short for DICOM", path);
     const char vr0[2] = {char(h[4]), char(h[5])};
     const bool explicitVr = isKnownVr(vr0);
     std::string ts;
     pos = 0;
     while (true) {
         if (pos + 8 > size || !src.read(pos, h, 4)) {
-            return makeError(ErrorCode::Truncated, "no data set after the file meta information", path);
+            return makeError(ErrorCode::Truncated, "no data set after the file meta information",
+                             path);
         }
-        if ((std::uint32_t(h[0]) | (std::uint32_t(h[1]) << 8)) != 0x0002) break;
+        if ((std::uint32_t(h[0]) | (std::uint32_t(h[1]) << 8)) != 0x0002)
+            break;
         const std::uint32_t e = std::uint32_t(h[2]) | (std::uint32_t(h[3]) << 8);
         const std::uint64_t start = pos;
         src.read(pos, h, 8);
@@ -344,7 +407,8 @@ Result<void> walkBareMeta(ByteSource& src, std::uint64_t size, const std::string
         if (explicitVr) {
             const char vr[2] = {char(h[4]), char(h[5])};
             if (!isKnownVr(vr) || (vr[0] == 'S' && vr[1] == 'Q')) {
-                return makeError(ErrorCode::InvalidFormat, "invalid VR in the file meta information", path,
+                return makeError(ErrorCode::InvalidFormat,
+                                 "invalid VR in the file meta information", path,
                                  std::int64_t(pos));
             }
             if (hasLongLength(vr)) {
@@ -352,22 +416,24 @@ Result<void> walkBareMeta(ByteSource& src, std::uint64_t size, const std::string
                     return makeError(ErrorCode::Truncated, "file meta information is cut off", path,
                                      std::int64_t(start));
                 }
-                length = std::uint32_t(h[8]) | (std::uint32_t(h[9]) << 8) | (std::uint32_t(h[10]) << 16) |
-                         (std::uint32_t(h[11]) << 24);
+                length = std::uint32_t(h[8]) | (std::uint32_t(h[9]) << 8) |
+                         (std::uint32_t(h[10]) << 16) | (std::uint32_t(h[11]) << 24);
                 pos += 12;
             } else {
                 length = std::uint32_t(h[6]) | (std::uint32_t(h[7]) << 8);
                 pos += 8;
             }
         } else {
-            length = std::uint32_t(h[4]) | (std::uint32_t(h[5]) << 8) | (std::uint32_t(h[6]) << 16) |
-                     (std::uint32_t(h[7]) << 24);
+            length = std::uint32_t(h[4]) | (std::uint32_t(h[5]) << 8) |
+                     (std::uint32_t(h[6]) << 16) | (std::uint32_t(h[7]) << 24);
             pos += 8;
         }
         if (length == 0xffffffffu || pos + length > size) {
-            return makeError(ErrorCode::Truncated, "file meta information is cut off", path, std::int64_t(start));
+            return makeError(ErrorCode::Truncated, "file meta information is cut off", path,
+                             std::int64_t(start));
         }
-        if (e == 0x0010) ts = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
+        if (e == 0x0010)
+            ts = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
         pos += length;
     }
     // An unknown UID makes GDCM fail (explicit) or guess from the next element (implicit).
@@ -393,7 +459,8 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
     Walker w{src, size};
     std::uint64_t pos = 0;
     unsigned char head[132] = {};
-    const bool preamble = size >= 132 && src.read(0, head, 132) && std::memcmp(head + 128, "DICM", 4) == 0;
+    const bool preamble =
+        size >= 132 && src.read(0, head, 132) && std::memcmp(head + 128, "DICM", 4) == 0;
     if (preamble) {
         st.hasMeta = true;
         pos = 132;
@@ -402,25 +469,30 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
             // GDCM then guesses the encoding from the first element (big endian when its group
             // or element exceeds 0xff), which the walk below cannot know: refuse the guess.
             return makeError(ErrorCode::Unsupported,
-                             "no file meta information (group 0002) after the DICM prefix; the encoding is ambiguous",
+                             "no file meta information (group 0002) after the DICM prefix; the "
+                             "encoding is ambiguous",
                              source.path);
         }
         // File meta group: always explicit VR little endian.
         while (pos + 8 <= size) {
             unsigned char h[8];
-            if (!src.read(pos, h, 8)) break;
+            if (!src.read(pos, h, 8))
+                break;
             const std::uint32_t g = w.u16(h), e = w.u16(h + 2);
-            if (g != 0x0002) break;
+            if (g != 0x0002)
+                break;
             std::uint64_t start = pos;
             std::uint64_t length = 0;
             const char vr[2] = {char(h[4]), char(h[5])};
             if (!isKnownVr(vr)) {
-                return makeError(ErrorCode::InvalidFormat, "invalid VR in the file meta information",
-                                 source.path, std::int64_t(pos));
+                return makeError(ErrorCode::InvalidFormat,
+                                 "invalid VR in the file meta information", source.path,
+                                 std::int64_t(pos));
             }
             if (hasLongLength(vr)) {
                 unsigned char l[4];
-                if (!src.read(pos + 8, l, 4)) break;
+                if (!src.read(pos + 8, l, 4))
+                    break;
                 length = w.u32(l);
                 pos += 12;
             } else {
@@ -428,15 +500,20 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
                 pos += 8;
             }
             if (length == 0xffffffffu || pos + length > size) {
-                return makeError(ErrorCode::Truncated, "file meta information is cut off", source.path,
-                                 std::int64_t(start));
+                return makeError(ErrorCode::Truncated, "file meta information is cut off",
+                                 source.path, std::int64_t(start));
             }
-            if (e == 0x0002) st.mediaStorageSopClass = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
-            if (e == 0x0010) st.transferSyntax = src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
+            if (e == 0x0002)
+                st.mediaStorageSopClass =
+                    src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
+            if (e == 0x0010)
+                st.transferSyntax =
+                    src.readString(pos, std::size_t(std::min<std::uint64_t>(length, 64)));
             pos += length;
         }
         if (pos >= size) {
-            return makeError(ErrorCode::Truncated, "no data set after the file meta information", source.path);
+            return makeError(ErrorCode::Truncated, "no data set after the file meta information",
+                             source.path);
         }
     } else {
         // No preamble: guess the encoding from the first element (as GDCM does).
@@ -450,24 +527,27 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
             LUCENT_TRY(walkBareMeta(src, size, source.path, pos, st));
         } else {
             auto guessed = guessEncoding(h);
-            if (!guessed) return makeError(guessed.error().code, guessed.error().message, source.path);
+            if (!guessed)
+                return makeError(guessed.error().code, guessed.error().message, source.path);
             st.transferSyntax = *guessed;
         }
     }
-    if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10") return st;  // directory: not read
+    if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10")
+        return st;  // directory: not read
     if (st.transferSyntax == "1.2.840.10008.1.2.1.99") {
         // Deflated: check the inflated data set the same way.
         auto inflated = inflateRaw(src, pos, size, 1ull << 30);
         if (!inflated) {
-            return makeError(ErrorCode::InvalidFormat, "deflated data set does not inflate", source.path,
-                             std::int64_t(pos));
+            return makeError(ErrorCode::InvalidFormat, "deflated data set does not inflate",
+                             source.path, std::int64_t(pos));
         }
         Source inner{source.path, std::make_shared<const std::string>(std::move(*inflated))};
         ByteSource innerSrc(inner);
         Walker iw{innerSrc, inner.memory->size()};
         std::uint64_t ipos = 0;
         if (!iw.walkDataSet(ipos, inner.memory->size(), false, 0)) {
-            return makeError(ErrorCode::InvalidFormat, "deflated data set: " + iw.problem, source.path);
+            return makeError(ErrorCode::InvalidFormat, "deflated data set: " + iw.problem,
+                             source.path);
         }
         st.pixelData = iw.pixelData;
         return st;
@@ -479,8 +559,8 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
         const bool cut = w.problem.find("past the end") != std::string::npos ||
                          w.problem.find("cut off") != std::string::npos ||
                          w.problem.find("without a delimiter") != std::string::npos;
-        return makeError(cut ? ErrorCode::Truncated : ErrorCode::InvalidFormat, w.problem, source.path,
-                         std::int64_t(w.problemAt));
+        return makeError(cut ? ErrorCode::Truncated : ErrorCode::InvalidFormat, w.problem,
+                         source.path, std::int64_t(w.problemAt));
     }
     st.pixelData = w.pixelData;
     return st;

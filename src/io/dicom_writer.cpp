@@ -3,17 +3,17 @@
 #include <gdcmFile.h>
 #include <gdcmUIDGenerator.h>
 #include <gdcmWriter.h>
+#include <lucent/io/atomic_folder.h>
+#include <lucent/io/dicom.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
-#include <unistd.h>
 
 #include "io/dicom_internal.h"
-#include <lucent/io/atomic_folder.h>
-#include <lucent/io/dicom.h>
 
 namespace lucent::io {
 
@@ -23,11 +23,13 @@ namespace {
 
 // DS values are at most 16 characters (PS3.5 6.2).
 std::string decimalString(double v) {
-    if (std::abs(v) < 1e-12) v = 0;
+    if (std::abs(v) < 1e-12)
+        v = 0;
     char buf[64];
     for (int precision = 12; precision >= 4; --precision) {
         std::snprintf(buf, sizeof(buf), "%.*g", precision, v);
-        if (std::strlen(buf) <= 16) break;
+        if (std::strlen(buf) <= 16)
+            break;
     }
     return buf;
 }
@@ -35,15 +37,18 @@ std::string decimalString(double v) {
 std::string decimals(std::initializer_list<double> values) {
     std::string s;
     for (double v : values) {
-        if (!s.empty()) s.push_back('\\');
+        if (!s.empty())
+            s.push_back('\\');
         s.append(decimalString(v));
     }
     return s;
 }
 
-void putString(gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, gdcm::VR vr, std::string value) {
+void putString(
+    gdcm::DataSet& ds, std::uint16_t g, std::uint16_t e, gdcm::VR vr, std::string value) {
     // Values have even length: UI pads with NUL, the other text VRs with a space.
-    if (value.size() % 2) value.push_back(vr == gdcm::VR::UI ? '\0' : ' ');
+    if (value.size() % 2)
+        value.push_back(vr == gdcm::VR::UI ? '\0' : ' ');
     gdcm::DataElement de(gdcm::Tag(g, e));
     de.SetVR(vr);
     de.SetByteValue(value.data(), gdcm::VL(std::uint32_t(value.size())));
@@ -70,10 +75,17 @@ StoredMapping chooseMapping(const Volume& volume) {
     StoredMapping m;
     const ValueRange r = volume.range();
     switch (volume.type()) {
-        case VoxelType::UInt8: m.bits = 8; m.isSigned = false; return m;
-        case VoxelType::UInt16: m.isSigned = false; return m;
-        case VoxelType::Int16: return m;
-        case VoxelType::Float32: break;
+        case VoxelType::UInt8:
+            m.bits = 8;
+            m.isSigned = false;
+            return m;
+        case VoxelType::UInt16:
+            m.isSigned = false;
+            return m;
+        case VoxelType::Int16:
+            return m;
+        case VoxelType::Float32:
+            break;
     }
     bool integral = true;
     for (float v : volume.voxels<float>()) {
@@ -82,7 +94,8 @@ StoredMapping chooseMapping(const Volume& volume) {
             break;
         }
     }
-    if (integral && r.min >= -32768 && r.max <= 32767) return m;
+    if (integral && r.min >= -32768 && r.max <= 32767)
+        return m;
     if (r.max > r.min) {
         m.slope = (r.max - r.min) / 65534.0;
         m.intercept = 0.5 * (r.max + r.min);
@@ -99,7 +112,8 @@ std::vector<char> slicePixels(const Volume& volume, std::int64_t k, const Stored
     for (std::int64_t j = 0; j < ny; ++j) {
         for (std::int64_t i = 0; i < nx; ++i) {
             double v = volume.value(i, j, k);
-            if (!std::isfinite(v)) v = m.intercept;
+            if (!std::isfinite(v))
+                v = m.intercept;
             const double s = std::nearbyint((v - m.intercept) / m.slope);
             char* p = out.data() + std::size_t(j * nx + i) * bytes;
             if (m.bits == 8) {
@@ -137,7 +151,8 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
     // A fresh folder swapped in at the end: no partial series, and no stale slice of an
     // earlier series left to merge into this one. Only an earlier Lucent series is replaced.
     auto folder = AtomicFolder::create(directory, isSeriesFileName);
-    if (!folder) return std::move(folder).error();
+    if (!folder)
+        return std::move(folder).error();
     std::error_code ec;
 
     const bool ct = volume.info().modality == "CT";
@@ -159,7 +174,9 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
         putString(ds, 0x0008, 0x0018, gdcm::VR::UI, uids.Generate());
         putString(ds, 0x0008, 0x0060, gdcm::VR::CS, ct ? "CT" : "MR");
         putString(ds, 0x0008, 0x103e, gdcm::VR::LO,
-                  volume.info().seriesDescription.empty() ? "lucent" : volume.info().seriesDescription.substr(0, 64));
+                  volume.info().seriesDescription.empty()
+                      ? "lucent"
+                      : volume.info().seriesDescription.substr(0, 64));
         putString(ds, 0x0010, 0x0010, gdcm::VR::PN, "");
         putString(ds, 0x0010, 0x0020, gdcm::VR::LO, "");
         putString(ds, 0x0018, 0x0050, gdcm::VR::DS, decimalString(g.spacingMm.z));
@@ -169,7 +186,8 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
         putString(ds, 0x0020, 0x0013, gdcm::VR::IS, std::to_string(k + 1));
         const Vec3d p = worldFromIndex.apply({0, 0, double(k)});
         putString(ds, 0x0020, 0x0032, gdcm::VR::DS, decimals({p.x, p.y, p.z}));
-        putString(ds, 0x0020, 0x0037, gdcm::VR::DS, decimals({row.x, row.y, row.z, col.x, col.y, col.z}));
+        putString(ds, 0x0020, 0x0037, gdcm::VR::DS,
+                  decimals({row.x, row.y, row.z, col.x, col.y, col.z}));
         putString(ds, 0x0020, 0x0052, gdcm::VR::UI, frame);
         putUShort(ds, 0x0028, 0x0002, 1);
         putString(ds, 0x0028, 0x0004, gdcm::VR::CS, "MONOCHROME2");
@@ -193,7 +211,8 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
         std::snprintf(name, sizeof(name), "IM%05lld.dcm", static_cast<long long>(k + 1));
         const fs::path target = folder->path() / name;
         writer.SetFileName(target.string().c_str());
-        if (!writer.Write()) return makeError(ErrorCode::Io, "cannot write DICOM file", directory / name);
+        if (!writer.Write())
+            return makeError(ErrorCode::Io, "cannot write DICOM file", directory / name);
     }
     return folder->commit();
 }

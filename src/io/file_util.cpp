@@ -12,18 +12,23 @@ namespace fs = std::filesystem;
 
 Result<std::vector<std::byte>> readFile(const fs::path& path, std::uint64_t maxBytes) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) return makeError(ErrorCode::NotFound, "file does not exist", path);
-    if (fs::is_directory(path, ec)) return makeError(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
+    if (!fs::exists(path, ec))
+        return makeError(ErrorCode::NotFound, "file does not exist", path);
+    if (fs::is_directory(path, ec))
+        return makeError(ErrorCode::InvalidFormat, "is a directory, expected a file", path);
     const auto size = fs::file_size(path, ec);
-    if (ec) return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
+    if (ec)
+        return makeError(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     if (size > maxBytes) {
         return makeError(ErrorCode::TooLarge,
-                         "file of " + std::to_string(size >> 20) + " MiB exceeds the memory limit of " +
-                             std::to_string(maxBytes >> 20) + " MiB (raise it with --max-memory)",
+                         "file of " + std::to_string(size >> 20) +
+                             " MiB exceeds the memory limit of " + std::to_string(maxBytes >> 20) +
+                             " MiB (raise it with --max-memory)",
                          path);
     }
     std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::Io, "cannot open for reading", path);
+    if (!in)
+        return makeError(ErrorCode::Io, "cannot open for reading", path);
     std::vector<std::byte> data(static_cast<std::size_t>(size));
     in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(size));
     if (static_cast<std::uint64_t>(in.gcount()) != size) {
@@ -62,7 +67,8 @@ Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
             out.resize(std::min<std::uint64_t>(maxBytes, out.size() * 2));
         }
         const auto inChunk = static_cast<uInt>(std::min<std::size_t>(remainingIn, 1u << 30));
-        const auto outChunk = static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
+        const auto outChunk =
+            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
         zs.avail_in = inChunk;
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
         zs.avail_out = outChunk;
@@ -71,7 +77,8 @@ Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
         produced += outChunk - zs.avail_out;
         if (rc == Z_STREAM_END) {
             // A gzip file may hold several members (concatenated streams); keep going.
-            if (remainingIn > 0 && isGzip({reinterpret_cast<const std::byte*>(zs.next_in), remainingIn})) {
+            if (remainingIn > 0 &&
+                isGzip({reinterpret_cast<const std::byte*>(zs.next_in), remainingIn})) {
                 inflateReset(&zs);
                 continue;
             }
@@ -83,9 +90,10 @@ Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
         }
         if (rc != Z_OK && rc != Z_BUF_ERROR) {
             inflateEnd(&zs);
-            return makeError(ErrorCode::InvalidFormat,
-                             std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")",
-                             path);
+            return makeError(
+                ErrorCode::InvalidFormat,
+                std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")",
+                path);
         }
     }
     inflateEnd(&zs);
@@ -96,7 +104,8 @@ Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
 std::vector<std::byte> inflatePrefix(std::span<const std::byte> data, std::size_t maxOut) {
     z_stream zs{};
     std::vector<std::byte> out(maxOut);
-    if (inflateInit2(&zs, 15 + 32) != Z_OK) return {};
+    if (inflateInit2(&zs, 15 + 32) != Z_OK)
+        return {};
     zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
     zs.avail_in = static_cast<uInt>(std::min<std::size_t>(data.size(), 1u << 30));
     zs.next_out = reinterpret_cast<Bytef*>(out.data());
@@ -118,7 +127,8 @@ std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat f
     std::size_t produced = 0;
     int rc = Z_OK;
     while (rc != Z_STREAM_END) {
-        if (produced == out.size()) out.resize(out.size() + kChunk);
+        if (produced == out.size())
+            out.resize(out.size() + kChunk);
         const auto inChunk = static_cast<uInt>(std::min(data.size() - consumed, kChunk));
         const auto outChunk = static_cast<uInt>(std::min(out.size() - produced, kChunk));
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
@@ -138,13 +148,15 @@ std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat f
 
 Result<void> writeFileAtomically(const fs::path& path, std::span<const std::byte> data) {
     auto file = AtomicFile::create(path);
-    if (!file) return std::move(file).error();
+    if (!file)
+        return std::move(file).error();
     file->write(data);
     return file->commit();
 }
 
 void swapBytesInPlace(std::span<std::byte> data, std::size_t elementSize) {
-    if (elementSize <= 1) return;
+    if (elementSize <= 1)
+        return;
     for (std::size_t i = 0; i + elementSize <= data.size(); i += elementSize) {
         std::reverse(data.begin() + static_cast<std::ptrdiff_t>(i),
                      data.begin() + static_cast<std::ptrdiff_t>(i + elementSize));

@@ -1,7 +1,6 @@
+#include <gif_lib.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/gif_writer.h>
-
-#include <gif_lib.h>
 
 #include <string>
 #include <vector>
@@ -27,7 +26,8 @@ struct GifAnimation::Encoder {
     // Returns giflib's error code of the close (0 on success).
     int close() {
         int error = 0;
-        if (gif && EGifCloseFile(gif, &error) == GIF_OK) error = 0;
+        if (gif && EGifCloseFile(gif, &error) == GIF_OK)
+            error = 0;
         gif = nullptr;
         return error;
     }
@@ -37,30 +37,37 @@ namespace {
 
 Error gifError(const char* what, int code, const std::filesystem::path& path = {}) {
     const char* why = GifErrorString(code);
-    return makeError(ErrorCode::Internal, std::string(what) + ": " + (why ? why : "giflib error"), path);
+    return makeError(ErrorCode::Internal, std::string(what) + ": " + (why ? why : "giflib error"),
+                     path);
 }
 
 }  // namespace
 
 GifAnimation::GifAnimation(int width, int height, int delayCentiseconds)
-    : encoder_(std::make_unique<Encoder>()), width_(width), height_(height), delay_(delayCentiseconds) {}
+    : encoder_(std::make_unique<Encoder>()),
+      width_(width),
+      height_(height),
+      delay_(delayCentiseconds) {}
 
 GifAnimation::~GifAnimation() = default;
 
 Result<void> GifAnimation::addFrame(std::span<const std::uint8_t> rgba) {
     if (width_ <= 0 || height_ <= 0 || width_ > 65535 || height_ > 65535 ||
         rgba.size() != std::size_t(width_) * std::size_t(height_) * 4) {
-        return makeError(ErrorCode::InvalidArgument, "GIF frame size does not match its pixel buffer");
+        return makeError(ErrorCode::InvalidArgument,
+                         "GIF frame size does not match its pixel buffer");
     }
     GifFileType* gif = encoder_->gif;
-    if (!gif) return gifError("cannot start the GIF encoder", encoder_->openError);
+    if (!gif)
+        return gifError("cannot start the GIF encoder", encoder_->openError);
     if (frames_ == 0) {
         EGifSetGifVersion(gif, true);  // GIF89a: frame delays and looping
         if (EGifPutScreenDesc(gif, width_, height_, 8, 0, nullptr) == GIF_ERROR) {
             return gifError("cannot write the GIF header", gif->Error);
         }
         // The NETSCAPE2.0 application extension: loop forever (count 0).
-        static const GifByteType kNetscape[] = {'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0'};
+        static const GifByteType kNetscape[] = {'N', 'E', 'T', 'S', 'C', 'A',
+                                                'P', 'E', '2', '.', '0'};
         static const GifByteType kLoopForever[] = {1, 0, 0};
         if (EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR ||
             EGifPutExtensionBlock(gif, sizeof kNetscape, kNetscape) == GIF_ERROR ||
@@ -80,12 +87,13 @@ Result<void> GifAnimation::addFrame(std::span<const std::uint8_t> rgba) {
     }
     int colours = 256;
     std::vector<GifColorType> palette(256);
-    if (GifQuantizeBuffer(unsigned(width_), unsigned(height_), &colours, r.data(), g.data(), b.data(), indices.data(),
-                          palette.data()) == GIF_ERROR) {
+    if (GifQuantizeBuffer(unsigned(width_), unsigned(height_), &colours, r.data(), g.data(),
+                          b.data(), indices.data(), palette.data()) == GIF_ERROR) {
         return makeError(ErrorCode::Internal, "cannot reduce a GIF frame to 256 colours");
     }
     ColorMapObject* map = GifMakeMapObject(256, palette.data());
-    if (!map) return makeError(ErrorCode::Internal, "cannot allocate a GIF colour map");
+    if (!map)
+        return makeError(ErrorCode::Internal, "cannot allocate a GIF colour map");
     GraphicsControlBlock timing{};
     timing.DisposalMode = DISPOSE_DO_NOT;
     timing.DelayTime = delay_;
@@ -95,17 +103,21 @@ Result<void> GifAnimation::addFrame(std::span<const std::uint8_t> rgba) {
     bool ok = EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, sizeof control, control) != GIF_ERROR &&
               EGifPutImageDesc(gif, 0, 0, width_, height_, false, map) != GIF_ERROR;
     for (int y = 0; ok && y < height_; ++y) {
-        ok = EGifPutLine(gif, indices.data() + std::size_t(y) * std::size_t(width_), width_) != GIF_ERROR;
+        ok = EGifPutLine(gif, indices.data() + std::size_t(y) * std::size_t(width_), width_) !=
+             GIF_ERROR;
     }
     GifFreeMapObject(map);
-    if (!ok) return gifError("cannot encode a GIF frame", gif->Error);
+    if (!ok)
+        return gifError("cannot encode a GIF frame", gif->Error);
     ++frames_;
     return {};
 }
 
 Result<void> GifAnimation::write(const std::filesystem::path& path) {
-    if (frames_ == 0) return makeError(ErrorCode::InvalidArgument, "a GIF needs at least one frame", path);
-    if (const int error = encoder_->close(); error != 0) return gifError("cannot finish the GIF", error, path);
+    if (frames_ == 0)
+        return makeError(ErrorCode::InvalidArgument, "a GIF needs at least one frame", path);
+    if (const int error = encoder_->close(); error != 0)
+        return gifError("cannot finish the GIF", error, path);
     return writeFileAtomically(path, encoder_->bytes);
 }
 

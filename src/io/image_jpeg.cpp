@@ -43,7 +43,8 @@ struct JpegProgress {
 // between markers), but these mean image data is missing and libjpeg would fill the rest with
 // gray: "premature end of JPEG file", "premature end of data segment", a lost restart marker.
 void onJpegMessage(j_common_ptr cinfo, int level) {
-    if (level >= 0) return;
+    if (level >= 0)
+        return;
     const int code = cinfo->err->msg_code;
     if (code == JWRN_JPEG_EOF || code == JWRN_HIT_MARKER || code == JWRN_MUST_RESYNC) {
         auto* state = reinterpret_cast<JpegErrorState*>(cinfo->err);

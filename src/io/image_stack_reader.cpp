@@ -267,12 +267,13 @@ Result<std::vector<fs::path>> listStackFiles(const fs::path& dirOrGlob) {
             files.push_back(path);
         } else if (std::error_code e2; hasImageExtension(path) && fs::is_regular_file(path, e2)) {
             // Skipping it would close the gap and compress the spacing without a word.
-            return makeError(ErrorCode::InvalidFormat,
-                             fs::file_size(path, e2) == 0
-                                 ? "empty file among the slices; remove it or replace it with the slice"
-                                 : "not a PNG, JPEG, BMP or TIFF image (unknown magic number) among the "
-                                   "slices; remove it or replace it with the slice",
-                             path);
+            return makeError(
+                ErrorCode::InvalidFormat,
+                fs::file_size(path, e2) == 0
+                    ? "empty file among the slices; remove it or replace it with the slice"
+                    : "not a PNG, JPEG, BMP or TIFF image (unknown magic number) among the "
+                      "slices; remove it or replace it with the slice",
+                path);
         }  // other files (no image extension) are ignored
     }
     if (ec)
@@ -346,10 +347,11 @@ std::string describeSlice(const detail::SliceHeader& h) {
 }
 
 Error multiPageInStack(const fs::path& file, int pages) {
-    return makeError(ErrorCode::Unsupported,
-                     "a multi-page TIFF (" + std::to_string(pages) +
-                         " pages) among single-image slices; give it alone to read its pages as the stack",
-                     file);
+    return makeError(
+        ErrorCode::Unsupported,
+        "a multi-page TIFF (" + std::to_string(pages) +
+            " pages) among single-image slices; give it alone to read its pages as the stack",
+        file);
 }
 
 Result<detail::SliceHeader> readSliceInto(const fs::path& file,
@@ -399,15 +401,15 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
     if (!firstData)
         return std::move(firstData).error();
     {
-        auto header = detail::decodeSlice(
-            *firstData, files[0], options.maxBytes,
-            [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
-                first.width = h.width;
-                first.height = h.height;
-                first.bitsPerSample = h.bitsPerSample;
-                first.pixels.assign(h.outputBytes(), std::byte{0});
-                return std::span<std::byte>(first.pixels);
-            });
+        auto header =
+            detail::decodeSlice(*firstData, files[0], options.maxBytes,
+                                [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
+                                    first.width = h.width;
+                                    first.height = h.height;
+                                    first.bitsPerSample = h.bitsPerSample;
+                                    first.pixels.assign(h.outputBytes(), std::byte{0});
+                                    return std::span<std::byte>(first.pixels);
+                                });
         if (!header)
             return std::move(header).error();
         firstHeader = *header;
@@ -419,7 +421,8 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
         return multiPageInStack(files[0], firstHeader.pages);
     if (!pagesAreSlices)
         firstData = std::vector<std::byte>{};
-    const auto nFiles = static_cast<std::int64_t>(pagesAreSlices ? firstHeader.pages : files.size());
+    const auto nFiles =
+        static_cast<std::int64_t>(pagesAreSlices ? firstHeader.pages : files.size());
     VolumeGeometry geometry;
     geometry.dims = {first.width, first.height, nFiles};
     geometry.spacingMm = spacing;
@@ -455,7 +458,8 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
             return;
         const fs::path& file = files[pagesAreSlices ? 0 : std::size_t(k)];
         const std::string what = pagesAreSlices ? "page " + std::to_string(k) : "slice";
-        const std::string firstWhat = pagesAreSlices ? "page 0" : "the first slice " + files[0].filename().string();
+        const std::string firstWhat =
+            pagesAreSlices ? "page 0" : "the first slice " + files[0].filename().string();
         auto destination = [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
             if (!pagesAreSlices && h.pages > 1)
                 return multiPageInStack(file, h.pages);
@@ -469,9 +473,9 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
             }
             return voxels.subspan(std::size_t(k) * sliceBytes, sliceBytes);
         };
-        auto result = pagesAreSlices
-                          ? detail::decodeTiffPage(*firstData, file, options.maxBytes, int(k), destination)
-                          : readSliceInto(file, options.maxBytes, destination);
+        auto result = pagesAreSlices ? detail::decodeTiffPage(*firstData, file, options.maxBytes,
+                                                              int(k), destination)
+                                     : readSliceInto(file, options.maxBytes, destination);
         if (!result) {
             errors[std::size_t(k)] = std::move(result).error();
             std::int64_t current = firstFailure.load();
@@ -496,9 +500,10 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
         return makeError(ErrorCode::Cancelled, "reading was cancelled", dirOrGlob);
     if (pagesAreSlices && options.flipSlices) {
         for (std::int64_t k = 0; k < nFiles / 2; ++k) {
-            std::swap_ranges(voxels.begin() + std::ptrdiff_t(std::size_t(k) * sliceBytes),
-                             voxels.begin() + std::ptrdiff_t(std::size_t(k + 1) * sliceBytes),
-                             voxels.begin() + std::ptrdiff_t(std::size_t(nFiles - 1 - k) * sliceBytes));
+            std::swap_ranges(
+                voxels.begin() + std::ptrdiff_t(std::size_t(k) * sliceBytes),
+                voxels.begin() + std::ptrdiff_t(std::size_t(k + 1) * sliceBytes),
+                voxels.begin() + std::ptrdiff_t(std::size_t(nFiles - 1 - k) * sliceBytes));
         }
     }
 

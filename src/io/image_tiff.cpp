@@ -256,7 +256,8 @@ Result<SliceHeader> decodeTiffPage(std::span<const std::byte> data,
     mem.message[0] = '\0';
     const tdir_t pages = TIFFNumberOfDirectories(h.tif);
     if (page < 0 || page >= int(pages))
-        return makeError(ErrorCode::InvalidArgument, "TIFF page " + std::to_string(page) + " does not exist", name);
+        return makeError(ErrorCode::InvalidArgument,
+                         "TIFF page " + std::to_string(page) + " does not exist", name);
     if (page > 0 && !TIFFSetDirectory(h.tif, tdir_t(page)))
         return fail(("page " + std::to_string(page)).c_str());
 

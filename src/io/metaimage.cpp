@@ -287,7 +287,8 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     if (*spacing) {
         for (std::size_t a = 0; a < spatial; ++a) {
             const double s = (**spacing)[a];
-            LUCENT_TRY(limits::checkSpacing(s, "ElementSpacing of axis " + std::to_string(a), path));
+            LUCENT_TRY(
+                limits::checkSpacing(s, "ElementSpacing of axis " + std::to_string(a), path));
             spacingMm[static_cast<int>(a)] = s;
         }
     }

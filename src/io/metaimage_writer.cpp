@@ -1,10 +1,11 @@
 // MetaImage writer: .mha (LOCAL, zlib) or .mhd + <stem>.<id>.raw (uncompressed), LPS geometry with
 // %.17g numbers. TransformMatrix lists the direction matrix column by column (the i axis
 // direction first), which is how itk::MetaImageIO reads it back.
+#include <fcntl.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/metaimage.h>
-
-#include <fcntl.h>
+#include <lucent/io/output_guard.h>
+#include <lucent/io/temporaries.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -12,8 +13,6 @@
 #include <bit>
 #include <cerrno>
 #include <cstdio>
-#include <lucent/io/output_guard.h>
-#include <lucent/io/temporaries.h>
 #include <optional>
 #include <random>
 #include <string>
@@ -72,8 +71,8 @@ bool endsWith(const std::string& s, std::string_view suffix) {
 fs::path uniqueDataPath(const fs::path& header) {
     static std::atomic<std::uint64_t> counter{0};
     std::random_device random;
-    const std::uint64_t id = (std::uint64_t(random()) << 32) ^ random() ^ (std::uint64_t(::getpid()) << 20) ^
-                             counter.fetch_add(1);
+    const std::uint64_t id = (std::uint64_t(random()) << 32) ^ random() ^
+                             (std::uint64_t(::getpid()) << 20) ^ counter.fetch_add(1);
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(id));
     fs::path p = header;
@@ -93,7 +92,8 @@ public:
         }
     }
     ~FolderLock() {
-        if (fd_ >= 0) ::close(fd_);
+        if (fd_ >= 0)
+            ::close(fd_);
     }
     FolderLock(const FolderLock&) = delete;
     FolderLock& operator=(const FolderLock&) = delete;
@@ -106,7 +106,9 @@ private:
 // to this write, the header naming it replaces the old header in one rename, and only then is
 // the old header's data file removed (when it is one of ours). A reader, a concurrent writer or
 // an interruption at any point finds either the old pair or the new one.
-Result<void> writeDetachedPair(const fs::path& path, std::string header, std::span<const std::byte> data) {
+Result<void> writeDetachedPair(const fs::path& path,
+                               std::string header,
+                               std::span<const std::byte> data) {
     const fs::path rawPath = uniqueDataPath(path);
     header += "ElementDataFile = " + rawPath.filename().string() + "\n";
     auto raw = AtomicFile::create(rawPath);
@@ -124,7 +126,8 @@ Result<void> writeDetachedPair(const fs::path& path, std::string header, std::sp
 
     const FolderLock lock(path.parent_path());
     std::optional<fs::path> oldData;
-    if (auto old = detachedDataFiles(path); old && old->size() == 1 && isMetaImageDataFileOf(path, old->front()))
+    if (auto old = detachedDataFiles(path);
+        old && old->size() == 1 && isMetaImageDataFileOf(path, old->front()))
         oldData = old->front();
     // Until the header names it, an interruption must remove the new data file too.
     const int slot = registerTemporary(rawPath);

@@ -232,8 +232,8 @@ Result<SourceType> sourceType(int datatype, const fs::path& path) {
         case kFloat64:
             return SourceType{8, "float64"};
         case 1:  // DT_BINARY: one bit per voxel
-            return fail(ErrorCode::Unsupported,
-                        "datatype 1 (1-bit binary voxels) is not supported", path);
+            return fail(ErrorCode::Unsupported, "datatype 1 (1-bit binary voxels) is not supported",
+                        path);
         case kComplex64:
         case kComplex128:
         case kComplex256:
@@ -317,9 +317,9 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
     const double norm2 = b * b + c * c + d * d;
     if (norm2 > 1.0 + 1e-5) {
         return fail(ErrorCode::InvalidFormat,
-                    "qform quatern_b, quatern_c, quatern_d = " + limits::number(b) + ", " + limits::number(c) +
-                        ", " + limits::number(d) + ": their squares sum to " + limits::number(norm2) +
-                        ", more than 1 (not a rotation)",
+                    "qform quatern_b, quatern_c, quatern_d = " + limits::number(b) + ", " +
+                        limits::number(c) + ", " + limits::number(d) + ": their squares sum to " +
+                        limits::number(norm2) + ", more than 1 (not a rotation)",
                     path);
     }
     double aa = 1.0 - norm2;
@@ -385,9 +385,9 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
 // With `progress`, output comes in 4 MiB steps, each reported as a fraction of `want` (a
 // 1 GiB .nii.gz inflates for seconds); false from it cancels.
 Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
-                                             std::uint64_t want,
-                                             const fs::path& path,
-                                             const ProgressFn& progress = {}) {
+                                           std::uint64_t want,
+                                           const fs::path& path,
+                                           const ProgressFn& progress = {}) {
     z_stream zs{};
     if (inflateInit2(&zs, 15 + 32) != Z_OK)
         return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
@@ -400,8 +400,8 @@ Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
         }
         const auto inChunk =
             static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
-        const auto outChunk =
-            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, progress ? 1u << 22 : 1u << 30));
+        const auto outChunk = static_cast<uInt>(
+            std::min<std::size_t>(out.size() - produced, progress ? 1u << 22 : 1u << 30));
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
         zs.avail_in = inChunk;
         zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
@@ -514,7 +514,8 @@ struct ValueSurvey {
     bool integral = true;
     std::size_t count = 0;
 
-    void add(int datatype, const std::byte* src, std::size_t n, bool swapped, const Scaling& scaling) {
+    void add(
+        int datatype, const std::byte* src, std::size_t n, bool swapped, const Scaling& scaling) {
         count += n;
         dispatchSamples(datatype, src, n, swapped, [&](std::size_t, double v) {
             if (scaling.active)
@@ -590,11 +591,15 @@ struct Plan {
 // Another code is kept as nifti1_io does (a positive code still selects its transform), with
 // a warning that says which transform the geometry came from.
 Result<void> checkXformCodes(const Header& h, const ReadOptions& options, const fs::path& path) {
-    const char* used = h.sformCode > 0 ? "the sform" : h.qformCode > 0 ? "the qform" : "pixdim only";
-    for (const auto& [name, code] : {std::pair{"sform_code", h.sformCode}, std::pair{"qform_code", h.qformCode}}) {
+    const char* used = h.sformCode > 0   ? "the sform"
+                       : h.qformCode > 0 ? "the qform"
+                                         : "pixdim only";
+    for (const auto& [name, code] :
+         {std::pair{"sform_code", h.sformCode}, std::pair{"qform_code", h.qformCode}}) {
         if (code < 0 || code > 5) {
             options.warning(path.string() + ": " + name + "=" + std::to_string(code) +
-                            " is not a NIfTI transform code (0-5); the geometry comes from " + used);
+                            " is not a NIfTI transform code (0-5); the geometry comes from " +
+                            used);
         }
     }
     return {};
@@ -629,7 +634,8 @@ Result<Plan> planRead(std::span<const std::byte> head,
     const double headerBytes = h.version == 1 ? kNifti1HeaderBytes : kNifti2HeaderBytes;
     if (!std::isfinite(h.voxOffset) || h.voxOffset < 0 || h.voxOffset != std::floor(h.voxOffset)) {
         return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + limits::number(h.voxOffset) + " is not a whole, non-negative byte offset",
+                    "vox_offset=" + limits::number(h.voxOffset) +
+                        " is not a whole, non-negative byte offset",
                     path);
     }
     if (!h.pair && h.voxOffset < headerBytes) {
@@ -640,8 +646,9 @@ Result<Plan> planRead(std::span<const std::byte> head,
     }
     if (h.voxOffset > 0x1p52) {
         // NIfTI-2 stores it as int64: far beyond the end of any file.
-        return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + limits::number(h.voxOffset) + " lies beyond the end of the file", path);
+        return fail(
+            ErrorCode::InvalidFormat,
+            "vox_offset=" + limits::number(h.voxOffset) + " lies beyond the end of the file", path);
     }
     p.voxOffset = static_cast<std::uint64_t>(h.voxOffset);
 
@@ -674,14 +681,16 @@ Result<Plan> planRead(std::span<const std::byte> head,
         return std::move(geometry).error();
     p.geometry = *geometry;
     LUCENT_TRY(checkXformCodes(h, options, path));
-    const char* from = h.sformCode > 0 ? "sform (srow_x/y/z)" : h.qformCode > 0 ? "qform" : "pixdim";
+    const char* from = h.sformCode > 0   ? "sform (srow_x/y/z)"
+                       : h.qformCode > 0 ? "qform"
+                                         : "pixdim";
     for (int a = 0; a < 3; ++a) {
-        LUCENT_TRY(limits::checkSpacing(p.geometry.spacingMm[a],
-                                        std::string("voxel size of axis ") + std::to_string(a) + " from the " + from,
-                                        path));
-        LUCENT_TRY(limits::checkPosition(p.geometry.originMm[a],
-                                         std::string("origin of axis ") + std::to_string(a) + " from the " + from,
-                                         path));
+        LUCENT_TRY(limits::checkSpacing(
+            p.geometry.spacingMm[a],
+            std::string("voxel size of axis ") + std::to_string(a) + " from the " + from, path));
+        LUCENT_TRY(limits::checkPosition(
+            p.geometry.originMm[a],
+            std::string("origin of axis ") + std::to_string(a) + " from the " + from, path));
     }
     if (auto valid = p.geometry.validate(); !valid)
         return fail(valid.error().code, valid.error().message, path);
@@ -721,7 +730,8 @@ public:
     }
 
     Result<void> skip(std::uint64_t n) {
-        std::vector<std::byte> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1 << 16)));
+        std::vector<std::byte> scratch(
+            static_cast<std::size_t>(std::min<std::uint64_t>(n, 1 << 16)));
         while (n > 0) {
             const auto take = static_cast<std::size_t>(std::min<std::uint64_t>(n, scratch.size()));
             LUCENT_TRY(read(std::span<std::byte>(scratch).first(take)));
@@ -740,7 +750,8 @@ private:
 
 class MemoryStream final : public ByteStream {
 public:
-    MemoryStream(std::span<const std::byte> data, fs::path path) : data_(data), path_(std::move(path)) {}
+    MemoryStream(std::span<const std::byte> data, fs::path path)
+        : data_(data), path_(std::move(path)) {}
     Result<void> read(std::span<std::byte> out) override {
         if (data_.size() - position_ < out.size()) {
             return fail(ErrorCode::Truncated,
@@ -775,20 +786,23 @@ public:
     Result<void> read(std::span<std::byte> out) override {
         std::size_t done = 0;
         while (done < out.size()) {
-            const auto want = static_cast<unsigned>(std::min<std::size_t>(out.size() - done, 1u << 30));
+            const auto want =
+                static_cast<unsigned>(std::min<std::size_t>(out.size() - done, 1u << 30));
             const int got = gzread(file_, out.data() + done, want);
             if (got <= 0) {
                 int code = Z_OK;
                 const char* why = gzerror(file_, &code);
                 // Z_BUF_ERROR: the gzip stream ends early, like a plain file that is too short.
                 if (code != Z_BUF_ERROR && (got < 0 || code != Z_OK)) {
-                    return fail(ErrorCode::InvalidFormat,
-                                std::string("corrupt gzip data (") + (why ? why : "zlib error") + ")", path_);
+                    return fail(
+                        ErrorCode::InvalidFormat,
+                        std::string("corrupt gzip data (") + (why ? why : "zlib error") + ")",
+                        path_);
                 }
                 return fail(ErrorCode::Truncated,
                             "voxel data ends after " + std::to_string(position_ + done) +
-                                " bytes (uncompressed), but " + std::to_string(position_ + out.size()) +
-                                " are needed",
+                                " bytes (uncompressed), but " +
+                                std::to_string(position_ + out.size()) + " are needed",
                             path_);
             }
             done += static_cast<std::size_t>(got);
@@ -848,9 +862,10 @@ Result<Volume> decode(const Plan& p,
     } else {
         // The storage type depends on every value: one pass over the stream to find it.
         ValueSurvey survey;
-        LUCENT_TRY(forEachChunk(p, in, dataOffset, n, path, [&](std::size_t, const std::byte* src, std::size_t count) {
-            survey.add(p.header.datatype, src, count, swapped, p.scaling);
-        }));
+        LUCENT_TRY(forEachChunk(p, in, dataOffset, n, path,
+                                [&](std::size_t, const std::byte* src, std::size_t count) {
+                                    survey.add(p.header.datatype, src, count, swapped, p.scaling);
+                                }));
         type = chooseType(p.header.datatype, p.source.bytes, survey);
     }
     auto volume = Volume::create(p.geometry, type, options.maxBytes);
@@ -869,9 +884,11 @@ Result<Volume> decode(const Plan& p,
         visitVoxels(*volume, [&](auto span) {
             using T = typename decltype(span)::element_type;
             std::span<T> out(const_cast<T*>(span.data()), span.size());
-            filled = forEachChunk(p, in, dataOffset, n, path, [&](std::size_t first, const std::byte* src, std::size_t count) {
-                convertInto(out.subspan(first, count), p.header.datatype, src, swapped, p.scaling);
-            });
+            filled = forEachChunk(p, in, dataOffset, n, path,
+                                  [&](std::size_t first, const std::byte* src, std::size_t count) {
+                                      convertInto(out.subspan(first, count), p.header.datatype, src,
+                                                  swapped, p.scaling);
+                                  });
         });
         LUCENT_TRY(filled);
     }
@@ -889,31 +906,35 @@ Result<Volume> decode(const Plan& p,
 
 // Refuses, before anything is allocated, a file too small to hold the first volume: plain
 // data must be at least as long, and deflate expands at most 1032:1.
-Result<void> checkFileHolds(const Plan& p, std::uint64_t dataOffset, std::uint64_t fileSize, bool gzip,
+Result<void> checkFileHolds(const Plan& p,
+                            std::uint64_t dataOffset,
+                            std::uint64_t fileSize,
+                            bool gzip,
                             const fs::path& path) {
     const std::uint64_t need = dataOffset + p.volumeBytes;
     if (gzip) {
         constexpr std::uint64_t kMaxRatio = 1032;
         if (fileSize < (need - std::min<std::uint64_t>(need, 1 << 16)) / kMaxRatio) {
             return fail(ErrorCode::Truncated,
-                        std::to_string(fileSize) + " bytes of gzip data cannot hold the " + std::to_string(need) +
-                            " bytes that " + dimsText(p.extent.dims) + " " + p.source.name +
-                            " voxels from vox_offset " + std::to_string(dataOffset) + " need",
+                        std::to_string(fileSize) + " bytes of gzip data cannot hold the " +
+                            std::to_string(need) + " bytes that " + dimsText(p.extent.dims) + " " +
+                            p.source.name + " voxels from vox_offset " +
+                            std::to_string(dataOffset) + " need",
                         path);
         }
         return {};
     }
     if (dataOffset > fileSize) {
         return fail(ErrorCode::InvalidFormat,
-                    "vox_offset=" + std::to_string(dataOffset) + " lies beyond the end of the file (" +
-                        std::to_string(fileSize) + " bytes)",
+                    "vox_offset=" + std::to_string(dataOffset) +
+                        " lies beyond the end of the file (" + std::to_string(fileSize) + " bytes)",
                     path);
     }
     if (fileSize < need) {
         return fail(ErrorCode::Truncated,
-                    "voxel data ends at byte " + std::to_string(fileSize) + ", but " + dimsText(p.extent.dims) +
-                        " " + p.source.name + " voxels from vox_offset " + std::to_string(dataOffset) +
-                        " need " + std::to_string(need) + " bytes",
+                    "voxel data ends at byte " + std::to_string(fileSize) + ", but " +
+                        dimsText(p.extent.dims) + " " + p.source.name + " voxels from vox_offset " +
+                        std::to_string(dataOffset) + " need " + std::to_string(need) + " bytes",
                     path);
     }
     return {};
@@ -943,7 +964,8 @@ Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs:
                         " does not exist",
                     headerPath);
     }
-    LUCENT_TRY(checkFileHolds(p, p.voxOffset, fileSizeOf(imagePath), fileIsGzip(imagePath), imagePath));
+    LUCENT_TRY(
+        checkFileHolds(p, p.voxOffset, fileSizeOf(imagePath), fileIsGzip(imagePath), imagePath));
     auto stream = GzFileStream::open(imagePath);
     if (!stream)
         return std::move(stream).error();
@@ -1025,8 +1047,7 @@ Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
         LUCENT_TRY((*stream)->rewind());
         head.clear();
         std::array<std::byte, 1> b{};
-        while (head.size() < kNifti2HeaderBytes && (*stream)->read(b))
-            head.push_back(b[0]);
+        while (head.size() < kNifti2HeaderBytes && (*stream)->read(b)) head.push_back(b[0]);
     }
     auto plan = planRead(head, options, path);
     if (!plan)

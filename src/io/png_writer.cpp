@@ -23,7 +23,8 @@ Result<void> writePng(const std::filesystem::path& path,
                       std::span<const std::uint8_t> pixels) {
     if (width <= 0 || height <= 0 || channels < 1 || channels > 4 ||
         pixels.size() != std::size_t(width) * std::size_t(height) * std::size_t(channels)) {
-        return makeError(ErrorCode::InvalidArgument, "PNG image size does not match its pixel buffer", path);
+        return makeError(ErrorCode::InvalidArgument,
+                         "PNG image size does not match its pixel buffer", path);
     }
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -37,8 +38,8 @@ Result<void> writePng(const std::filesystem::path& path,
         png_destroy_write_struct(&png, &info);
         return makeError(ErrorCode::Internal, "libpng failed to encode the image", path);
     }
-    static constexpr int kColorTypes[5] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
-                                           PNG_COLOR_TYPE_RGB_ALPHA};
+    static constexpr int kColorTypes[5] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
+                                           PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
     png_set_write_fn(png, &encoded, appendToVector, flushNothing);
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                  kColorTypes[channels], PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,

@@ -57,7 +57,8 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
         return makeError(ErrorCode::Truncated,
                          "file has " + std::to_string(fileSize - options.rawHeaderBytes) +
                              " bytes after the " + std::to_string(options.rawHeaderBytes) +
-                             " header bytes, but " + layout + " voxels need " + std::to_string(dataBytes),
+                             " header bytes, but " + layout + " voxels need " +
+                             std::to_string(dataBytes),
                          path);
     }
     const std::uint64_t need = options.rawHeaderBytes + dataBytes;

@@ -25,7 +25,9 @@ inline std::string number(double v) {
 }
 
 // InvalidFormat naming `field` unless v is a spacing in [kMinSpacingMm, kMaxSpacingMm].
-inline Result<void> checkSpacing(double v, const std::string& field, const std::filesystem::path& path) {
+inline Result<void> checkSpacing(double v,
+                                 const std::string& field,
+                                 const std::filesystem::path& path) {
     if (!(v >= kMinSpacingMm && v <= kMaxSpacingMm)) {
         return makeError(ErrorCode::InvalidFormat,
                          field + " = " + number(v) + " is not a voxel spacing (expected " +
@@ -36,7 +38,9 @@ inline Result<void> checkSpacing(double v, const std::string& field, const std::
 }
 
 // InvalidFormat naming `field` unless |v| <= kMaxPositionMm.
-inline Result<void> checkPosition(double v, const std::string& field, const std::filesystem::path& path) {
+inline Result<void> checkPosition(double v,
+                                  const std::string& field,
+                                  const std::filesystem::path& path) {
     if (!(std::abs(v) <= kMaxPositionMm)) {
         return makeError(ErrorCode::InvalidFormat,
                          field + " = " + number(v) + " is not a position (expected at most " +

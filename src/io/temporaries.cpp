@@ -1,9 +1,8 @@
 // A fixed table of C strings: a signal handler may neither allocate nor take locks, so the
 // paths are copied in when registered and only read (with unlink/rmdir) when removed.
-#include <lucent/io/temporaries.h>
-
 #include <dirent.h>
 #include <fcntl.h>
+#include <lucent/io/temporaries.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -31,7 +30,8 @@ void removeFolder(const char* path) noexcept {
         alignas(8) char buffer[4096];
         for (;;) {
             const long n = ::syscall(SYS_getdents64, fd, buffer, sizeof buffer);
-            if (n <= 0) break;
+            if (n <= 0)
+                break;
             for (long offset = 0; offset < n;) {
                 struct Entry {
                     ino64_t ino;
@@ -41,7 +41,8 @@ void removeFolder(const char* path) noexcept {
                     char name[1];
                 };
                 const auto* e = reinterpret_cast<const Entry*>(buffer + offset);
-                if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0) ::unlinkat(fd, e->name, 0);
+                if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0)
+                    ::unlinkat(fd, e->name, 0);
                 offset += e->reclen;
             }
         }
@@ -54,10 +55,12 @@ void removeFolder(const char* path) noexcept {
 
 int registerTemporary(const std::filesystem::path& path, bool folder) {
     const std::string& s = path.native();
-    if (s.size() >= PATH_MAX) return -1;
+    if (s.size() >= PATH_MAX)
+        return -1;
     for (int i = 0; i < kSlots; ++i) {
         int expected = 0;
-        if (!gSlots[i].state.compare_exchange_strong(expected, 1)) continue;
+        if (!gSlots[i].state.compare_exchange_strong(expected, 1))
+            continue;
         std::memcpy(gSlots[i].path, s.c_str(), s.size() + 1);
         gSlots[i].state.store(folder ? 3 : 2);
         return i;
@@ -66,16 +69,19 @@ int registerTemporary(const std::filesystem::path& path, bool folder) {
 }
 
 void unregisterTemporary(int slot) {
-    if (slot >= 0 && slot < kSlots) gSlots[slot].state.store(0);
+    if (slot >= 0 && slot < kSlots)
+        gSlots[slot].state.store(0);
 }
 
 void removeTemporaries() noexcept {
     // Files first: a registered file may lie inside a registered folder.
     for (auto& slot : gSlots) {
-        if (slot.state.load() == 2) ::unlink(slot.path);
+        if (slot.state.load() == 2)
+            ::unlink(slot.path);
     }
     for (auto& slot : gSlots) {
-        if (slot.state.load() == 3) removeFolder(slot.path);
+        if (slot.state.load() == 3)
+            removeFolder(slot.path);
     }
 }
 

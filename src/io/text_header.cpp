@@ -1,7 +1,6 @@
 #include "text_header.h"
 
 #include <lucent/io/file_util.h>
-#include "reader_limits.h"
 #include <zlib.h>
 
 #include <algorithm>
@@ -14,6 +13,8 @@
 #include <limits>
 #include <system_error>
 #include <type_traits>
+
+#include "reader_limits.h"
 
 namespace lucent::io::detail {
 
@@ -595,7 +596,8 @@ Result<void> checkInsideFolder(std::string_view name,
     if (fs::path(std::string(name)).is_absolute())
         return refuse();
     std::error_code ec;
-    const fs::path base = fs::weakly_canonical(rules.baseDir.empty() ? fs::path(".") : rules.baseDir, ec);
+    const fs::path base =
+        fs::weakly_canonical(rules.baseDir.empty() ? fs::path(".") : rules.baseDir, ec);
     if (ec)
         return refuse();
     const fs::path target = fs::weakly_canonical(resolved, ec);

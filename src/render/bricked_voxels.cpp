@@ -1,9 +1,9 @@
 #include "render/bricked_voxels.h"
 
+#include <lucent/core/parallel.h>
+
 #include <algorithm>
 #include <new>
-
-#include <lucent/core/parallel.h>
 
 namespace lucent::render {
 
@@ -19,13 +19,16 @@ Vec3i brickDimsOf(const Vec3i& dims) {
 }  // namespace
 
 bool BrickedVoxels::fits(const Vec3i& dims) {
-    if (dims.x < 2 || dims.y < 2 || dims.z < 2) return false;
+    if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+        return false;
     const Vec3i nb = brickDimsOf(dims);
     const std::int64_t voxels = nb.x * nb.y * nb.z * kBrickVoxels;
     return voxels < (std::int64_t(1) << 31) - 1 && voxels * 2 <= kMaxBytes;
 }
 
-std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* data, const Vec3i& dims, int threads) {
+std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* data,
+                                                          const Vec3i& dims,
+                                                          int threads) {
     auto out = std::make_shared<BrickedVoxels>();
     out->source_ = data;
     out->dims_ = dims;
@@ -44,19 +47,23 @@ std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* d
         nb.z,
         [&](std::int64_t bz) {
             for (int lz = 0; lz < kStored; ++lz) {
-                const std::int64_t z = std::clamp<std::int64_t>(bz * kCells + lz - 1, 0, dims.z - 1);
+                const std::int64_t z =
+                    std::clamp<std::int64_t>(bz * kCells + lz - 1, 0, dims.z - 1);
                 for (std::int64_t by = 0; by < nb.y; ++by) {
                     for (int ly = 0; ly < kStored; ++ly) {
-                        const std::int64_t y = std::clamp<std::int64_t>(by * kCells + ly - 1, 0, dims.y - 1);
+                        const std::int64_t y =
+                            std::clamp<std::int64_t>(by * kCells + ly - 1, 0, dims.y - 1);
                         const std::uint16_t* row = data + y * sy + z * sz;
-                        std::uint16_t* to = dst + ((bz * nb.y + by) * nb.x) * kBrickVoxels + (lz * kStored + ly) * kStored;
+                        std::uint16_t* to = dst + ((bz * nb.y + by) * nb.x) * kBrickVoxels +
+                                            (lz * kStored + ly) * kStored;
                         for (std::int64_t bx = 0; bx < nb.x; ++bx, to += kBrickVoxels) {
                             const std::int64_t x0 = bx * kCells - 1;
                             if (x0 >= 0 && x0 + kStored <= dims.x) {
                                 std::copy_n(row + x0, kStored, to);
                                 continue;
                             }
-                            for (int l = 0; l < kStored; ++l) to[l] = row[std::clamp<std::int64_t>(x0 + l, 0, dims.x - 1)];
+                            for (int l = 0; l < kStored; ++l)
+                                to[l] = row[std::clamp<std::int64_t>(x0 + l, 0, dims.x - 1)];
                         }
                     }
                 }

@@ -6,11 +6,11 @@
 // volume's faces), so every voxel a sample needs is in its cell's brick, at fixed offsets.
 #pragma once
 
+#include <lucent/core/math.h>
+
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <lucent/core/math.h>
 
 namespace lucent::render {
 
@@ -27,7 +27,9 @@ public:
     static bool fits(const Vec3i& dims);
     // data: dims.x * dims.y * dims.z 16-bit voxels (int16 or uint16, copied as bits). Null when
     // the memory for the copy cannot be had.
-    static std::shared_ptr<const BrickedVoxels> build(const std::uint16_t* data, const Vec3i& dims, int threads);
+    static std::shared_ptr<const BrickedVoxels> build(const std::uint16_t* data,
+                                                      const Vec3i& dims,
+                                                      int threads);
 
     const std::uint16_t* data() const { return data_.data(); }
     const void* source() const { return source_; }

@@ -1,6 +1,7 @@
+#include <lucent/render/camera.h>
+
 #include <algorithm>
 #include <cmath>
-#include <lucent/render/camera.h>
 #include <numbers>
 
 namespace lucent::render {
@@ -18,30 +19,41 @@ Vec3d rotate(const Vec3d& v, const Vec3d& axis, double deg) {
 
 const char* toString(StandardView view) {
     switch (view) {
-        case StandardView::Anterior: return "anterior";
-        case StandardView::Posterior: return "posterior";
-        case StandardView::Left: return "left";
-        case StandardView::Right: return "right";
-        case StandardView::Superior: return "superior";
-        case StandardView::Inferior: return "inferior";
+        case StandardView::Anterior:
+            return "anterior";
+        case StandardView::Posterior:
+            return "posterior";
+        case StandardView::Left:
+            return "left";
+        case StandardView::Right:
+            return "right";
+        case StandardView::Superior:
+            return "superior";
+        case StandardView::Inferior:
+            return "inferior";
     }
     return "anterior";
 }
 
 std::optional<StandardView> standardViewFromString(std::string_view name) {
-    for (auto v : {StandardView::Anterior, StandardView::Posterior, StandardView::Left, StandardView::Right,
-                   StandardView::Superior, StandardView::Inferior}) {
-        if (name == toString(v)) return v;
+    for (auto v : {StandardView::Anterior, StandardView::Posterior, StandardView::Left,
+                   StandardView::Right, StandardView::Superior, StandardView::Inferior}) {
+        if (name == toString(v))
+            return v;
     }
     return std::nullopt;
 }
 
-Vec3d Camera::forward() const { return normalize(focalPoint - position); }
+Vec3d Camera::forward() const {
+    return normalize(focalPoint - position);
+}
 Vec3d Camera::up() const {
     const Vec3d f = forward();
     return normalize(viewUp - f * dot(viewUp, f));
 }
-Vec3d Camera::right() const { return normalize(cross(forward(), up())); }
+Vec3d Camera::right() const {
+    return normalize(cross(forward(), up()));
+}
 
 void Camera::azimuth(double deg) {
     const Vec3d axis = up();
@@ -66,7 +78,8 @@ void Camera::roll(double deg) {
 }
 
 void Camera::zoom(double factor) {
-    if (!(factor > 0)) return;
+    if (!(factor > 0))
+        return;
     if (parallel) {
         parallelScale /= factor;
     } else {
@@ -76,7 +89,8 @@ void Camera::zoom(double factor) {
 }
 
 void Camera::dolly(double factor) {
-    if (!(factor > 0)) return;
+    if (!(factor > 0))
+        return;
     position = focalPoint + (position - focalPoint) / factor;
 }
 
@@ -94,7 +108,8 @@ RayGenerator::RayGenerator(const Camera& camera, double aspect)
       f_(camera.forward()),
       r_(camera.right()),
       w_(camera.up()),
-      scale_(camera.parallel ? camera.parallelScale : std::tan(0.5 * camera.viewAngleDeg * kDegToRad)),
+      scale_(camera.parallel ? camera.parallelScale
+                             : std::tan(0.5 * camera.viewAngleDeg * kDegToRad)),
       aspect_(aspect),
       parallel_(camera.parallel) {}
 
@@ -104,10 +119,18 @@ namespace {
 void standardAxes(StandardView view, Vec3d& forward, Vec3d& up) {
     up = {0, 0, 1};
     switch (view) {
-        case StandardView::Anterior: forward = {0, 1, 0}; break;    // camera at -y (anterior)
-        case StandardView::Posterior: forward = {0, -1, 0}; break;  // camera at +y
-        case StandardView::Left: forward = {-1, 0, 0}; break;       // camera at +x (patient left)
-        case StandardView::Right: forward = {1, 0, 0}; break;       // camera at -x
+        case StandardView::Anterior:
+            forward = {0, 1, 0};
+            break;  // camera at -y (anterior)
+        case StandardView::Posterior:
+            forward = {0, -1, 0};
+            break;  // camera at +y
+        case StandardView::Left:
+            forward = {-1, 0, 0};
+            break;  // camera at +x (patient left)
+        case StandardView::Right:
+            forward = {1, 0, 0};
+            break;  // camera at -x
         case StandardView::Superior:
             forward = {0, 0, -1};
             up = {0, -1, 0};  // anterior up
@@ -130,7 +153,8 @@ double fitExtent(const Box3& box, const Camera& cam, double aspect) {
         const Vec3d p{(i & 1) ? box.upper.x : box.lower.x, (i & 2) ? box.upper.y : box.lower.y,
                       (i & 4) ? box.upper.z : box.lower.z};
         const Vec3d d = p - c;
-        const double x = std::abs(dot(d, r)) * kMargin, y = std::abs(dot(d, w)) * kMargin, z = dot(d, f);
+        const double x = std::abs(dot(d, r)) * kMargin, y = std::abs(dot(d, w)) * kMargin,
+                     z = dot(d, f);
         if (cam.parallel) {
             need = std::max({need, y, x / aspect});
         } else {
@@ -159,12 +183,14 @@ Camera orient(const Box3& box, const CameraSpec& spec, double azimuthDeg) {
 }  // namespace
 
 Camera makeCamera(const Box3& box, const CameraSpec& spec, double aspect) {
-    if (!(aspect > 0)) aspect = 1;
+    if (!(aspect > 0))
+        aspect = 1;
     Camera cam = orient(box, spec, spec.azimuthDeg);
     double need = fitExtent(box, cam, aspect);
     if (spec.fitForTurntable) {
         for (int i = 0; i < 36; ++i) {
-            need = std::max(need, fitExtent(box, orient(box, spec, spec.azimuthDeg + 10.0 * i), aspect));
+            need = std::max(need,
+                            fitExtent(box, orient(box, spec, spec.azimuthDeg + 10.0 * i), aspect));
         }
     }
     const double radius = 0.5 * length(box.extent());

@@ -3,6 +3,11 @@
 // classifier (baked lookup table or exact transfer functions).
 #pragma once
 
+#include <lucent/render/scene.h>
+#include <lucent/transfer/lookup_table.h>
+#include <lucent/volume/min_max_grid.h>
+#include <lucent/volume/sampling.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,14 +15,10 @@
 #include <limits>
 #include <optional>
 #include <type_traits>
-#include <lucent/render/scene.h>
-#include <lucent/transfer/lookup_table.h>
-#include <lucent/volume/min_max_grid.h>
-#include <lucent/volume/sampling.h>
+#include <vector>
 
 #include "render/simd_filter.h"
 #include "render/simd_shade.h"
-#include <vector>
 
 namespace lucent::render {
 
@@ -69,7 +70,7 @@ struct Prepared {
     double termination = 0.99;
     bool reference = false;
     int bisectIterations = 8;
-    Vec3d boxLower, boxUpper;  // index space, crop applied
+    Vec3d boxLower, boxUpper;       // index space, crop applied
     std::vector<ClipPlane> planes;  // unit normals
     std::optional<OrthogonalPlanes> slicePlanes;
 
@@ -107,7 +108,9 @@ struct PixelOut {
 class LutClassifier {
 public:
     explicit LutClassifier(const transfer::BakedLookupTable& lut)
-        : lower_(float(lut.lowerValue())), invBin_(lut.inverseBinWidth()), last_(float(lut.size() - 1)) {
+        : lower_(float(lut.lowerValue())),
+          invBin_(lut.inverseBinWidth()),
+          last_(float(lut.size() - 1)) {
         rgb_.reserve(lut.entries().size() + 1);
         alpha_.reserve(lut.entries().size() + 1);
         for (const auto& e : lut.entries()) {
@@ -121,16 +124,20 @@ public:
     // false for an invisible value (rgba untouched), else rgba = lookup(v).
     [[gnu::always_inline]] bool visible(float v, std::array<float, 4>& rgba) const {
         float t = (v - lower_) * invBin_;
-        if (!(t > 0.0f)) t = 0.0f;  // NaN reads entry 0
-        if (t >= last_) t = last_;
+        if (!(t > 0.0f))
+            t = 0.0f;  // NaN reads entry 0
+        if (t >= last_)
+            t = last_;
         const int i = static_cast<int>(t);
         const float f = t - float(i);
         const float* al = alpha_.data() + i;
         const float alpha = al[0] + f * (al[1] - al[0]);
-        if (!(alpha > 0.0f)) return false;
+        if (!(alpha > 0.0f))
+            return false;
         const auto& a = rgb_[std::size_t(i)];
         const auto& b = rgb_[std::size_t(i) + 1];
-        rgba = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), alpha};
+        rgba = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
+                alpha};
         return true;
     }
 
@@ -154,7 +161,8 @@ struct ExactClassifier {
     std::array<double, 4> operator()(double v) const {
         const auto c = appearance->color.evaluate(v);
         const double alpha = appearance->scalarOpacity.evaluate(v);
-        return {transfer::srgbToLinear(c[0]), transfer::srgbToLinear(c[1]), transfer::srgbToLinear(c[2]),
+        return {transfer::srgbToLinear(c[0]), transfer::srgbToLinear(c[1]),
+                transfer::srgbToLinear(c[2]),
                 exponent == 1.0 ? alpha : transfer::correctOpacity(alpha, exponent, 1.0)};
     }
     bool visible(double v, std::array<double, 4>& rgba) const {
@@ -173,11 +181,12 @@ public:
     RayCaster(const Prepared& prep, const T* data, const Cls& cls)
         : p_(prep), s_(data, prep.dims), cls_(cls) {
         if constexpr (kFilter) {
-            if (prep.simd && prep.interpolation == Interpolation::Trilinear && !prep.tables->visibility.flags.empty() &&
-                SimdFilter<T>::usable(prep.dims)) {
+            if (prep.simd && prep.interpolation == Interpolation::Trilinear &&
+                !prep.tables->visibility.flags.empty() && SimdFilter<T>::usable(prep.dims)) {
                 filter_.emplace(data, prep.dims, prep.tables->visibility, prep.bricks);
                 if constexpr (std::is_same_v<Cls, LutClassifier>) {
-                    if (!prep.gradientOpacity && prep.dims.x >= 4 && prep.dims.y >= 4 && prep.dims.z >= 4) {
+                    if (!prep.gradientOpacity && prep.dims.x >= 4 && prep.dims.y >= 4 &&
+                        prep.dims.z >= 4) {
                         shading_ = simdShading(prep, cls);
                         shader_.emplace(*filter_, prep.dims, shading_);
                     }
@@ -201,7 +210,10 @@ public:
 
     // extremeHint (MIP / MinIP, may be null): in, the neighbouring pixel's value as a guess;
     // out, this pixel's value.
-    PixelOut trace(const Ray& ray, double offset, std::int64_t& samples, float* extremeHint = nullptr) const {
+    PixelOut trace(const Ray& ray,
+                   double offset,
+                   std::int64_t& samples,
+                   float* extremeHint = nullptr) const {
         PixelOut out;
         double t0 = p_.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
         double t1 = std::numeric_limits<double>::infinity();
@@ -212,13 +224,16 @@ public:
         double invD[3] = {0, 0, 0};
         for (int a = 0; a < 3; ++a) {
             if (std::abs(dI[a]) < 1e-12) {
-                if (oI[a] < p_.boxLower[a] || oI[a] > p_.boxUpper[a]) return out;
-                if (dI[a] != 0.0) invD[a] = 1.0 / dI[a];
+                if (oI[a] < p_.boxLower[a] || oI[a] > p_.boxUpper[a])
+                    return out;
+                if (dI[a] != 0.0)
+                    invD[a] = 1.0 / dI[a];
                 continue;
             }
             invD[a] = 1.0 / dI[a];
             double ta = (p_.boxLower[a] - oI[a]) * invD[a], tb = (p_.boxUpper[a] - oI[a]) * invD[a];
-            if (ta > tb) std::swap(ta, tb);
+            if (ta > tb)
+                std::swap(ta, tb);
             t0 = std::max(t0, ta);
             t1 = std::min(t1, tb);
         }
@@ -226,7 +241,8 @@ public:
             const double side = dot(ray.origin - plane.pointMm, plane.normal);
             const double dn = dot(ray.direction, plane.normal);
             if (std::abs(dn) < 1e-12) {
-                if (side < 0) return out;
+                if (side < 0)
+                    return out;
                 continue;
             }
             const double t = -side / dn;
@@ -241,10 +257,12 @@ public:
         PlaneHit plane;
         if (p_.slicePlanes) {
             plane = nearestPlane(ray, t0);
-            if (!p_.slicePlanes->volume) t1 = t0;
+            if (!p_.slicePlanes->volume)
+                t1 = t0;
             t1 = std::min(t1, plane.t);
         }
-        if (t1 > t0) castVolume(ray, oI, dI, invD, t0, t1, offset, out, samples, extremeHint);
+        if (t1 > t0)
+            castVolume(ray, oI, dI, invD, t0, t1, offset, out, samples, extremeHint);
         if (plane.hit) {
             const double a = 1 - out.a;
             out.r += a * plane.linearGrey;
@@ -268,21 +286,27 @@ private:
         const OrthogonalPlanes& op = *p_.slicePlanes;
         const double lo = -0.5 - 1e-9;
         for (int a = 0; a < 3; ++a) {
-            if (std::abs(ray.direction[a]) < 1e-12) continue;
+            if (std::abs(ray.direction[a]) < 1e-12)
+                continue;
             const double t = (op.pointMm[a] - ray.origin[a]) / ray.direction[a];
-            if (!(t >= tMin) || !(t < best.t)) continue;
+            if (!(t >= tMin) || !(t < best.t))
+                continue;
             const Vec3d pI = p_.indexFromWorld.apply(ray.origin + ray.direction * t);
             bool inside = true;
-            for (int b = 0; b < 3; ++b) inside = inside && pI[b] >= lo && pI[b] <= double(p_.dims[b]) - 0.5 + 1e-9;
-            if (!inside) continue;
+            for (int b = 0; b < 3; ++b)
+                inside = inside && pI[b] >= lo && pI[b] <= double(p_.dims[b]) - 0.5 + 1e-9;
+            if (!inside)
+                continue;
             best.hit = true;
             best.t = t;
-            const auto clampTo = [&](double x, int b) { return std::clamp(x, 0.0, double(p_.dims[b] - 1)); };
-            const double v = double(s_.sample(Real(clampTo(pI.x, 0)), Real(clampTo(pI.y, 1)), Real(clampTo(pI.z, 2)),
-                                              Interpolation::Trilinear));
+            const auto clampTo = [&](double x, int b) {
+                return std::clamp(x, 0.0, double(p_.dims[b] - 1));
+            };
+            const double v = double(s_.sample(Real(clampTo(pI.x, 0)), Real(clampTo(pI.y, 1)),
+                                              Real(clampTo(pI.z, 2)), Interpolation::Trilinear));
             const double w = op.window.upper - op.window.lower;
-            const double grey = std::clamp(w > 0 ? (v - op.window.lower) / w : (v >= op.window.upper ? 1.0 : 0.0),
-                                           0.0, 1.0);
+            const double grey = std::clamp(
+                w > 0 ? (v - op.window.lower) / w : (v >= op.window.upper ? 1.0 : 0.0), 0.0, 1.0);
             best.linearGrey = transfer::srgbToLinear(grey);
         }
         return best;
@@ -313,22 +337,28 @@ private:
         c.invDt = invDt_;
         c.eps = 1e-3 + 0.01 * double(c.dt);
         switch (p_.mode) {
-            case RenderMode::Composite: composite(c, out, samples); break;
+            case RenderMode::Composite:
+                composite(c, out, samples);
+                break;
             case RenderMode::Mip:
             case RenderMode::MinIp:
-            case RenderMode::Average: projection(c, out, samples, extremeHint); break;
-            case RenderMode::Isosurface: isosurface(c, out, samples); break;
+            case RenderMode::Average:
+                projection(c, out, samples, extremeHint);
+                break;
+            case RenderMode::Isosurface:
+                isosurface(c, out, samples);
+                break;
         }
     }
 
     struct Ctx {
         V3 o, d;  // entry point and direction per mm, index space
         Real len = 0, dt = 0, offset = 0;
-        Vec3d oD, dD;  // the same in double (brick traversal)
+        Vec3d oD, dD;         // the same in double (brick traversal)
         double invD[3] = {};  // 1 / dD (0 where dD is 0)
         double invDt = 1;     // 1 / dt
         double eps = 0;       // the margin of samplesOf
-        V3 light;  // unit, towards the light (headlight), world space
+        V3 light;             // unit, towards the light (headlight), world space
     };
 
     V3 at(const Ctx& c, Real s) const { return c.o + c.d * s; }
@@ -338,8 +368,10 @@ private:
     V3 gradientWorld(const V3& p) const {
         // Float renders share the interpolation weights between the three differences; the
         // double reference keeps the six independent trilinear evaluations.
-        const V3 gi = kFast ? s_.gradientIndexShared(p.x, p.y, p.z) : s_.gradientIndex(p.x, p.y, p.z);
-        return {g_[0][0] * gi.x + g_[0][1] * gi.y + g_[0][2] * gi.z, g_[1][0] * gi.x + g_[1][1] * gi.y + g_[1][2] * gi.z,
+        const V3 gi =
+            kFast ? s_.gradientIndexShared(p.x, p.y, p.z) : s_.gradientIndex(p.x, p.y, p.z);
+        return {g_[0][0] * gi.x + g_[0][1] * gi.y + g_[0][2] * gi.z,
+                g_[1][0] * gi.x + g_[1][1] * gi.y + g_[1][2] * gi.z,
                 g_[2][0] * gi.x + g_[2][1] * gi.y + g_[2][2] * gi.z};
     }
 
@@ -352,8 +384,8 @@ private:
     }
 
     // The lattice index of the first sample past the brick containing sample i.
-    std::int64_t nextAfterBrick(const Ctx& c, std::int64_t i, std::int64_t bx, std::int64_t by,
-                                std::int64_t bz) const {
+    std::int64_t nextAfterBrick(
+        const Ctx& c, std::int64_t i, std::int64_t bx, std::int64_t by, std::int64_t bz) const {
         const Real s = sLattice(c, i);
         const V3 p = at(c, s);
         Real exit = std::numeric_limits<Real>::infinity();
@@ -362,10 +394,13 @@ private:
         for (int a = 0; a < 3; ++a) {
             const Real d = c.d[a];
             const Real edge = Real(brickLevel_.edge[a]);
-            if (d > Real(0) && b[a] + 1 < n[a]) exit = std::min(exit, (Real(b[a] + 1) * edge - p[a]) / d);
-            if (d < Real(0) && b[a] > 0) exit = std::min(exit, (Real(b[a]) * edge - p[a]) / d);
+            if (d > Real(0) && b[a] + 1 < n[a])
+                exit = std::min(exit, (Real(b[a] + 1) * edge - p[a]) / d);
+            if (d < Real(0) && b[a] > 0)
+                exit = std::min(exit, (Real(b[a]) * edge - p[a]) / d);
         }
-        if (!(exit < c.len)) return std::numeric_limits<std::int64_t>::max();
+        if (!(exit < c.len))
+            return std::numeric_limits<std::int64_t>::max();
         const auto next = static_cast<std::int64_t>(std::ceil((s + exit) / c.dt - c.offset));
         return std::max(i + 1, next);
     }
@@ -427,8 +462,14 @@ private:
     // indexed by the axis (store-load round trips on the chain from one step to the next):
     // 1-5% of a CT frame, and another 1-2% for the cell coordinates and bounds.
     template <class Visit>
-    bool walkCells(const Ctx& c, const Level& level, const std::int64_t n[3], const std::int64_t lo[3],
-                   const std::int64_t hi[3], double tFrom, double tTo, Visit&& visit) const {
+    bool walkCells(const Ctx& c,
+                   const Level& level,
+                   const std::int64_t n[3],
+                   const std::int64_t lo[3],
+                   const std::int64_t hi[3],
+                   double tFrom,
+                   double tTo,
+                   Visit&& visit) const {
         // Per axis: the cell coordinate, the coordinate at which the walk leaves the bounds
         // (no crossing beyond), the step and the side of the cell whose face comes next.
         struct Axis {
@@ -436,14 +477,16 @@ private:
             double edge, o, invD;
             int side;  // 1: the upper face comes next, 0: the lower one
             double next() const {
-                if (b == last) return std::numeric_limits<double>::infinity();
+                if (b == last)
+                    return std::numeric_limits<double>::infinity();
                 return (double(b + side) * edge - o) * invD;
             }
         };
         auto axis = [&](int a) {
             const double p = c.oD[a] + c.dD[a] * tFrom;
             Axis x;
-            x.b = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
+            x.b = std::clamp<std::int64_t>(
+                static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
             x.step = c.dD[a] > 0 ? 1 : -1;
             x.last = c.dD[a] > 0 ? hi[a] : c.dD[a] < 0 ? lo[a] : x.b;
             x.edge = level.edge[a];
@@ -462,8 +505,10 @@ private:
             const double tCross = a == 0 ? t0 : a == 1 ? t1 : t2;
             const double tExit = std::min(tCross, tTo);
             const std::int64_t coords[3] = {ax.b, ay.b, az.b};
-            if (!visit(cell, coords, tEnter, tExit)) return false;
-            if (!(tCross < tTo)) return true;
+            if (!visit(cell, coords, tEnter, tExit))
+                return false;
+            if (!(tCross < tTo))
+                return true;
             tEnter = tExit;
             if (a == 0) {
                 ax.b += ax.step;
@@ -484,13 +529,17 @@ private:
     // The lattice samples of a brick crossed over [tIn, tOut], widened by a small margin at
     // both ends so that samples whose float position falls into it (versus the double
     // traversal) are never lost: [i0, i1) within [0, count).
-    std::pair<std::int64_t, std::int64_t> samplesOf(const Ctx& c, double tIn, double tOut, std::int64_t count) const {
+    std::pair<std::int64_t, std::int64_t> samplesOf(const Ctx& c,
+                                                    double tIn,
+                                                    double tOut,
+                                                    std::int64_t count) const {
         const double invDt = c.invDt, off = double(c.offset), len = double(c.len), eps = c.eps;
-        const std::int64_t i0 =
-            std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tIn - eps) * invDt - off)), 0, count);
+        const std::int64_t i0 = std::clamp<std::int64_t>(
+            static_cast<std::int64_t>(std::ceil((tIn - eps) * invDt - off)), 0, count);
         std::int64_t i1 = count;
         if (tOut + eps < len) {
-            i1 = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((tOut + eps) * invDt - off)), i0, count);
+            i1 = std::clamp<std::int64_t>(
+                static_cast<std::int64_t>(std::ceil((tOut + eps) * invDt - off)), i0, count);
         }
         return {i0, i1};
     }
@@ -508,9 +557,11 @@ private:
     // skip(brick) holds are stepped over, the samples of the others run as range(i0, i1)
     // (return false to stop) in ray order, each sample at most once.
     template <class SkipMacro, class Skip, class Range>
-    void traverseBricks(const Ctx& c, std::int64_t count, SkipMacro&& skipMacro, Skip&& skip, Range&& range) const {
+    void traverseBricks(
+        const Ctx& c, std::int64_t count, SkipMacro&& skipMacro, Skip&& skip, Range&& range) const {
         const std::int64_t n[3] = {nb_.x, nb_.y, nb_.z};
-        const std::int64_t mn[3] = {p_.tables->macroDims.x, p_.tables->macroDims.y, p_.tables->macroDims.z};
+        const std::int64_t mn[3] = {p_.tables->macroDims.x, p_.tables->macroDims.y,
+                                    p_.tables->macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
         // Consecutive kept bricks run as one range [pendingLo, iNext): fewer part-filled
         // 8-sample chunks, the same samples.
@@ -518,36 +569,43 @@ private:
         std::int64_t iNext = 0, pendingLo = 0;
         bool go = true;
         auto flush = [&] {
-            if (iNext > pendingLo) go = range(pendingLo, iNext);
+            if (iNext > pendingLo)
+                go = range(pendingLo, iNext);
             pendingLo = iNext;
             return go;
         };
         auto brick = [&](std::int64_t b, const std::int64_t*, double tIn, double tOut) {
-            if (skip(b)) return true;
+            if (skip(b))
+                return true;
             auto [i0, i1] = samplesOf(c, tIn, tOut, count);
             i0 = std::max(i0, iNext);
             if (i1 > i0) {
-                if (i0 != iNext && !flush()) return false;
+                if (i0 != iNext && !flush())
+                    return false;
                 pendingLo = i0 == iNext ? pendingLo : i0;
                 iNext = i1;
                 // Run long stretches early: the ray may end (opaque) well before the run does.
-                if (iNext - pendingLo >= kMaxPending && !flush()) return false;
+                if (iNext - pendingLo >= kMaxPending && !flush())
+                    return false;
             }
             return iNext < count;
         };
         walkCells(c, macroLevel_, mn, zero, mhi, 0.0, double(c.len),
                   [&](std::int64_t m, const std::int64_t* mc, double tIn, double tOut) {
-                      if (skipMacro(m)) return true;
+                      if (skipMacro(m))
+                          return true;
                       std::int64_t lo[3], hi[3];
                       bricksOfMacro(mc, lo, hi);
                       return walkCells(c, brickLevel_, n, lo, hi, tIn, tOut, brick);
                   });
-        if (go) flush();
+        if (go)
+            flush();
     }
 
     void composite(const Ctx& c, PixelOut& out, std::int64_t& samples) const {
         Real r = 0, g = 0, b = 0, transmittance = 1;
-        const Real opaque = Real(1) - Real(p_.termination);  // early ray termination at this transmittance
+        const Real opaque =
+            Real(1) - Real(p_.termination);  // early ray termination at this transmittance
         const Real weightScale = Real(1) / Real(p_.fullShadingGradient);
         const bool needGradient = p_.shading || p_.gradientOpacity;
         std::int64_t n = 0;
@@ -568,17 +626,21 @@ private:
             const V3 p = at(c, sLattice(c, i));
             const Real v = value(p);
             std::array<Real, 4> rgba;
-            if (!cls_.visible(v, rgba)) return true;
+            if (!cls_.visible(v, rgba))
+                return true;
             Real a = Real(rgba[3]);
             V3 col{Real(rgba[0]), Real(rgba[1]), Real(rgba[2])};
             if (needGradient) {
                 const V3 gw = gradientWorld(p);
                 if (p_.gradientOpacity) {
-                    const Real f = Real(p_.appearance->gradientOpacity.evaluate(double(length(gw))));
+                    const Real f =
+                        Real(p_.appearance->gradientOpacity.evaluate(double(length(gw))));
                     a = Real(transfer::correctOpacity(double(a * f), p_.opacityExponent, 1.0));
-                    if (!(a > Real(0))) return true;
+                    if (!(a > Real(0)))
+                        return true;
                 }
-                if (p_.shading) col = shadeWith(col, gw, c.light, weightScale);
+                if (p_.shading)
+                    col = shadeWith(col, gw, c.light, weightScale);
             }
             return blend(a, col.x, col.y, col.z);
         };
@@ -600,33 +662,40 @@ private:
                     for (std::int64_t i = i0; i < i1; i += 8) {
                         const SimdLanes lanes = next;
                         const bool more = i + 8 < i1;
-                        if (more) next = filter_->lanes(i + 8, o, d, c.offset, c.dt);
+                        if (more)
+                            next = filter_->lanes(i + 8, o, d, c.offset, c.dt);
                         int m = filter_->mask(lanes);
                         const std::int64_t left = i1 - i;
-                        if (left < 8) m &= (1 << left) - 1;
+                        if (left < 8)
+                            m &= (1 << left) - 1;
                         n += std::min<std::int64_t>(left, 8);
-                        if (!m) continue;
-                        if (shader_ && more) shader_->prefetch(next);
+                        if (!m)
+                            continue;
+                        if (shader_ && more)
+                            shader_->prefetch(next);
                         SimdRgba rgba;
                         if (shader_ && shader_->shade(lanes, m, light, weightScale, rgba)) {
                             while (m) {
                                 const int k = __builtin_ctz(unsigned(m));
                                 m &= m - 1;
-                                if (!blend(rgba[3][k], rgba[0][k], rgba[1][k], rgba[2][k])) return false;
+                                if (!blend(rgba[3][k], rgba[0][k], rgba[1][k], rgba[2][k]))
+                                    return false;
                             }
                             continue;
                         }
                         while (m) {
                             const int k = __builtin_ctz(unsigned(m));
                             m &= m - 1;
-                            if (!evaluate(i + k)) return false;
+                            if (!evaluate(i + k))
+                                return false;
                         }
                     }
                     return true;
                 }
             }
             for (std::int64_t i = i0; i < i1; ++i) {
-                if (!sample(i)) return false;
+                if (!sample(i))
+                    return false;
             }
             return true;
         };
@@ -655,7 +724,11 @@ private:
     // the coarse level first measured slower here: its bounds are too loose to prune with.)
     // Returns false (nothing done) when the ray crosses too many bricks for the buffer.
     template <class Range>
-    bool extremeFirst(const Ctx& c, std::int64_t count, bool isMax, Real& best, std::int64_t& n,
+    bool extremeFirst(const Ctx& c,
+                      std::int64_t count,
+                      bool isMax,
+                      Real& best,
+                      std::int64_t& n,
                       Range&& range) const {
         constexpr int kMaxBricks = 512;
         float key[kMaxBricks];
@@ -664,28 +737,35 @@ private:
         const float* bounds = isMax ? p_.grid->maxData() : p_.grid->minData();
         const std::int64_t dims[3] = {nb_.x, nb_.y, nb_.z};
         const std::int64_t zero[3] = {0, 0, 0}, hi[3] = {dims[0] - 1, dims[1] - 1, dims[2] - 1};
-        const bool all = walkCells(c, brickLevel_, dims, zero, hi, 0.0, double(c.len),
-                                   [&](std::int64_t brick, const std::int64_t*, double t0, double t1) {
-                                       if (nb == kMaxBricks) return false;
-                                       key[nb] = bounds[brick];
-                                       tIn[nb] = t0;
-                                       tOut[nb] = t1;
-                                       ++nb;
-                                       return true;
-                                   });
-        if (!all) return false;
+        const bool all =
+            walkCells(c, brickLevel_, dims, zero, hi, 0.0, double(c.len),
+                      [&](std::int64_t brick, const std::int64_t*, double t0, double t1) {
+                          if (nb == kMaxBricks)
+                              return false;
+                          key[nb] = bounds[brick];
+                          tIn[nb] = t0;
+                          tOut[nb] = t1;
+                          ++nb;
+                          return true;
+                      });
+        if (!all)
+            return false;
         auto sampleBrick = [&](int k) {
             const auto [i0, i1] = samplesOf(c, tIn[k], tOut[k], count);
-            if (i1 > i0) range(i0, i1);
+            if (i1 > i0)
+                range(i0, i1);
         };
         int first = 0;
         for (int k = 1; k < nb; ++k) {
-            if (isMax ? key[k] > key[first] : key[k] < key[first]) first = k;
+            if (isMax ? key[k] > key[first] : key[k] < key[first])
+                first = k;
         }
         sampleBrick(first);
         for (int k = 0; k < nb; ++k) {
-            if (k == first) continue;
-            if (n > 0 && (isMax ? !(Real(key[k]) > best) : !(Real(key[k]) < best))) continue;
+            if (k == first)
+                continue;
+            if (n > 0 && (isMax ? !(Real(key[k]) > best) : !(Real(key[k]) < best)))
+                continue;
             sampleBrick(k);
         }
         return true;
@@ -697,10 +777,16 @@ private:
     // g or by the extreme found); otherwise returns false and the samples taken so far stay
     // valid for the full search.
     template <class Range>
-    bool aboveGuess(const Ctx& c, std::int64_t count, bool isMax, Real guess, Real& best, std::int64_t& n,
+    bool aboveGuess(const Ctx& c,
+                    std::int64_t count,
+                    bool isMax,
+                    Real guess,
+                    Real& best,
+                    std::int64_t& n,
                     Range&& range) const {
         auto beats = [&](float key) {
-            const Real bar = n == 0 ? guess : (isMax ? std::max(guess, best) : std::min(guess, best));
+            const Real bar =
+                n == 0 ? guess : (isMax ? std::max(guess, best) : std::min(guess, best));
             return isMax ? Real(key) > bar : Real(key) < bar;
         };
         const float* brickBounds = isMax ? p_.grid->maxData() : p_.grid->minData();
@@ -714,14 +800,17 @@ private:
     void projection(const Ctx& c, PixelOut& out, std::int64_t& samples, float* extremeHint) const {
         const bool isMax = p_.mode == RenderMode::Mip;
         const bool isMin = p_.mode == RenderMode::MinIp;
-        Real best = isMax ? -std::numeric_limits<Real>::infinity() : std::numeric_limits<Real>::infinity();
+        Real best =
+            isMax ? -std::numeric_limits<Real>::infinity() : std::numeric_limits<Real>::infinity();
         Real sum = 0;
         std::int64_t n = 0;
         auto sample = [&](std::int64_t i) {
             const Real v = value(at(c, sLattice(c, i)));
             ++n;
-            if (isMax) best = std::max(best, v);
-            if (isMin) best = std::min(best, v);
+            if (isMax)
+                best = std::max(best, v);
+            if (isMin)
+                best = std::min(best, v);
             sum += v;
             return true;
         };
@@ -736,17 +825,21 @@ private:
                     // 8 values at a time (AVX2); the same per sample whatever the range.
                     const float o[3] = {c.o.x, c.o.y, c.o.z}, d[3] = {c.d.x, c.d.y, c.d.z};
                     // Lanes past the range's end hold the neutral value.
-                    const __m256 neutral = _mm256_set1_ps(isMax ? -std::numeric_limits<float>::infinity()
-                                                                : std::numeric_limits<float>::infinity());
+                    const __m256 neutral =
+                        _mm256_set1_ps(isMax ? -std::numeric_limits<float>::infinity()
+                                             : std::numeric_limits<float>::infinity());
                     const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
                     __m256 extreme = _mm256_set1_ps(best);
                     for (std::int64_t i = i0; i < i1; i += 8) {
                         __m256 v = filter_->lanes(i, o, d, c.offset, c.dt).value;
                         const std::int64_t left = i1 - i;
                         if (left < 8) {
-                            v = _mm256_blendv_ps(neutral, v, _mm256_cmp_ps(lane, _mm256_set1_ps(float(left)), _CMP_LT_OQ));
+                            v = _mm256_blendv_ps(
+                                neutral, v,
+                                _mm256_cmp_ps(lane, _mm256_set1_ps(float(left)), _CMP_LT_OQ));
                         }
-                        extreme = isMax ? _mm256_max_ps(v, extreme) : _mm256_min_ps(v, extreme);  // NaN keeps extreme
+                        extreme = isMax ? _mm256_max_ps(v, extreme)
+                                        : _mm256_min_ps(v, extreme);  // NaN keeps extreme
                         n += std::min<std::int64_t>(left, 8);
                     }
                     alignas(32) float e[8];
@@ -762,7 +855,8 @@ private:
         if (!p_.grid || !(isMax || isMin)) {
             range(0, count);
         } else if (extremeHint && std::isfinite(*extremeHint) &&
-                   aboveGuess(c, count, isMax, Real(*extremeHint) - Real(p_.guessMargin) * (isMax ? 1 : -1), best, n,
+                   aboveGuess(c, count, isMax,
+                              Real(*extremeHint) - Real(p_.guessMargin) * (isMax ? 1 : -1), best, n,
                               range)) {
             // Exact: the guess pass found a value beyond the guess.
         } else if (!extremeFirst(c, count, isMax, best, n, range)) {
@@ -783,7 +877,8 @@ private:
         }
         samples += n;
         out.value = double((isMax || isMin) ? best : sum / Real(n));
-        if (extremeHint) *extremeHint = float(best);
+        if (extremeHint)
+            *extremeHint = float(best);
     }
 
     struct Hit {
@@ -795,7 +890,8 @@ private:
     bool refine(const Ctx& c, Real lo, Real hi, Real iso, Real& sHit, std::int64_t& samples) const {
         Real flo = value(at(c, lo)) - iso, fhi = value(at(c, hi)) - iso;
         samples += 2;
-        if ((flo < Real(0)) == (fhi < Real(0))) return false;
+        if ((flo < Real(0)) == (fhi < Real(0)))
+            return false;
         for (int k = 0; k < p_.bisectIterations; ++k) {
             const Real mid = Real(0.5) * (lo + hi);
             const Real fm = value(at(c, mid)) - iso;
@@ -834,7 +930,8 @@ private:
                 const std::int64_t brick = brickOf(p, bx, by, bz);
                 if (p_.tables->brickEmpty[static_cast<std::size_t>(brick)]) {
                     // Any value in [min, max] has the brick's side of every iso value.
-                    v = Real(0.5) * (Real(p_.grid->minValue(brick)) + Real(p_.grid->maxValue(brick)));
+                    v = Real(0.5) *
+                        (Real(p_.grid->minValue(brick)) + Real(p_.grid->maxValue(brick)));
                     skipTo = nextAfterBrick(c, i, bx, by, bz);
                 } else {
                     v = value(p);
@@ -850,23 +947,27 @@ private:
                 const Real iso = Real(p_.isos[k].value);
                 if ((prevV < iso) != (v < iso)) {
                     Real sHit;
-                    if (refine(c, prevS, s, iso, sHit, n)) hits[nHits++] = {sHit, k};
+                    if (refine(c, prevS, s, iso, sHit, n))
+                        hits[nHits++] = {sHit, k};
                 }
             }
             for (int h = 1; h < nHits; ++h) {  // insertion sort by depth
-                for (int k = h; k > 0 && hits[k].s < hits[k - 1].s; --k) std::swap(hits[k], hits[k - 1]);
+                for (int k = h; k > 0 && hits[k].s < hits[k - 1].s; --k)
+                    std::swap(hits[k], hits[k - 1]);
             }
             for (int h = 0; h < nHits && alpha < term; ++h) {
                 const auto& lin = p_.isoLinear[hits[h].iso];
                 V3 col{Real(lin[0]), Real(lin[1]), Real(lin[2])};
-                if (p_.shading) col = shadeWith(col, gradientWorld(at(c, hits[h].s)), c.light, Real(1e30));
+                if (p_.shading)
+                    col = shadeWith(col, gradientWorld(at(c, hits[h].s)), c.light, Real(1e30));
                 const Real w = (Real(1) - alpha) * Real(p_.isos[hits[h].iso].opacity);
                 r += w * col.x;
                 g += w * col.y;
                 b += w * col.z;
                 alpha += w;
             }
-            if (alpha >= term || last) break;
+            if (alpha >= term || last)
+                break;
             prevV = v;
             prevS = s;
             if (skipTo >= 0) {
@@ -896,7 +997,8 @@ private:
         s.invBin = cls.inverseBinWidth();
         s.last = cls.lastEntry();
         for (int r = 0; r < 3; ++r) {
-            for (int c = 0; c < 3; ++c) s.gradientWorldFromIndex[r][c] = float(prep.gradientWorldFromIndex.m[r][c]);
+            for (int c = 0; c < 3; ++c)
+                s.gradientWorldFromIndex[r][c] = float(prep.gradientWorldFromIndex.m[r][c]);
         }
         s.shading = prep.shading;
         s.ambient = float(prep.ambient);
@@ -917,7 +1019,7 @@ private:
     const Cls& cls_;
     Real g_[3][3];
     Level brickLevel_, macroLevel_;  // cell edges of the bricks and the coarse cells (voxels)
-    double invDt_ = 1;                // 1 / the sample distance (as the rays' float step)
+    double invDt_ = 1;               // 1 / the sample distance (as the rays' float step)
     Vec3i nb_{1, 1, 1};
 };
 

@@ -1,13 +1,14 @@
 #include <cstdio>
 // The ray caster: per-render preparation (lookup table, brick mask, transforms), the per-ray
 // kernels for each mode, and the tile loop.
+#include <lucent/render/renderer.h>
+#include <lucent/transfer/lookup_table.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <lucent/render/renderer.h>
-#include <lucent/transfer/lookup_table.h>
 #include <mutex>
 
 #include "render/ray_caster.h"
@@ -30,11 +31,16 @@ static Vec3i renderBrickSize(const Volume& volume) {
 
 const char* toString(RenderMode mode) {
     switch (mode) {
-        case RenderMode::Composite: return "composite";
-        case RenderMode::Mip: return "mip";
-        case RenderMode::MinIp: return "minip";
-        case RenderMode::Average: return "average";
-        case RenderMode::Isosurface: return "isosurface";
+        case RenderMode::Composite:
+            return "composite";
+        case RenderMode::Mip:
+            return "mip";
+        case RenderMode::MinIp:
+            return "minip";
+        case RenderMode::Average:
+            return "average";
+        case RenderMode::Isosurface:
+            return "isosurface";
     }
     return "composite";
 }
@@ -42,7 +48,8 @@ const char* toString(RenderMode mode) {
 std::optional<RenderMode> renderModeFromString(std::string_view name) {
     for (auto m : {RenderMode::Composite, RenderMode::Mip, RenderMode::MinIp, RenderMode::Average,
                    RenderMode::Isosurface}) {
-        if (name == toString(m)) return m;
+        if (name == toString(m))
+            return m;
     }
     return std::nullopt;
 }
@@ -53,9 +60,11 @@ double effectiveSampleDistanceMm(const Scene& scene, const RenderParams& params)
         const Vec3d s = scene.volume->spacingMm();
         step = 0.5 * std::min({s.x, s.y, s.z});
     }
-    if (!(step > 0)) step = 0.5;
+    if (!(step > 0))
+        step = 0.5;
     step *= params.stepScale > 0 ? params.stepScale : 1.0;
-    if (params.reference) step /= 8.0;
+    if (params.reference)
+        step /= 8.0;
     return step;
 }
 
@@ -63,14 +72,18 @@ namespace {
 
 Result<void> validate(const Scene& scene, const RenderParams& params) {
     auto bad = [](const std::string& m) { return makeError(ErrorCode::InvalidArgument, m); };
-    if (!scene.volume) return bad("the scene has no volume");
+    if (!scene.volume)
+        return bad("the scene has no volume");
     if (params.width < 1 || params.height < 1 || params.width > 16384 || params.height > 16384) {
-        return bad("image size " + std::to_string(params.width) + "x" + std::to_string(params.height) +
-                   " must be 1..16384 on each side");
+        return bad("image size " + std::to_string(params.width) + "x" +
+                   std::to_string(params.height) + " must be 1..16384 on each side");
     }
-    if (params.downscale < 1 || params.downscale > 64) return bad("downscale must be 1..64");
-    if (!(params.stepScale > 0) || !std::isfinite(params.stepScale)) return bad("step scale must be positive");
-    if (params.tileSize < 1) return bad("tile size must be positive");
+    if (params.downscale < 1 || params.downscale > 64)
+        return bad("downscale must be 1..64");
+    if (!(params.stepScale > 0) || !std::isfinite(params.stepScale))
+        return bad("step scale must be positive");
+    if (params.tileSize < 1)
+        return bad("tile size must be positive");
     if (scene.quality.sampleDistanceMm < 0 || !std::isfinite(scene.quality.sampleDistanceMm)) {
         return bad("sample distance must be positive (or 0 for the default)");
     }
@@ -79,33 +92,41 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
     const double samples = diagonalMm / effectiveSampleDistanceMm(scene, params);
     if (!(samples <= double(kMaxSamplesPerRay))) {
         char msg[240];
-        std::snprintf(msg, sizeof msg,
-                      "a sample distance of %g mm takes %.3g samples per ray across the volume's %.4g mm "
-                      "diagonal; the limit is %lld (use a larger sample distance)",
-                      effectiveSampleDistanceMm(scene, params), samples, diagonalMm, (long long)kMaxSamplesPerRay);
+        std::snprintf(
+            msg, sizeof msg,
+            "a sample distance of %g mm takes %.3g samples per ray across the volume's %.4g mm "
+            "diagonal; the limit is %lld (use a larger sample distance)",
+            effectiveSampleDistanceMm(scene, params), samples, diagonalMm,
+            (long long)kMaxSamplesPerRay);
         return bad(msg);
     }
     const double t = scene.quality.earlyTerminationOpacity;
-    if (!(t > 0 && t <= 1)) return bad("early termination opacity must be in (0, 1]");
-    if (scene.clipPlanes.size() > 6) return bad("at most six clipping planes, got " + std::to_string(scene.clipPlanes.size()));
+    if (!(t > 0 && t <= 1))
+        return bad("early termination opacity must be in (0, 1]");
+    if (scene.clipPlanes.size() > 6)
+        return bad("at most six clipping planes, got " + std::to_string(scene.clipPlanes.size()));
     for (const auto& p : scene.clipPlanes) {
-        if (!(length(p.normal) > 0)) return bad("a clipping plane has a zero normal");
+        if (!(length(p.normal) > 0))
+            return bad("a clipping plane has a zero normal");
     }
     if (scene.crop) {
         const Vec3i d = scene.volume->dims();
         for (int a = 0; a < 3; ++a) {
             if (scene.crop->lower[a] > scene.crop->upper[a] || scene.crop->upper[a] < 0 ||
                 scene.crop->lower[a] >= d[a]) {
-                return bad("crop box is empty or outside the volume's " + std::to_string(d.x) + "x" +
-                           std::to_string(d.y) + "x" + std::to_string(d.z) + " voxels");
+                return bad("crop box is empty or outside the volume's " + std::to_string(d.x) +
+                           "x" + std::to_string(d.y) + "x" + std::to_string(d.z) + " voxels");
             }
         }
     }
-    if (scene.mode == RenderMode::Isosurface && scene.isosurfaces.empty() && scene.appearance.isosurfaces.empty()) {
+    if (scene.mode == RenderMode::Isosurface && scene.isosurfaces.empty() &&
+        scene.appearance.isosurfaces.empty()) {
         return bad("isosurface mode needs at least one iso value");
     }
     if (scene.appearance.relativeToRange) {
-        return bad("the appearance is in fractions of the value range: call resolvedFor(volume range) first");
+        return bad(
+            "the appearance is in fractions of the value range: call resolvedFor(volume range) "
+            "first");
     }
     return {};
 }
@@ -119,9 +140,11 @@ std::vector<std::uint8_t> emptyBricks(const Prepared& prep, const MinMaxGrid& gr
         const double lo = grid.minValue(b), hi = grid.maxValue(b);
         bool visible = false;
         if (prep.mode == RenderMode::Isosurface) {
-            for (const auto& iso : prep.isos) visible = visible || (iso.value >= lo && iso.value <= hi);
+            for (const auto& iso : prep.isos)
+                visible = visible || (iso.value >= lo && iso.value <= hi);
         } else {
-            for (const auto& r : ranges) visible = visible || (r.lower - pad <= hi && r.upper + pad >= lo);
+            for (const auto& r : ranges)
+                visible = visible || (r.lower - pad <= hi && r.upper + pad >= lo);
         }
         empty[static_cast<std::size_t>(b)] = visible ? 0 : 1;
     }
@@ -171,7 +194,8 @@ double valueSpan(const Volume& volume, const MinMaxGrid* grid) {
 
 // The tables for prep's appearance, mode and sample distance (prep's fields up to them are
 // set).
-std::shared_ptr<const AppearanceTables> buildTables(const Prepared& prep, const Volume& volume,
+std::shared_ptr<const AppearanceTables> buildTables(const Prepared& prep,
+                                                    const Volume& volume,
                                                     const AppearanceTables::Inputs& inputs) {
     auto t = std::make_shared<AppearanceTables>();
     t->inputs = inputs;
@@ -185,7 +209,8 @@ std::shared_ptr<const AppearanceTables> buildTables(const Prepared& prep, const 
     if (!inputs.reference) {
         // With gradient opacity the correction needs the product alpha * g(|grad|): bake the
         // uncorrected opacity and correct per sample.
-        t->lut = transfer::BakedLookupTable::bake(app, prep.gradientOpacity ? app.referenceStepMm : prep.stepMm);
+        t->lut = transfer::BakedLookupTable::bake(
+            app, prep.gradientOpacity ? app.referenceStepMm : prep.stepMm);
     }
     if (!inputs.reference && inputs.simd) {
         // Flags for the SIMD filter: entry i may be visible when any opacity in i-2 .. i+3 is.
@@ -197,8 +222,10 @@ std::shared_ptr<const AppearanceTables> buildTables(const Prepared& prep, const 
         v.last = float(count - 1);
         v.flags.assign(e.size() + 1, 0);
         for (std::int64_t i = 0; i < count; ++i) {
-            if (!(e[std::size_t(i)][3] > 0.0f)) continue;
-            for (std::int64_t k = std::max<std::int64_t>(0, i - 3); k <= std::min(count, i + 2); ++k) {
+            if (!(e[std::size_t(i)][3] > 0.0f))
+                continue;
+            for (std::int64_t k = std::max<std::int64_t>(0, i - 3); k <= std::min(count, i + 2);
+                 ++k) {
                 v.flags[std::size_t(k)] = 1;
             }
         }
@@ -218,8 +245,8 @@ inline std::uint8_t toByte(double c) {
 
 // Deterministic per-pixel ray offset in [0, 1) (a 32-bit integer hash, murmur3 finaliser).
 inline double jitterOffset(std::int64_t x, std::int64_t y, std::uint32_t frame) {
-    std::uint32_t h = static_cast<std::uint32_t>(x) * 0x9E3779B1u ^ static_cast<std::uint32_t>(y) * 0x85EBCA77u ^
-                      (frame + 1u) * 0xC2B2AE3Du;
+    std::uint32_t h = static_cast<std::uint32_t>(x) * 0x9E3779B1u ^
+                      static_cast<std::uint32_t>(y) * 0x85EBCA77u ^ (frame + 1u) * 0xC2B2AE3Du;
     h ^= h >> 16;
     h *= 0x85EBCA6Bu;
     h ^= h >> 13;
@@ -257,7 +284,8 @@ public:
             a = 255;
             *value = float(p.value);
         } else {
-            if (p.hit) *value = float(p.a);
+            if (p.hit)
+                *value = float(p.a);
             if (transparent_) {
                 a = toByte(p.a);
                 if (p.a > 0) {
@@ -302,15 +330,20 @@ struct ImageRect {
     bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
 };
 
-ImageRect boxOnScreen(const Prepared& prep, const Scene& scene, const RayGenerator& rays, const Frame& frame) {
+ImageRect boxOnScreen(const Prepared& prep,
+                      const Scene& scene,
+                      const RayGenerator& rays,
+                      const Frame& frame) {
     const ImageRect all{0, 0, frame.width, frame.height};
     const Affine3 worldFromIndex = scene.volume->worldFromIndex();
     double uMin = std::numeric_limits<double>::infinity(), uMax = -uMin, vMin = uMin, vMax = -uMin;
     for (int corner = 0; corner < 8; ++corner) {
-        const Vec3d pI{(corner & 1) ? prep.boxUpper.x : prep.boxLower.x, (corner & 2) ? prep.boxUpper.y : prep.boxLower.y,
+        const Vec3d pI{(corner & 1) ? prep.boxUpper.x : prep.boxLower.x,
+                       (corner & 2) ? prep.boxUpper.y : prep.boxLower.y,
                        (corner & 4) ? prep.boxUpper.z : prep.boxLower.z};
         double u = 0, v = 0;
-        if (!rays.project(worldFromIndex.apply(pI), u, v) || !std::isfinite(u) || !std::isfinite(v)) return all;
+        if (!rays.project(worldFromIndex.apply(pI), u, v) || !std::isfinite(u) || !std::isfinite(v))
+            return all;
         uMin = std::min(uMin, u);
         uMax = std::max(uMax, u);
         vMin = std::min(vMin, v);
@@ -320,13 +353,21 @@ ImageRect boxOnScreen(const Prepared& prep, const Scene& scene, const RayGenerat
     auto column = [&](double u) { return (u + 1.0) * 0.5 * frame.width - 0.5; };
     auto row = [&](double v) { return (1.0 - v) * 0.5 * frame.height - 0.5; };
     auto clampTo = [](double x, int hi) { return int(std::clamp(x, 0.0, double(hi))); };
-    return {clampTo(std::floor(column(uMin)) - 1, frame.width), clampTo(std::floor(row(vMax)) - 1, frame.height),
-            clampTo(std::ceil(column(uMax)) + 2, frame.width), clampTo(std::ceil(row(vMin)) + 2, frame.height)};
+    return {clampTo(std::floor(column(uMin)) - 1, frame.width),
+            clampTo(std::floor(row(vMax)) - 1, frame.height),
+            clampTo(std::ceil(column(uMax)) + 2, frame.width),
+            clampTo(std::ceil(row(vMin)) + 2, frame.height)};
 }
 
 template <class Real, class T, class Cls>
-void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& params, const T* data,
-                 const Cls& cls, const Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
+void renderTiles(const Prepared& prep,
+                 const Scene& scene,
+                 const RenderParams& params,
+                 const T* data,
+                 const Cls& cls,
+                 const Frame& frame,
+                 std::vector<std::int64_t>& tileSamples,
+                 const ProgressFn& progress,
                  std::atomic<bool>& cancelled) {
     const RayCaster<Real, T, Cls> caster(prep, data, cls);
     const PixelEncoder encode(prep, scene);
@@ -343,14 +384,16 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
     parallelFor(
         nTiles,
         [&](std::int64_t tile) {
-            if (cancelled.load(std::memory_order_relaxed)) return;
+            if (cancelled.load(std::memory_order_relaxed))
+                return;
             const int tx = int(tile % tilesX), ty = int(tile / tilesX);
             std::int64_t samples = 0;
             for (int y = ty * ts; y < std::min(frame.height, (ty + 1) * ts); ++y) {
                 // MIP / MinIP: each pixel starts from its left neighbour's value as a guess.
                 float hint = std::numeric_limits<float>::quiet_NaN();
                 for (int x = tx * ts; x < std::min(frame.width, (tx + 1) * ts); ++x) {
-                    const std::size_t o = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
+                    const std::size_t o =
+                        std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
                     if (!onScreen.contains(x, y)) {
                         encode(PixelOut{}, frame.rgba + 4 * o, frame.values + o);
                         continue;
@@ -359,49 +402,68 @@ void renderTiles(const Prepared& prep, const Scene& scene, const RenderParams& p
                     const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
                     const Ray ray = rays.generate(u, v);
                     const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
-                    encode(caster.trace(ray, offset, samples, &hint), frame.rgba + 4 * o, frame.values + o);
+                    encode(caster.trace(ray, offset, samples, &hint), frame.rgba + 4 * o,
+                           frame.values + o);
                 }
             }
             tileSamples[static_cast<std::size_t>(tile)] = samples;
             if (progress) {
                 std::lock_guard<std::mutex> lock(progressMutex);
                 ++tilesDone;
-                if (!progress(double(tilesDone) / double(nTiles))) cancelled = true;
+                if (!progress(double(tilesDone) / double(nTiles)))
+                    cancelled = true;
             }
         },
         params.threads);
 }
 
 template <class Real, class Cls>
-void dispatchVoxels(const Prepared& prep, const Scene& scene, const RenderParams& params, const Cls& cls,
-                    const Frame& frame, std::vector<std::int64_t>& tileSamples, const ProgressFn& progress,
+void dispatchVoxels(const Prepared& prep,
+                    const Scene& scene,
+                    const RenderParams& params,
+                    const Cls& cls,
+                    const Frame& frame,
+                    std::vector<std::int64_t>& tileSamples,
+                    const ProgressFn& progress,
                     std::atomic<bool>& cancelled) {
     visitVoxels(*scene.volume, [&](auto span) {
         using T = std::remove_const_t<typename decltype(span)::element_type>;
-        renderTiles<Real, T, Cls>(prep, scene, params, span.data(), cls, frame, tileSamples, progress, cancelled);
+        renderTiles<Real, T, Cls>(prep, scene, params, span.data(), cls, frame, tileSamples,
+                                  progress, cancelled);
     });
 }
 
 // A coarse pass's pixels copied up to the output size.
-void upscale(const RenderParams& params, int width, int height, const std::vector<std::uint8_t>& rgba,
-             const std::vector<float>& values, RenderResult& out) {
+void upscale(const RenderParams& params,
+             int width,
+             int height,
+             const std::vector<std::uint8_t>& rgba,
+             const std::vector<float>& values,
+             RenderResult& out) {
     const int d = params.downscale;
-    parallelFor(params.height, [&](std::int64_t yRow) {
-        const int y = int(yRow);
-        const std::size_t by = std::size_t(std::min(height - 1, y / d));
-        for (int x = 0; x < params.width; ++x) {
-            const std::size_t b = by * std::size_t(width) + std::size_t(std::min(width - 1, x / d));
-            const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
-            std::copy_n(&rgba[4 * b], 4, &out.image.rgba[4 * o]);
-            out.values[o] = values[b];
-        }
-    }, params.threads);
+    parallelFor(
+        params.height,
+        [&](std::int64_t yRow) {
+            const int y = int(yRow);
+            const std::size_t by = std::size_t(std::min(height - 1, y / d));
+            for (int x = 0; x < params.width; ++x) {
+                const std::size_t b =
+                    by * std::size_t(width) + std::size_t(std::min(width - 1, x / d));
+                const std::size_t o = std::size_t(y) * std::size_t(params.width) + std::size_t(x);
+                std::copy_n(&rgba[4 * b], 4, &out.image.rgba[4 * o]);
+                out.values[o] = values[b];
+            }
+        },
+        params.threads);
 }
 
 // cache (may be null): the tables of an earlier frame of the same volume, used when built from
 // the same inputs and replaced otherwise.
-Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& params, const ProgressFn& progress,
-                                    const MinMaxGrid* grid, const BrickedVoxels* bricks,
+Result<RenderResult> renderWithGrid(const Scene& scene,
+                                    const RenderParams& params,
+                                    const ProgressFn& progress,
+                                    const MinMaxGrid* grid,
+                                    const BrickedVoxels* bricks,
                                     std::shared_ptr<const AppearanceTables>* cache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
@@ -440,9 +502,11 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     prep.opacityExponent = prep.stepMm / app.referenceStepMm;
     prep.window = app.projectionWindow();
     prep.isos = scene.isosurfaces.empty() ? app.isosurfaces : scene.isosurfaces;
-    std::sort(prep.isos.begin(), prep.isos.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
+    std::sort(prep.isos.begin(), prep.isos.end(),
+              [](const auto& a, const auto& b) { return a.value < b.value; });
     for (const auto& iso : prep.isos) {
-        prep.isoLinear.push_back({transfer::srgbToLinear(iso.rgb[0]), transfer::srgbToLinear(iso.rgb[1]),
+        prep.isoLinear.push_back({transfer::srgbToLinear(iso.rgb[0]),
+                                  transfer::srgbToLinear(iso.rgb[1]),
                                   transfer::srgbToLinear(iso.rgb[2])});
     }
 
@@ -453,14 +517,16 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         localGrid = MinMaxGrid::build(volume, renderBrickSize(volume), params.threads);
         grid = &localGrid;
     }
-    const AppearanceTables::Inputs inputs{skipping ? grid : nullptr, app, prep.mode, prep.isos, prep.stepMm,
-                                          params.reference, params.simd};
+    const AppearanceTables::Inputs inputs{
+        skipping ? grid : nullptr, app,        prep.mode, prep.isos, prep.stepMm,
+        params.reference,          params.simd};
     std::shared_ptr<const AppearanceTables> local;
     const auto* tables = cache && *cache && (*cache)->inputs == inputs ? cache->get() : nullptr;
     if (!tables) {
         local = buildTables(prep, volume, inputs);
         tables = local.get();
-        if (cache) *cache = local;
+        if (cache)
+            *cache = local;
     }
     prep.tables = tables;
     // Shading fades in with the gradient magnitude: full at 2% of the value range per voxel
@@ -468,7 +534,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     const Vec3d sp = volume.spacingMm();
     prep.fullShadingGradient = 0.02 * tables->valueSpan / std::min({sp.x, sp.y, sp.z});
     prep.simd = params.simd;
-    if (bricks && bricks->source() == volume.bytes().data() && bricks->dims() == prep.dims) prep.bricks = bricks;
+    if (bricks && bricks->source() == volume.bytes().data() && bricks->dims() == prep.dims)
+        prep.bricks = bricks;
     if (skipping) {
         prep.grid = grid;
         // 3% of the value range: on the CT turntable 1% to 10% all gave 134-137 ms per frame
@@ -480,7 +547,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
     out.image.width = params.width;
     out.image.height = params.height;
     out.image.rgba.assign(std::size_t(params.width) * std::size_t(params.height) * 4, 0);
-    out.values.assign(std::size_t(params.width) * std::size_t(params.height), std::numeric_limits<float>::quiet_NaN());
+    out.values.assign(std::size_t(params.width) * std::size_t(params.height),
+                      std::numeric_limits<float>::quiet_NaN());
     Frame frame;
     frame.width = (params.width + params.downscale - 1) / params.downscale;
     frame.height = (params.height + params.downscale - 1) / params.downscale;
@@ -492,7 +560,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         frame.values = out.values.data();
     } else {
         coarseRgba.assign(std::size_t(frame.width) * std::size_t(frame.height) * 4, 0);
-        coarseValues.assign(std::size_t(frame.width) * std::size_t(frame.height), std::numeric_limits<float>::quiet_NaN());
+        coarseValues.assign(std::size_t(frame.width) * std::size_t(frame.height),
+                            std::numeric_limits<float>::quiet_NaN());
         frame.rgba = coarseRgba.data();
         frame.values = coarseValues.data();
     }
@@ -505,7 +574,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
         const LutClassifier cls(tables->lut);
         dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
     }
-    if (!direct) upscale(params, frame.width, frame.height, coarseRgba, coarseValues, out);
+    if (!direct)
+        upscale(params, frame.width, frame.height, coarseRgba, coarseValues, out);
 
     out.cancelled = cancelled.load();
     for (auto s : tileSamples) out.stats.samples += s;
@@ -517,11 +587,15 @@ Result<RenderResult> renderWithGrid(const Scene& scene, const RenderParams& para
 
 }  // namespace
 
-Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
+Result<RenderResult> renderImage(const Scene& scene,
+                                 const RenderParams& params,
+                                 const ProgressFn& progress) {
     return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr);
 }
 
-Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& params, const ProgressFn& progress) {
+Result<RenderResult> Renderer::render(const Scene& scene,
+                                      const RenderParams& params,
+                                      const ProgressFn& progress) {
     // Everything kept belongs to one volume: another volume starts afresh. Holding the volume
     // also keeps its voxels' address from naming another volume meanwhile.
     if (scene.volume != volume_) {
@@ -532,16 +606,19 @@ Result<RenderResult> Renderer::render(const Scene& scene, const RenderParams& pa
     }
     const Volume* v = volume_.get();
     if (v && scene.quality.emptySpaceSkipping && !grid_) {
-        grid_ = std::make_shared<MinMaxGrid>(MinMaxGrid::build(*v, renderBrickSize(*v), params.threads));
+        grid_ = std::make_shared<MinMaxGrid>(
+            MinMaxGrid::build(*v, renderBrickSize(*v), params.threads));
     }
     // The bricked copy for the SIMD kernels: 16-bit volumes only.
     const bool sixteenBit = v && (v->type() == VoxelType::Int16 || v->type() == VoxelType::UInt16);
-    if (sixteenBit && BrickedVoxels::fits(v->dims()) && !params.reference && params.simd && !bricks_) {
-        bricks_ = BrickedVoxels::build(reinterpret_cast<const std::uint16_t*>(v->bytes().data()), v->dims(),
-                                       params.threads);
+    if (sixteenBit && BrickedVoxels::fits(v->dims()) && !params.reference && params.simd &&
+        !bricks_) {
+        bricks_ = BrickedVoxels::build(reinterpret_cast<const std::uint16_t*>(v->bytes().data()),
+                                       v->dims(), params.threads);
     }
-    return renderWithGrid(scene, params, progress, scene.quality.emptySpaceSkipping ? grid_.get() : nullptr,
-                          bricks_.get(), &tables_);
+    return renderWithGrid(scene, params, progress,
+                          scene.quality.emptySpaceSkipping ? grid_.get() : nullptr, bricks_.get(),
+                          &tables_);
 }
 
 }  // namespace lucent::render

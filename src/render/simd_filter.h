@@ -9,13 +9,12 @@
 #pragma once
 
 #include <immintrin.h>
+#include <lucent/core/math.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <type_traits>
 #include <vector>
-
-#include <lucent/core/math.h>
 
 #include "render/bricked_voxels.h"
 
@@ -61,7 +60,8 @@ struct VisibilityFlags {
 };
 
 template <class T>
-constexpr bool kSimdFilterVoxel = std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
+constexpr bool kSimdFilterVoxel =
+    std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
 
 #if defined(__AVX2__) && defined(__FMA__)
 constexpr bool kHaveSimdFilter = true;
@@ -80,12 +80,18 @@ class SimdFilter {
 public:
     // Needs at least 2 voxels per axis and fewer than 2^31 voxels (32-bit gather indices).
     static bool usable(const Vec3i& dims) {
-        return dims.x >= 2 && dims.y >= 2 && dims.z >= 2 && dims.x * dims.y * dims.z < (std::int64_t(1) << 31) - 1;
+        return dims.x >= 2 && dims.y >= 2 && dims.z >= 2 &&
+               dims.x * dims.y * dims.z < (std::int64_t(1) << 31) - 1;
     }
 
     // bricks (may be null): the same voxels in bricks, read instead of data.
-    SimdFilter(const T* data, const Vec3i& dims, const VisibilityFlags& vis, const BrickedVoxels* bricks)
-        : data_(reinterpret_cast<const int*>(bricks ? static_cast<const void*>(bricks->data()) : data)), vis_(vis) {
+    SimdFilter(const T* data,
+               const Vec3i& dims,
+               const VisibilityFlags& vis,
+               const BrickedVoxels* bricks)
+        : data_(reinterpret_cast<const int*>(bricks ? static_cast<const void*>(bricks->data())
+                                                    : data)),
+          vis_(vis) {
         maxX_ = _mm256_set1_ps(float(dims.x - 1));
         maxY_ = _mm256_set1_ps(float(dims.y - 1));
         maxZ_ = _mm256_set1_ps(float(dims.z - 1));
@@ -104,7 +110,8 @@ public:
             sz_ = _mm256_set1_epi32(szi_);
             brickStep_[0] = _mm256_set1_epi32(BrickedVoxels::kBrickVoxels - c);
             brickStep_[1] = _mm256_set1_epi32(int(nb.x) * BrickedVoxels::kBrickVoxels - c * n);
-            brickStep_[2] = _mm256_set1_epi32(int(nb.x * nb.y) * BrickedVoxels::kBrickVoxels - c * n * n);
+            brickStep_[2] =
+                _mm256_set1_epi32(int(nb.x * nb.y) * BrickedVoxels::kBrickVoxels - c * n * n);
             firstStored_ = _mm256_set1_epi32(1 + n + n * n);
         } else {
             syi_ = int(dims.x);
@@ -127,29 +134,34 @@ public:
     int mask(const SimdLanes& l) const {
         const __m256 zero = _mm256_setzero_ps();
         const __m256 v = l.value;
-        __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)), _mm256_set1_ps(vis_.invBin));
+        __m256 t = _mm256_mul_ps(_mm256_sub_ps(v, _mm256_set1_ps(vis_.lower)),
+                                 _mm256_set1_ps(vis_.invBin));
         t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(vis_.last));
         if (vis_.intervalCount > 0) {
             // Integer table positions (as the scalar lookup truncates) inside a flagged run.
             const __m256 ti = _mm256_round_ps(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
             __m256 in = _mm256_setzero_ps();
             for (int r = 0; r < vis_.intervalCount; ++r) {
-                in = _mm256_or_ps(in, _mm256_and_ps(_mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalLo[r]), _CMP_GE_OQ),
-                                                    _mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalHi[r]), _CMP_LT_OQ)));
+                in = _mm256_or_ps(
+                    in, _mm256_and_ps(
+                            _mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalLo[r]), _CMP_GE_OQ),
+                            _mm256_cmp_ps(ti, _mm256_set1_ps(vis_.intervalHi[r]), _CMP_LT_OQ)));
             }
             return _mm256_movemask_ps(in);
         }
         const __m256i flag = _mm256_i32gather_epi32(vis_.flags.data(), _mm256_cvttps_epi32(t), 4);
-        return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
+        return _mm256_movemask_ps(
+            _mm256_castsi256_ps(_mm256_cmpgt_epi32(flag, _mm256_setzero_si256())));
     }
 
     // Samples i0 .. i0 + 7 and their trilinear values (the scalar sampler's clamping; equal to
     // it up to float rounding).
-    SimdLanes lanes(std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
+    SimdLanes lanes(
+        std::int64_t i0, const float o[3], const float d[3], float offset, float dt) const {
         const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
-        const __m256 s = _mm256_mul_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(float(i0)), lane),
-                                                     _mm256_set1_ps(offset)),
-                                       _mm256_set1_ps(dt));
+        const __m256 s = _mm256_mul_ps(
+            _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(float(i0)), lane), _mm256_set1_ps(offset)),
+            _mm256_set1_ps(dt));
         __m256 x = _mm256_fmadd_ps(_mm256_set1_ps(d[0]), s, _mm256_set1_ps(o[0]));
         __m256 y = _mm256_fmadd_ps(_mm256_set1_ps(d[1]), s, _mm256_set1_ps(o[1]));
         __m256 z = _mm256_fmadd_ps(_mm256_set1_ps(d[2]), s, _mm256_set1_ps(o[2]));
@@ -165,7 +177,8 @@ public:
         const __m256 fx = _mm256_sub_ps(x, _mm256_cvtepi32_ps(i));
         const __m256 fy = _mm256_sub_ps(y, _mm256_cvtepi32_ps(j));
         const __m256 fz = _mm256_sub_ps(z, _mm256_cvtepi32_ps(k));
-        __m256i base = _mm256_add_epi32(i, _mm256_add_epi32(_mm256_mullo_epi32(j, sy_), _mm256_mullo_epi32(k, sz_)));
+        __m256i base = _mm256_add_epi32(
+            i, _mm256_add_epi32(_mm256_mullo_epi32(j, sy_), _mm256_mullo_epi32(k, sz_)));
         if (bricked_) {
             constexpr int shift = BrickedVoxels::kShift;
             const __m256i bricks = _mm256_add_epi32(
@@ -175,7 +188,8 @@ public:
             base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
         }
         auto row = [&](int rowOffset) {
-            const __m256i g = _mm256_i32gather_epi32(data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
+            const __m256i g = _mm256_i32gather_epi32(
+                data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
             __m256i lo, hi;
             if constexpr (std::is_same_v<T, std::int16_t>) {
                 lo = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);

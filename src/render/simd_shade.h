@@ -37,7 +37,8 @@ template <class T>
 class SimdShader {
 public:
     // Reads the voxels where the filter does (its layout and base indices).
-    SimdShader(const SimdFilter<T>& filter, const Vec3i& dims, const SimdShading& s) : data_(filter.data()), s_(s) {
+    SimdShader(const SimdFilter<T>& filter, const Vec3i& dims, const SimdShading& s)
+        : data_(filter.data()), s_(s) {
         sy_ = filter.rowStride();
         sz_ = filter.sliceStride();
         // gradientIndexShared's interior: one voxel from every face.
@@ -48,30 +49,40 @@ public:
 
     // Fills rgba for the lanes of l; false (nothing done) when a lane of `mask` lies within a
     // voxel of the border, where the scalar kernel's clamped gradient applies.
-    bool shade(const SimdLanes& l, int mask, const float light[3], float weightScale, SimdRgba& rgba) const {
+    bool shade(const SimdLanes& l,
+               int mask,
+               const float light[3],
+               float weightScale,
+               SimdRgba& rgba) const {
         const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
-        __m256 inside = _mm256_and_ps(_mm256_cmp_ps(l.x, one, _CMP_GE_OQ), _mm256_cmp_ps(l.x, limit_[0], _CMP_LT_OQ));
+        __m256 inside = _mm256_and_ps(_mm256_cmp_ps(l.x, one, _CMP_GE_OQ),
+                                      _mm256_cmp_ps(l.x, limit_[0], _CMP_LT_OQ));
         inside = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(l.y, one, _CMP_GE_OQ),
                                                      _mm256_cmp_ps(l.y, limit_[1], _CMP_LT_OQ)));
         inside = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(l.z, one, _CMP_GE_OQ),
                                                      _mm256_cmp_ps(l.z, limit_[2], _CMP_LT_OQ)));
-        if ((_mm256_movemask_ps(inside) & mask) != mask) return false;
+        if ((_mm256_movemask_ps(inside) & mask) != mask)
+            return false;
         // Lanes not in the mask read the first masked lane's voxels: no reads outside the
         // volume and no cache lines fetched for samples nobody needs.
         const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
-        const __m256i wanted = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(mask), bit), bit);
+        const __m256i wanted =
+            _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(mask), bit), bit);
         SimdLanes safe = l;
-        safe.base = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(l.base, _mm256_set1_epi32(__builtin_ctz(unsigned(mask)))),
-                                       l.base, wanted);
+        safe.base = _mm256_blendv_epi8(
+            _mm256_permutevar8x32_epi32(l.base, _mm256_set1_epi32(__builtin_ctz(unsigned(mask)))),
+            l.base, wanted);
 
         // Classification: the LutClassifier's linear interpolation between entries.
-        __m256 t = _mm256_mul_ps(_mm256_sub_ps(l.value, _mm256_set1_ps(s_.lower)), _mm256_set1_ps(s_.invBin));
+        __m256 t = _mm256_mul_ps(_mm256_sub_ps(l.value, _mm256_set1_ps(s_.lower)),
+                                 _mm256_set1_ps(s_.invBin));
         t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(s_.last));  // NaN reads entry 0
         const __m256i ti = _mm256_cvttps_epi32(t);
         const __m256 f = _mm256_sub_ps(t, _mm256_cvtepi32_ps(ti));
         auto lerp = [&](const float* table, __m256i index, int next) {
             const __m256 a = _mm256_i32gather_ps(table, index, 4);
-            const __m256 b = _mm256_i32gather_ps(table, _mm256_add_epi32(index, _mm256_set1_epi32(next)), 4);
+            const __m256 b =
+                _mm256_i32gather_ps(table, _mm256_add_epi32(index, _mm256_set1_epi32(next)), 4);
             return _mm256_fmadd_ps(f, _mm256_sub_ps(b, a), a);
         };
         const __m256 alpha = lerp(s_.alpha, ti, 1);
@@ -103,7 +114,8 @@ public:
         for (int lane : {0, 3, 7}) {
             for (int offset : {-sz_, sy_ - sz_, 2 * sz_, sy_ + 2 * sz_}) {
                 const std::intptr_t at = 2 * (std::intptr_t(base[lane]) - 1 + offset);
-                _mm_prefetch(reinterpret_cast<const char*>(voxels + std::uintptr_t(at)), _MM_HINT_T0);
+                _mm_prefetch(reinterpret_cast<const char*>(voxels + std::uintptr_t(at)),
+                             _MM_HINT_T0);
             }
         }
     }
@@ -112,18 +124,21 @@ private:
     static __m256 toFloat(__m256i v) { return _mm256_cvtepi32_ps(v); }
     // The low and high 16-bit halves of 32-bit lanes, widened.
     static __m256 low16(__m256i v) {
-        if constexpr (std::is_same_v<T, std::int16_t>) return toFloat(_mm256_srai_epi32(_mm256_slli_epi32(v, 16), 16));
+        if constexpr (std::is_same_v<T, std::int16_t>)
+            return toFloat(_mm256_srai_epi32(_mm256_slli_epi32(v, 16), 16));
         return toFloat(_mm256_and_si256(v, _mm256_set1_epi32(0xFFFF)));
     }
     static __m256 high16(__m256i v) {
-        if constexpr (std::is_same_v<T, std::int16_t>) return toFloat(_mm256_srai_epi32(v, 16));
+        if constexpr (std::is_same_v<T, std::int16_t>)
+            return toFloat(_mm256_srai_epi32(v, 16));
         return toFloat(_mm256_srli_epi32(v, 16));
     }
 
     // Voxels x = i, i + 1 of the row at base + offset.
     void pairRow(__m256i base, int offset, __m256& v0, __m256& v1) const {
-        const __m256i w = _mm256_i32gather_epi32(reinterpret_cast<const int*>(data_),
-                                                 _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
+        const __m256i w =
+            _mm256_i32gather_epi32(reinterpret_cast<const int*>(data_),
+                                   _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
         v0 = low16(w);
         v1 = high16(w);
     }
@@ -137,8 +152,10 @@ private:
         // Each 64-bit lane holds two 32-bit pairs (x-1, x) and (x+1, x+2): sort them into a
         // vector of first pairs and one of second pairs, lanes 0..7.
         const __m256i order = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-        const __m256i a = _mm256_permutevar8x32_epi32(lo, order), b = _mm256_permutevar8x32_epi32(hi, order);
-        const __m256i first = _mm256_permute2x128_si256(a, b, 0x20), second = _mm256_permute2x128_si256(a, b, 0x31);
+        const __m256i a = _mm256_permutevar8x32_epi32(lo, order),
+                      b = _mm256_permutevar8x32_epi32(hi, order);
+        const __m256i first = _mm256_permute2x128_si256(a, b, 0x20),
+                      second = _mm256_permute2x128_si256(a, b, 0x31);
         e[0] = low16(first);
         e[1] = high16(first);
         e[2] = low16(second);
@@ -153,7 +170,9 @@ private:
             for (int dy = 0; dy < 2; ++dy) quadRow(l.base, dy * sy + dz * sz, core[dz][dy]);
         }
         // Per corner row (dy, dz): the differences at x = i and x = i + 1, then along x.
-        auto alongX = [&](__m256 d0, __m256 d1) { return _mm256_fmadd_ps(l.fx, _mm256_sub_ps(d1, d0), d0); };
+        auto alongX = [&](__m256 d0, __m256 d1) {
+            return _mm256_fmadd_ps(l.fx, _mm256_sub_ps(d1, d0), d0);
+        };
         __m256 gx[2][2], gy[2][2], gz[2][2];
         for (int dz = 0; dz < 2; ++dz) {
             for (int dy = 0; dy < 2; ++dy) {
@@ -166,42 +185,53 @@ private:
             __m256 m0, m1, p0, p1;
             pairRow(l.base, -sy + dz * sz, m0, m1);
             pairRow(l.base, 2 * sy + dz * sz, p0, p1);
-            gy[dz][0] = alongX(_mm256_sub_ps(core[dz][1][1], m0), _mm256_sub_ps(core[dz][1][2], m1));
-            gy[dz][1] = alongX(_mm256_sub_ps(p0, core[dz][0][1]), _mm256_sub_ps(p1, core[dz][0][2]));
+            gy[dz][0] =
+                alongX(_mm256_sub_ps(core[dz][1][1], m0), _mm256_sub_ps(core[dz][1][2], m1));
+            gy[dz][1] =
+                alongX(_mm256_sub_ps(p0, core[dz][0][1]), _mm256_sub_ps(p1, core[dz][0][2]));
         }
         for (int dy = 0; dy < 2; ++dy) {
             // z differences: slices k+1 - k-1 (dz = 0) and k+2 - k (dz = 1).
             __m256 m0, m1, p0, p1;
             pairRow(l.base, dy * sy - sz, m0, m1);
             pairRow(l.base, dy * sy + 2 * sz, p0, p1);
-            gz[0][dy] = alongX(_mm256_sub_ps(core[1][dy][1], m0), _mm256_sub_ps(core[1][dy][2], m1));
-            gz[1][dy] = alongX(_mm256_sub_ps(p0, core[0][dy][1]), _mm256_sub_ps(p1, core[0][dy][2]));
+            gz[0][dy] =
+                alongX(_mm256_sub_ps(core[1][dy][1], m0), _mm256_sub_ps(core[1][dy][2], m1));
+            gz[1][dy] =
+                alongX(_mm256_sub_ps(p0, core[0][dy][1]), _mm256_sub_ps(p1, core[0][dy][2]));
         }
         auto alongYz = [&](const __m256 c[2][2]) {
             const __m256 c0 = _mm256_fmadd_ps(l.fy, _mm256_sub_ps(c[0][1], c[0][0]), c[0][0]);
             const __m256 c1 = _mm256_fmadd_ps(l.fy, _mm256_sub_ps(c[1][1], c[1][0]), c[1][0]);
-            return _mm256_mul_ps(_mm256_fmadd_ps(l.fz, _mm256_sub_ps(c1, c0), c0), _mm256_set1_ps(0.5f));
+            return _mm256_mul_ps(_mm256_fmadd_ps(l.fz, _mm256_sub_ps(c1, c0), c0),
+                                 _mm256_set1_ps(0.5f));
         };
         gi = {alongYz(gx), alongYz(gy), alongYz(gz)};
     }
 
     // The scalar shadeWith: two-sided Blinn-Phong with a headlight, faded in with |gradient|.
-    void shadeLanes(const Lanes3& gi, const float light[3], float weightScale, __m256& r, __m256& g,
+    void shadeLanes(const Lanes3& gi,
+                    const float light[3],
+                    float weightScale,
+                    __m256& r,
+                    __m256& g,
                     __m256& b) const {
         const auto& m = s_.gradientWorldFromIndex;
         __m256 gw[3];
         for (int row = 0; row < 3; ++row) {
-            gw[row] = _mm256_fmadd_ps(_mm256_set1_ps(m[row][0]), gi.x,
-                                      _mm256_fmadd_ps(_mm256_set1_ps(m[row][1]), gi.y,
-                                                      _mm256_mul_ps(_mm256_set1_ps(m[row][2]), gi.z)));
+            gw[row] =
+                _mm256_fmadd_ps(_mm256_set1_ps(m[row][0]), gi.x,
+                                _mm256_fmadd_ps(_mm256_set1_ps(m[row][1]), gi.y,
+                                                _mm256_mul_ps(_mm256_set1_ps(m[row][2]), gi.z)));
         }
         const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-        const __m256 gm = _mm256_sqrt_ps(
-            _mm256_fmadd_ps(gw[0], gw[0], _mm256_fmadd_ps(gw[1], gw[1], _mm256_mul_ps(gw[2], gw[2]))));
+        const __m256 gm = _mm256_sqrt_ps(_mm256_fmadd_ps(
+            gw[0], gw[0], _mm256_fmadd_ps(gw[1], gw[1], _mm256_mul_ps(gw[2], gw[2]))));
         const __m256 w = _mm256_min_ps(one, _mm256_mul_ps(gm, _mm256_set1_ps(weightScale)));
-        const __m256 dl = _mm256_fmadd_ps(gw[0], _mm256_set1_ps(light[0]),
-                                          _mm256_fmadd_ps(gw[1], _mm256_set1_ps(light[1]),
-                                                          _mm256_mul_ps(gw[2], _mm256_set1_ps(light[2]))));
+        const __m256 dl =
+            _mm256_fmadd_ps(gw[0], _mm256_set1_ps(light[0]),
+                            _mm256_fmadd_ps(gw[1], _mm256_set1_ps(light[1]),
+                                            _mm256_mul_ps(gw[2], _mm256_set1_ps(light[2]))));
         const __m256 absDl = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), dl);
         const __m256 positive = _mm256_cmp_ps(gm, zero, _CMP_GT_OQ);
         const __m256 ndl = _mm256_and_ps(positive, _mm256_div_ps(absDl, gm));
@@ -211,13 +241,16 @@ private:
         // ndl^power from the table, linear in between.
         const float n = float(s_.specularTableSize);
         const __m256 t = _mm256_mul_ps(_mm256_min_ps(ndl, one), _mm256_set1_ps(n));
-        const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(t), _mm256_set1_epi32(s_.specularTableSize - 1));
+        const __m256i i =
+            _mm256_min_epi32(_mm256_cvttps_epi32(t), _mm256_set1_epi32(s_.specularTableSize - 1));
         const __m256 f = _mm256_sub_ps(t, _mm256_cvtepi32_ps(i));
         const __m256 e0 = _mm256_i32gather_ps(s_.specularTable, i, 4);
-        const __m256 e1 = _mm256_i32gather_ps(s_.specularTable, _mm256_add_epi32(i, _mm256_set1_epi32(1)), 4);
+        const __m256 e1 =
+            _mm256_i32gather_ps(s_.specularTable, _mm256_add_epi32(i, _mm256_set1_epi32(1)), 4);
         const __m256 power = _mm256_fmadd_ps(f, _mm256_sub_ps(e1, e0), e0);
         const __m256 lit = _mm256_cmp_ps(ndl, zero, _CMP_GT_OQ);
-        const __m256 spec = _mm256_and_ps(lit, _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(s_.specular), w), power));
+        const __m256 spec =
+            _mm256_and_ps(lit, _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(s_.specular), w), power));
         r = _mm256_fmadd_ps(r, diffuse, spec);
         g = _mm256_fmadd_ps(g, diffuse, spec);
         b = _mm256_fmadd_ps(b, diffuse, spec);

@@ -18,11 +18,11 @@
 //    fan around it instead, as marching cubes 33 does for its interior cases.
 #include "case_table.h"
 
-#include <functional>
-#include <optional>
-
 #include <lucent/core/check.h>
 #include <lucent/core/math.h>
+
+#include <functional>
+#include <optional>
 
 namespace lucent::surface::detail {
 
@@ -40,7 +40,9 @@ const std::array<Face, 6> kFaces{{{{0, 2, 6, 4}, {-1, 0, 0}},
                                   {{0, 1, 3, 2}, {0, 0, -1}},
                                   {{4, 5, 7, 6}, {0, 0, 1}}}};
 
-Vec3d cornerPos(int c) { return {double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)}; }
+Vec3d cornerPos(int c) {
+    return {double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)};
+}
 
 int edgeOf(int a, int b) {
     for (int e = 0; e < 12; ++e) {
@@ -53,7 +55,9 @@ int edgeOf(int a, int b) {
     return -1;
 }
 
-Vec3d edgeMid(int e) { return (cornerPos(kEdgeCorners[e][0]) + cornerPos(kEdgeCorners[e][1])) * 0.5; }
+Vec3d edgeMid(int e) {
+    return (cornerPos(kEdgeCorners[e][0]) + cornerPos(kEdgeCorners[e][1])) * 0.5;
+}
 
 bool edgeOnFace(int e, const Face& f) {
     int hits = 0;
@@ -63,7 +67,8 @@ bool edgeOnFace(int e, const Face& f) {
 
 bool shareFace(int a, int b) {
     for (const Face& f : kFaces) {
-        if (edgeOnFace(a, f) && edgeOnFace(b, f)) return true;
+        if (edgeOnFace(a, f) && edgeOnFace(b, f))
+            return true;
     }
     return false;
 }
@@ -71,22 +76,28 @@ bool shareFace(int a, int b) {
 // Adds segment p-q oriented along g x n.
 void addSegment(std::array<int, 12>& next, int p, int q, const Vec3d& g, const Vec3d& n) {
     const Vec3d t = cross(g, n);
-    if (dot(edgeMid(q) - edgeMid(p), t) < 0) std::swap(p, q);
+    if (dot(edgeMid(q) - edgeMid(p), t) < 0)
+        std::swap(p, q);
     LUCENT_CHECK(next[p] < 0);
     next[p] = q;
 }
 
 // Triangulates loop[i..j] (i-j a loop edge or allowed diagonal) with triangles (i, k, j).
-bool triangulate(const std::vector<int>& loop, int i, int j,
+bool triangulate(const std::vector<int>& loop,
+                 int i,
+                 int j,
                  std::vector<std::array<std::uint8_t, 3>>& out) {
-    if (j - i < 2) return true;
+    if (j - i < 2)
+        return true;
     const std::size_t mark = out.size();
     for (int k = j - 1; k > i; --k) {
         const bool ikOk = k == i + 1 || !shareFace(loop[i], loop[k]);
         const bool kjOk = j == k + 1 || !shareFace(loop[k], loop[j]);
-        if (!ikOk || !kjOk) continue;
+        if (!ikOk || !kjOk)
+            continue;
         out.push_back({std::uint8_t(loop[i]), std::uint8_t(loop[k]), std::uint8_t(loop[j])});
-        if (triangulate(loop, i, k, out) && triangulate(loop, k, j, out)) return true;
+        if (triangulate(loop, i, k, out) && triangulate(loop, k, j, out))
+            return true;
         out.resize(mark);
     }
     return false;
@@ -118,7 +129,8 @@ void buildSubCase(int caseIndex, const CellCase& cell, unsigned joinBits, CaseTa
             const Vec3d g = outside / double(4 - nIn) - in / double(nIn);
             int p = -1, q = -1;
             for (int m = 0; m < 4; ++m) {
-                if (crossing[m] < 0) continue;
+                if (crossing[m] < 0)
+                    continue;
                 (p < 0 ? p : q) = crossing[m];
             }
             addSegment(next, p, q, g, f.normal);
@@ -141,7 +153,8 @@ void buildSubCase(int caseIndex, const CellCase& cell, unsigned joinBits, CaseTa
             // Cut off each corner of the kind that stays separated.
             for (int m = 0; m < 4; ++m) {
                 const int c = f.corners[m];
-                if (inside(c) == joined) continue;  // joined: cut off outside corners
+                if (inside(c) == joined)
+                    continue;  // joined: cut off outside corners
                 const int p = crossing[(m + 3) % 4], q = crossing[m];
                 const Vec3d mid = (edgeMid(p) + edgeMid(q)) * 0.5;
                 const Vec3d g = inside(c) ? mid - cornerPos(c) : cornerPos(c) - mid;
@@ -154,7 +167,8 @@ void buildSubCase(int caseIndex, const CellCase& cell, unsigned joinBits, CaseTa
     sub.firstCentre = static_cast<std::uint32_t>(table.centres.size());
     std::array<bool, 12> used{};
     for (int start = 0; start < 12; ++start) {
-        if (next[start] < 0 || used[start]) continue;
+        if (next[start] < 0 || used[start])
+            continue;
         std::vector<int> loop;
         int e = start;
         while (!used[e]) {
@@ -172,7 +186,8 @@ void buildSubCase(int caseIndex, const CellCase& cell, unsigned joinBits, CaseTa
             for (int v : loop) centre.edges[centre.size++] = std::uint8_t(v);
             const auto c = std::uint8_t(kCentre + sub.centreCount++);
             for (std::size_t m = 0; m < loop.size(); ++m) {
-                table.triangles.push_back({c, std::uint8_t(loop[m]), std::uint8_t(loop[(m + 1) % loop.size()])});
+                table.triangles.push_back(
+                    {c, std::uint8_t(loop[m]), std::uint8_t(loop[(m + 1) % loop.size()])});
             }
             table.centres.push_back(centre);
             LUCENT_CHECK(sub.centreCount <= 4);

@@ -11,17 +11,17 @@ namespace lucent::surface::detail {
 // Corner c of a cell sits at (c & 1, (c >> 1) & 1, (c >> 2) & 1) in index units.
 // Edges 0-3 run along x, 4-7 along y, 8-11 along z.
 inline constexpr std::array<std::array<int, 2>, 12> kEdgeCorners{{{0, 1},
-                                                                   {2, 3},
-                                                                   {4, 5},
-                                                                   {6, 7},
-                                                                   {0, 2},
-                                                                   {1, 3},
-                                                                   {4, 6},
-                                                                   {5, 7},
-                                                                   {0, 4},
-                                                                   {1, 5},
-                                                                   {2, 6},
-                                                                   {3, 7}}};
+                                                                  {2, 3},
+                                                                  {4, 5},
+                                                                  {6, 7},
+                                                                  {0, 2},
+                                                                  {1, 3},
+                                                                  {4, 6},
+                                                                  {5, 7},
+                                                                  {0, 4},
+                                                                  {1, 5},
+                                                                  {2, 6},
+                                                                  {3, 7}}};
 
 struct AmbiguousFace {
     // Corners in cyclic order, c[0] and c[2] inside: the face joins its inside corners

@@ -3,19 +3,19 @@
 // gives every crossed grid edge its vertex number, and vertices and triangles are then
 // written without any shared state. Work is split over k layers; the output order is
 // (k, j, i) whatever the thread count.
+#include <lucent/surface/isosurface.h>
+#include <lucent/volume/sampling.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <type_traits>
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
-
-#include <lucent/surface/isosurface.h>
-#include <lucent/volume/sampling.h>
 
 #include "case_table.h"
 
@@ -60,8 +60,10 @@ Span spanOf(const std::array<const RowInfo*, N>& rows, std::int64_t nx) {
         sameLeft = sameLeft && rows[r]->left == rows[0]->left;
         sameRight = sameRight && rows[r]->right == rows[0]->right;
     }
-    if (!sameLeft) lo = 0;
-    if (!sameRight) hi = nx - 1;
+    if (!sameLeft)
+        lo = 0;
+    if (!sameRight)
+        hi = nx - 1;
     return {lo, hi};
 }
 
@@ -72,11 +74,15 @@ std::uint64_t load8(const std::uint8_t* p) {
 }
 
 // True if voxels [0, 8] of the four rows all have the same mask (0 or 1).
-bool uniform8(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, const std::uint8_t* d) {
+bool uniform8(const std::uint8_t* a,
+              const std::uint8_t* b,
+              const std::uint8_t* c,
+              const std::uint8_t* d) {
     const std::uint64_t w = load8(a);
-    if (w != 0 && w != 0x0101010101010101ull) return false;
-    return a[8] == a[0] && load8(b) == w && b[8] == a[0] && load8(c) == w && c[8] == a[0] && load8(d) == w &&
-           d[8] == a[0];
+    if (w != 0 && w != 0x0101010101010101ull)
+        return false;
+    return a[8] == a[0] && load8(b) == w && b[8] == a[0] && load8(c) == w && c[8] == a[0] &&
+           load8(d) == w && d[8] == a[0];
 }
 
 std::uint32_t countDiff(const std::uint8_t* a, const std::uint8_t* b, Span s) {
@@ -102,17 +108,24 @@ public:
         const int threads = options_.threads;
         // The mask and the per-row tables come first; refuse before touching them if even
         // they do not fit.
-        const std::uint64_t fixedBytes = std::uint64_t(nx_ * ny_ * nz_) + std::uint64_t(ny_ * nz_) * kRowBytes;
-        if (options_.maxBytes > 0 && fixedBytes > options_.maxBytes) return tooLarge(0, 0, fixedBytes);
+        const std::uint64_t fixedBytes =
+            std::uint64_t(nx_ * ny_ * nz_) + std::uint64_t(ny_ * nz_) * kRowBytes;
+        if (options_.maxBytes > 0 && fixedBytes > options_.maxBytes)
+            return tooLarge(0, 0, fixedBytes);
         mask_.reset(new std::uint8_t[std::size_t(nx_ * ny_ * nz_)]);  // every byte is written
         rows_.resize(std::size_t(ny_ * nz_));
         counts_.resize(rows_.size());
         std::atomic<bool> anyInside{false}, anyOutside{false};
-        parallelFor(nz_, [&](std::int64_t k) { classifySlice(k, anyInside, anyOutside); }, threads);
-        if (!anyInside || !anyOutside) return noSurfaceError();
-        if (!report(0.15)) return cancelled();
-        parallelFor(nz_, [&](std::int64_t k) { countSlice(k); }, threads);
-        if (!report(0.25)) return cancelled();
+        parallelFor(
+            nz_, [&](std::int64_t k) { classifySlice(k, anyInside, anyOutside); }, threads);
+        if (!anyInside || !anyOutside)
+            return noSurfaceError();
+        if (!report(0.15))
+            return cancelled();
+        parallelFor(
+            nz_, [&](std::int64_t k) { countSlice(k); }, threads);
+        if (!report(0.25))
+            return cancelled();
 
         // Prefix sum in (k, j) order: the first vertex number of every row.
         rowBase_.resize(rows_.size());
@@ -121,13 +134,15 @@ public:
             rowBase_[r] = static_cast<std::uint32_t>(total);
             total += std::uint64_t(counts_[r].x) + counts_[r].y + counts_[r].z;
             if (total >= kCentreFlag) {
-                return makeError(ErrorCode::TooLarge, "isosurface would have more than 2^31 vertices");
+                return makeError(ErrorCode::TooLarge,
+                                 "isosurface would have more than 2^31 vertices");
             }
         }
         // Marching cubes makes about two triangles per vertex (Euler's formula for a closed
         // surface); refuse now, before any of the mesh exists, when that estimate does not fit.
         const std::uint64_t vertexBytes = total * (options_.normals ? 24 : 12);
-        if (options_.maxBytes > 0 && fixedBytes + peakBytes(vertexBytes, 2 * total) > options_.maxBytes) {
+        if (options_.maxBytes > 0 &&
+            fixedBytes + peakBytes(vertexBytes, 2 * total) > options_.maxBytes) {
             return tooLarge(total, 2 * total, fixedBytes + peakBytes(vertexBytes, 2 * total));
         }
         Mesh mesh;
@@ -151,14 +166,17 @@ public:
                 [&](std::int64_t n) {
                     const std::int64_t k = k0 + n;
                     writeVertices(k);
-                    if (k + 1 < nz_) writeTriangles(k, layers[std::size_t(k)]);
+                    if (k + 1 < nz_)
+                        writeTriangles(k, layers[std::size_t(k)]);
                 },
                 threads);
-            if (!report(0.25 + 0.7 * double(c + 1) / double(chunks))) return cancelled();
+            if (!report(0.25 + 0.7 * double(c + 1) / double(chunks)))
+                return cancelled();
             if (options_.maxBytes > 0) {
                 // The real count so far, extrapolated over the layers still to come.
                 std::uint64_t triangles = 0;
-                for (std::int64_t k = 0; k < k1; ++k) triangles += layers[std::size_t(k)].indices.size() / 3;
+                for (std::int64_t k = 0; k < k1; ++k)
+                    triangles += layers[std::size_t(k)].indices.size() / 3;
                 const std::uint64_t expected = triangles * std::uint64_t(nz_) / std::uint64_t(k1);
                 if (fixedBytes + peakBytes(vertexBytes, triangles) > options_.maxBytes) {
                     return tooLarge(total, expected, fixedBytes + peakBytes(vertexBytes, expected));
@@ -184,7 +202,8 @@ public:
         }
         mesh.indices.resize(indexCount);
         mesh.positions.resize(total + centreCount);
-        if (options_.normals) mesh.normals.resize(total + centreCount);
+        if (options_.normals)
+            mesh.normals.resize(total + centreCount);
         parallelFor(
             std::int64_t(layers.size()),
             [&](std::int64_t l) {
@@ -209,7 +228,8 @@ public:
 
 private:
     // RowInfo, RowCounts and the row's first vertex number.
-    static constexpr std::uint64_t kRowBytes = sizeof(RowInfo) + sizeof(RowCounts) + sizeof(std::uint32_t);
+    static constexpr std::uint64_t kRowBytes =
+        sizeof(RowInfo) + sizeof(RowCounts) + sizeof(std::uint32_t);
     // While the layers are merged their triangles exist twice, in the mesh and in the layers'
     // vectors, whose capacity may be twice their size (measured on a noise volume: 131 MB
     // peak RSS for 1.3 M vertices and 2.9 M triangles, this estimate 137 MB).
@@ -219,20 +239,25 @@ private:
     Error tooLarge(std::uint64_t vertices, std::uint64_t triangles, std::uint64_t bytes) const {
         char msg[300];
         if (triangles == 0) {
-            std::snprintf(msg, sizeof msg, "isosurface extraction needs %llu MiB for its voxel mask, over the memory "
-                          "limit of %llu MiB", (unsigned long long)(bytes >> 20),
-                          (unsigned long long)(options_.maxBytes >> 20));
+            std::snprintf(
+                msg, sizeof msg,
+                "isosurface extraction needs %llu MiB for its voxel mask, over the memory "
+                "limit of %llu MiB",
+                (unsigned long long)(bytes >> 20), (unsigned long long)(options_.maxBytes >> 20));
             return makeError(ErrorCode::TooLarge, msg);
         }
-        std::snprintf(msg, sizeof msg,
-                      "the isosurface would need about %.3g triangles (%.3g vertices) and %llu MiB, over the "
-                      "memory limit of %llu MiB",
-                      double(triangles), double(vertices), (unsigned long long)(bytes >> 20),
-                      (unsigned long long)(options_.maxBytes >> 20));
+        std::snprintf(
+            msg, sizeof msg,
+            "the isosurface would need about %.3g triangles (%.3g vertices) and %llu MiB, over the "
+            "memory limit of %llu MiB",
+            double(triangles), double(vertices), (unsigned long long)(bytes >> 20),
+            (unsigned long long)(options_.maxBytes >> 20));
         return makeError(ErrorCode::TooLarge, msg);
     }
     bool report(double fraction) const { return !options_.progress || options_.progress(fraction); }
-    static Error cancelled() { return makeError(ErrorCode::Cancelled, "isosurface extraction cancelled"); }
+    static Error cancelled() {
+        return makeError(ErrorCode::Cancelled, "isosurface extraction cancelled");
+    }
 
     std::int64_t rowIndex(std::int64_t j, std::int64_t k) const { return j + ny_ * k; }
     const std::uint8_t* maskRow(std::int64_t j, std::int64_t k) const {
@@ -272,7 +297,9 @@ private:
         return count;
     }
 
-    void classifySlice(std::int64_t k, std::atomic<bool>& anyInside, std::atomic<bool>& anyOutside) {
+    void classifySlice(std::int64_t k,
+                       std::atomic<bool>& anyInside,
+                       std::atomic<bool>& anyOutside) {
         bool sliceInside = false, sliceOutside = false;
         for (std::int64_t j = 0; j < ny_; ++j) {
             const T* src = data_ + nx_ * rowIndex(j, k);
@@ -293,8 +320,10 @@ private:
             row.first = std::int32_t(first);
             row.last = std::int32_t(last);
         }
-        if (sliceInside) anyInside = true;
-        if (sliceOutside) anyOutside = true;
+        if (sliceInside)
+            anyInside = true;
+        if (sliceOutside)
+            anyOutside = true;
     }
 
     void countSlice(std::int64_t k) {
@@ -310,11 +339,13 @@ private:
                 for (std::int64_t i = lo; i <= hi; ++i) c.x += m[i] != m[i + 1] ? 1u : 0u;
             }
             if (j + 1 < ny_) {
-                const std::array<const RowInfo*, 2> pair{&row, &rows_[std::size_t(rowIndex(j + 1, k))]};
+                const std::array<const RowInfo*, 2> pair{&row,
+                                                         &rows_[std::size_t(rowIndex(j + 1, k))]};
                 c.y = countDiff(m, maskRow(j + 1, k), spanOf(pair, nx_));
             }
             if (k + 1 < nz_) {
-                const std::array<const RowInfo*, 2> pair{&row, &rows_[std::size_t(rowIndex(j, k + 1))]};
+                const std::array<const RowInfo*, 2> pair{&row,
+                                                         &rows_[std::size_t(rowIndex(j, k + 1))]};
                 c.z = countDiff(m, maskRow(j, k + 1), spanOf(pair, nx_));
             }
         }
@@ -325,8 +356,10 @@ private:
         const std::int64_t sy = nx_, sz = nx_ * ny_;
         const T* p = data_ + i + sy * j + sz * k;
         const auto diff = [p](std::int64_t a, std::int64_t n, std::int64_t stride) {
-            if (a > 0 && a + 1 < n) return 0.5 * (double(p[stride]) - double(p[-stride]));
-            if (a > 0) return double(p[0]) - double(p[-stride]);
+            if (a > 0 && a + 1 < n)
+                return 0.5 * (double(p[stride]) - double(p[-stride]));
+            if (a > 0)
+                return double(p[0]) - double(p[-stride]);
             return double(p[stride]) - double(p[0]);
         };
         return {diff(i, nx_, 1), diff(j, ny_, sy), diff(k, nz_, sz)};
@@ -334,14 +367,20 @@ private:
 
     // The crossing on the edge from voxel (i, j, k) along `axis`: index position and
     // index-space gradient (interpolated between the edge's ends).
-    void crossing(std::int64_t i, std::int64_t j, std::int64_t k, int axis, Vec3d& pIndex, Vec3d& gIndex) const {
+    void crossing(std::int64_t i,
+                  std::int64_t j,
+                  std::int64_t k,
+                  int axis,
+                  Vec3d& pIndex,
+                  Vec3d& gIndex) const {
         std::int64_t i1 = i, j1 = j, k1 = k;
         (axis == 0 ? i1 : axis == 1 ? j1 : k1) += 1;
         const double v0 = value(i, j, k), v1 = value(i1, j1, k1);
         const double t = std::clamp((iso_ - v0) / (v1 - v0), 0.0, 1.0);
         pIndex = {double(i), double(j), double(k)};
         pIndex[axis] += t;
-        if (options_.normals) gIndex = gradientIndex(i, j, k) * (1 - t) + gradientIndex(i1, j1, k1) * t;
+        if (options_.normals)
+            gIndex = gradientIndex(i, j, k) * (1 - t) + gradientIndex(i1, j1, k1) * t;
     }
 
     static Vec3d mul(const Mat3& m, const Vec3d& v) {
@@ -363,11 +402,15 @@ private:
         Vec3d p, g;
         crossing(i, j, k, axis, p, g);
         mesh_->positions[id] = worldPosition(p);
-        if (options_.normals) mesh_->normals[id] = worldNormal(g);
+        if (options_.normals)
+            mesh_->normals[id] = worldNormal(g);
     }
 
     // A centre vertex: the mean of its loop's crossings in cell (i, j, k).
-    void emitCentre(const detail::CentreLoop& loop, std::int64_t i, std::int64_t j, std::int64_t k,
+    void emitCentre(const detail::CentreLoop& loop,
+                    std::int64_t i,
+                    std::int64_t j,
+                    std::int64_t k,
                     LayerOutput& out) const {
         Vec3d pSum{0, 0, 0}, gSum{0, 0, 0};
         for (int m = 0; m < loop.size; ++m) {
@@ -379,7 +422,8 @@ private:
             gSum += g;
         }
         out.centrePositions.push_back(worldPosition(pSum / double(loop.size)));
-        if (options_.normals) out.centreNormals.push_back(worldNormal(gSum));
+        if (options_.normals)
+            out.centreNormals.push_back(worldNormal(gSum));
     }
 
     void writeVertices(std::int64_t k) {
@@ -394,25 +438,30 @@ private:
                 const std::int64_t hi = std::min<std::int64_t>(row.last, nx_ - 2);
                 for (std::int64_t i = lo; i <= hi; ++i) {
                     while (i + 8 <= hi && load8(m + i) == load8(m + i + 1)) i += 8;
-                    if (m[i] != m[i + 1]) emitVertex(id++, i, j, k, 0);
+                    if (m[i] != m[i + 1])
+                        emitVertex(id++, i, j, k, 0);
                 }
             }
             if (c.y > 0) {
                 const std::uint8_t* m1 = maskRow(j + 1, k);
-                const std::array<const RowInfo*, 2> pair{&row, &rows_[std::size_t(rowIndex(j + 1, k))]};
+                const std::array<const RowInfo*, 2> pair{&row,
+                                                         &rows_[std::size_t(rowIndex(j + 1, k))]};
                 const Span s = spanOf(pair, nx_);
                 for (std::int64_t i = s.lo; i <= s.hi; ++i) {
                     while (i + 8 <= s.hi && load8(m + i) == load8(m1 + i)) i += 8;
-                    if (m[i] != m1[i]) emitVertex(id++, i, j, k, 1);
+                    if (m[i] != m1[i])
+                        emitVertex(id++, i, j, k, 1);
                 }
             }
             if (c.z > 0) {
                 const std::uint8_t* m1 = maskRow(j, k + 1);
-                const std::array<const RowInfo*, 2> pair{&row, &rows_[std::size_t(rowIndex(j, k + 1))]};
+                const std::array<const RowInfo*, 2> pair{&row,
+                                                         &rows_[std::size_t(rowIndex(j, k + 1))]};
                 const Span s = spanOf(pair, nx_);
                 for (std::int64_t i = s.lo; i <= s.hi; ++i) {
                     while (i + 8 <= s.hi && load8(m + i) == load8(m1 + i)) i += 8;
-                    if (m[i] != m1[i]) emitVertex(id++, i, j, k, 2);
+                    if (m[i] != m1[i])
+                        emitVertex(id++, i, j, k, 2);
                 }
             }
         }
@@ -429,12 +478,14 @@ private:
         out.reserve(layerVertices * 6 + 64);
         const auto& table = caseTable();
         for (std::int64_t j = 0; j + 1 < ny_; ++j) {
-            const std::array<std::int64_t, 4> r{rowIndex(j, k), rowIndex(j + 1, k), rowIndex(j, k + 1),
-                                                rowIndex(j + 1, k + 1)};
-            const std::array<const RowInfo*, 4> info{&rows_[std::size_t(r[0])], &rows_[std::size_t(r[1])],
-                                                     &rows_[std::size_t(r[2])], &rows_[std::size_t(r[3])]};
+            const std::array<std::int64_t, 4> r{rowIndex(j, k), rowIndex(j + 1, k),
+                                                rowIndex(j, k + 1), rowIndex(j + 1, k + 1)};
+            const std::array<const RowInfo*, 4> info{
+                &rows_[std::size_t(r[0])], &rows_[std::size_t(r[1])], &rows_[std::size_t(r[2])],
+                &rows_[std::size_t(r[3])]};
             const Span s = spanOf(info, nx_);
-            if (s.lo > s.hi) continue;
+            if (s.lo > s.hi)
+                continue;
             const std::int64_t i0 = std::max<std::int64_t>(s.lo - 1, 0);
             const std::int64_t i1 = std::min<std::int64_t>(s.hi, nx_ - 2);
             const std::uint8_t* m0 = maskRow(j, k);
@@ -479,15 +530,18 @@ private:
                     for (int a = 0; a < cell.ambiguousCount; ++a) {
                         const auto& corners = cell.ambiguous[a].corners;
                         const auto f = [&](int c) {
-                            return value(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) - iso_;
+                            return value(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) -
+                                   iso_;
                         };
-                        if (f(corners[0]) * f(corners[2]) >= f(corners[1]) * f(corners[3])) sub |= 1u << a;
+                        if (f(corners[0]) * f(corners[2]) >= f(corners[1]) * f(corners[3]))
+                            sub |= 1u << a;
                     }
                     const detail::SubCase& sc = table.subCases[cell.firstSub + sub];
                     for (int c = 0; c < sc.centreCount; ++c) {
                         e[std::size_t(detail::kCentre + c)] =
                             kCentreFlag | static_cast<std::uint32_t>(layer.centrePositions.size());
-                        emitCentre(table.centres[sc.firstCentre + std::uint32_t(c)], i, j, k, layer);
+                        emitCentre(table.centres[sc.firstCentre + std::uint32_t(c)], i, j, k,
+                                   layer);
                     }
                     for (int t = 0; t < sc.triangleCount; ++t) {
                         const auto& tri = table.triangles[sc.firstTriangle + std::uint32_t(t)];
@@ -540,12 +594,14 @@ Error Extractor<T>::noSurfaceError() const {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::int64_t n = 0; n < nx_ * ny_ * nz_; ++n) {
         const double v = double(data_[n]);
-        if (std::isnan(v)) continue;
+        if (std::isnan(v))
+            continue;
         lo = std::min(lo, v);
         hi = std::max(hi, v);
     }
     char text[200];
-    std::snprintf(text, sizeof text, "iso value %g is outside the data range (%g, %g]: no surface", iso_, lo, hi);
+    std::snprintf(text, sizeof text, "iso value %g is outside the data range (%g, %g]: no surface",
+                  iso_, lo, hi);
     return makeError(ErrorCode::InvalidArgument, text);
 }
 
@@ -555,8 +611,9 @@ Result<Mesh> extractIsosurface(const Volume& volume, const IsosurfaceOptions& op
     const Vec3i d = volume.dims();
     if (d.x < 2 || d.y < 2 || d.z < 2) {
         return makeError(ErrorCode::InvalidArgument,
-                         "isosurface needs at least 2 voxels along every axis, got " + std::to_string(d.x) +
-                             "x" + std::to_string(d.y) + "x" + std::to_string(d.z));
+                         "isosurface needs at least 2 voxels along every axis, got " +
+                             std::to_string(d.x) + "x" + std::to_string(d.y) + "x" +
+                             std::to_string(d.z));
     }
     if (d.x > std::numeric_limits<std::int32_t>::max() - 2) {
         return makeError(ErrorCode::TooLarge, "volume rows are too long for isosurface extraction");

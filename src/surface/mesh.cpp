@@ -1,14 +1,16 @@
+#include <lucent/surface/mesh.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <vector>
-
-#include <lucent/surface/mesh.h>
 
 namespace lucent::surface {
 
 namespace {
 
-Vec3d toD(const Vec3f& v) { return {double(v.x), double(v.y), double(v.z)}; }
+Vec3d toD(const Vec3f& v) {
+    return {double(v.x), double(v.y), double(v.z)};
+}
 
 }  // namespace
 
@@ -24,7 +26,8 @@ double surfaceArea(const Mesh& mesh) {
 }
 
 double signedVolume(const Mesh& mesh) {
-    if (mesh.positions.empty()) return 0;
+    if (mesh.positions.empty())
+        return 0;
     // Tetrahedra from a point near the mesh (its first vertex) keep the sum well conditioned
     // for meshes far from the world origin (CT tables sit hundreds of mm away).
     const Vec3d o = toD(mesh.positions[0]);
@@ -60,7 +63,8 @@ MeshMetrics measureMesh(const Mesh& mesh) {
         std::sort(targets.begin() + offsets[v], targets.begin() + offsets[v + 1]);
     }
     const auto countOf = [&](std::uint32_t from, std::uint32_t to) {
-        const auto begin = targets.begin() + offsets[from], end = targets.begin() + offsets[from + 1];
+        const auto begin = targets.begin() + offsets[from],
+                   end = targets.begin() + offsets[from + 1];
         const auto range = std::equal_range(begin, end, to);
         return std::int64_t(range.second - range.first);
     };
@@ -73,11 +77,15 @@ MeshMetrics measureMesh(const Mesh& mesh) {
             const std::int64_t forward = q - p;
             p = q;
             const std::int64_t reverse = countOf(b, a);
-            if (forward != 1 || reverse != 1) oriented = false;
-            if (a > b && reverse > 0) continue;  // counted from b
+            if (forward != 1 || reverse != 1)
+                oriented = false;
+            if (a > b && reverse > 0)
+                continue;  // counted from b
             const std::int64_t total = forward + reverse;
-            if (total == 1) ++m.boundaryEdges;
-            if (total > 2) ++m.nonManifoldEdges;
+            if (total == 1)
+                ++m.boundaryEdges;
+            if (total > 2)
+                ++m.nonManifoldEdges;
         }
     }
     m.closed = !mesh.indices.empty() && m.boundaryEdges == 0 && m.nonManifoldEdges == 0;
@@ -88,7 +96,8 @@ MeshMetrics measureMesh(const Mesh& mesh) {
 void recomputeNormals(Mesh& mesh) {
     std::vector<Vec3d> sum(mesh.positions.size(), Vec3d{0, 0, 0});
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        const std::uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
+        const std::uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1],
+                            i2 = mesh.indices[t + 2];
         const Vec3d a = toD(mesh.positions[i0]);
         const Vec3d n = cross(toD(mesh.positions[i1]) - a, toD(mesh.positions[i2]) - a);
         sum[i0] += n;

@@ -1,13 +1,13 @@
+#include <lucent/core/parallel.h>
+#include <lucent/surface/mesh_processing.h>
+#include <meshoptimizer.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <meshoptimizer.h>
 #include <numeric>
 #include <string>
 #include <vector>
-
-#include <lucent/core/parallel.h>
-#include <lucent/surface/mesh_processing.h>
 
 namespace lucent::surface {
 
@@ -51,13 +51,17 @@ Adjacency buildAdjacency(const Mesh& mesh) {
     return adj;
 }
 
-void laplacianStep(const Adjacency& adj, const std::vector<Vec3d>& in, std::vector<Vec3d>& out, double factor) {
+void laplacianStep(const Adjacency& adj,
+                   const std::vector<Vec3d>& in,
+                   std::vector<Vec3d>& out,
+                   double factor) {
     const std::int64_t n = std::int64_t(in.size());
     const std::int64_t chunk = 65536;
     parallelFor((n + chunk - 1) / chunk, [&](std::int64_t c) {
         const std::int64_t end = std::min(n, (c + 1) * chunk);
         for (std::int64_t v = c * chunk; v < end; ++v) {
-            const std::uint32_t b = adj.offsets[std::size_t(v)], e = adj.offsets[std::size_t(v) + 1];
+            const std::uint32_t b = adj.offsets[std::size_t(v)],
+                                e = adj.offsets[std::size_t(v) + 1];
             if (b == e) {
                 out[std::size_t(v)] = in[std::size_t(v)];
                 continue;
@@ -76,15 +80,18 @@ Result<void> smoothTaubin(Mesh& mesh, const SmoothOptions& options) {
     if (options.iterations < 0) {
         return makeError(ErrorCode::InvalidArgument, "smoothing iterations must be >= 0");
     }
-    if (!(options.lambda > 0 && options.lambda < 1) || !(options.mu < -options.lambda && options.mu > -1)) {
+    if (!(options.lambda > 0 && options.lambda < 1) ||
+        !(options.mu < -options.lambda && options.mu > -1)) {
         return makeError(ErrorCode::InvalidArgument,
                          "Taubin smoothing needs 0 < lambda < 1 and -1 < mu < -lambda");
     }
-    if (options.iterations == 0 || mesh.empty()) return {};
+    if (options.iterations == 0 || mesh.empty())
+        return {};
     const Adjacency adj = buildAdjacency(mesh);
     std::vector<Vec3d> a(mesh.positions.size()), b(mesh.positions.size());
     for (std::size_t v = 0; v < a.size(); ++v) {
-        a[v] = {double(mesh.positions[v].x), double(mesh.positions[v].y), double(mesh.positions[v].z)};
+        a[v] = {double(mesh.positions[v].x), double(mesh.positions[v].y),
+                double(mesh.positions[v].z)};
     }
     for (int it = 0; it < options.iterations; ++it) {
         laplacianStep(adj, a, b, options.lambda);
@@ -102,7 +109,8 @@ Result<void> decimate(Mesh& mesh, double fraction) {
         return makeError(ErrorCode::InvalidArgument,
                          "decimation fraction must be in (0, 1], got " + std::to_string(fraction));
     }
-    if (fraction == 1 || mesh.empty()) return {};
+    if (fraction == 1 || mesh.empty())
+        return {};
     const std::size_t target = std::max<std::size_t>(
         1, static_cast<std::size_t>(std::llround(double(mesh.triangleCount()) * fraction)));
     std::vector<std::uint32_t> out(mesh.indices.size());
@@ -110,9 +118,9 @@ Result<void> decimate(Mesh& mesh, double fraction) {
     // triangle count decides, and meshoptimizer collapses the cheapest edges first.
     const float targetError = 1.0f;
     float resultError = 0;
-    const std::size_t count =
-        meshopt_simplify(out.data(), mesh.indices.data(), mesh.indices.size(), &mesh.positions[0].x,
-                         mesh.positions.size(), sizeof(Vec3f), target * 3, targetError, 0, &resultError);
+    const std::size_t count = meshopt_simplify(
+        out.data(), mesh.indices.data(), mesh.indices.size(), &mesh.positions[0].x,
+        mesh.positions.size(), sizeof(Vec3f), target * 3, targetError, 0, &resultError);
     out.resize(count);
     mesh.indices = std::move(out);
     compactVertices(mesh);
@@ -124,21 +132,25 @@ void compactVertices(Mesh& mesh) {
     std::vector<std::uint32_t> remap(mesh.positions.size(), kUnused);
     std::uint32_t next = 0;
     for (std::uint32_t& v : mesh.indices) {
-        if (remap[v] == kUnused) remap[v] = next++;
+        if (remap[v] == kUnused)
+            remap[v] = next++;
         v = remap[v];
     }
     std::vector<Vec3f> positions(next), normals(mesh.normals.empty() ? 0 : next);
     for (std::size_t v = 0; v < remap.size(); ++v) {
-        if (remap[v] == kUnused) continue;
+        if (remap[v] == kUnused)
+            continue;
         positions[remap[v]] = mesh.positions[v];
-        if (!normals.empty()) normals[remap[v]] = mesh.normals[v];
+        if (!normals.empty())
+            normals[remap[v]] = mesh.normals[v];
     }
     mesh.positions = std::move(positions);
     mesh.normals = std::move(normals);
 }
 
 void keepLargestComponent(Mesh& mesh) {
-    if (mesh.empty()) return;
+    if (mesh.empty())
+        return;
     std::vector<std::uint32_t> parent(mesh.positions.size());
     std::iota(parent.begin(), parent.end(), 0u);
     const auto find = [&](std::uint32_t v) {
@@ -151,7 +163,8 @@ void keepLargestComponent(Mesh& mesh) {
     const auto unite = [&](std::uint32_t a, std::uint32_t b) {
         a = find(a);
         b = find(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        if (a != b)
+            parent[std::max(a, b)] = std::min(a, b);
     };
     const std::size_t nTri = mesh.triangleCount();
     for (std::size_t t = 0; t < nTri; ++t) {
@@ -166,7 +179,8 @@ void keepLargestComponent(Mesh& mesh) {
         std::uint32_t(std::max_element(triangles.begin(), triangles.end()) - triangles.begin());
     std::size_t write = 0;
     for (std::size_t t = 0; t < nTri; ++t) {
-        if (find(mesh.indices[3 * t]) != best) continue;
+        if (find(mesh.indices[3 * t]) != best)
+            continue;
         for (int c = 0; c < 3; ++c) mesh.indices[write++] = mesh.indices[3 * t + std::size_t(c)];
     }
     mesh.indices.resize(write);
@@ -183,13 +197,16 @@ std::uint64_t processingBytes(const Mesh& mesh, bool largest, bool smooth, bool 
     // measureMesh's directed-edge lists (every `lucent surface` run measures its mesh).
     std::uint64_t need = 8 * v + 4 * i;
     // Parent and per-vertex triangle counts, then compactVertices' remap and new arrays.
-    if (largest) need = std::max(need, 8 * v + 28 * v);
+    if (largest)
+        need = std::max(need, 8 * v + 28 * v);
     // buildAdjacency: two neighbour entries per index, offsets, fill, new offsets; two Vec3d
     // arrays; then recomputeNormals' accumulators.
-    if (smooth) need = std::max(need, 8 * i + 12 * v + 48 * v);
+    if (smooth)
+        need = std::max(need, 8 * i + 12 * v + 48 * v);
     // The output indices, meshoptimizer's per-vertex tables (quadrics, remaps, positions) and
     // per-edge collapse lists, then compactVertices.
-    if (decimate) need = std::max(need, 4 * i + 96 * v + 40 * i);
+    if (decimate)
+        need = std::max(need, 4 * i + 96 * v + 40 * i);
     return need;
 }
 

@@ -1,5 +1,7 @@
 // Binary STL, binary little-endian PLY and OBJ, written through a temporary file that is
 // renamed into place only once everything was written and flushed.
+#include <lucent/io/file_util.h>
+#include <lucent/surface/mesh_writers.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,20 +11,18 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
+#include <optional>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
-
-#include <lucent/io/file_util.h>
-#include <lucent/surface/mesh_writers.h>
-#include <optional>
-#include <span>
 
 namespace lucent::surface {
 
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "mesh writers assume a little-endian host");
+static_assert(std::endian::native == std::endian::little,
+              "mesh writers assume a little-endian host");
 
 // Buffers small writes in front of io::AtomicFile (temporary + rename for a regular file,
 // in place for a device or FIFO, every write checked).
@@ -45,7 +45,8 @@ public:
     void write(const void* data, std::size_t bytes) {
         const auto* p = static_cast<const char*>(data);
         buffer_.insert(buffer_.end(), p, p + bytes);
-        if (buffer_.size() >= kBufferBytes) flush();
+        if (buffer_.size() >= kBufferBytes)
+            flush();
     }
     void write(std::string_view text) { write(text.data(), text.size()); }
     template <class T>
@@ -64,7 +65,8 @@ private:
     static constexpr std::size_t kBufferBytes = 1 << 20;
 
     void flush() {
-        if (!buffer_.empty()) file_->write(std::as_bytes(std::span(buffer_.data(), buffer_.size())));
+        if (!buffer_.empty())
+            file_->write(std::as_bytes(std::span(buffer_.data(), buffer_.size())));
         buffer_.clear();
     }
 
@@ -75,17 +77,20 @@ private:
 };
 
 Result<void> checkMesh(const Mesh& mesh, const std::filesystem::path& path) {
-    if (mesh.empty()) return makeError(ErrorCode::InvalidArgument, "refusing to write an empty mesh", path);
+    if (mesh.empty())
+        return makeError(ErrorCode::InvalidArgument, "refusing to write an empty mesh", path);
     if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) {
-        return makeError(ErrorCode::Internal, "mesh has " + std::to_string(mesh.normals.size()) +
-                                                  " normals for " + std::to_string(mesh.positions.size()) +
-                                                  " vertices",
+        return makeError(ErrorCode::Internal,
+                         "mesh has " + std::to_string(mesh.normals.size()) + " normals for " +
+                             std::to_string(mesh.positions.size()) + " vertices",
                          path);
     }
     return {};
 }
 
-Vec3f faceNormal(const Vec3f& a, const Vec3f& b, const Vec3f& c) { return normalize(cross(b - a, c - a)); }
+Vec3f faceNormal(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+    return normalize(cross(b - a, c - a));
+}
 
 // One OBJ line assembled in a fixed buffer (no allocation per line).
 class Line {
@@ -111,10 +116,14 @@ private:
 
 std::optional<MeshFormat> meshFormatFromPath(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == ".stl") return MeshFormat::Stl;
-    if (ext == ".ply") return MeshFormat::Ply;
-    if (ext == ".obj") return MeshFormat::Obj;
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".stl")
+        return MeshFormat::Stl;
+    if (ext == ".ply")
+        return MeshFormat::Ply;
+    if (ext == ".obj")
+        return MeshFormat::Obj;
     return std::nullopt;
 }
 
@@ -124,7 +133,8 @@ Result<void> writeStl(const Mesh& mesh, const std::filesystem::path& path) {
         return makeError(ErrorCode::TooLarge, "binary STL holds at most 2^32-1 triangles", path);
     }
     AtomicWriter out(path);
-    if (!out.opened()) return out.openError();
+    if (!out.opened())
+        return out.openError();
     char header[80] = {};
     std::snprintf(header, sizeof header, "lucent binary STL, LPS/RAS millimetres");
     out.write(header, sizeof header);
@@ -145,17 +155,21 @@ Result<void> writePly(const Mesh& mesh, const std::filesystem::path& path) {
     LUCENT_TRY(checkMesh(mesh, path));
     const bool normals = !mesh.normals.empty();
     AtomicWriter out(path);
-    if (!out.opened()) return out.openError();
-    std::string header = "ply\nformat binary_little_endian 1.0\ncomment lucent isosurface, millimetres\n";
+    if (!out.opened())
+        return out.openError();
+    std::string header =
+        "ply\nformat binary_little_endian 1.0\ncomment lucent isosurface, millimetres\n";
     header += "element vertex " + std::to_string(mesh.vertexCount()) + "\n";
     header += "property float x\nproperty float y\nproperty float z\n";
-    if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
+    if (normals)
+        header += "property float nx\nproperty float ny\nproperty float nz\n";
     header += "element face " + std::to_string(mesh.triangleCount()) + "\n";
     header += "property list uchar uint vertex_indices\nend_header\n";
     out.write(header);
     for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
         out.writePod(mesh.positions[v]);
-        if (normals) out.writePod(mesh.normals[v]);
+        if (normals)
+            out.writePod(mesh.normals[v]);
     }
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
         out.writePod(std::uint8_t(3));
@@ -168,7 +182,8 @@ Result<void> writeObj(const Mesh& mesh, const std::filesystem::path& path) {
     LUCENT_TRY(checkMesh(mesh, path));
     const bool normals = !mesh.normals.empty();
     AtomicWriter out(path);
-    if (!out.opened()) return out.openError();
+    if (!out.opened())
+        return out.openError();
     out.write("# lucent isosurface, millimetres\n");
     Line line;
     const auto vector = [&](std::string_view tag, const Vec3f& v) {
@@ -208,13 +223,17 @@ Result<void> writeMesh(const Mesh& mesh, const std::filesystem::path& path) {
     const auto format = meshFormatFromPath(path);
     if (!format) {
         return makeError(ErrorCode::InvalidArgument,
-                         "unknown mesh extension '" + path.extension().string() + "' (expected .stl, .ply or .obj)",
+                         "unknown mesh extension '" + path.extension().string() +
+                             "' (expected .stl, .ply or .obj)",
                          path);
     }
     switch (*format) {
-        case MeshFormat::Stl: return writeStl(mesh, path);
-        case MeshFormat::Ply: return writePly(mesh, path);
-        case MeshFormat::Obj: break;
+        case MeshFormat::Stl:
+            return writeStl(mesh, path);
+        case MeshFormat::Ply:
+            return writePly(mesh, path);
+        case MeshFormat::Obj:
+            break;
     }
     return writeObj(mesh, path);
 }

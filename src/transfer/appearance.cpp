@@ -1,13 +1,14 @@
-#include <algorithm>
-#include <array>
-#include <cstdint>
-#include <cstdio>
-#include <cmath>
-#include <fstream>
-#include <limits>
 #include <lucent/core/text_file.h>
 #include <lucent/transfer/appearance.h>
 #include <lucent/transfer/lookup_table.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -51,13 +52,16 @@ public:
         for (int b = 0; b < kBuckets; ++b) {
             const double lower = double(b) / kBuckets;
             start_[std::size_t(b)] = static_cast<std::uint8_t>(
-                std::upper_bound(thresholds_.begin(), thresholds_.begin() + 255, lower) - thresholds_.begin());
+                std::upper_bound(thresholds_.begin(), thresholds_.begin() + 255, lower) -
+                thresholds_.begin());
         }
     }
 
     std::uint8_t operator()(double c) const {
-        if (!(c > 0)) return 0;  // NaN and negatives encode as 0
-        if (c >= 1.0) return 255;
+        if (!(c > 0))
+            return 0;  // NaN and negatives encode as 0
+        if (c >= 1.0)
+            return 255;
         const int bucket = static_cast<int>(c * kBuckets);
         std::size_t k = start_[std::size_t(bucket)];
         while (c >= thresholds_[k]) ++k;
@@ -69,7 +73,6 @@ private:
     std::array<double, 256> thresholds_{};
     std::array<std::uint8_t, kBuckets> start_{};
 };
-
 
 }  // namespace
 
@@ -89,7 +92,8 @@ void Appearance::shift(double dx) {
 }
 
 Appearance Appearance::resolvedFor(const ValueRange& range) const {
-    if (!relativeToRange) return *this;
+    if (!relativeToRange)
+        return *this;
     Appearance a = *this;
     a.relativeToRange = false;
     const double span = range.max > range.min ? range.max - range.min : 1.0;
@@ -104,7 +108,8 @@ Appearance Appearance::resolvedFor(const ValueRange& range) const {
     std::vector<PiecewiseFunction::Point> go;
     for (auto p : gradientOpacity.points()) go.push_back({p.x * span, p.y});
     a.gradientOpacity = PiecewiseFunction(go);
-    if (window) a.window = ValueInterval{map(window->lower), map(window->upper)};
+    if (window)
+        a.window = ValueInterval{map(window->lower), map(window->upper)};
     for (auto& iso : a.isosurfaces) iso.value = map(iso.value);
     return a;
 }
@@ -114,10 +119,12 @@ std::vector<ValueInterval> Appearance::visibleValueRanges() const {
 }
 
 ValueInterval Appearance::projectionWindow() const {
-    if (window) return *window;
+    if (window)
+        return *window;
     // From the first value with opacity > 0 to the first value reaching the maximum opacity.
     const auto& pts = scalarOpacity.points();
-    if (pts.empty()) return {0, 1};
+    if (pts.empty())
+        return {0, 1};
     double maxY = 0;
     for (auto p : pts) maxY = std::max(maxY, p.y);
     double lo = pts.front().x, hi = pts.back().x;
@@ -133,7 +140,8 @@ ValueInterval Appearance::projectionWindow() const {
             break;
         }
     }
-    if (!(hi > lo)) hi = lo + 1;
+    if (!(hi > lo))
+        hi = lo + 1;
     return {lo, hi};
 }
 
@@ -146,59 +154,74 @@ struct Parser {
     std::optional<Error> error;
 
     bool fail(const std::string& message) {
-        if (!error) error = makeError(ErrorCode::InvalidFormat, message, source);
+        if (!error)
+            error = makeError(ErrorCode::InvalidFormat, message, source);
         return false;
     }
     bool number(const json& j, const std::string& what, double& out) {
-        if (!j.is_number()) return fail(what + " must be a number");
+        if (!j.is_number())
+            return fail(what + " must be a number");
         out = j.get<double>();
-        if (!std::isfinite(out)) return fail(what + " must be finite");
+        if (!std::isfinite(out))
+            return fail(what + " must be finite");
         return true;
     }
     bool numberArray(const json& j, std::size_t n, const std::string& what, double* out) {
-        if (!j.is_array() || j.size() != n) return fail(what + " must be a list of " + std::to_string(n) + " numbers");
+        if (!j.is_array() || j.size() != n)
+            return fail(what + " must be a list of " + std::to_string(n) + " numbers");
         for (std::size_t i = 0; i < n; ++i) {
-            if (!number(j[i], what, out[i])) return false;
+            if (!number(j[i], what, out[i]))
+                return false;
         }
         return true;
     }
     bool unitColour(const std::array<double, 3>& rgb, const std::string& what) {
         for (double c : rgb) {
-            if (c < 0 || c > 1) return fail(what + " components must be in 0..1");
+            if (c < 0 || c > 1)
+                return fail(what + " components must be in 0..1");
         }
         return true;
     }
     // Points go in increasing order of value: the function would otherwise sort them and drop
     // repeated values without a word, which is not what the file says.
     bool increasing(const std::string& what, std::size_t index, double x, double previous) {
-        if (index == 0 || x > previous) return true;
+        if (index == 0 || x > previous)
+            return true;
         char at[160];
-        std::snprintf(at, sizeof at, " point %zu has value %g, not above the previous point's %g", index + 1, x,
-                      previous);
+        std::snprintf(at, sizeof at, " point %zu has value %g, not above the previous point's %g",
+                      index + 1, x, previous);
         return fail(what + at + " (points must be in increasing order of value)");
     }
     bool piecewise(const json& j, const std::string& what, PiecewiseFunction& out, bool unitY) {
-        if (!j.is_array()) return fail(what + " must be a list of [x, y] points");
+        if (!j.is_array())
+            return fail(what + " must be a list of [x, y] points");
         std::vector<PiecewiseFunction::Point> pts;
         for (const auto& p : j) {
             double xy[2];
-            if (!numberArray(p, 2, what + " point", xy)) return false;
-            if (unitY && (xy[1] < 0 || xy[1] > 1)) return fail(what + " values must be in 0..1");
-            if (!pts.empty() && !increasing(what, pts.size(), xy[0], pts.back().x)) return false;
+            if (!numberArray(p, 2, what + " point", xy))
+                return false;
+            if (unitY && (xy[1] < 0 || xy[1] > 1))
+                return fail(what + " values must be in 0..1");
+            if (!pts.empty() && !increasing(what, pts.size(), xy[0], pts.back().x))
+                return false;
             pts.push_back({xy[0], xy[1]});
         }
         out = PiecewiseFunction(pts);
         return true;
     }
     bool colour(const json& j, ColorTransferFunction& out) {
-        if (!j.is_array()) return fail("\"color\" must be a list of [x, r, g, b] points");
+        if (!j.is_array())
+            return fail("\"color\" must be a list of [x, r, g, b] points");
         std::vector<ColorTransferFunction::Point> pts;
         for (const auto& p : j) {
             double v[4];
-            if (!numberArray(p, 4, "\"color\" point", v)) return false;
+            if (!numberArray(p, 4, "\"color\" point", v))
+                return false;
             ColorTransferFunction::Point cp{v[0], {v[1], v[2], v[3]}};
-            if (!unitColour(cp.rgb, "\"color\"")) return false;
-            if (!pts.empty() && !increasing("\"color\"", pts.size(), cp.x, pts.back().x)) return false;
+            if (!unitColour(cp.rgb, "\"color\""))
+                return false;
+            if (!pts.empty() && !increasing("\"color\"", pts.size(), cp.x, pts.back().x))
+                return false;
             pts.push_back(cp);
         }
         out = ColorTransferFunction(pts);
@@ -213,8 +236,11 @@ const char* const kModes[] = {"", "composite", "mip", "minip", "average", "isosu
 Result<Appearance> appearanceFromJson(std::string_view text, const std::filesystem::path& source) {
     LUCENT_TRY(checkJsonText(text, source));
     const json j = json::parse(text.begin(), text.end(), nullptr, false);
-    if (j.is_discarded()) return makeError(ErrorCode::InvalidFormat, "not valid JSON", source);
-    if (!j.is_object()) return makeError(ErrorCode::InvalidFormat, "a transfer function must be a JSON object", source);
+    if (j.is_discarded())
+        return makeError(ErrorCode::InvalidFormat, "not valid JSON", source);
+    if (!j.is_object())
+        return makeError(ErrorCode::InvalidFormat, "a transfer function must be a JSON object",
+                         source);
     Parser p{source, {}};
     Appearance a;
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -225,13 +251,16 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
                 p.fail("\"" + key + "\" must be a string");
                 break;
             }
-            if (key == "name") a.name = v.get<std::string>();
-            if (key == "description") a.description = v.get<std::string>();
+            if (key == "name")
+                a.name = v.get<std::string>();
+            if (key == "description")
+                a.description = v.get<std::string>();
             if (key == "mode") {
                 a.defaultMode = v.get<std::string>();
-                if (std::find(std::begin(kModes), std::end(kModes), a.defaultMode) == std::end(kModes)) {
-                    p.fail("\"mode\" must be composite, mip, minip, average or isosurface, got '" + a.defaultMode +
-                           "'");
+                if (std::find(std::begin(kModes), std::end(kModes), a.defaultMode) ==
+                    std::end(kModes)) {
+                    p.fail("\"mode\" must be composite, mip, minip, average or isosurface, got '" +
+                           a.defaultMode + "'");
                 }
             }
         } else if (key == "units") {
@@ -280,7 +309,8 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
                                                               : nullptr;
                 if (!target) {
                     p.fail("unknown key \"shading." + s.key() + "\"");
-                } else if (p.number(s.value(), "\"shading." + s.key() + "\"", *target) && *target < 0) {
+                } else if (p.number(s.value(), "\"shading." + s.key() + "\"", *target) &&
+                           *target < 0) {
                     p.fail("\"shading." + s.key() + "\" must not be negative");
                 }
             }
@@ -296,10 +326,12 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
                     break;
                 }
                 p.number(s["value"], "isosurface \"value\"", iso.value);
-                if (s.contains("color") && p.numberArray(s["color"], 3, "isosurface \"color\"", iso.rgb.data())) {
+                if (s.contains("color") &&
+                    p.numberArray(s["color"], 3, "isosurface \"color\"", iso.rgb.data())) {
                     p.unitColour(iso.rgb, "isosurface \"color\"");
                 }
-                if (s.contains("opacity") && p.number(s["opacity"], "isosurface \"opacity\"", iso.opacity) &&
+                if (s.contains("opacity") &&
+                    p.number(s["opacity"], "isosurface \"opacity\"", iso.opacity) &&
                     (iso.opacity < 0 || iso.opacity > 1)) {
                     p.fail("isosurface \"opacity\" must be in 0..1");
                 }
@@ -308,24 +340,31 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
         } else {
             p.fail("unknown key \"" + key + "\"");
         }
-        if (p.error) break;
+        if (p.error)
+            break;
     }
-    if (!p.error && a.scalarOpacity.empty()) p.fail("\"scalarOpacity\" is required and must have points");
-    if (p.error) return *p.error;
+    if (!p.error && a.scalarOpacity.empty())
+        p.fail("\"scalarOpacity\" is required and must have points");
+    if (p.error)
+        return *p.error;
     return a;
 }
 
 Result<Appearance> loadAppearanceFile(const std::filesystem::path& path) {
     auto text = readTextFile(path, "transfer function file");
-    if (!text) return std::move(text).error();
+    if (!text)
+        return std::move(text).error();
     return appearanceFromJson(*text, path);
 }
 
 std::string appearanceToJson(const Appearance& a) {
     json j = json::object();
-    if (!a.name.empty()) j["name"] = a.name;
-    if (!a.description.empty()) j["description"] = a.description;
-    if (!a.defaultMode.empty()) j["mode"] = a.defaultMode;
+    if (!a.name.empty())
+        j["name"] = a.name;
+    if (!a.description.empty())
+        j["description"] = a.description;
+    if (!a.defaultMode.empty())
+        j["mode"] = a.defaultMode;
     j["units"] = a.relativeToRange ? "fraction" : "value";
     j["referenceStepMm"] = a.referenceStepMm;
     json op = json::array();
@@ -344,7 +383,8 @@ std::string appearanceToJson(const Appearance& a) {
                     {"diffuse", a.shading.diffuse},
                     {"specular", a.shading.specular},
                     {"specularPower", a.shading.specularPower}};
-    if (a.window) j["window"] = {a.window->lower, a.window->upper};
+    if (a.window)
+        j["window"] = {a.window->lower, a.window->upper};
     if (!a.isosurfaces.empty()) {
         json isos = json::array();
         for (const auto& iso : a.isosurfaces) {
@@ -365,7 +405,8 @@ BakedLookupTable BakedLookupTable::bake(const Appearance& a, double stepMm, int 
         lo = std::min(lo, a.color.minX());
         hi = std::max(hi, a.color.maxX());
     }
-    if (!(hi > lo)) hi = lo + 1;
+    if (!(hi > lo))
+        hi = lo + 1;
     t.lower_ = lo;
     t.upper_ = hi;
     t.invBin_ = float((size - 1) / (hi - lo));
@@ -374,7 +415,8 @@ BakedLookupTable BakedLookupTable::bake(const Appearance& a, double stepMm, int 
         const double v = lo + (hi - lo) * i / (size - 1);
         const auto c = a.color.evaluate(v);
         const double alpha = correctOpacity(a.scalarOpacity.evaluate(v), stepMm, a.referenceStepMm);
-        t.rgba_[static_cast<std::size_t>(i)] = {float(srgbToLinear(c[0])), float(srgbToLinear(c[1])),
+        t.rgba_[static_cast<std::size_t>(i)] = {float(srgbToLinear(c[0])),
+                                                float(srgbToLinear(c[1])),
                                                 float(srgbToLinear(c[2])), float(alpha)};
     }
     return t;

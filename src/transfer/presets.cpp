@@ -14,7 +14,8 @@ Result<Appearance> loadPreset(std::string_view name) {
         if (s.name == name) {
             auto a = appearanceFromJson(s.json, std::string("preset ") + std::string(name));
             // The embedded presets are tested to parse; a failure here is a bug.
-            if (!a) return makeError(ErrorCode::Internal, a.error().describe());
+            if (!a)
+                return makeError(ErrorCode::Internal, a.error().describe());
             return a;
         }
     }
@@ -25,9 +26,12 @@ Result<Appearance> loadPreset(std::string_view name) {
 }
 
 std::string presetForModality(std::string_view modality) {
-    if (modality == "CT") return "ct-skin-bone";
-    if (modality == "MR") return "mr-default";
-    if (modality == "US") return "us-fetal";
+    if (modality == "CT")
+        return "ct-skin-bone";
+    if (modality == "MR")
+        return "mr-default";
+    if (modality == "US")
+        return "us-fetal";
     return "generic";
 }
 

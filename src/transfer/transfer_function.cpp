@@ -1,13 +1,15 @@
+#include <lucent/transfer/transfer_function.h>
+
 #include <algorithm>
 #include <limits>
-#include <lucent/transfer/transfer_function.h>
 
 namespace lucent::transfer {
 
 namespace {
 template <class P>
 void sortPoints(std::vector<P>& points) {
-    std::stable_sort(points.begin(), points.end(), [](const P& a, const P& b) { return a.x < b.x; });
+    std::stable_sort(points.begin(), points.end(),
+                     [](const P& a, const P& b) { return a.x < b.x; });
     // Keep the last of equal x (a later point replaces an earlier one).
     std::vector<P> unique;
     for (const P& p : points) {
@@ -23,9 +25,9 @@ void sortPoints(std::vector<P>& points) {
 // Index of the first point with x > value (upper bound), for interpolation.
 template <class P>
 std::size_t upper(const std::vector<P>& points, double x) {
-    return static_cast<std::size_t>(
-        std::upper_bound(points.begin(), points.end(), x, [](double v, const P& p) { return v < p.x; }) -
-        points.begin());
+    return static_cast<std::size_t>(std::upper_bound(points.begin(), points.end(), x,
+                                                     [](double v, const P& p) { return v < p.x; }) -
+                                    points.begin());
 }
 }  // namespace
 
@@ -39,9 +41,12 @@ void PiecewiseFunction::addPoint(double x, double y) {
 }
 
 double PiecewiseFunction::evaluate(double x) const {
-    if (points_.empty()) return 0;
-    if (!(x > points_.front().x)) return points_.front().y;  // NaN clamps low
-    if (x >= points_.back().x) return points_.back().y;
+    if (points_.empty())
+        return 0;
+    if (!(x > points_.front().x))
+        return points_.front().y;  // NaN clamps low
+    if (x >= points_.back().x)
+        return points_.back().y;
     const std::size_t hi = upper(points_, x);
     const Point& a = points_[hi - 1];
     const Point& b = points_[hi];
@@ -49,12 +54,17 @@ double PiecewiseFunction::evaluate(double x) const {
     return a.y + t * (b.y - a.y);
 }
 
-double PiecewiseFunction::minX() const { return points_.empty() ? 0 : points_.front().x; }
-double PiecewiseFunction::maxX() const { return points_.empty() ? 0 : points_.back().x; }
+double PiecewiseFunction::minX() const {
+    return points_.empty() ? 0 : points_.front().x;
+}
+double PiecewiseFunction::maxX() const {
+    return points_.empty() ? 0 : points_.back().x;
+}
 
 std::vector<ValueInterval> PiecewiseFunction::positiveRanges() const {
     std::vector<ValueInterval> out;
-    if (points_.empty()) return out;
+    if (points_.empty())
+        return out;
     constexpr double kInf = std::numeric_limits<double>::infinity();
     auto add = [&](double lo, double hi) {
         if (!out.empty() && lo <= out.back().upper) {
@@ -63,15 +73,18 @@ std::vector<ValueInterval> PiecewiseFunction::positiveRanges() const {
             out.push_back({lo, hi});
         }
     };
-    if (points_.front().y > 0) add(-kInf, points_.front().x);
+    if (points_.front().y > 0)
+        add(-kInf, points_.front().x);
     for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
         const Point& a = points_[i];
         const Point& b = points_[i + 1];
         // A segment is positive on (a.x, b.x) except where it touches zero at an end; keep the
         // closed segment (conservative by at most the end point itself).
-        if (a.y > 0 || b.y > 0) add(a.x, b.x);
+        if (a.y > 0 || b.y > 0)
+            add(a.x, b.x);
     }
-    if (points_.back().y > 0) add(points_.back().x, kInf);
+    if (points_.back().y > 0)
+        add(points_.back().x, kInf);
     return out;
 }
 
@@ -79,7 +92,8 @@ void PiecewiseFunction::shift(double dx) {
     for (Point& p : points_) p.x += dx;
 }
 
-ColorTransferFunction::ColorTransferFunction(std::vector<Point> points) : points_(std::move(points)) {
+ColorTransferFunction::ColorTransferFunction(std::vector<Point> points)
+    : points_(std::move(points)) {
     sortPoints(points_);
 }
 
@@ -89,9 +103,12 @@ void ColorTransferFunction::addPoint(double x, double r, double g, double b) {
 }
 
 std::array<double, 3> ColorTransferFunction::evaluate(double x) const {
-    if (points_.empty()) return {1, 1, 1};
-    if (!(x > points_.front().x)) return points_.front().rgb;
-    if (x >= points_.back().x) return points_.back().rgb;
+    if (points_.empty())
+        return {1, 1, 1};
+    if (!(x > points_.front().x))
+        return points_.front().rgb;
+    if (x >= points_.back().x)
+        return points_.back().rgb;
     const std::size_t hi = upper(points_, x);
     const Point& a = points_[hi - 1];
     const Point& b = points_[hi];
@@ -100,8 +117,12 @@ std::array<double, 3> ColorTransferFunction::evaluate(double x) const {
             a.rgb[2] + t * (b.rgb[2] - a.rgb[2])};
 }
 
-double ColorTransferFunction::minX() const { return points_.empty() ? 0 : points_.front().x; }
-double ColorTransferFunction::maxX() const { return points_.empty() ? 0 : points_.back().x; }
+double ColorTransferFunction::minX() const {
+    return points_.empty() ? 0 : points_.front().x;
+}
+double ColorTransferFunction::maxX() const {
+    return points_.empty() ? 0 : points_.back().x;
+}
 
 void ColorTransferFunction::shift(double dx) {
     for (Point& p : points_) p.x += dx;

@@ -1,7 +1,8 @@
-#include <algorithm>
-#include <cmath>
 #include <lucent/core/parallel.h>
 #include <lucent/volume/phantom.h>
+
+#include <algorithm>
+#include <cmath>
 
 namespace lucent {
 
@@ -30,7 +31,8 @@ HeadShape headShape(const HeadPhantomOptions& o) {
 
 double ellipsoidRadius(const Vec3d& p, const Vec3d& c, const Vec3d& a) {
     const Vec3d d = p - c;
-    return std::sqrt((d.x / a.x) * (d.x / a.x) + (d.y / a.y) * (d.y / a.y) + (d.z / a.z) * (d.z / a.z));
+    return std::sqrt((d.x / a.x) * (d.x / a.x) + (d.y / a.y) * (d.y / a.y) +
+                     (d.z / a.z) * (d.z / a.z));
 }
 
 // Smooth blend across a boundary about two voxels wide (partial volume): with one voxel the
@@ -50,14 +52,17 @@ double headValue(const Vec3d& p, const HeadShape& h, double voxelMm) {
     const double rSkin = ellipsoidRadius(p, h.centre, a);
     // Neck: a cylinder below the head centre.
     const Vec3d d = p - h.centre;
-    const double neckR = std::sqrt((d.x / (0.55 * a.x)) * (d.x / (0.55 * a.x)) + (d.y / (0.6 * a.y)) * (d.y / (0.6 * a.y)));
+    const double neckR = std::sqrt((d.x / (0.55 * a.x)) * (d.x / (0.55 * a.x)) +
+                                   (d.y / (0.6 * a.y)) * (d.y / (0.6 * a.y)));
     const bool belowCentre = d.z < -0.5 * a.z;
 
     double skinDist = (rSkin - 1) * minAxis;
     skinDist = std::min(skinDist, (rNose - 1) * std::min({noseAxes.x, noseAxes.y, noseAxes.z}));
-    if (belowCentre) skinDist = std::min(skinDist, (neckR - 1) * 0.55 * a.x);
+    if (belowCentre)
+        skinDist = std::min(skinDist, (neckR - 1) * 0.55 * a.x);
     double v = blend(kSoftTissueHu, kAirHu, skinDist, voxelMm);
-    if (skinDist > voxelMm) return v;
+    if (skinDist > voxelMm)
+        return v;
 
     // Skull: a shell between 0.86 and 0.94 of the skin radius, open below the neck line.
     const double skullOuter = (rSkin - 0.94) * minAxis;
@@ -97,7 +102,8 @@ struct Marker {
 std::array<Marker, 3> markers(const HeadPhantomOptions& o) {
     const PhantomMarkers m = headPhantomMarkers(o);
     const double s = 2.5 * std::max({o.spacingMm.x, o.spacingMm.y, o.spacingMm.z});
-    return {Marker{m.leftMm, s, kPhantomLeftMarkerHu}, Marker{m.anteriorMm, s, kPhantomAnteriorMarkerHu},
+    return {Marker{m.leftMm, s, kPhantomLeftMarkerHu},
+            Marker{m.anteriorMm, s, kPhantomAnteriorMarkerHu},
             Marker{m.superiorMm, s, kPhantomSuperiorMarkerHu}};
 }
 
@@ -118,7 +124,8 @@ Result<Volume> makeHeadPhantom(const HeadPhantomOptions& o) {
     // Centre the volume on the world origin.
     g.originMm = cwiseMul(toDouble(o.dims) - Vec3d{1, 1, 1}, o.spacingMm) * -0.5;
     auto created = Volume::create(g, VoxelType::Int16);
-    if (!created) return created;
+    if (!created)
+        return created;
     Volume volume = std::move(created).value();
     volume.info().modality = "CT";
     volume.info().sourceFormat = "phantom";
@@ -166,7 +173,8 @@ std::optional<Vec3d> centroidOfValue(const Volume& volume, double value) {
             }
         }
     }
-    if (n == 0) return std::nullopt;
+    if (n == 0)
+        return std::nullopt;
     return volume.worldFromIndex().apply(sum / double(n));
 }
 

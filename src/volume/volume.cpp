@@ -1,34 +1,44 @@
+#include <lucent/volume/volume.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#include <lucent/volume/volume.h>
 
 namespace lucent {
 
 const char* toString(VoxelType type) {
     switch (type) {
-        case VoxelType::UInt8: return "uint8";
-        case VoxelType::Int16: return "int16";
-        case VoxelType::UInt16: return "uint16";
-        case VoxelType::Float32: return "float32";
+        case VoxelType::UInt8:
+            return "uint8";
+        case VoxelType::Int16:
+            return "int16";
+        case VoxelType::UInt16:
+            return "uint16";
+        case VoxelType::Float32:
+            return "float32";
     }
     return "unknown";
 }
 
 std::optional<VoxelType> voxelTypeFromString(std::string_view name) {
-    for (VoxelType t : {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32}) {
-        if (name == toString(t)) return t;
+    for (VoxelType t :
+         {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Float32}) {
+        if (name == toString(t))
+            return t;
     }
     return std::nullopt;
 }
 
 std::size_t bytesPerVoxel(VoxelType type) {
     switch (type) {
-        case VoxelType::UInt8: return 1;
+        case VoxelType::UInt8:
+            return 1;
         case VoxelType::Int16:
-        case VoxelType::UInt16: return 2;
-        case VoxelType::Float32: return 4;
+        case VoxelType::UInt16:
+            return 2;
+        case VoxelType::Float32:
+            return 4;
     }
     return 1;
 }
@@ -37,13 +47,16 @@ Affine3 VolumeGeometry::worldFromIndex() const {
     return {direction * Mat3::diagonal(spacingMm), originMm};
 }
 
-Affine3 VolumeGeometry::indexFromWorld() const { return worldFromIndex().inverse(); }
+Affine3 VolumeGeometry::indexFromWorld() const {
+    return worldFromIndex().inverse();
+}
 
 Box3 VolumeGeometry::worldBounds() const {
     const Affine3 w = worldFromIndex();
     Box3 box{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
     for (int c = 0; c < 8; ++c) {
-        const Vec3d corner{(c & 1) ? double(dims.x) - 0.5 : -0.5, (c & 2) ? double(dims.y) - 0.5 : -0.5,
+        const Vec3d corner{(c & 1) ? double(dims.x) - 0.5 : -0.5,
+                           (c & 2) ? double(dims.y) - 0.5 : -0.5,
                            (c & 4) ? double(dims.z) - 0.5 : -0.5};
         const Vec3d p = w.apply(corner);
         for (int a = 0; a < 3; ++a) {
@@ -63,7 +76,8 @@ std::string VolumeGeometry::orientationCode() const {
         const Vec3d d = direction.col(axis);
         int best = 0;
         for (int w = 1; w < 3; ++w) {
-            if (std::abs(d[w]) > std::abs(d[best])) best = w;
+            if (std::abs(d[w]) > std::abs(d[best]))
+                best = w;
         }
         code += d[best] >= 0 ? kPositive[best] : kNegative[best];
     }
@@ -71,7 +85,9 @@ std::string VolumeGeometry::orientationCode() const {
 }
 
 namespace {
-bool finite(const Vec3d& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Vec3d& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 std::string vecText(const Vec3d& v) {
     return std::to_string(v.x) + "," + std::to_string(v.y) + "," + std::to_string(v.z);
 }
@@ -80,15 +96,16 @@ std::string vecText(const Vec3d& v) {
 Result<void> VolumeGeometry::validate() const {
     if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
         return makeError(ErrorCode::InvalidFormat,
-                         "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                             std::to_string(dims.z) + " must all be positive");
+                         "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) +
+                             "x" + std::to_string(dims.z) + " must all be positive");
     }
     if (!finite(spacingMm) || spacingMm.x <= 0 || spacingMm.y <= 0 || spacingMm.z <= 0) {
         return makeError(ErrorCode::InvalidFormat,
                          "voxel spacing " + vecText(spacingMm) + " mm must be positive and finite");
     }
     if (!finite(originMm)) {
-        return makeError(ErrorCode::InvalidFormat, "origin " + vecText(originMm) + " is not finite");
+        return makeError(ErrorCode::InvalidFormat,
+                         "origin " + vecText(originMm) + " is not finite");
     }
     for (int c = 0; c < 3; ++c) {
         if (!finite(direction.col(c))) {
@@ -97,7 +114,8 @@ Result<void> VolumeGeometry::validate() const {
     }
     const double det = direction.determinant();
     if (!(std::abs(det) > 1e-6)) {
-        return makeError(ErrorCode::InvalidFormat, "direction matrix is singular (axes are parallel)");
+        return makeError(ErrorCode::InvalidFormat,
+                         "direction matrix is singular (axes are parallel)");
     }
     return {};
 }
@@ -105,8 +123,8 @@ Result<void> VolumeGeometry::validate() const {
 Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t maxBytes) {
     if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
         return makeError(ErrorCode::InvalidFormat,
-                         "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                             std::to_string(dims.z) + " must all be positive");
+                         "dimensions " + std::to_string(dims.x) + "x" + std::to_string(dims.y) +
+                             "x" + std::to_string(dims.z) + " must all be positive");
     }
     // Multiply in long double-free integer steps, checking for overflow against maxBytes.
     std::uint64_t bytes = bytesPerVoxel(type);
@@ -114,9 +132,9 @@ Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t ma
         const auto ud = static_cast<std::uint64_t>(d);
         if (bytes > maxBytes / ud) {
             return makeError(ErrorCode::TooLarge,
-                             "volume of " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                                 std::to_string(dims.z) + " " + toString(type) + " voxels exceeds the " +
-                                 std::to_string(maxBytes >> 20) +
+                             "volume of " + std::to_string(dims.x) + "x" + std::to_string(dims.y) +
+                                 "x" + std::to_string(dims.z) + " " + toString(type) +
+                                 " voxels exceeds the " + std::to_string(maxBytes >> 20) +
                                  " MiB memory limit (raise it with --max-memory)");
         }
         bytes *= ud;
@@ -124,7 +142,9 @@ Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t ma
     return {};
 }
 
-Result<Volume> Volume::create(const VolumeGeometry& geometry, VoxelType type, std::uint64_t maxBytes) {
+Result<Volume> Volume::create(const VolumeGeometry& geometry,
+                              VoxelType type,
+                              std::uint64_t maxBytes) {
     LUCENT_TRY(geometry.validate());
     LUCENT_TRY(checkVolumeSize(geometry.dims, type, maxBytes));
     Volume v;
@@ -161,12 +181,16 @@ ValueRange Volume::range() const {
             // NaN and +-inf are skipped: a range, window or background built from them is
             // not a number (slices of such float volumes used to fail).
             if constexpr (std::is_floating_point_v<std::remove_cvref_t<decltype(v)>>) {
-                if (!std::isfinite(d)) continue;
+                if (!std::isfinite(d))
+                    continue;
             }
-            if (d < lo) lo = d;
-            if (d > hi) hi = d;
+            if (d < lo)
+                lo = d;
+            if (d > hi)
+                hi = d;
         }
-        if (lo > hi) return ValueRange{0, 0};
+        if (lo > hi)
+            return ValueRange{0, 0};
         return ValueRange{lo, hi};
     });
 }
@@ -182,7 +206,8 @@ Histogram Volume::histogram(int nBins) const {
     visitVoxels(*this, [&](auto span) {
         for (auto v : span) {
             const double d = static_cast<double>(v);
-            if (!std::isfinite(d)) continue;  // outside range(), and inf has no bin
+            if (!std::isfinite(d))
+                continue;  // outside range(), and inf has no bin
             auto bin = static_cast<std::int64_t>((d - h.min) * scale);
             bin = std::clamp<std::int64_t>(bin, 0, nBins - 1);
             ++h.counts[static_cast<std::size_t>(bin)];

@@ -29,7 +29,8 @@ const std::filesystem::path& sandbox() {
     static const bool entered = [] {
         std::error_code ec;
         std::filesystem::current_path(dir.path, ec);
-        if (ec) std::abort();
+        if (ec)
+            std::abort();
         return true;
     }();
     (void)entered;
@@ -38,7 +39,8 @@ const std::filesystem::path& sandbox() {
 
 // Arguments that could name a file outside the sandbox.
 bool escapes(const std::string& arg) {
-    return (!arg.empty() && (arg.front() == '/' || arg.front() == '~')) || arg.find("..") != std::string::npos;
+    return (!arg.empty() && (arg.front() == '/' || arg.front() == '~')) ||
+           arg.find("..") != std::string::npos;
 }
 
 }  // namespace
@@ -56,10 +58,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             arg.push_back(char(data[i]));
         }
     }
-    if (size > 0) args.push_back(arg);
-    if (args.size() > 64) return 0;
+    if (size > 0)
+        args.push_back(arg);
+    if (args.size() > 64)
+        return 0;
     for (const auto& a : args) {
-        if (escapes(a)) return 0;
+        if (escapes(a))
+            return 0;
     }
 
     CLI::App app{"lucent"};
@@ -78,11 +83,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const CLI::ParseError&) {
         exitCode() = 1;
     }
-    if (exitCode() < 0 || exitCode() > 4) std::abort();
+    if (exitCode() < 0 || exitCode() > 4)
+        std::abort();
 
     std::error_code ec;
     if (!std::filesystem::is_empty(dir, ec) || ec) {
-        for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) std::filesystem::remove_all(entry, ec);
+        for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+            std::filesystem::remove_all(entry, ec);
         std::abort();  // a command that could load nothing wrote a file
     }
     return 0;

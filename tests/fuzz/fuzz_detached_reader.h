@@ -3,12 +3,12 @@
 // reader open an arbitrary file; maxBytes is small so that no input can allocate much.
 #pragma once
 
+#include <lucent/io/read_options.h>
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <lucent/io/read_options.h>
 #include <span>
 #include <string>
 

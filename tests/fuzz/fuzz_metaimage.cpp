@@ -6,7 +6,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const lucent::fuzz::EmptyDir dir("lucent-fuzz-metaimage-");
     return lucent::fuzz::fuzzDetachedReader(
-        data, size, dir, "fuzz.mhd", [](auto bytes) { return lucent::io::looksLikeMetaImage(bytes); },
+        data, size, dir, "fuzz.mhd",
+        [](auto bytes) { return lucent::io::looksLikeMetaImage(bytes); },
         [](auto bytes, const auto& options, const auto& path, bool confine) {
             return lucent::io::readMetaImageBytes(bytes, options, path, confine);
         });

@@ -3,12 +3,13 @@
 // (sceneToJson must read back: a saved scene has to reload) and render a tiny image from it.
 // The image is capped at 12x12 pixels and the sample distance at 0.05 mm or more, so that
 // no input makes one run slow (tiny steps are issue 12's known "--sample-distance" hang).
+#include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <lucent/render/render_options.h>
-#include <lucent/render/renderer.h>
 #include <memory>
 #include <string_view>
 
@@ -45,17 +46,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     // What --save-scene writes for an accepted scene must load and build again.
     auto reloaded = sceneFromJson(sceneToJson(*options, *setup), "round trip");
-    if (!reloaded) std::abort();
-    if (!buildScene(volume, *reloaded)) std::abort();
+    if (!reloaded)
+        std::abort();
+    if (!buildScene(volume, *reloaded))
+        std::abort();
 
     Scene scene = setup->scene;
     RenderParams params = setup->params;
     params.width = std::min(params.width, 12);
     params.height = std::min(params.height, 12);
     params.threads = 1;
-    if (scene.quality.sampleDistanceMm > 0) scene.quality.sampleDistanceMm = std::max(scene.quality.sampleDistanceMm, 0.05);
+    if (scene.quality.sampleDistanceMm > 0)
+        scene.quality.sampleDistanceMm = std::max(scene.quality.sampleDistanceMm, 0.05);
     params.reference = false;
     auto image = renderImage(scene, params);
-    if (image && image->image.rgba.size() != std::size_t(params.width) * std::size_t(params.height) * 4) std::abort();
+    if (image &&
+        image->image.rgba.size() != std::size_t(params.width) * std::size_t(params.height) * 4)
+        std::abort();
     return 0;
 }

@@ -2,16 +2,18 @@
 // and for what the renderer does with an accepted appearance: resolve fractions for a value
 // range, shift it, bake the lookup table and evaluate the functions. An accepted appearance
 // must survive appearanceToJson -> appearanceFromJson unchanged (the header promises it).
+#include <lucent/transfer/appearance.h>
+#include <lucent/transfer/lookup_table.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <lucent/transfer/appearance.h>
-#include <lucent/transfer/lookup_table.h>
 #include <string_view>
 
 namespace {
 
-void useLikeTheRenderer(const lucent::transfer::Appearance& parsed, const lucent::ValueRange& range) {
+void useLikeTheRenderer(const lucent::transfer::Appearance& parsed,
+                        const lucent::ValueRange& range) {
     using namespace lucent::transfer;
     Appearance a = parsed.resolvedFor(range);
     a.shift(-1024);
@@ -37,7 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return 0;
     }
     auto again = appearanceFromJson(appearanceToJson(*parsed), "round trip");
-    if (!again || !(*again == *parsed)) std::abort();  // the round trip lost or changed something
+    if (!again || !(*again == *parsed))
+        std::abort();  // the round trip lost or changed something
     useLikeTheRenderer(*parsed, {0, 1});
     useLikeTheRenderer(*parsed, {-1024, 3071});
     useLikeTheRenderer(*parsed, {5, 5});

@@ -13,15 +13,20 @@ namespace lucent::test {
 struct DicomBytes {
     std::string data;
 
-    void element(std::uint16_t group, std::uint16_t elem, const char* vr, const std::string& value) {
+    void element(std::uint16_t group,
+                 std::uint16_t elem,
+                 const char* vr,
+                 const std::string& value) {
         std::string v = value;
         const bool binary = vr[0] == 'O' || (vr[0] == 'U' && (vr[1] == 'S' || vr[1] == 'L'));
-        if (v.size() % 2) v += (std::string(vr) == "UI" || binary) ? '\0' : ' ';
+        if (v.size() % 2)
+            v += (std::string(vr) == "UI" || binary) ? '\0' : ' ';
         put16(group);
         put16(elem);
         data.append(vr, 2);
-        const bool longLength = std::string(vr) == "OB" || std::string(vr) == "OW" || std::string(vr) == "SQ" ||
-                                std::string(vr) == "UN" || std::string(vr) == "UT";
+        const bool longLength = std::string(vr) == "OB" || std::string(vr) == "OW" ||
+                                std::string(vr) == "SQ" || std::string(vr) == "UN" ||
+                                std::string(vr) == "UT";
         if (longLength) {
             data.append(2, '\0');
             put32(std::uint32_t(v.size()));
@@ -42,9 +47,9 @@ struct DicomBytes {
 struct DicomImage {
     int rows = 64;
     int columns = 64;
-    std::string frames;          // NumberOfFrames, empty for none
-    double z = 0;                // ImagePositionPatient z
-    std::string zText;           // overrides z when set (e.g. "1e300")
+    std::string frames;  // NumberOfFrames, empty for none
+    double z = 0;        // ImagePositionPatient z
+    std::string zText;   // overrides z when set (e.g. "1e300")
     std::string pixelSpacing = "1\\1";
     std::string seriesUid = "1.2.3.4";
     std::string transferSyntax = "1.2.840.10008.1.2.1";
@@ -63,7 +68,9 @@ inline std::string dicomFile(const DicomImage& im) {
     f.data.assign(128, '\0');
     f.data += "DICM";
     DicomBytes groupLength;
-    groupLength.element(0x0002, 0x0000, "UL", std::string{char(meta.data.size() & 0xff), char((meta.data.size() >> 8) & 0xff), 0, 0});
+    groupLength.element(
+        0x0002, 0x0000, "UL",
+        std::string{char(meta.data.size() & 0xff), char((meta.data.size() >> 8) & 0xff), 0, 0});
     f.data += groupLength.data + meta.data;
     f.element(0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.2");
     f.element(0x0008, 0x0060, "CS", "CT");
@@ -73,7 +80,8 @@ inline std::string dicomFile(const DicomImage& im) {
     f.element(0x0020, 0x0037, "DS", "1\\0\\0\\0\\1\\0");
     f.us(0x0028, 0x0002, 1);
     f.element(0x0028, 0x0004, "CS", "MONOCHROME2");
-    if (!im.frames.empty()) f.element(0x0028, 0x0008, "IS", im.frames);
+    if (!im.frames.empty())
+        f.element(0x0028, 0x0008, "IS", im.frames);
     f.us(0x0028, 0x0010, std::uint16_t(im.rows));
     f.us(0x0028, 0x0011, std::uint16_t(im.columns));
     f.element(0x0028, 0x0030, "DS", im.pixelSpacing);

@@ -44,9 +44,11 @@ inline void put32(std::string& out, std::uint32_t v) {
 }
 
 // One element; value padded to even length (NUL for UI, space for other text VRs).
-inline void element(std::string& out, unsigned group, unsigned elem, const char* vr, std::string value) {
+inline void element(
+    std::string& out, unsigned group, unsigned elem, const char* vr, std::string value) {
     const std::string v(vr);
-    if (value.size() % 2) value.push_back(v == "UI" || v == "OB" ? '\0' : ' ');
+    if (value.size() % 2)
+        value.push_back(v == "UI" || v == "OB" ? '\0' : ' ');
     put16(out, group);
     put16(out, elem);
     out.append(vr, 2);
@@ -70,7 +72,8 @@ inline std::string ds(std::initializer_list<double> values) {
     for (double v : values) {
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.6g", v);
-        if (!s.empty()) s.push_back('\\');
+        if (!s.empty())
+            s.push_back('\\');
         s += buf;
     }
     return s;

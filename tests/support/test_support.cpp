@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
+#include <support/test_support.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cstdlib>
-#include <support/test_support.h>
 
 namespace lucent::test {
 
@@ -13,20 +13,25 @@ std::optional<fs::path> sharedDataDir() {
     const char* env = std::getenv("LUCENT_DATA_DIR");
     fs::path dir = env && *env ? fs::path(env) : fs::path(LUCENT_DEFAULT_DATA_DIR);
     std::error_code ec;
-    if (fs::is_directory(dir, ec)) return fs::weakly_canonical(dir, ec);
+    if (fs::is_directory(dir, ec))
+        return fs::weakly_canonical(dir, ec);
     return std::nullopt;
 }
 
 std::optional<fs::path> sharedData(const std::string& relative) {
     auto dir = sharedDataDir();
-    if (!dir) return std::nullopt;
+    if (!dir)
+        return std::nullopt;
     fs::path p = *dir / relative;
     std::error_code ec;
-    if (!fs::exists(p, ec)) return std::nullopt;
+    if (!fs::exists(p, ec))
+        return std::nullopt;
     return p;
 }
 
-fs::path sourceDir() { return fs::path(LUCENT_SOURCE_DIR); }
+fs::path sourceDir() {
+    return fs::path(LUCENT_SOURCE_DIR);
+}
 
 TempDir::TempDir() {
     static std::atomic<int> counter{0};

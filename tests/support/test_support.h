@@ -1,11 +1,11 @@
 // Shared helpers for Lucent's tests.
 #pragma once
 
+#include <lucent/volume/volume.h>
+
 #include <filesystem>
 #include <optional>
 #include <string>
-
-#include <lucent/volume/volume.h>
 
 namespace lucent::test {
 
@@ -36,9 +36,10 @@ private:
 }  // namespace lucent::test
 
 // Skips the current test (with the reason printed) when a shared dataset is missing.
-#define LUCENT_REQUIRE_DATA(var, relative)                                                    \
-    auto var##Opt_ = ::lucent::test::sharedData(relative);                                    \
-    if (!var##Opt_) GTEST_SKIP() << "shared dataset " << (relative)                          \
-                                 << " not found (expected ../shared/data beside the checkout" \
-                                    " or $LUCENT_DATA_DIR); skipping";                         \
+#define LUCENT_REQUIRE_DATA(var, relative)                                        \
+    auto var##Opt_ = ::lucent::test::sharedData(relative);                        \
+    if (!var##Opt_)                                                               \
+        GTEST_SKIP() << "shared dataset " << (relative)                           \
+                     << " not found (expected ../shared/data beside the checkout" \
+                        " or $LUCENT_DATA_DIR); skipping";                        \
     const std::filesystem::path var = *var##Opt_

@@ -3,6 +3,12 @@
 // listing runs off the UI thread and is cancelled by a newer open, image stacks warn and take a
 // geometry, large NIfTI.gz loads show progress, large volumes reslice on a worker. Oracles: the
 // geometry of the volumes written here and mpr::reslice run directly.
+#include <lucent/io/dicom.h>
+#include <lucent/io/open.h>
+#include <lucent/mpr/window_level.h>
+#include <lucent/render/render_options.h>
+#include <lucent/volume/phantom.h>
+
 #include <QAbstractButton>
 #include <QCheckBox>
 #include <QComboBox>
@@ -16,18 +22,11 @@
 #include <QTimer>
 #include <QWheelEvent>
 #include <QtTest>
-
 #include <cmath>
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <thread>
-
-#include <lucent/io/dicom.h>
-#include <lucent/io/open.h>
-#include <lucent/mpr/window_level.h>
-#include <lucent/render/render_options.h>
-#include <lucent/volume/phantom.h>
 
 #include "viewer_window.h"
 
@@ -43,11 +42,14 @@ std::shared_ptr<const Volume> phantom(Vec3i dims, double spacing) {
     o.dims = dims;
     o.spacingMm = {spacing, spacing, spacing};
     auto v = makeHeadPhantom(o);
-    if (!v) qFatal("phantom: %s", v.error().describe().c_str());
+    if (!v)
+        qFatal("phantom: %s", v.error().describe().c_str());
     return std::make_shared<const Volume>(std::move(v).value());
 }
 
-std::shared_ptr<const Volume> phantom(std::int64_t n, double spacing) { return phantom(Vec3i{n, n, n}, spacing); }
+std::shared_ptr<const Volume> phantom(std::int64_t n, double spacing) {
+    return phantom(Vec3i{n, n, n}, spacing);
+}
 
 // Runs `act` on the next modal dialog once it is open (a nested event loop is running then).
 void onNextModal(std::function<void(QWidget*)> act) {
@@ -71,7 +73,8 @@ void expectWindow(ViewerWindow& w) {
 
 // Two series with identical labels (description, modality, images, size) in a/ and b/.
 bool writeTwinSeries(const std::string& dir, const Volume& v) {
-    return io::writeDicomSeries(v, dir + "/a").has_value() && io::writeDicomSeries(v, dir + "/b").has_value();
+    return io::writeDicomSeries(v, dir + "/a").has_value() &&
+           io::writeDicomSeries(v, dir + "/b").has_value();
 }
 
 std::string slurp(const std::string& path) {
@@ -93,7 +96,8 @@ private slots:
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const std::string dir = tmp.path().toStdString() + "/series";
-        if (auto r = io::writeDicomSeries(*phantom(Vec3i{24, 20, 12}, 3.0), dir); !r) QSKIP(r.error().describe().c_str());
+        if (auto r = io::writeDicomSeries(*phantom(Vec3i{24, 20, 12}, 3.0), dir); !r)
+            QSKIP(r.error().describe().c_str());
         const std::string file = dir + "/IM00005.dcm";
         QVERIFY(std::filesystem::exists(file));
         ViewerWindow w;
@@ -101,7 +105,8 @@ private slots:
         QVERIFY2(w.openPath(file), w.lastError().c_str());
         QCOMPARE(w.volume()->dims().z, std::int64_t(12));
         bool noted = false;
-        for (const auto& n : w.volume()->info().notes) noted = noted || n.find("series of 12 files") != std::string::npos;
+        for (const auto& n : w.volume()->info().notes)
+            noted = noted || n.find("series of 12 files") != std::string::npos;
         QVERIFY(noted);
         io::ReadOptions single;
         single.singleFile = true;
@@ -117,7 +122,8 @@ private slots:
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const std::string dir = tmp.path().toStdString();
-        if (!writeTwinSeries(dir, *phantom(16, 6.0))) QSKIP("cannot write DICOM");
+        if (!writeTwinSeries(dir, *phantom(16, 6.0)))
+            QSKIP("cannot write DICOM");
         auto listed = io::listDicomSeries(dir);
         QVERIFY(listed.has_value());
         QCOMPARE(listed->size(), std::size_t(2));
@@ -148,7 +154,8 @@ private slots:
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const std::string dir = tmp.path().toStdString() + "/study";
-        if (auto r = io::writeDicomSeries(*phantom(28, 5.0), dir + "/a"); !r) QSKIP(r.error().describe().c_str());
+        if (auto r = io::writeDicomSeries(*phantom(28, 5.0), dir + "/a"); !r)
+            QSKIP(r.error().describe().c_str());
         QVERIFY(io::writeDicomSeries(*phantom(Vec3i{20, 20, 14}, 5.0), dir + "/b").has_value());
         auto listed = io::listDicomSeries(dir);
         QVERIFY(listed.has_value() && listed->size() == 2);
@@ -165,21 +172,24 @@ private slots:
         }
         auto scene = render::loadSceneFile(scenePath);
         QVERIFY(scene.has_value());
-        QCOMPARE(QString::fromStdString(scene->readerOptions["series"]), QString::fromStdString(smaller));
+        QCOMPARE(QString::fromStdString(scene->readerOptions["series"]),
+                 QString::fromStdString(smaller));
 
         ViewerWindow w2;
         expectWindow(w2);
         QVERIFY2(w2.loadScene(scenePath).has_value(), w2.lastError().c_str());
         QCOMPARE(w2.volume()->dims().z, std::int64_t(14));
-        QCOMPARE(QString::fromStdString(w2.volume()->info().seriesInstanceUid), QString::fromStdString(smaller));
+        QCOMPARE(QString::fromStdString(w2.volume()->info().seriesInstanceUid),
+                 QString::fromStdString(smaller));
 
 #ifdef LUCENT_CLI_PATH
         // The CLI reads the scene's series too: its render matches one of the 14-slice series
         // in size (the 28-slice one is a 140 mm cube, this one 70 mm deep).
         QProcess cli;
         const QString png = tmp.path() + "/cli.png";
-        cli.start(LUCENT_CLI_PATH, {"render", "--scene", QString::fromStdString(scenePath), "--size", "64x64",
-                                    "--save-scene", tmp.path() + "/again.json", "-o", png});
+        cli.start(LUCENT_CLI_PATH,
+                  {"render", "--scene", QString::fromStdString(scenePath), "--size", "64x64",
+                   "--save-scene", tmp.path() + "/again.json", "-o", png});
         QVERIFY(cli.waitForFinished(kTimeoutMs));
         QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
         const std::string again = slurp(tmp.path().toStdString() + "/again.json");
@@ -194,7 +204,8 @@ private slots:
         QVERIFY(tmp.isValid());
         const std::string first = tmp.path().toStdString() + "/first";
         const std::string second = tmp.path().toStdString() + "/second";
-        if (!writeTwinSeries(first, *phantom(20, 6.0))) QSKIP("cannot write DICOM");
+        if (!writeTwinSeries(first, *phantom(20, 6.0)))
+            QSKIP("cannot write DICOM");
         QVERIFY(writeTwinSeries(second, *phantom(12, 8.0)));
         auto secondSeries = io::listDicomSeries(second);
         QVERIFY(secondSeries.has_value() && secondSeries->size() == 2);
@@ -202,12 +213,13 @@ private slots:
         expectWindow(w);
         int asked = 0;
         std::vector<std::string> offered;
-        w.setSeriesChooser([&](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
-            ++asked;
-            offered.clear();
-            for (const auto& s : series) offered.push_back(s.seriesInstanceUid);
-            return series.front().seriesInstanceUid;
-        });
+        w.setSeriesChooser(
+            [&](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
+                ++asked;
+                offered.clear();
+                for (const auto& s : series) offered.push_back(s.seriesInstanceUid);
+                return series.front().seriesInstanceUid;
+            });
         w.openPathAsync(first);
         QCOMPARE(asked, 0);  // not listed on the UI thread
         QVERIFY(w.loading());
@@ -217,7 +229,8 @@ private slots:
         QCOMPARE(asked, 1);
         QCOMPARE(offered.size(), std::size_t(2));
         for (const auto& uid : offered) {
-            QVERIFY(uid == (*secondSeries)[0].seriesInstanceUid || uid == (*secondSeries)[1].seriesInstanceUid);
+            QVERIFY(uid == (*secondSeries)[0].seriesInstanceUid ||
+                    uid == (*secondSeries)[1].seriesInstanceUid);
         }
         QCOMPARE(w.volume()->dims().z, std::int64_t(12));
     }
@@ -265,14 +278,17 @@ private slots:
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const std::string path = tmp.path().toStdString() + "/head.nii.gz";
-        QVERIFY(io::writeVolume(*phantom(Vec3i{192, 192, 160}, 1.0), path).has_value());  // 11 MiB of int16
+        QVERIFY(io::writeVolume(*phantom(Vec3i{192, 192, 160}, 1.0), path)
+                    .has_value());  // 11 MiB of int16
         ViewerWindow w;
         expectWindow(w);
         std::vector<int> seen;
-        QObject::connect(w.progressBar(), &QProgressBar::valueChanged, [&](int v) { seen.push_back(v); });
+        QObject::connect(w.progressBar(), &QProgressBar::valueChanged,
+                         [&](int v) { seen.push_back(v); });
         w.openPathAsync(path);
         QTRY_VERIFY_WITH_TIMEOUT(!w.loading() && w.volume(), kTimeoutMs);
-        const bool between = std::any_of(seen.begin(), seen.end(), [](int v) { return v > 0 && v < 100; });
+        const bool between =
+            std::any_of(seen.begin(), seen.end(), [](int v) { return v > 0 && v < 100; });
         QVERIFY2(between, qPrintable(QString("progress values seen: %1").arg(seen.size())));
     }
 
@@ -294,20 +310,22 @@ private slots:
         const QPointF centre(sagittal->width() / 2.0, sagittal->height() / 2.0);
         const int notches = 12;
         for (int i = 0; i < notches; ++i) {
-            QWheelEvent e(centre, sagittal->mapToGlobal(centre), {}, {0, 120}, Qt::NoButton, Qt::NoModifier,
-                          Qt::NoScrollPhase, false);
+            QWheelEvent e(centre, sagittal->mapToGlobal(centre), {}, {0, 120}, Qt::NoButton,
+                          Qt::NoModifier, Qt::NoScrollPhase, false);
             QApplication::sendEvent(sagittal, &e);
         }
         QCOMPARE(sagittal->sliceIndex(), start + notches);  // the position follows at once
-        QVERIFY(!sagittal->sliceReady());                    // the image follows from the worker
+        QVERIFY(!sagittal->sliceReady());                   // the image follows from the worker
         QTRY_VERIFY_WITH_TIMEOUT(sagittal->sliceReady(), kTimeoutMs);
         QVERIFY(sagittal->reslicesDone() - done0 < notches);  // coalesced
         // The image shown is the newest slice, as mpr::reslice gives it.
-        auto direct = mpr::reslice(*volume, mpr::Plane::standard(mpr::Orientation::Sagittal, sagittal->crosshair()));
+        auto direct = mpr::reslice(
+            *volume, mpr::Plane::standard(mpr::Orientation::Sagittal, sagittal->crosshair()));
         QVERIFY(direct.has_value());
         const auto gray = mpr::windowImage(*direct, sagittal->windowLevel());
         const QImage expected = QImage(gray.data(), direct->width, direct->height, direct->width,
-                                       QImage::Format_Grayscale8).copy();
+                                       QImage::Format_Grayscale8)
+                                    .copy();
         QCOMPARE(sagittal->sliceImage(), expected);
         QVERIFY(sagittal->sliceImage() != before);
     }

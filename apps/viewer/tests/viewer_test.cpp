@@ -2,31 +2,30 @@
 // QTRY_VERIFY_WITH_TIMEOUT on the 3D view's "full-quality frame of the latest request shown"
 // flag; there are no timing assertions. Oracles: the phantom's geometry (chosen here), the
 // dimensions SOURCES.md gives for the real dataset, and plain pixel comparisons.
-#include <QMouseEvent>
-#include <QScrollArea>
-#include <QScrollBar>
-#include <QStatusBar>
-#include <QProcess>
-#include <QTemporaryDir>
-#include <QWheelEvent>
-#include <QtTest>
-
-#include <cmath>
-#include <chrono>
-#include <cstring>
-#include <thread>
-#include <optional>
-#include <limits>
-#include <cstdlib>
-#include <fstream>
-#include <memory>
-
 #include <lucent/io/dicom.h>
 #include <lucent/io/open.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 #include <lucent/transfer/presets.h>
 #include <lucent/volume/phantom.h>
+
+#include <QMouseEvent>
+#include <QProcess>
+#include <QScrollArea>
+#include <QScrollBar>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QWheelEvent>
+#include <QtTest>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <thread>
 
 #include "viewer_window.h"
 
@@ -42,7 +41,8 @@ std::shared_ptr<const Volume> phantom(std::int64_t n, double spacing) {
     o.dims = {n, n, n};
     o.spacingMm = {spacing, spacing, spacing};
     auto v = makeHeadPhantom(o);
-    if (!v) qFatal("phantom: %s", v.error().describe().c_str());
+    if (!v)
+        qFatal("phantom: %s", v.error().describe().c_str());
     return std::make_shared<const Volume>(std::move(v).value());
 }
 
@@ -53,7 +53,8 @@ bool frameReady(const RenderView* view, int minFullFrames) {
 
 // Fraction of pixels whose RGB differs by more than 8 in any channel.
 double differingFraction(const QImage& a, const QImage& b) {
-    if (a.size() != b.size()) return 1.0;
+    if (a.size() != b.size())
+        return 1.0;
     const QImage x = a.convertToFormat(QImage::Format_RGBA8888);
     const QImage y = b.convertToFormat(QImage::Format_RGBA8888);
     qint64 diff = 0;
@@ -74,7 +75,8 @@ double differingFraction(const QImage& a, const QImage& b) {
 
 // PSNR over RGB in dB (infinity for identical images).
 double psnr(const QImage& a, const QImage& b) {
-    if (a.size() != b.size()) return 0;
+    if (a.size() != b.size())
+        return 0;
     const QImage x = a.convertToFormat(QImage::Format_RGBA8888);
     const QImage y = b.convertToFormat(QImage::Format_RGBA8888);
     double sum = 0;
@@ -87,25 +89,37 @@ double psnr(const QImage& a, const QImage& b) {
         }
     }
     const double mse = sum / (3.0 * x.width() * x.height());
-    return mse == 0 ? std::numeric_limits<double>::infinity() : 10 * std::log10(255.0 * 255.0 / mse);
+    return mse == 0 ? std::numeric_limits<double>::infinity()
+                    : 10 * std::log10(255.0 * 255.0 / mse);
 }
 
-void sendMouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+void sendMouse(
+    QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
     QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
     QApplication::sendEvent(w, &e);
 }
 
-void sendMouseWith(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons,
+void sendMouseWith(QWidget* w,
+                   QEvent::Type type,
+                   QPointF pos,
+                   Qt::MouseButton button,
+                   Qt::MouseButtons buttons,
                    Qt::KeyboardModifiers modifiers) {
     QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, modifiers);
     QApplication::sendEvent(w, &e);
 }
 
 // A drag in `steps` moves of the given button (and modifiers), released at the end.
-void drag(QWidget* w, QPointF from, QPointF by, Qt::MouseButton button, Qt::KeyboardModifiers modifiers, int steps = 4) {
+void drag(QWidget* w,
+          QPointF from,
+          QPointF by,
+          Qt::MouseButton button,
+          Qt::KeyboardModifiers modifiers,
+          int steps = 4) {
     sendMouseWith(w, QEvent::MouseButtonPress, from, button, button, modifiers);
     for (int i = 1; i <= steps; ++i) {
-        sendMouseWith(w, QEvent::MouseMove, from + by * (double(i) / steps), Qt::NoButton, button, modifiers);
+        sendMouseWith(w, QEvent::MouseMove, from + by * (double(i) / steps), Qt::NoButton, button,
+                      modifiers);
     }
     sendMouseWith(w, QEvent::MouseButtonRelease, from + by, button, Qt::NoButton, modifiers);
 }
@@ -114,11 +128,13 @@ void drag(QWidget* w, QPointF from, QPointF by, Qt::MouseButton button, Qt::Keyb
 std::optional<std::uint32_t> stlTriangles(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
     char header[84];
-    if (!f.read(header, 84)) return std::nullopt;
+    if (!f.read(header, 84))
+        return std::nullopt;
     std::uint32_t n = 0;
     std::memcpy(&n, header + 80, 4);
     f.seekg(0, std::ios::end);
-    if (std::int64_t(f.tellg()) != 84 + 50 * std::int64_t(n)) return std::nullopt;
+    if (std::int64_t(f.tellg()) != 84 + 50 * std::int64_t(n))
+        return std::nullopt;
     return n;
 }
 
@@ -127,14 +143,15 @@ std::optional<long long> plyFaces(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
     std::string line;
     while (std::getline(f, line) && line != "end_header") {
-        if (line.rfind("element face ", 0) == 0) return std::stoll(line.substr(13));
+        if (line.rfind("element face ", 0) == 0)
+            return std::stoll(line.substr(13));
     }
     return std::nullopt;
 }
 
 void sendWheel(QWidget* w, QPointF pos, int delta) {
-    QWheelEvent e(pos, w->mapToGlobal(pos), QPoint(), QPoint(0, delta), Qt::NoButton, Qt::NoModifier,
-                  Qt::NoScrollPhase, false);
+    QWheelEvent e(pos, w->mapToGlobal(pos), QPoint(), QPoint(0, delta), Qt::NoButton,
+                  Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(w, &e);
 }
 
@@ -149,12 +166,14 @@ std::string sharedData(const std::string& relative) {
 // ---- appearance panel and transfer-function editor
 namespace {
 
-const char* const kSmallMri = "mri_head_small_mhd/HeadMRVolume.mhd";  // 48 x 62 x 42, 4 mm, uint8 0..255
+const char* const kSmallMri =
+    "mri_head_small_mhd/HeadMRVolume.mhd";  // 48 x 62 x 42, 4 mm, uint8 0..255
 
 void dragMouse(QWidget* w, QPointF from, QPointF to, int steps) {
     sendMouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
     for (int i = 1; i <= steps; ++i) {
-        sendMouse(w, QEvent::MouseMove, from + (to - from) * (double(i) / steps), Qt::NoButton, Qt::LeftButton);
+        sendMouse(w, QEvent::MouseMove, from + (to - from) * (double(i) / steps), Qt::NoButton,
+                  Qt::LeftButton);
     }
     sendMouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
 }
@@ -176,7 +195,8 @@ void clickMouse(QWidget* w, QPointF pos, Qt::MouseButton button) {
 int innerVisiblePoint(const TfEditor* editor) {
     const int n = int(editor->opacity().points().size());
     for (int i = 1; i + 1 < n; ++i) {
-        if (editor->opacityPointVisible(i)) return i;
+        if (editor->opacityPointVisible(i))
+            return i;
     }
     return -1;
 }
@@ -204,9 +224,11 @@ private slots:
         const QPointF c(view->width() / 2.0, view->height() / 2.0);
         sendMouse(view, QEvent::MouseButtonPress, c, Qt::LeftButton, Qt::LeftButton);
         for (int i = 1; i <= 6; ++i) {
-            sendMouse(view, QEvent::MouseMove, c + QPointF(10.0 * i, 0), Qt::NoButton, Qt::LeftButton);
+            sendMouse(view, QEvent::MouseMove, c + QPointF(10.0 * i, 0), Qt::NoButton,
+                      Qt::LeftButton);
         }
-        sendMouse(view, QEvent::MouseButtonRelease, c + QPointF(60, 0), Qt::LeftButton, Qt::NoButton);
+        sendMouse(view, QEvent::MouseButtonRelease, c + QPointF(60, 0), Qt::LeftButton,
+                  Qt::NoButton);
         QVERIFY(view->azimuthDeg() != 0.0);
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
 
@@ -279,8 +301,8 @@ private slots:
         const QPointF target = coronal->crosshairWidgetPos() + QPointF(-20, 15);
         sendMouse(coronal, QEvent::MouseButtonPress, target, Qt::LeftButton, Qt::LeftButton);
         sendMouse(coronal, QEvent::MouseButtonRelease, target, Qt::LeftButton, Qt::NoButton);
-        QVERIFY(axial->sliceIndex() < index + 2);          // lower on screen = inferior
-        QVERIFY(sagittal->sliceIndex() < 32);              // left on screen = patient right (-x)
+        QVERIFY(axial->sliceIndex() < index + 2);  // lower on screen = inferior
+        QVERIFY(sagittal->sliceIndex() < 32);      // left on screen = patient right (-x)
         QVERIFY(std::abs(axial->crosshair().x - coronal->crosshair().x) < 1e-9);
         QVERIFY(std::abs(sagittal->crosshair().z - coronal->crosshair().z) < 1e-9);
 
@@ -311,7 +333,8 @@ private slots:
         const QPointF c(axial->width() / 2.0, axial->height() / 2.0);
         sendMouse(axial, QEvent::MouseButtonPress, c, Qt::RightButton, Qt::RightButton);
         sendMouse(axial, QEvent::MouseMove, c + QPointF(40, 20), Qt::NoButton, Qt::RightButton);
-        sendMouse(axial, QEvent::MouseButtonRelease, c + QPointF(40, 20), Qt::RightButton, Qt::NoButton);
+        sendMouse(axial, QEvent::MouseButtonRelease, c + QPointF(40, 20), Qt::RightButton,
+                  Qt::NoButton);
         QVERIFY(axial->windowLevel().window > before.window);  // drag right widens
         QVERIFY(axial->windowLevel().level < before.level);    // drag down lowers the level
         QCOMPARE(w.coronalView()->windowLevel().window, axial->windowLevel().window);
@@ -403,12 +426,14 @@ private slots:
         QCOMPARE(QString::fromStdString(options->inputPath), QString::fromStdString(input));
         auto volume = io::open(options->inputPath);
         QVERIFY(volume.has_value());
-        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
+        auto setup =
+            render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
         QVERIFY(setup.has_value());
         auto result = render::renderImage(setup->scene, setup->params);
         QVERIFY(result.has_value());
         const auto& img = result->image;
-        const QImage cli(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888);
+        const QImage cli(img.rgba.data(), img.width, img.height, img.width * 4,
+                         QImage::Format_RGBA8888);
         const double db = psnr(cli, viewImage);
         QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB").arg(db)));
 
@@ -430,11 +455,13 @@ private slots:
         const std::string dir = tmp.path().toStdString();
         auto big = phantom(40, 4.0);
         auto small = phantom(24, 6.0);
-        if (auto r = io::writeDicomSeries(*big, dir + "/a"); !r) QSKIP(r.error().describe().c_str());
+        if (auto r = io::writeDicomSeries(*big, dir + "/a"); !r)
+            QSKIP(r.error().describe().c_str());
         QVERIFY(io::writeDicomSeries(*small, dir + "/b").has_value());
         auto listed = io::listDicomSeries(dir);
         QVERIFY(listed.has_value());
-        if (listed->size() != 2) QSKIP("the two written series share a SeriesInstanceUID");
+        if (listed->size() != 2)
+            QSKIP("the two written series share a SeriesInstanceUID");
 
         ViewerWindow w;
         w.setErrorDialogsEnabled(false);
@@ -442,13 +469,15 @@ private slots:
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         int asked = 0;
-        w.setSeriesChooser([&](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
-            ++asked;
-            for (const auto& s : series) {
-                if (s.imageCount == 24) return s.seriesInstanceUid;  // the smaller one
-            }
-            return std::nullopt;
-        });
+        w.setSeriesChooser(
+            [&](const std::vector<io::DicomSeriesSummary>& series) -> std::optional<std::string> {
+                ++asked;
+                for (const auto& s : series) {
+                    if (s.imageCount == 24)
+                        return s.seriesInstanceUid;  // the smaller one
+                }
+                return std::nullopt;
+            });
         w.openPathAsync(dir);
         QTRY_VERIFY_WITH_TIMEOUT(!w.loading(), kFrameTimeoutMs);
         QCOMPARE(asked, 1);
@@ -457,13 +486,15 @@ private slots:
         // Cancelling the choice keeps what is loaded.
         w.setSeriesChooser([](const auto&) { return std::optional<std::string>(); });
         w.openPathAsync(dir);
-        QTRY_VERIFY_WITH_TIMEOUT(!w.loading(), kFrameTimeoutMs);  // the listing runs on the loader thread
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading(),
+                                 kFrameTimeoutMs);  // the listing runs on the loader thread
         QCOMPARE(w.volume()->dims().z, std::int64_t(24));
     }
 
     void opensTheSmallMriHead() {
         const std::string path = sharedData("mri_head_small_mhd/HeadMRVolume.mhd");
-        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        if (!std::filesystem::exists(path))
+            QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
         w.setErrorDialogsEnabled(false);
         w.resize(700, 520);
@@ -511,7 +542,8 @@ private slots:
         options.mode = "mip";
         auto volume = io::open(input.toStdString());
         QVERIFY(volume.has_value());
-        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), options);
+        auto setup =
+            render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), options);
         QVERIFY(setup.has_value());
         const QString scenePath = tmp.path() + "/scene.json";
         {
@@ -521,7 +553,8 @@ private slots:
         const QString out2 = tmp.path() + "/scene.png";
         QProcess r;
         r.setProcessEnvironment(env);
-        r.start(LUCENT_VIEW_PATH, {"--scene", scenePath, "--screenshot", out2, "--size", "640x480"});
+        r.start(LUCENT_VIEW_PATH,
+                {"--scene", scenePath, "--screenshot", out2, "--size", "640x480"});
         QVERIFY(r.waitForStarted(30000));
         QVERIFY(r.waitForFinished(300000));
         QVERIFY2(r.exitCode() == 0, r.readAllStandardError().constData());
@@ -532,12 +565,14 @@ private slots:
         // An unreadable input: exit code 2 and a one-line message.
         QProcess q;
         q.setProcessEnvironment(env);
-        q.start(LUCENT_VIEW_PATH, {tmp.path() + "/missing.nii", "--screenshot", tmp.path() + "/no.png"});
+        q.start(LUCENT_VIEW_PATH,
+                {tmp.path() + "/missing.nii", "--screenshot", tmp.path() + "/no.png"});
         QVERIFY(q.waitForStarted(30000));
         QVERIFY(q.waitForFinished(120000));
         QCOMPARE(q.exitCode(), 2);
         // Qt may print its own notes first; the viewer's message is the last line.
-        const QStringList lines = QString::fromLocal8Bit(q.readAllStandardError()).trimmed().split('\n');
+        const QStringList lines =
+            QString::fromLocal8Bit(q.readAllStandardError()).trimmed().split('\n');
         QVERIFY(lines.last().startsWith("lucent view: "));
         QVERIFY(lines.last().contains("missing.nii"));
         QVERIFY(!QFile::exists(tmp.path() + "/no.png"));
@@ -571,11 +606,17 @@ private slots:
         QVERIFY(length(panned.forward() - before.forward()) < 1e-9);
         QVERIFY(length(panned.focalPoint - before.focalPoint) > 1.0);
         QVERIFY(std::abs(dot(panned.focalPoint - before.focalPoint, before.forward())) < 1e-6);
-        QVERIFY(length((panned.position - before.position) - (panned.focalPoint - before.focalPoint)) < 1e-6);
+        QVERIFY(length((panned.position - before.position) -
+                       (panned.focalPoint - before.focalPoint)) < 1e-6);
         auto m1 = view->markerWidgetPos();
         QVERIFY(m1.has_value());
-        QVERIFY2(std::abs(m1->x() - (m0->x() + 30)) < 0.5 && std::abs(m1->y() - (m0->y() - 20)) < 0.5,
-                 qPrintable(QString("marker %1,%2 -> %3,%4").arg(m0->x()).arg(m0->y()).arg(m1->x()).arg(m1->y())));
+        QVERIFY2(
+            std::abs(m1->x() - (m0->x() + 30)) < 0.5 && std::abs(m1->y() - (m0->y() - 20)) < 0.5,
+            qPrintable(QString("marker %1,%2 -> %3,%4")
+                           .arg(m0->x())
+                           .arg(m0->y())
+                           .arg(m1->x())
+                           .arg(m1->y())));
         QVERIFY(differingFraction(imageBefore, view->image()) > 0.01);
 
         // Middle-drag pans too: back by the same amount.
@@ -619,8 +660,10 @@ private slots:
         }
         QTRY_VERIFY_WITH_TIMEOUT(view->latestShown(), kFrameTimeoutMs);
         // (The refine timer may have asked for a full frame meanwhile on a slow machine.)
-        const int coarseShown = (view->framesShown() - before) - (view->fullFramesShown() - fullBefore);
-        sendMouse(view, QEvent::MouseButtonRelease, c + QPointF(100, 0), Qt::LeftButton, Qt::NoButton);
+        const int coarseShown =
+            (view->framesShown() - before) - (view->fullFramesShown() - fullBefore);
+        sendMouse(view, QEvent::MouseButtonRelease, c + QPointF(100, 0), Qt::LeftButton,
+                  Qt::NoButton);
         QVERIFY2(coarseShown >= 2, qPrintable(QString("%1 coarse frames shown").arg(coarseShown)));
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, fullBefore + 1), kFrameTimeoutMs);
         QVERIFY(view->coarseDownscale() >= 2 && view->coarseDownscale() <= 8);
@@ -651,7 +694,9 @@ private slots:
             QCOMPARE(view->elevationDeg(), 0.0);
             QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
             const Vec3d f = view->lastCamera().forward();
-            QVERIFY2(dot(f, forward) > 0.9999, qPrintable(QString("%1: forward %2 %3 %4").arg(name).arg(f.x).arg(f.y).arg(f.z)));
+            QVERIFY2(
+                dot(f, forward) > 0.9999,
+                qPrintable(QString("%1: forward %2 %3 %4").arg(name).arg(f.x).arg(f.y).arg(f.z)));
         }
         QVERIFY(w.standardViewButton("oblique") == nullptr);
     }
@@ -674,8 +719,12 @@ private slots:
             for (QWidget* other : views) QCOMPARE(other->isVisible(), other == v);
             // It fills the grid: about twice the width and height of its grid cell.
             QTRY_VERIFY2(v->width() > 1.9 * grid[i].width() && v->height() > 1.9 * grid[i].height(),
-                         qPrintable(QString("view %1: %2x%3 in the grid, %4x%5 maximised").arg(i)
-                                        .arg(grid[i].width()).arg(grid[i].height()).arg(v->width()).arg(v->height())));
+                         qPrintable(QString("view %1: %2x%3 in the grid, %4x%5 maximised")
+                                        .arg(i)
+                                        .arg(grid[i].width())
+                                        .arg(grid[i].height())
+                                        .arg(v->width())
+                                        .arg(v->height())));
             QTest::keyClick(v, Qt::Key_F11);  // again: back to the grid
             QVERIFY(w.maximisedView() == nullptr);
             for (QWidget* other : views) QVERIFY(other->isVisible());
@@ -749,7 +798,8 @@ private slots:
 
     void exportsAMeshOfTheSmallMriHead() {
         const std::string path = sharedData("mri_head_small_mhd/HeadMRVolume.mhd");
-        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        if (!std::filesystem::exists(path))
+            QSKIP("shared data mri_head_small_mhd not present");
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         ViewerWindow w;
@@ -772,7 +822,8 @@ private slots:
 
     void draggingATransferFunctionPointChangesTheOpacityAndThe3DImage() {
         const std::string path = sharedData(kSmallMri);
-        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        if (!std::filesystem::exists(path))
+            QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
         QVERIFY2(showWithFile(w, path), w.lastError().c_str());
         RenderView* view = w.renderView();
@@ -801,7 +852,8 @@ private slots:
         QVERIFY2(std::abs(after[std::size_t(i)].y - 0.9) < 0.02,
                  qPrintable(QString("opacity %1").arg(after[std::size_t(i)].y)));
         QVERIFY(after[std::size_t(i)].x > before[std::size_t(i)].x);
-        QVERIFY(after[std::size_t(i)].x > after[std::size_t(i) - 1].x);  // still between its neighbours
+        QVERIFY(after[std::size_t(i)].x >
+                after[std::size_t(i) - 1].x);  // still between its neighbours
         QVERIFY(after[std::size_t(i)].x < after[std::size_t(i) + 1].x);
         // The render options carry the edited curve inline.
         QVERIFY(w.appearancePanel()->appearanceEdited());
@@ -827,7 +879,8 @@ private slots:
         w.appearancePanel()->shiftBox()->setValue(20);
         QVERIFY(!w.appearancePanel()->appearanceEdited());
         QCOMPARE(editor->opacity().points().size(), before.size());
-        QVERIFY(std::abs(editor->opacity().points()[std::size_t(i)].x - (before[std::size_t(i)].x + 20)) < 1e-9);
+        QVERIFY(std::abs(editor->opacity().points()[std::size_t(i)].x -
+                         (before[std::size_t(i)].x + 20)) < 1e-9);
         QCOMPARE(editor->opacity().points()[std::size_t(i)].y, before[std::size_t(i)].y);
         QCOMPARE(view->baseOptions().shiftHu, 20.0);
         QVERIFY(!view->baseOptions().appearance.has_value());
@@ -842,7 +895,8 @@ private slots:
 
     void transferFunctionPointsAndColourStopsAreAddedAndRemovedByMouse() {
         const std::string path = sharedData(kSmallMri);
-        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        if (!std::filesystem::exists(path))
+            QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
         QVERIFY2(showWithFile(w, path), w.lastError().c_str());
         TfEditor* editor = w.appearancePanel()->tfEditor();
@@ -858,7 +912,9 @@ private slots:
         const double value = 0.1 * 255;  // the domain is 0..255
         int added = -1;
         for (int k = 0; k < int(n + 1); ++k) {
-            if (std::abs(editor->opacity().points()[std::size_t(k)].x - value) < 255.0 / plot.width()) added = k;
+            if (std::abs(editor->opacity().points()[std::size_t(k)].x - value) <
+                255.0 / plot.width())
+                added = k;
         }
         QVERIFY(added >= 0);
         QVERIFY(std::abs(editor->opacity().points()[std::size_t(added)].y - 0.7) < 0.02);
@@ -894,7 +950,8 @@ private slots:
         QCOMPARE(editor->color().points().size(), c + 1);
         int stop = -1;
         for (int k = 0; k < int(c + 1); ++k) {
-            if (std::abs(editor->colorStopPos(k).x() - onStrip.x()) < 1.0) stop = k;
+            if (std::abs(editor->colorStopPos(k).x() - onStrip.x()) < 1.0)
+                stop = k;
         }
         QVERIFY(stop >= 0);
         sendMouse(editor, QEvent::MouseButtonDblClick, onStrip, Qt::LeftButton, Qt::LeftButton);
@@ -905,7 +962,8 @@ private slots:
         QVERIFY(view->baseOptions().appearance->color == editor->color());
         // Dragging the stop left moves it to smaller values.
         const double x0 = editor->color().points()[std::size_t(stop)].x;
-        dragMouse(editor, editor->colorStopPos(stop), editor->colorStopPos(stop) - QPointF(4, 0), 2);
+        dragMouse(editor, editor->colorStopPos(stop), editor->colorStopPos(stop) - QPointF(4, 0),
+                  2);
         QVERIFY(editor->color().points()[std::size_t(stop)].x < x0);
         clickMouse(editor, editor->colorStopPos(stop), Qt::RightButton);
         QCOMPARE(editor->color().points().size(), c);
@@ -915,7 +973,8 @@ private slots:
 
     void lightingQualityCropAndPlanesChangeTheRenderOptions() {
         const std::string path = sharedData(kSmallMri);
-        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        if (!std::filesystem::exists(path))
+            QSKIP("shared data mri_head_small_mhd not present");
         ViewerWindow w;
         QVERIFY2(showWithFile(w, path), w.lastError().c_str());
         AppearancePanel* panel = w.appearancePanel();
@@ -993,7 +1052,8 @@ private slots:
         panel->isoValueSlider()->setValue(600);  // 60% along 0..255
         const render::RenderOptions iso = view->baseOptions();
         QVERIFY(iso.appearance.has_value());
-        const auto& surface = iso.appearance->isosurfaces.at(std::size_t(panel->isoSurfaceBox()->currentIndex()));
+        const auto& surface =
+            iso.appearance->isosurfaces.at(std::size_t(panel->isoSurfaceBox()->currentIndex()));
         QCOMPARE(surface.rgb[2], 1.0);
         QCOMPARE(surface.rgb[0], 0.0);
         QVERIFY(std::abs(surface.opacity - 0.4) < 1e-12);
@@ -1005,7 +1065,8 @@ private slots:
 
     void sceneSavedAfterATransferFunctionEditRerendersWithLucentRender() {
         const std::string path = sharedData(kSmallMri);
-        if (!std::filesystem::exists(path)) QSKIP("shared data mri_head_small_mhd not present");
+        if (!std::filesystem::exists(path))
+            QSKIP("shared data mri_head_small_mhd not present");
         QTemporaryDir tmp;
         QVERIFY(tmp.isValid());
         const std::string scenePath = (tmp.path() + "/scene.json").toStdString();
@@ -1049,20 +1110,24 @@ private slots:
 #ifdef LUCENT_CLI_PATH
         const QString out = tmp.path() + "/cli.png";
         QProcess p;
-        p.start(LUCENT_CLI_PATH, {"render", "--scene", QString::fromStdString(scenePath), "-o", out});
+        p.start(LUCENT_CLI_PATH,
+                {"render", "--scene", QString::fromStdString(scenePath), "-o", out});
         QVERIFY(p.waitForStarted(30000));
         QVERIFY2(p.waitForFinished(300000), "lucent render --scene did not finish");
-        QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0, p.readAllStandardError().constData());
+        QVERIFY2(p.exitStatus() == QProcess::NormalExit && p.exitCode() == 0,
+                 p.readAllStandardError().constData());
         cli = QImage(out);
 #else
         auto volume = io::open(options->inputPath);
         QVERIFY(volume.has_value());
-        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
+        auto setup =
+            render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
         QVERIFY(setup.has_value());
         auto result = render::renderImage(setup->scene, setup->params);
         QVERIFY(result.has_value());
         const auto& img = result->image;
-        cli = QImage(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888).copy();
+        cli = QImage(img.rgba.data(), img.width, img.height, img.width * 4, QImage::Format_RGBA8888)
+                  .copy();
 #endif
         QVERIFY(!cli.isNull());
         QCOMPARE(cli.size(), viewImage.size());
@@ -1077,7 +1142,8 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&w2));
         QVERIFY2(w2.loadScene(scenePath).has_value(), w2.lastError().c_str());
         QVERIFY(w2.appearancePanel()->appearanceEdited());
-        QCOMPARE(w2.appearancePanel()->tfEditor()->opacity().points().size(), edited.points().size());
+        QCOMPARE(w2.appearancePanel()->tfEditor()->opacity().points().size(),
+                 edited.points().size());
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w2.renderView(), 1), kFrameTimeoutMs);
         const double db2 = psnr(w2.renderView()->image(), viewImage);
         QVERIFY2(db2 >= 40, qPrintable(QString("PSNR %1 dB").arg(db2)));
@@ -1099,7 +1165,8 @@ private slots:
         const std::string viewPng = (tmp.path() + "/view.png").toStdString();
         QVERIFY(w.saveScreenshot(windowPng, ViewerWindow::Screenshot::Window).has_value());
         QVERIFY(w.saveScreenshot(viewPng, ViewerWindow::Screenshot::View3d).has_value());
-        const QImage window(QString::fromStdString(windowPng)), view(QString::fromStdString(viewPng));
+        const QImage window(QString::fromStdString(windowPng)),
+            view(QString::fromStdString(viewPng));
         QCOMPARE(window.size(), w.size());
         QCOMPARE(view.size(), w.renderView()->image().size());
         QVERIFY(differingFraction(view, w.renderView()->image()) == 0.0);
@@ -1149,10 +1216,12 @@ private slots:
         const double db = psnr(view->image(), fresh.renderView()->image());
         QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB against a fresh window").arg(db)));
         // Orbit, then double-click: back to this volume's default camera.
-        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(60, 20), Qt::LeftButton, Qt::NoModifier);
+        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(60, 20),
+             Qt::LeftButton, Qt::NoModifier);
         QVERIFY(view->azimuthDeg() != 0);
         const int frames = view->fullFramesShown();
-        sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton, Qt::LeftButton);
+        sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton,
+                  Qt::LeftButton);
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(view, frames + 1), kFrameTimeoutMs);
         QVERIFY(length(view->lastCamera().position - reference.position) < 1e-6);
     }
@@ -1172,7 +1241,8 @@ private slots:
             auto source = phantom(40, 4.0);
             for (std::int64_t k = 0; k < 40; ++k)
                 for (std::int64_t j = 0; j < 40; ++j)
-                    for (std::int64_t i = 0; i < 40; ++i) mr->setValue(i, j, k, source->value(i, j, k) + 1000);
+                    for (std::int64_t i = 0; i < 40; ++i)
+                        mr->setValue(i, j, k, source->value(i, j, k) + 1000);
         }
         const std::string mrPath = (tmp.path() + "/mr.nii").toStdString();
         QVERIFY(io::writeVolume(*mr, mrPath).has_value());
@@ -1192,7 +1262,7 @@ private slots:
 
         QVERIFY(w.openPath(mrPath));
         QCOMPARE(w.maximisedView(), static_cast<QWidget*>(w.axialView()));  // the user's layout
-        QCOMPARE(w.windowBox()->currentData().toString(), QString());     // "default"
+        QCOMPARE(w.windowBox()->currentData().toString(), QString());       // "default"
         const mpr::WindowLevel full = mpr::fullRangeWindow(w.volume()->range());
         QCOMPARE(w.axialView()->windowLevel().window, full.window);
         QCOMPARE(w.coronalView()->windowLevel().level, full.level);
@@ -1212,7 +1282,8 @@ private slots:
         QVERIFY(showWithFile(fresh, mrPath));
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(fresh.renderView(), 1), kFrameTimeoutMs);
         QCOMPARE(w.renderView()->size(), fresh.renderView()->size());
-        QVERIFY(length(w.renderView()->lastCamera().position - fresh.renderView()->lastCamera().position) < 1e-6);
+        QVERIFY(length(w.renderView()->lastCamera().position -
+                       fresh.renderView()->lastCamera().position) < 1e-6);
         const double db = psnr(w.renderView()->image(), fresh.renderView()->image());
         QVERIFY2(db >= 40, qPrintable(QString("PSNR %1 dB against a fresh window").arg(db)));
     }
@@ -1245,10 +1316,12 @@ private slots:
             QVERIFY2(w.infoLabel()->text().contains(QString("%1 (guessed: ").arg(c.modality)),
                      qPrintable(w.infoLabel()->text()));
             // The info box has no line starting with a space (it read " uint8").
-            for (const QString& line : w.infoLabel()->text().split('\n')) QVERIFY2(!line.startsWith(' '), qPrintable(line));
+            for (const QString& line : w.infoLabel()->text().split('\n'))
+                QVERIFY2(!line.startsWith(' '), qPrintable(line));
             ++tested;
         }
-        if (tested == 0) QSKIP("shared data mri_t1_head_chris_nifti and us_3d_spine_phantom_plus not present");
+        if (tested == 0)
+            QSKIP("shared data mri_t1_head_chris_nifti and us_3d_spine_phantom_plus not present");
     }
 
     // The wheel over the side column scrolls it; an unfocused slider or combo box under the
@@ -1274,7 +1347,8 @@ private slots:
         const int delta = scrollBefore < bar->maximum() ? -120 : 120;  // down, unless at the end
         sendWheel(diffuse, QPointF(diffuse->width() / 2.0, diffuse->height() / 2.0), delta);
         QCOMPARE(diffuse->value(), diffuseBefore);
-        QVERIFY2(bar->value() != scrollBefore, qPrintable(QString("scroll %1 -> %2").arg(scrollBefore).arg(bar->value())));
+        QVERIFY2(bar->value() != scrollBefore,
+                 qPrintable(QString("scroll %1 -> %2").arg(scrollBefore).arg(bar->value())));
 
         QComboBox* mode = w.modeBox();
         bar->setValue(0);
@@ -1285,7 +1359,8 @@ private slots:
 
         // Focused: the wheel is the control's.
         w.activateWindow();
-        if (!QTest::qWaitForWindowActive(&w)) QSKIP("the window cannot be activated on this platform");
+        if (!QTest::qWaitForWindowActive(&w))
+            QSKIP("the window cannot be activated on this platform");
         diffuse->setFocus(Qt::MouseFocusReason);
         QVERIFY(diffuse->hasFocus());
         sendWheel(diffuse, QPointF(diffuse->width() / 2.0, diffuse->height() / 2.0), 120);
@@ -1377,13 +1452,16 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&w));
         QCOMPARE(w.viewBox()->currentData().toString(), QString("anterior"));
         RenderView* view = w.renderView();
-        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(40, 0), Qt::LeftButton, Qt::NoModifier);
+        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(40, 0),
+             Qt::LeftButton, Qt::NoModifier);
         QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
         QTest::mouseClick(w.standardViewButton("left"), Qt::LeftButton);
         QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
-        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(0, 30), Qt::LeftButton, Qt::NoModifier);
+        drag(view, QPointF(view->width() / 2.0, view->height() / 2.0), QPointF(0, 30),
+             Qt::LeftButton, Qt::NoModifier);
         QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
-        sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton, Qt::LeftButton);
+        sendMouse(view, QEvent::MouseButtonDblClick, QPointF(20, 20), Qt::LeftButton,
+                  Qt::LeftButton);
         QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
         // Choosing "custom" by hand changes nothing: the box goes back to the view shown.
         w.viewBox()->setCurrentIndex(w.viewBox()->findData(QString("custom")));
@@ -1455,7 +1533,8 @@ private slots:
         QCOMPARE(w.presetBox()->currentData().toString(), QString("ct-bone"));
         QCOMPARE(w.modeBox()->currentData().toString(), QString("mip"));
         QVERIFY(w.renderView()->baseOptions().camera.has_value());
-        QVERIFY(length(w.renderView()->baseOptions().camera->position - scene->camera->position) < 1e-9);
+        QVERIFY(length(w.renderView()->baseOptions().camera->position - scene->camera->position) <
+                1e-9);
         QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
         QVERIFY(w.renderView()->lastError().empty());

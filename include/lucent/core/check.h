@@ -7,9 +7,10 @@ namespace lucent::detail {
 [[noreturn]] void checkFailed(const char* expr, const char* file, int line);
 }
 
-#define LUCENT_CHECK(cond)                                              \
-    do {                                                                \
-        if (!(cond)) ::lucent::detail::checkFailed(#cond, __FILE__, __LINE__); \
+#define LUCENT_CHECK(cond)                                            \
+    do {                                                              \
+        if (!(cond))                                                  \
+            ::lucent::detail::checkFailed(#cond, __FILE__, __LINE__); \
     } while (false)
 
 #ifdef NDEBUG

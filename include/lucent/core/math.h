@@ -33,17 +33,25 @@ using Vec3f = Vec3<float>;
 using Vec3i = Vec3<std::int64_t>;
 
 template <class T>
-constexpr Vec3<T> operator*(T s, const Vec3<T>& v) { return v * s; }
+constexpr Vec3<T> operator*(T s, const Vec3<T>& v) {
+    return v * s;
+}
 template <class T>
-constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 template <class T>
 constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class T>
-constexpr Vec3<T> cwiseMul(const Vec3<T>& a, const Vec3<T>& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+constexpr Vec3<T> cwiseMul(const Vec3<T>& a, const Vec3<T>& b) {
+    return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
 template <class T>
-T length(const Vec3<T>& v) { return std::sqrt(dot(v, v)); }
+T length(const Vec3<T>& v) {
+    return std::sqrt(dot(v, v));
+}
 template <class T>
 Vec3<T> normalize(const Vec3<T>& v) {
     T len = length(v);
@@ -70,7 +78,8 @@ struct Mat3 {
     }
 
     Vec3d operator*(const Vec3d& v) const {  // inline: on the renderer's per-ray path
-        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+                m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
                 m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
     }
     Mat3 operator*(const Mat3& o) const;

@@ -3,12 +3,12 @@
 // block the program. And the strict JSON rules every JSON input follows.
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
-
-#include <lucent/core/result.h>
 
 namespace lucent {
 
@@ -19,7 +19,8 @@ inline constexpr std::uint64_t kMaxTextFileBytes = std::uint64_t(16) << 20;
 // Errors (all naming the path): NotFound when it does not exist; InvalidFormat when it is a
 // folder, a device, a FIFO or a socket (it is opened without blocking, then checked with fstat);
 // TooLarge above maxBytes; Io when the system refuses the read.
-Result<std::string> readTextFile(const std::filesystem::path& path, const std::string& what,
+Result<std::string> readTextFile(const std::filesystem::path& path,
+                                 const std::string& what,
                                  std::uint64_t maxBytes = kMaxTextFileBytes);
 
 // Strict JSON: one value and nothing after it but white space, no key twice in one object,
@@ -29,7 +30,8 @@ inline constexpr int kMaxJsonDepth = 64;
 Result<void> checkJsonText(std::string_view text, const std::filesystem::path& source);
 
 // readTextFile + checkJsonText.
-Result<std::string> readJsonFile(const std::filesystem::path& path, const std::string& what,
+Result<std::string> readJsonFile(const std::filesystem::path& path,
+                                 const std::string& what,
                                  std::uint64_t maxBytes = kMaxTextFileBytes);
 
 }  // namespace lucent

@@ -3,10 +3,10 @@
 // interrupted or failed run leaves no partial folder and no stale file of an earlier run.
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <filesystem>
 #include <string>
-
-#include <lucent/core/result.h>
 
 namespace lucent::io {
 

@@ -2,15 +2,15 @@
 // `lucent convert`. Series are sorted by ImagePositionPatient projected on the slice normal.
 #pragma once
 
+#include <lucent/core/result.h>
+#include <lucent/io/read_options.h>
+#include <lucent/volume/volume.h>
+
 #include <cstddef>
 #include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <lucent/core/result.h>
-#include <lucent/io/read_options.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::io {
 

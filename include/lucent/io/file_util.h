@@ -2,6 +2,8 @@
 // (de)compression with a size cap, and atomic output (temp file + rename).
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -10,8 +12,6 @@
 #include <span>
 #include <string>
 #include <vector>
-
-#include <lucent/core/result.h>
 
 namespace lucent::io {
 
@@ -73,10 +73,13 @@ private:
 };
 
 // Convenience: the whole content at once, atomically.
-Result<void> writeFileAtomically(const std::filesystem::path& path, std::span<const std::byte> data);
+Result<void> writeFileAtomically(const std::filesystem::path& path,
+                                 std::span<const std::byte> data);
 
 // Byte-order helpers.
 void swapBytesInPlace(std::span<std::byte> data, std::size_t elementSize);
-constexpr bool hostIsLittleEndian() { return std::endian::native == std::endian::little; }
+constexpr bool hostIsLittleEndian() {
+    return std::endian::native == std::endian::little;
+}
 
 }  // namespace lucent::io

@@ -2,12 +2,12 @@
 // of at most 256 colours (giflib's median cut), looping forever, written atomically at the end.
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <span>
-
-#include <lucent/core/result.h>
 
 namespace lucent::io {
 

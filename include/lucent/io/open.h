@@ -2,12 +2,12 @@
 // extension). See docs/formats.md for what each reader supports.
 #pragma once
 
-#include <filesystem>
-#include <string>
-
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
+
+#include <filesystem>
+#include <string>
 
 namespace lucent::io {
 

@@ -5,13 +5,13 @@
 // once, before any work, for everything they will write.
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <string_view>
 #include <vector>
-
-#include <lucent/core/result.h>
 
 namespace lucent::io {
 
@@ -19,7 +19,8 @@ namespace lucent::io {
 // "data file": one name, LIST or a pattern), resolved against the header's folder. Empty for
 // attached data or a file that is not such a header; nullopt when the header names data files
 // that cannot be listed (an unreadable pattern): callers then treat the header's folder as read.
-std::optional<std::vector<std::filesystem::path>> detachedDataFiles(const std::filesystem::path& header);
+std::optional<std::vector<std::filesystem::path>> detachedDataFiles(
+    const std::filesystem::path& header);
 
 // True for the names writeMetaImage gives the data of "<stem>.mhd": "<stem>.<16 hex>.raw",
 // unique to each write. Only such a file is ever removed when its header is replaced.
@@ -38,7 +39,8 @@ struct OutputPath {
 // InvalidArgument naming the output when it is, replaces or lies inside an input (an input
 // file, its data files, an input folder or a file a glob input matches), when a file output
 // names an existing folder, or when a folder output would replace a folder holding an input.
-Result<void> checkOutputs(const std::vector<std::filesystem::path>& inputs, const std::vector<OutputPath>& outputs);
+Result<void> checkOutputs(const std::vector<std::filesystem::path>& inputs,
+                          const std::vector<OutputPath>& outputs);
 
 // InvalidArgument unless the output ends in one of `extensions` (lower case, e.g. ".png") or
 // is a character device or FIFO (written as is). `format` names what is written ("PNG").

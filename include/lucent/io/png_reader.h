@@ -1,11 +1,11 @@
 // 8-bit PNG input (any colour type, expanded to RGBA8), for golden-image tests and tools.
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <vector>
-
-#include <lucent/core/result.h>
 
 namespace lucent::io {
 

@@ -1,11 +1,11 @@
 // 8-bit PNG output (gray, gray+alpha, RGB or RGBA), written atomically.
 #pragma once
 
+#include <lucent/core/result.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <span>
-
-#include <lucent/core/result.h>
 
 namespace lucent::io {
 

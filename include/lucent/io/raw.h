@@ -1,11 +1,11 @@
 // Headerless raw voxel files: dims, type, byte order and spacing come from ReadOptions.
 #pragma once
 
-#include <filesystem>
-
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
+
+#include <filesystem>
 
 namespace lucent::io {
 

@@ -1,16 +1,16 @@
 // Options shared by every reader behind io::open().
 #pragma once
 
+#include <lucent/core/math.h>
+#include <lucent/core/parallel.h>
+#include <lucent/core/result.h>
+#include <lucent/volume/volume.h>
+
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
-
-#include <lucent/core/math.h>
-#include <lucent/core/parallel.h>
-#include <lucent/core/result.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::io {
 
@@ -62,7 +62,8 @@ struct ReadOptions {
     std::function<void(const std::string&)> warn;
 
     void warning(const std::string& message) const {
-        if (warn) warn(message);
+        if (warn)
+            warn(message);
     }
 };
 
@@ -72,6 +73,7 @@ struct ReadOptions {
 std::map<std::string, std::string> readOptionsToMap(const ReadOptions& options);
 // Sets the options named in the map (unknown keys are ignored, for newer files); errors name
 // the key and its value.
-Result<void> applyReadOptionsMap(const std::map<std::string, std::string>& map, ReadOptions& options);
+Result<void> applyReadOptionsMap(const std::map<std::string, std::string>& map,
+                                 ReadOptions& options);
 
 }  // namespace lucent::io

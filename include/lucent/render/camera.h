@@ -7,10 +7,10 @@
 // right, as when facing a person.
 #pragma once
 
+#include <lucent/core/math.h>
+
 #include <optional>
 #include <string_view>
-
-#include <lucent/core/math.h>
 
 namespace lucent::render {
 
@@ -27,7 +27,7 @@ struct Camera {
     Vec3d position{0, -500, 0};
     Vec3d focalPoint{0, 0, 0};
     Vec3d viewUp{0, 0, 1};
-    double viewAngleDeg = 30;   // vertical, perspective only
+    double viewAngleDeg = 30;  // vertical, perspective only
     bool parallel = false;
     double parallelScale = 100;  // half the view height in mm, parallel only
 
@@ -58,7 +58,8 @@ class RayGenerator {
 public:
     RayGenerator(const Camera& camera, double aspect);
     Ray generate(double u, double v) const {
-        if (parallel_) return {position_ + r_ * (u * scale_ * aspect_) + w_ * (v * scale_), f_};
+        if (parallel_)
+            return {position_ + r_ * (u * scale_ * aspect_) + w_ * (v * scale_), f_};
         return {position_, normalize(f_ + r_ * (u * scale_ * aspect_) + w_ * (v * scale_))};
     }
 
@@ -69,7 +70,8 @@ public:
         double depth = 1;
         if (!parallel_) {
             depth = dot(q, f_);
-            if (!(depth > 0)) return false;
+            if (!(depth > 0))
+                return false;
         }
         u = dot(q, r_) / (depth * scale_ * aspect_);
         v = dot(q, w_) / (depth * scale_);

@@ -8,6 +8,12 @@
 // the volume's value range, shiftHu added, shading overrides applied.
 #pragma once
 
+#include <lucent/core/result.h>
+#include <lucent/render/camera.h>
+#include <lucent/render/scene.h>
+#include <lucent/transfer/appearance.h>
+#include <lucent/volume/volume.h>
+
 #include <array>
 #include <filesystem>
 #include <map>
@@ -17,12 +23,6 @@
 #include <string_view>
 #include <vector>
 
-#include <lucent/core/result.h>
-#include <lucent/render/camera.h>
-#include <lucent/render/scene.h>
-#include <lucent/transfer/appearance.h>
-#include <lucent/volume/volume.h>
-
 namespace lucent::render {
 
 struct RenderOptions {
@@ -30,10 +30,10 @@ struct RenderOptions {
     std::string inputPath;
     std::map<std::string, std::string> readerOptions;
 
-    std::string preset;  // "" = automatic
-    std::string tfPath;  // appearance JSON file
+    std::string preset;                              // "" = automatic
+    std::string tfPath;                              // appearance JSON file
     std::optional<transfer::Appearance> appearance;  // inline appearance, wins over both
-    std::string mode;    // "" = the appearance's default mode, else composite
+    std::string mode;  // "" = the appearance's default mode, else composite
     // Isosurface values; the highest is opaque, lower ones get opacity 0.5 (outer surfaces
     // over inner ones), colours from the colour transfer function. Empty = the appearance's.
     std::vector<double> isoValues;
@@ -90,18 +90,20 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
 Camera cameraFor(const Volume& volume, const RenderOptions& options, double extraAzimuthDeg = 0);
 
 // Parsers for the command-line forms; errors name the option.
-Result<std::pair<int, int>> parseSize(std::string_view text);              // "WxH"
-Result<std::vector<double>> parseNumberList(std::string_view text, std::string_view option);  // "a,b,..."
+Result<std::pair<int, int>> parseSize(std::string_view text);  // "WxH"
+Result<std::vector<double>> parseNumberList(std::string_view text,
+                                            std::string_view option);  // "a,b,..."
 // "R,G,B": 0..1, or 0..255 when any component is above 1.
 Result<std::array<double, 3>> parseBackground(std::string_view text);
-Result<CropBox> parseCrop(std::string_view text);                         // "x0,x1,y0,y1,z0,z1"
+Result<CropBox> parseCrop(std::string_view text);  // "x0,x1,y0,y1,z0,z1"
 // "px,py,pz,nx,ny,nz": a point and the normal of the kept side, world mm.
 Result<ClipPlane> parseClipPlane(std::string_view text);
 
 // Scene files: everything needed to reproduce an image. sceneToJson records the setup as
 // rendered (resolved appearance, explicit camera) plus the input path and reader options.
 std::string sceneToJson(const RenderOptions& options, const SceneSetup& setup);
-Result<RenderOptions> sceneFromJson(std::string_view text, const std::filesystem::path& source = {});
+Result<RenderOptions> sceneFromJson(std::string_view text,
+                                    const std::filesystem::path& source = {});
 Result<RenderOptions> loadSceneFile(const std::filesystem::path& path);
 
 }  // namespace lucent::render

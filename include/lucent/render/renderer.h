@@ -11,12 +11,12 @@
 // termination, and image tiles spread over all cores.
 #pragma once
 
-#include <memory>
-
 #include <lucent/core/parallel.h>
 #include <lucent/core/result.h>
 #include <lucent/render/scene.h>
 #include <lucent/volume/min_max_grid.h>
+
+#include <memory>
 
 namespace lucent::render {
 
@@ -26,7 +26,9 @@ struct AppearanceTables;
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
 // partly rendered image. Fails with InvalidArgument for an invalid scene or params.
-Result<RenderResult> renderImage(const Scene& scene, const RenderParams& params, const ProgressFn& progress = {});
+Result<RenderResult> renderImage(const Scene& scene,
+                                 const RenderParams& params,
+                                 const ProgressFn& progress = {});
 
 // The sample distance a render uses: quality.sampleDistanceMm (or half the smallest spacing)
 // times params.stepScale, divided by 8 in reference mode.
@@ -42,7 +44,9 @@ inline constexpr std::int64_t kMaxSamplesPerRay = 100000;
 // the first frame; images are the same as renderImage's).
 class Renderer {
 public:
-    Result<RenderResult> render(const Scene& scene, const RenderParams& params, const ProgressFn& progress = {});
+    Result<RenderResult> render(const Scene& scene,
+                                const RenderParams& params,
+                                const ProgressFn& progress = {});
 
 private:
     std::shared_ptr<const Volume> volume_;  // what the members below were built for

@@ -3,18 +3,18 @@
 // cheap to copy (the volume is shared).
 #pragma once
 
+#include <lucent/core/math.h>
+#include <lucent/render/camera.h>
+#include <lucent/transfer/appearance.h>
+#include <lucent/volume/sampling.h>
+#include <lucent/volume/volume.h>
+
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
-
-#include <lucent/core/math.h>
-#include <lucent/render/camera.h>
-#include <lucent/transfer/appearance.h>
-#include <lucent/volume/sampling.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::render {
 
@@ -68,7 +68,7 @@ struct Scene {
     std::vector<transfer::IsoSurfaceStyle> isosurfaces;
     Quality quality;
     std::optional<CropBox> crop;
-    std::vector<ClipPlane> clipPlanes;  // at most six
+    std::vector<ClipPlane> clipPlanes;          // at most six
     std::array<double, 3> background{0, 0, 0};  // sRGB 0..1
     bool transparentBackground = false;
     std::optional<OrthogonalPlanes> planes;
@@ -98,7 +98,8 @@ struct Image {
     int height = 0;
     std::vector<std::uint8_t> rgba;
     std::array<std::uint8_t, 4> pixel(int x, int y) const {
-        const auto i = 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x));
+        const auto i = 4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                            static_cast<std::size_t>(x));
         return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
     }
 };

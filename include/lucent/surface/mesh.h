@@ -2,11 +2,11 @@
 // metrics `lucent surface` reports (area, enclosed volume, closedness).
 #pragma once
 
+#include <lucent/core/math.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-
-#include <lucent/core/math.h>
 
 namespace lucent::surface {
 

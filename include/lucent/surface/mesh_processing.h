@@ -2,16 +2,17 @@
 // connected component.
 #pragma once
 
-#include <cstdint>
 #include <lucent/core/result.h>
 #include <lucent/surface/mesh.h>
+
+#include <cstdint>
 
 namespace lucent::surface {
 
 struct SmoothOptions {
     int iterations = 10;
-    double lambda = 0.5;   // shrinking step
-    double mu = -0.53;     // inflating step (|mu| > lambda: Taubin's low-pass filter)
+    double lambda = 0.5;  // shrinking step
+    double mu = -0.53;    // inflating step (|mu| > lambda: Taubin's low-pass filter)
 };
 
 // Taubin lambda|mu smoothing with the uniform (umbrella) Laplacian; normals are recomputed

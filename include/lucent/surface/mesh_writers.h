@@ -2,11 +2,11 @@
 // Each writes to a temporary file beside the target and renames it into place.
 #pragma once
 
-#include <filesystem>
-#include <optional>
-
 #include <lucent/core/result.h>
 #include <lucent/surface/mesh.h>
+
+#include <filesystem>
+#include <optional>
 
 namespace lucent::surface {
 

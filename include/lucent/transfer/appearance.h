@@ -5,6 +5,10 @@
 // docs/transfer-functions.md. Data is separate from appearance: nothing here knows a Volume.
 #pragma once
 
+#include <lucent/core/result.h>
+#include <lucent/transfer/transfer_function.h>
+#include <lucent/volume/volume.h>
+
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -12,10 +16,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <lucent/core/result.h>
-#include <lucent/transfer/transfer_function.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent::transfer {
 
@@ -47,8 +47,8 @@ struct Appearance {
     // volume's value range rather than a physical value; resolvedFor() converts.
     bool relativeToRange = false;
 
-    PiecewiseFunction scalarOpacity;  // value -> opacity per referenceStepMm
-    ColorTransferFunction color;      // value -> sRGB colour
+    PiecewiseFunction scalarOpacity;    // value -> opacity per referenceStepMm
+    ColorTransferFunction color;        // value -> sRGB colour
     PiecewiseFunction gradientOpacity;  // |gradient| (value units per mm) -> factor; empty = 1
     Shading shading;
     double referenceStepMm = 1.0;  // the path length the opacities are defined for
@@ -71,7 +71,8 @@ struct Appearance {
 };
 
 // Parses the JSON format; `source` names the file (or preset) in error messages.
-Result<Appearance> appearanceFromJson(std::string_view text, const std::filesystem::path& source = {});
+Result<Appearance> appearanceFromJson(std::string_view text,
+                                      const std::filesystem::path& source = {});
 Result<Appearance> loadAppearanceFile(const std::filesystem::path& path);
 // Writes the JSON format (round-trips through appearanceFromJson).
 std::string appearanceToJson(const Appearance& appearance);

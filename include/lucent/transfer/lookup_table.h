@@ -4,11 +4,11 @@
 // read with linear interpolation (clamped outside, as the functions are).
 #pragma once
 
+#include <lucent/transfer/appearance.h>
+
 #include <array>
 #include <cmath>
 #include <vector>
-
-#include <lucent/transfer/appearance.h>
 
 namespace lucent::transfer {
 
@@ -17,7 +17,9 @@ public:
     static constexpr int kDefaultSize = 4096;
 
     BakedLookupTable() = default;
-    static BakedLookupTable bake(const Appearance& appearance, double stepMm, int size = kDefaultSize);
+    static BakedLookupTable bake(const Appearance& appearance,
+                                 double stepMm,
+                                 int size = kDefaultSize);
 
     double lowerValue() const { return lower_; }
     double upperValue() const { return upper_; }
@@ -28,9 +30,11 @@ public:
     // RGBA at value v: r, g, b linear light, a opacity for one step. NaN reads entry 0.
     std::array<float, 4> lookup(float v) const {
         float t = (v - float(lower_)) * invBin_;
-        if (!(t > 0.0f)) t = 0.0f;
+        if (!(t > 0.0f))
+            t = 0.0f;
         const float last = float(rgba_.size() - 1);
-        if (t >= last) t = last;
+        if (t >= last)
+            t = last;
         const auto i = static_cast<std::size_t>(t);
         const std::size_t j = i + 1 < rgba_.size() ? i + 1 : i;
         const float f = t - float(i);
@@ -54,8 +58,10 @@ private:
 
 // Opacity correction for a step of `stepMm` when `alpha` is defined per `referenceStepMm`.
 inline double correctOpacity(double alpha, double stepMm, double referenceStepMm) {
-    if (alpha <= 0) return 0;
-    if (alpha >= 1) return 1;
+    if (alpha <= 0)
+        return 0;
+    if (alpha >= 1)
+        return 1;
     return 1.0 - std::pow(1.0 - alpha, stepMm / referenceStepMm);
 }
 

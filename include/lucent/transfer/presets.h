@@ -2,13 +2,13 @@
 // embedded in the library by src/transfer/presets_data.cpp so the binary needs no files).
 #pragma once
 
-#include <string>
-#include <string_view>
-#include <vector>
-
 #include <lucent/core/result.h>
 #include <lucent/transfer/appearance.h>
 #include <lucent/volume/volume.h>
+
+#include <string>
+#include <string_view>
+#include <vector>
 
 namespace lucent::transfer {
 

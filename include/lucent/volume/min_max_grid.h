@@ -3,11 +3,11 @@
 // nothing and rays jump over it (OSPRay/VKL value-range culling).
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include <lucent/core/math.h>
 #include <lucent/volume/volume.h>
+
+#include <cstdint>
+#include <vector>
 
 namespace lucent {
 
@@ -20,7 +20,9 @@ public:
     // voxel of overlap, so every trilinear sample at an index position in
     // [b*size, (b+1)*size) only reads voxels inside its brick. nThreads as in parallelFor.
     static MinMaxGrid build(const Volume& volume, const Vec3i& brickSize, int nThreads = 0);
-    static MinMaxGrid build(const Volume& volume, int brickSize = kDefaultBrickSize, int nThreads = 0) {
+    static MinMaxGrid build(const Volume& volume,
+                            int brickSize = kDefaultBrickSize,
+                            int nThreads = 0) {
         return build(volume, Vec3i{brickSize, brickSize, brickSize}, nThreads);
     }
 

@@ -3,9 +3,9 @@
 // the automatic preset, the default slice window and the 3D planes' window (CLI and viewer).
 #pragma once
 
-#include <string>
-
 #include <lucent/volume/volume.h>
+
+#include <string>
 
 namespace lucent {
 

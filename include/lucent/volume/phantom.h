@@ -3,12 +3,12 @@
 // orientation test fixture. Geometry: LPS axes (identity direction), centred on the origin.
 #pragma once
 
-#include <array>
-#include <optional>
-
 #include <lucent/core/math.h>
 #include <lucent/core/result.h>
 #include <lucent/volume/volume.h>
+
+#include <array>
+#include <optional>
 
 namespace lucent {
 

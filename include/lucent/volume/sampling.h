@@ -5,12 +5,12 @@
 // `Volume`-level functions below are convenience wrappers for tests and tools.
 #pragma once
 
+#include <lucent/core/math.h>
+#include <lucent/volume/volume.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-
-#include <lucent/core/math.h>
-#include <lucent/volume/volume.h>
 
 namespace lucent {
 
@@ -83,8 +83,8 @@ public:
     // trilinearly interpolated (32 voxel reads instead of 48, no per-evaluation clamping).
     // Cells next to the border take gradientIndex() (clamping).
     Vec3<Real> gradientIndexShared(Real x, Real y, Real z) const {
-        if (!(x >= Real(1) && y >= Real(1) && z >= Real(1) && x < maxX_ - Real(1) && y < maxY_ - Real(1) &&
-              z < maxZ_ - Real(1))) {
+        if (!(x >= Real(1) && y >= Real(1) && z >= Real(1) && x < maxX_ - Real(1) &&
+              y < maxY_ - Real(1) && z < maxZ_ - Real(1))) {
             return gradientIndex(x, y, z);
         }
         const auto i = static_cast<std::int64_t>(x);

@@ -2,6 +2,10 @@
 // It knows nothing about transfer functions or cameras (data is separate from appearance).
 #pragma once
 
+#include <lucent/core/check.h>
+#include <lucent/core/math.h>
+#include <lucent/core/result.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -10,10 +14,6 @@
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <lucent/core/check.h>
-#include <lucent/core/math.h>
-#include <lucent/core/result.h>
 
 namespace lucent {
 
@@ -27,13 +27,21 @@ std::size_t bytesPerVoxel(VoxelType type);
 template <class T>
 constexpr VoxelType voxelTypeOf();
 template <>
-constexpr VoxelType voxelTypeOf<std::uint8_t>() { return VoxelType::UInt8; }
+constexpr VoxelType voxelTypeOf<std::uint8_t>() {
+    return VoxelType::UInt8;
+}
 template <>
-constexpr VoxelType voxelTypeOf<std::int16_t>() { return VoxelType::Int16; }
+constexpr VoxelType voxelTypeOf<std::int16_t>() {
+    return VoxelType::Int16;
+}
 template <>
-constexpr VoxelType voxelTypeOf<std::uint16_t>() { return VoxelType::UInt16; }
+constexpr VoxelType voxelTypeOf<std::uint16_t>() {
+    return VoxelType::UInt16;
+}
 template <>
-constexpr VoxelType voxelTypeOf<float>() { return VoxelType::Float32; }
+constexpr VoxelType voxelTypeOf<float>() {
+    return VoxelType::Float32;
+}
 
 // Default ceiling on one volume's voxel buffer; readers refuse larger headers before
 // allocating. Configurable per read (io::ReadOptions::maxBytes, `--max-memory`).
@@ -80,7 +88,8 @@ struct VolumeInfo {
     std::string modality;  // DICOM modality code ("CT", "MR", "US", ...) or "" if unknown
     std::string seriesDescription;
     std::string seriesInstanceUid;
-    std::string sourceFormat;  // "dicom", "nifti", "nrrd", "metaimage", "image-stack", "raw", "phantom"
+    std::string
+        sourceFormat;  // "dicom", "nifti", "nrrd", "metaimage", "image-stack", "raw", "phantom"
     // Facts a user should know about how the volume was built (e.g. "gantry tilt 18.5 deg
     // corrected by resampling"); `lucent info` prints them.
     std::vector<std::string> notes;
@@ -160,20 +169,28 @@ private:
 template <class F>
 decltype(auto) visitVoxels(const Volume& volume, F&& f) {
     switch (volume.type()) {
-        case VoxelType::UInt8: return f(volume.voxels<std::uint8_t>());
-        case VoxelType::Int16: return f(volume.voxels<std::int16_t>());
-        case VoxelType::UInt16: return f(volume.voxels<std::uint16_t>());
-        case VoxelType::Float32: break;
+        case VoxelType::UInt8:
+            return f(volume.voxels<std::uint8_t>());
+        case VoxelType::Int16:
+            return f(volume.voxels<std::int16_t>());
+        case VoxelType::UInt16:
+            return f(volume.voxels<std::uint16_t>());
+        case VoxelType::Float32:
+            break;
     }
     return f(volume.voxels<float>());
 }
 template <class F>
 decltype(auto) visitVoxels(Volume& volume, F&& f) {
     switch (volume.type()) {
-        case VoxelType::UInt8: return f(volume.voxels<std::uint8_t>());
-        case VoxelType::Int16: return f(volume.voxels<std::int16_t>());
-        case VoxelType::UInt16: return f(volume.voxels<std::uint16_t>());
-        case VoxelType::Float32: break;
+        case VoxelType::UInt8:
+            return f(volume.voxels<std::uint8_t>());
+        case VoxelType::Int16:
+            return f(volume.voxels<std::int16_t>());
+        case VoxelType::UInt16:
+            return f(volume.voxels<std::uint16_t>());
+        case VoxelType::Float32:
+            break;
     }
     return f(volume.voxels<float>());
 }

@@ -2,7 +2,9 @@
 // (issue 12: items 5, 7, 9, 12, 14 and 15). Every run has a deadline, so a regression fails
 // instead of hanging the suite, and reports the child's peak RSS.
 #include <gtest/gtest.h>
+#include <lucent/io/png_reader.h>
 #include <signal.h>
+#include <support/test_support.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -13,11 +15,9 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
-#include <lucent/io/png_reader.h>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-#include <support/test_support.h>
 #include <thread>
 #include <vector>
 
@@ -29,7 +29,9 @@ using namespace cli_test;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
@@ -39,17 +41,24 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
 class Bounds : public ::testing::Test {
 protected:
     void SetUp() override {
-        ASSERT_EQ(runLucent("phantom " + quote(phantom.string()) + " --dims 24,24,24 --spacing 2,2,2").exitCode, 0);
+        ASSERT_EQ(
+            runLucent("phantom " + quote(phantom.string()) + " --dims 24,24,24 --spacing 2,2,2")
+                .exitCode,
+            0);
     }
     std::string render(const std::string& extra) {
-        return "render " + quote(phantom.string()) + " --size 32x32 -o " + quote((dir / "out.png").string()) + " " +
-               extra;
+        return "render " + quote(phantom.string()) + " --size 32x32 -o " +
+               quote((dir / "out.png").string()) + " " + extra;
     }
     std::string slice(const std::string& extra) {
-        return "slice " + quote(phantom.string()) + " -o " + quote((dir / "out.png").string()) + " " + extra;
+        return "slice " + quote(phantom.string()) + " -o " + quote((dir / "out.png").string()) +
+               " " + extra;
     }
     // Exit code, exactly one line, naming `name`, within the deadline.
-    void expectRefused(const BoundedRun& r, int code, const std::string& name, const std::string& what = "") {
+    void expectRefused(const BoundedRun& r,
+                       int code,
+                       const std::string& name,
+                       const std::string& what = "") {
         EXPECT_FALSE(r.timedOut) << "still running after the deadline: " << r.err;
         EXPECT_EQ(r.exitCode, code) << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << r.err;
@@ -82,16 +91,16 @@ TEST_F(Bounds, SampleDistanceInASceneFileIsBoundedToo) {
     auto scene = nlohmann::json::parse(slurp(dir / "s.json"));
     scene["quality"]["sampleDistanceMm"] = 1e-9;
     writeText(dir / "tiny.json", scene.dump());
-    const BoundedRun r = runBounded("render --scene " + quote((dir / "tiny.json").string()) + " -o " +
-                                    quote((dir / "t.png").string()));
+    const BoundedRun r = runBounded("render --scene " + quote((dir / "tiny.json").string()) +
+                                    " -o " + quote((dir / "t.png").string()));
     expectRefused(r, 1, "sample", "samples per ray");
 }
 
 // Item 12: --turntable 0 wrote one PNG at the folder path.
 TEST_F(Bounds, TurntableZeroIsRefused) {
     const auto folder = dir / "frames";
-    const BoundedRun r = runBounded("render " + quote(phantom.string()) + " --size 16x16 --turntable 0 -o " +
-                                    quote(folder.string()));
+    const BoundedRun r = runBounded("render " + quote(phantom.string()) +
+                                    " --size 16x16 --turntable 0 -o " + quote(folder.string()));
     expectRefused(r, 1, "--turntable");
     EXPECT_FALSE(std::filesystem::exists(folder));
 }
@@ -109,7 +118,8 @@ TEST_F(Bounds, MaxMemoryMustBeFiniteAndSensible) {
 TEST_F(Bounds, TextInputsThatAreNotRegularFilesAreRefusedPromptly) {
     const auto fifo = dir / "fifo.json";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    for (const std::string& input : std::vector<std::string>{"/dev/zero", "/dev/urandom", fifo.string()}) {
+    for (const std::string& input :
+         std::vector<std::string>{"/dev/zero", "/dev/urandom", fifo.string()}) {
         for (const std::string option : {"--tf", "--scene"}) {
             const BoundedRun r = runBounded(render(option + " " + quote(input)));
             expectRefused(r, 2, input, "not a regular file");
@@ -125,7 +135,8 @@ TEST_F(Bounds, TextInputsThatAreNotRegularFilesAreRefusedPromptly) {
 TEST_F(Bounds, TextInputsOverSixteenMebibytesAreRefusedWithoutReadingThem) {
     const auto big = dir / "big.json";
     { std::ofstream(big) << "{}"; }
-    std::filesystem::resize_file(big, (std::uintmax_t(64) << 20));  // sparse: reading it would take 64 MiB
+    std::filesystem::resize_file(
+        big, (std::uintmax_t(64) << 20));  // sparse: reading it would take 64 MiB
     const BoundedRun r = runBounded(render("--tf " + quote(big.string())));
     expectRefused(r, 2, big.string(), "16 MiB");
     EXPECT_LT(r.peakRssMb, 60);
@@ -136,15 +147,18 @@ TEST_F(Bounds, MalformedTransferFunctionJsonIsRefusedSayingWhatIsWrong) {
     struct Case {
         std::string json, says;
     };
-    for (const Case& c : {Case{R"({"scalarOpacity": [[0, 0], [100, 1]]} trailing)", "not valid JSON"},
-                          Case{R"({"scalarOpacity": [[0, 0], [100, 1]], "scalarOpacity": [[0, 1]]})",
-                               "duplicate key \"scalarOpacity\""},
-                          Case{R"({"scalarOpacity": [[0, 0], [100, 1]], "shading": {"ambient": 0.1, "ambient": 0.2}})",
-                               "duplicate key \"ambient\""},
-                          Case{R"({"scalarOpacity": [[0, 0], [200, 1], [100, 0.5]]})", "increasing order"},
-                          Case{R"({"scalarOpacity": [[0, 0], [100, 1]], "color": [[0, 1, 1, 1], [0, 0, 0, 0]]})",
-                               "increasing order"},
-                          Case{std::string(100, '[') + std::string(100, ']'), "nested"}}) {
+    for (
+        const Case& c :
+        {Case{R"({"scalarOpacity": [[0, 0], [100, 1]]} trailing)", "not valid JSON"},
+         Case{R"({"scalarOpacity": [[0, 0], [100, 1]], "scalarOpacity": [[0, 1]]})",
+              "duplicate key \"scalarOpacity\""},
+         Case{
+             R"({"scalarOpacity": [[0, 0], [100, 1]], "shading": {"ambient": 0.1, "ambient": 0.2}})",
+             "duplicate key \"ambient\""},
+         Case{R"({"scalarOpacity": [[0, 0], [200, 1], [100, 0.5]]})", "increasing order"},
+         Case{R"({"scalarOpacity": [[0, 0], [100, 1]], "color": [[0, 1, 1, 1], [0, 0, 0, 0]]})",
+              "increasing order"},
+         Case{std::string(100, '[') + std::string(100, ']'), "nested"}}) {
         const auto tf = dir / "tf.json";
         writeText(tf, c.json);
         expectRefused(runBounded(render("--tf " + quote(tf.string()))), 2, tf.string(), c.says);
@@ -155,20 +169,20 @@ TEST_F(Bounds, MalformedSceneAndCurveJsonAreRefused) {
     ASSERT_EQ(runBounded(render("--save-scene " + quote((dir / "s.json").string()))).exitCode, 0);
     const std::string saved = slurp(dir / "s.json");
     writeText(dir / "trailing.json", saved + "}");
-    expectRefused(runBounded(render("--scene " + quote((dir / "trailing.json").string()))), 2, "trailing.json",
-                  "not valid JSON");
+    expectRefused(runBounded(render("--scene " + quote((dir / "trailing.json").string()))), 2,
+                  "trailing.json", "not valid JSON");
     std::string dup = saved;
     dup.insert(dup.find('{') + 1, "\"mode\": \"mip\",");  // "mode" is in the saved scene too
     writeText(dir / "dup.json", dup);
-    expectRefused(runBounded(render("--scene " + quote((dir / "dup.json").string()))), 2, "dup.json",
-                  "duplicate key \"mode\"");
+    expectRefused(runBounded(render("--scene " + quote((dir / "dup.json").string()))), 2,
+                  "dup.json", "duplicate key \"mode\"");
 
     writeText(dir / "curve.json", R"({"points": [[0, 0, 0], [0, 0, 10]], "points": []})");
-    expectRefused(runBounded(slice("--curve " + quote((dir / "curve.json").string()))), 2, "curve.json",
-                  "duplicate key");
+    expectRefused(runBounded(slice("--curve " + quote((dir / "curve.json").string()))), 2,
+                  "curve.json", "duplicate key");
     writeText(dir / "curve2.json", R"([[0, 0, 0], [0, 0, 10]] [])");
-    expectRefused(runBounded(slice("--curve " + quote((dir / "curve2.json").string()))), 2, "curve2.json",
-                  "not valid JSON");
+    expectRefused(runBounded(slice("--curve " + quote((dir / "curve2.json").string()))), 2,
+                  "curve2.json", "not valid JSON");
 }
 
 // Item 15: --pixel-spacing 0 and other zero, negative or non-finite values that mean nothing.
@@ -201,10 +215,13 @@ TEST_F(Bounds, SenselessNumbersAreRefusedNamingTheOption) {
         {render("--shift inf"), "--shift"},
         {render("--crop 0,1e30,0,5,0,5"), "--crop"},
         {render("--threads -3"), "--threads"},
-        {"surface " + quote(phantom.string()) + " --iso nan -o " + quote((dir / "m.stl").string()), "--iso"},
-        {"surface " + quote(phantom.string()) + " --iso 300 --decimate 0 -o " + quote((dir / "m.stl").string()),
+        {"surface " + quote(phantom.string()) + " --iso nan -o " + quote((dir / "m.stl").string()),
+         "--iso"},
+        {"surface " + quote(phantom.string()) + " --iso 300 --decimate 0 -o " +
+             quote((dir / "m.stl").string()),
          "--decimate"},
-        {"surface " + quote(phantom.string()) + " --iso 300 --smooth -1 -o " + quote((dir / "m.stl").string()),
+        {"surface " + quote(phantom.string()) + " --iso 300 --smooth -1 -o " +
+             quote((dir / "m.stl").string()),
          "--smooth"},
         {"phantom " + quote((dir / "p.nii").string()) + " --dims 2048,2048,2048", "--dims"},
         {"phantom " + quote((dir / "p.nii").string()) + " --spacing nan,1,1", "--spacing"},
@@ -222,12 +239,15 @@ TEST_F(Bounds, SurfaceOfNoiseStaysUnderMaxMemory) {
     std::mt19937 rng(12);
     for (auto& v : noise) v = std::uint8_t(rng() & 0xff);
     const auto raw = dir / "noise.raw";
-    std::ofstream(raw, std::ios::binary).write(reinterpret_cast<const char*>(noise.data()), std::streamsize(noise.size()));
+    std::ofstream(raw, std::ios::binary)
+        .write(reinterpret_cast<const char*>(noise.data()), std::streamsize(noise.size()));
     const auto stl = dir / "noise.stl";
-    const BoundedRun r = runBounded("surface " + quote(raw.string()) +
-                                        " --raw-dims 96,96,96 --raw-type uint8 --spacing 1,1,1 --iso 128 "
-                                        "--max-memory 20 -o " + quote(stl.string()),
-                                    60);
+    const BoundedRun r =
+        runBounded("surface " + quote(raw.string()) +
+                       " --raw-dims 96,96,96 --raw-type uint8 --spacing 1,1,1 --iso 128 "
+                       "--max-memory 20 -o " +
+                       quote(stl.string()),
+                   60);
     expectRefused(r, 2, raw.string(), "triangles");
     EXPECT_TRUE(contains(r.err, "--max-memory")) << r.err;
     // 20 MiB for the volume and mesh plus the program itself; unbounded it peaks near 130 MB.
@@ -241,32 +261,39 @@ TEST_F(Bounds, SurfaceWithRoomForTheMeshSucceedsUnderMaxMemory) {
     std::mt19937 rng(7);
     for (auto& v : noise) v = std::uint8_t(rng() & 0xff);
     const auto raw = dir / "small.raw";
-    std::ofstream(raw, std::ios::binary).write(reinterpret_cast<const char*>(noise.data()), std::streamsize(noise.size()));
-    const BoundedRun r = runBounded("surface " + quote(raw.string()) +
-                                        " --raw-dims 32,32,32 --raw-type uint8 --spacing 1,1,1 --iso 128 "
-                                        "--max-memory 64 -o " + quote((dir / "small.stl").string()),
-                                    60);
+    std::ofstream(raw, std::ios::binary)
+        .write(reinterpret_cast<const char*>(noise.data()), std::streamsize(noise.size()));
+    const BoundedRun r =
+        runBounded("surface " + quote(raw.string()) +
+                       " --raw-dims 32,32,32 --raw-type uint8 --spacing 1,1,1 --iso 128 "
+                       "--max-memory 64 -o " +
+                       quote((dir / "small.stl").string()),
+                   60);
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_LT(r.peakRssMb, 64 + 20);
 }
 
 // Item 12: --elevation 90 gave a nearly blank image and a scene with viewUp [0,0,0].
 TEST_F(Bounds, ElevationNinetyIsTheSuperiorViewAndItsSceneReloads) {
-    const auto e90 = dir / "e90.png", sup = dir / "sup.png", again = dir / "again.png", front = dir / "front.png";
+    const auto e90 = dir / "e90.png", sup = dir / "sup.png", again = dir / "again.png",
+               front = dir / "front.png";
     const auto scene = dir / "e90.json";
     const std::string base = "render " + quote(phantom.string()) + " --size 48x48 --no-jitter ";
-    ASSERT_EQ(runBounded(base + "--elevation 90 --save-scene " + quote(scene.string()) + " -o " + quote(e90.string()))
+    ASSERT_EQ(runBounded(base + "--elevation 90 --save-scene " + quote(scene.string()) + " -o " +
+                         quote(e90.string()))
                   .exitCode,
               0);
     // Rising over the head from the front: the back of the head ends up at the top, which is
     // the superior view turned by 180 degrees.
-    ASSERT_EQ(runBounded(base + "--view superior --roll 180 -o " + quote(sup.string())).exitCode, 0);
+    ASSERT_EQ(runBounded(base + "--view superior --roll 180 -o " + quote(sup.string())).exitCode,
+              0);
     ASSERT_EQ(runBounded(base + "-o " + quote(front.string())).exitCode, 0);
     auto a = io::readPng(e90), b = io::readPng(sup), f = io::readPng(front);
     ASSERT_TRUE(a && b && f);
     ASSERT_EQ(a->rgba.size(), b->rgba.size());
     int maxDiff = 0, lit = 0, litFront = 0;
-    for (std::size_t i = 0; i < a->rgba.size(); ++i) maxDiff = std::max(maxDiff, std::abs(int(a->rgba[i]) - int(b->rgba[i])));
+    for (std::size_t i = 0; i < a->rgba.size(); ++i)
+        maxDiff = std::max(maxDiff, std::abs(int(a->rgba[i]) - int(b->rgba[i])));
     for (std::size_t i = 0; i < a->rgba.size(); i += 4) {
         lit += a->rgba[i] > 20;
         litFront += f->rgba[i] > 20;
@@ -277,7 +304,8 @@ TEST_F(Bounds, ElevationNinetyIsTheSuperiorViewAndItsSceneReloads) {
     const auto j = nlohmann::json::parse(slurp(scene));
     const auto up = j["camera"]["viewUp"];
     EXPECT_GT(std::hypot(up[0].get<double>(), up[1].get<double>(), up[2].get<double>()), 0.5) << up;
-    const BoundedRun reload = runBounded("render --scene " + quote(scene.string()) + " -o " + quote(again.string()));
+    const BoundedRun reload =
+        runBounded("render --scene " + quote(scene.string()) + " -o " + quote(again.string()));
     ASSERT_EQ(reload.exitCode, 0) << reload.err;
     EXPECT_EQ(slurp(again), slurp(e90));
 
@@ -288,7 +316,8 @@ TEST_F(Bounds, ElevationNinetyIsTheSuperiorViewAndItsSceneReloads) {
     auto c = io::readPng(e270), d = io::readPng(inf);
     ASSERT_TRUE(c && d);
     maxDiff = 0;
-    for (std::size_t i = 0; i < c->rgba.size(); ++i) maxDiff = std::max(maxDiff, std::abs(int(c->rgba[i]) - int(d->rgba[i])));
+    for (std::size_t i = 0; i < c->rgba.size(); ++i)
+        maxDiff = std::max(maxDiff, std::abs(int(c->rgba[i]) - int(d->rgba[i])));
     EXPECT_LE(maxDiff, 1);
 }
 
@@ -302,9 +331,11 @@ TEST_F(Bounds, SlicesOfVolumesWithNanAndInfWork) {
     v[mid + 1] = std::numeric_limits<float>::infinity();
     v[mid + 2] = -std::numeric_limits<float>::infinity();
     const auto raw = dir / "f.raw";
-    std::ofstream(raw, std::ios::binary).write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * 4));
+    std::ofstream(raw, std::ios::binary)
+        .write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * 4));
     const auto png = dir / "f.png", mha = dir / "f.mha";
-    const std::string in = quote(raw.string()) + " --raw-dims 8,8,8 --raw-type float32 --spacing 1,1,1 ";
+    const std::string in =
+        quote(raw.string()) + " --raw-dims 8,8,8 --raw-type float32 --spacing 1,1,1 ";
     const BoundedRun r =
         runBounded("slice " + in + "--index 4 --interp nearest -o " + quote(png.string()));
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -316,7 +347,9 @@ TEST_F(Bounds, SlicesOfVolumesWithNanAndInfWork) {
     std::vector<int> row;
     for (int x = 0; x < img->width; ++x) row.push_back(img->rgba[std::size_t(x) * 4]);
     const bool flipped = row[0] != 0;
-    auto at = [&](int voxelX) { return row[std::size_t(flipped ? img->width - 1 - voxelX : voxelX)]; };
+    auto at = [&](int voxelX) {
+        return row[std::size_t(flipped ? img->width - 1 - voxelX : voxelX)];
+    };
     EXPECT_EQ(at(0), 0);
     EXPECT_EQ(at(1), 255);
     EXPECT_EQ(at(2), 0);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <signal.h>
+#include <support/test_support.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,7 +16,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <support/test_support.h>
 
 namespace lucent::cli_test {
 
@@ -50,7 +50,8 @@ inline RunResult runLucent(const std::string& args) {
     const std::string cmd = quote(LUCENT_CLI_PATH) + " " + args + " 2>" + quote(errPath.string());
     RunResult r;
     FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
+    if (!pipe)
+        return r;
     std::array<char, 4096> buf{};
     std::size_t n = 0;
     while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
@@ -78,8 +79,9 @@ struct BoundedRun {
 inline BoundedRun runBounded(const std::string& args, int timeoutSeconds = 20) {
     static test::TempDir scratch;
     const auto outPath = scratch / "stdout.txt", errPath = scratch / "stderr.txt";
-    const std::string cmd = "exec " + quote(LUCENT_CLI_PATH) + " " + args + " >" + quote(outPath.string()) + " 2>" +
-                            quote(errPath.string()) + " </dev/null";
+    const std::string cmd = "exec " + quote(LUCENT_CLI_PATH) + " " + args + " >" +
+                            quote(outPath.string()) + " 2>" + quote(errPath.string()) +
+                            " </dev/null";
     BoundedRun r;
     const auto start = std::chrono::steady_clock::now();
     const pid_t pid = fork();
@@ -92,7 +94,8 @@ inline BoundedRun runBounded(const std::string& args, int timeoutSeconds = 20) {
     rusage usage{};
     while (true) {
         const pid_t done = ::wait4(pid, &status, WNOHANG, &usage);
-        if (done == pid) break;
+        if (done == pid)
+            break;
         if (std::chrono::steady_clock::now() - start > std::chrono::seconds(timeoutSeconds)) {
             r.timedOut = true;
             ::kill(-pid, SIGKILL);

@@ -1,6 +1,7 @@
 // DICOM files that made GDCM abort, crash or allocate gigabytes (docs/FUZZING.md): through the
 // CLI each must end with one error line and exit 2 or 3, no signal, and a small peak RSS.
 #include <gtest/gtest.h>
+
 #include <fstream>
 #include <string>
 #include <vector>
@@ -39,12 +40,18 @@ TEST_P(DicomCrashFile, InfoRefusesWithOneLineAndNoSignal) {
     EXPECT_LT(r.peakRssMb, 200) << r.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(Fuzz, DicomCrashFile,
-                         ::testing::Values("gdcm_assert_acrnema.dcm", "gdcm_assert_attribute_vr.dcm",
-                                           "gdcm_assert_filemeta_467.dcm", "gdcm_assert_pixmapreader_960.dcm",
-                                           "gdcm_assert_spacing_vr.dcm", "gdcm_segv_rle_decode.dcm",
-                                           "gdcm_oom_rle_bytevalue.dcm", "gdcm_oom_swapped_length.dcm",
-                                           "gdcm_assert_attribute_vr_meta.dcm", "gdcm_assert_spacing_vr_meta.dcm"));
+INSTANTIATE_TEST_SUITE_P(Fuzz,
+                         DicomCrashFile,
+                         ::testing::Values("gdcm_assert_acrnema.dcm",
+                                           "gdcm_assert_attribute_vr.dcm",
+                                           "gdcm_assert_filemeta_467.dcm",
+                                           "gdcm_assert_pixmapreader_960.dcm",
+                                           "gdcm_assert_spacing_vr.dcm",
+                                           "gdcm_segv_rle_decode.dcm",
+                                           "gdcm_oom_rle_bytevalue.dcm",
+                                           "gdcm_oom_swapped_length.dcm",
+                                           "gdcm_assert_attribute_vr_meta.dcm",
+                                           "gdcm_assert_spacing_vr_meta.dcm"));
 
 // The two VR reproducers with their group 0002 restored (byte 132 set back to 0x02), so GDCM
 // reads them as the RLE files they declare: without the VR check GDCM asserts (exit 134).

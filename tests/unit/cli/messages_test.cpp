@@ -2,13 +2,12 @@
 // library noise from CLI11, libjpeg, libpng, libtiff, GDCM/OpenJPEG before it), successful runs
 // print only `lucent: warning:` lines, and the exit code is one DESIGN.md documents.
 #include <gtest/gtest.h>
+#include <lucent/io/png_writer.h>
 
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <vector>
-
-#include <lucent/io/png_writer.h>
 
 #include "cli_run.h"
 #include "support/dicom_slice_bytes.h"
@@ -37,16 +36,19 @@ void expectClean(const RunResult& r, const std::string& what) {
 
 TEST(Messages, EveryRobustnessDicomFileGivesOneLineOrWarningsOnly) {
     const auto dir = test::sharedData("dicom_robustness");
-    if (!dir) GTEST_SKIP() << "shared dicom_robustness data not found";
+    if (!dir)
+        GTEST_SKIP() << "shared dicom_robustness data not found";
     int files = 0;
     for (const auto& entry : fs::recursive_directory_iterator(*dir)) {
-        if (!entry.is_regular_file()) continue;
+        if (!entry.is_regular_file())
+            continue;
         ++files;
         const RunResult r = runLucent("info --threads 1 " + quote(entry.path().string()));
         expectClean(r, entry.path().string());
         // Nothing here is an internal error or a usage error.
         EXPECT_TRUE(r.exitCode == 0 || r.exitCode == 2 || r.exitCode == 3)
-            << entry.path() << ": exit " << r.exitCode << "\n" << r.err;
+            << entry.path() << ": exit " << r.exitCode << "\n"
+            << r.err;
     }
     EXPECT_GT(files, 100);
 }
@@ -88,14 +90,16 @@ TEST(Messages, CorruptFixturesGiveOneLineAndTheDocumentedExitCode) {
     {  // JPEG magic and nothing decodable after it
         const fs::path d = folder("bad_jpeg");
         writePng(d / "a.png", 1);
-        std::ofstream(d / "b.jpg", std::ios::binary) << std::string("\xFF\xD8\xFF\xE0\x00\x10JFIF\0garbage", 18);
+        std::ofstream(d / "b.jpg", std::ios::binary)
+            << std::string("\xFF\xD8\xFF\xE0\x00\x10JFIF\0garbage", 18);
         cases.push_back({"corrupt jpeg", d, {2}, " --spacing 1,1,1"});
     }
     {  // a PNG cut in half
         const fs::path d = folder("cut_png");
         writePng(d / "a.png", 1);
         std::ifstream in(d / "a.png", std::ios::binary);
-        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
         std::ofstream(d / "b.png", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
         cases.push_back({"truncated png", d, {2}, " --spacing 1,1,1"});
     }
@@ -138,11 +142,13 @@ TEST(Messages, CorruptFixturesGiveOneLineAndTheDocumentedExitCode) {
         for (const char* command : {"info", "convert"}) {
             const std::string out = (tmp / (c.name + ".nrrd")).string();
             const std::string args = std::string(command) + " " + quote(c.input.string()) +
-                                     (std::string(command) == "convert" ? " " + quote(out) : "") + c.extra;
+                                     (std::string(command) == "convert" ? " " + quote(out) : "") +
+                                     c.extra;
             const RunResult r = runLucent(args);
             expectClean(r, c.name + " (" + command + ")");
-            EXPECT_TRUE(c.exits.count(r.exitCode)) << c.name << " (" << command << "): exit " << r.exitCode
-                                                   << "\n" << r.err;
+            EXPECT_TRUE(c.exits.count(r.exitCode))
+                << c.name << " (" << command << "): exit " << r.exitCode << "\n"
+                << r.err;
             EXPECT_NE(r.err.find(c.input.filename().string()), std::string::npos)
                 << c.name << ": the line names the file: " << r.err;
         }
@@ -150,8 +156,8 @@ TEST(Messages, CorruptFixturesGiveOneLineAndTheDocumentedExitCode) {
 }
 
 TEST(Messages, ParseErrorsAreOneLineAndExitOne) {
-    for (const char* args : {"info", "info --no-such-option x", "render", "slice x.nii -o o.png --invert maybe",
-                             "no-such-command", ""}) {
+    for (const char* args : {"info", "info --no-such-option x", "render",
+                             "slice x.nii -o o.png --invert maybe", "no-such-command", ""}) {
         const RunResult r = runLucent(args);
         EXPECT_EQ(r.exitCode, 1) << args << "\n" << r.err;
         EXPECT_EQ(lineCount(r.err), 1) << args << ":\n" << r.err;
@@ -174,7 +180,8 @@ TEST(Messages, HelpAndVersionAreUnchanged) {
 
 TEST(Messages, ScreenshotIntoAMissingFolderExitsTwo) {
     const fs::path viewer = fs::path(LUCENT_CLI_PATH).parent_path() / "lucent-view";
-    if (!fs::exists(viewer)) GTEST_SKIP() << "lucent-view not built";
+    if (!fs::exists(viewer))
+        GTEST_SKIP() << "lucent-view not built";
     test::TempDir tmp;
     const RunResult r = runLucent("view " + quote((tmp / "in.nii").string()) + " --screenshot " +
                                   quote((tmp / "missing" / "shot.png").string()));

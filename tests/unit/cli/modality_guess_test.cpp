@@ -17,7 +17,8 @@ std::string automaticPreset(const std::filesystem::path& input) {
     EXPECT_EQ(r.exitCode, 0) << r.err;
     const std::string json = slurp(scene);
     const auto at = json.find("\"preset\"");
-    if (at == std::string::npos) return {};
+    if (at == std::string::npos)
+        return {};
     const auto open = json.find('"', json.find(':', at) + 1);
     return json.substr(open + 1, json.find('"', open + 1) - open - 1);
 }

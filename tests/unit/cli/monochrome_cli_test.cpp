@@ -1,12 +1,11 @@
 // MONOCHROME1 through the CLI: `info` reports the photometric interpretation and the rescaled
 // values unchanged, `slice` PNGs show the lowest value white unless --invert off.
 #include <gtest/gtest.h>
+#include <lucent/io/file_util.h>
+#include <lucent/io/image_stack.h>
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
-
-#include <lucent/io/file_util.h>
-#include <lucent/io/image_stack.h>
 
 #include "cli_run.h"
 #include "support/dicom_slice_bytes.h"
@@ -27,7 +26,9 @@ void writeSeries(const fs::path& dir) {
         s.instance = k + 1;
         for (int j = 0; j < 4; ++j)
             for (int i = 0; i < 4; ++i)
-                s.stored.push_back(i == 1 && j == 1 && k == 1 ? 4095 : i == 2 && j == 2 && k == 0 ? 0 : 500 + i);
+                s.stored.push_back(i == 1 && j == 1 && k == 1   ? 4095
+                                   : i == 2 && j == 2 && k == 0 ? 0
+                                                                : 500 + i);
         test::writeDicomSlice(dir / ("s" + std::to_string(k) + ".dcm"), s);
     }
 }
@@ -35,10 +36,12 @@ void writeSeries(const fs::path& dir) {
 std::vector<std::uint8_t> pngPixels(const fs::path& path) {
     auto bytes = io::readFile(path, 1 << 20);
     EXPECT_TRUE(bytes);
-    if (!bytes) return {};
+    if (!bytes)
+        return {};
     auto image = io::decodeSliceImage(*bytes, path);
     EXPECT_TRUE(image);
-    if (!image) return {};
+    if (!image)
+        return {};
     std::vector<std::uint8_t> out;
     for (std::byte b : image->pixels) out.push_back(std::to_integer<std::uint8_t>(b));
     return out;
@@ -64,8 +67,12 @@ TEST(Monochrome1Cli, SlicePngIsInvertedByDefault) {
     const std::string in = quote(tmp.path().string());
     const fs::path autoPng = out / "auto.png", offPng = out / "off.png", onPng = out / "on.png";
     ASSERT_EQ(runLucent("slice " + in + " --index 1 -o " + quote(autoPng.string())).exitCode, 0);
-    ASSERT_EQ(runLucent("slice " + in + " --index 1 --invert off -o " + quote(offPng.string())).exitCode, 0);
-    ASSERT_EQ(runLucent("slice " + in + " --index 1 --invert on -o " + quote(onPng.string())).exitCode, 0);
+    ASSERT_EQ(
+        runLucent("slice " + in + " --index 1 --invert off -o " + quote(offPng.string())).exitCode,
+        0);
+    ASSERT_EQ(
+        runLucent("slice " + in + " --index 1 --invert on -o " + quote(onPng.string())).exitCode,
+        0);
     const auto inverted = pngPixels(autoPng), plain = pngPixels(offPng), on = pngPixels(onPng);
     ASSERT_EQ(inverted.size(), 16u);
     ASSERT_EQ(plain.size(), 16u);

@@ -27,7 +27,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string q(const fs::path& p) { return quote(p.string()); }
+std::string q(const fs::path& p) {
+    return quote(p.string());
+}
 
 void makePhantom(const fs::path& out, const std::string& dims = "16,16,16") {
     RunResult r = runLucent("phantom " + q(out) + " --dims " + dims);
@@ -59,7 +61,8 @@ pid_t spawnLucent(const std::vector<std::string>& args) {
 
 bool anyName(const fs::path& dir, const std::string& part) {
     for (const auto& n : listing(dir)) {
-        if (n.find(part) != std::string::npos) return true;
+        if (n.find(part) != std::string::npos)
+            return true;
     }
     return false;
 }
@@ -69,7 +72,8 @@ template <class F>
 bool waitFor(F ready, double seconds) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < end) {
-        if (ready()) return true;
+        if (ready())
+            return true;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
@@ -98,13 +102,15 @@ TEST(Outputs, OutputThatIsAnInputIsRefusedByEveryWriter) {
         mhd << "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\n"
                "ElementDataFile = data.nii\n";
     }
-    const std::string niiBytes = slurp(nii), nrrdBytes = slurp(nrrd), dataBytes = slurp(dir / "data.nii");
+    const std::string niiBytes = slurp(nii), nrrdBytes = slurp(nrrd),
+                      dataBytes = slurp(dir / "data.nii");
     const std::string png = q(dir / "out.png");
     const std::vector<std::string> commands = {
         "render " + q(nii) + " --size 16x16 -o " + q(nii),
         "render " + q(nii) + " --size 16x16 -o " + q(dir / "link.png"),
         "render " + q(nii) + " --size 16x16 -o " + png + " --save-scene " + q(nii),
-        "render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(dir / "frames") + " --gif " + q(dir / "link.gif"),
+        "render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(dir / "frames") + " --gif " +
+            q(dir / "link.gif"),
         "render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(dir.path()),
         "render " + q(dcm) + " --size 16x16 -o " + q(dcm / "shot.png"),
         "slice " + q(nrrd) + " -o " + q(nrrd),
@@ -144,7 +150,8 @@ TEST(Outputs, OutputThatIsAnInputIsRefusedByEveryWriter) {
 
 TEST(Outputs, ViewScreenshotNeverOverwritesItsInput) {
     const fs::path viewer = fs::path(LUCENT_CLI_PATH).parent_path() / "lucent-view";
-    if (!fs::exists(viewer)) GTEST_SKIP() << "the viewer was not built";
+    if (!fs::exists(viewer))
+        GTEST_SKIP() << "the viewer was not built";
     test::TempDir dir;
     const fs::path nii = dir / "a.nii";
     makePhantom(nii);
@@ -218,7 +225,8 @@ TEST(Outputs, DevicesAndFifosAreNotReplaced) {
     RunResult folder = runLucent("render " + q(nii) + " --size 32x32 -o " + q(dir / "folder.png"));
     EXPECT_EQ(folder.exitCode, 1);
     EXPECT_NE(folder.err.find("is a folder"), std::string::npos) << folder.err;
-    EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"a.nii", "full.png", "null.png", "pipe.png", "folder.png"}));
+    EXPECT_EQ(listing(dir.path()),
+              (std::set<std::string>{"a.nii", "full.png", "null.png", "pipe.png", "folder.png"}));
 }
 
 // 4 concurrent converts of differently sized volumes to one .mhd, 30 rounds: the header always
@@ -234,7 +242,8 @@ TEST(Outputs, ConcurrentWritersOfOneMhdNeverLeaveAMismatchedPair) {
     }
     for (int round = 0; round < 30; ++round) {
         std::vector<pid_t> pids;
-        for (const auto& in : inputs) pids.push_back(spawnLucent({"convert", in.string(), out.string()}));
+        for (const auto& in : inputs)
+            pids.push_back(spawnLucent({"convert", in.string(), out.string()}));
         for (pid_t pid : pids) {
             int status = 0;
             ::waitpid(pid, &status, 0);
@@ -247,7 +256,8 @@ TEST(Outputs, ConcurrentWritersOfOneMhdNeverLeaveAMismatchedPair) {
         EXPECT_TRUE(x >= 10 && x <= 13) << info.out;
         // The header's data file holds exactly that writer's voxels (int16, 12x12 per x).
         int raws = 0;
-        for (const auto& n : listing(dir / "out")) raws += n.size() > 4 && n.substr(n.size() - 4) == ".raw";
+        for (const auto& n : listing(dir / "out"))
+            raws += n.size() > 4 && n.substr(n.size() - 4) == ".raw";
         EXPECT_EQ(raws, 1) << "round " << round;
         EXPECT_EQ(listing(dir / "out").size(), 2u) << "round " << round;
     }
@@ -264,7 +274,8 @@ TEST(Outputs, SigtermLeavesNothingBehind) {
 
     // A phantom being written, then a convert of a big volume to .nii.gz (compressing).
     int status = 0;
-    const pid_t phantom = spawnLucent({"phantom", (outDir / "big.nii.gz").string(), "--dims", "448,448,448"});
+    const pid_t phantom =
+        spawnLucent({"phantom", (outDir / "big.nii.gz").string(), "--dims", "448,448,448"});
     const bool writing = waitFor([&] { return anyName(outDir, ".tmp-"); }, 120);
     ::kill(phantom, SIGTERM);
     ::waitpid(phantom, &status, 0);
@@ -282,12 +293,13 @@ TEST(Outputs, SigtermLeavesNothingBehind) {
     EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     EXPECT_TRUE(listing(outDir).empty()) << *listing(outDir).begin();
 
-    const pid_t turntable = spawnLucent({"render", nii.string(), "--size", "128x128", "--turntable", "400", "-o",
-                                         (outDir / "frames").string()});
+    const pid_t turntable = spawnLucent({"render", nii.string(), "--size", "128x128", "--turntable",
+                                         "400", "-o", (outDir / "frames").string()});
     const bool rendering = waitFor(
         [&] {
             for (const auto& e : fs::directory_iterator(outDir)) {
-                if (e.is_directory() && !fs::is_empty(e.path())) return true;
+                if (e.is_directory() && !fs::is_empty(e.path()))
+                    return true;
             }
             return false;
         },
@@ -305,13 +317,16 @@ TEST(Outputs, FolderOutputsReplaceOnlyTheirOwnKind) {
     test::TempDir dir;
     const fs::path nii = dir / "a.nii";
     makePhantom(nii);
-    RunResult zero = runLucent("render " + q(nii) + " --size 16x16 --turntable 0 -o " + q(dir / "t"));
+    RunResult zero =
+        runLucent("render " + q(nii) + " --size 16x16 --turntable 0 -o " + q(dir / "t"));
     EXPECT_EQ(zero.exitCode, 1);
     EXPECT_FALSE(fs::exists(dir / "t"));
 
     const fs::path frames = dir / "frames";
-    ASSERT_EQ(runLucent("render " + q(nii) + " --size 16x16 --turntable 4 -o " + q(frames)).exitCode, 0);
-    ASSERT_EQ(runLucent("render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(frames)).exitCode, 0);
+    ASSERT_EQ(
+        runLucent("render " + q(nii) + " --size 16x16 --turntable 4 -o " + q(frames)).exitCode, 0);
+    ASSERT_EQ(
+        runLucent("render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(frames)).exitCode, 0);
     EXPECT_EQ(listing(frames), (std::set<std::string>{"frame_000.png", "frame_001.png"}));
 
     const fs::path series = dir / "series";
@@ -360,7 +375,8 @@ TEST(Outputs, ExtensionMustMatchTheFormatWritten) {
     makePhantom(nii);
     const std::vector<std::string> commands = {
         "render " + q(nii) + " --size 16x16 -o " + q(dir / "x.jpg"),
-        "render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(dir / "t") + " --gif " + q(dir / "t.png"),
+        "render " + q(nii) + " --size 16x16 --turntable 2 -o " + q(dir / "t") + " --gif " +
+            q(dir / "t.png"),
         "slice " + q(nii) + " -o " + q(dir / "x.jpg"),
     };
     for (const auto& c : commands) {

@@ -1,12 +1,11 @@
 // The readers as a user meets them through the CLI: detached data files outside the header's
 // folder, headers promising more pixels than the file holds (with the peak memory of the run
 // measured), NIfTI loads bounded by the volume, and the exit code and one line of each refusal.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 #include <zlib.h>
 
 #include <cstring>
@@ -33,7 +32,9 @@ TEST(CliReaders, DetachedDataFileOutsideTheFolderExitsTwoNamingBoth) {
     fs::create_directories(dir / "in");
     writeText(dir / "secret.raw", std::string(8, 'S'));
     const fs::path header = dir / "in" / "x.nhdr";
-    writeText(header, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: ../secret.raw\n");
+    writeText(header,
+              "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: "
+              "../secret.raw\n");
     RunResult r = runLucent("info " + quote(header.string()));
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
@@ -46,7 +47,8 @@ TEST(CliReaders, DetachedDataFileOutsideTheFolderExitsTwoNamingBoth) {
     const fs::path mhd = dir / "in" / "x.mhd";
     writeText(mhd, "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = " +
                        (dir / "secret.raw").string() + "\n");
-    RunResult m = runLucent("convert " + quote(mhd.string()) + " " + quote((dir / "out.nii").string()));
+    RunResult m =
+        runLucent("convert " + quote(mhd.string()) + " " + quote((dir / "out.nii").string()));
     EXPECT_EQ(m.exitCode, 2) << m.err;
     EXPECT_FALSE(fs::exists(dir / "out.nii"));
 }
@@ -106,7 +108,8 @@ TEST(CliReaders, DicomSliceFarAwayIsRefusedWithOneLine) {
         for (int i = 0; i < 4; ++i) {
             test::DicomImage im;
             im.z = i;
-            if (i == 3) im.zText = z;
+            if (i == 3)
+                im.zText = z;
             test::writeDicomFile(dir / ("s" + std::to_string(i) + ".dcm"), im);
         }
         BoundedRun r = runMeasured({"info", dir.path().string()});
@@ -161,7 +164,8 @@ void writeNifti(const fs::path& p, int nx, int ny, int nz, bool gz, float slope 
     std::string header(352, '\0');
     auto put = [&](std::size_t off, auto v) { std::memcpy(header.data() + off, &v, sizeof v); };
     put(0, std::int32_t(348));
-    const std::int16_t dim[8] = {3, std::int16_t(nx), std::int16_t(ny), std::int16_t(nz), 1, 1, 1, 1};
+    const std::int16_t dim[8] = {3, std::int16_t(nx), std::int16_t(ny), std::int16_t(nz), 1, 1, 1,
+                                 1};
     for (int i = 0; i < 8; ++i) put(40 + 2 * i, dim[i]);
     put(70, std::int16_t(4));   // int16
     put(72, std::int16_t(16));  // bitpix
@@ -188,7 +192,8 @@ TEST(CliReaders, NiftiLoadPeaksNearTheVolumeSize) {
         writeNifti(p, 512, 512, 256, gz);
         BoundedRun r = runMeasured({"info", p.string()});
         ASSERT_EQ(r.exitCode, 0) << r.err;
-        EXPECT_LT(r.peakRssMb * 1024.0, 1.3 * double(volumeKiB)) << p << ": peak " << r.peakRssMb << " MiB";
+        EXPECT_LT(r.peakRssMb * 1024.0, 1.3 * double(volumeKiB))
+            << p << ": peak " << r.peakRssMb << " MiB";
         // --max-memory bounds the peak: a limit just above the volume is enough.
         BoundedRun bounded = runMeasured({"info", "--max-memory", "140", p.string()});
         EXPECT_EQ(bounded.exitCode, 0) << bounded.err;
@@ -199,7 +204,8 @@ TEST(CliReaders, NiftiLoadPeaksNearTheVolumeSize) {
     writeNifti(scaled, 512, 512, 256, true, 0.5f);
     BoundedRun r = runMeasured({"info", scaled.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_LT(r.peakRssMb * 1024.0, 1.3 * double(2 * volumeKiB)) << "peak " << r.peakRssMb << " MiB";
+    EXPECT_LT(r.peakRssMb * 1024.0, 1.3 * double(2 * volumeKiB))
+        << "peak " << r.peakRssMb << " MiB";
 }
 
 }  // namespace

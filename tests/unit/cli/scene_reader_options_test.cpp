@@ -18,15 +18,16 @@ TEST(CliSceneReaderOptions, UnparsableRawHeaderBytesIsOneLineNamingTheScene) {
     const auto nii = dir / "head.nii";
     ASSERT_EQ(runLucent("phantom " + quote(nii.string()) + " --dims 16,16,16").exitCode, 0);
     const auto scene = dir / "scene.json";
-    ASSERT_EQ(runLucent("render " + quote(nii.string()) + " --size 16x16 -o " + quote((dir / "a.png").string()) +
-                        " --save-scene " + quote(scene.string()))
+    ASSERT_EQ(runLucent("render " + quote(nii.string()) + " --size 16x16 -o " +
+                        quote((dir / "a.png").string()) + " --save-scene " + quote(scene.string()))
                   .exitCode,
               0);
     auto json = nlohmann::json::parse(slurp(scene));
     json["input"]["options"]["rawHeaderBytes"] = "twelve";
     std::ofstream(scene, std::ios::trunc) << json.dump(2);
 
-    const RunResult r = runLucent("render --scene " + quote(scene.string()) + " -o " + quote((dir / "b.png").string()));
+    const RunResult r = runLucent("render --scene " + quote(scene.string()) + " -o " +
+                                  quote((dir / "b.png").string()));
     EXPECT_EQ(r.exitCode, 2) << r.err;
     EXPECT_EQ(lineCount(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(scene.string()), std::string::npos) << r.err;

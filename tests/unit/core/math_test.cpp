@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <lucent/core/math.h>
 #include <lucent/core/result.h>
 

@@ -1,11 +1,10 @@
 #include <gtest/gtest.h>
+#include <lucent/core/parallel.h>
 
 #include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
-
-#include <lucent/core/parallel.h>
 
 namespace lucent {
 namespace {
@@ -21,7 +20,8 @@ TEST(ParallelFor, RunsEveryItemExactlyOnce) {
                 count,
                 [&](std::int64_t i) {
                     // The first quarter is slow: its share's owner falls behind.
-                    if (i < count / 4) std::this_thread::sleep_for(std::chrono::microseconds(200));
+                    if (i < count / 4)
+                        std::this_thread::sleep_for(std::chrono::microseconds(200));
                     runs[static_cast<std::size_t>(i)].fetch_add(1);
                 },
                 threads);
@@ -37,7 +37,8 @@ TEST(ParallelFor, RunsEveryItemExactlyOnce) {
 // neighbours (what keeps image tiles' cache lines warm); with one thread the order is 0, 1, ...
 TEST(ParallelFor, ThreadsRunContiguousStretches) {
     std::vector<std::int64_t> serial;
-    parallelFor(5, [&](std::int64_t i) { serial.push_back(i); }, 1);
+    parallelFor(
+        5, [&](std::int64_t i) { serial.push_back(i); }, 1);
     EXPECT_EQ(serial, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
 
     constexpr std::int64_t kCount = 400;
@@ -50,7 +51,8 @@ TEST(ParallelFor, ThreadsRunContiguousStretches) {
         },
         2);
     int changes = 0;
-    for (std::int64_t i = 1; i < kCount; ++i) changes += owner[std::size_t(i)] != owner[std::size_t(i - 1)];
+    for (std::int64_t i = 1; i < kCount; ++i)
+        changes += owner[std::size_t(i)] != owner[std::size_t(i - 1)];
     // Two shares meet in the middle, and the end may be shared out by stealing from the back:
     // a handful of changes of thread, not one every item or two as handing out the next item
     // to whichever thread asks gives.

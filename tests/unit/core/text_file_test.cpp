@@ -1,12 +1,12 @@
 // readTextFile / checkJsonText: bounded, non-blocking reads of small text inputs and the strict
 // JSON rules (issue 12, items 7 and 15).
 #include <gtest/gtest.h>
+#include <lucent/core/text_file.h>
+#include <support/test_support.h>
 #include <sys/stat.h>
 
 #include <fstream>
-#include <lucent/core/text_file.h>
 #include <string>
-#include <support/test_support.h>
 
 namespace lucent {
 
@@ -21,14 +21,17 @@ TEST(TextFile, ReadsARegularFile) {
 TEST(TextFile, RefusesFoldersDevicesAndFifosWithoutBlocking) {
     test::TempDir dir;
     ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
-    for (const std::filesystem::path& p : {std::filesystem::path("/dev/zero"), std::filesystem::path("/dev/urandom"),
-                                           dir / "fifo", dir.path()}) {
-        auto text = readTextFile(p, "test file");  // a FIFO without a writer would block a plain open
+    for (const std::filesystem::path& p :
+         {std::filesystem::path("/dev/zero"), std::filesystem::path("/dev/urandom"), dir / "fifo",
+          dir.path()}) {
+        auto text =
+            readTextFile(p, "test file");  // a FIFO without a writer would block a plain open
         ASSERT_FALSE(text) << p;
         EXPECT_EQ(text.error().code, ErrorCode::InvalidFormat);
         EXPECT_EQ(text.error().path, p);
     }
-    EXPECT_NE(readTextFile(dir.path(), "test file").error().message.find("folder"), std::string::npos);
+    EXPECT_NE(readTextFile(dir.path(), "test file").error().message.find("folder"),
+              std::string::npos);
     EXPECT_EQ(readTextFile(dir / "missing", "test file").error().code, ErrorCode::NotFound);
 }
 
@@ -51,18 +54,19 @@ TEST(StrictJson, RefusesDuplicatesTrailingGarbageAndDeepNesting) {
         const char* text;
         const char* says;
     };
-    for (const Case& c : {Case{R"({"a": 1, "a": 2})", "duplicate key \"a\""},
-                          Case{R"({"x": {"b": 1, "b": 1}})", "duplicate key \"b\""},
-                          Case{R"({"a": 1} {"b": 2})", "not valid JSON"},
-                          Case{R"([1, 2] x)", "not valid JSON"},
-                          Case{R"({"a": 1)", "not valid JSON"}}) {
+    for (const Case& c :
+         {Case{R"({"a": 1, "a": 2})", "duplicate key \"a\""},
+          Case{R"({"x": {"b": 1, "b": 1}})", "duplicate key \"b\""},
+          Case{R"({"a": 1} {"b": 2})", "not valid JSON"}, Case{R"([1, 2] x)", "not valid JSON"},
+          Case{R"({"a": 1)", "not valid JSON"}}) {
         auto ok = checkJsonText(c.text, "x.json");
         ASSERT_FALSE(ok) << c.text;
         EXPECT_EQ(ok.error().code, ErrorCode::InvalidFormat);
         EXPECT_EQ(ok.error().path, "x.json");
         EXPECT_NE(ok.error().message.find(c.says), std::string::npos) << ok.error().message;
     }
-    const std::string deep = std::string(kMaxJsonDepth + 1, '[') + std::string(kMaxJsonDepth + 1, ']');
+    const std::string deep =
+        std::string(kMaxJsonDepth + 1, '[') + std::string(kMaxJsonDepth + 1, ']');
     EXPECT_FALSE(checkJsonText(deep, "x.json"));
     const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
     EXPECT_TRUE(checkJsonText(ok, "x.json"));

@@ -1,18 +1,18 @@
 // io::AtomicFile, io::AtomicFolder, the temporaries registry and the output guard.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 #include <lucent/io/atomic_folder.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/metaimage.h>
 #include <lucent/io/output_guard.h>
 #include <lucent/io/temporaries.h>
-#include <sstream>
 #include <support/test_support.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace lucent {
 
@@ -31,7 +31,9 @@ std::size_t entries(const fs::path& dir) {
     return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
-bool isFrame(const std::string& name) { return name.rfind("f", 0) == 0; }
+bool isFrame(const std::string& name) {
+    return name.rfind("f", 0) == 0;
+}
 
 }  // namespace
 
@@ -67,7 +69,8 @@ TEST(AtomicFile, DevFullIsADiskFullError) {
     auto done = f->commit();
     ASSERT_FALSE(done);
     EXPECT_EQ(done.error().code, ErrorCode::Io);
-    EXPECT_NE(done.error().message.find("No space left on device"), std::string::npos) << done.error().message;
+    EXPECT_NE(done.error().message.find("No space left on device"), std::string::npos)
+        << done.error().message;
     EXPECT_TRUE(fs::is_symlink(dir / "full"));
     EXPECT_EQ(entries(dir.path()), 1u);
 }
@@ -134,7 +137,8 @@ TEST(AtomicFolder, ReplacesOnlyAnEarlierOutputOfItsKind) {
     for (int run = 0; run < 2; ++run) {
         auto folder = io::AtomicFolder::create(target, isFrame);
         ASSERT_TRUE(folder) << folder.error().describe();
-        for (int i = 0; i < 3 - run; ++i) std::ofstream(folder->path() / ("f" + std::to_string(i))) << run;
+        for (int i = 0; i < 3 - run; ++i)
+            std::ofstream(folder->path() / ("f" + std::to_string(i))) << run;
         EXPECT_FALSE(fs::exists(target) && run == 0);
         ASSERT_TRUE(folder->commit());
     }

@@ -2,13 +2,12 @@
 // of a value and allocates it (fuzz_dicom: a 7790-byte file made it allocate 4 GB), so the
 // structure check refuses such files before GDCM sees them.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
 
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include <lucent/io/dicom.h>
 
 #include "support/test_support.h"
 
@@ -23,10 +22,13 @@ std::string corpusFile(const char* name) {
 Result<Volume> read(const std::string& bytes) {
     ReadOptions options;
     options.maxBytes = 64ull << 20;
-    return readDicomBuffer(std::as_bytes(std::span(bytes.data(), bytes.size())), options, "rle.dcm");
+    return readDicomBuffer(std::as_bytes(std::span(bytes.data(), bytes.size())), options,
+                           "rle.dcm");
 }
 
-TEST(DicomDelimiter, TheUnchangedRleFileReads) { EXPECT_TRUE(read(corpusFile("mr_small_rle.dcm"))); }
+TEST(DicomDelimiter, TheUnchangedRleFileReads) {
+    EXPECT_TRUE(read(corpusFile("mr_small_rle.dcm")));
+}
 
 TEST(DicomDelimiter, SequenceDelimiterWithALengthIsRefusedBeforeDecoding) {
     std::string bytes = corpusFile("mr_small_rle.dcm");
@@ -37,7 +39,8 @@ TEST(DicomDelimiter, SequenceDelimiterWithALengthIsRefusedBeforeDecoding) {
     auto volume = read(bytes);
     ASSERT_FALSE(volume);
     EXPECT_EQ(volume.error().code, ErrorCode::InvalidFormat);
-    EXPECT_NE(volume.error().message.find("sequence delimiter with a non-zero length"), std::string::npos)
+    EXPECT_NE(volume.error().message.find("sequence delimiter with a non-zero length"),
+              std::string::npos)
         << volume.error().describe();
 }
 
@@ -57,7 +60,8 @@ TEST(DicomDelimiter, UndefinedLengthObOutsidePixelDataIsRefused) {
     auto volume = read(bytes);
     ASSERT_FALSE(volume);
     EXPECT_EQ(volume.error().code, ErrorCode::InvalidFormat);
-    EXPECT_NE(volume.error().message.find("undefined length"), std::string::npos) << volume.error().describe();
+    EXPECT_NE(volume.error().message.find("undefined length"), std::string::npos)
+        << volume.error().describe();
 }
 
 }  // namespace

@@ -1,14 +1,13 @@
 // A DICOM buffer without preamble is walked in the byte order GDCM's ReadCompat guesses from
 // its first element, so the structure check bounds the lengths GDCM will actually read.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <string>
 #include <vector>
-
-#include <lucent/io/dicom.h>
 
 namespace lucent::io {
 namespace {
@@ -17,7 +16,8 @@ namespace {
 // 0x3c000000 (1 GB) big endian. GDCM reads it big endian (a tag above 0xff with a VR);
 // without the matching walk the read allocated 976 MB for these 80 bytes (measured).
 std::vector<std::byte> bigEndianGuess() {
-    std::string b = std::string("\x10\x00\x00\x01LO\x00\x00", 8) + std::string("\x10\x00\x02\x01OB\x00\x00", 8) +
+    std::string b = std::string("\x10\x00\x00\x01LO\x00\x00", 8) +
+                    std::string("\x10\x00\x02\x01OB\x00\x00", 8) +
                     std::string("\x3c\x00\x00\x00", 4) + std::string(60, '\0');
     std::vector<std::byte> out(b.size());
     for (std::size_t i = 0; i < b.size(); ++i) out[i] = std::byte(b[i]);

@@ -1,13 +1,12 @@
 // DICOM edge cases from /work/shared/data/dicom_robustness: every transfer syntax decodes to
 // the same pixels, known files have the documented geometry, and nothing crashes.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <set>
-
-#include <lucent/io/dicom.h>
 
 #include "support/test_support.h"
 
@@ -27,7 +26,8 @@ void expectSameVoxels(const Volume& a, const Volume& b, const std::string& what)
     for (std::int64_t k = 0; k < a.dims().z; ++k) {
         for (std::int64_t j = 0; j < a.dims().y; ++j) {
             for (std::int64_t i = 0; i < a.dims().x; ++i) {
-                if (a.value(i, j, k) != b.value(i, j, k)) ++differing;
+                if (a.value(i, j, k) != b.value(i, j, k))
+                    ++differing;
             }
         }
     }
@@ -64,9 +64,9 @@ TEST(DicomRobustness, PydicomSmallFilesHaveTheirDocumentedGeometry) {
     ASSERT_TRUE(mr) << mr.error().describe();
     EXPECT_EQ(mr->dims(), (Vec3i{64, 64, 1}));
     EXPECT_EQ(mr->info().modality, "MR");
-    for (const char* name : {"MR_small_implicit.dcm", "MR_small_bigendian.dcm", "MR_small_expb.dcm",
-                             "MR_small_RLE.dcm", "MR_small_jp2klossless.dcm",
-                             "MR_small_jpeg_ls_lossless.dcm"}) {
+    for (const char* name :
+         {"MR_small_implicit.dcm", "MR_small_bigendian.dcm", "MR_small_expb.dcm",
+          "MR_small_RLE.dcm", "MR_small_jp2klossless.dcm", "MR_small_jpeg_ls_lossless.dcm"}) {
         auto r = readDicom(dir / name);
         ASSERT_TRUE(r) << r.error().describe();
         expectSameVoxels(*mr, *r, name);
@@ -91,8 +91,9 @@ TEST(DicomRobustness, EnhancedMultiFrameUsesPerFramePositions) {
     ASSERT_TRUE(plain) << plain.error().describe();
     EXPECT_EQ(plain->dims(), (Vec3i{64, 64, 10}));
     EXPECT_GT(plain->spacingMm().z, 0.0);
-    for (const char* name : {"emri_small_RLE.dcm", "emri_small_big_endian.dcm",
-                             "emri_small_jpeg_2k_lossless.dcm", "emri_small_jpeg_ls_lossless.dcm"}) {
+    for (const char* name :
+         {"emri_small_RLE.dcm", "emri_small_big_endian.dcm", "emri_small_jpeg_2k_lossless.dcm",
+          "emri_small_jpeg_ls_lossless.dcm"}) {
         auto r = readDicom(dir / name);
         ASSERT_TRUE(r) << name << ": " << r.error().describe();
         expectSameVoxels(*plain, *r, name);
@@ -107,7 +108,8 @@ TEST(DicomRobustness, EveryFileLoadsOrFailsWithAnAllowedCode) {
                                          ErrorCode::Unsupported, ErrorCode::TooLarge};
     std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
-        if (e.is_regular_file()) files.push_back(e.path());
+        if (e.is_regular_file())
+            files.push_back(e.path());
     }
     std::sort(files.begin(), files.end());
     ReadOptions options;
@@ -122,7 +124,8 @@ TEST(DicomRobustness, EveryFileLoadsOrFailsWithAnAllowedCode) {
                         (long long)r->dims().y, (long long)r->dims().z, toString(r->type()));
         } else {
             std::printf("  %-70s %s\n", rel.c_str(), r.error().describe().c_str());
-            EXPECT_TRUE(allowed.count(r.error().code)) << codeName(r) << ": " << r.error().describe();
+            EXPECT_TRUE(allowed.count(r.error().code))
+                << codeName(r) << ": " << r.error().describe();
             EXPECT_EQ(r.error().describe().find('\n'), std::string::npos);
         }
     }

@@ -2,14 +2,13 @@
 // with gantry tilt and uneven gaps, and the small MR forearm series. Oracles are SOURCES.md
 // figures and the original slices read one file at a time.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-
-#include <lucent/io/dicom.h>
 
 #include "support/test_support.h"
 
@@ -72,7 +71,8 @@ TEST(DicomSeries, PhilipsHeadPhantomSameBytesOnOneAndTwoThreads) {
         const auto t0 = std::chrono::steady_clock::now();
         auto vol = readDicom(dir, options);
         const double ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
         ASSERT_TRUE(vol) << vol.error().describe();
         std::printf("load 512x512x140 with %d thread(s): %.0f ms\n", threads, ms);
         results.emplace_back(vol->bytes().begin(), vol->bytes().end());
@@ -92,10 +92,12 @@ void accumulateBone(const Volume& v, const Vec3d& normal, double lo, double hi, 
     for (std::int64_t k = 0; k < v.dims().z; ++k) {
         for (std::int64_t j = 0; j < v.dims().y; ++j) {
             for (std::int64_t i = 0; i < v.dims().x; ++i) {
-                if (v.value(i, j, k) <= 300) continue;
+                if (v.value(i, j, k) <= 300)
+                    continue;
                 const Vec3d p = w.apply({double(i), double(j), double(k)});
                 const double a = dot(p, normal);
-                if (a < lo || a > hi) continue;
+                if (a < lo || a > hi)
+                    continue;
                 c.sum += p;
                 c.n += 1;
             }
@@ -117,13 +119,15 @@ TEST(DicomSeries, GeGantryTiltIsResampledNotSheared) {
     bool tiltNote = false;
     for (const auto& n : vol->info().notes) {
         std::printf("note: %s\n", n.c_str());
-        if (n.find("gantry tilt 18.5 deg") != std::string::npos) tiltNote = true;
+        if (n.find("gantry tilt 18.5 deg") != std::string::npos)
+            tiltNote = true;
     }
     EXPECT_TRUE(tiltNote);
     bool unevenWarning = false;
     for (const auto& w : warnings) {
         std::printf("warning: %s\n", w.c_str());
-        if (w.find("uneven") != std::string::npos && w.find("ct_head_gantry_tilt_ge_dicom") != std::string::npos) {
+        if (w.find("uneven") != std::string::npos &&
+            w.find("ct_head_gantry_tilt_ge_dicom") != std::string::npos) {
             unevenWarning = true;
         }
     }
@@ -147,15 +151,18 @@ TEST(DicomSeries, GeGantryTiltIsResampledNotSheared) {
             std::snprintf(name, sizeof(name), "%02d.dcm", n);
             auto slice = readDicom(dir / name);
             ASSERT_TRUE(slice) << slice.error().describe();
-            if (n == 1) base = dot(slice->originMm(), normal);
+            if (n == 1)
+                base = dot(slice->originMm(), normal);
             accumulateBone(*slice, normal, base + lo, base + hi, truth);
         }
         accumulateBone(*vol, normal, base + lo, base + hi, result);
         ASSERT_GT(truth.n, 1000);
         ASSERT_GT(result.n, 1000);
         const Vec3d t = truth.mean(), r = result.mean();
-        std::printf("slab %.0f..%.0f mm: bone centroid truth (%.1f, %.1f, %.1f), result (%.1f, %.1f, %.1f)\n",
-                    lo, hi, t.x, t.y, t.z, r.x, r.y, r.z);
+        std::printf(
+            "slab %.0f..%.0f mm: bone centroid truth (%.1f, %.1f, %.1f), result (%.1f, %.1f, "
+            "%.1f)\n",
+            lo, hi, t.x, t.y, t.z, r.x, r.y, r.z);
         EXPECT_NEAR(r.x, t.x, 3.0);
         EXPECT_NEAR(r.y, t.y, 3.0);
         EXPECT_NEAR(r.z, t.z, 3.0);

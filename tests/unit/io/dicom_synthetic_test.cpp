@@ -1,13 +1,12 @@
 // Synthetic DICOM series written with writeDicomSeries and read back: geometry round trip,
 // ordering by position (not file name), missing slices, several series, bad input.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
-
-#include <lucent/io/dicom.h>
 
 #include "support/test_support.h"
 
@@ -19,8 +18,10 @@ namespace fs = std::filesystem;
 Mat3 obliqueDirection() {
     // Rotation about z by 30 deg, then about x by 20 deg (right-handed, orthonormal).
     const double a = 30 * M_PI / 180, b = 20 * M_PI / 180;
-    Mat3 rz = Mat3::fromColumns({std::cos(a), std::sin(a), 0}, {-std::sin(a), std::cos(a), 0}, {0, 0, 1});
-    Mat3 rx = Mat3::fromColumns({1, 0, 0}, {0, std::cos(b), std::sin(b)}, {0, -std::sin(b), std::cos(b)});
+    Mat3 rz =
+        Mat3::fromColumns({std::cos(a), std::sin(a), 0}, {-std::sin(a), std::cos(a), 0}, {0, 0, 1});
+    Mat3 rx =
+        Mat3::fromColumns({1, 0, 0}, {0, std::cos(b), std::sin(b)}, {0, -std::sin(b), std::cos(b)});
     return rx * rz;
 }
 
@@ -88,9 +89,12 @@ TEST(DicomSynthetic, RasLikeAndUnsignedTypesRoundTrip) {
     const Mat3 ras = Mat3::fromColumns({-1, 0, 0}, {0, -1, 0}, {0, 0, 1});
     for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16}) {
         test::TempDir tmp;
-        Volume original = makeVolume({3, 4, 3}, ras, type == VoxelType::UInt16 ? VoxelType::UInt16 : type);
-        if (type == VoxelType::UInt16) original.setValue(0, 0, 0, 60000);
-        if (type == VoxelType::UInt16) original.setValue(1, 0, 0, 0);
+        Volume original =
+            makeVolume({3, 4, 3}, ras, type == VoxelType::UInt16 ? VoxelType::UInt16 : type);
+        if (type == VoxelType::UInt16)
+            original.setValue(0, 0, 0, 60000);
+        if (type == VoxelType::UInt16)
+            original.setValue(1, 0, 0, 0);
         original.info().modality = "MR";
         ASSERT_TRUE(writeDicomSeries(original, tmp.path()));
         auto back = readDicom(tmp.path());
@@ -133,7 +137,8 @@ TEST(DicomSynthetic, ShuffledNamesStillSortByPosition) {
     fs::create_directories(shuffled / "sub");
     for (std::size_t i = 0; i < files.size(); ++i) {
         // Half of them in a sub-folder: the scan is recursive.
-        fs::copy_file(files[i], shuffled / (i % 2 ? "sub" : "") / ("img" + std::to_string(perm[i])));
+        fs::copy_file(files[i],
+                      shuffled / (i % 2 ? "sub" : "") / ("img" + std::to_string(perm[i])));
     }
     std::ofstream(shuffled / "README.txt") << "not an image\n";
     auto back = readDicom(shuffled);
@@ -227,8 +232,10 @@ TEST(DicomSynthetic, BadInputGivesClearErrors) {
     EXPECT_EQ(whole->dims(), (Vec3i{8, 8, 1}));
     for (std::size_t n = 0; n < bytes.size(); n += 7) {
         auto r = readDicomBuffer(std::as_bytes(std::span(bytes.data(), n)), {}, "prefix.dcm");
-        if (r) continue;  // a prefix ending in trailing padding can still be complete
-        EXPECT_TRUE(r.error().code == ErrorCode::InvalidFormat || r.error().code == ErrorCode::Truncated ||
+        if (r)
+            continue;  // a prefix ending in trailing padding can still be complete
+        EXPECT_TRUE(r.error().code == ErrorCode::InvalidFormat ||
+                    r.error().code == ErrorCode::Truncated ||
                     r.error().code == ErrorCode::Unsupported)
             << n << ": " << r.error().describe();
     }

@@ -1,8 +1,8 @@
 // The animated GIF writer, decoded by giflib's reader: frame count and size, the loop and
 // delay extensions, and colours within the palette reduction's tolerance (giflib's median cut
 // keeps 5 bits per channel, so a colour comes back within 8 levels).
-#include <gtest/gtest.h>
 #include <gif_lib.h>
+#include <gtest/gtest.h>
 #include <lucent/io/gif_writer.h>
 
 #include <array>
@@ -31,8 +31,12 @@ std::vector<std::uint8_t> frameOf(Rgba (*colourAt)(int x, int y)) {
     return rgba;
 }
 
-Rgba red(int, int) { return {255, 0, 0, 255}; }
-Rgba halfGreen(int x, int) { return x < kW / 2 ? Rgba{0, 0, 0, 255} : Rgba{0, 200, 0, 255}; }
+Rgba red(int, int) {
+    return {255, 0, 0, 255};
+}
+Rgba halfGreen(int x, int) {
+    return x < kW / 2 ? Rgba{0, 0, 0, 255} : Rgba{0, 200, 0, 255};
+}
 // Sixteen grey columns, and a transparent bottom row (flattened over black).
 Rgba greys(int x, int y) {
     const auto v = std::uint8_t((x % 16) * 17);
@@ -42,7 +46,8 @@ Rgba greys(int x, int y) {
 // The decoded colour of pixel (x, y) of frame i.
 std::array<int, 3> decoded(const GifFileType* gif, int i, int x, int y) {
     const SavedImage& image = gif->SavedImages[i];
-    const ColorMapObject* map = image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
+    const ColorMapObject* map =
+        image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
     const GifColorType c = map->Colors[image.RasterBits[y * image.ImageDesc.Width + x]];
     return {c.Red, c.Green, c.Blue};
 }
@@ -92,7 +97,8 @@ TEST(GifWriter, FramesLoopDelayAndColoursSurviveARoundTrip) {
     expectNear(decoded(in, 0, 3, 4), 255, 0, 0, "red frame");
     expectNear(decoded(in, 1, 2, 9), 0, 0, 0, "left half of the second frame");
     expectNear(decoded(in, 1, 20, 9), 0, 200, 0, "right half of the second frame");
-    for (int x = 0; x < 16; ++x) expectNear(decoded(in, 2, x, 3), x * 17, x * 17, x * 17, "grey column");
+    for (int x = 0; x < 16; ++x)
+        expectNear(decoded(in, 2, x, 3), x * 17, x * 17, x * 17, "grey column");
     expectNear(decoded(in, 2, 5, kH - 1), 0, 0, 0, "transparent row over black");
     DGifCloseFile(in, &error);
 }
@@ -115,7 +121,8 @@ TEST(GifWriter, AnUnwritablePathIsAnErrorNamingIt) {
     const auto path = dir / "no-such-folder" / "a.gif";
     const auto written = gif.write(path);
     ASSERT_FALSE(written);
-    EXPECT_NE(written.error().describe().find("a.gif"), std::string::npos) << written.error().describe();
+    EXPECT_NE(written.error().describe().find("a.gif"), std::string::npos)
+        << written.error().describe();
 }
 
 }  // namespace

@@ -3,14 +3,13 @@
 // cancelled, a .nii.gz reports progress while it inflates, and reader options survive the
 // string map scene files record.
 #include <gtest/gtest.h>
-
-#include <algorithm>
-#include <atomic>
-
 #include <lucent/io/dicom.h>
 #include <lucent/io/nifti.h>
 #include <lucent/io/open.h>
 #include <lucent/volume/phantom.h>
+
+#include <algorithm>
+#include <atomic>
 
 #include "support/test_support.h"
 
@@ -29,12 +28,14 @@ Volume phantom(Vec3i dims, double spacing) {
 TEST(SeriesOfAFile, OneFileReadsItsSeriesFromItsFolder) {
     test::TempDir tmp;
     ASSERT_TRUE(writeDicomSeries(phantom({20, 18, 9}, 2.0), tmp / "s").has_value());
-    ASSERT_TRUE(writeDicomSeries(phantom({20, 18, 5}, 2.0), tmp / "s" / "below").has_value());  // not read
+    ASSERT_TRUE(
+        writeDicomSeries(phantom({20, 18, 5}, 2.0), tmp / "s" / "below").has_value());  // not read
     auto v = readDicom(tmp / "s" / "IM00004.dcm");
     ASSERT_TRUE(v.has_value()) << v.error().describe();
     EXPECT_EQ(v->dims(), (Vec3i{20, 18, 9}));
     ASSERT_FALSE(v->info().notes.empty());
-    EXPECT_NE(v->info().notes.back().find("series of 9 files"), std::string::npos) << v->info().notes.back();
+    EXPECT_NE(v->info().notes.back().find("series of 9 files"), std::string::npos)
+        << v->info().notes.back();
     // The same through io::open, and the file alone with singleFile.
     ReadOptions single;
     single.singleFile = true;
@@ -133,12 +134,18 @@ TEST(ReadOptionsMap, RoundTripsWhatScenesRecord) {
     EXPECT_TRUE(readOptionsToMap(ReadOptions{}).empty());  // defaults are left out
     // The CLI's keys (`lucent render --save-scene`) read the same.
     ReadOptions cli;
-    ASSERT_TRUE(applyReadOptionsMap({{"spacing", "1,1,2"}, {"flipSlices", "true"}, {"unknown", "x"}}, cli).has_value());
+    ASSERT_TRUE(
+        applyReadOptionsMap({{"spacing", "1,1,2"}, {"flipSlices", "true"}, {"unknown", "x"}}, cli)
+            .has_value());
     EXPECT_EQ(cli.spacingMm->z, 2);
     EXPECT_TRUE(cli.flipSlices);
-    for (const auto& [k, v] : std::map<std::string, std::string>{
-             {"spacing", "1,0,1"}, {"spacing", "1,1"}, {"rawDims", "1,2.5,3"}, {"rawType", "int64"},
-             {"endian", "middle"}, {"singleFile", "yes"}, {"rawHeaderBytes", "-1"}}) {
+    for (const auto& [k, v] : std::map<std::string, std::string>{{"spacing", "1,0,1"},
+                                                                 {"spacing", "1,1"},
+                                                                 {"rawDims", "1,2.5,3"},
+                                                                 {"rawType", "int64"},
+                                                                 {"endian", "middle"},
+                                                                 {"singleFile", "yes"},
+                                                                 {"rawHeaderBytes", "-1"}}) {
         ReadOptions bad;
         auto r = applyReadOptionsMap({{k, v}}, bad);
         ASSERT_FALSE(r.has_value()) << k << "=" << v;

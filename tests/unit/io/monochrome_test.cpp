@@ -2,13 +2,12 @@
 // from the stored values unchanged; "minimum is white" is a display instruction, carried as
 // VolumeInfo::displayInverted. The oracles are computed here from the stored values.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
+#include <lucent/io/open.h>
 
 #include <cstring>
 #include <fstream>
 #include <iterator>
-
-#include <lucent/io/dicom.h>
-#include <lucent/io/open.h>
 
 #include "support/dicom_slice_bytes.h"
 #include "support/test_support.h"
@@ -23,13 +22,16 @@ constexpr int kSlices = 3;
 
 // Stored value of voxel (i, j, k): a ramp, with the 12-bit maximum at (1,1,1) and 0 at (2,2,0).
 std::uint16_t storedAt(int i, int j, int k) {
-    if (i == 1 && j == 1 && k == 1) return 4095;
-    if (i == 2 && j == 2 && k == 0) return 0;
+    if (i == 1 && j == 1 && k == 1)
+        return 4095;
+    if (i == 2 && j == 2 && k == 0)
+        return 0;
     return std::uint16_t(500 + i + 4 * j + 16 * k);
 }
 
 // A MONOCHROME1 (or other photometric) series, slope 2, intercept -1024, 1 mm apart along z.
-void writeSeries(const fs::path& dir, const std::string& photometricOfSlice1 = "MONOCHROME1",
+void writeSeries(const fs::path& dir,
+                 const std::string& photometricOfSlice1 = "MONOCHROME1",
                  const std::string& photometric = "MONOCHROME1") {
     for (int k = 0; k < kSlices; ++k) {
         test::DicomSliceSpec s;
@@ -54,7 +56,8 @@ TEST(Monochrome1, ValuesAreTheRescaleOfTheStoredValues) {
     for (int k = 0; k < kSlices; ++k)
         for (int j = 0; j < kSide; ++j)
             for (int i = 0; i < kSide; ++i)
-                ASSERT_EQ(volume->value(i, j, k), 2.0 * storedAt(i, j, k) - 1024) << i << "," << j << "," << k;
+                ASSERT_EQ(volume->value(i, j, k), 2.0 * storedAt(i, j, k) - 1024)
+                    << i << "," << j << "," << k;
     EXPECT_EQ(volume->value(1, 1, 1), 7166);  // the marker keeps its value: 2 * 4095 - 1024
     EXPECT_EQ(volume->value(2, 2, 0), -1024);
     EXPECT_TRUE(volume->info().displayInverted);
@@ -93,7 +96,8 @@ TEST(Monochrome1, MixedWithMonochrome2InOneSeriesIsRefusedNamingTheFiles) {
     EXPECT_EQ(volume.error().code, ErrorCode::Unsupported);
     EXPECT_NE(volume.error().message.find("MONOCHROME1 and MONOCHROME2"), std::string::npos)
         << volume.error().message;
-    EXPECT_NE(volume.error().message.find("slice1.dcm"), std::string::npos) << volume.error().message;
+    EXPECT_NE(volume.error().message.find("slice1.dcm"), std::string::npos)
+        << volume.error().message;
 }
 
 // The shared CR images (pydicom's dicomdirtests) are MONOCHROME1, 16x16, 12 of 16 bits,
@@ -103,12 +107,23 @@ TEST(Monochrome1, SharedCrImagesReadAsTheStandardSays) {
     for (const char* name : {"CR1/6154", "CR2/6247", "CR3/6278"}) {
         const fs::path file = dir / name;
         std::ifstream in(file, std::ios::binary);
-        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
         ASSERT_NE(bytes.find("MONOCHROME1"), std::string::npos) << name;
-        ASSERT_NE(bytes.find(std::string("DS\x06\x00" "0.684", 9)), std::string::npos) << name;
-        ASSERT_NE(bytes.find(std::string("DS\x04\x00" "200 ", 8)), std::string::npos) << name;
+        ASSERT_NE(bytes.find(std::string("DS\x06\x00"
+                                         "0.684",
+                                         9)),
+                  std::string::npos)
+            << name;
+        ASSERT_NE(bytes.find(std::string("DS\x04\x00"
+                                         "200 ",
+                                         8)),
+                  std::string::npos)
+            << name;
         constexpr std::size_t kPixels = 16 * 16;
-        ASSERT_EQ(bytes.compare(bytes.size() - 2 * kPixels - 12, 8, std::string("\xe0\x7f\x10\x00OW\0\0", 8)), 0)
+        ASSERT_EQ(bytes.compare(bytes.size() - 2 * kPixels - 12, 8,
+                                std::string("\xe0\x7f\x10\x00OW\0\0", 8)),
+                  0)
             << name;
         auto volume = readDicom(file);
         ASSERT_TRUE(volume) << volume.error().describe();
@@ -117,9 +132,11 @@ TEST(Monochrome1, SharedCrImagesReadAsTheStandardSays) {
         const char* pixels = bytes.data() + bytes.size() - 2 * kPixels;
         for (std::size_t p = 0; p < kPixels; ++p) {
             const unsigned stored = (unsigned(std::uint8_t(pixels[2 * p])) |
-                                     unsigned(std::uint8_t(pixels[2 * p + 1])) << 8) & 0x0fffu;
+                                     unsigned(std::uint8_t(pixels[2 * p + 1])) << 8) &
+                                    0x0fffu;
             const double expected = float(stored * 0.684 + 200);
-            ASSERT_NEAR(volume->value(std::int64_t(p % 16), std::int64_t(p / 16), 0), expected, 1e-3)
+            ASSERT_NEAR(volume->value(std::int64_t(p % 16), std::int64_t(p / 16), 0), expected,
+                        1e-3)
                 << name << " pixel " << p;
         }
     }

@@ -128,7 +128,8 @@ TEST_P(NrrdMetaImageRoundTrip, NrrdMhaMhd) {
     EXPECT_EQ(fs::file_size(data->front()), original.bytes().size());
 
     const std::set<std::string> expected = {"v_" + type + ".nrrd", "v_" + type + ".mha",
-                                            "v_" + type + ".mhd", data->front().filename().string()};
+                                            "v_" + type + ".mhd",
+                                            data->front().filename().string()};
     EXPECT_EQ(listing(dir.path()), expected) << "temporary files left behind";
 }
 

@@ -2,7 +2,6 @@
 // back through io::open keeps its left/anterior/superior markers at the same LPS positions.
 // A left/right flip anywhere in a reader or writer fails here.
 #include <gtest/gtest.h>
-
 #include <lucent/io/dicom.h>
 #include <lucent/io/open.h>
 #include <lucent/volume/phantom.h>
@@ -55,7 +54,8 @@ TEST_P(OrientationRoundTrip, MarkersKeepTheirWorldPositions) {
     test::TempDir dir;
     const std::string ext = GetParam();
     std::filesystem::path out = dir / ("phantom" + ext);
-    Result<void> written = ext == "dicom" ? io::writeDicomSeries(*phantom, out) : io::writeVolume(*phantom, out);
+    Result<void> written =
+        ext == "dicom" ? io::writeDicomSeries(*phantom, out) : io::writeVolume(*phantom, out);
     ASSERT_TRUE(written) << written.error().describe();
     auto back = io::open(out);
     ASSERT_TRUE(back) << back.error().describe();
@@ -70,7 +70,8 @@ INSTANTIATE_TEST_SUITE_P(EveryWriter,
                          [](const auto& testInfo) {
                              std::string name = testInfo.param;
                              for (char& ch : name) {
-                                 if (ch == '.') ch = '_';
+                                 if (ch == '.')
+                                     ch = '_';
                              }
                              return name == "dicom" ? name : "ext" + name;
                          });

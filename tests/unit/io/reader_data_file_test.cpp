@@ -2,13 +2,12 @@
 // folder unless ReadOptions::allowExternalData: absolute paths, ".." and symbolic links that
 // lead out are refused (InvalidFormat, naming the header and the data file).
 #include <gtest/gtest.h>
+#include <lucent/io/metaimage.h>
+#include <lucent/io/nrrd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <lucent/io/metaimage.h>
-#include <lucent/io/nrrd.h>
 
 #include "support/test_support.h"
 
@@ -23,12 +22,13 @@ void writeText(const fs::path& p, const std::string& text) {
 }
 
 std::string nhdr(const std::string& dataFile) {
-    return "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: " + dataFile +
-           "\n";
+    return "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: " +
+           dataFile + "\n";
 }
 
 std::string mhd(const std::string& dataFile) {
-    return "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = " +
+    return "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = "
+           "MET_UCHAR\nElementDataFile = " +
            dataFile + "\n";
 }
 
@@ -48,12 +48,14 @@ void expectRefused(const Result<Volume>& r, const std::string& name) {
     ASSERT_FALSE(r) << name << " was read";
     EXPECT_EQ(r.error().code, ErrorCode::InvalidFormat) << r.error().describe();
     EXPECT_NE(r.error().message.find(name), std::string::npos) << r.error().describe();
-    EXPECT_NE(r.error().message.find("--allow-external-data"), std::string::npos) << r.error().describe();
+    EXPECT_NE(r.error().message.find("--allow-external-data"), std::string::npos)
+        << r.error().describe();
 }
 
 TEST(ReaderDataFile, OutsideTheHeaderFolderIsRefusedUnlessAllowed) {
     Layout l;
-    const std::string names[] = {l.outside.string(), "../secret.raw", "sub/../../secret.raw", "link.raw"};
+    const std::string names[] = {l.outside.string(), "../secret.raw", "sub/../../secret.raw",
+                                 "link.raw"};
     for (const std::string& name : names) {
         writeText(l.headers / "a.nhdr", nhdr(name));
         writeText(l.headers / "a.mhd", mhd(name));

@@ -4,6 +4,12 @@
 // sizes; DICOM headers promising more pixels than PixelData holds; --spacing on a format
 // with its own spacing. Files are built byte by byte from the public format definitions.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
+#include <lucent/io/metaimage.h>
+#include <lucent/io/nifti.h>
+#include <lucent/io/nrrd.h>
+#include <lucent/io/open.h>
+#include <lucent/io/raw.h>
 #include <zlib.h>
 
 #include <cmath>
@@ -12,13 +18,6 @@
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <lucent/io/dicom.h>
-#include <lucent/io/metaimage.h>
-#include <lucent/io/nifti.h>
-#include <lucent/io/nrrd.h>
-#include <lucent/io/open.h>
-#include <lucent/io/raw.h>
 
 #include "support/dicom_bytes.h"
 #include "support/test_support.h"
@@ -127,7 +126,8 @@ struct Warnings {
     }
     bool any(const std::string& text) const {
         for (const auto& l : lines)
-            if (l.find(text) != std::string::npos) return true;
+            if (l.find(text) != std::string::npos)
+                return true;
         return false;
     }
 };
@@ -144,7 +144,8 @@ void expectError(const Result<Volume>& r, ErrorCode code, const std::string& tex
 }
 
 TEST(ReaderSafety, NiftiQuaternionWhoseSquaresExceedOneIsRefused) {
-    expectError(readNii(Nifti().qform(1, 1, 1, 1).int16Data()), ErrorCode::InvalidFormat, "quatern_b");
+    expectError(readNii(Nifti().qform(1, 1, 1, 1).int16Data()), ErrorCode::InvalidFormat,
+                "quatern_b");
     // A 180-degree rotation stored in float32 rounds to a hair above 1: still read.
     const double h = std::sqrt(0.5) * (1 + 1e-7);
     auto ok = readNii(Nifti().qform(1, 0, h, h).int16Data());
@@ -161,7 +162,8 @@ TEST(ReaderSafety, NiftiBinaryDatatypeIsUnsupported) {
 
 TEST(ReaderSafety, NiftiVoxelSizesOutsideTheRangeAreRefusedNamingTheField) {
     for (double p : {1e30, 1e-38}) {
-        expectError(readNii(Nifti().pixdim(p, 1, 1).int16Data()), ErrorCode::InvalidFormat, "pixdim[1]");
+        expectError(readNii(Nifti().pixdim(p, 1, 1).int16Data()), ErrorCode::InvalidFormat,
+                    "pixdim[1]");
         expectError(readNii(Nifti().sform(1, p).int16Data()), ErrorCode::InvalidFormat, "sform");
     }
 }
@@ -220,9 +222,11 @@ TEST(ReaderSafety, NiftiFilesStreamIntoTheVolumeAcrossChunks) {
             std::ofstream out(p, std::ios::binary);
             if (gz) {
                 const auto packed = gzip(n->bytes);
-                out.write(reinterpret_cast<const char*>(packed.data()), std::streamsize(packed.size()));
+                out.write(reinterpret_cast<const char*>(packed.data()),
+                          std::streamsize(packed.size()));
             } else {
-                out.write(reinterpret_cast<const char*>(n->bytes.data()), std::streamsize(n->bytes.size()));
+                out.write(reinterpret_cast<const char*>(n->bytes.data()),
+                          std::streamsize(n->bytes.size()));
             }
             out.close();
             auto v = readNifti(p);
@@ -244,21 +248,25 @@ TEST(ReaderSafety, NiftiFilesStreamIntoTheVolumeAcrossChunks) {
 TEST(ReaderSafety, MetaImageRepeatedKeyIsRefusedNamingIt) {
     const std::string text =
         "NDims = 3\nDimSize = 2 2 2\nElementSpacing = 1 1 1\nElementSpacing = 2 2 2\n"
-        "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, 'x');
+        "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+        std::string(8, 'x');
     std::vector<std::byte> bytes(text.size());
     std::memcpy(bytes.data(), text.data(), text.size());
-    expectError(readMetaImageBytes(bytes, {}, "dup.mha"), ErrorCode::InvalidFormat, "ElementSpacing");
+    expectError(readMetaImageBytes(bytes, {}, "dup.mha"), ErrorCode::InvalidFormat,
+                "ElementSpacing");
 }
 
 TEST(ReaderSafety, TextHeaderSpacingsOutsideTheRangeAreRefused) {
     for (const char* s : {"1e30", "1e-38"}) {
         const std::string mha = std::string("NDims = 3\nDimSize = 2 2 2\nElementSpacing = 1 ") + s +
-                                " 1\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, 'x');
+                                " 1\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                                std::string(8, 'x');
         std::vector<std::byte> a(mha.size());
         std::memcpy(a.data(), mha.data(), mha.size());
         expectError(readMetaImageBytes(a, {}, "s.mha"), ErrorCode::InvalidFormat, "ElementSpacing");
-        const std::string nrrd = std::string("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nspacings: 1 1 ") +
-                                 s + "\nencoding: raw\n\n" + std::string(8, 'x');
+        const std::string nrrd =
+            std::string("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nspacings: 1 1 ") + s +
+            "\nencoding: raw\n\n" + std::string(8, 'x');
         std::vector<std::byte> b(nrrd.size());
         std::memcpy(b.data(), nrrd.data(), nrrd.size());
         expectError(readNrrdBytes(b, {}, "s.nrrd"), ErrorCode::InvalidFormat, "spacing");
@@ -283,8 +291,8 @@ TEST(ReaderSafety, SpacingOptionOnAFormatWithItsOwnSpacingWarns) {
     test::TempDir dir;
     const fs::path p = dir / "v.nii";
     const Nifti n = Nifti().int16Data();
-    std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(n.bytes.data()),
-                                             std::streamsize(n.bytes.size()));
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(n.bytes.data()), std::streamsize(n.bytes.size()));
     Warnings w;
     ReadOptions o = w.options();
     o.spacingMm = Vec3d{3, 3, 3};

@@ -3,18 +3,17 @@
 // over an image folder, a DICOM slice without PixelData, a shear the resampling cannot hold.
 // Every case now refuses or warns naming the file. Fixtures are written here.
 #include <gtest/gtest.h>
+#include <lucent/io/dicom.h>
+#include <lucent/io/image_stack.h>
+#include <lucent/io/open.h>
+#include <lucent/io/png_writer.h>
+#include <tiffio.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <lucent/io/dicom.h>
-#include <lucent/io/image_stack.h>
-#include <lucent/io/open.h>
-#include <lucent/io/png_writer.h>
-#include <tiffio.h>
 
 #include "support/dicom_slice_bytes.h"
 #include "support/test_support.h"
@@ -61,7 +60,8 @@ struct Warnings {
     }
     bool any(const std::string& a, const std::string& b = "") const {
         for (const auto& w : lines) {
-            if (w.find(a) != std::string::npos && w.find(b) != std::string::npos) return true;
+            if (w.find(a) != std::string::npos && w.find(b) != std::string::npos)
+                return true;
         }
         return false;
     }
@@ -78,7 +78,8 @@ TEST(StackSafety, ZeroByteJpegInTheMiddleIsRefusedNamingIt) {
         ASSERT_FALSE(result);
         EXPECT_EQ(result.error().code, ErrorCode::InvalidFormat);
         EXPECT_EQ(result.error().path, dir / "s1.jpg");
-        EXPECT_NE(result.error().message.find("empty file"), std::string::npos) << result.error().message;
+        EXPECT_NE(result.error().message.find("empty file"), std::string::npos)
+            << result.error().message;
     }
 }
 
@@ -104,7 +105,8 @@ TEST(StackSafety, ZeroByteImagesOnlyFolderSaysWhatIsWrong) {
     std::ofstream(dir / "b.jpg").flush();
     auto result = open(dir.path());
     ASSERT_FALSE(result);
-    EXPECT_NE(result.error().message.find("empty file"), std::string::npos) << result.error().describe();
+    EXPECT_NE(result.error().message.find("empty file"), std::string::npos)
+        << result.error().describe();
 }
 
 // --- multi-page TIFF -----------------------------------------------------------------------
@@ -133,7 +135,8 @@ TEST(StackSafety, MultiPageTiffAmongSingleImagesIsRefusedNamingIt) {
     auto result = readImageStack(dir.path());
     ASSERT_FALSE(result);
     EXPECT_EQ(result.error().path, dir / "s1.tif");
-    EXPECT_NE(result.error().message.find("multi-page"), std::string::npos) << result.error().message;
+    EXPECT_NE(result.error().message.find("multi-page"), std::string::npos)
+        << result.error().message;
 
     TempDir first;  // the multi-page file sorts first
     writeMultiPageTiff(first / "a.tif", 2);
@@ -155,7 +158,8 @@ test::DicomSliceSpec sliceAt(int k) {
 
 TEST(StackSafety, StrayDicomInAnImageFolderIsIgnoredWithAWarning) {
     TempDir dir;
-    for (int k = 0; k < 3; ++k) writeGrayPng(dir / ("s" + std::to_string(k) + ".png"), std::uint8_t(10 * (k + 1)));
+    for (int k = 0; k < 3; ++k)
+        writeGrayPng(dir / ("s" + std::to_string(k) + ".png"), std::uint8_t(10 * (k + 1)));
     test::writeDicomSlice(dir / "stray.dcm", sliceAt(0));
     Warnings w;
     auto volume = open(dir.path(), w.options());
@@ -167,7 +171,8 @@ TEST(StackSafety, StrayDicomInAnImageFolderIsIgnoredWithAWarning) {
 
 TEST(StackSafety, StrayImageInADicomFolderIsIgnoredWithAWarning) {
     TempDir dir;
-    for (int k = 0; k < 3; ++k) test::writeDicomSlice(dir / ("s" + std::to_string(k) + ".dcm"), sliceAt(k));
+    for (int k = 0; k < 3; ++k)
+        test::writeDicomSlice(dir / ("s" + std::to_string(k) + ".dcm"), sliceAt(k));
     writeGrayPng(dir / "preview.png", 10);
     Warnings w;
     auto volume = open(dir.path(), w.options());
@@ -184,7 +189,8 @@ TEST(StackSafety, AsManyDicomFilesAsImagesIsRefused) {
     auto result = open(dir.path());
     ASSERT_FALSE(result);
     EXPECT_EQ(result.error().code, ErrorCode::InvalidFormat);
-    EXPECT_NE(result.error().message.find("1 DICOM file(s) and 1 slice image(s)"), std::string::npos)
+    EXPECT_NE(result.error().message.find("1 DICOM file(s) and 1 slice image(s)"),
+              std::string::npos)
         << result.error().message;
 }
 
@@ -223,7 +229,8 @@ TEST(StackSafety, ShearBeyondTheLimitIsRefused) {
     auto result = readDicom(dir.path());
     ASSERT_FALSE(result);
     EXPECT_EQ(result.error().code, ErrorCode::Unsupported);
-    EXPECT_NE(result.error().message.find("sheared by 84.0 deg"), std::string::npos) << result.error().message;
+    EXPECT_NE(result.error().message.find("sheared by 84.0 deg"), std::string::npos)
+        << result.error().message;
 }
 
 TEST(StackSafety, GantryTiltWithinTheLimitIsResampledWithAWarning) {

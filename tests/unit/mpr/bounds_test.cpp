@@ -1,11 +1,11 @@
 // Reslicing limits and non-finite values (issue 12, items 5 and 12).
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <limits>
 #include <lucent/mpr/plane.h>
 #include <lucent/mpr/reslice.h>
 #include <lucent/mpr/window_level.h>
+
+#include <cmath>
+#include <limits>
 
 namespace lucent::mpr {
 

@@ -1,14 +1,16 @@
 // Camera elevation through the poles (issue 12, item 12): view-up stays a unit vector
 // perpendicular to the view direction, so 90 degrees is the superior view (rolled 180).
 #include <gtest/gtest.h>
+#include <lucent/render/camera.h>
 
 #include <cmath>
-#include <lucent/render/camera.h>
 
 namespace lucent::render {
 
 namespace {
-Box3 box() { return Box3{{-50, -60, -70}, {50, 60, 70}}; }
+Box3 box() {
+    return Box3{{-50, -60, -70}, {50, 60, 70}};
+}
 
 void expectNear(const Vec3d& a, const Vec3d& b) {
     EXPECT_NEAR(a.x, b.x, 1e-9);
@@ -18,7 +20,8 @@ void expectNear(const Vec3d& a, const Vec3d& b) {
 }  // namespace
 
 TEST(Elevation, ViewUpStaysPerpendicularThroughThePoles) {
-    for (double deg : {-270.0, -90.0, -45.0, 0.0, 30.0, 89.999, 90.0, 90.001, 180.0, 270.0, 450.0}) {
+    for (double deg :
+         {-270.0, -90.0, -45.0, 0.0, 30.0, 89.999, 90.0, 90.001, 180.0, 270.0, 450.0}) {
         CameraSpec spec;
         spec.elevationDeg = deg;
         const Camera cam = makeCamera(box(), spec, 1.0);
@@ -38,7 +41,8 @@ TEST(Elevation, NinetyIsSuperiorRolledHalfATurnAndMinusNinetyIsInferior) {
     expectNear(a.forward(), {0, 0, -1});
     expectNear(a.forward(), b.forward());
     expectNear(a.up(), b.up());
-    expectNear(a.up(), {0, 1, 0});  // posterior at the top: the camera rose over the head from the front
+    expectNear(a.up(),
+               {0, 1, 0});  // posterior at the top: the camera rose over the head from the front
 
     CameraSpec down;
     down.elevationDeg = -90;

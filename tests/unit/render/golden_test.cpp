@@ -4,15 +4,15 @@
 // mean dE exceeds 0.5). On failure <case>.actual.png and <case>.diff.png are written to the
 // working directory; LUCENT_UPDATE_GOLDEN=1 rewrites the references.
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdlib>
 #include <lucent/io/png_reader.h>
 #include <lucent/io/png_writer.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 #include <lucent/volume/phantom.h>
 #include <support/test_support.h>
+
+#include <cmath>
+#include <cstdlib>
 
 namespace lucent::render {
 namespace {
@@ -22,7 +22,9 @@ struct Lab {
 };
 
 Lab toLab(double r, double g, double b) {
-    auto lin = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+    auto lin = [](double c) {
+        return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+    };
     r = lin(r);
     g = lin(g);
     b = lin(b);
@@ -44,13 +46,15 @@ std::vector<Lab> labImage(int w, int h, const std::vector<std::uint8_t>& rgba) {
             for (int dy = -1; dy <= 1; ++dy) {
                 for (int dx = -1; dx <= 1; ++dx) {
                     const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
-                    const std::uint8_t* p = &rgba[4 * (std::size_t(yy) * std::size_t(w) + std::size_t(xx))];
+                    const std::uint8_t* p =
+                        &rgba[4 * (std::size_t(yy) * std::size_t(w) + std::size_t(xx))];
                     const double a = p[3] / 255.0;
                     for (int k = 0; k < 3; ++k) c[k] += p[k] / 255.0 * a + 0.5 * (1 - a);
                     ++n;
                 }
             }
-            out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = toLab(c[0] / n, c[1] / n, c[2] / n);
+            out[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                toLab(c[0] / n, c[1] / n, c[2] / n);
         }
     }
     return out;
@@ -89,14 +93,16 @@ TEST_P(Golden, MatchesReference) {
     o.elevationDeg = 15;
     o.zoom = 1.6;
     o.noShade = !c.shade;
-    if (c.cropInside) o.crop = CropBox{{20, 24, 30}, {59, 71, 60}};
+    if (c.cropInside)
+        o.crop = CropBox{{20, 24, 30}, {59, 71, 60}};
     auto setup = buildScene(goldenHead(), o);
     ASSERT_TRUE(setup) << setup.error().describe();
     auto result = renderImage(setup->scene, setup->params);
     ASSERT_TRUE(result) << result.error().describe();
     const Image& img = result->image;
 
-    const auto refPath = test::sourceDir() / "tests/golden/references" / (std::string(c.name) + ".png");
+    const auto refPath =
+        test::sourceDir() / "tests/golden/references" / (std::string(c.name) + ".png");
     const char* update = std::getenv("LUCENT_UPDATE_GOLDEN");
     if (update && std::string(update) == "1") {
         ASSERT_TRUE(io::writePng(refPath, img.width, img.height, 4, img.rgba));
@@ -112,7 +118,8 @@ TEST_P(Golden, MatchesReference) {
     std::size_t failing = 0;
     std::vector<std::uint8_t> diff(img.rgba.size());
     for (std::size_t i = 0; i < la.size(); ++i) {
-        const double de = std::sqrt((la[i].l - lb[i].l) * (la[i].l - lb[i].l) + (la[i].a - lb[i].a) * (la[i].a - lb[i].a) +
+        const double de = std::sqrt((la[i].l - lb[i].l) * (la[i].l - lb[i].l) +
+                                    (la[i].a - lb[i].a) * (la[i].a - lb[i].a) +
                                     (la[i].b - lb[i].b) * (la[i].b - lb[i].b));
         sum += de;
         failing += de > 2.3 ? 1 : 0;
@@ -133,14 +140,17 @@ TEST_P(Golden, MatchesReference) {
                     << "% of pixels above dE 2.3 (see " << c.name << ".actual.png / .diff.png)";
 }
 
-INSTANTIATE_TEST_SUITE_P(Phantoms, Golden,
-                         ::testing::Values(GoldenCase{"composite_skin_bone", "ct-skin-bone", "", {}, 30, true},
-                                           GoldenCase{"composite_bone_unshaded", "ct-bone", "", {}, -30, false},
-                                           GoldenCase{"mip", "ct-mip", "mip", {}, 0, false},
-                                           GoldenCase{"minip", "ct-soft-tissue", "minip", {}, 0, false, true},
-                                           GoldenCase{"average", "generic", "average", {}, 90, false},
-                                           GoldenCase{"isosurface", "ct-skin-bone", "isosurface", {-400, 350}, 30, true}),
-                         [](const auto& testInfo) { return std::string(testInfo.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Phantoms,
+    Golden,
+    ::testing::Values(GoldenCase{"composite_skin_bone", "ct-skin-bone", "", {}, 30, true},
+                      GoldenCase{"composite_bone_unshaded", "ct-bone", "", {}, -30, false},
+                      GoldenCase{"mip", "ct-mip", "mip", {}, 0, false},
+                      GoldenCase{"minip", "ct-soft-tissue", "minip", {}, 0, false, true},
+                      GoldenCase{"average", "generic", "average", {}, 90, false},
+                      GoldenCase{
+                          "isosurface", "ct-skin-bone", "isosurface", {-400, 350}, 30, true}),
+    [](const auto& testInfo) { return std::string(testInfo.param.name); });
 
 }  // namespace
 }  // namespace lucent::render

@@ -1,9 +1,9 @@
 // `--planes`: the orthogonal planes drawn in 3D show the volume's values through the window.
 #include <gtest/gtest.h>
-
-#include <cmath>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+
+#include <cmath>
 
 namespace lucent::render {
 
@@ -46,12 +46,14 @@ TEST(OrthogonalPlanes, CoronalPlaneFacingTheCameraShowsTheWindowedValue) {
     for (int y = 0; y < 64; ++y) {
         for (int x = 0; x < 64; ++x) {
             const auto px = result->image.pixel(x, y);
-            if (px[3] != 255) continue;
+            if (px[3] != 255)
+                continue;
             ++opaque;
-            if (std::abs(int(px[0]) - expected) <= 1 && px[0] == px[1] && px[1] == px[2]) ++matching;
+            if (std::abs(int(px[0]) - expected) <= 1 && px[0] == px[1] && px[1] == px[2])
+                ++matching;
         }
     }
-    EXPECT_GT(opaque, 64 * 64 / 4);         // the plane covers a good part of the image
+    EXPECT_GT(opaque, 64 * 64 / 4);          // the plane covers a good part of the image
     EXPECT_GE(matching, opaque * 95 / 100);  // all but the edge-on axial/sagittal lines
 }
 

@@ -2,11 +2,11 @@
 // render against the reference renderer (double precision, 1/8 step, no jitter), and the
 // default sample distance against half of it (opacity correction).
 #include <gtest/gtest.h>
-
-#include <cstdio>
 #include <lucent/io/open.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+
+#include <cstdio>
 
 #include "render_test_util.h"
 #include "support/test_support.h"
@@ -22,7 +22,9 @@ std::shared_ptr<const Volume> loadCt(const std::filesystem::path& path) {
     return volume ? std::make_shared<const Volume>(std::move(volume).value()) : nullptr;
 }
 
-SceneSetup ctSetup(const std::shared_ptr<const Volume>& ct, const std::string& preset, double azimuth) {
+SceneSetup ctSetup(const std::shared_ptr<const Volume>& ct,
+                   const std::string& preset,
+                   double azimuth) {
     RenderOptions o;
     o.preset = preset;
     o.width = o.height = 160;
@@ -38,13 +40,16 @@ TEST(RealCtQuality, DefaultAgainstReferenceAndHalfStep) {
         auto setup = ctSetup(ct, preset, 30);
         const auto normal = renderImage(setup.scene, setup.params).value();
         auto half = setup;
-        half.scene.quality.sampleDistanceMm = 0.5 * effectiveSampleDistanceMm(setup.scene, setup.params);
+        half.scene.quality.sampleDistanceMm =
+            0.5 * effectiveSampleDistanceMm(setup.scene, setup.params);
         const auto fine = renderImage(half.scene, half.params).value();
         setup.params.reference = true;
         const auto reference = renderImage(setup.scene, setup.params).value();
-        const double dbRef = psnr(normal.image, reference.image), dbHalf = psnr(normal.image, fine.image);
-        std::printf("%s on the real CT: default vs reference %.1f dB, default vs half step %.1f dB\n", preset,
-                    dbRef, dbHalf);
+        const double dbRef = psnr(normal.image, reference.image),
+                     dbHalf = psnr(normal.image, fine.image);
+        std::printf(
+            "%s on the real CT: default vs reference %.1f dB, default vs half step %.1f dB\n",
+            preset, dbRef, dbHalf);
         EXPECT_GE(dbRef, 38.0) << preset;
         EXPECT_GE(dbHalf, 40.0) << preset;
     }

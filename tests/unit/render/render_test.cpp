@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
+#include <lucent/render/render_options.h>
+#include <lucent/render/renderer.h>
+#include <lucent/volume/phantom.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <lucent/render/render_options.h>
-#include <lucent/render/renderer.h>
-#include <lucent/volume/phantom.h>
 #include <numbers>
 
 #include "render_test_util.h"
@@ -47,7 +47,10 @@ std::shared_ptr<const Volume> smallHead() {
 }
 
 // A square render of a preset and mode from an orbit position ("" mode: the preset's).
-RenderOptions viewOptions(const std::string& preset, const std::string& mode, int size, double azimuth,
+RenderOptions viewOptions(const std::string& preset,
+                          const std::string& mode,
+                          int size,
+                          double azimuth,
                           double elevation) {
     RenderOptions o;
     o.preset = preset;
@@ -115,7 +118,9 @@ TEST(Projection, ParallelMipMinIpAverageEqualBruteForceAlongAnAxis) {
                     mn = std::min(mn, v);
                     sum += v;
                 }
-                const double expected = mode == RenderMode::Mip ? mx : mode == RenderMode::MinIp ? mn : sum / double(d.z);
+                const double expected = mode == RenderMode::Mip     ? mx
+                                        : mode == RenderMode::MinIp ? mn
+                                                                    : sum / double(d.z);
                 ASSERT_NEAR(r->values[std::size_t(j * d.x + i)], expected, 1e-3)
                     << toString(mode) << " at " << i << "," << j;
             }
@@ -172,9 +177,9 @@ TEST(Isosurface, TranslucentOuterSurfaceShowsTheInnerOne) {
     p.width = p.height = 48;
     auto r = renderImage(s, p);
     ASSERT_TRUE(r);
-    const auto centre = r->image.pixel(24, 24);  // through both surfaces
+    const auto centre = r->image.pixel(24, 24);    // through both surfaces
     const auto rim = r->image.pixel(24, 24 + 15);  // outer only
-    EXPECT_GT(centre[1], 150);  // green shows through the red shell
+    EXPECT_GT(centre[1], 150);                     // green shows through the red shell
     EXPECT_GT(centre[0], 150);
     EXPECT_NEAR(r->values[24 * 48 + 24], 1.0, 1e-6);
     EXPECT_LT(rim[1], 10);
@@ -197,7 +202,8 @@ TEST(Geometry, PermutedFlippedDirectionRendersLikeTheAxisAlignedVolume) {
     Volume b = Volume::create(gb, VoxelType::Int16).value();
     for (std::int64_t k = 0; k < gb.dims.z; ++k) {
         for (std::int64_t j = 0; j < gb.dims.y; ++j) {
-            for (std::int64_t i = 0; i < gb.dims.x; ++i) b.setValue(i, j, k, a.value(da.x - 1 - j, k, i));
+            for (std::int64_t i = 0; i < gb.dims.x; ++i)
+                b.setValue(i, j, k, a.value(da.x - 1 - j, k, i));
         }
     }
     b.info() = a.info();
@@ -218,7 +224,8 @@ TEST(Geometry, PermutedFlippedDirectionRendersLikeTheAxisAlignedVolume) {
 TEST(Quality, HalfTheSampleDistanceAgreesToFortyDecibels) {
     auto setup = headSetup("ct-skin-bone", 128);
     auto coarse = renderImage(setup.scene, setup.params).value();
-    setup.scene.quality.sampleDistanceMm = 0.5 * effectiveSampleDistanceMm(setup.scene, setup.params);
+    setup.scene.quality.sampleDistanceMm =
+        0.5 * effectiveSampleDistanceMm(setup.scene, setup.params);
     auto fine = renderImage(setup.scene, setup.params).value();
     const double db = psnr(coarse.image, fine.image);
     std::printf("default vs half sample distance: PSNR %.1f dB\n", db);
@@ -259,10 +266,14 @@ TEST(Renderer, FollowsEveryChangeOfWhatItKeepsAcrossFrames) {
         const char* mode;
         double shift, sampleDistance, azimuth;
     };
-    const Step steps[] = {{head, "ct-bone", "", 0, 0, 0},         {head, "ct-bone", "", 0, 0, 40},
-                          {head, "ct-skin-bone", "", 0, 0, 40},   {head, "ct-skin-bone", "", 300, 0, 40},
-                          {head, "ct-skin-bone", "mip", 300, 0, 40}, {head, "ct-skin-bone", "", 300, 1.2, 40},
-                          {other, "ct-bone", "", 0, 0, 40},       {head, "ct-bone", "", 0, 0, 0}};
+    const Step steps[] = {{head, "ct-bone", "", 0, 0, 0},
+                          {head, "ct-bone", "", 0, 0, 40},
+                          {head, "ct-skin-bone", "", 0, 0, 40},
+                          {head, "ct-skin-bone", "", 300, 0, 40},
+                          {head, "ct-skin-bone", "mip", 300, 0, 40},
+                          {head, "ct-skin-bone", "", 300, 1.2, 40},
+                          {other, "ct-bone", "", 0, 0, 40},
+                          {head, "ct-bone", "", 0, 0, 0}};
     Renderer renderer;
     for (const Step& step : steps) {
         RenderOptions ro = viewOptions(step.preset, step.mode, 64, step.azimuth, 15);
@@ -272,7 +283,8 @@ TEST(Renderer, FollowsEveryChangeOfWhatItKeepsAcrossFrames) {
         const auto kept = renderer.render(setup.scene, setup.params).value();
         const auto fresh = renderImage(setup.scene, setup.params).value();
         EXPECT_EQ(kept.image.rgba, fresh.image.rgba)
-            << step.preset << " " << step.mode << " shift " << step.shift << " step " << step.sampleDistance;
+            << step.preset << " " << step.mode << " shift " << step.shift << " step "
+            << step.sampleDistance;
     }
 }
 
@@ -289,9 +301,11 @@ TEST(EmptySpaceSkipping, DoesNotChangeTheImage) {
             auto skipped = renderImage(setup.scene, setup.params).value();
             setup.scene.quality.emptySpaceSkipping = false;
             auto full = renderImage(setup.scene, setup.params).value();
-            EXPECT_EQ(skipped.image.rgba, full.image.rgba) << mode << " dims z " << volume->dims().z;
+            EXPECT_EQ(skipped.image.rgba, full.image.rgba)
+                << mode << " dims z " << volume->dims().z;
             if (std::string(mode) == "composite") {
-                EXPECT_LT(skipped.stats.samples, full.stats.samples / 2) << " dims z " << volume->dims().z;
+                EXPECT_LT(skipped.stats.samples, full.stats.samples / 2)
+                    << " dims z " << volume->dims().z;
             }
         }
     }
@@ -310,7 +324,8 @@ std::optional<std::pair<double, double>> findValue(const RenderResult& r, double
             }
         }
     }
-    if (n == 0) return std::nullopt;
+    if (n == 0)
+        return std::nullopt;
     return std::pair{sx / n, sy / n};
 }
 
@@ -336,10 +351,13 @@ TEST(Orientation, StandardViewsPutThePhantomMarkersWhereAPersonWouldSeeThem) {
     auto posterior = render("posterior");
     EXPECT_LT(findValue(posterior, kPhantomLeftMarkerHu)->first, half - 20);
     auto superior = render("superior");
-    EXPECT_LT(findValue(superior, kPhantomAnteriorMarkerHu)->second, half - 20) << "anterior up in superior view";
-    EXPECT_LT(findValue(superior, kPhantomLeftMarkerHu)->first, half - 20) << "from above, left is on the left";
+    EXPECT_LT(findValue(superior, kPhantomAnteriorMarkerHu)->second, half - 20)
+        << "anterior up in superior view";
+    EXPECT_LT(findValue(superior, kPhantomLeftMarkerHu)->first, half - 20)
+        << "from above, left is on the left";
     auto leftView = render("left");
-    EXPECT_LT(findValue(leftView, kPhantomAnteriorMarkerHu)->first, half - 20) << "left view: nose to the left";
+    EXPECT_LT(findValue(leftView, kPhantomAnteriorMarkerHu)->first, half - 20)
+        << "left view: nose to the left";
     // Azimuth 90 from anterior is the left view.
     o.azimuthDeg = 90;
     auto turned = render("anterior");
@@ -363,16 +381,19 @@ TEST(Culling, EveryPixelWhoseRayMeetsTheBoxIsTraced) {
     const Vec3d lo{-0.5, -0.5, -0.5}, hi = toDouble(g.dims) - Vec3d{0.5, 0.5, 0.5};
     // The ray's chord through the box grown (grow > 0) or shrunk by `grow` voxels.
     auto chord = [&](const Ray& ray, double grow) {
-        const Vec3d o = indexFromWorld.apply(ray.origin), d = indexFromWorld.applyToVector(ray.direction);
+        const Vec3d o = indexFromWorld.apply(ray.origin),
+                    d = indexFromWorld.applyToVector(ray.direction);
         double t0 = 0, t1 = std::numeric_limits<double>::infinity();
         for (int a = 0; a < 3; ++a) {
             const double l = lo[a] - grow, h = hi[a] + grow;
             if (std::abs(d[a]) < 1e-15) {
-                if (o[a] < l || o[a] > h) return -1.0;
+                if (o[a] < l || o[a] > h)
+                    return -1.0;
                 continue;
             }
             double ta = (l - o[a]) / d[a], tb = (h - o[a]) / d[a];
-            if (ta > tb) std::swap(ta, tb);
+            if (ta > tb)
+                std::swap(ta, tb);
             t0 = std::max(t0, ta);
             t1 = std::min(t1, tb);
         }
@@ -381,7 +402,8 @@ TEST(Culling, EveryPixelWhoseRayMeetsTheBoxIsTraced) {
     struct View {
         double azimuth, elevation, zoom, dolly;
     };
-    for (const View view : {View{30, 20, 0.3, 1}, View{-50, -35, 0.5, 1}, View{10, 5, 3.0, 1}, View{0, 0, 1, 12}}) {
+    for (const View view :
+         {View{30, 20, 0.3, 1}, View{-50, -35, 0.5, 1}, View{10, 5, 3.0, 1}, View{0, 0, 1, 12}}) {
         CameraSpec spec;
         spec.azimuthDeg = view.azimuth;
         spec.elevationDeg = view.elevation;
@@ -394,14 +416,16 @@ TEST(Culling, EveryPixelWhoseRayMeetsTheBoxIsTraced) {
         int hits = 0, checked = 0;
         for (int y = 0; y < p.height; ++y) {
             for (int x = 0; x < p.width; ++x) {
-                const Ray ray = s.camera.generateRay(2.0 * (x + 0.5) / p.width - 1.0, 1.0 - 2.0 * (y + 0.5) / p.height, 1.0);
+                const Ray ray = s.camera.generateRay(2.0 * (x + 0.5) / p.width - 1.0,
+                                                     1.0 - 2.0 * (y + 0.5) / p.height, 1.0);
                 const bool traced = !std::isnan(r.values[std::size_t(y * p.width + x)]);
                 if (chord(ray, -1e-3) > 1e-3) {
                     EXPECT_TRUE(traced) << "pixel " << x << "," << y << " azimuth " << view.azimuth;
                     ++hits;
                     ++checked;
                 } else if (chord(ray, 1e-3) < 0) {
-                    EXPECT_FALSE(traced) << "pixel " << x << "," << y << " azimuth " << view.azimuth;
+                    EXPECT_FALSE(traced)
+                        << "pixel " << x << "," << y << " azimuth " << view.azimuth;
                     ++checked;
                 }
             }
@@ -419,7 +443,8 @@ TEST(Crop, RemovesTheCroppedSide) {
     auto s = buildScene(volume, o).value();
     ASSERT_TRUE(findValue(renderImage(s.scene, s.params).value(), kPhantomLeftMarkerHu));
     // Keep only the right half (low i = patient right): the left marker disappears.
-    s.scene.crop = CropBox{{0, 0, 0}, {volume->dims().x / 2, volume->dims().y - 1, volume->dims().z - 1}};
+    s.scene.crop =
+        CropBox{{0, 0, 0}, {volume->dims().x / 2, volume->dims().y - 1, volume->dims().z - 1}};
     EXPECT_FALSE(findValue(renderImage(s.scene, s.params).value(), kPhantomLeftMarkerHu));
     // The same with a clipping plane at x = 0 keeping -x.
     s.scene.crop.reset();
@@ -462,7 +487,8 @@ TEST(Progressive, CoarsePassAndCancellation) {
     EXPECT_EQ(coarse.stats.rays, 32 * 32);
     int calls = 0;
     setup.params.downscale = 1;
-    auto cancelled = renderImage(setup.scene, setup.params, [&](double) { return ++calls < 3; }).value();
+    auto cancelled =
+        renderImage(setup.scene, setup.params, [&](double) { return ++calls < 3; }).value();
     EXPECT_TRUE(cancelled.cancelled);
     EXPECT_LT(calls, 64);
 }
@@ -537,7 +563,8 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
     {
         auto src = head->voxels<std::int16_t>();
         auto dst = u16.voxels<std::uint16_t>();
-        for (std::size_t i = 0; i < src.size(); ++i) dst[i] = static_cast<std::uint16_t>(int(src[i]) + 1024);
+        for (std::size_t i = 0; i < src.size(); ++i)
+            dst[i] = static_cast<std::uint16_t>(int(src[i]) + 1024);
     }
     auto unsignedHead = std::make_shared<const Volume>(std::move(u16));
     for (const auto& [volume, shift] : {std::pair{head, 0.0}, std::pair{unsignedHead, 1024.0}}) {
@@ -548,17 +575,20 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
                 auto setup = buildScene(volume, ro).value();
                 auto fast = renderImage(setup.scene, setup.params).value();
                 Renderer renderer;
-                EXPECT_EQ(renderer.render(setup.scene, setup.params).value().image.rgba, fast.image.rgba)
+                EXPECT_EQ(renderer.render(setup.scene, setup.params).value().image.rgba,
+                          fast.image.rgba)
                     << preset << " azimuth " << az << " shift " << shift << ": bricked voxels";
                 setup.params.simd = false;
                 auto scalar = renderImage(setup.scene, setup.params).value();
                 ASSERT_EQ(fast.image.rgba.size(), scalar.image.rgba.size());
                 int worst = 0;
                 for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
-                    worst = std::max(worst, std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])));
+                    worst = std::max(worst,
+                                     std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])));
                 }
                 EXPECT_LE(worst, 2) << preset << " azimuth " << az << " shift " << shift;
-                EXPECT_GE(psnr(fast.image, scalar.image), 50.0) << preset << " azimuth " << az << " shift " << shift;
+                EXPECT_GE(psnr(fast.image, scalar.image), 50.0)
+                    << preset << " azimuth " << az << " shift " << shift;
                 setup.scene.quality.emptySpaceSkipping = false;
                 setup.params.simd = true;
                 auto unskipped = renderImage(setup.scene, setup.params).value();
@@ -585,7 +615,9 @@ TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
             Renderer renderer;
             const auto bricked = renderer.render(setup.scene, setup.params).value();
             EXPECT_EQ(bricked.image.rgba, fast.image.rgba) << mode << ": bricked voxels";
-            EXPECT_EQ(std::memcmp(bricked.values.data(), fast.values.data(), fast.values.size() * sizeof(float)), 0)
+            EXPECT_EQ(std::memcmp(bricked.values.data(), fast.values.data(),
+                                  fast.values.size() * sizeof(float)),
+                      0)
                 << mode << ": bricked voxels";
             setup.params.simd = false;
             auto scalar = renderImage(setup.scene, setup.params).value();
@@ -596,7 +628,8 @@ TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
                     EXPECT_TRUE(std::isnan(fast.values[i]));
                     continue;
                 }
-                worst = std::max(worst, std::abs(double(fast.values[i]) - double(scalar.values[i])));
+                worst =
+                    std::max(worst, std::abs(double(fast.values[i]) - double(scalar.values[i])));
             }
             EXPECT_LE(worst, 1e-6 * (range.max - range.min)) << mode;
             for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
@@ -621,12 +654,14 @@ TEST(Simd, TinyVolumesMatchTheScalarOracle) {
         return seed >> 8;
     };
     Renderer renderer;
-    for (const Vec3i dims : {Vec3i{2, 2, 2}, Vec3i{3, 2, 5}, Vec3i{4, 4, 4}, Vec3i{9, 5, 4}, Vec3i{5, 9, 7}}) {
+    for (const Vec3i dims :
+         {Vec3i{2, 2, 2}, Vec3i{3, 2, 5}, Vec3i{4, 4, 4}, Vec3i{9, 5, 4}, Vec3i{5, 9, 7}}) {
         VolumeGeometry g;
         g.dims = dims;
         g.spacingMm = {1.0, 0.8, 1.3};
         auto v = Volume::create(g, VoxelType::Int16).value();
-        for (auto& x : v.voxels<std::int16_t>()) x = static_cast<std::int16_t>(int(next() % 2400) - 1000);
+        for (auto& x : v.voxels<std::int16_t>())
+            x = static_cast<std::int16_t>(int(next() % 2400) - 1000);
         auto volume = std::make_shared<const Volume>(std::move(v));
         for (const char* mode : {"composite", "mip", "minip"}) {
             for (double az : {0.0, 33.0}) {
@@ -637,7 +672,8 @@ TEST(Simd, TinyVolumesMatchTheScalarOracle) {
                 const auto scalar = renderImage(setup.scene, setup.params).value();
                 int worst = 0;
                 for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
-                    worst = std::max(worst, std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])));
+                    worst = std::max(worst,
+                                     std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])));
                 }
                 EXPECT_LE(worst, 2) << mode << " dims " << dims.x << "x" << dims.y << "x" << dims.z;
                 EXPECT_EQ(fast.image.rgba, cached.image.rgba) << mode;

@@ -1,21 +1,24 @@
 // Helpers shared by the render tests: volumes built from functions, scenes, image metrics.
 #pragma once
 
+#include <lucent/render/renderer.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <lucent/render/renderer.h>
 #include <memory>
 
 namespace lucent::render::testutil {
 
 // A float32 volume whose voxel (i, j, k) holds f(world position of that voxel).
-inline std::shared_ptr<const Volume> makeVolume(const VolumeGeometry& g, const std::function<double(const Vec3d&)>& f) {
+inline std::shared_ptr<const Volume> makeVolume(const VolumeGeometry& g,
+                                                const std::function<double(const Vec3d&)>& f) {
     auto v = Volume::create(g, VoxelType::Float32).value();
     const Affine3 w = g.worldFromIndex();
     for (std::int64_t k = 0; k < g.dims.z; ++k) {
         for (std::int64_t j = 0; j < g.dims.y; ++j) {
-            for (std::int64_t i = 0; i < g.dims.x; ++i) v.setValue(i, j, k, f(w.apply(toDouble(Vec3i{i, j, k}))));
+            for (std::int64_t i = 0; i < g.dims.x; ++i)
+                v.setValue(i, j, k, f(w.apply(toDouble(Vec3i{i, j, k}))));
         }
     }
     return std::make_shared<const Volume>(std::move(v));
@@ -38,12 +41,14 @@ inline double psnr(const Image& a, const Image& b) {
     double se = 0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < a.rgba.size(); ++i) {
-        if (i % 4 == 3) continue;
+        if (i % 4 == 3)
+            continue;
         const double d = double(a.rgba[i]) - double(b.rgba[i]);
         se += d * d;
         ++n;
     }
-    if (se == 0) return std::numeric_limits<double>::infinity();
+    if (se == 0)
+        return std::numeric_limits<double>::infinity();
     return 10 * std::log10(255.0 * 255.0 / (se / double(n)));
 }
 

@@ -1,12 +1,10 @@
 #include <gtest/gtest.h>
-
-#include <array>
-
-#include <cstdint>
-#include <vector>
-
 #include <lucent/volume/min_max_grid.h>
 #include <lucent/volume/sampling.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
 
 #include "render_test_util.h"
 
@@ -15,7 +13,9 @@ namespace {
 
 using render::testutil::makeVolume;
 
-double linearField(const Vec3d& p) { return 1.0 * p.x + 2.0 * p.y + 3.0 * p.z + 5.0; }
+double linearField(const Vec3d& p) {
+    return 1.0 * p.x + 2.0 * p.y + 3.0 * p.z + 5.0;
+}
 
 TEST(Sampling, TrilinearOfALinearFieldIsExact) {
     VolumeGeometry g;
@@ -28,7 +28,8 @@ TEST(Sampling, TrilinearOfALinearFieldIsExact) {
         EXPECT_NEAR(sampleVolume(*v, p, Interpolation::Trilinear), linearField(w.apply(p)), 1e-4);
     }
     // Nearest picks the closest voxel centre.
-    EXPECT_NEAR(sampleVolume(*v, {1.4, 2.6, 3.2}, Interpolation::Nearest), linearField(w.apply({1, 3, 3})), 1e-4);
+    EXPECT_NEAR(sampleVolume(*v, {1.4, 2.6, 3.2}, Interpolation::Nearest),
+                linearField(w.apply({1, 3, 3})), 1e-4);
 }
 
 TEST(Sampling, GradientOfALinearFieldIsExactWithAnisotropicSpacing) {
@@ -66,11 +67,13 @@ TEST(MinMaxGrid, BricksBoundEveryVoxelTheyCover) {
     for (const Vec3i size : {Vec3i{8, 8, 8}, Vec3i{8, 4, 2}}) {
         const MinMaxGrid grid = MinMaxGrid::build(*v, size, 2);
         const Vec3i nb = grid.brickDims();
-        EXPECT_EQ(nb, (Vec3i{(19 + size.x - 1) / size.x, (9 + size.y - 1) / size.y, (17 + size.z - 1) / size.z}));
+        EXPECT_EQ(nb, (Vec3i{(19 + size.x - 1) / size.x, (9 + size.y - 1) / size.y,
+                             (17 + size.z - 1) / size.z}));
         // Voxel i belongs to brick i/size and, on a brick border, also to the one before.
         auto owners = [](std::int64_t i, std::int64_t s, std::int64_t n) {
             const std::int64_t b = std::min(i / s, n - 1);
-            return std::array<std::int64_t, 2>{b, (i % s == 0 && i > 0) ? std::min(i / s - 1, n - 1) : b};
+            return std::array<std::int64_t, 2>{
+                b, (i % s == 0 && i > 0) ? std::min(i / s - 1, n - 1) : b};
         };
         for (std::int64_t k = 0; k < g.dims.z; ++k) {
             for (std::int64_t j = 0; j < g.dims.y; ++j) {
@@ -80,8 +83,10 @@ TEST(MinMaxGrid, BricksBoundEveryVoxelTheyCover) {
                         for (std::int64_t by : owners(j, size.y, nb.y)) {
                             for (std::int64_t bz : owners(k, size.z, nb.z)) {
                                 const auto b = grid.brickIndex(bx, by, bz);
-                                ASSERT_LE(grid.minValue(b), float(val)) << size.x << "x" << size.y << "x" << size.z;
-                                ASSERT_GE(grid.maxValue(b), float(val)) << size.x << "x" << size.y << "x" << size.z;
+                                ASSERT_LE(grid.minValue(b), float(val))
+                                    << size.x << "x" << size.y << "x" << size.z;
+                                ASSERT_GE(grid.maxValue(b), float(val))
+                                    << size.x << "x" << size.y << "x" << size.z;
                             }
                         }
                     }
@@ -109,7 +114,8 @@ TEST(Sampling, SharedWeightGradientMatchesSixTrilinearDifferences) {
         return hi * double(r >> 8) / 16777216.0;
     };
     for (int n = 0; n < 2000; ++n) {
-        const float x = float(uniform(dims.x - 1)), y = float(uniform(dims.y - 1)), z = float(uniform(dims.z - 1));
+        const float x = float(uniform(dims.x - 1)), y = float(uniform(dims.y - 1)),
+                    z = float(uniform(dims.z - 1));
         const Vec3<float> a = fast.gradientIndexShared(x, y, z);
         const Vec3<double> b = exact.gradientIndex(x, y, z);
         // Differences reach 4096: allow 1e-6 of that (about 8 float ulps).

@@ -1,10 +1,10 @@
 // IsosurfaceOptions::maxBytes (issue 12, item 9): a noise volume is refused before its mesh
 // exists, with the triangle count in the message; a smooth surface fits.
 #include <gtest/gtest.h>
-
-#include <cstdint>
 #include <lucent/surface/isosurface.h>
 #include <lucent/surface/mesh_processing.h>
+
+#include <cstdint>
 #include <random>
 
 namespace lucent::surface {
@@ -33,7 +33,8 @@ TEST(IsosurfaceBudget, NoiseIsRefusedNamingTheTriangles) {
     const auto refused = extractIsosurface(v, o);
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.error().code, ErrorCode::TooLarge);
-    EXPECT_NE(refused.error().message.find("triangles"), std::string::npos) << refused.error().message;
+    EXPECT_NE(refused.error().message.find("triangles"), std::string::npos)
+        << refused.error().message;
 
     o.maxBytes = 4 * bytes;  // room for the mesh and its merge
     EXPECT_TRUE(extractIsosurface(v, o));
@@ -58,7 +59,8 @@ TEST(IsosurfaceBudget, ProcessingEstimateGrowsWithTheSteps) {
     const auto base = processingBytes(*mesh, false, false, false);
     EXPECT_GT(base, 0u);
     EXPECT_GT(processingBytes(*mesh, false, true, false), base);
-    EXPECT_GT(processingBytes(*mesh, false, false, true), processingBytes(*mesh, false, true, false));
+    EXPECT_GT(processingBytes(*mesh, false, false, true),
+              processingBytes(*mesh, false, true, false));
 }
 
 }  // namespace lucent::surface

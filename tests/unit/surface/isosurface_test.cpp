@@ -1,12 +1,11 @@
 #include <gtest/gtest.h>
+#include <lucent/io/open.h>
+#include <lucent/surface/isosurface.h>
+#include <lucent/surface/mesh.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <lucent/io/open.h>
-#include <lucent/surface/isosurface.h>
-#include <lucent/surface/mesh.h>
 
 #include "support/test_support.h"
 #include "surface_test_util.h"
@@ -27,9 +26,12 @@ class SphereTest : public ::testing::TestWithParam<int> {};
 
 SphereCase sphereCase(int n) {
     switch (n) {
-        case 0: return {"isotropic", {1, 1, 1}, Mat3::identity(), {56, 56, 56}};
-        case 1: return {"anisotropic", {0.8, 1.1, 1.4}, Mat3::identity(), {64, 48, 40}};
-        default: return {"anisotropic-rotated", {0.8, 1.1, 1.4}, test::tiltedRotation(), {64, 48, 40}};
+        case 0:
+            return {"isotropic", {1, 1, 1}, Mat3::identity(), {56, 56, 56}};
+        case 1:
+            return {"anisotropic", {0.8, 1.1, 1.4}, Mat3::identity(), {64, 48, 40}};
+        default:
+            return {"anisotropic-rotated", {0.8, 1.1, 1.4}, test::tiltedRotation(), {64, 48, 40}};
     }
 }
 
@@ -52,7 +54,8 @@ TEST_P(SphereTest, ClosedAccurateAndOutward) {
     ASSERT_EQ(mesh->normals.size(), mesh->positions.size());
 
     const MeshMetrics m = measureMesh(*mesh);
-    EXPECT_TRUE(m.closed) << m.boundaryEdges << " boundary, " << m.nonManifoldEdges << " non-manifold";
+    EXPECT_TRUE(m.closed) << m.boundaryEdges << " boundary, " << m.nonManifoldEdges
+                          << " non-manifold";
     EXPECT_TRUE(m.consistentlyOriented);
     const double area = 4 * kPi * r * r, volume = 4.0 / 3.0 * kPi * r * r * r;
     EXPECT_NEAR(m.areaMm2, area, 0.01 * area);
@@ -73,7 +76,8 @@ TEST_P(SphereTest, ClosedAccurateAndOutward) {
         const Vec3f fn = cross(b - a, cc - a);
         const Vec3f mid = (a + b + cc) / 3.0f;
         const Vec3d out{mid.x - centre.x, mid.y - centre.y, mid.z - centre.z};
-        if (length(fn) < 1e-6f) continue;
+        if (length(fn) < 1e-6f)
+            continue;
         ASSERT_GT(dot(Vec3d{fn.x, fn.y, fn.z}, out), 0) << "triangle " << t;
     }
 }

@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+#include <lucent/surface/isosurface.h>
+#include <lucent/surface/mesh_processing.h>
+#include <lucent/surface/mesh_writers.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -8,10 +11,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <lucent/surface/isosurface.h>
-#include <lucent/surface/mesh_processing.h>
-#include <lucent/surface/mesh_writers.h>
 
 #include "support/test_support.h"
 #include "surface_test_util.h"
@@ -77,10 +76,14 @@ TEST(MeshWriters, PlyParsesBack) {
         std::istringstream words(line);
         std::string w0, w1, w2;
         words >> w0 >> w1 >> w2;
-        if (w0 == "format") littleEndian = w1 == "binary_little_endian";
-        if (w0 == "element" && w1 == "vertex") vertices = std::stoul(w2);
-        if (w0 == "element" && w1 == "face") faces = std::stoul(w2);
-        if (w0 == "property" && w1 == "float") ++floatProps;
+        if (w0 == "format")
+            littleEndian = w1 == "binary_little_endian";
+        if (w0 == "element" && w1 == "vertex")
+            vertices = std::stoul(w2);
+        if (w0 == "element" && w1 == "face")
+            faces = std::stoul(w2);
+        if (w0 == "property" && w1 == "float")
+            ++floatProps;
     }
     EXPECT_TRUE(littleEndian);
     EXPECT_EQ(vertices, mesh.vertexCount());
@@ -112,7 +115,8 @@ TEST(MeshWriters, ObjParsesBack) {
         std::string tag;
         words >> tag;
         if (tag == "v") {
-            if (v == 0) words >> first.x >> first.y >> first.z;
+            if (v == 0)
+                words >> first.x >> first.y >> first.z;
             ++v;
         } else if (tag == "vn") {
             ++vn;
@@ -170,7 +174,8 @@ TEST(MeshProcessing, LargestComponentKeepsTheBigSphere) {
     EXPECT_LT(mesh.triangleCount(), before);
     const MeshMetrics m = measureMesh(mesh);
     EXPECT_TRUE(m.closed);
-    EXPECT_NEAR(m.areaMm2, 4 * std::numbers::pi * rBig * rBig, 0.01 * 4 * std::numbers::pi * rBig * rBig);
+    EXPECT_NEAR(m.areaMm2, 4 * std::numbers::pi * rBig * rBig,
+                0.01 * 4 * std::numbers::pi * rBig * rBig);
     for (const Vec3f& p : mesh.positions) ASSERT_LT(length(Vec3d{p.x, p.y, p.z} - big), rBig + 0.5);
     EXPECT_EQ(mesh.normals.size(), mesh.positions.size());
 }
@@ -230,7 +235,8 @@ TEST(MeshMetrics, OpenMeshIsNotClosed) {
 
 TEST(MeshMetrics, UnitCubeHasVolumeOne) {
     Mesh cube;
-    for (int c = 0; c < 8; ++c) cube.positions.push_back({float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1)});
+    for (int c = 0; c < 8; ++c)
+        cube.positions.push_back({float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1)});
     // Two CCW (from outside) triangles per face.
     cube.indices = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
                     2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};

@@ -1,12 +1,12 @@
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <fstream>
 #include <lucent/transfer/appearance.h>
 #include <lucent/transfer/lookup_table.h>
 #include <lucent/transfer/presets.h>
-#include <sstream>
 #include <support/test_support.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace lucent::transfer {
 namespace {
@@ -25,7 +25,8 @@ TEST(PiecewiseFunction, LinearBetweenPointsClampedOutside) {
 }
 
 TEST(PiecewiseFunction, PositiveRanges) {
-    const PiecewiseFunction f({{-1000, 0}, {-500, 0}, {-400, 0.3}, {-100, 0}, {200, 0}, {300, 0.5}});
+    const PiecewiseFunction f(
+        {{-1000, 0}, {-500, 0}, {-400, 0.3}, {-100, 0}, {200, 0}, {300, 0.5}});
     const auto r = f.positiveRanges();
     ASSERT_EQ(r.size(), 2u);
     EXPECT_DOUBLE_EQ(r[0].lower, -500);
@@ -74,12 +75,13 @@ TEST(Appearance, RejectsBadJsonWithClearErrors) {
         const char* text;
         const char* fragment;
     };
-    for (const Case& c : {Case{"{", "not valid JSON"}, Case{"[1]", "JSON object"},
-                          Case{R"({"scalarOpacity": [[0, 2]]})", "0..1"},
-                          Case{R"({"scalarOpacity": [[0, 1]], "bogus": 1})", "unknown key"},
-                          Case{R"({"color": [[0, 1, 1, 1]]})", "required"},
-                          Case{R"({"scalarOpacity": [[0, 1]], "mode": "fancy"})", "mode"},
-                          Case{R"({"scalarOpacity": [[0, 1]], "referenceStepMm": -1})", "positive"}}) {
+    for (const Case& c :
+         {Case{"{", "not valid JSON"}, Case{"[1]", "JSON object"},
+          Case{R"({"scalarOpacity": [[0, 2]]})", "0..1"},
+          Case{R"({"scalarOpacity": [[0, 1]], "bogus": 1})", "unknown key"},
+          Case{R"({"color": [[0, 1, 1, 1]]})", "required"},
+          Case{R"({"scalarOpacity": [[0, 1]], "mode": "fancy"})", "mode"},
+          Case{R"({"scalarOpacity": [[0, 1]], "referenceStepMm": -1})", "positive"}}) {
         auto r = appearanceFromJson(c.text, "tf.json");
         ASSERT_FALSE(r) << c.text;
         EXPECT_EQ(r.error().code, ErrorCode::InvalidFormat);
@@ -132,9 +134,9 @@ TEST(Srgb, RoundTrip) {
 }
 
 TEST(Presets, TheRequiredPresetsExistParseAndDescribeThemselves) {
-    const std::vector<std::string> required = {"ct-bone",    "ct-skin-bone", "ct-soft-tissue", "ct-lung",
-                                               "ct-angio",   "ct-mip",       "mr-default",     "mr-angio",
-                                               "mr-t1-brain", "us-fetal",    "generic"};
+    const std::vector<std::string> required = {
+        "ct-bone",    "ct-skin-bone", "ct-soft-tissue", "ct-lung",  "ct-angio", "ct-mip",
+        "mr-default", "mr-angio",     "mr-t1-brain",    "us-fetal", "generic"};
     const auto names = presetNames();
     for (const auto& n : required) {
         EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
@@ -153,7 +155,8 @@ TEST(Presets, TheRequiredPresetsExistParseAndDescribeThemselves) {
 
 TEST(Presets, EmbeddedTextMatchesTheDataFiles) {
     for (const auto& s : presetSources()) {
-        const auto path = test::sourceDir() / "src/transfer/presets" / (std::string(s.name) + ".json");
+        const auto path =
+            test::sourceDir() / "src/transfer/presets" / (std::string(s.name) + ".json");
         std::ifstream in(path, std::ios::binary);
         ASSERT_TRUE(in) << path;
         std::ostringstream text;
@@ -198,7 +201,8 @@ namespace {
 // below and above each code's threshold, and the edge values.
 TEST(Srgb, ByteEncoderEqualsRoundedCurve) {
     auto oracle = [](double c) {
-        if (!(c > 0)) return 0;
+        if (!(c > 0))
+            return 0;
         return int(std::lround(std::clamp(linearToSrgb(c), 0.0, 1.0) * 255.0));
     };
     int mismatches = 0;
@@ -217,8 +221,9 @@ TEST(Srgb, ByteEncoderEqualsRoundedCurve) {
         }
         for (double c : {std::nextafter(hi, 0.0), hi, std::nextafter(hi, 2.0)}) check(c);
     }
-    for (double c : {-1.0, 0.0, 1.0, 2.0, 1e300, std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+    for (double c :
+         {-1.0, 0.0, 1.0, 2.0, 1e300, std::numeric_limits<double>::quiet_NaN(),
+          std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
         check(c);
     }
     EXPECT_EQ(mismatches, 0);

@@ -1,10 +1,10 @@
 // Volume::range over finite values only (issue 12, item 12): NaN and +-inf voxels used to make
 // the range, and so the slice background, infinite.
 #include <gtest/gtest.h>
+#include <lucent/volume/volume.h>
 
 #include <cmath>
 #include <limits>
-#include <lucent/volume/volume.h>
 
 namespace lucent {
 

@@ -1,7 +1,6 @@
 // guessModality: the tag wins; without one the values and the format decide. Oracles: what
 // SOURCES.md says each shared dataset is (acquired modality), and volumes built here.
 #include <gtest/gtest.h>
-
 #include <lucent/io/open.h>
 #include <lucent/volume/modality_guess.h>
 #include <lucent/volume/phantom.h>
@@ -63,7 +62,8 @@ TEST(ModalityGuess, SharedUltrasoundMetaImageIsUs) {
     const ModalityGuess g = guessFile(path);
     EXPECT_EQ(g.modality, "US") << g.describe();
     EXPECT_NE(g.reason.find("speckle"), std::string::npos) << g.reason;
-    LUCENT_REQUIRE_DATA(other, "us_3d_spine_phantom_plus/vtkVolumeReconstructorTestNNMEANvolumeRef.mha");
+    LUCENT_REQUIRE_DATA(other,
+                        "us_3d_spine_phantom_plus/vtkVolumeReconstructorTestNNMEANvolumeRef.mha");
     EXPECT_EQ(guessFile(other).modality, "US");
 }
 

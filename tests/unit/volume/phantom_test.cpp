@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <lucent/volume/phantom.h>
 
 namespace lucent {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
+#include <lucent/volume/volume.h>
 
 #include <cmath>
-#include <lucent/volume/volume.h>
 
 namespace lucent {
 
