@@ -2,14 +2,14 @@
 // out-of-range parameters). The surface mirrors std::expected so it can be swapped at C++23.
 #pragma once
 
+#include <lucent/core/check.h>
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <utility>
 #include <variant>
-
-#include <lucent/core/check.h>
 
 namespace lucent {
 
@@ -35,14 +35,16 @@ int exitCodeFor(ErrorCode code);
 struct Error {
     ErrorCode code = ErrorCode::Internal;
     std::string message;
-    std::filesystem::path path;   // the file the problem is in, if any
-    std::int64_t byteOffset = -1; // where in that file, if known
+    std::filesystem::path path;    // the file the problem is in, if any
+    std::int64_t byteOffset = -1;  // where in that file, if known
 
     // "path: message" (with the offset when known): the one line the CLI prints.
     std::string describe() const;
 };
 
-inline Error makeError(ErrorCode code, std::string message, std::filesystem::path path = {},
+inline Error makeError(ErrorCode code,
+                       std::string message,
+                       std::filesystem::path path = {},
                        std::int64_t byteOffset = -1) {
     return Error{code, std::move(message), std::move(path), byteOffset};
 }
@@ -51,7 +53,9 @@ inline Error makeError(ErrorCode code, std::string message, std::filesystem::pat
 struct Unexpected {
     Error error;
 };
-inline Unexpected unexpected(Error e) { return Unexpected{std::move(e)}; }
+inline Unexpected unexpected(Error e) {
+    return Unexpected{std::move(e)};
+}
 
 template <class T>
 class [[nodiscard]] Result {
@@ -114,11 +118,24 @@ private:
 }  // namespace lucent
 
 // Propagates the error of a Result-returning expression; otherwise yields nothing.
-#define LUCENT_TRY(expr)                                    \
-    do {                                                    \
-        auto lucentTryResult_ = (expr);                     \
-        if (!lucentTryResult_) {                            \
-            return ::lucent::unexpected(                    \
-                std::move(lucentTryResult_).error());       \
-        }                                                   \
+#define LUCENT_TRY(expr)                                                      \
+    do {                                                                      \
+        auto lucentTryResult_ = (expr);                                       \
+        if (!lucentTryResult_) {                                              \
+            return ::lucent::unexpected(std::move(lucentTryResult_).error()); \
+        }                                                                     \
     } while (false)
+
+#define LUCENT_CONCAT_INNER_(a, b) a##b
+#define LUCENT_CONCAT_(a, b) LUCENT_CONCAT_INNER_(a, b)
+
+// `LUCENT_ASSIGN_OR_RETURN(auto volume, readVolume(path));` declares (or assigns) `volume`
+// from a Result's value, or returns its error from the enclosing function.
+#define LUCENT_ASSIGN_OR_RETURN(lhs, expr) \
+    LUCENT_ASSIGN_OR_RETURN_IMPL_(LUCENT_CONCAT_(lucentAssignResult_, __LINE__), lhs, expr)
+#define LUCENT_ASSIGN_OR_RETURN_IMPL_(result, lhs, expr)        \
+    auto result = (expr);                                       \
+    if (!result) {                                              \
+        return ::lucent::unexpected(std::move(result).error()); \
+    }                                                           \
+    lhs = std::move(result).value()
