@@ -34,6 +34,7 @@ foreach(dir ${module_dirs})
       continue()
     endif()
     add_dependencies(lucent_cli_tests lucent)
+    target_link_libraries(lucent_cli_tests PRIVATE lucent_cli_core)  # render_flags_test.cpp
     target_compile_definitions(lucent_cli_tests PRIVATE LUCENT_CLI_PATH="$<TARGET_FILE:lucent>")
   endif()
   gtest_discover_tests(lucent_${module}_tests

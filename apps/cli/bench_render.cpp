@@ -22,16 +22,75 @@ struct BenchRenderCli {
     bool json = false;
 };
 
+// What one `bench render` run measured.
+struct RenderTimings {
+    TimingStats stats;
+    std::int64_t samples = 0;
+    double totalMs = 0;
+};
+
+void printRenderReport(const BenchRenderCli& b,
+                       const Volume& volume,
+                       const render::RenderOptions& options,
+                       const render::SceneSetup& setup,
+                       const render::RenderParams& params,
+                       const RenderTimings& timings) {
+    const std::int64_t samples = timings.samples;
+    const double totalMs = timings.totalMs;
+    const TimingStats& s = timings.stats;
+    const Vec3i d = volume.dims();
+    // The first view's camera, so that a comparison (bench/vtk_render --camera) renders the same.
+    const render::Camera first = render::cameraFor(volume, options, 0.0);
+    auto triple = [](const Vec3d& v) { return nlohmann::json{v.x, v.y, v.z}; };
+    const nlohmann::json camera = {{"position", triple(first.position)},
+                                   {"focal_point", triple(first.focalPoint)},
+                                   {"view_up", triple(first.viewUp)},
+                                   {"view_angle_deg", first.viewAngleDeg},
+                                   {"parallel", first.parallel}};
+    nlohmann::json j = {
+        {"benchmark", "render"},
+        {"input", b.render.input.input},
+        {"dims", {d.x, d.y, d.z}},
+        {"preset", setup.presetName},
+        {"mode", options.mode ? render::toString(*options.mode) : "default"},
+        {"width", options.width},
+        {"height", options.height},
+        {"frames", b.frames},
+        {"downscale", b.downscale},
+        {"step_scale", b.stepScale},
+        {"sample_distance_mm", render::effectiveSampleDistanceMm(setup.scene, params)},
+        {"threads", options.threads == 0 ? defaultThreadCount() : options.threads},
+        {"median_ms", s.medianMs},
+        {"min_ms", s.minMs},
+        {"max_ms", s.maxMs},
+        {"mean_ms", s.meanMs},
+        {"samples_per_frame", b.frames ? samples / b.frames : 0},
+        {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
+        {"peak_rss_mb", peakRssMb()},
+        {"camera", camera}};
+    if (b.json) {
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        std::printf(
+            "render %s: median %.1f ms (min %.1f, max %.1f) over %d views at %dx%d, %.0f M "
+            "samples/s, "
+            "peak RSS %.0f MiB\n",
+            b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options.width,
+            options.height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
+    }
+}
+
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
-    auto options = toOptions(cmd, b.render);
-    if (!options)
-        return reportError(options.error());
-    options->fitForTurntable = true;  // the same framing for every view of the turntable
-    auto loaded = loadInput(b.render.input);
+    auto file = toSceneFile(cmd, b.render);
+    if (!file)
+        return reportError(file.error());
+    render::RenderOptions& options = file->render;
+    options.fitForTurntable = true;  // the same framing for every view of the turntable
+    auto loaded = loadSceneInput(b.render, *file);
     if (!loaded)
         return reportError(loaded.error());
-    auto volume = std::make_shared<const Volume>(std::move(loaded).value());
-    auto setup = render::buildScene(volume, *options);
+    const std::shared_ptr<const Volume> volume = *loaded;
+    auto setup = render::buildScene(volume, options);
     if (!setup)
         return reportError(setup.error());
 
@@ -49,7 +108,7 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     ProgressBar bar("benchmarking");
     for (int f = 0; f < b.frames; ++f) {
         render::Scene scene = setup->scene;
-        scene.camera = render::cameraFor(*volume, *options, 360.0 * f / b.frames);
+        scene.camera = render::cameraFor(*volume, options, 360.0 * f / b.frames);
         params.frameIndex = static_cast<std::uint32_t>(f);
         Stopwatch watch;
         auto result = renderer.render(scene, params);
@@ -61,47 +120,7 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
         samples += result->stats.samples;
         bar.update(double(f + 1) / b.frames);
     }
-    const TimingStats s = summarize(times);
-    const Vec3i d = volume->dims();
-    // The first view's camera, so that a comparison (bench/vtk_render --camera) renders the same.
-    const render::Camera first = render::cameraFor(*volume, *options, 0.0);
-    auto triple = [](const Vec3d& v) { return nlohmann::json{v.x, v.y, v.z}; };
-    const nlohmann::json camera = {{"position", triple(first.position)},
-                                   {"focal_point", triple(first.focalPoint)},
-                                   {"view_up", triple(first.viewUp)},
-                                   {"view_angle_deg", first.viewAngleDeg},
-                                   {"parallel", first.parallel}};
-    nlohmann::json j = {
-        {"benchmark", "render"},
-        {"input", b.render.input.input},
-        {"dims", {d.x, d.y, d.z}},
-        {"preset", setup->presetName},
-        {"mode", options->mode.empty() ? "default" : options->mode},
-        {"width", options->width},
-        {"height", options->height},
-        {"frames", b.frames},
-        {"downscale", b.downscale},
-        {"step_scale", b.stepScale},
-        {"sample_distance_mm", render::effectiveSampleDistanceMm(setup->scene, params)},
-        {"threads", options->threads == 0 ? defaultThreadCount() : options->threads},
-        {"median_ms", s.medianMs},
-        {"min_ms", s.minMs},
-        {"max_ms", s.maxMs},
-        {"mean_ms", s.meanMs},
-        {"samples_per_frame", b.frames ? samples / b.frames : 0},
-        {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
-        {"peak_rss_mb", peakRssMb()},
-        {"camera", camera}};
-    if (b.json) {
-        std::printf("%s\n", j.dump(2).c_str());
-    } else {
-        std::printf(
-            "render %s: median %.1f ms (min %.1f, max %.1f) over %d views at %dx%d, %.0f M "
-            "samples/s, "
-            "peak RSS %.0f MiB\n",
-            b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options->width,
-            options->height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
-    }
+    printRenderReport(b, *volume, options, *setup, params, {summarize(times), samples, totalMs});
     return 0;
 }
 

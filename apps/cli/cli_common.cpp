@@ -147,12 +147,14 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
 }
 
 Result<Volume> loadInput(const InputOptions& options) {
-    auto readOptions = toReadOptions(options);
-    if (!readOptions)
-        return std::move(readOptions).error();
+    LUCENT_ASSIGN_OR_RETURN(io::ReadOptions readOptions, toReadOptions(options));
+    return loadInput(options.input, std::move(readOptions));
+}
+
+Result<Volume> loadInput(const std::string& path, io::ReadOptions readOptions) {
     ProgressBar bar("loading");
-    readOptions->progress = bar.callback();
-    return openQuietly(options.input, *readOptions);
+    readOptions.progress = bar.callback();
+    return openQuietly(path, readOptions);
 }
 
 int& diagnosticFd() {

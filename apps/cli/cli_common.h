@@ -43,6 +43,8 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& options);
 
 // io::open with a progress bar on a terminal and warnings printed to stderr.
 Result<Volume> loadInput(const InputOptions& options);
+// The same with reader options already made (toReadOptions, a scene's settings over them).
+Result<Volume> loadInput(const std::string& path, io::ReadOptions options);
 
 // Refuses (InvalidArgument, exit 1) outputs that are, replace or lie inside one of the inputs;
 // see io::checkOutputs. Every subcommand calls it before loading anything. `textFiles` (--tf,

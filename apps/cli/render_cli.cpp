@@ -1,5 +1,7 @@
 #include "render_cli.h"
 
+#include "render_flags.h"
+
 namespace lucent::cli {
 
 namespace {
@@ -8,104 +10,76 @@ bool given(const CLI::App* cmd, const char* name) {
     return cmd->count(name) > 0;
 }
 
-// Scene-file reader options back into the CLI's input options; the library's parser checks
-// every value first (a hand-edited scene must not reach std::stoull).
-Result<void> applyReaderOptions(const std::map<std::string, std::string>& m, InputOptions& in) {
-    io::ReadOptions checked;
-    LUCENT_TRY(io::applyReadOptionsMap(m, checked));
-    auto get = [&](const char* k, std::string& out) {
-        if (auto it = m.find(k); it != m.end())
-            out = it->second;
-    };
-    get("spacing", in.spacing);
-    get("series", in.series);
-    get("stackOrientation", in.stackOrientation);
-    get("rawDims", in.rawDims);
-    get("rawType", in.rawType);
-    get("endian", in.endian);
-    if (auto it = m.find("flipSlices"); it != m.end())
-        in.flipSlices = it->second == "true";
-    if (auto it = m.find("singleFile"); it != m.end())
-        in.singleFile = it->second == "true";
-    if (m.count("rawHeaderBytes"))
-        in.rawHeaderBytes = checked.rawHeaderBytes;
-    return {};
-}
+// Flags apply over the base: without a scene every flag (defaults included), with one only
+// those given.
+struct FlagUse {
+    const CLI::App* cmd;
+    bool base;
+    bool operator()(const char* name) const { return base || given(cmd, name); }
+};
 
-std::map<std::string, std::string> readerOptionsOf(const InputOptions& in) {
-    std::map<std::string, std::string> m;
-    if (!in.spacing.empty())
-        m["spacing"] = in.spacing;
-    if (!in.series.empty())
-        m["series"] = in.series;
-    if (in.stackOrientation != "LPS")
-        m["stackOrientation"] = in.stackOrientation;
-    if (in.flipSlices)
-        m["flipSlices"] = "true";
-    if (in.singleFile)
-        m["singleFile"] = "true";
-    if (!in.rawDims.empty())
-        m["rawDims"] = in.rawDims;
-    if (!in.rawType.empty())
-        m["rawType"] = in.rawType;
-    if (in.endian != "little")
-        m["endian"] = in.endian;
-    if (in.rawHeaderBytes)
-        m["rawHeaderBytes"] = std::to_string(in.rawHeaderBytes);
-    return m;
-}
-
-}  // namespace
-
-Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
-    render::RenderOptions o;
-    if (!c.scene.empty()) {
-        auto loaded = render::loadSceneFile(c.scene);
-        if (!loaded)
-            return std::move(loaded).error();
-        o = *loaded;
-        if (c.input.input.empty()) {
-            c.input.input = o.inputPath;
-            if (auto ok = applyReaderOptions(o.readerOptions, c.input); !ok) {
-                return makeError(ErrorCode::InvalidFormat, ok.error().message, c.scene);
-            }
-        }
-        // A different appearance or camera asked for on the command line replaces the saved one.
-        if (given(cmd, "--preset") || given(cmd, "--tf"))
-            o.appearance.reset();
-        if (given(cmd, "--view") || given(cmd, "--azimuth") || given(cmd, "--elevation") ||
-            given(cmd, "--roll") || given(cmd, "--zoom") || given(cmd, "--dolly") ||
-            given(cmd, "--parallel")) {
-            o.camera.reset();
-        }
+// The --scene file, with what the command line replaces dropped: a different appearance or
+// camera asked for on the command line replaces the saved one.
+Result<scene::SceneFile> loadBaseScene(const CLI::App* cmd, RenderCli& c) {
+    if (c.scene.empty())
+        return scene::SceneFile{};
+    LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, scene::loadSceneFile(c.scene));
+    if (c.input.input.empty()) {
+        c.input.input = file.inputPath;
+        c.inputFromScene = true;
     }
-    if (c.input.input.empty())
-        return makeError(ErrorCode::InvalidArgument, "INPUT is required (or --scene FILE)");
-    o.inputPath = c.input.input;
-    o.readerOptions = readerOptionsOf(c.input);
-    const bool base = c.scene.empty();  // without a scene every option applies (defaults included)
-    auto use = [&](const char* name) { return base || given(cmd, name); };
+    render::RenderOptions& o = file.render;
+    if (given(cmd, "--preset") || given(cmd, "--tf"))
+        o.appearance.reset();
+    if (given(cmd, "--view") || given(cmd, "--azimuth") || given(cmd, "--elevation") ||
+        given(cmd, "--roll") || given(cmd, "--zoom") || given(cmd, "--dolly") ||
+        given(cmd, "--parallel")) {
+        o.camera.reset();
+    }
+    return file;
+}
+
+Result<void> applyAppearanceFlags(const CLI::App* cmd,
+                                  const RenderCli& c,
+                                  FlagUse use,
+                                  render::RenderOptions& o) {
     if (use("--preset"))
         o.preset = c.preset;
     if (use("--tf"))
         o.tfPath = c.tf;
-    if (use("--mode"))
-        o.mode = c.mode;
+    if (use("--mode")) {
+        o.mode.reset();
+        if (!c.mode.empty()) {
+            LUCENT_ASSIGN_OR_RETURN(o.mode, parseMode(c.mode));
+        }
+    }
     if (given(cmd, "--iso")) {
-        auto v = render::parseNumberList(c.iso, "--iso");
-        if (!v)
-            return std::move(v).error();
-        o.isoValues = *v;
+        LUCENT_ASSIGN_OR_RETURN(o.isoValues, parseNumberList(c.iso, "--iso"));
     }
+    if (use("--no-shade"))
+        o.noShade = c.noShade;
+    if (given(cmd, "--ambient"))
+        o.ambient = c.ambient;
+    if (given(cmd, "--diffuse"))
+        o.diffuse = c.diffuse;
+    if (given(cmd, "--specular"))
+        o.specular = c.specular;
+    if (given(cmd, "--specular-power"))
+        o.specularPower = c.specularPower;
+    if (use("--shift"))
+        o.shiftHu = c.shift;
+    return {};
+}
+
+Result<void> applyCameraFlags(const RenderCli& c, FlagUse use, render::RenderOptions& o) {
     if (use("--size")) {
-        auto s = render::parseSize(c.size);
-        if (!s)
-            return std::move(s).error();
-        o.width = s->first;
-        o.height = s->second;
+        LUCENT_ASSIGN_OR_RETURN(const auto size, parseSize(c.size));
+        o.width = size.first;
+        o.height = size.second;
     }
-    if (use("--view"))
-        o.view = c.view;
+    if (use("--view")) {
+        LUCENT_ASSIGN_OR_RETURN(o.view, parseView(c.view));
+    }
     if (use("--azimuth"))
         o.azimuthDeg = c.azimuth;
     if (use("--elevation"))
@@ -120,6 +94,13 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
         o.viewAngleDeg = c.viewAngle;
     if (use("--parallel"))
         o.parallel = c.parallel;
+    return {};
+}
+
+Result<void> applyQualityFlags(const CLI::App* cmd,
+                               const RenderCli& c,
+                               FlagUse use,
+                               render::RenderOptions& o) {
     if (use("--sample-distance")) {
         if (given(cmd, "--sample-distance") && !(c.sampleDistance > 0)) {
             return makeError(ErrorCode::InvalidArgument,
@@ -145,66 +126,82 @@ Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c) {
     }
     if (use("--reference"))
         o.reference = c.reference;
-    if (use("--no-shade"))
-        o.noShade = c.noShade;
-    if (given(cmd, "--ambient"))
-        o.ambient = c.ambient;
-    if (given(cmd, "--diffuse"))
-        o.diffuse = c.diffuse;
-    if (given(cmd, "--specular"))
-        o.specular = c.specular;
-    if (given(cmd, "--specular-power"))
-        o.specularPower = c.specularPower;
-    if (use("--shift"))
-        o.shiftHu = c.shift;
+    return {};
+}
+
+// --planes, --planes-only, --planes-point, --planes-window: any of them shows the planes.
+Result<void> applyPlanesFlags(const CLI::App* cmd, const RenderCli& c, render::RenderOptions& o) {
+    if (!given(cmd, "--planes") && !given(cmd, "--planes-only") && !given(cmd, "--planes-point") &&
+        !given(cmd, "--planes-window")) {
+        return {};
+    }
+    o.planes = true;
+    o.planesOnly = c.planesOnly;
+    if (!c.planesPoint.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(o.planesPointMm, parseTriple(c.planesPoint, "--planes-point"));
+    }
+    if (!c.planesWindow.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(const auto wl, parseNumberList(c.planesWindow, "--planes-window"));
+        if (wl.size() != 2 || !(wl[0] > 0)) {
+            return makeError(ErrorCode::InvalidArgument,
+                             "--planes-window expects WIDTH,LEVEL with WIDTH > 0");
+        }
+        o.planesWindow = transfer::ValueInterval{wl[1] - wl[0] / 2, wl[1] + wl[0] / 2};
+    }
+    return {};
+}
+
+// Crop, clipping planes, background and the planes in 3D.
+Result<void> applyGeometryFlags(const CLI::App* cmd,
+                                const RenderCli& c,
+                                FlagUse use,
+                                render::RenderOptions& o) {
     if (given(cmd, "--crop")) {
-        auto b = render::parseCrop(c.crop);
-        if (!b)
-            return std::move(b).error();
-        o.crop = *b;
+        LUCENT_ASSIGN_OR_RETURN(o.crop, parseCrop(c.crop));
     }
     if (given(cmd, "--clip")) {
         o.clipPlanes.clear();
         for (const auto& text : c.clip) {
-            auto p = render::parseClipPlane(text);
-            if (!p)
-                return std::move(p).error();
-            o.clipPlanes.push_back(*p);
+            LUCENT_ASSIGN_OR_RETURN(const auto plane, parseClipPlane(text));
+            o.clipPlanes.push_back(plane);
         }
     }
     if (given(cmd, "--background")) {
-        auto b = render::parseBackground(c.background);
-        if (!b)
-            return std::move(b).error();
-        o.background = *b;
+        LUCENT_ASSIGN_OR_RETURN(o.background, parseBackground(c.background));
     }
     if (use("--transparent"))
         o.transparent = c.transparent;
-    if (given(cmd, "--planes") || given(cmd, "--planes-only") || given(cmd, "--planes-point") ||
-        given(cmd, "--planes-window")) {
-        o.planes = true;
-        o.planesOnly = c.planesOnly;
-        if (!c.planesPoint.empty()) {
-            auto p = parseTriple(c.planesPoint, "--planes-point");
-            if (!p)
-                return std::move(p).error();
-            o.planesPointMm = *p;
-        }
-        if (!c.planesWindow.empty()) {
-            auto wl = render::parseNumberList(c.planesWindow, "--planes-window");
-            if (!wl)
-                return std::move(wl).error();
-            if (wl->size() != 2 || !((*wl)[0] > 0)) {
-                return makeError(ErrorCode::InvalidArgument,
-                                 "--planes-window expects WIDTH,LEVEL with WIDTH > 0");
-            }
-            o.planesWindow =
-                transfer::ValueInterval{(*wl)[1] - (*wl)[0] / 2, (*wl)[1] + (*wl)[0] / 2};
-        }
-    }
+    return applyPlanesFlags(cmd, c, o);
+}
+
+}  // namespace
+
+Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
+    LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, loadBaseScene(cmd, c));
+    if (c.input.input.empty())
+        return makeError(ErrorCode::InvalidArgument, "INPUT is required (or --scene FILE)");
+    file.inputPath = c.input.input;
+    render::RenderOptions& o = file.render;
+    const FlagUse use{cmd, c.scene.empty()};
+    LUCENT_TRY(applyAppearanceFlags(cmd, c, use, o));
+    LUCENT_TRY(applyCameraFlags(c, use, o));
+    LUCENT_TRY(applyQualityFlags(cmd, c, use, o));
+    LUCENT_TRY(applyGeometryFlags(cmd, c, use, o));
+    LUCENT_TRY(checkRenderFlags(o));
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
-    return o;
+    return file;
+}
+
+Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneFile& file) {
+    LUCENT_ASSIGN_OR_RETURN(io::ReadOptions options, toReadOptions(c.input));
+    if (c.inputFromScene)
+        scene::applyRecordedReadOptions(file.readOptions, options);
+    file.readOptions = options;
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, loadInput(c.input.input, options));
+    auto shared = std::make_shared<const Volume>(std::move(volume));
+    LUCENT_TRY(checkSampleDistance(*shared, file.render));
+    return shared;
 }
 
 void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {

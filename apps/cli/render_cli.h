@@ -1,10 +1,13 @@
 // The `lucent render` flags, shared with `lucent bench render` so both take the same
-// appearance and camera options. Flags map to render::RenderOptions; the library does the rest.
+// appearance and camera options. Flags map to a scene::SceneFile (input, reader settings,
+// render::RenderOptions); the library does the rest.
 #pragma once
 
 #include <lucent/render/render_options.h>
+#include <lucent/scene/scene_file.h>
 
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,14 +27,20 @@ struct RenderCli {
     bool parallel = false, noShade = false, transparent = false, reference = false,
          noJitter = false, planesOnly = false;
     int turntable = 0;
+    bool inputFromScene = false;  // INPUT not given: the --scene file's input and its settings
 };
 
 // Adds INPUT, the reader options and every render flag (appearance, camera, quality) to cmd.
 // withOutput: also -o/--output, --save-scene, --turntable and --gif (render, not bench).
 void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput);
 
-// Maps the parsed flags (and a --scene file) to RenderOptions; fills c.input.input from the
-// scene when INPUT was not given.
-Result<render::RenderOptions> toOptions(const CLI::App* cmd, RenderCli& c);
+// Maps the parsed flags (over a --scene file, which they override) to a scene file; fills
+// c.input.input from the scene when INPUT was not given.
+Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c);
+
+// Loads the scene's input with the reader flags (and, when INPUT came from the scene, its
+// recorded reader settings over them), with a progress bar; file.readOptions becomes what was
+// read (what --save-scene records). Then checks --sample-distance against the volume.
+Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneFile& file);
 
 }  // namespace lucent::cli

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "render_flags.h"
 #include "slice_options.h"
 
 namespace lucent::cli {
@@ -236,6 +237,87 @@ Result<mpr::WindowLevel> resolveWindow(const SliceCliOptions& o, const ValueRang
     return mpr::fullRangeWindow(range);
 }
 
+// --curve PATH.json --width MM: the straightened curved reformation along the path.
+Result<SliceRequest> resolveCurve(const SliceCliOptions& o,
+                                  mpr::SliceInterpolation interpolation,
+                                  double background) {
+    auto usage = [](std::string message) {
+        return makeError(ErrorCode::InvalidArgument, std::move(message));
+    };
+    SliceRequest r;
+    if (o.slabMm > 0)
+        return usage("--slab does not apply to --curve");
+    const bool widthGiven = o.curveWidthOpt && o.curveWidthOpt->count() > 0;
+    if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0 ||
+        (widthGiven && !(o.curveWidthMm > 0)))
+        return usage("--width must be > 0 mm");
+    auto points = readCurve(o.curve);
+    if (!points)
+        return std::move(points).error();
+    r.curved = true;
+    r.pathMm = std::move(*points);
+    r.curvedOptions.interpolation = interpolation;
+    r.curvedOptions.pixelSpacingMm = o.pixelSpacingMm;
+    r.curvedOptions.widthMm = o.curveWidthMm;
+    r.curvedOptions.background = background;
+    r.curvedOptions.threads = o.input.threads;
+    r.description = "curved";
+    // Validate the path now (fewer than two points, outside the volume) so nothing is
+    // written on failure; the sampling itself happens in runSlice.
+    if (r.pathMm.size() < 2) {
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "the curve has " + std::to_string(r.pathMm.size()) + " point(s); it needs at least 2",
+            o.curve);
+    }
+    return r;
+}
+
+// The plane of --plane with --index, --position or --fraction (or --normal and --point).
+Result<mpr::Plane> resolvePlane(const SliceCliOptions& o,
+                                const Volume& volume,
+                                mpr::Orientation orientation) {
+    auto usage = [](std::string message) {
+        return makeError(ErrorCode::InvalidArgument, std::move(message));
+    };
+    const int chosen = int(o.indexOpt->count() > 0) + int(o.positionOpt->count() > 0) +
+                       int(o.fractionOpt->count() > 0);
+    if (chosen > 1)
+        return usage("give at most one of --index, --position and --fraction");
+    if (orientation == mpr::Orientation::Oblique) {
+        if (chosen > 0)
+            return usage(
+                "an oblique plane takes --normal and --point, not --index/--position/--fraction");
+        if (o.normal.empty())
+            return usage("--plane oblique needs --normal X,Y,Z");
+        auto normal = parseTriple(o.normal, "--normal");
+        if (!normal)
+            return std::move(normal).error();
+        Vec3d point = volume.worldFromIndex().apply({0.5 * double(volume.dims().x - 1),
+                                                     0.5 * double(volume.dims().y - 1),
+                                                     0.5 * double(volume.dims().z - 1)});
+        if (!o.point.empty()) {
+            auto p = parseTriple(o.point, "--point");
+            if (!p)
+                return std::move(p).error();
+            point = *p;
+        }
+        return mpr::Plane::oblique(*normal, point);
+    } else {
+        if (!o.normal.empty() || !o.point.empty())
+            return usage("--normal and --point need --plane oblique");
+        if (o.indexOpt->count() > 0) {
+            if (o.index != std::floor(o.index))
+                return usage("--index must be a whole number");
+            return mpr::planeAtIndex(orientation, volume.geometry(), o.index);
+        } else if (o.positionOpt->count() > 0) {
+            return mpr::planeAtPosition(orientation, volume.geometry(), o.positionMm);
+        } else {
+            return mpr::planeAtFraction(orientation, volume.geometry(), o.fraction);
+        }
+    }
+}
+
 Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
                                   const Volume& volume,
                                   const ValueRange& range) {
@@ -259,82 +341,20 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
         return usage("--pixel-spacing must be > 0 mm");
     int width = 0, height = 0;
     if (!o.size.empty()) {
-        auto size = render::parseSize(o.size);  // the same limit as mpr::kMaxSliceSide
+        auto size = parseSize(o.size);  // the same limit as mpr::kMaxSliceSide
         if (!size)
             return std::move(size).error();
         std::tie(width, height) = *size;
     }
     const double background = range.min;
 
-    if (!o.curve.empty()) {
-        if (o.slabMm > 0)
-            return usage("--slab does not apply to --curve");
-        const bool widthGiven = o.curveWidthOpt && o.curveWidthOpt->count() > 0;
-        if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0 ||
-            (widthGiven && !(o.curveWidthMm > 0)))
-            return usage("--width must be > 0 mm");
-        auto points = readCurve(o.curve);
-        if (!points)
-            return std::move(points).error();
-        r.curved = true;
-        r.pathMm = std::move(*points);
-        r.curvedOptions.interpolation = *interp;
-        r.curvedOptions.pixelSpacingMm = o.pixelSpacingMm;
-        r.curvedOptions.widthMm = o.curveWidthMm;
-        r.curvedOptions.background = background;
-        r.curvedOptions.threads = o.input.threads;
-        r.description = "curved";
-        // Validate the path now (fewer than two points, outside the volume) so nothing is
-        // written on failure; the sampling itself happens in runSlice.
-        if (r.pathMm.size() < 2) {
-            return makeError(ErrorCode::InvalidArgument,
-                             "the curve has " + std::to_string(r.pathMm.size()) +
-                                 " point(s); it needs at least 2",
-                             o.curve);
-        }
-        return r;
-    }
+    if (!o.curve.empty())
+        return resolveCurve(o, *interp, background);
 
     auto orientation = mpr::orientationFromString(o.plane);
     if (!orientation)
         return usage("--plane must be axial, coronal, sagittal or oblique, got '" + o.plane + "'");
-    const int chosen = int(o.indexOpt->count() > 0) + int(o.positionOpt->count() > 0) +
-                       int(o.fractionOpt->count() > 0);
-    if (chosen > 1)
-        return usage("give at most one of --index, --position and --fraction");
-    Result<mpr::Plane> plane = mpr::Plane{};
-    if (*orientation == mpr::Orientation::Oblique) {
-        if (chosen > 0)
-            return usage(
-                "an oblique plane takes --normal and --point, not --index/--position/--fraction");
-        if (o.normal.empty())
-            return usage("--plane oblique needs --normal X,Y,Z");
-        auto normal = parseTriple(o.normal, "--normal");
-        if (!normal)
-            return std::move(normal).error();
-        Vec3d point = volume.worldFromIndex().apply({0.5 * double(volume.dims().x - 1),
-                                                     0.5 * double(volume.dims().y - 1),
-                                                     0.5 * double(volume.dims().z - 1)});
-        if (!o.point.empty()) {
-            auto p = parseTriple(o.point, "--point");
-            if (!p)
-                return std::move(p).error();
-            point = *p;
-        }
-        plane = mpr::Plane::oblique(*normal, point);
-    } else {
-        if (!o.normal.empty() || !o.point.empty())
-            return usage("--normal and --point need --plane oblique");
-        if (o.indexOpt->count() > 0) {
-            if (o.index != std::floor(o.index))
-                return usage("--index must be a whole number");
-            plane = mpr::planeAtIndex(*orientation, volume.geometry(), o.index);
-        } else if (o.positionOpt->count() > 0) {
-            plane = mpr::planeAtPosition(*orientation, volume.geometry(), o.positionMm);
-        } else {
-            plane = mpr::planeAtFraction(*orientation, volume.geometry(), o.fraction);
-        }
-    }
+    Result<mpr::Plane> plane = resolvePlane(o, volume, *orientation);
     if (!plane)
         return withPath(std::move(plane).error(), input);
     r.plane = *plane;

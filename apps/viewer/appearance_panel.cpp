@@ -15,7 +15,6 @@
 namespace lucent::viewer {
 
 namespace {
-const char* const kModes[] = {"composite", "mip", "minip", "average", "isosurface"};
 const char* const kLightingNames[] = {"Ambient", "Diffuse", "Specular", "Sp. power"};
 const char* const kAxisNames[] = {"x", "y", "z"};
 constexpr int kQualitySteps = 8;
@@ -93,8 +92,27 @@ void connectSlider(QSlider* slider,
 AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     auto* outer = new QVBoxLayout(this);
     outer->setContentsMargins(0, 0, 0, 0);
-    const auto emitChanged = [this](bool full) { changed(full); };
+    buildLookControls(outer);
+    buildTfControls(outer);
+    buildIsoControls(outer);
+    buildShadingControls(outer);
+    buildQualityControls(outer);
+    outer->addStretch(1);
+    pickColor = [this](const QColor& initial) -> std::optional<QColor> {
+        const QColor c = QColorDialog::getColor(initial, this, "Isosurface colour");
+        if (!c.isValid())
+            return std::nullopt;
+        return c;
+    };
 
+    connectLookControls();
+    connectIsoControls();
+    connectShadingAndQuality();
+    connectCropAndPlanes();
+    syncWidgets();
+}
+
+void AppearancePanel::buildLookControls(QVBoxLayout* outer) {
     // ---- preset, mode, shift
     auto* look = new QGroupBox("Appearance", this);
     auto* lookForm = new QFormLayout(look);
@@ -105,7 +123,8 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     }
     modeBox_ = new QComboBox(look);
     modeBox_->addItem("preset default", QString());
-    for (const char* m : kModes) modeBox_->addItem(m, QString(m));
+    for (const auto m : render::kRenderModes)
+        modeBox_->addItem(render::toString(m), QString(render::toString(m)));
     shiftBox_ = new QDoubleSpinBox(look);
     shiftBox_->setRange(-5000, 5000);
     shiftBox_->setSingleStep(10);
@@ -124,7 +143,9 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     lookForm->addRow("Shift", shiftBox_);
     lookForm->addRow(presetInfo_);
     outer->addWidget(look);
+}
 
+void AppearancePanel::buildTfControls(QVBoxLayout* outer) {
     // ---- transfer function editor
     auto* tf = new QGroupBox("Transfer function", this);
     auto* tfLayout = new QVBoxLayout(tf);
@@ -135,7 +156,9 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     tfLayout->addWidget(editor_);
     tfLayout->addWidget(resetCurves_);
     outer->addWidget(tf);
+}
 
+void AppearancePanel::buildIsoControls(QVBoxLayout* outer) {
     // ---- isosurfaces (isosurface mode only)
     auto* iso = new QGroupBox("Isosurfaces", this);
     isoGroup_ = iso;
@@ -165,7 +188,9 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
     isoForm->addRow("Colour", isoColor_);
     isoForm->addRow("Opacity", sliderRow(iso, isoOpacity_, isoOpacityLabel_));
     outer->addWidget(iso);
+}
 
+void AppearancePanel::buildShadingControls(QVBoxLayout* outer) {
     // ---- shading
     auto* shade = new QGroupBox("Shading", this);
     auto* shadeForm = new QFormLayout(shade);
@@ -178,7 +203,9 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
                                                        lightingLabel_[std::size_t(k)]));
     }
     outer->addWidget(shade);
+}
 
+void AppearancePanel::buildQualityControls(QVBoxLayout* outer) {
     // ---- quality, crop, planes
     auto* view = new QGroupBox("Quality and crop", this);
     auto* viewForm = new QFormLayout(view);
@@ -210,15 +237,9 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         "the 3D view (composite and isosurface modes)");
     viewForm->addRow(planesBox_);
     outer->addWidget(view);
-    outer->addStretch(1);
+}
 
-    pickColor = [this](const QColor& initial) -> std::optional<QColor> {
-        const QColor c = QColorDialog::getColor(initial, this, "Isosurface colour");
-        if (!c.isValid())
-            return std::nullopt;
-        return c;
-    };
-
+void AppearancePanel::connectLookControls() {
     // ---- behaviour
     QObject::connect(presetBox_, &QComboBox::currentIndexChanged, this, [this](int) {
         if (updating_)
@@ -243,7 +264,10 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         changed(true);
     });
     editor_->onChanged = [this](bool final) { editorChanged(final); };
+}
 
+void AppearancePanel::connectIsoControls() {
+    const auto emitChanged = [this](bool full) { changed(full); };
     QObject::connect(isoBox_, &QComboBox::currentIndexChanged, this, [this](int) {
         if (!updating_)
             syncIsoWidgets();
@@ -305,7 +329,10 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         syncIsoWidgets();
         changed(true);
     });
+}
 
+void AppearancePanel::connectShadingAndQuality() {
+    const auto emitChanged = [this](bool full) { changed(full); };
     QObject::connect(shadingBox_, &QCheckBox::toggled, this, [this](bool on) {
         if (updating_)
             return;
@@ -341,6 +368,10 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
             return true;
         },
         emitChanged);
+}
+
+void AppearancePanel::connectCropAndPlanes() {
+    const auto emitChanged = [this](bool full) { changed(full); };
     for (int a = 0; a < 3; ++a) {
         for (int end = 0; end < 2; ++end) {
             connectSlider(
@@ -373,8 +404,6 @@ AppearancePanel::AppearancePanel(QWidget* parent) : QWidget(parent) {
         planes_ = on;
         changed(true);
     });
-
-    syncWidgets();
 }
 
 AppearancePanel::~AppearancePanel() {
@@ -524,7 +553,7 @@ void AppearancePanel::editIso(const std::function<void(transfer::IsoSurfaceStyle
 void AppearancePanel::setOptions(const render::RenderOptions& o) {
     updating_ = true;
     const int p = presetBox_->findData(QString::fromStdString(o.preset));
-    const int m = modeBox_->findData(QString::fromStdString(o.mode));
+    const int m = modeBox_->findData(o.mode ? QString(render::toString(*o.mode)) : QString());
     presetBox_->setCurrentIndex(p >= 0 ? p : 0);
     modeBox_->setCurrentIndex(m >= 0 ? m : 0);
     shiftBox_->setValue(o.appearance ? 0.0 : o.shiftHu);
@@ -539,16 +568,7 @@ void AppearancePanel::setOptions(const render::RenderOptions& o) {
             appearance_ = appearance_.resolvedFor(*range_);
         if (!isoValues_.empty()) {
             // The scene's iso list as the appearance's surfaces, styled as buildScene styles it.
-            std::vector<double> values = isoValues_;
-            std::sort(values.begin(), values.end());
-            appearance_.isosurfaces.clear();
-            for (std::size_t i = 0; i < values.size(); ++i) {
-                transfer::IsoSurfaceStyle s;
-                s.value = values[i];
-                s.rgb = appearance_.color.evaluate(s.value);
-                s.opacity = i + 1 < values.size() ? 0.5 : 1.0;
-                appearance_.isosurfaces.push_back(s);
-            }
+            appearance_.isosurfaces = render::isoSurfacesFor(isoValues_, appearance_.color);
             isoValues_.clear();
         }
     }
@@ -580,7 +600,7 @@ void AppearancePanel::applyTo(render::RenderOptions& o) const {
         o.appearance.reset();
         o.shiftHu = shiftBox_->value();
     }
-    o.mode = modeBox_->currentData().toString().toStdString();
+    o.mode = render::renderModeFromString(modeBox_->currentData().toString().toStdString());
     o.isoValues = isoValues_;
     o.noShade = noShade_;
     o.ambient = lightingOverride_[0];
@@ -589,8 +609,7 @@ void AppearancePanel::applyTo(render::RenderOptions& o) const {
     o.specularPower = lightingOverride_[3];
     o.sampleDistanceMm = sampleDistanceMm_;
     o.crop = cropBox_;
-    const std::string mode = effectiveMode();
-    o.planes = planes_ && (mode == "composite" || mode == "isosurface");
+    o.planes = planes_ && render::modeDrawsPlanes(mode());
     o.planesPointMm = planesPoint_;
     o.planesWindow = planesWindow_;
     o.planesOnly = planesOnly_;
@@ -602,18 +621,19 @@ void AppearancePanel::setPlanesPoint(const Vec3d& pointMm, bool notify) {
         changed(true);
 }
 
+render::RenderMode AppearancePanel::mode() const {
+    render::RenderOptions o;
+    o.mode = render::renderModeFromString(modeBox_->currentData().toString().toStdString());
+    const auto mode = render::renderModeFor(o, appearance_);
+    return mode ? *mode : render::RenderMode::Composite;
+}
+
 std::string AppearancePanel::effectiveMode() const {
-    std::string mode = modeBox_->currentData().toString().toStdString();
-    if (mode.empty())
-        mode = appearance_.defaultMode;
-    return mode.empty() ? "composite" : mode;
+    return render::toString(mode());
 }
 
 double AppearancePanel::defaultSampleDistanceMm() const {
-    if (!volume_)
-        return 0;
-    const Vec3d& s = volume_->spacingMm();
-    return 0.5 * std::min({s.x, s.y, s.z});
+    return volume_ ? render::sampleDistanceMm(*volume_, render::RenderOptions{}) : 0;
 }
 
 double AppearancePanel::isoSliderValue(int position) const {
@@ -709,16 +729,7 @@ void AppearancePanel::updateLabels() {
     }
     const double step = sampleDistanceMm_ > 0 ? sampleDistanceMm_ : defaultSampleDistanceMm();
     qualityLabel_->setText(volume_ ? QString("%1 mm").arg(step, 0, 'g', 3) : QString("-"));
-    for (int a = 0; a < 3; ++a) {
-        const int lo = crop_[std::size_t(2 * a)]->value();
-        const int hi = crop_[std::size_t(2 * a + 1)]->value();
-        const double sp = volume_ ? volume_->spacingMm()[a] : 1.0;
-        cropLabel_[std::size_t(a)]->setText(QString("%1..%2  (%3..%4 mm)")
-                                                .arg(lo)
-                                                .arg(hi)
-                                                .arg(lo * sp, 0, 'f', 0)
-                                                .arg(hi * sp, 0, 'f', 0));
-    }
+    for (int a = 0; a < 3; ++a) cropLabel_[std::size_t(a)]->setText(cropLabelText(a));
     const int i = isoBox_->currentIndex();
     if (i >= 0 && std::size_t(i) < appearance_.isosurfaces.size()) {
         const auto& s = appearance_.isosurfaces[std::size_t(i)];
@@ -730,10 +741,37 @@ void AppearancePanel::updateLabels() {
     }
 }
 
+QString AppearancePanel::cropLabelText(int axis) const {
+    const int lo = crop_[std::size_t(2 * axis)]->value();
+    const int hi = crop_[std::size_t(2 * axis + 1)]->value();
+    if (!volume_)
+        return QString("%1..%2").arg(lo).arg(hi);
+    // The first and last kept voxel planes as patient positions (LPS mm, as the slice views
+    // label points): along the patient axis this index axis runs closest to.
+    const Vec3d dir = volume_->direction().col(axis);
+    int k = 0;
+    for (int c = 1; c < 3; ++c) {
+        if (std::abs(dir[c]) > std::abs(dir[k]))
+            k = c;
+    }
+    Vec3d pLo{0, 0, 0}, pHi{0, 0, 0};
+    pLo[axis] = lo;
+    pHi[axis] = hi;
+    const Affine3 worldFromIndex = volume_->worldFromIndex();
+    const double from = worldFromIndex.apply(pLo)[k], to = worldFromIndex.apply(pHi)[k];
+    static const char* const kWorldAxes[] = {"x", "y", "z"};
+    return QString("%1..%2  (%3 %4..%5 mm)")
+        .arg(lo)
+        .arg(hi)
+        .arg(kWorldAxes[k])
+        .arg(from, 0, 'f', 0)
+        .arg(to, 0, 'f', 0);
+}
+
 void AppearancePanel::updateEnabled() {
-    const std::string mode = effectiveMode();
-    isoGroup_->setVisible(mode == "isosurface");
-    planesBox_->setEnabled(mode == "composite" || mode == "isosurface");
+    const render::RenderMode current = mode();
+    isoGroup_->setVisible(current == render::RenderMode::Isosurface);
+    planesBox_->setEnabled(render::modeDrawsPlanes(current));
     editor_->setEnabled(range_.has_value());
     resetCurves_->setEnabled(range_.has_value());
     const bool shading = shadingBox_->isChecked();

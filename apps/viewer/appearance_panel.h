@@ -22,6 +22,7 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSlider>
+#include <QVBoxLayout>
 #include <QWidget>
 #include <array>
 #include <atomic>
@@ -59,7 +60,8 @@ public:
     // True when the options carry the appearance inline (the curves or surfaces were edited).
     bool appearanceEdited() const { return edited_; }
     // The render mode the options give ("preset default" resolved through the appearance).
-    std::string effectiveMode() const;
+    render::RenderMode mode() const;
+    std::string effectiveMode() const;  // its name
     // The volume's modality as "automatic" sees it (tag or guess).
     const ModalityGuess& modalityGuess() const { return guess_; }
 
@@ -85,6 +87,9 @@ public:
     QSlider* cropSlider(int axis, bool upper) const {
         return crop_[std::size_t(2 * axis + (upper ? 1 : 0))];
     }
+    // The crop of one axis, "lo..hi  (x -120..80 mm)": the voxel indices, then the patient
+    // positions (LPS mm) of the kept end planes along the world axis the index axis is closest to.
+    QLabel* cropLabel(int axis) const { return cropLabel_[std::size_t(axis)]; }
     QCheckBox* planesBox() const { return planesBox_; }
     QComboBox* isoSurfaceBox() const { return isoBox_; }
     QSlider* isoValueSlider() const { return isoValue_; }
@@ -92,12 +97,23 @@ public:
     QPushButton* isoColorButton() const { return isoColor_; }
 
 private:
+    // The constructor's pieces: each group box of the column, then its behaviour.
+    void buildLookControls(QVBoxLayout* outer);  // preset, mode, shift
+    void buildTfControls(QVBoxLayout* outer);
+    void buildIsoControls(QVBoxLayout* outer);
+    void buildShadingControls(QVBoxLayout* outer);
+    void buildQualityControls(QVBoxLayout* outer);  // quality, crop, planes
+    void connectLookControls();
+    void connectIsoControls();
+    void connectShadingAndQuality();
+    void connectCropAndPlanes();
     // keepSceneChoices: keep the shading overrides and iso list setOptions() gave.
     void reloadFromPreset(bool keepSceneChoices = false);
     void editorChanged(bool final);
     void syncWidgets();  // every control from the state (no onChanged)
     void syncIsoWidgets();
     void updateLabels();
+    QString cropLabelText(int axis) const;
     void updatePresetInfo();
     void updateCropRanges();
     void updateEnabled();

@@ -4,6 +4,7 @@
 #include <lucent/io/output_guard.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+#include <lucent/scene/scene_file.h>
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -29,6 +30,22 @@
 namespace lucent::viewer {
 
 namespace {
+// "WxH" with 1..16384 pixels a side (--size, --view-size).
+Result<std::pair<int, int>> parseSize(const std::string& text, const char* option) {
+    const QStringList parts =
+        QString::fromStdString(text).split(QChar('x'), Qt::KeepEmptyParts, Qt::CaseInsensitive);
+    bool okW = false, okH = false;
+    const int w = parts.size() == 2 ? parts[0].toInt(&okW) : 0;
+    const int h = parts.size() == 2 ? parts[1].toInt(&okH) : 0;
+    if (!okW || !okH || w < 1 || h < 1 || w > 16384 || h > 16384) {
+        return makeError(ErrorCode::InvalidArgument, std::string(option) +
+                                                         " expects WxH with 1..16384 pixels per "
+                                                         "side, got '" +
+                                                         text + "'");
+    }
+    return std::pair<int, int>{w, h};
+}
+
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "lucent view: %s\n", message.c_str());
     return code;
@@ -115,15 +132,31 @@ private:
 // that reflects it (or a later event), and, per painted coarse frame, from the event it answers.
 // After the release: the full-quality frame's time to screen and render time, then the same
 // camera rendered by the library on this thread (no viewer in between) for comparison.
-int benchInteract(TimingApplication& app, RenderView* view, double seconds, double timeoutSeconds) {
-    struct Event {
-        std::int64_t ns;
-        std::uint64_t generation;
-    };
-    std::vector<Event> events;
+struct DragEvent {
+    std::int64_t ns;
+    std::uint64_t generation;
+};
+
+// What one --bench-interact drag recorded.
+struct DragTrace {
+    std::vector<DragEvent> events;  // the mouse moves and the generation each requested
     std::vector<RenderView::PaintedFrame> painted;
+    std::vector<double> gapsMs;  // between timer ticks
+    std::int64_t startNs = 0;
+    std::int64_t releaseNs = 0;
+    bool timedOut = false;
+};
+
+// Drags across the view at 60 events a second for `seconds`, then waits for the full frame.
+DragTrace dragOrbit(TimingApplication& app,
+                    RenderView* view,
+                    double seconds,
+                    double timeoutSeconds) {
+    DragTrace trace;
+    auto& events = trace.events;
+    auto& painted = trace.painted;
+    auto& gapsMs = trace.gapsMs;
     view->onPainted = [&](const RenderView::PaintedFrame& f) { painted.push_back(f); };
-    std::vector<double> gapsMs;
     const int moves = std::max(1, int(std::lround(seconds * 60)));
     const double eventIntervalNs = 1e9 / 60;
     const QPointF centre(view->width() / 2.0, view->height() / 2.0);
@@ -140,16 +173,16 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     };
     enum class Phase { Dragging, WaitFull, Done } phase = Phase::Dragging;
     int sent = 0;
-    std::int64_t releaseNs = 0;
+    std::int64_t& releaseNs = trace.releaseNs;
     std::uint64_t releaseGeneration = 0;
-    const std::int64_t startNs = nowNs();
+    const std::int64_t startNs = trace.startNs = nowNs();
     std::int64_t lastTickNs = startNs;
     send(QEvent::MouseButtonPress, positionAt(0), Qt::LeftButton, Qt::LeftButton);
     QEventLoop loop;
     QTimer tick;
     tick.setTimerType(Qt::PreciseTimer);
     tick.setInterval(1);
-    bool timedOut = false;
+    bool& timedOut = trace.timedOut;
     QObject::connect(&tick, &QTimer::timeout, &loop, [&] {
         const std::int64_t t = nowNs();
         gapsMs.push_back(double(t - lastTickNs) / 1e6);
@@ -181,44 +214,21 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     app.timing = false;
     tick.stop();
     view->onPainted = nullptr;
-    if (timedOut)
-        return fail(4, "--bench-interact timed out");
-    if (!view->lastError().empty())
-        return fail(2, view->lastError());
+    return trace;
+}
 
-    // Latencies.
-    std::vector<double> eventLatency, frameLatency, coarseRender;
-    std::size_t next = 0;
-    int coarseFrames = 0;
-    for (const auto& f : painted) {
-        if (f.full)
-            continue;
-        ++coarseFrames;
-        frameLatency.push_back(double(f.paintedNs - f.requestedNs) / 1e6);
-        coarseRender.push_back(f.renderMs);
-    }
-    int eventsWithoutCoarse = 0;
-    for (const auto& e : events) {
-        while (next < painted.size() && painted[next].generation < e.generation) ++next;
-        if (next == painted.size() || painted[next].full) {
-            ++eventsWithoutCoarse;  // answered by the full frame after the release
-            continue;
-        }
-        eventLatency.push_back(double(painted[next].paintedNs - e.ns) / 1e6);
-    }
-    std::sort(eventLatency.begin(), eventLatency.end());
-    std::sort(frameLatency.begin(), frameLatency.end());
-    std::sort(coarseRender.begin(), coarseRender.end());
-    std::vector<double> blocks;
-    for (double g : gapsMs) blocks.push_back(std::max(0.0, g - 1.0));
-    std::sort(blocks.begin(), blocks.end());
-    const auto& full = painted.back();
-    const double fullToScreenMs = double(full.paintedNs - releaseNs) / 1e6;
-    const double dragSeconds = double(releaseNs - startNs) / 1e9;
+struct LibraryComparison {
+    std::vector<double> direct, viewerRender, viewerToScreen;  // sorted ms
+};
 
+// The viewer's full frame against the library rendering the same camera on this thread:
+// 0, or the exit code after fail().
+int compareWithLibrary(RenderView* view, double timeoutSeconds, LibraryComparison& out) {
     // The same camera and size through the library alone, on this thread, alternated with
     // the viewer re-rendering its full frame (same camera) so both see the same machine load.
-    std::vector<double> direct, viewerRender, viewerToScreen;
+    std::vector<double>& direct = out.direct;
+    std::vector<double>& viewerRender = out.viewerRender;
+    std::vector<double>& viewerToScreen = out.viewerToScreen;
     auto setup = render::buildScene(view->volume(), view->currentOptions());
     if (!setup)
         return fail(2, setup.error().describe());
@@ -254,6 +264,11 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
     std::sort(direct.begin(), direct.end());
     std::sort(viewerRender.begin(), viewerRender.end());
     std::sort(viewerToScreen.begin(), viewerToScreen.end());
+    return 0;
+}
+
+// The "slowest_events" list of the --bench-interact report.
+std::string slowestEvents(const TimingApplication& app) {
     // The three event types whose longest dispatch was longest (the tick timer's own
     // QEvent::Timer includes the mouse events it sends).
     std::vector<std::pair<int, TimingApplication::Slowest>> types(app.byType.begin(),
@@ -270,6 +285,56 @@ int benchInteract(TimingApplication& app, RenderView* view, double seconds, doub
                       types[i].second.maxCpuMs, types[i].second.totalMs, types[i].second.count);
         slowest += item;
     }
+    return slowest;
+}
+
+int benchInteract(TimingApplication& app, RenderView* view, double seconds, double timeoutSeconds) {
+    const DragTrace trace = dragOrbit(app, view, seconds, timeoutSeconds);
+    if (trace.timedOut)
+        return fail(4, "--bench-interact timed out");
+    if (!view->lastError().empty())
+        return fail(2, view->lastError());
+    const auto& events = trace.events;
+    const auto& painted = trace.painted;
+    const std::int64_t releaseNs = trace.releaseNs, startNs = trace.startNs;
+
+    // Latencies.
+    std::vector<double> eventLatency, frameLatency, coarseRender;
+    std::size_t next = 0;
+    int coarseFrames = 0;
+    for (const auto& f : painted) {
+        if (f.full)
+            continue;
+        ++coarseFrames;
+        frameLatency.push_back(double(f.paintedNs - f.requestedNs) / 1e6);
+        coarseRender.push_back(f.renderMs);
+    }
+    int eventsWithoutCoarse = 0;
+    for (const auto& e : events) {
+        while (next < painted.size() && painted[next].generation < e.generation) ++next;
+        if (next == painted.size() || painted[next].full) {
+            ++eventsWithoutCoarse;  // answered by the full frame after the release
+            continue;
+        }
+        eventLatency.push_back(double(painted[next].paintedNs - e.ns) / 1e6);
+    }
+    std::sort(eventLatency.begin(), eventLatency.end());
+    std::sort(frameLatency.begin(), frameLatency.end());
+    std::sort(coarseRender.begin(), coarseRender.end());
+    std::vector<double> blocks;
+    for (double g : trace.gapsMs) blocks.push_back(std::max(0.0, g - 1.0));
+    std::sort(blocks.begin(), blocks.end());
+    const auto& full = painted.back();
+    const double fullToScreenMs = double(full.paintedNs - releaseNs) / 1e6;
+    const double dragSeconds = double(releaseNs - startNs) / 1e9;
+
+    LibraryComparison library;
+    if (const int code = compareWithLibrary(view, timeoutSeconds, library))
+        return code;
+    const auto& direct = library.direct;
+    const auto& viewerRender = library.viewerRender;
+    const auto& viewerToScreen = library.viewerToScreen;
+    const std::string slowest = slowestEvents(app);
 
     std::printf(
         "{\"benchmark\": \"view-interact\", \"view_width\": %d, \"view_height\": %d, "
@@ -486,18 +551,16 @@ int runViewer(int argc, char** argv) {
                           parser.isSet(benchInteractOption) || parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
-    if (parser.isSet(scene)) {
-        auto loaded = render::loadSceneFile(parser.value(scene).toStdString());
-        if (!loaded)
-            return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
-        sceneOptions = std::move(loaded).value();
-    }
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
     io::ReadOptions readOptions;  // the scene's series, spacing, ... when its input is read
-    if (input.empty() && sceneOptions) {
-        input = sceneOptions->inputPath;
-        if (auto ok = io::applyReadOptionsMap(sceneOptions->readerOptions, readOptions); !ok) {
-            return fail(2, parser.value(scene).toStdString() + ": " + ok.error().message);
+    if (parser.isSet(scene)) {
+        auto loaded = scene::loadSceneFile(parser.value(scene).toStdString());
+        if (!loaded)
+            return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
+        sceneOptions = loaded->render;
+        if (input.empty()) {
+            input = loaded->inputPath;
+            readOptions = loaded->readOptions;
         }
     }
     if (headless && input.empty())
@@ -545,7 +608,7 @@ int runViewer(int argc, char** argv) {
     const double loadMs = double(sinceStart.elapsed());
     if (sceneOptions)
         window.setRenderOptions(*sceneOptions);
-    auto wh = render::parseSize(parser.value(size).toStdString());
+    auto wh = parseSize(parser.value(size).toStdString(), "--size");
     if (!wh)
         return fail(1, wh.error().describe());
     bool okTimeout = false;
@@ -559,7 +622,7 @@ int runViewer(int argc, char** argv) {
     if (parser.isSet(viewSize)) {
         // Grow or shrink the window until the 3D view has the asked size (the side column's
         // width depends on its contents).
-        auto want = render::parseSize(parser.value(viewSize).toStdString());
+        auto want = parseSize(parser.value(viewSize).toStdString(), "--view-size");
         if (!want)
             return fail(1, want.error().describe());
         // The view gets half of what the window gains (2 x 2 grid): twice the difference.

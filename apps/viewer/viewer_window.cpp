@@ -3,6 +3,7 @@
 #include <lucent/io/file_util.h>
 #include <lucent/io/open.h>
 #include <lucent/io/output_guard.h>
+#include <lucent/scene/scene_file.h>
 #include <lucent/surface/isosurface.h>
 #include <lucent/surface/mesh_writers.h>
 #include <lucent/transfer/presets.h>
@@ -39,10 +40,10 @@ namespace lucent::viewer {
 
 namespace {
 
-// The standard views: toolbar letter, name.
-const std::pair<const char*, const char*> kStandardViews[] = {{"A", "anterior"}, {"P", "posterior"},
-                                                              {"L", "left"},     {"R", "right"},
-                                                              {"S", "superior"}, {"I", "inferior"}};
+// A standard view's toolbar letter: the first of its name ("A" for anterior).
+QString viewLetter(render::StandardView view) {
+    return QString(render::toString(view)).left(1).toUpper();
+}
 
 Result<std::size_t> exportMeshOf(const Volume& volume,
                                  const std::filesystem::path& path,
@@ -76,6 +77,26 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     auto* central = new QWidget(this);
     auto* outer = new QHBoxLayout(central);
     outer->setContentsMargins(2, 2, 2, 2);
+    outer->addLayout(buildViewGrid(central), 1);
+    outer->addWidget(buildSideColumn(central));
+    setCentralWidget(central);
+    connectSideColumn();
+    connectViews();
+    buildMenus();
+
+    progress_ = new QProgressBar(this);
+    progress_->setRange(0, 100);
+    progress_->setMaximumWidth(200);
+    progress_->hide();
+    statusBar()->addPermanentWidget(progress_);
+    setAcceptDrops(true);
+
+    statusBar()->showMessage("File > Open to load a volume");
+    resize(1200, 850);
+}
+
+// The 2x2 grid (3D view with its toolbar, axial, coronal, sagittal) under the warning bar.
+QLayout* ViewerWindow::buildViewGrid(QWidget* central) {
     auto* gridHost = new QWidget(central);
     auto* grid = new QGridLayout(gridHost);
     grid_ = grid;
@@ -98,9 +119,9 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         viewBar->addWidget(b);
         return b;
     };
-    for (const auto& [letter, name] : kStandardViews) {
-        auto* b = addToolButton(letter, QString("%1 view").arg(name));
-        const std::string view = name;
+    for (const auto v : render::kStandardViews) {
+        auto* b = addToolButton(viewLetter(v), QString("%1 view").arg(render::toString(v)));
+        const std::string view = render::toString(v);
         QObject::connect(b, &QToolButton::clicked, this, [this, view] { setStandardView(view); });
         viewButtons_.emplace_back(view, b);
     }
@@ -132,8 +153,10 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     gridColumn->setSpacing(2);
     gridColumn->addWidget(warningBar_);
     gridColumn->addWidget(gridHost, 1);
-    outer->addLayout(gridColumn, 1);
+    return gridColumn;
+}
 
+QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     // The side column, scrollable: the slice window, the standard view, the frame time and the
     // volume, then the appearance panel (preset, transfer-function editor, shading, crop, ...).
     auto* side = new QScrollArea(central);
@@ -171,8 +194,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     windowSpin_->setPrefix("W ");
     levelSpin_->setPrefix("L ");
     viewBox_ = new QComboBox(viewGroup);
-    for (const char* v : {"anterior", "posterior", "left", "right", "superior", "inferior"})
-        viewBox_->addItem(v, QString(v));
+    for (const auto v : render::kStandardViews)
+        viewBox_->addItem(render::toString(v), QString(render::toString(v)));
     viewBox_->addItem("custom", QString("custom"));  // after an orbit or a scene's own camera
     auto* reset = new QPushButton("Reset 3D view", viewGroup);
     frameLabel_ = new QLabel("-", viewGroup);
@@ -199,9 +222,11 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
     guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
-    outer->addWidget(side);
-    setCentralWidget(central);
+    QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
+    return side;
+}
 
+void ViewerWindow::connectSideColumn() {
     // Every change in the appearance panel goes into the 3D view's options (coarse while a
     // control is dragged).
     panel_->onChanged = [this](bool full) {
@@ -230,15 +255,20 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
             updateViewBox();
             return;
         }
+        const auto view =
+            render::standardViewFromString(viewBox_->itemData(i).toString().toStdString());
+        if (!view)
+            return;
         render::RenderOptions o = render_->baseOptions();
-        o.view = viewBox_->itemData(i).toString().toStdString();
+        o.view = *view;
         o.camera.reset();  // a standard view replaces a scene file's explicit camera
         o.azimuthDeg = o.elevationDeg = o.rollDeg = 0;
         render_->setBaseOptions(o);
         render_->resetView();
     });
-    QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
+}
 
+void ViewerWindow::connectViews() {
     for (auto* v : {axial_, coronal_, sagittal_}) {
         v->onCrosshairChanged = [this](const Vec3d& p) { setCrosshair(p); };
         v->onWindowLevelChanged = [this](const mpr::WindowLevel& wl) {
@@ -270,7 +300,9 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
         if (!render_->lastError().empty())
             statusBar()->showMessage(QString::fromStdString(render_->lastError()));
     };
+}
 
+void ViewerWindow::buildMenus() {
     auto* file = menuBar()->addMenu("&File");
     file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
     file->addAction("Open &folder...", this, [this] { openDialog(true); });
@@ -316,24 +348,15 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     viewMenu->addAction("&Restore the grid", this, [this] { toggleMaximised(nullptr); });
     viewMenu->addSeparator();
     auto* standardMenu = viewMenu->addMenu("S&tandard 3D view");
-    for (const auto& [letter, name] : kStandardViews) {
-        const std::string view = name;
-        standardMenu->addAction(QString(name), this, [this, view] { setStandardView(view); });
+    for (const auto v : render::kStandardViews) {
+        const std::string view = render::toString(v);
+        standardMenu->addAction(QString(render::toString(v)), this,
+                                [this, view] { setStandardView(view); });
     }
     // F11 maximises / restores the view with the keyboard focus (the views take focus on click).
     for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
         w->installEventFilter(this);
     }
-
-    progress_ = new QProgressBar(this);
-    progress_->setRange(0, 100);
-    progress_->setMaximumWidth(200);
-    progress_->hide();
-    statusBar()->addPermanentWidget(progress_);
-    setAcceptDrops(true);
-
-    statusBar()->showMessage("File > Open to load a volume");
-    resize(1200, 850);
 }
 
 ViewerWindow::~ViewerWindow() {
@@ -359,10 +382,11 @@ bool ViewerWindow::eventFilter(QObject* watched, QEvent* event) {
 }
 
 void ViewerWindow::setStandardView(const std::string& view) {
-    if (!render::standardViewFromString(view))
+    const auto standard = render::standardViewFromString(view);
+    if (!standard)
         return;
     render::RenderOptions o = render_->baseOptions();
-    o.view = view;
+    o.view = *standard;
     o.camera.reset();  // a standard view replaces a scene file's explicit camera
     o.azimuthDeg = o.elevationDeg = o.rollDeg = 0;
     render_->setBaseOptions(o);
@@ -397,7 +421,7 @@ void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso
         showError(makeError(ErrorCode::InvalidArgument, "no volume is loaded", path).describe());
         return;
     }
-    if (auto ok = io::checkOutputs({render_->baseOptions().inputPath}, {{path}}); !ok) {
+    if (auto ok = io::checkOutputs({inputPath_}, {{path}}); !ok) {
         showError(ok.error().describe());
         return;
     }
@@ -566,8 +590,8 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
     showWindowLevel(defaultWindow_);
     panel_->setPlanesPoint(axial_->crosshair(), false);
     render_->setVolume(volume_);
+    inputPath_ = inputPath;
     render::RenderOptions options;
-    options.inputPath = inputPath;
     options.threads = render_->baseOptions().threads;
     panel_->applyTo(options);
     render_->setBaseOptions(options);
@@ -634,7 +658,8 @@ void ViewerWindow::updateViewBox() {
     const render::RenderOptions& o = render_->baseOptions();
     const bool standard = !o.camera && o.azimuthDeg == 0 && o.elevationDeg == 0 && o.rollDeg == 0 &&
                           render_->azimuthDeg() == 0 && render_->elevationDeg() == 0;
-    const int i = viewBox_->findData(standard ? QString::fromStdString(o.view) : QString("custom"));
+    const int i =
+        viewBox_->findData(standard ? QString(render::toString(o.view)) : QString("custom"));
     const QSignalBlocker block(viewBox_);
     viewBox_->setCurrentIndex(i >= 0 ? i : viewBox_->findData(QString("custom")));
 }
@@ -642,37 +667,26 @@ void ViewerWindow::updateViewBox() {
 Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
-    render::RenderOptions options = render_->currentOptions();
-    options.readerOptions = io::readOptionsToMap(readOptions_);  // the series, spacing, ... read
-    auto setup = render::buildScene(volume_, options);
-    if (!setup)
-        return setup.error();
-    LUCENT_TRY(io::checkOutputs({options.inputPath}, {{path}}));
-    const std::string json = render::sceneToJson(options, *setup);
-    return io::writeFileAtomically(path, std::as_bytes(std::span(json.data(), json.size())));
+    // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
+    const scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions()};
+    LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
+    LUCENT_TRY(io::checkOutputs({file.inputPath}, {{path}}));
+    return scene::saveSceneFile(path, file, setup);
 }
 
 Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
-    auto options = render::loadSceneFile(path);
-    if (!options)
-        return options.error();
+    LUCENT_ASSIGN_OR_RETURN(const scene::SceneFile file, scene::loadSceneFile(path));
     // The input as the scene read it: its series, spacing, stack orientation, raw settings.
-    io::ReadOptions readOptions;
-    if (auto ok = io::applyReadOptionsMap(options->readerOptions, readOptions); !ok) {
-        Error e = ok.error();
-        e.path = path;
-        return e;
-    }
-    if (!options->inputPath.empty() &&
-        (!volume_ || options->inputPath != render_->baseOptions().inputPath ||
-         io::readOptionsToMap(readOptions) != io::readOptionsToMap(readOptions_))) {
-        if (!openPath(options->inputPath, readOptions))
+    if (!file.inputPath.empty() &&
+        (!volume_ || file.inputPath != inputPath_ ||
+         !scene::sameRecordedReadOptions(file.readOptions, readOptions_))) {
+        if (!openPath(file.inputPath, file.readOptions))
             return makeError(ErrorCode::NotFound, lastError_, path);
     }
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument,
                          "the scene names no input and no volume is loaded", path);
-    setRenderOptions(*options);
+    setRenderOptions(file.render);
     return {};
 }
 
@@ -731,7 +745,7 @@ Result<void> ViewerWindow::saveScreenshot(const std::filesystem::path& path, Scr
     if (image.isNull())
         return makeError(ErrorCode::InvalidArgument, "there is no 3D frame to save yet");
     LUCENT_TRY(io::checkOutputExtension(path, {".png"}, "PNG"));
-    LUCENT_TRY(io::checkOutputs({render_->baseOptions().inputPath}, {{path}}));
+    LUCENT_TRY(io::checkOutputs({inputPath_}, {{path}}));
     // Encoded in memory, written by io::AtomicFile: devices and FIFOs are not replaced and a
     // full disk is reported.
     QByteArray png;

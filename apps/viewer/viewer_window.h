@@ -147,6 +147,12 @@ protected:
     void dropEvent(QDropEvent* event) override;
 
 private:
+    // The constructor's pieces.
+    QLayout* buildViewGrid(QWidget* central);
+    QWidget* buildSideColumn(QWidget* central);  // the View group and the appearance panel
+    void connectSideColumn();
+    void connectViews();
+    void buildMenus();
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
@@ -186,6 +192,7 @@ private:
     QLabel* frameLabel_ = nullptr;
     QLabel* infoLabel_ = nullptr;
     std::shared_ptr<const Volume> volume_;
+    std::string inputPath_;  // the volume's input, as scenes record it
     mpr::WindowLevel defaultWindow_;
     std::string lastError_;
     bool errorDialogs_ = true;

@@ -1,19 +1,21 @@
-// ReadOptions <-> the string map scene files record, so every front end (the CLI's
-// `render --scene`, the viewer's Load scene) re-reads a scene's input the same way.
+// ReadOptions <-> the string map scene files record ("input": {"options": {...}}); only the
+// scene file reader and writer (src/scene/scene_file.cpp) use it.
 #include <lucent/io/read_options.h>
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
+#include <string>
 
 namespace lucent::io {
 
 namespace {
 
+// The shortest text that reads back as v ("0.7", not "0.69999999999999996"): a recorded
+// spacing looks as it was typed.
 std::string number(double v) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
 }
 
 // "a,b,c" -> three finite numbers.

@@ -36,12 +36,21 @@ const char* toString(StandardView view) {
 }
 
 std::optional<StandardView> standardViewFromString(std::string_view name) {
-    for (auto v : {StandardView::Anterior, StandardView::Posterior, StandardView::Left,
-                   StandardView::Right, StandardView::Superior, StandardView::Inferior}) {
+    for (auto v : kStandardViews) {
         if (name == toString(v))
             return v;
     }
     return std::nullopt;
+}
+
+std::string standardViewNames(std::string_view separator) {
+    std::string names;
+    for (auto v : kStandardViews) {
+        if (!names.empty())
+            names += separator;
+        names += toString(v);
+    }
+    return names;
 }
 
 Vec3d Camera::forward() const {

@@ -46,8 +46,7 @@ const char* toString(RenderMode mode) {
 }
 
 std::optional<RenderMode> renderModeFromString(std::string_view name) {
-    for (auto m : {RenderMode::Composite, RenderMode::Mip, RenderMode::MinIp, RenderMode::Average,
-                   RenderMode::Isosurface}) {
+    for (auto m : kRenderModes) {
         if (name == toString(m))
             return m;
     }

@@ -5,6 +5,7 @@
 // no input makes one run slow (tiny steps are issue 12's known "--sample-distance" hang).
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+#include <lucent/scene/scene_file.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -34,21 +35,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace lucent::render;
     static const auto volume = smallVolume();
     const std::string_view text(reinterpret_cast<const char*>(data), size);
-    auto options = sceneFromJson(text, "fuzz.scene.json");
-    if (!options) {
-        (void)options.error().describe();
+    auto file = lucent::scene::sceneFromJson(text, "fuzz.scene.json");
+    if (!file) {
+        (void)file.error().describe();
         return 0;
     }
-    auto setup = buildScene(volume, *options);
+    auto setup = buildScene(volume, file->render);
     if (!setup) {
         (void)setup.error().describe();
         return 0;
     }
     // What --save-scene writes for an accepted scene must load and build again.
-    auto reloaded = sceneFromJson(sceneToJson(*options, *setup), "round trip");
+    auto reloaded =
+        lucent::scene::sceneFromJson(lucent::scene::sceneToJson(*file, *setup), "round trip");
     if (!reloaded)
         std::abort();
-    if (!buildScene(volume, *reloaded))
+    if (!buildScene(volume, reloaded->render))
         std::abort();
 
     Scene scene = setup->scene;

@@ -7,6 +7,7 @@
 #include <lucent/io/open.h>
 #include <lucent/mpr/window_level.h>
 #include <lucent/render/render_options.h>
+#include <lucent/scene/scene_file.h>
 #include <lucent/volume/phantom.h>
 
 #include <QAbstractButton>
@@ -170,9 +171,9 @@ private slots:
             QCOMPARE(w.volume()->dims().z, std::int64_t(14));
             QVERIFY(w.saveScene(scenePath).has_value());
         }
-        auto scene = render::loadSceneFile(scenePath);
+        auto scene = scene::loadSceneFile(scenePath);
         QVERIFY(scene.has_value());
-        QCOMPARE(QString::fromStdString(scene->readerOptions["series"]),
+        QCOMPARE(QString::fromStdString(scene->readOptions.seriesUid.value_or("")),
                  QString::fromStdString(smaller));
 
         ViewerWindow w2;

@@ -6,6 +6,7 @@
 #include <lucent/io/open.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+#include <lucent/scene/scene_file.h>
 #include <lucent/transfer/presets.h>
 #include <lucent/volume/phantom.h>
 
@@ -421,13 +422,13 @@ private slots:
             QVERIFY2(w.saveScene(scenePath).has_value(), w.lastError().c_str());
         }
         // What `lucent render --scene` does: load the scene, build it, render.
-        auto options = render::loadSceneFile(scenePath);
-        QVERIFY2(options.has_value(), options ? "" : options.error().describe().c_str());
-        QCOMPARE(QString::fromStdString(options->inputPath), QString::fromStdString(input));
-        auto volume = io::open(options->inputPath);
+        auto file = scene::loadSceneFile(scenePath);
+        QVERIFY2(file.has_value(), file ? "" : file.error().describe().c_str());
+        QCOMPARE(QString::fromStdString(file->inputPath), QString::fromStdString(input));
+        auto volume = io::open(file->inputPath);
         QVERIFY(volume.has_value());
-        auto setup =
-            render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
+        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()),
+                                        file->render);
         QVERIFY(setup.has_value());
         auto result = render::renderImage(setup->scene, setup->params);
         QVERIFY(result.has_value());
@@ -537,18 +538,18 @@ private slots:
         QCOMPARE(shot.size(), QSize(640, 480));
 
         // A scene file naming the input (as `lucent render --save-scene` writes), MIP mode.
-        render::RenderOptions options;
-        options.inputPath = input.toStdString();
-        options.mode = "mip";
+        scene::SceneFile file;
+        file.inputPath = input.toStdString();
+        file.render.mode = render::RenderMode::Mip;
         auto volume = io::open(input.toStdString());
         QVERIFY(volume.has_value());
-        auto setup =
-            render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), options);
+        auto setup = render::buildScene(std::make_shared<const Volume>(std::move(volume).value()),
+                                        file.render);
         QVERIFY(setup.has_value());
         const QString scenePath = tmp.path() + "/scene.json";
         {
             std::ofstream f(scenePath.toStdString());
-            f << render::sceneToJson(options, *setup);
+            f << scene::sceneToJson(file, *setup);
         }
         const QString out2 = tmp.path() + "/scene.png";
         QProcess r;
@@ -1096,8 +1097,9 @@ private slots:
             QVERIFY2(w.saveScene(scenePath).has_value(), w.lastError().c_str());
         }
         // The scene holds the edited curve.
-        auto options = render::loadSceneFile(scenePath);
-        QVERIFY2(options.has_value(), options ? "" : options.error().describe().c_str());
+        auto file = scene::loadSceneFile(scenePath);
+        QVERIFY2(file.has_value(), file ? "" : file.error().describe().c_str());
+        const render::RenderOptions* options = &file->render;
         QVERIFY(options->appearance.has_value());
         const auto& saved = options->appearance->scalarOpacity.points();
         QCOMPARE(saved.size(), edited.points().size());
@@ -1118,7 +1120,7 @@ private slots:
                  p.readAllStandardError().constData());
         cli = QImage(out);
 #else
-        auto volume = io::open(options->inputPath);
+        auto volume = io::open(file->inputPath);
         QVERIFY(volume.has_value());
         auto setup =
             render::buildScene(std::make_shared<const Volume>(std::move(volume).value()), *options);
@@ -1466,7 +1468,7 @@ private slots:
         // Choosing "custom" by hand changes nothing: the box goes back to the view shown.
         w.viewBox()->setCurrentIndex(w.viewBox()->findData(QString("custom")));
         QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
-        QCOMPARE(w.renderView()->baseOptions().view, std::string("left"));
+        QCOMPARE(w.renderView()->baseOptions().view, render::StandardView::Left);
     }
 
     // Load scene with an edited (inline) appearance: the description under the preset box is
@@ -1520,8 +1522,9 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
             QVERIFY(w.saveScene(scenePath).has_value());
         }
-        auto scene = render::loadSceneFile(scenePath);
-        QVERIFY(scene.has_value());
+        auto file = scene::loadSceneFile(scenePath);
+        QVERIFY(file.has_value());
+        const render::RenderOptions* scene = &file->render;
         ViewerWindow w;
         w.setErrorDialogsEnabled(false);
         w.resize(700, 520);
@@ -1538,6 +1541,27 @@ private slots:
         QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView(), 1), kFrameTimeoutMs);
         QVERIFY(w.renderView()->lastError().empty());
+    }
+
+    // The crop labels give patient positions (LPS mm, worldFromIndex), not index x spacing.
+    void cropLabelShowsPatientPositions() {
+        VolumeGeometry g;
+        g.dims = {10, 8, 6};
+        g.spacingMm = {2, 3, 4};
+        g.originMm = {-100, 50, 7};
+        g.direction.setCol(0, {-1, 0, 0});  // i runs towards the patient's right
+        auto v = Volume::create(g, VoxelType::Int16);
+        QVERIFY(v.has_value());
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.setVolume(std::make_shared<const Volume>(std::move(v).value()), "crop");
+        AppearancePanel* panel = w.appearancePanel();
+        panel->cropSlider(0, true)->setValue(5);
+        panel->cropSlider(0, false)->setValue(2);
+        QCOMPARE(panel->cropLabel(0)->text(), QString("2..5  (x -104..-110 mm)"));
+        panel->cropSlider(1, false)->setValue(1);
+        QCOMPARE(panel->cropLabel(1)->text(), QString("1..7  (y 53..71 mm)"));
+        QCOMPARE(panel->cropLabel(2)->text(), QString("0..5  (z 7..27 mm)"));
     }
 };
 

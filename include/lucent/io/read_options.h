@@ -69,7 +69,8 @@ struct ReadOptions {
 
 // The reader options a scene file records ("input": {"options": {...}}), as strings: "series",
 // "singleFile", "spacing" ("x,y,z"), "stackOrientation", "flipSlices", "rawDims", "rawType",
-// "endian", "rawHeaderBytes". Defaults are left out. The same keys `lucent render` writes.
+// "endian", "rawHeaderBytes". Defaults are left out. Scene files (lucent/scene/scene_file.h)
+// use it; front ends hold the typed ReadOptions.
 std::map<std::string, std::string> readOptionsToMap(const ReadOptions& options);
 // Sets the options named in the map (unknown keys are ignored, for newer files); errors name
 // the key and its value.

@@ -10,13 +10,20 @@
 #include <lucent/core/math.h>
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace lucent::render {
 
 enum class StandardView { Anterior, Posterior, Left, Right, Superior, Inferior };
-const char* toString(StandardView view);
+// Every standard view, in the order front ends list them.
+inline constexpr StandardView kStandardViews[] = {StandardView::Anterior, StandardView::Posterior,
+                                                  StandardView::Left,     StandardView::Right,
+                                                  StandardView::Superior, StandardView::Inferior};
+const char* toString(StandardView view);  // "anterior", ..., "inferior"
 std::optional<StandardView> standardViewFromString(std::string_view name);
+// "anterior, posterior, left, right, superior, inferior": the names for messages.
+std::string standardViewNames(std::string_view separator = ", ");
 
 struct Ray {
     Vec3d origin;

@@ -1,7 +1,8 @@
-// RenderOptions: the `lucent render` option set as a plain struct, and the one function that
-// turns it into a Scene + RenderParams. The CLI, `lucent bench` and the viewer all fill a
-// RenderOptions (by hand, from command-line flags or from a scene file) and call
-// buildScene(), so no front end carries rendering logic.
+// RenderOptions: how to render, as a plain struct, and the one function that turns it into a
+// Scene + RenderParams. The CLI, `lucent bench` and the viewer all fill a RenderOptions (by
+// hand, from command-line flags or from a scene file, lucent/scene/scene_file.h) and call
+// buildScene(), so no front end carries rendering logic. Parsing command-line forms and
+// naming flags in messages is the CLI's (apps/cli/render_flags.h).
 //
 // Appearance precedence: options.appearance (inline, e.g. from a scene file) > tfPath >
 // preset > automatic pick (transfer::autoPresetName). Then, in order: fractions resolved for
@@ -16,7 +17,6 @@
 
 #include <array>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,21 +26,17 @@
 namespace lucent::render {
 
 struct RenderOptions {
-    // Where the volume came from (recorded in scene files; the library does not read it).
-    std::string inputPath;
-    std::map<std::string, std::string> readerOptions;
-
     std::string preset;                              // "" = automatic
     std::string tfPath;                              // appearance JSON file
     std::optional<transfer::Appearance> appearance;  // inline appearance, wins over both
-    std::string mode;  // "" = the appearance's default mode, else composite
+    std::optional<RenderMode> mode;  // none: the appearance's default mode, else composite
     // Isosurface values; the highest is opaque, lower ones get opacity 0.5 (outer surfaces
     // over inner ones), colours from the colour transfer function. Empty = the appearance's.
     std::vector<double> isoValues;
 
     int width = 512;
     int height = 512;
-    std::string view = "anterior";
+    StandardView view = StandardView::Anterior;
     double azimuthDeg = 0;
     double elevationDeg = 0;
     double rollDeg = 0;
@@ -89,21 +85,22 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
 // The camera for `options` turned by extraAzimuthDeg about the view-up axis (turntables).
 Camera cameraFor(const Volume& volume, const RenderOptions& options, double extraAzimuthDeg = 0);
 
-// Parsers for the command-line forms; errors name the option.
-Result<std::pair<int, int>> parseSize(std::string_view text);  // "WxH"
-Result<std::vector<double>> parseNumberList(std::string_view text,
-                                            std::string_view option);  // "a,b,..."
-// "R,G,B": 0..1, or 0..255 when any component is above 1.
-Result<std::array<double, 3>> parseBackground(std::string_view text);
-Result<CropBox> parseCrop(std::string_view text);  // "x0,x1,y0,y1,z0,z1"
-// "px,py,pz,nx,ny,nz": a point and the normal of the kept side, world mm.
-Result<ClipPlane> parseClipPlane(std::string_view text);
+// The render mode `options` ask for: options.mode, else the appearance's default mode, else
+// composite. Fails (InvalidArgument) for an appearance naming an unknown mode.
+Result<RenderMode> renderModeFor(const RenderOptions& options,
+                                 const transfer::Appearance& appearance);
+// The modes the planes in 3D (`planes`) combine with: composite and isosurface.
+bool modeDrawsPlanes(RenderMode mode);
 
-// Scene files: everything needed to reproduce an image. sceneToJson records the setup as
-// rendered (resolved appearance, explicit camera) plus the input path and reader options.
-std::string sceneToJson(const RenderOptions& options, const SceneSetup& setup);
-Result<RenderOptions> sceneFromJson(std::string_view text,
-                                    const std::filesystem::path& source = {});
-Result<RenderOptions> loadSceneFile(const std::filesystem::path& path);
+// The surfaces of an isosurface list (RenderOptions::isoValues): sorted by value, coloured by
+// the colour transfer function at their value; the highest opaque, the others at opacity 0.5.
+std::vector<transfer::IsoSurfaceStyle> isoSurfacesFor(std::vector<double> values,
+                                                      const transfer::ColorTransferFunction& color);
+
+// The ray step in mm a render of `options` takes on `volume` (effectiveSampleDistanceMm of
+// the scene buildScene makes): the asked distance, else half the smallest spacing; 1/8 of it
+// with `reference`. buildScene refuses a step longer than the volume's diagonal, or one that
+// takes more than kMaxSamplesPerRay samples across it.
+double sampleDistanceMm(const Volume& volume, const RenderOptions& options);
 
 }  // namespace lucent::render

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -25,8 +26,14 @@ enum class RenderMode {
     Average,     // mean value along the ray (X-ray-like)
     Isosurface,  // shaded surfaces at iso values, composited with their opacities
 };
+// Every mode, in the order front ends list them (the viewer's mode box, `--mode`'s help).
+inline constexpr RenderMode kRenderModes[] = {RenderMode::Composite, RenderMode::Mip,
+                                              RenderMode::MinIp, RenderMode::Average,
+                                              RenderMode::Isosurface};
 const char* toString(RenderMode mode);  // "composite", "mip", "minip", "average", "isosurface"
 std::optional<RenderMode> renderModeFromString(std::string_view name);
+// "composite, mip, minip, average, isosurface": the names for messages.
+std::string renderModeNames(std::string_view separator = ", ");
 
 // Keeps the half-space where dot(p - pointMm, normal) >= 0.
 struct ClipPlane {

@@ -86,7 +86,7 @@ TEST_P(Golden, MatchesReference) {
     const GoldenCase& c = GetParam();
     RenderOptions o;
     o.preset = c.preset;
-    o.mode = c.mode;
+    o.mode = renderModeFromString(c.mode);
     o.isoValues = c.iso;
     o.width = o.height = 128;
     o.azimuthDeg = c.azimuth;

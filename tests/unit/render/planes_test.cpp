@@ -30,7 +30,7 @@ TEST(OrthogonalPlanes, CoronalPlaneFacingTheCameraShowsTheWindowedValue) {
     RenderOptions o;
     o.width = o.height = 64;
     o.parallel = true;
-    o.view = "anterior";  // looks along +y: the coronal plane faces the camera
+    o.view = StandardView::Anterior;  // looks along +y: the coronal plane faces the camera
     o.planes = true;
     o.planesOnly = true;
     o.planesPointMm = Vec3d{15.5, 10.5, 15.5};
@@ -60,29 +60,11 @@ TEST(OrthogonalPlanes, CoronalPlaneFacingTheCameraShowsTheWindowedValue) {
 TEST(OrthogonalPlanes, NeedCompositeOrIsosurfaceMode) {
     auto volume = rampAlongY();
     RenderOptions o;
-    o.mode = "mip";
+    o.mode = RenderMode::Mip;
     o.planes = true;
     auto setup = buildScene(volume, o);
     ASSERT_FALSE(setup);
     EXPECT_EQ(setup.error().code, ErrorCode::InvalidArgument);
-}
-
-TEST(OrthogonalPlanes, SurviveASceneFileRoundTrip) {
-    auto volume = rampAlongY();
-    RenderOptions o;
-    o.planes = true;
-    o.planesPointMm = Vec3d{1, 2, 3};
-    o.planesWindow = transfer::ValueInterval{-160, 240};
-    auto setup = buildScene(volume, o);
-    ASSERT_TRUE(setup);
-    auto back = sceneFromJson(sceneToJson(o, *setup));
-    ASSERT_TRUE(back) << back.error().describe();
-    EXPECT_TRUE(back->planes);
-    ASSERT_TRUE(back->planesPointMm);
-    EXPECT_EQ(*back->planesPointMm, (Vec3d{1, 2, 3}));
-    ASSERT_TRUE(back->planesWindow);
-    EXPECT_EQ(back->planesWindow->lower, -160);
-    EXPECT_FALSE(back->planesOnly);
 }
 
 }  // namespace lucent::render

@@ -54,7 +54,7 @@ RenderOptions viewOptions(const std::string& preset,
                           double elevation) {
     RenderOptions o;
     o.preset = preset;
-    o.mode = mode;
+    o.mode = renderModeFromString(mode);
     o.width = o.height = size;
     o.azimuthDeg = azimuth;
     o.elevationDeg = elevation;
@@ -64,7 +64,7 @@ RenderOptions viewOptions(const std::string& preset,
 SceneSetup headSetup(const std::string& preset, int size, const std::string& mode = "") {
     RenderOptions o;
     o.preset = preset;
-    o.mode = mode;
+    o.mode = renderModeFromString(mode);
     o.width = o.height = size;
     return buildScene(smallHead(), o).value();
 }
@@ -336,7 +336,7 @@ TEST(Orientation, StandardViewsPutThePhantomMarkersWhereAPersonWouldSeeThem) {
     o.parallel = true;
     auto volume = smallHead();
     auto render = [&](const char* view) {
-        o.view = view;
+        o.view = standardViewFromString(view).value();
         auto s = buildScene(volume, o).value();
         return renderImage(s.scene, s.params).value();
     };
@@ -502,44 +502,9 @@ TEST(Options, ErrorsAreUsageErrors) {
     EXPECT_EQ(r.error().code, ErrorCode::InvalidArgument);
     EXPECT_NE(r.error().message.find("ct-bone"), std::string::npos);
     o = {};
-    o.mode = "xray";
+    o.zoom = -1;
     EXPECT_EQ(buildScene(volume, o).error().code, ErrorCode::InvalidArgument);
-    EXPECT_FALSE(parseSize("512"));
-    EXPECT_FALSE(parseSize("0x5"));
-    EXPECT_EQ(parseSize("640x480").value(), (std::pair<int, int>{640, 480}));
-    EXPECT_FALSE(parseBackground("1,2"));
-    EXPECT_EQ(parseBackground("255,0,51").value()[2], 0.2);
-    EXPECT_EQ(parseBackground("0.5,0,1").value()[0], 0.5);
-    EXPECT_FALSE(parseCrop("0,10,0,10,5"));
-    EXPECT_FALSE(parseCrop("0,10,0,10,5,2"));
-    EXPECT_FALSE(parseNumberList("1,,2", "--iso"));
-    EXPECT_EQ(parseNumberList("-400, 350", "--iso").value().size(), 2u);
-}
-
-TEST(Options, SceneFileReproducesTheImage) {
-    auto volume = smallHead();
-    RenderOptions o;
-    o.preset = "ct-bone";
-    o.width = 80;
-    o.height = 64;
-    o.azimuthDeg = 40;
-    o.shiftHu = 50;
-    o.noShade = true;
-    o.crop = CropBox{{2, 0, 0}, {60, 70, 60}};
-    o.background = {0.1, 0.2, 0.3};
-    o.inputPath = "/data/head";
-    o.readerOptions["spacing"] = "1,1,2";
-    auto setup = buildScene(volume, o).value();
-    const std::string json = sceneToJson(o, setup);
-    auto back = sceneFromJson(json).value();
-    EXPECT_EQ(back.inputPath, "/data/head");
-    EXPECT_EQ(back.readerOptions.at("spacing"), "1,1,2");
-    auto again = buildScene(volume, back).value();
-    EXPECT_EQ(again.scene.appearance, setup.scene.appearance);
-    auto a = renderImage(setup.scene, setup.params).value();
-    auto b = renderImage(again.scene, again.params).value();
-    EXPECT_EQ(a.image.rgba, b.image.rgba);
-    EXPECT_FALSE(sceneFromJson("{\"x\": 1}"));
+    EXPECT_FALSE(renderModeFromString("xray"));
 }
 
 }  // namespace

@@ -1,0 +1,337 @@
+// The scene file JSON: the one reader and writer (CLI and viewer).
+#include <lucent/core/text_file.h>
+#include <lucent/io/file_util.h>
+#include <lucent/scene/scene_file.h>
+
+#include <nlohmann/json.hpp>
+#include <optional>
+
+namespace lucent::scene {
+
+using nlohmann::json;
+using render::RenderOptions;
+
+namespace {
+
+json vec(const Vec3d& v) {
+    return json::array({v.x, v.y, v.z});
+}
+
+// Reads typed values, keeping the first error (each names its key).
+struct Reader {
+    std::filesystem::path source;
+    std::optional<Error> error;
+    void fail(const std::string& m) {
+        if (!error)
+            error = makeError(ErrorCode::InvalidFormat, m, source);
+    }
+    bool num(const json& j, const char* key, double& out) {
+        if (!j.contains(key))
+            return false;
+        if (!j[key].is_number()) {
+            fail(std::string("\"") + key + "\" must be a number");
+            return false;
+        }
+        out = j[key].get<double>();
+        return true;
+    }
+    bool vec3(const json& j, const char* key, Vec3d& out) {
+        if (!j.contains(key))
+            return false;
+        const json& v = j[key];
+        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+            !v[2].is_number()) {
+            fail(std::string("\"") + key + "\" must be a list of three numbers");
+            return false;
+        }
+        out = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+        return true;
+    }
+    void boolean(const json& j, const char* key, bool& out) {
+        if (!j.contains(key))
+            return;
+        if (!j[key].is_boolean())
+            return fail(std::string("\"") + key + "\" must be true or false");
+        out = j[key].get<bool>();
+    }
+    void string(const json& j, const char* key, std::string& out) {
+        if (!j.contains(key))
+            return;
+        if (!j[key].is_string())
+            return fail(std::string("\"") + key + "\" must be a string");
+        out = j[key].get<std::string>();
+    }
+};
+
+// A relative input path is relative to the scene file's folder; a scene of an older version
+// (relative to the working directory it was saved in) still loads when only that path exists.
+std::string resolveInputPath(const std::string& input, const std::filesystem::path& scene) {
+    if (input.empty() || std::filesystem::path(input).is_absolute() || scene.empty())
+        return input;
+    const std::filesystem::path besideScene = (scene.parent_path() / input).lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::exists(besideScene, ec) && std::filesystem::exists(input, ec))
+        return input;
+    return besideScene.string();
+}
+
+// ---- writing -------------------------------------------------------------------------------
+
+json inputJson(const SceneFile& file) {
+    json input;
+    // Absolute, so the scene renders from any working directory.
+    input["path"] = file.inputPath.empty()
+                        ? std::string()
+                        : std::filesystem::absolute(file.inputPath).lexically_normal().string();
+    input["options"] = io::readOptionsToMap(file.readOptions);
+    return input;
+}
+
+json cameraJson(const render::Camera& c) {
+    return {{"position", vec(c.position)}, {"focalPoint", vec(c.focalPoint)},
+            {"viewUp", vec(c.viewUp)},     {"viewAngle", c.viewAngleDeg},
+            {"parallel", c.parallel},      {"parallelScale", c.parallelScale}};
+}
+
+json qualityJson(const render::Scene& s, const render::RenderParams& params) {
+    return {{"sampleDistanceMm", s.quality.sampleDistanceMm},
+            {"interpolation",
+             s.quality.interpolation == Interpolation::Nearest ? "nearest" : "trilinear"},
+            {"jitter", s.quality.jitter},
+            {"earlyTermination", s.quality.earlyTerminationOpacity},
+            {"reference", params.reference}};
+}
+
+// Crop, clip planes, background and the planes in 3D.
+void writeGeometry(const render::Scene& s, json& j) {
+    if (s.crop) {
+        j["crop"] = {s.crop->lower.x, s.crop->upper.x, s.crop->lower.y,
+                     s.crop->upper.y, s.crop->lower.z, s.crop->upper.z};
+    }
+    if (!s.clipPlanes.empty()) {
+        json planes = json::array();
+        for (const auto& p : s.clipPlanes)
+            planes.push_back({{"point", vec(p.pointMm)}, {"normal", vec(p.normal)}});
+        j["clipPlanes"] = planes;
+    }
+    j["background"] = {s.background[0], s.background[1], s.background[2]};
+    j["transparent"] = s.transparentBackground;
+    if (s.planes) {
+        j["planes"] = {{"point", vec(s.planes->pointMm)},
+                       {"window", {s.planes->window.lower, s.planes->window.upper}},
+                       {"volume", s.planes->volume}};
+    }
+}
+
+// ---- reading -------------------------------------------------------------------------------
+
+void readInput(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("input") || !j["input"].is_object())
+        return;
+    const json& input = j["input"];
+    r.string(input, "path", file.inputPath);
+    file.inputPath = resolveInputPath(file.inputPath, r.source);
+    if (!input.contains("options") || !input["options"].is_object())
+        return;
+    std::map<std::string, std::string> options;
+    for (auto it = input["options"].begin(); it != input["options"].end(); ++it) {
+        if (it.value().is_string())
+            options[it.key()] = it.value().get<std::string>();
+    }
+    if (auto ok = io::applyReadOptionsMap(options, file.readOptions); !ok)
+        r.fail(ok.error().message);
+}
+
+void readModeAndSize(const json& j, Reader& r, RenderOptions& o) {
+    r.string(j, "preset", o.preset);
+    std::string mode;
+    r.string(j, "mode", mode);
+    if (!mode.empty()) {
+        o.mode = render::renderModeFromString(mode);
+        if (!o.mode)
+            r.fail("\"mode\" must be one of " + render::renderModeNames() + ", got '" + mode + "'");
+    }
+    if (j.contains("size")) {
+        const json& s = j["size"];
+        if (!s.is_array() || s.size() != 2 || !s[0].is_number_integer() ||
+            !s[1].is_number_integer() || s[0].get<std::int64_t>() < 1 ||
+            s[0].get<std::int64_t>() > 16384 || s[1].get<std::int64_t>() < 1 ||
+            s[1].get<std::int64_t>() > 16384) {
+            r.fail("\"size\" must be [width, height] with 1..16384 pixels per side");
+        } else {
+            o.width = s[0].get<int>();
+            o.height = s[1].get<int>();
+        }
+    }
+    if (j.contains("iso")) {
+        if (!j["iso"].is_array())
+            return r.fail("\"iso\" must be a list of numbers");
+        for (const auto& v : j["iso"]) {
+            if (!v.is_number())
+                return r.fail("\"iso\" must be a list of numbers");
+            o.isoValues.push_back(v.get<double>());
+        }
+    }
+}
+
+void readCamera(const json& j, Reader& r, RenderOptions& o) {
+    if (!j.contains("camera") || !j["camera"].is_object())
+        return;
+    const json& c = j["camera"];
+    render::Camera cam;
+    r.vec3(c, "position", cam.position);
+    r.vec3(c, "focalPoint", cam.focalPoint);
+    r.vec3(c, "viewUp", cam.viewUp);
+    r.num(c, "viewAngle", cam.viewAngleDeg);
+    r.boolean(c, "parallel", cam.parallel);
+    r.num(c, "parallelScale", cam.parallelScale);
+    if (!(length(cam.focalPoint - cam.position) > 0) ||
+        !(length(cross(cam.focalPoint - cam.position, cam.viewUp)) > 0)) {
+        r.fail("\"camera\" position, focal point and view-up are degenerate");
+    }
+    o.camera = cam;
+}
+
+void readQuality(const json& j, Reader& r, RenderOptions& o) {
+    if (!j.contains("quality") || !j["quality"].is_object())
+        return;
+    const json& q = j["quality"];
+    r.num(q, "sampleDistanceMm", o.sampleDistanceMm);
+    std::string interp = "trilinear";
+    r.string(q, "interpolation", interp);
+    if (interp != "trilinear" && interp != "nearest")
+        r.fail("\"interpolation\" must be trilinear or nearest");
+    o.interpolation = interp == "nearest" ? Interpolation::Nearest : Interpolation::Trilinear;
+    r.boolean(q, "jitter", o.jitter);
+    r.num(q, "earlyTermination", o.earlyTerminationOpacity);
+    r.boolean(q, "reference", o.reference);
+}
+
+void readCrop(const json& j, Reader& r, RenderOptions& o) {
+    if (!j.contains("crop"))
+        return;
+    const json& c = j["crop"];
+    if (!c.is_array() || c.size() != 6)
+        return r.fail("\"crop\" must be [x0, x1, y0, y1, z0, z1]");
+    render::CropBox box;
+    for (int a = 0; a < 3; ++a) {
+        if (!c[std::size_t(2 * a)].is_number_integer() ||
+            !c[std::size_t(2 * a + 1)].is_number_integer()) {
+            r.fail("\"crop\" must hold whole voxel indices");
+            break;
+        }
+        box.lower[a] = c[std::size_t(2 * a)].get<std::int64_t>();
+        box.upper[a] = c[std::size_t(2 * a + 1)].get<std::int64_t>();
+    }
+    o.crop = box;
+}
+
+void readClipAndBackground(const json& j, Reader& r, RenderOptions& o) {
+    if (j.contains("clipPlanes") && j["clipPlanes"].is_array()) {
+        for (const auto& p : j["clipPlanes"]) {
+            render::ClipPlane plane;
+            if (!p.is_object() || !r.vec3(p, "point", plane.pointMm) ||
+                !r.vec3(p, "normal", plane.normal)) {
+                r.fail("each clip plane needs \"point\" and \"normal\"");
+                break;
+            }
+            o.clipPlanes.push_back(plane);
+        }
+    }
+    if (j.contains("background")) {
+        Vec3d bg;
+        if (r.vec3(j, "background", bg))
+            o.background = {bg.x, bg.y, bg.z};
+    }
+    r.boolean(j, "transparent", o.transparent);
+}
+
+void readPlanes(const json& j, Reader& r, RenderOptions& o) {
+    if (!j.contains("planes"))
+        return;
+    const auto& p = j["planes"];
+    Vec3d point;
+    if (!p.is_object() || !r.vec3(p, "point", point) || !p.contains("window") ||
+        !p["window"].is_array() || p["window"].size() != 2 || !p["window"][0].is_number() ||
+        !p["window"][1].is_number()) {
+        return r.fail("\"planes\" needs \"point\" [x,y,z] and \"window\" [lower, upper]");
+    }
+    o.planes = true;
+    o.planesPointMm = point;
+    o.planesWindow =
+        transfer::ValueInterval{p["window"][0].get<double>(), p["window"][1].get<double>()};
+    o.planesOnly = p.contains("volume") && p["volume"].is_boolean() && !p["volume"].get<bool>();
+}
+
+}  // namespace
+
+std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) {
+    const render::Scene& s = setup.scene;
+    json j;
+    j["lucentScene"] = 1;
+    j["input"] = inputJson(file);
+    if (!setup.presetName.empty())
+        j["preset"] = setup.presetName;
+    j["size"] = {setup.params.width, setup.params.height};
+    j["mode"] = toString(s.mode);
+    if (!s.isosurfaces.empty()) {
+        json isos = json::array();
+        for (const auto& iso : s.isosurfaces) isos.push_back(iso.value);
+        j["iso"] = isos;
+    }
+    j["appearance"] = json::parse(transfer::appearanceToJson(s.appearance));
+    j["camera"] = cameraJson(s.camera);
+    j["quality"] = qualityJson(s, setup.params);
+    writeGeometry(s, j);
+    return j.dump(2) + "\n";
+}
+
+Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::path& source) {
+    LUCENT_TRY(checkJsonText(text, source));
+    const json j = json::parse(text.begin(), text.end(), nullptr, false);
+    if (j.is_discarded() || !j.is_object())
+        return makeError(ErrorCode::InvalidFormat, "not a JSON object", source);
+    if (!j.contains("lucentScene"))
+        return makeError(ErrorCode::InvalidFormat, "not a Lucent scene file (no \"lucentScene\")",
+                         source);
+    Reader r{source, {}};
+    SceneFile file;
+    RenderOptions& o = file.render;
+    readInput(j, r, file);
+    readModeAndSize(j, r, o);
+    if (j.contains("appearance")) {
+        LUCENT_ASSIGN_OR_RETURN(o.appearance,
+                                transfer::appearanceFromJson(j["appearance"].dump(), source));
+    }
+    readCamera(j, r, o);
+    readQuality(j, r, o);
+    readCrop(j, r, o);
+    readClipAndBackground(j, r, o);
+    readPlanes(j, r, o);
+    if (r.error)
+        return *r.error;
+    return file;
+}
+
+Result<SceneFile> loadSceneFile(const std::filesystem::path& path) {
+    LUCENT_ASSIGN_OR_RETURN(const std::string text, readTextFile(path, "scene file"));
+    return sceneFromJson(text, path);
+}
+
+Result<void> saveSceneFile(const std::filesystem::path& path,
+                           const SceneFile& file,
+                           const render::SceneSetup& setup) {
+    const std::string text = sceneToJson(file, setup);
+    return io::writeFileAtomically(path, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+bool sameRecordedReadOptions(const io::ReadOptions& a, const io::ReadOptions& b) {
+    return io::readOptionsToMap(a) == io::readOptionsToMap(b);
+}
+
+void applyRecordedReadOptions(const io::ReadOptions& from, io::ReadOptions& into) {
+    // The map holds only valid values, written by readOptionsToMap: applying it cannot fail.
+    (void)io::applyReadOptionsMap(io::readOptionsToMap(from), into);
+}
+
+}  // namespace lucent::scene
