@@ -204,9 +204,9 @@ Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneF
     return shared;
 }
 
-void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
-    addInputOptions(cmd, c.input);
-    cmd.get_option("INPUT")->required(false);
+namespace {
+
+void addAppearanceFlags(CLI::App& cmd, RenderCli& c) {
     cmd.add_option("--preset", c.preset,
                    "Appearance preset (see `lucent presets`; default: picked from the modality)");
     cmd.add_option(
@@ -219,6 +219,9 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     cmd.add_option(
         "--iso", c.iso,
         "Isosurface values HU[,HU...]; the highest is opaque, lower ones half transparent");
+}
+
+void addCameraFlags(CLI::App& cmd, RenderCli& c) {
     cmd.add_option("--size", c.size, "Image size WxH, 1..16384 pixels per side")
         ->default_val("512x512");
     cmd.add_option("--view", c.view, "anterior|posterior|left|right|superior|inferior")
@@ -236,6 +239,10 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     cmd.add_option("--view-angle", c.viewAngle, "Perspective vertical view angle in degrees")
         ->default_val(30);
     cmd.add_flag("--parallel", c.parallel, "Parallel (orthographic) projection");
+}
+
+// Quality, shading, crop and clipping, background, planes, --scene and --reference.
+void addQualityAndGeometryFlags(CLI::App& cmd, RenderCli& c) {
     cmd.add_option(
         "--sample-distance", c.sampleDistance,
         "Ray step in mm, > 0 (default: half the smallest spacing); refused when a ray would "
@@ -270,6 +277,16 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
                    "override it");
     cmd.add_flag("--reference", c.reference,
                  "Reference quality: double precision, 1/8 step, no jitter (slow)");
+}
+
+}  // namespace
+
+void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
+    addInputOptions(cmd, c.input);
+    cmd.get_option("INPUT")->required(false);
+    addAppearanceFlags(cmd, c);
+    addCameraFlags(cmd, c);
+    addQualityAndGeometryFlags(cmd, c);
     if (withOutput) {
         cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")
             ->required();

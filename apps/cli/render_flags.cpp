@@ -138,6 +138,9 @@ Result<void> checkRenderFlags(const render::RenderOptions& o) {
     LUCENT_TRY(checkNonNegative(o.diffuse, "--diffuse"));
     LUCENT_TRY(checkNonNegative(o.specular, "--specular"));
     LUCENT_TRY(checkNonNegative(o.specularPower, "--specular-power"));
+    // The library refuses a preset's default mode here too, without naming the flags.
+    if (o.planes && o.mode && !render::modeDrawsPlanes(*o.mode))
+        return usage("--planes works with the composite and isosurface modes");
     return {};
 }
 

@@ -22,8 +22,8 @@ Result<std::array<double, 3>> parseBackground(std::string_view text);
 Result<render::CropBox> parseCrop(std::string_view text);  // "x0,x1,y0,y1,z0,z1"
 // "px,py,pz,nx,ny,nz": a point and the normal of the kept side, world mm.
 Result<render::ClipPlane> parseClipPlane(std::string_view text);
-Result<render::RenderMode> parseMode(std::string_view text);     // --mode
-Result<render::StandardView> parseView(std::string_view text);   // --view
+Result<render::RenderMode> parseMode(std::string_view text);    // --mode
+Result<render::StandardView> parseView(std::string_view text);  // --view
 
 // The camera, shading and shift values of `options`, each refused with its flag's name (the
 // library refuses them too, without naming flags).

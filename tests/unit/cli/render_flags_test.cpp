@@ -1,7 +1,7 @@
 // The command-line forms of `lucent render`'s values, parsed in the CLI (apps/cli/render_flags.h).
-#include <gtest/gtest.h>
-
 #include "render_flags.h"
+
+#include <gtest/gtest.h>
 
 namespace lucent::cli {
 namespace {
