@@ -1,11 +1,11 @@
-// Private to the render module: a conservative SIMD visibility filter for the composite
-// kernel. For 8 consecutive samples of a ray it computes the trilinear value (AVX2 gathers; one
-// 32-bit gather fetches two x-neighbours of 16-bit voxels) and looks up whether the lookup
-// table could give any of them a non-zero opacity. Samples it rejects are exactly those the
-// scalar kernel would find invisible (the per-entry flags are dilated by two entries either
-// side, which covers the rounding differences between the two value computations many times
-// over), so the scalar kernel still defines every pixel: the image is byte-identical with the
-// filter on or off (RenderParams::simd), and only invisible samples get cheaper.
+// Private to the render module: the SIMD visibility filter of the composite kernel and the
+// trilinear values of the projection kernels. For 8 consecutive samples of a ray it computes
+// the trilinear value (AVX2 gathers; one 32-bit gather fetches two x-neighbours of 16-bit
+// voxels) and whether the lookup table could give any of them a non-zero opacity. The flags
+// are dilated by two entries either side, which covers the rounding differences between the
+// SIMD and scalar values many times over, so the filter rejects only samples the scalar kernel
+// finds invisible too. The values themselves differ from the scalar sampler's by float
+// rounding, so images with RenderParams::simd on and off may differ by a level or two.
 #pragma once
 
 #include <immintrin.h>
@@ -16,48 +16,10 @@
 #include <type_traits>
 #include <vector>
 
+#include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
 
 namespace lucent::render {
-
-// Per frame: which lookup-table entries are (near) visible.
-struct VisibilityFlags {
-    float lower = 0, invBin = 1, last = 0;
-    std::vector<std::int32_t> flags;  // entry i: any opacity > 0 in entries i-2 .. i+3
-    // The same as at most kMaxIntervals runs of flagged table positions [lo, hi) (compared
-    // instead of gathered); intervalCount = 0 when there are more runs.
-    static constexpr int kMaxIntervals = 4;
-    int intervalCount = 0;
-    float intervalLo[kMaxIntervals] = {}, intervalHi[kMaxIntervals] = {};
-
-    // Fills the intervals from the flags.
-    void buildIntervals() {
-        intervalCount = 0;
-        const auto count = static_cast<std::int64_t>(flags.size());
-        for (std::int64_t i = 0; i < count;) {
-            if (!flags[std::size_t(i)]) {
-                ++i;
-                continue;
-            }
-            std::int64_t j = i;
-            while (j < count && flags[std::size_t(j)]) ++j;
-            if (intervalCount == kMaxIntervals) {
-                intervalCount = 0;
-                return;
-            }
-            // Positions t in [i, j) read flagged entries; the ends get the whole table beyond.
-            intervalLo[intervalCount] = i == 0 ? -1e30f : float(i);
-            intervalHi[intervalCount] = j >= count - 1 ? 1e30f : float(j);
-            ++intervalCount;
-            i = j;
-        }
-        if (intervalCount == 0) {  // nothing visible: one empty interval
-            intervalLo[0] = 1e30f;
-            intervalHi[0] = -1e30f;
-            intervalCount = 1;
-        }
-    }
-};
 
 template <class T>
 constexpr bool kSimdFilterVoxel =
