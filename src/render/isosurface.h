@@ -3,6 +3,8 @@
 // front to back (each shaded at its own gradient).
 #pragma once
 
+#include <lucent/render/renderer.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +24,8 @@ public:
 
     void run(PixelOut& out, std::int64_t& samples) {
         const auto& prep = m_.prep;
+        // Each iso value is crossed at most once per step, so hits[] never overflows.
+        LUCENT_CHECK(prep.isos.size() <= std::size_t(kMaxIsoSurfaces));
         const Real term = Real(prep.termination);
         Real prevS = 0;
         Real prevV = m_.value(c_.o);
@@ -89,7 +93,7 @@ private:
     int crossings(Real prevS, Real prevV, Real s, Real v) {
         const auto& isos = m_.prep.isos;
         int nHits = 0;
-        for (std::size_t k = 0; k < isos.size() && nHits < 8; ++k) {
+        for (std::size_t k = 0; k < isos.size(); ++k) {
             const Real iso = Real(isos[k].value);
             if ((prevV < iso) != (v < iso)) {
                 Real sHit;
@@ -145,7 +149,7 @@ private:
 
     const March& m_;
     const RaySegment<Real>& c_;
-    Hit hits_[8];
+    Hit hits_[kMaxIsoSurfaces];
     Real r_ = 0, g_ = 0, b_ = 0, alpha_ = 0;
     std::int64_t n_ = 0;
 };

@@ -39,7 +39,7 @@ struct Prepared {
     bool gradientOpacity = false;
     double opacityExponent = 1;  // step / referenceStep
     transfer::ValueInterval window{0, 1};
-    std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value
+    std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value, at most kMaxIsoSurfaces
     std::vector<std::array<double, 3>> isoLinear;
 
     const AppearanceTables* tables = nullptr;

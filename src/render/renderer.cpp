@@ -124,6 +124,12 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
         scene.appearance.isosurfaces.empty()) {
         return bad("isosurface mode needs at least one iso value");
     }
+    const std::size_t isoCount =
+        scene.isosurfaces.empty() ? scene.appearance.isosurfaces.size() : scene.isosurfaces.size();
+    if (isoCount > std::size_t(kMaxIsoSurfaces)) {
+        return bad(std::to_string(isoCount) + " iso values; the limit is " +
+                   std::to_string(kMaxIsoSurfaces));
+    }
     if (scene.appearance.relativeToRange) {
         return bad(
             "the appearance is in fractions of the value range: call resolvedFor(volume range) "

@@ -38,6 +38,10 @@ double effectiveSampleDistanceMm(const Scene& scene, const RenderParams& params)
 // distance; a render asking for more is refused (InvalidArgument) before any work is done.
 inline constexpr std::int64_t kMaxSamplesPerRay = 100000;
 
+// The most iso values a scene may have (Scene::isosurfaces, or the appearance's when that is
+// empty); a render with more is refused (InvalidArgument).
+inline constexpr int kMaxIsoSurfaces = 64;
+
 // A renderer that keeps the min/max brick grid of the last volume across frames (the
 // viewer and turntables render many frames of one volume) and, for 16-bit volumes, a copy of
 // the voxels in bricks that the SIMD kernels read faster (1.67x the voxels' memory, built on
