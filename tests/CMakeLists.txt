@@ -25,6 +25,11 @@ foreach(dir ${module_dirs})
   if(module STREQUAL "io")
     target_link_libraries(lucent_io_tests PRIVATE GIF::GIF)  # decodes the GIF writer's output
   endif()
+  if(module STREQUAL "render")
+    # The SIMD conformance tests include the module's private kernels, with its SIMD flags.
+    target_include_directories(lucent_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(lucent_render_tests PRIVATE lucent_simd)
+  endif()
   if(module STREQUAL "io" OR module STREQUAL "cli")
     target_link_libraries(lucent_${module}_tests PRIVATE ZLIB::ZLIB)  # gzip fixtures
   endif()

@@ -120,49 +120,8 @@ public:
         }
     }
 
-private:
-    static __m256 toFloat(__m256i v) { return _mm256_cvtepi32_ps(v); }
-    // The low and high 16-bit halves of 32-bit lanes, widened.
-    static __m256 low16(__m256i v) {
-        if constexpr (std::is_same_v<T, std::int16_t>)
-            return toFloat(_mm256_srai_epi32(_mm256_slli_epi32(v, 16), 16));
-        return toFloat(_mm256_and_si256(v, _mm256_set1_epi32(0xFFFF)));
-    }
-    static __m256 high16(__m256i v) {
-        if constexpr (std::is_same_v<T, std::int16_t>)
-            return toFloat(_mm256_srai_epi32(v, 16));
-        return toFloat(_mm256_srli_epi32(v, 16));
-    }
-
-    // Voxels x = i, i + 1 of the row at base + offset.
-    void pairRow(__m256i base, int offset, __m256& v0, __m256& v1) const {
-        const __m256i w =
-            _mm256_i32gather_epi32(reinterpret_cast<const int*>(data_),
-                                   _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
-        v0 = low16(w);
-        v1 = high16(w);
-    }
-
-    // Voxels x = i - 1 .. i + 2 of the row at base + offset (e[0..3]).
-    void quadRow(__m256i base, int offset, __m256 e[4]) const {
-        const __m256i index = _mm256_add_epi32(base, _mm256_set1_epi32(offset - 1));
-        const auto* p = reinterpret_cast<const long long*>(data_);
-        const __m256i lo = _mm256_i32gather_epi64(p, _mm256_castsi256_si128(index), 2);
-        const __m256i hi = _mm256_i32gather_epi64(p, _mm256_extracti128_si256(index, 1), 2);
-        // Each 64-bit lane holds two 32-bit pairs (x-1, x) and (x+1, x+2): sort them into a
-        // vector of first pairs and one of second pairs, lanes 0..7.
-        const __m256i order = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
-        const __m256i a = _mm256_permutevar8x32_epi32(lo, order),
-                      b = _mm256_permutevar8x32_epi32(hi, order);
-        const __m256i first = _mm256_permute2x128_si256(a, b, 0x20),
-                      second = _mm256_permute2x128_si256(a, b, 0x31);
-        e[0] = low16(first);
-        e[1] = high16(first);
-        e[2] = low16(second);
-        e[3] = high16(second);
-    }
-
-    // Central differences at the eight corners, weighted as the trilinear value (times 2).
+    // Central differences at the eight corners, weighted as the trilinear value (times 2): the
+    // scalar gradientIndexShared (public for the conformance tests).
     void gradientIndex(const SimdLanes& l, Lanes3& gi) const {
         const int sy = sy_, sz = sz_;
         __m256 core[2][2][4];  // [dz][dy][x - i + 1]
@@ -207,6 +166,48 @@ private:
                                  _mm256_set1_ps(0.5f));
         };
         gi = {alongYz(gx), alongYz(gy), alongYz(gz)};
+    }
+
+private:
+    static __m256 toFloat(__m256i v) { return _mm256_cvtepi32_ps(v); }
+    // The low and high 16-bit halves of 32-bit lanes, widened.
+    static __m256 low16(__m256i v) {
+        if constexpr (std::is_same_v<T, std::int16_t>)
+            return toFloat(_mm256_srai_epi32(_mm256_slli_epi32(v, 16), 16));
+        return toFloat(_mm256_and_si256(v, _mm256_set1_epi32(0xFFFF)));
+    }
+    static __m256 high16(__m256i v) {
+        if constexpr (std::is_same_v<T, std::int16_t>)
+            return toFloat(_mm256_srai_epi32(v, 16));
+        return toFloat(_mm256_srli_epi32(v, 16));
+    }
+
+    // Voxels x = i, i + 1 of the row at base + offset.
+    void pairRow(__m256i base, int offset, __m256& v0, __m256& v1) const {
+        const __m256i w =
+            _mm256_i32gather_epi32(reinterpret_cast<const int*>(data_),
+                                   _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
+        v0 = low16(w);
+        v1 = high16(w);
+    }
+
+    // Voxels x = i - 1 .. i + 2 of the row at base + offset (e[0..3]).
+    void quadRow(__m256i base, int offset, __m256 e[4]) const {
+        const __m256i index = _mm256_add_epi32(base, _mm256_set1_epi32(offset - 1));
+        const auto* p = reinterpret_cast<const long long*>(data_);
+        const __m256i lo = _mm256_i32gather_epi64(p, _mm256_castsi256_si128(index), 2);
+        const __m256i hi = _mm256_i32gather_epi64(p, _mm256_extracti128_si256(index, 1), 2);
+        // Each 64-bit lane holds two 32-bit pairs (x-1, x) and (x+1, x+2): sort them into a
+        // vector of first pairs and one of second pairs, lanes 0..7.
+        const __m256i order = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+        const __m256i a = _mm256_permutevar8x32_epi32(lo, order),
+                      b = _mm256_permutevar8x32_epi32(hi, order);
+        const __m256i first = _mm256_permute2x128_si256(a, b, 0x20),
+                      second = _mm256_permute2x128_si256(a, b, 0x31);
+        e[0] = low16(first);
+        e[1] = high16(first);
+        e[2] = low16(second);
+        e[3] = high16(second);
     }
 
     // The scalar shadeWith: two-sided Blinn-Phong with a headlight, faded in with |gradient|.
