@@ -51,24 +51,40 @@ public:
              const std::int64_t lo[3],
              const std::int64_t hi[3],
              double tFrom,
-             double tTo)
-        : x_(axis(ray, level, lo, hi, tFrom, 0)),
-          y_(axis(ray, level, lo, hi, tFrom, 1)),
-          z_(axis(ray, level, lo, hi, tFrom, 2)),
-          tNext_{x_.next(), y_.next(), z_.next()},
-          strideY_(y_.step * n[0]),
-          strideZ_(z_.step * n[0] * n[1]),
-          cell_(x_.b + n[0] * (y_.b + n[1] * z_.b)),
-          tEnter_(tFrom),
-          tTo_(tTo) {}
+             double tTo) {
+        start(ray, level, n, lo, hi, tFrom, tTo);
+    }
+
+    // (Re)starts the walk. Fields are set one by one and no array is indexed by a variable:
+    // the compiler then keeps the walk's state in registers (docs/PERFORMANCE.md, "Kernel
+    // notes").
+    [[gnu::always_inline]] void start(const WalkRay& ray,
+                                      const WalkLevel& level,
+                                      const std::int64_t n[3],
+                                      const std::int64_t lo[3],
+                                      const std::int64_t hi[3],
+                                      double tFrom,
+                                      double tTo) {
+        x_.set(ray, level, lo, hi, tFrom, 0);
+        y_.set(ray, level, lo, hi, tFrom, 1);
+        z_.set(ray, level, lo, hi, tFrom, 2);
+        t0_ = x_.next();
+        t1_ = y_.next();
+        t2_ = z_.next();
+        strideY_ = y_.step * n[0];
+        strideZ_ = z_.step * n[0] * n[1];
+        cell_ = x_.b + n[0] * (y_.b + n[1] * z_.b);
+        tEnter_ = tFrom;
+        tTo_ = tTo;
+        done_ = false;
+    }
 
     // The next cell crossed; false once the walk has passed tTo.
     [[gnu::always_inline]] bool next(WalkSegment& s) {
         if (done_)
             return false;
-        const double t0 = tNext_[0], t1 = tNext_[1], t2 = tNext_[2];
-        const int a = t0 <= t1 ? (t0 <= t2 ? 0 : 2) : (t1 <= t2 ? 1 : 2);
-        const double tCross = a == 0 ? t0 : a == 1 ? t1 : t2;
+        const int a = t0_ <= t1_ ? (t0_ <= t2_ ? 0 : 2) : (t1_ <= t2_ ? 1 : 2);
+        const double tCross = a == 0 ? t0_ : a == 1 ? t1_ : t2_;
         const double tExit = std::min(tCross, tTo_);
         s.cell = cell_;
         s.coords[0] = x_.b;
@@ -81,20 +97,18 @@ public:
             return true;
         }
         tEnter_ = tExit;
-        // Each axis keeps its state in its own members (not arrays indexed by the axis): the
-        // step chain stays in registers (docs/PERFORMANCE.md, "Kernel notes").
         if (a == 0) {
             x_.b += x_.step;
             cell_ += x_.step;
-            tNext_[0] = x_.next();
+            t0_ = x_.next();
         } else if (a == 1) {
             y_.b += y_.step;
             cell_ += strideY_;
-            tNext_[1] = y_.next();
+            t1_ = y_.next();
         } else {
             z_.b += z_.step;
             cell_ += strideZ_;
-            tNext_[2] = z_.next();
+            t2_ = z_.next();
         }
         return true;
     }
@@ -111,29 +125,26 @@ private:
                 return std::numeric_limits<double>::infinity();
             return (double(b + side) * edge - o) * invD;
         }
+        [[gnu::always_inline]] void set(const WalkRay& ray,
+                                        const WalkLevel& level,
+                                        const std::int64_t lo[3],
+                                        const std::int64_t hi[3],
+                                        double tFrom,
+                                        int a) {
+            const double p = ray.o[a] + ray.d[a] * tFrom;
+            b = std::clamp<std::int64_t>(
+                static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
+            step = ray.d[a] > 0 ? 1 : -1;
+            last = ray.d[a] > 0 ? hi[a] : ray.d[a] < 0 ? lo[a] : b;
+            edge = level.edge[a];
+            o = ray.o[a];
+            invD = ray.invD[a];
+            side = ray.d[a] > 0 ? 1 : 0;
+        }
     };
 
-    static Axis axis(const WalkRay& ray,
-                     const WalkLevel& level,
-                     const std::int64_t lo[3],
-                     const std::int64_t hi[3],
-                     double tFrom,
-                     int a) {
-        const double p = ray.o[a] + ray.d[a] * tFrom;
-        Axis x;
-        x.b = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(p * level.invEdge[a])),
-                                       lo[a], hi[a]);
-        x.step = ray.d[a] > 0 ? 1 : -1;
-        x.last = ray.d[a] > 0 ? hi[a] : ray.d[a] < 0 ? lo[a] : x.b;
-        x.edge = level.edge[a];
-        x.o = ray.o[a];
-        x.invD = ray.invD[a];
-        x.side = ray.d[a] > 0 ? 1 : 0;
-        return x;
-    }
-
     Axis x_, y_, z_;
-    double tNext_[3] = {};
+    double t0_ = 0, t1_ = 0, t2_ = 0;  // the next crossing per axis
     std::int64_t strideY_ = 0, strideZ_ = 0, cell_ = 0;
     double tEnter_ = 0, tTo_ = 0;
     bool done_ = false;
@@ -155,12 +166,14 @@ public:
               SkipMacro skipMacro)
         : ray_(ray),
           brickLevel_(brickLevel),
-          n_{brickDims.x, brickDims.y, brickDims.z},
+          nx_(brickDims.x),
+          ny_(brickDims.y),
+          nz_(brickDims.z),
           macro_(macro),
           skipMacro_(skipMacro) {
         const std::int64_t mn[3] = {macroDims.x, macroDims.y, macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
-        macroWalk_ = CellWalk(ray, macroLevel, mn, zero, mhi, 0.0, tTo);
+        macroWalk_.start(ray, macroLevel, mn, zero, mhi, 0.0, tTo);
     }
 
     // The next brick crossed; false at the end of the ray.
@@ -173,12 +186,14 @@ public:
                 if (!macroWalk_.next(m))
                     return false;
             } while (skipMacro_(m.cell));
-            std::int64_t lo[3], hi[3];
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = m.coords[a] * macro_;
-                hi[a] = std::min(n_[a] - 1, lo[a] + macro_ - 1);
-            }
-            brickWalk_ = CellWalk(ray_, brickLevel_, n_, lo, hi, m.tIn, m.tOut);
+            // The bricks of coarse cell m.
+            const std::int64_t lo[3] = {m.coords[0] * macro_, m.coords[1] * macro_,
+                                        m.coords[2] * macro_};
+            const std::int64_t hi[3] = {std::min(nx_ - 1, lo[0] + macro_ - 1),
+                                        std::min(ny_ - 1, lo[1] + macro_ - 1),
+                                        std::min(nz_ - 1, lo[2] + macro_ - 1)};
+            const std::int64_t n[3] = {nx_, ny_, nz_};
+            brickWalk_.start(ray_, brickLevel_, n, lo, hi, m.tIn, m.tOut);
             inMacro_ = true;
         }
     }
@@ -186,7 +201,7 @@ public:
 private:
     const WalkRay& ray_;
     const WalkLevel& brickLevel_;
-    std::int64_t n_[3];
+    std::int64_t nx_, ny_, nz_;
     std::int64_t macro_;
     SkipMacro skipMacro_;
     CellWalk macroWalk_, brickWalk_;

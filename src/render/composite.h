@@ -56,8 +56,9 @@ private:
         return transmittance_ > opaque_;
     }
 
-    // One sample: classify, gradient opacity and shading, blend. False once opaque.
-    [[gnu::always_inline]] bool evaluate(std::int64_t i) {
+    // One sample: classify, gradient opacity and shading, blend. False once opaque. (Not
+    // forced inline: in the SIMD loop it is the rare path, for lanes the shader declines.)
+    bool evaluate(std::int64_t i) {
         const auto& prep = m_.prep;
         const V3 p = m_.at(c_, m_.sLattice(c_, i));
         const Real v = m_.value(p);
@@ -96,7 +97,8 @@ private:
 
     // 8 samples at a time through the visibility filter; only the lanes it keeps are shaded
     // (by the SIMD shader, or one by one where it declines), in ray order.
-    bool simdRange(std::int64_t i0, std::int64_t i1) requires March::kFilter {
+    [[gnu::always_inline]] bool simdRange(std::int64_t i0,
+                                          std::int64_t i1) requires March::kFilter {
         const auto& filter = *m_.filter;
         const auto& shader = m_.shader;
         const float o[3] = {c_.o.x, c_.o.y, c_.o.z}, d[3] = {c_.d.x, c_.d.y, c_.d.z};

@@ -86,7 +86,8 @@ private:
     }
 
     // The extreme 8 values at a time (AVX2); the same per sample whatever the range.
-    void simdRange(std::int64_t i0, std::int64_t i1) requires March::kFilter {
+    [[gnu::always_inline]] void simdRange(std::int64_t i0,
+                                          std::int64_t i1) requires March::kFilter {
         const float o[3] = {c_.o.x, c_.o.y, c_.o.z}, d[3] = {c_.d.x, c_.d.y, c_.d.z};
         // Lanes past the range's end hold the neutral value.
         const __m256 neutral = _mm256_set1_ps(isMax_ ? -std::numeric_limits<float>::infinity()

@@ -187,5 +187,7 @@ TEST(SimdConformance, RealCt) {
 }  // namespace lucent::render
 
 #else
-TEST(SimdConformance, NoAvx2) { GTEST_SKIP() << "built without AVX2/FMA: no SIMD kernels"; }
+TEST(SimdConformance, NoAvx2) {
+    GTEST_SKIP() << "built without AVX2/FMA: no SIMD kernels";
+}
 #endif
