@@ -83,10 +83,12 @@ private:
 
     // Samples i0 .. i1-1; false once opaque.
     [[gnu::always_inline]] bool range(std::int64_t i0, std::int64_t i1) {
+#if defined(__AVX2__) && defined(__FMA__)
         if constexpr (March::kFilter) {
             if (m_.filter)
                 return simdRange(i0, i1);
         }
+#endif
         for (std::int64_t i = i0; i < i1; ++i) {
             ++n_;
             if (!evaluate(i))
@@ -95,6 +97,7 @@ private:
         return true;
     }
 
+#if defined(__AVX2__) && defined(__FMA__)
     // 8 samples at a time through the visibility filter; only the lanes it keeps are shaded
     // (by the SIMD shader, or one by one where it declines), in ray order.
     [[gnu::always_inline]] bool simdRange(std::int64_t i0,
@@ -139,6 +142,7 @@ private:
         }
         return true;
     }
+#endif
 
     const March& m_;
     const RaySegment<Real>& c_;

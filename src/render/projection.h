@@ -67,12 +67,14 @@ private:
     Real sign() const { return isMax_ ? Real(1) : Real(-1); }
 
     [[gnu::always_inline]] bool range(std::int64_t i0, std::int64_t i1) {
+#if defined(__AVX2__) && defined(__FMA__)
         if constexpr (March::kFilter) {
             if (m_.filter && (isMax_ || isMin_)) {
                 simdRange(i0, i1);
                 return true;
             }
         }
+#endif
         for (std::int64_t i = i0; i < i1; ++i) {
             const Real v = m_.value(m_.at(c_, m_.sLattice(c_, i)));
             ++n_;
@@ -85,6 +87,7 @@ private:
         return true;
     }
 
+#if defined(__AVX2__) && defined(__FMA__)
     // The extreme 8 values at a time (AVX2); the same per sample whatever the range.
     [[gnu::always_inline]] void simdRange(std::int64_t i0,
                                           std::int64_t i1) requires March::kFilter {
@@ -109,6 +112,7 @@ private:
         _mm256_store_ps(e, extreme);
         for (float x : e) best_ = isMax_ ? std::max(best_, x) : std::min(best_, x);
     }
+#endif
 
     // The most promising brick first: one walk records the bricks along the ray with their
     // bounds (maximum for MIP, minimum for MinIP); the most extreme brick is sampled first,

@@ -8,7 +8,6 @@
 // rounding, so images with RenderParams::simd on and off may differ by a level or two.
 #pragma once
 
-#include <immintrin.h>
 #include <lucent/core/math.h>
 
 #include <algorithm>
@@ -26,6 +25,8 @@ constexpr bool kSimdFilterVoxel =
     std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
 
 #if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+
 constexpr bool kHaveSimdFilter = true;
 
 // Eight consecutive samples of a ray: clamped index positions, the trilinear cell (linear
@@ -179,7 +180,10 @@ private:
     __m256i brickStep_[3] = {}, firstStored_ = {};
 };
 #else
+// Without AVX2 and FMA the kernels are the scalar ones (RayMarch::kFilter is false).
 constexpr bool kHaveSimdFilter = false;
+template <class T>
+class SimdFilter;
 #endif
 
 }  // namespace lucent::render

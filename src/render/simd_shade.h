@@ -9,8 +9,6 @@
 
 #include "render/simd_filter.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
-
 namespace lucent::render {
 
 // What the shader needs per frame: the classifier's tables and the lighting.
@@ -24,6 +22,8 @@ struct SimdShading {
     const float* specularTable = nullptr;  // ndl^power at i / specularTableSize, + 1 entry
     int specularTableSize = 1;
 };
+
+#if defined(__AVX2__) && defined(__FMA__)
 
 // rgba[c][lane]: linear colour after shading (c = 0..2) and the table opacity (c = 3).
 using SimdRgba = float[4][8];
@@ -263,6 +263,9 @@ private:
     __m256 limit_[3];
 };
 
-}  // namespace lucent::render
-
+#else
+template <class T>
+class SimdShader;
 #endif
+
+}  // namespace lucent::render
