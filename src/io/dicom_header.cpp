@@ -217,7 +217,7 @@ void readGeometry(const gdcm::DataSet& ds, FileHeader& h) {
     }
 }
 
-Result<FileHeader> readHeaderImpl(const Source& source) {
+Result<FileHeader> readHeaderImpl(const Source& source, std::uint64_t maxBytes) {
     std::uint64_t size = 0;
     if (source.memory) {
         size = source.memory->size();
@@ -227,7 +227,7 @@ Result<FileHeader> readHeaderImpl(const Source& source) {
         if (ec)
             return makeError(ErrorCode::Io, "cannot read: " + ec.message(), source.path);
     }
-    auto structure = validateStructure(source, size);
+    auto structure = validateStructure(source, size, maxBytes);
     if (!structure)
         return std::move(structure).error();
     if (structure->mediaStorageSopClass == "1.2.840.10008.1.3.10") {
@@ -361,10 +361,10 @@ std::vector<std::pair<std::string, std::string>> readPatientFields(const Source&
     return out;
 }
 
-Result<FileHeader> readHeader(const Source& source) {
+Result<FileHeader> readHeader(const Source& source, std::uint64_t maxBytes) {
     quietGdcm();
     try {
-        return readHeaderImpl(source);
+        return readHeaderImpl(source, maxBytes);
     } catch (const std::bad_alloc&) {
         throw;
     } catch (const std::exception& e) {

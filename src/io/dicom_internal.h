@@ -88,15 +88,19 @@ struct Structure {
 };
 
 // Walks every element, item and pixel-data fragment and checks each lies inside the file
-// (size bytes), so that GDCM never reads past the end (its asserts would abort).
-Result<Structure> validateStructure(const Source& source, std::uint64_t size);
+// (size bytes), so that GDCM never reads past the end (its asserts would abort). A deflated
+// data set is inflated for the walk, refused (TooLarge) beyond maxBytes (the memory limit:
+// GDCM inflates all of it again to read the pixels).
+Result<Structure> validateStructure(const Source& source,
+                                    std::uint64_t size,
+                                    std::uint64_t maxBytes);
 
 // PatientName, PatientID, birth date, sex, age, study date, accession number, institution and
 // referring physician, as (keyword, value) pairs; only for `--show-phi`.
 std::vector<std::pair<std::string, std::string>> readPatientFields(const Source& source);
 
-// Reads the header only (stops before PixelData).
-Result<FileHeader> readHeader(const Source& source);
+// Reads the header only (stops before PixelData); maxBytes bounds a deflated data set.
+Result<FileHeader> readHeader(const Source& source, std::uint64_t maxBytes);
 
 // The storage type and value mapping of one series.
 struct PixelPlan {

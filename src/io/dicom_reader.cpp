@@ -79,7 +79,7 @@ Result<ScanResult> scanDirectory(const fs::path& dir,
                 return;
             const fs::path& p = paths[std::size_t(i)];
             if (isDicomFile(p))
-                headers[std::size_t(i)] = dicom::readHeader({p, nullptr});
+                headers[std::size_t(i)] = dicom::readHeader({p, nullptr}, options.maxBytes);
             const std::int64_t n = ++looked;
             if (progress) {
                 std::lock_guard lock(progressMutex);
@@ -779,7 +779,7 @@ Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& option
                          "not a DICOM file (no DICM preamble and no data set at the start)",
                          source.path);
     }
-    auto hR = dicom::readHeader(source);
+    auto hR = dicom::readHeader(source, options.maxBytes);
     if (!hR)
         return std::move(hR).error();
     const FileHeader& h = *hR;
@@ -837,7 +837,7 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
 Result<Volume> readSeriesOfFile(const fs::path& path, const ReadOptions& options) {
     if (!isDicomFile(path))
         return readSingle({path, nullptr}, options);  // its error message
-    auto hR = dicom::readHeader({path, nullptr});
+    auto hR = dicom::readHeader({path, nullptr}, options.maxBytes);
     if (!hR || hR->frames > 1 || !hR->hasPixelData || hR->seriesUid.empty())
         return readSingle({path, nullptr}, options);
     const ProgressFn cancelOnly = [&options](double) {

@@ -3,7 +3,7 @@
 // keeps its assert()s, and those abort the process on truncated or inconsistent streams, so
 // such files are refused here with a clear error instead.
 #include <gdcmTransferSyntax.h>
-#include <zlib.h>
+#include <lucent/io/inflate.h>
 
 #include <cstdio>
 #include <cstring>
@@ -319,34 +319,22 @@ struct Walker {
     }
 };
 
-// Raw deflate (PS3.5 A.5: Deflated Explicit VR Little Endian) of bytes [from, size), capped.
-std::optional<std::string> inflateRaw(ByteSource& src,
-                                      std::uint64_t from,
-                                      std::uint64_t size,
-                                      std::uint64_t maxOut) {
-    std::string in(std::size_t(size - from), '\0');
-    if (!src.read(from, in.data(), in.size()))
-        return std::nullopt;
-    z_stream zs{};
-    if (inflateInit2(&zs, -15) != Z_OK)
-        return std::nullopt;
-    std::string out;
-    char buf[1 << 15];
-    zs.next_in = reinterpret_cast<Bytef*>(in.data());
-    zs.avail_in = uInt(in.size());
-    int rc = Z_OK;
-    while (rc == Z_OK) {
-        zs.next_out = reinterpret_cast<Bytef*>(buf);
-        zs.avail_out = sizeof(buf);
-        rc = inflate(&zs, Z_NO_FLUSH);
-        out.append(buf, sizeof(buf) - zs.avail_out);
-        if (out.size() > maxOut || (rc == Z_BUF_ERROR && zs.avail_in == 0))
-            break;
+// The data set of a Deflated Explicit VR Little Endian file (PS3.5 A.5: raw deflate from
+// byte `from` on), at most maxBytes of it.
+Result<std::string> inflateDataSet(const Source& source,
+                                   std::uint64_t from,
+                                   std::uint64_t maxBytes) {
+    Result<Inflater> in = makeError(ErrorCode::Internal, "no source", source.path);
+    if (source.memory) {
+        const auto* bytes = reinterpret_cast<const std::byte*>(source.memory->data());
+        in = Inflater::fromMemory(std::span(bytes, source.memory->size()).subspan(from),
+                                  DeflateWrapper::Raw, source.path);
+    } else {
+        in = Inflater::fromFile(source.path, from, DeflateWrapper::Raw);
     }
-    inflateEnd(&zs);
-    if (rc != Z_STREAM_END)
-        return std::nullopt;
-    return out;
+    if (!in)
+        return std::move(in).error();
+    return inflateAllToString(*in, maxBytes, "deflated data set");
 }
 
 // The data set encoding GDCM's FileMetaInformation::ReadCompat guesses from the first element
@@ -453,7 +441,9 @@ Result<void> walkBareMeta(ByteSource& src,
 
 }  // namespace
 
-Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
+Result<Structure> validateStructure(const Source& source,
+                                    std::uint64_t size,
+                                    std::uint64_t maxBytes) {
     ByteSource src(source);
     Structure st;
     Walker w{src, size};
@@ -536,10 +526,11 @@ Result<Structure> validateStructure(const Source& source, std::uint64_t size) {
         return st;  // directory: not read
     if (st.transferSyntax == "1.2.840.10008.1.2.1.99") {
         // Deflated: check the inflated data set the same way.
-        auto inflated = inflateRaw(src, pos, size, 1ull << 30);
+        auto inflated = inflateDataSet(source, pos, maxBytes);
         if (!inflated) {
-            return makeError(ErrorCode::InvalidFormat, "deflated data set does not inflate",
-                             source.path, std::int64_t(pos));
+            Error e = std::move(inflated).error();
+            e.byteOffset = std::int64_t(pos);
+            return e;
         }
         Source inner{source.path, std::make_shared<const std::string>(std::move(*inflated))};
         ByteSource innerSrc(inner);

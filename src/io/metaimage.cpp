@@ -5,6 +5,7 @@
 // numbers are the world direction of the i axis (itk::MetaImageIO reads element
 // [ii * NDims + jj] as component jj of axis ii). MetaImage space is LPS (ITK convention).
 #include <lucent/io/file_util.h>
+#include <lucent/io/inflate.h>
 #include <lucent/io/metaimage.h>
 
 #include <algorithm>

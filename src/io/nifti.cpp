@@ -8,8 +8,8 @@
 // - Values: scl_slope/scl_inter applied (slope 0 or non-finite means no scaling); integer
 //   results that fit uint8/int16/uint16 keep an integer type, everything else becomes float32.
 #include <lucent/io/file_util.h>
+#include <lucent/io/inflate.h>
 #include <lucent/io/nifti.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <array>
@@ -380,60 +380,6 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
     return g;
 }
 
-// Inflates at most `want` bytes of gzip/zlib data (a prefix is all a 4D file needs); growing
-// the buffer as output arrives so a small stream that claims a huge size allocates little.
-// With `progress`, output comes in 4 MiB steps, each reported as a fraction of `want` (a
-// 1 GiB .nii.gz inflates for seconds); false from it cancels.
-Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
-                                           std::uint64_t want,
-                                           const fs::path& path,
-                                           const ProgressFn& progress = {}) {
-    z_stream zs{};
-    if (inflateInit2(&zs, 15 + 32) != Z_OK)
-        return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
-    std::vector<std::byte> out(static_cast<std::size_t>(std::min<std::uint64_t>(want, 1 << 16)));
-    std::size_t produced = 0;
-    std::size_t consumed = 0;
-    while (produced < want) {
-        if (produced == out.size()) {
-            out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(want, out.size() * 2)));
-        }
-        const auto inChunk =
-            static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
-        const auto outChunk = static_cast<uInt>(
-            std::min<std::size_t>(out.size() - produced, progress ? 1u << 22 : 1u << 30));
-        zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
-        zs.avail_in = inChunk;
-        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-        zs.avail_out = outChunk;
-        const int rc = ::inflate(&zs, Z_NO_FLUSH);
-        consumed += inChunk - zs.avail_in;
-        produced += outChunk - zs.avail_out;
-        if (progress && !progress(double(produced) / double(want))) {
-            inflateEnd(&zs);
-            return fail(ErrorCode::Cancelled, "reading cancelled", path);
-        }
-        if (rc == Z_STREAM_END) {
-            // Concatenated gzip members continue the stream.
-            if (isGzip(data.subspan(consumed))) {
-                inflateReset(&zs);
-                continue;
-            }
-            break;
-        }
-        if (rc == Z_BUF_ERROR && consumed == data.size())
-            break;  // ends early: caller reports it
-        if (rc != Z_OK && rc != Z_BUF_ERROR) {
-            const std::string why = zs.msg ? zs.msg : "zlib error";
-            inflateEnd(&zs);
-            return fail(ErrorCode::InvalidFormat, "corrupt gzip data (" + why + ")", path);
-        }
-    }
-    inflateEnd(&zs);
-    out.resize(produced);
-    return out;
-}
-
 // Physical values of the stored samples: raw * slope + inter, when scaling applies.
 struct Scaling {
     bool active = false;
@@ -697,8 +643,8 @@ Result<Plan> planRead(std::span<const std::byte> head,
     return p;
 }
 
-// A sequential source of a file's bytes: a plain or gzip file read through zlib's gzFile
-// (which passes plain files through unchanged), or bytes already in memory. The voxels are
+// A sequential source of a file's bytes: a plain file, a gzip file inflated as it is read,
+// or bytes already in memory. The voxels are
 // read straight into the volume's buffer, so a load peaks at about the volume's size.
 class ByteStream {
 public:
@@ -773,54 +719,62 @@ private:
     fs::path path_;
 };
 
-class GzFileStream final : public ByteStream {
+bool fileIsGzip(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<std::byte, 2> magic{};
+    in.read(reinterpret_cast<char*>(magic.data()), 2);
+    return in.gcount() == 2 && isGzip(magic);
+}
+
+// A plain file, or a gzip file inflated as it is read (in 128 KiB chunks of the file).
+class FileStream final : public ByteStream {
 public:
-    static Result<std::unique_ptr<GzFileStream>> open(const fs::path& path) {
-        gzFile file = gzopen(path.c_str(), "rb");
-        if (!file)
-            return fail(ErrorCode::Io, "cannot open for reading", path);
-        gzbuffer(file, 1u << 17);
-        return std::unique_ptr<GzFileStream>(new GzFileStream(file, path));
+    static Result<std::unique_ptr<FileStream>> open(const fs::path& path) {
+        std::unique_ptr<FileStream> stream(new FileStream(path, fileIsGzip(path)));
+        LUCENT_TRY(stream->rewind());
+        return stream;
     }
-    ~GzFileStream() override { gzclose(file_); }
     Result<void> read(std::span<std::byte> out) override {
-        std::size_t done = 0;
-        while (done < out.size()) {
-            const auto want =
-                static_cast<unsigned>(std::min<std::size_t>(out.size() - done, 1u << 30));
-            const int got = gzread(file_, out.data() + done, want);
-            if (got <= 0) {
-                int code = Z_OK;
-                const char* why = gzerror(file_, &code);
-                // Z_BUF_ERROR: the gzip stream ends early, like a plain file that is too short.
-                if (code != Z_BUF_ERROR && (got < 0 || code != Z_OK)) {
-                    return fail(
-                        ErrorCode::InvalidFormat,
-                        std::string("corrupt gzip data (") + (why ? why : "zlib error") + ")",
+        std::size_t got = 0;
+        if (inflater_) {
+            LUCENT_ASSIGN_OR_RETURN(got, inflater_->read(out));
+        } else {
+            plain_.read(reinterpret_cast<char*>(out.data()),
+                        static_cast<std::streamsize>(out.size()));
+            got = static_cast<std::size_t>(plain_.gcount());
+        }
+        if (got < out.size()) {
+            return fail(ErrorCode::Truncated,
+                        "voxel data ends after " + std::to_string(position_ + got) +
+                            " bytes (uncompressed), but " + std::to_string(position_ + out.size()) +
+                            " are needed",
                         path_);
-                }
-                return fail(ErrorCode::Truncated,
-                            "voxel data ends after " + std::to_string(position_ + done) +
-                                " bytes (uncompressed), but " +
-                                std::to_string(position_ + out.size()) + " are needed",
-                            path_);
-            }
-            done += static_cast<std::size_t>(got);
         }
         position_ += out.size();
         return {};
     }
     Result<void> rewind() override {
-        if (gzrewind(file_) != 0)
-            return fail(ErrorCode::Io, "cannot seek back to the start", path_);
         position_ = 0;
+        if (gzip_) {
+            LUCENT_ASSIGN_OR_RETURN(auto in,
+                                    Inflater::fromFile(path_, 0, DeflateWrapper::GzipOrZlib));
+            inflater_ = std::make_unique<Inflater>(std::move(in));
+            return {};
+        }
+        plain_.close();
+        plain_.clear();
+        plain_.open(path_, std::ios::binary);
+        if (!plain_)
+            return fail(ErrorCode::Io, "cannot open for reading", path_);
         return {};
     }
 
 private:
-    GzFileStream(gzFile file, fs::path path) : file_(file), path_(std::move(path)) {}
-    gzFile file_;
+    FileStream(fs::path path, bool gzip) : path_(std::move(path)), gzip_(gzip) {}
     fs::path path_;
+    bool gzip_ = false;
+    std::unique_ptr<Inflater> inflater_;
+    std::ifstream plain_;
 };
 
 // Conversions run over bounded chunks of the stream, never over a second whole copy.
@@ -946,13 +900,6 @@ std::uint64_t fileSizeOf(const fs::path& path) {
     return ec ? 0 : static_cast<std::uint64_t>(size);
 }
 
-bool fileIsGzip(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::array<std::byte, 2> magic{};
-    in.read(reinterpret_cast<char*>(magic.data()), 2);
-    return in.gcount() == 2 && isGzip(magic);
-}
-
 // A .hdr/.img pair: the voxels are at vox_offset in the image file (plain or gzip).
 Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs::path& headerPath) {
     const fs::path imagePath = pairedImagePath(headerPath);
@@ -966,7 +913,7 @@ Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs:
     }
     LUCENT_TRY(
         checkFileHolds(p, p.voxOffset, fileSizeOf(imagePath), fileIsGzip(imagePath), imagePath));
-    auto stream = GzFileStream::open(imagePath);
+    auto stream = FileStream::open(imagePath);
     if (!stream)
         return std::move(stream).error();
     return decode(p, **stream, p.voxOffset, options, imagePath);
@@ -1001,18 +948,11 @@ Result<Volume> readNiftiBytes(std::span<const std::byte> data,
     std::span<const std::byte> bytes = data;
     if (isGzip(data)) {
         // Header first, then only as much of the stream as the first volume needs.
-        auto head = inflateUpTo(data, kNifti2HeaderBytes, path);
-        if (!head)
-            return std::move(head).error();
-        auto plan = planRead(*head, options, path);
-        if (!plan)
-            return std::move(plan).error();
-        auto all = inflateUpTo(
-            data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes,
-            path, options.progress);
-        if (!all)
-            return std::move(all).error();
-        inflated = std::move(all).value();
+        LUCENT_ASSIGN_OR_RETURN(const auto head, inflatePrefix(data, kNifti2HeaderBytes, path));
+        LUCENT_ASSIGN_OR_RETURN(const Plan headPlan, planRead(head, options, path));
+        const std::uint64_t need =
+            headPlan.header.pair ? kNifti2HeaderBytes : headPlan.voxOffset + headPlan.volumeBytes;
+        LUCENT_ASSIGN_OR_RETURN(inflated, inflatePrefix(data, need, path, options.progress));
         bytes = inflated;
     }
     auto plan = planRead(bytes, options, path);
@@ -1036,7 +976,7 @@ Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
         return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     if (!fs::is_regular_file(path, ec))
         return fail(ErrorCode::InvalidFormat, "is not a regular file", path);
-    auto stream = GzFileStream::open(path);
+    auto stream = FileStream::open(path);
     if (!stream)
         return std::move(stream).error();
     // The header (of either version), then the first volume straight into the voxel buffer.

@@ -3,6 +3,7 @@
 // line before attached data, raw or gzip encoding, world geometry from space directions and
 // space origin (converted to LPS), detached data as one file, a LIST or a %d pattern.
 #include <lucent/io/file_util.h>
+#include <lucent/io/inflate.h>
 #include <lucent/io/nrrd.h>
 
 #include <algorithm>

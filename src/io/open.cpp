@@ -1,6 +1,7 @@
 #include <lucent/io/dicom.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/image_stack.h>
+#include <lucent/io/inflate.h>
 #include <lucent/io/metaimage.h>
 #include <lucent/io/nifti.h>
 #include <lucent/io/nrrd.h>
@@ -47,7 +48,7 @@ std::vector<std::byte> readHead(const fs::path& path) {
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
     if (isGzip(head))
-        return inflatePrefix(head, kSniffBytes);
+        return inflateForSniffing(head, kSniffBytes);
     head.resize(std::min(head.size(), kSniffBytes));
     return head;
 }

@@ -92,13 +92,6 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                            const std::filesystem::path& path,
                            const std::function<Result<void>(std::span<std::byte>)>& fill);
 
-// Inflates gzip or zlib data (several gzip members allowed) into exactly out.size() bytes.
-// Truncated if the stream ends before; extra output beyond out.size() is not produced (a
-// decompression bomb cannot allocate). Returns true if the stream held more data than needed.
-Result<bool> inflateInto(std::span<const std::byte> compressed,
-                         std::span<std::byte> out,
-                         const std::filesystem::path& path);
-
 // Compresses in chunks (no 4 GiB limit) as gzip or zlib.
 std::vector<std::byte> compress(std::span<const std::byte> data, bool gzip);
 

@@ -1,5 +1,5 @@
-// File helpers shared by readers and writers: bounded whole-file reads, zlib/gzip
-// (de)compression with a size cap, and atomic output (temp file + rename).
+// File helpers shared by readers and writers: bounded whole-file reads, zlib/gzip compression
+// and atomic output (temp file + rename). Decompression is <lucent/io/inflate.h>.
 #pragma once
 
 #include <lucent/core/result.h>
@@ -20,17 +20,6 @@ Result<std::vector<std::byte>> readFile(const std::filesystem::path& path, std::
 
 // True if the bytes start with the gzip magic number.
 bool isGzip(std::span<const std::byte> data);
-
-// Inflates gzip or zlib data (detected automatically). Fails with TooLarge once the output
-// would exceed maxBytes, and with Truncated/InvalidFormat on corrupt input. `path` is only
-// used in messages.
-Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
-                                       std::uint64_t maxBytes,
-                                       const std::filesystem::path& path = {});
-
-// Inflates at most maxOut bytes from the start of gzip/zlib data, tolerating a stream that is
-// cut short: for sniffing a compressed file's header. Returns what could be decoded.
-std::vector<std::byte> inflatePrefix(std::span<const std::byte> data, std::size_t maxOut);
 
 enum class CompressFormat { Gzip, Zlib };
 std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat format);

@@ -1,6 +1,7 @@
 // NIfTI writer round trips: dims, geometry (1e-6 mm), voxels, atomic output, version choice.
 #include <gtest/gtest.h>
 #include <lucent/io/file_util.h>
+#include <lucent/io/inflate.h>
 #include <lucent/io/nifti.h>
 #include <lucent/io/open.h>
 
@@ -80,7 +81,7 @@ std::vector<std::byte> fileBytes(const fs::path& path) {
     LUCENT_CHECK(bytes.has_value());
     if (!isGzip(*bytes))
         return std::move(bytes).value();
-    auto plain = inflate(*bytes, 1 << 30);
+    auto plain = inflateAll(*bytes, 1 << 30, path);
     LUCENT_CHECK(plain.has_value());
     return std::move(plain).value();
 }
