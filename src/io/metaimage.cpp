@@ -194,9 +194,22 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     const std::string* ndimsText = key(header, "ndims");
     if (!ndimsText)
         return bad(path, "MetaImage header has no NDims");
+    // A volume reader takes 2D and 3D images, and images with more axes when those past the
+    // third have size 1 (a single time point, as ITK writes them); 16 axes at most, which
+    // bounds the NDims x NDims TransformMatrix.
+    constexpr std::int64_t kMaxNDims = 16;
     const auto ndims = parseInt(*ndimsText);
-    if (!ndims || *ndims < 1 || *ndims > 16)
-        return bad(path, "NDims = " + showValue(*ndimsText) + ", expected 2 or 3");
+    if (!ndims || *ndims < 1) {
+        return bad(path, "NDims = " + showValue(*ndimsText) +
+                             ", expected a number of axes (2 or 3 for a volume)");
+    }
+    if (*ndims == 1 || *ndims > kMaxNDims) {
+        return makeError(
+            ErrorCode::Unsupported,
+            "NDims = " + std::to_string(*ndims) + ": only 2D and 3D images are read (up to " +
+                std::to_string(kMaxNDims) + " axes when those past the third have size 1)",
+            path);
+    }
     const auto n = static_cast<std::size_t>(*ndims);
 
     const std::string* dimText = key(header, "dimsize");
@@ -214,13 +227,12 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
     std::size_t spatial = n;
     while (spatial > 3 && (*dims)[spatial - 1] == 1) --spatial;  // trailing size-1 axes
     if (spatial > 3) {
-        return makeError(
-            ErrorCode::Unsupported,
-            std::to_string(n) + "D MetaImage (DimSize " + *dimText + "); only 3D is supported",
-            path);
+        return makeError(ErrorCode::Unsupported,
+                         "NDims = " + std::to_string(n) + " with DimSize " + showValue(*dimText) +
+                             ": only 2D and 3D images are read (the axes past the third must "
+                             "have size 1)",
+                         path);
     }
-    if (spatial < 2)
-        return makeError(ErrorCode::Unsupported, "1D MetaImage is not supported", path);
 
     const std::string* typeText = key(header, "elementtype");
     if (!typeText)
