@@ -154,9 +154,20 @@ Result<Volume> Volume::create(const VolumeGeometry& geometry,
     return v;
 }
 
-void Volume::setGeometry(const VolumeGeometry& geometry) {
-    LUCENT_CHECK(geometry.voxelCount() == geometry_.voxelCount());
+Result<void> Volume::setGeometry(const VolumeGeometry& geometry) {
+    const Vec3i& d = geometry.dims;
+    if (d != geometry_.dims) {
+        const Vec3i& h = geometry_.dims;
+        return makeError(ErrorCode::InvalidArgument,
+                         "new geometry has dimensions " + std::to_string(d.x) + "x" +
+                             std::to_string(d.y) + "x" + std::to_string(d.z) +
+                             ", expected the volume's " + std::to_string(h.x) + "x" +
+                             std::to_string(h.y) + "x" + std::to_string(h.z));
+    }
+    if (auto valid = geometry.validate(); !valid)
+        return makeError(ErrorCode::InvalidArgument, "new geometry: " + valid.error().message);
     geometry_ = geometry;
+    return {};
 }
 
 double Volume::value(std::int64_t i, std::int64_t j, std::int64_t k) const {

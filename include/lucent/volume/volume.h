@@ -115,8 +115,10 @@ public:
                                  std::uint64_t maxBytes = kDefaultMaxVolumeBytes);
 
     const VolumeGeometry& geometry() const { return geometry_; }
-    // Changes geometry but not the voxel count (reorientation, spacing override).
-    void setGeometry(const VolumeGeometry& geometry);
+    // Changes spacing, origin or direction (a spacing override, a new placement). The
+    // dimensions must stay the same (the same count in another shape would re-index the
+    // voxels) and the geometry must pass validate(); otherwise InvalidArgument, unchanged.
+    Result<void> setGeometry(const VolumeGeometry& geometry);
     const Vec3i& dims() const { return geometry_.dims; }
     const Vec3d& spacingMm() const { return geometry_.spacingMm; }
     const Vec3d& originMm() const { return geometry_.originMm; }
