@@ -18,7 +18,10 @@
 #include <vector>
 
 #include "reader_limits.h"
-#include "text_header.h"
+#include "data_files.h"
+#include "header_geometry.h"
+#include "header_tokens.h"
+#include "samples.h"
 
 namespace lucent::io {
 

@@ -17,7 +17,7 @@
 #include <random>
 #include <string>
 
-#include "text_header.h"
+#include "header_tokens.h"
 
 namespace lucent::io {
 
@@ -162,7 +162,7 @@ Result<void> writeMetaImage(const Volume& volume, const fs::path& path) {
     const Mat3& d = g.direction;
     std::vector<std::byte> compressed;
     if (!detached)
-        compressed = compress(volume.bytes(), /*gzip=*/false);
+        compressed = deflate(volume.bytes(), CompressFormat::Zlib);
 
     std::string header = "ObjectType = Image\nNDims = 3\nBinaryData = True\n";
     header += std::string("BinaryDataByteOrderMSB = ") + (msb ? "True" : "False") + "\n";

@@ -15,7 +15,10 @@
 #include <string_view>
 #include <vector>
 
-#include "text_header.h"
+#include "data_files.h"
+#include "header_geometry.h"
+#include "header_tokens.h"
+#include "samples.h"
 
 namespace lucent::io {
 

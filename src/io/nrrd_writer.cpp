@@ -6,7 +6,7 @@
 #include <bit>
 #include <string>
 
-#include "text_header.h"
+#include "header_tokens.h"
 
 namespace lucent::io {
 
@@ -63,7 +63,7 @@ Result<void> writeNrrd(const Volume& volume, const fs::path& path) {
     if (!file)
         return std::move(file).error();
     file->write(header);
-    file->write(compress(volume.bytes(), /*gzip=*/true));
+    file->write(deflate(volume.bytes(), CompressFormat::Gzip));
     return file->commit();
 }
 

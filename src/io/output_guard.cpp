@@ -5,7 +5,8 @@
 #include <fstream>
 #include <system_error>
 
-#include "text_header.h"
+#include "data_files.h"
+#include "header_tokens.h"
 
 namespace lucent::io {
 
