@@ -45,7 +45,8 @@ struct Inflater::State {
             return true;
         if (!fromFile) {
             const std::size_t take = std::min(memory.size() - memoryPos, kMaxZlibChunk);
-            zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(memory.data() + memoryPos));
+            zs.next_in =
+                reinterpret_cast<Bytef*>(const_cast<std::byte*>(memory.data() + memoryPos));
             zs.avail_in = static_cast<uInt>(take);
             memoryPos += take;
             return take > 0;
@@ -79,10 +80,10 @@ struct Inflater::State {
     }
 
     Error corrupt() const {
-        return makeError(ErrorCode::InvalidFormat,
-                         std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") +
-                             ")",
-                         path);
+        return makeError(
+            ErrorCode::InvalidFormat,
+            std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")",
+            path);
     }
 };
 
@@ -255,7 +256,8 @@ Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> compress
                             Inflater::fromMemory(compressed, DeflateWrapper::GzipOrZlib, path));
     // Grows as output arrives, so a small stream whose header claims a huge size allocates
     // little; with progress, 4 MiB steps (a 1 GiB .nii.gz inflates for seconds).
-    std::vector<std::byte> out(static_cast<std::size_t>(std::min<std::uint64_t>(maxBytes, 1 << 16)));
+    std::vector<std::byte> out(
+        static_cast<std::size_t>(std::min<std::uint64_t>(maxBytes, 1 << 16)));
     const std::size_t step = progress ? std::size_t{1} << 22 : kMaxZlibChunk;
     std::size_t produced = 0;
     while (produced < maxBytes && !in.ended() && !in.truncated()) {
@@ -281,15 +283,15 @@ Result<bool> inflateInto(std::span<const std::byte> compressed,
     if (got < out.size()) {
         const std::string expected = std::to_string(out.size());
         if (in.ended()) {
-            return makeError(ErrorCode::Truncated, "compressed data holds " +
-                                                       std::to_string(got) + " bytes, expected " +
-                                                       expected,
-                             path);
+            return makeError(
+                ErrorCode::Truncated,
+                "compressed data holds " + std::to_string(got) + " bytes, expected " + expected,
+                path);
         }
-        return makeError(ErrorCode::Truncated,
-                         "compressed data ends after " + std::to_string(got) + " of " + expected +
-                             " bytes",
-                         path);
+        return makeError(
+            ErrorCode::Truncated,
+            "compressed data ends after " + std::to_string(got) + " of " + expected + " bytes",
+            path);
     }
     if (in.ended() || in.betweenMembers())
         return in.betweenMembers();

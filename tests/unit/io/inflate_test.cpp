@@ -187,8 +187,7 @@ TEST(Inflate, DeflatedDicomIsBoundedByTheMemoryLimit) {
     ASSERT_FALSE(v);
     EXPECT_EQ(v.error().code, ErrorCode::TooLarge) << v.error().describe();
     EXPECT_EQ(v.error().path, "d.dcm");
-    EXPECT_NE(v.error().message.find("deflated data set"), std::string::npos)
-        << v.error().message;
+    EXPECT_NE(v.error().message.find("deflated data set"), std::string::npos) << v.error().message;
 }
 
 }  // namespace

@@ -28,10 +28,10 @@ Result<Volume> dicomWithPixelSpacing(const std::string& spacing) {
 }
 
 Result<Volume> metaImageWithSpacing(const std::string& spacing) {
-    return readMetaImageBytes(bytesOf("NDims = 3\nDimSize = 2 2 2\nElementSpacing = " + spacing +
-                                      "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
-                                      std::string(8, '\0')),
-                              {}, "s.mha");
+    return readMetaImageBytes(
+        bytesOf("NDims = 3\nDimSize = 2 2 2\nElementSpacing = " + spacing +
+                "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(8, '\0')),
+        {}, "s.mha");
 }
 
 void expectSaysWhatIsWrong(const Result<Volume>& r, const std::string& field) {
