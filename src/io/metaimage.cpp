@@ -17,10 +17,11 @@
 #include <string_view>
 #include <vector>
 
-#include "reader_limits.h"
 #include "data_files.h"
 #include "header_geometry.h"
+#include "header_layout.h"
 #include "header_tokens.h"
+#include "reader_limits.h"
 #include "samples.h"
 
 namespace lucent::io {
@@ -188,12 +189,14 @@ struct Layout {
     std::int64_t headerSize = 0;
 };
 
-Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs::path& path) {
-    Layout layout;
-    if (const std::string* v = key(header, "objecttype"); v && !equalsIgnoreCase(*v, "Image")) {
-        return makeError(ErrorCode::Unsupported,
-                         "ObjectType " + showValue(*v) + " (only Image is supported)", path);
-    }
+// NDims and DimSize: the sizes of all NDims axes, and how many of them the volume has.
+struct Axes {
+    std::size_t n = 0;
+    std::vector<std::int64_t> sizes;
+    std::size_t spatial = 0;
+};
+
+Result<Axes> parseAxes(const MetaHeader& header, const fs::path& path) {
     const std::string* ndimsText = key(header, "ndims");
     if (!ndimsText)
         return bad(path, "MetaImage header has no NDims");
@@ -213,38 +216,34 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
                 std::to_string(kMaxNDims) + " axes when those past the third have size 1)",
             path);
     }
-    const auto n = static_cast<std::size_t>(*ndims);
-
+    Axes axes;
+    axes.n = static_cast<std::size_t>(*ndims);
     const std::string* dimText = key(header, "dimsize");
     if (!dimText)
         return bad(path, "MetaImage header has no DimSize");
-    const auto dims = parseInts(*dimText);
-    if (!dims || dims->size() < n) {
-        return bad(path, "DimSize = " + showValue(*dimText) + ", expected " + std::to_string(n) +
-                             " integers");
-    }
-    for (std::size_t a = 0; a < n; ++a) {
-        if ((*dims)[a] <= 0)
-            return bad(path, "DimSize = " + showValue(*dimText) + " must all be positive");
-    }
-    std::size_t spatial = n;
-    while (spatial > 3 && (*dims)[spatial - 1] == 1) --spatial;  // trailing size-1 axes
-    if (spatial > 3) {
+    LUCENT_ASSIGN_OR_RETURN(axes.sizes,
+                            parseAxisSizes(*dimText, axes.n, /*exact=*/false, "DimSize =", path));
+    std::vector<std::size_t> spatial(axes.n);
+    for (std::size_t a = 0; a < axes.n; ++a) spatial[a] = a;
+    dropTrailingUnitAxes(spatial, axes.sizes);
+    if (spatial.size() > 3) {
         return makeError(ErrorCode::Unsupported,
-                         "NDims = " + std::to_string(n) + " with DimSize " + showValue(*dimText) +
+                         "NDims = " + std::to_string(axes.n) + " with DimSize " +
+                             showValue(*dimText) +
                              ": only 2D and 3D images are read (the axes past the third must "
                              "have size 1)",
                          path);
     }
+    axes.spatial = spatial.size();
+    return axes;
+}
 
+// ElementType, channels, BinaryData, byte order, compression and HeaderSize.
+Result<void> parseSampleFormat(const MetaHeader& header, Layout& layout, const fs::path& path) {
     const std::string* typeText = key(header, "elementtype");
     if (!typeText)
         return bad(path, "MetaImage header has no ElementType");
-    auto type = parseElementType(*typeText, path);
-    if (!type)
-        return std::move(type).error();
-    layout.type = *type;
-
+    LUCENT_ASSIGN_OR_RETURN(layout.type, parseElementType(*typeText, path));
     if (const std::string* v = key(header, "elementnumberofchannels")) {
         const auto channels = parseInt(*v);
         if (!channels || *channels < 1)
@@ -257,28 +256,22 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
         }
     }
     if (const std::string* v = key(header, "binarydata")) {
-        auto binary = parseBool(*v, "BinaryData", path);
+        LUCENT_ASSIGN_OR_RETURN(const bool binary, parseBool(*v, "BinaryData", path));
         if (!binary)
-            return std::move(binary).error();
-        if (!*binary)
             return makeError(ErrorCode::Unsupported,
                              "BinaryData = False (ASCII voxel data) is not supported", path);
     }
     // ElementByteOrderMSB wins over its older synonym BinaryDataByteOrderMSB.
     for (const char* name : {"binarydatabyteordermsb", "elementbyteordermsb"}) {
         if (const std::string* v = key(header, name)) {
-            auto msb = parseBool(
-                *v, name[0] == 'b' ? "BinaryDataByteOrderMSB" : "ElementByteOrderMSB", path);
-            if (!msb)
-                return std::move(msb).error();
-            layout.bigEndian = *msb;
+            LUCENT_ASSIGN_OR_RETURN(
+                layout.bigEndian,
+                parseBool(*v, name[0] == 'b' ? "BinaryDataByteOrderMSB" : "ElementByteOrderMSB",
+                          path));
         }
     }
     if (const std::string* v = key(header, "compresseddata")) {
-        auto c = parseBool(*v, "CompressedData", path);
-        if (!c)
-            return std::move(c).error();
-        layout.compressed = *c;
+        LUCENT_ASSIGN_OR_RETURN(layout.compressed, parseBool(*v, "CompressedData", path));
     }
     if (const std::string* v = key(header, "compresseddatasize"); v && layout.compressed) {
         const auto size = parseInt(*v);
@@ -292,50 +285,58 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
             return bad(path, "HeaderSize = " + showValue(*v) + ", expected -1 or a count >= 0");
         layout.headerSize = *size;
     }
+    return {};
+}
 
-    // Geometry.
-    VolumeGeometry& g = layout.geometry;
-    for (std::size_t a = 0; a < 3; ++a) g.dims[static_cast<int>(a)] = a < spatial ? (*dims)[a] : 1;
-    auto spacing = numbers(header, {"elementspacing", "elementsize"}, n, path);
-    if (!spacing)
-        return std::move(spacing).error();
+// ElementSpacing, Offset and TransformMatrix (each under any of its MetaIO spellings).
+Result<void> parseGeometry(const MetaHeader& header,
+                           const Axes& axes,
+                           VolumeGeometry& g,
+                           const fs::path& path) {
+    const std::size_t n = axes.n, spatial = axes.spatial;
+    for (std::size_t a = 0; a < 3; ++a)
+        g.dims[static_cast<int>(a)] = a < spatial ? axes.sizes[a] : 1;
+    LUCENT_ASSIGN_OR_RETURN(const auto spacing,
+                            numbers(header, {"elementspacing", "elementsize"}, n, path));
     Vec3d spacingMm{1, 1, 1};
-    if (*spacing) {
+    if (spacing) {
         for (std::size_t a = 0; a < spatial; ++a) {
-            const double s = (**spacing)[a];
+            const double s = (*spacing)[a];
             LUCENT_TRY(
                 limits::checkSpacing(s, "ElementSpacing of axis " + std::to_string(a), path));
             spacingMm[static_cast<int>(a)] = s;
         }
     }
-    auto origin = numbers(header, {"offset", "position", "origin"}, n, path);
-    if (!origin)
-        return std::move(origin).error();
-    if (*origin) {
+    LUCENT_ASSIGN_OR_RETURN(const auto origin,
+                            numbers(header, {"offset", "position", "origin"}, n, path));
+    if (origin) {
         for (std::size_t a = 0; a < spatial; ++a) {
-            const double o = (**origin)[a];
+            const double o = (*origin)[a];
             LUCENT_TRY(limits::checkPosition(o, "Offset of axis " + std::to_string(a), path));
             g.originMm[static_cast<int>(a)] = o;
         }
     }
     // NDims x NDims numbers; the spatial block is the leading one.
-    auto matrix = numbers(header, {"transformmatrix", "rotation", "orientation"}, n * n, path);
-    if (!matrix)
-        return std::move(matrix).error();
-    Vec3d axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    if (*matrix) {
+    LUCENT_ASSIGN_OR_RETURN(
+        const auto matrix,
+        numbers(header, {"transformmatrix", "rotation", "orientation"}, n * n, path));
+    Vec3d directions[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    if (matrix) {
         for (std::size_t a = 0; a < spatial; ++a) {
             Vec3d axis{0, 0, 0};
             for (std::size_t c = 0; c < spatial; ++c)
-                axis[static_cast<int>(c)] = (**matrix)[a * n + c];
-            axes[a] = axis;
+                axis[static_cast<int>(c)] = (*matrix)[a * n + c];
+            directions[a] = axis;
         }
         if (spatial == 2)
-            axes[2] = normalize(cross(axes[0], axes[1]));
+            directions[2] = normalize(cross(directions[0], directions[1]));
     }
-    for (int a = 0; a < 3; ++a) axes[a] = normalize(axes[a]) * spacingMm[a];
-    LUCENT_TRY(geometryFromAxes(axes, g, path));
+    for (int a = 0; a < 3; ++a) directions[a] = normalize(directions[a]) * spacingMm[a];
+    return geometryFromAxes(directions, g, path);
+}
 
+// Modality and AnatomicalOrientation, for the volume's description only.
+void parseDescription(const MetaHeader& header, VolumeInfo& info) {
     if (const std::string* v = key(header, "modality")) {
         static const std::pair<const char*, const char*> kModalities[] = {
             {"MET_MOD_CT", "CT"}, {"MET_MOD_MR", "MR"}, {"MET_MOD_US", "US"}, {"MET_MOD_NM", "NM"}};
@@ -349,6 +350,18 @@ Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs:
         info.notes.push_back("AnatomicalOrientation " + *v +
                              " (informational; geometry from TransformMatrix)");
     }
+}
+
+Result<Layout> parseLayout(const MetaHeader& header, VolumeInfo& info, const fs::path& path) {
+    if (const std::string* v = key(header, "objecttype"); v && !equalsIgnoreCase(*v, "Image")) {
+        return makeError(ErrorCode::Unsupported,
+                         "ObjectType " + showValue(*v) + " (only Image is supported)", path);
+    }
+    LUCENT_ASSIGN_OR_RETURN(const Axes axes, parseAxes(header, path));
+    Layout layout;
+    LUCENT_TRY(parseSampleFormat(header, layout, path));
+    LUCENT_TRY(parseGeometry(header, axes, layout.geometry, path));
+    parseDescription(header, info);
     return layout;
 }
 
@@ -362,16 +375,12 @@ Result<void> readStream(std::span<const std::byte> content,
     if (!layout.compressed) {
         // HeaderSize skips a foreign header in detached files; -1: the data are the last bytes.
         const std::int64_t skip = local ? (layout.headerSize == -1 ? -1 : 0) : layout.headerSize;
-        auto slice = dataSlice(content, skip, out.size(), file);
-        if (!slice)
-            return std::move(slice).error();
-        std::memcpy(out.data(), slice->data(), out.size());
+        LUCENT_ASSIGN_OR_RETURN(const auto slice, dataSlice(content, skip, out.size(), file));
+        std::memcpy(out.data(), slice.data(), out.size());
         return {};
     }
     if (!local && layout.headerSize > 0) {
-        auto rest = dataSlice(content, layout.headerSize, 0, file);
-        if (!rest)
-            return std::move(rest).error();
+        LUCENT_TRY(dataSlice(content, layout.headerSize, 0, file));
         content = content.subspan(static_cast<std::size_t>(layout.headerSize));
     } else if (layout.headerSize == -1) {
         return makeError(ErrorCode::Unsupported, "HeaderSize = -1 with CompressedData = True",
@@ -388,12 +397,87 @@ Result<void> readStream(std::span<const std::byte> content,
         }
         content = content.first(static_cast<std::size_t>(size));
     }
-    auto trailing = inflateInto(content, out, file);
-    if (!trailing)
-        return std::move(trailing).error();
-    if (*trailing)
+    LUCENT_ASSIGN_OR_RETURN(const bool trailing, inflateInto(content, out, file));
+    if (trailing)
         info.notes.push_back(file.filename().string() +
                              ": compressed data continues past the samples (ignored)");
+    return {};
+}
+
+// Where ElementDataFile puts the samples: LOCAL (after the header), one file, "LIST [ND]"
+// (the lines after it) or "pattern min max step [ND]".
+struct DataFiles {
+    bool local = false;
+    std::vector<std::string> names;
+    std::optional<std::int64_t> sliceDims;  // "LIST 2D": each file holds a 2D slice
+};
+
+Result<std::int64_t> parseSliceDims(std::string_view w,
+                                    const MetaHeader& header,
+                                    const fs::path& path) {
+    if (w.size() >= 2 && (w.back() == 'D' || w.back() == 'd'))
+        w.remove_suffix(1);
+    const auto dims = parseInt(w);
+    if (!dims || *dims < 1 || *dims > 3)
+        return bad(path,
+                   "ElementDataFile = " + showValue(header.dataFile) + ": bad slice dimension");
+    return *dims;
+}
+
+Result<DataFiles> parseDataFiles(const MetaHeader& header,
+                                 const Vec3i& dims,
+                                 const fs::path& path) {
+    const auto words = splitWords(header.dataFile);
+    DataFiles files;
+    if (words.empty())
+        return bad(path, "ElementDataFile is empty");
+    if (words.size() == 1 && equalsIgnoreCase(words[0], "LOCAL")) {
+        files.local = true;
+        return files;
+    }
+    const std::size_t maxFiles = maxDataFiles(dims);
+    if (equalsIgnoreCase(words[0], "LIST")) {
+        if (words.size() > 2)
+            return bad(path,
+                       "ElementDataFile = " + showValue(header.dataFile) + ", expected LIST [ND]");
+        if (words.size() == 2) {
+            LUCENT_ASSIGN_OR_RETURN(files.sliceDims, parseSliceDims(words[1], header, path));
+        }
+        files.names = header.listedFiles;
+        if (files.names.empty())
+            return bad(path, "ElementDataFile = LIST names no files");
+        if (files.names.size() > maxFiles)
+            return bad(path, "ElementDataFile = LIST names too many files");
+    } else if ((words.size() == 4 || words.size() == 5) &&
+               words[0].find('%') != std::string_view::npos && parseInt(words[1]) &&
+               parseInt(words[2]) && parseInt(words[3])) {
+        if (words.size() == 5) {
+            LUCENT_ASSIGN_OR_RETURN(files.sliceDims, parseSliceDims(words[4], header, path));
+        }
+        LUCENT_ASSIGN_OR_RETURN(
+            files.names, expandFilePattern(words[0], *parseInt(words[1]), *parseInt(words[2]),
+                                           *parseInt(words[3]), maxFiles, path));
+    } else {
+        files.names.push_back(header.dataFile);
+    }
+    return files;
+}
+
+// "LIST 2D" and the like: the files' slices must add up to the image.
+Result<void> checkSliceFiles(const DataFiles& files,
+                             const Layout& layout,
+                             std::uint64_t needed,
+                             const fs::path& path) {
+    if (!files.sliceDims || files.local)
+        return {};
+    const auto& d = layout.geometry.dims;
+    std::uint64_t slice = elementSize(layout.type);
+    for (std::int64_t a = 0; a < *files.sliceDims; ++a)
+        slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
+    if (slice * files.names.size() != needed) {
+        return bad(path, std::to_string(files.names.size()) + " files of " +
+                             std::to_string(*files.sliceDims) + "D slices do not match DimSize");
+    }
     return {};
 }
 
@@ -401,123 +485,47 @@ Result<Volume> readImpl(std::span<const std::byte> data,
                         const ReadOptions& options,
                         const fs::path& path,
                         bool confineDataFiles) {
-    auto header = parseHeader(data, path);
-    if (!header)
-        return std::move(header).error();
+    LUCENT_ASSIGN_OR_RETURN(const MetaHeader header, parseHeader(data, path));
     VolumeInfo info;
     info.sourceFormat = "metaimage";
-    auto layout = parseLayout(*header, info, path);
-    if (!layout)
-        return std::move(layout).error();
-
+    LUCENT_ASSIGN_OR_RETURN(const Layout layout, parseLayout(header, info, path));
     const DataFileRules rules{path.parent_path(), confineDataFiles, path,
                               options.allowExternalData};
-    const auto words = splitWords(header->dataFile);
-    const bool local = words.size() == 1 && equalsIgnoreCase(words[0], "LOCAL");
-    std::vector<std::string> names;
-    std::optional<std::int64_t> filesDims;  // "LIST 2D": each file holds a 2D slice
-    auto parseDims = [&](std::string_view w) -> Result<void> {
-        if (w.size() >= 2 && (w.back() == 'D' || w.back() == 'd'))
-            w.remove_suffix(1);
-        filesDims = parseInt(w);
-        if (!filesDims || *filesDims < 1 || *filesDims > 3) {
-            return bad(
-                path, "ElementDataFile = " + showValue(header->dataFile) + ": bad slice dimension");
-        }
-        return {};
-    };
-    const std::size_t maxFiles = maxDataFiles(layout->geometry.dims);
-    if (words.empty()) {
-        return bad(path, "ElementDataFile is empty");
-    } else if (local) {
-        // data follows the header
-    } else if (equalsIgnoreCase(words[0], "LIST")) {
-        if (words.size() > 2)
-            return bad(path,
-                       "ElementDataFile = " + showValue(header->dataFile) + ", expected LIST [ND]");
-        if (words.size() == 2)
-            LUCENT_TRY(parseDims(words[1]));
-        names = header->listedFiles;
-        if (names.empty())
-            return bad(path, "ElementDataFile = LIST names no files");
-        if (names.size() > maxFiles)
-            return bad(path, "ElementDataFile = LIST names too many files");
-    } else if ((words.size() == 4 || words.size() == 5) &&
-               words[0].find('%') != std::string_view::npos && parseInt(words[1]) &&
-               parseInt(words[2]) && parseInt(words[3])) {
-        if (words.size() == 5)
-            LUCENT_TRY(parseDims(words[4]));
-        auto expanded = expandFilePattern(words[0], *parseInt(words[1]), *parseInt(words[2]),
-                                          *parseInt(words[3]), maxFiles, path);
-        if (!expanded)
-            return std::move(expanded).error();
-        names = std::move(expanded).value();
-    } else {
-        names.push_back(header->dataFile);
-    }
+    LUCENT_ASSIGN_OR_RETURN(const DataFiles files,
+                            parseDataFiles(header, layout.geometry.dims, path));
 
     // Refuse sizes, missing files and data too short to hold the samples before allocating.
-    auto needed = sampleBytes(layout->geometry.dims, 1, layout->type, options.maxBytes, path);
-    if (!needed)
-        return std::move(needed).error();
-    if (filesDims && !local) {
-        const auto& d = layout->geometry.dims;
-        std::uint64_t slice = elementSize(layout->type);
-        for (std::int64_t a = 0; a < *filesDims; ++a)
-            slice *= static_cast<std::uint64_t>(d[static_cast<int>(a)]);
-        if (slice * names.size() != *needed) {
-            return bad(path, std::to_string(names.size()) + " files of " +
-                                 std::to_string(*filesDims) + "D slices do not match DimSize");
-        }
-    }
-    std::uint64_t available = 0;
-    std::uint64_t largestFile = 0;
-    if (local) {
-        available = data.size() - header->dataOffset;
+    LUCENT_ASSIGN_OR_RETURN(
+        const std::uint64_t needed,
+        sampleBytes(layout.geometry.dims, 1, layout.type, options.maxBytes, path));
+    LUCENT_TRY(checkSliceFiles(files, layout, needed, path));
+    DataFileSizes sizes;
+    if (files.local) {
+        sizes.total = data.size() - header.dataOffset;
     } else {
-        for (const std::string& name : names) {
-            auto file = resolveDataFile(name, rules);
-            if (!file)
-                return std::move(file).error();
-            auto size = dataFileSize(*file, rules);
-            if (!size)
-                return std::move(size).error();
-            available += *size;
-            largestFile = std::max(largestFile, *size);
-        }
+        LUCENT_ASSIGN_OR_RETURN(sizes, measureDataFiles(files.names, rules));
     }
-    LUCENT_TRY(checkAvailable(*needed, available, layout->compressed, path));
+    LUCENT_TRY(checkAvailable(needed, sizes.total, layout.compressed, path));
 
     auto fill = [&](std::span<std::byte> out) -> Result<void> {
-        if (local)
-            return readStream(data.subspan(header->dataOffset), *layout, true, out, path, info);
-        if (out.size() % names.size() != 0) {
-            return bad(path, std::to_string(names.size()) + " data files cannot hold " +
-                                 std::to_string(out.size()) + " bytes evenly");
-        }
-        const std::size_t perFile = out.size() / names.size();
-        Layout perFileLayout = *layout;
-        if (names.size() > 1)
-            perFileLayout.compressedSize.reset();  // sizes one stream only
-        for (std::size_t f = 0; f < names.size(); ++f) {
-            auto file = resolveDataFile(names[f], rules);
-            if (!file)
-                return std::move(file).error();
-            auto content = readDataFile(*file, options.maxBytes + (1u << 20), rules);
-            if (!content)
-                return std::move(content).error();
-            LUCENT_TRY(readStream(*content, perFileLayout, false, out.subspan(f * perFile, perFile),
-                                  *file, info));
-        }
-        return {};
+        if (files.local)
+            return readStream(data.subspan(header.dataOffset), layout, true, out, path, info);
+        Layout perFile = layout;
+        if (files.names.size() > 1)
+            perFile.compressedSize.reset();  // sizes one stream only
+        return readDataFilesInto(files.names, rules, options.maxBytes + (1u << 20), out,
+                                 [&](std::span<const std::byte> content, std::span<std::byte> part,
+                                     const fs::path& file) {
+                                     return readStream(content, perFile, false, part, file, info);
+                                 });
     };
     // Held meanwhile: the LOCAL data (the whole file), or the largest detached file.
-    auto volume = buildVolume(layout->geometry, layout->type, 1, layout->bigEndian,
-                              options.maxBytes, local ? data.size() : largestFile, path, fill);
-    if (!volume)
-        return std::move(volume).error();
-    for (auto& note : volume->info().notes) info.notes.push_back(note);
-    volume->info() = std::move(info);
+    LUCENT_ASSIGN_OR_RETURN(
+        auto volume,
+        buildVolume(layout.geometry, layout.type, 1, layout.bigEndian, options.maxBytes,
+                    files.local ? data.size() : sizes.largest, path, fill));
+    for (auto& note : volume.info().notes) info.notes.push_back(note);
+    volume.info() = std::move(info);
     return volume;
 }
 

@@ -17,6 +17,7 @@
 
 #include "data_files.h"
 #include "header_geometry.h"
+#include "header_layout.h"
 #include "header_tokens.h"
 #include "samples.h"
 
@@ -252,42 +253,29 @@ const std::string* field(const NrrdHeader& header, const char* name) {
     return it == header.fields.end() ? nullptr : &it->second;
 }
 
-Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs::path& path) {
-    Layout layout;
-    const std::string* typeText = field(header, "type");
-    const std::string* dimText = field(header, "dimension");
-    const std::string* sizesText = field(header, "sizes");
-    const std::string* encodingText = field(header, "encoding");
-    if (!typeText)
-        return bad(path, "NRRD header has no \"type\" field");
-    if (!dimText)
-        return bad(path, "NRRD header has no \"dimension\" field");
-    if (!sizesText)
-        return bad(path, "NRRD header has no \"sizes\" field");
-    if (!encodingText)
-        return bad(path, "NRRD header has no \"encoding\" field");
-
-    auto type = parseType(*typeText, path);
-    if (!type)
-        return std::move(type).error();
-    layout.type = *type;
-
-    const auto dimension = parseInt(*dimText);
-    if (!dimension || *dimension < 1 || *dimension > 16) {
-        return bad(path, "dimension " + showValue(*dimText) + ", expected 1..16");
+// The four fields every NRRD header must have.
+Result<void> requireFields(const NrrdHeader& header, const fs::path& path) {
+    for (const char* name : {"type", "dimension", "sizes", "encoding"}) {
+        if (!field(header, name))
+            return bad(path, std::string("NRRD header has no \"") + name + "\" field");
     }
-    const auto n = static_cast<std::size_t>(*dimension);
-    const auto sizes = parseInts(*sizesText);
-    if (!sizes || sizes->size() != n) {
-        return bad(path, "sizes " + showValue(*sizesText) + ", expected " + std::to_string(n) +
-                             " integers");
-    }
-    for (std::int64_t s : *sizes) {
-        if (s <= 0)
-            return bad(path, "sizes " + showValue(*sizesText) + " must all be positive");
-    }
+    return {};
+}
 
-    const std::string encoding = toLower(*encodingText);
+// dimension and sizes.
+Result<std::vector<std::int64_t>> parseSizes(const NrrdHeader& header, const fs::path& path) {
+    const std::string& dimText = *field(header, "dimension");
+    const auto dimension = parseInt(dimText);
+    if (!dimension || *dimension < 1 || *dimension > 16)
+        return bad(path, "dimension " + showValue(dimText) + ", expected 1..16");
+    return parseAxisSizes(*field(header, "sizes"), static_cast<std::size_t>(*dimension),
+                          /*exact=*/true, "sizes", path);
+}
+
+// encoding, endian (needed for multi-byte types), line skip and byte skip.
+Result<void> parseEncoding(const NrrdHeader& header, Layout& layout, const fs::path& path) {
+    const std::string& encodingText = *field(header, "encoding");
+    const std::string encoding = toLower(encodingText);
     if (encoding == "gzip" || encoding == "gz") {
         layout.gzip = true;
     } else if (encoding == "bzip2" || encoding == "bz2" || encoding == "txt" ||
@@ -295,12 +283,11 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
                encoding == "zrl") {
         return makeError(
             ErrorCode::Unsupported,
-            "NRRD encoding " + showValue(*encodingText) + " is not supported (only raw and gzip)",
+            "NRRD encoding " + showValue(encodingText) + " is not supported (only raw and gzip)",
             path);
     } else if (encoding != "raw") {
-        return bad(path, "unknown NRRD encoding " + showValue(*encodingText));
+        return bad(path, "unknown NRRD encoding " + showValue(encodingText));
     }
-
     if (elementSize(layout.type) > 1) {
         const std::string* endian = field(header, "endian");
         if (!endian)
@@ -324,31 +311,43 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
             return bad(path, "byte skip -1 is only allowed with raw encoding");
         layout.byteSkip = *v;
     }
+    return {};
+}
 
-    // Per-axis geometry: space directions, else spacings; kinds say which axes are components.
-    auto flip = spaceToLps(header, info, path);
-    if (!flip)
-        return std::move(flip).error();
-    std::vector<AxisVector> directions(n);
+// Per-axis geometry fields and what each axis is: space directions (else spacings), and kinds
+// saying which axes hold components rather than space.
+struct AxisRoles {
+    bool haveDirections = false;
+    std::vector<AxisVector> directions;
+    std::vector<double> spacings;
+    std::vector<std::size_t> spaceAxes;  // the volume's i, j (, k) axes among the NRRD axes
+    std::size_t components = 1;          // samples per voxel on a leading component axis
+};
+
+Result<AxisRoles> parseAxisRoles(const NrrdHeader& header,
+                                 const std::vector<std::int64_t>& sizes,
+                                 const fs::path& path) {
+    const std::size_t n = sizes.size();
+    AxisRoles roles;
+    roles.directions.resize(n);
     const std::string* dirText = field(header, "space directions");
+    roles.haveDirections = dirText != nullptr;
     if (dirText) {
-        auto parsed = parseVectors(*dirText, path, "space directions");
-        if (!parsed)
-            return std::move(parsed).error();
-        if (parsed->size() != n) {
-            return bad(path, "space directions has " + std::to_string(parsed->size()) +
+        LUCENT_ASSIGN_OR_RETURN(auto parsed, parseVectors(*dirText, path, "space directions"));
+        if (parsed.size() != n) {
+            return bad(path, "space directions has " + std::to_string(parsed.size()) +
                                  " entries, expected " + std::to_string(n));
         }
-        directions = std::move(parsed).value();
+        roles.directions = std::move(parsed);
     }
-    std::vector<double> spacings(n, 1.0);
+    roles.spacings.assign(n, 1.0);
     if (const std::string* s = field(header, "spacings"); s && !dirText) {
         auto parsed = parseDoubles(*s);
         if (!parsed || parsed->size() != n) {
             return bad(
                 path, "spacings " + showValue(*s) + ", expected " + std::to_string(n) + " numbers");
         }
-        spacings = std::move(parsed).value();
+        roles.spacings = std::move(parsed).value();
     }
     std::vector<std::string> kinds;
     if (const std::string* s = field(header, "kinds")) {
@@ -362,55 +361,55 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
     std::vector<bool> spatial(n, true);
     for (std::size_t a = 0; a < n; ++a) {
         if (dirText)
-            spatial[a] = !directions[a].none;
+            spatial[a] = !roles.directions[a].none;
         if (!kinds.empty() && isComponentKind(kinds[a]))
             spatial[a] = false;
     }
     // Without kinds or directions, the leading axis of a 4D image is a component axis when it
     // has size 1 or no spacing ("nan").
-    if (n == 4 && !dirText && kinds.empty() && ((*sizes)[0] == 1 || std::isnan(spacings[0]))) {
+    if (n == 4 && !dirText && kinds.empty() && (sizes[0] == 1 || std::isnan(roles.spacings[0])))
         spatial[0] = false;
-    }
 
-    std::vector<std::size_t> spaceAxes;
     for (std::size_t a = 0; a < n; ++a) {
         if (spatial[a]) {
-            spaceAxes.push_back(a);
+            roles.spaceAxes.push_back(a);
         } else if (a == 0) {
-            layout.components = static_cast<std::size_t>((*sizes)[0]);
-        } else if ((*sizes)[a] != 1) {
+            roles.components = static_cast<std::size_t>(sizes[0]);
+        } else if (sizes[a] != 1) {
             return makeError(ErrorCode::Unsupported,
                              "non-spatial axis " + std::to_string(a) + " of size " +
-                                 std::to_string((*sizes)[a]) +
+                                 std::to_string(sizes[a]) +
                                  " (only a leading component axis is supported)",
                              path);
         }
     }
-    // Trailing size-1 axes (a single time point) carry no data.
-    while (spaceAxes.size() > 3 && (*sizes)[spaceAxes.back()] == 1) spaceAxes.pop_back();
-    if (spaceAxes.size() > 3) {
+    dropTrailingUnitAxes(roles.spaceAxes, sizes);
+    if (roles.spaceAxes.size() > 3) {
         return makeError(ErrorCode::Unsupported,
-                         std::to_string(spaceAxes.size()) + "D NRRD image (sizes " + *sizesText +
-                             "); only 3D volumes are supported",
+                         std::to_string(roles.spaceAxes.size()) + "D NRRD image (sizes " +
+                             *field(header, "sizes") + "); only 3D volumes are supported",
                          path);
     }
-    if (spaceAxes.size() < 2) {
+    if (roles.spaceAxes.size() < 2)
         return makeError(ErrorCode::Unsupported, "NRRD image with fewer than 2 spatial axes", path);
-    }
-    if (layout.components > 1) {
-        info.notes.push_back("NRRD axis 0 holds " + std::to_string(layout.components) +
-                             " components per voxel; the first is used");
-    }
+    return roles;
+}
 
-    VolumeGeometry& g = layout.geometry;
+// Dimensions, spacing, direction and origin in LPS (`flip` takes the header's space to LPS).
+Result<void> parseGeometry(const NrrdHeader& header,
+                           const std::vector<std::int64_t>& sizes,
+                           const AxisRoles& roles,
+                           const Vec3d& flip,
+                           VolumeGeometry& g,
+                           const fs::path& path) {
     Vec3d axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    for (std::size_t s = 0; s < spaceAxes.size(); ++s) {
-        const std::size_t a = spaceAxes[s];
-        g.dims[static_cast<int>(s)] = (*sizes)[a];
-        if (dirText) {
-            axes[s] = cwiseMul(directions[a].v, *flip);
+    for (std::size_t s = 0; s < roles.spaceAxes.size(); ++s) {
+        const std::size_t a = roles.spaceAxes[s];
+        g.dims[static_cast<int>(s)] = sizes[a];
+        if (roles.haveDirections) {
+            axes[s] = cwiseMul(roles.directions[a].v, flip);
         } else {
-            const double sp = spacings[a];
+            const double sp = roles.spacings[a];
             if (!std::isfinite(sp) || sp == 0) {
                 return bad(path, "spacing " + formatDouble(sp) + " of axis " + std::to_string(a) +
                                      " must be finite and non-zero");
@@ -421,25 +420,40 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
             axes[s] = unit * sp;
         }
     }
-    for (std::size_t s = spaceAxes.size(); s < 3; ++s) {
+    for (std::size_t s = roles.spaceAxes.size(); s < 3; ++s) {
         g.dims[static_cast<int>(s)] = 1;
-        if (dirText && s == 2)
+        if (roles.haveDirections && s == 2)
             axes[2] = normalize(cross(axes[0], axes[1]));
     }
     LUCENT_TRY(geometryFromAxes(axes, g, path));
 
     if (const std::string* s = field(header, "space origin")) {
-        auto parsed = parseVectors(*s, path, "space origin");
-        if (!parsed)
-            return std::move(parsed).error();
-        if (parsed->size() != 1 || (*parsed)[0].none)
+        LUCENT_ASSIGN_OR_RETURN(const auto parsed, parseVectors(*s, path, "space origin"));
+        if (parsed.size() != 1 || parsed[0].none)
             return bad(path, "space origin " + showValue(*s) + ", expected (x,y,z)");
-        g.originMm = cwiseMul((*parsed)[0].v, *flip);
+        g.originMm = cwiseMul(parsed[0].v, flip);
         for (int c = 0; c < 3; ++c) {
             if (!std::isfinite(g.originMm[c]))
                 return bad(path, "space origin " + showValue(*s) + " is not finite");
         }
     }
+    return {};
+}
+
+Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs::path& path) {
+    LUCENT_TRY(requireFields(header, path));
+    Layout layout;
+    LUCENT_ASSIGN_OR_RETURN(layout.type, parseType(*field(header, "type"), path));
+    LUCENT_ASSIGN_OR_RETURN(const auto sizes, parseSizes(header, path));
+    LUCENT_TRY(parseEncoding(header, layout, path));
+    LUCENT_ASSIGN_OR_RETURN(const Vec3d flip, spaceToLps(header, info, path));
+    LUCENT_ASSIGN_OR_RETURN(const AxisRoles roles, parseAxisRoles(header, sizes, path));
+    layout.components = roles.components;
+    if (layout.components > 1) {
+        info.notes.push_back("NRRD axis 0 holds " + std::to_string(layout.components) +
+                             " components per voxel; the first is used");
+    }
+    LUCENT_TRY(parseGeometry(header, sizes, roles, flip, layout.geometry, path));
     return layout;
 }
 
@@ -466,16 +480,13 @@ Result<void> readStream(std::span<const std::byte> content,
                         std::uint64_t maxBytes,
                         const fs::path& file,
                         VolumeInfo& info) {
-    auto afterLines = skipLines(content, layout.lineSkip, file);
-    if (!afterLines)
-        return std::move(afterLines).error();
+    LUCENT_ASSIGN_OR_RETURN(const auto afterLines, skipLines(content, layout.lineSkip, file));
     if (!layout.gzip) {
-        auto slice = dataSlice(*afterLines, layout.byteSkip, out.size(), file);
-        if (!slice)
-            return std::move(slice).error();
-        std::memcpy(out.data(), slice->data(), out.size());
+        LUCENT_ASSIGN_OR_RETURN(const auto slice,
+                                dataSlice(afterLines, layout.byteSkip, out.size(), file));
+        std::memcpy(out.data(), slice.data(), out.size());
         if (layout.byteSkip >= 0 &&
-            afterLines->size() - static_cast<std::size_t>(layout.byteSkip) > out.size() + 1) {
+            afterLines.size() - static_cast<std::size_t>(layout.byteSkip) > out.size() + 1) {
             info.notes.push_back(file.filename().string() +
                                  ": data continues past the samples (ignored)");
         }
@@ -484,10 +495,7 @@ Result<void> readStream(std::span<const std::byte> content,
     // gzip: byte skip counts decompressed bytes.
     bool trailing = false;
     if (layout.byteSkip == 0) {
-        auto r = inflateInto(*afterLines, out, file);
-        if (!r)
-            return std::move(r).error();
-        trailing = *r;
+        LUCENT_ASSIGN_OR_RETURN(trailing, inflateInto(afterLines, out, file));
     } else {
         const auto skip = static_cast<std::uint64_t>(layout.byteSkip);
         if (skip > maxBytes || out.size() > maxBytes - skip) {
@@ -496,10 +504,7 @@ Result<void> readStream(std::span<const std::byte> content,
                              file);
         }
         std::vector<std::byte> all(static_cast<std::size_t>(skip) + out.size());
-        auto r = inflateInto(*afterLines, all, file);
-        if (!r)
-            return std::move(r).error();
-        trailing = *r;
+        LUCENT_ASSIGN_OR_RETURN(trailing, inflateInto(afterLines, all, file));
         std::memcpy(out.data(), all.data() + skip, out.size());
     }
     if (trailing)
@@ -508,115 +513,98 @@ Result<void> readStream(std::span<const std::byte> content,
     return {};
 }
 
+// The detached files "data file" names: one file, "LIST [subdim]" (the lines after it) or
+// "<format> <min> <max> <step> [<subdim>]". Empty without the field (attached data).
+Result<std::vector<std::string>> parseDataFiles(const NrrdHeader& header,
+                                                const Vec3i& dims,
+                                                const fs::path& path) {
+    const std::string* dataFile = field(header, "data file");
+    if (!dataFile) {
+        if (!header.dataOffset) {
+            return bad(path,
+                       "NRRD header has no \"data file\" field and no data after a blank line");
+        }
+        return std::vector<std::string>();
+    }
+    const auto words = splitWords(*dataFile);
+    const std::size_t maxFiles = maxDataFiles(dims);
+    std::vector<std::string> names;
+    std::optional<std::int64_t> subdim;
+    if (!words.empty() && words[0] == "LIST") {
+        if (words.size() > 2)
+            return bad(path, "data file " + showValue(*dataFile) + ", expected LIST [subdim]");
+        if (words.size() == 2)
+            subdim = parseInt(words[1]);
+        names = header.listedFiles;
+        if (names.empty())
+            return bad(path, "data file LIST names no files");
+        if (names.size() > maxFiles)
+            return bad(path, "data file LIST names too many files");
+    } else if (words.size() >= 4 && words.size() <= 5 &&
+               words[0].find('%') != std::string_view::npos) {
+        const auto first = parseInt(words[1]);
+        const auto last = parseInt(words[2]);
+        const auto step = parseInt(words[3]);
+        if (!first || !last || !step) {
+            return bad(path, "data file " + showValue(*dataFile) +
+                                 ", expected \"<format> <min> <max> <step> [<subdim>]\"");
+        }
+        if (words.size() == 5)
+            subdim = parseInt(words[4]);
+        LUCENT_ASSIGN_OR_RETURN(names,
+                                expandFilePattern(words[0], *first, *last, *step, maxFiles, path));
+    } else {
+        names.push_back(*dataFile);
+    }
+    if (subdim && (*subdim < 1 || *subdim > 16))
+        return bad(path, "data file subdim must be 1..16");
+    return names;
+}
+
 Result<Volume> readImpl(std::span<const std::byte> data,
                         const ReadOptions& options,
                         const fs::path& path,
                         bool confineDataFiles) {
-    auto header = parseHeader(data, path);
-    if (!header)
-        return std::move(header).error();
+    LUCENT_ASSIGN_OR_RETURN(const NrrdHeader header, parseHeader(data, path));
     VolumeInfo info;
     info.sourceFormat = "nrrd";
-    info.modality = header->modality;
-    auto layout = parseLayout(*header, info, path);
-    if (!layout)
-        return std::move(layout).error();
-
+    info.modality = header.modality;
+    LUCENT_ASSIGN_OR_RETURN(const Layout layout, parseLayout(header, info, path));
     const DataFileRules rules{path.parent_path(), confineDataFiles, path,
                               options.allowExternalData};
-    const std::string* dataFile = field(*header, "data file");
-    std::vector<std::string> names;
-    std::optional<std::int64_t> subdim;
-    if (dataFile) {
-        const auto words = splitWords(*dataFile);
-        const std::size_t maxFiles = maxDataFiles(layout->geometry.dims);
-        if (!words.empty() && words[0] == "LIST") {
-            if (words.size() > 2)
-                return bad(path, "data file " + showValue(*dataFile) + ", expected LIST [subdim]");
-            if (words.size() == 2)
-                subdim = parseInt(words[1]);
-            names = header->listedFiles;
-            if (names.empty())
-                return bad(path, "data file LIST names no files");
-            if (names.size() > maxFiles)
-                return bad(path, "data file LIST names too many files");
-        } else if (words.size() >= 4 && words.size() <= 5 &&
-                   words[0].find('%') != std::string_view::npos) {
-            const auto first = parseInt(words[1]);
-            const auto last = parseInt(words[2]);
-            const auto step = parseInt(words[3]);
-            if (!first || !last || !step) {
-                return bad(path, "data file " + showValue(*dataFile) +
-                                     ", expected \"<format> <min> <max> <step> [<subdim>]\"");
-            }
-            if (words.size() == 5)
-                subdim = parseInt(words[4]);
-            auto expanded = expandFilePattern(words[0], *first, *last, *step, maxFiles, path);
-            if (!expanded)
-                return std::move(expanded).error();
-            names = std::move(expanded).value();
-        } else {
-            names.push_back(*dataFile);
-        }
-        if (subdim && (*subdim < 1 || *subdim > 16))
-            return bad(path, "data file subdim must be 1..16");
-    } else if (!header->dataOffset) {
-        return bad(path, "NRRD header has no \"data file\" field and no data after a blank line");
-    }
-
-    const ElementType type = layout->type;
-    const std::size_t components = layout->components;
+    LUCENT_ASSIGN_OR_RETURN(const auto names, parseDataFiles(header, layout.geometry.dims, path));
+    const bool attached = names.empty();
 
     // Refuse sizes, missing files and data too short to hold the samples before allocating.
-    auto needed = sampleBytes(layout->geometry.dims, components, type, options.maxBytes, path);
-    if (!needed)
-        return std::move(needed).error();
-    std::uint64_t available = 0;
-    std::uint64_t largestFile = 0;
-    if (!dataFile) {
-        available = data.size() - *header->dataOffset;
+    LUCENT_ASSIGN_OR_RETURN(
+        const std::uint64_t needed,
+        sampleBytes(layout.geometry.dims, layout.components, layout.type, options.maxBytes, path));
+    DataFileSizes sizes;
+    if (attached) {
+        sizes.total = data.size() - *header.dataOffset;
     } else {
-        for (const std::string& name : names) {
-            auto file = resolveDataFile(name, rules);
-            if (!file)
-                return std::move(file).error();
-            auto size = dataFileSize(*file, rules);
-            if (!size)
-                return std::move(size).error();
-            available += *size;
-            largestFile = std::max(largestFile, *size);
-        }
+        LUCENT_ASSIGN_OR_RETURN(sizes, measureDataFiles(names, rules));
     }
-    LUCENT_TRY(checkAvailable(*needed, available, layout->gzip, path));
+    LUCENT_TRY(checkAvailable(needed, sizes.total, layout.gzip, path));
     auto fill = [&](std::span<std::byte> out) -> Result<void> {
-        if (!dataFile) {
-            return readStream(data.subspan(*header->dataOffset), *layout, out, options.maxBytes,
-                              path, info);
+        if (attached) {
+            return readStream(data.subspan(*header.dataOffset), layout, out, options.maxBytes, path,
+                              info);
         }
-        if (out.size() % names.size() != 0) {
-            return bad(path, std::to_string(names.size()) + " data files cannot hold " +
-                                 std::to_string(out.size()) + " bytes evenly");
-        }
-        const std::size_t perFile = out.size() / names.size();
-        for (std::size_t f = 0; f < names.size(); ++f) {
-            auto file = resolveDataFile(names[f], rules);
-            if (!file)
-                return std::move(file).error();
-            auto content = readDataFile(*file, options.maxBytes, rules);
-            if (!content)
-                return std::move(content).error();
-            LUCENT_TRY(readStream(*content, *layout, out.subspan(f * perFile, perFile),
-                                  options.maxBytes, *file, info));
-        }
-        return {};
+        return readDataFilesInto(names, rules, options.maxBytes, out,
+                                 [&](std::span<const std::byte> content, std::span<std::byte> part,
+                                     const fs::path& file) {
+                                     return readStream(content, layout, part, options.maxBytes,
+                                                       file, info);
+                                 });
     };
     // Held meanwhile: the attached data (the whole file), or the largest detached file.
-    auto volume = buildVolume(layout->geometry, type, components, layout->bigEndian,
-                              options.maxBytes, dataFile ? largestFile : data.size(), path, fill);
-    if (!volume)
-        return std::move(volume).error();
-    for (auto& note : volume->info().notes) info.notes.push_back(note);
-    volume->info() = std::move(info);
+    LUCENT_ASSIGN_OR_RETURN(
+        auto volume,
+        buildVolume(layout.geometry, layout.type, layout.components, layout.bigEndian,
+                    options.maxBytes, attached ? data.size() : sizes.largest, path, fill));
+    for (auto& note : volume.info().notes) info.notes.push_back(note);
+    volume.info() = std::move(info);
     return volume;
 }
 
