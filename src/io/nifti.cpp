@@ -24,6 +24,7 @@
 
 #include "nifti_format.h"
 #include "reader_limits.h"
+#include "samples.h"
 
 namespace lucent::io {
 
@@ -387,41 +388,37 @@ struct Scaling {
     double inter = 0;
 };
 
-template <class Src, class F>
-void forEachSample(const std::byte* src, std::size_t n, bool swapped, F&& f) {
-    for (std::size_t i = 0; i < n; ++i) {
-        unsigned char raw[sizeof(Src)];
-        std::memcpy(raw, src + i * sizeof(Src), sizeof(Src));
-        if (swapped)
-            std::reverse(raw, raw + sizeof(Src));
-        Src v;
-        std::memcpy(&v, raw, sizeof(Src));
-        f(i, static_cast<double>(v));
+// The shared sample type of a NIfTI datatype Lucent reads (sourceType refuses the others).
+std::optional<detail::ElementType> elementTypeOf(int datatype) {
+    using detail::ElementType;
+    switch (datatype) {
+        case kUInt8:
+            return ElementType::UInt8;
+        case kInt8:
+            return ElementType::Int8;
+        case kInt16:
+            return ElementType::Int16;
+        case kUInt16:
+            return ElementType::UInt16;
+        case kInt32:
+            return ElementType::Int32;
+        case kUInt32:
+            return ElementType::UInt32;
+        case kFloat32:
+            return ElementType::Float32;
+        case kFloat64:
+            return ElementType::Float64;
+        default:
+            return std::nullopt;
     }
 }
 
+// f(i, stored value) for n samples of the file's datatype (the shared sample decoding of the
+// text-header readers, samples.h).
 template <class F>
 void dispatchSamples(int datatype, const std::byte* src, std::size_t n, bool swapped, F&& f) {
-    switch (datatype) {
-        case kUInt8:
-            return forEachSample<std::uint8_t>(src, n, swapped, f);
-        case kInt8:
-            return forEachSample<std::int8_t>(src, n, swapped, f);
-        case kInt16:
-            return forEachSample<std::int16_t>(src, n, swapped, f);
-        case kUInt16:
-            return forEachSample<std::uint16_t>(src, n, swapped, f);
-        case kInt32:
-            return forEachSample<std::int32_t>(src, n, swapped, f);
-        case kUInt32:
-            return forEachSample<std::uint32_t>(src, n, swapped, f);
-        case kFloat32:
-            return forEachSample<float>(src, n, swapped, f);
-        case kFloat64:
-            return forEachSample<double>(src, n, swapped, f);
-        default:
-            break;
-    }
+    if (const auto type = elementTypeOf(datatype))
+        detail::forEachSampleValue(*type, src, n, detail::elementSize(*type), swapped, f);
 }
 
 std::optional<VoxelType> nativeLucentType(int datatype) {
@@ -499,12 +496,10 @@ void convertInto(
         if (s.active)
             v = v * s.slope + s.inter;
         if constexpr (std::is_same_v<T, float>) {
-            // Out-of-range doubles become infinities explicitly (the cast itself would be UB).
-            constexpr double kMax = std::numeric_limits<float>::max();
-            if (v > kMax || v < -kMax)
-                v = v > 0 ? HUGE_VAL : -HUGE_VAL;
+            out[i] = detail::toFloat(v);  // out-of-range doubles become infinities
+        } else {
+            out[i] = static_cast<T>(v);
         }
-        out[i] = static_cast<T>(v);
     });
 }
 

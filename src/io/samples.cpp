@@ -94,27 +94,6 @@ std::optional<VoxelType> nativeVoxelType(ElementType type) {
     }
 }
 
-template <class Src>
-Src loadSample(const std::byte* p, bool swap) {
-    std::array<std::byte, sizeof(Src)> raw;
-    std::memcpy(raw.data(), p, sizeof(Src));
-    if (swap)
-        std::reverse(raw.begin(), raw.end());
-    Src v;
-    std::memcpy(&v, raw.data(), sizeof(Src));
-    return v;
-}
-
-// Double to float without the undefined behaviour of an out-of-range conversion.
-float toFloat(double v) {
-    constexpr double kMax = std::numeric_limits<float>::max();
-    if (v > kMax)
-        return std::numeric_limits<float>::infinity();
-    if (v < -kMax)
-        return -std::numeric_limits<float>::infinity();
-    return static_cast<float>(v);
-}
-
 template <class Src, class Dst>
 void convertSamples(std::span<const std::byte> samples,
                     std::size_t components,

@@ -9,7 +9,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <algorithm>
+#include <array>
+#include <cstring>
 #include <functional>
+#include <limits>
 #include <span>
 
 namespace lucent::io::detail {
@@ -28,6 +32,62 @@ enum class ElementType {
 };
 std::size_t elementSize(ElementType type);
 const char* toString(ElementType type);
+
+// One sample of type Src at p, byte-swapped when `swap`.
+template <class Src>
+Src loadSample(const std::byte* p, bool swap) {
+    std::array<std::byte, sizeof(Src)> raw;
+    std::memcpy(raw.data(), p, sizeof(Src));
+    if (swap)
+        std::reverse(raw.begin(), raw.end());
+    Src v;
+    std::memcpy(&v, raw.data(), sizeof(Src));
+    return v;
+}
+
+// Calls f(i, value) with each of n samples of `type` as a double, the i-th at
+// src + i * stride (stride: the bytes from one voxel's sample to the next).
+template <class F>
+void forEachSampleValue(
+    ElementType type, const std::byte* src, std::size_t n, std::size_t stride, bool swap, F&& f) {
+    auto each = [&]<class Src>(Src) {
+        for (std::size_t i = 0; i < n; ++i)
+            f(i, static_cast<double>(loadSample<Src>(src + i * stride, swap)));
+    };
+    switch (type) {
+        case ElementType::Int8:
+            return each(std::int8_t{});
+        case ElementType::UInt8:
+            return each(std::uint8_t{});
+        case ElementType::Int16:
+            return each(std::int16_t{});
+        case ElementType::UInt16:
+            return each(std::uint16_t{});
+        case ElementType::Int32:
+            return each(std::int32_t{});
+        case ElementType::UInt32:
+            return each(std::uint32_t{});
+        case ElementType::Int64:
+            return each(std::int64_t{});
+        case ElementType::UInt64:
+            return each(std::uint64_t{});
+        case ElementType::Float32:
+            return each(float{});
+        case ElementType::Float64:
+            return each(double{});
+    }
+}
+
+// A double as float without the undefined behaviour of an out-of-range conversion: values
+// beyond float's range become infinities.
+inline float toFloat(double v) {
+    constexpr double kMax = std::numeric_limits<float>::max();
+    if (v > kMax)
+        return std::numeric_limits<float>::infinity();
+    if (v < -kMax)
+        return -std::numeric_limits<float>::infinity();
+    return static_cast<float>(v);
+}
 
 // Bytes of `components` samples per voxel of `type` over dims, refused (TooLarge) beyond
 // maxBytes, and also refused when the Lucent volume built from them would exceed maxBytes.
