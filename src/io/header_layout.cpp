@@ -15,10 +15,10 @@ Result<std::vector<std::int64_t>> parseAxisSizes(std::string_view text,
                                                  const fs::path& path) {
     auto sizes = parseInts(text);
     if (!sizes || sizes->size() < count || (exact && sizes->size() != count)) {
-        return makeError(ErrorCode::InvalidFormat,
-                         label + " " + showValue(text) + ", expected " + std::to_string(count) +
-                             " integers",
-                         path);
+        return makeError(
+            ErrorCode::InvalidFormat,
+            label + " " + showValue(text) + ", expected " + std::to_string(count) + " integers",
+            path);
     }
     for (std::size_t a = 0; a < count; ++a) {
         if ((*sizes)[a] <= 0) {

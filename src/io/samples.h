@@ -6,12 +6,12 @@
 #include <lucent/core/result.h>
 #include <lucent/volume/volume.h>
 
-#include <cstddef>
-#include <cstdint>
-#include <filesystem>
 #include <algorithm>
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <span>
