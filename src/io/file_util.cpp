@@ -72,11 +72,9 @@ std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat f
 }
 
 Result<void> writeFileAtomically(const fs::path& path, std::span<const std::byte> data) {
-    auto file = AtomicFile::create(path);
-    if (!file)
-        return std::move(file).error();
-    file->write(data);
-    return file->commit();
+    LUCENT_ASSIGN_OR_RETURN(auto file, AtomicFile::create(path));
+    file.write(data);
+    return file.commit();
 }
 
 void swapBytesInPlace(std::span<std::byte> data, std::size_t elementSize) {

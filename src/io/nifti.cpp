@@ -343,10 +343,8 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
     r.m[2] = {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b};
     RasAffine ras{};
     for (int axis = 0; axis < 3; ++axis) {
-        auto s = spacingFromPixdim(h, axis, path);
-        if (!s)
-            return std::move(s).error();
-        const double scale = *s * (axis == 2 ? qfac : 1.0);
+        LUCENT_ASSIGN_OR_RETURN(const double s, spacingFromPixdim(h, axis, path));
+        const double scale = s * (axis == 2 ? qfac : 1.0);
         for (int row = 0; row < 3; ++row) ras[row][axis] = r.m[row][axis] * scale;
     }
     ras[0][3] = off.x;
@@ -370,10 +368,7 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
     // Method 1 (ANALYZE compatibility): x = pixdim[1] * i, ... with the axes taken as RAS.
     RasAffine ras{};
     for (int axis = 0; axis < 3; ++axis) {
-        auto s = spacingFromPixdim(h, axis, path);
-        if (!s)
-            return std::move(s).error();
-        ras[axis][axis] = *s;
+        LUCENT_ASSIGN_OR_RETURN(ras[axis][axis], spacingFromPixdim(h, axis, path));
     }
     auto g = geometryFromRasAffine(ras, dims);
     if (!g)
@@ -550,20 +545,11 @@ Result<void> checkXformCodes(const Header& h, const ReadOptions& options, const 
 Result<Plan> planRead(std::span<const std::byte> head,
                       const ReadOptions& options,
                       const fs::path& path) {
-    auto header = parseHeader(head, path);
-    if (!header)
-        return std::move(header).error();
     Plan p;
-    p.header = *header;
+    LUCENT_ASSIGN_OR_RETURN(p.header, parseHeader(head, path));
     const Header& h = p.header;
-    auto extent = extentOf(h, path);
-    if (!extent)
-        return std::move(extent).error();
-    p.extent = *extent;
-    auto source = sourceType(h.datatype, path);
-    if (!source)
-        return std::move(source).error();
-    p.source = *source;
+    LUCENT_ASSIGN_OR_RETURN(p.extent, extentOf(h, path));
+    LUCENT_ASSIGN_OR_RETURN(p.source, sourceType(h.datatype, path));
     if (h.bitpix != p.source.bytes * 8) {
         return fail(ErrorCode::InvalidFormat,
                     "bitpix=" + std::to_string(h.bitpix) + " does not match datatype " +
@@ -617,10 +603,7 @@ Result<Plan> planRead(std::span<const std::byte> head,
                     path);
     }
 
-    auto geometry = geometryOf(h, p.extent.dims, path);
-    if (!geometry)
-        return std::move(geometry).error();
-    p.geometry = *geometry;
+    LUCENT_ASSIGN_OR_RETURN(p.geometry, geometryOf(h, p.extent.dims, path));
     LUCENT_TRY(checkXformCodes(h, options, path));
     const char* from = h.sformCode > 0   ? "sform (srow_x/y/z)"
                        : h.qformCode > 0 ? "qform"
@@ -908,10 +891,8 @@ Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs:
     }
     LUCENT_TRY(
         checkFileHolds(p, p.voxOffset, fileSizeOf(imagePath), fileIsGzip(imagePath), imagePath));
-    auto stream = FileStream::open(imagePath);
-    if (!stream)
-        return std::move(stream).error();
-    return decode(p, **stream, p.voxOffset, options, imagePath);
+    LUCENT_ASSIGN_OR_RETURN(const auto stream, FileStream::open(imagePath));
+    return decode(p, *stream, p.voxOffset, options, imagePath);
 }
 
 }  // namespace
@@ -950,14 +931,12 @@ Result<Volume> readNiftiBytes(std::span<const std::byte> data,
         LUCENT_ASSIGN_OR_RETURN(inflated, inflatePrefix(data, need, path, options.progress));
         bytes = inflated;
     }
-    auto plan = planRead(bytes, options, path);
-    if (!plan)
-        return std::move(plan).error();
-    if (plan->header.pair)
-        return readPairData(*plan, options, path);
-    LUCENT_TRY(checkFileHolds(*plan, plan->voxOffset, bytes.size(), false, path));
+    LUCENT_ASSIGN_OR_RETURN(const Plan plan, planRead(bytes, options, path));
+    if (plan.header.pair)
+        return readPairData(plan, options, path);
+    LUCENT_TRY(checkFileHolds(plan, plan.voxOffset, bytes.size(), false, path));
     MemoryStream stream(bytes, path);
-    return decode(*plan, stream, plan->voxOffset, options, path);
+    return decode(plan, stream, plan.voxOffset, options, path);
 }
 
 Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
@@ -971,26 +950,22 @@ Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
         return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     if (!fs::is_regular_file(path, ec))
         return fail(ErrorCode::InvalidFormat, "is not a regular file", path);
-    auto stream = FileStream::open(path);
-    if (!stream)
-        return std::move(stream).error();
+    LUCENT_ASSIGN_OR_RETURN(const auto stream, FileStream::open(path));
     // The header (of either version), then the first volume straight into the voxel buffer.
     std::vector<std::byte> head(kNifti2HeaderBytes);
-    auto headRead = (*stream)->read(head);
+    auto headRead = stream->read(head);
     if (!headRead) {
         // Shorter than a NIfTI-2 header: parse what there is (a NIfTI-1 header is 348 bytes).
-        LUCENT_TRY((*stream)->rewind());
+        LUCENT_TRY(stream->rewind());
         head.clear();
         std::array<std::byte, 1> b{};
-        while (head.size() < kNifti2HeaderBytes && (*stream)->read(b)) head.push_back(b[0]);
+        while (head.size() < kNifti2HeaderBytes && stream->read(b)) head.push_back(b[0]);
     }
-    auto plan = planRead(head, options, path);
-    if (!plan)
-        return std::move(plan).error();
-    if (plan->header.pair)
-        return readPairData(*plan, options, path);
-    LUCENT_TRY(checkFileHolds(*plan, plan->voxOffset, fileSize, fileIsGzip(path), path));
-    return decode(*plan, **stream, plan->voxOffset, options, path);
+    LUCENT_ASSIGN_OR_RETURN(const Plan plan, planRead(head, options, path));
+    if (plan.header.pair)
+        return readPairData(plan, options, path);
+    LUCENT_TRY(checkFileHolds(plan, plan.voxOffset, fileSize, fileIsGzip(path), path));
+    return decode(plan, *stream, plan.voxOffset, options, path);
 }
 
 }  // namespace lucent::io
