@@ -26,7 +26,7 @@ struct Inflater::State {
     std::span<const std::byte> memory;
     std::size_t memoryPos = 0;
     // Input from a file: read in chunks into buffer.
-    std::ifstream file;
+    std::unique_ptr<std::ifstream> file;  // only for file input (a stream costs allocations)
     bool fromFile = false;
     std::vector<std::byte> buffer;
     bool ended = false;
@@ -51,8 +51,9 @@ struct Inflater::State {
             memoryPos += take;
             return take > 0;
         }
-        file.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>(kFileChunk));
-        const auto got = static_cast<std::size_t>(file.gcount());
+        file->read(reinterpret_cast<char*>(buffer.data()),
+                   static_cast<std::streamsize>(kFileChunk));
+        const auto got = static_cast<std::size_t>(file->gcount());
         zs.next_in = reinterpret_cast<Bytef*>(buffer.data());
         zs.avail_in = static_cast<uInt>(got);
         return got > 0;
@@ -71,10 +72,10 @@ struct Inflater::State {
             const std::size_t kept = zs.avail_in;
             if (kept > 0)
                 std::memmove(buffer.data(), zs.next_in, kept);
-            file.read(reinterpret_cast<char*>(buffer.data() + kept),
-                      static_cast<std::streamsize>(kFileChunk - kept));
+            file->read(reinterpret_cast<char*>(buffer.data() + kept),
+                       static_cast<std::streamsize>(kFileChunk - kept));
             zs.next_in = reinterpret_cast<Bytef*>(buffer.data());
-            zs.avail_in = static_cast<uInt>(kept + static_cast<std::size_t>(file.gcount()));
+            zs.avail_in = static_cast<uInt>(kept + static_cast<std::size_t>(file->gcount()));
         }
         return isGzip({reinterpret_cast<const std::byte*>(zs.next_in), zs.avail_in});
     }
@@ -121,11 +122,11 @@ Result<Inflater> Inflater::fromFile(const fs::path& path,
     state->wrapper = wrapper;
     state->path = path;
     state->fromFile = true;
-    state->file.open(path, std::ios::binary);
-    if (!state->file)
+    state->file = std::make_unique<std::ifstream>(path, std::ios::binary);
+    if (!*state->file)
         return makeError(ErrorCode::Io, "cannot open for reading", path);
-    state->file.seekg(static_cast<std::streamoff>(offset));
-    if (!state->file)
+    state->file->seekg(static_cast<std::streamoff>(offset));
+    if (!*state->file)
         return makeError(ErrorCode::Io, "cannot seek to byte " + std::to_string(offset), path);
     state->buffer.resize(kFileChunk);
     LUCENT_TRY(initialise(state->zs, wrapper, path));
