@@ -41,81 +41,6 @@ bool isGzip(std::span<const std::byte> data) {
     return data.size() >= 2 && data[0] == std::byte{0x1f} && data[1] == std::byte{0x8b};
 }
 
-Result<std::vector<std::byte>> inflate(std::span<const std::byte> data,
-                                       std::uint64_t maxBytes,
-                                       const fs::path& path) {
-    z_stream zs{};
-    // 15 + 32: maximum window, detect gzip or zlib headers automatically.
-    if (inflateInit2(&zs, 15 + 32) != Z_OK) {
-        return makeError(ErrorCode::Internal, "zlib inflateInit2 failed", path);
-    }
-    std::vector<std::byte> out;
-    out.resize(std::min<std::uint64_t>(maxBytes, std::max<std::size_t>(data.size() * 4, 1 << 16)));
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
-    std::size_t remainingIn = data.size();
-    std::size_t produced = 0;
-    int rc = Z_OK;
-    while (true) {
-        if (produced == out.size()) {
-            if (out.size() >= maxBytes) {
-                inflateEnd(&zs);
-                return makeError(ErrorCode::TooLarge,
-                                 "compressed data expands beyond the memory limit of " +
-                                     std::to_string(maxBytes >> 20) + " MiB",
-                                 path);
-            }
-            out.resize(std::min<std::uint64_t>(maxBytes, out.size() * 2));
-        }
-        const auto inChunk = static_cast<uInt>(std::min<std::size_t>(remainingIn, 1u << 30));
-        const auto outChunk =
-            static_cast<uInt>(std::min<std::size_t>(out.size() - produced, 1u << 30));
-        zs.avail_in = inChunk;
-        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-        zs.avail_out = outChunk;
-        rc = ::inflate(&zs, Z_NO_FLUSH);
-        remainingIn -= inChunk - zs.avail_in;
-        produced += outChunk - zs.avail_out;
-        if (rc == Z_STREAM_END) {
-            // A gzip file may hold several members (concatenated streams); keep going.
-            if (remainingIn > 0 &&
-                isGzip({reinterpret_cast<const std::byte*>(zs.next_in), remainingIn})) {
-                inflateReset(&zs);
-                continue;
-            }
-            break;
-        }
-        if (rc == Z_BUF_ERROR && remainingIn == 0) {
-            inflateEnd(&zs);
-            return makeError(ErrorCode::Truncated, "compressed data ends early", path);
-        }
-        if (rc != Z_OK && rc != Z_BUF_ERROR) {
-            inflateEnd(&zs);
-            return makeError(
-                ErrorCode::InvalidFormat,
-                std::string("corrupt compressed data (") + (zs.msg ? zs.msg : "zlib error") + ")",
-                path);
-        }
-    }
-    inflateEnd(&zs);
-    out.resize(produced);
-    return out;
-}
-
-std::vector<std::byte> inflatePrefix(std::span<const std::byte> data, std::size_t maxOut) {
-    z_stream zs{};
-    std::vector<std::byte> out(maxOut);
-    if (inflateInit2(&zs, 15 + 32) != Z_OK)
-        return {};
-    zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data()));
-    zs.avail_in = static_cast<uInt>(std::min<std::size_t>(data.size(), 1u << 30));
-    zs.next_out = reinterpret_cast<Bytef*>(out.data());
-    zs.avail_out = static_cast<uInt>(out.size());
-    ::inflate(&zs, Z_SYNC_FLUSH);
-    out.resize(out.size() - zs.avail_out);
-    inflateEnd(&zs);
-    return out;
-}
-
 std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat format) {
     z_stream zs{};
     const int windowBits = format == CompressFormat::Gzip ? 15 + 16 : 15;
@@ -147,11 +72,9 @@ std::vector<std::byte> deflate(std::span<const std::byte> data, CompressFormat f
 }
 
 Result<void> writeFileAtomically(const fs::path& path, std::span<const std::byte> data) {
-    auto file = AtomicFile::create(path);
-    if (!file)
-        return std::move(file).error();
-    file->write(data);
-    return file->commit();
+    LUCENT_ASSIGN_OR_RETURN(auto file, AtomicFile::create(path));
+    file.write(data);
+    return file.commit();
 }
 
 void swapBytesInPlace(std::span<std::byte> data, std::size_t elementSize) {

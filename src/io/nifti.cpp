@@ -8,8 +8,8 @@
 // - Values: scl_slope/scl_inter applied (slope 0 or non-finite means no scaling); integer
 //   results that fit uint8/int16/uint16 keep an integer type, everything else becomes float32.
 #include <lucent/io/file_util.h>
+#include <lucent/io/inflate.h>
 #include <lucent/io/nifti.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <array>
@@ -24,6 +24,7 @@
 
 #include "nifti_format.h"
 #include "reader_limits.h"
+#include "samples.h"
 
 namespace lucent::io {
 
@@ -342,10 +343,8 @@ Result<VolumeGeometry> geometryFromQform(const Header& h, const Vec3i& dims, con
     r.m[2] = {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b};
     RasAffine ras{};
     for (int axis = 0; axis < 3; ++axis) {
-        auto s = spacingFromPixdim(h, axis, path);
-        if (!s)
-            return std::move(s).error();
-        const double scale = *s * (axis == 2 ? qfac : 1.0);
+        LUCENT_ASSIGN_OR_RETURN(const double s, spacingFromPixdim(h, axis, path));
+        const double scale = s * (axis == 2 ? qfac : 1.0);
         for (int row = 0; row < 3; ++row) ras[row][axis] = r.m[row][axis] * scale;
     }
     ras[0][3] = off.x;
@@ -369,69 +368,12 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
     // Method 1 (ANALYZE compatibility): x = pixdim[1] * i, ... with the axes taken as RAS.
     RasAffine ras{};
     for (int axis = 0; axis < 3; ++axis) {
-        auto s = spacingFromPixdim(h, axis, path);
-        if (!s)
-            return std::move(s).error();
-        ras[axis][axis] = *s;
+        LUCENT_ASSIGN_OR_RETURN(ras[axis][axis], spacingFromPixdim(h, axis, path));
     }
     auto g = geometryFromRasAffine(ras, dims);
     if (!g)
         return fail(g.error().code, g.error().message, path);
     return g;
-}
-
-// Inflates at most `want` bytes of gzip/zlib data (a prefix is all a 4D file needs); growing
-// the buffer as output arrives so a small stream that claims a huge size allocates little.
-// With `progress`, output comes in 4 MiB steps, each reported as a fraction of `want` (a
-// 1 GiB .nii.gz inflates for seconds); false from it cancels.
-Result<std::vector<std::byte>> inflateUpTo(std::span<const std::byte> data,
-                                           std::uint64_t want,
-                                           const fs::path& path,
-                                           const ProgressFn& progress = {}) {
-    z_stream zs{};
-    if (inflateInit2(&zs, 15 + 32) != Z_OK)
-        return fail(ErrorCode::Internal, "zlib inflateInit2 failed", path);
-    std::vector<std::byte> out(static_cast<std::size_t>(std::min<std::uint64_t>(want, 1 << 16)));
-    std::size_t produced = 0;
-    std::size_t consumed = 0;
-    while (produced < want) {
-        if (produced == out.size()) {
-            out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(want, out.size() * 2)));
-        }
-        const auto inChunk =
-            static_cast<uInt>(std::min<std::size_t>(data.size() - consumed, 1u << 30));
-        const auto outChunk = static_cast<uInt>(
-            std::min<std::size_t>(out.size() - produced, progress ? 1u << 22 : 1u << 30));
-        zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data.data() + consumed));
-        zs.avail_in = inChunk;
-        zs.next_out = reinterpret_cast<Bytef*>(out.data() + produced);
-        zs.avail_out = outChunk;
-        const int rc = ::inflate(&zs, Z_NO_FLUSH);
-        consumed += inChunk - zs.avail_in;
-        produced += outChunk - zs.avail_out;
-        if (progress && !progress(double(produced) / double(want))) {
-            inflateEnd(&zs);
-            return fail(ErrorCode::Cancelled, "reading cancelled", path);
-        }
-        if (rc == Z_STREAM_END) {
-            // Concatenated gzip members continue the stream.
-            if (isGzip(data.subspan(consumed))) {
-                inflateReset(&zs);
-                continue;
-            }
-            break;
-        }
-        if (rc == Z_BUF_ERROR && consumed == data.size())
-            break;  // ends early: caller reports it
-        if (rc != Z_OK && rc != Z_BUF_ERROR) {
-            const std::string why = zs.msg ? zs.msg : "zlib error";
-            inflateEnd(&zs);
-            return fail(ErrorCode::InvalidFormat, "corrupt gzip data (" + why + ")", path);
-        }
-    }
-    inflateEnd(&zs);
-    out.resize(produced);
-    return out;
 }
 
 // Physical values of the stored samples: raw * slope + inter, when scaling applies.
@@ -441,41 +383,37 @@ struct Scaling {
     double inter = 0;
 };
 
-template <class Src, class F>
-void forEachSample(const std::byte* src, std::size_t n, bool swapped, F&& f) {
-    for (std::size_t i = 0; i < n; ++i) {
-        unsigned char raw[sizeof(Src)];
-        std::memcpy(raw, src + i * sizeof(Src), sizeof(Src));
-        if (swapped)
-            std::reverse(raw, raw + sizeof(Src));
-        Src v;
-        std::memcpy(&v, raw, sizeof(Src));
-        f(i, static_cast<double>(v));
+// The shared sample type of a NIfTI datatype Lucent reads (sourceType refuses the others).
+std::optional<detail::ElementType> elementTypeOf(int datatype) {
+    using detail::ElementType;
+    switch (datatype) {
+        case kUInt8:
+            return ElementType::UInt8;
+        case kInt8:
+            return ElementType::Int8;
+        case kInt16:
+            return ElementType::Int16;
+        case kUInt16:
+            return ElementType::UInt16;
+        case kInt32:
+            return ElementType::Int32;
+        case kUInt32:
+            return ElementType::UInt32;
+        case kFloat32:
+            return ElementType::Float32;
+        case kFloat64:
+            return ElementType::Float64;
+        default:
+            return std::nullopt;
     }
 }
 
+// f(i, stored value) for n samples of the file's datatype (the shared sample decoding of the
+// text-header readers, samples.h).
 template <class F>
 void dispatchSamples(int datatype, const std::byte* src, std::size_t n, bool swapped, F&& f) {
-    switch (datatype) {
-        case kUInt8:
-            return forEachSample<std::uint8_t>(src, n, swapped, f);
-        case kInt8:
-            return forEachSample<std::int8_t>(src, n, swapped, f);
-        case kInt16:
-            return forEachSample<std::int16_t>(src, n, swapped, f);
-        case kUInt16:
-            return forEachSample<std::uint16_t>(src, n, swapped, f);
-        case kInt32:
-            return forEachSample<std::int32_t>(src, n, swapped, f);
-        case kUInt32:
-            return forEachSample<std::uint32_t>(src, n, swapped, f);
-        case kFloat32:
-            return forEachSample<float>(src, n, swapped, f);
-        case kFloat64:
-            return forEachSample<double>(src, n, swapped, f);
-        default:
-            break;
-    }
+    if (const auto type = elementTypeOf(datatype))
+        detail::forEachSampleValue(*type, src, n, detail::elementSize(*type), swapped, f);
 }
 
 std::optional<VoxelType> nativeLucentType(int datatype) {
@@ -553,12 +491,10 @@ void convertInto(
         if (s.active)
             v = v * s.slope + s.inter;
         if constexpr (std::is_same_v<T, float>) {
-            // Out-of-range doubles become infinities explicitly (the cast itself would be UB).
-            constexpr double kMax = std::numeric_limits<float>::max();
-            if (v > kMax || v < -kMax)
-                v = v > 0 ? HUGE_VAL : -HUGE_VAL;
+            out[i] = detail::toFloat(v);  // out-of-range doubles become infinities
+        } else {
+            out[i] = static_cast<T>(v);
         }
-        out[i] = static_cast<T>(v);
     });
 }
 
@@ -609,20 +545,11 @@ Result<void> checkXformCodes(const Header& h, const ReadOptions& options, const 
 Result<Plan> planRead(std::span<const std::byte> head,
                       const ReadOptions& options,
                       const fs::path& path) {
-    auto header = parseHeader(head, path);
-    if (!header)
-        return std::move(header).error();
     Plan p;
-    p.header = *header;
+    LUCENT_ASSIGN_OR_RETURN(p.header, parseHeader(head, path));
     const Header& h = p.header;
-    auto extent = extentOf(h, path);
-    if (!extent)
-        return std::move(extent).error();
-    p.extent = *extent;
-    auto source = sourceType(h.datatype, path);
-    if (!source)
-        return std::move(source).error();
-    p.source = *source;
+    LUCENT_ASSIGN_OR_RETURN(p.extent, extentOf(h, path));
+    LUCENT_ASSIGN_OR_RETURN(p.source, sourceType(h.datatype, path));
     if (h.bitpix != p.source.bytes * 8) {
         return fail(ErrorCode::InvalidFormat,
                     "bitpix=" + std::to_string(h.bitpix) + " does not match datatype " +
@@ -676,10 +603,7 @@ Result<Plan> planRead(std::span<const std::byte> head,
                     path);
     }
 
-    auto geometry = geometryOf(h, p.extent.dims, path);
-    if (!geometry)
-        return std::move(geometry).error();
-    p.geometry = *geometry;
+    LUCENT_ASSIGN_OR_RETURN(p.geometry, geometryOf(h, p.extent.dims, path));
     LUCENT_TRY(checkXformCodes(h, options, path));
     const char* from = h.sformCode > 0   ? "sform (srow_x/y/z)"
                        : h.qformCode > 0 ? "qform"
@@ -697,8 +621,8 @@ Result<Plan> planRead(std::span<const std::byte> head,
     return p;
 }
 
-// A sequential source of a file's bytes: a plain or gzip file read through zlib's gzFile
-// (which passes plain files through unchanged), or bytes already in memory. The voxels are
+// A sequential source of a file's bytes: a plain file, a gzip file inflated as it is read,
+// or bytes already in memory. The voxels are
 // read straight into the volume's buffer, so a load peaks at about the volume's size.
 class ByteStream {
 public:
@@ -773,54 +697,62 @@ private:
     fs::path path_;
 };
 
-class GzFileStream final : public ByteStream {
+bool fileIsGzip(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::array<std::byte, 2> magic{};
+    in.read(reinterpret_cast<char*>(magic.data()), 2);
+    return in.gcount() == 2 && isGzip(magic);
+}
+
+// A plain file, or a gzip file inflated as it is read (in 128 KiB chunks of the file).
+class FileStream final : public ByteStream {
 public:
-    static Result<std::unique_ptr<GzFileStream>> open(const fs::path& path) {
-        gzFile file = gzopen(path.c_str(), "rb");
-        if (!file)
-            return fail(ErrorCode::Io, "cannot open for reading", path);
-        gzbuffer(file, 1u << 17);
-        return std::unique_ptr<GzFileStream>(new GzFileStream(file, path));
+    static Result<std::unique_ptr<FileStream>> open(const fs::path& path) {
+        std::unique_ptr<FileStream> stream(new FileStream(path, fileIsGzip(path)));
+        LUCENT_TRY(stream->rewind());
+        return stream;
     }
-    ~GzFileStream() override { gzclose(file_); }
     Result<void> read(std::span<std::byte> out) override {
-        std::size_t done = 0;
-        while (done < out.size()) {
-            const auto want =
-                static_cast<unsigned>(std::min<std::size_t>(out.size() - done, 1u << 30));
-            const int got = gzread(file_, out.data() + done, want);
-            if (got <= 0) {
-                int code = Z_OK;
-                const char* why = gzerror(file_, &code);
-                // Z_BUF_ERROR: the gzip stream ends early, like a plain file that is too short.
-                if (code != Z_BUF_ERROR && (got < 0 || code != Z_OK)) {
-                    return fail(
-                        ErrorCode::InvalidFormat,
-                        std::string("corrupt gzip data (") + (why ? why : "zlib error") + ")",
+        std::size_t got = 0;
+        if (inflater_) {
+            LUCENT_ASSIGN_OR_RETURN(got, inflater_->read(out));
+        } else {
+            plain_.read(reinterpret_cast<char*>(out.data()),
+                        static_cast<std::streamsize>(out.size()));
+            got = static_cast<std::size_t>(plain_.gcount());
+        }
+        if (got < out.size()) {
+            return fail(ErrorCode::Truncated,
+                        "voxel data ends after " + std::to_string(position_ + got) +
+                            " bytes (uncompressed), but " + std::to_string(position_ + out.size()) +
+                            " are needed",
                         path_);
-                }
-                return fail(ErrorCode::Truncated,
-                            "voxel data ends after " + std::to_string(position_ + done) +
-                                " bytes (uncompressed), but " +
-                                std::to_string(position_ + out.size()) + " are needed",
-                            path_);
-            }
-            done += static_cast<std::size_t>(got);
         }
         position_ += out.size();
         return {};
     }
     Result<void> rewind() override {
-        if (gzrewind(file_) != 0)
-            return fail(ErrorCode::Io, "cannot seek back to the start", path_);
         position_ = 0;
+        if (gzip_) {
+            LUCENT_ASSIGN_OR_RETURN(auto in,
+                                    Inflater::fromFile(path_, 0, DeflateWrapper::GzipOrZlib));
+            inflater_ = std::make_unique<Inflater>(std::move(in));
+            return {};
+        }
+        plain_.close();
+        plain_.clear();
+        plain_.open(path_, std::ios::binary);
+        if (!plain_)
+            return fail(ErrorCode::Io, "cannot open for reading", path_);
         return {};
     }
 
 private:
-    GzFileStream(gzFile file, fs::path path) : file_(file), path_(std::move(path)) {}
-    gzFile file_;
+    FileStream(fs::path path, bool gzip) : path_(std::move(path)), gzip_(gzip) {}
     fs::path path_;
+    bool gzip_ = false;
+    std::unique_ptr<Inflater> inflater_;
+    std::ifstream plain_;
 };
 
 // Conversions run over bounded chunks of the stream, never over a second whole copy.
@@ -946,13 +878,6 @@ std::uint64_t fileSizeOf(const fs::path& path) {
     return ec ? 0 : static_cast<std::uint64_t>(size);
 }
 
-bool fileIsGzip(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::array<std::byte, 2> magic{};
-    in.read(reinterpret_cast<char*>(magic.data()), 2);
-    return in.gcount() == 2 && isGzip(magic);
-}
-
 // A .hdr/.img pair: the voxels are at vox_offset in the image file (plain or gzip).
 Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs::path& headerPath) {
     const fs::path imagePath = pairedImagePath(headerPath);
@@ -966,10 +891,8 @@ Result<Volume> readPairData(const Plan& p, const ReadOptions& options, const fs:
     }
     LUCENT_TRY(
         checkFileHolds(p, p.voxOffset, fileSizeOf(imagePath), fileIsGzip(imagePath), imagePath));
-    auto stream = GzFileStream::open(imagePath);
-    if (!stream)
-        return std::move(stream).error();
-    return decode(p, **stream, p.voxOffset, options, imagePath);
+    LUCENT_ASSIGN_OR_RETURN(const auto stream, FileStream::open(imagePath));
+    return decode(p, *stream, p.voxOffset, options, imagePath);
 }
 
 }  // namespace
@@ -1001,28 +924,19 @@ Result<Volume> readNiftiBytes(std::span<const std::byte> data,
     std::span<const std::byte> bytes = data;
     if (isGzip(data)) {
         // Header first, then only as much of the stream as the first volume needs.
-        auto head = inflateUpTo(data, kNifti2HeaderBytes, path);
-        if (!head)
-            return std::move(head).error();
-        auto plan = planRead(*head, options, path);
-        if (!plan)
-            return std::move(plan).error();
-        auto all = inflateUpTo(
-            data, plan->header.pair ? kNifti2HeaderBytes : plan->voxOffset + plan->volumeBytes,
-            path, options.progress);
-        if (!all)
-            return std::move(all).error();
-        inflated = std::move(all).value();
+        LUCENT_ASSIGN_OR_RETURN(const auto head, inflatePrefix(data, kNifti2HeaderBytes, path));
+        LUCENT_ASSIGN_OR_RETURN(const Plan headPlan, planRead(head, options, path));
+        const std::uint64_t need =
+            headPlan.header.pair ? kNifti2HeaderBytes : headPlan.voxOffset + headPlan.volumeBytes;
+        LUCENT_ASSIGN_OR_RETURN(inflated, inflatePrefix(data, need, path, options.progress));
         bytes = inflated;
     }
-    auto plan = planRead(bytes, options, path);
-    if (!plan)
-        return std::move(plan).error();
-    if (plan->header.pair)
-        return readPairData(*plan, options, path);
-    LUCENT_TRY(checkFileHolds(*plan, plan->voxOffset, bytes.size(), false, path));
+    LUCENT_ASSIGN_OR_RETURN(const Plan plan, planRead(bytes, options, path));
+    if (plan.header.pair)
+        return readPairData(plan, options, path);
+    LUCENT_TRY(checkFileHolds(plan, plan.voxOffset, bytes.size(), false, path));
     MemoryStream stream(bytes, path);
-    return decode(*plan, stream, plan->voxOffset, options, path);
+    return decode(plan, stream, plan.voxOffset, options, path);
 }
 
 Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
@@ -1036,26 +950,22 @@ Result<Volume> readNifti(const fs::path& path, const ReadOptions& options) {
         return fail(ErrorCode::Io, "cannot read file size: " + ec.message(), path);
     if (!fs::is_regular_file(path, ec))
         return fail(ErrorCode::InvalidFormat, "is not a regular file", path);
-    auto stream = GzFileStream::open(path);
-    if (!stream)
-        return std::move(stream).error();
+    LUCENT_ASSIGN_OR_RETURN(const auto stream, FileStream::open(path));
     // The header (of either version), then the first volume straight into the voxel buffer.
     std::vector<std::byte> head(kNifti2HeaderBytes);
-    auto headRead = (*stream)->read(head);
+    auto headRead = stream->read(head);
     if (!headRead) {
         // Shorter than a NIfTI-2 header: parse what there is (a NIfTI-1 header is 348 bytes).
-        LUCENT_TRY((*stream)->rewind());
+        LUCENT_TRY(stream->rewind());
         head.clear();
         std::array<std::byte, 1> b{};
-        while (head.size() < kNifti2HeaderBytes && (*stream)->read(b)) head.push_back(b[0]);
+        while (head.size() < kNifti2HeaderBytes && stream->read(b)) head.push_back(b[0]);
     }
-    auto plan = planRead(head, options, path);
-    if (!plan)
-        return std::move(plan).error();
-    if (plan->header.pair)
-        return readPairData(*plan, options, path);
-    LUCENT_TRY(checkFileHolds(*plan, plan->voxOffset, fileSize, fileIsGzip(path), path));
-    return decode(*plan, **stream, plan->voxOffset, options, path);
+    LUCENT_ASSIGN_OR_RETURN(const Plan plan, planRead(head, options, path));
+    if (plan.header.pair)
+        return readPairData(plan, options, path);
+    LUCENT_TRY(checkFileHolds(plan, plan.voxOffset, fileSize, fileIsGzip(path), path));
+    return decode(plan, *stream, plan.voxOffset, options, path);
 }
 
 }  // namespace lucent::io
