@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -42,6 +45,44 @@ struct alignas(64) Share {
     }
 };
 
+// Starts worker(t) on threads 1..n-1. A thread the system refuses (std::system_error, e.g. a
+// process or memory limit) is not an error: the threads already running, and the caller's,
+// take over its share, so fewer threads only make the loop slower.
+template <class Worker>
+void startThreads(std::vector<std::thread>& threads, int n, const Worker& worker) {
+    for (int t = 1; t < n; ++t) {
+        try {
+            threads.emplace_back(worker, t);
+        } catch (const std::system_error&) {
+            return;
+        }
+    }
+}
+
+// The first exception fn throws on any thread, rethrown on the caller's thread after every
+// thread has joined (std::bad_alloc reaches the caller instead of std::terminate).
+class FirstException {
+public:
+    template <class F>
+    void run(F&& f) noexcept {
+        try {
+            f();
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (!error_)
+                error_ = std::current_exception();
+        }
+    }
+    void rethrow() const {
+        if (error_)
+            std::rethrow_exception(error_);
+    }
+
+private:
+    std::mutex mutex_;
+    std::exception_ptr error_;
+};
+
 }  // namespace
 
 void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn, int nThreads) {
@@ -54,6 +95,7 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
         for (std::int64_t i = 0; i < count; ++i) fn(i);
         return;
     }
+    FirstException failure;
     std::vector<std::thread> threads;
     threads.reserve(static_cast<std::size_t>(nThreads - 1));
     if (count <= std::int64_t(0xffffffffu)) {
@@ -67,7 +109,7 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
                        hi = std::uint64_t(count * (t + 1) / nThreads);
             shares[std::size_t(t)].range.store(Share::pack(lo, hi), std::memory_order_relaxed);
         }
-        auto worker = [&](int t) {
+        auto work = [&](int t) {
             std::int64_t i;
             while (shares[std::size_t(t)].take(true, i)) fn(i);
             for (;;) {
@@ -82,17 +124,21 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
                     fn(i);
             }
         };
-        for (int t = 1; t < nThreads; ++t) threads.emplace_back(worker, t);
+        auto worker = [&](int t) { failure.run([&] { work(t); }); };
+        startThreads(threads, nThreads, worker);
         worker(0);
     } else {  // more items than a share's 32-bit bounds hold: the next item to whoever asks
         std::atomic<std::int64_t> next{0};
-        auto worker = [&] {
-            for (std::int64_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) fn(i);
+        auto worker = [&](int) {
+            failure.run([&] {
+                for (std::int64_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) fn(i);
+            });
         };
-        for (int t = 1; t < nThreads; ++t) threads.emplace_back(worker);
-        worker();
+        startThreads(threads, nThreads, worker);
+        worker(0);
     }
     for (auto& t : threads) t.join();
+    failure.rethrow();
 }
 
 }  // namespace lucent
