@@ -155,10 +155,8 @@ Result<void> checkJsonText(std::string_view text, const std::filesystem::path& s
 Result<std::string> readJsonFile(const std::filesystem::path& path,
                                  const std::string& what,
                                  std::uint64_t maxBytes) {
-    auto text = readTextFile(path, what, maxBytes);
-    if (!text)
-        return text;
-    LUCENT_TRY(checkJsonText(*text, path));
+    LUCENT_ASSIGN_OR_RETURN(std::string text, readTextFile(path, what, maxBytes));
+    LUCENT_TRY(checkJsonText(text, path));
     return text;
 }
 
