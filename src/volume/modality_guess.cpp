@@ -5,6 +5,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
 
 namespace lucent {
 
@@ -86,6 +88,16 @@ bool looksLikeMr(const Sample& s) {
     return s.bins[std::size_t(mode)] >= 2 * valley && s.bins[std::size_t(mode)] > 0.01;
 }
 
+// v rounded half away from zero, in full: int(lround(v)) wrapped below -2^31 (-3e9 read as
+// 1294967296) and lround is undefined past the range of long.
+std::string wholeNumber(double v) {
+    if (std::abs(v) < 9e18)
+        return std::to_string(std::llround(v));
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return text;
+}
+
 std::string upper(std::string text) {
     std::transform(text.begin(), text.end(), text.begin(),
                    [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
@@ -107,9 +119,7 @@ ModalityGuess guessModality(const Volume& volume, const ValueRange& range) {
     if (!tag.empty())
         return {tag, "modality tag", false};
     if (range.min <= -900) {
-        return {"CT",
-                "values down to " + std::to_string(int(std::lround(range.min))) + ", as HU air",
-                true};
+        return {"CT", "values down to " + wholeNumber(range.min) + ", as HU air", true};
     }
     if (volume.info().sourceFormat == "nifti" && range.min >= 0)
         return {"MR", "NIfTI, positive values", true};
