@@ -351,10 +351,8 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
 }
 
 Result<Appearance> loadAppearanceFile(const std::filesystem::path& path) {
-    auto text = readTextFile(path, "transfer function file");
-    if (!text)
-        return std::move(text).error();
-    return appearanceFromJson(*text, path);
+    LUCENT_ASSIGN_OR_RETURN(const std::string text, readTextFile(path, "transfer function file"));
+    return appearanceFromJson(text, path);
 }
 
 std::string appearanceToJson(const Appearance& a) {
@@ -392,7 +390,9 @@ std::string appearanceToJson(const Appearance& a) {
         }
         j["isosurfaces"] = isos;
     }
-    return j.dump(2);
+    // A name set in code may hold bytes that are not UTF-8, which dump() would throw on; they
+    // are written as U+FFFD instead.
+    return j.dump(2, ' ', false, json::error_handler_t::replace);
 }
 
 // ---- Baked lookup table ----------------------------------------------------------------
