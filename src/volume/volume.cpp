@@ -139,6 +139,12 @@ Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t ma
         }
         bytes *= ud;
     }
+    // A limit above what a std::vector can hold (a caller's maxBytes near 2^64) would make
+    // the allocation throw std::length_error instead of failing here.
+    if (bytes > std::vector<std::byte>().max_size()) {
+        return makeError(ErrorCode::TooLarge, "volume of " + std::to_string(bytes) +
+                                                  " bytes is more than one buffer can hold");
+    }
     return {};
 }
 
@@ -168,7 +174,15 @@ void Volume::setValue(std::int64_t i, std::int64_t j, std::int64_t k, double v) 
     const auto idx = static_cast<std::size_t>(linearIndex(i, j, k));
     visitVoxels(*this, [idx, v](auto span) {
         using T = typename decltype(span)::element_type;
-        span[idx] = static_cast<T>(v);
+        if constexpr (std::is_integral_v<T>) {
+            // Converting a double outside T's range to T is undefined (x86 stored 1e9 in an
+            // int16 voxel as -13824): saturate, NaN as 0, truncate toward zero as before.
+            constexpr double lo = double(std::numeric_limits<T>::lowest());
+            constexpr double hi = double(std::numeric_limits<T>::max());
+            span[idx] = std::isnan(v) ? T(0) : static_cast<T>(std::clamp(v, lo, hi));
+        } else {
+            span[idx] = static_cast<T>(v);
+        }
     });
 }
 

@@ -148,7 +148,8 @@ public:
         return {reinterpret_cast<const T*>(bytes_.data()), static_cast<std::size_t>(voxelCount())};
     }
 
-    // Physical value (HU for CT) of one voxel; indices must be inside dims.
+    // Physical value (HU for CT) of one voxel; indices must be inside dims. setValue truncates
+    // toward zero for integer types and saturates at the type's limits (NaN stores 0).
     double value(std::int64_t i, std::int64_t j, std::int64_t k) const;
     void setValue(std::int64_t i, std::int64_t j, std::int64_t k, double v);
 
