@@ -43,8 +43,7 @@ TEST(ParallelFor, RunsEveryItemWhenNoThreadCanStart) {
             if (!refuse.ok())
                 GTEST_SKIP() << "cannot change the default thread attributes";
             parallelFor(
-                count, [&](std::int64_t i) { runs[static_cast<std::size_t>(i)].fetch_add(1); },
-                4);
+                count, [&](std::int64_t i) { runs[static_cast<std::size_t>(i)].fetch_add(1); }, 4);
         }
         for (std::int64_t i = 0; i < count; ++i) {
             ASSERT_EQ(runs[static_cast<std::size_t>(i)].load(), 1) << "item " << i;

@@ -32,10 +32,10 @@ TEST(AppearanceFromJson, HugeNumbersAreErrorsNotExceptions) {
         ASSERT_NO_THROW(a = appearanceFromJson(text, "tf.json")) << text;
         EXPECT_FALSE(a) << text;
     }
+    const char* extremes =
+        R"({"scalarOpacity": [[0, 0], [9223372036854775807, 0.5], [18446744073709551615, 1]]})";
     Result<Appearance> big = makeError(ErrorCode::Internal, "not run");
-    ASSERT_NO_THROW(
-        big = appearanceFromJson(R"({"scalarOpacity": [[0, 0], [9223372036854775807, 0.5],
-                                                        [18446744073709551615, 1]]})"));
+    ASSERT_NO_THROW(big = appearanceFromJson(extremes));
     ASSERT_TRUE(big) << big.error().describe();
     EXPECT_DOUBLE_EQ(big->scalarOpacity.maxX(), 18446744073709551615.0);
 }
