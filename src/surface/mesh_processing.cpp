@@ -13,6 +13,8 @@ namespace lucent::surface {
 
 namespace {
 
+constexpr std::size_t kMaxSmoothIndices = 0xffffffffu / 2;
+
 // Unique neighbours of every vertex (CSR), from the triangles' edges.
 struct Adjacency {
     std::vector<std::uint32_t> offsets;
@@ -87,6 +89,13 @@ Result<void> smoothTaubin(Mesh& mesh, const SmoothOptions& options) {
     }
     if (options.iterations == 0 || mesh.empty())
         return {};
+    // The adjacency's 32-bit offsets hold two entries per index; past 2^32 they would wrap.
+    if (mesh.indices.size() > kMaxSmoothIndices) {
+        return makeError(ErrorCode::TooLarge,
+                         "cannot smooth a mesh of " + std::to_string(mesh.triangleCount()) +
+                             " triangles; the limit is " + std::to_string(kMaxSmoothIndices / 3) +
+                             " (decimate first)");
+    }
     const Adjacency adj = buildAdjacency(mesh);
     std::vector<Vec3d> a(mesh.positions.size()), b(mesh.positions.size());
     for (std::size_t v = 0; v < a.size(); ++v) {
