@@ -41,17 +41,19 @@ double signedVolume(const Mesh& mesh) {
     return volume / 6.0;
 }
 
-MeshMetrics measureMesh(const Mesh& mesh) {
-    MeshMetrics m;
-    m.areaMm2 = surfaceArea(mesh);
-    m.volumeMm3 = signedVolume(mesh);
+namespace {
+
+// Edge counts of measureMesh; Offset holds positions in the directed-edge list (one entry per
+// index), 32 bits unless there are more than 2^32 - 1 indices.
+template <class Offset>
+void countEdges(const Mesh& mesh, MeshMetrics& m) {
     const std::size_t n = mesh.positions.size();
     // Directed edges a -> b grouped by a (CSR).
-    std::vector<std::uint32_t> offsets(n + 1, 0);
+    std::vector<Offset> offsets(n + 1, 0);
     for (std::uint32_t v : mesh.indices) ++offsets[v + 1];
     for (std::size_t v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
     std::vector<std::uint32_t> targets(mesh.indices.size());
-    std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+    std::vector<Offset> fill(offsets.begin(), offsets.end() - 1);
     for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         for (int e = 0; e < 3; ++e) {
             const std::uint32_t a = mesh.indices[t + std::size_t(e)];
@@ -70,11 +72,11 @@ MeshMetrics measureMesh(const Mesh& mesh) {
     };
     bool oriented = true;
     for (std::uint32_t a = 0; a < n; ++a) {
-        for (std::uint32_t p = offsets[a]; p < offsets[a + 1];) {
+        for (Offset p = offsets[a]; p < offsets[a + 1];) {
             const std::uint32_t b = targets[p];
-            std::uint32_t q = p;
+            Offset q = p;
             while (q < offsets[a + 1] && targets[q] == b) ++q;
-            const std::int64_t forward = q - p;
+            const auto forward = std::int64_t(q - p);
             p = q;
             const std::int64_t reverse = countOf(b, a);
             if (forward != 1 || reverse != 1)
@@ -90,6 +92,19 @@ MeshMetrics measureMesh(const Mesh& mesh) {
     }
     m.closed = !mesh.indices.empty() && m.boundaryEdges == 0 && m.nonManifoldEdges == 0;
     m.consistentlyOriented = m.closed && oriented;
+}
+
+}  // namespace
+
+MeshMetrics measureMesh(const Mesh& mesh) {
+    MeshMetrics m;
+    m.areaMm2 = surfaceArea(mesh);
+    m.volumeMm3 = signedVolume(mesh);
+    if (mesh.indices.size() <= 0xffffffffu) {
+        countEdges<std::uint32_t>(mesh, m);
+    } else {
+        countEdges<std::uint64_t>(mesh, m);
+    }
     return m;
 }
 
