@@ -123,10 +123,7 @@ Result<Volume> makeHeadPhantom(const HeadPhantomOptions& o) {
     g.spacingMm = o.spacingMm;
     // Centre the volume on the world origin.
     g.originMm = cwiseMul(toDouble(o.dims) - Vec3d{1, 1, 1}, o.spacingMm) * -0.5;
-    auto created = Volume::create(g, VoxelType::Int16);
-    if (!created)
-        return created;
-    Volume volume = std::move(created).value();
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(g, VoxelType::Int16));
     volume.info().modality = "CT";
     volume.info().sourceFormat = "phantom";
     volume.info().seriesDescription = "Lucent head phantom";
