@@ -72,8 +72,12 @@ lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohm
 lucent_add_module(render DEPS lucent::transfer lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json xsimd)
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
-# -Wconversion per target (cmake/lucent_warnings.cmake); render and io join once clean.
-lucent_warn_conversions(lucent_core lucent_volume lucent_transfer lucent_surface lucent_mpr)
+# Modules (and their unit tests) built with -Wconversion (cmake/lucent_warnings.cmake); render
+# and io join the list once clean.
+set(LUCENT_CONVERSION_CLEAN core volume transfer surface mpr)
+foreach(module IN LISTS LUCENT_CONVERSION_CLEAN)
+  lucent_warn_conversions(lucent_${module})
+endforeach()
 
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)

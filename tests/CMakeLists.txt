@@ -22,6 +22,9 @@ foreach(dir ${module_dirs})
   add_executable(lucent_${module}_tests ${test_sources})
   target_link_libraries(lucent_${module}_tests PRIVATE lucent_test_support GTest::gtest_main lucent_warnings
     nlohmann_json::nlohmann_json)
+  if(module IN_LIST LUCENT_CONVERSION_CLEAN)
+    lucent_warn_conversions(lucent_${module}_tests)
+  endif()
   if(module STREQUAL "io")
     target_link_libraries(lucent_io_tests PRIVATE GIF::GIF)  # decodes the GIF writer's output
   endif()
