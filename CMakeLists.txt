@@ -70,6 +70,11 @@ lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimi
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 # Scene files: a study's input (io) and rendering (render) together, for the CLI and viewer.
 lucent_add_module(scene DEPS lucent::render lucent::io PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# Modules (and their unit tests) built with -Wconversion (cmake/lucent_warnings.cmake).
+set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene)
+foreach(module IN LISTS LUCENT_CONVERSION_CLEAN)
+  lucent_warn_conversions(lucent_${module})
+endforeach()
 
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)
