@@ -94,5 +94,6 @@ void registerBench(CLI::App& app);
 void registerSlice(CLI::App& app);
 void registerSurface(CLI::App& app);
 void registerView(CLI::App& app);
+void registerStats(CLI::App& app);
 
 }  // namespace lucent::cli

@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
     registerPresets(app);
     registerBench(app);
     registerView(app);
+    registerStats(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {

@@ -31,18 +31,22 @@ Result<int> labelFromKey(const std::string& key, const std::filesystem::path& so
         used = 0;
     }
     if (used != key.size() || value < 1 || value > kMaxLabel) {
-        return badTable(source, "key \"" + key + "\" is not a label 1 to " +
-                                    std::to_string(kMaxLabel));
+        return badTable(source,
+                        "key \"" + key + "\" is not a label 1 to " + std::to_string(kMaxLabel));
     }
     return static_cast<int>(value);
 }
 
-Result<SegmentStyle> lucentEntry(int label, const json& entry, const std::filesystem::path& source) {
+Result<SegmentStyle> lucentEntry(int label,
+                                 const json& entry,
+                                 const std::filesystem::path& source) {
     const std::string where = "label " + std::to_string(label) + ": ";
-    if (!entry.is_object()) return badTable(source, where + "expected an object");
+    if (!entry.is_object())
+        return badTable(source, where + "expected an object");
     SegmentStyle style = defaultStyle(label);
     if (entry.contains("name")) {
-        if (!entry["name"].is_string()) return badTable(source, where + "\"name\" is not text");
+        if (!entry["name"].is_string())
+            return badTable(source, where + "\"name\" is not text");
         style.name = entry["name"].get<std::string>();
     }
     if (entry.contains("color")) {
@@ -65,7 +69,8 @@ Result<SegmentStyle> lucentEntry(int label, const json& entry, const std::filesy
         style.opacity = a.get<float>();
     }
     if (entry.contains("visible")) {
-        if (!entry["visible"].is_boolean()) return badTable(source, where + "\"visible\" is not true/false");
+        if (!entry["visible"].is_boolean())
+            return badTable(source, where + "\"visible\" is not true/false");
         style.visible = entry["visible"].get<bool>();
     }
     return style;
@@ -107,7 +112,8 @@ Result<ColorTable> parseNiivueJson(const json& root, const std::filesystem::path
         if (!label.is_number_integer() || label.get<long>() < 0 || label.get<long>() > kMaxLabel) {
             return badTable(source, "entry " + std::to_string(k) + " is not a label 0 to 65535");
         }
-        if (label.get<int>() == 0) continue;  // background ("Air" in niivue's tables)
+        if (label.get<int>() == 0)
+            continue;  // background ("Air" in niivue's tables)
         SegmentStyle style = defaultStyle(label.get<int>());
         const json* channels[] = {&r[k], &(*g)[k], &(*b)[k]};
         for (int c = 0; c < 3; ++c) {
@@ -118,10 +124,12 @@ Result<ColorTable> parseNiivueJson(const json& root, const std::filesystem::path
             style.color[c] = channels[c]->get<float>() / 255.0f;
         }
         if (alpha) {
-            if (!(*alpha)[k].is_number()) return badTable(source, "\"A\" holds a non-number");
+            if (!(*alpha)[k].is_number())
+                return badTable(source, "\"A\" holds a non-number");
             style.opacity = std::clamp((*alpha)[k].get<float>() / 255.0f, 0.0f, 1.0f);
         }
-        if (names && (*names)[k].is_string()) style.name = (*names)[k].get<std::string>();
+        if (names && (*names)[k].is_string())
+            style.name = (*names)[k].get<std::string>();
         table.set(label.get<int>(), std::move(style));
     }
     return table;
@@ -136,7 +144,8 @@ Result<ColorTable> parseItkSnap(std::string_view text, const std::filesystem::pa
     while (std::getline(lines, line)) {
         ++lineNumber;
         const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
+        if (first == std::string::npos || line[first] == '#')
+            continue;
         std::istringstream fields(line);
         long label = -1;
         double rgb[3] = {-1, -1, -1};
@@ -153,7 +162,8 @@ Result<ColorTable> parseItkSnap(std::string_view text, const std::filesystem::pa
             return badTable(source, "line " + std::to_string(lineNumber) +
                                         " is not `IDX R G B A VIS MSH \"LABEL\"` (ITK-SNAP)");
         }
-        if (label == 0) continue;
+        if (label == 0)
+            continue;
         SegmentStyle style;
         style.name = line.substr(open + 1, close - open - 1);
         style.color = {float(rgb[0] / 255), float(rgb[1] / 255), float(rgb[2] / 255)};
@@ -161,7 +171,8 @@ Result<ColorTable> parseItkSnap(std::string_view text, const std::filesystem::pa
         style.visible = visible != 0;
         table.set(static_cast<int>(label), std::move(style));
     }
-    if (table.empty()) return badTable(source, "no labels found (expected JSON or ITK-SNAP text)");
+    if (table.empty())
+        return badTable(source, "no labels found (expected JSON or ITK-SNAP text)");
     return table;
 }
 
@@ -170,10 +181,18 @@ Result<ColorTable> parseItkSnap(std::string_view text, const std::filesystem::pa
 SegmentStyle defaultStyle(int label) {
     // Twelve hues far apart in hue and lightness, so neighbouring labels stay distinguishable.
     static constexpr std::array<std::array<float, 3>, 12> kPalette = {{
-        {0.90f, 0.30f, 0.24f}, {0.20f, 0.60f, 0.86f}, {0.95f, 0.77f, 0.06f},
-        {0.18f, 0.80f, 0.44f}, {0.61f, 0.35f, 0.71f}, {0.90f, 0.49f, 0.13f},
-        {0.10f, 0.74f, 0.74f}, {0.91f, 0.45f, 0.70f}, {0.55f, 0.76f, 0.29f},
-        {0.40f, 0.40f, 0.95f}, {0.75f, 0.56f, 0.40f}, {0.85f, 0.85f, 0.85f},
+        {0.90f, 0.30f, 0.24f},
+        {0.20f, 0.60f, 0.86f},
+        {0.95f, 0.77f, 0.06f},
+        {0.18f, 0.80f, 0.44f},
+        {0.61f, 0.35f, 0.71f},
+        {0.90f, 0.49f, 0.13f},
+        {0.10f, 0.74f, 0.74f},
+        {0.91f, 0.45f, 0.70f},
+        {0.55f, 0.76f, 0.29f},
+        {0.40f, 0.40f, 0.95f},
+        {0.75f, 0.56f, 0.40f},
+        {0.85f, 0.85f, 0.85f},
     }};
     const auto& c = kPalette[static_cast<std::size_t>(std::max(label - 1, 0)) % kPalette.size()];
     SegmentStyle style;
@@ -195,11 +214,14 @@ std::vector<int> ColorTable::labels() const {
 
 Result<ColorTable> parseColorTable(std::string_view text, const std::filesystem::path& source) {
     const auto first = text.find_first_not_of(" \t\r\n");
-    if (first == std::string_view::npos || text[first] != '{') return parseItkSnap(text, source);
+    if (first == std::string_view::npos || text[first] != '{')
+        return parseItkSnap(text, source);
     LUCENT_TRY(checkJsonText(text, source));
     const json root = json::parse(text);
-    if (!root.is_object()) return badTable(source, "expected a JSON object");
-    if (root.contains("R")) return parseNiivueJson(root, source);
+    if (!root.is_object())
+        return badTable(source, "expected a JSON object");
+    if (root.contains("R"))
+        return parseNiivueJson(root, source);
     return parseLucentJson(root, source);
 }
 

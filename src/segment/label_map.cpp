@@ -43,7 +43,8 @@ std::vector<std::int64_t> countLabels(std::span<const T> voxels) {
 }  // namespace
 
 Result<LabelMap> LabelMap::fromVolume(Volume volume, const std::filesystem::path& source) {
-    const NonLabel bad = visitVoxels(std::as_const(volume), [](auto voxels) { return firstNonLabel(voxels); });
+    const NonLabel bad =
+        visitVoxels(std::as_const(volume), [](auto voxels) { return firstNonLabel(voxels); });
     if (bad.voxel >= 0) {
         return makeError(ErrorCode::InvalidFormat,
                          "is not a label map: voxel " + voxelName(volume, bad.voxel) + " holds " +
@@ -56,14 +57,16 @@ Result<LabelMap> LabelMap::fromVolume(Volume volume, const std::filesystem::path
     map.volume_ = std::move(volume);
     const auto counts = map.voxelCounts();
     for (int label = 1; label < static_cast<int>(counts.size()); ++label) {
-        if (counts[static_cast<std::size_t>(label)] > 0) map.labels_.push_back(label);
+        if (counts[static_cast<std::size_t>(label)] > 0)
+            map.labels_.push_back(label);
     }
     return map;
 }
 
 int LabelMap::labelAtIndex(std::int64_t i, std::int64_t j, std::int64_t k) const {
     const auto& d = volume_.dims();
-    if (i < 0 || j < 0 || k < 0 || i >= d.x || j >= d.y || k >= d.z) return 0;
+    if (i < 0 || j < 0 || k < 0 || i >= d.x || j >= d.y || k >= d.z)
+        return 0;
     const auto n = static_cast<std::size_t>(volume_.linearIndex(i, j, k));
     return visitVoxels(volume_, [n](auto voxels) { return static_cast<int>(voxels[n]); });
 }
@@ -86,7 +89,8 @@ bool overlaps(const VolumeGeometry& a, const VolumeGeometry& b) {
     const Box3 ba = a.worldBounds();
     const Box3 bb = b.worldBounds();
     for (int axis = 0; axis < 3; ++axis) {
-        if (ba.upper[axis] <= bb.lower[axis] || bb.upper[axis] <= ba.lower[axis]) return false;
+        if (ba.upper[axis] <= bb.lower[axis] || bb.upper[axis] <= ba.lower[axis])
+            return false;
     }
     return true;
 }

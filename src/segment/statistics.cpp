@@ -27,7 +27,8 @@ struct Accumulator {
         max = std::max(max, v);
     }
     void merge(const Accumulator& o) {
-        if (o.n == 0) return;
+        if (o.n == 0)
+            return;
         const double total = static_cast<double>(n + o.n);
         const double delta = o.mean - mean;
         mean += delta * static_cast<double>(o.n) / total;
@@ -56,10 +57,12 @@ void accumulateSlices(std::span<const T> values,
             Vec3d p = labelFromAnatomy.apply({0, double(j), double(k)});
             const std::size_t row = static_cast<std::size_t>(d.x * (j + d.y * k));
             for (std::int64_t i = 0; i < d.x; ++i, p += stepI) {
-                const int label = labels.labelAtIndex(static_cast<std::int64_t>(std::floor(p.x + 0.5)),
-                                                      static_cast<std::int64_t>(std::floor(p.y + 0.5)),
-                                                      static_cast<std::int64_t>(std::floor(p.z + 0.5)));
-                if (label == 0) continue;
+                const int label =
+                    labels.labelAtIndex(static_cast<std::int64_t>(std::floor(p.x + 0.5)),
+                                        static_cast<std::int64_t>(std::floor(p.y + 0.5)),
+                                        static_cast<std::int64_t>(std::floor(p.z + 0.5)));
+                if (label == 0)
+                    continue;
                 accumulators[static_cast<std::size_t>(denseIndex[static_cast<std::size_t>(label)])]
                     .add(static_cast<double>(values[row + static_cast<std::size_t>(i)]));
             }
@@ -91,13 +94,15 @@ Result<std::vector<SegmentStatistics>> computeStatistics(const Volume& anatomy,
     parallelFor(
         blocks,
         [&](std::int64_t b) {
-            if (cancelled.load()) return;
+            if (cancelled.load())
+                return;
             visitVoxels(anatomy, [&](auto values) {
                 accumulateSlices(values, anatomy.geometry(), labels, denseIndex, nz * b / blocks,
                                  nz * (b + 1) / blocks, perBlock[static_cast<std::size_t>(b)]);
             });
             const double fraction = double(done.fetch_add(1) + 1) / double(blocks);
-            if (progress && !progress(fraction)) cancelled.store(true);
+            if (progress && !progress(fraction))
+                cancelled.store(true);
         },
         threads);
     if (cancelled.load()) {

@@ -1,7 +1,6 @@
+#include <gtest/gtest.h>
 #include <lucent/segment/color_table.h>
 #include <support/test_support.h>
-
-#include <gtest/gtest.h>
 
 namespace lucent::segment {
 namespace {

@@ -1,8 +1,6 @@
-#include <lucent/segment/label_map.h>
-
 #include <gtest/gtest.h>
-
-#include "segment_fixtures.h"
+#include <lucent/segment/label_map.h>
+#include <support/label_fixtures.h>
 
 namespace lucent::segment {
 namespace {

@@ -1,10 +1,8 @@
-#include <lucent/segment/statistics.h>
-
 #include <gtest/gtest.h>
+#include <lucent/segment/statistics.h>
+#include <support/label_fixtures.h>
 
 #include <cmath>
-
-#include "segment_fixtures.h"
 
 namespace lucent::segment {
 namespace {

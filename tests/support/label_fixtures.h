@@ -44,7 +44,8 @@ inline Volume ballLabels(const VolumeGeometry& geometry,
         for (std::int64_t j = 0; j < d.y; ++j)
             for (std::int64_t i = 0; i < d.x; ++i) {
                 const Vec3d p = w.apply({double(i), double(j), double(k)});
-                if (length(p - centreMm) <= radiusMm) v.setValue(i, j, k, label);
+                if (length(p - centreMm) <= radiusMm)
+                    v.setValue(i, j, k, label);
             }
     return v;
 }

@@ -1,0 +1,73 @@
+#include "segmentation_cli.h"
+
+#include <algorithm>
+#include <unistd.h>
+
+namespace lucent::cli {
+
+namespace {
+
+void warn(const std::string& message) {
+    ::dprintf(diagnosticFd(), "lucent: warning: %s\n", message.c_str());
+}
+
+std::string joinLabels(const std::vector<int>& labels) {
+    std::string text;
+    for (std::size_t n = 0; n < labels.size() && n < 10; ++n) {
+        text += (n ? ", " : "") + std::to_string(labels[n]);
+    }
+    if (labels.size() > 10) text += ", ... (" + std::to_string(labels.size()) + " in all)";
+    return text;
+}
+
+void warnAboutAbsentLabels(const Segmentation& s, const std::string& colorsPath) {
+    std::vector<int> absent;
+    const auto& present = s.labels.labels();
+    for (const int label : s.colors.labels()) {
+        if (!std::binary_search(present.begin(), present.end(), label)) absent.push_back(label);
+    }
+    if (!absent.empty()) {
+        warn(colorsPath + ": names labels the segmentation does not hold (ignored): " +
+             joinLabels(absent));
+    }
+}
+
+}  // namespace
+
+void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required) {
+    auto* seg = command.add_option("--segmentation", options.segmentation,
+                                   "Label map (NIfTI, NRRD, MetaImage; integer labels, 0 = none) "
+                                   "in any grid: looked up by world position");
+    if (required) seg->required();
+    command.add_option("--segment-colors", options.colors,
+                       "Names and colours of the labels: Lucent JSON {\"7\": {\"name\": ..., "
+                       "\"color\": [r, g, b], \"opacity\": a}}, niivue's R/G/B/labels JSON, or "
+                       "an ITK-SNAP label description file");
+}
+
+Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
+                                      const InputOptions& input,
+                                      const Volume& anatomy) {
+    LUCENT_ASSIGN_OR_RETURN(const io::ReadOptions anatomyOptions, toReadOptions(input));
+    io::ReadOptions readOptions;
+    readOptions.maxBytes = anatomyOptions.maxBytes;
+    readOptions.threads = anatomyOptions.threads;
+    readOptions.allowExternalData = anatomyOptions.allowExternalData;
+    readOptions.warn = anatomyOptions.warn;
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, openQuietly(options.segmentation, readOptions));
+    Segmentation s;
+    LUCENT_ASSIGN_OR_RETURN(s.labels,
+                            segment::LabelMap::fromVolume(std::move(volume), options.segmentation));
+    if (!options.colors.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(s.colors, segment::readColorTable(options.colors));
+        warnAboutAbsentLabels(s, options.colors);
+    }
+    if (!segment::overlaps(anatomy.geometry(), s.labels.geometry())) {
+        warn(options.segmentation + ": does not overlap " + input.input +
+             " in patient space (check both files' origin and direction)");
+    }
+    if (s.labels.labels().empty()) warn(options.segmentation + ": holds no label (all voxels 0)");
+    return s;
+}
+
+}  // namespace lucent::cli

@@ -1,0 +1,34 @@
+// `--segmentation FILE` and `--segment-colors FILE`, shared by the subcommands that take them.
+#pragma once
+
+#include <lucent/segment/color_table.h>
+#include <lucent/segment/label_map.h>
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "cli_common.h"
+
+namespace lucent::cli {
+
+struct SegmentationOptions {
+    std::string segmentation;  // label map file
+    std::string colors;        // colour table file ("" = names from the file or defaults)
+};
+
+struct Segmentation {
+    segment::LabelMap labels;
+    segment::ColorTable colors;
+};
+
+// Adds --segmentation (required when `required`) and --segment-colors.
+void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required);
+
+// Reads the label map (with the memory and thread limits of `input`, not its geometry
+// overrides, which describe the anatomy) and its colour table. Warns when the label map does
+// not overlap `anatomy`, and when the table names labels the map does not hold (ignored).
+Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
+                                      const InputOptions& input,
+                                      const Volume& anatomy);
+
+}  // namespace lucent::cli
