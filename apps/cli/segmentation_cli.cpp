@@ -1,7 +1,8 @@
 #include "segmentation_cli.h"
 
-#include <algorithm>
 #include <unistd.h>
+
+#include <algorithm>
 
 namespace lucent::cli {
 
@@ -16,7 +17,8 @@ std::string joinLabels(const std::vector<int>& labels) {
     for (std::size_t n = 0; n < labels.size() && n < 10; ++n) {
         text += (n ? ", " : "") + std::to_string(labels[n]);
     }
-    if (labels.size() > 10) text += ", ... (" + std::to_string(labels.size()) + " in all)";
+    if (labels.size() > 10)
+        text += ", ... (" + std::to_string(labels.size()) + " in all)";
     return text;
 }
 
@@ -24,11 +26,12 @@ void warnAboutAbsentLabels(const Segmentation& s, const std::string& colorsPath)
     std::vector<int> absent;
     const auto& present = s.labels.labels();
     for (const int label : s.colors.labels()) {
-        if (!std::binary_search(present.begin(), present.end(), label)) absent.push_back(label);
+        if (!std::binary_search(present.begin(), present.end(), label))
+            absent.push_back(label);
     }
     if (!absent.empty()) {
-        warn(colorsPath + ": names labels the segmentation does not hold (ignored): " +
-             joinLabels(absent));
+        warn(colorsPath +
+             ": names labels the segmentation does not hold (ignored): " + joinLabels(absent));
     }
 }
 
@@ -38,7 +41,8 @@ void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, boo
     auto* seg = command.add_option("--segmentation", options.segmentation,
                                    "Label map (NIfTI, NRRD, MetaImage; integer labels, 0 = none) "
                                    "in any grid: looked up by world position");
-    if (required) seg->required();
+    if (required)
+        seg->required();
     command.add_option("--segment-colors", options.colors,
                        "Names and colours of the labels: Lucent JSON {\"7\": {\"name\": ..., "
                        "\"color\": [r, g, b], \"opacity\": a}}, niivue's R/G/B/labels JSON, or "
@@ -66,7 +70,8 @@ Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
         warn(options.segmentation + ": does not overlap " + input.input +
              " in patient space (check both files' origin and direction)");
     }
-    if (s.labels.labels().empty()) warn(options.segmentation + ": holds no label (all voxels 0)");
+    if (s.labels.labels().empty())
+        warn(options.segmentation + ": holds no label (all voxels 0)");
     return s;
 }
 

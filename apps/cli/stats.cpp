@@ -53,19 +53,23 @@ void printTable(const std::vector<segment::SegmentStatistics>& all) {
 int runStats(const StatsOptions& o) {
     // No outputs, but the same refusals of folders and devices as text inputs elsewhere.
     std::vector<std::string> textFiles;
-    if (!o.segmentation.colors.empty()) textFiles.push_back(o.segmentation.colors);
+    if (!o.segmentation.colors.empty())
+        textFiles.push_back(o.segmentation.colors);
     if (auto checked = checkOutputs({o.input.input, o.segmentation.segmentation}, {}, textFiles);
         !checked) {
         return reportError(checked.error());
     }
     auto anatomy = loadInput(o.input);
-    if (!anatomy) return reportError(anatomy.error());
+    if (!anatomy)
+        return reportError(anatomy.error());
     auto segmentation = loadSegmentation(o.segmentation, o.input, *anatomy);
-    if (!segmentation) return reportError(segmentation.error());
+    if (!segmentation)
+        return reportError(segmentation.error());
     ProgressBar bar("measuring");
     auto stats = segment::computeStatistics(*anatomy, segmentation->labels, segmentation->colors,
                                             bar.callback(), o.input.threads);
-    if (!stats) return reportError(stats.error());
+    if (!stats)
+        return reportError(stats.error());
     if (o.json) {
         std::printf("%s\n", statsJson(*stats).dump(2).c_str());
     } else {

@@ -1,8 +1,7 @@
 // `lucent stats`: per-label volumes and values, against analytic results and the shared atlas.
+#include <gtest/gtest.h>
 #include <lucent/io/nifti.h>
 #include <support/label_fixtures.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -44,8 +43,8 @@ struct BallCase {
 
 TEST(StatsCli, BallVolumeAndMeanMatchTheAnalyticValues) {
     BallCase c;
-    const auto r = runLucent("stats " + quote(c.anatomy) + " --segmentation " + quote(c.labels) +
-                             " --json");
+    const auto r =
+        runLucent("stats " + quote(c.anatomy) + " --segmentation " + quote(c.labels) + " --json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     ASSERT_EQ(j["segments"].size(), 1u);
