@@ -46,8 +46,8 @@ int runBenchSurface(const BenchSurfaceOptions& o) {
     nlohmann::json j = {
         {"benchmark", "surface"},
         {"input", o.surface.input.input},
-        {"iso", o.surface.iso},
-        {"smooth", o.surface.smooth},
+        {"iso", o.surface.iso.value_or(0)},
+        {"smooth", smoothIterations(o.surface)},
         {"decimate", o.surface.decimate},
         {"largest", o.surface.largest},
         {"threads", threads},
@@ -67,8 +67,8 @@ int runBenchSurface(const BenchSurfaceOptions& o) {
         std::printf(
             "surface %s iso %g: median %.1f ms (min %.1f, max %.1f) over %d, %zu triangles, peak "
             "RSS %.0f MiB\n",
-            o.surface.input.input.c_str(), o.surface.iso, s.medianMs, s.minMs, s.maxMs, o.repeat,
-            triangles, peakMb);
+            o.surface.input.input.c_str(), o.surface.iso.value_or(0), s.medianMs, s.minMs, s.maxMs,
+            o.repeat, triangles, peakMb);
     }
     return 0;
 }

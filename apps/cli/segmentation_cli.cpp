@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace lucent::cli {
 
@@ -36,6 +37,25 @@ void warnAboutAbsentLabels(const Segmentation& s, const std::string& colorsPath)
 }
 
 }  // namespace
+
+Result<std::vector<int>> parseLabelList(const std::string& text) {
+    std::vector<int> labels;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        const std::size_t end = std::min(text.find(',', start), text.size());
+        const std::string item = text.substr(start, end - start);
+        char* stop = nullptr;
+        const long value = std::strtol(item.c_str(), &stop, 10);
+        if (item.empty() || *stop != '\0' || value < 1 || value > segment::kMaxLabel) {
+            return makeError(
+                ErrorCode::InvalidArgument,
+                "--show-segments takes labels 1 to 65535 separated by commas, got '" + text + "'");
+        }
+        labels.push_back(static_cast<int>(value));
+        start = end + 1;
+    }
+    return labels;
+}
 
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required) {
     auto* seg = command.add_option("--segmentation", options.segmentation,

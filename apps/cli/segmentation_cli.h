@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "cli_common.h"
 
@@ -20,6 +21,9 @@ struct Segmentation {
     segment::LabelMap labels;
     segment::ColorTable colors;
 };
+
+// "1,4,7" (--show-segments): the labels to show; empty text = all.
+Result<std::vector<int>> parseLabelList(const std::string& text);
 
 // Adds --segmentation (required when `required`) and --segment-colors.
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required);

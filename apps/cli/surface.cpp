@@ -11,17 +11,18 @@
 
 #include "bench_common.h"
 #include "surface_common.h"
+#include "surface_segments.h"
 
 namespace lucent::cli {
 
 void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
     addInputOptions(cmd, o.input);
     cmd.add_option("--iso", o.iso,
-                   "Iso value in physical units (HU for CT); voxels >= iso are inside")
-        ->required();
+                   "Iso value in physical units (HU for CT); voxels >= iso are inside "
+                   "(required unless --segmentation)");
     cmd.add_option("--smooth", o.smooth,
-                   "Taubin smoothing iterations, 0..10000 (lambda 0.5, mu -0.53)")
-        ->default_val(0);
+                   "Taubin smoothing iterations, 0..10000 (lambda 0.5, mu -0.53); default 0, "
+                   "10 with --segmentation");
     cmd.add_option("--decimate", o.decimate, "Keep about this fraction (0, 1] of the triangles")
         ->default_val(1.0);
     cmd.add_flag("--largest", o.largest, "Keep only the largest connected component");
@@ -34,18 +35,31 @@ void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
 }
 
 Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
-    if (!std::isfinite(o.iso))
+    if (!o.segmentation.segmentation.empty()) {
+        if (o.iso.has_value()) {
+            return makeError(ErrorCode::InvalidArgument,
+                             "--iso and --segmentation exclude each other (a segmentation's "
+                             "surfaces are its labels' boundaries)");
+        }
+        return {};
+    }
+    if (!o.iso.has_value()) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--iso is required (or --segmentation SEG for one mesh per label)");
+    }
+    if (!std::isfinite(*o.iso))
         return makeError(ErrorCode::InvalidArgument, "--iso must be a finite number");
     if (!(o.decimate > 0 && o.decimate <= 1)) {
         return makeError(
             ErrorCode::InvalidArgument,
             "--decimate must be a fraction in (0, 1], got " + std::to_string(o.decimate));
     }
-    if (o.smooth < 0 || o.smooth > 10000) {
+    if (smoothIterations(o) < 0 || smoothIterations(o) > 10000) {
         return makeError(ErrorCode::InvalidArgument,
                          "--smooth must be between 0 and 10000 iterations");
     }
-    if (!o.output.empty() && !surface::meshFormatFromPath(o.output)) {
+    if (!o.output.empty() && o.segmentation.segmentation.empty() &&
+        !surface::meshFormatFromPath(o.output)) {
         return makeError(ErrorCode::InvalidArgument,
                          "unknown mesh extension (expected .stl, .ply or .obj)", o.output);
     }
@@ -64,7 +78,7 @@ Result<surface::Mesh> buildSurface(const Volume& volume,
                          "no memory left for the mesh under --max-memory" + std::string(advice));
     }
     surface::IsosurfaceOptions iso;
-    iso.iso = o.iso;
+    iso.iso = *o.iso;
     iso.threads = o.input.threads;
     iso.progress = progress;
     iso.maxBytes = budget - volumeBytes;
@@ -77,7 +91,7 @@ Result<surface::Mesh> buildSurface(const Volume& volume,
     }
     const std::uint64_t need =
         volumeBytes + surface::meshBytes(*mesh) +
-        surface::processingBytes(*mesh, o.largest, o.smooth > 0, o.decimate < 1);
+        surface::processingBytes(*mesh, o.largest, smoothIterations(o) > 0, o.decimate < 1);
     if (need > budget) {
         char msg[300];
         std::snprintf(msg, sizeof msg,
@@ -90,9 +104,9 @@ Result<surface::Mesh> buildSurface(const Volume& volume,
     }
     if (o.largest)
         surface::keepLargestComponent(*mesh);
-    if (o.smooth > 0) {
+    if (smoothIterations(o) > 0) {
         surface::SmoothOptions s;
-        s.iterations = o.smooth;
+        s.iterations = smoothIterations(o);
         LUCENT_TRY(surface::smoothTaubin(*mesh, s));
     }
     if (o.decimate < 1)
@@ -107,6 +121,8 @@ namespace {
 int runSurface(const SurfaceOptions& o) {
     if (auto ok = validateSurfaceOptions(o); !ok)
         return reportError(ok.error());
+    if (!o.segmentation.segmentation.empty())
+        return runSegmentSurfaces(o);
     if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok)
         return reportError(ok.error());
     auto volume = loadInput(o.input);
@@ -150,9 +166,17 @@ void registerSurface(CLI::App& app) {
     auto o = std::make_shared<SurfaceOptions>();
     auto* cmd =
         app.add_subcommand("surface", "Isosurface mesh (STL, PLY or OBJ) in LPS millimetres");
-    cmd->add_option("-o,--output", o->output, "Output mesh: .stl (binary), .ply (binary) or .obj")
+    cmd->add_option("-o,--output", o->output,
+                    "Output mesh: .stl (binary), .ply (binary) or .obj; with --segmentation, a "
+                    "folder of <label>_<name>.<format> meshes")
         ->required();
     addSurfaceOptions(*cmd, *o);
+    addSegmentationOptions(*cmd, o->segmentation, false);
+    cmd->add_option("--show-segments", o->showSegments,
+                    "With --segmentation: only these labels (e.g. 1,4,7; default every label "
+                    "the colour table does not hide)");
+    cmd->add_option("--mesh-format", o->meshFormat, "With --segmentation: stl, ply or obj")
+        ->default_val("stl");
     cmd->callback([o] { exitCode() = runSurface(*o); });
 }
 

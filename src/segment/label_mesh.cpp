@@ -44,7 +44,8 @@ void blurAxis(std::vector<float>& values,
                     double sum = 0;
                     for (std::int64_t t = -radius; t <= radius; ++t) {
                         const std::int64_t p = pos + t;
-                        if (p < 0 || p >= length) continue;
+                        if (p < 0 || p >= length)
+                            continue;
                         sum += double(taps[static_cast<std::size_t>(t + radius)]) *
                                double(source[static_cast<std::size_t>(at + t * stride)]);
                     }
@@ -74,10 +75,12 @@ std::map<int, IndexBox> labelBoxes(const LabelMap& labels) {
         for (std::int64_t j = 0; j < d.y; ++j)
             for (std::int64_t i = 0; i < d.x; ++i) {
                 const int label = labels.labelAtIndex(i, j, k);
-                if (label == 0) continue;
+                if (label == 0)
+                    continue;
                 const Vec3i p{i, j, k};
                 auto [it, inserted] = boxes.try_emplace(label, IndexBox{p, p});
-                if (inserted) continue;
+                if (inserted)
+                    continue;
                 for (int a = 0; a < 3; ++a) {
                     it->second.lower[a] = std::min(it->second.lower[a], p[a]);
                     it->second.upper[a] = std::max(it->second.upper[a], p[a]);
@@ -109,7 +112,8 @@ Result<surface::Mesh> extractLabelMesh(const LabelMap& labels,
     for (std::int64_t k = 0; k < sub.dims.z; ++k)
         for (std::int64_t j = 0; j < sub.dims.y; ++j)
             for (std::int64_t i = 0; i < sub.dims.x; ++i) {
-                if (labels.labelAtIndex(i + lower.x, j + lower.y, k + lower.z) != label) continue;
+                if (labels.labelAtIndex(i + lower.x, j + lower.y, k + lower.z) != label)
+                    continue;
                 values[static_cast<std::size_t>(indicator.linearIndex(i, j, k))] = 1.0f;
                 any = true;
             }
@@ -120,7 +124,8 @@ Result<surface::Mesh> extractLabelMesh(const LabelMap& labels,
     if (options.blurVoxels > 0) {
         std::vector<float> blurred(values.begin(), values.end());
         const auto taps = gaussianTaps(options.blurVoxels);
-        for (int axis = 0; axis < 3; ++axis) blurAxis(blurred, sub.dims, axis, taps, options.threads);
+        for (int axis = 0; axis < 3; ++axis)
+            blurAxis(blurred, sub.dims, axis, taps, options.threads);
         // A label thinner than the blur (a voxel or a one-voxel line) would vanish below 0.5:
         // such labels keep their voxel surface.
         if (*std::max_element(blurred.begin(), blurred.end()) > 0.55f) {

@@ -23,7 +23,7 @@ struct IndexBox {
 std::map<int, IndexBox> labelBoxes(const LabelMap& labels);
 
 struct LabelMeshOptions {
-    double blurVoxels = 0.7;   // Gaussian sigma in voxels of the label map, 0 = none (0..4)
+    double blurVoxels = 0.7;    // Gaussian sigma in voxels of the label map, 0 = none (0..4)
     int smoothIterations = 10;  // Taubin iterations (0..10000)
     int threads = 0;
     std::uint64_t maxBytes = 0;  // bound on the sub-grid and the mesh; 0 = none

@@ -1,11 +1,10 @@
 // `lucent stats`: per-label volumes and values, against analytic results and the shared atlas.
 #include <gtest/gtest.h>
-#include <lucent/io/nifti.h>
-#include <support/label_fixtures.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "ball_case.h"
 #include "cli_run.h"
 
 namespace lucent {
@@ -14,35 +13,8 @@ namespace {
 using cli_test::quote;
 using cli_test::runLucent;
 
-constexpr double kRadiusMm = 15.0;
-
-// An anatomy whose value is 100 + world x (mm), and a ball of label 3 in a rotated,
-// anisotropic grid around `centre`.
-struct BallCase {
-    test::TempDir dir;
-    Vec3d centre{4, -6, 10};
-    std::filesystem::path anatomy = dir / "anatomy.nii";
-    std::filesystem::path labels = dir / "labels.nii";
-
-    BallCase() {
-        VolumeGeometry g;
-        g.dims = {64, 64, 64};
-        g.spacingMm = {0.8, 0.8, 0.8};
-        g.originMm = centre - Vec3d{25, 25, 25};
-        Volume v = Volume::create(g, VoxelType::Float32).value();
-        const Affine3 w = g.worldFromIndex();
-        for (std::int64_t k = 0; k < 64; ++k)
-            for (std::int64_t j = 0; j < 64; ++j)
-                for (std::int64_t i = 0; i < 64; ++i)
-                    v.setValue(i, j, k, 100 + w.apply({double(i), double(j), double(k)}).x);
-        EXPECT_TRUE(io::writeNifti(v, anatomy));
-        const auto grid = test::rotatedGrid(centre, 18, {0.6, 0.9, 1.2}, 25);
-        EXPECT_TRUE(io::writeNifti(test::ballLabels(grid, centre, kRadiusMm, 3), labels));
-    }
-};
-
 TEST(StatsCli, BallVolumeAndMeanMatchTheAnalyticValues) {
-    BallCase c;
+    cli_test::BallCase c;
     const auto r =
         runLucent("stats " + quote(c.anatomy) + " --segmentation " + quote(c.labels) + " --json");
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -51,15 +23,15 @@ TEST(StatsCli, BallVolumeAndMeanMatchTheAnalyticValues) {
     const auto& s = j["segments"][0];
     EXPECT_EQ(s["label"], 3);
     EXPECT_EQ(s["name"], "Segment 3");
-    const double ballMl = 4.0 / 3.0 * M_PI * std::pow(kRadiusMm, 3) / 1000.0;
+    const double ballMl = 4.0 / 3.0 * M_PI * std::pow(cli_test::kRadiusMm, 3) / 1000.0;
     EXPECT_NEAR(s["volume_ml"].get<double>(), ballMl, 0.015 * ballMl);
     EXPECT_NEAR(s["mean"].get<double>(), 100 + c.centre.x, 0.1);
-    EXPECT_NEAR(s["std"].get<double>(), kRadiusMm / std::sqrt(5.0), 0.1);
+    EXPECT_NEAR(s["std"].get<double>(), cli_test::kRadiusMm / std::sqrt(5.0), 0.1);
     EXPECT_GT(s["voxels"].get<long>(), 0);
 }
 
 TEST(StatsCli, TextTableNamesLabelsFromTheColourTable) {
-    BallCase c;
+    cli_test::BallCase c;
     const auto colors = c.dir / "colors.json";
     std::ofstream(colors) << R"({"3": {"name": "lesion", "color": [1, 0, 0]},
                                 "9": {"name": "absent"}})";
@@ -74,7 +46,7 @@ TEST(StatsCli, TextTableNamesLabelsFromTheColourTable) {
 }
 
 TEST(StatsCli, NonIntegerLabelMapIsRefusedWithOneLine) {
-    BallCase c;
+    cli_test::BallCase c;
     const auto r = runLucent("stats " + quote(c.labels) + " --segmentation " + quote(c.anatomy));
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("is not a label map"), std::string::npos) << r.err;

@@ -1,7 +1,6 @@
+#include <gtest/gtest.h>
 #include <lucent/segment/label_mesh.h>
 #include <support/label_fixtures.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 
