@@ -72,7 +72,7 @@ lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohm
 lucent_add_module(render DEPS lucent::transfer lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json xsimd)
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
-lucent_add_module(segment DEPS lucent::volume lucent::surface PRIVATE_DEPS nlohmann_json::nlohmann_json)
+lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)

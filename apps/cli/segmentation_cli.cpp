@@ -69,6 +69,21 @@ void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, boo
                        "an ITK-SNAP label description file");
 }
 
+void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options) {
+    addSegmentationOptions(command, options.files, false);
+    command
+        .add_option("--segment-opacity", options.opacity,
+                    "Fill opacity of the labels, 0..1 (times each label's own; 0 with "
+                    "--segment-outline draws outlines only)")
+        ->default_val(0.5)
+        ->check(CLI::Range(0.0, 1.0));
+    command.add_flag("--segment-outline", options.outline,
+                     "Outline each label's boundary in its colour");
+    command.add_option("--show-segments", options.shown,
+                       "Only these labels, e.g. 1,4,7 (default: every label the colour table "
+                       "does not hide)");
+}
+
 Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
                                       const InputOptions& input,
                                       const Volume& anatomy) {

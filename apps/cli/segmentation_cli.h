@@ -17,6 +17,15 @@ struct SegmentationOptions {
     std::string colors;        // colour table file ("" = names from the file or defaults)
 };
 
+// The options of a segmentation drawn over an image (slice, render, view).
+struct SegmentDrawOptions {
+    SegmentationOptions files;
+    float opacity = 0.5f;  // --segment-opacity
+    bool outline = false;  // --segment-outline
+    std::string shown;     // --show-segments "1,4,7"
+    bool given() const { return !files.segmentation.empty(); }
+};
+
 struct Segmentation {
     segment::LabelMap labels;
     segment::ColorTable colors;
@@ -27,6 +36,9 @@ Result<std::vector<int>> parseLabelList(const std::string& text);
 
 // Adds --segmentation (required when `required`) and --segment-colors.
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required);
+
+// Adds --segmentation, --segment-colors, --segment-opacity, --segment-outline, --show-segments.
+void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options);
 
 // Reads the label map (with the memory and thread limits of `input`, not its geometry
 // overrides, which describe the anatomy) and its colour table. Warns when the label map does

@@ -16,6 +16,7 @@
 #include <tuple>
 
 #include "slice_options.h"
+#include "slice_segments.h"
 
 namespace lucent::cli {
 
@@ -25,6 +26,7 @@ struct SliceCommand {
     SliceCliOptions slice;
     std::string output;
     std::string invert = "auto";  // auto|on|off: the PNG's grey ramp
+    SegmentDrawOptions segments;
 };
 
 // auto follows the volume's display flag (DICOM MONOCHROME1: lowest value white).
@@ -110,11 +112,13 @@ int runSliceCommand(const SliceCommand& c) {
             ErrorCode::InvalidArgument,
             "output must end in .png, .mha, .mhd, .nrrd, .nhdr, .nii or .nii.gz", c.output));
     }
-    if (!png && c.slice.labels) {
-        return reportError(
-            makeError(ErrorCode::InvalidArgument, "--labels needs a .png output", c.output));
+    if (!png && (c.slice.labels || c.segments.given())) {
+        return reportError(makeError(ErrorCode::InvalidArgument,
+                                     "--labels and --segmentation need a .png output", c.output));
     }
-    if (auto ok = checkOutputs({c.slice.input.input}, {{c.output}}, {c.slice.curve}); !ok)
+    if (auto ok = checkOutputs({c.slice.input.input, c.segments.files.segmentation}, {{c.output}},
+                               {c.slice.curve, c.segments.files.colors});
+        !ok)
         return reportError(ok.error());
     auto volume = loadInput(c.slice.input);
     if (!volume)
@@ -148,7 +152,15 @@ int runSliceCommand(const SliceCommand& c) {
                 labels.top = labels.bottom = ' ';  // rows follow the curve
             mpr::drawEdgeLabels(gray, image->width, image->height, labels);
         }
-        auto written = io::writePng(c.output, image->width, image->height, 1, gray);
+        int channels = 1;
+        if (c.segments.given()) {
+            auto rgb = drawSegmentsOnSlice(c.segments, c.slice.input, *volume, *image, gray);
+            if (!rgb)
+                return reportError(rgb.error());
+            gray = std::move(rgb).value();
+            channels = 3;
+        }
+        auto written = io::writePng(c.output, image->width, image->height, channels, gray);
         if (!written)
             return reportError(withPath(written.error(), c.output));
         std::printf("wrote %s: %s %dx%d at %.3g mm, window W%g L%g%s\n", c.output.c_str(),
@@ -384,6 +396,7 @@ void registerSlice(CLI::App& app) {
                     "values are never changed")
         ->default_val("auto")
         ->check(CLI::IsMember({"auto", "on", "off"}));
+    addSegmentDrawOptions(*cmd, c->segments);
     cmd->callback([c] { exitCode() = runSliceCommand(*c); });
 }
 

@@ -45,8 +45,10 @@ Result<void> writeLabelMesh(const Segmentation& s,
     options.maxBytes = std::uint64_t(o.input.maxMemoryMb * 1024.0 * 1024.0);
     LUCENT_ASSIGN_OR_RETURN(surface::Mesh mesh,
                             segment::extractLabelMesh(s.labels, label, box, options));
-    if (o.decimate < 1) LUCENT_TRY(surface::decimate(mesh, o.decimate));
-    if (o.ras) surface::toRas(mesh);
+    if (o.decimate < 1)
+        LUCENT_TRY(surface::decimate(mesh, o.decimate));
+    if (o.ras)
+        surface::toRas(mesh);
     const std::string name = s.colors.styleOf(label).name;
     const std::string file = meshFileName(label, name, o.meshFormat);
     LUCENT_TRY(surface::writeMesh(mesh, folder / file));
@@ -71,10 +73,11 @@ Result<void> writeAll(const SurfaceOptions& o) {
     std::size_t done = 0;
     for (const auto& [label, box] : boxes) {
         bar.update(double(done++) / double(boxes.size()));
-        const bool wanted =
-            shown.empty() ? s.colors.styleOf(label).visible
-                          : std::find(shown.begin(), shown.end(), label) != shown.end();
-        if (wanted) LUCENT_TRY(writeLabelMesh(s, label, box, o, folder.path()));
+        const bool wanted = shown.empty()
+                                ? s.colors.styleOf(label).visible
+                                : std::find(shown.begin(), shown.end(), label) != shown.end();
+        if (wanted)
+            LUCENT_TRY(writeLabelMesh(s, label, box, o, folder.path()));
     }
     LUCENT_TRY(folder.commit());
     std::printf("wrote %s\n", o.output.c_str());
@@ -88,7 +91,8 @@ int runSegmentSurfaces(const SurfaceOptions& o) {
         !ok) {
         return reportError(ok.error());
     }
-    if (auto ok = writeAll(o); !ok) return reportError(ok.error());
+    if (auto ok = writeAll(o); !ok)
+        return reportError(ok.error());
     return 0;
 }
 

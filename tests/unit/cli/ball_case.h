@@ -1,11 +1,10 @@
 // A labelled ball over a linear anatomy, written as NIfTI files, for the segmentation CLI tests.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <lucent/io/nifti.h>
 #include <support/label_fixtures.h>
 #include <support/test_support.h>
-
-#include <gtest/gtest.h>
 
 namespace lucent::cli_test {
 
