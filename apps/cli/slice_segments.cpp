@@ -18,8 +18,8 @@ Result<std::vector<std::uint8_t>> drawSegmentsOnSlice(const SegmentDrawOptions& 
     overlay.opacity = options.opacity;
     overlay.outline = options.outline;
     LUCENT_ASSIGN_OR_RETURN(const Segmentation s, loadSegmentation(options.files, input, anatomy));
-    const auto labels = segment::sliceLabels(s.labels, image.geometry, image.width, image.height,
-                                             input.threads);
+    const auto labels =
+        segment::sliceLabels(s.labels, image.geometry, image.width, image.height, input.threads);
     return segment::drawLabels(gray, image.width, image.height, labels, s.colors, overlay);
 }
 

@@ -21,8 +21,10 @@ bool onBoundary(std::span<const std::uint16_t> labels, int width, int height, in
     const int dy[] = {0, 0, 1, -1};
     for (int n = 0; n < 4; ++n) {
         const int nx = x + dx[n], ny = y + dy[n];
-        if (nx < 0 || ny < 0 || nx >= width || ny >= height) return true;
-        if (labels[std::size_t(ny) * std::size_t(width) + std::size_t(nx)] != l) return true;
+        if (nx < 0 || ny < 0 || nx >= width || ny >= height)
+            return true;
+        if (labels[std::size_t(ny) * std::size_t(width) + std::size_t(nx)] != l)
+            return true;
     }
     return false;
 }
@@ -34,11 +36,8 @@ std::uint8_t mix(std::uint8_t base, float color, float alpha) {
 
 }  // namespace
 
-std::vector<std::uint16_t> sliceLabels(const LabelMap& labels,
-                                       const mpr::SliceGeometry& g,
-                                       int width,
-                                       int height,
-                                       int threads) {
+std::vector<std::uint16_t> sliceLabels(
+    const LabelMap& labels, const mpr::SliceGeometry& g, int width, int height, int threads) {
     std::vector<std::uint16_t> out(std::size_t(width) * std::size_t(height), 0);
     parallelFor(
         height,
@@ -65,10 +64,10 @@ std::vector<std::uint8_t> drawLabels(std::span<const std::uint8_t> gray,
         auto [it, inserted] = paints.try_emplace(label);
         if (inserted) {
             const SegmentStyle style = table.styleOf(label);
-            it->second.shown = options.shown.empty() ? style.visible
-                                                     : std::find(options.shown.begin(),
-                                                                 options.shown.end(),
-                                                                 int(label)) != options.shown.end();
+            it->second.shown = options.shown.empty()
+                                   ? style.visible
+                                   : std::find(options.shown.begin(), options.shown.end(),
+                                               int(label)) != options.shown.end();
             it->second.color = style.color;
             it->second.opacity = std::clamp(options.opacity, 0.0f, 1.0f) * style.opacity;
         }
@@ -80,9 +79,11 @@ std::vector<std::uint8_t> drawLabels(std::span<const std::uint8_t> gray,
             const std::size_t n = std::size_t(y) * std::size_t(width) + std::size_t(x);
             const std::uint8_t g = gray[n];
             rgb[3 * n] = rgb[3 * n + 1] = rgb[3 * n + 2] = g;
-            if (labels[n] == 0) continue;
+            if (labels[n] == 0)
+                continue;
             const LabelPaint& paint = paintOf(labels[n]);
-            if (!paint.shown) continue;
+            if (!paint.shown)
+                continue;
             const bool edge = options.outline && onBoundary(labels, width, height, x, y);
             const float alpha = edge ? 1.0f : paint.opacity;
             for (int c = 0; c < 3; ++c) rgb[3 * n + std::size_t(c)] = mix(g, paint.color[c], alpha);

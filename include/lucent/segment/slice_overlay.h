@@ -21,8 +21,8 @@ std::vector<std::uint16_t> sliceLabels(const LabelMap& labels,
                                        int threads = 0);
 
 struct SliceOverlayOptions {
-    float opacity = 0.5f;  // fill opacity, times each label's own opacity (0 = outline only)
-    bool outline = false;  // draw each label's boundary pixels in its full colour
+    float opacity = 0.5f;    // fill opacity, times each label's own opacity (0 = outline only)
+    bool outline = false;    // draw each label's boundary pixels in its full colour
     std::vector<int> shown;  // labels to draw; empty = every label the table does not hide
 };
 

@@ -1,8 +1,7 @@
 // `lucent slice ... --segmentation SEG`: labels drawn over the slice, where they are in space.
+#include <gtest/gtest.h>
 #include <lucent/io/png_reader.h>
 #include <lucent/volume/phantom.h>
-
-#include <gtest/gtest.h>
 
 #include "ball_case.h"
 #include "cli_run.h"
@@ -24,7 +23,8 @@ PixelStats centroid(const io::RgbaImage& image, Select select) {
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
             const std::uint8_t* p = &image.rgba[4 * (std::size_t(y) * image.width + x)];
-            if (!select(p)) continue;
+            if (!select(p))
+                continue;
             s.x += x;
             s.y += y;
             ++s.count;

@@ -1,9 +1,8 @@
+#include <gtest/gtest.h>
 #include <lucent/mpr/plane.h>
 #include <lucent/segment/slice_overlay.h>
 #include <lucent/volume/phantom.h>
 #include <support/label_fixtures.h>
-
-#include <gtest/gtest.h>
 
 namespace lucent::segment {
 namespace {
@@ -16,7 +15,8 @@ Vec3d pixelCentroid(const mpr::SliceImage& image, Select select) {
     const auto& g = image.geometry;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
-            if (!select(x, y)) continue;
+            if (!select(x, y))
+                continue;
             sum += g.originMm + g.u * (x * g.pixelSpacingMm) + g.v * (y * g.pixelSpacingMm);
             ++n;
         }
