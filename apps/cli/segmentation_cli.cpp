@@ -1,17 +1,13 @@
 #include "segmentation_cli.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdlib>
+
+#include "companion_input.h"
 
 namespace lucent::cli {
 
 namespace {
-
-void warn(const std::string& message) {
-    ::dprintf(diagnosticFd(), "lucent: warning: %s\n", message.c_str());
-}
 
 std::string joinLabels(const std::vector<int>& labels) {
     std::string text;
@@ -87,13 +83,7 @@ void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options) {
 Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
                                       const InputOptions& input,
                                       const Volume& anatomy) {
-    LUCENT_ASSIGN_OR_RETURN(const io::ReadOptions anatomyOptions, toReadOptions(input));
-    io::ReadOptions readOptions;
-    readOptions.maxBytes = anatomyOptions.maxBytes;
-    readOptions.threads = anatomyOptions.threads;
-    readOptions.allowExternalData = anatomyOptions.allowExternalData;
-    readOptions.warn = anatomyOptions.warn;
-    LUCENT_ASSIGN_OR_RETURN(Volume volume, openQuietly(options.segmentation, readOptions));
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, loadCompanion(options.segmentation, input));
     Segmentation s;
     LUCENT_ASSIGN_OR_RETURN(s.labels,
                             segment::LabelMap::fromVolume(std::move(volume), options.segmentation));

@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "slice_layers.h"
 #include "slice_options.h"
-#include "slice_segments.h"
 
 namespace lucent::cli {
 
@@ -26,7 +26,7 @@ struct SliceCommand {
     SliceCliOptions slice;
     std::string output;
     std::string invert = "auto";  // auto|on|off: the PNG's grey ramp
-    SegmentDrawOptions segments;
+    SliceLayers layers;
 };
 
 // auto follows the volume's display flag (DICOM MONOCHROME1: lowest value white).
@@ -112,12 +112,14 @@ int runSliceCommand(const SliceCommand& c) {
             ErrorCode::InvalidArgument,
             "output must end in .png, .mha, .mhd, .nrrd, .nhdr, .nii or .nii.gz", c.output));
     }
-    if (!png && (c.slice.labels || c.segments.given())) {
+    if (!png && (c.slice.labels || c.layers.given())) {
         return reportError(makeError(ErrorCode::InvalidArgument,
-                                     "--labels and --segmentation need a .png output", c.output));
+                                     "--labels, --overlay and --segmentation need a .png output",
+                                     c.output));
     }
-    if (auto ok = checkOutputs({c.slice.input.input, c.segments.files.segmentation}, {{c.output}},
-                               {c.slice.curve, c.segments.files.colors});
+    if (auto ok = checkOutputs(
+            {c.slice.input.input, c.layers.segments.files.segmentation, c.layers.overlay.file},
+            {{c.output}}, {c.slice.curve, c.layers.segments.files.colors});
         !ok)
         return reportError(ok.error());
     auto volume = loadInput(c.slice.input);
@@ -153,8 +155,8 @@ int runSliceCommand(const SliceCommand& c) {
             mpr::drawEdgeLabels(gray, image->width, image->height, labels);
         }
         int channels = 1;
-        if (c.segments.given()) {
-            auto rgb = drawSegmentsOnSlice(c.segments, c.slice.input, *volume, *image, gray);
+        if (c.layers.given()) {
+            auto rgb = drawLayersOnSlice(c.layers, c.slice.input, *volume, *image, gray);
             if (!rgb)
                 return reportError(rgb.error());
             gray = std::move(rgb).value();
@@ -396,7 +398,8 @@ void registerSlice(CLI::App& app) {
                     "values are never changed")
         ->default_val("auto")
         ->check(CLI::IsMember({"auto", "on", "off"}));
-    addSegmentDrawOptions(*cmd, c->segments);
+    addOverlayOptions(*cmd, c->layers.overlay);
+    addSegmentDrawOptions(*cmd, c->layers.segments);
     cmd->callback([c] { exitCode() = runSliceCommand(*c); });
 }
 

@@ -25,19 +25,20 @@ constexpr std::array<std::array<float, 3>, 4> kHot = {
 constexpr std::array<std::array<float, 3>, 5> kJet = {
     {{0, 0, 0.55f}, {0, 0.5f, 1}, {0.5f, 1, 0.5f}, {1, 0.5f, 0}, {0.55f, 0, 0}}};
 constexpr std::array<std::array<float, 3>, 7> kTurbo = {{{0.19f, 0.07f, 0.23f},
-                                                        {0.16f, 0.47f, 0.93f},
-                                                        {0.11f, 0.83f, 0.76f},
-                                                        {0.55f, 0.98f, 0.31f},
-                                                        {0.95f, 0.79f, 0.18f},
-                                                        {0.94f, 0.37f, 0.07f},
-                                                        {0.48f, 0.02f, 0.01f}}};
+                                                         {0.16f, 0.47f, 0.93f},
+                                                         {0.11f, 0.83f, 0.76f},
+                                                         {0.55f, 0.98f, 0.31f},
+                                                         {0.95f, 0.79f, 0.18f},
+                                                         {0.94f, 0.37f, 0.07f},
+                                                         {0.48f, 0.02f, 0.01f}}};
 constexpr std::array<std::array<float, 3>, 6> kViridis = {{{0.27f, 0.00f, 0.33f},
-                                                          {0.25f, 0.26f, 0.53f},
-                                                          {0.16f, 0.47f, 0.56f},
-                                                          {0.13f, 0.66f, 0.52f},
-                                                          {0.48f, 0.82f, 0.32f},
-                                                          {0.99f, 0.91f, 0.14f}}};
-constexpr std::array<std::array<float, 3>, 3> kWarm = {{{0.75f, 0, 0}, {1, 0.45f, 0}, {1, 1, 0.3f}}};
+                                                           {0.25f, 0.26f, 0.53f},
+                                                           {0.16f, 0.47f, 0.56f},
+                                                           {0.13f, 0.66f, 0.52f},
+                                                           {0.48f, 0.82f, 0.32f},
+                                                           {0.99f, 0.91f, 0.14f}}};
+constexpr std::array<std::array<float, 3>, 3> kWarm = {
+    {{0.75f, 0, 0}, {1, 0.45f, 0}, {1, 1, 0.3f}}};
 constexpr std::array<std::array<float, 3>, 3> kCool = {{{0, 0, 0.85f}, {0, 0.5f, 1}, {0.3f, 1, 1}}};
 
 constexpr std::array<Colormap, 6> kAll = {Colormap::Gray,  Colormap::Hot,     Colormap::Jet,
@@ -47,21 +48,29 @@ constexpr std::array<Colormap, 6> kAll = {Colormap::Gray,  Colormap::Hot,     Co
 
 const char* toString(Colormap map) {
     switch (map) {
-        case Colormap::Gray: return "gray";
-        case Colormap::Hot: return "hot";
-        case Colormap::Jet: return "jet";
-        case Colormap::Turbo: return "turbo";
-        case Colormap::Viridis: return "viridis";
-        case Colormap::TwoSided: return "two-sided";
+        case Colormap::Gray:
+            return "gray";
+        case Colormap::Hot:
+            return "hot";
+        case Colormap::Jet:
+            return "jet";
+        case Colormap::Turbo:
+            return "turbo";
+        case Colormap::Viridis:
+            return "viridis";
+        case Colormap::TwoSided:
+            return "two-sided";
     }
     return "gray";
 }
 
 std::optional<Colormap> colormapFromString(std::string_view name) {
     for (const Colormap map : kAll) {
-        if (name == toString(map)) return map;
+        if (name == toString(map))
+            return map;
     }
-    if (name == "grey") return Colormap::Gray;
+    if (name == "grey")
+        return Colormap::Gray;
     return std::nullopt;
 }
 
@@ -75,11 +84,16 @@ Vec3f colorAt(Colormap map, float t) {
             const float g = std::clamp(t, 0.0f, 1.0f);
             return {g, g, g};
         }
-        case Colormap::Hot: return piecewise(kHot, t);
-        case Colormap::Jet: return piecewise(kJet, t);
-        case Colormap::Turbo: return piecewise(kTurbo, t);
-        case Colormap::Viridis: return piecewise(kViridis, t);
-        case Colormap::TwoSided: return t >= 0 ? piecewise(kWarm, t) : piecewise(kCool, -t);
+        case Colormap::Hot:
+            return piecewise(kHot, t);
+        case Colormap::Jet:
+            return piecewise(kJet, t);
+        case Colormap::Turbo:
+            return piecewise(kTurbo, t);
+        case Colormap::Viridis:
+            return piecewise(kViridis, t);
+        case Colormap::TwoSided:
+            return t >= 0 ? piecewise(kWarm, t) : piecewise(kCool, -t);
     }
     return {0, 0, 0};
 }
@@ -100,13 +114,16 @@ Result<void> validate(const OverlayStyle& style) {
 }
 
 Rgba classify(const OverlayStyle& style, double value) {
-    if (std::isnan(value)) return {};
+    if (std::isnan(value))
+        return {};
     const bool twoSided = style.colormap == Colormap::TwoSided;
     const double magnitude = twoSided ? std::fabs(value) : value;
-    if (magnitude < style.low) return {};
+    if (magnitude < style.low)
+        return {};
     float t = static_cast<float>((magnitude - style.low) / (style.high - style.low));
     t = std::min(t, 1.0f);
-    if (twoSided && value < 0) t = -t;
+    if (twoSided && value < 0)
+        t = -t;
     return {colorAt(style.colormap, t), style.opacity};
 }
 

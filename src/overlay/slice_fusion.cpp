@@ -7,13 +7,11 @@
 
 namespace lucent::overlay {
 
-Result<std::vector<float>> resampleOnSlice(const Volume& overlay,
-                                           const mpr::SliceGeometry& g,
-                                           int width,
-                                           int height,
-                                           int threads) {
+Result<std::vector<float>> resampleOnSlice(
+    const Volume& overlay, const mpr::SliceGeometry& g, int width, int height, int threads) {
     if (!g.planar) {
-        return makeError(ErrorCode::Unsupported, "overlays on a curved reformation are not supported yet");
+        return makeError(ErrorCode::Unsupported,
+                         "overlays on a curved reformation are not supported yet");
     }
     std::vector<float> values(std::size_t(width) * std::size_t(height),
                               std::numeric_limits<float>::quiet_NaN());
@@ -25,7 +23,8 @@ Result<std::vector<float>> resampleOnSlice(const Volume& overlay,
     plane.normal = g.normal;
     plane.originMm = g.originMm + g.u * (0.5 * (width - 1) * g.pixelSpacingMm) +
                      g.v * (0.5 * (height - 1) * g.pixelSpacingMm);
-    if (!mpr::planeExtent(plane, overlay.geometry())) return values;  // misses the overlay
+    if (!mpr::planeExtent(plane, overlay.geometry()))
+        return values;  // misses the overlay
     mpr::ResliceOptions options;
     options.interpolation = mpr::SliceInterpolation::Linear;
     options.pixelSpacingMm = g.pixelSpacingMm;
@@ -34,7 +33,8 @@ Result<std::vector<float>> resampleOnSlice(const Volume& overlay,
     options.threads = threads;
     LUCENT_ASSIGN_OR_RETURN(const mpr::SliceImage image, mpr::reslice(overlay, plane, options));
     for (std::size_t n = 0; n < values.size(); ++n) {
-        if (image.mask[n]) values[n] = image.values[n];
+        if (image.mask[n])
+            values[n] = image.values[n];
     }
     return values;
 }
@@ -44,10 +44,11 @@ void blendOverSlice(std::span<std::uint8_t> rgb,
                     const OverlayStyle& style) {
     for (std::size_t n = 0; n < values.size(); ++n) {
         const Rgba c = classify(style, values[n]);
-        if (c.alpha <= 0) continue;
+        if (c.alpha <= 0)
+            continue;
         for (std::size_t ch = 0; ch < 3; ++ch) {
-            const float v = float(rgb[3 * n + ch]) * (1 - c.alpha) +
-                            255.0f * c.color[int(ch)] * c.alpha;
+            const float v =
+                float(rgb[3 * n + ch]) * (1 - c.alpha) + 255.0f * c.color[int(ch)] * c.alpha;
             rgb[3 * n + ch] = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 255.0f)));
         }
     }

@@ -53,12 +53,20 @@ std::vector<std::uint16_t> sliceLabels(
     return out;
 }
 
-std::vector<std::uint8_t> drawLabels(std::span<const std::uint8_t> gray,
-                                     int width,
-                                     int height,
-                                     std::span<const std::uint16_t> labels,
-                                     const ColorTable& table,
-                                     const SliceOverlayOptions& options) {
+std::vector<std::uint8_t> grayToRgb(std::span<const std::uint8_t> gray) {
+    std::vector<std::uint8_t> rgb(gray.size() * 3);
+    for (std::size_t n = 0; n < gray.size(); ++n) {
+        rgb[3 * n] = rgb[3 * n + 1] = rgb[3 * n + 2] = gray[n];
+    }
+    return rgb;
+}
+
+void drawLabels(std::span<std::uint8_t> rgb,
+                int width,
+                int height,
+                std::span<const std::uint16_t> labels,
+                const ColorTable& table,
+                const SliceOverlayOptions& options) {
     std::unordered_map<std::uint16_t, LabelPaint> paints;
     auto paintOf = [&](std::uint16_t label) -> const LabelPaint& {
         auto [it, inserted] = paints.try_emplace(label);
@@ -73,12 +81,9 @@ std::vector<std::uint8_t> drawLabels(std::span<const std::uint8_t> gray,
         }
         return it->second;
     };
-    std::vector<std::uint8_t> rgb(std::size_t(width) * std::size_t(height) * 3);
     for (int y = 0; y < height; ++y) {
         for (int x = 0; x < width; ++x) {
             const std::size_t n = std::size_t(y) * std::size_t(width) + std::size_t(x);
-            const std::uint8_t g = gray[n];
-            rgb[3 * n] = rgb[3 * n + 1] = rgb[3 * n + 2] = g;
             if (labels[n] == 0)
                 continue;
             const LabelPaint& paint = paintOf(labels[n]);
@@ -86,10 +91,12 @@ std::vector<std::uint8_t> drawLabels(std::span<const std::uint8_t> gray,
                 continue;
             const bool edge = options.outline && onBoundary(labels, width, height, x, y);
             const float alpha = edge ? 1.0f : paint.opacity;
-            for (int c = 0; c < 3; ++c) rgb[3 * n + std::size_t(c)] = mix(g, paint.color[c], alpha);
+            for (int c = 0; c < 3; ++c) {
+                std::uint8_t& channel = rgb[3 * n + std::size_t(c)];
+                channel = mix(channel, paint.color[c], alpha);
+            }
         }
     }
-    return rgb;
 }
 
 }  // namespace lucent::segment

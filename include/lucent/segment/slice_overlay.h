@@ -26,12 +26,15 @@ struct SliceOverlayOptions {
     std::vector<int> shown;  // labels to draw; empty = every label the table does not hide
 };
 
-// RGB (3 bytes per pixel) of `gray` with the shown labels drawn over it.
-std::vector<std::uint8_t> drawLabels(std::span<const std::uint8_t> gray,
-                                     int width,
-                                     int height,
-                                     std::span<const std::uint16_t> labels,
-                                     const ColorTable& table,
-                                     const SliceOverlayOptions& options);
+// Draws the shown labels over `rgb` (3 bytes per pixel, width * height), in place.
+void drawLabels(std::span<std::uint8_t> rgb,
+                int width,
+                int height,
+                std::span<const std::uint16_t> labels,
+                const ColorTable& table,
+                const SliceOverlayOptions& options);
+
+// Grey to RGB, the canvas the layers are drawn on.
+std::vector<std::uint8_t> grayToRgb(std::span<const std::uint8_t> gray);
 
 }  // namespace lucent::segment

@@ -5,36 +5,13 @@
 
 #include "ball_case.h"
 #include "cli_run.h"
+#include "png_centroid.h"
 
 namespace lucent {
 namespace {
 
 using cli_test::quote;
 using cli_test::runLucent;
-
-struct PixelStats {
-    double x = 0, y = 0;
-    int count = 0;
-};
-
-template <class Select>
-PixelStats centroid(const io::RgbaImage& image, Select select) {
-    PixelStats s;
-    for (int y = 0; y < image.height; ++y)
-        for (int x = 0; x < image.width; ++x) {
-            const std::uint8_t* p = &image.rgba[4 * (std::size_t(y) * image.width + x)];
-            if (!select(p))
-                continue;
-            s.x += x;
-            s.y += y;
-            ++s.count;
-        }
-    if (s.count) {
-        s.x /= s.count;
-        s.y /= s.count;
-    }
-    return s;
-}
 
 // A ball around the phantom's left marker, in a grid rotated and scaled against the phantom's,
 // is drawn on the axial slice exactly where the marker shows.
@@ -59,9 +36,9 @@ TEST(SliceSegmentsCli, LabelInARotatedGridIsDrawnOnTheAnatomysMarker) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto plain = io::readPng(dir / "m.png").value();
     const auto drawn = io::readPng(dir / "s.png").value();
-    const auto white = centroid(plain, [](const std::uint8_t* p) { return p[0] == 255; });
+    const auto white = cli_test::centroid(plain, [](const std::uint8_t* p) { return p[0] == 255; });
     const auto green =
-        centroid(drawn, [](const std::uint8_t* p) { return p[1] == 255 && p[0] == 0; });
+        cli_test::centroid(drawn, [](const std::uint8_t* p) { return p[1] == 255 && p[0] == 0; });
     ASSERT_GT(white.count, 10);
     ASSERT_GT(green.count, 10);
     // Within about half a pixel (1.2 mm pixels).

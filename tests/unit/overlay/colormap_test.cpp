@@ -1,6 +1,5 @@
-#include <lucent/overlay/colormap.h>
-
 #include <gtest/gtest.h>
+#include <lucent/overlay/colormap.h>
 
 #include <cmath>
 

@@ -1,10 +1,9 @@
+#include <gtest/gtest.h>
 #include <lucent/io/open.h>
 #include <lucent/mpr/plane.h>
 #include <lucent/overlay/slice_fusion.h>
 #include <lucent/volume/phantom.h>
 #include <support/test_support.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 

@@ -60,7 +60,8 @@ TEST(SliceOverlay, FillsAtTheOpacityAndOutlinesInFullColour) {
 
     SliceOverlayOptions fill;
     fill.opacity = 0.5f;
-    const auto filled = drawLabels(gray, w, h, labels, table, fill);
+    auto filled = grayToRgb(gray);
+    drawLabels(filled, w, h, labels, table, fill);
     const std::size_t centre = 3 * std::size_t(2 * w + 2);
     EXPECT_EQ(filled[centre], 178);  // 100 * 0.5 + 255 * 0.5, rounded
     EXPECT_EQ(filled[centre + 1], 50);
@@ -69,7 +70,8 @@ TEST(SliceOverlay, FillsAtTheOpacityAndOutlinesInFullColour) {
     SliceOverlayOptions outline;
     outline.opacity = 0;
     outline.outline = true;
-    const auto outlined = drawLabels(gray, w, h, labels, table, outline);
+    auto outlined = grayToRgb(gray);
+    drawLabels(outlined, w, h, labels, table, outline);
     const std::size_t edge = 3 * std::size_t(1 * w + 2);
     EXPECT_EQ(outlined[edge], 255);
     EXPECT_EQ(outlined[edge + 1], 0);
@@ -77,7 +79,9 @@ TEST(SliceOverlay, FillsAtTheOpacityAndOutlinesInFullColour) {
 
     SliceOverlayOptions hidden = fill;
     hidden.shown = {7};
-    EXPECT_EQ(drawLabels(gray, w, h, labels, table, hidden)[centre], 100);
+    auto untouched = grayToRgb(gray);
+    drawLabels(untouched, w, h, labels, table, hidden);
+    EXPECT_EQ(untouched[centre], 100);
 }
 
 }  // namespace

@@ -1,0 +1,53 @@
+#include "slice_layers.h"
+
+#include <lucent/overlay/slice_fusion.h>
+#include <lucent/segment/slice_overlay.h>
+
+namespace lucent::cli {
+
+namespace {
+
+Result<void> drawSegments(const SegmentDrawOptions& options,
+                          const InputOptions& input,
+                          const Volume& anatomy,
+                          const mpr::SliceImage& image,
+                          std::vector<std::uint8_t>& rgb) {
+    segment::SliceOverlayOptions overlay;
+    LUCENT_ASSIGN_OR_RETURN(overlay.shown, parseLabelList(options.shown));
+    overlay.opacity = options.opacity;
+    overlay.outline = options.outline;
+    LUCENT_ASSIGN_OR_RETURN(const Segmentation s, loadSegmentation(options.files, input, anatomy));
+    const auto labels =
+        segment::sliceLabels(s.labels, image.geometry, image.width, image.height, input.threads);
+    segment::drawLabels(rgb, image.width, image.height, labels, s.colors, overlay);
+    return {};
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> drawLayersOnSlice(const SliceLayers& layers,
+                                                    const InputOptions& input,
+                                                    const Volume& anatomy,
+                                                    const mpr::SliceImage& image,
+                                                    const std::vector<std::uint8_t>& gray) {
+    if (!image.geometry.planar) {
+        return makeError(ErrorCode::Unsupported,
+                         "--overlay and --segmentation on a curved reformation (--curve) are not "
+                         "supported yet");
+    }
+    std::vector<std::uint8_t> rgb = segment::grayToRgb(gray);
+    if (layers.overlay.given()) {
+        LUCENT_ASSIGN_OR_RETURN(const Overlay o, loadOverlay(layers.overlay, input, anatomy));
+        LUCENT_ASSIGN_OR_RETURN(const auto values,
+                                overlay::resampleOnSlice(o.volume, image.geometry, image.width,
+                                                         image.height, input.threads));
+        overlay::blendOverSlice(rgb, values, o.style);
+    }
+    // Labels on top, as a segmentation is shown over the volumes in Slicer.
+    if (layers.segments.given()) {
+        LUCENT_TRY(drawSegments(layers.segments, input, anatomy, image, rgb));
+    }
+    return rgb;
+}
+
+}  // namespace lucent::cli

@@ -1,0 +1,28 @@
+// `lucent slice ... --overlay F --segmentation SEG`: the layers drawn over the windowed slice,
+// the overlay first, the labels on top.
+#pragma once
+
+#include <lucent/mpr/reslice.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "overlay_cli.h"
+#include "segmentation_cli.h"
+
+namespace lucent::cli {
+
+struct SliceLayers {
+    OverlayOptions overlay;
+    SegmentDrawOptions segments;
+    bool given() const { return overlay.given() || segments.given(); }
+};
+
+// RGB pixels of `gray` (the windowed image) with the layers drawn over it.
+Result<std::vector<std::uint8_t>> drawLayersOnSlice(const SliceLayers& layers,
+                                                    const InputOptions& input,
+                                                    const Volume& anatomy,
+                                                    const mpr::SliceImage& image,
+                                                    const std::vector<std::uint8_t>& gray);
+
+}  // namespace lucent::cli
