@@ -72,13 +72,14 @@ lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohm
 lucent_add_module(render DEPS lucent::transfer lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json xsimd)
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
+lucent_add_module(endoscopy DEPS lucent::volume)
 lucent_add_module(overlay DEPS lucent::volume lucent::mpr)
 lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)
 target_link_libraries(lucent_lucent INTERFACE lucent::core lucent::volume lucent::io lucent::transfer lucent::render
-  lucent::surface lucent::mpr lucent::segment lucent::overlay)
+  lucent::surface lucent::mpr lucent::segment lucent::overlay lucent::endoscopy)
 
 if(LUCENT_BUILD_APPS)
   add_subdirectory(apps/cli)

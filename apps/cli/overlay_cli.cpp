@@ -37,9 +37,8 @@ Result<overlay::OverlayStyle> resolveStyle(const OverlayOptions& o, const Volume
         if (!map) {
             std::string names;
             for (const auto m : overlay::allColormaps()) names += std::string(" ") + toString(m);
-            return makeError(ErrorCode::InvalidArgument,
-                             "--overlay-colormap must be one of" + names + ", got '" + o.colormap +
-                                 "'");
+            return makeError(ErrorCode::InvalidArgument, "--overlay-colormap must be one of" +
+                                                             names + ", got '" + o.colormap + "'");
         }
         style.colormap = *map;
     }
@@ -78,7 +77,8 @@ void addOverlayOptions(CLI::App& command, OverlayOptions& o) {
                        "(two-sided: magnitudes); default 25 % to 100 % of the largest magnitude");
     command.add_option("--overlay-window", o.window, "W,L: the same range as width and level");
     std::string names;
-    for (const auto m : overlay::allColormaps()) names += (names.empty() ? "" : "|") + std::string(toString(m));
+    for (const auto m : overlay::allColormaps())
+        names += (names.empty() ? "" : "|") + std::string(toString(m));
     command.add_option("--overlay-colormap", o.colormap,
                        names + " (default hot, or two-sided when the overlay has both signs)");
     command.add_option("--overlay-opacity", o.opacity, "Overlay opacity, 0..1")

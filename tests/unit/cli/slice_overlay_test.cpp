@@ -1,9 +1,8 @@
 // `lucent slice ... --overlay F`: a second volume fused on the slice, in world space.
+#include <gtest/gtest.h>
 #include <lucent/io/nifti.h>
 #include <lucent/io/png_reader.h>
 #include <lucent/volume/phantom.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -44,9 +43,10 @@ TEST(SliceOverlayCli, HotSpotOnAFlippedGridIsDrawnOnTheAnatomysMarker) {
                               std::to_string(marker.z);
     ASSERT_EQ(runLucent(slice + " -o " + quote(dir / "m.png")).exitCode, 0);
     // gray at full opacity: the overlay's bright core replaces the (black) background.
-    const auto r = runLucent(slice + " --overlay " + quote(dir / "pet.nii") +
-                             " --overlay-colormap gray --overlay-range 5,10 --overlay-opacity 1 -o " +
-                             quote(dir / "f.png"));
+    const auto r =
+        runLucent(slice + " --overlay " + quote(dir / "pet.nii") +
+                  " --overlay-colormap gray --overlay-range 5,10 --overlay-opacity 1 -o " +
+                  quote(dir / "f.png"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto plain = io::readPng(dir / "m.png").value();
     const auto fused = io::readPng(dir / "f.png").value();
