@@ -95,5 +95,6 @@ void registerSlice(CLI::App& app);
 void registerSurface(CLI::App& app);
 void registerView(CLI::App& app);
 void registerStats(CLI::App& app);
+void registerCenterline(CLI::App& app);
 
 }  // namespace lucent::cli

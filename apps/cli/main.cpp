@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     registerBench(app);
     registerView(app);
     registerStats(app);
+    registerCenterline(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {

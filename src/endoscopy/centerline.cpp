@@ -40,13 +40,17 @@ Lumen thresholdLumen(const Volume& volume, double threshold) {
 }
 
 // The lumen voxel nearest to `pointMm` within snapMm (searching a box of voxels around it).
-Result<Vec3i> snapToLumen(const Volume& volume, const Lumen& lumen, const Vec3d& pointMm,
-                          double snapMm, const char* which) {
+Result<Vec3i> snapToLumen(const Volume& volume,
+                          const Lumen& lumen,
+                          const Vec3d& pointMm,
+                          double snapMm,
+                          const char* which) {
     const Vec3d p = volume.indexFromWorld().apply(pointMm);
     const Vec3i centre{std::llround(p.x), std::llround(p.y), std::llround(p.z)};
     if (!lumen.contains(centre)) {
-        return makeError(ErrorCode::InvalidArgument,
-                         std::string(which) + " point " + pointText(pointMm) + " is outside the volume");
+        return makeError(
+            ErrorCode::InvalidArgument,
+            std::string(which) + " point " + pointText(pointMm) + " is outside the volume");
     }
     const Vec3d s = volume.spacingMm();
     const Vec3i reach{std::int64_t(std::ceil(snapMm / s.x)), std::int64_t(std::ceil(snapMm / s.y)),
@@ -57,7 +61,8 @@ Result<Vec3i> snapToLumen(const Volume& volume, const Lumen& lumen, const Vec3d&
         for (std::int64_t dy = -reach.y; dy <= reach.y; ++dy)
             for (std::int64_t dx = -reach.x; dx <= reach.x; ++dx) {
                 const Vec3i q = centre + Vec3i{dx, dy, dz};
-                if (!lumen.contains(q) || !lumen.inside[std::size_t(lumen.index(q))]) continue;
+                if (!lumen.contains(q) || !lumen.inside[std::size_t(lumen.index(q))])
+                    continue;
                 const double d = length(Vec3d{dx * s.x, dy * s.y, dz * s.z});
                 if (d <= snapMm && d < best) {
                     best = d;
@@ -74,13 +79,17 @@ Result<Vec3i> snapToLumen(const Volume& volume, const Lumen& lumen, const Vec3d&
 }
 
 // Dijkstra over the 26-neighbourhood of lumen voxels; returns the voxel chain from -> to.
-Result<std::vector<Vec3i>> cheapestPath(const Lumen& lumen, const std::vector<float>& distance,
-                                        const Vec3d& spacing, const Vec3i& from, const Vec3i& to,
+Result<std::vector<Vec3i>> cheapestPath(const Lumen& lumen,
+                                        const std::vector<float>& distance,
+                                        const Vec3d& spacing,
+                                        const Vec3i& from,
+                                        const Vec3i& to,
                                         const ProgressFn& progress) {
     const std::size_t n = lumen.inside.size();
     float widest = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        if (lumen.inside[i] && std::isfinite(distance[i])) widest = std::max(widest, distance[i]);
+        if (lumen.inside[i] && std::isfinite(distance[i]))
+            widest = std::max(widest, distance[i]);
     }
     // A step costs its length times (1 / widest^2 + 1 / d^2): near the wall it is dear, and in
     // the widest part length still counts, so the path does not wander.
@@ -98,22 +107,29 @@ Result<std::vector<Vec3i>> cheapestPath(const Lumen& lumen, const std::vector<fl
     while (!open.empty()) {
         const auto [c, at] = open.top();
         open.pop();
-        if (c > cost[at]) continue;
-        if (at == goal) break;
-        if (++settled % (1u << 20) == 0 && progress && !progress(0.5 + 0.5 * double(settled) / double(n))) {
+        if (c > cost[at])
+            continue;
+        if (at == goal)
+            break;
+        if (++settled % (1u << 20) == 0 && progress &&
+            !progress(0.5 + 0.5 * double(settled) / double(n))) {
             return makeError(ErrorCode::Cancelled, "centre line search cancelled");
         }
-        const Vec3i p{std::int64_t(at % std::uint64_t(d.x)), std::int64_t(at / std::uint64_t(d.x) % std::uint64_t(d.y)),
+        const Vec3i p{std::int64_t(at % std::uint64_t(d.x)),
+                      std::int64_t(at / std::uint64_t(d.x) % std::uint64_t(d.y)),
                       std::int64_t(at / std::uint64_t(d.x * d.y))};
         for (std::int64_t dz = -1; dz <= 1; ++dz)
             for (std::int64_t dy = -1; dy <= 1; ++dy)
                 for (std::int64_t dx = -1; dx <= 1; ++dx) {
                     const Vec3i q = p + Vec3i{dx, dy, dz};
-                    if ((dx | dy | dz) == 0 || !lumen.contains(q)) continue;
+                    if ((dx | dy | dz) == 0 || !lumen.contains(q))
+                        continue;
                     const auto qi = static_cast<std::uint32_t>(lumen.index(q));
-                    if (!lumen.inside[qi]) continue;
+                    if (!lumen.inside[qi])
+                        continue;
                     const double dq = std::max(double(distance[qi]), 1e-3);
-                    const double step = length(Vec3d{dx * spacing.x, dy * spacing.y, dz * spacing.z});
+                    const double step =
+                        length(Vec3d{dx * spacing.x, dy * spacing.y, dz * spacing.z});
                     const float next = c + float(step * (base + 1.0 / (dq * dq)));
                     if (next < cost[qi]) {
                         cost[qi] = next;
@@ -129,9 +145,11 @@ Result<std::vector<Vec3i>> cheapestPath(const Lumen& lumen, const std::vector<fl
     }
     std::vector<Vec3i> chain;
     for (std::uint32_t at = goal;; at = parent[at]) {
-        chain.push_back({std::int64_t(at % std::uint64_t(d.x)), std::int64_t(at / std::uint64_t(d.x) % std::uint64_t(d.y)),
+        chain.push_back({std::int64_t(at % std::uint64_t(d.x)),
+                         std::int64_t(at / std::uint64_t(d.x) % std::uint64_t(d.y)),
                          std::int64_t(at / std::uint64_t(d.x * d.y))});
-        if (at == start) break;
+        if (at == start)
+            break;
     }
     std::reverse(chain.begin(), chain.end());
     return chain;
@@ -139,18 +157,24 @@ Result<std::vector<Vec3i>> cheapestPath(const Lumen& lumen, const std::vector<fl
 
 }  // namespace
 
-std::vector<Vec3d> smoothPath(const std::vector<Vec3d>& points, double spacingMm, double smoothingMm) {
-    if (points.size() < 2 || !(spacingMm > 0)) return points;
+std::vector<Vec3d> smoothPath(const std::vector<Vec3d>& points,
+                              double spacingMm,
+                              double smoothingMm) {
+    if (points.size() < 2 || !(spacingMm > 0))
+        return points;
     // Arc length of every point, then evenly spaced samples, each the mean of the polyline
     // over a window smoothingMm wide (clipped at the ends, so the end points stay).
     std::vector<double> arc(points.size(), 0);
-    for (std::size_t i = 1; i < points.size(); ++i) arc[i] = arc[i - 1] + length(points[i] - points[i - 1]);
+    for (std::size_t i = 1; i < points.size(); ++i)
+        arc[i] = arc[i - 1] + length(points[i] - points[i - 1]);
     const double total = arc.back();
     auto at = [&](double s) {
         s = std::clamp(s, 0.0, total);
         const auto it = std::upper_bound(arc.begin(), arc.end(), s);
-        const std::size_t i = std::min<std::size_t>(std::size_t(it - arc.begin()), points.size() - 1);
-        if (i == 0) return points.front();
+        const std::size_t i =
+            std::min<std::size_t>(std::size_t(it - arc.begin()), points.size() - 1);
+        if (i == 0)
+            return points.front();
         const double span = arc[i] - arc[i - 1];
         const double f = span > 0 ? (s - arc[i - 1]) / span : 0;
         return points[i - 1] + (points[i] - points[i - 1]) * f;
@@ -169,31 +193,39 @@ std::vector<Vec3d> smoothPath(const std::vector<Vec3d>& points, double spacingMm
     return out;
 }
 
-Result<std::vector<Vec3d>> findCenterline(const Volume& volume, const Vec3d& fromMm, const Vec3d& toMm,
+Result<std::vector<Vec3d>> findCenterline(const Volume& volume,
+                                          const Vec3d& fromMm,
+                                          const Vec3d& toMm,
                                           const CenterlineOptions& options) {
-    if (!std::isfinite(options.threshold) || !(options.spacingMm > 0) || !(options.smoothingMm >= 0) ||
-        !(options.snapMm >= 0)) {
-        return makeError(ErrorCode::InvalidArgument, "centre line options must be finite, spacing above 0");
+    if (!std::isfinite(options.threshold) || !(options.spacingMm > 0) ||
+        !(options.smoothingMm >= 0) || !(options.snapMm >= 0)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "centre line options must be finite, spacing above 0");
     }
     const auto voxels = static_cast<std::uint64_t>(volume.voxelCount());
     if (voxels >= std::numeric_limits<std::uint32_t>::max()) {
-        return makeError(ErrorCode::TooLarge, "centre lines need a volume under 2^32 voxels (crop it first)");
+        return makeError(ErrorCode::TooLarge,
+                         "centre lines need a volume under 2^32 voxels (crop it first)");
     }
     // lumen flags 1, distance 4 (+8 while computed), cost 4, parent 4, plus the search queue.
     const std::uint64_t need = voxels * 25;
     if (options.maxBytes && need > options.maxBytes) {
         return makeError(ErrorCode::TooLarge, "the centre line search needs about " +
-                                                  std::to_string(need >> 20) + " MiB, over the memory limit");
+                                                  std::to_string(need >> 20) +
+                                                  " MiB, over the memory limit");
     }
     const Lumen lumen = thresholdLumen(volume, options.threshold);
-    LUCENT_ASSIGN_OR_RETURN(const Vec3i from, snapToLumen(volume, lumen, fromMm, options.snapMm, "--from"));
-    LUCENT_ASSIGN_OR_RETURN(const Vec3i to, snapToLumen(volume, lumen, toMm, options.snapMm, "--to"));
-    const auto distance = distanceToOutsideMm(lumen.inside, lumen.dims, volume.spacingMm(), options.threads);
+    LUCENT_ASSIGN_OR_RETURN(const Vec3i from,
+                            snapToLumen(volume, lumen, fromMm, options.snapMm, "--from"));
+    LUCENT_ASSIGN_OR_RETURN(const Vec3i to,
+                            snapToLumen(volume, lumen, toMm, options.snapMm, "--to"));
+    const auto distance =
+        distanceToOutsideMm(lumen.inside, lumen.dims, volume.spacingMm(), options.threads);
     if (options.progress && !options.progress(0.5)) {
         return makeError(ErrorCode::Cancelled, "centre line search cancelled");
     }
-    LUCENT_ASSIGN_OR_RETURN(const auto chain,
-                            cheapestPath(lumen, distance, volume.spacingMm(), from, to, options.progress));
+    LUCENT_ASSIGN_OR_RETURN(const auto chain, cheapestPath(lumen, distance, volume.spacingMm(),
+                                                           from, to, options.progress));
     const Affine3 w = volume.worldFromIndex();
     std::vector<Vec3d> points;
     points.reserve(chain.size());

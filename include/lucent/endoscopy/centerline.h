@@ -15,10 +15,11 @@
 namespace lucent::endoscopy {
 
 struct CenterlineOptions {
-    double threshold = -400;    // values below it are lumen (HU for CT: air)
-    double snapMm = 5;          // an end point outside the lumen moves to the nearest lumen voxel this close
-    double spacingMm = 1;       // spacing of the output points
-    double smoothingMm = 4;     // width of the moving average that smooths the voxel path
+    double threshold = -400;  // values below it are lumen (HU for CT: air)
+    double snapMm =
+        5;  // an end point outside the lumen moves to the nearest lumen voxel this close
+    double spacingMm = 1;        // spacing of the output points
+    double smoothingMm = 4;      // width of the moving average that smooths the voxel path
     std::uint64_t maxBytes = 0;  // working memory bound (distance map, path search); 0 = none
     int threads = 0;
     ProgressFn progress;
@@ -34,6 +35,8 @@ Result<std::vector<Vec3d>> findCenterline(const Volume& volume,
 
 // Resamples a polyline at `spacingMm` after a moving average `smoothingMm` wide (the end
 // points stay). Used for centre lines and fly-through paths.
-std::vector<Vec3d> smoothPath(const std::vector<Vec3d>& points, double spacingMm, double smoothingMm);
+std::vector<Vec3d> smoothPath(const std::vector<Vec3d>& points,
+                              double spacingMm,
+                              double smoothingMm);
 
 }  // namespace lucent::endoscopy

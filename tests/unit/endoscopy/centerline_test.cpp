@@ -1,6 +1,5 @@
-#include <lucent/endoscopy/centerline.h>
-
 #include <gtest/gtest.h>
+#include <lucent/endoscopy/centerline.h>
 
 #include <cmath>
 
@@ -23,10 +22,10 @@ Volume bentTube(double tubeMm = kTubeMm) {
             for (std::int64_t i = 0; i < g.dims.x; ++i) {
                 const Vec3d p = w.apply({double(i), double(j), double(k)});
                 const double angle = std::atan2(p.y, p.x);
-                const double toArc =
-                    angle >= 0 && angle <= M_PI / 2
-                        ? std::hypot(std::hypot(p.x, p.y) - kBendMm, p.z)
-                        : std::min(length(p - Vec3d{kBendMm, 0, 0}), length(p - Vec3d{0, kBendMm, 0}));
+                const double toArc = angle >= 0 && angle <= M_PI / 2
+                                         ? std::hypot(std::hypot(p.x, p.y) - kBendMm, p.z)
+                                         : std::min(length(p - Vec3d{kBendMm, 0, 0}),
+                                                    length(p - Vec3d{0, kBendMm, 0}));
                 v.setValue(i, j, k, toArc < tubeMm ? -1000 : 40);
             }
     return v;
@@ -44,7 +43,8 @@ TEST(Centerline, FollowsTheMiddleOfABentTube) {
     double worst = 0, arc = 0;
     for (std::size_t i = 0; i < path->size(); ++i) {
         worst = std::max(worst, distanceToArc((*path)[i]));
-        if (i) arc += length((*path)[i] - (*path)[i - 1]);
+        if (i)
+            arc += length((*path)[i] - (*path)[i - 1]);
     }
     EXPECT_LT(worst, 1.0);  // within a voxel of the analytic centre line, far from the wall
     EXPECT_NEAR(arc, M_PI / 2 * kBendMm, 0.05 * M_PI / 2 * kBendMm);

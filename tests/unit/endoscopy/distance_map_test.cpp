@@ -1,6 +1,5 @@
-#include <lucent/endoscopy/distance_map.h>
-
 #include <gtest/gtest.h>
+#include <lucent/endoscopy/distance_map.h>
 
 #include <cmath>
 #include <random>
@@ -23,9 +22,10 @@ TEST(DistanceMap, MatchesBruteForceWithAnisotropicSpacing) {
                 for (std::int64_t c = 0; c < d.z; ++c)
                     for (std::int64_t b = 0; b < d.y; ++b)
                         for (std::int64_t a = 0; a < d.x; ++a) {
-                            if (inside[std::size_t(a + d.x * (b + d.y * c))]) continue;
-                            best = std::min(best, length(Vec3d{(a - i) * s.x, (b - j) * s.y,
-                                                               (c - k) * s.z}));
+                            if (inside[std::size_t(a + d.x * (b + d.y * c))])
+                                continue;
+                            best = std::min(
+                                best, length(Vec3d{(a - i) * s.x, (b - j) * s.y, (c - k) * s.z}));
                         }
                 const std::size_t n = std::size_t(i + d.x * (j + d.y * k));
                 ASSERT_NEAR(fast[n], inside[n] ? best : 0.0, 1e-4) << i << "," << j << "," << k;
