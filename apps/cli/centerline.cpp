@@ -41,7 +41,8 @@ Result<double> runCenterline(const CenterlineCommand& c) {
     options.maxBytes = std::uint64_t(c.input.maxMemoryMb * 1024.0 * 1024.0);
     ProgressBar bar("centre line");
     options.progress = bar.callback();
-    LUCENT_ASSIGN_OR_RETURN(const auto points, endoscopy::findCenterline(volume, from, to, options));
+    LUCENT_ASSIGN_OR_RETURN(const auto points,
+                            endoscopy::findCenterline(volume, from, to, options));
     LUCENT_TRY(writePath(points, c.output));
     double lengthMm = 0;
     for (std::size_t i = 1; i < points.size(); ++i) lengthMm += length(points[i] - points[i - 1]);
