@@ -22,6 +22,15 @@ $L render "$D/ct_head_phantom_philips_1mm_dicom" -o out/turntable --preset ct-bo
   --gif "$O/ct-phantom-turntable.gif"
 $L phantom out/head-phantom.nii.gz >/dev/null
 $L render out/head-phantom.nii.gz -o "$O/head-phantom.png" --preset ct-skin-bone --size 384x384
+# Segmentations and overlays on the MNI template (no file shares the template's grid).
+M="$D/mri_mni152_2009_template_nifti/MNI152_2009_template.nii.gz"
+F="$D/mri_labels_fusion_mni"
+$L slice "$M" -o "$O/mni-aal-axial.png" --plane axial --position 10 --segmentation "$F/aal.nii.gz" \
+  --segment-colors "$F/aal.json" --segment-opacity 0.6 --labels
+$L slice "$M" -o "$O/mni-spm-fused.png" --plane axial --position 56 --overlay "$F/spmMotor.nii.gz" \
+  --overlay-range 3,8 --overlay-opacity 0.8 --labels
+$L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
+  --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 echo "pictures written to $O"
