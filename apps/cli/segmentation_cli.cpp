@@ -1,5 +1,7 @@
 #include "segmentation_cli.h"
 
+#include <lucent/segment/slicer_segmentation.h>
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -87,8 +89,13 @@ Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
     Segmentation s;
     LUCENT_ASSIGN_OR_RETURN(s.labels,
                             segment::LabelMap::fromVolume(std::move(volume), options.segmentation));
+    // A Slicer segmentation names its segments; a --segment-colors table overrides them.
+    if (segment::isSlicerSegmentation(options.segmentation)) {
+        LUCENT_ASSIGN_OR_RETURN(s.colors, segment::readSlicerSegmentTable(options.segmentation));
+    }
     if (!options.colors.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(s.colors, segment::readColorTable(options.colors));
+        LUCENT_ASSIGN_OR_RETURN(const auto table, segment::readColorTable(options.colors));
+        s.colors.override(table);
         warnAboutAbsentLabels(s, options.colors);
     }
     if (!segment::overlaps(anatomy.geometry(), s.labels.geometry())) {

@@ -206,6 +206,10 @@ SegmentStyle ColorTable::styleOf(int label) const {
     return it == entries_.end() ? defaultStyle(label) : it->second;
 }
 
+void ColorTable::override(const ColorTable& other) {
+    for (const auto& [label, style] : other.entries_) entries_[label] = style;
+}
+
 std::vector<int> ColorTable::labels() const {
     std::vector<int> labels;
     for (const auto& [label, style] : entries_) labels.push_back(label);

@@ -35,6 +35,8 @@ public:
     // Labels with an entry, ascending.
     std::vector<int> labels() const;
     bool empty() const { return entries_.empty(); }
+    // Takes every entry of `other`, replacing entries for the same labels.
+    void override(const ColorTable& other);
 
 private:
     std::map<int, SegmentStyle> entries_;

@@ -1,7 +1,6 @@
 // `lucent centerline`: a path through a lumen, written as the --curve JSON.
-#include <lucent/io/nifti.h>
-
 #include <gtest/gtest.h>
+#include <lucent/io/nifti.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -54,7 +53,8 @@ TEST(CenterlineCli, WritesAPathAlongTheTubesAxis) {
 TEST(CenterlineCli, PointsOutsideTheLumenAreOneLineErrors) {
     test::TempDir dir;
     writeTube(dir / "tube.nii");
-    const std::string base = "centerline " + quote(dir / "tube.nii") + " -o " + quote(dir / "p.json");
+    const std::string base =
+        "centerline " + quote(dir / "tube.nii") + " -o " + quote(dir / "p.json");
     for (const char* points : {" --from -10,0,-10 --to 3,15,-2", " --from 3,-15,-2 --to 300,0,0",
                                " --from 3,-15 --to 3,15,-2"}) {
         const auto r = runLucent(base + points);

@@ -108,3 +108,39 @@ TEST(StatsCli, AalAtlasHasItsNamedRegions) {
 
 }  // namespace
 }  // namespace lucent
+
+namespace lucent {
+namespace {
+
+// A Slicer .seg.nrrd names its segments in its header; --segment-colors overrides them.
+TEST(StatsCli, SlicerSegmentationNamesItsSegments) {
+    cli_test::BallCase c;
+    const auto seg = c.dir / "case.seg.nrrd";
+    {
+        std::ofstream out(seg, std::ios::binary);
+        out << "NRRD0004\ntype: unsigned char\ndimension: 3\nspace: left-posterior-superior\n"
+               "sizes: 2 2 2\nspace directions: (1,0,0) (0,1,0) (0,0,1)\nkinds: domain domain "
+               "domain\nencoding: raw\nspace origin: (4,-6,10)\n"
+               "Segment0_Name:=cyst\nSegment0_LabelValue:=2\nSegment0_Color:=0 1 0\n"
+               "Segment1_Name:=nodule\nSegment1_LabelValue:=5\nSegment1_Color:=1 0 0\n\n";
+        out << std::string("\x02\x02\x05\x00\x00\x00\x00\x00", 8);
+    }
+    const auto r =
+        runLucent("stats " + quote(c.anatomy) + " --segmentation " + quote(seg) + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto segments = nlohmann::json::parse(r.out)["segments"];
+    ASSERT_EQ(segments.size(), 2u);
+    EXPECT_EQ(segments[0]["name"], "cyst");
+    EXPECT_EQ(segments[0]["voxels"], 2);
+    EXPECT_EQ(segments[1]["name"], "nodule");
+
+    const auto colors = c.dir / "colors.json";
+    std::ofstream(colors) << R"({"5": {"name": "lesion"}})";
+    const auto renamed = runLucent("stats " + quote(c.anatomy) + " --segmentation " + quote(seg) +
+                                   " --segment-colors " + quote(colors) + " --json");
+    ASSERT_EQ(renamed.exitCode, 0) << renamed.err;
+    EXPECT_EQ(nlohmann::json::parse(renamed.out)["segments"][1]["name"], "lesion");
+}
+
+}  // namespace
+}  // namespace lucent
