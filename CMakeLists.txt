@@ -70,8 +70,11 @@ lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimi
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 # Scene files: a study's input (io) and rendering (render) together, for the CLI and viewer.
 lucent_add_module(scene DEPS lucent::render lucent::io PRIVATE_DEPS nlohmann_json::nlohmann_json)
+lucent_add_module(endoscopy DEPS lucent::volume)
+lucent_add_module(overlay DEPS lucent::volume lucent::mpr)
+lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # Modules (and their unit tests) built with -Wconversion (cmake/lucent_warnings.cmake).
-set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene)
+set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene segment overlay endoscopy)
 foreach(module IN LISTS LUCENT_CONVERSION_CLEAN)
   lucent_warn_conversions(lucent_${module})
 endforeach()
@@ -79,7 +82,7 @@ endforeach()
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)
 target_link_libraries(lucent_lucent INTERFACE lucent::core lucent::volume lucent::io lucent::transfer lucent::render
-  lucent::surface lucent::mpr lucent::scene)
+  lucent::surface lucent::mpr lucent::scene lucent::segment lucent::overlay lucent::endoscopy)
 
 if(LUCENT_BUILD_APPS)
   add_subdirectory(apps/cli)

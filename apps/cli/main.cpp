@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
     registerPresets(app);
     registerBench(app);
     registerView(app);
+    registerStats(app);
+    registerCenterline(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
