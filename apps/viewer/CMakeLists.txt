@@ -21,6 +21,7 @@ target_compile_features(lucent_viewer PUBLIC cxx_std_20)
 
 add_executable(lucent-view main.cpp)
 target_link_libraries(lucent-view PRIVATE lucent_viewer lucent_warnings)
+lucent_warn_conversions(lucent_viewer lucent-view)
 set_target_properties(lucent-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)

@@ -377,7 +377,7 @@ std::string benchSliceViews(ViewerWindow& window, int steps, double timeoutSecon
         const auto awaitShown = [&] {
             QElapsedTimer t;
             t.start();
-            while (!view->sliceReady() && t.elapsed() < timeoutSeconds * 1000) {
+            while (!view->sliceReady() && double(t.elapsed()) < timeoutSeconds * 1000) {
                 QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
             }
             QApplication::processEvents();  // the paint
@@ -650,7 +650,7 @@ int runViewer(int argc, char** argv) {
         } else if (view->idle() && view->fullFramesShown() > 0 &&
                    view->image().size() == view->size()) {
             loop.quit();
-        } else if (timer.elapsed() > seconds * 1000) {
+        } else if (double(timer.elapsed()) > seconds * 1000) {
             code = 4;
             message = "timed out waiting for the full-quality frame";
             loop.quit();

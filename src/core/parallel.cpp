@@ -45,18 +45,24 @@ struct alignas(64) Share {
     }
 };
 
-// Starts worker(t) on threads 1..n-1. A thread the system refuses (std::system_error, e.g. a
-// process or memory limit) is not an error: the threads already running, and the caller's,
-// take over its share, so fewer threads only make the loop slower.
+// Runs worker(t) for t in 0..n-1, worker(0) on the calling thread, and returns when every
+// thread has finished: the workers refer to the caller's locals (the shares), which must
+// outlive them. A thread the system refuses (std::system_error, e.g. a process or memory
+// limit) is not an error: the threads already running, and the caller's, take over its
+// share, so fewer threads only make the loop slower.
 template <class Worker>
-void startThreads(std::vector<std::thread>& threads, int n, const Worker& worker) {
+void runOnThreads(int n, const Worker& worker) {
+    std::vector<std::thread> threads;
+    threads.reserve(static_cast<std::size_t>(n - 1));
     for (int t = 1; t < n; ++t) {
         try {
             threads.emplace_back(worker, t);
         } catch (const std::system_error&) {
-            return;
+            break;
         }
     }
+    worker(0);
+    for (auto& t : threads) t.join();
 }
 
 // The first exception fn throws on any thread, rethrown on the caller's thread after every
@@ -96,8 +102,6 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
         return;
     }
     FirstException failure;
-    std::vector<std::thread> threads;
-    threads.reserve(static_cast<std::size_t>(nThreads - 1));
     if (count <= std::int64_t(0xffffffffu)) {
         // Each thread runs a contiguous share of the items front to back, so the items it runs
         // one after another are neighbours (image tiles side by side share cache lines: 2-5%
@@ -124,9 +128,7 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
                     fn(i);
             }
         };
-        auto worker = [&](int t) { failure.run([&] { work(t); }); };
-        startThreads(threads, nThreads, worker);
-        worker(0);
+        runOnThreads(nThreads, [&](int t) { failure.run([&] { work(t); }); });
     } else {  // more items than a share's 32-bit bounds hold: the next item to whoever asks
         std::atomic<std::int64_t> next{0};
         auto worker = [&](int) {
@@ -134,10 +136,8 @@ void parallelFor(std::int64_t count, const std::function<void(std::int64_t)>& fn
                 for (std::int64_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) fn(i);
             });
         };
-        startThreads(threads, nThreads, worker);
-        worker(0);
+        runOnThreads(nThreads, worker);
     }
-    for (auto& t : threads) t.join();
     failure.rethrow();
 }
 

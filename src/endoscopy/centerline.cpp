@@ -63,7 +63,7 @@ Result<Vec3i> snapToLumen(const Volume& volume,
                 const Vec3i q = centre + Vec3i{dx, dy, dz};
                 if (!lumen.contains(q) || !lumen.inside[std::size_t(lumen.index(q))])
                     continue;
-                const double d = length(Vec3d{dx * s.x, dy * s.y, dz * s.z});
+                const double d = length(cwiseMul(toDouble(Vec3i{dx, dy, dz}), s));
                 if (d <= snapMm && d < best) {
                     best = d;
                     found = q;
@@ -128,8 +128,7 @@ Result<std::vector<Vec3i>> cheapestPath(const Lumen& lumen,
                     if (!lumen.inside[qi])
                         continue;
                     const double dq = std::max(double(distance[qi]), 1e-3);
-                    const double step =
-                        length(Vec3d{dx * spacing.x, dy * spacing.y, dz * spacing.z});
+                    const double step = length(cwiseMul(toDouble(Vec3i{dx, dy, dz}), spacing));
                     const float next = c + float(step * (base + 1.0 / (dq * dq)));
                     if (next < cost[qi]) {
                         cost[qi] = next;

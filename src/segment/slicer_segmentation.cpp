@@ -22,17 +22,22 @@ struct SegmentFields {
     std::string layer;
 };
 
-Error badField(const std::filesystem::path& path, const std::string& field, const std::string& why) {
+Error badField(const std::filesystem::path& path,
+               const std::string& field,
+               const std::string& why) {
     return makeError(ErrorCode::InvalidFormat, field + ": " + why, path);
 }
 
 // "Segment12_Name" -> (12, "Name"); false for other keys.
 bool splitSegmentKey(const std::string& key, int& index, std::string& field) {
-    if (key.rfind("Segment", 0) != 0) return false;
+    if (key.rfind("Segment", 0) != 0)
+        return false;
     std::size_t at = 7;
     std::size_t digits = 0;
-    while (at + digits < key.size() && std::isdigit(static_cast<unsigned char>(key[at + digits]))) ++digits;
-    if (digits == 0 || digits > 5 || at + digits >= key.size() || key[at + digits] != '_') return false;
+    while (at + digits < key.size() && std::isdigit(static_cast<unsigned char>(key[at + digits])))
+        ++digits;
+    if (digits == 0 || digits > 5 || at + digits >= key.size() || key[at + digits] != '_')
+        return false;
     index = std::stoi(key.substr(at, digits));
     field = key.substr(at + digits + 1);
     return true;
@@ -41,16 +46,19 @@ bool splitSegmentKey(const std::string& key, int& index, std::string& field) {
 // The header: the text before the first empty line, read in at most kMaxHeaderBytes.
 Result<std::string> readHeader(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::NotFound, "cannot open the segmentation", path);
+    if (!in)
+        return makeError(ErrorCode::NotFound, "cannot open the segmentation", path);
     std::string bytes(kMaxHeaderBytes, '\0');
     in.read(bytes.data(), std::streamsize(bytes.size()));
     bytes.resize(std::size_t(in.gcount()));
     for (const char* end : {"\n\n", "\r\n\r\n"}) {
         const auto at = bytes.find(end);
-        if (at != std::string::npos) return bytes.substr(0, at);
+        if (at != std::string::npos)
+            return bytes.substr(0, at);
     }
     // A detached header (.nhdr-style) may end without an empty line.
-    if (bytes.size() < kMaxHeaderBytes) return bytes;
+    if (bytes.size() < kMaxHeaderBytes)
+        return bytes;
     return badField(path, "header", "no end of the header in its first 1 MiB");
 }
 
@@ -60,19 +68,27 @@ Result<std::map<int, SegmentFields>> readFields(const std::filesystem::path& pat
     std::istringstream lines(header);
     std::string line;
     while (std::getline(lines, line)) {
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.rfind("dimension:", 0) == 0) dimension = std::atoi(line.c_str() + 10);
+        if (!line.empty() && line.back() == '\r')
+            line.pop_back();
+        if (line.rfind("dimension:", 0) == 0)
+            dimension = std::atoi(line.c_str() + 10);
         const auto sep = line.find(":=");
-        if (sep == std::string::npos) continue;
+        if (sep == std::string::npos)
+            continue;
         int index = 0;
         std::string field;
-        if (!splitSegmentKey(line.substr(0, sep), index, field)) continue;
+        if (!splitSegmentKey(line.substr(0, sep), index, field))
+            continue;
         const std::string value = line.substr(sep + 2);
         SegmentFields& s = segments[index];
-        if (field == "Name") s.name = value;
-        if (field == "Color") s.color = value;
-        if (field == "LabelValue") s.labelValue = value;
-        if (field == "Layer") s.layer = value;
+        if (field == "Name")
+            s.name = value;
+        if (field == "Color")
+            s.color = value;
+        if (field == "LabelValue")
+            s.labelValue = value;
+        if (field == "Layer")
+            s.layer = value;
     }
     return segments;
 }
@@ -86,7 +102,8 @@ Result<SegmentStyle> styleOf(const SegmentFields& f, int index, const std::files
         float c[3] = {-1, -1, -1};
         rgb >> c[0] >> c[1] >> c[2];
         for (const float v : c) {
-            if (!(v >= 0 && v <= 1)) return badField(path, key + "Color", "expected \"r g b\" in 0..1");
+            if (!(v >= 0 && v <= 1))
+                return badField(path, key + "Color", "expected \"r g b\" in 0..1");
         }
         style.color = {c[0], c[1], c[2]};
     }
@@ -97,7 +114,8 @@ Result<SegmentStyle> styleOf(const SegmentFields& f, int index, const std::files
 
 bool isSlicerSegmentation(const std::filesystem::path& path) {
     std::string name = path.filename().string();
-    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return name.size() > 9 && name.ends_with(".seg.nrrd");
 }
 
@@ -113,8 +131,9 @@ Result<ColorTable> readSlicerSegmentTable(const std::filesystem::path& path) {
     ColorTable table;
     for (const auto& [index, fields] : segments) {
         if (!fields.layer.empty() && fields.layer != "0") {
-            return makeError(ErrorCode::Unsupported, "Segment" + std::to_string(index) +
-                                                         "_Layer is not 0: several layers are not supported yet",
+            return makeError(ErrorCode::Unsupported,
+                             "Segment" + std::to_string(index) +
+                                 "_Layer is not 0: several layers are not supported yet",
                              path);
         }
         // Slicer writes LabelValue; files before it numbered the segments 1, 2, ... in order.

@@ -94,7 +94,8 @@ struct RenderParams {
     bool reference = false;
     std::uint32_t frameIndex = 0;  // feeds the jitter hash (animations)
     // SIMD kernels (where the voxel type has them); false runs the scalar kernels only, the
-    // oracle the SIMD ones are tested against (the images are byte-identical).
+    // oracle the SIMD ones are tested against (per sample, and whole images within float
+    // rounding: at most 2 levels in composite, 1 in MIP/MinIP).
     bool simd = true;
     int tileSize = 16;
 };

@@ -25,7 +25,7 @@ TEST(DistanceMap, MatchesBruteForceWithAnisotropicSpacing) {
                             if (inside[std::size_t(a + d.x * (b + d.y * c))])
                                 continue;
                             best = std::min(
-                                best, length(Vec3d{(a - i) * s.x, (b - j) * s.y, (c - k) * s.z}));
+                                best, length(cwiseMul(toDouble(Vec3i{a - i, b - j, c - k}), s)));
                         }
                 const std::size_t n = std::size_t(i + d.x * (j + d.y * k));
                 ASSERT_NEAR(fast[n], inside[n] ? best : 0.0, 1e-4) << i << "," << j << "," << k;

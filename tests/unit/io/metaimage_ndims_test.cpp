@@ -57,8 +57,9 @@ TEST(MetaImageNDims, NotANumberOfAxesIsInvalid) {
     for (const char* bad : {"0", "-3", "three", "2.5"}) {
         auto r = readHeader(bad, "2 2 2", 8);
         expectRefused(r, ErrorCode::InvalidFormat, "expected a number of axes");
-        if (!r)
+        if (!r) {
             EXPECT_EQ(r.error().message.find("expected 2 or 3\""), std::string::npos);
+        }
     }
 }
 

@@ -92,7 +92,8 @@ TEST(MetaImageSynthetic, OddWhitespaceUnknownKeysAndModality) {
 
 TEST(MetaImageSynthetic, TypesAndByteOrder) {
     std::string be;
-    for (std::int16_t s : {1, -2, 300, 4, 5, 6, 7, -32768}) {
+    for (const int value : {1, -2, 300, 4, 5, 6, 7, -32768}) {
+        const auto s = static_cast<std::int16_t>(value);
         be += static_cast<char>((static_cast<std::uint16_t>(s) >> 8) & 0xff);
         be += static_cast<char>(static_cast<std::uint16_t>(s) & 0xff);
     }

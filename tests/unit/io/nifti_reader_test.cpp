@@ -301,7 +301,8 @@ TEST(NiftiReader, ConvertsEveryIntegerAndFloatDatatype) {
 }
 
 TEST(NiftiReader, RejectsComplexAndRgbAsUnsupported) {
-    for (std::int16_t code : {32, 1792, 128, 2304}) {
+    for (const std::int16_t code :
+         {std::int16_t(32), std::int16_t(1792), std::int16_t(128), std::int16_t(2304)}) {
         NiftiBuilder b(1, false);
         b.dims({3, 1, 1, 1}).datatype(code, 64).data(std::vector<double>{0});
         auto r = readBytes(b);

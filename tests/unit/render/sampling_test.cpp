@@ -114,8 +114,8 @@ TEST(Sampling, SharedWeightGradientMatchesSixTrilinearDifferences) {
         return hi * double(r >> 8) / 16777216.0;
     };
     for (int n = 0; n < 2000; ++n) {
-        const float x = float(uniform(dims.x - 1)), y = float(uniform(dims.y - 1)),
-                    z = float(uniform(dims.z - 1));
+        const float x = float(uniform(double(dims.x - 1))), y = float(uniform(double(dims.y - 1))),
+                    z = float(uniform(double(dims.z - 1)));
         const Vec3<float> a = fast.gradientIndexShared(x, y, z);
         const Vec3<double> b = exact.gradientIndex(x, y, z);
         // Differences reach 4096: allow 1e-6 of that (about 8 float ulps).

@@ -1,9 +1,8 @@
+#include <gtest/gtest.h>
 #include <lucent/io/open.h>
 #include <lucent/segment/label_map.h>
 #include <lucent/segment/slicer_segmentation.h>
 #include <support/test_support.h>
-
-#include <gtest/gtest.h>
 
 #include <fstream>
 
