@@ -672,7 +672,7 @@ int runViewer(int argc, char** argv) {
     if (code != 0)
         return fail(code, message);
     const double firstFrameMs = double(sinceStart.elapsed());
-    while (slicesMs < 0 && sinceStart.elapsed() < seconds * 1000) {
+    while (slicesMs < 0 && double(sinceStart.elapsed()) < seconds * 1000) {
         if (slicesReady())
             slicesMs = double(sinceStart.elapsed());
         else
@@ -688,7 +688,7 @@ int runViewer(int argc, char** argv) {
             QEventLoop l;
             QTimer t;
             QObject::connect(&t, &QTimer::timeout, &l, [&] {
-                if (done() || timer.elapsed() > seconds * 1000)
+                if (done() || double(timer.elapsed()) > seconds * 1000)
                     l.quit();
             });
             t.start(1);
