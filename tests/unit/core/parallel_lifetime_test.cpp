@@ -1,9 +1,8 @@
 // parallelFor returned while a worker thread still read the caller's work shares: the shares
 // lived in an inner block that ended before the threads were joined (a use after free that
 // crashed IsosurfaceBudget about once in ten runs; valgrind and ASan name it at once).
-#include <lucent/core/parallel.h>
-
 #include <gtest/gtest.h>
+#include <lucent/core/parallel.h>
 
 #include <atomic>
 #include <chrono>
