@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
+#include <string_view>
 
 #include "render/appearance_tables.h"
 #include "render/ray_caster.h"
@@ -355,6 +357,18 @@ void upscale(const RenderParams& params,
         params.threads);
 }
 
+// LUCENT_SIMD=0 in the environment turns the SIMD kernels off (RenderParams::simd = false),
+// to compare the portable kernels with the SIMD ones on one machine.
+RenderParams withKernelOverride(RenderParams params) {
+    static const bool off = [] {
+        const char* e = std::getenv("LUCENT_SIMD");
+        return e && std::string_view(e) == "0";
+    }();
+    if (off)
+        params.simd = false;
+    return params;
+}
+
 // cache (may be null): the tables of an earlier frame of the same volume, used when built from
 // the same inputs and replaced otherwise.
 Result<RenderResult> renderWithGrid(const Scene& scene,
@@ -486,14 +500,16 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
 }  // namespace
 
 Result<RenderResult> renderImage(const Scene& scene,
-                                 const RenderParams& params,
+                                 const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
+    const RenderParams params = withKernelOverride(paramsIn);
     return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,
-                                      const RenderParams& params,
+                                      const RenderParams& paramsIn,
                                       const ProgressFn& progress) {
+    const RenderParams params = withKernelOverride(paramsIn);
     // Everything kept belongs to one volume: another volume starts afresh. Holding the volume
     // also keeps its voxels' address from naming another volume meanwhile.
     if (scene.volume != volume_) {
