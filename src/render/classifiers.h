@@ -5,6 +5,7 @@
 
 #include <lucent/transfer/appearance.h>
 #include <lucent/transfer/lookup_table.h>
+#include <lucent/volume/sampling.h>
 
 #include <array>
 #include <cstddef>
@@ -33,20 +34,15 @@ public:
 
     // false for an invisible value (rgba untouched), else rgba = lookup(v).
     [[gnu::always_inline]] bool visible(float v, std::array<float, 4>& rgba) const {
-        float t = (v - lower_) * invBin_;
-        if (!(t > 0.0f))
-            t = 0.0f;  // NaN reads entry 0
-        if (t >= last_)
-            t = last_;
-        const int i = static_cast<int>(t);
-        const float f = t - float(i);
-        const float* al = alpha_.data() + i;
-        const float alpha = al[0] + f * (al[1] - al[0]);
+        using L = Lanes<float>;
+        int i;
+        float f;
+        tablePosition<L>(v, lower_, invBin_, last_, i, f);
+        const float alpha = tableLerp<L>(alpha_.data(), i, 1, f);
         if (!(alpha > 0.0f))
             return false;
-        const auto& a = rgb_[std::size_t(i)];
-        const auto& b = rgb_[std::size_t(i) + 1];
-        rgba = {a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]),
+        const float* rgb = rgbTable() + 4 * i;
+        rgba = {tableLerp<L>(rgb, 0, 4, f), tableLerp<L>(rgb, 1, 4, f), tableLerp<L>(rgb, 2, 4, f),
                 alpha};
         return true;
     }

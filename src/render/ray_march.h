@@ -40,6 +40,7 @@ template <class Real, class T, class Cls>
 struct RayMarch {
     using V3 = Vec3<Real>;
     using Segment = RaySegment<Real>;
+    using L = Lanes<Real>;
     static constexpr bool kFast = std::is_same_v<Real, float>;
     static constexpr bool kFilter = kFast && kHaveSimdFilter && kSimdFilterVoxel<T>;
     struct NoFilter {};
@@ -82,9 +83,10 @@ struct RayMarch {
         // double reference keeps the six independent trilinear evaluations.
         const V3 gi = kFast ? sampler.gradientIndexShared(p.x, p.y, p.z)
                             : sampler.gradientIndex(p.x, p.y, p.z);
-        return {g[0][0] * gi.x + g[0][1] * gi.y + g[0][2] * gi.z,
-                g[1][0] * gi.x + g[1][1] * gi.y + g[1][2] * gi.z,
-                g[2][0] * gi.x + g[2][1] * gi.y + g[2][2] * gi.z};
+        const Real in[3] = {gi.x, gi.y, gi.z};
+        Real out[3];
+        transformLanes<L>(g, in, out);
+        return {out[0], out[1], out[2]};
     }
 
     std::int64_t brickOf(const V3& p, std::int64_t& bx, std::int64_t& by, std::int64_t& bz) const {
@@ -120,28 +122,22 @@ struct RayMarch {
     // Blinn-Phong with a headlight (h = l), two-sided, faded in with the gradient magnitude
     // (weightScale = 1 / the magnitude of full shading).
     V3 shadeWith(const V3& rgb, const V3& gw, const V3& light, Real weightScale) const {
-        const Real gm = length(gw);
-        const Real w = std::min(Real(1), gm * weightScale);
-        const Real ndl = gm > Real(0) ? std::abs(dot(gw, light)) / gm : Real(0);
-        const Real diffuse = Real(prep.ambient) + Real(prep.diffuse) * (w * ndl + (Real(1) - w));
-        Real spec = 0;
-        if (ndl > Real(0)) {
-            if constexpr (kFast) {
-                spec = Real(prep.specular) * w * specularPow(ndl);
-            } else {
-                spec = Real(prep.specular) * w * std::pow(ndl, Real(prep.specularPower));
-            }
-        }
-        return {rgb.x * diffuse + spec, rgb.y * diffuse + spec, rgb.z * diffuse + spec};
+        const Real gwIn[3] = {gw.x, gw.y, gw.z}, lightIn[3] = {light.x, light.y, light.z};
+        Real out[3] = {rgb.x, rgb.y, rgb.z};
+        const PhongTerms k{prep.ambient, prep.diffuse, prep.specular};
+        blinnPhong<L>(
+            gwIn, lightIn, weightScale, k, [&](Real ndl) { return specularPow(ndl); }, out);
+        return {out[0], out[1], out[2]};
     }
 
-    // ndl^specularPower from the table, linear in between (error < 1e-4 for powers up to 128).
+    // ndl^specularPower: from the table for float renders, std::pow for the reference.
     Real specularPow(Real ndl) const {
-        const Real t = std::min(ndl, Real(1)) * Real(AppearanceTables::kSpecularTableSize);
-        const auto i = std::min(static_cast<int>(t), AppearanceTables::kSpecularTableSize - 1);
-        const Real f = t - Real(i);
-        const float* e = prep.tables->specularTable.data() + i;
-        return Real(e[0]) + f * (Real(e[1]) - Real(e[0]));
+        if constexpr (kFast) {
+            return specularFromTable<L>(prep.tables->specularTable.data(),
+                                        AppearanceTables::kSpecularTableSize, ndl);
+        } else {
+            return std::pow(ndl, Real(prep.specularPower));
+        }
     }
 
     // Samples i = 0 .. count-1 lie at s_i = (i + offset) * dt < len (the float lattice).
@@ -231,9 +227,7 @@ struct RayMarch {
                 s.gradientWorldFromIndex[r][k] = float(p.gradientWorldFromIndex.m[r][k]);
         }
         s.shading = p.shading;
-        s.ambient = float(p.ambient);
-        s.diffuse = float(p.diffuse);
-        s.specular = float(p.specular);
+        s.phong = {float(p.ambient), float(p.diffuse), float(p.specular)};
         s.specularTable = p.tables->specularTable.data();
         s.specularTableSize = AppearanceTables::kSpecularTableSize;
         return s;

@@ -17,6 +17,7 @@
 
 #include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
+#include "render/lanes_avx2.h"
 
 namespace lucent::render {
 
@@ -25,8 +26,6 @@ constexpr bool kSimdFilterVoxel =
     std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
 
 #if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-
 constexpr bool kHaveSimdFilter = true;
 
 // Eight consecutive samples of a ray: clamped index positions, the trilinear cell (linear
@@ -150,7 +149,9 @@ public:
                                  _mm256_mullo_epi32(_mm256_srli_epi32(k, shift), brickStep_[2])));
             base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
         }
-        auto row = [&](int rowOffset) {
+        // The cell's corners c[dx + 2 dy + 4 dz]: one gather per row fetches both x.
+        __m256 c[8];
+        auto row = [&](int rowOffset, __m256* pair) {
             const __m256i g = _mm256_i32gather_epi32(
                 data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
             __m256i lo, hi;
@@ -161,13 +162,14 @@ public:
                 lo = _mm256_and_si256(g, _mm256_set1_epi32(0xFFFF));
                 hi = _mm256_srli_epi32(g, 16);
             }
-            const __m256 a = _mm256_cvtepi32_ps(lo), b = _mm256_cvtepi32_ps(hi);
-            return _mm256_fmadd_ps(fx, _mm256_sub_ps(b, a), a);
+            pair[0] = _mm256_cvtepi32_ps(lo);
+            pair[1] = _mm256_cvtepi32_ps(hi);
         };
-        const __m256 c00 = row(0), c10 = row(syi_), c01 = row(szi_), c11 = row(syi_ + szi_);
-        const __m256 c0 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c10, c00), c00);
-        const __m256 c1 = _mm256_fmadd_ps(fy, _mm256_sub_ps(c11, c01), c01);
-        return {x, y, z, base, fx, fy, fz, _mm256_fmadd_ps(fz, _mm256_sub_ps(c1, c0), c0)};
+        row(0, c);
+        row(syi_, c + 2);
+        row(szi_, c + 4);
+        row(syi_ + szi_, c + 6);
+        return {x, y, z, base, fx, fy, fz, trilinearCorners<Lanes<Float8>>(c, fx, fy, fz)};
     }
 
 private:

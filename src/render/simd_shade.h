@@ -1,10 +1,11 @@
 // Private to the render module: the visible samples of the composite kernel, eight at a time.
 // For the lanes the visibility filter keeps it classifies the filter's trilinear values with
 // the baked table, takes the index-space gradient (central differences at the cell's eight
-// corners, trilinearly weighted: the scalar gradientIndexShared) and shades with the same
-// Blinn-Phong as the scalar kernel. Sixteen gathers fetch the 56 voxels: one 64-bit gather
-// per lane brings four x-neighbours of a core row, one 32-bit gather two of a side row.
-// Results equal the scalar kernel's up to float rounding (the scalar kernel stays the oracle).
+// corners, trilinearly weighted: the scalar gradientIndexShared) and shades; the table lookup,
+// the gradient's weighting and Blinn-Phong are the templates over Lanes the scalar kernel runs
+// too. Sixteen gathers fetch the 56 voxels: one 64-bit gather per lane brings four
+// x-neighbours of a core row, one 32-bit gather two of a side row. Results equal the scalar
+// kernel's up to float rounding (the scalar kernel stays the oracle).
 #pragma once
 
 #include "render/simd_filter.h"
@@ -18,7 +19,7 @@ struct SimdShading {
     float lower = 0, invBin = 1, last = 0;
     float gradientWorldFromIndex[3][3] = {};
     bool shading = true;
-    float ambient = 0, diffuse = 0, specular = 0;
+    PhongTerms phong;
     const float* specularTable = nullptr;  // ndl^power at i / specularTableSize, + 1 entry
     int specularTableSize = 1;
 };
@@ -54,7 +55,7 @@ public:
                const float light[3],
                float weightScale,
                SimdRgba& rgba) const {
-        const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+        const __m256 one = _mm256_set1_ps(1.0f);
         __m256 inside = _mm256_and_ps(_mm256_cmp_ps(l.x, one, _CMP_GE_OQ),
                                       _mm256_cmp_ps(l.x, limit_[0], _CMP_LT_OQ));
         inside = _mm256_and_ps(inside, _mm256_and_ps(_mm256_cmp_ps(l.y, one, _CMP_GE_OQ),
@@ -74,31 +75,30 @@ public:
             l.base, wanted);
 
         // Classification: the LutClassifier's linear interpolation between entries.
-        __m256 t = _mm256_mul_ps(_mm256_sub_ps(l.value, _mm256_set1_ps(s_.lower)),
-                                 _mm256_set1_ps(s_.invBin));
-        t = _mm256_min_ps(_mm256_max_ps(t, zero), _mm256_set1_ps(s_.last));  // NaN reads entry 0
-        const __m256i ti = _mm256_cvttps_epi32(t);
-        const __m256 f = _mm256_sub_ps(t, _mm256_cvtepi32_ps(ti));
-        auto lerp = [&](const float* table, __m256i index, int next) {
-            const __m256 a = _mm256_i32gather_ps(table, index, 4);
-            const __m256 b =
-                _mm256_i32gather_ps(table, _mm256_add_epi32(index, _mm256_set1_epi32(next)), 4);
-            return _mm256_fmadd_ps(f, _mm256_sub_ps(b, a), a);
-        };
-        const __m256 alpha = lerp(s_.alpha, ti, 1);
+        using L = Lanes<Float8>;
+        __m256i ti;
+        __m256 f;
+        tablePosition<L>(l.value, s_.lower, s_.invBin, s_.last, ti, f);
+        const __m256 alpha = tableLerp<L>(s_.alpha, ti, 1, f);
         const __m256i ti4 = _mm256_slli_epi32(ti, 2);
-        __m256 r = lerp(s_.rgb, ti4, 4);
-        __m256 g = lerp(s_.rgb, _mm256_add_epi32(ti4, _mm256_set1_epi32(1)), 4);
-        __m256 b = lerp(s_.rgb, _mm256_add_epi32(ti4, _mm256_set1_epi32(2)), 4);
+        __m256 rgb[3] = {tableLerp<L>(s_.rgb, ti4, 4, f),
+                         tableLerp<L>(s_.rgb, L::addInt(ti4, 1), 4, f),
+                         tableLerp<L>(s_.rgb, L::addInt(ti4, 2), 4, f)};
         _mm256_storeu_ps(rgba[3], alpha);
         if (s_.shading) {
             Lanes3 gi;
             gradientIndex(safe, gi);
-            shadeLanes(gi, light, weightScale, r, g, b);
+            const __m256 in[3] = {gi.x, gi.y, gi.z};
+            __m256 gw[3];
+            transformLanes<L>(s_.gradientWorldFromIndex, in, gw);
+            blinnPhong<L>(
+                gw, light, weightScale, s_.phong,
+                [&](__m256 ndl) {
+                    return specularFromTable<L>(s_.specularTable, s_.specularTableSize, ndl);
+                },
+                rgb);
         }
-        _mm256_storeu_ps(rgba[0], r);
-        _mm256_storeu_ps(rgba[1], g);
-        _mm256_storeu_ps(rgba[2], b);
+        for (int c = 0; c < 3; ++c) _mm256_storeu_ps(rgba[c], rgb[c]);
         return true;
     }
 
@@ -128,15 +128,13 @@ public:
         for (int dz = 0; dz < 2; ++dz) {
             for (int dy = 0; dy < 2; ++dy) quadRow(l.base, dy * sy + dz * sz, core[dz][dy]);
         }
-        // Per corner row (dy, dz): the differences at x = i and x = i + 1, then along x.
-        auto alongX = [&](__m256 d0, __m256 d1) {
-            return _mm256_fmadd_ps(l.fx, _mm256_sub_ps(d1, d0), d0);
-        };
-        __m256 gx[2][2], gy[2][2], gz[2][2];
+        // The differences at the corners c = dx + 2 dy + 4 dz (x = i + dx, ...), g[axis][c].
+        __m256 g[3][8];
         for (int dz = 0; dz < 2; ++dz) {
             for (int dy = 0; dy < 2; ++dy) {
                 const __m256* e = core[dz][dy];
-                gx[dz][dy] = alongX(_mm256_sub_ps(e[2], e[0]), _mm256_sub_ps(e[3], e[1]));
+                g[0][2 * dy + 4 * dz] = _mm256_sub_ps(e[2], e[0]);
+                g[0][1 + 2 * dy + 4 * dz] = _mm256_sub_ps(e[3], e[1]);
             }
         }
         for (int dz = 0; dz < 2; ++dz) {
@@ -144,28 +142,24 @@ public:
             __m256 m0, m1, p0, p1;
             pairRow(l.base, -sy + dz * sz, m0, m1);
             pairRow(l.base, 2 * sy + dz * sz, p0, p1);
-            gy[dz][0] =
-                alongX(_mm256_sub_ps(core[dz][1][1], m0), _mm256_sub_ps(core[dz][1][2], m1));
-            gy[dz][1] =
-                alongX(_mm256_sub_ps(p0, core[dz][0][1]), _mm256_sub_ps(p1, core[dz][0][2]));
+            g[1][4 * dz] = _mm256_sub_ps(core[dz][1][1], m0);
+            g[1][1 + 4 * dz] = _mm256_sub_ps(core[dz][1][2], m1);
+            g[1][2 + 4 * dz] = _mm256_sub_ps(p0, core[dz][0][1]);
+            g[1][3 + 4 * dz] = _mm256_sub_ps(p1, core[dz][0][2]);
         }
         for (int dy = 0; dy < 2; ++dy) {
             // z differences: slices k+1 - k-1 (dz = 0) and k+2 - k (dz = 1).
             __m256 m0, m1, p0, p1;
             pairRow(l.base, dy * sy - sz, m0, m1);
             pairRow(l.base, dy * sy + 2 * sz, p0, p1);
-            gz[0][dy] =
-                alongX(_mm256_sub_ps(core[1][dy][1], m0), _mm256_sub_ps(core[1][dy][2], m1));
-            gz[1][dy] =
-                alongX(_mm256_sub_ps(p0, core[0][dy][1]), _mm256_sub_ps(p1, core[0][dy][2]));
+            g[2][2 * dy] = _mm256_sub_ps(core[1][dy][1], m0);
+            g[2][1 + 2 * dy] = _mm256_sub_ps(core[1][dy][2], m1);
+            g[2][2 * dy + 4] = _mm256_sub_ps(p0, core[0][dy][1]);
+            g[2][2 * dy + 5] = _mm256_sub_ps(p1, core[0][dy][2]);
         }
-        auto alongYz = [&](const __m256 c[2][2]) {
-            const __m256 c0 = _mm256_fmadd_ps(l.fy, _mm256_sub_ps(c[0][1], c[0][0]), c[0][0]);
-            const __m256 c1 = _mm256_fmadd_ps(l.fy, _mm256_sub_ps(c[1][1], c[1][0]), c[1][0]);
-            return _mm256_mul_ps(_mm256_fmadd_ps(l.fz, _mm256_sub_ps(c1, c0), c0),
-                                 _mm256_set1_ps(0.5f));
-        };
-        gi = {alongYz(gx), alongYz(gy), alongYz(gz)};
+        __m256 out[3];
+        gradientFromCornerDifferences<Lanes<Float8>>(g, l.fx, l.fy, l.fz, out);
+        gi = {out[0], out[1], out[2]};
     }
 
 private:
@@ -208,53 +202,6 @@ private:
         e[1] = high16(first);
         e[2] = low16(second);
         e[3] = high16(second);
-    }
-
-    // The scalar shadeWith: two-sided Blinn-Phong with a headlight, faded in with |gradient|.
-    void shadeLanes(const Lanes3& gi,
-                    const float light[3],
-                    float weightScale,
-                    __m256& r,
-                    __m256& g,
-                    __m256& b) const {
-        const auto& m = s_.gradientWorldFromIndex;
-        __m256 gw[3];
-        for (int row = 0; row < 3; ++row) {
-            gw[row] =
-                _mm256_fmadd_ps(_mm256_set1_ps(m[row][0]), gi.x,
-                                _mm256_fmadd_ps(_mm256_set1_ps(m[row][1]), gi.y,
-                                                _mm256_mul_ps(_mm256_set1_ps(m[row][2]), gi.z)));
-        }
-        const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-        const __m256 gm = _mm256_sqrt_ps(_mm256_fmadd_ps(
-            gw[0], gw[0], _mm256_fmadd_ps(gw[1], gw[1], _mm256_mul_ps(gw[2], gw[2]))));
-        const __m256 w = _mm256_min_ps(one, _mm256_mul_ps(gm, _mm256_set1_ps(weightScale)));
-        const __m256 dl =
-            _mm256_fmadd_ps(gw[0], _mm256_set1_ps(light[0]),
-                            _mm256_fmadd_ps(gw[1], _mm256_set1_ps(light[1]),
-                                            _mm256_mul_ps(gw[2], _mm256_set1_ps(light[2]))));
-        const __m256 absDl = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), dl);
-        const __m256 positive = _mm256_cmp_ps(gm, zero, _CMP_GT_OQ);
-        const __m256 ndl = _mm256_and_ps(positive, _mm256_div_ps(absDl, gm));
-        const __m256 diffuse = _mm256_fmadd_ps(
-            _mm256_set1_ps(s_.diffuse), _mm256_add_ps(_mm256_mul_ps(w, ndl), _mm256_sub_ps(one, w)),
-            _mm256_set1_ps(s_.ambient));
-        // ndl^power from the table, linear in between.
-        const float n = float(s_.specularTableSize);
-        const __m256 t = _mm256_mul_ps(_mm256_min_ps(ndl, one), _mm256_set1_ps(n));
-        const __m256i i =
-            _mm256_min_epi32(_mm256_cvttps_epi32(t), _mm256_set1_epi32(s_.specularTableSize - 1));
-        const __m256 f = _mm256_sub_ps(t, _mm256_cvtepi32_ps(i));
-        const __m256 e0 = _mm256_i32gather_ps(s_.specularTable, i, 4);
-        const __m256 e1 =
-            _mm256_i32gather_ps(s_.specularTable, _mm256_add_epi32(i, _mm256_set1_epi32(1)), 4);
-        const __m256 power = _mm256_fmadd_ps(f, _mm256_sub_ps(e1, e0), e0);
-        const __m256 lit = _mm256_cmp_ps(ndl, zero, _CMP_GT_OQ);
-        const __m256 spec =
-            _mm256_and_ps(lit, _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(s_.specular), w), power));
-        r = _mm256_fmadd_ps(r, diffuse, spec);
-        g = _mm256_fmadd_ps(g, diffuse, spec);
-        b = _mm256_fmadd_ps(b, diffuse, spec);
     }
 
     const T* data_;

@@ -16,12 +16,143 @@ namespace lucent {
 
 enum class Interpolation { Nearest, Trilinear };
 
+// The lane arithmetic the sampling and shading kernels are written once over: Lanes<R> works on
+// one sample (R = float or double: the scalar path, the reference renderer and the tests), the
+// AVX2 specialisation (src/render/lanes_avx2.h) on eight. min/max/select follow the x86 rules
+// (min(a, b) = a < b ? a : b: NaN gives the second operand) so both paths agree on every input.
+// Isa keeps the instantiations of differently compiled translation units apart.
+template <class R, class Isa = void>
+struct Lanes {
+    using V = R;
+    using I = int;
+    using Mask = bool;
+    static V set(double x) { return V(x); }
+    static V add(V a, V b) { return a + b; }
+    static V sub(V a, V b) { return a - b; }
+    static V mul(V a, V b) { return a * b; }
+    static V div(V a, V b) { return a / b; }
+    static V fma(V a, V b, V c) { return a * b + c; }  // fused as the unit's -ffp-contract says
+    static V min(V a, V b) { return a < b ? a : b; }
+    static V max(V a, V b) { return a > b ? a : b; }
+    static V abs(V a) { return std::abs(a); }
+    static V sqrt(V a) { return std::sqrt(a); }
+    static Mask greater(V a, V b) { return a > b; }
+    static V keep(Mask m, V a) { return m ? a : V(0); }  // a where m, else 0
+    static I truncate(V a) { return static_cast<int>(a); }
+    static V toReal(I i) { return V(i); }
+    static I addInt(I i, int k) { return i + k; }
+    static I minInt(I i, int k) { return std::min(i, k); }
+    static V gather(const float* table, I i) { return V(table[i]); }
+};
+
+// a + f (b - a), as one fused multiply-add where the lanes have one.
+template <class L>
+[[gnu::always_inline]] inline typename L::V lerpLanes(typename L::V a,
+                                                      typename L::V b,
+                                                      typename L::V f) {
+    return L::fma(f, L::sub(b, a), a);
+}
+
+// Trilinear interpolation of a cell's corners c[dx + 2 dy + 4 dz]: along x, then y, then z.
+template <class L>
+[[gnu::always_inline]] inline typename L::V trilinearCorners(const typename L::V c[8],
+                                                             typename L::V fx,
+                                                             typename L::V fy,
+                                                             typename L::V fz) {
+    const auto c00 = lerpLanes<L>(c[0], c[1], fx), c10 = lerpLanes<L>(c[2], c[3], fx);
+    const auto c01 = lerpLanes<L>(c[4], c[5], fx), c11 = lerpLanes<L>(c[6], c[7], fx);
+    return lerpLanes<L>(lerpLanes<L>(c00, c10, fy), lerpLanes<L>(c01, c11, fy), fz);
+}
+
+// The index-space gradient from central differences at a cell's corners (g[axis][corner], in
+// voxel units times 2), weighted as the trilinear value.
+template <class L>
+[[gnu::always_inline]] inline void gradientFromCornerDifferences(const typename L::V g[3][8],
+                                                                 typename L::V fx,
+                                                                 typename L::V fy,
+                                                                 typename L::V fz,
+                                                                 typename L::V out[3]) {
+    for (int a = 0; a < 3; ++a) out[a] = L::mul(trilinearCorners<L>(g[a], fx, fy, fz), L::set(0.5));
+}
+
+// The lookup table position of value v: entry i, fraction f (clamped to [0, last]; NaN reads
+// entry 0, as the baked table's lookup).
+template <class L>
+[[gnu::always_inline]] inline void tablePosition(
+    typename L::V v, float lower, float invBin, float last, typename L::I& i, typename L::V& f) {
+    auto t = L::mul(L::sub(v, L::set(lower)), L::set(invBin));
+    t = L::min(L::max(t, L::set(0)), L::set(last));
+    i = L::truncate(t);
+    f = L::sub(t, L::toReal(i));
+}
+
+// table[i] + f (table[i + next] - table[i]).
+template <class L>
+[[gnu::always_inline]] inline typename L::V tableLerp(const float* table,
+                                                      typename L::I i,
+                                                      int next,
+                                                      typename L::V f) {
+    return lerpLanes<L>(L::gather(table, i), L::gather(table, L::addInt(i, next)), f);
+}
+
+// A 3x3 matrix (scalars) times a 3-vector of lanes: out[r] = m[r][0] x + (m[r][1] y + m[r][2] z).
+template <class L, class S>
+[[gnu::always_inline]] inline void transformLanes(const S (&m)[3][3],
+                                                  const typename L::V in[3],
+                                                  typename L::V out[3]) {
+    for (int r = 0; r < 3; ++r) {
+        out[r] = L::fma(L::set(m[r][0]), in[0],
+                        L::fma(L::set(m[r][1]), in[1], L::mul(L::set(m[r][2]), in[2])));
+    }
+}
+
+// The shading parameters of Blinn-Phong.
+struct PhongTerms {
+    double ambient = 0, diffuse = 0, specular = 0;
+};
+
+// ndl^power from a table of it at i / size (size + 1 entries), linear in between.
+template <class L>
+[[gnu::always_inline]] inline typename L::V specularFromTable(const float* table,
+                                                              int size,
+                                                              typename L::V ndl) {
+    const auto t = L::mul(L::min(ndl, L::set(1)), L::set(size));
+    const auto i = L::minInt(L::truncate(t), size - 1);
+    return tableLerp<L>(table, i, 1, L::sub(t, L::toReal(i)));
+}
+
+// Two-sided Blinn-Phong with a headlight (h = l), faded in with the gradient magnitude
+// (weightScale = 1 / the magnitude of full shading): rgb <- rgb * diffuse + specular.
+// gw: the world gradient; power(ndl) gives ndl^specularPower.
+template <class L, class S, class Power>
+[[gnu::always_inline]] inline void blinnPhong(const typename L::V gw[3],
+                                              const S light[3],
+                                              S weightScale,
+                                              const PhongTerms& k,
+                                              Power&& power,
+                                              typename L::V rgb[3]) {
+    using V = typename L::V;
+    const V zero = L::set(0), one = L::set(1);
+    const V gm = L::sqrt(L::fma(gw[0], gw[0], L::fma(gw[1], gw[1], L::mul(gw[2], gw[2]))));
+    const V w = L::min(one, L::mul(gm, L::set(weightScale)));
+    const V dl = L::fma(gw[0], L::set(light[0]),
+                        L::fma(gw[1], L::set(light[1]), L::mul(gw[2], L::set(light[2]))));
+    const V ndl = L::keep(L::greater(gm, zero), L::div(L::abs(dl), gm));
+    const V diffuse =
+        L::fma(L::set(k.diffuse), L::add(L::mul(w, ndl), L::sub(one, w)), L::set(k.ambient));
+    const V spec =
+        L::keep(L::greater(ndl, zero), L::mul(L::mul(L::set(k.specular), w), power(ndl)));
+    for (int c = 0; c < 3; ++c) rgb[c] = L::fma(rgb[c], diffuse, spec);
+}
+
 // Reads voxels of type T at continuous index positions. Positions outside the grid are
 // clamped to the edge voxels (so values are defined up to the half-voxel border of
-// worldBounds()). Real is float (fast path) or double (reference renders).
-template <class T, class Real>
+// worldBounds()). Real is float (fast path) or double (reference renders); Isa as Lanes'.
+template <class T, class Real, class Isa = void>
 class GridSampler {
 public:
+    using L = Lanes<Real, Isa>;
+
     GridSampler(const T* data, const Vec3i& dims)
         : data_(data),
           nx_(dims.x),
@@ -57,13 +188,9 @@ public:
         const std::int64_t dy = j + 1 < ny_ ? strideY_ : 0;
         const std::int64_t dz = k + 1 < nz_ ? strideZ_ : 0;
         const T* p = data_ + i + strideY_ * j + strideZ_ * k;
-        const Real c00 = Real(p[0]) + fx * (Real(p[dx]) - Real(p[0]));
-        const Real c10 = Real(p[dy]) + fx * (Real(p[dy + dx]) - Real(p[dy]));
-        const Real c01 = Real(p[dz]) + fx * (Real(p[dz + dx]) - Real(p[dz]));
-        const Real c11 = Real(p[dz + dy]) + fx * (Real(p[dz + dy + dx]) - Real(p[dz + dy]));
-        const Real c0 = c00 + fy * (c10 - c00);
-        const Real c1 = c01 + fy * (c11 - c01);
-        return c0 + fz * (c1 - c0);
+        const Real c[8] = {Real(p[0]),  Real(p[dx]),      Real(p[dy]),      Real(p[dy + dx]),
+                           Real(p[dz]), Real(p[dz + dx]), Real(p[dz + dy]), Real(p[dz + dy + dx])};
+        return trilinearCorners<L>(c, fx, fy, fz);
     }
 
     Real sample(Real x, Real y, Real z, Interpolation mode) const {
@@ -93,23 +220,16 @@ public:
         const Real fx = x - Real(i), fy = y - Real(j), fz = z - Real(k);
         const T* p = data_ + i + strideY_ * j + strideZ_ * k;
         const std::int64_t sy = strideY_, sz = strideZ_;
-        Real gx[8], gy[8], gz[8];
+        Real g[3][8];
         for (int c = 0; c < 8; ++c) {
             const std::int64_t o = (c & 1) + ((c >> 1) & 1) * sy + (c >> 2) * sz;
-            gx[c] = Real(p[o + 1]) - Real(p[o - 1]);
-            gy[c] = Real(p[o + sy]) - Real(p[o - sy]);
-            gz[c] = Real(p[o + sz]) - Real(p[o - sz]);
+            g[0][c] = Real(p[o + 1]) - Real(p[o - 1]);
+            g[1][c] = Real(p[o + sy]) - Real(p[o - sy]);
+            g[2][c] = Real(p[o + sz]) - Real(p[o - sz]);
         }
-        auto tri = [&](const Real* g) {
-            const Real c00 = g[0] + fx * (g[1] - g[0]);
-            const Real c10 = g[2] + fx * (g[3] - g[2]);
-            const Real c01 = g[4] + fx * (g[5] - g[4]);
-            const Real c11 = g[6] + fx * (g[7] - g[6]);
-            const Real c0 = c00 + fy * (c10 - c00);
-            const Real c1 = c01 + fy * (c11 - c01);
-            return c0 + fz * (c1 - c0);
-        };
-        return {tri(gx) * Real(0.5), tri(gy) * Real(0.5), tri(gz) * Real(0.5)};
+        Real out[3];
+        gradientFromCornerDifferences<L>(g, fx, fy, fz, out);
+        return {out[0], out[1], out[2]};
     }
 
 private:
