@@ -5,12 +5,17 @@ if(LUCENT_WERROR)
   target_compile_options(lucent_warnings INTERFACE -Werror)
 endif()
 
-# SIMD: AVX2+FMA is the baseline of any x86-64 CPU sold since 2015; LUCENT_NATIVE tunes further.
+# SIMD: the library runs on any x86-64 (and ARM). Only src/render/kernels_avx2.cpp compiles its
+# kernels for AVX2+FMA (#pragma GCC target) and they run where the CPU has them. No contraction
+# of a * b + c into FMAs anywhere: the scalar kernels then give the same images compiled for
+# either instruction set (explicit FMA intrinsics are unaffected). LUCENT_NATIVE tunes further.
 add_library(lucent_simd INTERFACE)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  if(LUCENT_NATIVE)
-    target_compile_options(lucent_simd INTERFACE -march=native)
-  else()
-    target_compile_options(lucent_simd INTERFACE -mavx2 -mfma -mf16c)
-  endif()
+target_compile_options(lucent_simd INTERFACE -ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 gives a false -Wrestrict in std::string's inlined copies (a known regression) that the
+  # baseline instruction set brings out in src/io (dicom_validate.cpp, nrrd_writer.cpp).
+  target_compile_options(lucent_simd INTERFACE -Wno-restrict)
+endif()
+if(LUCENT_NATIVE)
+  target_compile_options(lucent_simd INTERFACE -march=native)
 endif()

@@ -8,9 +8,10 @@
 #include <cmath>
 #include <cstdint>
 
+#include "render/isa.h"
 #include "render/ray_march.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 template <class Real, class T, class Cls>
 class CompositeRay {
@@ -83,7 +84,7 @@ private:
 
     // Samples i0 .. i1-1; false once opaque.
     [[gnu::always_inline]] bool range(std::int64_t i0, std::int64_t i1) {
-#if defined(__AVX2__) && defined(__FMA__)
+#if LUCENT_ISA_AVX2
         if constexpr (March::kFilter) {
             if (m_.filter)
                 return simdRange(i0, i1);
@@ -97,7 +98,7 @@ private:
         return true;
     }
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if LUCENT_ISA_AVX2
     // 8 samples at a time through the visibility filter; only the lanes it keeps are shaded
     // (by the SIMD shader, or one by one where it declines), in ray order.
     [[gnu::always_inline]] bool simdRange(std::int64_t i0,
@@ -153,4 +154,4 @@ private:
     std::int64_t n_ = 0;
 };
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

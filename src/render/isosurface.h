@@ -10,9 +10,10 @@
 #include <cstdint>
 #include <limits>
 
+#include "render/isa.h"
 #include "render/ray_march.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 template <class Real, class T, class Cls>
 class IsosurfaceRay {
@@ -154,4 +155,4 @@ private:
     std::int64_t n_ = 0;
 };
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

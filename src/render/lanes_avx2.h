@@ -5,7 +5,10 @@
 
 #include <lucent/volume/sampling.h>
 
-#if defined(__AVX2__) && defined(__FMA__)
+#include "render/isa.h"
+#include "render/lane_kernels.h"
+
+#if LUCENT_ISA_AVX2
 #include <immintrin.h>
 
 namespace lucent {

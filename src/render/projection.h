@@ -7,9 +7,10 @@
 #include <cstdint>
 #include <limits>
 
+#include "render/isa.h"
 #include "render/ray_march.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 template <class Real, class T, class Cls>
 class ProjectionRay {
@@ -67,7 +68,7 @@ private:
     Real sign() const { return isMax_ ? Real(1) : Real(-1); }
 
     [[gnu::always_inline]] bool range(std::int64_t i0, std::int64_t i1) {
-#if defined(__AVX2__) && defined(__FMA__)
+#if LUCENT_ISA_AVX2
         if constexpr (March::kFilter) {
             if (m_.filter && (isMax_ || isMin_)) {
                 simdRange(i0, i1);
@@ -87,7 +88,7 @@ private:
         return true;
     }
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if LUCENT_ISA_AVX2
     // The extreme 8 values at a time (AVX2); the same per sample whatever the range.
     [[gnu::always_inline]] void simdRange(std::int64_t i0,
                                           std::int64_t i1) requires March::kFilter {
@@ -188,4 +189,4 @@ private:
     std::int64_t n_ = 0;
 };
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

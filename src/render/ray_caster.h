@@ -13,12 +13,13 @@
 #include <limits>
 
 #include "render/composite.h"
+#include "render/isa.h"
 #include "render/isosurface.h"
 #include "render/prepared.h"
 #include "render/projection.h"
 #include "render/ray_march.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 template <class Real, class T, class Cls>
 class RayCaster {
@@ -175,4 +176,4 @@ private:
     RayMarch<Real, T, Cls> m_;
 };
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

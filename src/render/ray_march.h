@@ -18,11 +18,13 @@
 #include "render/appearance_tables.h"
 #include "render/brick_walk.h"
 #include "render/classifiers.h"
+#include "render/isa.h"
+#include "render/lane_kernels.h"
 #include "render/prepared.h"
 #include "render/simd_filter.h"
 #include "render/simd_shade.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 // A ray's part inside the volume: samples at s = (i + offset) * dt for s in [0, len).
 template <class Real>
@@ -247,4 +249,4 @@ struct RayMarch {
     Vec3i nb{1, 1, 1};                 // bricks per axis
 };
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

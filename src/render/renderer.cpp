@@ -14,7 +14,8 @@
 #include <string_view>
 
 #include "render/appearance_tables.h"
-#include "render/ray_caster.h"
+#include "render/bricked_voxels.h"
+#include "render/kernels.h"
 
 namespace lucent::render {
 
@@ -259,17 +260,14 @@ ImageRect boxOnScreen(const Prepared& prep,
             clampTo(std::ceil(row(vMin)) + 2, frame.height)};
 }
 
-template <class Real, class T, class Cls>
 void renderTiles(const Prepared& prep,
                  const Scene& scene,
                  const RenderParams& params,
-                 const T* data,
-                 const Cls& cls,
+                 const PixelTracer& caster,
                  const Frame& frame,
                  std::vector<std::int64_t>& tileSamples,
                  const ProgressFn& progress,
                  std::atomic<bool>& cancelled) {
-    const RayCaster<Real, T, Cls> caster(prep, data, cls);
     const PixelEncoder encode(prep, scene);
     const int ts = params.tileSize;
     const int tilesX = (frame.width + ts - 1) / ts, tilesY = (frame.height + ts - 1) / ts;
@@ -315,22 +313,6 @@ void renderTiles(const Prepared& prep,
             }
         },
         params.threads);
-}
-
-template <class Real, class Cls>
-void dispatchVoxels(const Prepared& prep,
-                    const Scene& scene,
-                    const RenderParams& params,
-                    const Cls& cls,
-                    const Frame& frame,
-                    std::vector<std::int64_t>& tileSamples,
-                    const ProgressFn& progress,
-                    std::atomic<bool>& cancelled) {
-    visitVoxels(*scene.volume, [&](auto span) {
-        using T = std::remove_const_t<typename decltype(span)::element_type>;
-        renderTiles<Real, T, Cls>(prep, scene, params, span.data(), cls, frame, tileSamples,
-                                  progress, cancelled);
-    });
 }
 
 // A coarse pass's pixels copied up to the output size.
@@ -481,10 +463,13 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     std::atomic<bool> cancelled{false};
     if (params.reference) {
         const ExactClassifier cls{&app, prep.gradientOpacity ? 1.0 : prep.opacityExponent};
-        dispatchVoxels<double>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
+        // The reference is always the portable kernels' (double precision, no SIMD).
+        renderTiles(prep, scene, params, *makeTracer(prep, volume, cls, false), frame, tileSamples,
+                    progress, cancelled);
     } else {
         const LutClassifier cls(tables->lut);
-        dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
+        renderTiles(prep, scene, params, *makeTracer(prep, volume, cls, params.simd), frame,
+                    tileSamples, progress, cancelled);
     }
     if (!direct)
         upscale(params, frame.width, frame.height, coarseRgba, coarseValues, out);

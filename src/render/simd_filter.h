@@ -17,15 +17,16 @@
 
 #include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
+#include "render/isa.h"
 #include "render/lanes_avx2.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 template <class T>
 constexpr bool kSimdFilterVoxel =
     std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if LUCENT_ISA_AVX2
 constexpr bool kHaveSimdFilter = true;
 
 // Eight consecutive samples of a ray: clamped index positions, the trilinear cell (linear
@@ -188,4 +189,4 @@ template <class T>
 class SimdFilter;
 #endif
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

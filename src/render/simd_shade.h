@@ -8,9 +8,10 @@
 // kernel's up to float rounding (the scalar kernel stays the oracle).
 #pragma once
 
+#include "render/isa.h"
 #include "render/simd_filter.h"
 
-namespace lucent::render {
+namespace lucent::render::LUCENT_ISA {
 
 // What the shader needs per frame: the classifier's tables and the lighting.
 struct SimdShading {
@@ -24,7 +25,7 @@ struct SimdShading {
     int specularTableSize = 1;
 };
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if LUCENT_ISA_AVX2
 
 // rgba[c][lane]: linear colour after shading (c = 0..2) and the table opacity (c = 3).
 using SimdRgba = float[4][8];
@@ -215,4 +216,4 @@ template <class T>
 class SimdShader;
 #endif
 
-}  // namespace lucent::render
+}  // namespace lucent::render::LUCENT_ISA

@@ -564,8 +564,9 @@ TEST(Simd, KernelsMatchTheScalarOracle) {
 }
 
 // MIP and MinIP take their values from the SIMD trilinear: equal to the scalar values up to
-// float rounding (well under 1e-6 of the value range), so the projected values agree to that
-// and the images to one grey level at most; skipping on and off and the Renderer's bricked
+// float rounding (under 1e-5 of the value range: the portable kernels round the sample position
+// and each lerp's product where the SIMD ones fuse them), so the projected values agree to
+// that and the images to one grey level at most; skipping on and off and the Renderer's bricked
 // voxels stay byte-identical.
 TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
     HeadPhantomOptions o;
@@ -596,7 +597,7 @@ TEST(Simd, ProjectionValuesMatchTheScalarOracle) {
                 worst =
                     std::max(worst, std::abs(double(fast.values[i]) - double(scalar.values[i])));
             }
-            EXPECT_LE(worst, 1e-6 * (range.max - range.min)) << mode;
+            EXPECT_LE(worst, 1e-5 * (range.max - range.min)) << mode;
             for (std::size_t i = 0; i < fast.image.rgba.size(); ++i) {
                 ASSERT_LE(std::abs(int(fast.image.rgba[i]) - int(scalar.image.rgba[i])), 1) << mode;
             }

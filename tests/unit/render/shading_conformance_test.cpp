@@ -3,6 +3,7 @@
 // trilinear value, the table lookup, the matrix product and Blinn-Phong; and SimdShader::shade
 // (classification, gradient and shading of eight samples) against the scalar pipeline the
 // composite kernel runs per sample (LutClassifier::visible, gradientIndexShared, blinnPhong).
+// The scalar side is the baseline instantiation in namespace lucent (the portable kernels').
 #include <gtest/gtest.h>
 #include <lucent/transfer/presets.h>
 #include <lucent/volume/phantom.h>
@@ -12,15 +13,29 @@
 #include <random>
 #include <vector>
 
+#include "render/appearance_tables.h"
+#include "render/bricked_voxels.h"
 #include "render/classifiers.h"
+#include "render/kernels.h"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+
+// The AVX2 kernels as kernels_avx2.cpp compiles them.
+#pragma GCC push_options
+#pragma GCC target("avx2,fma,f16c")
+#define LUCENT_ISA avx2
+#define LUCENT_ISA_AVX2 1
 #include "render/lanes_avx2.h"
 #include "render/simd_filter.h"
 #include "render/simd_shade.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
-
-namespace lucent::render {
+namespace lucent::render::avx2 {
 namespace {
+
+#define LUCENT_REQUIRE_AVX2() \
+    if (!cpuHasAvx2())        \
+    GTEST_SKIP() << "the CPU has no AVX2 and FMA"
 
 using S = Lanes<float>;
 using W = Lanes<Float8>;
@@ -43,6 +58,7 @@ std::vector<float> specularTable(int size) {
 }
 
 TEST(LaneKernels, Avx2LanesMatchTheScalarInstantiation) {
+    LUCENT_REQUIRE_AVX2();
     std::mt19937 rng(1221);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
     const int tableSize = 64;
@@ -50,6 +66,7 @@ TEST(LaneKernels, Avx2LanesMatchTheScalarInstantiation) {
     std::vector<float> table(257);
     for (auto& x : table) x = unit(rng);
     const PhongTerms k{0.15, 0.75, 0.25};
+    const lucent::PhongTerms scalarK{0.15, 0.75, 0.25};
     double worst = 0;
     for (int round = 0; round < 2000; ++round) {
         Eight corner[8], f[3], gw[3], rgb[3], value;
@@ -84,19 +101,24 @@ TEST(LaneKernels, Avx2LanesMatchTheScalarInstantiation) {
         for (int lane = 0; lane < 8; ++lane) {
             float c1[8];
             for (int c = 0; c < 8; ++c) c1[c] = corner[c].v[lane];
-            const float want = trilinearCorners<S>(c1, f[0].v[lane], f[1].v[lane], f[2].v[lane]);
+            const float want =
+                lucent::trilinearCorners<S>(c1, f[0].v[lane], f[1].v[lane], f[2].v[lane]);
             EXPECT_NEAR(tri.v[lane], want, 1e-3f) << "trilinear, lane " << lane;
             int i;
             float fs;
-            tablePosition<S>(value.v[lane], -1000.0f, 0.1f, 255.0f, i, fs);
-            EXPECT_NEAR(looked.v[lane], tableLerp<S>(table.data(), i, 1, fs), 1e-5f) << lane;
+            lucent::tablePosition<S>(value.v[lane], -1000.0f, 0.1f, 255.0f, i, fs);
+            EXPECT_NEAR(looked.v[lane], lucent::tableLerp<S>(table.data(), i, 1, fs), 1e-5f)
+                << lane;
             const float g1[3] = {gw[0].v[lane], gw[1].v[lane], gw[2].v[lane]};
             float g1w[3], c3[3] = {rgb[0].v[lane], rgb[1].v[lane], rgb[2].v[lane]};
-            transformLanes<S>(m, g1, g1w);
+            lucent::transformLanes<S>(m, g1, g1w);
             for (int a = 0; a < 3; ++a) EXPECT_NEAR(mOut[a].v[lane], g1w[a], 1e-3f) << a;
-            blinnPhong<S>(
-                g1w, light, weightScale, k,
-                [&](float ndl) { return specularFromTable<S>(spec.data(), tableSize, ndl); }, c3);
+            lucent::blinnPhong<S>(
+                g1w, light, weightScale, scalarK,
+                [&](float ndl) {
+                    return lucent::specularFromTable<S>(spec.data(), tableSize, ndl);
+                },
+                c3);
             for (int c = 0; c < 3; ++c)
                 worst = std::max(worst, std::abs(double(lit[c].v[lane]) - double(c3[c])));
         }
@@ -129,6 +151,7 @@ void expectShading(const Volume& volume, const transfer::Appearance& appearance,
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) s.gradientWorldFromIndex[r][c] = m[r][c];
     s.phong = {0.15, 0.75, 0.25};
+    const lucent::PhongTerms phong{0.15, 0.75, 0.25};
     s.specularTable = spec.data();
     s.specularTableSize = tableSize;
     const SimdShader<T> shader(filter, dims, s);
@@ -164,10 +187,13 @@ void expectShading(const Volume& volume, const transfer::Appearance& appearance,
             const Vec3<float> gi = scalar.gradientIndexShared(x[k], y[k], z[k]);
             const float in[3] = {gi.x, gi.y, gi.z};
             float gw[3], col[3] = {want[0], want[1], want[2]};
-            transformLanes<S>(m, in, gw);
-            blinnPhong<S>(
-                gw, light, weightScale, s.phong,
-                [&](float ndl) { return specularFromTable<S>(spec.data(), tableSize, ndl); }, col);
+            lucent::transformLanes<S>(m, in, gw);
+            lucent::blinnPhong<S>(
+                gw, light, weightScale, phong,
+                [&](float ndl) {
+                    return lucent::specularFromTable<S>(spec.data(), tableSize, ndl);
+                },
+                col);
             for (int c = 0; c < 3; ++c)
                 worst = std::max(worst, std::abs(double(rgba[c][k]) - double(col[c])));
         }
@@ -177,6 +203,7 @@ void expectShading(const Volume& volume, const transfer::Appearance& appearance,
 }
 
 TEST(LaneKernels, SimdShaderMatchesTheScalarPipeline) {
+    LUCENT_REQUIRE_AVX2();
     HeadPhantomOptions o;
     o.dims = {70, 80, 60};
     const Volume head = makeHeadPhantom(o).value();
@@ -192,10 +219,11 @@ TEST(LaneKernels, SimdShaderMatchesTheScalarPipeline) {
 }
 
 }  // namespace
-}  // namespace lucent::render
+}  // namespace lucent::render::avx2
+#pragma GCC pop_options
 
 #else
 TEST(LaneKernels, NoAvx2) {
-    GTEST_SKIP() << "built without AVX2/FMA: no SIMD lanes";
+    GTEST_SKIP() << "not x86-64: no AVX2 lanes";
 }
 #endif

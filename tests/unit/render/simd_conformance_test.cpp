@@ -16,14 +16,27 @@
 #include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
 #include "render/classifiers.h"
-#include "render/simd_filter.h"
-#include "render/simd_shade.h"
+#include "render/kernels.h"
 #include "support/test_support.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if defined(__x86_64__)
+#include <immintrin.h>
 
-namespace lucent::render {
+// The AVX2 kernels as kernels_avx2.cpp compiles them (render/kernels_avx2.cpp says why the
+// shared headers come first).
+#pragma GCC push_options
+#pragma GCC target("avx2,fma,f16c")
+#define LUCENT_ISA avx2
+#define LUCENT_ISA_AVX2 1
+#include "render/simd_filter.h"
+#include "render/simd_shade.h"
+
+namespace lucent::render::avx2 {
 namespace {
+
+#define LUCENT_REQUIRE_AVX2() \
+    if (!cpuHasAvx2())        \
+    GTEST_SKIP() << "the CPU has no AVX2 and FMA"
 
 // The flags buildTables derives from a baked table (entry i: any opacity in i-2 .. i+3).
 VisibilityFlags flagsOf(const transfer::BakedLookupTable& lut, bool intervals) {
@@ -153,6 +166,7 @@ transfer::Appearance preset(const char* name) {
 }
 
 TEST(SimdConformance, RandomInt16Volume) {
+    LUCENT_REQUIRE_AVX2();
     VolumeGeometry g;
     g.dims = {37, 29, 23};
     auto v = Volume::create(g, VoxelType::Int16).value();
@@ -162,6 +176,7 @@ TEST(SimdConformance, RandomInt16Volume) {
 }
 
 TEST(SimdConformance, HeadPhantomInt16AndUint16) {
+    LUCENT_REQUIRE_AVX2();
     HeadPhantomOptions o;
     o.dims = {70, 80, 60};
     const Volume head = makeHeadPhantom(o).value();
@@ -176,6 +191,7 @@ TEST(SimdConformance, HeadPhantomInt16AndUint16) {
 }
 
 TEST(SimdConformance, RealCt) {
+    LUCENT_REQUIRE_AVX2();
     LUCENT_REQUIRE_DATA(dir, "ct_head_phantom_philips_1mm_dicom");
     auto ct = io::open(dir);
     ASSERT_TRUE(ct) << ct.error().message;
@@ -184,10 +200,11 @@ TEST(SimdConformance, RealCt) {
 }
 
 }  // namespace
-}  // namespace lucent::render
+}  // namespace lucent::render::avx2
+#pragma GCC pop_options
 
 #else
 TEST(SimdConformance, NoAvx2) {
-    GTEST_SKIP() << "built without AVX2/FMA: no SIMD kernels";
+    GTEST_SKIP() << "not x86-64: no AVX2 kernels";
 }
 #endif
