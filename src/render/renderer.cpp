@@ -8,11 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
+#include <string_view>
 
 #include "render/appearance_tables.h"
-#include "render/ray_caster.h"
+#include "render/bricked_voxels.h"
+#include "render/kernels.h"
 
 namespace lucent::render {
 
@@ -257,17 +260,14 @@ ImageRect boxOnScreen(const Prepared& prep,
             clampTo(std::ceil(row(vMin)) + 2, frame.height)};
 }
 
-template <class Real, class T, class Cls>
 void renderTiles(const Prepared& prep,
                  const Scene& scene,
                  const RenderParams& params,
-                 const T* data,
-                 const Cls& cls,
+                 const PixelTracer& caster,
                  const Frame& frame,
                  std::vector<std::int64_t>& tileSamples,
                  const ProgressFn& progress,
                  std::atomic<bool>& cancelled) {
-    const RayCaster<Real, T, Cls> caster(prep, data, cls);
     const PixelEncoder encode(prep, scene);
     const int ts = params.tileSize;
     const int tilesX = (frame.width + ts - 1) / ts, tilesY = (frame.height + ts - 1) / ts;
@@ -315,22 +315,6 @@ void renderTiles(const Prepared& prep,
         params.threads);
 }
 
-template <class Real, class Cls>
-void dispatchVoxels(const Prepared& prep,
-                    const Scene& scene,
-                    const RenderParams& params,
-                    const Cls& cls,
-                    const Frame& frame,
-                    std::vector<std::int64_t>& tileSamples,
-                    const ProgressFn& progress,
-                    std::atomic<bool>& cancelled) {
-    visitVoxels(*scene.volume, [&](auto span) {
-        using T = std::remove_const_t<typename decltype(span)::element_type>;
-        renderTiles<Real, T, Cls>(prep, scene, params, span.data(), cls, frame, tileSamples,
-                                  progress, cancelled);
-    });
-}
-
 // A coarse pass's pixels copied up to the output size.
 void upscale(const RenderParams& params,
              int width,
@@ -353,6 +337,18 @@ void upscale(const RenderParams& params,
             }
         },
         params.threads);
+}
+
+// LUCENT_SIMD=0 in the environment turns the SIMD kernels off (RenderParams::simd = false),
+// to compare the portable kernels with the SIMD ones on one machine.
+RenderParams withKernelOverride(RenderParams params) {
+    static const bool off = [] {
+        const char* e = std::getenv("LUCENT_SIMD");
+        return e && std::string_view(e) == "0";
+    }();
+    if (off)
+        params.simd = false;
+    return params;
 }
 
 // cache (may be null): the tables of an earlier frame of the same volume, used when built from
@@ -467,10 +463,13 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     std::atomic<bool> cancelled{false};
     if (params.reference) {
         const ExactClassifier cls{&app, prep.gradientOpacity ? 1.0 : prep.opacityExponent};
-        dispatchVoxels<double>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
+        // The reference is always the portable kernels' (double precision, no SIMD).
+        renderTiles(prep, scene, params, *makeTracer(prep, volume, cls, false), frame, tileSamples,
+                    progress, cancelled);
     } else {
         const LutClassifier cls(tables->lut);
-        dispatchVoxels<float>(prep, scene, params, cls, frame, tileSamples, progress, cancelled);
+        renderTiles(prep, scene, params, *makeTracer(prep, volume, cls, params.simd), frame,
+                    tileSamples, progress, cancelled);
     }
     if (!direct)
         upscale(params, frame.width, frame.height, coarseRgba, coarseValues, out);
@@ -486,14 +485,16 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
 }  // namespace
 
 Result<RenderResult> renderImage(const Scene& scene,
-                                 const RenderParams& params,
+                                 const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
+    const RenderParams params = withKernelOverride(paramsIn);
     return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,
-                                      const RenderParams& params,
+                                      const RenderParams& paramsIn,
                                       const ProgressFn& progress) {
+    const RenderParams params = withKernelOverride(paramsIn);
     // Everything kept belongs to one volume: another volume starts afresh. Holding the volume
     // also keeps its voxels' address from naming another volume meanwhile.
     if (scene.volume != volume_) {
