@@ -9,6 +9,7 @@ add_library(lucent_viewer STATIC
   render_view.cpp
   slice_view.cpp
   reslice_worker.cpp
+  slice_layers.cpp
   viewer_window.cpp
   viewer_loading.cpp
   viewer_app.cpp
@@ -49,12 +50,18 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     target_compile_definitions(lucent_viewer_loading_tests PRIVATE LUCENT_CLI_PATH="$<TARGET_FILE:lucent>")
   endif()
   add_test(NAME viewer_loading_tests COMMAND lucent_viewer_loading_tests)
+  # The layers (segmentation, overlay) of the slice views, their panel, files and scenes.
+  add_executable(lucent_viewer_layers_tests tests/layers_test.cpp)
+  target_link_libraries(lucent_viewer_layers_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  target_include_directories(lucent_viewer_layers_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  set_target_properties(lucent_viewer_layers_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_layers_tests COMMAND lucent_viewer_layers_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  set_tests_properties(viewer_tests viewer_loading_tests PROPERTIES
+  set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -16,11 +16,13 @@ ResliceWorker::~ResliceWorker() {
 
 void ResliceWorker::request(std::shared_ptr<const Volume> volume,
                             const mpr::Plane& plane,
-                            std::uint64_t generation) {
+                            std::uint64_t generation,
+                            std::shared_ptr<const segment::LabelMap> labels,
+                            std::shared_ptr<const Volume> overlay) {
     {
         const std::lock_guard lock(mutex_);
-        pending_ =
-            Job{std::move(volume), plane, generation};  // an older request not started is dropped
+        // An older request not started is dropped.
+        pending_ = Job{std::move(volume), plane, generation, std::move(labels), std::move(overlay)};
     }
     wake_.notify_one();
 }
@@ -41,12 +43,12 @@ void ResliceWorker::run() {
             job = std::move(*pending_);
             pending_.reset();
         }
-        auto slice = mpr::reslice(*job.volume, job.plane);
+        auto samples = sampleSlice(*job.volume, job.plane, job.labels.get(), job.overlay.get());
         {
             const std::lock_guard lock(mutex_);
             ++completed_;
         }
-        done_(job.generation, std::move(slice));
+        done_(job.generation, std::move(samples));
     }
 }
 

@@ -16,12 +16,15 @@
 #include <optional>
 #include <thread>
 
+#include "slice_layers.h"
+
 namespace lucent::viewer {
 
 class ResliceWorker {
 public:
-    // Called on the worker thread with the request's generation and the slice.
-    using Done = std::function<void(std::uint64_t generation, Result<mpr::SliceImage> slice)>;
+    // Called on the worker thread with the request's generation, the slice and the layers'
+    // samples on it.
+    using Done = std::function<void(std::uint64_t generation, SliceSamples samples)>;
     explicit ResliceWorker(Done done);
     ~ResliceWorker();  // finishes the reslice in progress, drops the pending one
     ResliceWorker(const ResliceWorker&) = delete;
@@ -29,7 +32,9 @@ public:
 
     void request(std::shared_ptr<const Volume> volume,
                  const mpr::Plane& plane,
-                 std::uint64_t generation);
+                 std::uint64_t generation,
+                 std::shared_ptr<const segment::LabelMap> labels = {},
+                 std::shared_ptr<const Volume> overlay = {});
     // Reslices done so far (tests: a burst of requests is coalesced).
     int completed() const;
 
@@ -38,6 +43,8 @@ private:
         std::shared_ptr<const Volume> volume;
         mpr::Plane plane;
         std::uint64_t generation = 0;
+        std::shared_ptr<const segment::LabelMap> labels;
+        std::shared_ptr<const Volume> overlay;
     };
     void run();
 

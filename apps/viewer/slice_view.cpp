@@ -56,6 +56,20 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume,
     reslice();
 }
 
+void SliceView::setLayers(SliceLayers layers) {
+    const bool resample = layers.labels != layers_.labels || layers.overlay != layers_.overlay;
+    layers_ = std::move(layers);
+    if (resample) {
+        volumeGeneration_ = requestedGeneration_ + 1;  // samples of the old sources are dropped
+        sliceOffset_.reset();                          // the same plane again, new sources
+        reslice();
+        return;
+    }
+    if (slice_)
+        recompose();
+    update();
+}
+
 void SliceView::setWindowLevel(const mpr::WindowLevel& windowLevel) {
     windowLevel_ = windowLevel;
     if (slice_)
@@ -108,13 +122,13 @@ void SliceView::reslice() {
         const std::uint64_t gen = ++requestedGeneration_;
         if (volume_->voxelCount() < asyncVoxels_) {
             shownGeneration_ = gen;
-            showSlice(mpr::reslice(*volume_, plane));
+            showSlice(sampleSlice(*volume_, plane, layers_.labels.get(), layers_.overlay.get()));
             return;
         }
         if (!worker_) {
-            worker_ = std::make_unique<ResliceWorker>(
-                [this](std::uint64_t g, Result<mpr::SliceImage> image) {
-                    auto shared = std::make_shared<Result<mpr::SliceImage>>(std::move(image));
+            worker_ =
+                std::make_unique<ResliceWorker>([this](std::uint64_t g, SliceSamples samples) {
+                    auto shared = std::make_shared<SliceSamples>(std::move(samples));
                     QMetaObject::invokeMethod(
                         this,
                         [this, g, shared] {
@@ -128,20 +142,24 @@ void SliceView::reslice() {
                         Qt::QueuedConnection);
                 });
         }
-        worker_->request(volume_, plane, gen);  // the old image stays until this one arrives
+        // The old image stays until this one arrives.
+        worker_->request(volume_, plane, gen, layers_.labels, layers_.overlay);
     }
     update();
 }
 
-void SliceView::showSlice(Result<mpr::SliceImage> image) {
-    if (image) {
-        slice_ = std::move(image).value();
+void SliceView::showSlice(SliceSamples samples) {
+    if (samples.slice) {
+        slice_ = std::move(samples.slice).value();
+        samples_ = std::move(samples);
         error_.clear();
         rewindow();
     } else {
         slice_.reset();
+        samples_ = {};
         gray_ = QImage();
-        error_ = image.error().describe();
+        rgb_ = QImage();
+        error_ = samples.slice.error().describe();
     }
     update();
 }
@@ -154,6 +172,19 @@ void SliceView::rewindow() {
     }
     gray_ =
         QImage(gray.data(), slice_->width, slice_->height, slice_->width, QImage::Format_Grayscale8)
+            .copy();
+    grayPixels_ = std::move(gray);
+    recompose();
+}
+
+void SliceView::recompose() {
+    if (layers_.empty() || !slice_) {
+        rgb_ = QImage();
+        return;
+    }
+    const auto rgb = composeLayers(samples_, grayPixels_, slice_->width, slice_->height, layers_);
+    rgb_ =
+        QImage(rgb.data(), slice_->width, slice_->height, slice_->width * 3, QImage::Format_RGB888)
             .copy();
 }
 
@@ -190,13 +221,21 @@ QPointF SliceView::widgetPosOf(const Vec3d& pointMm) const {
     return {r.left() + (px + 0.5) * scale, r.top() + (py + 0.5) * scale};
 }
 
+QPoint SliceView::imagePixelOf(const Vec3d& pointMm) const {
+    if (!slice_)
+        return {-1, -1};
+    const auto& g = slice_->geometry;
+    return {static_cast<int>(std::lround(dot(pointMm - g.originMm, g.u) / g.pixelSpacingMm)),
+            static_cast<int>(std::lround(dot(pointMm - g.originMm, g.v) / g.pixelSpacingMm))};
+}
+
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
     p.setPen(Qt::white);
     const QRectF r = imageRect();
     if (!gray_.isNull()) {
-        p.drawImage(r, gray_);
+        p.drawImage(r, shownImage());
         const QPointF c = crosshairWidgetPos();
         p.setPen(QPen(QColor(255, 200, 0, 180), 1));
         p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
@@ -299,7 +338,29 @@ void SliceView::mouseMoveEvent(QMouseEvent* event) {
                     .arg(volume_->value(i, j, k), 0, 'g', 6)
                     .arg(ct ? " HU" : "");
     }
+    text += layerReadout(*w);
     onHover(text);
+}
+
+QString SliceView::layerReadout(const Vec3d& pointMm) const {
+    if (layers_.empty() || !slice_)
+        return {};
+    // The pixel under the cursor: the readout names what is drawn there.
+    const QPoint pixel = imagePixelOf(pointMm);
+    const int px = pixel.x(), py = pixel.y();
+    if (px < 0 || py < 0 || px >= slice_->width || py >= slice_->height)
+        return {};
+    const auto n = static_cast<std::size_t>(py * slice_->width + px);
+    QString text;
+    if (layers_.labels && n < samples_.labels.size() && samples_.labels[n] != 0) {
+        const int label = samples_.labels[n];
+        text += QString("  label %1 %2")
+                    .arg(label)
+                    .arg(QString::fromStdString(layers_.colors.styleOf(label).name));
+    }
+    if (layers_.overlay && n < samples_.overlay.size() && !std::isnan(samples_.overlay[n]))
+        text += QString("  overlay %1").arg(double(samples_.overlay[n]), 0, 'g', 6);
+    return text;
 }
 
 void SliceView::mouseReleaseEvent(QMouseEvent* event) {

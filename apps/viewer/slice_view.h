@@ -21,6 +21,7 @@
 #include <string>
 
 #include "reslice_worker.h"
+#include "slice_layers.h"
 
 namespace lucent::viewer {
 
@@ -38,6 +39,13 @@ public:
     bool sliceReady() const { return shownGeneration_ == requestedGeneration_; }
     int reslicesDone() const { return worker_ ? worker_->completed() : 0; }
     const QImage& sliceImage() const { return gray_; }
+    // What is drawn: the grey slice, or with layers the RGB composite (tests).
+    const QImage& shownImage() const { return layers_.empty() ? gray_ : rgb_; }
+
+    // The overlay and segmentation drawn over the slice (slice_layers.h). New sources are
+    // resampled on the slice (on the worker for large volumes); a new style only recomposes.
+    void setLayers(SliceLayers layers);
+    const SliceLayers& layers() const { return layers_; }
 
     mpr::Orientation orientation() const { return orientation_; }
     void setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel);
@@ -57,6 +65,8 @@ public:
     std::optional<Vec3d> worldAt(const QPointF& widgetPos) const;
     // The widget position of a world point projected onto the slice.
     QPointF widgetPosOf(const Vec3d& pointMm) const;
+    // The image pixel (column, row) a world point projects to (tests).
+    QPoint imagePixelOf(const Vec3d& pointMm) const;
     // Where the crosshair lines are drawn (widget coordinates).
     QPointF crosshairWidgetPos() const { return widgetPosOf(crosshair_); }
 
@@ -80,9 +90,11 @@ protected:
 
 private:
     void reslice();
-    void showSlice(Result<mpr::SliceImage> image);
-    void rewindow();  // gray_ from slice_ under the current window/level
+    void showSlice(SliceSamples samples);
+    void rewindow();   // gray_ (and rgb_) from slice_ under the current window/level
+    void recompose();  // rgb_ from gray_ and the layers' samples
     void takeFocusOnHover();
+    QString layerReadout(const Vec3d& pointMm) const;  // "  label 3 name  overlay 2.5"
     QRectF imageRect() const;
 
     mpr::Orientation orientation_;
@@ -92,6 +104,10 @@ private:
     std::optional<mpr::SliceImage> slice_;
     std::optional<double> sliceOffset_;  // dot(crosshair, normal) of the resliced plane
     QImage gray_;
+    std::vector<std::uint8_t> grayPixels_;  // gray_'s, the canvas the layers are drawn on
+    SliceLayers layers_;
+    SliceSamples samples_;  // the layers' samples on slice_ (its slice member is unused)
+    QImage rgb_;
     std::string error_;
     std::optional<QPointF> windowDragStart_;
     mpr::WindowLevel windowDragBase_;

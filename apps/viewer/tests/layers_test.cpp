@@ -1,0 +1,173 @@
+// QTest suite for the layers of the slice views, run under QT_QPA_PLATFORM=offscreen: a label
+// ball and an overlay blob in a rotated grid around the phantom's left marker show their colours
+// at the marker's pixel (and not far from it), on the UI and the worker reslice paths; hiding the
+// label removes it; the hover text names the label and the overlay value. Oracles: the
+// phantom's marker positions (headPhantomMarkers) and the fixtures' geometry.
+#include <lucent/io/nifti.h>
+#include <lucent/segment/label_map.h>
+#include <lucent/volume/phantom.h>
+
+#include <QImage>
+#include <QMouseEvent>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <memory>
+
+#include "label_fixtures.h"
+#include "viewer_window.h"
+
+using namespace lucent;
+using namespace lucent::viewer;
+
+namespace {
+
+constexpr int kTimeoutMs = 120000;  // the machine is slow and shared: generous
+
+HeadPhantomOptions phantomOptions() {
+    HeadPhantomOptions o;
+    o.dims = {96, 112, 96};
+    o.spacingMm = {2, 2, 2};
+    return o;
+}
+
+std::shared_ptr<const Volume> phantom() {
+    auto v = makeHeadPhantom(phantomOptions());
+    if (!v)
+        qFatal("phantom: %s", v.error().describe().c_str());
+    return std::make_shared<const Volume>(std::move(v).value());
+}
+
+Vec3d leftMarker() {
+    return headPhantomMarkers(phantomOptions()).leftMm;
+}
+
+VolumeGeometry layerGrid() {
+    return test::rotatedGrid(leftMarker(), 20, {1.5, 1.7, 1.3}, 30);
+}
+
+// Label 1 in a 10 mm ball around the left marker.
+Volume labelBall() {
+    return test::ballLabels(layerGrid(), leftMarker(), 10, 1);
+}
+
+// 10 inside a 10 mm ball around the left marker, 0 elsewhere (float).
+Volume overlayBlob() {
+    Volume v = Volume::create(layerGrid(), VoxelType::Float32).value();
+    const Affine3 w = v.worldFromIndex();
+    const auto& d = v.dims();
+    for (std::int64_t k = 0; k < d.z; ++k)
+        for (std::int64_t j = 0; j < d.y; ++j)
+            for (std::int64_t i = 0; i < d.x; ++i) {
+                const Vec3d p = w.apply({double(i), double(j), double(k)});
+                if (length(p - leftMarker()) <= 10)
+                    v.setValue(i, j, k, 10);
+            }
+    return v;
+}
+
+SliceLayers labelLayers() {
+    SliceLayers layers;
+    layers.labels =
+        std::make_shared<const segment::LabelMap>(segment::LabelMap::fromVolume(labelBall()).value());
+    layers.colors.set(1, {"lesion", {0, 1, 0}, 1, true});
+    layers.segmentOptions.opacity = 1;
+    return layers;
+}
+
+bool greenish(QRgb c) {
+    return qGreen(c) > qRed(c) + 100 && qGreen(c) > qBlue(c) + 100;
+}
+bool reddish(QRgb c) {
+    return qRed(c) > qGreen(c) + 60 && qRed(c) > qBlue(c) + 60;
+}
+bool grey(QRgb c) {
+    return qRed(c) == qGreen(c) && qGreen(c) == qBlue(c);
+}
+
+QString hoverAt(SliceView* view, const Vec3d& pointMm) {
+    QString text;
+    view->onHover = [&text](const QString& t) { text = t; };
+    const QPointF pos = view->widgetPosOf(pointMm);
+    QMouseEvent move(QEvent::MouseMove, pos, view->mapToGlobal(pos), Qt::NoButton, Qt::NoButton,
+                     Qt::NoModifier);
+    QApplication::sendEvent(view, &move);
+    return text;
+}
+
+}  // namespace
+
+class LayersTest : public QObject {
+    Q_OBJECT
+
+private slots:
+    void labelsShowAtTheMarkerOnBothReslicePaths() {
+        for (const bool async : {false, true}) {
+            ViewerWindow w;
+            w.setErrorDialogsEnabled(false);
+            w.resize(800, 600);
+            w.show();
+            SliceView* axial = w.axialView();
+            if (async)
+                axial->setAsyncResliceVoxels(0);  // every reslice on the worker
+            w.setVolume(phantom(), "phantom");
+            axial->setCrosshair(leftMarker());
+            QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+            QVERIFY(grey(axial->shownImage().pixel(axial->imagePixelOf(leftMarker()))));
+
+            axial->setLayers(labelLayers());
+            QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+            const QImage image = axial->shownImage();
+            const QPoint at = axial->imagePixelOf(leftMarker());
+            QVERIFY2(greenish(image.pixel(at)), async ? "worker" : "UI thread");
+            // 3 pixels (6 mm) away: still inside the 10 mm ball; 10 pixels (20 mm): outside.
+            QVERIFY(greenish(image.pixel(at + QPoint(3, 0))));
+            QVERIFY(grey(image.pixel(at + QPoint(0, 10))));
+            QVERIFY(grey(image.pixel(at + QPoint(10, 0))) || at.x() + 10 >= image.width());
+            QVERIFY(hoverAt(axial, leftMarker()).contains("label 1 lesion"));
+
+            // Hidden: the ball is gone, the samples are not recomputed.
+            SliceLayers hidden = axial->layers();
+            auto style = hidden.colors.styleOf(1);
+            style.visible = false;
+            hidden.colors.set(1, style);
+            const int reslices = axial->reslicesDone();
+            axial->setLayers(hidden);
+            QVERIFY(axial->sliceReady());
+            QCOMPARE(axial->reslicesDone(), reslices);
+            QVERIFY(grey(axial->shownImage().pixel(at)));
+        }
+    }
+
+    void overlayShowsItsColourAndValue() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        w.show();
+        SliceView* axial = w.axialView();
+        w.setVolume(phantom(), "phantom");
+        axial->setCrosshair(leftMarker());
+        SliceLayers layers;
+        layers.overlay = std::make_shared<const Volume>(overlayBlob());
+        layers.overlayStyle = {overlay::Colormap::Hot, 1, 30, 1};
+        axial->setLayers(layers);
+        QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+        const QPoint at = axial->imagePixelOf(leftMarker());
+        QVERIFY(reddish(axial->shownImage().pixel(at)));
+        QVERIFY(grey(axial->shownImage().pixel(at + QPoint(0, 10))));
+        QVERIFY2(hoverAt(axial, leftMarker()).contains("overlay 10"),
+                 qPrintable(hoverAt(axial, leftMarker())));
+
+        // The labels go on top of the overlay.
+        SliceLayers both = labelLayers();
+        both.overlay = layers.overlay;
+        both.overlayStyle = layers.overlayStyle;
+        axial->setLayers(both);
+        QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+        QVERIFY(greenish(axial->shownImage().pixel(at)));
+        const QString hover = hoverAt(axial, leftMarker());
+        QVERIFY(hover.contains("label 1 lesion") && hover.contains("overlay 10"));
+    }
+};
+
+QTEST_MAIN(LayersTest)
+#include "layers_test.moc"
