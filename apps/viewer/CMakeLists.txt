@@ -12,6 +12,8 @@ add_library(lucent_viewer STATIC
   slice_layers.cpp
   viewer_window.cpp
   viewer_loading.cpp
+  viewer_layers.cpp
+  layers_panel.cpp
   viewer_app.cpp
   appearance_panel.cpp
   tf_editor.cpp
@@ -55,6 +57,9 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_link_libraries(lucent_viewer_layers_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
   target_include_directories(lucent_viewer_layers_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   set_target_properties(lucent_viewer_layers_tests PROPERTIES AUTOMOC ON)
+  add_dependencies(lucent_viewer_layers_tests lucent-view)
+  target_compile_definitions(lucent_viewer_layers_tests PRIVATE
+    LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
   add_test(NAME viewer_layers_tests COMMAND lucent_viewer_layers_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)

@@ -452,6 +452,62 @@ int benchSlices(ViewerWindow& window,
     return 0;
 }
 
+struct LayerRequests {
+    std::optional<ViewerWindow::SegmentationRequest> segmentation;
+    std::optional<ViewerWindow::OverlayRequest> overlay;
+};
+
+// --segmentation, --segment-colors, --overlay, --overlay-range, --overlay-colormap, with the
+// messages of `lucent slice`.
+Result<LayerRequests> layerRequests(const QCommandLineParser& parser,
+                                    const QCommandLineOption& segmentation,
+                                    const QCommandLineOption& colors,
+                                    const QCommandLineOption& overlayFile,
+                                    const QCommandLineOption& range,
+                                    const QCommandLineOption& colormap) {
+    LayerRequests r;
+    if (parser.isSet(segmentation)) {
+        r.segmentation = ViewerWindow::SegmentationRequest{};
+        r.segmentation->path = parser.value(segmentation).toStdString();
+        r.segmentation->colors = parser.value(colors).toStdString();
+    } else if (parser.isSet(colors)) {
+        return makeError(ErrorCode::InvalidArgument, "--segment-colors needs --segmentation");
+    }
+    if (!parser.isSet(overlayFile)) {
+        if (parser.isSet(range) || parser.isSet(colormap))
+            return makeError(ErrorCode::InvalidArgument,
+                             "--overlay-range and --overlay-colormap need --overlay");
+        return r;
+    }
+    r.overlay = ViewerWindow::OverlayRequest{};
+    r.overlay->path = parser.value(overlayFile).toStdString();
+    if (parser.isSet(range)) {
+        const QString text = parser.value(range);
+        const QStringList parts = text.split(',');
+        bool ok1 = false, ok2 = false;
+        const double lo = parts.size() == 2 ? parts[0].toDouble(&ok1) : 0;
+        const double hi = parts.size() == 2 ? parts[1].toDouble(&ok2) : 0;
+        if (!ok1 || !ok2 || !std::isfinite(lo) || !std::isfinite(hi)) {
+            return makeError(ErrorCode::InvalidArgument,
+                             "--overlay-range takes two numbers separated by a comma, got '" +
+                                 text.toStdString() + "'");
+        }
+        r.overlay->range = std::pair{lo, hi};
+    }
+    if (parser.isSet(colormap)) {
+        const std::string name = parser.value(colormap).toStdString();
+        const auto map = overlay::colormapFromString(name);
+        if (!map) {
+            std::string names;
+            for (const auto m : overlay::allColormaps()) names += std::string(" ") + toString(m);
+            return makeError(ErrorCode::InvalidArgument,
+                             "--overlay-colormap must be one of" + names + ", got '" + name + "'");
+        }
+        r.overlay->colormap = *map;
+    }
+    return r;
+}
+
 constexpr const char* kUsage =
     "Usage: lucent view [INPUT] [--scene FILE] [--screenshot OUT.png] [--size WxH] [--timeout S]\n"
     "Lucent viewer: 3D rendering and axial, coronal, sagittal slices.\n"
@@ -462,6 +518,12 @@ constexpr const char* kUsage =
     "  --size WxH         window size for --screenshot (default 1200x850)\n"
     "  --view-size WxH    instead: resize the window until the 3D view is WxH\n"
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
+    "  --segmentation F   label map (integer labels, any grid) drawn over the slices\n"
+    "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP)\n"
+    "  --overlay F        a second volume (any grid) fused over the slices\n"
+    "  --overlay-range LO,HI  transparent below LO (default 25 % to 100 % of the largest |value|)\n"
+    "  --overlay-colormap NAME  gray|hot|jet|turbo|viridis|two-sided (default hot, or two-sided\n"
+    "                     when the overlay has both signs)\n"
     "  --bench-rotate N   headless: N coarse orbit steps of 3 degrees, each awaited, then the\n"
     "                     full frame; prints the latencies (request to frame on screen)\n"
     "  --bench-slices N   headless: N wheel notches per slice view, each awaited, and a burst\n"
@@ -540,6 +602,14 @@ int runViewer(int argc, char** argv) {
     parser.addOption(benchRotate);
     parser.addOption(benchInteractOption);
     parser.addOption(viewSize);
+    QCommandLineOption segmentation("segmentation", "label map drawn over the slices", "F");
+    QCommandLineOption segmentColors("segment-colors", "names and colours of the labels", "F");
+    QCommandLineOption overlayFile("overlay", "a second volume fused over the slices", "F");
+    QCommandLineOption overlayRange("overlay-range", "LO,HI of the overlay's colour map", "LO,HI");
+    QCommandLineOption overlayColormap("overlay-colormap", "the overlay's colour map", "NAME");
+    for (const auto* o :
+         {&segmentation, &segmentColors, &overlayFile, &overlayRange, &overlayColormap})
+        parser.addOption(*o);
     QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
     parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments()))
@@ -585,6 +655,13 @@ int runViewer(int argc, char** argv) {
         }
     }
 
+    auto layers = layerRequests(parser, segmentation, segmentColors, overlayFile, overlayRange,
+                                overlayColormap);
+    if (!layers)
+        return fail(1, layers.error().describe());
+    if ((layers->segmentation || layers->overlay) && input.empty())
+        return fail(1, "--segmentation and --overlay need an INPUT");
+
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
     if (!headless) {
@@ -593,6 +670,11 @@ int runViewer(int argc, char** argv) {
         window.setSeriesChooser(ViewerWindow::dialogSeriesChooser(&window));
         if (!input.empty())
             window.openPathAsync(input, readOptions);
+        // They wait for the volume, then load on their own threads.
+        if (layers->segmentation)
+            window.openSegmentationAsync(*layers->segmentation);
+        if (layers->overlay)
+            window.openOverlayAsync(*layers->overlay);
         window.show();
         return app.exec();
     }
@@ -604,6 +686,10 @@ int runViewer(int argc, char** argv) {
     QElapsedTimer sinceStart;
     sinceStart.start();
     if (!window.openPath(input, readOptions))
+        return fail(2, window.lastError());
+    if (layers->segmentation && !window.openSegmentation(*layers->segmentation))
+        return fail(2, window.lastError());
+    if (layers->overlay && !window.openOverlay(*layers->overlay))
         return fail(2, window.lastError());
     const double loadMs = double(sinceStart.elapsed());
     if (sceneOptions)

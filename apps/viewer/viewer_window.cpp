@@ -218,7 +218,9 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     panel_ = new AppearancePanel(sideContent);
     presetBox_ = panel_->presetBox();
     modeBox_ = panel_->modeBox();
+    layersPanel_ = new LayersPanel(sideContent);
     sideLayout->addWidget(viewGroup);
+    sideLayout->addWidget(layersPanel_);
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
     guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
@@ -227,6 +229,10 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
 }
 
 void ViewerWindow::connectSideColumn() {
+    layersPanel_->onChanged = [this] {
+        layersPanel_->applyTo(layers_);
+        for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);  // recomposed only
+    };
     // Every change in the appearance panel goes into the 3D view's options (coarse while a
     // control is dragged).
     panel_->onChanged = [this](bool full) {
@@ -314,6 +320,8 @@ void ViewerWindow::buildMenus() {
         if (!path.isEmpty())
             openPathAsync(path.toStdString(), options);
     });
+    file->addAction("Open se&gmentation...", this, [this] { openLayerDialog(true); });
+    file->addAction("Open o&verlay...", this, [this] { openLayerDialog(false); });
     file->addAction("Edit image-stack &geometry...", this, [this] { editGeometryDialog(); });
     file->addAction("Save &screenshot of the window...", this,
                     [this] { saveScreenshotDialog(Screenshot::Window); });
@@ -366,6 +374,12 @@ ViewerWindow::~ViewerWindow() {
     exportGeneration_.fetch_add(1);
     if (exporter_.joinable())
         exporter_.join();
+    segmentationGeneration_.fetch_add(1);
+    overlayGeneration_.fetch_add(1);
+    for (std::thread* t : {&segmentationLoader_, &overlayLoader_}) {
+        if (t->joinable())
+            t->join();
+    }
 }
 
 bool ViewerWindow::eventFilter(QObject* watched, QEvent* event) {
@@ -571,6 +585,7 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
     // window, the 3D view its default camera. The user's choices stay: the layout, the
     // column, the render threads.
     panel_->setVolume(volume_);
+    clearLayers();  // the layers belong to the previous volume
     const ModalityGuess& modality = panel_->modalityGuess();
     defaultWindow_ = mpr::defaultWindowLevel(modality, range);
     for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, defaultWindow_);
@@ -619,6 +634,7 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
         pendingOptions_.reset();
         setRenderOptions(pending);
     }
+    startPendingLayers();  // a segmentation or overlay asked for while this volume was loading
 }
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {

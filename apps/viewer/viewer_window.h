@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "appearance_panel.h"
+#include "layers_panel.h"
 #include "render_view.h"
 #include "slice_view.h"
 
@@ -124,6 +125,38 @@ public:
     // highest (opaque) surface of the appearance, else the middle of the value range.
     double defaultIsoValue() const;
 
+    // Layers over the slices (viewer_layers.cpp): a segmentation (integer label map in any grid,
+    // with an optional colour table) and a fused overlay (any volume in any grid). The optional
+    // styles are the command line's and a scene's; unset, the CLI's defaults apply (overlay
+    // range 25 % to 100 % of the largest magnitude, hot or two-sided for signed values).
+    struct SegmentationRequest {
+        std::filesystem::path path;
+        std::filesystem::path colors;  // empty: the file's own names (.seg.nrrd) or defaults
+        std::optional<float> opacity;
+        std::optional<bool> outline;
+        std::vector<int> hidden;
+    };
+    struct OverlayRequest {
+        std::filesystem::path path;
+        std::optional<std::pair<double, double>> range;
+        std::optional<overlay::Colormap> colormap;
+        std::optional<float> opacity;
+    };
+    // Read on a loader thread, errors as for volumes (status bar, message box). Without a
+    // volume, or while one loads, they wait for it. A new volume clears the layers.
+    void openSegmentationAsync(SegmentationRequest request);
+    void openOverlayAsync(OverlayRequest request);
+    // The same on the calling thread (headless use); false on failure (see lastError()).
+    bool openSegmentation(SegmentationRequest request);
+    bool openOverlay(OverlayRequest request);
+    bool layersLoading() const { return segmentationLoading_ || overlayLoading_; }
+    const SliceLayers& layers() const { return layers_; }
+    const std::filesystem::path& segmentationPath() const { return segmentationRequest_.path; }
+    const std::filesystem::path& segmentColorsPath() const { return segmentationRequest_.colors; }
+    const std::filesystem::path& overlayPath() const { return overlayRequest_.path; }
+    void clearLayers();
+    LayersPanel* layersPanel() const { return layersPanel_; }
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -171,6 +204,20 @@ private:
                    std::uint64_t generation);
     void buildWarningBar();
     void showWarnings(const std::vector<std::string>& warnings);
+    // viewer_layers.cpp
+    struct LoadedSegmentation;
+    struct LoadedOverlay;
+    static Result<LoadedSegmentation> readSegmentation(const SegmentationRequest& request,
+                                                       std::uint64_t generation,
+                                                       const std::atomic<std::uint64_t>& current);
+    static Result<LoadedOverlay> readOverlay(const OverlayRequest& request,
+                                             std::uint64_t generation,
+                                             const std::atomic<std::uint64_t>& current);
+    bool showSegmentation(const SegmentationRequest& request, Result<LoadedSegmentation> loaded);
+    bool showOverlay(const OverlayRequest& request, Result<LoadedOverlay> loaded);
+    void startPendingLayers();  // the requests made before the volume was shown
+    void applyLayers();         // layers_ to the three views and the panel
+    void openLayerDialog(bool segmentation);
 
     RenderView* render_ = nullptr;
     QWidget* renderHost_ = nullptr;  // the 3D view with its toolbar: the grid cell
@@ -210,6 +257,18 @@ private:
     QWidget* warningBar_ = nullptr;
     QLabel* warningLabel_ = nullptr;
     QAbstractButton* editGeometryButton_ = nullptr;
+    LayersPanel* layersPanel_ = nullptr;
+    SliceLayers layers_;
+    SegmentationRequest segmentationRequest_;  // the shown segmentation's (path empty: none)
+    OverlayRequest overlayRequest_;
+    std::optional<SegmentationRequest> pendingSegmentation_;  // waiting for the volume
+    std::optional<OverlayRequest> pendingOverlay_;
+    bool segmentationLoading_ = false;
+    bool overlayLoading_ = false;
+    std::atomic<std::uint64_t> segmentationGeneration_{0};
+    std::atomic<std::uint64_t> overlayGeneration_{0};
+    std::thread segmentationLoader_;
+    std::thread overlayLoader_;
 };
 
 }  // namespace lucent::viewer

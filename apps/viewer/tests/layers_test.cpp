@@ -9,9 +9,12 @@
 
 #include <QImage>
 #include <QMouseEvent>
+#include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <fstream>
 #include <memory>
+#include <tuple>
 
 #include "label_fixtures.h"
 #include "viewer_window.h"
@@ -67,8 +70,8 @@ Volume overlayBlob() {
 
 SliceLayers labelLayers() {
     SliceLayers layers;
-    layers.labels =
-        std::make_shared<const segment::LabelMap>(segment::LabelMap::fromVolume(labelBall()).value());
+    layers.labels = std::make_shared<const segment::LabelMap>(
+        segment::LabelMap::fromVolume(labelBall()).value());
     layers.colors.set(1, {"lesion", {0, 1, 0}, 1, true});
     layers.segmentOptions.opacity = 1;
     return layers;
@@ -166,6 +169,112 @@ private slots:
         QVERIFY(greenish(axial->shownImage().pixel(at)));
         const QString hover = hoverAt(axial, leftMarker());
         QVERIFY(hover.contains("label 1 lesion") && hover.contains("overlay 10"));
+    }
+
+    void filesOpenOnTheLoaderThreadAndANewVolumeClearsThem() {
+        QTemporaryDir dir;
+        const std::string labelsPath = (dir.path() + "/ball.nii.gz").toStdString();
+        const std::string overlayPath = (dir.path() + "/blob.nii.gz").toStdString();
+        const std::string colorsPath = (dir.path() + "/colors.json").toStdString();
+        QVERIFY(io::writeNifti(labelBall(), labelsPath));
+        QVERIFY(io::writeNifti(overlayBlob(), overlayPath));
+        {
+            std::ofstream out(colorsPath);
+            out << R"({"1": {"name": "lesion", "color": [0, 1, 0]}})";
+        }
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        w.show();
+        SliceView* axial = w.axialView();
+        w.setVolume(phantom(), "phantom");
+        axial->setCrosshair(leftMarker());
+        w.openSegmentationAsync({labelsPath, colorsPath, 1.0f, {}, {}});
+        w.openOverlayAsync({overlayPath, std::pair{1.0, 30.0}, {}, 1.0f});
+        QTRY_VERIFY_WITH_TIMEOUT(!w.layersLoading(), kTimeoutMs);
+        QVERIFY2(w.lastError().empty(), w.lastError().c_str());
+        QVERIFY(w.layers().labels && w.layers().overlay);
+        QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+        const QPoint at = axial->imagePixelOf(leftMarker());
+        QVERIFY(greenish(axial->shownImage().pixel(at)));
+
+        // The panel lists the label; unchecking it shows the overlay under it.
+        LayersPanel* panel = w.layersPanel();
+        QCOMPARE(panel->labelList()->count(), 1);
+        QVERIFY(panel->labelList()->item(0)->text().contains("lesion"));
+        panel->labelList()->item(0)->setCheckState(Qt::Unchecked);
+        QVERIFY(reddish(axial->shownImage().pixel(at)));
+        QVERIFY(reddish(
+            w.coronalView()->shownImage().pixel(w.coronalView()->imagePixelOf(leftMarker()))));
+        panel->overlayOpacity()->setValue(0);
+        QVERIFY(grey(axial->shownImage().pixel(at)));
+        QCOMPARE(panel->lowSpin()->value(), 1.0);
+        QCOMPARE(panel->highSpin()->value(), 30.0);
+
+        // Every volume opens fresh: no layers.
+        w.setVolume(phantom(), "phantom again");
+        QVERIFY(!w.layers().labels && !w.layers().overlay);
+        QCOMPARE(panel->labelList()->count(), 0);
+        QVERIFY(w.segmentationPath().empty() && w.overlayPath().empty());
+        axial->setCrosshair(leftMarker());
+        QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+        QVERIFY(grey(axial->shownImage().pixel(axial->imagePixelOf(leftMarker()))));
+
+        // The CLI's defaults: hot, 25 % .. 100 % of the largest magnitude.
+        QVERIFY(w.openOverlay({overlayPath, {}, {}, {}}));
+        QCOMPARE(w.layers().overlayStyle.colormap, overlay::Colormap::Hot);
+        QCOMPARE(w.layers().overlayStyle.low, 2.5);
+        QCOMPARE(w.layers().overlayStyle.high, 10.0);
+        QCOMPARE(panel->colormapBox()->currentText(), QString("hot"));
+    }
+
+    void aNonIntegerLabelMapIsRefusedWithTheLibrarysMessage() {
+        QTemporaryDir dir;
+        const std::string path = (dir.path() + "/half.nii.gz").toStdString();
+        Volume v = Volume::create(layerGrid(), VoxelType::Float32).value();
+        v.setValue(3, 4, 5, 0.5);
+        QVERIFY(io::writeNifti(v, path));
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.setVolume(phantom(), "phantom");
+        w.openSegmentationAsync({path, {}, {}, {}, {}});
+        QTRY_VERIFY_WITH_TIMEOUT(!w.layersLoading(), kTimeoutMs);
+        QVERIFY2(w.lastError().find("is not a label map") != std::string::npos,
+                 w.lastError().c_str());
+        QVERIFY(!w.layers().labels);
+    }
+
+    void theCommandLineTakesTheLayers() {
+        QTemporaryDir dir;
+        const QString input = dir.path() + "/phantom.nii.gz";
+        const QString labels = dir.path() + "/ball.nii.gz";
+        QVERIFY(io::writeNifti(*phantom(), input.toStdString()));
+        QVERIFY(io::writeNifti(labelBall(), labels.toStdString()));
+        const auto run = [](const QStringList& args) {
+            QProcess p;
+            QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+            env.insert("QT_QPA_PLATFORM", "offscreen");
+            p.setProcessEnvironment(env);
+            p.start(LUCENT_VIEW_PATH, args);
+            p.waitForFinished(kTimeoutMs);
+            return std::pair{p.exitCode(), QString::fromUtf8(p.readAllStandardError())};
+        };
+        const QString shot = dir.path() + "/shot.png";
+        auto [rc, err] =
+            run({input, "--segmentation", labels, "--overlay", labels, "--overlay-range", "0.5,1",
+                 "--screenshot", shot, "--size", "640x480"});
+        QVERIFY2(rc == 0, qPrintable(err));
+        QVERIFY(QImage(shot).width() == 640);
+        std::tie(rc, err) = run(
+            {input, "--overlay", labels, "--overlay-colormap", "rainbow", "--screenshot", shot});
+        QCOMPARE(rc, 1);
+        QVERIFY2(err.contains("--overlay-colormap must be one of"), qPrintable(err));
+        std::tie(rc, err) =
+            run({input, "--overlay", labels, "--overlay-range", "1", "--screenshot", shot});
+        QCOMPARE(rc, 1);
+        std::tie(rc, err) =
+            run({input, "--segmentation", dir.path() + "/missing.nii", "--screenshot", shot});
+        QCOMPARE(rc, 2);
     }
 };
 

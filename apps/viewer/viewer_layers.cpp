@@ -1,0 +1,260 @@
+// ViewerWindow's layers: reading a segmentation or an overlay (on a loader thread each, a newer
+// request of the same kind cancelling), their defaults (those of `lucent slice`), the Layers
+// group and the three views. The drawing is slice_layers.cpp's.
+#include <lucent/io/open.h>
+#include <lucent/segment/slicer_segmentation.h>
+
+#include <QFileDialog>
+#include <QStatusBar>
+#include <algorithm>
+#include <cmath>
+
+#include "viewer_window.h"
+
+namespace lucent::viewer {
+
+struct ViewerWindow::LoadedSegmentation {
+    std::shared_ptr<const segment::LabelMap> labels;
+    segment::ColorTable colors;
+};
+
+struct ViewerWindow::LoadedOverlay {
+    std::shared_ptr<const Volume> volume;
+    overlay::OverlayStyle style;
+};
+
+namespace {
+
+io::ReadOptions layerReadOptions(std::uint64_t gen, const std::atomic<std::uint64_t>& current) {
+    io::ReadOptions options;
+    options.progress = [gen, &current](double) { return gen == current.load(); };
+    return options;
+}
+
+// The CLI's defaults (apps/cli/overlay_cli.cpp): hot, or two-sided when the overlay holds both
+// signs; 25 % to 100 % of the largest magnitude.
+overlay::OverlayStyle defaultOverlayStyle(const Volume& volume) {
+    overlay::OverlayStyle style;
+    const ValueRange r = volume.range();
+    style.colormap = r.min < 0 && r.max > 0 ? overlay::Colormap::TwoSided : overlay::Colormap::Hot;
+    const double top = std::max(std::fabs(r.min), std::fabs(r.max));
+    style.low = 0.25 * top;
+    style.high = top > 0 ? top : 1;
+    return style;
+}
+
+QString fileName(const std::filesystem::path& path) {
+    return QString::fromStdString(path.filename().string());
+}
+
+}  // namespace
+
+Result<ViewerWindow::LoadedSegmentation> ViewerWindow::readSegmentation(
+    const SegmentationRequest& request,
+    std::uint64_t gen,
+    const std::atomic<std::uint64_t>& current) {
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, io::open(request.path, layerReadOptions(gen, current)));
+    LUCENT_ASSIGN_OR_RETURN(segment::LabelMap labels,
+                            segment::LabelMap::fromVolume(std::move(volume), request.path));
+    LoadedSegmentation s;
+    s.labels = std::make_shared<const segment::LabelMap>(std::move(labels));
+    // A Slicer segmentation names its segments; a colour table overrides them (as the CLI).
+    if (segment::isSlicerSegmentation(request.path)) {
+        LUCENT_ASSIGN_OR_RETURN(s.colors, segment::readSlicerSegmentTable(request.path));
+    }
+    if (!request.colors.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(const auto table, segment::readColorTable(request.colors));
+        s.colors.override(table);
+    }
+    return s;
+}
+
+Result<ViewerWindow::LoadedOverlay> ViewerWindow::readOverlay(
+    const OverlayRequest& request,
+    std::uint64_t gen,
+    const std::atomic<std::uint64_t>& current) {
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, io::open(request.path, layerReadOptions(gen, current)));
+    LoadedOverlay o;
+    o.style = defaultOverlayStyle(volume);
+    if (request.range) {
+        o.style.low = request.range->first;
+        o.style.high = request.range->second;
+    }
+    if (request.colormap)
+        o.style.colormap = *request.colormap;
+    if (request.opacity)
+        o.style.opacity = *request.opacity;
+    if (auto ok = overlay::validate(o.style); !ok) {
+        return makeError(ErrorCode::InvalidArgument,
+                         request.path.string() + ": " + ok.error().message);
+    }
+    o.volume = std::make_shared<const Volume>(std::move(volume));
+    return o;
+}
+
+bool ViewerWindow::showSegmentation(const SegmentationRequest& request,
+                                    Result<LoadedSegmentation> loaded) {
+    if (!loaded) {
+        showError(loaded.error().describe());
+        return false;
+    }
+    layers_.labels = loaded->labels;
+    layers_.colors = loaded->colors;
+    layers_.segmentOptions = {};
+    if (request.opacity)
+        layers_.segmentOptions.opacity = *request.opacity;
+    if (request.outline)
+        layers_.segmentOptions.outline = *request.outline;
+    for (const int label : request.hidden) {
+        auto style = layers_.colors.styleOf(label);
+        style.visible = false;
+        layers_.colors.set(label, style);
+    }
+    segmentationRequest_ = request;
+    applyLayers();
+    QString message = QString("segmentation %1: %2 labels")
+                          .arg(fileName(request.path))
+                          .arg(layers_.labels->labels().size());
+    if (volume_ && !segment::overlaps(volume_->geometry(), layers_.labels->geometry()))
+        message += " (does not overlap the volume in patient space)";
+    statusBar()->showMessage(message, 8000);
+    return true;
+}
+
+bool ViewerWindow::showOverlay(const OverlayRequest& request, Result<LoadedOverlay> loaded) {
+    if (!loaded) {
+        showError(loaded.error().describe());
+        return false;
+    }
+    layers_.overlay = loaded->volume;
+    layers_.overlayStyle = loaded->style;
+    overlayRequest_ = request;
+    applyLayers();
+    QString message = QString("overlay %1").arg(fileName(request.path));
+    if (volume_ && !segment::overlaps(volume_->geometry(), layers_.overlay->geometry()))
+        message += " (does not overlap the volume in patient space)";
+    statusBar()->showMessage(message, 8000);
+    return true;
+}
+
+void ViewerWindow::openSegmentationAsync(SegmentationRequest request) {
+    if (!volume_ || loading_) {
+        pendingSegmentation_ = std::move(request);
+        return;
+    }
+    const std::uint64_t gen = segmentationGeneration_.fetch_add(1) + 1;
+    if (segmentationLoader_.joinable())
+        segmentationLoader_.join();  // cancelled by the new generation
+    segmentationLoading_ = true;
+    statusBar()->showMessage(
+        QString("loading the segmentation %1 ...").arg(fileName(request.path)));
+    const Volume* shown = volume_.get();
+    segmentationLoader_ = std::thread([this, gen, shown, request] {
+        auto loaded = std::make_shared<Result<LoadedSegmentation>>(
+            readSegmentation(request, gen, segmentationGeneration_));
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, shown, request, loaded] {
+                if (gen != segmentationGeneration_.load())
+                    return;
+                segmentationLoading_ = false;
+                if (volume_.get() != shown)
+                    return;  // a new volume came meanwhile: it opens without layers
+                showSegmentation(request, std::move(*loaded));
+            },
+            Qt::QueuedConnection);
+    });
+}
+
+void ViewerWindow::openOverlayAsync(OverlayRequest request) {
+    if (!volume_ || loading_) {
+        pendingOverlay_ = std::move(request);
+        return;
+    }
+    const std::uint64_t gen = overlayGeneration_.fetch_add(1) + 1;
+    if (overlayLoader_.joinable())
+        overlayLoader_.join();
+    overlayLoading_ = true;
+    statusBar()->showMessage(QString("loading the overlay %1 ...").arg(fileName(request.path)));
+    const Volume* shown = volume_.get();
+    overlayLoader_ = std::thread([this, gen, shown, request] {
+        auto loaded = std::make_shared<Result<LoadedOverlay>>(
+            readOverlay(request, gen, overlayGeneration_));
+        QMetaObject::invokeMethod(
+            this,
+            [this, gen, shown, request, loaded] {
+                if (gen != overlayGeneration_.load())
+                    return;
+                overlayLoading_ = false;
+                if (volume_.get() != shown)
+                    return;
+                showOverlay(request, std::move(*loaded));
+            },
+            Qt::QueuedConnection);
+    });
+}
+
+bool ViewerWindow::openSegmentation(SegmentationRequest request) {
+    const std::uint64_t gen = segmentationGeneration_.fetch_add(1) + 1;
+    return showSegmentation(request, readSegmentation(request, gen, segmentationGeneration_));
+}
+
+bool ViewerWindow::openOverlay(OverlayRequest request) {
+    const std::uint64_t gen = overlayGeneration_.fetch_add(1) + 1;
+    return showOverlay(request, readOverlay(request, gen, overlayGeneration_));
+}
+
+void ViewerWindow::startPendingLayers() {
+    if (pendingSegmentation_) {
+        auto request = std::move(*pendingSegmentation_);
+        pendingSegmentation_.reset();
+        openSegmentationAsync(std::move(request));
+    }
+    if (pendingOverlay_) {
+        auto request = std::move(*pendingOverlay_);
+        pendingOverlay_.reset();
+        openOverlayAsync(std::move(request));
+    }
+}
+
+void ViewerWindow::clearLayers() {
+    // Loads in progress are for the previous volume: cancelled.
+    segmentationGeneration_.fetch_add(1);
+    overlayGeneration_.fetch_add(1);
+    segmentationLoading_ = overlayLoading_ = false;
+    if (layers_.empty() && segmentationRequest_.path.empty() && overlayRequest_.path.empty())
+        return;  // nothing shown: no reslice of the outgoing volume
+    layers_ = {};
+    segmentationRequest_ = {};
+    overlayRequest_ = {};
+    applyLayers();
+}
+
+void ViewerWindow::applyLayers() {
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
+    layersPanel_->show(layers_, fileName(segmentationRequest_.path),
+                       fileName(overlayRequest_.path));
+}
+
+void ViewerWindow::openLayerDialog(bool segmentation) {
+    if (!volume_) {
+        showError("open a volume first");
+        return;
+    }
+    const QString filter = "Volumes (*.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd);;All files (*)";
+    const QString path = QFileDialog::getOpenFileName(
+        this, segmentation ? "Open segmentation" : "Open overlay", {}, filter);
+    if (path.isEmpty())
+        return;
+    if (!segmentation) {
+        openOverlayAsync({path.toStdString(), {}, {}, {}});
+        return;
+    }
+    // The colour table is optional: cancel keeps the file's own names or the defaults.
+    const QString colors = QFileDialog::getOpenFileName(
+        this, "Colour table for the labels (cancel: none)", QFileInfo(path).absolutePath(),
+        "Colour tables (*.json *.txt *.ctbl *.lut);;All files (*)");
+    openSegmentationAsync({path.toStdString(), colors.toStdString(), {}, {}, {}});
+}
+
+}  // namespace lucent::viewer
