@@ -46,8 +46,7 @@ LayersPanel::LayersPanel(QWidget* parent) : QGroupBox("Layers", parent) {
     form->addRow(overlayName_);
     colormap_ = new QComboBox(this);
     colormap_->setObjectName("overlayColormap");
-    for (const auto m : overlay::allColormaps())
-        colormap_->addItem(overlay::toString(m), int(m));
+    for (const auto m : overlay::allColormaps()) colormap_->addItem(overlay::toString(m), int(m));
     form->addRow("Colour map", colormap_);
     low_ = new QDoubleSpinBox(this);
     low_->setObjectName("overlayLow");
@@ -92,8 +91,8 @@ void LayersPanel::show(const SliceLayers& layers,
         for (const int label : layers.labels->labels()) {
             const auto style = layers.colors.styleOf(label);
             auto* item = new QListWidgetItem(
-                swatch(style.color), QString("%1  %2").arg(label).arg(QString::fromStdString(style.name)),
-                labels_);
+                swatch(style.color),
+                QString("%1  %2").arg(label).arg(QString::fromStdString(style.name)), labels_);
             item->setData(Qt::UserRole, label);
             item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
             item->setCheckState(style.visible ? Qt::Checked : Qt::Unchecked);
@@ -116,8 +115,7 @@ void LayersPanel::show(const SliceLayers& layers,
     low_->setValue(layers.overlayStyle.low);
     high_->setValue(layers.overlayStyle.high);
     overlayOpacity_->setValue(int(std::lround(layers.overlayStyle.opacity * 100)));
-    for (QWidget* w :
-         std::initializer_list<QWidget*>{colormap_, low_, high_, overlayOpacity_})
+    for (QWidget* w : std::initializer_list<QWidget*>{colormap_, low_, high_, overlayOpacity_})
         w->setEnabled(ov);
     updating_ = false;
 }

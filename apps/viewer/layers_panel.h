@@ -23,7 +23,9 @@ public:
 
     // Shows these layers (sources and styles) without calling onChanged; the label list is
     // rebuilt from the label map's labels and the colour table.
-    void show(const SliceLayers& layers, const QString& segmentationName, const QString& overlayName);
+    void show(const SliceLayers& layers,
+              const QString& segmentationName,
+              const QString& overlayName);
     // Writes the panel's choices (opacity, outline, visibility, overlay style) into layers.
     void applyTo(SliceLayers& layers) const;
 

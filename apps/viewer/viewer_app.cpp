@@ -621,6 +621,7 @@ int runViewer(int argc, char** argv) {
                           parser.isSet(benchInteractOption) || parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
+    scene::SceneFile sceneLayers;  // the scene's segmentation and overlay
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
     io::ReadOptions readOptions;  // the scene's series, spacing, ... when its input is read
     if (parser.isSet(scene)) {
@@ -628,6 +629,8 @@ int runViewer(int argc, char** argv) {
         if (!loaded)
             return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
         sceneOptions = loaded->render;
+        sceneLayers.segmentation = loaded->segmentation;
+        sceneLayers.overlay = loaded->overlay;
         if (input.empty()) {
             input = loaded->inputPath;
             readOptions = loaded->readOptions;
@@ -659,6 +662,11 @@ int runViewer(int argc, char** argv) {
                                 overlayColormap);
     if (!layers)
         return fail(1, layers.error().describe());
+    // The command line's layers replace the scene's.
+    if (layers->segmentation)
+        sceneLayers.segmentation.reset();
+    if (layers->overlay)
+        sceneLayers.overlay.reset();
     if ((layers->segmentation || layers->overlay) && input.empty())
         return fail(1, "--segmentation and --overlay need an INPUT");
 
@@ -671,6 +679,7 @@ int runViewer(int argc, char** argv) {
         if (!input.empty())
             window.openPathAsync(input, readOptions);
         // They wait for the volume, then load on their own threads.
+        window.openSceneLayers(sceneLayers, true);
         if (layers->segmentation)
             window.openSegmentationAsync(*layers->segmentation);
         if (layers->overlay)
@@ -686,6 +695,8 @@ int runViewer(int argc, char** argv) {
     QElapsedTimer sinceStart;
     sinceStart.start();
     if (!window.openPath(input, readOptions))
+        return fail(2, window.lastError());
+    if (!window.openSceneLayers(sceneLayers, false))
         return fail(2, window.lastError());
     if (layers->segmentation && !window.openSegmentation(*layers->segmentation))
         return fail(2, window.lastError());

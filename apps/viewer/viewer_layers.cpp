@@ -70,9 +70,7 @@ Result<ViewerWindow::LoadedSegmentation> ViewerWindow::readSegmentation(
 }
 
 Result<ViewerWindow::LoadedOverlay> ViewerWindow::readOverlay(
-    const OverlayRequest& request,
-    std::uint64_t gen,
-    const std::atomic<std::uint64_t>& current) {
+    const OverlayRequest& request, std::uint64_t gen, const std::atomic<std::uint64_t>& current) {
     LUCENT_ASSIGN_OR_RETURN(Volume volume, io::open(request.path, layerReadOptions(gen, current)));
     LoadedOverlay o;
     o.style = defaultOverlayStyle(volume);
@@ -178,8 +176,8 @@ void ViewerWindow::openOverlayAsync(OverlayRequest request) {
     statusBar()->showMessage(QString("loading the overlay %1 ...").arg(fileName(request.path)));
     const Volume* shown = volume_.get();
     overlayLoader_ = std::thread([this, gen, shown, request] {
-        auto loaded = std::make_shared<Result<LoadedOverlay>>(
-            readOverlay(request, gen, overlayGeneration_));
+        auto loaded =
+            std::make_shared<Result<LoadedOverlay>>(readOverlay(request, gen, overlayGeneration_));
         QMetaObject::invokeMethod(
             this,
             [this, gen, shown, request, loaded] {
@@ -234,6 +232,50 @@ void ViewerWindow::applyLayers() {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
     layersPanel_->show(layers_, fileName(segmentationRequest_.path),
                        fileName(overlayRequest_.path));
+}
+
+void ViewerWindow::recordLayers(scene::SceneFile& file) const {
+    if (layers_.labels) {
+        scene::SegmentationLayer s;
+        s.path = segmentationRequest_.path.string();
+        s.colors = segmentationRequest_.colors.string();
+        s.opacity = layers_.segmentOptions.opacity;
+        s.outline = layers_.segmentOptions.outline;
+        for (const int label : layers_.labels->labels()) {
+            if (!layers_.colors.styleOf(label).visible)
+                s.hidden.push_back(label);
+        }
+        file.segmentation = std::move(s);
+    }
+    if (layers_.overlay) {
+        scene::OverlayLayer o;
+        o.path = overlayRequest_.path.string();
+        o.colormap = overlay::toString(layers_.overlayStyle.colormap);
+        o.range = std::pair{layers_.overlayStyle.low, layers_.overlayStyle.high};
+        o.opacity = layers_.overlayStyle.opacity;
+        file.overlay = std::move(o);
+    }
+}
+
+bool ViewerWindow::openSceneLayers(const scene::SceneFile& file, bool async) {
+    bool ok = true;
+    if (const auto& s = file.segmentation) {
+        SegmentationRequest request{s->path, s->colors, s->opacity, s->outline, s->hidden};
+        if (async)
+            openSegmentationAsync(std::move(request));
+        else
+            ok = openSegmentation(std::move(request)) && ok;
+    }
+    if (const auto& o = file.overlay) {
+        OverlayRequest request{o->path, o->range, {}, o->opacity};
+        if (!o->colormap.empty())
+            request.colormap = overlay::colormapFromString(o->colormap);
+        if (async)
+            openOverlayAsync(std::move(request));
+        else
+            ok = openOverlay(std::move(request)) && ok;
+    }
+    return ok;
 }
 
 void ViewerWindow::openLayerDialog(bool segmentation) {

@@ -684,7 +684,8 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
-    const scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions()};
+    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}};
+    recordLayers(file);
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
     LUCENT_TRY(io::checkOutputs({file.inputPath}, {{path}}));
     return scene::saveSceneFile(path, file, setup);
@@ -703,6 +704,10 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
         return makeError(ErrorCode::InvalidArgument,
                          "the scene names no input and no volume is loaded", path);
     setRenderOptions(file.render);
+    // The scene's layers replace those shown (a scene is the whole state of the study).
+    clearLayers();
+    if (!openSceneLayers(file, false))
+        return makeError(ErrorCode::NotFound, lastError_, path);
     return {};
 }
 

@@ -7,6 +7,7 @@
 #include <lucent/core/parallel.h>
 #include <lucent/io/dicom.h>
 #include <lucent/render/render_options.h>
+#include <lucent/scene/scene_file.h>
 #include <lucent/volume/volume.h>
 
 #include <QAbstractButton>
@@ -155,6 +156,9 @@ public:
     const std::filesystem::path& segmentColorsPath() const { return segmentationRequest_.colors; }
     const std::filesystem::path& overlayPath() const { return overlayRequest_.path; }
     void clearLayers();
+    // Scene files: the layers shown, and opening a scene's (async: on the loader threads).
+    void recordLayers(scene::SceneFile& file) const;
+    bool openSceneLayers(const scene::SceneFile& file, bool async);
     LayersPanel* layersPanel() const { return layersPanel_; }
 
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).

@@ -1,6 +1,7 @@
 // The scene file JSON: the one reader and writer (CLI and viewer).
 #include <lucent/core/text_file.h>
 #include <lucent/io/file_util.h>
+#include <lucent/overlay/colormap.h>
 #include <lucent/scene/scene_file.h>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +88,33 @@ json inputJson(const SceneFile& file) {
     return input;
 }
 
+std::string absolutePath(const std::string& path) {
+    return path.empty() ? path : std::filesystem::absolute(path).lexically_normal().string();
+}
+
+void writeLayers(const SceneFile& file, json& j) {
+    if (const auto& s = file.segmentation) {
+        json seg;
+        seg["path"] = absolutePath(s->path);
+        if (!s->colors.empty())
+            seg["colors"] = absolutePath(s->colors);
+        seg["opacity"] = s->opacity;
+        seg["outline"] = s->outline;
+        seg["hidden"] = s->hidden;
+        j["segmentation"] = seg;
+    }
+    if (const auto& o = file.overlay) {
+        json ov;
+        ov["path"] = absolutePath(o->path);
+        if (!o->colormap.empty())
+            ov["colormap"] = o->colormap;
+        if (o->range)
+            ov["range"] = {o->range->first, o->range->second};
+        ov["opacity"] = o->opacity;
+        j["overlay"] = ov;
+    }
+}
+
 json cameraJson(const render::Camera& c) {
     return {{"position", vec(c.position)}, {"focalPoint", vec(c.focalPoint)},
             {"viewUp", vec(c.viewUp)},     {"viewAngle", c.viewAngleDeg},
@@ -140,6 +168,68 @@ void readInput(const json& j, Reader& r, SceneFile& file) {
     }
     if (auto ok = io::applyReadOptionsMap(options, file.readOptions); !ok)
         r.fail(ok.error().message);
+}
+
+bool readOpacity(const json& j, Reader& r, float& out) {
+    double v = out;
+    if (!r.num(j, "opacity", v))
+        return true;
+    if (!(v >= 0 && v <= 1)) {
+        r.fail("\"opacity\" must be 0 to 1");
+        return false;
+    }
+    out = static_cast<float>(v);
+    return true;
+}
+
+void readSegmentation(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("segmentation"))
+        return;
+    const json& s = j["segmentation"];
+    if (!s.is_object() || !s.contains("path") || !s["path"].is_string())
+        return r.fail("\"segmentation\" must be an object with a \"path\"");
+    SegmentationLayer layer;
+    r.string(s, "path", layer.path);
+    layer.path = resolveInputPath(layer.path, r.source);
+    r.string(s, "colors", layer.colors);
+    layer.colors = resolveInputPath(layer.colors, r.source);
+    readOpacity(s, r, layer.opacity);
+    r.boolean(s, "outline", layer.outline);
+    if (s.contains("hidden")) {
+        const json& h = s["hidden"];
+        if (!h.is_array())
+            return r.fail("\"hidden\" must be a list of labels");
+        for (const json& label : h) {
+            if (!label.is_number_integer() || label.get<std::int64_t>() < 1 ||
+                label.get<std::int64_t>() > 65535)
+                return r.fail("\"hidden\" must be a list of labels 1 to 65535");
+            layer.hidden.push_back(label.get<int>());
+        }
+    }
+    file.segmentation = std::move(layer);
+}
+
+void readOverlay(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("overlay"))
+        return;
+    const json& o = j["overlay"];
+    if (!o.is_object() || !o.contains("path") || !o["path"].is_string())
+        return r.fail("\"overlay\" must be an object with a \"path\"");
+    OverlayLayer layer;
+    r.string(o, "path", layer.path);
+    layer.path = resolveInputPath(layer.path, r.source);
+    r.string(o, "colormap", layer.colormap);
+    if (!layer.colormap.empty() && !overlay::colormapFromString(layer.colormap))
+        return r.fail("unknown overlay \"colormap\" '" + layer.colormap + "'");
+    if (o.contains("range")) {
+        const json& range = o["range"];
+        if (!range.is_array() || range.size() != 2 || !range[0].is_number() ||
+            !range[1].is_number())
+            return r.fail("\"range\" must be a list of two numbers");
+        layer.range = std::pair{range[0].get<double>(), range[1].get<double>()};
+    }
+    readOpacity(o, r, layer.opacity);
+    file.overlay = std::move(layer);
 }
 
 void readModeAndSize(const json& j, Reader& r, RenderOptions& o) {
@@ -283,6 +373,7 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
     j["camera"] = cameraJson(s.camera);
     j["quality"] = qualityJson(s, setup.params);
     writeGeometry(s, j);
+    writeLayers(file, j);
     return j.dump(2) + "\n";
 }
 
@@ -308,6 +399,8 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readCrop(j, r, o);
     readClipAndBackground(j, r, o);
     readPlanes(j, r, o);
+    readSegmentation(j, r, file);
+    readOverlay(j, r, file);
     if (r.error)
         return *r.error;
     return file;

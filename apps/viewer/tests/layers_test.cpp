@@ -244,6 +244,40 @@ private slots:
         QVERIFY(!w.layers().labels);
     }
 
+    void scenesRecordTheLayers() {
+        QTemporaryDir dir;
+        const std::string input = (dir.path() + "/phantom.nii.gz").toStdString();
+        const std::string labelsPath = (dir.path() + "/ball.nii.gz").toStdString();
+        const std::string overlayPath = (dir.path() + "/blob.nii.gz").toStdString();
+        const std::string scenePath = (dir.path() + "/scene.json").toStdString();
+        QVERIFY(io::writeNifti(*phantom(), input));
+        QVERIFY(io::writeNifti(labelBall(), labelsPath));
+        QVERIFY(io::writeNifti(overlayBlob(), overlayPath));
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        QVERIFY(w.openPath(input));
+        QVERIFY(w.openSegmentation({labelsPath, {}, 0.3f, true, {1}}));
+        QVERIFY(
+            w.openOverlay({overlayPath, std::pair{2.0, 20.0}, overlay::Colormap::Viridis, 0.6f}));
+        QVERIFY(w.saveScene(scenePath));
+        w.clearLayers();
+        QVERIFY(!w.layers().labels);
+        const auto loaded = w.loadScene(scenePath);
+        QVERIFY2(loaded, loaded ? "" : loaded.error().describe().c_str());
+        const SliceLayers& l = w.layers();
+        QVERIFY(l.labels && l.overlay);
+        QCOMPARE(l.segmentOptions.opacity, 0.3f);
+        QVERIFY(l.segmentOptions.outline);
+        QVERIFY(!l.colors.styleOf(1).visible);
+        QCOMPARE(w.layersPanel()->labelList()->item(0)->checkState(), Qt::Unchecked);
+        QCOMPARE(l.overlayStyle.colormap, overlay::Colormap::Viridis);
+        QCOMPARE(l.overlayStyle.low, 2.0);
+        QCOMPARE(l.overlayStyle.high, 20.0);
+        QCOMPARE(l.overlayStyle.opacity, 0.6f);
+        QCOMPARE(w.segmentationPath().string(), labelsPath);
+    }
+
     void theCommandLineTakesTheLayers() {
         QTemporaryDir dir;
         const QString input = dir.path() + "/phantom.nii.gz";

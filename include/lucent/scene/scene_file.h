@@ -7,7 +7,10 @@
 //
 // JSON (version "lucentScene": 1): "input" {"path", "options" {reader settings as strings}},
 // "preset", "size", "mode", "iso", "appearance", "camera", "quality", "crop", "clipPlanes",
-// "background", "transparent", "planes". Unknown keys are ignored (newer files load).
+// "background", "transparent", "planes", and the layers over the slices: "segmentation"
+// {"path", "colors", "opacity", "outline", "hidden" [labels]} and "overlay" {"path", "colormap",
+// "range" [low, high], "opacity"}, both optional (older scenes load without them). Unknown keys
+// are ignored (newer files load).
 #pragma once
 
 #include <lucent/core/result.h>
@@ -15,10 +18,32 @@
 #include <lucent/render/render_options.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace lucent::scene {
+
+// A segmentation drawn over the slices (the viewer's Layers group).
+struct SegmentationLayer {
+    std::string path;    // label map
+    std::string colors;  // colour table, "" = none
+    float opacity = 0.5f;
+    bool outline = false;
+    std::vector<int> hidden;  // labels not drawn, ascending
+    bool operator==(const SegmentationLayer&) const = default;
+};
+
+// A volume fused over the slices.
+struct OverlayLayer {
+    std::string path;
+    std::string colormap;                            // overlay::toString's names; "" = default
+    std::optional<std::pair<double, double>> range;  // low, high; none = the default range
+    float opacity = 0.5f;
+    bool operator==(const OverlayLayer&) const = default;
+};
 
 struct SceneFile {
     std::string inputPath;  // "" = none recorded
@@ -27,6 +52,8 @@ struct SceneFile {
     // bound and threads are the caller's and are neither written nor read.
     io::ReadOptions readOptions;
     render::RenderOptions render;
+    std::optional<SegmentationLayer> segmentation;
+    std::optional<OverlayLayer> overlay;
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what
