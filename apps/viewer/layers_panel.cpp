@@ -69,7 +69,7 @@ LayersPanel::LayersPanel(QWidget* parent) : QGroupBox("Layers", parent) {
     QObject::connect(colormap_, &QComboBox::currentIndexChanged, this, [this] { changed(); });
     for (auto* spin : {low_, high_})
         QObject::connect(spin, &QDoubleSpinBox::valueChanged, this, [this] { changed(); });
-    show({}, {}, {});
+    showLayers({}, {}, {});
 }
 
 void LayersPanel::changed() {
@@ -77,9 +77,9 @@ void LayersPanel::changed() {
         onChanged();
 }
 
-void LayersPanel::show(const SliceLayers& layers,
-                       const QString& segmentationName,
-                       const QString& overlayName) {
+void LayersPanel::showLayers(const SliceLayers& layers,
+                             const QString& segmentationName,
+                             const QString& overlayName) {
     updating_ = true;
     const bool seg = layers.labels != nullptr;
     segmentationName_->setText(seg ? segmentationName

@@ -23,9 +23,9 @@ public:
 
     // Shows these layers (sources and styles) without calling onChanged; the label list is
     // rebuilt from the label map's labels and the colour table.
-    void show(const SliceLayers& layers,
-              const QString& segmentationName,
-              const QString& overlayName);
+    void showLayers(const SliceLayers& layers,
+                    const QString& segmentationName,
+                    const QString& overlayName);
     // Writes the panel's choices (opacity, outline, visibility, overlay style) into layers.
     void applyTo(SliceLayers& layers) const;
 
@@ -51,7 +51,7 @@ private:
     QDoubleSpinBox* low_ = nullptr;
     QDoubleSpinBox* high_ = nullptr;
     QSlider* overlayOpacity_ = nullptr;
-    bool updating_ = false;  // show() in progress: no onChanged
+    bool updating_ = false;  // showLayers() in progress: no onChanged
 };
 
 }  // namespace lucent::viewer

@@ -230,8 +230,8 @@ void ViewerWindow::clearLayers() {
 
 void ViewerWindow::applyLayers() {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
-    layersPanel_->show(layers_, fileName(segmentationRequest_.path),
-                       fileName(overlayRequest_.path));
+    layersPanel_->showLayers(layers_, fileName(segmentationRequest_.path),
+                             fileName(overlayRequest_.path));
 }
 
 void ViewerWindow::recordLayers(scene::SceneFile& file) const {

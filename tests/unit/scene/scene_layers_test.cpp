@@ -25,7 +25,8 @@ render::SceneSetup smallSetup() {
 TEST(SceneLayers, SurviveTheRoundTrip) {
     SceneFile file;
     file.inputPath = "/data/head.nii.gz";
-    file.segmentation = SegmentationLayer{"/data/aal.nii.gz", "/data/aal.json", 0.25f, true, {3, 7}};
+    file.segmentation =
+        SegmentationLayer{"/data/aal.nii.gz", "/data/aal.json", 0.25f, true, {3, 7}};
     file.overlay = OverlayLayer{"/data/pet.nii.gz", "two-sided", std::pair{1.5, 9.0}, 0.75f};
     const std::string json = sceneToJson(file, smallSetup());
     const auto back = sceneFromJson(json);
