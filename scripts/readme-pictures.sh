@@ -33,4 +33,6 @@ $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
   --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
+$L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \
+  --screenshot "$O/viewer-layers.png" --size 1200x850
 echo "pictures written to $O"
