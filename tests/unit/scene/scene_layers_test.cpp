@@ -37,8 +37,10 @@ TEST(SceneLayers, SurviveTheRoundTrip) {
     EXPECT_EQ(*back->overlay, *file.overlay);
 
     // Defaults stay defaults: no colour table, no range, no colour map.
-    file.segmentation = SegmentationLayer{"/data/seg.nrrd"};
-    file.overlay = OverlayLayer{"/data/pet.nii.gz"};
+    file.segmentation = SegmentationLayer{};
+    file.segmentation->path = "/data/seg.nrrd";
+    file.overlay = OverlayLayer{};
+    file.overlay->path = "/data/pet.nii.gz";
     const auto plain = sceneFromJson(sceneToJson(file, smallSetup())).value();
     EXPECT_EQ(*plain.segmentation, *file.segmentation);
     EXPECT_EQ(*plain.overlay, *file.overlay);
