@@ -1,5 +1,7 @@
 #include "overlay_cli.h"
 
+#include <lucent/segment/label_map.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -92,14 +94,9 @@ Result<Overlay> loadOverlay(const OverlayOptions& options,
     Overlay o;
     LUCENT_ASSIGN_OR_RETURN(o.volume, loadCompanion(options.file, input));
     LUCENT_ASSIGN_OR_RETURN(o.style, resolveStyle(options, o.volume));
-    const Box3 a = anatomy.geometry().worldBounds();
-    const Box3 b = o.volume.geometry().worldBounds();
-    for (int axis = 0; axis < 3; ++axis) {
-        if (a.upper[axis] <= b.lower[axis] || b.upper[axis] <= a.lower[axis]) {
-            warn(options.file + ": does not overlap " + input.input +
-                 " in patient space (check both files' origin and direction)");
-            break;
-        }
+    if (!segment::overlaps(anatomy.geometry(), o.volume.geometry())) {
+        warn(options.file + ": does not overlap " + input.input +
+             " in patient space (check both files' origin and direction)");
     }
     return o;
 }
