@@ -118,6 +118,8 @@ int runSliceCommand(const SliceCommand& c) {
                                      "--labels, --overlay and --segmentation need a .png output",
                                      c.output));
     }
+    if (auto ok = checkSliceLayers(c.layers); !ok)
+        return reportError(ok.error());
     if (auto ok = checkOutputs(
             {c.slice.input.input, c.layers.segments.files.segmentation, c.layers.overlay.file},
             {{c.output}}, {c.slice.curve, c.layers.segments.files.colors});

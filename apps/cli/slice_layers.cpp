@@ -25,6 +25,16 @@ Result<void> drawSegments(const SegmentDrawOptions& options,
 
 }  // namespace
 
+Result<void> checkSliceLayers(const SliceLayers& layers) {
+    // CLI::Range lets NaN through (every comparison with it is false).
+    const float opacity = layers.segments.opacity;
+    if (!(opacity >= 0 && opacity <= 1)) {
+        return makeError(ErrorCode::InvalidArgument, "--segment-opacity must be in 0..1");
+    }
+    LUCENT_TRY(parseLabelList(layers.segments.shown));
+    return {};
+}
+
 Result<std::vector<std::uint8_t>> drawLayersOnSlice(const SliceLayers& layers,
                                                     const InputOptions& input,
                                                     const Volume& anatomy,

@@ -18,6 +18,9 @@ struct SliceLayers {
     bool given() const { return overlay.given() || segments.given(); }
 };
 
+// The layer options that need no file (opacity, the label list), checked before loading.
+Result<void> checkSliceLayers(const SliceLayers& layers);
+
 // RGB pixels of `gray` (the windowed image) with the layers drawn over it.
 Result<std::vector<std::uint8_t>> drawLayersOnSlice(const SliceLayers& layers,
                                                     const InputOptions& input,

@@ -160,6 +160,17 @@ Result<Format> detectFormat(const fs::path& path, const ReadOptions& options) {
         return makeError(ErrorCode::NotFound, "no such file or directory", path);
     if (fs::is_directory(path, ec))
         return detectDirectory(path, options);
+    // Opening a FIFO blocks until a writer comes and a device may never end: refuse both.
+    if (!fs::is_regular_file(path, ec)) {
+        const auto type = fs::status(path, ec).type();
+        const char* kind = type == fs::file_type::fifo     ? "a FIFO"
+                           : type == fs::file_type::socket ? "a socket"
+                                                           : "a device";
+        return makeError(ErrorCode::InvalidFormat,
+                         std::string("is ") + kind +
+                             ", not a file or folder; Lucent reads volumes from regular files",
+                         path);
+    }
     if (options.rawDims)
         return Format::Raw;
 

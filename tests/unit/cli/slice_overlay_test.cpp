@@ -66,7 +66,8 @@ TEST(SliceOverlayCli, BadOverlayOptionsAreOneLineUsageErrors) {
                              " --overlay " + quote(dir / "head.nii");
     for (const char* extra :
          {" --overlay-colormap rainbow", " --overlay-range 5", " --overlay-range 8,3",
-          " --overlay-range 1,2 --overlay-window 4,5", " --overlay-opacity 2"}) {
+          " --overlay-range 1,2 --overlay-window 4,5", " --overlay-opacity 2",
+          " --overlay-opacity nan", " --segment-opacity nan", " --show-segments 0"}) {
         const auto r = runLucent(base + extra);
         EXPECT_EQ(r.exitCode, 1) << extra << ": " << r.err;
         EXPECT_EQ(cli_test::lineCount(r.err), 1) << r.err;
