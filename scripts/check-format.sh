@@ -12,7 +12,8 @@ if ! command -v clang-format >/dev/null; then
 fi
 
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-  mapfile -t files < <(git ls-files '*.h' '*.cpp')
+  # Untracked files too, so --fix formats a new file before its first commit.
+  mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.h' '*.cpp')
 else
   mapfile -t files < <(find apps bench include src tests -name '*.h' -o -name '*.cpp')
 fi

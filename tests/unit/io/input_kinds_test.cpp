@@ -1,10 +1,9 @@
 // Inputs that are not regular files or folders: `lucent info FIFO` used to block forever
 // waiting for a writer, and a device as input could be read without end.
+#include <gtest/gtest.h>
 #include <lucent/io/open.h>
 #include <support/test_support.h>
 #include <sys/stat.h>
-
-#include <gtest/gtest.h>
 
 namespace lucent::io {
 namespace {
