@@ -35,19 +35,17 @@ void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
 }
 
 Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
-    if (!o.segmentation.segmentation.empty()) {
-        if (o.iso.has_value()) {
-            return makeError(ErrorCode::InvalidArgument,
-                             "--iso and --segmentation exclude each other (a segmentation's "
-                             "surfaces are its labels' boundaries)");
-        }
-        return {};
+    const bool segments = !o.segmentation.segmentation.empty();
+    if (segments && o.iso.has_value()) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--iso and --segmentation exclude each other (a segmentation's "
+                         "surfaces are its labels' boundaries)");
     }
-    if (!o.iso.has_value()) {
+    if (!segments && !o.iso.has_value()) {
         return makeError(ErrorCode::InvalidArgument,
                          "--iso is required (or --segmentation SEG for one mesh per label)");
     }
-    if (!std::isfinite(*o.iso))
+    if (!segments && !std::isfinite(*o.iso))
         return makeError(ErrorCode::InvalidArgument, "--iso must be a finite number");
     if (!(o.decimate > 0 && o.decimate <= 1)) {
         return makeError(

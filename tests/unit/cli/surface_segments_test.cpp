@@ -45,7 +45,9 @@ TEST(SurfaceSegmentsCli, OptionMistakesAreOneLineUsageErrors) {
     for (const std::string& extra :
          {std::string(""), " --segmentation " + quote(c.labels) + " --iso 1",
           " --segmentation " + quote(c.labels) + " --show-segments 3,zero",
-          " --segmentation " + quote(c.labels) + " --mesh-format vtk"}) {
+          " --segmentation " + quote(c.labels) + " --mesh-format vtk",
+          " --segmentation " + quote(c.labels) + " --smooth -1",
+          " --segmentation " + quote(c.labels) + " --decimate nan"}) {
         const auto r = runLucent(base + extra);
         EXPECT_EQ(r.exitCode, 1) << extra << ": " << r.err;
         EXPECT_EQ(cli_test::lineCount(r.err), 1) << r.err;
