@@ -217,4 +217,32 @@ Camera makeCamera(const Box3& box, const CameraSpec& spec, double aspect) {
     return cam;
 }
 
+Result<Camera> cameraLookingAt(const Vec3d& eye,
+                               const Vec3d& lookAt,
+                               const std::optional<Vec3d>& up,
+                               double viewAngleDeg) {
+    const Vec3d view = lookAt - eye;
+    const double distance = length(view);
+    if (!(distance > 1e-9) || !std::isfinite(distance))
+        return makeError(ErrorCode::InvalidArgument,
+                         "the eye and the look-at point must be distinct finite points");
+    if (!(viewAngleDeg > 0 && viewAngleDeg <= 170))
+        return makeError(ErrorCode::InvalidArgument, "the view angle must be in (0, 170] degrees");
+    const Vec3d f = view / distance;
+    Vec3d chosenUp = up.value_or(Vec3d{0, 0, 1});
+    if (!up && std::abs(f.z) > std::cos(10 * kDegToRad))
+        chosenUp = Vec3d{0, -1, 0};
+    const double upLength = length(chosenUp);
+    if (!(upLength > 0) || !std::isfinite(upLength) || length(cross(f, chosenUp / upLength)) < 1e-6)
+        return makeError(ErrorCode::InvalidArgument,
+                         "the up direction must not be parallel to the view");
+    Camera camera;
+    camera.position = eye;
+    camera.focalPoint = lookAt;
+    camera.viewUp = chosenUp / upLength;
+    camera.viewAngleDeg = viewAngleDeg;
+    camera.parallel = false;
+    return camera;
+}
+
 }  // namespace lucent::render

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <lucent/core/math.h>
+#include <lucent/core/result.h>
 
 #include <optional>
 #include <string>
@@ -110,5 +111,15 @@ struct CameraSpec {
 // parallel scale) where the whole box just fits the view with a small margin, then zoomed
 // and dollied.
 Camera makeCamera(const Box3& worldBounds, const CameraSpec& spec, double aspect);
+
+// A perspective camera at `eye` looking at `lookAt`, as virtual endoscopy and fly-throughs
+// place it (the eye may be inside the volume: rays start at the eye). Without `up`, superior
+// (+z) is up, or anterior (-y) when the view is within 10 degrees of vertical.
+// InvalidArgument when eye and lookAt coincide, `up` is parallel to the view, or the view
+// angle is outside (0, 170] degrees.
+Result<Camera> cameraLookingAt(const Vec3d& eye,
+                               const Vec3d& lookAt,
+                               const std::optional<Vec3d>& up = std::nullopt,
+                               double viewAngleDeg = 90);
 
 }  // namespace lucent::render
