@@ -13,6 +13,8 @@ add_library(lucent_viewer STATIC
   viewer_window.cpp
   viewer_loading.cpp
   viewer_layers.cpp
+  viewer_fly.cpp
+  fly_camera.cpp
   layers_panel.cpp
   viewer_app.cpp
   appearance_panel.cpp
@@ -61,12 +63,18 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_compile_definitions(lucent_viewer_layers_tests PRIVATE
     LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
   add_test(NAME viewer_layers_tests COMMAND lucent_viewer_layers_tests)
+  # Fly mode (virtual endoscopy): the eye, its moves and turns, its marker on the slices.
+  add_executable(lucent_viewer_fly_tests tests/fly_test.cpp)
+  target_link_libraries(lucent_viewer_fly_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_fly_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_fly_tests COMMAND lucent_viewer_fly_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests PROPERTIES
+  set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
+    PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -139,10 +139,25 @@ void RenderView::orbit(double dAzimuthDeg, double dElevationDeg, bool coarse) {
         onViewChanged();
 }
 
+void RenderView::setCameraOverride(std::optional<render::Camera> camera, bool coarse) {
+    cameraOverride_ = std::move(camera);
+    if (coarse) {
+        request(false);
+        refineTimer_.start();
+    } else {
+        refineTimer_.stop();
+        request(true);
+    }
+}
+
 render::RenderOptions RenderView::currentOptions() const {
     render::RenderOptions o = base_;
     o.width = std::max(16, width());
     o.height = std::max(16, height());
+    if (cameraOverride_) {
+        o.camera = cameraOverride_;
+        return o;
+    }
     if (o.camera) {
         o.camera->azimuth(azimuthDeg_);
         o.camera->elevation(elevationDeg_);

@@ -65,6 +65,11 @@ public:
     double mmPerPixelAtFocus() const;
     // Clears orbit, zoom and pan.
     void resetView();
+    // Fly mode: a camera that replaces base + orbit + zoom + pan while set (they are kept and
+    // apply again once it is cleared). coarse: a coarse frame now, the full one once the moves
+    // pause, as while orbiting.
+    void setCameraOverride(std::optional<render::Camera> camera, bool coarse);
+    const std::optional<render::Camera>& cameraOverride() const { return cameraOverride_; }
 
     // The options of the next frame (base + orbit + zoom, at the view's size).
     render::RenderOptions currentOptions() const;
@@ -137,6 +142,7 @@ private:
     std::shared_ptr<const Volume> volume_;
     double azimuthDeg_ = 0, elevationDeg_ = 0, zoom_ = 1;
     double panRightMm_ = 0, panUpMm_ = 0;
+    std::optional<render::Camera> cameraOverride_;
     QPoint lastMouse_;
     enum class Drag { None, Rotate, Zoom, Pan };
     Drag drag_ = Drag::None;

@@ -229,6 +229,37 @@ QPoint SliceView::imagePixelOf(const Vec3d& pointMm) const {
             static_cast<int>(std::lround(dot(pointMm - g.originMm, g.v) / g.pixelSpacingMm))};
 }
 
+void SliceView::setEyeMarker(std::optional<EyeMarker> marker) {
+    eyeMarker_ = marker;
+    update();
+}
+
+std::optional<QPointF> SliceView::eyeMarkerWidgetPos() const {
+    if (!eyeMarker_ || !slice_ || gray_.isNull() || !volume_)
+        return std::nullopt;
+    const auto& g = slice_->geometry;
+    const Vec3d normal = normalize(cross(g.u, g.v));
+    const Vec3d& s = volume_->spacingMm();
+    const double slabMm = kEyeSlabVoxels * std::max({s.x, s.y, s.z});
+    if (!(std::abs(dot(eyeMarker_->eyeMm - g.originMm, normal)) <= slabMm))
+        return std::nullopt;
+    return widgetPosOf(eyeMarker_->eyeMm);
+}
+
+void SliceView::paintEyeMarker(QPainter& p) const {
+    const auto pos = eyeMarkerWidgetPos();
+    if (!pos)
+        return;
+    const auto& g = slice_->geometry;
+    p.setPen(QPen(kEyeMarkerColor, 2));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(*pos, kEyeMarkerRadius, kEyeMarkerRadius);
+    // The tick: the view direction's part in the slice plane (short when looking through it).
+    const QPointF inPlane(dot(eyeMarker_->forward, g.u), dot(eyeMarker_->forward, g.v));
+    const double tickLength = 3 * kEyeMarkerRadius;
+    p.drawLine(*pos + inPlane * kEyeMarkerRadius, *pos + inPlane * tickLength);
+}
+
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
@@ -240,6 +271,7 @@ void SliceView::paintEvent(QPaintEvent*) {
         p.setPen(QPen(QColor(255, 200, 0, 180), 1));
         p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
         p.drawLine(QPointF(c.x(), r.top()), QPointF(c.x(), r.bottom()));
+        paintEyeMarker(p);
         const auto labels = mpr::edgeLabels(slice_->geometry.u, slice_->geometry.v);
         p.setPen(QColor(120, 220, 255));
         QFont f = p.font();

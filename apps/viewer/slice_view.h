@@ -12,7 +12,9 @@
 #include <lucent/mpr/window_level.h>
 #include <lucent/volume/volume.h>
 
+#include <QColor>
 #include <QImage>
+#include <QPainter>
 #include <QRectF>
 #include <QWidget>
 #include <functional>
@@ -70,6 +72,21 @@ public:
     // Where the crosshair lines are drawn (widget coordinates).
     QPointF crosshairWidgetPos() const { return widgetPosOf(crosshair_); }
 
+    // Fly mode's eye: a small circle where it projects onto the slice and a tick along the
+    // view direction's in-plane part, drawn only while the eye is within kEyeSlabVoxels voxel
+    // spacings of the slice plane. nullopt hides it.
+    struct EyeMarker {
+        Vec3d eyeMm;
+        Vec3d forward;  // unit
+    };
+    static constexpr double kEyeSlabVoxels = 2;
+    static constexpr double kEyeMarkerRadius = 6;  // widget pixels
+    static inline const QColor kEyeMarkerColor{40, 255, 120};
+    void setEyeMarker(std::optional<EyeMarker> marker);
+    const std::optional<EyeMarker>& eyeMarker() const { return eyeMarker_; }
+    // Where the marker is drawn (widget coordinates); nullopt when hidden or off the slab.
+    std::optional<QPointF> eyeMarkerWidgetPos() const;
+
     std::function<void(const Vec3d&)> onCrosshairChanged;
     std::function<void(const QString&)> onHover;
     std::function<void()> onDoubleClick;  // the owner maximises / restores the view
@@ -94,6 +111,7 @@ private:
     void rewindow();   // gray_ (and rgb_) from slice_ under the current window/level
     void recompose();  // rgb_ from gray_ and the layers' samples
     void takeFocusOnHover();
+    void paintEyeMarker(QPainter& p) const;
     QString layerReadout(const Vec3d& pointMm) const;  // "  label 3 name  overlay 2.5"
     QRectF imageRect() const;
 
@@ -101,6 +119,7 @@ private:
     std::shared_ptr<const Volume> volume_;
     mpr::WindowLevel windowLevel_;
     Vec3d crosshair_{0, 0, 0};
+    std::optional<EyeMarker> eyeMarker_;
     std::optional<mpr::SliceImage> slice_;
     std::optional<double> sliceOffset_;  // dot(crosshair, normal) of the resliced plane
     QImage gray_;

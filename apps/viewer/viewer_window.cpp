@@ -74,6 +74,7 @@ Result<std::size_t> exportMeshOf(const Volume& volume,
 ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     setWindowTitle("Lucent");
 
+    buildFlyMode();
     auto* central = new QWidget(this);
     auto* outer = new QHBoxLayout(central);
     outer->setContentsMargins(2, 2, 2, 2);
@@ -128,12 +129,20 @@ QLayout* ViewerWindow::buildViewGrid(QWidget* central) {
     viewBar->addSpacing(6);
     auto* resetButton = addToolButton(
         "Reset", "reset the 3D view's orbit, zoom and pan (or double-click the view)");
+    auto* flyButton = new QToolButton(renderHost_);
+    flyButton->setDefaultAction(flyAction_);
+    flyButton->setFocusPolicy(Qt::NoFocus);
+    flyButton->setAutoRaise(true);
+    viewBar->addWidget(flyButton);
     viewBar->addStretch(1);
     auto* maxButton = addToolButton("Maximise", "maximise the 3D view / restore the grid (F11)");
     render_ = new RenderView(renderHost_);
     renderColumn->addLayout(viewBar);
     renderColumn->addWidget(render_, 1);
-    QObject::connect(resetButton, &QToolButton::clicked, this, [this] { render_->resetView(); });
+    QObject::connect(resetButton, &QToolButton::clicked, this, [this] {
+        endFly(true);
+        render_->resetView();
+    });
     QObject::connect(maxButton, &QToolButton::clicked, this, [this] { toggleMaximised(render_); });
     axial_ = new SliceView(mpr::Orientation::Axial, gridHost);
     coronal_ = new SliceView(mpr::Orientation::Coronal, gridHost);
@@ -224,7 +233,10 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
     guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
-    QObject::connect(reset, &QPushButton::clicked, this, [this] { render_->resetView(); });
+    QObject::connect(reset, &QPushButton::clicked, this, [this] {
+        endFly(true);
+        render_->resetView();
+    });
     return side;
 }
 
@@ -265,6 +277,7 @@ void ViewerWindow::connectSideColumn() {
             render::standardViewFromString(viewBox_->itemData(i).toString().toStdString());
         if (!view)
             return;
+        endFly(true);
         render::RenderOptions o = render_->baseOptions();
         o.view = *view;
         o.camera.reset();  // a standard view replaces a scene file's explicit camera
@@ -361,6 +374,7 @@ void ViewerWindow::buildMenus() {
         standardMenu->addAction(QString(render::toString(v)), this,
                                 [this, view] { setStandardView(view); });
     }
+    viewMenu->addAction(flyAction_);
     // F11 maximises / restores the view with the keyboard focus (the views take focus on click).
     for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
         w->installEventFilter(this);
@@ -383,6 +397,8 @@ ViewerWindow::~ViewerWindow() {
 }
 
 bool ViewerWindow::eventFilter(QObject* watched, QEvent* event) {
+    if (flyEvent(watched, event))
+        return true;
     if (event->type() == QEvent::KeyPress && static_cast<QKeyEvent*>(event)->key() == Qt::Key_F11 &&
         static_cast<QKeyEvent*>(event)->modifiers() == Qt::NoModifier) {
         for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
@@ -399,6 +415,7 @@ void ViewerWindow::setStandardView(const std::string& view) {
     const auto standard = render::standardViewFromString(view);
     if (!standard)
         return;
+    endFly(true);
     render::RenderOptions o = render_->baseOptions();
     o.view = *standard;
     o.camera.reset();  // a standard view replaces a scene file's explicit camera
@@ -578,6 +595,7 @@ void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> resu
 void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
                              const QString& title,
                              const std::string& inputPath) {
+    endFly(false);  // the eye and the preset belonged to the previous volume
     volume_ = std::move(volume);
     const ValueRange range = volume_->range();
     // Everything that belongs to a volume starts fresh for this one: the appearance panel
@@ -643,6 +661,7 @@ void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
         pendingOptions_ = options;
         return;
     }
+    endFly(false);                // the scene's camera replaces the eye
     panel_->setOptions(options);  // the panel shows the scene's appearance, crop, ...
     render_->setBaseOptions(options);
     render_->resetView();  // the scene's camera as saved, without the previous orbit
@@ -737,6 +756,10 @@ void ViewerWindow::toggleMaximised(QWidget* view) {
 }
 
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {
+    if (fly_) {  // the crosshair is the eye: a click or scroll in a slice view moves it
+        flyTo(pointMm);
+        return;
+    }
     for (auto* v : {axial_, coronal_, sagittal_}) v->setCrosshair(pointMm);
     render_->setMarker(pointMm);
     panel_->setPlanesPoint(pointMm);  // the planes in 3D follow the crosshair

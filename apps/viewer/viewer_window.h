@@ -11,6 +11,7 @@
 #include <lucent/volume/volume.h>
 
 #include <QAbstractButton>
+#include <QAction>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "appearance_panel.h"
+#include "fly_camera.h"
 #include "layers_panel.h"
 #include "render_view.h"
 #include "slice_view.h"
@@ -161,6 +163,28 @@ public:
     bool openSceneLayers(const scene::SceneFile& file, bool async);
     LayersPanel* layersPanel() const { return layersPanel_; }
 
+    // Fly mode (viewer_fly.cpp; virtual endoscopy): the 3D camera becomes a 90 degree
+    // perspective camera at an eye inside the volume, entered at the slice views' crosshair
+    // looking along the 3D view's direction. In the 3D view W/S or Up/Down move forward/back,
+    // A/D strafe, Q/E or PageUp/PageDown move up/down (W/S/A/D/Q/E also over a slice view), by
+    // flyStepMm (Shift: 5 steps); a left drag turns the view (drag right looks right, up looks
+    // up, the pitch clamped short of vertical); the wheel moves forward/back. The slice views
+    // follow the eye and show it as a marker; a click or scroll in them moves the eye. A CT
+    // switches to the `ct-endoscopy` preset when the library has it. Leaving restores the
+    // camera and the appearance from before; a new volume, a scene, a standard view or Reset
+    // leave it. View menu, the Fly button over the 3D view, key F.
+    void setFlyMode(bool on);
+    bool flyMode() const { return fly_.has_value(); }
+    const std::optional<FlyCamera>& flyCamera() const { return fly_; }
+    // Moves the eye to a point (clamped to the volume) and turns the view (tests, scripting).
+    void flyTo(const Vec3d& eyeMm, bool coarse = false);
+    void flyTurn(double dYawDeg, double dPitchDeg, bool coarse = false);
+    QAction* flyAction() const { return flyAction_; }
+    // "Fly  eye (x, y, z) mm  value v HU  step s mm" in the status bar while flying.
+    QLabel* flyStatus() const { return flyStatus_; }
+    static constexpr const char* kEndoscopyPreset = "ct-endoscopy";
+    static constexpr double kFlyFastFactor = 5;  // Shift
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -199,6 +223,11 @@ private:
     QWidget* gridCell(QWidget* view) const;
     void showWindowLevel(const mpr::WindowLevel& windowLevel);  // the W and L boxes only
     void updateViewBox();  // the standard view's name, or "custom" once orbited
+    // viewer_fly.cpp
+    void buildFlyMode();  // the action and the status label (before the view grid)
+    bool flyEvent(QObject* watched, QEvent* event);  // true: the event was fly mode's
+    void endFly(bool restoreAppearance);
+    void showFly(bool coarse);  // the camera, slices, markers and status from fly_
     // viewer_loading.cpp: the loader thread's options, the warning bar.
     io::ReadOptions loaderOptions(io::ReadOptions options,
                                   std::uint64_t generation,
@@ -262,6 +291,11 @@ private:
     QLabel* warningLabel_ = nullptr;
     QAbstractButton* editGeometryButton_ = nullptr;
     LayersPanel* layersPanel_ = nullptr;
+    std::optional<FlyCamera> fly_;
+    std::optional<render::RenderOptions> flyRestoreOptions_;  // set when fly mode switched preset
+    std::optional<QPoint> flyDrag_;
+    QAction* flyAction_ = nullptr;
+    QLabel* flyStatus_ = nullptr;
     SliceLayers layers_;
     SegmentationRequest segmentationRequest_;  // the shown segmentation's (path empty: none)
     OverlayRequest overlayRequest_;

@@ -1,0 +1,277 @@
+// ViewerWindow's fly mode (virtual endoscopy): entering and leaving, the keys and mouse of the
+// 3D view (and the letter keys over the slice views), the eye on the slice views and the
+// status line. The camera arithmetic is fly_camera.cpp's.
+#include <lucent/transfer/presets.h>
+#include <lucent/volume/sampling.h>
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QStatusBar>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+#include "viewer_window.h"
+
+namespace lucent::viewer {
+
+namespace {
+
+bool hasPreset(const std::string& name) {
+    const auto names = transfer::presetNames();
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+bool insideVolume(const Volume& volume, const Vec3d& pointMm) {
+    const Vec3d p = volume.indexFromWorld().apply(pointMm);
+    const auto& d = volume.dims();
+    for (int a = 0; a < 3; ++a) {
+        if (!(p[a] >= -0.5 && p[a] <= double(d[a]) - 0.5))
+            return false;
+    }
+    return true;
+}
+
+// A key's move along (forward, right, up) in steps; false for keys fly mode leaves alone.
+// Arrow and page keys only in the 3D view: over a slice view they scroll it (which moves the
+// eye too, through the crosshair).
+bool moveForKey(int key, bool inRenderView, Vec3d& steps) {
+    switch (key) {
+        case Qt::Key_W:
+            steps = {1, 0, 0};
+            return true;
+        case Qt::Key_S:
+            steps = {-1, 0, 0};
+            return true;
+        case Qt::Key_A:
+            steps = {0, -1, 0};
+            return true;
+        case Qt::Key_D:
+            steps = {0, 1, 0};
+            return true;
+        case Qt::Key_Q:
+            steps = {0, 0, 1};
+            return true;
+        case Qt::Key_E:
+            steps = {0, 0, -1};
+            return true;
+        default:
+            break;
+    }
+    if (!inRenderView)
+        return false;
+    switch (key) {
+        case Qt::Key_Up:
+            steps = {1, 0, 0};
+            return true;
+        case Qt::Key_Down:
+            steps = {-1, 0, 0};
+            return true;
+        case Qt::Key_PageUp:
+            steps = {0, 0, 1};
+            return true;
+        case Qt::Key_PageDown:
+            steps = {0, 0, -1};
+            return true;
+        default:
+            return false;
+    }
+}
+
+}  // namespace
+
+void ViewerWindow::buildFlyMode() {
+    flyAction_ = new QAction("&Fly mode (virtual endoscopy)", this);
+    flyAction_->setIconText("Fly");
+    flyAction_->setCheckable(true);
+    flyAction_->setShortcut(QKeySequence(Qt::Key_F));
+    flyAction_->setToolTip(
+        "fly mode (F): W/S or Up/Down forward/back, A/D sideways, Q/E or PageUp/PageDown up/"
+        "down (Shift: faster), drag to look around, wheel forward/back");
+    QObject::connect(flyAction_, &QAction::triggered, this, [this](bool on) { setFlyMode(on); });
+    addAction(flyAction_);  // the shortcut works with the menus hidden too
+    flyStatus_ = new QLabel(this);
+    flyStatus_->hide();
+    statusBar()->addPermanentWidget(flyStatus_);
+}
+
+void ViewerWindow::setFlyMode(bool on) {
+    if (!on) {
+        endFly(true);
+        return;
+    }
+    if (fly_ || !volume_) {
+        flyAction_->setChecked(fly_.has_value());
+        return;
+    }
+    // The eye at the crosshair, looking where the 3D view looks, its up as the reference up.
+    const render::Camera current = render::cameraFor(*volume_, render_->currentOptions());
+    auto fly = FlyCamera::start(clampToVolume(*volume_, axial_->crosshair()), current.forward(),
+                                current.up());
+    if (!fly) {
+        showError(fly.error().describe());
+        flyAction_->setChecked(false);
+        return;
+    }
+    fly_ = *fly;
+    // A CT shows the airway and sinus walls with the endoscopy preset when the library has it
+    // (the appearance from before comes back on leaving).
+    const std::string preset = render_->baseOptions().preset;
+    if (panel_->modalityGuess().modality == "CT" && preset != kEndoscopyPreset &&
+        hasPreset(kEndoscopyPreset) && presetBox_->findData(QString(kEndoscopyPreset)) >= 0) {
+        flyRestoreOptions_ = render_->baseOptions();
+        render::RenderOptions o = *flyRestoreOptions_;
+        o.preset = kEndoscopyPreset;
+        o.appearance.reset();
+        o.tfPath.clear();
+        o.mode.reset();
+        o.isoValues.clear();
+        o.shiftHu = 0;
+        panel_->setOptions(o);
+        render::RenderOptions applied = render_->baseOptions();
+        panel_->applyTo(applied);
+        render_->setBaseOptions(applied);
+        statusBar()->showMessage(
+            QString("fly mode: preset %1 (leaving fly mode restores the appearance)")
+                .arg(kEndoscopyPreset),
+            5000);
+    }
+    {
+        const QSignalBlocker block(flyAction_);
+        flyAction_->setChecked(true);
+    }
+    flyStatus_->show();
+    render_->setFocus();
+    showFly(false);
+}
+
+void ViewerWindow::endFly(bool restoreAppearance) {
+    if (!fly_)
+        return;
+    fly_.reset();
+    flyDrag_.reset();
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setEyeMarker(std::nullopt);
+    flyStatus_->hide();
+    render_->setCameraOverride(std::nullopt, false);
+    if (restoreAppearance && flyRestoreOptions_) {
+        panel_->setOptions(*flyRestoreOptions_);
+        render::RenderOptions o = render_->baseOptions();
+        panel_->applyTo(o);
+        render_->setBaseOptions(o);
+    }
+    flyRestoreOptions_.reset();
+    const QSignalBlocker block(flyAction_);
+    flyAction_->setChecked(false);
+}
+
+void ViewerWindow::flyTo(const Vec3d& eyeMm, bool coarse) {
+    if (!fly_ || !volume_)
+        return;
+    // Clamped only when outside, so that a step inside moves the eye by exactly the step.
+    fly_->setEye(insideVolume(*volume_, eyeMm) ? eyeMm : clampToVolume(*volume_, eyeMm));
+    showFly(coarse);
+}
+
+void ViewerWindow::flyTurn(double dYawDeg, double dPitchDeg, bool coarse) {
+    if (!fly_)
+        return;
+    fly_->turn(dYawDeg, dPitchDeg);
+    showFly(coarse);
+}
+
+void ViewerWindow::showFly(bool coarse) {
+    const Vec3d eye = fly_->eye();
+    render_->setCameraOverride(fly_->camera(), coarse);
+    render_->setMarker(eye);  // at the camera itself: not drawn in 3D
+    for (auto* v : {axial_, coronal_, sagittal_}) {
+        v->setCrosshair(eye);
+        v->setEyeMarker(SliceView::EyeMarker{eye, fly_->forward()});
+    }
+    // The planes in 3D keep their point while flying (following the eye would rebuild the
+    // scene at full quality on every step).
+    panel_->setPlanesPoint(eye, false);
+    QString text = QString("Fly  eye (%1, %2, %3) mm")
+                       .arg(eye.x, 0, 'f', 1)
+                       .arg(eye.y, 0, 'f', 1)
+                       .arg(eye.z, 0, 'f', 1);
+    if (insideVolume(*volume_, eye)) {
+        const double value =
+            sampleVolume(*volume_, volume_->indexFromWorld().apply(eye), Interpolation::Trilinear);
+        text += QString("  value %1%2")
+                    .arg(value, 0, 'g', 5)
+                    .arg(volume_->info().modality == "CT" ? " HU" : "");
+    }
+    text += QString("  step %1 mm").arg(flyStepMm(*volume_), 0, 'g', 3);
+    flyStatus_->setText(text);
+}
+
+bool ViewerWindow::flyEvent(QObject* watched, QEvent* event) {
+    if (!fly_ || !volume_)
+        return false;
+    const bool inRender = watched == render_;
+    const bool inSlice = watched == axial_ || watched == coronal_ || watched == sagittal_;
+    if (!inRender && !inSlice)
+        return false;
+    switch (event->type()) {
+        case QEvent::KeyPress: {
+            auto* key = static_cast<QKeyEvent*>(event);
+            if (key->modifiers() & ~(Qt::ShiftModifier | Qt::KeypadModifier))
+                return false;  // Ctrl/Alt combinations are the menus'
+            Vec3d steps;
+            if (!moveForKey(key->key(), inRender, steps))
+                return false;
+            const double step =
+                flyStepMm(*volume_) * (key->modifiers() & Qt::ShiftModifier ? kFlyFastFactor : 1);
+            const Vec3d to = fly_->eye() + fly_->forward() * (steps.x * step) +
+                             fly_->right() * (steps.y * step) + fly_->up() * (steps.z * step);
+            flyTo(to, true);
+            return true;
+        }
+        case QEvent::MouseButtonPress:
+        case QEvent::MouseButtonDblClick: {
+            if (!inRender)
+                return false;  // a click in a slice view moves the crosshair, hence the eye
+            auto* mouse = static_cast<QMouseEvent*>(event);
+            if (mouse->button() == Qt::LeftButton)
+                flyDrag_ = mouse->position().toPoint();
+            return true;  // no orbit, zoom or pan while flying
+        }
+        case QEvent::MouseMove: {
+            if (!inRender)
+                return false;
+            auto* mouse = static_cast<QMouseEvent*>(event);
+            if (!flyDrag_ || !(mouse->buttons() & Qt::LeftButton))
+                return true;
+            const QPoint pos = mouse->position().toPoint();
+            const QPoint d = pos - *flyDrag_;
+            flyDrag_ = pos;
+            if (d.isNull())
+                return true;
+            // One view width turns by the view angle: the scene moves about as far as the mouse.
+            const double degPerPixel = FlyCamera::kViewAngleDeg / std::max(1, render_->width());
+            flyTurn(d.x() * degPerPixel, -d.y() * degPerPixel, true);
+            return true;
+        }
+        case QEvent::MouseButtonRelease: {
+            if (!inRender)
+                return false;
+            if (flyDrag_ && static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton) {
+                flyDrag_.reset();
+                showFly(false);  // the full-quality frame now
+            }
+            return true;
+        }
+        case QEvent::Wheel: {
+            if (!inRender)
+                return false;
+            const double steps = static_cast<QWheelEvent*>(event)->angleDelta().y() / 120.0;
+            if (steps != 0)
+                flyTo(fly_->eye() + fly_->forward() * (steps * flyStepMm(*volume_)), true);
+            return true;
+        }
+        default:
+            return false;
+    }
+}
+
+}  // namespace lucent::viewer
