@@ -35,4 +35,6 @@ $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \
   --screenshot "$O/viewer-layers.png" --size 1200x850
+$L view "$D/ct_head_gantry_tilt_ge_dicom" --eye 0,-42,4 --look-at 0,-22,-6 \
+  --screenshot "$O/viewer-fly.png" --size 1200x850
 echo "pictures written to $O"

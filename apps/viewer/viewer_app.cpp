@@ -46,6 +46,24 @@ Result<std::pair<int, int>> parseSize(const std::string& text, const char* optio
     return std::pair<int, int>{w, h};
 }
 
+// "X,Y,Z": three finite numbers (--eye, --look-at; LPS mm).
+Result<Vec3d> parsePoint(const QString& text, const char* option) {
+    const QStringList parts = text.split(QChar(','));
+    Vec3d p;
+    bool ok = parts.size() == 3;
+    for (int i = 0; ok && i < 3; ++i) {
+        p[i] = parts[i].trimmed().toDouble(&ok);
+        ok = ok && std::isfinite(p[i]);
+    }
+    if (!ok) {
+        return makeError(ErrorCode::InvalidArgument, std::string(option) +
+                                                         " expects X,Y,Z (three finite numbers, "
+                                                         "LPS mm), got '" +
+                                                         text.toStdString() + "'");
+    }
+    return p;
+}
+
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "lucent view: %s\n", message.c_str());
     return code;
@@ -520,6 +538,8 @@ constexpr const char* kUsage =
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
     "  --segmentation F   label map (integer labels, any grid) drawn over the slices\n"
     "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP)\n"
+    "  --eye X,Y,Z        start in fly mode (virtual endoscopy) with the eye there (LPS mm)\n"
+    "  --look-at X,Y,Z    and looking at this point (default: along the standard view)\n"
     "  --overlay F        a second volume (any grid) fused over the slices\n"
     "  --overlay-range LO,HI  transparent below LO (default 25 % to 100 % of the largest |value|)\n"
     "  --overlay-colormap NAME  gray|hot|jet|turbo|viridis|two-sided (default hot, or two-sided\n"
@@ -610,6 +630,11 @@ int runViewer(int argc, char** argv) {
     for (const auto* o :
          {&segmentation, &segmentColors, &overlayFile, &overlayRange, &overlayColormap})
         parser.addOption(*o);
+    QCommandLineOption eyeOption("eye", "start in fly mode with the eye at X,Y,Z (LPS mm)",
+                                 "X,Y,Z");
+    QCommandLineOption lookAtOption("look-at", "fly mode: look at X,Y,Z (LPS mm)", "X,Y,Z");
+    parser.addOption(eyeOption);
+    parser.addOption(lookAtOption);
     QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
     parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments()))
@@ -670,6 +695,26 @@ int runViewer(int argc, char** argv) {
     if ((layers->segmentation || layers->overlay) && input.empty())
         return fail(1, "--segmentation and --overlay need an INPUT");
 
+    std::optional<Vec3d> eye, lookAt;
+    if (parser.isSet(eyeOption)) {
+        auto p = parsePoint(parser.value(eyeOption), "--eye");
+        if (!p)
+            return fail(1, p.error().describe());
+        eye = *p;
+    }
+    if (parser.isSet(lookAtOption)) {
+        if (!eye)
+            return fail(1, "--look-at needs --eye");
+        auto p = parsePoint(parser.value(lookAtOption), "--look-at");
+        if (!p)
+            return fail(1, p.error().describe());
+        if (*p == *eye)
+            return fail(1, "--look-at must differ from --eye");
+        lookAt = *p;
+    }
+    if (eye && input.empty())
+        return fail(1, "--eye needs an INPUT (or a scene file naming one)");
+
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
     if (!headless) {
@@ -684,6 +729,8 @@ int runViewer(int argc, char** argv) {
             window.openSegmentationAsync(*layers->segmentation);
         if (layers->overlay)
             window.openOverlayAsync(*layers->overlay);
+        if (eye)
+            (void)window.startFly(*eye, lookAt);  // waits for the volume; points checked above
         window.show();
         return app.exec();
     }
@@ -705,6 +752,10 @@ int runViewer(int argc, char** argv) {
     const double loadMs = double(sinceStart.elapsed());
     if (sceneOptions)
         window.setRenderOptions(*sceneOptions);
+    if (eye) {
+        if (auto started = window.startFly(*eye, lookAt); !started)
+            return fail(1, started.error().describe());
+    }
     auto wh = parseSize(parser.value(size).toStdString(), "--size");
     if (!wh)
         return fail(1, wh.error().describe());

@@ -106,14 +106,29 @@ void ViewerWindow::setFlyMode(bool on) {
     }
     // The eye at the crosshair, looking where the 3D view looks, its up as the reference up.
     const render::Camera current = render::cameraFor(*volume_, render_->currentOptions());
-    auto fly = FlyCamera::start(clampToVolume(*volume_, axial_->crosshair()), current.forward(),
-                                current.up());
-    if (!fly) {
-        showError(fly.error().describe());
-        flyAction_->setChecked(false);
-        return;
+    if (auto entered = enterFly(axial_->crosshair(), current.forward(), current.up()); !entered)
+        showError(entered.error().describe());
+}
+
+Result<void> ViewerWindow::startFly(const Vec3d& eyeMm, const std::optional<Vec3d>& lookAtMm) {
+    if (!volume_ || loading_) {
+        pendingFly_ = {eyeMm, lookAtMm};  // for the volume being opened
+        return {};
     }
-    fly_ = *fly;
+    endFly(false);
+    if (!lookAtMm) {
+        setCrosshair(clampToVolume(*volume_, eyeMm));
+        setFlyMode(true);
+        return {};
+    }
+    // The up direction `lucent render --endoscopy` takes: superior, or anterior looking
+    // vertically.
+    LUCENT_ASSIGN_OR_RETURN(const render::Camera look, render::cameraLookingAt(eyeMm, *lookAtMm));
+    return enterFly(eyeMm, look.forward(), look.up());
+}
+
+Result<void> ViewerWindow::enterFly(const Vec3d& eyeMm, const Vec3d& forward, const Vec3d& up) {
+    LUCENT_ASSIGN_OR_RETURN(fly_, FlyCamera::start(clampToVolume(*volume_, eyeMm), forward, up));
     // A CT shows the airway and sinus walls with the endoscopy preset when the library has it
     // (the appearance from before comes back on leaving).
     const std::string preset = render_->baseOptions().preset;
@@ -143,6 +158,7 @@ void ViewerWindow::setFlyMode(bool on) {
     flyStatus_->show();
     render_->setFocus();
     showFly(false);
+    return {};
 }
 
 void ViewerWindow::endFly(bool restoreAppearance) {

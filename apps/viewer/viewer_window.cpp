@@ -580,6 +580,7 @@ bool ViewerWindow::openPath(const std::filesystem::path& path, io::ReadOptions o
 void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> result) {
     if (!result) {
         pendingOptions_.reset();  // they were for this volume
+        pendingFly_.reset();
         showError(result.error().describe());
         return;
     }
@@ -653,6 +654,12 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
         setRenderOptions(pending);
     }
     startPendingLayers();  // a segmentation or overlay asked for while this volume was loading
+    if (pendingFly_) {     // --eye given while this volume was loading
+        const auto [eye, lookAt] = *pendingFly_;
+        pendingFly_.reset();
+        if (auto started = startFly(eye, lookAt); !started)
+            showError(started.error().describe());
+    }
 }
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {

@@ -179,6 +179,10 @@ public:
     // Moves the eye to a point (clamped to the volume) and turns the view (tests, scripting).
     void flyTo(const Vec3d& eyeMm, bool coarse = false);
     void flyTurn(double dYawDeg, double dPitchDeg, bool coarse = false);
+    // Fly mode with the eye at a point (clamped to the volume) looking at another (superior up,
+    // as `lucent render --endoscopy`), or without one at the crosshair's new place along the 3D
+    // view; waits for the volume being opened. InvalidArgument when the two points coincide.
+    Result<void> startFly(const Vec3d& eyeMm, const std::optional<Vec3d>& lookAtMm);
     QAction* flyAction() const { return flyAction_; }
     // "Fly  eye (x, y, z) mm  value v HU  step s mm" in the status bar while flying.
     QLabel* flyStatus() const { return flyStatus_; }
@@ -226,6 +230,7 @@ private:
     // viewer_fly.cpp
     void buildFlyMode();  // the action and the status label (before the view grid)
     bool flyEvent(QObject* watched, QEvent* event);  // true: the event was fly mode's
+    Result<void> enterFly(const Vec3d& eyeMm, const Vec3d& forward, const Vec3d& up);
     void endFly(bool restoreAppearance);
     void showFly(bool coarse);  // the camera, slices, markers and status from fly_
     // viewer_loading.cpp: the loader thread's options, the warning bar.
@@ -294,6 +299,7 @@ private:
     std::optional<FlyCamera> fly_;
     std::optional<render::RenderOptions> flyRestoreOptions_;  // set when fly mode switched preset
     std::optional<QPoint> flyDrag_;
+    std::optional<std::pair<Vec3d, std::optional<Vec3d>>> pendingFly_;  // eye, look-at
     QAction* flyAction_ = nullptr;
     QLabel* flyStatus_ = nullptr;
     SliceLayers layers_;

@@ -2,11 +2,14 @@
 // Oracles: the crosshair and the 3D camera before entering (the eye and its direction), the
 // step flyStepMm gives (exact vector moves), orthogonality of the camera basis, the camera
 // before entering (restored exactly), and the marker's colour at the eye's projected pixel.
+#include <lucent/io/open.h>
 #include <lucent/transfer/presets.h>
 #include <lucent/volume/phantom.h>
 
 #include <QMouseEvent>
+#include <QProcess>
 #include <QStatusBar>
+#include <QTemporaryDir>
 #include <QWheelEvent>
 #include <QtTest>
 #include <algorithm>
@@ -340,6 +343,54 @@ private slots:
         empty.setFlyMode(true);
         QVERIFY(!empty.flyMode());
         QVERIFY(!empty.flyAction()->isChecked());
+    }
+
+    // lucent-view --eye/--look-at starts in fly mode (the window's screenshot shows the marker);
+    // bad points are one line and exit code 1 (usage), before anything is read.
+    void theCommandLineStartsInFlyMode() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const QString input = tmp.path() + "/phantom.mha";
+        QVERIFY(io::writeVolume(*phantom(48, 4.0), input.toStdString()).has_value());
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("QT_QPA_PLATFORM", "offscreen");
+        const auto run = [&](const QStringList& args, int& code, QString& err) {
+            QProcess p;
+            p.setProcessEnvironment(env);
+            p.start(LUCENT_VIEW_PATH, args);
+            if (!p.waitForStarted(30000) || !p.waitForFinished(300000))
+                return false;
+            code = p.exitCode();
+            err = QString::fromLocal8Bit(p.readAllStandardError()).trimmed();
+            return p.exitStatus() == QProcess::NormalExit;
+        };
+        int code = -1;
+        QString err;
+        const QString out = tmp.path() + "/fly.png";
+        QVERIFY(run({input, "--eye", "0,10,0", "--look-at", "0,40,0", "--screenshot", out, "--size",
+                     "800x600"},
+                    code, err));
+        QVERIFY2(code == 0, qPrintable(err));
+        const QImage shot(out);
+        QCOMPARE(shot.size(), QSize(800, 600));
+        QVERIFY(markerPixels(shot) > 30);  // the eye on the three slice views
+        const QString plain = tmp.path() + "/plain.png";
+        QVERIFY(run({input, "--screenshot", plain, "--size", "800x600"}, code, err));
+        QVERIFY2(code == 0, qPrintable(err));
+        QVERIFY(markerPixels(QImage(plain)) < 5);  // without --eye: no marker colour
+        for (const QStringList& bad : {QStringList{"--eye", "nan,0,0"}, QStringList{"--eye", "1,2"},
+                                       QStringList{"--eye", "1,2,3", "--look-at", "1,2,3"},
+                                       QStringList{"--look-at", "1,2,3"},
+                                       QStringList{"--eye", "0,0,0", "--look-at", "1e999,0,0"}}) {
+            const QString none = tmp.path() + "/none.png";
+            QVERIFY(run(QStringList{input} + bad + QStringList{"--screenshot", none}, code, err));
+            QCOMPARE(code, 1);
+            const QString last = err.split('\n').last();
+            QVERIFY2(
+                last.startsWith("lucent view: --eye") || last.startsWith("lucent view: --look-at"),
+                qPrintable(last));
+            QVERIFY(!QFile::exists(none));
+        }
     }
 };
 
