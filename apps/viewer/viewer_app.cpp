@@ -549,6 +549,8 @@ constexpr const char* kUsage =
     "  --bench-slices N   headless: N wheel notches per slice view, each awaited, and a burst\n"
     "                     of 10, with the worker then on the UI thread; prints one JSON object\n"
     "                     (load, first frame, per-step times)\n"
+    "  --bench-fly N      headless: fly mode (at --eye, else the crosshair), N steps forward,\n"
+    "                     each awaited; prints the coarse latencies and the full frame\n"
     "  --sync-reslice     reslice every volume on the UI thread (to compare with the worker)\n"
     "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
     "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
@@ -604,6 +606,8 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH",
                             "1200x850");
     QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
+    QCommandLineOption benchFly("bench-fly", "measure N coarse fly-mode steps", "N");
+    parser.addOption(benchFly);
     QCommandLineOption benchSlicesOption("bench-slices", "measure N slice steps per slice view",
                                          "N");
     QCommandLineOption syncReslice("sync-reslice",
@@ -643,7 +647,8 @@ int runViewer(int argc, char** argv) {
     if (positional.size() > 1)
         return fail(1, "expected at most one INPUT");
     const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) ||
-                          parser.isSet(benchInteractOption) || parser.isSet(benchSlicesOption);
+                          parser.isSet(benchFly) || parser.isSet(benchInteractOption) ||
+                          parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
     scene::SceneFile sceneLayers;  // the scene's segmentation and overlay
@@ -855,6 +860,43 @@ int runViewer(int argc, char** argv) {
             "ms, max %.1f ms "
             "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
             view->width(), view->height(), steps, view->coarseDownscale(),
+            coarse[coarse.size() / 2], coarse.back(), view->lastFrameMs(), view->lastLatencyMs());
+        if (!parser.isSet(screenshot))
+            return 0;
+    }
+    if (parser.isSet(benchFly)) {
+        const int steps = parser.value(benchFly).toInt();
+        if (steps < 1 || steps > 100000)
+            return fail(1, "--bench-fly must be 1..100000");
+        if (!window.flyMode())
+            window.setFlyMode(true);  // at the crosshair, without --eye
+        const auto waitFor = [&](auto done) {
+            QEventLoop l;
+            QTimer t;
+            QObject::connect(&t, &QTimer::timeout, &l, [&] {
+                if (done() || double(timer.elapsed()) > seconds * 1000)
+                    l.quit();
+            });
+            t.start(1);
+            l.exec();
+        };
+        waitFor([&] { return view->idle(); });
+        // One key step forward each (W), awaited; a step the volume's edge stops is still timed.
+        const double step = flyStepMm(*window.volume());
+        std::vector<double> coarse;
+        for (int i = 0; i < steps; ++i) {
+            const int before = view->framesShown();
+            const FlyCamera& c = *window.flyCamera();
+            window.flyTo(c.eye() + c.forward() * step, true);
+            waitFor([&] { return view->framesShown() > before && view->latestShown(); });
+            coarse.push_back(view->lastLatencyMs());
+        }
+        waitFor([&] { return view->idle(); });
+        std::sort(coarse.begin(), coarse.end());
+        std::printf(
+            "fly mode, 3D view %dx%d: %d steps of %.3g mm, coarse frames (now 1/%d): median %.1f "
+            "ms, max %.1f ms request to screen; full frame %.1f ms render, %.1f ms to screen\n",
+            view->width(), view->height(), steps, step, view->coarseDownscale(),
             coarse[coarse.size() / 2], coarse.back(), view->lastFrameMs(), view->lastLatencyMs());
         if (!parser.isSet(screenshot))
             return 0;

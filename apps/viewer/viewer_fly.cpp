@@ -181,7 +181,7 @@ void ViewerWindow::endFly(bool restoreAppearance) {
 }
 
 void ViewerWindow::flyTo(const Vec3d& eyeMm, bool coarse) {
-    if (!fly_ || !volume_)
+    if (!fly_ || !volume_ || !std::isfinite(length(eyeMm)))
         return;
     // Clamped only when outside, so that a step inside moves the eye by exactly the step.
     fly_->setEye(insideVolume(*volume_, eyeMm) ? eyeMm : clampToVolume(*volume_, eyeMm));
