@@ -73,7 +73,7 @@ double flyStepMm(const Volume& volume) {
 Vec3d clampToVolume(const Volume& volume, const Vec3d& pointMm) {
     Vec3d p = volume.indexFromWorld().apply(pointMm);
     const auto& d = volume.dims();
-    for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], -0.5, double(d[a]) - 0.5);
+    for (int a = 0; a < 3; ++a) p[a] = std::clamp(p[a], 0.0, double(d[a] - 1));
     return volume.worldFromIndex().apply(p);
 }
 

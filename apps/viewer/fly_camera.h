@@ -51,7 +51,7 @@ private:
 // fine CT), so a step always changes what the slices show.
 double flyStepMm(const Volume& volume);
 
-// The point clamped into the volume's box (voxel-centre box widened by half a voxel), in
+// The point clamped into the box of the voxel centres (where every slice view has a layer), in
 // index space so oblique grids clamp to their own faces.
 Vec3d clampToVolume(const Volume& volume, const Vec3d& pointMm);
 

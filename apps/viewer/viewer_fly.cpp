@@ -26,7 +26,7 @@ bool insideVolume(const Volume& volume, const Vec3d& pointMm) {
     const Vec3d p = volume.indexFromWorld().apply(pointMm);
     const auto& d = volume.dims();
     for (int a = 0; a < 3; ++a) {
-        if (!(p[a] >= -0.5 && p[a] <= double(d[a]) - 0.5))
+        if (!(p[a] >= 0 && p[a] <= double(d[a] - 1)))
             return false;
     }
     return true;
@@ -82,7 +82,7 @@ bool moveForKey(int key, bool inRenderView, Vec3d& steps) {
 
 void ViewerWindow::buildFlyMode() {
     flyAction_ = new QAction("&Fly mode (virtual endoscopy)", this);
-    flyAction_->setIconText("Fly");
+    flyAction_->setIconText("Fly mode (F)");
     flyAction_->setCheckable(true);
     flyAction_->setShortcut(QKeySequence(Qt::Key_F));
     flyAction_->setToolTip(
@@ -158,6 +158,7 @@ Result<void> ViewerWindow::enterFly(const Vec3d& eyeMm, const Vec3d& forward, co
     flyStatus_->show();
     render_->setFocus();
     showFly(false);
+    updateViewBox();  // "custom" while flying
     return {};
 }
 
@@ -176,6 +177,7 @@ void ViewerWindow::endFly(bool restoreAppearance) {
         render_->setBaseOptions(o);
     }
     flyRestoreOptions_.reset();
+    updateViewBox();
     const QSignalBlocker block(flyAction_);
     flyAction_->setChecked(false);
 }

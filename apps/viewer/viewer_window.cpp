@@ -129,11 +129,6 @@ QLayout* ViewerWindow::buildViewGrid(QWidget* central) {
     viewBar->addSpacing(6);
     auto* resetButton = addToolButton(
         "Reset", "reset the 3D view's orbit, zoom and pan (or double-click the view)");
-    auto* flyButton = new QToolButton(renderHost_);
-    flyButton->setDefaultAction(flyAction_);
-    flyButton->setFocusPolicy(Qt::NoFocus);
-    flyButton->setAutoRaise(true);
-    viewBar->addWidget(flyButton);
     viewBar->addStretch(1);
     auto* maxButton = addToolButton("Maximise", "maximise the 3D view / restore the grid (F11)");
     render_ = new RenderView(renderHost_);
@@ -222,6 +217,12 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     form->addRow(windowRow);
     form->addRow("View", viewBox_);
     form->addRow(reset);
+    // Fly mode's toggle here, not over the 3D view: that row is as wide as a grid column allows.
+    auto* flyButton = new QToolButton(viewGroup);
+    flyButton->setDefaultAction(flyAction_);
+    flyButton->setFocusPolicy(Qt::NoFocus);
+    flyButton->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    form->addRow(flyButton);
     form->addRow("Frame", frameLabel_);
     form->addRow(infoLabel_);
     panel_ = new AppearancePanel(sideContent);
@@ -698,8 +699,9 @@ void ViewerWindow::updateViewBox() {
     // The standard view's name while the camera is that view (zoom and pan keep it); "custom"
     // once it is orbited or a scene gave its own camera.
     const render::RenderOptions& o = render_->baseOptions();
-    const bool standard = !o.camera && o.azimuthDeg == 0 && o.elevationDeg == 0 && o.rollDeg == 0 &&
-                          render_->azimuthDeg() == 0 && render_->elevationDeg() == 0;
+    const bool standard = !fly_ && !o.camera && o.azimuthDeg == 0 && o.elevationDeg == 0 &&
+                          o.rollDeg == 0 && render_->azimuthDeg() == 0 &&
+                          render_->elevationDeg() == 0;
     const int i =
         viewBox_->findData(standard ? QString(render::toString(o.view)) : QString("custom"));
     const QSignalBlocker block(viewBox_);

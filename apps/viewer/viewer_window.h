@@ -172,7 +172,7 @@ public:
     // follow the eye and show it as a marker; a click or scroll in them moves the eye. A CT
     // switches to the `ct-endoscopy` preset when the library has it. Leaving restores the
     // camera and the appearance from before; a new volume, a scene, a standard view or Reset
-    // leave it. View menu, the Fly button over the 3D view, key F.
+    // leave it. View menu, the Fly mode button in the side column, key F.
     void setFlyMode(bool on);
     bool flyMode() const { return fly_.has_value(); }
     const std::optional<FlyCamera>& flyCamera() const { return fly_; }

@@ -173,6 +173,7 @@ private slots:
             QCOMPARE(presetInFly, std::string(ViewerWindow::kEndoscopyPreset));
         else
             QCOMPARE(presetInFly, presetBefore);
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
         QVERIFY(w.flyStatus()->isVisible());
         QVERIFY2(w.flyStatus()->text().startsWith("Fly  eye ("), qPrintable(w.flyStatus()->text()));
         QVERIFY(w.flyStatus()->text().contains(" HU"));
@@ -199,8 +200,10 @@ private slots:
         ViewerWindow w;
         QVERIFY(showPhantom(w));
         RenderView* view = w.renderView();
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("anterior"));
         w.setFlyMode(true);
         QVERIFY(w.flyMode());
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("custom"));
         const double step = flyStepMm(*w.volume());
         QCOMPARE(step, 6.0);  // twice the 3 mm spacing
         const auto expectMove = [&](int key, Qt::KeyboardModifiers mods, Vec3d dirSteps) {
@@ -243,6 +246,8 @@ private slots:
             QVERIFY(e[a] >= box.lower[a] - 1e-9);
             QVERIFY(e[a] <= box.upper[a] + 1e-9);
         }
+        for (auto* v : {w.axialView(), w.coronalView(), w.sagittalView()})
+            QVERIFY(v->sliceIndex() >= 0 && v->sliceIndex() < v->sliceCount());  // on a layer
         // A click in a slice view moves the eye there (the crosshair is the eye).
         SliceView* axial = w.axialView();
         const QPointF at(axial->width() / 2.0 + 20, axial->height() / 2.0 - 15);
@@ -339,6 +344,7 @@ private slots:
         w.setFlyMode(true);
         w.setStandardView("left");
         QVERIFY(!w.flyMode());
+        QCOMPARE(w.viewBox()->currentData().toString(), QString("left"));
         ViewerWindow empty;
         empty.setFlyMode(true);
         QVERIFY(!empty.flyMode());
