@@ -115,16 +115,25 @@ Result<void> ViewerWindow::startFly(const Vec3d& eyeMm, const std::optional<Vec3
         pendingFly_ = {eyeMm, lookAtMm};  // for the volume being opened
         return {};
     }
-    endFly(false);
     if (!lookAtMm) {
-        setCrosshair(clampToVolume(*volume_, eyeMm));
-        setFlyMode(true);
+        if (fly_) {
+            flyTo(eyeMm);
+        } else {
+            setCrosshair(clampToVolume(*volume_, eyeMm));
+            setFlyMode(true);
+        }
         return {};
     }
     // The up direction `lucent render --endoscopy` takes: superior, or anterior looking
     // vertically.
     LUCENT_ASSIGN_OR_RETURN(const render::Camera look, render::cameraLookingAt(eyeMm, *lookAtMm));
-    return enterFly(eyeMm, look.forward(), look.up());
+    if (!fly_)
+        return enterFly(eyeMm, look.forward(), look.up());
+    // Already flying: a new eye and direction, the appearance to restore kept.
+    LUCENT_ASSIGN_OR_RETURN(
+        fly_, FlyCamera::start(clampToVolume(*volume_, eyeMm), look.forward(), look.up()));
+    showFly(false);
+    return {};
 }
 
 Result<void> ViewerWindow::enterFly(const Vec3d& eyeMm, const Vec3d& forward, const Vec3d& up) {

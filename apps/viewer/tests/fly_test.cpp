@@ -351,6 +351,32 @@ private slots:
         QVERIFY(!empty.flyAction()->isChecked());
     }
 
+    // startFly while the volume loads (lucent view INPUT --eye on a display) waits for it.
+    void flyingAskedForWhileLoadingStartsOnTheVolume() {
+        QTemporaryDir tmp;
+        QVERIFY(tmp.isValid());
+        const QString input = tmp.path() + "/phantom.mha";
+        QVERIFY(io::writeVolume(*phantom(48, 4.0), input.toStdString()).has_value());
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.openPathAsync(input.toStdString());
+        QVERIFY(w.startFly({0, 10, 0}, Vec3d{0, 40, 0}).has_value());
+        QVERIFY(!w.flyMode());
+        QTRY_VERIFY_WITH_TIMEOUT(w.flyMode(), kFrameTimeoutMs);
+        QVERIFY(distance(w.flyCamera()->eye(), {0, 10, 0}) < 1e-9);
+        QVERIFY(distance(w.flyCamera()->forward(), {0, 1, 0}) < 1e-12);
+        QVERIFY(distance(w.axialView()->crosshair(), {0, 10, 0}) < 1e-9);
+        // Now loaded: at once, and a look-at on the eye is refused.
+        QVERIFY(w.startFly({0, 0, 0}, std::nullopt).has_value());
+        QVERIFY(distance(w.flyCamera()->eye(), {0, 0, 0}) < 1e-9);
+        QVERIFY(!w.startFly({1, 1, 1}, Vec3d{1, 1, 1}).has_value());
+        QVERIFY(w.flyMode());  // the refused start left the eye where it was
+        QVERIFY(distance(w.flyCamera()->eye(), {0, 0, 0}) < 1e-9);
+        QVERIFY(w.startFly({0, 0, 0}, Vec3d{40, 0, 0}).has_value());  // turns, still flying
+        QVERIFY(distance(w.flyCamera()->forward(), {1, 0, 0}) < 1e-12);
+        QVERIFY(distance(w.renderView()->cameraOverride()->forward(), {1, 0, 0}) < 1e-12);
+    }
+
     // lucent-view --eye/--look-at starts in fly mode (the window's screenshot shows the marker);
     // bad points are one line and exit code 1 (usage), before anything is read.
     void theCommandLineStartsInFlyMode() {
