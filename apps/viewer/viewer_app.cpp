@@ -46,6 +46,24 @@ Result<std::pair<int, int>> parseSize(const std::string& text, const char* optio
     return std::pair<int, int>{w, h};
 }
 
+// "X,Y,Z": three finite numbers (--eye, --look-at; LPS mm).
+Result<Vec3d> parsePoint(const QString& text, const char* option) {
+    const QStringList parts = text.split(QChar(','));
+    Vec3d p;
+    bool ok = parts.size() == 3;
+    for (int i = 0; ok && i < 3; ++i) {
+        p[i] = parts[i].trimmed().toDouble(&ok);
+        ok = ok && std::isfinite(p[i]);
+    }
+    if (!ok) {
+        return makeError(ErrorCode::InvalidArgument, std::string(option) +
+                                                         " expects X,Y,Z (three finite numbers, "
+                                                         "LPS mm), got '" +
+                                                         text.toStdString() + "'");
+    }
+    return p;
+}
+
 int fail(int code, const std::string& message) {
     std::fprintf(stderr, "lucent view: %s\n", message.c_str());
     return code;
@@ -520,6 +538,8 @@ constexpr const char* kUsage =
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
     "  --segmentation F   label map (integer labels, any grid) drawn over the slices\n"
     "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP)\n"
+    "  --eye X,Y,Z        start in fly mode (virtual endoscopy) with the eye there (LPS mm)\n"
+    "  --look-at X,Y,Z    and looking at this point (default: along the standard view)\n"
     "  --overlay F        a second volume (any grid) fused over the slices\n"
     "  --overlay-range LO,HI  transparent below LO (default 25 % to 100 % of the largest |value|)\n"
     "  --overlay-colormap NAME  gray|hot|jet|turbo|viridis|two-sided (default hot, or two-sided\n"
@@ -529,6 +549,8 @@ constexpr const char* kUsage =
     "  --bench-slices N   headless: N wheel notches per slice view, each awaited, and a burst\n"
     "                     of 10, with the worker then on the UI thread; prints one JSON object\n"
     "                     (load, first frame, per-step times)\n"
+    "  --bench-fly N      headless: fly mode (at --eye, else the crosshair), N steps forward,\n"
+    "                     each awaited; prints the coarse latencies and the full frame\n"
     "  --sync-reslice     reslice every volume on the UI thread (to compare with the worker)\n"
     "  --bench-interact S headless: a scripted S-second left-drag rotation, mouse events at\n"
     "                     60 Hz; prints one JSON object: event-to-frame latency, the longest UI\n"
@@ -584,6 +606,8 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption size("size", "window size for --screenshot (default 1200x850)", "WxH",
                             "1200x850");
     QCommandLineOption benchRotate("bench-rotate", "measure N coarse orbit frames", "N");
+    QCommandLineOption benchFly("bench-fly", "measure N coarse fly-mode steps", "N");
+    parser.addOption(benchFly);
     QCommandLineOption benchSlicesOption("bench-slices", "measure N slice steps per slice view",
                                          "N");
     QCommandLineOption syncReslice("sync-reslice",
@@ -610,6 +634,11 @@ int runViewer(int argc, char** argv) {
     for (const auto* o :
          {&segmentation, &segmentColors, &overlayFile, &overlayRange, &overlayColormap})
         parser.addOption(*o);
+    QCommandLineOption eyeOption("eye", "start in fly mode with the eye at X,Y,Z (LPS mm)",
+                                 "X,Y,Z");
+    QCommandLineOption lookAtOption("look-at", "fly mode: look at X,Y,Z (LPS mm)", "X,Y,Z");
+    parser.addOption(eyeOption);
+    parser.addOption(lookAtOption);
     QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
     parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments()))
@@ -618,7 +647,8 @@ int runViewer(int argc, char** argv) {
     if (positional.size() > 1)
         return fail(1, "expected at most one INPUT");
     const bool headless = parser.isSet(screenshot) || parser.isSet(benchRotate) ||
-                          parser.isSet(benchInteractOption) || parser.isSet(benchSlicesOption);
+                          parser.isSet(benchFly) || parser.isSet(benchInteractOption) ||
+                          parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
     scene::SceneFile sceneLayers;  // the scene's segmentation and overlay
@@ -670,6 +700,26 @@ int runViewer(int argc, char** argv) {
     if ((layers->segmentation || layers->overlay) && input.empty())
         return fail(1, "--segmentation and --overlay need an INPUT");
 
+    std::optional<Vec3d> eye, lookAt;
+    if (parser.isSet(eyeOption)) {
+        auto p = parsePoint(parser.value(eyeOption), "--eye");
+        if (!p)
+            return fail(1, p.error().describe());
+        eye = *p;
+    }
+    if (parser.isSet(lookAtOption)) {
+        if (!eye)
+            return fail(1, "--look-at needs --eye");
+        auto p = parsePoint(parser.value(lookAtOption), "--look-at");
+        if (!p)
+            return fail(1, p.error().describe());
+        if (*p == *eye)
+            return fail(1, "--look-at must differ from --eye");
+        lookAt = *p;
+    }
+    if (eye && input.empty())
+        return fail(1, "--eye needs an INPUT (or a scene file naming one)");
+
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
     if (!headless) {
@@ -684,6 +734,8 @@ int runViewer(int argc, char** argv) {
             window.openSegmentationAsync(*layers->segmentation);
         if (layers->overlay)
             window.openOverlayAsync(*layers->overlay);
+        if (eye)
+            (void)window.startFly(*eye, lookAt);  // waits for the volume; points checked above
         window.show();
         return app.exec();
     }
@@ -705,6 +757,10 @@ int runViewer(int argc, char** argv) {
     const double loadMs = double(sinceStart.elapsed());
     if (sceneOptions)
         window.setRenderOptions(*sceneOptions);
+    if (eye) {
+        if (auto started = window.startFly(*eye, lookAt); !started)
+            return fail(1, started.error().describe());
+    }
     auto wh = parseSize(parser.value(size).toStdString(), "--size");
     if (!wh)
         return fail(1, wh.error().describe());
@@ -804,6 +860,43 @@ int runViewer(int argc, char** argv) {
             "ms, max %.1f ms "
             "request to screen; full frame %.1f ms render, %.1f ms to screen\n",
             view->width(), view->height(), steps, view->coarseDownscale(),
+            coarse[coarse.size() / 2], coarse.back(), view->lastFrameMs(), view->lastLatencyMs());
+        if (!parser.isSet(screenshot))
+            return 0;
+    }
+    if (parser.isSet(benchFly)) {
+        const int steps = parser.value(benchFly).toInt();
+        if (steps < 1 || steps > 100000)
+            return fail(1, "--bench-fly must be 1..100000");
+        if (!window.flyMode())
+            window.setFlyMode(true);  // at the crosshair, without --eye
+        const auto waitFor = [&](auto done) {
+            QEventLoop l;
+            QTimer t;
+            QObject::connect(&t, &QTimer::timeout, &l, [&] {
+                if (done() || double(timer.elapsed()) > seconds * 1000)
+                    l.quit();
+            });
+            t.start(1);
+            l.exec();
+        };
+        waitFor([&] { return view->idle(); });
+        // One key step forward each (W), awaited; a step the volume's edge stops is still timed.
+        const double step = flyStepMm(*window.volume());
+        std::vector<double> coarse;
+        for (int i = 0; i < steps; ++i) {
+            const int before = view->framesShown();
+            const FlyCamera& c = *window.flyCamera();
+            window.flyTo(c.eye() + c.forward() * step, true);
+            waitFor([&] { return view->framesShown() > before && view->latestShown(); });
+            coarse.push_back(view->lastLatencyMs());
+        }
+        waitFor([&] { return view->idle(); });
+        std::sort(coarse.begin(), coarse.end());
+        std::printf(
+            "fly mode, 3D view %dx%d: %d steps of %.3g mm, coarse frames (now 1/%d): median %.1f "
+            "ms, max %.1f ms request to screen; full frame %.1f ms render, %.1f ms to screen\n",
+            view->width(), view->height(), steps, step, view->coarseDownscale(),
             coarse[coarse.size() / 2], coarse.back(), view->lastFrameMs(), view->lastLatencyMs());
         if (!parser.isSet(screenshot))
             return 0;
