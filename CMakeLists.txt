@@ -23,6 +23,7 @@ find_package(TIFF REQUIRED)
 find_package(GIF REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(meshoptimizer REQUIRED)
+find_package(pugixml REQUIRED)
 if(LUCENT_WITH_GDCM)
   find_package(GDCM REQUIRED)
 endif()
@@ -73,8 +74,10 @@ lucent_add_module(scene DEPS lucent::render lucent::io PRIVATE_DEPS nlohmann_jso
 lucent_add_module(endoscopy DEPS lucent::volume)
 lucent_add_module(overlay DEPS lucent::volume lucent::mpr)
 lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# Freehand 3D ultrasound: tracked-frame sequences, PLUS configs, reconstruction.
+lucent_add_module(ultrasound DEPS lucent::volume lucent::io PRIVATE_DEPS pugixml::pugixml)
 # Modules (and their unit tests) built with -Wconversion (cmake/lucent_warnings.cmake).
-set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene segment overlay endoscopy)
+set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene segment overlay endoscopy ultrasound)
 foreach(module IN LISTS LUCENT_CONVERSION_CLEAN)
   lucent_warn_conversions(lucent_${module})
 endforeach()
@@ -82,7 +85,7 @@ endforeach()
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)
 target_link_libraries(lucent_lucent INTERFACE lucent::core lucent::volume lucent::io lucent::transfer lucent::render
-  lucent::surface lucent::mpr lucent::scene lucent::segment lucent::overlay lucent::endoscopy)
+  lucent::surface lucent::mpr lucent::scene lucent::segment lucent::overlay lucent::endoscopy lucent::ultrasound)
 
 if(LUCENT_BUILD_APPS)
   add_subdirectory(apps/cli)

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build pkg-config
   libgdcm-dev libpng-dev zlib1g-dev libjpeg-dev libtiff-dev libgif-dev
-  libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev
+  libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   qt6-base-dev
 )

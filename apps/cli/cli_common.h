@@ -98,5 +98,6 @@ void registerSurface(CLI::App& app);
 void registerView(CLI::App& app);
 void registerStats(CLI::App& app);
 void registerCenterline(CLI::App& app);
+void registerReconstruct(CLI::App& app);
 
 }  // namespace lucent::cli

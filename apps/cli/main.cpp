@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
     registerView(app);
     registerStats(app);
     registerCenterline(app);
+    registerReconstruct(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
