@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "info_sequence.h"
 
 namespace lucent::cli {
 
@@ -140,10 +141,23 @@ int runInfo(const InfoOptions& o) {
         if (listed)
             series = std::move(listed).value();
     }
+    std::optional<ultrasound::TrackedSequence> sequence;
+    if (std::filesystem::is_regular_file(o.input.input) &&
+        ultrasound::isTrackedSequence(o.input.input)) {
+        auto read = ultrasound::readTrackedSequence(o.input.input, *readOptions);
+        if (!read)
+            return reportError(read.error());
+        sequence = std::move(read).value();
+    }
     if (o.json) {
-        std::printf("%s\n", infoJson(*volume, series, o.showPhi).dump(2).c_str());
+        nlohmann::json j = infoJson(*volume, series, o.showPhi);
+        if (sequence)
+            j["sequence"] = sequenceJson(*sequence);
+        std::printf("%s\n", j.dump(2).c_str());
     } else {
         printText(o.input.input, *volume, series, o.showPhi);
+        if (sequence)
+            printSequence(*sequence);
     }
     return 0;
 }

@@ -186,9 +186,14 @@ Result<void> runReconstruct(const ReconstructCommand& c) {
 
     const auto start = std::chrono::steady_clock::now();
     LUCENT_ASSIGN_OR_RETURN(TrackedSequence seq, readTrackedSequence(c.input.input, readOptions));
-    LUCENT_ASSIGN_OR_RETURN(Placement placement,
-                            placeFrames(seq, config.coordinateDefinitions, settings.imageFrame,
-                                        settings.referenceFrame));
+    Result<Placement> placed = placeFrames(seq, config.coordinateDefinitions, settings.imageFrame,
+                                           settings.referenceFrame);
+    if (!placed) {
+        Error e = placed.error();
+        e.path = c.input.input;  // the sequence whose transforms do not reach
+        return e;
+    }
+    const Placement& placement = *placed;
     for (const std::string& note : placement.notes) warn(note);
     ReconstructionOptions options;
     options.maxBytes = readOptions.maxBytes;

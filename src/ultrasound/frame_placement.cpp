@@ -39,7 +39,7 @@ Result<Placement> placeFrames(const TrackedSequence& sequence,
     }
     if (placement.frames.empty())
         return makeError(
-            ErrorCode::InvalidArgument,
+            ErrorCode::InvalidFormat,
             "no frame can be placed: " +
                 (lastProblem.empty() ? std::string("every frame was skipped") : lastProblem));
     return placement;

@@ -11,7 +11,7 @@ namespace lucent::ultrasound {
 Result<void> TransformRepository::set(const FrameTransform& transform) {
     const double det = transform.matrix.linear.determinant();
     if (!std::isfinite(det) || std::abs(det) < 1e-12)
-        return makeError(ErrorCode::InvalidArgument,
+        return makeError(ErrorCode::InvalidFormat,
                          "the transform " + transform.from + "To" + transform.to + " is singular");
     std::erase_if(transforms_, [&](const FrameTransform& t) {
         return (t.from == transform.from && t.to == transform.to) ||
@@ -49,8 +49,8 @@ Result<Affine3> TransformRepository::get(const std::string& from, const std::str
     if (found == toFrame.end()) {
         std::string known;
         for (const std::string& name : frameNames()) known += (known.empty() ? "" : ", ") + name;
-        return makeError(ErrorCode::InvalidArgument, "no stored transforms join " + from + " to " +
-                                                         to + " (frames known: " + known + ")");
+        return makeError(ErrorCode::InvalidFormat, "no stored transforms join " + from + " to " +
+                                                       to + " (frames known: " + known + ")");
     }
     return found->second;
 }

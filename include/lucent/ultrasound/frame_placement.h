@@ -17,7 +17,7 @@ struct Placement {
 };
 
 // Every frame whose image status is OK and whose transforms (status OK) and the calibration
-// join imageFrame to referenceFrame. InvalidArgument when no frame can be placed (naming the
+// join imageFrame to referenceFrame. InvalidFormat when no frame can be placed (naming the
 // frames known), or for a singular calibration matrix.
 Result<Placement> placeFrames(const TrackedSequence& sequence,
                               const std::vector<FrameTransform>& calibration,

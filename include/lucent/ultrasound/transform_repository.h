@@ -14,13 +14,13 @@ namespace lucent::ultrasound {
 
 class TransformRepository {
 public:
-    // Stores from->to, replacing an earlier from->to or to->from. InvalidArgument for a
+    // Stores from->to, replacing an earlier from->to or to->from. InvalidFormat for a
     // singular matrix (it could not be inverted along a path) or a non-finite one.
     Result<void> set(const FrameTransform& transform);
     Result<void> setAll(const std::vector<FrameTransform>& transforms);
 
     // The matrix mapping `from` coordinates to `to` coordinates along the shortest path of
-    // stored transforms. InvalidArgument naming both frames and the frames known when none joins
+    // stored transforms. InvalidFormat naming both frames and the frames known when none joins
     // them.
     Result<Affine3> get(const std::string& from, const std::string& to) const;
 
