@@ -72,6 +72,7 @@ int runBenchLoad(const BenchLoadOptions& o) {
 void registerBenchRender(CLI::App& bench);
 void registerBenchSurface(CLI::App& bench);
 void registerBenchSlice(CLI::App& bench);
+void registerBenchReconstruct(CLI::App& bench);
 
 void registerBench(CLI::App& app) {
     auto* bench =
@@ -90,6 +91,7 @@ void registerBench(CLI::App& app) {
     registerBenchRender(*bench);
     registerBenchSurface(*bench);
     registerBenchSlice(*bench);
+    registerBenchReconstruct(*bench);
 }
 
 }  // namespace lucent::cli
