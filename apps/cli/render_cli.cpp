@@ -1,5 +1,7 @@
 #include "render_cli.h"
 
+#include <lucent/volume/denoise.h>
+
 #include "render_flags.h"
 
 namespace lucent::cli {
@@ -199,6 +201,16 @@ Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneF
         scene::applyRecordedReadOptions(file.readOptions, options);
     file.readOptions = options;
     LUCENT_ASSIGN_OR_RETURN(Volume volume, loadInput(c.input.input, options));
+    if (!c.denoise.empty()) {
+        DenoiseOptions denoising{*denoiseMethodFromString(c.denoise),
+                                 c.denoiseStrength,
+                                 options.maxBytes,
+                                 c.input.threads,
+                                 {}};
+        ProgressBar bar("denoising");
+        denoising.progress = bar.callback();
+        LUCENT_ASSIGN_OR_RETURN(volume, denoise(volume, denoising));
+    }
     auto shared = std::make_shared<const Volume>(std::move(volume));
     LUCENT_TRY(checkSampleDistance(*shared, file.render));
     return shared;
@@ -258,6 +270,15 @@ void addQualityAndGeometryFlags(CLI::App& cmd, RenderCli& c) {
     cmd.add_option("--specular", c.specular, "Specular coefficient");
     cmd.add_option("--specular-power", c.specularPower, "Specular exponent");
     cmd.add_option("--shift", c.shift, "Slide the transfer function along the value axis (HU)");
+    cmd.add_option("--denoise", c.denoise,
+                   "Speckle reduction before classification: median, bilateral or diffusion "
+                   "(ultrasound)")
+        ->check(CLI::IsMember({"median", "bilateral", "diffusion"}));
+    cmd.add_option(
+           "--strength", c.denoiseStrength,
+           "Denoising strength 0.1..10 (median: radius; bilateral: sigmas; diffusion: steps)")
+        ->default_val(1)
+        ->check(CLI::Range(0.1, 10.0));
     cmd.add_option("--crop", c.crop, "Keep voxel index ranges x0,x1,y0,y1,z0,z1 (inclusive)");
     cmd.add_option(
         "--clip", c.clip,

@@ -19,11 +19,11 @@ struct RenderCli {
     InputOptions input;
     std::string output, preset, tf, mode, iso,
         size = "512x512", view = "anterior", crop, background, scene, saveScene,
-        interpolation = "trilinear", planesPoint, planesWindow, gif;
+        interpolation = "trilinear", planesPoint, planesWindow, gif, denoise;
     std::vector<std::string> clip;
     double azimuth = 0, elevation = 0, roll = 0, zoom = 1, dolly = 1, viewAngle = 30,
            sampleDistance = 0, shift = 0, ambient = 0, diffuse = 0, specular = 0, specularPower = 0,
-           earlyTermination = 0.99;
+           earlyTermination = 0.99, denoiseStrength = 1;
     bool parallel = false, noShade = false, transparent = false, reference = false,
          noJitter = false, planesOnly = false;
     int turntable = 0;
@@ -40,7 +40,8 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c);
 
 // Loads the scene's input with the reader flags (and, when INPUT came from the scene, its
 // recorded reader settings over them), with a progress bar; file.readOptions becomes what was
-// read (what --save-scene records). Then checks --sample-distance against the volume.
+// read (what --save-scene records). Then applies --denoise and checks --sample-distance
+// against the volume.
 Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneFile& file);
 
 }  // namespace lucent::cli

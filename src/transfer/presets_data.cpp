@@ -131,6 +131,17 @@ const std::vector<PresetSource>& presetSources() {
   "isosurfaces": [{"value": 0.4, "color": [0.95, 0.75, 0.6], "opacity": 1.0}]
 }
 )json"},
+        {"us-soft-tissue", R"json({
+  "name": "us-soft-tissue",
+  "description": "reconstructed ultrasound: strong echoes (bone, fascia, organ walls) as lit surfaces, speckle and never-scanned voxels transparent",
+  "units": "fraction",
+  "referenceStepMm": 1.0,
+  "scalarOpacity": [[0.0, 0], [0.5, 0], [0.65, 0.15], [0.8, 0.6], [1.0, 0.9]],
+  "color": [[0.5, 0.75, 0.55, 0.42], [0.7, 0.93, 0.80, 0.66], [1.0, 1.0, 0.96, 0.90]],
+  "shading": {"enabled": true, "ambient": 0.2, "diffuse": 0.75, "specular": 0.2, "specularPower": 12},
+  "window": [0.0, 1.0]
+}
+)json"},
         {"generic", R"json({
   "name": "generic",
   "description": "Any volume (e.g. an 8-bit stack): opacity ramps over the upper 85% of its value range",
