@@ -31,6 +31,18 @@ $L slice "$M" -o "$O/mni-spm-fused.png" --plane axial --position 56 --overlay "$
   --overlay-range 3,8 --overlay-opacity 0.8 --labels
 $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
   --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
+# Freehand ultrasound: the tracked frames stacked as if parallel (the naive way), then
+# reconstructed from their poses as PLUS does, then with speckle reduction.
+U="$D/us_freehand_spine_plus"
+$L render "$U/SpinePhantomFreehand.igs.mha" -o "$O/us-naive-stack.png" --preset us-fetal --elevation 35 \
+  --size 384x384
+$L reconstruct "$U/SpinePhantomFreehand.igs.mha" -o out/spine-reconstructed.mha \
+  --plus-config "$U/PlusDeviceSet_VolumeReconstructionOnly_SpinePhantom_NN_MEAN.xml" 2>/dev/null
+for d in none median; do
+  $L render out/spine-reconstructed.mha -o "$O/us-reconstructed-$d.png" --preset us-soft-tissue \
+    --crop 0,146,0,105,28,104 --elevation 35 --zoom 1.6 --size 384x384 \
+    $([ $d = none ] || echo --denoise $d)
+done
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \
