@@ -1,5 +1,7 @@
 #include "reconstruct_flags.h"
 
+#include <lucent/io/open.h>
+#include <lucent/ultrasound/motorized_sweep.h>
 #include <lucent/ultrasound/plus_config.h>
 
 #include <algorithm>
@@ -144,6 +146,27 @@ void warn(const std::string& message) {
     ::dprintf(diagnosticFd(), "lucent: note: %s\n", message.c_str());
 }
 
+// Untracked frames placed by a motorised sweep's motion (the frames' own spacing, or
+// --pixel-size, is the in-plane pixel size).
+Result<ReconstructJob> prepareSweep(const ReconstructFlags& c,
+                                    const io::ReadOptions& readOptions,
+                                    ReconstructJob job) {
+    LUCENT_ASSIGN_OR_RETURN(Volume frames, loadInput(c.input.input, readOptions));
+    Sweep sweep;
+    sweep.kind = c.sweep == "fan" ? SweepKind::Fan : SweepKind::Linear;
+    sweep.stepMm = c.sweepStepMm;
+    sweep.tiltDeg = c.sweepTiltDeg;
+    sweep.angleDeg = c.sweepAngleDeg;
+    sweep.pixelSizeMm = c.pixelSizeMm != 0 ? c.pixelSizeMm : frames.spacingMm().x;
+    LUCENT_ASSIGN_OR_RETURN(job.placement.frames, placeSweep(frames.dims().z, sweep));
+    warn("the frames are placed as a motorised " + c.sweep +
+         " sweep; freehand frames without tracking cannot be placed, and a reconstruction of "
+         "them is only as right as this assumed motion");
+    job.sequence.images = std::make_shared<const Volume>(std::move(frames));
+    job.sequence.frames.resize(std::size_t(job.sequence.images->dims().z));
+    return job;
+}
+
 }  // namespace
 
 void addReconstructFlags(CLI::App& command, ReconstructFlags& flags) {
@@ -153,6 +176,19 @@ void addReconstructFlags(CLI::App& command, ReconstructFlags& flags) {
                        "VolumeReconstruction element");
     command.add_option("--image-to-probe", flags.imageToProbe,
                        "The ImageToProbe calibration, 16 numbers row by row (pixels to mm)");
+    command
+        .add_option("--sweep", flags.sweep,
+                    "Untracked frames (an image stack): place them as a motorised linear or fan "
+                    "sweep")
+        ->check(CLI::IsMember({"linear", "fan"}));
+    command.add_option("--step", flags.sweepStepMm, "Linear sweep: mm between frames")
+        ->default_val(1);
+    command.add_option("--tilt", flags.sweepTiltDeg, "Linear sweep: frame tilt in degrees")
+        ->default_val(0);
+    command.add_option("--angle", flags.sweepAngleDeg, "Fan sweep: total angle in degrees")
+        ->default_val(60);
+    command.add_option("--pixel-size", flags.pixelSizeMm,
+                       "Sweep: in-plane pixel size in mm (default: the frames' spacing)");
     command.add_option("--image-from", flags.imageFrame,
                        "The frames' coordinate frame (default Image)");
     command.add_option("--image-to", flags.referenceFrame,
@@ -213,7 +249,22 @@ Result<ReconstructJob> prepareReconstruction(const ReconstructFlags& c,
     ReconstructJob job;
     job.settings = config.reconstruction;
     LUCENT_TRY(applyFlags(c, job.settings));
-    LUCENT_ASSIGN_OR_RETURN(job.sequence, readTrackedSequence(c.input.input, readOptions));
+    if (!c.sweep.empty())
+        return prepareSweep(c, readOptions, std::move(job));
+    Result<TrackedSequence> sequence =
+        std::filesystem::is_directory(c.input.input)
+            ? makeError(ErrorCode::InvalidFormat, "is a folder of images without tracking",
+                        c.input.input)
+            : readTrackedSequence(c.input.input, readOptions);
+    if (!sequence) {
+        Error e = sequence.error();
+        if (e.code == ErrorCode::InvalidFormat && e.message.find("tracking") != std::string::npos)
+            e.message +=
+                "; for frames from a motorised sweep give --sweep linear --step MM or "
+                "--sweep fan --angle DEG (freehand frames cannot be placed untracked)";
+        return e;
+    }
+    job.sequence = std::move(sequence).value();
     Result<Placement> placed = placeFrames(job.sequence, config.coordinateDefinitions,
                                            job.settings.imageFrame, job.settings.referenceFrame);
     if (!placed) {

@@ -212,7 +212,8 @@ Result<TrackedSequence> readTrackedSequence(const fs::path& path, const io::Read
     if (frameCount == 0 || std::none_of(tracked.begin(), tracked.end(), [](bool t) { return t; }))
         return makeError(
             ErrorCode::InvalidFormat,
-            "is not a tracked sequence: no frame has a Seq_FrameNNNN_...Transform field", path);
+            "is not a tracked sequence: no frame has tracking (a Seq_FrameNNNN_...Transform field)",
+            path);
     const std::string& o = seq.storedOrientation;
     const bool flipX = !o.empty() && (o[0] == 'U' || o[0] == 'u');
     const bool flipY = o.size() > 1 && (o[1] == 'N' || o[1] == 'n');

@@ -66,6 +66,20 @@ TEST(ReconstructCli, FlagsAloneReconstructASyntheticSweep) {
     EXPECT_TRUE(fs::exists(dir / "v.mha"));
 }
 
+TEST(ReconstructCli, AnUntrackedStackNeedsASweepAndSaysWhy) {
+    LUCENT_REQUIRE_DATA(stack, "jpg_stack_mri_t1_axial");
+    test::TempDir dir;
+    const std::string out = quote((dir / "v.nrrd").string());
+    const auto refused = runLucent("reconstruct " + quote(stack.string()) + " -o " + out);
+    EXPECT_EQ(refused.exitCode, 2) << refused.err;
+    EXPECT_NE(refused.err.find("--sweep linear --step MM"), std::string::npos) << refused.err;
+    const auto swept = runLucent("reconstruct " + quote(stack.string()) +
+                                 " --sweep fan --angle 40 --pixel-size 0.5 --spacing 1 -o " + out);
+    ASSERT_EQ(swept.exitCode, 0) << swept.err;
+    EXPECT_NE(swept.err.find("cannot be placed"), std::string::npos) << swept.err;
+    EXPECT_TRUE(fs::exists(dir / "v.nrrd"));
+}
+
 TEST(ReconstructCli, BadInputIsOneLineExitTwoAndNoFile) {
     test::TempDir dir;
     ultrasound::test::writeSequence(dir / "s.igs.mha", 16, 12, frames(3));
