@@ -1,3 +1,4 @@
+#include <lucent/core/text_file.h>
 #include <lucent/ultrasound/plus_config.h>
 
 #include <cmath>
@@ -214,16 +215,15 @@ Result<void> readMethod(const AttributeReader& a, ReconstructionSettings& s) {
 }  // namespace
 
 Result<PlusConfig> readPlusConfig(const fs::path& path) {
+    // Through readTextFile: a regular file of at most 16 MiB (no FIFO, device or folder).
+    LUCENT_ASSIGN_OR_RETURN(const std::string text, readTextFile(path, "PLUS config"));
     pugi::xml_document doc;
-    const pugi::xml_parse_result parsed = doc.load_file(path.c_str());
-    if (!parsed) {
-        if (!fs::exists(path))
-            return makeError(ErrorCode::NotFound, "no such file", path);
+    const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
+    if (!parsed)
         return makeError(ErrorCode::InvalidFormat,
                          std::string("is not valid XML: ") + parsed.description() + " at byte " +
                              std::to_string(parsed.offset),
                          path);
-    }
     PlusConfig config;
     for (const pugi::xpath_node& t : doc.select_nodes("//CoordinateDefinitions/Transform")) {
         LUCENT_ASSIGN_OR_RETURN(FrameTransform transform, readTransform(t.node(), path));
@@ -245,11 +245,6 @@ Result<PlusConfig> readPlusConfig(const fs::path& path) {
     if (s.fillHoles && s.holeFilling.empty())
         config.notes.push_back(
             "FillHoles is ON but no HoleFillingElement is given: no holes filled");
-    for (const char* ignored : {"Optimization", "NumberOfThreads", "EnableFanAnglesAutoDetect"}) {
-        if (a.has(ignored))
-            config.notes.push_back(std::string(ignored) + "=\"" + a.text(ignored) +
-                                   "\" has no effect here (Lucent is exact and multithreaded)");
-    }
     return config;
 }
 

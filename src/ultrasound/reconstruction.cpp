@@ -269,8 +269,9 @@ Result<VolumeGeometry> outputGeometry(const Volume& images,
     for (int a = 0; a < 3; ++a) {
         const double n = std::round((hi[a] - g.originMm[a]) / g.spacingMm[a]) + 1;
         if (!(n >= 1 && n <= 1e6))
-            return invalid("the frames span " + std::to_string(hi[a] - lo[a]) +
-                           " mm: not an output grid at this spacing");
+            return invalid(std::string("the output grid from its origin to the frames' far side "
+                                       "is not 1 to 1000000 voxels along ") +
+                           "xyz"[a] + "; check the origin and the spacing");
         g.dims[a] = std::int64_t(n);
     }
     if (settings.dims)

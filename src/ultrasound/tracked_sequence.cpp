@@ -46,6 +46,9 @@ Result<std::vector<HeaderField>> readHeaderFields(const fs::path& path) {
             nrrd = true;
             continue;
         }
+        if (n == 1 && line.find('=') == std::string::npos)
+            return fields;  // not a text header (a binary format): no sequence fields
+
         const std::string_view text = trim(line);
         if (nrrd && text.empty())
             break;
@@ -151,6 +154,9 @@ std::optional<std::pair<std::string, std::string>> splitTransformName(const std:
 }
 
 bool isTrackedSequence(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        return false;
     auto fields = readHeaderFields(path);
     if (!fields)
         return false;
@@ -159,8 +165,9 @@ bool isTrackedSequence(const fs::path& path) {
 }
 
 Result<TrackedSequence> readTrackedSequence(const fs::path& path, const io::ReadOptions& options) {
-    LUCENT_ASSIGN_OR_RETURN(std::vector<HeaderField> fields, readHeaderFields(path));
+    // io::open first: it refuses FIFOs, devices and folders before anything reads them.
     LUCENT_ASSIGN_OR_RETURN(Volume images, io::open(path, options));
+    LUCENT_ASSIGN_OR_RETURN(std::vector<HeaderField> fields, readHeaderFields(path));
     const std::int64_t frameCount = images.dims().z;
     TrackedSequence seq;
     seq.frames.resize(std::size_t(frameCount));

@@ -17,8 +17,7 @@ struct PlusConfig {
     std::vector<FrameTransform> coordinateDefinitions;
     ReconstructionSettings reconstruction;
     bool hasVolumeReconstruction = false;
-    // Parameters read but not used (Optimization, NumberOfThreads, ...), for notes.
-    std::vector<std::string> notes;
+    std::vector<std::string> notes;  // e.g. FillHoles ON without a HoleFillingElement
 };
 
 // InvalidFormat naming the element and attribute for malformed XML, a bad matrix or an
