@@ -322,6 +322,9 @@ struct AxisRoles {
     std::vector<double> spacings;
     std::vector<std::size_t> spaceAxes;  // the volume's i, j (, k) axes among the NRRD axes
     std::size_t components = 1;          // samples per voxel on a leading component axis
+    // A trailing "list" axis of a 3-axis image: a stack of 2D images (a PLUS/IGSIO tracked
+    // ultrasound sequence's frames), read as the slice axis at unit spacing.
+    bool listAxisAsSlices = false;
 };
 
 Result<AxisRoles> parseAxisRoles(const NrrdHeader& header,
@@ -365,6 +368,10 @@ Result<AxisRoles> parseAxisRoles(const NrrdHeader& header,
         if (!kinds.empty() && isComponentKind(kinds[a]))
             spatial[a] = false;
     }
+    if (n == 3 && !kinds.empty() && toLower(kinds[2]) == "list" && sizes[0] > 1) {
+        spatial[2] = true;
+        roles.listAxisAsSlices = true;
+    }
     // Without kinds or directions, the leading axis of a 4D image is a component axis when it
     // has size 1 or no spacing ("nan").
     if (n == 4 && !dirText && kinds.empty() && (sizes[0] == 1 || std::isnan(roles.spacings[0])))
@@ -406,7 +413,10 @@ Result<void> parseGeometry(const NrrdHeader& header,
     for (std::size_t s = 0; s < roles.spaceAxes.size(); ++s) {
         const std::size_t a = roles.spaceAxes[s];
         g.dims[static_cast<int>(s)] = sizes[a];
-        if (roles.haveDirections) {
+        if (roles.listAxisAsSlices && a == 2 &&
+            (!roles.haveDirections || roles.directions[a].none)) {
+            axes[s] = normalize(cross(axes[0], axes[1]));
+        } else if (roles.haveDirections) {
             axes[s] = cwiseMul(roles.directions[a].v, flip);
         } else {
             const double sp = roles.spacings[a];
@@ -453,6 +463,10 @@ Result<Layout> parseLayout(const NrrdHeader& header, VolumeInfo& info, const fs:
         info.notes.push_back("NRRD axis 0 holds " + std::to_string(layout.components) +
                              " components per voxel; the first is used");
     }
+    if (roles.listAxisAsSlices)
+        info.notes.push_back(
+            "NRRD axis 2 (kind list) is read as the slice axis at unit spacing: "
+            "a stack of 2D images, such as a tracked ultrasound sequence");
     LUCENT_TRY(parseGeometry(header, sizes, roles, flip, layout.geometry, path));
     return layout;
 }

@@ -16,6 +16,7 @@ namespace {
 // Sequence headers grow with the frame count (about 700 bytes a frame); this allows ~90000
 // frames and keeps a file without a header end from being read without bound.
 constexpr std::size_t kMaxHeaderBytes = 64u << 20;
+constexpr std::size_t kMaxLineBytes = 1u << 20;
 
 struct HeaderField {
     std::string key, value;
@@ -38,16 +39,28 @@ Result<std::vector<HeaderField>> readHeaderFields(const fs::path& path) {
     std::string line;
     std::size_t bytes = 0;
     bool nrrd = false;
-    for (int n = 1; std::getline(in, line); ++n) {
+    // getline with a bound: a binary file (NIfTI, DICOM) may have no newline for megabytes.
+    const auto nextLine = [&]() {
+        line.clear();
+        for (int c; (c = in.get()) != EOF;) {
+            if (c == '\n' || line.size() >= kMaxLineBytes)
+                return true;
+            line.push_back(char(c));
+        }
+        return !line.empty();
+    };
+    for (int n = 1; nextLine(); ++n) {
         bytes += line.size() + 1;
         if (bytes > kMaxHeaderBytes)
             return makeError(ErrorCode::InvalidFormat, "the header is longer than 64 MiB", path);
+        if (line.size() >= kMaxLineBytes) {
+            return makeError(ErrorCode::InvalidFormat,
+                             "header line " + std::to_string(n) + " is longer than 1 MiB", path);
+        }
         if (n == 1 && line.rfind("NRRD", 0) == 0) {
             nrrd = true;
             continue;
         }
-        if (n == 1 && line.find('=') == std::string::npos)
-            return fields;  // not a text header (a binary format): no sequence fields
 
         const std::string_view text = trim(line);
         if (nrrd && text.empty())
@@ -156,6 +169,10 @@ std::optional<std::pair<std::string, std::string>> splitTransformName(const std:
 bool isTrackedSequence(const fs::path& path) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec))
+        return false;
+    // Only text headers are scanned (a NIfTI's voxels may hold '=' and no newline).
+    const auto format = io::detectFormat(path);
+    if (!format || (*format != io::Format::MetaImage && *format != io::Format::Nrrd))
         return false;
     auto fields = readHeaderFields(path);
     if (!fields)

@@ -7,6 +7,7 @@
 #include <lucent/ultrasound/tracked_sequence.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include "support/test_support.h"
@@ -224,6 +225,62 @@ TEST(TrackedSequence, SplitsTransformNames) {
               (std::pair<std::string, std::string>{"Top", "Bottom"}));
     EXPECT_FALSE(splitTransformName("Probe"));
     EXPECT_FALSE(splitTransformName("ToTracker"));
+}
+
+}  // namespace
+}  // namespace lucent::ultrasound
+
+namespace lucent::ultrasound {
+namespace {
+
+// The same two frames as .igs.nrrd (key:=value fields) and as .igs.mhd with a .raw beside it.
+TEST(TrackedSequence, ReadsNrrdAndDetachedMetaImageSequences) {
+    lucent::test::TempDir dir;
+    const std::string fields =
+        "Seq_Frame0000_ProbeToTrackerTransform{S}1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n"
+        "Seq_Frame0000_ProbeToTrackerTransformStatus{S}OK\n"
+        "Seq_Frame0001_ProbeToTrackerTransform{S}1 0 0 0 0 1 0 0 0 0 1 2 0 0 0 1\n"
+        "Seq_Frame0001_ProbeToTrackerTransformStatus{S}INVALID\n";
+    const auto withSeparator = [&](const std::string& sep) {
+        std::string s = fields;
+        for (std::size_t at; (at = s.find("{S}")) != std::string::npos;) s.replace(at, 3, sep);
+        return s;
+    };
+    const std::string pixels(8, '\x07');
+    {
+        std::ofstream nrrd(dir / "s.igs.nrrd", std::ios::binary);
+        nrrd << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\nkinds: domain domain list\n"
+             << "encoding: raw\nendian: little\n"
+             << withSeparator(":=") << "\n"
+             << pixels;
+    }
+    {
+        std::ofstream mhd(dir / "s.igs.mhd", std::ios::binary);
+        mhd << "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+            << withSeparator(" = ") << "ElementDataFile = s.raw\n";
+        std::ofstream(dir / "s.raw", std::ios::binary) << pixels;
+    }
+    for (const char* name : {"s.igs.nrrd", "s.igs.mhd"}) {
+        auto seq = readTrackedSequence(dir / name);
+        ASSERT_TRUE(seq) << name << ": " << seq.error().message;
+        ASSERT_EQ(seq->frames.size(), 2u) << name;
+        EXPECT_EQ(seq->frames[0].transforms.size(), 1u) << name;
+        EXPECT_EQ(seq->frames[1].invalidTransforms, std::vector<std::string>{"ProbeToTracker"});
+        EXPECT_EQ(seq->images->value(1, 1, 1), 7) << name;
+    }
+}
+
+TEST(TrackedSequence, RefusesAMalformedMatrixNamingTheLine) {
+    lucent::test::TempDir dir;
+    std::ofstream(dir / "m.igs.mha", std::ios::binary)
+        << "ObjectType = Image\nNDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\n"
+        << "Seq_Frame0000_ProbeToTrackerTransform = 1 0 0\n"
+        << "ElementDataFile = LOCAL\n"
+        << '\x01';
+    auto seq = readTrackedSequence(dir / "m.igs.mha");
+    ASSERT_FALSE(seq);
+    EXPECT_EQ(seq.error().code, ErrorCode::InvalidFormat);
+    EXPECT_NE(seq.error().message.find("header line 5"), std::string::npos) << seq.error().message;
 }
 
 }  // namespace
