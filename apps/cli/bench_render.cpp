@@ -1,11 +1,14 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
 // per frame over a turntable of views (36 at 512x512 by default), samples per second and peak
-// memory. Takes the same appearance, camera and quality flags as `lucent render`.
+// memory. Takes the same appearance, camera and quality flags as `lucent render`; with
+// --segmentation it times the turntable twice in one run, plain and with the segments, and
+// reports the ratio of the medians.
 #include <lucent/render/renderer.h>
 
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "bench_common.h"
 #include "render_cli.h"
@@ -34,7 +37,8 @@ void printRenderReport(const BenchRenderCli& b,
                        const render::RenderOptions& options,
                        const render::SceneSetup& setup,
                        const render::RenderParams& params,
-                       const RenderTimings& timings) {
+                       const RenderTimings& timings,
+                       const std::optional<RenderTimings>& segmented) {
     const std::int64_t samples = timings.samples;
     const double totalMs = timings.totalMs;
     const TimingStats& s = timings.stats;
@@ -68,6 +72,10 @@ void printRenderReport(const BenchRenderCli& b,
         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
         {"peak_rss_mb", peakRssMb()},
         {"camera", camera}};
+    if (segmented) {
+        j["segmented_median_ms"] = segmented->stats.medianMs;
+        j["segmented_ratio"] = s.medianMs > 0 ? segmented->stats.medianMs / s.medianMs : 0.0;
+    }
     if (b.json) {
         std::printf("%s\n", j.dump(2).c_str());
     } else {
@@ -77,7 +85,39 @@ void printRenderReport(const BenchRenderCli& b,
             "peak RSS %.0f MiB\n",
             b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options.width,
             options.height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
+        if (segmented) {
+            std::printf("  with --segmentation: median %.1f ms, %.2fx the plain render\n",
+                        segmented->stats.medianMs, j["segmented_ratio"].get<double>());
+        }
     }
+}
+
+// A warm-up frame (it builds what the renderer keeps across frames, as in the viewer), then
+// the timed turntable.
+Result<RenderTimings> timeTurntable(const BenchRenderCli& b,
+                                    const Volume& volume,
+                                    const render::RenderOptions& options,
+                                    const render::Scene& base,
+                                    render::RenderParams params) {
+    render::Renderer renderer;
+    LUCENT_TRY(renderer.render(base, params));
+    std::vector<double> times;
+    RenderTimings t;
+    ProgressBar bar("benchmarking");
+    for (int f = 0; f < b.frames; ++f) {
+        render::Scene scene = base;
+        scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
+        params.frameIndex = static_cast<std::uint32_t>(f);
+        Stopwatch watch;
+        LUCENT_ASSIGN_OR_RETURN(const auto result, renderer.render(scene, params));
+        const double ms = watch.elapsedMs();
+        times.push_back(ms);
+        t.totalMs += ms;
+        t.samples += result.stats.samples;
+        bar.update(double(f + 1) / b.frames);
+    }
+    t.stats = summarize(times);
+    return t;
 }
 
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
@@ -94,33 +134,27 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     if (!setup)
         return reportError(setup.error());
 
-    render::Renderer renderer;
     render::RenderParams params = setup->params;
     params.downscale = b.downscale;
     params.stepScale = b.stepScale;
-    // Warm-up frame: builds the brick grid, which is cached across frames (as in the viewer).
     resetPeakRss();
-    if (auto warm = renderer.render(setup->scene, params); !warm)
-        return reportError(warm.error());
-    std::vector<double> times;
-    std::int64_t samples = 0;
-    double totalMs = 0;
-    ProgressBar bar("benchmarking");
-    for (int f = 0; f < b.frames; ++f) {
-        render::Scene scene = setup->scene;
-        scene.camera = render::cameraFor(*volume, options, 360.0 * f / b.frames);
-        params.frameIndex = static_cast<std::uint32_t>(f);
-        Stopwatch watch;
-        auto result = renderer.render(scene, params);
-        const double ms = watch.elapsedMs();
-        if (!result)
-            return reportError(result.error());
-        times.push_back(ms);
-        totalMs += ms;
-        samples += result->stats.samples;
-        bar.update(double(f + 1) / b.frames);
+    auto plain = timeTurntable(b, *volume, options, setup->scene, params);
+    if (!plain)
+        return reportError(plain.error());
+    // --segmentation: the same turntable with the segments, in the same run, for the ratio.
+    std::optional<RenderTimings> segmented;
+    if (file->segmentation) {
+        render::Scene withSegments = setup->scene;
+        if (auto ok =
+                addSegmentsToScene(b.render.segments, b.render.input, *volume, *file, withSegments);
+            !ok)
+            return reportError(ok.error());
+        auto timed = timeTurntable(b, *volume, options, withSegments, params);
+        if (!timed)
+            return reportError(timed.error());
+        segmented = *timed;
     }
-    printRenderReport(b, *volume, options, *setup, params, {summarize(times), samples, totalMs});
+    printRenderReport(b, *volume, options, *setup, params, *plain, segmented);
     return 0;
 }
 

@@ -188,6 +188,7 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(applyQualityFlags(cmd, c, use, o));
     LUCENT_TRY(applyGeometryFlags(cmd, c, use, o));
     LUCENT_TRY(checkRenderFlags(o));
+    LUCENT_TRY(applyRenderSegmentFlags(cmd, c.segments, file));
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
     return file;
@@ -287,6 +288,7 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addAppearanceFlags(cmd, c);
     addCameraFlags(cmd, c);
     addQualityAndGeometryFlags(cmd, c);
+    addRenderSegmentFlags(cmd, c.segments);
     if (withOutput) {
         cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")
             ->required();

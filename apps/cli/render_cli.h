@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "render_segments.h"
 
 namespace lucent::cli {
 
@@ -28,6 +29,7 @@ struct RenderCli {
          noJitter = false, planesOnly = false;
     int turntable = 0;
     bool inputFromScene = false;  // INPUT not given: the --scene file's input and its settings
+    RenderSegmentsCli segments;   // --segmentation and its flags (render_segments.h)
 };
 
 // Adds INPUT, the reader options and every render flag (appearance, camera, quality) to cmd.

@@ -62,6 +62,11 @@ void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
     resetView();
 }
 
+void RenderView::setSegments(std::shared_ptr<const render::SegmentLayer> segments) {
+    segments_ = std::move(segments);
+    request(true);
+}
+
 void RenderView::setBaseOptions(const render::RenderOptions& options) {
     ++sceneRevision_;
     base_ = options;
@@ -173,6 +178,7 @@ void RenderView::request(bool full) {
         return;
     Request r;
     r.volume = volume_;
+    r.segments = segments_;
     r.options = currentOptions();
     r.full = full;
     r.sceneRevision = sceneRevision_;
@@ -236,6 +242,11 @@ void RenderView::workerLoop() {
             cached->params.width = r.options.width;
             cached->params.height = r.options.height;
         }
+        // Segments draw in the composite and isosurface modes (the others show the anatomy).
+        const auto mode = cached->scene.mode;
+        const bool segmentsDrawn =
+            mode == render::RenderMode::Composite || mode == render::RenderMode::Isosurface;
+        cached->scene.segments = segmentsDrawn ? r.segments : nullptr;
         render::RenderParams params = cached->params;
         if (!r.full) {
             // Rendered at 1/d of the size and scaled up smoothly below (the renderer's own

@@ -43,6 +43,9 @@ public:
     const render::RenderOptions& baseOptions() const { return base_; }
     const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setPreset(const std::string& preset);
+    // The segmentation drawn in 3D (null: none); the renderer keeps its field while the label
+    // volume and the shown labels stay the same.
+    void setSegments(std::shared_ptr<const render::SegmentLayer> segments);
 
     // The linked crosshair point, drawn as a marker over the 3D image (world mm).
     void setMarker(const Vec3d& pointMm);
@@ -120,6 +123,7 @@ private:
         std::shared_ptr<const Volume> volume;
         render::RenderOptions options;
         bool full = true;
+        std::shared_ptr<const render::SegmentLayer> segments;
         std::uint64_t sceneRevision = 0;  // same revision: only the camera and size changed
         std::int64_t requestedNs = 0;     // steady clock, for the latency figure
     };
@@ -135,6 +139,7 @@ private:
 
     render::RenderOptions base_;
     std::shared_ptr<const Volume> volume_;
+    std::shared_ptr<const render::SegmentLayer> segments_;
     double azimuthDeg_ = 0, elevationDeg_ = 0, zoom_ = 1;
     double panRightMm_ = 0, panUpMm_ = 0;
     QPoint lastMouse_;

@@ -2,6 +2,7 @@
 // request of the same kind cancelling), their defaults (those of `lucent slice`), the Layers
 // group and the three views. The drawing is slice_layers.cpp's.
 #include <lucent/io/open.h>
+#include <lucent/render/segment_layer.h>
 #include <lucent/segment/slicer_segmentation.h>
 
 #include <QFileDialog>
@@ -228,8 +229,28 @@ void ViewerWindow::clearLayers() {
     applyLayers();
 }
 
+// The segmentation in 3D: its visible labels in their colours, opaque, over the anatomy at
+// half opacity (as `lucent render --segmentation`); null without one or without overlap.
+static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(const SliceLayers& layers,
+                                                                const Volume* anatomy) {
+    if (!layers.labels || !anatomy ||
+        !segment::overlaps(anatomy->geometry(), layers.labels->geometry()))
+        return nullptr;
+    auto layer = std::make_shared<render::SegmentLayer>();
+    layer->labels = std::shared_ptr<const Volume>(layers.labels, &layers.labels->volume());
+    for (const int label : layers.labels->labels()) {
+        const auto style = layers.colors.styleOf(label);
+        if (style.visible) {
+            layer->shown.push_back(
+                {label, {style.color.x, style.color.y, style.color.z}, double(style.opacity)});
+        }
+    }
+    return layer;
+}
+
 void ViewerWindow::applyLayers() {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
+    render_->setSegments(segmentsIn3d(layers_, volume_.get()));
     layersPanel_->showLayers(layers_, fileName(segmentationRequest_.path),
                              fileName(overlayRequest_.path));
 }

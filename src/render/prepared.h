@@ -15,6 +15,7 @@ namespace lucent::render {
 
 struct AppearanceTables;
 class BrickedVoxels;
+struct SegmentFrame;
 
 // Everything a ray needs, prepared once per frame.
 struct Prepared {
@@ -51,6 +52,9 @@ struct Prepared {
     const MinMaxGrid* grid = nullptr;  // null: no skipping
     // MIP / MinIP: how far below (above) the neighbouring pixel's extreme a ray first looks.
     double guessMargin = 0;
+
+    // Segments drawn inside the rendering (composite, isosurface); null: none.
+    const SegmentFrame* segments = nullptr;
 };
 
 // One buffer pixel: premultiplied linear RGB + alpha (composite, isosurface) or the projected

@@ -18,6 +18,7 @@
 #include "render/prepared.h"
 #include "render/projection.h"
 #include "render/ray_march.h"
+#include "render/segment_field.h"
 
 namespace lucent::render::LUCENT_ISA {
 
@@ -82,8 +83,11 @@ public:
                 t1 = t0;
             t1 = std::min(t1, plane.t);
         }
-        if (t1 > t0)
+        if (m_.prep.segments) {
+            castWithSegments(ray, oI, dI, invD, t0, t1, offset, out, samples);
+        } else if (t1 > t0) {
             castVolume(ray, oI, dI, invD, t0, t1, offset, out, samples, extremeHint);
+        }
         if (plane.hit) {
             const double a = 1 - out.a;
             out.r += a * plane.linearGrey;
@@ -133,6 +137,49 @@ private:
         }
         return best;
     }
+
+    // Segments: the volume is cast in pieces between the segment surfaces, weighted by the
+    // anatomy opacity, and each surface is composited behind the piece in front of it; an
+    // opaque surface ends the ray (the segments' own early termination).
+    void castWithSegments(const Ray& ray,
+                          const Vec3d& oI,
+                          const Vec3d& dI,
+                          const double invD[3],
+                          double t0,
+                          double t1,
+                          double offset,
+                          PixelOut& out,
+                          std::int64_t& samples) const {
+        const SegmentFrame& seg = *m_.prep.segments;
+        const double k = seg.anatomyOpacity;
+        auto under = [&out](double r, double g, double b, double a) {
+            const double w = 1 - out.a;
+            out.r += w * r;
+            out.g += w * g;
+            out.b += w * b;
+            out.a += w * a;
+        };
+        double tCur = t0;
+        for (int layer = 0; layer < kMaxSegmentLayers; ++layer) {
+            const auto hit = seg.field->nextHit(ray, tCur, t1, offset);
+            const double tEnd = hit ? hit->t : t1;
+            if (k > 0 && tEnd > tCur) {
+                PixelOut piece;
+                castVolume(ray, oI, dI, invD, tCur, tEnd, offset, piece, samples, nullptr);
+                under(k * piece.r, k * piece.g, k * piece.b, k * piece.a);
+                out.hit = out.hit || piece.hit;
+            }
+            if (!hit)
+                break;
+            const auto c = seg.shade(*hit, ray.direction);
+            under(c[0], c[1], c[2], c[3]);
+            out.hit = true;
+            if (out.a >= m_.prep.termination)
+                break;
+            tCur = seg.field->exitAfter(ray, hit->t, t1);
+        }
+    }
+    static constexpr int kMaxSegmentLayers = 16;
 
     void castVolume(const Ray& ray,
                     const Vec3d& oI,

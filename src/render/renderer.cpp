@@ -16,6 +16,7 @@
 #include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
 #include "render/kernels.h"
+#include "render/segment_field.h"
 
 namespace lucent::render {
 
@@ -131,6 +132,11 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
     if (isoCount > std::size_t(kMaxIsoSurfaces)) {
         return bad(std::to_string(isoCount) + " iso values; the limit is " +
                    std::to_string(kMaxIsoSurfaces));
+    }
+    if (scene.segments) {
+        if (scene.mode != RenderMode::Composite && scene.mode != RenderMode::Isosurface)
+            return bad("segments render in the composite and isosurface modes only");
+        LUCENT_TRY(validateSegmentLayer(*scene.segments));
     }
     if (scene.appearance.relativeToRange) {
         return bad(
@@ -358,7 +364,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
                                     const ProgressFn& progress,
                                     const MinMaxGrid* grid,
                                     const BrickedVoxels* bricks,
-                                    std::shared_ptr<const AppearanceTables>* cache) {
+                                    std::shared_ptr<const AppearanceTables>* cache,
+                                    std::shared_ptr<const SegmentField>* segmentCache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -437,6 +444,24 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
         prep.guessMargin = 0.03 * tables->valueSpan;
     }
 
+    // The segments' field: the cached one while the label volume, shown labels and smoothing
+    // stay the same.
+    std::shared_ptr<const SegmentField> field;
+    SegmentFrame segmentFrame;
+    if (scene.segments) {
+        if (segmentCache && *segmentCache && (*segmentCache)->builtFor(*scene.segments)) {
+            field = *segmentCache;
+        } else {
+            LUCENT_ASSIGN_OR_RETURN(field, SegmentField::build(*scene.segments, params.threads));
+            if (segmentCache)
+                *segmentCache = field;
+        }
+        if (!field->empty()) {
+            segmentFrame = SegmentFrame::make(*scene.segments, *field);
+            prep.segments = &segmentFrame;
+        }
+    }
+
     RenderResult out;
     out.image.width = params.width;
     out.image.height = params.height;
@@ -488,7 +513,7 @@ Result<RenderResult> renderImage(const Scene& scene,
                                  const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
     const RenderParams params = withKernelOverride(paramsIn);
-    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr);
+    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,
@@ -517,7 +542,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
     }
     return renderWithGrid(scene, params, progress,
                           scene.quality.emptySpaceSkipping ? grid_.get() : nullptr, bricks_.get(),
-                          &tables_);
+                          &tables_, &segments_);
 }
 
 }  // namespace lucent::render

@@ -100,6 +100,8 @@ void writeLayers(const SceneFile& file, json& j) {
             seg["colors"] = absolutePath(s->colors);
         seg["opacity"] = s->opacity;
         seg["outline"] = s->outline;
+        seg["surfaceOpacity"] = s->surfaceOpacity;
+        seg["anatomyOpacity"] = s->anatomyOpacity;
         seg["hidden"] = s->hidden;
         j["segmentation"] = seg;
     }
@@ -170,12 +172,12 @@ void readInput(const json& j, Reader& r, SceneFile& file) {
         r.fail(ok.error().message);
 }
 
-bool readOpacity(const json& j, Reader& r, float& out) {
+bool readOpacity(const json& j, Reader& r, float& out, const std::string& key = "opacity") {
     double v = out;
-    if (!r.num(j, "opacity", v))
+    if (!r.num(j, key.c_str(), v))
         return true;
     if (!(v >= 0 && v <= 1)) {
-        r.fail("\"opacity\" must be 0 to 1");
+        r.fail("\"" + key + "\" must be 0 to 1");
         return false;
     }
     out = static_cast<float>(v);
@@ -194,6 +196,8 @@ void readSegmentation(const json& j, Reader& r, SceneFile& file) {
     r.string(s, "colors", layer.colors);
     layer.colors = resolveInputPath(layer.colors, r.source);
     readOpacity(s, r, layer.opacity);
+    readOpacity(s, r, layer.surfaceOpacity, "surfaceOpacity");
+    readOpacity(s, r, layer.anatomyOpacity, "anatomyOpacity");
     r.boolean(s, "outline", layer.outline);
     if (s.contains("hidden")) {
         const json& h = s["hidden"];

@@ -22,6 +22,7 @@ namespace lucent::render {
 
 class BrickedVoxels;
 struct AppearanceTables;
+class SegmentField;
 
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
@@ -60,6 +61,9 @@ private:
     // What the last frame derived from the appearance (lookup table, skipping masks): reused
     // while the appearance, mode and sample distance stay the same.
     std::shared_ptr<const AppearanceTables> tables_;
+    // The segment layer's blurred field (Scene::segments): rebuilt when the label volume, the
+    // shown labels or the smoothing change.
+    std::shared_ptr<const SegmentField> segments_;
 };
 
 }  // namespace lucent::render

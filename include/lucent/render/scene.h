@@ -57,6 +57,8 @@ struct OrthogonalPlanes {
     bool volume = true;  // also render the volume in front of the planes (composite, isosurface)
 };
 
+struct SegmentLayer;  // lucent/render/segment_layer.h
+
 struct Quality {
     double sampleDistanceMm = 0;  // 0: half the smallest voxel spacing
     Interpolation interpolation = Interpolation::Trilinear;
@@ -79,6 +81,9 @@ struct Scene {
     std::array<double, 3> background{0, 0, 0};  // sRGB 0..1
     bool transparentBackground = false;
     std::optional<OrthogonalPlanes> planes;
+    // A segmentation drawn as smooth shaded surfaces inside the rendering (composite and
+    // isosurface modes), shared between frames.
+    std::shared_ptr<const SegmentLayer> segments;
 };
 
 struct RenderParams {

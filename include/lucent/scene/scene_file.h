@@ -8,7 +8,8 @@
 // JSON (version "lucentScene": 1): "input" {"path", "options" {reader settings as strings}},
 // "preset", "size", "mode", "iso", "appearance", "camera", "quality", "crop", "clipPlanes",
 // "background", "transparent", "planes", and the layers over the slices: "segmentation"
-// {"path", "colors", "opacity", "outline", "hidden" [labels]} and "overlay" {"path", "colormap",
+// {"path", "colors", "opacity", "outline", "hidden" [labels], and in 3D "surfaceOpacity",
+// "anatomyOpacity"} and "overlay" {"path", "colormap",
 // "range" [low, high], "opacity"}, both optional (older scenes load without them). Unknown keys
 // are ignored (newer files load).
 #pragma once
@@ -33,6 +34,10 @@ struct SegmentationLayer {
     float opacity = 0.5f;
     bool outline = false;
     std::vector<int> hidden;  // labels not drawn, ascending
+    // In 3D (render::SegmentLayer): the surfaces' opacity (times each label's own) and the
+    // anatomy's weight under them.
+    float surfaceOpacity = 1.0f;
+    float anatomyOpacity = 0.5f;
     bool operator==(const SegmentationLayer&) const = default;
 };
 

@@ -1,0 +1,45 @@
+// `lucent render|bench render --segmentation FILE`: the label map drawn in 3D as smooth shaded
+// surfaces (render::SegmentLayer) over the anatomy at --anatomy-opacity. The flags are the
+// slices' (segmentation_cli.h: same names, same checks), with 3D defaults: opaque surfaces.
+#pragma once
+
+#include <lucent/render/scene.h>
+#include <lucent/scene/scene_file.h>
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "segmentation_cli.h"
+
+namespace lucent::cli {
+
+struct RenderSegmentsCli {
+    SegmentationOptions files;
+    double opacity = 1;           // --segment-opacity (surfaces, times each label's own)
+    std::string shown;            // --show-segments
+    double anatomyOpacity = 0.5;  // --anatomy-opacity
+    std::optional<std::vector<int>> shownLabels;  // parsed --show-segments
+};
+
+// Adds --segmentation, --segment-colors, --segment-opacity, --show-segments, --anatomy-opacity.
+void addRenderSegmentFlags(CLI::App& cmd, RenderSegmentsCli& s);
+
+// Checks the flags and records them in file.segmentation (over a --scene file's layer; flags
+// other than --segmentation need one of the two).
+Result<void> applyRenderSegmentFlags(const CLI::App* cmd,
+                                     RenderSegmentsCli& s,
+                                     scene::SceneFile& file);
+
+// Reads file.segmentation's label map and colours (warnings as for the slices) and sets
+// scene.segments; --show-segments becomes the layer's hidden labels. A label map that does not
+// overlap the anatomy is left out (warned), so the anatomy renders as without it.
+Result<void> addSegmentsToScene(RenderSegmentsCli& s,
+                                const InputOptions& input,
+                                const Volume& anatomy,
+                                scene::SceneFile& file,
+                                render::Scene& scene);
+
+}  // namespace lucent::cli
