@@ -1,8 +1,8 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
 // per frame over a turntable of views (36 at 512x512 by default), samples per second and peak
 // memory. Takes the same appearance, camera and quality flags as `lucent render`; with
-// --segmentation it times the turntable twice in one run, plain and with the segments, and
-// reports the ratio of the medians.
+// --segmentation it renders each view plain and with the segments, in turn, and reports both
+// medians and their ratio.
 #include <lucent/render/renderer.h>
 
 #include <cstdio>
@@ -92,31 +92,35 @@ void printRenderReport(const BenchRenderCli& b,
     }
 }
 
-// A warm-up frame (it builds what the renderer keeps across frames, as in the viewer), then
-// the timed turntable.
-Result<RenderTimings> timeTurntable(const BenchRenderCli& b,
-                                    const Volume& volume,
-                                    const render::RenderOptions& options,
-                                    const render::Scene& base,
-                                    render::RenderParams params) {
-    render::Renderer renderer;
-    LUCENT_TRY(renderer.render(base, params));
-    std::vector<double> times;
-    RenderTimings t;
+// The timed turntable: one warm-up frame per scene (it builds what the renderer keeps across
+// frames, as in the viewer), then each view rendered with every scene in turn, so that both
+// see the same load on a shared machine. One RenderTimings per scene.
+Result<std::vector<RenderTimings>> timeTurntable(const BenchRenderCli& b,
+                                                 const Volume& volume,
+                                                 const render::RenderOptions& options,
+                                                 const std::vector<render::Scene>& scenes,
+                                                 render::RenderParams params) {
+    std::vector<render::Renderer> renderers(scenes.size());
+    for (std::size_t s = 0; s < scenes.size(); ++s)
+        LUCENT_TRY(renderers[s].render(scenes[s], params));
+    std::vector<std::vector<double>> times(scenes.size());
+    std::vector<RenderTimings> t(scenes.size());
     ProgressBar bar("benchmarking");
     for (int f = 0; f < b.frames; ++f) {
-        render::Scene scene = base;
-        scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
         params.frameIndex = static_cast<std::uint32_t>(f);
-        Stopwatch watch;
-        LUCENT_ASSIGN_OR_RETURN(const auto result, renderer.render(scene, params));
-        const double ms = watch.elapsedMs();
-        times.push_back(ms);
-        t.totalMs += ms;
-        t.samples += result.stats.samples;
+        for (std::size_t s = 0; s < scenes.size(); ++s) {
+            render::Scene scene = scenes[s];
+            scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
+            Stopwatch watch;
+            LUCENT_ASSIGN_OR_RETURN(const auto result, renderers[s].render(scene, params));
+            const double ms = watch.elapsedMs();
+            times[s].push_back(ms);
+            t[s].totalMs += ms;
+            t[s].samples += result.stats.samples;
+        }
         bar.update(double(f + 1) / b.frames);
     }
-    t.stats = summarize(times);
+    for (std::size_t s = 0; s < scenes.size(); ++s) t[s].stats = summarize(times[s]);
     return t;
 }
 
@@ -138,23 +142,23 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     params.downscale = b.downscale;
     params.stepScale = b.stepScale;
     resetPeakRss();
-    auto plain = timeTurntable(b, *volume, options, setup->scene, params);
-    if (!plain)
-        return reportError(plain.error());
     // --segmentation: the same turntable with the segments, in the same run, for the ratio.
-    std::optional<RenderTimings> segmented;
+    std::vector<render::Scene> scenes{setup->scene};
     if (file->segmentation) {
-        render::Scene withSegments = setup->scene;
+        scenes.push_back(setup->scene);
         if (auto ok =
-                addSegmentsToScene(b.render.segments, b.render.input, *volume, *file, withSegments);
+                addSegmentsToScene(b.render.segments, b.render.input, *volume, *file, scenes[1]);
             !ok)
             return reportError(ok.error());
-        auto timed = timeTurntable(b, *volume, options, withSegments, params);
-        if (!timed)
-            return reportError(timed.error());
-        segmented = *timed;
     }
-    printRenderReport(b, *volume, options, *setup, params, *plain, segmented);
+    auto timed = timeTurntable(b, *volume, options, scenes, params);
+    if (!timed)
+        return reportError(timed.error());
+    const RenderTimings& plain = (*timed)[0];
+    std::optional<RenderTimings> segmented;
+    if (timed->size() > 1)
+        segmented = (*timed)[1];
+    printRenderReport(b, *volume, options, *setup, params, plain, segmented);
     return 0;
 }
 

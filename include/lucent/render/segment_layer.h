@@ -30,7 +30,9 @@ struct SegmentLayer {
     // The anatomy's rendering is weighted by this where segments are shown (1 = unchanged,
     // 0 = segments only, which skips the anatomy's rays altogether).
     double anatomyOpacity = 0.5;
-    double smoothingVoxels = 1.0;  // Gaussian sigma, 0.25..4 label-map voxels
+    // Gaussian sigma, 0.25..4 label-map voxels: 1.2 hides the voxels of a 1 mm atlas and keeps
+    // structures two voxels thick.
+    double smoothingVoxels = 1.2;
     // Blinn-Phong with a headlight; ambient + diffuse = 1 keeps a surface facing the viewer at
     // its table colour (plus the highlight).
     double ambient = 0.3, diffuse = 0.7, specular = 0.25, specularPower = 30;
