@@ -13,6 +13,7 @@
 #endif
 
 #include <lucent/render/renderer.h>
+#include <lucent/render/segment_layer.h>
 
 namespace lucent::viewer {
 
@@ -63,6 +64,12 @@ void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
 }
 
 void RenderView::setSegments(std::shared_ptr<const render::SegmentLayer> segments) {
+    // The slices' fill opacity or outline changing leaves the 3D look as it is: no new frame.
+    const auto same = [](const render::SegmentLayer& a, const render::SegmentLayer& b) {
+        return a.labels == b.labels && a.shown == b.shown && a.anatomyOpacity == b.anatomyOpacity;
+    };
+    if (segments == segments_ || (segments && segments_ && same(*segments, *segments_)))
+        return;
     segments_ = std::move(segments);
     request(true);
 }

@@ -248,9 +248,13 @@ static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(const SliceLayer
     return layer;
 }
 
+void ViewerWindow::showSegmentsIn3d() {
+    render_->setSegments(segmentsIn3d(layers_, volume_.get()));
+}
+
 void ViewerWindow::applyLayers() {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
-    render_->setSegments(segmentsIn3d(layers_, volume_.get()));
+    showSegmentsIn3d();
     layersPanel_->showLayers(layers_, fileName(segmentationRequest_.path),
                              fileName(overlayRequest_.path));
 }

@@ -232,6 +232,7 @@ void ViewerWindow::connectSideColumn() {
     layersPanel_->onChanged = [this] {
         layersPanel_->applyTo(layers_);
         for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);  // recomposed only
+        showSegmentsIn3d();
     };
     // Every change in the appearance panel goes into the 3D view's options (coarse while a
     // control is dragged).

@@ -222,6 +222,8 @@ private:
     void startPendingLayers();  // the requests made before the volume was shown
     void applyLayers();         // layers_ to the three views and the panel
     void openLayerDialog(bool segmentation);
+    // The segmentation's visible labels in the 3D view (viewer_layers.cpp).
+    void showSegmentsIn3d();
 
     RenderView* render_ = nullptr;
     QWidget* renderHost_ = nullptr;  // the 3D view with its toolbar: the grid cell
