@@ -31,10 +31,11 @@ $L slice "$M" -o "$O/mni-spm-fused.png" --plane axial --position 56 --overlay "$
   --overlay-range 3,8 --overlay-opacity 0.8 --labels
 $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
   --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
-# A few AAL regions in 3D (hippocampi, caudate, putamen, thalamus) over the template at 0.35.
+# A few AAL regions in 3D (hippocampi, caudate, putamen, thalami) inside the template at 0.4.
 $L render "$M" -o "$O/mni-aal-3d.png" --segmentation "$F/aal.nii.gz" \
   --segment-colors scripts/aal-deep-nuclei.json --show-segments 37,38,71,72,73,74,77,78 \
-  --anatomy-opacity 0.35 --view left --azimuth -50 --elevation 25 --zoom 1.5 --size 512x512 2>/dev/null
+  --anatomy-opacity 0.4 --background 1,1,1 --view left --azimuth -50 --elevation 25 --zoom 1.5 \
+  --size 512x512
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \
