@@ -109,18 +109,20 @@ Result<std::shared_ptr<const SegmentField>> SegmentField::build(const SegmentLay
 
     // The bounds of the shown labels' voxels, then a margin the blur needs to fall below 0.5.
     Vec3i lo{d.x, d.y, d.z}, hi{-1, -1, -1};
-    std::vector<std::uint16_t> full(static_cast<std::size_t>(labels.voxelCount()), 0);
+    // The shown label of voxel n, 0 for background and hidden labels.
+    const auto shownAt = [&shown](auto voxels, std::int64_t n) -> std::uint16_t {
+        const double v = double(voxels[std::size_t(n)]);
+        if (!(v >= 1 && v <= 65535))
+            return 0;
+        const auto l = static_cast<std::uint16_t>(v);
+        return shown[l] ? l : 0;
+    };
     visitVoxels(labels, [&](auto voxels) {
         for (std::int64_t k = 0, n = 0; k < d.z; ++k)
             for (std::int64_t j = 0; j < d.y; ++j)
                 for (std::int64_t i = 0; i < d.x; ++i, ++n) {
-                    const double v = double(voxels[std::size_t(n)]);
-                    if (!(v >= 1 && v <= 65535))
+                    if (!shownAt(voxels, n))
                         continue;
-                    const auto l = static_cast<std::uint16_t>(v);
-                    if (!shown[l])
-                        continue;
-                    full[std::size_t(n)] = l;
                     lo = {std::min(lo.x, i), std::min(lo.y, j), std::min(lo.z, k)};
                     hi = {std::max(hi.x, i), std::max(hi.y, j), std::max(hi.z, k)};
                 }
@@ -141,15 +143,17 @@ Result<std::shared_ptr<const SegmentField>> SegmentField::build(const SegmentLay
     const std::size_t count = std::size_t(n.x * n.y * n.z);
     field->data_.assign(count, 0.0f);
     field->label_.assign(count, 0);
-    for (std::int64_t k = 0; k < n.z; ++k)
-        for (std::int64_t j = 0; j < n.y; ++j)
-            for (std::int64_t i = 0; i < n.x; ++i) {
-                const std::uint16_t l =
-                    full[std::size_t(labels.linearIndex(i + lo.x, j + lo.y, k + lo.z))];
-                const std::size_t o = std::size_t(i + n.x * (j + n.y * k));
-                field->label_[o] = l;
-                field->data_[o] = l ? 1.0f : 0.0f;
-            }
+    visitVoxels(labels, [&](auto voxels) {
+        for (std::int64_t k = 0; k < n.z; ++k)
+            for (std::int64_t j = 0; j < n.y; ++j)
+                for (std::int64_t i = 0; i < n.x; ++i) {
+                    const std::uint16_t l =
+                        shownAt(voxels, labels.linearIndex(i + lo.x, j + lo.y, k + lo.z));
+                    const std::size_t o = std::size_t(i + n.x * (j + n.y * k));
+                    field->label_[o] = l;
+                    field->data_[o] = l ? 1.0f : 0.0f;
+                }
+    });
     std::vector<float> kernel(std::size_t(2 * radius + 1));
     float sum = 0;
     for (int i = -radius; i <= radius; ++i) {
