@@ -8,6 +8,7 @@
 #include <lucent/io/png_writer.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
+#include <lucent/render/segment_layer.h>
 #include <lucent/volume/phantom.h>
 #include <support/test_support.h>
 
@@ -78,7 +79,41 @@ struct GoldenCase {
     double azimuth;
     bool shade;
     bool cropInside = false;  // keep the inside of the head only (MinIP)
+    bool segments = false;    // label balls at the markers, anatomy at half opacity
 };
+
+// Balls of labels 1 and 2 (6 and 9 mm) at the phantom's left and anterior markers, in a grid
+// turned 30 degrees with spacing 1.3 x 1.7 x 1.1 mm.
+std::shared_ptr<const SegmentLayer> markerBalls() {
+    HeadPhantomOptions o;
+    o.dims = {80, 96, 80};
+    o.spacingMm = {2.4, 2.4, 2.4};
+    const PhantomMarkers m = headPhantomMarkers(o);
+    const Vec3d centre = (m.leftMm + m.anteriorMm) * 0.5;
+    VolumeGeometry g;
+    g.spacingMm = {1.3, 1.7, 1.1};
+    const double half = length(m.leftMm - m.anteriorMm) / 2 + 14;
+    for (int a = 0; a < 3; ++a) g.dims[a] = std::int64_t(2 * half / g.spacingMm[a]) + 1;
+    const double t = 30 * M_PI / 180;
+    g.direction =
+        Mat3::fromColumns({std::cos(t), std::sin(t), 0}, {-std::sin(t), std::cos(t), 0}, {0, 0, 1});
+    g.originMm = centre - g.direction * Vec3d{half, half, half};
+    auto labels = Volume::create(g, VoxelType::UInt8).value();
+    const Affine3 w = g.worldFromIndex();
+    for (std::int64_t k = 0; k < g.dims.z; ++k)
+        for (std::int64_t j = 0; j < g.dims.y; ++j)
+            for (std::int64_t i = 0; i < g.dims.x; ++i) {
+                const Vec3d p = w.apply({double(i), double(j), double(k)});
+                labels.setValue(i, j, k,
+                                length(p - m.leftMm) <= 6       ? 1
+                                : length(p - m.anteriorMm) <= 9 ? 2
+                                                                : 0);
+            }
+    auto layer = std::make_shared<SegmentLayer>();
+    layer->labels = std::make_shared<const Volume>(std::move(labels));
+    layer->shown = {{1, {0.1, 0.8, 0.2}, 1}, {2, {0.9, 0.3, 0.8}, 1}};
+    return layer;
+}
 
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
 
@@ -97,6 +132,8 @@ TEST_P(Golden, MatchesReference) {
         o.crop = CropBox{{20, 24, 30}, {59, 71, 60}};
     auto setup = buildScene(goldenHead(), o);
     ASSERT_TRUE(setup) << setup.error().describe();
+    if (c.segments)
+        setup->scene.segments = markerBalls();
     auto result = renderImage(setup->scene, setup->params);
     ASSERT_TRUE(result) << result.error().describe();
     const Image& img = result->image;
@@ -151,6 +188,12 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{
                           "isosurface", "ct-skin-bone", "isosurface", {-400, 350}, 30, true}),
     [](const auto& testInfo) { return std::string(testInfo.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(Segments,
+                         Golden,
+                         ::testing::Values(GoldenCase{
+                             "composite_segments", "ct-skin-bone", "", {}, 30, true, false, true}),
+                         [](const auto& testInfo) { return std::string(testInfo.param.name); });
 
 }  // namespace
 }  // namespace lucent::render
