@@ -130,6 +130,14 @@ TEST(RenderSegmentsCli, RefusesNonIntegerLabelsAndBadValues) {
     EXPECT_EQ(sameAsOutput.exitCode, 1) << sameAsOutput.err;
 }
 
+TEST(RenderSegmentsCli, HelpListsTheSegmentFlags) {
+    const auto r = runLucent("render --help");
+    ASSERT_EQ(r.exitCode, 0);
+    for (const char* flag : {"--segmentation", "--segment-colors", "--segment-opacity",
+                             "--show-segments", "--anatomy-opacity"})
+        EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+}
+
 TEST(RenderSegmentsCli, BenchReportsThePlainAndSegmentedMediansAndTheirRatio) {
     cli_test::BallCase c;
     const auto r = runLucent("bench render " + quote(c.anatomy) + " --size 48x48 --frames 2 " +
