@@ -43,6 +43,11 @@ for d in none median; do
     --crop 0,146,0,105,28,104 --elevation 35 --zoom 1.6 --size 384x384 \
     $([ $d = none ] || echo --denoise $d)
 done
+# A few AAL regions in 3D (hippocampi, caudate, putamen, thalami) inside the template at 0.4.
+$L render "$M" -o "$O/mni-aal-3d.png" --segmentation "$F/aal.nii.gz" \
+  --segment-colors scripts/aal-deep-nuclei.json --show-segments 37,38,71,72,73,74,77,78 \
+  --anatomy-opacity 0.4 --background 1,1,1 --view left --azimuth -50 --elevation 25 --zoom 1.5 \
+  --size 512x512
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \

@@ -1,11 +1,14 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
 // per frame over a turntable of views (36 at 512x512 by default), samples per second and peak
-// memory. Takes the same appearance, camera and quality flags as `lucent render`.
+// memory. Takes the same appearance, camera and quality flags as `lucent render`; with
+// --segmentation it renders each view plain and with the segments, in turn, and reports both
+// medians and their ratio.
 #include <lucent/render/renderer.h>
 
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "bench_common.h"
 #include "render_cli.h"
@@ -34,7 +37,8 @@ void printRenderReport(const BenchRenderCli& b,
                        const render::RenderOptions& options,
                        const render::SceneSetup& setup,
                        const render::RenderParams& params,
-                       const RenderTimings& timings) {
+                       const RenderTimings& timings,
+                       const std::optional<RenderTimings>& segmented) {
     const std::int64_t samples = timings.samples;
     const double totalMs = timings.totalMs;
     const TimingStats& s = timings.stats;
@@ -68,6 +72,10 @@ void printRenderReport(const BenchRenderCli& b,
         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
         {"peak_rss_mb", peakRssMb()},
         {"camera", camera}};
+    if (segmented) {
+        j["segmented_median_ms"] = segmented->stats.medianMs;
+        j["segmented_ratio"] = s.medianMs > 0 ? segmented->stats.medianMs / s.medianMs : 0.0;
+    }
     if (b.json) {
         std::printf("%s\n", j.dump(2).c_str());
     } else {
@@ -77,7 +85,43 @@ void printRenderReport(const BenchRenderCli& b,
             "peak RSS %.0f MiB\n",
             b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options.width,
             options.height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
+        if (segmented) {
+            std::printf("  with --segmentation: median %.1f ms, %.2fx the plain render\n",
+                        segmented->stats.medianMs, j["segmented_ratio"].get<double>());
+        }
     }
+}
+
+// The timed turntable: one warm-up frame per scene (it builds what the renderer keeps across
+// frames, as in the viewer), then each view rendered with every scene in turn, so that both
+// see the same load on a shared machine. One RenderTimings per scene.
+Result<std::vector<RenderTimings>> timeTurntable(const BenchRenderCli& b,
+                                                 const Volume& volume,
+                                                 const render::RenderOptions& options,
+                                                 const std::vector<render::Scene>& scenes,
+                                                 render::RenderParams params) {
+    std::vector<render::Renderer> renderers(scenes.size());
+    for (std::size_t s = 0; s < scenes.size(); ++s)
+        LUCENT_TRY(renderers[s].render(scenes[s], params));
+    std::vector<std::vector<double>> times(scenes.size());
+    std::vector<RenderTimings> t(scenes.size());
+    ProgressBar bar("benchmarking");
+    for (int f = 0; f < b.frames; ++f) {
+        params.frameIndex = static_cast<std::uint32_t>(f);
+        for (std::size_t s = 0; s < scenes.size(); ++s) {
+            render::Scene scene = scenes[s];
+            scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
+            Stopwatch watch;
+            LUCENT_ASSIGN_OR_RETURN(const auto result, renderers[s].render(scene, params));
+            const double ms = watch.elapsedMs();
+            times[s].push_back(ms);
+            t[s].totalMs += ms;
+            t[s].samples += result.stats.samples;
+        }
+        bar.update(double(f + 1) / b.frames);
+    }
+    for (std::size_t s = 0; s < scenes.size(); ++s) t[s].stats = summarize(times[s]);
+    return t;
 }
 
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
@@ -94,33 +138,27 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     if (!setup)
         return reportError(setup.error());
 
-    render::Renderer renderer;
     render::RenderParams params = setup->params;
     params.downscale = b.downscale;
     params.stepScale = b.stepScale;
-    // Warm-up frame: builds the brick grid, which is cached across frames (as in the viewer).
     resetPeakRss();
-    if (auto warm = renderer.render(setup->scene, params); !warm)
-        return reportError(warm.error());
-    std::vector<double> times;
-    std::int64_t samples = 0;
-    double totalMs = 0;
-    ProgressBar bar("benchmarking");
-    for (int f = 0; f < b.frames; ++f) {
-        render::Scene scene = setup->scene;
-        scene.camera = render::cameraFor(*volume, options, 360.0 * f / b.frames);
-        params.frameIndex = static_cast<std::uint32_t>(f);
-        Stopwatch watch;
-        auto result = renderer.render(scene, params);
-        const double ms = watch.elapsedMs();
-        if (!result)
-            return reportError(result.error());
-        times.push_back(ms);
-        totalMs += ms;
-        samples += result->stats.samples;
-        bar.update(double(f + 1) / b.frames);
+    // --segmentation: the same turntable with the segments, in the same run, for the ratio.
+    std::vector<render::Scene> scenes{setup->scene};
+    if (file->segmentation) {
+        scenes.push_back(setup->scene);
+        if (auto ok =
+                addSegmentsToScene(b.render.segments, b.render.input, *volume, *file, scenes[1]);
+            !ok)
+            return reportError(ok.error());
     }
-    printRenderReport(b, *volume, options, *setup, params, {summarize(times), samples, totalMs});
+    auto timed = timeTurntable(b, *volume, options, scenes, params);
+    if (!timed)
+        return reportError(timed.error());
+    const RenderTimings& plain = (*timed)[0];
+    std::optional<RenderTimings> segmented;
+    if (timed->size() > 1)
+        segmented = (*timed)[1];
+    printRenderReport(b, *volume, options, *setup, params, plain, segmented);
     return 0;
 }
 

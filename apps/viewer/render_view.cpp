@@ -13,6 +13,7 @@
 #endif
 
 #include <lucent/render/renderer.h>
+#include <lucent/render/segment_layer.h>
 
 namespace lucent::viewer {
 
@@ -60,6 +61,17 @@ void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
     image_ = QImage();
     lastError_.clear();
     resetView();
+}
+
+void RenderView::setSegments(std::shared_ptr<const render::SegmentLayer> segments) {
+    // The slices' fill opacity or outline changing leaves the 3D look as it is: no new frame.
+    const auto same = [](const render::SegmentLayer& a, const render::SegmentLayer& b) {
+        return a.labels == b.labels && a.shown == b.shown && a.anatomyOpacity == b.anatomyOpacity;
+    };
+    if (segments == segments_ || (segments && segments_ && same(*segments, *segments_)))
+        return;
+    segments_ = std::move(segments);
+    request(true);
 }
 
 void RenderView::setBaseOptions(const render::RenderOptions& options) {
@@ -188,6 +200,7 @@ void RenderView::request(bool full) {
         return;
     Request r;
     r.volume = volume_;
+    r.segments = segments_;
     r.options = currentOptions();
     r.full = full;
     r.sceneRevision = sceneRevision_;
@@ -251,6 +264,11 @@ void RenderView::workerLoop() {
             cached->params.width = r.options.width;
             cached->params.height = r.options.height;
         }
+        // Segments draw in the composite and isosurface modes (the others show the anatomy).
+        const auto mode = cached->scene.mode;
+        const bool segmentsDrawn =
+            mode == render::RenderMode::Composite || mode == render::RenderMode::Isosurface;
+        cached->scene.segments = segmentsDrawn ? r.segments : nullptr;
         render::RenderParams params = cached->params;
         if (!r.full) {
             // Rendered at 1/d of the size and scaled up smoothly below (the renderer's own
