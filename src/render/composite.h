@@ -4,6 +4,7 @@
 
 #include <lucent/transfer/lookup_table.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -24,7 +25,8 @@ public:
           c_(c),
           opaque_(Real(1) - Real(m.prep.termination)),
           weightScale_(Real(1) / Real(m.prep.fullShadingGradient)),
-          needGradient_(m.prep.shading || m.prep.gradientOpacity) {}
+          needGradient_(m.prep.shading || m.prep.gradientOpacity),
+          invCue_(m.prep.depthCueMm > 0 ? Real(1) / Real(m.prep.depthCueMm) : Real(0)) {}
 
     void run(PixelOut& out, std::int64_t& samples) {
         const std::int64_t count = m_.sampleCount(c_);
@@ -48,8 +50,13 @@ public:
 private:
     // Front to back: a sample weighs its opacity times the light still passing, kept as
     // transmittance (one FMA per sample on the ray's dependency chain). False once opaque.
-    [[gnu::always_inline]] bool blend(Real a, Real cr, Real cg, Real cb) {
-        const Real w = transmittance_ * a;
+    // Depth cueing dims sample i's colour by 1 / (1 + d / depthCueMm), not its opacity.
+    [[gnu::always_inline]] bool blend(std::int64_t i, Real a, Real cr, Real cg, Real cb) {
+        Real w = transmittance_ * a;
+        if (invCue_ > Real(0)) {
+            const Real d = std::max(Real(0), c_.cueStart + m_.sLattice(c_, i));
+            w /= Real(1) + d * invCue_;
+        }
         r_ += w * cr;
         g_ += w * cg;
         b_ += w * cb;
@@ -79,7 +86,7 @@ private:
             if (prep.shading)
                 col = m_.shadeWith(col, gw, c_.light, weightScale_);
         }
-        return blend(a, col.x, col.y, col.z);
+        return blend(i, a, col.x, col.y, col.z);
     }
 
     // Samples i0 .. i1-1; false once opaque.
@@ -129,7 +136,7 @@ private:
                 while (mask) {
                     const int k = __builtin_ctz(unsigned(mask));
                     mask &= mask - 1;
-                    if (!blend(rgba[3][k], rgba[0][k], rgba[1][k], rgba[2][k]))
+                    if (!blend(i + k, rgba[3][k], rgba[0][k], rgba[1][k], rgba[2][k]))
                         return false;
                 }
                 continue;
@@ -150,6 +157,7 @@ private:
     const Real opaque_;  // early ray termination at this transmittance
     const Real weightScale_;
     const bool needGradient_;
+    const Real invCue_;  // 1 / depthCueMm, 0 = no depth cueing
     Real r_ = 0, g_ = 0, b_ = 0, transmittance_ = 1;
     std::int64_t n_ = 0;
 };

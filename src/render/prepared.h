@@ -39,6 +39,10 @@ struct Prepared {
     bool gradientOpacity = false;
     double opacityExponent = 1;  // step / referenceStep
     transfer::ValueInterval window{0, 1};
+    // Depth cueing (Appearance::depthCueMm; composite, perspective only): 0 = off. Distances
+    // count from depthCueNearMm along the ray, the eye's distance to the (cropped) box.
+    double depthCueMm = 0;
+    double depthCueNearMm = 0;
     std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value, at most kMaxIsoSurfaces
     std::vector<std::array<double, 3>> isoLinear;
 

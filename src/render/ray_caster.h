@@ -158,6 +158,7 @@ private:
         c.light = V3(Real(-ray.direction.x), Real(-ray.direction.y), Real(-ray.direction.z));
         c.invDt = m_.invDt;
         c.eps = 1e-3 + 0.01 * double(c.dt);
+        c.cueStart = Real(t0 - m_.prep.depthCueNearMm);
         switch (m_.prep.mode) {
             case RenderMode::Composite:
                 CompositeRay<Real, T, Cls>(m_, c).run(out, samples);

@@ -32,10 +32,11 @@ struct RaySegment {
     using V3 = Vec3<Real>;
     V3 o, d;  // entry point and direction per mm, index space
     Real len = 0, dt = 0, offset = 0;
-    WalkRay walk;      // the same in double, for the brick walks
-    double invDt = 1;  // 1 / dt
-    double eps = 0;    // the margin of RayMarch::samplesOf
-    V3 light;          // unit, towards the light (headlight), world space
+    WalkRay walk;       // the same in double, for the brick walks
+    double invDt = 1;   // 1 / dt
+    double eps = 0;     // the margin of RayMarch::samplesOf
+    V3 light;           // unit, towards the light (headlight), world space
+    Real cueStart = 0;  // depth cueing: the entry's distance from Prepared::depthCueNearMm
 };
 
 template <class Real, class T, class Cls>

@@ -279,6 +279,10 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
             if (p.number(v, "\"referenceStepMm\"", a.referenceStepMm) && !(a.referenceStepMm > 0)) {
                 p.fail("\"referenceStepMm\" must be positive");
             }
+        } else if (key == "depthCueMm") {
+            if (p.number(v, "\"depthCueMm\"", a.depthCueMm) && !(a.depthCueMm >= 0)) {
+                p.fail("\"depthCueMm\" must not be negative");
+            }
         } else if (key == "window") {
             double w[2];
             if (p.numberArray(v, 2, "\"window\"", w)) {
@@ -383,6 +387,8 @@ std::string appearanceToJson(const Appearance& a) {
                     {"specularPower", a.shading.specularPower}};
     if (a.window)
         j["window"] = {a.window->lower, a.window->upper};
+    if (a.depthCueMm > 0)
+        j["depthCueMm"] = a.depthCueMm;
     if (!a.isosurfaces.empty()) {
         json isos = json::array();
         for (const auto& iso : a.isosurfaces) {
