@@ -135,8 +135,8 @@ TEST(Srgb, RoundTrip) {
 
 TEST(Presets, TheRequiredPresetsExistParseAndDescribeThemselves) {
     const std::vector<std::string> required = {
-        "ct-bone",    "ct-skin-bone", "ct-soft-tissue", "ct-lung",  "ct-angio", "ct-mip",
-        "mr-default", "mr-angio",     "mr-t1-brain",    "us-fetal", "generic"};
+        "ct-bone",      "ct-skin-bone", "ct-soft-tissue", "ct-lung",     "ct-angio", "ct-mip",
+        "ct-endoscopy", "mr-default",   "mr-angio",       "mr-t1-brain", "us-fetal", "generic"};
     const auto names = presetNames();
     for (const auto& n : required) {
         EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
