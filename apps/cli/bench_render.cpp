@@ -1,6 +1,7 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
-// per frame over a turntable of views (36 at 512x512 by default), samples per second and peak
-// memory. Takes the same appearance, camera and quality flags as `lucent render`.
+// per frame over a turntable of views (36 at 512x512 by default), or over the frames of an
+// endoscopy fly-through (`--endoscopy --fly PATH.json`), samples per second and peak memory.
+// Takes the same appearance, camera and quality flags as `lucent render`.
 #include <lucent/render/renderer.h>
 
 #include <cstdio>
@@ -56,6 +57,8 @@ void printRenderReport(const BenchRenderCli& b,
         {"width", options.width},
         {"height", options.height},
         {"frames", b.frames},
+        {"endoscopy", b.render.endoscopy.enabled},
+        {"fly", b.render.endoscopy.fly},
         {"downscale", b.downscale},
         {"step_scale", b.stepScale},
         {"sample_distance_mm", render::effectiveSampleDistanceMm(setup.scene, params)},
@@ -81,10 +84,12 @@ void printRenderReport(const BenchRenderCli& b,
 }
 
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
+    b.render.endoscopy.frames = b.frames;  // --endoscopy --fly: the frames along the path
     auto file = toSceneFile(cmd, b.render);
     if (!file)
         return reportError(file.error());
     render::RenderOptions& options = file->render;
+    const std::vector<render::Camera>& flyCameras = b.render.endoscopy.cameras;
     options.fitForTurntable = true;  // the same framing for every view of the turntable
     auto loaded = loadSceneInput(b.render, *file);
     if (!loaded)
@@ -108,7 +113,9 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     ProgressBar bar("benchmarking");
     for (int f = 0; f < b.frames; ++f) {
         render::Scene scene = setup->scene;
-        scene.camera = render::cameraFor(*volume, options, 360.0 * f / b.frames);
+        scene.camera = b.render.endoscopy.enabled
+                           ? flyCameras[std::size_t(f) % flyCameras.size()]
+                           : render::cameraFor(*volume, options, 360.0 * f / b.frames);
         params.frameIndex = static_cast<std::uint32_t>(f);
         Stopwatch watch;
         auto result = renderer.render(scene, params);
@@ -131,7 +138,9 @@ void registerBenchRender(CLI::App& bench) {
     auto* cmd = bench.add_subcommand("render",
                                      "Time a turntable of renders (same flags as `lucent render`)");
     addRenderFlags(*cmd, b->render, false);
-    cmd->add_option("--frames", b->frames, "Views around the vertical axis")
+    cmd->add_option(
+           "--frames", b->frames,
+           "Views around the vertical axis (with --endoscopy --fly: frames along the path)")
         ->default_val(36)
         ->check(CLI::Range(1, 3600));
     cmd->add_option("--downscale", b->downscale,

@@ -8,6 +8,7 @@
 #include <lucent/render/renderer.h>
 #include <lucent/scene/scene_file.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,13 +33,14 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
     // Given at all, --turntable means a folder of frames: 0 used to write one PNG at its path.
     if (cmd->count("--turntable") > 0 && (c.turntable < 1 || c.turntable > 3600))
         return makeError(ErrorCode::InvalidArgument, "--turntable must be 1..3600 frames");
-    if (!c.gif.empty() && c.turntable == 0) {
+    const bool frames = c.turntable > 0 || !c.endoscopy.fly.empty();
+    if (!c.gif.empty() && !frames) {
         return makeError(ErrorCode::InvalidArgument,
-                         "--gif needs --turntable N (the frames to animate)");
+                         "--gif needs --turntable N or --fly PATH.json (the frames to animate)");
     }
-    LUCENT_TRY(checkOutputs({c.input.input}, {{c.output, c.turntable > 0}, {c.saveScene}, {c.gif}},
-                            {c.tf, c.scene}));
-    if (c.turntable == 0)
+    LUCENT_TRY(checkOutputs({c.input.input}, {{c.output, frames}, {c.saveScene}, {c.gif}},
+                            {c.tf, c.scene, c.endoscopy.fly}));
+    if (!frames)
         LUCENT_TRY(io::checkOutputExtension(c.output, {".png"}, "PNG"));
     if (!c.gif.empty())
         LUCENT_TRY(io::checkOutputExtension(c.gif, {".gif"}, "GIF"));
@@ -51,23 +53,26 @@ Result<void> renderFrames(const RenderCli& c,
                           const render::RenderOptions& options,
                           const render::SceneSetup& setup) {
     render::Renderer renderer;
-    const int frames = c.turntable > 0 ? c.turntable : 1;
+    const bool fly = !c.endoscopy.fly.empty();
+    const bool folderOutput = c.turntable > 0 || fly;
+    const int frames = fly ? int(c.endoscopy.cameras.size()) : std::max(c.turntable, 1);
     // The frames go into a temporary folder renamed onto -o at the end: an interrupted or
     // failed turntable leaves nothing, and only an earlier turntable is ever replaced.
     std::optional<io::AtomicFolder> folder;
-    if (c.turntable > 0) {
+    if (folderOutput) {
         LUCENT_ASSIGN_OR_RETURN(auto created, io::AtomicFolder::create(c.output, isFrameName));
         folder.emplace(std::move(created));
     }
     std::optional<io::GifAnimation> gif;
     if (!c.gif.empty())
         gif.emplace(setup.params.width, setup.params.height, 10);
-    ProgressBar bar("rendering");
+    ProgressBar bar(fly ? "fly-through" : "rendering");
     for (int f = 0; f < frames; ++f) {
         render::Scene scene = setup.scene;
         render::RenderParams params = setup.params;
-        if (c.turntable > 0) {
-            scene.camera = render::cameraFor(volume, options, 360.0 * f / frames);
+        if (folderOutput) {
+            scene.camera = fly ? c.endoscopy.cameras[std::size_t(f)]
+                               : render::cameraFor(volume, options, 360.0 * f / frames);
             params.frameIndex = static_cast<std::uint32_t>(f);
         }
         auto progress = [&](double fraction) {
@@ -101,6 +106,7 @@ Result<void> run(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(checkRenderOutputs(cmd, c));
     LUCENT_ASSIGN_OR_RETURN(const auto volume, loadSceneInput(c, file));
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume, file.render));
+    warnAboutEyes(c.endoscopy, *volume, setup.scene.appearance);
     if (!c.saveScene.empty())
         LUCENT_TRY(scene::saveSceneFile(c.saveScene, file, setup));
     return renderFrames(c, *volume, file.render, setup);

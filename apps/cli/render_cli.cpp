@@ -187,6 +187,7 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(applyCameraFlags(c, use, o));
     LUCENT_TRY(applyQualityFlags(cmd, c, use, o));
     LUCENT_TRY(applyGeometryFlags(cmd, c, use, o));
+    LUCENT_TRY(applyEndoscopyFlags(cmd, c.endoscopy, c.endoscopy.frames, o));
     LUCENT_TRY(checkRenderFlags(o));
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
@@ -287,8 +288,9 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addAppearanceFlags(cmd, c);
     addCameraFlags(cmd, c);
     addQualityAndGeometryFlags(cmd, c);
+    addEndoscopyFlags(cmd, c.endoscopy, withOutput);
     if (withOutput) {
-        cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")
+        cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable or --fly)")
             ->required();
         cmd.add_option("--save-scene", c.saveScene,
                        "Save everything needed to reproduce the image as JSON");
@@ -296,10 +298,10 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
             "--turntable", c.turntable,
             "Render N (1..3600) frames around the vertical axis into the folder -o (new, empty or "
             "an earlier turntable, which is replaced)");
-        cmd.add_option("--gif", c.gif,
-                       "With --turntable: also write the frames as a looping animated GIF (10 "
-                       "frames a second, "
-                       "256 colours per frame, flattened over black)");
+        cmd.add_option(
+            "--gif", c.gif,
+            "With --turntable or --fly: also write the frames as a looping animated GIF (10 "
+            "frames a second, 256 colours per frame, flattened over black)");
     }
 }
 

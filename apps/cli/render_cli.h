@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "endoscopy_cli.h"
 
 namespace lucent::cli {
 
@@ -27,6 +28,7 @@ struct RenderCli {
     bool parallel = false, noShade = false, transparent = false, reference = false,
          noJitter = false, planesOnly = false;
     int turntable = 0;
+    EndoscopyCli endoscopy;       // --endoscopy, --eye, --look-at, --up, --fly, --frames
     bool inputFromScene = false;  // INPUT not given: the --scene file's input and its settings
 };
 
