@@ -15,8 +15,11 @@ namespace lucent::cli {
 
 namespace {
 
+// Whether the flag was given; false for a flag the command does not have (bench render has
+// no --turntable).
 bool given(const CLI::App* cmd, const char* name) {
-    return cmd->count(name) > 0;
+    const CLI::Option* option = cmd->get_option_no_throw(name);
+    return option && option->count() > 0;
 }
 
 Error usage(std::string message) {

@@ -50,12 +50,12 @@ public:
 private:
     // Front to back: a sample weighs its opacity times the light still passing, kept as
     // transmittance (one FMA per sample on the ray's dependency chain). False once opaque.
-    // Depth cueing dims sample i's colour by 1 / (1 + d / depthCueMm), not its opacity.
+    // Depth cueing dims sample i's colour by 1 / (1 + (d / depthCueMm)^2), not its opacity.
     [[gnu::always_inline]] bool blend(std::int64_t i, Real a, Real cr, Real cg, Real cb) {
         Real w = transmittance_ * a;
         if (invCue_ > Real(0)) {
-            const Real d = std::max(Real(0), c_.cueStart + m_.sLattice(c_, i));
-            w /= Real(1) + d * invCue_;
+            const Real d = std::max(Real(0), c_.cueStart + m_.sLattice(c_, i)) * invCue_;
+            w /= Real(1) + d * d;
         }
         r_ += w * cr;
         g_ += w * cg;

@@ -40,7 +40,7 @@ struct Prepared {
     double opacityExponent = 1;  // step / referenceStep
     transfer::ValueInterval window{0, 1};
     // Depth cueing (Appearance::depthCueMm; composite, perspective only): 0 = off. Distances
-    // count from depthCueNearMm along the ray, the eye's distance to the (cropped) box.
+    // count from depthCueNearMm along the ray, the eye's distance to the volume's box.
     double depthCueMm = 0;
     double depthCueNearMm = 0;
     std::vector<transfer::IsoSurfaceStyle> isos;  // sorted by value, at most kMaxIsoSurfaces

@@ -397,12 +397,13 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     prep.window = app.projectionWindow();
     if (app.depthCueMm > 0 && !prep.parallel && prep.mode == RenderMode::Composite) {
         prep.depthCueMm = app.depthCueMm;
-        // The eye's index position clamped to the box: a point of the box's front (the eye
-        // itself when inside), so an outside view starts undimmed where the volume begins.
+        // The eye's index position clamped to the volume's box (not the crop's, so cropping
+        // leaves what remains as bright as it was): a point of the box's front, the eye itself
+        // when inside, so an outside view starts undimmed where the volume begins.
         const Vec3d eyeI = prep.indexFromWorld.apply(scene.camera.position);
         Vec3d nearI;
         for (int a = 0; a < 3; ++a)
-            nearI[a] = std::clamp(eyeI[a], prep.boxLower[a], prep.boxUpper[a]);
+            nearI[a] = std::clamp(eyeI[a], -0.5, double(prep.dims[a]) - 0.5);
         prep.depthCueNearMm = length(volume.worldFromIndex().apply(nearI) - scene.camera.position);
     }
     prep.isos = scene.isosurfaces.empty() ? app.isosurfaces : scene.isosurfaces;

@@ -86,12 +86,12 @@ const std::vector<PresetSource>& presetSources() {
   "description": "CT virtual endoscopy: the wall of an air-filled lumen (airway, sinus, colon) as an opaque lit surface, darker with distance",
   "units": "value",
   "referenceStepMm": 1.0,
-  "scalarOpacity": [[-1000, 0], [-600, 0], [-400, 1.0], [3000, 1.0]],
-  "color": [[-600, 0.78, 0.42, 0.34], [-400, 0.92, 0.62, 0.52], [0, 0.96, 0.74, 0.64], [3000, 1.0, 0.92, 0.84]],
-  "shading": {"enabled": true, "ambient": 0.12, "diffuse": 0.8, "specular": 0.35, "specularPower": 24},
+  "scalarOpacity": [[-1000, 0], [-500, 0], [-300, 1.0], [3000, 1.0]],
+  "color": [[-500, 0.72, 0.36, 0.28], [-300, 0.90, 0.58, 0.48], [0, 0.96, 0.74, 0.64], [3000, 1.0, 0.92, 0.84]],
+  "shading": {"enabled": true, "ambient": 0.08, "diffuse": 0.8, "specular": 0.35, "specularPower": 24},
   "window": [-1000, 200],
-  "depthCueMm": 40,
-  "isosurfaces": [{"value": -500, "color": [0.92, 0.62, 0.52], "opacity": 1.0}]
+  "depthCueMm": 20,
+  "isosurfaces": [{"value": -400, "color": [0.90, 0.58, 0.48], "opacity": 1.0}]
 }
 )json"},
         {"mr-default", R"json({

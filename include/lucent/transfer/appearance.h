@@ -56,9 +56,10 @@ struct Appearance {
     // projectionWindow() derives it from the scalar opacity.
     std::optional<ValueInterval> window;
     std::vector<IsoSurfaceStyle> isosurfaces;
-    // Depth cueing (composite mode, perspective): a sample's colour is scaled by 1 / (1 + d /
-    // depthCueMm), d its distance from the eye beyond the volume box, so far walls are darker
-    // as in clinical virtual endoscopy (the headlight's fall-off). 0 = off.
+    // Depth cueing (composite mode, perspective): a sample's colour is scaled by
+    // 1 / (1 + (d / depthCueMm)^2), d its distance from the eye beyond the volume's box, so far
+    // walls are darker as in clinical virtual endoscopy (a softened inverse-square fall-off of
+    // the light at the eye). 0 = off.
     double depthCueMm = 0;
 
     // Slides every value-axis position (functions, window, iso values) by dx (`--shift HU`).
