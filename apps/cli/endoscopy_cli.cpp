@@ -81,13 +81,18 @@ Result<std::vector<render::Camera>> flyCameras(const EndoscopyCli& e,
     endoscopy::FlyOptions options;
     options.frames = frames;
     options.lookAheadMm = e.lookAheadMm;
-    options.up = up;
+    // The frame count and look-ahead are checked: without --up only the path can be wrong
+    // (invalid input, naming the file), then only --up (a usage error).
     auto placed = endoscopy::flyThrough(points, options);
     if (!placed) {
         Error error = std::move(placed).error();
-        error.message = "--fly: " + error.message;
-        error.path = e.fly;
-        return error;
+        return makeError(ErrorCode::InvalidFormat, error.message, e.fly);
+    }
+    if (up) {
+        options.up = up;
+        placed = endoscopy::flyThrough(points, options);
+        if (!placed)
+            return usage("--up must not be parallel to the path's start");
     }
     std::vector<render::Camera> cameras;
     cameras.reserve(placed->size());
@@ -175,9 +180,11 @@ void warnAboutEyes(const EndoscopyCli& e,
             inside = inside && pI[a] >= -0.5 && pI[a] <= double(dims[a]) - 0.5;
         char where[160];
         if (fly) {
-            std::snprintf(where, sizeof where,
-                          "the fly-through eye of frame %zu of %zu (%.1f, %.1f, %.1f)", f,
-                          e.cameras.size(), eye.x, eye.y, eye.z);
+            std::snprintf(
+                where, sizeof where,
+                "the fly-through eye of frame %zu of %zu (frame_%03zu.png, at %.1f, %.1f, "
+                "%.1f)",
+                f, e.cameras.size(), f, eye.x, eye.y, eye.z);
         } else {
             std::snprintf(where, sizeof where, "--eye %.1f,%.1f,%.1f", eye.x, eye.y, eye.z);
         }
