@@ -31,6 +31,14 @@ $L slice "$M" -o "$O/mni-spm-fused.png" --plane axial --position 56 --overlay "$
   --overlay-range 3,8 --overlay-opacity 0.8 --labels
 $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
   --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
+# Virtual endoscopy in the sphenoid sinus of the head CT: one view, and a fly-through along the
+# centre line `lucent centerline` finds (back of the sinus to its front).
+H="$D/ct_head_gantry_tilt_ge_dicom"
+$L centerline "$H" --from -5,-17,3 --to -10,-36,2 -o out/sphenoid.json 2>/dev/null
+$L render "$H" --endoscopy --eye -6,-18,2 --look-at -8,-40,0 -o "$O/endoscopy.png" --size 384x384 \
+  2>/dev/null
+$L render "$H" --endoscopy --fly out/sphenoid.json --frames 40 --size 256x256 -o out/endoscopy-fly \
+  --gif "$O/endoscopy-fly.gif" 2>/dev/null
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
 $L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
 $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \

@@ -26,6 +26,7 @@ struct BenchRenderCli {
 // What one `bench render` run measured.
 struct RenderTimings {
     TimingStats stats;
+    TimingStats cpu;  // process CPU time per frame (all threads): steadier on a loaded machine
     std::int64_t samples = 0;
     double totalMs = 0;
 };
@@ -67,6 +68,7 @@ void printRenderReport(const BenchRenderCli& b,
         {"min_ms", s.minMs},
         {"max_ms", s.maxMs},
         {"mean_ms", s.meanMs},
+        {"cpu_median_ms", timings.cpu.medianMs},
         {"samples_per_frame", b.frames ? samples / b.frames : 0},
         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
         {"peak_rss_mb", peakRssMb()},
@@ -107,7 +109,7 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     resetPeakRss();
     if (auto warm = renderer.render(setup->scene, params); !warm)
         return reportError(warm.error());
-    std::vector<double> times;
+    std::vector<double> times, cpuTimes;
     std::int64_t samples = 0;
     double totalMs = 0;
     ProgressBar bar("benchmarking");
@@ -118,8 +120,10 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
                            : render::cameraFor(*volume, options, 360.0 * f / b.frames);
         params.frameIndex = static_cast<std::uint32_t>(f);
         Stopwatch watch;
+        const double cpuStart = processCpuMs();
         auto result = renderer.render(scene, params);
         const double ms = watch.elapsedMs();
+        cpuTimes.push_back(processCpuMs() - cpuStart);
         if (!result)
             return reportError(result.error());
         times.push_back(ms);
@@ -127,7 +131,8 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
         samples += result->stats.samples;
         bar.update(double(f + 1) / b.frames);
     }
-    printRenderReport(b, *volume, options, *setup, params, {summarize(times), samples, totalMs});
+    printRenderReport(b, *volume, options, *setup, params,
+                      {summarize(times), summarize(cpuTimes), samples, totalMs});
     return 0;
 }
 
