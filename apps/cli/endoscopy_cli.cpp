@@ -152,8 +152,9 @@ Result<void> applyEndoscopyFlags(const CLI::App* cmd,
     } else {
         LUCENT_ASSIGN_OR_RETURN(const Vec3d eye, parseTriple(e.eye, "--eye"));
         LUCENT_ASSIGN_OR_RETURN(const Vec3d lookAt, parseTriple(e.lookAt, "--look-at"));
-        if (!(length(lookAt - eye) > 1e-9))
-            return usage("--eye and --look-at must be different points");
+        const double distanceMm = length(lookAt - eye);
+        if (!(distanceMm > 1e-9) || !std::isfinite(distanceMm))
+            return usage("--eye and --look-at must be different points a finite distance apart");
         auto camera = render::cameraLookingAt(eye, lookAt, up, o.viewAngleDeg);
         if (!camera)
             return usage("--up must not be parallel to the view from --eye to --look-at");

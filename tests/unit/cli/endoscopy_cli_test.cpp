@@ -176,6 +176,7 @@ TEST_F(EndoscopyCliTest, BadInputsAreRefusedWithOneLineNamingTheFlagOrFile) {
         {in + "--endoscopy --eye 0,0,5" + png, "--endoscopy needs --eye", 1},
         {in + "--eye 0,0,5 --look-at 0,0,9" + png, "need --endoscopy", 1},
         {in + "--endoscopy --eye 0,0,5 --look-at 0,0,5" + png, "different points", 1},
+        {in + "--endoscopy --eye 1e308,0,5 --look-at -1e308,0,5" + png, "finite distance", 1},
         {in + "--endoscopy --eye nan,0,5 --look-at 0,0,9" + png, "--eye", 1},
         {in + "--endoscopy --eye 0,0 --look-at 0,0,9" + png, "--eye", 1},
         {in + "--endoscopy --eye 0,0,5 --look-at 0,0,9 --up 0,0,0" + png, "--up", 1},
