@@ -237,7 +237,8 @@ void addCameraFlags(CLI::App& cmd, RenderCli& c) {
                    "Degrees about the view direction (+: image turns counter-clockwise)");
     cmd.add_option("--zoom", c.zoom, "Magnification (> 1 enlarges)");
     cmd.add_option("--dolly", c.dolly, "Move the camera closer by this factor");
-    cmd.add_option("--view-angle", c.viewAngle, "Perspective vertical view angle in degrees")
+    cmd.add_option("--view-angle", c.viewAngle,
+                   "Perspective vertical view angle in degrees (90 with --endoscopy)")
         ->default_val(30);
     cmd.add_flag("--parallel", c.parallel, "Parallel (orthographic) projection");
 }
