@@ -101,6 +101,24 @@ TEST(EndoscopyView, DepthCueingDarkensTheFarEndMoreThanTheNearWall) {
     EXPECT_GT(borderRatio, centreRatio + 0.1);
 }
 
+TEST(EndoscopyView, OneThreadEqualsManyAndTheScalarKernelsAgree) {
+    // The depth-cued view from inside, as every render feature: the same bytes for any thread
+    // count, and the scalar kernels (the SIMD ones' oracle) within float rounding.
+    auto setup = buildScene(tube(), endoscopyOptions({0, 0, 10}, {0, 0, 40})).value();
+    RenderParams params = setup.params;
+    params.threads = 1;
+    const auto one = renderImage(setup.scene, params).value();
+    params.threads = 4;
+    const auto many = renderImage(setup.scene, params).value();
+    EXPECT_EQ(one.image.rgba, many.image.rgba);
+    params.simd = false;
+    const auto scalar = renderImage(setup.scene, params).value();
+    int maxDiff = 0;
+    for (std::size_t i = 0; i < one.image.rgba.size(); ++i)
+        maxDiff = std::max(maxDiff, std::abs(int(one.image.rgba[i]) - int(scalar.image.rgba[i])));
+    EXPECT_LE(maxDiff, 2);
+}
+
 TEST(EndoscopyView, ACropBehindTheEyeChangesNothing) {
     // Every ray of a 90 degree view along +z moves forward: what lies behind the eye is never
     // sampled, so cropping it away (the eye stays inside the box) gives the same bytes.
