@@ -45,6 +45,12 @@ Result<void> checkCombination(const CLI::App* cmd, const EndoscopyCli& e, int fr
         return usage("--endoscopy does not combine with --turntable (use --fly for frames)");
     if (given(cmd, "--parallel"))
         return usage("--endoscopy is a perspective view: --parallel does not apply");
+    for (const char* flag : {"--view", "--azimuth", "--elevation", "--roll", "--zoom", "--dolly"}) {
+        if (given(cmd, flag)) {
+            return usage(std::string("--endoscopy places the camera at --eye (or along --fly): ") +
+                         flag + " does not apply");
+        }
+    }
     if (!e.fly.empty()) {
         if (eyeFlags)
             return usage("--fly places the eye along the path: drop --eye and --look-at");
