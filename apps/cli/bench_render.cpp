@@ -1,8 +1,9 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
-// per frame over a turntable of views (36 at 512x512 by default), samples per second and peak
-// memory. Takes the same appearance, camera and quality flags as `lucent render`; with
-// --segmentation it renders each view plain and with the segments, in turn, and reports both
-// medians and their ratio.
+// per frame over a turntable of views (36 at 512x512 by default), or over the frames of an
+// endoscopy fly-through (`--endoscopy --fly PATH.json`), samples per second and peak memory.
+// Takes the same appearance, camera and quality flags as `lucent render`; with --segmentation
+// it renders each view plain and with the segments, in turn, and reports both medians and
+// their ratio.
 #include <lucent/render/renderer.h>
 
 #include <cstdio>
@@ -28,6 +29,7 @@ struct BenchRenderCli {
 // What one `bench render` run measured.
 struct RenderTimings {
     TimingStats stats;
+    TimingStats cpu;  // process CPU time per frame (all threads): steadier on a loaded machine
     std::int64_t samples = 0;
     double totalMs = 0;
 };
@@ -60,6 +62,8 @@ void printRenderReport(const BenchRenderCli& b,
         {"width", options.width},
         {"height", options.height},
         {"frames", b.frames},
+        {"endoscopy", b.render.endoscopy.enabled},
+        {"fly", b.render.endoscopy.fly},
         {"downscale", b.downscale},
         {"step_scale", b.stepScale},
         {"sample_distance_mm", render::effectiveSampleDistanceMm(setup.scene, params)},
@@ -68,6 +72,7 @@ void printRenderReport(const BenchRenderCli& b,
         {"min_ms", s.minMs},
         {"max_ms", s.maxMs},
         {"mean_ms", s.meanMs},
+        {"cpu_median_ms", timings.cpu.medianMs},
         {"samples_per_frame", b.frames ? samples / b.frames : 0},
         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
         {"peak_rss_mb", peakRssMb()},
@@ -92,9 +97,10 @@ void printRenderReport(const BenchRenderCli& b,
     }
 }
 
-// The timed turntable: one warm-up frame per scene (it builds what the renderer keeps across
-// frames, as in the viewer), then each view rendered with every scene in turn, so that both
-// see the same load on a shared machine. One RenderTimings per scene.
+// The timed views (a turntable, or the fly-through's cameras): one warm-up frame per scene (it
+// builds what the renderer keeps across frames, as in the viewer), then each view rendered
+// with every scene in turn, so that both see the same load on a shared machine. One
+// RenderTimings per scene.
 Result<std::vector<RenderTimings>> timeTurntable(const BenchRenderCli& b,
                                                  const Volume& volume,
                                                  const render::RenderOptions& options,
@@ -103,28 +109,37 @@ Result<std::vector<RenderTimings>> timeTurntable(const BenchRenderCli& b,
     std::vector<render::Renderer> renderers(scenes.size());
     for (std::size_t s = 0; s < scenes.size(); ++s)
         LUCENT_TRY(renderers[s].render(scenes[s], params));
-    std::vector<std::vector<double>> times(scenes.size());
+    std::vector<std::vector<double>> times(scenes.size()), cpuTimes(scenes.size());
     std::vector<RenderTimings> t(scenes.size());
+    const std::vector<render::Camera>& flyCameras = b.render.endoscopy.cameras;
     ProgressBar bar("benchmarking");
     for (int f = 0; f < b.frames; ++f) {
         params.frameIndex = static_cast<std::uint32_t>(f);
         for (std::size_t s = 0; s < scenes.size(); ++s) {
             render::Scene scene = scenes[s];
-            scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
+            scene.camera = b.render.endoscopy.enabled
+                               ? flyCameras[std::size_t(f) % flyCameras.size()]
+                               : render::cameraFor(volume, options, 360.0 * f / b.frames);
             Stopwatch watch;
+            const double cpuStart = processCpuMs();
             LUCENT_ASSIGN_OR_RETURN(const auto result, renderers[s].render(scene, params));
             const double ms = watch.elapsedMs();
+            cpuTimes[s].push_back(processCpuMs() - cpuStart);
             times[s].push_back(ms);
             t[s].totalMs += ms;
             t[s].samples += result.stats.samples;
         }
         bar.update(double(f + 1) / b.frames);
     }
-    for (std::size_t s = 0; s < scenes.size(); ++s) t[s].stats = summarize(times[s]);
+    for (std::size_t s = 0; s < scenes.size(); ++s) {
+        t[s].stats = summarize(times[s]);
+        t[s].cpu = summarize(cpuTimes[s]);
+    }
     return t;
 }
 
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
+    b.render.endoscopy.frames = b.frames;  // --endoscopy --fly: the frames along the path
     auto file = toSceneFile(cmd, b.render);
     if (!file)
         return reportError(file.error());
@@ -169,7 +184,9 @@ void registerBenchRender(CLI::App& bench) {
     auto* cmd = bench.add_subcommand("render",
                                      "Time a turntable of renders (same flags as `lucent render`)");
     addRenderFlags(*cmd, b->render, false);
-    cmd->add_option("--frames", b->frames, "Views around the vertical axis")
+    cmd->add_option(
+           "--frames", b->frames,
+           "Views around the vertical axis (with --endoscopy --fly: frames along the path)")
         ->default_val(36)
         ->check(CLI::Range(1, 3600));
     cmd->add_option("--downscale", b->downscale,

@@ -189,6 +189,7 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(applyCameraFlags(c, use, o));
     LUCENT_TRY(applyQualityFlags(cmd, c, use, o));
     LUCENT_TRY(applyGeometryFlags(cmd, c, use, o));
+    LUCENT_TRY(applyEndoscopyFlags(cmd, c.endoscopy, c.endoscopy.frames, o));
     LUCENT_TRY(checkRenderFlags(o));
     LUCENT_TRY(applyRenderSegmentFlags(cmd, c.segments, file));
     o.threads = c.input.threads;
@@ -249,7 +250,8 @@ void addCameraFlags(CLI::App& cmd, RenderCli& c) {
                    "Degrees about the view direction (+: image turns counter-clockwise)");
     cmd.add_option("--zoom", c.zoom, "Magnification (> 1 enlarges)");
     cmd.add_option("--dolly", c.dolly, "Move the camera closer by this factor");
-    cmd.add_option("--view-angle", c.viewAngle, "Perspective vertical view angle in degrees")
+    cmd.add_option("--view-angle", c.viewAngle,
+                   "Perspective vertical view angle in degrees (90 with --endoscopy)")
         ->default_val(30);
     cmd.add_flag("--parallel", c.parallel, "Parallel (orthographic) projection");
 }
@@ -310,8 +312,9 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addCameraFlags(cmd, c);
     addQualityAndGeometryFlags(cmd, c);
     addRenderSegmentFlags(cmd, c.segments);
+    addEndoscopyFlags(cmd, c.endoscopy, withOutput);
     if (withOutput) {
-        cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")
+        cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable or --fly)")
             ->required();
         cmd.add_option("--save-scene", c.saveScene,
                        "Save everything needed to reproduce the image as JSON");
@@ -319,10 +322,10 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
             "--turntable", c.turntable,
             "Render N (1..3600) frames around the vertical axis into the folder -o (new, empty or "
             "an earlier turntable, which is replaced)");
-        cmd.add_option("--gif", c.gif,
-                       "With --turntable: also write the frames as a looping animated GIF (10 "
-                       "frames a second, "
-                       "256 colours per frame, flattened over black)");
+        cmd.add_option(
+            "--gif", c.gif,
+            "With --turntable or --fly: also write the frames as a looping animated GIF (10 "
+            "frames a second, 256 colours per frame, flattened over black)");
     }
 }
 
