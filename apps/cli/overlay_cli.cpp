@@ -1,5 +1,6 @@
 #include "overlay_cli.h"
 
+#include <lucent/overlay/default_style.h>
 #include <lucent/segment/label_map.h>
 
 #include <algorithm>
@@ -28,40 +29,21 @@ Result<std::pair<double, double>> parsePair(const std::string& text, const std::
     return std::pair{a, b};
 }
 
-Result<overlay::OverlayStyle> resolveStyle(const OverlayOptions& o, const Volume& volume) {
-    overlay::OverlayStyle style;
-    const ValueRange r = volume.range();
-    const bool signedValues = r.min < 0 && r.max > 0;
-    if (o.colormap.empty()) {
-        style.colormap = signedValues ? overlay::Colormap::TwoSided : overlay::Colormap::Hot;
-    } else {
-        const auto map = overlay::colormapFromString(o.colormap);
-        if (!map) {
-            std::string names;
-            for (const auto m : overlay::allColormaps()) names += std::string(" ") + toString(m);
-            return makeError(ErrorCode::InvalidArgument, "--overlay-colormap must be one of" +
-                                                             names + ", got '" + o.colormap + "'");
-        }
+// The layer's style over the overlay's defaults (overlay::defaultStyleFor).
+Result<overlay::OverlayStyle> resolveStyle(const scene::OverlayLayer& layer, const Volume& volume) {
+    overlay::OverlayStyle style = overlay::defaultStyleFor(volume);
+    if (!layer.colormap.empty()) {
+        const auto map = overlay::colormapFromString(layer.colormap);
+        if (!map)
+            return makeError(ErrorCode::InvalidArgument,
+                             "unknown overlay colour map '" + layer.colormap + "'");
         style.colormap = *map;
     }
-    if (!o.range.empty() && !o.window.empty()) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "give --overlay-range or --overlay-window, not both");
+    if (layer.range) {
+        style.low = layer.range->first;
+        style.high = layer.range->second;
     }
-    if (!o.range.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(const auto lohi, parsePair(o.range, "--overlay-range"));
-        style.low = lohi.first;
-        style.high = lohi.second;
-    } else if (!o.window.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(const auto wl, parsePair(o.window, "--overlay-window"));
-        style.low = wl.second - wl.first / 2;
-        style.high = wl.second + wl.first / 2;
-    } else {
-        const double top = std::max(std::fabs(r.min), std::fabs(r.max));
-        style.low = 0.25 * top;
-        style.high = top > 0 ? top : 1;
-    }
-    style.opacity = o.opacity;
+    style.opacity = layer.opacity;
     if (auto ok = overlay::validate(style); !ok) {
         return makeError(ErrorCode::InvalidArgument, "--overlay: " + ok.error().message);
     }
@@ -76,7 +58,8 @@ void addOverlayOptions(CLI::App& command, OverlayOptions& o) {
                        "series), in any grid: resampled linearly in world space");
     command.add_option("--overlay-range", o.range,
                        "LO,HI: values below LO are transparent, LO..HI span the colour map "
-                       "(two-sided: magnitudes); default 25 % to 100 % of the largest magnitude");
+                       "(two-sided: magnitudes); default 40 % to 100 % of the 99.5th percentile of "
+                       "the non-zero magnitudes");
     command.add_option("--overlay-window", o.window, "W,L: the same range as width and level");
     std::string names;
     for (const auto m : overlay::allColormaps())
@@ -88,17 +71,63 @@ void addOverlayOptions(CLI::App& command, OverlayOptions& o) {
         ->check(CLI::Range(0.0, 1.0));
 }
 
-Result<Overlay> loadOverlay(const OverlayOptions& options,
-                            const InputOptions& input,
-                            const Volume& anatomy) {
+Result<scene::OverlayLayer> toOverlayLayer(const OverlayOptions& o) {
+    scene::OverlayLayer layer;
+    layer.path = o.file;
+    if (!o.colormap.empty()) {
+        if (!overlay::colormapFromString(o.colormap)) {
+            std::string names;
+            for (const auto m : overlay::allColormaps()) names += std::string(" ") + toString(m);
+            return makeError(ErrorCode::InvalidArgument, "--overlay-colormap must be one of" +
+                                                             names + ", got '" + o.colormap + "'");
+        }
+        layer.colormap = o.colormap;
+    }
+    if (!o.range.empty() && !o.window.empty()) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "give --overlay-range or --overlay-window, not both");
+    }
+    if (!o.range.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(layer.range, parsePair(o.range, "--overlay-range"));
+    } else if (!o.window.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(const auto wl, parsePair(o.window, "--overlay-window"));
+        layer.range = std::pair{wl.second - wl.first / 2, wl.second + wl.first / 2};
+    }
+    layer.opacity = o.opacity;
+    // What can be checked without the overlay's values: the range and opacity.
+    overlay::OverlayStyle style;
+    if (layer.range) {
+        style.low = layer.range->first;
+        style.high = layer.range->second;
+    }
+    if (!layer.colormap.empty())
+        style.colormap = *overlay::colormapFromString(layer.colormap);
+    style.opacity = layer.opacity;
+    if (auto ok = overlay::validate(style); !ok) {
+        return makeError(ErrorCode::InvalidArgument, "--overlay: " + ok.error().message);
+    }
+    return layer;
+}
+
+Result<Overlay> loadOverlayLayer(const scene::OverlayLayer& layer,
+                                 const InputOptions& input,
+                                 const Volume& anatomy) {
     Overlay o;
-    LUCENT_ASSIGN_OR_RETURN(o.volume, loadCompanion(options.file, input));
-    LUCENT_ASSIGN_OR_RETURN(o.style, resolveStyle(options, o.volume));
-    if (!segment::overlaps(anatomy.geometry(), o.volume.geometry())) {
-        warn(options.file + ": does not overlap " + input.input +
+    LUCENT_ASSIGN_OR_RETURN(o.volume, loadCompanion(layer.path, input));
+    LUCENT_ASSIGN_OR_RETURN(o.style, resolveStyle(layer, o.volume));
+    o.overlaps = segment::overlaps(anatomy.geometry(), o.volume.geometry());
+    if (!o.overlaps) {
+        warn(layer.path + ": does not overlap " + input.input +
              " in patient space (check both files' origin and direction)");
     }
     return o;
+}
+
+Result<Overlay> loadOverlay(const OverlayOptions& options,
+                            const InputOptions& input,
+                            const Volume& anatomy) {
+    LUCENT_ASSIGN_OR_RETURN(const scene::OverlayLayer layer, toOverlayLayer(options));
+    return loadOverlayLayer(layer, input, anatomy);
 }
 
 }  // namespace lucent::cli

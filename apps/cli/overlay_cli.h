@@ -3,6 +3,7 @@
 #pragma once
 
 #include <lucent/overlay/colormap.h>
+#include <lucent/scene/scene_file.h>
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -25,11 +26,20 @@ void addOverlayOptions(CLI::App& command, OverlayOptions& options);
 struct Overlay {
     Volume volume;
     overlay::OverlayStyle style;
+    bool overlaps = true;  // meets the anatomy in patient space
 };
 
-// Reads the overlay (with INPUT's limits) and resolves its style. Without --overlay-range or
-// --overlay-window the range is 25 % to 100 % of the overlay's largest magnitude. Warns when
-// it does not overlap `anatomy`.
+// The flags as a scene's overlay layer: parsed and checked (colour map name, range or window,
+// opacity) before anything is loaded.
+Result<scene::OverlayLayer> toOverlayLayer(const OverlayOptions& options);
+
+// Reads a layer's overlay (with INPUT's limits) and resolves its style over
+// overlay::defaultStyleFor. Warns when it does not overlap `anatomy`.
+Result<Overlay> loadOverlayLayer(const scene::OverlayLayer& layer,
+                                 const InputOptions& input,
+                                 const Volume& anatomy);
+
+// toOverlayLayer, then loadOverlayLayer.
 Result<Overlay> loadOverlay(const OverlayOptions& options,
                             const InputOptions& input,
                             const Volume& anatomy);

@@ -2,6 +2,7 @@
 // request of the same kind cancelling), their defaults (those of `lucent slice`), the Layers
 // group and the three views. The drawing is slice_layers.cpp's.
 #include <lucent/io/open.h>
+#include <lucent/overlay/default_style.h>
 #include <lucent/segment/slicer_segmentation.h>
 
 #include <QFileDialog>
@@ -29,18 +30,6 @@ io::ReadOptions layerReadOptions(std::uint64_t gen, const std::atomic<std::uint6
     io::ReadOptions options;
     options.progress = [gen, &current](double) { return gen == current.load(); };
     return options;
-}
-
-// The CLI's defaults (apps/cli/overlay_cli.cpp): hot, or two-sided when the overlay holds both
-// signs; 25 % to 100 % of the largest magnitude.
-overlay::OverlayStyle defaultOverlayStyle(const Volume& volume) {
-    overlay::OverlayStyle style;
-    const ValueRange r = volume.range();
-    style.colormap = r.min < 0 && r.max > 0 ? overlay::Colormap::TwoSided : overlay::Colormap::Hot;
-    const double top = std::max(std::fabs(r.min), std::fabs(r.max));
-    style.low = 0.25 * top;
-    style.high = top > 0 ? top : 1;
-    return style;
 }
 
 QString fileName(const std::filesystem::path& path) {
@@ -73,7 +62,7 @@ Result<ViewerWindow::LoadedOverlay> ViewerWindow::readOverlay(
     const OverlayRequest& request, std::uint64_t gen, const std::atomic<std::uint64_t>& current) {
     LUCENT_ASSIGN_OR_RETURN(Volume volume, io::open(request.path, layerReadOptions(gen, current)));
     LoadedOverlay o;
-    o.style = defaultOverlayStyle(volume);
+    o.style = overlay::defaultStyleFor(volume);  // the CLI's defaults
     if (request.range) {
         o.style.low = request.range->first;
         o.style.high = request.range->second;

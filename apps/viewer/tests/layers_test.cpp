@@ -220,10 +220,11 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
         QVERIFY(grey(axial->shownImage().pixel(axial->imagePixelOf(leftMarker()))));
 
-        // The CLI's defaults: hot, 25 % .. 100 % of the largest magnitude.
+        // The CLI's defaults (overlay::defaultStyleFor): hot, 40 % .. 100 % of the (robust)
+        // largest magnitude.
         QVERIFY(w.openOverlay({overlayPath, {}, {}, {}}));
         QCOMPARE(w.layers().overlayStyle.colormap, overlay::Colormap::Hot);
-        QCOMPARE(w.layers().overlayStyle.low, 2.5);
+        QCOMPARE(w.layers().overlayStyle.low, 4.0);
         QCOMPARE(w.layers().overlayStyle.high, 10.0);
         QCOMPARE(panel->colormapBox()->currentText(), QString("hot"));
     }
