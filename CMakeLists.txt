@@ -65,7 +65,7 @@ if(LUCENT_WITH_GDCM)
   target_compile_definitions(lucent_io PRIVATE LUCENT_WITH_GDCM=1)
 endif()
 lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json)
-lucent_add_module(render DEPS lucent::transfer lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json)
+lucent_add_module(render DEPS lucent::transfer lucent::volume lucent::overlay PRIVATE_DEPS nlohmann_json::nlohmann_json)
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 # Scene files: a study's input (io) and rendering (render) together, for the CLI and viewer.

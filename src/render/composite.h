@@ -1,5 +1,7 @@
 // Private to the render module: the composite kernel, front-to-back emission-absorption with
-// early ray termination, over the samples of the bricks that hold visible values.
+// early ray termination, over the samples of the bricks that hold visible values; with a
+// fused overlay (overlay_sample.h), the overlay's sample is combined with the anatomy's at
+// each point of the part of the ray that reaches its visible bricks.
 #pragma once
 
 #include <lucent/transfer/lookup_table.h>
@@ -9,6 +11,7 @@
 #include <cstdint>
 
 #include "render/isa.h"
+#include "render/overlay_sample.h"
 #include "render/ray_march.h"
 
 namespace lucent::render::LUCENT_ISA {
@@ -24,7 +27,15 @@ public:
           c_(c),
           opaque_(Real(1) - Real(m.prep.termination)),
           weightScale_(Real(1) / Real(m.prep.fullShadingGradient)),
-          needGradient_(m.prep.shading || m.prep.gradientOpacity) {}
+          needGradient_(m.prep.shading || m.prep.gradientOpacity) {
+        double sIn = 0, sOut = 0;
+        if (m.prep.overlay &&
+            overlaySpan(*m.prep.overlay, c.walk.o, c.walk.d, double(c.len), sIn, sOut)) {
+            overlay_ = m.prep.overlay;
+            sIn_ = Real(sIn);
+            sOut_ = Real(sOut);
+        }
+    }
 
     void run(PixelOut& out, std::int64_t& samples) {
         const std::int64_t count = m_.sampleCount(c_);
@@ -32,8 +43,13 @@ public:
         if (!m_.prep.grid) {
             range(0, count);
         } else {
-            const std::uint8_t* empty = m_.prep.tables->brickEmpty.data();
-            const std::uint8_t* macroEmpty = m_.prep.tables->macroEmpty.data();
+            // With an overlay, its masks keep the bricks it shows through.
+            const auto* ov = m_.prep.overlay;
+            const bool own = ov && !ov->brickEmpty.empty();
+            const std::uint8_t* empty =
+                own ? ov->brickEmpty.data() : m_.prep.tables->brickEmpty.data();
+            const std::uint8_t* macroEmpty =
+                own ? ov->macroEmpty.data() : m_.prep.tables->macroEmpty.data();
             m_.traverseBricks(
                 c_, count, [&](std::int64_t cell) { return macroEmpty[cell] != 0; },
                 [&](std::int64_t brick) { return empty[brick] != 0; }, range);
@@ -57,27 +73,51 @@ private:
         return transmittance_ > opaque_;
     }
 
-    // One sample: classify, gradient opacity and shading, blend. False once opaque. (Not
-    // forced inline: in the SIMD loop it is the rare path, for lanes the shader declines.)
-    bool evaluate(std::int64_t i) {
+    // The anatomy's sample at p: false where it is invisible (a, col untouched).
+    bool anatomyAt(const V3& p, Real& a, V3& col) const {
         const auto& prep = m_.prep;
-        const V3 p = m_.at(c_, m_.sLattice(c_, i));
         const Real v = m_.value(p);
         std::array<Real, 4> rgba;
         if (!m_.cls.visible(v, rgba))
-            return true;
-        Real a = Real(rgba[3]);
-        V3 col{Real(rgba[0]), Real(rgba[1]), Real(rgba[2])};
+            return false;
+        Real alpha = Real(rgba[3]);
+        V3 c{Real(rgba[0]), Real(rgba[1]), Real(rgba[2])};
         if (needGradient_) {
             const V3 gw = m_.gradientWorld(p);
             if (prep.gradientOpacity) {
                 const Real f = Real(prep.appearance->gradientOpacity.evaluate(double(length(gw))));
-                a = Real(transfer::correctOpacity(double(a * f), prep.opacityExponent, 1.0));
-                if (!(a > Real(0)))
-                    return true;
+                alpha =
+                    Real(transfer::correctOpacity(double(alpha * f), prep.opacityExponent, 1.0));
+                if (!(alpha > Real(0)))
+                    return false;
             }
             if (prep.shading)
-                col = m_.shadeWith(col, gw, c_.light, weightScale_);
+                c = m_.shadeWith(c, gw, c_.light, weightScale_);
+        }
+        a = alpha;
+        col = c;
+        return true;
+    }
+
+    // The overlay at sample i (s its lattice position), where the ray reaches it.
+    [[gnu::always_inline]] bool overlayHit(std::int64_t i, OverlayHit<Real>& hit) const {
+        const Real s = m_.sLattice(c_, i);
+        return overlay_ && s >= sIn_ && s <= sOut_ && overlayAt(*overlay_, m_.at(c_, s), hit);
+    }
+
+    // One sample: classify, gradient opacity and shading, the overlay, blend. False once
+    // opaque. (Not forced inline: in the SIMD loop it is the rare path, for lanes the shader
+    // declines.)
+    bool evaluate(std::int64_t i) {
+        const V3 p = m_.at(c_, m_.sLattice(c_, i));
+        Real a = 0;
+        V3 col{0, 0, 0};
+        const bool anatomy = anatomyAt(p, a, col);
+        OverlayHit<Real> hit;
+        if (overlayHit(i, hit)) {
+            fuseOverlay(hit, a, col);
+        } else if (!anatomy) {
+            return true;
         }
         return blend(a, col.x, col.y, col.z);
     }
@@ -120,6 +160,22 @@ private:
             if (left < 8)
                 mask &= (1 << left) - 1;
             n_ += std::min<std::int64_t>(left, 8);
+            if (overlay_) {
+                // Lanes where the overlay is visible take the fused path (one by one).
+                int overlayMask = 0;
+                OverlayHit<Real> hits[8];
+                for (int k = 0; k < std::min<int>(int(left), 8); ++k) {
+                    if (overlayHit(i + k, hits[k]))
+                        overlayMask |= 1 << k;
+                }
+                if (overlayMask) {
+                    if (shader && more)
+                        shader->prefetch(next);
+                    if (!fusedLanes(i, lanes, mask, overlayMask, hits, light))
+                        return false;
+                    continue;
+                }
+            }
             if (!mask)
                 continue;
             if (shader && more)
@@ -143,6 +199,39 @@ private:
         }
         return true;
     }
+
+    // A chunk where the overlay shows in some lanes: the anatomy's lanes as the SIMD shader
+    // (or, where it declines, the scalar path) classifies them, fused with the overlay's.
+    bool fusedLanes(std::int64_t i,
+                    const SimdLanes& lanes,
+                    int mask,
+                    int overlayMask,
+                    const OverlayHit<Real>* hits,
+                    const float* light) requires March::kFilter {
+        SimdRgba rgba;
+        const bool shaded =
+            mask && m_.shader && m_.shader->shade(lanes, mask, light, weightScale_, rgba);
+        int all = mask | overlayMask;
+        while (all) {
+            const int k = __builtin_ctz(unsigned(all));
+            all &= all - 1;
+            Real a = 0;
+            V3 col{0, 0, 0};
+            if ((mask >> k) & 1) {
+                if (shaded) {
+                    a = rgba[3][k];
+                    col = {rgba[0][k], rgba[1][k], rgba[2][k]};
+                } else {
+                    anatomyAt(m_.at(c_, m_.sLattice(c_, i + k)), a, col);
+                }
+            }
+            if ((overlayMask >> k) & 1)
+                fuseOverlay(hits[k], a, col);
+            if (!blend(a, col.x, col.y, col.z))
+                return false;
+        }
+        return true;
+    }
 #endif
 
     const March& m_;
@@ -150,6 +239,9 @@ private:
     const Real opaque_;  // early ray termination at this transmittance
     const Real weightScale_;
     const bool needGradient_;
+    // The overlay, when this ray reaches its visible bricks, over s in [sIn_, sOut_].
+    const OverlayPrepared* overlay_ = nullptr;
+    Real sIn_ = 0, sOut_ = 0;
     Real r_ = 0, g_ = 0, b_ = 0, transmittance_ = 1;
     std::int64_t n_ = 0;
 };

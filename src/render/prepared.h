@@ -15,6 +15,7 @@ namespace lucent::render {
 
 struct AppearanceTables;
 class BrickedVoxels;
+struct OverlayPrepared;
 
 // Everything a ray needs, prepared once per frame.
 struct Prepared {
@@ -48,7 +49,8 @@ struct Prepared {
     // The voxels in bricks for the SIMD kernels (null: they read the volume's own layout).
     const BrickedVoxels* bricks = nullptr;
 
-    const MinMaxGrid* grid = nullptr;  // null: no skipping
+    const MinMaxGrid* grid = nullptr;          // null: no skipping
+    const OverlayPrepared* overlay = nullptr;  // the fused overlay (composite), if any
     // MIP / MinIP: how far below (above) the neighbouring pixel's extreme a ray first looks.
     double guessMargin = 0;
 };

@@ -16,6 +16,7 @@
 #include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
 #include "render/kernels.h"
+#include "render/overlay_layer.h"
 
 namespace lucent::render {
 
@@ -131,6 +132,16 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
     if (isoCount > std::size_t(kMaxIsoSurfaces)) {
         return bad(std::to_string(isoCount) + " iso values; the limit is " +
                    std::to_string(kMaxIsoSurfaces));
+    }
+    if (scene.overlay) {
+        if (!scene.overlay->volume)
+            return bad("the overlay has no volume");
+        if (scene.mode != RenderMode::Composite) {
+            return bad(std::string("an overlay is fused in composite mode only, not ") +
+                       toString(scene.mode));
+        }
+        if (auto ok = overlay::validate(scene.overlay->style); !ok)
+            return bad(ok.error().message);
     }
     if (scene.appearance.relativeToRange) {
         return bad(
@@ -436,6 +447,10 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
         // the guess fail (and the full search follow) too often (docs/PERFORMANCE.md).
         prep.guessMargin = 0.03 * tables->valueSpan;
     }
+
+    // The fused overlay (null when it is nowhere visible: the plain frame).
+    const auto overlayPrep = prepareOverlay(scene, prep, prep.grid, params.threads);
+    prep.overlay = overlayPrep.get();
 
     RenderResult out;
     out.image.width = params.width;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <lucent/core/math.h>
+#include <lucent/overlay/colormap.h>
 #include <lucent/render/camera.h>
 #include <lucent/transfer/appearance.h>
 #include <lucent/volume/sampling.h>
@@ -57,6 +58,18 @@ struct OrthogonalPlanes {
     bool volume = true;  // also render the volume in front of the planes (composite, isosurface)
 };
 
+// A second scalar volume fused with the first in 3D (PET on CT, a statistical map on an MRI),
+// in its own grid: sampled trilinearly in world space at each composite sample of the volume
+// (inside the volume's cropped, clipped box), classified by its own style (colour map over
+// low..high; transparent below low, for two-sided maps inside -low..low; the opacity rising
+// from 0 at low to style.opacity a quarter of the way up the range, per the appearance's
+// reference step), and combined with the volume's sample at the same point (opacities
+// 1 - (1 - a1)(1 - a2), colours weighted by opacity). Composite mode only.
+struct OverlayVolume {
+    std::shared_ptr<const Volume> volume;
+    overlay::OverlayStyle style;
+};
+
 struct Quality {
     double sampleDistanceMm = 0;  // 0: half the smallest voxel spacing
     Interpolation interpolation = Interpolation::Trilinear;
@@ -79,6 +92,7 @@ struct Scene {
     std::array<double, 3> background{0, 0, 0};  // sRGB 0..1
     bool transparentBackground = false;
     std::optional<OrthogonalPlanes> planes;
+    std::optional<OverlayVolume> overlay;
 };
 
 struct RenderParams {
