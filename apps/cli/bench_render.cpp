@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "bench_common.h"
 #include "render_cli.h"
@@ -34,7 +35,8 @@ void printRenderReport(const BenchRenderCli& b,
                        const render::RenderOptions& options,
                        const render::SceneSetup& setup,
                        const render::RenderParams& params,
-                       const RenderTimings& timings) {
+                       const RenderTimings& timings,
+                       const std::optional<RenderTimings>& plain) {
     const std::int64_t samples = timings.samples;
     const double totalMs = timings.totalMs;
     const TimingStats& s = timings.stats;
@@ -68,6 +70,13 @@ void printRenderReport(const BenchRenderCli& b,
         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
         {"peak_rss_mb", peakRssMb()},
         {"camera", camera}};
+    if (plain) {
+        j["overlay"] = b.render.overlay.file.empty() ? "(scene)" : b.render.overlay.file;
+        j["plain_median_ms"] = plain->stats.medianMs;
+        j["plain_min_ms"] = plain->stats.minMs;
+        j["plain_max_ms"] = plain->stats.maxMs;
+        j["overlay_ratio"] = plain->stats.medianMs > 0 ? s.medianMs / plain->stats.medianMs : 0.0;
+    }
     if (b.json) {
         std::printf("%s\n", j.dump(2).c_str());
     } else {
@@ -77,7 +86,42 @@ void printRenderReport(const BenchRenderCli& b,
             "peak RSS %.0f MiB\n",
             b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options.width,
             options.height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
+        if (plain) {
+            std::printf(
+                "  with the overlay; without it: median %.1f ms (min %.1f, max %.1f): %.2fx\n",
+                plain->stats.medianMs, plain->stats.minMs, plain->stats.maxMs,
+                j["overlay_ratio"].get<double>());
+        }
     }
+}
+
+// A warm-up frame (it builds the brick grid, cached across frames as in the viewer), then the
+// turntable.
+Result<RenderTimings> timeTurntable(const BenchRenderCli& b,
+                                    const Volume& volume,
+                                    const render::RenderOptions& options,
+                                    const render::Scene& base,
+                                    render::RenderParams params,
+                                    const char* label) {
+    render::Renderer renderer;
+    LUCENT_TRY(renderer.render(base, params));
+    std::vector<double> times;
+    RenderTimings t;
+    ProgressBar bar(label);
+    for (int f = 0; f < b.frames; ++f) {
+        render::Scene scene = base;
+        scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
+        params.frameIndex = static_cast<std::uint32_t>(f);
+        Stopwatch watch;
+        LUCENT_ASSIGN_OR_RETURN(const auto result, renderer.render(scene, params));
+        const double ms = watch.elapsedMs();
+        times.push_back(ms);
+        t.totalMs += ms;
+        t.samples += result.stats.samples;
+        bar.update(double(f + 1) / b.frames);
+    }
+    t.stats = summarize(times);
+    return t;
 }
 
 int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
@@ -94,33 +138,27 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     if (!setup)
         return reportError(setup.error());
 
-    render::Renderer renderer;
+    if (auto attached = attachOverlay(b.render, *file, *volume, *setup); !attached)
+        return reportError(attached.error());
     render::RenderParams params = setup->params;
     params.downscale = b.downscale;
     params.stepScale = b.stepScale;
-    // Warm-up frame: builds the brick grid, which is cached across frames (as in the viewer).
     resetPeakRss();
-    if (auto warm = renderer.render(setup->scene, params); !warm)
-        return reportError(warm.error());
-    std::vector<double> times;
-    std::int64_t samples = 0;
-    double totalMs = 0;
-    ProgressBar bar("benchmarking");
-    for (int f = 0; f < b.frames; ++f) {
+    // With an overlay, the same turntable is timed without it first, in the same run.
+    std::optional<RenderTimings> plain;
+    if (setup->scene.overlay) {
         render::Scene scene = setup->scene;
-        scene.camera = render::cameraFor(*volume, options, 360.0 * f / b.frames);
-        params.frameIndex = static_cast<std::uint32_t>(f);
-        Stopwatch watch;
-        auto result = renderer.render(scene, params);
-        const double ms = watch.elapsedMs();
-        if (!result)
-            return reportError(result.error());
-        times.push_back(ms);
-        totalMs += ms;
-        samples += result->stats.samples;
-        bar.update(double(f + 1) / b.frames);
+        scene.overlay.reset();
+        auto timed = timeTurntable(b, *volume, options, scene, params, "benchmarking (plain)");
+        if (!timed)
+            return reportError(timed.error());
+        plain = *timed;
     }
-    printRenderReport(b, *volume, options, *setup, params, {summarize(times), samples, totalMs});
+    auto timed = timeTurntable(b, *volume, options, setup->scene, params,
+                               plain ? "benchmarking (overlay)" : "benchmarking");
+    if (!timed)
+        return reportError(timed.error());
+    printRenderReport(b, *volume, options, *setup, params, *timed, plain);
     return 0;
 }
 

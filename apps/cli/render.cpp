@@ -36,7 +36,8 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
         return makeError(ErrorCode::InvalidArgument,
                          "--gif needs --turntable N (the frames to animate)");
     }
-    LUCENT_TRY(checkOutputs({c.input.input}, {{c.output, c.turntable > 0}, {c.saveScene}, {c.gif}},
+    LUCENT_TRY(checkOutputs({c.input.input, c.overlay.file},
+                            {{c.output, c.turntable > 0}, {c.saveScene}, {c.gif}},
                             {c.tf, c.scene}));
     if (c.turntable == 0)
         LUCENT_TRY(io::checkOutputExtension(c.output, {".png"}, "PNG"));
@@ -100,7 +101,8 @@ Result<void> run(const CLI::App* cmd, RenderCli& c) {
     LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, toSceneFile(cmd, c));
     LUCENT_TRY(checkRenderOutputs(cmd, c));
     LUCENT_ASSIGN_OR_RETURN(const auto volume, loadSceneInput(c, file));
-    LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume, file.render));
+    LUCENT_ASSIGN_OR_RETURN(auto setup, render::buildScene(volume, file.render));
+    LUCENT_TRY(attachOverlay(c, file, *volume, setup));
     if (!c.saveScene.empty())
         LUCENT_TRY(scene::saveSceneFile(c.saveScene, file, setup));
     return renderFrames(c, *volume, file.render, setup);

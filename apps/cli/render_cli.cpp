@@ -174,7 +174,56 @@ Result<void> applyGeometryFlags(const CLI::App* cmd,
     return applyPlanesFlags(cmd, c, o);
 }
 
+// --overlay FILE and its style flags; without --overlay, the style flags restyle the --scene
+// file's overlay.
+Result<void> applyOverlayFlags(const CLI::App* cmd, const RenderCli& c, scene::SceneFile& file) {
+    const bool styled = given(cmd, "--overlay-range") || given(cmd, "--overlay-window") ||
+                        given(cmd, "--overlay-colormap") || given(cmd, "--overlay-opacity");
+    if (c.overlay.given()) {
+        LUCENT_ASSIGN_OR_RETURN(file.overlay, toOverlayLayer(c.overlay));
+        return {};
+    }
+    if (!styled)
+        return {};
+    if (!file.overlay) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--overlay-range, --overlay-window, --overlay-colormap and "
+                         "--overlay-opacity need --overlay FILE");
+    }
+    OverlayOptions o = c.overlay;
+    o.file = file.overlay->path;
+    if (!given(cmd, "--overlay-colormap"))
+        o.colormap = file.overlay->colormap;
+    if (!given(cmd, "--overlay-opacity"))
+        o.opacity = file.overlay->opacity;
+    const bool newRange = given(cmd, "--overlay-range") || given(cmd, "--overlay-window");
+    const auto savedRange = file.overlay->range;
+    LUCENT_ASSIGN_OR_RETURN(file.overlay, toOverlayLayer(o));
+    if (!newRange)
+        file.overlay->range = savedRange;
+    return {};
+}
+
 }  // namespace
+
+Result<void> attachOverlay(const RenderCli& c,
+                           const scene::SceneFile& file,
+                           const Volume& anatomy,
+                           render::SceneSetup& setup) {
+    if (!file.overlay)
+        return {};
+    if (setup.scene.mode != render::RenderMode::Composite) {
+        return makeError(ErrorCode::InvalidArgument,
+                         std::string("--overlay is fused in composite mode only, not --mode ") +
+                             render::toString(setup.scene.mode));
+    }
+    LUCENT_ASSIGN_OR_RETURN(Overlay o, loadOverlayLayer(*file.overlay, c.input, anatomy));
+    if (o.overlaps) {
+        setup.scene.overlay =
+            render::OverlayVolume{std::make_shared<const Volume>(std::move(o.volume)), o.style};
+    }
+    return {};
+}
 
 Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, loadBaseScene(cmd, c));
@@ -187,6 +236,7 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(applyCameraFlags(c, use, o));
     LUCENT_TRY(applyQualityFlags(cmd, c, use, o));
     LUCENT_TRY(applyGeometryFlags(cmd, c, use, o));
+    LUCENT_TRY(applyOverlayFlags(cmd, c, file));
     LUCENT_TRY(checkRenderFlags(o));
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
@@ -287,6 +337,7 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addAppearanceFlags(cmd, c);
     addCameraFlags(cmd, c);
     addQualityAndGeometryFlags(cmd, c);
+    addOverlayOptions(cmd, c.overlay);
     if (withOutput) {
         cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable)")
             ->required();

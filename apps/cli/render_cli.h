@@ -12,11 +12,13 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "overlay_cli.h"
 
 namespace lucent::cli {
 
 struct RenderCli {
     InputOptions input;
+    OverlayOptions overlay;  // --overlay and its style flags (overlay_cli.h)
     std::string output, preset, tf, mode, iso,
         size = "512x512", view = "anterior", crop, background, scene, saveScene,
         interpolation = "trilinear", planesPoint, planesWindow, gif;
@@ -42,5 +44,13 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c);
 // recorded reader settings over them), with a progress bar; file.readOptions becomes what was
 // read (what --save-scene records). Then checks --sample-distance against the volume.
 Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneFile& file);
+
+// The scene's overlay layer (--overlay, or the --scene file's) read and fused in 3D:
+// setup.scene.overlay. Refused (InvalidArgument) in modes other than composite; an overlay
+// that does not overlap the volume is warned about and left out (the volume alone).
+Result<void> attachOverlay(const RenderCli& c,
+                           const scene::SceneFile& file,
+                           const Volume& anatomy,
+                           render::SceneSetup& setup);
 
 }  // namespace lucent::cli

@@ -36,7 +36,7 @@ struct SegmentationLayer {
     bool operator==(const SegmentationLayer&) const = default;
 };
 
-// A volume fused over the slices.
+// A volume fused over the slices (the viewer) and in 3D (`lucent render --overlay`).
 struct OverlayLayer {
     std::string path;
     std::string colormap;                            // overlay::toString's names; "" = default
