@@ -29,6 +29,8 @@ $L slice "$M" -o "$O/mni-aal-axial.png" --plane axial --position 10 --segmentati
   --segment-colors "$F/aal.json" --segment-opacity 0.6 --labels
 $L slice "$M" -o "$O/mni-spm-fused.png" --plane axial --position 56 --overlay "$F/spmMotor.nii.gz" \
   --overlay-range 3,8 --overlay-opacity 0.8 --labels
+$L render "$M" -o "$O/mni-spm-3d.png" --preset mr-t1-brain --overlay "$F/spmMotor.nii.gz" --overlay-range 3,8 \
+  --overlay-opacity 0.8 --view anterior --elevation 55 --zoom 1.35 --clip 0,0,52,0,0,-1 --size 384x384
 $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
   --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
