@@ -95,32 +95,35 @@ void printRenderReport(const BenchRenderCli& b,
     }
 }
 
-// A warm-up frame (it builds the brick grid, cached across frames as in the viewer), then the
-// turntable.
-Result<RenderTimings> timeTurntable(const BenchRenderCli& b,
-                                    const Volume& volume,
-                                    const render::RenderOptions& options,
-                                    const render::Scene& base,
-                                    render::RenderParams params,
-                                    const char* label) {
-    render::Renderer renderer;
-    LUCENT_TRY(renderer.render(base, params));
-    std::vector<double> times;
-    RenderTimings t;
-    ProgressBar bar(label);
+// A warm-up frame per scene (it builds the brick grid, cached across frames as in the viewer),
+// then the turntable; with several scenes (plain and fused) each view renders them in turn, so
+// that a busy machine slows them alike.
+Result<std::vector<RenderTimings>> timeTurntable(const BenchRenderCli& b,
+                                                 const Volume& volume,
+                                                 const render::RenderOptions& options,
+                                                 const std::vector<render::Scene>& scenes,
+                                                 render::RenderParams params) {
+    std::vector<render::Renderer> renderers(scenes.size());
+    for (std::size_t n = 0; n < scenes.size(); ++n)
+        LUCENT_TRY(renderers[n].render(scenes[n], params));
+    std::vector<std::vector<double>> times(scenes.size());
+    std::vector<RenderTimings> t(scenes.size());
+    ProgressBar bar("benchmarking");
     for (int f = 0; f < b.frames; ++f) {
-        render::Scene scene = base;
-        scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
         params.frameIndex = static_cast<std::uint32_t>(f);
-        Stopwatch watch;
-        LUCENT_ASSIGN_OR_RETURN(const auto result, renderer.render(scene, params));
-        const double ms = watch.elapsedMs();
-        times.push_back(ms);
-        t.totalMs += ms;
-        t.samples += result.stats.samples;
+        for (std::size_t n = 0; n < scenes.size(); ++n) {
+            render::Scene scene = scenes[n];
+            scene.camera = render::cameraFor(volume, options, 360.0 * f / b.frames);
+            Stopwatch watch;
+            LUCENT_ASSIGN_OR_RETURN(const auto result, renderers[n].render(scene, params));
+            const double ms = watch.elapsedMs();
+            times[n].push_back(ms);
+            t[n].totalMs += ms;
+            t[n].samples += result.stats.samples;
+        }
         bar.update(double(f + 1) / b.frames);
     }
-    t.stats = summarize(times);
+    for (std::size_t n = 0; n < scenes.size(); ++n) t[n].stats = summarize(times[n]);
     return t;
 }
 
@@ -144,21 +147,19 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     params.downscale = b.downscale;
     params.stepScale = b.stepScale;
     resetPeakRss();
-    // With an overlay, the same turntable is timed without it first, in the same run.
-    std::optional<RenderTimings> plain;
+    // With an overlay, the same turntable is timed without it too, view by view in turn.
+    std::vector<render::Scene> scenes{setup->scene};
     if (setup->scene.overlay) {
-        render::Scene scene = setup->scene;
-        scene.overlay.reset();
-        auto timed = timeTurntable(b, *volume, options, scene, params, "benchmarking (plain)");
-        if (!timed)
-            return reportError(timed.error());
-        plain = *timed;
+        scenes.insert(scenes.begin(), setup->scene);
+        scenes.front().overlay.reset();
     }
-    auto timed = timeTurntable(b, *volume, options, setup->scene, params,
-                               plain ? "benchmarking (overlay)" : "benchmarking");
+    auto timed = timeTurntable(b, *volume, options, scenes, params);
     if (!timed)
         return reportError(timed.error());
-    printRenderReport(b, *volume, options, *setup, params, *timed, plain);
+    std::optional<RenderTimings> plain;
+    if (timed->size() == 2)
+        plain = timed->front();
+    printRenderReport(b, *volume, options, *setup, params, timed->back(), plain);
     return 0;
 }
 
