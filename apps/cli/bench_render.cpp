@@ -75,6 +75,7 @@ void printRenderReport(const BenchRenderCli& b,
         j["plain_median_ms"] = plain->stats.medianMs;
         j["plain_min_ms"] = plain->stats.minMs;
         j["plain_max_ms"] = plain->stats.maxMs;
+        j["plain_samples_per_frame"] = b.frames ? plain->samples / b.frames : 0;
         j["overlay_ratio"] = plain->stats.medianMs > 0 ? s.medianMs / plain->stats.medianMs : 0.0;
     }
     if (b.json) {

@@ -34,8 +34,11 @@ struct OverlayPrepared {
     std::vector<std::array<float, 4>> table;
 
     // Bricks of kBrick voxels (one voxel of overlap, as MinMaxGrid's): 1 where a sample may
-    // be visible. visibleLower/Upper bound those bricks in overlay index space.
-    static constexpr int kBrick = 8;
+    // be visible. visibleLower/Upper bound those bricks in overlay index space. Small, so
+    // that the anatomy's empty bricks they keep from being skipped stay close to the visible
+    // values: on the MNI template with the SPM map, 8-voxel bricks kept 32 % more samples than
+    // the plain frame, 4-voxel ones 13 %, 2-voxel ones 6 % (docs/PERFORMANCE.md).
+    static constexpr int kBrick = 2;
     Vec3i nb{0, 0, 0};
     std::vector<std::uint8_t> brickVisible;
     Vec3d visibleLower, visibleUpper;
