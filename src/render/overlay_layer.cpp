@@ -164,14 +164,50 @@ void keepOverlayBricks(OverlayPrepared& o, const MinMaxGrid& grid, const Appeara
     }
 }
 
+// The prepared overlay, without its inputs (null: nowhere visible).
+std::unique_ptr<OverlayPrepared> build(const Scene& scene,
+                                       const Prepared& prep,
+                                       const MinMaxGrid* grid,
+                                       int threads);
+
 }  // namespace
 
-std::unique_ptr<OverlayPrepared> prepareOverlay(const Scene& scene,
-                                                const Prepared& prep,
-                                                const MinMaxGrid* grid,
-                                                int threads) {
+std::shared_ptr<const OverlayPrepared> prepareOverlay(
+    const Scene& scene,
+    const Prepared& prep,
+    const MinMaxGrid* grid,
+    int threads,
+    const std::shared_ptr<const AppearanceTables>& tables,
+    std::shared_ptr<const OverlayPrepared>* cache) {
     if (!scene.overlay || !scene.overlay->volume)
         return nullptr;
+    OverlayPrepared::Inputs inputs{scene.overlay->volume,
+                                   scene.volume,
+                                   scene.overlay->style,
+                                   prep.stepMm,
+                                   scene.appearance.referenceStepMm,
+                                   tables,
+                                   grid,
+                                   prep.reference};
+    // Only tables kept across frames make the masks reusable.
+    const bool reusable = cache && tables && tables.get() == prep.tables;
+    if (reusable && *cache && (*cache)->inputs == inputs)
+        return *cache;
+    auto built = build(scene, prep, grid, threads);
+    if (built)
+        built->inputs = std::move(inputs);
+    std::shared_ptr<const OverlayPrepared> shared = std::move(built);
+    if (reusable)
+        *cache = shared;
+    return shared;
+}
+
+namespace {
+
+std::unique_ptr<OverlayPrepared> build(const Scene& scene,
+                                       const Prepared& prep,
+                                       const MinMaxGrid* grid,
+                                       int threads) {
     const Volume& volume = *scene.overlay->volume;
     auto o = std::make_unique<OverlayPrepared>();
     o->dims = volume.dims();
@@ -203,5 +239,7 @@ std::unique_ptr<OverlayPrepared> prepareOverlay(const Scene& scene,
         keepOverlayBricks(*o, *grid, *prep.tables);
     return o;
 }
+
+}  // namespace
 
 }  // namespace lucent::render

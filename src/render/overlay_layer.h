@@ -20,6 +20,25 @@ namespace lucent::render {
 struct AppearanceTables;
 
 struct OverlayPrepared {
+    // What it was built from, for Renderer's cache: the overlay and the anatomy (held, so that
+    // their addresses name no other volume meanwhile), the style, the step, and the tables
+    // and grid whose masks it extends.
+    struct Inputs {
+        std::shared_ptr<const Volume> overlay, anatomy;
+        overlay::OverlayStyle style;
+        double stepMm = 0, referenceStepMm = 1;
+        std::shared_ptr<const AppearanceTables> tables;
+        const MinMaxGrid* grid = nullptr;
+        bool reference = false;
+        bool operator==(const Inputs& o) const {
+            return overlay == o.overlay && anatomy == o.anatomy &&
+                   style.colormap == o.style.colormap && style.low == o.style.low &&
+                   style.high == o.style.high && style.opacity == o.style.opacity &&
+                   stepMm == o.stepMm && referenceStepMm == o.referenceStepMm &&
+                   tables == o.tables && grid == o.grid && reference == o.reference;
+        }
+    } inputs;
+
     std::vector<float> copy;        // the voxels as floats (empty when they already are)
     const float* values = nullptr;  // dims.x * dims.y * dims.z, i fastest
     Vec3i dims;
@@ -56,9 +75,14 @@ inline double overlayOpacityAt(const overlay::OverlayStyle& style, double t) {
 
 // The overlay of `scene` for this frame; null when the scene has none, or when it is nowhere
 // visible (then the frame is the plain one). prep's transforms, step and tables are set.
-std::unique_ptr<OverlayPrepared> prepareOverlay(const Scene& scene,
-                                                const Prepared& prep,
-                                                const MinMaxGrid* grid,
-                                                int threads);
+// cache (may be null): an earlier frame's, reused when built from the same inputs (tables:
+// the shared tables prep.tables points to, if kept across frames) and replaced otherwise.
+std::shared_ptr<const OverlayPrepared> prepareOverlay(
+    const Scene& scene,
+    const Prepared& prep,
+    const MinMaxGrid* grid,
+    int threads,
+    const std::shared_ptr<const AppearanceTables>& tables = nullptr,
+    std::shared_ptr<const OverlayPrepared>* cache = nullptr);
 
 }  // namespace lucent::render

@@ -369,7 +369,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
                                     const ProgressFn& progress,
                                     const MinMaxGrid* grid,
                                     const BrickedVoxels* bricks,
-                                    std::shared_ptr<const AppearanceTables>* cache) {
+                                    std::shared_ptr<const AppearanceTables>* cache,
+                                    std::shared_ptr<const OverlayPrepared>* overlayCache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -449,7 +450,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     }
 
     // The fused overlay (null when it is nowhere visible: the plain frame).
-    const auto overlayPrep = prepareOverlay(scene, prep, prep.grid, params.threads);
+    const auto overlayPrep = prepareOverlay(scene, prep, prep.grid, params.threads,
+                                            cache ? *cache : nullptr, overlayCache);
     prep.overlay = overlayPrep.get();
 
     RenderResult out;
@@ -503,7 +505,7 @@ Result<RenderResult> renderImage(const Scene& scene,
                                  const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
     const RenderParams params = withKernelOverride(paramsIn);
-    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr);
+    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,
@@ -517,6 +519,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
         grid_.reset();
         bricks_.reset();
         tables_.reset();
+        overlay_.reset();
     }
     const Volume* v = volume_.get();
     if (v && scene.quality.emptySpaceSkipping && !grid_) {
@@ -532,7 +535,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
     }
     return renderWithGrid(scene, params, progress,
                           scene.quality.emptySpaceSkipping ? grid_.get() : nullptr, bricks_.get(),
-                          &tables_);
+                          &tables_, &overlay_);
 }
 
 }  // namespace lucent::render

@@ -22,6 +22,7 @@ namespace lucent::render {
 
 class BrickedVoxels;
 struct AppearanceTables;
+struct OverlayPrepared;
 
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
@@ -60,6 +61,8 @@ private:
     // What the last frame derived from the appearance (lookup table, skipping masks): reused
     // while the appearance, mode and sample distance stay the same.
     std::shared_ptr<const AppearanceTables> tables_;
+    // The fused overlay as the last frame prepared it (Scene::overlay): reused with the tables.
+    std::shared_ptr<const OverlayPrepared> overlay_;
 };
 
 }  // namespace lucent::render

@@ -212,6 +212,33 @@ TEST(OverlayRender, IdenticalForAnyThreadCountAndTileSize) {
     }
 }
 
+// Renderer keeps the prepared overlay across frames: every frame equals the one-shot render,
+// through changes of the style, the overlay, the camera and the appearance.
+TEST(OverlayRender, RendererFramesEqualOneShotRendersThroughChanges) {
+    SceneSetup s = setupFor(StandardView::Anterior, false);
+    const auto spot = hotSpot(spotCentre());
+    Renderer renderer;
+    auto check = [&](const char* what) {
+        auto kept = renderer.render(s.scene, s.params);
+        ASSERT_TRUE(kept) << kept.error().describe();
+        EXPECT_EQ(kept->image.rgba, render(s.scene, s.params).rgba) << what;
+    };
+    s.scene.overlay = OverlayVolume{spot, {overlay::Colormap::Hot, 4, 10, 0.8f}};
+    check("first");
+    check("again");
+    s.scene.overlay->style = {overlay::Colormap::Viridis, 2, 10, 0.5f};
+    check("style");
+    s.scene.camera = setupFor(StandardView::Left, false).scene.camera;
+    check("camera");
+    s.scene.appearance.scalarOpacity =
+        transfer::PiecewiseFunction({{-500, 0}, {-100, 0.004}, {2000, 0.01}});
+    check("appearance");
+    s.scene.overlay->volume = hotSpot(spotCentre() + Vec3d{-20, 0, 0}, 8);
+    check("overlay");
+    s.scene.overlay.reset();
+    check("none");
+}
+
 TEST(OverlayRender, ScalarKernelsAndReferenceAgreeWithTheSimdOnes) {
     const Vec3d centre = spotCentre();
     SceneSetup s = setupFor(StandardView::Anterior, true);
