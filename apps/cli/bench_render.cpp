@@ -1,9 +1,9 @@
 // `lucent bench render INPUT [render options] [--frames N] [--coarse] --json`: median/min/max ms
 // per frame over a turntable of views (36 at 512x512 by default), or over the frames of an
 // endoscopy fly-through (`--endoscopy --fly PATH.json`), samples per second and peak memory.
-// Takes the same appearance, camera and quality flags as `lucent render`; with --segmentation
-// it renders each view plain and with the segments, in turn, and reports both medians and
-// their ratio.
+// Takes the same appearance, camera and quality flags as `lucent render`. With --overlay or
+// --segmentation it also renders each view without the overlay or with the segments, in turn,
+// and reports both medians and their ratio.
 #include <lucent/render/renderer.h>
 
 #include <cstdio>
@@ -40,6 +40,7 @@ void printRenderReport(const BenchRenderCli& b,
                        const render::SceneSetup& setup,
                        const render::RenderParams& params,
                        const RenderTimings& timings,
+                       const std::optional<RenderTimings>& plain,
                        const std::optional<RenderTimings>& segmented) {
     const std::int64_t samples = timings.samples;
     const double totalMs = timings.totalMs;
@@ -77,6 +78,14 @@ void printRenderReport(const BenchRenderCli& b,
         {"samples_per_second", totalMs > 0 ? double(samples) / (totalMs / 1000.0) : 0.0},
         {"peak_rss_mb", peakRssMb()},
         {"camera", camera}};
+    if (plain) {  // timings are the fused frames
+        j["overlay"] = b.render.overlay.file.empty() ? "(scene)" : b.render.overlay.file;
+        j["plain_median_ms"] = plain->stats.medianMs;
+        j["plain_min_ms"] = plain->stats.minMs;
+        j["plain_max_ms"] = plain->stats.maxMs;
+        j["plain_samples_per_frame"] = b.frames ? plain->samples / b.frames : 0;
+        j["overlay_ratio"] = plain->stats.medianMs > 0 ? s.medianMs / plain->stats.medianMs : 0.0;
+    }
     if (segmented) {
         j["segmented_median_ms"] = segmented->stats.medianMs;
         j["segmented_ratio"] = s.medianMs > 0 ? segmented->stats.medianMs / s.medianMs : 0.0;
@@ -90,6 +99,12 @@ void printRenderReport(const BenchRenderCli& b,
             "peak RSS %.0f MiB\n",
             b.render.input.input.c_str(), s.medianMs, s.minMs, s.maxMs, b.frames, options.width,
             options.height, j["samples_per_second"].get<double>() / 1e6, peakRssMb());
+        if (plain) {
+            std::printf(
+                "  with the overlay; without it: median %.1f ms (min %.1f, max %.1f): %.2fx\n",
+                plain->stats.medianMs, plain->stats.minMs, plain->stats.maxMs,
+                j["overlay_ratio"].get<double>());
+        }
         if (segmented) {
             std::printf("  with --segmentation: median %.1f ms, %.2fx the plain render\n",
                         segmented->stats.medianMs, j["segmented_ratio"].get<double>());
@@ -153,27 +168,37 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     if (!setup)
         return reportError(setup.error());
 
+    if (auto attached = attachOverlay(b.render, *file, *volume, *setup); !attached)
+        return reportError(attached.error());
     render::RenderParams params = setup->params;
     params.downscale = b.downscale;
     params.stepScale = b.stepScale;
     resetPeakRss();
-    // --segmentation: the same turntable with the segments, in the same run, for the ratio.
+    // Timed in the same run, view by view in turn: with an overlay, the frame without it first;
+    // with --segmentation, the frame with the segments after.
     std::vector<render::Scene> scenes{setup->scene};
+    const bool fused = setup->scene.overlay.has_value();
+    if (fused) {
+        scenes.insert(scenes.begin(), setup->scene);
+        scenes.front().overlay.reset();
+    }
     if (file->segmentation) {
         scenes.push_back(setup->scene);
-        if (auto ok =
-                addSegmentsToScene(b.render.segments, b.render.input, *volume, *file, scenes[1]);
+        if (auto ok = addSegmentsToScene(b.render.segments, b.render.input, *volume, *file,
+                                         scenes.back());
             !ok)
             return reportError(ok.error());
     }
     auto timed = timeTurntable(b, *volume, options, scenes, params);
     if (!timed)
         return reportError(timed.error());
-    const RenderTimings& plain = (*timed)[0];
-    std::optional<RenderTimings> segmented;
-    if (timed->size() > 1)
-        segmented = (*timed)[1];
-    printRenderReport(b, *volume, options, *setup, params, plain, segmented);
+    std::optional<RenderTimings> plain, segmented;
+    if (fused)
+        plain = (*timed)[0];
+    if (file->segmentation)
+        segmented = timed->back();
+    printRenderReport(b, *volume, options, *setup, params, (*timed)[fused ? 1 : 0], plain,
+                      segmented);
     return 0;
 }
 

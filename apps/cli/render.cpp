@@ -38,7 +38,7 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
         return makeError(ErrorCode::InvalidArgument,
                          "--gif needs --turntable N or --fly PATH.json (the frames to animate)");
     }
-    LUCENT_TRY(checkOutputs({c.input.input, c.segments.files.segmentation},
+    LUCENT_TRY(checkOutputs({c.input.input, c.segments.files.segmentation, c.overlay.file},
                             {{c.output, frames}, {c.saveScene}, {c.gif}},
                             {c.tf, c.scene, c.segments.files.colors, c.endoscopy.fly}));
     if (!frames)
@@ -108,6 +108,7 @@ Result<void> run(const CLI::App* cmd, RenderCli& c) {
     LUCENT_ASSIGN_OR_RETURN(const auto volume, loadSceneInput(c, file));
     LUCENT_ASSIGN_OR_RETURN(auto setup, render::buildScene(volume, file.render));
     LUCENT_TRY(addSegmentsToScene(c.segments, c.input, *volume, file, setup.scene));
+    LUCENT_TRY(attachOverlay(c, file, *volume, setup));
     warnAboutEyes(c.endoscopy, *volume, setup.scene.appearance);
     if (!c.saveScene.empty())
         LUCENT_TRY(scene::saveSceneFile(c.saveScene, file, setup));

@@ -16,6 +16,7 @@
 #include "render/appearance_tables.h"
 #include "render/bricked_voxels.h"
 #include "render/kernels.h"
+#include "render/overlay_layer.h"
 #include "render/segment_field.h"
 
 namespace lucent::render {
@@ -137,6 +138,16 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
         if (scene.mode != RenderMode::Composite && scene.mode != RenderMode::Isosurface)
             return bad("segments render in the composite and isosurface modes only");
         LUCENT_TRY(validateSegmentLayer(*scene.segments));
+    }
+    if (scene.overlay) {
+        if (!scene.overlay->volume)
+            return bad("the overlay has no volume");
+        if (scene.mode != RenderMode::Composite) {
+            return bad(std::string("an overlay is fused in composite mode only, not ") +
+                       toString(scene.mode));
+        }
+        if (auto ok = overlay::validate(scene.overlay->style); !ok)
+            return bad(ok.error().message);
     }
     if (scene.appearance.relativeToRange) {
         return bad(
@@ -365,7 +376,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
                                     const MinMaxGrid* grid,
                                     const BrickedVoxels* bricks,
                                     std::shared_ptr<const AppearanceTables>* cache,
-                                    std::shared_ptr<const SegmentField>* segmentCache) {
+                                    std::shared_ptr<const SegmentField>* segmentCache,
+                                    std::shared_ptr<const OverlayPrepared>* overlayCache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -472,6 +484,10 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
             prep.segments = &segmentFrame;
         }
     }
+    // The fused overlay (null when it is nowhere visible: the plain frame).
+    const auto overlayPrep = prepareOverlay(scene, prep, prep.grid, params.threads,
+                                            cache ? *cache : nullptr, overlayCache);
+    prep.overlay = overlayPrep.get();
 
     RenderResult out;
     out.image.width = params.width;
@@ -524,7 +540,7 @@ Result<RenderResult> renderImage(const Scene& scene,
                                  const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
     const RenderParams params = withKernelOverride(paramsIn);
-    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr);
+    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr, nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,
@@ -538,6 +554,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
         grid_.reset();
         bricks_.reset();
         tables_.reset();
+        overlay_.reset();
     }
     const Volume* v = volume_.get();
     if (v && scene.quality.emptySpaceSkipping && !grid_) {
@@ -553,7 +570,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
     }
     return renderWithGrid(scene, params, progress,
                           scene.quality.emptySpaceSkipping ? grid_.get() : nullptr, bricks_.get(),
-                          &tables_, &segments_);
+                          &tables_, &segments_, &overlay_);
 }
 
 }  // namespace lucent::render

@@ -23,6 +23,7 @@ namespace lucent::render {
 class BrickedVoxels;
 struct AppearanceTables;
 class SegmentField;
+struct OverlayPrepared;
 
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
@@ -64,6 +65,8 @@ private:
     // The segment layer's blurred field (Scene::segments): rebuilt when the label volume, the
     // shown labels or the smoothing change.
     std::shared_ptr<const SegmentField> segments_;
+    // The fused overlay as the last frame prepared it (Scene::overlay): reused with the tables.
+    std::shared_ptr<const OverlayPrepared> overlay_;
 };
 
 }  // namespace lucent::render
