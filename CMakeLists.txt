@@ -70,7 +70,7 @@ lucent_add_module(render DEPS lucent::transfer lucent::volume lucent::overlay PR
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 # Scene files: a study's input (io) and rendering (render) together, for the CLI and viewer.
-lucent_add_module(scene DEPS lucent::render lucent::io PRIVATE_DEPS nlohmann_json::nlohmann_json)
+lucent_add_module(scene DEPS lucent::render lucent::io PRIVATE_DEPS lucent::endoscopy nlohmann_json::nlohmann_json)
 lucent_add_module(endoscopy DEPS lucent::volume)
 lucent_add_module(overlay DEPS lucent::volume lucent::mpr)
 lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)

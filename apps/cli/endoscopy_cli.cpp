@@ -31,7 +31,7 @@ void printWarning(const std::string& message) {
 }
 
 // The flags that only mean something with --endoscopy, and which exclude each other.
-Result<void> checkCombination(const CLI::App* cmd, const EndoscopyCli& e, int frames) {
+Result<void> checkCombination(const CLI::App* cmd, const EndoscopyCli& e, bool fly, int frames) {
     const bool eyeFlags = given(cmd, "--eye") || given(cmd, "--look-at");
     const bool flyFlags = given(cmd, "--fly") || given(cmd, "--look-ahead");
     if (!e.enabled) {
@@ -51,7 +51,7 @@ Result<void> checkCombination(const CLI::App* cmd, const EndoscopyCli& e, int fr
                          flag + " does not apply");
         }
     }
-    if (!e.fly.empty()) {
+    if (fly) {
         if (eyeFlags)
             return usage("--fly places the eye along the path: drop --eye and --look-at");
         if (frames < 1 || frames > endoscopy::kMaxFlyFrames)
@@ -78,21 +78,21 @@ Result<std::optional<Vec3d>> parseUp(const EndoscopyCli& e) {
     return std::optional<Vec3d>{up};
 }
 
-// The cameras of the fly-through along the --fly path.
-Result<std::vector<render::Camera>> flyCameras(const EndoscopyCli& e,
-                                               int frames,
-                                               const std::optional<Vec3d>& up,
+// The cameras of the fly-through along `fly.points` (read from `source`, which errors name).
+Result<std::vector<render::Camera>> flyCameras(const scene::EndoscopyFly& fly,
+                                               const std::string& source,
                                                double viewAngleDeg) {
-    LUCENT_ASSIGN_OR_RETURN(const auto points, readCurve(e.fly, "fly-through path"));
+    const auto& points = fly.points;
+    const std::optional<Vec3d>& up = fly.up;
     endoscopy::FlyOptions options;
-    options.frames = frames;
-    options.lookAheadMm = e.lookAheadMm;
+    options.frames = fly.frames;
+    options.lookAheadMm = fly.lookAheadMm;
     // The frame count and look-ahead are checked: without --up only the path can be wrong
     // (invalid input, naming the file), then only --up (a usage error).
     auto placed = endoscopy::flyThrough(points, options);
     if (!placed) {
         Error error = std::move(placed).error();
-        return makeError(ErrorCode::InvalidFormat, error.message, e.fly);
+        return makeError(ErrorCode::InvalidFormat, error.message, source);
     }
     if (up) {
         options.up = up;
@@ -108,6 +108,39 @@ Result<std::vector<render::Camera>> flyCameras(const EndoscopyCli& e,
         cameras.push_back(camera);
     }
     return cameras;
+}
+
+// The --scene file's fly-through, unless the command line asks for another camera (then it is
+// dropped, as a saved camera is). Keeping it turns --endoscopy on.
+void takeSceneFly(const CLI::App* cmd, EndoscopyCli& e, scene::SceneFile& file) {
+    if (!file.endoscopyFly)
+        return;
+    for (const char* flag : {"--eye", "--look-at", "--turntable", "--view", "--azimuth",
+                             "--elevation", "--roll", "--zoom", "--dolly", "--parallel"}) {
+        if (given(cmd, flag)) {
+            file.endoscopyFly.reset();
+            return;
+        }
+    }
+    e.enabled = true;
+}
+
+// The fly-through to fly: the --fly path or the scene's, the flags given over the scene's values.
+Result<scene::EndoscopyFly> flyToFly(const CLI::App* cmd,
+                                     const EndoscopyCli& e,
+                                     int frames,
+                                     const std::optional<scene::EndoscopyFly>& saved,
+                                     const std::optional<Vec3d>& up) {
+    scene::EndoscopyFly fly;
+    if (!e.fly.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(fly.points, readCurve(e.fly, "fly-through path"));
+    } else {
+        fly.points = saved->points;
+    }
+    fly.frames = frames;
+    fly.lookAheadMm = saved && !given(cmd, "--look-ahead") ? saved->lookAheadMm : e.lookAheadMm;
+    fly.up = saved && !given(cmd, "--up") ? saved->up : up;
+    return fly;
 }
 
 }  // namespace
@@ -141,20 +174,30 @@ void addEndoscopyFlags(CLI::App& cmd, EndoscopyCli& e, bool withFrames) {
 Result<void> applyEndoscopyFlags(const CLI::App* cmd,
                                  EndoscopyCli& e,
                                  int frames,
-                                 render::RenderOptions& o) {
-    LUCENT_TRY(checkCombination(cmd, e, frames));
+                                 scene::SceneFile& file) {
+    render::RenderOptions& o = file.render;
+    takeSceneFly(cmd, e, file);
+    const std::optional<scene::EndoscopyFly> saved = std::move(file.endoscopyFly);
+    file.endoscopyFly.reset();
+    if (saved && e.ownFrames && !given(cmd, "--frames"))
+        frames = saved->frames;  // bench render's --frames is its own and stays
+    e.flying = !e.fly.empty() || saved;
+    LUCENT_TRY(checkCombination(cmd, e, e.flying, frames));
     if (!e.enabled)
         return {};
     if (!given(cmd, "--preset") && !given(cmd, "--tf") && !o.appearance)
         o.preset = kEndoscopyPreset;
     if (!given(cmd, "--view-angle"))
-        o.viewAngleDeg = 90;
+        o.viewAngleDeg = saved && o.camera ? o.camera->viewAngleDeg : 90;
     if (!(o.viewAngleDeg > 0 && o.viewAngleDeg <= 170))
         return usage("--view-angle must be in (0, 170] degrees with --endoscopy");
     o.parallel = false;
     LUCENT_ASSIGN_OR_RETURN(const auto up, parseUp(e));
-    if (!e.fly.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(e.cameras, flyCameras(e, frames, up, o.viewAngleDeg));
+    if (e.flying) {
+        LUCENT_ASSIGN_OR_RETURN(auto fly, flyToFly(cmd, e, frames, saved, up));
+        const std::string source = e.fly.empty() ? std::string("the scene's fly-through") : e.fly;
+        LUCENT_ASSIGN_OR_RETURN(e.cameras, flyCameras(fly, source, o.viewAngleDeg));
+        file.endoscopyFly = std::move(fly);
     } else {
         LUCENT_ASSIGN_OR_RETURN(const Vec3d eye, parseTriple(e.eye, "--eye"));
         LUCENT_ASSIGN_OR_RETURN(const Vec3d lookAt, parseTriple(e.lookAt, "--look-at"));
@@ -177,7 +220,7 @@ void warnAboutEyes(const EndoscopyCli& e,
         return;
     const Vec3i dims = volume.dims();
     const Affine3 indexFromWorld = volume.indexFromWorld();
-    const bool fly = !e.fly.empty();
+    const bool fly = e.flying;
     bool warnedOutside = false, warnedTissue = false;
     for (std::size_t f = 0; f < e.cameras.size(); ++f) {
         const Vec3d eye = e.cameras[f].position;

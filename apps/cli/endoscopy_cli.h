@@ -6,6 +6,7 @@
 
 #include <lucent/render/camera.h>
 #include <lucent/render/render_options.h>
+#include <lucent/scene/scene_file.h>
 #include <lucent/volume/volume.h>
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,7 @@ struct EndoscopyCli {
     int frames = 0;  // --frames (render); bench render passes its own
     double lookAheadMm = 10;
     bool ownFrames = false;  // --frames is this command's fly-through flag (render, not bench)
+    bool flying = false;     // set by applyEndoscopyFlags: --fly, or the --scene file's fly-through
     // Filled by applyEndoscopyFlags: one camera per frame (--fly), or the one camera.
     std::vector<render::Camera> cameras;
 };
@@ -33,11 +35,13 @@ void addEndoscopyFlags(CLI::App& cmd, EndoscopyCli& e, bool withFrames);
 // says otherwise), the view angle (90 unless --view-angle), and the camera of --eye/--look-at
 // or of every --fly frame (o.camera becomes the first). `frames` is the fly-through's frame
 // count. Refuses the endoscopy flags without --endoscopy, and bad combinations or values,
-// each naming its flag.
+// each naming its flag. A --scene file's fly-through (file.endoscopyFly) flies again, the flags
+// given overriding its values; a camera, --eye/--look-at or --turntable replaces it. Then
+// file.endoscopyFly records the fly-through flown (what --save-scene writes), or none.
 Result<void> applyEndoscopyFlags(const CLI::App* cmd,
                                  EndoscopyCli& e,
                                  int frames,
-                                 render::RenderOptions& o);
+                                 scene::SceneFile& file);
 
 // Warnings on stderr: the eye (or the first fly-through eye) outside the volume (then an
 // ordinary perspective view), or inside what the appearance draws opaque.

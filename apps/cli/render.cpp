@@ -33,7 +33,7 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
     // Given at all, --turntable means a folder of frames: 0 used to write one PNG at its path.
     if (cmd->count("--turntable") > 0 && (c.turntable < 1 || c.turntable > 3600))
         return makeError(ErrorCode::InvalidArgument, "--turntable must be 1..3600 frames");
-    const bool frames = c.turntable > 0 || !c.endoscopy.fly.empty();
+    const bool frames = c.turntable > 0 || c.endoscopy.flying;
     if (!c.gif.empty() && !frames) {
         return makeError(ErrorCode::InvalidArgument,
                          "--gif needs --turntable N or --fly PATH.json (the frames to animate)");
@@ -54,7 +54,7 @@ Result<void> renderFrames(const RenderCli& c,
                           const render::RenderOptions& options,
                           const render::SceneSetup& setup) {
     render::Renderer renderer;
-    const bool fly = !c.endoscopy.fly.empty();
+    const bool fly = c.endoscopy.flying;
     const bool folderOutput = c.turntable > 0 || fly;
     const int frames = fly ? int(c.endoscopy.cameras.size()) : std::max(c.turntable, 1);
     // The frames go into a temporary folder renamed onto -o at the end: an interrupted or

@@ -238,7 +238,7 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(applyCameraFlags(c, use, o));
     LUCENT_TRY(applyQualityFlags(cmd, c, use, o));
     LUCENT_TRY(applyGeometryFlags(cmd, c, use, o));
-    LUCENT_TRY(applyEndoscopyFlags(cmd, c.endoscopy, c.endoscopy.frames, o));
+    LUCENT_TRY(applyEndoscopyFlags(cmd, c.endoscopy, c.endoscopy.frames, file));
     LUCENT_TRY(applyOverlayFlags(cmd, c, file));
     LUCENT_TRY(checkRenderFlags(o));
     LUCENT_TRY(applyRenderSegmentFlags(cmd, c.segments, file));

@@ -1,9 +1,11 @@
 // The scene file JSON: the one reader and writer (CLI and viewer).
 #include <lucent/core/text_file.h>
+#include <lucent/endoscopy/fly_through.h>
 #include <lucent/io/file_util.h>
 #include <lucent/overlay/colormap.h>
 #include <lucent/scene/scene_file.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -115,6 +117,18 @@ void writeLayers(const SceneFile& file, json& j) {
         ov["opacity"] = o->opacity;
         j["overlay"] = ov;
     }
+}
+
+void writeEndoscopy(const SceneFile& file, json& j) {
+    const auto& fly = file.endoscopyFly;
+    if (!fly)
+        return;
+    json points = json::array();
+    for (const Vec3d& p : fly->points) points.push_back(vec(p));
+    json f = {{"points", points}, {"frames", fly->frames}, {"lookAheadMm", fly->lookAheadMm}};
+    if (fly->up)
+        f["up"] = vec(*fly->up);
+    j["endoscopy"] = {{"fly", f}};
 }
 
 json cameraJson(const render::Camera& c) {
@@ -234,6 +248,61 @@ void readOverlay(const json& j, Reader& r, SceneFile& file) {
     }
     readOpacity(o, r, layer.opacity);
     file.overlay = std::move(layer);
+}
+
+bool finite(const Vec3d& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// "endoscopy" {"fly" {...}}: checked here so a bad value names its key, not the render.
+void readEndoscopy(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("endoscopy"))
+        return;
+    const json& e = j["endoscopy"];
+    if (!e.is_object())
+        return r.fail("\"endoscopy\" must be an object");
+    if (!e.contains("fly"))
+        return;
+    const json& f = e["fly"];
+    if (!f.is_object())
+        return r.fail("\"endoscopy\" \"fly\" must be an object");
+    EndoscopyFly fly;
+    const json* points = f.contains("points") ? &f["points"] : nullptr;
+    if (!points || !points->is_array() || points->size() < 2)
+        return r.fail("\"endoscopy\" \"fly\" \"points\" must be a list of at least two [x, y, z]");
+    for (const json& p : *points) {
+        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+            !p[2].is_number())
+            return r.fail("\"endoscopy\" \"fly\" \"points\" must be a list of [x, y, z]");
+        const Vec3d v{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+        if (!finite(v))
+            return r.fail("\"endoscopy\" \"fly\" \"points\" must be finite numbers");
+        fly.points.push_back(v);
+    }
+    if (!f.contains("frames") || !f["frames"].is_number_integer() ||
+        f["frames"].get<std::int64_t>() < 1 ||
+        f["frames"].get<std::int64_t>() > endoscopy::kMaxFlyFrames)
+        return r.fail("\"endoscopy\" \"fly\" \"frames\" must be a whole number 1..3600");
+    fly.frames = f["frames"].get<int>();
+    if (r.num(f, "lookAheadMm", fly.lookAheadMm) &&
+        !(fly.lookAheadMm > 0 && fly.lookAheadMm <= 1e6))
+        return r.fail(
+            "\"endoscopy\" \"fly\" \"lookAheadMm\" must be a positive number of mm "
+            "(at most 1e6)");
+    Vec3d up;
+    if (r.vec3(f, "up", up)) {
+        if (!finite(up) || !(length(up) > 0))
+            return r.fail("\"endoscopy\" \"fly\" \"up\" must be a finite non-zero direction");
+        fly.up = up;
+    }
+    // The rest (distinct points, an up along the path) as the render would find it.
+    endoscopy::FlyOptions options;
+    options.frames = fly.frames;
+    options.lookAheadMm = fly.lookAheadMm;
+    options.up = fly.up;
+    if (auto placed = endoscopy::flyThrough(fly.points, options); !placed)
+        return r.fail("\"endoscopy\" \"fly\": " + placed.error().message);
+    file.endoscopyFly = std::move(fly);
 }
 
 void readModeAndSize(const json& j, Reader& r, RenderOptions& o) {
@@ -378,6 +447,7 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
     j["quality"] = qualityJson(s, setup.params);
     writeGeometry(s, j);
     writeLayers(file, j);
+    writeEndoscopy(file, j);
     return j.dump(2) + "\n";
 }
 
@@ -405,6 +475,7 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readPlanes(j, r, o);
     readSegmentation(j, r, file);
     readOverlay(j, r, file);
+    readEndoscopy(j, r, file);
     if (r.error)
         return *r.error;
     return file;

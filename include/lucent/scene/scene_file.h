@@ -10,7 +10,9 @@
 // "background", "transparent", "planes", and the layers over the slices: "segmentation"
 // {"path", "colors", "opacity", "outline", "hidden" [labels], and in 3D "surfaceOpacity",
 // "anatomyOpacity"} and "overlay" {"path", "colormap",
-// "range" [low, high], "opacity"}, both optional (older scenes load without them). Unknown keys
+// "range" [low, high], "opacity"}, both optional (older scenes load without them), and
+// "endoscopy" {"fly" {"points" [[x,y,z], ...], "frames", "lookAheadMm", "up"}} for a
+// fly-through (optional too; a still endoscopy view is its camera and appearance). Unknown keys
 // are ignored (newer files load).
 #pragma once
 
@@ -50,6 +52,16 @@ struct OverlayLayer {
     bool operator==(const OverlayLayer&) const = default;
 };
 
+// A virtual-endoscopy fly-through (`lucent render --endoscopy --fly`): the path itself, so the
+// scene does not depend on the path file, and how it is flown (endoscopy::FlyOptions).
+struct EndoscopyFly {
+    std::vector<Vec3d> points;  // LPS mm, as read (the fly-through smooths them)
+    int frames = 1;
+    double lookAheadMm = 10;
+    std::optional<Vec3d> up;  // the first frame's; none = the default
+    bool operator==(const EndoscopyFly&) const = default;
+};
+
 struct SceneFile {
     std::string inputPath;  // "" = none recorded
     // The reader settings a scene records (series, single file, spacing, stack orientation
@@ -59,6 +71,7 @@ struct SceneFile {
     render::RenderOptions render;
     std::optional<SegmentationLayer> segmentation;
     std::optional<OverlayLayer> overlay;
+    std::optional<EndoscopyFly> endoscopyFly;  // JSON "endoscopy" {"fly"}
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what

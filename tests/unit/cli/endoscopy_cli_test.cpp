@@ -131,12 +131,13 @@ TEST_F(EndoscopyCliTest, AFlyThroughWritesNFramesAndAGifAndSavesItsScene) {
     char magic[6] = {};
     in.read(magic, 6);
     EXPECT_EQ(std::string(magic, 6), "GIF89a");
-    // The scene records the first frame's camera and the endoscopy appearance: rendering it
-    // gives the first frame.
-    const auto again = dir / "again.png";
+    // The scene records the fly-through and the endoscopy appearance: rendering it gives the
+    // same frames (endoscopy_scene_test.cpp has more).
+    const auto again = dir / "again";
     const auto s = runLucent("render --scene " + quote(scene) + " -o " + quote(again));
     ASSERT_EQ(s.exitCode, 0) << s.err;
-    EXPECT_EQ(cli_test::slurp(again), cli_test::slurp(frames / "frame_000.png"));
+    EXPECT_EQ(cli_test::slurp(again / "frame_000.png"), cli_test::slurp(frames / "frame_000.png"));
+    EXPECT_EQ(cli_test::slurp(again / "frame_011.png"), cli_test::slurp(frames / "frame_011.png"));
 }
 
 TEST_F(EndoscopyCliTest, APathOutsideTheVolumeOrThroughTissueWarnsNamingTheFirstBadFrame) {
