@@ -242,6 +242,11 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     LUCENT_TRY(applyOverlayFlags(cmd, c, file));
     LUCENT_TRY(checkRenderFlags(o));
     LUCENT_TRY(applyRenderSegmentFlags(cmd, c.segments, file));
+    if (!c.denoise.empty()) {
+        file.denoise = scene::Denoising{c.denoise, c.denoiseStrength};
+    } else if (given(cmd, "--strength") && file.denoise) {
+        file.denoise->strength = c.denoiseStrength;
+    }
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
     return file;
@@ -253,9 +258,9 @@ Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneF
         scene::applyRecordedReadOptions(file.readOptions, options);
     file.readOptions = options;
     LUCENT_ASSIGN_OR_RETURN(Volume volume, loadInput(c.input.input, options));
-    if (!c.denoise.empty()) {
-        DenoiseOptions denoising{*denoiseMethodFromString(c.denoise),
-                                 c.denoiseStrength,
+    if (file.denoise) {  // --denoise, or the scene's
+        DenoiseOptions denoising{*denoiseMethodFromString(file.denoise->method),
+                                 file.denoise->strength,
                                  options.maxBytes,
                                  c.input.threads,
                                  {}};

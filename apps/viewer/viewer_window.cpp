@@ -713,7 +713,7 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
-    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}};
+    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}};
     recordLayers(file);
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
     LUCENT_TRY(io::checkOutputs({file.inputPath}, {{path}}));

@@ -4,6 +4,7 @@
 #include <lucent/io/file_util.h>
 #include <lucent/overlay/colormap.h>
 #include <lucent/scene/scene_file.h>
+#include <lucent/volume/denoise.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -250,6 +251,23 @@ void readOverlay(const json& j, Reader& r, SceneFile& file) {
     file.overlay = std::move(layer);
 }
 
+void readDenoise(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("denoise"))
+        return;
+    const json& d = j["denoise"];
+    if (!d.is_object() || !d.contains("method") || !d["method"].is_string())
+        return r.fail("\"denoise\" must be an object with a \"method\"");
+    Denoising denoising;
+    r.string(d, "method", denoising.method);
+    if (!denoiseMethodFromString(denoising.method))
+        return r.fail("unknown \"denoise\" \"method\" '" + denoising.method +
+                      "' (median, bilateral or diffusion)");
+    if (r.num(d, "strength", denoising.strength) &&
+        !(denoising.strength >= 0.1 && denoising.strength <= 10))
+        return r.fail("\"denoise\" \"strength\" must be 0.1 to 10");
+    file.denoise = denoising;
+}
+
 bool finite(const Vec3d& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -448,6 +466,8 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
     writeGeometry(s, j);
     writeLayers(file, j);
     writeEndoscopy(file, j);
+    if (file.denoise)
+        j["denoise"] = {{"method", file.denoise->method}, {"strength", file.denoise->strength}};
     return j.dump(2) + "\n";
 }
 
@@ -476,6 +496,7 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readSegmentation(j, r, file);
     readOverlay(j, r, file);
     readEndoscopy(j, r, file);
+    readDenoise(j, r, file);
     if (r.error)
         return *r.error;
     return file;

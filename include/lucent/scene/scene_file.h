@@ -62,6 +62,13 @@ struct EndoscopyFly {
     bool operator==(const EndoscopyFly&) const = default;
 };
 
+// Speckle reduction applied to the input before rendering (`render --denoise`).
+struct Denoising {
+    std::string method;  // lucent::toString(DenoiseMethod): "median", "bilateral", "diffusion"
+    double strength = 1;
+    bool operator==(const Denoising&) const = default;
+};
+
 struct SceneFile {
     std::string inputPath;  // "" = none recorded
     // The reader settings a scene records (series, single file, spacing, stack orientation
@@ -72,6 +79,7 @@ struct SceneFile {
     std::optional<SegmentationLayer> segmentation;
     std::optional<OverlayLayer> overlay;
     std::optional<EndoscopyFly> endoscopyFly;  // JSON "endoscopy" {"fly"}
+    std::optional<Denoising> denoise;          // JSON "denoise" {"method", "strength"}
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what
