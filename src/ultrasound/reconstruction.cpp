@@ -287,8 +287,11 @@ Result<Reconstruction> reconstructVolume(const Volume& images,
     LUCENT_ASSIGN_OR_RETURN(VolumeGeometry geometry, outputGeometry(images, frames, settings));
     LUCENT_ASSIGN_OR_RETURN(ClipRectangle clip, clipFor(images.dims(), settings));
     const std::int64_t n = geometry.voxelCount();
+    // Per voxel: value and weight sums (8 bytes), the frame that wrote last (LATEST, 4), the
+    // compounded values and their known mask (5), and hole filling's copy of both (5).
     const std::uint64_t working =
-        std::uint64_t(n) * (8 + (settings.compounding == Compounding::Latest ? 4 : 0));
+        std::uint64_t(n) *
+        (13 + (settings.compounding == Compounding::Latest ? 4 : 0) + (settings.fillHoles ? 5 : 0));
     if (working > options.maxBytes)
         return makeError(ErrorCode::TooLarge,
                          "the " + std::to_string(geometry.dims.x) + "x" +
