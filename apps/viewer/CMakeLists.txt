@@ -76,13 +76,19 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_include_directories(lucent_viewer_segments_3d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   set_target_properties(lucent_viewer_segments_3d_tests PROPERTIES AUTOMOC ON)
   add_test(NAME viewer_segments_3d_tests COMMAND lucent_viewer_segments_3d_tests)
+  # The fused overlay in the 3D view.
+  add_executable(lucent_viewer_overlay_3d_tests tests/overlay_3d_test.cpp)
+  target_link_libraries(lucent_viewer_overlay_3d_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  target_include_directories(lucent_viewer_overlay_3d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  set_target_properties(lucent_viewer_overlay_3d_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_overlay_3d_tests COMMAND lucent_viewer_overlay_3d_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
-    viewer_segments_3d_tests PROPERTIES
+    viewer_segments_3d_tests viewer_overlay_3d_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -74,6 +74,18 @@ void RenderView::setSegments(std::shared_ptr<const render::SegmentLayer> segment
     request(true);
 }
 
+void RenderView::setOverlay(std::optional<render::OverlayVolume> overlay) {
+    const auto same = [](const render::OverlayVolume& a, const render::OverlayVolume& b) {
+        return a.volume == b.volume && a.style.colormap == b.style.colormap &&
+               a.style.low == b.style.low && a.style.high == b.style.high &&
+               a.style.opacity == b.style.opacity;
+    };
+    if ((!overlay && !overlay_) || (overlay && overlay_ && same(*overlay, *overlay_)))
+        return;
+    overlay_ = std::move(overlay);
+    request(true);
+}
+
 void RenderView::setBaseOptions(const render::RenderOptions& options) {
     ++sceneRevision_;
     base_ = options;
@@ -201,6 +213,7 @@ void RenderView::request(bool full) {
     Request r;
     r.volume = volume_;
     r.segments = segments_;
+    r.overlay = overlay_;
     r.options = currentOptions();
     r.full = full;
     r.sceneRevision = sceneRevision_;
@@ -269,6 +282,8 @@ void RenderView::workerLoop() {
         const bool segmentsDrawn =
             mode == render::RenderMode::Composite || mode == render::RenderMode::Isosurface;
         cached->scene.segments = segmentsDrawn ? r.segments : nullptr;
+        // The renderer fuses an overlay in composite mode only (an error in the others).
+        cached->scene.overlay = mode == render::RenderMode::Composite ? r.overlay : std::nullopt;
         render::RenderParams params = cached->params;
         if (!r.full) {
             // Rendered at 1/d of the size and scaled up smoothly below (the renderer's own

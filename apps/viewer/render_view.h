@@ -46,6 +46,9 @@ public:
     // The segmentation drawn in 3D (null: none); the renderer keeps its field while the label
     // volume and the shown labels stay the same.
     void setSegments(std::shared_ptr<const render::SegmentLayer> segments);
+    // The overlay fused in 3D (nullopt: none), in composite mode only: the other modes leave
+    // it out. A new frame only when the volume or the style changes.
+    void setOverlay(std::optional<render::OverlayVolume> overlay);
 
     // The linked crosshair point, drawn as a marker over the 3D image (world mm).
     void setMarker(const Vec3d& pointMm);
@@ -129,6 +132,7 @@ private:
         render::RenderOptions options;
         bool full = true;
         std::shared_ptr<const render::SegmentLayer> segments;
+        std::optional<render::OverlayVolume> overlay;
         std::uint64_t sceneRevision = 0;  // same revision: only the camera and size changed
         std::int64_t requestedNs = 0;     // steady clock, for the latency figure
     };
@@ -145,6 +149,7 @@ private:
     render::RenderOptions base_;
     std::shared_ptr<const Volume> volume_;
     std::shared_ptr<const render::SegmentLayer> segments_;
+    std::optional<render::OverlayVolume> overlay_;
     double azimuthDeg_ = 0, elevationDeg_ = 0, zoom_ = 1;
     double panRightMm_ = 0, panUpMm_ = 0;
     std::optional<render::Camera> cameraOverride_;

@@ -121,6 +121,9 @@ bool ViewerWindow::showOverlay(const OverlayRequest& request, Result<LoadedOverl
     QString message = QString("overlay %1").arg(fileName(request.path));
     if (volume_ && !segment::overlaps(volume_->geometry(), layers_.overlay->geometry()))
         message += " (does not overlap the volume in patient space)";
+    overlayModeNoted_ = overlayLeftOutIn3d();
+    if (overlayModeNoted_)
+        message += " (in 3D in composite mode only)";
     statusBar()->showMessage(message, 8000);
     return true;
 }
@@ -237,13 +240,35 @@ static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(const SliceLayer
     return layer;
 }
 
-void ViewerWindow::showSegmentsIn3d() {
+// The overlay in 3D with the Layers panel's style (as `lucent render --overlay`); none without
+// one, without overlap, or with a style the renderer refuses (low not below high).
+static std::optional<render::OverlayVolume> overlayIn3d(const SliceLayers& layers,
+                                                        const Volume* anatomy) {
+    if (!layers.overlay || !anatomy || !overlay::validate(layers.overlayStyle) ||
+        !segment::overlaps(anatomy->geometry(), layers.overlay->geometry()))
+        return std::nullopt;
+    return render::OverlayVolume{layers.overlay, layers.overlayStyle};
+}
+
+void ViewerWindow::showLayersIn3d() {
     render_->setSegments(segmentsIn3d(layers_, volume_.get()));
+    render_->setOverlay(overlayIn3d(layers_, volume_.get()));  // composite mode only
+}
+
+bool ViewerWindow::overlayLeftOutIn3d() const {
+    return layers_.overlay && panel_->mode() != render::RenderMode::Composite;
+}
+
+void ViewerWindow::noteOverlayMode() {
+    const bool leftOut = overlayLeftOutIn3d();
+    if (leftOut && !overlayModeNoted_)
+        statusBar()->showMessage("the overlay is drawn in 3D in composite mode only", 8000);
+    overlayModeNoted_ = leftOut;
 }
 
 void ViewerWindow::applyLayers() {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
-    showSegmentsIn3d();
+    showLayersIn3d();
     layersPanel_->showLayers(layers_, fileName(segmentationRequest_.path),
                              fileName(overlayRequest_.path));
 }

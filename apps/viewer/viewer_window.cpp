@@ -245,7 +245,7 @@ void ViewerWindow::connectSideColumn() {
     layersPanel_->onChanged = [this] {
         layersPanel_->applyTo(layers_);
         for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);  // recomposed only
-        showSegmentsIn3d();
+        showLayersIn3d();
     };
     // Every change in the appearance panel goes into the 3D view's options (coarse while a
     // control is dragged).
@@ -253,6 +253,7 @@ void ViewerWindow::connectSideColumn() {
         render::RenderOptions o = render_->baseOptions();
         panel_->applyTo(o);
         render_->setBaseOptions(o, full);
+        noteOverlayMode();
     };
     // Choosing an entry applies it, also when it is the one shown (after a drag it is "custom").
     const auto applyWindowEntry = [this](int i) {

@@ -256,8 +256,12 @@ private:
     void startPendingLayers();  // the requests made before the volume was shown
     void applyLayers();         // layers_ to the three views and the panel
     void openLayerDialog(bool segmentation);
-    // The segmentation's visible labels in the 3D view (viewer_layers.cpp).
-    void showSegmentsIn3d();
+    // The layers in the 3D view: the segmentation's visible labels, the overlay in composite
+    // mode (viewer_layers.cpp).
+    void showLayersIn3d();
+    // Says once on the status line that the overlay is left out of 3D outside composite mode.
+    void noteOverlayMode();
+    bool overlayLeftOutIn3d() const;
 
     RenderView* render_ = nullptr;
     QWidget* renderHost_ = nullptr;  // the 3D view with its toolbar: the grid cell
@@ -311,6 +315,7 @@ private:
     std::optional<OverlayRequest> pendingOverlay_;
     bool segmentationLoading_ = false;
     bool overlayLoading_ = false;
+    bool overlayModeNoted_ = false;  // the "composite mode only" line was shown
     std::atomic<std::uint64_t> segmentationGeneration_{0};
     std::atomic<std::uint64_t> overlayGeneration_{0};
     std::thread segmentationLoader_;
