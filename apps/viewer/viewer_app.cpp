@@ -540,7 +540,8 @@ constexpr const char* kUsage =
     "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP)\n"
     "  --eye X,Y,Z        start in fly mode (virtual endoscopy) with the eye there (LPS mm)\n"
     "  --look-at X,Y,Z    and looking at this point (default: along the standard view)\n"
-    "  --overlay F        a second volume (any grid) fused over the slices\n"
+    "  --overlay F        a second volume (any grid) fused over the slices, and in 3D in\n"
+    "                     composite mode\n"
     "  --overlay-range LO,HI  transparent below LO (default 40 % to 100 % of the 99.5th\n"
     "                     percentile of the non-zero |value|)\n"
     "  --overlay-colormap NAME  gray|hot|jet|turbo|viridis|two-sided (default hot, or two-sided\n"
@@ -629,7 +630,8 @@ int runViewer(int argc, char** argv) {
     parser.addOption(viewSize);
     QCommandLineOption segmentation("segmentation", "label map drawn over the slices", "F");
     QCommandLineOption segmentColors("segment-colors", "names and colours of the labels", "F");
-    QCommandLineOption overlayFile("overlay", "a second volume fused over the slices", "F");
+    QCommandLineOption overlayFile("overlay", "a second volume fused over the slices and in 3D",
+                                   "F");
     QCommandLineOption overlayRange("overlay-range", "LO,HI of the overlay's colour map", "LO,HI");
     QCommandLineOption overlayColormap("overlay-colormap", "the overlay's colour map", "NAME");
     for (const auto* o :
