@@ -221,10 +221,13 @@ void ViewerWindow::clearLayers() {
     applyLayers();
 }
 
-// The segmentation in 3D: its visible labels in their colours, opaque, over the anatomy at
-// half opacity (as `lucent render --segmentation`); null without one or without overlap.
-static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(const SliceLayers& layers,
-                                                                const Volume* anatomy) {
+// The segmentation in 3D: its visible labels in their colours, at the surface opacity (times
+// each label's), over the anatomy at the anatomy opacity (as `lucent render --segmentation`;
+// by default opaque over half); null without one or without overlap.
+static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(
+    const SliceLayers& layers,
+    const Volume* anatomy,
+    const ViewerWindow::SegmentationRequest& request) {
     if (!layers.labels || !anatomy ||
         !segment::overlaps(anatomy->geometry(), layers.labels->geometry()))
         return nullptr;
@@ -233,10 +236,12 @@ static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(const SliceLayer
     for (const int label : layers.labels->labels()) {
         const auto style = layers.colors.styleOf(label);
         if (style.visible) {
-            layer->shown.push_back(
-                {label, {style.color.x, style.color.y, style.color.z}, double(style.opacity)});
+            layer->shown.push_back({label,
+                                    {style.color.x, style.color.y, style.color.z},
+                                    double(style.opacity) * double(request.surfaceOpacity)});
         }
     }
+    layer->anatomyOpacity = double(request.anatomyOpacity);
     return layer;
 }
 
@@ -251,7 +256,7 @@ static std::optional<render::OverlayVolume> overlayIn3d(const SliceLayers& layer
 }
 
 void ViewerWindow::showLayersIn3d() {
-    render_->setSegments(segmentsIn3d(layers_, volume_.get()));
+    render_->setSegments(segmentsIn3d(layers_, volume_.get(), segmentationRequest_));
     render_->setOverlay(overlayIn3d(layers_, volume_.get()));  // composite mode only
 }
 
@@ -280,6 +285,8 @@ void ViewerWindow::recordLayers(scene::SceneFile& file) const {
         s.colors = segmentationRequest_.colors.string();
         s.opacity = layers_.segmentOptions.opacity;
         s.outline = layers_.segmentOptions.outline;
+        s.surfaceOpacity = segmentationRequest_.surfaceOpacity;
+        s.anatomyOpacity = segmentationRequest_.anatomyOpacity;
         for (const int label : layers_.labels->labels()) {
             if (!layers_.colors.styleOf(label).visible)
                 s.hidden.push_back(label);
@@ -299,7 +306,8 @@ void ViewerWindow::recordLayers(scene::SceneFile& file) const {
 bool ViewerWindow::openSceneLayers(const scene::SceneFile& file, bool async) {
     bool ok = true;
     if (const auto& s = file.segmentation) {
-        SegmentationRequest request{s->path, s->colors, s->opacity, s->outline, s->hidden};
+        SegmentationRequest request{s->path,   s->colors,         s->opacity,       s->outline,
+                                    s->hidden, s->surfaceOpacity, s->anatomyOpacity};
         if (async)
             openSegmentationAsync(std::move(request));
         else

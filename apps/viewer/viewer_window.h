@@ -138,6 +138,9 @@ public:
         std::optional<float> opacity;
         std::optional<bool> outline;
         std::vector<int> hidden;
+        // In the 3D view (scene files' surfaceOpacity, anatomyOpacity; `render`'s defaults).
+        float surfaceOpacity = 1.0f;
+        float anatomyOpacity = 0.5f;
     };
     struct OverlayRequest {
         std::filesystem::path path;

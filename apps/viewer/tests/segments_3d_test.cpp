@@ -73,6 +73,43 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(view->idle(), kTimeoutMs);
         QCOMPARE(view->image(), plain);
     }
+
+    // A scene's anatomyOpacity and surfaceOpacity reach the 3D view and are saved again.
+    void aScenesOpacitiesReachTheThreeDViewAndAreSaved() {
+        QTemporaryDir dir;
+        const Vec3d marker = headPhantomMarkers(phantomOptions()).leftMm;
+        const std::string labels = (dir.path() + "/ball.nii.gz").toStdString();
+        QVERIFY(io::writeNifti(
+            test::ballLabels(test::rotatedGrid(marker, 20, {1.5, 1.7, 1.3}, 30), marker, 12, 1),
+            labels));
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        w.show();
+        w.setVolume(std::make_shared<const Volume>(makeHeadPhantom(phantomOptions()).value()),
+                    "phantom");
+        RenderView* view = w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(view->idle(), kTimeoutMs);
+        QVERIFY(w.openSegmentation({labels, {}, {}, {}, {}, 1.0f, 0.5f}));
+        QTRY_VERIFY_WITH_TIMEOUT(view->idle(), kTimeoutMs);
+        const QImage halfAnatomy = view->image();
+        // Anatomy 0: only the ball is left; everything else is background.
+        QVERIFY(w.openSegmentation({labels, {}, {}, {}, {}, 1.0f, 0.0f}));
+        QTRY_VERIFY_WITH_TIMEOUT(view->idle(), kTimeoutMs);
+        const QImage segmentsOnly = view->image();
+        QVERIFY(segmentsOnly != halfAnatomy);
+        int lit = 0;
+        for (int y = 0; y < segmentsOnly.height(); ++y)
+            for (int x = 0; x < segmentsOnly.width(); ++x)
+                lit += qGray(segmentsOnly.pixel(x, y)) > 10;
+        QVERIFY2(lit > 20 && lit < segmentsOnly.width() * segmentsOnly.height() / 10,
+                 "anatomy opacity 0 should leave only the ball");
+        const QString scenePath = dir.path() + "/scene.json";
+        QVERIFY(w.saveScene(scenePath.toStdString()));
+        std::ifstream in(scenePath.toStdString());
+        const std::string text((std::istreambuf_iterator<char>(in)), {});
+        QVERIFY2(text.find("\"anatomyOpacity\": 0.0") != std::string::npos, text.c_str());
+    }
 };
 
 QTEST_MAIN(Segments3dTest)
