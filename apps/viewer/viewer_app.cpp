@@ -835,21 +835,22 @@ int runViewer(int argc, char** argv) {
             QApplication::processEvents(QEventLoop::WaitForMoreEvents, 5);
     }
     QApplication::processEvents();
+    // Runs the event loop until done() or the timeout (the --bench-rotate/--bench-fly steps).
+    const auto waitFor = [&](auto done) {
+        QEventLoop l;
+        QTimer t;
+        QObject::connect(&t, &QTimer::timeout, &l, [&] {
+            if (done() || double(timer.elapsed()) > seconds * 1000)
+                l.quit();
+        });
+        t.start(1);
+        l.exec();
+    };
     if (parser.isSet(benchRotate)) {
         const int steps = parser.value(benchRotate).toInt();
         if (steps < 1 || steps > 100000)
             return fail(1, "--bench-rotate must be 1..100000");
         std::vector<double> coarse;
-        const auto waitFor = [&](auto done) {
-            QEventLoop l;
-            QTimer t;
-            QObject::connect(&t, &QTimer::timeout, &l, [&] {
-                if (done() || double(timer.elapsed()) > seconds * 1000)
-                    l.quit();
-            });
-            t.start(1);
-            l.exec();
-        };
         for (int i = 0; i < steps; ++i) {
             const int before = view->framesShown();
             view->orbit(3, 0, true);
@@ -873,16 +874,6 @@ int runViewer(int argc, char** argv) {
             return fail(1, "--bench-fly must be 1..100000");
         if (!window.flyMode())
             window.setFlyMode(true);  // at the crosshair, without --eye
-        const auto waitFor = [&](auto done) {
-            QEventLoop l;
-            QTimer t;
-            QObject::connect(&t, &QTimer::timeout, &l, [&] {
-                if (done() || double(timer.elapsed()) > seconds * 1000)
-                    l.quit();
-            });
-            t.start(1);
-            l.exec();
-        };
         waitFor([&] { return view->idle(); });
         // One key step forward each (W), awaited; a step the volume's edge stops is still timed.
         const double step = flyStepMm(*window.volume());

@@ -205,17 +205,6 @@ private:
     const std::int64_t k0_, k1_;
 };
 
-template <class T>
-T toVoxel(double v) {
-    if constexpr (std::is_floating_point_v<T>) {
-        return T(v);
-    } else {
-        const double r = std::round(v);
-        return T(std::clamp(r, double(std::numeric_limits<T>::lowest()),
-                            double(std::numeric_limits<T>::max())));
-    }
-}
-
 }  // namespace
 
 const char* toString(Interpolation interpolation) {
@@ -370,7 +359,7 @@ Result<Reconstruction> reconstructVolume(const Volume& images,
         using T = std::remove_cv_t<typename decltype(voxels)::element_type>;
         for (std::int64_t i = 0; i < n; ++i) {
             if (known[std::size_t(i)])
-                voxels[std::size_t(i)] = toVoxel<T>(double(values[std::size_t(i)]));
+                voxels[std::size_t(i)] = roundToVoxel<T>(double(values[std::size_t(i)]));
         }
     });
     out.volume.info().modality = "US";

@@ -20,16 +20,6 @@ std::vector<float> toFloats(const Volume& v) {
     return out;
 }
 
-template <class T>
-T toVoxel(float v) {
-    if constexpr (std::is_floating_point_v<T>) {
-        return T(v);
-    } else {
-        return T(std::clamp(std::round(double(v)), double(std::numeric_limits<T>::lowest()),
-                            double(std::numeric_limits<T>::max())));
-    }
-}
-
 // Runs slice(k, in, out) for every slice k, `passes` times (out of pass p is in of p + 1),
 // reporting progress and stopping when asked.
 template <class SliceFn>
@@ -278,7 +268,8 @@ Result<Volume> denoise(const Volume& volume, const DenoiseOptions& o) {
                                std::to_string(o.strength).substr(0, 4));
     visitVoxels(out, [&](auto voxels) {
         using T = std::remove_cv_t<typename decltype(voxels)::element_type>;
-        for (std::size_t i = 0; i < voxels.size(); ++i) voxels[i] = toVoxel<T>((*filtered)[i]);
+        for (std::size_t i = 0; i < voxels.size(); ++i)
+            voxels[i] = roundToVoxel<T>(double((*filtered)[i]));
     });
     return out;
 }

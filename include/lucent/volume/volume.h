@@ -6,12 +6,16 @@
 #include <lucent/core/math.h>
 #include <lucent/core/result.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -167,6 +171,18 @@ private:
     std::vector<std::byte> bytes_;
     VolumeInfo info_;
 };
+
+// v stored as voxel type T: rounded to the nearest integer and saturated at T's limits for
+// integer types, as is for float (filters and reconstructions that compute in floating point).
+template <class T>
+T roundToVoxel(double v) {
+    if constexpr (std::is_floating_point_v<T>) {
+        return T(v);
+    } else {
+        return T(std::clamp(std::round(v), double(std::numeric_limits<T>::lowest()),
+                            double(std::numeric_limits<T>::max())));
+    }
+}
 
 // Calls f(span<const T>) with the voxel span in its native type.
 template <class F>
