@@ -14,6 +14,9 @@ add_library(lucent_viewer STATIC
   viewer_loading.cpp
   viewer_layers.cpp
   viewer_fly.cpp
+  viewer_denoise.cpp
+  denoise_panel.cpp
+  denoise_worker.cpp
   fly_camera.cpp
   layers_panel.cpp
   viewer_app.cpp
@@ -82,13 +85,20 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_include_directories(lucent_viewer_overlay_3d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   set_target_properties(lucent_viewer_overlay_3d_tests PROPERTIES AUTOMOC ON)
   add_test(NAME viewer_overlay_3d_tests COMMAND lucent_viewer_overlay_3d_tests)
+  # Speckle reduction: the panel, the worker, scenes and the command line.
+  add_executable(lucent_viewer_denoise_tests tests/denoise_test.cpp)
+  target_link_libraries(lucent_viewer_denoise_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_denoise_tests PROPERTIES AUTOMOC ON)
+  add_dependencies(lucent_viewer_denoise_tests lucent-view)
+  target_compile_definitions(lucent_viewer_denoise_tests PRIVATE LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
+  add_test(NAME viewer_denoise_tests COMMAND lucent_viewer_denoise_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
-    viewer_segments_3d_tests viewer_overlay_3d_tests PROPERTIES
+    viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -63,6 +63,13 @@ void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
     resetView();
 }
 
+void RenderView::replaceVolume(std::shared_ptr<const Volume> volume) {
+    ++sceneRevision_;
+    volume_ = std::move(volume);
+    lastError_.clear();
+    request(true);
+}
+
 void RenderView::setSegments(std::shared_ptr<const render::SegmentLayer> segments) {
     // The slices' fill opacity or outline changing leaves the 3D look as it is: no new frame.
     const auto same = [](const render::SegmentLayer& a, const render::SegmentLayer& b) {

@@ -36,6 +36,9 @@ public:
     // The volume and the options the view starts from (preset, mode, camera, ...); the view's
     // own orbit and zoom are applied on top. Requests a full-quality frame.
     void setVolume(std::shared_ptr<const Volume> volume);
+    // New values on the same grid (a filtered copy): the camera, orbit and zoom stay, and the
+    // last frame stays on screen until the new one is rendered.
+    void replaceVolume(std::shared_ptr<const Volume> volume);
     void setBaseOptions(const render::RenderOptions& options);
     // The same with the quality of the first frame: full = false (a control being dragged)
     // renders a coarse frame now and the full-quality one once the changes pause.

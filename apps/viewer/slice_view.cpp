@@ -56,6 +56,13 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume,
     reslice();
 }
 
+void SliceView::replaceVolume(std::shared_ptr<const Volume> volume) {
+    volume_ = std::move(volume);
+    volumeGeneration_ = requestedGeneration_ + 1;  // samples of the previous values are dropped
+    sliceOffset_.reset();                          // the same plane again, new values
+    reslice();
+}
+
 void SliceView::setLayers(SliceLayers layers) {
     const bool resample = layers.labels != layers_.labels || layers.overlay != layers_.overlay;
     layers_ = std::move(layers);

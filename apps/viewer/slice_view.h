@@ -51,6 +51,10 @@ public:
 
     mpr::Orientation orientation() const { return orientation_; }
     void setVolume(std::shared_ptr<const Volume> volume, const mpr::WindowLevel& windowLevel);
+    // New values on the same grid (a filtered copy): the crosshair and window stay, and the
+    // slice shown stays until the new one is resliced.
+    void replaceVolume(std::shared_ptr<const Volume> volume);
+    const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setWindowLevel(const mpr::WindowLevel& windowLevel);
     const mpr::WindowLevel& windowLevel() const { return windowLevel_; }
     // Moves the slice (and the crosshair lines) to pass through a world point.

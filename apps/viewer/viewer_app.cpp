@@ -5,6 +5,7 @@
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 #include <lucent/scene/scene_file.h>
+#include <lucent/volume/denoise.h>
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -526,6 +527,37 @@ Result<LayerRequests> layerRequests(const QCommandLineParser& parser,
     return r;
 }
 
+// --denoise METHOD and --strength S with `lucent render`'s names and range. As there,
+// --strength without --denoise changes the scene's denoising (and is otherwise unused).
+Result<std::optional<scene::Denoising>> denoiseRequest(const QCommandLineParser& parser,
+                                                       const QCommandLineOption& method,
+                                                       const QCommandLineOption& strength,
+                                                       std::optional<scene::Denoising> denoising) {
+    double s = 1;
+    if (parser.isSet(strength)) {
+        bool ok = false;
+        const QString text = parser.value(strength);
+        s = text.toDouble(&ok);
+        if (!ok || !(s >= 0.1 && s <= 10)) {  // NaN fails too
+            return makeError(
+                ErrorCode::InvalidArgument,
+                "--strength must be a number from 0.1 to 10, got '" + text.toStdString() + "'");
+        }
+    }
+    if (parser.isSet(method)) {
+        const std::string name = parser.value(method).toStdString();
+        if (!denoiseMethodFromString(name)) {
+            return makeError(
+                ErrorCode::InvalidArgument,
+                "--denoise must be median, bilateral or diffusion, got '" + name + "'");
+        }
+        return std::optional(scene::Denoising{name, s});
+    }
+    if (parser.isSet(strength) && denoising)
+        denoising->strength = s;
+    return denoising;
+}
+
 constexpr const char* kUsage =
     "Usage: lucent view [INPUT] [--scene FILE] [--screenshot OUT.png] [--size WxH] [--timeout S]\n"
     "Lucent viewer: 3D rendering and axial, coronal, sagittal slices.\n"
@@ -538,6 +570,9 @@ constexpr const char* kUsage =
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
     "  --segmentation F   label map (integer labels, any grid) drawn over the slices\n"
     "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP)\n"
+    "  --denoise METHOD   speckle reduction of the volume: median, bilateral or diffusion\n"
+    "                     (as `lucent render --denoise`); the 3D view and the slices show it\n"
+    "  --strength S       its strength, 0.1..10 (default 1)\n"
     "  --eye X,Y,Z        start in fly mode (virtual endoscopy) with the eye there (LPS mm)\n"
     "  --look-at X,Y,Z    and looking at this point (default: along the standard view)\n"
     "  --overlay F        a second volume (any grid) fused over the slices, and in 3D in\n"
@@ -642,6 +677,11 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption lookAtOption("look-at", "fly mode: look at X,Y,Z (LPS mm)", "X,Y,Z");
     parser.addOption(eyeOption);
     parser.addOption(lookAtOption);
+    QCommandLineOption denoiseOption("denoise", "speckle reduction: median|bilateral|diffusion",
+                                     "METHOD");
+    QCommandLineOption strengthOption("strength", "denoising strength 0.1..10 (default 1)", "S");
+    parser.addOption(denoiseOption);
+    parser.addOption(strengthOption);
     QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
     parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments()))
@@ -654,7 +694,7 @@ int runViewer(int argc, char** argv) {
                           parser.isSet(benchSlicesOption);
 
     std::optional<render::RenderOptions> sceneOptions;
-    scene::SceneFile sceneLayers;  // the scene's segmentation and overlay
+    scene::SceneFile sceneLayers;  // the scene's segmentation, overlay and denoising
     std::string input = positional.isEmpty() ? std::string() : positional.front().toStdString();
     io::ReadOptions readOptions;  // the scene's series, spacing, ... when its input is read
     if (parser.isSet(scene)) {
@@ -664,6 +704,7 @@ int runViewer(int argc, char** argv) {
         sceneOptions = loaded->render;
         sceneLayers.segmentation = loaded->segmentation;
         sceneLayers.overlay = loaded->overlay;
+        sceneLayers.denoise = loaded->denoise;
         if (input.empty()) {
             input = loaded->inputPath;
             readOptions = loaded->readOptions;
@@ -722,6 +763,12 @@ int runViewer(int argc, char** argv) {
     }
     if (eye && input.empty())
         return fail(1, "--eye needs an INPUT (or a scene file naming one)");
+    const auto denoising =
+        denoiseRequest(parser, denoiseOption, strengthOption, sceneLayers.denoise);
+    if (!denoising)
+        return fail(1, denoising.error().describe());
+    if (parser.isSet(denoiseOption) && input.empty())
+        return fail(1, "--denoise needs an INPUT (or a scene file naming one)");
 
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
@@ -739,6 +786,8 @@ int runViewer(int argc, char** argv) {
             window.openOverlayAsync(*layers->overlay);
         if (eye)
             (void)window.startFly(*eye, lookAt);  // waits for the volume; points checked above
+        if (*denoising && !input.empty())
+            (void)window.setDenoise(*denoising);  // waits for the volume; checked above
         window.show();
         return app.exec();
     }
@@ -763,6 +812,10 @@ int runViewer(int argc, char** argv) {
     if (eye) {
         if (auto started = window.startFly(*eye, lookAt); !started)
             return fail(1, started.error().describe());
+    }
+    if (*denoising) {  // on its worker; the frame awaited below is the filtered volume's
+        if (auto ok = window.setDenoise(*denoising); !ok)
+            return fail(1, ok.error().describe());
     }
     auto wh = parseSize(parser.value(size).toStdString(), "--size");
     if (!wh)
@@ -799,7 +852,17 @@ int runViewer(int argc, char** argv) {
     int code = 0;
     std::string message;
     QObject::connect(&poll, &QTimer::timeout, &loop, [&] {
-        if (view->idle() && !view->lastError().empty()) {
+        if (*denoising && !window.denoising() && !window.denoise()) {
+            code = 2;  // the filter failed (too large, ...): the window went back to off
+            message = window.lastError();
+            loop.quit();
+        } else if (window.denoising()) {  // the views still show the unfiltered volume
+            if (double(timer.elapsed()) > seconds * 1000) {
+                code = 4;
+                message = "timed out waiting for the denoised volume";
+                loop.quit();
+            }
+        } else if (view->idle() && !view->lastError().empty()) {
             code = 2;
             message = view->lastError();
             loop.quit();

@@ -222,8 +222,8 @@ void ViewerWindow::showFly(bool coarse) {
                        .arg(eye.y, 0, 'f', 1)
                        .arg(eye.z, 0, 'f', 1);
     if (insideVolume(*volume_, eye)) {
-        const double value =
-            sampleVolume(*volume_, volume_->indexFromWorld().apply(eye), Interpolation::Trilinear);
+        const double value = sampleVolume(*shownVolume(), volume_->indexFromWorld().apply(eye),
+                                          Interpolation::Trilinear);
         text += QString("  value %1%2")
                     .arg(value, 0, 'g', 5)
                     .arg(volume_->info().modality == "CT" ? " HU" : "");

@@ -231,6 +231,7 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     layersPanel_ = new LayersPanel(sideContent);
     sideLayout->addWidget(viewGroup);
     sideLayout->addWidget(layersPanel_);
+    sideLayout->addWidget(buildDenoisePanel(sideContent));
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
     guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
@@ -385,6 +386,7 @@ void ViewerWindow::buildMenus() {
 }
 
 ViewerWindow::~ViewerWindow() {
+    denoiser_.reset();             // stops the filter before the window it reports to goes
     loadGeneration_.fetch_add(1);  // the loader's progress callback then cancels
     if (loader_.joinable())
         loader_.join();
@@ -447,7 +449,7 @@ Result<std::size_t> ViewerWindow::exportMesh(const std::filesystem::path& path,
                                              const ProgressFn& progress) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
-    return exportMeshOf(*volume_, path, iso, progress);
+    return exportMeshOf(*shownVolume(), path, iso, progress);
 }
 
 void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso) {
@@ -466,7 +468,7 @@ void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso
     progress_->setValue(0);
     progress_->show();
     statusBar()->showMessage(QString("extracting the isosurface at %1 ...").arg(iso));
-    exporter_ = std::thread([this, gen, volume = volume_, path, iso] {
+    exporter_ = std::thread([this, gen, volume = shownVolume(), path, iso] {
         const ProgressFn progress = [this, gen](double fraction) {
             QMetaObject::invokeMethod(
                 this,
@@ -583,6 +585,7 @@ bool ViewerWindow::openPath(const std::filesystem::path& path, io::ReadOptions o
 void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> result) {
     if (!result) {
         pendingOptions_.reset();  // they were for this volume
+        pendingDenoise_.reset();
         pendingFly_.reset();
         showError(result.error().describe());
         return;
@@ -599,7 +602,8 @@ void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> resu
 void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
                              const QString& title,
                              const std::string& inputPath) {
-    endFly(false);  // the eye and the preset belonged to the previous volume
+    endFly(false);   // the eye and the preset belonged to the previous volume
+    resetDenoise();  // so did the filter
     volume_ = std::move(volume);
     const ValueRange range = volume_->range();
     // Everything that belongs to a volume starts fresh for this one: the appearance panel
@@ -656,8 +660,14 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
         pendingOptions_.reset();
         setRenderOptions(pending);
     }
-    startPendingLayers();  // a segmentation or overlay asked for while this volume was loading
-    if (pendingFly_) {     // --eye given while this volume was loading
+    startPendingLayers();   // a segmentation or overlay asked for while this volume was loading
+    if (pendingDenoise_) {  // --denoise or a scene's, given while this volume was loading
+        const scene::Denoising pending = *pendingDenoise_;
+        pendingDenoise_.reset();
+        if (auto set = setDenoise(pending); !set)
+            showError(set.error().describe());
+    }
+    if (pendingFly_) {  // --eye given while this volume was loading
         const auto [eye, lookAt] = *pendingFly_;
         pendingFly_.reset();
         if (auto started = startFly(eye, lookAt); !started)
@@ -716,6 +726,7 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
     scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}};
     recordLayers(file);
+    file.denoise = denoise_;
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
     LUCENT_TRY(io::checkOutputs({file.inputPath}, {{path}}));
     return scene::saveSceneFile(path, file, setup);
@@ -738,7 +749,7 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     clearLayers();
     if (!openSceneLayers(file, false))
         return makeError(ErrorCode::NotFound, lastError_, path);
-    return {};
+    return setDenoise(file.denoise);  // off when the scene has none
 }
 
 QWidget* ViewerWindow::gridCell(QWidget* view) const {

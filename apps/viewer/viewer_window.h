@@ -14,6 +14,7 @@
 #include <QAction>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QGridLayout>
 #include <QLabel>
 #include <QMainWindow>
@@ -28,6 +29,8 @@
 #include <vector>
 
 #include "appearance_panel.h"
+#include "denoise_panel.h"
+#include "denoise_worker.h"
 #include "fly_camera.h"
 #include "layers_panel.h"
 #include "render_view.h"
@@ -192,6 +195,20 @@ public:
     static constexpr const char* kEndoscopyPreset = "ct-endoscopy";
     static constexpr double kFlyFastFactor = 5;  // Shift
 
+    // Speckle reduction (viewer_denoise.cpp; lucent::denoise, as `lucent render --denoise`):
+    // the side column's group, the command line's --denoise and scenes' "denoise". The volume
+    // is filtered on a worker thread (progress in the group); the views keep their image until
+    // the filtered volume is ready, then the 3D view, the slices (and the value under the
+    // cursor), fly mode's value and Export mesh use it. A newer choice cancels the filter in
+    // progress; a new volume starts with it off. While a volume loads, the choice waits for it.
+    // InvalidArgument: an unknown method, a strength outside 0.1..10, no volume.
+    Result<void> setDenoise(const std::optional<scene::Denoising>& denoising);
+    const std::optional<scene::Denoising>& denoise() const { return denoise_; }
+    bool denoising() const { return denoiseGeneration_ != 0; }  // a filter in progress
+    // What the views show: the filtered volume, or volume() (always the volume as read).
+    std::shared_ptr<const Volume> shownVolume() const;
+    DenoisePanel* denoisePanel() const { return denoisePanel_; }
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -245,6 +262,12 @@ private:
                    std::uint64_t generation);
     void buildWarningBar();
     void showWarnings(const std::vector<std::string>& warnings);
+    // viewer_denoise.cpp
+    QWidget* buildDenoisePanel(QWidget* parent);
+    DenoiseWorker& denoiser();  // started on first use
+    void showDenoised(std::uint64_t generation, Result<Volume> filtered);
+    void showFiltered(std::shared_ptr<const Volume> filtered, const scene::Denoising& with);
+    void resetDenoise();  // off, for a new volume
     // viewer_layers.cpp
     struct LoadedSegmentation;
     struct LoadedOverlay;
@@ -323,6 +346,15 @@ private:
     std::atomic<std::uint64_t> overlayGeneration_{0};
     std::thread segmentationLoader_;
     std::thread overlayLoader_;
+    // Speckle reduction (viewer_denoise.cpp).
+    DenoisePanel* denoisePanel_ = nullptr;
+    std::optional<scene::Denoising> denoise_;         // the choice (nullopt: off)
+    std::optional<scene::Denoising> pendingDenoise_;  // for the volume being opened
+    std::shared_ptr<const Volume> filtered_;          // shown instead of volume_ when set
+    scene::Denoising filteredWith_;
+    std::uint64_t denoiseGeneration_ = 0;  // the request in progress (0: none)
+    QElapsedTimer denoiseTimer_;
+    std::unique_ptr<DenoiseWorker> denoiser_;  // last: stopped first
 };
 
 }  // namespace lucent::viewer
