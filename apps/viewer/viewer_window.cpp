@@ -230,8 +230,8 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     modeBox_ = panel_->modeBox();
     layersPanel_ = new LayersPanel(sideContent);
     sideLayout->addWidget(viewGroup);
+    sideLayout->addWidget(buildDenoisePanel(sideContent));  // on the volume, before its layers
     sideLayout->addWidget(layersPanel_);
-    sideLayout->addWidget(buildDenoisePanel(sideContent));
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
     guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
