@@ -13,10 +13,9 @@ namespace lucent::viewer {
 QWidget* ViewerWindow::buildDenoisePanel(QWidget* parent) {
     denoisePanel_ = new DenoisePanel(parent);
     denoisePanel_->setEnabled(false);  // until a volume is loaded
-    denoisePanel_->onChanged = [this] {
-        if (auto set = setDenoise(denoisePanel_->value()); !set)
-            showError(set.error().describe());
-    };
+    // The user's choice is for the volume shown, also while another loads (that one then
+    // opens with it off); the panel's ranges are the valid ones.
+    denoisePanel_->onChanged = [this] { applyDenoise(denoisePanel_->value()); };
     return denoisePanel_;
 }
 
@@ -65,6 +64,11 @@ Result<void> ViewerWindow::setDenoise(const std::optional<scene::Denoising>& den
     }
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded: File > Open first");
+    applyDenoise(denoising);
+    return {};
+}
+
+void ViewerWindow::applyDenoise(const std::optional<scene::Denoising>& denoising) {
     denoise_ = denoising;
     denoisePanel_->setValue(denoising);
     if (denoiseGeneration_ != 0) {  // the filter in progress is for an older choice
@@ -75,10 +79,15 @@ Result<void> ViewerWindow::setDenoise(const std::optional<scene::Denoising>& den
     if (!denoising) {
         showFiltered(nullptr, {});
         denoisePanel_->setStatus({});
-        return {};
+        return;
     }
-    if (filtered_ && filteredWith_ == *denoising)
-        return {};  // already shown (the user went back to it before the newer one was ready)
+    if (filtered_ && filteredWith_ == *denoising) {
+        // Already shown: the user went back to it before the newer one was ready.
+        denoisePanel_->setStatus(QString("%1, strength %2")
+                                     .arg(QString::fromStdString(denoising->method))
+                                     .arg(denoising->strength));
+        return;
+    }
     DenoiseOptions options;
     options.method = *denoiseMethodFromString(denoising->method);
     options.strength = denoising->strength;
@@ -89,7 +98,6 @@ Result<void> ViewerWindow::setDenoise(const std::optional<scene::Denoising>& den
     denoisePanel_->setStatus(QString("filtering (%1, strength %2) ...")
                                  .arg(QString::fromStdString(denoising->method))
                                  .arg(denoising->strength));
-    return {};
 }
 
 void ViewerWindow::showDenoised(std::uint64_t gen, Result<Volume> filtered) {

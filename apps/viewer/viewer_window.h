@@ -264,7 +264,8 @@ private:
     void showWarnings(const std::vector<std::string>& warnings);
     // viewer_denoise.cpp
     QWidget* buildDenoisePanel(QWidget* parent);
-    DenoiseWorker& denoiser();  // started on first use
+    DenoiseWorker& denoiser();                                            // started on first use
+    void applyDenoise(const std::optional<scene::Denoising>& denoising);  // to volume_, valid
     void showDenoised(std::uint64_t generation, Result<Volume> filtered);
     void showFiltered(std::shared_ptr<const Volume> filtered, const scene::Denoising& with);
     void resetDenoise();  // off, for a new volume

@@ -1,8 +1,9 @@
 // QTest suite for the viewer's speckle reduction, run under QT_QPA_PLATFORM=offscreen. Oracle:
 // lucent::denoise called directly on the same volume; the views must show its values byte for
 // byte. Also: a newer choice wins over a filter in progress, a scene's "denoise" loads and
-// saves back, another volume starts with it off, and the command line's --denoise and its
-// refused values (exit 1, one line).
+// saves back, another volume starts with it off (also after a choice made while it loads),
+// the slices show the filtered values on both reslice paths, a superseded filter stops soon,
+// and the command line's --denoise and its refused values (exit 1, one line).
 #include <lucent/io/nifti.h>
 #include <lucent/scene/scene_file.h>
 #include <lucent/volume/denoise.h>
@@ -14,7 +15,9 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <algorithm>
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <tuple>
 
 #include "viewer_window.h"
@@ -133,6 +136,86 @@ private slots:
         QVERIFY(!w.denoising() && !w.denoise());
         QVERIFY(w.renderView()->volume() == raw && w.axialView()->volume() == raw);
         QVERIFY(!w.denoisePanel()->strengthSpin()->isEnabled());
+    }
+
+    void theSlicesShowTheFilteredValuesOnBothReslicePaths() {
+        const auto raw = noisyPhantom();
+        const auto median = std::make_shared<const Volume>(oracle(*raw, DenoiseMethod::Median, 1));
+        for (const bool async : {false, true}) {
+            ViewerWindow w;
+            w.setErrorDialogsEnabled(false);
+            w.resize(800, 600);
+            w.show();
+            SliceView* axial = w.axialView();
+            if (async)
+                axial->setAsyncResliceVoxels(0);  // every reslice on the worker
+            w.setVolume(raw, "phantom");
+            QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
+            const QImage before = axial->sliceImage();
+            QVERIFY(w.setDenoise(scene::Denoising{"median", 1}));
+            QTRY_VERIFY_WITH_TIMEOUT(!w.denoising() && axial->sliceReady(), kTimeoutMs);
+            // Oracle: a slice view given the library's filtered volume, same plane and window.
+            SliceView reference(mpr::Orientation::Axial);
+            reference.resize(axial->size());
+            reference.setVolume(median, axial->windowLevel());
+            reference.setCrosshair(axial->crosshair());
+            QTRY_VERIFY_WITH_TIMEOUT(reference.sliceReady(), kTimeoutMs);
+            QVERIFY(axial->sliceImage() == reference.sliceImage());
+            QVERIFY(axial->sliceImage() != before);
+        }
+    }
+
+    void aSupersededFilterStopsSoon() {
+        // The worker alone, on a volume whose filter takes seconds: cancel() ends it at its
+        // next slice, and the UI thread never waits (request and cancel return at once).
+        HeadPhantomOptions o;
+        o.dims = {96, 112, 96};
+        auto big = std::make_shared<const Volume>(makeHeadPhantom(o).value());
+        std::atomic<int> reports{0};
+        std::atomic<bool> finished{false};
+        std::optional<ErrorCode> outcome;
+        std::mutex m;
+        DenoiseWorker worker([&](std::uint64_t, double) { ++reports; },
+                             [&](std::uint64_t, Result<Volume> r) {
+                                 const std::lock_guard lock(m);
+                                 outcome = r ? std::nullopt : std::optional(r.error().code);
+                                 finished = true;
+                             });
+        DenoiseOptions slow;
+        slow.method = DenoiseMethod::Median;
+        slow.strength = 6;  // a 13^3 cube per voxel
+        QElapsedTimer t;
+        t.start();
+        worker.request(big, slow);
+        QVERIFY(t.elapsed() < 50);
+        QTRY_VERIFY_WITH_TIMEOUT(reports > 0, kTimeoutMs);
+        t.restart();
+        worker.cancel();
+        QTRY_VERIFY_WITH_TIMEOUT(finished.load(), kTimeoutMs);
+        const std::lock_guard lock(m);
+        QVERIFY(outcome && *outcome == ErrorCode::Cancelled);
+        qInfo("median strength 6 on 96x112x96 cancelled %lld ms after cancel()",
+              static_cast<long long>(t.elapsed()));
+        QVERIFY(t.elapsed() < 5000);
+    }
+
+    void thePanelActsOnTheVolumeShownWhileAnotherLoads() {
+        QTemporaryDir dir;
+        const QString input = dir.path() + "/phantom.nii.gz";
+        QVERIFY(io::writeNifti(*noisyPhantom(2), input.toStdString()));
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        const auto first = noisyPhantom(1);
+        w.setVolume(first, "first");
+        w.openPathAsync(input.toStdString());
+        QVERIFY(w.loading());
+        choose(w, "median");  // for the volume shown
+        QVERIFY(w.loading() && w.denoising());
+        QCOMPARE(w.denoise()->method, std::string("median"));
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading() && !w.denoising(), kTimeoutMs);
+        QVERIFY(w.volume() != first);  // the new one opened with it off
+        QVERIFY(!w.denoise());
+        QVERIFY(w.renderView()->volume() == w.volume());
     }
 
     void aNewerChoiceWinsOverTheFilterInProgress() {
