@@ -199,6 +199,37 @@ private slots:
         QVERIFY(t.elapsed() < 5000);
     }
 
+    void theUiKeepsRunningWhileItFilters() {
+        // The longest gap between two turns of the event loop while a median of a few seconds
+        // runs (the machine is shared: the bound is loose, the figure is reported).
+        HeadPhantomOptions o;
+        o.dims = {96, 112, 96};
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(800, 600);
+        w.show();
+        w.setVolume(std::make_shared<const Volume>(makeHeadPhantom(o).value()), "phantom");
+        QTRY_VERIFY_WITH_TIMEOUT(w.renderView()->idle(), kTimeoutMs);
+        QElapsedTimer total, gap;
+        total.start();
+        QVERIFY(w.setDenoise(scene::Denoising{"median", 3}));
+        const qint64 requestMs = total.elapsed();
+        qint64 longest = 0;
+        gap.start();
+        while (w.denoising() && total.elapsed() < kTimeoutMs) {
+            QApplication::processEvents(QEventLoop::AllEvents, 5);
+            longest = std::max(longest, gap.restart());
+        }
+        QVERIFY(!w.denoising());
+        qInfo(
+            "median strength 3 on 96x112x96: %lld ms; setDenoise returned in %lld ms, longest "
+            "event-loop gap %lld ms",
+            static_cast<long long>(total.elapsed()), static_cast<long long>(requestMs),
+            static_cast<long long>(longest));
+        QVERIFY(requestMs < 100);
+        QVERIFY(longest < 1000);
+    }
+
     void thePanelActsOnTheVolumeShownWhileAnotherLoads() {
         QTemporaryDir dir;
         const QString input = dir.path() + "/phantom.nii.gz";
