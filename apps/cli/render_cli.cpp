@@ -68,6 +68,8 @@ Result<void> applyAppearanceFlags(const CLI::App* cmd,
         o.specular = c.specular;
     if (given(cmd, "--specular-power"))
         o.specularPower = c.specularPower;
+    if (given(cmd, "--gradient-smoothing"))
+        o.gradientSmoothingMm = c.gradientSmoothing;
     if (use("--shift"))
         o.shiftHu = c.shift;
     return {};
@@ -327,6 +329,10 @@ void addQualityAndGeometryFlags(CLI::App& cmd, RenderCli& c) {
     cmd.add_option("--diffuse", c.diffuse, "Diffuse coefficient");
     cmd.add_option("--specular", c.specular, "Specular coefficient");
     cmd.add_option("--specular-power", c.specularPower, "Specular exponent");
+    cmd.add_option("--gradient-smoothing", c.gradientSmoothing,
+                   "Take the shading gradient from the volume smoothed by a Gaussian of this "
+                   "sigma in mm, 0..20 (0 = off; ultrasound presets set one): speckle-robust "
+                   "surfaces, the classified values unchanged");
     cmd.add_option("--shift", c.shift, "Slide the transfer function along the value axis (HU)");
     cmd.add_option("--denoise", c.denoise,
                    "Speckle reduction before classification: median, bilateral or diffusion "

@@ -27,7 +27,7 @@ struct RenderCli {
     std::vector<std::string> clip;
     double azimuth = 0, elevation = 0, roll = 0, zoom = 1, dolly = 1, viewAngle = 30,
            sampleDistance = 0, shift = 0, ambient = 0, diffuse = 0, specular = 0, specularPower = 0,
-           earlyTermination = 0.99, denoiseStrength = 1;
+           earlyTermination = 0.99, denoiseStrength = 1, gradientSmoothing = 0;
     bool parallel = false, noShade = false, transparent = false, reference = false,
          noJitter = false, planesOnly = false;
     int turntable = 0;

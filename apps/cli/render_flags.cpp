@@ -138,6 +138,9 @@ Result<void> checkRenderFlags(const render::RenderOptions& o) {
     LUCENT_TRY(checkNonNegative(o.diffuse, "--diffuse"));
     LUCENT_TRY(checkNonNegative(o.specular, "--specular"));
     LUCENT_TRY(checkNonNegative(o.specularPower, "--specular-power"));
+    if (o.gradientSmoothingMm && !(*o.gradientSmoothingMm >= 0 &&
+                                   *o.gradientSmoothingMm <= transfer::kMaxGradientSmoothingMm))
+        return usage("--gradient-smoothing must be a number of mm from 0 to 20");
     // The library refuses a preset's default mode here too, without naming the flags.
     if (o.planes && o.mode && !render::modeDrawsPlanes(*o.mode))
         return usage("--planes works with the composite and isosurface modes");

@@ -39,6 +39,9 @@ struct Prepared {
     double ambient = 0.15, diffuse = 0.75, specular = 0.25, specularPower = 20;
     double fullShadingGradient = 1;  // |grad| (value/mm) at which shading is at full strength
     bool gradientOpacity = false;
+    // The Gaussian-smoothed copy the gradient is taken from (Appearance::gradientSmoothingMm),
+    // dims voxels; null: the volume's own gradient.
+    const float* smoothed = nullptr;
     double opacityExponent = 1;  // step / referenceStep
     transfer::ValueInterval window{0, 1};
     // Depth cueing (Appearance::depthCueMm; composite, perspective only): 0 = off. Distances

@@ -50,12 +50,16 @@ struct RayMarch {
 
     RayMarch(const Prepared& p, const T* data, const Cls& c)
         : prep(p), sampler(data, p.dims), cls(c) {
+        if (p.smoothed)
+            smoothSampler.emplace(p.smoothed, p.dims);
         if constexpr (kFilter) {
             if (p.simd && p.interpolation == Interpolation::Trilinear &&
                 !p.tables->visibility.flags.empty() && SimdFilter<T>::usable(p.dims)) {
                 filter.emplace(data, p.dims, p.tables->visibility, p.bricks);
                 if constexpr (std::is_same_v<Cls, LutClassifier>) {
-                    if (!p.gradientOpacity && p.dims.x >= 4 && p.dims.y >= 4 && p.dims.z >= 4) {
+                    // A smoothed gradient leaves the visible lanes to the scalar path.
+                    if (!p.gradientOpacity && !p.smoothed && p.dims.x >= 4 && p.dims.y >= 4 &&
+                        p.dims.z >= 4) {
                         shading = simdShading(p, c);
                         shader.emplace(*filter, p.dims, shading);
                     }
@@ -84,8 +88,10 @@ struct RayMarch {
     V3 gradientWorld(const V3& p) const {
         // Float renders share the interpolation weights between the three differences; the
         // double reference keeps the six independent trilinear evaluations.
-        const V3 gi = kFast ? sampler.gradientIndexShared(p.x, p.y, p.z)
-                            : sampler.gradientIndex(p.x, p.y, p.z);
+        const V3 gi = smoothSampler ? (kFast ? smoothSampler->gradientIndexShared(p.x, p.y, p.z)
+                                             : smoothSampler->gradientIndex(p.x, p.y, p.z))
+                                    : (kFast ? sampler.gradientIndexShared(p.x, p.y, p.z)
+                                             : sampler.gradientIndex(p.x, p.y, p.z));
         const Real in[3] = {gi.x, gi.y, gi.z};
         Real out[3];
         transformLanes<L>(g, in, out);
@@ -238,6 +244,7 @@ struct RayMarch {
 
     const Prepared& prep;
     GridSampler<T, Real> sampler;
+    std::optional<GridSampler<float, Real>> smoothSampler;  // Prepared::smoothed, if any
     const Cls& cls;
     // The SIMD kernels (16-bit voxels, float renders, trilinear): the visibility filter, and
     // the shader of its visible lanes (LutClassifier, no gradient opacity).

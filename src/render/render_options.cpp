@@ -131,6 +131,10 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
     LUCENT_TRY(checkPositive(o.diffuse, "the diffuse coefficient"));
     LUCENT_TRY(checkPositive(o.specular, "the specular coefficient"));
     LUCENT_TRY(checkPositive(o.specularPower, "the specular power"));
+    if (o.gradientSmoothingMm && !(*o.gradientSmoothingMm >= 0 &&
+                                   *o.gradientSmoothingMm <= transfer::kMaxGradientSmoothingMm)) {
+        return usage("the gradient smoothing must be from 0 to 20 mm");
+    }
 
     SceneSetup setup;
     // One pass over the voxels serves the preset pick, fractions of the range and the planes.
@@ -149,6 +153,8 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
         app.shading.specular = *o.specular;
     if (o.specularPower)
         app.shading.specularPower = *o.specularPower;
+    if (o.gradientSmoothingMm)
+        app.gradientSmoothingMm = *o.gradientSmoothingMm;
 
     Scene& s = setup.scene;
     LUCENT_ASSIGN_OR_RETURN(s.mode, renderModeFor(o, app));

@@ -18,6 +18,7 @@
 #include "render/kernels.h"
 #include "render/overlay_layer.h"
 #include "render/segment_field.h"
+#include "render/smoothed_volume.h"
 
 namespace lucent::render {
 
@@ -104,6 +105,11 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
             effectiveSampleDistanceMm(scene, params), samples, diagonalMm,
             (long long)kMaxSamplesPerRay);
         return bad(msg);
+    }
+    const double sigma = scene.appearance.gradientSmoothingMm;
+    if (!(sigma >= 0 && sigma <= transfer::kMaxGradientSmoothingMm)) {
+        return bad("gradient smoothing must be from 0 to " +
+                   std::to_string(int(transfer::kMaxGradientSmoothingMm)) + " mm");
     }
     const double t = scene.quality.earlyTerminationOpacity;
     if (!(t > 0 && t <= 1))
@@ -377,7 +383,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
                                     const BrickedVoxels* bricks,
                                     std::shared_ptr<const AppearanceTables>* cache,
                                     std::shared_ptr<const SegmentField>* segmentCache,
-                                    std::shared_ptr<const OverlayPrepared>* overlayCache) {
+                                    std::shared_ptr<const OverlayPrepared>* overlayCache,
+                                    std::shared_ptr<const SmoothedVolume>* smoothCache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -413,6 +420,23 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     prep.specularPower = app.shading.specularPower;
     prep.gradientOpacity = !app.gradientOpacity.empty();
     prep.opacityExponent = prep.stepMm / app.referenceStepMm;
+    // The smoothed copy for the gradient, where a gradient is taken: the cached one while the
+    // volume and sigma stay the same.
+    std::shared_ptr<const SmoothedVolume> smoothed;
+    const bool gradientMode =
+        prep.mode == RenderMode::Composite || prep.mode == RenderMode::Isosurface;
+    if (app.gradientSmoothingMm > 0 && gradientMode && (prep.shading || prep.gradientOpacity)) {
+        if (smoothCache && *smoothCache &&
+            (*smoothCache)->builtFor(volume, app.gradientSmoothingMm)) {
+            smoothed = *smoothCache;
+        } else {
+            LUCENT_ASSIGN_OR_RETURN(
+                smoothed, SmoothedVolume::build(volume, app.gradientSmoothingMm, params.threads));
+            if (smoothCache)
+                *smoothCache = smoothed;
+        }
+        prep.smoothed = smoothed->data();
+    }
     prep.window = app.projectionWindow();
     if (app.depthCueMm > 0 && !prep.parallel && prep.mode == RenderMode::Composite) {
         prep.depthCueMm = app.depthCueMm;
@@ -540,7 +564,8 @@ Result<RenderResult> renderImage(const Scene& scene,
                                  const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
     const RenderParams params = withKernelOverride(paramsIn);
-    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr, nullptr);
+    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr, nullptr,
+                          nullptr);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,
@@ -555,6 +580,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
         bricks_.reset();
         tables_.reset();
         overlay_.reset();
+        smoothed_.reset();
     }
     const Volume* v = volume_.get();
     if (v && scene.quality.emptySpaceSkipping && !grid_) {
@@ -570,7 +596,7 @@ Result<RenderResult> Renderer::render(const Scene& scene,
     }
     return renderWithGrid(scene, params, progress,
                           scene.quality.emptySpaceSkipping ? grid_.get() : nullptr, bricks_.get(),
-                          &tables_, &segments_, &overlay_);
+                          &tables_, &segments_, &overlay_, &smoothed_);
 }
 
 }  // namespace lucent::render

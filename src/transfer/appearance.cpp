@@ -283,6 +283,11 @@ Result<Appearance> appearanceFromJson(std::string_view text, const std::filesyst
             if (p.number(v, "\"depthCueMm\"", a.depthCueMm) && !(a.depthCueMm >= 0)) {
                 p.fail("\"depthCueMm\" must not be negative");
             }
+        } else if (key == "gradientSmoothingMm") {
+            if (p.number(v, "\"gradientSmoothingMm\"", a.gradientSmoothingMm) &&
+                !(a.gradientSmoothingMm >= 0 && a.gradientSmoothingMm <= kMaxGradientSmoothingMm)) {
+                p.fail("\"gradientSmoothingMm\" must be from 0 to 20 (mm)");
+            }
         } else if (key == "window") {
             double w[2];
             if (p.numberArray(v, 2, "\"window\"", w)) {
@@ -389,6 +394,8 @@ std::string appearanceToJson(const Appearance& a) {
         j["window"] = {a.window->lower, a.window->upper};
     if (a.depthCueMm > 0)
         j["depthCueMm"] = a.depthCueMm;
+    if (a.gradientSmoothingMm > 0)
+        j["gradientSmoothingMm"] = a.gradientSmoothingMm;
     if (!a.isosurfaces.empty()) {
         json isos = json::array();
         for (const auto& iso : a.isosurfaces) {

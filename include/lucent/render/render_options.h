@@ -55,6 +55,9 @@ struct RenderOptions {
 
     bool noShade = false;
     std::optional<double> ambient, diffuse, specular, specularPower;
+    // Overrides the appearance's gradientSmoothingMm (sigma of the Gaussian the shading
+    // gradient is taken through; 0 = the volume's own gradient).
+    std::optional<double> gradientSmoothingMm;
     double shiftHu = 0;
 
     std::optional<CropBox> crop;

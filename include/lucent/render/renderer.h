@@ -24,6 +24,7 @@ class BrickedVoxels;
 struct AppearanceTables;
 class SegmentField;
 struct OverlayPrepared;
+class SmoothedVolume;
 
 // Renders one frame. progress(fraction) is called (never concurrently) as tiles finish;
 // returning false cancels: the call then returns soon with result.cancelled set and a
@@ -67,6 +68,9 @@ private:
     std::shared_ptr<const SegmentField> segments_;
     // The fused overlay as the last frame prepared it (Scene::overlay): reused with the tables.
     std::shared_ptr<const OverlayPrepared> overlay_;
+    // The Gaussian-smoothed copy the gradient is taken from (Appearance::gradientSmoothingMm):
+    // rebuilt when the sigma changes.
+    std::shared_ptr<const SmoothedVolume> smoothed_;
 };
 
 }  // namespace lucent::render

@@ -37,6 +37,8 @@ struct IsoSurfaceStyle {
     bool operator==(const IsoSurfaceStyle&) const = default;
 };
 
+inline constexpr double kMaxGradientSmoothingMm = 20;
+
 struct Appearance {
     std::string name;
     std::string description;
@@ -61,6 +63,11 @@ struct Appearance {
     // walls are darker as in clinical virtual endoscopy (a softened inverse-square fall-off of
     // the light at the eye). 0 = off.
     double depthCueMm = 0;
+    // Shading and gradient opacity take the gradient of the volume smoothed by a Gaussian of
+    // this sigma (mm), not of the volume itself, so speckle (ultrasound) does not pepper the
+    // lit surfaces; the values classified stay unsmoothed. 0 = off; at most
+    // kMaxGradientSmoothingMm.
+    double gradientSmoothingMm = 0;
 
     // Slides every value-axis position (functions, window, iso values) by dx (`--shift HU`).
     // For a relativeToRange appearance call it after resolvedFor().
