@@ -82,7 +82,8 @@ void filterAxis(const float* src,
 
 Result<std::shared_ptr<const SmoothedVolume>> SmoothedVolume::build(const Volume& volume,
                                                                     double sigmaMm,
-                                                                    int threads) {
+                                                                    int threads,
+                                                                    std::int64_t maxBytes) {
     if (!(sigmaMm > 0 && sigmaMm <= transfer::kMaxGradientSmoothingMm)) {
         return makeError(ErrorCode::InvalidArgument,
                          "gradient smoothing must be from 0 to " +
@@ -90,23 +91,14 @@ Result<std::shared_ptr<const SmoothedVolume>> SmoothedVolume::build(const Volume
     }
     const Vec3i dims = volume.dims();
     const Vec3d sp = volume.spacingMm();
-    const double widest = sigmaMm / std::min({sp.x, sp.y, sp.z});
-    if (!(widest <= kMaxSigmaVoxels)) {
+    const std::int64_t voxels = std::int64_t(dims.x) * dims.y * dims.z;
+    if (voxels * std::int64_t(sizeof(float)) > maxBytes) {
         char msg[200];
         std::snprintf(msg, sizeof msg,
-                      "gradient smoothing of %g mm is %.4g voxels wide; the limit is %g voxels "
-                      "(%g mm at this spacing)",
-                      sigmaMm, widest, kMaxSigmaVoxels,
-                      kMaxSigmaVoxels * std::min({sp.x, sp.y, sp.z}));
-        return makeError(ErrorCode::InvalidArgument, msg);
-    }
-    const std::int64_t voxels = std::int64_t(dims.x) * dims.y * dims.z;
-    if (voxels * std::int64_t(sizeof(float)) > kMaxBytes) {
-        return makeError(ErrorCode::TooLarge, "gradient smoothing needs a " +
-                                                  std::to_string((voxels * 4) >> 20) +
-                                                  " MiB float copy of the volume; "
-                                                  "the limit is " +
-                                                  std::to_string(kMaxBytes >> 20) + " MiB");
+                      "gradient smoothing needs a %.1f MiB float copy of the volume; the limit is "
+                      "%.1f MiB",
+                      double(voxels * 4) / (1 << 20), double(maxBytes) / (1 << 20));
+        return makeError(ErrorCode::TooLarge, msg);
     }
     auto out = std::make_shared<SmoothedVolume>();
     out->source_ = volume.bytes().data();
@@ -130,10 +122,14 @@ Result<std::shared_ptr<const SmoothedVolume>> SmoothedVolume::build(const Volume
             },
             threads);
     });
+    // Fine grids get a narrower Gaussian than asked rather than a kernel of hundreds of taps.
+    const auto sigmaVoxels = [&](double spacing) {
+        return std::min(sigmaMm / spacing, kMaxSigmaVoxels);
+    };
     // x: tmp -> data, y: data -> tmp, z: tmp -> data.
-    filterAxis(tmp.data(), out->data_.data(), dims, 0, gaussianTaps(sigmaMm / sp.x), threads);
-    filterAxis(out->data_.data(), tmp.data(), dims, 1, gaussianTaps(sigmaMm / sp.y), threads);
-    filterAxis(tmp.data(), out->data_.data(), dims, 2, gaussianTaps(sigmaMm / sp.z), threads);
+    filterAxis(tmp.data(), out->data_.data(), dims, 0, gaussianTaps(sigmaVoxels(sp.x)), threads);
+    filterAxis(out->data_.data(), tmp.data(), dims, 1, gaussianTaps(sigmaVoxels(sp.y)), threads);
+    filterAxis(tmp.data(), out->data_.data(), dims, 2, gaussianTaps(sigmaVoxels(sp.z)), threads);
     return std::shared_ptr<const SmoothedVolume>(std::move(out));
 }
 

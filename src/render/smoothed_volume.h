@@ -18,15 +18,16 @@ class SmoothedVolume {
 public:
     // The copy's ceiling (4 bytes a voxel; building it needs twice that for a moment).
     static constexpr std::int64_t kMaxBytes = std::int64_t(2) << 30;
-    // The widest Gaussian along an axis, in voxels (its kernel spans +-3 sigma).
-    static constexpr double kMaxSigmaVoxels = 32;
+    // The widest Gaussian along an axis, in voxels (its kernel spans +-3 sigma): a wider sigma
+    // is narrowed to this, so that a preset's default costs little on a fine grid.
+    static constexpr double kMaxSigmaVoxels = 12;
 
-    // InvalidArgument for a sigma out of 0 < sigma <= kMaxGradientSmoothingMm or wider than
-    // kMaxSigmaVoxels on an axis; TooLarge when the copy would exceed kMaxBytes or cannot
-    // be had.
+    // InvalidArgument for a sigma out of 0 < sigma <= kMaxGradientSmoothingMm; TooLarge when
+    // the copy would exceed maxBytes or cannot be had.
     static Result<std::shared_ptr<const SmoothedVolume>> build(const Volume& volume,
                                                                double sigmaMm,
-                                                               int threads);
+                                                               int threads,
+                                                               std::int64_t maxBytes = kMaxBytes);
 
     bool builtFor(const Volume& volume, double sigmaMm) const {
         return source_ == volume.bytes().data() && dims_ == volume.dims() && sigmaMm_ == sigmaMm;

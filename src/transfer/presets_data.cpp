@@ -134,24 +134,26 @@ const std::vector<PresetSource>& presetSources() {
 )json"},
         {"us-fetal", R"json({
   "name": "us-fetal",
-  "description": "3D ultrasound: warm skin-tone surfaces, speckle and fluid (darkest third) removed",
+  "description": "3D ultrasound: warm skin-tone tissue surfaces, lit through a smoothed gradient; speckle, fluid (darkest third) and never-scanned voxels transparent",
   "units": "fraction",
   "referenceStepMm": 1.0,
-  "scalarOpacity": [[0.0, 0], [0.3, 0], [0.45, 0.2], [0.7, 0.6], [1.0, 0.9]],
-  "color": [[0.3, 0.55, 0.30, 0.18], [0.5, 0.85, 0.58, 0.40], [0.75, 0.98, 0.82, 0.65], [1.0, 1.0, 0.95, 0.88]],
+  "scalarOpacity": [[0.0, 0], [0.3, 0], [0.45, 0.5], [0.65, 0.95], [1.0, 1.0]],
+  "color": [[0.3, 0.78, 0.52, 0.38], [0.5, 0.90, 0.66, 0.50], [0.75, 0.98, 0.84, 0.70], [1.0, 1.0, 0.95, 0.88]],
   "shading": {"enabled": true, "ambient": 0.25, "diffuse": 0.7, "specular": 0.15, "specularPower": 10},
+  "gradientSmoothingMm": 1.0,
   "window": [0.0, 1.0],
   "isosurfaces": [{"value": 0.4, "color": [0.95, 0.75, 0.6], "opacity": 1.0}]
 }
 )json"},
         {"us-soft-tissue", R"json({
   "name": "us-soft-tissue",
-  "description": "reconstructed ultrasound: strong echoes (bone, fascia, organ walls) as lit surfaces, speckle and never-scanned voxels transparent",
+  "description": "reconstructed ultrasound: strong echoes (bone, fascia, organ walls) as lit surfaces through a smoothed gradient, speckle and never-scanned voxels transparent",
   "units": "fraction",
   "referenceStepMm": 1.0,
-  "scalarOpacity": [[0.0, 0], [0.5, 0], [0.65, 0.15], [0.8, 0.6], [1.0, 0.9]],
+  "scalarOpacity": [[0.0, 0], [0.35, 0], [0.5, 0.5], [0.7, 0.95], [1.0, 1.0]],
   "color": [[0.5, 0.75, 0.55, 0.42], [0.7, 0.93, 0.80, 0.66], [1.0, 1.0, 0.96, 0.90]],
   "shading": {"enabled": true, "ambient": 0.2, "diffuse": 0.75, "specular": 0.2, "specularPower": 12},
+  "gradientSmoothingMm": 1.0,
   "window": [0.0, 1.0]
 }
 )json"},

@@ -66,7 +66,7 @@ struct Appearance {
     // Shading and gradient opacity take the gradient of the volume smoothed by a Gaussian of
     // this sigma (mm), not of the volume itself, so speckle (ultrasound) does not pepper the
     // lit surfaces; the values classified stay unsmoothed. 0 = off; at most
-    // kMaxGradientSmoothingMm.
+    // kMaxGradientSmoothingMm, and at most 12 voxels along an axis (narrower on fine grids).
     double gradientSmoothingMm = 0;
 
     // Slides every value-axis position (functions, window, iso values) by dx (`--shift HU`).

@@ -2,7 +2,7 @@
 // noise the renderer's gradient (RayMarch::gradientWorld, the scalar kernels, float and
 // double) points along the analytic normal far better with smoothing than without; the SIMD
 // and scalar kernels still agree with it on; the Renderer's cached copy gives renderImage's
-// bytes; widths beyond the limit are refused.
+// bytes; a sigma wider than the limit is narrowed, one out of range refused.
 #include <gtest/gtest.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
@@ -147,19 +147,25 @@ TEST(SmoothedGradient, TheRenderersCacheFollowsTheSigma) {
     }
 }
 
-TEST(SmoothedGradient, TooWideOrOutOfRangeIsRefused) {
+TEST(SmoothedGradient, AWideSigmaIsNarrowedAndOutOfRangeIsRefused) {
+    // 5 mm on a 0.1 mm grid is 50 voxels: narrowed to kMaxSigmaVoxels (the same copy as 1.2 mm).
     VolumeGeometry g;
-    g.dims = {8, 8, 8};
+    g.dims = {40, 6, 6};
     g.spacingMm = {0.1, 0.1, 0.1};
-    const auto v = testutil::makeVolume(g, [](const Vec3d& p) { return p.x; });
-    const auto wide = SmoothedVolume::build(*v, 5.0, 0);
-    ASSERT_FALSE(wide);
-    EXPECT_EQ(wide.error().code, ErrorCode::InvalidArgument);
-    EXPECT_NE(wide.error().message.find("voxels"), std::string::npos) << wide.error().message;
+    const auto v = testutil::makeVolume(g, [](const Vec3d& p) { return p.x > 2 ? 1.0 : 0.0; });
+    const auto wide = SmoothedVolume::build(*v, 5.0, 0).value();
+    const auto limit = SmoothedVolume::build(*v, SmoothedVolume::kMaxSigmaVoxels * 0.1, 0).value();
+    for (std::int64_t i = 0; i < 40 * 36; ++i) EXPECT_EQ(wide->data()[i], limit->data()[i]) << i;
+    // The copy's memory bound: 40 * 6 * 6 floats are 5760 bytes.
+    const auto big = SmoothedVolume::build(*v, 1.0, 0, 5000);
+    ASSERT_FALSE(big);
+    EXPECT_EQ(big.error().code, ErrorCode::TooLarge);
+    EXPECT_NE(big.error().message.find("MiB"), std::string::npos) << big.error().message;
     for (double bad : {-1.0, std::nan(""), 1e9}) {
         Scene scene = sphereScene(speckledSphere(1), 1);
         scene.appearance.gradientSmoothingMm = bad;
         EXPECT_FALSE(renderImage(scene, params(true))) << bad;
+        EXPECT_FALSE(SmoothedVolume::build(*v, bad, 0)) << bad;
         RenderOptions o;
         o.gradientSmoothingMm = bad;
         EXPECT_FALSE(buildScene(v, o)) << bad;
