@@ -31,51 +31,35 @@ std::vector<float> gaussianTaps(double sigmaVoxels) {
     return out;
 }
 
-// One pass along an axis of stride `stride` and length n (clamped at the ends): each task
-// filters the lines of one outer index, reading whole rows (x) so the inner loop is contiguous.
-void filterAxis(const float* src,
-                float* dst,
-                const Vec3i& dims,
-                int axis,
-                const std::vector<float>& taps,
-                int threads) {
-    const std::int64_t nx = dims.x, ny = dims.y, nz = dims.z;
+// One line of n values (stride apart in `in`) filtered into out[0..n), clamped at the ends.
+void filterLine(const float* in, std::int64_t n, const std::vector<float>& taps, float* out) {
     const int r = int(taps.size() / 2);
-    if (axis == 0) {
-        parallelFor(
-            ny * nz,
-            [&](std::int64_t row) {
-                const float* in = src + row * nx;
-                float* out = dst + row * nx;
-                for (std::int64_t x = 0; x < nx; ++x) {
-                    float acc = 0;
-                    for (int k = -r; k <= r; ++k)
-                        acc += taps[std::size_t(k + r)] *
-                               in[std::clamp<std::int64_t>(x + k, 0, nx - 1)];
-                    out[x] = acc;
-                }
-            },
-            threads);
-        return;
+    for (std::int64_t x = 0; x < n; ++x) {
+        float acc = 0;
+        for (int k = -r; k <= r; ++k)
+            acc += taps[std::size_t(k + r)] * in[std::clamp<std::int64_t>(x + k, 0, n - 1)];
+        out[x] = acc;
     }
-    // y or z: whole rows of x weighted and summed.
-    const std::int64_t n = axis == 1 ? ny : nz, stride = axis == 1 ? nx : nx * ny;
-    const std::int64_t outer = axis == 1 ? nz : ny, outerStride = axis == 1 ? nx * ny : nx;
-    parallelFor(
-        outer,
-        [&](std::int64_t o) {
-            for (std::int64_t i = 0; i < n; ++i) {
-                float* out = dst + o * outerStride + i * stride;
-                std::fill_n(out, nx, 0.0f);
-                for (int k = -r; k <= r; ++k) {
-                    const std::int64_t j = std::clamp<std::int64_t>(i + k, 0, n - 1);
-                    const float* in = src + o * outerStride + j * stride;
-                    const float w = taps[std::size_t(k + r)];
-                    for (std::int64_t x = 0; x < nx; ++x) out[x] += w * in[x];
-                }
-            }
-        },
-        threads);
+}
+
+// Rows of nx values, `count` of them, filtered across rows (row i from rows i-r..i+r) into
+// out, rows `stride` floats apart: the inner loop runs along contiguous x.
+void filterRows(const float* in,
+                std::int64_t count,
+                std::int64_t nx,
+                std::int64_t stride,
+                const std::vector<float>& taps,
+                float* out) {
+    const int r = int(taps.size() / 2);
+    for (std::int64_t i = 0; i < count; ++i) {
+        float* o = out + i * stride;
+        std::fill_n(o, nx, 0.0f);
+        for (int k = -r; k <= r; ++k) {
+            const float* row = in + std::clamp<std::int64_t>(i + k, 0, count - 1) * nx;
+            const float w = taps[std::size_t(k + r)];
+            for (std::int64_t x = 0; x < nx; ++x) o[x] += w * row[x];
+        }
+    }
 }
 
 }  // namespace
@@ -104,32 +88,49 @@ Result<std::shared_ptr<const SmoothedVolume>> SmoothedVolume::build(const Volume
     out->source_ = volume.bytes().data();
     out->dims_ = dims;
     out->sigmaMm_ = sigmaMm;
-    std::vector<float> tmp;
     try {
         out->data_.resize(std::size_t(voxels));
-        tmp.resize(std::size_t(voxels));
     } catch (const std::bad_alloc&) {
         return makeError(ErrorCode::TooLarge,
                          "not enough memory for the gradient smoothing's copy of the volume");
     }
+    // Fine grids get a narrower Gaussian than asked rather than a kernel of hundreds of taps.
+    const auto taps = [&](double spacing) {
+        return gaussianTaps(std::min(sigmaMm / spacing, kMaxSigmaVoxels));
+    };
+    const auto tx = taps(sp.x), ty = taps(sp.y), tz = taps(sp.z);
+    const std::int64_t nx = dims.x, ny = dims.y, nz = dims.z;
+    float* data = out->data_.data();
+    // In place, one pass per axis, each task with its own copy of what it reads (a row, a
+    // z-slice, a y-plane), so the copy is the only volume-sized buffer.
     visitVoxels(volume, [&](auto span) {
         parallelFor(
-            dims.z,
-            [&](std::int64_t z) {
-                const std::int64_t n = std::int64_t(dims.x) * dims.y, at = z * n;
-                for (std::int64_t i = 0; i < n; ++i)
-                    tmp[std::size_t(at + i)] = float(span[std::size_t(at + i)]);
+            ny * nz,
+            [&](std::int64_t row) {
+                std::vector<float> line(static_cast<std::size_t>(nx));
+                for (std::int64_t x = 0; x < nx; ++x)
+                    line[std::size_t(x)] = float(span[std::size_t(row * nx + x)]);
+                filterLine(line.data(), nx, tx, data + row * nx);
             },
             threads);
     });
-    // Fine grids get a narrower Gaussian than asked rather than a kernel of hundreds of taps.
-    const auto sigmaVoxels = [&](double spacing) {
-        return std::min(sigmaMm / spacing, kMaxSigmaVoxels);
-    };
-    // x: tmp -> data, y: data -> tmp, z: tmp -> data.
-    filterAxis(tmp.data(), out->data_.data(), dims, 0, gaussianTaps(sigmaVoxels(sp.x)), threads);
-    filterAxis(out->data_.data(), tmp.data(), dims, 1, gaussianTaps(sigmaVoxels(sp.y)), threads);
-    filterAxis(tmp.data(), out->data_.data(), dims, 2, gaussianTaps(sigmaVoxels(sp.z)), threads);
+    parallelFor(
+        nz,
+        [&](std::int64_t z) {
+            float* slice = data + z * nx * ny;
+            const std::vector<float> copy(slice, slice + nx * ny);
+            filterRows(copy.data(), ny, nx, nx, ty, slice);
+        },
+        threads);
+    parallelFor(
+        ny,
+        [&](std::int64_t y) {
+            std::vector<float> plane(std::size_t(nx * nz));
+            for (std::int64_t z = 0; z < nz; ++z)
+                std::copy_n(data + (z * ny + y) * nx, nx, plane.data() + z * nx);
+            filterRows(plane.data(), nz, nx, nx * ny, tz, data + y * nx);
+        },
+        threads);
     return std::shared_ptr<const SmoothedVolume>(std::move(out));
 }
 

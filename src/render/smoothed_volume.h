@@ -16,7 +16,7 @@ namespace lucent::render {
 
 class SmoothedVolume {
 public:
-    // The copy's ceiling (4 bytes a voxel; building it needs twice that for a moment).
+    // The copy's ceiling (4 bytes a voxel, built in place).
     static constexpr std::int64_t kMaxBytes = std::int64_t(2) << 30;
     // The widest Gaussian along an axis, in voxels (its kernel spans +-3 sigma): a wider sigma
     // is narrowed to this, so that a preset's default costs little on a fine grid.

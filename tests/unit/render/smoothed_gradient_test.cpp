@@ -104,6 +104,31 @@ TEST(SmoothedGradient, ANoiseFreeFieldKeepsItsDirection) {
     EXPECT_NEAR(s->data()[at], f[at], 1e-3);
 }
 
+TEST(SmoothedGradient, AnImpulseBecomesTheSeparableGaussian) {
+    // sigma 1 mm on spacing (1, 0.5, 2) mm: 1, 2 and 0.5 voxels along x, y, z.
+    VolumeGeometry g;
+    g.dims = {21, 21, 21};
+    g.spacingMm = {1, 0.5, 2};
+    auto v = Volume::create(g, VoxelType::UInt16).value();
+    v.setValue(10, 10, 10, 1000);
+    const auto s = SmoothedVolume::build(v, 1.0, 0).value();
+    const auto taps = [](double sigma, int d) {
+        const int r = int(std::ceil(3 * sigma));
+        double sum = 0;
+        for (int k = -r; k <= r; ++k) sum += std::exp(-0.5 * k * k / (sigma * sigma));
+        return std::abs(d) > r ? 0.0 : std::exp(-0.5 * d * d / (sigma * sigma)) / sum;
+    };
+    for (int dz = -3; dz <= 3; ++dz) {
+        for (int dy = -7; dy <= 7; ++dy) {
+            for (int dx = -4; dx <= 4; ++dx) {
+                const double want = 1000 * taps(1, dx) * taps(2, dy) * taps(0.5, dz);
+                const float got = s->data()[(10 + dx) + 21 * ((10 + dy) + 21 * (10 + dz))];
+                EXPECT_NEAR(got, want, 1e-3 + 1e-5 * want) << dx << "," << dy << "," << dz;
+            }
+        }
+    }
+}
+
 Scene sphereScene(std::shared_ptr<const Volume> v, double sigmaMm) {
     RenderOptions o;
     o.preset = "us-soft-tissue";
