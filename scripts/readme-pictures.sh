@@ -34,7 +34,8 @@ $L render "$M" -o "$O/mni-spm-3d.png" --preset mr-t1-brain --overlay "$F/spmMoto
 $L slice "$M" -o "$O/mni-tissue-outline.png" --plane coronal --position 14 \
   --segmentation "$F/mni152_pveseg.nii.gz" --segment-opacity 0 --segment-outline --labels
 # Freehand ultrasound: the tracked frames stacked as if parallel (the naive way), then
-# reconstructed from their poses as PLUS does, then with speckle reduction.
+# reconstructed from their poses as PLUS does, then with speckle reduction; seen from the probe's
+# side (below), the near field cropped away.
 U="$D/us_freehand_spine_plus"
 $L render "$U/SpinePhantomFreehand.igs.mha" -o "$O/us-naive-stack.png" --preset us-fetal --elevation 35 \
   --size 384x384
@@ -42,7 +43,7 @@ $L reconstruct "$U/SpinePhantomFreehand.igs.mha" -o out/spine-reconstructed.mha 
   --plus-config "$U/PlusDeviceSet_VolumeReconstructionOnly_SpinePhantom_NN_MEAN.xml" 2>/dev/null
 for d in none median; do
   $L render out/spine-reconstructed.mha -o "$O/us-reconstructed-$d.png" --preset us-soft-tissue \
-    --crop 0,146,0,105,28,104 --elevation 35 --zoom 1.6 --size 384x384 \
+    --crop 0,146,0,105,34,104 --elevation -45 --zoom 1.6 --size 384x384 \
     $([ $d = none ] || echo --denoise $d)
 done
 # A few AAL regions in 3D (hippocampi, caudate, putamen, thalami) inside the template at 0.4.
