@@ -156,6 +156,17 @@ TEST(SmoothedGradient, SimdAndScalarKernelsAgree) {
     for (std::size_t i = 0; i < simd.image.rgba.size(); ++i)
         worst = std::max(worst, std::abs(int(simd.image.rgba[i]) - int(scalar.image.rgba[i])));
     EXPECT_LE(worst, 2);
+    // With gradient opacity (the smoothed magnitude weighs the opacity) as well.
+    Scene withOpacity = scene;
+    withOpacity.appearance.gradientOpacity.addPoint(0, 0.2);
+    withOpacity.appearance.gradientOpacity.addPoint(60, 1);
+    const auto simdG = renderImage(withOpacity, params(true)).value();
+    const auto scalarG = renderImage(withOpacity, params(false)).value();
+    int worstG = 0;
+    for (std::size_t i = 0; i < simdG.image.rgba.size(); ++i)
+        worstG = std::max(worstG, std::abs(int(simdG.image.rgba[i]) - int(scalarG.image.rgba[i])));
+    EXPECT_LE(worstG, 2);
+    EXPECT_NE(simdG.image.rgba, simd.image.rgba);
     // Smoothing changes the picture.
     const auto plain = renderImage(sphereScene(v, 0), params(true)).value();
     EXPECT_NE(plain.image.rgba, simd.image.rgba);
