@@ -182,7 +182,7 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
         scenes.insert(scenes.begin(), setup->scene);
         scenes.front().overlay.reset();
     }
-    if (file->segmentation) {
+    if (!file->segmentations.empty()) {
         scenes.push_back(setup->scene);
         if (auto ok = addSegmentsToScene(b.render.segments, b.render.input, *volume, *file,
                                          scenes.back());
@@ -195,7 +195,7 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     std::optional<RenderTimings> plain, segmented;
     if (fused)
         plain = (*timed)[0];
-    if (file->segmentation)
+    if (!file->segmentations.empty())
         segmented = timed->back();
     printRenderReport(b, *volume, options, *setup, params, (*timed)[fused ? 1 : 0], plain,
                       segmented);

@@ -38,9 +38,10 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
         return makeError(ErrorCode::InvalidArgument,
                          "--gif needs --turntable N or --fly PATH.json (the frames to animate)");
     }
-    LUCENT_TRY(checkOutputs({c.input.input, c.segments.files.segmentation, c.overlay.file},
-                            {{c.output, frames}, {c.saveScene}, {c.gif}},
-                            {c.tf, c.scene, c.segments.files.colors, c.endoscopy.fly}));
+    std::vector<std::string> inputs{c.input.input, c.overlay.file};
+    std::vector<std::string> textFiles{c.tf, c.scene, c.endoscopy.fly};
+    c.segments.files.appendFiles(inputs, textFiles);
+    LUCENT_TRY(checkOutputs(inputs, {{c.output, frames}, {c.saveScene}, {c.gif}}, textFiles));
     if (!frames)
         LUCENT_TRY(io::checkOutputExtension(c.output, {".png"}, "PNG"));
     if (!c.gif.empty())

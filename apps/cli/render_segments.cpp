@@ -22,6 +22,33 @@ Result<void> checkUnit(double value, const char* flag) {
     return {};
 }
 
+// --show-segments: the labels of `present` it does not list are hidden.
+void hideUnlisted(const std::vector<int>& shown,
+                  const std::vector<int>& present,
+                  std::vector<int>& hidden) {
+    hidden.clear();
+    for (const int label : present) {
+        if (std::find(shown.begin(), shown.end(), label) == shown.end())
+            hidden.push_back(label);
+    }
+}
+
+std::shared_ptr<const render::SegmentLayer> renderLayer(const Segmentation& seg,
+                                                        const scene::SegmentationLayer& layer) {
+    auto out = std::make_shared<render::SegmentLayer>();
+    out->labels = std::make_shared<const Volume>(seg.labels.volume());
+    out->anatomyOpacity = layer.anatomyOpacity;
+    for (const int label : seg.labels.labels()) {
+        const segment::SegmentStyle style = seg.colors.styleOf(label);
+        if (!style.visible || std::binary_search(layer.hidden.begin(), layer.hidden.end(), label))
+            continue;
+        out->shown.push_back({label,
+                              {double(style.color.x), double(style.color.y), double(style.color.z)},
+                              double(style.opacity) * double(layer.surfaceOpacity)});
+    }
+    return out;
+}
+
 }  // namespace
 
 void addRenderSegmentFlags(CLI::App& cmd, RenderSegmentsCli& s) {
@@ -43,10 +70,13 @@ Result<void> applyRenderSegmentFlags(const CLI::App* cmd,
                                      scene::SceneFile& file) {
     const bool any = given(cmd, "--segment-colors") || given(cmd, "--segment-opacity") ||
                      given(cmd, "--show-segments") || given(cmd, "--anatomy-opacity");
-    if (given(cmd, "--segmentation")) {
-        file.segmentation = scene::SegmentationLayer{};
-        file.segmentation->path = s.files.segmentation;
-    } else if (any && !file.segmentation) {
+    const bool fresh = given(cmd, "--segmentation");
+    if (fresh) {
+        LUCENT_TRY(checkSegmentationCounts(s.files));
+        file.segmentations.assign(s.files.segmentations.size(), scene::SegmentationLayer{});
+        for (std::size_t i = 0; i < file.segmentations.size(); ++i)
+            file.segmentations[i].path = s.files.segmentations[i];
+    } else if (any && file.segmentations.empty()) {
         return makeError(ErrorCode::InvalidArgument,
                          "--segment-colors, --segment-opacity, --show-segments and "
                          "--anatomy-opacity need --segmentation FILE");
@@ -56,16 +86,23 @@ Result<void> applyRenderSegmentFlags(const CLI::App* cmd,
     if (given(cmd, "--show-segments")) {
         LUCENT_ASSIGN_OR_RETURN(s.shownLabels, parseLabelList(s.shown));
     }
-    if (!file.segmentation)
-        return {};
-    auto& layer = *file.segmentation;
-    const bool fresh = given(cmd, "--segmentation");
-    if (fresh || given(cmd, "--segment-colors"))
-        layer.colors = s.files.colors;
-    if (fresh || given(cmd, "--segment-opacity"))
-        layer.surfaceOpacity = static_cast<float>(s.opacity);
-    if (fresh || given(cmd, "--anatomy-opacity"))
-        layer.anatomyOpacity = static_cast<float>(s.anatomyOpacity);
+    // Over a scene's layers, the k-th --segment-colors replaces the k-th layer's table.
+    const std::size_t tables = s.files.colors.size();
+    if (!fresh && tables > file.segmentations.size()) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--segment-colors is given " + std::to_string(tables) +
+                             " times for the scene's " + std::to_string(file.segmentations.size()) +
+                             " segmentations");
+    }
+    for (std::size_t i = 0; i < file.segmentations.size(); ++i) {
+        auto& layer = file.segmentations[i];
+        if (fresh || i < tables)
+            layer.colors = s.files.colorsOf(i);
+        if (fresh || given(cmd, "--segment-opacity"))
+            layer.surfaceOpacity = static_cast<float>(s.opacity);
+        if (fresh || given(cmd, "--anatomy-opacity"))
+            layer.anatomyOpacity = static_cast<float>(s.anatomyOpacity);
+    }
     return {};
 }
 
@@ -74,48 +111,42 @@ Result<void> addSegmentsToScene(RenderSegmentsCli& s,
                                 const Volume& anatomy,
                                 scene::SceneFile& file,
                                 render::Scene& scene) {
-    if (!file.segmentation)
+    if (file.segmentations.empty())
         return {};
-    auto& layer = *file.segmentation;
-    std::sort(layer.hidden.begin(), layer.hidden.end());
     if (scene.mode != render::RenderMode::Composite &&
         scene.mode != render::RenderMode::Isosurface) {
         return makeError(ErrorCode::InvalidArgument,
                          "--segmentation draws in the composite and isosurface modes, not " +
                              std::string(render::toString(scene.mode)) + " (--mode)");
     }
-    const SegmentationOptions files{layer.path, layer.colors};
-    LUCENT_ASSIGN_OR_RETURN(Segmentation seg, loadSegmentation(files, input, anatomy));
-    if (!segment::overlaps(anatomy.geometry(), seg.labels.geometry()))
-        return {};  // warned by loadSegmentation: the anatomy alone
-    const auto& present = seg.labels.labels();
-    if (s.shownLabels) {
-        layer.hidden.clear();
-        for (const int label : present) {
-            if (std::find(s.shownLabels->begin(), s.shownLabels->end(), label) ==
-                s.shownLabels->end())
-                layer.hidden.push_back(label);
-        }
+    std::vector<Segmentation> loaded;
+    for (const auto& layer : file.segmentations) {
+        LUCENT_ASSIGN_OR_RETURN(Segmentation seg,
+                                loadSegmentation(layer.path, layer.colors, input, anatomy));
+        loaded.push_back(std::move(seg));
     }
-    auto out = std::make_shared<render::SegmentLayer>();
-    out->labels = std::make_shared<const Volume>(seg.labels.volume());
-    out->anatomyOpacity = layer.anatomyOpacity;
-    for (const int label : present) {
-        const segment::SegmentStyle style = seg.colors.styleOf(label);
-        if (!style.visible || std::binary_search(layer.hidden.begin(), layer.hidden.end(), label))
-            continue;
-        out->shown.push_back({label,
-                              {double(style.color.x), double(style.color.y), double(style.color.z)},
-                              double(style.opacity) * double(layer.surfaceOpacity)});
+    distinguishLayers(loaded);
+    std::vector<int> held;  // every layer's labels, for the warning below
+    scene.segments.clear();
+    for (std::size_t i = 0; i < loaded.size(); ++i) {
+        auto& layer = file.segmentations[i];
+        const auto& present = loaded[i].labels.labels();
+        held.insert(held.end(), present.begin(), present.end());
+        std::sort(layer.hidden.begin(), layer.hidden.end());
+        if (s.shownLabels)
+            hideUnlisted(*s.shownLabels, present, layer.hidden);
+        // A label map that does not overlap was warned about: the anatomy renders without it.
+        if (segment::overlaps(anatomy.geometry(), loaded[i].labels.geometry()))
+            scene.segments.push_back(renderLayer(loaded[i], layer));
     }
     if (s.shownLabels) {
         for (const int label : *s.shownLabels) {
-            if (!std::binary_search(present.begin(), present.end(), label))
-                warn(layer.path + ": --show-segments names label " + std::to_string(label) +
-                     ", which it does not hold");
+            if (std::find(held.begin(), held.end(), label) == held.end()) {
+                warn("--show-segments names label " + std::to_string(label) +
+                     ", which no --segmentation holds");
+            }
         }
     }
-    scene.segments = std::move(out);
     return {};
 }
 

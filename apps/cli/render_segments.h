@@ -27,14 +27,15 @@ struct RenderSegmentsCli {
 // Adds --segmentation, --segment-colors, --segment-opacity, --show-segments, --anatomy-opacity.
 void addRenderSegmentFlags(CLI::App& cmd, RenderSegmentsCli& s);
 
-// Checks the flags and records them in file.segmentation (over a --scene file's layer; flags
-// other than --segmentation need one of the two).
+// Checks the flags and records them in file.segmentations (over a --scene file's layers;
+// flags other than --segmentation need one of the two). --segment-opacity, --anatomy-opacity
+// and --show-segments apply to every layer.
 Result<void> applyRenderSegmentFlags(const CLI::App* cmd,
                                      RenderSegmentsCli& s,
                                      scene::SceneFile& file);
 
-// Reads file.segmentation's label map and colours (warnings as for the slices) and sets
-// scene.segments; --show-segments becomes the layer's hidden labels. A label map that does not
+// Reads file.segmentations' label maps and colours (warnings as for the slices) and sets
+// scene.segments; --show-segments becomes the layers' hidden labels. A label map that does not
 // overlap the anatomy is left out (warned), so the anatomy renders as without it.
 Result<void> addSegmentsToScene(RenderSegmentsCli& s,
                                 const InputOptions& input,

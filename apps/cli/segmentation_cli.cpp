@@ -1,5 +1,6 @@
 #include "segmentation_cli.h"
 
+#include <lucent/scene/scene_file.h>
 #include <lucent/segment/slicer_segmentation.h>
 
 #include <algorithm>
@@ -55,16 +56,49 @@ Result<std::vector<int>> parseLabelList(const std::string& text) {
     return labels;
 }
 
+std::string SegmentationOptions::colorsOf(std::size_t i) const {
+    return i < colors.size() ? colors[i] : std::string();
+}
+
+void SegmentationOptions::appendFiles(std::vector<std::string>& inputs,
+                                      std::vector<std::string>& textFiles) const {
+    inputs.insert(inputs.end(), segmentations.begin(), segmentations.end());
+    textFiles.insert(textFiles.end(), colors.begin(), colors.end());
+}
+
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required) {
-    auto* seg = command.add_option("--segmentation", options.segmentation,
-                                   "Label map (NIfTI, NRRD, MetaImage; integer labels, 0 = none) "
-                                   "in any grid: looked up by world position");
+    auto* seg = command
+                    .add_option("--segmentation", options.segmentations,
+                                "Label map (NIfTI, NRRD, MetaImage, Slicer .seg.nrrd; integer "
+                                "labels, 0 = none) in any grid: looked up by world position. "
+                                "Repeatable: the layers are drawn in order, later over earlier")
+                    ->allow_extra_args(false);
     if (required)
         seg->required();
-    command.add_option("--segment-colors", options.colors,
-                       "Names and colours of the labels: Lucent JSON {\"7\": {\"name\": ..., "
-                       "\"color\": [r, g, b], \"opacity\": a}}, niivue's R/G/B/labels JSON, or "
-                       "an ITK-SNAP label description file");
+    command
+        .add_option("--segment-colors", options.colors,
+                    "Names and colours of the labels: Lucent JSON {\"7\": {\"name\": ..., "
+                    "\"color\": [r, g, b], \"opacity\": a}}, niivue's R/G/B/labels JSON, or an "
+                    "ITK-SNAP label description file. Repeatable: the k-th goes with the k-th "
+                    "--segmentation")
+        ->allow_extra_args(false);
+}
+
+Result<void> checkSegmentationCounts(const SegmentationOptions& options) {
+    const std::size_t layers = options.segmentations.size();
+    if (layers > scene::kMaxSegmentations) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--segmentation is given " + std::to_string(layers) + " times; at most " +
+                             std::to_string(scene::kMaxSegmentations));
+    }
+    const std::size_t tables = options.colors.size();
+    if (tables > layers) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--segment-colors is given " + std::to_string(tables) + " times for " +
+                             std::to_string(layers) +
+                             " --segmentation (the k-th table goes with the k-th label map)");
+    }
+    return {};
 }
 
 void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options) {
@@ -82,29 +116,57 @@ void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options) {
                        "does not hide)");
 }
 
-Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
+Result<Segmentation> loadSegmentation(const std::string& path,
+                                      const std::string& colors,
                                       const InputOptions& input,
                                       const Volume& anatomy) {
-    LUCENT_ASSIGN_OR_RETURN(Volume volume, loadCompanion(options.segmentation, input));
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, loadCompanion(path, input));
     Segmentation s;
-    LUCENT_ASSIGN_OR_RETURN(s.labels,
-                            segment::LabelMap::fromVolume(std::move(volume), options.segmentation));
+    s.path = path;
+    LUCENT_ASSIGN_OR_RETURN(s.labels, segment::LabelMap::fromVolume(std::move(volume), path));
     // A Slicer segmentation names its segments; a --segment-colors table overrides them.
-    if (segment::isSlicerSegmentation(options.segmentation)) {
-        LUCENT_ASSIGN_OR_RETURN(s.colors, segment::readSlicerSegmentTable(options.segmentation));
+    if (segment::isSlicerSegmentation(path)) {
+        LUCENT_ASSIGN_OR_RETURN(s.colors, segment::readSlicerSegmentTable(path));
     }
-    if (!options.colors.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(const auto table, segment::readColorTable(options.colors));
+    if (!colors.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(const auto table, segment::readColorTable(colors));
         s.colors.override(table);
-        warnAboutAbsentLabels(s, options.colors);
+        warnAboutAbsentLabels(s, colors);
     }
     if (!segment::overlaps(anatomy.geometry(), s.labels.geometry())) {
-        warn(options.segmentation + ": does not overlap " + input.input +
+        warn(path + ": does not overlap " + input.input +
              " in patient space (check both files' origin and direction)");
     }
     if (s.labels.labels().empty())
-        warn(options.segmentation + ": holds no label (all voxels 0)");
+        warn(path + ": holds no label (all voxels 0)");
     return s;
+}
+
+Result<std::vector<Segmentation>> loadSegmentations(const SegmentationOptions& options,
+                                                    const InputOptions& input,
+                                                    const Volume& anatomy) {
+    LUCENT_TRY(checkSegmentationCounts(options));
+    std::vector<Segmentation> layers;
+    for (std::size_t i = 0; i < options.segmentations.size(); ++i) {
+        LUCENT_ASSIGN_OR_RETURN(
+            Segmentation s,
+            loadSegmentation(options.segmentations[i], options.colorsOf(i), input, anatomy));
+        layers.push_back(std::move(s));
+    }
+    distinguishLayers(layers);
+    return layers;
+}
+
+void distinguishLayers(std::vector<Segmentation>& layers) {
+    if (layers.size() < 2)
+        return;
+    int offset = 0;
+    for (Segmentation& s : layers) {
+        const auto& present = s.labels.labels();
+        segment::nameAfterFile(s.colors, present, s.path, offset);
+        if (!present.empty())
+            offset += present.back();
+    }
 }
 
 }  // namespace lucent::cli

@@ -12,9 +12,17 @@
 
 namespace lucent::cli {
 
+// `--segmentation` is repeatable (layers drawn in order, later over earlier); so is
+// `--segment-colors`: the k-th table goes with the k-th label map (fewer tables: the rest
+// have none).
 struct SegmentationOptions {
-    std::string segmentation;  // label map file
-    std::string colors;        // colour table file ("" = names from the file or defaults)
+    std::vector<std::string> segmentations;  // label map files
+    std::vector<std::string> colors;         // colour table files
+    bool given() const { return !segmentations.empty(); }
+    // The colour table of the i-th label map ("" = names from the file or defaults).
+    std::string colorsOf(std::size_t i) const;
+    // Appends the label maps to `inputs` and the colour tables to `textFiles` (checkOutputs).
+    void appendFiles(std::vector<std::string>& inputs, std::vector<std::string>& textFiles) const;
 };
 
 // The options of a segmentation drawn over an image (slice, render, view).
@@ -23,10 +31,11 @@ struct SegmentDrawOptions {
     float opacity = 0.5f;  // --segment-opacity
     bool outline = false;  // --segment-outline
     std::string shown;     // --show-segments "1,4,7"
-    bool given() const { return !files.segmentation.empty(); }
+    bool given() const { return files.given(); }
 };
 
 struct Segmentation {
+    std::string path;
     segment::LabelMap labels;
     segment::ColorTable colors;
 };
@@ -36,15 +45,26 @@ Result<std::vector<int>> parseLabelList(const std::string& text);
 
 // Adds --segmentation (required when `required`) and --segment-colors.
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required);
+// InvalidArgument for more than kMaxSegmentations label maps or more tables than maps.
+Result<void> checkSegmentationCounts(const SegmentationOptions& options);
 
 // Adds --segmentation, --segment-colors, --segment-opacity, --segment-outline, --show-segments.
 void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options);
 
-// Reads the label map (with the memory and thread limits of `input`, not its geometry
-// overrides, which describe the anatomy) and its colour table. Warns when the label map does
-// not overlap `anatomy`, and when the table names labels the map does not hold (ignored).
-Result<Segmentation> loadSegmentation(const SegmentationOptions& options,
+// Reads a label map (with the memory and thread limits of `input`, not its geometry
+// overrides, which describe the anatomy) and its colour table ("" = none). Warns when the label
+// map does not overlap `anatomy`, and when the table names labels the map does not hold
+// (ignored).
+Result<Segmentation> loadSegmentation(const std::string& path,
+                                      const std::string& colors,
                                       const InputOptions& input,
                                       const Volume& anatomy);
+// Every layer of `options`, in order. With more than one, the labels no table names are named
+// after their file in colours that differ between layers (segment::nameAfterFile).
+Result<std::vector<Segmentation>> loadSegmentations(const SegmentationOptions& options,
+                                                    const InputOptions& input,
+                                                    const Volume& anatomy);
+// With several layers: the labels of each named after its file (segment::nameAfterFile).
+void distinguishLayers(std::vector<Segmentation>& layers);
 
 }  // namespace lucent::cli

@@ -87,10 +87,10 @@ int runSliceCommand(const SliceCommand& c) {
     }
     if (auto ok = checkSliceLayers(c.layers); !ok)
         return reportError(ok.error());
-    if (auto ok = checkOutputs(
-            {c.slice.input.input, c.layers.segments.files.segmentation, c.layers.overlay.file},
-            {{c.output}}, {c.slice.curve, c.layers.segments.files.colors});
-        !ok)
+    std::vector<std::string> inputs{c.slice.input.input, c.layers.overlay.file};
+    std::vector<std::string> textFiles{c.slice.curve};
+    c.layers.segments.files.appendFiles(inputs, textFiles);
+    if (auto ok = checkOutputs(inputs, {{c.output}}, textFiles); !ok)
         return reportError(ok.error());
     auto volume = loadInput(c.slice.input);
     if (!volume)

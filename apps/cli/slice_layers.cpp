@@ -16,10 +16,12 @@ Result<void> drawSegments(const SegmentDrawOptions& options,
     LUCENT_ASSIGN_OR_RETURN(overlay.shown, parseLabelList(options.shown));
     overlay.opacity = options.opacity;
     overlay.outline = options.outline;
-    LUCENT_ASSIGN_OR_RETURN(const Segmentation s, loadSegmentation(options.files, input, anatomy));
-    const auto labels =
-        segment::sliceLabels(s.labels, image.geometry, image.width, image.height, input.threads);
-    segment::drawLabels(rgb, image.width, image.height, labels, s.colors, overlay);
+    LUCENT_ASSIGN_OR_RETURN(const auto layers, loadSegmentations(options.files, input, anatomy));
+    for (const Segmentation& s : layers) {
+        const auto labels = segment::sliceLabels(s.labels, image.geometry, image.width,
+                                                 image.height, input.threads);
+        segment::drawLabels(rgb, image.width, image.height, labels, s.colors, overlay);
+    }
     return {};
 }
 
@@ -32,6 +34,7 @@ Result<void> checkSliceLayers(const SliceLayers& layers) {
         return makeError(ErrorCode::InvalidArgument, "--segment-opacity must be in 0..1");
     }
     LUCENT_TRY(parseLabelList(layers.segments.shown));
+    LUCENT_TRY(checkSegmentationCounts(layers.segments.files));
     return {};
 }
 

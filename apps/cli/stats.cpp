@@ -24,50 +24,71 @@ nlohmann::ordered_json number(double v) {
     return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::ordered_json statsJson(const std::vector<segment::SegmentStatistics>& all) {
+struct LayerStatistics {
+    std::string path;  // the label map
+    std::vector<segment::SegmentStatistics> segments;
+};
+
+nlohmann::ordered_json statsJson(const std::vector<LayerStatistics>& layers) {
     nlohmann::ordered_json segments = nlohmann::ordered_json::array();
-    for (const auto& s : all) {
-        segments.push_back({{"label", s.label},
-                            {"name", s.name},
-                            {"voxels", s.voxels},
-                            {"volume_ml", s.volumeMl},
-                            {"anatomy_voxels", s.anatomyVoxels},
-                            {"mean", number(s.mean)},
-                            {"min", number(s.min)},
-                            {"max", number(s.max)},
-                            {"std", number(s.stdDev)}});
+    for (const auto& layer : layers) {
+        for (const auto& s : layer.segments) {
+            segments.push_back({{"label", s.label},
+                                {"name", s.name},
+                                {"segmentation", layer.path},
+                                {"voxels", s.voxels},
+                                {"volume_ml", s.volumeMl},
+                                {"anatomy_voxels", s.anatomyVoxels},
+                                {"mean", number(s.mean)},
+                                {"min", number(s.min)},
+                                {"max", number(s.max)},
+                                {"std", number(s.stdDev)}});
+        }
     }
     return {{"segments", segments}};
 }
 
-void printTable(const std::vector<segment::SegmentStatistics>& all) {
+// One table; with several label maps, each under a line naming it.
+void printTable(const std::vector<LayerStatistics>& layers) {
     std::printf("%6s  %-24s %10s %11s %10s %10s %10s %10s\n", "label", "name", "voxels",
                 "volume_ml", "mean", "min", "max", "std");
-    for (const auto& s : all) {
-        std::printf("%6d  %-24s %10lld %11.4f %10.4g %10.4g %10.4g %10.4g\n", s.label,
-                    s.name.c_str(), static_cast<long long>(s.voxels), s.volumeMl, s.mean, s.min,
-                    s.max, s.stdDev);
+    for (const auto& layer : layers) {
+        if (layers.size() > 1)
+            std::printf("%s\n", layer.path.c_str());
+        for (const auto& s : layer.segments) {
+            std::printf("%6d  %-24s %10lld %11.4f %10.4g %10.4g %10.4g %10.4g\n", s.label,
+                        s.name.c_str(), static_cast<long long>(s.voxels), s.volumeMl, s.mean, s.min,
+                        s.max, s.stdDev);
+        }
     }
 }
 
-int runStats(const StatsOptions& o) {
+Result<std::vector<LayerStatistics>> measure(const StatsOptions& o) {
     // No outputs, but the same refusals of folders and devices as text inputs elsewhere.
+    std::vector<std::string> inputs{o.input.input};
     std::vector<std::string> textFiles;
-    if (!o.segmentation.colors.empty())
-        textFiles.push_back(o.segmentation.colors);
-    if (auto checked = checkOutputs({o.input.input, o.segmentation.segmentation}, {}, textFiles);
-        !checked) {
-        return reportError(checked.error());
-    }
-    auto anatomy = loadInput(o.input);
-    if (!anatomy)
-        return reportError(anatomy.error());
-    auto segmentation = loadSegmentation(o.segmentation, o.input, *anatomy);
-    if (!segmentation)
-        return reportError(segmentation.error());
+    o.segmentation.appendFiles(inputs, textFiles);
+    LUCENT_TRY(checkOutputs(inputs, {}, textFiles));
+    LUCENT_TRY(checkSegmentationCounts(o.segmentation));
+    LUCENT_ASSIGN_OR_RETURN(const Volume anatomy, loadInput(o.input));
+    LUCENT_ASSIGN_OR_RETURN(const auto layers, loadSegmentations(o.segmentation, o.input, anatomy));
     ProgressBar bar("measuring");
-    auto stats = segment::computeStatistics(*anatomy, segmentation->labels, segmentation->colors,
-                                            bar.callback(), o.input.threads);
+    std::vector<LayerStatistics> all;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const ProgressFn progress = [&bar, i, n = layers.size()](double f) {
+            bar.update((double(i) + f) / double(n));
+            return true;
+        };
+        LUCENT_ASSIGN_OR_RETURN(
+            auto stats, segment::computeStatistics(anatomy, layers[i].labels, layers[i].colors,
+                                                   progress, o.input.threads));
+        all.push_back({layers[i].path, std::move(stats)});
+    }
+    return all;
+}
+
+int runStats(const StatsOptions& o) {
+    auto stats = measure(o);
     if (!stats)
         return reportError(stats.error());
     if (o.json) {
@@ -89,9 +110,10 @@ void registerStats(CLI::App& app) {
     addInputOptions(*cmd, options->input);
     addSegmentationOptions(*cmd, options->segmentation, true);
     cmd->add_flag("--json", options->json,
-                  "Print {\"segments\": [{\"label\", \"name\", \"voxels\", \"volume_ml\", "
-                  "\"anatomy_voxels\", \"mean\", \"min\", \"max\", \"std\"}]} (null where a label "
-                  "covers no INPUT voxel)");
+                  "Print {\"segments\": [{\"label\", \"name\", \"segmentation\" (its file), "
+                  "\"voxels\", \"volume_ml\", \"anatomy_voxels\", \"mean\", \"min\", \"max\", "
+                  "\"std\"}]} (null where a label covers no INPUT voxel); several "
+                  "--segmentation follow one another");
     cmd->callback([options] { exitCode() = runStats(*options); });
 }
 

@@ -35,7 +35,7 @@ void addSurfaceOptions(CLI::App& cmd, SurfaceOptions& o) {
 }
 
 Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
-    const bool segments = !o.segmentation.segmentation.empty();
+    const bool segments = o.segmentation.given();
     if (segments && o.iso.has_value()) {
         return makeError(ErrorCode::InvalidArgument,
                          "--iso and --segmentation exclude each other (a segmentation's "
@@ -56,8 +56,7 @@ Result<void> validateSurfaceOptions(const SurfaceOptions& o) {
         return makeError(ErrorCode::InvalidArgument,
                          "--smooth must be between 0 and 10000 iterations");
     }
-    if (!o.output.empty() && o.segmentation.segmentation.empty() &&
-        !surface::meshFormatFromPath(o.output)) {
+    if (!o.output.empty() && !o.segmentation.given() && !surface::meshFormatFromPath(o.output)) {
         return makeError(ErrorCode::InvalidArgument,
                          "unknown mesh extension (expected .stl, .ply or .obj)", o.output);
     }
@@ -119,7 +118,7 @@ namespace {
 int runSurface(const SurfaceOptions& o) {
     if (auto ok = validateSurfaceOptions(o); !ok)
         return reportError(ok.error());
-    if (!o.segmentation.segmentation.empty())
+    if (o.segmentation.given())
         return runSegmentSurfaces(o);
     if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok)
         return reportError(ok.error());
@@ -166,7 +165,8 @@ void registerSurface(CLI::App& app) {
         app.add_subcommand("surface", "Isosurface mesh (STL, PLY or OBJ) in LPS millimetres");
     cmd->add_option("-o,--output", o->output,
                     "Output mesh: .stl (binary), .ply (binary) or .obj; with --segmentation, a "
-                    "folder of <label>_<name>.<format> meshes")
+                    "folder of <label>_<name>.<format> meshes (<layer>-<label>_<name> with several "
+                    "--segmentation, layers counted from 1)")
         ->required();
     addSurfaceOptions(*cmd, *o);
     addSegmentationOptions(*cmd, o->segmentation, false);

@@ -30,7 +30,7 @@ void addSurfaceOptions(CLI::App& command, SurfaceOptions& options);
 
 // --smooth, or its default: 0 for an isosurface, 10 for a segmentation's meshes.
 inline int smoothIterations(const SurfaceOptions& o) {
-    return o.smooth.value_or(o.segmentation.segmentation.empty() ? 0 : 10);
+    return o.smooth.value_or(o.segmentation.given() ? 10 : 0);
 }
 
 // Checks the options that need no input (decimate range, smoothing count, output extension

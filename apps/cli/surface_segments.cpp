@@ -26,15 +26,20 @@ bool isMeshName(const std::string& name) {
 
 // "7_Precentral_L.stl": the label first (names repeat, labels do not), then the name with
 // anything but letters, digits, '-' and '_' replaced, so it is a safe file name everywhere.
-std::string meshFileName(int label, const std::string& name, const std::string& extension) {
+// With several label maps, their number first ("2-1_liver.stl"): labels repeat across maps.
+std::string meshFileName(const std::string& layerPrefix,
+                         int label,
+                         const std::string& name,
+                         const std::string& extension) {
     std::string safe;
     for (const char c : name.substr(0, 64)) {
         safe += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
     }
-    return std::to_string(label) + (safe.empty() ? "" : "_" + safe) + "." + extension;
+    return layerPrefix + std::to_string(label) + (safe.empty() ? "" : "_" + safe) + "." + extension;
 }
 
 Result<void> writeLabelMesh(const Segmentation& s,
+                            const std::string& layerPrefix,
                             int label,
                             const segment::IndexBox& box,
                             const SurfaceOptions& o,
@@ -50,7 +55,7 @@ Result<void> writeLabelMesh(const Segmentation& s,
     if (o.ras)
         surface::toRas(mesh);
     const std::string name = s.colors.styleOf(label).name;
-    const std::string file = meshFileName(label, name, o.meshFormat);
+    const std::string file = meshFileName(layerPrefix, label, name, o.meshFormat);
     LUCENT_TRY(surface::writeMesh(mesh, folder / file));
     const auto m = surface::measureMesh(mesh);
     std::printf("%6d  %-24s %9zu triangles  %10.3f mL  %s\n", label, name.c_str(),
@@ -65,19 +70,22 @@ Result<void> writeAll(const SurfaceOptions& o) {
     }
     LUCENT_ASSIGN_OR_RETURN(const auto shown, parseLabelList(o.showSegments));
     LUCENT_ASSIGN_OR_RETURN(const Volume anatomy, loadInput(o.input));
-    LUCENT_ASSIGN_OR_RETURN(const Segmentation s,
-                            loadSegmentation(o.segmentation, o.input, anatomy));
+    LUCENT_ASSIGN_OR_RETURN(const auto layers, loadSegmentations(o.segmentation, o.input, anatomy));
     LUCENT_ASSIGN_OR_RETURN(auto folder, io::AtomicFolder::create(o.output, isMeshName));
     ProgressBar bar("surfaces");
-    const auto boxes = segment::labelBoxes(s.labels);
-    std::size_t done = 0;
-    for (const auto& [label, box] : boxes) {
-        bar.update(double(done++) / double(boxes.size()));
-        const bool wanted = shown.empty()
-                                ? s.colors.styleOf(label).visible
-                                : std::find(shown.begin(), shown.end(), label) != shown.end();
-        if (wanted)
-            LUCENT_TRY(writeLabelMesh(s, label, box, o, folder.path()));
+    for (std::size_t n = 0; n < layers.size(); ++n) {
+        const Segmentation& s = layers[n];
+        const std::string prefix = layers.size() > 1 ? std::to_string(n + 1) + "-" : "";
+        const auto boxes = segment::labelBoxes(s.labels);
+        std::size_t done = 0;
+        for (const auto& [label, box] : boxes) {
+            bar.update((double(n) + double(done++) / double(boxes.size())) / double(layers.size()));
+            const bool wanted = shown.empty()
+                                    ? s.colors.styleOf(label).visible
+                                    : std::find(shown.begin(), shown.end(), label) != shown.end();
+            if (wanted)
+                LUCENT_TRY(writeLabelMesh(s, prefix, label, box, o, folder.path()));
+        }
     }
     LUCENT_TRY(folder.commit());
     std::printf("wrote %s\n", o.output.c_str());
@@ -87,10 +95,11 @@ Result<void> writeAll(const SurfaceOptions& o) {
 }  // namespace
 
 int runSegmentSurfaces(const SurfaceOptions& o) {
-    if (auto ok = checkOutputs({o.input.input, o.segmentation.segmentation}, {{o.output, true}});
-        !ok) {
+    std::vector<std::string> inputs{o.input.input};
+    std::vector<std::string> textFiles;
+    o.segmentation.appendFiles(inputs, textFiles);
+    if (auto ok = checkOutputs(inputs, {{o.output, true}}, textFiles); !ok)
         return reportError(ok.error());
-    }
     if (auto ok = writeAll(o); !ok)
         return reportError(ok.error());
     return 0;

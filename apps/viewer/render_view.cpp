@@ -281,7 +281,9 @@ void RenderView::workerLoop() {
         const auto mode = cached->scene.mode;
         const bool segmentsDrawn =
             mode == render::RenderMode::Composite || mode == render::RenderMode::Isosurface;
-        cached->scene.segments = segmentsDrawn ? r.segments : nullptr;
+        cached->scene.segments.clear();
+        if (segmentsDrawn && r.segments)
+            cached->scene.segments.push_back(r.segments);
         // The renderer fuses an overlay in composite mode only (an error in the others).
         cached->scene.overlay = mode == render::RenderMode::Composite ? r.overlay : std::nullopt;
         render::RenderParams params = cached->params;

@@ -662,7 +662,7 @@ int runViewer(int argc, char** argv) {
         if (!loaded)
             return fail(exitCodeFor(loaded.error().code), loaded.error().describe());
         sceneOptions = loaded->render;
-        sceneLayers.segmentation = loaded->segmentation;
+        sceneLayers.segmentations = loaded->segmentations;
         sceneLayers.overlay = loaded->overlay;
         if (input.empty()) {
             input = loaded->inputPath;
@@ -697,7 +697,7 @@ int runViewer(int argc, char** argv) {
         return fail(1, layers.error().describe());
     // The command line's layers replace the scene's.
     if (layers->segmentation)
-        sceneLayers.segmentation.reset();
+        sceneLayers.segmentations.clear();
     if (layers->overlay)
         sceneLayers.overlay.reset();
     if ((layers->segmentation || layers->overlay) && input.empty())

@@ -291,7 +291,7 @@ void ViewerWindow::recordLayers(scene::SceneFile& file) const {
             if (!layers_.colors.styleOf(label).visible)
                 s.hidden.push_back(label);
         }
-        file.segmentation = std::move(s);
+        file.segmentations = {std::move(s)};
     }
     if (layers_.overlay) {
         scene::OverlayLayer o;
@@ -305,7 +305,8 @@ void ViewerWindow::recordLayers(scene::SceneFile& file) const {
 
 bool ViewerWindow::openSceneLayers(const scene::SceneFile& file, bool async) {
     bool ok = true;
-    if (const auto& s = file.segmentation) {
+    if (!file.segmentations.empty()) {
+        const auto* s = &file.segmentations.front();
         SegmentationRequest request{s->path,   s->colors,         s->opacity,       s->outline,
                                     s->hidden, s->surfaceOpacity, s->anatomyOpacity};
         if (async)

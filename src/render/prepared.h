@@ -15,7 +15,7 @@ namespace lucent::render {
 
 struct AppearanceTables;
 class BrickedVoxels;
-struct SegmentFrame;
+struct SegmentFrames;
 struct OverlayPrepared;
 
 // Everything a ray needs, prepared once per frame.
@@ -60,7 +60,7 @@ struct Prepared {
     double guessMargin = 0;
 
     // Segments drawn inside the rendering (composite, isosurface); null: none.
-    const SegmentFrame* segments = nullptr;
+    const SegmentFrames* segments = nullptr;
 };
 
 // One buffer pixel: premultiplied linear RGB + alpha (composite, isosurface) or the projected

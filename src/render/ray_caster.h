@@ -8,9 +8,11 @@
 #include <lucent/render/scene.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "render/composite.h"
 #include "render/isa.h"
@@ -140,7 +142,9 @@ private:
 
     // Segments: the volume is cast in pieces between the segment surfaces, weighted by the
     // anatomy opacity, and each surface is composited behind the piece in front of it; an
-    // opaque surface ends the ray (the segments' own early termination).
+    // opaque surface ends the ray (the segments' own early termination). Each layer keeps its
+    // next hit; the nearest is drawn, and only that layer searches again, past the labels it
+    // entered (another layer's surface inside them still shows).
     void castWithSegments(const Ray& ray,
                           const Vec3d& oI,
                           const Vec3d& dI,
@@ -150,7 +154,7 @@ private:
                           double offset,
                           PixelOut& out,
                           std::int64_t& samples) const {
-        const SegmentFrame& seg = *m_.prep.segments;
+        const SegmentFrames& seg = *m_.prep.segments;
         const double k = seg.anatomyOpacity;
         auto under = [&out](double r, double g, double b, double a) {
             const double w = 1 - out.a;
@@ -159,27 +163,39 @@ private:
             out.b += w * b;
             out.a += w * a;
         };
+        const std::size_t layers = std::min(seg.layers.size(), std::size_t(kMaxSegmentLayers));
+        std::array<std::optional<SegmentHit>, kMaxSegmentLayers> next;
+        for (std::size_t i = 0; i < layers; ++i)
+            next[i] = seg.layers[i].field->nextHit(ray, t0, t1, offset);
         double tCur = t0;
-        for (int layer = 0; layer < kMaxSegmentLayers; ++layer) {
-            const auto hit = seg.field->nextHit(ray, tCur, t1, offset);
-            const double tEnd = hit ? hit->t : t1;
+        for (int drawn = 0; drawn < kMaxSegmentHits; ++drawn) {
+            std::size_t nearest = layers;
+            for (std::size_t i = 0; i < layers; ++i) {
+                if (next[i] && (nearest == layers || next[i]->t < next[nearest]->t))
+                    nearest = i;
+            }
+            const double tEnd = nearest < layers ? next[nearest]->t : t1;
             if (k > 0 && tEnd > tCur) {
                 PixelOut piece;
                 castVolume(ray, oI, dI, invD, tCur, tEnd, offset, piece, samples, nullptr);
                 under(k * piece.r, k * piece.g, k * piece.b, k * piece.a);
                 out.hit = out.hit || piece.hit;
             }
-            if (!hit)
+            if (nearest == layers)
                 break;
-            const auto c = seg.shade(*hit, ray.direction);
+            const SegmentFrame& layer = seg.layers[nearest];
+            const SegmentHit hit = *next[nearest];
+            const auto c = layer.shade(hit, ray.direction);
             under(c[0], c[1], c[2], c[3]);
             out.hit = true;
             if (out.a >= m_.prep.termination)
                 break;
-            tCur = seg.field->exitAfter(ray, hit->t, t1);
+            const double exit = layer.field->exitAfter(ray, hit.t, t1);
+            tCur = std::max(tCur, exit);
+            next[nearest] = layer.field->nextHit(ray, exit, t1, offset);
         }
     }
-    static constexpr int kMaxSegmentLayers = 16;
+    static constexpr int kMaxSegmentHits = 16;
 
     void castVolume(const Ray& ray,
                     const Vec3d& oI,

@@ -134,10 +134,18 @@ Result<void> validate(const Scene& scene, const RenderParams& params) {
         return bad(std::to_string(isoCount) + " iso values; the limit is " +
                    std::to_string(kMaxIsoSurfaces));
     }
-    if (scene.segments) {
+    if (!scene.segments.empty()) {
         if (scene.mode != RenderMode::Composite && scene.mode != RenderMode::Isosurface)
             return bad("segments render in the composite and isosurface modes only");
-        LUCENT_TRY(validateSegmentLayer(*scene.segments));
+        if (scene.segments.size() > std::size_t(kMaxSegmentLayers)) {
+            return bad(std::to_string(scene.segments.size()) + " segment layers; the limit is " +
+                       std::to_string(kMaxSegmentLayers));
+        }
+        for (const auto& layer : scene.segments) {
+            if (!layer)
+                return bad("a segment layer is missing");
+            LUCENT_TRY(validateSegmentLayer(*layer));
+        }
     }
     if (scene.overlay) {
         if (!scene.overlay->volume)
@@ -368,6 +376,31 @@ RenderParams withKernelOverride(RenderParams params) {
     return params;
 }
 
+// The layers' fields: a cached one for each layer it was built for (same label volume, shown
+// labels and smoothing), a new one otherwise; the cache (may be null) then holds these.
+Result<std::vector<std::shared_ptr<const SegmentField>>> segmentFields(
+    const std::vector<std::shared_ptr<const SegmentLayer>>& layers,
+    int threads,
+    std::vector<std::shared_ptr<const SegmentField>>* cache) {
+    std::vector<std::shared_ptr<const SegmentField>> fields;
+    for (const auto& layer : layers) {
+        std::shared_ptr<const SegmentField> field;
+        if (cache) {
+            const auto built = std::find_if(cache->begin(), cache->end(),
+                                            [&](const auto& f) { return f->builtFor(*layer); });
+            if (built != cache->end())
+                field = *built;
+        }
+        if (!field) {
+            LUCENT_ASSIGN_OR_RETURN(field, SegmentField::build(*layer, threads));
+        }
+        fields.push_back(std::move(field));
+    }
+    if (cache)
+        *cache = fields;
+    return fields;
+}
+
 // cache (may be null): the tables of an earlier frame of the same volume, used when built from
 // the same inputs and replaced otherwise.
 Result<RenderResult> renderWithGrid(const Scene& scene,
@@ -376,7 +409,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
                                     const MinMaxGrid* grid,
                                     const BrickedVoxels* bricks,
                                     std::shared_ptr<const AppearanceTables>* cache,
-                                    std::shared_ptr<const SegmentField>* segmentCache,
+                                    std::vector<std::shared_ptr<const SegmentField>>* segmentCache,
                                     std::shared_ptr<const OverlayPrepared>* overlayCache) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
@@ -467,23 +500,19 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
         prep.guessMargin = 0.03 * tables->valueSpan;
     }
 
-    // The segments' field: the cached one while the label volume, shown labels and smoothing
-    // stay the same.
-    std::shared_ptr<const SegmentField> field;
-    SegmentFrame segmentFrame;
-    if (scene.segments) {
-        if (segmentCache && *segmentCache && (*segmentCache)->builtFor(*scene.segments)) {
-            field = *segmentCache;
-        } else {
-            LUCENT_ASSIGN_OR_RETURN(field, SegmentField::build(*scene.segments, params.threads));
-            if (segmentCache)
-                *segmentCache = field;
-        }
-        if (!field->empty()) {
-            segmentFrame = SegmentFrame::make(*scene.segments, *field);
-            prep.segments = &segmentFrame;
-        }
+    std::vector<std::shared_ptr<const SegmentField>> fields;
+    LUCENT_ASSIGN_OR_RETURN(fields, segmentFields(scene.segments, params.threads, segmentCache));
+    SegmentFrames segmentFrames;
+    segmentFrames.anatomyOpacity = 1;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        if (fields[i]->empty())
+            continue;
+        segmentFrames.layers.push_back(SegmentFrame::make(*scene.segments[i], *fields[i]));
+        segmentFrames.anatomyOpacity =
+            std::min(segmentFrames.anatomyOpacity, scene.segments[i]->anatomyOpacity);
     }
+    if (!segmentFrames.layers.empty())
+        prep.segments = &segmentFrames;
     // The fused overlay (null when it is nowhere visible: the plain frame).
     const auto overlayPrep = prepareOverlay(scene, prep, prep.grid, params.threads,
                                             cache ? *cache : nullptr, overlayCache);

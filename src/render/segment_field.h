@@ -94,6 +94,13 @@ struct SegmentFrame {
     std::array<double, 4> shade(const SegmentHit& hit, const Vec3d& dirWorld) const;
 };
 
+// One frame's segment layers (render::Scene::segments that have something to draw): a ray
+// meets the nearest surface of any of them.
+struct SegmentFrames {
+    std::vector<SegmentFrame> layers;  // not empty
+    double anatomyOpacity = 0.5;       // the lowest of the layers'
+};
+
 // Checks the layer's parameters (InvalidArgument naming the value).
 Result<void> validateSegmentLayer(const SegmentLayer& layer);
 

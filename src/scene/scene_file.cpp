@@ -96,17 +96,21 @@ std::string absolutePath(const std::string& path) {
 }
 
 void writeLayers(const SceneFile& file, json& j) {
-    if (const auto& s = file.segmentation) {
-        json seg;
-        seg["path"] = absolutePath(s->path);
-        if (!s->colors.empty())
-            seg["colors"] = absolutePath(s->colors);
-        seg["opacity"] = s->opacity;
-        seg["outline"] = s->outline;
-        seg["surfaceOpacity"] = s->surfaceOpacity;
-        seg["anatomyOpacity"] = s->anatomyOpacity;
-        seg["hidden"] = s->hidden;
-        j["segmentation"] = seg;
+    if (!file.segmentations.empty()) {
+        json all = json::array();
+        for (const SegmentationLayer& s : file.segmentations) {
+            json seg;
+            seg["path"] = absolutePath(s.path);
+            if (!s.colors.empty())
+                seg["colors"] = absolutePath(s.colors);
+            seg["opacity"] = s.opacity;
+            seg["outline"] = s.outline;
+            seg["surfaceOpacity"] = s.surfaceOpacity;
+            seg["anatomyOpacity"] = s.anatomyOpacity;
+            seg["hidden"] = s.hidden;
+            all.push_back(seg);
+        }
+        j["segmentations"] = all;
     }
     if (const auto& o = file.overlay) {
         json ov;
@@ -199,13 +203,12 @@ bool readOpacity(const json& j, Reader& r, float& out, const std::string& key = 
     return true;
 }
 
-void readSegmentation(const json& j, Reader& r, SceneFile& file) {
-    if (!j.contains("segmentation"))
-        return;
-    const json& s = j["segmentation"];
-    if (!s.is_object() || !s.contains("path") || !s["path"].is_string())
-        return r.fail("\"segmentation\" must be an object with a \"path\"");
-    SegmentationLayer layer;
+// One element of "segmentations" (or the single "segmentation" of older scenes).
+bool readSegmentationLayer(const json& s, Reader& r, SegmentationLayer& layer) {
+    if (!s.is_object() || !s.contains("path") || !s["path"].is_string()) {
+        r.fail("each segmentation must be an object with a \"path\"");
+        return false;
+    }
     r.string(s, "path", layer.path);
     layer.path = resolveInputPath(layer.path, r.source);
     r.string(s, "colors", layer.colors);
@@ -214,18 +217,44 @@ void readSegmentation(const json& j, Reader& r, SceneFile& file) {
     readOpacity(s, r, layer.surfaceOpacity, "surfaceOpacity");
     readOpacity(s, r, layer.anatomyOpacity, "anatomyOpacity");
     r.boolean(s, "outline", layer.outline);
-    if (s.contains("hidden")) {
-        const json& h = s["hidden"];
-        if (!h.is_array())
-            return r.fail("\"hidden\" must be a list of labels");
-        for (const json& label : h) {
-            if (!label.is_number_integer() || label.get<std::int64_t>() < 1 ||
-                label.get<std::int64_t>() > 65535)
-                return r.fail("\"hidden\" must be a list of labels 1 to 65535");
-            layer.hidden.push_back(label.get<int>());
-        }
+    if (!s.contains("hidden"))
+        return true;
+    const json& h = s["hidden"];
+    if (!h.is_array()) {
+        r.fail("\"hidden\" must be a list of labels");
+        return false;
     }
-    file.segmentation = std::move(layer);
+    for (const json& label : h) {
+        if (!label.is_number_integer() || label.get<std::int64_t>() < 1 ||
+            label.get<std::int64_t>() > 65535) {
+            r.fail("\"hidden\" must be a list of labels 1 to 65535");
+            return false;
+        }
+        layer.hidden.push_back(label.get<int>());
+    }
+    return true;
+}
+
+void readSegmentations(const json& j, Reader& r, SceneFile& file) {
+    std::vector<json> items;
+    if (j.contains("segmentation"))
+        items.push_back(j["segmentation"]);
+    if (j.contains("segmentations")) {
+        const json& all = j["segmentations"];
+        if (!all.is_array())
+            return r.fail("\"segmentations\" must be a list");
+        items.insert(items.end(), all.begin(), all.end());
+    }
+    if (items.size() > kMaxSegmentations) {
+        return r.fail("holds " + std::to_string(items.size()) + " segmentations; at most " +
+                      std::to_string(kMaxSegmentations) + " are drawn");
+    }
+    for (const json& item : items) {
+        SegmentationLayer layer;
+        if (!readSegmentationLayer(item, r, layer))
+            return;
+        file.segmentations.push_back(std::move(layer));
+    }
 }
 
 void readOverlay(const json& j, Reader& r, SceneFile& file) {
@@ -493,7 +522,7 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readCrop(j, r, o);
     readClipAndBackground(j, r, o);
     readPlanes(j, r, o);
-    readSegmentation(j, r, file);
+    readSegmentations(j, r, file);
     readOverlay(j, r, file);
     readEndoscopy(j, r, file);
     readDenoise(j, r, file);

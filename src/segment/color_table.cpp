@@ -210,6 +210,32 @@ void ColorTable::override(const ColorTable& other) {
     for (const auto& [label, style] : other.entries_) entries_[label] = style;
 }
 
+namespace {
+
+// "liver" for liver.nii.gz, liver.seg.nrrd or liver.mha: the file name up to its first dot
+// (a name that starts with a dot keeps it).
+std::string fileStem(const std::filesystem::path& path) {
+    const std::string name = path.filename().string();
+    const std::size_t dot = name.find('.', 1);
+    return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
+}  // namespace
+
+void nameAfterFile(ColorTable& table,
+                   const std::vector<int>& present,
+                   const std::filesystem::path& labelMap,
+                   int paletteOffset) {
+    const std::string stem = fileStem(labelMap);
+    for (const int label : present) {
+        if (table.contains(label))
+            continue;
+        SegmentStyle style = defaultStyle(label + paletteOffset);
+        style.name = present.size() == 1 ? stem : stem + " " + std::to_string(label);
+        table.set(label, std::move(style));
+    }
+}
+
 std::vector<int> ColorTable::labels() const {
     std::vector<int> labels;
     for (const auto& [label, style] : entries_) labels.push_back(label);

@@ -17,6 +17,7 @@
 #include <lucent/volume/min_max_grid.h>
 
 #include <memory>
+#include <vector>
 
 namespace lucent::render {
 
@@ -62,9 +63,9 @@ private:
     // What the last frame derived from the appearance (lookup table, skipping masks): reused
     // while the appearance, mode and sample distance stay the same.
     std::shared_ptr<const AppearanceTables> tables_;
-    // The segment layer's blurred field (Scene::segments): rebuilt when the label volume, the
-    // shown labels or the smoothing change.
-    std::shared_ptr<const SegmentField> segments_;
+    // The segment layers' blurred fields (Scene::segments): each rebuilt when its label
+    // volume, shown labels or smoothing change.
+    std::vector<std::shared_ptr<const SegmentField>> segments_;
     // The fused overlay as the last frame prepared it (Scene::overlay): reused with the tables.
     std::shared_ptr<const OverlayPrepared> overlay_;
 };

@@ -93,9 +93,10 @@ struct Scene {
     std::array<double, 3> background{0, 0, 0};  // sRGB 0..1
     bool transparentBackground = false;
     std::optional<OrthogonalPlanes> planes;
-    // A segmentation drawn as smooth shaded surfaces inside the rendering (composite and
-    // isosurface modes), shared between frames.
-    std::shared_ptr<const SegmentLayer> segments;
+    // Segmentations drawn as smooth shaded surfaces inside the rendering (composite and
+    // isosurface modes), shared between frames; at most kMaxSegmentLayers. A ray meets the
+    // nearest surface of any layer (a tumour inside a translucent organ of another file shows).
+    std::vector<std::shared_ptr<const SegmentLayer>> segments;
     std::optional<OverlayVolume> overlay;
 };
 

@@ -24,11 +24,15 @@ struct SegmentLabel {
     bool operator==(const SegmentLabel&) const = default;
 };
 
+// Layers one scene draws at most (render::Scene::segments).
+inline constexpr int kMaxSegmentLayers = 32;
+
 struct SegmentLayer {
     std::shared_ptr<const Volume> labels;  // integer values 0..65535, 0 = background
     std::vector<SegmentLabel> shown;       // the labels drawn (others are hidden)
     // The anatomy's rendering is weighted by this where segments are shown (1 = unchanged,
-    // 0 = segments only, which skips the anatomy's rays altogether).
+    // 0 = segments only, which skips the anatomy's rays altogether); with several layers, by
+    // the lowest of theirs.
     double anatomyOpacity = 0.5;
     // Gaussian sigma, 0.25..4 label-map voxels: 1.2 hides the voxels of a 1 mm atlas and keeps
     // structures two voxels thick.

@@ -7,9 +7,10 @@
 //
 // JSON (version "lucentScene": 1): "input" {"path", "options" {reader settings as strings}},
 // "preset", "size", "mode", "iso", "appearance", "camera", "quality", "crop", "clipPlanes",
-// "background", "transparent", "planes", and the layers over the slices: "segmentation"
-// {"path", "colors", "opacity", "outline", "hidden" [labels], and in 3D "surfaceOpacity",
-// "anatomyOpacity"} and "overlay" {"path", "colormap",
+// "background", "transparent", "planes", and the layers over the slices: "segmentations"
+// [{"path", "colors", "opacity", "outline", "hidden" [labels], and in 3D "surfaceOpacity",
+// "anatomyOpacity"}, ...] (drawn in order, later over earlier; older scenes' single
+// "segmentation" object is read as the first) and "overlay" {"path", "colormap",
 // "range" [low, high], "opacity"}, both optional (older scenes load without them), and
 // "endoscopy" {"fly" {"points" [[x,y,z], ...], "frames", "lookAheadMm", "up"}} for a
 // fly-through (optional too; a still endoscopy view is its camera and appearance). Unknown keys
@@ -69,6 +70,9 @@ struct Denoising {
     bool operator==(const Denoising&) const = default;
 };
 
+// Label maps one scene draws at most (`--segmentation` is repeatable); a bound, not a need.
+inline constexpr std::size_t kMaxSegmentations = 32;
+
 struct SceneFile {
     std::string inputPath;  // "" = none recorded
     // The reader settings a scene records (series, single file, spacing, stack orientation
@@ -76,7 +80,7 @@ struct SceneFile {
     // bound and threads are the caller's and are neither written nor read.
     io::ReadOptions readOptions;
     render::RenderOptions render;
-    std::optional<SegmentationLayer> segmentation;
+    std::vector<SegmentationLayer> segmentations;  // at most kMaxSegmentations
     std::optional<OverlayLayer> overlay;
     std::optional<EndoscopyFly> endoscopyFly;  // JSON "endoscopy" {"fly"}
     std::optional<Denoising> denoise;          // JSON "denoise" {"method", "strength"}

@@ -42,6 +42,15 @@ private:
     std::map<int, SegmentStyle> entries_;
 };
 
+// Several label maps drawn together: the labels of `present` without an entry in `table` get
+// an entry named after the label map's file ("liver" for the only label of liver.nii.gz,
+// "atlas 3" for label 3 of atlas.seg.nrrd) in the default colour of label + paletteOffset, so
+// that the layers' unnamed labels differ (offset: the highest label of the earlier layers).
+void nameAfterFile(ColorTable& table,
+                   const std::vector<int>& present,
+                   const std::filesystem::path& labelMap,
+                   int paletteOffset);
+
 // Parses any of the three formats (JSON object with "R"/"G"/"B" arrays: niivue; other JSON
 // object: Lucent; otherwise ITK-SNAP text). Errors are InvalidFormat naming `source`.
 Result<ColorTable> parseColorTable(std::string_view text, const std::filesystem::path& source);

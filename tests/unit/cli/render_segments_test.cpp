@@ -80,12 +80,12 @@ TEST(RenderSegmentsCli, SceneFileCarriesTheSegmentationAndHiddenLabelsVanish) {
     ASSERT_EQ(b.exitCode, 0) << b.err;
     EXPECT_EQ(io::readPng(c.dir / "a.png").value().rgba, io::readPng(c.dir / "b.png").value().rgba);
     const auto scene = nlohmann::json::parse(cli_test::slurp(c.dir / "s.json"));
-    EXPECT_NEAR(scene["segmentation"]["anatomyOpacity"].get<double>(), 0.3, 1e-6);
+    EXPECT_NEAR(scene["segmentations"][0]["anatomyOpacity"].get<double>(), 0.3, 1e-6);
 
     // --show-segments without label 1 (naming an absent label, noted): no green.
     const auto hidden = runLucent(c.render(seg + " --show-segments 2", c.dir / "h.png"));
     ASSERT_EQ(hidden.exitCode, 0) << hidden.err;
-    EXPECT_NE(hidden.err.find("does not hold"), std::string::npos) << hidden.err;
+    EXPECT_NE(hidden.err.find("no --segmentation holds"), std::string::npos) << hidden.err;
     EXPECT_EQ(cli_test::centroid(io::readPng(c.dir / "h.png").value(), greenish).count, 0);
     EXPECT_GT(cli_test::centroid(io::readPng(c.dir / "a.png").value(), greenish).count, 20);
 }

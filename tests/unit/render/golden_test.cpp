@@ -133,7 +133,7 @@ TEST_P(Golden, MatchesReference) {
     auto setup = buildScene(goldenHead(), o);
     ASSERT_TRUE(setup) << setup.error().describe();
     if (c.segments)
-        setup->scene.segments = markerBalls();
+        setup->scene.segments = {markerBalls()};
     auto result = renderImage(setup->scene, setup->params);
     ASSERT_TRUE(result) << result.error().describe();
     const Image& img = result->image;

@@ -62,7 +62,8 @@ SceneSetup sceneWith(const std::shared_ptr<const Volume>& volume,
     c.position = c.focalPoint - Vec3d{0, 0, 1000};
     c.viewUp = {0, -1, 0};
     c.parallelScale = kHalfViewMm;
-    setup->scene.segments = std::move(layer);
+    if (layer)
+        setup->scene.segments = {std::move(layer)};
     return *setup;
 }
 
@@ -185,7 +186,7 @@ TEST(SegmentRender, SameImageForAnyThreadCountAndWithTheCachedField) {
     EXPECT_EQ(one->image.rgba, cached2->image.rgba);
     // A change of visibility rebuilds the field: label 2 hidden, its pixels change.
     auto hidden = setup;
-    hidden.scene.segments = layerShowing({{1, kBlue, 1}}, 0.5);
+    hidden.scene.segments = {layerShowing({{1, kBlue, 1}}, 0.5)};
     auto h = renderer.render(hidden.scene, hidden.params);
     auto hRef = renderImage(hidden.scene, hidden.params);
     ASSERT_TRUE(h && hRef);
@@ -222,7 +223,7 @@ TEST(SegmentRender, RefusesProjectionModesAndBadParameters) {
         auto s = setup;
         auto layer = layerShowing({{1, kBlue, 1}});
         layer->anatomyOpacity = bad;
-        s.scene.segments = layer;
+        s.scene.segments = {layer};
         EXPECT_FALSE(renderImage(s.scene, s.params)) << bad;
     }
 }

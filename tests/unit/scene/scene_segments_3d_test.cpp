@@ -23,22 +23,22 @@ render::SceneSetup tinySetup() {
 TEST(SceneSegments3d, OpacitiesSurviveTheRoundTrip) {
     SceneFile file;
     file.inputPath = "/data/head.nii.gz";
-    file.segmentation = SegmentationLayer{};
-    file.segmentation->path = "/data/aal.nii.gz";
-    file.segmentation->surfaceOpacity = 0.75f;
-    file.segmentation->anatomyOpacity = 0.25f;
+    file.segmentations = {SegmentationLayer{}};
+    file.segmentations[0].path = "/data/aal.nii.gz";
+    file.segmentations[0].surfaceOpacity = 0.75f;
+    file.segmentations[0].anatomyOpacity = 0.25f;
     const auto back = sceneFromJson(sceneToJson(file, tinySetup()));
     ASSERT_TRUE(back) << back.error().describe();
-    ASSERT_TRUE(back->segmentation);
-    EXPECT_EQ(*back->segmentation, *file.segmentation);
+    ASSERT_EQ(back->segmentations.size(), 1u);
+    EXPECT_EQ(back->segmentations[0], file.segmentations[0]);
 }
 
 TEST(SceneSegments3d, DefaultsAndRangeChecks) {
     const auto plain =
         sceneFromJson(R"({"lucentScene": 1, "segmentation": {"path": "/data/seg.nii"}})");
     ASSERT_TRUE(plain) << plain.error().describe();
-    EXPECT_EQ(plain->segmentation->surfaceOpacity, 1.0f);
-    EXPECT_EQ(plain->segmentation->anatomyOpacity, 0.5f);
+    EXPECT_EQ(plain->segmentations[0].surfaceOpacity, 1.0f);
+    EXPECT_EQ(plain->segmentations[0].anatomyOpacity, 0.5f);
     for (const char* bad : {R"("anatomyOpacity": 1.5)", R"("anatomyOpacity": -0.1)",
                             R"("surfaceOpacity": 2)", R"("surfaceOpacity": "x")"}) {
         const auto r = sceneFromJson(
