@@ -22,14 +22,21 @@ Result<void> checkUnit(double value, const char* flag) {
     return {};
 }
 
-// --show-segments: the labels of `present` it does not list are hidden.
+// --show-segments: the labels of `present` it does not list are hidden; a listed label the
+// label map at `path` does not hold is warned about.
 void hideUnlisted(const std::vector<int>& shown,
                   const std::vector<int>& present,
-                  std::vector<int>& hidden) {
+                  std::vector<int>& hidden,
+                  const std::string& path) {
     hidden.clear();
     for (const int label : present) {
         if (std::find(shown.begin(), shown.end(), label) == shown.end())
             hidden.push_back(label);
+    }
+    for (const int label : shown) {
+        if (!std::binary_search(present.begin(), present.end(), label))
+            warn(path + ": --show-segments names label " + std::to_string(label) +
+                 ", which it does not hold");
     }
 }
 
@@ -58,7 +65,8 @@ void addRenderSegmentFlags(CLI::App& cmd, RenderSegmentsCli& s) {
         ->default_val(1.0);
     cmd.add_option("--show-segments", s.shown,
                    "Only these labels, e.g. 1,4,7 (default: every label the colour table does "
-                   "not hide)");
+                   "not hide). Repeatable: the k-th list goes with the k-th --segmentation")
+        ->allow_extra_args(false);
     cmd.add_option("--anatomy-opacity", s.anatomyOpacity,
                    "With --segmentation: weight of the anatomy's rendering over the label "
                    "surfaces, 0..1 (0 = segments only)")
@@ -84,7 +92,8 @@ Result<void> applyRenderSegmentFlags(const CLI::App* cmd,
     LUCENT_TRY(checkUnit(s.opacity, "--segment-opacity"));
     LUCENT_TRY(checkUnit(s.anatomyOpacity, "--anatomy-opacity"));
     if (given(cmd, "--show-segments")) {
-        LUCENT_ASSIGN_OR_RETURN(s.shownLabels, parseLabelList(s.shown));
+        LUCENT_ASSIGN_OR_RETURN(s.shownLabels, parseLabelLists(s.shown, file.segmentations.size()));
+        s.shownLabels->resize(s.shown.size());  // the layers after them keep their hidden labels
     }
     // Over a scene's layers, the k-th --segment-colors replaces the k-th layer's table.
     const std::size_t tables = s.files.colors.size();
@@ -126,26 +135,16 @@ Result<void> addSegmentsToScene(RenderSegmentsCli& s,
         loaded.push_back(std::move(seg));
     }
     distinguishLayers(loaded);
-    std::vector<int> held;  // every layer's labels, for the warning below
     scene.segments.clear();
     for (std::size_t i = 0; i < loaded.size(); ++i) {
         auto& layer = file.segmentations[i];
         const auto& present = loaded[i].labels.labels();
-        held.insert(held.end(), present.begin(), present.end());
         std::sort(layer.hidden.begin(), layer.hidden.end());
-        if (s.shownLabels)
-            hideUnlisted(*s.shownLabels, present, layer.hidden);
+        if (s.shownLabels && i < s.shownLabels->size())
+            hideUnlisted((*s.shownLabels)[i], present, layer.hidden, layer.path);
         // A label map that does not overlap was warned about: the anatomy renders without it.
         if (segment::overlaps(anatomy.geometry(), loaded[i].labels.geometry()))
             scene.segments.push_back(renderLayer(loaded[i], layer));
-    }
-    if (s.shownLabels) {
-        for (const int label : *s.shownLabels) {
-            if (std::find(held.begin(), held.end(), label) == held.end()) {
-                warn("--show-segments names label " + std::to_string(label) +
-                     ", which no --segmentation holds");
-            }
-        }
     }
     return {};
 }

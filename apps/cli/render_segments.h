@@ -18,10 +18,10 @@ namespace lucent::cli {
 
 struct RenderSegmentsCli {
     SegmentationOptions files;
-    double opacity = 1;           // --segment-opacity (surfaces, times each label's own)
-    std::string shown;            // --show-segments
-    double anatomyOpacity = 0.5;  // --anatomy-opacity
-    std::optional<std::vector<int>> shownLabels;  // parsed --show-segments
+    double opacity = 1;              // --segment-opacity (surfaces, times each label's own)
+    std::vector<std::string> shown;  // --show-segments, the k-th for the k-th layer
+    double anatomyOpacity = 0.5;     // --anatomy-opacity
+    std::optional<std::vector<std::vector<int>>> shownLabels;  // parsed, one list per layer
 };
 
 // Adds --segmentation, --segment-colors, --segment-opacity, --show-segments, --anatomy-opacity.

@@ -66,6 +66,21 @@ void SegmentationOptions::appendFiles(std::vector<std::string>& inputs,
     textFiles.insert(textFiles.end(), colors.begin(), colors.end());
 }
 
+Result<std::vector<std::vector<int>>> parseLabelLists(const std::vector<std::string>& texts,
+                                                      std::size_t layers) {
+    if (texts.size() > layers) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--show-segments is given " + std::to_string(texts.size()) +
+                             " times for " + std::to_string(layers) +
+                             " --segmentation (the k-th list goes with the k-th label map)");
+    }
+    std::vector<std::vector<int>> lists(layers);
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+        LUCENT_ASSIGN_OR_RETURN(lists[i], parseLabelList(texts[i]));
+    }
+    return lists;
+}
+
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required) {
     auto* seg = command
                     .add_option("--segmentation", options.segmentations,
@@ -111,9 +126,11 @@ void addSegmentDrawOptions(CLI::App& command, SegmentDrawOptions& options) {
         ->check(CLI::Range(0.0, 1.0));
     command.add_flag("--segment-outline", options.outline,
                      "Outline each label's boundary in its colour");
-    command.add_option("--show-segments", options.shown,
-                       "Only these labels, e.g. 1,4,7 (default: every label the colour table "
-                       "does not hide)");
+    command
+        .add_option("--show-segments", options.shown,
+                    "Only these labels, e.g. 1,4,7 (default: every label the colour table does "
+                    "not hide). Repeatable: the k-th list goes with the k-th --segmentation")
+        ->allow_extra_args(false);
 }
 
 Result<Segmentation> loadSegmentation(const std::string& path,

@@ -28,9 +28,9 @@ struct SegmentationOptions {
 // The options of a segmentation drawn over an image (slice, render, view).
 struct SegmentDrawOptions {
     SegmentationOptions files;
-    float opacity = 0.5f;  // --segment-opacity
-    bool outline = false;  // --segment-outline
-    std::string shown;     // --show-segments "1,4,7"
+    float opacity = 0.5f;            // --segment-opacity
+    bool outline = false;            // --segment-outline
+    std::vector<std::string> shown;  // --show-segments "1,4,7", the k-th for the k-th layer
     bool given() const { return files.given(); }
 };
 
@@ -42,6 +42,11 @@ struct Segmentation {
 
 // "1,4,7" (--show-segments): the labels to show; empty text = all.
 Result<std::vector<int>> parseLabelList(const std::string& text);
+// Repeated --show-segments: the k-th list goes with the k-th of `layers` label maps; the
+// layers after the last list show every label (an empty list). More lists than layers is an
+// InvalidArgument.
+Result<std::vector<std::vector<int>>> parseLabelLists(const std::vector<std::string>& texts,
+                                                      std::size_t layers);
 
 // Adds --segmentation (required when `required`) and --segment-colors.
 void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, bool required);

@@ -12,15 +12,17 @@ Result<void> drawSegments(const SegmentDrawOptions& options,
                           const Volume& anatomy,
                           const mpr::SliceImage& image,
                           std::vector<std::uint8_t>& rgb) {
-    segment::SliceOverlayOptions overlay;
-    LUCENT_ASSIGN_OR_RETURN(overlay.shown, parseLabelList(options.shown));
-    overlay.opacity = options.opacity;
-    overlay.outline = options.outline;
+    LUCENT_ASSIGN_OR_RETURN(const auto shown,
+                            parseLabelLists(options.shown, options.files.segmentations.size()));
     LUCENT_ASSIGN_OR_RETURN(const auto layers, loadSegmentations(options.files, input, anatomy));
-    for (const Segmentation& s : layers) {
-        const auto labels = segment::sliceLabels(s.labels, image.geometry, image.width,
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        segment::SliceOverlayOptions overlay;
+        overlay.shown = shown[i];
+        overlay.opacity = options.opacity;
+        overlay.outline = options.outline;
+        const auto labels = segment::sliceLabels(layers[i].labels, image.geometry, image.width,
                                                  image.height, input.threads);
-        segment::drawLabels(rgb, image.width, image.height, labels, s.colors, overlay);
+        segment::drawLabels(rgb, image.width, image.height, labels, layers[i].colors, overlay);
     }
     return {};
 }
@@ -33,7 +35,7 @@ Result<void> checkSliceLayers(const SliceLayers& layers) {
     if (!(opacity >= 0 && opacity <= 1)) {
         return makeError(ErrorCode::InvalidArgument, "--segment-opacity must be in 0..1");
     }
-    LUCENT_TRY(parseLabelList(layers.segments.shown));
+    LUCENT_TRY(parseLabelLists(layers.segments.shown, layers.segments.files.segmentations.size()));
     LUCENT_TRY(checkSegmentationCounts(layers.segments.files));
     return {};
 }

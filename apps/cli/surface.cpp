@@ -172,7 +172,9 @@ void registerSurface(CLI::App& app) {
     addSegmentationOptions(*cmd, o->segmentation, false);
     cmd->add_option("--show-segments", o->showSegments,
                     "With --segmentation: only these labels (e.g. 1,4,7; default every label "
-                    "the colour table does not hide)");
+                    "the colour table does not hide); repeatable, the k-th list for the k-th "
+                    "--segmentation")
+        ->allow_extra_args(false);
     cmd->add_option("--mesh-format", o->meshFormat, "With --segmentation: stl, ply or obj")
         ->default_val("stl");
     cmd->callback([o] { exitCode() = runSurface(*o); });

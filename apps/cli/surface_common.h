@@ -21,7 +21,7 @@ struct SurfaceOptions {
     bool ras = false;
     // --segmentation: one mesh per label into the folder `output` instead of an isosurface.
     SegmentationOptions segmentation;
-    std::string showSegments;  // "1,4,7"; empty = every visible label
+    std::vector<std::string> showSegments;  // "1,4,7" per layer; none = every visible label
     std::string meshFormat = "stl";
 };
 

@@ -68,13 +68,15 @@ Result<void> writeAll(const SurfaceOptions& o) {
     if (!isMeshName("x." + o.meshFormat)) {
         return makeError(ErrorCode::InvalidArgument, "--mesh-format must be stl, ply or obj");
     }
-    LUCENT_ASSIGN_OR_RETURN(const auto shown, parseLabelList(o.showSegments));
+    LUCENT_ASSIGN_OR_RETURN(const auto shownPerLayer,
+                            parseLabelLists(o.showSegments, o.segmentation.segmentations.size()));
     LUCENT_ASSIGN_OR_RETURN(const Volume anatomy, loadInput(o.input));
     LUCENT_ASSIGN_OR_RETURN(const auto layers, loadSegmentations(o.segmentation, o.input, anatomy));
     LUCENT_ASSIGN_OR_RETURN(auto folder, io::AtomicFolder::create(o.output, isMeshName));
     ProgressBar bar("surfaces");
     for (std::size_t n = 0; n < layers.size(); ++n) {
         const Segmentation& s = layers[n];
+        const auto& shown = shownPerLayer[n];
         const std::string prefix = layers.size() > 1 ? std::to_string(n + 1) + "-" : "";
         const auto boxes = segment::labelBoxes(s.labels);
         std::size_t done = 0;

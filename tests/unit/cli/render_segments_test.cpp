@@ -85,7 +85,7 @@ TEST(RenderSegmentsCli, SceneFileCarriesTheSegmentationAndHiddenLabelsVanish) {
     // --show-segments without label 1 (naming an absent label, noted): no green.
     const auto hidden = runLucent(c.render(seg + " --show-segments 2", c.dir / "h.png"));
     ASSERT_EQ(hidden.exitCode, 0) << hidden.err;
-    EXPECT_NE(hidden.err.find("no --segmentation holds"), std::string::npos) << hidden.err;
+    EXPECT_NE(hidden.err.find("does not hold"), std::string::npos) << hidden.err;
     EXPECT_EQ(cli_test::centroid(io::readPng(c.dir / "h.png").value(), greenish).count, 0);
     EXPECT_GT(cli_test::centroid(io::readPng(c.dir / "a.png").value(), greenish).count, 20);
 }

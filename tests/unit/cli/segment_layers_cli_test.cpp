@@ -105,6 +105,37 @@ TEST(SegmentLayersCli, SliceDrawsBothLayersLaterOverEarlier) {
     EXPECT_NEAR(double(reds) * px, organOnly, 0.08 * organOnly);
 }
 
+TEST(SegmentLayersCli, ShowSegmentsGoesWithTheLayerInTheSamePlace) {
+    TwoLayers c;
+    const auto png = c.dir / "s.png";
+    // The second list names a label the tumour's file does not hold: that layer shows nothing.
+    const auto r = runLucent(
+        "slice " + quote(c.anatomy) + " --plane axial --position " + std::to_string(c.centre.z) +
+        c.layers() + " --show-segments 1 --show-segments 5 --segment-opacity 1 -o " + quote(png));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto organOnly = c.dir / "o.png";
+    ASSERT_EQ(
+        runLucent("slice " + quote(c.anatomy) + " --plane axial --position " +
+                  std::to_string(c.centre.z) + " --segmentation " + quote(c.organ) +
+                  " --segmentation " + quote(c.tumour) +
+                  " --show-segments 1 --show-segments 9 --segment-opacity 1 -o " + quote(organOnly))
+            .exitCode,
+        0);
+    EXPECT_EQ(io::readPng(png).value().rgba, io::readPng(organOnly).value().rgba);
+    const auto plain = c.dir / "p.png";
+    ASSERT_EQ(runLucent("slice " + quote(c.anatomy) + " --plane axial --position " +
+                        std::to_string(c.centre.z) + c.layers() + " --segment-opacity 1 -o " +
+                        quote(plain))
+                  .exitCode,
+              0);
+    EXPECT_NE(io::readPng(png).value().rgba, io::readPng(plain).value().rgba);
+    const auto three = runLucent("slice " + quote(c.anatomy) + c.layers() +
+                                 " --show-segments 1 --show-segments 1 --show-segments 1 -o " +
+                                 quote(c.dir / "t.png"));
+    EXPECT_EQ(three.exitCode, 1) << three.err;
+    EXPECT_NE(three.err.find("--show-segments is given 3 times"), std::string::npos) << three.err;
+}
+
 TEST(SegmentLayersCli, RenderSavesEveryLayerInTheScene) {
     TwoLayers c;
     const std::string render = "render " + quote(c.anatomy) + " --size 64x64" + c.layers();
