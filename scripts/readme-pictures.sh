@@ -50,6 +50,13 @@ $L render "$M" -o "$O/mni-aal-3d.png" --segmentation "$F/aal.nii.gz" \
   --segment-colors scripts/aal-deep-nuclei.json --show-segments 37,38,71,72,73,74,77,78 \
   --anatomy-opacity 0.4 --background 1,1,1 --view left --azimuth -50 --elevation 25 --zoom 1.5 \
   --size 512x512
+# Two label maps at once: the tissue segmentation's white matter, translucent, around the same
+# AAL nuclei (each --segment-colors and --show-segments goes with its --segmentation).
+$L render "$M" -o "$O/mni-two-layers-3d.png" --segmentation "$F/mni152_pveseg.nii.gz" \
+  --segment-colors scripts/white-matter.json --show-segments 3 --segmentation "$F/aal.nii.gz" \
+  --segment-colors scripts/aal-deep-nuclei.json --show-segments 37,38,71,72,73,74,77,78 \
+  --anatomy-opacity 0 --background 1,1,1 --view left --azimuth -50 --elevation 25 --zoom 1.5 \
+  --size 512x512
 # Virtual endoscopy in the sphenoid sinus of the head CT: one view, and a fly-through along the
 # centre line `lucent centerline` finds (back of the sinus to its front).
 H="$D/ct_head_gantry_tilt_ge_dicom"
