@@ -21,7 +21,7 @@ struct SurfaceOptions {
     bool ras = false;
     // --segmentation: one mesh per label into the folder `output` instead of an isosurface.
     SegmentationOptions segmentation;
-    std::string showSegments;  // "1,4,7"; empty = every visible label
+    std::vector<std::string> showSegments;  // "1,4,7" per layer; none = every visible label
     std::string meshFormat = "stl";
 };
 
@@ -30,7 +30,7 @@ void addSurfaceOptions(CLI::App& command, SurfaceOptions& options);
 
 // --smooth, or its default: 0 for an isosurface, 10 for a segmentation's meshes.
 inline int smoothIterations(const SurfaceOptions& o) {
-    return o.smooth.value_or(o.segmentation.segmentation.empty() ? 0 : 10);
+    return o.smooth.value_or(o.segmentation.given() ? 10 : 0);
 }
 
 // Checks the options that need no input (decimate range, smoothing count, output extension

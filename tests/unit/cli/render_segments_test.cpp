@@ -80,7 +80,7 @@ TEST(RenderSegmentsCli, SceneFileCarriesTheSegmentationAndHiddenLabelsVanish) {
     ASSERT_EQ(b.exitCode, 0) << b.err;
     EXPECT_EQ(io::readPng(c.dir / "a.png").value().rgba, io::readPng(c.dir / "b.png").value().rgba);
     const auto scene = nlohmann::json::parse(cli_test::slurp(c.dir / "s.json"));
-    EXPECT_NEAR(scene["segmentation"]["anatomyOpacity"].get<double>(), 0.3, 1e-6);
+    EXPECT_NEAR(scene["segmentations"][0]["anatomyOpacity"].get<double>(), 0.3, 1e-6);
 
     // --show-segments without label 1 (naming an absent label, noted): no green.
     const auto hidden = runLucent(c.render(seg + " --show-segments 2", c.dir / "h.png"));
