@@ -130,8 +130,9 @@ Result<void> addSegmentsToScene(RenderSegmentsCli& s,
     }
     std::vector<Segmentation> loaded;
     for (const auto& layer : file.segmentations) {
-        LUCENT_ASSIGN_OR_RETURN(Segmentation seg,
-                                loadSegmentation(layer.path, layer.colors, input, anatomy));
+        LUCENT_ASSIGN_OR_RETURN(
+            Segmentation seg,
+            loadSegmentation(layer.path, layer.colors, budgetLeft(input, loaded), anatomy));
         loaded.push_back(std::move(seg));
     }
     distinguishLayers(loaded);

@@ -86,7 +86,8 @@ void addSegmentationOptions(CLI::App& command, SegmentationOptions& options, boo
                     .add_option("--segmentation", options.segmentations,
                                 "Label map (NIfTI, NRRD, MetaImage, Slicer .seg.nrrd; integer "
                                 "labels, 0 = none) in any grid: looked up by world position. "
-                                "Repeatable: the layers are drawn in order, later over earlier")
+                                "Repeatable: the layers are drawn in order, later over earlier, "
+                                "and share --max-memory")
                     ->allow_extra_args(false);
     if (required)
         seg->required();
@@ -165,13 +166,22 @@ Result<std::vector<Segmentation>> loadSegmentations(const SegmentationOptions& o
     LUCENT_TRY(checkSegmentationCounts(options));
     std::vector<Segmentation> layers;
     for (std::size_t i = 0; i < options.segmentations.size(); ++i) {
-        LUCENT_ASSIGN_OR_RETURN(
-            Segmentation s,
-            loadSegmentation(options.segmentations[i], options.colorsOf(i), input, anatomy));
+        LUCENT_ASSIGN_OR_RETURN(Segmentation s,
+                                loadSegmentation(options.segmentations[i], options.colorsOf(i),
+                                                 budgetLeft(input, layers), anatomy));
         layers.push_back(std::move(s));
     }
     distinguishLayers(layers);
     return layers;
+}
+
+InputOptions budgetLeft(const InputOptions& input, const std::vector<Segmentation>& loaded) {
+    double usedMb = 0;
+    for (const Segmentation& s : loaded)
+        usedMb += double(s.labels.volume().bytes().size()) / (1024.0 * 1024.0);
+    InputOptions left = input;
+    left.maxMemoryMb = std::max(input.maxMemoryMb - usedMb, 1.0 / 1024);  // above 0: valid
+    return left;
 }
 
 void distinguishLayers(std::vector<Segmentation>& layers) {

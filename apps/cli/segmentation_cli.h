@@ -69,6 +69,9 @@ Result<Segmentation> loadSegmentation(const std::string& path,
 Result<std::vector<Segmentation>> loadSegmentations(const SegmentationOptions& options,
                                                     const InputOptions& input,
                                                     const Volume& anatomy);
+// The --max-memory the next label map may use: the label maps share it, so 32 of them cannot
+// take 32 times the limit.
+InputOptions budgetLeft(const InputOptions& input, const std::vector<Segmentation>& loaded);
 // With several layers: the labels of each named after its file (segment::nameAfterFile).
 void distinguishLayers(std::vector<Segmentation>& layers);
 

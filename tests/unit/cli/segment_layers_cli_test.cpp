@@ -181,5 +181,19 @@ TEST(SegmentLayersCli, RepetitionMistakesAreOneLineUsageErrors) {
     EXPECT_EQ(over.exitCode, 1) << over.err;
 }
 
+// The label maps share --max-memory: three copies of the AAL atlas (7 MiB each) do not fit in
+// what 18 MiB leaves after the MNI template (17 MiB of anatomy is loaded under its own limit).
+TEST(SegmentLayersCli, LabelMapsShareTheMemoryLimit) {
+    LUCENT_REQUIRE_DATA(tmpl, "mri_mni152_2009_template_nifti/MNI152_2009_template.nii.gz");
+    LUCENT_REQUIRE_DATA(aal, "mri_labels_fusion_mni/aal.nii.gz");
+    const std::string stats = "stats " + quote(tmpl) + " --max-memory 18";
+    const std::string one = " --segmentation " + quote(aal);
+    EXPECT_EQ(runLucent(stats + one).exitCode, 0);
+    const auto three = runLucent(stats + one + one + one);
+    EXPECT_EQ(three.exitCode, 2) << three.err;
+    EXPECT_NE(three.err.find("--max-memory"), std::string::npos) << three.err;
+    EXPECT_EQ(cli_test::lineCount(three.err), 1) << three.err;
+}
+
 }  // namespace
 }  // namespace lucent
