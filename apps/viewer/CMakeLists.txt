@@ -76,6 +76,15 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_include_directories(lucent_viewer_segments_3d_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   set_target_properties(lucent_viewer_segments_3d_tests PROPERTIES AUTOMOC ON)
   add_test(NAME viewer_segments_3d_tests COMMAND lucent_viewer_segments_3d_tests)
+  # Several segmentations at once: slices, 3D, panel, scenes, command line.
+  add_executable(lucent_viewer_multi_segmentation_tests tests/multi_segmentation_test.cpp)
+  target_link_libraries(lucent_viewer_multi_segmentation_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  target_include_directories(lucent_viewer_multi_segmentation_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  set_target_properties(lucent_viewer_multi_segmentation_tests PROPERTIES AUTOMOC ON)
+  add_dependencies(lucent_viewer_multi_segmentation_tests lucent-view)
+  target_compile_definitions(lucent_viewer_multi_segmentation_tests PRIVATE
+    LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
+  add_test(NAME viewer_multi_segmentation_tests COMMAND lucent_viewer_multi_segmentation_tests)
   # The fused overlay in the 3D view.
   add_executable(lucent_viewer_overlay_3d_tests tests/overlay_3d_test.cpp)
   target_link_libraries(lucent_viewer_overlay_3d_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
@@ -88,7 +97,7 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
-    viewer_segments_3d_tests viewer_overlay_3d_tests PROPERTIES
+    viewer_segments_3d_tests viewer_overlay_3d_tests viewer_multi_segmentation_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -1,6 +1,7 @@
 #include "layers_panel.h"
 
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QPixmap>
 #include <QSignalBlocker>
 #include <algorithm>
@@ -32,6 +33,18 @@ LayersPanel::LayersPanel(QWidget* parent) : QGroupBox("Layers", parent) {
     segmentationName_ = new QLabel("no segmentation (File > Open segmentation...)", this);
     segmentationName_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     form->addRow(segmentationName_);
+    // The picker: the segmentations in drawing order (later over earlier), the last added picked.
+    segmentationBox_ = new QComboBox(this);
+    segmentationBox_->setObjectName("segmentationBox");
+    segmentationBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    segmentationBox_->setMinimumContentsLength(8);
+    removeSegmentation_ = new QPushButton("Remove", this);
+    removeSegmentation_->setObjectName("removeSegmentation");
+    removeSegmentation_->setToolTip("Remove the picked segmentation from the views");
+    auto* pickRow = new QHBoxLayout;
+    pickRow->addWidget(segmentationBox_, 1);
+    pickRow->addWidget(removeSegmentation_);
+    form->addRow("Segmentation", pickRow);
     segmentOpacity_ = percentSlider(this, "segmentOpacity");
     form->addRow("Fill", segmentOpacity_);
     outline_ = new QCheckBox("Outline", this);
@@ -66,30 +79,40 @@ LayersPanel::LayersPanel(QWidget* parent) : QGroupBox("Layers", parent) {
         QObject::connect(s, &QSlider::valueChanged, this, [this] { changed(); });
     QObject::connect(outline_, &QCheckBox::toggled, this, [this] { changed(); });
     QObject::connect(labels_, &QListWidget::itemChanged, this, [this] { changed(); });
+    QObject::connect(segmentationBox_, &QComboBox::currentIndexChanged, this, [this](int index) {
+        if (!updating_)
+            showSegmentation(index);
+    });
+    QObject::connect(removeSegmentation_, &QPushButton::clicked, this, [this] {
+        if (onRemoveSegmentation && pickedSegmentation() >= 0)
+            onRemoveSegmentation(pickedSegmentation());
+    });
     QObject::connect(colormap_, &QComboBox::currentIndexChanged, this, [this] { changed(); });
     for (auto* spin : {low_, high_})
         QObject::connect(spin, &QDoubleSpinBox::valueChanged, this, [this] { changed(); });
-    showLayers({}, {}, {});
+    showLayers({}, {});
 }
 
 void LayersPanel::changed() {
-    if (!updating_ && onChanged)
+    if (updating_)
+        return;
+    applyTo(shown_);  // picking another segmentation and back shows these edits
+    if (onChanged)
         onChanged();
 }
 
-void LayersPanel::showLayers(const SliceLayers& layers,
-                             const QString& segmentationName,
-                             const QString& overlayName) {
+void LayersPanel::showSegmentation(int index) {
+    const bool wasUpdating = updating_;
     updating_ = true;
-    const bool seg = layers.labels != nullptr;
-    segmentationName_->setText(seg ? segmentationName
-                                   : "no segmentation (File > Open segmentation...)");
-    segmentOpacity_->setValue(int(std::lround(layers.segmentOptions.opacity * 100)));
-    outline_->setChecked(layers.segmentOptions.outline);
+    const bool seg = index >= 0 && std::size_t(index) < shown_.segmentations.size();
+    const SliceSegmentation* s = seg ? &shown_.segmentations[std::size_t(index)] : nullptr;
+    const segment::SliceOverlayOptions options = s ? s->options : segment::SliceOverlayOptions{};
+    segmentOpacity_->setValue(int(std::lround(options.opacity * 100)));
+    outline_->setChecked(options.outline);
     labels_->clear();
-    if (seg) {
-        for (const int label : layers.labels->labels()) {
-            const auto style = layers.colors.styleOf(label);
+    if (s) {
+        for (const int label : s->labels->labels()) {
+            const auto style = s->colors.styleOf(label);
             auto* item = new QListWidgetItem(
                 swatch(style.color),
                 QString("%1  %2").arg(label).arg(QString::fromStdString(style.name)), labels_);
@@ -98,8 +121,30 @@ void LayersPanel::showLayers(const SliceLayers& layers,
             item->setCheckState(style.visible ? Qt::Checked : Qt::Unchecked);
         }
     }
-    for (QWidget* w : std::initializer_list<QWidget*>{segmentOpacity_, outline_, labels_})
+    for (QWidget* w : std::initializer_list<QWidget*>{segmentOpacity_, outline_, labels_,
+                                                      segmentationBox_, removeSegmentation_})
         w->setEnabled(seg);
+    updating_ = wasUpdating;
+}
+
+void LayersPanel::showLayers(const SliceLayers& layers, const QString& overlayName, int picked) {
+    updating_ = true;
+    const int count = int(layers.segmentations.size());
+    if (picked < 0)
+        picked = segmentationBox_->currentIndex();
+    picked = count == 0 ? -1 : std::clamp(picked, 0, count - 1);
+    shown_ = layers;
+    segmentationName_->setText(count == 0 ? "no segmentation (File > Open segmentation...)"
+                               : count == 1
+                                   ? "1 segmentation"
+                                   : QString("%1 segmentations, drawn in order").arg(count));
+    segmentationBox_->clear();
+    for (int i = 0; i < count; ++i) {
+        const auto& name = layers.segmentations[std::size_t(i)].name;
+        segmentationBox_->addItem(QString("%1  %2").arg(i + 1).arg(QString::fromStdString(name)));
+    }
+    segmentationBox_->setCurrentIndex(picked);
+    showSegmentation(picked);
     const bool ov = layers.overlay != nullptr;
     overlayName_->setText(ov ? overlayName : "no overlay (File > Open overlay...)");
     colormap_->setCurrentIndex(colormap_->findData(int(layers.overlayStyle.colormap)));
@@ -121,14 +166,18 @@ void LayersPanel::showLayers(const SliceLayers& layers,
 }
 
 void LayersPanel::applyTo(SliceLayers& layers) const {
-    layers.segmentOptions.opacity = float(segmentOpacity_->value()) / 100.f;
-    layers.segmentOptions.outline = outline_->isChecked();
-    for (int row = 0; row < labels_->count(); ++row) {
-        const QListWidgetItem* item = labels_->item(row);
-        const int label = item->data(Qt::UserRole).toInt();
-        auto style = layers.colors.styleOf(label);
-        style.visible = item->checkState() == Qt::Checked;
-        layers.colors.set(label, style);
+    const int picked = pickedSegmentation();
+    if (picked >= 0 && std::size_t(picked) < layers.segmentations.size()) {
+        SliceSegmentation& s = layers.segmentations[std::size_t(picked)];
+        s.options.opacity = float(segmentOpacity_->value()) / 100.f;
+        s.options.outline = outline_->isChecked();
+        for (int row = 0; row < labels_->count(); ++row) {
+            const QListWidgetItem* item = labels_->item(row);
+            const int label = item->data(Qt::UserRole).toInt();
+            auto style = s.colors.styleOf(label);
+            style.visible = item->checkState() == Qt::Checked;
+            s.colors.set(label, style);
+        }
     }
     layers.overlayStyle.colormap = overlay::Colormap(colormap_->currentData().toInt());
     layers.overlayStyle.low = low_->value();

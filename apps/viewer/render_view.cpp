@@ -63,12 +63,14 @@ void RenderView::setVolume(std::shared_ptr<const Volume> volume) {
     resetView();
 }
 
-void RenderView::setSegments(std::shared_ptr<const render::SegmentLayer> segments) {
+void RenderView::setSegments(SegmentLayers segments) {
     // The slices' fill opacity or outline changing leaves the 3D look as it is: no new frame.
-    const auto same = [](const render::SegmentLayer& a, const render::SegmentLayer& b) {
-        return a.labels == b.labels && a.shown == b.shown && a.anatomyOpacity == b.anatomyOpacity;
+    const auto same = [](const std::shared_ptr<const render::SegmentLayer>& a,
+                         const std::shared_ptr<const render::SegmentLayer>& b) {
+        return a == b || (a && b && a->labels == b->labels && a->shown == b->shown &&
+                          a->anatomyOpacity == b->anatomyOpacity);
     };
-    if (segments == segments_ || (segments && segments_ && same(*segments, *segments_)))
+    if (std::equal(segments.begin(), segments.end(), segments_.begin(), segments_.end(), same))
         return;
     segments_ = std::move(segments);
     request(true);
@@ -281,9 +283,7 @@ void RenderView::workerLoop() {
         const auto mode = cached->scene.mode;
         const bool segmentsDrawn =
             mode == render::RenderMode::Composite || mode == render::RenderMode::Isosurface;
-        cached->scene.segments.clear();
-        if (segmentsDrawn && r.segments)
-            cached->scene.segments.push_back(r.segments);
+        cached->scene.segments = segmentsDrawn ? r.segments : SegmentLayers{};
         // The renderer fuses an overlay in composite mode only (an error in the others).
         cached->scene.overlay = mode == render::RenderMode::Composite ? r.overlay : std::nullopt;
         render::RenderParams params = cached->params;

@@ -25,6 +25,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace lucent::viewer {
 
@@ -43,9 +44,11 @@ public:
     const render::RenderOptions& baseOptions() const { return base_; }
     const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setPreset(const std::string& preset);
-    // The segmentation drawn in 3D (null: none); the renderer keeps its field while the label
-    // volume and the shown labels stay the same.
-    void setSegments(std::shared_ptr<const render::SegmentLayer> segments);
+    // The segmentations drawn in 3D (empty: none), in order; the renderer keeps each layer's
+    // field while its label volume and shown labels stay the same.
+    using SegmentLayers = std::vector<std::shared_ptr<const render::SegmentLayer>>;
+    void setSegments(SegmentLayers segments);
+    const SegmentLayers& segments() const { return segments_; }
     // The overlay fused in 3D (nullopt: none), in composite mode only: the other modes leave
     // it out. A new frame only when the volume or the style changes.
     void setOverlay(std::optional<render::OverlayVolume> overlay);
@@ -131,7 +134,7 @@ private:
         std::shared_ptr<const Volume> volume;
         render::RenderOptions options;
         bool full = true;
-        std::shared_ptr<const render::SegmentLayer> segments;
+        SegmentLayers segments;
         std::optional<render::OverlayVolume> overlay;
         std::uint64_t sceneRevision = 0;  // same revision: only the camera and size changed
         std::int64_t requestedNs = 0;     // steady clock, for the latency figure
@@ -148,7 +151,7 @@ private:
 
     render::RenderOptions base_;
     std::shared_ptr<const Volume> volume_;
-    std::shared_ptr<const render::SegmentLayer> segments_;
+    SegmentLayers segments_;
     std::optional<render::OverlayVolume> overlay_;
     double azimuthDeg_ = 0, elevationDeg_ = 0, zoom_ = 1;
     double panRightMm_ = 0, panUpMm_ = 0;

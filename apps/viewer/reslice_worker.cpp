@@ -17,7 +17,7 @@ ResliceWorker::~ResliceWorker() {
 void ResliceWorker::request(std::shared_ptr<const Volume> volume,
                             const mpr::Plane& plane,
                             std::uint64_t generation,
-                            std::shared_ptr<const segment::LabelMap> labels,
+                            std::vector<std::shared_ptr<const segment::LabelMap>> labels,
                             std::shared_ptr<const Volume> overlay) {
     {
         const std::lock_guard lock(mutex_);
@@ -43,7 +43,7 @@ void ResliceWorker::run() {
             job = std::move(*pending_);
             pending_.reset();
         }
-        auto samples = sampleSlice(*job.volume, job.plane, job.labels.get(), job.overlay.get());
+        auto samples = sampleSlice(*job.volume, job.plane, job.labels, job.overlay.get());
         {
             const std::lock_guard lock(mutex_);
             ++completed_;

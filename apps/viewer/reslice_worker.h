@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "slice_layers.h"
 
@@ -33,7 +34,7 @@ public:
     void request(std::shared_ptr<const Volume> volume,
                  const mpr::Plane& plane,
                  std::uint64_t generation,
-                 std::shared_ptr<const segment::LabelMap> labels = {},
+                 std::vector<std::shared_ptr<const segment::LabelMap>> labels = {},
                  std::shared_ptr<const Volume> overlay = {});
     // Reslices done so far (tests: a burst of requests is coalesced).
     int completed() const;
@@ -43,7 +44,7 @@ private:
         std::shared_ptr<const Volume> volume;
         mpr::Plane plane;
         std::uint64_t generation = 0;
-        std::shared_ptr<const segment::LabelMap> labels;
+        std::vector<std::shared_ptr<const segment::LabelMap>> labels;
         std::shared_ptr<const Volume> overlay;
     };
     void run();

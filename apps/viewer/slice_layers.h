@@ -1,6 +1,7 @@
 // The layers a slice view draws over its grey image, as `lucent slice` does: a fused overlay
-// (a second volume in any grid, coloured by its map and range) blended first, the labels of a
-// segmentation on top (filled at an opacity and/or outlined). The sources are shared (the
+// (a second volume in any grid, coloured by its map and range) blended first, the labels of
+// each segmentation on top, in order (later over earlier; filled at an opacity and/or
+// outlined). The sources are shared (the
 // three views and the reslice workers read the same volumes); the styles are values.
 #pragma once
 
@@ -13,30 +14,39 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace lucent::viewer {
 
-struct SliceLayers {
-    std::shared_ptr<const segment::LabelMap> labels;  // null: no segmentation
+// One label map with its look (the Layers panel edits the picked one).
+struct SliceSegmentation {
+    std::shared_ptr<const segment::LabelMap> labels;  // never null
     segment::ColorTable colors;
-    segment::SliceOverlayOptions segmentOptions;
-    std::shared_ptr<const Volume> overlay;  // null: no overlay
+    segment::SliceOverlayOptions options;
+    std::string name;  // the file's name, for the readout and the panel
+};
+
+struct SliceLayers {
+    std::vector<SliceSegmentation> segmentations;  // drawn in order, later over earlier
+    std::shared_ptr<const Volume> overlay;         // null: no overlay
     overlay::OverlayStyle overlayStyle;
-    bool empty() const { return !labels && !overlay; }
+    bool empty() const { return segmentations.empty() && !overlay; }
+    // The label maps in drawing order (what the slices resample).
+    std::vector<std::shared_ptr<const segment::LabelMap>> labelMaps() const;
 };
 
 // A resliced image with the layers' samples at its pixel centres (empty when a layer is absent),
 // computed together so the worker thread does all the resampling.
 struct SliceSamples {
     Result<mpr::SliceImage> slice = makeError(ErrorCode::InvalidArgument, "no slice");
-    std::vector<std::uint16_t> labels;
+    std::vector<std::vector<std::uint16_t>> labels;  // one per label map, in order
     std::vector<float> overlay;
 };
 
 SliceSamples sampleSlice(const Volume& volume,
                          const mpr::Plane& plane,
-                         const segment::LabelMap* labels,
+                         const std::vector<std::shared_ptr<const segment::LabelMap>>& labels,
                          const Volume* overlay);
 
 // The RGB pixels (3 bytes each) of `gray` (width * height) with the layers' samples drawn:

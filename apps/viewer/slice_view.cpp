@@ -57,7 +57,9 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume,
 }
 
 void SliceView::setLayers(SliceLayers layers) {
-    const bool resample = layers.labels != layers_.labels || layers.overlay != layers_.overlay;
+    // A label map added, removed or moved, or a new overlay: the samples are recomputed.
+    const bool resample =
+        layers.labelMaps() != layers_.labelMaps() || layers.overlay != layers_.overlay;
     layers_ = std::move(layers);
     if (resample) {
         volumeGeneration_ = requestedGeneration_ + 1;  // samples of the old sources are dropped
@@ -122,7 +124,7 @@ void SliceView::reslice() {
         const std::uint64_t gen = ++requestedGeneration_;
         if (volume_->voxelCount() < asyncVoxels_) {
             shownGeneration_ = gen;
-            showSlice(sampleSlice(*volume_, plane, layers_.labels.get(), layers_.overlay.get()));
+            showSlice(sampleSlice(*volume_, plane, layers_.labelMaps(), layers_.overlay.get()));
             return;
         }
         if (!worker_) {
@@ -143,7 +145,7 @@ void SliceView::reslice() {
                 });
         }
         // The old image stays until this one arrives.
-        worker_->request(volume_, plane, gen, layers_.labels, layers_.overlay);
+        worker_->request(volume_, plane, gen, layers_.labelMaps(), layers_.overlay);
     }
     update();
 }
@@ -384,11 +386,18 @@ QString SliceView::layerReadout(const Vec3d& pointMm) const {
         return {};
     const auto n = static_cast<std::size_t>(py * slice_->width + px);
     QString text;
-    if (layers_.labels && n < samples_.labels.size() && samples_.labels[n] != 0) {
-        const int label = samples_.labels[n];
+    // Every layer's label there, in drawing order; with several, each names its file.
+    const auto& segmentations = layers_.segmentations;
+    for (std::size_t i = 0; i < segmentations.size() && i < samples_.labels.size(); ++i) {
+        const auto& labels = samples_.labels[i];
+        if (n >= labels.size() || labels[n] == 0)
+            continue;
+        const int label = labels[n];
         text += QString("  label %1 %2")
                     .arg(label)
-                    .arg(QString::fromStdString(layers_.colors.styleOf(label).name));
+                    .arg(QString::fromStdString(segmentations[i].colors.styleOf(label).name));
+        if (segmentations.size() > 1)
+            text += QString(" (%1)").arg(QString::fromStdString(segmentations[i].name));
     }
     if (layers_.overlay && n < samples_.overlay.size() && !std::isnan(samples_.overlay[n]))
         text += QString("  overlay %1").arg(double(samples_.overlay[n]), 0, 'g', 6);

@@ -471,12 +471,12 @@ int benchSlices(ViewerWindow& window,
 }
 
 struct LayerRequests {
-    std::optional<ViewerWindow::SegmentationRequest> segmentation;
+    std::vector<ViewerWindow::SegmentationRequest> segmentations;  // in drawing order
     std::optional<ViewerWindow::OverlayRequest> overlay;
 };
 
-// --segmentation, --segment-colors, --overlay, --overlay-range, --overlay-colormap, with the
-// messages of `lucent slice`.
+// --segmentation, --segment-colors (both repeatable, the k-th table with the k-th label map),
+// --overlay, --overlay-range, --overlay-colormap, with the messages of `lucent slice`.
 Result<LayerRequests> layerRequests(const QCommandLineParser& parser,
                                     const QCommandLineOption& segmentation,
                                     const QCommandLineOption& colors,
@@ -484,12 +484,27 @@ Result<LayerRequests> layerRequests(const QCommandLineParser& parser,
                                     const QCommandLineOption& range,
                                     const QCommandLineOption& colormap) {
     LayerRequests r;
-    if (parser.isSet(segmentation)) {
-        r.segmentation = ViewerWindow::SegmentationRequest{};
-        r.segmentation->path = parser.value(segmentation).toStdString();
-        r.segmentation->colors = parser.value(colors).toStdString();
-    } else if (parser.isSet(colors)) {
+    const QStringList maps = parser.values(segmentation);
+    const QStringList tables = parser.values(colors);
+    if (std::size_t(maps.size()) > scene::kMaxSegmentations) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--segmentation is given " + std::to_string(maps.size()) +
+                             " times; at most " + std::to_string(scene::kMaxSegmentations));
+    }
+    if (maps.isEmpty() && !tables.isEmpty())
         return makeError(ErrorCode::InvalidArgument, "--segment-colors needs --segmentation");
+    if (tables.size() > maps.size()) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--segment-colors is given " + std::to_string(tables.size()) +
+                             " times for " + std::to_string(maps.size()) +
+                             " --segmentation (the k-th table goes with the k-th label map)");
+    }
+    for (qsizetype i = 0; i < maps.size(); ++i) {
+        ViewerWindow::SegmentationRequest request;
+        request.path = maps[i].toStdString();
+        if (i < tables.size())
+            request.colors = tables[i].toStdString();
+        r.segmentations.push_back(std::move(request));
     }
     if (!parser.isSet(overlayFile)) {
         if (parser.isSet(range) || parser.isSet(colormap))
@@ -536,8 +551,10 @@ constexpr const char* kUsage =
     "  --size WxH         window size for --screenshot (default 1200x850)\n"
     "  --view-size WxH    instead: resize the window until the 3D view is WxH\n"
     "  --timeout S        seconds --screenshot waits for the frame (default 600)\n"
-    "  --segmentation F   label map (integer labels, any grid) drawn over the slices\n"
-    "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP)\n"
+    "  --segmentation F   label map (integer labels, any grid) drawn over the slices and in\n"
+    "                     3D; repeatable (up to 32 layers, later drawn over earlier)\n"
+    "  --segment-colors F its names and colours (Lucent JSON, niivue JSON, ITK-SNAP);\n"
+    "                     repeatable: the k-th goes with the k-th --segmentation\n"
     "  --eye X,Y,Z        start in fly mode (virtual endoscopy) with the eye there (LPS mm)\n"
     "  --look-at X,Y,Z    and looking at this point (default: along the standard view)\n"
     "  --overlay F        a second volume (any grid) fused over the slices, and in 3D in\n"
@@ -628,8 +645,10 @@ int runViewer(int argc, char** argv) {
     parser.addOption(benchRotate);
     parser.addOption(benchInteractOption);
     parser.addOption(viewSize);
-    QCommandLineOption segmentation("segmentation", "label map drawn over the slices", "F");
-    QCommandLineOption segmentColors("segment-colors", "names and colours of the labels", "F");
+    QCommandLineOption segmentation("segmentation", "label map drawn over the slices (repeatable)",
+                                    "F");
+    QCommandLineOption segmentColors(
+        "segment-colors", "names and colours of the k-th label map's labels (repeatable)", "F");
     QCommandLineOption overlayFile("overlay", "a second volume fused over the slices and in 3D",
                                    "F");
     QCommandLineOption overlayRange("overlay-range", "LO,HI of the overlay's colour map", "LO,HI");
@@ -679,6 +698,10 @@ int runViewer(int argc, char** argv) {
         std::vector<std::filesystem::path> inputs{input};
         if (parser.isSet(scene))
             inputs.emplace_back(parser.value(scene).toStdString());
+        for (const auto* layerOption : {&segmentation, &segmentColors, &overlayFile}) {
+            for (const QString& file : parser.values(*layerOption))
+                inputs.emplace_back(file.toStdString());
+        }
         if (auto ok = io::checkOutputs(inputs, {{out}}); !ok)
             return fail(1, ok.error().describe());
         // A folder that does not exist is bad input (exit 2).
@@ -696,11 +719,11 @@ int runViewer(int argc, char** argv) {
     if (!layers)
         return fail(1, layers.error().describe());
     // The command line's layers replace the scene's.
-    if (layers->segmentation)
+    if (!layers->segmentations.empty())
         sceneLayers.segmentations.clear();
     if (layers->overlay)
         sceneLayers.overlay.reset();
-    if ((layers->segmentation || layers->overlay) && input.empty())
+    if ((!layers->segmentations.empty() || layers->overlay) && input.empty())
         return fail(1, "--segmentation and --overlay need an INPUT");
 
     std::optional<Vec3d> eye, lookAt;
@@ -733,8 +756,7 @@ int runViewer(int argc, char** argv) {
             window.openPathAsync(input, readOptions);
         // They wait for the volume, then load on their own threads.
         window.openSceneLayers(sceneLayers, true);
-        if (layers->segmentation)
-            window.openSegmentationAsync(*layers->segmentation);
+        for (const auto& request : layers->segmentations) window.openSegmentationAsync(request);
         if (layers->overlay)
             window.openOverlayAsync(*layers->overlay);
         if (eye)
@@ -753,8 +775,10 @@ int runViewer(int argc, char** argv) {
         return fail(2, window.lastError());
     if (!window.openSceneLayers(sceneLayers, false))
         return fail(2, window.lastError());
-    if (layers->segmentation && !window.openSegmentation(*layers->segmentation))
-        return fail(2, window.lastError());
+    for (const auto& request : layers->segmentations) {
+        if (!window.openSegmentation(request))
+            return fail(2, window.lastError());
+    }
     if (layers->overlay && !window.openOverlay(*layers->overlay))
         return fail(2, window.lastError());
     const double loadMs = double(sinceStart.elapsed());

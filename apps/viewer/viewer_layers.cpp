@@ -1,9 +1,12 @@
-// ViewerWindow's layers: reading a segmentation or an overlay (on a loader thread each, a newer
-// request of the same kind cancelling), their defaults (those of `lucent slice`), the Layers
-// group and the three views. The drawing is slice_layers.cpp's.
+// ViewerWindow's layers: reading segmentations and an overlay (on a loader thread each; the
+// segmentations one after the other, in order, each added as a layer; a newer overlay
+// cancelling), their defaults (those of `lucent slice`), the Layers group and the three views.
+// The drawing is slice_layers.cpp's.
 #include <lucent/io/open.h>
 #include <lucent/overlay/default_style.h>
 #include <lucent/render/segment_layer.h>
+#include <lucent/scene/scene_file.h>
+#include <lucent/segment/color_table.h>
 #include <lucent/segment/slicer_segmentation.h>
 
 #include <QFileDialog>
@@ -86,27 +89,86 @@ bool ViewerWindow::showSegmentation(const SegmentationRequest& request,
         showError(loaded.error().describe());
         return false;
     }
-    layers_.labels = loaded->labels;
-    layers_.colors = loaded->colors;
-    layers_.segmentOptions = {};
-    if (request.opacity)
-        layers_.segmentOptions.opacity = *request.opacity;
-    if (request.outline)
-        layers_.segmentOptions.outline = *request.outline;
-    for (const int label : request.hidden) {
-        auto style = layers_.colors.styleOf(label);
-        style.visible = false;
-        layers_.colors.set(label, style);
+    if (layers_.segmentations.size() >= scene::kMaxSegmentations) {
+        showError(request.path.string() + ": " + std::to_string(scene::kMaxSegmentations) +
+                  " segmentations are shown already (the most a scene holds); remove one first");
+        return false;
     }
-    segmentationRequest_ = request;
-    applyLayers();
+    SliceSegmentation layer;
+    layer.labels = loaded->labels;
+    layer.colors = loaded->colors;
+    layer.name = request.path.filename().string();
+    if (request.opacity)
+        layer.options.opacity = *request.opacity;
+    if (request.outline)
+        layer.options.outline = *request.outline;
+    for (const int label : request.hidden) {
+        auto style = layer.colors.styleOf(label);
+        style.visible = false;
+        layer.colors.set(label, style);
+    }
+    // The CLI's palette offsets: the highest label of the earlier layers, added up.
+    int offset = 0;
+    if (!segmentationSources_.empty()) {
+        const auto& last = segmentationSources_.back();
+        const auto& lastLabels = layers_.segmentations.back().labels->labels();
+        offset = last.paletteOffset + (lastLabels.empty() ? 0 : lastLabels.back());
+    }
+    segmentationSources_.push_back({request, loaded->colors, offset});
+    layers_.segmentations.push_back(std::move(layer));
+    nameSegmentationLabels();
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
+    showLayersIn3d();
+    layersPanel_->showLayers(layers_, fileName(overlayRequest_.path),
+                             int(layers_.segmentations.size()) - 1);  // the new one picked
+    const auto& shown = *layers_.segmentations.back().labels;
     QString message = QString("segmentation %1: %2 labels")
                           .arg(fileName(request.path))
-                          .arg(layers_.labels->labels().size());
-    if (volume_ && !segment::overlaps(volume_->geometry(), layers_.labels->geometry()))
+                          .arg(shown.labels().size());
+    if (volume_ && !segment::overlaps(volume_->geometry(), shown.geometry()))
         message += " (does not overlap the volume in patient space)";
     statusBar()->showMessage(message, 8000);
     return true;
+}
+
+void ViewerWindow::nameSegmentationLabels() {
+    const bool several = layers_.segmentations.size() > 1;
+    for (std::size_t i = 0; i < layers_.segmentations.size(); ++i) {
+        SliceSegmentation& layer = layers_.segmentations[i];
+        const SegmentationSource& source = segmentationSources_[i];
+        segment::ColorTable colors = source.colorsRead;
+        const auto& present = layer.labels->labels();
+        if (several)
+            segment::nameAfterFile(colors, present, source.request.path, source.paletteOffset);
+        for (const int label : present) {
+            if (!layer.colors.styleOf(label).visible) {
+                auto style = colors.styleOf(label);
+                style.visible = false;
+                colors.set(label, style);
+            }
+        }
+        layer.colors = std::move(colors);
+    }
+}
+
+bool ViewerWindow::removeSegmentation(int index) {
+    if (index < 0 || std::size_t(index) >= layers_.segmentations.size())
+        return false;
+    const QString name = QString::fromStdString(layers_.segmentations[std::size_t(index)].name);
+    layers_.segmentations.erase(layers_.segmentations.begin() + index);
+    segmentationSources_.erase(segmentationSources_.begin() + index);
+    nameSegmentationLabels();
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
+    showLayersIn3d();
+    layersPanel_->showLayers(layers_, fileName(overlayRequest_.path), index);
+    statusBar()->showMessage(QString("segmentation %1 removed").arg(name), 8000);
+    return true;
+}
+
+std::vector<ViewerWindow::SegmentationRequest> ViewerWindow::segmentationRequests() const {
+    std::vector<SegmentationRequest> requests;
+    for (const auto& source : segmentationSources_) requests.push_back(source.request);
+    return requests;
 }
 
 bool ViewerWindow::showOverlay(const OverlayRequest& request, Result<LoadedOverlay> loaded) {
@@ -130,12 +192,21 @@ bool ViewerWindow::showOverlay(const OverlayRequest& request, Result<LoadedOverl
 
 void ViewerWindow::openSegmentationAsync(SegmentationRequest request) {
     if (!volume_ || loading_) {
-        pendingSegmentation_ = std::move(request);
+        pendingSegmentations_.push_back(std::move(request));
         return;
     }
+    segmentationQueue_.push_back(std::move(request));
+    startNextSegmentation();
+}
+
+void ViewerWindow::startNextSegmentation() {
+    if (segmentationLoading_ || segmentationQueue_.empty() || !volume_ || loading_)
+        return;
+    SegmentationRequest request = std::move(segmentationQueue_.front());
+    segmentationQueue_.pop_front();
     const std::uint64_t gen = segmentationGeneration_.fetch_add(1) + 1;
     if (segmentationLoader_.joinable())
-        segmentationLoader_.join();  // cancelled by the new generation
+        segmentationLoader_.join();  // done, or cancelled by clearLayers's generation
     segmentationLoading_ = true;
     statusBar()->showMessage(
         QString("loading the segmentation %1 ...").arg(fileName(request.path)));
@@ -152,6 +223,7 @@ void ViewerWindow::openSegmentationAsync(SegmentationRequest request) {
                 if (volume_.get() != shown)
                     return;  // a new volume came meanwhile: it opens without layers
                 showSegmentation(request, std::move(*loaded));
+                startNextSegmentation();  // a failed one does not stop the others
             },
             Qt::QueuedConnection);
     });
@@ -186,8 +258,9 @@ void ViewerWindow::openOverlayAsync(OverlayRequest request) {
 }
 
 bool ViewerWindow::openSegmentation(SegmentationRequest request) {
-    const std::uint64_t gen = segmentationGeneration_.fetch_add(1) + 1;
-    return showSegmentation(request, readSegmentation(request, gen, segmentationGeneration_));
+    // Its own generation: a read on the loader thread goes on.
+    const std::atomic<std::uint64_t> current{1};
+    return showSegmentation(request, readSegmentation(request, 1, current));
 }
 
 bool ViewerWindow::openOverlay(OverlayRequest request) {
@@ -196,11 +269,10 @@ bool ViewerWindow::openOverlay(OverlayRequest request) {
 }
 
 void ViewerWindow::startPendingLayers() {
-    if (pendingSegmentation_) {
-        auto request = std::move(*pendingSegmentation_);
-        pendingSegmentation_.reset();
-        openSegmentationAsync(std::move(request));
-    }
+    auto pending = std::move(pendingSegmentations_);
+    pendingSegmentations_.clear();
+    for (auto& request : pending) segmentationQueue_.push_back(std::move(request));
+    startNextSegmentation();
     if (pendingOverlay_) {
         auto request = std::move(*pendingOverlay_);
         pendingOverlay_.reset();
@@ -213,28 +285,28 @@ void ViewerWindow::clearLayers() {
     segmentationGeneration_.fetch_add(1);
     overlayGeneration_.fetch_add(1);
     segmentationLoading_ = overlayLoading_ = false;
-    if (layers_.empty() && segmentationRequest_.path.empty() && overlayRequest_.path.empty())
+    segmentationQueue_.clear();
+    if (layers_.empty() && segmentationSources_.empty() && overlayRequest_.path.empty())
         return;  // nothing shown: no reslice of the outgoing volume
     layers_ = {};
-    segmentationRequest_ = {};
+    segmentationSources_.clear();
     overlayRequest_ = {};
     applyLayers();
 }
 
-// The segmentation in 3D: its visible labels in their colours, at the surface opacity (times
+// A segmentation in 3D: its visible labels in their colours, at the surface opacity (times
 // each label's), over the anatomy at the anatomy opacity (as `lucent render --segmentation`;
-// by default opaque over half); null without one or without overlap.
+// by default opaque over half); null without overlap.
 static std::shared_ptr<const render::SegmentLayer> segmentsIn3d(
-    const SliceLayers& layers,
-    const Volume* anatomy,
+    const SliceSegmentation& s,
+    const Volume& anatomy,
     const ViewerWindow::SegmentationRequest& request) {
-    if (!layers.labels || !anatomy ||
-        !segment::overlaps(anatomy->geometry(), layers.labels->geometry()))
+    if (!segment::overlaps(anatomy.geometry(), s.labels->geometry()))
         return nullptr;
     auto layer = std::make_shared<render::SegmentLayer>();
-    layer->labels = std::shared_ptr<const Volume>(layers.labels, &layers.labels->volume());
-    for (const int label : layers.labels->labels()) {
-        const auto style = layers.colors.styleOf(label);
+    layer->labels = std::shared_ptr<const Volume>(s.labels, &s.labels->volume());
+    for (const int label : s.labels->labels()) {
+        const auto style = s.colors.styleOf(label);
         if (style.visible) {
             layer->shown.push_back({label,
                                     {style.color.x, style.color.y, style.color.z},
@@ -256,7 +328,15 @@ static std::optional<render::OverlayVolume> overlayIn3d(const SliceLayers& layer
 }
 
 void ViewerWindow::showLayersIn3d() {
-    render_->setSegments(segmentsIn3d(layers_, volume_.get(), segmentationRequest_));
+    // Every layer (the ray meets the nearest surface of any), in order.
+    RenderView::SegmentLayers segments;
+    for (std::size_t i = 0; volume_ && i < layers_.segmentations.size(); ++i) {
+        auto layer =
+            segmentsIn3d(layers_.segmentations[i], *volume_, segmentationSources_[i].request);
+        if (layer)
+            segments.push_back(std::move(layer));
+    }
+    render_->setSegments(std::move(segments));
     render_->setOverlay(overlayIn3d(layers_, volume_.get()));  // composite mode only
 }
 
@@ -274,24 +354,26 @@ void ViewerWindow::noteOverlayMode() {
 void ViewerWindow::applyLayers() {
     for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);
     showLayersIn3d();
-    layersPanel_->showLayers(layers_, fileName(segmentationRequest_.path),
-                             fileName(overlayRequest_.path));
+    layersPanel_->showLayers(layers_, fileName(overlayRequest_.path));
 }
 
 void ViewerWindow::recordLayers(scene::SceneFile& file) const {
-    if (layers_.labels) {
+    file.segmentations.clear();
+    for (std::size_t i = 0; i < layers_.segmentations.size(); ++i) {
+        const SliceSegmentation& layer = layers_.segmentations[i];
+        const SegmentationRequest& request = segmentationSources_[i].request;
         scene::SegmentationLayer s;
-        s.path = segmentationRequest_.path.string();
-        s.colors = segmentationRequest_.colors.string();
-        s.opacity = layers_.segmentOptions.opacity;
-        s.outline = layers_.segmentOptions.outline;
-        s.surfaceOpacity = segmentationRequest_.surfaceOpacity;
-        s.anatomyOpacity = segmentationRequest_.anatomyOpacity;
-        for (const int label : layers_.labels->labels()) {
-            if (!layers_.colors.styleOf(label).visible)
+        s.path = request.path.string();
+        s.colors = request.colors.string();
+        s.opacity = layer.options.opacity;
+        s.outline = layer.options.outline;
+        s.surfaceOpacity = request.surfaceOpacity;
+        s.anatomyOpacity = request.anatomyOpacity;
+        for (const int label : layer.labels->labels()) {
+            if (!layer.colors.styleOf(label).visible)
                 s.hidden.push_back(label);
         }
-        file.segmentations = {std::move(s)};
+        file.segmentations.push_back(std::move(s));
     }
     if (layers_.overlay) {
         scene::OverlayLayer o;
@@ -305,10 +387,9 @@ void ViewerWindow::recordLayers(scene::SceneFile& file) const {
 
 bool ViewerWindow::openSceneLayers(const scene::SceneFile& file, bool async) {
     bool ok = true;
-    if (!file.segmentations.empty()) {
-        const auto* s = &file.segmentations.front();
-        SegmentationRequest request{s->path,   s->colors,         s->opacity,       s->outline,
-                                    s->hidden, s->surfaceOpacity, s->anatomyOpacity};
+    for (const auto& s : file.segmentations) {
+        SegmentationRequest request{s.path,   s.colors,         s.opacity,       s.outline,
+                                    s.hidden, s.surfaceOpacity, s.anatomyOpacity};
         if (async)
             openSegmentationAsync(std::move(request));
         else
@@ -329,6 +410,11 @@ bool ViewerWindow::openSceneLayers(const scene::SceneFile& file, bool async) {
 void ViewerWindow::openLayerDialog(bool segmentation) {
     if (!volume_) {
         showError("open a volume first");
+        return;
+    }
+    if (segmentation && layers_.segmentations.size() >= scene::kMaxSegmentations) {
+        showError(std::to_string(scene::kMaxSegmentations) +
+                  " segmentations are shown already (the most a scene holds); remove one first");
         return;
     }
     const QString filter = "Volumes (*.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd);;All files (*)";

@@ -247,6 +247,7 @@ void ViewerWindow::connectSideColumn() {
         for (auto* v : {axial_, coronal_, sagittal_}) v->setLayers(layers_);  // recomposed only
         showLayersIn3d();
     };
+    layersPanel_->onRemoveSegmentation = [this](int index) { removeSegmentation(index); };
     // Every change in the appearance panel goes into the 3D view's options (coarse while a
     // control is dragged).
     panel_->onChanged = [this](bool full) {
@@ -336,7 +337,10 @@ void ViewerWindow::buildMenus() {
         if (!path.isEmpty())
             openPathAsync(path.toStdString(), options);
     });
-    file->addAction("Open se&gmentation...", this, [this] { openLayerDialog(true); });
+    file->addAction("Open se&gmentation (adds a layer)...", this,
+                    [this] { openLayerDialog(true); });
+    file->addAction("&Remove the picked segmentation", this,
+                    [this] { removeSegmentation(layersPanel_->pickedSegmentation()); });
     file->addAction("Open o&verlay...", this, [this] { openLayerDialog(false); });
     file->addAction("Edit image-stack &geometry...", this, [this] { editGeometryDialog(); });
     file->addAction("Save &screenshot of the window...", this,

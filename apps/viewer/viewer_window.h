@@ -19,6 +19,7 @@
 #include <QMainWindow>
 #include <QProgressBar>
 #include <atomic>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -128,8 +129,9 @@ public:
     // highest (opaque) surface of the appearance, else the middle of the value range.
     double defaultIsoValue() const;
 
-    // Layers over the slices (viewer_layers.cpp): a segmentation (integer label map in any grid,
-    // with an optional colour table) and a fused overlay (any volume in any grid). The optional
+    // Layers over the slices (viewer_layers.cpp): segmentations (integer label maps in any
+    // grid, each with an optional colour table; up to scene::kMaxSegmentations, drawn in order,
+    // later over earlier) and a fused overlay (any volume in any grid). The optional
     // styles are the command line's and a scene's; unset, the CLI's defaults apply (overlay
     // range 25 % to 100 % of the largest magnitude, hot or two-sided for signed values).
     struct SegmentationRequest {
@@ -149,16 +151,22 @@ public:
         std::optional<float> opacity;
     };
     // Read on a loader thread, errors as for volumes (status bar, message box). Without a
-    // volume, or while one loads, they wait for it. A new volume clears the layers.
+    // volume, or while one loads, they wait for it. A new volume clears the layers. A
+    // segmentation is added after those shown (the requests are read one after the other, in
+    // order); a new overlay replaces the one shown.
     void openSegmentationAsync(SegmentationRequest request);
     void openOverlayAsync(OverlayRequest request);
     // The same on the calling thread (headless use); false on failure (see lastError()).
     bool openSegmentation(SegmentationRequest request);
     bool openOverlay(OverlayRequest request);
-    bool layersLoading() const { return segmentationLoading_ || overlayLoading_; }
+    // Takes the index-th segmentation out of the views (false: no such one).
+    bool removeSegmentation(int index);
+    bool layersLoading() const {
+        return segmentationLoading_ || !segmentationQueue_.empty() || overlayLoading_;
+    }
     const SliceLayers& layers() const { return layers_; }
-    const std::filesystem::path& segmentationPath() const { return segmentationRequest_.path; }
-    const std::filesystem::path& segmentColorsPath() const { return segmentationRequest_.colors; }
+    // The requests of the segmentations shown (layers().segmentations's order).
+    std::vector<SegmentationRequest> segmentationRequests() const;
     const std::filesystem::path& overlayPath() const { return overlayRequest_.path; }
     void clearLayers();
     // Scene files: the layers shown, and opening a scene's (async: on the loader threads).
@@ -255,6 +263,10 @@ private:
                                              std::uint64_t generation,
                                              const std::atomic<std::uint64_t>& current);
     bool showSegmentation(const SegmentationRequest& request, Result<LoadedSegmentation> loaded);
+    void startNextSegmentation();  // the queue's first request on the loader thread
+    // With several segmentations, their unnamed labels are named after their file in colours
+    // that differ between layers (as the CLI); the labels hidden stay hidden.
+    void nameSegmentationLabels();
     bool showOverlay(const OverlayRequest& request, Result<LoadedOverlay> loaded);
     void startPendingLayers();  // the requests made before the volume was shown
     void applyLayers();         // layers_ to the three views and the panel
@@ -312,11 +324,20 @@ private:
     QAction* flyAction_ = nullptr;
     QLabel* flyStatus_ = nullptr;
     SliceLayers layers_;
-    SegmentationRequest segmentationRequest_;  // the shown segmentation's (path empty: none)
+    // Each shown segmentation's request and colour table as read (before the naming after
+    // its file), in layers_.segmentations's order; the palette offset is fixed when it is
+    // added, so that removing a layer leaves the others' colours as they are.
+    struct SegmentationSource {
+        SegmentationRequest request;
+        segment::ColorTable colorsRead;
+        int paletteOffset = 0;
+    };
+    std::vector<SegmentationSource> segmentationSources_;
     OverlayRequest overlayRequest_;
-    std::optional<SegmentationRequest> pendingSegmentation_;  // waiting for the volume
+    std::vector<SegmentationRequest> pendingSegmentations_;  // waiting for the volume
+    std::deque<SegmentationRequest> segmentationQueue_;      // for this volume, not yet read
     std::optional<OverlayRequest> pendingOverlay_;
-    bool segmentationLoading_ = false;
+    bool segmentationLoading_ = false;  // one of the queue's on the loader thread
     bool overlayLoading_ = false;
     bool overlayModeNoted_ = false;  // the "composite mode only" line was shown
     std::atomic<std::uint64_t> segmentationGeneration_{0};

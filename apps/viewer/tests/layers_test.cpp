@@ -70,10 +70,12 @@ Volume overlayBlob() {
 
 SliceLayers labelLayers() {
     SliceLayers layers;
-    layers.labels = std::make_shared<const segment::LabelMap>(
+    SliceSegmentation s;
+    s.labels = std::make_shared<const segment::LabelMap>(
         segment::LabelMap::fromVolume(labelBall()).value());
-    layers.colors.set(1, {"lesion", {0, 1, 0}, 1, true});
-    layers.segmentOptions.opacity = 1;
+    s.colors.set(1, {"lesion", {0, 1, 0}, 1, true});
+    s.options.opacity = 1;
+    layers.segmentations.push_back(std::move(s));
     return layers;
 }
 
@@ -130,9 +132,10 @@ private slots:
 
             // Hidden: the ball is gone, the samples are not recomputed.
             SliceLayers hidden = axial->layers();
-            auto style = hidden.colors.styleOf(1);
+            auto& colors = hidden.segmentations.front().colors;
+            auto style = colors.styleOf(1);
             style.visible = false;
-            hidden.colors.set(1, style);
+            colors.set(1, style);
             const int reslices = axial->reslicesDone();
             axial->setLayers(hidden);
             QVERIFY(axial->sliceReady());
@@ -193,7 +196,7 @@ private slots:
         w.openOverlayAsync({overlayPath, std::pair{1.0, 30.0}, {}, 1.0f});
         QTRY_VERIFY_WITH_TIMEOUT(!w.layersLoading(), kTimeoutMs);
         QVERIFY2(w.lastError().empty(), w.lastError().c_str());
-        QVERIFY(w.layers().labels && w.layers().overlay);
+        QVERIFY(w.layers().segmentations.size() == 1 && w.layers().overlay);
         QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
         const QPoint at = axial->imagePixelOf(leftMarker());
         QVERIFY(greenish(axial->shownImage().pixel(at)));
@@ -213,9 +216,10 @@ private slots:
 
         // Every volume opens fresh: no layers.
         w.setVolume(phantom(), "phantom again");
-        QVERIFY(!w.layers().labels && !w.layers().overlay);
+        QVERIFY(w.layers().segmentations.empty() && !w.layers().overlay);
         QCOMPARE(panel->labelList()->count(), 0);
-        QVERIFY(w.segmentationPath().empty() && w.overlayPath().empty());
+        QCOMPARE(panel->segmentationBox()->count(), 0);
+        QVERIFY(w.segmentationRequests().empty() && w.overlayPath().empty());
         axial->setCrosshair(leftMarker());
         QTRY_VERIFY_WITH_TIMEOUT(axial->sliceReady(), kTimeoutMs);
         QVERIFY(grey(axial->shownImage().pixel(axial->imagePixelOf(leftMarker()))));
@@ -242,7 +246,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(!w.layersLoading(), kTimeoutMs);
         QVERIFY2(w.lastError().find("is not a label map") != std::string::npos,
                  w.lastError().c_str());
-        QVERIFY(!w.layers().labels);
+        QVERIFY(w.layers().segmentations.empty());
     }
 
     void scenesRecordTheLayers() {
@@ -263,20 +267,20 @@ private slots:
             w.openOverlay({overlayPath, std::pair{2.0, 20.0}, overlay::Colormap::Viridis, 0.6f}));
         QVERIFY(w.saveScene(scenePath));
         w.clearLayers();
-        QVERIFY(!w.layers().labels);
+        QVERIFY(w.layers().segmentations.empty());
         const auto loaded = w.loadScene(scenePath);
         QVERIFY2(loaded, loaded ? "" : loaded.error().describe().c_str());
         const SliceLayers& l = w.layers();
-        QVERIFY(l.labels && l.overlay);
-        QCOMPARE(l.segmentOptions.opacity, 0.3f);
-        QVERIFY(l.segmentOptions.outline);
-        QVERIFY(!l.colors.styleOf(1).visible);
+        QVERIFY(l.segmentations.size() == 1 && l.overlay);
+        QCOMPARE(l.segmentations[0].options.opacity, 0.3f);
+        QVERIFY(l.segmentations[0].options.outline);
+        QVERIFY(!l.segmentations[0].colors.styleOf(1).visible);
         QCOMPARE(w.layersPanel()->labelList()->item(0)->checkState(), Qt::Unchecked);
         QCOMPARE(l.overlayStyle.colormap, overlay::Colormap::Viridis);
         QCOMPARE(l.overlayStyle.low, 2.0);
         QCOMPARE(l.overlayStyle.high, 20.0);
         QCOMPARE(l.overlayStyle.opacity, 0.6f);
-        QCOMPARE(w.segmentationPath().string(), labelsPath);
+        QCOMPARE(w.segmentationRequests().at(0).path.string(), labelsPath);
     }
 
     void theCommandLineTakesTheLayers() {

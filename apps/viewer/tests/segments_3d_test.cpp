@@ -94,6 +94,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(view->idle(), kTimeoutMs);
         const QImage halfAnatomy = view->image();
         // Anatomy 0: only the ball is left; everything else is background.
+        QVERIFY(w.removeSegmentation(0));
         QVERIFY(w.openSegmentation({labels, {}, {}, {}, {}, 1.0f, 0.0f}));
         QTRY_VERIFY_WITH_TIMEOUT(view->idle(), kTimeoutMs);
         const QImage segmentsOnly = view->image();
