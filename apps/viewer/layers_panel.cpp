@@ -1,7 +1,6 @@
 #include "layers_panel.h"
 
 #include <QFormLayout>
-#include <QHBoxLayout>
 #include <QPixmap>
 #include <QSignalBlocker>
 #include <algorithm>
@@ -38,13 +37,11 @@ LayersPanel::LayersPanel(QWidget* parent) : QGroupBox("Layers", parent) {
     segmentationBox_->setObjectName("segmentationBox");
     segmentationBox_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     segmentationBox_->setMinimumContentsLength(8);
-    removeSegmentation_ = new QPushButton("Remove", this);
+    removeSegmentation_ = new QPushButton("Remove segmentation", this);
     removeSegmentation_->setObjectName("removeSegmentation");
     removeSegmentation_->setToolTip("Remove the picked segmentation from the views");
-    auto* pickRow = new QHBoxLayout;
-    pickRow->addWidget(segmentationBox_, 1);
-    pickRow->addWidget(removeSegmentation_);
-    form->addRow("Segmentation", pickRow);
+    form->addRow("Segmentation", segmentationBox_);
+    form->addRow(removeSegmentation_);  // a row of its own: the side column is narrow
     segmentOpacity_ = percentSlider(this, "segmentOpacity");
     form->addRow("Fill", segmentOpacity_);
     outline_ = new QCheckBox("Outline", this);
