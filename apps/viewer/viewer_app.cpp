@@ -491,6 +491,11 @@ Result<LayerRequests> layerRequests(const QCommandLineParser& parser,
                          "--segmentation is given " + std::to_string(maps.size()) +
                              " times; at most " + std::to_string(scene::kMaxSegmentations));
     }
+    for (const auto& [values, flag] :
+         {std::pair{&maps, "--segmentation"}, std::pair{&tables, "--segment-colors"}}) {
+        if (values->contains(QString()))
+            return makeError(ErrorCode::InvalidArgument, std::string(flag) + " needs a file name");
+    }
     if (maps.isEmpty() && !tables.isEmpty())
         return makeError(ErrorCode::InvalidArgument, "--segment-colors needs --segmentation");
     if (tables.size() > maps.size()) {

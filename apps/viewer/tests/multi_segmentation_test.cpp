@@ -376,6 +376,10 @@ private slots:
         QVERIFY2(err.contains("--segmentation is given 33 times; at most 32"), qPrintable(err));
         std::tie(rc, err) = run({input, "--segment-colors", ca, "--screenshot", shot});
         QCOMPARE(rc, 1);
+        std::tie(rc, err) =
+            run({input, "--segmentation", a, "--segmentation", "", "--screenshot", shot});
+        QCOMPARE(rc, 1);
+        QVERIFY2(err.contains("--segmentation needs a file name"), qPrintable(err));
         // The second file missing: bad input.
         std::tie(rc, err) = run({input, "--segmentation", a, "--segmentation",
                                  dir.path() + "/missing.nii.gz", "--screenshot", shot});
