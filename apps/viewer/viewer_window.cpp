@@ -339,8 +339,10 @@ void ViewerWindow::buildMenus() {
     });
     file->addAction("Open se&gmentation (adds a layer)...", this,
                     [this] { openLayerDialog(true); });
-    file->addAction("&Remove the picked segmentation", this,
-                    [this] { removeSegmentation(layersPanel_->pickedSegmentation()); });
+    file->addAction("&Remove the picked segmentation", this, [this] {
+        if (!removeSegmentation(layersPanel_->pickedSegmentation()))
+            statusBar()->showMessage("no segmentation to remove", 4000);
+    });
     file->addAction("Open o&verlay...", this, [this] { openLayerDialog(false); });
     file->addAction("Edit image-stack &geometry...", this, [this] { editGeometryDialog(); });
     file->addAction("Save &screenshot of the window...", this,
