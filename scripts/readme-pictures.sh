@@ -72,10 +72,10 @@ $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \
   --screenshot "$O/viewer-layers.png" --size 1200x850
 $L view "$D/ct_head_gantry_tilt_ge_dicom" --eye 0,-42,4 --look-at 0,-22,-6 \
   --screenshot "$O/viewer-fly.png" --size 1200x850
-# The viewer with the reconstructed spine phantom, median-filtered (the scene sets the preset).
-$L reconstruct "$U/SpinePhantomFreehand.igs.mha" -o out/spine-ln-maxi.mha \
-  --plus-config "$U/PlusDeviceSet_VolumeReconstructionOnly_SpinePhantom_LN_MAXI.xml" 2>/dev/null
-$L render out/spine-ln-maxi.mha --preset us-soft-tissue --crop 0,146,0,105,28,104 --elevation 35 \
-  --zoom 1.6 --denoise median -o out/spine-ln-maxi.png --save-scene out/spine-denoise.json 2>/dev/null
+# The viewer with the reconstructed spine phantom (holes filled), median-filtered, seen as in the
+# renders above (the scene sets the preset, crop and view).
+$L render out/spine-reconstructed.mha --preset us-soft-tissue --crop 0,146,0,105,34,104 \
+  --elevation -45 --zoom 1.6 --denoise median -o out/spine-denoised.png \
+  --save-scene out/spine-denoise.json 2>/dev/null
 $L view --scene out/spine-denoise.json --screenshot "$O/viewer-denoise.png" --size 1200x850
 echo "pictures written to $O"
