@@ -29,6 +29,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QStatusBar>
+#include <QStyle>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -167,7 +168,6 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     side->setWidgetResizable(true);
     side->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     side->setFrameShape(QFrame::NoFrame);
-    side->setFixedWidth(250);
     auto* sideContent = new QWidget(side);
     auto* sideLayout = new QVBoxLayout(sideContent);
     sideLayout->setContentsMargins(0, 0, 4, 0);
@@ -234,6 +234,10 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     sideLayout->addWidget(layersPanel_);
     sideLayout->addWidget(panel_);
     side->setWidget(sideContent);
+    // At least 250 px, and wide enough for the widest control beside the vertical scroll bar
+    // (which the column, taller than most windows, shows): nothing is cut off at the right.
+    const int scrollBar = side->style()->pixelMetric(QStyle::PM_ScrollBarExtent);
+    side->setFixedWidth(std::max(250, sideContent->minimumSizeHint().width() + scrollBar));
     guardWheel(sideContent);  // the wheel over an unfocused control scrolls the column
     QObject::connect(reset, &QPushButton::clicked, this, [this] {
         endFly(true);

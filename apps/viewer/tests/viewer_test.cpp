@@ -705,7 +705,7 @@ private slots:
     void everyViewMaximisesAndRestores() {
         ViewerWindow w;
         w.setErrorDialogsEnabled(false);
-        w.resize(800, 600);
+        w.resize(1000, 700);
         w.setVolume(phantom(32, 4.0), "phantom");
         w.show();
         QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -1324,6 +1324,27 @@ private slots:
         }
         if (tested == 0)
             QSKIP("shared data mri_t1_head_chris_nifti and us_3d_spine_phantom_plus not present");
+    }
+
+    // Every control of the side column fits its width with the vertical scroll bar shown: the
+    // content is never wider than the viewport (its right edge, spin box arrows and buttons
+    // included, used to be cut off once the column grew taller than the window).
+    void sideColumnContentFitsItsWidth() {
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.resize(1100, 600);
+        w.setVolume(phantom(32, 4.0), "phantom");
+        w.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&w));
+        auto* area = w.findChild<QScrollArea*>();
+        QVERIFY(area && area->widget());
+        QVERIFY2(area->verticalScrollBar()->maximum() > 0, "the column must scroll at this height");
+        const int viewport = area->viewport()->width();
+        QVERIFY2(area->widget()->width() <= viewport,
+                 qPrintable(QString("content %1 px wide in a %2 px viewport (minimum %3)")
+                                .arg(area->widget()->width())
+                                .arg(viewport)
+                                .arg(area->widget()->minimumSizeHint().width())));
     }
 
     // The wheel over the side column scrolls it; an unfocused slider or combo box under the
