@@ -1,4 +1,6 @@
-// `lucent convert INPUT OUT.(nii|nii.gz|mha|mhd|nrrd)`: rewrite a volume with its full geometry.
+// `lucent convert INPUT OUT.(nii|nii.gz|mha|mhd|nrrd|ome.zarr)`: rewrite a volume with its full
+// geometry.
+#include <lucent/io/ome_zarr.h>
 #include <lucent/io/open.h>
 
 #include <cstdio>
@@ -13,15 +15,40 @@ namespace {
 struct ConvertOptions {
     InputOptions input;
     std::string output;
+    std::string compression;  // OME-Zarr only
+    bool labels = false;      // OME-Zarr only
 };
 
+bool isOmeZarr(const std::string& path) {
+    return path.ends_with(".ome.zarr") || path.ends_with(".ome.zarr/");
+}
+
 int runConvert(const ConvertOptions& o) {
-    if (auto ok = checkOutputs({o.input.input}, {{o.output}}); !ok)
+    const bool zarr = isOmeZarr(o.output);
+    if (!zarr && (!o.compression.empty() || o.labels)) {
+        std::fprintf(stderr,
+                     "lucent convert: --compression and --labels apply to .ome.zarr outputs "
+                     "only\n");
+        return 1;
+    }
+    io::OmeZarrWriteOptions zarrOptions;
+    if (!o.compression.empty()) {
+        auto c = io::omeZarrCompressionFromString(o.compression);
+        if (!c) {
+            std::fprintf(stderr, "lucent convert: --compression: %s\n", c.error().message.c_str());
+            return 1;
+        }
+        zarrOptions.compression = *c;
+    }
+    zarrOptions.labels = o.labels;
+    zarrOptions.warn = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    if (auto ok = checkOutputs({o.input.input}, {{o.output, zarr}}); !ok)
         return reportError(ok.error());
     auto volume = loadInput(o.input);
     if (!volume)
         return reportError(volume.error());
-    auto written = io::writeVolume(*volume, o.output);
+    auto written = zarr ? io::writeOmeZarr(*volume, o.output, zarrOptions)
+                        : io::writeVolume(*volume, o.output);
     if (!written)
         return reportError(written.error());
     const auto& d = volume->dims();
@@ -34,13 +61,18 @@ int runConvert(const ConvertOptions& o) {
 
 void registerConvert(CLI::App& app) {
     auto options = std::make_shared<ConvertOptions>();
-    auto* cmd =
-        app.add_subcommand("convert",
-                           "Write a volume as NIfTI (.nii/.nii.gz), MetaImage (.mha/.mhd) or "
-                           "NRRD (.nrrd) with its full geometry");
+    auto* cmd = app.add_subcommand(
+        "convert",
+        "Write a volume as NIfTI (.nii/.nii.gz), MetaImage (.mha/.mhd), "
+        "NRRD (.nrrd) or an OME-Zarr pyramid (.ome.zarr) with its full geometry");
     addInputOptions(*cmd, options->input);
-    cmd->add_option("OUTPUT", options->output, "Output file: .nii, .nii.gz, .mha, .mhd or .nrrd")
+    cmd->add_option("OUTPUT", options->output,
+                    "Output file: .nii, .nii.gz, .mha, .mhd, .nrrd, or a .ome.zarr folder")
         ->required();
+    cmd->add_option("--compression", options->compression,
+                    "OME-Zarr chunks: blosc-zstd (default), zlib or none (all lossless)");
+    cmd->add_flag("--labels", options->labels,
+                  "OME-Zarr: a label map; coarser levels take the nearest label, not a mean");
     cmd->callback([options] { exitCode() = runConvert(*options); });
 }
 

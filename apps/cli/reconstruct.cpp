@@ -19,11 +19,10 @@ struct ReconstructCommand {
 
 Result<void> runReconstruct(const ReconstructCommand& c) {
     const std::string& out = c.output;
-    if (out.ends_with(".ome.zarr"))
-        return makeError(ErrorCode::Unsupported,
-                         "OME-Zarr output is not written yet; use .mha, .nrrd or .nii.gz", out);
+    // An OME-Zarr is a folder (io::writeOmeZarr, through writeVolume).
+    const bool folder = out.ends_with(".ome.zarr");
     const auto start = std::chrono::steady_clock::now();
-    LUCENT_ASSIGN_OR_RETURN(ReconstructJob job, prepareReconstruction(c.flags, {{out}}));
+    LUCENT_ASSIGN_OR_RETURN(ReconstructJob job, prepareReconstruction(c.flags, {{out, folder}}));
     ProgressBar bar("reconstruct");
     job.options.progress = bar.callback();
     LUCENT_ASSIGN_OR_RETURN(
@@ -55,7 +54,8 @@ void registerReconstruct(CLI::App& app) {
         "A 3D volume from tracked 2D ultrasound frames (PLUS/IGSIO sequence .igs.mha, .igs.mhd, "
         ".igs.nrrd), as PLUS's VolumeReconstructor makes it; flags override --plus-config");
     addReconstructFlags(*cmd, c->flags);
-    cmd->add_option("-o,--output", c->output, "Output volume (.mha, .mhd, .nrrd, .nii, .nii.gz)")
+    cmd->add_option("-o,--output", c->output,
+                    "Output volume (.mha, .mhd, .nrrd, .nii, .nii.gz, .ome.zarr)")
         ->required();
     cmd->callback([c] {
         auto done = runReconstruct(*c);

@@ -5,6 +5,7 @@
 #include <lucent/io/metaimage.h>
 #include <lucent/io/nifti.h>
 #include <lucent/io/nrrd.h>
+#include <lucent/io/ome_zarr.h>
 #include <lucent/io/open.h>
 #include <lucent/io/raw.h>
 
@@ -32,6 +33,8 @@ const char* toString(Format format) {
             return "metaimage";
         case Format::Raw:
             return "raw";
+        case Format::OmeZarr:
+            return "ome-zarr";
     }
     return "unknown";
 }
@@ -159,7 +162,7 @@ Result<Format> detectFormat(const fs::path& path, const ReadOptions& options) {
     if (!fs::exists(path, ec))
         return makeError(ErrorCode::NotFound, "no such file or directory", path);
     if (fs::is_directory(path, ec))
-        return detectDirectory(path, options);
+        return looksLikeOmeZarr(path) ? Format::OmeZarr : detectDirectory(path, options);
     // Opening a FIFO blocks until a writer comes and a device may never end: refuse both.
     if (!fs::is_regular_file(path, ec)) {
         const auto type = fs::status(path, ec).type();
@@ -221,6 +224,8 @@ Result<Volume> open(const fs::path& path, const ReadOptions& options) {
             return readMetaImage(path, options);
         case Format::Raw:
             return readRaw(path, options);
+        case Format::OmeZarr:
+            return readOmeZarr(path, options);
     }
     return makeError(ErrorCode::Internal, "unhandled format", path);
 }
@@ -237,8 +242,11 @@ Result<void> writeVolume(const Volume& volume, const fs::path& path) {
         return writeMetaImage(volume, path);
     if (endsWith(".nrrd") || endsWith(".nhdr"))
         return writeNrrd(volume, path);
+    if (endsWith(".ome.zarr"))
+        return writeOmeZarr(volume, path);
     return makeError(ErrorCode::InvalidArgument,
-                     "unknown output extension; use .nii, .nii.gz, .mha, .mhd or .nrrd", path);
+                     "unknown output extension; use .nii, .nii.gz, .mha, .mhd, .nrrd or .ome.zarr",
+                     path);
 }
 
 }  // namespace lucent::io

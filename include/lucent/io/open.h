@@ -11,7 +11,7 @@
 
 namespace lucent::io {
 
-enum class Format { Dicom, ImageStack, Nifti, Nrrd, MetaImage, Raw };
+enum class Format { Dicom, ImageStack, Nifti, Nrrd, MetaImage, Raw, OmeZarr };
 const char* toString(Format format);
 
 // Looks at the path (directory contents, magic numbers, header keys) and names its format.
@@ -21,7 +21,8 @@ Result<Format> detectFormat(const std::filesystem::path& path, const ReadOptions
 // Reads any supported input into a Volume in LPS millimetres with physical voxel values.
 Result<Volume> open(const std::filesystem::path& path, const ReadOptions& options = {});
 
-// Writes a volume; the format follows the extension (.nii, .nii.gz, .mha, .mhd, .nrrd).
+// Writes a volume; the format follows the extension (.nii, .nii.gz, .mha, .mhd, .nrrd,
+// .ome.zarr with io::writeOmeZarr's defaults).
 // The file is written to a temporary name and renamed into place.
 Result<void> writeVolume(const Volume& volume, const std::filesystem::path& path);
 

@@ -54,6 +54,9 @@ struct ReadOptions {
     // untrusted source must not read arbitrary files.
     bool allowExternalData = false;
 
+    // OME-Zarr: the pyramid level to read (0: full resolution; each next level is coarser).
+    int omeZarrLevel = 0;
+
     // Refuse any volume whose voxel buffer would exceed this, before allocating.
     std::uint64_t maxBytes = kDefaultMaxVolumeBytes;
     int threads = 0;  // 0 = all cores
