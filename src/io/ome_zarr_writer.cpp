@@ -217,6 +217,13 @@ Result<void> writeOmeZarr(const Volume& volume,
                               : options.compression == OmeZarrCompression::Zlib ? zarr::Codec::Zlib
                                                                                 : zarr::Codec::None;
     // Replaces nothing: an earlier pyramid holds folders, which AtomicFolder never deletes.
+    std::error_code ec;
+    if (fs::is_directory(folder, ec) && !fs::is_empty(folder, ec)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "exists and is not empty; Lucent never replaces a folder with an "
+                         "OME-Zarr (remove it or choose a new name)",
+                         folder);
+    }
     LUCENT_ASSIGN_OR_RETURN(auto out,
                             AtomicFolder::create(folder, [](const std::string&) { return false; }));
 

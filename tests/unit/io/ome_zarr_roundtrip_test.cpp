@@ -135,6 +135,11 @@ TEST(OmeZarrRoundTrip, NeverReplacesAFileOrAFolderOfOtherFiles) {
     omz_test::writeText(dir / "full.ome.zarr" / "mine.txt", "precious");
     EXPECT_FALSE(io::writeOmeZarr(v, dir / "full.ome.zarr"));
     EXPECT_TRUE(fs::exists(dir / "full.ome.zarr" / "mine.txt"));
+    // An earlier pyramid is not replaced either, and the message says why.
+    ASSERT_TRUE(io::writeOmeZarr(v, dir / "old.ome.zarr"));
+    r = io::writeOmeZarr(v, dir / "old.ome.zarr");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("never replaces"), std::string::npos) << r.error().message;
     // Nothing temporary is left beside the target.
     for (const auto& e : fs::directory_iterator(dir.path()))
         EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
