@@ -16,7 +16,8 @@ struct ConvertOptions {
     InputOptions input;
     std::string output;
     std::string compression;  // OME-Zarr only
-    bool labels = false;      // OME-Zarr only
+    bool compressionGiven = false;
+    bool labels = false;  // OME-Zarr only
 };
 
 bool isOmeZarr(const std::string& path) {
@@ -25,14 +26,14 @@ bool isOmeZarr(const std::string& path) {
 
 int runConvert(const ConvertOptions& o) {
     const bool zarr = isOmeZarr(o.output);
-    if (!zarr && (!o.compression.empty() || o.labels)) {
+    if (!zarr && (o.compressionGiven || o.labels)) {
         std::fprintf(stderr,
                      "lucent convert: --compression and --labels apply to .ome.zarr outputs "
                      "only\n");
         return 1;
     }
     io::OmeZarrWriteOptions zarrOptions;
-    if (!o.compression.empty()) {
+    if (o.compressionGiven) {
         auto c = io::omeZarrCompressionFromString(o.compression);
         if (!c) {
             std::fprintf(stderr, "lucent convert: --compression: %s\n", c.error().message.c_str());
@@ -73,7 +74,10 @@ void registerConvert(CLI::App& app) {
                     "OME-Zarr chunks: blosc-zstd (default), zlib or none (all lossless)");
     cmd->add_flag("--labels", options->labels,
                   "OME-Zarr: a label map; coarser levels take the nearest label, not a mean");
-    cmd->callback([options] { exitCode() = runConvert(*options); });
+    cmd->callback([options, cmd] {
+        options->compressionGiven = cmd->count("--compression") > 0;
+        exitCode() = runConvert(*options);
+    });
 }
 
 }  // namespace lucent::cli
