@@ -178,9 +178,13 @@ Result<Volume> readOmeZarr(const fs::path& folder, const ReadOptions& options) {
     LUCENT_ASSIGN_OR_RETURN(const std::string zarray, readText(arrayFile));
     LUCENT_ASSIGN_OR_RETURN(auto meta, zarr::parseArrayMeta(zarray, arrayFile));
     LUCENT_ASSIGN_OR_RETURN(auto geometry, ome::levelGeometry(ms, level, meta, arrayFile));
+    // Each decoding thread holds one stored and one decoded chunk: they count against the limit.
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    const std::uint64_t held =
+        std::uint64_t(threads) * (meta.chunkBytes() + maxStoredBytes(meta.chunkBytes()));
     LUCENT_ASSIGN_OR_RETURN(
         auto volume, detail::buildVolume(geometry, meta.type, 1, meta.bigEndian, options.maxBytes,
-                                         0, arrayFile, [&](std::span<std::byte> samples) {
+                                         held, arrayFile, [&](std::span<std::byte> samples) {
                                              return readChunks(arrayDir, meta, samples, options);
                                          }));
     volume.info().sourceFormat = "ome-zarr";
