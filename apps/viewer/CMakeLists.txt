@@ -73,6 +73,11 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   add_dependencies(lucent_viewer_fly_tests lucent-view)
   target_compile_definitions(lucent_viewer_fly_tests PRIVATE LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
   add_test(NAME viewer_fly_tests COMMAND lucent_viewer_fly_tests)
+  # A scene's fly-through: loaded into fly mode, stepped along, saved back, dropped.
+  add_executable(lucent_viewer_scene_fly_tests tests/scene_fly_test.cpp)
+  target_link_libraries(lucent_viewer_scene_fly_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_scene_fly_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_scene_fly_tests COMMAND lucent_viewer_scene_fly_tests)
   # The segmentation in the 3D view.
   add_executable(lucent_viewer_segments_3d_tests tests/segments_3d_test.cpp)
   target_link_libraries(lucent_viewer_segments_3d_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
@@ -107,7 +112,7 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     list(APPEND viewer_test_env "ASAN_OPTIONS=detect_leaks=0")
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
-    viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
+    viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
     viewer_multi_segmentation_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit

@@ -8,8 +8,6 @@ namespace lucent::viewer {
 
 namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-// The look-at point's distance in front of the eye: only its direction matters.
-constexpr double kLookAtDistanceMm = 100;
 }  // namespace
 
 Result<FlyCamera> FlyCamera::start(const Vec3d& eye, const Vec3d& forward, const Vec3d& up) {
@@ -58,10 +56,14 @@ void FlyCamera::turn(double dYawDeg, double dPitchDeg) {
     pitchDeg_ = std::clamp(pitchDeg_ + dPitchDeg, -kMaxPitchDeg, kMaxPitchDeg);
 }
 
+void FlyCamera::setLookAheadMm(double mm) {
+    if (mm > 0 && std::isfinite(mm))
+        lookAheadMm_ = mm;
+}
+
 render::Camera FlyCamera::camera() const {
     // Cannot fail: forward and up are orthonormal and the angle is fixed.
-    auto c =
-        render::cameraLookingAt(eye_, eye_ + forward() * kLookAtDistanceMm, up(), kViewAngleDeg);
+    auto c = render::cameraLookingAt(eye_, eye_ + forward() * lookAheadMm_, up(), kViewAngleDeg);
     return c ? *c : render::Camera{};
 }
 

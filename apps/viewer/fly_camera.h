@@ -38,6 +38,12 @@ public:
     // Turns the view: positive yaw to the right, positive pitch up (clamped).
     void turn(double dYawDeg, double dPitchDeg);
 
+    // The focal point's distance in front of the eye (100 mm unless set): only its direction
+    // matters to the image, but a fly-through's frames keep their look-ahead point exactly.
+    // Ignored unless positive and finite.
+    void setLookAheadMm(double mm);
+    double lookAheadMm() const { return lookAheadMm_; }
+
     // The 90 degree perspective camera at the eye (cameraLookingAt).
     render::Camera camera() const;
 
@@ -45,6 +51,7 @@ private:
     Vec3d eye_{0, 0, 0};
     Vec3d forward0_{0, 1, 0}, up0_{0, 0, 1}, right0_{1, 0, 0};  // the reference frame
     double yawDeg_ = 0, pitchDeg_ = 0;
+    double lookAheadMm_ = 100;
 };
 
 // The step of one key press: twice the smallest voxel spacing (about one voxel diagonal in

@@ -8,6 +8,7 @@
 #include <QLineEdit>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPolygonF>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -269,6 +270,24 @@ void SliceView::paintEyeMarker(QPainter& p) const {
     p.drawLine(*pos + inPlane * kEyeMarkerRadius, *pos + inPlane * tickLength);
 }
 
+void SliceView::setFlyPath(std::vector<Vec3d> pointsMm) {
+    flyPath_ = std::move(pointsMm);
+    update();
+}
+
+void SliceView::paintFlyPath(QPainter& p) const {
+    if (flyPath_.size() < 2)
+        return;
+    QPolygonF line;
+    line.reserve(static_cast<qsizetype>(flyPath_.size()));
+    for (const Vec3d& point : flyPath_) line << widgetPosOf(point);
+    QColor c = kFlyPathColor;
+    c.setAlpha(200);
+    p.setPen(QPen(c, 1.5));
+    p.setBrush(Qt::NoBrush);
+    p.drawPolyline(line);
+}
+
 void SliceView::paintEvent(QPaintEvent*) {
     QPainter p(this);
     p.fillRect(rect(), Qt::black);
@@ -280,6 +299,7 @@ void SliceView::paintEvent(QPaintEvent*) {
         p.setPen(QPen(QColor(255, 200, 0, 180), 1));
         p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
         p.drawLine(QPointF(c.x(), r.top()), QPointF(c.x(), r.bottom()));
+        paintFlyPath(p);
         paintEyeMarker(p);
         const auto labels = mpr::edgeLabels(slice_->geometry.u, slice_->geometry.v);
         p.setPen(QColor(120, 220, 255));

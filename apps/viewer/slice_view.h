@@ -90,6 +90,11 @@ public:
     const std::optional<EyeMarker>& eyeMarker() const { return eyeMarker_; }
     // Where the marker is drawn (widget coordinates); nullopt when hidden or off the slab.
     std::optional<QPointF> eyeMarkerWidgetPos() const;
+    // A fly-through's path (LPS mm): a polyline of its points projected onto the slice, drawn
+    // whole (the route at a glance), under the eye marker. Empty hides it.
+    static inline const QColor kFlyPathColor{40, 200, 255};
+    void setFlyPath(std::vector<Vec3d> pointsMm);
+    const std::vector<Vec3d>& flyPath() const { return flyPath_; }
 
     std::function<void(const Vec3d&)> onCrosshairChanged;
     std::function<void(const QString&)> onHover;
@@ -116,6 +121,7 @@ private:
     void recompose();  // rgb_ from gray_ and the layers' samples
     void takeFocusOnHover();
     void paintEyeMarker(QPainter& p) const;
+    void paintFlyPath(QPainter& p) const;
     QString layerReadout(const Vec3d& pointMm) const;  // "  label 3 name  overlay 2.5"
     QRectF imageRect() const;
 
@@ -124,6 +130,7 @@ private:
     mpr::WindowLevel windowLevel_;
     Vec3d crosshair_{0, 0, 0};
     std::optional<EyeMarker> eyeMarker_;
+    std::vector<Vec3d> flyPath_;
     std::optional<mpr::SliceImage> slice_;
     std::optional<double> sliceOffset_;  // dot(crosshair, normal) of the resliced plane
     QImage gray_;

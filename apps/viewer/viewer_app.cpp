@@ -582,7 +582,8 @@ constexpr const char* kUsage =
     "Usage: lucent view [INPUT] [--scene FILE] [--screenshot OUT.png] [--size WxH] [--timeout S]\n"
     "Lucent viewer: 3D rendering and axial, coronal, sagittal slices.\n"
     "  INPUT              volume file or folder (DICOM, NIfTI, NRRD, MetaImage, image stack)\n"
-    "  --scene FILE       scene file (as `lucent render --scene` reads) for the 3D view\n"
+    "  --scene FILE       scene file (as `lucent render --scene` reads) for the 3D view; its\n"
+    "                     fly-through starts fly mode at frame 1 (PageDown/PageUp step along)\n"
     "  --screenshot OUT   lay the window out (QT_QPA_PLATFORM=offscreen works), wait for the\n"
     "                     full-quality 3D frame, save the window as a PNG and exit\n"
     "  --size WxH         window size for --screenshot (default 1200x850)\n"
@@ -729,6 +730,7 @@ int runViewer(int argc, char** argv) {
         sceneLayers.segmentations = loaded->segmentations;
         sceneLayers.overlay = loaded->overlay;
         sceneLayers.denoise = loaded->denoise;
+        sceneLayers.endoscopyFly = loaded->endoscopyFly;
         if (input.empty()) {
             input = loaded->inputPath;
             readOptions = loaded->readOptions;
@@ -791,6 +793,8 @@ int runViewer(int argc, char** argv) {
     }
     if (eye && input.empty())
         return fail(1, "--eye needs an INPUT (or a scene file naming one)");
+    if (eye)
+        sceneLayers.endoscopyFly.reset();  // --eye replaces the scene's fly-through (as `render`)
     const auto denoising =
         denoiseRequest(parser, denoiseOption, strengthOption, sceneLayers.denoise);
     if (!denoising)
@@ -813,6 +817,8 @@ int runViewer(int argc, char** argv) {
             window.openOverlayAsync(*layers->overlay);
         if (eye)
             (void)window.startFly(*eye, lookAt);  // waits for the volume; points checked above
+        if (sceneLayers.endoscopyFly && !input.empty())
+            (void)window.setFlyPath(sceneLayers.endoscopyFly);  // waits; errors on the status bar
         if (*denoising && !input.empty())
             (void)window.setDenoise(*denoising);  // waits for the volume; checked above
         window.show();
@@ -841,6 +847,10 @@ int runViewer(int argc, char** argv) {
     if (eye) {
         if (auto started = window.startFly(*eye, lookAt); !started)
             return fail(1, started.error().describe());
+    }
+    if (sceneLayers.endoscopyFly) {  // the scene file's path: bad input
+        if (auto flown = window.setFlyPath(sceneLayers.endoscopyFly); !flown)
+            return fail(2, flown.error().describe());
     }
     if (*denoising) {  // on its worker; the frame awaited below is the filtered volume's
         if (auto ok = window.setDenoise(*denoising); !ok)

@@ -10,6 +10,7 @@
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "viewer_window.h"
 
@@ -87,7 +88,8 @@ void ViewerWindow::buildFlyMode() {
     flyAction_->setShortcut(QKeySequence(Qt::Key_F));
     flyAction_->setToolTip(
         "fly mode (F): W/S or Up/Down forward/back, A/D sideways, Q/E or PageUp/PageDown up/"
-        "down (Shift: faster), drag to look around, wheel forward/back");
+        "down (Shift: faster), drag to look around, wheel forward/back; along a scene's "
+        "fly-through PageDown/PageUp next/previous frame, Home/End first/last");
     QObject::connect(flyAction_, &QAction::triggered, this, [this](bool on) { setFlyMode(on); });
     addAction(flyAction_);  // the shortcut works with the menus hidden too
     flyStatus_ = new QLabel(this);
@@ -130,6 +132,7 @@ Result<void> ViewerWindow::startFly(const Vec3d& eyeMm, const std::optional<Vec3
     if (!fly_)
         return enterFly(eyeMm, look.forward(), look.up());
     // Already flying: a new eye and direction, the appearance to restore kept.
+    flyOnPath_ = false;
     LUCENT_ASSIGN_OR_RETURN(
         fly_, FlyCamera::start(clampToVolume(*volume_, eyeMm), look.forward(), look.up()));
     showFly(false);
@@ -137,7 +140,15 @@ Result<void> ViewerWindow::startFly(const Vec3d& eyeMm, const std::optional<Vec3
 }
 
 Result<void> ViewerWindow::enterFly(const Vec3d& eyeMm, const Vec3d& forward, const Vec3d& up) {
-    LUCENT_ASSIGN_OR_RETURN(fly_, FlyCamera::start(clampToVolume(*volume_, eyeMm), forward, up));
+    LUCENT_ASSIGN_OR_RETURN(const FlyCamera camera,
+                            FlyCamera::start(clampToVolume(*volume_, eyeMm), forward, up));
+    flyOnPath_ = false;
+    enterFly(camera);
+    return {};
+}
+
+void ViewerWindow::enterFly(const FlyCamera& camera) {
+    fly_ = camera;
     // A CT shows the airway and sinus walls with the endoscopy preset when the library has it
     // (the appearance from before comes back on leaving).
     const std::string preset = render_->baseOptions().preset;
@@ -168,6 +179,67 @@ Result<void> ViewerWindow::enterFly(const Vec3d& eyeMm, const Vec3d& forward, co
     render_->setFocus();
     showFly(false);
     updateViewBox();  // "custom" while flying
+}
+
+Result<void> ViewerWindow::setFlyPath(std::optional<scene::EndoscopyFly> fly) {
+    if (!volume_ || loading_) {
+        pendingFlyPath_ = std::move(fly);  // for the volume being opened
+        return {};
+    }
+    if (!fly) {
+        clearFlyPath();
+        return {};
+    }
+    // The options `lucent render --scene` flies it with (the smoothing and spacing defaults).
+    endoscopy::FlyOptions options;
+    options.frames = fly->frames;
+    options.lookAheadMm = fly->lookAheadMm;
+    options.up = fly->up;
+    auto frames = endoscopy::flyThrough(fly->points, options);
+    if (!frames)
+        return makeError(ErrorCode::InvalidArgument,
+                         "the scene's fly-through: " + frames.error().message);
+    flyPath_ = std::move(fly);
+    flyFrames_ = std::move(frames).value();
+    // The path flown (smoothed, evenly spaced): the eye marker stays on it frame by frame.
+    std::vector<Vec3d> eyes;
+    eyes.reserve(flyFrames_.size());
+    for (const auto& f : flyFrames_) eyes.push_back(f.eye);
+    if (eyes.size() < 2)
+        eyes = flyPath_->points;
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setFlyPath(eyes);
+    return goToFlyFrame(0);
+}
+
+void ViewerWindow::clearFlyPath() {
+    flyPath_.reset();
+    flyFrames_.clear();
+    flyFrame_ = -1;
+    flyOnPath_ = false;
+    for (auto* v : {axial_, coronal_, sagittal_}) v->setFlyPath({});
+    if (fly_)
+        showFly(false);  // the status line without the frame
+}
+
+Result<void> ViewerWindow::goToFlyFrame(int frame) {
+    if (flyFrames_.empty())
+        return makeError(ErrorCode::InvalidArgument, "no fly-through is loaded");
+    const int n = static_cast<int>(flyFrames_.size());
+    if (frame < 0 || frame >= n)
+        return makeError(ErrorCode::InvalidArgument, "frame " + std::to_string(frame + 1) +
+                                                         " is outside 1.." + std::to_string(n));
+    // The frame's camera exactly (not clamped to the volume): what `render --scene` renders.
+    const endoscopy::FlyFrame& f = flyFrames_[static_cast<std::size_t>(frame)];
+    LUCENT_ASSIGN_OR_RETURN(FlyCamera camera, FlyCamera::start(f.eye, f.lookAt - f.eye, f.up));
+    camera.setLookAheadMm(length(f.lookAt - f.eye));
+    flyFrame_ = frame;
+    flyOnPath_ = true;
+    if (!fly_) {
+        enterFly(camera);
+        return {};
+    }
+    fly_ = camera;  // already flying: the appearance to restore kept
+    showFly(false);
     return {};
 }
 
@@ -196,6 +268,7 @@ void ViewerWindow::flyTo(const Vec3d& eyeMm, bool coarse) {
         return;
     // Clamped only when outside, so that a step inside moves the eye by exactly the step.
     fly_->setEye(insideVolume(*volume_, eyeMm) ? eyeMm : clampToVolume(*volume_, eyeMm));
+    flyOnPath_ = false;
     showFly(coarse);
 }
 
@@ -203,6 +276,7 @@ void ViewerWindow::flyTurn(double dYawDeg, double dPitchDeg, bool coarse) {
     if (!fly_)
         return;
     fly_->turn(dYawDeg, dPitchDeg);
+    flyOnPath_ = false;
     showFly(coarse);
 }
 
@@ -229,6 +303,11 @@ void ViewerWindow::showFly(bool coarse) {
                     .arg(volume_->info().modality == "CT" ? " HU" : "");
     }
     text += QString("  step %1 mm").arg(flyStepMm(*volume_), 0, 'g', 3);
+    if (!flyFrames_.empty() && flyFrame_ >= 0) {
+        text += QString(flyOnPath_ ? "  frame %1 of %2" : "  off the path, frame %1 of %2")
+                    .arg(flyFrame_ + 1)
+                    .arg(flyFrames_.size());
+    }
     flyStatus_->setText(text);
 }
 
@@ -244,6 +323,21 @@ bool ViewerWindow::flyEvent(QObject* watched, QEvent* event) {
             auto* key = static_cast<QKeyEvent*>(event);
             if (key->modifiers() & ~(Qt::ShiftModifier | Qt::KeypadModifier))
                 return false;  // Ctrl/Alt combinations are the menus'
+            const int frameKey = inRender && !flyFrames_.empty() ? key->key() : 0;
+            if (frameKey == Qt::Key_PageDown || frameKey == Qt::Key_PageUp ||
+                frameKey == Qt::Key_Home || frameKey == Qt::Key_End) {
+                // Along the fly-through; from off the path Page Down / Up go on from the frame
+                // last reached.
+                const int last = static_cast<int>(flyFrames_.size()) - 1;
+                const int by = key->modifiers() & Qt::ShiftModifier ? int(kFlyFastFactor) : 1;
+                int to = frameKey == Qt::Key_Home ? 0 : frameKey == Qt::Key_End ? last : flyFrame_;
+                if (frameKey == Qt::Key_PageDown)
+                    to = flyOnPath_ ? flyFrame_ + by : std::max(flyFrame_, 0);
+                else if (frameKey == Qt::Key_PageUp)
+                    to = flyOnPath_ ? flyFrame_ - by : std::max(flyFrame_, 0);
+                (void)goToFlyFrame(std::clamp(to, 0, last));  // in range: cannot fail
+                return true;
+            }
             Vec3d steps;
             if (!moveForKey(key->key(), inRender, steps))
                 return false;

@@ -593,6 +593,7 @@ void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> resu
         pendingOptions_.reset();  // they were for this volume
         pendingDenoise_.reset();
         pendingFly_.reset();
+        pendingFlyPath_.reset();
         showError(result.error().describe());
         return;
     }
@@ -609,7 +610,8 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
                              const QString& title,
                              const std::string& inputPath) {
     endFly(false);   // the eye and the preset belonged to the previous volume
-    resetDenoise();  // so did the filter
+    clearFlyPath();  // so did the fly-through
+    resetDenoise();  // and the filter
     volume_ = std::move(volume);
     const ValueRange range = volume_->range();
     // Everything that belongs to a volume starts fresh for this one: the appearance panel
@@ -679,6 +681,12 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
         if (auto started = startFly(eye, lookAt); !started)
             showError(started.error().describe());
     }
+    if (pendingFlyPath_) {  // a scene's fly-through given while this volume was loading
+        std::optional<scene::EndoscopyFly> pending = std::move(pendingFlyPath_);
+        pendingFlyPath_.reset();
+        if (auto set = setFlyPath(std::move(pending)); !set)
+            showError(set.error().describe());
+    }
 }
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {
@@ -733,6 +741,7 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}};
     recordLayers(file);
     file.denoise = denoise_;
+    file.endoscopyFly = flyPath_;  // as loaded: `render --scene` flies it again
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
     LUCENT_TRY(io::checkOutputs({file.inputPath}, {{path}}));
     return scene::saveSceneFile(path, file, setup);
@@ -755,7 +764,9 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     clearLayers();
     if (!openSceneLayers(file, false))
         return makeError(ErrorCode::NotFound, lastError_, path);
-    return setDenoise(file.denoise);  // off when the scene has none
+    LUCENT_TRY(setDenoise(file.denoise));  // off when the scene has none
+    // Last: fly mode at its first frame over the scene's camera (none: the path is dropped).
+    return setFlyPath(file.endoscopyFly);
 }
 
 QWidget* ViewerWindow::gridCell(QWidget* view) const {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <lucent/core/parallel.h>
+#include <lucent/endoscopy/fly_through.h>
 #include <lucent/io/dicom.h>
 #include <lucent/render/render_options.h>
 #include <lucent/scene/scene_file.h>
@@ -197,8 +198,24 @@ public:
     // as `lucent render --endoscopy`), or without one at the crosshair's new place along the 3D
     // view; waits for the volume being opened. InvalidArgument when the two points coincide.
     Result<void> startFly(const Vec3d& eyeMm, const std::optional<Vec3d>& lookAtMm);
+    // A scene's fly-through (scene::EndoscopyFly, flown as `lucent render --scene` flies it:
+    // endoscopy::flyThrough's frames): kept with the volume and drawn on the slice views as a
+    // polyline; fly mode starts at frame 0's eye, direction and look-ahead point. In the 3D view
+    // Page Down / Page Up go to the next / previous frame (Shift: 5 frames), Home / End to the
+    // first / last; the free fly keys still move off the path. Save scene writes it back as
+    // given; a new volume drops it. nullopt clears it. Without a volume, or while one loads, it
+    // waits for the volume being opened. InvalidArgument: a path flyThrough rejects.
+    Result<void> setFlyPath(std::optional<scene::EndoscopyFly> fly);
+    const std::optional<scene::EndoscopyFly>& flyPath() const { return flyPath_; }
+    const std::vector<endoscopy::FlyFrame>& flyFrames() const { return flyFrames_; }
+    // The frame last gone to (0-based; -1: none) and whether the eye is still on it.
+    int flyFrame() const { return flyFrame_; }
+    bool flyOnPath() const { return fly_ && flyOnPath_; }
+    // Fly mode at a frame of the fly-through; InvalidArgument without one or out of range.
+    Result<void> goToFlyFrame(int frame);
     QAction* flyAction() const { return flyAction_; }
-    // "Fly  eye (x, y, z) mm  value v HU  step s mm" in the status bar while flying.
+    // "Fly  eye (x, y, z) mm  value v HU  step s mm" in the status bar while flying, then
+    // "  frame k of N" on a fly-through ("  off the path, frame k of N" once moved off it).
     QLabel* flyStatus() const { return flyStatus_; }
     static constexpr const char* kEndoscopyPreset = "ct-endoscopy";
     static constexpr double kFlyFastFactor = 5;  // Shift
@@ -259,6 +276,8 @@ private:
     void buildFlyMode();  // the action and the status label (before the view grid)
     bool flyEvent(QObject* watched, QEvent* event);  // true: the event was fly mode's
     Result<void> enterFly(const Vec3d& eyeMm, const Vec3d& forward, const Vec3d& up);
+    void enterFly(const FlyCamera& camera);
+    void clearFlyPath();  // the fly-through and its polyline (a new volume)
     void endFly(bool restoreAppearance);
     void showFly(bool coarse);  // the camera, slices, markers and status from fly_
     // viewer_loading.cpp: the loader thread's options, the warning bar.
@@ -347,6 +366,11 @@ private:
     std::optional<std::pair<Vec3d, std::optional<Vec3d>>> pendingFly_;  // eye, look-at
     QAction* flyAction_ = nullptr;
     QLabel* flyStatus_ = nullptr;
+    std::optional<scene::EndoscopyFly> flyPath_;         // the scene's fly-through, as given
+    std::optional<scene::EndoscopyFly> pendingFlyPath_;  // for the volume being opened
+    std::vector<endoscopy::FlyFrame> flyFrames_;         // flyPath_ flown
+    int flyFrame_ = -1;
+    bool flyOnPath_ = false;  // the eye is at flyFrames_[flyFrame_] with its direction
     SliceLayers layers_;
     // Each shown segmentation's request and colour table as read (before the naming after
     // its file), in layers_.segmentations's order; the palette offset is fixed when it is
