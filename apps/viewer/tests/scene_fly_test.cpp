@@ -250,6 +250,22 @@ private slots:
         QVERIFY(w.axialView()->flyPath().empty());
     }
 
+    // `lucent view --scene S`: the path is given while the volume loads and waits for it.
+    void aFlyThroughGivenWhileLoadingWaitsForTheVolume() {
+        QTemporaryDir dir;
+        const scene::EndoscopyFly fly = tubeFly();
+        (void)writeTubeScene(dir, std::nullopt, "plain.json");  // writes the tube
+        ViewerWindow w;
+        w.setErrorDialogsEnabled(false);
+        w.openPathAsync((dir.path() + "/tube.nii.gz").toStdString());
+        QVERIFY(w.loading());
+        QVERIFY(w.setFlyPath(fly));
+        QVERIFY(!w.flyMode());
+        QTRY_VERIFY_WITH_TIMEOUT(!w.loading() && w.volume(), kFrameTimeoutMs);
+        QVERIFY(w.flyMode() && w.flyPath() && *w.flyPath() == fly);
+        QVERIFY(atFrame(w, oracleFrames(fly)[0]));
+    }
+
     void aBadFlyThroughIsRefusedWithoutEnteringFlyMode() {
         QTemporaryDir dir;
         scene::EndoscopyFly one = tubeFly();
