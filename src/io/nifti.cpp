@@ -6,7 +6,8 @@
 // - Orientation: sform when sform_code > 0, else qform when qform_code > 0, else "method 1"
 //   (pixdim scaling only, axes taken as RAS). The RAS affine is converted to LPS.
 // - Values: scl_slope/scl_inter applied (slope 0 or non-finite means no scaling); integer
-//   results that fit uint8/int16/uint16 keep an integer type, everything else becomes float32.
+//   results that fit uint8/int16/uint16 keep an integer type, everything else becomes float32
+//   (the shared sample conversion of samples.h, TypeChoice::Physical).
 #include <lucent/io/file_util.h>
 #include <lucent/io/inflate.h>
 #include <lucent/io/nifti.h>
@@ -19,7 +20,6 @@
 #include <limits>
 #include <memory>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "nifti_format.h"
@@ -377,11 +377,7 @@ Result<VolumeGeometry> geometryOf(const Header& h, const Vec3i& dims, const fs::
 }
 
 // Physical values of the stored samples: raw * slope + inter, when scaling applies.
-struct Scaling {
-    bool active = false;
-    double slope = 1;
-    double inter = 0;
-};
+using Scaling = detail::SampleScaling;
 
 // The shared sample type of a NIfTI datatype Lucent reads (sourceType refuses the others).
 std::optional<detail::ElementType> elementTypeOf(int datatype) {
@@ -408,14 +404,6 @@ std::optional<detail::ElementType> elementTypeOf(int datatype) {
     }
 }
 
-// f(i, stored value) for n samples of the file's datatype (the shared sample decoding of the
-// text-header readers, samples.h).
-template <class F>
-void dispatchSamples(int datatype, const std::byte* src, std::size_t n, bool swapped, F&& f) {
-    if (const auto type = elementTypeOf(datatype))
-        detail::forEachSampleValue(*type, src, n, detail::elementSize(*type), swapped, f);
-}
-
 std::optional<VoxelType> nativeLucentType(int datatype) {
     switch (datatype) {
         case kUInt8:
@@ -429,73 +417,6 @@ std::optional<VoxelType> nativeLucentType(int datatype) {
         default:
             return std::nullopt;
     }
-}
-
-bool fits(VoxelType type, double lo, double hi) {
-    switch (type) {
-        case VoxelType::UInt8:
-            return lo >= 0 && hi <= 255;
-        case VoxelType::Int16:
-            return lo >= -32768 && hi <= 32767;
-        case VoxelType::UInt16:
-            return lo >= 0 && hi <= 65535;
-        case VoxelType::Float32:
-            return true;
-    }
-    return true;
-}
-
-// The range of the physical values, gathered chunk by chunk.
-struct ValueSurvey {
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -std::numeric_limits<double>::infinity();
-    bool integral = true;
-    std::size_t count = 0;
-
-    void add(
-        int datatype, const std::byte* src, std::size_t n, bool swapped, const Scaling& scaling) {
-        count += n;
-        dispatchSamples(datatype, src, n, swapped, [&](std::size_t, double v) {
-            if (scaling.active)
-                v = v * scaling.slope + scaling.inter;
-            if (v != std::floor(v))
-                integral = false;  // also false for NaN and infinities
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        });
-    }
-};
-
-// Storage type for the physical values: an integer type when every value is an integer
-// that fits (the file's own type first), else float32.
-VoxelType chooseType(int datatype, int sourceBytes, const ValueSurvey& survey) {
-    const double lo = survey.lo, hi = survey.hi;
-    if (!survey.integral || survey.count == 0)
-        return VoxelType::Float32;
-    const auto native = nativeLucentType(datatype);
-    if (native && *native != VoxelType::Float32 && fits(*native, lo, hi))
-        return *native;
-    if (sourceBytes == 1 && fits(VoxelType::UInt8, lo, hi))
-        return VoxelType::UInt8;
-    for (VoxelType t : {VoxelType::Int16, VoxelType::UInt16, VoxelType::UInt8}) {
-        if (fits(t, lo, hi))
-            return t;
-    }
-    return VoxelType::Float32;
-}
-
-template <class T>
-void convertInto(
-    std::span<T> out, int datatype, const std::byte* src, bool swapped, const Scaling& s) {
-    dispatchSamples(datatype, src, out.size(), swapped, [&](std::size_t i, double v) {
-        if (s.active)
-            v = v * s.slope + s.inter;
-        if constexpr (std::is_same_v<T, float>) {
-            out[i] = detail::toFloat(v);  // out-of-range doubles become infinities
-        } else {
-            out[i] = static_cast<T>(v);
-        }
-    });
 }
 
 // Path of the data file of a .hdr/.img pair (the .img next to the header, optionally .gz).
@@ -755,74 +676,35 @@ private:
     std::ifstream plain_;
 };
 
-// Conversions run over bounded chunks of the stream, never over a second whole copy.
-constexpr std::size_t kChunkVoxels = std::size_t(1) << 20;
-
-// The samples from vox_offset on, chunk by chunk: f(first voxel index, chunk bytes, count).
-template <class F>
-Result<void> forEachChunk(const Plan& p,
-                          ByteStream& in,
-                          std::uint64_t dataOffset,
-                          std::size_t n,
-                          const fs::path& path,
-                          F&& f) {
-    LUCENT_TRY(in.rewind());
-    LUCENT_TRY(in.skip(dataOffset));
-    const auto bytes = static_cast<std::size_t>(p.source.bytes);
-    std::vector<std::byte> chunk(std::min(n, kChunkVoxels) * bytes);
-    for (std::size_t first = 0; first < n; first += kChunkVoxels) {
-        const std::size_t count = std::min(kChunkVoxels, n - first);
-        LUCENT_TRY(in.readReporting(std::span<std::byte>(chunk).first(count * bytes), path));
-        f(first, chunk.data(), count);
-    }
-    return {};
-}
-
 Result<Volume> decode(const Plan& p,
                       ByteStream& in,
                       std::uint64_t dataOffset,
                       const ReadOptions& options,
                       const fs::path& path) {
-    const auto n = static_cast<std::size_t>(p.geometry.voxelCount());
     in.reportTo(options.progress, dataOffset + p.volumeBytes);
+    LUCENT_TRY(in.rewind());
+    LUCENT_TRY(in.skip(dataOffset));
     const auto native = nativeLucentType(p.header.datatype);
-    const bool swapped = p.header.swapped;
-
-    VoxelType type = VoxelType::Float32;
+    Result<Volume> volume = makeError(ErrorCode::Internal, "not decoded", path);
     if (native && !p.scaling.active) {
-        type = *native;
-    } else {
-        // The storage type depends on every value: one pass over the stream to find it.
-        ValueSurvey survey;
-        LUCENT_TRY(forEachChunk(p, in, dataOffset, n, path,
-                                [&](std::size_t, const std::byte* src, std::size_t count) {
-                                    survey.add(p.header.datatype, src, count, swapped, p.scaling);
-                                }));
-        type = chooseType(p.header.datatype, p.source.bytes, survey);
-    }
-    auto volume = Volume::create(p.geometry, type, options.maxBytes);
-    if (!volume)
-        return fail(volume.error().code, volume.error().message, path);
-    if (native && *native == type && !p.scaling.active) {
         // Same type, no scaling: the bytes are the values (after a byte swap if needed).
-        LUCENT_TRY(in.rewind());
-        LUCENT_TRY(in.skip(dataOffset));
+        volume = Volume::create(p.geometry, *native, options.maxBytes);
+        if (!volume)
+            return fail(volume.error().code, volume.error().message, path);
         auto out = volume->bytes();
         LUCENT_TRY(in.readReporting(out, path));
-        if (swapped)
+        if (p.header.swapped)
             swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
     } else {
-        Result<void> filled;
-        visitVoxels(*volume, [&](auto span) {
-            using T = typename decltype(span)::element_type;
-            std::span<T> out(const_cast<T*>(span.data()), span.size());
-            filled = forEachChunk(p, in, dataOffset, n, path,
-                                  [&](std::size_t first, const std::byte* src, std::size_t count) {
-                                      convertInto(out.subspan(first, count), p.header.datatype, src,
-                                                  swapped, p.scaling);
-                                  });
-        });
-        LUCENT_TRY(filled);
+        // The storage type depends on every physical value: the shared conversion decides it.
+        std::vector<std::byte> samples(static_cast<std::size_t>(p.volumeBytes));
+        LUCENT_TRY(in.readReporting(samples, path));
+        const bool bigEndian = hostIsLittleEndian() == p.header.swapped;
+        volume = detail::volumeFromSamples(p.geometry, *elementTypeOf(p.header.datatype), bigEndian,
+                                           samples, 1, options.maxBytes, path,
+                                           {detail::TypeChoice::Physical, p.scaling});
+        if (!volume)
+            return std::move(volume).error();
     }
     if (p.extent.volumes > 1) {
         const std::string count = p.extent.volumes == std::numeric_limits<std::uint64_t>::max()

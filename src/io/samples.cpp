@@ -174,6 +174,76 @@ Result<Volume> convertTyped(const VolumeGeometry& geometry,
     return volume;
 }
 
+bool fits(VoxelType type, double lo, double hi) {
+    switch (type) {
+        case VoxelType::UInt8:
+            return lo >= 0 && hi <= 255;
+        case VoxelType::Int16:
+            return lo >= -32768 && hi <= 32767;
+        case VoxelType::UInt16:
+            return lo >= 0 && hi <= 65535;
+        case VoxelType::Float32:
+            return true;
+    }
+    return true;
+}
+
+// The Lucent type of TypeChoice::Physical (see samples.h) for the physical values' range.
+VoxelType physicalType(ElementType type, double lo, double hi, bool integral) {
+    if (!integral)
+        return VoxelType::Float32;
+    const auto native = nativeVoxelType(type);
+    if (native && *native != VoxelType::Float32 && fits(*native, lo, hi))
+        return *native;
+    if (elementSize(type) == 1 && fits(VoxelType::UInt8, lo, hi))
+        return VoxelType::UInt8;
+    for (VoxelType t : {VoxelType::Int16, VoxelType::UInt16, VoxelType::UInt8}) {
+        if (fits(t, lo, hi))
+            return t;
+    }
+    return VoxelType::Float32;
+}
+
+// TypeChoice::Physical: one pass for the range of the (scaled) values, one to store them.
+Result<Volume> convertPhysical(const VolumeGeometry& geometry,
+                               ElementType type,
+                               bool swap,
+                               std::span<const std::byte> samples,
+                               std::size_t components,
+                               const SampleScaling& s,
+                               std::uint64_t maxBytes) {
+    const auto count = static_cast<std::size_t>(geometry.voxelCount());
+    const std::size_t stride = components * elementSize(type);
+    auto physical = [&](double v) { return s.active ? v * s.slope + s.inter : v; };
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    bool integral = true;
+    forEachSampleValue(type, samples.data(), count, stride, swap, [&](std::size_t, double v) {
+        v = physical(v);
+        if (v != std::floor(v))
+            integral = false;  // also false for NaN and infinities
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    });
+    auto volume =
+        Volume::create(geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes);
+    if (!volume)
+        return volume;
+    visitVoxels(*volume, [&](auto span) {
+        using T = typename decltype(span)::element_type;
+        std::span<T> out(const_cast<T*>(span.data()), span.size());
+        forEachSampleValue(type, samples.data(), count, stride, swap, [&](std::size_t i, double v) {
+            v = physical(v);
+            if constexpr (std::is_same_v<T, float>) {
+                out[i] = toFloat(v);  // out-of-range doubles become infinities
+            } else {
+                out[i] = static_cast<T>(v);
+            }
+        });
+    });
+    return volume;
+}
+
 }  // namespace
 
 Result<std::uint64_t> sampleBytes(const Vec3i& dims,
@@ -209,9 +279,17 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  std::span<const std::byte> samples,
                                  std::size_t components,
                                  std::uint64_t maxBytes,
-                                 const fs::path& path) {
+                                 const fs::path& path,
+                                 const SampleConversion& conversion) {
     if (auto ok = geometry.validate(); !ok)
         return withPath(ok.error(), path);
+    const bool physical = conversion.choice == TypeChoice::Physical;
+    const bool scaled = physical && conversion.scaling.active;
+    if (scaled) {
+        // Scaled values of any sample type may need float32.
+        if (auto ok = checkVolumeSize(geometry.dims, VoxelType::Float32, maxBytes); !ok)
+            return withPath(ok.error(), path);
+    }
     auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
     if (!bytes)
         return std::move(bytes).error();
@@ -220,13 +298,16 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
 
     Result<Volume> volume = makeError(ErrorCode::Internal, "unconverted", path);
     const auto native = nativeVoxelType(type);
-    if (native && components == 1) {
+    if (native && components == 1 && !scaled) {
         volume = Volume::create(geometry, *native, maxBytes);
         if (volume) {
             std::memcpy(volume->bytes().data(), samples.data(), samples.size());
             if (swap)
                 swapBytesInPlace(volume->bytes(), elementSize(type));
         }
+    } else if (physical) {
+        volume = convertPhysical(geometry, type, swap, samples, components, conversion.scaling,
+                                 maxBytes);
     } else {
         switch (type) {
             case ElementType::Int8:

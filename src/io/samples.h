@@ -1,4 +1,4 @@
-// Raw samples of the text-header formats (NRRD, MetaImage) into Lucent volumes: element
+// Raw samples of the readers (NRRD, MetaImage, raw, OME-Zarr, NIfTI) into Lucent volumes: element
 // types, the size checks before allocating, and the conversion to Lucent storage types.
 #pragma once
 
@@ -98,6 +98,24 @@ Result<std::uint64_t> sampleBytes(const Vec3i& dims,
                                   std::uint64_t maxBytes,
                                   const std::filesystem::path& path);
 
+// Linear map from stored sample values to physical ones (NIfTI scl_slope/scl_inter).
+struct SampleScaling {
+    bool active = false;
+    double slope = 1;
+    double inter = 0;
+};
+
+// How volumeFromSamples picks the Lucent type. Widening: by the sample type (below), with a
+// note for each conversion. Physical (NIfTI): the physical values (scaled when `scaling` is
+// active) are stored in the sample type when Lucent has it and they fit, else in the
+// smallest integer type holding every value exactly (uint8 first for 1-byte samples, then
+// int16, uint16), else float32; the chosen type is the format's rule, so no note.
+enum class TypeChoice { Widening, Physical };
+struct SampleConversion {
+    TypeChoice choice = TypeChoice::Widening;
+    SampleScaling scaling;  // Physical only
+};
+
 // Builds a Volume from raw samples (i fastest; `components` interleaved samples per voxel of
 // which the first is kept). Types Lucent stores natively are copied; int8 becomes int16;
 // wider integers become the narrowest exact Lucent type their range fits (int16, uint16) or
@@ -109,7 +127,8 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  std::span<const std::byte> samples,
                                  std::size_t components,
                                  std::uint64_t maxBytes,
-                                 const std::filesystem::path& path);
+                                 const std::filesystem::path& path,
+                                 const SampleConversion& conversion = {});
 
 // Allocates the destination of the samples, lets `fill` write exactly
 // voxelCount * components * elementSize(type) bytes into it, and returns the Volume. When
