@@ -7,7 +7,7 @@
 //   (pixdim scaling only, axes taken as RAS). The RAS affine is converted to LPS.
 // - Values: scl_slope/scl_inter applied (slope 0 or non-finite means no scaling); integer
 //   results that fit uint8/int16/uint16 keep an integer type, everything else becomes float32
-//   (the shared sample conversion of samples.h, TypeChoice::Physical).
+//   (the shared sample conversion of samples.h, TypeChoice::Physical, run chunk by chunk).
 #include <lucent/io/file_util.h>
 #include <lucent/io/inflate.h>
 #include <lucent/io/nifti.h>
@@ -676,14 +676,15 @@ private:
     std::ifstream plain_;
 };
 
+// Conversions run over bounded chunks of the stream, never over a second whole copy.
+constexpr std::size_t kChunkVoxels = std::size_t(1) << 20;
+
 Result<Volume> decode(const Plan& p,
                       ByteStream& in,
                       std::uint64_t dataOffset,
                       const ReadOptions& options,
                       const fs::path& path) {
     in.reportTo(options.progress, dataOffset + p.volumeBytes);
-    LUCENT_TRY(in.rewind());
-    LUCENT_TRY(in.skip(dataOffset));
     const auto native = nativeLucentType(p.header.datatype);
     Result<Volume> volume = makeError(ErrorCode::Internal, "not decoded", path);
     if (native && !p.scaling.active) {
@@ -691,18 +692,33 @@ Result<Volume> decode(const Plan& p,
         volume = Volume::create(p.geometry, *native, options.maxBytes);
         if (!volume)
             return fail(volume.error().code, volume.error().message, path);
+        LUCENT_TRY(in.rewind());
+        LUCENT_TRY(in.skip(dataOffset));
         auto out = volume->bytes();
         LUCENT_TRY(in.readReporting(out, path));
         if (p.header.swapped)
             swapBytesInPlace(out, static_cast<std::size_t>(p.source.bytes));
     } else {
-        // The storage type depends on every physical value: the shared conversion decides it.
-        std::vector<std::byte> samples(static_cast<std::size_t>(p.volumeBytes));
-        LUCENT_TRY(in.readReporting(samples, path));
+        // The storage type depends on every physical value: the shared conversion reads the
+        // samples from vox_offset twice, a chunk at a time.
+        const auto n = static_cast<std::size_t>(p.geometry.voxelCount());
+        const auto bytes = static_cast<std::size_t>(p.source.bytes);
+        std::vector<std::byte> chunk(std::min(n, kChunkVoxels) * bytes);
+        auto source = [&](const detail::SampleSink& sink) -> Result<void> {
+            LUCENT_TRY(in.rewind());
+            LUCENT_TRY(in.skip(dataOffset));
+            for (std::size_t first = 0; first < n; first += kChunkVoxels) {
+                const auto part =
+                    std::span<std::byte>(chunk).first(std::min(kChunkVoxels, n - first) * bytes);
+                LUCENT_TRY(in.readReporting(part, path));
+                sink(part);
+            }
+            return {};
+        };
         const bool bigEndian = hostIsLittleEndian() == p.header.swapped;
-        volume = detail::volumeFromSamples(p.geometry, *elementTypeOf(p.header.datatype), bigEndian,
-                                           samples, 1, options.maxBytes, path,
-                                           {detail::TypeChoice::Physical, p.scaling});
+        volume = detail::volumeFromSampleSource(p.geometry, *elementTypeOf(p.header.datatype),
+                                                bigEndian, 1, options.maxBytes, path,
+                                                {detail::TypeChoice::Physical, p.scaling}, source);
         if (!volume)
             return std::move(volume).error();
     }

@@ -204,43 +204,57 @@ VoxelType physicalType(ElementType type, double lo, double hi, bool integral) {
     return VoxelType::Float32;
 }
 
-// TypeChoice::Physical: one pass for the range of the (scaled) values, one to store them.
+// TypeChoice::Physical: one pass over the source for the range of the (scaled) values, one
+// to store them.
 Result<Volume> convertPhysical(const VolumeGeometry& geometry,
                                ElementType type,
                                bool swap,
-                               std::span<const std::byte> samples,
                                std::size_t components,
                                const SampleScaling& s,
-                               std::uint64_t maxBytes) {
-    const auto count = static_cast<std::size_t>(geometry.voxelCount());
+                               std::uint64_t maxBytes,
+                               const SampleSource& source) {
     const std::size_t stride = components * elementSize(type);
     auto physical = [&](double v) { return s.active ? v * s.slope + s.inter : v; };
     double lo = std::numeric_limits<double>::infinity();
     double hi = -std::numeric_limits<double>::infinity();
     bool integral = true;
-    forEachSampleValue(type, samples.data(), count, stride, swap, [&](std::size_t, double v) {
-        v = physical(v);
-        if (v != std::floor(v))
-            integral = false;  // also false for NaN and infinities
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-    });
+    std::size_t count = 0;
+    LUCENT_TRY(source([&](std::span<const std::byte> chunk) {
+        const std::size_t n = chunk.size() / stride;
+        forEachSampleValue(type, chunk.data(), n, stride, swap, [&](std::size_t, double v) {
+            v = physical(v);
+            if (v != std::floor(v))
+                integral = false;  // also false for NaN and infinities
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        });
+        count += n;
+    }));
+    LUCENT_CHECK(count == static_cast<std::size_t>(geometry.voxelCount()));
     auto volume =
         Volume::create(geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes);
     if (!volume)
         return volume;
+    Result<void> filled;
     visitVoxels(*volume, [&](auto span) {
         using T = typename decltype(span)::element_type;
         std::span<T> out(const_cast<T*>(span.data()), span.size());
-        forEachSampleValue(type, samples.data(), count, stride, swap, [&](std::size_t i, double v) {
-            v = physical(v);
-            if constexpr (std::is_same_v<T, float>) {
-                out[i] = toFloat(v);  // out-of-range doubles become infinities
-            } else {
-                out[i] = static_cast<T>(v);
-            }
+        std::size_t first = 0;
+        filled = source([&](std::span<const std::byte> chunk) {
+            const std::size_t n = std::min(chunk.size() / stride, out.size() - first);
+            auto dst = out.subspan(first, n);
+            forEachSampleValue(type, chunk.data(), n, stride, swap, [&](std::size_t i, double v) {
+                v = physical(v);
+                if constexpr (std::is_same_v<T, float>) {
+                    dst[i] = toFloat(v);  // out-of-range doubles become infinities
+                } else {
+                    dst[i] = static_cast<T>(v);
+                }
+            });
+            first += n;
         });
     });
+    LUCENT_TRY(filled);
     return volume;
 }
 
@@ -273,6 +287,27 @@ Result<std::uint64_t> sampleBytes(const Vec3i& dims,
     return bytes;
 }
 
+namespace {
+
+// The checks before anything is allocated; the bytes of the samples.
+Result<std::uint64_t> checkSamples(const VolumeGeometry& geometry,
+                                   ElementType type,
+                                   std::size_t components,
+                                   std::uint64_t maxBytes,
+                                   const fs::path& path,
+                                   const SampleConversion& conversion) {
+    if (auto ok = geometry.validate(); !ok)
+        return withPath(ok.error(), path);
+    if (conversion.choice == TypeChoice::Physical && conversion.scaling.active) {
+        // Scaled values of any sample type may need float32.
+        if (auto ok = checkVolumeSize(geometry.dims, VoxelType::Float32, maxBytes); !ok)
+            return withPath(ok.error(), path);
+    }
+    return sampleBytes(geometry.dims, components, type, maxBytes, path);
+}
+
+}  // namespace
+
 Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  ElementType type,
                                  bool bigEndian,
@@ -281,16 +316,9 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  std::uint64_t maxBytes,
                                  const fs::path& path,
                                  const SampleConversion& conversion) {
-    if (auto ok = geometry.validate(); !ok)
-        return withPath(ok.error(), path);
     const bool physical = conversion.choice == TypeChoice::Physical;
     const bool scaled = physical && conversion.scaling.active;
-    if (scaled) {
-        // Scaled values of any sample type may need float32.
-        if (auto ok = checkVolumeSize(geometry.dims, VoxelType::Float32, maxBytes); !ok)
-            return withPath(ok.error(), path);
-    }
-    auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
+    auto bytes = checkSamples(geometry, type, components, maxBytes, path, conversion);
     if (!bytes)
         return std::move(bytes).error();
     LUCENT_CHECK(samples.size() == *bytes);
@@ -306,8 +334,11 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                 swapBytesInPlace(volume->bytes(), elementSize(type));
         }
     } else if (physical) {
-        volume = convertPhysical(geometry, type, swap, samples, components, conversion.scaling,
-                                 maxBytes);
+        volume = convertPhysical(geometry, type, swap, components, conversion.scaling, maxBytes,
+                                 [&](const SampleSink& sink) -> Result<void> {
+                                     sink(samples);
+                                     return {};
+                                 });
     } else {
         switch (type) {
             case ElementType::Int8:
@@ -350,6 +381,41 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                 break;
         }
     }
+    if (!volume)
+        return withPath(std::move(volume).error(), path);
+    if (components > 1) {
+        volume->info().notes.push_back("kept the first of " + std::to_string(components) +
+                                       " components per voxel");
+    }
+    return volume;
+}
+
+Result<Volume> volumeFromSampleSource(const VolumeGeometry& geometry,
+                                      ElementType type,
+                                      bool bigEndian,
+                                      std::size_t components,
+                                      std::uint64_t maxBytes,
+                                      const fs::path& path,
+                                      const SampleConversion& conversion,
+                                      const SampleSource& source) {
+    auto bytes = checkSamples(geometry, type, components, maxBytes, path, conversion);
+    if (!bytes)
+        return std::move(bytes).error();
+    if (conversion.choice != TypeChoice::Physical) {
+        // The widening conversion needs the samples whole.
+        std::vector<std::byte> samples;
+        samples.reserve(static_cast<std::size_t>(*bytes));
+        LUCENT_TRY(source([&](std::span<const std::byte> chunk) {
+            samples.insert(samples.end(), chunk.begin(), chunk.end());
+        }));
+        if (samples.size() != *bytes)
+            return makeError(ErrorCode::Truncated, "fewer samples than the volume needs", path);
+        return volumeFromSamples(geometry, type, bigEndian, samples, components, maxBytes, path,
+                                 conversion);
+    }
+    const bool swap = bigEndian != (std::endian::native == std::endian::big);
+    auto volume =
+        convertPhysical(geometry, type, swap, components, conversion.scaling, maxBytes, source);
     if (!volume)
         return withPath(std::move(volume).error(), path);
     if (components > 1) {

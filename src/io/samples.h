@@ -130,6 +130,23 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  const std::filesystem::path& path,
                                  const SampleConversion& conversion = {});
 
+// Hands the samples, in order and in chunks of whole voxels, to a sink; a source may be run
+// more than once (TypeChoice::Physical runs it twice: for the range, then for the values).
+using SampleSink = std::function<void(std::span<const std::byte>)>;
+using SampleSource = std::function<Result<void>(const SampleSink&)>;
+
+// volumeFromSamples for samples read in passes instead of held whole, so that a large file
+// is converted through a small buffer (NIfTI). Physical converts chunk by chunk; Widening
+// gathers the samples first. Errors of `source` are returned as they are.
+Result<Volume> volumeFromSampleSource(const VolumeGeometry& geometry,
+                                      ElementType type,
+                                      bool bigEndian,
+                                      std::size_t components,
+                                      std::uint64_t maxBytes,
+                                      const std::filesystem::path& path,
+                                      const SampleConversion& conversion,
+                                      const SampleSource& source);
+
 // Allocates the destination of the samples, lets `fill` write exactly
 // voxelCount * components * elementSize(type) bytes into it, and returns the Volume. When
 // Lucent stores the type natively (one component) `fill` writes straight into the voxel
