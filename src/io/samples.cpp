@@ -214,20 +214,29 @@ Result<Volume> convertPhysical(const VolumeGeometry& geometry,
                                std::uint64_t maxBytes,
                                const SampleSource& source) {
     const std::size_t stride = components * elementSize(type);
-    auto physical = [&](double v) { return s.active ? v * s.slope + s.inter : v; };
+    // By value, so the loops keep them in registers.
+    auto physical = [active = s.active, slope = s.slope, inter = s.inter](double v) {
+        return active ? v * slope + inter : v;
+    };
     double lo = std::numeric_limits<double>::infinity();
     double hi = -std::numeric_limits<double>::infinity();
     bool integral = true;
     std::size_t count = 0;
     LUCENT_TRY(source([&](std::span<const std::byte> chunk) {
         const std::size_t n = chunk.size() / stride;
+        // Locals of the chunk, so the loop keeps them in registers.
+        double chunkLo = lo, chunkHi = hi;
+        bool chunkIntegral = integral;
         forEachSampleValue(type, chunk.data(), n, stride, swap, [&](std::size_t, double v) {
             v = physical(v);
             if (v != std::floor(v))
-                integral = false;  // also false for NaN and infinities
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
+                chunkIntegral = false;  // also false for NaN and infinities
+            chunkLo = std::min(chunkLo, v);
+            chunkHi = std::max(chunkHi, v);
         });
+        lo = chunkLo;
+        hi = chunkHi;
+        integral = chunkIntegral;
         count += n;
     }));
     LUCENT_CHECK(count == static_cast<std::size_t>(geometry.voxelCount()));
@@ -242,7 +251,7 @@ Result<Volume> convertPhysical(const VolumeGeometry& geometry,
         std::size_t first = 0;
         filled = source([&](std::span<const std::byte> chunk) {
             const std::size_t n = std::min(chunk.size() / stride, out.size() - first);
-            auto dst = out.subspan(first, n);
+            T* dst = out.data() + first;
             forEachSampleValue(type, chunk.data(), n, stride, swap, [&](std::size_t i, double v) {
                 v = physical(v);
                 if constexpr (std::is_same_v<T, float>) {
