@@ -113,9 +113,7 @@ Result<void> checkAvailable(std::uint64_t needed,
 Result<std::vector<std::byte>> readDataFile(const fs::path& file,
                                             std::uint64_t maxBytes,
                                             const DataFileRules& rules) {
-    auto size = dataFileSize(file, rules);
-    if (!size)
-        return std::move(size).error();
+    LUCENT_TRY(dataFileSize(file, rules));
     return readFile(file, maxBytes);
 }
 

@@ -227,17 +227,15 @@ Result<FileHeader> readHeaderImpl(const Source& source, std::uint64_t maxBytes) 
         if (ec)
             return makeError(ErrorCode::Io, "cannot read: " + ec.message(), source.path);
     }
-    auto structure = validateStructure(source, size, maxBytes);
-    if (!structure)
-        return std::move(structure).error();
-    if (structure->mediaStorageSopClass == "1.2.840.10008.1.3.10") {
+    LUCENT_ASSIGN_OR_RETURN(const auto structure, validateStructure(source, size, maxBytes));
+    if (structure.mediaStorageSopClass == "1.2.840.10008.1.3.10") {
         FileHeader dir;
         dir.source = source;
-        dir.sopClassUid = structure->mediaStorageSopClass;
+        dir.sopClassUid = structure.mediaStorageSopClass;
         return dir;
     }
     // A transfer syntax GDCM does not know (exit 3): the data set encoding cannot even be guessed.
-    const std::string& ts = structure->transferSyntax;
+    const std::string& ts = structure.transferSyntax;
     if (!ts.empty() &&
         gdcm::TransferSyntax::GetTSType(ts.c_str()) == gdcm::TransferSyntax::TS_END) {
         return makeError(ErrorCode::Unsupported,
@@ -258,7 +256,7 @@ Result<FileHeader> readHeaderImpl(const Source& source, std::uint64_t maxBytes) 
                            : "";
     // A UID GDCM does not know: keep the file's own, for the "not supported" message.
     if (h.transferSyntax.empty())
-        h.transferSyntax = structure->transferSyntax;
+        h.transferSyntax = structure.transferSyntax;
     h.sopClassUid = getString(ds, gdcm::Tag(0x0008, 0x0016)).value_or("");
     if (h.sopClassUid.empty()) {
         if (auto ms = getString(file.GetHeader(), gdcm::Tag(0x0002, 0x0002)))
@@ -291,7 +289,7 @@ Result<FileHeader> readHeaderImpl(const Source& source, std::uint64_t maxBytes) 
     // The header read stops in front of PixelData, or at the end of the file (position -1).
     const std::size_t pos = reader.GetStreamCurrentPosition();
     h.fileSize = size;
-    h.pixelExtent = structure->pixelData;
+    h.pixelExtent = structure.pixelData;
     h.hasPixelData = pos != std::size_t(-1) && pos > 0 && std::uint64_t(pos) + 8 <= size &&
                      h.rows > 0 && h.columns > 0;
     if (h.hasPixelData && h.transferSyntax != "1.2.840.10008.1.2.1.99") {

@@ -612,18 +612,9 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
     LUCENT_TRY(checkConsistent(files, name));
     const FileHeader& first = *files.front();
     // Pixel formats Lucent refuses are refused before any geometry warning is printed.
-    auto planR = dicom::planPixels(files, name);
-    if (!planR)
-        return std::move(planR).error();
-    const dicom::PixelPlan plan = *planR;
-    auto frR = orientationOf(first, options);
-    if (!frR)
-        return std::move(frR).error();
-    const Frame3 fr = *frR;
-    auto psR = pixelSpacingOf(first, options);
-    if (!psR)
-        return std::move(psR).error();
-    const std::array<double, 2> ps = *psR;
+    LUCENT_ASSIGN_OR_RETURN(const dicom::PixelPlan plan, dicom::planPixels(files, name));
+    LUCENT_ASSIGN_OR_RETURN(const Frame3 fr, orientationOf(first, options));
+    LUCENT_ASSIGN_OR_RETURN(const auto ps, pixelSpacingOf(first, options));  // [row, column] mm
     // Every file's PixelData must hold its frames, and the series as a whole must fit the
     // memory limit, before the slice list or the volume is allocated.
     std::int64_t totalFrames = 0;
@@ -638,10 +629,8 @@ Result<Volume> assemble(const std::vector<const FileHeader*>& files,
         e.path = name;
         return e;
     }
-    auto slicesR = collectSlices(files, fr, name, options);
-    if (!slicesR)
-        return std::move(slicesR).error();
-    const std::vector<Slice> slices = std::move(slicesR).value();
+    LUCENT_ASSIGN_OR_RETURN(const std::vector<Slice> slices,
+                            collectSlices(files, fr, name, options));
     const std::int64_t nSlices = std::int64_t(slices.size());
     const StackShape shape = analyseStack(slices, fr, ps);
 
@@ -779,10 +768,7 @@ Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& option
                          "not a DICOM file (no DICM preamble and no data set at the start)",
                          source.path);
     }
-    auto hR = dicom::readHeader(source, options.maxBytes);
-    if (!hR)
-        return std::move(hR).error();
-    const FileHeader& h = *hR;
+    LUCENT_ASSIGN_OR_RETURN(const FileHeader h, dicom::readHeader(source, options.maxBytes));
     if (h.isDirectoryFile()) {
         return makeError(
             ErrorCode::Unsupported,
@@ -814,11 +800,10 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
     if (!fs::is_directory(directory, ec)) {
         return makeError(ErrorCode::NotFound, "not a directory", directory);
     }
-    auto scan = scanDirectory(directory, options, options.progress);
-    if (!scan)
-        return std::move(scan).error();
+    LUCENT_ASSIGN_OR_RETURN(const ScanResult scan,
+                            scanDirectory(directory, options, options.progress));
     std::vector<DicomSeriesSummary> out;
-    for (const Series& s : groupSeries(scan->images)) {
+    for (const Series& s : groupSeries(scan.images)) {
         DicomSeriesSummary d;
         d.seriesInstanceUid = s.uid;
         d.description = s.files.front()->description;
@@ -843,12 +828,12 @@ Result<Volume> readSeriesOfFile(const fs::path& path, const ReadOptions& options
     const ProgressFn cancelOnly = [&options](double) {
         return !options.progress || options.progress(0);
     };
-    auto scan = scanDirectory(path.parent_path().empty() ? fs::path(".") : path.parent_path(),
-                              options, cancelOnly, false);
-    if (!scan)
-        return std::move(scan).error();
+    LUCENT_ASSIGN_OR_RETURN(
+        const ScanResult scan,
+        scanDirectory(path.parent_path().empty() ? fs::path(".") : path.parent_path(), options,
+                      cancelOnly, false));
     std::vector<const FileHeader*> files;
-    for (const FileHeader& f : scan->images) {
+    for (const FileHeader& f : scan.images) {
         if (f.seriesUid == hR->seriesUid)
             files.push_back(&f);
     }
@@ -881,10 +866,7 @@ Result<Volume> readDicom(const fs::path& path, const ReadOptions& options) {
     const ProgressFn cancelOnly = [&options](double) {
         return !options.progress || options.progress(0);
     };
-    auto scanR = scanDirectory(path, options, cancelOnly);
-    if (!scanR)
-        return std::move(scanR).error();
-    const ScanResult& scan = *scanR;
+    LUCENT_ASSIGN_OR_RETURN(const ScanResult scan, scanDirectory(path, options, cancelOnly));
     if (scan.unreadable > 0) {
         options.warning(path.string() + ": skipped " + std::to_string(scan.unreadable) +
                         " unreadable DICOM file(s), first: " + scan.firstProblem);

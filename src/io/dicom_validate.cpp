@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "io/dicom_internal.h"
+#include "io/header_tokens.h"
 
 namespace lucent::io::dicom {
 
@@ -324,17 +325,15 @@ struct Walker {
 Result<std::string> inflateDataSet(const Source& source,
                                    std::uint64_t from,
                                    std::uint64_t maxBytes) {
-    Result<Inflater> in = makeError(ErrorCode::Internal, "no source", source.path);
-    if (source.memory) {
+    const auto open = [&]() -> Result<Inflater> {
+        if (!source.memory)
+            return Inflater::fromFile(source.path, from, DeflateWrapper::Raw);
         const auto* bytes = reinterpret_cast<const std::byte*>(source.memory->data());
-        in = Inflater::fromMemory(std::span(bytes, source.memory->size()).subspan(from),
-                                  DeflateWrapper::Raw, source.path);
-    } else {
-        in = Inflater::fromFile(source.path, from, DeflateWrapper::Raw);
-    }
-    if (!in)
-        return std::move(in).error();
-    return inflateAllToString(*in, maxBytes, "deflated data set");
+        return Inflater::fromMemory(std::span(bytes, source.memory->size()).subspan(from),
+                                    DeflateWrapper::Raw, source.path);
+    };
+    LUCENT_ASSIGN_OR_RETURN(Inflater in, open());
+    return inflateAllToString(in, maxBytes, "deflated data set");
 }
 
 // The data set encoding GDCM's FileMetaInformation::ReadCompat guesses from the first element
@@ -516,10 +515,9 @@ Result<Structure> validateStructure(const Source& source,
             // element lies inside the file and a data set element follows the group.
             LUCENT_TRY(walkBareMeta(src, size, source.path, pos, st));
         } else {
-            auto guessed = guessEncoding(h);
-            if (!guessed)
-                return makeError(guessed.error().code, guessed.error().message, source.path);
-            st.transferSyntax = *guessed;
+            // guessEncoding's errors carry no path: the file's is added.
+            LUCENT_ASSIGN_OR_RETURN(st.transferSyntax,
+                                    detail::withPath(guessEncoding(h), source.path));
         }
     }
     if (st.mediaStorageSopClass == "1.2.840.10008.1.3.10")

@@ -150,9 +150,7 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
     }
     // A fresh folder swapped in at the end: no partial series, and no stale slice of an
     // earlier series left to merge into this one. Only an earlier Lucent series is replaced.
-    auto folder = AtomicFolder::create(directory, isSeriesFileName);
-    if (!folder)
-        return std::move(folder).error();
+    LUCENT_ASSIGN_OR_RETURN(AtomicFolder folder, AtomicFolder::create(directory, isSeriesFileName));
     std::error_code ec;
 
     const bool ct = volume.info().modality == "CT";
@@ -209,12 +207,12 @@ Result<void> writeDicomSeries(const Volume& volume, const fs::path& directory) {
 
         char name[32];
         std::snprintf(name, sizeof(name), "IM%05lld.dcm", static_cast<long long>(k + 1));
-        const fs::path target = folder->path() / name;
+        const fs::path target = folder.path() / name;
         writer.SetFileName(target.string().c_str());
         if (!writer.Write())
             return makeError(ErrorCode::Io, "cannot write DICOM file", directory / name);
     }
-    return folder->commit();
+    return folder.commit();
 }
 
 }  // namespace lucent::io

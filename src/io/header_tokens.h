@@ -31,5 +31,12 @@ std::string showValue(std::string_view s);
 
 // The error with its path set (errors from volume helpers carry none).
 Error withPath(Error e, const std::filesystem::path& path);
+// The same for a Result, so a call can go straight into LUCENT_TRY / LUCENT_ASSIGN_OR_RETURN.
+template <class T>
+Result<T> withPath(Result<T> r, const std::filesystem::path& path) {
+    if (!r)
+        return withPath(std::move(r).error(), path);
+    return r;
+}
 
 }  // namespace lucent::io::detail

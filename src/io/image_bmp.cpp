@@ -105,10 +105,8 @@ Result<SliceHeader> decodeBmp(std::span<const std::byte> data,
     }
 
     const SliceHeader header{width, height, 8};
-    auto out = destination(header);
-    if (!out)
-        return std::move(out).error();
-    auto* dst = reinterpret_cast<std::uint8_t*>(out->data());
+    LUCENT_ASSIGN_OR_RETURN(const std::span<std::byte> out, destination(header));
+    auto* dst = reinterpret_cast<std::uint8_t*>(out.data());
     for (std::int64_t y = 0; y < height; ++y) {
         // Row 0 of the output is the top of the picture; bottom-up files store it last.
         const std::int64_t fileRow = topDown ? y : height - 1 - y;

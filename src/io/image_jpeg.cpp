@@ -161,10 +161,8 @@ Result<SliceHeader> decodeJpeg(std::span<const std::byte> data,
     LUCENT_TRY(checkImageSize(width, height, 1, 1, maxBytes, name, "JPEG"));
 
     const SliceHeader header{width, height, 8};
-    auto out = destination(header);
-    if (!out)
-        return std::move(out).error();
-    const int rc = decodeRows(&h.cinfo, &state, reinterpret_cast<unsigned char*>(out->data()),
+    LUCENT_ASSIGN_OR_RETURN(const std::span<std::byte> out, destination(header));
+    const int rc = decodeRows(&h.cinfo, &state, reinterpret_cast<unsigned char*>(out.data()),
                               static_cast<JDIMENSION>(width));
     if (rc == 1)
         return fail("image data");

@@ -137,10 +137,7 @@ Result<SliceHeader> decodePng(std::span<const std::byte> data,
     }
 
     const SliceHeader header{layout.width, layout.height, layout.bitDepth};
-    auto out = destination(header);
-    if (!out)
-        return std::move(out).error();
-    std::span<std::byte> dst = *out;
+    LUCENT_ASSIGN_OR_RETURN(std::span<std::byte> dst, destination(header));
 
     // Gray reads straight into the destination; other layouts go through a native buffer.
     std::vector<unsigned char> native;

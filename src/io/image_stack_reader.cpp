@@ -119,7 +119,7 @@ Result<SliceImage> decodeSliceImage(std::span<const std::byte> data,
                                     const fs::path& nameForMessages,
                                     std::uint64_t maxBytes) {
     SliceImage image;
-    auto header =
+    LUCENT_TRY(
         detail::decodeSlice(data, nameForMessages, maxBytes,
                             [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
                                 image.width = h.width;
@@ -127,9 +127,7 @@ Result<SliceImage> decodeSliceImage(std::span<const std::byte> data,
                                 image.bitsPerSample = h.bitsPerSample;
                                 image.pixels.assign(h.outputBytes(), std::byte{0});
                                 return std::span<std::byte>(image.pixels);
-                            });
-    if (!header)
-        return std::move(header).error();
+                            }));
     return image;
 }
 
@@ -357,10 +355,8 @@ Error multiPageInStack(const fs::path& file, int pages) {
 Result<detail::SliceHeader> readSliceInto(const fs::path& file,
                                           std::uint64_t maxBytes,
                                           const detail::SliceDestination& destination) {
-    auto data = readFile(file, maxBytes);
-    if (!data)
-        return std::move(data).error();
-    return detail::decodeSlice(*data, file, maxBytes, destination);
+    LUCENT_ASSIGN_OR_RETURN(const std::vector<std::byte> data, readFile(file, maxBytes));
+    return detail::decodeSlice(data, file, maxBytes, destination);
 }
 
 }  // namespace
@@ -383,10 +379,7 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
             }
         }
     }
-    auto listed = listStackFiles(dirOrGlob);
-    if (!listed)
-        return std::move(listed).error();
-    std::vector<fs::path> files = std::move(listed).value();
+    LUCENT_ASSIGN_OR_RETURN(std::vector<fs::path> files, listStackFiles(dirOrGlob));
     if (options.flipSlices)
         std::reverse(files.begin(), files.end());
     if (!options.spacingMm) {
@@ -397,22 +390,18 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
     // Slice 0 fixes the size and depth: decode it alone, then allocate the volume and copy it in.
     SliceImage first;
     detail::SliceHeader firstHeader;
-    auto firstData = readFile(files[0], options.maxBytes);
-    if (!firstData)
-        return std::move(firstData).error();
+    LUCENT_ASSIGN_OR_RETURN(std::vector<std::byte> firstData, readFile(files[0], options.maxBytes));
     {
-        auto header =
-            detail::decodeSlice(*firstData, files[0], options.maxBytes,
+        LUCENT_ASSIGN_OR_RETURN(
+            firstHeader,
+            detail::decodeSlice(firstData, files[0], options.maxBytes,
                                 [&](const detail::SliceHeader& h) -> Result<std::span<std::byte>> {
                                     first.width = h.width;
                                     first.height = h.height;
                                     first.bitsPerSample = h.bitsPerSample;
                                     first.pixels.assign(h.outputBytes(), std::byte{0});
                                     return std::span<std::byte>(first.pixels);
-                                });
-        if (!header)
-            return std::move(header).error();
-        firstHeader = *header;
+                                }));
     }
     // A single multi-page TIFF is the whole stack, one page per slice. Among several files a
     // multi-page TIFF would silently contribute only its first page: refused.
@@ -434,10 +423,7 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
         e.path = dirOrGlob;
         return e;
     }
-    auto created = Volume::create(geometry, type, options.maxBytes);
-    if (!created)
-        return std::move(created).error();
-    Volume volume = std::move(created).value();
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(geometry, type, options.maxBytes));
     const std::size_t sliceBytes = firstHeader.outputBytes();
     std::span<std::byte> voxels = volume.bytes();
     std::memcpy(voxels.data(), first.pixels.data(), sliceBytes);
@@ -473,7 +459,7 @@ Result<Volume> readImageStack(const fs::path& dirOrGlob, const ReadOptions& opti
             }
             return voxels.subspan(std::size_t(k) * sliceBytes, sliceBytes);
         };
-        auto result = pagesAreSlices ? detail::decodeTiffPage(*firstData, file, options.maxBytes,
+        auto result = pagesAreSlices ? detail::decodeTiffPage(firstData, file, options.maxBytes,
                                                               int(k), destination)
                                      : readSliceInto(file, options.maxBytes, destination);
         if (!result) {

@@ -261,19 +261,14 @@ Result<SliceHeader> decodeTiffPage(std::span<const std::byte> data,
     if (page > 0 && !TIFFSetDirectory(h.tif, tdir_t(page)))
         return fail(("page " + std::to_string(page)).c_str());
 
-    auto layoutResult = readLayout(h.tif, name, maxBytes);
-    if (!layoutResult)
-        return std::move(layoutResult).error();
-    const TiffLayout& l = *layoutResult;
+    LUCENT_ASSIGN_OR_RETURN(const TiffLayout l, readLayout(h.tif, name, maxBytes));
     const std::uint64_t pixelBytes = std::uint64_t(l.samples) * std::uint64_t(l.bits / 8);
     const std::size_t outPixelBytes = std::size_t(l.bits / 8);
 
     SliceHeader header{l.width, l.height, l.bits};
     header.pages = std::max(1, int(pages));
-    auto out = destination(header);
-    if (!out)
-        return std::move(out).error();
-    std::byte* dst = out->data();
+    LUCENT_ASSIGN_OR_RETURN(const std::span<std::byte> out, destination(header));
+    std::byte* dst = out.data();
 
     if (TIFFIsTiled(h.tif)) {
         std::uint32_t tileW = 0, tileH = 0;

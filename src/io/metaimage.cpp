@@ -566,10 +566,8 @@ Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
 }
 
 Result<Volume> readMetaImage(const fs::path& path, const ReadOptions& options) {
-    auto data = readFile(path, options.maxBytes + (1u << 20));
-    if (!data)
-        return std::move(data).error();
-    return readImpl(*data, options, path, false);
+    LUCENT_ASSIGN_OR_RETURN(const auto data, readFile(path, options.maxBytes + (1u << 20)));
+    return readImpl(data, options, path, false);
 }
 
 }  // namespace lucent::io

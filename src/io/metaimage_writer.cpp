@@ -111,18 +111,14 @@ Result<void> writeDetachedPair(const fs::path& path,
                                std::span<const std::byte> data) {
     const fs::path rawPath = uniqueDataPath(path);
     header += "ElementDataFile = " + rawPath.filename().string() + "\n";
-    auto raw = AtomicFile::create(rawPath);
-    if (!raw)
-        return std::move(raw).error();
-    auto mhd = AtomicFile::create(path);
-    if (!mhd)
-        return std::move(mhd).error();
-    if (mhd->direct())
+    LUCENT_ASSIGN_OR_RETURN(AtomicFile raw, AtomicFile::create(rawPath));
+    LUCENT_ASSIGN_OR_RETURN(AtomicFile mhd, AtomicFile::create(path));
+    if (mhd.direct())
         return makeError(ErrorCode::InvalidArgument, "a .mhd header must be a regular file", path);
-    raw->write(data);
-    mhd->write(header);
-    LUCENT_TRY(raw->finish());
-    LUCENT_TRY(mhd->finish());
+    raw.write(data);
+    mhd.write(header);
+    LUCENT_TRY(raw.finish());
+    LUCENT_TRY(mhd.finish());
 
     const FolderLock lock(path.parent_path());
     std::optional<fs::path> oldData;
@@ -131,11 +127,11 @@ Result<void> writeDetachedPair(const fs::path& path,
         oldData = old->front();
     // Until the header names it, an interruption must remove the new data file too.
     const int slot = registerTemporary(rawPath);
-    if (auto renamed = raw->commit(); !renamed) {
+    if (auto renamed = raw.commit(); !renamed) {
         unregisterTemporary(slot);
         return renamed;
     }
-    auto committed = mhd->commit();
+    auto committed = mhd.commit();
     unregisterTemporary(slot);
     if (!committed) {
         ::unlink(rawPath.c_str());
@@ -150,8 +146,7 @@ Result<void> writeDetachedPair(const fs::path& path,
 
 Result<void> writeMetaImage(const Volume& volume, const fs::path& path) {
     const VolumeGeometry& g = volume.geometry();
-    if (auto ok = g.validate(); !ok)
-        return withPath(ok.error(), path);
+    LUCENT_TRY(withPath(g.validate(), path));
     const std::string name = toLower(path.filename().string());
     const bool detached = endsWith(name, ".mhd");
     if (!detached && !endsWith(name, ".mha")) {
@@ -187,12 +182,10 @@ Result<void> writeMetaImage(const Volume& volume, const fs::path& path) {
 
     if (!detached) {
         header += "ElementDataFile = LOCAL\n";
-        auto file = AtomicFile::create(path);
-        if (!file)
-            return std::move(file).error();
-        file->write(header);
-        file->write(compressed);
-        return file->commit();
+        LUCENT_ASSIGN_OR_RETURN(AtomicFile file, AtomicFile::create(path));
+        file.write(header);
+        file.write(compressed);
+        return file.commit();
     }
     return writeDetachedPair(path, header, volume.bytes());
 }

@@ -236,20 +236,18 @@ Result<void> writeNifti(const Volume& volume, const fs::path& path) {
     const int version = dimsFitInt16 && float32HoldsGeometry(volume.geometry()) ? 1 : 2;
     const std::vector<std::byte> header = headerFor(volume, version);
 
-    auto file = AtomicFile::create(path);
-    if (!file)
-        return std::move(file).error();
+    LUCENT_ASSIGN_OR_RETURN(AtomicFile file, AtomicFile::create(path));
     if (gzip) {
         std::vector<std::byte> whole;
         whole.reserve(header.size() + volume.bytes().size());
         whole.insert(whole.end(), header.begin(), header.end());
         whole.insert(whole.end(), volume.bytes().begin(), volume.bytes().end());
-        file->write(deflate(whole, CompressFormat::Gzip));
+        file.write(deflate(whole, CompressFormat::Gzip));
     } else {
-        file->write(header);
-        file->write(volume.bytes());
+        file.write(header);
+        file.write(volume.bytes());
     }
-    return file->commit();
+    return file.commit();
 }
 
 }  // namespace lucent::io

@@ -639,10 +639,8 @@ Result<Volume> readNrrdBytes(std::span<const std::byte> data,
 
 Result<Volume> readNrrd(const fs::path& path, const ReadOptions& options) {
     // The file holds the header plus (for .nrrd) the data: allow header room beyond maxBytes.
-    auto data = readFile(path, options.maxBytes + (1u << 20));
-    if (!data)
-        return std::move(data).error();
-    return readImpl(*data, options, path, false);
+    LUCENT_ASSIGN_OR_RETURN(const auto data, readFile(path, options.maxBytes + (1u << 20)));
+    return readImpl(data, options, path, false);
 }
 
 }  // namespace lucent::io

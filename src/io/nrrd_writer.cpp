@@ -37,8 +37,7 @@ std::string vectorText(const Vec3d& v) {
 
 Result<void> writeNrrd(const Volume& volume, const fs::path& path) {
     const VolumeGeometry& g = volume.geometry();
-    if (auto ok = g.validate(); !ok)
-        return withPath(ok.error(), path);
+    LUCENT_TRY(withPath(g.validate(), path));
     std::string header = "NRRD0004\n# Written by Lucent\n";
     header += std::string("type: ") + nrrdTypeName(volume.type()) + "\n";
     header += "dimension: 3\n";
@@ -59,12 +58,10 @@ Result<void> writeNrrd(const Volume& volume, const fs::path& path) {
         header += "modality:=" + volume.info().modality + "\n";
     header += "\n";
 
-    auto file = AtomicFile::create(path);
-    if (!file)
-        return std::move(file).error();
-    file->write(header);
-    file->write(deflate(volume.bytes(), CompressFormat::Gzip));
-    return file->commit();
+    LUCENT_ASSIGN_OR_RETURN(AtomicFile file, AtomicFile::create(path));
+    file.write(header);
+    file.write(deflate(volume.bytes(), CompressFormat::Gzip));
+    return file.commit();
 }
 
 }  // namespace lucent::io

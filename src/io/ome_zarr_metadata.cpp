@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "header_tokens.h"
 #include "reader_limits.h"
 
 namespace lucent::io::ome {
@@ -286,8 +287,8 @@ Result<VolumeGeometry> levelGeometry(const Multiscale& ms,
     g.originMm = {origin[0], origin[1], origin[2]};
     if (ms.direction)
         g.direction = *ms.direction;
-    if (auto ok = g.validate(); !ok)
-        return makeError(ok.error().code, ok.error().message, path);
+    // validate()'s errors carry no path: this file's is added.
+    LUCENT_TRY(detail::withPath(g.validate(), path));
     return g;
 }
 

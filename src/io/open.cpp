@@ -202,16 +202,14 @@ Result<Format> detectFormat(const fs::path& path, const ReadOptions& options) {
 }
 
 Result<Volume> open(const fs::path& path, const ReadOptions& options) {
-    auto format = detectFormat(path, options);
-    if (!format)
-        return std::move(format).error();
-    if (options.spacingMm && *format != Format::ImageStack && *format != Format::Raw) {
+    LUCENT_ASSIGN_OR_RETURN(const Format format, detectFormat(path, options));
+    if (options.spacingMm && format != Format::ImageStack && format != Format::Raw) {
         // Only stacks and raw files lack a spacing of their own; say so rather than ignore it
         // silently.
-        options.warning(path.string() + ": --spacing is ignored: " + toString(*format) +
+        options.warning(path.string() + ": --spacing is ignored: " + toString(format) +
                         " files carry their own voxel spacing");
     }
-    switch (*format) {
+    switch (format) {
         case Format::Dicom:
             return readDicom(path, options);
         case Format::ImageStack:

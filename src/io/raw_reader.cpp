@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "io/header_tokens.h"
+
 namespace lucent::io {
 
 namespace fs = std::filesystem;
@@ -31,8 +33,8 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
         options.warning(path.string() +
                         ": no voxel spacing given; assuming 1,1,1 mm (use --spacing X,Y,Z)");
     }
-    if (auto valid = geometry.validate(); !valid)
-        return makeError(valid.error().code, valid.error().message, path);
+    // The volume helpers' errors carry no path: this file's is added.
+    LUCENT_TRY(detail::withPath(geometry.validate(), path));
     const VoxelType type = *options.rawType;
     if (auto size = checkVolumeSize(geometry.dims, type, options.maxBytes); !size) {
         return makeError(size.error().code, size.error().message, path);
@@ -69,14 +71,13 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
                         " voxels; the rest is ignored");
     }
 
-    auto volume = Volume::create(geometry, type, options.maxBytes);
-    if (!volume)
-        return makeError(volume.error().code, volume.error().message, path);
+    LUCENT_ASSIGN_OR_RETURN(
+        Volume volume, detail::withPath(Volume::create(geometry, type, options.maxBytes), path));
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return makeError(ErrorCode::Io, "cannot open for reading", path);
     in.seekg(static_cast<std::streamoff>(options.rawHeaderBytes));
-    auto out = volume->bytes();
+    auto out = volume.bytes();
     in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size()));
     if (static_cast<std::uint64_t>(in.gcount()) != out.size()) {
         return makeError(ErrorCode::Io, "read fewer bytes than the file size promised", path);
@@ -84,7 +85,7 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
     const bool fileLittle = options.rawEndian == Endian::Little;
     if (fileLittle != hostIsLittleEndian())
         swapBytesInPlace(out, bytesPerVoxel(type));
-    volume->info().sourceFormat = "raw";
+    volume.info().sourceFormat = "raw";
     return volume;
 }
 

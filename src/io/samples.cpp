@@ -165,12 +165,10 @@ Result<Volume> convertTyped(const VolumeGeometry& geometry,
         if (sizeof(Src) == 8)
             note = "float64 samples stored as float32";
     }
-    auto volume = Volume::create(geometry, target, maxBytes);
-    if (!volume)
-        return std::move(volume).error();
-    visitVoxels(*volume, [&](auto span) { convertSamples<Src>(samples, components, swap, span); });
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(geometry, target, maxBytes));
+    visitVoxels(volume, [&](auto span) { convertSamples<Src>(samples, components, swap, span); });
     if (!note.empty())
-        volume->info().notes.push_back(note);
+        volume.info().notes.push_back(note);
     return volume;
 }
 
@@ -210,12 +208,10 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  std::size_t components,
                                  std::uint64_t maxBytes,
                                  const fs::path& path) {
-    if (auto ok = geometry.validate(); !ok)
-        return withPath(ok.error(), path);
-    auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
-    if (!bytes)
-        return std::move(bytes).error();
-    LUCENT_CHECK(samples.size() == *bytes);
+    LUCENT_TRY(withPath(geometry.validate(), path));
+    LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
+                            sampleBytes(geometry.dims, components, type, maxBytes, path));
+    LUCENT_CHECK(samples.size() == bytes);
     const bool swap = bigEndian != (std::endian::native == std::endian::big);
 
     Result<Volume> volume = makeError(ErrorCode::Internal, "unconverted", path);
@@ -269,13 +265,12 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                 break;
         }
     }
-    if (!volume)
-        return withPath(std::move(volume).error(), path);
+    LUCENT_ASSIGN_OR_RETURN(Volume converted, withPath(std::move(volume), path));
     if (components > 1) {
-        volume->info().notes.push_back("kept the first of " + std::to_string(components) +
-                                       " components per voxel");
+        converted.info().notes.push_back("kept the first of " + std::to_string(components) +
+                                         " components per voxel");
     }
-    return volume;
+    return converted;
 }
 
 Result<Volume> buildVolume(const VolumeGeometry& geometry,
@@ -286,16 +281,14 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                            std::uint64_t heldBytes,
                            const fs::path& path,
                            const std::function<Result<void>(std::span<std::byte>)>& fill) {
-    if (auto ok = geometry.validate(); !ok)
-        return withPath(ok.error(), path);
-    auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
-    if (!bytes)
-        return std::move(bytes).error();
+    LUCENT_TRY(withPath(geometry.validate(), path));
+    LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
+                            sampleBytes(geometry.dims, components, type, maxBytes, path));
     const auto native = nativeVoxelType(type);
     // The peak: what the caller holds, the voxels, and the samples when they are converted.
     const std::uint64_t voxelBytes = static_cast<std::uint64_t>(geometry.voxelCount()) *
                                      bytesPerVoxel(native ? *native : worstCaseVoxelType(type));
-    const std::uint64_t temporary = native && components == 1 ? 0 : *bytes;
+    const std::uint64_t temporary = native && components == 1 ? 0 : bytes;
     const std::uint64_t peak = heldBytes + voxelBytes + temporary;
     if (peak < heldBytes || peak > maxBytes) {
         return makeError(ErrorCode::TooLarge,
@@ -308,17 +301,16 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                          path);
     }
     if (native && components == 1) {
-        auto volume = Volume::create(geometry, *native, maxBytes);
-        if (!volume)
-            return withPath(std::move(volume).error(), path);
-        LUCENT_CHECK(volume->bytes().size() == *bytes);
-        LUCENT_TRY(fill(volume->bytes()));
+        LUCENT_ASSIGN_OR_RETURN(Volume volume,
+                                withPath(Volume::create(geometry, *native, maxBytes), path));
+        LUCENT_CHECK(volume.bytes().size() == bytes);
+        LUCENT_TRY(fill(volume.bytes()));
         if (bigEndian != (std::endian::native == std::endian::big)) {
-            swapBytesInPlace(volume->bytes(), elementSize(type));
+            swapBytesInPlace(volume.bytes(), elementSize(type));
         }
         return volume;
     }
-    std::vector<std::byte> samples(static_cast<std::size_t>(*bytes));
+    std::vector<std::byte> samples(static_cast<std::size_t>(bytes));
     LUCENT_TRY(fill(samples));
     return volumeFromSamples(geometry, type, bigEndian, samples, components, maxBytes, path);
 }
