@@ -259,8 +259,7 @@ Result<Volume> denoise(const Volume& volume, const DenoiseOptions& o) {
             break;
         }
     }
-    if (!filtered)
-        return filtered.error();
+    LUCENT_ASSIGN_OR_RETURN(const std::vector<float> samples, std::move(filtered));
     LUCENT_ASSIGN_OR_RETURN(Volume out,
                             Volume::create(volume.geometry(), volume.type(), o.maxBytes));
     out.info() = volume.info();
@@ -269,7 +268,7 @@ Result<Volume> denoise(const Volume& volume, const DenoiseOptions& o) {
     visitVoxels(out, [&](auto voxels) {
         using T = std::remove_cv_t<typename decltype(voxels)::element_type>;
         for (std::size_t i = 0; i < voxels.size(); ++i)
-            voxels[i] = roundToVoxel<T>(double((*filtered)[i]));
+            voxels[i] = roundToVoxel<T>(double(samples[i]));
     });
     return out;
 }
