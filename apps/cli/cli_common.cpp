@@ -81,14 +81,12 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
     currentInput() = o.input;
     io::ReadOptions r;
     if (!o.spacing.empty()) {
-        auto s = parseTriple(o.spacing, "--spacing");
-        if (!s)
-            return std::move(s).error();
-        if (s->x <= 0 || s->y <= 0 || s->z <= 0) {
+        LUCENT_ASSIGN_OR_RETURN(const Vec3d s, parseTriple(o.spacing, "--spacing"));
+        if (s.x <= 0 || s.y <= 0 || s.z <= 0) {
             return makeError(ErrorCode::InvalidArgument,
                              "--spacing values must be positive, got '" + o.spacing + "'");
         }
-        r.spacingMm = *s;
+        r.spacingMm = s;
     }
     if (!o.series.empty())
         r.seriesUid = o.series;
@@ -96,15 +94,13 @@ Result<io::ReadOptions> toReadOptions(const InputOptions& o) {
     r.flipSlices = o.flipSlices;
     r.stackOrientation = o.stackOrientation;
     if (!o.rawDims.empty()) {
-        auto d = parseTriple(o.rawDims, "--raw-dims");
-        if (!d)
-            return std::move(d).error();
-        if (d->x < 1 || d->y < 1 || d->z < 1 || d->x != std::floor(d->x) ||
-            d->y != std::floor(d->y) || d->z != std::floor(d->z)) {
+        LUCENT_ASSIGN_OR_RETURN(const Vec3d d, parseTriple(o.rawDims, "--raw-dims"));
+        if (d.x < 1 || d.y < 1 || d.z < 1 || d.x != std::floor(d.x) || d.y != std::floor(d.y) ||
+            d.z != std::floor(d.z)) {
             return makeError(ErrorCode::InvalidArgument,
                              "--raw-dims must be three positive integers");
         }
-        r.rawDims = Vec3i{std::int64_t(d->x), std::int64_t(d->y), std::int64_t(d->z)};
+        r.rawDims = Vec3i{std::int64_t(d.x), std::int64_t(d.y), std::int64_t(d.z)};
         if (o.rawType.empty())
             return makeError(ErrorCode::InvalidArgument, "--raw-dims needs --raw-type");
     }

@@ -52,6 +52,12 @@ Error withPath(Error e, const std::string& path) {
         e.path = path;
     return e;
 }
+template <class T>
+Result<T> withPath(Result<T> r, const std::string& path) {
+    if (!r)
+        return withPath(std::move(r).error(), path);
+    return r;
+}
 
 // The slice as a one-voxel-thick float32 volume carrying its world geometry.
 Result<Volume> sliceAsVolume(const mpr::SliceImage& image, double thicknessMm) {
@@ -61,11 +67,9 @@ Result<Volume> sliceAsVolume(const mpr::SliceImage& image, double thicknessMm) {
     g.spacingMm = {ps, ps, thicknessMm > 0 ? thicknessMm : ps};
     g.originMm = image.geometry.originMm;
     g.direction = Mat3::fromColumns(image.geometry.u, image.geometry.v, image.geometry.normal);
-    auto volume = Volume::create(g, VoxelType::Float32);
-    if (!volume)
-        return std::move(volume).error();
-    std::copy(image.values.begin(), image.values.end(), volume->voxels<float>().begin());
-    volume->info().sourceFormat = "mpr";
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(g, VoxelType::Float32));
+    std::copy(image.values.begin(), image.values.end(), volume.voxels<float>().begin());
+    volume.info().sourceFormat = "mpr";
     return volume;
 }
 
@@ -234,11 +238,8 @@ Result<SliceRequest> resolveCurve(const SliceCliOptions& o,
     if (!std::isfinite(o.curveWidthMm) || o.curveWidthMm < 0 ||
         (widthGiven && !(o.curveWidthMm > 0)))
         return usage("--width must be > 0 mm");
-    auto points = readCurve(o.curve);
-    if (!points)
-        return std::move(points).error();
+    LUCENT_ASSIGN_OR_RETURN(r.pathMm, readCurve(o.curve));
     r.curved = true;
-    r.pathMm = std::move(*points);
     r.curvedOptions.interpolation = interpolation;
     r.curvedOptions.pixelSpacingMm = o.pixelSpacingMm;
     r.curvedOptions.widthMm = o.curveWidthMm;
@@ -273,19 +274,14 @@ Result<mpr::Plane> resolvePlane(const SliceCliOptions& o,
                 "an oblique plane takes --normal and --point, not --index/--position/--fraction");
         if (o.normal.empty())
             return usage("--plane oblique needs --normal X,Y,Z");
-        auto normal = parseTriple(o.normal, "--normal");
-        if (!normal)
-            return std::move(normal).error();
+        LUCENT_ASSIGN_OR_RETURN(const Vec3d normal, parseTriple(o.normal, "--normal"));
         Vec3d point = volume.worldFromIndex().apply({0.5 * double(volume.dims().x - 1),
                                                      0.5 * double(volume.dims().y - 1),
                                                      0.5 * double(volume.dims().z - 1)});
         if (!o.point.empty()) {
-            auto p = parseTriple(o.point, "--point");
-            if (!p)
-                return std::move(p).error();
-            point = *p;
+            LUCENT_ASSIGN_OR_RETURN(point, parseTriple(o.point, "--point"));
         }
-        return mpr::Plane::oblique(*normal, point);
+        return mpr::Plane::oblique(normal, point);
     } else {
         if (!o.normal.empty() || !o.point.empty())
             return usage("--normal and --point need --plane oblique");
@@ -324,10 +320,9 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
         return usage("--pixel-spacing must be > 0 mm");
     int width = 0, height = 0;
     if (!o.size.empty()) {
-        auto size = parseSize(o.size);  // the same limit as mpr::kMaxSliceSide
-        if (!size)
-            return std::move(size).error();
-        std::tie(width, height) = *size;
+        // The same limit as mpr::kMaxSliceSide.
+        LUCENT_ASSIGN_OR_RETURN(const auto size, parseSize(o.size));
+        std::tie(width, height) = size;
     }
     const double background = range.min;
 
@@ -337,10 +332,7 @@ Result<SliceRequest> resolveSlice(const SliceCliOptions& o,
     auto orientation = mpr::orientationFromString(o.plane);
     if (!orientation)
         return usage("--plane must be axial, coronal, sagittal or oblique, got '" + o.plane + "'");
-    Result<mpr::Plane> plane = resolvePlane(o, volume, *orientation);
-    if (!plane)
-        return withPath(std::move(plane).error(), input);
-    r.plane = *plane;
+    LUCENT_ASSIGN_OR_RETURN(r.plane, withPath(resolvePlane(o, volume, *orientation), input));
     if (!mpr::planeExtent(r.plane, volume.geometry())) {
         const mpr::Interval span =
             mpr::volumeSpanAlong(volume.geometry(), r.plane.originMm, r.plane.normal);
