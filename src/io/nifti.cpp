@@ -716,11 +716,12 @@ Result<Volume> decode(const Plan& p,
             return {};
         };
         const bool bigEndian = hostIsLittleEndian() == p.header.swapped;
-        volume = detail::volumeFromSampleSource(p.geometry, *elementTypeOf(p.header.datatype),
-                                                bigEndian, 1, options.maxBytes, path,
-                                                {detail::TypeChoice::Physical, p.scaling}, source);
-        if (!volume)
-            return std::move(volume).error();
+        LUCENT_ASSIGN_OR_RETURN(
+            Volume converted,
+            detail::volumeFromSampleSource(p.geometry, *elementTypeOf(p.header.datatype), bigEndian,
+                                           1, options.maxBytes, path,
+                                           {detail::TypeChoice::Physical, p.scaling}, source));
+        volume = std::move(converted);
     }
     if (p.extent.volumes > 1) {
         const std::string count = p.extent.volumes == std::numeric_limits<std::uint64_t>::max()

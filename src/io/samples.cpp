@@ -165,12 +165,10 @@ Result<Volume> convertTyped(const VolumeGeometry& geometry,
         if (sizeof(Src) == 8)
             note = "float64 samples stored as float32";
     }
-    auto volume = Volume::create(geometry, target, maxBytes);
-    if (!volume)
-        return std::move(volume).error();
-    visitVoxels(*volume, [&](auto span) { convertSamples<Src>(samples, components, swap, span); });
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(geometry, target, maxBytes));
+    visitVoxels(volume, [&](auto span) { convertSamples<Src>(samples, components, swap, span); });
     if (!note.empty())
-        volume->info().notes.push_back(note);
+        volume.info().notes.push_back(note);
     return volume;
 }
 
@@ -240,12 +238,11 @@ Result<Volume> convertPhysical(const VolumeGeometry& geometry,
         count += n;
     }));
     LUCENT_CHECK(count == static_cast<std::size_t>(geometry.voxelCount()));
-    auto volume =
-        Volume::create(geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes);
-    if (!volume)
-        return volume;
+    LUCENT_ASSIGN_OR_RETURN(
+        Volume volume,
+        Volume::create(geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes));
     Result<void> filled;
-    visitVoxels(*volume, [&](auto span) {
+    visitVoxels(volume, [&](auto span) {
         using T = typename decltype(span)::element_type;
         std::span<T> out(const_cast<T*>(span.data()), span.size());
         std::size_t first = 0;
@@ -305,12 +302,10 @@ Result<std::uint64_t> checkSamples(const VolumeGeometry& geometry,
                                    std::uint64_t maxBytes,
                                    const fs::path& path,
                                    const SampleConversion& conversion) {
-    if (auto ok = geometry.validate(); !ok)
-        return withPath(ok.error(), path);
+    LUCENT_TRY(withPath(geometry.validate(), path));
     if (conversion.choice == TypeChoice::Physical && conversion.scaling.active) {
         // Scaled values of any sample type may need float32.
-        if (auto ok = checkVolumeSize(geometry.dims, VoxelType::Float32, maxBytes); !ok)
-            return withPath(ok.error(), path);
+        LUCENT_TRY(withPath(checkVolumeSize(geometry.dims, VoxelType::Float32, maxBytes), path));
     }
     return sampleBytes(geometry.dims, components, type, maxBytes, path);
 }
@@ -327,10 +322,9 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  const SampleConversion& conversion) {
     const bool physical = conversion.choice == TypeChoice::Physical;
     const bool scaled = physical && conversion.scaling.active;
-    auto bytes = checkSamples(geometry, type, components, maxBytes, path, conversion);
-    if (!bytes)
-        return std::move(bytes).error();
-    LUCENT_CHECK(samples.size() == *bytes);
+    LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
+                            checkSamples(geometry, type, components, maxBytes, path, conversion));
+    LUCENT_CHECK(samples.size() == bytes);
     const bool swap = bigEndian != (std::endian::native == std::endian::big);
 
     Result<Volume> volume = makeError(ErrorCode::Internal, "unconverted", path);
@@ -390,13 +384,12 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                 break;
         }
     }
-    if (!volume)
-        return withPath(std::move(volume).error(), path);
+    LUCENT_ASSIGN_OR_RETURN(Volume converted, withPath(std::move(volume), path));
     if (components > 1) {
-        volume->info().notes.push_back("kept the first of " + std::to_string(components) +
-                                       " components per voxel");
+        converted.info().notes.push_back("kept the first of " + std::to_string(components) +
+                                         " components per voxel");
     }
-    return volume;
+    return converted;
 }
 
 Result<Volume> volumeFromSampleSource(const VolumeGeometry& geometry,
@@ -407,29 +400,28 @@ Result<Volume> volumeFromSampleSource(const VolumeGeometry& geometry,
                                       const fs::path& path,
                                       const SampleConversion& conversion,
                                       const SampleSource& source) {
-    auto bytes = checkSamples(geometry, type, components, maxBytes, path, conversion);
-    if (!bytes)
-        return std::move(bytes).error();
+    LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
+                            checkSamples(geometry, type, components, maxBytes, path, conversion));
     if (conversion.choice != TypeChoice::Physical) {
         // The widening conversion needs the samples whole.
         std::vector<std::byte> samples;
-        samples.reserve(static_cast<std::size_t>(*bytes));
+        samples.reserve(static_cast<std::size_t>(bytes));
         LUCENT_TRY(source([&](std::span<const std::byte> chunk) {
             samples.insert(samples.end(), chunk.begin(), chunk.end());
         }));
-        if (samples.size() != *bytes)
+        if (samples.size() != bytes)
             return makeError(ErrorCode::Truncated, "fewer samples than the volume needs", path);
         return volumeFromSamples(geometry, type, bigEndian, samples, components, maxBytes, path,
                                  conversion);
     }
     const bool swap = bigEndian != (std::endian::native == std::endian::big);
-    auto volume =
-        convertPhysical(geometry, type, swap, components, conversion.scaling, maxBytes, source);
-    if (!volume)
-        return withPath(std::move(volume).error(), path);
+    LUCENT_ASSIGN_OR_RETURN(Volume volume,
+                            withPath(convertPhysical(geometry, type, swap, components,
+                                                     conversion.scaling, maxBytes, source),
+                                     path));
     if (components > 1) {
-        volume->info().notes.push_back("kept the first of " + std::to_string(components) +
-                                       " components per voxel");
+        volume.info().notes.push_back("kept the first of " + std::to_string(components) +
+                                      " components per voxel");
     }
     return volume;
 }
@@ -442,16 +434,14 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                            std::uint64_t heldBytes,
                            const fs::path& path,
                            const std::function<Result<void>(std::span<std::byte>)>& fill) {
-    if (auto ok = geometry.validate(); !ok)
-        return withPath(ok.error(), path);
-    auto bytes = sampleBytes(geometry.dims, components, type, maxBytes, path);
-    if (!bytes)
-        return std::move(bytes).error();
+    LUCENT_TRY(withPath(geometry.validate(), path));
+    LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
+                            sampleBytes(geometry.dims, components, type, maxBytes, path));
     const auto native = nativeVoxelType(type);
     // The peak: what the caller holds, the voxels, and the samples when they are converted.
     const std::uint64_t voxelBytes = static_cast<std::uint64_t>(geometry.voxelCount()) *
                                      bytesPerVoxel(native ? *native : worstCaseVoxelType(type));
-    const std::uint64_t temporary = native && components == 1 ? 0 : *bytes;
+    const std::uint64_t temporary = native && components == 1 ? 0 : bytes;
     const std::uint64_t peak = heldBytes + voxelBytes + temporary;
     if (peak < heldBytes || peak > maxBytes) {
         return makeError(ErrorCode::TooLarge,
@@ -464,17 +454,16 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                          path);
     }
     if (native && components == 1) {
-        auto volume = Volume::create(geometry, *native, maxBytes);
-        if (!volume)
-            return withPath(std::move(volume).error(), path);
-        LUCENT_CHECK(volume->bytes().size() == *bytes);
-        LUCENT_TRY(fill(volume->bytes()));
+        LUCENT_ASSIGN_OR_RETURN(Volume volume,
+                                withPath(Volume::create(geometry, *native, maxBytes), path));
+        LUCENT_CHECK(volume.bytes().size() == bytes);
+        LUCENT_TRY(fill(volume.bytes()));
         if (bigEndian != (std::endian::native == std::endian::big)) {
-            swapBytesInPlace(volume->bytes(), elementSize(type));
+            swapBytesInPlace(volume.bytes(), elementSize(type));
         }
         return volume;
     }
-    std::vector<std::byte> samples(static_cast<std::size_t>(*bytes));
+    std::vector<std::byte> samples(static_cast<std::size_t>(bytes));
     LUCENT_TRY(fill(samples));
     return volumeFromSamples(geometry, type, bigEndian, samples, components, maxBytes, path);
 }
