@@ -172,6 +172,98 @@ Result<Volume> convertTyped(const VolumeGeometry& geometry,
     return volume;
 }
 
+bool fits(VoxelType type, double lo, double hi) {
+    switch (type) {
+        case VoxelType::UInt8:
+            return lo >= 0 && hi <= 255;
+        case VoxelType::Int16:
+            return lo >= -32768 && hi <= 32767;
+        case VoxelType::UInt16:
+            return lo >= 0 && hi <= 65535;
+        case VoxelType::Float32:
+            return true;
+    }
+    return true;
+}
+
+// The Lucent type of TypeChoice::Physical (see samples.h) for the physical values' range.
+VoxelType physicalType(ElementType type, double lo, double hi, bool integral) {
+    if (!integral)
+        return VoxelType::Float32;
+    const auto native = nativeVoxelType(type);
+    if (native && *native != VoxelType::Float32 && fits(*native, lo, hi))
+        return *native;
+    if (elementSize(type) == 1 && fits(VoxelType::UInt8, lo, hi))
+        return VoxelType::UInt8;
+    for (VoxelType t : {VoxelType::Int16, VoxelType::UInt16, VoxelType::UInt8}) {
+        if (fits(t, lo, hi))
+            return t;
+    }
+    return VoxelType::Float32;
+}
+
+// TypeChoice::Physical: one pass over the source for the range of the (scaled) values, one
+// to store them.
+Result<Volume> convertPhysical(const VolumeGeometry& geometry,
+                               ElementType type,
+                               bool swap,
+                               std::size_t components,
+                               const SampleScaling& s,
+                               std::uint64_t maxBytes,
+                               const SampleSource& source) {
+    const std::size_t stride = components * elementSize(type);
+    // By value, so the loops keep them in registers.
+    auto physical = [active = s.active, slope = s.slope, inter = s.inter](double v) {
+        return active ? v * slope + inter : v;
+    };
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    bool integral = true;
+    std::size_t count = 0;
+    LUCENT_TRY(source([&](std::span<const std::byte> chunk) {
+        const std::size_t n = chunk.size() / stride;
+        // Locals of the chunk, so the loop keeps them in registers.
+        double chunkLo = lo, chunkHi = hi;
+        bool chunkIntegral = integral;
+        forEachSampleValue(type, chunk.data(), n, stride, swap, [&](std::size_t, double v) {
+            v = physical(v);
+            if (v != std::floor(v))
+                chunkIntegral = false;  // also false for NaN and infinities
+            chunkLo = std::min(chunkLo, v);
+            chunkHi = std::max(chunkHi, v);
+        });
+        lo = chunkLo;
+        hi = chunkHi;
+        integral = chunkIntegral;
+        count += n;
+    }));
+    LUCENT_CHECK(count == static_cast<std::size_t>(geometry.voxelCount()));
+    LUCENT_ASSIGN_OR_RETURN(
+        Volume volume,
+        Volume::create(geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes));
+    Result<void> filled;
+    visitVoxels(volume, [&](auto span) {
+        using T = typename decltype(span)::element_type;
+        std::span<T> out(const_cast<T*>(span.data()), span.size());
+        std::size_t first = 0;
+        filled = source([&](std::span<const std::byte> chunk) {
+            const std::size_t n = std::min(chunk.size() / stride, out.size() - first);
+            T* dst = out.data() + first;
+            forEachSampleValue(type, chunk.data(), n, stride, swap, [&](std::size_t i, double v) {
+                v = physical(v);
+                if constexpr (std::is_same_v<T, float>) {
+                    dst[i] = toFloat(v);  // out-of-range doubles become infinities
+                } else {
+                    dst[i] = static_cast<T>(v);
+                }
+            });
+            first += n;
+        });
+    });
+    LUCENT_TRY(filled);
+    return volume;
+}
+
 }  // namespace
 
 Result<std::uint64_t> sampleBytes(const Vec3i& dims,
@@ -201,28 +293,55 @@ Result<std::uint64_t> sampleBytes(const Vec3i& dims,
     return bytes;
 }
 
+namespace {
+
+// The checks before anything is allocated; the bytes of the samples.
+Result<std::uint64_t> checkSamples(const VolumeGeometry& geometry,
+                                   ElementType type,
+                                   std::size_t components,
+                                   std::uint64_t maxBytes,
+                                   const fs::path& path,
+                                   const SampleConversion& conversion) {
+    LUCENT_TRY(withPath(geometry.validate(), path));
+    if (conversion.choice == TypeChoice::Physical && conversion.scaling.active) {
+        // Scaled values of any sample type may need float32.
+        LUCENT_TRY(withPath(checkVolumeSize(geometry.dims, VoxelType::Float32, maxBytes), path));
+    }
+    return sampleBytes(geometry.dims, components, type, maxBytes, path);
+}
+
+}  // namespace
+
 Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                  ElementType type,
                                  bool bigEndian,
                                  std::span<const std::byte> samples,
                                  std::size_t components,
                                  std::uint64_t maxBytes,
-                                 const fs::path& path) {
-    LUCENT_TRY(withPath(geometry.validate(), path));
+                                 const fs::path& path,
+                                 const SampleConversion& conversion) {
+    const bool physical = conversion.choice == TypeChoice::Physical;
+    const bool scaled = physical && conversion.scaling.active;
     LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
-                            sampleBytes(geometry.dims, components, type, maxBytes, path));
+                            checkSamples(geometry, type, components, maxBytes, path, conversion));
     LUCENT_CHECK(samples.size() == bytes);
     const bool swap = bigEndian != (std::endian::native == std::endian::big);
 
     Result<Volume> volume = makeError(ErrorCode::Internal, "unconverted", path);
     const auto native = nativeVoxelType(type);
-    if (native && components == 1) {
+    if (native && components == 1 && !scaled) {
         volume = Volume::create(geometry, *native, maxBytes);
         if (volume) {
             std::memcpy(volume->bytes().data(), samples.data(), samples.size());
             if (swap)
                 swapBytesInPlace(volume->bytes(), elementSize(type));
         }
+    } else if (physical) {
+        volume = convertPhysical(geometry, type, swap, components, conversion.scaling, maxBytes,
+                                 [&](const SampleSink& sink) -> Result<void> {
+                                     sink(samples);
+                                     return {};
+                                 });
     } else {
         switch (type) {
             case ElementType::Int8:
@@ -271,6 +390,40 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
                                          " components per voxel");
     }
     return converted;
+}
+
+Result<Volume> volumeFromSampleSource(const VolumeGeometry& geometry,
+                                      ElementType type,
+                                      bool bigEndian,
+                                      std::size_t components,
+                                      std::uint64_t maxBytes,
+                                      const fs::path& path,
+                                      const SampleConversion& conversion,
+                                      const SampleSource& source) {
+    LUCENT_ASSIGN_OR_RETURN(const std::uint64_t bytes,
+                            checkSamples(geometry, type, components, maxBytes, path, conversion));
+    if (conversion.choice != TypeChoice::Physical) {
+        // The widening conversion needs the samples whole.
+        std::vector<std::byte> samples;
+        samples.reserve(static_cast<std::size_t>(bytes));
+        LUCENT_TRY(source([&](std::span<const std::byte> chunk) {
+            samples.insert(samples.end(), chunk.begin(), chunk.end());
+        }));
+        if (samples.size() != bytes)
+            return makeError(ErrorCode::Truncated, "fewer samples than the volume needs", path);
+        return volumeFromSamples(geometry, type, bigEndian, samples, components, maxBytes, path,
+                                 conversion);
+    }
+    const bool swap = bigEndian != (std::endian::native == std::endian::big);
+    LUCENT_ASSIGN_OR_RETURN(Volume volume,
+                            withPath(convertPhysical(geometry, type, swap, components,
+                                                     conversion.scaling, maxBytes, source),
+                                     path));
+    if (components > 1) {
+        volume.info().notes.push_back("kept the first of " + std::to_string(components) +
+                                      " components per voxel");
+    }
+    return volume;
 }
 
 Result<Volume> buildVolume(const VolumeGeometry& geometry,
