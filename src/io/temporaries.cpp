@@ -23,9 +23,14 @@ struct Slot {
 
 Slot gSlots[kSlots];
 
-// The files directly inside a folder, then the folder; getdents64 is a plain system call.
-void removeFolder(const char* path) noexcept {
-    const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+// Nested folders this deep at most are removed (an OME-Zarr pyramid is level/z/y/x: 4).
+constexpr int kMaxDepth = 8;
+
+// Everything inside the folder `name` (relative to `parent`), depth first, then the folder;
+// getdents64, openat and unlinkat are plain system calls. Symbolic links are removed, never
+// followed.
+void removeTree(int parent, const char* name, int depth) noexcept {
+    const int fd = ::openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd >= 0) {
         alignas(8) char buffer[4096];
         for (;;) {
@@ -41,14 +46,15 @@ void removeFolder(const char* path) noexcept {
                     char name[1];
                 };
                 const auto* e = reinterpret_cast<const Entry*>(buffer + offset);
-                if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0)
-                    ::unlinkat(fd, e->name, 0);
+                if (std::strcmp(e->name, ".") != 0 && std::strcmp(e->name, "..") != 0 &&
+                    ::unlinkat(fd, e->name, 0) != 0 && depth < kMaxDepth)
+                    removeTree(fd, e->name, depth + 1);  // a folder (EISDIR)
                 offset += e->reclen;
             }
         }
         ::close(fd);
     }
-    ::rmdir(path);
+    ::unlinkat(parent, name, AT_REMOVEDIR);
 }
 
 }  // namespace
@@ -81,7 +87,7 @@ void removeTemporaries() noexcept {
     }
     for (auto& slot : gSlots) {
         if (slot.state.load() == 3)
-            removeFolder(slot.path);
+            removeTree(AT_FDCWD, slot.path, 0);
     }
 }
 

@@ -8,7 +8,8 @@
 
 namespace lucent::io {
 
-// Registers a temporary file, or a folder (removed with the files directly inside it).
+// Registers a temporary file, or a folder (removed with everything inside it, nested folders
+// included, as an OME-Zarr pyramid has).
 // Returns a slot for unregisterTemporary, or -1 when the fixed-size table is full (the
 // temporary is then only removed by its owner's normal clean-up).
 int registerTemporary(const std::filesystem::path& path, bool folder = false);

@@ -131,6 +131,21 @@ TEST(AtomicFile, RemoveTemporariesDeletesWritesInProgress) {
     EXPECT_EQ(entries(dir.path()), 0u);
 }
 
+// An OME-Zarr pyramid is written as nested folders (level/z/y/x): a SIGTERM removes them all.
+TEST(AtomicFolder, SignalCleanUpRemovesNestedFolders) {
+    test::TempDir dir;
+    auto folder =
+        io::AtomicFolder::create(dir / "p.ome.zarr", [](const std::string&) { return true; });
+    ASSERT_TRUE(folder) << folder.error().describe();
+    const fs::path chunk = folder->path() / "0" / "1" / "2";
+    fs::create_directories(chunk);
+    std::ofstream(chunk / "3") << "x";
+    std::ofstream(folder->path() / ".zattrs") << "{}";
+    EXPECT_EQ(entries(dir.path()), 1u);
+    io::removeTemporaries();
+    EXPECT_EQ(entries(dir.path()), 0u);
+}
+
 TEST(AtomicFolder, ReplacesOnlyAnEarlierOutputOfItsKind) {
     test::TempDir dir;
     const fs::path target = dir / "frames";
