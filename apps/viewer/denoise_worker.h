@@ -8,13 +8,11 @@
 #include <lucent/volume/volume.h>
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <optional>
-#include <thread>
+
+#include "latest_job_thread.h"
 
 namespace lucent::viewer {
 
@@ -41,16 +39,12 @@ private:
         DenoiseOptions options;
         std::uint64_t generation = 0;
     };
-    void run();
+    void run(Job& job);
 
     Progress progress_;
     Done done_;
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    std::optional<Job> pending_;
-    bool stop_ = false;
     std::atomic<std::uint64_t> latest_{0};  // the newest request; a running job older stops
-    std::thread thread_;
+    LatestJobThread<Job> thread_;           // last: joined before the members above go
 };
 
 }  // namespace lucent::viewer

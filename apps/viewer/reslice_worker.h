@@ -8,15 +8,13 @@
 #include <lucent/mpr/reslice.h>
 #include <lucent/volume/volume.h>
 
-#include <condition_variable>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
-#include <optional>
-#include <thread>
 #include <vector>
 
+#include "latest_job_thread.h"
 #include "slice_layers.h"
 
 namespace lucent::viewer {
@@ -26,10 +24,8 @@ public:
     // Called on the worker thread with the request's generation, the slice and the layers'
     // samples on it.
     using Done = std::function<void(std::uint64_t generation, SliceSamples samples)>;
+    // Destroying it finishes the reslice in progress and drops the pending one.
     explicit ResliceWorker(Done done);
-    ~ResliceWorker();  // finishes the reslice in progress, drops the pending one
-    ResliceWorker(const ResliceWorker&) = delete;
-    ResliceWorker& operator=(const ResliceWorker&) = delete;
 
     void request(std::shared_ptr<const Volume> volume,
                  const mpr::Plane& plane,
@@ -47,15 +43,11 @@ private:
         std::vector<std::shared_ptr<const segment::LabelMap>> labels;
         std::shared_ptr<const Volume> overlay;
     };
-    void run();
+    void run(Job& job);
 
     Done done_;
-    mutable std::mutex mutex_;
-    std::condition_variable wake_;
-    std::optional<Job> pending_;
-    bool stop_ = false;
-    int completed_ = 0;
-    std::thread thread_;
+    std::atomic<int> completed_{0};
+    LatestJobThread<Job> thread_;  // last: joined before the members above go
 };
 
 }  // namespace lucent::viewer
