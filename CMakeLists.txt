@@ -10,6 +10,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(lucent_options)
 include(lucent_warnings)
 include(lucent_sanitizers)
+include(GNUInstallDirs)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -33,9 +34,10 @@ if(LUCENT_WITH_GDCM)
 endif()
 
 # lucent_add_module(NAME DEPS...): a static library from src/NAME/*.cpp with public headers
-# under include/lucent/NAME. Dependencies follow core <- volume <- {io, transfer} <- {render,
-# surface, mpr}; a module may only link what comes before it (surface writes meshes through
-# io::AtomicFile).
+# under include/lucent/NAME (installed) and headers shared only within this tree (file helpers,
+# lookup tables) under internal/lucent/NAME (never installed). Dependencies follow core <-
+# volume <- {io, transfer} <- {render, surface, mpr}; a module may only link what comes before
+# it (surface writes meshes through io::AtomicFile).
 function(lucent_add_module name)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
@@ -43,17 +45,25 @@ function(lucent_add_module name)
     # A module whose sources have not landed yet: headers only.
     add_library(lucent_${name} INTERFACE)
     add_library(lucent::${name} ALIAS lucent_${name})
-    target_include_directories(lucent_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    set_target_properties(lucent_${name} PROPERTIES EXPORT_NAME ${name})
+    target_include_directories(lucent_${name} INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/internal>
+      $<INSTALL_INTERFACE:include>)
     target_link_libraries(lucent_${name} INTERFACE ${ARG_DEPS})
     return()
   endif()
   add_library(lucent_${name} STATIC ${sources})
   add_library(lucent::${name} ALIAS lucent_${name})
+  # Installed as lucent::NAME (cmake/lucent_install.cmake); the file is liblucent_NAME.a.
+  set_target_properties(lucent_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(lucent_${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/internal>
+    $<INSTALL_INTERFACE:include>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_features(lucent_${name} PUBLIC cxx_std_20)
-  target_link_libraries(lucent_${name} PUBLIC ${ARG_DEPS} PRIVATE lucent_warnings lucent_simd ${ARG_PRIVATE_DEPS})
+  # The flag targets are build-only: an installed consumer gets none of the project's flags.
+  target_link_libraries(lucent_${name} PUBLIC ${ARG_DEPS}
+    PRIVATE $<BUILD_INTERFACE:lucent_warnings> $<BUILD_INTERFACE:lucent_simd> ${ARG_PRIVATE_DEPS})
 endfunction()
 
 lucent_add_module(core DEPS Threads::Threads PRIVATE_DEPS nlohmann_json::nlohmann_json)
@@ -89,6 +99,7 @@ endforeach()
 
 add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)
+set_target_properties(lucent_lucent PROPERTIES EXPORT_NAME lucent)
 target_link_libraries(lucent_lucent INTERFACE lucent::core lucent::volume lucent::io lucent::transfer lucent::render
   lucent::surface lucent::mpr lucent::scene lucent::segment lucent::overlay lucent::endoscopy lucent::ultrasound)
 
@@ -104,6 +115,8 @@ if(LUCENT_BUILD_VIEWER)
     message(STATUS "viewer: Qt 6 not found (apt-get install qt6-base-dev); lucent-view is not built")
   endif()
 endif()
+
+include(lucent_install)
 
 if(LUCENT_BUILD_TESTS)
   enable_testing()

@@ -13,7 +13,7 @@ add_library(lucent_conversion_warnings INTERFACE)
 target_compile_options(lucent_conversion_warnings INTERFACE -Wconversion -Wno-sign-conversion)
 function(lucent_warn_conversions)
   foreach(target IN LISTS ARGN)
-    target_link_libraries(${target} PRIVATE lucent_conversion_warnings)
+    target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:lucent_conversion_warnings>)
   endforeach()
 endfunction()
 

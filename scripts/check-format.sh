@@ -15,7 +15,7 @@ if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   # Untracked files too, so --fix formats a new file before its first commit.
   mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.h' '*.cpp')
 else
-  mapfile -t files < <(find apps bench include src tests -name '*.h' -o -name '*.cpp')
+  mapfile -t files < <(find apps bench examples include internal src tests -name '*.h' -o -name '*.cpp')
 fi
 
 if [ "${1:-}" = "--fix" ]; then

@@ -52,3 +52,12 @@ foreach(dir ${module_dirs})
 endforeach()
 
 add_subdirectory(fuzz)
+
+# The installed package (cmake --install, find_package(Lucent), lucent.pc) and examples/ built
+# against it, as an outside project would; needs the CLI as the oracle.
+if(TARGET lucent)
+  add_test(NAME install_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 900)
+endif()

@@ -10,4 +10,5 @@ target_link_libraries(lucent_cli_core PUBLIC lucent::lucent CLI11::CLI11
 add_executable(lucent main.cpp)
 target_link_libraries(lucent PRIVATE lucent_cli_core lucent_warnings)
 set_target_properties(lucent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS lucent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 lucent_warn_conversions(lucent_cli_core lucent)

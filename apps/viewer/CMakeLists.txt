@@ -31,6 +31,7 @@ add_executable(lucent-view main.cpp)
 target_link_libraries(lucent-view PRIVATE lucent_viewer lucent_warnings)
 lucent_warn_conversions(lucent_viewer lucent-view)
 set_target_properties(lucent-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS lucent-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   add_executable(lucent_viewer_tests tests/viewer_test.cpp)
