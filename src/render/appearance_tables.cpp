@@ -1,7 +1,9 @@
 #include "render/appearance_tables.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace lucent::render {
@@ -31,6 +33,115 @@ void VisibilityFlags::buildIntervals() {
         intervalHi[0] = -1e30f;
         intervalCount = 1;
     }
+}
+
+bool hasThinOpacityRun(const transfer::Appearance& app) {
+    const auto& points = app.scalarOpacity.points();
+    if (points.size() < 2)
+        return false;
+    const double domain = points.back().x - points.front().x;
+    for (const auto& r : app.visibleValueRanges()) {
+        if (r.upper - r.lower < kThinRunFraction * domain)
+            return true;
+    }
+    return false;
+}
+
+PreIntegrationTable PreIntegrationTable::build(const transfer::Appearance& app,
+                                               double lower,
+                                               double upper,
+                                               double stepMm) {
+    constexpr int n = kSize;
+    PreIntegrationTable t;
+    const double w = upper > lower ? (upper - lower) / (n - 1) : 1.0;
+    t.lower = float(lower);
+    t.invBin = float(1.0 / w);
+    t.last = float(n - 1);
+    // The transfer functions at the half-grid values h / 2 (h = 0 .. 2 (n - 1)): linear colour,
+    // log transmittance per reference step, and how many of h' < h are visible.
+    const int nh = 2 * (n - 1) + 1;
+    std::vector<std::array<float, 3>> col(static_cast<std::size_t>(nh));
+    std::vector<double> logT(static_cast<std::size_t>(nh));
+    std::vector<std::int32_t> visBefore(std::size_t(nh) + 1, 0);
+    for (int h = 0; h < nh; ++h) {
+        const double v = lower + 0.5 * w * h;
+        const auto c = app.color.evaluate(v);
+        col[std::size_t(h)] = {float(transfer::srgbToLinear(c[0])),
+                               float(transfer::srgbToLinear(c[1])),
+                               float(transfer::srgbToLinear(c[2]))};
+        const double a = std::clamp(app.scalarOpacity.evaluate(v), 0.0, 1.0);
+        logT[std::size_t(h)] = a >= 1.0 ? -std::numeric_limits<double>::infinity() : std::log1p(-a);
+        visBefore[std::size_t(h) + 1] = visBefore[std::size_t(h)] + (a > 0.0 ? 1 : 0);
+    }
+    // sub[k][h]: the opacity of a k-th of the step at half-grid value h (a segment across k grid
+    // steps is integrated as k pieces, one per grid step, each at its midpoint's value).
+    const double ratio = stepMm / app.referenceStepMm;
+    std::vector<float> sub(std::size_t(n) * std::size_t(nh));
+    for (int k = 1; k < n; ++k) {
+        for (int h = 0; h < nh; ++h) {
+            sub[std::size_t(k) * std::size_t(nh) + std::size_t(h)] =
+                float(-std::expm1(logT[std::size_t(h)] * ratio / k));
+        }
+    }
+    const std::size_t stride = std::size_t(t.stride);
+    t.alpha.assign(stride * stride, 0.0f);
+    t.rgb.assign(stride * stride * 4, 0.0f);
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            const int k = std::abs(j - i);
+            const int hLo = 2 * std::min(i, j), hHi = 2 * std::max(i, j);
+            float alpha = 0, r = 0, g = 0, b = 0;
+            if (visBefore[std::size_t(hHi) + 1] > visBefore[std::size_t(hLo)]) {
+                if (k == 0) {
+                    alpha = sub[nh + std::size_t(hLo)];  // one piece of the whole step
+                    r = alpha * col[std::size_t(hLo)][0];
+                    g = alpha * col[std::size_t(hLo)][1];
+                    b = alpha * col[std::size_t(hLo)][2];
+                } else {
+                    // Front to back over the pieces, premultiplied; stop once opaque.
+                    const float* a = sub.data() + std::size_t(k) * std::size_t(nh);
+                    const int dir = j > i ? 1 : -1;
+                    float tr = 1;
+                    for (int m = 0, h = 2 * i + dir; m < k && tr > 1e-6f; ++m, h += 2 * dir) {
+                        const float wgt = tr * a[h];
+                        r += wgt * col[std::size_t(h)][0];
+                        g += wgt * col[std::size_t(h)][1];
+                        b += wgt * col[std::size_t(h)][2];
+                        tr -= wgt;
+                    }
+                    alpha = 1 - tr;
+                }
+            }
+            const std::size_t e = std::size_t(i) * stride + std::size_t(j);
+            t.alpha[e] = alpha;
+            // Not premultiplied (the kernel weighs it by the opacity); where nothing is
+            // visible, the back value's colour.
+            const auto& cb = col[std::size_t(2 * j)];
+            const float inv = alpha > 0 ? 1.0f / alpha : 0.0f;
+            t.rgb[4 * e] = alpha > 0 ? r * inv : cb[0];
+            t.rgb[4 * e + 1] = alpha > 0 ? g * inv : cb[1];
+            t.rgb[4 * e + 2] = alpha > 0 ? b * inv : cb[2];
+        }
+    }
+    // The guard row and column repeat the last entries (bilinear reads of the last position).
+    for (std::size_t i = 0; i <= std::size_t(n); ++i) {
+        const std::size_t from[2] = {std::min(i, std::size_t(n - 1)) * stride + std::size_t(n - 1),
+                                     std::size_t(n - 1) * stride + std::min(i, std::size_t(n - 1))};
+        const std::size_t to[2] = {i * stride + std::size_t(n), std::size_t(n) * stride + i};
+        for (int s = 0; s < 2; ++s) {
+            t.alpha[to[s]] = t.alpha[from[s]];
+            for (int c = 0; c < 4; ++c)
+                t.rgb[4 * to[s] + std::size_t(c)] = t.rgb[4 * from[s] + std::size_t(c)];
+        }
+    }
+    // Grid positions with a visible half-grid value within one grid step, counted.
+    t.visibleBefore.assign(std::size_t(n) + 2, 0);
+    for (int g = 0; g <= n; ++g) {
+        const int lo = std::max(0, 2 * g - 2), hi = std::min(nh - 1, 2 * g + 2);
+        const bool vis = g < n && visBefore[std::size_t(hi) + 1] > visBefore[std::size_t(lo)];
+        t.visibleBefore[std::size_t(g) + 1] = t.visibleBefore[std::size_t(g)] + (vis ? 1 : 0);
+    }
+    return t;
 }
 
 namespace {
@@ -135,8 +246,18 @@ std::shared_ptr<const AppearanceTables> buildTables(const Prepared& prep,
         }
     }
     t->visibility.buildIntervals();
+    const bool preintegrate = preintegrates(inputs.mode, app, inputs.reference);
+    if (preintegrate) {
+        t->preintegration =
+            PreIntegrationTable::build(app, t->lut.lowerValue(), t->lut.upperValue(), prep.stepMm);
+    }
     if (inputs.grid) {
-        const double pad = inputs.reference ? 1e-9 : t->lut.binWidth();
+        // Pre-integration blurs the table by a grid step: a brick that near a visible value is
+        // kept.
+        const double pad = inputs.reference ? 1e-9
+                           : preintegrate
+                               ? t->lut.binWidth() + 1.0 / double(t->preintegration.invBin)
+                               : t->lut.binWidth();
         t->brickEmpty = emptyBricks(prep, *inputs.grid, pad);
         buildMacroLevel(*inputs.grid, *t);
     }

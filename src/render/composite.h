@@ -30,6 +30,10 @@ public:
           weightScale_(Real(1) / Real(m.prep.fullShadingGradient)),
           needGradient_(m.prep.shading || m.prep.gradientOpacity),
           invCue_(m.prep.depthCueMm > 0 ? Real(1) / Real(m.prep.depthCueMm) : Real(0)) {
+        if constexpr (March::kFast) {
+            if (!m.prep.tables->preintegration.empty())
+                pre_ = &m.prep.tables->preintegration;
+        }
         double sIn = 0, sOut = 0;
         if (m.prep.overlay &&
             overlaySpan(*m.prep.overlay, c.walk.o, c.walk.d, double(c.len), sIn, sOut)) {
@@ -41,6 +45,7 @@ public:
 
     void run(PixelOut& out, std::int64_t& samples) {
         const std::int64_t count = m_.sampleCount(c_);
+        count_ = count;
         auto range = [this](std::int64_t i0, std::int64_t i1) { return this->range(i0, i1); };
         if (!m_.prep.grid) {
             range(0, count);
@@ -80,12 +85,29 @@ private:
         return transmittance_ > opaque_;
     }
 
-    // The anatomy's sample at p: false where it is invisible (a, col untouched).
-    bool anatomyAt(const V3& p, Real& a, V3& col) const {
+    // Pre-integration: the value at the front of the segment ending at sample i (the sample
+    // before it, or the entry point for the first).
+    Real frontOf(std::int64_t i) const {
+        if (i == lastIndex_ + 1)
+            return lastValue_;
+        return m_.value(m_.at(c_, std::max(Real(0), m_.sLattice(c_, i - 1))));
+    }
+
+    // Colour and opacity of value v (pre-integration: of the segment from front to v).
+    bool classify(Real front, Real v, std::array<Real, 4>& rgba) const {
+        if constexpr (March::kFast) {
+            if (pre_)
+                return pre_->visible(front, v, rgba);
+        }
+        return m_.cls.visible(v, rgba);
+    }
+
+    // The anatomy's sample at p (value v; front: pre-integration's segment front): false where
+    // it is invisible (a, col untouched).
+    bool anatomyAt(const V3& p, Real v, Real front, Real& a, V3& col) const {
         const auto& prep = m_.prep;
-        const Real v = m_.value(p);
         std::array<Real, 4> rgba;
-        if (!m_.cls.visible(v, rgba))
+        if (!classify(front, v, rgba))
             return false;
         Real alpha = Real(rgba[3]);
         V3 c{Real(rgba[0]), Real(rgba[1]), Real(rgba[2])};
@@ -115,11 +137,17 @@ private:
     // One sample: classify, gradient opacity and shading, the overlay, blend. False once
     // opaque. (Not forced inline: in the SIMD loop it is the rare path, for lanes the shader
     // declines.)
-    bool evaluate(std::int64_t i) {
+    // front: the segment's front value (pre-integration), else unused.
+    bool evaluate(std::int64_t i, Real front) {
         const V3 p = m_.at(c_, m_.sLattice(c_, i));
+        return evaluateAt(i, p, m_.value(p), front);
+    }
+
+    // The same at p, value v.
+    bool evaluateAt(std::int64_t i, const V3& p, Real v, Real front) {
         Real a = 0;
         V3 col{0, 0, 0};
-        const bool anatomy = anatomyAt(p, a, col);
+        const bool anatomy = anatomyAt(p, v, front, a, col);
         OverlayHit<Real> hit;
         if (overlayHit(i, hit)) {
             fuseOverlay(hit, a, col);
@@ -129,8 +157,15 @@ private:
         return blend(i, a, col.x, col.y, col.z);
     }
 
-    // Samples i0 .. i1-1; false once opaque.
+    // Samples i0 .. i1-1; false once opaque. With pre-integration also the segment ending at
+    // i1 (its front lies in the range; the walk skips the brick beyond), none twice.
     [[gnu::always_inline]] bool range(std::int64_t i0, std::int64_t i1) {
+        if (pre_) {
+            i0 = std::max(i0, lastIndex_ + 1);
+            i1 = std::min(i1 + 1, count_);
+            if (i0 >= i1)
+                return true;
+        }
 #if LUCENT_ISA_AVX2
         if constexpr (March::kFilter) {
             if (m_.filter)
@@ -139,7 +174,17 @@ private:
 #endif
         for (std::int64_t i = i0; i < i1; ++i) {
             ++n_;
-            if (!evaluate(i))
+            if (!pre_) {
+                if (!evaluate(i, 0))
+                    return false;
+                continue;
+            }
+            const Real front = frontOf(i);
+            const V3 p = m_.at(c_, m_.sLattice(c_, i));
+            const Real v = m_.value(p);
+            lastIndex_ = i;
+            lastValue_ = v;
+            if (!evaluateAt(i, p, v, front))
                 return false;
         }
         return true;
@@ -162,11 +207,26 @@ private:
             const bool more = i + 8 < i1;
             if (more)
                 next = filter.lanes(i + 8, o, d, c_.offset, c_.dt);
-            int mask = filter.mask(lanes);
             const std::int64_t left = i1 - i;
+            const int chunk = int(std::min<std::int64_t>(left, 8));
+            // Pre-integration: the segments' fronts, lane k's the value of lane k - 1.
+            __m256 front = lanes.value;
+            if (pre_) {
+                const float first = frontOf(i);
+                front = _mm256_permutevar8x32_ps(lanes.value,
+                                                 _mm256_setr_epi32(0, 0, 1, 2, 3, 4, 5, 6));
+                front = _mm256_blend_ps(front, _mm256_set1_ps(first), 1);
+                alignas(32) float values[8];
+                _mm256_store_ps(values, lanes.value);
+                lastIndex_ = i + chunk - 1;
+                lastValue_ = values[chunk - 1];
+            }
+            alignas(32) float fronts[8];
+            _mm256_store_ps(fronts, front);
+            int mask = pre_ ? preintegratedMask(*pre_, front, lanes.value) : filter.mask(lanes);
             if (left < 8)
                 mask &= (1 << left) - 1;
-            n_ += std::min<std::int64_t>(left, 8);
+            n_ += chunk;
             if (overlay_) {
                 // Lanes where the overlay is visible take the fused path (one by one).
                 int overlayMask = 0;
@@ -178,7 +238,7 @@ private:
                 if (overlayMask) {
                     if (shader && more)
                         shader->prefetch(next);
-                    if (!fusedLanes(i, lanes, mask, overlayMask, hits, light))
+                    if (!fusedLanes(i, lanes, mask, overlayMask, hits, light, front, fronts))
                         return false;
                     continue;
                 }
@@ -188,7 +248,7 @@ private:
             if (shader && more)
                 shader->prefetch(next);
             SimdRgba rgba;
-            if (shader && shader->shade(lanes, mask, light, weightScale_, rgba)) {
+            if (shader && shader->shade(lanes, mask, light, weightScale_, rgba, &front)) {
                 while (mask) {
                     const int k = __builtin_ctz(unsigned(mask));
                     mask &= mask - 1;
@@ -200,7 +260,7 @@ private:
             while (mask) {
                 const int k = __builtin_ctz(unsigned(mask));
                 mask &= mask - 1;
-                if (!evaluate(i + k))
+                if (!evaluate(i + k, fronts[k]))
                     return false;
             }
         }
@@ -214,10 +274,12 @@ private:
                     int mask,
                     int overlayMask,
                     const OverlayHit<Real>* hits,
-                    const float* light) requires March::kFilter {
+                    const float* light,
+                    const __m256& front,
+                    const float* fronts) requires March::kFilter {
         SimdRgba rgba;
         const bool shaded =
-            mask && m_.shader && m_.shader->shade(lanes, mask, light, weightScale_, rgba);
+            mask && m_.shader && m_.shader->shade(lanes, mask, light, weightScale_, rgba, &front);
         int all = mask | overlayMask;
         while (all) {
             const int k = __builtin_ctz(unsigned(all));
@@ -229,7 +291,8 @@ private:
                     a = rgba[3][k];
                     col = {rgba[0][k], rgba[1][k], rgba[2][k]};
                 } else {
-                    anatomyAt(m_.at(c_, m_.sLattice(c_, i + k)), a, col);
+                    const V3 p = m_.at(c_, m_.sLattice(c_, i + k));
+                    anatomyAt(p, m_.value(p), fronts[k], a, col);
                 }
             }
             if ((overlayMask >> k) & 1)
@@ -252,6 +315,12 @@ private:
     Real sIn_ = 0, sOut_ = 0;
     Real r_ = 0, g_ = 0, b_ = 0, transmittance_ = 1;
     std::int64_t n_ = 0;
+    // Pre-integration (float renders with the table): the table, the ray's sample count, and
+    // the last sample whose value is known (the next segment's front).
+    const PreIntegrationTable* pre_ = nullptr;
+    std::int64_t count_ = 0;
+    std::int64_t lastIndex_ = -2;
+    Real lastValue_ = 0;
 };
 
 }  // namespace lucent::render::LUCENT_ISA

@@ -239,6 +239,8 @@ struct RayMarch {
         s.phong = {float(p.ambient), float(p.diffuse), float(p.specular)};
         s.specularTable = p.tables->specularTable.data();
         s.specularTableSize = AppearanceTables::kSpecularTableSize;
+        if (!p.tables->preintegration.empty())
+            s.preintegration = &p.tables->preintegration;
         return s;
     }
 

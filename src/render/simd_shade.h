@@ -23,6 +23,8 @@ struct SimdShading {
     PhongTerms phong;
     const float* specularTable = nullptr;  // ndl^power at i / specularTableSize, + 1 entry
     int specularTableSize = 1;
+    // Pre-integrated classification (null: the 1D table above classifies).
+    const PreIntegrationTable* preintegration = nullptr;
 };
 
 #if LUCENT_ISA_AVX2
@@ -34,6 +36,21 @@ using SimdRgba = float[4][8];
 struct Lanes3 {
     __m256 x, y, z;
 };
+
+// Bit k set: the segment from front[k] to back[k] may be visible in the pre-integrated table
+// (its grid positions meet one flagged within a grid step, PreIntegrationTable::visibleBefore).
+inline int preintegratedMask(const PreIntegrationTable& t, __m256 front, __m256 back) {
+    using L = Lanes<Float8>;
+    auto position = [&](__m256 v) {
+        return L::min(L::max(L::mul(L::sub(v, L::set(t.lower)), L::set(t.invBin)), L::set(0)),
+                      L::set(t.last));
+    };
+    const __m256 a = position(front), b = position(back);
+    const __m256i lo = L::truncate(L::min(a, b)), hi = L::truncate(L::max(a, b));
+    const __m256i before = _mm256_i32gather_epi32(t.visibleBefore.data(), lo, 4);
+    const __m256i upTo = _mm256_i32gather_epi32(t.visibleBefore.data(), L::addInt(hi, 2), 4);
+    return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(upTo, before)));
+}
 
 template <class T>
 class SimdShader {
@@ -51,11 +68,14 @@ public:
 
     // Fills rgba for the lanes of l; false (nothing done) when a lane of `mask` lies within a
     // voxel of the border, where the scalar kernel's clamped gradient applies.
+    // With pre-integration, front holds the values at the samples before l's (the segments'
+    // fronts; the gradient, and so the shading, is the back sample's).
     bool shade(const SimdLanes& l,
                int mask,
                const float light[3],
                float weightScale,
-               SimdRgba& rgba) const {
+               SimdRgba& rgba,
+               const __m256* front = nullptr) const {
         const __m256 one = _mm256_set1_ps(1.0f);
         __m256 inside = _mm256_and_ps(_mm256_cmp_ps(l.x, one, _CMP_GE_OQ),
                                       _mm256_cmp_ps(l.x, limit_[0], _CMP_LT_OQ));
@@ -77,14 +97,19 @@ public:
 
         // Classification: the LutClassifier's linear interpolation between entries.
         using L = Lanes<Float8>;
-        __m256i ti;
-        __m256 f;
-        tablePosition<L>(l.value, s_.lower, s_.invBin, s_.last, ti, f);
-        const __m256 alpha = tableLerp<L>(s_.alpha, ti, 1, f);
-        const __m256i ti4 = _mm256_slli_epi32(ti, 2);
-        __m256 rgb[3] = {tableLerp<L>(s_.rgb, ti4, 4, f),
-                         tableLerp<L>(s_.rgb, L::addInt(ti4, 1), 4, f),
-                         tableLerp<L>(s_.rgb, L::addInt(ti4, 2), 4, f)};
+        __m256 alpha, rgb[3];
+        if (s_.preintegration && front) {
+            preintegrated(*front, l.value, alpha, rgb);
+        } else {
+            __m256i ti;
+            __m256 f;
+            tablePosition<L>(l.value, s_.lower, s_.invBin, s_.last, ti, f);
+            alpha = tableLerp<L>(s_.alpha, ti, 1, f);
+            const __m256i ti4 = _mm256_slli_epi32(ti, 2);
+            rgb[0] = tableLerp<L>(s_.rgb, ti4, 4, f);
+            rgb[1] = tableLerp<L>(s_.rgb, L::addInt(ti4, 1), 4, f);
+            rgb[2] = tableLerp<L>(s_.rgb, L::addInt(ti4, 2), 4, f);
+        }
         _mm256_storeu_ps(rgba[3], alpha);
         if (s_.shading) {
             Lanes3 gi;
@@ -164,6 +189,25 @@ public:
     }
 
 private:
+    // The pre-integrated table's bilinear interpolation (PreIntegrationTable::visible).
+    void preintegrated(__m256 front, __m256 back, __m256& alpha, __m256 rgb[3]) const {
+        using L = Lanes<Float8>;
+        const PreIntegrationTable& t = *s_.preintegration;
+        __m256i i, j;
+        __m256 fi, fj;
+        tablePosition<L>(front, t.lower, t.invBin, t.last, i, fi);
+        tablePosition<L>(back, t.lower, t.invBin, t.last, j, fj);
+        const __m256i e = _mm256_add_epi32(_mm256_mullo_epi32(i, _mm256_set1_epi32(t.stride)), j);
+        auto bilinear = [&](const float* table, __m256i at, int n) {
+            const __m256 a = tableLerp<L>(table, at, n, fj);
+            const __m256 b = tableLerp<L>(table, L::addInt(at, n * t.stride), n, fj);
+            return lerpLanes<L>(a, b, fi);
+        };
+        alpha = bilinear(t.alpha.data(), e, 1);
+        const __m256i e4 = _mm256_slli_epi32(e, 2);
+        for (int c = 0; c < 3; ++c) rgb[c] = bilinear(t.rgb.data(), L::addInt(e4, c), 4);
+    }
+
     static __m256 toFloat(__m256i v) { return _mm256_cvtepi32_ps(v); }
     // The low and high 16-bit halves of 32-bit lanes, widened.
     static __m256 low16(__m256i v) {
