@@ -73,6 +73,18 @@ PreIntegrationTable PreIntegrationTable::build(const transfer::Appearance& app,
         logT[std::size_t(h)] = a >= 1.0 ? -std::numeric_limits<double>::infinity() : std::log1p(-a);
         visBefore[std::size_t(h) + 1] = visBefore[std::size_t(h)] + (a > 0.0 ? 1 : 0);
     }
+    // The nearest odd h (a piece's midpoint) at or after / at or before h with opacity > 0:
+    // the pieces before it are invisible and skipped.
+    std::vector<int> nextOdd(static_cast<std::size_t>(nh) + 1, nh),
+        prevOdd(static_cast<std::size_t>(nh), -1);
+    for (int h = nh - 1; h >= 0; --h) {
+        const bool vis = h % 2 == 1 && visBefore[std::size_t(h) + 1] > visBefore[std::size_t(h)];
+        nextOdd[std::size_t(h)] = vis ? h : nextOdd[std::size_t(h) + 1];
+    }
+    for (int h = 0; h < nh; ++h) {
+        const bool vis = h % 2 == 1 && visBefore[std::size_t(h) + 1] > visBefore[std::size_t(h)];
+        prevOdd[std::size_t(h)] = vis ? h : h > 0 ? prevOdd[std::size_t(h) - 1] : -1;
+    }
     // sub[k][h]: the opacity of a k-th of the step at half-grid value h (a segment across k grid
     // steps is integrated as k pieces, one per grid step, each at its midpoint's value).
     const double ratio = stepMm / app.referenceStepMm;
@@ -102,7 +114,11 @@ PreIntegrationTable PreIntegrationTable::build(const transfer::Appearance& app,
                     const float* a = sub.data() + std::size_t(k) * std::size_t(nh);
                     const int dir = j > i ? 1 : -1;
                     float tr = 1;
-                    for (int m = 0, h = 2 * i + dir; m < k && tr > 1e-6f; ++m, h += 2 * dir) {
+                    const int first =
+                        dir > 0 ? nextOdd[std::size_t(2 * i + 1)] : prevOdd[std::size_t(2 * i - 1)];
+                    const int m0 = dir > 0 ? (first - (2 * i + 1)) / 2 : ((2 * i - 1) - first) / 2;
+                    for (int m = std::max(0, m0), h = 2 * i + dir * (2 * m + 1);
+                         m < k && tr > 1e-6f; ++m, h += 2 * dir) {
                         const float wgt = tr * a[h];
                         r += wgt * col[std::size_t(h)][0];
                         g += wgt * col[std::size_t(h)][1];

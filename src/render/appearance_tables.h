@@ -36,7 +36,7 @@ struct VisibilityFlags {
 // on kSize x kSize grid values over the baked table's range, read with bilinear interpolation.
 // Opacity is for the frame's step (correct for any step); colour is not premultiplied.
 struct PreIntegrationTable {
-    static constexpr int kSize = 512;       // 5.3 MB (docs/PERFORMANCE.md, issue 16)
+    static constexpr int kSize = 256;       // 1.3 MB (docs/PERFORMANCE.md, issue 16)
     float lower = 0, invBin = 1, last = 0;  // grid value g at lower + g / invBin, g <= last
     int stride = kSize + 1;                 // entries per front row (with a guard column)
     std::vector<float> alpha;               // [front * stride + back], + a guard row

@@ -27,7 +27,7 @@ TEST(PreIntegrationTable, ConstantSegmentIsPointClassification) {
         appearance("[[0, 0.2], [1000, 0.6]]", "[[0, 0.2, 0.4, 0.6], [1000, 1, 0.8, 0.1]]");
     for (double step : {0.25, 0.5, 1.0, 2.0}) {
         const auto t = PreIntegrationTable::build(app, 0, 1000, step);
-        for (double v : {0.0, 250.0, 1000.0 * 301 / (PreIntegrationTable::kSize - 1), 1000.0}) {
+        for (double v : {0.0, 250.0, 1000.0 * 101 / (PreIntegrationTable::kSize - 1), 1000.0}) {
             std::array<float, 4> rgba{};
             ASSERT_TRUE(t.visible(float(v), float(v), rgba)) << v;
             const double a = 0.2 + 0.4 * v / 1000;
@@ -51,19 +51,22 @@ TEST(PreIntegrationTable, RampAcrossAStepComposites) {
     const double alpha = 1 - (1 - half) * (1 - half);
     std::array<float, 4> rgba{};
     const float lo = 250.0f, hi = 750.0f;
+    // The table splits a segment into one piece per grid step: the step's position along the
+    // segment is known to a piece.
+    const double tol = 1.0 / ((hi - lo) * (PreIntegrationTable::kSize - 1) / 1000.0);
     ASSERT_TRUE(t.visible(lo, hi, rgba));
     EXPECT_NEAR(rgba[3], alpha, 1e-4);
-    EXPECT_NEAR(rgba[0], half / alpha, 2e-3);               // red in front
-    EXPECT_NEAR(rgba[2], (1 - half) * half / alpha, 2e-3);  // blue behind it
-    ASSERT_TRUE(t.visible(hi, lo, rgba));                   // the other way round
-    EXPECT_NEAR(rgba[2], half / alpha, 2e-3);
+    EXPECT_NEAR(rgba[0], half / alpha, tol);               // red in front
+    EXPECT_NEAR(rgba[2], (1 - half) * half / alpha, tol);  // blue behind it
+    ASSERT_TRUE(t.visible(hi, lo, rgba));                  // the other way round
+    EXPECT_NEAR(rgba[2], half / alpha, tol);
 
     // Opacity only above 500 (a step): the segment sees it for the back half of its length.
     const auto stepTf = appearance("[[0, 0], [499.999, 0], [500, 0.7], [1000, 0.7]]",
                                    "[[0, 1, 1, 1], [1000, 1, 1, 1]]");
     const auto s = PreIntegrationTable::build(stepTf, 0, 1000, step);
     ASSERT_TRUE(s.visible(lo, hi, rgba));
-    EXPECT_NEAR(rgba[3], transfer::correctOpacity(0.7, step / 2, 1.0), 2e-3);
+    EXPECT_NEAR(rgba[3], transfer::correctOpacity(0.7, step / 2, 1.0), tol);
     // A ramp that never reaches the step is invisible; one that crosses it is not.
     EXPECT_FALSE(s.visible(100.0f, 400.0f, rgba));
     EXPECT_TRUE(s.visible(400.0f, 900.0f, rgba));
