@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Rendering against VTK, as in docs/PERFORMANCE.md: for each case VTK then Lucent, twice, in one
 # session (so both see the same machine load), printing the medians, their ratio, Lucent's
-# samples per frame and both programs' peak memory.
+# samples per frame and both programs' peak memory. Besides the presets, bench/tf/ct-soft-tissue.json
+# is a transfer function that is not one of them (issue 16), given to both programs as a file.
 #
 #   bench/render_vs_vtk.sh VOLUME [FRAMES]      e.g. bench/render_vs_vtk.sh /tmp/ct.mha 36
 #
@@ -32,13 +33,16 @@ print(','.join(str(x) for x in c['position'] + c['focal_point'] + c['view_up'] +
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "camera (position, focal point, view up, view angle): $camera"
 printf '%-14s %10s %10s %7s %12s %9s %9s\n' case vtk_ms lucent_ms ratio samples vtk_MiB lucent_MiB
+# run_case NAME TF.json MODE LUCENT_APPEARANCE...: the same transfer function file for VTK; Lucent
+# takes it as a preset name or as --tf FILE.
 run_case() {
-    local name=$1 tf=$2 mode=$3 preset=$4
+    local name=$1 tf=$2 mode=$3
+    shift 3
     for round in 1 2; do
         local v l
-        v=$(xvfb-run -a "$vtk" "$volume" --tf "$presets/$tf.json" ${mode:+--mode "$mode"} --frames "$frames" \
+        v=$(xvfb-run -a "$vtk" "$volume" --tf "$tf" ${mode:+--mode "$mode"} --frames "$frames" \
             --camera "$camera" 2> /dev/null)
-        l=$("$lucent" bench render "$volume" --preset "$preset" ${mode:+--mode "$mode"} --frames "$frames" --json)
+        l=$("$lucent" bench render "$volume" "$@" ${mode:+--mode "$mode"} --frames "$frames" --json)
         local vm lm
         vm=$(field median_ms <<< "$v")
         lm=$(field median_ms <<< "$l")
@@ -47,7 +51,10 @@ run_case() {
             "$(field peak_rss_mb <<< "$v")" "$(field peak_rss_mb <<< "$l")"
     done
 }
-run_case ct-bone ct-bone "" ct-bone
-run_case ct-skin-bone ct-skin-bone "" ct-skin-bone
-run_case mip ct-mip mip ct-mip
+soft=bench/tf/ct-soft-tissue.json
+run_case ct-bone $presets/ct-bone.json "" --preset ct-bone
+run_case ct-skin-bone $presets/ct-skin-bone.json "" --preset ct-skin-bone
+run_case mip $presets/ct-mip.json mip --preset ct-mip
+run_case soft-tissue $soft "" --tf $soft
+run_case soft-mip $soft mip --tf $soft
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -23,7 +23,8 @@ public:
           isMax_(m.prep.mode == RenderMode::Mip),
           isMin_(m.prep.mode == RenderMode::MinIp),
           best_(isMax_ ? -std::numeric_limits<Real>::infinity()
-                       : std::numeric_limits<Real>::infinity()) {}
+                       : std::numeric_limits<Real>::infinity()),
+          sampledBeyond_(-best_) {}
 
     // extremeHint (may be null): in, the neighbouring pixel's extreme as a guess; out, this
     // pixel's.
@@ -37,6 +38,7 @@ public:
                    aboveGuess(count, Real(*extremeHint) - Real(prep.guessMargin) * sign(), range)) {
             // Exact: the guess pass found a value beyond the guess.
         } else if (!extremeFirst(count, range)) {
+            // (A failed guess pass sampled every brick beyond the guess: not again.)
             auto beatsMacro = [&](std::int64_t cell) {
                 const auto i = std::size_t(cell);
                 return n_ == 0 || (isMax_ && Real(prep.tables->macroMax[i]) > best_) ||
@@ -44,8 +46,9 @@ public:
             };
             // A brick that cannot beat the running extreme is skipped (after the first sample).
             auto beats = [&](std::int64_t brick) {
-                return n_ == 0 || (isMax_ && Real(prep.grid->maxValue(brick)) > best_) ||
-                       (isMin_ && Real(prep.grid->minValue(brick)) < best_);
+                const Real key =
+                    Real(isMax_ ? prep.grid->maxValue(brick) : prep.grid->minValue(brick));
+                return !sampled(key) && (n_ == 0 || (isMax_ ? key > best_ : key < best_));
             };
             m_.traverseBricks(
                 c_, count, [&](std::int64_t cell) { return !beatsMacro(cell); },
@@ -66,6 +69,9 @@ public:
 
 private:
     Real sign() const { return isMax_ ? Real(1) : Real(-1); }
+
+    // Whether a brick of this bound was sampled whole by a failed guess pass.
+    bool sampled(Real key) const { return isMax_ ? key > sampledBeyond_ : key < sampledBeyond_; }
 
     [[gnu::always_inline]] bool range(std::int64_t i0, std::int64_t i1) {
 #if LUCENT_ISA_AVX2
@@ -148,9 +154,10 @@ private:
             if (isMax_ ? key[k] > key[first] : key[k] < key[first])
                 first = k;
         }
-        sampleBrick(first);
+        if (!sampled(Real(key[first])))
+            sampleBrick(first);
         for (int k = 0; k < nb; ++k) {
-            if (k == first)
+            if (k == first || sampled(Real(key[k])))
                 continue;
             if (n_ > 0 && (isMax_ ? !(Real(key[k]) > best_) : !(Real(key[k]) < best_)))
                 continue;
@@ -163,7 +170,9 @@ private:
     // cells and bricks whose bound beats max(g, running extreme) are walked and sampled. When
     // the extreme found beats g it is exact (every brick left out is bounded by g or by the
     // extreme found); otherwise returns false, and the samples taken so far stay valid for the
-    // full search.
+    // full search. The running extreme then never passed g, so every brick bounded beyond g
+    // (in a coarse cell bounded beyond g, as every such brick's cell is) was sampled whole: the
+    // full search leaves those out.
     template <class Range>
     bool aboveGuess(std::int64_t count, Real guess, Range&& range) {
         auto beats = [&](float key) {
@@ -178,13 +187,18 @@ private:
         m_.traverseBricks(
             c_, count, [&](std::int64_t cell) { return !beats(macroBounds[cell]); },
             [&](std::int64_t b) { return !beats(brickBounds[b]); }, range);
-        return n_ > 0 && (isMax_ ? best_ >= guess : best_ <= guess);
+        if (n_ > 0 && (isMax_ ? best_ >= guess : best_ <= guess))
+            return true;
+        sampledBeyond_ = guess;
+        return false;
     }
 
     const March& m_;
     const RaySegment<Real>& c_;
     const bool isMax_, isMin_;
     Real best_;
+    // Bricks bounded beyond this were sampled by a failed guess pass (none: +-infinity).
+    Real sampledBeyond_;
     Real sum_ = 0;
     std::int64_t n_ = 0;
 };
