@@ -519,9 +519,11 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
         prep.bricks = bricks;
     if (skipping) {
         prep.grid = grid;
-        // 3% of the value range: any margin from 1% to 10% does about as well, and none makes
-        // the guess fail (and the full search follow) too often (docs/PERFORMANCE.md).
-        prep.guessMargin = 0.03 * tables->valueSpan;
+        // The guess is the left neighbour's extreme less this margin. A failed guess costs a
+        // second walk but no samples (the full search skips what the guess pass sampled), so
+        // a small margin pays: 0.6% of the value range for MIP, 0.1% for MinIP, whose bricks
+        // of air all reach near the minimum (measured on the CT, docs/PERFORMANCE.md "Issue 16").
+        prep.guessMargin = (prep.mode == RenderMode::MinIp ? 0.001 : 0.006) * tables->valueSpan;
     }
 
     std::vector<std::shared_ptr<const SegmentField>> fields;
