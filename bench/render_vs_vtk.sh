@@ -32,7 +32,10 @@ print(','.join(str(x) for x in c['position'] + c['focal_point'] + c['view_up'] +
 
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "camera (position, focal point, view up, view angle): $camera"
-printf '%-14s %10s %10s %7s %12s %9s %9s\n' case vtk_ms lucent_ms ratio samples vtk_MiB lucent_MiB
+# ratio: of the wall-clock medians; cpu_ratio: of the process CPU time per frame (all threads),
+# steadier when other work shares the machine.
+printf '%-14s %10s %10s %7s %10s %10s %9s %12s %9s %9s\n' case vtk_ms lucent_ms ratio vtk_cpu lucent_cpu \
+    cpu_ratio samples vtk_MiB lucent_MiB
 # run_case NAME TF.json MODE LUCENT_APPEARANCE...: the same transfer function file for VTK; Lucent
 # takes it as a preset name or as --tf FILE.
 run_case() {
@@ -43,12 +46,14 @@ run_case() {
         v=$(xvfb-run -a "$vtk" "$volume" --tf "$tf" ${mode:+--mode "$mode"} --frames "$frames" \
             --camera "$camera" 2> /dev/null)
         l=$("$lucent" bench render "$volume" "$@" ${mode:+--mode "$mode"} --frames "$frames" --json)
-        local vm lm
+        local vm lm vc lc
         vm=$(field median_ms <<< "$v")
         lm=$(field median_ms <<< "$l")
-        printf '%-14s %10.1f %10.1f %7.2f %12s %9.0f %9.0f\n' "$name" "$vm" "$lm" \
-            "$(python3 -c "print($vm / $lm)")" "$(field samples_per_frame <<< "$l")" \
-            "$(field peak_rss_mb <<< "$v")" "$(field peak_rss_mb <<< "$l")"
+        vc=$(field cpu_median_ms <<< "$v")
+        lc=$(field cpu_median_ms <<< "$l")
+        printf '%-14s %10.1f %10.1f %7.2f %10.1f %10.1f %9.2f %12s %9.0f %9.0f\n' "$name" "$vm" "$lm" \
+            "$(python3 -c "print($vm / $lm)")" "$vc" "$lc" "$(python3 -c "print($vc / $lc)")" \
+            "$(field samples_per_frame <<< "$l")" "$(field peak_rss_mb <<< "$v")" "$(field peak_rss_mb <<< "$l")"
     done
 }
 soft=bench/tf/ct-soft-tissue.json

@@ -210,15 +210,19 @@ int main(int argc, char** argv) {
         png->Write();
     }
     bench::resetPeakRss();
-    std::vector<double> times;
+    std::vector<double> times, cpuTimes;
     for (int f = 0; f < a.frames; ++f) {
         camera->Azimuth(360.0 / a.frames);
         renderer->ResetCameraClippingRange();  // the near and far planes around the volume
-        const double t0 = bench::nowMs();
+        const double t0 = bench::nowMs(), cpu0 = bench::processCpuMs();
         window->Render();
         times.push_back(bench::nowMs() - t0);
+        cpuTimes.push_back(bench::processCpuMs() - cpu0);
     }
     const bench::Stats s = bench::summarize(times);
+    // Process CPU time per frame (all threads), as `lucent bench render`'s cpu_median_ms:
+    // steadier than wall time on a loaded machine.
+    const bench::Stats cpu = bench::summarize(cpuTimes);
     int dims[3];
     image->GetDimensions(dims);
     nlohmann::json j = {{"benchmark", "render"},
@@ -231,6 +235,7 @@ int main(int argc, char** argv) {
                         {"frames", a.frames},
                         {"sample_distance_mm", step},
                         {"median_ms", s.medianMs},
+                        {"cpu_median_ms", cpu.medianMs},
                         {"min_ms", s.minMs},
                         {"max_ms", s.maxMs},
                         {"peak_rss_mb", bench::peakRssMb()}};
