@@ -11,11 +11,19 @@ import sys
 import zlib
 
 
+def fail(message, code=2):
+    print(f"png_psnr: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
 def read_png(path):
-    with open(path, "rb") as f:
-        data = f.read()
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
     if data[:8] != b"\x89PNG\r\n\x1a\n":
-        sys.exit(f"png_psnr: {path}: not a PNG file")
+        fail(f"{path}: not a PNG file")
     pos, idat, header = 8, [], None
     while pos < len(data):
         (length,) = struct.unpack(">I", data[pos:pos + 4])
@@ -26,11 +34,18 @@ def read_png(path):
         elif kind == b"IDAT":
             idat.append(body)
         pos += 12 + length
+    if header is None:
+        fail(f"{path}: no IHDR chunk")
     width, height, depth, colour, _, _, interlace = header
     channels = {0: 1, 2: 3, 6: 4}.get(colour)
     if depth != 8 or channels is None or interlace:
-        sys.exit(f"png_psnr: {path}: only 8-bit grey, RGB or RGBA non-interlaced PNGs")
-    raw = zlib.decompress(b"".join(idat))
+        fail(f"{path}: only 8-bit grey, RGB or RGBA non-interlaced PNGs")
+    try:
+        raw = zlib.decompress(b"".join(idat))
+    except zlib.error:
+        fail(f"{path}: truncated or corrupt image data")
+    if len(raw) < height * (width * channels + 1):
+        fail(f"{path}: truncated image data")
     stride = width * channels
     rows, prev = [], bytearray(stride)
     for y in range(height):
@@ -62,11 +77,11 @@ def read_png(path):
 
 def main():
     if len(sys.argv) != 3:
-        sys.exit("usage: png_psnr.py A.png B.png")
+        fail("usage: png_psnr.py A.png B.png", 1)
     wa, ha, a = read_png(sys.argv[1])
     wb, hb, b = read_png(sys.argv[2])
     if (wa, ha) != (wb, hb):
-        sys.exit(f"png_psnr: sizes differ: {wa}x{ha} and {wb}x{hb}")
+        fail(f"sizes differ: {wa}x{ha} and {wb}x{hb}")
     se = sum((x - y) * (x - y) for x, y in zip(a, b))
     print("inf" if se == 0 else f"{10 * math.log10(255 * 255 / (se / len(a))):.1f}")
 
