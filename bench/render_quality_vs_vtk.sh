@@ -20,7 +20,9 @@ for tool in "$lucent" "$vtk"; do
     [[ -x $tool ]] || { echo "render_quality_vs_vtk: $tool is missing: build it with cmake --preset bench" >&2; exit 1; }
 done
 command -v xvfb-run > /dev/null || { echo "render_quality_vs_vtk: xvfb-run is missing: apt-get install -y xvfb" >&2; exit 1; }
-mkdir -p "$out"
+[[ -e $volume ]] || { echo "render_quality_vs_vtk: $volume: no such file or folder" >&2; exit 2; }
+{ mkdir -p "$out" 2> /dev/null && [[ -d $out && -w $out ]]; } ||
+    { echo "render_quality_vs_vtk: $out: cannot make or write to this folder" >&2; exit 2; }
 
 camera=$("$lucent" bench render "$volume" --frames 1 --json | python3 -c "
 import json, sys

@@ -19,6 +19,8 @@ for tool in "$lucent" "$vtk"; do
     [[ -x $tool ]] || { echo "render_vs_vtk: $tool is missing: build it with cmake --preset bench" >&2; exit 1; }
 done
 command -v xvfb-run > /dev/null || { echo "render_vs_vtk: xvfb-run is missing: apt-get install -y xvfb" >&2; exit 1; }
+[[ -e $volume ]] || { echo "render_vs_vtk: $volume: no such file or folder" >&2; exit 2; }
+[[ $frames =~ ^[1-9][0-9]*$ ]] || { echo "render_vs_vtk: FRAMES must be a positive whole number, got '$frames'" >&2; exit 1; }
 
 # One field of the JSON object a benchmark prints (other output around it is ignored).
 field() { python3 -c "import json,sys; t=sys.stdin.read(); print(json.loads(t[t.index('{'):t.rindex('}') + 1]).get('$1', '-'))"; }
