@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Rendering against VTK, as in docs/PERFORMANCE.md: for each case VTK then Lucent, twice, in one
 # session (so both see the same machine load), printing the medians, their ratio, Lucent's
-# samples per frame and both programs' peak memory.
+# samples per frame and both programs' peak memory. Besides the presets, bench/tf/ct-soft-tissue.json
+# is a transfer function that is not one of them (issue 16), given to both programs as a file.
 #
 #   bench/render_vs_vtk.sh VOLUME [FRAMES]      e.g. bench/render_vs_vtk.sh /tmp/ct.mha 36
 #
@@ -18,6 +19,8 @@ for tool in "$lucent" "$vtk"; do
     [[ -x $tool ]] || { echo "render_vs_vtk: $tool is missing: build it with cmake --preset bench" >&2; exit 1; }
 done
 command -v xvfb-run > /dev/null || { echo "render_vs_vtk: xvfb-run is missing: apt-get install -y xvfb" >&2; exit 1; }
+[[ -e $volume ]] || { echo "render_vs_vtk: $volume: no such file or folder" >&2; exit 2; }
+[[ $frames =~ ^[1-9][0-9]*$ ]] || { echo "render_vs_vtk: FRAMES must be a positive whole number, got '$frames'" >&2; exit 1; }
 
 # One field of the JSON object a benchmark prints (other output around it is ignored).
 field() { python3 -c "import json,sys; t=sys.stdin.read(); print(json.loads(t[t.index('{'):t.rindex('}') + 1]).get('$1', '-'))"; }
@@ -31,23 +34,34 @@ print(','.join(str(x) for x in c['position'] + c['focal_point'] + c['view_up'] +
 
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "camera (position, focal point, view up, view angle): $camera"
-printf '%-14s %10s %10s %7s %12s %9s %9s\n' case vtk_ms lucent_ms ratio samples vtk_MiB lucent_MiB
+# ratio: of the wall-clock medians; cpu_ratio: of the process CPU time per frame (all threads),
+# steadier when other work shares the machine.
+printf '%-14s %10s %10s %7s %10s %10s %9s %12s %9s %9s\n' case vtk_ms lucent_ms ratio vtk_cpu lucent_cpu \
+    cpu_ratio samples vtk_MiB lucent_MiB
+# run_case NAME TF.json MODE LUCENT_APPEARANCE...: the same transfer function file for VTK; Lucent
+# takes it as a preset name or as --tf FILE.
 run_case() {
-    local name=$1 tf=$2 mode=$3 preset=$4
+    local name=$1 tf=$2 mode=$3
+    shift 3
     for round in 1 2; do
         local v l
-        v=$(xvfb-run -a "$vtk" "$volume" --tf "$presets/$tf.json" ${mode:+--mode "$mode"} --frames "$frames" \
+        v=$(xvfb-run -a "$vtk" "$volume" --tf "$tf" ${mode:+--mode "$mode"} --frames "$frames" \
             --camera "$camera" 2> /dev/null)
-        l=$("$lucent" bench render "$volume" --preset "$preset" ${mode:+--mode "$mode"} --frames "$frames" --json)
-        local vm lm
+        l=$("$lucent" bench render "$volume" "$@" ${mode:+--mode "$mode"} --frames "$frames" --json)
+        local vm lm vc lc
         vm=$(field median_ms <<< "$v")
         lm=$(field median_ms <<< "$l")
-        printf '%-14s %10.1f %10.1f %7.2f %12s %9.0f %9.0f\n' "$name" "$vm" "$lm" \
-            "$(python3 -c "print($vm / $lm)")" "$(field samples_per_frame <<< "$l")" \
-            "$(field peak_rss_mb <<< "$v")" "$(field peak_rss_mb <<< "$l")"
+        vc=$(field cpu_median_ms <<< "$v")
+        lc=$(field cpu_median_ms <<< "$l")
+        printf '%-14s %10.1f %10.1f %7.2f %10.1f %10.1f %9.2f %12s %9.0f %9.0f\n' "$name" "$vm" "$lm" \
+            "$(python3 -c "print($vm / $lm)")" "$vc" "$lc" "$(python3 -c "print($vc / $lc)")" \
+            "$(field samples_per_frame <<< "$l")" "$(field peak_rss_mb <<< "$v")" "$(field peak_rss_mb <<< "$l")"
     done
 }
-run_case ct-bone ct-bone "" ct-bone
-run_case ct-skin-bone ct-skin-bone "" ct-skin-bone
-run_case mip ct-mip mip ct-mip
+soft=bench/tf/ct-soft-tissue.json
+run_case ct-bone $presets/ct-bone.json "" --preset ct-bone
+run_case ct-skin-bone $presets/ct-skin-bone.json "" --preset ct-skin-bone
+run_case mip $presets/ct-mip.json mip --preset ct-mip
+run_case soft-tissue $soft "" --tf $soft
+run_case soft-mip $soft mip --tf $soft
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -32,7 +32,7 @@ TEST(PreIntegrationQuality, DefaultStepKeepsTheGate) {
     const auto tf = test::sourceDir() / "bench/tf";
     const GateCase cases[] = {{"ct-bone", "ct-bone", ""},
                               {"ct-skin-bone", "ct-skin-bone", ""},
-                              {"thin soft tissue", "", (tf / "ct-soft-tissue.json").string()},
+                              {"thin soft tissue", "", (tf / "ct-soft-tissue-thin.json").string()},
                               {"narrow band", "", (tf / "ct-narrow-band.json").string()}};
     for (const auto& c : cases) {
         RenderOptions o;
