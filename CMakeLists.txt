@@ -16,6 +16,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# The Python module links the static libraries into a shared object. No semantic
+# interposition: -fPIC would otherwise stop GCC inlining a module's own exported functions.
+if(LUCENT_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
@@ -121,6 +128,10 @@ include(lucent_install)
 if(LUCENT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(LUCENT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(LUCENT_BUILD_BENCHMARKS)

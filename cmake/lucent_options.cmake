@@ -2,6 +2,7 @@
 option(LUCENT_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ${LUCENT_MASTER_PROJECT})
 option(LUCENT_BUILD_APPS "Build the lucent command-line tool" ${LUCENT_MASTER_PROJECT})
 option(LUCENT_BUILD_VIEWER "Build the Qt 6 viewer (lucent-view)" ${LUCENT_MASTER_PROJECT})
+option(LUCENT_BUILD_PYTHON "Build the lucent Python module (pybind11, when Python 3 and pybind11 are found)" ${LUCENT_MASTER_PROJECT})
 option(LUCENT_WITH_GDCM "Read and write DICOM through GDCM (libgdcm-dev)" ON)
 option(LUCENT_BUILD_BENCHMARKS "Build bench/ (the VTK comparison only if libvtk9-dev is installed)" OFF)
 option(LUCENT_FUZZ "Build libFuzzer targets (clang only) instead of the corpus replay tests" OFF)

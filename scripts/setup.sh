@@ -10,6 +10,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpugixml-dev libblosc-dev libzstd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-zarr python3-numcodecs  # the OME-Zarr tests' independent reader and writer
+  pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
+  python3-nibabel python3-pil  # independent NIfTI and PNG readers for the Python tests
   qt6-base-dev
 )
 missing=()

@@ -55,4 +55,12 @@ code=$?
 set -e
 [ "$code" -eq 2 ] && grep -q missing.nii err.txt ||
   { echo "consumer_test: open_info on a missing file exited $code: $(cat err.txt)"; exit 1; }
+# The Python module, when it was built, imports from the prefix alone.
+site=$prefix/lib/python3/dist-packages
+if [ -d "$site/lucent" ]; then
+  PYTHONPATH=$site /usr/bin/python3 -c "import lucent, numpy
+v = lucent.open('p.nii'); assert v.dims == (64, 72, 60), v.dims
+assert lucent.render(v, size=(32, 16)).shape == (16, 32, 4)" ||
+    { echo "consumer_test: the installed Python module does not work"; exit 1; }
+fi
 echo "consumer_test: installed to a temporary prefix; examples built with find_package and pkg-config; outputs match the CLI"
