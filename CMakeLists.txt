@@ -28,6 +28,8 @@ find_package(pugixml REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BLOSC REQUIRED IMPORTED_TARGET blosc)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# Whole-buffer inflate, 2-3x zlib's speed, for streams of a known size (io/inflate.cpp).
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 if(LUCENT_WITH_GDCM)
   find_package(GDCM REQUIRED)
 endif()
@@ -62,7 +64,7 @@ configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lucent/c
 target_include_directories(lucent_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 lucent_add_module(volume DEPS lucent::core)
 set(LUCENT_IO_PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG TIFF::TIFF GIF::GIF nlohmann_json::nlohmann_json
-  PkgConfig::BLOSC PkgConfig::ZSTD)
+  PkgConfig::BLOSC PkgConfig::ZSTD PkgConfig::LIBDEFLATE)
 if(LUCENT_WITH_GDCM)
   list(APPEND LUCENT_IO_PRIVATE gdcmMSFF gdcmDSED gdcmCommon)
 endif()

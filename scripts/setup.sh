@@ -8,6 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libgdcm-dev libpng-dev zlib1g-dev libjpeg-dev libtiff-dev libgif-dev
   libcli11-dev nlohmann-json3-dev libmeshoptimizer-dev libpugixml-dev libblosc-dev libzstd-dev
+  libdeflate-dev  # whole-buffer inflate of .nii.gz / NRRD / MetaImage streams
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-zarr python3-numcodecs  # the OME-Zarr tests' independent reader and writer
   qt6-base-dev

@@ -110,11 +110,11 @@ Result<void> checkAvailable(std::uint64_t needed,
     return {};
 }
 
-Result<std::vector<std::byte>> readDataFile(const fs::path& file,
-                                            std::uint64_t maxBytes,
-                                            const DataFileRules& rules) {
+Result<FileBytes> readDataFile(const fs::path& file,
+                               std::uint64_t maxBytes,
+                               const DataFileRules& rules) {
     LUCENT_TRY(dataFileSize(file, rules));
-    return readFile(file, maxBytes);
+    return FileBytes::open(file, maxBytes);
 }
 
 std::size_t maxDataFiles(const Vec3i& dims) {

@@ -5,6 +5,7 @@
 
 #include <lucent/core/math.h>
 #include <lucent/core/result.h>
+#include <lucent/io/file_util.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -42,11 +43,11 @@ Result<void> checkAvailable(std::uint64_t needed,
                             bool compressed,
                             const std::filesystem::path& path);
 
-// Reads a regular file (not a device or pipe) of at most maxBytes; NotFound names the file
-// and the header that refers to it.
-Result<std::vector<std::byte>> readDataFile(const std::filesystem::path& file,
-                                            std::uint64_t maxBytes,
-                                            const DataFileRules& rules);
+// Reads a regular file (not a device or pipe) of at most maxBytes, mapped when large;
+// NotFound names the file and the header that refers to it.
+Result<FileBytes> readDataFile(const std::filesystem::path& file,
+                               std::uint64_t maxBytes,
+                               const DataFileRules& rules);
 
 // How many detached files a header may name: one per voxel at most, and never more than 65536.
 std::size_t maxDataFiles(const Vec3i& dims);

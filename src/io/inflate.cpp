@@ -1,11 +1,16 @@
+#include <libdeflate.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/inflate.h>
+#include <sys/mman.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cstring>
 #include <fstream>
+#include <thread>
 
 namespace lucent::io {
 
@@ -275,12 +280,26 @@ Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> compress
     return out;
 }
 
-Result<bool> inflateInto(std::span<const std::byte> compressed,
-                         std::span<std::byte> out,
-                         const fs::path& path) {
+namespace {
+
+// The streaming path of inflateInto: zlib, 4 MiB at a time when progress is reported.
+Result<bool> inflateIntoStreaming(std::span<const std::byte> compressed,
+                                  std::span<std::byte> out,
+                                  const fs::path& path,
+                                  const ProgressFn& progress) {
     LUCENT_ASSIGN_OR_RETURN(auto in,
                             Inflater::fromMemory(compressed, DeflateWrapper::GzipOrZlib, path));
-    LUCENT_ASSIGN_OR_RETURN(const std::size_t got, in.read(out));
+    const std::size_t step = progress ? std::size_t{1} << 22 : out.size();
+    std::size_t got = 0;
+    while (got < out.size()) {
+        LUCENT_ASSIGN_OR_RETURN(const std::size_t part,
+                                in.read(out.subspan(got, std::min(step, out.size() - got))));
+        got += part;
+        if (progress && !progress(double(got) / double(out.size())))
+            return makeError(ErrorCode::Cancelled, "reading cancelled", path);
+        if (in.ended() || in.truncated())
+            break;
+    }
     if (got < out.size()) {
         const std::string expected = std::to_string(out.size());
         if (in.ended()) {
@@ -300,6 +319,113 @@ Result<bool> inflateInto(std::span<const std::byte> compressed,
     std::array<std::byte, 64> scratch{};
     LUCENT_ASSIGN_OR_RETURN(const std::size_t more, in.read(scratch));
     return more > 0;
+}
+
+bool isZlibHeader(std::span<const std::byte> data) {
+    if (data.size() < 2)
+        return false;
+    const auto cmf = static_cast<unsigned>(data[0]), flg = static_cast<unsigned>(data[1]);
+    return (cmf & 0x0f) == 8 && (cmf >> 4) <= 7 && (cmf * 256 + flg) % 31 == 0;
+}
+
+// The last 4 bytes of a gzip file: ISIZE, the last member's size mod 2^32.
+std::uint32_t gzipTrailerSize(std::span<const std::byte> data) {
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i)
+        v |= std::uint32_t(data[data.size() - 4 + std::size_t(i)]) << (8 * i);
+    return v;
+}
+
+enum class Whole { Done, Continues, Fallback };
+
+// libdeflate over the whole stream into out. Fallback when it cannot tell (the stream goes
+// on past out, is corrupt or cut short): the streaming path then decides, with its messages.
+Whole inflateWhole(std::span<const std::byte> compressed, std::span<std::byte> out, bool gzip) {
+    const std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> d(
+        libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
+    if (!d)
+        return Whole::Fallback;
+    std::size_t inBytes = 0, outBytes = 0;
+    const libdeflate_result r =
+        gzip ? libdeflate_gzip_decompress_ex(d.get(), compressed.data(), compressed.size(),
+                                             out.data(), out.size(), &inBytes, &outBytes)
+             : libdeflate_zlib_decompress_ex(d.get(), compressed.data(), compressed.size(),
+                                             out.data(), out.size(), &inBytes, &outBytes);
+    if (r != LIBDEFLATE_SUCCESS || outBytes != out.size())
+        return Whole::Fallback;
+    // As the Inflater: a gzip member that follows continues the stream; anything else after
+    // the end is ignored.
+    return gzip && isGzip(compressed.subspan(inBytes)) ? Whole::Continues : Whole::Done;
+}
+
+// How much of a new buffer has been written, front to back: its leading resident pages (a
+// fresh anonymous page becomes resident when first written). For progress only.
+std::size_t writtenPrefix(std::span<const std::byte> buffer) {
+    constexpr std::uintptr_t kPage = 4096;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(buffer.data()) + kPage - 1) & ~(kPage - 1);
+    const auto end =
+        (reinterpret_cast<std::uintptr_t>(buffer.data()) + buffer.size()) & ~(kPage - 1);
+    if (end <= begin)
+        return 0;
+    auto resident = [&](std::size_t page) {
+        unsigned char v = 0;
+        return ::mincore(reinterpret_cast<void*>(begin + page * kPage), kPage, &v) == 0 &&
+               (v & 1) != 0;
+    };
+    std::size_t lo = 0, hi = (end - begin) / kPage;  // pages [0, lo) are resident
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (resident(mid))
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return std::min(buffer.size(),
+                    begin - reinterpret_cast<std::uintptr_t>(buffer.data()) + lo * kPage);
+}
+
+}  // namespace
+
+Result<bool> inflateInto(std::span<const std::byte> compressed,
+                         std::span<std::byte> out,
+                         const fs::path& path,
+                         const ProgressFn& progress) {
+    const bool gzip = isGzip(compressed);
+    const bool whole = (gzip && compressed.size() >= 18 &&
+                        gzipTrailerSize(compressed) == static_cast<std::uint32_t>(out.size())) ||
+                       (!gzip && isZlibHeader(compressed));
+    // Below this, streaming with progress costs little and moves the bar smoothly.
+    constexpr std::size_t kWholeWithProgressFrom = std::size_t{64} << 20;
+    if (!whole || out.empty() || (progress && out.size() < kWholeWithProgressFrom))
+        return inflateIntoStreaming(compressed, out, path, progress);
+    Whole result = Whole::Fallback;
+    if (!progress) {
+        result = inflateWhole(compressed, out, gzip);
+    } else {
+        // libdeflate cannot report progress: it runs on a helper thread while this one
+        // reports how much of out it has written (and waits for it when cancelled).
+        std::atomic<bool> finished{false};
+        std::thread worker([&] {
+            result = inflateWhole(compressed, out, gzip);
+            finished = true;
+        });
+        bool cancelled = false;
+        double shown = 0;  // never backwards (pages written before this read count too)
+        while (!finished) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(25));
+            shown = std::max(shown, double(writtenPrefix(out)) / double(out.size()));
+            if (!cancelled && !finished && !progress(std::min(shown, 0.99)))
+                cancelled = true;
+        }
+        worker.join();
+        if (cancelled)
+            return makeError(ErrorCode::Cancelled, "reading cancelled", path);
+        if (result != Whole::Fallback && !progress(1.0))
+            return makeError(ErrorCode::Cancelled, "reading cancelled", path);
+    }
+    if (result == Whole::Fallback)
+        return inflateIntoStreaming(compressed, out, path, progress);
+    return result == Whole::Continues;
 }
 
 std::vector<std::byte> inflateForSniffing(std::span<const std::byte> head, std::size_t maxBytes) {

@@ -376,7 +376,7 @@ Result<void> readStream(std::span<const std::byte> content,
         // HeaderSize skips a foreign header in detached files; -1: the data are the last bytes.
         const std::int64_t skip = local ? (layout.headerSize == -1 ? -1 : 0) : layout.headerSize;
         LUCENT_ASSIGN_OR_RETURN(const auto slice, dataSlice(content, skip, out.size(), file));
-        std::memcpy(out.data(), slice.data(), out.size());
+        copyBytes(out, slice.first(out.size()));
         return {};
     }
     if (!local && layout.headerSize > 0) {
@@ -566,8 +566,9 @@ Result<Volume> readMetaImageBytes(std::span<const std::byte> data,
 }
 
 Result<Volume> readMetaImage(const fs::path& path, const ReadOptions& options) {
-    LUCENT_ASSIGN_OR_RETURN(const auto data, readFile(path, options.maxBytes + (1u << 20)));
-    return readImpl(data, options, path, false);
+    // Mapped, so the samples are copied once, from the page cache into the volume.
+    LUCENT_ASSIGN_OR_RETURN(const auto data, FileBytes::open(path, options.maxBytes + (1u << 20)));
+    return readImpl(data.bytes(), options, path, false);
 }
 
 }  // namespace lucent::io

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "header_tokens.h"
 #include "nifti_format.h"
 #include "reader_limits.h"
 #include "samples.h"
@@ -548,6 +549,8 @@ Result<Plan> planRead(std::span<const std::byte> head,
 class ByteStream {
 public:
     virtual ~ByteStream() = default;
+    // A file (plain or gzip) whose voxels can be read whole, in place; nullptr for memory.
+    virtual const class FileStream* file() const { return nullptr; }
     // Exactly out.size() bytes, or Truncated / InvalidFormat.
     virtual Result<void> read(std::span<std::byte> out) = 0;
     // Back to the first byte.
@@ -633,6 +636,9 @@ public:
         LUCENT_TRY(stream->rewind());
         return stream;
     }
+    const FileStream* file() const override { return this; }
+    const fs::path& path() const { return path_; }
+    bool gzip() const { return gzip_; }
     Result<void> read(std::span<std::byte> out) override {
         std::size_t got = 0;
         if (inflater_) {
@@ -676,6 +682,48 @@ private:
     std::ifstream plain_;
 };
 
+// Unscaled samples of a Lucent type from a file, straight into the voxel buffer (which is not
+// zero-filled first): plain data by large parallel preads; gzip inflated whole into the
+// buffer, the file's header landing in scratch bytes before the voxels. A vox_offset that
+// would misalign the voxels (NIfTI asks for a multiple of 16) streams as before.
+Result<Volume> readNative(const Plan& p,
+                          const FileStream& file,
+                          std::uint64_t dataOffset,
+                          VoxelType type,
+                          const ReadOptions& options) {
+    const fs::path& path = file.path();
+    const bool inPlace = !file.gzip() || (dataOffset % 16 == 0 && dataOffset <= (1u << 20));
+    if (!inPlace) {
+        LUCENT_ASSIGN_OR_RETURN(auto stream, FileStream::open(path));
+        LUCENT_ASSIGN_OR_RETURN(
+            Volume volume,
+            detail::withPath(Volume::createForOverwrite(p.geometry, type, options.maxBytes), path));
+        stream->reportTo(options.progress, dataOffset + p.volumeBytes);
+        LUCENT_TRY(stream->skip(dataOffset));
+        LUCENT_TRY(stream->readReporting(volume.bytes(), path));
+        if (p.header.swapped)
+            swapBytesInPlace(volume.bytes(), static_cast<std::size_t>(p.source.bytes));
+        return volume;
+    }
+    const std::size_t lead = file.gzip() ? static_cast<std::size_t>(dataOffset) : 0;
+    LUCENT_ASSIGN_OR_RETURN(
+        Volume volume,
+        detail::withPath(Volume::createForOverwrite(p.geometry, type, options.maxBytes, lead),
+                         path));
+    if (file.gzip()) {
+        // The compressed file is mapped, not copied; its size bounds nothing we allocate.
+        LUCENT_ASSIGN_OR_RETURN(const FileBytes compressed,
+                                FileBytes::open(path, std::numeric_limits<std::uint64_t>::max()));
+        LUCENT_TRY(inflateInto(compressed.bytes(), volume.leadAndBytes(), path, options.progress));
+    } else {
+        LUCENT_TRY(
+            readFileInto(path, dataOffset, volume.bytes(), options.progress, options.threads));
+    }
+    if (p.header.swapped)
+        swapBytesInPlace(volume.bytes(), static_cast<std::size_t>(p.source.bytes));
+    return volume;
+}
+
 // Conversions run over bounded chunks of the stream, never over a second whole copy.
 constexpr std::size_t kChunkVoxels = std::size_t(1) << 20;
 
@@ -687,9 +735,13 @@ Result<Volume> decode(const Plan& p,
     in.reportTo(options.progress, dataOffset + p.volumeBytes);
     const auto native = nativeLucentType(p.header.datatype);
     Result<Volume> volume = makeError(ErrorCode::Internal, "not decoded", path);
-    if (native && !p.scaling.active) {
+    if (native && !p.scaling.active && in.file()) {
+        LUCENT_ASSIGN_OR_RETURN(Volume direct,
+                                readNative(p, *in.file(), dataOffset, *native, options));
+        volume = std::move(direct);
+    } else if (native && !p.scaling.active) {
         // Same type, no scaling: the bytes are the values (after a byte swap if needed).
-        volume = Volume::create(p.geometry, *native, options.maxBytes);
+        volume = Volume::createForOverwrite(p.geometry, *native, options.maxBytes);
         if (!volume)
             return fail(volume.error().code, volume.error().message, path);
         LUCENT_TRY(in.rewind());

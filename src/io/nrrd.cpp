@@ -498,7 +498,7 @@ Result<void> readStream(std::span<const std::byte> content,
     if (!layout.gzip) {
         LUCENT_ASSIGN_OR_RETURN(const auto slice,
                                 dataSlice(afterLines, layout.byteSkip, out.size(), file));
-        std::memcpy(out.data(), slice.data(), out.size());
+        copyBytes(out, slice.first(out.size()));
         if (layout.byteSkip >= 0 &&
             afterLines.size() - static_cast<std::size_t>(layout.byteSkip) > out.size() + 1) {
             info.notes.push_back(file.filename().string() +
@@ -639,8 +639,9 @@ Result<Volume> readNrrdBytes(std::span<const std::byte> data,
 
 Result<Volume> readNrrd(const fs::path& path, const ReadOptions& options) {
     // The file holds the header plus (for .nrrd) the data: allow header room beyond maxBytes.
-    LUCENT_ASSIGN_OR_RETURN(const auto data, readFile(path, options.maxBytes + (1u << 20)));
-    return readImpl(data, options, path, false);
+    // Mapped, so the samples are copied once, from the page cache into the volume.
+    LUCENT_ASSIGN_OR_RETURN(const auto data, FileBytes::open(path, options.maxBytes + (1u << 20)));
+    return readImpl(data.bytes(), options, path, false);
 }
 
 }  // namespace lucent::io

@@ -3,7 +3,6 @@
 #include <lucent/io/file_util.h>
 #include <lucent/io/raw.h>
 
-#include <fstream>
 #include <string>
 
 #include "io/header_tokens.h"
@@ -72,16 +71,11 @@ Result<Volume> readRaw(const fs::path& path, const ReadOptions& options) {
     }
 
     LUCENT_ASSIGN_OR_RETURN(
-        Volume volume, detail::withPath(Volume::create(geometry, type, options.maxBytes), path));
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return makeError(ErrorCode::Io, "cannot open for reading", path);
-    in.seekg(static_cast<std::streamoff>(options.rawHeaderBytes));
+        Volume volume,
+        detail::withPath(Volume::createForOverwrite(geometry, type, options.maxBytes), path));
+    LUCENT_TRY(readFileInto(path, options.rawHeaderBytes, volume.bytes(), options.progress,
+                            options.threads));
     auto out = volume.bytes();
-    in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size()));
-    if (static_cast<std::uint64_t>(in.gcount()) != out.size()) {
-        return makeError(ErrorCode::Io, "read fewer bytes than the file size promised", path);
-    }
     const bool fileLittle = options.rawEndian == Endian::Little;
     if (fileLittle != hostIsLittleEndian())
         swapBytesInPlace(out, bytesPerVoxel(type));

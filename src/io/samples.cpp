@@ -165,7 +165,7 @@ Result<Volume> convertTyped(const VolumeGeometry& geometry,
         if (sizeof(Src) == 8)
             note = "float64 samples stored as float32";
     }
-    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(geometry, target, maxBytes));
+    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::createForOverwrite(geometry, target, maxBytes));
     visitVoxels(volume, [&](auto span) { convertSamples<Src>(samples, components, swap, span); });
     if (!note.empty())
         volume.info().notes.push_back(note);
@@ -239,8 +239,8 @@ Result<Volume> convertPhysical(const VolumeGeometry& geometry,
     }));
     LUCENT_CHECK(count == static_cast<std::size_t>(geometry.voxelCount()));
     LUCENT_ASSIGN_OR_RETURN(
-        Volume volume,
-        Volume::create(geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes));
+        Volume volume, Volume::createForOverwrite(
+                           geometry, physicalType(type, lo, hi, integral && count > 0), maxBytes));
     Result<void> filled;
     visitVoxels(volume, [&](auto span) {
         using T = typename decltype(span)::element_type;
@@ -330,9 +330,9 @@ Result<Volume> volumeFromSamples(const VolumeGeometry& geometry,
     Result<Volume> volume = makeError(ErrorCode::Internal, "unconverted", path);
     const auto native = nativeVoxelType(type);
     if (native && components == 1 && !scaled) {
-        volume = Volume::create(geometry, *native, maxBytes);
+        volume = Volume::createForOverwrite(geometry, *native, maxBytes);
         if (volume) {
-            std::memcpy(volume->bytes().data(), samples.data(), samples.size());
+            copyBytes(volume->bytes(), samples);
             if (swap)
                 swapBytesInPlace(volume->bytes(), elementSize(type));
         }
@@ -454,8 +454,8 @@ Result<Volume> buildVolume(const VolumeGeometry& geometry,
                          path);
     }
     if (native && components == 1) {
-        LUCENT_ASSIGN_OR_RETURN(Volume volume,
-                                withPath(Volume::create(geometry, *native, maxBytes), path));
+        LUCENT_ASSIGN_OR_RETURN(
+            Volume volume, withPath(Volume::createForOverwrite(geometry, *native, maxBytes), path));
         LUCENT_CHECK(volume.bytes().size() == bytes);
         LUCENT_TRY(fill(volume.bytes()));
         if (bigEndian != (std::endian::native == std::endian::big)) {

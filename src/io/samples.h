@@ -147,8 +147,8 @@ Result<Volume> volumeFromSampleSource(const VolumeGeometry& geometry,
                                       const SampleConversion& conversion,
                                       const SampleSource& source);
 
-// Allocates the destination of the samples, lets `fill` write exactly
-// voxelCount * components * elementSize(type) bytes into it, and returns the Volume. When
+// Allocates the destination of the samples (not zero-filled), lets `fill` write every one of
+// the voxelCount * components * elementSize(type) bytes into it, and returns the Volume. When
 // Lucent stores the type natively (one component) `fill` writes straight into the voxel
 // buffer; otherwise into a temporary buffer that volumeFromSamples converts. Sizes are
 // checked against maxBytes before anything is allocated.

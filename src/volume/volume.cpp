@@ -1,4 +1,5 @@
 #include <lucent/volume/volume.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cmath>
@@ -156,8 +157,36 @@ Result<Volume> Volume::create(const VolumeGeometry& geometry,
     Volume v;
     v.geometry_ = geometry;
     v.type_ = type;
-    v.bytes_.resize(static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type));
+    v.bytes_.assign(static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type),
+                    std::byte{0});
     return v;
+}
+
+Result<Volume> Volume::createForOverwrite(const VolumeGeometry& geometry,
+                                          VoxelType type,
+                                          std::uint64_t maxBytes,
+                                          std::size_t leadingBytes) {
+    LUCENT_TRY(geometry.validate());
+    LUCENT_TRY(checkVolumeSize(geometry.dims, type, maxBytes));
+    Volume v;
+    v.geometry_ = geometry;
+    v.type_ = type;
+    v.lead_ = leadingBytes;
+    v.bytes_.resize(leadingBytes +
+                    static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type));
+    return v;
+}
+
+void Volume::adviseLargeBuffer(void* p, std::size_t bytes) {
+    constexpr std::uintptr_t kPage = 4096;
+    if (bytes < (std::size_t{32} << 20))
+        return;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kPage - 1);
+    // Advice only: where the kernel has no huge pages the buffer works as before.
+#ifdef MADV_HUGEPAGE
+    ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
 }
 
 Result<void> Volume::setGeometry(const VolumeGeometry& geometry) {

@@ -2,6 +2,7 @@
 // and atomic output (temp file + rename). Decompression is <lucent/io/inflate.h>.
 #pragma once
 
+#include <lucent/core/parallel.h>
 #include <lucent/core/result.h>
 
 #include <bit>
@@ -9,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +19,41 @@ namespace lucent::io {
 
 // Reads a whole file; refuses files larger than maxBytes.
 Result<std::vector<std::byte>> readFile(const std::filesystem::path& path, std::uint64_t maxBytes);
+
+// Reads exactly out.size() bytes of the file from byte `offset` into out with large preads on
+// up to nThreads threads (0 = default), each writing, and so first touching, its own chunks of
+// a freshly allocated buffer. Truncated when the file ends first. `progress` gets the fraction
+// of out read so far, on the calling thread; false from it cancels (Cancelled).
+Result<void> readFileInto(const std::filesystem::path& path,
+                          std::uint64_t offset,
+                          std::span<std::byte> out,
+                          const ProgressFn& progress = {},
+                          int nThreads = 0);
+
+// A whole regular file, read-only, at most maxBytes: mapped into memory when it is large (no
+// copy, no allocation: the pages are the page cache's), read into a buffer otherwise.
+class FileBytes {
+public:
+    static Result<FileBytes> open(const std::filesystem::path& path, std::uint64_t maxBytes);
+    FileBytes(FileBytes&& other) noexcept;
+    FileBytes& operator=(FileBytes&&) = delete;
+    FileBytes(const FileBytes&) = delete;
+    ~FileBytes();
+    std::span<const std::byte> bytes() const { return bytes_; }
+    operator std::span<const std::byte>() const { return bytes_; }
+
+private:
+    FileBytes() = default;
+    std::vector<std::byte> buffer_;
+    void* map_ = nullptr;
+    std::size_t mapBytes_ = 0;
+    std::span<const std::byte> bytes_;
+};
+
+// Copies src into dst (of the same size) in chunks on up to nThreads threads. Pages of a
+// FileBytes mapping that src lies in are released as they are copied (the page cache keeps
+// them), so copying a mapped file's voxels into a new volume peaks at about the volume.
+void copyBytes(std::span<std::byte> dst, std::span<const std::byte> src, int nThreads = 0);
 
 // True if the bytes start with the gzip magic number.
 bool isGzip(std::span<const std::byte> data);
@@ -65,7 +102,7 @@ private:
 Result<void> writeFileAtomically(const std::filesystem::path& path,
                                  std::span<const std::byte> data);
 
-// Byte-order helpers.
+// Byte-order helpers. The swap runs over chunks in parallel.
 void swapBytesInPlace(std::span<std::byte> data, std::size_t elementSize);
 constexpr bool hostIsLittleEndian() {
     return std::endian::native == std::endian::little;

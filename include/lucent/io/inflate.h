@@ -1,8 +1,8 @@
-// The one zlib inflate of the readers: a streaming Inflater over bytes in memory or a file,
-// and the bounded whole-stream helpers built on it. Output is always bounded by a byte count
-// the caller gives (the size a header implies, or the memory limit), so a small stream that
-// expands without end allocates nothing beyond it. Corruption is InvalidFormat and a stream
-// cut short is Truncated, both naming the file.
+// The one inflate of the readers (zlib, and libdeflate for whole streams of a known size): a
+// streaming Inflater over bytes in memory or a file, and the bounded whole-stream helpers built on
+// it. Output is always bounded by a byte count the caller gives (the size a header implies, or the
+// memory limit), so a small stream that expands without end allocates nothing beyond it. Corruption
+// is InvalidFormat and a stream cut short is Truncated, both naming the file.
 #pragma once
 
 #include <lucent/core/parallel.h>
@@ -78,10 +78,15 @@ Result<std::vector<std::byte>> inflatePrefix(std::span<const std::byte> compress
                                              const ProgressFn& progress = {});
 
 // Exactly out.size() bytes (Truncated if the stream holds fewer); nothing beyond is
-// produced. Returns true if the stream continues past them.
+// produced. Returns true if the stream continues past them. A zlib stream, or a gzip member
+// whose trailer (ISIZE) gives out.size(), is inflated whole by libdeflate (2-3x zlib's
+// speed); anything else, and every error, goes through the streaming Inflater, which
+// verifies the gzip trailer when the stream ends at out.size(). With `progress`, the fraction
+// of out written so far; false from it cancels (Cancelled).
 Result<bool> inflateInto(std::span<const std::byte> compressed,
                          std::span<std::byte> out,
-                         const std::filesystem::path& path);
+                         const std::filesystem::path& path,
+                         const ProgressFn& progress = {});
 
 // For sniffing a file's format from its first bytes (which cut the stream short): whatever
 // decodes into at most maxBytes, errors ignored.

@@ -11,6 +11,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <new>
 #include <optional>
 #include <span>
 #include <string>
@@ -117,6 +119,14 @@ public:
     static Result<Volume> create(const VolumeGeometry& geometry,
                                  VoxelType type,
                                  std::uint64_t maxBytes = kDefaultMaxVolumeBytes);
+    // The same checks, but the voxels are left uninitialised, for a reader that writes every
+    // one of them: zero-filling a 2 GiB buffer first costs as much as reading the file.
+    // `leadingBytes` of scratch precede the voxels (leadAndBytes()), so that a file's header
+    // and voxels can be inflated in one piece with the voxels landing in place.
+    static Result<Volume> createForOverwrite(const VolumeGeometry& geometry,
+                                             VoxelType type,
+                                             std::uint64_t maxBytes = kDefaultMaxVolumeBytes,
+                                             std::size_t leadingBytes = 0);
 
     const VolumeGeometry& geometry() const { return geometry_; }
     // Changes spacing, origin or direction (a spacing override, a new placement). The
@@ -139,19 +149,23 @@ public:
         return i + geometry_.dims.x * (j + geometry_.dims.y * k);
     }
 
-    std::span<std::byte> bytes() { return bytes_; }
-    std::span<const std::byte> bytes() const { return bytes_; }
+    std::span<std::byte> bytes() { return std::span<std::byte>(bytes_).subspan(lead_); }
+    std::span<const std::byte> bytes() const {
+        return std::span<const std::byte>(bytes_).subspan(lead_);
+    }
+    // The scratch bytes of createForOverwrite followed by the voxels.
+    std::span<std::byte> leadAndBytes() { return bytes_; }
 
     // Typed view of the voxels (i fastest, then j, then k). T must match type().
     template <class T>
     std::span<T> voxels() {
         LUCENT_CHECK(voxelTypeOf<T>() == type_);
-        return {reinterpret_cast<T*>(bytes_.data()), static_cast<std::size_t>(voxelCount())};
+        return {reinterpret_cast<T*>(bytes().data()), static_cast<std::size_t>(voxelCount())};
     }
     template <class T>
     std::span<const T> voxels() const {
         LUCENT_CHECK(voxelTypeOf<T>() == type_);
-        return {reinterpret_cast<const T*>(bytes_.data()), static_cast<std::size_t>(voxelCount())};
+        return {reinterpret_cast<const T*>(bytes().data()), static_cast<std::size_t>(voxelCount())};
     }
 
     // Physical value (HU for CT) of one voxel; indices must be inside dims. setValue truncates
@@ -166,9 +180,39 @@ public:
     Histogram histogram(int nBins) const;
 
 private:
+    // Leaves new elements uninitialised (resize() does not zero-fill); create() fills.
+    template <class T>
+    struct DefaultInitAllocator : std::allocator<T> {
+        template <class U>
+        struct rebind {
+            using other = DefaultInitAllocator<U>;
+        };
+        DefaultInitAllocator() = default;
+        template <class U>
+        DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+        T* allocate(std::size_t n) {
+            T* p = std::allocator<T>::allocate(n);
+            adviseLargeBuffer(p, n * sizeof(T));
+            return p;
+        }
+        template <class U>
+        void construct(U* p) noexcept {
+            ::new (static_cast<void*>(p)) U;
+        }
+        template <class U, class... Args>
+        void construct(U* p, Args&&... args) {
+            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+        }
+    };
+
+    // Asks for transparent huge pages on a large buffer: a 2 GiB volume then takes 1024
+    // page faults instead of half a million as it is first written.
+    static void adviseLargeBuffer(void* p, std::size_t bytes);
+
     VolumeGeometry geometry_;
     VoxelType type_ = VoxelType::UInt8;
-    std::vector<std::byte> bytes_;
+    std::vector<std::byte, DefaultInitAllocator<std::byte>> bytes_;
+    std::size_t lead_ = 0;  // scratch bytes before the voxels (createForOverwrite)
     VolumeInfo info_;
 };
 
