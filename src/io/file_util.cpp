@@ -87,33 +87,36 @@ Result<void> writeFileAtomically(const fs::path& path, std::span<const std::byte
 
 namespace {
 
-// Large enough that a read or copy costs far more than handing it out, small enough that a
-// 256 MiB volume splits evenly over the threads and progress moves smoothly.
+// Large enough that a read costs far more than handing it out, small enough that a 256 MiB
+// volume splits evenly over the threads and progress moves smoothly.
 constexpr std::size_t kParallelChunk = std::size_t{16} << 20;
+// A mapped file's copy releases its pages a chunk at a time: smaller chunks, a lower peak.
+constexpr std::size_t kCopyChunk = std::size_t{4} << 20;
 
-int threadsFor(std::size_t bytes, int nThreads) {
+int threadsFor(std::size_t bytes, int nThreads, std::size_t chunk = kParallelChunk) {
     if (nThreads <= 0)
         nThreads = defaultThreadCount();
-    const std::size_t chunks = (bytes + kParallelChunk - 1) / kParallelChunk;
+    const std::size_t chunks = (bytes + chunk - 1) / chunk;
     return static_cast<int>(std::clamp<std::size_t>(chunks, 1, static_cast<std::size_t>(nThreads)));
 }
 
-// Runs work(chunk index) for every kParallelChunk of `bytes` on `threads` threads, the calling
+// Runs work(first, size) for every `chunk` bytes of `bytes` on `threads` threads, the calling
 // one included; after each chunk of its own the calling thread asks `report` (may be empty)
-// with the bytes done so far whether to go on.
+// with the bytes done so far whether to go on. work returns false to stop.
 template <class Work>
 void forEachChunk(std::size_t bytes,
                   int threads,
                   const Work& work,
-                  const std::function<bool(std::size_t)>& report) {
-    const std::size_t chunks = (bytes + kParallelChunk - 1) / kParallelChunk;
+                  const std::function<bool(std::size_t)>& report,
+                  std::size_t chunk = kParallelChunk) {
+    const std::size_t chunks = (bytes + chunk - 1) / chunk;
     std::atomic<std::size_t> next{0};
     std::atomic<std::size_t> done{0};
     std::atomic<bool> stop{false};
     auto loop = [&](bool caller) {
         for (std::size_t c; !stop.load(std::memory_order_relaxed) && (c = next++) < chunks;) {
-            const std::size_t first = c * kParallelChunk;
-            const std::size_t size = std::min(kParallelChunk, bytes - first);
+            const std::size_t first = c * chunk;
+            const std::size_t size = std::min(chunk, bytes - first);
             if (!work(first, size)) {
                 stop = true;
                 return;
@@ -266,13 +269,14 @@ FileBytes::~FileBytes() {
 
 void copyBytes(std::span<std::byte> dst, std::span<const std::byte> src, int nThreads) {
     LUCENT_CHECK(dst.size() == src.size());
-    forEachChunk(src.size(), threadsFor(src.size(), nThreads),
-                 [&](std::size_t first, std::size_t size) {
-                     std::memcpy(dst.data() + first, src.data() + first, size);
-                     releaseMappedPages(src.subspan(first, size));
-                     return true;
-                 },
-                 {});
+    forEachChunk(
+        src.size(), threadsFor(src.size(), nThreads, kCopyChunk),
+        [&](std::size_t first, std::size_t size) {
+            std::memcpy(dst.data() + first, src.data() + first, size);
+            releaseMappedPages(src.subspan(first, size));
+            return true;
+        },
+        {}, kCopyChunk);
 }
 
 namespace {
