@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -157,8 +158,8 @@ Result<Volume> Volume::create(const VolumeGeometry& geometry,
     Volume v;
     v.geometry_ = geometry;
     v.type_ = type;
-    v.bytes_.assign(static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type),
-                    std::byte{0});
+    v.bytes_.resize(static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type));
+    std::memset(v.bytes_.data(), 0, v.bytes_.size());
     return v;
 }
 
