@@ -684,27 +684,18 @@ private:
 
 // Unscaled samples of a Lucent type from a file, straight into the voxel buffer (which is not
 // zero-filled first): plain data by large parallel preads; gzip inflated whole into the
-// buffer, the file's header landing in scratch bytes before the voxels. A vox_offset that
-// would misalign the voxels (NIfTI asks for a multiple of 16) streams as before.
+// buffer, the file's header landing in scratch bytes before the voxels. A gzip file whose
+// vox_offset would misalign the voxels (NIfTI asks for a multiple of 16) streams instead.
+bool readsInPlace(const FileStream& file, std::uint64_t dataOffset) {
+    return !file.gzip() || (dataOffset % 16 == 0 && dataOffset <= (1u << 20));
+}
+
 Result<Volume> readNative(const Plan& p,
                           const FileStream& file,
                           std::uint64_t dataOffset,
                           VoxelType type,
                           const ReadOptions& options) {
     const fs::path& path = file.path();
-    const bool inPlace = !file.gzip() || (dataOffset % 16 == 0 && dataOffset <= (1u << 20));
-    if (!inPlace) {
-        LUCENT_ASSIGN_OR_RETURN(auto stream, FileStream::open(path));
-        LUCENT_ASSIGN_OR_RETURN(
-            Volume volume,
-            detail::withPath(Volume::createForOverwrite(p.geometry, type, options.maxBytes), path));
-        stream->reportTo(options.progress, dataOffset + p.volumeBytes);
-        LUCENT_TRY(stream->skip(dataOffset));
-        LUCENT_TRY(stream->readReporting(volume.bytes(), path));
-        if (p.header.swapped)
-            swapBytesInPlace(volume.bytes(), static_cast<std::size_t>(p.source.bytes));
-        return volume;
-    }
     const std::size_t lead = file.gzip() ? static_cast<std::size_t>(dataOffset) : 0;
     LUCENT_ASSIGN_OR_RETURN(
         Volume volume,
@@ -735,7 +726,7 @@ Result<Volume> decode(const Plan& p,
     in.reportTo(options.progress, dataOffset + p.volumeBytes);
     const auto native = nativeLucentType(p.header.datatype);
     Result<Volume> volume = makeError(ErrorCode::Internal, "not decoded", path);
-    if (native && !p.scaling.active && in.file()) {
+    if (native && !p.scaling.active && in.file() && readsInPlace(*in.file(), dataOffset)) {
         LUCENT_ASSIGN_OR_RETURN(Volume direct,
                                 readNative(p, *in.file(), dataOffset, *native, options));
         volume = std::move(direct);

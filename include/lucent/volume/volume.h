@@ -149,12 +149,9 @@ public:
         return i + geometry_.dims.x * (j + geometry_.dims.y * k);
     }
 
-    // (A moved-from volume's storage is empty whatever its lead: hence the min.)
-    std::span<std::byte> bytes() {
-        return std::span<std::byte>(bytes_).subspan(std::min(lead_, bytes_.size()));
-    }
+    std::span<std::byte> bytes() { return std::span<std::byte>(bytes_).subspan(lead_); }
     std::span<const std::byte> bytes() const {
-        return std::span<const std::byte>(bytes_).subspan(std::min(lead_, bytes_.size()));
+        return std::span<const std::byte>(bytes_).subspan(lead_);
     }
     // The scratch bytes of createForOverwrite followed by the voxels.
     std::span<std::byte> leadAndBytes() { return bytes_; }

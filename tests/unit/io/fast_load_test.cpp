@@ -202,6 +202,33 @@ TEST(FastLoad, GzipTrailerThatDisagreesIsRefused) {
     }
 }
 
+TEST(FastLoad, GzipWithAnUnalignedVoxOffsetStreamsTheSameVoxels) {
+    test::TempDir tmp;
+    const Volume v = phantom(kDims);
+    ASSERT_TRUE(writeVolume(v, tmp / "v.nii").has_value());
+    auto c = contentOf(tmp / "v.nii");
+    std::int32_t sizeofHdr = 0;
+    std::memcpy(&sizeofHdr, c.data(), 4);
+    // vox_offset + 4, four more bytes before the voxels: no longer a multiple of 16.
+    std::size_t voxOffset = 0;
+    if (sizeofHdr == 348) {
+        float f = 0;
+        std::memcpy(&f, c.data() + 108, 4);
+        voxOffset = static_cast<std::size_t>(f);
+        f += 4;
+        std::memcpy(c.data() + 108, &f, 4);
+    } else {
+        std::int64_t i = 0;
+        std::memcpy(&i, c.data() + 168, 8);
+        voxOffset = static_cast<std::size_t>(i);
+        i += 4;
+        std::memcpy(c.data() + 168, &i, 8);
+    }
+    c.insert(c.begin() + static_cast<std::ptrdiff_t>(voxOffset), 4, std::byte{0});
+    writeContent(tmp / "odd.nii.gz", deflate(c, CompressFormat::Gzip));
+    EXPECT_TRUE(sameVoxels(v, readNifti(tmp / "odd.nii.gz")));
+}
+
 TEST(FastLoad, InflateIntoAgreesWithTheStreamingInflater) {
     std::vector<std::byte> data(3 << 20);
     for (std::size_t i = 0; i < data.size(); ++i) data[i] = std::byte((i * 7 + i / 1000) & 0xff);
