@@ -1,7 +1,9 @@
 #include <lucent/volume/volume.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -157,7 +159,35 @@ Result<Volume> Volume::create(const VolumeGeometry& geometry,
     v.geometry_ = geometry;
     v.type_ = type;
     v.bytes_.resize(static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type));
+    std::memset(v.bytes_.data(), 0, v.bytes_.size());
     return v;
+}
+
+Result<Volume> Volume::createForOverwrite(const VolumeGeometry& geometry,
+                                          VoxelType type,
+                                          std::uint64_t maxBytes,
+                                          std::size_t leadingBytes) {
+    LUCENT_TRY(geometry.validate());
+    LUCENT_TRY(checkVolumeSize(geometry.dims, type, maxBytes));
+    Volume v;
+    v.geometry_ = geometry;
+    v.type_ = type;
+    v.lead_ = leadingBytes;
+    v.bytes_.resize(leadingBytes +
+                    static_cast<std::size_t>(geometry.voxelCount()) * bytesPerVoxel(type));
+    return v;
+}
+
+void Volume::adviseLargeBuffer(void* p, std::size_t bytes) {
+    constexpr std::uintptr_t kPage = 4096;
+    if (bytes < (std::size_t{32} << 20))
+        return;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kPage - 1);
+    // Advice only: where the kernel has no huge pages the buffer works as before.
+#ifdef MADV_HUGEPAGE
+    ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
 }
 
 Result<void> Volume::setGeometry(const VolumeGeometry& geometry) {
