@@ -149,9 +149,12 @@ public:
         return i + geometry_.dims.x * (j + geometry_.dims.y * k);
     }
 
-    std::span<std::byte> bytes() { return std::span<std::byte>(bytes_).subspan(lead_); }
+    // The lead is clamped so that a moved-from volume (empty storage, lead kept) has no bytes.
+    std::span<std::byte> bytes() {
+        return std::span<std::byte>(bytes_).subspan(std::min(lead_, bytes_.size()));
+    }
     std::span<const std::byte> bytes() const {
-        return std::span<const std::byte>(bytes_).subspan(lead_);
+        return std::span<const std::byte>(bytes_).subspan(std::min(lead_, bytes_.size()));
     }
     // The scratch bytes of createForOverwrite followed by the voxels.
     std::span<std::byte> leadAndBytes() { return bytes_; }
