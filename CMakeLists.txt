@@ -72,6 +72,9 @@ if(LUCENT_WITH_GDCM)
 endif()
 lucent_add_module(transfer DEPS lucent::volume PRIVATE_DEPS nlohmann_json::nlohmann_json)
 lucent_add_module(render DEPS lucent::transfer lucent::volume lucent::overlay PRIVATE_DEPS nlohmann_json::nlohmann_json)
+# The AVX2 kernels contract a * b + c into FMAs, as every unit did before the run-time dispatch:
+# unfused, the scalar trilinear's chain of lerps made isosurfaces 5% slower (docs/PERFORMANCE.md).
+set_source_files_properties(src/render/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 # Scene files: a study's input (io) and rendering (render) together, for the CLI and viewer.

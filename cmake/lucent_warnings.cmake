@@ -19,8 +19,9 @@ endfunction()
 
 # SIMD: the library runs on any x86-64 (and ARM). Only src/render/kernels_avx2.cpp compiles its
 # kernels for AVX2+FMA (#pragma GCC target) and they run where the CPU has them. No contraction
-# of a * b + c into FMAs anywhere: the scalar kernels then give the same images compiled for
-# either instruction set (explicit FMA intrinsics are unaffected). LUCENT_NATIVE tunes further.
+# of a * b + c into FMAs elsewhere (explicit FMA intrinsics are unaffected): the baseline has no
+# FMA, and results do not depend on where the compiler found one. Only kernels_avx2.cpp
+# contracts (CMakeLists.txt). LUCENT_NATIVE tunes further.
 add_library(lucent_simd INTERFACE)
 target_compile_options(lucent_simd INTERFACE -ffp-contract=off)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

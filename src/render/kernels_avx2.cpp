@@ -2,7 +2,8 @@
 // for the baseline like the rest of the library; only the code after the pragma targets AVX2.
 // Everything the portable units share with it (the standard library, the public headers, the
 // render module's own) is included first, so that its inline functions and templates keep the
-// baseline instruction set wherever the linker takes their one copy from.
+// baseline instruction set wherever the linker takes their one copy from. The unit contracts
+// a * b + c into FMAs (-ffp-contract=fast, CMakeLists.txt), as before the dispatch.
 #if defined(__x86_64__)
 #include <immintrin.h>
 #include <lucent/core/math.h>

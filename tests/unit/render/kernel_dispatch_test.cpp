@@ -1,7 +1,8 @@
 // Run-time dispatch of the kernels (src/render/kernels.h): RenderParams::simd = false forces the
 // portable kernels, otherwise the AVX2 ones run where the CPU has them. Without SIMD kernels
 // for the voxel type (8-bit, float) the two are the same scalar code compiled for two
-// instruction sets without contraction into FMAs, so their images are byte-identical; for
+// instruction sets, the AVX2 one contracting multiply-adds into FMAs (CMakeLists.txt): equal up
+// to float rounding, which these renders' bytes do not show; for
 // 16-bit voxels the AVX2 filter and shader agree with the portable kernels within the SIMD
 // tolerance (Simd.KernelsMatchTheScalarOracle).
 #include <gtest/gtest.h>
