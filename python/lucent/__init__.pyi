@@ -9,7 +9,7 @@ __version__: str
 _Path = str | PathLike[str]
 
 class Error(RuntimeError):
-    code: str
+    code: str  # "invalid argument", "not found", "invalid format", ...
     exit_code: int
     path: str
 

@@ -14,7 +14,7 @@ void registerError(py::module_& module) {
     errorType = PyErr_NewExceptionWithDoc(
         "lucent.Error",
         "A Lucent error: the library's one-line message, with .code (the kind of error, e.g. "
-        "'NotFound'), .exit_code (what the lucent CLI exits with for it) and .path (the file, "
+        "'not found'), .exit_code (what the lucent CLI exits with for it) and .path (the file, "
         "or '').",
         PyExc_RuntimeError, nullptr);
     module.attr("Error") = py::handle(errorType);

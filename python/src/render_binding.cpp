@@ -147,7 +147,7 @@ py::array render(std::shared_ptr<const Volume> volume, const py::kwargs& kwargs)
     const auto& image = rendered.image;
     py::array_t<std::uint8_t> out({image.height, image.width, 4});
     std::copy(image.rgba.begin(), image.rgba.end(), out.mutable_data());
-    return std::move(out);
+    return out;
 }
 
 }  // namespace

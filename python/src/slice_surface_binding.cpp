@@ -100,13 +100,13 @@ py::array slice(const Volume& volume,
         const auto grey = mpr::windowImage(sliced, *windowLevel);
         py::array_t<std::uint8_t> out({sliced.height, sliced.width});
         std::copy(grey.begin(), grey.end(), out.mutable_data());
-        return std::move(out);
+        return out;
     }
     py::array_t<float> out({sliced.height, sliced.width});
     float* values = out.mutable_data();
     for (std::size_t i = 0; i < sliced.values.size(); ++i)
         values[i] = sliced.mask[i] ? sliced.values[i] : std::numeric_limits<float>::quiet_NaN();
-    return std::move(out);
+    return out;
 }
 
 py::tuple surface(

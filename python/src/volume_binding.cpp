@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "bindings.h"
@@ -23,7 +24,8 @@ using Matrix3 = std::array<std::array<double, 3>, 3>;
 Vec3d toVec(const Triple& t) {
     return {t[0], t[1], t[2]};
 }
-Triple toTriple(const Vec3d& v) {
+// Python tuples (pybind11 turns std::array into a list).
+std::tuple<double, double, double> toTuple(const Vec3d& v) {
     return {v.x, v.y, v.z};
 }
 
@@ -65,9 +67,7 @@ std::shared_ptr<Volume> volumeFromArray(const py::array& array,
         throw py::value_error("lucent.Volume: the array must have 3 dimensions (z, y, x), not " +
                               std::to_string(array.ndim()));
     VolumeGeometry geometry;
-    geometry.dims = {int(std::min<py::ssize_t>(array.shape(2), INT32_MAX)),
-                     int(std::min<py::ssize_t>(array.shape(1), INT32_MAX)),
-                     int(std::min<py::ssize_t>(array.shape(0), INT32_MAX))};
+    geometry.dims = {array.shape(2), array.shape(1), array.shape(0)};
     geometry.spacingMm = toVec(spacing);
     geometry.originMm = toVec(origin);
     geometry.direction.m = direction;
@@ -97,7 +97,7 @@ py::array matrixArray(const Mat3& m, const Vec3d* translation) {
         for (int c = 0; c < n; ++c) a(r, c) = r < 3 && c < 3 ? m.m[r][c] : (r == c ? 1.0 : 0.0);
     if (translation)
         for (int r = 0; r < 3; ++r) a(r, 3) = (*translation)[r];
-    return std::move(out);
+    return out;
 }
 
 // open()'s keyword arguments, named as the CLI's flags are (--raw-dims -> raw_dims).
@@ -190,14 +190,14 @@ int16, uint16 or float32.)")
             "dims",
             [](const Volume& v) {
                 const auto& d = v.dims();
-                return std::array<int, 3>{d.x, d.y, d.z};
+                return std::tuple<std::int64_t, std::int64_t, std::int64_t>{d.x, d.y, d.z};
             },
             "Voxel counts (x, y, z).")
         .def_property_readonly(
-            "spacing", [](const Volume& v) { return toTriple(v.spacingMm()); },
+            "spacing", [](const Volume& v) { return toTuple(v.spacingMm()); },
             "Voxel spacing (x, y, z) in mm.")
         .def_property_readonly(
-            "origin", [](const Volume& v) { return toTriple(v.originMm()); },
+            "origin", [](const Volume& v) { return toTuple(v.originMm()); },
             "World position (LPS mm) of voxel (0, 0, 0).")
         .def_property_readonly(
             "direction", [](const Volume& v) { return matrixArray(v.direction(), nullptr); },

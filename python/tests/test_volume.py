@@ -71,7 +71,7 @@ def test_world_from_index_is_origin_direction_spacing():
 def test_errors_carry_message_and_code(tmp_path):
     with pytest.raises(lucent.Error) as error:
         lucent.open(tmp_path / "missing.nii")
-    assert error.value.code == "NotFound" and error.value.exit_code == 2
+    assert error.value.code == "not found" and error.value.exit_code == 2
     assert "missing.nii" in str(error.value)
     truncated = tmp_path / "t.nii"
     truncated.write_bytes(b"\x5c\x01\x00\x00" + b"\x00" * 100)
