@@ -108,11 +108,14 @@ void applyOption(render::RenderOptions& options, const std::string& name, const 
         options.planes = value.cast<bool>();
     else if (name == "background") {
         const auto b = value.cast<std::array<double, 3>>();
+        for (const double c : b)
+            if (!(c >= 0 && c <= 1))
+                throw py::value_error("lucent.render: background must be (r, g, b) in 0..1");
         options.background = b;
     } else if (name == "transparent")
         options.transparent = value.cast<bool>();
     else if (name == "threads")
-        options.threads = value.cast<int>();
+        options.threads = checkedThreads(value.cast<int>(), "lucent.render");
     else
         throw py::type_error(
             "lucent.render: unknown option '" + name +
@@ -134,9 +137,10 @@ py::array render(std::shared_ptr<const Volume> volume, const py::kwargs& kwargs)
                                                                        .cast<std::string>();
         options = orRaise(scene::sceneFromJson(text, "scene")).render;
     }
-    for (const auto& [key, value] : kwargs)
-        if (key.cast<std::string>() != "scene")
-            applyOption(options, key.cast<std::string>(), value);
+    forEachOption("lucent.render", kwargs, [&](const std::string& name, const py::handle& value) {
+        if (name != "scene")
+            applyOption(options, name, value);
+    });
 
     Result<render::RenderResult> result = [&]() -> Result<render::RenderResult> {
         const py::gil_scoped_release release;

@@ -86,7 +86,7 @@ py::array slice(const Volume& volume,
     options.interpolation = *filter;
     options.slabThicknessMm = thickness;
     options.pixelSpacingMm = pixelSpacing;
-    options.threads = threads;
+    options.threads = checkedThreads(threads, "lucent.slice");
     const auto windowLevel = windowFor(volume, window);
 
     Result<mpr::SliceImage> image = [&]() -> Result<mpr::SliceImage> {
@@ -113,6 +113,7 @@ py::tuple surface(
     const Volume& volume, double iso, int smooth, double decimate, bool largest, int threads) {
     if (!std::isfinite(iso))
         throw py::value_error("lucent.surface: iso must be finite");
+    checkedThreads(threads, "lucent.surface");
     if (smooth < 0 || smooth > kMaxSmoothIterations)
         throw py::value_error("lucent.surface: smooth must be 0..10000 iterations");
     if (!(decimate > 0 && decimate <= 1))

@@ -53,11 +53,13 @@ std::optional<VoxelType> voxelTypeOf(const py::dtype& dtype) {
 
 // Volume(array, spacing, origin, direction, modality): the array is (z, y, x), x fastest; its
 // values are copied into the volume (whose .array is then a view of them).
-std::shared_ptr<Volume> volumeFromArray(const py::array& array,
+std::shared_ptr<Volume> volumeFromArray(py::array array,
                                         const Triple& spacing,
                                         const Triple& origin,
                                         const Matrix3& direction,
                                         const std::string& modality) {
+    if (!array.dtype().attr("isnative").cast<bool>())  // e.g. big-endian '>i2': to native order
+        array = array.attr("astype")(array.dtype().attr("newbyteorder")("="));
     const auto type = voxelTypeOf(array.dtype());
     if (!type)
         throw py::type_error("lucent.Volume: dtype " + std::string(py::str(array.dtype())) +
@@ -101,60 +103,63 @@ py::array matrixArray(const Mat3& m, const Vec3d* translation) {
 }
 
 // open()'s keyword arguments, named as the CLI's flags are (--raw-dims -> raw_dims).
+void applyReadOption(io::ReadOptions& options, const std::string& name, const py::handle& value) {
+    if (name == "spacing")
+        options.spacingMm = toVec(value.cast<Triple>());
+    else if (name == "series")
+        options.seriesUid = value.cast<std::string>();
+    else if (name == "single_file")
+        options.singleFile = value.cast<bool>();
+    else if (name == "refuse_uneven")
+        options.unevenSlices =
+            value.cast<bool>() ? io::UnevenSlicePolicy::Refuse : io::UnevenSlicePolicy::Resample;
+    else if (name == "stack_orientation")
+        options.stackOrientation = value.cast<std::string>();
+    else if (name == "flip_slices")
+        options.flipSlices = value.cast<bool>();
+    else if (name == "raw_dims") {
+        const auto d = value.cast<std::array<int, 3>>();
+        options.rawDims = Vec3i{d[0], d[1], d[2]};
+    } else if (name == "raw_type") {
+        const auto text = value.cast<std::string>();
+        options.rawType = voxelTypeFromString(text);
+        if (!options.rawType)
+            throw py::value_error(
+                "lucent.open: raw_type must be uint8, int16, uint16 or "
+                "float32, not '" +
+                text + "'");
+    } else if (name == "endian") {
+        const auto text = value.cast<std::string>();
+        if (text != "little" && text != "big")
+            throw py::value_error("lucent.open: endian must be 'little' or 'big'");
+        options.rawEndian = text == "big" ? io::Endian::Big : io::Endian::Little;
+    } else if (name == "raw_header")
+        options.rawHeaderBytes = value.cast<std::uint64_t>();
+    else if (name == "allow_external_data")
+        options.allowExternalData = value.cast<bool>();
+    else if (name == "level")
+        options.omeZarrLevel = value.cast<int>();
+    else if (name == "max_memory") {
+        const double mib = value.cast<double>();
+        if (!(mib > 0 && mib <= 1024.0 * 1024 * 1024))
+            throw py::value_error(
+                "lucent.open: max_memory must be above 0 and at most "
+                "1 PiB (in MiB)");
+        options.maxBytes = std::uint64_t(mib * 1024 * 1024);
+    } else if (name == "threads")
+        options.threads = checkedThreads(value.cast<int>(), "lucent.open");
+    else
+        throw py::type_error("lucent.open: unknown option '" + name +
+                             "' (spacing, series, single_file, refuse_uneven, "
+                             "stack_orientation, flip_slices, raw_dims, raw_type, endian, "
+                             "raw_header, allow_external_data, level, max_memory, threads)");
+}
+
 io::ReadOptions readOptionsFrom(const py::kwargs& kwargs) {
     io::ReadOptions options;
-    for (const auto& [key, value] : kwargs) {
-        const auto name = key.cast<std::string>();
-        if (name == "spacing")
-            options.spacingMm = toVec(value.cast<Triple>());
-        else if (name == "series")
-            options.seriesUid = value.cast<std::string>();
-        else if (name == "single_file")
-            options.singleFile = value.cast<bool>();
-        else if (name == "refuse_uneven")
-            options.unevenSlices = value.cast<bool>() ? io::UnevenSlicePolicy::Refuse
-                                                      : io::UnevenSlicePolicy::Resample;
-        else if (name == "stack_orientation")
-            options.stackOrientation = value.cast<std::string>();
-        else if (name == "flip_slices")
-            options.flipSlices = value.cast<bool>();
-        else if (name == "raw_dims") {
-            const auto d = value.cast<std::array<int, 3>>();
-            options.rawDims = Vec3i{d[0], d[1], d[2]};
-        } else if (name == "raw_type") {
-            const auto text = value.cast<std::string>();
-            options.rawType = voxelTypeFromString(text);
-            if (!options.rawType)
-                throw py::value_error(
-                    "lucent.open: raw_type must be uint8, int16, uint16 or "
-                    "float32, not '" +
-                    text + "'");
-        } else if (name == "endian") {
-            const auto text = value.cast<std::string>();
-            if (text != "little" && text != "big")
-                throw py::value_error("lucent.open: endian must be 'little' or 'big'");
-            options.rawEndian = text == "big" ? io::Endian::Big : io::Endian::Little;
-        } else if (name == "raw_header")
-            options.rawHeaderBytes = value.cast<std::uint64_t>();
-        else if (name == "allow_external_data")
-            options.allowExternalData = value.cast<bool>();
-        else if (name == "level")
-            options.omeZarrLevel = value.cast<int>();
-        else if (name == "max_memory") {
-            const double mib = value.cast<double>();
-            if (!(mib > 0 && mib <= 1024.0 * 1024 * 1024))
-                throw py::value_error(
-                    "lucent.open: max_memory must be above 0 and at most "
-                    "1 PiB (in MiB)");
-            options.maxBytes = std::uint64_t(mib * 1024 * 1024);
-        } else if (name == "threads")
-            options.threads = value.cast<int>();
-        else
-            throw py::type_error("lucent.open: unknown option '" + name +
-                                 "' (spacing, series, single_file, refuse_uneven, "
-                                 "stack_orientation, flip_slices, raw_dims, raw_type, endian, "
-                                 "raw_header, allow_external_data, level, max_memory, threads)");
-    }
+    forEachOption("lucent.open", kwargs, [&](const std::string& name, const py::handle& value) {
+        applyReadOption(options, name, value);
+    });
     return options;
 }
 

@@ -113,6 +113,16 @@ def test_bad_options_are_refused(phantom):
     assert error.value.exit_code == 1
     with pytest.raises(lucent.Error):
         lucent.render(volume, sample_distance=-1)
+    with pytest.raises(TypeError, match="option 'iso' cannot take this str"):
+        lucent.render(volume, iso="bone")
+    with pytest.raises(TypeError, match="option 'crop' cannot take this tuple"):
+        lucent.render(volume, crop=(0, 10**12, 0, 31, 0, 31))
+    with pytest.raises(ValueError, match="background"):
+        lucent.render(volume, background=(float("nan"), 0, 0))
+    for call in (lambda: lucent.render(volume, threads=-1), lambda: lucent.slice(volume, threads=-1),
+                 lambda: lucent.surface(volume, 300, threads=-1)):
+        with pytest.raises(ValueError, match="threads"):
+            call()
     with pytest.raises(lucent.Error):
         lucent.slice(volume, "axial", index=1000)
     with pytest.raises(ValueError, match="plane"):

@@ -95,6 +95,11 @@ def test_bad_arrays_are_refused():
         lucent.Volume(numpy.zeros((0, 2, 2), numpy.uint8))
 
 
+def test_big_endian_arrays_keep_their_values():
+    values = numpy.arange(-4, 4, dtype=">i2").reshape(2, 2, 2)
+    numpy.testing.assert_array_equal(lucent.Volume(values).array, values)
+
+
 def test_non_contiguous_arrays_are_copied_in_order():
     values = numpy.arange(4 * 5 * 6, dtype=numpy.uint16).reshape(6, 5, 4)
     flipped = values[::-1, :, ::2]
