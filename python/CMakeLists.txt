@@ -21,7 +21,7 @@ pybind11_add_module(lucent_python MODULE ${binding_sources})
 set_target_properties(lucent_python PROPERTIES OUTPUT_NAME _lucent LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(lucent_python PRIVATE lucent::lucent lucent_warnings)
 
-set(package_files __init__.py __init__.pyi py.typed)
+set(package_files __init__.py __init__.pyi py.typed batch.py)
 foreach(file IN LISTS package_files)
   configure_file(lucent/${file} ${package_dir}/${file} COPYONLY)
 endforeach()

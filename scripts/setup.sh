@@ -13,6 +13,7 @@ packages=(
   python3-zarr python3-numcodecs  # the OME-Zarr tests' independent reader and writer
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
   python3-nibabel python3-pil  # independent NIfTI and PNG readers for the Python tests
+  python3-distributed  # lucent.batch (Dask) and its LocalCluster test
   qt6-base-dev
 )
 missing=()
