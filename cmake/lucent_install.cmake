@@ -40,3 +40,21 @@ endif()
 file(RELATIVE_PATH LUCENT_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
 configure_file(cmake/lucent.pc.in ${PROJECT_BINARY_DIR}/lucent.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/lucent.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# `cpack -G DEB` (in the build folder): one lucent_<version>_<arch>.deb with everything above,
+# installed under /usr. Its run-time dependencies come from dpkg-shlibdeps (the shared libraries
+# the programs and the Python module link); the static libraries' users also need the -dev
+# packages, which the package recommends.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME lucent)
+set(CPACK_PACKAGE_VENDOR "Lucent")
+set(CPACK_PACKAGE_CONTACT "Lucent maintainers <maintainers@users.noreply.example>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Medical volume rendering: CLI, Qt viewer, C++ library, Python module")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+  "libgdcm-dev, libpng-dev, zlib1g-dev, libjpeg-dev, libtiff-dev, libgif-dev, nlohmann-json3-dev, libmeshoptimizer-dev, libpugixml-dev, libblosc-dev, libzstd-dev, libdeflate-dev, python3-distributed")
+include(CPack)

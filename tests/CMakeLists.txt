@@ -60,4 +60,7 @@ if(TARGET lucent)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR}
             ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
   set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 900)
+  # The .deb (cpack -G DEB) with its dependencies, unpacked and run.
+  add_test(NAME install_deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(install_deb PROPERTIES LABELS install TIMEOUT 900)
 endif()
