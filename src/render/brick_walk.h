@@ -7,6 +7,7 @@
 #include <lucent/core/math.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -57,7 +58,8 @@ public:
 
     // (Re)starts the walk. Fields are set one by one and no array is indexed by a variable:
     // the compiler then keeps the walk's state in registers (docs/PERFORMANCE.md, "Kernel
-    // notes").
+    // notes"). The first cell is clamped to lo..hi; the walk goes on to walkLo..walkHi (the
+    // same bounds unless given).
     [[gnu::always_inline]] void start(const WalkRay& ray,
                                       const WalkLevel& level,
                                       const std::int64_t n[3],
@@ -65,9 +67,20 @@ public:
                                       const std::int64_t hi[3],
                                       double tFrom,
                                       double tTo) {
-        x_.set(ray, level, lo, hi, tFrom, 0);
-        y_.set(ray, level, lo, hi, tFrom, 1);
-        z_.set(ray, level, lo, hi, tFrom, 2);
+        start(ray, level, n, lo, hi, lo, hi, tFrom, tTo);
+    }
+    [[gnu::always_inline]] void start(const WalkRay& ray,
+                                      const WalkLevel& level,
+                                      const std::int64_t n[3],
+                                      const std::int64_t lo[3],
+                                      const std::int64_t hi[3],
+                                      const std::int64_t walkLo[3],
+                                      const std::int64_t walkHi[3],
+                                      double tFrom,
+                                      double tTo) {
+        x_.set(ray, level, lo, hi, walkLo, walkHi, tFrom, 0);
+        y_.set(ray, level, lo, hi, walkLo, walkHi, tFrom, 1);
+        z_.set(ray, level, lo, hi, walkLo, walkHi, tFrom, 2);
         t0_ = x_.next();
         t1_ = y_.next();
         t2_ = z_.next();
@@ -77,6 +90,43 @@ public:
         tEnter_ = tFrom;
         tTo_ = tTo;
         done_ = false;
+    }
+
+    // After the walk ended at its tTo on a crossing (not at its bounds): takes that crossing
+    // and goes on over [tFrom, tTo] if the cell it enters lies in the coarse cell m of edge
+    // 2^shift cells (the cells a restart at m.tIn would give, without its floors and products);
+    // false (nothing changed) otherwise.
+    [[gnu::always_inline]] bool continueInto(const WalkSegment& m, int shift) {
+        if (!(tPending_ == m.tIn))
+            return false;
+        std::int64_t bx = x_.b, by = y_.b, bz = z_.b;
+        if (pendingAxis_ == 0) {
+            bx += x_.step;
+        } else if (pendingAxis_ == 1) {
+            by += y_.step;
+        } else {
+            bz += z_.step;
+        }
+        if ((bx >> shift) != m.coords[0] || (by >> shift) != m.coords[1] ||
+            (bz >> shift) != m.coords[2])
+            return false;
+        if (pendingAxis_ == 0) {
+            x_.b = bx;
+            cell_ += x_.step;
+            t0_ = x_.next();
+        } else if (pendingAxis_ == 1) {
+            y_.b = by;
+            cell_ += strideY_;
+            t1_ = y_.next();
+        } else {
+            z_.b = bz;
+            cell_ += strideZ_;
+            t2_ = z_.next();
+        }
+        tEnter_ = m.tIn;
+        tTo_ = m.tOut;
+        done_ = false;
+        return true;
     }
 
     // The next cell crossed; false once the walk has passed tTo.
@@ -94,6 +144,8 @@ public:
         s.tOut = tExit;
         if (!(tCross < tTo_)) {
             done_ = true;
+            pendingAxis_ = a;
+            tPending_ = tCross;
             return true;
         }
         tEnter_ = tExit;
@@ -129,13 +181,15 @@ private:
                                         const WalkLevel& level,
                                         const std::int64_t lo[3],
                                         const std::int64_t hi[3],
+                                        const std::int64_t walkLo[3],
+                                        const std::int64_t walkHi[3],
                                         double tFrom,
                                         int a) {
             const double p = ray.o[a] + ray.d[a] * tFrom;
             b = std::clamp<std::int64_t>(
                 static_cast<std::int64_t>(std::floor(p * level.invEdge[a])), lo[a], hi[a]);
             step = ray.d[a] > 0 ? 1 : -1;
-            last = ray.d[a] > 0 ? hi[a] : ray.d[a] < 0 ? lo[a] : b;
+            last = ray.d[a] > 0 ? walkHi[a] : ray.d[a] < 0 ? walkLo[a] : b;
             edge = level.edge[a];
             o = ray.o[a];
             invD = ray.invD[a];
@@ -148,11 +202,16 @@ private:
     std::int64_t strideY_ = 0, strideZ_ = 0, cell_ = 0;
     double tEnter_ = 0, tTo_ = 0;
     bool done_ = false;
+    // The crossing the walk stopped at (tTo reached): its axis and parameter.
+    int pendingAxis_ = 0;
+    double tPending_ = std::numeric_limits<double>::infinity();
 };
 
 // The bricks along a ray over [0, tTo], coarse cell by coarse cell (cells of `macro` bricks
-// per axis): skipMacro(cell) is asked as each coarse cell is reached, so it may depend on what
-// the caller has done with the bricks before it; the bricks of skipped cells are not visited.
+// per axis, a power of two): skipMacro(cell) is asked as each coarse cell is reached, so it
+// may depend on what the caller has done with the bricks before it; the bricks of skipped
+// cells are not visited. From one kept coarse cell into the next the brick walk goes on
+// across the boundary instead of starting again at the position there.
 template <class SkipMacro>
 class BrickWalk {
 public:
@@ -170,6 +229,7 @@ public:
           ny_(brickDims.y),
           nz_(brickDims.z),
           macro_(macro),
+          shift_(std::countr_zero(unsigned(macro))),
           skipMacro_(skipMacro) {
         const std::int64_t mn[3] = {macroDims.x, macroDims.y, macroDims.z};
         const std::int64_t zero[3] = {0, 0, 0}, mhi[3] = {mn[0] - 1, mn[1] - 1, mn[2] - 1};
@@ -182,10 +242,16 @@ public:
             if (inMacro_ && brickWalk_.next(s))
                 return true;
             WalkSegment m;
-            do {
+            bool adjacent = inMacro_;  // m follows the cell whose bricks were walked
+            for (;;) {
                 if (!macroWalk_.next(m))
                     return false;
-            } while (skipMacro_(m.cell));
+                if (!skipMacro_(m.cell))
+                    break;
+                adjacent = false;
+            }
+            if (adjacent && brickWalk_.continueInto(m, shift_))
+                continue;
             // The bricks of coarse cell m.
             const std::int64_t lo[3] = {m.coords[0] * macro_, m.coords[1] * macro_,
                                         m.coords[2] * macro_};
@@ -193,7 +259,8 @@ public:
                                         std::min(ny_ - 1, lo[1] + macro_ - 1),
                                         std::min(nz_ - 1, lo[2] + macro_ - 1)};
             const std::int64_t n[3] = {nx_, ny_, nz_};
-            brickWalk_.start(ray_, brickLevel_, n, lo, hi, m.tIn, m.tOut);
+            const std::int64_t zero[3] = {0, 0, 0}, last[3] = {nx_ - 1, ny_ - 1, nz_ - 1};
+            brickWalk_.start(ray_, brickLevel_, n, lo, hi, zero, last, m.tIn, m.tOut);
             inMacro_ = true;
         }
     }
@@ -203,6 +270,7 @@ private:
     const WalkLevel& brickLevel_;
     std::int64_t nx_, ny_, nz_;
     std::int64_t macro_;
+    int shift_;  // log2(macro_)
     SkipMacro skipMacro_;
     CellWalk macroWalk_, brickWalk_;
     bool inMacro_ = false;
