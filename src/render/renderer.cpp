@@ -19,6 +19,7 @@
 #include "render/overlay_layer.h"
 #include "render/segment_field.h"
 #include "render/smoothed_volume.h"
+#include "transfer/srgb_encoder.h"
 
 namespace lucent::render {
 
@@ -221,14 +222,14 @@ public:
             if (transparent_) {
                 a = toByte(p.a);
                 if (p.a > 0) {
-                    r = transfer::linearToSrgbByte(p.r / p.a);
-                    g = transfer::linearToSrgbByte(p.g / p.a);
-                    b = transfer::linearToSrgbByte(p.b / p.a);
+                    r = srgb_(p.r / p.a);
+                    g = srgb_(p.g / p.a);
+                    b = srgb_(p.b / p.a);
                 }
             } else {
-                r = transfer::linearToSrgbByte(p.r + (1 - p.a) * bg_[0]);
-                g = transfer::linearToSrgbByte(p.g + (1 - p.a) * bg_[1]);
-                b = transfer::linearToSrgbByte(p.b + (1 - p.a) * bg_[2]);
+                r = srgb_(p.r + (1 - p.a) * bg_[0]);
+                g = srgb_(p.g + (1 - p.a) * bg_[1]);
+                b = srgb_(p.b + (1 - p.a) * bg_[2]);
                 a = 255;
             }
         }
@@ -239,6 +240,7 @@ public:
     }
 
 private:
+    const transfer::SrgbByteEncoder& srgb_ = transfer::SrgbByteEncoder::instance();  // inline
     bool transparent_, projection_;
     double winLo_, winSpan_;
     std::array<double, 3> bg_{};

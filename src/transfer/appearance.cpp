@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "transfer/srgb_encoder.h"
+
 namespace lucent::transfer {
 
 using nlohmann::json;
@@ -26,59 +28,37 @@ double linearToSrgb(double c) {
     return c <= 0.0031308 ? c * 12.92 : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
 }
 
-namespace {
-
-// The byte is the number of thresholds (where the rounded code reaches k = 1..255) at or below
-// c. A table over 4096 buckets of [0, 1] gives the count at the bucket's lower end, so at most
-// a few thresholds are compared (a binary search mispredicts most of its eight branches).
-class SrgbEncoder {
-public:
-    SrgbEncoder() {
-        for (int k = 1; k <= 255; ++k) {
-            // The exact midpoint rounds up (lround), so the threshold is where the encoded
-            // value reaches it: bisection on linearToSrgb itself down to adjacent doubles.
-            double lo = 0, hi = 1;
-            while (std::nextafter(lo, hi) < hi) {
-                const double mid = lo + 0.5 * (hi - lo);
-                if (std::clamp(linearToSrgb(mid), 0.0, 1.0) * 255.0 >= k - 0.5) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
+SrgbByteEncoder::SrgbByteEncoder() {
+    for (int k = 1; k <= 255; ++k) {
+        // The exact midpoint rounds up (lround), so the threshold is where the encoded
+        // value reaches it: bisection on linearToSrgb itself down to adjacent doubles.
+        double lo = 0, hi = 1;
+        while (std::nextafter(lo, hi) < hi) {
+            const double mid = lo + 0.5 * (hi - lo);
+            if (std::clamp(linearToSrgb(mid), 0.0, 1.0) * 255.0 >= k - 0.5) {
+                hi = mid;
+            } else {
+                lo = mid;
             }
-            thresholds_[std::size_t(k - 1)] = hi;
         }
-        thresholds_[255] = std::numeric_limits<double>::infinity();  // ends every scan below 1
-        for (int b = 0; b < kBuckets; ++b) {
-            const double lower = double(b) / kBuckets;
-            start_[std::size_t(b)] = static_cast<std::uint8_t>(
-                std::upper_bound(thresholds_.begin(), thresholds_.begin() + 255, lower) -
-                thresholds_.begin());
-        }
+        thresholds_[std::size_t(k - 1)] = hi;
     }
-
-    std::uint8_t operator()(double c) const {
-        if (!(c > 0))
-            return 0;  // NaN and negatives encode as 0
-        if (c >= 1.0)
-            return 255;
-        const int bucket = static_cast<int>(c * kBuckets);
-        std::size_t k = start_[std::size_t(bucket)];
-        while (c >= thresholds_[k]) ++k;
-        return static_cast<std::uint8_t>(k);
+    thresholds_[255] = std::numeric_limits<double>::infinity();  // ends every scan below 1
+    for (int b = 0; b < kBuckets; ++b) {
+        const double lower = double(b) / kBuckets;
+        start_[std::size_t(b)] = static_cast<std::uint8_t>(
+            std::upper_bound(thresholds_.begin(), thresholds_.begin() + 255, lower) -
+            thresholds_.begin());
     }
+}
 
-private:
-    static constexpr int kBuckets = 4096;
-    std::array<double, 256> thresholds_{};
-    std::array<std::uint8_t, kBuckets> start_{};
-};
-
-}  // namespace
+const SrgbByteEncoder& SrgbByteEncoder::instance() {
+    static const SrgbByteEncoder encoder;
+    return encoder;
+}
 
 std::uint8_t linearToSrgbByte(double c) {
-    static const SrgbEncoder encoder;
-    return encoder(c);
+    return SrgbByteEncoder::instance()(c);
 }
 
 void Appearance::shift(double dx) {
