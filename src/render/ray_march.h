@@ -168,18 +168,12 @@ struct RayMarch {
         const double off = double(c.offset), len = double(c.len), eps = c.eps;
         const std::int64_t i0 = std::clamp<std::int64_t>(
             static_cast<std::int64_t>(std::ceil((tIn - eps) * c.invDt - off)), 0, count);
-        const std::int64_t i1 = tOut + eps < len ? lastSampleOf(c, tOut, i0, count) : count;
+        std::int64_t i1 = count;
+        if (tOut + eps < len) {
+            i1 = std::clamp<std::int64_t>(
+                static_cast<std::int64_t>(std::ceil((tOut + eps) * c.invDt - off)), i0, count);
+        }
         return {i0, i1};
-    }
-
-    // samplesOf's end for a brick left at tOut (tOut + eps < len), at least lo.
-    std::int64_t lastSampleOf(const Segment& c,
-                              double tOut,
-                              std::int64_t lo,
-                              std::int64_t count) const {
-        return std::clamp<std::int64_t>(
-            static_cast<std::int64_t>(std::ceil((tOut + c.eps) * c.invDt - double(c.offset))), lo,
-            count);
     }
 
     // All bricks along the ray, in ray order (no coarse level).
@@ -210,21 +204,11 @@ struct RayMarch {
         BrickWalk walk(c.walk, brickLevel, macroLevel, nb, prep.tables->macroDims,
                        AppearanceTables::kMacro, double(c.len), skipMacro);
         WalkSegment b;
-        // Where the last kept brick ended when its samples reach no further than iNext: a brick
-        // starting there needs no first sample of its own (samplesOf's would not be past iNext).
-        double tKept = -1;
         while (walk.next(b)) {
             if (skip(b.cell))
                 continue;
-            std::int64_t i0 = iNext, i1 = count;
-            if (b.tIn == tKept) {
-                if (b.tOut + c.eps < double(c.len))
-                    i1 = lastSampleOf(c, b.tOut, i0, count);
-            } else {
-                const auto r = samplesOf(c, b.tIn, b.tOut, count);
-                i0 = std::max(r.first, iNext);
-                i1 = r.second;
-            }
+            auto [i0, i1] = samplesOf(c, b.tIn, b.tOut, count);
+            i0 = std::max(i0, iNext);
             if (i1 > i0) {
                 if (i0 != iNext && !flush())
                     return;
@@ -234,7 +218,6 @@ struct RayMarch {
                 if (iNext - pendingLo >= kMaxPending && !flush())
                     return;
             }
-            tKept = iNext >= i1 ? b.tOut : -1;
             if (iNext >= count)
                 break;
         }
