@@ -93,9 +93,9 @@ public:
     }
 
     // After the walk ended at its tTo on a crossing (not at its bounds): takes that crossing
-    // and goes on over [tFrom, tTo] if the cell it enters lies in the coarse cell m of edge
-    // 2^shift cells (the cells a restart at m.tIn would give, without its floors and products);
-    // false (nothing changed) otherwise.
+    // and goes on over [m.tIn, m.tOut] if the cell it enters lies in the coarse cell m (of
+    // 2^shift cells per axis) that starts there: the cells a restart at m.tIn would give,
+    // without its floors and products. False (nothing changed) otherwise.
     [[gnu::always_inline]] bool continueInto(const WalkSegment& m, int shift) {
         if (!(tPending_ == m.tIn))
             return false;
