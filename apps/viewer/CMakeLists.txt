@@ -10,7 +10,12 @@ add_library(lucent_viewer STATIC
   slice_view.cpp
   reslice_worker.cpp
   slice_layers.cpp
+  measurements.cpp
+  measurement_overlay.cpp
+  measurement_table.cpp
   viewer_window.cpp
+  viewer_measurements.cpp
+  viewer_slices.cpp
   viewer_loading.cpp
   viewer_layers.cpp
   viewer_fly.cpp
@@ -107,6 +112,11 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   add_dependencies(lucent_viewer_denoise_tests lucent-view)
   target_compile_definitions(lucent_viewer_denoise_tests PRIVATE LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
   add_test(NAME viewer_denoise_tests COMMAND lucent_viewer_denoise_tests)
+  # Measurements, slab, cine, zoom and the corners of the slice views.
+  add_executable(lucent_viewer_measurements_tests tests/measurements_test.cpp)
+  target_link_libraries(lucent_viewer_measurements_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_measurements_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_measurements_tests COMMAND lucent_viewer_measurements_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
@@ -114,7 +124,7 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
     viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
-    viewer_multi_segmentation_tests PROPERTIES
+    viewer_multi_segmentation_tests viewer_measurements_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

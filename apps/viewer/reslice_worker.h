@@ -31,7 +31,8 @@ public:
                  const mpr::Plane& plane,
                  std::uint64_t generation,
                  std::vector<std::shared_ptr<const segment::LabelMap>> labels = {},
-                 std::shared_ptr<const Volume> overlay = {});
+                 std::shared_ptr<const Volume> overlay = {},
+                 const mpr::ResliceOptions& options = {});
     // Reslices done so far (tests: a burst of requests is coalesced).
     int completed() const;
 
@@ -42,6 +43,7 @@ private:
         std::uint64_t generation = 0;
         std::vector<std::shared_ptr<const segment::LabelMap>> labels;
         std::shared_ptr<const Volume> overlay;
+        mpr::ResliceOptions options;
     };
     void run(Job& job);
 

@@ -14,9 +14,10 @@ std::vector<std::shared_ptr<const segment::LabelMap>> SliceLayers::labelMaps() c
 SliceSamples sampleSlice(const Volume& volume,
                          const mpr::Plane& plane,
                          const std::vector<std::shared_ptr<const segment::LabelMap>>& labels,
-                         const Volume* overlay) {
+                         const Volume* overlay,
+                         const mpr::ResliceOptions& options) {
     SliceSamples s;
-    s.slice = mpr::reslice(volume, plane);
+    s.slice = mpr::reslice(volume, plane, options);
     if (!s.slice)
         return s;
     const mpr::SliceImage& image = *s.slice;

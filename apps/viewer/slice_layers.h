@@ -44,10 +44,12 @@ struct SliceSamples {
     std::vector<float> overlay;
 };
 
+// options: a thick slab's thickness and mode (the layers are sampled on its central plane).
 SliceSamples sampleSlice(const Volume& volume,
                          const mpr::Plane& plane,
                          const std::vector<std::shared_ptr<const segment::LabelMap>>& labels,
-                         const Volume* overlay);
+                         const Volume* overlay,
+                         const mpr::ResliceOptions& options = {});
 
 // The RGB pixels (3 bytes each) of `gray` (width * height) with the layers' samples drawn:
 // overlay, then labels. samples.slice is not read.

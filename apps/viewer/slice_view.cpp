@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QKeyEvent>
 #include <QLineEdit>
+#include <QLinearGradient>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPolygonF>
@@ -36,6 +37,12 @@ SliceView::SliceView(mpr::Orientation orientation, QWidget* parent)
     setMouseTracking(true);
     setFocusPolicy(Qt::StrongFocus);
     setAttribute(Qt::WA_OpaquePaintEvent);
+    QObject::connect(&cine_, &QTimer::timeout, this, [this] { cineStep(); });
+    measure_.onDone = [this](scene::Measurement m) {
+        if (onMeasurement)
+            onMeasurement(std::move(m));
+        update();
+    };
 }
 
 SliceView::~SliceView() = default;  // the worker finishes its reslice; its queued result is dropped
@@ -48,6 +55,10 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume,
     slice_.reset();
     sliceOffset_.reset();
     gray_ = QImage();
+    zoom_ = 1;  // the new volume's slice fits the view
+    pan_ = {};
+    cine_.stop();
+    measure_.cancel();
     if (volume_) {
         // Start at the centre voxel (a voxel centre, so whole-layer scrolling stays on layers).
         const auto& d = volume_->dims();
@@ -120,6 +131,23 @@ void SliceView::scrollSlices(int steps) {
         onCrosshairChanged(crosshair_);
 }
 
+mpr::ResliceOptions SliceView::resliceOptions() const {
+    mpr::ResliceOptions o;
+    o.slabThicknessMm = slabThicknessMm_;
+    o.slabMode = slabMode_;
+    return o;
+}
+
+bool SliceView::resliceAsync() const {
+    // A slab samples about twice per voxel layer it spans: that many thin slices' work.
+    double cost = double(volume_->voxelCount());
+    if (slabThicknessMm_ > 0) {
+        const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
+        cost *= std::max(1.0, slabThicknessMm_ / volume_->spacingMm()[axis] / 4);
+    }
+    return cost >= double(asyncVoxels_);
+}
+
 void SliceView::reslice() {
     if (!volume_) {
         update();
@@ -130,9 +158,10 @@ void SliceView::reslice() {
     if (!sliceOffset_ || std::abs(*sliceOffset_ - offset) > 1e-6) {
         sliceOffset_ = offset;
         const std::uint64_t gen = ++requestedGeneration_;
-        if (volume_->voxelCount() < asyncVoxels_) {
+        if (!resliceAsync()) {
             shownGeneration_ = gen;
-            showSlice(sampleSlice(*volume_, plane, layers_.labelMaps(), layers_.overlay.get()));
+            showSlice(sampleSlice(*volume_, plane, layers_.labelMaps(), layers_.overlay.get(),
+                                  resliceOptions()));
             return;
         }
         if (!worker_) {
@@ -153,7 +182,8 @@ void SliceView::reslice() {
                 });
         }
         // The old image stays until this one arrives.
-        worker_->request(volume_, plane, gen, layers_.labelMaps(), layers_.overlay);
+        worker_->request(volume_, plane, gen, layers_.labelMaps(), layers_.overlay,
+                         resliceOptions());
     }
     update();
 }
@@ -201,9 +231,130 @@ void SliceView::recompose() {
 QRectF SliceView::imageRect() const {
     if (gray_.isNull())
         return {};
-    const double s = std::min(double(width()) / gray_.width(), double(height()) / gray_.height());
+    const double s =
+        zoom_ * std::min(double(width()) / gray_.width(), double(height()) / gray_.height());
     const double w = gray_.width() * s, h = gray_.height() * s;
-    return {(width() - w) / 2, (height() - h) / 2, w, h};
+    return {(width() - w) / 2 + pan_.x(), (height() - h) / 2 + pan_.y(), w, h};
+}
+
+void SliceView::setZoom(double zoom, const QPointF& about) {
+    if (!std::isfinite(zoom))
+        return;
+    zoom = std::clamp(zoom, 1.0, kMaxZoom);
+    // The point under `about` stays there: the image centre moves away from it by the ratio.
+    const QPointF centre = QPointF(width() / 2.0, height() / 2.0) + pan_;
+    const QPointF newCentre = about + (centre - about) * (zoom / zoom_);
+    zoom_ = zoom;
+    pan_ = zoom_ == 1 ? QPointF() : newCentre - QPointF(width() / 2.0, height() / 2.0);
+    update();
+}
+
+void SliceView::panBy(const QPointF& delta) {
+    pan_ += delta;
+    update();
+}
+
+void SliceView::resetZoom() {
+    zoom_ = 1;
+    pan_ = {};
+    update();
+}
+
+void SliceView::setSlab(double thicknessMm, mpr::SlabMode mode) {
+    if (!std::isfinite(thicknessMm) || thicknessMm < 0)
+        thicknessMm = 0;
+    if (thicknessMm == slabThicknessMm_ && mode == slabMode_)
+        return;
+    slabThicknessMm_ = thicknessMm;
+    slabMode_ = mode;
+    volumeGeneration_ = requestedGeneration_ + 1;  // thin-slice results in flight are dropped
+    sliceOffset_.reset();                          // the same plane again, as a slab
+    reslice();
+}
+
+void SliceView::setCine(bool playing, double fps) {
+    if (std::isfinite(fps) && fps > 0)
+        cineFps_ = std::min(fps, kMaxCineFps);
+    if (!playing || !volume_) {
+        cine_.stop();
+        return;
+    }
+    cine_.start(std::max(1, int(std::lround(1000 / cineFps_))));
+}
+
+void SliceView::cineStep() {
+    if (!volume_)
+        return cine_.stop();
+    if (sliceIndex() >= sliceCount() - 1)
+        scrollSlices(-(sliceCount() - 1));  // loops
+    else
+        scrollSlices(1);
+}
+
+void SliceView::setMeasureTool(MeasureTool tool) {
+    measure_.setTool(tool);
+    setCursor(tool == MeasureTool::Crosshair ? Qt::ArrowCursor : Qt::CrossCursor);
+    update();
+}
+
+void SliceView::setMeasurements(std::vector<MeasuredItem> items, int selected) {
+    measure_.setItems(std::move(items), selected);
+    update();
+}
+
+QString SliceView::windowText() const {
+    const int decimals = windowLevel_.window >= 100 ? 0 : windowLevel_.window >= 1 ? 1 : 3;
+    return QString("W %1  L %2")
+        .arg(windowLevel_.window, 0, 'f', decimals)
+        .arg(windowLevel_.level, 0, 'f', decimals);
+}
+
+QString SliceView::positionText() const {
+    // The position along the view's anatomical axis: axial z, coronal y, sagittal x (LPS).
+    const int axis = orientation_ == mpr::Orientation::Axial     ? 2
+                     : orientation_ == mpr::Orientation::Coronal ? 1
+                                                                 : 0;
+    return QString("%1 %2 mm").arg(QChar("xyz"[axis])).arg(crosshair_[axis], 0, 'f', 1);
+}
+
+QString SliceView::slabText() const {
+    if (slabThicknessMm_ <= 0)
+        return {};
+    const char* mode = slabMode_ == mpr::SlabMode::Mip     ? "MIP"
+                       : slabMode_ == mpr::SlabMode::MinIp ? "MinIP"
+                                                           : "Mean";
+    return QString("%1 %2 mm").arg(mode).arg(slabThicknessMm_, 0, 'g', 4);
+}
+
+QRectF SliceView::colourBarRect() const {
+    const double h = std::max(20.0, height() * 0.3);
+    return {width() - 16.0, height() - 24.0 - h, 10.0, h};
+}
+
+void SliceView::paintCorners(QPainter& p) const {
+    const QRectF inner = rect().adjusted(6, 4, -6, -4);
+    p.setPen(Qt::white);
+    QString lower = windowText();
+    if (!slabText().isEmpty())
+        lower = slabText() + "\n" + lower;
+    p.drawText(inner, Qt::AlignLeft | Qt::AlignBottom, lower);
+    // The colour bar: the window's grey ramp, its top and bottom values beside it (inverted
+    // for MONOCHROME1, as the slice is).
+    const QRectF bar = colourBarRect();
+    const bool inverted = volume_ && volume_->info().displayInverted;
+    QLinearGradient ramp(bar.topLeft(), bar.bottomLeft());
+    ramp.setColorAt(0, inverted ? Qt::black : Qt::white);
+    ramp.setColorAt(1, inverted ? Qt::white : Qt::black);
+    p.fillRect(bar, ramp);
+    p.setPen(QColor(160, 160, 160));
+    p.drawRect(bar.adjusted(-0.5, -0.5, 0.5, 0.5));
+    const double top = windowLevel_.level + windowLevel_.window / 2;
+    const double bottom = windowLevel_.level - windowLevel_.window / 2;
+    const int decimals = windowLevel_.window >= 100 ? 0 : windowLevel_.window >= 1 ? 1 : 3;
+    p.setPen(Qt::white);
+    const QRectF labels(0, bar.top() - 8, bar.left() - 4, bar.height() + 16);
+    p.drawText(labels, Qt::AlignRight | Qt::AlignTop, QString::number(top, 'f', decimals));
+    p.drawText(labels, Qt::AlignRight | Qt::AlignBottom, QString::number(bottom, 'f', decimals));
 }
 
 std::optional<Vec3d> SliceView::worldAt(const QPointF& pos) const {
@@ -301,6 +452,10 @@ void SliceView::paintEvent(QPaintEvent*) {
         p.drawLine(QPointF(c.x(), r.top()), QPointF(c.x(), r.bottom()));
         paintFlyPath(p);
         paintEyeMarker(p);
+        const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
+        measure_.paint(
+            p, [this](const Vec3d& point) { return widgetPosOf(point); }, orientation_,
+            mpr::Plane::standard(orientation_, crosshair_), volume_->spacingMm()[axis] / 2);
         const auto labels = mpr::edgeLabels(slice_->geometry.u, slice_->geometry.v);
         p.setPen(QColor(120, 220, 255));
         QFont f = p.font();
@@ -316,12 +471,25 @@ void SliceView::paintEvent(QPaintEvent*) {
     }
     p.setPen(Qt::white);
     QString title = titleOf(orientation_);
-    if (volume_)
-        title += QString("  %1/%2").arg(sliceIndex() + 1).arg(sliceCount());
+    if (volume_) {
+        title += QString("  %1/%2\n%3").arg(sliceIndex() + 1).arg(sliceCount()).arg(positionText());
+        paintCorners(p);
+    }
     p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, title);
 }
 
 void SliceView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::MiddleButton ||
+        (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier))) {
+        panDragLast_ = event->position();
+        return;
+    }
+    if (event->button() == Qt::LeftButton && measure_.tool() != MeasureTool::Crosshair) {
+        if (auto w = worldAt(event->position()))
+            measure_.press(*w, orientation_);
+        update();
+        return;
+    }
     if (event->button() == Qt::RightButton) {
         windowDragStart_ = event->position();
         windowDragBase_ = windowLevel_;
@@ -356,7 +524,17 @@ void SliceView::enterEvent(QEnterEvent* event) {
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
     if (event->buttons() == Qt::NoButton)
         takeFocusOnHover();
-    if ((event->buttons() & Qt::LeftButton)) {
+    if (panDragLast_ && (event->buttons() & (Qt::MiddleButton | Qt::LeftButton))) {
+        panBy(event->position() - *panDragLast_);
+        panDragLast_ = event->position();
+        return;
+    }
+    if (measure_.drafting()) {
+        if (auto w = worldAt(event->position())) {
+            measure_.move(*w);
+            update();
+        }
+    } else if ((event->buttons() & Qt::LeftButton) && measure_.tool() == MeasureTool::Crosshair) {
         if (auto w = worldAt(event->position())) {
             crosshair_ = *w;
             update();
@@ -434,6 +612,18 @@ QString SliceView::layerReadout(const Vec3d& pointMm) const {
 void SliceView::mouseReleaseEvent(QMouseEvent* event) {
     if (event->button() == Qt::RightButton)
         windowDragStart_.reset();
+    if (panDragLast_ &&
+        (event->button() == Qt::MiddleButton || event->button() == Qt::LeftButton)) {
+        panDragLast_.reset();
+        return;
+    }
+    if (event->button() == Qt::LeftButton && measure_.drafting()) {
+        if (auto w = worldAt(event->position()))
+            measure_.release(*w);
+        else
+            measure_.cancel();  // released off the image
+        update();
+    }
 }
 
 void SliceView::mouseDoubleClickEvent(QMouseEvent* event) {
@@ -457,6 +647,16 @@ void SliceView::keyPressEvent(QKeyEvent* event) {
         case Qt::Key_PageDown:
             scrollSlices(-10);
             break;
+        case Qt::Key_Escape:
+            measure_.cancel();
+            update();
+            break;
+        case Qt::Key_R:
+            resetZoom();
+            break;
+        case Qt::Key_Space:
+            setCine(!cinePlaying(), cineFps_);
+            break;
         default:
             QWidget::keyPressEvent(event);
             return;
@@ -466,8 +666,13 @@ void SliceView::keyPressEvent(QKeyEvent* event) {
 
 void SliceView::wheelEvent(QWheelEvent* event) {
     const int steps = event->angleDelta().y() / 120;
-    if (steps != 0)
+    if (event->modifiers() & Qt::ControlModifier) {
+        // As the 3D view's wheel: each notch zooms by 1.25 (about the pointer).
+        if (steps != 0)
+            setZoom(zoom_ * std::pow(1.25, steps), event->position());
+    } else if (steps != 0) {
         scrollSlices(steps);
+    }
     event->accept();
 }
 

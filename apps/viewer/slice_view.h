@@ -1,9 +1,14 @@
 // SliceView: one axial, coronal or sagittal reformatted slice through the crosshair point
 // (lucent::mpr::reslice + window/level), radiological convention, with orientation labels on
 // the four sides and the crosshair drawn. Wheel, arrow and page keys scroll voxel layers, a left
-// click moves the crosshair to the clicked point, right-drag changes window/level; the owner links
-// the views through the callbacks. The view under the mouse takes the keyboard focus (arrow
-// keys scroll it without a click that would move the crosshair).
+// click moves the crosshair to the clicked point (or draws a measurement with a measuring
+// tool: measurement_overlay.h), right-drag changes window/level, Ctrl+wheel zooms about the
+// pointer, middle-drag or Shift+left-drag pans (as in the 3D view), R resets zoom and pan; the
+// owner links the views through the callbacks. The view under the mouse takes the keyboard
+// focus (arrow keys scroll it without a click that would move the crosshair). The corners
+// show the slice number and position in mm, the slab, and the window/level with a colour bar.
+// A thick slab (MIP, MinIP, mean over a thickness, lucent::mpr::reslice) replaces the thin
+// slice; cine plays through the slices at a rate, looping.
 #pragma once
 
 #include <lucent/core/math.h>
@@ -16,12 +21,14 @@
 #include <QImage>
 #include <QPainter>
 #include <QRectF>
+#include <QTimer>
 #include <QWidget>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "measurement_overlay.h"
 #include "reslice_worker.h"
 #include "slice_layers.h"
 
@@ -96,6 +103,42 @@ public:
     void setFlyPath(std::vector<Vec3d> pointsMm);
     const std::vector<Vec3d>& flyPath() const { return flyPath_; }
 
+    // Measuring (measurement_overlay.h): the left button's tool, the measurements to draw (the
+    // window's list, all views), and a finished one (the window measures and adds it).
+    void setMeasureTool(MeasureTool tool);
+    MeasureTool measureTool() const { return measure_.tool(); }
+    void setMeasurements(std::vector<MeasuredItem> items, int selected);
+    const MeasurementOverlay& measurementOverlay() const { return measure_; }
+    std::function<void(scene::Measurement)> onMeasurement;
+
+    // Zoom (1 = the slice fits the view; 1..kMaxZoom) and pan (widget pixels).
+    static constexpr double kMaxZoom = 32;
+    void setZoom(double zoom, const QPointF& aboutWidgetPos);
+    double zoom() const { return zoom_; }
+    void panBy(const QPointF& deltaPixels);
+    QPointF pan() const { return pan_; }
+    void resetZoom();
+
+    // A thick slab: thicknessMm 0 = a thin slice. The measurements' ROI statistics stay on the
+    // voxels (not the slab's projection).
+    void setSlab(double thicknessMm, mpr::SlabMode mode);
+    double slabThicknessMm() const { return slabThicknessMm_; }
+    mpr::SlabMode slabMode() const { return slabMode_; }
+
+    // Cine: one slice forward every 1/fps seconds, back to the first after the last.
+    static constexpr double kMaxCineFps = 60;
+    void setCine(bool playing, double fps);
+    bool cinePlaying() const { return cine_.isActive(); }
+    double cineFps() const { return cineFps_; }
+
+    // The corner texts (tests): "W 80  L 40", the slice's position ("z 12.5 mm") and the slab
+    // ("MIP 10 mm", empty for a thin slice); and where the colour bar is drawn (the window's
+    // top value at its top edge).
+    QString windowText() const;
+    QString positionText() const;
+    QString slabText() const;
+    QRectF colourBarRect() const;
+
     std::function<void(const Vec3d&)> onCrosshairChanged;
     std::function<void(const QString&)> onHover;
     std::function<void()> onDoubleClick;  // the owner maximises / restores the view
@@ -124,6 +167,10 @@ private:
     void paintFlyPath(QPainter& p) const;
     QString layerReadout(const Vec3d& pointMm) const;  // "  label 3 name  overlay 2.5"
     QRectF imageRect() const;
+    mpr::ResliceOptions resliceOptions() const;
+    bool resliceAsync() const;
+    void paintCorners(QPainter& p) const;
+    void cineStep();
 
     mpr::Orientation orientation_;
     std::shared_ptr<const Volume> volume_;
@@ -145,6 +192,14 @@ private:
     std::uint64_t requestedGeneration_ = 0;  // the newest reslice asked for
     std::uint64_t shownGeneration_ = 0;      // the one shown
     std::uint64_t volumeGeneration_ = 0;     // the first request for the current volume
+    MeasurementOverlay measure_;
+    double zoom_ = 1;
+    QPointF pan_{0, 0};
+    std::optional<QPointF> panDragLast_;
+    double slabThicknessMm_ = 0;
+    mpr::SlabMode slabMode_ = mpr::SlabMode::Mip;
+    QTimer cine_;
+    double cineFps_ = 10;
     std::unique_ptr<ResliceWorker> worker_;  // created for the first large volume
 };
 

@@ -230,6 +230,8 @@ QWidget* ViewerWindow::buildSideColumn(QWidget* central) {
     modeBox_ = panel_->modeBox();
     layersPanel_ = new LayersPanel(sideContent);
     sideLayout->addWidget(viewGroup);
+    sideLayout->addWidget(buildSlicePanel(sideContent));
+    sideLayout->addWidget(buildMeasurePanel(sideContent));
     sideLayout->addWidget(buildDenoisePanel(sideContent));  // on the volume, before its layers
     sideLayout->addWidget(layersPanel_);
     sideLayout->addWidget(panel_);
@@ -623,7 +625,8 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
     // window, the 3D view its default camera. The user's choices stay: the layout, the
     // column, the render threads.
     panel_->setVolume(volume_);
-    clearLayers();  // the layers belong to the previous volume
+    clearLayers();        // the layers belong to the previous volume
+    clearMeasurements();  // so do the measurements
     const ModalityGuess& modality = panel_->modalityGuess();
     defaultWindow_ = mpr::defaultWindowLevel(modality, range);
     for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, defaultWindow_);
@@ -742,8 +745,9 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
-    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}};
+    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}, {}};
     recordLayers(file);
+    for (const auto& m : measurements_) file.measurements.push_back(m.measurement);
     file.denoise = denoise_;
     file.endoscopyFly = flyPath_;  // as loaded: `render --scene` flies it again
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
@@ -769,6 +773,7 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
     if (!openSceneLayers(file, false))
         return makeError(ErrorCode::NotFound, lastError_, path);
     LUCENT_TRY(setDenoise(file.denoise));  // off when the scene has none
+    setMeasurements(file.measurements);    // the scene's replace those shown
     // Last: fly mode at its first frame over the scene's camera (none: the path is dropped).
     return setFlyPath(file.endoscopyFly);
 }

@@ -35,6 +35,8 @@
 #include "denoise_worker.h"
 #include "fly_camera.h"
 #include "layers_panel.h"
+#include "measurement_table.h"
+#include "measurements.h"
 #include "render_view.h"
 #include "slice_view.h"
 
@@ -234,6 +236,30 @@ public:
     std::shared_ptr<const Volume> shownVolume() const;
     DenoisePanel* denoisePanel() const { return denoisePanel_; }
 
+    // Measurements (viewer_measurements.cpp): the left button's tool in the slice views, the
+    // list (measured on the volume as read, shown in the Measure table and on the slices),
+    // scenes' "measurements", Export (CSV/JSON by extension, atomic). A new volume clears them.
+    void setMeasureTool(MeasureTool tool);
+    MeasureTool measureTool() const { return measureTool_; }
+    const std::vector<MeasuredItem>& measurements() const { return measurements_; }
+    void addMeasurement(scene::Measurement m);
+    bool removeMeasurement(int index);
+    void clearMeasurements();
+    void setMeasurements(const std::vector<scene::Measurement>& list);
+    // Highlights one (-1: none) and moves the slices to it.
+    void selectMeasurement(int index);
+    int selectedMeasurement() const { return selectedMeasurement_; }
+    Result<void> exportMeasurements(const std::filesystem::path& path) const;
+    MeasurementTable* measurementTable() const { return measureTable_; }
+
+    // The slice views' thick slab (viewer_slices.cpp; thickness 0 = thin slices) and cine.
+    void setSlab(double thicknessMm, mpr::SlabMode mode);
+    QComboBox* slabModeBox() const { return slabModeBox_; }
+    QDoubleSpinBox* slabThicknessSpin() const { return slabThickness_; }
+    QComboBox* cineViewBox() const { return cineView_; }
+    QDoubleSpinBox* cineFpsSpin() const { return cineFps_; }
+    QAbstractButton* cineButton() const { return cinePlay_; }
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -289,6 +315,12 @@ private:
                    std::uint64_t generation);
     void buildWarningBar();
     void showWarnings(const std::vector<std::string>& warnings);
+    // viewer_measurements.cpp, viewer_slices.cpp
+    QWidget* buildMeasurePanel(QWidget* parent);
+    void showMeasurements();  // the list to the table and the views
+    void exportMeasurementsDialog();
+    QWidget* buildSlicePanel(QWidget* parent);
+    void applySlabControls();
     // viewer_denoise.cpp
     QWidget* buildDenoisePanel(QWidget* parent);
     DenoiseWorker& denoiser();                                            // started on first use
@@ -392,6 +424,16 @@ private:
     std::atomic<std::uint64_t> overlayGeneration_{0};
     std::thread segmentationLoader_;
     std::thread overlayLoader_;
+    // Measurements (viewer_measurements.cpp) and the slab / cine controls (viewer_slices.cpp).
+    std::vector<MeasuredItem> measurements_;
+    int selectedMeasurement_ = -1;
+    MeasureTool measureTool_ = MeasureTool::Crosshair;
+    MeasurementTable* measureTable_ = nullptr;
+    QComboBox* slabModeBox_ = nullptr;
+    QDoubleSpinBox* slabThickness_ = nullptr;
+    QComboBox* cineView_ = nullptr;
+    QDoubleSpinBox* cineFps_ = nullptr;
+    QAbstractButton* cinePlay_ = nullptr;
     // Speckle reduction (viewer_denoise.cpp).
     DenoisePanel* denoisePanel_ = nullptr;
     std::optional<scene::Denoising> denoise_;         // the choice (nullopt: off)

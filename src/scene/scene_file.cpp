@@ -136,6 +136,18 @@ void writeEndoscopy(const SceneFile& file, json& j) {
     j["endoscopy"] = {{"fly", f}};
 }
 
+void writeMeasurements(const SceneFile& file, json& j) {
+    if (file.measurements.empty())
+        return;
+    json all = json::array();
+    for (const Measurement& m : file.measurements) {
+        json points = json::array();
+        for (const Vec3d& p : m.pointsMm) points.push_back(vec(p));
+        all.push_back({{"kind", m.kind}, {"view", m.view}, {"points", points}});
+    }
+    j["measurements"] = all;
+}
+
 json cameraJson(const render::Camera& c) {
     return {{"position", vec(c.position)}, {"focalPoint", vec(c.focalPoint)},
             {"viewUp", vec(c.viewUp)},     {"viewAngle", c.viewAngleDeg},
@@ -352,6 +364,63 @@ void readEndoscopy(const json& j, Reader& r, SceneFile& file) {
     file.endoscopyFly = std::move(fly);
 }
 
+bool readMeasurement(const json& item, Reader& r, Measurement& m) {
+    if (!item.is_object()) {
+        r.fail("each measurement must be an object with \"kind\", \"view\" and \"points\"");
+        return false;
+    }
+    r.string(item, "kind", m.kind);
+    r.string(item, "view", m.view);
+    const int n = measurementPointCount(m.kind);
+    if (n == 0) {
+        r.fail("unknown measurement \"kind\" '" + m.kind +
+               "' (ruler, angle, rectangle or ellipse)");
+        return false;
+    }
+    if (m.view != "axial" && m.view != "coronal" && m.view != "sagittal") {
+        r.fail("measurement \"view\" must be axial, coronal or sagittal, got '" + m.view + "'");
+        return false;
+    }
+    const json* points = item.contains("points") ? &item["points"] : nullptr;
+    if (!points || !points->is_array() || points->size() != std::size_t(n)) {
+        r.fail("a " + m.kind + " measurement's \"points\" must be a list of " + std::to_string(n) +
+               " [x, y, z]");
+        return false;
+    }
+    for (const json& p : *points) {
+        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+            !p[2].is_number()) {
+            r.fail("measurement \"points\" must be a list of [x, y, z]");
+            return false;
+        }
+        const Vec3d v{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+        if (!finite(v)) {
+            r.fail("measurement \"points\" must be finite numbers");
+            return false;
+        }
+        m.pointsMm.push_back(v);
+    }
+    return true;
+}
+
+void readMeasurements(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("measurements"))
+        return;
+    const json& all = j["measurements"];
+    if (!all.is_array())
+        return r.fail("\"measurements\" must be a list");
+    if (all.size() > kMaxMeasurements) {
+        return r.fail("holds " + std::to_string(all.size()) + " measurements; at most " +
+                      std::to_string(kMaxMeasurements) + " are read");
+    }
+    for (const json& item : all) {
+        Measurement m;
+        if (!readMeasurement(item, r, m))
+            return;
+        file.measurements.push_back(std::move(m));
+    }
+}
+
 void readModeAndSize(const json& j, Reader& r, RenderOptions& o) {
     r.string(j, "preset", o.preset);
     std::string mode;
@@ -495,6 +564,7 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
     writeGeometry(s, j);
     writeLayers(file, j);
     writeEndoscopy(file, j);
+    writeMeasurements(file, j);
     if (file.denoise)
         j["denoise"] = {{"method", file.denoise->method}, {"strength", file.denoise->strength}};
     return j.dump(2) + "\n";
@@ -526,6 +596,7 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readOverlay(j, r, file);
     readEndoscopy(j, r, file);
     readDenoise(j, r, file);
+    readMeasurements(j, r, file);
     if (r.error)
         return *r.error;
     return file;
@@ -541,6 +612,14 @@ Result<void> saveSceneFile(const std::filesystem::path& path,
                            const render::SceneSetup& setup) {
     const std::string text = sceneToJson(file, setup);
     return io::writeFileAtomically(path, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+int measurementPointCount(std::string_view kind) {
+    if (kind == "angle")
+        return 3;
+    if (kind == "ruler" || kind == "rectangle" || kind == "ellipse")
+        return 2;
+    return 0;
 }
 
 bool sameRecordedReadOptions(const io::ReadOptions& a, const io::ReadOptions& b) {

@@ -13,8 +13,9 @@
 // "segmentation" object is read as the first) and "overlay" {"path", "colormap",
 // "range" [low, high], "opacity"}, both optional (older scenes load without them), and
 // "endoscopy" {"fly" {"points" [[x,y,z], ...], "frames", "lookAheadMm", "up"}} for a
-// fly-through (optional too; a still endoscopy view is its camera and appearance). Unknown keys
-// are ignored (newer files load).
+// fly-through (optional too; a still endoscopy view is its camera and appearance), and
+// "measurements" [{"kind", "view", "points" [[x,y,z], ...]}, ...] drawn in the viewer's slice
+// views (optional). Unknown keys are ignored (newer files load).
 #pragma once
 
 #include <lucent/core/result.h>
@@ -70,6 +71,21 @@ struct Denoising {
     bool operator==(const Denoising&) const = default;
 };
 
+// A measurement drawn on a slice view (the viewer's Measure group): a ruler (2 points), an
+// angle (3 points, the vertex in the middle) or a rectangle / ellipse ROI (2 opposite corners),
+// in world LPS mm, on the standard view `view` names. The values (length, angle, statistics)
+// are not stored: they are measured again on the volume when the scene is loaded.
+struct Measurement {
+    std::string kind;  // "ruler", "angle", "rectangle", "ellipse"
+    std::string view;  // "axial", "coronal", "sagittal"
+    std::vector<Vec3d> pointsMm;
+    bool operator==(const Measurement&) const = default;
+};
+// The number of points a measurement kind holds (0: not a kind).
+int measurementPointCount(std::string_view kind);
+// Measurements one scene holds at most; a bound, not a need.
+inline constexpr std::size_t kMaxMeasurements = 10000;
+
 // Label maps one scene draws at most (`--segmentation` is repeatable); a bound, not a need.
 inline constexpr std::size_t kMaxSegmentations = 32;
 
@@ -84,6 +100,7 @@ struct SceneFile {
     std::optional<OverlayLayer> overlay;
     std::optional<EndoscopyFly> endoscopyFly;  // JSON "endoscopy" {"fly"}
     std::optional<Denoising> denoise;          // JSON "denoise" {"method", "strength"}
+    std::vector<Measurement> measurements;     // JSON "measurements"
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what
