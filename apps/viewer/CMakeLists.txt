@@ -7,6 +7,7 @@ endif()
 
 add_library(lucent_viewer STATIC
   render_view.cpp
+  orientation_marker.cpp
   slice_view.cpp
   reslice_worker.cpp
   slice_layers.cpp
@@ -16,6 +17,9 @@ add_library(lucent_viewer STATIC
   viewer_window.cpp
   viewer_measurements.cpp
   viewer_slices.cpp
+  viewer_layout.cpp
+  viewer_help.cpp
+  recent_files.cpp
   viewer_loading.cpp
   viewer_layers.cpp
   viewer_fly.cpp
@@ -117,6 +121,11 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_link_libraries(lucent_viewer_measurements_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
   set_target_properties(lucent_viewer_measurements_tests PROPERTIES AUTOMOC ON)
   add_test(NAME viewer_measurements_tests COMMAND lucent_viewer_measurements_tests)
+  # The workspace: orientation marker, layouts, recent files, help, the screenshot key.
+  add_executable(lucent_viewer_workspace_tests tests/workspace_test.cpp)
+  target_link_libraries(lucent_viewer_workspace_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_workspace_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_workspace_tests COMMAND lucent_viewer_workspace_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
@@ -124,7 +133,8 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
     viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
-    viewer_multi_segmentation_tests viewer_measurements_tests PROPERTIES
+    viewer_multi_segmentation_tests viewer_measurements_tests
+    viewer_workspace_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

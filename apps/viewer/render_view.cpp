@@ -15,6 +15,8 @@
 #include <lucent/render/renderer.h>
 #include <lucent/render/segment_layer.h>
 
+#include "orientation_marker.h"
+
 namespace lucent::viewer {
 
 namespace {
@@ -429,6 +431,8 @@ void RenderView::paintEvent(QPaintEvent*) {
                    QString::fromStdString(lastError_));
     }
     p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, "3D");
+    if (!image_.isNull() && orientationMarker_)
+        OrientationMarker::paint(p, lastCamera_, size());
     if (!image_.isNull() && paintedGeneration_ != shownGeneration_) {
         paintedGeneration_ = shownGeneration_;
         if (onPainted) {

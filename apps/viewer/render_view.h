@@ -61,6 +61,14 @@ public:
     // Where the marker is drawn (widget coordinates); nullopt when behind the camera or unset.
     std::optional<QPointF> markerWidgetPos() const;
 
+    // The orientation marker (orientation_marker.h) in the bottom-left corner, on by default;
+    // it follows the camera of the frame shown.
+    void setOrientationMarker(bool on) {
+        orientationMarker_ = on;
+        update();
+    }
+    bool orientationMarker() const { return orientationMarker_; }
+
     // The interactive camera offsets.
     double azimuthDeg() const { return azimuthDeg_; }
     double elevationDeg() const { return elevationDeg_; }
@@ -167,6 +175,7 @@ private:
 
     QImage image_;
     std::optional<Vec3d> marker_;
+    bool orientationMarker_ = true;
     render::Camera lastCamera_;
     bool shownFull_ = false;
     std::uint64_t shownGeneration_ = 0;

@@ -731,6 +731,7 @@ int runViewer(int argc, char** argv) {
         sceneLayers.overlay = loaded->overlay;
         sceneLayers.denoise = loaded->denoise;
         sceneLayers.endoscopyFly = loaded->endoscopyFly;
+        sceneLayers.measurements = loaded->measurements;
         if (input.empty()) {
             input = loaded->inputPath;
             readOptions = loaded->readOptions;
@@ -808,10 +809,13 @@ int runViewer(int argc, char** argv) {
         if (sceneOptions)
             window.setRenderOptions(*sceneOptions);
         window.setSeriesChooser(ViewerWindow::dialogSeriesChooser(&window));
+        window.setRecentFilesStore(RecentFiles::defaultStore());
         if (!input.empty())
             window.openPathAsync(input, readOptions);
         // They wait for the volume, then load on their own threads.
         window.openSceneLayers(sceneLayers, true);
+        if (!sceneLayers.measurements.empty() && !input.empty())
+            window.setMeasurements(sceneLayers.measurements);  // waits for the volume
         for (const auto& request : layers->segmentations) window.openSegmentationAsync(request);
         if (layers->overlay)
             window.openOverlayAsync(*layers->overlay);

@@ -55,6 +55,10 @@ void ViewerWindow::clearMeasurements() {
 }
 
 void ViewerWindow::setMeasurements(const std::vector<scene::Measurement>& list) {
+    if (!volume_ || loading_) {
+        pendingMeasurements_ = list;  // measured on the volume being opened
+        return;
+    }
     measurements_.clear();
     if (volume_) {
         for (const auto& m : list) measurements_.push_back(measure(*volume_, m));

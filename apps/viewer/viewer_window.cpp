@@ -336,6 +336,7 @@ void ViewerWindow::buildMenus() {
     auto* file = menuBar()->addMenu("&File");
     file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
     file->addAction("Open &folder...", this, [this] { openDialog(true); });
+    buildRecentMenu(file);
     // File > Open reads a DICOM file with the rest of its series; this reads the file alone.
     file->addAction("Open single &DICOM file (not its series)...", this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, "Open one DICOM file");
@@ -354,6 +355,8 @@ void ViewerWindow::buildMenus() {
     file->addAction("Edit image-stack &geometry...", this, [this] { editGeometryDialog(); });
     file->addAction("Save &screenshot of the window...", this,
                     [this] { saveScreenshotDialog(Screenshot::Window); });
+    file->addAction("Quick screenshot (to the screenshot folder)", QKeySequence(Qt::Key_F12), this,
+                    [this] { quickScreenshotAction(); });
     file->addAction("Save 3D &view image...", this,
                     [this] { saveScreenshotDialog(Screenshot::View3d); });
     file->addAction("Save scen&e...", this, [this] {
@@ -391,6 +394,8 @@ void ViewerWindow::buildMenus() {
                                 [this, view] { setStandardView(view); });
     }
     viewMenu->addAction(flyAction_);
+    buildLayoutMenu(viewMenu);
+    buildHelpMenu();
     // F11 maximises / restores the view with the keyboard focus (the views take focus on click).
     for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
         w->installEventFilter(this);
@@ -609,6 +614,8 @@ void ViewerWindow::loaded(const std::filesystem::path& path, Result<Volume> resu
     setVolume(std::move(volume), QString::fromStdString(name.string()), path.string());
     readOptions_ = pendingReadOptions_;  // what Save scene records, Edit geometry starts from
     readPath_ = path;
+    recent_.add(QString::fromStdString(path.string()));
+    rebuildRecentMenu();
     showWarnings(pendingWarnings_);
 }
 
@@ -675,7 +682,12 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
         pendingOptions_.reset();
         setRenderOptions(pending);
     }
-    startPendingLayers();   // a segmentation or overlay asked for while this volume was loading
+    startPendingLayers();  // a segmentation or overlay asked for while this volume was loading
+    if (pendingMeasurements_) {  // a scene's, given while this volume was loading
+        const auto pending = std::move(*pendingMeasurements_);
+        pendingMeasurements_.reset();
+        setMeasurements(pending);
+    }
     if (pendingDenoise_) {  // --denoise or a scene's, given while this volume was loading
         const scene::Denoising pending = *pendingDenoise_;
         pendingDenoise_.reset();
@@ -780,27 +792,6 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
 
 QWidget* ViewerWindow::gridCell(QWidget* view) const {
     return view == render_ ? renderHost_ : view;
-}
-
-void ViewerWindow::toggleMaximised(QWidget* view) {
-    const bool restore = view == nullptr || maximised_ == view;
-    maximised_ = restore ? nullptr : view;
-    int row = -1, column = -1;
-    for (QWidget* w : std::initializer_list<QWidget*>{render_, axial_, coronal_, sagittal_}) {
-        gridCell(w)->setVisible(restore || w == view);
-        if (w == view) {
-            int rowSpan = 0, columnSpan = 0;
-            grid_->getItemPosition(grid_->indexOf(gridCell(w)), &row, &column, &rowSpan,
-                                   &columnSpan);
-        }
-    }
-    // An empty row or column keeps its stretch: only the maximised view's keep theirs.
-    for (int i = 0; i < 2; ++i) {
-        grid_->setRowStretch(i, restore || i == row ? 1 : 0);
-        grid_->setColumnStretch(i, restore || i == column ? 1 : 0);
-    }
-    if (!restore)
-        view->setFocus();  // F11 again restores
 }
 
 void ViewerWindow::setCrosshair(const Vec3d& pointMm) {

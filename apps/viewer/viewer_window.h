@@ -19,6 +19,8 @@
 #include <QGridLayout>
 #include <QLabel>
 #include <QMainWindow>
+#include <QMenu>
+#include <QMessageBox>
 #include <QProgressBar>
 #include <atomic>
 #include <deque>
@@ -37,6 +39,7 @@
 #include "layers_panel.h"
 #include "measurement_table.h"
 #include "measurements.h"
+#include "recent_files.h"
 #include "render_view.h"
 #include "slice_view.h"
 
@@ -120,6 +123,27 @@ public:
     // a double-click on a slice view.
     void toggleMaximised(QWidget* view);
     QWidget* maximisedView() const { return maximised_; }
+    // Layouts (viewer_layout.cpp; View > Layout, Ctrl+1..4): the 2x2 grid, 1x3 (the 3D view
+    // on the left, the three slices stacked on the right), the 3D view only, one slice view
+    // only (the axial one unless given). Maximising works within any of them; a new volume
+    // keeps the layout (it is the user's).
+    enum class ViewLayout { Grid2x2, OneByThree, Only3d, OneSlice };
+    void setViewLayout(ViewLayout layout, SliceView* slice = nullptr);
+    ViewLayout viewLayout() const { return layout_; }
+
+    // File > Open recent (viewer_help.cpp): the inputs opened, newest first; the store is set
+    // by the application (RecentFiles::defaultStore), memory only otherwise.
+    RecentFiles& recentFiles() { return recent_; }
+    void setRecentFilesStore(const QString& iniPath);
+    QMenu* recentMenu() const { return recentMenu_; }
+    // Help > Keyboard shortcuts (F1): a non-modal box with shortcutsText().
+    static QString shortcutsText();
+    void showShortcuts();
+    QMessageBox* shortcutsBox() const { return shortcutsBox_; }
+    // F12: the window as a PNG in the screenshot folder (default: the Pictures folder, else the
+    // working directory), named lucent-YYYYMMDD-hhmmss[-n].png; returns the path written.
+    void setScreenshotFolder(const QString& folder) { screenshotFolder_ = folder; }
+    Result<std::filesystem::path> quickScreenshot();
 
     // The isosurface of the current volume at `iso` (lucent::surface::extractIsosurface),
     // written atomically as STL, PLY or OBJ by the path's extension (LPS millimetres, as
@@ -289,6 +313,12 @@ private:
     void connectSideColumn();
     void connectViews();
     void buildMenus();
+    void buildRecentMenu(QMenu* file);  // viewer_help.cpp
+    void rebuildRecentMenu();
+    void buildLayoutMenu(QMenu* view);  // viewer_layout.cpp
+    void placeViews();                  // the cells of layout_ (both grid layouts)
+    void buildHelpMenu();
+    void quickScreenshotAction();
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
@@ -370,6 +400,13 @@ private:
     std::optional<render::RenderOptions> pendingOptions_;  // for the volume being opened
     QProgressBar* progress_ = nullptr;
     QWidget* maximised_ = nullptr;
+    ViewLayout layout_ = ViewLayout::Grid2x2;
+    SliceView* oneSlice_ = nullptr;  // the one slice layout's view
+    RecentFiles recent_;
+    QMenu* recentMenu_ = nullptr;
+    QMessageBox* shortcutsBox_ = nullptr;
+    QString screenshotFolder_;
+    std::optional<std::vector<scene::Measurement>> pendingMeasurements_;  // for the volume loading
     QLabel* frameLabel_ = nullptr;
     QLabel* infoLabel_ = nullptr;
     std::shared_ptr<const Volume> volume_;
