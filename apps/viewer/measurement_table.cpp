@@ -24,6 +24,9 @@ MeasurementTable::MeasurementTable(QWidget* parent) : QGroupBox("Measure", paren
         b->setText(text);
         b->setCheckable(true);
         b->setFocusPolicy(Qt::NoFocus);
+        // Shared out over the row: the five do not widen the side column.
+        b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        b->setMinimumWidth(30);
         b->setToolTip(tool == MeasureTool::Crosshair ? "left click moves the crosshair"
                       : tool == MeasureTool::Angle
                           ? "angle: click the first point, the vertex, the last point"
@@ -55,7 +58,11 @@ MeasurementTable::MeasurementTable(QWidget* parent) : QGroupBox("Measure", paren
     clear_ = new QPushButton("Clear", this);
     export_ = new QPushButton("Export...", this);
     export_->setToolTip("write the measurements as CSV or JSON");
-    for (auto* b : {delete_, clear_, export_}) buttons->addWidget(b);
+    for (auto* b : {delete_, clear_, export_}) {
+        b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        b->setMinimumWidth(40);
+        buttons->addWidget(b);
+    }
     layout->addLayout(buttons);
     QObject::connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
         if (onSelected)
