@@ -120,6 +120,9 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   add_executable(lucent_viewer_measurements_tests tests/measurements_test.cpp)
   target_link_libraries(lucent_viewer_measurements_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
   set_target_properties(lucent_viewer_measurements_tests PROPERTIES AUTOMOC ON)
+  add_dependencies(lucent_viewer_measurements_tests lucent-view)
+  target_compile_definitions(lucent_viewer_measurements_tests PRIVATE
+    LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
   add_test(NAME viewer_measurements_tests COMMAND lucent_viewer_measurements_tests)
   # The workspace: orientation marker, layouts, recent files, help, the screenshot key.
   add_executable(lucent_viewer_workspace_tests tests/workspace_test.cpp)

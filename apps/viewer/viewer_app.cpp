@@ -596,6 +596,8 @@ constexpr const char* kUsage =
     "  --denoise METHOD   speckle reduction of the volume: median, bilateral or diffusion\n"
     "                     (as `lucent render --denoise`); the 3D view and the slices show it\n"
     "  --strength S       its strength, 0.1..10 (default 1)\n"
+    "  --slab MM          the slice views show a thick slab of MM mm (0 = thin, up to 1000)\n"
+    "  --slab-mode MODE   mip, minip or mean (default mip)\n"
     "  --eye X,Y,Z        start in fly mode (virtual endoscopy) with the eye there (LPS mm)\n"
     "  --look-at X,Y,Z    and looking at this point (default: along the standard view)\n"
     "  --overlay F        a second volume (any grid) fused over the slices, and in 3D in\n"
@@ -707,6 +709,11 @@ int runViewer(int argc, char** argv) {
     QCommandLineOption strengthOption("strength", "denoising strength 0.1..10 (default 1)", "S");
     parser.addOption(denoiseOption);
     parser.addOption(strengthOption);
+    QCommandLineOption slabOption("slab", "slice views: a thick slab of MM mm (0 = thin)", "MM");
+    QCommandLineOption slabModeOption("slab-mode", "the slab: mip|minip|mean (default mip)",
+                                      "MODE");
+    parser.addOption(slabOption);
+    parser.addOption(slabModeOption);
     QCommandLineOption verbose("verbose", "show Qt's own messages on stderr");
     parser.addOption(verbose);
     if (!parser.parse(QApplication::arguments()))
@@ -802,9 +809,25 @@ int runViewer(int argc, char** argv) {
         return fail(1, denoising.error().describe());
     if (parser.isSet(denoiseOption) && input.empty())
         return fail(1, "--denoise needs an INPUT (or a scene file naming one)");
+    double slabMm = 0;
+    if (parser.isSet(slabOption)) {
+        bool ok = false;
+        slabMm = parser.value(slabOption).toDouble(&ok);
+        if (!ok || !(slabMm >= 0 && slabMm <= 1000))
+            return fail(1, "--slab must be 0..1000 mm, got '" +
+                               parser.value(slabOption).toStdString() + "'");
+    }
+    const auto slabMode = mpr::slabModeFromString(parser.value(slabModeOption).toStdString().empty()
+                                                      ? std::string("mip")
+                                                      : parser.value(slabModeOption).toStdString());
+    if (!slabMode)
+        return fail(1, "--slab-mode must be mip, minip or mean, got '" +
+                           parser.value(slabModeOption).toStdString() + "'");
 
     ViewerWindow window;
     window.setErrorDialogsEnabled(!headless);
+    if (slabMm > 0)
+        window.setSlab(slabMm, *slabMode);
     if (!headless) {
         if (sceneOptions)
             window.setRenderOptions(*sceneOptions);
@@ -839,6 +862,7 @@ int runViewer(int argc, char** argv) {
         return fail(2, window.lastError());
     if (!window.openSceneLayers(sceneLayers, false))
         return fail(2, window.lastError());
+    window.setMeasurements(sceneLayers.measurements);
     for (const auto& request : layers->segmentations) {
         if (!window.openSegmentation(request))
             return fail(2, window.lastError());

@@ -4,6 +4,7 @@
 // of known-spacing (and permuted-direction) volumes, computed analytically; ROI statistics
 // against a brute-force pass over every voxel of the volume; a slab's MIP/MinIP against the
 // one bright (dark) voxel placed off the slice.
+#include <lucent/io/nifti.h>
 #include <lucent/volume/volume.h>
 
 #include <QFile>
@@ -11,6 +12,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMouseEvent>
+#include <QProcess>
 #include <QTemporaryDir>
 #include <QWheelEvent>
 #include <QtTest>
@@ -162,6 +164,7 @@ private slots:
     void cornersShowWindowPositionAndColourBar();
     void cinePlaysAndLoops();
     void zoomAboutThePointerAndPan();
+    void theCommandLineTakesSlabAndSceneMeasurements();
 };
 
 void MeasurementsTest::rulerIsInMillimetresOfTheSpacing() {
@@ -511,6 +514,58 @@ void MeasurementsTest::zoomAboutThePointerAndPan() {
     QTest::keyClick(axial, Qt::Key_R);
     QCOMPARE(axial->zoom(), 1.0);
     QCOMPARE(axial->pan(), QPointF());
+}
+
+void MeasurementsTest::theCommandLineTakesSlabAndSceneMeasurements() {
+    QTemporaryDir dir;
+    auto volume = makeVolume({40, 40, 20}, {1, 1, 2}, Mat3::identity(), noise);
+    const QString input = dir.filePath("v.nii");
+    QVERIFY(io::writeNifti(*volume, input.toStdString()));
+    const auto run = [](const QStringList& args, QString* err = nullptr) {
+        QProcess p;
+        p.setProcessEnvironment(QProcessEnvironment::systemEnvironment());
+        p.start(LUCENT_VIEW_PATH, args);
+        p.waitForFinished(300000);
+        if (err)
+            *err = QString::fromUtf8(p.readAllStandardError());
+        return p.exitCode();
+    };
+    const QString shot = dir.filePath("shot.png");
+    // Bad values: exit 1 with one line naming the flag.
+    for (const char* bad : {"-1", "nan", "1e9", "abc"}) {
+        QString err;
+        QCOMPARE(run({input, "--slab", bad, "--screenshot", shot}, &err), 1);
+        QVERIFY2(err.contains("--slab must be 0..1000 mm"), qPrintable(err));
+    }
+    QString err;
+    QCOMPARE(run({input, "--slab", "10", "--slab-mode", "max", "--screenshot", shot}, &err), 1);
+    QVERIFY2(err.contains("--slab-mode must be mip, minip or mean"), qPrintable(err));
+    QVERIFY(!QFile::exists(shot));
+    // A scene's measurements are drawn on the slices of the screenshot; the slab is on.
+    const Vec3d c = at(*volume, 20, 20, 10);
+    const QString scenePath = dir.filePath("scene.json");
+    QFile f(scenePath);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QString(R"({"lucentScene": 1, "input": {"path": "%1"}, "measurements": [
+        {"kind": "ruler", "view": "axial", "points": [[%2, %3, %4], [%5, %3, %4]]}]})")
+                .arg(input)
+                .arg(c.x - 15)
+                .arg(c.y)
+                .arg(c.z)
+                .arg(c.x + 15)
+                .toUtf8());
+    f.close();
+    QCOMPARE(run({"--scene", scenePath, "--slab", "8", "--slab-mode", "mean", "--screenshot", shot,
+                  "--size", "1100x800"},
+                 &err),
+             0);
+    const QImage image(shot);
+    QVERIFY2(!image.isNull(), qPrintable(err));
+    int magenta = 0;
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x)
+            magenta += image.pixelColor(x, y) == MeasurementOverlay::kColor;
+    QVERIFY2(magenta > 40, qPrintable(QString::number(magenta)));  // the 30 mm ruler's line
 }
 
 QTEST_MAIN(MeasurementsTest)
