@@ -67,7 +67,18 @@ $L render "$H" --endoscopy --eye -6,-18,2 --look-at -8,-40,0 -o "$O/endoscopy.pn
 $L render "$H" --endoscopy --fly out/sphenoid.json --frames 40 --size 256x256 -o out/endoscopy-fly \
   --gif "$O/endoscopy-fly.gif" 2>/dev/null
 # The viewer, laid out offscreen (needs the Qt 6 viewer, built by scripts/setup.sh).
-$L view "$D/ct_head_phantom_philips_1mm_dicom" --screenshot "$O/viewer.png" --size 1100x760
+# With a 20 mm MIP slab, a ruler, an angle and an ellipse ROI (a scene's measurements, axial
+# slice 70 at z 764.21 mm) and the orientation marker.
+mkdir -p out
+cat > out/viewer-scene.json <<EOF
+{"lucentScene": 1, "input": {"path": "$(realpath "$D/ct_head_phantom_philips_1mm_dicom")"},
+ "measurements": [
+  {"kind": "ruler", "view": "axial", "points": [[-71.5, 115.4, 764.21], [60.4, 115.4, 764.21]]},
+  {"kind": "angle", "view": "axial",
+   "points": [[13.1, 86.1, 764.21], [-3.65, 106.4, 764.21], [17.5, 141.6, 764.21]]},
+  {"kind": "ellipse", "view": "axial", "points": [[11.2, 135.3, 764.21], [23.9, 147.9, 764.21]]}]}
+EOF
+$L view --scene out/viewer-scene.json --slab 20 --slab-mode mip --screenshot "$O/viewer.png" --size 1100x760
 $L view "$M" --segmentation "$F/aal.nii.gz" --segment-colors "$F/aal.json" \
   --screenshot "$O/viewer-layers.png" --size 1200x850
 $L view "$D/ct_head_gantry_tilt_ge_dicom" --eye 0,-42,4 --look-at 0,-22,-6 \

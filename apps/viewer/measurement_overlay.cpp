@@ -67,8 +67,13 @@ void MeasurementOverlay::paint(QPainter& p,
             !(std::abs(plane.distanceMm(m.pointsMm[0])) <= halfLayerMm))
             continue;
         const bool selected = int(i) == selected_;
-        paintOne(p, toWidget, m,
-                 QString("%1: %2").arg(i + 1).arg(QString::fromStdString(valueText(items_[i]))),
+        // ROIs: the mean and standard deviation on the slice, everything in the table.
+        const auto& stats = items_[i].stats;
+        const QString value =
+            stats
+                ? QString("mean %1 sd %2").arg(stats->mean, 0, 'g', 4).arg(stats->stdDev, 0, 'g', 4)
+                : QString::fromStdString(valueText(items_[i]));
+        paintOne(p, toWidget, m, QString("%1: %2").arg(i + 1).arg(value),
                  selected ? kSelectedColor : kColor);
     }
     if (!draft_.empty() && draftOrientation_ == orientation) {
