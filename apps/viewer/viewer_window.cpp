@@ -632,8 +632,9 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
     // window, the 3D view its default camera. The user's choices stay: the layout, the
     // column, the render threads.
     panel_->setVolume(volume_);
-    clearLayers();        // the layers belong to the previous volume
-    clearMeasurements();  // so do the measurements
+    clearLayers();                 // the layers belong to the previous volume
+    clearMeasurements();           // so do the measurements
+    cinePlay_->setChecked(false);  // cine stops (the slab, a user's choice, stays)
     const ModalityGuess& modality = panel_->modalityGuess();
     defaultWindow_ = mpr::defaultWindowLevel(modality, range);
     for (auto* v : {axial_, coronal_, sagittal_}) v->setVolume(volume_, defaultWindow_);

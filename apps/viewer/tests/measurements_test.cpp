@@ -482,6 +482,12 @@ void MeasurementsTest::cinePlaysAndLoops() {
     QTRY_VERIFY_WITH_TIMEOUT(axial->sliceIndex() == 0, 10000);
     QTest::mouseClick(t.w.cineButton(), Qt::LeftButton);
     QVERIFY(!axial->cinePlaying());
+    // A new volume stops it.
+    QTest::mouseClick(t.w.cineButton(), Qt::LeftButton);
+    QVERIFY(axial->cinePlaying());
+    t.w.setVolume(volume, "again");
+    QVERIFY(!axial->cinePlaying());
+    QVERIFY(!t.w.cineButton()->isChecked());
     // Space in a view plays that view.
     QTest::keyClick(t.w.sagittalView(), Qt::Key_Space);
     QVERIFY(t.w.sagittalView()->cinePlaying());
