@@ -88,15 +88,18 @@ std::optional<RoiFrame> roiFrame(const scene::Measurement& m) {
     return f;
 }
 
-bool inside(const scene::Measurement& m, const RoiFrame& f, const Vec3d& p) {
-    const double u = dot(p, f.plane.u), v = dot(p, f.plane.v);
-    if (m.kind == "rectangle")
+bool insideUv(bool rectangle, const RoiFrame& f, double u, double v) {
+    if (rectangle)
         return u >= f.u0 && u <= f.u1 && v >= f.v0 && v <= f.v1;
     const double au = (f.u1 - f.u0) / 2, av = (f.v1 - f.v0) / 2;
     if (!(au > 0 && av > 0))
         return false;
     const double x = (u - (f.u0 + f.u1) / 2) / au, y = (v - (f.v0 + f.v1) / 2) / av;
     return x * x + y * y <= 1;
+}
+
+bool inside(const scene::Measurement& m, const RoiFrame& f, const Vec3d& p) {
+    return insideUv(m.kind == "rectangle", f, dot(p, f.plane.u), dot(p, f.plane.v));
 }
 
 }  // namespace
@@ -154,11 +157,18 @@ Result<RoiStats> roiStats(const Volume& volume, const scene::Measurement& m) {
     s.min = std::numeric_limits<double>::infinity();
     s.max = -s.min;
     double mean = 0, m2 = 0;  // Welford: stable for HU values around +1000
+    // Along i the plane coordinates change by a constant step: no matrix per voxel.
+    const bool rectangle = m.kind == "rectangle";
+    const Vec3d origin = worldFromIndex.apply({0, 0, 0});
+    const Vec3d stepI = worldFromIndex.apply({1, 0, 0}) - origin;
+    const double du = dot(stepI, f->plane.u), dv = dot(stepI, f->plane.v);
     for (std::int64_t k = begin[2]; k < end[2]; ++k) {
         for (std::int64_t j = begin[1]; j < end[1]; ++j) {
+            const Vec3d rowStart = worldFromIndex.apply({double(begin[0]), double(j), double(k)});
+            const double u0 = dot(rowStart, f->plane.u), v0 = dot(rowStart, f->plane.v);
             for (std::int64_t i = begin[0]; i < end[0]; ++i) {
-                const Vec3d p = worldFromIndex.apply({double(i), double(j), double(k)});
-                if (!inside(m, *f, p))
+                const double steps = double(i - begin[0]);
+                if (!insideUv(rectangle, *f, u0 + steps * du, v0 + steps * dv))
                     continue;
                 const double x = volume.value(i, j, k);
                 ++s.voxels;

@@ -165,6 +165,7 @@ private slots:
     void cinePlaysAndLoops();
     void zoomAboutThePointerAndPan();
     void theCommandLineTakesSlabAndSceneMeasurements();
+    void roiStatisticsOfALargeLayerAreBounded();
 };
 
 void MeasurementsTest::rulerIsInMillimetresOfTheSpacing() {
@@ -572,6 +573,24 @@ void MeasurementsTest::theCommandLineTakesSlabAndSceneMeasurements() {
         for (int x = 0; x < image.width(); ++x)
             magenta += image.pixelColor(x, y) == MeasurementOverlay::kColor;
     QVERIFY2(magenta > 40, qPrintable(QString::number(magenta)));  // the 30 mm ruler's line
+}
+
+void MeasurementsTest::roiStatisticsOfALargeLayerAreBounded() {
+    // An ellipse over the whole of a 1024 x 1024 layer (the 1 GiB volume's axial slice): the
+    // statistics visit that one layer, on the UI thread, once per measurement.
+    auto volume = makeVolume({1024, 1024, 3}, {0.5, 0.5, 1}, Mat3::identity(),
+                             [](int i, int j, int k) { return double((i + 3 * j + 7 * k) % 251); });
+    const scene::Measurement m{
+        "ellipse", "axial", {at(*volume, -0.5, -0.5, 1), at(*volume, 1023.5, 1023.5, 1)}};
+    QElapsedTimer timer;
+    timer.start();
+    const auto stats = roiStats(*volume, m);
+    const qint64 ms = timer.elapsed();
+    QVERIFY(stats);
+    QVERIFY(stats->voxels > 800000 && stats->voxels < 1024 * 1024);
+    qInfo("ROI statistics of a 1024x1024 layer (%lld voxels inside): %lld ms",
+          static_cast<long long>(stats->voxels), static_cast<long long>(ms));
+    QVERIFY(ms < 5000);  // a generous bound on a loaded machine
 }
 
 QTEST_MAIN(MeasurementsTest)
