@@ -29,6 +29,15 @@ const char* titleOf(mpr::Orientation o) {
             return "Oblique";
     }
 }
+// Text over the image with a dark outline, so it reads over bright bone as over air.
+void drawOutlined(QPainter& p, const QRectF& r, int flags, const QString& text) {
+    const QPen pen = p.pen();
+    p.setPen(QColor(0, 0, 0, 200));
+    for (const QPointF d : {QPointF(-1, 0), QPointF(1, 0), QPointF(0, -1), QPointF(0, 1)})
+        p.drawText(r.translated(d), flags, text);
+    p.setPen(pen);
+    p.drawText(r, flags, text);
+}
 }  // namespace
 
 SliceView::SliceView(mpr::Orientation orientation, QWidget* parent)
@@ -337,7 +346,7 @@ void SliceView::paintCorners(QPainter& p) const {
     QString lower = windowText();
     if (!slabText().isEmpty())
         lower = slabText() + "\n" + lower;
-    p.drawText(inner, Qt::AlignLeft | Qt::AlignBottom, lower);
+    drawOutlined(p, inner, Qt::AlignLeft | Qt::AlignBottom, lower);
     // The colour bar: the window's grey ramp, its top and bottom values beside it (inverted
     // for MONOCHROME1, as the slice is).
     const QRectF bar = colourBarRect();
@@ -353,8 +362,9 @@ void SliceView::paintCorners(QPainter& p) const {
     const int decimals = windowLevel_.window >= 100 ? 0 : windowLevel_.window >= 1 ? 1 : 3;
     p.setPen(Qt::white);
     const QRectF labels(0, bar.top() - 8, bar.left() - 4, bar.height() + 16);
-    p.drawText(labels, Qt::AlignRight | Qt::AlignTop, QString::number(top, 'f', decimals));
-    p.drawText(labels, Qt::AlignRight | Qt::AlignBottom, QString::number(bottom, 'f', decimals));
+    drawOutlined(p, labels, Qt::AlignRight | Qt::AlignTop, QString::number(top, 'f', decimals));
+    drawOutlined(p, labels, Qt::AlignRight | Qt::AlignBottom,
+                 QString::number(bottom, 'f', decimals));
 }
 
 std::optional<Vec3d> SliceView::worldAt(const QPointF& pos) const {
@@ -462,10 +472,10 @@ void SliceView::paintEvent(QPaintEvent*) {
         f.setBold(true);
         p.setFont(f);
         const QRectF inner = rect().adjusted(6, 4, -6, -4);
-        p.drawText(inner, Qt::AlignLeft | Qt::AlignVCenter, QString(QChar(labels.left)));
-        p.drawText(inner, Qt::AlignRight | Qt::AlignVCenter, QString(QChar(labels.right)));
-        p.drawText(inner, Qt::AlignHCenter | Qt::AlignTop, QString(QChar(labels.top)));
-        p.drawText(inner, Qt::AlignHCenter | Qt::AlignBottom, QString(QChar(labels.bottom)));
+        drawOutlined(p, inner, Qt::AlignLeft | Qt::AlignVCenter, QString(QChar(labels.left)));
+        drawOutlined(p, inner, Qt::AlignRight | Qt::AlignVCenter, QString(QChar(labels.right)));
+        drawOutlined(p, inner, Qt::AlignHCenter | Qt::AlignTop, QString(QChar(labels.top)));
+        drawOutlined(p, inner, Qt::AlignHCenter | Qt::AlignBottom, QString(QChar(labels.bottom)));
     } else if (!error_.empty()) {
         p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, QString::fromStdString(error_));
     }
@@ -475,7 +485,7 @@ void SliceView::paintEvent(QPaintEvent*) {
         title += QString("  %1/%2\n%3").arg(sliceIndex() + 1).arg(sliceCount()).arg(positionText());
         paintCorners(p);
     }
-    p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, title);
+    drawOutlined(p, rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, title);
 }
 
 void SliceView::mousePressEvent(QMouseEvent* event) {
