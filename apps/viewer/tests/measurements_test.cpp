@@ -166,6 +166,7 @@ private slots:
     void zoomAboutThePointerAndPan();
     void theCommandLineTakesSlabAndSceneMeasurements();
     void roiStatisticsOfALargeLayerAreBounded();
+    void loadSceneBringsItsMeasurementsBack();
 };
 
 void MeasurementsTest::rulerIsInMillimetresOfTheSpacing() {
@@ -591,6 +592,34 @@ void MeasurementsTest::roiStatisticsOfALargeLayerAreBounded() {
     qInfo("ROI statistics of a 1024x1024 layer (%lld voxels inside): %lld ms",
           static_cast<long long>(stats->voxels), static_cast<long long>(ms));
     QVERIFY(ms < 5000);  // a generous bound on a loaded machine
+}
+
+void MeasurementsTest::loadSceneBringsItsMeasurementsBack() {
+    QTemporaryDir dir;
+    auto volume = makeVolume({32, 32, 12}, {0.8, 0.9, 2}, Mat3::identity(), noise);
+    const QString input = dir.filePath("v.nii");
+    QVERIFY(io::writeNifti(*volume, input.toStdString()));
+    Window t(volume);
+    QVERIFY(t.w.openPath(input.toStdString()));
+    t.w.setMeasureTool(MeasureTool::Rectangle);
+    SliceView* coronal = t.w.coronalView();
+    const Vec3d idx = volume->indexFromWorld().apply(coronal->crosshair());
+    dragLeft(coronal, coronal->widgetPosOf(at(*volume, idx.x - 5.5, idx.y, idx.z - 3.5)),
+             coronal->widgetPosOf(at(*volume, idx.x + 6.5, idx.y, idx.z + 2.5)));
+    QCOMPARE(int(t.w.measurements().size()), 1);
+    const MeasuredItem drawn = t.w.measurements()[0];
+    QCOMPARE(drawn.stats->voxels, 12LL * 6);
+    const std::string scenePath = dir.filePath("s.json").toStdString();
+    QVERIFY(t.w.saveScene(scenePath));
+    // Another volume (no measurements), then File > Load scene: the input and the ROI again.
+    t.w.setVolume(makeVolume({10, 10, 10}, {1, 1, 1}, Mat3::identity(), noise), "other");
+    QVERIFY(t.w.measurements().empty());
+    auto loaded = t.w.loadScene(scenePath);
+    QVERIFY2(loaded, loaded ? "" : loaded.error().describe().c_str());
+    QCOMPARE(int(t.w.measurements().size()), 1);
+    QCOMPARE(t.w.measurements()[0].measurement, drawn.measurement);
+    QCOMPARE(valueText(t.w.measurements()[0]), valueText(drawn));
+    QCOMPARE(t.w.measurementTable()->table()->rowCount(), 1);
 }
 
 QTEST_MAIN(MeasurementsTest)
