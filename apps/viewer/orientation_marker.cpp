@@ -34,7 +34,9 @@ std::array<MarkerAxis, 6> OrientationMarker::axes(const render::Camera& camera, 
 
 void OrientationMarker::paint(QPainter& p, const render::Camera& camera, const QSize& size) {
     p.save();
-    p.setRenderHint(QPainter::Antialiasing, true);
+    // No antialiasing: on the raster backend it made each frame's paint about 10 times
+    // slower while orbiting (--bench-interact: UpdateRequest 650 ms against 35 ms in 4 s).
+    p.setRenderHint(QPainter::Antialiasing, false);
     const QPointF c = centre(size);
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(0, 0, 0, 110));
