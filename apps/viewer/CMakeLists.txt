@@ -7,10 +7,19 @@ endif()
 
 add_library(lucent_viewer STATIC
   render_view.cpp
+  orientation_marker.cpp
   slice_view.cpp
   reslice_worker.cpp
   slice_layers.cpp
+  measurements.cpp
+  measurement_overlay.cpp
+  measurement_table.cpp
   viewer_window.cpp
+  viewer_measurements.cpp
+  viewer_slices.cpp
+  viewer_layout.cpp
+  viewer_help.cpp
+  recent_files.cpp
   viewer_loading.cpp
   viewer_layers.cpp
   viewer_fly.cpp
@@ -107,6 +116,19 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   add_dependencies(lucent_viewer_denoise_tests lucent-view)
   target_compile_definitions(lucent_viewer_denoise_tests PRIVATE LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
   add_test(NAME viewer_denoise_tests COMMAND lucent_viewer_denoise_tests)
+  # Measurements, slab, cine, zoom and the corners of the slice views.
+  add_executable(lucent_viewer_measurements_tests tests/measurements_test.cpp)
+  target_link_libraries(lucent_viewer_measurements_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_measurements_tests PROPERTIES AUTOMOC ON)
+  add_dependencies(lucent_viewer_measurements_tests lucent-view)
+  target_compile_definitions(lucent_viewer_measurements_tests PRIVATE
+    LUCENT_VIEW_PATH="$<TARGET_FILE:lucent-view>")
+  add_test(NAME viewer_measurements_tests COMMAND lucent_viewer_measurements_tests)
+  # The workspace: orientation marker, layouts, recent files, help, the screenshot key.
+  add_executable(lucent_viewer_workspace_tests tests/workspace_test.cpp)
+  target_link_libraries(lucent_viewer_workspace_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_workspace_tests PROPERTIES AUTOMOC ON)
+  add_test(NAME viewer_workspace_tests COMMAND lucent_viewer_workspace_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
@@ -114,7 +136,8 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   endif()
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
     viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
-    viewer_multi_segmentation_tests PROPERTIES
+    viewer_multi_segmentation_tests viewer_measurements_tests
+    viewer_workspace_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

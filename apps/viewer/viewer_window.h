@@ -19,6 +19,8 @@
 #include <QGridLayout>
 #include <QLabel>
 #include <QMainWindow>
+#include <QMenu>
+#include <QMessageBox>
 #include <QProgressBar>
 #include <atomic>
 #include <deque>
@@ -35,6 +37,9 @@
 #include "denoise_worker.h"
 #include "fly_camera.h"
 #include "layers_panel.h"
+#include "measurement_table.h"
+#include "measurements.h"
+#include "recent_files.h"
 #include "render_view.h"
 #include "slice_view.h"
 
@@ -118,6 +123,27 @@ public:
     // a double-click on a slice view.
     void toggleMaximised(QWidget* view);
     QWidget* maximisedView() const { return maximised_; }
+    // Layouts (viewer_layout.cpp; View > Layout, Ctrl+1..4): the 2x2 grid, 1x3 (the 3D view
+    // on the left, the three slices stacked on the right), the 3D view only, one slice view
+    // only (the axial one unless given). Maximising works within any of them; a new volume
+    // keeps the layout (it is the user's).
+    enum class ViewLayout { Grid2x2, OneByThree, Only3d, OneSlice };
+    void setViewLayout(ViewLayout layout, SliceView* slice = nullptr);
+    ViewLayout viewLayout() const { return layout_; }
+
+    // File > Open recent (viewer_help.cpp): the inputs opened, newest first; the store is set
+    // by the application (RecentFiles::defaultStore), memory only otherwise.
+    RecentFiles& recentFiles() { return recent_; }
+    void setRecentFilesStore(const QString& iniPath);
+    QMenu* recentMenu() const { return recentMenu_; }
+    // Help > Keyboard shortcuts (F1): a non-modal box with shortcutsText().
+    static QString shortcutsText();
+    void showShortcuts();
+    QMessageBox* shortcutsBox() const { return shortcutsBox_; }
+    // F12: the window as a PNG in the screenshot folder (default: the Pictures folder, else the
+    // working directory), named lucent-YYYYMMDD-hhmmss[-n].png; returns the path written.
+    void setScreenshotFolder(const QString& folder) { screenshotFolder_ = folder; }
+    Result<std::filesystem::path> quickScreenshot();
 
     // The isosurface of the current volume at `iso` (lucent::surface::extractIsosurface),
     // written atomically as STL, PLY or OBJ by the path's extension (LPS millimetres, as
@@ -234,6 +260,30 @@ public:
     std::shared_ptr<const Volume> shownVolume() const;
     DenoisePanel* denoisePanel() const { return denoisePanel_; }
 
+    // Measurements (viewer_measurements.cpp): the left button's tool in the slice views, the
+    // list (measured on the volume as read, shown in the Measure table and on the slices),
+    // scenes' "measurements", Export (CSV/JSON by extension, atomic). A new volume clears them.
+    void setMeasureTool(MeasureTool tool);
+    MeasureTool measureTool() const { return measureTool_; }
+    const std::vector<MeasuredItem>& measurements() const { return measurements_; }
+    void addMeasurement(scene::Measurement m);
+    bool removeMeasurement(int index);
+    void clearMeasurements();
+    void setMeasurements(const std::vector<scene::Measurement>& list);
+    // Highlights one (-1: none) and moves the slices to it.
+    void selectMeasurement(int index);
+    int selectedMeasurement() const { return selectedMeasurement_; }
+    Result<void> exportMeasurements(const std::filesystem::path& path) const;
+    MeasurementTable* measurementTable() const { return measureTable_; }
+
+    // The slice views' thick slab (viewer_slices.cpp; thickness 0 = thin slices) and cine.
+    void setSlab(double thicknessMm, mpr::SlabMode mode);
+    QComboBox* slabModeBox() const { return slabModeBox_; }
+    QDoubleSpinBox* slabThicknessSpin() const { return slabThickness_; }
+    QComboBox* cineViewBox() const { return cineView_; }
+    QDoubleSpinBox* cineFpsSpin() const { return cineFps_; }
+    QAbstractButton* cineButton() const { return cinePlay_; }
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -263,6 +313,12 @@ private:
     void connectSideColumn();
     void connectViews();
     void buildMenus();
+    void buildRecentMenu(QMenu* file);  // viewer_help.cpp
+    void rebuildRecentMenu();
+    void buildLayoutMenu(QMenu* view);  // viewer_layout.cpp
+    void placeViews();                  // the cells of layout_ (both grid layouts)
+    void buildHelpMenu();
+    void quickScreenshotAction();
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
@@ -289,6 +345,12 @@ private:
                    std::uint64_t generation);
     void buildWarningBar();
     void showWarnings(const std::vector<std::string>& warnings);
+    // viewer_measurements.cpp, viewer_slices.cpp
+    QWidget* buildMeasurePanel(QWidget* parent);
+    void showMeasurements();  // the list to the table and the views
+    void exportMeasurementsDialog();
+    QWidget* buildSlicePanel(QWidget* parent);
+    void applySlabControls();
     // viewer_denoise.cpp
     QWidget* buildDenoisePanel(QWidget* parent);
     DenoiseWorker& denoiser();                                            // started on first use
@@ -338,6 +400,13 @@ private:
     std::optional<render::RenderOptions> pendingOptions_;  // for the volume being opened
     QProgressBar* progress_ = nullptr;
     QWidget* maximised_ = nullptr;
+    ViewLayout layout_ = ViewLayout::Grid2x2;
+    SliceView* oneSlice_ = nullptr;  // the one slice layout's view
+    RecentFiles recent_;
+    QMenu* recentMenu_ = nullptr;
+    QMessageBox* shortcutsBox_ = nullptr;
+    QString screenshotFolder_;
+    std::optional<std::vector<scene::Measurement>> pendingMeasurements_;  // for the volume loading
     QLabel* frameLabel_ = nullptr;
     QLabel* infoLabel_ = nullptr;
     std::shared_ptr<const Volume> volume_;
@@ -392,6 +461,16 @@ private:
     std::atomic<std::uint64_t> overlayGeneration_{0};
     std::thread segmentationLoader_;
     std::thread overlayLoader_;
+    // Measurements (viewer_measurements.cpp) and the slab / cine controls (viewer_slices.cpp).
+    std::vector<MeasuredItem> measurements_;
+    int selectedMeasurement_ = -1;
+    MeasureTool measureTool_ = MeasureTool::Crosshair;
+    MeasurementTable* measureTable_ = nullptr;
+    QComboBox* slabModeBox_ = nullptr;
+    QDoubleSpinBox* slabThickness_ = nullptr;
+    QComboBox* cineView_ = nullptr;
+    QDoubleSpinBox* cineFps_ = nullptr;
+    QAbstractButton* cinePlay_ = nullptr;
     // Speckle reduction (viewer_denoise.cpp).
     DenoisePanel* denoisePanel_ = nullptr;
     std::optional<scene::Denoising> denoise_;         // the choice (nullopt: off)
