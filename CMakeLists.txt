@@ -103,8 +103,9 @@ lucent_add_module(overlay DEPS lucent::volume lucent::mpr)
 lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # Freehand 3D ultrasound: tracked-frame sequences, PLUS configs, reconstruction.
 lucent_add_module(ultrasound DEPS lucent::volume lucent::io PRIVATE_DEPS pugixml::pugixml)
+lucent_add_module(cinematic DEPS lucent::render lucent::transfer lucent::volume)
 # Modules (and their unit tests) built with -Wconversion (cmake/lucent_warnings.cmake).
-set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene segment overlay endoscopy ultrasound)
+set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene segment overlay endoscopy ultrasound cinematic)
 foreach(module IN LISTS LUCENT_CONVERSION_CLEAN)
   lucent_warn_conversions(lucent_${module})
 endforeach()
@@ -113,7 +114,7 @@ add_library(lucent_lucent INTERFACE)
 add_library(lucent::lucent ALIAS lucent_lucent)
 set_target_properties(lucent_lucent PROPERTIES EXPORT_NAME lucent)
 target_link_libraries(lucent_lucent INTERFACE lucent::core lucent::volume lucent::io lucent::transfer lucent::render
-  lucent::surface lucent::mpr lucent::scene lucent::segment lucent::overlay lucent::endoscopy lucent::ultrasound)
+  lucent::surface lucent::mpr lucent::scene lucent::segment lucent::overlay lucent::endoscopy lucent::ultrasound lucent::cinematic)
 
 if(LUCENT_BUILD_APPS)
   add_subdirectory(apps/cli)

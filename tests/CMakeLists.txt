@@ -33,6 +33,10 @@ foreach(dir ${module_dirs})
     target_include_directories(lucent_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(lucent_render_tests PRIVATE lucent_simd)
   endif()
+  if(module STREQUAL "cinematic")
+    # The tracking and scattering tests check the module's private estimators directly.
+    target_include_directories(lucent_cinematic_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  endif()
   if(module STREQUAL "io" OR module STREQUAL "cli")
     target_link_libraries(lucent_${module}_tests PRIVATE ZLIB::ZLIB)  # gzip fixtures
   endif()

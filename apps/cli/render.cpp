@@ -1,5 +1,6 @@
 // `lucent render INPUT -o OUT.png`: DESIGN.md's render contract. This file only maps flags to
 // a scene file (render_cli.h) and writes PNGs; the library builds the scene and renders.
+#include <lucent/cinematic/cinematic.h>
 #include <lucent/io/atomic_folder.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/gif_writer.h>
@@ -50,10 +51,12 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
 }
 
 // One PNG at -o, or a turntable of frames into the folder -o (and the --gif animation).
+// With `cinematic`, each frame is path traced (and its sample count and time reported).
 Result<void> renderFrames(const RenderCli& c,
                           const Volume& volume,
                           const render::RenderOptions& options,
-                          const render::SceneSetup& setup) {
+                          const render::SceneSetup& setup,
+                          const std::optional<cinematic::CinematicSettings>& cinematic) {
     render::Renderer renderer;
     const bool fly = c.endoscopy.flying;
     const bool folderOutput = c.turntable > 0 || fly;
@@ -68,7 +71,8 @@ Result<void> renderFrames(const RenderCli& c,
     std::optional<io::GifAnimation> gif;
     if (!c.gif.empty())
         gif.emplace(setup.params.width, setup.params.height, 10);
-    ProgressBar bar(fly ? "fly-through" : "rendering");
+    auto bar = std::make_optional<ProgressBar>(fly ? "fly-through" : "rendering");
+    cinematic::CinematicStats traced{};
     for (int f = 0; f < frames; ++f) {
         render::Scene scene = setup.scene;
         render::RenderParams params = setup.params;
@@ -78,23 +82,36 @@ Result<void> renderFrames(const RenderCli& c,
             params.frameIndex = static_cast<std::uint32_t>(f);
         }
         auto progress = [&](double fraction) {
-            bar.update((f + fraction) / frames);
+            bar->update((f + fraction) / frames);
             return true;
         };
-        // One frame: the one-shot path, which skips the caches only later frames would use.
-        LUCENT_ASSIGN_OR_RETURN(const auto result,
-                                frames == 1 ? render::renderImage(scene, params, progress)
-                                            : renderer.render(scene, params, progress));
+        render::Image img;
+        if (cinematic) {
+            LUCENT_ASSIGN_OR_RETURN(
+                auto result, cinematic::renderCinematic(scene, params, *cinematic, progress));
+            traced = result.stats;
+            img = std::move(result.image);
+        } else {
+            // One frame: the one-shot path, which skips the caches only later frames would use.
+            LUCENT_ASSIGN_OR_RETURN(auto result, frames == 1
+                                                     ? render::renderImage(scene, params, progress)
+                                                     : renderer.render(scene, params, progress));
+            img = std::move(result.image);
+        }
         std::filesystem::path path = c.output;
         if (folder) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%03d.png", f);
             path = folder->path() / name;
         }
-        const auto& img = result.image;
         LUCENT_TRY(io::writePng(path, img.width, img.height, 4, img.rgba));
         if (gif)
             LUCENT_TRY(gif->addFrame(img.rgba));
+    }
+    bar.reset();
+    if (cinematic) {
+        std::fprintf(stderr, "cinematic: %d samples per pixel, %d bounces, %.2f s (last frame)\n",
+                     traced.samplesPerPixel, cinematic->bounces, traced.milliseconds / 1000);
     }
     if (gif)
         LUCENT_TRY(gif->write(c.gif));
@@ -103,9 +120,24 @@ Result<void> renderFrames(const RenderCli& c,
     return {};
 }
 
+// --mode cinematic: its settings (read before the volume), and the layers it cannot draw yet.
+Result<std::optional<cinematic::CinematicSettings>> cinematicFor(const RenderCli& c,
+                                                                 const render::RenderOptions& o) {
+    if (!c.isCinematic())
+        return std::optional<cinematic::CinematicSettings>();
+    if (!c.overlay.file.empty() || c.segments.files.given() || o.planes) {
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "--mode cinematic does not draw --overlay, --segmentation or --planes yet");
+    }
+    LUCENT_ASSIGN_OR_RETURN(auto settings, cinematicSettings(c.cinematic));
+    return std::optional<cinematic::CinematicSettings>(std::move(settings));
+}
+
 Result<void> run(const CLI::App* cmd, RenderCli& c) {
     LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, toSceneFile(cmd, c));
     LUCENT_TRY(checkRenderOutputs(cmd, c));
+    LUCENT_ASSIGN_OR_RETURN(const auto cinematic, cinematicFor(c, file.render));
     LUCENT_ASSIGN_OR_RETURN(const auto volume, loadSceneInput(c, file));
     LUCENT_ASSIGN_OR_RETURN(auto setup, render::buildScene(volume, file.render));
     LUCENT_TRY(addSegmentsToScene(c.segments, c.input, *volume, file, setup.scene));
@@ -113,7 +145,7 @@ Result<void> run(const CLI::App* cmd, RenderCli& c) {
     warnAboutEyes(c.endoscopy, *volume, setup.scene.appearance);
     if (!c.saveScene.empty())
         LUCENT_TRY(scene::saveSceneFile(c.saveScene, file, setup));
-    return renderFrames(c, *volume, file.render, setup);
+    return renderFrames(c, *volume, file.render, setup, cinematic);
 }
 
 }  // namespace
@@ -121,7 +153,8 @@ Result<void> run(const CLI::App* cmd, RenderCli& c) {
 void registerRender(CLI::App& app) {
     auto c = std::make_shared<RenderCli>();
     auto* cmd = app.add_subcommand(
-        "render", "Render a volume to a PNG (composite, MIP, MinIP, average, isosurface)");
+        "render",
+        "Render a volume to a PNG (composite, MIP, MinIP, average, isosurface, cinematic)");
     addRenderFlags(*cmd, *c, true);
     cmd->callback([cmd, c] {
         const auto done = run(cmd, *c);

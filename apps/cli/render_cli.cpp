@@ -51,7 +51,10 @@ Result<void> applyAppearanceFlags(const CLI::App* cmd,
         o.tfPath = c.tf;
     if (use("--mode")) {
         o.mode.reset();
-        if (!c.mode.empty()) {
+        // The path tracer classifies as composite does (cinematic_cli.h renders it).
+        if (c.isCinematic()) {
+            o.mode = render::RenderMode::Composite;
+        } else if (!c.mode.empty()) {
             LUCENT_ASSIGN_OR_RETURN(o.mode, parseMode(c.mode));
         }
     }
@@ -284,9 +287,9 @@ void addAppearanceFlags(CLI::App& cmd, RenderCli& c) {
            "--tf", c.tf,
            "Appearance JSON file (docs/transfer-functions.md; a regular file of at most 16 MiB)")
         ->excludes("--preset");
-    cmd.add_option(
-        "--mode", c.mode,
-        "composite|mip|minip|average|isosurface (default: the preset's, else composite)");
+    cmd.add_option("--mode", c.mode,
+                   "composite|mip|minip|average|isosurface|cinematic (default: the preset's, else "
+                   "composite; cinematic: Monte-Carlo path tracing, see --spp)");
     cmd.add_option(
         "--iso", c.iso,
         "Isosurface values HU[,HU...]; the highest is opaque, lower ones half transparent");
@@ -375,6 +378,7 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
     addRenderSegmentFlags(cmd, c.segments);
     addEndoscopyFlags(cmd, c.endoscopy, withOutput);
     addOverlayOptions(cmd, c.overlay);
+    addCinematicFlags(cmd, c.cinematic);
     if (withOutput) {
         cmd.add_option("-o,--output", c.output, "Output PNG (a folder with --turntable or --fly)")
             ->required();

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cinematic_cli.h"
 #include "cli_common.h"
 #include "endoscopy_cli.h"
 #include "overlay_cli.h"
@@ -34,6 +35,8 @@ struct RenderCli {
     EndoscopyCli endoscopy;       // --endoscopy, --eye, --look-at, --up, --fly, --frames
     bool inputFromScene = false;  // INPUT not given: the --scene file's input and its settings
     RenderSegmentsCli segments;   // --segmentation and its flags (render_segments.h)
+    CinematicCli cinematic;       // --mode cinematic's flags (cinematic_cli.h)
+    bool isCinematic() const { return mode == kCinematicMode; }
 };
 
 // Adds INPUT, the reader options and every render flag (appearance, camera, quality) to cmd.

@@ -3,6 +3,7 @@
 // (lucent::io, lucent::render, ...).
 #pragma once
 
+#include <lucent/cinematic/cinematic.h>
 #include <lucent/core/check.h>
 #include <lucent/core/math.h>
 #include <lucent/core/parallel.h>

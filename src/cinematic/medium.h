@@ -1,0 +1,106 @@
+// The participating medium a path tracer sees in a volume: extinction (per mm) and albedo
+// (linear RGB) from the transfer function, sampled trilinearly in index space, and a majorant
+// that bounds the extinction over each brick of a min/max grid (delta tracking's proposal).
+#pragma once
+
+#include <lucent/cinematic/cinematic.h>
+#include <lucent/transfer/appearance.h>
+#include <lucent/volume/min_max_grid.h>
+#include <lucent/volume/sampling.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace lucent::cinematic {
+
+// Value -> extinction and albedo tables over a value interval, and range maxima of the
+// extinction for the majorants.
+class MediumTables {
+public:
+    static constexpr int kEntries = 4096;
+
+    MediumTables(const transfer::Appearance& appearance, ValueRange range, double densityScale);
+
+    float sigma(float value) const {
+        const float x = std::clamp((value - v0_) * invStep_, 0.0f, float(kEntries - 1));
+        const int i = std::min(int(x), kEntries - 2);
+        const float f = x - float(i);
+        return sigma_[std::size_t(i)] + f * (sigma_[std::size_t(i) + 1] - sigma_[std::size_t(i)]);
+    }
+    std::array<float, 3> albedo(float value) const {
+        const float x = std::clamp((value - v0_) * invStep_, 0.0f, float(kEntries - 1));
+        const auto i = std::size_t(x + 0.5f);
+        return {albedo_[3 * i], albedo_[3 * i + 1], albedo_[3 * i + 2]};
+    }
+    // The largest extinction any value in [lo, hi] has (the tables interpolate linearly, so
+    // the maximum over the entries spanning the interval bounds it).
+    float maxSigma(float lo, float hi) const;
+    // The widest span of values with any extinction (for the surface-gradient default).
+    double visibleSpan() const { return visibleSpan_; }
+
+private:
+    float v0_ = 0, invStep_ = 1;
+    std::vector<float> sigma_, albedo_;
+    // sparse_[k][i]: max of sigma_[i .. i + 2^k - 1].
+    std::vector<std::vector<float>> sparse_;
+    double visibleSpan_ = 0;
+};
+
+// The volume as a medium: a typed sampler, its tables and the per-brick majorants.
+template <class T>
+class Medium {
+public:
+    Medium(const Volume& volume,
+           const MediumTables& tables,
+           const MinMaxGrid& grid,
+           double gradientFactorMax,
+           const transfer::PiecewiseFunction* gradientOpacity)
+        : sampler_(volume.voxels<T>().data(), volume.dims()),
+          tables_(tables),
+          gradient_(GradientTransform::forGeometry(volume.geometry())),
+          gradientOpacity_(gradientOpacity),
+          brickSize_(grid.brickSize()),
+          brickDims_(grid.brickDims()) {
+        majorant_.resize(std::size_t(grid.brickCount()));
+        for (std::int64_t b = 0; b < grid.brickCount(); ++b) {
+            majorant_[std::size_t(b)] =
+                float(tables.maxSigma(grid.minValue(b), grid.maxValue(b)) * gradientFactorMax);
+        }
+    }
+
+    float value(const Vec3d& p) const {
+        return sampler_.trilinear(float(p.x), float(p.y), float(p.z));
+    }
+    // Extinction at an index position (with the gradient opacity when the appearance has one).
+    float sigma(const Vec3d& p, float& valueOut) const {
+        valueOut = value(p);
+        float s = tables_.sigma(valueOut);
+        if (gradientOpacity_ && s > 0)
+            s *= float(gradientOpacity_->evaluate(length(gradientWorld(p))));
+        return s;
+    }
+    std::array<float, 3> albedo(float v) const { return tables_.albedo(v); }
+    // World-space gradient (value units per mm) at an index position.
+    Vec3d gradientWorld(const Vec3d& p) const {
+        const auto g = sampler_.gradientIndex(float(p.x), float(p.y), float(p.z));
+        return gradient_.apply({double(g.x), double(g.y), double(g.z)});
+    }
+
+    const Vec3i& brickSize() const { return brickSize_; }
+    const Vec3i& brickDims() const { return brickDims_; }
+    float majorant(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
+        return majorant_[std::size_t(bx + brickDims_.x * (by + brickDims_.y * bz))];
+    }
+
+private:
+    GridSampler<T, float> sampler_;
+    const MediumTables& tables_;
+    GradientTransform gradient_;
+    const transfer::PiecewiseFunction* gradientOpacity_;
+    Vec3i brickSize_, brickDims_;
+    std::vector<float> majorant_;
+};
+
+}  // namespace lucent::cinematic

@@ -1,0 +1,429 @@
+// The path tracer: camera paths with delta-tracked collisions, next-event estimation towards
+// the key lights and the environment, and progressive passes of one sample per pixel.
+#include <lucent/cinematic/cinematic.h>
+#include <lucent/render/renderer.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "environment.h"
+#include "medium.h"
+#include "random.h"
+#include "scattering.h"
+#include "tracking.h"
+
+namespace lucent::cinematic {
+
+namespace {
+
+using Rgb = std::array<double, 3>;
+
+Rgb operator*(const Rgb& a, const Rgb& b) {
+    return {a[0] * b[0], a[1] * b[1], a[2] * b[2]};
+}
+Rgb operator*(const Rgb& a, double s) {
+    return {a[0] * s, a[1] * s, a[2] * s};
+}
+Rgb& operator+=(Rgb& a, const Rgb& b) {
+    for (std::size_t c = 0; c < 3; ++c) a[c] += b[c];
+    return a;
+}
+Rgb toRgb(const std::array<float, 3>& a) {
+    return {double(a[0]), double(a[1]), double(a[2])};
+}
+
+struct WorldLight {
+    Vec3d direction;  // towards the light
+    double cosMax;
+    Rgb irradiance;
+};
+
+// What every path of a frame shares: geometry, lights, lobes.
+struct Frame {
+    Affine3 indexFromWorld;
+    Vec3d boxLower, boxUpper;  // index space, crop applied, half-voxel border included
+    std::vector<render::ClipPlane> clipPlanes;
+    Vec3d right, up, back;  // the camera's frame
+    std::vector<WorldLight> lights;
+    const Environment* environment;
+    SurfaceLobe lobe;
+    double surfaceGradient = 1;
+    double anisotropy = 0;
+    int bounces = 0;
+
+    Vec3d toCamera(const Vec3d& d) const { return {dot(d, right), dot(d, up), dot(d, back)}; }
+    Rgb environmentLe(const Vec3d& d) const {
+        return environmentRadiance(*environment, toCamera(d));
+    }
+
+    // The part [sa, sb] of the ray (world distance, from sMin on) inside the box and the clip
+    // planes, and the ray in index space; false when nothing is left.
+    bool clip(
+        const Vec3d& o, const Vec3d& d, double sMin, IndexRay& ir, double& sa, double& sb) const {
+        ir = {indexFromWorld.apply(o), indexFromWorld.applyToVector(d)};
+        sa = sMin;
+        sb = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 3; ++a) {
+            const double p = ir.origin[a], v = ir.direction[a];
+            if (v == 0) {
+                if (p < boxLower[a] || p > boxUpper[a])
+                    return false;
+                continue;
+            }
+            double t0 = (boxLower[a] - p) / v, t1 = (boxUpper[a] - p) / v;
+            if (t0 > t1)
+                std::swap(t0, t1);
+            sa = std::max(sa, t0);
+            sb = std::min(sb, t1);
+        }
+        for (const auto& plane : clipPlanes) {
+            const double side = dot(o - plane.pointMm, plane.normal), rate = dot(d, plane.normal);
+            if (rate == 0) {
+                if (side < 0)
+                    return false;
+                continue;
+            }
+            const double t = -side / rate;
+            if (rate > 0)
+                sa = std::max(sa, t);
+            else
+                sb = std::min(sb, t);
+        }
+        return sa < sb;
+    }
+};
+
+struct PathSample {
+    Rgb radiance{};
+    bool hit = false;
+};
+
+template <class T>
+class PathTracer {
+public:
+    PathTracer(const Frame& frame, const Medium<T>& medium) : f_(frame), medium_(medium) {}
+
+    PathSample trace(Vec3d origin, Vec3d dir, PathRandom& rng, std::int64_t& collisions) const {
+        PathSample out;
+        Rgb beta{1, 1, 1};
+        for (int depth = 0;; ++depth) {
+            IndexRay ir;
+            double sa = 0, sb = 0, sHit = 0;
+            float value = 0;
+            if (!f_.clip(origin, dir, 0, ir, sa, sb) ||
+                !deltaTrack(medium_, ir, sa, sb, rng, sHit, value, collisions)) {
+                // Escaped: the environment, weighted against its next-event estimate at the
+                // vertex before (both sample the same directions: one half each).
+                if (depth > 0)
+                    out.radiance += beta * f_.environmentLe(dir) * 0.5;
+                return out;
+            }
+            out.hit = true;
+            Vertex v{origin + dir * sHit, -dir, {}, toRgb(medium_.albedo(value)), false};
+            const Vec3d g = medium_.gradientWorld(ir.at(sHit));
+            const double gm = length(g);
+            if (rng.uniform() < 1 - std::exp(-gm / f_.surfaceGradient)) {
+                v.surface = true;
+                v.normal = g * (-1 / gm);
+                if (dot(v.normal, v.wo) < 0)
+                    v.normal = -v.normal;
+            }
+            const bool last = depth >= f_.bounces;
+            out.radiance += beta * nextEvent(v, last, rng, collisions);
+            if (last)
+                return out;
+            Rgb weight;
+            dir = sampleDirection(v, rng, weight);
+            beta = beta * weight;
+            origin = v.position;
+            // Russian roulette once the path has bounced twice: unbiased, bounded work.
+            if (depth >= 1) {
+                const double keep = std::min(1.0, std::max({beta[0], beta[1], beta[2]}));
+                if (!(rng.uniform() < keep))
+                    return out;
+                beta = beta * (1 / keep);
+            }
+        }
+    }
+
+private:
+    struct Vertex {
+        Vec3d position, wo, normal;
+        Rgb albedo;
+        bool surface;
+    };
+
+    // The scattering function times the cosine for a surface vertex, the phase function for
+    // a volume one (per steradian), with the albedo.
+    Rgb scattering(const Vertex& v, const Vec3d& wi) const {
+        if (!v.surface)
+            return v.albedo * henyeyGreenstein(dot(v.wo, wi), f_.anisotropy);
+        double fd = 0, fs = 0;
+        f_.lobe.evaluate(v.normal, v.wo, wi, fd, fs);
+        const double c = dot(v.normal, wi);
+        Rgb out = v.albedo * (fd * c);
+        out += Rgb{fs * c, fs * c, fs * c};
+        return out;
+    }
+
+    // A direction from the vertex's own distribution and the weight scattering / pdf.
+    Vec3d sampleDirection(const Vertex& v, PathRandom& rng, Rgb& weight) const {
+        if (!v.surface) {
+            weight = v.albedo;
+            return sampleHenyeyGreenstein(v.wo, f_.anisotropy, rng);
+        }
+        const Vec3d wi = cosineHemisphere(v.normal, rng);
+        const double c = dot(v.normal, wi);
+        const Rgb s = scattering(v, wi);
+        weight = c > 1e-9 ? s * (kPi / c) : Rgb{};
+        return wi;
+    }
+
+    double transmittance(const Vec3d& x,
+                         const Vec3d& wi,
+                         PathRandom& rng,
+                         std::int64_t& collisions) const {
+        IndexRay ir;
+        double sa = 0, sb = 0;
+        if (!f_.clip(x, wi, 0, ir, sa, sb))
+            return 1;
+        return ratioTrack(medium_, ir, sa, sb, rng, collisions);
+    }
+
+    // Light arriving at the vertex directly: each key light (sampled over its disc) and the
+    // environment (sampled as the path's next direction would be; the last vertex has no next
+    // direction, so its estimate takes the whole weight).
+    Rgb nextEvent(const Vertex& v, bool last, PathRandom& rng, std::int64_t& collisions) const {
+        Rgb out{};
+        for (const auto& light : f_.lights) {
+            const Vec3d wi = uniformCone(light.direction, light.cosMax, rng);
+            const Rgb s = scattering(v, wi);
+            if (s[0] + s[1] + s[2] > 0)
+                out += s * light.irradiance * transmittance(v.position, wi, rng, collisions);
+        }
+        Rgb weight;
+        const Vec3d wi = sampleDirection(v, rng, weight);
+        if (weight[0] + weight[1] + weight[2] > 0) {
+            out += weight * f_.environmentLe(wi) *
+                   (transmittance(v.position, wi, rng, collisions) * (last ? 1.0 : 0.5));
+        }
+        return out;
+    }
+
+    const Frame& f_;
+    const Medium<T>& medium_;
+};
+
+Result<void> checkSettings(const CinematicSettings& s) {
+    auto bad = [](const std::string& why) { return makeError(ErrorCode::InvalidArgument, why); };
+    if (s.samplesPerPixel < 1 || s.samplesPerPixel > kMaxSamplesPerPixel)
+        return bad("samples per pixel must be 1.." + std::to_string(kMaxSamplesPerPixel));
+    if (s.bounces < 0 || s.bounces > kMaxBounces)
+        return bad("bounces must be 0.." + std::to_string(kMaxBounces));
+    if (!(std::abs(s.anisotropy) < 1))
+        return bad("the anisotropy g must be in (-1, 1)");
+    for (double x : {s.exposure, s.densityScale}) {
+        if (!(x > 0) || !std::isfinite(x))
+            return bad("exposure and density scale must be positive numbers");
+    }
+    if (!(s.surfaceGradient >= 0) || !std::isfinite(s.surfaceGradient))
+        return bad("the surface gradient must be a number >= 0 (0 = automatic)");
+    if (!(s.timeBudgetSeconds >= 0) || !std::isfinite(s.timeBudgetSeconds))
+        return bad("the time budget must be a number of seconds >= 0");
+    if (s.keyLights.size() > 8)
+        return bad("at most 8 key lights");
+    for (const auto& l : s.keyLights) {
+        if (!(length(l.directionCamera) > 0) || !(l.intensity >= 0) ||
+            !std::isfinite(l.intensity) || !(l.angularRadiusDeg >= 0 && l.angularRadiusDeg <= 90))
+            return bad(
+                "a key light needs a non-zero direction, intensity >= 0 and a radius of 0..90 "
+                "degrees");
+    }
+    return {};
+}
+
+Frame makeFrame(const render::Scene& scene, const CinematicSettings& s, double visibleSpan) {
+    const Volume& volume = *scene.volume;
+    Frame f;
+    f.indexFromWorld = volume.indexFromWorld();
+    const Vec3i d = volume.dims();
+    Vec3i lo{0, 0, 0}, hi{d.x - 1, d.y - 1, d.z - 1};
+    if (scene.crop) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::clamp(scene.crop->lower[a], std::int64_t(0), hi[a]);
+            hi[a] = std::clamp(scene.crop->upper[a], lo[a], hi[a]);
+        }
+    }
+    f.boxLower = toDouble(lo) - Vec3d{0.5, 0.5, 0.5};
+    f.boxUpper = toDouble(hi) + Vec3d{0.5, 0.5, 0.5};
+    f.clipPlanes = scene.clipPlanes;
+    for (auto& p : f.clipPlanes) p.normal = normalize(p.normal);
+    f.right = scene.camera.right();
+    f.up = scene.camera.up();
+    f.back = -scene.camera.forward();
+    for (const auto& l : s.keyLights) {
+        const Vec3d c = normalize(l.directionCamera);
+        f.lights.push_back({normalize(f.right * c.x + f.up * c.y + f.back * c.z),
+                            std::cos(l.angularRadiusDeg * kPi / 180),
+                            Rgb{l.color[0], l.color[1], l.color[2]} * l.intensity});
+    }
+    f.environment = &s.environment;
+    const auto& shading = scene.appearance.shading;
+    const double total = shading.diffuse + shading.specular;
+    const double norm = total > 1 ? 1 / total : 1;  // reflect at most what arrives
+    f.lobe = {shading.diffuse * norm, shading.specular * norm, shading.specularPower};
+    f.surfaceGradient = s.surfaceGradient > 0 ? s.surfaceGradient : 0.25 * visibleSpan;
+    f.anisotropy = s.anisotropy;
+    f.bounces = s.bounces;
+    return f;
+}
+
+// Runs the passes over the image (one sample per pixel each, rows spread over the threads)
+// and accumulates radiance and coverage.
+template <class T>
+void runPasses(const render::Scene& scene,
+               const render::RenderParams& params,
+               const CinematicSettings& s,
+               const Frame& frame,
+               const Medium<T>& medium,
+               const ProgressFn& progress,
+               CinematicResult& result,
+               std::vector<double>& sum,
+               std::vector<double>& hits) {
+    const int w = params.width, h = params.height;
+    const render::RayGenerator rays(scene.camera, double(w) / double(h));
+    const PathTracer<T> tracer(frame, medium);
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<std::int64_t> rowCollisions(std::size_t(h), 0);
+    for (int pass = 0; pass < s.samplesPerPixel; ++pass) {
+        parallelFor(
+            h,
+            [&](std::int64_t y) {
+                std::int64_t collisions = 0;
+                for (int x = 0; x < w; ++x) {
+                    const std::uint64_t pixel =
+                        std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+                    PathRandom shift(s.seed, pixel, 0xFFFFFFFFu);
+                    double jx = 0, jy = 0;
+                    r2Point(std::uint32_t(pass), shift.uniform(), shift.uniform(), jx, jy);
+                    PathRandom rng(s.seed, pixel, std::uint32_t(pass));
+                    const render::Ray ray =
+                        rays.generate(2.0 * (x + jx) / w - 1.0, 1.0 - 2.0 * (double(y) + jy) / h);
+                    const PathSample p = tracer.trace(ray.origin, ray.direction, rng, collisions);
+                    Rgb l = p.radiance;
+                    if (!p.hit && s.showEnvironment)
+                        l = frame.environmentLe(ray.direction);
+                    for (std::size_t c = 0; c < 3; ++c) sum[3 * pixel + c] += l[c];
+                    hits[pixel] += p.hit || s.showEnvironment ? 1 : 0;
+                }
+                rowCollisions[std::size_t(y)] += collisions;
+            },
+            params.threads);
+        result.stats.samplesPerPixel = pass + 1;
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const bool outOfTime = s.timeBudgetSeconds > 0 && seconds >= s.timeBudgetSeconds;
+        const double fraction = outOfTime ? 1.0 : double(pass + 1) / s.samplesPerPixel;
+        if (progress && !progress(fraction)) {
+            result.cancelled = true;
+            break;
+        }
+        if (outOfTime)
+            break;
+    }
+    for (auto c : rowCollisions) result.stats.collisions += c;
+}
+
+// Mean radiance and coverage, tone-mapped and composited over the background.
+void finishImage(const render::Scene& scene,
+                 const render::RenderParams& params,
+                 const CinematicSettings& s,
+                 const std::vector<double>& sum,
+                 const std::vector<double>& hits,
+                 CinematicResult& result) {
+    const auto n = std::size_t(params.width) * std::size_t(params.height);
+    const double inv = 1.0 / std::max(1, result.stats.samplesPerPixel);
+    Rgb background;
+    for (std::size_t c = 0; c < 3; ++c)
+        background[c] = transfer::srgbToLinear(std::clamp(scene.background[c], 0.0, 1.0));
+    auto& img = result.image;
+    img.width = params.width;
+    img.height = params.height;
+    img.rgba.assign(4 * n, 0);
+    result.radiance.resize(3 * n);
+    result.coverage.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double cover = hits[i] * inv;
+        Rgb mean{sum[3 * i] * inv, sum[3 * i + 1] * inv, sum[3 * i + 2] * inv};
+        for (std::size_t c = 0; c < 3; ++c) result.radiance[3 * i + c] = float(mean[c]);
+        result.coverage[i] = float(cover);
+        // The colour of the paths that met the volume, then composited by their share.
+        const Rgb shown = cover > 0 ? filmic(mean * (s.exposure / cover)) : Rgb{};
+        for (std::size_t c = 0; c < 3; ++c) {
+            const double v = scene.transparentBackground
+                                 ? shown[c]
+                                 : shown[c] * cover + background[c] * (1 - cover);
+            img.rgba[4 * i + c] = transfer::linearToSrgbByte(v);
+        }
+        img.rgba[4 * i + 3] = scene.transparentBackground
+                                  ? std::uint8_t(std::lround(std::clamp(cover, 0.0, 1.0) * 255))
+                                  : 255;
+    }
+}
+
+template <class T>
+Result<CinematicResult> renderTyped(const render::Scene& scene,
+                                    const render::RenderParams& params,
+                                    const CinematicSettings& s,
+                                    const ProgressFn& progress) {
+    const Volume& volume = *scene.volume;
+    const MediumTables tables(scene.appearance, volume.range(), s.densityScale);
+    const MinMaxGrid grid =
+        MinMaxGrid::build(volume, MinMaxGrid::kDefaultBrickSize, params.threads);
+    const auto* gradientOpacity =
+        scene.appearance.gradientOpacity.empty() ? nullptr : &scene.appearance.gradientOpacity;
+    double gradientMax = 1;
+    if (gradientOpacity) {
+        gradientMax = 0;
+        for (const auto& p : gradientOpacity->points()) gradientMax = std::max(gradientMax, p.y);
+    }
+    const Medium<T> medium(volume, tables, grid, gradientMax, gradientOpacity);
+    const Frame frame = makeFrame(scene, s, tables.visibleSpan());
+    CinematicResult result;
+    const auto n = std::size_t(params.width) * std::size_t(params.height);
+    std::vector<double> sum(3 * n, 0.0), hits(n, 0.0);
+    const auto start = std::chrono::steady_clock::now();
+    runPasses(scene, params, s, frame, medium, progress, result, sum, hits);
+    finishImage(scene, params, s, sum, hits, result);
+    result.stats.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
+}  // namespace
+
+Result<CinematicResult> renderCinematic(const render::Scene& scene,
+                                        const render::RenderParams& params,
+                                        const CinematicSettings& settings,
+                                        const ProgressFn& progress) {
+    LUCENT_TRY(checkSettings(settings));
+    if (!scene.volume || scene.volume->voxelCount() < 1)
+        return makeError(ErrorCode::InvalidArgument, "cinematic rendering needs a volume");
+    if (params.width < 1 || params.height < 1 || params.width > 16384 || params.height > 16384)
+        return makeError(ErrorCode::InvalidArgument, "the image must be 1..16384 pixels a side");
+    switch (scene.volume->type()) {
+        case VoxelType::UInt8:
+            return renderTyped<std::uint8_t>(scene, params, settings, progress);
+        case VoxelType::Int16:
+            return renderTyped<std::int16_t>(scene, params, settings, progress);
+        case VoxelType::UInt16:
+            return renderTyped<std::uint16_t>(scene, params, settings, progress);
+        case VoxelType::Float32:
+            return renderTyped<float>(scene, params, settings, progress);
+    }
+    return makeError(ErrorCode::InvalidArgument, "unknown voxel type");
+}
+
+}  // namespace lucent::cinematic
