@@ -110,8 +110,11 @@ Result<void> renderFrames(const RenderCli& c,
     }
     bar.reset();
     if (cinematic) {
-        std::fprintf(stderr, "cinematic: %d samples per pixel, %d bounces, %.2f s (last frame)\n",
-                     traced.samplesPerPixel, cinematic->bounces, traced.milliseconds / 1000);
+        std::fprintf(stderr,
+                     "cinematic: %d samples per pixel, %d bounces, %.2f s, %.1f M collisions "
+                     "(last frame)\n",
+                     traced.samplesPerPixel, cinematic->bounces, traced.milliseconds / 1000,
+                     double(traced.collisions) / 1e6);
     }
     if (gif)
         LUCENT_TRY(gif->write(c.gif));

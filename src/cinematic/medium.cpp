@@ -34,16 +34,21 @@ MediumTables::MediumTables(const transfer::Appearance& appearance,
         }
     }
     visibleSpan_ = anyVisible ? std::max(lastVisible - firstVisible, step) : hi - lo;
-    sparse_.push_back(sigma_);
+    sparseMax_.push_back(sigma_);
+    sparseMin_.push_back(sigma_);
     for (std::size_t w = 1; 2 * w <= sigma_.size(); w *= 2) {
-        const auto& prev = sparse_.back();
-        std::vector<float> next(prev.size() - w);
-        for (std::size_t i = 0; i < next.size(); ++i) next[i] = std::max(prev[i], prev[i + w]);
-        sparse_.push_back(std::move(next));
+        const auto &hiRow = sparseMax_.back(), &loRow = sparseMin_.back();
+        std::vector<float> hiNext(hiRow.size() - w), loNext(hiRow.size() - w);
+        for (std::size_t i = 0; i < hiNext.size(); ++i) {
+            hiNext[i] = std::max(hiRow[i], hiRow[i + w]);
+            loNext[i] = std::min(loRow[i], loRow[i + w]);
+        }
+        sparseMax_.push_back(std::move(hiNext));
+        sparseMin_.push_back(std::move(loNext));
     }
 }
 
-float MediumTables::maxSigma(float lo, float hi) const {
+float MediumTables::rangeOf(float lo, float hi, const Sparse& table, bool isMax) const {
     auto index = [&](float v, bool up) {
         const float x = std::clamp((v - v0_) * invStep_, 0.0f, float(kEntries - 1));
         return std::size_t(up ? std::ceil(x) : std::floor(x));
@@ -51,8 +56,9 @@ float MediumTables::maxSigma(float lo, float hi) const {
     const std::size_t a = index(lo, false), b = std::max(a, index(hi, true));
     const auto span = b - a + 1;
     const auto k = std::size_t(std::bit_width(span) - 1);
-    const auto& row = sparse_[k];
-    return std::max(row[a], row[b + 1 - (std::size_t(1) << k)]);
+    const auto& row = table[k];
+    const float x = row[a], y = row[b + 1 - (std::size_t(1) << k)];
+    return isMax ? std::max(x, y) : std::min(x, y);
 }
 
 }  // namespace lucent::cinematic

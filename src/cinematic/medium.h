@@ -36,15 +36,20 @@ public:
     }
     // The largest extinction any value in [lo, hi] has (the tables interpolate linearly, so
     // the maximum over the entries spanning the interval bounds it).
-    float maxSigma(float lo, float hi) const;
+    float maxSigma(float lo, float hi) const { return rangeOf(lo, hi, sparseMax_, true); }
+    // The smallest extinction of the values in [lo, hi]: residual ratio tracking's control.
+    float minSigma(float lo, float hi) const { return rangeOf(lo, hi, sparseMin_, false); }
     // The widest span of values with any extinction (for the surface-gradient default).
     double visibleSpan() const { return visibleSpan_; }
 
 private:
+    using Sparse = std::vector<std::vector<float>>;
+    float rangeOf(float lo, float hi, const Sparse& table, bool isMax) const;
+
     float v0_ = 0, invStep_ = 1;
     std::vector<float> sigma_, albedo_;
-    // sparse_[k][i]: max of sigma_[i .. i + 2^k - 1].
-    std::vector<std::vector<float>> sparse_;
+    // sparseMax_[k][i]: max of sigma_[i .. i + 2^k - 1]; sparseMin_ the min.
+    Sparse sparseMax_, sparseMin_;
     double visibleSpan_ = 0;
 };
 
@@ -64,10 +69,14 @@ public:
           brickSize_(grid.brickSize()),
           brickDims_(grid.brickDims()) {
         majorant_.resize(std::size_t(grid.brickCount()));
+        minorant_.resize(std::size_t(grid.brickCount()));
         for (std::int64_t b = 0; b < grid.brickCount(); ++b) {
-            majorant_[std::size_t(b)] =
-                float(tables.maxSigma(grid.minValue(b), grid.maxValue(b)) * gradientFactorMax);
+            const float lo = grid.minValue(b), hi = grid.maxValue(b);
+            majorant_[std::size_t(b)] = float(tables.maxSigma(lo, hi) * gradientFactorMax);
+            // With a gradient opacity the extinction can fall to zero anywhere.
+            minorant_[std::size_t(b)] = gradientOpacity ? 0.0f : tables.minSigma(lo, hi);
         }
+        findOccupiedBox(volume.dims());
     }
 
     float value(const Vec3d& p) const {
@@ -90,17 +99,45 @@ public:
 
     const Vec3i& brickSize() const { return brickSize_; }
     const Vec3i& brickDims() const { return brickDims_; }
-    float majorant(std::int64_t bx, std::int64_t by, std::int64_t bz) const {
-        return majorant_[std::size_t(bx + brickDims_.x * (by + brickDims_.y * bz))];
-    }
+    // Bounds of the extinction over a brick: majorant >= sigma >= minorant everywhere in it.
+    float majorant(const Vec3i& b) const { return majorant_[brickIndex(b)]; }
+    float minorant(const Vec3i& b) const { return minorant_[brickIndex(b)]; }
+
+    // The index-space box of the bricks with any extinction (empty when none); rays are
+    // clipped to it, so the air around a head costs no brick steps.
+    const Vec3d& occupiedLower() const { return occupiedLower_; }
+    const Vec3d& occupiedUpper() const { return occupiedUpper_; }
 
 private:
+    void findOccupiedBox(const Vec3i& dims) {
+        Vec3i lo = brickDims_, hi{-1, -1, -1};
+        for (std::int64_t z = 0; z < brickDims_.z; ++z)
+            for (std::int64_t y = 0; y < brickDims_.y; ++y)
+                for (std::int64_t x = 0; x < brickDims_.x; ++x) {
+                    if (!(majorant({x, y, z}) > 0))
+                        continue;
+                    lo = {std::min(lo.x, x), std::min(lo.y, y), std::min(lo.z, z)};
+                    hi = {std::max(hi.x, x), std::max(hi.y, y), std::max(hi.z, z)};
+                }
+        for (int a = 0; a < 3; ++a) {
+            // The first and last bricks reach the half-voxel border (BrickDda).
+            occupiedLower_[a] = lo[a] == 0 ? -0.5 : double(lo[a] * brickSize_[a]);
+            occupiedUpper_[a] = hi[a] >= brickDims_[a] - 1 ? double(dims[a]) - 0.5
+                                                           : double((hi[a] + 1) * brickSize_[a]);
+        }
+    }
+
+    std::size_t brickIndex(const Vec3i& b) const {
+        return std::size_t(b.x + brickDims_.x * (b.y + brickDims_.y * b.z));
+    }
+
     GridSampler<T, float> sampler_;
     const MediumTables& tables_;
     GradientTransform gradient_;
     const transfer::PiecewiseFunction* gradientOpacity_;
     Vec3i brickSize_, brickDims_;
-    std::vector<float> majorant_;
+    std::vector<float> majorant_, minorant_;
+    Vec3d occupiedLower_, occupiedUpper_;
 };
 
 }  // namespace lucent::cinematic

@@ -244,7 +244,12 @@ Result<void> checkSettings(const CinematicSettings& s) {
     return {};
 }
 
-Frame makeFrame(const render::Scene& scene, const CinematicSettings& s, double visibleSpan) {
+// occupiedLower/Upper: the index box of the bricks with any extinction (Medium).
+Frame makeFrame(const render::Scene& scene,
+                const CinematicSettings& s,
+                double visibleSpan,
+                const Vec3d& occupiedLower,
+                const Vec3d& occupiedUpper) {
     const Volume& volume = *scene.volume;
     Frame f;
     f.indexFromWorld = volume.indexFromWorld();
@@ -258,6 +263,10 @@ Frame makeFrame(const render::Scene& scene, const CinematicSettings& s, double v
     }
     f.boxLower = toDouble(lo) - Vec3d{0.5, 0.5, 0.5};
     f.boxUpper = toDouble(hi) + Vec3d{0.5, 0.5, 0.5};
+    for (int a = 0; a < 3; ++a) {
+        f.boxLower[a] = std::max(f.boxLower[a], occupiedLower[a]);
+        f.boxUpper[a] = std::min(f.boxUpper[a], occupiedUpper[a]);
+    }
     f.clipPlanes = scene.clipPlanes;
     for (auto& p : f.clipPlanes) p.normal = normalize(p.normal);
     f.right = scene.camera.right();
@@ -390,7 +399,8 @@ Result<CinematicResult> renderTyped(const render::Scene& scene,
         for (const auto& p : gradientOpacity->points()) gradientMax = std::max(gradientMax, p.y);
     }
     const Medium<T> medium(volume, tables, grid, gradientMax, gradientOpacity);
-    const Frame frame = makeFrame(scene, s, tables.visibleSpan());
+    const Frame frame =
+        makeFrame(scene, s, tables.visibleSpan(), medium.occupiedLower(), medium.occupiedUpper());
     CinematicResult result;
     const auto n = std::size_t(params.width) * std::size_t(params.height);
     std::vector<double> sum(3 * n, 0.0), hits(n, 0.0);

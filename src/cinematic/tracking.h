@@ -86,7 +86,7 @@ bool deltaTrack(const Medium<T>& medium,
     Vec3i cell;
     double tau = opticalDepthSample(rng);
     while (dda.next(s0, s1, cell)) {
-        const double m = medium.majorant(cell.x, cell.y, cell.z);
+        const double m = medium.majorant(cell);
         if (!(m > 0))
             continue;
         double s = s0;
@@ -109,8 +109,11 @@ bool deltaTrack(const Medium<T>& medium,
     return false;
 }
 
-// Ratio tracking: an unbiased estimate of the transmittance over [sa, sb], with Russian
-// roulette once it falls below 0.1 (so long shadow rays through thin tissue stay cheap).
+// Residual ratio tracking: an unbiased estimate of the transmittance over [sa, sb]. In each
+// brick the minorant's share is taken analytically (exp(-minorant * length)) and only the
+// residual extinction is sampled against majorant - minorant, so homogeneous bricks (solid
+// bone, air) cost no samples. Russian roulette once the estimate falls below 0.1 keeps long
+// shadow rays through thin tissue cheap.
 template <class T>
 double ratioTrack(const Medium<T>& medium,
                   const IndexRay& ray,
@@ -122,20 +125,32 @@ double ratioTrack(const Medium<T>& medium,
     double s0 = 0, s1 = 0;
     Vec3i cell;
     double transmittance = 1;
+    auto roulette = [&] {
+        if (transmittance >= 0.1)
+            return true;
+        if (rng.uniform() < 0.5)
+            return false;
+        transmittance *= 2;
+        return true;
+    };
     while (dda.next(s0, s1, cell)) {
-        const double m = medium.majorant(cell.x, cell.y, cell.z);
+        const double m = medium.majorant(cell);
         if (!(m > 0))
             continue;
-        double s = s0 + opticalDepthSample(rng) / m;
-        for (; s < s1; s += opticalDepthSample(rng) / m) {
+        const double control = medium.minorant(cell), residual = m - control;
+        transmittance *= std::exp(-control * (s1 - s0));
+        if (!roulette())
+            return 0;
+        if (!(residual > 0))
+            continue;
+        for (double s = s0 + opticalDepthSample(rng) / residual; s < s1;
+             s += opticalDepthSample(rng) / residual) {
             ++collisions;
             float value = 0;
-            transmittance *= std::max(0.0, 1.0 - double(medium.sigma(ray.at(s), value)) / m);
-            if (transmittance < 0.1) {
-                if (rng.uniform() < 0.5)
-                    return 0;
-                transmittance *= 2;
-            }
+            const double sigma = double(medium.sigma(ray.at(s), value));
+            transmittance *= std::max(0.0, 1.0 - (sigma - control) / residual);
+            if (!roulette())
+                return 0;
         }
     }
     return transmittance;

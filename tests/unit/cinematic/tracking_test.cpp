@@ -126,7 +126,7 @@ TEST(CinematicTracking, HeterogeneousMediumAgreesWithRayMarching) {
     EXPECT_NEAR(ratioSum / n, expected, 4 * sd);
 }
 
-TEST(CinematicTracking, MajorantBoundsTheExtinctionInEveryBrick) {
+TEST(CinematicTracking, MajorantAndMinorantBoundTheExtinctionInEveryBrick) {
     Fixture f(makeVolume({30, 20, 17},
                          [](auto i, auto j, auto k) { return double((i * j + k * 7) % 256); }),
               ramp(0.6));
@@ -142,7 +142,10 @@ TEST(CinematicTracking, MajorantBoundsTheExtinctionInEveryBrick) {
                                                          f.medium.brickDims().y - 1);
                 const auto bz = std::clamp<std::int64_t>(std::int64_t(std::floor(p.z / 8)), 0,
                                                          f.medium.brickDims().z - 1);
-                ASSERT_LE(s, f.medium.majorant(bx, by, bz) * 1.0001f) << x << " " << j << " " << k;
+                ASSERT_LE(s, f.medium.majorant({bx, by, bz}) * 1.0001f)
+                    << x << " " << j << " " << k;
+                ASSERT_GE(s, f.medium.minorant({bx, by, bz}) * 0.9999f)
+                    << x << " " << j << " " << k;
             }
 }
 
