@@ -50,7 +50,7 @@ MediumTables::MediumTables(const transfer::Appearance& appearance,
 
 float MediumTables::rangeOf(float lo, float hi, const Sparse& table, bool isMax) const {
     auto index = [&](float v, bool up) {
-        const float x = std::clamp((v - v0_) * invStep_, 0.0f, float(kEntries - 1));
+        const float x = position(v);
         return std::size_t(up ? std::ceil(x) : std::floor(x));
     };
     const std::size_t a = index(lo, false), b = std::max(a, index(hi, true));

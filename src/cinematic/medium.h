@@ -24,13 +24,13 @@ public:
     MediumTables(const transfer::Appearance& appearance, ValueRange range, double densityScale);
 
     float sigma(float value) const {
-        const float x = std::clamp((value - v0_) * invStep_, 0.0f, float(kEntries - 1));
+        const float x = position(value);
         const int i = std::min(int(x), kEntries - 2);
         const float f = x - float(i);
         return sigma_[std::size_t(i)] + f * (sigma_[std::size_t(i) + 1] - sigma_[std::size_t(i)]);
     }
     std::array<float, 3> albedo(float value) const {
-        const float x = std::clamp((value - v0_) * invStep_, 0.0f, float(kEntries - 1));
+        const float x = position(value);
         const auto i = std::size_t(x + 0.5f);
         return {albedo_[3 * i], albedo_[3 * i + 1], albedo_[3 * i + 2]};
     }
@@ -43,6 +43,12 @@ public:
     double visibleSpan() const { return visibleSpan_; }
 
 private:
+    // The table position of a value, clamped to the table; NaN (float volumes) reads entry 0.
+    float position(float value) const {
+        const float x = (value - v0_) * invStep_;
+        return x > 0 ? (x < float(kEntries - 1) ? x : float(kEntries - 1)) : 0.0f;
+    }
+
     using Sparse = std::vector<std::vector<float>>;
     float rangeOf(float lo, float hi, const Sparse& table, bool isMax) const;
 
