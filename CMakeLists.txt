@@ -97,13 +97,14 @@ set_source_files_properties(src/render/kernels_avx2.cpp PROPERTIES COMPILE_OPTIO
 lucent_add_module(surface DEPS lucent::volume lucent::io PRIVATE_DEPS meshoptimizer::meshoptimizer)
 lucent_add_module(mpr DEPS lucent::transfer lucent::volume)
 # Scene files: a study's input (io) and rendering (render) together, for the CLI and viewer.
-lucent_add_module(scene DEPS lucent::render lucent::io PRIVATE_DEPS lucent::endoscopy nlohmann_json::nlohmann_json)
+# Cinematic rendering (issue 19): the path tracer beside the ray caster.
+lucent_add_module(cinematic DEPS lucent::render lucent::transfer lucent::volume)
+lucent_add_module(scene DEPS lucent::render lucent::cinematic lucent::io PRIVATE_DEPS lucent::endoscopy nlohmann_json::nlohmann_json)
 lucent_add_module(endoscopy DEPS lucent::volume)
 lucent_add_module(overlay DEPS lucent::volume lucent::mpr)
 lucent_add_module(segment DEPS lucent::volume lucent::surface lucent::mpr PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # Freehand 3D ultrasound: tracked-frame sequences, PLUS configs, reconstruction.
 lucent_add_module(ultrasound DEPS lucent::volume lucent::io PRIVATE_DEPS pugixml::pugixml)
-lucent_add_module(cinematic DEPS lucent::render lucent::transfer lucent::volume)
 # Modules (and their unit tests) built with -Wconversion (cmake/lucent_warnings.cmake).
 set(LUCENT_CONVERSION_CLEAN core volume io transfer render surface mpr scene segment overlay endoscopy ultrasound cinematic)
 foreach(module IN LISTS LUCENT_CONVERSION_CLEAN)

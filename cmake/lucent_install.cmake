@@ -28,7 +28,7 @@ install(FILES ${PROJECT_BINARY_DIR}/LucentConfig.cmake ${PROJECT_BINARY_DIR}/Luc
 # lucent.pc: static libraries, so the dependencies' flags go in Requires.private / Libs.private
 # and a consumer links with `pkg-config --static --libs lucent`.
 set(LUCENT_PC_LIBS "")
-foreach(module IN ITEMS cinematic ultrasound segment scene endoscopy overlay mpr surface render transfer io volume core)
+foreach(module IN ITEMS ultrasound segment scene cinematic endoscopy overlay mpr surface render transfer io volume core)
   string(APPEND LUCENT_PC_LIBS " -llucent_${module}")
 endforeach()
 set(LUCENT_PC_REQUIRES_PRIVATE "zlib libpng libjpeg libtiff-4 blosc libzstd libdeflate pugixml nlohmann_json")

@@ -158,6 +158,11 @@ int runBenchRender(const CLI::App* cmd, BenchRenderCli& b) {
     auto file = toSceneFile(cmd, b.render);
     if (!file)
         return reportError(file.error());
+    if (file->cinematic) {
+        return reportError(makeError(ErrorCode::InvalidArgument,
+                                     "bench render times the ray caster; for --mode cinematic use "
+                                     "bench/cinematic_convergence.sh (time and PSNR per spp)"));
+    }
     render::RenderOptions& options = file->render;
     options.fitForTurntable = true;  // the same framing for every view of the turntable
     auto loaded = loadSceneInput(b.render, *file);

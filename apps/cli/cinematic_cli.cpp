@@ -1,6 +1,9 @@
 #include "cinematic_cli.h"
 
 #include <cmath>
+#include <filesystem>
+#include <utility>
+#include <vector>
 
 #include "cli_common.h"
 #include "render_flags.h"
@@ -51,8 +54,9 @@ void addCinematicFlags(CLI::App& cmd, CinematicCli& c) {
         ->group(group);
 }
 
-Result<cinematic::CinematicSettings> cinematicSettings(const CinematicCli& c) {
-    cinematic::CinematicSettings s;
+namespace {
+
+Result<void> checkCinematicFlags(const CinematicCli& c) {
     if (c.spp < 1 || c.spp > cinematic::kMaxSamplesPerPixel)
         return usage("--spp must be 1..65536");
     if (c.bounces < 0 || c.bounces > cinematic::kMaxBounces)
@@ -63,49 +67,85 @@ Result<cinematic::CinematicSettings> cinematicSettings(const CinematicCli& c) {
         return usage("--time-budget must be a number of seconds >= 0");
     if (!(c.anisotropy >= -0.99 && c.anisotropy <= 0.99))
         return usage("--anisotropy must be in -0.99..0.99");
-    auto positive = [](double v, const char* flag) -> Result<void> {
+    for (auto [v, flag] :
+         {std::pair{c.exposure, "--exposure"}, {c.densityScale, "--density-scale"}}) {
         if (!(v > 0) || !std::isfinite(v))
             return usage(std::string(flag) + " must be a positive number");
-        return {};
-    };
-    LUCENT_TRY(positive(c.exposure, "--exposure"));
-    LUCENT_TRY(positive(c.densityScale, "--density-scale"));
+    }
     if (!(c.environmentIntensity >= 0) || !std::isfinite(c.environmentIntensity))
         return usage("--environment-intensity must be a number >= 0");
     if (!(c.surfaceGradient >= 0) || !std::isfinite(c.surfaceGradient))
         return usage("--surface-gradient must be a number >= 0 (0 = automatic)");
-    s.samplesPerPixel = c.spp;
-    s.bounces = c.bounces;
-    s.seed = std::uint32_t(c.seed);
-    s.timeBudgetSeconds = c.timeBudget;
-    s.exposure = c.exposure;
-    s.anisotropy = c.anisotropy;
-    s.densityScale = c.densityScale;
-    s.surfaceGradient = c.surfaceGradient;
-    s.showEnvironment = c.showEnvironment;
-    if (!c.environment.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(s.environment, cinematic::loadEnvironmentPfm(c.environment));
+    return {};
+}
+
+Result<std::vector<cinematic::KeyLight>> parseKeyLight(const std::string& text) {
+    if (text == "none")
+        return std::vector<cinematic::KeyLight>{};
+    LUCENT_ASSIGN_OR_RETURN(const auto v, parseNumberList(text, "--key-light"));
+    if (v.size() < 3 || v.size() > 5)
+        return usage("--key-light expects x,y,z[,intensity[,radius_deg]] or 'none'");
+    cinematic::KeyLight light;
+    light.directionCamera = {v[0], v[1], v[2]};
+    if (!(length(light.directionCamera) > 0) || !std::isfinite(v[0] + v[1] + v[2]))
+        return usage("--key-light direction must be finite and not zero");
+    if (v.size() > 3)
+        light.intensity = v[3];
+    if (v.size() > 4)
+        light.angularRadiusDeg = v[4];
+    if (!(light.intensity >= 0) || !std::isfinite(light.intensity) ||
+        !(light.angularRadiusDeg >= 0 && light.angularRadiusDeg <= 90))
+        return usage("--key-light intensity must be >= 0 and its radius 0..90 degrees");
+    return std::vector<cinematic::KeyLight>{light};
+}
+
+}  // namespace
+
+Result<void> applyCinematicFlags(const CLI::App* cmd,
+                                 const CinematicCli& c,
+                                 bool fromScene,
+                                 scene::CinematicLayer& layer) {
+    LUCENT_TRY(checkCinematicFlags(c));
+    auto use = [&](const char* flag) { return !fromScene || cmd->count(flag) > 0; };
+    auto& s = layer.settings;
+    if (use("--spp"))
+        s.samplesPerPixel = c.spp;
+    if (use("--bounces"))
+        s.bounces = c.bounces;
+    if (use("--seed"))
+        s.seed = std::uint32_t(c.seed);
+    if (use("--time-budget"))
+        s.timeBudgetSeconds = c.timeBudget;
+    if (use("--exposure"))
+        s.exposure = c.exposure;
+    if (use("--anisotropy"))
+        s.anisotropy = c.anisotropy;
+    if (use("--density-scale"))
+        s.densityScale = c.densityScale;
+    if (use("--surface-gradient"))
+        s.surfaceGradient = c.surfaceGradient;
+    if (use("--show-environment"))
+        s.showEnvironment = c.showEnvironment;
+    if (use("--environment-intensity"))
+        s.environment.intensity = c.environmentIntensity;
+    if (use("--environment"))  // absolute, so that a saved scene finds it from anywhere
+        layer.environmentFile =
+            c.environment.empty() ? "" : std::filesystem::absolute(c.environment).string();
+    if (use("--key-light") && !c.keyLight.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(s.keyLights, parseKeyLight(c.keyLight));
     }
-    s.environment.intensity = c.environmentIntensity;
-    if (c.keyLight == "none") {
-        s.keyLights.clear();
-    } else if (!c.keyLight.empty()) {
-        LUCENT_ASSIGN_OR_RETURN(const auto v, parseNumberList(c.keyLight, "--key-light"));
-        if (v.size() < 3 || v.size() > 5)
-            return usage("--key-light expects x,y,z[,intensity[,radius_deg]] or 'none'");
-        cinematic::KeyLight light;
-        light.directionCamera = {v[0], v[1], v[2]};
-        if (!(length(light.directionCamera) > 0))
-            return usage("--key-light direction must not be zero");
-        if (v.size() > 3)
-            light.intensity = v[3];
-        if (v.size() > 4)
-            light.angularRadiusDeg = v[4];
-        if (!(light.intensity >= 0) ||
-            !(light.angularRadiusDeg >= 0 && light.angularRadiusDeg <= 90))
-            return usage("--key-light intensity must be >= 0 and its radius 0..90 degrees");
-        s.keyLights = {light};
+    return {};
+}
+
+Result<cinematic::CinematicSettings> cinematicSettings(const scene::CinematicLayer& layer) {
+    cinematic::CinematicSettings s = layer.settings;
+    if (!layer.environmentFile.empty()) {
+        LUCENT_ASSIGN_OR_RETURN(auto image, cinematic::loadEnvironmentPfm(layer.environmentFile));
+        s.environment.width = image.width;
+        s.environment.height = image.height;
+        s.environment.rgb = std::move(image.rgb);
     }
+    LUCENT_TRY(cinematic::validate(s));
     return s;
 }
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include <lucent/cinematic/cinematic.h>
-#include <lucent/render/render_options.h>
+#include <lucent/scene/scene_file.h>
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -24,8 +24,15 @@ struct CinematicCli {
 
 void addCinematicFlags(CLI::App& cmd, CinematicCli& c);
 
-// The settings the flags ask for, each bad value refused naming its flag (InvalidArgument);
-// the --environment image is read here (errors name the file).
-Result<cinematic::CinematicSettings> cinematicSettings(const CinematicCli& c);
+// The flags over `layer` (a --scene file's, or the defaults): with fromScene only the flags
+// given, otherwise all. Each bad value is refused naming its flag (InvalidArgument).
+Result<void> applyCinematicFlags(const CLI::App* cmd,
+                                 const CinematicCli& c,
+                                 bool fromScene,
+                                 scene::CinematicLayer& layer);
+
+// The settings to render with: the layer's, with its environment image read (errors name
+// the file).
+Result<cinematic::CinematicSettings> cinematicSettings(const scene::CinematicLayer& layer);
 
 }  // namespace lucent::cli

@@ -123,24 +123,23 @@ Result<void> renderFrames(const RenderCli& c,
     return {};
 }
 
-// --mode cinematic: its settings (read before the volume), and the layers it cannot draw yet.
-Result<std::optional<cinematic::CinematicSettings>> cinematicFor(const RenderCli& c,
-                                                                 const render::RenderOptions& o) {
-    if (!c.isCinematic())
+// --mode cinematic (or a path-traced scene): its settings, read before the volume, and the
+// layers it cannot draw yet.
+Result<std::optional<cinematic::CinematicSettings>> cinematicFor(const scene::SceneFile& file) {
+    if (!file.cinematic)
         return std::optional<cinematic::CinematicSettings>();
-    if (!c.overlay.file.empty() || c.segments.files.given() || o.planes) {
-        return makeError(
-            ErrorCode::InvalidArgument,
-            "--mode cinematic does not draw --overlay, --segmentation or --planes yet");
+    if (file.overlay || !file.segmentations.empty() || file.render.planes) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--mode cinematic does not draw overlays, segmentations or --planes yet");
     }
-    LUCENT_ASSIGN_OR_RETURN(auto settings, cinematicSettings(c.cinematic));
+    LUCENT_ASSIGN_OR_RETURN(auto settings, cinematicSettings(*file.cinematic));
     return std::optional<cinematic::CinematicSettings>(std::move(settings));
 }
 
 Result<void> run(const CLI::App* cmd, RenderCli& c) {
     LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, toSceneFile(cmd, c));
     LUCENT_TRY(checkRenderOutputs(cmd, c));
-    LUCENT_ASSIGN_OR_RETURN(const auto cinematic, cinematicFor(c, file.render));
+    LUCENT_ASSIGN_OR_RETURN(const auto cinematic, cinematicFor(file));
     LUCENT_ASSIGN_OR_RETURN(const auto volume, loadSceneInput(c, file));
     LUCENT_ASSIGN_OR_RETURN(auto setup, render::buildScene(volume, file.render));
     LUCENT_TRY(addSegmentsToScene(c.segments, c.input, *volume, file, setup.scene));

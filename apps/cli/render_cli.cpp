@@ -252,6 +252,15 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
     } else if (given(cmd, "--strength") && file.denoise) {
         file.denoise->strength = c.denoiseStrength;
     }
+    // --mode cinematic, or a path-traced scene rendered again unless --mode says otherwise.
+    if (given(cmd, "--mode") && !c.isCinematic()) {
+        file.cinematic.reset();
+    } else if (c.isCinematic() || file.cinematic) {
+        const bool fromScene = file.cinematic.has_value();
+        scene::CinematicLayer layer = file.cinematic.value_or(scene::CinematicLayer{});
+        LUCENT_TRY(applyCinematicFlags(cmd, c.cinematic, fromScene, layer));
+        file.cinematic = std::move(layer);
+    }
     o.threads = c.input.threads;
     o.fitForTurntable = c.turntable > 0;
     return file;

@@ -742,7 +742,7 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
-    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}};
+    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}, {}};
     recordLayers(file);
     file.denoise = denoise_;
     file.endoscopyFly = flyPath_;  // as loaded: `render --scene` flies it again

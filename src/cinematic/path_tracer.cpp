@@ -216,34 +216,6 @@ private:
     const Medium<T>& medium_;
 };
 
-Result<void> checkSettings(const CinematicSettings& s) {
-    auto bad = [](const std::string& why) { return makeError(ErrorCode::InvalidArgument, why); };
-    if (s.samplesPerPixel < 1 || s.samplesPerPixel > kMaxSamplesPerPixel)
-        return bad("samples per pixel must be 1.." + std::to_string(kMaxSamplesPerPixel));
-    if (s.bounces < 0 || s.bounces > kMaxBounces)
-        return bad("bounces must be 0.." + std::to_string(kMaxBounces));
-    if (!(std::abs(s.anisotropy) < 1))
-        return bad("the anisotropy g must be in (-1, 1)");
-    for (double x : {s.exposure, s.densityScale}) {
-        if (!(x > 0) || !std::isfinite(x))
-            return bad("exposure and density scale must be positive numbers");
-    }
-    if (!(s.surfaceGradient >= 0) || !std::isfinite(s.surfaceGradient))
-        return bad("the surface gradient must be a number >= 0 (0 = automatic)");
-    if (!(s.timeBudgetSeconds >= 0) || !std::isfinite(s.timeBudgetSeconds))
-        return bad("the time budget must be a number of seconds >= 0");
-    if (s.keyLights.size() > 8)
-        return bad("at most 8 key lights");
-    for (const auto& l : s.keyLights) {
-        if (!(length(l.directionCamera) > 0) || !(l.intensity >= 0) ||
-            !std::isfinite(l.intensity) || !(l.angularRadiusDeg >= 0 && l.angularRadiusDeg <= 90))
-            return bad(
-                "a key light needs a non-zero direction, intensity >= 0 and a radius of 0..90 "
-                "degrees");
-    }
-    return {};
-}
-
 // occupiedLower/Upper: the index box of the bricks with any extinction (Medium).
 Frame makeFrame(const render::Scene& scene,
                 const CinematicSettings& s,
@@ -414,11 +386,50 @@ Result<CinematicResult> renderTyped(const render::Scene& scene,
 
 }  // namespace
 
+Result<void> validate(const CinematicSettings& s) {
+    auto bad = [](const std::string& why) { return makeError(ErrorCode::InvalidArgument, why); };
+    if (s.samplesPerPixel < 1 || s.samplesPerPixel > kMaxSamplesPerPixel)
+        return bad("samples per pixel must be 1.." + std::to_string(kMaxSamplesPerPixel));
+    if (s.bounces < 0 || s.bounces > kMaxBounces)
+        return bad("bounces must be 0.." + std::to_string(kMaxBounces));
+    if (!(std::abs(s.anisotropy) < 1))
+        return bad("the anisotropy g must be in (-1, 1)");
+    for (double x : {s.exposure, s.densityScale}) {
+        if (!(x > 0) || !std::isfinite(x))
+            return bad("exposure and density scale must be positive numbers");
+    }
+    if (!(s.surfaceGradient >= 0) || !std::isfinite(s.surfaceGradient))
+        return bad("the surface gradient must be a number >= 0 (0 = automatic)");
+    if (!(s.timeBudgetSeconds >= 0) || !std::isfinite(s.timeBudgetSeconds))
+        return bad("the time budget must be a number of seconds >= 0");
+    if (s.keyLights.size() > kMaxKeyLights)
+        return bad("at most " + std::to_string(kMaxKeyLights) + " key lights");
+    auto colour = [](const std::array<double, 3>& c) {
+        return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && std::isfinite(c[0] + c[1] + c[2]);
+    };
+    for (const auto& l : s.keyLights) {
+        const Vec3d d = l.directionCamera;
+        if (!(length(d) > 0) || !std::isfinite(d.x + d.y + d.z) || !(l.intensity >= 0) ||
+            !std::isfinite(l.intensity) || !(l.angularRadiusDeg >= 0 && l.angularRadiusDeg <= 90) ||
+            !colour(l.color))
+            return bad(
+                "a key light needs a finite non-zero direction, intensity and colour >= 0 and a "
+                "radius of 0..90 degrees");
+    }
+    const Environment& e = s.environment;
+    if (!colour(e.sky) || !colour(e.horizon) || !colour(e.ground) || !(e.intensity >= 0) ||
+        !std::isfinite(e.intensity))
+        return bad("environment colours and intensity must be finite and >= 0");
+    if (e.rgb.size() != 3 * std::size_t(std::max(e.width, 0)) * std::size_t(std::max(e.height, 0)))
+        return bad("the environment image's size does not match its pixels");
+    return {};
+}
+
 Result<CinematicResult> renderCinematic(const render::Scene& scene,
                                         const render::RenderParams& params,
                                         const CinematicSettings& settings,
                                         const ProgressFn& progress) {
-    LUCENT_TRY(checkSettings(settings));
+    LUCENT_TRY(validate(settings));
     if (!scene.volume || scene.volume->voxelCount() < 1)
         return makeError(ErrorCode::InvalidArgument, "cinematic rendering needs a volume");
     if (params.width < 1 || params.height < 1 || params.width > 16384 || params.height > 16384)

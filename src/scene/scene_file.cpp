@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "cinematic_json.h"
+
 namespace lucent::scene {
 
 using nlohmann::json;
@@ -497,6 +499,8 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
     writeEndoscopy(file, j);
     if (file.denoise)
         j["denoise"] = {{"method", file.denoise->method}, {"strength", file.denoise->strength}};
+    if (file.cinematic)
+        j["cinematic"] = cinematicToJson(*file.cinematic);
     return j.dump(2) + "\n";
 }
 
@@ -528,6 +532,13 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readDenoise(j, r, file);
     if (r.error)
         return *r.error;
+    if (j.contains("cinematic")) {
+        LUCENT_ASSIGN_OR_RETURN(file.cinematic, cinematicFromJson(j["cinematic"], source));
+        // Like the input, a relative environment image is relative to the scene's folder.
+        auto& name = file.cinematic->environmentFile;
+        if (!name.empty() && std::filesystem::path(name).is_relative() && !source.empty())
+            name = (source.parent_path() / name).lexically_normal().string();
+    }
     return file;
 }
 

@@ -35,6 +35,7 @@ namespace lucent::cinematic {
 inline constexpr double kMaxOpacity = 0.999;
 inline constexpr int kMaxSamplesPerPixel = 1 << 16;
 inline constexpr int kMaxBounces = 64;
+inline constexpr std::size_t kMaxKeyLights = 8;
 
 // A directional light, given in the camera's frame so it follows the view (x right, y up,
 // z towards the viewer): {-1, 1, 1} lights from the upper left, in front.
@@ -92,9 +93,14 @@ struct CinematicResult {
     bool cancelled = false;
 };
 
-// Fails (InvalidArgument) for settings out of range (spp 1..kMaxSamplesPerPixel, bounces
-// 0..kMaxBounces, |anisotropy| < 1, positive finite scales, at most 8 key lights) or a scene
-// the ray caster would refuse. progress(fraction) after each pass; false cancels.
+// InvalidArgument for settings out of range: spp 1..kMaxSamplesPerPixel, bounces
+// 0..kMaxBounces, |anisotropy| < 1, positive finite exposure and density scale, a surface
+// gradient and time budget >= 0, at most kMaxKeyLights lights with a non-zero direction,
+// intensity >= 0 and a radius of 0..90 degrees, environment colours >= 0.
+Result<void> validate(const CinematicSettings& settings);
+
+// Fails (InvalidArgument) for settings validate() refuses or an image size outside
+// 1..16384. progress(fraction) after each pass; false cancels.
 Result<CinematicResult> renderCinematic(const render::Scene& scene,
                                         const render::RenderParams& params,
                                         const CinematicSettings& settings,

@@ -13,10 +13,15 @@
 // "segmentation" object is read as the first) and "overlay" {"path", "colormap",
 // "range" [low, high], "opacity"}, both optional (older scenes load without them), and
 // "endoscopy" {"fly" {"points" [[x,y,z], ...], "frames", "lookAheadMm", "up"}} for a
-// fly-through (optional too; a still endoscopy view is its camera and appearance). Unknown keys
-// are ignored (newer files load).
+// fly-through (optional too; a still endoscopy view is its camera and appearance), and
+// "cinematic" {"spp", "bounces", "seed", "timeBudget", "exposure", "anisotropy", "densityScale",
+// "surfaceGradient", "showEnvironment", "keyLights" [{"direction", "color", "intensity",
+// "radiusDeg"}], "environment" {"sky", "horizon", "ground", "intensity", "file"}} when the
+// scene is path traced ("mode" then says how it classifies: composite). Unknown keys are
+// ignored (newer files load).
 #pragma once
 
+#include <lucent/cinematic/cinematic.h>
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/render/render_options.h>
@@ -70,6 +75,14 @@ struct Denoising {
     bool operator==(const Denoising&) const = default;
 };
 
+// Path tracing (`lucent render --mode cinematic`): its settings, and the path of the
+// environment image (read by the front end; "" = the settings' studio gradient). The
+// settings' environment pixels stay empty here.
+struct CinematicLayer {
+    cinematic::CinematicSettings settings;
+    std::string environmentFile;
+};
+
 // Label maps one scene draws at most (`--segmentation` is repeatable); a bound, not a need.
 inline constexpr std::size_t kMaxSegmentations = 32;
 
@@ -84,6 +97,7 @@ struct SceneFile {
     std::optional<OverlayLayer> overlay;
     std::optional<EndoscopyFly> endoscopyFly;  // JSON "endoscopy" {"fly"}
     std::optional<Denoising> denoise;          // JSON "denoise" {"method", "strength"}
+    std::optional<CinematicLayer> cinematic;   // JSON "cinematic" (cinematic_json.h)
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what
