@@ -52,6 +52,10 @@ void addCinematicFlags(CLI::App& cmd, CinematicCli& c) {
     cmd.add_flag("--show-environment", c.showEnvironment,
                  "Show the environment behind the volume instead of the background")
         ->group(group);
+    cmd.add_flag("--filter-noise", c.filterNoise,
+                 "Smooth the remaining noise with an edge-aware filter guided by depth and "
+                 "normal (previews; biased, so not for reference images)")
+        ->group(group);
 }
 
 namespace {
@@ -126,6 +130,8 @@ Result<void> applyCinematicFlags(const CLI::App* cmd,
         s.surfaceGradient = c.surfaceGradient;
     if (use("--show-environment"))
         s.showEnvironment = c.showEnvironment;
+    if (use("--filter-noise"))
+        s.filterNoise = c.filterNoise;
     if (use("--environment-intensity"))
         s.environment.intensity = c.environmentIntensity;
     if (use("--environment"))  // absolute, so that a saved scene finds it from anywhere

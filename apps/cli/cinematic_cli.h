@@ -1,6 +1,6 @@
 // `lucent render --mode cinematic`: the path tracer's flags (--spp, --bounces, --seed,
 // --time-budget, --exposure, --anisotropy, --density-scale, --surface-gradient,
-// --environment, --key-light, --show-environment), their checks, and one frame rendered.
+// --environment, --key-light, --show-environment, --filter-noise) and their checks.
 #pragma once
 
 #include <lucent/cinematic/cinematic.h>
@@ -19,7 +19,7 @@ struct CinematicCli {
     double timeBudget = 0, exposure = 1, anisotropy = 0, densityScale = 1, surfaceGradient = 0,
            environmentIntensity = 0.6;
     std::string environment, keyLight;
-    bool showEnvironment = false;
+    bool showEnvironment = false, filterNoise = false;
 };
 
 void addCinematicFlags(CLI::App& cmd, CinematicCli& c);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "accumulation.h"
 #include "environment.h"
 #include "medium.h"
 #include "random.h"
@@ -18,18 +19,6 @@ namespace lucent::cinematic {
 
 namespace {
 
-using Rgb = std::array<double, 3>;
-
-Rgb operator*(const Rgb& a, const Rgb& b) {
-    return {a[0] * b[0], a[1] * b[1], a[2] * b[2]};
-}
-Rgb operator*(const Rgb& a, double s) {
-    return {a[0] * s, a[1] * s, a[2] * s};
-}
-Rgb& operator+=(Rgb& a, const Rgb& b) {
-    for (std::size_t c = 0; c < 3; ++c) a[c] += b[c];
-    return a;
-}
 Rgb toRgb(const std::array<float, 3>& a) {
     return {double(a[0]), double(a[1]), double(a[2])};
 }
@@ -98,6 +87,8 @@ struct Frame {
 struct PathSample {
     Rgb radiance{};
     bool hit = false;
+    double depth = 0;  // the first collision's distance from the ray's origin (mm)
+    Vec3d normal;      // and the unit gradient direction there, facing the ray (or -ray)
 };
 
 template <class T>
@@ -120,10 +111,14 @@ public:
                     out.radiance += beta * f_.environmentLe(dir) * 0.5;
                 return out;
             }
-            out.hit = true;
             Vertex v{origin + dir * sHit, -dir, {}, toRgb(medium_.albedo(value)), false};
             const Vec3d g = medium_.gradientWorld(ir.at(sHit));
             const double gm = length(g);
+            if (depth == 0) {
+                out.hit = true;
+                out.depth = sHit;
+                out.normal = gm > 0 ? g * (dot(g, v.wo) < 0 ? -1 / gm : 1 / gm) : v.wo;
+            }
             if (rng.uniform() < 1 - std::exp(-gm / f_.surfaceGradient)) {
                 v.surface = true;
                 v.normal = g * (-1 / gm);
@@ -262,23 +257,24 @@ Frame makeFrame(const render::Scene& scene,
 }
 
 // Runs the passes over the image (one sample per pixel each, rows spread over the threads)
-// and accumulates radiance and coverage.
+// into `sums`; returns the passes done.
 template <class T>
-void runPasses(const render::Scene& scene,
-               const render::RenderParams& params,
-               const CinematicSettings& s,
-               const Frame& frame,
-               const Medium<T>& medium,
-               const ProgressFn& progress,
-               CinematicResult& result,
-               std::vector<double>& sum,
-               std::vector<double>& hits) {
+int runPasses(const render::Scene& scene,
+              const render::RenderParams& params,
+              const CinematicSettings& s,
+              const Frame& frame,
+              const Medium<T>& medium,
+              const ProgressFn& progress,
+              CinematicResult& result,
+              Accumulation& sums) {
     const int w = params.width, h = params.height;
     const render::RayGenerator rays(scene.camera, double(w) / double(h));
     const PathTracer<T> tracer(frame, medium);
     const auto start = std::chrono::steady_clock::now();
     std::vector<std::int64_t> rowCollisions(std::size_t(h), 0);
-    for (int pass = 0; pass < s.samplesPerPixel; ++pass) {
+    int done = 0;
+    while (done < s.samplesPerPixel) {
+        const auto pass = std::uint32_t(done);
         parallelFor(
             h,
             [&](std::int64_t y) {
@@ -288,25 +284,23 @@ void runPasses(const render::Scene& scene,
                         std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
                     PathRandom shift(s.seed, pixel, 0xFFFFFFFFu);
                     double jx = 0, jy = 0;
-                    r2Point(std::uint32_t(pass), shift.uniform(), shift.uniform(), jx, jy);
-                    PathRandom rng(s.seed, pixel, std::uint32_t(pass));
+                    r2Point(pass, shift.uniform(), shift.uniform(), jx, jy);
+                    PathRandom rng(s.seed, pixel, pass);
                     const render::Ray ray =
                         rays.generate(2.0 * (x + jx) / w - 1.0, 1.0 - 2.0 * (double(y) + jy) / h);
                     const PathSample p = tracer.trace(ray.origin, ray.direction, rng, collisions);
-                    Rgb l = p.radiance;
-                    if (!p.hit && s.showEnvironment)
-                        l = frame.environmentLe(ray.direction);
-                    for (std::size_t c = 0; c < 3; ++c) sum[3 * pixel + c] += l[c];
-                    hits[pixel] += p.hit || s.showEnvironment ? 1 : 0;
+                    const Rgb l = !p.hit && s.showEnvironment ? frame.environmentLe(ray.direction)
+                                                              : p.radiance;
+                    sums.add(pixel, l, p.hit, p.depth, p.normal);
                 }
                 rowCollisions[std::size_t(y)] += collisions;
             },
             params.threads);
-        result.stats.samplesPerPixel = pass + 1;
+        ++done;
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const bool outOfTime = s.timeBudgetSeconds > 0 && seconds >= s.timeBudgetSeconds;
-        const double fraction = outOfTime ? 1.0 : double(pass + 1) / s.samplesPerPixel;
+        const double fraction = outOfTime ? 1.0 : double(done) / s.samplesPerPixel;
         if (progress && !progress(fraction)) {
             result.cancelled = true;
             break;
@@ -315,43 +309,7 @@ void runPasses(const render::Scene& scene,
             break;
     }
     for (auto c : rowCollisions) result.stats.collisions += c;
-}
-
-// Mean radiance and coverage, tone-mapped and composited over the background.
-void finishImage(const render::Scene& scene,
-                 const render::RenderParams& params,
-                 const CinematicSettings& s,
-                 const std::vector<double>& sum,
-                 const std::vector<double>& hits,
-                 CinematicResult& result) {
-    const auto n = std::size_t(params.width) * std::size_t(params.height);
-    const double inv = 1.0 / std::max(1, result.stats.samplesPerPixel);
-    Rgb background;
-    for (std::size_t c = 0; c < 3; ++c)
-        background[c] = transfer::srgbToLinear(std::clamp(scene.background[c], 0.0, 1.0));
-    auto& img = result.image;
-    img.width = params.width;
-    img.height = params.height;
-    img.rgba.assign(4 * n, 0);
-    result.radiance.resize(3 * n);
-    result.coverage.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const double cover = hits[i] * inv;
-        Rgb mean{sum[3 * i] * inv, sum[3 * i + 1] * inv, sum[3 * i + 2] * inv};
-        for (std::size_t c = 0; c < 3; ++c) result.radiance[3 * i + c] = float(mean[c]);
-        result.coverage[i] = float(cover);
-        // The colour of the paths that met the volume, then composited by their share.
-        const Rgb shown = cover > 0 ? filmic(mean * (s.exposure / cover)) : Rgb{};
-        for (std::size_t c = 0; c < 3; ++c) {
-            const double v = scene.transparentBackground
-                                 ? shown[c]
-                                 : shown[c] * cover + background[c] * (1 - cover);
-            img.rgba[4 * i + c] = transfer::linearToSrgbByte(v);
-        }
-        img.rgba[4 * i + 3] = scene.transparentBackground
-                                  ? std::uint8_t(std::lround(std::clamp(cover, 0.0, 1.0) * 255))
-                                  : 255;
-    }
+    return done;
 }
 
 template <class T>
@@ -374,11 +332,11 @@ Result<CinematicResult> renderTyped(const render::Scene& scene,
     const Frame frame =
         makeFrame(scene, s, tables.visibleSpan(), medium.occupiedLower(), medium.occupiedUpper());
     CinematicResult result;
-    const auto n = std::size_t(params.width) * std::size_t(params.height);
-    std::vector<double> sum(3 * n, 0.0), hits(n, 0.0);
+    Accumulation sums(std::size_t(params.width) * std::size_t(params.height));
     const auto start = std::chrono::steady_clock::now();
-    runPasses(scene, params, s, frame, medium, progress, result, sum, hits);
-    finishImage(scene, params, s, sum, hits, result);
+    result.stats.samplesPerPixel =
+        runPasses(scene, params, s, frame, medium, progress, result, sums);
+    finishImage(scene, params, s, result.stats.samplesPerPixel, sums, result);
     result.stats.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return result;

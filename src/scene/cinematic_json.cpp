@@ -50,6 +50,13 @@ struct Fields {
             return fail(std::string("\"") + key + "\" must be a list of three numbers");
         out = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
     }
+    void boolean(const json& j, const char* key, bool& out) {
+        if (!j.contains(key))
+            return;
+        if (!j[key].is_boolean())
+            return fail(std::string("\"") + key + "\" must be true or false");
+        out = j[key].get<bool>();
+    }
     void object(const json& j, const char* key, const json*& out) {
         out = nullptr;
         if (!j.contains(key))
@@ -109,6 +116,7 @@ json cinematicToJson(const CinematicLayer& layer) {
             {"densityScale", s.densityScale},
             {"surfaceGradient", s.surfaceGradient},
             {"showEnvironment", s.showEnvironment},
+            {"filterNoise", s.filterNoise},
             {"keyLights", lights},
             {"environment", environment}};
 }
@@ -127,12 +135,8 @@ Result<CinematicLayer> cinematicFromJson(const json& j, const std::filesystem::p
     f.number(j, "anisotropy", s.anisotropy);
     f.number(j, "densityScale", s.densityScale);
     f.number(j, "surfaceGradient", s.surfaceGradient);
-    if (j.contains("showEnvironment")) {
-        if (!j["showEnvironment"].is_boolean())
-            f.fail("\"showEnvironment\" must be true or false");
-        else
-            s.showEnvironment = j["showEnvironment"].get<bool>();
-    }
+    f.boolean(j, "showEnvironment", s.showEnvironment);
+    f.boolean(j, "filterNoise", s.filterNoise);
     readLights(j, f, s);
     const json* env = nullptr;
     f.object(j, "environment", env);

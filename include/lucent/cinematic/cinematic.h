@@ -75,6 +75,9 @@ struct CinematicSettings {
     Environment environment;
     // Primary rays that leave the volume show the environment instead of the background.
     bool showEnvironment = false;
+    // An edge-aware filter over the finished image (guided by the first hits' depth and
+    // normal and by each pixel's noise), for previews; off for reference images.
+    bool filterNoise = false;
 };
 
 struct CinematicStats {

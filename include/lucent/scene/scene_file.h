@@ -15,9 +15,9 @@
 // "endoscopy" {"fly" {"points" [[x,y,z], ...], "frames", "lookAheadMm", "up"}} for a
 // fly-through (optional too; a still endoscopy view is its camera and appearance), and
 // "cinematic" {"spp", "bounces", "seed", "timeBudget", "exposure", "anisotropy", "densityScale",
-// "surfaceGradient", "showEnvironment", "keyLights" [{"direction", "color", "intensity",
-// "radiusDeg"}], "environment" {"sky", "horizon", "ground", "intensity", "file"}} when the
-// scene is path traced ("mode" then says how it classifies: composite). Unknown keys are
+// "surfaceGradient", "showEnvironment", "filterNoise", "keyLights" [{"direction", "color",
+// "intensity", "radiusDeg"}], "environment" {"sky", "horizon", "ground", "intensity", "file"}} when
+// the scene is path traced ("mode" then says how it classifies: composite). Unknown keys are
 // ignored (newer files load).
 #pragma once
 

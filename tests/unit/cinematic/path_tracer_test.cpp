@@ -205,3 +205,49 @@ TEST(CinematicEnvironment, ReadsPfmAndRefusesBadOnes) {
 
 }  // namespace
 }  // namespace lucent::cinematic
+
+namespace lucent::cinematic {
+namespace {
+
+double rmse(const std::vector<float>& a, const std::vector<float>& b) {
+    double sum = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += (double(a[i]) - b[i]) * (a[i] - b[i]);
+    return std::sqrt(sum / double(a.size()));
+}
+
+// The image's linear colour back from the 8-bit output would lose too much: compare the tone
+// mapped bytes instead (what a user sees), over the pixels the ball covers.
+double byteRmse(const render::Image& a, const render::Image& b) {
+    double sum = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+        if (i % 4 == 3)
+            continue;
+        const double d = double(a.rgba[i]) - double(b.rgba[i]);
+        sum += d * d;
+    }
+    return std::sqrt(sum / double(a.rgba.size() * 3 / 4));
+}
+
+TEST(CinematicNoiseFilter, BringsAFewSamplesCloserToTheConvergedImage) {
+    render::Scene scene = sceneFor(ballVolume(false), 0.3);
+    CinematicSettings s;
+    s.samplesPerPixel = 4;
+    auto noisy = renderCinematic(scene, sized(48), s);
+    s.filterNoise = true;
+    auto filtered = renderCinematic(scene, sized(48), s);
+    s.filterNoise = false;
+    s.samplesPerPixel = 512;
+    s.seed = 99;
+    auto converged = renderCinematic(scene, sized(48), s);
+    ASSERT_TRUE(noisy && filtered && converged);
+    // The filter only changes the picture, never the estimates it reports.
+    EXPECT_EQ(rmse(noisy->radiance, filtered->radiance), 0.0);
+    const double before = byteRmse(noisy->image, converged->image);
+    const double after = byteRmse(filtered->image, converged->image);
+    EXPECT_LT(after, 0.75 * before) << before << " -> " << after;  // measured: 10.9 -> 7.0
+    // The silhouette stays where it was: coverage is not filtered.
+    EXPECT_EQ(noisy->coverage, filtered->coverage);
+}
+
+}  // namespace
+}  // namespace lucent::cinematic
