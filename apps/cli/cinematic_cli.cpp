@@ -27,7 +27,7 @@ void addCinematicFlags(CLI::App& cmd, CinematicCli& c) {
     cmd.add_option("--time-budget", c.timeBudget,
                    "Stop after the pass that takes the render past S seconds (0 = no limit)")
         ->group(group);
-    cmd.add_option("--exposure", c.exposure, "Radiance scale before tone mapping (default 1)")
+    cmd.add_option("--exposure", c.exposure, "Radiance scale before tone mapping (default 1.5)")
         ->group(group);
     cmd.add_option("--anisotropy", c.anisotropy,
                    "Henyey-Greenstein g of volume scattering, -0.99..0.99 (default 0)")

@@ -16,7 +16,7 @@ inline constexpr const char* kCinematicMode = "cinematic";
 struct CinematicCli {
     int spp = 16, bounces = 3;
     long long seed = 0;
-    double timeBudget = 0, exposure = 1, anisotropy = 0, densityScale = 1, surfaceGradient = 0,
+    double timeBudget = 0, exposure = 1.5, anisotropy = 0, densityScale = 1, surfaceGradient = 0,
            environmentIntensity = 0.6;
     std::string environment, keyLight;
     bool showEnvironment = false, filterNoise = false;

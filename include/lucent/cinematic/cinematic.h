@@ -65,9 +65,11 @@ struct CinematicSettings {
     int bounces = 3;  // scattering events after the first one (0 = single scattering)
     std::uint32_t seed = 0;
     double timeBudgetSeconds = 0;  // > 0: stop after the pass that crosses it (with >= 1 spp)
-    double exposure = 1.0;         // linear radiance scale before tone mapping
-    double anisotropy = 0.0;       // Henyey-Greenstein g in (-1, 1)
-    double densityScale = 1.0;     // multiplies the extinction
+    // Linear radiance scale before tone mapping; 1.5 gives the shared CT (ct-bone) and MRI
+    // (mr-t1-brain) the mean colour of their composite renders within 3% (docs/PERFORMANCE.md).
+    double exposure = 1.5;
+    double anisotropy = 0.0;    // Henyey-Greenstein g in (-1, 1)
+    double densityScale = 1.0;  // multiplies the extinction
     // Gradient magnitude (value units per mm) at which a collision scatters like a surface
     // with probability 1 - e^-1; 0: a quarter of the visible value span per mm.
     double surfaceGradient = 0;

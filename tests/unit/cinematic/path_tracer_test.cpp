@@ -251,3 +251,22 @@ TEST(CinematicNoiseFilter, BringsAFewSamplesCloserToTheConvergedImage) {
 
 }  // namespace
 }  // namespace lucent::cinematic
+
+namespace lucent::cinematic {
+namespace {
+
+TEST(CinematicToneMap, IsMonotonicFromBlackToWhite) {
+    EXPECT_EQ(toneMap({0, 0, 0}, 1.0), (std::array<std::uint8_t, 3>{0, 0, 0}));
+    EXPECT_EQ(toneMap({1000, 1000, 1000}, 1.0), (std::array<std::uint8_t, 3>{255, 255, 255}));
+    int previous = -1;
+    for (float x = 0; x < 20; x += 0.01f) {
+        const int v = toneMap({x, x, x}, 1.0)[0];
+        ASSERT_GE(v, previous) << x;
+        previous = v;
+    }
+    // Exposure scales the radiance before the curve.
+    EXPECT_EQ(toneMap({0.5f, 0.5f, 0.5f}, 2.0), toneMap({1, 1, 1}, 1.0));
+}
+
+}  // namespace
+}  // namespace lucent::cinematic
