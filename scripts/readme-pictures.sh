@@ -20,6 +20,13 @@ $L render "$D/ct_head_gantry_tilt_ge_dicom" -o "$O/ct-head-planes.png" --planes-
   --azimuth 35 --elevation 25 --size 384x384 2>/dev/null
 $L render "$D/ct_head_phantom_philips_1mm_dicom" -o out/turntable --preset ct-bone --size 192x192 --turntable 24 \
   --gif "$O/ct-phantom-turntable.gif"
+# Path traced (--mode cinematic) beside the composite renders above.
+$L render "$D/ct_head_phantom_philips_1mm_dicom" -o "$O/ct-phantom-cinematic.png" --preset ct-bone --size 384x384 \
+  --mode cinematic --spp 256
+$L render "$D/mri_t1_head_chris_nifti/chris_t1.nii.gz" -o "$O/mri-t1-cinematic.png" --preset mr-t1-brain --view left \
+  --size 384x384 --mode cinematic --spp 256
+$L render "$D/ct_head_phantom_philips_1mm_dicom" -o out/turntable-cinematic --preset ct-bone --size 192x192 \
+  --turntable 24 --mode cinematic --spp 32 --filter-noise --gif "$O/ct-phantom-cinematic-turntable.gif"
 $L phantom out/head-phantom.nii.gz >/dev/null
 $L render out/head-phantom.nii.gz -o "$O/head-phantom.png" --preset ct-skin-bone --size 384x384
 # Segmentations and overlays on the MNI template (no file shares the template's grid).

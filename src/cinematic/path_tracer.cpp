@@ -390,8 +390,11 @@ Result<CinematicResult> renderCinematic(const render::Scene& scene,
     LUCENT_TRY(validate(settings));
     if (!scene.volume || scene.volume->voxelCount() < 1)
         return makeError(ErrorCode::InvalidArgument, "cinematic rendering needs a volume");
-    if (params.width < 1 || params.height < 1 || params.width > 16384 || params.height > 16384)
-        return makeError(ErrorCode::InvalidArgument, "the image must be 1..16384 pixels a side");
+    // About 100 bytes of sums and results per pixel: 16.7 Mpixel take 1.6 GiB.
+    if (params.width < 1 || params.height < 1 ||
+        std::int64_t(params.width) * params.height > kMaxPixels)
+        return makeError(ErrorCode::InvalidArgument,
+                         "a cinematic image has at most 4096x4096 pixels (16.7 million)");
     switch (scene.volume->type()) {
         case VoxelType::UInt8:
             return renderTyped<std::uint8_t>(scene, params, settings, progress);

@@ -36,6 +36,7 @@ inline constexpr double kMaxOpacity = 0.999;
 inline constexpr int kMaxSamplesPerPixel = 1 << 16;
 inline constexpr int kMaxBounces = 64;
 inline constexpr std::size_t kMaxKeyLights = 8;
+inline constexpr std::int64_t kMaxPixels = 4096 * 4096;
 
 // A directional light, given in the camera's frame so it follows the view (x right, y up,
 // z towards the viewer): {-1, 1, 1} lights from the upper left, in front.
@@ -104,8 +105,8 @@ struct CinematicResult {
 // intensity >= 0 and a radius of 0..90 degrees, environment colours >= 0.
 Result<void> validate(const CinematicSettings& settings);
 
-// Fails (InvalidArgument) for settings validate() refuses or an image size outside
-// 1..16384. progress(fraction) after each pass; false cancels.
+// Fails (InvalidArgument) for settings validate() refuses or an image of more than
+// kMaxPixels. progress(fraction) after each pass; false cancels.
 Result<CinematicResult> renderCinematic(const render::Scene& scene,
                                         const render::RenderParams& params,
                                         const CinematicSettings& settings,

@@ -171,6 +171,11 @@ TEST(CinematicRender, RefusesSettingsOutOfRange) {
     EXPECT_TRUE(refused([](auto& s) { s.densityScale = INFINITY; }));
     EXPECT_TRUE(refused([](auto& s) { s.timeBudgetSeconds = -1; }));
     EXPECT_TRUE(refused([](auto& s) { s.keyLights[0].directionCamera = {0, 0, 0}; }));
+    EXPECT_TRUE(refused([](auto& s) { s.environment.intensity = -1; }));
+    // An image whose sums would not fit is refused before anything is allocated.
+    auto huge = renderCinematic(scene, sized(5000), CinematicSettings{});
+    ASSERT_FALSE(huge);
+    EXPECT_EQ(huge.error().code, ErrorCode::InvalidArgument);
 }
 
 TEST(CinematicEnvironment, ReadsPfmAndRefusesBadOnes) {
@@ -266,6 +271,32 @@ TEST(CinematicToneMap, IsMonotonicFromBlackToWhite) {
     }
     // Exposure scales the radiance before the curve.
     EXPECT_EQ(toneMap({0.5f, 0.5f, 0.5f}, 2.0), toneMap({1, 1, 1}, 1.0));
+}
+
+}  // namespace
+}  // namespace lucent::cinematic
+
+namespace lucent::cinematic {
+namespace {
+
+TEST(CinematicRender, NanVoxelsRenderWithoutHarm) {
+    // A float volume with NaN holes (as some NIfTI files have): the NaNs read as the lowest
+    // table entry; nothing crashes, every pixel stays finite.
+    VolumeGeometry g;
+    g.dims = {16, 16, 16};
+    auto v = Volume::create(g, VoxelType::Float32);
+    ASSERT_TRUE(v);
+    for (int k = 0; k < 16; ++k)
+        for (int j = 0; j < 16; ++j)
+            for (int i = 0; i < 16; ++i)
+                v->setValue(i, j, k, (i + j + k) % 5 == 0 ? std::nan("") : double(i * 10));
+    auto volume = std::make_shared<const Volume>(std::move(*v));
+    render::Scene scene = sceneFor(volume, 0.5);
+    CinematicSettings s;
+    s.samplesPerPixel = 2;
+    auto r = renderCinematic(scene, sized(16), s);
+    ASSERT_TRUE(r) << r.error().message;
+    for (float x : r->radiance) ASSERT_TRUE(std::isfinite(x));
 }
 
 }  // namespace
