@@ -48,7 +48,7 @@ def render(
     *,
     preset: str = ...,
     tf: _Path | Mapping[str, Any] = ...,
-    mode: Literal["composite", "mip", "minip", "average", "isosurface"] = ...,
+    mode: Literal["composite", "mip", "minip", "average", "isosurface", "cinematic"] = ...,
     view: Literal["anterior", "posterior", "left", "right", "superior", "inferior"] = ...,
     size: tuple[int, int] = ...,
     scene: _Path | Mapping[str, Any] = ...,

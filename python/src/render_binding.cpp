@@ -1,5 +1,7 @@
-// lucent.render: the same options and defaults as `lucent render` (render::RenderOptions),
-// returning the image as an (h, w, 4) uint8 NumPy array (sRGB, straight alpha).
+// lucent.render: the same options and defaults as `lucent render` (render::RenderOptions, and
+// cinematic::CinematicSettings for mode='cinematic'), returning the image as an (h, w, 4) uint8
+// NumPy array (sRGB, straight alpha).
+#include <lucent/cinematic/cinematic.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 #include <lucent/scene/scene_file.h>
@@ -9,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bindings.h"
@@ -34,6 +37,34 @@ void applyAppearance(render::RenderOptions& options, const py::handle& tf) {
         options.appearance = orRaise(transfer::appearanceFromJson(jsonText(tf), "tf dict"));
     else
         options.tfPath = tf.cast<std::string>();
+}
+
+// The path tracer's options; false when `name` is not one of them.
+bool applyCinematicOption(cinematic::CinematicSettings& s,
+                          const std::string& name,
+                          const py::handle& value) {
+    if (name == "spp")
+        s.samplesPerPixel = value.cast<int>();
+    else if (name == "bounces")
+        s.bounces = value.cast<int>();
+    else if (name == "seed") {
+        const auto seed = value.cast<long long>();
+        if (seed < 0 || seed > 4294967295LL)
+            throw py::value_error("lucent.render: seed must be 0..4294967295");
+        s.seed = std::uint32_t(seed);
+    } else if (name == "time_budget")
+        s.timeBudgetSeconds = finite(value, "time_budget");
+    else if (name == "exposure")
+        s.exposure = finite(value, "exposure");
+    else if (name == "anisotropy")
+        s.anisotropy = finite(value, "anisotropy");
+    else if (name == "density_scale")
+        s.densityScale = finite(value, "density_scale");
+    else if (name == "filter_noise")
+        s.filterNoise = value.cast<bool>();
+    else
+        return false;
+    return true;
 }
 
 void applyOption(render::RenderOptions& options, const std::string& name, const py::handle& value) {
@@ -122,11 +153,13 @@ void applyOption(render::RenderOptions& options, const std::string& name, const 
             "' (preset, tf, mode, view, size, iso, azimuth, elevation, roll, zoom, dolly, "
             "parallel, view_angle, sample_distance, nearest, jitter, reference, shade, ambient, "
             "diffuse, specular, specular_power, gradient_smoothing, shift_hu, crop, planes, "
-            "background, transparent, threads, scene)");
+            "background, transparent, threads, scene; with mode='cinematic' also spp, bounces, "
+            "seed, time_budget, exposure, anisotropy, density_scale, filter_noise)");
 }
 
 py::array render(std::shared_ptr<const Volume> volume, const py::kwargs& kwargs) {
     render::RenderOptions options;
+    std::optional<cinematic::CinematicSettings> cinematic;
     if (kwargs.contains("scene")) {
         // A scene file's rendering (its input and layers are the caller's: the volume given).
         const py::handle scene = kwargs["scene"];
@@ -135,20 +168,46 @@ py::array render(std::shared_ptr<const Volume> volume, const py::kwargs& kwargs)
                                                                        .attr("Path")(scene)
                                                                        .attr("read_text")()
                                                                        .cast<std::string>();
-        options = orRaise(scene::sceneFromJson(text, "scene")).render;
+        auto file = orRaise(scene::sceneFromJson(text, "scene"));
+        options = file.render;
+        if (file.cinematic) {
+            if (!file.cinematic->environmentFile.empty()) {
+                throw py::value_error(
+                    "lucent.render: the scene's environment image is read by `lucent render "
+                    "--scene`, not here");
+            }
+            cinematic = file.cinematic->settings;
+        }
+    }
+    if (kwargs.contains("mode")) {
+        const bool wanted = kwargs["mode"].cast<std::string>() == "cinematic";
+        if (wanted && !cinematic)
+            cinematic.emplace();
+        if (!wanted)
+            cinematic.reset();
     }
     forEachOption("lucent.render", kwargs, [&](const std::string& name, const py::handle& value) {
-        if (name != "scene")
-            applyOption(options, name, value);
+        if (name == "scene" || (name == "mode" && cinematic))
+            return;
+        if (cinematic && applyCinematicOption(*cinematic, name, value))
+            return;
+        applyOption(options, name, value);
     });
+    if (cinematic)
+        options.mode = render::RenderMode::Composite;  // how the path tracer classifies
 
-    Result<render::RenderResult> result = [&]() -> Result<render::RenderResult> {
+    Result<render::Image> result = [&]() -> Result<render::Image> {
         const py::gil_scoped_release release;
         LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(std::move(volume), options));
-        return render::renderImage(setup.scene, setup.params);
+        if (cinematic) {
+            LUCENT_ASSIGN_OR_RETURN(
+                auto traced, cinematic::renderCinematic(setup.scene, setup.params, *cinematic));
+            return std::move(traced.image);
+        }
+        LUCENT_ASSIGN_OR_RETURN(auto rendered, render::renderImage(setup.scene, setup.params));
+        return std::move(rendered.image);
     }();
-    const auto rendered = orRaise(std::move(result));
-    const auto& image = rendered.image;
+    const auto image = orRaise(std::move(result));
     py::array_t<std::uint8_t> out({image.height, image.width, 4});
     std::copy(image.rgba.begin(), image.rgba.end(), out.mutable_data());
     return out;
@@ -163,12 +222,14 @@ void bindRender(py::module_& module) {
 
 Options and defaults are `lucent render`'s: preset (default: chosen for the modality),
 tf (an appearance JSON path or dict), mode ('composite', 'mip', 'minip', 'average',
-'isosurface'), view ('anterior', ...), size=(w, h) (512, 512), iso (value or list),
+'isosurface', 'cinematic'), view ('anterior', ...), size=(w, h) (512, 512), iso (value or list),
 azimuth, elevation, roll (degrees), zoom, dolly, parallel, view_angle, sample_distance (mm),
 nearest, jitter, reference, shade, ambient, diffuse, specular, specular_power,
 gradient_smoothing (mm), shift_hu, crop=(x0, x1, y0, y1, z0, z1) voxel indices, planes,
 background=(r, g, b) 0..1, transparent, threads, and scene (a scene file's path or dict, as
-`lucent render --scene`; the other options apply on top of it).)");
+`lucent render --scene`; the other options apply on top of it). mode='cinematic' path
+traces the volume and takes spp (16), bounces (3), seed (0), time_budget (s, 0 = none),
+exposure (1.5), anisotropy (0), density_scale (1) and filter_noise (False) as well.)");
 }
 
 }  // namespace lucent::python

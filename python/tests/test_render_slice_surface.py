@@ -32,6 +32,8 @@ def read_binary_stl(path):
      {"preset": "ct-skin-bone", "view": "left", "size": (200, 150)}),
     (["--mode", "mip", "--azimuth", "30"], {"mode": "mip", "azimuth": 30}),
     (["--mode", "isosurface", "--iso", "300"], {"mode": "isosurface", "iso": 300}),
+    (["--mode", "cinematic", "--spp", "2", "--size", "64x64", "--seed", "3", "--filter-noise"],
+     {"mode": "cinematic", "spp": 2, "size": (64, 64), "seed": 3, "filter_noise": True}),
 ])
 def test_render_matches_cli(cli, phantom, tmp_path, args, kwargs):
     out = tmp_path / "cli.png"
