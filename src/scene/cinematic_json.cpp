@@ -7,86 +7,64 @@
 
 namespace lucent::scene {
 
-using nlohmann::json;
-
 namespace {
 
 json triple(const std::array<double, 3>& v) {
     return json::array({v[0], v[1], v[2]});
 }
 
-// Reads the keys present into their values, keeping the first error (it names the key).
-struct Fields {
-    const std::filesystem::path& source;
-    std::optional<Error> error;
+// A whole number within T's range, from j[key] when present.
+template <class T>
+void readInteger(const json& j, const char* key, Reader& r, T& out) {
+    double v = 0;
+    if (!r.num(j, key, v))
+        return;
+    const double lo = double(std::numeric_limits<T>::min()),
+                 hi = double(std::numeric_limits<T>::max());
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+        return r.fail(std::string("\"cinematic\" \"") + key + "\" must be a whole number from " +
+                      std::to_string(static_cast<long long>(lo)) + " to " +
+                      std::to_string(static_cast<long long>(hi)));
+    out = static_cast<T>(v);
+}
 
-    void fail(const std::string& m) {
-        if (!error)
-            error = makeError(ErrorCode::InvalidFormat, "\"cinematic\": " + m, source);
-    }
-    template <class T>
-    void number(const json& j, const char* key, T& out) {
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_number())
-            return fail(std::string("\"") + key + "\" must be a number");
-        const double v = j[key].get<double>();
-        if constexpr (std::is_integral_v<T>) {
-            const double lo = double(std::numeric_limits<T>::min()),
-                         hi = double(std::numeric_limits<T>::max());
-            if (!(v >= lo && v <= hi) || v != std::floor(v))
-                return fail(std::string("\"") + key + "\" must be a whole number from " +
-                            std::to_string(static_cast<long long>(lo)) + " to " +
-                            std::to_string(static_cast<long long>(hi)));
-        }
-        out = static_cast<T>(v);
-    }
-    void triple(const json& j, const char* key, std::array<double, 3>& out) {
-        if (!j.contains(key))
-            return;
-        const json& v = j[key];
-        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-            !v[2].is_number())
-            return fail(std::string("\"") + key + "\" must be a list of three numbers");
-        out = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-    }
-    void boolean(const json& j, const char* key, bool& out) {
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_boolean())
-            return fail(std::string("\"") + key + "\" must be true or false");
-        out = j[key].get<bool>();
-    }
-    void object(const json& j, const char* key, const json*& out) {
-        out = nullptr;
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_object())
-            return fail(std::string("\"") + key + "\" must be an object");
-        out = &j[key];
-    }
-};
+void readColour(const json& j, const char* key, Reader& r, std::array<double, 3>& out) {
+    Vec3d v{out[0], out[1], out[2]};
+    r.vec3(j, key, v);
+    out = {v.x, v.y, v.z};
+}
 
-void readLights(const json& j, Fields& f, cinematic::CinematicSettings& s) {
+void readLights(const json& j, Reader& r, cinematic::CinematicSettings& s) {
     if (!j.contains("keyLights"))
         return;
     const json& list = j["keyLights"];
     if (!list.is_array() || list.size() > cinematic::kMaxKeyLights)
-        return f.fail("\"keyLights\" must be a list of at most 8 lights");
+        return r.fail("\"keyLights\" must be a list of at most 8 lights");
     s.keyLights.clear();
     for (const json& l : list) {
         if (!l.is_object())
-            return f.fail("each of \"keyLights\" must be an object");
+            return r.fail("each of \"keyLights\" must be an object");
         cinematic::KeyLight light;
-        std::array<double, 3> d{light.directionCamera.x, light.directionCamera.y,
-                                light.directionCamera.z};
-        f.triple(l, "direction", d);
-        light.directionCamera = {d[0], d[1], d[2]};
-        f.triple(l, "color", light.color);
-        f.number(l, "intensity", light.intensity);
-        f.number(l, "radiusDeg", light.angularRadiusDeg);
+        r.vec3(l, "direction", light.directionCamera);
+        readColour(l, "color", r, light.color);
+        r.num(l, "intensity", light.intensity);
+        r.num(l, "radiusDeg", light.angularRadiusDeg);
         s.keyLights.push_back(light);
     }
+}
+
+void readEnvironment(const json& j, Reader& r, CinematicLayer& layer) {
+    if (!j.contains("environment"))
+        return;
+    const json& e = j["environment"];
+    if (!e.is_object())
+        return r.fail("\"environment\" must be an object");
+    auto& env = layer.settings.environment;
+    readColour(e, "sky", r, env.sky);
+    readColour(e, "horizon", r, env.horizon);
+    readColour(e, "ground", r, env.ground);
+    r.num(e, "intensity", env.intensity);
+    r.string(e, "file", layer.environmentFile);
 }
 
 }  // namespace
@@ -121,43 +99,34 @@ json cinematicToJson(const CinematicLayer& layer) {
             {"environment", environment}};
 }
 
-Result<CinematicLayer> cinematicFromJson(const json& j, const std::filesystem::path& source) {
-    Fields f{source, std::nullopt};
+void readCinematic(const json& root, Reader& r, SceneFile& file) {
+    if (!root.contains("cinematic"))
+        return;
+    const json& j = root["cinematic"];
     if (!j.is_object())
-        return makeError(ErrorCode::InvalidFormat, "\"cinematic\" must be an object", source);
+        return r.fail("\"cinematic\" must be an object");
     CinematicLayer layer;
     auto& s = layer.settings;
-    f.number(j, "spp", s.samplesPerPixel);
-    f.number(j, "bounces", s.bounces);
-    f.number(j, "seed", s.seed);
-    f.number(j, "timeBudget", s.timeBudgetSeconds);
-    f.number(j, "exposure", s.exposure);
-    f.number(j, "anisotropy", s.anisotropy);
-    f.number(j, "densityScale", s.densityScale);
-    f.number(j, "surfaceGradient", s.surfaceGradient);
-    f.boolean(j, "showEnvironment", s.showEnvironment);
-    f.boolean(j, "filterNoise", s.filterNoise);
-    readLights(j, f, s);
-    const json* env = nullptr;
-    f.object(j, "environment", env);
-    if (env) {
-        f.triple(*env, "sky", s.environment.sky);
-        f.triple(*env, "horizon", s.environment.horizon);
-        f.triple(*env, "ground", s.environment.ground);
-        f.number(*env, "intensity", s.environment.intensity);
-        if (env->contains("file")) {
-            if (!(*env)["file"].is_string())
-                f.fail("\"environment\" \"file\" must be a path");
-            else
-                layer.environmentFile = (*env)["file"].get<std::string>();
-        }
-    }
-    if (f.error)
-        return *f.error;
+    readInteger(j, "spp", r, s.samplesPerPixel);
+    readInteger(j, "bounces", r, s.bounces);
+    readInteger(j, "seed", r, s.seed);
+    r.num(j, "timeBudget", s.timeBudgetSeconds);
+    r.num(j, "exposure", s.exposure);
+    r.num(j, "anisotropy", s.anisotropy);
+    r.num(j, "densityScale", s.densityScale);
+    r.num(j, "surfaceGradient", s.surfaceGradient);
+    r.boolean(j, "showEnvironment", s.showEnvironment);
+    r.boolean(j, "filterNoise", s.filterNoise);
+    readLights(j, r, s);
+    readEnvironment(j, r, layer);
+    if (r.error)
+        return;
     if (const auto valid = cinematic::validate(s); !valid)
-        return makeError(ErrorCode::InvalidFormat, "\"cinematic\": " + valid.error().message,
-                         source);
-    return layer;
+        return r.fail("\"cinematic\": " + valid.error().message);
+    auto& name = layer.environmentFile;
+    if (!name.empty() && std::filesystem::path(name).is_relative() && !r.source.empty())
+        name = (r.source.parent_path() / name).lexically_normal().string();
+    file.cinematic = std::move(layer);
 }
 
 }  // namespace lucent::scene

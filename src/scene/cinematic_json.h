@@ -3,14 +3,13 @@
 
 #include <lucent/scene/scene_file.h>
 
-#include <filesystem>
-#include <nlohmann/json.hpp>
+#include "json_reader.h"
 
 namespace lucent::scene {
 
-nlohmann::json cinematicToJson(const CinematicLayer& layer);
-// InvalidFormat naming `source` and the key for a value of the wrong type or out of range.
-Result<CinematicLayer> cinematicFromJson(const nlohmann::json& j,
-                                         const std::filesystem::path& source);
+json cinematicToJson(const CinematicLayer& layer);
+// file.cinematic from j["cinematic"] when present; errors (through r) name the key. A
+// relative environment image is taken relative to the scene file's folder, as the input is.
+void readCinematic(const json& j, Reader& r, SceneFile& file);
 
 }  // namespace lucent::scene

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cinematic_json.h"
+#include "json_reader.h"
 
 namespace lucent::scene {
 
@@ -22,52 +23,6 @@ namespace {
 json vec(const Vec3d& v) {
     return json::array({v.x, v.y, v.z});
 }
-
-// Reads typed values, keeping the first error (each names its key).
-struct Reader {
-    std::filesystem::path source;
-    std::optional<Error> error;
-    void fail(const std::string& m) {
-        if (!error)
-            error = makeError(ErrorCode::InvalidFormat, m, source);
-    }
-    bool num(const json& j, const char* key, double& out) {
-        if (!j.contains(key))
-            return false;
-        if (!j[key].is_number()) {
-            fail(std::string("\"") + key + "\" must be a number");
-            return false;
-        }
-        out = j[key].get<double>();
-        return true;
-    }
-    bool vec3(const json& j, const char* key, Vec3d& out) {
-        if (!j.contains(key))
-            return false;
-        const json& v = j[key];
-        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-            !v[2].is_number()) {
-            fail(std::string("\"") + key + "\" must be a list of three numbers");
-            return false;
-        }
-        out = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-        return true;
-    }
-    void boolean(const json& j, const char* key, bool& out) {
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_boolean())
-            return fail(std::string("\"") + key + "\" must be true or false");
-        out = j[key].get<bool>();
-    }
-    void string(const json& j, const char* key, std::string& out) {
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_string())
-            return fail(std::string("\"") + key + "\" must be a string");
-        out = j[key].get<std::string>();
-    }
-};
 
 // A relative input path is relative to the scene file's folder; a scene of an older version
 // (relative to the working directory it was saved in) still loads when only that path exists.
@@ -532,13 +487,9 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readDenoise(j, r, file);
     if (r.error)
         return *r.error;
-    if (j.contains("cinematic")) {
-        LUCENT_ASSIGN_OR_RETURN(file.cinematic, cinematicFromJson(j["cinematic"], source));
-        // Like the input, a relative environment image is relative to the scene's folder.
-        auto& name = file.cinematic->environmentFile;
-        if (!name.empty() && std::filesystem::path(name).is_relative() && !source.empty())
-            name = (source.parent_path() / name).lexically_normal().string();
-    }
+    readCinematic(j, r, file);
+    if (r.error)
+        return *r.error;
     return file;
 }
 
