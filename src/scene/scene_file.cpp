@@ -10,6 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "cinematic_json.h"
+#include "json_reader.h"
+
 namespace lucent::scene {
 
 using nlohmann::json;
@@ -20,52 +23,6 @@ namespace {
 json vec(const Vec3d& v) {
     return json::array({v.x, v.y, v.z});
 }
-
-// Reads typed values, keeping the first error (each names its key).
-struct Reader {
-    std::filesystem::path source;
-    std::optional<Error> error;
-    void fail(const std::string& m) {
-        if (!error)
-            error = makeError(ErrorCode::InvalidFormat, m, source);
-    }
-    bool num(const json& j, const char* key, double& out) {
-        if (!j.contains(key))
-            return false;
-        if (!j[key].is_number()) {
-            fail(std::string("\"") + key + "\" must be a number");
-            return false;
-        }
-        out = j[key].get<double>();
-        return true;
-    }
-    bool vec3(const json& j, const char* key, Vec3d& out) {
-        if (!j.contains(key))
-            return false;
-        const json& v = j[key];
-        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-            !v[2].is_number()) {
-            fail(std::string("\"") + key + "\" must be a list of three numbers");
-            return false;
-        }
-        out = {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-        return true;
-    }
-    void boolean(const json& j, const char* key, bool& out) {
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_boolean())
-            return fail(std::string("\"") + key + "\" must be true or false");
-        out = j[key].get<bool>();
-    }
-    void string(const json& j, const char* key, std::string& out) {
-        if (!j.contains(key))
-            return;
-        if (!j[key].is_string())
-            return fail(std::string("\"") + key + "\" must be a string");
-        out = j[key].get<std::string>();
-    }
-};
 
 // A relative input path is relative to the scene file's folder; a scene of an older version
 // (relative to the working directory it was saved in) still loads when only that path exists.
@@ -567,6 +524,8 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
     writeMeasurements(file, j);
     if (file.denoise)
         j["denoise"] = {{"method", file.denoise->method}, {"strength", file.denoise->strength}};
+    if (file.cinematic)
+        j["cinematic"] = cinematicToJson(*file.cinematic);
     return j.dump(2) + "\n";
 }
 
@@ -597,6 +556,9 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readEndoscopy(j, r, file);
     readDenoise(j, r, file);
     readMeasurements(j, r, file);
+    if (r.error)
+        return *r.error;
+    readCinematic(j, r, file);
     if (r.error)
         return *r.error;
     return file;

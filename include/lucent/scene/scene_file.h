@@ -15,9 +15,14 @@
 // "endoscopy" {"fly" {"points" [[x,y,z], ...], "frames", "lookAheadMm", "up"}} for a
 // fly-through (optional too; a still endoscopy view is its camera and appearance), and
 // "measurements" [{"kind", "view", "points" [[x,y,z], ...]}, ...] drawn in the viewer's slice
-// views (optional). Unknown keys are ignored (newer files load).
+// views (optional), and "cinematic" {"spp", "bounces", "seed", "timeBudget", "exposure",
+// "anisotropy", "densityScale", "surfaceGradient", "showEnvironment", "filterNoise",
+// "keyLights" [{"direction", "color", "intensity", "radiusDeg"}], "environment" {"sky",
+// "horizon", "ground", "intensity", "file"}} when the scene is path traced ("mode" then says
+// how it classifies: composite). Unknown keys are ignored (newer files load).
 #pragma once
 
+#include <lucent/cinematic/cinematic.h>
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/render/render_options.h>
@@ -86,6 +91,14 @@ int measurementPointCount(std::string_view kind);
 // Measurements one scene holds at most; a bound, not a need.
 inline constexpr std::size_t kMaxMeasurements = 10000;
 
+// Path tracing (`lucent render --mode cinematic`): its settings, and the path of the
+// environment image (read by the front end; "" = the settings' studio gradient). The
+// settings' environment pixels stay empty here.
+struct CinematicLayer {
+    cinematic::CinematicSettings settings;
+    std::string environmentFile;
+};
+
 // Label maps one scene draws at most (`--segmentation` is repeatable); a bound, not a need.
 inline constexpr std::size_t kMaxSegmentations = 32;
 
@@ -101,6 +114,7 @@ struct SceneFile {
     std::optional<EndoscopyFly> endoscopyFly;  // JSON "endoscopy" {"fly"}
     std::optional<Denoising> denoise;          // JSON "denoise" {"method", "strength"}
     std::vector<Measurement> measurements;     // JSON "measurements"
+    std::optional<CinematicLayer> cinematic;   // JSON "cinematic" (cinematic_json.h)
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what
