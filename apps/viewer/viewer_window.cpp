@@ -758,7 +758,8 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
-    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}, {}, {}};
+    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}, {},
+                          {}};
     recordLayers(file);
     for (const auto& m : measurements_) file.measurements.push_back(m.measurement);
     file.denoise = denoise_;

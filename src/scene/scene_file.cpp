@@ -556,8 +556,6 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readEndoscopy(j, r, file);
     readDenoise(j, r, file);
     readMeasurements(j, r, file);
-    if (r.error)
-        return *r.error;
     readCinematic(j, r, file);
     if (r.error)
         return *r.error;

@@ -165,7 +165,7 @@ private slots:
     void cinePlaysAndLoops();
     void zoomAboutThePointerAndPan();
     void theCommandLineTakesSlabAndSceneMeasurements();
-    void roiStatisticsOfALargeLayerAreBounded();
+    void roiStatisticsOfALargeLayerCountTheEllipse();
     void loadSceneBringsItsMeasurementsBack();
 };
 
@@ -576,22 +576,19 @@ void MeasurementsTest::theCommandLineTakesSlabAndSceneMeasurements() {
     QVERIFY2(magenta > 40, qPrintable(QString::number(magenta)));  // the 30 mm ruler's line
 }
 
-void MeasurementsTest::roiStatisticsOfALargeLayerAreBounded() {
+void MeasurementsTest::roiStatisticsOfALargeLayerCountTheEllipse() {
     // An ellipse over the whole of a 1024 x 1024 layer (the 1 GiB volume's axial slice): the
-    // statistics visit that one layer, on the UI thread, once per measurement.
+    // voxel centres inside are pi/4 of the layer, less than a border row off (the speed of
+    // this is a benchmark's business: docs/PERFORMANCE.md, ROI statistics).
     auto volume = makeVolume({1024, 1024, 3}, {0.5, 0.5, 1}, Mat3::identity(),
                              [](int i, int j, int k) { return double((i + 3 * j + 7 * k) % 251); });
     const scene::Measurement m{
         "ellipse", "axial", {at(*volume, -0.5, -0.5, 1), at(*volume, 1023.5, 1023.5, 1)}};
-    QElapsedTimer timer;
-    timer.start();
     const auto stats = roiStats(*volume, m);
-    const qint64 ms = timer.elapsed();
     QVERIFY(stats);
-    QVERIFY(stats->voxels > 800000 && stats->voxels < 1024 * 1024);
-    qInfo("ROI statistics of a 1024x1024 layer (%lld voxels inside): %lld ms",
-          static_cast<long long>(stats->voxels), static_cast<long long>(ms));
-    QVERIFY(ms < 5000);  // a generous bound on a loaded machine
+    const double expected = 3.14159265358979 / 4 * 1024 * 1024;
+    QVERIFY2(std::abs(double(stats->voxels) - expected) < 4 * 1024,
+             qPrintable(QString::number(stats->voxels)));
 }
 
 void MeasurementsTest::loadSceneBringsItsMeasurementsBack() {
