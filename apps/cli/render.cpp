@@ -3,6 +3,7 @@
 #include <lucent/io/atomic_folder.h>
 #include <lucent/io/file_util.h>
 #include <lucent/io/gif_writer.h>
+#include <lucent/io/ome_zarr.h>
 #include <lucent/io/png_writer.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
@@ -16,6 +17,7 @@
 #include <optional>
 
 #include "render_cli.h"
+#include "render_ome_zarr.h"
 
 namespace lucent::cli {
 
@@ -106,6 +108,12 @@ Result<void> renderFrames(const RenderCli& c,
 Result<void> run(const CLI::App* cmd, RenderCli& c) {
     LUCENT_ASSIGN_OR_RETURN(scene::SceneFile file, toSceneFile(cmd, c));
     LUCENT_TRY(checkRenderOutputs(cmd, c));
+    if (io::looksLikeOmeZarr(c.input.input)) {
+        LUCENT_ASSIGN_OR_RETURN(const auto choice, chooseOmeZarrLevel(c));
+        if (choice.outOfCore)
+            return renderOmeZarrOutOfCore(cmd, c, file);
+        c.omeZarrLevel = choice.level;
+    }
     LUCENT_ASSIGN_OR_RETURN(const auto volume, loadSceneInput(c, file));
     LUCENT_ASSIGN_OR_RETURN(auto setup, render::buildScene(volume, file.render));
     LUCENT_TRY(addSegmentsToScene(c.segments, c.input, *volume, file, setup.scene));

@@ -258,6 +258,7 @@ Result<std::shared_ptr<const Volume>> loadSceneInput(RenderCli& c, scene::SceneF
     LUCENT_ASSIGN_OR_RETURN(io::ReadOptions options, toReadOptions(c.input));
     if (c.inputFromScene)
         scene::applyRecordedReadOptions(file.readOptions, options);
+    options.omeZarrLevel = c.omeZarrLevel;
     file.readOptions = options;
     LUCENT_ASSIGN_OR_RETURN(Volume volume, loadInput(c.input.input, options));
     if (file.denoise) {  // --denoise, or the scene's
@@ -384,6 +385,9 @@ void addRenderFlags(CLI::App& cmd, RenderCli& c, bool withOutput) {
             "--turntable", c.turntable,
             "Render N (1..3600) frames around the vertical axis into the folder -o (new, empty or "
             "an earlier turntable, which is replaced)");
+        cmd.add_flag("--full-resolution", c.fullResolution,
+                     "OME-Zarr larger than --max-memory: render level 0 out of core in slabs "
+                     "within the budget (default: the finest level that fits)");
         cmd.add_option(
             "--gif", c.gif,
             "With --turntable or --fly: also write the frames as a looping animated GIF (10 "

@@ -33,7 +33,11 @@ struct RenderCli {
     int turntable = 0;
     EndoscopyCli endoscopy;       // --endoscopy, --eye, --look-at, --up, --fly, --frames
     bool inputFromScene = false;  // INPUT not given: the --scene file's input and its settings
-    RenderSegmentsCli segments;   // --segmentation and its flags (render_segments.h)
+    // OME-Zarr inputs larger than --max-memory (render_ome_zarr.h): level 0 out of core, or
+    // the level chosen to load instead.
+    bool fullResolution = false;
+    int omeZarrLevel = 0;
+    RenderSegmentsCli segments;  // --segmentation and its flags (render_segments.h)
 };
 
 // Adds INPUT, the reader options and every render flag (appearance, camera, quality) to cmd.

@@ -292,6 +292,23 @@ Result<VolumeGeometry> levelGeometry(const Multiscale& ms,
     return g;
 }
 
+std::optional<ValueRange> recordedValueRange(std::string_view zattrs) {
+    const json doc = json::parse(zattrs.begin(), zattrs.end(), nullptr, /*allow_exceptions=*/false);
+    if (doc.is_discarded() || !doc.is_object())
+        return std::nullopt;
+    const auto lucent = doc.find("lucent");
+    if (lucent == doc.end() || !lucent->is_object())
+        return std::nullopt;
+    const auto range = lucent->find("valueRange");
+    if (range == lucent->end() || !range->is_array() || range->size() != 2 ||
+        !(*range)[0].is_number() || !(*range)[1].is_number())
+        return std::nullopt;
+    const double lo = (*range)[0].get<double>(), hi = (*range)[1].get<double>();
+    if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi)
+        return std::nullopt;
+    return ValueRange{lo, hi};
+}
+
 }  // namespace lucent::io::ome
 
 namespace lucent::io {

@@ -50,4 +50,8 @@ Result<VolumeGeometry> levelGeometry(const Multiscale& multiscale,
                                      const zarr::ArrayMeta& array,
                                      const std::filesystem::path& path);
 
+// Level 0's value range from Lucent's own "lucent": {"valueRange": [min, max]} attribute, if
+// present and valid.
+std::optional<ValueRange> recordedValueRange(std::string_view zattrs);
+
 }  // namespace lucent::io::ome

@@ -40,22 +40,36 @@ struct Grid {
     std::int64_t d[3];  // array extents along x, y, z
 };
 
-// Copies the part of one decoded chunk (C order, x fastest) that lies inside the array into
-// `out` (the whole level, x fastest).
+// The voxels [lo, hi) of the array (x, y, z) that a read fills.
+struct Region {
+    std::int64_t lo[3];
+    std::int64_t hi[3];
+    std::int64_t size(int a) const { return hi[a] - lo[a]; }
+};
+
+// Copies the part of one decoded chunk (C order, x fastest) that lies inside the region into
+// `out` (the region, x fastest).
 void placeChunk(const Grid& g,
+                const Region& r,
                 const std::int64_t ci[3],
                 std::size_t elem,
                 std::span<const std::byte> chunk,
                 std::span<std::byte> out) {
-    const std::int64_t x0 = ci[0] * g.c[0], y0 = ci[1] * g.c[1], z0 = ci[2] * g.c[2];
-    const std::int64_t nx = std::min(g.c[0], g.d[0] - x0);
-    const std::int64_t ny = std::min(g.c[1], g.d[1] - y0);
-    const std::int64_t nz = std::min(g.c[2], g.d[2] - z0);
-    for (std::int64_t z = 0; z < nz; ++z) {
-        for (std::int64_t y = 0; y < ny; ++y) {
-            const std::size_t src = std::size_t((z * g.c[1] + y) * g.c[0]) * elem;
+    std::int64_t lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = std::max(ci[a] * g.c[a], r.lo[a]);
+        hi[a] = std::min({(ci[a] + 1) * g.c[a], g.d[a], r.hi[a]});
+    }
+    const std::int64_t nx = hi[0] - lo[0];
+    for (std::int64_t z = lo[2]; z < hi[2]; ++z) {
+        for (std::int64_t y = lo[1]; y < hi[1]; ++y) {
+            const std::int64_t cz = z - ci[2] * g.c[2], cy = y - ci[1] * g.c[1];
+            const std::size_t src =
+                std::size_t((cz * g.c[1] + cy) * g.c[0] + (lo[0] - ci[0] * g.c[0])) * elem;
             const std::size_t dst =
-                std::size_t(((z0 + z) * g.d[1] + (y0 + y)) * g.d[0] + x0) * elem;
+                std::size_t(((z - r.lo[2]) * r.size(1) + (y - r.lo[1])) * r.size(0) +
+                            (lo[0] - r.lo[0])) *
+                elem;
             std::memcpy(out.data() + dst, chunk.data() + src, std::size_t(nx) * elem);
         }
     }
@@ -66,10 +80,7 @@ std::uint64_t maxStoredBytes(std::uint64_t raw) {
     return raw + raw / 8 + (64u << 10);
 }
 
-Result<void> readChunks(const fs::path& arrayDir,
-                        const zarr::ArrayMeta& meta,
-                        std::span<std::byte> out,
-                        const ReadOptions& options) {
+Result<Grid> chunkGrid(const fs::path& arrayDir, const zarr::ArrayMeta& meta) {
     const std::size_t n = meta.shape.size();
     Grid g{};
     std::uint64_t count = 1;
@@ -88,6 +99,22 @@ Result<void> readChunks(const fs::path& arrayDir,
                              "); rechunk the array",
                          arrayDir / ".zarray");
     }
+    return g;
+}
+
+// Reads the chunks that meet the region, in parallel, one layer of chunks along z at a time.
+Result<void> readChunks(const fs::path& arrayDir,
+                        const zarr::ArrayMeta& meta,
+                        const Region& r,
+                        std::span<std::byte> out,
+                        const ReadOptions& options) {
+    const std::size_t n = meta.shape.size();
+    LUCENT_ASSIGN_OR_RETURN(const Grid g, chunkGrid(arrayDir, meta));
+    std::int64_t c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+        c0[a] = r.lo[a] / g.c[a];
+        c1[a] = (r.hi[a] + g.c[a] - 1) / g.c[a];
+    }
     const std::size_t elem = detail::elementSize(meta.type);
     const std::size_t chunkBytes = meta.chunkBytes();
     std::vector<std::byte> fill(chunkBytes);
@@ -96,14 +123,15 @@ Result<void> readChunks(const fs::path& arrayDir,
     std::mutex errorMutex;
     std::optional<Error> firstError;
     std::atomic<bool> failed{false};
-    const std::int64_t perSlab = g.n[0] * g.n[1];
-    for (std::int64_t cz = 0; cz < g.n[2] && !failed; ++cz) {
+    const std::int64_t nx = c1[0] - c0[0];
+    const std::int64_t perSlab = nx * (c1[1] - c0[1]);
+    for (std::int64_t cz = c0[2]; cz < c1[2] && !failed; ++cz) {
         parallelFor(
             perSlab,
             [&](std::int64_t i) {
                 if (failed)
                     return;
-                const std::int64_t ci[3] = {i % g.n[0], i / g.n[0], cz};
+                const std::int64_t ci[3] = {c0[0] + i % nx, c0[1] + i / nx, cz};
                 std::vector<std::int64_t> index(n, 0);
                 for (int a = 0; a < 3; ++a) index[n - 1 - std::size_t(a)] = ci[a];
                 const fs::path file = arrayDir / zarr::chunkKey(index, meta.separator);
@@ -111,7 +139,7 @@ Result<void> readChunks(const fs::path& arrayDir,
                     std::error_code ec;
                     const auto status = fs::status(file, ec);
                     if (!fs::exists(status)) {
-                        placeChunk(g, ci, elem, fill, out);
+                        placeChunk(g, r, ci, elem, fill, out);
                         return {};
                     }
                     if (!fs::is_regular_file(status))
@@ -120,7 +148,7 @@ Result<void> readChunks(const fs::path& arrayDir,
                                             readFile(file, maxStoredBytes(chunkBytes)));
                     std::vector<std::byte> chunk(chunkBytes);
                     LUCENT_TRY(zarr::decodeChunk(meta.codec, stored, chunk, file));
-                    placeChunk(g, ci, elem, chunk, out);
+                    placeChunk(g, r, ci, elem, chunk, out);
                     return {};
                 }();
                 if (!placed) {
@@ -131,12 +159,28 @@ Result<void> readChunks(const fs::path& arrayDir,
                 }
             },
             options.threads);
-        if (options.progress && !options.progress(double(cz + 1) / double(g.n[2])))
+        if (options.progress && !options.progress(double(cz + 1 - c0[2]) / double(c1[2] - c0[2])))
             return makeError(ErrorCode::Cancelled, "cancelled", arrayDir);
     }
     if (firstError)
         return *firstError;
     return {};
+}
+
+Region wholeArray(const zarr::ArrayMeta& meta) {
+    Region r{};
+    const std::size_t n = meta.shape.size();
+    for (int a = 0; a < 3; ++a) {
+        r.lo[a] = 0;
+        r.hi[a] = meta.shape[n - 1 - std::size_t(a)];
+    }
+    return r;
+}
+
+// What the decoding threads hold meanwhile: one stored and one decoded chunk each.
+std::uint64_t decodingBytes(const zarr::ArrayMeta& meta, int threadOption) {
+    const int threads = threadOption > 0 ? threadOption : defaultThreadCount();
+    return std::uint64_t(threads) * (meta.chunkBytes() + maxStoredBytes(meta.chunkBytes()));
 }
 
 }  // namespace
@@ -179,13 +223,12 @@ Result<Volume> readOmeZarr(const fs::path& folder, const ReadOptions& options) {
     LUCENT_ASSIGN_OR_RETURN(auto meta, zarr::parseArrayMeta(zarray, arrayFile));
     LUCENT_ASSIGN_OR_RETURN(auto geometry, ome::levelGeometry(ms, level, meta, arrayFile));
     // Each decoding thread holds one stored and one decoded chunk: they count against the limit.
-    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
-    const std::uint64_t held =
-        std::uint64_t(threads) * (meta.chunkBytes() + maxStoredBytes(meta.chunkBytes()));
+    const std::uint64_t held = decodingBytes(meta, options.threads);
     LUCENT_ASSIGN_OR_RETURN(
         auto volume, detail::buildVolume(geometry, meta.type, 1, meta.bigEndian, options.maxBytes,
                                          held, arrayFile, [&](std::span<std::byte> samples) {
-                                             return readChunks(arrayDir, meta, samples, options);
+                                             return readChunks(arrayDir, meta, wholeArray(meta),
+                                                               samples, options);
                                          }));
     volume.info().sourceFormat = "ome-zarr";
     const auto& d = geometry.dims;
@@ -194,6 +237,116 @@ Result<Volume> readOmeZarr(const fs::path& folder, const ReadOptions& options) {
         " (" + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z) + ", " +
         zarr::toString(meta.codec) + " chunks)" +
         (ms.direction ? std::string() : "; NGFF has no orientation: x, y, z taken as L, P, S"));
+    return volume;
+}
+
+}  // namespace lucent::io
+
+namespace lucent::io {
+
+struct OmeZarrImage::Level {
+    fs::path arrayDir;
+    zarr::ArrayMeta meta;
+    VolumeGeometry geometry;
+};
+
+Result<OmeZarrImage> OmeZarrImage::open(const fs::path& folder) {
+    std::error_code ec;
+    if (!fs::exists(folder / ".zattrs", ec) && fs::exists(folder / "zarr.json", ec)) {
+        return makeError(ErrorCode::Unsupported,
+                         "is a zarr v3 store (OME-NGFF 0.5); Lucent reads NGFF 0.4 (zarr v2)",
+                         folder);
+    }
+    LUCENT_ASSIGN_OR_RETURN(const std::string zattrs, readText(folder / ".zattrs"));
+    LUCENT_ASSIGN_OR_RETURN(auto ms, ome::parseMultiscales(zattrs, folder / ".zattrs"));
+    auto levels = std::make_shared<std::vector<Level>>();
+    for (std::size_t l = 0; l < ms.datasets.size(); ++l) {
+        Level level;
+        level.arrayDir = folder / ms.datasets[l].path;
+        const fs::path arrayFile = level.arrayDir / ".zarray";
+        LUCENT_ASSIGN_OR_RETURN(const std::string zarray, readText(arrayFile));
+        LUCENT_ASSIGN_OR_RETURN(level.meta, zarr::parseArrayMeta(zarray, arrayFile));
+        LUCENT_ASSIGN_OR_RETURN(level.geometry,
+                                ome::levelGeometry(ms, int(l), level.meta, arrayFile));
+        LUCENT_TRY(chunkGrid(level.arrayDir, level.meta));
+        levels->push_back(std::move(level));
+    }
+    OmeZarrImage image;
+    image.folder_ = folder;
+    image.levels_ = std::move(levels);
+    image.valueRange_ = ome::recordedValueRange(zattrs);
+    return image;
+}
+
+int OmeZarrImage::levelCount() const {
+    return levels_ ? int(levels_->size()) : 0;
+}
+
+const VolumeGeometry& OmeZarrImage::geometry(int level) const {
+    return (*levels_)[std::size_t(level)].geometry;
+}
+
+Vec3i OmeZarrImage::chunkSize(int level) const {
+    const auto& c = (*levels_)[std::size_t(level)].meta.chunks;
+    const std::size_t n = c.size();
+    return {c[n - 1], c[n - 2], c[n - 3]};
+}
+
+Result<VoxelType> OmeZarrImage::voxelType(int level) const {
+    const Level& l = (*levels_)[std::size_t(level)];
+    using E = detail::ElementType;
+    switch (l.meta.type) {
+        case E::UInt8:
+            return VoxelType::UInt8;
+        case E::Int8:
+        case E::Int16:
+            return VoxelType::Int16;
+        case E::UInt16:
+            return VoxelType::UInt16;
+        case E::Float32:
+        case E::Float64:
+            return VoxelType::Float32;
+        default:
+            break;
+    }
+    return makeError(ErrorCode::Unsupported,
+                     "dtype " + zarr::dtypeString(l.meta.type, l.meta.bigEndian) +
+                         " cannot be read in parts (its Lucent type depends on the whole "
+                         "level's values); convert it with `lucent convert`",
+                     l.arrayDir / ".zarray");
+}
+
+std::uint64_t OmeZarrImage::decodingBytes(int level, int threads) const {
+    return io::decodingBytes((*levels_)[std::size_t(level)].meta, threads);
+}
+
+Result<Volume> OmeZarrImage::readRegion(int level,
+                                        const Vec3i& lower,
+                                        const Vec3i& upper,
+                                        const ReadOptions& options) const {
+    if (!levels_ || level < 0 || level >= levelCount())
+        return makeError(ErrorCode::InvalidArgument, "no such level", folder_);
+    const Level& l = (*levels_)[std::size_t(level)];
+    LUCENT_TRY(voxelType(level));
+    Region r{};
+    for (int a = 0; a < 3; ++a) {
+        if (!(lower[a] >= 0 && lower[a] < upper[a] && upper[a] <= l.geometry.dims[a]))
+            return makeError(ErrorCode::InvalidArgument, "region outside the level", l.arrayDir);
+        r.lo[a] = lower[a];
+        r.hi[a] = upper[a];
+    }
+    VolumeGeometry g = l.geometry;
+    g.dims = upper - lower;
+    g.originMm = l.geometry.worldFromIndex().apply(toDouble(lower));
+    const fs::path arrayFile = l.arrayDir / ".zarray";
+    LUCENT_ASSIGN_OR_RETURN(
+        auto volume, detail::buildVolume(g, l.meta.type, 1, l.meta.bigEndian, options.maxBytes,
+                                         decodingBytes(level, options.threads), arrayFile,
+                                         [&](std::span<std::byte> samples) {
+                                             return readChunks(l.arrayDir, l.meta, r, samples,
+                                                               options);
+                                         }));
+    volume.info().sourceFormat = "ome-zarr";
     return volume;
 }
 

@@ -195,51 +195,43 @@ Result<void> writeLevel(const Volume& v,
     return {};
 }
 
-json transformsOf(const Volume& v) {
-    const Vec3d s = v.spacingMm(), o = v.originMm();
+json transformsOf(const VolumeGeometry& g) {
+    const Vec3d s = g.spacingMm, o = g.originMm;
     return json::array({{{"type", "scale"}, {"scale", {s.z, s.y, s.x}}},
                         {{"type", "translation"}, {"translation", {o.z, o.y, o.x}}}});
 }
 
-}  // namespace
+// The next coarser level's geometry (as halve makes it).
+VolumeGeometry halvedGeometry(const VolumeGeometry& in) {
+    VolumeGeometry g = in;
+    g.dims = {(in.dims.x + 1) / 2, (in.dims.y + 1) / 2, (in.dims.z + 1) / 2};
+    for (int a = 0; a < 3; ++a) g.spacingMm[a] = 2 * in.spacingMm[a];
+    g.originMm = in.worldFromIndex().apply(Vec3d{0.5, 0.5, 0.5});
+    return g;
+}
 
-Result<void> writeOmeZarr(const Volume& volume,
-                          const fs::path& folder,
-                          const OmeZarrWriteOptions& options) {
-    if (options.chunkSize < 1 || options.chunkSize > 1024)
-        return makeError(ErrorCode::InvalidArgument, "chunk size must be 1 to 1024", folder);
-    if (options.coarsestSide < 1)
-        return makeError(ErrorCode::InvalidArgument, "coarsest side must be at least 1", folder);
-    if (volume.voxelCount() <= 0)
-        return makeError(ErrorCode::InvalidArgument, "the volume is empty", folder);
-    const zarr::Codec codec = options.compression == OmeZarrCompression::BloscZstd
-                                  ? zarr::Codec::Blosc
-                              : options.compression == OmeZarrCompression::Zlib ? zarr::Codec::Zlib
-                                                                                : zarr::Codec::None;
-    // Replaces nothing: an earlier pyramid holds folders, which AtomicFolder never deletes.
-    std::error_code ec;
-    if (fs::is_directory(folder, ec) && !fs::is_empty(folder, ec)) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "exists and is not empty; Lucent never replaces a folder with an "
-                         "OME-Zarr (remove it or choose a new name)",
-                         folder);
-    }
-    LUCENT_ASSIGN_OR_RETURN(auto out,
-                            AtomicFolder::create(folder, [](const std::string&) { return false; }));
-
-    json datasets = json::array();
-    const Volume* level = &volume;
-    std::optional<Volume> coarser;
+// The levels' geometries: level 0, then halved until the largest side fits coarsestSide.
+std::vector<VolumeGeometry> pyramidOf(const VolumeGeometry& level0, int coarsestSide) {
+    std::vector<VolumeGeometry> levels{level0};
     for (int l = 0;; ++l) {
-        const std::string name = std::to_string(l);
-        LUCENT_TRY(writeLevel(*level, out.path() / name, codec, options));
-        datasets.push_back({{"path", name}, {"coordinateTransformations", transformsOf(*level)}});
-        const Vec3i d = level->dims();
-        if (std::max({d.x, d.y, d.z}) <= options.coarsestSide || l >= 30)
+        const Vec3i d = levels.back().dims;
+        if (std::max({d.x, d.y, d.z}) <= coarsestSide || l >= 30)
             break;
-        LUCENT_ASSIGN_OR_RETURN(auto next, halve(*level, options.labels, options.threads));
-        coarser = std::move(next);
-        level = &*coarser;
+        levels.push_back(halvedGeometry(levels.back()));
+    }
+    return levels;
+}
+
+// The group's .zattrs: the multiscales of these levels, and Lucent's own attribute (the
+// direction when it is not the identity, level 0's value range).
+std::string zattrsFor(const std::vector<VolumeGeometry>& levels,
+                      const ValueRange& range,
+                      const fs::path& folder,
+                      const OmeZarrWriteOptions& options) {
+    json datasets = json::array();
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        datasets.push_back(
+            {{"path", std::to_string(l)}, {"coordinateTransformations", transformsOf(levels[l])}});
     }
     json axes = json::array();
     for (const char* a : {"z", "y", "x"})
@@ -253,22 +245,351 @@ Result<void> writeOmeZarr(const Volume& volume,
                 {{"method", options.labels ? "2x2x2 nearest (first voxel)"
                                            : "2x2x2 mean, rounded for integers"}}}};
     json attrs = {{"multiscales", json::array({ms})}};
-    if (!(volume.direction() == Mat3::identity())) {
+    const Mat3& direction = levels.front().direction;
+    if (!(direction == Mat3::identity())) {
         json dir = json::array();
         for (int c = 0; c < 3; ++c) {
-            const Vec3d col = volume.direction().col(c);
+            const Vec3d col = direction.col(c);
             dir.push_back({col.x, col.y, col.z});
         }
-        attrs["lucent"] = {{"direction", dir}};
+        attrs["lucent"]["direction"] = dir;
         if (options.warn) {
             options.warn(folder.string() +
                          ": the volume's axes are not x = L, y = P, z = S; its direction is "
                          "kept in a \"lucent\" attribute that other NGFF readers ignore");
         }
     }
-    LUCENT_TRY(writeText(out.path() / ".zattrs", attrs.dump(4) + "\n"));
+    // Out-of-core renders scale shading with the whole volume's range (render/out_of_core.h).
+    attrs["lucent"]["valueRange"] = {range.min, range.max};
+    return attrs.dump(4) + "\n";
+}
+
+zarr::Codec codecOf(OmeZarrCompression compression) {
+    return compression == OmeZarrCompression::BloscZstd ? zarr::Codec::Blosc
+           : compression == OmeZarrCompression::Zlib    ? zarr::Codec::Zlib
+                                                        : zarr::Codec::None;
+}
+
+Result<void> checkWriteOptions(const OmeZarrWriteOptions& options, const fs::path& folder) {
+    if (options.chunkSize < 1 || options.chunkSize > 1024)
+        return makeError(ErrorCode::InvalidArgument, "chunk size must be 1 to 1024", folder);
+    if (options.coarsestSide < 1)
+        return makeError(ErrorCode::InvalidArgument, "coarsest side must be at least 1", folder);
+    // Replaces nothing: an earlier pyramid holds folders, which AtomicFolder never deletes.
+    std::error_code ec;
+    if (fs::is_directory(folder, ec) && !fs::is_empty(folder, ec)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "exists and is not empty; Lucent never replaces a folder with an "
+                         "OME-Zarr (remove it or choose a new name)",
+                         folder);
+    }
+    return {};
+}
+
+}  // namespace
+
+Result<void> writeOmeZarr(const Volume& volume,
+                          const fs::path& folder,
+                          const OmeZarrWriteOptions& options) {
+    if (options.chunkSize < 1 || options.chunkSize > 1024)
+        return makeError(ErrorCode::InvalidArgument, "chunk size must be 1 to 1024", folder);
+    if (options.coarsestSide < 1)
+        return makeError(ErrorCode::InvalidArgument, "coarsest side must be at least 1", folder);
+    if (volume.voxelCount() <= 0)
+        return makeError(ErrorCode::InvalidArgument, "the volume is empty", folder);
+    const zarr::Codec codec = codecOf(options.compression);
+    // Replaces nothing: an earlier pyramid holds folders, which AtomicFolder never deletes.
+    std::error_code ec;
+    if (fs::is_directory(folder, ec) && !fs::is_empty(folder, ec)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "exists and is not empty; Lucent never replaces a folder with an "
+                         "OME-Zarr (remove it or choose a new name)",
+                         folder);
+    }
+    LUCENT_ASSIGN_OR_RETURN(auto out,
+                            AtomicFolder::create(folder, [](const std::string&) { return false; }));
+
+    const Volume* level = &volume;
+    std::optional<Volume> coarser;
+    const auto levels = pyramidOf(volume.geometry(), options.coarsestSide);
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        LUCENT_TRY(writeLevel(*level, out.path() / std::to_string(l), codec, options));
+        if (l + 1 == levels.size())
+            break;
+        LUCENT_ASSIGN_OR_RETURN(auto next, halve(*level, options.labels, options.threads));
+        coarser = std::move(next);
+        level = &*coarser;
+    }
+    LUCENT_TRY(
+        writeText(out.path() / ".zattrs", zattrsFor(levels, volume.range(), folder, options)));
     LUCENT_TRY(writeText(out.path() / ".zgroup", "{\n    \"zarr_format\": 2\n}\n"));
     return out.commit();
+}
+
+}  // namespace lucent::io
+
+namespace lucent::io {
+
+// One level of a streamed pyramid: its layer of chunks being filled, and (for the next level)
+// the slice waiting for its pair.
+struct StreamLevel {
+    VolumeGeometry geometry;
+    fs::path dir;
+    std::int64_t c[3] = {1, 1, 1};   // chunk extents x, y, z
+    std::int64_t n[3] = {1, 1, 1};   // chunks along x, y, z
+    std::vector<std::byte> layer;    // c[2] slices of x * y voxels
+    std::int64_t filled = 0;         // slices in the layer
+    std::int64_t received = 0;       // slices of the level so far
+    std::vector<std::byte> pending;  // the even slice of a pair (next level), if hasPending
+    bool hasPending = false;
+};
+
+struct OmeZarrStreamWriter::Impl {
+    Impl(AtomicFolder o, fs::path f, OmeZarrWriteOptions opt)
+        : out(std::move(o)), folder(std::move(f)), options(std::move(opt)) {}
+
+    AtomicFolder out;
+    fs::path folder;
+    OmeZarrWriteOptions options;
+    zarr::Codec codec = zarr::Codec::None;
+    VoxelType type = VoxelType::Int16;
+    std::size_t elem = 2;
+    std::vector<VolumeGeometry> geometries;
+    std::vector<StreamLevel> levels;
+    ValueRange range{std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()};
+
+    std::size_t sliceBytes(const StreamLevel& l) const {
+        return std::size_t(l.geometry.dims.x * l.geometry.dims.y) * elem;
+    }
+
+    // Writes the layer's chunks (all-zero ones left out, as writeLevel does).
+    Result<void> flush(StreamLevel& l) {
+        const std::int64_t cz = (l.received - 1) / l.c[2];
+        const Vec3i d = l.geometry.dims;
+        std::error_code ec;
+        for (std::int64_t y = 0; y < l.n[1]; ++y) {
+            fs::create_directories(l.dir / std::to_string(cz) / std::to_string(y), ec);
+            if (ec)
+                return makeError(ErrorCode::Io, "cannot create folder: " + ec.message(), l.dir);
+        }
+        std::mutex errorMutex;
+        std::optional<Error> firstError;
+        parallelFor(
+            l.n[0] * l.n[1],
+            [&](std::int64_t idx) {
+                const std::int64_t cx = idx % l.n[0], cy = idx / l.n[0];
+                std::vector<std::byte> raw(std::size_t(l.c[0] * l.c[1] * l.c[2]) * elem);
+                const std::int64_t x0 = cx * l.c[0], y0 = cy * l.c[1];
+                const std::int64_t nx = std::min(l.c[0], d.x - x0);
+                for (std::int64_t z = 0; z < l.filled; ++z) {
+                    for (std::int64_t y = 0; y < std::min(l.c[1], d.y - y0); ++y) {
+                        std::memcpy(
+                            raw.data() + std::size_t((z * l.c[1] + y) * l.c[0]) * elem,
+                            l.layer.data() + std::size_t((z * d.y + y0 + y) * d.x + x0) * elem,
+                            std::size_t(nx) * elem);
+                    }
+                }
+                if (std::all_of(raw.begin(), raw.end(),
+                                [](std::byte b) { return b == std::byte{0}; }))
+                    return;
+                auto written = [&]() -> Result<void> {
+                    LUCENT_ASSIGN_OR_RETURN(auto stored, zarr::encodeChunk(codec, raw, elem));
+                    const std::int64_t key[3] = {cz, cy, cx};
+                    return writeBytes(l.dir / zarr::chunkKey(key, '/'), stored);
+                }();
+                if (!written) {
+                    std::lock_guard lock(errorMutex);
+                    if (!firstError)
+                        firstError = written.error();
+                }
+            },
+            options.threads);
+        l.filled = 0;
+        if (firstError)
+            return *firstError;
+        return {};
+    }
+
+    // The next level's slice from slices a and b (b null at an odd end), as halve computes it.
+    template <class T>
+    void halveSlices(const StreamLevel& in,
+                     const std::byte* a,
+                     const std::byte* b,
+                     std::vector<std::byte>& outBytes) const {
+        const Vec3i d = in.geometry.dims;
+        const std::int64_t ox = (d.x + 1) / 2, oy = (d.y + 1) / 2;
+        outBytes.resize(std::size_t(ox * oy) * sizeof(T));
+        const T* src[2] = {reinterpret_cast<const T*>(a), reinterpret_cast<const T*>(b)};
+        T* dst = reinterpret_cast<T*>(outBytes.data());
+        const int nz = b ? 2 : 1;
+        const bool labels = options.labels;
+        parallelFor(
+            oy,
+            [&](std::int64_t j) {
+                for (std::int64_t i = 0; i < ox; ++i) {
+                    T result{};
+                    if (labels) {
+                        result = src[0][std::size_t(2 * j * d.x + 2 * i)];
+                    } else {
+                        double sum = 0;
+                        int n = 0;
+                        for (int z = 0; z < nz; ++z)
+                            for (std::int64_t y = 2 * j; y < std::min(2 * j + 2, d.y); ++y)
+                                for (std::int64_t x = 2 * i; x < std::min(2 * i + 2, d.x); ++x) {
+                                    sum += double(src[z][std::size_t(y * d.x + x)]);
+                                    ++n;
+                                }
+                        result = roundToVoxel<T>(sum / n);
+                    }
+                    dst[std::size_t(j * ox + i)] = result;
+                }
+            },
+            options.threads);
+    }
+
+    void halve(const StreamLevel& in,
+               const std::byte* a,
+               const std::byte* b,
+               std::vector<std::byte>& next) const {
+        switch (type) {
+            case VoxelType::UInt8:
+                halveSlices<std::uint8_t>(in, a, b, next);
+                break;
+            case VoxelType::Int16:
+                halveSlices<std::int16_t>(in, a, b, next);
+                break;
+            case VoxelType::UInt16:
+                halveSlices<std::uint16_t>(in, a, b, next);
+                break;
+            case VoxelType::Float32:
+                halveSlices<float>(in, a, b, next);
+                break;
+        }
+    }
+
+    // One slice of level li: into its layer (written when full or the level is complete),
+    // and paired into the next level.
+    Result<void> feed(std::size_t li, const std::byte* slice) {
+        StreamLevel& l = levels[li];
+        const std::size_t bytes = sliceBytes(l);
+        std::memcpy(l.layer.data() + std::size_t(l.filled) * bytes, slice, bytes);
+        ++l.filled;
+        ++l.received;
+        const bool complete = l.received == l.geometry.dims.z;
+        if (l.filled == l.c[2] || complete)
+            LUCENT_TRY(flush(l));
+        if (li + 1 == levels.size())
+            return {};
+        std::vector<std::byte> next;
+        if (l.hasPending) {
+            halve(l, l.pending.data(), slice, next);
+            l.hasPending = false;
+        } else if (complete) {
+            halve(l, slice, nullptr, next);
+        } else {
+            l.pending.assign(slice, slice + bytes);
+            l.hasPending = true;
+            return {};
+        }
+        return feed(li + 1, next.data());
+    }
+};
+
+OmeZarrStreamWriter::OmeZarrStreamWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+OmeZarrStreamWriter::OmeZarrStreamWriter(OmeZarrStreamWriter&&) noexcept = default;
+OmeZarrStreamWriter& OmeZarrStreamWriter::operator=(OmeZarrStreamWriter&&) noexcept = default;
+OmeZarrStreamWriter::~OmeZarrStreamWriter() = default;
+
+std::uint64_t OmeZarrStreamWriter::bufferBytes(const VolumeGeometry& geometry,
+                                               VoxelType type,
+                                               const OmeZarrWriteOptions& options) {
+    std::uint64_t total = 0;
+    for (const auto& g : pyramidOf(geometry, std::max(options.coarsestSide, 1))) {
+        const std::uint64_t slice =
+            std::uint64_t(g.dims.x) * std::uint64_t(g.dims.y) * bytesPerVoxel(type);
+        total += slice * std::uint64_t(std::min<std::int64_t>(options.chunkSize, g.dims.z) + 2);
+    }
+    return total;
+}
+
+Result<OmeZarrStreamWriter> OmeZarrStreamWriter::create(const fs::path& folder,
+                                                        const VolumeGeometry& geometry,
+                                                        VoxelType type,
+                                                        const OmeZarrWriteOptions& options) {
+    LUCENT_TRY(checkWriteOptions(options, folder));
+    LUCENT_TRY(geometry.validate());
+    LUCENT_ASSIGN_OR_RETURN(auto out,
+                            AtomicFolder::create(folder, [](const std::string&) { return false; }));
+    auto impl = std::make_unique<Impl>(std::move(out), folder, options);
+    impl->codec = codecOf(options.compression);
+    impl->type = type;
+    impl->elem = bytesPerVoxel(type);
+    impl->geometries = pyramidOf(geometry, options.coarsestSide);
+    for (std::size_t li = 0; li < impl->geometries.size(); ++li) {
+        StreamLevel l;
+        l.geometry = impl->geometries[li];
+        l.dir = impl->out.path() / std::to_string(li);
+        const Vec3i d = l.geometry.dims;
+        for (int a = 0; a < 3; ++a) {
+            l.c[a] = std::min<std::int64_t>(options.chunkSize, d[a]);
+            l.n[a] = (d[a] + l.c[a] - 1) / l.c[a];
+        }
+        std::error_code ec;
+        fs::create_directory(l.dir, ec);
+        if (ec)
+            return makeError(ErrorCode::Io, "cannot create folder: " + ec.message(), l.dir);
+        zarr::ArrayMeta meta;
+        meta.shape = {d.z, d.y, d.x};
+        meta.chunks = {l.c[2], l.c[1], l.c[0]};
+        meta.type = elementTypeOf(type);
+        meta.codec = impl->codec;
+        meta.separator = '/';
+        LUCENT_TRY(writeText(l.dir / ".zarray", zarr::arrayMetaToJson(meta)));
+        l.layer.resize(impl->sliceBytes(l) * std::size_t(l.c[2]));
+        impl->levels.push_back(std::move(l));
+    }
+    return OmeZarrStreamWriter(std::move(impl));
+}
+
+std::int64_t OmeZarrStreamWriter::slicesAppended() const {
+    return impl_->levels.front().received;
+}
+
+Result<void> OmeZarrStreamWriter::append(const Volume& slab) {
+    Impl& m = *impl_;
+    const StreamLevel& l0 = m.levels.front();
+    const Vec3i d = l0.geometry.dims;
+    if (slab.type() != m.type || slab.dims().x != d.x || slab.dims().y != d.y ||
+        l0.received + slab.dims().z > d.z) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "a slab of another type or size than the pyramid's level 0", m.folder);
+    }
+    const ValueRange r = slab.range();
+    m.range.min = std::min(m.range.min, r.min);
+    m.range.max = std::max(m.range.max, r.max);
+    const std::size_t bytes = m.sliceBytes(l0);
+    for (std::int64_t z = 0; z < slab.dims().z; ++z)
+        LUCENT_TRY(m.feed(0, slab.bytes().data() + std::size_t(z) * bytes));
+    return {};
+}
+
+Result<void> OmeZarrStreamWriter::finish() {
+    Impl& m = *impl_;
+    for (const StreamLevel& l : m.levels) {
+        if (l.received != l.geometry.dims.z) {
+            return makeError(ErrorCode::InvalidArgument,
+                             std::to_string(m.levels.front().received) + " of " +
+                                 std::to_string(m.levels.front().geometry.dims.z) +
+                                 " slices were written",
+                             m.folder);
+        }
+    }
+    const ValueRange range = m.range.min <= m.range.max ? m.range : ValueRange{0, 0};
+    LUCENT_TRY(
+        writeText(m.out.path() / ".zattrs", zattrsFor(m.geometries, range, m.folder, m.options)));
+    LUCENT_TRY(writeText(m.out.path() / ".zgroup", "{\n    \"zarr_format\": 2\n}\n"));
+    return m.out.commit();
 }
 
 }  // namespace lucent::io

@@ -43,7 +43,12 @@ public:
         }
     }
 
+    // Continues from out (zero for a whole ray; an out-of-core block's seed otherwise).
     void run(PixelOut& out, std::int64_t& samples) {
+        r_ = Real(out.r);
+        g_ = Real(out.g);
+        b_ = Real(out.b);
+        transmittance_ = Real(1) - Real(out.a);
         const std::int64_t count = m_.sampleCount(c_);
         count_ = count;
         auto range = [this](std::int64_t i0, std::int64_t i1) { return this->range(i0, i1); };

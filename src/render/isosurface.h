@@ -23,7 +23,12 @@ public:
 
     IsosurfaceRay(const March& m, const RaySegment<Real>& c) : m_(m), c_(c) {}
 
+    // Continues from out (zero for a whole ray; an out-of-core block's seed otherwise).
     void run(PixelOut& out, std::int64_t& samples) {
+        r_ = Real(out.r);
+        g_ = Real(out.g);
+        b_ = Real(out.b);
+        alpha_ = Real(out.a);
         const auto& prep = m_.prep;
         // Each iso value is crossed at most once per step, so hits[] never overflows.
         LUCENT_CHECK(prep.isos.size() <= std::size_t(kMaxIsoSurfaces));

@@ -18,11 +18,12 @@ namespace lucent::render {
 class PixelTracer {
 public:
     virtual ~PixelTracer() = default;
-    // extremeHint (MIP / MinIP, may be null): RayCaster::trace's.
+    // extremeHint (MIP / MinIP, may be null) and seed (out-of-core blocks): RayCaster::trace's.
     virtual PixelOut trace(const Ray& ray,
                            double offset,
                            std::int64_t& samples,
-                           float* extremeHint) const = 0;
+                           float* extremeHint,
+                           const PixelOut* seed = nullptr) const = 0;
 };
 
 // Float renders (baked table) and the double reference (exact transfer functions).

@@ -12,8 +12,9 @@ public:
     PixelOut trace(const Ray& ray,
                    double offset,
                    std::int64_t& samples,
-                   float* extremeHint) const override {
-        return caster_.trace(ray, offset, samples, extremeHint);
+                   float* extremeHint,
+                   const PixelOut* seed) const override {
+        return caster_.trace(ray, offset, samples, extremeHint, seed);
     }
 
 private:

@@ -17,6 +17,7 @@ struct AppearanceTables;
 class BrickedVoxels;
 struct SegmentFrames;
 struct OverlayPrepared;
+struct BlockPass;
 
 // Everything a ray needs, prepared once per frame.
 struct Prepared {
@@ -64,6 +65,8 @@ struct Prepared {
 
     // Segments drawn inside the rendering (composite, isosurface); null: none.
     const SegmentFrames* segments = nullptr;
+    // Out-of-core renders (block_pass.h): the block this frame renders; null: the whole volume.
+    const BlockPass* block = nullptr;
 };
 
 // One buffer pixel: premultiplied linear RGB + alpha (composite, isosurface) or the projected

@@ -14,6 +14,7 @@
 #include <limits>
 #include <optional>
 
+#include "render/block_pass.h"
 #include "render/composite.h"
 #include "render/isa.h"
 #include "render/isosurface.h"
@@ -33,10 +34,14 @@ public:
 
     // extremeHint (MIP / MinIP, may be null): in, the neighbouring pixel's value as a guess;
     // out, this pixel's value.
+    // seed (out-of-core blocks, Prepared::block): the pixel's state from the blocks in front.
     PixelOut trace(const Ray& ray,
                    double offset,
                    std::int64_t& samples,
-                   float* extremeHint = nullptr) const {
+                   float* extremeHint = nullptr,
+                   const PixelOut* seed = nullptr) const {
+        if (m_.prep.block)
+            return traceBlock(ray, offset, samples, extremeHint, seed ? *seed : PixelOut{});
         PixelOut out;
         double t0 = m_.prep.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
         double t1 = std::numeric_limits<double>::infinity();
@@ -102,6 +107,138 @@ public:
     }
 
 private:
+    // One block of an out-of-core render: the whole volume's ray and lattice (as trace()
+    // computes them for the whole volume), cast over the samples the block owns. Isosurfaces
+    // also take the segment from the sample before the first owned one, and the last block
+    // the segment to the exit point, so every segment between samples is searched once.
+    PixelOut traceBlock(const Ray& ray,
+                        double offset,
+                        std::int64_t& samples,
+                        float* extremeHint,
+                        PixelOut out) const {
+        const BlockPass& bp = *m_.prep.block;
+        const bool projection = m_.prep.mode == RenderMode::Mip ||
+                                m_.prep.mode == RenderMode::MinIp ||
+                                m_.prep.mode == RenderMode::Average;
+        if (!projection && out.a >= m_.prep.termination)
+            return out;
+        double t0 = m_.prep.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
+        double t1 = std::numeric_limits<double>::infinity();
+        const Vec3d oG = bp.indexFromWorld.apply(ray.origin);
+        const Vec3d dI = bp.indexFromWorld.applyToVector(ray.direction);
+        double invD[3] = {0, 0, 0};
+        for (int a = 0; a < 3; ++a) {
+            if (std::abs(dI[a]) < 1e-12) {
+                if (oG[a] < bp.boxLower[a] || oG[a] > bp.boxUpper[a])
+                    return out;
+                if (dI[a] != 0.0)
+                    invD[a] = 1.0 / dI[a];
+                continue;
+            }
+            invD[a] = 1.0 / dI[a];
+            double ta = (bp.boxLower[a] - oG[a]) * invD[a], tb = (bp.boxUpper[a] - oG[a]) * invD[a];
+            if (ta > tb)
+                std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        for (const ClipPlane& plane : m_.prep.planes) {
+            const double side = dot(ray.origin - plane.pointMm, plane.normal);
+            const double dn = dot(ray.direction, plane.normal);
+            if (std::abs(dn) < 1e-12) {
+                if (side < 0)
+                    return out;
+                continue;
+            }
+            const double t = -side / dn;
+            if (dn > 0) {
+                t0 = std::max(t0, t);
+            } else {
+                t1 = std::min(t1, t);
+            }
+        }
+        if (!(t1 > t0))
+            return out;
+        // The whole ray's float lattice, as RayMarch::sampleCount counts it.
+        const Real len = Real(t1 - t0), dt = Real(m_.prep.stepMm), off = Real(offset);
+        const auto sAt = [&](std::int64_t k) { return (Real(k) + off) * dt; };
+        auto n = static_cast<std::int64_t>(std::ceil(double(len) * m_.invDt - double(off)));
+        n = std::max<std::int64_t>(n, 0);
+        while (n > 0 && !(sAt(n - 1) < len)) --n;
+        while (sAt(n) < len) ++n;
+        const Vec3d entryG = oG + dI * t0;
+        const int ax = bp.axis;
+        // Sample k's coordinate along the axis (k = n: the exit point); a projection's ray with
+        // no sample takes one at its middle.
+        const auto coord = [&](std::int64_t k) {
+            const double s = n == 0 ? 0.5 * double(len) : k < n ? double(sAt(k)) : double(len);
+            return entryG[ax] + dI[ax] * s;
+        };
+        const auto owned = [&](std::int64_t k) {
+            const double x = coord(k);
+            return x >= bp.ownedLower && x < bp.ownedUpper;
+        };
+        // The owned samples are consecutive: [kA, kB) within [0, n].
+        const bool up = dI[ax] > 0;
+        const auto firstWhere = [&](auto&& pred) {
+            std::int64_t lo = 0, hi = n + 1;
+            while (lo < hi) {
+                const std::int64_t mid = lo + (hi - lo) / 2;
+                if (pred(mid))
+                    hi = mid;
+                else
+                    lo = mid + 1;
+            }
+            return lo;
+        };
+        std::int64_t kA = 0, kB = 0;
+        if (dI[ax] == 0.0) {
+            kB = owned(0) ? n + 1 : 0;
+        } else if (up) {
+            kA = firstWhere([&](std::int64_t k) { return coord(k) >= bp.ownedLower; });
+            kB = firstWhere([&](std::int64_t k) { return coord(k) >= bp.ownedUpper; });
+        } else {
+            kA = firstWhere([&](std::int64_t k) { return coord(k) < bp.ownedUpper; });
+            kB = firstWhere([&](std::int64_t k) { return coord(k) < bp.ownedLower; });
+        }
+        const bool iso = m_.prep.mode == RenderMode::Isosurface;
+        // Composite and projections take the owned lattice samples (n itself is the exit).
+        if (!iso)
+            kB = std::min(kB, n == 0 ? std::int64_t(1) : n);
+        if (kB <= kA)
+            return out;
+        const Vec3d shift = bp.shift;
+        const auto local = [&](double s) { return entryG + dI * s - shift; };
+        const Real cue0 = Real(t0 - m_.prep.depthCueNearMm);
+        PixelOut piece = projection ? PixelOut{} : out;
+        if (n == 0 || (kA == 0 && (iso ? kB == n + 1 : kB == n))) {
+            // The whole ray in this block: exactly as the in-memory render casts it.
+            castSegment(ray, local(0), dI, invD, len, off, cue0, piece, samples, extremeHint);
+        } else {
+            // The segment starts at the sample before kA (or the entry): local lattice
+            // (i + 1) * step for global sample kA + i.
+            const Real s0 = kA == 0 ? Real(0) : sAt(kA - 1);
+            const Real o0 = kA == 0 ? off : Real(1);
+            const std::int64_t first = kA == 0 ? 0 : kA - 1;
+            Real lenB;
+            if (iso) {
+                lenB = kB == n + 1 ? Real(double(len) - double(s0))
+                                   : (kA == 0 ? sAt(kB - 1) : Real(kB - kA) * dt);
+            } else {
+                lenB = (Real(kB - first) - Real(0.5) + (kA == 0 ? off : Real(0))) * dt;
+            }
+            castSegment(ray, local(double(s0)), dI, invD, lenB, o0, Real(double(cue0) + double(s0)),
+                        piece, samples, extremeHint);
+        }
+        if (!projection)
+            return piece;
+        // Projections: the block's extreme against the blocks' so far.
+        const bool better =
+            !out.hit ||
+            (m_.prep.mode == RenderMode::MinIp ? piece.value < out.value : piece.value > out.value);
+        return better ? piece : out;
+    }
+
     struct PlaneHit {
         bool hit = false;
         double t = std::numeric_limits<double>::infinity();
@@ -207,21 +344,35 @@ private:
                     PixelOut& out,
                     std::int64_t& samples,
                     float* extremeHint) const {
+        castSegment(ray, oI + dI * t0, dI, invD, Real(t1 - t0), Real(offset),
+                    Real(t0 - m_.prep.depthCueNearMm), out, samples, extremeHint);
+    }
+
+    // The samples at entry + dI * (i + offset) * step for (i + offset) * step < len.
+    void castSegment(const Ray& ray,
+                     const Vec3d& entry,
+                     const Vec3d& dI,
+                     const double invD[3],
+                     Real len,
+                     Real offset,
+                     Real cueStart,
+                     PixelOut& out,
+                     std::int64_t& samples,
+                     float* extremeHint) const {
         out.hit = true;
         RaySegment<Real> c;
-        const Vec3d entry = oI + dI * t0;
         c.o = V3(Real(entry.x), Real(entry.y), Real(entry.z));
         c.walk.o = entry;
         c.walk.d = dI;
         for (int a = 0; a < 3; ++a) c.walk.invD[a] = invD[a];
         c.d = V3(Real(dI.x), Real(dI.y), Real(dI.z));
-        c.len = Real(t1 - t0);
+        c.len = len;
         c.dt = Real(m_.prep.stepMm);
-        c.offset = Real(offset);
+        c.offset = offset;
         c.light = V3(Real(-ray.direction.x), Real(-ray.direction.y), Real(-ray.direction.z));
         c.invDt = m_.invDt;
         c.eps = 1e-3 + 0.01 * double(c.dt);
-        c.cueStart = Real(t0 - m_.prep.depthCueNearMm);
+        c.cueStart = cueStart;
         switch (m_.prep.mode) {
             case RenderMode::Composite:
                 CompositeRay<Real, T, Cls>(m_, c).run(out, samples);

@@ -89,6 +89,10 @@ Result<void> checkPositive(const std::optional<double>& v, const char* name) {
 }  // namespace
 
 Camera cameraFor(const Volume& volume, const RenderOptions& o, double extraAzimuthDeg) {
+    return cameraFor(volume.geometry(), o, extraAzimuthDeg);
+}
+
+Camera cameraFor(const VolumeGeometry& geometry, const RenderOptions& o, double extraAzimuthDeg) {
     const double aspect = double(o.width) / double(o.height);
     if (o.camera) {
         Camera cam = *o.camera;
@@ -105,7 +109,7 @@ Camera cameraFor(const Volume& volume, const RenderOptions& o, double extraAzimu
     spec.parallel = o.parallel;
     spec.viewAngleDeg = o.viewAngleDeg;
     spec.fitForTurntable = o.fitForTurntable;
-    return makeCamera(volume.geometry().worldBounds(), spec, aspect);
+    return makeCamera(geometry.worldBounds(), spec, aspect);
 }
 
 Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const RenderOptions& o) {

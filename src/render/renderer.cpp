@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "render/appearance_tables.h"
+#include "render/block_pass.h"
 #include "render/bricked_voxels.h"
 #include "render/kernels.h"
 #include "render/overlay_layer.h"
@@ -323,14 +324,21 @@ void renderTiles(const Prepared& prep,
                 for (int x = tx * ts; x < std::min(frame.width, (tx + 1) * ts); ++x) {
                     const std::size_t o =
                         std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
+                    // An out-of-core block continues the pixel's state (block_pass.h).
+                    PixelOut* state = prep.block ? &(*prep.block->state)[o] : nullptr;
                     if (!onScreen.contains(x, y)) {
-                        encode(PixelOut{}, frame.rgba + 4 * o, frame.values + o);
+                        encode(state ? *state : PixelOut{}, frame.rgba + 4 * o, frame.values + o);
                         continue;
                     }
                     const double u = 2.0 * (x + 0.5) / frame.width - 1.0;
                     const double v = 1.0 - 2.0 * (y + 0.5) / frame.height;
                     const Ray ray = rays.generate(u, v);
                     const double offset = jitter ? jitterOffset(x, y, params.frameIndex) : 0.5;
+                    if (state) {
+                        *state = caster.trace(ray, offset, samples, &hint, state);
+                        encode(*state, frame.rgba + 4 * o, frame.values + o);
+                        continue;
+                    }
                     encode(caster.trace(ray, offset, samples, &hint), frame.rgba + 4 * o,
                            frame.values + o);
                 }
@@ -417,7 +425,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
                                     std::shared_ptr<const AppearanceTables>* cache,
                                     std::vector<std::shared_ptr<const SegmentField>>* segmentCache,
                                     std::shared_ptr<const OverlayPrepared>* overlayCache,
-                                    std::shared_ptr<const SmoothedVolume>* smoothCache) {
+                                    std::shared_ptr<const SmoothedVolume>* smoothCache,
+                                    const BlockPass* block = nullptr) {
     LUCENT_TRY(validate(scene, params));
     const auto start = std::chrono::steady_clock::now();
     const Volume& volume = *scene.volume;
@@ -444,6 +453,7 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     }
     for (const auto& p : scene.clipPlanes) prep.planes.push_back({p.pointMm, normalize(p.normal)});
     prep.slicePlanes = scene.planes;
+    prep.block = block;
 
     const auto& app = scene.appearance;
     prep.shading = app.shading.enabled;
@@ -476,11 +486,14 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
         // The eye's index position clamped to the volume's box (not the crop's, so cropping
         // leaves what remains as bright as it was): a point of the box's front, the eye itself
         // when inside, so an outside view starts undimmed where the volume begins.
-        const Vec3d eyeI = prep.indexFromWorld.apply(scene.camera.position);
+        // (An out-of-core block: the whole volume's box.)
+        const Affine3 indexFromWorld = block ? block->indexFromWorld : prep.indexFromWorld;
+        const Vec3i dims = block ? block->dims : prep.dims;
+        const Vec3d eyeI = indexFromWorld.apply(scene.camera.position);
         Vec3d nearI;
-        for (int a = 0; a < 3; ++a)
-            nearI[a] = std::clamp(eyeI[a], -0.5, double(prep.dims[a]) - 0.5);
-        prep.depthCueNearMm = length(volume.worldFromIndex().apply(nearI) - scene.camera.position);
+        for (int a = 0; a < 3; ++a) nearI[a] = std::clamp(eyeI[a], -0.5, double(dims[a]) - 0.5);
+        const Affine3 worldFromIndex = block ? block->worldFromIndex : volume.worldFromIndex();
+        prep.depthCueNearMm = length(worldFromIndex.apply(nearI) - scene.camera.position);
     }
     prep.isos = scene.isosurfaces.empty() ? app.isosurfaces : scene.isosurfaces;
     std::sort(prep.isos.begin(), prep.isos.end(),
@@ -513,7 +526,8 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
     // Shading fades in with the gradient magnitude: full at 2% of the value range per voxel
     // (smallest spacing), so noise in homogeneous regions does not speckle the image.
     const Vec3d sp = volume.spacingMm();
-    prep.fullShadingGradient = 0.02 * tables->valueSpan / std::min({sp.x, sp.y, sp.z});
+    prep.fullShadingGradient =
+        0.02 * (block ? block->valueSpan : tables->valueSpan) / std::min({sp.x, sp.y, sp.z});
     prep.simd = params.simd;
     if (bricks && bricks->source() == volume.bytes().data() && bricks->dims() == prep.dims)
         prep.bricks = bricks;
@@ -597,6 +611,19 @@ Result<RenderResult> renderImage(const Scene& scene,
     const RenderParams params = withKernelOverride(paramsIn);
     return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr, nullptr,
                           nullptr);
+}
+
+Result<RenderResult> renderBlock(const Scene& scene,
+                                 const RenderParams& paramsIn,
+                                 const BlockPass& block,
+                                 const ProgressFn& progress) {
+    const RenderParams params = withKernelOverride(paramsIn);
+    const std::size_t pixels = std::size_t(params.width) * std::size_t(params.height);
+    if (params.downscale != 1 || !block.state || block.state->size() != pixels)
+        return makeError(ErrorCode::InvalidArgument,
+                         "an out-of-core block needs one state per pixel");
+    return renderWithGrid(scene, params, progress, nullptr, nullptr, nullptr, nullptr, nullptr,
+                          nullptr, &block);
 }
 
 Result<RenderResult> Renderer::render(const Scene& scene,

@@ -9,8 +9,11 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lucent::io {
 
@@ -30,6 +33,43 @@ Result<VolumeGeometry> omeZarrGeometryFromJson(std::string_view zattrs,
                                                std::string_view zarray,
                                                int level,
                                                const std::filesystem::path& path);
+
+// An OME-Zarr image opened for reading parts of its levels (out-of-core rendering): the
+// metadata of every level is read and checked once; readRegion reads the chunks of a box.
+class OmeZarrImage {
+public:
+    static Result<OmeZarrImage> open(const std::filesystem::path& folder);
+
+    const std::filesystem::path& folder() const { return folder_; }
+    int levelCount() const;
+    const VolumeGeometry& geometry(int level) const;
+    // The level's chunk extents along x, y, z.
+    Vec3i chunkSize(int level) const;
+    // The type readRegion gives the level's voxels; fails (Unsupported) for a dtype whose
+    // Lucent type depends on the whole level's values (u4, i4, u8, i8).
+    Result<VoxelType> voxelType(int level) const;
+    // The memory the decoding threads take besides the volume (one stored and one decoded
+    // chunk each).
+    std::uint64_t decodingBytes(int level, int threads) const;
+    // Level 0's value range when the writer recorded it (Lucent's "lucent" attribute).
+    std::optional<ValueRange> valueRange() const { return valueRange_; }
+
+    // Voxels [lower, upper) of a level as a volume whose voxel (0, 0, 0) is the level's voxel
+    // `lower` (same spacing and direction); a missing chunk reads as the fill value.
+    // options.maxBytes bounds the volume plus the decoding buffers; options.threads and
+    // options.progress apply.
+    Result<Volume> readRegion(int level,
+                              const Vec3i& lower,
+                              const Vec3i& upper,
+                              const ReadOptions& options = {}) const;
+
+    struct Level;
+
+private:
+    std::filesystem::path folder_;
+    std::shared_ptr<const std::vector<Level>> levels_;
+    std::optional<ValueRange> valueRange_;
+};
 
 enum class OmeZarrCompression { BloscZstd, Zlib, None };
 // "blosc-zstd", "zlib", "none".
@@ -54,5 +94,38 @@ struct OmeZarrWriteOptions {
 Result<void> writeOmeZarr(const Volume& volume,
                           const std::filesystem::path& folder,
                           const OmeZarrWriteOptions& options = {});
+
+// The same pyramid written from level 0's slices handed over in order, so that a volume
+// larger than memory can be written (a procedural phantom slab by slab): each level holds one
+// layer of chunks (chunkSize slices) and one slice waiting for its pair; a full layer is
+// written and halved into the next level at once. The files are those writeOmeZarr writes
+// for the whole volume.
+class OmeZarrStreamWriter {
+public:
+    static Result<OmeZarrStreamWriter> create(const std::filesystem::path& folder,
+                                              const VolumeGeometry& geometry,
+                                              VoxelType type,
+                                              const OmeZarrWriteOptions& options = {});
+    // The memory the writer holds for such a pyramid (its layers and pending slices).
+    static std::uint64_t bufferBytes(const VolumeGeometry& geometry,
+                                     VoxelType type,
+                                     const OmeZarrWriteOptions& options = {});
+    OmeZarrStreamWriter(OmeZarrStreamWriter&&) noexcept;
+    OmeZarrStreamWriter& operator=(OmeZarrStreamWriter&&) noexcept;
+    ~OmeZarrStreamWriter();
+
+    // The next slab of level 0 (its x and y extents and type the pyramid's; any number of
+    // slices up to the rest).
+    Result<void> append(const Volume& slab);
+    std::int64_t slicesAppended() const;
+    // Writes the metadata and moves the folder into place; fails unless every slice came.
+    Result<void> finish();
+
+    struct Impl;
+
+private:
+    explicit OmeZarrStreamWriter(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace lucent::io
