@@ -1,9 +1,11 @@
 // `lucent phantom OUT`: write the deterministic CT head phantom (HU, with left/anterior/superior
 // markers) in any volume format, or as a DICOM series into a folder.
 #include <lucent/io/dicom.h>
+#include <lucent/io/ome_zarr.h>
 #include <lucent/io/open.h>
 #include <lucent/volume/phantom.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "cli_common.h"
@@ -19,6 +21,43 @@ struct PhantomCliOptions {
     bool dicom = false;
 };
 
+// The phantom as an OME-Zarr pyramid, generated and written a slab at a time: the memory held
+// is the writer's layers plus one slab, whatever the phantom's size.
+Result<void> writePhantomOmeZarr(const HeadPhantomOptions& options, const std::string& output) {
+    io::OmeZarrWriteOptions write;
+    write.warn = [](const std::string& line) {
+        std::fprintf(stderr, "lucent: %s\n", line.c_str());
+    };
+    VolumeGeometry g;
+    g.dims = options.dims;
+    g.spacingMm = options.spacingMm;
+    {
+        // The phantom's own geometry (its first slice's origin is the volume's).
+        LUCENT_ASSIGN_OR_RETURN(const Volume first, makeHeadPhantomSlab(options, 0, 1));
+        g = first.geometry();
+        g.dims = options.dims;
+    }
+    const std::int64_t slabSlices = 16;
+    const std::uint64_t held = io::OmeZarrStreamWriter::bufferBytes(g, VoxelType::Int16, write) +
+                               std::uint64_t(g.dims.x * g.dims.y) * 2 * std::uint64_t(slabSlices);
+    if (held > kDefaultMaxVolumeBytes) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--dims: writing the pyramid would hold " + std::to_string(held >> 20) +
+                             " MiB (at most " + std::to_string(kDefaultMaxVolumeBytes >> 20) +
+                             " MiB); use fewer voxels per slice");
+    }
+    LUCENT_ASSIGN_OR_RETURN(auto writer,
+                            io::OmeZarrStreamWriter::create(output, g, VoxelType::Int16, write));
+    ProgressBar bar("writing");
+    for (std::int64_t z0 = 0; z0 < g.dims.z; z0 += slabSlices) {
+        const std::int64_t z1 = std::min(g.dims.z, z0 + slabSlices);
+        LUCENT_ASSIGN_OR_RETURN(const Volume slab, makeHeadPhantomSlab(options, z0, z1));
+        LUCENT_TRY(writer.append(slab));
+        bar.update(double(z1) / double(g.dims.z));
+    }
+    return writer.finish();
+}
+
 int runPhantom(const PhantomCliOptions& o) {
     auto dims = parseTriple(o.dims, "--dims");
     if (!dims)
@@ -26,14 +65,18 @@ int runPhantom(const PhantomCliOptions& o) {
     auto spacing = parseTriple(o.spacing, "--spacing");
     if (!spacing)
         return reportError(spacing.error());
-    if (dims->x < 8 || dims->y < 8 || dims->z < 8 || dims->x > 2048 || dims->y > 2048 ||
-        dims->z > 2048) {
-        return reportError(
-            makeError(ErrorCode::InvalidArgument, "--dims must be between 8 and 2048 per axis"));
+    // An OME-Zarr is written slab by slab (writePhantomOmeZarr): it may exceed memory.
+    const bool streamed = !o.dicom && o.output.ends_with(".ome.zarr");
+    const double maxSide = streamed ? 65536 : 2048;
+    if (dims->x < 8 || dims->y < 8 || dims->z < 8 || dims->x > maxSide || dims->y > maxSide ||
+        dims->z > maxSide) {
+        return reportError(makeError(ErrorCode::InvalidArgument,
+                                     streamed ? "--dims must be between 8 and 65536 per axis"
+                                              : "--dims must be between 8 and 2048 per axis"));
     }
     // int16 voxels, at most the default memory limit of a loaded volume.
     const double bytes = dims->x * dims->y * dims->z * 2;
-    if (bytes > double(kDefaultMaxVolumeBytes)) {
+    if (!streamed && bytes > double(kDefaultMaxVolumeBytes)) {
         return reportError(makeError(ErrorCode::InvalidArgument,
                                      "--dims " + o.dims + " would be " +
                                          std::to_string(std::uint64_t(bytes) >> 20) +
@@ -49,13 +92,18 @@ int runPhantom(const PhantomCliOptions& o) {
     HeadPhantomOptions options;
     options.dims = {std::int64_t(dims->x), std::int64_t(dims->y), std::int64_t(dims->z)};
     options.spacingMm = *spacing;
-    auto volume = makeHeadPhantom(options);
-    if (!volume)
-        return reportError(volume.error());
-    auto written =
-        o.dicom ? io::writeDicomSeries(*volume, o.output) : io::writeVolume(*volume, o.output);
-    if (!written)
-        return reportError(written.error());
+    if (streamed) {
+        if (auto written = writePhantomOmeZarr(options, o.output); !written)
+            return reportError(written.error());
+    } else {
+        auto volume = makeHeadPhantom(options);
+        if (!volume)
+            return reportError(volume.error());
+        auto written =
+            o.dicom ? io::writeDicomSeries(*volume, o.output) : io::writeVolume(*volume, o.output);
+        if (!written)
+            return reportError(written.error());
+    }
     const PhantomMarkers m = headPhantomMarkers(options);
     std::printf(
         "wrote %s: head phantom %lldx%lldx%lld, %.3g mm; markers (LPS mm) left %.1f,%.1f,%.1f "
@@ -75,10 +123,12 @@ void registerPhantom(CLI::App& app) {
                                    "Write the built-in CT head phantom (HU) with markers on the "
                                    "patient's left, anterior and superior sides");
     cmd->add_option("OUTPUT", options->output,
-                    "Output .nii, .nii.gz, .mha, .mhd or .nrrd file (or a folder with --dicom)")
+                    "Output .nii, .nii.gz, .mha, .mhd, .nrrd file or .ome.zarr folder (or a folder "
+                    "with --dicom)")
         ->required();
     cmd->add_option("--dims", options->dims,
-                    "Voxel counts X,Y,Z (8..2048 each, at most 8 GiB of int16 voxels)")
+                    "Voxel counts X,Y,Z (8..2048 each, at most 8 GiB of int16 voxels; .ome.zarr: "
+                    "8..65536 each, written slab by slab, any size)")
         ->default_val("160,192,160");
     cmd->add_option("--spacing", options->spacing, "Voxel spacing X,Y,Z in mm")
         ->default_val("1.2,1.2,1.2");

@@ -117,23 +117,35 @@ PhantomMarkers headPhantomMarkers(const HeadPhantomOptions& o) {
             h.centre + Vec3d{0, 0.1 * a.y, 1.04 * a.z}};
 }
 
-Result<Volume> makeHeadPhantom(const HeadPhantomOptions& o) {
+namespace {
+
+Result<Volume> phantomSlab(const HeadPhantomOptions& o,
+                           std::int64_t z0,
+                           std::int64_t z1,
+                           std::uint64_t maxBytes) {
+    if (!(z0 >= 0 && z0 < z1 && z1 <= o.dims.z))
+        return makeError(ErrorCode::InvalidArgument, "phantom slab outside the phantom");
     VolumeGeometry g;
     g.dims = o.dims;
     g.spacingMm = o.spacingMm;
     // Centre the volume on the world origin.
     g.originMm = cwiseMul(toDouble(o.dims) - Vec3d{1, 1, 1}, o.spacingMm) * -0.5;
-    LUCENT_ASSIGN_OR_RETURN(Volume volume, Volume::create(g, VoxelType::Int16));
+    const Affine3 w = g.worldFromIndex();
+    VolumeGeometry slab = g;
+    slab.dims.z = z1 - z0;
+    slab.originMm = w.apply(Vec3d{0, 0, double(z0)});
+    LUCENT_ASSIGN_OR_RETURN(Volume volume,
+                            Volume::createForOverwrite(slab, VoxelType::Int16, maxBytes));
     volume.info().modality = "CT";
     volume.info().sourceFormat = "phantom";
     volume.info().seriesDescription = "Lucent head phantom";
 
     const HeadShape h = headShape(o);
     const auto marks = markers(o);
-    const Affine3 w = g.worldFromIndex();
     const double voxelMm = std::min({o.spacingMm.x, o.spacingMm.y, o.spacingMm.z});
     auto voxels = volume.voxels<std::int16_t>();
-    parallelFor(o.dims.z, [&](std::int64_t k) {
+    parallelFor(z1 - z0, [&](std::int64_t kSlab) {
+        const std::int64_t k = z0 + kSlab;
         for (std::int64_t j = 0; j < o.dims.y; ++j) {
             for (std::int64_t i = 0; i < o.dims.x; ++i) {
                 const Vec3d p = w.apply(toDouble(Vec3i{i, j, k}));
@@ -148,12 +160,22 @@ Result<Volume> makeHeadPhantom(const HeadPhantomOptions& o) {
                 }
                 // Round half away from zero; values near marker values cannot arise from blends
                 // because blends lie between tissue values below 1000 HU.
-                voxels[static_cast<std::size_t>(volume.linearIndex(i, j, k))] =
+                voxels[static_cast<std::size_t>(volume.linearIndex(i, j, kSlab))] =
                     static_cast<std::int16_t>(std::lround(std::clamp(v, -1024.0, 3071.0)));
             }
         }
     });
     return volume;
+}
+
+}  // namespace
+
+Result<Volume> makeHeadPhantom(const HeadPhantomOptions& o) {
+    return phantomSlab(o, 0, o.dims.z, kDefaultMaxVolumeBytes);
+}
+
+Result<Volume> makeHeadPhantomSlab(const HeadPhantomOptions& o, std::int64_t z0, std::int64_t z1) {
+    return phantomSlab(o, z0, z1, ~std::uint64_t(0));
 }
 
 std::optional<Vec3d> centroidOfValue(const Volume& volume, double value) {
