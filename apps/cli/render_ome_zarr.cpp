@@ -17,7 +17,7 @@ namespace {
 constexpr std::uint64_t kMiB = 1ull << 20;
 // Besides the voxels, an in-memory render holds its brick grid, tables and images; and the
 // process itself.
-constexpr std::uint64_t kRenderMarginBytes = 64 * kMiB;
+constexpr std::uint64_t kRenderMarginBytes = 32 * kMiB;
 
 std::string dimsText(const Vec3i& d) {
     return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
