@@ -6,6 +6,7 @@
 #include <lucent/volume/phantom.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "cli_common.h"
@@ -19,6 +20,7 @@ struct PhantomCliOptions {
     std::string dims = "160,192,160";
     std::string spacing = "1.2,1.2,1.2";
     bool dicom = false;
+    std::string slices;  // "Z0,Z1": only slices [Z0, Z1) of the phantom
 };
 
 // The phantom as an OME-Zarr pyramid, generated and written a slab at a time: the memory held
@@ -67,15 +69,30 @@ int runPhantom(const PhantomCliOptions& o) {
         return reportError(spacing.error());
     // An OME-Zarr is written slab by slab (writePhantomOmeZarr): it may exceed memory.
     const bool streamed = !o.dicom && o.output.ends_with(".ome.zarr");
-    const double maxSide = streamed ? 65536 : 2048;
+    const double maxSide = streamed || !o.slices.empty() ? 65536 : 2048;
     if (dims->x < 8 || dims->y < 8 || dims->z < 8 || dims->x > maxSide || dims->y > maxSide ||
         dims->z > maxSide) {
         return reportError(makeError(ErrorCode::InvalidArgument,
-                                     streamed ? "--dims must be between 8 and 65536 per axis"
-                                              : "--dims must be between 8 and 2048 per axis"));
+                                     maxSide > 2048
+                                         ? "--dims must be between 8 and 65536 per axis"
+                                         : "--dims must be between 8 and 2048 per axis"));
+    }
+    // --slices: part of a phantom of any size (compared with out-of-core renders of it).
+    std::int64_t z0 = 0, z1 = std::int64_t(dims->z);
+    if (!o.slices.empty()) {
+        double a = 0, b = 0;
+        char tail = 0;
+        if (streamed || std::sscanf(o.slices.c_str(), "%lf,%lf%c", &a, &b, &tail) != 2 ||
+            !(a >= 0 && a < b && b <= dims->z) || a != std::floor(a) || b != std::floor(b)) {
+            return reportError(makeError(ErrorCode::InvalidArgument,
+                                         "--slices must be Z0,Z1 with 0 <= Z0 < Z1 <= the z of "
+                                         "--dims (not with .ome.zarr)"));
+        }
+        z0 = std::int64_t(a);
+        z1 = std::int64_t(b);
     }
     // int16 voxels, at most the default memory limit of a loaded volume.
-    const double bytes = dims->x * dims->y * dims->z * 2;
+    const double bytes = dims->x * dims->y * double(z1 - z0) * 2;
     if (!streamed && bytes > double(kDefaultMaxVolumeBytes)) {
         return reportError(makeError(ErrorCode::InvalidArgument,
                                      "--dims " + o.dims + " would be " +
@@ -96,7 +113,8 @@ int runPhantom(const PhantomCliOptions& o) {
         if (auto written = writePhantomOmeZarr(options, o.output); !written)
             return reportError(written.error());
     } else {
-        auto volume = makeHeadPhantom(options);
+        auto volume =
+            o.slices.empty() ? makeHeadPhantom(options) : makeHeadPhantomSlab(options, z0, z1);
         if (!volume)
             return reportError(volume.error());
         auto written =
@@ -132,6 +150,8 @@ void registerPhantom(CLI::App& app) {
         ->default_val("160,192,160");
     cmd->add_option("--spacing", options->spacing, "Voxel spacing X,Y,Z in mm")
         ->default_val("1.2,1.2,1.2");
+    cmd->add_option("--slices", options->slices,
+                    "Z0,Z1: write only slices Z0..Z1-1 of the phantom (at their place in it)");
     cmd->add_flag("--dicom", options->dicom,
                   "Write a DICOM CT series (one file per slice) into the OUTPUT folder");
     cmd->callback([options] { exitCode() = runPhantom(*options); });
