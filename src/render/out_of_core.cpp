@@ -119,13 +119,25 @@ Result<OutOfCorePlan> planOutOfCore(const BlockSource& source,
     const std::uint64_t pixels = std::uint64_t(params.width) * std::uint64_t(params.height);
     const std::uint64_t fixed =
         kFixedBytes + pixels * (sizeof(PixelOut) + 8) + source.readOverheadBytes;
+    // Only the voxels of the (cropped) box are read, with the overlap around them.
+    for (int b = 0; b < 3; ++b) {
+        const std::int64_t c0 = scene.crop ? std::max<std::int64_t>(0, scene.crop->lower[b]) : 0;
+        const std::int64_t c1 =
+            scene.crop ? std::min<std::int64_t>(dims[b], scene.crop->upper[b] + 1) : dims[b];
+        if (c1 <= c0)
+            return makeError(ErrorCode::InvalidArgument, "the crop box is empty");
+        plan.ownLower[b] = c0;
+        plan.ownUpper[b] = c1;
+        plan.readLower[b] = std::max<std::int64_t>(0, c0 - overlap);
+        plan.readUpper[b] = std::min<std::int64_t>(dims[b], c1 + overlap);
+    }
     std::uint64_t layer = perVoxel;
     for (int b = 0; b < 3; ++b) {
         if (b != a)
-            layer *= std::uint64_t(dims[b]);
+            layer *= std::uint64_t(plan.readUpper[b] - plan.readLower[b]);
     }
     layer += layer / 32;
-    const std::int64_t extent = dims[a];
+    const std::int64_t extent = plan.ownUpper[a] - plan.ownLower[a];
     const std::int64_t needLayers = 1 + 2 * std::int64_t(overlap);
     if (budgetBytes < fixed || (budgetBytes - fixed) / layer < std::uint64_t(needLayers)) {
         return makeError(ErrorCode::InvalidArgument,
@@ -138,17 +150,22 @@ Result<OutOfCorePlan> planOutOfCore(const BlockSource& source,
     std::int64_t thickness =
         std::int64_t((budgetBytes - fixed) / layer) - 2 * std::int64_t(overlap);
     thickness = std::min(thickness, extent);
+    // Slab faces on chunk boundaries where the thickness allows (fewer chunks read twice).
     const std::int64_t align = std::max<std::int64_t>(1, source.alignment[a]);
-    if (thickness >= align && thickness < extent)
-        thickness -= thickness % align;
-    for (std::int64_t v0 = 0; v0 < extent; v0 += thickness)
-        plan.slabs.push_back({v0, std::min(extent, v0 + thickness)});
+    const std::int64_t end = plan.ownUpper[a];
+    for (std::int64_t v0 = plan.ownLower[a]; v0 < end;) {
+        std::int64_t v1 = std::min(end, v0 + thickness);
+        if (v1 < end && v1 - v1 % align > v0)
+            v1 -= v1 % align;
+        plan.slabs.push_back({v0, v1});
+        v0 = v1;
+    }
     if (!increasing)
         std::reverse(plan.slabs.begin(), plan.slabs.end());
     std::int64_t most = 0;
     for (const auto& s : plan.slabs) {
         const std::int64_t lo = std::max<std::int64_t>(0, s[0] - overlap);
-        const std::int64_t hi = std::min<std::int64_t>(extent, s[1] + overlap);
+        const std::int64_t hi = std::min<std::int64_t>(dims[a], s[1] + overlap);
         most = std::max(most, hi - lo);
     }
     plan.blockBytes = layer * std::uint64_t(most);
@@ -176,7 +193,6 @@ Result<RenderResult> renderOutOfCore(
     pass.valueSpan = 1;
     if (source.valueRange && source.valueRange->max > source.valueRange->min)
         pass.valueSpan = source.valueRange->max - source.valueRange->min;
-    const std::int64_t extent = g.dims[plan.axis];
     const int blocks = int(plan.slabs.size());
     RenderResult out;
     double milliseconds = 0;
@@ -185,9 +201,9 @@ Result<RenderResult> renderOutOfCore(
         const auto& slab = plan.slabs[std::size_t(b)];
         if (progress && !progress({b, blocks, false}))
             return makeError(ErrorCode::Cancelled, "cancelled");
-        Vec3i lo{0, 0, 0}, hi = g.dims;
+        Vec3i lo = plan.readLower, hi = plan.readUpper;
         lo[plan.axis] = std::max<std::int64_t>(0, slab[0] - plan.overlap);
-        hi[plan.axis] = std::min<std::int64_t>(extent, slab[1] + plan.overlap);
+        hi[plan.axis] = std::min<std::int64_t>(g.dims[plan.axis], slab[1] + plan.overlap);
         LUCENT_ASSIGN_OR_RETURN(Volume part,
                                 source.read(lo, hi, plan.blockBytes + source.readOverheadBytes));
         if (part.dims() != hi - lo || part.type() != source.type)
@@ -196,8 +212,8 @@ Result<RenderResult> renderOutOfCore(
             return makeError(ErrorCode::Cancelled, "cancelled");
         pass.shift = toDouble(lo);
         const double inf = std::numeric_limits<double>::infinity();
-        pass.ownedLower = slab[0] == 0 ? -inf : double(slab[0]) - 0.5;
-        pass.ownedUpper = slab[1] == extent ? inf : double(slab[1]) - 0.5;
+        pass.ownedLower = slab[0] == plan.ownLower[plan.axis] ? -inf : double(slab[0]) - 0.5;
+        pass.ownedUpper = slab[1] == plan.ownUpper[plan.axis] ? inf : double(slab[1]) - 0.5;
         Scene blockScene = scene;
         blockScene.volume = std::make_shared<const Volume>(std::move(part));
         blockScene.crop.reset();  // the whole volume's crop is in pass.box

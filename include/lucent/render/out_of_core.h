@@ -36,6 +36,10 @@ struct BlockSource {
 struct OutOfCorePlan {
     int axis = 2;     // the slabs are cut across this axis (0 x, 1 y, 2 z)
     int overlap = 0;  // voxels each slab reads beyond its own on either side
+    // The (cropped) box's voxels [ownLower, ownUpper), and what the reads cover: those with
+    // the overlap around them, within the volume.
+    Vec3i ownLower{0, 0, 0}, ownUpper{0, 0, 0};
+    Vec3i readLower{0, 0, 0}, readUpper{0, 0, 0};
     // Each slab's own voxels [first, last) along the axis, near to far.
     std::vector<std::array<std::int64_t, 2>> slabs;
     std::uint64_t blockBytes = 0;  // the largest slab in memory (with its overlap)
