@@ -4,6 +4,7 @@
 #include <lucent/io/ome_zarr.h>
 #include <lucent/io/open.h>
 #include <lucent/volume/phantom.h>
+#include <lucent/volume/phantom_slab.h>
 
 #include <algorithm>
 #include <cmath>

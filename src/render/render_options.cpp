@@ -1,3 +1,4 @@
+#include <lucent/render/out_of_core.h>
 #include <lucent/render/render_options.h>
 #include <lucent/render/renderer.h>
 #include <lucent/transfer/presets.h>

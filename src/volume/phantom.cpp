@@ -1,5 +1,6 @@
 #include <lucent/core/parallel.h>
 #include <lucent/volume/phantom.h>
+#include <lucent/volume/phantom_slab.h>
 
 #include <algorithm>
 #include <cmath>

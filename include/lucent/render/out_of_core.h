@@ -10,6 +10,7 @@
 #pragma once
 
 #include <lucent/core/result.h>
+#include <lucent/render/render_options.h>
 #include <lucent/render/scene.h>
 #include <lucent/volume/volume.h>
 
@@ -32,6 +33,12 @@ struct BlockSource {
     std::function<Result<Volume>(const Vec3i& lower, const Vec3i& upper, std::uint64_t maxBytes)>
         read;
 };
+
+// cameraFor (render_options.h) for a volume's geometry alone: the camera of a volume that is
+// never in memory whole.
+Camera cameraFor(const VolumeGeometry& geometry,
+                 const RenderOptions& options,
+                 double extraAzimuthDeg = 0);
 
 struct OutOfCorePlan {
     int axis = 2;     // the slabs are cut across this axis (0 x, 1 y, 2 z)

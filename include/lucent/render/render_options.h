@@ -87,10 +87,6 @@ Result<SceneSetup> buildScene(std::shared_ptr<const Volume> volume, const Render
 
 // The camera for `options` turned by extraAzimuthDeg about the view-up axis (turntables).
 Camera cameraFor(const Volume& volume, const RenderOptions& options, double extraAzimuthDeg = 0);
-// The same for a volume's geometry alone (out-of-core renders, out_of_core.h).
-Camera cameraFor(const VolumeGeometry& geometry,
-                 const RenderOptions& options,
-                 double extraAzimuthDeg = 0);
 
 // The render mode `options` ask for: options.mode, else the appearance's default mode, else
 // composite. Fails (InvalidArgument) for an appearance naming an unknown mode.

@@ -27,11 +27,6 @@ struct PhantomMarkers {
 };
 
 Result<Volume> makeHeadPhantom(const HeadPhantomOptions& options = {});
-// Slices [z0, z1) of that phantom, the same voxels, as a volume whose voxel (0, 0, 0) is the
-// phantom's (0, 0, z0): a phantom larger than memory written slab by slab.
-Result<Volume> makeHeadPhantomSlab(const HeadPhantomOptions& options,
-                                   std::int64_t z0,
-                                   std::int64_t z1);
 // Where the markers' centres are by construction (world LPS mm), for tests.
 PhantomMarkers headPhantomMarkers(const HeadPhantomOptions& options = {});
 

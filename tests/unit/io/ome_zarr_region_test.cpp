@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <lucent/io/ome_zarr.h>
 #include <lucent/volume/phantom.h>
+#include <lucent/volume/phantom_slab.h>
 #include <support/test_support.h>
 
 #include <cstring>
