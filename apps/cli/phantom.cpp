@@ -105,7 +105,7 @@ int runPhantom(const PhantomCliOptions& o) {
         return reportError(makeError(ErrorCode::InvalidArgument, "--spacing must be positive"));
     }
     // The phantom reads no input; the guard still refuses a folder path for a file output.
-    if (auto ok = checkOutputs({}, {{o.output, o.dicom}}); !ok)
+    if (auto ok = checkOutputs({}, {{o.output, o.dicom || streamed}}); !ok)
         return reportError(ok.error());
     HeadPhantomOptions options;
     options.dims = {std::int64_t(dims->x), std::int64_t(dims->y), std::int64_t(dims->z)};
