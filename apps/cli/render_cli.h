@@ -34,8 +34,12 @@ struct RenderCli {
     int turntable = 0;
     EndoscopyCli endoscopy;       // --endoscopy, --eye, --look-at, --up, --fly, --frames
     bool inputFromScene = false;  // INPUT not given: the --scene file's input and its settings
-    RenderSegmentsCli segments;   // --segmentation and its flags (render_segments.h)
-    CinematicCli cinematic;       // --mode cinematic's flags (cinematic_cli.h)
+    // OME-Zarr inputs larger than --max-memory (render_ome_zarr.h): level 0 out of core, or
+    // the level chosen to load instead.
+    bool fullResolution = false;
+    int omeZarrLevel = 0;
+    RenderSegmentsCli segments;  // --segmentation and its flags (render_segments.h)
+    CinematicCli cinematic;      // --mode cinematic's flags (cinematic_cli.h)
     bool isCinematic() const { return mode == kCinematicMode; }
 };
 
