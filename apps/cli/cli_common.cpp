@@ -203,7 +203,17 @@ private:
 
 Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& options) {
     MutedStderr muted;
-    return io::open(path, options);
+    auto volume = io::open(path, options);
+    // A volume larger than the machine's memory (checkVolumeSize) can still be rendered out
+    // of core: say how.
+    if (!volume && volume.error().code == ErrorCode::TooLarge &&
+        volume.error().message.find("of memory available") != std::string::npos) {
+        return makeError(ErrorCode::TooLarge,
+                         volume.error().message +
+                             "; convert it for out-of-core rendering: lucent convert " + path +
+                             " out.ome.zarr");
+    }
+    return volume;
 }
 
 Result<void> checkOutputs(const std::vector<std::string>& inputs,

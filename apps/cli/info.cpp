@@ -1,6 +1,7 @@
 // `lucent info INPUT [--json] [--show-phi]`: geometry, type, value range and series of an input.
 #include <lucent/io/dicom.h>
 #include <lucent/io/open.h>
+#include <lucent/render/memory.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +42,47 @@ nlohmann::json seriesJson(const std::vector<io::DicomSeriesSummary>& series) {
     return list;
 }
 
+constexpr double kMiB = 1024.0 * 1024.0;
+
+// What a render of v holds: measured against the memory available with v loaded (the
+// renderer's own choice), the smoothed gradient priced apart (--gradient-smoothing, or a
+// preset that sets gradientSmoothingMm).
+render::RenderMemory renderMemoryOf(const Volume& v) {
+    return render::renderMemory(v, 0, availableMemoryBytes());
+}
+std::uint64_t smoothedBytesOf(const Volume& v) {
+    return render::renderMemory(v, 1, 0).smoothedBytes;
+}
+
+nlohmann::json renderMemoryJson(const Volume& v) {
+    const render::RenderMemory m = renderMemoryOf(v);
+    nlohmann::json j = {{"total_mib", double(m.total()) / kMiB},
+                        {"volume_mib", double(m.volumeBytes) / kMiB},
+                        {"bricked_copy_mib", double(m.bricksBytes) / kMiB},
+                        {"min_max_grid_mib", double(m.gridBytes) / kMiB},
+                        {"smoothed_gradient_mib", double(smoothedBytesOf(v)) / kMiB},
+                        {"bricked", m.bricked}};
+    if (!m.bricked)
+        j["no_bricked_copy"] = m.noBricksReason;
+    return j;
+}
+
+void printRenderMemory(const Volume& v) {
+    const render::RenderMemory m = renderMemoryOf(v);
+    char bricks[160];
+    if (m.bricked) {
+        std::snprintf(bricks, sizeof bricks, "bricked copy %.1f MiB (the SIMD kernels' layout)",
+                      double(m.bricksBytes) / kMiB);
+    } else {
+        std::snprintf(bricks, sizeof bricks, "no bricked copy (%s)", m.noBricksReason);
+    }
+    std::printf(
+        "render       %.1f MiB: volume %.1f + %s + min/max grid %.1f MiB; "
+        "%.1f MiB more with a smoothed gradient (--gradient-smoothing)\n",
+        double(m.total()) / kMiB, double(m.volumeBytes) / kMiB, bricks, double(m.gridBytes) / kMiB,
+        double(smoothedBytesOf(v)) / kMiB);
+}
+
 nlohmann::json infoJson(const Volume& v,
                         const std::vector<io::DicomSeriesSummary>& series,
                         bool showPhi) {
@@ -59,6 +101,7 @@ nlohmann::json infoJson(const Volume& v,
         {"series", seriesJson(series)},
         {"notes", v.info().notes},
         {"display_inverted", v.info().displayInverted},
+        {"render_memory", renderMemoryJson(v)},
     };
     if (!v.info().photometric.empty())
         j["photometric"] = v.info().photometric;
@@ -110,6 +153,7 @@ void printText(const std::string& input,
     }
     const double mib = double(v.bytes().size()) / (1024.0 * 1024.0);
     std::printf("memory       %.1f MiB\n", mib);
+    printRenderMemory(v);
     for (const auto& note : v.info().notes) std::printf("note         %s\n", note.c_str());
     if (showPhi) {
         for (const auto& [key, value] : v.info().patientFields)

@@ -22,8 +22,14 @@ bool BrickedVoxels::fits(const Vec3i& dims) {
     if (dims.x < 2 || dims.y < 2 || dims.z < 2)
         return false;
     const Vec3i nb = brickDimsOf(dims);
-    const std::int64_t voxels = nb.x * nb.y * nb.z * kBrickVoxels;
-    return voxels < (std::int64_t(1) << 31) - 1 && voxels * 2 <= kMaxBytes;
+    return nb.x * nb.y * nb.z < (std::int64_t(1) << 31) - 1;
+}
+
+std::uint64_t BrickedVoxels::bytes(const Vec3i& dims) {
+    if (!fits(dims))
+        return 0;
+    const Vec3i nb = brickDimsOf(dims);
+    return std::uint64_t(nb.x * nb.y * nb.z) * kBrickVoxels * sizeof(std::uint16_t);
 }
 
 std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* data,

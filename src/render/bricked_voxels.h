@@ -21,10 +21,12 @@ public:
     static constexpr int kStored = 19;  // stored voxels per brick and axis
     static constexpr int kBrickVoxels = kStored * kStored * kStored;
 
-    // Whether a volume of these dims gets a copy: at least 2 voxels per axis, 32-bit gather
-    // indices, and at most kMaxBytes of copy (larger volumes render from their own layout).
-    static constexpr std::int64_t kMaxBytes = std::int64_t(2) << 30;
+    // Whether a volume of these dims can have a copy: at least 2 voxels per axis and fewer
+    // than 2^31 bricks (the SIMD filter's brick numbers are 32-bit; offsets into the copy are
+    // 64-bit, see SimdLanes::origin). Whether memory allows it is the renderer's choice.
     static bool fits(const Vec3i& dims);
+    // The copy's size for a volume of these dims (0 when it does not fit).
+    static std::uint64_t bytes(const Vec3i& dims);
     // data: dims.x * dims.y * dims.z 16-bit voxels (int16 or uint16, copied as bits). Null when
     // the memory for the copy cannot be had.
     static std::shared_ptr<const BrickedVoxels> build(const std::uint16_t* data,

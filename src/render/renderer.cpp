@@ -1,5 +1,6 @@
 // The renderer: a frame's validation and preparation (transforms, skipping grid, the cached
 // appearance tables), the tile loop over the pixels (ray_caster.h traces each), and encoding.
+#include <lucent/render/memory.h>
 #include <lucent/render/renderer.h>
 #include <lucent/transfer/lookup_table.h>
 
@@ -591,6 +592,37 @@ Result<RenderResult> renderWithGrid(const Scene& scene,
 
 }  // namespace
 
+RenderMemory renderMemory(const Volume& volume,
+                          double gradientSmoothingMm,
+                          std::uint64_t availableBytes) {
+    // Room left for everything else a process holds (tables, images, the viewer's buffers).
+    constexpr std::uint64_t kHeadroom = 512ull << 20;
+    RenderMemory m;
+    const Vec3i d = volume.dims();
+    m.volumeBytes = volume.bytes().size();
+    const Vec3i b = renderBrickSize(volume);
+    auto count = [](std::int64_t n, std::int64_t size) {
+        return std::uint64_t((n + size - 1) / size);
+    };
+    m.gridBytes = count(d.x, b.x) * count(d.y, b.y) * count(d.z, b.z) * 2 * sizeof(float);
+    if (gradientSmoothingMm > 0)
+        m.smoothedBytes =
+            std::uint64_t(d.x) * std::uint64_t(d.y) * std::uint64_t(d.z) * sizeof(float);
+    const bool sixteenBit = volume.type() == VoxelType::Int16 || volume.type() == VoxelType::UInt16;
+    const std::uint64_t copy = BrickedVoxels::bytes(d);
+    if (!sixteenBit) {
+        m.noBricksReason = "only 16-bit volumes are bricked";
+    } else if (copy == 0) {
+        m.noBricksReason = "fewer than 2 voxels along an axis";
+    } else if (copy + m.gridBytes + m.smoothedBytes + kHeadroom > availableBytes) {
+        m.noBricksReason = "not enough memory available for it";
+    } else {
+        m.bricked = true;
+        m.bricksBytes = copy;
+    }
+    return m;
+}
+
 Result<RenderResult> renderImage(const Scene& scene,
                                  const RenderParams& paramsIn,
                                  const ProgressFn& progress) {
@@ -618,10 +650,11 @@ Result<RenderResult> Renderer::render(const Scene& scene,
         grid_ = std::make_shared<MinMaxGrid>(
             MinMaxGrid::build(*v, renderBrickSize(*v), params.threads));
     }
-    // The bricked copy for the SIMD kernels: 16-bit volumes only.
+    // The bricked copy for the SIMD kernels: 16-bit volumes, when memory allows it (else they
+    // read the volume's own layout, at ~0.6x the rate on 1024^3, docs/PERFORMANCE.md).
     const bool sixteenBit = v && (v->type() == VoxelType::Int16 || v->type() == VoxelType::UInt16);
-    if (sixteenBit && BrickedVoxels::fits(v->dims()) && !params.reference && params.simd &&
-        !bricks_) {
+    if (sixteenBit && !params.reference && params.simd && !bricks_ &&
+        renderMemory(*v, scene.appearance.gradientSmoothingMm, availableMemoryBytes()).bricked) {
         bricks_ = BrickedVoxels::build(reinterpret_cast<const std::uint16_t*>(v->bytes().data()),
                                        v->dims(), params.threads);
     }

@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <limits>
+#include <string>
 #include <type_traits>
 
 namespace lucent {
@@ -122,6 +125,31 @@ Result<void> VolumeGeometry::validate() const {
     return {};
 }
 
+std::uint64_t availableMemoryBytes() {
+    if (const char* e = std::getenv("LUCENT_AVAILABLE_MEMORY_MB"); e && *e) {
+        char* end = nullptr;
+        const double mb = std::strtod(e, &end);
+        if (end && *end == '\0' && mb >= 0 && mb < 1e12)
+            return std::uint64_t(mb * 1024.0 * 1024.0);
+    }
+    std::ifstream in("/proc/meminfo");
+    std::uint64_t availableKb = 0, swapKb = 0;
+    bool found = false;
+    for (std::string key; in >> key;) {
+        std::uint64_t kb = 0;
+        if (!(in >> kb))
+            break;
+        if (key == "MemAvailable:") {
+            availableKb = kb;
+            found = true;
+        } else if (key == "SwapFree:") {
+            swapKb = kb;
+        }
+        in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    }
+    return found ? (availableKb + swapKb) * 1024 : std::numeric_limits<std::uint64_t>::max();
+}
+
 Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t maxBytes) {
     if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
         return makeError(ErrorCode::InvalidFormat,
@@ -140,6 +168,15 @@ Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t ma
                                  " MiB memory limit (raise it with --max-memory)");
         }
         bytes *= ud;
+    }
+    // (Small volumes skip reading /proc/meminfo: they are created in loops.)
+    if (const std::uint64_t available = bytes < (64ull << 20) ? bytes : availableMemoryBytes();
+        bytes > available) {
+        return makeError(ErrorCode::TooLarge,
+                         "volume of " + std::to_string(dims.x) + "x" + std::to_string(dims.y) +
+                             "x" + std::to_string(dims.z) + " " + toString(type) + " voxels (" +
+                             std::to_string(bytes >> 20) + " MiB) does not fit in the " +
+                             std::to_string(available >> 20) + " MiB of memory available");
     }
     // A limit above what a std::vector can hold (a caller's maxBytes near 2^64) would make
     // the allocation throw std::length_error instead of failing here.

@@ -74,8 +74,16 @@ struct VolumeGeometry {
     Result<void> validate() const;
 };
 
-// Refuses sizes that overflow or exceed maxBytes, before anything is allocated.
+// Refuses sizes that overflow, exceed maxBytes or exceed the memory available now
+// (availableMemoryBytes: "does not fit in the N MiB of memory available"), before anything
+// is allocated, so that a volume too large for the machine fails in one line, not in an
+// allocation or the out-of-memory killer.
 Result<void> checkVolumeSize(const Vec3i& dims, VoxelType type, std::uint64_t maxBytes);
+
+// The memory a process can still allocate without swapping others out: MemAvailable plus
+// SwapFree from /proc/meminfo (the maximum std::uint64_t where unknown).
+// LUCENT_AVAILABLE_MEMORY_MB in the environment overrides it, for tests.
+std::uint64_t availableMemoryBytes();
 
 struct ValueRange {
     double min = 0;
