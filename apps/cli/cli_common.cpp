@@ -208,8 +208,9 @@ Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& optio
     // of core: say how.
     if (!volume && volume.error().code == ErrorCode::TooLarge &&
         volume.error().message.find("of memory available") != std::string::npos) {
+        const std::string& m = volume.error().message;
         return makeError(ErrorCode::TooLarge,
-                         volume.error().message +
+                         (m.starts_with(path) ? m : path + ": " + m) +
                              "; convert it for out-of-core rendering: lucent convert " + path +
                              " out.ome.zarr");
     }
