@@ -1,6 +1,7 @@
 #include "render/bricked_voxels.h"
 
 #include <lucent/core/parallel.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <new>
@@ -22,7 +23,7 @@ bool BrickedVoxels::fits(const Vec3i& dims) {
     if (dims.x < 2 || dims.y < 2 || dims.z < 2)
         return false;
     const Vec3i nb = brickDimsOf(dims);
-    return nb.x * nb.y * nb.z < (std::int64_t(1) << 31) - 1;
+    return nb.x * nb.y * nb.z * kBrickVoxels < kMaxVoxels;
 }
 
 std::uint64_t BrickedVoxels::bytes(const Vec3i& dims) {
@@ -40,12 +41,20 @@ std::shared_ptr<const BrickedVoxels> BrickedVoxels::build(const std::uint16_t* d
     out->dims_ = dims;
     out->brickDims_ = brickDimsOf(dims);
     const Vec3i nb = out->brickDims_;
-    try {
-        out->data_.resize(std::size_t(nb.x * nb.y * nb.z * kBrickVoxels));
-    } catch (const std::bad_alloc&) {
+    // Not zero-filled (build writes every voxel), and in transparent huge pages where the
+    // kernel has them: on 1024^3 the copy is 3.4 GiB, which 4 KiB pages reach through TLB misses.
+    const auto count = std::size_t(nb.x * nb.y * nb.z * kBrickVoxels);
+    out->data_.reset(new (std::nothrow) std::uint16_t[count]);
+    if (!out->data_)
         return nullptr;  // the kernels then read the volume itself
-    }
-    std::uint16_t* dst = out->data_.data();
+    std::uint16_t* dst = out->data_.get();
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t kPage = 4096;
+    const auto begin = (reinterpret_cast<std::uintptr_t>(dst) + kPage - 1) & ~(kPage - 1);
+    const auto end = (reinterpret_cast<std::uintptr_t>(dst + count)) & ~(kPage - 1);
+    if (end > begin + (std::uintptr_t(32) << 20))
+        ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
     const std::int64_t sy = dims.x, sz = dims.x * dims.y;
     // One task per z-layer of bricks (each writes only its own bricks), reading every source
     // row once, in order, and handing its pieces to the bricks along x.

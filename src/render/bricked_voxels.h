@@ -22,8 +22,10 @@ public:
     static constexpr int kBrickVoxels = kStored * kStored * kStored;
 
     // Whether a volume of these dims can have a copy: at least 2 voxels per axis and fewer
-    // than 2^31 bricks (the SIMD filter's brick numbers are 32-bit; offsets into the copy are
-    // 64-bit, see SimdLanes::origin). Whether memory allows it is the renderer's choice.
+    // than kMaxVoxels in the copy (the SIMD filter's 32-bit indices, offset by 2^31, reach
+    // 2^32 voxels: volumes up to ~2.5 G voxels, 2048 x 2048 x 600). Whether memory allows it
+    // is the renderer's choice.
+    static constexpr std::int64_t kMaxVoxels = (std::int64_t(1) << 32) - 1;
     static bool fits(const Vec3i& dims);
     // The copy's size for a volume of these dims (0 when it does not fit).
     static std::uint64_t bytes(const Vec3i& dims);
@@ -33,7 +35,7 @@ public:
                                                       const Vec3i& dims,
                                                       int threads);
 
-    const std::uint16_t* data() const { return data_.data(); }
+    const std::uint16_t* data() const { return data_.get(); }
     const void* source() const { return source_; }
     const Vec3i& dims() const { return dims_; }
     const Vec3i& brickDims() const { return brickDims_; }
@@ -41,7 +43,7 @@ public:
 private:
     const void* source_ = nullptr;
     Vec3i dims_{0, 0, 0}, brickDims_{0, 0, 0};
-    std::vector<std::uint16_t> data_;
+    std::unique_ptr<std::uint16_t[]> data_;  // every voxel written by build
 };
 
 }  // namespace lucent::render

@@ -613,7 +613,10 @@ RenderMemory renderMemory(const Volume& volume,
     if (!sixteenBit) {
         m.noBricksReason = "only 16-bit volumes are bricked";
     } else if (copy == 0) {
-        m.noBricksReason = "fewer than 2 voxels along an axis";
+        m.noBricksReason =
+            d.x < 2 || d.y < 2 || d.z < 2
+                ? "fewer than 2 voxels along an axis"
+                : "more than 2^32 voxels in bricks, beyond the SIMD kernels' indices";
     } else if (copy + m.gridBytes + m.smoothedBytes + kHeadroom > availableBytes) {
         m.noBricksReason = "not enough memory available for it";
     } else {
@@ -651,7 +654,8 @@ Result<RenderResult> Renderer::render(const Scene& scene,
             MinMaxGrid::build(*v, renderBrickSize(*v), params.threads));
     }
     // The bricked copy for the SIMD kernels: 16-bit volumes, when memory allows it (else they
-    // read the volume's own layout, at ~0.6x the rate on 1024^3, docs/PERFORMANCE.md).
+    // read the volume's own layout, at ~0.6x the rate on 1024^3, docs/PERFORMANCE.md "No size
+    // cliff").
     const bool sixteenBit = v && (v->type() == VoxelType::Int16 || v->type() == VoxelType::UInt16);
     if (sixteenBit && !params.reference && params.simd && !bricks_ &&
         renderMemory(*v, scene.appearance.gradientSmoothingMm, availableMemoryBytes()).bricked) {

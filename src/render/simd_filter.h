@@ -30,14 +30,10 @@ constexpr bool kSimdFilterVoxel =
 constexpr bool kHaveSimdFilter = true;
 
 // Eight consecutive samples of a ray: clamped index positions, the trilinear cell (index of
-// its lower corner from origin, fractions) and the trilinear value. origin is the filter's
-// voxels for layouts of fewer than 2^31 voxels, else a point near lane 0's cell, so that base
-// stays a 32-bit offset; null when the lanes lie too far apart for that (base is then unset
-// and only the values are valid).
+// its lower corner from SimdFilter::data(), fractions) and the trilinear value.
 struct SimdLanes {
     __m256 x, y, z;
     __m256i base;
-    const int* origin;
     __m256 fx, fy, fz;
     __m256 value;
 };
@@ -45,20 +41,30 @@ struct SimdLanes {
 template <class T>
 class SimdFilter {
 public:
-    // Needs at least 2 voxels per axis (any count: layouts of 2^31 voxels or more are read
-    // from a 64-bit origin per 8 lanes, see SimdLanes).
-    static bool usable(const Vec3i& dims) { return dims.x >= 2 && dims.y >= 2 && dims.z >= 2; }
+    // The voxels are read at data() + base, data() being 2^31 voxels past the first one so
+    // that signed 32-bit gather indices reach 2^32 voxels (8 GiB of 16-bit voxels, bricked or
+    // not; see BrickedVoxels::fits) at no cost. The gradient reads up to two rows, slices and
+    // voxels past a cell.
+    static constexpr std::int64_t kBias = std::int64_t(1) << 31;
+    static constexpr std::int64_t kMaxIndex = (std::int64_t(1) << 32) - 1;
+    // Needs at least 2 voxels per axis and every index (with the gradient's reach) below 2^32.
+    static bool usable(const Vec3i& dims) {
+        if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+            return false;
+        const std::int64_t slice = dims.x * dims.y;
+        return slice < (std::int64_t(1) << 29) &&
+               dims.x * dims.y * dims.z + 3 * (slice + dims.x) < kMaxIndex;
+    }
 
-    // bricks (may be null): the same voxels in bricks, read instead of data. wideFrom: the
-    // layout size (voxels) from which offsets are taken from a per-lanes origin, and their
-    // bound (a smaller one lets tests take that path on small volumes).
+    // bricks (may be null): the same voxels in bricks, read instead of data.
     SimdFilter(const T* data,
                const Vec3i& dims,
                const VisibilityFlags& vis,
-               const BrickedVoxels* bricks,
-               std::int64_t wideFrom = (std::int64_t(1) << 31) - 1)
-        : data_(reinterpret_cast<const int*>(bricks ? static_cast<const void*>(bricks->data())
-                                                    : data)),
+               const BrickedVoxels* bricks)
+        : data_(reinterpret_cast<const int*>(
+              reinterpret_cast<std::uintptr_t>(bricks ? static_cast<const void*>(bricks->data())
+                                                      : static_cast<const void*>(data)) +
+              std::uintptr_t(kBias) * sizeof(T))),
           vis_(vis) {
         maxX_ = _mm256_set1_ps(float(dims.x - 1));
         maxY_ = _mm256_set1_ps(float(dims.y - 1));
@@ -67,10 +73,6 @@ public:
         lastY_ = _mm256_set1_epi32(int(dims.y - 2));
         lastZ_ = _mm256_set1_epi32(int(dims.z - 2));
         bricked_ = bricks != nullptr;
-        // The 32-bit strides below wrap modulo 2^32 for large layouts; offsets between lanes
-        // stay exact while they are below 2^31 in magnitude (maxSpread_).
-        auto wrap = [](std::int64_t v) { return int(std::uint32_t(std::uint64_t(v))); };
-        const std::int64_t limit = wideFrom;
         if (bricked_) {
             // base = brick * kBrickVoxels + local, written per axis as index * row stride plus
             // brick * (brick stride - kCells * row stride).
@@ -81,27 +83,18 @@ public:
             sy_ = _mm256_set1_epi32(syi_);
             sz_ = _mm256_set1_epi32(szi_);
             brickStep_[0] = _mm256_set1_epi32(BrickedVoxels::kBrickVoxels - c);
+            // Products past 2^31 wrap: only their value modulo 2^32 matters (kBias).
+            auto wrap = [](std::int64_t v) { return int(std::uint32_t(std::uint64_t(v))); };
             constexpr std::int64_t bv = BrickedVoxels::kBrickVoxels;
             brickStep_[1] = _mm256_set1_epi32(wrap(nb.x * bv - c * n));
             brickStep_[2] = _mm256_set1_epi32(wrap(nb.x * nb.y * bv - c * n * n));
-            firstStored_ = _mm256_set1_epi32(1 + n + n * n);
-            nbx_ = nb.x;
-            nbxy_ = nb.x * nb.y;
-            wide_ = nb.x * nb.y * nb.z * bv >= limit;
-            // Lanes whose cells differ by at most s per axis differ by at most s / kCells + 1
-            // bricks per axis, and by less than one brick inside it.
-            const std::int64_t perBrick = (1 + nb.x + nb.x * nb.y) * bv;
-            maxSpread_ = float(c * ((limit - bv) / perBrick - 1));
+            firstStored_ = _mm256_set1_epi32(wrap(1 + n + n * n - kBias));
         } else {
-            syi_ = wrap(dims.x);
-            szi_ = wrap(dims.x * dims.y);
+            syi_ = int(dims.x);
+            szi_ = int(dims.x * dims.y);
             sy_ = _mm256_set1_epi32(syi_);
             sz_ = _mm256_set1_epi32(szi_);
-            sy64_ = dims.x;
-            sz64_ = dims.x * dims.y;
-            wide_ = dims.x * dims.y * dims.z >= limit;
-            // The gradient also reads up to two rows, slices and voxels either side of the cell.
-            maxSpread_ = float(limit / (1 + sy64_ + sz64_) - 3);
+            firstStored_ = _mm256_set1_epi32(int(-kBias));
         }
     }
 
@@ -170,36 +163,14 @@ public:
                 _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(j, shift), brickStep_[1]),
                                  _mm256_mullo_epi32(_mm256_srli_epi32(k, shift), brickStep_[2])));
             base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
-        }
-        __m256 c[8];
-        const int* origin = data_;
-        if (wide_) {
-            // Up to 8 samples apart (plus a cell): far lanes are read one by one.
-            const float spread =
-                7 * dt * std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])}) + 1;
-            if (!(spread <= maxSpread_)) {
-                farCorners(i, j, k, c);
-                return {x,
-                        y,
-                        z,
-                        _mm256_setzero_si256(),
-                        nullptr,
-                        fx,
-                        fy,
-                        fz,
-                        trilinearCorners<Lanes<Float8>>(c, fx, fy, fz)};
-            }
-            // base becomes the offset from lane 0's cell, exact modulo 2^32.
-            const std::int64_t first =
-                index64(_mm256_cvtsi256_si32(i), _mm256_cvtsi256_si32(j), _mm256_cvtsi256_si32(k));
-            origin = reinterpret_cast<const int*>(reinterpret_cast<const T*>(data_) + first);
-            base =
-                _mm256_sub_epi32(base, _mm256_permutevar8x32_epi32(base, _mm256_setzero_si256()));
+        } else {
+            base = _mm256_add_epi32(base, firstStored_);
         }
         // The cell's corners c[dx + 2 dy + 4 dz]: one gather per row fetches both x.
+        __m256 c[8];
         auto row = [&](int rowOffset, __m256* pair) {
             const __m256i g = _mm256_i32gather_epi32(
-                origin, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
+                data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
             __m256i lo, hi;
             if constexpr (std::is_same_v<T, std::int16_t>) {
                 lo = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);
@@ -215,51 +186,18 @@ public:
         row(syi_, c + 2);
         row(szi_, c + 4);
         row(syi_ + szi_, c + 6);
-        return {x, y, z, base, origin, fx, fy, fz, trilinearCorners<Lanes<Float8>>(c, fx, fy, fz)};
+        return {x, y, z, base, fx, fy, fz, trilinearCorners<Lanes<Float8>>(c, fx, fy, fz)};
     }
 
 private:
-    // The 64-bit index of cell (i, j, k)'s lower corner in the layout read.
-    std::int64_t index64(std::int64_t i, std::int64_t j, std::int64_t k) const {
-        if (!bricked_)
-            return i + j * sy64_ + k * sz64_;
-        constexpr int shift = BrickedVoxels::kShift, mask = BrickedVoxels::kCells - 1;
-        const std::int64_t brick = (i >> shift) + (j >> shift) * nbx_ + (k >> shift) * nbxy_;
-        return brick * BrickedVoxels::kBrickVoxels + (i & mask) + 1 +
-               ((j & mask) + 1) * std::int64_t(syi_) + ((k & mask) + 1) * std::int64_t(szi_);
-    }
-
-    // The corners the row gathers fetch, lane by lane with 64-bit indices.
-    void farCorners(__m256i i, __m256i j, __m256i k, __m256 c[8]) const {
-        alignas(32) int ii[8], jj[8], kk[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(ii), i);
-        _mm256_store_si256(reinterpret_cast<__m256i*>(jj), j);
-        _mm256_store_si256(reinterpret_cast<__m256i*>(kk), k);
-        const std::int64_t sy = bricked_ ? syi_ : sy64_, sz = bricked_ ? szi_ : sz64_;
-        const std::int64_t rows[4] = {0, sy, sz, sy + sz};
-        const T* voxels = reinterpret_cast<const T*>(data_);
-        alignas(32) float v[8][8];
-        for (int lane = 0; lane < 8; ++lane) {
-            const std::int64_t at = index64(ii[lane], jj[lane], kk[lane]);
-            for (int r = 0; r < 4; ++r) {
-                v[2 * r][lane] = float(voxels[at + rows[r]]);
-                v[2 * r + 1][lane] = float(voxels[at + rows[r] + 1]);
-            }
-        }
-        for (int n = 0; n < 8; ++n) c[n] = _mm256_load_ps(v[n]);
-    }
-
     const int* data_;
     const VisibilityFlags& vis_;
     __m256 maxX_, maxY_, maxZ_;
     __m256i lastX_, lastY_, lastZ_, sy_, sz_;
     int syi_ = 0, szi_ = 0;
     bool bricked_ = false;
+    // firstStored_: the bricked layout's first stored voxel less kBias (linear: -kBias).
     __m256i brickStep_[3] = {}, firstStored_ = {};
-    // Layouts of 2^31 voxels or more (SimdLanes::origin).
-    bool wide_ = false;
-    float maxSpread_ = 0;
-    std::int64_t sy64_ = 0, sz64_ = 0, nbx_ = 0, nbxy_ = 0;
 };
 #else
 // Without AVX2 and FMA the kernels are the scalar ones (RayMarch::kFilter is false).

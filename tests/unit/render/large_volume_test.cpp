@@ -1,8 +1,8 @@
-// A volume of more than 2^31 voxels (2048 x 2048 x 520 int16, 4.1 GiB, plus its 6.9 GiB
+// A volume of more than 2^31 voxels (2048 x 2048 x 560 int16, 4.4 GiB, plus its 7.3 GiB
 // bricked copy): rendered from its bricks and from its own layout, resliced and turned into a
 // surface, each checked against a sphere at the far corner whose silhouette, section and
 // surface are known analytically (no 32-bit index may overflow on the way there). It needs
-// ~12 GiB, so it runs only with LUCENT_LARGE_TESTS=1 (and enough memory available).
+// ~13 GiB, so it runs only with LUCENT_LARGE_TESTS=1 (and enough memory available).
 #include <gtest/gtest.h>
 #include <lucent/core/parallel.h>
 #include <lucent/mpr/reslice.h>
@@ -18,9 +18,10 @@
 namespace lucent {
 namespace {
 
-constexpr std::int64_t kNx = 2048, kNy = 2048, kNz = 520;
-constexpr double kRadius = 40;                            // mm = voxels (1 mm spacing)
-const Vec3d kCentre{kNx - 49.0, kNy - 49.0, kNz - 49.0};  // index = world (origin 0)
+constexpr std::int64_t kNx = 2048, kNy = 2048, kNz = 560;
+constexpr double kRadius = 16;  // mm = voxels (1 mm spacing)
+// Index = world (origin 0). Slices from 512 on lie past voxel 2^31: the whole ball does.
+const Vec3d kCentre{kNx - 49.0, kNy - 49.0, kNz - 30.0};
 
 bool largeTestsOn() {
     const char* e = std::getenv("LUCENT_LARGE_TESTS");
@@ -72,8 +73,8 @@ void expectDisk(const render::RenderResult& r, bool mip) {
             }
         }
     }
-    EXPECT_GT(inside, 1000);
-    EXPECT_GT(outside, 1000);
+    EXPECT_GT(inside, 2000);
+    EXPECT_GT(outside, 2000);
 }
 
 render::Scene sceneOf(std::shared_ptr<const Volume> volume, render::RenderMode mode) {
@@ -91,13 +92,13 @@ render::Scene sceneOf(std::shared_ptr<const Volume> volume, render::RenderMode m
 
 TEST(LargeVolume, RendersReslicesAndExtractsASphereAtTheFarCorner) {
     if (!largeTestsOn())
-        GTEST_SKIP() << "set LUCENT_LARGE_TESTS=1 (needs ~12 GiB)";
-    const std::uint64_t need = std::uint64_t(16) << 30;  // 12 GiB and 4 to spare
+        GTEST_SKIP() << "set LUCENT_LARGE_TESTS=1 (needs ~13 GiB)";
+    const std::uint64_t need = std::uint64_t(17) << 30;  // 13 GiB and 4 to spare
     if (availableMemoryBytes() < need)
-        GTEST_SKIP() << "less than 16 GiB of memory available";
+        GTEST_SKIP() << "less than 17 GiB of memory available";
     auto volume = sphereVolume();
     ASSERT_TRUE(volume);
-    ASSERT_GT(volume->dims().x * volume->dims().y * volume->dims().z, std::int64_t(1) << 31);
+    ASSERT_GT((kCentre.z - kRadius) * kNx * kNy, double(std::int64_t(1) << 31));
 
     render::RenderParams params;
     params.width = params.height = 200;
@@ -150,14 +151,14 @@ TEST(LargeVolume, RendersReslicesAndExtractsASphereAtTheFarCorner) {
             }
         }
     }
-    EXPECT_GT(hits, 4000);
+    EXPECT_GT(hits, 500);
 
     // The isosurface at 0 HU: every vertex within a voxel of the sphere, all around it.
     surface::IsosurfaceOptions so;
     so.iso = 0;
     auto mesh = surface::extractIsosurface(*volume, so);
     ASSERT_TRUE(mesh) << mesh.error().message;
-    ASSERT_GT(mesh->vertexCount(), 10000u);
+    ASSERT_GT(mesh->vertexCount(), 2000u);
     Vec3d mean{0, 0, 0};
     for (const auto& p : mesh->positions) {
         const Vec3d q{p.x, p.y, p.z};
