@@ -203,7 +203,18 @@ private:
 
 Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& options) {
     MutedStderr muted;
-    return io::open(path, options);
+    auto volume = io::open(path, options);
+    // A volume larger than the machine's memory (checkVolumeSize) can still be rendered out
+    // of core: say how.
+    if (!volume && volume.error().code == ErrorCode::TooLarge &&
+        volume.error().message.find("of memory available") != std::string::npos) {
+        const std::string& m = volume.error().message;
+        return makeError(ErrorCode::TooLarge,
+                         (m.starts_with(path) ? m : path + ": " + m) +
+                             "; convert it for out-of-core rendering: lucent convert " + path +
+                             " out.ome.zarr");
+    }
+    return volume;
 }
 
 Result<void> checkOutputs(const std::vector<std::string>& inputs,

@@ -29,8 +29,8 @@ constexpr bool kSimdFilterVoxel =
 #if LUCENT_ISA_AVX2
 constexpr bool kHaveSimdFilter = true;
 
-// Eight consecutive samples of a ray: clamped index positions, the trilinear cell (linear
-// index of its lower corner, fractions) and the trilinear value.
+// Eight consecutive samples of a ray: clamped index positions, the trilinear cell (index of
+// its lower corner from SimdFilter::data(), fractions) and the trilinear value.
 struct SimdLanes {
     __m256 x, y, z;
     __m256i base;
@@ -41,10 +41,19 @@ struct SimdLanes {
 template <class T>
 class SimdFilter {
 public:
-    // Needs at least 2 voxels per axis and fewer than 2^31 voxels (32-bit gather indices).
+    // The voxels are read at data() + base, data() being 2^31 voxels past the first one so
+    // that signed 32-bit gather indices reach 2^32 voxels (8 GiB of 16-bit voxels, bricked or
+    // not; see BrickedVoxels::fits) at no cost. The gradient reads up to two rows, slices and
+    // voxels past a cell.
+    static constexpr std::int64_t kBias = std::int64_t(1) << 31;
+    static constexpr std::int64_t kMaxIndex = (std::int64_t(1) << 32) - 1;
+    // Needs at least 2 voxels per axis and every index (with the gradient's reach) below 2^32.
     static bool usable(const Vec3i& dims) {
-        return dims.x >= 2 && dims.y >= 2 && dims.z >= 2 &&
-               dims.x * dims.y * dims.z < (std::int64_t(1) << 31) - 1;
+        if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+            return false;
+        const std::int64_t slice = dims.x * dims.y;
+        return slice < (std::int64_t(1) << 29) &&
+               dims.x * dims.y * dims.z + 3 * (slice + dims.x) < kMaxIndex;
     }
 
     // bricks (may be null): the same voxels in bricks, read instead of data.
@@ -52,8 +61,10 @@ public:
                const Vec3i& dims,
                const VisibilityFlags& vis,
                const BrickedVoxels* bricks)
-        : data_(reinterpret_cast<const int*>(bricks ? static_cast<const void*>(bricks->data())
-                                                    : data)),
+        : data_(reinterpret_cast<const int*>(
+              reinterpret_cast<std::uintptr_t>(bricks ? static_cast<const void*>(bricks->data())
+                                                      : static_cast<const void*>(data)) +
+              std::uintptr_t(kBias) * sizeof(T))),
           vis_(vis) {
         maxX_ = _mm256_set1_ps(float(dims.x - 1));
         maxY_ = _mm256_set1_ps(float(dims.y - 1));
@@ -72,15 +83,18 @@ public:
             sy_ = _mm256_set1_epi32(syi_);
             sz_ = _mm256_set1_epi32(szi_);
             brickStep_[0] = _mm256_set1_epi32(BrickedVoxels::kBrickVoxels - c);
-            brickStep_[1] = _mm256_set1_epi32(int(nb.x) * BrickedVoxels::kBrickVoxels - c * n);
-            brickStep_[2] =
-                _mm256_set1_epi32(int(nb.x * nb.y) * BrickedVoxels::kBrickVoxels - c * n * n);
-            firstStored_ = _mm256_set1_epi32(1 + n + n * n);
+            // Products past 2^31 wrap: only their value modulo 2^32 matters (kBias).
+            auto wrap = [](std::int64_t v) { return int(std::uint32_t(std::uint64_t(v))); };
+            constexpr std::int64_t bv = BrickedVoxels::kBrickVoxels;
+            brickStep_[1] = _mm256_set1_epi32(wrap(nb.x * bv - c * n));
+            brickStep_[2] = _mm256_set1_epi32(wrap(nb.x * nb.y * bv - c * n * n));
+            firstStored_ = _mm256_set1_epi32(wrap(1 + n + n * n - kBias));
         } else {
             syi_ = int(dims.x);
             szi_ = int(dims.x * dims.y);
             sy_ = _mm256_set1_epi32(syi_);
             sz_ = _mm256_set1_epi32(szi_);
+            firstStored_ = _mm256_set1_epi32(int(-kBias));
         }
     }
 
@@ -149,6 +163,8 @@ public:
                 _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(j, shift), brickStep_[1]),
                                  _mm256_mullo_epi32(_mm256_srli_epi32(k, shift), brickStep_[2])));
             base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
+        } else {
+            base = _mm256_add_epi32(base, firstStored_);
         }
         // The cell's corners c[dx + 2 dy + 4 dz]: one gather per row fetches both x.
         __m256 c[8];
@@ -180,6 +196,7 @@ private:
     __m256i lastX_, lastY_, lastZ_, sy_, sz_;
     int syi_ = 0, szi_ = 0;
     bool bricked_ = false;
+    // firstStored_: the bricked layout's first stored voxel less kBias (linear: -kBias).
     __m256i brickStep_[3] = {}, firstStored_ = {};
 };
 #else
