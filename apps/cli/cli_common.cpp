@@ -205,14 +205,16 @@ Result<Volume> openQuietly(const std::string& path, const io::ReadOptions& optio
     MutedStderr muted;
     auto volume = io::open(path, options);
     // A volume larger than the machine's memory (checkVolumeSize) can still be rendered out
-    // of core: say how.
+    // of core once it is an OME-Zarr pyramid. `convert` loads its input whole, so it has to
+    // run where the volume fits: say so rather than suggest a command that fails here.
     if (!volume && volume.error().code == ErrorCode::TooLarge &&
         volume.error().message.find("of memory available") != std::string::npos) {
         const std::string& m = volume.error().message;
         return makeError(ErrorCode::TooLarge,
                          (m.starts_with(path) ? m : path + ": " + m) +
-                             "; convert it for out-of-core rendering: lucent convert " + path +
-                             " out.ome.zarr");
+                             "; to render it out of core, convert it where it fits: lucent "
+                             "convert " +
+                             path + " out.ome.zarr");
     }
     return volume;
 }
