@@ -200,14 +200,23 @@ bool looksLikeOmeZarr(const fs::path& folder) {
     return text && text->find("\"multiscales\"") != std::string::npos;
 }
 
-Result<Volume> readOmeZarr(const fs::path& folder, const ReadOptions& options) {
+namespace {
+
+// The group's .zattrs text; a zarr v3 store (NGFF 0.5) is refused, naming it.
+Result<std::string> readGroupAttributes(const fs::path& folder) {
     std::error_code ec;
     if (!fs::exists(folder / ".zattrs", ec) && fs::exists(folder / "zarr.json", ec)) {
         return makeError(ErrorCode::Unsupported,
                          "is a zarr v3 store (OME-NGFF 0.5); Lucent reads NGFF 0.4 (zarr v2)",
                          folder);
     }
-    LUCENT_ASSIGN_OR_RETURN(const std::string zattrs, readText(folder / ".zattrs"));
+    return readText(folder / ".zattrs");
+}
+
+}  // namespace
+
+Result<Volume> readOmeZarr(const fs::path& folder, const ReadOptions& options) {
+    LUCENT_ASSIGN_OR_RETURN(const std::string zattrs, readGroupAttributes(folder));
     LUCENT_ASSIGN_OR_RETURN(auto ms, ome::parseMultiscales(zattrs, folder / ".zattrs"));
     const int level = options.omeZarrLevel;
     if (level < 0 || std::size_t(level) >= ms.datasets.size()) {
@@ -251,13 +260,7 @@ struct OmeZarrImage::Level {
 };
 
 Result<OmeZarrImage> OmeZarrImage::open(const fs::path& folder) {
-    std::error_code ec;
-    if (!fs::exists(folder / ".zattrs", ec) && fs::exists(folder / "zarr.json", ec)) {
-        return makeError(ErrorCode::Unsupported,
-                         "is a zarr v3 store (OME-NGFF 0.5); Lucent reads NGFF 0.4 (zarr v2)",
-                         folder);
-    }
-    LUCENT_ASSIGN_OR_RETURN(const std::string zattrs, readText(folder / ".zattrs"));
+    LUCENT_ASSIGN_OR_RETURN(const std::string zattrs, readGroupAttributes(folder));
     LUCENT_ASSIGN_OR_RETURN(auto ms, ome::parseMultiscales(zattrs, folder / ".zattrs"));
     auto levels = std::make_shared<std::vector<Level>>();
     for (std::size_t l = 0; l < ms.datasets.size(); ++l) {

@@ -291,21 +291,10 @@ Result<void> checkWriteOptions(const OmeZarrWriteOptions& options, const fs::pat
 Result<void> writeOmeZarr(const Volume& volume,
                           const fs::path& folder,
                           const OmeZarrWriteOptions& options) {
-    if (options.chunkSize < 1 || options.chunkSize > 1024)
-        return makeError(ErrorCode::InvalidArgument, "chunk size must be 1 to 1024", folder);
-    if (options.coarsestSide < 1)
-        return makeError(ErrorCode::InvalidArgument, "coarsest side must be at least 1", folder);
+    LUCENT_TRY(checkWriteOptions(options, folder));
     if (volume.voxelCount() <= 0)
         return makeError(ErrorCode::InvalidArgument, "the volume is empty", folder);
     const zarr::Codec codec = codecOf(options.compression);
-    // Replaces nothing: an earlier pyramid holds folders, which AtomicFolder never deletes.
-    std::error_code ec;
-    if (fs::is_directory(folder, ec) && !fs::is_empty(folder, ec)) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "exists and is not empty; Lucent never replaces a folder with an "
-                         "OME-Zarr (remove it or choose a new name)",
-                         folder);
-    }
     LUCENT_ASSIGN_OR_RETURN(auto out,
                             AtomicFolder::create(folder, [](const std::string&) { return false; }));
 

@@ -43,44 +43,12 @@ public:
         if (m_.prep.block)
             return traceBlock(ray, offset, samples, extremeHint, seed ? *seed : PixelOut{});
         PixelOut out;
-        double t0 = m_.prep.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
-        double t1 = std::numeric_limits<double>::infinity();
+        double t0 = 0, t1 = 0;
         const Vec3d oI = m_.prep.indexFromWorld.apply(ray.origin);
         const Vec3d dI = m_.prep.indexFromWorld.applyToVector(ray.direction);
-        // Slabs of the (cropped) box in index space; t stays in world mm along the ray. The
-        // inverse direction serves the brick walks too.
         double invD[3] = {0, 0, 0};
-        for (int a = 0; a < 3; ++a) {
-            if (std::abs(dI[a]) < 1e-12) {
-                if (oI[a] < m_.prep.boxLower[a] || oI[a] > m_.prep.boxUpper[a])
-                    return out;
-                if (dI[a] != 0.0)
-                    invD[a] = 1.0 / dI[a];
-                continue;
-            }
-            invD[a] = 1.0 / dI[a];
-            double ta = (m_.prep.boxLower[a] - oI[a]) * invD[a],
-                   tb = (m_.prep.boxUpper[a] - oI[a]) * invD[a];
-            if (ta > tb)
-                std::swap(ta, tb);
-            t0 = std::max(t0, ta);
-            t1 = std::min(t1, tb);
-        }
-        for (const ClipPlane& plane : m_.prep.planes) {
-            const double side = dot(ray.origin - plane.pointMm, plane.normal);
-            const double dn = dot(ray.direction, plane.normal);
-            if (std::abs(dn) < 1e-12) {
-                if (side < 0)
-                    return out;
-                continue;
-            }
-            const double t = -side / dn;
-            if (dn > 0) {
-                t0 = std::max(t0, t);
-            } else {
-                t1 = std::min(t1, t);
-            }
-        }
+        if (!clipToBox(ray, oI, dI, m_.prep.boxLower, m_.prep.boxUpper, t0, t1, invD))
+            return out;
         // Orthogonal planes: the nearest one ends the volume part of the ray, and its grey is
         // composited behind whatever the volume contributed in front of it.
         PlaneHit plane;
@@ -107,6 +75,47 @@ public:
     }
 
 private:
+    // The ray's range [t0, t1] (world mm) inside the index-space box [lower, upper] (o, d: the
+    // ray in index space) and the clip planes, and the inverse index direction the brick walks
+    // use; false when the ray misses the box or a plane cuts it away whole. The range may be
+    // empty (t1 <= t0) when true.
+    bool clipToBox(const Ray& ray, const Vec3d& o, const Vec3d& d, const Vec3d& lower,
+                   const Vec3d& upper, double& t0, double& t1, double (&invD)[3]) const {
+        t0 = m_.prep.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
+        t1 = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < 3; ++a) {
+            if (std::abs(d[a]) < 1e-12) {
+                if (o[a] < lower[a] || o[a] > upper[a])
+                    return false;
+                if (d[a] != 0.0)
+                    invD[a] = 1.0 / d[a];
+                continue;
+            }
+            invD[a] = 1.0 / d[a];
+            double ta = (lower[a] - o[a]) * invD[a], tb = (upper[a] - o[a]) * invD[a];
+            if (ta > tb)
+                std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        for (const ClipPlane& plane : m_.prep.planes) {
+            const double side = dot(ray.origin - plane.pointMm, plane.normal);
+            const double dn = dot(ray.direction, plane.normal);
+            if (std::abs(dn) < 1e-12) {
+                if (side < 0)
+                    return false;
+                continue;
+            }
+            const double t = -side / dn;
+            if (dn > 0) {
+                t0 = std::max(t0, t);
+            } else {
+                t1 = std::min(t1, t);
+            }
+        }
+        return true;
+    }
+
     // One block of an out-of-core render: the whole volume's ray and lattice (as trace()
     // computes them for the whole volume), cast over the samples the block owns. Isosurfaces
     // also take the segment from the sample before the first owned one, and the last block
@@ -122,41 +131,12 @@ private:
                                 m_.prep.mode == RenderMode::Average;
         if (!projection && out.a >= m_.prep.termination)
             return out;
-        double t0 = m_.prep.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
-        double t1 = std::numeric_limits<double>::infinity();
+        double t0 = 0, t1 = 0;
         const Vec3d oG = bp.indexFromWorld.apply(ray.origin);
         const Vec3d dI = bp.indexFromWorld.applyToVector(ray.direction);
         double invD[3] = {0, 0, 0};
-        for (int a = 0; a < 3; ++a) {
-            if (std::abs(dI[a]) < 1e-12) {
-                if (oG[a] < bp.boxLower[a] || oG[a] > bp.boxUpper[a])
-                    return out;
-                if (dI[a] != 0.0)
-                    invD[a] = 1.0 / dI[a];
-                continue;
-            }
-            invD[a] = 1.0 / dI[a];
-            double ta = (bp.boxLower[a] - oG[a]) * invD[a], tb = (bp.boxUpper[a] - oG[a]) * invD[a];
-            if (ta > tb)
-                std::swap(ta, tb);
-            t0 = std::max(t0, ta);
-            t1 = std::min(t1, tb);
-        }
-        for (const ClipPlane& plane : m_.prep.planes) {
-            const double side = dot(ray.origin - plane.pointMm, plane.normal);
-            const double dn = dot(ray.direction, plane.normal);
-            if (std::abs(dn) < 1e-12) {
-                if (side < 0)
-                    return out;
-                continue;
-            }
-            const double t = -side / dn;
-            if (dn > 0) {
-                t0 = std::max(t0, t);
-            } else {
-                t1 = std::min(t1, t);
-            }
-        }
+        if (!clipToBox(ray, oG, dI, bp.boxLower, bp.boxUpper, t0, t1, invD))
+            return out;
         if (!(t1 > t0))
             return out;
         // The whole ray's float lattice, as RayMarch::sampleCount counts it.
