@@ -41,7 +41,7 @@ Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {
         return makeError(ErrorCode::InvalidArgument,
                          "--gif needs --turntable N or --fly PATH.json (the frames to animate)");
     }
-    std::vector<std::string> inputs{c.input.input, c.overlay.file};
+    std::vector<std::string> inputs{c.input.input, c.overlay.file, c.cinematic.environment};
     std::vector<std::string> textFiles{c.tf, c.scene, c.endoscopy.fly};
     c.segments.files.appendFiles(inputs, textFiles);
     LUCENT_TRY(checkOutputs(inputs, {{c.output, frames}, {c.saveScene}, {c.gif}}, textFiles));
@@ -133,6 +133,10 @@ Result<std::optional<cinematic::CinematicSettings>> cinematicFor(const scene::Sc
     if (file.overlay || !file.segmentations.empty() || file.render.planes) {
         return makeError(ErrorCode::InvalidArgument,
                          "--mode cinematic does not draw overlays, segmentations or --planes yet");
+    }
+    if (std::int64_t(file.render.width) * file.render.height > cinematic::kMaxPixels) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "--size: a cinematic image has at most 4096x4096 pixels (16.7 million)");
     }
     LUCENT_ASSIGN_OR_RETURN(auto settings, cinematicSettings(*file.cinematic));
     return std::optional<cinematic::CinematicSettings>(std::move(settings));

@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -38,10 +39,15 @@ std::array<double, 3> environmentRadiance(const Environment& env, const Vec3d& d
 }
 
 Result<Environment> loadEnvironmentPfm(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        return makeError(ErrorCode::NotFound, path.string() + ": no such environment image");
+    if (!std::filesystem::is_regular_file(path, ec))
+        return makeError(ErrorCode::InvalidFormat,
+                         path.string() + ": the environment image must be a regular file (a PFM)");
     std::ifstream in(path, std::ios::binary);
     if (!in)
-        return makeError(ErrorCode::NotFound,
-                         path.string() + ": cannot open the environment image");
+        return makeError(ErrorCode::Io, path.string() + ": cannot open the environment image");
     auto bad = [&](const std::string& why) {
         return makeError(ErrorCode::InvalidFormat, path.string() + ": " + why);
     };

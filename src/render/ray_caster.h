@@ -79,8 +79,14 @@ private:
     // ray in index space) and the clip planes, and the inverse index direction the brick walks
     // use; false when the ray misses the box or a plane cuts it away whole. The range may be
     // empty (t1 <= t0) when true.
-    bool clipToBox(const Ray& ray, const Vec3d& o, const Vec3d& d, const Vec3d& lower,
-                   const Vec3d& upper, double& t0, double& t1, double (&invD)[3]) const {
+    bool clipToBox(const Ray& ray,
+                   const Vec3d& o,
+                   const Vec3d& d,
+                   const Vec3d& lower,
+                   const Vec3d& upper,
+                   double& t0,
+                   double& t1,
+                   double (&invD)[3]) const {
         t0 = m_.prep.parallel ? -std::numeric_limits<double>::infinity() : 0.0;
         t1 = std::numeric_limits<double>::infinity();
         for (int a = 0; a < 3; ++a) {

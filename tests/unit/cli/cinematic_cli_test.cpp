@@ -78,6 +78,17 @@ TEST_F(Cinematic, BadEnvironmentImagesNameTheFile) {
         f.write(reinterpret_cast<const char*>(px), sizeof px);
     }
     EXPECT_EQ(render("--environment " + quote(good.string()) + " -o " + out).exitCode, 0);
+    // The environment image is an input: never the output (a PFM named .png).
+    const auto png = dir / "sky.png";
+    fs::copy_file(good, png);
+    const auto same = render("--environment " + quote(png.string()) + " -o " + quote(png.string()));
+    EXPECT_EQ(same.exitCode, 1) << same.err;
+    EXPECT_EQ(slurp(png), slurp(good));
+    // A folder is not an image.
+    fs::create_directory(dir / "sub");
+    const auto folder = render("--environment " + quote((dir / "sub").string()) + " -o " + out);
+    EXPECT_EQ(folder.exitCode, 2) << folder.err;
+    EXPECT_NE(folder.err.find("regular file"), std::string::npos) << folder.err;
 }
 
 TEST_F(Cinematic, SavedSceneRendersTheSameBytes) {
@@ -112,6 +123,13 @@ TEST_F(Cinematic, SavedSceneRendersTheSameBytes) {
                                quote((dir / "b.png").string()));
     EXPECT_EQ(bad.exitCode, 2) << bad.err;
     EXPECT_NE(bad.err.find("seed"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cinematic, ImagesTooLargeForTheSumsAreRefusedNamingSize) {
+    const auto r = runLucent("render " + in + " --mode cinematic --size 5000x5000 -o " + out);
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
 TEST_F(Cinematic, SameBytesForAnyThreadCount) {
