@@ -58,6 +58,17 @@ void addCinematicFlags(CLI::App& cmd, CinematicCli& c) {
         ->group(group);
 }
 
+const char* givenCinematicFlag(const CLI::App* cmd) {
+    for (const char* flag :
+         {"--spp", "--bounces", "--seed", "--time-budget", "--exposure", "--anisotropy",
+          "--density-scale", "--surface-gradient", "--environment", "--environment-intensity",
+          "--key-light", "--show-environment", "--filter-noise"}) {
+        if (cmd->count(flag) > 0)
+            return flag;
+    }
+    return nullptr;
+}
+
 namespace {
 
 Result<void> checkCinematicFlags(const CinematicCli& c) {

@@ -24,6 +24,10 @@ struct CinematicCli {
 
 void addCinematicFlags(CLI::App& cmd, CinematicCli& c);
 
+// The first of those flags given on the command line, or nullptr: they mean nothing without
+// --mode cinematic, so the caller refuses them rather than ignore them.
+const char* givenCinematicFlag(const CLI::App* cmd);
+
 // The flags over `layer` (a --scene file's, or the defaults): with fromScene only the flags
 // given, otherwise all. Each bad value is refused naming its flag (InvalidArgument).
 Result<void> applyCinematicFlags(const CLI::App* cmd,

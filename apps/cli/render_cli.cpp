@@ -253,9 +253,13 @@ Result<scene::SceneFile> toSceneFile(const CLI::App* cmd, RenderCli& c) {
         file.denoise->strength = c.denoiseStrength;
     }
     // --mode cinematic, or a path-traced scene rendered again unless --mode says otherwise.
-    if (given(cmd, "--mode") && !c.isCinematic()) {
+    if (given(cmd, "--mode") && !c.isCinematic())
         file.cinematic.reset();
-    } else if (c.isCinematic() || file.cinematic) {
+    if (const char* flag = givenCinematicFlag(cmd); flag && !c.isCinematic() && !file.cinematic) {
+        return makeError(ErrorCode::InvalidArgument,
+                         std::string(flag) + " needs --mode cinematic (the path tracer)");
+    }
+    if (c.isCinematic() || file.cinematic) {
         const bool fromScene = file.cinematic.has_value();
         scene::CinematicLayer layer = file.cinematic.value_or(scene::CinematicLayer{});
         LUCENT_TRY(applyCinematicFlags(cmd, c.cinematic, fromScene, layer));

@@ -132,6 +132,18 @@ TEST_F(Cinematic, ImagesTooLargeForTheSumsAreRefusedNamingSize) {
     EXPECT_FALSE(fs::exists(dir / "x.png"));
 }
 
+TEST_F(Cinematic, ItsFlagsWithoutTheModeAreRefused) {
+    // --spp on a composite render would be silently meaningless.
+    for (const char* flags : {"--spp 64", "--filter-noise", "--mode mip --bounces 2"}) {
+        const auto r =
+            runLucent("render " + in + " --size 16x16 " + std::string(flags) + " -o " + out);
+        EXPECT_EQ(r.exitCode, 1) << flags << "\n" << r.err;
+        EXPECT_NE(r.err.find("needs --mode cinematic"), std::string::npos) << r.err;
+        EXPECT_EQ(lineCount(r.err), 1) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "x.png"));
+    }
+}
+
 TEST_F(Cinematic, SameBytesForAnyThreadCount) {
     ASSERT_EQ(render("--threads 1 -o " + out).exitCode, 0);
     ASSERT_EQ(render("--threads 3 -o " + quote((dir / "y.png").string())).exitCode, 0);
