@@ -24,6 +24,12 @@ add_library(lucent_viewer STATIC
   viewer_layers.cpp
   viewer_fly.cpp
   viewer_denoise.cpp
+  viewer_browser.cpp
+  study_browser.cpp
+  study_scan_worker.cpp
+  oblique_mpr.cpp
+  preset_gallery.cpp
+  viewer_gallery.cpp
   denoise_panel.cpp
   denoise_worker.cpp
   fly_camera.cpp
@@ -129,6 +135,13 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_link_libraries(lucent_viewer_workspace_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
   set_target_properties(lucent_viewer_workspace_tests PROPERTIES AUTOMOC ON)
   add_test(NAME viewer_workspace_tests COMMAND lucent_viewer_workspace_tests)
+  # The study browser, the preset gallery and oblique MPR.
+  add_executable(lucent_viewer_browse_tests tests/browse_test.cpp)
+  target_link_libraries(lucent_viewer_browse_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+  set_target_properties(lucent_viewer_browse_tests PROPERTIES AUTOMOC ON)
+  target_compile_definitions(lucent_viewer_browse_tests PRIVATE
+    LUCENT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  add_test(NAME viewer_browse_tests COMMAND lucent_viewer_browse_tests)
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
@@ -137,7 +150,7 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
     viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
     viewer_multi_segmentation_tests viewer_measurements_tests
-    viewer_workspace_tests PROPERTIES
+    viewer_workspace_tests viewer_browse_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "oblique_mpr.h"
+
 namespace lucent::viewer {
 
 namespace {
@@ -68,6 +70,7 @@ void SliceView::setVolume(std::shared_ptr<const Volume> volume,
     pan_ = {};
     cine_.stop();
     measure_.cancel();
+    rotation_ = Mat3::identity();  // a new volume starts with the standard views
     if (volume_) {
         // Start at the centre voxel (a voxel centre, so whole-layer scrolling stays on layers).
         const auto& d = volume_->dims();
@@ -127,10 +130,36 @@ int SliceView::sliceCount() const {
     return static_cast<int>(volume_->dims()[axis]);
 }
 
+void SliceView::setRotation(const Mat3& rotation) {
+    if (rotation == rotation_)
+        return;
+    rotation_ = rotation;
+    sliceOffset_.reset();  // another plane through the same point
+    reslice();
+}
+
+mpr::Plane SliceView::plane() const {
+    return rotatedPlane(orientation_, crosshair_, rotation_);
+}
+
 void SliceView::scrollSlices(int steps) {
     if (!volume_ || steps == 0)
         return;
     const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
+    if (!isIdentity(rotation_)) {
+        // Oblique: steps of the voxel spacing along the normal, staying inside the volume.
+        const Vec3d next = crosshair_ + plane().normal * (steps * volume_->spacingMm()[axis]);
+        const Vec3d index = volume_->indexFromWorld().apply(next);
+        for (int a = 0; a < 3; ++a) {
+            if (index[a] < -0.5 || index[a] > volume_->dims()[a] - 0.5)
+                return;
+        }
+        crosshair_ = next;
+        reslice();
+        if (onCrosshairChanged)
+            onCrosshairChanged(crosshair_);
+        return;
+    }
     Vec3d p = volume_->indexFromWorld().apply(crosshair_);
     const double n = double(volume_->dims()[axis]);
     p[axis] = std::clamp(std::round(p[axis]) + steps, 0.0, n - 1);
@@ -162,7 +191,7 @@ void SliceView::reslice() {
         update();
         return;
     }
-    const mpr::Plane plane = mpr::Plane::standard(orientation_, crosshair_);
+    const mpr::Plane plane = this->plane();
     const double offset = dot(crosshair_, plane.normal);
     if (!sliceOffset_ || std::abs(*sliceOffset_ - offset) > 1e-6) {
         sliceOffset_ = offset;
@@ -464,8 +493,8 @@ void SliceView::paintEvent(QPaintEvent*) {
         paintEyeMarker(p);
         const int axis = mpr::volumeAxisFor(orientation_, volume_->geometry());
         measure_.paint(
-            p, [this](const Vec3d& point) { return widgetPosOf(point); }, orientation_,
-            mpr::Plane::standard(orientation_, crosshair_), volume_->spacingMm()[axis] / 2);
+            p, [this](const Vec3d& point) { return widgetPosOf(point); }, orientation_, plane(),
+            volume_->spacingMm()[axis] / 2);
         const auto labels = mpr::edgeLabels(slice_->geometry.u, slice_->geometry.v);
         p.setPen(QColor(120, 220, 255));
         QFont f = p.font();
@@ -489,12 +518,22 @@ void SliceView::paintEvent(QPaintEvent*) {
 }
 
 void SliceView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ControlModifier)) {
+        rotateDragLast_ = event->position();  // oblique MPR: turn the planes
+        return;
+    }
     if (event->button() == Qt::MiddleButton ||
         (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier))) {
         panDragLast_ = event->position();
         return;
     }
     if (event->button() == Qt::LeftButton && measure_.tool() != MeasureTool::Crosshair) {
+        if (!isIdentity(rotation_)) {
+            // Measurements are kept on the standard planes (scenes, the ROI statistics).
+            if (onHover)
+                onHover("measuring needs the standard planes: View > Reset slice rotation");
+            return;
+        }
         if (auto w = worldAt(event->position()))
             measure_.press(*w, orientation_);
         update();
@@ -534,6 +573,15 @@ void SliceView::enterEvent(QEnterEvent* event) {
 void SliceView::mouseMoveEvent(QMouseEvent* event) {
     if (event->buttons() == Qt::NoButton)
         takeFocusOnHover();
+    if (rotateDragLast_ && (event->buttons() & Qt::LeftButton)) {
+        const double angle = sweptAngle(crosshairWidgetPos(), *rotateDragLast_, event->position());
+        if (angle != 0) {
+            rotateDragLast_ = event->position();
+            if (onRotate)
+                onRotate(angle);
+        }
+        return;
+    }
     if (panDragLast_ && (event->buttons() & (Qt::MiddleButton | Qt::LeftButton))) {
         panBy(event->position() - *panDragLast_);
         panDragLast_ = event->position();
@@ -620,6 +668,10 @@ QString SliceView::layerReadout(const Vec3d& pointMm) const {
 }
 
 void SliceView::mouseReleaseEvent(QMouseEvent* event) {
+    if (rotateDragLast_ && event->button() == Qt::LeftButton) {
+        rotateDragLast_.reset();
+        return;
+    }
     if (event->button() == Qt::RightButton)
         windowDragStart_.reset();
     if (panDragLast_ &&

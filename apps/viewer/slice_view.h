@@ -64,6 +64,14 @@ public:
     const std::shared_ptr<const Volume>& volume() const { return volume_; }
     void setWindowLevel(const mpr::WindowLevel& windowLevel);
     const mpr::WindowLevel& windowLevel() const { return windowLevel_; }
+    // Oblique MPR (oblique_mpr.h): the standard frame turned by a rotation about the crosshair
+    // (identity: the standard view; a new volume resets it). Ctrl+left-drag reports the angle
+    // swept about the crosshair (radians, clockwise on screen) to onRotate; the owner turns
+    // all three views.
+    void setRotation(const Mat3& rotation);
+    const Mat3& rotation() const { return rotation_; }
+    mpr::Plane plane() const;  // the plane shown, through the crosshair
+    std::function<void(double screenAngleRad)> onRotate;
     // Moves the slice (and the crosshair lines) to pass through a world point.
     void setCrosshair(const Vec3d& pointMm);
     const Vec3d& crosshair() const { return crosshair_; }
@@ -176,6 +184,8 @@ private:
     std::shared_ptr<const Volume> volume_;
     mpr::WindowLevel windowLevel_;
     Vec3d crosshair_{0, 0, 0};
+    Mat3 rotation_;                          // oblique MPR: identity = the standard view
+    std::optional<QPointF> rotateDragLast_;  // a Ctrl+left-drag in progress
     std::optional<EyeMarker> eyeMarker_;
     std::vector<Vec3d> flyPath_;
     std::optional<mpr::SliceImage> slice_;

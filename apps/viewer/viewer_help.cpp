@@ -65,6 +65,7 @@ QString ViewerWindow::shortcutsText() {
         {"Slices: left click / drag", "move the crosshair (or draw with the measuring tool)"},
         {"Slices: right drag", "window (horizontal) and level (vertical)"},
         {"Slices: Ctrl+wheel", "zoom about the pointer"},
+        {"Slices: Ctrl+left drag", "turn the three planes about the crosshair (oblique MPR)"},
         {"Slices: middle drag, Shift+left drag", "pan"},
         {"Slices: R", "reset zoom and pan"},
         {"Slices: Space", "cine: play / stop through the slices"},

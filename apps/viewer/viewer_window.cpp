@@ -336,6 +336,7 @@ void ViewerWindow::buildMenus() {
     auto* file = menuBar()->addMenu("&File");
     file->addAction("&Open file...", QKeySequence::Open, this, [this] { openDialog(false); });
     file->addAction("Open &folder...", this, [this] { openDialog(true); });
+    file->addAction("&Browse DICOM folder...", this, [this] { browseDicomDialog(); });
     buildRecentMenu(file);
     // File > Open reads a DICOM file with the rest of its series; this reads the file alone.
     file->addAction("Open single &DICOM file (not its series)...", this, [this] {
@@ -386,6 +387,8 @@ void ViewerWindow::buildMenus() {
                             [this, w = w] { toggleMaximised(w); });
     }
     viewMenu->addAction("&Restore the grid", this, [this] { toggleMaximised(nullptr); });
+    buildObliqueMpr(viewMenu);
+    buildPresetGallery(viewMenu);
     viewMenu->addSeparator();
     auto* standardMenu = viewMenu->addMenu("S&tandard 3D view");
     for (const auto v : render::kStandardViews) {
@@ -678,7 +681,8 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
             .arg(range.max, 0, 'g', 6));
     setWindowTitle(QString("Lucent - %1").arg(title));
     statusBar()->showMessage(QString("loaded %1").arg(title), 5000);
-    if (pendingOptions_) {  // a scene's options given while this volume was loading
+    refreshPresetGallery(false);  // the new volume's default camera
+    if (pendingOptions_) {        // a scene's options given while this volume was loading
         const render::RenderOptions pending = std::move(*pendingOptions_);
         pendingOptions_.reset();
         setRenderOptions(pending);

@@ -45,6 +45,9 @@
 
 namespace lucent::viewer {
 
+class StudyBrowser;
+class PresetGallery;
+
 class ViewerWindow : public QMainWindow {
 public:
     explicit ViewerWindow(QWidget* parent = nullptr);
@@ -72,6 +75,23 @@ public:
     // The interactive chooser: a list of description, modality, images and size (each item
     // keeps its series UID: two series with the same label stay apart).
     static SeriesChooser dialogSeriesChooser(QWidget* parent);
+
+    // File > Browse DICOM folder (viewer_browser.cpp, study_browser.h): the patient / study /
+    // series tree of a folder, scanned on a worker; a double-click loads the series.
+    void browseDicomFolder(const std::filesystem::path& root);
+    StudyBrowser* studyBrowser();  // created on first use
+
+    // View > Preset gallery (viewer_gallery.cpp, preset_gallery.h): the shown volume under
+    // each preset of its modality, rendered small on a worker; a click applies the preset.
+    // A new volume re-renders it while it is open.
+    void showPresetGallery();
+    PresetGallery* presetGallery();  // created on first use
+
+    // Oblique MPR (oblique_mpr.cpp): turns the three slice views' planes together by an angle
+    // about a view's normal through the crosshair (Ctrl+drag in that view), and back.
+    void rotateSlices(SliceView* view, double angleRad);
+    void resetSliceRotation();
+    QAction* resetRotationAction() const { return resetRotationAction_; }
 
     // The bar over the views with the reader's warnings for the current volume (an image
     // stack's assumed 1 mm spacing, resampled DICOM slices, ...); for image stacks and raw
@@ -322,6 +342,10 @@ private:
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
+    void browseDicomDialog();              // viewer_browser.cpp
+    void buildObliqueMpr(QMenu* view);     // oblique_mpr.cpp
+    void buildPresetGallery(QMenu* view);  // viewer_gallery.cpp
+    void refreshPresetGallery(bool viewCamera);
     void saveScreenshotDialog(Screenshot what);
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
     void exportMeshDialog();
@@ -421,9 +445,12 @@ private:
     std::thread exporter_;
     bool exporting_ = false;
     SeriesChooser chooseSeries_;
-    io::ReadOptions readOptions_;         // the current volume's (no callbacks)
-    std::filesystem::path readPath_;      // and its input
-    io::ReadOptions pendingReadOptions_;  // the load in progress
+    StudyBrowser* studyBrowser_ = nullptr;  // a child window, created on first use
+    QAction* resetRotationAction_ = nullptr;
+    PresetGallery* presetGallery_ = nullptr;  // a child window, created on first use
+    io::ReadOptions readOptions_;             // the current volume's (no callbacks)
+    std::filesystem::path readPath_;          // and its input
+    io::ReadOptions pendingReadOptions_;      // the load in progress
     std::vector<std::string> pendingWarnings_;
     QWidget* warningBar_ = nullptr;
     QLabel* warningLabel_ = nullptr;

@@ -265,6 +265,8 @@ Result<FileHeader> readHeaderImpl(const Source& source, std::uint64_t maxBytes) 
     h.seriesUid = getString(ds, gdcm::Tag(0x0020, 0x000e)).value_or("");
     h.modality = getString(ds, gdcm::Tag(0x0008, 0x0060)).value_or("");
     h.description = getString(ds, gdcm::Tag(0x0008, 0x103e)).value_or("");
+    h.studyUid = getString(ds, gdcm::Tag(0x0020, 0x000d)).value_or("");
+    h.studyDescription = getString(ds, gdcm::Tag(0x0008, 0x1030)).value_or("");
     h.photometric = getString(ds, gdcm::Tag(0x0028, 0x0004)).value_or("MONOCHROME2");
     h.rows = getUShort(ds, gdcm::Tag(0x0028, 0x0010)).value_or(0);
     h.columns = getUShort(ds, gdcm::Tag(0x0028, 0x0011)).value_or(0);

@@ -50,6 +50,8 @@ struct FileHeader {
     std::string seriesUid;
     std::string modality;
     std::string description;
+    std::string studyUid;  // the study browser's grouping (not identifying by itself)
+    std::string studyDescription;
     std::string photometric;  // e.g. "MONOCHROME2"
     int rows = 0;
     int columns = 0;

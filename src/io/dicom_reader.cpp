@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <tuple>
+#include <utility>
 
 #include "io/dicom_internal.h"
 #include "io/reader_limits.h"
@@ -134,6 +136,25 @@ std::vector<Series> groupSeries(const std::vector<FileHeader>& images) {
     std::stable_sort(out.begin(), out.end(),
                      [](const Series& a, const Series& b) { return a.images > b.images; });
     return out;
+}
+
+// The middle image of a series along its slice normal (instance number, then file name, when
+// positions are missing): a multi-frame file's middle frame, or the middle file.
+std::pair<const FileHeader*, std::int64_t> middleImage(std::vector<const FileHeader*> files) {
+    if (files.size() == 1)
+        return {files.front(), files.front()->frames / 2};
+    std::optional<Vec3d> normal;
+    if (const auto& o = files.front()->orientation) {
+        normal = cross(Vec3d{(*o)[0], (*o)[1], (*o)[2]}, Vec3d{(*o)[3], (*o)[4], (*o)[5]});
+    }
+    const auto key = [&](const FileHeader* f) {
+        const double along = normal && f->position ? dot(*f->position, *normal) : 0.0;
+        return std::tuple(along, f->instanceNumber, f->name());
+    };
+    std::stable_sort(files.begin(), files.end(),
+                     [&](const FileHeader* a, const FileHeader* b) { return key(a) < key(b); });
+    const FileHeader* mid = files[files.size() / 2];
+    return {mid, mid->frames / 2};
 }
 
 // One 2D image of the stack: a frame of a file and where it is.
@@ -795,13 +816,14 @@ Result<Volume> readSingle(const dicom::Source& source, const ReadOptions& option
 }  // namespace
 
 Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& directory,
-                                                        const ReadOptions& options) {
+                                                        const ReadOptions& options,
+                                                        bool recursive) {
     std::error_code ec;
     if (!fs::is_directory(directory, ec)) {
         return makeError(ErrorCode::NotFound, "not a directory", directory);
     }
     LUCENT_ASSIGN_OR_RETURN(const ScanResult scan,
-                            scanDirectory(directory, options, options.progress));
+                            scanDirectory(directory, options, options.progress, recursive));
     std::vector<DicomSeriesSummary> out;
     for (const Series& s : groupSeries(scan.images)) {
         DicomSeriesSummary d;
@@ -811,6 +833,13 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const fs::path& director
         d.imageCount = int(s.images);
         d.rows = s.files.front()->rows;
         d.columns = s.files.front()->columns;
+        d.studyInstanceUid = s.files.front()->studyUid;
+        d.studyDescription = s.files.front()->studyDescription;
+        const auto [file, frame] = middleImage(s.files);
+        d.middleFile = file->source.path;
+        d.middleFrame = frame;
+        if (options.readPatientFields)
+            d.patientFields = dicom::readPatientFields(s.files.front()->source);
         out.push_back(std::move(d));
     }
     return out;

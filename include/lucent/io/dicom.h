@@ -14,7 +14,8 @@
 
 namespace lucent::io {
 
-// One series found in a directory. Holds no patient-identifying fields.
+// One series found in a directory. Holds no patient-identifying fields unless
+// ReadOptions::readPatientFields asked for them.
 struct DicomSeriesSummary {
     std::string seriesInstanceUid;
     std::string description;
@@ -22,14 +23,24 @@ struct DicomSeriesSummary {
     int imageCount = 0;  // image files (a multi-frame file counts its frames)
     int rows = 0;
     int columns = 0;
+    std::string studyInstanceUid;
+    std::string studyDescription;
+    // The middle image along the slice normal (a thumbnail's): its file and frame.
+    std::filesystem::path middleFile;
+    std::int64_t middleFrame = 0;
+    // The first file's PatientName, PatientID, ... (dicom::readPatientFields's pairs); only
+    // with ReadOptions::readPatientFields (the viewer's study browser), never logged.
+    std::vector<std::pair<std::string, std::string>> patientFields;
 };
 
 // True if the file has the DICM preamble or otherwise parses as DICOM.
 bool isDicomFile(const std::filesystem::path& path);
 
-// Every image series under a directory (recursively), most images first.
+// Every image series under a directory (recursively, or its own files only), most images
+// first.
 Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::filesystem::path& directory,
-                                                        const ReadOptions& options = {});
+                                                        const ReadOptions& options = {},
+                                                        bool recursive = true);
 
 // A directory (series chosen by options.seriesUid or most images) or a single file
 // (multi-frame or one slice).
