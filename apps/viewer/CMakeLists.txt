@@ -16,6 +16,7 @@ add_library(lucent_viewer STATIC
   measurement_table.cpp
   viewer_window.cpp
   viewer_measurements.cpp
+  roi_stats_worker.cpp
   viewer_slices.cpp
   viewer_layout.cpp
   viewer_help.cpp

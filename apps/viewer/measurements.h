@@ -48,6 +48,8 @@ struct MeasuredItem {
     scene::Measurement measurement;
     std::optional<RoiStats> stats;  // ROIs
     std::string error;              // ROIs whose statistics could not be taken
+    std::uint64_t id = 0;           // the window's, to match a worker's result (roi_stats_worker.h)
+    bool pending = false;           // an ROI being measured on the worker (error says so)
 };
 MeasuredItem measure(const Volume& volume, scene::Measurement m);
 // The table's and the slice label's text: "23.45 mm", "90.0°", "mean 40.2 sd 3.1 ...".

@@ -151,7 +151,7 @@ void SliceView::scrollSlices(int steps) {
         const Vec3d next = crosshair_ + plane().normal * (steps * volume_->spacingMm()[axis]);
         const Vec3d index = volume_->indexFromWorld().apply(next);
         for (int a = 0; a < 3; ++a) {
-            if (index[a] < -0.5 || index[a] > volume_->dims()[a] - 0.5)
+            if (index[a] < -0.5 || index[a] > double(volume_->dims()[a]) - 0.5)
                 return;
         }
         crosshair_ = next;
@@ -510,6 +510,8 @@ void SliceView::paintEvent(QPaintEvent*) {
     }
     p.setPen(Qt::white);
     QString title = titleOf(orientation_);
+    if (!isIdentity(rotation_))
+        title += " (oblique)";
     if (volume_) {
         title += QString("  %1/%2\n%3").arg(sliceIndex() + 1).arg(sliceCount()).arg(positionText());
         paintCorners(p);

@@ -4,6 +4,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QKeyEvent>
+#include <QPainter>
 #include <QVBoxLayout>
 
 namespace lucent::viewer {
@@ -48,6 +49,8 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent, Qt::Window) {
     tree_->setHeaderLabels({"Patient / study / series", "Modality", "Images", "Size"});
     tree_->setIconSize(QSize(StudyScanWorker::kThumbnailSide, StudyScanWorker::kThumbnailSide));
     tree_->header()->setSectionResizeMode(NameColumn, QHeaderView::Stretch);
+    for (const int c : {ModalityColumn, ImagesColumn, SizeColumn})
+        tree_->header()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
     tree_->header()->setStretchLastSection(false);
     tree_->setUniformRowHeights(false);
     layout->addWidget(tree_, 1);
@@ -175,8 +178,15 @@ void StudyBrowser::add(ScannedSeries found) {
         entry.item->setText(SizeColumn, QString("%1 x %2").arg(s.columns).arg(s.rows));
         entry.item->setData(NameColumn, kUidRole, QString::fromStdString(s.seriesInstanceUid));
         entry.item->setToolTip(NameColumn, QString::fromStdString(s.seriesInstanceUid));
-        if (!found.thumbnail.isNull())
-            entry.item->setIcon(NameColumn, QIcon(QPixmap::fromImage(found.thumbnail)));
+        if (!found.thumbnail.isNull()) {
+            // A grey frame: an all-white or all-black image still reads as an image.
+            QPixmap framed = QPixmap::fromImage(found.thumbnail);
+            QPainter p(&framed);
+            p.setPen(QColor(128, 128, 128));
+            p.drawRect(framed.rect().adjusted(0, 0, -1, -1));
+            p.end();
+            entry.item->setIcon(NameColumn, QIcon(framed));
+        }
         entry.item->setTextAlignment(ImagesColumn, Qt::AlignRight | Qt::AlignVCenter);
     }
     // A series spread over several folders: its images add up.

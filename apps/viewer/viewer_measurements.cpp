@@ -3,7 +3,9 @@
 
 #include <QFileDialog>
 #include <QStatusBar>
+#include <algorithm>
 
+#include "roi_stats_worker.h"
 #include "viewer_window.h"
 
 namespace lucent::viewer {
@@ -29,14 +31,62 @@ void ViewerWindow::setMeasureTool(MeasureTool tool) {
 void ViewerWindow::addMeasurement(scene::Measurement m) {
     if (!volume_ || measurements_.size() >= scene::kMaxMeasurements)
         return;
-    // Bounded: an ROI visits one voxel layer (at most ~1M voxels, a few ms), once.
-    measurements_.push_back(measure(*volume_, std::move(m)));
+    measurements_.push_back(measureOrPost(std::move(m)));
     selectedMeasurement_ = int(measurements_.size()) - 1;
     showMeasurements();
+    if (measurements_.back().pending)
+        return;  // the status line comes with the values
     statusBar()->showMessage(QString("%1: %2")
                                  .arg(QString::fromStdString(measurements_.back().measurement.kind))
                                  .arg(QString::fromStdString(valueText(measurements_.back()))),
                              8000);
+}
+
+MeasuredItem ViewerWindow::measureOrPost(scene::Measurement m) {
+    const std::uint64_t id = ++nextMeasurementId_;
+    const bool roi = m.kind == "rectangle" || m.kind == "ellipse";
+    if (!roi || RoiStatsWorker::roiVoxels(*volume_, m) < RoiStatsWorker::kAsyncVoxels) {
+        // A ruler, an angle or a small ROI: well under a millisecond, shown at once.
+        MeasuredItem item = measure(*volume_, std::move(m));
+        item.id = id;
+        return item;
+    }
+    // A large ROI visits up to a 1024^2 layer (16-19 ms): on the worker, the row says so.
+    if (!roiWorker_) {
+        roiWorker_ =
+            std::make_unique<RoiStatsWorker>([this](std::uint64_t done, MeasuredItem item) {
+                auto shared = std::make_shared<MeasuredItem>(std::move(item));
+                QMetaObject::invokeMethod(
+                    this, [this, done, shared] { roiMeasured(done, std::move(*shared)); },
+                    Qt::QueuedConnection);
+            });
+    }
+    roiWorker_->post(id, volume_, m);
+    MeasuredItem item{std::move(m), std::nullopt, "measuring ..."};
+    item.id = id;
+    item.pending = true;
+    return item;
+}
+
+void ViewerWindow::roiMeasured(std::uint64_t id, MeasuredItem item) {
+    // Deleted since, or a previous volume's (a new volume clears the list): dropped.
+    const auto it = std::find_if(measurements_.begin(), measurements_.end(),
+                                 [id](const MeasuredItem& m) { return m.id == id; });
+    if (it == measurements_.end())
+        return;
+    item.id = id;
+    item.pending = false;
+    *it = std::move(item);
+    showMeasurements();
+    statusBar()->showMessage(QString("%1: %2")
+                                 .arg(QString::fromStdString(it->measurement.kind))
+                                 .arg(QString::fromStdString(valueText(*it))),
+                             8000);
+}
+
+bool ViewerWindow::measurementsPending() const {
+    return std::any_of(measurements_.begin(), measurements_.end(),
+                       [](const MeasuredItem& m) { return m.pending; });
 }
 
 bool ViewerWindow::removeMeasurement(int index) {
@@ -61,7 +111,7 @@ void ViewerWindow::setMeasurements(const std::vector<scene::Measurement>& list) 
     }
     measurements_.clear();
     if (volume_) {
-        for (const auto& m : list) measurements_.push_back(measure(*volume_, m));
+        for (const auto& m : list) measurements_.push_back(measureOrPost(m));
     }
     selectedMeasurement_ = -1;
     showMeasurements();

@@ -41,6 +41,7 @@
 #include "measurements.h"
 #include "recent_files.h"
 #include "render_view.h"
+#include "roi_stats_worker.h"
 #include "slice_view.h"
 
 namespace lucent::viewer {
@@ -294,6 +295,9 @@ public:
     void selectMeasurement(int index);
     int selectedMeasurement() const { return selectedMeasurement_; }
     Result<void> exportMeasurements(const std::filesystem::path& path) const;
+    // Large ROIs (RoiStatsWorker::kAsyncVoxels) are measured on a worker: until their values
+    // arrive the row says "measuring ..." (tests wait for this to turn false).
+    bool measurementsPending() const;
     MeasurementTable* measurementTable() const { return measureTable_; }
 
     // The slice views' thick slab (viewer_slices.cpp; thickness 0 = thin slices) and cine.
@@ -371,7 +375,9 @@ private:
     void showWarnings(const std::vector<std::string>& warnings);
     // viewer_measurements.cpp, viewer_slices.cpp
     QWidget* buildMeasurePanel(QWidget* parent);
-    void showMeasurements();  // the list to the table and the views
+    void showMeasurements();                           // the list to the table and the views
+    MeasuredItem measureOrPost(scene::Measurement m);  // with an id; large ROIs: pending
+    void roiMeasured(std::uint64_t id, MeasuredItem item);
     void exportMeasurementsDialog();
     QWidget* buildSlicePanel(QWidget* parent);
     void applySlabControls();
@@ -506,7 +512,9 @@ private:
     scene::Denoising filteredWith_;
     std::uint64_t denoiseGeneration_ = 0;  // the request in progress (0: none)
     QElapsedTimer denoiseTimer_;
-    std::unique_ptr<DenoiseWorker> denoiser_;  // last: stopped first
+    std::uint64_t nextMeasurementId_ = 0;
+    std::unique_ptr<RoiStatsWorker> roiWorker_;  // started for the first large ROI
+    std::unique_ptr<DenoiseWorker> denoiser_;    // last: stopped first
 };
 
 }  // namespace lucent::viewer

@@ -8,7 +8,9 @@
 // - the gallery renders one thumbnail per preset of the modality on its worker, all different,
 //   and a click sets that preset;
 // - a quarter turn about the axial normal makes the coronal view show what the sagittal view
-//   showed (the library's reslice of that plane), the planes stay orthogonal, and reset works.
+//   showed (the library's reslice of that plane), the planes stay orthogonal, and reset works;
+// - a large ROI is measured on the worker: the row says "measuring ..." until the values,
+//   those of roiStats, arrive.
 #include <lucent/io/dicom.h>
 #include <lucent/mpr/reslice.h>
 #include <lucent/mpr/window_level.h>
@@ -17,6 +19,7 @@
 
 #include <QDir>
 #include <QDirIterator>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QMenuBar>
 #include <QMouseEvent>
@@ -29,6 +32,7 @@
 #include <numbers>
 #include <set>
 
+#include "measurement_table.h"
 #include "oblique_mpr.h"
 #include "preset_gallery.h"
 #include "study_browser.h"
@@ -98,6 +102,13 @@ QAction* menuAction(ViewerWindow& w, const QString& text) {
         }
     }
     return nullptr;
+}
+
+// With LUCENT_VIEWER_SHOTS set, the widget as shown goes to that folder as a PNG (to look at).
+void saveShot(QWidget* w, const QString& name) {
+    const QString dir = qEnvironmentVariable("LUCENT_VIEWER_SHOTS");
+    if (!dir.isEmpty())
+        w->grab().save(dir + "/" + name + ".png");
 }
 
 struct Window {
@@ -203,6 +214,7 @@ private slots:
                  qPrintable(browser->statusLabel()->text()));
         // Grouped: more than one patient, each with its studies.
         QVERIFY(browser->tree()->topLevelItemCount() >= 2);
+        saveShot(browser, "study_browser");
     }
 
     void thumbnailIsTheMiddleImageWindowed() {
@@ -338,6 +350,7 @@ private slots:
             for (std::size_t b = a + 1; b < presets.size(); ++b)
                 QVERIFY2(gallery->thumbnail(presets[a]) != gallery->thumbnail(presets[b]),
                          (presets[a] + " = " + presets[b]).c_str());
+        saveShot(gallery, "preset_gallery");
         // A click on ct-bone sets that preset in the panel and the 3D view.
         const std::string pick = "ct-bone";
         QListWidgetItem* item = nullptr;
@@ -398,9 +411,7 @@ private slots:
                 differing += shown.constScanLine(y)[x] != gray[std::size_t(y * shown.width() + x)];
         QCOMPARE(differing, 0);
         QVERIFY(shown == sagittalBefore);
-        // The orientation labels follow: posterior on the right, as the sagittal view's.
-        QImage grab = coronal->grab().toImage();
-        grab.save(QDir::tempPath() + "/lucent_browse18_oblique_coronal.png");
+        saveShot(&win.w, "oblique_quarter_turn");
         // Reset: the standard coronal plane again.
         QAction* reset = menuAction(win.w, "Reset slice rotation");
         QVERIFY(reset);
@@ -410,6 +421,8 @@ private slots:
                  mpr::Plane::standard(mpr::Orientation::Coronal, coronal->crosshair()).normal);
         QVERIFY(isIdentity(axial->rotation()));
     }
+
+    void largeRoiStatisticsAreTakenOnTheWorker();
 
     void aDragTurnsTheOtherPlanesAboutTheCrosshair() {
         Window win;
@@ -427,6 +440,8 @@ private slots:
         }
         ctrlDrag(sagittal, arc);
         QTRY_VERIFY(axial->sliceReady());
+        QTest::qWait(50);
+        saveShot(&win.w, "oblique_30deg");
         // The sagittal plane is the same plane; the axial one tilted about the x axis by
         // about 30 degrees; the crosshair did not move.
         QVERIFY(std::abs(std::abs(dot(sagittal->plane().normal, Vec3d{1, 0, 0})) - 1) < 1e-9);
@@ -444,6 +459,47 @@ private slots:
         QVERIFY(isIdentity(sagittal->rotation()));
     }
 };
+
+void BrowseTest::largeRoiStatisticsAreTakenOnTheWorker() {
+    HeadPhantomOptions o;
+    o.dims = {1024, 1024, 3};
+    o.spacingMm = {0.25, 0.25, 1};
+    auto volume = std::make_shared<const Volume>(makeHeadPhantom(o).value());
+    Window win;
+    win.w.setVolume(volume, "large");
+    SliceView* axial = win.w.axialView();
+    QTRY_VERIFY(axial->sliceReady());
+    win.w.setMeasureTool(MeasureTool::Rectangle);
+    const auto at = [&](double i, double j) { return volume->worldFromIndex().apply({i, j, 1}); };
+    const QPointF a = axial->widgetPosOf(at(40, 40));
+    const QPointF b = axial->widgetPosOf(at(980, 980));
+    QElapsedTimer t;
+    t.start();
+    sendMouse(axial, QEvent::MouseButtonPress, a, Qt::LeftButton, Qt::LeftButton);
+    sendMouse(axial, QEvent::MouseMove, b, Qt::NoButton, Qt::LeftButton);
+    sendMouse(axial, QEvent::MouseButtonRelease, b, Qt::LeftButton, Qt::NoButton);
+    const double releaseMs = double(t.nsecsElapsed()) / 1e6;
+    QCOMPARE(int(win.w.measurements().size()), 1);
+    QVERIFY(win.w.measurementsPending());
+    QCOMPARE(QString::fromStdString(win.w.measurements()[0].error), QString("measuring ..."));
+    QTRY_VERIFY_WITH_TIMEOUT(!win.w.measurementsPending(), kTimeoutMs);
+    const MeasuredItem& item = win.w.measurements()[0];
+    QVERIFY2(item.stats.has_value(), item.error.c_str());
+    // The same values as on the UI thread, which takes this long:
+    t.restart();
+    auto direct = roiStats(*volume, item.measurement);
+    const double directMs = double(t.nsecsElapsed()) / 1e6;
+    QVERIFY(direct);
+    QVERIFY(direct->voxels > 700000);
+    QCOMPARE(item.stats->voxels, direct->voxels);
+    QCOMPARE(item.stats->mean, direct->mean);
+    QCOMPARE(item.stats->stdDev, direct->stdDev);
+    QCOMPARE(item.stats->max, direct->max);
+    qInfo("ROI of %lld voxels: press-move-release %.2f ms on the UI thread, roiStats %.2f ms",
+          static_cast<long long>(direct->voxels), releaseMs, directMs);
+    // The table shows the values, not "measuring".
+    QVERIFY(!QString::fromStdString(valueText(item)).contains("measuring"));
+}
 
 QTEST_MAIN(BrowseTest)
 #include "browse_test.moc"
