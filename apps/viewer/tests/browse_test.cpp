@@ -247,6 +247,8 @@ private slots:
         for (int y = 0; y < t.height(); ++y)
             for (int x = 0; x < t.width(); ++x) white += qGray(t.pixel(x, y)) == 255;
         QVERIFY(white > 50);
+        if (!qEnvironmentVariable("LUCENT_VIEWER_SHOTS").isEmpty())
+            t.save(qEnvironmentVariable("LUCENT_VIEWER_SHOTS") + "/thumbnail_philips_ct.png");
         QVERIFY(s.patientFields.empty());  // not asked for
     }
 
@@ -318,6 +320,15 @@ private slots:
         const int listed = browser->seriesCount();
         QTest::qWait(1500);  // the worker's late results are dropped
         QCOMPARE(browser->seriesCount(), listed);
+        // The whole folder (143 files, one series, 140 headers and a thumbnail).
+        QElapsedTimer scanTimer;
+        scanTimer.start();
+        win.w.browseDicomFolder(big.toStdString());
+        QTRY_VERIFY_WITH_TIMEOUT(!browser->scanning(), kTimeoutMs);
+        qInfo("browser: %s scanned in %lld ms wall", kPhilipsCt,
+              static_cast<long long>(scanTimer.elapsed()));
+        QCOMPARE(browser->seriesCount(), 1);
+        QCOMPARE(seriesItems(browser->tree())[0]->text(StudyBrowser::ImagesColumn), QString("140"));
         // A new folder while one is scanned: only the new folder's series end up listed.
         win.w.browseDicomFolder(big.toStdString());
         win.w.browseDicomFolder(multi.toStdString());
@@ -336,7 +347,11 @@ private slots:
         QVERIFY(gallery->isVisible());
         // On the worker: the call returned before the thumbnails were rendered.
         QVERIFY(gallery->rendering());
+        QElapsedTimer galleryTimer;
+        galleryTimer.start();
         QTRY_VERIFY_WITH_TIMEOUT(!gallery->rendering(), kTimeoutMs);
+        qInfo("gallery: 8 thumbnails in %lld ms wall (the last one %.1f ms)",
+              static_cast<long long>(galleryTimer.elapsed()), gallery->lastRenderMs());
         const auto presets = PresetGallery::presetsFor("CT");
         QCOMPARE(gallery->list()->count(), int(presets.size()));
         QVERIFY(presets.size() >= 3);
