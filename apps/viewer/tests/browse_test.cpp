@@ -381,6 +381,34 @@ private slots:
         QCOMPARE(win.w.renderView()->baseOptions().preset, pick);
     }
 
+    void galleryOfTheSharedCt() {
+        const std::string dir = sharedData(kPhilipsCt);
+        if (!QDir(QString::fromStdString(dir)).exists())
+            QSKIP("shared data ct_head_phantom_philips_1mm_dicom not present");
+        Window win;
+        QVERIFY(win.w.openPath(dir));
+        QElapsedTimer t;
+        t.start();
+        win.w.showPresetGallery();
+        const double uiMs = double(t.nsecsElapsed()) / 1e6;
+        PresetGallery* gallery = win.w.presetGallery();
+        QVERIFY(gallery->rendering());
+        QTRY_VERIFY_WITH_TIMEOUT(!gallery->rendering(), kTimeoutMs);
+        qInfo(
+            "gallery of the shared CT: showPresetGallery %.2f ms on the UI thread, %d thumbnails "
+            "in %lld ms on the worker",
+            uiMs, gallery->list()->count(), static_cast<long long>(t.elapsed()));
+        for (int i = 0; i < gallery->list()->count(); ++i)
+            QVERIFY(!gallery->thumbnail(gallery->list()->item(i)->text().toStdString()).isNull());
+        saveShot(gallery, "preset_gallery_ct");
+        // Again with the window open (a new volume refreshes it this way): the list only.
+        t.restart();
+        win.w.showPresetGallery();
+        qInfo("again: %.2f ms on the UI thread", double(t.nsecsElapsed()) / 1e6);
+        QVERIFY(gallery->rendering());
+        QTRY_VERIFY_WITH_TIMEOUT(!gallery->rendering(), kTimeoutMs);
+    }
+
     void galleryOffersEveryPresetForAnUnknownModality() {
         const auto all = transfer::presetNames();
         QCOMPARE(PresetGallery::presetsFor("").size(), all.size());
