@@ -106,6 +106,15 @@ void StudyBrowser::browse(const std::filesystem::path& root) {
     studies_.clear();
     series_.clear();
     folder_->setText(QString::fromStdString(root.string()));
+    std::error_code ec;
+    if (!std::filesystem::is_directory(root, ec)) {
+        worker_->cancel();  // a scan in progress stops; nothing to scan here
+        ++generation_;
+        scanning_ = false;
+        cancel_->setEnabled(false);
+        status_->setText(QString("not a folder: %1").arg(QString::fromStdString(root.string())));
+        return;
+    }
     status_->setText("scanning ...");
     scanning_ = true;
     cancel_->setEnabled(true);

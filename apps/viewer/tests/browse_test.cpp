@@ -336,6 +336,17 @@ private slots:
         for (QTreeWidgetItem* item : seriesItems(browser->tree()))
             QVERIFY(item->text(StudyBrowser::ImagesColumn).toInt() < 140);
         QCOMPARE(listedPerSeries(browser->tree()), imagesPerSeries(multi));
+        // A path that is no folder: one line says so, nothing is listed.
+        win.w.browseDicomFolder("/nonexistent/lucent-browse");
+        QVERIFY(!browser->scanning());
+        QCOMPARE(browser->seriesCount(), 0);
+        QVERIFY(browser->statusLabel()->text().startsWith("not a folder: /nonexistent"));
+        // A folder without DICOM files: scanned, and said.
+        QTemporaryDir empty;
+        win.w.browseDicomFolder(empty.path().toStdString());
+        QTRY_VERIFY_WITH_TIMEOUT(!browser->scanning(), kTimeoutMs);
+        QVERIFY2(browser->statusLabel()->text().contains("no DICOM images"),
+                 qPrintable(browser->statusLabel()->text()));
     }
 
     void galleryRendersEachPresetAndAClickAppliesIt() {
