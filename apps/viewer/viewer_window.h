@@ -41,9 +41,13 @@
 #include "measurements.h"
 #include "recent_files.h"
 #include "render_view.h"
+#include "roi_stats_worker.h"
 #include "slice_view.h"
 
 namespace lucent::viewer {
+
+class StudyBrowser;
+class PresetGallery;
 
 class ViewerWindow : public QMainWindow {
 public:
@@ -72,6 +76,23 @@ public:
     // The interactive chooser: a list of description, modality, images and size (each item
     // keeps its series UID: two series with the same label stay apart).
     static SeriesChooser dialogSeriesChooser(QWidget* parent);
+
+    // File > Browse DICOM folder (viewer_browser.cpp, study_browser.h): the patient / study /
+    // series tree of a folder, scanned on a worker; a double-click loads the series.
+    void browseDicomFolder(const std::filesystem::path& root);
+    StudyBrowser* studyBrowser();  // created on first use
+
+    // View > Preset gallery (viewer_gallery.cpp, preset_gallery.h): the shown volume under
+    // each preset of its modality, rendered small on a worker; a click applies the preset.
+    // A new volume re-renders it while it is open.
+    void showPresetGallery();
+    PresetGallery* presetGallery();  // created on first use
+
+    // Oblique MPR (oblique_mpr.cpp): turns the three slice views' planes together by an angle
+    // about a view's normal through the crosshair (Ctrl+drag in that view), and back.
+    void rotateSlices(SliceView* view, double angleRad);
+    void resetSliceRotation();
+    QAction* resetRotationAction() const { return resetRotationAction_; }
 
     // The bar over the views with the reader's warnings for the current volume (an image
     // stack's assumed 1 mm spacing, resampled DICOM slices, ...); for image stacks and raw
@@ -274,6 +295,9 @@ public:
     void selectMeasurement(int index);
     int selectedMeasurement() const { return selectedMeasurement_; }
     Result<void> exportMeasurements(const std::filesystem::path& path) const;
+    // Large ROIs (RoiStatsWorker::kAsyncVoxels) are measured on a worker: until their values
+    // arrive the row says "measuring ..." (tests wait for this to turn false).
+    bool measurementsPending() const;
     MeasurementTable* measurementTable() const { return measureTable_; }
 
     // The slice views' thick slab (viewer_slices.cpp; thickness 0 = thin slices) and cine.
@@ -322,6 +346,10 @@ private:
     void showError(const std::string& message);
     void setCrosshair(const Vec3d& pointMm);
     void openDialog(bool folder);
+    void browseDicomDialog();              // viewer_browser.cpp
+    void buildObliqueMpr(QMenu* view);     // oblique_mpr.cpp
+    void buildPresetGallery(QMenu* view);  // viewer_gallery.cpp
+    void refreshPresetGallery(bool viewCamera);
     void saveScreenshotDialog(Screenshot what);
     void loaded(const std::filesystem::path& path, Result<Volume> volume);
     void exportMeshDialog();
@@ -347,7 +375,9 @@ private:
     void showWarnings(const std::vector<std::string>& warnings);
     // viewer_measurements.cpp, viewer_slices.cpp
     QWidget* buildMeasurePanel(QWidget* parent);
-    void showMeasurements();  // the list to the table and the views
+    void showMeasurements();                           // the list to the table and the views
+    MeasuredItem measureOrPost(scene::Measurement m);  // with an id; large ROIs: pending
+    void roiMeasured(std::uint64_t id, MeasuredItem item);
     void exportMeasurementsDialog();
     QWidget* buildSlicePanel(QWidget* parent);
     void applySlabControls();
@@ -421,9 +451,12 @@ private:
     std::thread exporter_;
     bool exporting_ = false;
     SeriesChooser chooseSeries_;
-    io::ReadOptions readOptions_;         // the current volume's (no callbacks)
-    std::filesystem::path readPath_;      // and its input
-    io::ReadOptions pendingReadOptions_;  // the load in progress
+    StudyBrowser* studyBrowser_ = nullptr;  // a child window, created on first use
+    QAction* resetRotationAction_ = nullptr;
+    PresetGallery* presetGallery_ = nullptr;  // a child window, created on first use
+    io::ReadOptions readOptions_;             // the current volume's (no callbacks)
+    std::filesystem::path readPath_;          // and its input
+    io::ReadOptions pendingReadOptions_;      // the load in progress
     std::vector<std::string> pendingWarnings_;
     QWidget* warningBar_ = nullptr;
     QLabel* warningLabel_ = nullptr;
@@ -479,7 +512,9 @@ private:
     scene::Denoising filteredWith_;
     std::uint64_t denoiseGeneration_ = 0;  // the request in progress (0: none)
     QElapsedTimer denoiseTimer_;
-    std::unique_ptr<DenoiseWorker> denoiser_;  // last: stopped first
+    std::uint64_t nextMeasurementId_ = 0;
+    std::unique_ptr<RoiStatsWorker> roiWorker_;  // started for the first large ROI
+    std::unique_ptr<DenoiseWorker> denoiser_;    // last: stopped first
 };
 
 }  // namespace lucent::viewer
