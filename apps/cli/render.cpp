@@ -22,14 +22,13 @@
 
 namespace lucent::cli {
 
-namespace {
-
-// "frame_000.png" (three or more digits): the files a turntable writes.
 bool isFrameName(const std::string& name) {
     return name.size() >= 13 && name.compare(0, 6, "frame_") == 0 &&
            name.compare(name.size() - 4, 4, ".png") == 0 &&
            name.find_first_not_of("0123456789", 6) == name.size() - 4;
 }
+
+namespace {
 
 // --turntable, --gif and the outputs, before anything is loaded.
 Result<void> checkRenderOutputs(const CLI::App* cmd, const RenderCli& c) {

@@ -65,4 +65,7 @@ Result<void> attachOverlay(const RenderCli& c,
                            const Volume& anatomy,
                            render::SceneSetup& setup);
 
+// "frame_000.png" (three or more digits): the files a turntable writes (render.cpp).
+bool isFrameName(const std::string& name);
+
 }  // namespace lucent::cli

@@ -1,5 +1,7 @@
 #include "render_ome_zarr.h"
 
+#include <lucent/io/atomic_folder.h>
+#include <lucent/io/gif_writer.h>
 #include <lucent/io/ome_zarr.h>
 #include <lucent/io/png_writer.h>
 #include <lucent/render/out_of_core.h>
@@ -8,7 +10,9 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace lucent::cli {
 
@@ -73,8 +77,6 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
                              " cannot be combined with an out-of-core render (--full-resolution "
                              "of an OME-Zarr larger than --max-memory)");
     };
-    if (c.turntable > 0)
-        return refuse("--turntable");
     if (c.endoscopy.flying)
         return refuse("--fly");
     if (c.segments.files.given())
@@ -107,16 +109,21 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
     source.alignment = image.chunkSize(0);
     source.readOverheadBytes = image.decodingBytes(0, c.input.threads);
     source.valueRange = image.valueRange();
+    // The budget covers the whole command: the stand-in and the process besides the slabs,
+    // and with a turntable the cache of decoded chunks (half of what remains).
+    const std::uint64_t held = standInBytes + 32 * kMiB;
+    std::uint64_t budget = options.maxBytes > held ? options.maxBytes - held : 0;
+    const std::uint64_t cacheBudget = c.turntable > 0 ? budget / 2 : 0;
+    budget -= cacheBudget;
+    auto cache = std::make_unique<io::ChunkCache>(cacheBudget);
     const int threads = c.input.threads;
-    source.read = [&image, threads](const Vec3i& lo, const Vec3i& hi, std::uint64_t maxBytes) {
+    source.read = [&image, threads, &cache](const Vec3i& lo, const Vec3i& hi,
+                                            std::uint64_t maxBytes) {
         io::ReadOptions ro;
         ro.maxBytes = maxBytes;
         ro.threads = threads;
-        return image.readRegion(0, lo, hi, ro);
+        return image.readRegion(0, lo, hi, ro, cache->budgetBytes() > 0 ? cache.get() : nullptr);
     };
-    // The budget covers the whole command: the stand-in and the process besides the slabs.
-    const std::uint64_t held = standInBytes + 32 * kMiB;
-    const std::uint64_t budget = options.maxBytes > held ? options.maxBytes - held : 0;
     auto planned = render::planOutOfCore(source, setup.scene, setup.params, budget);
     if (!planned) {
         Error e = planned.error();
@@ -126,25 +133,69 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
     }
     const auto& plan = *planned;
     static const char* kAxis[3] = {"x", "y", "z"};
-    std::fprintf(stderr,
-                 "lucent: rendering OME-Zarr level 0 (%s) out of core: %zu slabs across %s, at "
-                 "most %s each in memory (--max-memory %s)\n",
-                 dimsText(source.geometry.dims).c_str(), plan.slabs.size(), kAxis[plan.axis],
-                 mib(plan.blockBytes).c_str(), mib(options.maxBytes).c_str());
+    const bool turntable = c.turntable > 0;
+    std::fprintf(
+        stderr,
+        "lucent: rendering OME-Zarr level 0 (%s) out of core: %zu slabs across %s, at "
+        "most %s each in memory (--max-memory %s%s)\n",
+        dimsText(source.geometry.dims).c_str(), plan.slabs.size(), kAxis[plan.axis],
+        mib(plan.blockBytes).c_str(), mib(options.maxBytes).c_str(),
+        turntable ? (", " + mib(cacheBudget) + " of it a cache of decoded chunks").c_str() : "");
     const auto start = std::chrono::steady_clock::now();
+    auto seconds = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    if (!turntable) {
+        auto progress = [&](const render::OutOfCoreProgress& p) {
+            if (!p.rendering)
+                std::fprintf(stderr, "lucent: slab %d of %d (%.1f s)\n", p.block + 1, p.blocks,
+                             seconds());
+            return true;
+        };
+        LUCENT_ASSIGN_OR_RETURN(
+            const auto result,
+            render::renderOutOfCore(source, setup.scene, setup.params, budget, progress));
+        const auto& img = result.image;
+        return io::writePng(c.output, img.width, img.height, 4, img.rgba);
+    }
+    // A turntable: frames that cut the volume into the same slabs are drawn together (each
+    // slab read once for them all), and the chunks of earlier passes come from the cache.
+    LUCENT_ASSIGN_OR_RETURN(auto folder, io::AtomicFolder::create(c.output, isFrameName));
+    std::optional<io::GifAnimation> gif;
+    if (!c.gif.empty())
+        gif.emplace(setup.params.width, setup.params.height, 10);
+    const int frames = c.turntable;
+    std::vector<render::Scene> scenes(std::size_t(frames), setup.scene);
+    std::vector<render::RenderParams> params(std::size_t(frames), setup.params);
+    for (int f = 0; f < frames; ++f) {
+        scenes[std::size_t(f)].camera =
+            render::cameraFor(image.geometry(0), file.render, 360.0 * f / frames);
+        params[std::size_t(f)].frameIndex = static_cast<std::uint32_t>(f);
+    }
+    int passes = 0;
     auto progress = [&](const render::OutOfCoreProgress& p) {
-        if (!p.rendering) {
-            const double s =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            std::fprintf(stderr, "lucent: slab %d of %d (%.1f s)\n", p.block + 1, p.blocks, s);
-        }
+        passes += p.block == 0 && !p.rendering;
         return true;
     };
-    LUCENT_ASSIGN_OR_RETURN(
-        const auto result,
-        render::renderOutOfCore(source, setup.scene, setup.params, budget, progress));
-    const auto& img = result.image;
-    return io::writePng(c.output, img.width, img.height, 4, img.rgba);
+    auto frameDone = [&](int f, render::RenderResult&& result) -> Result<void> {
+        std::fprintf(stderr, "lucent: frame %d of %d (%.1f s)\n", f + 1, frames, seconds());
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%03d.png", f);
+        const auto& img = result.image;
+        LUCENT_TRY(io::writePng(folder.path() / name, img.width, img.height, 4, img.rgba));
+        if (gif)
+            LUCENT_TRY(gif->addFrame(img.rgba));
+        return {};
+    };
+    LUCENT_TRY(render::renderOutOfCoreFrames(source, scenes, params, budget, frameDone, progress));
+    std::fprintf(stderr,
+                 "lucent: %d frames in %d passes over the volume; %lld chunks not in the cache "
+                 "(read), %lld found there (at most %s held)\n",
+                 frames, passes, (long long)cache->misses(), (long long)cache->hits(),
+                 mib(cache->peakBytes()).c_str());
+    if (gif)
+        LUCENT_TRY(gif->write(c.gif));
+    return folder.commit();
 }
 
 }  // namespace lucent::cli

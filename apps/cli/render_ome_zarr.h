@@ -20,8 +20,10 @@ struct OmeZarrChoice {
 // or the finest level that fits; refuses (InvalidArgument) when not even the coarsest fits.
 Result<OmeZarrChoice> chooseOmeZarrLevel(const RenderCli& c);
 
-// Renders level 0 out of core into -o. Refuses what it cannot do in slabs (turntables,
-// fly-throughs, segments, overlays, denoising, --save-scene): InvalidArgument.
+// Renders level 0 out of core into -o (with --turntable, its frames into the folder -o, the
+// chunks decoded for one frame kept for the next in a cache taking half the budget). Refuses
+// what it cannot do in slabs (fly-throughs, segments, overlays, denoising, --save-scene):
+// InvalidArgument.
 Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::SceneFile& file);
 
 }  // namespace lucent::cli

@@ -107,7 +107,9 @@ Result<void> readChunks(const fs::path& arrayDir,
                         const zarr::ArrayMeta& meta,
                         const Region& r,
                         std::span<std::byte> out,
-                        const ReadOptions& options) {
+                        const ReadOptions& options,
+                        int level = 0,
+                        ChunkCache* cache = nullptr) {
     const std::size_t n = meta.shape.size();
     LUCENT_ASSIGN_OR_RETURN(const Grid g, chunkGrid(arrayDir, meta));
     std::int64_t c0[3], c1[3];
@@ -135,7 +137,14 @@ Result<void> readChunks(const fs::path& arrayDir,
                 std::vector<std::int64_t> index(n, 0);
                 for (int a = 0; a < 3; ++a) index[n - 1 - std::size_t(a)] = ci[a];
                 const fs::path file = arrayDir / zarr::chunkKey(index, meta.separator);
+                const std::int64_t linear = (ci[2] * g.n[1] + ci[1]) * g.n[0] + ci[0];
                 auto placed = [&]() -> Result<void> {
+                    if (cache) {
+                        if (const auto hit = cache->find(level, linear)) {
+                            placeChunk(g, r, ci, elem, *hit, out);
+                            return {};
+                        }
+                    }
                     std::error_code ec;
                     const auto status = fs::status(file, ec);
                     if (!fs::exists(status)) {
@@ -146,9 +155,11 @@ Result<void> readChunks(const fs::path& arrayDir,
                         return makeError(ErrorCode::InvalidFormat, "chunk is not a file", file);
                     LUCENT_ASSIGN_OR_RETURN(auto stored,
                                             readFile(file, maxStoredBytes(chunkBytes)));
-                    std::vector<std::byte> chunk(chunkBytes);
-                    LUCENT_TRY(zarr::decodeChunk(meta.codec, stored, chunk, file));
-                    placeChunk(g, r, ci, elem, chunk, out);
+                    auto chunk = std::make_shared<std::vector<std::byte>>(chunkBytes);
+                    LUCENT_TRY(zarr::decodeChunk(meta.codec, stored, *chunk, file));
+                    placeChunk(g, r, ci, elem, *chunk, out);
+                    if (cache)
+                        cache->insert(level, linear, std::move(chunk));
                     return {};
                 }();
                 if (!placed) {
@@ -326,7 +337,8 @@ std::uint64_t OmeZarrImage::decodingBytes(int level, int threads) const {
 Result<Volume> OmeZarrImage::readRegion(int level,
                                         const Vec3i& lower,
                                         const Vec3i& upper,
-                                        const ReadOptions& options) const {
+                                        const ReadOptions& options,
+                                        ChunkCache* cache) const {
     if (!levels_ || level < 0 || level >= levelCount())
         return makeError(ErrorCode::InvalidArgument, "no such level", folder_);
     const Level& l = (*levels_)[std::size_t(level)];
@@ -347,7 +359,7 @@ Result<Volume> OmeZarrImage::readRegion(int level,
                                          decodingBytes(level, options.threads), arrayFile,
                                          [&](std::span<std::byte> samples) {
                                              return readChunks(l.arrayDir, l.meta, r, samples,
-                                                               options);
+                                                               options, level, cache);
                                          }));
     volume.info().sourceFormat = "ome-zarr";
     return volume;

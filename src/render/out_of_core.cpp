@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/block_pass.h"
 #include "render/prepared.h"
@@ -173,63 +174,146 @@ Result<OutOfCorePlan> planOutOfCore(const BlockSource& source,
     return plan;
 }
 
+namespace {
+
+// Frames drawn from the same slabs in the same order (a turntable's neighbouring views).
+bool sameSlabs(const OutOfCorePlan& a, const OutOfCorePlan& b) {
+    return a.axis == b.axis && a.overlap == b.overlap && a.readLower == b.readLower &&
+           a.readUpper == b.readUpper && a.slabs == b.slabs;
+}
+
+// One frame of a batch: its pixels' state through the slabs and its block pass.
+struct FrameState {
+    std::vector<PixelOut> state;
+    BlockPass pass;
+    RenderResult out;
+    double milliseconds = 0;
+    std::int64_t samples = 0;
+};
+
+}  // namespace
+
+Result<void> renderOutOfCoreFrames(
+    const BlockSource& source,
+    const std::vector<Scene>& scenes,
+    const std::vector<RenderParams>& params,
+    std::uint64_t budgetBytes,
+    const std::function<Result<void>(int, RenderResult&&)>& frameDone,
+    const std::function<bool(const OutOfCoreProgress&)>& progress) {
+    if (scenes.size() != params.size() || scenes.empty())
+        return makeError(ErrorCode::InvalidArgument, "one set of params per frame");
+    const VolumeGeometry& g = source.geometry;
+    const int frames = int(scenes.size());
+    for (int f = 0; f < frames;) {
+        // The frames held together: as many as a quarter of the budget holds the states of,
+        // planned with the room for all but one of them taken off the budget.
+        const auto& p0 = params[std::size_t(f)];
+        const std::uint64_t stateBytes =
+            std::uint64_t(p0.width) * std::uint64_t(p0.height) * (sizeof(PixelOut) + 8);
+        int most =
+            int(std::clamp<std::uint64_t>(budgetBytes / 4 / std::max<std::uint64_t>(stateBytes, 1),
+                                          1, std::uint64_t(frames - f)));
+        std::uint64_t planBudget = budgetBytes - std::uint64_t(most - 1) * stateBytes;
+        auto planned = planOutOfCore(source, scenes[std::size_t(f)], p0, planBudget);
+        if (!planned && most > 1) {
+            most = 1;  // the budget holds one frame's slabs only
+            planBudget = budgetBytes;
+            planned = planOutOfCore(source, scenes[std::size_t(f)], p0, planBudget);
+        }
+        if (!planned)
+            return planned.error();
+        const OutOfCorePlan plan = *planned;
+        int last = f + 1;
+        while (last < f + most) {
+            const auto& p = params[std::size_t(last)];
+            if (p.width != p0.width || p.height != p0.height)
+                break;
+            auto next = planOutOfCore(source, scenes[std::size_t(last)], p, planBudget);
+            if (!next || !sameSlabs(*next, plan))
+                break;
+            ++last;
+        }
+        std::vector<FrameState> batch(std::size_t(last - f));
+        for (int i = 0; i < last - f; ++i) {
+            const Scene& scene = scenes[std::size_t(f + i)];
+            FrameState& fs = batch[std::size_t(i)];
+            fs.state.resize(std::size_t(p0.width) * std::size_t(p0.height));
+            BlockPass& pass = fs.pass;
+            pass.indexFromWorld = g.indexFromWorld();
+            pass.worldFromIndex = g.worldFromIndex();
+            pass.dims = g.dims;
+            wholeBox(scene, g.dims, pass.boxLower, pass.boxUpper);
+            pass.axis = plan.axis;
+            pass.state = &fs.state;
+            pass.valueSpan = 1;
+            if (source.valueRange && source.valueRange->max > source.valueRange->min)
+                pass.valueSpan = source.valueRange->max - source.valueRange->min;
+        }
+        const int blocks = int(plan.slabs.size());
+        for (int b = 0; b < blocks; ++b) {
+            const auto& slab = plan.slabs[std::size_t(b)];
+            if (progress && !progress({b, blocks, false}))
+                return makeError(ErrorCode::Cancelled, "cancelled");
+            Vec3i lo = plan.readLower, hi = plan.readUpper;
+            lo[plan.axis] = std::max<std::int64_t>(0, slab[0] - plan.overlap);
+            hi[plan.axis] = std::min<std::int64_t>(g.dims[plan.axis], slab[1] + plan.overlap);
+            LUCENT_ASSIGN_OR_RETURN(
+                Volume part, source.read(lo, hi, plan.blockBytes + source.readOverheadBytes));
+            if (part.dims() != hi - lo || part.type() != source.type)
+                return makeError(ErrorCode::Internal, "a block read gave another size or type");
+            if (progress && !progress({b, blocks, true}))
+                return makeError(ErrorCode::Cancelled, "cancelled");
+            const auto volume = std::make_shared<const Volume>(std::move(part));
+            double firstSpan = 0;
+            if (!source.valueRange && b == 0) {
+                // Unknown range: the first slab's stands in (noted in docs/formats.md).
+                const ValueRange r = volume->range();
+                firstSpan = r.max > r.min ? r.max - r.min : 1.0;
+            }
+            const double inf = std::numeric_limits<double>::infinity();
+            for (int i = 0; i < last - f; ++i) {
+                FrameState& fs = batch[std::size_t(i)];
+                BlockPass& pass = fs.pass;
+                pass.shift = toDouble(lo);
+                pass.ownedLower =
+                    slab[0] == plan.ownLower[plan.axis] ? -inf : double(slab[0]) - 0.5;
+                pass.ownedUpper = slab[1] == plan.ownUpper[plan.axis] ? inf : double(slab[1]) - 0.5;
+                if (firstSpan > 0)
+                    pass.valueSpan = firstSpan;
+                Scene blockScene = scenes[std::size_t(f + i)];
+                blockScene.volume = volume;
+                blockScene.crop.reset();  // the whole volume's crop is in pass.box
+                LUCENT_ASSIGN_OR_RETURN(fs.out,
+                                        renderBlock(blockScene, params[std::size_t(f + i)], pass));
+                fs.milliseconds += fs.out.stats.milliseconds;
+                fs.samples += fs.out.stats.samples;
+            }
+        }
+        for (int i = 0; i < last - f; ++i) {
+            FrameState& fs = batch[std::size_t(i)];
+            fs.out.stats.milliseconds = fs.milliseconds;
+            fs.out.stats.samples = fs.samples;
+            LUCENT_TRY(frameDone(f + i, std::move(fs.out)));
+        }
+        f = last;
+    }
+    return {};
+}
+
 Result<RenderResult> renderOutOfCore(
     const BlockSource& source,
     const Scene& scene,
     const RenderParams& params,
     std::uint64_t budgetBytes,
     const std::function<bool(const OutOfCoreProgress&)>& progress) {
-    LUCENT_ASSIGN_OR_RETURN(const OutOfCorePlan plan,
-                            planOutOfCore(source, scene, params, budgetBytes));
-    const VolumeGeometry& g = source.geometry;
-    std::vector<PixelOut> state(std::size_t(params.width) * std::size_t(params.height));
-    BlockPass pass;
-    pass.indexFromWorld = g.indexFromWorld();
-    pass.worldFromIndex = g.worldFromIndex();
-    pass.dims = g.dims;
-    wholeBox(scene, g.dims, pass.boxLower, pass.boxUpper);
-    pass.axis = plan.axis;
-    pass.state = &state;
-    pass.valueSpan = 1;
-    if (source.valueRange && source.valueRange->max > source.valueRange->min)
-        pass.valueSpan = source.valueRange->max - source.valueRange->min;
-    const int blocks = int(plan.slabs.size());
     RenderResult out;
-    double milliseconds = 0;
-    std::int64_t samples = 0;
-    for (int b = 0; b < blocks; ++b) {
-        const auto& slab = plan.slabs[std::size_t(b)];
-        if (progress && !progress({b, blocks, false}))
-            return makeError(ErrorCode::Cancelled, "cancelled");
-        Vec3i lo = plan.readLower, hi = plan.readUpper;
-        lo[plan.axis] = std::max<std::int64_t>(0, slab[0] - plan.overlap);
-        hi[plan.axis] = std::min<std::int64_t>(g.dims[plan.axis], slab[1] + plan.overlap);
-        LUCENT_ASSIGN_OR_RETURN(Volume part,
-                                source.read(lo, hi, plan.blockBytes + source.readOverheadBytes));
-        if (part.dims() != hi - lo || part.type() != source.type)
-            return makeError(ErrorCode::Internal, "a block read gave another size or type");
-        if (progress && !progress({b, blocks, true}))
-            return makeError(ErrorCode::Cancelled, "cancelled");
-        pass.shift = toDouble(lo);
-        const double inf = std::numeric_limits<double>::infinity();
-        pass.ownedLower = slab[0] == plan.ownLower[plan.axis] ? -inf : double(slab[0]) - 0.5;
-        pass.ownedUpper = slab[1] == plan.ownUpper[plan.axis] ? inf : double(slab[1]) - 0.5;
-        Scene blockScene = scene;
-        blockScene.volume = std::make_shared<const Volume>(std::move(part));
-        blockScene.crop.reset();  // the whole volume's crop is in pass.box
-        if (!source.valueRange) {
-            // Unknown range: the first slab's stands in (noted in docs/formats.md).
-            if (b == 0) {
-                const ValueRange r = blockScene.volume->range();
-                pass.valueSpan = r.max > r.min ? r.max - r.min : 1.0;
-            }
-        }
-        LUCENT_ASSIGN_OR_RETURN(out, renderBlock(blockScene, params, pass));
-        milliseconds += out.stats.milliseconds;
-        samples += out.stats.samples;
-    }
-    out.stats.milliseconds = milliseconds;
-    out.stats.samples = samples;
+    LUCENT_TRY(renderOutOfCoreFrames(
+        source, {scene}, {params}, budgetBytes,
+        [&](int, RenderResult&& r) -> Result<void> {
+            out = std::move(r);
+            return {};
+        },
+        progress));
     return out;
 }
 

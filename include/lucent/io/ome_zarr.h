@@ -7,6 +7,7 @@
 #include <lucent/io/read_options.h>
 #include <lucent/volume/volume.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -34,6 +35,34 @@ Result<VolumeGeometry> omeZarrGeometryFromJson(std::string_view zattrs,
                                                int level,
                                                const std::filesystem::path& path);
 
+// Decoded chunks kept across reads of one OmeZarrImage (out-of-core frames: a turntable reads
+// the same chunks every frame, and neighbouring slabs share the chunks of their overlap).
+// Least recently used out first; never holds more than its budget (a chunk larger than the
+// budget is not kept). Thread-safe: readRegion's decoding threads share it.
+class ChunkCache {
+public:
+    explicit ChunkCache(std::uint64_t budgetBytes);
+    ~ChunkCache();
+    ChunkCache(const ChunkCache&) = delete;
+    ChunkCache& operator=(const ChunkCache&) = delete;
+
+    using Chunk = std::shared_ptr<const std::vector<std::byte>>;
+    // level and chunk (its linear index in the level's chunk grid) name an entry.
+    Chunk find(int level, std::int64_t chunk);
+    void insert(int level, std::int64_t chunk, Chunk bytes);
+
+    std::uint64_t budgetBytes() const { return budget_; }
+    std::uint64_t bytes() const;      // held now
+    std::uint64_t peakBytes() const;  // the most ever held
+    std::int64_t hits() const;        // chunks found
+    std::int64_t misses() const;      // chunks looked for and not found (read from disk)
+
+private:
+    struct State;
+    std::uint64_t budget_;
+    std::unique_ptr<State> state_;
+};
+
 // An OME-Zarr image opened for reading parts of its levels (out-of-core rendering): the
 // metadata of every level is read and checked once; readRegion reads the chunks of a box.
 class OmeZarrImage {
@@ -57,11 +86,13 @@ public:
     // Voxels [lower, upper) of a level as a volume whose voxel (0, 0, 0) is the level's voxel
     // `lower` (same spacing and direction); a missing chunk reads as the fill value.
     // options.maxBytes bounds the volume plus the decoding buffers; options.threads and
-    // options.progress apply.
+    // options.progress apply. With a cache (may be null), chunks found there are not read,
+    // and those read are offered to it; the cache's bytes are the caller's to budget.
     Result<Volume> readRegion(int level,
                               const Vec3i& lower,
                               const Vec3i& upper,
-                              const ReadOptions& options = {}) const;
+                              const ReadOptions& options = {},
+                              ChunkCache* cache = nullptr) const;
 
     struct Level;
 

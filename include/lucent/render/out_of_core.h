@@ -78,4 +78,17 @@ Result<RenderResult> renderOutOfCore(
     std::uint64_t budgetBytes,
     const std::function<bool(const OutOfCoreProgress&)>& progress = {});
 
+// Renders several frames (one scene and params each, as for renderOutOfCore) out of core:
+// consecutive frames that cut the volume into the same slabs in the same order (a turntable's
+// neighbouring views) are drawn together, each slab read once for all of them, as many frames
+// at a time as a quarter of the budget holds the pixel states of. frameDone(index, result)
+// receives the frames in order (its failure stops the render); progress hears of each slab.
+Result<void> renderOutOfCoreFrames(
+    const BlockSource& source,
+    const std::vector<Scene>& scenes,
+    const std::vector<RenderParams>& params,
+    std::uint64_t budgetBytes,
+    const std::function<Result<void>(int, RenderResult&&)>& frameDone,
+    const std::function<bool(const OutOfCoreProgress&)>& progress = {});
+
 }  // namespace lucent::render

@@ -88,11 +88,11 @@ TEST(OmeZarrOutOfCoreCli, BadBudgetsAndCombinationsAreOneLineExitOne) {
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("holds no level"), std::string::npos) << r.err;
-    r = runLucent("render " + quote(p.zarr.string()) + " -o " + quote((p.dir / "t").string()) +
-                  " --turntable 3 --full-resolution --max-memory 52");
+    r = runLucent(base + " --save-scene " + quote((p.dir / "s.json").string()) +
+                  " --full-resolution --max-memory 52");
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find("--turntable"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--save-scene"), std::string::npos) << r.err;
     r = runLucent(base + " --mode average --full-resolution --max-memory 52");
     EXPECT_EQ(r.exitCode, 3) << r.err;
     EXPECT_EQ(lines(r.err), 1) << r.err;
