@@ -134,6 +134,12 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
     const auto& plan = *planned;
     static const char* kAxis[3] = {"x", "y", "z"};
     const bool turntable = c.turntable > 0;
+    // A turntable's folder first, so that an output that cannot be one fails before any work.
+    std::optional<io::AtomicFolder> folder;
+    if (turntable) {
+        LUCENT_ASSIGN_OR_RETURN(auto created, io::AtomicFolder::create(c.output, isFrameName));
+        folder.emplace(std::move(created));
+    }
     std::fprintf(
         stderr,
         "lucent: rendering OME-Zarr level 0 (%s) out of core: %zu slabs across %s, at "
@@ -160,7 +166,6 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
     }
     // A turntable: frames that cut the volume into the same slabs are drawn together (each
     // slab read once for them all), and the chunks of earlier passes come from the cache.
-    LUCENT_ASSIGN_OR_RETURN(auto folder, io::AtomicFolder::create(c.output, isFrameName));
     std::optional<io::GifAnimation> gif;
     if (!c.gif.empty())
         gif.emplace(setup.params.width, setup.params.height, 10);
@@ -182,7 +187,7 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
         char name[32];
         std::snprintf(name, sizeof name, "frame_%03d.png", f);
         const auto& img = result.image;
-        LUCENT_TRY(io::writePng(folder.path() / name, img.width, img.height, 4, img.rgba));
+        LUCENT_TRY(io::writePng(folder->path() / name, img.width, img.height, 4, img.rgba));
         if (gif)
             LUCENT_TRY(gif->addFrame(img.rgba));
         return {};
@@ -195,7 +200,7 @@ Result<void> renderOmeZarrOutOfCore(const CLI::App* cmd, RenderCli& c, scene::Sc
                  mib(cache->peakBytes()).c_str());
     if (gif)
         LUCENT_TRY(gif->write(c.gif));
-    return folder.commit();
+    return folder->commit();
 }
 
 }  // namespace lucent::cli

@@ -46,7 +46,7 @@ TEST(MemoryShortRenderCli, TurntablesWithoutTheBrickedCopyAreByteIdentical) {
             EXPECT_TRUE(x == y) << mode << " " << frame;
         }
     }
-    // bench render takes the same path: it runs, and says how much memory it held.
+    // bench render takes the same path, and runs.
     RunResult bench = runWithAvailable(
         "0.6", "bench render " + quote(nii.string()) + " --size 64x64 --frames 2 --json");
     ASSERT_EQ(bench.exitCode, 0) << bench.err;

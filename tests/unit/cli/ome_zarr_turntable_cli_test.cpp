@@ -93,6 +93,13 @@ TEST(OmeZarrTurntableCli, BadTurntablesOutOfCoreAreOneLine) {
         EXPECT_NE(r.err.find("--turntable"), std::string::npos) << value << r.err;
     }
     EXPECT_FALSE(fs::exists(p.dir / "bad"));
+    // An output that cannot be a folder fails in one line, before any slab is read.
+    auto out = runLucent("render " + quote(p.zarr.string()) +
+                         " --size 64x64 --full-resolution --max-memory 80 --turntable 2 -o "
+                         "/dev/full/frames");
+    EXPECT_EQ(out.exitCode, 2) << out.err;
+    EXPECT_EQ(lineCount(out.err), 1) << out.err;
+    EXPECT_NE(out.err.find("/dev/full"), std::string::npos) << out.err;
     // Too small a budget for the slabs with the cache's share taken: one line naming it.
     auto r = runLucent(base + " --turntable 2 --max-memory 36");
     EXPECT_EQ(r.exitCode, 1) << r.err;
