@@ -102,7 +102,22 @@ Result<Grid> chunkGrid(const fs::path& arrayDir, const zarr::ArrayMeta& meta) {
     return g;
 }
 
-// Reads the chunks that meet the region, in parallel, one layer of chunks along z at a time.
+// The order of the layers of chunks a read visits along its outer axis: 0 .. count-1, or with
+// a cache the inner layers first and the two at each end last, so that the faces a slab shares
+// with its neighbours (out-of-core reads overlap there) are the freshest chunks in the cache
+// when the next slab, on either side, is read.
+std::vector<std::int64_t> layerOrder(std::int64_t count, bool facesLast) {
+    std::vector<std::int64_t> order;
+    const std::int64_t ends = facesLast && count > 4 ? 2 : 0;
+    for (std::int64_t l = ends; l < count - ends; ++l) order.push_back(l);
+    for (std::int64_t l = 0; l < ends; ++l) order.push_back(l);
+    for (std::int64_t l = count - ends; l < count; ++l) order.push_back(l);
+    return order;
+}
+
+// Reads the chunks that meet the region, in parallel, one layer of chunks at a time (along z;
+// with a cache along the region's thinnest axis, the slabs' axis, after taking every chunk the
+// cache holds before anything is evicted).
 Result<void> readChunks(const fs::path& arrayDir,
                         const zarr::ArrayMeta& meta,
                         const Region& r,
@@ -112,39 +127,71 @@ Result<void> readChunks(const fs::path& arrayDir,
                         ChunkCache* cache = nullptr) {
     const std::size_t n = meta.shape.size();
     LUCENT_ASSIGN_OR_RETURN(const Grid g, chunkGrid(arrayDir, meta));
-    std::int64_t c0[3], c1[3];
+    std::int64_t c0[3], c1[3], count[3];
     for (int a = 0; a < 3; ++a) {
         c0[a] = r.lo[a] / g.c[a];
         c1[a] = (r.hi[a] + g.c[a] - 1) / g.c[a];
+        count[a] = c1[a] - c0[a];
     }
     const std::size_t elem = detail::elementSize(meta.type);
     const std::size_t chunkBytes = meta.chunkBytes();
     std::vector<std::byte> fill(chunkBytes);
     zarr::fillWithFillValue(meta, fill);
 
+    // Layers along `outer`, each chunk of a layer one task over the other two axes (u fastest).
+    int outer = 2;
+    if (cache) {
+        for (int a = 0; a < 3; ++a) {
+            if (count[a] < count[outer])
+                outer = a;
+        }
+    }
+    const int u = outer == 0 ? 1 : 0, v = outer == 2 ? 1 : 2;
+    const std::int64_t perLayer = count[u] * count[v];
+    auto chunkAt = [&](std::int64_t layer, std::int64_t i, std::int64_t ci[3]) {
+        ci[outer] = c0[outer] + layer;
+        ci[u] = c0[u] + i % count[u];
+        ci[v] = c0[v] + i / count[u];
+        return (layer * count[v] + i / count[u]) * count[u] + i % count[u];
+    };
+    auto linearOf = [&](const std::int64_t ci[3]) {
+        return (ci[2] * g.n[1] + ci[1]) * g.n[0] + ci[0];
+    };
+    // The chunks found in the cache, placed first (1: done).
+    std::vector<char> done;
+    if (cache) {
+        done.assign(std::size_t(perLayer * count[outer]), 0);
+        for (std::int64_t layer = 0; layer < count[outer]; ++layer) {
+            for (std::int64_t i = 0; i < perLayer; ++i) {
+                std::int64_t ci[3];
+                const std::int64_t k = chunkAt(layer, i, ci);
+                if (const auto hit = cache->find(level, linearOf(ci))) {
+                    placeChunk(g, r, ci, elem, *hit, out);
+                    done[std::size_t(k)] = 1;
+                }
+            }
+        }
+    }
+
     std::mutex errorMutex;
     std::optional<Error> firstError;
     std::atomic<bool> failed{false};
-    const std::int64_t nx = c1[0] - c0[0];
-    const std::int64_t perSlab = nx * (c1[1] - c0[1]);
-    for (std::int64_t cz = c0[2]; cz < c1[2] && !failed; ++cz) {
+    const auto order = layerOrder(count[outer], cache != nullptr);
+    for (std::size_t step = 0; step < order.size() && !failed; ++step) {
+        const std::int64_t layer = order[step];
         parallelFor(
-            perSlab,
+            perLayer,
             [&](std::int64_t i) {
                 if (failed)
                     return;
-                const std::int64_t ci[3] = {c0[0] + i % nx, c0[1] + i / nx, cz};
+                std::int64_t ci[3];
+                const std::int64_t k = chunkAt(layer, i, ci);
+                if (cache && done[std::size_t(k)])
+                    return;
                 std::vector<std::int64_t> index(n, 0);
                 for (int a = 0; a < 3; ++a) index[n - 1 - std::size_t(a)] = ci[a];
                 const fs::path file = arrayDir / zarr::chunkKey(index, meta.separator);
-                const std::int64_t linear = (ci[2] * g.n[1] + ci[1]) * g.n[0] + ci[0];
                 auto placed = [&]() -> Result<void> {
-                    if (cache) {
-                        if (const auto hit = cache->find(level, linear)) {
-                            placeChunk(g, r, ci, elem, *hit, out);
-                            return {};
-                        }
-                    }
                     std::error_code ec;
                     const auto status = fs::status(file, ec);
                     if (!fs::exists(status)) {
@@ -159,7 +206,7 @@ Result<void> readChunks(const fs::path& arrayDir,
                     LUCENT_TRY(zarr::decodeChunk(meta.codec, stored, *chunk, file));
                     placeChunk(g, r, ci, elem, *chunk, out);
                     if (cache)
-                        cache->insert(level, linear, std::move(chunk));
+                        cache->insert(level, linearOf(ci), std::move(chunk));
                     return {};
                 }();
                 if (!placed) {
@@ -170,7 +217,8 @@ Result<void> readChunks(const fs::path& arrayDir,
                 }
             },
             options.threads);
-        if (options.progress && !options.progress(double(cz + 1 - c0[2]) / double(c1[2] - c0[2])))
+        if (options.progress &&
+            !options.progress(double(step + 1) / double(std::max<std::size_t>(order.size(), 1))))
             return makeError(ErrorCode::Cancelled, "cancelled", arrayDir);
     }
     if (firstError)
