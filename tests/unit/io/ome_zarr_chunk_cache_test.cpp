@@ -7,6 +7,7 @@
 #include <support/test_support.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
@@ -88,6 +89,42 @@ TEST(ChunkCache, ReadsThroughItEqualTheDiskAndReadEachChunkOnce) {
     EXPECT_LE(small.peakBytes(), 10 * chunk);
     EXPECT_EQ(small.bytes(), 10 * chunk);
     EXPECT_EQ(small.hits() + small.misses(), 150);
+}
+
+TEST(ChunkCache, ANeighbouringSlabFindsTheSharedFaceOnEitherSide) {
+    test::TempDir dir;
+    HeadPhantomOptions o;
+    o.dims = {64, 80, 64};
+    const Volume v = makeHeadPhantom(o).value();
+    OmeZarrWriteOptions w;
+    w.chunkSize = 8;  // 8 x 10 x 8 chunks; a layer across y is 64 of them
+    ASSERT_TRUE(writeOmeZarr(v, dir / "p.ome.zarr", w));
+    const auto image = OmeZarrImage::open(dir / "p.ome.zarr").value();
+    const std::uint64_t chunk = 8 * 8 * 8 * 2;
+    // Two slabs across y sharing chunk layer 5 (y 40..47), each 5 or 6 layers thick (thinner
+    // than along x or z, as slabs are); the cache holds 4 layers, less than either slab.
+    const Vec3i aLo{0, 0, 0}, aHi{64, 44, 64}, bLo{0, 40, 0}, bHi{64, 80, 64};
+    int shared = 0;  // the layer's chunks with a file (all-zero ones are left out, never cached)
+    for (int cz = 0; cz < 8; ++cz)
+        for (int cx = 0; cx < 8; ++cx)
+            shared += std::filesystem::exists(dir / "p.ome.zarr" / "0" / std::to_string(cz) / "5" /
+                                              std::to_string(cx));
+    ASSERT_GT(shared, 32);
+    for (const bool nearFirst : {true, false}) {
+        ChunkCache cache(256 * chunk);
+        ASSERT_TRUE(image.readRegion(0, nearFirst ? aLo : bLo, nearFirst ? aHi : bHi, {}, &cache));
+        EXPECT_EQ(cache.hits(), 0);
+        const auto second =
+            image.readRegion(0, nearFirst ? bLo : aLo, nearFirst ? bHi : aHi, {}, &cache);
+        ASSERT_TRUE(second);
+        EXPECT_EQ(cache.hits(), shared) << nearFirst;  // the whole shared layer
+        EXPECT_LE(cache.peakBytes(), 256 * chunk);
+        const Vec3i lo = nearFirst ? bLo : aLo;
+        for (std::int64_t k = 0; k < 64; k += 7)
+            for (std::int64_t j = 0; j < second->dims().y; j += 3)
+                for (std::int64_t i = 0; i < 64; i += 5)
+                    ASSERT_EQ(second->value(i, j, k), v.value(i, j + lo.y, k));
+    }
 }
 
 }  // namespace
