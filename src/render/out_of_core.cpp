@@ -220,9 +220,7 @@ Result<void> renderOutOfCoreFrames(
             planBudget = budgetBytes;
             planned = planOutOfCore(source, scenes[std::size_t(f)], p0, planBudget);
         }
-        if (!planned)
-            return planned.error();
-        const OutOfCorePlan plan = *planned;
+        LUCENT_ASSIGN_OR_RETURN(const OutOfCorePlan plan, std::move(planned));
         int last = f + 1;
         while (last < f + most) {
             const auto& p = params[std::size_t(last)];
