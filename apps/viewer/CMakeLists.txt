@@ -31,6 +31,14 @@ add_library(lucent_viewer STATIC
   viewer_app.cpp
   appearance_panel.cpp
   tf_editor.cpp
+  crop_box.cpp
+  crop_overlay.cpp
+  viewer_crop.cpp
+  viewer_mesh.cpp
+  undo_stack.cpp
+  viewer_undo.cpp
+  tf_axis.cpp
+  tf_editor_frame.cpp
   wheel_guard.cpp)
 target_include_directories(lucent_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lucent_viewer PUBLIC lucent::lucent Qt6::Widgets PRIVATE lucent_warnings)
@@ -129,6 +137,13 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_link_libraries(lucent_viewer_workspace_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
   set_target_properties(lucent_viewer_workspace_tests PROPERTIES AUTOMOC ON)
   add_test(NAME viewer_workspace_tests COMMAND lucent_viewer_workspace_tests)
+  # The crop box in the views, undo/redo, the bigger transfer-function editor.
+  foreach(topic crop undo tf_editor)
+    add_executable(lucent_viewer_${topic}_tests tests/${topic}_test.cpp)
+    target_link_libraries(lucent_viewer_${topic}_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
+    set_target_properties(lucent_viewer_${topic}_tests PROPERTIES AUTOMOC ON)
+    add_test(NAME viewer_${topic}_tests COMMAND lucent_viewer_${topic}_tests)
+  endforeach()
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.
@@ -137,7 +152,7 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   set_tests_properties(viewer_tests viewer_loading_tests viewer_layers_tests viewer_fly_tests
     viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
     viewer_multi_segmentation_tests viewer_measurements_tests
-    viewer_workspace_tests PROPERTIES
+    viewer_workspace_tests viewer_crop_tests viewer_undo_tests viewer_tf_editor_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "crop_box.h"
+
 namespace lucent::viewer {
 
 namespace {
@@ -149,11 +151,11 @@ void AppearancePanel::buildTfControls(QVBoxLayout* outer) {
     // ---- transfer function editor
     auto* tf = new QGroupBox("Transfer function", this);
     auto* tfLayout = new QVBoxLayout(tf);
-    editor_ = new TfEditor(tf);
-    editor_->setMinimumHeight(150);
+    editorFrame_ = new TfEditorFrame(tf);  // the editor, its numbers, Enlarge
+    editor_ = editorFrame_->editor();
     resetCurves_ = new QPushButton("Reset curves to the preset", tf);
     resetCurves_->setToolTip("discard the edits: the preset's curves (shifted)");
-    tfLayout->addWidget(editor_);
+    tfLayout->addWidget(editorFrame_);
     tfLayout->addWidget(resetCurves_);
     outer->addWidget(tf);
 }
@@ -231,6 +233,17 @@ void AppearancePanel::buildQualityControls(QVBoxLayout* outer) {
         g->addWidget(cropLabel_[std::size_t(a)], 1, 0, 1, 2);
         viewForm->addRow(QString("Crop %1").arg(kAxisNames[a]), cell);
     }
+    auto* cropRow = new QWidget(view);
+    auto* cropRowLayout = new QHBoxLayout(cropRow);
+    cropRowLayout->setContentsMargins(0, 0, 0, 0);
+    cropShown_ = new QCheckBox("Box in views", cropRow);
+    cropShown_->setToolTip(
+        "the crop box in the 3D view (drag the face handles) and on the slices (drag the edges)");
+    cropReset_ = new QPushButton("Reset crop", cropRow);
+    cropReset_->setToolTip("keep the whole volume");
+    cropRowLayout->addWidget(cropShown_);
+    cropRowLayout->addWidget(cropReset_);
+    viewForm->addRow(cropRow);
     planesBox_ = new QCheckBox("Planes in 3D", view);
     planesBox_->setToolTip(
         "the axial, coronal and sagittal planes through the crosshair, drawn in "
@@ -398,12 +411,22 @@ void AppearancePanel::connectCropAndPlanes() {
                 emitChanged);
         }
     }
+    QObject::connect(cropReset_, &QPushButton::clicked, this,
+                     [this] { setCrop(std::nullopt, true); });
     QObject::connect(planesBox_, &QCheckBox::toggled, this, [this](bool on) {
         if (updating_)
             return;
         planes_ = on;
         changed(true);
     });
+}
+
+void AppearancePanel::setCrop(const std::optional<render::CropBox>& box, bool full) {
+    if (!volume_)
+        return;
+    cropBox_ = box ? normalizedCrop(*volume_, *box) : std::nullopt;
+    syncWidgets();
+    changed(full);
 }
 
 AppearancePanel::~AppearancePanel() {
@@ -746,26 +769,10 @@ QString AppearancePanel::cropLabelText(int axis) const {
     const int hi = crop_[std::size_t(2 * axis + 1)]->value();
     if (!volume_)
         return QString("%1..%2").arg(lo).arg(hi);
-    // The first and last kept voxel planes as patient positions (LPS mm, as the slice views
-    // label points): along the patient axis this index axis runs closest to.
-    const Vec3d dir = volume_->direction().col(axis);
-    int k = 0;
-    for (int c = 1; c < 3; ++c) {
-        if (std::abs(dir[c]) > std::abs(dir[k]))
-            k = c;
-    }
-    Vec3d pLo{0, 0, 0}, pHi{0, 0, 0};
-    pLo[axis] = lo;
-    pHi[axis] = hi;
-    const Affine3 worldFromIndex = volume_->worldFromIndex();
-    const double from = worldFromIndex.apply(pLo)[k], to = worldFromIndex.apply(pHi)[k];
-    static const char* const kWorldAxes[] = {"x", "y", "z"};
-    return QString("%1..%2  (%3 %4..%5 mm)")
-        .arg(lo)
-        .arg(hi)
-        .arg(kWorldAxes[k])
-        .arg(from, 0, 'f', 0)
-        .arg(to, 0, 'f', 0);
+    render::CropBox box = fullCropBox(*volume_);
+    box.lower[axis] = lo;
+    box.upper[axis] = hi;
+    return cropAxisText(*volume_, box, axis);
 }
 
 void AppearancePanel::updateEnabled() {

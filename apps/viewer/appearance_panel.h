@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "tf_editor.h"
+#include "tf_editor_frame.h"
 
 namespace lucent::viewer {
 
@@ -76,6 +77,7 @@ public:
     // The preset's description under the preset box (and, for "automatic", the modality).
     QLabel* presetInfo() const { return presetInfo_; }
     TfEditor* tfEditor() const { return editor_; }
+    TfEditorFrame* tfEditorFrame() const { return editorFrame_; }
     QCheckBox* shadingBox() const { return shadingBox_; }
     // 0 ambient, 1 diffuse, 2 specular, 3 specular power.
     QSlider* lightingSlider(int which) const { return lighting_[std::size_t(which)]; }
@@ -87,9 +89,17 @@ public:
     QSlider* cropSlider(int axis, bool upper) const {
         return crop_[std::size_t(2 * axis + (upper ? 1 : 0))];
     }
-    // The crop of one axis, "lo..hi  (x -120..80 mm)": the voxel indices, then the patient
-    // positions (LPS mm) of the kept end planes along the world axis the index axis is closest to.
+    // The crop of one axis as the patient positions of the kept extent's two faces along the
+    // patient axis the index axis runs closest to, right / anterior / inferior first:
+    // "R 12.0 mm … L 80.5 mm" (crop_box.h).
     QLabel* cropLabel(int axis) const { return cropLabel_[std::size_t(axis)]; }
+    // The crop box (nullopt: the whole volume) and setting it from the views' handles (full:
+    // false while a handle is dragged); calls onChanged. Reset: the whole volume.
+    const std::optional<render::CropBox>& crop() const { return cropBox_; }
+    void setCrop(const std::optional<render::CropBox>& box, bool full);
+    QPushButton* cropResetButton() const { return cropReset_; }
+    // Shows the box with its handles in the 3D and slice views (the window draws it).
+    QCheckBox* cropBoxShown() const { return cropShown_; }
     QCheckBox* planesBox() const { return planesBox_; }
     QComboBox* isoSurfaceBox() const { return isoBox_; }
     QSlider* isoValueSlider() const { return isoValue_; }
@@ -147,6 +157,7 @@ private:
     QDoubleSpinBox* shiftBox_ = nullptr;
     QLabel* presetInfo_ = nullptr;
     TfEditor* editor_ = nullptr;
+    TfEditorFrame* editorFrame_ = nullptr;
     QPushButton* resetCurves_ = nullptr;
     QWidget* isoGroup_ = nullptr;
     QComboBox* isoBox_ = nullptr;
@@ -164,6 +175,8 @@ private:
     QLabel* qualityLabel_ = nullptr;
     std::array<QSlider*, 6> crop_{};
     std::array<QLabel*, 3> cropLabel_{};
+    QPushButton* cropReset_ = nullptr;
+    QCheckBox* cropShown_ = nullptr;
     QCheckBox* planesBox_ = nullptr;
 
     std::atomic<std::uint64_t> histogramGeneration_{0};

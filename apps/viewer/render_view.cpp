@@ -134,6 +134,18 @@ void RenderView::resetView() {
         onViewChanged();
 }
 
+void RenderView::setPose(const Pose& pose) {
+    azimuthDeg_ = pose.azimuthDeg;
+    elevationDeg_ = pose.elevationDeg;
+    zoom_ = pose.zoom;
+    panRightMm_ = pose.panRightMm;
+    panUpMm_ = pose.panUpMm;
+    refineTimer_.stop();
+    request(true);
+    if (onViewChanged)
+        onViewChanged();
+}
+
 double RenderView::mmPerPixelAtFocus() const {
     if (!volume_)
         return 0;
@@ -433,6 +445,8 @@ void RenderView::paintEvent(QPaintEvent*) {
     p.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignLeft | Qt::AlignTop, "3D");
     if (!image_.isNull() && orientationMarker_)
         OrientationMarker::paint(p, lastCamera_, size());
+    if (!image_.isNull() && paintOverlay)
+        paintOverlay(p);
     if (!image_.isNull() && paintedGeneration_ != shownGeneration_) {
         paintedGeneration_ = shownGeneration_;
         if (onPainted) {

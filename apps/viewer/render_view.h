@@ -13,6 +13,7 @@
 #include <lucent/volume/volume.h>
 
 #include <QImage>
+#include <QPainter>
 #include <QPoint>
 #include <QTimer>
 #include <QWidget>
@@ -85,6 +86,14 @@ public:
     double mmPerPixelAtFocus() const;
     // Clears orbit, zoom and pan.
     void resetView();
+    // The orbit, zoom and pan together (undo/redo restores them; setPose requests a full frame
+    // and calls onViewChanged).
+    struct Pose {
+        double azimuthDeg = 0, elevationDeg = 0, zoom = 1, panRightMm = 0, panUpMm = 0;
+        bool operator==(const Pose&) const = default;
+    };
+    Pose pose() const { return {azimuthDeg_, elevationDeg_, zoom_, panRightMm_, panUpMm_}; }
+    void setPose(const Pose& pose);
     // Fly mode: a camera that replaces base + orbit + zoom + pan while set (they are kept and
     // apply again once it is cleared). coarse: a coarse frame now, the full one once the moves
     // pause, as while orbiting.
@@ -113,6 +122,8 @@ public:
     std::function<void(bool full)> onFrame;
     // Called when the orbit changes or is reset (the owner shows which view this is).
     std::function<void()> onViewChanged;
+    // Called at the end of paintEvent over the frame (the crop box's handles draw there).
+    std::function<void(QPainter&)> paintOverlay;
 
     // The generation of the latest request (each request bumps it).
     std::uint64_t requestedGeneration() const { return generation_.load(); }

@@ -476,6 +476,11 @@ void SliceView::paintEvent(QPaintEvent*) {
         drawOutlined(p, inner, Qt::AlignRight | Qt::AlignVCenter, QString(QChar(labels.right)));
         drawOutlined(p, inner, Qt::AlignHCenter | Qt::AlignTop, QString(QChar(labels.top)));
         drawOutlined(p, inner, Qt::AlignHCenter | Qt::AlignBottom, QString(QChar(labels.bottom)));
+        if (paintOverlay) {
+            p.save();
+            paintOverlay(p);
+            p.restore();
+        }
     } else if (!error_.empty()) {
         p.drawText(rect(), Qt::AlignCenter | Qt::TextWordWrap, QString::fromStdString(error_));
     }

@@ -142,6 +142,8 @@ public:
     std::function<void(const Vec3d&)> onCrosshairChanged;
     std::function<void(const QString&)> onHover;
     std::function<void()> onDoubleClick;  // the owner maximises / restores the view
+    // Called at the end of paintEvent while a slice is shown (the crop box's rectangle).
+    std::function<void(QPainter&)> paintOverlay;
     // Right-drag changes window (horizontal) and level (vertical); the owner applies it to all.
     std::function<void(const mpr::WindowLevel&)> onWindowLevelChanged;
 

@@ -10,12 +10,15 @@
 #include <type_traits>
 #include <vector>
 
+#include "tf_axis.h"
+
 namespace lucent::viewer {
 
 namespace {
 constexpr double kMargin = 4;
 constexpr double kStripHeight = 14;
 constexpr double kLabelHeight = 13;
+constexpr double kPixelsPerTick = 70;
 constexpr double kPointRadius = 4;
 constexpr double kGrabRadius = 7;
 constexpr std::size_t kMinOpacityPoints = 2;
@@ -47,8 +50,24 @@ QString valueText(double v) {
 }
 }  // namespace
 
+namespace {
+// Keeps a moved point strictly between its neighbours (the functions' order never changes).
+template <class P>
+double clampBetween(const std::vector<P>& pts, std::size_t i, double x, double eps) {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    if (i > 0)
+        lo = pts[i - 1].x + eps;
+    if (i + 1 < pts.size())
+        hi = pts[i + 1].x - eps;
+    if (lo > hi)
+        return pts[i].x;  // no room: stays
+    return std::clamp(x, lo, hi);
+}
+}  // namespace
+
 TfEditor::TfEditor(QWidget* parent) : QWidget(parent) {
-    setMouseTracking(false);
+    setMouseTracking(true);  // the readout under the cursor
     setToolTip(
         "Opacity curve over the histogram; colour strip below.\n"
         "Click: add a point; drag: move it; right or double click: remove it.\n"
@@ -75,11 +94,85 @@ void TfEditor::setDomain(double lower, double upper) {
 
 void TfEditor::setFunctions(const transfer::PiecewiseFunction& opacity,
                             const transfer::ColorTransferFunction& color) {
+    const bool same = (selectedStop_ ? color_.points().size() == color.points().size()
+                                     : opacity_.points().size() == opacity.points().size());
     opacity_ = opacity;
     color_ = color;
     drag_ = Drag::None;
     dragIndex_ = -1;
+    if (!same)
+        selected_ = -1;  // another curve: the old index means nothing
     update();
+    if (onSelectionChanged)
+        onSelectionChanged();
+}
+
+void TfEditor::select(int index, bool stop) {
+    selected_ = index;
+    selectedStop_ = stop;
+    update();
+    if (onSelectionChanged)
+        onSelectionChanged();
+}
+
+void TfEditor::selectOpacityPoint(int index) {
+    select(index >= 0 && std::size_t(index) < opacity_.points().size() ? index : -1, false);
+}
+
+void TfEditor::selectColorStop(int index) {
+    select(index >= 0 && std::size_t(index) < color_.points().size() ? index : -1, true);
+}
+
+void TfEditor::erased(int index, bool stop) {
+    if (stop != selectedStop_ || selected_ < 0)
+        return;
+    if (index == selected_)
+        selected_ = -1;
+    else if (index < selected_)
+        --selected_;
+}
+
+bool TfEditor::setOpacityPoint(int index, double value, double opacity) {
+    auto pts = opacity_.points();
+    if (index < 0 || std::size_t(index) >= pts.size() || !std::isfinite(value) ||
+        !std::isfinite(opacity))
+        return false;
+    const auto i = std::size_t(index);
+    const double eps = (upper_ - lower_) * 1e-4;
+    pts[i].x = clampBetween(pts, i, value, eps);
+    pts[i].y = std::clamp(opacity, 0.0, 1.0);
+    opacity_ = transfer::PiecewiseFunction(std::move(pts));
+    changed(true);
+    return true;
+}
+
+bool TfEditor::setColorStop(int index, double value, std::optional<QColor> color) {
+    auto pts = color_.points();
+    if (index < 0 || std::size_t(index) >= pts.size() || !std::isfinite(value))
+        return false;
+    const auto i = std::size_t(index);
+    const double eps = (upper_ - lower_) * 1e-4;
+    pts[i].x = clampBetween(pts, i, value, eps);
+    if (color)
+        pts[i].rgb = {color->redF(), color->greenF(), color->blueF()};
+    color_ = transfer::ColorTransferFunction(std::move(pts));
+    changed(true);
+    return true;
+}
+
+std::vector<double> TfEditor::valueTicks() const {
+    const int n = std::max(2, int(plotRect().width() / kPixelsPerTick));
+    return niceTicks(lower_, upper_, n);
+}
+
+QString TfEditor::hoverText() const {
+    if (!hover_ || !plotRect().contains(*hover_))
+        return {};
+    const double v = valueOf(hover_->x());
+    return QString("value %1  opacity %2  curve %3")
+        .arg(valueText(v))
+        .arg(opacityOf(hover_->y()), 0, 'f', 2)
+        .arg(opacity_.evaluate(v), 0, 'f', 2);
 }
 
 QRectF TfEditor::plotRect() const {
@@ -170,22 +263,6 @@ int TfEditor::colorStopAt(QPointF pos) const {
     return best;
 }
 
-namespace {
-// Keeps a moved point strictly between its neighbours (the functions' order never changes).
-template <class P>
-double clampBetween(const std::vector<P>& pts, std::size_t i, double x, double eps) {
-    double lo = -std::numeric_limits<double>::infinity();
-    double hi = std::numeric_limits<double>::infinity();
-    if (i > 0)
-        lo = pts[i - 1].x + eps;
-    if (i + 1 < pts.size())
-        hi = pts[i + 1].x - eps;
-    if (lo > hi)
-        return pts[i].x;  // no room: stays
-    return std::clamp(x, lo, hi);
-}
-}  // namespace
-
 void TfEditor::moveOpacityPoint(int index, QPointF pos) {
     auto pts = opacity_.points();
     const auto i = std::size_t(index);
@@ -207,6 +284,14 @@ void TfEditor::changed(bool final) {
     update();
     if (onChanged)
         onChanged(final);
+    if (onSelectionChanged)
+        onSelectionChanged();
+}
+
+void TfEditor::leaveEvent(QEvent* event) {
+    hover_.reset();
+    update();
+    QWidget::leaveEvent(event);
 }
 
 void TfEditor::mousePressEvent(QMouseEvent* event) {
@@ -229,6 +314,7 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
             }
             drag_ = Drag::OpacityPoint;
             dragIndex_ = i;
+            select(i, false);
         } else if (inStrip) {
             int i = colorStopAt(pos);
             if (i < 0) {
@@ -241,6 +327,7 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
             }
             drag_ = Drag::ColorStop;
             dragIndex_ = i;
+            select(i, true);
         }
     } else if (event->button() == Qt::RightButton) {
         if (inPlot) {
@@ -249,6 +336,7 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
                 auto pts = opacity_.points();
                 pts.erase(pts.begin() + i);
                 opacity_ = transfer::PiecewiseFunction(std::move(pts));
+                erased(i, false);
                 changed(true);
             }
         } else if (inStrip) {
@@ -257,6 +345,7 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
                 auto pts = color_.points();
                 pts.erase(pts.begin() + i);
                 color_ = transfer::ColorTransferFunction(std::move(pts));
+                erased(i, true);
                 changed(true);
             }
         }
@@ -265,8 +354,11 @@ void TfEditor::mousePressEvent(QMouseEvent* event) {
 }
 
 void TfEditor::mouseMoveEvent(QMouseEvent* event) {
-    if (drag_ == Drag::None || !(event->buttons() & Qt::LeftButton))
+    hover_ = event->position();
+    if (drag_ == Drag::None || !(event->buttons() & Qt::LeftButton)) {
+        update();  // the readout
         return;
+    }
     if (drag_ == Drag::OpacityPoint) {
         moveOpacityPoint(dragIndex_, event->position());
     } else {
@@ -296,6 +388,7 @@ void TfEditor::mouseDoubleClickEvent(QMouseEvent* event) {
             auto pts = opacity_.points();
             pts.erase(pts.begin() + i);
             opacity_ = transfer::PiecewiseFunction(std::move(pts));
+            erased(i, false);
             changed(true);
         }
     } else if (const int s = colorStopAt(pos); s >= 0 && pickColor) {
@@ -359,9 +452,12 @@ void TfEditor::paintEvent(QPaintEvent*) {
         for (int i = 0; i < int(pts.size()); ++i) {
             if (!opacityPointVisible(i))
                 continue;
+            const bool selected = i == selectedOpacityPoint();
             p.setBrush(i == dragIndex_ && drag_ == Drag::OpacityPoint ? QColor(255, 120, 60)
+                       : selected                                     ? QColor(255, 170, 60)
                                                                       : QColor(255, 255, 255));
-            p.drawEllipse(opacityPointPos(i), kPointRadius, kPointRadius);
+            const double r = selected ? kPointRadius + 1.5 : kPointRadius;
+            p.drawEllipse(opacityPointPos(i), r, r);
         }
     }
 
@@ -378,20 +474,75 @@ void TfEditor::paintEvent(QPaintEvent*) {
         if (c.x < lower_ || c.x > upper_)
             continue;
         const double x = xOf(c.x);
-        p.setPen(QPen(Qt::black, 1));
+        p.setPen(QPen(i == selectedColorStop() ? QColor(255, 170, 60) : QColor(Qt::black),
+                      i == selectedColorStop() ? 2 : 1));
         p.setBrush(toQColor(c.rgb));
         p.drawRect(QRectF(x - 3, strip.top() - 2, 6, strip.height() + 4));
     }
 
-    // The value axis' ends.
+    paintAxis(p);
+    paintHover(p);
+}
+
+void TfEditor::paintAxis(QPainter& p) const {
+    const QRectF plot = plotRect();
+    const QRectF strip = stripRect();
+    // Opacity lines at quarters across the plot, value ticks along its bottom, their labels
+    // under the strip (the ends' values when there is room for no tick between).
+    p.setRenderHint(QPainter::Antialiasing, false);
+    p.setPen(QPen(QColor(255, 255, 255, 28), 1));
+    for (const double o : {0.25, 0.5, 0.75})
+        p.drawLine(QPointF(plot.left(), yOf(o)), QPointF(plot.right(), yOf(o)));
+    const auto ticks = valueTicks();
+    const double step = ticks.size() >= 2 ? ticks[1] - ticks[0] : (upper_ - lower_);
+    p.setPen(QPen(QColor(255, 255, 255, 60), 1));
+    for (const double t : ticks) {
+        const double x = xOf(t);
+        p.drawLine(QPointF(x, plot.bottom() - 5), QPointF(x, plot.bottom()));
+    }
     p.setPen(palette().windowText().color());
     QFont f = font();
     f.setPointSizeF(std::max(6.0, f.pointSizeF() * 0.85));
     p.setFont(f);
-    const QRectF labels(strip.left(), strip.bottom() + 1, strip.width(), kLabelHeight);
-    p.drawText(labels, Qt::AlignLeft | Qt::AlignVCenter, valueText(lower_));
-    p.drawText(labels, Qt::AlignRight | Qt::AlignVCenter, valueText(upper_));
-    p.drawText(labels, Qt::AlignHCenter | Qt::AlignVCenter, "value  /  opacity 0..1");
+    const QFontMetricsF fm(f);
+    const double y = strip.bottom() + 1;
+    double lastRight = -1e9;
+    for (const double t : ticks) {
+        const QString text = tickLabel(t, step);
+        const double w = fm.horizontalAdvance(text);
+        const double left = std::clamp(xOf(t) - w / 2, strip.left(), strip.right() - w);
+        if (left < lastRight + 6)
+            continue;  // no overlapping labels
+        p.drawText(QRectF(left, y, w + 1, kLabelHeight), Qt::AlignLeft | Qt::AlignVCenter, text);
+        lastRight = left + w;
+    }
+    if (plot.height() >= 120) {  // enlarged: the opacity scale at the left
+        for (const double o : {0.5, 1.0}) {
+            p.drawText(QRectF(plot.left() + 2, yOf(o), 40, kLabelHeight),
+                       Qt::AlignLeft | Qt::AlignTop, QString::number(o, 'f', 1));
+        }
+    }
+    p.setRenderHint(QPainter::Antialiasing);
+}
+
+void TfEditor::paintHover(QPainter& p) const {
+    const QString text = hoverText();
+    if (text.isEmpty())
+        return;
+    const QRectF plot = plotRect();
+    p.setRenderHint(QPainter::Antialiasing, false);
+    p.setPen(QPen(QColor(255, 255, 255, 90), 1, Qt::DotLine));
+    p.drawLine(QPointF(hover_->x(), plot.top()), QPointF(hover_->x(), plot.bottom()));
+    QFont f = font();
+    f.setPointSizeF(std::max(6.0, f.pointSizeF() * 0.85));
+    p.setFont(f);
+    const QFontMetricsF fm(f);
+    const QRectF box(plot.right() - fm.horizontalAdvance(text) - 8, plot.top() + 2,
+                     fm.horizontalAdvance(text) + 6, fm.height() + 2);
+    p.fillRect(box, QColor(0, 0, 0, 170));
+    p.setPen(QColor(230, 230, 230));
+    p.drawText(box, Qt::AlignCenter, text);
+    p.setRenderHint(QPainter::Antialiasing);
 }
 
 }  // namespace lucent::viewer

@@ -46,30 +46,6 @@ QString viewLetter(render::StandardView view) {
     return QString(render::toString(view)).left(1).toUpper();
 }
 
-Result<std::size_t> exportMeshOf(const Volume& volume,
-                                 const std::filesystem::path& path,
-                                 double iso,
-                                 const ProgressFn& progress) {
-    if (!surface::meshFormatFromPath(path)) {
-        return makeError(ErrorCode::InvalidArgument, "unknown mesh format (use .stl, .ply or .obj)",
-                         path);
-    }
-    if (!std::isfinite(iso))
-        return makeError(ErrorCode::InvalidArgument, "the iso value must be finite", path);
-    surface::IsosurfaceOptions options;
-    options.iso = iso;
-    options.progress = progress;
-    auto mesh = surface::extractIsosurface(volume, options);
-    if (!mesh) {
-        Error e = mesh.error();
-        if (e.path.empty())
-            e.path = path;
-        return e;
-    }
-    if (auto written = surface::writeMesh(*mesh, path); !written)
-        return written.error();
-    return mesh->triangleCount();
-}
 }  // namespace
 
 ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
@@ -85,6 +61,8 @@ ViewerWindow::ViewerWindow(QWidget* parent) : QMainWindow(parent) {
     connectSideColumn();
     connectViews();
     buildMenus();
+    buildCropBox();  // viewer_crop.cpp
+    buildUndo();     // viewer_undo.cpp
 
     progress_ = new QProgressBar(this);
     progress_->setRange(0, 100);
@@ -461,64 +439,6 @@ QAbstractButton* ViewerWindow::standardViewButton(const std::string& view) const
     return nullptr;
 }
 
-Result<std::size_t> ViewerWindow::exportMesh(const std::filesystem::path& path,
-                                             double iso,
-                                             const ProgressFn& progress) const {
-    if (!volume_)
-        return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
-    return exportMeshOf(*shownVolume(), path, iso, progress);
-}
-
-void ViewerWindow::exportMeshAsync(const std::filesystem::path& path, double iso) {
-    if (!volume_) {
-        showError(makeError(ErrorCode::InvalidArgument, "no volume is loaded", path).describe());
-        return;
-    }
-    if (auto ok = io::checkOutputs({inputPath_}, {{path}}); !ok) {
-        showError(ok.error().describe());
-        return;
-    }
-    const std::uint64_t gen = exportGeneration_.fetch_add(1) + 1;
-    if (exporter_.joinable())
-        exporter_.join();  // the previous export is cancelled
-    exporting_ = true;
-    progress_->setValue(0);
-    progress_->show();
-    statusBar()->showMessage(QString("extracting the isosurface at %1 ...").arg(iso));
-    exporter_ = std::thread([this, gen, volume = shownVolume(), path, iso] {
-        const ProgressFn progress = [this, gen](double fraction) {
-            QMetaObject::invokeMethod(
-                this,
-                [this, gen, fraction] {
-                    if (gen == exportGeneration_.load())
-                        progress_->setValue(int(fraction * 100));
-                },
-                Qt::QueuedConnection);
-            return gen == exportGeneration_.load();
-        };
-        auto result =
-            std::make_shared<Result<std::size_t>>(exportMeshOf(*volume, path, iso, progress));
-        QMetaObject::invokeMethod(
-            this,
-            [this, gen, path, iso, result] {
-                if (gen != exportGeneration_.load())
-                    return;
-                exporting_ = false;
-                progress_->hide();
-                if (!*result) {
-                    showError(result->error().describe());
-                    return;
-                }
-                lastError_.clear();
-                statusBar()->showMessage(QString("exported %1 triangles (iso %2) to %3")
-                                             .arg(qulonglong(**result))
-                                             .arg(iso)
-                                             .arg(QString::fromStdString(path.string())));
-            },
-            Qt::QueuedConnection);
-    });
-}
-
 double ViewerWindow::defaultIsoValue() const {
     const render::RenderOptions o = render_->baseOptions();
     if (!o.isoValues.empty())
@@ -541,25 +461,6 @@ double ViewerWindow::defaultIsoValue() const {
     }
     const ValueRange range = volume_->range();
     return (range.min + range.max) / 2;
-}
-
-void ViewerWindow::exportMeshDialog() {
-    if (!volume_) {
-        showError("no volume is loaded: File > Open first");
-        return;
-    }
-    const QString path = QFileDialog::getSaveFileName(this, "Export isosurface mesh", "surface.stl",
-                                                      "Meshes (*.stl *.ply *.obj)");
-    if (path.isEmpty())
-        return;
-    bool ok = false;
-    const ValueRange range = volume_->range();
-    const double iso = QInputDialog::getDouble(
-        this, "Export isosurface mesh", "Iso value (voxels >= it are inside):", defaultIsoValue(),
-        range.min, range.max, 1, &ok);
-    if (!ok)
-        return;
-    exportMeshAsync(path.toStdString(), iso);
 }
 
 void ViewerWindow::openPathAsync(const std::filesystem::path& path) {
@@ -707,6 +608,7 @@ void ViewerWindow::setVolume(std::shared_ptr<const Volume> volume,
         if (auto set = setFlyPath(std::move(pending)); !set)
             showError(set.error().describe());
     }
+    resetUndo();  // the history belongs to the previous volume
 }
 
 void ViewerWindow::setRenderOptions(const render::RenderOptions& options) {

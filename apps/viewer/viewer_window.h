@@ -22,6 +22,7 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QTimer>
 #include <atomic>
 #include <deque>
 #include <filesystem>
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "appearance_panel.h"
+#include "crop_overlay.h"
 #include "denoise_panel.h"
 #include "denoise_worker.h"
 #include "fly_camera.h"
@@ -42,6 +44,7 @@
 #include "recent_files.h"
 #include "render_view.h"
 #include "slice_view.h"
+#include "undo_stack.h"
 
 namespace lucent::viewer {
 
@@ -284,6 +287,33 @@ public:
     QDoubleSpinBox* cineFpsSpin() const { return cineFps_; }
     QAbstractButton* cineButton() const { return cinePlay_; }
 
+    // The crop box in the views (viewer_crop.cpp, crop_overlay.h): shown while the panel's
+    // "Box in views" is checked; its drags set the panel's crop (undoable, saved in scenes).
+    CropOverlay* cropOverlay() const { return cropOverlay_; }
+    // Mesh export (viewer_mesh.cpp): the isosurface at iso, of the voxels inside crop only
+    // (nullopt: the whole volume) with the cut closed, decimated to keepFraction (0, 1] of its
+    // triangles (lucent::surface::decimate). The defaults: defaultIsoValue(), the crop shown, 1.
+    struct MeshExport {
+        double iso = 0;
+        std::optional<render::CropBox> crop;
+        bool closeCut = true;
+        double keepFraction = 1;
+    };
+    MeshExport meshExportDefaults() const;
+    Result<std::size_t> exportMesh(const std::filesystem::path& path,
+                                   const MeshExport& options,
+                                   const ProgressFn& progress = {}) const;
+    void exportMeshAsync(const std::filesystem::path& path, const MeshExport& options);
+
+    // Undo/redo (viewer_undo.cpp; Edit menu, Ctrl+Z, Ctrl+Shift+Z or Ctrl+Y): the appearance
+    // (preset, mode, curves, surfaces, shading, quality), the crop and the 3D camera; a drag
+    // is one step. A new volume starts a new history.
+    void undo();
+    void redo();
+    const UndoStack& undoStack() const { return undo_; }
+    QAction* undoAction() const { return undoAction_; }
+    QAction* redoAction() const { return redoAction_; }
+
     // Message boxes for errors (off in tests and headless use: the status bar still shows them).
     void setErrorDialogsEnabled(bool enabled) { errorDialogs_ = enabled; }
     const std::string& lastError() const { return lastError_; }
@@ -345,6 +375,15 @@ private:
                    std::uint64_t generation);
     void buildWarningBar();
     void showWarnings(const std::vector<std::string>& warnings);
+    // viewer_crop.cpp, viewer_undo.cpp
+    void buildCropBox();
+    void buildUndo();
+    void resetUndo();  // a new volume: its state is the first
+    void scheduleUndoRecord(int delayMs = 0);
+    void recordUndo();
+    ViewState viewState() const;
+    void restoreViewState(const ViewState& state);
+    void updateUndoActions();
     // viewer_measurements.cpp, viewer_slices.cpp
     QWidget* buildMeasurePanel(QWidget* parent);
     void showMeasurements();  // the list to the table and the views
@@ -479,6 +518,14 @@ private:
     scene::Denoising filteredWith_;
     std::uint64_t denoiseGeneration_ = 0;  // the request in progress (0: none)
     QElapsedTimer denoiseTimer_;
+    // The crop box in the views and the undo history (viewer_crop.cpp, viewer_undo.cpp).
+    CropOverlay* cropOverlay_ = nullptr;
+    UndoStack undo_;
+    QAction* undoAction_ = nullptr;
+    QAction* redoAction_ = nullptr;
+    QTimer* undoTimer_ = nullptr;
+    bool restoringUndo_ = false;
+    bool mouseDownIn3d_ = false;               // a drag in the 3D view records at its release
     std::unique_ptr<DenoiseWorker> denoiser_;  // last: stopped first
 };
 

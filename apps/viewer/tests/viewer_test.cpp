@@ -1564,7 +1564,8 @@ private slots:
         QVERIFY(w.renderView()->lastError().empty());
     }
 
-    // The crop labels give patient positions (LPS mm, worldFromIndex), not index x spacing.
+    // The crop labels give patient positions (LPS mm, worldFromIndex) of the kept extent's
+    // faces (index lo - 0.5 and hi + 0.5), with patient directions, not voxel indices.
     void cropLabelShowsPatientPositions() {
         VolumeGeometry g;
         g.dims = {10, 8, 6};
@@ -1579,10 +1580,10 @@ private slots:
         AppearancePanel* panel = w.appearancePanel();
         panel->cropSlider(0, true)->setValue(5);
         panel->cropSlider(0, false)->setValue(2);
-        QCOMPARE(panel->cropLabel(0)->text(), QString("2..5  (x -104..-110 mm)"));
+        QCOMPARE(panel->cropLabel(0)->text(), QString("R 111.0 mm \u2026 R 103.0 mm"));
         panel->cropSlider(1, false)->setValue(1);
-        QCOMPARE(panel->cropLabel(1)->text(), QString("1..7  (y 53..71 mm)"));
-        QCOMPARE(panel->cropLabel(2)->text(), QString("0..5  (z 7..27 mm)"));
+        QCOMPARE(panel->cropLabel(1)->text(), QString("P 51.5 mm \u2026 P 72.5 mm"));
+        QCOMPARE(panel->cropLabel(2)->text(), QString("S 5.0 mm \u2026 S 29.0 mm"));
     }
 };
 
