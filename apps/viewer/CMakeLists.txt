@@ -144,6 +144,10 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     set_target_properties(lucent_viewer_${topic}_tests PROPERTIES AUTOMOC ON)
     add_test(NAME viewer_${topic}_tests COMMAND lucent_viewer_${topic}_tests)
   endforeach()
+  if(TARGET lucent)  # the crop saved in a scene, rendered by `lucent render --scene`
+    add_dependencies(lucent_viewer_crop_tests lucent)
+    target_compile_definitions(lucent_viewer_crop_tests PRIVATE LUCENT_CLI_PATH="$<TARGET_FILE:lucent>")
+  endif()
   set(viewer_test_env "QT_QPA_PLATFORM=offscreen")
   if(LUCENT_SANITIZE)
     # Qt and fontconfig keep caches alive until exit; LeakSanitizer would call them leaks.

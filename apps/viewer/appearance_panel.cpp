@@ -425,7 +425,8 @@ void AppearancePanel::setCrop(const std::optional<render::CropBox>& box, bool fu
     if (!volume_)
         return;
     cropBox_ = box ? normalizedCrop(*volume_, *box) : std::nullopt;
-    syncWidgets();
+    syncCropSliders();  // only the crop's controls: this runs on every step of a handle drag
+    updateLabels();
     changed(full);
 }
 
@@ -729,6 +730,17 @@ void AppearancePanel::syncWidgets() {
         q = int(std::lround(kQualityDefault - 2.0 * std::log2(sampleDistanceMm_ / base)));
     }
     quality_->setValue(std::clamp(q, 0, kQualitySteps));
+    syncCropSliders();
+    planesBox_->setChecked(planes_);
+    updating_ = was;
+    syncIsoWidgets();
+    updateEnabled();
+    updatePresetInfo();
+}
+
+void AppearancePanel::syncCropSliders() {
+    const bool was = updating_;
+    updating_ = true;
     for (int a = 0; a < 3; ++a) {
         const int n = volume_ ? int(volume_->dims()[a]) : 1;
         const int lo = cropBox_ ? int(std::clamp<std::int64_t>(cropBox_->lower[a], 0, n - 1)) : 0;
@@ -737,11 +749,7 @@ void AppearancePanel::syncWidgets() {
         crop_[std::size_t(2 * a)]->setValue(lo);
         crop_[std::size_t(2 * a + 1)]->setValue(hi);
     }
-    planesBox_->setChecked(planes_);
     updating_ = was;
-    syncIsoWidgets();
-    updateEnabled();
-    updatePresetInfo();
 }
 
 void AppearancePanel::updateLabels() {

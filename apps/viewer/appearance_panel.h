@@ -122,6 +122,7 @@ private:
     void editorChanged(bool final);
     void syncWidgets();  // every control from the state (no onChanged)
     void syncIsoWidgets();
+    void syncCropSliders();
     void updateLabels();
     QString cropLabelText(int axis) const;
     void updatePresetInfo();

@@ -210,10 +210,13 @@ void CropOverlay::paintSlice(const SliceView* slice, QPainter& p) const {
                 pen.setStyle(Qt::DashLine);  // the slice is outside the box: its projection
             p.setPen(pen);
             p.drawLine(edge->first, edge->second);
-            // The label just inside the box at the edge's middle, kept on the widget.
-            const QPointF mid = (edge->first + edge->second) / 2;
+            // The label just inside the box, a quarter along the edge (clear of the side's
+            // orientation letter and of the crosshair at the middle), kept on the widget.
+            const QPointF mid = edge->first + (edge->second - edge->first) * 0.25;
             const auto opposite = sliceEdge(slice, a, !upper);
-            QPointF out = opposite ? mid - (opposite->first + opposite->second) / 2 : QPointF();
+            QPointF out = opposite ? (edge->first + edge->second) / 2 -
+                                         (opposite->first + opposite->second) / 2
+                                   : QPointF();
             const double len = std::hypot(out.x(), out.y());
             out = len > 0 ? out / len : QPointF(0, -1);
             const QString text = cropFaceText(*volume(), b, a, upper);
@@ -233,9 +236,18 @@ void CropOverlay::paintSlice(const SliceView* slice, QPainter& p) const {
 }
 
 bool CropOverlay::press(QObject* view, const QPointF& pos) {
+    auto best = grab(view, pos);
+    if (!best)
+        return false;
+    drag_ = best;
+    repaint();
+    return true;
+}
+
+std::optional<CropOverlay::Drag> CropOverlay::grab(QObject* view, const QPointF& pos) const {
     const Volume* v = volume();
     if (!v)
-        return false;
+        return std::nullopt;
     const render::CropBox b = box();
     std::optional<Drag> best;
     double bestDistance = kGrabPixels;
@@ -269,11 +281,22 @@ bool CropOverlay::press(QObject* view, const QPointF& pos) {
             best = Drag{view, a, upper, upper ? b.upper[a] : b.lower[a], pos, perVoxel, false};
         }
     }
-    if (!best)
-        return false;
-    drag_ = best;
-    repaint();
-    return true;
+    return best;
+}
+
+void CropOverlay::hover(QWidget* view, const QPointF& pos) {
+    // Over an edge the cursor shows the way it drags (Slicer's ROI does the same).
+    const auto over = grab(view, pos);
+    if (over) {
+        if (!hoverCursor_)
+            hoverCursor_ = std::pair{view, view->cursor()};
+        const bool across =
+            std::abs(over->pixelsPerVoxel.x()) >= std::abs(over->pixelsPerVoxel.y());
+        view->setCursor(across ? Qt::SizeHorCursor : Qt::SizeVerCursor);
+    } else if (hoverCursor_ && hoverCursor_->first == view) {
+        view->setCursor(hoverCursor_->second);
+        hoverCursor_.reset();
+    }
 }
 
 void CropOverlay::move(const QPointF& pos) {
@@ -309,8 +332,13 @@ void CropOverlay::release() {
 }
 
 bool CropOverlay::eventFilter(QObject* watched, QEvent* event) {
-    if (!visible_)
+    if (!visible_) {
+        if (hoverCursor_ && hoverCursor_->first == watched) {
+            hoverCursor_->first->setCursor(hoverCursor_->second);
+            hoverCursor_.reset();
+        }
         return false;
+    }
     switch (event->type()) {
         case QEvent::MouseButtonPress: {
             auto* e = static_cast<QMouseEvent*>(event);
@@ -319,6 +347,11 @@ bool CropOverlay::eventFilter(QObject* watched, QEvent* event) {
             return press(watched, e->position());
         }
         case QEvent::MouseMove:
+            if (!drag_ && watched != view3d_) {
+                auto* e = static_cast<QMouseEvent*>(event);
+                if (e->buttons() == Qt::NoButton)
+                    hover(static_cast<QWidget*>(watched), e->position());
+            }
             if (!drag_ || drag_->view != watched)
                 return false;
             move(static_cast<QMouseEvent*>(event)->position());

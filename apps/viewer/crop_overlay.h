@@ -11,6 +11,7 @@
 #include <lucent/render/scene.h>
 #include <lucent/volume/volume.h>
 
+#include <QCursor>
 #include <QObject>
 #include <QPainter>
 #include <QPointF>
@@ -18,6 +19,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace lucent::viewer {
@@ -73,7 +75,9 @@ private:
     bool sliceInsideBox(const SliceView* slice) const;
     void paint3d(QPainter& p) const;
     void paintSlice(const SliceView* slice, QPainter& p) const;
+    std::optional<Drag> grab(QObject* view, const QPointF& pos) const;  // the face under pos
     bool press(QObject* view, const QPointF& pos);
+    void hover(QWidget* view, const QPointF& pos);
     void move(const QPointF& pos);
     void release();
     const Volume* volume() const;
@@ -83,6 +87,7 @@ private:
     CropSource crop_;
     bool visible_ = false;
     std::optional<Drag> drag_;
+    std::optional<std::pair<QWidget*, QCursor>> hoverCursor_;  // the view's cursor before
 };
 
 }  // namespace lucent::viewer

@@ -516,7 +516,7 @@ void TfEditor::paintAxis(QPainter& p) const {
         p.drawText(QRectF(left, y, w + 1, kLabelHeight), Qt::AlignLeft | Qt::AlignVCenter, text);
         lastRight = left + w;
     }
-    if (plot.height() >= 120) {  // enlarged: the opacity scale at the left
+    if (plot.height() >= 200) {  // enlarged: the opacity scale at the left
         for (const double o : {0.5, 1.0}) {
             p.drawText(QRectF(plot.left() + 2, yOf(o), 40, kLabelHeight),
                        Qt::AlignLeft | Qt::AlignTop, QString::number(o, 'f', 1));

@@ -45,11 +45,15 @@ TfEditorFrame::TfEditorFrame(QWidget* parent) : QWidget(parent) {
     color_->hide();
     enlarge_ = new QPushButton("Enlarge", body_);
     enlarge_->setToolTip("the editor in a window of its own (dockable, resizable)");
-    row->addWidget(selection_);
+    // Two rows, so that the side column stays as narrow as it was.
+    auto* top = new QHBoxLayout();
+    top->setContentsMargins(0, 0, 0, 0);
+    top->addWidget(selection_, 1);
+    top->addWidget(enlarge_);
     row->addWidget(value_, 1);
     row->addWidget(opacity_, 1);
     row->addWidget(color_);
-    row->addWidget(enlarge_);
+    column->addLayout(top);
     column->addLayout(row);
     outer->addWidget(body_);
     away_ = new QLabel("The editor is in its own window.", this);
@@ -79,7 +83,8 @@ void TfEditorFrame::showSelection() {
     const double span = editor_->domainUpper() - editor_->domainLower();
     const int decimals = span >= 100 ? 0 : span >= 1 ? 2 : 4;
     value_->setDecimals(decimals);
-    value_->setRange(-1e9, 1e9);
+    // Handles are inside the axis' domain (points outside it are not selectable).
+    value_->setRange(editor_->domainLower(), editor_->domainUpper());
     value_->setSingleStep(std::max(std::pow(10.0, -decimals), span / 200));
     const int p = editor_->selectedOpacityPoint();
     const int s = editor_->selectedColorStop();
@@ -127,8 +132,14 @@ void TfEditorFrame::setEnlarged(bool enlarged) {
             dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
             // Closing the window brings the editor back to the panel.
             QObject::connect(dock_, &QDockWidget::visibilityChanged, this, [this](bool visible) {
-                if (!visible && enlarged_ && !dock_->isVisible())
+                if (!visible && enlarged_ && dock_ && !dock_->isVisible())
                     setEnlarged(false);
+            });
+            QObject::connect(dock_, &QObject::destroyed, this, [this] {
+                dock_ = nullptr;  // the window is going, with the editor if it is in there
+                if (body_ && !isAncestorOf(body_))
+                    body_ = nullptr;
+                enlarged_ = false;
             });
         }
         if (auto* main = qobject_cast<QMainWindow*>(window()); main && main != dock_->parent()) {
@@ -144,6 +155,8 @@ void TfEditorFrame::setEnlarged(bool enlarged) {
         away_->show();
         enlarge_->setText("Back to the panel");
     } else {
+        if (!dock_ || !body_)
+            return;
         dock_->setWidget(nullptr);
         body_->setParent(this);
         layout()->removeWidget(away_);

@@ -83,6 +83,7 @@ Result<std::size_t> ViewerWindow::exportMesh(const std::filesystem::path& path,
                                              const ProgressFn& progress) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
+    LUCENT_TRY(io::checkOutputs({inputPath_}, {{path}}));  // never over the input
     return exportMeshOf(*shownVolume(), path, options, progress);
 }
 

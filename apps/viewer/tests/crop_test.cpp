@@ -5,16 +5,20 @@
 // left half and keeps its right half; the labels give patient positions computed from the
 // geometry by hand; scenes carry the crop; the exported mesh stays inside the box and is
 // decimated to the fraction asked.
+#include <lucent/io/nifti.h>
 #include <lucent/scene/scene_file.h>
 #include <lucent/volume/phantom.h>
 
+#include <QElapsedTimer>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QMouseEvent>
+#include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <ctime>
 #include <memory>
 
 #include "crop_box.h"
@@ -182,6 +186,12 @@ private slots:
         const QPointF middle = axial->widgetPosOf(v.worldFromIndex().apply({23.5, 27.5, 23.5}));
         QVERIFY(edge->y() > middle.y());
         saveIfAsked(axial, "crop_axial_before");
+        // Hovering the edge shows the way it drags; off it the cursor is the view's again.
+        const Qt::CursorShape shape = axial->cursor().shape();
+        sendMouse(axial, QEvent::MouseMove, *edge, Qt::NoButton, Qt::NoButton);
+        QCOMPARE(axial->cursor().shape(), Qt::SizeVerCursor);
+        sendMouse(axial, QEvent::MouseMove, middle, Qt::NoButton, Qt::NoButton);
+        QCOMPARE(axial->cursor().shape(), shape);
         dragLeft(axial, *edge, QPointF(edge->x(), middle.y()));
         const auto crop = t.w.appearancePanel()->crop();
         QVERIFY(crop.has_value());
@@ -219,6 +229,40 @@ private slots:
         QCOMPARE(t.w.renderView()->baseOptions().crop->lower, box.lower);
         t.w.setVolume(phantom(), "again");
         QVERIFY(!t.w.appearancePanel()->crop().has_value());
+    }
+
+    // The crop dragged in the viewer, saved in a scene, renders the same in `lucent render
+    // --scene`: the left half of the CLI's image is background too.
+    void sceneCropRendersInTheCli() {
+#ifdef LUCENT_CLI_PATH
+        QTemporaryDir dir;
+        const std::string input = dir.filePath("phantom.nii").toStdString();
+        QVERIFY(io::writeNifti(*phantom(), input).has_value());
+        Window t;
+        QVERIFY(t.w.openPath(input));
+        t.w.appearancePanel()->cropBoxShown()->setChecked(true);
+        RenderView* view = t.w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view), kTimeoutMs);
+        const auto handle = t.w.cropOverlay()->handlePos(0, false);
+        QVERIFY(handle.has_value());
+        dragLeft(view, *handle, QPointF(view->width() / 2.0, handle->y()));
+        QVERIFY(t.w.appearancePanel()->crop().has_value());
+        const QString scenePath = dir.filePath("scene.json");
+        const QString png = dir.filePath("cli.png");
+        QVERIFY(t.w.saveScene(scenePath.toStdString()).has_value());
+        QProcess cli;
+        cli.start(LUCENT_CLI_PATH,
+                  {"render", "--scene", scenePath, "-o", png, "--size", "200x200"});
+        QVERIFY(cli.waitForStarted(30000));
+        QVERIFY(cli.waitForFinished(kTimeoutMs));
+        QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
+        const QImage image(png);
+        QCOMPARE(image.size(), QSize(200, 200));
+        QCOMPARE(litPixels(image.convertToFormat(QImage::Format_RGB32), 0, 80), 0);
+        QVERIFY(litPixels(image.convertToFormat(QImage::Format_RGB32), 120, 200) > 100);
+#else
+        QSKIP("the lucent CLI is not built");
+#endif
     }
 
     // Export mesh: inside the crop box only (every vertex within the box grown by one voxel),
@@ -277,6 +321,52 @@ private slots:
         QVERIFY(!t.w.exportMesh(smallPath.toStdString(), cropped).has_value());
         cropped.keepFraction = std::nan("");
         QVERIFY(!t.w.exportMesh(smallPath.toStdString(), cropped).has_value());
+    }
+
+    // LUCENT_CROP_BENCH=<volume>: mesh export of the whole volume, its half i >= dims.x / 2 and
+    // that half decimated to 25 %, with the triangle counts and the CPU seconds of each
+    // (docs/PERFORMANCE.md). Skipped otherwise.
+    void benchMeshExport() {
+        const char* input = std::getenv("LUCENT_CROP_BENCH");
+        if (!input || !*input)
+            QSKIP("LUCENT_CROP_BENCH is not set");
+        QTemporaryDir dir;
+        Window t;
+        QVERIFY(t.w.openPath(input));
+        const Volume& v = *t.w.volume();
+        const auto run = [&](const char* name, const ViewerWindow::MeshExport& m) {
+            const std::clock_t c0 = std::clock();
+            QElapsedTimer wall;
+            wall.start();
+            const auto n = t.w.exportMesh(dir.filePath("m.stl").toStdString(), m);
+            const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+            QVERIFY(n.has_value());
+            qInfo("%s: %zu triangles, %.2f s CPU, %.2f s wall", name, *n, cpu,
+                  double(wall.elapsed()) / 1000);
+        };
+        // The box's cost in paint events: 200 repaints of the 3D and axial views, hidden / shown.
+        RenderView* view = t.w.renderView();
+        QTRY_VERIFY_WITH_TIMEOUT(frameReady(view), kTimeoutMs);
+        for (const bool shown : {false, true}) {
+            t.w.appearancePanel()->cropBoxShown()->setChecked(shown);
+            for (QWidget* w :
+                 {static_cast<QWidget*>(view), static_cast<QWidget*>(t.w.axialView())}) {
+                QElapsedTimer timer;
+                timer.start();
+                for (int i = 0; i < 200; ++i) w->repaint();
+                qInfo("%s box %s: %.3f ms per paint", w == view ? "3D" : "axial",
+                      shown ? "shown" : "hidden", double(timer.nsecsElapsed()) / 200e6);
+            }
+        }
+        ViewerWindow::MeshExport m;
+        m.iso = 300;
+        run("whole", m);
+        render::CropBox half = fullCropBox(v);
+        half.lower.x = v.dims().x / 2;
+        m.crop = half;
+        run("half (i >= dims.x / 2), cut closed", m);
+        m.keepFraction = 0.25;
+        run("that half decimated to 25 %", m);
     }
 };
 

@@ -94,6 +94,11 @@ private slots:
         TfEditor* editor = frame->editor();
         QTRY_VERIFY_WITH_TIMEOUT(editor->hasHistogram(), kTimeoutMs);
         const int smallWidth = editor->width();
+        // The numbers' row does not widen the side column (the measure tools' row does).
+        // (the widest group without it, the layers', sets the column's width).
+        QVERIFY(frame->parentWidget()->minimumSizeHint().width() <=
+                t.w.layersPanel()->minimumSizeHint().width());
+        saveIfAsked(frame, "tf_panel");
         const auto smallTicks = editor->valueTicks().size();
         QTest::mouseClick(frame->enlargeButton(), Qt::LeftButton);
         QVERIFY(frame->enlarged());
@@ -122,6 +127,16 @@ private slots:
         frame->dock()->close();
         QTRY_VERIFY(!frame->enlarged());
         QCOMPARE(editor->window(), static_cast<QWidget*>(&t.w));
+    }
+
+    // Closing the viewer with the editor enlarged: nothing left dangling.
+    void closeWhileEnlarged() {
+        auto t = std::make_unique<Window>();
+        TfEditorFrame* frame = t->w.appearancePanel()->tfEditorFrame();
+        QTest::mouseClick(frame->enlargeButton(), Qt::LeftButton);
+        QVERIFY(frame->enlarged());
+        t->w.close();
+        t.reset();
     }
 
     // A pressed point is selected; typed numbers move it exactly (Enter), clamped between its
