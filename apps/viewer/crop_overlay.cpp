@@ -157,7 +157,8 @@ void CropOverlay::paint3d(QPainter& p) const {
     const auto corners = cropCornersMm(*volume(), b);
     std::array<std::optional<QPointF>, 8> corner;
     for (std::size_t c = 0; c < 8; ++c) corner[c] = project3d(corners[c]);
-    p.setRenderHint(QPainter::Antialiasing);
+    // Without antialiasing: a third of the paint time (docs/PERFORMANCE.md), as the marker.
+    p.setRenderHint(QPainter::Antialiasing, false);
     p.setPen(QPen(QColor(255, 255, 255, 190), 1.2));
     for (int c = 0; c < 8; ++c) {
         for (int a = 0; a < 3; ++a) {
@@ -196,7 +197,7 @@ void CropOverlay::paintSlice(const SliceView* slice, QPainter& p) const {
     const render::CropBox b = box();
     const bool inside = sliceInsideBox(slice);
     setLabelFont(p);
-    p.setRenderHint(QPainter::Antialiasing);
+    p.setRenderHint(QPainter::Antialiasing, false);
     for (int a = 0; a < 3; ++a) {
         const QColor color = axisColor(worldAxisOf(*volume(), a));
         for (const bool upper : {false, true}) {

@@ -8,6 +8,7 @@
 #include <lucent/io/nifti.h>
 #include <lucent/scene/scene_file.h>
 #include <lucent/volume/phantom.h>
+#include <time.h>
 
 #include <QElapsedTimer>
 #include <QFile>
@@ -351,11 +352,14 @@ private slots:
             t.w.appearancePanel()->cropBoxShown()->setChecked(shown);
             for (QWidget* w :
                  {static_cast<QWidget*>(view), static_cast<QWidget*>(t.w.axialView())}) {
-                QElapsedTimer timer;
-                timer.start();
+                // The UI thread's CPU time (the machine is shared: wall time is not).
+                timespec a{}, b{};
+                clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
                 for (int i = 0; i < 200; ++i) w->repaint();
-                qInfo("%s box %s: %.3f ms per paint", w == view ? "3D" : "axial",
-                      shown ? "shown" : "hidden", double(timer.nsecsElapsed()) / 200e6);
+                clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+                const double ns = double(b.tv_sec - a.tv_sec) * 1e9 + double(b.tv_nsec - a.tv_nsec);
+                qInfo("%s box %s: %.3f ms CPU per paint", w == view ? "3D" : "axial",
+                      shown ? "shown" : "hidden", ns / 200e6);
             }
         }
         ViewerWindow::MeshExport m;
