@@ -120,6 +120,10 @@ void ViewerWindow::restoreViewState(const ViewState& state) {
 }
 
 void ViewerWindow::undo() {
+    if (fly_) {  // the eye is fly mode's: its steps are not in the history
+        statusBar()->showMessage("leave fly mode (F) to undo", 3000);
+        return;
+    }
     recordUndo();  // a change still waiting for its timer is a step of its own
     if (auto state = undo_.undo()) {
         restoreViewState(*state);
@@ -128,6 +132,10 @@ void ViewerWindow::undo() {
 }
 
 void ViewerWindow::redo() {
+    if (fly_) {
+        statusBar()->showMessage("leave fly mode (F) to redo", 3000);
+        return;
+    }
     if (auto state = undo_.redo()) {
         restoreViewState(*state);
         statusBar()->showMessage("redo", 2000);

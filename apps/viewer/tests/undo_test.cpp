@@ -186,6 +186,23 @@ private slots:
         QVERIFY(t.frame() == cropped);
     }
 
+    // In fly mode Ctrl+Z leaves the eye alone; after leaving it the history is as it was.
+    void flyModeIsOutsideTheHistory() {
+        Window t;
+        t.w.appearancePanel()->shadingBox()->click();
+        t.frame();
+        QCOMPARE(t.w.undoStack().undoCount(), std::size_t(1));
+        t.w.setFlyMode(true);
+        QVERIFY(t.w.flyMode());
+        t.undoKey();
+        QVERIFY(t.w.flyMode());
+        QCOMPARE(t.w.undoStack().undoCount(), std::size_t(1));
+        t.w.setFlyMode(false);
+        t.frame();
+        t.undoKey();
+        QVERIFY(t.w.appearancePanel()->shadingBox()->isChecked());
+    }
+
     // A new volume starts a new history.
     void newVolumeClearsTheHistory() {
         Window t;
