@@ -23,32 +23,14 @@
 #include <memory>
 
 #include "crop_box.h"
+#include "viewer_test_util.h"
 #include "viewer_window.h"
 
 using namespace lucent;
 using namespace lucent::viewer;
+using namespace lucent::viewer::test;
 
 namespace {
-
-constexpr int kTimeoutMs = 120000;
-
-std::shared_ptr<const Volume> phantom() {
-    HeadPhantomOptions o;
-    o.dims = {48, 56, 48};
-    o.spacingMm = {4, 4, 4};
-    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
-}
-
-bool frameReady(const RenderView* view) {
-    return view->idle() && view->fullFramesShown() >= 1 && !view->image().isNull() &&
-           view->image().size() == view->size();
-}
-
-void sendMouse(
-    QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
-    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
-    QApplication::sendEvent(w, &e);
-}
 
 void dragLeft(QWidget* w, QPointF from, QPointF to, int steps = 8) {
     sendMouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
@@ -78,15 +60,10 @@ struct Window {
         w.show();
         if (!QTest::qWaitForWindowExposed(&w))
             qFatal("window not exposed");
-        w.setVolume(phantom(), "phantom");
+        w.setVolume(smallHeadPhantom(), "phantom");
         w.appearancePanel()->cropBoxShown()->setChecked(true);
     }
 };
-
-void saveIfAsked(QWidget* what, const char* name) {
-    if (const char* dir = std::getenv("LUCENT_VIEWER_SHOTS"); dir && *dir)
-        what->grab().save(QString("%1/%2.png").arg(dir, name));
-}
 
 }  // namespace
 
@@ -228,7 +205,7 @@ private slots:
         QVERIFY(t.w.appearancePanel()->crop().has_value());
         QCOMPARE(t.w.appearancePanel()->crop()->upper, box.upper);
         QCOMPARE(t.w.renderView()->baseOptions().crop->lower, box.lower);
-        t.w.setVolume(phantom(), "again");
+        t.w.setVolume(smallHeadPhantom(), "again");
         QVERIFY(!t.w.appearancePanel()->crop().has_value());
     }
 
@@ -238,7 +215,7 @@ private slots:
 #ifdef LUCENT_CLI_PATH
         QTemporaryDir dir;
         const std::string input = dir.filePath("phantom.nii").toStdString();
-        QVERIFY(io::writeNifti(*phantom(), input).has_value());
+        QVERIFY(io::writeNifti(*smallHeadPhantom(), input).has_value());
         Window t;
         QVERIFY(t.w.openPath(input));
         t.w.appearancePanel()->cropBoxShown()->setChecked(true);

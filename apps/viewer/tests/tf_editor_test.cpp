@@ -12,32 +12,14 @@
 #include <memory>
 
 #include "tf_axis.h"
+#include "viewer_test_util.h"
 #include "viewer_window.h"
 
 using namespace lucent;
 using namespace lucent::viewer;
+using namespace lucent::viewer::test;
 
 namespace {
-
-constexpr int kTimeoutMs = 120000;
-
-std::shared_ptr<const Volume> phantom() {
-    HeadPhantomOptions o;
-    o.dims = {48, 56, 48};
-    o.spacingMm = {4, 4, 4};
-    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
-}
-
-bool frameReady(const RenderView* view) {
-    return view->idle() && view->fullFramesShown() >= 1 && !view->image().isNull() &&
-           view->image().size() == view->size();
-}
-
-void sendMouse(
-    QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
-    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
-    QApplication::sendEvent(w, &e);
-}
 
 void click(QWidget* w, QPointF at) {
     sendMouse(w, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
@@ -59,14 +41,9 @@ struct Window {
         w.show();
         if (!QTest::qWaitForWindowExposed(&w))
             qFatal("window not exposed");
-        w.setVolume(phantom(), "phantom");
+        w.setVolume(smallHeadPhantom(), "phantom");
     }
 };
-
-void saveIfAsked(QWidget* what, const char* name) {
-    if (const char* dir = std::getenv("LUCENT_VIEWER_SHOTS"); dir && *dir)
-        what->grab().save(QString("%1/%2.png").arg(dir, name));
-}
 
 }  // namespace
 

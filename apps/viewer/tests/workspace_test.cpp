@@ -15,26 +15,14 @@
 #include <memory>
 
 #include "orientation_marker.h"
+#include "viewer_test_util.h"
 #include "viewer_window.h"
 
 using namespace lucent;
 using namespace lucent::viewer;
+using namespace lucent::viewer::test;
 
 namespace {
-
-constexpr int kTimeoutMs = 120000;
-
-std::shared_ptr<const Volume> phantom() {
-    HeadPhantomOptions o;
-    o.dims = {48, 56, 48};
-    o.spacingMm = {4, 4, 4};
-    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
-}
-
-bool frameReady(const RenderView* view) {
-    return view->idle() && view->fullFramesShown() >= 1 && !view->image().isNull() &&
-           view->image().size() == view->size();
-}
 
 QPointF tipOf(const RenderView* view, char letter) {
     for (const auto& a : OrientationMarker::axes(view->lastCamera(), view->size())) {
@@ -42,28 +30,6 @@ QPointF tipOf(const RenderView* view, char letter) {
             return a.tip;
     }
     return {};
-}
-
-QAction* findAction(QMenu* menu, const QString& text) {
-    for (QAction* a : menu->actions()) {
-        if (a->text().remove('&').startsWith(text))
-            return a;
-        if (a->menu()) {
-            if (QAction* inner = findAction(a->menu(), text))
-                return inner;
-        }
-    }
-    return nullptr;
-}
-
-QAction* menuAction(ViewerWindow& w, const QString& text) {
-    for (QAction* top : w.menuBar()->actions()) {
-        if (top->menu()) {
-            if (QAction* a = findAction(top->menu(), text))
-                return a;
-        }
-    }
-    return nullptr;
 }
 
 struct Window {
@@ -92,7 +58,7 @@ private slots:
 
 void WorkspaceTest::orientationMarkerFollowsTheCamera() {
     Window t;
-    t.w.setVolume(phantom(), "phantom");
+    t.w.setVolume(smallHeadPhantom(), "phantom");
     RenderView* view = t.w.renderView();
     QTRY_VERIFY_WITH_TIMEOUT(frameReady(view), kTimeoutMs);
     const QPointF c = OrientationMarker::centre(view->size());
@@ -139,7 +105,7 @@ void WorkspaceTest::orientationMarkerFollowsTheCamera() {
 
 void WorkspaceTest::layoutsPlaceTheViews() {
     Window t;
-    t.w.setVolume(phantom(), "phantom");
+    t.w.setVolume(smallHeadPhantom(), "phantom");
     RenderView* render = t.w.renderView();
     SliceView *axial = t.w.axialView(), *coronal = t.w.coronalView(),
               *sagittal = t.w.sagittalView();
@@ -193,7 +159,7 @@ void WorkspaceTest::layoutsPlaceTheViews() {
     QVERIFY(std::abs(coronal->width() - sagittal->width()) < 5);
     // A new volume keeps the layout.
     menuAction(t.w, "3D only")->trigger();
-    t.w.setVolume(phantom(), "again");
+    t.w.setVolume(smallHeadPhantom(), "again");
     settle();
     QCOMPARE(t.w.viewLayout(), ViewerWindow::ViewLayout::Only3d);
     QVERIFY(!axial->isVisible());
@@ -203,8 +169,8 @@ void WorkspaceTest::recentFilesReopenAndPersist() {
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
     const QString a = dir.filePath("a.nii"), b = dir.filePath("b.nii");
-    QVERIFY(io::writeNifti(*phantom(), a.toStdString()));
-    QVERIFY(io::writeNifti(*phantom(), b.toStdString()));
+    QVERIFY(io::writeNifti(*smallHeadPhantom(), a.toStdString()));
+    QVERIFY(io::writeNifti(*smallHeadPhantom(), b.toStdString()));
     const QString store = dir.filePath("config/recent.ini");
     {
         Window t;
@@ -255,7 +221,7 @@ void WorkspaceTest::helpListsTheShortcuts() {
 void WorkspaceTest::f12WritesAScreenshot() {
     QTemporaryDir dir;
     Window t;
-    t.w.setVolume(phantom(), "phantom");
+    t.w.setVolume(smallHeadPhantom(), "phantom");
     t.w.setScreenshotFolder(dir.path());
     QTRY_VERIFY_WITH_TIMEOUT(frameReady(t.w.renderView()), kTimeoutMs);
     t.w.activateWindow();
