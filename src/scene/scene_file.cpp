@@ -378,6 +378,38 @@ void readMeasurements(const json& j, Reader& r, SceneFile& file) {
     }
 }
 
+void readSliceRotation(const json& j, Reader& r, SceneFile& file) {
+    if (!j.contains("sliceRotation"))
+        return;
+    const json& rows = j["sliceRotation"];
+    const char* shape = "\"sliceRotation\" must be a list of three rows of three numbers";
+    if (!rows.is_array() || rows.size() != 3)
+        return r.fail(shape);
+    Mat3 m;
+    for (int i = 0; i < 3; ++i) {
+        const json& row = rows[std::size_t(i)];
+        if (!row.is_array() || row.size() != 3)
+            return r.fail(shape);
+        for (int c = 0; c < 3; ++c) {
+            if (!row[std::size_t(c)].is_number())
+                return r.fail(shape);
+            m.m[i][c] = row[std::size_t(c)].get<double>();
+        }
+    }
+    // A rotation: orthonormal rows (to JSON's printed precision) and no mirror.
+    constexpr double kTolerance = 1e-6;
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            const double d = dot(m.row(a), m.row(b)) - (a == b ? 1.0 : 0.0);
+            if (!(std::abs(d) <= kTolerance))
+                return r.fail("\"sliceRotation\" must be a rotation (orthonormal rows)");
+        }
+    }
+    if (!(dot(cross(m.row(0), m.row(1)), m.row(2)) > 0))
+        return r.fail("\"sliceRotation\" must be a rotation, not a mirror");
+    file.sliceRotation = m;
+}
+
 void readModeAndSize(const json& j, Reader& r, RenderOptions& o) {
     r.string(j, "preset", o.preset);
     std::string mode;
@@ -526,6 +558,11 @@ std::string sceneToJson(const SceneFile& file, const render::SceneSetup& setup) 
         j["denoise"] = {{"method", file.denoise->method}, {"strength", file.denoise->strength}};
     if (file.cinematic)
         j["cinematic"] = cinematicToJson(*file.cinematic);
+    if (file.sliceRotation) {
+        json rows = json::array();
+        for (const auto& row : file.sliceRotation->m) rows.push_back(row);
+        j["sliceRotation"] = rows;
+    }
     return j.dump(2) + "\n";
 }
 
@@ -557,6 +594,7 @@ Result<SceneFile> sceneFromJson(std::string_view text, const std::filesystem::pa
     readDenoise(j, r, file);
     readMeasurements(j, r, file);
     readCinematic(j, r, file);
+    readSliceRotation(j, r, file);
     if (r.error)
         return *r.error;
     return file;

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <lucent/cinematic/cinematic.h>
+#include <lucent/core/math.h>
 #include <lucent/core/result.h>
 #include <lucent/io/read_options.h>
 #include <lucent/render/render_options.h>
@@ -115,6 +116,9 @@ struct SceneFile {
     std::optional<Denoising> denoise;          // JSON "denoise" {"method", "strength"}
     std::vector<Measurement> measurements;     // JSON "measurements"
     std::optional<CinematicLayer> cinematic;   // JSON "cinematic" (cinematic_json.h)
+    // The viewer's oblique MPR: the rotation (row-major, orthonormal, det +1) of its three
+    // slice planes; nullopt = the standard planes. JSON "sliceRotation"; the CLI ignores it.
+    std::optional<Mat3> sliceRotation;
 };
 
 // The scene as rendered: the resolved appearance and the explicit camera of `setup` (what
