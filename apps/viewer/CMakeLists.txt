@@ -151,8 +151,9 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
   target_compile_definitions(lucent_viewer_browse_tests PRIVATE
     LUCENT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   add_test(NAME viewer_browse_tests COMMAND lucent_viewer_browse_tests)
-  # The crop box in the views, undo/redo, the bigger transfer-function editor.
-  foreach(topic crop undo tf_editor)
+  # The crop box in the views, undo/redo, the bigger transfer-function editor; polish: the
+  # gaps closed after them (W/L undo, the rotation in scenes, ...).
+  foreach(topic crop undo tf_editor polish)
     add_executable(lucent_viewer_${topic}_tests tests/${topic}_test.cpp)
     target_link_libraries(lucent_viewer_${topic}_tests PRIVATE lucent_viewer Qt6::Test lucent_warnings)
     set_target_properties(lucent_viewer_${topic}_tests PROPERTIES AUTOMOC ON)
@@ -171,7 +172,7 @@ if(LUCENT_BUILD_TESTS AND TARGET Qt6::Test)
     viewer_scene_fly_tests viewer_segments_3d_tests viewer_overlay_3d_tests viewer_denoise_tests
     viewer_multi_segmentation_tests viewer_measurements_tests
     viewer_workspace_tests viewer_browse_tests viewer_crop_tests viewer_undo_tests
-    viewer_tf_editor_tests PROPERTIES
+    viewer_tf_editor_tests viewer_polish_tests PROPERTIES
     ENVIRONMENT "${viewer_test_env}"
     LABELS unit
     TIMEOUT 600)

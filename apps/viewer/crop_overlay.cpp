@@ -110,11 +110,18 @@ std::optional<QPointF> CropOverlay::handlePos(int axis, bool upper) const {
     return project3d(cropFaceCentreMm(*volume(), box(), axis, upper));
 }
 
+bool CropOverlay::tilted(const SliceView* slice) {
+    // Turned within its own plane (oblique MPR about this view's normal) the edges at the
+    // slice's depth still lie in the plane; tilted, the plane cuts the box in another polygon.
+    const Vec3d standard = mpr::Plane::standard(slice->orientation(), slice->crosshair()).normal;
+    return std::abs(dot(slice->plane().normal, standard)) < 1 - 1e-9;
+}
+
 std::optional<std::pair<QPointF, QPointF>> CropOverlay::sliceEdge(const SliceView* slice,
                                                                   int axis,
                                                                   bool upper) const {
     const Volume* v = volume();
-    if (!v || slice->sliceImage().isNull())
+    if (!v || slice->sliceImage().isNull() || tilted(slice))
         return std::nullopt;
     const int normal = mpr::volumeAxisFor(slice->orientation(), v->geometry());
     if (axis == normal)
@@ -192,8 +199,8 @@ void CropOverlay::paint3d(QPainter& p) const {
 }
 
 void CropOverlay::paintSlice(const SliceView* slice, QPainter& p) const {
-    if (!visible_ || !volume())
-        return;
+    if (!visible_ || !volume() || tilted(slice))
+        return;  // a tilted plane: no outline rather than a wrong one (the window says so)
     const render::CropBox b = box();
     const bool inside = sliceInsideBox(slice);
     setLabelFont(p);

@@ -47,6 +47,9 @@ public:
     // as an edge there). Widget coordinates (tests drag them).
     std::optional<QPointF> handlePos(int axis, bool upper) const;
     std::optional<QPointF> edgePos(const SliceView* slice, int axis, bool upper) const;
+    // The slice's plane is not its standard one (oblique MPR tilted it): the outline and its
+    // edges are neither drawn nor grabbed there (a tilted plane cuts the box in a polygon).
+    static bool tilted(const SliceView* slice);
 
     std::function<void(const std::optional<render::CropBox>& crop, bool final)> onCropChanged;
 

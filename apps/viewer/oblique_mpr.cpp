@@ -78,7 +78,11 @@ void ViewerWindow::rotateSlices(SliceView* view, double angleRad) {
     // turn about their intersection line with it.
     const Mat3 turn = rotationAbout(view->plane().normal, angleRad);
     const Mat3 rotation = turn * view->rotation();
+    const bool wasTilted = CropOverlay::tilted(axial_) || CropOverlay::tilted(coronal_) ||
+                           CropOverlay::tilted(sagittal_);
     for (auto* v : {axial_, coronal_, sagittal_}) v->setRotation(rotation);
+    if (!wasTilted)  // once per tilt, not at every move of the drag
+        noteCropOnTiltedSlices();
 }
 
 void ViewerWindow::resetSliceRotation() {

@@ -69,6 +69,8 @@ void PresetGallery::setVolume(std::shared_ptr<const Volume> volume,
     if (worker_.joinable())
         worker_.join();  // returns soon: its render is cancelled by the new generation
     shownGeneration_ = gen;
+    request_ = {volume, modality, camera, current};
+    stopped_ = false;
     list_->clear();
     thumbnails_.clear();
     pending_ = 0;
@@ -152,8 +154,28 @@ void PresetGallery::deliver(std::uint64_t gen,
             item->setToolTip(QString::fromStdString(error));
         }
     }
+    if (stopped_)
+        return;  // the status says the rest waits for the window to show again
     status_->setText(pending_ > 0 ? QString("rendering ... %1 to go").arg(pending_)
                                   : QString("%1 presets; click one to apply").arg(list_->count()));
+}
+
+void PresetGallery::hideEvent(QHideEvent* event) {
+    // Nobody sees the thumbnails: the worker stops (those already rendered still arrive).
+    if (pending_ > 0 && !stopped_) {
+        cancel();
+        stopped_ = true;
+        status_->setText("stopped while hidden");
+    }
+    QWidget::hideEvent(event);
+}
+
+void PresetGallery::showEvent(QShowEvent* event) {
+    QWidget::showEvent(event);
+    if (stopped_ && pending_ > 0 && request_.volume) {
+        const Request again = request_;  // setVolume replaces request_
+        setVolume(again.volume, again.modality, again.camera, again.current);
+    }
 }
 
 QImage PresetGallery::thumbnail(const std::string& preset) const {

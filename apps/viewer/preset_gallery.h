@@ -2,7 +2,8 @@
 // per appearance preset that fits its modality (ct-* for CT, mr-* for MR, us-* for US, and
 // generic; every preset for an unknown modality), from the 3D view's camera. The renders run
 // on a worker thread (lucent::render, kSide x kSide each) and appear one by one; a new volume
-// or Refresh cancels those in progress. A click applies the preset (the owner sets the
+// or Refresh cancels those in progress, and so does hiding the window (showing it again
+// renders those not done). A click applies the preset (the owner sets the
 // appearance panel's preset box).
 #pragma once
 
@@ -41,7 +42,9 @@ public:
                    std::optional<render::Camera> camera,
                    const std::string& current);
     void cancel();
-    bool rendering() const { return pending_ > 0; }
+    bool rendering() const { return pending_ > 0 && !stopped_; }
+    // Thumbnails received (for tests: none arrive once the window is hidden).
+    int thumbnailCount() const { return int(thumbnails_.size()); }
     QListWidget* list() const { return list_; }
     QLabel* statusLabel() const { return status_; }
     // The thumbnail rendered for a preset (null until it arrives).
@@ -50,6 +53,10 @@ public:
     double lastRenderMs() const { return lastRenderMs_; }
 
     std::function<void(const std::string& preset)> onPresetChosen;
+
+protected:
+    void hideEvent(QHideEvent* event) override;
+    void showEvent(QShowEvent* event) override;
 
 private:
     void render(std::shared_ptr<const Volume> volume,
@@ -68,6 +75,15 @@ private:
     int pending_ = 0;
     double lastRenderMs_ = 0;
     std::uint64_t shownGeneration_ = 0;
+    // The request shown, to render again when the window is shown after a hide stopped it.
+    struct Request {
+        std::shared_ptr<const Volume> volume;
+        std::string modality;
+        std::optional<render::Camera> camera;
+        std::string current;
+    };
+    Request request_;
+    bool stopped_ = false;  // hidden while rendering: the worker was cancelled
     std::atomic<std::uint64_t> generation_{0};
     std::thread worker_;
 };

@@ -34,9 +34,11 @@ bool sameViewState(const ViewState& x, const ViewState& y) {
     const render::RenderOptions& b = y.options;
     const bool cameras = a.camera.has_value() == b.camera.has_value() &&
                          (!a.camera || sameCamera(*a.camera, *b.camera));
-    return x.pose == y.pose && cameras && a.preset == b.preset && a.tfPath == b.tfPath &&
-           a.appearance == b.appearance && a.mode == b.mode && a.isoValues == b.isoValues &&
-           a.view == b.view && a.azimuthDeg == b.azimuthDeg && a.elevationDeg == b.elevationDeg &&
+    return x.pose == y.pose && cameras && x.windowLevel.window == y.windowLevel.window &&
+           x.windowLevel.level == y.windowLevel.level && x.windowEntry == y.windowEntry &&
+           a.preset == b.preset && a.tfPath == b.tfPath && a.appearance == b.appearance &&
+           a.mode == b.mode && a.isoValues == b.isoValues && a.view == b.view &&
+           a.azimuthDeg == b.azimuthDeg && a.elevationDeg == b.elevationDeg &&
            a.rollDeg == b.rollDeg && a.zoom == b.zoom && a.dolly == b.dolly &&
            a.parallel == b.parallel && a.viewAngleDeg == b.viewAngleDeg &&
            a.fitForTurntable == b.fitForTurntable && a.sampleDistanceMm == b.sampleDistanceMm &&

@@ -1,17 +1,19 @@
 // UndoStack: the viewer's undo/redo history of how the study looks, as snapshots. A step is the
 // 3D view's options (preset, mode, the transfer-function curves, isosurfaces, shading, quality,
-// crop, planes, the camera given) together with its interactive orbit, zoom and pan. The window
-// records the state after each finished change (a released drag, a slider step, a chosen
-// preset, a wheel burst), so a drag is one step however many frames it drew; a record equal to
-// the current state adds nothing. New changes after an undo drop the redo steps; the history is
-// bounded (kMaxSteps, oldest dropped) and starts afresh with each volume.
+// crop, planes, the camera given) together with its interactive orbit, zoom and pan and the slices'
+// window/level. The window records the state after each finished change (a released drag, a slider
+// step, a chosen preset, a wheel burst), so a drag is one step however many frames it drew; a
+// record equal to the current state adds nothing. New changes after an undo drop the redo steps;
+// the history is bounded (kMaxSteps, oldest dropped) and starts afresh with each volume.
 #pragma once
 
+#include <lucent/mpr/window_level.h>
 #include <lucent/render/render_options.h>
 
 #include <cstddef>
 #include <deque>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "render_view.h"
@@ -21,6 +23,9 @@ namespace lucent::viewer {
 struct ViewState {
     render::RenderOptions options;  // the 3D view's base options (the panel's choices applied)
     RenderView::Pose pose;
+    // The slice views' window/level and the W/L box's entry ("" default, a preset, "custom").
+    mpr::WindowLevel windowLevel;
+    std::string windowEntry;
 };
 
 // The same look and view: every option an undo step restores. The output size, threads and

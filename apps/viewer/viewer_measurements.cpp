@@ -141,7 +141,17 @@ void ViewerWindow::showMeasurements() {
 Result<void> ViewerWindow::exportMeasurements(const std::filesystem::path& path) const {
     LUCENT_TRY(io::checkOutputExtension(path, {".csv", ".json"}, "CSV or JSON"));
     LUCENT_TRY(io::checkOutputs({inputPath_}, {{path}}));
-    return viewer::exportMeasurements(path, measurements_);
+    // An ROI still "measuring ..." on the worker is measured here (16-19 ms each at most): the
+    // file always holds every value; the worker's result still updates the table later.
+    std::vector<MeasuredItem> items = measurements_;
+    for (MeasuredItem& item : items) {
+        if (item.pending && volume_) {
+            const std::uint64_t id = item.id;
+            item = measure(*volume_, item.measurement);
+            item.id = id;
+        }
+    }
+    return viewer::exportMeasurements(path, items);
 }
 
 void ViewerWindow::exportMeasurementsDialog() {

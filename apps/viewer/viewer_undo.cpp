@@ -2,12 +2,15 @@
 // the panel's final changes (a released slider or editor drag, a chosen preset), the end of a
 // drag in the 3D view (the orbit, zoom or pan as released), a wheel burst (recorded once the
 // wheel has rested kWheelRestMs), a standard view or reset. Restoring sets the panel and the 3D
-// view from the snapshot without recording.
+// view from the snapshot without recording. The slices' window/level is a step too: a right-drag
+// in a slice view at its release, a W/L box entry when chosen, typed numbers once they rest.
 #include <QEvent>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMouseEvent>
+#include <QSignalBlocker>
 #include <QStatusBar>
+#include <algorithm>
 
 #include "viewer_window.h"
 
@@ -20,7 +23,7 @@ constexpr int kWheelRestMs = 400;
 // once it rests.
 class UndoMouseWatch : public QObject {
 public:
-    UndoMouseWatch(QObject* parent, std::function<void(QEvent::Type)> seen)
+    UndoMouseWatch(QObject* parent, std::function<void(QEvent*)> seen)
         : QObject(parent), seen_(std::move(seen)) {}
 
 protected:
@@ -28,12 +31,12 @@ protected:
         const auto t = event->type();
         if (t == QEvent::MouseButtonPress || t == QEvent::MouseButtonRelease ||
             t == QEvent::Wheel || t == QEvent::MouseButtonDblClick)
-            seen_(t);
+            seen_(event);
         return false;
     }
 
 private:
-    std::function<void(QEvent::Type)> seen_;
+    std::function<void(QEvent*)> seen_;
 };
 }  // namespace
 
@@ -65,7 +68,8 @@ void ViewerWindow::buildUndo() {
         if (!mouseDownIn3d_)
             scheduleUndoRecord();  // a standard view, Reset, a scene's camera
     };
-    render_->installEventFilter(new UndoMouseWatch(this, [this](QEvent::Type t) {
+    render_->installEventFilter(new UndoMouseWatch(this, [this](QEvent* event) {
+        const auto t = event->type();
         if (t == QEvent::MouseButtonPress) {
             mouseDownIn3d_ = true;
         } else if (t == QEvent::MouseButtonRelease) {
@@ -75,10 +79,34 @@ void ViewerWindow::buildUndo() {
             scheduleUndoRecord(kWheelRestMs);
         }
     }));
+    // A right-drag in a slice view sets the window at each move: one step at its release.
+    for (auto* v : {axial_, coronal_, sagittal_}) {
+        v->installEventFilter(new UndoMouseWatch(this, [this](QEvent* event) {
+            const auto t = event->type();
+            if (t == QEvent::Wheel)
+                return;
+            const auto* mouse = static_cast<QMouseEvent*>(event);
+            if (t == QEvent::MouseButtonPress && mouse->button() == Qt::RightButton) {
+                windowDragInSlice_ = true;
+            } else if (t == QEvent::MouseButtonRelease && mouse->button() == Qt::RightButton &&
+                       windowDragInSlice_) {
+                windowDragInSlice_ = false;
+                scheduleUndoRecord();
+            }
+        }));
+    }
+    const auto windowChosen = [this] { scheduleUndoRecord(); };
+    QObject::connect(windowBox_, &QComboBox::activated, this, windowChosen);
+    QObject::connect(windowBox_, &QComboBox::currentIndexChanged, this, windowChosen);
+    for (auto* spin : {windowSpin_, levelSpin_}) {  // typed digits: one step once they rest
+        QObject::connect(spin, &QDoubleSpinBox::valueChanged, this,
+                         [this] { scheduleUndoRecord(kWheelRestMs); });
+    }
 }
 
 ViewState ViewerWindow::viewState() const {
-    return {render_->baseOptions(), render_->pose()};
+    return {render_->baseOptions(), render_->pose(), axial_->windowLevel(),
+            windowBox_->currentData().toString().toStdString()};
 }
 
 void ViewerWindow::resetUndo() {
@@ -96,7 +124,8 @@ void ViewerWindow::scheduleUndoRecord(int delayMs) {
 
 void ViewerWindow::recordUndo() {
     // Not while flying (the eye is fly mode's own) or a drag is still going on.
-    if (!volume_ || fly_ || restoringUndo_ || mouseDownIn3d_ || cropOverlay_->dragging())
+    if (!volume_ || fly_ || restoringUndo_ || mouseDownIn3d_ || windowDragInSlice_ ||
+        cropOverlay_->dragging())
         return;
     undo_.record(viewState());
     updateUndoActions();
@@ -112,6 +141,12 @@ void ViewerWindow::restoreViewState(const ViewState& state) {
     panel_->setOptions(o);  // the curves, sliders, crop as they were (no onChanged)
     render_->setBaseOptions(o);
     render_->setPose(state.pose);
+    setWindowLevel(state.windowLevel, false);
+    {
+        const QSignalBlocker block(windowBox_);  // the entry as it was, without applying it
+        windowBox_->setCurrentIndex(
+            std::max(0, windowBox_->findData(QString::fromStdString(state.windowEntry))));
+    }
     cropOverlay_->repaint();
     updateViewBox();
     restoringUndo_ = false;

@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "oblique_mpr.h"
 #include "wheel_guard.h"
 
 namespace lucent::viewer {
@@ -664,12 +665,14 @@ Result<void> ViewerWindow::saveScene(const std::filesystem::path& path) const {
     if (!volume_)
         return makeError(ErrorCode::InvalidArgument, "no volume is loaded", path);
     // The input as read (its series, spacing, ...) and the 3D view's options as displayed.
-    scene::SceneFile file{inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}, {},
-                          {}};
+    scene::SceneFile file{
+        inputPath_, readOptions_, render_->currentOptions(), {}, {}, {}, {}, {}, {}, {}};
     recordLayers(file);
     for (const auto& m : measurements_) file.measurements.push_back(m.measurement);
     file.denoise = denoise_;
     file.endoscopyFly = flyPath_;  // as loaded: `render --scene` flies it again
+    if (!isIdentity(axial_->rotation()))
+        file.sliceRotation = axial_->rotation();  // the oblique MPR (the three views share it)
     LUCENT_ASSIGN_OR_RETURN(const auto setup, render::buildScene(volume_, file.render));
     LUCENT_TRY(io::checkOutputs({file.inputPath}, {{path}}));
     return scene::saveSceneFile(path, file, setup);
@@ -694,6 +697,10 @@ Result<void> ViewerWindow::loadScene(const std::filesystem::path& path) {
         return makeError(ErrorCode::NotFound, lastError_, path);
     LUCENT_TRY(setDenoise(file.denoise));  // off when the scene has none
     setMeasurements(file.measurements);    // the scene's replace those shown
+    // The scene's oblique planes, or the standard ones (a scene is the whole state).
+    for (auto* v : {axial_, coronal_, sagittal_})
+        v->setRotation(file.sliceRotation.value_or(Mat3::identity()));
+    noteCropOnTiltedSlices();
     // Last: fly mode at its first frame over the scene's camera (none: the path is dropped).
     return setFlyPath(file.endoscopyFly);
 }

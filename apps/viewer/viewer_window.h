@@ -330,8 +330,8 @@ public:
     void exportMeshAsync(const std::filesystem::path& path, const MeshExport& options);
 
     // Undo/redo (viewer_undo.cpp; Edit menu, Ctrl+Z, Ctrl+Shift+Z or Ctrl+Y): the appearance
-    // (preset, mode, curves, surfaces, shading, quality), the crop and the 3D camera; a drag
-    // is one step. A new volume starts a new history.
+    // (preset, mode, curves, surfaces, shading, quality), the crop, the 3D camera and the slices'
+    // window/level; a drag is one step. A new volume starts a new history.
     void undo();
     void redo();
     const UndoStack& undoStack() const { return undo_; }
@@ -405,6 +405,7 @@ private:
     void showWarnings(const std::vector<std::string>& warnings);
     // viewer_crop.cpp, viewer_undo.cpp
     void buildCropBox();
+    void noteCropOnTiltedSlices();  // the status line says why the box is not on a slice
     void buildUndo();
     void resetUndo();  // a new volume: its state is the first
     void scheduleUndoRecord(int delayMs = 0);
@@ -561,6 +562,7 @@ private:
     QTimer* undoTimer_ = nullptr;
     bool restoringUndo_ = false;
     bool mouseDownIn3d_ = false;               // a drag in the 3D view records at its release
+    bool windowDragInSlice_ = false;           // so does a right-drag (window/level) in a slice
     std::unique_ptr<DenoiseWorker> denoiser_;  // last: stopped first
 };
 
