@@ -36,14 +36,19 @@
 #include "oblique_mpr.h"
 #include "preset_gallery.h"
 #include "study_browser.h"
+#include "viewer_test_util.h"
 #include "viewer_window.h"
 
 using namespace lucent;
 using namespace lucent::viewer;
+using namespace lucent::viewer::test;
 
 namespace {
 
-constexpr int kTimeoutMs = 120000;
+// Unequal sides: the coronal and sagittal slices differ in shape.
+std::shared_ptr<const Volume> unequalSidesPhantom() {
+    return smallHeadPhantom({40, 52, 36});
+}
 
 std::string sharedData(const std::string& relative) {
     const char* env = std::getenv("LUCENT_DATA_DIR");
@@ -54,23 +59,6 @@ std::string sharedData(const std::string& relative) {
 const char* const kMultiSeries = "dicom_robustness/pydicom_test_files/dicomdirtests";
 const char* const kPhilipsCt = "ct_head_phantom_philips_1mm_dicom";
 
-std::shared_ptr<const Volume> phantom() {
-    HeadPhantomOptions o;
-    o.dims = {40, 52, 36};  // unequal sides: the coronal and sagittal slices differ in shape
-    o.spacingMm = {4, 4, 4};
-    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
-}
-
-void sendMouse(QWidget* w,
-               QEvent::Type type,
-               QPointF pos,
-               Qt::MouseButton button,
-               Qt::MouseButtons buttons,
-               Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, modifiers);
-    QApplication::sendEvent(w, &e);
-}
-
 // A Ctrl+left-drag through the given points.
 void ctrlDrag(QWidget* w, const std::vector<QPointF>& points) {
     sendMouse(w, QEvent::MouseButtonPress, points.front(), Qt::LeftButton, Qt::LeftButton,
@@ -80,28 +68,6 @@ void ctrlDrag(QWidget* w, const std::vector<QPointF>& points) {
                   Qt::ControlModifier);
     sendMouse(w, QEvent::MouseButtonRelease, points.back(), Qt::LeftButton, Qt::NoButton,
               Qt::ControlModifier);
-}
-
-QAction* findAction(QMenu* menu, const QString& text) {
-    for (QAction* a : menu->actions()) {
-        if (a->text().remove('&').startsWith(text))
-            return a;
-        if (a->menu()) {
-            if (QAction* inner = findAction(a->menu(), text))
-                return inner;
-        }
-    }
-    return nullptr;
-}
-
-QAction* menuAction(ViewerWindow& w, const QString& text) {
-    for (QAction* top : w.menuBar()->actions()) {
-        if (top->menu()) {
-            if (QAction* a = findAction(top->menu(), text))
-                return a;
-        }
-    }
-    return nullptr;
 }
 
 // With LUCENT_VIEWER_SHOTS set, the widget as shown goes to that folder as a PNG (to look at).
@@ -351,7 +317,7 @@ private slots:
 
     void galleryRendersEachPresetAndAClickAppliesIt() {
         Window win;
-        win.w.setVolume(phantom(), "phantom");
+        win.w.setVolume(unequalSidesPhantom(), "phantom");
         QVERIFY(menuAction(win.w, "Preset gallery") != nullptr);
         menuAction(win.w, "Preset gallery")->trigger();
         PresetGallery* gallery = win.w.presetGallery();
@@ -430,7 +396,7 @@ private slots:
 
     void quarterTurnAboutTheAxialNormalShowsTheSagittalInTheCoronalView() {
         Window win;
-        auto volume = phantom();
+        auto volume = unequalSidesPhantom();
         win.w.setVolume(volume, "phantom");
         SliceView* axial = win.w.axialView();
         SliceView* coronal = win.w.coronalView();
@@ -480,7 +446,7 @@ private slots:
 
     void aDragTurnsTheOtherPlanesAboutTheCrosshair() {
         Window win;
-        auto volume = phantom();
+        auto volume = unequalSidesPhantom();
         win.w.setVolume(volume, "phantom");
         SliceView* axial = win.w.axialView();
         SliceView* sagittal = win.w.sagittalView();
@@ -508,7 +474,7 @@ private slots:
         const Vec3d moved = axial->crosshair() - crosshair;
         QVERIFY(std::abs(std::abs(dot(normalize(moved), axial->plane().normal)) - 1) < 1e-9);
         // A new volume starts with the standard planes.
-        win.w.setVolume(phantom(), "again");
+        win.w.setVolume(unequalSidesPhantom(), "again");
         QVERIFY(isIdentity(axial->rotation()));
         QVERIFY(isIdentity(sagittal->rotation()));
     }

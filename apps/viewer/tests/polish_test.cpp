@@ -24,30 +24,18 @@
 
 #include "oblique_mpr.h"
 #include "preset_gallery.h"
+#include "viewer_test_util.h"
 #include "viewer_window.h"
 
 using namespace lucent;
 using namespace lucent::viewer;
+using namespace lucent::viewer::test;
 
 namespace {
 
-constexpr int kTimeoutMs = 120000;
-
-std::shared_ptr<const Volume> phantom() {
-    HeadPhantomOptions o;
-    o.dims = {40, 52, 36};
-    o.spacingMm = {4, 4, 4};
-    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
-}
-
-void sendMouse(QWidget* w,
-               QEvent::Type type,
-               QPointF pos,
-               Qt::MouseButton button,
-               Qt::MouseButtons buttons,
-               Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
-    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, modifiers);
-    QApplication::sendEvent(w, &e);
+// Unequal sides: the coronal and sagittal slices differ in shape.
+std::shared_ptr<const Volume> unequalSidesPhantom() {
+    return smallHeadPhantom({40, 52, 36});
 }
 
 void drag(QWidget* w,
@@ -78,28 +66,6 @@ void turnSlices(SliceView* v) {
               Qt::LeftButton, Qt::NoButton, Qt::ControlModifier);
 }
 
-QAction* findAction(QMenu* menu, const QString& text) {
-    for (QAction* a : menu->actions()) {
-        if (a->text().remove('&').startsWith(text))
-            return a;
-        if (a->menu()) {
-            if (QAction* inner = findAction(a->menu(), text))
-                return inner;
-        }
-    }
-    return nullptr;
-}
-
-QAction* menuAction(ViewerWindow& w, const QString& text) {
-    for (QAction* top : w.menuBar()->actions()) {
-        if (top->menu()) {
-            if (QAction* a = findAction(top->menu(), text))
-                return a;
-        }
-    }
-    return nullptr;
-}
-
 // With LUCENT_VIEWER_SHOTS set, the widget as shown goes to that folder as a PNG (to look at).
 void saveShot(QWidget* w, const QString& name) {
     const QString dir = qEnvironmentVariable("LUCENT_VIEWER_SHOTS");
@@ -114,7 +80,7 @@ bool slicesReady(const ViewerWindow& w) {
 
 struct Window {
     ViewerWindow w;
-    explicit Window(std::shared_ptr<const Volume> volume = phantom()) {
+    explicit Window(std::shared_ptr<const Volume> volume = unequalSidesPhantom()) {
         w.setErrorDialogsEnabled(false);
         w.resize(1300, 900);
         w.show();
@@ -267,7 +233,7 @@ private slots:
         QVERIFY(isIdentity(axial->rotation()));
         // A new volume starts with the standard planes.
         QVERIFY(win.w.loadScene(scene));
-        win.w.setVolume(phantom(), "again");
+        win.w.setVolume(unequalSidesPhantom(), "again");
         QVERIFY(isIdentity(axial->rotation()));
         QVERIFY(isIdentity(coronal->rotation()));
     }

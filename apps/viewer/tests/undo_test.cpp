@@ -12,32 +12,14 @@
 #include <QtTest>
 #include <memory>
 
+#include "viewer_test_util.h"
 #include "viewer_window.h"
 
 using namespace lucent;
 using namespace lucent::viewer;
+using namespace lucent::viewer::test;
 
 namespace {
-
-constexpr int kTimeoutMs = 120000;
-
-std::shared_ptr<const Volume> phantom() {
-    HeadPhantomOptions o;
-    o.dims = {48, 56, 48};
-    o.spacingMm = {4, 4, 4};
-    return std::make_shared<const Volume>(makeHeadPhantom(o).value());
-}
-
-bool frameReady(const RenderView* view) {
-    return view->idle() && view->fullFramesShown() >= 1 && !view->image().isNull() &&
-           view->image().size() == view->size();
-}
-
-void sendMouse(
-    QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
-    QMouseEvent e(type, pos, w->mapToGlobal(pos), button, buttons, Qt::NoModifier);
-    QApplication::sendEvent(w, &e);
-}
 
 void drag(QWidget* w, QPointF from, QPointF to, int steps, Qt::MouseButton b = Qt::LeftButton) {
     sendMouse(w, QEvent::MouseButtonPress, from, b, b);
@@ -60,7 +42,7 @@ struct Window {
         w.show();
         if (!QTest::qWaitForWindowExposed(&w))
             qFatal("window not exposed");
-        w.setVolume(phantom(), "phantom");
+        w.setVolume(smallHeadPhantom(), "phantom");
         QTRY_VERIFY_WITH_TIMEOUT(frameReady(w.renderView()), kTimeoutMs);
     }
     QImage frame() {
@@ -209,7 +191,7 @@ private slots:
         t.w.appearancePanel()->shadingBox()->click();
         t.frame();
         QCOMPARE(t.w.undoStack().undoCount(), std::size_t(1));
-        t.w.setVolume(phantom(), "again");
+        t.w.setVolume(smallHeadPhantom(), "again");
         QCOMPARE(t.w.undoStack().undoCount(), std::size_t(0));
         QVERIFY(!t.w.undoAction()->isEnabled());
         t.undoKey();  // nothing to undo: nothing changes
