@@ -45,6 +45,11 @@ LUCENT_DECLARE_TRACERS(avx2)
 // The CPU runs the AVX2 kernels (AVX2 and FMA; checked once).
 bool cpuHasAvx2();
 
+// Whether the SIMD kernels address every volume per chunk of samples, as they must those of
+// 2^32 voxels or more (simd_filter.h): for tests on small volumes. Set it between frames.
+bool simdPerChunkAddressing();
+void setSimdPerChunkAddressing(bool always);
+
 // The AVX2 kernels when simd and the CPU has them, else the portable ones.
 template <class Cls>
 std::unique_ptr<PixelTracer> makeTracer(const Prepared& prep,

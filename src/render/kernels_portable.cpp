@@ -1,4 +1,6 @@
 // The kernels for any CPU (the scalar ones; no SIMD filter or shader), and the CPU check.
+#include <atomic>
+
 #include "render/kernels.h"
 
 #define LUCENT_ISA portable
@@ -14,6 +16,18 @@ bool cpuHasAvx2() {
 #else
     return false;
 #endif
+}
+
+namespace {
+std::atomic<bool> perChunkAlways{false};
+}  // namespace
+
+bool simdPerChunkAddressing() {
+    return perChunkAlways.load(std::memory_order_relaxed);
+}
+
+void setSimdPerChunkAddressing(bool always) {
+    perChunkAlways.store(always, std::memory_order_relaxed);
 }
 
 }  // namespace lucent::render

@@ -19,6 +19,7 @@
 #include "render/brick_walk.h"
 #include "render/classifiers.h"
 #include "render/isa.h"
+#include "render/kernels.h"
 #include "render/lane_kernels.h"
 #include "render/prepared.h"
 #include "render/simd_filter.h"
@@ -54,8 +55,10 @@ struct RayMarch {
             smoothSampler.emplace(p.smoothed, p.dims);
         if constexpr (kFilter) {
             if (p.simd && p.interpolation == Interpolation::Trilinear &&
-                !p.tables->visibility.flags.empty() && SimdFilter<T>::usable(p.dims)) {
-                filter.emplace(data, p.dims, p.tables->visibility, p.bricks);
+                !p.tables->visibility.flags.empty() &&
+                SimdFilter<T>::usable(p.dims, chunkSlices(p))) {
+                filter.emplace(data, p.dims, p.tables->visibility, p.bricks,
+                               simdPerChunkAddressing());
                 if constexpr (std::is_same_v<Cls, LutClassifier>) {
                     // A smoothed gradient leaves the visible lanes to the scalar path.
                     if (!p.gradientOpacity && !p.smoothed && p.dims.x >= 4 && p.dims.y >= 4 &&
@@ -79,6 +82,15 @@ struct RayMarch {
             macroLevel.set(macro);
             nb = p.grid->brickDims();
         }
+    }
+
+    // The most slices 8 consecutive samples of a ray touch: the rays' index-space direction
+    // is indexFromWorld's linear part times a unit vector, so its z is at most that row's
+    // norm (with a margin for rounding).
+    static double chunkSlices(const Prepared& p) {
+        const auto& m = p.indexFromWorld.linear.m;
+        const double rowZ = std::sqrt(m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]);
+        return 8 * p.stepMm * rowZ * 1.01 + 2;
     }
 
     V3 at(const Segment& c, Real s) const { return c.o + c.d * s; }

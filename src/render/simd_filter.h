@@ -30,10 +30,11 @@ constexpr bool kSimdFilterVoxel =
 constexpr bool kHaveSimdFilter = true;
 
 // Eight consecutive samples of a ray: clamped index positions, the trilinear cell (index of
-// its lower corner from SimdFilter::data(), fractions) and the trilinear value.
+// its lower corner from voxels, fractions) and the trilinear value.
 struct SimdLanes {
     __m256 x, y, z;
     __m256i base;
+    const int* voxels;  // SimdFilter::data(), or the chunk's own base (per-chunk addressing)
     __m256 fx, fy, fz;
     __m256 value;
 };
@@ -44,24 +45,39 @@ public:
     // The voxels are read at data() + base, data() being 2^31 voxels past the first one so
     // that signed 32-bit gather indices reach 2^32 voxels (8 GiB of 16-bit voxels, bricked or
     // not; see BrickedVoxels::fits) at no cost. The gradient reads up to two rows, slices and
-    // voxels past a cell.
+    // voxels past a cell. Larger volumes (the volume's own layout) are addressed per chunk:
+    // each chunk of 8 samples reads from the slice of its first sample (a 64-bit base), with
+    // 32-bit indices relative to it (the chunk spans a few slices; see usable).
     static constexpr std::int64_t kBias = std::int64_t(1) << 31;
     static constexpr std::int64_t kMaxIndex = (std::int64_t(1) << 32) - 1;
-    // Needs at least 2 voxels per axis and every index (with the gradient's reach) below 2^32.
-    static bool usable(const Vec3i& dims) {
-        if (dims.x < 2 || dims.y < 2 || dims.z < 2)
-            return false;
+    // One base for the whole volume: every index (with the gradient's reach) below 2^32.
+    static bool oneBase(const Vec3i& dims) {
         const std::int64_t slice = dims.x * dims.y;
         return slice < (std::int64_t(1) << 29) &&
                dims.x * dims.y * dims.z + 3 * (slice + dims.x) < kMaxIndex;
+    }
+    // Needs at least 2 voxels per axis, and either one base or, per chunk, indices within
+    // +-2^31 of the chunk's first slice: chunkSlices (the most slices 8 consecutive samples
+    // of a ray cross, see RayMarch) plus the gradient's reach.
+    static bool usable(const Vec3i& dims, double chunkSlices = 8) {
+        if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+            return false;
+        if (oneBase(dims))
+            return true;
+        const std::int64_t slice = dims.x * dims.y;
+        return slice < (std::int64_t(1) << 29) && chunkSlices >= 0 &&
+               (chunkSlices + 4) * double(slice) < double(kBias);
     }
 
     // bricks (may be null): the same voxels in bricks, read instead of data.
     SimdFilter(const T* data,
                const Vec3i& dims,
                const VisibilityFlags& vis,
-               const BrickedVoxels* bricks)
-        : data_(reinterpret_cast<const int*>(
+               const BrickedVoxels* bricks,
+               bool perChunk = false)
+        : voxels_(reinterpret_cast<const int*>(bricks ? static_cast<const void*>(bricks->data())
+                                                      : static_cast<const void*>(data))),
+          data_(reinterpret_cast<const int*>(
               reinterpret_cast<std::uintptr_t>(bricks ? static_cast<const void*>(bricks->data())
                                                       : static_cast<const void*>(data)) +
               std::uintptr_t(kBias) * sizeof(T))),
@@ -95,11 +111,15 @@ public:
             sy_ = _mm256_set1_epi32(syi_);
             sz_ = _mm256_set1_epi32(szi_);
             firstStored_ = _mm256_set1_epi32(int(-kBias));
+            // Bricks always have one base (BrickedVoxels::fits); perChunk forces the per-chunk
+            // addressing on small volumes (tests).
+            perChunk_ = perChunk || !oneBase(dims);
         }
     }
 
-    // Where the voxels are read: base (SimdLanes) + x + y * rowStride + z * sliceStride.
+    // Where the voxels are read: SimdLanes::voxels + base (+ x + y * rowStride + z * sliceStride).
     const T* data() const { return reinterpret_cast<const T*>(data_); }
+    bool perChunk() const { return perChunk_; }
     int rowStride() const { return syi_; }
     int sliceStride() const { return szi_; }
 
@@ -163,14 +183,22 @@ public:
                 _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(j, shift), brickStep_[1]),
                                  _mm256_mullo_epi32(_mm256_srli_epi32(k, shift), brickStep_[2])));
             base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
-        } else {
+        } else if (!perChunk_) {
             base = _mm256_add_epi32(base, firstStored_);
+        }
+        const int* voxels = data_;
+        if (perChunk_) {
+            // The index wraps modulo 2^32; less the first lane's slice it is the true offset
+            // from that slice (usable), where the chunk reads from.
+            const std::int64_t first = std::int64_t(_mm256_cvtsi256_si32(k)) * szi_;
+            base = _mm256_sub_epi32(base, _mm256_set1_epi32(int(std::uint32_t(first))));
+            voxels = reinterpret_cast<const int*>(reinterpret_cast<const T*>(voxels_) + first);
         }
         // The cell's corners c[dx + 2 dy + 4 dz]: one gather per row fetches both x.
         __m256 c[8];
         auto row = [&](int rowOffset, __m256* pair) {
             const __m256i g = _mm256_i32gather_epi32(
-                data_, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
+                voxels, _mm256_add_epi32(base, _mm256_set1_epi32(rowOffset)), 2);
             __m256i lo, hi;
             if constexpr (std::is_same_v<T, std::int16_t>) {
                 lo = _mm256_srai_epi32(_mm256_slli_epi32(g, 16), 16);
@@ -186,16 +214,17 @@ public:
         row(syi_, c + 2);
         row(szi_, c + 4);
         row(syi_ + szi_, c + 6);
-        return {x, y, z, base, fx, fy, fz, trilinearCorners<Lanes<Float8>>(c, fx, fy, fz)};
+        return {x, y, z, base, voxels, fx, fy, fz, trilinearCorners<Lanes<Float8>>(c, fx, fy, fz)};
     }
 
 private:
+    const int* voxels_;  // the first voxel (bricked: the first stored one)
     const int* data_;
     const VisibilityFlags& vis_;
     __m256 maxX_, maxY_, maxZ_;
     __m256i lastX_, lastY_, lastZ_, sy_, sz_;
     int syi_ = 0, szi_ = 0;
-    bool bricked_ = false;
+    bool bricked_ = false, perChunk_ = false;
     // firstStored_: the bricked layout's first stored voxel less kBias (linear: -kBias).
     __m256i brickStep_[3] = {}, firstStored_ = {};
 };

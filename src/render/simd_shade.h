@@ -55,9 +55,8 @@ inline int preintegratedMask(const PreIntegrationTable& t, __m256 front, __m256 
 template <class T>
 class SimdShader {
 public:
-    // Reads the voxels where the filter does (its layout and base indices).
-    SimdShader(const SimdFilter<T>& filter, const Vec3i& dims, const SimdShading& s)
-        : data_(filter.data()), s_(s) {
+    // Reads the voxels where the filter does (its layout, and each chunk's base and indices).
+    SimdShader(const SimdFilter<T>& filter, const Vec3i& dims, const SimdShading& s) : s_(s) {
         sy_ = filter.rowStride();
         sz_ = filter.sliceStride();
         // gradientIndexShared's interior: one voxel from every face.
@@ -136,7 +135,7 @@ public:
         _mm256_store_si256(reinterpret_cast<__m256i*>(base), l.base);
         // Addresses as integers: next to the volume's faces they may lie outside the voxels (a
         // prefetch never faults).
-        const auto voxels = reinterpret_cast<std::uintptr_t>(data_);
+        const auto voxels = reinterpret_cast<std::uintptr_t>(l.voxels);
         for (int lane : {0, 3, 7}) {
             for (int offset : {-sz_, sy_ - sz_, 2 * sz_, sy_ + 2 * sz_}) {
                 const std::intptr_t at = 2 * (std::intptr_t(base[lane]) - 1 + offset);
@@ -152,7 +151,7 @@ public:
         const int sy = sy_, sz = sz_;
         __m256 core[2][2][4];  // [dz][dy][x - i + 1]
         for (int dz = 0; dz < 2; ++dz) {
-            for (int dy = 0; dy < 2; ++dy) quadRow(l.base, dy * sy + dz * sz, core[dz][dy]);
+            for (int dy = 0; dy < 2; ++dy) quadRow(l, dy * sy + dz * sz, core[dz][dy]);
         }
         // The differences at the corners c = dx + 2 dy + 4 dz (x = i + dx, ...), g[axis][c].
         __m256 g[3][8];
@@ -166,8 +165,8 @@ public:
         for (int dz = 0; dz < 2; ++dz) {
             // y differences: rows j+1 - j-1 (dy = 0) and j+2 - j (dy = 1).
             __m256 m0, m1, p0, p1;
-            pairRow(l.base, -sy + dz * sz, m0, m1);
-            pairRow(l.base, 2 * sy + dz * sz, p0, p1);
+            pairRow(l, -sy + dz * sz, m0, m1);
+            pairRow(l, 2 * sy + dz * sz, p0, p1);
             g[1][4 * dz] = _mm256_sub_ps(core[dz][1][1], m0);
             g[1][1 + 4 * dz] = _mm256_sub_ps(core[dz][1][2], m1);
             g[1][2 + 4 * dz] = _mm256_sub_ps(p0, core[dz][0][1]);
@@ -176,8 +175,8 @@ public:
         for (int dy = 0; dy < 2; ++dy) {
             // z differences: slices k+1 - k-1 (dz = 0) and k+2 - k (dz = 1).
             __m256 m0, m1, p0, p1;
-            pairRow(l.base, dy * sy - sz, m0, m1);
-            pairRow(l.base, dy * sy + 2 * sz, p0, p1);
+            pairRow(l, dy * sy - sz, m0, m1);
+            pairRow(l, dy * sy + 2 * sz, p0, p1);
             g[2][2 * dy] = _mm256_sub_ps(core[1][dy][1], m0);
             g[2][1 + 2 * dy] = _mm256_sub_ps(core[1][dy][2], m1);
             g[2][2 * dy + 4] = _mm256_sub_ps(p0, core[0][dy][1]);
@@ -222,18 +221,17 @@ private:
     }
 
     // Voxels x = i, i + 1 of the row at base + offset.
-    void pairRow(__m256i base, int offset, __m256& v0, __m256& v1) const {
-        const __m256i w =
-            _mm256_i32gather_epi32(reinterpret_cast<const int*>(data_),
-                                   _mm256_add_epi32(base, _mm256_set1_epi32(offset)), 2);
+    static void pairRow(const SimdLanes& l, int offset, __m256& v0, __m256& v1) {
+        const __m256i w = _mm256_i32gather_epi32(
+            l.voxels, _mm256_add_epi32(l.base, _mm256_set1_epi32(offset)), 2);
         v0 = low16(w);
         v1 = high16(w);
     }
 
     // Voxels x = i - 1 .. i + 2 of the row at base + offset (e[0..3]).
-    void quadRow(__m256i base, int offset, __m256 e[4]) const {
-        const __m256i index = _mm256_add_epi32(base, _mm256_set1_epi32(offset - 1));
-        const auto* p = reinterpret_cast<const long long*>(data_);
+    static void quadRow(const SimdLanes& l, int offset, __m256 e[4]) {
+        const __m256i index = _mm256_add_epi32(l.base, _mm256_set1_epi32(offset - 1));
+        const auto* p = reinterpret_cast<const long long*>(l.voxels);
         const __m256i lo = _mm256_i32gather_epi64(p, _mm256_castsi256_si128(index), 2);
         const __m256i hi = _mm256_i32gather_epi64(p, _mm256_extracti128_si256(index, 1), 2);
         // Each 64-bit lane holds two 32-bit pairs (x-1, x) and (x+1, x+2): sort them into a
@@ -249,7 +247,6 @@ private:
         e[3] = high16(second);
     }
 
-    const T* data_;
     const SimdShading& s_;
     int sy_ = 0, sz_ = 0;
     __m256 limit_[3];
