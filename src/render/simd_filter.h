@@ -110,10 +110,10 @@ public:
             szi_ = int(dims.x * dims.y);
             sy_ = _mm256_set1_epi32(syi_);
             sz_ = _mm256_set1_epi32(szi_);
-            firstStored_ = _mm256_set1_epi32(int(-kBias));
             // Bricks always have one base (BrickedVoxels::fits); perChunk forces the per-chunk
             // addressing on small volumes (tests).
             perChunk_ = perChunk || !oneBase(dims);
+            firstStored_ = _mm256_set1_epi32(perChunk_ ? 0 : int(-kBias));
         }
     }
 
@@ -183,7 +183,7 @@ public:
                 _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srli_epi32(j, shift), brickStep_[1]),
                                  _mm256_mullo_epi32(_mm256_srli_epi32(k, shift), brickStep_[2])));
             base = _mm256_add_epi32(base, _mm256_add_epi32(bricks, firstStored_));
-        } else if (!perChunk_) {
+        } else {
             base = _mm256_add_epi32(base, firstStored_);
         }
         const int* voxels = data_;
@@ -225,7 +225,8 @@ private:
     __m256i lastX_, lastY_, lastZ_, sy_, sz_;
     int syi_ = 0, szi_ = 0;
     bool bricked_ = false, perChunk_ = false;
-    // firstStored_: the bricked layout's first stored voxel less kBias (linear: -kBias).
+    // firstStored_: the bricked layout's first stored voxel less kBias (linear: -kBias; per
+    // chunk: 0).
     __m256i brickStep_[3] = {}, firstStored_ = {};
 };
 #else
